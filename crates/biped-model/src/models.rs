@@ -1,0 +1,391 @@
+//! The four models: validated parameters, defaults, and the [`Model`] interface over the
+//! generated functions.
+
+use crate::Model;
+use crate::generated::{compass, human6, roundfoot, threelink};
+use crate::params::{ParamError, Range, Subject, check, human6_from_anthropometry};
+use nalgebra::{SMatrix, SVector, Vector2};
+
+/// Implements [`Model`] by delegating to a generated module.
+macro_rules! delegate_model {
+    ($ty:ident, $module:ident, $n:literal, $ne:literal, $name:literal, $coords:expr,
+     base: $base:ident, swing: $swing:ident, radius: |$sp:ident| $radius:expr,
+     relabel: $relabel:expr) => {
+        impl Model<$n, $ne> for $ty {
+            const NAME: &'static str = $name;
+            const COORDINATES: [&'static str; $n] = $coords;
+
+            fn mass_matrix(&self, q: &SVector<f64, $n>) -> SMatrix<f64, $n, $n> {
+                $module::mass_matrix(&self.params, q)
+            }
+            fn coriolis_matrix(
+                &self,
+                q: &SVector<f64, $n>,
+                dq: &SVector<f64, $n>,
+            ) -> SMatrix<f64, $n, $n> {
+                $module::coriolis_matrix(&self.params, q, dq)
+            }
+            fn gravity(&self, q: &SVector<f64, $n>) -> SVector<f64, $n> {
+                $module::gravity_vector(&self.params, q)
+            }
+            #[inline]
+            fn dynamics(
+                &self,
+                q: &SVector<f64, $n>,
+                dq: &SVector<f64, $n>,
+            ) -> (SMatrix<f64, $n, $n>, SVector<f64, $n>) {
+                $module::dynamics(&self.params, q, dq)
+            }
+            fn kinetic_energy(&self, q: &SVector<f64, $n>, dq: &SVector<f64, $n>) -> f64 {
+                $module::kinetic_energy(&self.params, q, dq)
+            }
+            fn potential_energy(&self, q: &SVector<f64, $n>) -> f64 {
+                $module::potential_energy(&self.params, q)
+            }
+            fn total_mass(&self) -> f64 {
+                $module::total_mass(&self.params)
+            }
+            fn hip(&self, q: &SVector<f64, $n>) -> Vector2<f64> {
+                $module::hip(&self.params, q)
+            }
+            fn hip_jacobian(&self, q: &SVector<f64, $n>) -> SMatrix<f64, 2, $n> {
+                $module::hip_jacobian(&self.params, q)
+            }
+            fn hip_jdot_qdot(&self, q: &SVector<f64, $n>, dq: &SVector<f64, $n>) -> Vector2<f64> {
+                $module::hip_jdot_qdot(&self.params, q, dq)
+            }
+            fn stance_base(&self, q: &SVector<f64, $n>) -> Vector2<f64> {
+                $module::$base(&self.params, q)
+            }
+            fn stance_base_jacobian(&self, q: &SVector<f64, $n>) -> SMatrix<f64, 2, $n> {
+                paste_jacobian!($module, $base)(&self.params, q)
+            }
+            fn swing_foot_bottom(&self, q: &SVector<f64, $n>) -> Vector2<f64> {
+                $module::$swing(&self.params, q)
+            }
+            fn swing_foot_bottom_jacobian(&self, q: &SVector<f64, $n>) -> SMatrix<f64, 2, $n> {
+                paste_jacobian!($module, $swing)(&self.params, q)
+            }
+            fn mass_moment(&self, q: &SVector<f64, $n>) -> Vector2<f64> {
+                $module::mass_moment(&self.params, q)
+            }
+            fn mass_moment_jacobian(&self, q: &SVector<f64, $n>) -> SMatrix<f64, 2, $n> {
+                $module::mass_moment_jacobian(&self.params, q)
+            }
+            fn mass_moment_jdot_qdot(
+                &self,
+                q: &SVector<f64, $n>,
+                dq: &SVector<f64, $n>,
+            ) -> Vector2<f64> {
+                $module::mass_moment_jdot_qdot(&self.params, q, dq)
+            }
+            fn extended_mass_matrix(&self, q: &SVector<f64, $n>) -> SMatrix<f64, $ne, $ne> {
+                $module::extended_mass_matrix(&self.params, q)
+            }
+            fn swing_contact_jacobian(&self, q: &SVector<f64, $n>) -> SMatrix<f64, 2, $ne> {
+                $module::swing_contact_jacobian(&self.params, q)
+            }
+            fn extended_angular_momentum(
+                &self,
+                q: &SVector<f64, $n>,
+                base: &Vector2<f64>,
+                dqe: &SVector<f64, $ne>,
+                about: &Vector2<f64>,
+            ) -> f64 {
+                $module::extended_angular_momentum(&self.params, q, base, dqe, about)
+            }
+            fn foot_radius(&self) -> f64 {
+                let $sp = &self.params;
+                $radius
+            }
+            fn relabel_matrix(&self) -> SMatrix<f64, $n, $n> {
+                $relabel
+            }
+        }
+    };
+}
+
+/// `module::name_jacobian`, spelled out per base/swing point (no proc-macro dependency).
+macro_rules! paste_jacobian {
+    ($m:ident, hip) => {
+        $m::hip_jacobian
+    };
+    ($m:ident, stance_foot) => {
+        $m::stance_foot_jacobian
+    };
+    ($m:ident, stance_center) => {
+        $m::stance_center_jacobian
+    };
+    ($m:ident, swing_foot) => {
+        $m::swing_foot_jacobian
+    };
+    ($m:ident, swing_foot_bottom) => {
+        $m::swing_foot_bottom_jacobian
+    };
+}
+
+/// The swap of two leg angles (compass and round-foot walkers).
+fn swap2() -> SMatrix<f64, 2, 2> {
+    SMatrix::<f64, 2, 2>::new(0.0, 1.0, 1.0, 0.0)
+}
+
+// ---- compass ----------------------------------------------------------------------------------
+
+/// The passive compass gait (point feet, two point-mass legs, hip mass).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Compass {
+    params: compass::Params,
+}
+
+impl Compass {
+    /// Default parameters of the issue/literature: m_h = 10, m = 5, a = b = 0.5, g = 9.81,
+    /// slope 0.0525 rad.
+    pub const DEFAULT: compass::Params = compass::Params {
+        m_hip: 10.0,
+        m_leg: 5.0,
+        a: 0.5,
+        b: 0.5,
+        g: 9.81,
+        slope: 0.0525,
+    };
+
+    /// A model with validated parameters.
+    pub fn new(params: compass::Params) -> Result<Self, ParamError> {
+        let p = &params;
+        check(
+            "compass",
+            &[
+                ("m_hip", p.m_hip, Range::NonNegative),
+                ("m_leg", p.m_leg, Range::Positive),
+                ("a", p.a, Range::Positive),
+                ("b", p.b, Range::Positive),
+                ("g", p.g, Range::Positive),
+                ("slope", p.slope, Range::Slope),
+            ],
+        )?;
+        Ok(Compass { params })
+    }
+    /// The parameters.
+    pub fn params(&self) -> &compass::Params {
+        &self.params
+    }
+}
+
+impl Default for Compass {
+    fn default() -> Self {
+        Compass {
+            params: Self::DEFAULT,
+        }
+    }
+}
+
+delegate_model!(Compass, compass, 2, 4, "compass", ["theta_st", "theta_sw"],
+    base: stance_foot, swing: swing_foot, radius: |_p| 0.0, relabel: swap2());
+
+// ---- round foot -------------------------------------------------------------------------------
+
+/// A passive walker with circular feet rolling without slip.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoundFoot {
+    params: roundfoot::Params,
+}
+
+impl RoundFoot {
+    /// Defaults: M = 1, m = 0.5, c = 0.5, I = 0.02, l = 1, r = 0.2, g = 1, slope 0.01.
+    pub const DEFAULT: roundfoot::Params = roundfoot::Params {
+        m_hip: 1.0,
+        m_leg: 0.5,
+        c: 0.5,
+        inertia: 0.02,
+        l: 1.0,
+        radius: 0.2,
+        g: 1.0,
+        slope: 0.01,
+    };
+
+    /// A model with validated parameters.
+    pub fn new(params: roundfoot::Params) -> Result<Self, ParamError> {
+        let p = &params;
+        check(
+            "roundfoot",
+            &[
+                ("m_hip", p.m_hip, Range::NonNegative),
+                ("m_leg", p.m_leg, Range::Positive),
+                ("c", p.c, Range::NonNegative),
+                ("inertia", p.inertia, Range::NonNegative),
+                ("l", p.l, Range::Positive),
+                ("radius", p.radius, Range::NonNegative),
+                ("g", p.g, Range::Positive),
+                ("slope", p.slope, Range::Slope),
+            ],
+        )?;
+        Ok(RoundFoot { params })
+    }
+    /// The parameters.
+    pub fn params(&self) -> &roundfoot::Params {
+        &self.params
+    }
+}
+
+impl Default for RoundFoot {
+    fn default() -> Self {
+        RoundFoot {
+            params: Self::DEFAULT,
+        }
+    }
+}
+
+delegate_model!(RoundFoot, roundfoot, 2, 4, "roundfoot", ["theta_st", "theta_sw"],
+    base: stance_center, swing: swing_foot_bottom, radius: |p| p.radius, relabel: swap2());
+
+// ---- three-link -------------------------------------------------------------------------------
+
+/// The three-link walker with torso of Westervelt et al. (2007).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ThreeLink {
+    params: threelink::Params,
+}
+
+impl ThreeLink {
+    /// Defaults: r = 1, m = 5, M_H = 15, M_T = 10, L = 0.5, g = 9.8, level ground.
+    pub const DEFAULT: threelink::Params = threelink::Params {
+        r: 1.0,
+        m_leg: 5.0,
+        m_hip: 15.0,
+        m_torso: 10.0,
+        l_torso: 0.5,
+        g: 9.8,
+        slope: 0.0,
+    };
+
+    /// A model with validated parameters.
+    pub fn new(params: threelink::Params) -> Result<Self, ParamError> {
+        let p = &params;
+        check(
+            "threelink",
+            &[
+                ("r", p.r, Range::Positive),
+                ("m_leg", p.m_leg, Range::Positive),
+                ("m_hip", p.m_hip, Range::NonNegative),
+                ("m_torso", p.m_torso, Range::NonNegative),
+                ("l_torso", p.l_torso, Range::NonNegative),
+                ("g", p.g, Range::Positive),
+                ("slope", p.slope, Range::Slope),
+            ],
+        )?;
+        Ok(ThreeLink { params })
+    }
+    /// The parameters.
+    pub fn params(&self) -> &threelink::Params {
+        &self.params
+    }
+    /// Input matrix B of the two actuators (torso–stance leg, torso–swing leg):
+    /// Γ = B u, with the reaction of each torque on the torso.
+    pub fn input_matrix(&self) -> SMatrix<f64, 3, 2> {
+        SMatrix::<f64, 3, 2>::new(-1.0, 0.0, 0.0, -1.0, 1.0, 1.0)
+    }
+}
+
+impl Default for ThreeLink {
+    fn default() -> Self {
+        ThreeLink {
+            params: Self::DEFAULT,
+        }
+    }
+}
+
+delegate_model!(ThreeLink, threelink, 3, 5, "threelink", ["theta1", "theta2", "theta3"],
+    base: stance_foot, swing: swing_foot, radius: |_p| 0.0,
+    relabel: SMatrix::<f64, 3, 3>::new(0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0));
+
+// ---- human six-link ---------------------------------------------------------------------------
+
+/// The six-link human model of Martin & Gregg (2016) with rolling circular feet (method.md §1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Human6 {
+    params: human6::Params,
+}
+
+impl Human6 {
+    /// A model with validated parameters.
+    pub fn new(params: human6::Params) -> Result<Self, ParamError> {
+        let p = &params;
+        check(
+            "human6",
+            &[
+                ("m_hat", p.m_hat, Range::NonNegative),
+                ("m_thigh", p.m_thigh, Range::Positive),
+                ("m_shank", p.m_shank, Range::Positive),
+                ("m_foot", p.m_foot, Range::NonNegative),
+                ("l_thigh", p.l_thigh, Range::Positive),
+                ("l_shank", p.l_shank, Range::Positive),
+                ("c_thigh", p.c_thigh, Range::NonNegative),
+                ("c_shank", p.c_shank, Range::NonNegative),
+                ("i_thigh", p.i_thigh, Range::NonNegative),
+                ("i_shank", p.i_shank, Range::NonNegative),
+                ("i_foot", p.i_foot, Range::NonNegative),
+                ("radius", p.radius, Range::NonNegative),
+                ("ankle_offset", p.ankle_offset, Range::NonNegative),
+                ("ankle_offset_angle", p.ankle_offset_angle, Range::Angle),
+                ("foot_com_offset", p.foot_com_offset, Range::NonNegative),
+                ("g", p.g, Range::Positive),
+                ("slope", p.slope, Range::Slope),
+            ],
+        )?;
+        Ok(Human6 { params })
+    }
+
+    /// Parameters from Winter's anthropometry for body height `h` [m] and mass `m` [kg].
+    pub fn from_anthropometry(height: f64, mass: f64) -> Result<Self, ParamError> {
+        check(
+            "human6",
+            &[
+                ("height", height, Range::Positive),
+                ("mass", mass, Range::Positive),
+            ],
+        )?;
+        Human6::new(human6_from_anthropometry(height, mass))
+    }
+
+    /// The model of one of the paper's three subjects.
+    pub fn for_subject(subject: Subject) -> Self {
+        Human6 {
+            params: human6_from_anthropometry(subject.height(), subject.mass()),
+        }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &human6::Params {
+        &self.params
+    }
+
+    /// Input matrix B = [0; I₅]: torques at q2…q6, none at the unactuated q1.
+    pub fn input_matrix(&self) -> SMatrix<f64, 6, 5> {
+        SMatrix::<f64, 6, 5>::from_fn(|i, j| if i == j + 1 { 1.0 } else { 0.0 })
+    }
+}
+
+impl Default for Human6 {
+    /// The average subject.
+    fn default() -> Self {
+        Human6::for_subject(Subject::Average)
+    }
+}
+
+/// S of method.md §2: q1⁺ = q1 + q2, q2⁺ = −q2, q3 ↔ q4, q5 ↔ q6.
+fn human6_relabel() -> SMatrix<f64, 6, 6> {
+    #[rustfmt::skip]
+    let s = SMatrix::<f64, 6, 6>::from_row_slice(&[
+        1.0, 1.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, -1.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, 1.0, 0.0, 0.0,
+        0.0, 0.0, 1.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+        0.0, 0.0, 0.0, 0.0, 1.0, 0.0,
+    ]);
+    s
+}
+
+delegate_model!(Human6, human6, 6, 8, "human6", ["q1", "q2", "q3", "q4", "q5", "q6"],
+    base: stance_center, swing: swing_foot_bottom, radius: |p| p.radius,
+    relabel: human6_relabel());

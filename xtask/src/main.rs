@@ -1,0 +1,76 @@
+//! Project automation, run as `cargo xtask <command>` (alias in `.cargo/config.toml`).
+//!
+//! * `codegen [--check]`: derive the equations of motion of every model symbolically and write
+//!   `crates/biped-model/src/generated/`; with `--check`, fail if the committed files are stale.
+#![allow(missing_docs)]
+
+mod codegen;
+mod emit;
+mod mechanics;
+mod models;
+mod sym;
+
+use std::process::ExitCode;
+use std::time::Instant;
+
+const USAGE: &str = "usage: cargo xtask <command>
+
+commands:
+  codegen [--check]   regenerate crates/biped-model/src/generated/ (with --check: only verify it is fresh)";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    match args.as_slice() {
+        ["codegen"] => codegen_cmd(false),
+        ["codegen", "--check"] => codegen_cmd(true),
+        ["help" | "--help" | "-h"] => {
+            println!("{USAGE}");
+            ExitCode::SUCCESS
+        }
+        _ => {
+            eprintln!("{USAGE}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn codegen_cmd(check: bool) -> ExitCode {
+    let start = Instant::now();
+    match codegen::run(check) {
+        Ok(stale) if check && !stale.is_empty() => {
+            for p in &stale {
+                eprintln!("stale: {}", p.display());
+            }
+            eprintln!("generated code is out of date: run `cargo xtask codegen`");
+            ExitCode::FAILURE
+        }
+        Ok(stale) => {
+            let verb = if check { "fresh" } else { "written" };
+            println!(
+                "codegen: {} files {verb} ({} changed) in {:.2} s",
+                codegen::generate().len(),
+                stale.len(),
+                start.elapsed().as_secs_f64()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("codegen failed: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// A plain `cargo test` fails when the committed generated code is stale.
+    #[test]
+    fn generated_code_is_fresh() {
+        let stale = super::codegen::run(true).expect("codegen runs");
+        assert!(
+            stale.is_empty(),
+            "stale generated files {stale:?}: run `cargo xtask codegen`"
+        );
+    }
+}

@@ -1,0 +1,659 @@
+//! The four model descriptions: bodies and points as symbolic functions of the coordinates.
+//!
+//! All positions are in the ground frame (x along the ground toward the walking direction, y up
+//! from it); a slope enters only through the rotated gravity vector (see [`crate::mechanics`]).
+
+use crate::mechanics::{Body, Chain, Point};
+use crate::sym::{Arena, Id, Q};
+
+/// A documented field of a generated parameter struct.
+pub struct Param {
+    pub name: &'static str,
+    pub doc: &'static str,
+}
+
+/// What the generator needs to know about one model.
+pub struct ModelSpec {
+    /// Module and file name.
+    pub name: &'static str,
+    pub title: &'static str,
+    /// (short name, meaning) of each generalised coordinate.
+    pub coords: &'static [(&'static str, &'static str)],
+    pub params: &'static [Param],
+    /// Build the chain. `base` is `None` for the equations of motion (stance contact follows
+    /// from q: pinned or rolling) and `Some((x_b, y_b))` for the extended model, where the
+    /// stance foot's reference point (toe or centre of curvature) is free.
+    pub build: fn(&mut Arena, &[Id], Option<[Id; 2]>) -> Chain,
+}
+
+fn p(a: &mut Arena, name: &str) -> Id {
+    a.sym(&format!("p.{name}"))
+}
+
+fn add2(a: &mut Arena, u: [Id; 2], v: [Id; 2]) -> [Id; 2] {
+    [a.add(u[0], v[0]), a.add(u[1], v[1])]
+}
+
+/// `u + k·v` with a symbolic scalar `k`.
+fn axpy(a: &mut Arena, u: [Id; 2], k: Id, v: [Id; 2]) -> [Id; 2] {
+    let kx = a.mul(k, v[0]);
+    let ky = a.mul(k, v[1]);
+    add2(a, u, [kx, ky])
+}
+
+/// `u − k·v`.
+fn axmy(a: &mut Arena, u: [Id; 2], k: Id, v: [Id; 2]) -> [Id; 2] {
+    let nk = a.neg(k);
+    axpy(a, u, nk, v)
+}
+
+/// Counter-clockwise unit vector of method.md §1: e(θ) = (−sin θ, cos θ).
+fn e_ccw(a: &mut Arena, angle: Id) -> [Id; 2] {
+    let s = a.sin(angle);
+    [a.neg(s), a.cos(angle)]
+}
+
+/// Clockwise-from-vertical unit vector in the ground frame, for an angle θ measured from the
+/// *world* vertical on a slope γ: u = (sin(θ − γ), cos(θ − γ)).
+fn u_cw(a: &mut Arena, theta: Id, slope: Id) -> [Id; 2] {
+    let rel = a.sub(theta, slope);
+    [a.sin(rel), a.cos(rel)]
+}
+
+fn point_mass(a: &mut Arena, mass: Id, at: [Id; 2]) -> Body {
+    let zero = a.zero();
+    Body {
+        mass,
+        inertia: zero,
+        com: at,
+        angle: zero,
+    }
+}
+
+// ---- compass gait -------------------------------------------------------------------------
+
+const COMPASS_PARAMS: &[Param] = &[
+    Param {
+        name: "m_hip",
+        doc: "Hip point mass m_h [kg].",
+    },
+    Param {
+        name: "m_leg",
+        doc: "Point mass of each leg, m [kg].",
+    },
+    Param {
+        name: "a",
+        doc: "Distance from the foot to a leg's mass [m].",
+    },
+    Param {
+        name: "b",
+        doc: "Distance from the hip to a leg's mass [m]; leg length l = a + b.",
+    },
+    Param {
+        name: "g",
+        doc: "Gravitational acceleration [m/s²].",
+    },
+    Param {
+        name: "slope",
+        doc: "Ground slope γ [rad], positive descending toward +x.",
+    },
+];
+
+fn compass(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
+    let (m_hip, m, la, lb, slope) = (
+        p(a, "m_hip"),
+        p(a, "m_leg"),
+        p(a, "a"),
+        p(a, "b"),
+        p(a, "slope"),
+    );
+    let l = a.add(la, lb);
+    let toe = base.unwrap_or([a.zero(), a.zero()]);
+    let u_st = u_cw(a, q[0], slope);
+    let u_sw = u_cw(a, q[1], slope);
+    let hip = axpy(a, toe, l, u_st);
+    let st_mass = axpy(a, toe, la, u_st);
+    let sw_mass = axmy(a, hip, lb, u_sw);
+    let sw_foot = axmy(a, hip, l, u_sw);
+    let bodies = vec![
+        point_mass(a, m, st_mass),
+        point_mass(a, m, sw_mass),
+        point_mass(a, m_hip, hip),
+    ];
+    Chain {
+        bodies,
+        points: vec![
+            Point {
+                name: "hip",
+                doc: "Hip [m].",
+                position: hip,
+                kinematics: true,
+            },
+            Point {
+                name: "stance_foot",
+                doc: "Stance foot (point contact) [m].",
+                position: toe,
+                kinematics: true,
+            },
+            Point {
+                name: "swing_foot",
+                doc: "Swing foot (point contact) [m].",
+                position: sw_foot,
+                kinematics: true,
+            },
+        ],
+        swing_contact: sw_foot,
+    }
+}
+
+// ---- round-foot passive walker --------------------------------------------------------------
+
+const ROUNDFOOT_PARAMS: &[Param] = &[
+    Param {
+        name: "m_hip",
+        doc: "Hip point mass M [kg].",
+    },
+    Param {
+        name: "m_leg",
+        doc: "Mass of each leg, m [kg].",
+    },
+    Param {
+        name: "c",
+        doc: "Distance from the hip to a leg's centre of mass, on the leg line [m].",
+    },
+    Param {
+        name: "inertia",
+        doc: "Moment of inertia of a leg about its centre of mass [kg·m²].",
+    },
+    Param {
+        name: "l",
+        doc: "Distance from the hip to the centre of the foot's arc [m].",
+    },
+    Param {
+        name: "radius",
+        doc: "Radius r of the circular foot [m].",
+    },
+    Param {
+        name: "g",
+        doc: "Gravitational acceleration [m/s²].",
+    },
+    Param {
+        name: "slope",
+        doc: "Ground slope γ [rad], positive descending toward +x.",
+    },
+];
+
+fn roundfoot(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
+    let (m_hip, m, c, inertia, l, r, slope) = (
+        p(a, "m_hip"),
+        p(a, "m_leg"),
+        p(a, "c"),
+        p(a, "inertia"),
+        p(a, "l"),
+        p(a, "radius"),
+        p(a, "slope"),
+    );
+    let psi_st = a.sub(q[0], slope);
+    let psi_sw = a.sub(q[1], slope);
+    // Rolling without slip: the arc centre advances r per radian of forward leg rotation.
+    let centre = base.unwrap_or_else(|| [a.mul(r, psi_st), r]);
+    let u_st = u_cw(a, q[0], slope);
+    let u_sw = u_cw(a, q[1], slope);
+    let hip = axpy(a, centre, l, u_st);
+    let st_com = axmy(a, hip, c, u_st);
+    let sw_com = axmy(a, hip, c, u_sw);
+    let sw_centre = axmy(a, hip, l, u_sw);
+    let zero = a.zero();
+    let sw_bottom = [sw_centre[0], a.sub(sw_centre[1], r)];
+    let st_angle = a.neg(psi_st);
+    let sw_angle = a.neg(psi_sw);
+    let bodies = vec![
+        Body {
+            mass: m,
+            inertia,
+            com: st_com,
+            angle: st_angle,
+        },
+        Body {
+            mass: m,
+            inertia,
+            com: sw_com,
+            angle: sw_angle,
+        },
+        Body {
+            mass: m_hip,
+            inertia: zero,
+            com: hip,
+            angle: zero,
+        },
+    ];
+    let rps = a.mul(r, psi_sw);
+    Chain {
+        bodies,
+        points: vec![
+            Point {
+                name: "hip",
+                doc: "Hip [m].",
+                position: hip,
+                kinematics: true,
+            },
+            Point {
+                name: "stance_center",
+                doc: "Centre of the stance foot's arc [m].",
+                position: centre,
+                kinematics: true,
+            },
+            Point {
+                name: "swing_center",
+                doc: "Centre of the swing foot's arc [m].",
+                position: sw_centre,
+                kinematics: true,
+            },
+            Point {
+                name: "swing_foot_bottom",
+                doc: "Lowest point of the swing foot's arc [m].",
+                position: sw_bottom,
+                kinematics: true,
+            },
+        ],
+        // Rolling of the new stance foot: x_C − r·ψ and y_C stay fixed.
+        swing_contact: [a.sub(sw_centre[0], rps), sw_centre[1]],
+    }
+}
+
+// ---- three-link walker with torso (Westervelt et al. 2007) ---------------------------------
+
+const THREELINK_PARAMS: &[Param] = &[
+    Param {
+        name: "r",
+        doc: "Leg length r [m].",
+    },
+    Param {
+        name: "m_leg",
+        doc: "Point mass of each leg at mid-leg, m [kg].",
+    },
+    Param {
+        name: "m_hip",
+        doc: "Hip point mass M_H [kg].",
+    },
+    Param {
+        name: "m_torso",
+        doc: "Torso point mass M_T [kg].",
+    },
+    Param {
+        name: "l_torso",
+        doc: "Distance from the hip to the torso mass, L [m].",
+    },
+    Param {
+        name: "g",
+        doc: "Gravitational acceleration [m/s²].",
+    },
+    Param {
+        name: "slope",
+        doc: "Ground slope γ [rad], positive descending toward +x.",
+    },
+];
+
+fn threelink(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
+    let (r, m, m_hip, m_torso, l_torso, slope) = (
+        p(a, "r"),
+        p(a, "m_leg"),
+        p(a, "m_hip"),
+        p(a, "m_torso"),
+        p(a, "l_torso"),
+        p(a, "slope"),
+    );
+    let toe = base.unwrap_or([a.zero(), a.zero()]);
+    let u1 = u_cw(a, q[0], slope);
+    let u2 = u_cw(a, q[1], slope);
+    let u3 = u_cw(a, q[2], slope);
+    let half_r = a.scale(Q::HALF, r);
+    let hip = axpy(a, toe, r, u1);
+    let st_mass = axpy(a, toe, half_r, u1);
+    let sw_mass = axmy(a, hip, half_r, u2);
+    let torso = axpy(a, hip, l_torso, u3);
+    let sw_foot = axmy(a, hip, r, u2);
+    let bodies = vec![
+        point_mass(a, m, st_mass),
+        point_mass(a, m, sw_mass),
+        point_mass(a, m_hip, hip),
+        point_mass(a, m_torso, torso),
+    ];
+    Chain {
+        bodies,
+        points: vec![
+            Point {
+                name: "hip",
+                doc: "Hip [m].",
+                position: hip,
+                kinematics: true,
+            },
+            Point {
+                name: "stance_foot",
+                doc: "Stance foot (point contact) [m].",
+                position: toe,
+                kinematics: true,
+            },
+            Point {
+                name: "swing_foot",
+                doc: "Swing foot (point contact) [m].",
+                position: sw_foot,
+                kinematics: true,
+            },
+            Point {
+                name: "torso",
+                doc: "Torso mass [m].",
+                position: torso,
+                kinematics: false,
+            },
+        ],
+        swing_contact: sw_foot,
+    }
+}
+
+// ---- six-link human model (method.md §1) ---------------------------------------------------
+
+const HUMAN6_PARAMS: &[Param] = &[
+    Param {
+        name: "m_hat",
+        doc: "Head-arms-trunk point mass at the hip [kg].",
+    },
+    Param {
+        name: "m_thigh",
+        doc: "Mass of one thigh [kg].",
+    },
+    Param {
+        name: "m_shank",
+        doc: "Mass of one shank [kg].",
+    },
+    Param {
+        name: "m_foot",
+        doc: "Mass of one foot [kg].",
+    },
+    Param {
+        name: "l_thigh",
+        doc: "Thigh length L_t, hip to knee [m].",
+    },
+    Param {
+        name: "l_shank",
+        doc: "Model shank length L_s, knee to the model ankle point [m].",
+    },
+    Param {
+        name: "c_thigh",
+        doc: "Distance from the hip to the thigh's centre of mass [m].",
+    },
+    Param {
+        name: "c_shank",
+        doc: "Distance from the knee to the shank's centre of mass [m].",
+    },
+    Param {
+        name: "i_thigh",
+        doc: "Thigh moment of inertia about its centre of mass [kg·m²].",
+    },
+    Param {
+        name: "i_shank",
+        doc: "Shank moment of inertia about its centre of mass [kg·m²].",
+    },
+    Param {
+        name: "i_foot",
+        doc: "Foot moment of inertia about its centre of mass [kg·m²].",
+    },
+    Param {
+        name: "radius",
+        doc: "Radius R of the circular foot [m].",
+    },
+    Param {
+        name: "ankle_offset",
+        doc: "Distance x_f from the foot's centre of curvature to the model ankle [m].",
+    },
+    Param {
+        name: "ankle_offset_angle",
+        doc: "Direction of the ankle offset relative to the foot axis e(φ) [rad].",
+    },
+    Param {
+        name: "foot_com_offset",
+        doc: "Distance from the model ankle to the foot's centre of mass along −e(φ) (toward the sole) [m].",
+    },
+    Param {
+        name: "g",
+        doc: "Gravitational acceleration [m/s²].",
+    },
+    Param {
+        name: "slope",
+        doc: "Ground slope γ [rad], positive descending toward +x.",
+    },
+];
+
+fn human6(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
+    let names = [
+        "m_hat",
+        "m_thigh",
+        "m_shank",
+        "m_foot",
+        "l_thigh",
+        "l_shank",
+        "c_thigh",
+        "c_shank",
+        "i_thigh",
+        "i_shank",
+        "i_foot",
+        "radius",
+        "ankle_offset",
+        "ankle_offset_angle",
+        "foot_com_offset",
+    ];
+    let v: Vec<Id> = names.iter().map(|n| p(a, n)).collect();
+    let [
+        m_hat,
+        m_t,
+        m_s,
+        m_f,
+        l_t,
+        l_s,
+        c_t,
+        c_s,
+        i_t,
+        i_s,
+        i_f,
+        r,
+        x_f,
+        beta,
+        d_f,
+    ] = v.try_into().expect("fifteen parameters");
+    let zero = a.zero();
+    // Absolute angles (method.md §1).
+    let th_st = q[0];
+    let sh_st = a.add(q[0], q[2]);
+    let phi_st = a.add(sh_st, q[4]);
+    let th_sw = a.add(q[0], q[1]);
+    let sh_sw = a.add(th_sw, q[3]);
+    let phi_sw = a.add(sh_sw, q[5]);
+    // Rolling without slip: x(C_st) = −R·φ_st, y(C_st) = R.
+    let c_st = base.unwrap_or_else(|| {
+        let rp = a.mul(r, phi_st);
+        [a.neg(rp), r]
+    });
+    let off_st = a.add(phi_st, beta);
+    let off_sw = a.add(phi_sw, beta);
+    let e_off_st = e_ccw(a, off_st);
+    let e_off_sw = e_ccw(a, off_sw);
+    let e_phi_st = e_ccw(a, phi_st);
+    let e_phi_sw = e_ccw(a, phi_sw);
+    let e_sh_st = e_ccw(a, sh_st);
+    let e_sh_sw = e_ccw(a, sh_sw);
+    let e_th_st = e_ccw(a, th_st);
+    let e_th_sw = e_ccw(a, th_sw);
+    let a_st = axpy(a, c_st, x_f, e_off_st);
+    let k_st = axpy(a, a_st, l_s, e_sh_st);
+    let hip = axpy(a, k_st, l_t, e_th_st);
+    let k_sw = axmy(a, hip, l_t, e_th_sw);
+    let a_sw = axmy(a, k_sw, l_s, e_sh_sw);
+    let c_sw = axmy(a, a_sw, x_f, e_off_sw);
+    let foot_st = axmy(a, a_st, d_f, e_phi_st);
+    let foot_sw = axmy(a, a_sw, d_f, e_phi_sw);
+    let shank_st = axmy(a, k_st, c_s, e_sh_st);
+    let shank_sw = axmy(a, k_sw, c_s, e_sh_sw);
+    let thigh_st = axmy(a, hip, c_t, e_th_st);
+    let thigh_sw = axmy(a, hip, c_t, e_th_sw);
+    let bodies = vec![
+        Body {
+            mass: m_f,
+            inertia: i_f,
+            com: foot_st,
+            angle: phi_st,
+        },
+        Body {
+            mass: m_s,
+            inertia: i_s,
+            com: shank_st,
+            angle: sh_st,
+        },
+        Body {
+            mass: m_t,
+            inertia: i_t,
+            com: thigh_st,
+            angle: th_st,
+        },
+        Body {
+            mass: m_t,
+            inertia: i_t,
+            com: thigh_sw,
+            angle: th_sw,
+        },
+        Body {
+            mass: m_s,
+            inertia: i_s,
+            com: shank_sw,
+            angle: sh_sw,
+        },
+        Body {
+            mass: m_f,
+            inertia: i_f,
+            com: foot_sw,
+            angle: phi_sw,
+        },
+        Body {
+            mass: m_hat,
+            inertia: zero,
+            com: hip,
+            angle: zero,
+        },
+    ];
+    let sw_bottom = [c_sw[0], a.sub(c_sw[1], r)];
+    let rphi = a.mul(r, phi_sw);
+    Chain {
+        bodies,
+        points: vec![
+            Point {
+                name: "hip",
+                doc: "Hip H [m].",
+                position: hip,
+                kinematics: true,
+            },
+            Point {
+                name: "stance_center",
+                doc: "Centre of curvature C_st of the stance foot [m].",
+                position: c_st,
+                kinematics: true,
+            },
+            Point {
+                name: "swing_center",
+                doc: "Centre of curvature C_sw of the swing foot [m].",
+                position: c_sw,
+                kinematics: true,
+            },
+            Point {
+                name: "swing_foot_bottom",
+                doc: "Lowest point of the swing foot's arc, C_sw − (0, R) [m].",
+                position: sw_bottom,
+                kinematics: true,
+            },
+            Point {
+                name: "stance_ankle",
+                doc: "Stance model ankle A_st [m].",
+                position: a_st,
+                kinematics: false,
+            },
+            Point {
+                name: "stance_knee",
+                doc: "Stance knee K_st [m].",
+                position: k_st,
+                kinematics: false,
+            },
+            Point {
+                name: "swing_knee",
+                doc: "Swing knee K_sw [m].",
+                position: k_sw,
+                kinematics: false,
+            },
+            Point {
+                name: "swing_ankle",
+                doc: "Swing model ankle A_sw [m].",
+                position: a_sw,
+                kinematics: false,
+            },
+        ],
+        // Rolling of the new stance foot: x(C_sw) + R·φ_sw and y(C_sw) stay fixed.
+        swing_contact: [a.add(c_sw[0], rphi), c_sw[1]],
+    }
+}
+
+/// All models, in the order they are generated.
+pub fn all() -> Vec<ModelSpec> {
+    vec![
+        ModelSpec {
+            name: "compass",
+            title: "Passive compass gait with point feet (Goswami et al. 1998); absolute leg angles from the world vertical, clockwise positive.",
+            coords: &[
+                ("theta_st", "stance leg angle from the world vertical [rad]"),
+                ("theta_sw", "swing leg angle from the world vertical [rad]"),
+            ],
+            params: COMPASS_PARAMS,
+            build: compass,
+        },
+        ModelSpec {
+            name: "roundfoot",
+            title: "Passive walker with circular feet rolling without slip; absolute leg angles from the world vertical, clockwise positive.",
+            coords: &[
+                ("theta_st", "stance leg angle from the world vertical [rad]"),
+                ("theta_sw", "swing leg angle from the world vertical [rad]"),
+            ],
+            params: ROUNDFOOT_PARAMS,
+            build: roundfoot,
+        },
+        ModelSpec {
+            name: "threelink",
+            title: "Three-link walker with torso (Westervelt et al. 2007, §3.5); absolute angles from the world vertical, clockwise positive.",
+            coords: &[
+                ("theta1", "stance leg [rad]"),
+                ("theta2", "swing leg [rad]"),
+                ("theta3", "torso [rad]"),
+            ],
+            params: THREELINK_PARAMS,
+            build: threelink,
+        },
+        ModelSpec {
+            name: "human6",
+            title: "Six-link human model with rolling circular feet and a hip point mass (Martin & Gregg 2016; method.md §1).",
+            coords: &[
+                (
+                    "q1",
+                    "stance thigh from the vertical, counter-clockwise positive (unactuated) [rad]",
+                ),
+                ("q2", "hip: swing thigh relative to stance thigh [rad]"),
+                (
+                    "q3",
+                    "stance knee: stance shank relative to stance thigh [rad]",
+                ),
+                ("q4", "swing knee [rad]"),
+                (
+                    "q5",
+                    "stance ankle: stance foot relative to stance shank [rad]",
+                ),
+                ("q6", "swing ankle [rad]"),
+            ],
+            params: HUMAN6_PARAMS,
+            build: human6,
+        },
+    ]
+}
