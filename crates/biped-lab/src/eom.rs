@@ -1,0 +1,162 @@
+//! `biped eom`: the equations of motion of a model at one state.
+
+use crate::LabError;
+use crate::input::{read_params, vector};
+use biped_model::{Compass, Human6, Model, RoundFoot, Subject, ThreeLink};
+use serde::Serialize;
+use std::path::Path;
+
+/// The models the program knows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelName {
+    /// Six-link human model with rolling feet (method.md §1).
+    Human6,
+    /// Passive compass gait.
+    Compass,
+    /// Passive round-foot walker.
+    Roundfoot,
+    /// Three-link walker with torso.
+    Threelink,
+}
+
+/// D, C, G and the energies at one state.
+#[derive(Debug, Serialize)]
+pub struct EomReport {
+    /// Model name.
+    pub model: &'static str,
+    /// Coordinate names.
+    pub coordinates: Vec<&'static str>,
+    /// q.
+    pub q: Vec<f64>,
+    /// q̇.
+    pub dq: Vec<f64>,
+    /// D(q), row by row.
+    pub mass_matrix: Vec<Vec<f64>>,
+    /// C(q, q̇), row by row.
+    pub coriolis: Vec<Vec<f64>>,
+    /// G(q).
+    pub gravity: Vec<f64>,
+    /// ½ q̇ᵀ D q̇.
+    pub kinetic_energy: f64,
+    /// V(q).
+    pub potential_energy: f64,
+    /// q̈ under zero generalised force.
+    pub passive_acceleration: Option<Vec<f64>>,
+    /// Hip position.
+    pub hip: [f64; 2],
+}
+
+fn rows<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
+    (0..R)
+        .map(|i| (0..C).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+fn report<M: Model<N, NE>, const N: usize, const NE: usize>(
+    model: &M,
+    q: &[f64],
+    dq: &[f64],
+) -> Result<EomReport, LabError> {
+    let q = vector::<N>("q", M::NAME, q)?;
+    let dq = vector::<N>("dq", M::NAME, dq)?;
+    let hip = model.hip(&q);
+    Ok(EomReport {
+        model: M::NAME,
+        coordinates: M::COORDINATES.to_vec(),
+        q: q.iter().copied().collect(),
+        dq: dq.iter().copied().collect(),
+        mass_matrix: rows(&model.mass_matrix(&q)),
+        coriolis: rows(&model.coriolis_matrix(&q, &dq)),
+        gravity: model.gravity(&q).iter().copied().collect(),
+        kinetic_energy: model.kinetic_energy(&q, &dq),
+        potential_energy: model.potential_energy(&q),
+        passive_acceleration: model
+            .forward_dynamics(&q, &dq, &nalgebra::SVector::zeros())
+            .map(|a| a.iter().copied().collect()),
+        hip: [hip.x, hip.y],
+    })
+}
+
+/// Evaluate model `name` at (q, q̇), with parameters from `params` (JSON) or the defaults
+/// (`subject` chooses the human model's subject).
+pub fn run(
+    name: ModelName,
+    q: &[f64],
+    dq: &[f64],
+    params: Option<&Path>,
+    subject: Option<Subject>,
+) -> Result<EomReport, LabError> {
+    if subject.is_some() && (name != ModelName::Human6 || params.is_some()) {
+        return Err(LabError::Usage(
+            "`--subject` applies to the human6 model without `--params`".into(),
+        ));
+    }
+    match name {
+        ModelName::Human6 => {
+            let model = match params {
+                Some(path) => Human6::new(read_params(path)?)?,
+                None => Human6::for_subject(subject.unwrap_or(Subject::Average)),
+            };
+            report(&model, q, dq)
+        }
+        ModelName::Compass => {
+            let model = match params {
+                Some(path) => Compass::new(read_params(path)?)?,
+                None => Compass::default(),
+            };
+            report(&model, q, dq)
+        }
+        ModelName::Roundfoot => {
+            let model = match params {
+                Some(path) => RoundFoot::new(read_params(path)?)?,
+                None => RoundFoot::default(),
+            };
+            report(&model, q, dq)
+        }
+        ModelName::Threelink => {
+            let model = match params {
+                Some(path) => ThreeLink::new(read_params(path)?)?,
+                None => ThreeLink::default(),
+            };
+            report(&model, q, dq)
+        }
+    }
+}
+
+/// A readable table of the report.
+pub fn render(r: &EomReport) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "model {}  coordinates {}",
+        r.model,
+        r.coordinates.join(", ")
+    );
+    let fmt_row = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:>12.6}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let _ = writeln!(s, "q      {}", fmt_row(&r.q));
+    let _ = writeln!(s, "dq     {}", fmt_row(&r.dq));
+    let _ = writeln!(s, "\nmass matrix D(q)");
+    for row in &r.mass_matrix {
+        let _ = writeln!(s, "       {}", fmt_row(row));
+    }
+    let _ = writeln!(s, "\nCoriolis matrix C(q, dq)");
+    for row in &r.coriolis {
+        let _ = writeln!(s, "       {}", fmt_row(row));
+    }
+    let _ = writeln!(s, "\ngravity G(q)\n       {}", fmt_row(&r.gravity));
+    if let Some(a) = &r.passive_acceleration {
+        let _ = writeln!(s, "\npassive acceleration (u = 0)\n       {}", fmt_row(a));
+    }
+    let _ = writeln!(
+        s,
+        "\nkinetic energy {:.9} J   potential energy {:.9} J   hip ({:.6}, {:.6}) m",
+        r.kinetic_energy, r.potential_energy, r.hip[0], r.hip[1]
+    );
+    s
+}

@@ -1,0 +1,10 @@
+//! The experiment harness behind the `biped` command-line program.
+//!
+//! Each command is a plain function from validated inputs to a serialisable report, so the
+//! program only parses arguments and prints; everything here is usable from other crates too.
+
+pub mod eom;
+pub mod error;
+pub mod input;
+
+pub use error::LabError;
