@@ -235,6 +235,11 @@ pub trait EventSet<const D: usize> {
         self.len() == 0
     }
     /// Write the values `g_i(t, x)` into `out[..len()]` (`out` has exactly `len()` entries).
+    ///
+    /// Called at `t0`, at the sample points and end of every accepted step, and by the root
+    /// finder at points inside a step, so calls are not monotone in `t`; it should be a pure
+    /// function of `(t, x)`. A non-finite value stops the integration
+    /// ([`IntegrationError::NonFiniteEvent`]).
     fn values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]);
     /// Direction, arming and terminal flags of event `i`. Read once at the start of each
     /// integration.
@@ -613,6 +618,7 @@ pub struct DenseStep<const D: usize> {
     t_start: f64,
     h: f64,
     t_end: f64,
+    truncated: bool,
     r: [SVector<f64, D>; 5],
     x_end: SVector<f64, D>,
 }
@@ -633,7 +639,7 @@ impl<const D: usize> DenseStep<D> {
     }
     /// Whether a terminal event cut this step short.
     pub fn is_truncated(&self) -> bool {
-        self.t_end < self.t_start + self.h
+        self.truncated
     }
     /// State at [`t_start`](Self::t_start).
     pub fn x_start(&self) -> &SVector<f64, D> {
@@ -761,6 +767,16 @@ impl Integrator {
         }
         let mut stats = Stats::default();
         let mut ev = EventState::new(events, n_ev, t0, &x0, &mut stats)?;
+        if t_end == t0 {
+            return Ok(Solution {
+                t: t0,
+                x: x0,
+                event: None,
+                stats,
+                h_next: o.h_initial.unwrap_or(0.0),
+                event_counts: ev.counts,
+            });
+        }
 
         let mut rhs = |stats: &mut Stats, t: f64, x: &SVector<f64, D>| {
             stats.rhs_evals += 1;
@@ -785,20 +801,8 @@ impl Integrator {
             };
             h.min(o.h_max).max(floor_at(t0))
         };
-        let mut h_next = h;
         let mut t = t0;
         let mut x = x0;
-
-        if t_end == t0 {
-            return Ok(Solution {
-                t,
-                x,
-                event: None,
-                stats,
-                h_next,
-                event_counts: ev.counts,
-            });
-        }
 
         // PI controller state (DOPRI5): previous accepted error, exponent 1/5 − 0.75 β.
         let expo1 = 0.2 - 0.75 * o.pi_beta;
@@ -843,6 +847,7 @@ impl Integrator {
             let x_new = x + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * h;
             let k7 = rhs(&mut stats, t_new, &x_new)?;
             let finite = all_finite(&x_new) && all_finite(&k7);
+            let mut h_next: f64;
 
             if o.fixed_step {
                 if !finite {
@@ -874,6 +879,7 @@ impl Integrator {
                         // Do not grow right after a rejection (HNW I §II.4).
                         h_next = h_next.min(h);
                     }
+                    h_next = h_next.min(o.h_max).max(o.h_min);
                     err_old = err.max(1e-4);
                     prev_rejected = false;
                 } else {
@@ -895,6 +901,7 @@ impl Integrator {
                 t_start: t,
                 h,
                 t_end: t_new,
+                truncated: false,
                 r: [
                     x,
                     ydiff,
@@ -910,6 +917,7 @@ impl Integrator {
             {
                 dense.t_end = hit.t;
                 dense.x_end = hit.x;
+                dense.truncated = true;
                 observer(&dense);
                 return Ok(Solution {
                     t: hit.t,
@@ -935,11 +943,7 @@ impl Integrator {
                     event_counts: ev.counts,
                 });
             }
-            h = if o.fixed_step {
-                h_fixed
-            } else {
-                h_next.min(o.h_max).max(o.h_min)
-            };
+            h = h_next;
         }
     }
 }
@@ -967,11 +971,10 @@ fn initial_step<const D: usize, Er>(
     };
     let d0 = norm(x0);
     let d1 = norm(f0);
-    let mut h0 = if d0 < 1e-5 || d1 < 1e-5 || !(d0 / d1).is_finite() {
-        1e-6
-    } else {
-        0.01 * d0 / d1
-    };
+    let mut h0 = 0.01 * d0 / d1;
+    if d0 < 1e-5 || d1 < 1e-5 || !(h0.is_finite() && h0 > 0.0) {
+        h0 = 1e-6;
+    }
     h0 = h0.min(o.h_max).min(span);
     let f1 = rhs(stats, t0 + h0, &(x0 + f0 * h0))?;
     if !all_finite(&f1) {

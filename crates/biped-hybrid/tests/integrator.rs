@@ -106,7 +106,7 @@ fn kepler_invariants(s: &Vector4<f64>) -> (f64, f64) {
 #[test]
 fn kepler_orbit_conserves_invariants_and_closes() {
     // a = 1, e = 0.5, GM = 1: perihelion r = 0.5, speed sqrt((1+e)/(1-e)) = sqrt 3, period 2π.
-    let e = 0.5;
+    let e: f64 = 0.5;
     let s0 = Vector4::new(1.0 - e, 0.0, 0.0, ((1.0 + e) / (1.0 - e)).sqrt());
     let (e0, l0) = kepler_invariants(&s0);
     assert!((e0 + 0.5).abs() < 1e-15);
@@ -296,7 +296,7 @@ fn cosine_falling_zero_located_at_half_pi() {
     assert_eq!(sol.x, hit.x);
     assert_eq!(sol.event_counts[0], 1);
     assert!(
-        (hit.t - FRAC_PI_2).abs() < 1e-11,
+        (hit.t - FRAC_PI_2).abs() < 2e-12,
         "t = {}, off by {}",
         hit.t,
         hit.t - FRAC_PI_2
@@ -346,6 +346,39 @@ fn projectile_ground_hit_located_to_tolerance() {
             hit.t
         );
         assert!(hit.x[0] < 0.0 && hit.x[0] > -(G * exact + 3.0) * (tol + 1e-14));
+    }
+}
+
+#[test]
+fn root_finder_converges_superlinearly() {
+    // With no interior samples, event evaluations = 1 (at t0) + 1 per accepted step + the root
+    // finder's iterations. Bisection alone would need ~log2(h / 1e-12) ≈ 40 of them (Illinois takes ~10); regula falsi
+    // without the Illinois modification stalls on the convex parabola.
+    for (y0, v0) in [(1.0, 3.0), (10.0, -2.0), (0.5, 0.0)] {
+        let o = IntegratorOptions {
+            event_samples: 0,
+            event_tolerance: 1e-12,
+            ..IntegratorOptions::default()
+        };
+        let mut ground = FnEvent::new(
+            EventSpec::terminal(Direction::Falling),
+            |_t, x: &Vector2<f64>| x[0],
+        );
+        let sol = integrate(
+            &mut projectile(),
+            &mut ground,
+            0.0,
+            Vector2::new(y0, v0),
+            100.0,
+            &o,
+            &mut no_observer,
+        )
+        .unwrap();
+        let exact = projectile_impact(y0, v0);
+        let hit = sol.event.unwrap();
+        assert!(hit.t >= exact - 1e-14 && hit.t - exact <= 1e-12 + 1e-14);
+        let iterations = sol.stats.event_evals - 1 - sol.stats.accepted;
+        assert!(iterations <= 15, "{iterations} root-finder iterations");
     }
 }
 
@@ -568,14 +601,16 @@ fn scuff_within_one_step_is_detected() {
 
 #[test]
 fn scuff_with_automatic_step_is_detected() {
-    // Same scuff, adaptive steps from the automatic initial step and no h_max: the step sizes grow
-    // tenfold per step on this exactly-integrated problem, so the dip sits inside one long step.
-    let delta = 0.3;
+    // Same kind of scuff, adaptive steps from the automatic initial step and no h_max: on this
+    // exactly-integrated problem the steps grow tenfold each time (…, 0.0111 → 0.1111 → 1.1111),
+    // so the dip (0.3, 0.9) lies strictly inside one long step with g > 0 at both its ends.
+    let (centre, delta) = (0.6, 0.3);
+    let g = move |x: f64| (x - centre).powi(2) - delta * delta;
     let mut ev = FnEvent::new(
         EventSpec::terminal(Direction::Falling),
-        move |_t, x: &Vector1<f64>| (x[0] - 1.0).powi(2) - delta * delta,
+        move |_t, x: &Vector1<f64>| g(x[0]),
     );
-    let mut widest = 0.0f64;
+    let mut last: Option<DenseStep<1>> = None;
     let sol = integrate(
         &mut clock(),
         &mut ev,
@@ -583,14 +618,16 @@ fn scuff_with_automatic_step_is_detected() {
         Vector1::new(0.0),
         5.0,
         &IntegratorOptions::default(),
-        &mut |s: &DenseStep<1>| widest = widest.max(s.h()),
+        &mut |s: &DenseStep<1>| last = Some(*s),
     )
     .unwrap();
-    assert!(
-        widest > 2.0 * delta,
-        "the dip should be within one step (widest {widest})"
-    );
-    assert!((sol.event.unwrap().t - (1.0 - delta)).abs() <= 1e-12);
+    let hit = sol.event.expect("scuff inside one step must be detected");
+    assert!((hit.t - (centre - delta)).abs() <= 1e-12, "t = {}", hit.t);
+    // Check the scenario really is a double crossing within one step.
+    let s = last.unwrap();
+    let full_end = s.t_start() + s.h();
+    assert!(g(s.eval(s.t_start())[0]) > 0.0 && g(s.eval(full_end)[0]) > 0.0);
+    assert!(s.t_start() < centre - delta && full_end > centre + delta);
 }
 
 #[test]
@@ -669,12 +706,18 @@ fn earliest_event_wins_and_non_terminal_events_are_reported() {
 
 #[test]
 fn non_terminal_events_repeat_and_arming_resets() {
-    // sin t over [0, 4π] with small steps: falling zeros at π, 3π; rising at 2π (and not at 0).
+    // sin t over [0, 4π + 0.5] with small steps. g(0) = 0 exactly:
+    // * falling, armed when positive: π, 3π;
+    // * rising, always armed: leaving g = 0 upwards at t0 counts (documented semantics), 2π, 4π;
+    // * rising, armed when positive: the start is suppressed; 2π, 4π (re-armed after each firing
+    //   by the positive values that follow it).
+    let sin: fn(f64) -> f64 = f64::sin;
     let mut ev = TimeEvents {
-        g: [|t: f64| t.sin(), |t: f64| t.sin()],
+        g: [sin, sin, sin],
         spec: [
             EventSpec::non_terminal(Direction::Falling).armed_when_positive(),
             EventSpec::non_terminal(Direction::Rising),
+            EventSpec::non_terminal(Direction::Rising).armed_when_positive(),
         ],
         fired: vec![],
     };
@@ -684,16 +727,22 @@ fn non_terminal_events_repeat_and_arming_resets() {
     };
     let sol = run_time_events(&mut ev, 4.0 * PI + 0.5, &o);
     assert!(sol.event.is_none());
-    assert_eq!(&sol.event_counts[..2], &[2, 2]);
-    let times: Vec<f64> = ev.fired.iter().map(|f| f.1).collect();
-    let expect = [PI, 2.0 * PI, 3.0 * PI, 4.0 * PI];
-    for (t, e) in times.iter().zip(expect) {
-        assert!((t - e).abs() < 1e-9, "{t} vs {e}");
+    assert_eq!(sol.t, 4.0 * PI + 0.5);
+    assert_eq!(&sol.event_counts[..3], &[2, 3, 2]);
+    let expect = [
+        (1, 0.0),
+        (0, PI),
+        (1, 2.0 * PI),
+        (2, 2.0 * PI),
+        (0, 3.0 * PI),
+        (1, 4.0 * PI),
+        (2, 4.0 * PI),
+    ];
+    assert_eq!(ev.fired.len(), expect.len(), "{:?}", ev.fired);
+    for (&(i, t), (ie, te)) in ev.fired.iter().zip(expect) {
+        assert_eq!(i, ie, "{:?}", ev.fired);
+        assert!((t - te).abs() < 1e-9, "event {i}: {t} vs {te}");
     }
-    assert_eq!(
-        ev.fired.iter().map(|f| f.0).collect::<Vec<_>>(),
-        vec![0, 1, 0, 1]
-    );
 }
 
 // ------------------------------------------------------------------------------------------
@@ -843,7 +892,8 @@ fn nan_yields_non_finite_error() {
         IntegrationError::NonFinite { t }
         | IntegrationError::StepUnderflow { t, .. }
         | IntegrationError::MaxSteps { t, .. } => {
-            assert!(t > 0.99 && t < 1.0, "t = {t}")
+            // Near the singularity; the numerical blow-up time is itself only approximate.
+            assert!(t > 0.99 && t < 1.0 + 1e-6, "t = {t}")
         }
         other => panic!("unexpected {other:?}"),
     }
@@ -1156,9 +1206,10 @@ fn step_bounds_are_respected_and_steps_tile_the_interval() {
 }
 
 #[test]
-fn stiff_decay_rejects_then_recovers() {
-    // x' = −1000 (x − cos t): mildly stiff; explicit RK is stability-limited, so there are
-    // rejections, and the solution still meets the tolerance.
+fn stiff_decay_is_stability_limited() {
+    // x' = −1000 (x − cos t): mildly stiff; explicit RK is stability-limited (the PI controller
+    // keeps h near the stability boundary without a cascade of rejections), and the solution still
+    // meets the tolerance.
     let mut sys = FnSystem(|t: f64, x: &Vector1<f64>| Vector1::new(-1000.0 * (x[0] - t.cos())));
     let sol = integrate(
         &mut sys,
@@ -1174,9 +1225,38 @@ fn stiff_decay_rejects_then_recovers() {
     // Exact: x = λ(λ cos t + sin t)/(λ²+1) − λ²/(λ²+1) e^{−λt}.
     let exact = lambda * (lambda * 1f64.cos() + 1f64.sin()) / (lambda * lambda + 1.0);
     assert!((sol.x[0] - exact).abs() < 1e-5);
-    assert!(sol.stats.rejected > 0);
     // Stability bound of DOPRI5 is |hλ| ≈ 3.3, so at least ~300 steps are needed.
-    assert!(sol.stats.accepted > 250);
+    assert!(sol.stats.accepted > 250, "{:?}", sol.stats);
+    assert!(
+        sol.stats.rejected < sol.stats.accepted / 5,
+        "{:?}",
+        sol.stats
+    );
+}
+
+#[test]
+fn too_large_initial_step_is_rejected_and_recovers() {
+    let o = IntegratorOptions {
+        h_initial: Some(5.0),
+        ..opts(1e-10, 1e-10)
+    };
+    let sol = integrate(
+        &mut oscillator(),
+        &mut NoEvents,
+        0.0,
+        Vector2::new(1.0, 0.0),
+        10.0,
+        &o,
+        &mut no_observer,
+    )
+    .unwrap();
+    assert!(sol.stats.rejected >= 1, "{:?}", sol.stats);
+    // No starting heuristic evaluation when h_initial is given.
+    assert_eq!(
+        sol.stats.rhs_evals,
+        1 + 6 * (sol.stats.accepted + sol.stats.rejected)
+    );
+    assert!((sol.x - Vector2::new(10f64.cos(), -10f64.sin())).amax() < 1e-8);
 }
 
 #[test]

@@ -1,0 +1,104 @@
+//! Benchmarks of the Dormand–Prince 5(4) integrator: a smooth problem without events, and a
+//! 4-D walking model with one (armed, terminal) guard, as in the hybrid simulation.
+
+use std::hint::black_box;
+
+use biped_hybrid::integrator::{
+    Direction, EventSpec, FnEvent, FnSystem, Integrator, IntegratorOptions, NoEvents, no_observer,
+};
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::{Vector2, Vector4};
+
+/// Slope of the simplest walker (Garcia et al. 1998).
+const GAMMA: f64 = 0.009;
+
+/// Simplest walking model (Garcia, Chatterjee, Ruina & Coleman 1998), state (θ, φ, θ̇, φ̇):
+/// θ̈ = sin(θ − γ), φ̈ = sin(θ − γ) + sin φ (θ̇² − cos(θ − γ)).
+fn simplest_walker(_t: f64, s: &Vector4<f64>) -> Vector4<f64> {
+    let (th, ph, dth, dph) = (s[0], s[1], s[2], s[3]);
+    let a = (th - GAMMA).sin();
+    Vector4::new(dth, dph, a, a + ph.sin() * (dth * dth - (th - GAMMA).cos()))
+}
+
+/// Start of a step near the long-period gait: φ = 2θ (both feet on the ground).
+fn walker_start() -> Vector4<f64> {
+    let (th, dth) = (0.2003, -0.1998);
+    Vector4::new(th, 2.0 * th, dth, dth * (1.0 - (2.0 * th).cos()))
+}
+
+fn benches(c: &mut Criterion) {
+    let tight = Integrator::new(IntegratorOptions {
+        rtol: 1e-10,
+        atol: 1e-10,
+        ..IntegratorOptions::default()
+    })
+    .unwrap();
+
+    let oscillator = FnSystem(|_t: f64, x: &Vector2<f64>| Vector2::new(x[1], -x[0]));
+    let sol = tight
+        .integrate(
+            &mut { oscillator },
+            &mut NoEvents,
+            0.0,
+            Vector2::new(1.0, 0.0),
+            10.0,
+            &mut no_observer,
+        )
+        .unwrap();
+    eprintln!("oscillator, 10 time units, rtol 1e-10: {:?}", sol.stats);
+    c.bench_function("dopri5/oscillator_t10_rtol1e-10", |b| {
+        b.iter(|| {
+            let mut sys = oscillator;
+            tight
+                .integrate(
+                    &mut sys,
+                    &mut NoEvents,
+                    0.0,
+                    black_box(Vector2::new(1.0, 0.0)),
+                    black_box(10.0),
+                    &mut no_observer,
+                )
+                .unwrap()
+        })
+    });
+
+    // Heelstrike: φ − 2θ falls through zero after the swing foot has lifted (armed when positive;
+    // it is zero at the start of the step).
+    let heelstrike = FnEvent::new(
+        EventSpec::terminal(Direction::Falling).armed_when_positive(),
+        |_t: f64, s: &Vector4<f64>| s[1] - 2.0 * s[0],
+    );
+    let sol = tight
+        .integrate(
+            &mut FnSystem(simplest_walker),
+            &mut { heelstrike },
+            0.0,
+            walker_start(),
+            20.0,
+            &mut no_observer,
+        )
+        .unwrap();
+    let hit = sol.event.expect("the walker must reach heelstrike");
+    eprintln!(
+        "simplest walker step, rtol 1e-10: heelstrike at t = {:.6}, θ = {:.6}; {:?}",
+        hit.t, hit.x[0], sol.stats
+    );
+    c.bench_function("dopri5/simplest_walker_step_with_event", |b| {
+        b.iter(|| {
+            let mut ev = heelstrike;
+            tight
+                .integrate(
+                    &mut FnSystem(simplest_walker),
+                    &mut ev,
+                    0.0,
+                    black_box(walker_start()),
+                    black_box(20.0),
+                    &mut no_observer,
+                )
+                .unwrap()
+        })
+    });
+}
+
+criterion_group!(integrator, benches);
+criterion_main!(integrator);
