@@ -35,7 +35,7 @@ const RANDOM_PARAM_SETS: usize = 8;
 const ANGLE_BOUND: f64 = 1.2;
 const RATE_BOUND: f64 = 3.0;
 /// Fixed seed: every run sees the same states, so a failure is reproducible.
-const SEED: u64 = 0x0b1e_d0_0ac1e;
+const SEED: u64 = 0x0b1_ed00_ac1e;
 
 // ---- hyper-dual numbers -------------------------------------------------------------------------
 
@@ -698,8 +698,9 @@ impl Checker {
         let w = self.worst.entry(what).or_default();
         w.abs = w.abs.max(err);
         w.rel = w.rel.max(rel);
-        // `!(≤)` so that a NaN fails too.
-        if !(err <= TOL * (1.0 + scale)) {
+        // Phrased as "within tolerance" so that a NaN fails too.
+        let within = err <= TOL * (1.0 + scale);
+        if !within {
             self.failures.push(format!(
                 "{what}: max |generated - oracle| = {err:e} > {TOL:e}·(1 + {scale:e})\n  generated:{generated}  oracle:{oracle}"
             ));
@@ -1234,7 +1235,7 @@ fn oracle_detects_small_parameter_errors() {
     );
     rejects(
         &human6::Params {
-            i_foot: p.i_foot * (1.0 + eps),
+            m_foot: p.m_foot * (1.0 + eps),
             ..p
         },
         &model,

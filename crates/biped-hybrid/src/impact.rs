@@ -1,0 +1,145 @@
+//! The rigid impact and relabelling map (method.md §2; paper eqs. 2–3).
+//!
+//! At touchdown the swing foot's contact becomes a constraint `E(q) q̇_e = 0` over the extended
+//! coordinates `q_e = (q, x_b, y_b)`. Velocities jump by an impulse `F`:
+//!
+//! ```text
+//! [ D_e  −Eᵀ ] [ q̇_e⁺ ]   [ D_e q̇_e⁻ ]
+//! [ E     0  ] [  F   ] = [    0     ]
+//! ```
+//!
+//! solved here by the Schur complement (`D_e` by Cholesky, then the 2×2 system
+//! `E D_e⁻¹ Eᵀ F = −E q̇_e⁻`), so everything stays fixed-size. Then the legs swap roles:
+//! `q⁺ = S q⁻`, `q̇⁺ = S q̇_e⁺[..N]`.
+
+use biped_model::Model;
+use nalgebra::{SVector, Vector2};
+
+/// Why an impact could not be computed or is not physical.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum ImpactError {
+    /// `D_e` or `E D_e⁻¹ Eᵀ` is not numerically invertible (a degenerate configuration).
+    #[error("impact system is singular at this configuration")]
+    Singular,
+    /// A state entry is NaN or infinite.
+    #[error("pre-impact state is not finite")]
+    NotFinite,
+}
+
+/// The outcome of one impact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Impact<const N: usize, const NE: usize> {
+    /// Post-impact coordinates, relabelled.
+    pub q_plus: SVector<f64, N>,
+    /// Post-impact velocities, relabelled.
+    pub dq_plus: SVector<f64, N>,
+    /// Extended velocity just after impact, *before* relabelling.
+    pub dqe_plus: SVector<f64, NE>,
+    /// Extended velocity just before impact.
+    pub dqe_minus: SVector<f64, NE>,
+    /// Impulse on the new stance foot: (tangential, normal) [N·s].
+    pub impulse: Vector2<f64>,
+    /// Kinetic energy lost, ½(q̇_e⁻ − q̇_e⁺)ᵀ D_e (q̇_e⁻ − q̇_e⁺) [J].
+    pub energy_loss: f64,
+}
+
+impl<const N: usize, const NE: usize> Impact<N, NE> {
+    /// Vertical velocity of the old stance foot's base point just after impact: positive when
+    /// it lifts off, as it must.
+    pub fn old_stance_liftoff_velocity(&self) -> f64 {
+        self.dqe_plus[NE - 1]
+    }
+
+    /// Whether the impact is physical: `F_normal > 0`, `|F_t / F_n| ≤ μ`, and the old stance
+    /// foot leaves the ground.
+    pub fn validity(&self, friction: f64) -> Result<(), InvalidImpact> {
+        let (ft, fn_) = (self.impulse.x, self.impulse.y);
+        if fn_ <= 0.0 {
+            return Err(InvalidImpact::NonPositiveNormal { normal: fn_ });
+        }
+        if (ft / fn_).abs() > friction {
+            return Err(InvalidImpact::Slip {
+                ratio: ft / fn_,
+                friction,
+            });
+        }
+        let v = self.old_stance_liftoff_velocity();
+        if v < 0.0 {
+            return Err(InvalidImpact::NoLiftOff {
+                vertical_velocity: v,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// A computed impact that is not physical.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum InvalidImpact {
+    /// The ground would have to pull.
+    #[error("impact normal impulse {normal} <= 0")]
+    NonPositiveNormal {
+        /// Normal impulse.
+        normal: f64,
+    },
+    /// The foot would slip.
+    #[error("impact friction ratio |{ratio}| exceeds mu = {friction}")]
+    Slip {
+        /// Tangential / normal impulse.
+        ratio: f64,
+        /// Friction coefficient.
+        friction: f64,
+    },
+    /// The old stance foot would be pushed into the ground.
+    #[error("old stance foot does not lift off (vertical velocity {vertical_velocity})")]
+    NoLiftOff {
+        /// Vertical velocity of the old stance foot after impact.
+        vertical_velocity: f64,
+    },
+}
+
+/// Apply the impact map to the pre-impact state `(q⁻, q̇⁻)` (method.md §2).
+pub fn impact<M: Model<N, NE>, const N: usize, const NE: usize>(
+    model: &M,
+    q_minus: &SVector<f64, N>,
+    dq_minus: &SVector<f64, N>,
+) -> Result<Impact<N, NE>, ImpactError> {
+    if !q_minus.iter().chain(dq_minus.iter()).all(|v| v.is_finite()) {
+        return Err(ImpactError::NotFinite);
+    }
+    let dqe_minus = model.extended_velocity(q_minus, dq_minus);
+    let (dqe_plus, impulse) = project_velocity(model, q_minus, &dqe_minus)?;
+    let de = model.extended_mass_matrix(q_minus);
+    let jump = dqe_minus - dqe_plus;
+    let energy_loss = 0.5 * (jump.transpose() * de * jump)[(0, 0)];
+    let s = model.relabel_matrix();
+    let dq_pre_relabel = SVector::<f64, N>::from_fn(|i, _| dqe_plus[i]);
+    Ok(Impact {
+        q_plus: s * q_minus,
+        dq_plus: s * dq_pre_relabel,
+        dqe_plus,
+        dqe_minus,
+        impulse,
+        energy_loss,
+    })
+}
+
+/// The velocity part of the impact on extended velocities: `q̇_e⁺ = q̇_e⁻ + D_e⁻¹Eᵀ F` with
+/// `E q̇_e⁺ = 0`. Returns `(q̇_e⁺, F)`. A projection: applying it twice changes nothing.
+pub fn project_velocity<M: Model<N, NE>, const N: usize, const NE: usize>(
+    model: &M,
+    q: &SVector<f64, N>,
+    dqe_minus: &SVector<f64, NE>,
+) -> Result<(SVector<f64, NE>, Vector2<f64>), ImpactError> {
+    let de = model.extended_mass_matrix(q);
+    let e = model.swing_contact_jacobian(q);
+    let chol = de.cholesky().ok_or(ImpactError::Singular)?;
+    let de_inv_et = chol.solve(&e.transpose()); // NE × 2
+    // E D_e⁻¹ Eᵀ is symmetric positive definite when E has full rank.
+    let schur = e * de_inv_et;
+    let impulse = schur
+        .cholesky()
+        .ok_or(ImpactError::Singular)?
+        .solve(&(-(e * dqe_minus)));
+    Ok((dqe_minus + de_inv_et * impulse, impulse))
+}
