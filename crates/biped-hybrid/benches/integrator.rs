@@ -62,10 +62,12 @@ fn benches(c: &mut Criterion) {
         })
     });
 
-    // Heelstrike: φ − 2θ falls through zero after the swing foot has lifted (armed when positive;
-    // it is zero at the start of the step).
+    // Heelstrike (Garcia et al.): φ − 2θ rises through zero with the stance leg past vertical.
+    // It is zero at the start of the step and positive after lift-off (so: armed when positive),
+    // and falls through zero at mid-stance where this point-foot model's swing foot scuffs (a
+    // falling crossing, ignored by the direction filter).
     let heelstrike = FnEvent::new(
-        EventSpec::terminal(Direction::Falling).armed_when_positive(),
+        EventSpec::terminal(Direction::Rising).armed_when_positive(),
         |_t: f64, s: &Vector4<f64>| s[1] - 2.0 * s[0],
     );
     let sol = tight
@@ -79,6 +81,7 @@ fn benches(c: &mut Criterion) {
         )
         .unwrap();
     let hit = sol.event.expect("the walker must reach heelstrike");
+    assert!(hit.x[0] < -0.1, "fired before heelstrike: {hit:?}");
     eprintln!(
         "simplest walker step, rtol 1e-10: heelstrike at t = {:.6}, θ = {:.6}; {:?}",
         hit.t, hit.x[0], sol.stats

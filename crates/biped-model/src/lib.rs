@@ -99,6 +99,16 @@ pub trait Model<const N: usize, const NE: usize>: Clone + Send + Sync {
         about: &Vector2<f64>,
     ) -> f64;
 
+    /// The touchdown guard: falls through zero when the swing foot strikes the ground.
+    ///
+    /// For models with knees it is the swing foot's height. Knee-less walkers (compass,
+    /// round foot, three-link) cannot clear the ground at mid-stance — their swing foot grazes
+    /// it as the legs pass — so, as is conventional, their guard is the leg symmetry
+    /// `2γ − θ_st − θ_sw` (zero when the legs are symmetric about the ground normal), active
+    /// only once the swing leg is in front (`θ_sw < θ_st`) and positive before.
+    fn touchdown_guard(&self, q: &SVector<f64, N>) -> f64;
+    /// Gravitational acceleration in the ground frame, g·(sin γ, −cos γ).
+    fn gravity_field(&self) -> Vector2<f64>;
     /// Radius of the circular feet (0 for point feet).
     fn foot_radius(&self) -> f64;
     /// The relabelling matrix S (swap the legs' roles at impact); S² = I.
@@ -115,6 +125,18 @@ pub trait Model<const N: usize, const NE: usize>: Clone + Send + Sync {
         let (d, h) = self.dynamics(q, dq);
         let chol = d.cholesky()?;
         Some(chol.solve(&(generalized_force - h)))
+    }
+
+    /// Ground reaction force on the stance foot (tangential, normal) for the acceleration q̈:
+    /// the rate of change of linear momentum minus gravity, `J_m q̈ + J̇_m q̇ − M g`.
+    fn ground_reaction(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+    ) -> Vector2<f64> {
+        self.mass_moment_jacobian(q) * qdd + self.mass_moment_jdot_qdot(q, dq)
+            - self.gravity_field() * self.total_mass()
     }
 
     /// Total mechanical energy.

@@ -10,6 +10,7 @@ use nalgebra::{SMatrix, SVector, Vector2};
 macro_rules! delegate_model {
     ($ty:ident, $module:ident, $n:literal, $ne:literal, $name:literal, $coords:expr,
      base: $base:ident, swing: $swing:ident, radius: |$sp:ident| $radius:expr,
+     guard: |$gs:ident, $gq:ident| $guard:expr,
      relabel: $relabel:expr) => {
         impl Model<$n, $ne> for $ty {
             const NAME: &'static str = $name;
@@ -94,6 +95,14 @@ macro_rules! delegate_model {
             ) -> f64 {
                 $module::extended_angular_momentum(&self.params, q, base, dqe, about)
             }
+            fn touchdown_guard(&self, $gq: &SVector<f64, $n>) -> f64 {
+                let $gs = self;
+                $guard
+            }
+            fn gravity_field(&self) -> Vector2<f64> {
+                let p = &self.params;
+                Vector2::new(p.g * p.slope.sin(), -p.g * p.slope.cos())
+            }
             fn foot_radius(&self) -> f64 {
                 let $sp = &self.params;
                 $radius
@@ -122,6 +131,19 @@ macro_rules! paste_jacobian {
     ($m:ident, swing_foot_bottom) => {
         $m::swing_foot_bottom_jacobian
     };
+}
+
+/// The guard of knee-less walkers: `2γ − θ_st − θ_sw = −(ψ_st + ψ_sw)` once the swing leg is
+/// ahead (θ_sw < θ_st), a positive constant before (see [`Model::touchdown_guard`]). It falls
+/// through zero when the legs are symmetric about the ground normal with the swing foot in front.
+fn leg_symmetry_guard(theta_st: f64, theta_sw: f64, slope: f64) -> f64 {
+    /// Value while the swing leg is still behind: positive, so the guard stays armed.
+    const BEHIND: f64 = 1.0;
+    if theta_sw < theta_st {
+        2.0 * slope - theta_st - theta_sw
+    } else {
+        BEHIND
+    }
 }
 
 /// The swap of two leg angles (compass and round-foot walkers).
@@ -180,7 +202,8 @@ impl Default for Compass {
 }
 
 delegate_model!(Compass, compass, 2, 4, "compass", ["theta_st", "theta_sw"],
-    base: stance_foot, swing: swing_foot, radius: |_p| 0.0, relabel: swap2());
+    base: stance_foot, swing: swing_foot, radius: |_p| 0.0,
+    guard: |s, q| leg_symmetry_guard(q[0], q[1], s.params.slope), relabel: swap2());
 
 // ---- round foot -------------------------------------------------------------------------------
 
@@ -236,7 +259,8 @@ impl Default for RoundFoot {
 }
 
 delegate_model!(RoundFoot, roundfoot, 2, 4, "roundfoot", ["theta_st", "theta_sw"],
-    base: stance_center, swing: swing_foot_bottom, radius: |p| p.radius, relabel: swap2());
+    base: stance_center, swing: swing_foot_bottom, radius: |p| p.radius,
+    guard: |s, q| leg_symmetry_guard(q[0], q[1], s.params.slope), relabel: swap2());
 
 // ---- three-link -------------------------------------------------------------------------------
 
@@ -296,6 +320,7 @@ impl Default for ThreeLink {
 
 delegate_model!(ThreeLink, threelink, 3, 5, "threelink", ["theta1", "theta2", "theta3"],
     base: stance_foot, swing: swing_foot, radius: |_p| 0.0,
+    guard: |s, q| leg_symmetry_guard(q[0], q[1], s.params.slope),
     relabel: SMatrix::<f64, 3, 3>::new(0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0));
 
 // ---- human six-link ---------------------------------------------------------------------------
@@ -388,4 +413,4 @@ fn human6_relabel() -> SMatrix<f64, 6, 6> {
 
 delegate_model!(Human6, human6, 6, 8, "human6", ["q1", "q2", "q3", "q4", "q5", "q6"],
     base: stance_center, swing: swing_foot_bottom, radius: |p| p.radius,
-    relabel: human6_relabel());
+    guard: |s, q| s.swing_foot_bottom(q).y, relabel: human6_relabel());

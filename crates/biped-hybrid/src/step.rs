@@ -1,0 +1,375 @@
+//! One step of walking: single-support flow until touchdown, then the impact map.
+//!
+//! The flow is `q̈ = D⁻¹(Γ − C q̇ − G)` with `Γ` from an [`Actuation`] (zero for passive
+//! walkers, the feedback law for controlled ones). Touchdown is the falling zero of the swing
+//! foot's height, armed only once the foot has lifted (it starts on the ground). Every way a
+//! step can fail is a typed [`StepFailure`] with the time it happened, never a panic.
+
+use crate::impact::{Impact, ImpactError, InvalidImpact, impact};
+use crate::integrator::{
+    Direction, EventSet, EventSpec, IntegrationError, Integrator, IntegratorOptions, OdeSystem,
+    OptionsError,
+};
+use biped_model::Model;
+use nalgebra::{SVector, Vector2};
+
+/// Generalised forces acting in single support.
+pub trait Actuation<const N: usize> {
+    /// Why the forces could not be computed (e.g. a singular decoupling matrix).
+    type Error: std::fmt::Display;
+    /// Γ(q, q̇).
+    fn generalized_force(
+        &mut self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, Self::Error>;
+}
+
+/// No actuation: passive walking.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Passive;
+
+impl<const N: usize> Actuation<N> for Passive {
+    type Error = std::convert::Infallible;
+    fn generalized_force(
+        &mut self,
+        _q: &SVector<f64, N>,
+        _dq: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, Self::Error> {
+        Ok(SVector::zeros())
+    }
+}
+
+/// Limits and tolerances of a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepOptions {
+    /// Integrator tolerances and limits.
+    pub integrator: IntegratorOptions,
+    /// A step longer than this [s] is a failure.
+    pub max_duration: f64,
+    /// Friction coefficient μ for stance and impact (method.md §2 default 0.8).
+    pub friction: f64,
+    /// The hip below this height [m] is a fall.
+    pub min_hip_height: f64,
+    /// Check the stance foot's ground reaction (lift-off, slip) along the step.
+    pub check_ground_reaction: bool,
+    /// Check that the impact is physical (normal impulse, friction, lift-off of the old stance).
+    pub check_impact: bool,
+}
+
+impl Default for StepOptions {
+    fn default() -> Self {
+        StepOptions {
+            integrator: IntegratorOptions::default(),
+            max_duration: 5.0,
+            friction: 0.8,
+            min_hip_height: 0.0,
+            check_ground_reaction: true,
+            check_impact: true,
+        }
+    }
+}
+
+/// How a step failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StepFailure {
+    /// The step options are invalid.
+    #[error("invalid step options: {0}")]
+    Options(#[from] OptionsError),
+    /// The state became NaN or infinite.
+    #[error("non-finite state at t = {t}")]
+    NonFinite {
+        /// Time.
+        t: f64,
+    },
+    /// The adaptive step size fell below its minimum.
+    #[error("step size underflow at t = {t}")]
+    StepSizeUnderflow {
+        /// Time.
+        t: f64,
+    },
+    /// No touchdown within the step-duration limit.
+    #[error("no touchdown within {max_duration} s")]
+    TooLong {
+        /// The limit.
+        max_duration: f64,
+    },
+    /// The ground would have to pull the stance foot (F_normal ≤ 0).
+    #[error("stance foot lifts off at t = {t}")]
+    StanceLiftOff {
+        /// Time.
+        t: f64,
+    },
+    /// The stance foot would slip (|F_t| > μ F_n).
+    #[error("stance foot slips at t = {t}")]
+    StanceSlip {
+        /// Time.
+        t: f64,
+    },
+    /// The hip fell below its height limit.
+    #[error("hip below its height limit at t = {t}")]
+    HipTooLow {
+        /// Time.
+        t: f64,
+    },
+    /// Touchdown with the swing foot not ahead of the stance foot (a scuff, not a step).
+    #[error("touchdown {length} m from the stance foot, not ahead of it, at t = {t}")]
+    TouchdownBehind {
+        /// Time.
+        t: f64,
+        /// Signed distance of the swing contact ahead of the stance contact.
+        length: f64,
+    },
+    /// The hip moved backwards (falling back).
+    #[error("falling backwards at t = {t}")]
+    FellBackwards {
+        /// Time.
+        t: f64,
+    },
+    /// The actuation failed (e.g. a singular decoupling matrix).
+    #[error("actuation failed at t = {t}: {reason}")]
+    Actuation {
+        /// Time.
+        t: f64,
+        /// Why.
+        reason: String,
+    },
+    /// The impact could not be computed.
+    #[error("impact failed: {0}")]
+    Impact(#[from] ImpactError),
+    /// The impact is not physical.
+    #[error("invalid impact: {0}")]
+    InvalidImpact(#[from] InvalidImpact),
+    /// The integration failed in another way.
+    #[error("integration failed: {0}")]
+    Integration(String),
+}
+
+/// A completed step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step<const N: usize, const NE: usize> {
+    /// Duration of the single-support phase [s].
+    pub duration: f64,
+    /// State just before impact.
+    pub q_minus: SVector<f64, N>,
+    /// Velocities just before impact.
+    pub dq_minus: SVector<f64, N>,
+    /// The impact (post-impact state relabelled, impulse, energy loss).
+    pub impact: Impact<N, NE>,
+    /// Step length: horizontal distance between the two contact points at impact [m].
+    pub length: f64,
+    /// How far the stance contact point rolled during the step [m].
+    pub contact_travel: f64,
+    /// How far the stance contact moves from this step's start to the next's:
+    /// `contact_travel + length` [m]. The walker's progression per step.
+    pub advance: f64,
+    /// Right-hand-side evaluations used.
+    pub rhs_evals: usize,
+}
+
+/// Events of a step, in order: touchdown, hip height, hip forward velocity, normal force,
+/// friction margin.
+const TOUCHDOWN: usize = 0;
+const HIP_LOW: usize = 1;
+const BACKWARDS: usize = 2;
+const LIFT_OFF: usize = 3;
+const SLIP: usize = 4;
+
+/// The single-support flow: state x = (q, q̇), `D = 2N`. The actuation sits in a `RefCell`
+/// because the guard set evaluates the same forces (for the ground reaction); the integrator
+/// never calls the two re-entrantly.
+pub struct Flow<'a, M, A, const N: usize, const NE: usize> {
+    model: &'a M,
+    actuation: &'a std::cell::RefCell<A>,
+}
+
+impl<'a, M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize> Flow<'a, M, A, N, NE> {
+    /// The flow of `model` under `actuation`.
+    pub fn new(model: &'a M, actuation: &'a std::cell::RefCell<A>) -> Self {
+        Flow { model, actuation }
+    }
+
+    /// q̈ at (q, q̇), or why not.
+    pub fn acceleration(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, String> {
+        let force = self
+            .actuation
+            .borrow_mut()
+            .generalized_force(q, dq)
+            .map_err(|e| e.to_string())?;
+        self.model
+            .forward_dynamics(q, dq, &force)
+            .ok_or_else(|| "mass matrix not positive definite".to_string())
+    }
+}
+
+/// Split x = (q, q̇).
+pub fn split<const N: usize, const D: usize>(
+    x: &SVector<f64, D>,
+) -> (SVector<f64, N>, SVector<f64, N>) {
+    const { assert!(D == 2 * N, "the state is (q, q̇)") };
+    (
+        SVector::<f64, N>::from_fn(|i, _| x[i]),
+        SVector::<f64, N>::from_fn(|i, _| x[N + i]),
+    )
+}
+
+/// Join (q, q̇) into x.
+pub fn join<const N: usize, const D: usize>(
+    q: &SVector<f64, N>,
+    dq: &SVector<f64, N>,
+) -> SVector<f64, D> {
+    const { assert!(D == 2 * N, "the state is (q, q̇)") };
+    SVector::<f64, D>::from_fn(|i, _| if i < N { q[i] } else { dq[i - N] })
+}
+
+impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D: usize> OdeSystem<D>
+    for Flow<'_, M, A, N, NE>
+{
+    type Error = String;
+    fn rhs(&mut self, _t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, String> {
+        let (q, dq) = split::<N, D>(x);
+        let qdd = self.acceleration(&q, &dq)?;
+        Ok(join::<N, D>(&dq, &qdd))
+    }
+}
+
+struct StepEvents<'a, M, A, const N: usize, const NE: usize> {
+    flow: Flow<'a, M, A, N, NE>,
+    opts: StepOptions,
+}
+
+impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D: usize> EventSet<D>
+    for StepEvents<'_, M, A, N, NE>
+{
+    fn len(&self) -> usize {
+        if self.opts.check_ground_reaction {
+            5
+        } else {
+            3
+        }
+    }
+    fn values(&mut self, _t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
+        let (q, dq) = split::<N, D>(x);
+        let model = self.flow.model;
+        out[TOUCHDOWN] = model.touchdown_guard(&q);
+        out[HIP_LOW] = model.hip(&q).y - self.opts.min_hip_height;
+        out[BACKWARDS] = (model.hip_jacobian(&q) * dq).x;
+        if self.opts.check_ground_reaction {
+            // A failing actuation gives NaN here; the integration then stops with an error.
+            let f = self
+                .flow
+                .acceleration(&q, &dq)
+                .map(|qdd| model.ground_reaction(&q, &dq, &qdd))
+                .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
+            out[LIFT_OFF] = f.y;
+            out[SLIP] = self.opts.friction * f.y - f.x.abs();
+        }
+    }
+    fn spec(&self, i: usize) -> EventSpec {
+        match i {
+            TOUCHDOWN => EventSpec::terminal(Direction::Falling).armed_when_positive(),
+            _ => EventSpec::terminal(Direction::Falling),
+        }
+    }
+}
+
+/// Simulate one step from the post-impact state `(q0, dq0)` (swing foot on the ground) until
+/// touchdown and apply the impact map (method.md §2). `D` is the state dimension `2N`.
+pub fn step<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D: usize>(
+    model: &M,
+    actuation: &mut A,
+    q0: &SVector<f64, N>,
+    dq0: &SVector<f64, N>,
+    opts: &StepOptions,
+) -> Result<Step<N, NE>, StepFailure> {
+    let integrator = Integrator::new(opts.integrator)?;
+    // The backwards event catches the hip's forward velocity falling through zero; a step that
+    // starts moving backwards has already failed.
+    if (model.hip_jacobian(q0) * dq0).x <= 0.0 {
+        return Err(StepFailure::FellBackwards { t: 0.0 });
+    }
+    // Borrow the caller's actuation through a RefCell for the duration of the step.
+    let cell = std::cell::RefCell::new(ActuationRef(actuation));
+    let mut sys = Flow::new(model, &cell);
+    let mut events = StepEvents {
+        flow: Flow::new(model, &cell),
+        opts: *opts,
+    };
+    let x0 = join::<N, D>(q0, dq0);
+    let solution = integrator.integrate(
+        &mut sys,
+        &mut events,
+        0.0,
+        x0,
+        opts.max_duration,
+        &mut |_| {},
+    );
+    finish(model, solution, opts, q0)
+}
+
+/// `&mut A` as an [`Actuation`].
+struct ActuationRef<'a, A>(&'a mut A);
+
+impl<A: Actuation<N>, const N: usize> Actuation<N> for ActuationRef<'_, A> {
+    type Error = A::Error;
+    fn generalized_force(
+        &mut self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, Self::Error> {
+        self.0.generalized_force(q, dq)
+    }
+}
+
+fn finish<M: Model<N, NE>, const N: usize, const NE: usize, const D: usize>(
+    model: &M,
+    solution: Result<crate::integrator::Solution<D>, IntegrationError<String>>,
+    opts: &StepOptions,
+    q0: &SVector<f64, N>,
+) -> Result<Step<N, NE>, StepFailure> {
+    let sol = solution.map_err(|e| match e {
+        IntegrationError::Rhs { t, source } => StepFailure::Actuation { t, reason: source },
+        IntegrationError::NonFinite { t } => StepFailure::NonFinite { t },
+        IntegrationError::StepUnderflow { t, .. } => StepFailure::StepSizeUnderflow { t },
+        other => StepFailure::Integration(other.to_string()),
+    })?;
+    let Some(hit) = sol.event else {
+        return Err(StepFailure::TooLong {
+            max_duration: opts.max_duration,
+        });
+    };
+    let t = hit.t;
+    match hit.index {
+        TOUCHDOWN => {}
+        HIP_LOW => return Err(StepFailure::HipTooLow { t }),
+        BACKWARDS => return Err(StepFailure::FellBackwards { t }),
+        LIFT_OFF => return Err(StepFailure::StanceLiftOff { t }),
+        _ => return Err(StepFailure::StanceSlip { t }),
+    }
+    let (q_minus, dq_minus) = split::<N, D>(&hit.x);
+    let stance = model.stance_base(&q_minus);
+    let swing = model.swing_foot_bottom(&q_minus);
+    let length = swing.x - stance.x;
+    if length <= 0.0 {
+        return Err(StepFailure::TouchdownBehind { t, length });
+    }
+    let imp = impact(model, &q_minus, &dq_minus)?;
+    if opts.check_impact {
+        imp.validity(opts.friction)?;
+    }
+    let contact_travel = stance.x - model.stance_base(q0).x;
+    Ok(Step {
+        duration: t,
+        q_minus,
+        dq_minus,
+        impact: imp,
+        length,
+        contact_travel,
+        advance: contact_travel + length,
+        rhs_evals: sol.stats.rhs_evals,
+    })
+}
