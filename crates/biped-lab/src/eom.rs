@@ -86,11 +86,7 @@ pub fn run(
     params: Option<&Path>,
     subject: Option<Subject>,
 ) -> Result<EomReport, LabError> {
-    if subject.is_some() && (name != ModelName::Human6 || params.is_some()) {
-        return Err(LabError::Usage(
-            "`--subject` applies to the human6 model without `--params`".into(),
-        ));
-    }
+    check_subject(name, params, subject)?;
     match name {
         ModelName::Human6 => {
             let model = match params {
@@ -121,6 +117,20 @@ pub fn run(
             report(&model, q, dq)
         }
     }
+}
+
+/// `--subject` applies only to the human model without a parameter file.
+pub fn check_subject(
+    name: ModelName,
+    params: Option<&Path>,
+    subject: Option<Subject>,
+) -> Result<(), LabError> {
+    if subject.is_some() && (name != ModelName::Human6 || params.is_some()) {
+        return Err(LabError::Usage(
+            "`--subject` applies to the human6 model without `--params`".into(),
+        ));
+    }
+    Ok(())
 }
 
 /// A readable table of the report.

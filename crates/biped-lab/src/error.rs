@@ -38,6 +38,9 @@ pub enum LabError {
     /// Parameters outside their allowed ranges.
     #[error(transparent)]
     Params(#[from] ParamError),
+    /// No periodic gait could be found.
+    #[error("no periodic gait found: {0}")]
+    NoGait(String),
     /// An option that does not apply to the chosen model.
     #[error("{0}")]
     Usage(String),

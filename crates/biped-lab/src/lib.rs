@@ -5,6 +5,8 @@
 
 pub mod eom;
 pub mod error;
+pub mod impact;
 pub mod input;
+pub mod passive;
 
 pub use error::LabError;

@@ -3,6 +3,7 @@
 use biped_lab::LabError;
 use biped_lab::eom::{self, ModelName};
 use biped_lab::input::parse_list;
+use biped_lab::passive::{self, PassiveModel};
 use biped_model::Subject;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -42,6 +43,49 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The impact and relabelling map at a pre-impact state.
+    Impact {
+        /// Which model.
+        #[arg(long, value_enum)]
+        model: ModelName,
+        /// Pre-impact coordinates, comma-separated (radians).
+        #[arg(long, allow_hyphen_values = true)]
+        q: String,
+        /// Pre-impact velocities, comma-separated (rad/s).
+        #[arg(long, allow_hyphen_values = true)]
+        dq: String,
+        /// JSON file with the model's parameter struct (all fields).
+        #[arg(long)]
+        params: Option<PathBuf>,
+        /// Subject of the human model (slow, average, fast); default average.
+        #[arg(long)]
+        subject: Option<Subject>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The passive period-one gait of a walker on a slope, with its stability.
+    Passive {
+        /// Which walker.
+        #[arg(long, value_enum)]
+        model: PassiveModel,
+        /// Ground slope [rad] (default: the model's; reached by continuation).
+        #[arg(long, allow_hyphen_values = true)]
+        slope: Option<f64>,
+        /// Post-impact guess θ_st,θ_sw,θ̇_st,θ̇_sw (absolute angles).
+        #[arg(long, allow_hyphen_values = true)]
+        guess: Option<String>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn print_json<T: serde::Serialize>(value: &T) {
+    println!(
+        "{}",
+        serde_json::to_string_pretty(value).expect("report serialises")
+    );
 }
 
 fn run(cli: Cli) -> Result<(), LabError> {
@@ -58,12 +102,68 @@ fn run(cli: Cli) -> Result<(), LabError> {
             let dq = parse_list("dq", &dq)?;
             let report = eom::run(model, &q, &dq, params.as_deref(), subject)?;
             if json {
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&report).expect("report serialises")
-                );
+                print_json(&report);
             } else {
                 print!("{}", eom::render(&report));
+            }
+        }
+        Command::Impact {
+            model,
+            q,
+            dq,
+            params,
+            subject,
+            json,
+        } => {
+            let q = parse_list("q", &q)?;
+            let dq = parse_list("dq", &dq)?;
+            let r = biped_lab::impact::run(model, &q, &dq, params.as_deref(), subject)?;
+            if json {
+                print_json(&r);
+            } else {
+                println!("model {}", r.model);
+                println!("q+   {:?}\ndq+  {:?}", r.q_plus, r.dq_plus);
+                println!(
+                    "impulse: tangential {:.6} N s, normal {:.6} N s",
+                    r.impulse.tangential, r.impulse.normal
+                );
+                println!("energy lost {:.9} J", r.energy_loss);
+                match &r.invalid_because {
+                    None => println!("physical impact"),
+                    Some(why) => println!("not physical: {why}"),
+                }
+            }
+        }
+        Command::Passive {
+            model,
+            slope,
+            guess,
+            json,
+        } => {
+            let guess = guess.map(|g| parse_list("guess", &g)).transpose()?;
+            let r = passive::run(model, slope, guess.as_deref())?;
+            if json {
+                print_json(&r);
+            } else {
+                println!("{} on slope {} rad", r.model, r.slope);
+                println!(
+                    "fixed point q+ {:?} dq+ {:?}",
+                    r.fixed_point.q, r.fixed_point.dq
+                );
+                println!(
+                    "step period {:.6} s, step length {:.6} m, speed {:.6} m/s",
+                    r.step_period, r.step_length, r.speed
+                );
+                println!("energy lost at impact {:.9} J", r.energy_lost_at_impact);
+                for e in &r.eigenvalues {
+                    println!(
+                        "eigenvalue {:+.6} {:+.6}i  |{:.6}|",
+                        e.re,
+                        e.im,
+                        e.modulus()
+                    );
+                }
+                println!("{}", if r.stable { "stable" } else { "unstable" });
             }
         }
     }

@@ -184,3 +184,78 @@ fn eom_bad_input_gives_clear_errors() {
         assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
     }
 }
+
+#[test]
+fn impact_json_conserves_what_it_should() {
+    let v = json(&biped(&[
+        "impact",
+        "--model",
+        "compass",
+        "--q",
+        "0.2525,-0.1475",
+        "--dq",
+        "2,-1",
+        "--json",
+    ]));
+    for key in ["q_plus", "dq_plus", "impulse"] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    // The legs swap.
+    assert_eq!(v["q_plus"][0].as_f64().unwrap(), -0.1475);
+    assert!(v["impulse"]["normal"].as_f64().unwrap() > 0.0);
+    assert!(v["impulse"]["tangential"].is_f64());
+    let out = biped(&[
+        "impact", "--model", "human6", "--q", "0.1,0.2", "--dq", "0,0",
+    ]);
+    assert!(!out.status.success());
+}
+
+#[test]
+fn passive_compass_gait_and_its_errors() {
+    let v = json(&biped(&["passive", "--model", "compass", "--json"]));
+    for key in [
+        "fixed_point",
+        "step_period",
+        "step_length",
+        "speed",
+        "eigenvalues",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert!((v["step_period"].as_f64().unwrap() - 0.73446).abs() < 1e-4);
+    let eig = v["eigenvalues"].as_array().unwrap();
+    assert_eq!(eig.len(), 4);
+    assert!(eig.iter().all(|e| e["re"].is_f64() && e["im"].is_f64()));
+    assert_eq!(v["stable"], serde_json::Value::Bool(true));
+    // A user guess reaches the same gait.
+    let g = json(&biped(&[
+        "passive",
+        "--model",
+        "compass",
+        "--guess",
+        "-0.2,0.3,1.0,0.3",
+        "--json",
+    ]));
+    let a = v["fixed_point"]["dq"][0].as_f64().unwrap();
+    let b = g["fixed_point"]["dq"][0].as_f64().unwrap();
+    assert!((a - b).abs() < 1e-8, "{a} vs {b}");
+    for (args, needle) in [
+        (
+            vec!["passive", "--model", "compass", "--slope", "-0.1"],
+            "downhill",
+        ),
+        (
+            vec!["passive", "--model", "compass", "--guess", "1,2,3"],
+            "needs 4",
+        ),
+        (vec!["passive", "--model", "human6"], "possible values"),
+    ] {
+        let out = biped(&args);
+        assert!(!out.status.success(), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(needle),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
