@@ -1,0 +1,101 @@
+//! Walking benchmarks (issue 3): passive compass steps at rtol 1e-10 (target ≥ 20 000 steps/s
+//! on one core) and the human model's zero-torque single-support flow.
+//! Figures: docs/benchmarks.md.
+
+use biped_hybrid::integrator::{Integrator, IntegratorOptions, NoEvents};
+use biped_hybrid::periodic::{PeriodicOptions, find_periodic_orbit};
+use biped_hybrid::step::{Flow, Passive, StepOptions, join, step};
+use biped_model::{Compass, Human6, Subject};
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::{SVector, Vector2};
+use std::cell::RefCell;
+use std::hint::black_box;
+
+fn compass_steps(c: &mut Criterion) {
+    let model = Compass::default();
+    let slope = model.params().slope;
+    let orbit = find_periodic_orbit::<_, _, 2, 4, 4>(
+        &model,
+        &mut Passive,
+        &Vector2::new(slope - 0.27, slope + 0.27),
+        &Vector2::new(1.1, 0.4),
+        &PeriodicOptions::default(),
+    )
+    .unwrap();
+    let mut opts = StepOptions::default();
+    opts.integrator.rtol = 1e-10;
+    opts.integrator.atol = 1e-10;
+    c.bench_function("compass/passive_step_rtol1e-10", |b| {
+        b.iter(|| {
+            step::<_, _, 2, 4, 4>(
+                &model,
+                &mut Passive,
+                black_box(&orbit.q),
+                black_box(&orbit.dq),
+                &opts,
+            )
+            .unwrap()
+        })
+    });
+    // Without the ground-reaction checks (lift-off, slip): guard, hip height and backwards only.
+    let mut light = opts;
+    light.check_ground_reaction = false;
+    c.bench_function("compass/passive_step_rtol1e-10_no_grf", |b| {
+        b.iter(|| {
+            step::<_, _, 2, 4, 4>(
+                &model,
+                &mut Passive,
+                black_box(&orbit.q),
+                black_box(&orbit.dq),
+                &light,
+            )
+            .unwrap()
+        })
+    });
+    let s = step::<_, _, 2, 4, 4>(&model, &mut Passive, &orbit.q, &orbit.dq, &opts).unwrap();
+    eprintln!("compass step: {} rhs evaluations", s.rhs_evals);
+}
+
+fn human6_flow(c: &mut Criterion) {
+    let model = Human6::for_subject(Subject::Average);
+    // Mid-stance-like state; zero torque: the passive chain starts to fold, which is fine for
+    // timing the flow over a typical step duration.
+    let q = SVector::<f64, 6>::from([0.05, -0.3, -0.05, -0.5, 0.0, 0.2]);
+    let dq = SVector::<f64, 6>::from([-1.2, 2.0, 0.0, 0.5, 0.0, 0.0]);
+    let x0 = join::<6, 12>(&q, &dq);
+    let opts = IntegratorOptions {
+        rtol: 1e-8,
+        atol: 1e-10,
+        ..IntegratorOptions::default()
+    };
+    let integrator = Integrator::new(opts).unwrap();
+    let duration = 0.3;
+    c.bench_function("human6/zero_torque_flow_0.3s_rtol1e-8", |b| {
+        b.iter(|| {
+            let cell = RefCell::new(Passive);
+            let mut flow = Flow::<_, _, 6, 8>::new(&model, &cell);
+            integrator
+                .integrate(
+                    &mut flow,
+                    &mut NoEvents,
+                    0.0,
+                    black_box(x0),
+                    duration,
+                    &mut |_| {},
+                )
+                .unwrap()
+        })
+    });
+    let cell = RefCell::new(Passive);
+    let mut flow = Flow::<_, _, 6, 8>::new(&model, &cell);
+    let sol = integrator
+        .integrate(&mut flow, &mut NoEvents, 0.0, x0, duration, &mut |_| {})
+        .unwrap();
+    eprintln!(
+        "human6 flow over {duration} s: {} rhs evaluations, {} steps",
+        sol.stats.rhs_evals, sol.stats.accepted
+    );
+}
+
+criterion_group!(walking, compass_steps, human6_flow);
+criterion_main!(walking);
