@@ -73,7 +73,7 @@ pub enum PeriodicError {
 }
 
 /// An eigenvalue of the Poincaré map's Jacobian.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Eigenvalue {
     /// Real part.
     pub re: f64,

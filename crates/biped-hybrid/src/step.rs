@@ -11,18 +11,53 @@ use crate::integrator::{
     OptionsError,
 };
 use biped_model::Model;
-use nalgebra::{SVector, Vector2};
+use nalgebra::{Cholesky, Const, SMatrix, SVector, Vector2};
 
 /// Generalised forces acting in single support.
 pub trait Actuation<const N: usize> {
     /// Why the forces could not be computed (e.g. a singular decoupling matrix).
     type Error: std::fmt::Display;
-    /// Γ(q, q̇).
+    /// Γ(q, q̇), given the open-loop dynamics at that state (computed once per evaluation and
+    /// shared, so a feedback-linearising controller does not recompute D and its factor).
     fn generalized_force(
         &mut self,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
+        dynamics: &DynamicsAt<N>,
     ) -> Result<SVector<f64, N>, Self::Error>;
+}
+
+/// The open-loop dynamics at one state: `D(q)`, the bias `C q̇ + G`, and the Cholesky factor
+/// of `D`.
+pub struct DynamicsAt<const N: usize> {
+    /// D(q).
+    pub mass_matrix: SMatrix<f64, N, N>,
+    /// C(q, q̇) q̇ + G(q).
+    pub bias: SVector<f64, N>,
+    /// Cholesky factor of D.
+    pub cholesky: Cholesky<f64, Const<N>>,
+}
+
+impl<const N: usize> DynamicsAt<N> {
+    /// Evaluate the model at (q, q̇); `None` if D is not numerically positive definite.
+    pub fn new<M: Model<N, NE>, const NE: usize>(
+        model: &M,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Option<Self> {
+        let (mass_matrix, bias) = model.dynamics(q, dq);
+        let cholesky = mass_matrix.cholesky()?;
+        Some(DynamicsAt {
+            mass_matrix,
+            bias,
+            cholesky,
+        })
+    }
+
+    /// q̈ = D⁻¹(Γ − C q̇ − G).
+    pub fn acceleration(&self, generalized_force: &SVector<f64, N>) -> SVector<f64, N> {
+        self.cholesky.solve(&(generalized_force - self.bias))
+    }
 }
 
 /// No actuation: passive walking.
@@ -35,6 +70,7 @@ impl<const N: usize> Actuation<N> for Passive {
         &mut self,
         _q: &SVector<f64, N>,
         _dq: &SVector<f64, N>,
+        _dynamics: &DynamicsAt<N>,
     ) -> Result<SVector<f64, N>, Self::Error> {
         Ok(SVector::zeros())
     }
@@ -195,14 +231,14 @@ impl<'a, M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize> Flow
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, String> {
+        let dynamics = DynamicsAt::new(self.model, q, dq)
+            .ok_or_else(|| "mass matrix not positive definite".to_string())?;
         let force = self
             .actuation
             .borrow_mut()
-            .generalized_force(q, dq)
+            .generalized_force(q, dq, &dynamics)
             .map_err(|e| e.to_string())?;
-        self.model
-            .forward_dynamics(q, dq, &force)
-            .ok_or_else(|| "mass matrix not positive definite".to_string())
+        Ok(dynamics.acceleration(&force))
     }
 }
 
@@ -320,8 +356,9 @@ impl<A: Actuation<N>, const N: usize> Actuation<N> for ActuationRef<'_, A> {
         &mut self,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
+        dynamics: &DynamicsAt<N>,
     ) -> Result<SVector<f64, N>, Self::Error> {
-        self.0.generalized_force(q, dq)
+        self.0.generalized_force(q, dq, dynamics)
     }
 }
 

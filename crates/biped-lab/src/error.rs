@@ -41,6 +41,17 @@ pub enum LabError {
     /// No periodic gait could be found.
     #[error("no periodic gait found: {0}")]
     NoGait(String),
+    /// A gait fixture could not be designed or read.
+    #[error(transparent)]
+    Fixture(#[from] biped_control::fixture::FixtureError),
+    /// Writing a result.
+    #[error("cannot write `{path}`: {reason}")]
+    Write {
+        /// Path.
+        path: String,
+        /// Why.
+        reason: String,
+    },
     /// An option that does not apply to the chosen model.
     #[error("{0}")]
     Usage(String),

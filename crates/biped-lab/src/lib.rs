@@ -5,6 +5,7 @@
 
 pub mod eom;
 pub mod error;
+pub mod gait;
 pub mod impact;
 pub mod input;
 pub mod passive;

@@ -79,6 +79,54 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The subjects' periodic gaits.
+    Gait {
+        #[command(subcommand)]
+        command: GaitCommand,
+    },
+    /// Walk a subject's gait for a number of steps.
+    Walk {
+        /// Subject (slow, average, fast).
+        #[arg(long)]
+        subject: Subject,
+        /// Commanded-motion version; `periodic` is the designed mean gait.
+        #[arg(long, default_value = "periodic")]
+        version: String,
+        /// Number of steps.
+        #[arg(long, default_value_t = 100)]
+        steps: usize,
+        /// Folder of the gait fixtures (default: the committed `fixtures/gaits`).
+        #[arg(long)]
+        gaits: Option<PathBuf>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Subcommand)]
+enum GaitCommand {
+    /// Design the periodic gaits (what `cargo xtask design-gaits` runs).
+    Design {
+        /// Subjects to design (default: all three).
+        #[arg(long, value_delimiter = ',')]
+        subjects: Option<Vec<Subject>>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Show a designed gait.
+    Show {
+        /// Subject (slow, average, fast).
+        #[arg(long)]
+        subject: Subject,
+        /// Folder of the gait fixtures (default: the committed `fixtures/gaits`).
+        #[arg(long)]
+        gaits: Option<PathBuf>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 fn print_json<T: serde::Serialize>(value: &T) {
@@ -164,6 +212,72 @@ fn run(cli: Cli) -> Result<(), LabError> {
                     );
                 }
                 println!("{}", if r.stable { "stable" } else { "unstable" });
+            }
+        }
+        Command::Gait {
+            command: GaitCommand::Design { subjects, out },
+        } => {
+            let subjects = subjects.unwrap_or_else(|| Subject::ALL.to_vec());
+            biped_lab::gait::design(&subjects, &out, &mut |line| eprintln!("{line}"))?;
+        }
+        Command::Gait {
+            command:
+                GaitCommand::Show {
+                    subject,
+                    gaits,
+                    json,
+                },
+        } => {
+            let r = biped_lab::gait::show(subject, gaits.as_deref())?;
+            if json {
+                print_json(&r);
+            } else {
+                println!(
+                    "{} subject: speed {:.4} m/s (target {:.2}), stride {:.4} s (target {:.2}), step length {:.4} m",
+                    subject.name(),
+                    r.speed,
+                    r.target_speed,
+                    r.stride_period,
+                    r.target_stride_period,
+                    r.step_length
+                );
+                println!(
+                    "hip/knee fit RMS {:.2} deg; restricted eigenvalue {:.4}",
+                    r.fit_errors.hip_knee_rms_deg, r.restricted_eigenvalue
+                );
+                for e in &r.eigenvalues {
+                    println!(
+                        "eigenvalue {:+.6} {:+.6}i  |{:.6}|",
+                        e.re,
+                        e.im,
+                        e.modulus()
+                    );
+                }
+            }
+        }
+        Command::Walk {
+            subject,
+            version,
+            steps,
+            gaits,
+            json,
+        } => {
+            if version != "periodic" {
+                return Err(LabError::Usage(format!(
+                    "`--version {version}`: allowed `periodic` (versions 1, 2, 3 arrive with the variability generator)"
+                )));
+            }
+            let r = biped_lab::gait::walk(subject, steps, gaits.as_deref())?;
+            if json {
+                print_json(&r);
+            } else {
+                for (i, s) in r.walk.steps.iter().enumerate() {
+                    println!(
+                        "step {i:>4}: duration {:.5} s, length {:.5} m, speed {:.5} m/s",
+                        s.duration, s.length, s.speed
+                    );
+                }
+                println!("outcome: {:?}", r.walk.outcome);
             }
         }
     }

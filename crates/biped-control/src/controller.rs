@@ -1,0 +1,244 @@
+//! The virtual-constraint controller: outputs `y = H0 q − h_c(s)` zeroed by feedback
+//! linearisation (paper eqs. 4–6, method.md §3).
+//!
+//! With `q̈ = D⁻¹(B u − C q̇ − G)`, `ṡ = k ∇θ q̇` and `s̈ = k(∇θ q̈ + q̇ᵀ∇²θ q̇)`, `k = 1/(θ⁻ − θ⁺)`:
+//!
+//! ```text
+//! ÿ = Ψ q̈ − h_c″ ṡ² − k h_c′ q̇ᵀ∇²θ q̇,      Ψ = H0 − k h_c′ ∇θ
+//!   = L_gL_f y · u + L_f² y,                L_gL_f y = Ψ D⁻¹ B,
+//!                                           L_f² y = −Ψ D⁻¹(C q̇ + G) − h_c″ ṡ² − k h_c′ q̇ᵀ∇²θ q̇
+//! u = (L_gL_f y)⁻¹ (v − L_f² y)
+//! ```
+//!
+//! and `v` a stabilising feedback on (y, ẏ). A singular decoupling matrix is an error of that
+//! evaluation (a failed walk), never a panic.
+
+use crate::linalg;
+use crate::motion::CommandedMotion;
+use crate::phase::Phase;
+use biped_hybrid::step::{Actuation, DynamicsAt};
+use biped_model::Model;
+use nalgebra::{SMatrix, SVector};
+
+/// Default ε of the PD gains [s] (method.md §3, reconstruction).
+pub const DEFAULT_EPSILON: f64 = 0.1;
+
+/// A pivot of the decoupling matrix below this fraction of its largest entry is singular.
+pub const SINGULAR_PIVOT: f64 = 1e-10;
+
+/// Where the actuators act and which combinations of q the outputs control.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Actuators<const N: usize, const NU: usize> {
+    /// H0: q ↦ controlled quantities (NU × N).
+    pub h0: SMatrix<f64, NU, N>,
+    /// B: torques ↦ generalised forces (N × NU).
+    pub b: SMatrix<f64, N, NU>,
+    /// A row with `annihilator · B = 0`: the unactuated direction of the dynamics.
+    pub annihilator: SMatrix<f64, 1, N>,
+}
+
+impl Actuators<6, 5> {
+    /// The human model: H0 = [0 I₅], B = [0; I₅] (paper eq. 1, 4).
+    pub fn human6() -> Self {
+        let b = SMatrix::<f64, 6, 5>::from_fn(|i, j| if i == j + 1 { 1.0 } else { 0.0 });
+        let mut annihilator = SMatrix::<f64, 1, 6>::zeros();
+        annihilator[0] = 1.0;
+        Actuators {
+            h0: b.transpose(),
+            b,
+            annihilator,
+        }
+    }
+}
+
+/// The stabilising feedback v(y, ẏ).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Feedback {
+    /// v = −y/ε² − 2ẏ/ε (K_P = 1/ε², K_D = 2/ε).
+    Pd {
+        /// ε [s].
+        epsilon: f64,
+    },
+    /// Bhat–Bernstein finite-time feedback (Westervelt et al. 2007, §6.4):
+    /// φ = y + sign(εẏ)|εẏ|^(2−α)/(2−α), ψ = −sign(εẏ)|εẏ|^α − sign(φ)|φ|^(α/(2−α)), v = ψ/ε².
+    FiniteTime {
+        /// ε [s].
+        epsilon: f64,
+        /// α ∈ (0, 1).
+        alpha: f64,
+    },
+}
+
+impl Default for Feedback {
+    fn default() -> Self {
+        Feedback::Pd {
+            epsilon: DEFAULT_EPSILON,
+        }
+    }
+}
+
+impl Feedback {
+    fn v<const M: usize>(&self, y: &SVector<f64, M>, dy: &SVector<f64, M>) -> SVector<f64, M> {
+        match *self {
+            Feedback::Pd { epsilon } => -y / (epsilon * epsilon) - dy * (2.0 / epsilon),
+            Feedback::FiniteTime { epsilon, alpha } => SVector::<f64, M>::from_fn(|i, _| {
+                let x1 = y[i];
+                let x2 = epsilon * dy[i];
+                let phi = x1 + x2.signum() * x2.abs().powf(2.0 - alpha) / (2.0 - alpha);
+                let psi = -x2.signum() * x2.abs().powf(alpha)
+                    - phi.signum() * phi.abs().powf(alpha / (2.0 - alpha));
+                psi / (epsilon * epsilon)
+            }),
+        }
+    }
+}
+
+/// The decoupling matrix is singular at this state.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("decoupling matrix L_gL_f y is singular at s = {s}")]
+pub struct SingularDecoupling {
+    /// Phase where it happened.
+    pub s: f64,
+}
+
+/// Everything the controller computes at one state.
+#[derive(Clone, Copy, Debug)]
+pub struct ControlState<const N: usize, const NU: usize> {
+    /// Phase s.
+    pub s: f64,
+    /// ṡ.
+    pub ds: f64,
+    /// Outputs y.
+    pub y: SVector<f64, NU>,
+    /// ẏ.
+    pub dy: SVector<f64, NU>,
+    /// Joint torques u.
+    pub u: SVector<f64, NU>,
+    /// L_gL_f y.
+    pub decoupling: SMatrix<f64, NU, NU>,
+    /// q̈ under u.
+    pub qdd: SVector<f64, N>,
+}
+
+/// The feedback-linearising controller for a commanded motion `C`.
+#[derive(Clone, Debug)]
+pub struct Controller<'m, Mo, C, const N: usize, const NE: usize, const NU: usize> {
+    /// The plant.
+    pub model: &'m Mo,
+    /// Commanded motion h_c(s).
+    pub motion: C,
+    /// Phase variable.
+    pub phase: Phase<N>,
+    /// Actuators and outputs.
+    pub actuators: Actuators<N, NU>,
+    /// Stabilising feedback.
+    pub feedback: Feedback,
+}
+
+impl<'m, Mo, C, const N: usize, const NE: usize, const NU: usize> Controller<'m, Mo, C, N, NE, NU>
+where
+    Mo: Model<N, NE>,
+    C: CommandedMotion<NU>,
+{
+    /// s, ṡ, y, ẏ at (q, q̇), plus ∇θ and q̇ᵀ∇²θq̇ for the second derivative.
+    #[allow(clippy::type_complexity)]
+    fn outputs(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> (
+        f64,
+        f64,
+        SVector<f64, NU>,
+        SVector<f64, NU>,
+        SVector<f64, NU>,
+        SVector<f64, NU>,
+        SMatrix<f64, 1, N>,
+        f64,
+    ) {
+        let pk = self.phase.variable.kinematics(self.model, q, dq);
+        let k = self.phase.scale();
+        let s = self.phase.s_of_theta(pk.theta);
+        let ds = k * (pk.gradient * dq)[0];
+        let (h, dh, ddh) = self.motion.eval(s);
+        let y = self.actuators.h0 * q - h;
+        let dy = self.actuators.h0 * dq - dh * ds;
+        (s, ds, y, dy, dh, ddh, pk.gradient, pk.curvature)
+    }
+
+    /// Outputs only: (s, ṡ, y, ẏ).
+    pub fn output_state(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> (f64, f64, SVector<f64, NU>, SVector<f64, NU>) {
+        let (s, ds, y, dy, ..) = self.outputs(q, dq);
+        (s, ds, y, dy)
+    }
+
+    /// The full evaluation of the feedback law at (q, q̇) given the open-loop dynamics there.
+    pub fn evaluate(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        dynamics: &DynamicsAt<N>,
+    ) -> Result<ControlState<N, NU>, SingularDecoupling> {
+        let (s, ds, y, dy, dh, ddh, grad, curvature) = self.outputs(q, dq);
+        let k = self.phase.scale();
+        let psi = self.actuators.h0 - dh * grad * k;
+        let x = dynamics.cholesky.solve(&self.actuators.b); // D⁻¹B
+        let z = dynamics.cholesky.solve(&dynamics.bias); // D⁻¹(Cq̇ + G)
+        let decoupling = psi * x;
+        let lf2 = -(psi * z) - ddh * (ds * ds) - dh * (k * curvature);
+        let v = self.feedback.v(&y, &dy);
+        let u = linalg::solve_vector(&decoupling, &(v - lf2), SINGULAR_PIVOT)
+            .ok_or(SingularDecoupling { s })?;
+        let qdd = x * u - z;
+        Ok(ControlState {
+            s,
+            ds,
+            y,
+            dy,
+            u,
+            decoupling,
+            qdd,
+        })
+    }
+
+    /// [`Self::evaluate`] computing the dynamics itself (for diagnostics along a trajectory).
+    pub fn evaluate_at(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<ControlState<N, NU>, SingularDecoupling> {
+        let dynamics =
+            DynamicsAt::new(self.model, q, dq).ok_or(SingularDecoupling { s: f64::NAN })?;
+        self.evaluate(q, dq, &dynamics)
+    }
+
+    /// 2-norm condition number of the decoupling matrix at (q, q̇).
+    pub fn decoupling_condition(&self, q: &SVector<f64, N>, dq: &SVector<f64, N>) -> f64 {
+        match self.evaluate_at(q, dq) {
+            Ok(c) => linalg::condition_number(&c.decoupling),
+            Err(_) => f64::INFINITY,
+        }
+    }
+}
+
+impl<Mo, C, const N: usize, const NE: usize, const NU: usize> Actuation<N>
+    for Controller<'_, Mo, C, N, NE, NU>
+where
+    Mo: Model<N, NE>,
+    C: CommandedMotion<NU>,
+{
+    type Error = SingularDecoupling;
+    fn generalized_force(
+        &mut self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        dynamics: &DynamicsAt<N>,
+    ) -> Result<SVector<f64, N>, SingularDecoupling> {
+        let c = self.evaluate(q, dq, dynamics)?;
+        Ok(self.actuators.b * c.u)
+    }
+}

@@ -1,0 +1,530 @@
+//! Design of the periodic gait of each subject (method.md §4 "Periodic gaits", §7).
+//!
+//! **Optimiser.** The decision variables are the free Bézier coefficients α₂…α₅ of the five
+//! outputs and θ⁻ (21 numbers); α₀, α₁ follow from hybrid invariance ([`crate::gait::complete`]).
+//! Every candidate is evaluated exactly and cheaply on the two-dimensional zero dynamics
+//! ([`crate::gait::analyse`]: ~1 ms), which gives existence, speed, period, stability, torques
+//! and contact forces at once. The objective is a sum of squares — fit to the human reference,
+//! speed and stride-period targets, torque², and smooth penalties for the constraints — so
+//! Levenberg–Marquardt (Moré 1978) with a forward-difference Jacobian is the natural choice:
+//! it exploits the least-squares structure (Gauss–Newton steps near the optimum, gradient
+//! steps far away), needs no Hessian, and converges in tens of iterations where a blind search
+//! would need thousands of evaluations. Constraints enter as penalty residuals that vanish
+//! when satisfied; the final gait is checked against the hard constraints.
+
+use crate::bezier::{Bezier, bernstein_basis};
+use crate::controller::Actuators;
+use crate::gait::{
+    GaitError, GaitSample, GaitShape, ZERO_DYNAMICS_STEPS, ZeroDynamicsGait, analyse,
+    solve_touchdown, zero_dynamics,
+};
+use crate::phase::PhaseVariable;
+use crate::reference::{ReferenceSet, SpeedClass};
+use biped_model::{Human6, Model, Subject};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+
+/// Bézier order of the mean motion (paper eq. 8).
+pub const ORDER: usize = 5;
+/// Coefficients per output.
+pub const COEFFS: usize = ORDER + 1;
+/// The designed shapes.
+pub type HumanShape = GaitShape<6, 5, COEFFS>;
+/// Decision variables: α₂…α₅ for five outputs and z⁺ = ṡ⁺² (the periodicity of z⁺ is a
+/// residual, so every candidate can be evaluated even off the periodic orbit). θ⁻ is not free:
+/// it is the hip progression at which the swing foot touches the ground with the actuated
+/// joints at α₅ ([`crate::gait::solve_touchdown`]), so the step ends at s = 1 exactly.
+pub const VARIABLES: usize = 4 * 5 + 1;
+/// Relative periodicity error of z⁺ that counts as one unit.
+const PERIODICITY_TOLERANCE: f64 = 1e-4;
+
+/// Targets of one subject (method.md §1, reconstruction).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct SubjectTargets {
+    /// Target walking speed [m/s].
+    pub speed: f64,
+    /// Target stride period (two steps) [s].
+    pub stride_period: f64,
+    /// Speed class of the human reference curves.
+    #[serde(skip)]
+    pub speed_class: SpeedClass,
+}
+
+impl SubjectTargets {
+    /// method.md §1: slow 1.10 m/s, 1.16 s; average 1.30 m/s, 1.08 s; fast 1.50 m/s, 1.02 s.
+    pub fn for_subject(subject: Subject) -> Self {
+        match subject {
+            Subject::Slow => SubjectTargets {
+                speed: 1.10,
+                stride_period: 1.16,
+                speed_class: SpeedClass::Slow,
+            },
+            Subject::Average => SubjectTargets {
+                speed: 1.30,
+                stride_period: 1.08,
+                speed_class: SpeedClass::Free,
+            },
+            Subject::Fast => SubjectTargets {
+                speed: 1.50,
+                stride_period: 1.02,
+                speed_class: SpeedClass::Fast,
+            },
+        }
+    }
+}
+
+/// Weights and constraint limits of the design problem. Every number is a documented choice.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct DesignSettings {
+    /// Joint-angle error that counts as one unit of fit residual [rad] (5°).
+    pub fit_scale: f64,
+    /// Relative speed error that counts as one unit (0.4 %: the issue allows 2 %).
+    pub speed_tolerance: f64,
+    /// Relative stride-period error that counts as one unit (0.6 %: the issue allows 3 %).
+    pub period_tolerance: f64,
+    /// Torque that counts as one unit of the torque² term [N·m].
+    pub torque_scale: f64,
+    /// Weight of the ankle outputs' fit (the model ankle is not physiological: weak).
+    pub ankle_fit_weight: f64,
+    /// Minimum swing-foot clearance over s ∈ [0.15, 0.85] [m].
+    pub clearance: f64,
+    /// Friction coefficient μ of the constraints (single support and impact).
+    pub friction: f64,
+    /// Design margin: friction use at most this fraction of μ.
+    pub friction_margin: f64,
+    /// Minimum normal ground force as a fraction of body weight.
+    pub min_normal_fraction: f64,
+    /// Largest admissible eigenvalue of the restricted Poincaré map.
+    pub max_eigenvalue: f64,
+    /// Levenberg–Marquardt iterations at most.
+    pub max_iterations: usize,
+    /// Number of fit samples along the step.
+    pub samples: usize,
+}
+
+impl Default for DesignSettings {
+    fn default() -> Self {
+        DesignSettings {
+            fit_scale: 5f64.to_radians(),
+            speed_tolerance: 0.004,
+            period_tolerance: 0.006,
+            torque_scale: 150.0,
+            ankle_fit_weight: 0.2,
+            clearance: 0.01,
+            friction: 0.8,
+            friction_margin: 0.75,
+            min_normal_fraction: 0.1,
+            max_eigenvalue: 0.9,
+            max_iterations: 150,
+            samples: 21,
+        }
+    }
+}
+
+/// Why a design failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DesignError {
+    /// The initial guess has no periodic orbit.
+    #[error("initial guess has no gait: {0}")]
+    InfeasibleStart(GaitError),
+    /// The optimum violates a hard constraint.
+    #[error("designed gait violates `{constraint}`: {value}")]
+    Violated {
+        /// Which constraint.
+        constraint: &'static str,
+        /// Its value.
+        value: f64,
+    },
+}
+
+/// The result of a design.
+#[derive(Clone, Debug)]
+pub struct DesignedGait {
+    /// The gait on its zero dynamics.
+    pub gait: ZeroDynamicsGait<6, 5, COEFFS>,
+    /// RMS error of the hip and knee angles against the reference [rad].
+    pub fit_rms: f64,
+    /// Final sum of squares.
+    pub cost: f64,
+    /// LM iterations.
+    pub iterations: usize,
+    /// Speed [m/s].
+    pub speed: f64,
+    /// Step length [m].
+    pub step_length: f64,
+}
+
+/// Gait-cycle targets in model coordinates at phase p of the first step: stance thigh (q1),
+/// swing thigh absolute (q1 + q2), stance knee q3, swing knee q4, ankles q5, q6.
+fn targets(reference: &ReferenceSet, class: SpeedClass, p: f64) -> [f64; 6] {
+    let t = reference.step_targets(class, p);
+    [
+        t.stance_hip,
+        t.swing_hip,
+        t.stance_knee,
+        t.swing_knee,
+        t.stance_ankle,
+        t.swing_ankle,
+    ]
+}
+
+/// Initial shape: outputs fitted to the reference by linear least squares assuming s = p, θ⁻
+/// from the fitted pre-impact configuration.
+pub fn initial_shape(model: &Human6, reference: &ReferenceSet, class: SpeedClass) -> HumanShape {
+    let m = 41;
+    let mut basis = DMatrix::<f64>::zeros(m, COEFFS);
+    let mut data = DMatrix::<f64>::zeros(m, 5);
+    for i in 0..m {
+        let p = i as f64 / (m - 1) as f64;
+        let b = bernstein_basis::<COEFFS>(p);
+        for (k, bk) in b.iter().enumerate() {
+            basis[(i, k)] = *bk;
+        }
+        let t = targets(reference, class, p);
+        // Outputs q2…q6: hip = swing thigh − stance thigh, knees, ankles.
+        let y = [t[1] - t[0], t[2], t[3], t[4], t[5]];
+        for (j, v) in y.iter().enumerate() {
+            data[(i, j)] = *v;
+        }
+    }
+    let coeffs = (basis.transpose() * &basis)
+        .lu()
+        .solve(&(basis.transpose() * data))
+        .expect("Bernstein basis is well conditioned");
+    let alpha = SMatrix::<f64, 5, COEFFS>::from_fn(|j, k| coeffs[(k, j)]);
+    let motion = Bezier::from_matrix(&alpha);
+    let t_end = targets(reference, class, 1.0);
+    let q_minus = SVector::<f64, 6>::from_fn(|i, _| {
+        if i == 0 {
+            t_end[0]
+        } else {
+            alpha[(i - 1, COEFFS - 1)]
+        }
+    });
+    let theta_minus = model.hip(&q_minus).x;
+    GaitShape {
+        motion,
+        variable: PhaseVariable::HipProgression,
+        theta_plus: 0.0,
+        theta_minus,
+    }
+}
+
+fn pack(shape: &HumanShape, z_plus: f64) -> DVector<f64> {
+    let c = shape.motion.coefficients();
+    let mut x = DVector::zeros(VARIABLES);
+    for k in 2..COEFFS {
+        for j in 0..5 {
+            x[(k - 2) * 5 + j] = c[k][j];
+        }
+    }
+    x[VARIABLES - 1] = z_plus;
+    x
+}
+
+/// The shape of variables `x`, with θ⁻ at touchdown; `None` if no touchdown configuration.
+fn unpack(model: &Human6, base: &HumanShape, x: &DVector<f64>) -> Option<HumanShape> {
+    let mut shape = *base;
+    let c = shape.motion.coefficients_mut();
+    for k in 2..COEFFS {
+        for j in 0..5 {
+            c[k][j] = x[(k - 2) * 5 + j];
+        }
+    }
+    let end = shape.motion.coefficients()[COEFFS - 1];
+    let q_minus = solve_touchdown(model, &Actuators::human6(), &end, &guess_for(&shape))?;
+    shape.theta_minus = shape.variable.theta(model, &q_minus);
+    Some(shape)
+}
+
+/// The design problem of one subject.
+pub struct Problem<'a> {
+    /// The model.
+    pub model: &'a Human6,
+    /// Targets.
+    pub targets: SubjectTargets,
+    /// Reference curves.
+    pub reference: &'a ReferenceSet,
+    /// Settings.
+    pub settings: DesignSettings,
+    actuators: Actuators<6, 5>,
+    base: HumanShape,
+}
+
+/// Newton guess for configurations of a shape: actuated joints at α₅, stance thigh vertical.
+fn guess_for(shape: &HumanShape) -> SVector<f64, 6> {
+    let end = shape.motion.coefficients()[COEFFS - 1];
+    SVector::<f64, 6>::from_fn(|i, _| if i == 0 { 0.0 } else { end[i - 1] })
+}
+
+/// Residual value standing for "no gait here": infinite, so such trial steps are always
+/// rejected.
+const INFEASIBLE: f64 = f64::INFINITY;
+
+impl<'a> Problem<'a> {
+    /// The problem for `model` with `targets`.
+    pub fn new(
+        model: &'a Human6,
+        targets: SubjectTargets,
+        reference: &'a ReferenceSet,
+        settings: DesignSettings,
+    ) -> Self {
+        let base = initial_shape(model, reference, targets.speed_class);
+        Problem {
+            model,
+            targets,
+            reference,
+            settings,
+            actuators: Actuators::human6(),
+            base,
+        }
+    }
+
+    /// The gait of a shape on its zero dynamics.
+    pub fn analyse(&self, shape: &HumanShape) -> Result<ZeroDynamicsGait<6, 5, COEFFS>, GaitError> {
+        analyse(self.model, &self.actuators, shape, &guess_for(shape))
+    }
+
+    fn residual_len(&self) -> usize {
+        let n = self.settings.samples;
+        // periodicity, z > 0; fit: 4 hip/knee + 2 ankle per sample; speed; period; torque 5 per
+        // sample; clearance, normal force, friction per sample; impact (3); stability (1).
+        2 + n * 6 + 2 + n * 5 + n * 3 + 3 + 1
+    }
+
+    /// The residual vector of design variables `x` (all zero-dynamics quantities evaluated from
+    /// the candidate's own z⁺, periodic or not).
+    pub fn residuals(&self, x: &DVector<f64>) -> DVector<f64> {
+        let st = &self.settings;
+        let mut r = DVector::<f64>::from_element(self.residual_len(), INFEASIBLE);
+        let Some(shape) = unpack(self.model, &self.base, x) else {
+            return r;
+        };
+        let z_plus = x[VARIABLES - 1];
+        let guess = guess_for(&shape);
+        let Ok(map) = zero_dynamics(self.model, &self.actuators, &shape, &guess) else {
+            return r;
+        };
+        if !(z_plus > 0.0) {
+            return r;
+        }
+        let step = map.step(self.model, &self.actuators, z_plus);
+        let period = step.duration;
+        let n = st.samples;
+        let weight = self.model.total_mass() * self.model.gravity_field().norm();
+        let pick =
+            |i: usize| -> &GaitSample<6, 5> { &step.samples[i * ZERO_DYNAMICS_STEPS / (n - 1)] };
+        let mut k = 0;
+        let mut push = |r: &mut DVector<f64>, v: f64| {
+            r[k] = v;
+            k += 1;
+        };
+        push(
+            &mut r,
+            (map.poincare(z_plus) / z_plus - 1.0) / PERIODICITY_TOLERANCE,
+        );
+        push(
+            &mut r,
+            (0.05 * z_plus - step.z_min).max(0.0) / (0.01 * z_plus),
+        );
+        for i in 0..n {
+            let smp = pick(i);
+            let tg = targets(self.reference, self.targets.speed_class, smp.t / period);
+            let q = smp.q;
+            let model_angles = [q[0], q[0] + q[1], q[2], q[3]];
+            for j in 0..4 {
+                push(&mut r, (model_angles[j] - tg[j]) / st.fit_scale);
+            }
+            push(&mut r, st.ankle_fit_weight * (q[4] - tg[4]) / st.fit_scale);
+            push(&mut r, st.ankle_fit_weight * (q[5] - tg[5]) / st.fit_scale);
+        }
+        let speed = self.advance(&map.q_plus, &map.q_minus) / period;
+        push(
+            &mut r,
+            (speed / self.targets.speed - 1.0) / st.speed_tolerance,
+        );
+        push(
+            &mut r,
+            (2.0 * period / self.targets.stride_period - 1.0) / st.period_tolerance,
+        );
+        let torque_w = 1.0 / (st.torque_scale * (n as f64).sqrt());
+        for i in 0..n {
+            let smp = pick(i);
+            for j in 0..5 {
+                push(&mut r, smp.u[j] * torque_w);
+            }
+        }
+        for i in 0..n {
+            let smp = pick(i);
+            let clearance = if (0.15..=0.85).contains(&smp.s) {
+                (st.clearance - smp.swing_height).max(0.0) / 0.002
+            } else {
+                0.0
+            };
+            push(&mut r, clearance);
+            let f = smp.ground_reaction;
+            push(
+                &mut r,
+                (st.min_normal_fraction * weight - f.y).max(0.0) / (0.02 * weight),
+            );
+            let ratio = if f.y > 0.0 { f.x.abs() / f.y } else { 10.0 };
+            push(
+                &mut r,
+                (ratio - st.friction_margin * st.friction).max(0.0) / 0.01,
+            );
+        }
+        let dq_minus = map.dq_minus_unit * step.z[ZERO_DYNAMICS_STEPS].max(0.0).sqrt();
+        match biped_hybrid::impact(self.model, &map.q_minus, &dq_minus) {
+            Ok(imp) => {
+                let (ft, fnn) = (imp.impulse.x, imp.impulse.y);
+                push(&mut r, (-fnn).max(0.0));
+                let ratio = if fnn > 0.0 { ft.abs() / fnn } else { 10.0 };
+                push(
+                    &mut r,
+                    (ratio - st.friction_margin * st.friction).max(0.0) / 0.01,
+                );
+                push(&mut r, (-imp.old_stance_liftoff_velocity()).max(0.0) / 0.01);
+            }
+            Err(_) => {
+                for _ in 0..3 {
+                    push(&mut r, INFEASIBLE);
+                }
+            }
+        }
+        push(
+            &mut r,
+            (map.eigenvalue() - st.max_eigenvalue).max(0.0) / 0.01,
+        );
+        r
+    }
+
+    /// The residuals at a designed gait (for reporting which constraints are active).
+    pub fn residuals_of_gait(&self, designed: &DesignedGait) -> DVector<f64> {
+        self.residuals(&pack(&designed.gait.shape, designed.gait.z_star))
+    }
+
+    /// Progression of the stance contact from one step's start to the next's.
+    fn advance(&self, q_plus: &SVector<f64, 6>, q_minus: &SVector<f64, 6>) -> f64 {
+        let m = self.model;
+        m.stance_base(q_minus).x - m.stance_base(q_plus).x + m.swing_foot_bottom(q_minus).x
+            - m.stance_base(q_minus).x
+    }
+
+    /// Minimise ½‖r‖² by Levenberg–Marquardt from the reference fit.
+    pub fn solve(&self) -> Result<DesignedGait, DesignError> {
+        self.solve_observed(&mut |_, _, _| {})
+    }
+
+    /// [`Self::solve`], reporting (iteration, cost, residuals) after every accepted step.
+    pub fn solve_observed(
+        &self,
+        observe: &mut dyn FnMut(usize, f64, &DVector<f64>),
+    ) -> Result<DesignedGait, DesignError> {
+        let step_period = 0.5 * self.targets.stride_period;
+        let mut x = pack(&self.base, (1.0 / step_period).powi(2));
+        let start = unpack(self.model, &self.base, &x).ok_or(DesignError::InfeasibleStart(
+            GaitError::Configuration { s: 1.0 },
+        ))?;
+        if let Err(e) = zero_dynamics(self.model, &self.actuators, &start, &guess_for(&start)) {
+            return Err(DesignError::InfeasibleStart(e));
+        }
+        let mut r = self.residuals(&x);
+        let mut cost = r.norm_squared();
+        observe(0, cost, &r);
+        let mut lambda = 1e-2;
+        let mut iterations = 0;
+        for it in 0..self.settings.max_iterations {
+            iterations = it + 1;
+            let j = self.jacobian(&x, &r);
+            let jtj = j.transpose() * &j;
+            let g = j.transpose() * &r;
+            let mut improved = false;
+            for _ in 0..12 {
+                let mut a = jtj.clone();
+                for d in 0..VARIABLES {
+                    a[(d, d)] += lambda * (jtj[(d, d)] + 1e-9);
+                }
+                let Some(step) = a.lu().solve(&(-&g)) else {
+                    lambda *= 10.0;
+                    continue;
+                };
+                let trial = &x + &step;
+                let rt = self.residuals(&trial);
+                let ct = rt.norm_squared();
+                if ct.is_finite() && ct < cost {
+                    let rel = (cost - ct) / cost;
+                    x = trial;
+                    r = rt;
+                    cost = ct;
+                    lambda = (lambda / 3.0).max(1e-9);
+                    improved = true;
+                    observe(it, cost, &r);
+                    if rel < 1e-10 {
+                        return self.finish(&x, cost, iterations);
+                    }
+                    break;
+                }
+                lambda *= 4.0;
+            }
+            if !improved {
+                break;
+            }
+        }
+        self.finish(&x, cost, iterations)
+    }
+
+    fn jacobian(&self, x: &DVector<f64>, r: &DVector<f64>) -> DMatrix<f64> {
+        let mut j = DMatrix::<f64>::zeros(r.len(), VARIABLES);
+        for c in 0..VARIABLES {
+            let h = 1e-6 * (1.0 + x[c].abs());
+            let mut xp = x.clone();
+            xp[c] += h;
+            let rp = self.residuals(&xp);
+            j.set_column(c, &((rp - r) / h));
+        }
+        j
+    }
+
+    fn finish(
+        &self,
+        x: &DVector<f64>,
+        cost: f64,
+        iterations: usize,
+    ) -> Result<DesignedGait, DesignError> {
+        let shape = unpack(self.model, &self.base, x).ok_or(DesignError::Violated {
+            constraint: "touchdown",
+            value: f64::NAN,
+        })?;
+        let gait = self.analyse(&shape).map_err(|_| DesignError::Violated {
+            constraint: "existence",
+            value: f64::NAN,
+        })?;
+        let mut sq = 0.0;
+        let mut count = 0.0;
+        for smp in &gait.samples {
+            let tg = targets(
+                self.reference,
+                self.targets.speed_class,
+                smp.t / gait.step_period,
+            );
+            let q = smp.q;
+            for (m, t) in [q[0], q[0] + q[1], q[2], q[3]].iter().zip(tg) {
+                sq += (m - t).powi(2);
+                count += 1.0;
+            }
+        }
+        let model = self.model;
+        let step_length =
+            model.swing_foot_bottom(&gait.q_minus).x - model.stance_base(&gait.q_minus).x;
+        let advance =
+            model.stance_base(&gait.q_minus).x - model.stance_base(&gait.q_plus).x + step_length;
+        let speed = advance / gait.step_period;
+        Ok(DesignedGait {
+            fit_rms: (sq / count).sqrt(),
+            cost,
+            iterations,
+            speed,
+            step_length,
+            gait,
+        })
+    }
+}

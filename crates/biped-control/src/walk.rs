@@ -1,0 +1,179 @@
+//! Multi-step walks of the human model and how they end (method.md §5).
+
+use crate::fixture::GaitFixture;
+use biped_hybrid::step::{Actuation, StepFailure, StepOptions, step};
+use biped_model::{Human6, Model};
+use nalgebra::SVector;
+use serde::Serialize;
+
+/// A fall is the hip below this fraction of its minimum height on the periodic step
+/// (method.md §5, reconstruction).
+pub const HIP_HEIGHT_FRACTION: f64 = 0.7;
+/// A step longer than this multiple of T* is a failure (method.md §5, reconstruction).
+pub const STEP_DURATION_MULTIPLE: f64 = 2.0;
+/// Integration tolerance of walks (relative and absolute).
+pub const WALK_TOLERANCE: f64 = 1e-8;
+
+/// How a walk ended.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum WalkOutcome {
+    /// All requested steps were taken.
+    Completed,
+    /// The walker fell.
+    Fell {
+        /// Zero-based index of the step that failed.
+        step: usize,
+        /// Time since that step's start [s].
+        time: f64,
+        /// Direction of the fall.
+        direction: FallDirection,
+        /// What happened.
+        reason: String,
+    },
+}
+
+/// Direction of a fall (Table I's columns).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FallDirection {
+    /// Hip progression reversed.
+    Backward,
+    /// The hip dropped (collapse or no touchdown while moving forward).
+    Forward,
+    /// Everything else (slip, lift-off, invalid impact, numerical failure, singular control).
+    Other,
+}
+
+impl FallDirection {
+    /// Classify a step failure.
+    pub fn of(failure: &StepFailure) -> Self {
+        match failure {
+            StepFailure::FellBackwards { .. } => FallDirection::Backward,
+            StepFailure::HipTooLow { .. } | StepFailure::TooLong { .. } => FallDirection::Forward,
+            _ => FallDirection::Other,
+        }
+    }
+
+    /// The failure's time, where it has one.
+    fn time(failure: &StepFailure) -> f64 {
+        match failure {
+            StepFailure::NonFinite { t }
+            | StepFailure::StepSizeUnderflow { t }
+            | StepFailure::StanceLiftOff { t }
+            | StepFailure::StanceSlip { t }
+            | StepFailure::HipTooLow { t }
+            | StepFailure::FellBackwards { t }
+            | StepFailure::TouchdownBehind { t, .. }
+            | StepFailure::Actuation { t, .. } => *t,
+            StepFailure::TooLong { max_duration } => *max_duration,
+            _ => f64::NAN,
+        }
+    }
+}
+
+/// One completed step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct StepRecord {
+    /// Duration [s].
+    pub duration: f64,
+    /// Step length [m].
+    pub length: f64,
+    /// Progression over duration [m/s].
+    pub speed: f64,
+    /// Phase at the start of the step.
+    pub s_plus: f64,
+    /// Phase at touchdown.
+    pub s_minus: f64,
+}
+
+/// A walk: its steps and how it ended.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WalkRecord {
+    /// Completed steps, in order.
+    pub steps: Vec<StepRecord>,
+    /// How it ended.
+    pub outcome: WalkOutcome,
+}
+
+/// Step options of walks for a designed gait: hip and duration limits from the periodic step.
+pub fn walk_options(fixture: &GaitFixture, model: &Human6) -> StepOptions {
+    let mut opts = StepOptions::default();
+    opts.integrator.rtol = WALK_TOLERANCE;
+    opts.integrator.atol = WALK_TOLERANCE;
+    let (q, _) = fixture.fixed_point();
+    let qm = SVector::<f64, 6>::from_column_slice(&fixture.q_minus);
+    // Hip height is lowest at the ends of the periodic step.
+    let h_min = model.hip(&q).y.min(model.hip(&qm).y);
+    opts.min_hip_height = HIP_HEIGHT_FRACTION * h_min;
+    opts.max_duration = STEP_DURATION_MULTIPLE * fixture.step_period;
+    opts
+}
+
+/// Walk `steps` steps from the post-impact state `(q, q̇)`, with `plan` called before every
+/// step with its index and start state to set up the actuation (the periodic gait ignores it;
+/// the variability versions draw new coefficients there).
+pub fn walk<A: Actuation<6>>(
+    model: &Human6,
+    actuation: &mut A,
+    q0: SVector<f64, 6>,
+    dq0: SVector<f64, 6>,
+    steps: usize,
+    opts: &StepOptions,
+    phase: &dyn Fn(&SVector<f64, 6>) -> f64,
+    plan: &mut dyn FnMut(&mut A, usize, &SVector<f64, 6>, &SVector<f64, 6>),
+) -> WalkRecord {
+    let (mut q, mut dq) = (q0, dq0);
+    let mut records = Vec::with_capacity(steps);
+    for index in 0..steps {
+        plan(actuation, index, &q, &dq);
+        match step::<_, _, 6, 8, 12>(model, actuation, &q, &dq, opts) {
+            Ok(s) => {
+                records.push(StepRecord {
+                    duration: s.duration,
+                    length: s.length,
+                    speed: s.advance / s.duration,
+                    s_plus: phase(&q),
+                    s_minus: phase(&s.q_minus),
+                });
+                q = s.impact.q_plus;
+                dq = s.impact.dq_plus;
+            }
+            Err(failure) => {
+                return WalkRecord {
+                    steps: records,
+                    outcome: WalkOutcome::Fell {
+                        step: index,
+                        time: FallDirection::time(&failure),
+                        direction: FallDirection::of(&failure),
+                        reason: failure.to_string(),
+                    },
+                };
+            }
+        }
+    }
+    WalkRecord {
+        steps: records,
+        outcome: WalkOutcome::Completed,
+    }
+}
+
+/// Walk the periodic gait of a fixture.
+pub fn walk_periodic(fixture: &GaitFixture, steps: usize) -> WalkRecord {
+    let model = fixture.model();
+    let mut controller = fixture.controller(&model);
+    let (q, dq) = fixture.fixed_point();
+    let opts = walk_options(fixture, &model);
+    let phase = fixture.phase();
+    let s_of = |q: &SVector<f64, 6>| phase.s_of_theta(phase.variable.theta(&model, q));
+    walk(
+        &model,
+        &mut controller,
+        q,
+        dq,
+        steps,
+        &opts,
+        &s_of,
+        &mut |_, _, _, _| {},
+    )
+}
