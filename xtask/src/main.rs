@@ -2,6 +2,8 @@
 //!
 //! * `codegen [--check]`: derive the equations of motion of every model symbolically and write
 //!   `crates/biped-model/src/generated/`; with `--check`, fail if the committed files are stale.
+//! * `design-gaits`: design the three subjects' periodic gaits and write `fixtures/gaits/`
+//!   (runs `biped gait design` in release mode, so the xtask itself stays dependency-free).
 #![allow(missing_docs)]
 
 mod codegen;
@@ -16,7 +18,8 @@ use std::time::Instant;
 const USAGE: &str = "usage: cargo xtask <command>
 
 commands:
-  codegen [--check]   regenerate crates/biped-model/src/generated/ (with --check: only verify it is fresh)";
+  codegen [--check]   regenerate crates/biped-model/src/generated/ (with --check: only verify it is fresh)
+  design-gaits        design the periodic gaits of the three subjects into fixtures/gaits/";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -24,6 +27,7 @@ fn main() -> ExitCode {
     match args.as_slice() {
         ["codegen"] => codegen_cmd(false),
         ["codegen", "--check"] => codegen_cmd(true),
+        ["design-gaits"] => run_biped(&["gait", "design", "--out", "fixtures/gaits"]),
         ["help" | "--help" | "-h"] => {
             println!("{USAGE}");
             ExitCode::SUCCESS
@@ -31,6 +35,36 @@ fn main() -> ExitCode {
         _ => {
             eprintln!("{USAGE}");
             ExitCode::from(2)
+        }
+    }
+}
+
+/// Run the `biped` program (release build) from the workspace root.
+fn run_biped(args: &[&str]) -> ExitCode {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = std::process::Command::new(cargo)
+        .current_dir(codegen::workspace_root())
+        .args([
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "biped-lab",
+            "--bin",
+            "biped",
+            "--",
+        ])
+        .args(args)
+        .status();
+    match status {
+        Ok(s) if s.success() => ExitCode::SUCCESS,
+        Ok(s) => {
+            eprintln!("biped {} failed ({s})", args.join(" "));
+            ExitCode::FAILURE
+        }
+        Err(e) => {
+            eprintln!("cannot run cargo: {e}");
+            ExitCode::FAILURE
         }
     }
 }

@@ -9,6 +9,7 @@
 //! * [`design`]: the optimisation that designs each subject's periodic gait;
 //! * [`fixture`]: designed gaits as files (`fixtures/gaits/`);
 //! * [`reference`]: the human reference curves (Schwartz et al. 2008) in model coordinates;
+//! * [`three_link`]: the three-link walker of Westervelt et al. (2007) under the same controller;
 //! * [`walk`]: multi-step walks and how they end (method.md §5);
 //! * [`linalg`]: small allocation-free solves.
 
@@ -21,4 +22,5 @@ pub mod linalg;
 pub mod motion;
 pub mod phase;
 pub mod reference;
+pub mod three_link;
 pub mod walk;

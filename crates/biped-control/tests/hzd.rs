@@ -1,0 +1,214 @@
+//! The controller and the designed gaits, against the physics they promise.
+
+use biped_control::controller::{Actuators, Feedback};
+use biped_control::fixture::{GaitFixture, confirm_options};
+use biped_control::gait::{GaitShape, analyse};
+use biped_hybrid::integrator::{DenseStep, Direction, EventSpec, FnEvent, Integrator};
+use biped_hybrid::periodic::poincare_map;
+use biped_hybrid::step::{DynamicsAt, Flow, join, split, step};
+use biped_model::{Model, Subject};
+use nalgebra::SVector;
+use std::cell::RefCell;
+
+fn fixture(subject: Subject) -> GaitFixture {
+    GaitFixture::bundled(subject).expect("committed gait fixture (cargo xtask design-gaits)")
+}
+
+#[test]
+fn fixtures_meet_their_targets_and_are_stable_fixed_points_of_the_current_code() {
+    for subject in Subject::ALL {
+        let f = fixture(subject);
+        assert!(
+            (f.speed / f.target_speed - 1.0).abs() < 0.02,
+            "{subject:?} speed {}",
+            f.speed
+        );
+        assert!(
+            (f.stride_period / f.target_stride_period - 1.0).abs() < 0.03,
+            "{subject:?} stride {}",
+            f.stride_period
+        );
+        assert!(
+            f.eigenvalues.iter().all(|e| e.modulus() < 1.0),
+            "{subject:?} unstable {:?}",
+            f.eigenvalues
+        );
+        let model = f.model();
+        let mut c = f.controller(&model);
+        let x = join::<6, 12>(&f.fixed_point().0, &f.fixed_point().1);
+        let (px, s) =
+            poincare_map::<_, _, 6, 8, 12>(&model, &mut c, &x, &confirm_options().step).unwrap();
+        assert!(
+            (px - x).amax() < 1e-6,
+            "{subject:?}: P(x*) - x* = {}",
+            (px - x).amax()
+        );
+        assert!((s.duration - f.step_period).abs() < 1e-8);
+    }
+}
+
+#[test]
+fn outputs_stay_zero_along_the_periodic_step_and_after_impact() {
+    let f = fixture(Subject::Average);
+    let model = f.model();
+    let controller = f.controller(&model);
+    // The exact periodic state on the zero dynamics (the fixture's full-order fixed point carries
+    // the integration error, ~1e-8 in ẏ).
+    let shape = GaitShape {
+        motion: f.motion(),
+        variable: f.phase().variable,
+        theta_plus: f.theta_plus,
+        theta_minus: f.theta_minus,
+    };
+    let zd = analyse(&model, &Actuators::human6(), &shape, &f.fixed_point().0).unwrap();
+    let (q0, dq0) = (zd.q_plus, zd.dq_plus);
+    let (_, _, y0, dy0) = controller.output_state(&q0, &dq0);
+    assert!(
+        y0.amax() < 1e-9 && dy0.amax() < 1e-9,
+        "start off the manifold: {y0} {dy0}"
+    );
+    // Hybrid invariance: the impact of the on-manifold pre-impact state lands on the manifold.
+    let imp = biped_hybrid::impact(&model, &zd.q_minus, &zd.dq_minus).unwrap();
+    let (s_plus, _, y, dy) = controller.output_state(&imp.q_plus, &imp.dq_plus);
+    assert!(s_plus.abs() < 1e-9, "s+ = {s_plus}");
+    assert!(
+        y.amax() < 1e-9 && dy.amax() < 1e-9,
+        "post-impact outputs {y} {dy}"
+    );
+    let cell = RefCell::new(controller.clone());
+    let mut flow = Flow::<_, _, 6, 8>::new(&model, &cell);
+    let opts = confirm_options().step.integrator;
+    let mut worst: f64 = 0.0;
+    let mut guard = FnEvent::new(
+        EventSpec::terminal(Direction::Falling).armed_when_positive(),
+        |_t: f64, x: &SVector<f64, 12>| model.touchdown_guard(&split::<6, 12>(x).0),
+    );
+    let sol = Integrator::new(opts)
+        .unwrap()
+        .integrate(
+            &mut flow,
+            &mut guard,
+            0.0,
+            join::<6, 12>(&q0, &dq0),
+            2.0,
+            &mut |st: &DenseStep<12>| {
+                for k in 0..=4 {
+                    let t = st.t_start() + (st.t_end() - st.t_start()) * k as f64 / 4.0;
+                    let (q, dq) = split::<6, 12>(&st.eval(t));
+                    let (_, _, y, dy) = controller.output_state(&q, &dq);
+                    worst = worst.max(y.amax()).max(dy.amax());
+                }
+            },
+        )
+        .unwrap();
+    assert!(sol.event.is_some(), "no touchdown");
+    assert!(worst < 1e-6, "outputs left zero by {worst}");
+    // The simulated touchdown is the zero-dynamics one, to integration tolerance.
+    let (qm, dqm) = split::<6, 12>(&sol.x);
+    assert!((qm - zd.q_minus).amax() < 1e-7 && (dqm - zd.dq_minus).amax() < 1e-6);
+}
+
+#[test]
+fn restricted_and_full_order_stability_agree() {
+    for subject in Subject::ALL {
+        let f = fixture(subject);
+        let full = f.eigenvalues[0];
+        assert!(
+            full.im.abs() < 1e-9,
+            "dominant eigenvalue is real on the zero dynamics"
+        );
+        let rel = (full.re - f.restricted_eigenvalue).abs() / f.restricted_eigenvalue;
+        assert!(
+            rel < 0.01,
+            "{subject:?}: full-order {} vs restricted {}",
+            full.re,
+            f.restricted_eigenvalue
+        );
+    }
+}
+
+#[test]
+fn a_perturbation_decays_at_the_rate_the_eigenvalues_predict() {
+    let f = fixture(Subject::Average);
+    let model = f.model();
+    let mut c = f.controller(&model);
+    let (q, dq) = f.fixed_point();
+    let star = join::<6, 12>(&q, &dq);
+    // Perturb the speed along the periodic velocity (the slow, zero-dynamics direction).
+    let mut x = join::<6, 12>(&q, &(dq * 1.01));
+    let opts = confirm_options().step;
+    let mut errors = Vec::new();
+    for _ in 0..8 {
+        x = poincare_map::<_, _, 6, 8, 12>(&model, &mut c, &x, &opts)
+            .unwrap()
+            .0;
+        errors.push((x - star).norm());
+    }
+    let rate = (errors[7] / errors[3]).powf(0.25);
+    let lambda = f.eigenvalues[0].modulus();
+    assert!(
+        (rate - lambda).abs() < 0.01,
+        "observed rate {rate}, eigenvalue {lambda}"
+    );
+}
+
+#[test]
+fn feedback_torques_reproduce_the_acceleration_and_linearise_the_outputs() {
+    let f = fixture(Subject::Fast);
+    let model = f.model();
+    let controller = f.controller(&model);
+    let (q0, dq0) = f.fixed_point();
+    // Off the manifold: perturbed joints and velocities.
+    let q = q0 + SVector::<f64, 6>::from([0.0, 0.02, -0.03, 0.01, 0.02, -0.01]);
+    let dq = dq0 + SVector::<f64, 6>::from([0.05, -0.1, 0.1, 0.0, -0.05, 0.1]);
+    let dynamics = DynamicsAt::new(&model, &q, &dq).unwrap();
+    let c = controller.evaluate(&q, &dq, &dynamics).unwrap();
+    let qdd = model
+        .forward_dynamics(&q, &dq, &(model.input_matrix() * c.u))
+        .unwrap();
+    assert!(
+        (qdd - c.qdd).amax() < 1e-9 * (1.0 + qdd.amax()),
+        "{qdd} vs {}",
+        c.qdd
+    );
+    // ÿ = v = −y/ε² − 2ẏ/ε: differentiate ẏ along the closed-loop flow.
+    let Feedback::Pd { epsilon } = controller.feedback else {
+        panic!("PD feedback")
+    };
+    let h = 1e-6;
+    let dy_at = |q: SVector<f64, 6>, dq: SVector<f64, 6>| controller.output_state(&q, &dq).3;
+    let ddy = (dy_at(q + dq * h, dq + c.qdd * h) - dy_at(q - dq * h, dq - c.qdd * h)) / (2.0 * h);
+    let v = -c.y / (epsilon * epsilon) - c.dy * (2.0 / epsilon);
+    assert!(
+        (ddy - v).amax() < 1e-4 * (1.0 + v.amax()),
+        "ÿ {ddy} vs v {v}"
+    );
+    assert!(controller.decoupling_condition(&q, &dq).is_finite());
+}
+
+#[test]
+fn the_periodic_walk_repeats_itself() {
+    let f = fixture(Subject::Slow);
+    let record = biped_control::walk::walk_periodic(&f, 5);
+    assert_eq!(record.outcome, biped_control::walk::WalkOutcome::Completed);
+    for s in &record.steps {
+        assert!((s.duration - f.step_period).abs() < 1e-6);
+        assert!((s.speed - f.speed).abs() < 1e-5);
+        assert!(s.s_plus.abs() < 1e-6 && (s.s_minus - 1.0).abs() < 1e-6);
+    }
+    // And a walk pushed too hard falls, with a reason.
+    let model = f.model();
+    let mut c = f.controller(&model);
+    let (q, dq) = f.fixed_point();
+    let r = step::<_, _, 6, 8, 12>(
+        &model,
+        &mut c,
+        &q,
+        &(dq * 0.2),
+        &biped_control::walk::walk_options(&f, &model),
+    );
+    assert!(
+        r.is_err(),
+        "a step at a fifth of the speed should not complete: {r:?}"
+    );
+}
