@@ -31,9 +31,9 @@
 //! * the polynomials become a [`CommandedMotion`] in s, [`ThreeLinkMotion`], by the change of
 //!   variable θ1 = θ⁺ + s(θ⁻ − θ⁺), so that `H0 q − h(s)` is exactly (y1, y2).
 //!
-//! # Two deliberate departures from the library defaults, both confined to this example
+//! # The switching surface: the one departure from the library, confined to this example
 //!
-//! **The switching surface.** The model's [`Model::touchdown_guard`] for knee-less walkers is
+//! The model's [`Model::touchdown_guard`] for knee-less walkers is
 //! the leg symmetry `−(θ1 + θ2)`, armed once the swing leg is in front (θ2 < θ1), falling through
 //! zero. On y2 = 0 its zero set is indeed θ1 = ±θ1d, but with the book's coefficients the
 //! polynomial `a02 + … + a32 θ1³` is negative on the whole step (−2.27 at θ1 = 0, −0.40 at
@@ -46,27 +46,37 @@
 //! replaces only the guard by `θ1d − θ1`; on the orbit (y2 = 0 at impact) the legs are then
 //! symmetric at impact, exactly where the model's guard has its zero.
 //!
-//! **The physical checks.** The book's example does not consider friction or unilateral
-//! contact. [`step_options`] keeps the library's checks of the stance ground reaction and of
-//! the impact (μ = 0.8 by default) only if they pass; see its documentation for what this
-//! example needs.
+//! The book's example does not consider friction or unilateral contact, but no relaxation of
+//! the library's physical checks is needed: [`step_options`] keeps the checks of the stance
+//! ground reaction and of the impact (μ = 0.8), and they pass along the transient and on the
+//! orbit.
 //!
 //! # Eigenvalues
 //!
 //! The finite-time feedback uses |x|^α with α < 1, so the closed-loop vector field is not
-//! Lipschitz at y = 0 and the Poincaré map need not be smooth. On this orbit, though, the
-//! post-impact state is off the constraint surface (the impact does not preserve y1 = 0) and
-//! the outputs reach zero in finite time well before the next impact, so every nearby
-//! trajectory lands exactly on the zero dynamics: the map is effectively one-dimensional and
-//! its Jacobian has rank one — one eigenvalue is the restricted (zero-dynamics) Poincaré map's
-//! multiplier, the others are ≈ 0 up to finite-difference noise. See [`ThreeLinkResult`].
+//! Lipschitz at y = 0 and the Poincaré map need not be smooth there. On this orbit the
+//! post-impact state is off the constraint surface (the impact does not preserve y1 = 0:
+//! y1⁺ ≈ −0.042 rad) and the outputs reach zero, to integrator tolerance, about 0.81 s into the
+//! 1.12 s step; every nearby trajectory therefore ends the step on the zero dynamics, and the
+//! full-order map is effectively one-dimensional: its Jacobian has rank one. One eigenvalue is
+//! the restricted (zero-dynamics) Poincaré map's multiplier, the other five are ≈ 0 up to
+//! finite-difference noise (≤ 1e-6). The central differences of [`find_periodic_orbit`] with its
+//! default `fd_step` = 1e-6 are then adequate — the perturbed trajectories settle like the
+//! nominal one — and the Newton refinement converges, so the eigenvalues reported are those of
+//! its Jacobian at the fixed point (no fallback was needed). The tests check the dominant one
+//! against the contraction ratio of the simulated transient.
+//!
+//! # What this gives (recorded by the tests, not asserted)
+//!
+//! From the book's initial condition the walk converges to a period-one gait with θ̇1⁻ ≈ 1.5499
+//! rad/s (the book's θ̇1⁻ = 1.55 is within 1e-4 of it), step period ≈ 1.1216 s, step length
+//! 2 r sin θ1d ≈ 0.765 m, speed ≈ 0.682 m/s, and multiplier ≈ 0.577. The stance foot stays loaded
+//! and inside the μ = 0.8 friction cone, and the impact impulse ratio is ≈ 0.60.
 
 use crate::controller::{Actuators, Controller, Feedback};
 use crate::motion::CommandedMotion;
 use crate::phase::{Phase, PhaseVariable};
-use biped_hybrid::periodic::{
-    Eigenvalue, PeriodicError, PeriodicOptions, eigenvalues, find_periodic_orbit, poincare_jacobian,
-};
+use biped_hybrid::periodic::{Eigenvalue, PeriodicError, PeriodicOptions, find_periodic_orbit};
 use biped_hybrid::step::{StepFailure, StepOptions, join, split, step};
 use biped_hybrid::{ImpactError, impact};
 use biped_model::{Model, ThreeLink};
@@ -82,7 +92,7 @@ pub const COEFFICIENTS: [f64; 8] = [0.512, 0.073, 0.035, -0.819, -2.27, 3.26, 3.
 /// θ̇1⁻ of the initial condition on the zero dynamics (Westervelt et al. 2007, `omega_1`).
 pub const OMEGA1_MINUS: f64 = 1.55;
 
-/// ε of the finite-time feedback [s] (Westervelt et al. 2007, `epsilon`).
+/// ε of the finite-time feedback \[s\] (Westervelt et al. 2007, `epsilon`).
 pub const EPSILON: f64 = 0.1;
 
 /// α of the finite-time feedback (Westervelt et al. 2007, `alpha`).
@@ -95,7 +105,12 @@ pub const FEEDBACK: Feedback = Feedback::FiniteTime {
 };
 
 /// Steps simulated from the initial condition before the Newton refinement, by default.
-pub const DEFAULT_STEPS: usize = 30;
+///
+/// The transient contracts by ≈ 0.58 per step, so 20 steps bring the change between successive
+/// post-impact states to ≈ 1e-9 from the book's initial condition: well inside Newton's basin,
+/// yet not below its 1e-10 tolerance, so that [`find_periodic_orbit`] still does the final
+/// refinement (with 30 steps the transient alone converges to ≈ 1e-11).
+pub const DEFAULT_STEPS: usize = 20;
 
 /// `H0`, `B` and the annihilator of the three-link walker.
 ///
@@ -186,13 +201,6 @@ impl ThreeLinkMotion {
             SVector::<f64, 2>::new(dp1, dp2 * w + p2 * dw),
             SVector::<f64, 2>::new(ddp1, ddp2 * w + 2.0 * dp2 * dw + p2 * ddw),
         )
-    }
-
-    /// The book's outputs (y1, y2) at q, written directly from their definition (independent of
-    /// the controller's `H0 q − h(s)`).
-    pub fn book_outputs(&self, q: &SVector<f64, 3>) -> SVector<f64, 2> {
-        let (h, _, _) = self.eval_theta1(q[0]);
-        SVector::<f64, 2>::new(q[2] - h[0], q[1] + q[0] - h[1])
     }
 }
 
@@ -357,11 +365,12 @@ pub fn initial_pre_impact() -> (SVector<f64, 3>, SVector<f64, 3>) {
 /// of [`PeriodicOptions::default`], rtol = atol = 1e-12, so that the Newton refinement and the
 /// finite-difference Jacobian see a clean map).
 ///
-/// The ground-reaction and impact checks (μ = 0.8) are kept on: with this gait the stance foot
-/// stays loaded, the impact impulse stays inside the friction cone and the old stance foot lifts
-/// off (the tests check it), even though Westervelt et al. do not consider friction. Set
-/// `check_ground_reaction` / `check_impact` to `false` to reproduce the book's frictionless
-/// setting for other coefficients.
+/// The ground-reaction and impact checks (μ = 0.8) are kept on — no relaxation is needed: along
+/// the transient and on the orbit the stance foot stays loaded and inside the friction cone, the
+/// impact impulse ratio is ≈ 0.60 and the old stance foot lifts off, although Westervelt et al.
+/// do not consider friction. (Set `check_ground_reaction` / `check_impact` to `false` to
+/// reproduce the book's frictionless setting for other coefficients.) The one departure from the
+/// library's model is the switching surface, [`SwitchingAngleThreeLink`].
 pub fn step_options() -> StepOptions {
     PeriodicOptions::default().step
 }
@@ -369,9 +378,9 @@ pub fn step_options() -> StepOptions {
 /// A state (q, q̇) as plain arrays.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct State {
-    /// Coordinates (θ1, θ2, θ3) [rad].
+    /// Coordinates (θ1, θ2, θ3) \[rad\].
     pub q: [f64; 3],
-    /// Velocities [rad/s].
+    /// Velocities \[rad/s\].
     pub dq: [f64; 3],
 }
 
@@ -395,22 +404,12 @@ impl State {
 /// One step of the transient from the book's initial condition.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct TransientStep {
-    /// Duration of the step [s].
+    /// Duration of the step \[s\].
     pub duration: f64,
-    /// θ̇1 just before its impact [rad/s].
+    /// θ̇1 just before its impact \[rad/s\].
     pub omega1_minus: f64,
     /// ‖x⁺ₖ₊₁ − x⁺ₖ‖∞ between this step's post-impact state and the previous one.
     pub post_impact_change: f64,
-}
-
-/// How the eigenvalues were obtained.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-pub enum EigenvalueSource {
-    /// From the Jacobian of [`find_periodic_orbit`] at its converged fixed point.
-    Newton,
-    /// The Newton refinement failed; central-difference Jacobian of the Poincaré map at the last
-    /// post-impact state of the transient.
-    ConvergedMap,
 }
 
 /// The period-one orbit of the example.
@@ -420,23 +419,21 @@ pub struct ThreeLinkResult {
     pub pre_impact: State,
     /// The state just after impact (relabelled): the fixed point of the Poincaré map.
     pub post_impact: State,
-    /// Duration of a step [s].
+    /// Duration of a step \[s\].
     pub step_period: f64,
-    /// Step length [m].
+    /// Step length \[m\].
     pub step_length: f64,
-    /// Progression per step over its duration [m/s] ([`biped_hybrid::step::Step::advance`]).
+    /// Progression per step over its duration \[m/s\] ([`biped_hybrid::step::Step::advance`]).
     pub speed: f64,
     /// Eigenvalues of the full-order (6 × 6) Poincaré map's Jacobian, largest modulus first.
     pub eigenvalues: Vec<Eigenvalue>,
-    /// How the eigenvalues were obtained.
-    pub eigenvalue_source: EigenvalueSource,
     /// ‖P(x*) − x*‖∞ at the returned fixed point.
     pub residual: f64,
     /// Newton iterations used (0 when the transient had already converged).
     pub newton_iterations: usize,
     /// The simulated steps before refinement.
     pub transient: Vec<TransientStep>,
-    /// Impact impulse (tangential, normal) on the orbit [N·s].
+    /// Impact impulse (tangential, normal) on the orbit \[N·s\].
     pub impact_impulse: [f64; 2],
 }
 
@@ -463,23 +460,28 @@ pub enum ThreeLinkError {
         /// How it failed.
         failure: StepFailure,
     },
-    /// Neither the Newton refinement nor the fallback Jacobian could be computed.
-    #[error("periodic orbit: {newton}; fallback Jacobian: {fallback}")]
-    Periodic {
-        /// Why Newton failed.
-        newton: PeriodicError,
-        /// Why the fallback failed.
-        fallback: StepFailure,
-    },
+    /// The Newton refinement of the periodic orbit failed.
+    #[error("periodic orbit: {0}")]
+    Periodic(#[from] PeriodicError),
     /// No steps were requested.
     #[error("at least one transient step is needed")]
     NoSteps,
 }
 
 /// Simulate `steps` steps from the book's initial condition ([`initial_pre_impact`] through the
-/// impact map), then refine the period-one orbit with [`find_periodic_orbit`] from the last
-/// post-impact state and report it.
+/// impact map), then refine the period-one orbit with [`find_periodic_orbit`] (state dimension
+/// D = 6) from the last post-impact state and report it.
+///
+/// The plant is [`SwitchingAngleThreeLink::default`], the controller [`controller`], the steps
+/// use [`step_options`]. Fails with a typed [`ThreeLinkError`] if a step of the transient or
+/// the refinement fails.
 pub fn run(steps: usize) -> Result<ThreeLinkResult, ThreeLinkError> {
+    run_from(OMEGA1_MINUS, steps)
+}
+
+/// [`run`] from the pre-impact state on the zero dynamics with θ1⁻ = θ1d and θ̇1⁻ =
+/// `omega1_minus` (the book's initial condition for [`OMEGA1_MINUS`]).
+pub fn run_from(omega1_minus: f64, steps: usize) -> Result<ThreeLinkResult, ThreeLinkError> {
     if steps == 0 {
         return Err(ThreeLinkError::NoSteps);
     }
@@ -487,11 +489,10 @@ pub fn run(steps: usize) -> Result<ThreeLinkResult, ThreeLinkError> {
     let mut ctrl = controller(&walker, &walker.model);
     let opts = step_options();
 
-    let (q0, dq0) = initial_pre_impact();
+    let (q0, dq0) = zero_dynamics_state(&ThreeLinkMotion::default(), THETA1_D, omega1_minus);
     let first = impact(&walker, &q0, &dq0)?;
     let mut x: SVector<f64, 6> = join::<3, 6>(&first.q_plus, &first.dq_plus);
     let mut transient = Vec::with_capacity(steps);
-    let mut last = None;
     for k in 0..steps {
         let (q, dq) = split::<3, 6>(&x);
         let s = step::<_, _, 3, 5, 6>(&walker, &mut ctrl, &q, &dq, &opts)
@@ -503,7 +504,6 @@ pub fn run(steps: usize) -> Result<ThreeLinkResult, ThreeLinkError> {
             post_impact_change: (next - x).amax(),
         });
         x = next;
-        last = Some(s);
     }
     let (q, dq) = split::<3, 6>(&x);
 
@@ -511,47 +511,17 @@ pub fn run(steps: usize) -> Result<ThreeLinkResult, ThreeLinkError> {
         step: opts,
         ..PeriodicOptions::default()
     };
-    match find_periodic_orbit::<_, _, 3, 5, 6>(&walker, &mut ctrl, &q, &dq, &popts) {
-        Ok(orbit) => Ok(ThreeLinkResult {
-            pre_impact: State::new(&orbit.step.q_minus, &orbit.step.dq_minus),
-            post_impact: State::new(&orbit.q, &orbit.dq),
-            step_period: orbit.step_period(),
-            step_length: orbit.step_length(),
-            speed: orbit.speed(),
-            eigenvalues: orbit.eigenvalues.clone(),
-            eigenvalue_source: EigenvalueSource::Newton,
-            residual: orbit.residual,
-            newton_iterations: orbit.iterations,
-            transient,
-            impact_impulse: [orbit.step.impact.impulse.x, orbit.step.impact.impulse.y],
-        }),
-        Err(newton) => {
-            let jac =
-                poincare_jacobian::<_, _, 3, 5, 6>(&walker, &mut ctrl, &x, &opts, popts.fd_step)
-                    .map_err(|fallback| ThreeLinkError::Periodic {
-                        newton: newton.clone(),
-                        fallback,
-                    })?;
-            let s = last.expect("steps > 0");
-            // The last transient step started from the previous post-impact state; re-run one
-            // step from x so that the reported step is the one from the reported state.
-            let s_from_x = step::<_, _, 3, 5, 6>(&walker, &mut ctrl, &q, &dq, &opts)
-                .map_err(|fallback| ThreeLinkError::Periodic { newton, fallback })?;
-            let _ = s;
-            let next = join::<3, 6>(&s_from_x.impact.q_plus, &s_from_x.impact.dq_plus);
-            Ok(ThreeLinkResult {
-                pre_impact: State::new(&s_from_x.q_minus, &s_from_x.dq_minus),
-                post_impact: State::new(&q, &dq),
-                step_period: s_from_x.duration,
-                step_length: s_from_x.length,
-                speed: s_from_x.advance / s_from_x.duration,
-                eigenvalues: eigenvalues(&jac),
-                eigenvalue_source: EigenvalueSource::ConvergedMap,
-                residual: (next - x).amax(),
-                newton_iterations: 0,
-                transient,
-                impact_impulse: [s_from_x.impact.impulse.x, s_from_x.impact.impulse.y],
-            })
-        }
-    }
+    let orbit = find_periodic_orbit::<_, _, 3, 5, 6>(&walker, &mut ctrl, &q, &dq, &popts)?;
+    Ok(ThreeLinkResult {
+        pre_impact: State::new(&orbit.step.q_minus, &orbit.step.dq_minus),
+        post_impact: State::new(&orbit.q, &orbit.dq),
+        step_period: orbit.step_period(),
+        step_length: orbit.step_length(),
+        speed: orbit.speed(),
+        eigenvalues: orbit.eigenvalues.clone(),
+        residual: orbit.residual,
+        newton_iterations: orbit.iterations,
+        transient,
+        impact_impulse: [orbit.step.impact.impulse.x, orbit.step.impact.impulse.y],
+    })
 }

@@ -46,9 +46,9 @@
 //!   plus the dense output below.
 //! * Error estimate: two embedded estimates, of order 5 (`e5 = h Σ er_i k_i`) and order 3
 //!   (`e3 = h (Σ b_i k_i − bhh1 k1 − bhh2 k9 − bhh3 k12)`), combined as in `dop853.f` into
-//!   `err = ‖e5‖² / sqrt(‖e5‖² + 0.01 ‖e3‖²)` with the same RMS norm and scale as above. It behaves
-//!   like an 8th-order estimate (`err = O(h⁸)`) while the 3rd-order term keeps it robust for large
-//!   steps.
+//!   `err = ‖e5‖² / sqrt(‖e5‖² + 0.01 ‖e3‖²)` with the same RMS norm and scale as above. For small
+//!   steps `err ≈ 10 ‖e5‖² / ‖e3‖ = O(h⁸)`, hence the controller exponent 1/8; the 3rd-order term
+//!   makes the estimate more reliable for large steps (HNW I §II.10).
 //! * Step-size controller: the same PI controller with the exponents of `dop853.f`,
 //!   `h_new = h · safety · err^-(1/8 − 0.2 β) · err_prev^β`, the same `safety`, `fac_min`,
 //!   `fac_max`, `pi_beta`, `h_min`, `h_max` options and the same no-growth-after-rejection rule.
@@ -61,9 +61,11 @@
 //!   all, 3 of them (20 %) for the dense output. They are counted in [`Stats::rhs_evals`].
 //!
 //! Cost: 2 evaluations at the start (1 with `h_initial`), then 15 per accepted and 11 per rejected
-//! step. With about 2.5 times the work per step, DOP853 pays off at tight tolerances, where it takes
-//! far fewer steps (the step size scales like `tol^(1/8)` instead of `tol^(1/5)`); at loose
-//! tolerances DP5(4) is usually cheaper. It has no stiffness detection (nor has the DP5(4) path).
+//! step. With 2.5 times the evaluations per step, DOP853 pays off from moderate tolerances on,
+//! because the step size scales like `tol^(1/8)` instead of `tol^(1/5)`: on the smooth problems
+//! of the tests and benchmarks it needs fewer evaluations from about `1e-6` and is 2–5 times
+//! faster at `1e-8…1e-10` (it also has far fewer steps, so less per-step and event overhead);
+//! at loose tolerances (`1e-4`) DP5(4) is cheaper. Neither path has stiffness detection.
 //!
 //! ## Fixed-step mode
 //!

@@ -7,8 +7,8 @@
 
 use crate::impact::{Impact, ImpactError, InvalidImpact, impact};
 use crate::integrator::{
-    Direction, EventSet, EventSpec, IntegrationError, Integrator, IntegratorOptions, OdeSystem,
-    OptionsError,
+    Direction, EventSet, EventSpec, IntegrationError, Integrator, IntegratorOptions, Method,
+    OdeSystem, OptionsError,
 };
 use biped_model::Model;
 use nalgebra::{Cholesky, Const, SMatrix, SVector, Vector2};
@@ -96,7 +96,12 @@ pub struct StepOptions {
 impl Default for StepOptions {
     fn default() -> Self {
         StepOptions {
-            integrator: IntegratorOptions::default(),
+            // Walking runs at tight tolerances, where the 8th-order pair needs a third of the
+            // right-hand-side evaluations of DP5(4) (docs/benchmarks.md).
+            integrator: IntegratorOptions {
+                method: Method::DormandPrince853,
+                ..IntegratorOptions::default()
+            },
             max_duration: 5.0,
             friction: 0.8,
             min_hip_height: 0.0,

@@ -228,7 +228,7 @@ fn fixed_step_error(h: f64) -> (f64, usize) {
     let o = IntegratorOptions {
         h_initial: Some(h),
         fixed_step: true,
-        ..IntegratorOptions::default()
+        ..base(Method::DormandPrince54)
     };
     let t_end = 8.0;
     let sol = integrate(
@@ -393,13 +393,13 @@ fn dense_output_matches_exact_solution_between_steps() {
 
 #[test]
 fn dense_output_is_exact_for_quartic_solutions() {
-    // x' = t³ → x = t⁴/4; a 4th-order continuous extension reproduces it exactly, so this pins
-    // down the d-coefficients. (A single step of h = 1.)
+    // DP5(4): x' = t³ → x = t⁴/4; a 4th-order continuous extension reproduces it exactly, so this
+    // pins down the d-coefficients. (A single step of h = 1.)
     let mut sys = FnSystem(|t: f64, _x: &Vector1<f64>| Vector1::new(t * t * t));
     let o = IntegratorOptions {
         h_initial: Some(1.0),
         fixed_step: true,
-        ..IntegratorOptions::default()
+        ..base(Method::DormandPrince54)
     };
     let mut worst = 0.0f64;
     integrate(

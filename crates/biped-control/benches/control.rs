@@ -1,0 +1,58 @@
+//! Closed-loop benchmarks of the human model (issue 4): right-hand side (target ≤ 1.5 µs),
+//! one periodic step (≤ 0.5 ms) and a 100-step periodic walk (≤ 50 ms), one core.
+//! Figures: docs/benchmarks.md.
+
+use biped_control::fixture::GaitFixture;
+use biped_control::walk::{walk, walk_options};
+use biped_hybrid::integrator::OdeSystem;
+use biped_hybrid::step::{Flow, join, step};
+use biped_model::Subject;
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::cell::RefCell;
+use std::hint::black_box;
+
+fn benches(c: &mut Criterion) {
+    let f = GaitFixture::bundled(Subject::Average).expect("gait fixture");
+    let model = f.model();
+    let (q, dq) = f.fixed_point();
+    let controller = f.controller(&model);
+    let cell = RefCell::new(controller.clone());
+    let mut flow = Flow::<_, _, 6, 8>::new(&model, &cell);
+    let x = join::<6, 12>(&q, &dq);
+    c.bench_function("human6/closed_loop_rhs", |b| {
+        b.iter(|| flow.rhs(0.0, black_box(&x)).unwrap())
+    });
+    let opts = walk_options(&f, &model);
+    let mut ctrl = controller.clone();
+    c.bench_function("human6/periodic_step", |b| {
+        b.iter(|| {
+            step::<_, _, 6, 8, 12>(&model, &mut ctrl, black_box(&q), black_box(&dq), &opts).unwrap()
+        })
+    });
+    let s = step::<_, _, 6, 8, 12>(&model, &mut ctrl, &q, &dq, &opts).unwrap();
+    eprintln!("periodic step: {} rhs evaluations", s.rhs_evals);
+    let mut group = c.benchmark_group("human6");
+    group.sample_size(10);
+    group.bench_function("periodic_walk_100_steps", |b| {
+        b.iter(|| {
+            let mut ctrl = controller.clone();
+            let phase = f.phase();
+            let s_of =
+                |q: &nalgebra::SVector<f64, 6>| phase.s_of_theta(phase.variable.theta(&model, q));
+            walk(
+                &model,
+                &mut ctrl,
+                q,
+                dq,
+                100,
+                &opts,
+                &s_of,
+                &mut |_, _, _, _| {},
+            )
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(control, benches);
+criterion_main!(control);
