@@ -84,6 +84,11 @@ enum Command {
         #[command(subcommand)]
         command: GaitCommand,
     },
+    /// Worked examples of the library on other walkers.
+    Example {
+        #[command(subcommand)]
+        command: ExampleCommand,
+    },
     /// Walk a subject's gait for a number of steps.
     Walk {
         /// Subject (slow, average, fast).
@@ -98,6 +103,19 @@ enum Command {
         /// Folder of the gait fixtures (default: the committed `fixtures/gaits`).
         #[arg(long)]
         gaits: Option<PathBuf>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Subcommand)]
+enum ExampleCommand {
+    /// The three-link walker with torso of Westervelt et al. (2007): finite-time HZD control.
+    ThreeLink {
+        /// Transient steps before the orbit is refined.
+        #[arg(long, default_value_t = biped_control::three_link::DEFAULT_STEPS)]
+        steps: usize,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -252,6 +270,30 @@ fn run(cli: Cli) -> Result<(), LabError> {
                         e.im,
                         e.modulus()
                     );
+                }
+            }
+        }
+        Command::Example {
+            command: ExampleCommand::ThreeLink { steps, json },
+        } => {
+            let r = biped_control::three_link::run(steps)
+                .map_err(|e| LabError::Usage(format!("three-link example: {e}")))?;
+            if json {
+                print_json(&r);
+            } else {
+                println!(
+                    "three-link walker (Westervelt et al. 2007), periodic orbit after {steps} steps"
+                );
+                println!(
+                    "pre-impact q {:?}\n           dq {:?}",
+                    r.pre_impact.q, r.pre_impact.dq
+                );
+                println!(
+                    "step period {:.6} s, speed {:.6} m/s",
+                    r.step_period, r.speed
+                );
+                for e in &r.eigenvalues {
+                    println!("eigenvalue {:+.6e} {:+.6e}i", e.re, e.im);
                 }
             }
         }

@@ -259,3 +259,61 @@ fn passive_compass_gait_and_its_errors() {
         );
     }
 }
+
+#[test]
+fn gait_show_walk_and_three_link_example() {
+    let v = json(&biped(&["gait", "show", "--subject", "average", "--json"]));
+    for key in [
+        "fixed_point",
+        "speed",
+        "stride_period",
+        "step_length",
+        "eigenvalues",
+        "fit_errors",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert!((v["speed"].as_f64().unwrap() - 1.30).abs() < 0.026);
+    let w = json(&biped(&[
+        "walk",
+        "--subject",
+        "fast",
+        "--version",
+        "periodic",
+        "--steps",
+        "3",
+        "--json",
+    ]));
+    let steps = w["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), 3);
+    for key in ["duration", "length", "speed"] {
+        assert!(steps[0][key].as_f64().unwrap() > 0.0, "{key}");
+    }
+    assert_eq!(w["outcome"]["kind"], "completed");
+    let out = biped(&[
+        "walk",
+        "--subject",
+        "fast",
+        "--version",
+        "7",
+        "--steps",
+        "3",
+    ]);
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("periodic"));
+    let out = biped(&["walk", "--subject", "tall", "--steps", "3"]);
+    assert!(
+        !out.status.success()
+            && String::from_utf8_lossy(&out.stderr).contains("slow, average, fast")
+    );
+    let e = json(&biped(&["example", "three-link", "--json"]));
+    for key in ["pre_impact", "step_period", "speed", "eigenvalues"] {
+        assert!(e.get(key).is_some(), "missing {key}");
+    }
+    assert!(
+        e["eigenvalues"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|x| x["re"].as_f64().unwrap().abs() < 1.0)
+    );
+}
