@@ -81,7 +81,8 @@ pub struct DesignSettings {
     pub speed_tolerance: f64,
     /// Relative stride-period error that counts as one unit (0.6 %: the issue allows 3 %).
     pub period_tolerance: f64,
-    /// Torque that counts as one unit of the torque² term [N·m].
+    /// Torque that counts as one unit of the torque² term [N·m] (40: keeps end-of-step ankle and
+    /// knee torques near human magnitudes, ~140 N·m peak, at a 0.05° cost in fit).
     pub torque_scale: f64,
     /// Weight of the ankle outputs' fit (the model ankle is not physiological: weak).
     pub ankle_fit_weight: f64,
@@ -107,7 +108,7 @@ impl Default for DesignSettings {
             fit_scale: 5f64.to_radians(),
             speed_tolerance: 0.004,
             period_tolerance: 0.006,
-            torque_scale: 150.0,
+            torque_scale: 40.0,
             ankle_fit_weight: 0.2,
             clearance: 0.01,
             friction: 0.8,

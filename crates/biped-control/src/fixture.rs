@@ -5,6 +5,7 @@ use crate::bezier::Bezier;
 use crate::controller::{Actuators, Controller, Feedback};
 use crate::design::{COEFFS, DesignError, DesignSettings, Problem, SubjectTargets};
 use crate::gait::GaitShape;
+use crate::motion::MeanMotion;
 use crate::phase::{Phase, PhaseVariable};
 use crate::reference::ReferenceSet;
 use biped_hybrid::periodic::{Eigenvalue, PeriodicOptions, find_periodic_orbit};
@@ -122,10 +123,10 @@ impl GaitFixture {
     pub fn controller<'m>(
         &self,
         model: &'m Human6,
-    ) -> Controller<'m, Human6, Bezier<5, COEFFS>, 6, 8, 5> {
+    ) -> Controller<'m, Human6, MeanMotion<5, COEFFS>, 6, 8, 5> {
         Controller {
             model,
-            motion: self.motion(),
+            motion: MeanMotion::new(self.motion()),
             phase: self.phase(),
             actuators: Actuators::human6(),
             feedback: Feedback::default(),

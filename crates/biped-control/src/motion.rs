@@ -21,3 +21,108 @@ impl<const M: usize, T: CommandedMotion<M> + ?Sized> CommandedMotion<M> for &T {
         (**self).eval(s)
     }
 }
+
+/// Width in s of the blend that carries the Bézier mean motion into its constant-velocity
+/// extension (reconstruction; see [`MeanMotion`]).
+pub const EXTENSION_BLEND: f64 = 0.05;
+
+/// The mean motion h_cM as the controller uses it (paper eq. 8, method.md §4): the Bézier
+/// polynomial on [0, 1], continued outside with constant velocity.
+///
+/// The paper switches to constant velocity at s = 1 (and, by symmetry, s = 0), which makes
+/// ∂²h/∂s² jump there. Every step of the periodic gait ends exactly at s = 1 (and starts at
+/// s = 0), so the integrator's steps would straddle the jump and its step-size control would
+/// grind through it (about half of a step's work). Here ∂²h/∂s² is instead carried to zero over
+/// `blend` in s by a cubic Hermite taper matching its value and slope at the end (so h is C³),
+/// then the motion is exactly constant-velocity. Inside [0, 1] nothing changes; beyond, the
+/// velocity settles at a value slightly different from b′(1): a change of the reconstructed
+/// extension well below the variability it exists for. `blend = 0` is the paper's switch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeanMotion<const M: usize, const K: usize> {
+    /// The Bézier polynomial.
+    pub bezier: Bezier<M, K>,
+    /// Width of the blend window in s (≥ 0).
+    pub blend: f64,
+}
+
+type Jet<const M: usize> = (SVector<f64, M>, SVector<f64, M>, SVector<f64, M>);
+
+impl<const M: usize, const K: usize> MeanMotion<M, K> {
+    /// The mean motion with the default blend.
+    pub fn new(bezier: Bezier<M, K>) -> Self {
+        MeanMotion {
+            bezier,
+            blend: EXTENSION_BLEND,
+        }
+    }
+
+    /// Third derivative of the polynomial at s = 0 (`at_end` false) or s = 1.
+    fn third(&self, at_end: bool) -> SVector<f64, M> {
+        let a = self.bezier.coefficients();
+        let n = K - 1;
+        if n < 3 {
+            return SVector::zeros();
+        }
+        let f = (n * (n - 1) * (n - 2)) as f64;
+        if at_end {
+            (a[n] - a[n - 1] * 3.0 + a[n - 2] * 3.0 - a[n - 3]) * f
+        } else {
+            (a[3] - a[2] * 3.0 + a[1] * 3.0 - a[0]) * f
+        }
+    }
+
+    /// `u ≥ 0` beyond an end (`sign` = +1 past s = 1, −1 before s = 0), in the coordinate
+    /// u = sign·(s − end): H″ = P(u) with P(0) = c, P′(0) = sign·e, P(w) = P′(w) = 0.
+    fn outside(&self, u: f64, sign: f64, (v, d, c): Jet<M>, e: SVector<f64, M>) -> Jet<M> {
+        let w = self.blend;
+        if w <= 0.0 {
+            return (v + d * (sign * u), d, SVector::zeros());
+        }
+        let es = e * (sign * w);
+        let t = (u / w).min(1.0);
+        // Hermite basis h00 = 2t³ − 3t² + 1, h10 = t³ − 2t² + t and their first two integrals.
+        let (h00, h10) = (
+            2.0 * t.powi(3) - 3.0 * t * t + 1.0,
+            t.powi(3) - 2.0 * t * t + t,
+        );
+        let (i00, i10) = (
+            t.powi(4) / 2.0 - t.powi(3) + t,
+            t.powi(4) / 4.0 - 2.0 * t.powi(3) / 3.0 + t * t / 2.0,
+        );
+        let (j00, j10) = (
+            t.powi(5) / 10.0 - t.powi(4) / 4.0 + t * t / 2.0,
+            t.powi(5) / 20.0 - t.powi(4) / 6.0 + t.powi(3) / 6.0,
+        );
+        let hpp = c * h00 + es * h10;
+        let hp = d * sign + (c * i00 + es * i10) * w;
+        let h = v + d * (sign * u.min(w)) + (c * j00 + es * j10) * (w * w);
+        let (h, hpp) = if u > w {
+            (h + hp * (u - w), SVector::zeros())
+        } else {
+            (h, hpp)
+        };
+        (h, hp * sign, hpp)
+    }
+}
+
+impl<const M: usize, const K: usize> CommandedMotion<M> for MeanMotion<M, K> {
+    fn eval(&self, s: f64) -> Jet<M> {
+        if s > 1.0 {
+            self.outside(
+                s - 1.0,
+                1.0,
+                self.bezier.eval_polynomial(1.0),
+                self.third(true),
+            )
+        } else if s < 0.0 {
+            self.outside(
+                -s,
+                -1.0,
+                self.bezier.eval_polynomial(0.0),
+                self.third(false),
+            )
+        } else {
+            self.bezier.eval_polynomial(s)
+        }
+    }
+}

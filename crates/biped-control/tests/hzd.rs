@@ -212,3 +212,39 @@ fn the_periodic_walk_repeats_itself() {
         "a step at a fifth of the speed should not complete: {r:?}"
     );
 }
+
+#[test]
+fn mean_motion_extension_is_smooth_and_ends_at_constant_velocity() {
+    use biped_control::motion::{CommandedMotion, EXTENSION_BLEND, MeanMotion};
+    let f = fixture(Subject::Average);
+    let m = MeanMotion::new(f.motion());
+    let b = f.motion();
+    // Inside [0, 1] it is the Bézier polynomial.
+    for s in [0.0, 0.3, 0.77, 1.0] {
+        let (a, _, _) = m.eval(s);
+        assert!((a - b.eval(s).0).amax() < 1e-15);
+    }
+    // Continuous value, slope and curvature across both ends and the blend's far edges.
+    for s0 in [0.0, 1.0, -EXTENSION_BLEND, 1.0 + EXTENSION_BLEND] {
+        let (l, r) = (m.eval(s0 - 1e-9), m.eval(s0 + 1e-9));
+        assert!(
+            (l.0 - r.0).amax() < 1e-8 && (l.1 - r.1).amax() < 1e-7 && (l.2 - r.2).amax() < 1e-5,
+            "jump at {s0}"
+        );
+    }
+    // Derivatives consistent with the values (central differences), inside the blend.
+    for s in [1.02, -0.03, 1.2, -0.3] {
+        let h = 1e-6;
+        let (v, d, dd) = m.eval(s);
+        let fd = (m.eval(s + h).0 - m.eval(s - h).0) / (2.0 * h);
+        let fdd = (m.eval(s + h).1 - m.eval(s - h).1) / (2.0 * h);
+        assert!(
+            (fd - d).amax() < 1e-6 && (fdd - dd).amax() < 1e-4,
+            "at {s}: {v}"
+        );
+    }
+    // Beyond the blend: exactly constant velocity.
+    let (_, d1, dd1) = m.eval(1.2);
+    let (_, d2, dd2) = m.eval(1.7);
+    assert!((d1 - d2).amax() < 1e-14 && dd1.amax() == 0.0 && dd2.amax() == 0.0);
+}

@@ -423,6 +423,11 @@ pub struct EventSpec {
     pub arm_when_positive: bool,
     /// If set, the first crossing stops the integration.
     pub terminal: bool,
+    /// If set (the default), the event is also checked at the interior sample points of each
+    /// step, so a double crossing inside one step is found. If not, it is bracketed between the
+    /// step's end points only (for expensive functions that cannot cross twice within a step,
+    /// such as contact forces); [`EventSet::sample_values`] then need not compute it.
+    pub sampled: bool,
 }
 
 impl EventSpec {
@@ -432,6 +437,7 @@ impl EventSpec {
             direction,
             arm_when_positive: false,
             terminal: true,
+            sampled: true,
         }
     }
 
@@ -441,7 +447,14 @@ impl EventSpec {
             direction,
             arm_when_positive: false,
             terminal: false,
+            sampled: true,
         }
+    }
+
+    /// The same event, bracketed between step end points only (see [`EventSpec::sampled`]).
+    pub const fn endpoints_only(mut self) -> Self {
+        self.sampled = false;
+        self
     }
 
     /// The same event, armed only after its value has been strictly positive.
@@ -466,6 +479,13 @@ pub trait EventSet<const D: usize> {
     /// function of `(t, x)`. A non-finite value stops the integration
     /// ([`IntegrationError::NonFiniteEvent`]).
     fn values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]);
+    /// Values at the interior sample points of an accepted step (scuff detection). The default
+    /// is [`EventSet::values`]; a set whose functions are expensive and cannot cross twice
+    /// within a step may return the last computed value for those entries (a crossing is then
+    /// found between the last sample and the step's end, where `values` is used).
+    fn sample_values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
+        self.values(t, x, out)
+    }
     /// Direction, arming and terminal flags of event `i`. Read once at the start of each
     /// integration.
     fn spec(&self, i: usize) -> EventSpec;
@@ -482,6 +502,9 @@ impl<const D: usize, E: EventSet<D> + ?Sized> EventSet<D> for &mut E {
     }
     fn values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
         (**self).values(t, x, out)
+    }
+    fn sample_values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
+        (**self).sample_values(t, x, out)
     }
     fn spec(&self, i: usize) -> EventSpec {
         (**self).spec(i)
@@ -1792,8 +1815,31 @@ fn eval_events<const D: usize, E: EventSet<D> + ?Sized, Er>(
     out: &mut [f64; MAX_EVENTS],
     stats: &mut Stats,
 ) -> Result<(), IntegrationError<Er>> {
+    eval_events_with(events, n, t, x, out, stats, None)
+}
+
+/// [`eval_events`], through [`EventSet::sample_values`] at an interior sample point when the
+/// specs are given (then only the sampled events' values must be finite).
+fn eval_events_with<const D: usize, E: EventSet<D> + ?Sized, Er>(
+    events: &mut E,
+    n: usize,
+    t: f64,
+    x: &SVector<f64, D>,
+    out: &mut [f64; MAX_EVENTS],
+    stats: &mut Stats,
+    sample: Option<&[EventSpec; MAX_EVENTS]>,
+) -> Result<(), IntegrationError<Er>> {
     stats.event_evals += 1;
-    events.values(t, x, &mut out[..n]);
+    if let Some(specs) = sample {
+        events.sample_values(t, x, &mut out[..n]);
+        for i in 0..n {
+            if !specs[i].sampled {
+                out[i] = 0.0;
+            }
+        }
+    } else {
+        events.values(t, x, &mut out[..n]);
+    }
     match out[..n].iter().position(|g| !g.is_finite()) {
         Some(index) => Err(IntegrationError::NonFiniteEvent { index, t }),
         None => Ok(()),
@@ -1841,6 +1887,32 @@ impl EventState {
         let mut ta = dense.t_start;
         let mut ga = self.g;
         let mut gb = [0.0; MAX_EVENTS];
+        // End-point-only events: bracket over the whole step first, so their crossings can be
+        // merged in time order with the sampled ones below.
+        let mut g_end = [0.0; MAX_EVENTS];
+        eval_events(events, n, dense.t_end, x_new, &mut g_end, stats)?;
+        let mut unsampled = [(0.0_f64, 0_usize); MAX_EVENTS];
+        let mut nu = 0;
+        for i in 0..n {
+            if self.specs[i].sampled || !self.armed[i] {
+                continue;
+            }
+            if let Some(sigma) = crossing(self.specs[i].direction, ga[i], g_end[i]) {
+                let tr = locate::<D, M, E, Er>(
+                    events,
+                    n,
+                    i,
+                    sigma,
+                    (dense.t_start, ga[i]),
+                    (dense.t_end, g_end[i]),
+                    dense,
+                    o,
+                    stats,
+                )?;
+                unsampled[nu] = (tr, i);
+                nu += 1;
+            }
+        }
         for j in 1..=m + 1 {
             let (tb, xb) = if j == m + 1 {
                 (dense.t_end, *x_new)
@@ -1848,13 +1920,32 @@ impl EventState {
                 let tb = dense.t_start + dense.h * (j as f64 / (m + 1) as f64);
                 (tb, M::eval(dense, tb))
             };
-            eval_events(events, n, tb, &xb, &mut gb, stats)?;
+            if j == m + 1 {
+                gb = g_end;
+            } else {
+                eval_events_with(events, n, tb, &xb, &mut gb, stats, Some(&self.specs))?;
+            }
 
             // Crossings in [ta, tb], located and sorted by time (ties: lower index first).
             let mut found = [(0.0_f64, 0_usize); MAX_EVENTS];
             let mut nf = 0;
+            let insert =
+                |found: &mut [(f64, usize); MAX_EVENTS], nf: &mut usize, tr: f64, i: usize| {
+                    let mut k = *nf;
+                    while k > 0 && found[k - 1].0 > tr {
+                        found[k] = found[k - 1];
+                        k -= 1;
+                    }
+                    found[k] = (tr, i);
+                    *nf += 1;
+                };
+            for &(tr, i) in &unsampled[..nu] {
+                if tr > ta && tr <= tb || (j == 1 && tr == ta) {
+                    insert(&mut found, &mut nf, tr, i);
+                }
+            }
             for i in 0..n {
-                if !self.armed[i] {
+                if !self.armed[i] || !self.specs[i].sampled {
                     continue;
                 }
                 if let Some(sigma) = crossing(self.specs[i].direction, ga[i], gb[i]) {
@@ -1869,13 +1960,7 @@ impl EventState {
                         o,
                         stats,
                     )?;
-                    let mut k = nf;
-                    while k > 0 && found[k - 1].0 > tr {
-                        found[k] = found[k - 1];
-                        k -= 1;
-                    }
-                    found[k] = (tr, i);
-                    nf += 1;
+                    insert(&mut found, &mut nf, tr, i);
                 }
             }
             for &(tr, i) in &found[..nf] {
@@ -1894,7 +1979,7 @@ impl EventState {
                 }
             }
             for i in 0..n {
-                if gb[i] > 0.0 {
+                if gb[i] > 0.0 && (self.specs[i].sampled || j == m + 1) {
                     self.armed[i] = true;
                 }
             }

@@ -281,6 +281,9 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
 struct StepEvents<'a, M, A, const N: usize, const NE: usize> {
     flow: Flow<'a, M, A, N, NE>,
     opts: StepOptions,
+    /// Last computed (normal force, friction margin): reused at interior sample points, where
+    /// recomputing them would cost a full dynamics evaluation each.
+    last_contact: [f64; 2],
 }
 
 impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D: usize> EventSet<D>
@@ -308,11 +311,27 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
                 .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
             out[LIFT_OFF] = f.y;
             out[SLIP] = self.opts.friction * f.y - f.x.abs();
+            self.last_contact = [out[LIFT_OFF], out[SLIP]];
+        }
+    }
+    fn sample_values(&mut self, _t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
+        // The contact-force events are end-point-only (their values here are ignored): sample
+        // the touchdown guard (scuffing) and the cheap kinematic limits.
+        let (q, dq) = split::<N, D>(x);
+        let model = self.flow.model;
+        out[TOUCHDOWN] = model.touchdown_guard(&q);
+        out[HIP_LOW] = model.hip(&q).y - self.opts.min_hip_height;
+        out[BACKWARDS] = (model.hip_jacobian(&q) * dq).x;
+        if self.opts.check_ground_reaction {
+            out[LIFT_OFF] = self.last_contact[0];
+            out[SLIP] = self.last_contact[1];
         }
     }
     fn spec(&self, i: usize) -> EventSpec {
         match i {
             TOUCHDOWN => EventSpec::terminal(Direction::Falling).armed_when_positive(),
+            // Contact forces cost a full dynamics evaluation and cannot cross twice in a step.
+            LIFT_OFF | SLIP => EventSpec::terminal(Direction::Falling).endpoints_only(),
             _ => EventSpec::terminal(Direction::Falling),
         }
     }
@@ -339,8 +358,20 @@ pub fn step<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, c
     let mut events = StepEvents {
         flow: Flow::new(model, &cell),
         opts: *opts,
+        last_contact: [0.0; 2],
     };
     let x0 = join::<N, D>(q0, dq0);
+    // Likewise the contact limits are falling-crossing events: check them at the start.
+    if opts.check_ground_reaction {
+        let mut g = [0.0; 5];
+        EventSet::<D>::values(&mut events, 0.0, &x0, &mut g);
+        if !(g[LIFT_OFF] > 0.0) {
+            return Err(StepFailure::StanceLiftOff { t: 0.0 });
+        }
+        if !(g[SLIP] >= 0.0) {
+            return Err(StepFailure::StanceSlip { t: 0.0 });
+        }
+    }
     let solution = integrator.integrate(
         &mut sys,
         &mut events,

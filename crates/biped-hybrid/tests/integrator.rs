@@ -1725,3 +1725,68 @@ fn generic_dimension_and_system_by_reference() {
         }
     }
 }
+
+/// An end-point-only event is bracketed over the whole step and located exactly, and it is
+/// merged in time order with sampled events; its expensive values are never asked for at the
+/// interior sample points.
+#[test]
+fn endpoint_only_events_are_located_and_ordered() {
+    use biped_hybrid::integrator::*;
+    use nalgebra::SVector;
+    struct Two {
+        sample_calls_with_expensive: usize,
+    }
+    impl EventSet<1> for Two {
+        fn len(&self) -> usize {
+            2
+        }
+        fn values(&mut self, t: f64, _x: &SVector<f64, 1>, out: &mut [f64]) {
+            out[0] = 0.7 - t; // end-point-only, crosses at 0.7
+            out[1] = 0.9 - t; // sampled, crosses at 0.9
+        }
+        fn sample_values(&mut self, t: f64, _x: &SVector<f64, 1>, out: &mut [f64]) {
+            self.sample_calls_with_expensive += 1;
+            out[0] = f64::NAN; // must be ignored: the event is end-point-only
+            out[1] = 0.9 - t;
+        }
+        fn spec(&self, i: usize) -> EventSpec {
+            let s = EventSpec::terminal(Direction::Falling);
+            if i == 0 { s.endpoints_only() } else { s }
+        }
+    }
+    for method in [Method::DormandPrince54, Method::DormandPrince853] {
+        let opts = IntegratorOptions {
+            method,
+            h_initial: Some(2.0),
+            h_max: 2.0,
+            ..Default::default()
+        };
+        let mut sys = FnSystem(|_t: f64, _x: &SVector<f64, 1>| SVector::<f64, 1>::new(1.0));
+        let mut ev = Two {
+            sample_calls_with_expensive: 0,
+        };
+        let sol = integrate(
+            &mut sys,
+            &mut ev,
+            0.0,
+            SVector::<f64, 1>::zeros(),
+            2.0,
+            &opts,
+            &mut |_| {},
+        );
+        let hit = sol.expect("integrates").event.expect("an event fires");
+        assert_eq!(
+            hit.index, 0,
+            "{method:?}: the earlier (end-point-only) event wins"
+        );
+        assert!(
+            (hit.t - 0.7).abs() < 1e-10,
+            "{method:?}: located at {}",
+            hit.t
+        );
+        assert!(
+            ev.sample_calls_with_expensive > 0,
+            "interior samples went through sample_values"
+        );
+    }
+}
