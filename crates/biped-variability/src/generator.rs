@@ -1,0 +1,318 @@
+//! The per-step generator (paper Sec. III-B, C; method.md §4): at every impact, from the
+//! post-impact state, draw ω, then b (velocity hybrid invariance, eq. 10), then a (position
+//! hybrid invariance, eq. 11) with the blend, build the correction polynomial (eqs. 12–15), and
+//! compose h_c = h_cM + h_cV + h_cC.
+
+use crate::model::{JointVariability, VariabilityModel};
+use biped_control::linalg;
+use biped_control::motion::{CommandedMotion, MeanMotion};
+use nalgebra::{SMatrix, SVector};
+use rand_chacha::ChaCha20Rng;
+use rand_distr::{Distribution, Normal as NormalDist};
+use serde::Serialize;
+
+/// Smallest frequency a draw may take [rad/s] (a normal draw can be ≤ 0).
+pub const MIN_FREQUENCY: f64 = 0.5;
+/// Shortest correction interval s_c − s⁺ for which a correction polynomial is built.
+pub const MIN_CORRECTION_SPAN: f64 = 1e-3;
+
+/// The correction polynomial of one joint: Σ cᵢ (s − s⁺)ⁱ on s ≤ s_c, zero after (eqs. 12–15).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Correction {
+    /// Coefficients c₀…c₄ in powers of (s − s⁺).
+    pub c: [f64; 5],
+    /// s⁺.
+    pub s_plus: f64,
+    /// s_c.
+    pub s_c: f64,
+}
+
+impl Correction {
+    /// No correction.
+    pub const ZERO: Correction = Correction {
+        c: [0.0; 5],
+        s_plus: 0.0,
+        s_c: 0.0,
+    };
+
+    /// Solve the square 5×5 system: c(s⁺) = p, c′(s⁺) = v, c(s_c) = c′(s_c) = c″(s_c) = 0.
+    pub fn solve(p: f64, v: f64, s_plus: f64, s_c: f64) -> Correction {
+        let d = s_c - s_plus;
+        if d < MIN_CORRECTION_SPAN {
+            return Correction::ZERO;
+        }
+        let mut m = SMatrix::<f64, 5, 5>::zeros();
+        m[(0, 0)] = 1.0;
+        m[(1, 1)] = 1.0;
+        for i in 0..5 {
+            let fi = i as f64;
+            m[(2, i)] = d.powi(i as i32);
+            if i >= 1 {
+                m[(3, i)] = fi * d.powi(i as i32 - 1);
+            }
+            if i >= 2 {
+                m[(4, i)] = fi * (fi - 1.0) * d.powi(i as i32 - 2);
+            }
+        }
+        let rhs = SVector::<f64, 5>::new(p, v, 0.0, 0.0, 0.0);
+        let c = linalg::solve_vector(&m, &rhs, 1e-14)
+            .expect("the correction system is regular for s_c > s+");
+        Correction {
+            c: [c[0], c[1], c[2], c[3], c[4]],
+            s_plus,
+            s_c,
+        }
+    }
+
+    /// (value, d/ds, d²/ds²) at s.
+    pub fn eval(&self, s: f64) -> (f64, f64, f64) {
+        if s >= self.s_c {
+            return (0.0, 0.0, 0.0);
+        }
+        let x = s - self.s_plus;
+        let c = &self.c;
+        let v = c[0] + x * (c[1] + x * (c[2] + x * (c[3] + x * c[4])));
+        let d = c[1] + x * (2.0 * c[2] + x * (3.0 * c[3] + x * 4.0 * c[4]));
+        let dd = 2.0 * c[2] + x * (6.0 * c[3] + x * 12.0 * c[4]);
+        (v, d, dd)
+    }
+}
+
+/// The variability term of one joint: Σₖ aₖ cos(kωτ) + bₖ sin(kωτ), τ = (s − s⁺)T* (eq. 9).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Fourier {
+    /// ω [rad/s].
+    pub omega: f64,
+    /// a₁, a₂ (a₂ = 0 for first-order joints) [rad].
+    pub a: [f64; 2],
+    /// b₁, b₂ [rad].
+    pub b: [f64; 2],
+    /// Order K.
+    pub order: usize,
+}
+
+impl Fourier {
+    /// (value, d/ds, d²/ds²) at s for step start s⁺ and periodic step duration T*.
+    pub fn eval(&self, s: f64, s_plus: f64, t_star: f64) -> (f64, f64, f64) {
+        let tau = (s - s_plus) * t_star;
+        let (mut v, mut d, mut dd) = (0.0, 0.0, 0.0);
+        for k in 0..self.order {
+            let w = (k + 1) as f64 * self.omega;
+            let (sn, cs) = (w * tau).sin_cos();
+            v += self.a[k] * cs + self.b[k] * sn;
+            d += w * t_star * (-self.a[k] * sn + self.b[k] * cs);
+            dd -= (w * t_star).powi(2) * (self.a[k] * cs + self.b[k] * sn);
+        }
+        (v, d, dd)
+    }
+
+    /// Largest |coefficient|.
+    pub fn max_magnitude(&self) -> f64 {
+        self.a
+            .iter()
+            .chain(&self.b)
+            .fold(0.0_f64, |m, c| m.max(c.abs()))
+    }
+}
+
+/// What was drawn for one step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct StepDraw {
+    /// s⁺ of the step.
+    pub s_plus: f64,
+    /// The variability terms, joints in output order.
+    pub fourier: [Fourier; 5],
+    /// The correction polynomials.
+    pub correction: [Correction; 5],
+}
+
+impl StepDraw {
+    /// Largest |magnitude coefficient| over the joints.
+    pub fn max_magnitude(&self) -> f64 {
+        self.fourier
+            .iter()
+            .map(Fourier::max_magnitude)
+            .fold(0.0, f64::max)
+    }
+}
+
+/// The commanded motion of one step: h_cM + h_cV + h_cC (paper eq. 7).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepMotion {
+    /// h_cM.
+    pub mean: MeanMotion<5, 6>,
+    /// This step's terms.
+    pub draw: StepDraw,
+    /// T* [s].
+    pub t_star: f64,
+}
+
+impl CommandedMotion<5> for StepMotion {
+    fn eval(&self, s: f64) -> (SVector<f64, 5>, SVector<f64, 5>, SVector<f64, 5>) {
+        let (mut h, mut dh, mut ddh) = self.mean.eval(s);
+        for j in 0..5 {
+            let (v, d, dd) = self.draw.fourier[j].eval(s, self.draw.s_plus, self.t_star);
+            let (cv, cd, cdd) = self.draw.correction[j].eval(s);
+            h[j] += v + cv;
+            dh[j] += d + cd;
+            ddh[j] += dd + cdd;
+        }
+        (h, dh, ddh)
+    }
+}
+
+/// The start-of-step differences the terms must absorb, per joint (method.md §4):
+/// Δ_P = H0 q⁺ − h_cM(s⁺), Δ_V = H0 q̇⁺/ṡ⁺ − h_cM′(s⁺).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StartDifference {
+    /// s⁺.
+    pub s_plus: f64,
+    /// Δ_P.
+    pub position: SVector<f64, 5>,
+    /// Δ_V (per unit s).
+    pub velocity: SVector<f64, 5>,
+}
+
+fn blend(w: &crate::model::Blend, random: f64, relationship: f64, invariance: f64) -> f64 {
+    w.random * random + w.relationship * relationship + w.invariance * invariance
+}
+
+/// Draws of one walk: a ChaCha stream from (seed, walk index), so any walk replays alone and
+/// results do not depend on threads.
+pub struct Generator<'m> {
+    model: &'m VariabilityModel,
+    t_star: f64,
+    rng: ChaCha20Rng,
+}
+
+impl<'m> Generator<'m> {
+    /// The generator of walk `walk_index` of a study with `seed`.
+    pub fn new(model: &'m VariabilityModel, t_star: f64, seed: u64, walk_index: u64) -> Self {
+        use rand::SeedableRng;
+        let mut rng = ChaCha20Rng::seed_from_u64(seed);
+        rng.set_stream(walk_index);
+        Generator { model, t_star, rng }
+    }
+
+    fn normal(&mut self, mean: f64, sd: f64) -> f64 {
+        if sd == 0.0 {
+            return mean;
+        }
+        NormalDist::new(mean, sd)
+            .expect("validated sd")
+            .sample(&mut self.rng)
+    }
+
+    fn random_magnitude(&mut self, j: &JointVariability, extra_scale: f64) -> f64 {
+        let m = self.model.magnitudes[j.magnitude];
+        self.normal(m.mean, m.sd) * j.magnitude_scale * extra_scale
+    }
+
+    fn clamp(&self, j: &JointVariability, x: f64) -> f64 {
+        let m = self.model.magnitudes[j.magnitude];
+        let limit = j.range_sd * (m.mean.abs() + m.sd) * j.magnitude_scale;
+        x.clamp(-limit, limit)
+    }
+
+    /// Draw the terms of the step that starts with difference `diff`.
+    pub fn draw(&mut self, diff: &StartDifference) -> StepDraw {
+        let model = self.model;
+        let joints = model.joints();
+        let rel = model.relationships;
+        let mut fourier = [Fourier {
+            omega: 1.0,
+            a: [0.0; 2],
+            b: [0.0; 2],
+            order: 1,
+        }; 5];
+        let mut correction = [Correction::ZERO; 5];
+        // 1. Frequencies.
+        for (j, jv) in joints.iter().enumerate() {
+            let f = model.frequencies[jv.frequency];
+            fourier[j].omega = self.normal(f.mean, f.sd).max(MIN_FREQUENCY);
+            fourier[j].order = jv.order;
+        }
+        // Targets the variability covers: (1 − λ) of the difference where there is a correction.
+        let mut target_p = [0.0; 5];
+        let mut target_v = [0.0; 5];
+        for (j, jv) in joints.iter().enumerate() {
+            let (lp, lv) = if model.correction {
+                (jv.lambda_p, jv.lambda_v)
+            } else {
+                (0.0, 0.0)
+            };
+            if model.correction {
+                correction[j] = Correction::solve(
+                    lp * diff.position[j],
+                    lv * diff.velocity[j],
+                    diff.s_plus,
+                    model.s_c,
+                );
+            }
+            target_p[j] = (1.0 - lp) * diff.position[j];
+            target_v[j] = (1.0 - lv) * diff.velocity[j];
+        }
+        // 2. b (velocity, eq. 10), then 3. a (position, eq. 11), joints in order so the hip's
+        // coefficients feed the knees' relationships.
+        for pass in 0..2 {
+            let velocity = pass == 0;
+            let mut hip = [0.0; 2];
+            for (j, jv) in joints.iter().enumerate() {
+                let w = if velocity { &jv.blend_b } else { &jv.blend_a };
+                let omega = fourier[j].omega;
+                let extra = if j == 2 {
+                    let c = rel.swing_knee_magnitude_from_frequency;
+                    (c[0] + c[1] * omega + c[2] * omega * omega).abs()
+                } else {
+                    1.0
+                };
+                let r1 = self.random_magnitude(jv, extra);
+                let r2 = if jv.order == 2 {
+                    self.random_magnitude(jv, extra)
+                } else {
+                    0.0
+                };
+                let relation = |k: usize, first_random: f64| match j {
+                    1 => {
+                        rel.stance_knee_from_hip.slope * hip[k] + rel.stance_knee_from_hip.intercept
+                    }
+                    2 => rel.swing_knee_from_hip.slope * hip[k] + rel.swing_knee_from_hip.intercept,
+                    3 if k == 1 => {
+                        let l = rel.stance_ankle_second_from_first;
+                        l.slope * first_random + l.intercept
+                    }
+                    3 => first_random,
+                    _ => 0.0,
+                };
+                // Second harmonic first: random and relationship only (pure invariance puts
+                // everything in the first harmonic).
+                let c2 = if jv.order == 2 {
+                    self.clamp(jv, blend(w, r2, relation(1, r1), 0.0))
+                } else {
+                    0.0
+                };
+                // First harmonic: the value that satisfies invariance given the second.
+                let wt = omega * self.t_star;
+                let invariant = if velocity {
+                    (target_v[j] - 2.0 * wt * c2) / wt
+                } else {
+                    target_p[j] - c2
+                };
+                let c1 = self.clamp(jv, blend(w, r1, relation(0, r1), invariant));
+                if velocity {
+                    fourier[j].b = [c1, c2];
+                } else {
+                    fourier[j].a = [c1, c2];
+                }
+                if j == 0 {
+                    hip = [c1, c2];
+                }
+            }
+        }
+        StepDraw {
+            s_plus: diff.s_plus,
+            fourier,
+            correction,
+        }
+    }
+}

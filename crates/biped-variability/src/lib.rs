@@ -1,0 +1,11 @@
+//! Human-like per-step variability of the commanded motion (Martin & Gregg 2016, Sec. III).
+//!
+//! * [`model`]: the variability model (distributions, relationships, blend, λ) from TOML;
+//! * [`generator`]: per-step draws with hybrid invariance and the correction polynomial;
+//! * [`walk`]: walks of versions 1, 2, 3.
+
+pub mod generator;
+pub mod model;
+pub mod walk;
+
+pub use model::{ModelError, VariabilityModel};

@@ -1,0 +1,326 @@
+//! The variability model (method.md §4 "Variability", paper Sec. III-B, ref. [5]): what is
+//! drawn at every step, from which distributions, how it is blended, and how much the
+//! correction polynomial takes. Loaded from TOML (`fixtures/variability/version{1,2,3}.toml`)
+//! and validated with errors that name the field and the allowed range.
+//!
+//! Ref. [5]'s numbers are not recoverable: every default is a reconstruction, documented in the
+//! fixture files, and calibrated kinematically (see `calibrate`).
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The five actuated joints, in output order (q2…q6).
+pub const JOINTS: [&str; 5] = [
+    "hip",
+    "stance_knee",
+    "swing_knee",
+    "stance_ankle",
+    "swing_ankle",
+];
+
+/// A normal distribution N(mean, sd²).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Normal {
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation (≥ 0).
+    pub sd: f64,
+}
+
+/// Weights of the three sources a coefficient is blended from (sum to 1).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Blend {
+    /// Weight of the random draw.
+    pub random: f64,
+    /// Weight of the between-coefficient relationship (0 where the joint has none).
+    pub relationship: f64,
+    /// Weight of the value that satisfies hybrid invariance (paper eqs. 10, 11).
+    pub invariance: f64,
+}
+
+/// One joint's variability.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointVariability {
+    /// Fourier order K (paper eq. 9: 2 for the stance knee and ankle, 1 for the others).
+    pub order: usize,
+    /// Index (0–3) of the frequency distribution ω is drawn from.
+    pub frequency: usize,
+    /// Index (0–2) of the magnitude distribution the random a, b are drawn from.
+    pub magnitude: usize,
+    /// Scale of the random magnitudes (version 3 reduces the stance ankle's 12×).
+    pub magnitude_scale: f64,
+    /// Blend of the b (velocity) coefficients.
+    pub blend_b: Blend,
+    /// Blend of the a (position) coefficients.
+    pub blend_a: Blend,
+    /// Share of the start-of-step position difference the correction polynomial takes (λ_P).
+    pub lambda_p: f64,
+    /// Share of the start-of-step velocity difference the correction polynomial takes (λ_V).
+    pub lambda_v: f64,
+    /// Allowed range of every magnitude coefficient, in SDs of its (scaled) magnitude
+    /// distribution: coefficients are clamped to ±range_sd·sd·magnitude_scale (paper Sec. III-D:
+    /// version 3 reduces the stance ankle's *range* 12×).
+    pub range_sd: f64,
+}
+
+/// A linear relationship y = slope·x + intercept between magnitude coefficients.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Linear {
+    /// Slope.
+    pub slope: f64,
+    /// Intercept [rad].
+    pub intercept: f64,
+}
+
+/// The between-coefficient relationships of paper Sec. III-B.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Relationships {
+    /// Stance knee coefficient from the hip coefficient of the same order (the stance hip is
+    /// not encoded; the hip output stands for it).
+    pub stance_knee_from_hip: Linear,
+    /// Swing knee coefficient from the hip coefficient.
+    pub swing_knee_from_hip: Linear,
+    /// Stance ankle second-harmonic coefficient from its first.
+    pub stance_ankle_second_from_first: Linear,
+    /// Swing knee magnitude scale from its frequency: |mag| ≈ c0 + c1·ω + c2·ω² (scales the
+    /// swing knee's random draw).
+    pub swing_knee_magnitude_from_frequency: [f64; 3],
+}
+
+/// The whole model of one version.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariabilityModel {
+    /// Version of Table I (1, 2 or 3).
+    pub version: u8,
+    /// Whether the correction polynomial is used (false for version 1).
+    pub correction: bool,
+    /// Phase where the correction polynomial joins the mean motion (paper: mid-step, 0.5).
+    pub s_c: f64,
+    /// The four frequency distributions [rad/s].
+    pub frequencies: [Normal; 4],
+    /// The three magnitude distributions [rad].
+    pub magnitudes: [Normal; 3],
+    /// The joints, in output order hip, stance knee, swing knee, stance ankle, swing ankle.
+    pub hip: JointVariability,
+    /// See `hip`.
+    pub stance_knee: JointVariability,
+    /// See `hip`.
+    pub swing_knee: JointVariability,
+    /// See `hip`.
+    pub stance_ankle: JointVariability,
+    /// See `hip`.
+    pub swing_ankle: JointVariability,
+    /// Between-coefficient relationships.
+    pub relationships: Relationships,
+}
+
+/// A variability model that cannot be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    /// A number is outside its range.
+    #[error("variability model field `{field}` = {value}: allowed {allowed}")]
+    OutOfRange {
+        /// Dotted path of the field.
+        field: String,
+        /// Its value.
+        value: f64,
+        /// The allowed range.
+        allowed: &'static str,
+    },
+    /// The file could not be read or parsed.
+    #[error("variability model `{path}`: {reason}")]
+    File {
+        /// Path.
+        path: String,
+        /// Why.
+        reason: String,
+    },
+}
+
+fn check(field: String, value: f64, ok: bool, allowed: &'static str) -> Result<(), ModelError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(ModelError::OutOfRange {
+            field,
+            value,
+            allowed,
+        })
+    }
+}
+
+impl VariabilityModel {
+    /// The joints in output order.
+    pub fn joints(&self) -> [&JointVariability; 5] {
+        [
+            &self.hip,
+            &self.stance_knee,
+            &self.swing_knee,
+            &self.stance_ankle,
+            &self.swing_ankle,
+        ]
+    }
+
+    /// Check every field against its allowed range.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        check(
+            "version".into(),
+            self.version as f64,
+            (1..=3).contains(&self.version),
+            "1, 2 or 3",
+        )?;
+        check(
+            "s_c".into(),
+            self.s_c,
+            self.s_c > 0.0 && self.s_c < 1.0,
+            "0 < s_c < 1",
+        )?;
+        for (i, n) in self.frequencies.iter().enumerate() {
+            check(
+                format!("frequencies[{i}].mean"),
+                n.mean,
+                n.mean > 0.0,
+                "> 0 rad/s",
+            )?;
+            check(format!("frequencies[{i}].sd"), n.sd, n.sd >= 0.0, ">= 0")?;
+        }
+        for (i, n) in self.magnitudes.iter().enumerate() {
+            check(format!("magnitudes[{i}].mean"), n.mean, true, "finite")?;
+            check(format!("magnitudes[{i}].sd"), n.sd, n.sd >= 0.0, ">= 0")?;
+        }
+        // Hip and swing ankle have no relationship feeding them.
+        let has_relationship = [false, true, true, true, false];
+        for ((name, j), rel) in JOINTS.iter().zip(self.joints()).zip(has_relationship) {
+            let f = |x: &str| format!("{name}.{x}");
+            check(
+                f("order"),
+                j.order as f64,
+                j.order == 1 || j.order == 2,
+                "1 or 2",
+            )?;
+            check(
+                f("frequency"),
+                j.frequency as f64,
+                j.frequency < 4,
+                "0, 1, 2 or 3",
+            )?;
+            check(
+                f("magnitude"),
+                j.magnitude as f64,
+                j.magnitude < 3,
+                "0, 1 or 2",
+            )?;
+            check(
+                f("magnitude_scale"),
+                j.magnitude_scale,
+                j.magnitude_scale >= 0.0,
+                ">= 0",
+            )?;
+            check(
+                f("lambda_p"),
+                j.lambda_p,
+                (0.0..=1.0).contains(&j.lambda_p),
+                "0 <= lambda_p <= 1",
+            )?;
+            check(
+                f("lambda_v"),
+                j.lambda_v,
+                (0.0..=1.0).contains(&j.lambda_v),
+                "0 <= lambda_v <= 1",
+            )?;
+            check(f("range_sd"), j.range_sd, j.range_sd > 0.0, "> 0")?;
+            for (which, b) in [("blend_a", &j.blend_a), ("blend_b", &j.blend_b)] {
+                for (part, w) in [
+                    ("random", b.random),
+                    ("relationship", b.relationship),
+                    ("invariance", b.invariance),
+                ] {
+                    check(
+                        format!("{name}.{which}.{part}"),
+                        w,
+                        (0.0..=1.0).contains(&w),
+                        "0 <= weight <= 1",
+                    )?;
+                }
+                let sum = b.random + b.relationship + b.invariance;
+                check(
+                    format!("{name}.{which} (sum of weights)"),
+                    sum,
+                    (sum - 1.0).abs() < 1e-9,
+                    "weights summing to 1",
+                )?;
+                if !rel {
+                    check(
+                        format!("{name}.{which}.relationship"),
+                        b.relationship,
+                        b.relationship == 0.0,
+                        "0 (this joint has no relationship)",
+                    )?;
+                }
+            }
+        }
+        let r = &self.relationships;
+        for (name, l) in [
+            ("relationships.stance_knee_from_hip", r.stance_knee_from_hip),
+            ("relationships.swing_knee_from_hip", r.swing_knee_from_hip),
+            (
+                "relationships.stance_ankle_second_from_first",
+                r.stance_ankle_second_from_first,
+            ),
+        ] {
+            check(format!("{name}.slope"), l.slope, true, "finite")?;
+            check(format!("{name}.intercept"), l.intercept, true, "finite")?;
+        }
+        for (i, c) in r.swing_knee_magnitude_from_frequency.iter().enumerate() {
+            check(
+                format!("relationships.swing_knee_magnitude_from_frequency[{i}]"),
+                *c,
+                true,
+                "finite",
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Parse and validate TOML text.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, ModelError> {
+        let m: VariabilityModel = toml::from_str(text).map_err(|e| ModelError::File {
+            path: origin.to_string(),
+            reason: e.to_string(),
+        })?;
+        m.validate()?;
+        Ok(m)
+    }
+
+    /// Read and validate a TOML file.
+    pub fn load(path: &Path) -> Result<Self, ModelError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ModelError::File {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        Self::from_toml(&text, &path.display().to_string())
+    }
+
+    /// The shipped default of a version (1, 2, 3), from `fixtures/variability/`.
+    pub fn bundled(version: u8) -> Result<Self, ModelError> {
+        let text = match version {
+            1 => include_str!("../../../fixtures/variability/version1.toml"),
+            2 => include_str!("../../../fixtures/variability/version2.toml"),
+            3 => include_str!("../../../fixtures/variability/version3.toml"),
+            v => {
+                return Err(ModelError::OutOfRange {
+                    field: "version".into(),
+                    value: v as f64,
+                    allowed: "1, 2 or 3",
+                });
+            }
+        };
+        Self::from_toml(text, &format!("fixtures/variability/version{version}.toml"))
+    }
+}

@@ -1,0 +1,107 @@
+//! Walks of versions 1, 2, 3 (Table I): the designed gait with a new draw at every impact.
+
+use crate::generator::{Generator, StartDifference, StepDraw, StepMotion};
+use crate::model::VariabilityModel;
+use biped_control::controller::{Actuators, Controller, Feedback};
+use biped_control::fixture::GaitFixture;
+use biped_control::motion::{CommandedMotion, MeanMotion};
+use biped_control::walk::{WalkRecord, walk, walk_options};
+use biped_model::Human6;
+use nalgebra::SVector;
+use serde::Serialize;
+
+/// One walk with variability: its steps, outcome and every step's draw.
+#[derive(Clone, Debug, Serialize)]
+pub struct VariabilityWalk {
+    /// Version (1, 2, 3).
+    pub version: u8,
+    /// Study seed.
+    pub seed: u64,
+    /// Index of the walk in the study (its random stream).
+    pub walk_index: u64,
+    /// Steps and outcome.
+    #[serde(flatten)]
+    pub record: WalkRecord,
+    /// The draw of each attempted step (one more than completed steps when it fell).
+    pub draws: Vec<StepDraw>,
+}
+
+/// The start-of-step difference of state (q⁺, q̇⁺) against the mean motion.
+pub fn start_difference(
+    model: &Human6,
+    fixture: &GaitFixture,
+    mean: &MeanMotion<5, 6>,
+    q: &SVector<f64, 6>,
+    dq: &SVector<f64, 6>,
+) -> StartDifference {
+    let phase = fixture.phase();
+    let pk = phase.variable.kinematics(model, q, dq);
+    let s_plus = phase.s_of_theta(pk.theta);
+    let ds = phase.scale() * (pk.gradient * dq)[0];
+    let h0 = Actuators::human6().h0;
+    let (h, dh, _) = mean.eval(s_plus);
+    // A step that starts moving backwards fails at once in the step; keep the division finite.
+    let ds = if ds.abs() > 1e-9 { ds } else { 1e-9 };
+    StartDifference {
+        s_plus,
+        position: h0 * q - h,
+        velocity: h0 * dq / ds - dh,
+    }
+}
+
+/// Walk `steps` steps of `fixture`'s subject with variability `model`, random stream
+/// (seed, walk_index).
+pub fn walk_version(
+    fixture: &GaitFixture,
+    model: &VariabilityModel,
+    steps: usize,
+    seed: u64,
+    walk_index: u64,
+) -> VariabilityWalk {
+    let human = fixture.model();
+    let mean = MeanMotion::new(fixture.motion());
+    let t_star = fixture.step_period;
+    let mut generator = Generator::new(model, t_star, seed, walk_index);
+    let (q0, dq0) = fixture.fixed_point();
+    let first = generator.draw(&start_difference(&human, fixture, &mean, &q0, &dq0));
+    let mut controller = Controller {
+        model: &human,
+        motion: StepMotion {
+            mean,
+            draw: first,
+            t_star,
+        },
+        phase: fixture.phase(),
+        actuators: Actuators::human6(),
+        feedback: Feedback::default(),
+    };
+    let opts = walk_options(fixture, &human);
+    let phase = fixture.phase();
+    let s_of = |q: &SVector<f64, 6>| phase.s_of_theta(phase.variable.theta(&human, q));
+    let mut draws = Vec::with_capacity(steps);
+    let record = walk(
+        &human,
+        &mut controller,
+        q0,
+        dq0,
+        steps,
+        &opts,
+        &s_of,
+        &mut |c, index, q, dq| {
+            let draw = if index == 0 {
+                first
+            } else {
+                generator.draw(&start_difference(&human, fixture, &mean, q, dq))
+            };
+            c.motion.draw = draw;
+            draws.push(draw);
+        },
+    );
+    VariabilityWalk {
+        version: model.version,
+        seed,
+        walk_index,
+        record,
+        draws,
+    }
+}

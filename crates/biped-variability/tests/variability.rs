@@ -1,0 +1,276 @@
+//! Properties of the variability generator and the correction polynomial (seeded proptest).
+
+use biped_control::fixture::GaitFixture;
+use biped_control::motion::{CommandedMotion, MeanMotion};
+use biped_model::Subject;
+use biped_variability::VariabilityModel;
+use biped_variability::generator::{Correction, Generator, StepMotion};
+use biped_variability::walk::{start_difference, walk_version};
+use nalgebra::SVector;
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+
+fn runner(cases: u32) -> TestRunner {
+    let config = Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &[5; 32]))
+}
+
+#[test]
+fn correction_polynomial_meets_its_five_conditions() {
+    runner(256)
+        .run(
+            &(-0.2..0.2f64, -2.0..2.0f64, -0.1..0.3f64, 0.4..0.7f64),
+            |(p, v, s_plus, s_c)| {
+                let c = Correction::solve(p, v, s_plus, s_c);
+                let (v0, d0, _) = c.eval(s_plus);
+                prop_assert!(
+                    (v0 - p).abs() < 1e-12 && (d0 - v).abs() < 1e-11,
+                    "start: {v0} {d0}"
+                );
+                // Zero value, slope and curvature where it joins the mean motion.
+                let e = 1e-9;
+                let (vc, dc, ddc) = c.eval(s_c - e);
+                prop_assert!(
+                    vc.abs() < 1e-12 && dc.abs() < 1e-8 && ddc.abs() < 1e-5,
+                    "join: {vc} {dc} {ddc}"
+                );
+                prop_assert_eq!(c.eval(s_c + e), (0.0, 0.0, 0.0));
+                // λ = 0 makes it vanish.
+                let z = Correction::solve(0.0, 0.0, s_plus, s_c);
+                prop_assert!(z.c.iter().all(|x| *x == 0.0));
+                Ok(())
+            },
+        )
+        .unwrap();
+}
+
+/// Perturbed post-impact states of the average gait.
+fn perturbed(f: &GaitFixture) -> impl Strategy<Value = (SVector<f64, 6>, SVector<f64, 6>)> {
+    let (q, dq) = f.fixed_point();
+    (
+        proptest::collection::vec(-0.03..0.03f64, 6),
+        proptest::collection::vec(-0.3..0.3f64, 6),
+    )
+        .prop_map(move |(a, b)| {
+            (
+                q + SVector::<f64, 6>::from_column_slice(&a),
+                dq + SVector::<f64, 6>::from_column_slice(&b),
+            )
+        })
+}
+
+fn with_invariance_only(mut m: VariabilityModel) -> VariabilityModel {
+    for j in [
+        &mut m.hip,
+        &mut m.stance_knee,
+        &mut m.swing_knee,
+        &mut m.stance_ankle,
+        &mut m.swing_ankle,
+    ] {
+        for b in [&mut j.blend_a, &mut j.blend_b] {
+            b.random = 0.0;
+            b.relationship = 0.0;
+            b.invariance = 1.0;
+        }
+        j.range_sd = 1e9; // no clamping
+    }
+    m
+}
+
+fn outputs_after_draw(
+    f: &GaitFixture,
+    m: &VariabilityModel,
+    q: &SVector<f64, 6>,
+    dq: &SVector<f64, 6>,
+    seed: u64,
+) -> (f64, f64) {
+    let model = f.model();
+    let mean = MeanMotion::new(f.motion());
+    let diff = start_difference(&model, f, &mean, q, dq);
+    let draw = Generator::new(m, f.step_period, seed, 0).draw(&diff);
+    let mut c = f.controller(&model);
+    let motion = StepMotion {
+        mean,
+        draw,
+        t_star: f.step_period,
+    };
+    let phase = c.phase;
+    c.phase = phase;
+    let controller = biped_control::controller::Controller {
+        model: &model,
+        motion,
+        phase,
+        actuators: c.actuators,
+        feedback: c.feedback,
+    };
+    let (_, _, y, dy) = controller.output_state(q, dq);
+    (y.amax(), dy.amax())
+}
+
+#[test]
+fn full_invariance_weight_or_full_correction_gives_zero_outputs_at_the_start() {
+    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    // All blend weight on hybrid invariance (with and without correction).
+    for version in [1u8, 2] {
+        let m = with_invariance_only(VariabilityModel::bundled(version).unwrap());
+        runner(64)
+            .run(&(perturbed(&f), 0u64..1000), |((q, dq), seed)| {
+                let (y, dy) = outputs_after_draw(&f, &m, &q, &dq, seed);
+                prop_assert!(y < 1e-9 && dy < 1e-9, "v{version}: y {y} dy {dy}");
+                Ok(())
+            })
+            .unwrap();
+    }
+    // λ_P = λ_V = 1: the correction alone enforces invariance, whatever the blend.
+    let mut m = VariabilityModel::bundled(2).unwrap();
+    for j in [
+        &mut m.hip,
+        &mut m.stance_knee,
+        &mut m.swing_knee,
+        &mut m.stance_ankle,
+        &mut m.swing_ankle,
+    ] {
+        j.lambda_p = 1.0;
+        j.lambda_v = 1.0;
+    }
+    // The random parts still add; with λ = 1 the targets are zero, so only random/relationship
+    // terms remain: zero them too by giving them no weight of their own.
+    let m = with_invariance_only(m);
+    runner(64)
+        .run(&(perturbed(&f), 0u64..1000), |((q, dq), seed)| {
+            let (y, dy) = outputs_after_draw(&f, &m, &q, &dq, seed);
+            prop_assert!(y < 1e-9 && dy < 1e-9, "λ = 1: y {y} dy {dy}");
+            Ok(())
+        })
+        .unwrap();
+}
+
+#[test]
+fn with_partial_lambda_the_variability_covers_the_rest_of_the_difference() {
+    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    let mut m = with_invariance_only(VariabilityModel::bundled(2).unwrap());
+    m.hip.lambda_p = 0.3;
+    m.hip.lambda_v = 0.6;
+    let model = f.model();
+    let mean = MeanMotion::new(f.motion());
+    runner(64)
+        .run(&(perturbed(&f), 0u64..1000), |((q, dq), seed)| {
+            let diff = start_difference(&model, &f, &mean, &q, &dq);
+            let draw = Generator::new(&m, f.step_period, seed, 0).draw(&diff);
+            let (v, d, _) = draw.fourier[0].eval(diff.s_plus, diff.s_plus, f.step_period);
+            prop_assert!((v - 0.7 * diff.position[0]).abs() < 1e-12);
+            prop_assert!(
+                (d - 0.4 * diff.velocity[0]).abs() < 1e-10 * (1.0 + diff.velocity[0].abs())
+            );
+            let (cv, cd, _) = draw.correction[0].eval(diff.s_plus);
+            prop_assert!((cv - 0.3 * diff.position[0]).abs() < 1e-12);
+            prop_assert!(
+                (cd - 0.6 * diff.velocity[0]).abs() < 1e-10 * (1.0 + diff.velocity[0].abs())
+            );
+            Ok(())
+        })
+        .unwrap();
+}
+
+#[test]
+fn commanded_motion_is_continuous_at_s_c() {
+    let f = GaitFixture::bundled(Subject::Fast).unwrap();
+    let m = VariabilityModel::bundled(2).unwrap();
+    let model = f.model();
+    let mean = MeanMotion::new(f.motion());
+    let (q, dq) = f.fixed_point();
+    let diff = start_difference(&model, &f, &mean, &(q * 1.01), &(dq * 0.97));
+    let draw = Generator::new(&m, f.step_period, 7, 3).draw(&diff);
+    let motion = StepMotion {
+        mean,
+        draw,
+        t_star: f.step_period,
+    };
+    // Across s_c the change is what the slope (curvature) accounts for: no jump.
+    let e = 1e-9;
+    let (l, r) = (motion.eval(m.s_c - e), motion.eval(m.s_c + e));
+    let value_jump = (r.0 - l.0 - (l.1 + r.1) * e).amax();
+    let slope_jump = (r.1 - l.1 - (l.2 + r.2) * e).amax();
+    assert!(
+        value_jump < 1e-13 && slope_jump < 1e-10,
+        "h or h' jumps at s_c: {value_jump} {slope_jump} (s+ {})",
+        diff.s_plus
+    );
+}
+
+#[test]
+fn version3_stance_ankle_stays_in_its_reduced_range() {
+    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    let m = VariabilityModel::bundled(3).unwrap();
+    let j = m.stance_ankle;
+    let limit = j.range_sd * m.magnitudes[j.magnitude].sd * j.magnitude_scale;
+    assert!(
+        (j.magnitude_scale - 1.0 / 12.0).abs() < 1e-15 && j.lambda_p == 0.88 && j.lambda_v == 0.95
+    );
+    let model = f.model();
+    let mean = MeanMotion::new(f.motion());
+    runner(128)
+        .run(&(perturbed(&f), 0u64..10_000), |((q, dq), seed)| {
+            let diff = start_difference(&model, &f, &mean, &q, &dq);
+            let draw = Generator::new(&m, f.step_period, seed, 1).draw(&diff);
+            let ankle = draw.fourier[3];
+            prop_assert!(
+                ankle.max_magnitude() <= limit * (1.0 + 1e-12),
+                "{} > {limit}",
+                ankle.max_magnitude()
+            );
+            Ok(())
+        })
+        .unwrap();
+}
+
+#[test]
+fn walks_are_reproducible_and_independent_of_their_batch() {
+    let f = GaitFixture::bundled(Subject::Slow).unwrap();
+    let m = VariabilityModel::bundled(2).unwrap();
+    let a = walk_version(&f, &m, 12, 42, 2);
+    let b = walk_version(&f, &m, 12, 42, 2);
+    assert_eq!(
+        format!("{:?}", a.record),
+        format!("{:?}", b.record),
+        "same seed, same walk"
+    );
+    assert_eq!(a.draws, b.draws);
+    // Inside a batch (walks 0..4 in order) walk 2 is the same walk.
+    let batch: Vec<_> = (0..4).map(|w| walk_version(&f, &m, 12, 42, w)).collect();
+    assert_eq!(batch[2].draws, a.draws);
+    // Different streams differ.
+    assert_ne!(batch[1].draws, a.draws);
+}
+
+#[test]
+fn bad_models_name_the_field_and_range() {
+    let text = include_str!("../../../fixtures/variability/version2.toml");
+    let bad = text.replace("lambda_p = 0.5", "lambda_p = 1.5");
+    let e = VariabilityModel::from_toml(&bad, "bad.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("lambda_p") && e.contains("0 <= lambda_p <= 1"),
+        "{e}"
+    );
+    let bad = text.replacen("order = 1", "order = 3", 1);
+    let e = VariabilityModel::from_toml(&bad, "bad.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("hip.order") && e.contains("1 or 2"), "{e}");
+    let bad = text.replace("version = 2", "version = 2\nunknown_field = 1");
+    assert!(
+        VariabilityModel::from_toml(&bad, "bad.toml")
+            .unwrap_err()
+            .to_string()
+            .contains("unknown")
+    );
+    for v in 1..=3 {
+        assert_eq!(VariabilityModel::bundled(v).unwrap().version, v);
+    }
+}
