@@ -154,3 +154,76 @@ pub fn walk(subject: Subject, steps: usize, dir: Option<&Path>) -> Result<WalkRe
         walk: walk_periodic(&f, steps),
     })
 }
+
+/// One step of a walk with variability, as `biped walk --version 1|2|3` prints it.
+#[derive(Debug, Serialize)]
+pub struct VariableStep {
+    /// Duration [s].
+    pub duration: f64,
+    /// Step length [m].
+    pub length: f64,
+    /// Speed [m/s].
+    pub speed: f64,
+    /// Phase at the start.
+    pub s_plus: f64,
+    /// Phase at touchdown.
+    pub s_minus: f64,
+    /// Largest |magnitude coefficient| drawn for the step [rad].
+    pub max_magnitude: f64,
+}
+
+/// A walk of version 1, 2 or 3.
+#[derive(Debug, Serialize)]
+pub struct VariableWalkReport {
+    /// Subject.
+    pub subject: Subject,
+    /// Version.
+    pub version: u8,
+    /// Seed.
+    pub seed: u64,
+    /// Steps requested.
+    pub steps_requested: usize,
+    /// Completed steps.
+    pub steps: Vec<VariableStep>,
+    /// How it ended.
+    pub outcome: biped_control::walk::WalkOutcome,
+}
+
+/// Walk `subject` with variability version `version` (bundled model) and `seed`.
+pub fn walk_variable(
+    subject: Subject,
+    version: u8,
+    steps: usize,
+    seed: u64,
+    dir: Option<&Path>,
+) -> Result<VariableWalkReport, LabError> {
+    let f = match dir {
+        Some(d) => GaitFixture::load(d, subject)?,
+        None => GaitFixture::bundled(subject)?,
+    };
+    let model = biped_variability::VariabilityModel::bundled(version)
+        .map_err(|e| LabError::Usage(e.to_string()))?;
+    let w = biped_variability::walk::walk_version(&f, &model, steps, seed, 0);
+    let steps_out = w
+        .record
+        .steps
+        .iter()
+        .zip(&w.draws)
+        .map(|(s, d)| VariableStep {
+            duration: s.duration,
+            length: s.length,
+            speed: s.speed,
+            s_plus: s.s_plus,
+            s_minus: s.s_minus,
+            max_magnitude: d.max_magnitude(),
+        })
+        .collect();
+    Ok(VariableWalkReport {
+        subject,
+        version,
+        seed,
+        steps_requested: steps,
+        steps: steps_out,
+        outcome: w.record.outcome,
+    })
+}

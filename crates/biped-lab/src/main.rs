@@ -94,9 +94,12 @@ enum Command {
         /// Subject (slow, average, fast).
         #[arg(long)]
         subject: Subject,
-        /// Commanded-motion version; `periodic` is the designed mean gait.
+        /// Commanded-motion version: `periodic` (the designed mean gait), or 1, 2, 3 (Table I).
         #[arg(long, default_value = "periodic")]
         version: String,
+        /// Seed of the variability draws (versions 1–3).
+        #[arg(long, default_value_t = 2016)]
+        seed: u64,
         /// Number of steps.
         #[arg(long, default_value_t = 100)]
         steps: usize,
@@ -300,28 +303,46 @@ fn run(cli: Cli) -> Result<(), LabError> {
         Command::Walk {
             subject,
             version,
+            seed,
             steps,
             gaits,
             json,
-        } => {
-            if version != "periodic" {
+        } => match version.as_str() {
+            "periodic" => {
+                let r = biped_lab::gait::walk(subject, steps, gaits.as_deref())?;
+                if json {
+                    print_json(&r);
+                } else {
+                    for (i, s) in r.walk.steps.iter().enumerate() {
+                        println!(
+                            "step {i:>4}: duration {:.5} s, length {:.5} m, speed {:.5} m/s",
+                            s.duration, s.length, s.speed
+                        );
+                    }
+                    println!("outcome: {:?}", r.walk.outcome);
+                }
+            }
+            "1" | "2" | "3" => {
+                let v: u8 = version.parse().expect("matched digit");
+                let r = biped_lab::gait::walk_variable(subject, v, steps, seed, gaits.as_deref())?;
+                if json {
+                    print_json(&r);
+                } else {
+                    for (i, s) in r.steps.iter().enumerate() {
+                        println!(
+                            "step {i:>4}: duration {:.5} s, length {:.5} m, speed {:.5} m/s, s+ {:+.4}, s- {:.4}, max |coef| {:.4} rad",
+                            s.duration, s.length, s.speed, s.s_plus, s.s_minus, s.max_magnitude
+                        );
+                    }
+                    println!("outcome: {:?}", r.outcome);
+                }
+            }
+            other => {
                 return Err(LabError::Usage(format!(
-                    "`--version {version}`: allowed `periodic` (versions 1, 2, 3 arrive with the variability generator)"
+                    "`--version {other}`: allowed periodic, 1, 2, 3"
                 )));
             }
-            let r = biped_lab::gait::walk(subject, steps, gaits.as_deref())?;
-            if json {
-                print_json(&r);
-            } else {
-                for (i, s) in r.walk.steps.iter().enumerate() {
-                    println!(
-                        "step {i:>4}: duration {:.5} s, length {:.5} m, speed {:.5} m/s",
-                        s.duration, s.length, s.speed
-                    );
-                }
-                println!("outcome: {:?}", r.walk.outcome);
-            }
-        }
+        },
     }
     Ok(())
 }
