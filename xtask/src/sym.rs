@@ -580,7 +580,8 @@ impl Arena {
 
     // ---- numeric evaluation (self-checks) --------------------------------------------------
 
-    /// Evaluate with `value(symbol name)`.
+    /// Evaluate with `value(symbol name)` (self-checks).
+    #[cfg(test)]
     pub fn eval(&self, e: Id, value: &dyn Fn(&str) -> f64) -> f64 {
         match self.node(e) {
             Node::Num(q) => q.to_f64(),
@@ -606,6 +607,7 @@ impl Arena {
     }
 
     /// Number of nodes stored.
+    #[allow(dead_code)]
     pub fn len(&self) -> usize {
         self.nodes.len()
     }

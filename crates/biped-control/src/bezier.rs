@@ -36,7 +36,7 @@
 //! "/5". This module only evaluates curves; the invariance conditions are imposed by the
 //! gait-design code.
 //!
-//! # Outside [0, 1]
+//! # Outside \[0, 1\]
 //!
 //! With variability on, the actual s at impact differs from 0 and 1 (method.md §3: θ⁺, θ⁻ are
 //! those of the periodic gait and are not reset). The paper continues the curve "with constant
@@ -53,7 +53,7 @@
 //! # Numerics and allocation
 //!
 //! Evaluation is by de Casteljau's algorithm (repeated convex combinations, numerically stable
-//! for s ∈ [0, 1]); the first and second derivatives come out of the same pass, from the last
+//! for s ∈ \[0, 1\]); the first and second derivatives come out of the same pass, from the last
 //! two and three intermediate points. The order is a const generic (`K = n + 1` coefficients),
 //! so nothing is allocated: evaluation runs inside the controller on every right-hand-side call.
 
@@ -62,7 +62,7 @@ use nalgebra::{SMatrix, SVector};
 /// A Bézier curve in s with `M` outputs and `K` coefficients (order n = K − 1), paper eq. 8.
 ///
 /// See the [module documentation](self) for the coefficient convention, the derivative
-/// identities at the end points and the extension outside [0, 1].
+/// identities at the end points and the extension outside \[0, 1\].
 ///
 /// ```
 /// use biped_control::bezier::Bezier;
@@ -120,7 +120,7 @@ impl<const M: usize, const K: usize> Bezier<M, K> {
         K - 1
     }
 
-    /// Value, d/ds and d²/ds² with the constant-velocity extension outside [0, 1]
+    /// Value, d/ds and d²/ds² with the constant-velocity extension outside \[0, 1\]
     /// (method.md §4): the polynomial inside, `b(1) + b′(1)(s − 1)`, `b′(1)`, 0 for s > 1 and
     /// `b(0) + b′(0) s`, `b′(0)`, 0 for s < 0. A NaN `s` gives NaN values.
     pub fn eval(&self, s: f64) -> Eval<M> {
@@ -139,7 +139,7 @@ impl<const M: usize, const K: usize> Bezier<M, K> {
     ///
     /// De Casteljau: the points of level r are convex combinations of those of level r − 1;
     /// with three points left, b″ = n(n−1)(p₂ − 2p₁ + p₀); with two, b′ = n(p₁ − p₀).
-    /// Stable for s ∈ [0, 1]; outside it the combinations are no longer convex.
+    /// Stable for s ∈ \[0, 1\]; outside it the combinations are no longer convex.
     pub fn eval_polynomial(&self, s: f64) -> Eval<M> {
         let n = K - 1;
         let t = 1.0 - s;
@@ -193,7 +193,7 @@ impl<const M: usize, const K: usize> Bezier<M, K> {
 /// sample is the design matrix of a linear least-squares fit of the coefficients to data
 /// (method.md §7, step 1). Computed by the de Casteljau-style recursion
 /// B_k^j = (1 − s) B_k^{j−1} + s B_{k−1}^{j−1}, which is stable and sums to 1 up to rounding.
-/// No extension is applied outside [0, 1].
+/// No extension is applied outside \[0, 1\].
 pub fn bernstein_basis<const K: usize>(s: f64) -> [f64; K] {
     const { assert!(K >= 1, "a Bernstein basis needs at least one function") };
     let t = 1.0 - s;

@@ -20,7 +20,7 @@ use biped_hybrid::step::{Actuation, DynamicsAt};
 use biped_model::Model;
 use nalgebra::{SMatrix, SVector};
 
-/// Default ε of the PD gains [s] (method.md §3, reconstruction).
+/// Default ε of the PD gains \[s\] (method.md §3, reconstruction).
 pub const DEFAULT_EPSILON: f64 = 0.1;
 
 /// A pivot of the decoupling matrix below this fraction of its largest entry is singular.
@@ -56,13 +56,13 @@ impl Actuators<6, 5> {
 pub enum Feedback {
     /// v = −y/ε² − 2ẏ/ε (K_P = 1/ε², K_D = 2/ε).
     Pd {
-        /// ε [s].
+        /// ε \[s\].
         epsilon: f64,
     },
     /// Bhat–Bernstein finite-time feedback (Westervelt et al. 2007, §6.4):
     /// φ = y + sign(εẏ)|εẏ|^(2−α)/(2−α), ψ = −sign(εẏ)|εẏ|^α − sign(φ)|φ|^(α/(2−α)), v = ψ/ε².
     FiniteTime {
-        /// ε [s].
+        /// ε \[s\].
         epsilon: f64,
         /// α ∈ (0, 1).
         alpha: f64,

@@ -40,9 +40,9 @@ const PERIODICITY_TOLERANCE: f64 = 1e-4;
 /// Targets of one subject (method.md §1, reconstruction).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct SubjectTargets {
-    /// Target walking speed [m/s].
+    /// Target walking speed \[m/s\].
     pub speed: f64,
-    /// Target stride period (two steps) [s].
+    /// Target stride period (two steps) \[s\].
     pub stride_period: f64,
     /// Speed class of the human reference curves.
     #[serde(skip)]
@@ -75,18 +75,18 @@ impl SubjectTargets {
 /// Weights and constraint limits of the design problem. Every number is a documented choice.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DesignSettings {
-    /// Joint-angle error that counts as one unit of fit residual [rad] (5°).
+    /// Joint-angle error that counts as one unit of fit residual \[rad\] (5°).
     pub fit_scale: f64,
     /// Relative speed error that counts as one unit (0.4 %: the issue allows 2 %).
     pub speed_tolerance: f64,
     /// Relative stride-period error that counts as one unit (0.6 %: the issue allows 3 %).
     pub period_tolerance: f64,
-    /// Torque that counts as one unit of the torque² term [N·m] (40: keeps end-of-step ankle and
+    /// Torque that counts as one unit of the torque² term \[N·m\] (40: keeps end-of-step ankle and
     /// knee torques near human magnitudes, ~140 N·m peak, at a 0.05° cost in fit).
     pub torque_scale: f64,
     /// Weight of the ankle outputs' fit (the model ankle is not physiological: weak).
     pub ankle_fit_weight: f64,
-    /// Minimum swing-foot clearance over s ∈ [0.15, 0.85] [m].
+    /// Minimum swing-foot clearance over s ∈ [0.15, 0.85] \[m\].
     pub clearance: f64,
     /// Friction coefficient μ of the constraints (single support and impact).
     pub friction: f64,
@@ -142,15 +142,15 @@ pub enum DesignError {
 pub struct DesignedGait {
     /// The gait on its zero dynamics.
     pub gait: ZeroDynamicsGait<6, 5, COEFFS>,
-    /// RMS error of the hip and knee angles against the reference [rad].
+    /// RMS error of the hip and knee angles against the reference \[rad\].
     pub fit_rms: f64,
     /// Final sum of squares.
     pub cost: f64,
     /// LM iterations.
     pub iterations: usize,
-    /// Speed [m/s].
+    /// Speed \[m/s\].
     pub speed: f64,
-    /// Step length [m].
+    /// Step length \[m\].
     pub step_length: f64,
 }
 

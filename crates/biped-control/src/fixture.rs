@@ -30,15 +30,15 @@ pub struct GaitFixture {
     pub subject: Subject,
     /// Model parameters.
     pub params: human6::Params,
-    /// Target speed [m/s].
+    /// Target speed \[m/s\].
     pub target_speed: f64,
-    /// Target stride period [s].
+    /// Target stride period \[s\].
     pub target_stride_period: f64,
     /// Bézier coefficients α: `alpha[j][k]` is coefficient k of output j (q2…q6).
     pub alpha: Vec<Vec<f64>>,
-    /// θ⁺ (hip progression at the start of the step) [m].
+    /// θ⁺ (hip progression at the start of the step) \[m\].
     pub theta_plus: f64,
-    /// θ⁻ [m].
+    /// θ⁻ \[m\].
     pub theta_minus: f64,
     /// Post-impact fixed point q⁺.
     pub q_plus: Vec<f64>,
@@ -48,19 +48,19 @@ pub struct GaitFixture {
     pub q_minus: Vec<f64>,
     /// Pre-impact state q̇⁻.
     pub dq_minus: Vec<f64>,
-    /// Step period T* [s].
+    /// Step period T* \[s\].
     pub step_period: f64,
-    /// Stride period 2T* [s].
+    /// Stride period 2T* \[s\].
     pub stride_period: f64,
-    /// Speed [m/s].
+    /// Speed \[m/s\].
     pub speed: f64,
-    /// Step length (contact to contact at impact) [m].
+    /// Step length (contact to contact at impact) \[m\].
     pub step_length: f64,
     /// Eigenvalue of the restricted Poincaré map on the zero dynamics.
     pub restricted_eigenvalue: f64,
     /// Eigenvalues of the full-order Poincaré map (ε = 0.1 s), largest modulus first.
     pub eigenvalues: Vec<Eigenvalue>,
-    /// RMS error of hip and knee angles against the reference [deg].
+    /// RMS error of hip and knee angles against the reference \[deg\].
     pub fit_rms_deg: f64,
     /// Final least-squares cost of the design.
     pub cost: f64,

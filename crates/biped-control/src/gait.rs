@@ -4,7 +4,7 @@
 //! through the impact map (periodic hybrid invariance), plus θ⁻. On the constraint surface
 //! `H0 q = h_c(s)` the closed loop is two-dimensional; with `z = ṡ²` its dynamics
 //! `s̈ = a₁(s) ṡ² + a₂(s)` become the *linear* equation `dz/ds = 2a₁(s) z + 2a₂(s)`, so one
-//! integration over s ∈ [0, 1] gives `z⁻ = Φ z⁺ + Ψ`. With the impact `ṡ⁺ = δ ṡ⁻`, the restricted
+//! integration over s ∈ \[0, 1\] gives `z⁻ = Φ z⁺ + Ψ`. With the impact `ṡ⁺ = δ ṡ⁻`, the restricted
 //! Poincaré map is `z ↦ δ²(Φ z + Ψ)`: a fixed point `z* = δ²Ψ/(1 − δ²Φ)` exists when it and
 //! z(s) along the step are positive, and is exponentially stable iff `δ²Φ < 1` (Westervelt et
 //! al. 2007, Thm. 5.3, in these coordinates).
@@ -52,7 +52,7 @@ pub enum GaitError {
     },
 }
 
-/// Number of RK4 steps over s ∈ [0, 1] for the zero dynamics.
+/// Number of RK4 steps over s ∈ \[0, 1\] for the zero dynamics.
 pub const ZERO_DYNAMICS_STEPS: usize = 200;
 
 /// Newton iterations for configurations on the constraint surface.
@@ -107,7 +107,7 @@ pub struct ZeroDynamicsGait<const N: usize, const NU: usize, const K: usize> {
     pub z_star: f64,
     /// Eigenvalue of the restricted Poincaré map in z (and in ṡ): δ²Φ.
     pub eigenvalue: f64,
-    /// Step period T* [s].
+    /// Step period T* \[s\].
     pub step_period: f64,
     /// Samples along the periodic step (RK4 grid points, s = 0 … 1).
     pub samples: Vec<GaitSample<N, NU>>,
@@ -118,7 +118,7 @@ pub struct ZeroDynamicsGait<const N: usize, const NU: usize, const K: usize> {
 pub struct GaitSample<const N: usize, const NU: usize> {
     /// s.
     pub s: f64,
-    /// Time since impact [s].
+    /// Time since impact \[s\].
     pub t: f64,
     /// q.
     pub q: SVector<f64, N>,

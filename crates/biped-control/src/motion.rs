@@ -27,14 +27,14 @@ impl<const M: usize, T: CommandedMotion<M> + ?Sized> CommandedMotion<M> for &T {
 pub const EXTENSION_BLEND: f64 = 0.05;
 
 /// The mean motion h_cM as the controller uses it (paper eq. 8, method.md §4): the Bézier
-/// polynomial on [0, 1], continued outside with constant velocity.
+/// polynomial on \[0, 1\], continued outside with constant velocity.
 ///
 /// The paper switches to constant velocity at s = 1 (and, by symmetry, s = 0), which makes
 /// ∂²h/∂s² jump there. Every step of the periodic gait ends exactly at s = 1 (and starts at
 /// s = 0), so the integrator's steps would straddle the jump and its step-size control would
 /// grind through it (about half of a step's work). Here ∂²h/∂s² is instead carried to zero over
 /// `blend` in s by a cubic Hermite taper matching its value and slope at the end (so h is C³),
-/// then the motion is exactly constant-velocity. Inside [0, 1] nothing changes; beyond, the
+/// then the motion is exactly constant-velocity. Inside \[0, 1\] nothing changes; beyond, the
 /// velocity settles at a value slightly different from b′(1): a change of the reconstructed
 /// extension well below the variability it exists for. `blend = 0` is the paper's switch.
 #[derive(Clone, Copy, Debug, PartialEq)]

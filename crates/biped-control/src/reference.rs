@@ -49,7 +49,7 @@
 //!
 //! 0 % is the impact (heel strike) of one leg. That leg is the stance leg during the first step
 //! (0–50 %) and the swing leg during the second (50–100 %); the model has no double support, so
-//! each step is exactly half of the cycle. At step phase p ∈ [0, 1] (fraction of the step) the
+//! each step is exactly half of the cycle. At step phase p ∈ \[0, 1\] (fraction of the step) the
 //! stance leg is at 50 p % of its cycle and the swing leg — the other leg, assumed symmetric —
 //! at 50 + 50 p % of its own cycle ([`cycle_pct`]). Curves are periodic: percentages wrap
 //! modulo 100, and 100 % is the 0 % of the next stride.

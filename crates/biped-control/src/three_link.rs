@@ -143,7 +143,7 @@ pub fn phase(theta1_d: f64) -> Phase<3> {
 /// `h(s) = (p1(θ1), p2(θ1)(θ1 − θ1d)(θ1 + θ1d))`, θ1 = θ⁺ + s(θ⁻ − θ⁺), with
 /// `p1 = a01 + a11 θ1 + a21 θ1² + a31 θ1³` and `p2 = a02 + a12 θ1 + a22 θ1² + a32 θ1³`.
 ///
-/// Outside [0, 1] the same polynomials are evaluated (the transient may overshoot θ1d before
+/// Outside \[0, 1\] the same polynomials are evaluated (the transient may overshoot θ1d before
 /// the impact is detected, and the impact is on θ1, not on s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ThreeLinkMotion {

@@ -24,7 +24,7 @@ pub enum WalkOutcome {
     Fell {
         /// Zero-based index of the step that failed.
         step: usize,
-        /// Time since that step's start [s].
+        /// Time since that step's start \[s\].
         time: f64,
         /// Direction of the fall.
         direction: FallDirection,
@@ -75,11 +75,11 @@ impl FallDirection {
 /// One completed step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct StepRecord {
-    /// Duration [s].
+    /// Duration \[s\].
     pub duration: f64,
-    /// Step length [m].
+    /// Step length \[m\].
     pub length: f64,
-    /// Progression over duration [m/s].
+    /// Progression over duration \[m/s\].
     pub speed: f64,
     /// Phase at the start of the step.
     pub s_plus: f64,

@@ -37,9 +37,9 @@ pub struct Impact<const N: usize, const NE: usize> {
     pub dqe_plus: SVector<f64, NE>,
     /// Extended velocity just before impact.
     pub dqe_minus: SVector<f64, NE>,
-    /// Impulse on the new stance foot: (tangential, normal) [N·s].
+    /// Impulse on the new stance foot: (tangential, normal) \[N·s\].
     pub impulse: Vector2<f64>,
-    /// Kinetic energy lost, ½(q̇_e⁻ − q̇_e⁺)ᵀ D_e (q̇_e⁻ − q̇_e⁺) [J].
+    /// Kinetic energy lost, ½(q̇_e⁻ − q̇_e⁺)ᵀ D_e (q̇_e⁻ − q̇_e⁺) \[J\].
     pub energy_loss: f64,
 }
 

@@ -2,7 +2,7 @@
 //!
 //! * [`integrator`]: adaptive Dormand–Prince 5(4) over fixed-size vectors, with dense output and
 //!   event location (method.md §2, §5);
-//! * [`impact`]: the rigid impact and relabelling map (method.md §2);
+//! * [`impact`](mod@impact): the rigid impact and relabelling map (method.md §2);
 //! * [`step`]: one step — flow until touchdown, failure detection, impact;
 //! * [`periodic`]: Poincaré map, fixed points by Newton, eigenvalues.
 

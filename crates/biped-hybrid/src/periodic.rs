@@ -108,15 +108,15 @@ pub struct PeriodicOrbit<const N: usize, const NE: usize, const D: usize> {
 }
 
 impl<const N: usize, const NE: usize, const D: usize> PeriodicOrbit<N, NE, D> {
-    /// Step period T* [s].
+    /// Step period T* \[s\].
     pub fn step_period(&self) -> f64 {
         self.step.duration
     }
-    /// Step length [m].
+    /// Step length \[m\].
     pub fn step_length(&self) -> f64 {
         self.step.length
     }
-    /// Mean speed: progression per step over its duration [m/s].
+    /// Mean speed: progression per step over its duration \[m/s\].
     pub fn speed(&self) -> f64 {
         self.step.advance / self.step.duration
     }

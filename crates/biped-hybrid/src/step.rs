@@ -81,11 +81,11 @@ impl<const N: usize> Actuation<N> for Passive {
 pub struct StepOptions {
     /// Integrator tolerances and limits.
     pub integrator: IntegratorOptions,
-    /// A step longer than this [s] is a failure.
+    /// A step longer than this \[s\] is a failure.
     pub max_duration: f64,
     /// Friction coefficient μ for stance and impact (method.md §2 default 0.8).
     pub friction: f64,
-    /// The hip below this height [m] is a fall.
+    /// The hip below this height \[m\] is a fall.
     pub min_hip_height: f64,
     /// Check the stance foot's ground reaction (lift-off, slip) along the step.
     pub check_ground_reaction: bool,
@@ -189,7 +189,7 @@ pub enum StepFailure {
 /// A completed step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Step<const N: usize, const NE: usize> {
-    /// Duration of the single-support phase [s].
+    /// Duration of the single-support phase \[s\].
     pub duration: f64,
     /// State just before impact.
     pub q_minus: SVector<f64, N>,
@@ -197,12 +197,12 @@ pub struct Step<const N: usize, const NE: usize> {
     pub dq_minus: SVector<f64, N>,
     /// The impact (post-impact state relabelled, impulse, energy loss).
     pub impact: Impact<N, NE>,
-    /// Step length: horizontal distance between the two contact points at impact [m].
+    /// Step length: horizontal distance between the two contact points at impact \[m\].
     pub length: f64,
-    /// How far the stance contact point rolled during the step [m].
+    /// How far the stance contact point rolled during the step \[m\].
     pub contact_travel: f64,
     /// How far the stance contact moves from this step's start to the next's:
-    /// `contact_travel + length` [m]. The walker's progression per step.
+    /// `contact_travel + length` \[m\]. The walker's progression per step.
     pub advance: f64,
     /// Right-hand-side evaluations used.
     pub rhs_evals: usize,

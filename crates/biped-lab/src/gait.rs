@@ -53,13 +53,13 @@ pub struct GaitReport {
     pub subject: Subject,
     /// Post-impact fixed point.
     pub fixed_point: FixedPoint,
-    /// Speed [m/s].
+    /// Speed \[m/s\].
     pub speed: f64,
-    /// Stride period [s].
+    /// Stride period \[s\].
     pub stride_period: f64,
-    /// Step period [s].
+    /// Step period \[s\].
     pub step_period: f64,
-    /// Step length [m].
+    /// Step length \[m\].
     pub step_length: f64,
     /// Full-order Poincaré eigenvalues.
     pub eigenvalues: Vec<Eigenvalue>,
@@ -89,7 +89,7 @@ pub struct FixedPoint {
 /// Fit of the gait to its targets.
 #[derive(Debug, Serialize)]
 pub struct FitErrors {
-    /// RMS hip and knee angle error against the reference [deg].
+    /// RMS hip and knee angle error against the reference \[deg\].
     pub hip_knee_rms_deg: f64,
     /// Relative speed error.
     pub speed_relative: f64,
@@ -158,17 +158,17 @@ pub fn walk(subject: Subject, steps: usize, dir: Option<&Path>) -> Result<WalkRe
 /// One step of a walk with variability, as `biped walk --version 1|2|3` prints it.
 #[derive(Debug, Serialize)]
 pub struct VariableStep {
-    /// Duration [s].
+    /// Duration \[s\].
     pub duration: f64,
-    /// Step length [m].
+    /// Step length \[m\].
     pub length: f64,
-    /// Speed [m/s].
+    /// Speed \[m/s\].
     pub speed: f64,
     /// Phase at the start.
     pub s_plus: f64,
     /// Phase at touchdown.
     pub s_minus: f64,
-    /// Largest |magnitude coefficient| drawn for the step [rad].
+    /// Largest |magnitude coefficient| drawn for the step \[rad\].
     pub max_magnitude: f64,
 }
 

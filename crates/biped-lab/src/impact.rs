@@ -10,9 +10,9 @@ use std::path::Path;
 /// The impulse on the new stance foot.
 #[derive(Debug, Serialize)]
 pub struct Impulse {
-    /// Along the ground [N·s].
+    /// Along the ground \[N·s\].
     pub tangential: f64,
-    /// Normal to the ground [N·s].
+    /// Normal to the ground \[N·s\].
     pub normal: f64,
 }
 
@@ -27,7 +27,7 @@ pub struct ImpactReport {
     pub dq_plus: Vec<f64>,
     /// Impulse on the new stance foot.
     pub impulse: Impulse,
-    /// Kinetic energy lost [J].
+    /// Kinetic energy lost \[J\].
     pub energy_loss: f64,
     /// `null` when physical, otherwise why not (friction μ = 0.8).
     pub invalid_because: Option<String>,

@@ -69,7 +69,7 @@ enum Command {
         /// Which walker.
         #[arg(long, value_enum)]
         model: PassiveModel,
-        /// Ground slope [rad] (default: the model's; reached by continuation).
+        /// Ground slope \[rad\] (default: the model's; reached by continuation).
         #[arg(long, allow_hyphen_values = true)]
         slope: Option<f64>,
         /// Post-impact guess θ_st,θ_sw,θ̇_st,θ̇_sw (absolute angles).

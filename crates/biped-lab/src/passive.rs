@@ -30,17 +30,17 @@ pub struct FixedPoint {
 pub struct PassiveReport {
     /// Model name.
     pub model: &'static str,
-    /// Ground slope [rad].
+    /// Ground slope \[rad\].
     pub slope: f64,
     /// Post-impact fixed point.
     pub fixed_point: FixedPoint,
-    /// Step period [s].
+    /// Step period \[s\].
     pub step_period: f64,
-    /// Step length [m].
+    /// Step length \[m\].
     pub step_length: f64,
-    /// Mean speed along the slope [m/s].
+    /// Mean speed along the slope \[m/s\].
     pub speed: f64,
-    /// Kinetic energy lost at impact [J].
+    /// Kinetic energy lost at impact \[J\].
     pub energy_lost_at_impact: f64,
     /// Eigenvalues of the Poincaré map, largest modulus first.
     pub eigenvalues: Vec<Eigenvalue>,
@@ -52,7 +52,7 @@ pub struct PassiveReport {
     pub residual: f64,
 }
 
-/// Largest change of slope between continuation stages [rad].
+/// Largest change of slope between continuation stages \[rad\].
 pub const CONTINUATION_STEP: f64 = 0.005;
 
 /// Post-impact guesses (θ_st − γ, θ_sw − γ, θ̇_st, θ̇_sw) at the default slopes, near the known
@@ -116,12 +116,12 @@ pub fn run(
             got: g.len(),
         })?),
     };
-    if let Some(s) = slope {
-        if !(s > 0.0) {
-            return Err(LabError::Usage(format!(
-                "`slope` = {s}: passive walking needs a downhill slope, allowed 0 < slope < pi/4"
-            )));
-        }
+    if let Some(s) = slope
+        && !(s > 0.0)
+    {
+        return Err(LabError::Usage(format!(
+            "`slope` = {s}: passive walking needs a downhill slope, allowed 0 < slope < pi/4"
+        )));
     }
     match model {
         PassiveModel::Compass => {

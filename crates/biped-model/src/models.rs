@@ -360,7 +360,7 @@ impl Human6 {
         Ok(Human6 { params })
     }
 
-    /// Parameters from Winter's anthropometry for body height `h` [m] and mass `m` [kg].
+    /// Parameters from Winter's anthropometry for body height `h` \[m\] and mass `m` \[kg\].
     pub fn from_anthropometry(height: f64, mass: f64) -> Result<Self, ParamError> {
         check(
             "human6",

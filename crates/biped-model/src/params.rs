@@ -87,7 +87,7 @@ pub(crate) fn check(
 }
 
 /// One of the three subjects of the paper (method.md §1; heights and masses are a
-/// reconstruction: the paper used a slower, an about-average and a faster subject of its ref. [5]).
+/// reconstruction: the paper used a slower, an about-average and a faster subject of its ref. \[5\]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Subject {
@@ -103,7 +103,7 @@ impl Subject {
     /// All subjects, slow to fast.
     pub const ALL: [Subject; 3] = [Subject::Slow, Subject::Average, Subject::Fast];
 
-    /// Body height [m] (reconstruction, method.md §1).
+    /// Body height \[m\] (reconstruction, method.md §1).
     pub fn height(self) -> f64 {
         match self {
             Subject::Slow => 1.70,
@@ -112,7 +112,7 @@ impl Subject {
         }
     }
 
-    /// Body mass [kg] (reconstruction, method.md §1).
+    /// Body mass \[kg\] (reconstruction, method.md §1).
     pub fn mass(self) -> f64 {
         match self {
             Subject::Slow => 65.0,
@@ -176,22 +176,22 @@ pub mod winter {
 
 /// Foot geometry of the author's code for a 1.81 m subject, scaled with height (method.md §1).
 pub mod foot {
-    /// Height of the subject the author's foot numbers belong to [m].
+    /// Height of the subject the author's foot numbers belong to \[m\].
     pub const REFERENCE_HEIGHT: f64 = 1.81;
-    /// Foot radius R for the reference subject [m] (author code).
+    /// Foot radius R for the reference subject \[m\] (author code).
     pub const REFERENCE_RADIUS: f64 = 0.26245;
-    /// Ankle offset x_f for the reference subject [m] (author code).
+    /// Ankle offset x_f for the reference subject \[m\] (author code).
     pub const REFERENCE_ANKLE_OFFSET: f64 = 0.0158;
-    /// Direction of the ankle offset relative to the foot axis [rad] (reconstruction: along it).
+    /// Direction of the ankle offset relative to the foot axis \[rad\] (reconstruction: along it).
     pub const ANKLE_OFFSET_ANGLE: f64 = 0.0;
-    /// Foot centre of mass below the model ankle [m] (reconstruction: at the ankle point).
+    /// Foot centre of mass below the model ankle \[m\] (reconstruction: at the ankle point).
     pub const COM_OFFSET: f64 = 0.0;
 }
 
-/// Standard gravity [m/s²] (method.md §1).
+/// Standard gravity \[m/s²\] (method.md §1).
 pub const GRAVITY: f64 = 9.81;
 
-/// Human-model parameters for body height `h` [m] and mass `m` [kg] from Winter's tables.
+/// Human-model parameters for body height `h` \[m\] and mass `m` \[kg\] from Winter's tables.
 pub fn human6_from_anthropometry(h: f64, m: f64) -> human6::Params {
     use winter::*;
     let radius = foot::REFERENCE_RADIUS / foot::REFERENCE_HEIGHT * h;

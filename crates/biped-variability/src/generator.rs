@@ -11,7 +11,7 @@ use rand_chacha::ChaCha20Rng;
 use rand_distr::{Distribution, Normal as NormalDist};
 use serde::Serialize;
 
-/// Smallest frequency a draw may take [rad/s] (a normal draw can be ≤ 0).
+/// Smallest frequency a draw may take \[rad/s\] (a normal draw can be ≤ 0).
 pub const MIN_FREQUENCY: f64 = 0.5;
 /// Shortest correction interval s_c − s⁺ for which a correction polynomial is built.
 pub const MIN_CORRECTION_SPAN: f64 = 1e-3;
@@ -81,11 +81,11 @@ impl Correction {
 /// The variability term of one joint: Σₖ aₖ cos(kωτ) + bₖ sin(kωτ), τ = (s − s⁺)T* (eq. 9).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Fourier {
-    /// ω [rad/s].
+    /// ω \[rad/s\].
     pub omega: f64,
-    /// a₁, a₂ (a₂ = 0 for first-order joints) [rad].
+    /// a₁, a₂ (a₂ = 0 for first-order joints) \[rad\].
     pub a: [f64; 2],
-    /// b₁, b₂ [rad].
+    /// b₁, b₂ \[rad\].
     pub b: [f64; 2],
     /// Order K.
     pub order: usize,
@@ -143,7 +143,7 @@ pub struct StepMotion {
     pub mean: MeanMotion<5, 6>,
     /// This step's terms.
     pub draw: StepDraw,
-    /// T* [s].
+    /// T* \[s\].
     pub t_star: f64,
 }
 

@@ -1,9 +1,9 @@
-//! The variability model (method.md §4 "Variability", paper Sec. III-B, ref. [5]): what is
+//! The variability model (method.md §4 "Variability", paper Sec. III-B, ref. \[5\]): what is
 //! drawn at every step, from which distributions, how it is blended, and how much the
 //! correction polynomial takes. Loaded from TOML (`fixtures/variability/version{1,2,3}.toml`)
 //! and validated with errors that name the field and the allowed range.
 //!
-//! Ref. [5]'s numbers are not recoverable: every default is a reconstruction, documented in the
+//! Ref. \[5\]'s numbers are not recoverable: every default is a reconstruction, documented in the
 //! fixture files, and calibrated kinematically (see `calibrate`).
 
 use serde::{Deserialize, Serialize};
@@ -72,7 +72,7 @@ pub struct JointVariability {
 pub struct Linear {
     /// Slope.
     pub slope: f64,
-    /// Intercept [rad].
+    /// Intercept \[rad\].
     pub intercept: f64,
 }
 
@@ -102,9 +102,9 @@ pub struct VariabilityModel {
     pub correction: bool,
     /// Phase where the correction polynomial joins the mean motion (paper: mid-step, 0.5).
     pub s_c: f64,
-    /// The four frequency distributions [rad/s].
+    /// The four frequency distributions \[rad/s\].
     pub frequencies: [Normal; 4],
-    /// The three magnitude distributions [rad].
+    /// The three magnitude distributions \[rad\].
     pub magnitudes: [Normal; 3],
     /// The joints, in output order hip, stance knee, swing knee, stance ankle, swing ankle.
     pub hip: JointVariability,

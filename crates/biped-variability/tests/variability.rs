@@ -92,14 +92,13 @@ fn outputs_after_draw(
     let mean = MeanMotion::new(f.motion());
     let diff = start_difference(&model, f, &mean, q, dq);
     let draw = Generator::new(m, f.step_period, seed, 0).draw(&diff);
-    let mut c = f.controller(&model);
+    let c = f.controller(&model);
     let motion = StepMotion {
         mean,
         draw,
         t_star: f.step_period,
     };
     let phase = c.phase;
-    c.phase = phase;
     let controller = biped_control::controller::Controller {
         model: &model,
         motion,

@@ -3,8 +3,8 @@
 //! Passive compass gait with point feet (Goswami et al. 1998); absolute leg angles from the world vertical, clockwise positive.
 //!
 //! Coordinates `q`:
-//! * `q[0]` (theta_st): stance leg angle from the world vertical [rad]
-//! * `q[1]` (theta_sw): swing leg angle from the world vertical [rad]
+//! * `q[0]` (theta_st): stance leg angle from the world vertical \[rad\]
+//! * `q[1]` (theta_sw): swing leg angle from the world vertical \[rad\]
 //!
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
@@ -21,17 +21,17 @@ pub const EXTENDED_DOF: usize = 4;
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
-    /// Hip point mass m_h [kg].
+    /// Hip point mass m_h \[kg\].
     pub m_hip: f64,
-    /// Point mass of each leg, m [kg].
+    /// Point mass of each leg, m \[kg\].
     pub m_leg: f64,
-    /// Distance from the foot to a leg's mass [m].
+    /// Distance from the foot to a leg's mass \[m\].
     pub a: f64,
-    /// Distance from the hip to a leg's mass [m]; leg length l = a + b.
+    /// Distance from the hip to a leg's mass \[m\]; leg length l = a + b.
     pub b: f64,
-    /// Gravitational acceleration [m/s²].
+    /// Gravitational acceleration \[m/s²\].
     pub g: f64,
-    /// Ground slope γ [rad], positive descending toward +x.
+    /// Ground slope γ \[rad\], positive descending toward +x.
     pub slope: f64,
 }
 
@@ -87,14 +87,14 @@ pub fn dynamics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatr
     (d, h)
 }
 
-/// Kinetic energy ½ q̇ᵀ D(q) q̇ [J].
+/// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].
 pub fn kinetic_energy(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> f64 {
     let c87 = (q[0] - q[1]).cos();
     let value = dq[0] * dq[0] * p.m_leg * p.a * p.a + dq[0] * dq[0] * p.m_leg * p.a * p.b + 0.5 * dq[0] * dq[0] * p.m_leg * p.b * p.b + 0.5 * dq[0] * dq[0] * p.m_hip * p.a * p.a + dq[0] * dq[0] * p.m_hip * p.a * p.b + 0.5 * dq[0] * dq[0] * p.m_hip * p.b * p.b - dq[0] * dq[1] * p.m_leg * p.a * p.b * c87 - dq[0] * dq[1] * p.m_leg * p.b * p.b * c87 + 0.5 * dq[1] * dq[1] * p.m_leg * p.b * p.b;
     value
 }
 
-/// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level [J].
+/// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level \[J\].
 pub fn potential_energy(p: &Params, q: &SVector<f64, 2>) -> f64 {
     let c0 = (q[0]).cos();
     let c1 = (q[1]).cos();
@@ -102,13 +102,13 @@ pub fn potential_energy(p: &Params, q: &SVector<f64, 2>) -> f64 {
     value
 }
 
-/// Total mass [kg].
+/// Total mass \[kg\].
 pub fn total_mass(p: &Params) -> f64 {
     let value = p.m_hip + 2.0 * p.m_leg;
     value
 }
 
-/// Hip [m].
+/// Hip \[m\].
 pub fn hip(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x20 = q[0] - p.slope;
@@ -138,7 +138,7 @@ pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> V
     r
 }
 
-/// Stance foot (point contact) [m].
+/// Stance foot (point contact) \[m\].
 pub fn stance_foot(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     r
@@ -156,7 +156,7 @@ pub fn stance_foot_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 
     r
 }
 
-/// Swing foot (point contact) [m].
+/// Swing foot (point contact) \[m\].
 pub fn swing_foot(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x20 = q[0] - p.slope;
@@ -194,7 +194,7 @@ pub fn swing_foot_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2
     r
 }
 
-/// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) [kg·m]
+/// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) \[kg·m\]
 pub fn mass_moment(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x20 = q[0] - p.slope;

@@ -3,12 +3,12 @@
 //! Six-link human model with rolling circular feet and a hip point mass (Martin & Gregg 2016; method.md §1).
 //!
 //! Coordinates `q`:
-//! * `q[0]` (q1): stance thigh from the vertical, counter-clockwise positive (unactuated) [rad]
-//! * `q[1]` (q2): hip: swing thigh relative to stance thigh [rad]
-//! * `q[2]` (q3): stance knee: stance shank relative to stance thigh [rad]
-//! * `q[3]` (q4): swing knee [rad]
-//! * `q[4]` (q5): stance ankle: stance foot relative to stance shank [rad]
-//! * `q[5]` (q6): swing ankle [rad]
+//! * `q[0]` (q1): stance thigh from the vertical, counter-clockwise positive (unactuated) \[rad\]
+//! * `q[1]` (q2): hip: swing thigh relative to stance thigh \[rad\]
+//! * `q[2]` (q3): stance knee: stance shank relative to stance thigh \[rad\]
+//! * `q[3]` (q4): swing knee \[rad\]
+//! * `q[4]` (q5): stance ankle: stance foot relative to stance shank \[rad\]
+//! * `q[5]` (q6): swing ankle \[rad\]
 //!
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
@@ -25,39 +25,39 @@ pub const EXTENDED_DOF: usize = 8;
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
-    /// Head-arms-trunk point mass at the hip [kg].
+    /// Head-arms-trunk point mass at the hip \[kg\].
     pub m_hat: f64,
-    /// Mass of one thigh [kg].
+    /// Mass of one thigh \[kg\].
     pub m_thigh: f64,
-    /// Mass of one shank [kg].
+    /// Mass of one shank \[kg\].
     pub m_shank: f64,
-    /// Mass of one foot [kg].
+    /// Mass of one foot \[kg\].
     pub m_foot: f64,
-    /// Thigh length L_t, hip to knee [m].
+    /// Thigh length L_t, hip to knee \[m\].
     pub l_thigh: f64,
-    /// Model shank length L_s, knee to the model ankle point [m].
+    /// Model shank length L_s, knee to the model ankle point \[m\].
     pub l_shank: f64,
-    /// Distance from the hip to the thigh's centre of mass [m].
+    /// Distance from the hip to the thigh's centre of mass \[m\].
     pub c_thigh: f64,
-    /// Distance from the knee to the shank's centre of mass [m].
+    /// Distance from the knee to the shank's centre of mass \[m\].
     pub c_shank: f64,
-    /// Thigh moment of inertia about its centre of mass [kg·m²].
+    /// Thigh moment of inertia about its centre of mass \[kg·m²\].
     pub i_thigh: f64,
-    /// Shank moment of inertia about its centre of mass [kg·m²].
+    /// Shank moment of inertia about its centre of mass \[kg·m²\].
     pub i_shank: f64,
-    /// Foot moment of inertia about its centre of mass [kg·m²].
+    /// Foot moment of inertia about its centre of mass \[kg·m²\].
     pub i_foot: f64,
-    /// Radius R of the circular foot [m].
+    /// Radius R of the circular foot \[m\].
     pub radius: f64,
-    /// Distance x_f from the foot's centre of curvature to the model ankle [m].
+    /// Distance x_f from the foot's centre of curvature to the model ankle \[m\].
     pub ankle_offset: f64,
-    /// Direction of the ankle offset relative to the foot axis e(φ) [rad].
+    /// Direction of the ankle offset relative to the foot axis e(φ) \[rad\].
     pub ankle_offset_angle: f64,
-    /// Distance from the model ankle to the foot's centre of mass along −e(φ) (toward the sole) [m].
+    /// Distance from the model ankle to the foot's centre of mass along −e(φ) (toward the sole) \[m\].
     pub foot_com_offset: f64,
-    /// Gravitational acceleration [m/s²].
+    /// Gravitational acceleration \[m/s²\].
     pub g: f64,
-    /// Ground slope γ [rad], positive descending toward +x.
+    /// Ground slope γ \[rad\], positive descending toward +x.
     pub slope: f64,
 }
 
@@ -897,7 +897,7 @@ pub fn dynamics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatr
     (d, h)
 }
 
-/// Kinetic energy ½ q̇ᵀ D(q) q̇ [J].
+/// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].
 pub fn kinetic_energy(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> f64 {
     let c50 = (q[0] + q[2] + q[4] + p.ankle_offset_angle).cos();
     let c41 = (q[0] + q[2] + q[4]).cos();
@@ -926,7 +926,7 @@ pub fn kinetic_energy(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> 
     value
 }
 
-/// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level [J].
+/// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level \[J\].
 pub fn potential_energy(p: &Params, q: &SVector<f64, 6>) -> f64 {
     let (s176, c176) = (p.slope).sin_cos();
     let c2550 = (q[0] + q[2] + q[4] + p.ankle_offset_angle - p.slope).cos();
@@ -940,13 +940,13 @@ pub fn potential_energy(p: &Params, q: &SVector<f64, 6>) -> f64 {
     value
 }
 
-/// Total mass [kg].
+/// Total mass \[kg\].
 pub fn total_mass(p: &Params) -> f64 {
     let value = p.m_hat + 2.0 * p.m_thigh + 2.0 * p.m_shank + 2.0 * p.m_foot;
     value
 }
 
-/// Hip H [m].
+/// Hip H \[m\].
 pub fn hip(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x50 = q[0] + q[2] + q[4] + p.ankle_offset_angle;
@@ -993,7 +993,7 @@ pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> V
     r
 }
 
-/// Centre of curvature C_st of the stance foot [m].
+/// Centre of curvature C_st of the stance foot \[m\].
 pub fn stance_center(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     r[0] = -q[0] * p.radius - q[2] * p.radius - q[4] * p.radius;
@@ -1017,7 +1017,7 @@ pub fn stance_center_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64
     r
 }
 
-/// Centre of curvature C_sw of the swing foot [m].
+/// Centre of curvature C_sw of the swing foot \[m\].
 pub fn swing_center(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x50 = q[0] + q[2] + q[4] + p.ankle_offset_angle;
@@ -1094,7 +1094,7 @@ pub fn swing_center_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64,
     r
 }
 
-/// Lowest point of the swing foot's arc, C_sw − (0, R) [m].
+/// Lowest point of the swing foot's arc, C_sw − (0, R) \[m\].
 pub fn swing_foot_bottom(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x50 = q[0] + q[2] + q[4] + p.ankle_offset_angle;
@@ -1171,7 +1171,7 @@ pub fn swing_foot_bottom_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector
     r
 }
 
-/// Stance model ankle A_st [m].
+/// Stance model ankle A_st \[m\].
 pub fn stance_ankle(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x50 = q[0] + q[2] + q[4] + p.ankle_offset_angle;
@@ -1181,7 +1181,7 @@ pub fn stance_ankle(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     r
 }
 
-/// Stance knee K_st [m].
+/// Stance knee K_st \[m\].
 pub fn stance_knee(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x50 = q[0] + q[2] + q[4] + p.ankle_offset_angle;
@@ -1193,7 +1193,7 @@ pub fn stance_knee(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     r
 }
 
-/// Swing knee K_sw [m].
+/// Swing knee K_sw \[m\].
 pub fn swing_knee(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x50 = q[0] + q[2] + q[4] + p.ankle_offset_angle;
@@ -1208,7 +1208,7 @@ pub fn swing_knee(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     r
 }
 
-/// Swing model ankle A_sw [m].
+/// Swing model ankle A_sw \[m\].
 pub fn swing_ankle(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x50 = q[0] + q[2] + q[4] + p.ankle_offset_angle;
@@ -1225,7 +1225,7 @@ pub fn swing_ankle(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     r
 }
 
-/// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) [kg·m]
+/// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) \[kg·m\]
 pub fn mass_moment(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x50 = q[0] + q[2] + q[4] + p.ankle_offset_angle;

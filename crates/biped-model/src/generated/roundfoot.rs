@@ -3,8 +3,8 @@
 //! Passive walker with circular feet rolling without slip; absolute leg angles from the world vertical, clockwise positive.
 //!
 //! Coordinates `q`:
-//! * `q[0]` (theta_st): stance leg angle from the world vertical [rad]
-//! * `q[1]` (theta_sw): swing leg angle from the world vertical [rad]
+//! * `q[0]` (theta_st): stance leg angle from the world vertical \[rad\]
+//! * `q[1]` (theta_sw): swing leg angle from the world vertical \[rad\]
 //!
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
@@ -21,21 +21,21 @@ pub const EXTENDED_DOF: usize = 4;
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
-    /// Hip point mass M [kg].
+    /// Hip point mass M \[kg\].
     pub m_hip: f64,
-    /// Mass of each leg, m [kg].
+    /// Mass of each leg, m \[kg\].
     pub m_leg: f64,
-    /// Distance from the hip to a leg's centre of mass, on the leg line [m].
+    /// Distance from the hip to a leg's centre of mass, on the leg line \[m\].
     pub c: f64,
-    /// Moment of inertia of a leg about its centre of mass [kg·m²].
+    /// Moment of inertia of a leg about its centre of mass \[kg·m²\].
     pub inertia: f64,
-    /// Distance from the hip to the centre of the foot's arc [m].
+    /// Distance from the hip to the centre of the foot's arc \[m\].
     pub l: f64,
-    /// Radius r of the circular foot [m].
+    /// Radius r of the circular foot \[m\].
     pub radius: f64,
-    /// Gravitational acceleration [m/s²].
+    /// Gravitational acceleration \[m/s²\].
     pub g: f64,
-    /// Ground slope γ [rad], positive descending toward +x.
+    /// Ground slope γ \[rad\], positive descending toward +x.
     pub slope: f64,
 }
 
@@ -102,7 +102,7 @@ pub fn dynamics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatr
     (d, h)
 }
 
-/// Kinetic energy ½ q̇ᵀ D(q) q̇ [J].
+/// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].
 pub fn kinetic_energy(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> f64 {
     let c20 = (q[0] - p.slope).cos();
     let c21 = (q[1] - p.slope).cos();
@@ -111,7 +111,7 @@ pub fn kinetic_energy(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> 
     value
 }
 
-/// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level [J].
+/// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level \[J\].
 pub fn potential_energy(p: &Params, q: &SVector<f64, 2>) -> f64 {
     let (s18, c18) = (p.slope).sin_cos();
     let c0 = (q[0]).cos();
@@ -120,13 +120,13 @@ pub fn potential_energy(p: &Params, q: &SVector<f64, 2>) -> f64 {
     value
 }
 
-/// Total mass [kg].
+/// Total mass \[kg\].
 pub fn total_mass(p: &Params) -> f64 {
     let value = p.m_hip + 2.0 * p.m_leg;
     value
 }
 
-/// Hip [m].
+/// Hip \[m\].
 pub fn hip(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x20 = q[0] - p.slope;
@@ -156,7 +156,7 @@ pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> V
     r
 }
 
-/// Centre of the stance foot's arc [m].
+/// Centre of the stance foot's arc \[m\].
 pub fn stance_center(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     r[0] = q[0] * p.radius - p.radius * p.slope;
@@ -177,7 +177,7 @@ pub fn stance_center_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64
     r
 }
 
-/// Centre of the swing foot's arc [m].
+/// Centre of the swing foot's arc \[m\].
 pub fn swing_center(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x20 = q[0] - p.slope;
@@ -215,7 +215,7 @@ pub fn swing_center_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
     r
 }
 
-/// Lowest point of the swing foot's arc [m].
+/// Lowest point of the swing foot's arc \[m\].
 pub fn swing_foot_bottom(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x20 = q[0] - p.slope;
@@ -253,7 +253,7 @@ pub fn swing_foot_bottom_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector
     r
 }
 
-/// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) [kg·m]
+/// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) \[kg·m\]
 pub fn mass_moment(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x20 = q[0] - p.slope;

@@ -3,9 +3,9 @@
 //! Three-link walker with torso (Westervelt et al. 2007, §3.5); absolute angles from the world vertical, clockwise positive.
 //!
 //! Coordinates `q`:
-//! * `q[0]` (theta1): stance leg [rad]
-//! * `q[1]` (theta2): swing leg [rad]
-//! * `q[2]` (theta3): torso [rad]
+//! * `q[0]` (theta1): stance leg \[rad\]
+//! * `q[1]` (theta2): swing leg \[rad\]
+//! * `q[2]` (theta3): torso \[rad\]
 //!
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
@@ -22,19 +22,19 @@ pub const EXTENDED_DOF: usize = 5;
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
-    /// Leg length r [m].
+    /// Leg length r \[m\].
     pub r: f64,
-    /// Point mass of each leg at mid-leg, m [kg].
+    /// Point mass of each leg at mid-leg, m \[kg\].
     pub m_leg: f64,
-    /// Hip point mass M_H [kg].
+    /// Hip point mass M_H \[kg\].
     pub m_hip: f64,
-    /// Torso point mass M_T [kg].
+    /// Torso point mass M_T \[kg\].
     pub m_torso: f64,
-    /// Distance from the hip to the torso mass, L [m].
+    /// Distance from the hip to the torso mass, L \[m\].
     pub l_torso: f64,
-    /// Gravitational acceleration [m/s²].
+    /// Gravitational acceleration \[m/s²\].
     pub g: f64,
-    /// Ground slope γ [rad], positive descending toward +x.
+    /// Ground slope γ \[rad\], positive descending toward +x.
     pub slope: f64,
 }
 
@@ -108,7 +108,7 @@ pub fn dynamics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatr
     (d, h)
 }
 
-/// Kinetic energy ½ q̇ᵀ D(q) q̇ [J].
+/// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].
 pub fn kinetic_energy(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> f64 {
     let c90 = (q[0] - q[1]).cos();
     let c113 = (q[0] - q[2]).cos();
@@ -116,7 +116,7 @@ pub fn kinetic_energy(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> 
     value
 }
 
-/// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level [J].
+/// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level \[J\].
 pub fn potential_energy(p: &Params, q: &SVector<f64, 3>) -> f64 {
     let c0 = (q[0]).cos();
     let c1 = (q[1]).cos();
@@ -125,13 +125,13 @@ pub fn potential_energy(p: &Params, q: &SVector<f64, 3>) -> f64 {
     value
 }
 
-/// Total mass [kg].
+/// Total mass \[kg\].
 pub fn total_mass(p: &Params) -> f64 {
     let value = 2.0 * p.m_leg + p.m_hip + p.m_torso;
     value
 }
 
-/// Hip [m].
+/// Hip \[m\].
 pub fn hip(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x23 = q[0] - p.slope;
@@ -161,7 +161,7 @@ pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> V
     r
 }
 
-/// Stance foot (point contact) [m].
+/// Stance foot (point contact) \[m\].
 pub fn stance_foot(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     r
@@ -179,7 +179,7 @@ pub fn stance_foot_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 
     r
 }
 
-/// Swing foot (point contact) [m].
+/// Swing foot (point contact) \[m\].
 pub fn swing_foot(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x23 = q[0] - p.slope;
@@ -217,7 +217,7 @@ pub fn swing_foot_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3
     r
 }
 
-/// Torso mass [m].
+/// Torso mass \[m\].
 pub fn torso(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x23 = q[0] - p.slope;
@@ -229,7 +229,7 @@ pub fn torso(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     r
 }
 
-/// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) [kg·m]
+/// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) \[kg·m\]
 pub fn mass_moment(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     let x23 = q[0] - p.slope;
