@@ -249,7 +249,8 @@ fn walks_are_reproducible_and_independent_of_their_batch() {
 #[test]
 fn bad_models_name_the_field_and_range() {
     let text = include_str!("../../../fixtures/variability/version2.toml");
-    let bad = text.replace("lambda_p = 0.5", "lambda_p = 1.5");
+    let bad = text.replacen("lambda_p = 0.8", "lambda_p = 1.5", 1);
+    assert_ne!(bad, text, "the test edits the file");
     let e = VariabilityModel::from_toml(&bad, "bad.toml")
         .unwrap_err()
         .to_string();
