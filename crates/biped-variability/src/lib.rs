@@ -2,8 +2,10 @@
 //!
 //! * [`model`]: the variability model (distributions, relationships, blend, λ) from TOML;
 //! * [`generator`]: per-step draws with hybrid invariance and the correction polynomial;
-//! * [`walk`]: walks of versions 1, 2, 3.
+//! * [`walk`]: walks of versions 1, 2, 3;
+//! * [`calibrate`]: kinematic stride-to-stride SDs, for calibrating the defaults.
 
+pub mod calibrate;
 pub mod generator;
 pub mod model;
 pub mod walk;

@@ -274,3 +274,63 @@ fn bad_models_name_the_field_and_range() {
         assert_eq!(VariabilityModel::bundled(v).unwrap().version, v);
     }
 }
+
+#[test]
+fn kinematic_sd_follows_the_magnitudes() {
+    use biped_variability::calibrate::measure;
+    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    let mut m = VariabilityModel::bundled(1).unwrap();
+    // Random draws only, no clamping: the SD is proportional to the magnitude scale.
+    for j in [
+        &mut m.hip,
+        &mut m.stance_knee,
+        &mut m.swing_knee,
+        &mut m.stance_ankle,
+        &mut m.swing_ankle,
+    ] {
+        for b in [&mut j.blend_a, &mut j.blend_b] {
+            b.random = 1.0;
+            b.relationship = 0.0;
+            b.invariance = 0.0;
+        }
+        j.range_sd = 1e9;
+    }
+    let base = measure(&f, &m, 200, 3);
+    let mut doubled = m.clone();
+    for j in [
+        &mut doubled.hip,
+        &mut doubled.stance_knee,
+        &mut doubled.swing_knee,
+        &mut doubled.stance_ankle,
+        &mut doubled.swing_ankle,
+    ] {
+        j.magnitude_scale *= 2.0;
+    }
+    let twice = measure(&f, &doubled, 200, 3);
+    for (a, b) in base.iter().zip(&twice) {
+        assert!(a.mean_sd_deg > 0.1, "{} has no variability", a.joint);
+        assert!(
+            (b.mean_sd_deg / a.mean_sd_deg - 2.0).abs() < 1e-9,
+            "{}: {} vs {}",
+            a.joint,
+            a.mean_sd_deg,
+            b.mean_sd_deg
+        );
+    }
+    // No magnitudes, no variability.
+    let mut zero = m.clone();
+    for j in [
+        &mut zero.hip,
+        &mut zero.stance_knee,
+        &mut zero.swing_knee,
+        &mut zero.stance_ankle,
+        &mut zero.swing_ankle,
+    ] {
+        j.magnitude_scale = 0.0;
+    }
+    assert!(
+        measure(&f, &zero, 50, 3)
+            .iter()
+            .all(|j| j.mean_sd_deg < 1e-12)
+    );
+}
