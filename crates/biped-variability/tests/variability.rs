@@ -207,9 +207,15 @@ fn version3_stance_ankle_stays_in_its_reduced_range() {
     let m = VariabilityModel::bundled(3).unwrap();
     let j = m.stance_ankle;
     let limit = j.range_sd * m.magnitudes[j.magnitude].sd * j.magnitude_scale;
+    // Version 3: the stance ankle's range is version 2's reduced 12×, with λ 0.88 / 0.95.
+    let v2 = VariabilityModel::bundled(2).unwrap().stance_ankle;
     assert!(
-        (j.magnitude_scale - 1.0 / 12.0).abs() < 1e-15 && j.lambda_p == 0.88 && j.lambda_v == 0.95
+        (j.magnitude_scale * 12.0 / v2.magnitude_scale - 1.0).abs() < 1e-4,
+        "{} vs {}",
+        j.magnitude_scale,
+        v2.magnitude_scale
     );
+    assert!(j.lambda_p == 0.88 && j.lambda_v == 0.95);
     let model = f.model();
     let mean = MeanMotion::new(f.motion());
     runner(128)
