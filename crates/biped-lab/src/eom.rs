@@ -77,6 +77,77 @@ fn report<M: Model<N, NE>, const N: usize, const NE: usize>(
     })
 }
 
+/// Something to do with a model whatever its type (the program's commands are generic over
+/// [`Model`]; this picks the concrete model once).
+pub trait ModelTask {
+    /// What the task produces.
+    type Output;
+    /// Run on `model`.
+    fn run<M: Model<N, NE>, const N: usize, const NE: usize>(
+        self,
+        model: &M,
+    ) -> Result<Self::Output, LabError>;
+}
+
+/// Build model `name` from `params` (JSON) or its defaults (`subject` chooses the human
+/// model's subject) and run `task` on it.
+pub fn with_model<T: ModelTask>(
+    name: ModelName,
+    params: Option<&Path>,
+    subject: Option<Subject>,
+    task: T,
+) -> Result<T::Output, LabError> {
+    check_subject(name, params, subject)?;
+    match name {
+        ModelName::Human6 => {
+            let model = match params {
+                Some(path) => Human6::new(read_params(path)?)?,
+                None => Human6::for_subject(subject.unwrap_or(Subject::Average)),
+            };
+            task.run(&model)
+        }
+        ModelName::Compass => {
+            let model = params
+                .map(read_params)
+                .transpose()?
+                .map(Compass::new)
+                .transpose()?;
+            task.run(&model.unwrap_or_default())
+        }
+        ModelName::Roundfoot => {
+            let model = params
+                .map(read_params)
+                .transpose()?
+                .map(RoundFoot::new)
+                .transpose()?;
+            task.run(&model.unwrap_or_default())
+        }
+        ModelName::Threelink => {
+            let model = params
+                .map(read_params)
+                .transpose()?
+                .map(ThreeLink::new)
+                .transpose()?;
+            task.run(&model.unwrap_or_default())
+        }
+    }
+}
+
+struct EomTask<'a> {
+    q: &'a [f64],
+    dq: &'a [f64],
+}
+
+impl ModelTask for EomTask<'_> {
+    type Output = EomReport;
+    fn run<M: Model<N, NE>, const N: usize, const NE: usize>(
+        self,
+        model: &M,
+    ) -> Result<EomReport, LabError> {
+        report(model, self.q, self.dq)
+    }
+}
+
 /// Evaluate model `name` at (q, q̇), with parameters from `params` (JSON) or the defaults
 /// (`subject` chooses the human model's subject).
 pub fn run(
@@ -86,37 +157,7 @@ pub fn run(
     params: Option<&Path>,
     subject: Option<Subject>,
 ) -> Result<EomReport, LabError> {
-    check_subject(name, params, subject)?;
-    match name {
-        ModelName::Human6 => {
-            let model = match params {
-                Some(path) => Human6::new(read_params(path)?)?,
-                None => Human6::for_subject(subject.unwrap_or(Subject::Average)),
-            };
-            report(&model, q, dq)
-        }
-        ModelName::Compass => {
-            let model = match params {
-                Some(path) => Compass::new(read_params(path)?)?,
-                None => Compass::default(),
-            };
-            report(&model, q, dq)
-        }
-        ModelName::Roundfoot => {
-            let model = match params {
-                Some(path) => RoundFoot::new(read_params(path)?)?,
-                None => RoundFoot::default(),
-            };
-            report(&model, q, dq)
-        }
-        ModelName::Threelink => {
-            let model = match params {
-                Some(path) => ThreeLink::new(read_params(path)?)?,
-                None => ThreeLink::default(),
-            };
-            report(&model, q, dq)
-        }
-    }
+    with_model(name, params, subject, EomTask { q, dq })
 }
 
 /// `--subject` applies only to the human model without a parameter file.

@@ -1,9 +1,9 @@
 //! `biped impact`: the impact and relabelling map at one pre-impact state.
 
 use crate::LabError;
-use crate::eom::ModelName;
-use crate::input::{read_params, vector};
-use biped_model::{Compass, Human6, Model, RoundFoot, Subject, ThreeLink};
+use crate::eom::{ModelName, ModelTask, with_model};
+use crate::input::vector;
+use biped_model::{Model, Subject};
 use serde::Serialize;
 use std::path::Path;
 
@@ -58,6 +58,21 @@ fn report<M: Model<N, NE>, const N: usize, const NE: usize>(
     })
 }
 
+struct ImpactTask<'a> {
+    q: &'a [f64],
+    dq: &'a [f64],
+}
+
+impl ModelTask for ImpactTask<'_> {
+    type Output = ImpactReport;
+    fn run<M: Model<N, NE>, const N: usize, const NE: usize>(
+        self,
+        model: &M,
+    ) -> Result<ImpactReport, LabError> {
+        report(model, self.q, self.dq)
+    }
+}
+
 /// Apply the impact map of model `name` at the pre-impact state (q, q̇).
 pub fn run(
     name: ModelName,
@@ -66,38 +81,5 @@ pub fn run(
     params: Option<&Path>,
     subject: Option<Subject>,
 ) -> Result<ImpactReport, LabError> {
-    crate::eom::check_subject(name, params, subject)?;
-    match name {
-        ModelName::Human6 => {
-            let model = match params {
-                Some(path) => Human6::new(read_params(path)?)?,
-                None => Human6::for_subject(subject.unwrap_or(Subject::Average)),
-            };
-            report(&model, q, dq)
-        }
-        ModelName::Compass => {
-            let model = params
-                .map(read_params)
-                .transpose()?
-                .map(Compass::new)
-                .transpose()?;
-            report(&model.unwrap_or_default(), q, dq)
-        }
-        ModelName::Roundfoot => {
-            let model = params
-                .map(read_params)
-                .transpose()?
-                .map(RoundFoot::new)
-                .transpose()?;
-            report(&model.unwrap_or_default(), q, dq)
-        }
-        ModelName::Threelink => {
-            let model = params
-                .map(read_params)
-                .transpose()?
-                .map(ThreeLink::new)
-                .transpose()?;
-            report(&model.unwrap_or_default(), q, dq)
-        }
-    }
+    with_model(name, params, subject, ImpactTask { q, dq })
 }
