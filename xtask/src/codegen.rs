@@ -307,6 +307,49 @@ fn generate_model(spec: &ModelSpec) -> String {
             ];
             s.push_str(&emit::body(&a, &outs, "    "));
             s.push_str("    r\n}\n\n");
+            // All three at once: they share their sines and cosines (the controller's hot path).
+            let _ = writeln!(
+                s,
+                "/// Position, Jacobian and J̇q̇ of [`{}`] together (shared subexpressions).",
+                pt.name
+            );
+            let _ = writeln!(
+                s,
+                "pub fn {}_kinematics(p: &Params, q: &{qv}, dq: &{qv}) -> (Vector2<f64>, {}, Vector2<f64>) {{",
+                pt.name,
+                mat(2, n)
+            );
+            s.push_str("    let mut r = Vector2::zeros();\n");
+            let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
+            s.push_str("    let mut b = Vector2::zeros();\n");
+            let mut outs = vec![
+                Output {
+                    place: "r[0]".into(),
+                    expr: pt.position[0],
+                },
+                Output {
+                    place: "r[1]".into(),
+                    expr: pt.position[1],
+                },
+            ];
+            for (col, e) in jac.iter().enumerate() {
+                for (row, &x) in e.iter().enumerate() {
+                    outs.push(Output {
+                        place: format!("j[({row}, {col})]"),
+                        expr: x,
+                    });
+                }
+            }
+            outs.push(Output {
+                place: "b[0]".into(),
+                expr: jdq[0],
+            });
+            outs.push(Output {
+                place: "b[1]".into(),
+                expr: jdq[1],
+            });
+            s.push_str(&emit::body(&a, &outs, "    "));
+            s.push_str("    (r, j, b)\n}\n\n");
         }
     }
 

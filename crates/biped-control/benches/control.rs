@@ -22,6 +22,20 @@ fn benches(c: &mut Criterion) {
     c.bench_function("human6/closed_loop_rhs", |b| {
         b.iter(|| flow.rhs(0.0, black_box(&x)).unwrap())
     });
+    // Its parts: the open-loop dynamics with the Cholesky factor, and the feedback law.
+    c.bench_function("human6/dynamics_and_cholesky", |b| {
+        b.iter(|| {
+            biped_hybrid::step::DynamicsAt::new(&model, black_box(&q), black_box(&dq)).unwrap()
+        })
+    });
+    let dynamics = biped_hybrid::step::DynamicsAt::new(&model, &q, &dq).unwrap();
+    c.bench_function("human6/feedback_law", |b| {
+        b.iter(|| {
+            controller
+                .evaluate(black_box(&q), black_box(&dq), &dynamics)
+                .unwrap()
+        })
+    });
     let opts = walk_options(&f, &model);
     let mut ctrl = controller.clone();
     c.bench_function("human6/periodic_step", |b| {

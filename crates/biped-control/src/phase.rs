@@ -53,11 +53,14 @@ impl<const N: usize> PhaseVariable<N> {
         dq: &SVector<f64, N>,
     ) -> PhaseKinematics<N> {
         match self {
-            PhaseVariable::HipProgression => PhaseKinematics {
-                theta: model.hip(q).x,
-                gradient: model.hip_jacobian(q).row(0).into_owned(),
-                curvature: model.hip_jdot_qdot(q, dq).x,
-            },
+            PhaseVariable::HipProgression => {
+                let (hip, jacobian, jdq) = model.hip_kinematics(q, dq);
+                PhaseKinematics {
+                    theta: hip.x,
+                    gradient: jacobian.row(0).into_owned(),
+                    curvature: jdq.x,
+                }
+            }
             PhaseVariable::Linear(c) => PhaseKinematics {
                 theta: c.dot(q),
                 gradient: c.transpose(),

@@ -272,6 +272,13 @@ impl Model<3, 5> for SwitchingAngleThreeLink {
     fn hip_jdot_qdot(&self, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
         self.model.hip_jdot_qdot(q, dq)
     }
+    fn hip_kinematics(
+        &self,
+        q: &SVector<f64, 3>,
+        dq: &SVector<f64, 3>,
+    ) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+        self.model.hip_kinematics(q, dq)
+    }
     fn stance_base(&self, q: &SVector<f64, 3>) -> Vector2<f64> {
         self.model.stance_base(q)
     }

@@ -11,8 +11,10 @@ use serde::Serialize;
 pub const HIP_HEIGHT_FRACTION: f64 = 0.7;
 /// A step longer than this multiple of T* is a failure (method.md §5, reconstruction).
 pub const STEP_DURATION_MULTIPLE: f64 = 2.0;
-/// Integration tolerance of walks (relative and absolute).
-pub const WALK_TOLERANCE: f64 = 1e-8;
+/// Integration tolerance of walks (relative and absolute). At 1e-6 a periodic walk repeats
+/// its step duration to < 1e-6 s and differs from the fixture's T* (computed at 1e-10) by
+/// ~5e-5 s, far below stride-to-stride variability; 1e-8 costs 30 % more (docs/benchmarks.md).
+pub const WALK_TOLERANCE: f64 = 1e-6;
 
 /// How a walk ended.
 #[derive(Clone, Debug, PartialEq, Serialize)]

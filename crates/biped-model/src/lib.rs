@@ -71,6 +71,12 @@ pub trait Model<const N: usize, const NE: usize>: Clone + Send + Sync {
     fn hip_jacobian(&self, q: &SVector<f64, N>) -> SMatrix<f64, 2, N>;
     /// J̇q̇ of the hip.
     fn hip_jdot_qdot(&self, q: &SVector<f64, N>, dq: &SVector<f64, N>) -> Vector2<f64>;
+    /// Hip position, Jacobian and J̇q̇ computed together (they share their trigonometry).
+    fn hip_kinematics(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> (Vector2<f64>, SMatrix<f64, 2, N>, Vector2<f64>);
     /// The stance foot's base point (position follows from q: pinned or rolling).
     fn stance_base(&self, q: &SVector<f64, N>) -> Vector2<f64>;
     /// ∂(stance base)/∂q.

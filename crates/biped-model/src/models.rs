@@ -55,6 +55,13 @@ macro_rules! delegate_model {
             fn hip_jdot_qdot(&self, q: &SVector<f64, $n>, dq: &SVector<f64, $n>) -> Vector2<f64> {
                 $module::hip_jdot_qdot(&self.params, q, dq)
             }
+            fn hip_kinematics(
+                &self,
+                q: &SVector<f64, $n>,
+                dq: &SVector<f64, $n>,
+            ) -> (Vector2<f64>, SMatrix<f64, 2, $n>, Vector2<f64>) {
+                $module::hip_kinematics(&self.params, q, dq)
+            }
             fn stance_base(&self, q: &SVector<f64, $n>) -> Vector2<f64> {
                 $module::$base(&self.params, q)
             }

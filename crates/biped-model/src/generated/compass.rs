@@ -138,6 +138,25 @@ pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> V
     r
 }
 
+/// Position, Jacobian and J̇q̇ of [`hip`] together (shared subexpressions).
+pub fn hip_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let x20 = q[0] - p.slope;
+    let (s20, c20) = (x20).sin_cos();
+    let x26 = p.a * s20;
+    let x27 = p.b * s20;
+    let x31 = p.a * c20 + p.b * c20;
+    r[0] = x26 + x27;
+    r[1] = x31;
+    j[(0, 0)] = x31;
+    j[(1, 0)] = -x26 - x27;
+    b[0] = -dq[0] * dq[0] * p.a * s20 - dq[0] * dq[0] * p.b * s20;
+    b[1] = -dq[0] * dq[0] * p.a * c20 - dq[0] * dq[0] * p.b * c20;
+    (r, j, b)
+}
+
 /// Stance foot (point contact) \[m\].
 pub fn stance_foot(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
@@ -154,6 +173,14 @@ pub fn stance_foot_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 
 pub fn stance_foot_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     r
+}
+
+/// Position, Jacobian and J̇q̇ of [`stance_foot`] together (shared subexpressions).
+pub fn stance_foot_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    (r, j, b)
 }
 
 /// Swing foot (point contact) \[m\].
@@ -194,6 +221,34 @@ pub fn swing_foot_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2
     r
 }
 
+/// Position, Jacobian and J̇q̇ of [`swing_foot`] together (shared subexpressions).
+pub fn swing_foot_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let x20 = q[0] - p.slope;
+    let (s20, c20) = (x20).sin_cos();
+    let x26 = p.a * s20;
+    let x27 = p.b * s20;
+    let x23 = q[1] - p.slope;
+    let (s23, c23) = (x23).sin_cos();
+    let x33 = p.b * s23;
+    let x40 = p.a * s23;
+    let x29 = p.a * c20;
+    let x30 = p.b * c20;
+    let x35 = p.b * c23;
+    let x42 = p.a * c23;
+    r[0] = x26 + x27 - x33 - x40;
+    r[1] = x29 + x30 - x35 - x42;
+    j[(0, 0)] = x29 + x30;
+    j[(1, 0)] = -x26 - x27;
+    j[(0, 1)] = -x35 - x42;
+    j[(1, 1)] = x33 + x40;
+    b[0] = -dq[0] * dq[0] * p.a * s20 - dq[0] * dq[0] * p.b * s20 + dq[1] * dq[1] * p.b * s23 + dq[1] * dq[1] * p.a * s23;
+    b[1] = -dq[0] * dq[0] * p.a * c20 - dq[0] * dq[0] * p.b * c20 + dq[1] * dq[1] * p.b * c23 + dq[1] * dq[1] * p.a * c23;
+    (r, j, b)
+}
+
 /// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) \[kg·m\]
 pub fn mass_moment(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
@@ -230,6 +285,36 @@ pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 
     r[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * s20 - dq[0] * dq[0] * p.m_leg * p.b * s20 - dq[0] * dq[0] * p.m_hip * p.a * s20 - dq[0] * dq[0] * p.m_hip * p.b * s20 + dq[1] * dq[1] * p.m_leg * p.b * s23;
     r[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * c20 - dq[0] * dq[0] * p.m_leg * p.b * c20 - dq[0] * dq[0] * p.m_hip * p.a * c20 - dq[0] * dq[0] * p.m_hip * p.b * c20 + dq[1] * dq[1] * p.m_leg * p.b * c23;
     r
+}
+
+/// Position, Jacobian and J̇q̇ of [`mass_moment`] together (shared subexpressions).
+pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let x20 = q[0] - p.slope;
+    let (s20, c20) = (x20).sin_cos();
+    let x219 = p.m_leg * p.a * s20;
+    let x221 = p.m_leg * p.b * s20;
+    let x23 = q[1] - p.slope;
+    let (s23, c23) = (x23).sin_cos();
+    let x222 = p.m_leg * p.b * s23;
+    let x227 = p.m_hip * p.a * s20;
+    let x228 = p.m_hip * p.b * s20;
+    let x220 = p.m_leg * p.a * c20;
+    let x224 = p.m_leg * p.b * c20;
+    let x225 = p.m_leg * p.b * c23;
+    let x230 = p.m_hip * p.a * c20;
+    let x231 = p.m_hip * p.b * c20;
+    r[0] = 2.0 * x219 + x221 - x222 + x227 + x228;
+    r[1] = 2.0 * x220 + x224 - x225 + x230 + x231;
+    j[(0, 0)] = 2.0 * x220 + x224 + x230 + x231;
+    j[(1, 0)] = -2.0 * x219 - x221 - x227 - x228;
+    j[(0, 1)] = -x225;
+    j[(1, 1)] = x222;
+    b[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * s20 - dq[0] * dq[0] * p.m_leg * p.b * s20 - dq[0] * dq[0] * p.m_hip * p.a * s20 - dq[0] * dq[0] * p.m_hip * p.b * s20 + dq[1] * dq[1] * p.m_leg * p.b * s23;
+    b[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * c20 - dq[0] * dq[0] * p.m_leg * p.b * c20 - dq[0] * dq[0] * p.m_hip * p.a * c20 - dq[0] * dq[0] * p.m_hip * p.b * c20 + dq[1] * dq[1] * p.m_leg * p.b * c23;
+    (r, j, b)
 }
 
 /// Extended (floating-base) mass matrix D_e(q) over q_e = (q, x_b, y_b); it does not

@@ -993,6 +993,35 @@ pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> V
     r
 }
 
+/// Position, Jacobian and J̇q̇ of [`hip`] together (shared subexpressions).
+pub fn hip_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 6>::zeros();
+    let mut b = Vector2::zeros();
+    let x50 = q[0] + q[2] + q[4] + p.ankle_offset_angle;
+    let (s50, c50) = (x50).sin_cos();
+    let x76 = p.ankle_offset * s50;
+    let x40 = q[0] + q[2];
+    let (s40, c40) = (x40).sin_cos();
+    let x81 = p.l_shank * s40;
+    let (s0, c0) = (q[0]).sin_cos();
+    let x86 = p.l_thigh * s0;
+    let x78 = p.ankle_offset * c50;
+    let x83 = p.l_shank * c40;
+    let x88 = p.l_thigh * c0;
+    r[0] = -q[0] * p.radius - q[2] * p.radius - q[4] * p.radius - x76 - x81 - x86;
+    r[1] = p.radius + x78 + x83 + x88;
+    j[(0, 0)] = -p.radius - x78 - x83 - x88;
+    j[(1, 0)] = -x76 - x81 - x86;
+    j[(0, 2)] = -p.radius - x78 - x83;
+    j[(1, 2)] = -x76 - x81;
+    j[(0, 4)] = -p.radius - x78;
+    j[(1, 4)] = -x76;
+    b[0] = dq[0] * dq[0] * p.ankle_offset * s50 + dq[0] * dq[0] * p.l_shank * s40 + dq[0] * dq[0] * p.l_thigh * s0 + 2.0 * dq[0] * dq[2] * p.ankle_offset * s50 + 2.0 * dq[0] * dq[2] * p.l_shank * s40 + 2.0 * dq[0] * dq[4] * p.ankle_offset * s50 + dq[2] * dq[2] * p.ankle_offset * s50 + dq[2] * dq[2] * p.l_shank * s40 + 2.0 * dq[2] * dq[4] * p.ankle_offset * s50 + dq[4] * dq[4] * p.ankle_offset * s50;
+    b[1] = -dq[0] * dq[0] * p.ankle_offset * c50 - dq[0] * dq[0] * p.l_shank * c40 - dq[0] * dq[0] * p.l_thigh * c0 - 2.0 * dq[0] * dq[2] * p.ankle_offset * c50 - 2.0 * dq[0] * dq[2] * p.l_shank * c40 - 2.0 * dq[0] * dq[4] * p.ankle_offset * c50 - dq[2] * dq[2] * p.ankle_offset * c50 - dq[2] * dq[2] * p.l_shank * c40 - 2.0 * dq[2] * dq[4] * p.ankle_offset * c50 - dq[4] * dq[4] * p.ankle_offset * c50;
+    (r, j, b)
+}
+
 /// Centre of curvature C_st of the stance foot \[m\].
 pub fn stance_center(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
@@ -1015,6 +1044,20 @@ pub fn stance_center_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2
 pub fn stance_center_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     r
+}
+
+/// Position, Jacobian and J̇q̇ of [`stance_center`] together (shared subexpressions).
+pub fn stance_center_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 6>::zeros();
+    let mut b = Vector2::zeros();
+    let x142 = -p.radius;
+    r[0] = -q[0] * p.radius - q[2] * p.radius - q[4] * p.radius;
+    r[1] = p.radius;
+    j[(0, 0)] = x142;
+    j[(0, 2)] = x142;
+    j[(0, 4)] = x142;
+    (r, j, b)
 }
 
 /// Centre of curvature C_sw of the swing foot \[m\].
@@ -1094,6 +1137,53 @@ pub fn swing_center_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64,
     r
 }
 
+/// Position, Jacobian and J̇q̇ of [`swing_center`] together (shared subexpressions).
+pub fn swing_center_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 6>::zeros();
+    let mut b = Vector2::zeros();
+    let x50 = q[0] + q[2] + q[4] + p.ankle_offset_angle;
+    let (s50, c50) = (x50).sin_cos();
+    let x76 = p.ankle_offset * s50;
+    let x40 = q[0] + q[2];
+    let (s40, c40) = (x40).sin_cos();
+    let x81 = p.l_shank * s40;
+    let (s0, c0) = (q[0]).sin_cos();
+    let x86 = p.l_thigh * s0;
+    let x42 = q[0] + q[1];
+    let (s42, c42) = (x42).sin_cos();
+    let x92 = p.l_thigh * s42;
+    let x43 = q[0] + q[1] + q[3];
+    let (s43, c43) = (x43).sin_cos();
+    let x98 = p.l_shank * s43;
+    let x51 = q[0] + q[1] + q[3] + q[5] + p.ankle_offset_angle;
+    let (s51, c51) = (x51).sin_cos();
+    let x104 = p.ankle_offset * s51;
+    let x78 = p.ankle_offset * c50;
+    let x83 = p.l_shank * c40;
+    let x88 = p.l_thigh * c0;
+    let x93 = p.l_thigh * c42;
+    let x99 = p.l_shank * c43;
+    let x105 = p.ankle_offset * c51;
+    r[0] = -q[0] * p.radius - q[2] * p.radius - q[4] * p.radius - x76 - x81 - x86 + x92 + x98 + x104;
+    r[1] = p.radius + x78 + x83 + x88 - x93 - x99 - x105;
+    j[(0, 0)] = -p.radius - x78 - x83 - x88 + x93 + x99 + x105;
+    j[(1, 0)] = -x76 - x81 - x86 + x92 + x98 + x104;
+    j[(0, 1)] = x93 + x99 + x105;
+    j[(1, 1)] = x92 + x98 + x104;
+    j[(0, 2)] = -p.radius - x78 - x83;
+    j[(1, 2)] = -x76 - x81;
+    j[(0, 3)] = x99 + x105;
+    j[(1, 3)] = x98 + x104;
+    j[(0, 4)] = -p.radius - x78;
+    j[(1, 4)] = -x76;
+    j[(0, 5)] = x105;
+    j[(1, 5)] = x104;
+    b[0] = dq[0] * dq[0] * p.ankle_offset * s50 + dq[0] * dq[0] * p.l_shank * s40 + dq[0] * dq[0] * p.l_thigh * s0 + 2.0 * dq[0] * dq[2] * p.ankle_offset * s50 + 2.0 * dq[0] * dq[2] * p.l_shank * s40 + 2.0 * dq[0] * dq[4] * p.ankle_offset * s50 + dq[2] * dq[2] * p.ankle_offset * s50 + dq[2] * dq[2] * p.l_shank * s40 + 2.0 * dq[2] * dq[4] * p.ankle_offset * s50 + dq[4] * dq[4] * p.ankle_offset * s50 - dq[0] * dq[0] * p.l_thigh * s42 - dq[0] * dq[0] * p.l_shank * s43 - dq[0] * dq[0] * p.ankle_offset * s51 - 2.0 * dq[0] * dq[1] * p.l_thigh * s42 - 2.0 * dq[0] * dq[1] * p.l_shank * s43 - 2.0 * dq[0] * dq[1] * p.ankle_offset * s51 - 2.0 * dq[0] * dq[3] * p.l_shank * s43 - 2.0 * dq[0] * dq[3] * p.ankle_offset * s51 - 2.0 * dq[0] * dq[5] * p.ankle_offset * s51 - dq[1] * dq[1] * p.l_thigh * s42 - dq[1] * dq[1] * p.l_shank * s43 - dq[1] * dq[1] * p.ankle_offset * s51 - 2.0 * dq[1] * dq[3] * p.l_shank * s43 - 2.0 * dq[1] * dq[3] * p.ankle_offset * s51 - 2.0 * dq[1] * dq[5] * p.ankle_offset * s51 - dq[3] * dq[3] * p.l_shank * s43 - dq[3] * dq[3] * p.ankle_offset * s51 - 2.0 * dq[3] * dq[5] * p.ankle_offset * s51 - dq[5] * dq[5] * p.ankle_offset * s51;
+    b[1] = -dq[0] * dq[0] * p.ankle_offset * c50 - dq[0] * dq[0] * p.l_shank * c40 - dq[0] * dq[0] * p.l_thigh * c0 - 2.0 * dq[0] * dq[2] * p.ankle_offset * c50 - 2.0 * dq[0] * dq[2] * p.l_shank * c40 - 2.0 * dq[0] * dq[4] * p.ankle_offset * c50 - dq[2] * dq[2] * p.ankle_offset * c50 - dq[2] * dq[2] * p.l_shank * c40 - 2.0 * dq[2] * dq[4] * p.ankle_offset * c50 - dq[4] * dq[4] * p.ankle_offset * c50 + dq[0] * dq[0] * p.l_thigh * c42 + dq[0] * dq[0] * p.l_shank * c43 + dq[0] * dq[0] * p.ankle_offset * c51 + 2.0 * dq[0] * dq[1] * p.l_thigh * c42 + 2.0 * dq[0] * dq[1] * p.l_shank * c43 + 2.0 * dq[0] * dq[1] * p.ankle_offset * c51 + 2.0 * dq[0] * dq[3] * p.l_shank * c43 + 2.0 * dq[0] * dq[3] * p.ankle_offset * c51 + 2.0 * dq[0] * dq[5] * p.ankle_offset * c51 + dq[1] * dq[1] * p.l_thigh * c42 + dq[1] * dq[1] * p.l_shank * c43 + dq[1] * dq[1] * p.ankle_offset * c51 + 2.0 * dq[1] * dq[3] * p.l_shank * c43 + 2.0 * dq[1] * dq[3] * p.ankle_offset * c51 + 2.0 * dq[1] * dq[5] * p.ankle_offset * c51 + dq[3] * dq[3] * p.l_shank * c43 + dq[3] * dq[3] * p.ankle_offset * c51 + 2.0 * dq[3] * dq[5] * p.ankle_offset * c51 + dq[5] * dq[5] * p.ankle_offset * c51;
+    (r, j, b)
+}
+
 /// Lowest point of the swing foot's arc, C_sw − (0, R) \[m\].
 pub fn swing_foot_bottom(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
@@ -1169,6 +1259,53 @@ pub fn swing_foot_bottom_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector
     r[0] = dq[0] * dq[0] * p.ankle_offset * s50 + dq[0] * dq[0] * p.l_shank * s40 + dq[0] * dq[0] * p.l_thigh * s0 + 2.0 * dq[0] * dq[2] * p.ankle_offset * s50 + 2.0 * dq[0] * dq[2] * p.l_shank * s40 + 2.0 * dq[0] * dq[4] * p.ankle_offset * s50 + dq[2] * dq[2] * p.ankle_offset * s50 + dq[2] * dq[2] * p.l_shank * s40 + 2.0 * dq[2] * dq[4] * p.ankle_offset * s50 + dq[4] * dq[4] * p.ankle_offset * s50 - dq[0] * dq[0] * p.l_thigh * s42 - dq[0] * dq[0] * p.l_shank * s43 - dq[0] * dq[0] * p.ankle_offset * s51 - 2.0 * dq[0] * dq[1] * p.l_thigh * s42 - 2.0 * dq[0] * dq[1] * p.l_shank * s43 - 2.0 * dq[0] * dq[1] * p.ankle_offset * s51 - 2.0 * dq[0] * dq[3] * p.l_shank * s43 - 2.0 * dq[0] * dq[3] * p.ankle_offset * s51 - 2.0 * dq[0] * dq[5] * p.ankle_offset * s51 - dq[1] * dq[1] * p.l_thigh * s42 - dq[1] * dq[1] * p.l_shank * s43 - dq[1] * dq[1] * p.ankle_offset * s51 - 2.0 * dq[1] * dq[3] * p.l_shank * s43 - 2.0 * dq[1] * dq[3] * p.ankle_offset * s51 - 2.0 * dq[1] * dq[5] * p.ankle_offset * s51 - dq[3] * dq[3] * p.l_shank * s43 - dq[3] * dq[3] * p.ankle_offset * s51 - 2.0 * dq[3] * dq[5] * p.ankle_offset * s51 - dq[5] * dq[5] * p.ankle_offset * s51;
     r[1] = -dq[0] * dq[0] * p.ankle_offset * c50 - dq[0] * dq[0] * p.l_shank * c40 - dq[0] * dq[0] * p.l_thigh * c0 - 2.0 * dq[0] * dq[2] * p.ankle_offset * c50 - 2.0 * dq[0] * dq[2] * p.l_shank * c40 - 2.0 * dq[0] * dq[4] * p.ankle_offset * c50 - dq[2] * dq[2] * p.ankle_offset * c50 - dq[2] * dq[2] * p.l_shank * c40 - 2.0 * dq[2] * dq[4] * p.ankle_offset * c50 - dq[4] * dq[4] * p.ankle_offset * c50 + dq[0] * dq[0] * p.l_thigh * c42 + dq[0] * dq[0] * p.l_shank * c43 + dq[0] * dq[0] * p.ankle_offset * c51 + 2.0 * dq[0] * dq[1] * p.l_thigh * c42 + 2.0 * dq[0] * dq[1] * p.l_shank * c43 + 2.0 * dq[0] * dq[1] * p.ankle_offset * c51 + 2.0 * dq[0] * dq[3] * p.l_shank * c43 + 2.0 * dq[0] * dq[3] * p.ankle_offset * c51 + 2.0 * dq[0] * dq[5] * p.ankle_offset * c51 + dq[1] * dq[1] * p.l_thigh * c42 + dq[1] * dq[1] * p.l_shank * c43 + dq[1] * dq[1] * p.ankle_offset * c51 + 2.0 * dq[1] * dq[3] * p.l_shank * c43 + 2.0 * dq[1] * dq[3] * p.ankle_offset * c51 + 2.0 * dq[1] * dq[5] * p.ankle_offset * c51 + dq[3] * dq[3] * p.l_shank * c43 + dq[3] * dq[3] * p.ankle_offset * c51 + 2.0 * dq[3] * dq[5] * p.ankle_offset * c51 + dq[5] * dq[5] * p.ankle_offset * c51;
     r
+}
+
+/// Position, Jacobian and J̇q̇ of [`swing_foot_bottom`] together (shared subexpressions).
+pub fn swing_foot_bottom_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 6>::zeros();
+    let mut b = Vector2::zeros();
+    let x50 = q[0] + q[2] + q[4] + p.ankle_offset_angle;
+    let (s50, c50) = (x50).sin_cos();
+    let x76 = p.ankle_offset * s50;
+    let x40 = q[0] + q[2];
+    let (s40, c40) = (x40).sin_cos();
+    let x81 = p.l_shank * s40;
+    let (s0, c0) = (q[0]).sin_cos();
+    let x86 = p.l_thigh * s0;
+    let x42 = q[0] + q[1];
+    let (s42, c42) = (x42).sin_cos();
+    let x92 = p.l_thigh * s42;
+    let x43 = q[0] + q[1] + q[3];
+    let (s43, c43) = (x43).sin_cos();
+    let x98 = p.l_shank * s43;
+    let x51 = q[0] + q[1] + q[3] + q[5] + p.ankle_offset_angle;
+    let (s51, c51) = (x51).sin_cos();
+    let x104 = p.ankle_offset * s51;
+    let x78 = p.ankle_offset * c50;
+    let x83 = p.l_shank * c40;
+    let x88 = p.l_thigh * c0;
+    let x93 = p.l_thigh * c42;
+    let x99 = p.l_shank * c43;
+    let x105 = p.ankle_offset * c51;
+    r[0] = -q[0] * p.radius - q[2] * p.radius - q[4] * p.radius - x76 - x81 - x86 + x92 + x98 + x104;
+    r[1] = x78 + x83 + x88 - x93 - x99 - x105;
+    j[(0, 0)] = -p.radius - x78 - x83 - x88 + x93 + x99 + x105;
+    j[(1, 0)] = -x76 - x81 - x86 + x92 + x98 + x104;
+    j[(0, 1)] = x93 + x99 + x105;
+    j[(1, 1)] = x92 + x98 + x104;
+    j[(0, 2)] = -p.radius - x78 - x83;
+    j[(1, 2)] = -x76 - x81;
+    j[(0, 3)] = x99 + x105;
+    j[(1, 3)] = x98 + x104;
+    j[(0, 4)] = -p.radius - x78;
+    j[(1, 4)] = -x76;
+    j[(0, 5)] = x105;
+    j[(1, 5)] = x104;
+    b[0] = dq[0] * dq[0] * p.ankle_offset * s50 + dq[0] * dq[0] * p.l_shank * s40 + dq[0] * dq[0] * p.l_thigh * s0 + 2.0 * dq[0] * dq[2] * p.ankle_offset * s50 + 2.0 * dq[0] * dq[2] * p.l_shank * s40 + 2.0 * dq[0] * dq[4] * p.ankle_offset * s50 + dq[2] * dq[2] * p.ankle_offset * s50 + dq[2] * dq[2] * p.l_shank * s40 + 2.0 * dq[2] * dq[4] * p.ankle_offset * s50 + dq[4] * dq[4] * p.ankle_offset * s50 - dq[0] * dq[0] * p.l_thigh * s42 - dq[0] * dq[0] * p.l_shank * s43 - dq[0] * dq[0] * p.ankle_offset * s51 - 2.0 * dq[0] * dq[1] * p.l_thigh * s42 - 2.0 * dq[0] * dq[1] * p.l_shank * s43 - 2.0 * dq[0] * dq[1] * p.ankle_offset * s51 - 2.0 * dq[0] * dq[3] * p.l_shank * s43 - 2.0 * dq[0] * dq[3] * p.ankle_offset * s51 - 2.0 * dq[0] * dq[5] * p.ankle_offset * s51 - dq[1] * dq[1] * p.l_thigh * s42 - dq[1] * dq[1] * p.l_shank * s43 - dq[1] * dq[1] * p.ankle_offset * s51 - 2.0 * dq[1] * dq[3] * p.l_shank * s43 - 2.0 * dq[1] * dq[3] * p.ankle_offset * s51 - 2.0 * dq[1] * dq[5] * p.ankle_offset * s51 - dq[3] * dq[3] * p.l_shank * s43 - dq[3] * dq[3] * p.ankle_offset * s51 - 2.0 * dq[3] * dq[5] * p.ankle_offset * s51 - dq[5] * dq[5] * p.ankle_offset * s51;
+    b[1] = -dq[0] * dq[0] * p.ankle_offset * c50 - dq[0] * dq[0] * p.l_shank * c40 - dq[0] * dq[0] * p.l_thigh * c0 - 2.0 * dq[0] * dq[2] * p.ankle_offset * c50 - 2.0 * dq[0] * dq[2] * p.l_shank * c40 - 2.0 * dq[0] * dq[4] * p.ankle_offset * c50 - dq[2] * dq[2] * p.ankle_offset * c50 - dq[2] * dq[2] * p.l_shank * c40 - 2.0 * dq[2] * dq[4] * p.ankle_offset * c50 - dq[4] * dq[4] * p.ankle_offset * c50 + dq[0] * dq[0] * p.l_thigh * c42 + dq[0] * dq[0] * p.l_shank * c43 + dq[0] * dq[0] * p.ankle_offset * c51 + 2.0 * dq[0] * dq[1] * p.l_thigh * c42 + 2.0 * dq[0] * dq[1] * p.l_shank * c43 + 2.0 * dq[0] * dq[1] * p.ankle_offset * c51 + 2.0 * dq[0] * dq[3] * p.l_shank * c43 + 2.0 * dq[0] * dq[3] * p.ankle_offset * c51 + 2.0 * dq[0] * dq[5] * p.ankle_offset * c51 + dq[1] * dq[1] * p.l_thigh * c42 + dq[1] * dq[1] * p.l_shank * c43 + dq[1] * dq[1] * p.ankle_offset * c51 + 2.0 * dq[1] * dq[3] * p.l_shank * c43 + 2.0 * dq[1] * dq[3] * p.ankle_offset * c51 + 2.0 * dq[1] * dq[5] * p.ankle_offset * c51 + dq[3] * dq[3] * p.l_shank * c43 + dq[3] * dq[3] * p.ankle_offset * c51 + 2.0 * dq[3] * dq[5] * p.ankle_offset * c51 + dq[5] * dq[5] * p.ankle_offset * c51;
+    (r, j, b)
 }
 
 /// Stance model ankle A_st \[m\].
@@ -1332,6 +1469,89 @@ pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 
     r[0] = 2.0 * dq[0] * dq[0] * p.m_foot * p.ankle_offset * s50 - dq[0] * dq[0] * p.m_foot * p.foot_com_offset * s41 + 2.0 * dq[0] * dq[0] * p.m_shank * p.ankle_offset * s50 + 2.0 * dq[0] * dq[0] * p.m_shank * p.l_shank * s40 - dq[0] * dq[0] * p.m_shank * p.c_shank * s40 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.ankle_offset * s50 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_shank * s40 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_thigh * s0 - dq[0] * dq[0] * p.m_thigh * p.c_thigh * s0 - dq[0] * dq[0] * p.m_thigh * p.c_thigh * s42 + dq[0] * dq[0] * p.m_shank * p.l_thigh * s0 - dq[0] * dq[0] * p.m_shank * p.l_thigh * s42 - dq[0] * dq[0] * p.m_shank * p.c_shank * s43 + dq[0] * dq[0] * p.m_foot * p.l_shank * s40 + dq[0] * dq[0] * p.m_foot * p.l_thigh * s0 - dq[0] * dq[0] * p.m_foot * p.l_thigh * s42 - dq[0] * dq[0] * p.m_foot * p.l_shank * s43 - dq[0] * dq[0] * p.m_foot * p.foot_com_offset * s44 + dq[0] * dq[0] * p.m_hat * p.ankle_offset * s50 + dq[0] * dq[0] * p.m_hat * p.l_shank * s40 + dq[0] * dq[0] * p.m_hat * p.l_thigh * s0 - 2.0 * dq[0] * dq[1] * p.m_thigh * p.c_thigh * s42 - 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * s42 - 2.0 * dq[0] * dq[1] * p.m_shank * p.c_shank * s43 - 2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * s42 - 2.0 * dq[0] * dq[1] * p.m_foot * p.l_shank * s43 - 2.0 * dq[0] * dq[1] * p.m_foot * p.foot_com_offset * s44 + 4.0 * dq[0] * dq[2] * p.m_foot * p.ankle_offset * s50 - 2.0 * dq[0] * dq[2] * p.m_foot * p.foot_com_offset * s41 + 4.0 * dq[0] * dq[2] * p.m_shank * p.ankle_offset * s50 + 4.0 * dq[0] * dq[2] * p.m_shank * p.l_shank * s40 - 2.0 * dq[0] * dq[2] * p.m_shank * p.c_shank * s40 + 4.0 * dq[0] * dq[2] * p.m_thigh * p.ankle_offset * s50 + 4.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * s40 + 2.0 * dq[0] * dq[2] * p.m_foot * p.l_shank * s40 + 2.0 * dq[0] * dq[2] * p.m_hat * p.ankle_offset * s50 + 2.0 * dq[0] * dq[2] * p.m_hat * p.l_shank * s40 - 2.0 * dq[0] * dq[3] * p.m_shank * p.c_shank * s43 - 2.0 * dq[0] * dq[3] * p.m_foot * p.l_shank * s43 - 2.0 * dq[0] * dq[3] * p.m_foot * p.foot_com_offset * s44 + 4.0 * dq[0] * dq[4] * p.m_foot * p.ankle_offset * s50 - 2.0 * dq[0] * dq[4] * p.m_foot * p.foot_com_offset * s41 + 4.0 * dq[0] * dq[4] * p.m_shank * p.ankle_offset * s50 + 4.0 * dq[0] * dq[4] * p.m_thigh * p.ankle_offset * s50 + 2.0 * dq[0] * dq[4] * p.m_hat * p.ankle_offset * s50 - 2.0 * dq[0] * dq[5] * p.m_foot * p.foot_com_offset * s44 - dq[1] * dq[1] * p.m_thigh * p.c_thigh * s42 - dq[1] * dq[1] * p.m_shank * p.l_thigh * s42 - dq[1] * dq[1] * p.m_shank * p.c_shank * s43 - dq[1] * dq[1] * p.m_foot * p.l_thigh * s42 - dq[1] * dq[1] * p.m_foot * p.l_shank * s43 - dq[1] * dq[1] * p.m_foot * p.foot_com_offset * s44 - 2.0 * dq[1] * dq[3] * p.m_shank * p.c_shank * s43 - 2.0 * dq[1] * dq[3] * p.m_foot * p.l_shank * s43 - 2.0 * dq[1] * dq[3] * p.m_foot * p.foot_com_offset * s44 - 2.0 * dq[1] * dq[5] * p.m_foot * p.foot_com_offset * s44 + 2.0 * dq[2] * dq[2] * p.m_foot * p.ankle_offset * s50 - dq[2] * dq[2] * p.m_foot * p.foot_com_offset * s41 + 2.0 * dq[2] * dq[2] * p.m_shank * p.ankle_offset * s50 + 2.0 * dq[2] * dq[2] * p.m_shank * p.l_shank * s40 - dq[2] * dq[2] * p.m_shank * p.c_shank * s40 + 2.0 * dq[2] * dq[2] * p.m_thigh * p.ankle_offset * s50 + 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_shank * s40 + dq[2] * dq[2] * p.m_foot * p.l_shank * s40 + dq[2] * dq[2] * p.m_hat * p.ankle_offset * s50 + dq[2] * dq[2] * p.m_hat * p.l_shank * s40 + 4.0 * dq[2] * dq[4] * p.m_foot * p.ankle_offset * s50 - 2.0 * dq[2] * dq[4] * p.m_foot * p.foot_com_offset * s41 + 4.0 * dq[2] * dq[4] * p.m_shank * p.ankle_offset * s50 + 4.0 * dq[2] * dq[4] * p.m_thigh * p.ankle_offset * s50 + 2.0 * dq[2] * dq[4] * p.m_hat * p.ankle_offset * s50 - dq[3] * dq[3] * p.m_shank * p.c_shank * s43 - dq[3] * dq[3] * p.m_foot * p.l_shank * s43 - dq[3] * dq[3] * p.m_foot * p.foot_com_offset * s44 - 2.0 * dq[3] * dq[5] * p.m_foot * p.foot_com_offset * s44 + 2.0 * dq[4] * dq[4] * p.m_foot * p.ankle_offset * s50 - dq[4] * dq[4] * p.m_foot * p.foot_com_offset * s41 + 2.0 * dq[4] * dq[4] * p.m_shank * p.ankle_offset * s50 + 2.0 * dq[4] * dq[4] * p.m_thigh * p.ankle_offset * s50 + dq[4] * dq[4] * p.m_hat * p.ankle_offset * s50 - dq[5] * dq[5] * p.m_foot * p.foot_com_offset * s44;
     r[1] = -2.0 * dq[0] * dq[0] * p.m_foot * p.ankle_offset * c50 + dq[0] * dq[0] * p.m_foot * p.foot_com_offset * c41 - 2.0 * dq[0] * dq[0] * p.m_shank * p.ankle_offset * c50 - 2.0 * dq[0] * dq[0] * p.m_shank * p.l_shank * c40 + dq[0] * dq[0] * p.m_shank * p.c_shank * c40 - 2.0 * dq[0] * dq[0] * p.m_thigh * p.ankle_offset * c50 - 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_shank * c40 - 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_thigh * c0 + dq[0] * dq[0] * p.m_thigh * p.c_thigh * c0 + dq[0] * dq[0] * p.m_thigh * p.c_thigh * c42 - dq[0] * dq[0] * p.m_shank * p.l_thigh * c0 + dq[0] * dq[0] * p.m_shank * p.l_thigh * c42 + dq[0] * dq[0] * p.m_shank * p.c_shank * c43 - dq[0] * dq[0] * p.m_foot * p.l_shank * c40 - dq[0] * dq[0] * p.m_foot * p.l_thigh * c0 + dq[0] * dq[0] * p.m_foot * p.l_thigh * c42 + dq[0] * dq[0] * p.m_foot * p.l_shank * c43 + dq[0] * dq[0] * p.m_foot * p.foot_com_offset * c44 - dq[0] * dq[0] * p.m_hat * p.ankle_offset * c50 - dq[0] * dq[0] * p.m_hat * p.l_shank * c40 - dq[0] * dq[0] * p.m_hat * p.l_thigh * c0 + 2.0 * dq[0] * dq[1] * p.m_thigh * p.c_thigh * c42 + 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * c42 + 2.0 * dq[0] * dq[1] * p.m_shank * p.c_shank * c43 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * c42 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_shank * c43 + 2.0 * dq[0] * dq[1] * p.m_foot * p.foot_com_offset * c44 - 4.0 * dq[0] * dq[2] * p.m_foot * p.ankle_offset * c50 + 2.0 * dq[0] * dq[2] * p.m_foot * p.foot_com_offset * c41 - 4.0 * dq[0] * dq[2] * p.m_shank * p.ankle_offset * c50 - 4.0 * dq[0] * dq[2] * p.m_shank * p.l_shank * c40 + 2.0 * dq[0] * dq[2] * p.m_shank * p.c_shank * c40 - 4.0 * dq[0] * dq[2] * p.m_thigh * p.ankle_offset * c50 - 4.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * c40 - 2.0 * dq[0] * dq[2] * p.m_foot * p.l_shank * c40 - 2.0 * dq[0] * dq[2] * p.m_hat * p.ankle_offset * c50 - 2.0 * dq[0] * dq[2] * p.m_hat * p.l_shank * c40 + 2.0 * dq[0] * dq[3] * p.m_shank * p.c_shank * c43 + 2.0 * dq[0] * dq[3] * p.m_foot * p.l_shank * c43 + 2.0 * dq[0] * dq[3] * p.m_foot * p.foot_com_offset * c44 - 4.0 * dq[0] * dq[4] * p.m_foot * p.ankle_offset * c50 + 2.0 * dq[0] * dq[4] * p.m_foot * p.foot_com_offset * c41 - 4.0 * dq[0] * dq[4] * p.m_shank * p.ankle_offset * c50 - 4.0 * dq[0] * dq[4] * p.m_thigh * p.ankle_offset * c50 - 2.0 * dq[0] * dq[4] * p.m_hat * p.ankle_offset * c50 + 2.0 * dq[0] * dq[5] * p.m_foot * p.foot_com_offset * c44 + dq[1] * dq[1] * p.m_thigh * p.c_thigh * c42 + dq[1] * dq[1] * p.m_shank * p.l_thigh * c42 + dq[1] * dq[1] * p.m_shank * p.c_shank * c43 + dq[1] * dq[1] * p.m_foot * p.l_thigh * c42 + dq[1] * dq[1] * p.m_foot * p.l_shank * c43 + dq[1] * dq[1] * p.m_foot * p.foot_com_offset * c44 + 2.0 * dq[1] * dq[3] * p.m_shank * p.c_shank * c43 + 2.0 * dq[1] * dq[3] * p.m_foot * p.l_shank * c43 + 2.0 * dq[1] * dq[3] * p.m_foot * p.foot_com_offset * c44 + 2.0 * dq[1] * dq[5] * p.m_foot * p.foot_com_offset * c44 - 2.0 * dq[2] * dq[2] * p.m_foot * p.ankle_offset * c50 + dq[2] * dq[2] * p.m_foot * p.foot_com_offset * c41 - 2.0 * dq[2] * dq[2] * p.m_shank * p.ankle_offset * c50 - 2.0 * dq[2] * dq[2] * p.m_shank * p.l_shank * c40 + dq[2] * dq[2] * p.m_shank * p.c_shank * c40 - 2.0 * dq[2] * dq[2] * p.m_thigh * p.ankle_offset * c50 - 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_shank * c40 - dq[2] * dq[2] * p.m_foot * p.l_shank * c40 - dq[2] * dq[2] * p.m_hat * p.ankle_offset * c50 - dq[2] * dq[2] * p.m_hat * p.l_shank * c40 - 4.0 * dq[2] * dq[4] * p.m_foot * p.ankle_offset * c50 + 2.0 * dq[2] * dq[4] * p.m_foot * p.foot_com_offset * c41 - 4.0 * dq[2] * dq[4] * p.m_shank * p.ankle_offset * c50 - 4.0 * dq[2] * dq[4] * p.m_thigh * p.ankle_offset * c50 - 2.0 * dq[2] * dq[4] * p.m_hat * p.ankle_offset * c50 + dq[3] * dq[3] * p.m_shank * p.c_shank * c43 + dq[3] * dq[3] * p.m_foot * p.l_shank * c43 + dq[3] * dq[3] * p.m_foot * p.foot_com_offset * c44 + 2.0 * dq[3] * dq[5] * p.m_foot * p.foot_com_offset * c44 - 2.0 * dq[4] * dq[4] * p.m_foot * p.ankle_offset * c50 + dq[4] * dq[4] * p.m_foot * p.foot_com_offset * c41 - 2.0 * dq[4] * dq[4] * p.m_shank * p.ankle_offset * c50 - 2.0 * dq[4] * dq[4] * p.m_thigh * p.ankle_offset * c50 - dq[4] * dq[4] * p.m_hat * p.ankle_offset * c50 + dq[5] * dq[5] * p.m_foot * p.foot_com_offset * c44;
     r
+}
+
+/// Position, Jacobian and J̇q̇ of [`mass_moment`] together (shared subexpressions).
+pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 6>::zeros();
+    let mut b = Vector2::zeros();
+    let x50 = q[0] + q[2] + q[4] + p.ankle_offset_angle;
+    let (s50, c50) = (x50).sin_cos();
+    let x2783 = p.m_foot * p.ankle_offset * s50;
+    let x41 = q[0] + q[2] + q[4];
+    let (s41, c41) = (x41).sin_cos();
+    let x2784 = p.m_foot * p.foot_com_offset * s41;
+    let x2792 = p.m_shank * p.ankle_offset * s50;
+    let x40 = q[0] + q[2];
+    let (s40, c40) = (x40).sin_cos();
+    let x2793 = p.m_shank * p.l_shank * s40;
+    let x2794 = p.m_shank * p.c_shank * s40;
+    let x2803 = p.m_thigh * p.ankle_offset * s50;
+    let x2804 = p.m_thigh * p.l_shank * s40;
+    let (s0, c0) = (q[0]).sin_cos();
+    let x2805 = p.m_thigh * p.l_thigh * s0;
+    let x2806 = p.m_thigh * p.c_thigh * s0;
+    let x42 = q[0] + q[1];
+    let (s42, c42) = (x42).sin_cos();
+    let x2813 = p.m_thigh * p.c_thigh * s42;
+    let x2817 = p.m_shank * p.l_thigh * s0;
+    let x2818 = p.m_shank * p.l_thigh * s42;
+    let x43 = q[0] + q[1] + q[3];
+    let (s43, c43) = (x43).sin_cos();
+    let x2819 = p.m_shank * p.c_shank * s43;
+    let x2825 = p.m_foot * p.l_shank * s40;
+    let x2826 = p.m_foot * p.l_thigh * s0;
+    let x2827 = p.m_foot * p.l_thigh * s42;
+    let x2828 = p.m_foot * p.l_shank * s43;
+    let x44 = q[0] + q[1] + q[3] + q[5];
+    let (s44, c44) = (x44).sin_cos();
+    let x2829 = p.m_foot * p.foot_com_offset * s44;
+    let x2840 = p.m_hat * p.ankle_offset * s50;
+    let x2841 = p.m_hat * p.l_shank * s40;
+    let x2842 = p.m_hat * p.l_thigh * s0;
+    let x733 = p.m_foot * p.radius;
+    let x742 = p.m_shank * p.radius;
+    let x757 = p.m_thigh * p.radius;
+    let x810 = p.m_hat * p.radius;
+    let x2786 = p.m_foot * p.ankle_offset * c50;
+    let x2787 = p.m_foot * p.foot_com_offset * c41;
+    let x2796 = p.m_shank * p.ankle_offset * c50;
+    let x2797 = p.m_shank * p.l_shank * c40;
+    let x2798 = p.m_shank * p.c_shank * c40;
+    let x2808 = p.m_thigh * p.ankle_offset * c50;
+    let x2809 = p.m_thigh * p.l_shank * c40;
+    let x2810 = p.m_thigh * p.l_thigh * c0;
+    let x2811 = p.m_thigh * p.c_thigh * c0;
+    let x2815 = p.m_thigh * p.c_thigh * c42;
+    let x2821 = p.m_shank * p.l_thigh * c0;
+    let x2822 = p.m_shank * p.l_thigh * c42;
+    let x2823 = p.m_shank * p.c_shank * c43;
+    let x2831 = p.m_foot * p.l_shank * c40;
+    let x2832 = p.m_foot * p.l_thigh * c0;
+    let x2833 = p.m_foot * p.l_thigh * c42;
+    let x2834 = p.m_foot * p.l_shank * c43;
+    let x2835 = p.m_foot * p.foot_com_offset * c44;
+    let x2844 = p.m_hat * p.ankle_offset * c50;
+    let x2845 = p.m_hat * p.l_shank * c40;
+    let x2846 = p.m_hat * p.l_thigh * c0;
+    r[0] = -2.0 * q[0] * p.m_foot * p.radius - 2.0 * q[2] * p.m_foot * p.radius - 2.0 * q[4] * p.m_foot * p.radius - 2.0 * x2783 + x2784 - 2.0 * q[0] * p.m_shank * p.radius - 2.0 * q[2] * p.m_shank * p.radius - 2.0 * q[4] * p.m_shank * p.radius - 2.0 * x2792 - 2.0 * x2793 + x2794 - 2.0 * q[0] * p.m_thigh * p.radius - 2.0 * q[2] * p.m_thigh * p.radius - 2.0 * q[4] * p.m_thigh * p.radius - 2.0 * x2803 - 2.0 * x2804 - 2.0 * x2805 + x2806 + x2813 - x2817 + x2818 + x2819 - x2825 - x2826 + x2827 + x2828 + x2829 - q[0] * p.m_hat * p.radius - q[2] * p.m_hat * p.radius - q[4] * p.m_hat * p.radius - x2840 - x2841 - x2842;
+    r[1] = 2.0 * x733 + 2.0 * x742 + 2.0 * x757 + x810 + 2.0 * x2786 - x2787 + 2.0 * x2796 + 2.0 * x2797 - x2798 + 2.0 * x2808 + 2.0 * x2809 + 2.0 * x2810 - x2811 - x2815 + x2821 - x2822 - x2823 + x2831 + x2832 - x2833 - x2834 - x2835 + x2844 + x2845 + x2846;
+    j[(0, 0)] = -2.0 * x733 - 2.0 * x742 - 2.0 * x757 - x810 - 2.0 * x2786 + x2787 - 2.0 * x2796 - 2.0 * x2797 + x2798 - 2.0 * x2808 - 2.0 * x2809 - 2.0 * x2810 + x2811 + x2815 - x2821 + x2822 + x2823 - x2831 - x2832 + x2833 + x2834 + x2835 - x2844 - x2845 - x2846;
+    j[(1, 0)] = -2.0 * x2783 + x2784 - 2.0 * x2792 - 2.0 * x2793 + x2794 - 2.0 * x2803 - 2.0 * x2804 - 2.0 * x2805 + x2806 + x2813 - x2817 + x2818 + x2819 - x2825 - x2826 + x2827 + x2828 + x2829 - x2840 - x2841 - x2842;
+    j[(0, 1)] = x2815 + x2822 + x2823 + x2833 + x2834 + x2835;
+    j[(1, 1)] = x2813 + x2818 + x2819 + x2827 + x2828 + x2829;
+    j[(0, 2)] = -2.0 * x733 - 2.0 * x742 - 2.0 * x757 - x810 - 2.0 * x2786 + x2787 - 2.0 * x2796 - 2.0 * x2797 + x2798 - 2.0 * x2808 - 2.0 * x2809 - x2831 - x2844 - x2845;
+    j[(1, 2)] = -2.0 * x2783 + x2784 - 2.0 * x2792 - 2.0 * x2793 + x2794 - 2.0 * x2803 - 2.0 * x2804 - x2825 - x2840 - x2841;
+    j[(0, 3)] = x2823 + x2834 + x2835;
+    j[(1, 3)] = x2819 + x2828 + x2829;
+    j[(0, 4)] = -2.0 * x733 - 2.0 * x742 - 2.0 * x757 - x810 - 2.0 * x2786 + x2787 - 2.0 * x2796 - 2.0 * x2808 - x2844;
+    j[(1, 4)] = -2.0 * x2783 + x2784 - 2.0 * x2792 - 2.0 * x2803 - x2840;
+    j[(0, 5)] = x2835;
+    j[(1, 5)] = x2829;
+    b[0] = 2.0 * dq[0] * dq[0] * p.m_foot * p.ankle_offset * s50 - dq[0] * dq[0] * p.m_foot * p.foot_com_offset * s41 + 2.0 * dq[0] * dq[0] * p.m_shank * p.ankle_offset * s50 + 2.0 * dq[0] * dq[0] * p.m_shank * p.l_shank * s40 - dq[0] * dq[0] * p.m_shank * p.c_shank * s40 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.ankle_offset * s50 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_shank * s40 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_thigh * s0 - dq[0] * dq[0] * p.m_thigh * p.c_thigh * s0 - dq[0] * dq[0] * p.m_thigh * p.c_thigh * s42 + dq[0] * dq[0] * p.m_shank * p.l_thigh * s0 - dq[0] * dq[0] * p.m_shank * p.l_thigh * s42 - dq[0] * dq[0] * p.m_shank * p.c_shank * s43 + dq[0] * dq[0] * p.m_foot * p.l_shank * s40 + dq[0] * dq[0] * p.m_foot * p.l_thigh * s0 - dq[0] * dq[0] * p.m_foot * p.l_thigh * s42 - dq[0] * dq[0] * p.m_foot * p.l_shank * s43 - dq[0] * dq[0] * p.m_foot * p.foot_com_offset * s44 + dq[0] * dq[0] * p.m_hat * p.ankle_offset * s50 + dq[0] * dq[0] * p.m_hat * p.l_shank * s40 + dq[0] * dq[0] * p.m_hat * p.l_thigh * s0 - 2.0 * dq[0] * dq[1] * p.m_thigh * p.c_thigh * s42 - 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * s42 - 2.0 * dq[0] * dq[1] * p.m_shank * p.c_shank * s43 - 2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * s42 - 2.0 * dq[0] * dq[1] * p.m_foot * p.l_shank * s43 - 2.0 * dq[0] * dq[1] * p.m_foot * p.foot_com_offset * s44 + 4.0 * dq[0] * dq[2] * p.m_foot * p.ankle_offset * s50 - 2.0 * dq[0] * dq[2] * p.m_foot * p.foot_com_offset * s41 + 4.0 * dq[0] * dq[2] * p.m_shank * p.ankle_offset * s50 + 4.0 * dq[0] * dq[2] * p.m_shank * p.l_shank * s40 - 2.0 * dq[0] * dq[2] * p.m_shank * p.c_shank * s40 + 4.0 * dq[0] * dq[2] * p.m_thigh * p.ankle_offset * s50 + 4.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * s40 + 2.0 * dq[0] * dq[2] * p.m_foot * p.l_shank * s40 + 2.0 * dq[0] * dq[2] * p.m_hat * p.ankle_offset * s50 + 2.0 * dq[0] * dq[2] * p.m_hat * p.l_shank * s40 - 2.0 * dq[0] * dq[3] * p.m_shank * p.c_shank * s43 - 2.0 * dq[0] * dq[3] * p.m_foot * p.l_shank * s43 - 2.0 * dq[0] * dq[3] * p.m_foot * p.foot_com_offset * s44 + 4.0 * dq[0] * dq[4] * p.m_foot * p.ankle_offset * s50 - 2.0 * dq[0] * dq[4] * p.m_foot * p.foot_com_offset * s41 + 4.0 * dq[0] * dq[4] * p.m_shank * p.ankle_offset * s50 + 4.0 * dq[0] * dq[4] * p.m_thigh * p.ankle_offset * s50 + 2.0 * dq[0] * dq[4] * p.m_hat * p.ankle_offset * s50 - 2.0 * dq[0] * dq[5] * p.m_foot * p.foot_com_offset * s44 - dq[1] * dq[1] * p.m_thigh * p.c_thigh * s42 - dq[1] * dq[1] * p.m_shank * p.l_thigh * s42 - dq[1] * dq[1] * p.m_shank * p.c_shank * s43 - dq[1] * dq[1] * p.m_foot * p.l_thigh * s42 - dq[1] * dq[1] * p.m_foot * p.l_shank * s43 - dq[1] * dq[1] * p.m_foot * p.foot_com_offset * s44 - 2.0 * dq[1] * dq[3] * p.m_shank * p.c_shank * s43 - 2.0 * dq[1] * dq[3] * p.m_foot * p.l_shank * s43 - 2.0 * dq[1] * dq[3] * p.m_foot * p.foot_com_offset * s44 - 2.0 * dq[1] * dq[5] * p.m_foot * p.foot_com_offset * s44 + 2.0 * dq[2] * dq[2] * p.m_foot * p.ankle_offset * s50 - dq[2] * dq[2] * p.m_foot * p.foot_com_offset * s41 + 2.0 * dq[2] * dq[2] * p.m_shank * p.ankle_offset * s50 + 2.0 * dq[2] * dq[2] * p.m_shank * p.l_shank * s40 - dq[2] * dq[2] * p.m_shank * p.c_shank * s40 + 2.0 * dq[2] * dq[2] * p.m_thigh * p.ankle_offset * s50 + 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_shank * s40 + dq[2] * dq[2] * p.m_foot * p.l_shank * s40 + dq[2] * dq[2] * p.m_hat * p.ankle_offset * s50 + dq[2] * dq[2] * p.m_hat * p.l_shank * s40 + 4.0 * dq[2] * dq[4] * p.m_foot * p.ankle_offset * s50 - 2.0 * dq[2] * dq[4] * p.m_foot * p.foot_com_offset * s41 + 4.0 * dq[2] * dq[4] * p.m_shank * p.ankle_offset * s50 + 4.0 * dq[2] * dq[4] * p.m_thigh * p.ankle_offset * s50 + 2.0 * dq[2] * dq[4] * p.m_hat * p.ankle_offset * s50 - dq[3] * dq[3] * p.m_shank * p.c_shank * s43 - dq[3] * dq[3] * p.m_foot * p.l_shank * s43 - dq[3] * dq[3] * p.m_foot * p.foot_com_offset * s44 - 2.0 * dq[3] * dq[5] * p.m_foot * p.foot_com_offset * s44 + 2.0 * dq[4] * dq[4] * p.m_foot * p.ankle_offset * s50 - dq[4] * dq[4] * p.m_foot * p.foot_com_offset * s41 + 2.0 * dq[4] * dq[4] * p.m_shank * p.ankle_offset * s50 + 2.0 * dq[4] * dq[4] * p.m_thigh * p.ankle_offset * s50 + dq[4] * dq[4] * p.m_hat * p.ankle_offset * s50 - dq[5] * dq[5] * p.m_foot * p.foot_com_offset * s44;
+    b[1] = -2.0 * dq[0] * dq[0] * p.m_foot * p.ankle_offset * c50 + dq[0] * dq[0] * p.m_foot * p.foot_com_offset * c41 - 2.0 * dq[0] * dq[0] * p.m_shank * p.ankle_offset * c50 - 2.0 * dq[0] * dq[0] * p.m_shank * p.l_shank * c40 + dq[0] * dq[0] * p.m_shank * p.c_shank * c40 - 2.0 * dq[0] * dq[0] * p.m_thigh * p.ankle_offset * c50 - 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_shank * c40 - 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_thigh * c0 + dq[0] * dq[0] * p.m_thigh * p.c_thigh * c0 + dq[0] * dq[0] * p.m_thigh * p.c_thigh * c42 - dq[0] * dq[0] * p.m_shank * p.l_thigh * c0 + dq[0] * dq[0] * p.m_shank * p.l_thigh * c42 + dq[0] * dq[0] * p.m_shank * p.c_shank * c43 - dq[0] * dq[0] * p.m_foot * p.l_shank * c40 - dq[0] * dq[0] * p.m_foot * p.l_thigh * c0 + dq[0] * dq[0] * p.m_foot * p.l_thigh * c42 + dq[0] * dq[0] * p.m_foot * p.l_shank * c43 + dq[0] * dq[0] * p.m_foot * p.foot_com_offset * c44 - dq[0] * dq[0] * p.m_hat * p.ankle_offset * c50 - dq[0] * dq[0] * p.m_hat * p.l_shank * c40 - dq[0] * dq[0] * p.m_hat * p.l_thigh * c0 + 2.0 * dq[0] * dq[1] * p.m_thigh * p.c_thigh * c42 + 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * c42 + 2.0 * dq[0] * dq[1] * p.m_shank * p.c_shank * c43 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * c42 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_shank * c43 + 2.0 * dq[0] * dq[1] * p.m_foot * p.foot_com_offset * c44 - 4.0 * dq[0] * dq[2] * p.m_foot * p.ankle_offset * c50 + 2.0 * dq[0] * dq[2] * p.m_foot * p.foot_com_offset * c41 - 4.0 * dq[0] * dq[2] * p.m_shank * p.ankle_offset * c50 - 4.0 * dq[0] * dq[2] * p.m_shank * p.l_shank * c40 + 2.0 * dq[0] * dq[2] * p.m_shank * p.c_shank * c40 - 4.0 * dq[0] * dq[2] * p.m_thigh * p.ankle_offset * c50 - 4.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * c40 - 2.0 * dq[0] * dq[2] * p.m_foot * p.l_shank * c40 - 2.0 * dq[0] * dq[2] * p.m_hat * p.ankle_offset * c50 - 2.0 * dq[0] * dq[2] * p.m_hat * p.l_shank * c40 + 2.0 * dq[0] * dq[3] * p.m_shank * p.c_shank * c43 + 2.0 * dq[0] * dq[3] * p.m_foot * p.l_shank * c43 + 2.0 * dq[0] * dq[3] * p.m_foot * p.foot_com_offset * c44 - 4.0 * dq[0] * dq[4] * p.m_foot * p.ankle_offset * c50 + 2.0 * dq[0] * dq[4] * p.m_foot * p.foot_com_offset * c41 - 4.0 * dq[0] * dq[4] * p.m_shank * p.ankle_offset * c50 - 4.0 * dq[0] * dq[4] * p.m_thigh * p.ankle_offset * c50 - 2.0 * dq[0] * dq[4] * p.m_hat * p.ankle_offset * c50 + 2.0 * dq[0] * dq[5] * p.m_foot * p.foot_com_offset * c44 + dq[1] * dq[1] * p.m_thigh * p.c_thigh * c42 + dq[1] * dq[1] * p.m_shank * p.l_thigh * c42 + dq[1] * dq[1] * p.m_shank * p.c_shank * c43 + dq[1] * dq[1] * p.m_foot * p.l_thigh * c42 + dq[1] * dq[1] * p.m_foot * p.l_shank * c43 + dq[1] * dq[1] * p.m_foot * p.foot_com_offset * c44 + 2.0 * dq[1] * dq[3] * p.m_shank * p.c_shank * c43 + 2.0 * dq[1] * dq[3] * p.m_foot * p.l_shank * c43 + 2.0 * dq[1] * dq[3] * p.m_foot * p.foot_com_offset * c44 + 2.0 * dq[1] * dq[5] * p.m_foot * p.foot_com_offset * c44 - 2.0 * dq[2] * dq[2] * p.m_foot * p.ankle_offset * c50 + dq[2] * dq[2] * p.m_foot * p.foot_com_offset * c41 - 2.0 * dq[2] * dq[2] * p.m_shank * p.ankle_offset * c50 - 2.0 * dq[2] * dq[2] * p.m_shank * p.l_shank * c40 + dq[2] * dq[2] * p.m_shank * p.c_shank * c40 - 2.0 * dq[2] * dq[2] * p.m_thigh * p.ankle_offset * c50 - 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_shank * c40 - dq[2] * dq[2] * p.m_foot * p.l_shank * c40 - dq[2] * dq[2] * p.m_hat * p.ankle_offset * c50 - dq[2] * dq[2] * p.m_hat * p.l_shank * c40 - 4.0 * dq[2] * dq[4] * p.m_foot * p.ankle_offset * c50 + 2.0 * dq[2] * dq[4] * p.m_foot * p.foot_com_offset * c41 - 4.0 * dq[2] * dq[4] * p.m_shank * p.ankle_offset * c50 - 4.0 * dq[2] * dq[4] * p.m_thigh * p.ankle_offset * c50 - 2.0 * dq[2] * dq[4] * p.m_hat * p.ankle_offset * c50 + dq[3] * dq[3] * p.m_shank * p.c_shank * c43 + dq[3] * dq[3] * p.m_foot * p.l_shank * c43 + dq[3] * dq[3] * p.m_foot * p.foot_com_offset * c44 + 2.0 * dq[3] * dq[5] * p.m_foot * p.foot_com_offset * c44 - 2.0 * dq[4] * dq[4] * p.m_foot * p.ankle_offset * c50 + dq[4] * dq[4] * p.m_foot * p.foot_com_offset * c41 - 2.0 * dq[4] * dq[4] * p.m_shank * p.ankle_offset * c50 - 2.0 * dq[4] * dq[4] * p.m_thigh * p.ankle_offset * c50 - dq[4] * dq[4] * p.m_hat * p.ankle_offset * c50 + dq[5] * dq[5] * p.m_foot * p.foot_com_offset * c44;
+    (r, j, b)
 }
 
 /// Extended (floating-base) mass matrix D_e(q) over q_e = (q, x_b, y_b); it does not

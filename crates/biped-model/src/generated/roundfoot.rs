@@ -156,6 +156,24 @@ pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> V
     r
 }
 
+/// Position, Jacobian and J̇q̇ of [`hip`] together (shared subexpressions).
+pub fn hip_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let x20 = q[0] - p.slope;
+    let (s20, c20) = (x20).sin_cos();
+    let x29 = p.l * s20;
+    let x32 = p.radius + p.l * c20;
+    r[0] = q[0] * p.radius - p.radius * p.slope + x29;
+    r[1] = x32;
+    j[(0, 0)] = x32;
+    j[(1, 0)] = -x29;
+    b[0] = -dq[0] * dq[0] * p.l * s20;
+    b[1] = -dq[0] * dq[0] * p.l * c20;
+    (r, j, b)
+}
+
 /// Centre of the stance foot's arc \[m\].
 pub fn stance_center(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
@@ -175,6 +193,17 @@ pub fn stance_center_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2
 pub fn stance_center_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     r
+}
+
+/// Position, Jacobian and J̇q̇ of [`stance_center`] together (shared subexpressions).
+pub fn stance_center_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    r[0] = q[0] * p.radius - p.radius * p.slope;
+    r[1] = p.radius;
+    j[(0, 0)] = p.radius;
+    (r, j, b)
 }
 
 /// Centre of the swing foot's arc \[m\].
@@ -215,6 +244,30 @@ pub fn swing_center_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
     r
 }
 
+/// Position, Jacobian and J̇q̇ of [`swing_center`] together (shared subexpressions).
+pub fn swing_center_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let x20 = q[0] - p.slope;
+    let (s20, c20) = (x20).sin_cos();
+    let x29 = p.l * s20;
+    let x21 = q[1] - p.slope;
+    let (s21, c21) = (x21).sin_cos();
+    let x47 = p.l * s21;
+    let x30 = p.l * c20;
+    let x49 = p.l * c21;
+    r[0] = q[0] * p.radius - p.radius * p.slope + x29 - x47;
+    r[1] = p.radius + x30 - x49;
+    j[(0, 0)] = p.radius + x30;
+    j[(1, 0)] = -x29;
+    j[(0, 1)] = -x49;
+    j[(1, 1)] = x47;
+    b[0] = -dq[0] * dq[0] * p.l * s20 + dq[1] * dq[1] * p.l * s21;
+    b[1] = -dq[0] * dq[0] * p.l * c20 + dq[1] * dq[1] * p.l * c21;
+    (r, j, b)
+}
+
 /// Lowest point of the swing foot's arc \[m\].
 pub fn swing_foot_bottom(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
@@ -253,6 +306,30 @@ pub fn swing_foot_bottom_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector
     r
 }
 
+/// Position, Jacobian and J̇q̇ of [`swing_foot_bottom`] together (shared subexpressions).
+pub fn swing_foot_bottom_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let x20 = q[0] - p.slope;
+    let (s20, c20) = (x20).sin_cos();
+    let x29 = p.l * s20;
+    let x21 = q[1] - p.slope;
+    let (s21, c21) = (x21).sin_cos();
+    let x47 = p.l * s21;
+    let x30 = p.l * c20;
+    let x49 = p.l * c21;
+    r[0] = q[0] * p.radius - p.radius * p.slope + x29 - x47;
+    r[1] = x30 - x49;
+    j[(0, 0)] = p.radius + x30;
+    j[(1, 0)] = -x29;
+    j[(0, 1)] = -x49;
+    j[(1, 1)] = x47;
+    b[0] = -dq[0] * dq[0] * p.l * s20 + dq[1] * dq[1] * p.l * s21;
+    b[1] = -dq[0] * dq[0] * p.l * c20 + dq[1] * dq[1] * p.l * c21;
+    (r, j, b)
+}
+
 /// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) \[kg·m\]
 pub fn mass_moment(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
@@ -289,6 +366,36 @@ pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 
     r[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * s20 + dq[0] * dq[0] * p.m_leg * p.c * s20 - dq[0] * dq[0] * p.m_hip * p.l * s20 + dq[1] * dq[1] * p.m_leg * p.c * s21;
     r[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * c20 + dq[0] * dq[0] * p.m_leg * p.c * c20 - dq[0] * dq[0] * p.m_hip * p.l * c20 + dq[1] * dq[1] * p.m_leg * p.c * c21;
     r
+}
+
+/// Position, Jacobian and J̇q̇ of [`mass_moment`] together (shared subexpressions).
+pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let x20 = q[0] - p.slope;
+    let (s20, c20) = (x20).sin_cos();
+    let x291 = p.m_leg * p.l * s20;
+    let x292 = p.m_leg * p.c * s20;
+    let x21 = q[1] - p.slope;
+    let (s21, c21) = (x21).sin_cos();
+    let x297 = p.m_leg * p.c * s21;
+    let x303 = p.m_hip * p.l * s20;
+    let x264 = p.m_leg * p.radius;
+    let x277 = p.m_hip * p.radius;
+    let x294 = p.m_leg * p.l * c20;
+    let x295 = p.m_leg * p.c * c20;
+    let x299 = p.m_leg * p.c * c21;
+    let x305 = p.m_hip * p.l * c20;
+    r[0] = 2.0 * q[0] * p.m_leg * p.radius - 2.0 * p.m_leg * p.radius * p.slope + 2.0 * x291 - x292 - x297 + q[0] * p.m_hip * p.radius - p.m_hip * p.radius * p.slope + x303;
+    r[1] = 2.0 * x264 + x277 + 2.0 * x294 - x295 - x299 + x305;
+    j[(0, 0)] = 2.0 * x264 + x277 + 2.0 * x294 - x295 + x305;
+    j[(1, 0)] = -2.0 * x291 + x292 - x303;
+    j[(0, 1)] = -x299;
+    j[(1, 1)] = x297;
+    b[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * s20 + dq[0] * dq[0] * p.m_leg * p.c * s20 - dq[0] * dq[0] * p.m_hip * p.l * s20 + dq[1] * dq[1] * p.m_leg * p.c * s21;
+    b[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * c20 + dq[0] * dq[0] * p.m_leg * p.c * c20 - dq[0] * dq[0] * p.m_hip * p.l * c20 + dq[1] * dq[1] * p.m_leg * p.c * c21;
+    (r, j, b)
 }
 
 /// Extended (floating-base) mass matrix D_e(q) over q_e = (q, x_b, y_b); it does not

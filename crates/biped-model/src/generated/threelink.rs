@@ -161,6 +161,24 @@ pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> V
     r
 }
 
+/// Position, Jacobian and J̇q̇ of [`hip`] together (shared subexpressions).
+pub fn hip_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 3>::zeros();
+    let mut b = Vector2::zeros();
+    let x23 = q[0] - p.slope;
+    let (s23, c23) = (x23).sin_cos();
+    let x33 = p.r * s23;
+    let x34 = p.r * c23;
+    r[0] = x33;
+    r[1] = x34;
+    j[(0, 0)] = x34;
+    j[(1, 0)] = -x33;
+    b[0] = -dq[0] * dq[0] * p.r * s23;
+    b[1] = -dq[0] * dq[0] * p.r * c23;
+    (r, j, b)
+}
+
 /// Stance foot (point contact) \[m\].
 pub fn stance_foot(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
@@ -177,6 +195,14 @@ pub fn stance_foot_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 
 pub fn stance_foot_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
     r
+}
+
+/// Position, Jacobian and J̇q̇ of [`stance_foot`] together (shared subexpressions).
+pub fn stance_foot_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 3>::zeros();
+    let mut b = Vector2::zeros();
+    (r, j, b)
 }
 
 /// Swing foot (point contact) \[m\].
@@ -215,6 +241,30 @@ pub fn swing_foot_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3
     r[0] = -dq[0] * dq[0] * p.r * s23 + dq[1] * dq[1] * p.r * s26;
     r[1] = -dq[0] * dq[0] * p.r * c23 + dq[1] * dq[1] * p.r * c26;
     r
+}
+
+/// Position, Jacobian and J̇q̇ of [`swing_foot`] together (shared subexpressions).
+pub fn swing_foot_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 3>::zeros();
+    let mut b = Vector2::zeros();
+    let x23 = q[0] - p.slope;
+    let (s23, c23) = (x23).sin_cos();
+    let x33 = p.r * s23;
+    let x26 = q[1] - p.slope;
+    let (s26, c26) = (x26).sin_cos();
+    let x38 = p.r * s26;
+    let x34 = p.r * c23;
+    let x40 = p.r * c26;
+    r[0] = x33 - x38;
+    r[1] = x34 - x40;
+    j[(0, 0)] = x34;
+    j[(1, 0)] = -x33;
+    j[(0, 1)] = -x40;
+    j[(1, 1)] = x38;
+    b[0] = -dq[0] * dq[0] * p.r * s23 + dq[1] * dq[1] * p.r * s26;
+    b[1] = -dq[0] * dq[0] * p.r * c23 + dq[1] * dq[1] * p.r * c26;
+    (r, j, b)
 }
 
 /// Torso mass \[m\].
@@ -273,6 +323,40 @@ pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 
     r[0] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * s23 - dq[0] * dq[0] * p.r * p.m_hip * s23 - dq[0] * dq[0] * p.r * p.m_torso * s23 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * s26 - dq[2] * dq[2] * p.m_torso * p.l_torso * s29;
     r[1] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * c23 - dq[0] * dq[0] * p.r * p.m_hip * c23 - dq[0] * dq[0] * p.r * p.m_torso * c23 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * c26 - dq[2] * dq[2] * p.m_torso * p.l_torso * c29;
     r
+}
+
+/// Position, Jacobian and J̇q̇ of [`mass_moment`] together (shared subexpressions).
+pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 3>::zeros();
+    let mut b = Vector2::zeros();
+    let x23 = q[0] - p.slope;
+    let (s23, c23) = (x23).sin_cos();
+    let x253 = p.r * p.m_leg * s23;
+    let x26 = q[1] - p.slope;
+    let (s26, c26) = (x26).sin_cos();
+    let x257 = p.r * p.m_leg * s26;
+    let x261 = p.r * p.m_hip * s23;
+    let x263 = p.r * p.m_torso * s23;
+    let x29 = q[2] - p.slope;
+    let (s29, c29) = (x29).sin_cos();
+    let x264 = p.m_torso * p.l_torso * s29;
+    let x255 = p.r * p.m_leg * c23;
+    let x259 = p.r * p.m_leg * c26;
+    let x262 = p.r * p.m_hip * c23;
+    let x266 = p.r * p.m_torso * c23;
+    let x267 = p.m_torso * p.l_torso * c29;
+    r[0] = 1.5 * x253 - 0.5 * x257 + x261 + x263 + x264;
+    r[1] = 1.5 * x255 - 0.5 * x259 + x262 + x266 + x267;
+    j[(0, 0)] = 1.5 * x255 + x262 + x266;
+    j[(1, 0)] = -1.5 * x253 - x261 - x263;
+    j[(0, 1)] = -0.5 * x259;
+    j[(1, 1)] = 0.5 * x257;
+    j[(0, 2)] = x267;
+    j[(1, 2)] = -x264;
+    b[0] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * s23 - dq[0] * dq[0] * p.r * p.m_hip * s23 - dq[0] * dq[0] * p.r * p.m_torso * s23 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * s26 - dq[2] * dq[2] * p.m_torso * p.l_torso * s29;
+    b[1] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * c23 - dq[0] * dq[0] * p.r * p.m_hip * c23 - dq[0] * dq[0] * p.r * p.m_torso * c23 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * c26 - dq[2] * dq[2] * p.m_torso * p.l_torso * c29;
+    (r, j, b)
 }
 
 /// Extended (floating-base) mass matrix D_e(q) over q_e = (q, x_b, y_b); it does not
