@@ -4,6 +4,7 @@
 //!   `crates/biped-model/src/generated/`; with `--check`, fail if the committed files are stale.
 //! * `design-gaits`: design the three subjects' periodic gaits and write `fixtures/gaits/`
 //!   (runs `biped gait design` in release mode, so the xtask itself stays dependency-free).
+//! * `reproduce-table-1 [ARGS]`: the paper's Table I study (`biped table1`).
 #![allow(missing_docs)]
 
 mod codegen;
@@ -19,7 +20,9 @@ const USAGE: &str = "usage: cargo xtask <command>
 
 commands:
   codegen [--check]   regenerate crates/biped-model/src/generated/ (with --check: only verify it is fresh)
-  design-gaits        design the periodic gaits of the three subjects into fixtures/gaits/";
+  design-gaits        design the periodic gaits of the three subjects into fixtures/gaits/
+  reproduce-table-1   run the paper's study (3 versions x 3 subjects x 10 x 100 steps) into
+                      target/reproduction/ (extra arguments go to `biped table1`, e.g. --out DIR)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -28,6 +31,11 @@ fn main() -> ExitCode {
         ["codegen"] => codegen_cmd(false),
         ["codegen", "--check"] => codegen_cmd(true),
         ["design-gaits"] => run_biped(&["gait", "design", "--out", "fixtures/gaits"]),
+        ["reproduce-table-1", rest @ ..] => {
+            let mut args = vec!["table1"];
+            args.extend_from_slice(rest);
+            run_biped(&args)
+        }
         ["help" | "--help" | "-h"] => {
             println!("{USAGE}");
             ExitCode::SUCCESS

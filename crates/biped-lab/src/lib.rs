@@ -9,5 +9,6 @@ pub mod gait;
 pub mod impact;
 pub mod input;
 pub mod passive;
+pub mod study;
 
 pub use error::LabError;

@@ -84,6 +84,30 @@ enum Command {
         #[command(subcommand)]
         command: GaitCommand,
     },
+    /// Run the Monte-Carlo study of Table I and write its results.
+    Table1 {
+        /// Simulations per version × subject.
+        #[arg(long, default_value_t = 10)]
+        sims: usize,
+        /// Steps per walk.
+        #[arg(long, default_value_t = 100)]
+        steps: usize,
+        /// Study seed.
+        #[arg(long, default_value_t = 2016)]
+        seed: u64,
+        /// Versions (comma-separated: 1,2,3).
+        #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+        versions: Vec<u8>,
+        /// Subjects (comma-separated).
+        #[arg(long, value_delimiter = ',', default_value = "slow,average,fast")]
+        subjects: Vec<Subject>,
+        /// Worker threads (0: all cores). Results do not depend on it.
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Output folder.
+        #[arg(long, default_value = "target/reproduction")]
+        out: PathBuf,
+    },
     /// Worked examples of the library on other walkers.
     Example {
         #[command(subcommand)]
@@ -275,6 +299,53 @@ fn run(cli: Cli) -> Result<(), LabError> {
                     );
                 }
             }
+        }
+        Command::Table1 {
+            sims,
+            steps,
+            seed,
+            versions,
+            subjects,
+            threads,
+            out,
+        } => {
+            let spec = biped_lab::study::StudySpec {
+                versions,
+                subjects,
+                sims,
+                steps,
+                seed,
+            };
+            spec.validate()?;
+            let total = spec.walks().len() as u64;
+            let bar = indicatif::ProgressBar::new(total);
+            if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+                bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+            }
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:40} {pos}/{len} walks, {elapsed} elapsed, ~{eta} left",
+                )
+                .expect("valid template"),
+            );
+            eprintln!(
+                "Table I study: versions {:?} x subjects {:?} x {} simulations x {} steps, seed {}",
+                spec.versions,
+                spec.subjects.iter().map(|s| s.name()).collect::<Vec<_>>(),
+                spec.sims,
+                spec.steps,
+                spec.seed
+            );
+            let start = std::time::Instant::now();
+            let rows = biped_lab::study::run_to_folder(&spec, threads, &out, &|| bar.inc(1))?;
+            bar.finish_and_clear();
+            print!("{}", biped_lab::study::table1_markdown(&rows, &spec));
+            eprintln!(
+                "{} walks in {:.1} s; results in {}",
+                total,
+                start.elapsed().as_secs_f64(),
+                out.display()
+            );
         }
         Command::Example {
             command: ExampleCommand::ThreeLink { steps, json },

@@ -317,3 +317,89 @@ fn gait_show_walk_and_three_link_example() {
             .all(|x| x["re"].as_f64().unwrap().abs() < 1.0)
     );
 }
+
+#[test]
+fn table1_is_identical_on_one_and_two_threads_and_checks_its_input() {
+    let base = std::env::temp_dir().join(format!("biped-table1-{}", std::process::id()));
+    let run = |threads: &str, dir: &str| {
+        let out = base.join(dir);
+        let o = biped(&[
+            "table1",
+            "--sims",
+            "3",
+            "--steps",
+            "12",
+            "--seed",
+            "5",
+            "--versions",
+            "1,3",
+            "--subjects",
+            "slow,fast",
+            "--threads",
+            threads,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        (
+            std::fs::read_to_string(out.join("table1.json")).unwrap(),
+            std::fs::read_to_string(out.join("walks.jsonl")).unwrap(),
+        )
+    };
+    let (t1, w1) = run("1", "one");
+    let (t2, w2) = run("2", "two");
+    assert_eq!(t1, t2, "table1.json depends on the thread count");
+    assert_eq!(w1, w2, "walks.jsonl depends on the thread count");
+    let v: serde_json::Value = serde_json::from_str(&t1).unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    for key in [
+        "version",
+        "subject",
+        "sims",
+        "completed",
+        "steps_before_fall",
+        "falls",
+    ] {
+        assert!(rows[0].get(key).is_some(), "missing {key}");
+    }
+    // Version 1 falls early (the paper's first finding).
+    let v1 = &rows[0];
+    assert_eq!(v1["version"], 1);
+    assert_eq!(v1["completed"], 0);
+    assert!(
+        v1["steps_before_fall"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|s| s.as_u64().unwrap() < 10)
+    );
+    assert_eq!(w1.lines().count(), 12);
+    // Bad input: a clear error and a non-zero exit.
+    for (args, needle) in [
+        (vec!["table1", "--versions", "4"], "allowed 1, 2, 3"),
+        (vec!["table1", "--subjects", "tall"], "slow, average, fast"),
+        (vec!["table1", "--sims", "0"], "at least 1"),
+        (
+            vec![
+                "table1",
+                "--sims",
+                "1",
+                "--steps",
+                "1",
+                "--out",
+                "/proc/forbidden",
+            ],
+            "cannot write",
+        ),
+    ] {
+        let o = biped(&args);
+        assert!(!o.status.success(), "{args:?}");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            e.contains(needle) && !e.contains("panicked"),
+            "{args:?}: {e}"
+        );
+    }
+    std::fs::remove_dir_all(&base).ok();
+}

@@ -1,0 +1,343 @@
+//! The Monte-Carlo study of Table I (method.md §5): versions × subjects × simulations × steps.
+//!
+//! Every walk has a global index in a fixed order (version, subject, simulation); its random
+//! stream is (seed, index), so each walk's result depends on nothing else — not on the thread
+//! count, nor on which other walks run. Walks run in parallel (rayon) and are collected in
+//! index order.
+
+use crate::LabError;
+use biped_control::fixture::GaitFixture;
+use biped_control::walk::{FallDirection, WalkOutcome};
+use biped_model::Subject;
+use biped_variability::VariabilityModel;
+use biped_variability::walk::walk_version;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+
+/// What to run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StudySpec {
+    /// Versions (1, 2, 3).
+    pub versions: Vec<u8>,
+    /// Subjects.
+    pub subjects: Vec<Subject>,
+    /// Simulations per version × subject (paper: 10).
+    pub sims: usize,
+    /// Steps per walk (paper: 100).
+    pub steps: usize,
+    /// Study seed.
+    pub seed: u64,
+}
+
+impl StudySpec {
+    /// The paper's study: 3 versions × 3 subjects × 10 simulations × 100 steps.
+    pub fn paper(seed: u64) -> Self {
+        StudySpec {
+            versions: vec![1, 2, 3],
+            subjects: Subject::ALL.to_vec(),
+            sims: 10,
+            steps: 100,
+            seed,
+        }
+    }
+
+    /// Check the ranges.
+    pub fn validate(&self) -> Result<(), LabError> {
+        if self.versions.is_empty() || self.versions.iter().any(|v| !(1..=3).contains(v)) {
+            return Err(LabError::Usage(format!(
+                "`versions` = {:?}: allowed 1, 2, 3",
+                self.versions
+            )));
+        }
+        if self.subjects.is_empty() {
+            return Err(LabError::Usage(
+                "`subjects`: at least one of slow, average, fast".into(),
+            ));
+        }
+        if self.sims == 0 || self.steps == 0 {
+            return Err(LabError::Usage(
+                "`sims` and `steps` must be at least 1".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The walks in index order: (index, version, subject, simulation).
+    pub fn walks(&self) -> Vec<(u64, u8, Subject, usize)> {
+        let mut out = Vec::new();
+        let mut index = 0;
+        for &v in &self.versions {
+            for &s in &self.subjects {
+                for sim in 0..self.sims {
+                    out.push((index, v, s, sim));
+                    index += 1;
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The record of one walk (one JSON line of `walks.jsonl`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WalkLine {
+    /// Global index (the random stream).
+    pub index: u64,
+    /// Version.
+    pub version: u8,
+    /// Subject.
+    pub subject: Subject,
+    /// Simulation number within its version × subject.
+    pub sim: usize,
+    /// Steps completed.
+    pub steps_completed: usize,
+    /// Whether all steps were completed.
+    pub completed: bool,
+    /// Fall direction (`forward`, `backward`, `other`) when it fell.
+    pub fall: Option<String>,
+    /// What ended it.
+    pub reason: Option<String>,
+    /// Step durations [s].
+    pub durations: Vec<f64>,
+    /// Step speeds [m/s].
+    pub speeds: Vec<f64>,
+}
+
+/// One row of Table I.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Table1Row {
+    /// Version.
+    pub version: u8,
+    /// Subject.
+    pub subject: Subject,
+    /// Simulations.
+    pub sims: usize,
+    /// Walks that completed all steps.
+    pub completed: usize,
+    /// Steps before each fall.
+    pub steps_before_fall: Vec<usize>,
+    /// Falls by direction.
+    pub falls: Falls,
+}
+
+/// Falls by direction.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Falls {
+    /// Forward.
+    pub forward: usize,
+    /// Backward.
+    pub backward: usize,
+    /// Other (unloading, slip, invalid impact, numerical).
+    pub other: usize,
+}
+
+/// Run `spec` on `threads` threads (0: all cores), calling `progress` once per finished walk.
+pub fn run(
+    spec: &StudySpec,
+    threads: usize,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<WalkLine>, LabError> {
+    spec.validate()?;
+    let mut fixtures = Vec::new();
+    for &s in &spec.subjects {
+        fixtures.push((s, GaitFixture::bundled(s)?));
+    }
+    let mut models = Vec::new();
+    for &v in &spec.versions {
+        models.push((
+            v,
+            VariabilityModel::bundled(v).map_err(|e| LabError::Usage(e.to_string()))?,
+        ));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| LabError::Usage(format!("thread pool: {e}")))?;
+    let walks = spec.walks();
+    let lines = pool.install(|| {
+        walks
+            .par_iter()
+            .map(|&(index, version, subject, sim)| {
+                let f = &fixtures
+                    .iter()
+                    .find(|(s, _)| *s == subject)
+                    .expect("loaded")
+                    .1;
+                let m = &models
+                    .iter()
+                    .find(|(v, _)| *v == version)
+                    .expect("loaded")
+                    .1;
+                let w = walk_version(f, m, spec.steps, spec.seed, index);
+                progress();
+                let (fall, reason) = match &w.record.outcome {
+                    WalkOutcome::Completed => (None, None),
+                    WalkOutcome::Fell {
+                        direction, reason, ..
+                    } => {
+                        let d = match direction {
+                            FallDirection::Forward => "forward",
+                            FallDirection::Backward => "backward",
+                            FallDirection::Other => "other",
+                        };
+                        (Some(d.to_string()), Some(reason.clone()))
+                    }
+                };
+                WalkLine {
+                    index,
+                    version,
+                    subject,
+                    sim,
+                    steps_completed: w.record.steps.len(),
+                    completed: fall.is_none(),
+                    fall,
+                    reason,
+                    durations: w.record.steps.iter().map(|s| s.duration).collect(),
+                    speeds: w.record.steps.iter().map(|s| s.speed).collect(),
+                }
+            })
+            .collect::<Vec<_>>()
+    });
+    Ok(lines)
+}
+
+/// Aggregate walk lines into Table I rows (spec order).
+pub fn table1(spec: &StudySpec, lines: &[WalkLine]) -> Vec<Table1Row> {
+    let mut rows = Vec::new();
+    for &version in &spec.versions {
+        for &subject in &spec.subjects {
+            let mine: Vec<&WalkLine> = lines
+                .iter()
+                .filter(|l| l.version == version && l.subject == subject)
+                .collect();
+            let mut falls = Falls::default();
+            let mut steps_before_fall = Vec::new();
+            for l in &mine {
+                match l.fall.as_deref() {
+                    None => {}
+                    Some(d) => {
+                        steps_before_fall.push(l.steps_completed);
+                        match d {
+                            "forward" => falls.forward += 1,
+                            "backward" => falls.backward += 1,
+                            _ => falls.other += 1,
+                        }
+                    }
+                }
+            }
+            rows.push(Table1Row {
+                version,
+                subject,
+                sims: mine.len(),
+                completed: mine.iter().filter(|l| l.completed).count(),
+                steps_before_fall,
+                falls,
+            });
+        }
+    }
+    rows
+}
+
+/// Table I as Markdown.
+pub fn table1_markdown(rows: &[Table1Row], spec: &StudySpec) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# Table I: ability to walk {} steps without falling\n",
+        spec.steps
+    );
+    let _ = writeln!(
+        s,
+        "seed {}, {} simulations per version and subject\n",
+        spec.seed, spec.sims
+    );
+    let _ = writeln!(
+        s,
+        "| version | subject | completed | steps before each fall | forward | backward | other |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+    for r in rows {
+        let steps: Vec<String> = r.steps_before_fall.iter().map(|x| x.to_string()).collect();
+        let _ = writeln!(
+            s,
+            "| {} | {} | {}/{} | {} | {} | {} | {} |",
+            r.version,
+            r.subject.name(),
+            r.completed,
+            r.sims,
+            if steps.is_empty() {
+                "–".into()
+            } else {
+                steps.join(", ")
+            },
+            r.falls.forward,
+            r.falls.backward,
+            r.falls.other
+        );
+    }
+    s
+}
+
+/// Table I as CSV.
+pub fn table1_csv(rows: &[Table1Row]) -> String {
+    let mut s =
+        String::from("version,subject,sims,completed,steps_before_fall,forward,backward,other\n");
+    for r in rows {
+        let steps: Vec<String> = r.steps_before_fall.iter().map(|x| x.to_string()).collect();
+        let _ = writeln!(
+            s,
+            "{},{},{},{},\"{}\",{},{},{}",
+            r.version,
+            r.subject.name(),
+            r.sims,
+            r.completed,
+            steps.join(";"),
+            r.falls.forward,
+            r.falls.backward,
+            r.falls.other
+        );
+    }
+    s
+}
+
+/// Write `text` to `path` atomically (temporary file, then rename).
+pub fn write_atomic(path: &std::path::Path, text: &str) -> Result<(), LabError> {
+    let err = |e: std::io::Error| LabError::Write {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    };
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text).map_err(err)?;
+    std::fs::rename(&tmp, path).map_err(err)
+}
+
+/// Run the study and write `out/{walks.jsonl, table1.md, table1.csv, table1.json}`.
+pub fn run_to_folder(
+    spec: &StudySpec,
+    threads: usize,
+    out: &std::path::Path,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Table1Row>, LabError> {
+    spec.validate()?;
+    std::fs::create_dir_all(out).map_err(|e| LabError::Write {
+        path: out.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    let lines = run(spec, threads, progress)?;
+    let mut jsonl = String::new();
+    for l in &lines {
+        jsonl.push_str(&serde_json::to_string(l).expect("walk line serialises"));
+        jsonl.push('\n');
+    }
+    write_atomic(&out.join("walks.jsonl"), &jsonl)?;
+    let rows = table1(spec, &lines);
+    write_atomic(&out.join("table1.md"), &table1_markdown(&rows, spec))?;
+    write_atomic(&out.join("table1.csv"), &table1_csv(&rows))?;
+    let json = serde_json::json!({ "spec": spec, "rows": rows });
+    write_atomic(
+        &out.join("table1.json"),
+        &(serde_json::to_string_pretty(&json).expect("serialises") + "\n"),
+    )?;
+    Ok(rows)
+}
