@@ -119,6 +119,66 @@ pub struct Table1Row {
     pub steps_before_fall: Vec<usize>,
     /// Falls by direction.
     pub falls: Falls,
+    /// Completion-rate interval, per-step fall probability, mean steps to a fall.
+    pub statistics: FallStatistics,
+}
+
+/// The Wilson score interval for `successes` out of `n` at normal quantile `z` (1.96: 95 %).
+/// Unlike the normal approximation it stays inside [0, 1] and is sensible at 0/n and n/n —
+/// the usual case for a completion rate of 10 simulations.
+pub fn wilson_interval(successes: usize, n: usize, z: f64) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    let (k, n) = (successes as f64, n as f64);
+    let p = k / n;
+    let z2 = z * z;
+    let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+    let half = z / (1.0 + z2 / n) * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
+    ((centre - half).max(0.0), (centre + half).min(1.0))
+}
+
+/// Fall statistics beyond the paper's table.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct FallStatistics {
+    /// Completed / simulations.
+    pub completion_rate: f64,
+    /// 95 % Wilson interval of the completion rate.
+    pub completion_rate_95: (f64, f64),
+    /// Steps at risk: every step attempted (completed steps plus the falling ones).
+    pub steps_at_risk: usize,
+    /// Per-step fall probability (falls / steps at risk; constant-hazard estimate).
+    pub fall_probability_per_step: f64,
+    /// Its 95 % Wilson interval.
+    pub fall_probability_per_step_95: (f64, f64),
+    /// Mean number of steps to a fall (1/p) and its 95 % interval from the one above;
+    /// infinite (JSON `null`) without falls.
+    pub mean_steps_to_fall: f64,
+    /// Its 95 % interval.
+    pub mean_steps_to_fall_95: (f64, f64),
+}
+
+/// Normal quantile of a two-sided 95 % interval.
+pub const Z_95: f64 = 1.959963984540054;
+
+impl FallStatistics {
+    fn of(completed: usize, sims: usize, falls: usize, steps_at_risk: usize) -> Self {
+        let p = if steps_at_risk > 0 {
+            falls as f64 / steps_at_risk as f64
+        } else {
+            0.0
+        };
+        let (lo, hi) = wilson_interval(falls, steps_at_risk, Z_95);
+        FallStatistics {
+            completion_rate: completed as f64 / sims.max(1) as f64,
+            completion_rate_95: wilson_interval(completed, sims, Z_95),
+            steps_at_risk,
+            fall_probability_per_step: p,
+            fall_probability_per_step_95: (lo, hi),
+            mean_steps_to_fall: 1.0 / p,
+            mean_steps_to_fall_95: (1.0 / hi, 1.0 / lo),
+        }
+    }
 }
 
 /// Falls by direction.
@@ -226,13 +286,17 @@ pub fn table1(spec: &StudySpec, lines: &[WalkLine]) -> Vec<Table1Row> {
                     }
                 }
             }
+            let completed = mine.iter().filter(|l| l.completed).count();
+            let n_falls = steps_before_fall.len();
+            let at_risk = mine.iter().map(|l| l.steps_completed).sum::<usize>() + n_falls;
             rows.push(Table1Row {
                 version,
                 subject,
                 sims: mine.len(),
-                completed: mine.iter().filter(|l| l.completed).count(),
+                completed,
                 steps_before_fall,
                 falls,
+                statistics: FallStatistics::of(completed, mine.len(), n_falls, at_risk),
             });
         }
     }
@@ -254,18 +318,21 @@ pub fn table1_markdown(rows: &[Table1Row], spec: &StudySpec) -> String {
     );
     let _ = writeln!(
         s,
-        "| version | subject | completed | steps before each fall | forward | backward | other |"
+        "| version | subject | completed (95 % CI) | steps before each fall | forward | backward | other | falls per step (95 % CI) |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
     for r in rows {
         let steps: Vec<String> = r.steps_before_fall.iter().map(|x| x.to_string()).collect();
+        let st = &r.statistics;
         let _ = writeln!(
             s,
-            "| {} | {} | {}/{} | {} | {} | {} | {} |",
+            "| {} | {} | {}/{} ({:.2}–{:.2}) | {} | {} | {} | {} | {:.4} ({:.4}–{:.4}) |",
             r.version,
             r.subject.name(),
             r.completed,
             r.sims,
+            st.completion_rate_95.0,
+            st.completion_rate_95.1,
             if steps.is_empty() {
                 "–".into()
             } else {
@@ -273,7 +340,10 @@ pub fn table1_markdown(rows: &[Table1Row], spec: &StudySpec) -> String {
             },
             r.falls.forward,
             r.falls.backward,
-            r.falls.other
+            r.falls.other,
+            st.fall_probability_per_step,
+            st.fall_probability_per_step_95.0,
+            st.fall_probability_per_step_95.1
         );
     }
     s
@@ -340,4 +410,34 @@ pub fn run_to_folder(
         &(serde_json::to_string_pretty(&json).expect("serialises") + "\n"),
     )?;
     Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wilson_interval_matches_known_values() {
+        let close =
+            |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() < 1e-4 && (a.1 - b.1).abs() < 1e-4;
+        assert!(
+            close(wilson_interval(0, 10, Z_95), (0.0, 0.2775)),
+            "{:?}",
+            wilson_interval(0, 10, Z_95)
+        );
+        assert!(close(wilson_interval(10, 10, Z_95), (0.7225, 1.0)));
+        assert!(close(wilson_interval(5, 10, Z_95), (0.2366, 0.7634)));
+        assert_eq!(wilson_interval(0, 0, Z_95), (0.0, 1.0));
+    }
+
+    #[test]
+    fn fall_statistics_count_steps_at_risk() {
+        // Two walks: one falls during its 4th step (3 completed), one completes 10.
+        let s = FallStatistics::of(1, 2, 1, 3 + 1 + 10);
+        assert_eq!(s.steps_at_risk, 14);
+        assert!((s.fall_probability_per_step - 1.0 / 14.0).abs() < 1e-15);
+        assert!((s.mean_steps_to_fall - 14.0).abs() < 1e-12);
+        assert!(s.mean_steps_to_fall_95.0 < 14.0 && s.mean_steps_to_fall_95.1 > 14.0);
+        assert_eq!(s.completion_rate, 0.5);
+    }
 }
