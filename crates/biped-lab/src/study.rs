@@ -382,7 +382,7 @@ pub fn write_atomic(path: &std::path::Path, text: &str) -> Result<(), LabError> 
     std::fs::rename(&tmp, path).map_err(err)
 }
 
-/// Run the study and write `out/{walks.jsonl, table1.md, table1.csv, table1.json}`.
+/// Run the study and write `out/{walks.jsonl, table1.{md,csv,json}, table2.md, table3.{md,json}}`.
 pub fn run_to_folder(
     spec: &StudySpec,
     threads: usize,
@@ -408,6 +408,13 @@ pub fn run_to_folder(
     write_atomic(
         &out.join("table1.json"),
         &(serde_json::to_string_pretty(&json).expect("serialises") + "\n"),
+    )?;
+    write_atomic(&out.join("table2.md"), &table2_markdown()?)?;
+    let t3 = table3(spec, &lines)?;
+    write_atomic(&out.join("table3.md"), &table3_markdown(&t3))?;
+    write_atomic(
+        &out.join("table3.json"),
+        &(serde_json::to_string_pretty(&t3).expect("serialises") + "\n"),
     )?;
     Ok(rows)
 }
@@ -440,4 +447,124 @@ mod tests {
         assert!(s.mean_steps_to_fall_95.0 < 14.0 && s.mean_steps_to_fall_95.1 > 14.0);
         assert_eq!(s.completion_rate, 0.5);
     }
+}
+
+/// Table II: λ_P, λ_V per joint of versions 2 and 3 (from the variability models used).
+pub fn table2_markdown() -> Result<String, LabError> {
+    let mut s = String::from(
+        "# Table II: correction polynomial constants\n\n| joint | version 2 λ_P | version 2 λ_V | version 3 λ_P | version 3 λ_V |\n|---|---|---|---|---|\n",
+    );
+    let load = |v| VariabilityModel::bundled(v).map_err(|e| LabError::Usage(e.to_string()));
+    let (v2, v3) = (load(2)?, load(3)?);
+    for (name, (a, b)) in biped_variability::model::JOINTS
+        .iter()
+        .zip(v2.joints().into_iter().zip(v3.joints()))
+    {
+        let _ = writeln!(
+            s,
+            "| {name} | {} | {} | {} | {} |",
+            a.lambda_p, a.lambda_v, b.lambda_p, b.lambda_v
+        );
+    }
+    Ok(s)
+}
+
+/// One row of Table III: mean ± SD of speed and stride period.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Table3Row {
+    /// Source (`human reference`, `periodic`, `version 3`).
+    pub source: String,
+    /// Subject.
+    pub subject: Subject,
+    /// Mean speed [m/s].
+    pub speed_mean: f64,
+    /// SD of the per-step speed [m/s] (`null` where not available).
+    pub speed_sd: Option<f64>,
+    /// Mean stride period [s].
+    pub stride_period_mean: f64,
+    /// SD of the stride period [s] (`null` where not available).
+    pub stride_period_sd: Option<f64>,
+}
+
+fn mean_sd(x: &[f64]) -> (f64, f64) {
+    let n = x.len().max(1) as f64;
+    let m = x.iter().sum::<f64>() / n;
+    let v = x.iter().map(|a| (a - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    (m, v.sqrt())
+}
+
+/// Table III from the walk lines (version 3), the periodic gaits and the subjects' targets
+/// (the human reference of method.md §1; its SDs are not recoverable, human stride-time CV is
+/// about 1.3–3 %).
+pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, LabError> {
+    let mut rows = Vec::new();
+    for &subject in &spec.subjects {
+        let f = GaitFixture::bundled(subject)?;
+        rows.push(Table3Row {
+            source: "human reference".into(),
+            subject,
+            speed_mean: f.target_speed,
+            speed_sd: None,
+            stride_period_mean: f.target_stride_period,
+            stride_period_sd: None,
+        });
+        rows.push(Table3Row {
+            source: "periodic".into(),
+            subject,
+            speed_mean: f.speed,
+            speed_sd: Some(0.0),
+            stride_period_mean: f.stride_period,
+            stride_period_sd: Some(0.0),
+        });
+        let mine: Vec<&WalkLine> = lines
+            .iter()
+            .filter(|l| l.version == 3 && l.subject == subject)
+            .collect();
+        let speeds: Vec<f64> = mine.iter().flat_map(|l| l.speeds.iter().copied()).collect();
+        let strides: Vec<f64> = mine
+            .iter()
+            .flat_map(|l| {
+                l.durations
+                    .chunks_exact(2)
+                    .map(|c| c[0] + c[1])
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        if !speeds.is_empty() && !strides.is_empty() {
+            let (sm, ss) = mean_sd(&speeds);
+            let (pm, ps) = mean_sd(&strides);
+            rows.push(Table3Row {
+                source: "version 3".into(),
+                subject,
+                speed_mean: sm,
+                speed_sd: Some(ss),
+                stride_period_mean: pm,
+                stride_period_sd: Some(ps),
+            });
+        }
+    }
+    Ok(rows)
+}
+
+/// Table III as Markdown.
+pub fn table3_markdown(rows: &[Table3Row]) -> String {
+    let fmt = |m: f64, sd: Option<f64>| match sd {
+        Some(sd) => format!("{m:.3} ± {sd:.3}"),
+        None => format!("{m:.3}"),
+    };
+    let mut s = String::from(
+        "# Table III: temporal data (mean ± SD)\n\n| subject | source | speed [m/s] | stride period [s] |\n|---|---|---|---|\n",
+    );
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} |",
+            r.subject.name(),
+            r.source,
+            fmt(r.speed_mean, r.speed_sd),
+            fmt(r.stride_period_mean, r.stride_period_sd)
+        );
+    }
+    s.push_str("\nHuman reference: the subjects' targets (method.md §1, reconstruction); SDs not recoverable (human stride-time CV about 1.3–3 %). Version 3: all completed steps of all walks (strides: consecutive step pairs).\n");
+    s
 }

@@ -347,6 +347,27 @@ fn table1_is_identical_on_one_and_two_threads_and_checks_its_input() {
         )
     };
     let (t1, w1) = run("1", "one");
+    // The other tables are written beside it.
+    let t3: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(base.join("one/table3.json")).unwrap())
+            .unwrap();
+    let sources: Vec<&str> = t3
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["source"].as_str().unwrap())
+        .collect();
+    assert!(
+        sources.contains(&"human reference")
+            && sources.contains(&"periodic")
+            && sources.contains(&"version 3"),
+        "{sources:?}"
+    );
+    assert!(
+        std::fs::read_to_string(base.join("one/table2.md"))
+            .unwrap()
+            .contains("0.88")
+    );
     let (t2, w2) = run("2", "two");
     assert_eq!(t1, t2, "table1.json depends on the thread count");
     assert_eq!(w1, w2, "walks.jsonl depends on the thread count");
