@@ -62,6 +62,7 @@ fn benches(c: &mut Criterion) {
                 &opts,
                 &s_of,
                 &mut |_, _, _, _| {},
+                None,
             )
         })
     });

@@ -1,7 +1,7 @@
 //! Multi-step walks of the human model and how they end (method.md §5).
 
 use crate::fixture::GaitFixture;
-use biped_hybrid::step::{Actuation, StepFailure, StepOptions, step};
+use biped_hybrid::step::{Actuation, StepFailure, StepOptions, step_observed};
 use biped_model::{Human6, Model};
 use nalgebra::SVector;
 use serde::Serialize;
@@ -98,6 +98,32 @@ pub struct WalkRecord {
     pub outcome: WalkOutcome,
 }
 
+/// The joint angles of one step, sampled on the integrator's dense output (each accepted
+/// integration step at its start and three interior points, plus the touchdown).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StepTrajectory {
+    /// Times since the step's start [s].
+    pub t: Vec<f64>,
+    /// Configurations.
+    pub q: Vec<SVector<f64, 6>>,
+}
+
+impl StepTrajectory {
+    /// q at time `t` by linear interpolation (clamped to the step).
+    pub fn at(&self, t: f64) -> SVector<f64, 6> {
+        let i = self.t.partition_point(|&x| x < t);
+        if i == 0 {
+            return self.q[0];
+        }
+        if i >= self.t.len() {
+            return *self.q.last().expect("non-empty trajectory");
+        }
+        let (t0, t1) = (self.t[i - 1], self.t[i]);
+        let w = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+        self.q[i - 1] * (1.0 - w) + self.q[i] * w
+    }
+}
+
 /// Step options of walks for a designed gait: hip and duration limits from the periodic step.
 pub fn walk_options(fixture: &GaitFixture, model: &Human6) -> StepOptions {
     let mut opts = StepOptions::default();
@@ -124,13 +150,30 @@ pub fn walk<A: Actuation<6>>(
     opts: &StepOptions,
     phase: &dyn Fn(&SVector<f64, 6>) -> f64,
     plan: &mut dyn FnMut(&mut A, usize, &SVector<f64, 6>, &SVector<f64, 6>),
+    mut trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> WalkRecord {
     let (mut q, mut dq) = (q0, dq0);
     let mut records = Vec::with_capacity(steps);
     for index in 0..steps {
         plan(actuation, index, &q, &dq);
-        match step::<_, _, 6, 8, 12>(model, actuation, &q, &dq, opts) {
+        let mut traj = StepTrajectory::default();
+        let recording = trajectories.is_some();
+        let result = step_observed::<_, _, 6, 8, 12>(model, actuation, &q, &dq, opts, &mut |d| {
+            if recording {
+                for k in 0..4 {
+                    let t = d.t_start() + (d.t_end() - d.t_start()) * k as f64 / 4.0;
+                    traj.t.push(t);
+                    traj.q.push(d.eval(t).fixed_rows::<6>(0).into_owned());
+                }
+            }
+        });
+        match result {
             Ok(s) => {
+                if let Some(list) = trajectories.as_deref_mut() {
+                    traj.t.push(s.duration);
+                    traj.q.push(s.q_minus);
+                    list.push(traj);
+                }
                 records.push(StepRecord {
                     duration: s.duration,
                     length: s.length,
@@ -177,5 +220,6 @@ pub fn walk_periodic(fixture: &GaitFixture, steps: usize) -> WalkRecord {
         &opts,
         &s_of,
         &mut |_, _, _, _| {},
+        None,
     )
 }

@@ -346,6 +346,25 @@ pub fn step<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, c
     dq0: &SVector<f64, N>,
     opts: &StepOptions,
 ) -> Result<Step<N, NE>, StepFailure> {
+    step_observed::<M, A, N, NE, D>(model, actuation, q0, dq0, opts, &mut |_| {})
+}
+
+/// [`step`], calling `observer` with the dense output of every accepted integration step (the
+/// last one cut at touchdown): for recording trajectories without allocation in the step.
+pub fn step_observed<
+    M: Model<N, NE>,
+    A: Actuation<N>,
+    const N: usize,
+    const NE: usize,
+    const D: usize,
+>(
+    model: &M,
+    actuation: &mut A,
+    q0: &SVector<f64, N>,
+    dq0: &SVector<f64, N>,
+    opts: &StepOptions,
+    observer: &mut dyn FnMut(&crate::integrator::DenseStep<D>),
+) -> Result<Step<N, NE>, StepFailure> {
     let integrator = Integrator::new(opts.integrator)?;
     // The backwards event catches the hip's forward velocity falling through zero; a step that
     // starts moving backwards has already failed.
@@ -372,14 +391,8 @@ pub fn step<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, c
             return Err(StepFailure::StanceSlip { t: 0.0 });
         }
     }
-    let solution = integrator.integrate(
-        &mut sys,
-        &mut events,
-        0.0,
-        x0,
-        opts.max_duration,
-        &mut |_| {},
-    );
+    let solution =
+        integrator.integrate(&mut sys, &mut events, 0.0, x0, opts.max_duration, observer);
     finish(model, solution, opts, q0)
 }
 

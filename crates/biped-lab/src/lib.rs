@@ -5,6 +5,7 @@
 
 pub mod eom;
 pub mod error;
+pub mod figure;
 pub mod gait;
 pub mod impact;
 pub mod input;

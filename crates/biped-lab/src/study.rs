@@ -416,6 +416,19 @@ pub fn run_to_folder(
         &out.join("table3.json"),
         &(serde_json::to_string_pretty(&t3).expect("serialises") + "\n"),
     )?;
+    // Fig. 2 is at the average subject's speed (paper: 1.30 m/s), when it is in the study.
+    if spec.versions.contains(&3) && spec.subjects.contains(&Subject::Average) {
+        let fig = crate::figure::fig2(
+            spec,
+            Subject::Average,
+            biped_control::reference::SpeedClass::Free,
+        )?;
+        write_atomic(&out.join("fig2.svg"), &crate::figure::fig2_svg(&fig))?;
+        write_atomic(
+            &out.join("fig2.json"),
+            &(serde_json::to_string_pretty(&fig).expect("serialises") + "\n"),
+        )?;
+    }
     Ok(rows)
 }
 

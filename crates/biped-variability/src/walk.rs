@@ -5,7 +5,7 @@ use crate::model::VariabilityModel;
 use biped_control::controller::{Actuators, Controller, Feedback};
 use biped_control::fixture::GaitFixture;
 use biped_control::motion::{CommandedMotion, MeanMotion};
-use biped_control::walk::{WalkRecord, walk, walk_options};
+use biped_control::walk::{StepTrajectory, WalkRecord, walk, walk_options};
 use biped_model::Human6;
 use nalgebra::SVector;
 use serde::Serialize;
@@ -58,6 +58,18 @@ pub fn walk_version(
     seed: u64,
     walk_index: u64,
 ) -> VariabilityWalk {
+    walk_version_recorded(fixture, model, steps, seed, walk_index, None)
+}
+
+/// [`walk_version`], also recording each completed step's joint angles into `trajectories`.
+pub fn walk_version_recorded(
+    fixture: &GaitFixture,
+    model: &VariabilityModel,
+    steps: usize,
+    seed: u64,
+    walk_index: u64,
+    trajectories: Option<&mut Vec<StepTrajectory>>,
+) -> VariabilityWalk {
     let human = fixture.model();
     let mean = MeanMotion::new(fixture.motion());
     let t_star = fixture.step_period;
@@ -96,6 +108,7 @@ pub fn walk_version(
             c.motion.draw = draw;
             draws.push(draw);
         },
+        trajectories,
     );
     VariabilityWalk {
         version: model.version,
