@@ -107,6 +107,21 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "target/reproduction")]
         out: PathBuf,
+        /// Run only part i of n of the walks (for job arrays; combine with `biped merge`).
+        #[arg(long)]
+        shard: Option<biped_lab::study::Shard>,
+        /// Continue an interrupted run in `--out` (same options), keeping its finished walks.
+        #[arg(long)]
+        resume: bool,
+    },
+    /// Combine shard folders of one study into its tables and figure.
+    Merge {
+        /// Shard folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Worked examples of the library on other walkers.
     Example {
@@ -300,6 +315,14 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 }
             }
         }
+        Command::Merge { dirs, out } => {
+            let rows = biped_lab::study::merge(&dirs, &out)?;
+            let text = std::fs::read_to_string(out.join("study.json")).expect("merge wrote it");
+            let record: biped_lab::study::StudyRecord =
+                serde_json::from_str(&text).expect("merge wrote a valid record");
+            print!("{}", biped_lab::study::table1_markdown(&rows, &record.spec));
+            eprintln!("merged {} folders into {}", dirs.len(), out.display());
+        }
         Command::Table1 {
             sims,
             steps,
@@ -308,6 +331,8 @@ fn run(cli: Cli) -> Result<(), LabError> {
             subjects,
             threads,
             out,
+            shard,
+            resume,
         } => {
             let spec = biped_lab::study::StudySpec {
                 versions,
@@ -337,9 +362,18 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 spec.seed
             );
             let start = std::time::Instant::now();
-            let rows = biped_lab::study::run_to_folder(&spec, threads, &out, &|| bar.inc(1))?;
+            let rows =
+                biped_lab::study::run_to_folder(&spec, threads, &out, shard, resume, &|| {
+                    bar.inc(1)
+                })?;
             bar.finish_and_clear();
-            print!("{}", biped_lab::study::table1_markdown(&rows, &spec));
+            match shard {
+                Some(s) => eprintln!(
+                    "shard {}/{} done: combine the shards with `biped merge`",
+                    s.part, s.count
+                ),
+                None => print!("{}", biped_lab::study::table1_markdown(&rows, &spec)),
+            }
             eprintln!(
                 "{} walks in {:.1} s; results in {}",
                 total,

@@ -192,11 +192,47 @@ pub struct Falls {
     pub other: usize,
 }
 
-/// Run `spec` on `threads` threads (0: all cores), calling `progress` once per finished walk.
+/// Which part of a study a process runs: walks with `index % count == part − 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 1-based part.
+    pub part: usize,
+    /// Number of parts.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(text: &str) -> Result<Self, String> {
+        let bad = || format!("`--shard {text}`: expected i/n with 1 <= i <= n");
+        let (a, b) = text.split_once('/').ok_or_else(bad)?;
+        let (part, count): (usize, usize) = (
+            a.trim().parse().map_err(|_| bad())?,
+            b.trim().parse().map_err(|_| bad())?,
+        );
+        if part == 0 || count == 0 || part > count {
+            return Err(bad());
+        }
+        Ok(Shard { part, count })
+    }
+}
+
+impl Shard {
+    /// Whether walk `index` belongs to this shard.
+    pub fn contains(&self, index: u64) -> bool {
+        index % self.count as u64 == (self.part - 1) as u64
+    }
+}
+
+/// Run the walks of `spec` that are in `shard` (all when `None`) and not in `done`, on
+/// `threads` threads (0: all cores), calling `on_line` as each walk finishes (from worker
+/// threads; in no particular order). Returns the new lines in index order.
 pub fn run(
     spec: &StudySpec,
     threads: usize,
-    progress: &(dyn Fn() + Sync),
+    shard: Option<Shard>,
+    done: &std::collections::BTreeSet<u64>,
+    on_line: &(dyn Fn(&WalkLine) + Sync),
 ) -> Result<Vec<WalkLine>, LabError> {
     spec.validate()?;
     let mut fixtures = Vec::new();
@@ -214,7 +250,11 @@ pub fn run(
         .num_threads(threads)
         .build()
         .map_err(|e| LabError::Usage(format!("thread pool: {e}")))?;
-    let walks = spec.walks();
+    let walks: Vec<_> = spec
+        .walks()
+        .into_iter()
+        .filter(|w| shard.is_none_or(|s| s.contains(w.0)) && !done.contains(&w.0))
+        .collect();
     let lines = pool.install(|| {
         walks
             .par_iter()
@@ -230,7 +270,6 @@ pub fn run(
                     .expect("loaded")
                     .1;
                 let w = walk_version(f, m, spec.steps, spec.seed, index);
-                progress();
                 let (fall, reason) = match &w.record.outcome {
                     WalkOutcome::Completed => (None, None),
                     WalkOutcome::Fell {
@@ -244,7 +283,7 @@ pub fn run(
                         (Some(d.to_string()), Some(reason.clone()))
                     }
                 };
-                WalkLine {
+                let line = WalkLine {
                     index,
                     version,
                     subject,
@@ -255,7 +294,9 @@ pub fn run(
                     reason,
                     durations: w.record.steps.iter().map(|s| s.duration).collect(),
                     speeds: w.record.steps.iter().map(|s| s.speed).collect(),
-                }
+                };
+                on_line(&line);
+                line
             })
             .collect::<Vec<_>>()
     });
@@ -382,26 +423,237 @@ pub fn write_atomic(path: &std::path::Path, text: &str) -> Result<(), LabError> 
     std::fs::rename(&tmp, path).map_err(err)
 }
 
-/// Run the study and write `out/{walks.jsonl, table1.{md,csv,json}, table2.md, table3.{md,json}}`.
+/// What a results folder records about its study (`study.json`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StudyRecord {
+    /// The study.
+    pub spec: StudySpec,
+    /// The part this folder holds (`None`: all of it).
+    pub shard: Option<Shard>,
+}
+
+/// Read and check `dir/walks.jsonl` against `record`: every line must parse (a truncated last
+/// line — an interrupted write — is dropped), belong to the study and shard, and not repeat.
+pub fn read_lines(dir: &std::path::Path, record: &StudyRecord) -> Result<Vec<WalkLine>, LabError> {
+    let path = dir.join("walks.jsonl");
+    let bad = |reason: String| LabError::ParamsFile {
+        path: path.display().to_string(),
+        reason,
+    };
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(bad(e.to_string())),
+    };
+    let expected: std::collections::BTreeMap<u64, (u8, Subject, usize)> = record
+        .spec
+        .walks()
+        .into_iter()
+        .map(|w| (w.0, (w.1, w.2, w.3)))
+        .collect();
+    let n = text.lines().count();
+    let mut seen = std::collections::BTreeSet::new();
+    let mut lines = Vec::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line: WalkLine = match serde_json::from_str(raw) {
+            Ok(l) => l,
+            Err(_) if i + 1 == n && !text.ends_with('\n') => break, // cut short by an interruption
+            Err(e) => {
+                return Err(bad(format!(
+                    "line {}: not a walk record of this study: {e}",
+                    i + 1
+                )));
+            }
+        };
+        match expected.get(&line.index) {
+            Some(&(v, s, sim)) if v == line.version && s == line.subject && sim == line.sim => {}
+            _ => {
+                return Err(bad(format!(
+                    "line {}: walk {} does not belong to this study",
+                    i + 1,
+                    line.index
+                )));
+            }
+        }
+        if record.shard.is_some_and(|sh| !sh.contains(line.index)) {
+            return Err(bad(format!(
+                "line {}: walk {} is not in this shard",
+                i + 1,
+                line.index
+            )));
+        }
+        if !seen.insert(line.index) {
+            return Err(bad(format!(
+                "line {}: walk {} appears twice",
+                i + 1,
+                line.index
+            )));
+        }
+        lines.push(line);
+    }
+    Ok(lines)
+}
+
+fn jsonl(lines: &[WalkLine]) -> String {
+    let mut text = String::new();
+    for l in lines {
+        text.push_str(&serde_json::to_string(l).expect("walk line serialises"));
+        text.push('\n');
+    }
+    text
+}
+
+/// Run the study (or one shard of it) into `out`: walk records are appended to
+/// `walks.jsonl` as walks finish, so an interrupted run loses nothing and `resume` continues
+/// it; at the end the file is rewritten in index order and, for a whole study, the tables and
+/// the figure are written. Returns Table I (empty for a shard).
 pub fn run_to_folder(
     spec: &StudySpec,
     threads: usize,
     out: &std::path::Path,
+    shard: Option<Shard>,
+    resume: bool,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Table1Row>, LabError> {
     spec.validate()?;
+    let werr = |p: &std::path::Path, e: std::io::Error| LabError::Write {
+        path: p.display().to_string(),
+        reason: e.to_string(),
+    };
+    std::fs::create_dir_all(out).map_err(|e| werr(out, e))?;
+    let record = StudyRecord {
+        spec: spec.clone(),
+        shard,
+    };
+    let study_path = out.join("study.json");
+    let mut existing = Vec::new();
+    if resume {
+        let text = std::fs::read_to_string(&study_path).map_err(|e| {
+            LabError::Usage(format!("--resume: no study in {}: {e}", out.display()))
+        })?;
+        let old: StudyRecord = serde_json::from_str(&text).map_err(|e| {
+            LabError::Usage(format!(
+                "--resume: {} is not a study record: {e}",
+                study_path.display()
+            ))
+        })?;
+        if old != record {
+            return Err(LabError::Usage(format!(
+                "--resume: {} holds a different study ({:?}); run with the same options or another --out",
+                out.display(),
+                old
+            )));
+        }
+        existing = read_lines(out, &record)?;
+        // Drop a cut-short last line before appending.
+        write_atomic(&out.join("walks.jsonl"), &jsonl(&existing))?;
+    } else {
+        write_atomic(&out.join("walks.jsonl"), "")?;
+    }
+    write_atomic(
+        &study_path,
+        &(serde_json::to_string_pretty(&record).expect("serialises") + "\n"),
+    )?;
+    let done: std::collections::BTreeSet<u64> = existing.iter().map(|l| l.index).collect();
+    for _ in &existing {
+        progress();
+    }
+    let path = out.join("walks.jsonl");
+    let file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(&path)
+        .map_err(|e| werr(&path, e))?;
+    let file = std::sync::Mutex::new(std::io::BufWriter::new(file));
+    let write_failed = std::sync::atomic::AtomicBool::new(false);
+    let new = run(spec, threads, shard, &done, &|line| {
+        use std::io::Write;
+        let mut f = file.lock().expect("no panics while writing");
+        let text = serde_json::to_string(line).expect("walk line serialises");
+        if writeln!(f, "{text}").and_then(|_| f.flush()).is_err() {
+            write_failed.store(true, std::sync::atomic::Ordering::Relaxed);
+        }
+        progress();
+    })?;
+    drop(file);
+    if write_failed.load(std::sync::atomic::Ordering::Relaxed) {
+        return Err(LabError::Write {
+            path: path.display().to_string(),
+            reason: "appending a walk record failed".into(),
+        });
+    }
+    let mut lines = existing;
+    lines.extend(new);
+    lines.sort_by_key(|l| l.index);
+    write_atomic(&path, &jsonl(&lines))?;
+    if shard.is_some() {
+        return Ok(Vec::new());
+    }
+    write_results(spec, &lines, out)
+}
+
+/// Combine shard folders into `out`: the same study in each, every walk exactly once.
+pub fn merge(
+    dirs: &[std::path::PathBuf],
+    out: &std::path::Path,
+) -> Result<Vec<Table1Row>, LabError> {
+    let mut spec: Option<StudySpec> = None;
+    let mut all: Vec<WalkLine> = Vec::new();
+    for dir in dirs {
+        let p = dir.join("study.json");
+        let text = std::fs::read_to_string(&p)
+            .map_err(|e| LabError::Usage(format!("merge: {}: {e}", p.display())))?;
+        let record: StudyRecord = serde_json::from_str(&text).map_err(|e| {
+            LabError::Usage(format!("merge: {} is not a study record: {e}", p.display()))
+        })?;
+        match &spec {
+            None => spec = Some(record.spec.clone()),
+            Some(s) if *s != record.spec => {
+                return Err(LabError::Usage(format!(
+                    "merge: {} holds a different study",
+                    dir.display()
+                )));
+            }
+            _ => {}
+        }
+        all.extend(read_lines(dir, &record)?);
+    }
+    let spec = spec.ok_or_else(|| LabError::Usage("merge: no folders given".into()))?;
+    all.sort_by_key(|l| l.index);
+    if let Some(w) = all.windows(2).find(|w| w[0].index == w[1].index) {
+        return Err(LabError::Usage(format!(
+            "merge: walk {} appears in two folders",
+            w[0].index
+        )));
+    }
+    let missing = spec.walks().len() - all.len();
+    if missing > 0 {
+        return Err(LabError::Usage(format!(
+            "merge: {missing} walks of the study are missing (a shard not finished?)"
+        )));
+    }
     std::fs::create_dir_all(out).map_err(|e| LabError::Write {
         path: out.display().to_string(),
         reason: e.to_string(),
     })?;
-    let lines = run(spec, threads, progress)?;
-    let mut jsonl = String::new();
-    for l in &lines {
-        jsonl.push_str(&serde_json::to_string(l).expect("walk line serialises"));
-        jsonl.push('\n');
-    }
-    write_atomic(&out.join("walks.jsonl"), &jsonl)?;
-    let rows = table1(spec, &lines);
+    let record = StudyRecord {
+        spec: spec.clone(),
+        shard: None,
+    };
+    write_atomic(
+        &out.join("study.json"),
+        &(serde_json::to_string_pretty(&record).expect("serialises") + "\n"),
+    )?;
+    write_atomic(&out.join("walks.jsonl"), &jsonl(&all))?;
+    write_results(&spec, &all, out)
+}
+
+/// Tables I–III and Fig. 2 of a complete set of walk lines.
+pub fn write_results(
+    spec: &StudySpec,
+    lines: &[WalkLine],
+    out: &std::path::Path,
+) -> Result<Vec<Table1Row>, LabError> {
+    let rows = table1(spec, lines);
     write_atomic(&out.join("table1.md"), &table1_markdown(&rows, spec))?;
     write_atomic(&out.join("table1.csv"), &table1_csv(&rows))?;
     let json = serde_json::json!({ "spec": spec, "rows": rows });
@@ -410,7 +662,7 @@ pub fn run_to_folder(
         &(serde_json::to_string_pretty(&json).expect("serialises") + "\n"),
     )?;
     write_atomic(&out.join("table2.md"), &table2_markdown()?)?;
-    let t3 = table3(spec, &lines)?;
+    let t3 = table3(spec, lines)?;
     write_atomic(&out.join("table3.md"), &table3_markdown(&t3))?;
     write_atomic(
         &out.join("table3.json"),

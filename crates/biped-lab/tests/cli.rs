@@ -424,3 +424,113 @@ fn table1_is_identical_on_one_and_two_threads_and_checks_its_input() {
     }
     std::fs::remove_dir_all(&base).ok();
 }
+
+#[test]
+fn shards_merge_and_resume_give_the_uninterrupted_results() {
+    let base = std::env::temp_dir().join(format!("biped-shards-{}", std::process::id()));
+    let dir = |d: &str| base.join(d).to_str().unwrap().to_string();
+    let study = [
+        "table1",
+        "--sims",
+        "2",
+        "--steps",
+        "10",
+        "--seed",
+        "11",
+        "--versions",
+        "1,2,3",
+        "--subjects",
+        "average",
+    ];
+    let run = |extra: &[&str]| {
+        let mut args: Vec<&str> = study.to_vec();
+        args.extend_from_slice(extra);
+        let o = biped(&args);
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    };
+    let whole = dir("whole");
+    run(&["--out", &whole]);
+    let reference = std::fs::read_to_string(base.join("whole/table1.json")).unwrap();
+    // Two shards, merged.
+    let (s1, s2, merged) = (dir("s1"), dir("s2"), dir("merged"));
+    run(&["--shard", "1/2", "--out", &s1]);
+    run(&["--shard", "2/2", "--out", &s2]);
+    assert!(
+        !base.join("s1/table1.json").exists(),
+        "a shard writes no tables"
+    );
+    let o = biped(&["merge", &s1, &s2, "--out", &merged]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        std::fs::read_to_string(base.join("merged/table1.json")).unwrap(),
+        reference
+    );
+    assert_eq!(
+        std::fs::read_to_string(base.join("merged/walks.jsonl")).unwrap(),
+        std::fs::read_to_string(base.join("whole/walks.jsonl")).unwrap()
+    );
+    // Merging one shard alone is incomplete: an error, nothing written.
+    let o = biped(&["merge", &s1, "--out", &dir("incomplete")]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("missing"));
+    assert!(!base.join("incomplete/table1.json").exists());
+    // An interrupted run (half the records, the last one cut short) resumes to the same result.
+    let cut = dir("cut");
+    run(&["--out", &cut]);
+    let full = std::fs::read_to_string(base.join("cut/walks.jsonl")).unwrap();
+    let lines: Vec<&str> = full.lines().collect();
+    let mut partial = lines[..lines.len() / 2].join("\n");
+    partial.push('\n');
+    partial.push_str(&lines[lines.len() / 2][..20]);
+    std::fs::write(base.join("cut/walks.jsonl"), partial).unwrap();
+    std::fs::remove_file(base.join("cut/table1.json")).unwrap();
+    run(&["--out", &cut, "--resume"]);
+    assert_eq!(
+        std::fs::read_to_string(base.join("cut/table1.json")).unwrap(),
+        reference
+    );
+    assert_eq!(
+        std::fs::read_to_string(base.join("cut/walks.jsonl")).unwrap(),
+        full
+    );
+    // Resume with other options, a corrupt record, a foreign file: clear errors, files intact.
+    let o = biped(&[
+        "table1", "--sims", "3", "--steps", "10", "--seed", "11", "--out", &cut, "--resume",
+    ]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("different study"));
+    let mut corrupt = full.clone();
+    corrupt.insert_str(0, "{\"not\": \"a walk\"}\n");
+    std::fs::write(base.join("cut/walks.jsonl"), &corrupt).unwrap();
+    let mut args: Vec<&str> = study.to_vec();
+    args.extend_from_slice(&["--out", &cut, "--resume"]);
+    let o = biped(&args);
+    assert!(
+        !o.status.success() && String::from_utf8_lossy(&o.stderr).contains("line 1"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(base.join("cut/walks.jsonl")).unwrap(),
+        corrupt,
+        "left intact"
+    );
+    std::fs::write(base.join("foreign.json"), "[1, 2, 3]").unwrap();
+    std::fs::create_dir_all(base.join("foreign")).unwrap();
+    std::fs::write(base.join("foreign/study.json"), "[1, 2, 3]").unwrap();
+    let o = biped(&["merge", &dir("foreign"), "--out", &dir("m2")]);
+    assert!(
+        !o.status.success() && String::from_utf8_lossy(&o.stderr).contains("not a study record")
+    );
+    // Shard syntax.
+    for bad in ["3/2", "0/2", "x"] {
+        let o = biped(&["table1", "--shard", bad]);
+        assert!(
+            !o.status.success() && String::from_utf8_lossy(&o.stderr).contains("1 <= i <= n"),
+            "{bad}"
+        );
+    }
+    std::fs::remove_dir_all(&base).ok();
+}
