@@ -668,6 +668,7 @@ pub fn write_results(
         &out.join("table3.json"),
         &(serde_json::to_string_pretty(&t3).expect("serialises") + "\n"),
     )?;
+    write_atomic(&out.join("report.md"), &report_markdown(spec, &rows, &t3))?;
     // Fig. 2 is at the average subject's speed (paper: 1.30 m/s), when it is in the study.
     if spec.versions.contains(&3) && spec.subjects.contains(&Subject::Average) {
         let fig = crate::figure::fig2(
@@ -831,5 +832,95 @@ pub fn table3_markdown(rows: &[Table3Row]) -> String {
         );
     }
     s.push_str("\nHuman reference: the subjects' targets (method.md §1, reconstruction); SDs not recoverable (human stride-time CV about 1.3–3 %). Version 3: all completed steps of all walks (strides: consecutive step pairs).\n");
+    s
+}
+
+/// `report.md`: each result beside the paper's statement, and whether they agree.
+pub fn report_markdown(spec: &StudySpec, rows: &[Table1Row], t3: &[Table3Row]) -> String {
+    let mut s = String::from("# Reproduction report: Martin & Gregg (2016)\n\n");
+    let _ = writeln!(
+        s,
+        "Study: versions {:?} × subjects {:?} × {} simulations × {} steps, seed {}.\n",
+        spec.versions,
+        spec.subjects.iter().map(|x| x.name()).collect::<Vec<_>>(),
+        spec.sims,
+        spec.steps,
+        spec.seed
+    );
+    s.push_str("| paper | here | agree |\n|---|---|---|\n");
+    let of = |v: u8| rows.iter().filter(move |r| r.version == v);
+    let verdict = |ok: bool| if ok { "yes" } else { "no" };
+    if of(1).next().is_some() {
+        let all_fell = of(1).all(|r| r.completed == 0);
+        let max_steps = of(1)
+            .flat_map(|r| r.steps_before_fall.iter().copied())
+            .max()
+            .unwrap_or(0);
+        let _ = writeln!(
+            s,
+            "| Version 1 always falls within ten steps | {} of {} walks fell; latest fall after {} steps | {} |",
+            of(1).map(|r| r.sims - r.completed).sum::<usize>(),
+            of(1).map(|r| r.sims).sum::<usize>(),
+            max_steps,
+            verdict(all_fell && max_steps < 10)
+        );
+    }
+    let mean_steps = |v: u8| {
+        let (n, total): (usize, usize) = of(v).fold((0, 0), |(n, t), r| {
+            (n + r.sims, t + r.statistics.steps_at_risk)
+        });
+        total as f64 / n.max(1) as f64
+    };
+    if of(1).next().is_some() && of(2).next().is_some() {
+        let (m1, m2) = (mean_steps(1), mean_steps(2));
+        let back = of(2).map(|r| r.falls.backward).sum::<usize>();
+        let falls = of(2).map(|r| r.sims - r.completed).sum::<usize>();
+        let _ = writeln!(
+            s,
+            "| Version 2 walks far longer than version 1 | mean steps per walk {m2:.1} against {m1:.1} | {} |",
+            verdict(m2 > 2.0 * m1)
+        );
+        let _ = writeln!(
+            s,
+            "| Version 2 still falls, mostly backwards | {falls} falls, {back} backward | {} |",
+            verdict(falls > 0 && 2 * back > falls)
+        );
+    }
+    if of(3).next().is_some() {
+        let done = of(3).map(|r| r.completed).sum::<usize>();
+        let n = of(3).map(|r| r.sims).sum::<usize>();
+        let _ = writeln!(
+            s,
+            "| Version 3 consistently walks {} steps | {done} of {n} walks completed | {} |",
+            spec.steps,
+            verdict(done == n)
+        );
+    }
+    let v3: Vec<&Table3Row> = t3.iter().filter(|r| r.source == "version 3").collect();
+    if !v3.is_empty() {
+        let slower = v3.iter().all(|r| {
+            t3.iter().any(|p| {
+                p.source == "periodic" && p.subject == r.subject && r.speed_mean < p.speed_mean
+            })
+        });
+        let longer = v3.iter().all(|r| {
+            t3.iter().any(|p| {
+                p.source == "periodic"
+                    && p.subject == r.subject
+                    && r.stride_period_mean > p.stride_period_mean
+            })
+        });
+        let _ = writeln!(
+            s,
+            "| Simulated speed slower than the periodic gait | see table3.md | {} |",
+            verdict(slower)
+        );
+        let _ = writeln!(
+            s,
+            "| Stride period somewhat longer, with a higher SD | see table3.md | {} |",
+            verdict(longer)
+        );
+    }
+    s.push_str("\nDetails: table1.md (with 95 % intervals), table2.md, table3.md, fig2.svg; how the model was built and why results differ: docs/variability.md and docs/reproduction.md in the repository.\n");
     s
 }
