@@ -3,6 +3,7 @@
 //! Each command is a plain function from validated inputs to a serialisable report, so the
 //! program only parses arguments and prints; everything here is usable from other crates too.
 
+pub mod animate;
 pub mod eom;
 pub mod error;
 pub mod figure;

@@ -114,6 +114,24 @@ enum Command {
         #[arg(long)]
         resume: bool,
     },
+    /// Animate a walk as an SVG stick figure (open it in a browser).
+    Animate {
+        /// Subject (slow, average, fast).
+        #[arg(long, default_value = "average")]
+        subject: Subject,
+        /// `periodic`, or 1, 2, 3.
+        #[arg(long, default_value = "periodic")]
+        version: String,
+        /// Steps.
+        #[arg(long, default_value_t = 10)]
+        steps: usize,
+        /// Seed of the variability draws.
+        #[arg(long, default_value_t = 2016)]
+        seed: u64,
+        /// Output SVG file.
+        #[arg(long, default_value = "walk.svg")]
+        out: PathBuf,
+    },
     /// Combine shard folders of one study into its tables and figure.
     Merge {
         /// Shard folders.
@@ -314,6 +332,26 @@ fn run(cli: Cli) -> Result<(), LabError> {
                     );
                 }
             }
+        }
+        Command::Animate {
+            subject,
+            version,
+            steps,
+            seed,
+            out,
+        } => {
+            let v = match version.as_str() {
+                "periodic" => 0,
+                "1" | "2" | "3" => version.parse().expect("matched digit"),
+                other => {
+                    return Err(LabError::Usage(format!(
+                        "`--version {other}`: allowed periodic, 1, 2, 3"
+                    )));
+                }
+            };
+            let svg = biped_lab::animate::animate(subject, v, steps, seed)?;
+            biped_lab::study::write_atomic(&out, &svg)?;
+            eprintln!("wrote {}", out.display());
         }
         Command::Merge { dirs, out } => {
             let rows = biped_lab::study::merge(&dirs, &out)?;

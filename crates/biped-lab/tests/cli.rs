@@ -534,3 +534,32 @@ fn shards_merge_and_resume_give_the_uninterrupted_results() {
     }
     std::fs::remove_dir_all(&base).ok();
 }
+
+#[test]
+fn animate_writes_an_svg_stick_figure() {
+    let path = std::env::temp_dir().join(format!("biped-walk-{}.svg", std::process::id()));
+    let o = biped(&[
+        "animate",
+        "--subject",
+        "slow",
+        "--steps",
+        "3",
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(svg.starts_with("<svg"));
+    // Six segments, each with four animated end-point coordinates; the camera follows.
+    assert_eq!(svg.matches("stroke-width=\"5\"").count(), 6);
+    assert_eq!(svg.matches("<animate attributeName=\"x1\"").count(), 6);
+    assert!(
+        svg.contains("animateTransform") && svg.contains("slow subject, periodic gait: 3 steps")
+    );
+    std::fs::remove_file(&path).ok();
+    let o = biped(&["animate", "--version", "9"]);
+    assert!(
+        !o.status.success()
+            && String::from_utf8_lossy(&o.stderr).contains("allowed periodic, 1, 2, 3")
+    );
+}
