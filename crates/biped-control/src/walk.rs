@@ -102,7 +102,7 @@ pub struct WalkRecord {
 /// integration step at its start and three interior points, plus the touchdown).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct StepTrajectory {
-    /// Times since the step's start [s].
+    /// Times since the step's start \[s\].
     pub t: Vec<f64>,
     /// Configurations.
     pub q: Vec<SVector<f64, 6>>,

@@ -28,8 +28,7 @@ fn record(
 ) -> Result<(GaitFixture, Vec<StepTrajectory>, Vec<f64>), LabError> {
     let f = GaitFixture::bundled(subject)?;
     let mut traj = Vec::new();
-    let advances: Vec<f64>;
-    if version == 0 {
+    let advances: Vec<f64> = if version == 0 {
         let model = f.model();
         let mut c = f.controller(&model);
         let (q, dq) = f.fixed_point();
@@ -47,17 +46,16 @@ fn record(
             &mut |_, _, _, _| {},
             Some(&mut traj),
         );
-        advances = r.steps.iter().map(|s| s.speed * s.duration).collect();
+        r.steps.iter().map(|s| s.speed * s.duration).collect()
     } else {
         let m = VariabilityModel::bundled(version).map_err(|e| LabError::Usage(e.to_string()))?;
         let w = walk_version_recorded(&f, &m, steps, seed, 0, Some(&mut traj));
-        advances = w
-            .record
+        w.record
             .steps
             .iter()
             .map(|s| s.speed * s.duration)
-            .collect();
-    }
+            .collect()
+    };
     Ok((f, traj, advances))
 }
 

@@ -23,13 +23,13 @@ pub const CYCLE_POINTS: usize = 51;
 pub struct JointCurves {
     /// Joint name.
     pub joint: &'static str,
-    /// Simulation mean [deg] at 0, 2, …, 100 %.
+    /// Simulation mean \[deg\] at 0, 2, …, 100 %.
     pub sim_mean: Vec<f64>,
-    /// Simulation SD [deg].
+    /// Simulation SD \[deg\].
     pub sim_sd: Vec<f64>,
-    /// Human reference mean [deg].
+    /// Human reference mean \[deg\].
     pub human_mean: Vec<f64>,
-    /// Human reference SD [deg].
+    /// Human reference SD \[deg\].
     pub human_sd: Vec<f64>,
 }
 
@@ -44,7 +44,7 @@ pub struct Fig2 {
     pub joints: Vec<JointCurves>,
 }
 
-/// Joint angles (hip, knee, ankle) [deg] of the leg in stance (`stance`) or swing.
+/// Joint angles (hip, knee, ankle) \[deg\] of the leg in stance (`stance`) or swing.
 fn angles(q: &nalgebra::SVector<f64, 6>, stance: bool) -> [f64; 3] {
     let [hip, knee, ankle] = if stance {
         [q[0], -q[2], q[4]]

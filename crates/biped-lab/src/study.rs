@@ -98,9 +98,9 @@ pub struct WalkLine {
     pub fall: Option<String>,
     /// What ended it.
     pub reason: Option<String>,
-    /// Step durations [s].
+    /// Step durations \[s\].
     pub durations: Vec<f64>,
-    /// Step speeds [m/s].
+    /// Step speeds \[m/s\].
     pub speeds: Vec<f64>,
 }
 
@@ -742,13 +742,13 @@ pub struct Table3Row {
     pub source: String,
     /// Subject.
     pub subject: Subject,
-    /// Mean speed [m/s].
+    /// Mean speed \[m/s\].
     pub speed_mean: f64,
-    /// SD of the per-step speed [m/s] (`null` where not available).
+    /// SD of the per-step speed \[m/s\] (`null` where not available).
     pub speed_sd: Option<f64>,
-    /// Mean stride period [s].
+    /// Mean stride period \[s\].
     pub stride_period_mean: f64,
-    /// SD of the stride period [s] (`null` where not available).
+    /// SD of the stride period \[s\] (`null` where not available).
     pub stride_period_sd: Option<f64>,
 }
 

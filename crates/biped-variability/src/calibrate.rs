@@ -1,4 +1,4 @@
-//! Kinematic calibration (method.md §4; as the variability's source, ref. [5], did): generate
+//! Kinematic calibration (method.md §4; as the variability's source, ref. \[5\], did): generate
 //! many multi-step joint-angle curves from the commanded motion alone, without the dynamics —
 //! continuity of angle and velocity enforced across steps through the relabelling — and
 //! measure the stride-to-stride SD over the gait cycle of each joint.
@@ -13,7 +13,7 @@ use serde::Serialize;
 /// Points per step on the s grid (one gait cycle is two steps).
 pub const POINTS_PER_STEP: usize = 26;
 
-/// Human stride-to-stride SD ranges this calibration aims at [deg] (method.md §4,
+/// Human stride-to-stride SD ranges this calibration aims at \[deg\] (method.md §4,
 /// reconstruction from typical adult values): hip and knee 1.5–2.5°, ankle 1.5–2°.
 pub const HUMAN_SD_DEG: [(&str, f64, f64); 3] =
     [("hip", 1.5, 2.5), ("knee", 1.5, 2.5), ("ankle", 1.5, 2.0)];
@@ -23,11 +23,11 @@ pub const HUMAN_SD_DEG: [(&str, f64, f64); 3] =
 pub struct JointSd {
     /// Joint (hip, knee, ankle).
     pub joint: &'static str,
-    /// Mean over the gait cycle of the stride-to-stride SD [deg].
+    /// Mean over the gait cycle of the stride-to-stride SD \[deg\].
     pub mean_sd_deg: f64,
-    /// Largest SD over the cycle [deg].
+    /// Largest SD over the cycle \[deg\].
     pub max_sd_deg: f64,
-    /// Human range [deg].
+    /// Human range \[deg\].
     pub human_range_deg: (f64, f64),
 }
 
@@ -110,7 +110,7 @@ pub fn measure(
     out
 }
 
-/// SD targets of the calibration [deg]: the middle of the human ranges.
+/// SD targets of the calibration \[deg\]: the middle of the human ranges.
 pub const TARGET_SD_DEG: [f64; 3] = [2.0, 2.0, 1.75];
 
 /// Per-joint magnitude multipliers (hip, knee, ankle) that bring the kinematic SDs of `model`
