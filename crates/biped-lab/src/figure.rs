@@ -164,11 +164,7 @@ pub fn fig2_svg(fig: &Fig2) -> String {
         let (lo, hi) = ((lo / step).floor() * step, (hi / step).ceil() * step);
         let px = |pct: f64| x0 + pct / 100.0 * pw;
         let py = |v: f64| y0 + ph - (v - lo) / (hi - lo) * ph;
-        // Axes, grid and ticks.
-        let _ = writeln!(
-            s,
-            r#"<rect x="{x0}" y="{y0}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
-        );
+        // Grid and ticks; the frame comes after the grid so the grid cannot hide it.
         let mut v = lo;
         while v <= hi + 1e-9 {
             let y = py(v);
@@ -181,6 +177,10 @@ pub fn fig2_svg(fig: &Fig2) -> String {
             );
             v += step;
         }
+        let _ = writeln!(
+            s,
+            r#"<rect x="{x0}" y="{y0}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
+        );
         for pct in (0..=100).step_by(20) {
             let x = px(pct as f64);
             let _ = writeln!(
@@ -276,4 +276,40 @@ fn nice_step(raw: f64) -> f64 {
         10.0
     };
     nice * e
+}
+
+/// Rasterise an SVG document to PNG bytes at `scale` (text with the system's fonts; where none
+/// are installed, the labels are simply missing from the PNG — the SVG stays complete).
+pub fn svg_to_png(svg: &str, scale: f32) -> Result<Vec<u8>, LabError> {
+    let mut options = resvg::usvg::Options::default();
+    let db = options.fontdb_mut();
+    db.load_system_fonts();
+    // fontdb's generic `sans-serif` is Arial; use a sans-serif face that is installed.
+    for family in ["DejaVu Sans", "Liberation Sans", "Noto Sans", "FreeSans"] {
+        let query = resvg::usvg::fontdb::Query {
+            families: &[resvg::usvg::fontdb::Family::Name(family)],
+            ..Default::default()
+        };
+        if db.query(&query).is_some() {
+            db.set_sans_serif_family(family);
+            break;
+        }
+    }
+    let tree = resvg::usvg::Tree::from_str(svg, &options)
+        .map_err(|e| LabError::Usage(format!("figure SVG does not parse: {e}")))?;
+    let size = tree
+        .size()
+        .to_int_size()
+        .scale_by(scale)
+        .ok_or_else(|| LabError::Usage("figure too large".into()))?;
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height())
+        .ok_or_else(|| LabError::Usage("figure has no area".into()))?;
+    resvg::render(
+        &tree,
+        resvg::tiny_skia::Transform::from_scale(scale, scale),
+        &mut pixmap.as_mut(),
+    );
+    pixmap
+        .encode_png()
+        .map_err(|e| LabError::Usage(format!("PNG encoding: {e}")))
 }

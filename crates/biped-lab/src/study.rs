@@ -676,7 +676,17 @@ pub fn write_results(
             Subject::Average,
             biped_control::reference::SpeedClass::Free,
         )?;
-        write_atomic(&out.join("fig2.svg"), &crate::figure::fig2_svg(&fig))?;
+        let svg = crate::figure::fig2_svg(&fig);
+        write_atomic(&out.join("fig2.svg"), &svg)?;
+        let png = crate::figure::svg_to_png(&svg, 2.0)?;
+        let path = out.join("fig2.png");
+        let tmp = path.with_extension("tmp");
+        std::fs::write(&tmp, png)
+            .and_then(|_| std::fs::rename(&tmp, &path))
+            .map_err(|e| LabError::Write {
+                path: path.display().to_string(),
+                reason: e.to_string(),
+            })?;
         write_atomic(
             &out.join("fig2.json"),
             &(serde_json::to_string_pretty(&fig).expect("serialises") + "\n"),
