@@ -36,6 +36,23 @@ pub type HumanShape = GaitShape<6, 5, COEFFS>;
 pub const VARIABLES: usize = 4 * 5 + 1;
 /// Relative periodicity error of z⁺ that counts as one unit.
 const PERIODICITY_TOLERANCE: f64 = 1e-4;
+// Penalty scales: how much violation of each constraint counts as one unit of residual.
+/// Smallest ṡ² along the step, as a fraction of z⁺, before the step counts as stalling.
+const Z_MARGIN: f64 = 0.05;
+/// ṡ² shortfall (fraction of z⁺) per unit.
+const Z_SCALE: f64 = 0.01;
+/// Swing-foot clearance shortfall per unit [m].
+const CLEARANCE_SCALE: f64 = 0.002;
+/// Normal-force shortfall per unit, as a fraction of body weight.
+const NORMAL_SCALE: f64 = 0.02;
+/// Excess friction ratio per unit.
+const RATIO_SCALE: f64 = 0.01;
+/// Friction ratio standing for "no contact force" (fails any friction limit).
+const NO_CONTACT_RATIO: f64 = 10.0;
+/// Downward lift-off velocity of the old stance foot per unit [m/s].
+const LIFTOFF_SCALE: f64 = 0.01;
+/// Restricted eigenvalue excess per unit.
+const EIGENVALUE_SCALE: f64 = 0.01;
 
 /// Targets of one subject (method.md §1, reconstruction).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -325,7 +342,7 @@ impl<'a> Problem<'a> {
         );
         push(
             &mut r,
-            (0.05 * z_plus - step.z_min).max(0.0) / (0.01 * z_plus),
+            (Z_MARGIN * z_plus - step.z_min).max(0.0) / (Z_SCALE * z_plus),
         );
         for i in 0..n {
             let smp = pick(i);
@@ -357,7 +374,7 @@ impl<'a> Problem<'a> {
         for i in 0..n {
             let smp = pick(i);
             let clearance = if (0.15..=0.85).contains(&smp.s) {
-                (st.clearance - smp.swing_height).max(0.0) / 0.002
+                (st.clearance - smp.swing_height).max(0.0) / CLEARANCE_SCALE
             } else {
                 0.0
             };
@@ -365,12 +382,16 @@ impl<'a> Problem<'a> {
             let f = smp.ground_reaction;
             push(
                 &mut r,
-                (st.min_normal_fraction * weight - f.y).max(0.0) / (0.02 * weight),
+                (st.min_normal_fraction * weight - f.y).max(0.0) / (NORMAL_SCALE * weight),
             );
-            let ratio = if f.y > 0.0 { f.x.abs() / f.y } else { 10.0 };
+            let ratio = if f.y > 0.0 {
+                f.x.abs() / f.y
+            } else {
+                NO_CONTACT_RATIO
+            };
             push(
                 &mut r,
-                (ratio - st.friction_margin * st.friction).max(0.0) / 0.01,
+                (ratio - st.friction_margin * st.friction).max(0.0) / RATIO_SCALE,
             );
         }
         let dq_minus = map.dq_minus_unit * step.z[ZERO_DYNAMICS_STEPS].max(0.0).sqrt();
@@ -378,12 +399,19 @@ impl<'a> Problem<'a> {
             Ok(imp) => {
                 let (ft, fnn) = (imp.impulse.x, imp.impulse.y);
                 push(&mut r, (-fnn).max(0.0));
-                let ratio = if fnn > 0.0 { ft.abs() / fnn } else { 10.0 };
+                let ratio = if fnn > 0.0 {
+                    ft.abs() / fnn
+                } else {
+                    NO_CONTACT_RATIO
+                };
                 push(
                     &mut r,
-                    (ratio - st.friction_margin * st.friction).max(0.0) / 0.01,
+                    (ratio - st.friction_margin * st.friction).max(0.0) / RATIO_SCALE,
                 );
-                push(&mut r, (-imp.old_stance_liftoff_velocity()).max(0.0) / 0.01);
+                push(
+                    &mut r,
+                    (-imp.old_stance_liftoff_velocity()).max(0.0) / LIFTOFF_SCALE,
+                );
             }
             Err(_) => {
                 for _ in 0..3 {
@@ -393,7 +421,7 @@ impl<'a> Problem<'a> {
         }
         push(
             &mut r,
-            (map.eigenvalue() - st.max_eigenvalue).max(0.0) / 0.01,
+            (map.eigenvalue() - st.max_eigenvalue).max(0.0) / EIGENVALUE_SCALE,
         );
         r
     }
