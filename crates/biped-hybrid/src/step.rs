@@ -281,9 +281,6 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
 struct StepEvents<'a, M, A, const N: usize, const NE: usize> {
     flow: Flow<'a, M, A, N, NE>,
     opts: StepOptions,
-    /// Last computed (normal force, friction margin): reused at interior sample points, where
-    /// recomputing them would cost a full dynamics evaluation each.
-    last_contact: [f64; 2],
 }
 
 impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D: usize> EventSet<D>
@@ -296,13 +293,11 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
             3
         }
     }
-    fn values(&mut self, _t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
-        let (q, dq) = split::<N, D>(x);
+    fn values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
+        self.sample_values(t, x, out);
         let model = self.flow.model;
-        out[TOUCHDOWN] = model.touchdown_guard(&q);
-        out[HIP_LOW] = model.hip(&q).y - self.opts.min_hip_height;
-        out[BACKWARDS] = (model.hip_jacobian(&q) * dq).x;
         if self.opts.check_ground_reaction {
+            let (q, dq) = split::<N, D>(x);
             // A failing actuation gives NaN here; the integration then stops with an error.
             let f = self
                 .flow
@@ -311,21 +306,16 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
                 .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
             out[LIFT_OFF] = f.y;
             out[SLIP] = self.opts.friction * f.y - f.x.abs();
-            self.last_contact = [out[LIFT_OFF], out[SLIP]];
         }
     }
     fn sample_values(&mut self, _t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
-        // The contact-force events are end-point-only (their values here are ignored): sample
-        // the touchdown guard (scuffing) and the cheap kinematic limits.
+        // The touchdown guard (scuffing) and the cheap kinematic limits. The contact-force
+        // events are end-point-only: the integrator ignores their entries at sample points.
         let (q, dq) = split::<N, D>(x);
         let model = self.flow.model;
         out[TOUCHDOWN] = model.touchdown_guard(&q);
         out[HIP_LOW] = model.hip(&q).y - self.opts.min_hip_height;
         out[BACKWARDS] = (model.hip_jacobian(&q) * dq).x;
-        if self.opts.check_ground_reaction {
-            out[LIFT_OFF] = self.last_contact[0];
-            out[SLIP] = self.last_contact[1];
-        }
     }
     fn spec(&self, i: usize) -> EventSpec {
         match i {
@@ -377,7 +367,6 @@ pub fn step_observed<
     let mut events = StepEvents {
         flow: Flow::new(model, &cell),
         opts: *opts,
-        last_contact: [0.0; 2],
     };
     let x0 = join::<N, D>(q0, dq0);
     // Likewise the contact limits are falling-crossing events: check them at the start.

@@ -2,7 +2,7 @@
 
 use biped_hybrid::periodic::{PeriodicOptions, PeriodicOrbit, find_periodic_orbit, poincare_map};
 use biped_hybrid::step::{Passive, StepFailure, StepOptions, join, step};
-use biped_model::generated::{compass, roundfoot};
+use biped_model::generated::roundfoot;
 use biped_model::{Compass, Model, RoundFoot};
 use nalgebra::{SVector, Vector2};
 
@@ -147,7 +147,6 @@ fn roundfoot_with_zero_radius_agrees_with_the_point_foot_model() {
     .unwrap();
     assert!((orbit_small.dq - orbit_point.dq).amax() < 1e-2);
     assert!((orbit_small.dq - orbit_point.dq).amax() > 0.0);
-    let _ = compass::DOF;
 }
 
 #[test]

@@ -23,13 +23,7 @@ pub fn design(
         let start = std::time::Instant::now();
         let f = fixture::design(subject)?;
         let path = dir.join(format!("{}.json", subject.name()));
-        let tmp = dir.join(format!(".{}.json.tmp", subject.name()));
-        let werr = |e: std::io::Error| LabError::Write {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        };
-        std::fs::write(&tmp, f.to_json()).map_err(werr)?;
-        std::fs::rename(&tmp, &path).map_err(werr)?;
+        crate::study::write_atomic(&path, f.to_json())?;
         progress(&format!(
             "{}: speed {:.4} m/s, stride {:.4} s, fit {:.2} deg, |lambda|max {:.4}, {} iterations, {:.1} s -> {}",
             subject.name(),

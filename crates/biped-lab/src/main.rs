@@ -340,15 +340,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             seed,
             out,
         } => {
-            let v = match version.as_str() {
-                "periodic" => 0,
-                "1" | "2" | "3" => version.parse().expect("matched digit"),
-                other => {
-                    return Err(LabError::Usage(format!(
-                        "`--version {other}`: allowed periodic, 1, 2, 3"
-                    )));
-                }
-            };
+            let v = parse_version(&version)?;
             let svg = biped_lab::animate::animate(subject, v, steps, seed)?;
             biped_lab::study::write_atomic(&out, &svg)?;
             eprintln!("wrote {}", out.display());
@@ -450,8 +442,8 @@ fn run(cli: Cli) -> Result<(), LabError> {
             steps,
             gaits,
             json,
-        } => match version.as_str() {
-            "periodic" => {
+        } => match parse_version(&version)? {
+            0 => {
                 let r = biped_lab::gait::walk(subject, steps, gaits.as_deref())?;
                 if json {
                     print_json(&r);
@@ -465,8 +457,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
                     println!("outcome: {:?}", r.walk.outcome);
                 }
             }
-            "1" | "2" | "3" => {
-                let v: u8 = version.parse().expect("matched digit");
+            v => {
                 let r = biped_lab::gait::walk_variable(subject, v, steps, seed, gaits.as_deref())?;
                 if json {
                     print_json(&r);
@@ -480,14 +471,22 @@ fn run(cli: Cli) -> Result<(), LabError> {
                     println!("outcome: {:?}", r.outcome);
                 }
             }
-            other => {
-                return Err(LabError::Usage(format!(
-                    "`--version {other}`: allowed periodic, 1, 2, 3"
-                )));
-            }
         },
     }
     Ok(())
+}
+
+/// `--version`: `periodic` is 0, then the variability versions 1, 2, 3.
+fn parse_version(text: &str) -> Result<u8, LabError> {
+    match text {
+        "periodic" => Ok(0),
+        "1" => Ok(1),
+        "2" => Ok(2),
+        "3" => Ok(3),
+        other => Err(LabError::Usage(format!(
+            "`--version {other}`: allowed periodic, 1, 2, 3"
+        ))),
+    }
 }
 
 fn main() -> ExitCode {

@@ -413,7 +413,7 @@ pub fn table1_csv(rows: &[Table1Row]) -> String {
 }
 
 /// Write `text` to `path` atomically (temporary file, then rename).
-pub fn write_atomic(path: &std::path::Path, text: &str) -> Result<(), LabError> {
+pub fn write_atomic(path: &std::path::Path, text: impl AsRef<[u8]>) -> Result<(), LabError> {
     let err = |e: std::io::Error| LabError::Write {
         path: path.display().to_string(),
         reason: e.to_string(),
@@ -546,7 +546,7 @@ pub fn run_to_folder(
         }
         existing = read_lines(out, &record)?;
         // Drop a cut-short last line before appending.
-        write_atomic(&out.join("walks.jsonl"), &jsonl(&existing))?;
+        write_atomic(&out.join("walks.jsonl"), jsonl(&existing))?;
     } else {
         write_atomic(&out.join("walks.jsonl"), "")?;
     }
@@ -584,7 +584,7 @@ pub fn run_to_folder(
     let mut lines = existing;
     lines.extend(new);
     lines.sort_by_key(|l| l.index);
-    write_atomic(&path, &jsonl(&lines))?;
+    write_atomic(&path, jsonl(&lines))?;
     if shard.is_some() {
         return Ok(Vec::new());
     }
@@ -643,7 +643,7 @@ pub fn merge(
         &out.join("study.json"),
         &(serde_json::to_string_pretty(&record).expect("serialises") + "\n"),
     )?;
-    write_atomic(&out.join("walks.jsonl"), &jsonl(&all))?;
+    write_atomic(&out.join("walks.jsonl"), jsonl(&all))?;
     write_results(&spec, &all, out)
 }
 
@@ -654,8 +654,8 @@ pub fn write_results(
     out: &std::path::Path,
 ) -> Result<Vec<Table1Row>, LabError> {
     let rows = table1(spec, lines);
-    write_atomic(&out.join("table1.md"), &table1_markdown(&rows, spec))?;
-    write_atomic(&out.join("table1.csv"), &table1_csv(&rows))?;
+    write_atomic(&out.join("table1.md"), table1_markdown(&rows, spec))?;
+    write_atomic(&out.join("table1.csv"), table1_csv(&rows))?;
     let json = serde_json::json!({ "spec": spec, "rows": rows });
     write_atomic(
         &out.join("table1.json"),
@@ -663,12 +663,12 @@ pub fn write_results(
     )?;
     write_atomic(&out.join("table2.md"), &table2_markdown()?)?;
     let t3 = table3(spec, lines)?;
-    write_atomic(&out.join("table3.md"), &table3_markdown(&t3))?;
+    write_atomic(&out.join("table3.md"), table3_markdown(&t3))?;
     write_atomic(
         &out.join("table3.json"),
         &(serde_json::to_string_pretty(&t3).expect("serialises") + "\n"),
     )?;
-    write_atomic(&out.join("report.md"), &report_markdown(spec, &rows, &t3))?;
+    write_atomic(&out.join("report.md"), report_markdown(spec, &rows, &t3))?;
     // Fig. 2 is at the average subject's speed (paper: 1.30 m/s), when it is in the study.
     if spec.versions.contains(&3) && spec.subjects.contains(&Subject::Average) {
         let fig = crate::figure::fig2(
@@ -678,15 +678,7 @@ pub fn write_results(
         )?;
         let svg = crate::figure::fig2_svg(&fig);
         write_atomic(&out.join("fig2.svg"), &svg)?;
-        let png = crate::figure::svg_to_png(&svg, 2.0)?;
-        let path = out.join("fig2.png");
-        let tmp = path.with_extension("tmp");
-        std::fs::write(&tmp, png)
-            .and_then(|_| std::fs::rename(&tmp, &path))
-            .map_err(|e| LabError::Write {
-                path: path.display().to_string(),
-                reason: e.to_string(),
-            })?;
+        write_atomic(&out.join("fig2.png"), crate::figure::svg_to_png(&svg, 2.0)?)?;
         write_atomic(
             &out.join("fig2.json"),
             &(serde_json::to_string_pretty(&fig).expect("serialises") + "\n"),
