@@ -13,12 +13,13 @@
 //! when satisfied; the final gait is checked against the hard constraints.
 
 use crate::bezier::{Bezier, bernstein_basis};
-use crate::controller::Actuators;
+use crate::controller::{Actuators, Controller, Feedback};
 use crate::gait::{
     GaitError, GaitSample, GaitShape, ZERO_DYNAMICS_STEPS, ZeroDynamicsGait, analyse,
-    solve_touchdown, zero_dynamics,
+    solve_touchdown, surface_point, zero_dynamics,
 };
-use crate::phase::PhaseVariable;
+use crate::motion::MeanMotion;
+use crate::phase::{Phase, PhaseVariable};
 use crate::reference::{ReferenceSet, SpeedClass};
 use biped_model::{Human6, Model, Subject};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
@@ -113,6 +114,16 @@ pub struct DesignSettings {
     pub min_normal_fraction: f64,
     /// Largest admissible eigenvalue of the restricted Poincaré map.
     pub max_eigenvalue: f64,
+    /// Robustness to a late touchdown (reconstruction, docs/variability.md): the step is also
+    /// ended at s⁻ = 1 + this shift, on the mean motion's extension, and the next step's initial
+    /// ground reaction must meet `late_touchdown_min_normal` and the friction margin. 0.02
+    /// covers the late touchdowns of version-3 walks (s⁻ − 1 up to about 0.02).
+    pub late_touchdown_shift: f64,
+    /// Minimum normal force at the start of the step after that late touchdown, as a fraction
+    /// of body weight. 0.8 from the sweep in docs/variability.md: the smallest value whose
+    /// version-3 walks complete as often as any larger one (the periodic start of designs
+    /// without this constraint has 0.54–0.71).
+    pub late_touchdown_min_normal: f64,
     /// Levenberg–Marquardt iterations at most.
     pub max_iterations: usize,
     /// Number of fit samples along the step.
@@ -132,6 +143,8 @@ impl Default for DesignSettings {
             friction_margin: 0.75,
             min_normal_fraction: 0.1,
             max_eigenvalue: 0.9,
+            late_touchdown_shift: 0.02,
+            late_touchdown_min_normal: 0.8,
             max_iterations: 150,
             samples: 21,
         }
@@ -254,6 +267,42 @@ fn unpack(model: &Human6, base: &HumanShape, x: &DVector<f64>) -> Option<HumanSh
     Some(shape)
 }
 
+/// The ground reaction (tangential, normal) \[N\] at the start of the step that follows a
+/// touchdown `shift` late in phase: the step of `shape` is ended at s⁻ = 1 + `shift` on the mean
+/// motion's constant-velocity extension, moving at ṡ⁻ = `ds_minus`, and the impact and
+/// relabelling map gives the next step's start, where the mean-motion controller acts.
+/// `q_minus` is the periodic pre-impact configuration (the Newton guess). `None` if that state
+/// does not exist (no configuration, invalid impact, singular decoupling).
+///
+/// Why (docs/variability.md): with θ⁺ fixed, a late touchdown starts the next step at s⁺ > 0
+/// with the body further over the new stance foot, and the normal force there falls steeply
+/// with s⁺ (about −35 body weights per unit s⁺ on designs without this constraint), so the
+/// variability's late touchdowns unloaded the stance foot.
+pub fn late_touchdown_reaction(
+    model: &Human6,
+    shape: &HumanShape,
+    q_minus: &SVector<f64, 6>,
+    ds_minus: f64,
+    shift: f64,
+) -> Option<nalgebra::Vector2<f64>> {
+    let actuators = Actuators::human6();
+    let point = surface_point(model, &actuators, shape, 1.0 + shift, q_minus)?;
+    let imp = biped_hybrid::impact(model, &point.q, &(point.dq_ds * ds_minus)).ok()?;
+    let controller = Controller {
+        model,
+        motion: MeanMotion::new(shape.motion),
+        phase: Phase {
+            variable: shape.variable,
+            theta_plus: shape.theta_plus,
+            theta_minus: shape.theta_minus,
+        },
+        actuators,
+        feedback: Feedback::default(),
+    };
+    let state = controller.evaluate_at(&imp.q_plus, &imp.dq_plus).ok()?;
+    Some(model.ground_reaction(&imp.q_plus, &imp.dq_plus, &state.qdd))
+}
+
 /// The design problem of one subject.
 pub struct Problem<'a> {
     /// The model.
@@ -305,8 +354,9 @@ impl<'a> Problem<'a> {
     fn residual_len(&self) -> usize {
         let n = self.settings.samples;
         // periodicity, z > 0; fit: 4 hip/knee + 2 ankle per sample; speed; period; torque 5 per
-        // sample; clearance, normal force, friction per sample; impact (3); stability (1).
-        2 + n * 6 + 2 + n * 5 + n * 3 + 3 + 1
+        // sample; clearance, normal force, friction per sample; impact (3); stability (1);
+        // late touchdown: normal force and friction (2).
+        2 + n * 6 + 2 + n * 5 + n * 3 + 3 + 1 + 2
     }
 
     /// The residual vector of design variables `x` (all zero-dynamics quantities evaluated from
@@ -423,6 +473,32 @@ impl<'a> Problem<'a> {
             &mut r,
             (map.eigenvalue() - st.max_eigenvalue).max(0.0) / EIGENVALUE_SCALE,
         );
+        let (late_normal, late_friction) = {
+            let ds_minus = step.z[ZERO_DYNAMICS_STEPS].max(0.0).sqrt();
+            match late_touchdown_reaction(
+                self.model,
+                &map.shape,
+                &map.q_minus,
+                ds_minus,
+                st.late_touchdown_shift,
+            ) {
+                Some(f) => {
+                    let ratio = if f.y > 0.0 {
+                        f.x.abs() / f.y
+                    } else {
+                        NO_CONTACT_RATIO
+                    };
+                    (
+                        (st.late_touchdown_min_normal * weight - f.y).max(0.0)
+                            / (NORMAL_SCALE * weight),
+                        (ratio - st.friction_margin * st.friction).max(0.0) / RATIO_SCALE,
+                    )
+                }
+                None => (INFEASIBLE, INFEASIBLE),
+            }
+        };
+        push(&mut r, late_normal);
+        push(&mut r, late_friction);
         r
     }
 

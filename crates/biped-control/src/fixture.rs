@@ -119,6 +119,25 @@ impl GaitFixture {
         }
     }
 
+    /// The completed gait shape (mean motion and phase variable with θ⁺, θ⁻).
+    pub fn shape(&self) -> crate::design::HumanShape {
+        crate::gait::GaitShape {
+            motion: self.motion(),
+            variable: PhaseVariable::HipProgression,
+            theta_plus: self.theta_plus,
+            theta_minus: self.theta_minus,
+        }
+    }
+
+    /// ṡ just before the periodic touchdown.
+    pub fn ds_minus(&self) -> f64 {
+        let model = self.model();
+        let phase = self.phase();
+        let q = SVector::<f64, 6>::from_column_slice(&self.q_minus);
+        let dq = SVector::<f64, 6>::from_column_slice(&self.dq_minus);
+        phase.scale() * (phase.variable.kinematics(&model, &q, &dq).gradient * dq)[0]
+    }
+
     /// The controller of the periodic gait for `model`.
     pub fn controller<'m>(
         &self,

@@ -248,3 +248,42 @@ fn mean_motion_extension_is_smooth_and_ends_at_constant_velocity() {
     let (_, d2, dd2) = m.eval(1.7);
     assert!((d1 - d2).amax() < 1e-14 && dd1.amax() == 0.0 && dd2.amax() == 0.0);
 }
+
+#[test]
+fn designs_keep_the_stance_foot_loaded_after_a_late_touchdown() {
+    use biped_control::design::{DesignSettings, late_touchdown_reaction};
+    let settings = DesignSettings::default();
+    for subject in Subject::ALL {
+        let f = fixture(subject);
+        let model = f.model();
+        let shape = f.shape();
+        let q_minus = SVector::<f64, 6>::from_column_slice(&f.q_minus);
+        let weight = model.total_mass() * model.gravity_field().norm();
+        // With no shift the construction is the periodic touchdown: its reaction must be the
+        // periodic start's, computed independently from the fixed point.
+        let at_zero = late_touchdown_reaction(&model, &shape, &q_minus, f.ds_minus(), 0.0)
+            .expect("periodic touchdown");
+        let (q, dq) = f.fixed_point();
+        let start = f.controller(&model).evaluate_at(&q, &dq).unwrap();
+        let periodic = model.ground_reaction(&q, &dq, &start.qdd);
+        assert!(
+            (at_zero - periodic).amax() < 1e-6 * weight,
+            "{subject:?}: {at_zero:?} vs {periodic:?}"
+        );
+        // The design constraint holds at the optimum (penalties allow a small shortfall).
+        let late = late_touchdown_reaction(
+            &model,
+            &shape,
+            &q_minus,
+            f.ds_minus(),
+            settings.late_touchdown_shift,
+        )
+        .expect("late touchdown");
+        assert!(
+            late.y > 0.97 * settings.late_touchdown_min_normal * weight,
+            "{subject:?}: normal force {} BW after a late touchdown",
+            late.y / weight
+        );
+        assert!(late.x.abs() / late.y < settings.friction_margin * settings.friction * 1.02);
+    }
+}

@@ -70,6 +70,27 @@ pub fn walk_version_recorded(
     walk_index: u64,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> VariabilityWalk {
+    walk_version_with(
+        fixture,
+        model,
+        Feedback::default(),
+        steps,
+        seed,
+        walk_index,
+        trajectories,
+    )
+}
+
+/// [`walk_version_recorded`] with a chosen stabilising feedback.
+pub fn walk_version_with(
+    fixture: &GaitFixture,
+    model: &VariabilityModel,
+    feedback: Feedback,
+    steps: usize,
+    seed: u64,
+    walk_index: u64,
+    trajectories: Option<&mut Vec<StepTrajectory>>,
+) -> VariabilityWalk {
     let human = fixture.model();
     let mean = MeanMotion::new(fixture.motion());
     let t_star = fixture.step_period;
@@ -85,7 +106,7 @@ pub fn walk_version_recorded(
         },
         phase: fixture.phase(),
         actuators: Actuators::human6(),
-        feedback: Feedback::default(),
+        feedback,
     };
     let opts = walk_options(fixture, &human);
     let phase = fixture.phase();
