@@ -9,8 +9,11 @@ use serde::Serialize;
 /// A fall is the hip below this fraction of its minimum height on the periodic step
 /// (method.md §5, reconstruction).
 pub const HIP_HEIGHT_FRACTION: f64 = 0.7;
-/// A step longer than this multiple of T* is a failure (method.md §5, reconstruction).
-pub const STEP_DURATION_MULTIPLE: f64 = 2.0;
+/// A step longer than this multiple of T* is a failure (method.md §5, reconstruction). Slow
+/// steps are the paper's own failure route (a slow step starts the next with too little kinetic
+/// energy), so the limit must not pre-empt them: at 2T* stalling walkers that would recover or
+/// fall backwards were cut off; at 5T* no step of the Table I study reaches the limit.
+pub const STEP_DURATION_MULTIPLE: f64 = 5.0;
 /// Integration tolerance of walks (relative and absolute). At 1e-6 a periodic walk repeats
 /// its step duration to < 1e-6 s and differs from the fixture's T* (computed at 1e-10) by
 /// ~5e-5 s, far below stride-to-stride variability; 1e-8 costs 30 % more (docs/benchmarks.md).

@@ -12,5 +12,6 @@ pub mod impact;
 pub mod input;
 pub mod passive;
 pub mod study;
+pub mod variability;
 
 pub use error::LabError;

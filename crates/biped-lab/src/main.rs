@@ -146,6 +146,11 @@ enum Command {
         #[command(subcommand)]
         command: ExampleCommand,
     },
+    /// The variability model: kinematic calibration and the λ procedure of Table II.
+    Variability {
+        #[command(subcommand)]
+        command: VariabilityCommand,
+    },
     /// Walk a subject's gait for a number of steps.
     Walk {
         /// Subject (slow, average, fast).
@@ -163,6 +168,46 @@ enum Command {
         /// Folder of the gait fixtures (default: the committed `fixtures/gaits`).
         #[arg(long)]
         gaits: Option<PathBuf>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Subcommand)]
+enum VariabilityCommand {
+    /// Stride-to-stride SDs of kinematic curves (no dynamics) for the shipped versions.
+    Calibrate {
+        /// Subject whose mean motion carries the curves.
+        #[arg(long, default_value = "average")]
+        subject: Subject,
+        /// Strides measured.
+        #[arg(long, default_value_t = 400)]
+        strides: usize,
+        /// Seed of the draws.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Sweep λ_P, λ_V on version 2 and choose them by the written criterion (Table II).
+    Tune {
+        /// Subject (the paper tuned on gaits near the self-selected speed).
+        #[arg(long, default_value = "average")]
+        subject: Subject,
+        /// Walks per λ pair.
+        #[arg(long, default_value_t = 10)]
+        sims: usize,
+        /// Steps per walk.
+        #[arg(long, default_value_t = 100)]
+        steps: usize,
+        /// Seed.
+        #[arg(long, default_value_t = 2016)]
+        seed: u64,
+        /// Worker threads (0: all cores). Results do not depend on it.
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -435,6 +480,36 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 }
             }
         }
+        Command::Variability { command } => match command {
+            VariabilityCommand::Calibrate {
+                subject,
+                strides,
+                seed,
+                json,
+            } => {
+                let r = biped_lab::variability::calibration(subject, strides, seed)?;
+                if json {
+                    print_json(&r);
+                } else {
+                    print!("{}", biped_lab::variability::render_calibration(&r));
+                }
+            }
+            VariabilityCommand::Tune {
+                subject,
+                sims,
+                steps,
+                seed,
+                threads,
+                json,
+            } => {
+                let r = biped_lab::variability::tuning(subject, sims, steps, seed, threads)?;
+                if json {
+                    print_json(&r);
+                } else {
+                    print!("{}", biped_lab::variability::render_tuning(&r));
+                }
+            }
+        },
         Command::Walk {
             subject,
             version,

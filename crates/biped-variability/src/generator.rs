@@ -209,8 +209,7 @@ impl<'m> Generator<'m> {
     }
 
     fn clamp(&self, j: &JointVariability, x: f64) -> f64 {
-        let m = self.model.magnitudes[j.magnitude];
-        let limit = j.range_sd * (m.mean.abs() + m.sd) * j.magnitude_scale;
+        let limit = j.range_limit(&self.model.magnitudes);
         x.clamp(-limit, limit)
     }
 

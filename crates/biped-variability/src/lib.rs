@@ -3,11 +3,13 @@
 //! * [`model`]: the variability model (distributions, relationships, blend, λ) from TOML;
 //! * [`generator`]: per-step draws with hybrid invariance and the correction polynomial;
 //! * [`walk`]: walks of versions 1, 2, 3;
-//! * [`calibrate`]: kinematic stride-to-stride SDs, for calibrating the defaults.
+//! * [`calibrate`]: kinematic stride-to-stride SDs, for calibrating the defaults;
+//! * [`tuning`]: the λ_P, λ_V procedure of Table II.
 
 pub mod calibrate;
 pub mod generator;
 pub mod model;
+pub mod tuning;
 pub mod walk;
 
 pub use model::{ModelError, VariabilityModel};

@@ -66,6 +66,15 @@ pub struct JointVariability {
     pub range_sd: f64,
 }
 
+impl JointVariability {
+    /// The largest |magnitude coefficient| allowed: range_sd·(|mean| + sd)·magnitude_scale of the
+    /// joint's magnitude distribution among `magnitudes` \[rad\].
+    pub fn range_limit(&self, magnitudes: &[Normal; 3]) -> f64 {
+        let m = magnitudes[self.magnitude];
+        self.range_sd * (m.mean.abs() + m.sd) * self.magnitude_scale
+    }
+}
+
 /// A linear relationship y = slope·x + intercept between magnitude coefficients.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -156,7 +165,18 @@ fn check(field: String, value: f64, ok: bool, allowed: &'static str) -> Result<(
 }
 
 impl VariabilityModel {
-    /// The joints in output order.
+    /// The joints mutably, in output order.
+    pub fn joints_mut(&mut self) -> [&mut JointVariability; 5] {
+        [
+            &mut self.hip,
+            &mut self.stance_knee,
+            &mut self.swing_knee,
+            &mut self.stance_ankle,
+            &mut self.swing_ankle,
+        ]
+    }
+
+    /// The joints, in output order.
     pub fn joints(&self) -> [&JointVariability; 5] {
         [
             &self.hip,
