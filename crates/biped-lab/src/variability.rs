@@ -67,7 +67,10 @@ pub fn render_calibration(r: &CalibrationReport) -> String {
         r.subject, r.strides, r.seed
     );
     for (v, sds) in &r.versions {
-        let cells: Vec<String> = sds.iter().map(|j| format!("{:.2}", j.mean_sd_deg)).collect();
+        let cells: Vec<String> = sds
+            .iter()
+            .map(|j| format!("{:.2}", j.mean_sd_deg))
+            .collect();
         out += &format!("| {v} | {} |\n", cells.join(" | "));
     }
     if let Some((_, sds)) = r.versions.first() {
@@ -172,12 +175,7 @@ pub fn render_tuning(r: &TuningReport) -> String {
         );
     }
     match &r.chosen {
-        Some(t) => {
-            out += &format!(
-                "\nChosen: λ_P = {}, λ_V = {}\n",
-                t.lambda_p, t.lambda_v
-            )
-        }
+        Some(t) => out += &format!("\nChosen: λ_P = {}, λ_V = {}\n", t.lambda_p, t.lambda_v),
         None => out += "\nNo pair of the grid is admissible.\n",
     }
     out

@@ -563,3 +563,89 @@ fn animate_writes_an_svg_stick_figure() {
             && String::from_utf8_lossy(&o.stderr).contains("allowed periodic, 1, 2, 3")
     );
 }
+
+/// The paper's study itself (3 versions × 3 subjects × 10 walks × 100 steps, seed 2016; about
+/// 3 s in release): the qualitative pattern of Table I.
+#[test]
+fn the_paper_study_shows_the_pattern_of_table_1() {
+    let out = std::env::temp_dir().join(format!("biped-paper-{}", std::process::id()));
+    let o = biped(&["table1", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let t: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("table1.json")).unwrap()).unwrap();
+    let rows = t["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 9);
+    let completed = |version: u64| -> u64 {
+        rows.iter()
+            .filter(|r| r["version"] == version)
+            .map(|r| r["completed"].as_u64().unwrap())
+            .sum()
+    };
+    for r in rows {
+        let steps: Vec<u64> = r["steps_before_fall"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s.as_u64().unwrap())
+            .collect();
+        match r["version"].as_u64().unwrap() {
+            // Version 1 always falls within ten steps.
+            1 => {
+                assert_eq!(r["completed"], 0, "{r}");
+                assert!(steps.iter().all(|&s| s < 10), "{r}");
+            }
+            // Version 3 walks 100 steps in most walks of every subject.
+            3 => assert!(r["completed"].as_u64().unwrap() >= 7, "{r}"),
+            _ => {}
+        }
+    }
+    // Version 2 walks far longer than version 1 but still falls often.
+    let v2_mean_steps: f64 = rows
+        .iter()
+        .filter(|r| r["version"] == 2)
+        .flat_map(|r| r["steps_before_fall"].as_array().unwrap().clone())
+        .map(|s| s.as_f64().unwrap())
+        .sum::<f64>()
+        / (30 - completed(2)).max(1) as f64;
+    assert!(
+        v2_mean_steps > 10.0,
+        "version 2 falls after {v2_mean_steps} steps on average"
+    );
+    assert!(
+        completed(2) < completed(3),
+        "v2 {} vs v3 {}",
+        completed(2),
+        completed(3)
+    );
+    assert!(
+        completed(3) >= 25,
+        "version 3 completed {}/30",
+        completed(3)
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn variability_calibrate_and_tune_report_and_check_input() {
+    let o = biped(&["variability", "calibrate", "--strides", "50", "--json"]);
+    let v = json(&o);
+    assert_eq!(v["versions"].as_array().unwrap().len(), 3);
+    assert_eq!(v["multipliers"].as_array().unwrap().len(), 3);
+    let bad = biped(&["variability", "calibrate", "--strides", "1"]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--strides"));
+    let bad = biped(&["variability", "tune", "--sims", "0"]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--sims"));
+    let o = biped(&[
+        "variability",
+        "tune",
+        "--sims",
+        "1",
+        "--steps",
+        "5",
+        "--json",
+    ]);
+    let v = json(&o);
+    assert_eq!(v["trials"].as_array().unwrap().len(), 25);
+}

@@ -125,11 +125,11 @@ pub fn trial(
 /// The pair the criterion chooses: admissible, with the largest RMS coefficient (ties: the
 /// first in order). `None` if no pair is admissible.
 pub fn choose(trials: &[LambdaTrial]) -> Option<&LambdaTrial> {
-    trials
-        .iter()
-        .filter(|t| t.admissible())
-        .fold(None, |best: Option<&LambdaTrial>, t| match best {
+    trials.iter().filter(|t| t.admissible()).fold(
+        None,
+        |best: Option<&LambdaTrial>, t| match best {
             Some(b) if b.rms_coefficient_deg >= t.rms_coefficient_deg => Some(b),
             _ => Some(t),
-        })
+        },
+    )
 }

@@ -255,7 +255,7 @@ fn walks_are_reproducible_and_independent_of_their_batch() {
 #[test]
 fn bad_models_name_the_field_and_range() {
     let text = include_str!("../../../fixtures/variability/version2.toml");
-    let bad = text.replacen("lambda_p = 0.8", "lambda_p = 1.5", 1);
+    let bad = text.replacen("lambda_p = 0.5", "lambda_p = 1.5", 1);
     assert_ne!(bad, text, "the test edits the file");
     let e = VariabilityModel::from_toml(&bad, "bad.toml")
         .unwrap_err()
@@ -339,4 +339,76 @@ fn kinematic_sd_follows_the_magnitudes() {
             .iter()
             .all(|j| j.mean_sd_deg < 1e-12)
     );
+}
+
+#[test]
+fn the_shipped_magnitudes_hold_their_kinematic_calibration() {
+    use biped_variability::calibrate::{TARGET_SD_DEG, calibrate};
+    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    let (multipliers, table) = calibrate(&f, &VariabilityModel::bundled(1).unwrap(), 400, 1, 1);
+    for (m, j) in multipliers.iter().zip(&table) {
+        assert!((m - 1.0).abs() < 0.01, "{}: multiplier {m}", j.joint);
+    }
+    for (j, t) in table.iter().zip(TARGET_SD_DEG) {
+        assert!(
+            (j.mean_sd_deg - t).abs() < 0.03,
+            "{}: {}",
+            j.joint,
+            j.mean_sd_deg
+        );
+    }
+}
+
+#[test]
+fn the_lambda_criterion_prefers_variability_within_the_ranges() {
+    use biped_variability::tuning::{LambdaTrial, choose};
+    let t = |p: f64, v: f64, at: f64, rms: f64| LambdaTrial {
+        lambda_p: p,
+        lambda_v: v,
+        walks: 1,
+        completed: 0,
+        steps: 1,
+        coefficients: 100,
+        at_limit_fraction: at,
+        rms_coefficient_deg: rms,
+    };
+    let trials = [
+        t(0.5, 0.5, 0.2, 2.0),
+        t(0.5, 0.9, 0.005, 0.7),
+        t(0.9, 0.95, 0.0, 0.5),
+    ];
+    assert_eq!(choose(&trials).unwrap().lambda_v, 0.9);
+    assert!(choose(&trials[..1]).is_none());
+}
+
+/// Table II is what the written procedure chooses (average subject, 10 walks × 100 steps per
+/// pair, seed 2016; about 7 s in release).
+#[test]
+fn the_shipped_lambdas_are_what_the_procedure_chooses() {
+    use biped_variability::tuning::{LAMBDA_P_GRID, LAMBDA_V_GRID, choose, trial};
+    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    let v2 = VariabilityModel::bundled(2).unwrap();
+    let trials: Vec<_> = LAMBDA_P_GRID
+        .iter()
+        .flat_map(|&p| LAMBDA_V_GRID.iter().map(move |&v| (p, v)))
+        .map(|(p, v)| trial(&f, &v2, p, v, 10, 100, 2016))
+        .collect();
+    let chosen = choose(&trials).expect("an admissible pair");
+    for (name, j) in biped_variability::model::JOINTS.iter().zip(v2.joints()) {
+        assert_eq!(
+            (j.lambda_p, j.lambda_v),
+            (chosen.lambda_p, chosen.lambda_v),
+            "{name}"
+        );
+    }
+    // Version 3 keeps them except at the stance ankle (paper: 0.88, 0.95).
+    let v3 = VariabilityModel::bundled(3).unwrap();
+    for (k, j) in v3.joints().iter().enumerate() {
+        let expect = if k == 3 {
+            (0.88, 0.95)
+        } else {
+            (chosen.lambda_p, chosen.lambda_v)
+        };
+        assert_eq!((j.lambda_p, j.lambda_v), expect);
+    }
 }
