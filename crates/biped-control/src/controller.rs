@@ -186,7 +186,7 @@ where
         let (s, ds, y, dy, dh, ddh, grad, curvature) = self.outputs(q, dq);
         let k = self.phase.scale();
         let psi = self.actuators.h0 - dh * grad * k;
-        let x = dynamics.cholesky.solve(&self.actuators.b); // D⁻¹B
+        let x = dynamics.cholesky.solve_matrix(&self.actuators.b); // D⁻¹B
         let z = dynamics.cholesky.solve(&dynamics.bias); // D⁻¹(Cq̇ + G)
         let decoupling = psi * x;
         let lf2 = -(psi * z) - ddh * (ds * ds) - dh * (k * curvature);

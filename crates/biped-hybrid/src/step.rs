@@ -10,8 +10,9 @@ use crate::integrator::{
     Direction, EventSet, EventSpec, IntegrationError, Integrator, IntegratorOptions, Method,
     OdeSystem, OptionsError,
 };
+use crate::spd::SpdFactor;
 use biped_model::Model;
-use nalgebra::{Cholesky, Const, SMatrix, SVector, Vector2};
+use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Generalised forces acting in single support.
 pub trait Actuation<const N: usize> {
@@ -35,7 +36,7 @@ pub struct DynamicsAt<const N: usize> {
     /// C(q, q̇) q̇ + G(q).
     pub bias: SVector<f64, N>,
     /// Cholesky factor of D.
-    pub cholesky: Cholesky<f64, Const<N>>,
+    pub cholesky: SpdFactor<N>,
 }
 
 impl<const N: usize> DynamicsAt<N> {
@@ -46,7 +47,7 @@ impl<const N: usize> DynamicsAt<N> {
         dq: &SVector<f64, N>,
     ) -> Option<Self> {
         let (mass_matrix, bias) = model.dynamics(q, dq);
-        let cholesky = mass_matrix.cholesky()?;
+        let cholesky = SpdFactor::new(&mass_matrix)?;
         Some(DynamicsAt {
             mass_matrix,
             bias,
