@@ -69,6 +69,12 @@ pub struct GaitReport {
     pub theta: [f64; 2],
     /// Bézier coefficients, one row per output q2…q6.
     pub alpha: Vec<Vec<f64>>,
+    /// Robustness to a late touchdown (design constraint): the normal force at the start of the
+    /// step after a touchdown `late_touchdown_shift` late in phase \[body weights\] (`None` if
+    /// that state does not exist).
+    pub late_touchdown_normal: Option<f64>,
+    /// The shift in phase of that touchdown.
+    pub late_touchdown_shift: f64,
 }
 
 /// Post-impact state.
@@ -118,7 +124,25 @@ pub fn show(subject: Subject, dir: Option<&Path>) -> Result<GaitReport, LabError
         target_stride_period: f.target_stride_period,
         theta: [f.theta_plus, f.theta_minus],
         alpha: f.alpha.clone(),
+        late_touchdown_normal: late_touchdown_normal(&f),
+        late_touchdown_shift: f.settings.late_touchdown_shift,
     })
+}
+
+/// The normal force after a late touchdown of `f`'s design setting, in body weights.
+fn late_touchdown_normal(f: &GaitFixture) -> Option<f64> {
+    use biped_model::Model;
+    let model = f.model();
+    let q_minus = nalgebra::SVector::<f64, 6>::from_column_slice(&f.q_minus);
+    let weight = model.total_mass() * model.gravity_field().norm();
+    biped_control::design::late_touchdown_reaction(
+        &model,
+        &f.shape(),
+        &q_minus,
+        f.ds_minus(),
+        f.settings.late_touchdown_shift,
+    )
+    .map(|r| r.y / weight)
 }
 
 /// A walk of the periodic gait.

@@ -368,6 +368,13 @@ fn run(cli: Cli) -> Result<(), LabError> {
                     "hip/knee fit RMS {:.2} deg; restricted eigenvalue {:.4}",
                     r.fit_errors.hip_knee_rms_deg, r.restricted_eigenvalue
                 );
+                match r.late_touchdown_normal {
+                    Some(n) => println!(
+                        "normal force after a touchdown {:.0} % late in phase: {n:.3} body weights",
+                        100.0 * r.late_touchdown_shift
+                    ),
+                    None => println!("no valid step start after a late touchdown"),
+                }
                 for e in &r.eigenvalues {
                     println!(
                         "eigenvalue {:+.6} {:+.6}i  |{:.6}|",

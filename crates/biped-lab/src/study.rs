@@ -852,6 +852,16 @@ pub fn report_markdown(spec: &StudySpec, rows: &[Table1Row], t3: &[Table3Row]) -
     s.push_str("| paper | here | agree |\n|---|---|---|\n");
     let of = |v: u8| rows.iter().filter(move |r| r.version == v);
     let verdict = |ok: bool| if ok { "yes" } else { "no" };
+    // Of `n` cases `k` agree: all, some or none.
+    let share = |k: usize, n: usize| {
+        if k == n {
+            "yes"
+        } else if k > 0 {
+            "partly"
+        } else {
+            "no"
+        }
+    };
     if of(1).next().is_some() {
         let all_fell = of(1).all(|r| r.completed == 0);
         let max_steps = of(1)
@@ -876,6 +886,8 @@ pub fn report_markdown(spec: &StudySpec, rows: &[Table1Row], t3: &[Table3Row]) -
     if of(1).next().is_some() && of(2).next().is_some() {
         let (m1, m2) = (mean_steps(1), mean_steps(2));
         let back = of(2).map(|r| r.falls.backward).sum::<usize>();
+        let forward = of(2).map(|r| r.falls.forward).sum::<usize>();
+        let other = of(2).map(|r| r.falls.other).sum::<usize>();
         let falls = of(2).map(|r| r.sims - r.completed).sum::<usize>();
         let _ = writeln!(
             s,
@@ -884,8 +896,14 @@ pub fn report_markdown(spec: &StudySpec, rows: &[Table1Row], t3: &[Table3Row]) -
         );
         let _ = writeln!(
             s,
-            "| Version 2 still falls, mostly backwards | {falls} falls, {back} backward | {} |",
-            verdict(falls > 0 && 2 * back > falls)
+            "| Version 2 still falls, mostly backwards | {falls} falls: {back} backward, {forward} forward, {other} other | {} |",
+            if falls == 0 {
+                "no"
+            } else if 2 * back > falls {
+                "yes"
+            } else {
+                "partly (falls, not mostly backwards)"
+            }
         );
     }
     if of(3).next().is_some() {
@@ -895,32 +913,45 @@ pub fn report_markdown(spec: &StudySpec, rows: &[Table1Row], t3: &[Table3Row]) -
             s,
             "| Version 3 consistently walks {} steps | {done} of {n} walks completed | {} |",
             spec.steps,
-            verdict(done == n)
+            if done == n {
+                "yes"
+            } else if 10 * done >= 9 * n {
+                "mostly (at least 90 %)"
+            } else {
+                "no"
+            }
         );
     }
     let v3: Vec<&Table3Row> = t3.iter().filter(|r| r.source == "version 3").collect();
     if !v3.is_empty() {
-        let slower = v3.iter().all(|r| {
-            t3.iter().any(|p| {
-                p.source == "periodic" && p.subject == r.subject && r.speed_mean < p.speed_mean
+        let periodic = |r: &Table3Row| {
+            t3.iter()
+                .find(|p| p.source == "periodic" && p.subject == r.subject)
+        };
+        let slower = v3
+            .iter()
+            .filter(|r| periodic(r).is_some_and(|p| r.speed_mean < p.speed_mean))
+            .count();
+        let longer = v3
+            .iter()
+            .filter(|r| {
+                periodic(r).is_some_and(|p| {
+                    r.stride_period_mean > p.stride_period_mean
+                        && r.stride_period_sd > p.stride_period_sd
+                })
             })
-        });
-        let longer = v3.iter().all(|r| {
-            t3.iter().any(|p| {
-                p.source == "periodic"
-                    && p.subject == r.subject
-                    && r.stride_period_mean > p.stride_period_mean
-            })
-        });
+            .count();
         let _ = writeln!(
             s,
-            "| Simulated speed slower than the periodic gait | see table3.md | {} |",
-            verdict(slower)
+            "| Simulated speed slower than the periodic gait | slower for {slower} of {} subjects (table3.md) | {} |",
+            v3.len(),
+            share(slower, v3.len())
         );
         let _ = writeln!(
             s,
-            "| Stride period somewhat longer, with a higher SD | see table3.md | {} |",
-            verdict(longer)
+            "| Stride period somewhat longer, with a higher SD | longer and more variable for {longer} of {} subjects (table3.md) | {} |",
+            v3.len(),
+            share(longer, v3.len())
         );
     }
     s.push_str("\nDetails: table1.md (with 95 % intervals), table2.md, table3.md, fig2.svg; how the model was built and why results differ: docs/variability.md and docs/reproduction.md in the repository.\n");
