@@ -205,6 +205,9 @@ pub struct VariableWalkReport {
     pub steps: Vec<VariableStep>,
     /// How it ended.
     pub outcome: biped_control::walk::WalkOutcome,
+    /// Every attempted step's draw (s⁺, the Fourier terms ω, a, b and the correction
+    /// polynomials), for inspection: one more than the completed steps when the walk fell.
+    pub draws: Vec<biped_variability::generator::StepDraw>,
 }
 
 /// Walk `subject` with variability version `version` (bundled model) and `seed`.
@@ -243,5 +246,6 @@ pub fn walk_variable(
         steps_requested: steps,
         steps: steps_out,
         outcome: w.record.outcome,
+        draws: w.draws,
     })
 }

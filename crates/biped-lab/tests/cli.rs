@@ -290,6 +290,38 @@ fn gait_show_walk_and_three_link_example() {
         assert!(steps[0][key].as_f64().unwrap() > 0.0, "{key}");
     }
     assert_eq!(w["outcome"]["kind"], "completed");
+    // A walk with variability: per-step fields and the draws it made.
+    let w = json(&biped(&[
+        "walk",
+        "--subject",
+        "slow",
+        "--version",
+        "3",
+        "--steps",
+        "6",
+        "--seed",
+        "3",
+        "--json",
+    ]));
+    let steps = w["steps"].as_array().unwrap();
+    let draws = w["draws"].as_array().unwrap();
+    let fell = w["outcome"]["kind"] == "fell";
+    assert_eq!(draws.len(), steps.len() + usize::from(fell));
+    for (s, d) in steps.iter().zip(draws) {
+        for key in [
+            "duration",
+            "length",
+            "speed",
+            "s_plus",
+            "s_minus",
+            "max_magnitude",
+        ] {
+            assert!(s[key].as_f64().unwrap().is_finite(), "{key}");
+        }
+        // Each draw is made at its step's start, from the same s⁺.
+        assert!((s["s_plus"].as_f64().unwrap() - d["s_plus"].as_f64().unwrap()).abs() < 1e-12);
+        assert_eq!(d["fourier"].as_array().unwrap().len(), 5);
+    }
     let out = biped(&[
         "walk",
         "--subject",
