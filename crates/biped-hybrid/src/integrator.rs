@@ -486,6 +486,20 @@ pub trait EventSet<const D: usize> {
     fn sample_values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
         self.values(t, x, out)
     }
+    /// Values at the end of an accepted step, where the integrator already has the rate
+    /// `ẋ = f(t, x)`: a set whose functions need ẋ (contact forces need q̈) can take it from
+    /// here instead of evaluating the system again. Must equal [`EventSet::values`]; the
+    /// default calls it.
+    fn values_with_rate(
+        &mut self,
+        t: f64,
+        x: &SVector<f64, D>,
+        rate: &SVector<f64, D>,
+        out: &mut [f64],
+    ) {
+        let _ = rate;
+        self.values(t, x, out)
+    }
     /// Direction, arming and terminal flags of event `i`. Read once at the start of each
     /// integration.
     fn spec(&self, i: usize) -> EventSpec;
@@ -505,6 +519,15 @@ impl<const D: usize, E: EventSet<D> + ?Sized> EventSet<D> for &mut E {
     }
     fn sample_values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
         (**self).sample_values(t, x, out)
+    }
+    fn values_with_rate(
+        &mut self,
+        t: f64,
+        x: &SVector<f64, D>,
+        rate: &SVector<f64, D>,
+        out: &mut [f64],
+    ) {
+        (**self).values_with_rate(t, x, rate, out)
     }
     fn spec(&self, i: usize) -> EventSpec {
         (**self).spec(i)
@@ -1260,7 +1283,7 @@ impl Integrator {
 
             if n_ev > 0
                 && let Some(hit) =
-                    ev.process_step::<D, M, E, _>(events, &dense, &x_new, o, &mut stats)?
+                    ev.process_step::<D, M, E, _>(events, &dense, &x_new, &k_new, o, &mut stats)?
             {
                 dense.t_end = hit.t;
                 dense.x_end = hit.x;
@@ -1815,7 +1838,7 @@ fn eval_events<const D: usize, E: EventSet<D> + ?Sized, Er>(
     out: &mut [f64; MAX_EVENTS],
     stats: &mut Stats,
 ) -> Result<(), IntegrationError<Er>> {
-    eval_events_with(events, n, t, x, out, stats, None)
+    eval_events_with(events, n, t, x, None, out, stats, None)
 }
 
 /// [`eval_events`], through [`EventSet::sample_values`] at an interior sample point when the
@@ -1825,6 +1848,7 @@ fn eval_events_with<const D: usize, E: EventSet<D> + ?Sized, Er>(
     n: usize,
     t: f64,
     x: &SVector<f64, D>,
+    rate: Option<&SVector<f64, D>>,
     out: &mut [f64; MAX_EVENTS],
     stats: &mut Stats,
     sample: Option<&[EventSpec; MAX_EVENTS]>,
@@ -1837,6 +1861,8 @@ fn eval_events_with<const D: usize, E: EventSet<D> + ?Sized, Er>(
                 out[i] = 0.0;
             }
         }
+    } else if let Some(r) = rate {
+        events.values_with_rate(t, x, r, &mut out[..n]);
     } else {
         events.values(t, x, &mut out[..n]);
     }
@@ -1879,6 +1905,7 @@ impl EventState {
         events: &mut E,
         dense: &DenseStep<D>,
         x_new: &SVector<f64, D>,
+        k_new: &SVector<f64, D>,
         o: &IntegratorOptions,
         stats: &mut Stats,
     ) -> Result<Option<EventHit<D>>, IntegrationError<Er>> {
@@ -1890,7 +1917,16 @@ impl EventState {
         // End-point-only events: bracket over the whole step first, so their crossings can be
         // merged in time order with the sampled ones below.
         let mut g_end = [0.0; MAX_EVENTS];
-        eval_events(events, n, dense.t_end, x_new, &mut g_end, stats)?;
+        eval_events_with(
+            events,
+            n,
+            dense.t_end,
+            x_new,
+            Some(k_new),
+            &mut g_end,
+            stats,
+            None,
+        )?;
         let mut unsampled = [(0.0_f64, 0_usize); MAX_EVENTS];
         let mut nu = 0;
         for i in 0..n {
@@ -1923,7 +1959,7 @@ impl EventState {
             if j == m + 1 {
                 gb = g_end;
             } else {
-                eval_events_with(events, n, tb, &xb, &mut gb, stats, Some(&self.specs))?;
+                eval_events_with(events, n, tb, &xb, None, &mut gb, stats, Some(&self.specs))?;
             }
 
             // Crossings in [ta, tb], located and sorted by time (ties: lower index first).

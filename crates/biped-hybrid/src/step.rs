@@ -284,6 +284,25 @@ struct StepEvents<'a, M, A, const N: usize, const NE: usize> {
     opts: StepOptions,
 }
 
+impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize>
+    StepEvents<'_, M, A, N, NE>
+{
+    /// The lift-off and slip values from the acceleration (`None`: the actuation failed, NaN).
+    fn contact_values(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        qdd: Option<&SVector<f64, N>>,
+        out: &mut [f64],
+    ) {
+        let f = qdd
+            .map(|a| self.flow.model.ground_reaction(q, dq, a))
+            .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
+        out[LIFT_OFF] = f.y;
+        out[SLIP] = self.opts.friction * f.y - f.x.abs();
+    }
+}
+
 impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D: usize> EventSet<D>
     for StepEvents<'_, M, A, N, NE>
 {
@@ -296,17 +315,26 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
     }
     fn values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
         self.sample_values(t, x, out);
-        let model = self.flow.model;
         if self.opts.check_ground_reaction {
             let (q, dq) = split::<N, D>(x);
             // A failing actuation gives NaN here; the integration then stops with an error.
-            let f = self
-                .flow
-                .acceleration(&q, &dq)
-                .map(|qdd| model.ground_reaction(&q, &dq, &qdd))
-                .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
-            out[LIFT_OFF] = f.y;
-            out[SLIP] = self.opts.friction * f.y - f.x.abs();
+            let qdd = self.flow.acceleration(&q, &dq).ok();
+            self.contact_values(&q, &dq, qdd.as_ref(), out);
+        }
+    }
+    fn values_with_rate(
+        &mut self,
+        t: f64,
+        x: &SVector<f64, D>,
+        rate: &SVector<f64, D>,
+        out: &mut [f64],
+    ) {
+        // At a step's end the integrator's rate holds q̈: no second closed-loop evaluation.
+        self.sample_values(t, x, out);
+        if self.opts.check_ground_reaction {
+            let (q, dq) = split::<N, D>(x);
+            let (_, qdd) = split::<N, D>(rate);
+            self.contact_values(&q, &dq, Some(&qdd), out);
         }
     }
     fn sample_values(&mut self, _t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
@@ -448,4 +476,36 @@ fn finish<M: Model<N, NE>, const N: usize, const NE: usize, const D: usize>(
         advance: contact_travel + length,
         rhs_evals: sol.stats.rhs_evals,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use biped_model::{Human6, Subject};
+    use std::cell::RefCell;
+
+    /// The contact values at a step's end from the integrator's rate equal those computed from
+    /// the state alone (bit for bit: the rate is the same closed-loop evaluation).
+    #[test]
+    fn contact_values_from_the_rate_equal_those_from_the_state() {
+        let model = Human6::for_subject(Subject::Average);
+        let actuation = RefCell::new(Passive);
+        let mut events = StepEvents {
+            flow: Flow::new(&model, &actuation),
+            opts: StepOptions::default(),
+        };
+        for k in 0..20 {
+            let a = k as f64 * 0.37;
+            let q = SVector::<f64, 6>::from_fn(|i, _| 0.3 * (a + i as f64).sin());
+            let dq = SVector::<f64, 6>::from_fn(|i, _| (2.0 * a + i as f64).cos());
+            let x = join::<6, 12>(&q, &dq);
+            let qdd = events.flow.acceleration(&q, &dq).unwrap();
+            let rate = join::<6, 12>(&dq, &qdd);
+            let (mut plain, mut with_rate) = ([0.0; 5], [0.0; 5]);
+            EventSet::<12>::values(&mut events, 0.0, &x, &mut plain);
+            events.values_with_rate(0.0, &x, &rate, &mut with_rate);
+            assert_eq!(plain, with_rate);
+            assert!(plain.iter().all(|v| v.is_finite()));
+        }
+    }
 }

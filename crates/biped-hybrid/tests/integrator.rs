@@ -1790,3 +1790,68 @@ fn endpoint_only_events_are_located_and_ordered() {
         );
     }
 }
+
+/// At the end of every accepted step the events receive the integrator's own rate, which is
+/// exactly f(t, x) there; `values` is then not called for that point.
+#[test]
+fn step_end_events_receive_the_exact_rate() {
+    struct Recorder {
+        with_rate: usize,
+        plain: usize,
+        worst: f64,
+    }
+    impl EventSet<2> for Recorder {
+        fn len(&self) -> usize {
+            1
+        }
+        fn values(&mut self, _t: f64, x: &Vector2<f64>, out: &mut [f64]) {
+            self.plain += 1;
+            out[0] = x[0] + 2.0; // never crosses
+        }
+        fn values_with_rate(
+            &mut self,
+            t: f64,
+            x: &Vector2<f64>,
+            rate: &Vector2<f64>,
+            out: &mut [f64],
+        ) {
+            self.with_rate += 1;
+            let exact = Vector2::new(x[1], -x[0] * (1.0 + 0.1 * t));
+            self.worst = self.worst.max((rate - exact).amax());
+            out[0] = x[0] + 2.0;
+        }
+        fn sample_values(&mut self, _t: f64, x: &Vector2<f64>, out: &mut [f64]) {
+            out[0] = x[0] + 2.0;
+        }
+        fn spec(&self, _i: usize) -> EventSpec {
+            EventSpec::terminal(Direction::Falling).endpoints_only()
+        }
+    }
+    for method in METHODS {
+        let mut sys =
+            FnSystem(|t: f64, x: &Vector2<f64>| Vector2::new(x[1], -x[0] * (1.0 + 0.1 * t)));
+        let mut rec = Recorder {
+            with_rate: 0,
+            plain: 0,
+            worst: 0.0,
+        };
+        let sol = integrate(
+            &mut sys,
+            &mut rec,
+            0.0,
+            Vector2::new(1.0, 0.0),
+            5.0,
+            &opts_m(method, 1e-9, 1e-9),
+            &mut no_observer,
+        )
+        .unwrap();
+        assert_eq!(rec.with_rate, sol.stats.accepted, "{method:?}");
+        assert_eq!(
+            rec.worst, 0.0,
+            "{method:?}: rate differs from f(t, x) by {}",
+            rec.worst
+        );
+        // Only the start is evaluated without a rate (sample points call sample_values).
+        assert_eq!(rec.plain, 1, "{method:?}");
+    }
+}
