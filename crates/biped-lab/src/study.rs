@@ -664,6 +664,7 @@ pub fn write_results(
     write_atomic(&out.join("table2.md"), &table2_markdown()?)?;
     let t3 = table3(spec, lines)?;
     write_atomic(&out.join("table3.md"), table3_markdown(&t3))?;
+    write_atomic(&out.join("table3.csv"), table3_csv(&t3))?;
     write_atomic(
         &out.join("table3.json"),
         &(serde_json::to_string_pretty(&t3).expect("serialises") + "\n"),
@@ -690,6 +691,18 @@ pub fn write_results(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn human_reference_matches_the_design_targets() {
+        let h = HumanReference::bundled().unwrap();
+        assert_eq!(h.subjects.len(), 3);
+        for subject in Subject::ALL {
+            let t = biped_control::design::SubjectTargets::for_subject(subject);
+            let r = h.subject(subject).unwrap();
+            assert_eq!((r.speed, r.stride_period), (t.speed, t.stride_period));
+        }
+        assert!(0.0 < h.stride_time_cv.0 && h.stride_time_cv.0 < h.stride_time_cv.1);
+    }
 
     #[test]
     fn wilson_interval_matches_known_values() {
@@ -752,6 +765,52 @@ pub struct Table3Row {
     pub stride_period_mean: f64,
     /// SD of the stride period \[s\] (`null` where not available).
     pub stride_period_sd: Option<f64>,
+    /// Range of the stride-period SD expected (human reference: the healthy-adult stride-time
+    /// CV range times the stride period) \[s\].
+    pub stride_period_sd_range: Option<(f64, f64)>,
+}
+
+/// `fixtures/human_reference.toml`: Table III's human reference, with its sources.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HumanReference {
+    /// Stride-time coefficient of variation of healthy adults, \[low, high\].
+    pub stride_time_cv: (f64, f64),
+    /// The subjects.
+    pub subjects: Vec<HumanSubject>,
+}
+
+/// One subject of the human reference.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HumanSubject {
+    /// `slow`, `average` or `fast`.
+    pub name: String,
+    /// Speed \[m/s\].
+    pub speed: f64,
+    /// Stride period \[s\].
+    pub stride_period: f64,
+}
+
+impl HumanReference {
+    /// The bundled `fixtures/human_reference.toml`.
+    pub fn bundled() -> Result<Self, LabError> {
+        toml::from_str(include_str!("../../../fixtures/human_reference.toml"))
+            .map_err(|e| LabError::Usage(format!("fixtures/human_reference.toml: {e}")))
+    }
+
+    /// The reference of `subject`.
+    pub fn subject(&self, subject: Subject) -> Result<&HumanSubject, LabError> {
+        self.subjects
+            .iter()
+            .find(|s| s.name == subject.name())
+            .ok_or_else(|| {
+                LabError::Usage(format!(
+                    "fixtures/human_reference.toml has no subject `{}`",
+                    subject.name()
+                ))
+            })
+    }
 }
 
 fn mean_sd(x: &[f64]) -> (f64, f64) {
@@ -761,20 +820,25 @@ fn mean_sd(x: &[f64]) -> (f64, f64) {
     (m, v.sqrt())
 }
 
-/// Table III from the walk lines (version 3), the periodic gaits and the subjects' targets
-/// (the human reference of method.md §1; its SDs are not recoverable, human stride-time CV is
-/// about 1.3–3 %).
+/// Table III from the walk lines (version 3), the periodic gaits and the human reference of
+/// `fixtures/human_reference.toml`.
 pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, LabError> {
+    let human = HumanReference::bundled()?;
     let mut rows = Vec::new();
     for &subject in &spec.subjects {
         let f = GaitFixture::bundled(subject)?;
+        let h = human.subject(subject)?;
         rows.push(Table3Row {
             source: "human reference".into(),
             subject,
-            speed_mean: f.target_speed,
+            speed_mean: h.speed,
             speed_sd: None,
-            stride_period_mean: f.target_stride_period,
+            stride_period_mean: h.stride_period,
             stride_period_sd: None,
+            stride_period_sd_range: Some((
+                human.stride_time_cv.0 * h.stride_period,
+                human.stride_time_cv.1 * h.stride_period,
+            )),
         });
         rows.push(Table3Row {
             source: "periodic".into(),
@@ -783,6 +847,7 @@ pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, La
             speed_sd: Some(0.0),
             stride_period_mean: f.stride_period,
             stride_period_sd: Some(0.0),
+            stride_period_sd_range: None,
         });
         let mine: Vec<&WalkLine> = lines
             .iter()
@@ -808,6 +873,7 @@ pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, La
                 speed_sd: Some(ss),
                 stride_period_mean: pm,
                 stride_period_sd: Some(ps),
+                stride_period_sd_range: None,
             });
         }
     }
@@ -816,9 +882,10 @@ pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, La
 
 /// Table III as Markdown.
 pub fn table3_markdown(rows: &[Table3Row]) -> String {
-    let fmt = |m: f64, sd: Option<f64>| match sd {
-        Some(sd) => format!("{m:.3} ± {sd:.3}"),
-        None => format!("{m:.3}"),
+    let fmt = |m: f64, sd: Option<f64>, range: Option<(f64, f64)>| match (sd, range) {
+        (Some(sd), _) => format!("{m:.3} ± {sd:.3}"),
+        (None, Some((lo, hi))) => format!("{m:.3} ± {lo:.3}–{hi:.3}"),
+        (None, None) => format!("{m:.3}"),
     };
     let mut s = String::from(
         "# Table III: temporal data (mean ± SD)\n\n| subject | source | speed [m/s] | stride period [s] |\n|---|---|---|---|\n",
@@ -829,11 +896,38 @@ pub fn table3_markdown(rows: &[Table3Row]) -> String {
             "| {} | {} | {} | {} |",
             r.subject.name(),
             r.source,
-            fmt(r.speed_mean, r.speed_sd),
-            fmt(r.stride_period_mean, r.stride_period_sd)
+            fmt(r.speed_mean, r.speed_sd, None),
+            fmt(
+                r.stride_period_mean,
+                r.stride_period_sd,
+                r.stride_period_sd_range
+            )
         );
     }
-    s.push_str("\nHuman reference: the subjects' targets (method.md §1, reconstruction); SDs not recoverable (human stride-time CV about 1.3–3 %). Version 3: all completed steps of all walks (strides: consecutive step pairs).\n");
+    s.push_str("\nHuman reference: `fixtures/human_reference.toml` (the subjects of method.md §1, a reconstruction; the stride SD is the healthy-adult stride-time CV range, 1.3–3 %, times the stride period; the speed SD is not known). Version 3: all completed steps of all walks (strides: consecutive step pairs).\n");
+    s
+}
+
+/// Table III as CSV (empty cells where a value is not available).
+pub fn table3_csv(rows: &[Table3Row]) -> String {
+    let cell = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
+    let mut s = String::from(
+        "subject,source,speed_mean,speed_sd,stride_period_mean,stride_period_sd,stride_period_sd_low,stride_period_sd_high\n",
+    );
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{}",
+            r.subject.name(),
+            r.source,
+            r.speed_mean,
+            cell(r.speed_sd),
+            r.stride_period_mean,
+            cell(r.stride_period_sd),
+            cell(r.stride_period_sd_range.map(|x| x.0)),
+            cell(r.stride_period_sd_range.map(|x| x.1)),
+        );
+    }
     s
 }
 
