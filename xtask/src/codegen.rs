@@ -206,7 +206,7 @@ fn generate_model(spec: &ModelSpec) -> String {
     );
     let _ = writeln!(
         s,
-        "pub fn dynamics(p: &Params, q: &{qv}, dq: &{qv}) -> ({}, {qv}) {{",
+        "pub fn dynamics(p: &Params, k: &Constants, q: &{qv}, dq: &{qv}) -> ({}, {qv}) {{",
         mat(n, n)
     );
     let _ = writeln!(s, "    let mut d = {};", zeros(n, n));
@@ -219,9 +219,22 @@ fn generate_model(spec: &ModelSpec) -> String {
             expr: bias,
         });
     }
-    s.push_str(&emit::body(&a, &outs, "    "));
+    let mut table = emit::ConstTable::default();
+    s.push_str(&emit::factored_body(&a, &outs, "    ", &mut table));
     s.push_str(&mirror(n, "d"));
     s.push_str("    (d, h)\n}\n\n");
+    let _ = writeln!(
+        s,
+        "/// The parameter-only coefficients of [`dynamics`]: {} products of parameters, computed once\n/// per parameter set so the hot path multiplies each state monomial once.\n#[derive(Clone, Copy, Debug, PartialEq)]\npub struct Constants(pub [f64; {}]);\n",
+        table.len(),
+        table.len()
+    );
+    let _ = writeln!(
+        s,
+        "/// [`Constants`] of `p`.\npub fn constants(p: &Params) -> Constants {{"
+    );
+    s.push_str(&table.body(&a, "    "));
+    s.push_str("}\n\n");
 
     // Energies and mass.
     let _ = writeln!(s, "/// Kinetic energy ½ q̇ᵀ D(q) q̇ \\[J\\].");

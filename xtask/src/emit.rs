@@ -5,7 +5,7 @@
 //! `sin_cos()`. Everything else is inlined. The traversal order depends only on the order of the
 //! outputs and on node ids, so the text is deterministic.
 
-use crate::sym::{Arena, Id, Node, Trig};
+use crate::sym::{Arena, Id, Node, Q, Trig};
 use std::collections::HashMap;
 use std::fmt::Write;
 
@@ -203,5 +203,250 @@ pub fn scalar_body(a: &Arena, e: Id, indent: &str) -> String {
         let _ = writeln!(s, "{indent}let value = 0.0;");
     }
     let _ = writeln!(s, "{indent}value");
+    s
+}
+
+/// One term of an output split by what it depends on: rational coefficient, parameter-only
+/// factors, state factors (each sorted by id, with exponents).
+type SplitTerm = (Q, Vec<(Id, i32)>, Vec<(Id, i32)>);
+
+/// A polynomial in the parameters: Σ coefficient · Π factors, canonical (sorted, merged).
+type ParamPoly = Vec<(Q, Vec<(Id, i32)>)>;
+
+/// The parameter-only coefficients of a model's factored functions: computed once per parameter
+/// set (`constants(p)`), read by index in the hot path.
+#[derive(Default)]
+pub struct ConstTable {
+    entries: Vec<ParamPoly>,
+    index: HashMap<ParamPoly, usize>,
+}
+
+impl ConstTable {
+    fn intern(&mut self, poly: ParamPoly) -> usize {
+        if let Some(&i) = self.index.get(&poly) {
+            return i;
+        }
+        self.entries.push(poly.clone());
+        self.index.insert(poly, self.entries.len() - 1);
+        self.entries.len() - 1
+    }
+
+    /// Number of constants.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// The body of `constants(p)`: one array entry per constant.
+    pub fn body(&self, a: &Arena, indent: &str) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "{indent}Constants([");
+        for (i, poly) in self.entries.iter().enumerate() {
+            let terms: Vec<String> = poly
+                .iter()
+                .map(|(q, fs)| {
+                    let mut parts = vec![q.literal()];
+                    for &(f, e) in fs {
+                        let t = param_factor_text(a, f);
+                        parts.push(if e == 1 { t } else { format!("{t}.powi({e})") });
+                    }
+                    parts.join(" * ")
+                })
+                .collect();
+            let _ = writeln!(s, "{indent}    /* {i} */ {},", terms.join(" + "));
+        }
+        let _ = writeln!(s, "{indent}])");
+        s
+    }
+}
+
+fn is_param_symbol(a: &Arena, id: Id) -> bool {
+    matches!(a.node(id), Node::Sym(s) if a.symbol_name(*s).starts_with("p."))
+}
+
+/// Whether `id` (a symbol or a trigonometric factor) depends on the parameters only.
+fn is_param_factor(a: &Arena, id: Id) -> bool {
+    match a.node(id) {
+        Node::Sym(_) => is_param_symbol(a, id),
+        Node::Trig(_, arg) => match a.node(*arg) {
+            Node::Sym(_) => is_param_symbol(a, *arg),
+            Node::Sum(_, ts) => ts.iter().all(|&(t, _)| is_param_symbol(a, t)),
+            _ => false,
+        },
+        _ => false,
+    }
+}
+
+/// Text of a linear form of symbols (a trigonometric argument).
+fn linear_text(a: &Arena, id: Id) -> String {
+    match a.node(id) {
+        Node::Sym(s) => a.symbol_name(*s).to_string(),
+        Node::Sum(c, ts) => {
+            let mut parts = Vec::new();
+            if !c.is_zero() {
+                parts.push(c.literal());
+            }
+            for &(t, k) in ts {
+                let name = linear_text(a, t);
+                parts.push(if k.is_one() {
+                    name
+                } else {
+                    format!("{} * {name}", k.literal())
+                });
+            }
+            format!("({})", parts.join(" + "))
+        }
+        Node::Num(q) => q.literal(),
+        _ => unreachable!("trigonometric arguments are linear forms"),
+    }
+}
+
+/// Text of a parameter-only factor (computed once per parameter set: no sharing needed).
+fn param_factor_text(a: &Arena, id: Id) -> String {
+    match a.node(id) {
+        Node::Sym(s) => a.symbol_name(*s).to_string(),
+        Node::Trig(Trig::Sin, arg) => format!("{}.sin()", linear_text(a, *arg)),
+        Node::Trig(Trig::Cos, arg) => format!("{}.cos()", linear_text(a, *arg)),
+        _ => unreachable!("parameter factors are symbols or trigonometric factors"),
+    }
+}
+
+/// `coef · id` split into terms by dependence.
+fn split_terms(a: &Arena, id: Id, coef: Q, out: &mut Vec<SplitTerm>) {
+    let factor = |f: Id, e: i32, params: &mut Vec<(Id, i32)>, state: &mut Vec<(Id, i32)>| {
+        if is_param_factor(a, f) {
+            params.push((f, e));
+        } else {
+            state.push((f, e));
+        }
+    };
+    match a.node(id) {
+        Node::Num(q) => out.push((coef.mul(*q), vec![], vec![])),
+        Node::Sym(_) | Node::Trig(..) => {
+            let (mut p, mut s) = (vec![], vec![]);
+            factor(id, 1, &mut p, &mut s);
+            out.push((coef, p, s));
+        }
+        Node::Mono(fs) => {
+            let (mut p, mut s) = (vec![], vec![]);
+            for &(f, e) in fs {
+                factor(f, e, &mut p, &mut s);
+            }
+            out.push((coef, p, s));
+        }
+        Node::Sum(c, ts) => {
+            if !c.is_zero() {
+                out.push((coef.mul(*c), vec![], vec![]));
+            }
+            for &(t, k) in ts {
+                split_terms(a, t, coef.mul(k), out);
+            }
+        }
+    }
+}
+
+/// An output as Σ (parameter polynomial) · (state monomial), state monomials in first-seen order.
+fn factor_output(a: &Arena, e: Id) -> Vec<(Vec<(Id, i32)>, ParamPoly)> {
+    let mut terms = Vec::new();
+    split_terms(a, e, Q::ONE, &mut terms);
+    let mut groups: Vec<(Vec<(Id, i32)>, ParamPoly)> = Vec::new();
+    let mut at: HashMap<Vec<(Id, i32)>, usize> = HashMap::new();
+    for (q, p, s) in terms {
+        let i = *at.entry(s.clone()).or_insert_with(|| {
+            groups.push((s, Vec::new()));
+            groups.len() - 1
+        });
+        groups[i].1.push((q, p));
+    }
+    for (_, poly) in &mut groups {
+        poly.sort_by(|x, y| x.1.cmp(&y.1));
+        let mut merged: ParamPoly = Vec::new();
+        for (q, p) in poly.drain(..) {
+            match merged.last_mut() {
+                Some(last) if last.1 == p => last.0 = last.0.add(q),
+                _ => merged.push((q, p)),
+            }
+        }
+        merged.retain(|(q, _)| !q.is_zero());
+        *poly = merged;
+    }
+    groups.retain(|(_, poly)| !poly.is_empty());
+    groups
+}
+
+/// Like [`body`], but each output is written as Σ k[i] · (state monomial) with the
+/// parameter-only coefficients k[i] taken from `table` (the function receives `k: &Constants`).
+/// The expanded trigonometric polynomials repeat the same products of parameters in many
+/// terms; collecting them by state monomial turns ~4 multiplications per term into one.
+pub fn factored_body(
+    a: &Arena,
+    outputs: &[Output],
+    indent: &str,
+    table: &mut ConstTable,
+) -> String {
+    let mut em = Emitter {
+        a,
+        uses: HashMap::new(),
+        names: HashMap::new(),
+        lines: Vec::new(),
+        trig_args: HashMap::new(),
+    };
+    let factored: Vec<Vec<(Vec<(Id, i32)>, ParamPoly)>> =
+        outputs.iter().map(|o| factor_output(a, o.expr)).collect();
+    // Register the state factors (sin/cos pairing) and count state-monomial uses.
+    let mut mono_uses: HashMap<Vec<(Id, i32)>, usize> = HashMap::new();
+    for groups in &factored {
+        for (state, _) in groups {
+            *mono_uses.entry(state.clone()).or_insert(0) += 1;
+            for &(f, _) in state {
+                em.count(f);
+            }
+        }
+    }
+    let mut mono_names: HashMap<Vec<(Id, i32)>, String> = HashMap::new();
+    let mut assigns = Vec::new();
+    for (o, groups) in outputs.iter().zip(&factored) {
+        if groups.is_empty() {
+            continue;
+        }
+        let mut parts = Vec::new();
+        for (state, poly) in groups {
+            let coef = match poly.as_slice() {
+                [(q, p)] if p.is_empty() => q.literal(),
+                _ => format!("k.0[{}]", table.intern(poly.clone())),
+            };
+            if state.is_empty() {
+                parts.push(coef);
+                continue;
+            }
+            let mono = if let Some(n) = mono_names.get(state) {
+                n.clone()
+            } else {
+                let mut fs = Vec::new();
+                for &(f, e) in state {
+                    let t = em.factor(f);
+                    match e {
+                        1 => fs.push(t),
+                        2 => fs.push(format!("{t} * {t}")),
+                        e => fs.push(format!("{t}.powi({e})")),
+                    }
+                }
+                let text = fs.join(" * ");
+                if state.len() > 1 && mono_uses[state] > 1 {
+                    let name = format!("m{}", mono_names.len());
+                    em.lines.push(format!("let {name} = {text};"));
+                    mono_names.insert(state.clone(), name.clone());
+                    name
+                } else {
+                    text
+                }
+            };
+            parts.push(format!("{coef} * {mono}"));
+        }
+        assigns.push(format!("{} = {};", o.place, parts.join(" + ")));
+    }
+    let mut s = String::new();
+    for l in em.lines.iter().chain(assigns.iter()) {
+        let _ = writeln!(s, "{indent}{l}");
+    }
     s
 }

@@ -35,7 +35,7 @@ macro_rules! delegate_model {
                 q: &SVector<f64, $n>,
                 dq: &SVector<f64, $n>,
             ) -> (SMatrix<f64, $n, $n>, SVector<f64, $n>) {
-                $module::dynamics(&self.params, q, dq)
+                $module::dynamics(&self.params, &self.constants, q, dq)
             }
             fn kinetic_energy(&self, q: &SVector<f64, $n>, dq: &SVector<f64, $n>) -> f64 {
                 $module::kinetic_energy(&self.params, q, dq)
@@ -164,6 +164,8 @@ fn swap2() -> SMatrix<f64, 2, 2> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Compass {
     params: compass::Params,
+    /// Parameter-only coefficients of the generated `dynamics` (computed once).
+    constants: compass::Constants,
 }
 
 impl Compass {
@@ -192,7 +194,10 @@ impl Compass {
                 ("slope", p.slope, Range::Slope),
             ],
         )?;
-        Ok(Compass { params })
+        Ok(Compass {
+            constants: compass::constants(&params),
+            params,
+        })
     }
     /// The parameters.
     pub fn params(&self) -> &compass::Params {
@@ -204,6 +209,7 @@ impl Default for Compass {
     fn default() -> Self {
         Compass {
             params: Self::DEFAULT,
+            constants: compass::constants(&Self::DEFAULT),
         }
     }
 }
@@ -218,6 +224,8 @@ delegate_model!(Compass, compass, 2, 4, "compass", ["theta_st", "theta_sw"],
 #[derive(Clone, Debug, PartialEq)]
 pub struct RoundFoot {
     params: roundfoot::Params,
+    /// Parameter-only coefficients of the generated `dynamics` (computed once).
+    constants: roundfoot::Constants,
 }
 
 impl RoundFoot {
@@ -249,7 +257,10 @@ impl RoundFoot {
                 ("slope", p.slope, Range::Slope),
             ],
         )?;
-        Ok(RoundFoot { params })
+        Ok(RoundFoot {
+            constants: roundfoot::constants(&params),
+            params,
+        })
     }
     /// The parameters.
     pub fn params(&self) -> &roundfoot::Params {
@@ -261,6 +272,7 @@ impl Default for RoundFoot {
     fn default() -> Self {
         RoundFoot {
             params: Self::DEFAULT,
+            constants: roundfoot::constants(&Self::DEFAULT),
         }
     }
 }
@@ -275,6 +287,8 @@ delegate_model!(RoundFoot, roundfoot, 2, 4, "roundfoot", ["theta_st", "theta_sw"
 #[derive(Clone, Debug, PartialEq)]
 pub struct ThreeLink {
     params: threelink::Params,
+    /// Parameter-only coefficients of the generated `dynamics` (computed once).
+    constants: threelink::Constants,
 }
 
 impl ThreeLink {
@@ -304,7 +318,10 @@ impl ThreeLink {
                 ("slope", p.slope, Range::Slope),
             ],
         )?;
-        Ok(ThreeLink { params })
+        Ok(ThreeLink {
+            constants: threelink::constants(&params),
+            params,
+        })
     }
     /// The parameters.
     pub fn params(&self) -> &threelink::Params {
@@ -321,6 +338,7 @@ impl Default for ThreeLink {
     fn default() -> Self {
         ThreeLink {
             params: Self::DEFAULT,
+            constants: threelink::constants(&Self::DEFAULT),
         }
     }
 }
@@ -336,6 +354,8 @@ delegate_model!(ThreeLink, threelink, 3, 5, "threelink", ["theta1", "theta2", "t
 #[derive(Clone, Debug, PartialEq)]
 pub struct Human6 {
     params: human6::Params,
+    /// Parameter-only coefficients of the generated `dynamics` (computed once).
+    constants: human6::Constants,
 }
 
 impl Human6 {
@@ -364,7 +384,10 @@ impl Human6 {
                 ("slope", p.slope, Range::Slope),
             ],
         )?;
-        Ok(Human6 { params })
+        Ok(Human6 {
+            constants: human6::constants(&params),
+            params,
+        })
     }
 
     /// Parameters from Winter's anthropometry for body height `h` \[m\] and mass `m` \[kg\].
@@ -381,8 +404,10 @@ impl Human6 {
 
     /// The model of one of the paper's three subjects.
     pub fn for_subject(subject: Subject) -> Self {
+        let params = human6_from_anthropometry(subject.height(), subject.mass());
         Human6 {
-            params: human6_from_anthropometry(subject.height(), subject.mass()),
+            constants: human6::constants(&params),
+            params,
         }
     }
 

@@ -70,21 +70,37 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 2>) -> SVector<f64, 2> {
 }
 
 /// Mass matrix D(q) and bias h(q, q̇) = C(q, q̇) q̇ + G(q), computed together (the hot path).
-pub fn dynamics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
     let mut d = SMatrix::<f64, 2, 2>::zeros();
     let mut h = SMatrix::<f64, 2, 1>::zeros();
-    let x82 = p.m_leg * p.b * p.b;
     let x87 = q[0] - q[1];
     let (s87, c87) = (x87).sin_cos();
     let s0 = (q[0]).sin();
     let s1 = (q[1]).sin();
-    d[(0, 0)] = 2.0 * p.m_leg * p.a * p.a + 2.0 * p.m_leg * p.a * p.b + x82 + p.m_hip * p.a * p.a + 2.0 * p.m_hip * p.a * p.b + p.m_hip * p.b * p.b;
-    d[(0, 1)] = -p.m_leg * p.a * p.b * c87 - p.m_leg * p.b * p.b * c87;
-    d[(1, 1)] = x82;
-    h[0] = -dq[1] * dq[1] * p.m_leg * p.a * p.b * s87 - dq[1] * dq[1] * p.m_leg * p.b * p.b * s87 - 2.0 * p.m_leg * p.a * p.g * s0 - p.m_leg * p.b * p.g * s0 - p.m_hip * p.a * p.g * s0 - p.m_hip * p.b * p.g * s0;
-    h[1] = dq[0] * dq[0] * p.m_leg * p.a * p.b * s87 + dq[0] * dq[0] * p.m_leg * p.b * p.b * s87 + p.m_leg * p.b * p.g * s1;
+    d[(0, 0)] = k.0[0];
+    d[(0, 1)] = k.0[1] * c87;
+    d[(1, 1)] = k.0[2];
+    h[0] = k.0[1] * dq[1] * dq[1] * s87 + k.0[3] * s0;
+    h[1] = k.0[4] * dq[0] * dq[0] * s87 + k.0[5] * s1;
     d[(1, 0)] = d[(0, 1)];
     (d, h)
+}
+
+/// The parameter-only coefficients of [`dynamics`]: 6 products of parameters, computed once
+/// per parameter set so the hot path multiplies each state monomial once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Constants(pub [f64; 6]);
+
+/// [`Constants`] of `p`.
+pub fn constants(p: &Params) -> Constants {
+    Constants([
+        /* 0 */ 2.0 * p.m_hip * p.a * p.b + 1.0 * p.m_hip * p.a.powi(2) + 1.0 * p.m_hip * p.b.powi(2) + 2.0 * p.m_leg * p.a * p.b + 2.0 * p.m_leg * p.a.powi(2) + 1.0 * p.m_leg * p.b.powi(2),
+        /* 1 */ -1.0 * p.m_leg * p.a * p.b + -1.0 * p.m_leg * p.b.powi(2),
+        /* 2 */ 1.0 * p.m_leg * p.b.powi(2),
+        /* 3 */ -1.0 * p.m_hip * p.a * p.g + -1.0 * p.m_hip * p.b * p.g + -2.0 * p.m_leg * p.a * p.g + -1.0 * p.m_leg * p.b * p.g,
+        /* 4 */ 1.0 * p.m_leg * p.a * p.b + 1.0 * p.m_leg * p.b.powi(2),
+        /* 5 */ 1.0 * p.m_leg * p.b * p.g,
+    ])
 }
 
 /// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].

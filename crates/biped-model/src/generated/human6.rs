@@ -476,409 +476,199 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 6>) -> SVector<f64, 6> {
 }
 
 /// Mass matrix D(q) and bias h(q, q̇) = C(q, q̇) q̇ + G(q), computed together (the hot path).
-pub fn dynamics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatrix<f64, 6, 6>, SVector<f64, 6>) {
+pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatrix<f64, 6, 6>, SVector<f64, 6>) {
     let mut d = SMatrix::<f64, 6, 6>::zeros();
     let mut h = SMatrix::<f64, 6, 1>::zeros();
-    let x209 = p.m_foot * p.radius * p.radius;
     let x50 = q[0] + q[2] + q[4] + p.ankle_offset_angle;
     let (s50, c50) = (x50).sin_cos();
-    let x210 = p.m_foot * p.radius * p.ankle_offset * c50;
     let x41 = q[0] + q[2] + q[4];
     let (s41, c41) = (x41).sin_cos();
-    let x211 = p.m_foot * p.radius * p.foot_com_offset * c41;
-    let x212 = p.m_foot * p.ankle_offset * p.ankle_offset;
-    let c37 = (p.ankle_offset_angle).cos();
-    let x213 = p.m_foot * p.ankle_offset * p.foot_com_offset * c37;
-    let x214 = p.m_foot * p.foot_com_offset * p.foot_com_offset;
-    let x245 = p.m_shank * p.radius * p.radius;
-    let x246 = p.m_shank * p.radius * p.ankle_offset * c50;
-    let x247 = p.m_shank * p.ankle_offset * p.ankle_offset;
     let x40 = q[0] + q[2];
     let (s40, c40) = (x40).sin_cos();
-    let x248 = p.m_shank * p.l_shank * p.radius * c40;
-    let x249 = p.m_shank * p.c_shank * p.radius * c40;
     let x224 = q[4] + p.ankle_offset_angle;
     let (s224, c224) = (x224).sin_cos();
-    let x250 = p.m_shank * p.l_shank * p.ankle_offset * c224;
-    let x251 = p.m_shank * p.c_shank * p.ankle_offset * c224;
-    let x252 = p.m_shank * p.l_shank * p.l_shank;
-    let x253 = p.m_shank * p.l_shank * p.c_shank;
-    let x254 = p.m_shank * p.c_shank * p.c_shank;
-    let x304 = p.m_thigh * p.radius * p.radius;
-    let x305 = p.m_thigh * p.radius * p.ankle_offset * c50;
-    let x306 = p.m_thigh * p.ankle_offset * p.ankle_offset;
-    let x307 = p.m_thigh * p.l_shank * p.radius * c40;
-    let x308 = p.m_thigh * p.l_shank * p.ankle_offset * c224;
-    let x309 = p.m_thigh * p.l_shank * p.l_shank;
     let (s0, c0) = (q[0]).sin_cos();
-    let x310 = p.m_thigh * p.l_thigh * p.radius * c0;
-    let x311 = p.m_thigh * p.c_thigh * p.radius * c0;
     let x275 = q[2] + q[4] + p.ankle_offset_angle;
     let (s275, c275) = (x275).sin_cos();
-    let x312 = p.m_thigh * p.l_thigh * p.ankle_offset * c275;
-    let x313 = p.m_thigh * p.c_thigh * p.ankle_offset * c275;
     let (s2, c2) = (q[2]).sin_cos();
-    let x314 = p.m_thigh * p.l_thigh * p.l_shank * c2;
-    let x315 = p.m_thigh * p.l_shank * p.c_thigh * c2;
-    let x318 = p.m_thigh * p.c_thigh * p.c_thigh;
     let x42 = q[0] + q[1];
     let (s42, c42) = (x42).sin_cos();
-    let x374 = p.m_thigh * p.c_thigh * p.radius * c42;
     let x349 = q[1] - q[2] - q[4] - p.ankle_offset_angle;
     let (s349, c349) = (x349).sin_cos();
-    let x375 = p.m_thigh * p.c_thigh * p.ankle_offset * c349;
     let x352 = q[1] - q[2];
     let (s352, c352) = (x352).sin_cos();
-    let x376 = p.m_thigh * p.l_shank * p.c_thigh * c352;
     let (s1, c1) = (q[1]).sin_cos();
-    let x377 = p.m_thigh * p.l_thigh * p.c_thigh * c1;
-    let x458 = p.m_shank * p.l_thigh * p.radius * c0;
-    let x459 = p.m_shank * p.l_thigh * p.ankle_offset * c275;
-    let x460 = p.m_shank * p.l_thigh * p.l_shank * c2;
-    let x461 = p.m_shank * p.l_thigh * p.l_thigh;
-    let x462 = p.m_shank * p.l_thigh * p.radius * c42;
     let x43 = q[0] + q[1] + q[3];
     let (s43, c43) = (x43).sin_cos();
-    let x463 = p.m_shank * p.c_shank * p.radius * c43;
-    let x464 = p.m_shank * p.l_thigh * p.ankle_offset * c349;
     let x418 = q[1] - q[2] + q[3] - q[4] - p.ankle_offset_angle;
     let (s418, c418) = (x418).sin_cos();
-    let x465 = p.m_shank * p.c_shank * p.ankle_offset * c418;
-    let x466 = p.m_shank * p.l_thigh * p.l_shank * c352;
     let x421 = q[1] - q[2] + q[3];
     let (s421, c421) = (x421).sin_cos();
-    let x467 = p.m_shank * p.l_shank * p.c_shank * c421;
-    let x468 = p.m_shank * p.l_thigh * p.l_thigh * c1;
     let x424 = q[1] + q[3];
     let (s424, c424) = (x424).sin_cos();
-    let x469 = p.m_shank * p.l_thigh * p.c_shank * c424;
     let (s3, c3) = (q[3]).sin_cos();
-    let x470 = p.m_shank * p.l_thigh * p.c_shank * c3;
-    let x589 = p.m_foot * p.l_shank * p.radius * c40;
-    let x590 = p.m_foot * p.l_shank * p.ankle_offset * c224;
-    let x591 = p.m_foot * p.l_shank * p.l_shank;
-    let x592 = p.m_foot * p.l_thigh * p.radius * c0;
-    let x593 = p.m_foot * p.l_thigh * p.ankle_offset * c275;
-    let x594 = p.m_foot * p.l_thigh * p.l_shank * c2;
-    let x595 = p.m_foot * p.l_thigh * p.l_thigh;
-    let x596 = p.m_foot * p.l_thigh * p.radius * c42;
-    let x597 = p.m_foot * p.l_thigh * p.ankle_offset * c349;
-    let x598 = p.m_foot * p.l_thigh * p.l_shank * c352;
-    let x599 = p.m_foot * p.l_thigh * p.l_thigh * c1;
-    let x600 = p.m_foot * p.l_shank * p.radius * c43;
     let x44 = q[0] + q[1] + q[3] + q[5];
     let (s44, c44) = (x44).sin_cos();
-    let x601 = p.m_foot * p.radius * p.foot_com_offset * c44;
-    let x602 = p.m_foot * p.l_shank * p.ankle_offset * c418;
     let x540 = q[1] - q[2] + q[3] - q[4] + q[5] - p.ankle_offset_angle;
     let (s540, c540) = (x540).sin_cos();
-    let x603 = p.m_foot * p.ankle_offset * p.foot_com_offset * c540;
-    let x604 = p.m_foot * p.l_shank * p.l_shank * c421;
     let x543 = q[1] - q[2] + q[3] + q[5];
     let (s543, c543) = (x543).sin_cos();
-    let x605 = p.m_foot * p.l_shank * p.foot_com_offset * c543;
-    let x606 = p.m_foot * p.l_thigh * p.l_shank * c424;
     let x546 = q[1] + q[3] + q[5];
     let (s546, c546) = (x546).sin_cos();
-    let x607 = p.m_foot * p.l_thigh * p.foot_com_offset * c546;
-    let x608 = p.m_foot * p.l_thigh * p.l_shank * c3;
     let x549 = q[3] + q[5];
     let (s549, c549) = (x549).sin_cos();
-    let x609 = p.m_foot * p.l_thigh * p.foot_com_offset * c549;
     let (s5, c5) = (q[5]).sin_cos();
-    let x610 = p.m_foot * p.l_shank * p.foot_com_offset * c5;
-    let x705 = p.m_hat * p.radius * p.radius;
-    let x706 = p.m_hat * p.radius * p.ankle_offset * c50;
-    let x707 = p.m_hat * p.ankle_offset * p.ankle_offset;
-    let x708 = p.m_hat * p.l_shank * p.radius * c40;
-    let x709 = p.m_hat * p.l_shank * p.ankle_offset * c224;
-    let x710 = p.m_hat * p.l_shank * p.l_shank;
-    let x711 = p.m_hat * p.l_thigh * p.radius * c0;
-    let x712 = p.m_hat * p.l_thigh * p.ankle_offset * c275;
-    let x713 = p.m_hat * p.l_thigh * p.l_shank * c2;
-    let x1437 = dq[0] * dq[0] * p.m_foot * p.radius * p.ankle_offset * s50;
-    let x1438 = dq[0] * dq[0] * p.m_foot * p.radius * p.foot_com_offset * s41;
-    let x1439 = dq[0] * dq[0] * p.m_shank * p.radius * p.ankle_offset * s50;
-    let x1440 = dq[0] * dq[0] * p.m_shank * p.l_shank * p.radius * s40;
-    let x1441 = dq[0] * dq[0] * p.m_shank * p.c_shank * p.radius * s40;
-    let x1442 = dq[0] * dq[0] * p.m_thigh * p.radius * p.ankle_offset * s50;
-    let x1443 = dq[0] * dq[0] * p.m_thigh * p.l_shank * p.radius * s40;
-    let x1444 = dq[0] * dq[0] * p.m_thigh * p.l_thigh * p.radius * s0;
-    let x1445 = dq[0] * dq[0] * p.m_thigh * p.c_thigh * p.radius * s0;
-    let x1446 = dq[0] * dq[0] * p.m_thigh * p.c_thigh * p.radius * s42;
-    let x1447 = dq[0] * dq[0] * p.m_shank * p.l_thigh * p.radius * s0;
-    let x1448 = dq[0] * dq[0] * p.m_shank * p.l_thigh * p.radius * s42;
-    let x1449 = dq[0] * dq[0] * p.m_shank * p.c_shank * p.radius * s43;
-    let x1450 = dq[0] * dq[0] * p.m_foot * p.l_shank * p.radius * s40;
-    let x1451 = dq[0] * dq[0] * p.m_foot * p.l_thigh * p.radius * s0;
-    let x1452 = dq[0] * dq[0] * p.m_foot * p.l_thigh * p.radius * s42;
-    let x1453 = dq[0] * dq[0] * p.m_foot * p.l_shank * p.radius * s43;
-    let x1454 = dq[0] * dq[0] * p.m_foot * p.radius * p.foot_com_offset * s44;
-    let x1455 = dq[0] * dq[0] * p.m_hat * p.radius * p.ankle_offset * s50;
-    let x1456 = dq[0] * dq[0] * p.m_hat * p.l_shank * p.radius * s40;
-    let x1457 = dq[0] * dq[0] * p.m_hat * p.l_thigh * p.radius * s0;
-    let x1458 = dq[0] * dq[1] * p.m_thigh * p.c_thigh * p.radius * s42;
-    let x1459 = dq[0] * dq[1] * p.m_shank * p.l_thigh * p.radius * s42;
-    let x1460 = dq[0] * dq[1] * p.m_shank * p.c_shank * p.radius * s43;
-    let x1461 = dq[0] * dq[1] * p.m_foot * p.l_thigh * p.radius * s42;
-    let x1462 = dq[0] * dq[1] * p.m_foot * p.l_shank * p.radius * s43;
-    let x1463 = dq[0] * dq[1] * p.m_foot * p.radius * p.foot_com_offset * s44;
-    let x1464 = dq[0] * dq[1] * p.m_thigh * p.c_thigh * p.ankle_offset * s349;
-    let x1465 = dq[0] * dq[1] * p.m_thigh * p.l_shank * p.c_thigh * s352;
-    let x1467 = dq[0] * dq[1] * p.m_shank * p.l_thigh * p.ankle_offset * s349;
-    let x1468 = dq[0] * dq[1] * p.m_shank * p.c_shank * p.ankle_offset * s418;
-    let x1469 = dq[0] * dq[1] * p.m_shank * p.l_thigh * p.l_shank * s352;
-    let x1470 = dq[0] * dq[1] * p.m_shank * p.l_shank * p.c_shank * s421;
-    let x1473 = dq[0] * dq[1] * p.m_foot * p.l_thigh * p.ankle_offset * s349;
-    let x1474 = dq[0] * dq[1] * p.m_foot * p.l_thigh * p.l_shank * s352;
-    let x1476 = dq[0] * dq[1] * p.m_foot * p.l_shank * p.ankle_offset * s418;
-    let x1477 = dq[0] * dq[1] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1478 = dq[0] * dq[1] * p.m_foot * p.l_shank * p.l_shank * s421;
-    let x1479 = dq[0] * dq[1] * p.m_foot * p.l_shank * p.foot_com_offset * s543;
-    let x1482 = dq[0] * dq[2] * p.m_foot * p.radius * p.ankle_offset * s50;
-    let x1483 = dq[0] * dq[2] * p.m_foot * p.radius * p.foot_com_offset * s41;
-    let x1484 = dq[0] * dq[2] * p.m_shank * p.radius * p.ankle_offset * s50;
-    let x1485 = dq[0] * dq[2] * p.m_shank * p.l_shank * p.radius * s40;
-    let x1486 = dq[0] * dq[2] * p.m_shank * p.c_shank * p.radius * s40;
-    let x1487 = dq[0] * dq[2] * p.m_thigh * p.radius * p.ankle_offset * s50;
-    let x1488 = dq[0] * dq[2] * p.m_thigh * p.l_shank * p.radius * s40;
-    let x1489 = dq[0] * dq[2] * p.m_foot * p.l_shank * p.radius * s40;
-    let x1490 = dq[0] * dq[2] * p.m_hat * p.radius * p.ankle_offset * s50;
-    let x1491 = dq[0] * dq[2] * p.m_hat * p.l_shank * p.radius * s40;
-    let x1492 = dq[0] * dq[2] * p.m_thigh * p.c_thigh * p.ankle_offset * s349;
-    let x1493 = dq[0] * dq[2] * p.m_thigh * p.l_shank * p.c_thigh * s352;
-    let x1494 = dq[0] * dq[2] * p.m_shank * p.l_thigh * p.ankle_offset * s349;
-    let x1495 = dq[0] * dq[2] * p.m_shank * p.c_shank * p.ankle_offset * s418;
-    let x1496 = dq[0] * dq[2] * p.m_shank * p.l_thigh * p.l_shank * s352;
-    let x1497 = dq[0] * dq[2] * p.m_shank * p.l_shank * p.c_shank * s421;
-    let x1498 = dq[0] * dq[2] * p.m_foot * p.l_thigh * p.ankle_offset * s349;
-    let x1499 = dq[0] * dq[2] * p.m_foot * p.l_thigh * p.l_shank * s352;
-    let x1500 = dq[0] * dq[2] * p.m_foot * p.l_shank * p.ankle_offset * s418;
-    let x1501 = dq[0] * dq[2] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1502 = dq[0] * dq[2] * p.m_foot * p.l_shank * p.l_shank * s421;
-    let x1503 = dq[0] * dq[2] * p.m_foot * p.l_shank * p.foot_com_offset * s543;
-    let x1514 = dq[0] * dq[3] * p.m_shank * p.c_shank * p.radius * s43;
-    let x1515 = dq[0] * dq[3] * p.m_foot * p.l_shank * p.radius * s43;
-    let x1516 = dq[0] * dq[3] * p.m_foot * p.radius * p.foot_com_offset * s44;
-    let x1517 = dq[0] * dq[3] * p.m_shank * p.c_shank * p.ankle_offset * s418;
-    let x1518 = dq[0] * dq[3] * p.m_shank * p.l_shank * p.c_shank * s421;
-    let x1520 = dq[0] * dq[3] * p.m_foot * p.l_shank * p.ankle_offset * s418;
-    let x1521 = dq[0] * dq[3] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1522 = dq[0] * dq[3] * p.m_foot * p.l_shank * p.l_shank * s421;
-    let x1523 = dq[0] * dq[3] * p.m_foot * p.l_shank * p.foot_com_offset * s543;
-    let x1526 = dq[0] * dq[3] * p.m_shank * p.l_thigh * p.c_shank * s3;
-    let x1527 = dq[0] * dq[3] * p.m_foot * p.l_thigh * p.l_shank * s3;
-    let x1528 = dq[0] * dq[3] * p.m_foot * p.l_thigh * p.foot_com_offset * s549;
-    let x1529 = dq[0] * dq[4] * p.m_foot * p.radius * p.ankle_offset * s50;
-    let x1530 = dq[0] * dq[4] * p.m_foot * p.radius * p.foot_com_offset * s41;
-    let x1531 = dq[0] * dq[4] * p.m_shank * p.radius * p.ankle_offset * s50;
-    let x1532 = dq[0] * dq[4] * p.m_thigh * p.radius * p.ankle_offset * s50;
-    let x1533 = dq[0] * dq[4] * p.m_hat * p.radius * p.ankle_offset * s50;
-    let x1534 = dq[0] * dq[4] * p.m_thigh * p.c_thigh * p.ankle_offset * s349;
-    let x1535 = dq[0] * dq[4] * p.m_shank * p.l_thigh * p.ankle_offset * s349;
-    let x1536 = dq[0] * dq[4] * p.m_shank * p.c_shank * p.ankle_offset * s418;
-    let x1537 = dq[0] * dq[4] * p.m_foot * p.l_thigh * p.ankle_offset * s349;
-    let x1538 = dq[0] * dq[4] * p.m_foot * p.l_shank * p.ankle_offset * s418;
-    let x1539 = dq[0] * dq[4] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1545 = dq[0] * dq[4] * p.m_shank * p.l_shank * p.ankle_offset * s224;
-    let x1546 = dq[0] * dq[4] * p.m_shank * p.c_shank * p.ankle_offset * s224;
-    let x1547 = dq[0] * dq[4] * p.m_thigh * p.l_shank * p.ankle_offset * s224;
-    let x1548 = dq[0] * dq[4] * p.m_foot * p.l_shank * p.ankle_offset * s224;
-    let x1549 = dq[0] * dq[4] * p.m_hat * p.l_shank * p.ankle_offset * s224;
-    let x1550 = dq[0] * dq[5] * p.m_foot * p.radius * p.foot_com_offset * s44;
-    let x1551 = dq[0] * dq[5] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1552 = dq[0] * dq[5] * p.m_foot * p.l_shank * p.foot_com_offset * s543;
-    let x1554 = dq[0] * dq[5] * p.m_foot * p.l_thigh * p.foot_com_offset * s549;
-    let x1555 = dq[0] * dq[5] * p.m_foot * p.l_shank * p.foot_com_offset * s5;
-    let x1557 = dq[1] * dq[1] * p.m_thigh * p.c_thigh * p.radius * s42;
-    let x1558 = dq[1] * dq[1] * p.m_shank * p.l_thigh * p.radius * s42;
-    let x1559 = dq[1] * dq[1] * p.m_shank * p.c_shank * p.radius * s43;
-    let x1560 = dq[1] * dq[1] * p.m_foot * p.l_thigh * p.radius * s42;
-    let x1561 = dq[1] * dq[1] * p.m_foot * p.l_shank * p.radius * s43;
-    let x1562 = dq[1] * dq[1] * p.m_foot * p.radius * p.foot_com_offset * s44;
-    let x1563 = dq[1] * dq[1] * p.m_thigh * p.c_thigh * p.ankle_offset * s349;
-    let x1564 = dq[1] * dq[1] * p.m_thigh * p.l_shank * p.c_thigh * s352;
-    let x1566 = dq[1] * dq[1] * p.m_shank * p.l_thigh * p.ankle_offset * s349;
-    let x1567 = dq[1] * dq[1] * p.m_shank * p.c_shank * p.ankle_offset * s418;
-    let x1568 = dq[1] * dq[1] * p.m_shank * p.l_thigh * p.l_shank * s352;
-    let x1569 = dq[1] * dq[1] * p.m_shank * p.l_shank * p.c_shank * s421;
-    let x1572 = dq[1] * dq[1] * p.m_foot * p.l_thigh * p.ankle_offset * s349;
-    let x1573 = dq[1] * dq[1] * p.m_foot * p.l_thigh * p.l_shank * s352;
-    let x1575 = dq[1] * dq[1] * p.m_foot * p.l_shank * p.ankle_offset * s418;
-    let x1576 = dq[1] * dq[1] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1577 = dq[1] * dq[1] * p.m_foot * p.l_shank * p.l_shank * s421;
-    let x1578 = dq[1] * dq[1] * p.m_foot * p.l_shank * p.foot_com_offset * s543;
-    let x1581 = dq[1] * dq[3] * p.m_shank * p.c_shank * p.radius * s43;
-    let x1582 = dq[1] * dq[3] * p.m_foot * p.l_shank * p.radius * s43;
-    let x1583 = dq[1] * dq[3] * p.m_foot * p.radius * p.foot_com_offset * s44;
-    let x1584 = dq[1] * dq[3] * p.m_shank * p.c_shank * p.ankle_offset * s418;
-    let x1585 = dq[1] * dq[3] * p.m_shank * p.l_shank * p.c_shank * s421;
-    let x1587 = dq[1] * dq[3] * p.m_foot * p.l_shank * p.ankle_offset * s418;
-    let x1588 = dq[1] * dq[3] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1589 = dq[1] * dq[3] * p.m_foot * p.l_shank * p.l_shank * s421;
-    let x1590 = dq[1] * dq[3] * p.m_foot * p.l_shank * p.foot_com_offset * s543;
-    let x1593 = dq[1] * dq[3] * p.m_shank * p.l_thigh * p.c_shank * s3;
-    let x1594 = dq[1] * dq[3] * p.m_foot * p.l_thigh * p.l_shank * s3;
-    let x1595 = dq[1] * dq[3] * p.m_foot * p.l_thigh * p.foot_com_offset * s549;
-    let x1596 = dq[1] * dq[5] * p.m_foot * p.radius * p.foot_com_offset * s44;
-    let x1597 = dq[1] * dq[5] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1598 = dq[1] * dq[5] * p.m_foot * p.l_shank * p.foot_com_offset * s543;
-    let x1600 = dq[1] * dq[5] * p.m_foot * p.l_thigh * p.foot_com_offset * s549;
-    let x1601 = dq[1] * dq[5] * p.m_foot * p.l_shank * p.foot_com_offset * s5;
-    let x1603 = dq[2] * dq[2] * p.m_foot * p.radius * p.ankle_offset * s50;
-    let x1604 = dq[2] * dq[2] * p.m_foot * p.radius * p.foot_com_offset * s41;
-    let x1605 = dq[2] * dq[2] * p.m_shank * p.radius * p.ankle_offset * s50;
-    let x1606 = dq[2] * dq[2] * p.m_shank * p.l_shank * p.radius * s40;
-    let x1607 = dq[2] * dq[2] * p.m_shank * p.c_shank * p.radius * s40;
-    let x1608 = dq[2] * dq[2] * p.m_thigh * p.radius * p.ankle_offset * s50;
-    let x1609 = dq[2] * dq[2] * p.m_thigh * p.l_shank * p.radius * s40;
-    let x1610 = dq[2] * dq[2] * p.m_foot * p.l_shank * p.radius * s40;
-    let x1611 = dq[2] * dq[2] * p.m_hat * p.radius * p.ankle_offset * s50;
-    let x1612 = dq[2] * dq[2] * p.m_hat * p.l_shank * p.radius * s40;
-    let x1613 = dq[2] * dq[2] * p.m_thigh * p.c_thigh * p.ankle_offset * s349;
-    let x1614 = dq[2] * dq[2] * p.m_thigh * p.l_shank * p.c_thigh * s352;
-    let x1615 = dq[2] * dq[2] * p.m_shank * p.l_thigh * p.ankle_offset * s349;
-    let x1616 = dq[2] * dq[2] * p.m_shank * p.c_shank * p.ankle_offset * s418;
-    let x1617 = dq[2] * dq[2] * p.m_shank * p.l_thigh * p.l_shank * s352;
-    let x1618 = dq[2] * dq[2] * p.m_shank * p.l_shank * p.c_shank * s421;
-    let x1619 = dq[2] * dq[2] * p.m_foot * p.l_thigh * p.ankle_offset * s349;
-    let x1620 = dq[2] * dq[2] * p.m_foot * p.l_thigh * p.l_shank * s352;
-    let x1621 = dq[2] * dq[2] * p.m_foot * p.l_shank * p.ankle_offset * s418;
-    let x1622 = dq[2] * dq[2] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1623 = dq[2] * dq[2] * p.m_foot * p.l_shank * p.l_shank * s421;
-    let x1624 = dq[2] * dq[2] * p.m_foot * p.l_shank * p.foot_com_offset * s543;
-    let x1635 = dq[2] * dq[4] * p.m_foot * p.radius * p.ankle_offset * s50;
-    let x1636 = dq[2] * dq[4] * p.m_foot * p.radius * p.foot_com_offset * s41;
-    let x1637 = dq[2] * dq[4] * p.m_shank * p.radius * p.ankle_offset * s50;
-    let x1638 = dq[2] * dq[4] * p.m_thigh * p.radius * p.ankle_offset * s50;
-    let x1639 = dq[2] * dq[4] * p.m_hat * p.radius * p.ankle_offset * s50;
-    let x1640 = dq[2] * dq[4] * p.m_thigh * p.c_thigh * p.ankle_offset * s349;
-    let x1641 = dq[2] * dq[4] * p.m_shank * p.l_thigh * p.ankle_offset * s349;
-    let x1642 = dq[2] * dq[4] * p.m_shank * p.c_shank * p.ankle_offset * s418;
-    let x1643 = dq[2] * dq[4] * p.m_foot * p.l_thigh * p.ankle_offset * s349;
-    let x1644 = dq[2] * dq[4] * p.m_foot * p.l_shank * p.ankle_offset * s418;
-    let x1645 = dq[2] * dq[4] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1651 = dq[2] * dq[4] * p.m_shank * p.l_shank * p.ankle_offset * s224;
-    let x1652 = dq[2] * dq[4] * p.m_shank * p.c_shank * p.ankle_offset * s224;
-    let x1653 = dq[2] * dq[4] * p.m_thigh * p.l_shank * p.ankle_offset * s224;
-    let x1654 = dq[2] * dq[4] * p.m_foot * p.l_shank * p.ankle_offset * s224;
-    let x1655 = dq[2] * dq[4] * p.m_hat * p.l_shank * p.ankle_offset * s224;
-    let x1657 = dq[3] * dq[3] * p.m_shank * p.c_shank * p.radius * s43;
-    let x1658 = dq[3] * dq[3] * p.m_foot * p.l_shank * p.radius * s43;
-    let x1659 = dq[3] * dq[3] * p.m_foot * p.radius * p.foot_com_offset * s44;
-    let x1660 = dq[3] * dq[3] * p.m_shank * p.c_shank * p.ankle_offset * s418;
-    let x1661 = dq[3] * dq[3] * p.m_shank * p.l_shank * p.c_shank * s421;
-    let x1663 = dq[3] * dq[3] * p.m_foot * p.l_shank * p.ankle_offset * s418;
-    let x1664 = dq[3] * dq[3] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1665 = dq[3] * dq[3] * p.m_foot * p.l_shank * p.l_shank * s421;
-    let x1666 = dq[3] * dq[3] * p.m_foot * p.l_shank * p.foot_com_offset * s543;
-    let x1669 = dq[3] * dq[3] * p.m_shank * p.l_thigh * p.c_shank * s3;
-    let x1670 = dq[3] * dq[3] * p.m_foot * p.l_thigh * p.l_shank * s3;
-    let x1671 = dq[3] * dq[3] * p.m_foot * p.l_thigh * p.foot_com_offset * s549;
-    let x1672 = dq[3] * dq[5] * p.m_foot * p.radius * p.foot_com_offset * s44;
-    let x1673 = dq[3] * dq[5] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1674 = dq[3] * dq[5] * p.m_foot * p.l_shank * p.foot_com_offset * s543;
-    let x1676 = dq[3] * dq[5] * p.m_foot * p.l_thigh * p.foot_com_offset * s549;
-    let x1677 = dq[3] * dq[5] * p.m_foot * p.l_shank * p.foot_com_offset * s5;
-    let x1679 = dq[4] * dq[4] * p.m_foot * p.radius * p.ankle_offset * s50;
-    let x1680 = dq[4] * dq[4] * p.m_foot * p.radius * p.foot_com_offset * s41;
-    let x1681 = dq[4] * dq[4] * p.m_shank * p.radius * p.ankle_offset * s50;
-    let x1682 = dq[4] * dq[4] * p.m_thigh * p.radius * p.ankle_offset * s50;
-    let x1683 = dq[4] * dq[4] * p.m_hat * p.radius * p.ankle_offset * s50;
-    let x1684 = dq[4] * dq[4] * p.m_thigh * p.c_thigh * p.ankle_offset * s349;
-    let x1685 = dq[4] * dq[4] * p.m_shank * p.l_thigh * p.ankle_offset * s349;
-    let x1686 = dq[4] * dq[4] * p.m_shank * p.c_shank * p.ankle_offset * s418;
-    let x1687 = dq[4] * dq[4] * p.m_foot * p.l_thigh * p.ankle_offset * s349;
-    let x1688 = dq[4] * dq[4] * p.m_foot * p.l_shank * p.ankle_offset * s418;
-    let x1689 = dq[4] * dq[4] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1695 = dq[4] * dq[4] * p.m_shank * p.l_shank * p.ankle_offset * s224;
-    let x1696 = dq[4] * dq[4] * p.m_shank * p.c_shank * p.ankle_offset * s224;
-    let x1697 = dq[4] * dq[4] * p.m_thigh * p.l_shank * p.ankle_offset * s224;
-    let x1698 = dq[4] * dq[4] * p.m_foot * p.l_shank * p.ankle_offset * s224;
-    let x1699 = dq[4] * dq[4] * p.m_hat * p.l_shank * p.ankle_offset * s224;
-    let x1701 = dq[5] * dq[5] * p.m_foot * p.radius * p.foot_com_offset * s44;
-    let x1702 = dq[5] * dq[5] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1703 = dq[5] * dq[5] * p.m_foot * p.l_shank * p.foot_com_offset * s543;
-    let x1705 = dq[5] * dq[5] * p.m_foot * p.l_thigh * p.foot_com_offset * s549;
-    let x1706 = dq[5] * dq[5] * p.m_foot * p.l_shank * p.foot_com_offset * s5;
-    let s176 = (p.slope).sin();
-    let x2684 = p.m_foot * p.radius * p.g * s176;
+    let m0 = dq[0] * dq[0] * s50;
+    let m1 = dq[0] * dq[0] * s41;
+    let m2 = dq[0] * dq[0] * s40;
+    let m3 = dq[0] * dq[0] * s0;
+    let m4 = dq[0] * dq[0] * s42;
+    let m5 = dq[0] * dq[0] * s43;
+    let m6 = dq[0] * dq[0] * s44;
+    let m7 = dq[0] * dq[1] * s42;
+    let m8 = dq[0] * dq[1] * s43;
+    let m9 = dq[0] * dq[1] * s44;
+    let m10 = dq[0] * dq[1] * s349;
+    let m11 = dq[0] * dq[1] * s352;
+    let m12 = dq[0] * dq[1] * s418;
+    let m13 = dq[0] * dq[1] * s421;
+    let m14 = dq[0] * dq[1] * s540;
+    let m15 = dq[0] * dq[1] * s543;
+    let m16 = dq[0] * dq[2] * s50;
+    let m17 = dq[0] * dq[2] * s41;
+    let m18 = dq[0] * dq[2] * s40;
+    let m19 = dq[0] * dq[2] * s349;
+    let m20 = dq[0] * dq[2] * s352;
+    let m21 = dq[0] * dq[2] * s418;
+    let m22 = dq[0] * dq[2] * s421;
+    let m23 = dq[0] * dq[2] * s540;
+    let m24 = dq[0] * dq[2] * s543;
+    let m25 = dq[0] * dq[3] * s43;
+    let m26 = dq[0] * dq[3] * s44;
+    let m27 = dq[0] * dq[3] * s418;
+    let m28 = dq[0] * dq[3] * s421;
+    let m29 = dq[0] * dq[3] * s540;
+    let m30 = dq[0] * dq[3] * s543;
+    let m31 = dq[0] * dq[3] * s3;
+    let m32 = dq[0] * dq[3] * s549;
+    let m33 = dq[0] * dq[4] * s50;
+    let m34 = dq[0] * dq[4] * s41;
+    let m35 = dq[0] * dq[4] * s349;
+    let m36 = dq[0] * dq[4] * s418;
+    let m37 = dq[0] * dq[4] * s540;
+    let m38 = dq[0] * dq[4] * s224;
+    let m39 = dq[0] * dq[5] * s44;
+    let m40 = dq[0] * dq[5] * s540;
+    let m41 = dq[0] * dq[5] * s543;
+    let m42 = dq[0] * dq[5] * s549;
+    let m43 = dq[0] * dq[5] * s5;
+    let m44 = dq[1] * dq[1] * s42;
+    let m45 = dq[1] * dq[1] * s43;
+    let m46 = dq[1] * dq[1] * s44;
+    let m47 = dq[1] * dq[1] * s349;
+    let m48 = dq[1] * dq[1] * s352;
+    let m49 = dq[1] * dq[1] * s418;
+    let m50 = dq[1] * dq[1] * s421;
+    let m51 = dq[1] * dq[1] * s540;
+    let m52 = dq[1] * dq[1] * s543;
+    let m53 = dq[1] * dq[3] * s43;
+    let m54 = dq[1] * dq[3] * s44;
+    let m55 = dq[1] * dq[3] * s418;
+    let m56 = dq[1] * dq[3] * s421;
+    let m57 = dq[1] * dq[3] * s540;
+    let m58 = dq[1] * dq[3] * s543;
+    let m59 = dq[1] * dq[3] * s3;
+    let m60 = dq[1] * dq[3] * s549;
+    let m61 = dq[1] * dq[5] * s44;
+    let m62 = dq[1] * dq[5] * s540;
+    let m63 = dq[1] * dq[5] * s543;
+    let m64 = dq[1] * dq[5] * s549;
+    let m65 = dq[1] * dq[5] * s5;
+    let m66 = dq[2] * dq[2] * s50;
+    let m67 = dq[2] * dq[2] * s41;
+    let m68 = dq[2] * dq[2] * s40;
+    let m69 = dq[2] * dq[2] * s349;
+    let m70 = dq[2] * dq[2] * s352;
+    let m71 = dq[2] * dq[2] * s418;
+    let m72 = dq[2] * dq[2] * s421;
+    let m73 = dq[2] * dq[2] * s540;
+    let m74 = dq[2] * dq[2] * s543;
+    let m75 = dq[2] * dq[4] * s50;
+    let m76 = dq[2] * dq[4] * s41;
+    let m77 = dq[2] * dq[4] * s349;
+    let m78 = dq[2] * dq[4] * s418;
+    let m79 = dq[2] * dq[4] * s540;
+    let m80 = dq[2] * dq[4] * s224;
+    let m81 = dq[3] * dq[3] * s43;
+    let m82 = dq[3] * dq[3] * s44;
+    let m83 = dq[3] * dq[3] * s418;
+    let m84 = dq[3] * dq[3] * s421;
+    let m85 = dq[3] * dq[3] * s540;
+    let m86 = dq[3] * dq[3] * s543;
+    let m87 = dq[3] * dq[3] * s3;
+    let m88 = dq[3] * dq[3] * s549;
+    let m89 = dq[3] * dq[5] * s44;
+    let m90 = dq[3] * dq[5] * s540;
+    let m91 = dq[3] * dq[5] * s543;
+    let m92 = dq[3] * dq[5] * s549;
+    let m93 = dq[3] * dq[5] * s5;
+    let m94 = dq[4] * dq[4] * s50;
+    let m95 = dq[4] * dq[4] * s41;
+    let m96 = dq[4] * dq[4] * s349;
+    let m97 = dq[4] * dq[4] * s418;
+    let m98 = dq[4] * dq[4] * s540;
+    let m99 = dq[4] * dq[4] * s224;
+    let m100 = dq[5] * dq[5] * s44;
+    let m101 = dq[5] * dq[5] * s540;
+    let m102 = dq[5] * dq[5] * s543;
+    let m103 = dq[5] * dq[5] * s549;
+    let m104 = dq[5] * dq[5] * s5;
     let s2550 = (q[0] + q[2] + q[4] + p.ankle_offset_angle - p.slope).sin();
-    let x2689 = p.m_foot * p.ankle_offset * p.g * s2550;
     let s2553 = (q[0] + q[2] + q[4] - p.slope).sin();
-    let x2696 = p.m_foot * p.foot_com_offset * p.g * s2553;
-    let x2699 = p.m_shank * p.radius * p.g * s176;
-    let x2703 = p.m_shank * p.ankle_offset * p.g * s2550;
     let s2579 = (q[0] + q[2] - p.slope).sin();
-    let x2709 = p.m_shank * p.l_shank * p.g * s2579;
-    let x2713 = p.m_shank * p.c_shank * p.g * s2579;
-    let x2716 = p.m_thigh * p.radius * p.g * s176;
-    let x2720 = p.m_thigh * p.ankle_offset * p.g * s2550;
-    let x2724 = p.m_thigh * p.l_shank * p.g * s2579;
     let s2600 = (q[0] - p.slope).sin();
     let s2622 = (q[0] + q[1] - p.slope).sin();
-    let x2738 = p.m_thigh * p.c_thigh * p.g * s2622;
-    let x2743 = p.m_shank * p.l_thigh * p.g * s2622;
     let s2635 = (q[0] + q[1] + q[3] - p.slope).sin();
-    let x2747 = p.m_shank * p.c_shank * p.g * s2635;
-    let x2750 = p.m_foot * p.l_shank * p.g * s2579;
-    let x2755 = p.m_foot * p.l_thigh * p.g * s2622;
-    let x2757 = p.m_foot * p.l_shank * p.g * s2635;
     let s2652 = (q[0] + q[1] + q[3] + q[5] - p.slope).sin();
-    let x2761 = p.m_foot * p.foot_com_offset * p.g * s2652;
-    let x2764 = p.m_hat * p.radius * p.g * s176;
-    let x2767 = p.m_hat * p.ankle_offset * p.g * s2550;
-    let x2770 = p.m_hat * p.l_shank * p.g * s2579;
-    let x1709 = dq[0] * dq[0] * p.m_thigh * p.c_thigh * p.ankle_offset * s349;
-    let x1710 = dq[0] * dq[0] * p.m_thigh * p.l_shank * p.c_thigh * s352;
-    let x1712 = dq[0] * dq[0] * p.m_shank * p.l_thigh * p.ankle_offset * s349;
-    let x1713 = dq[0] * dq[0] * p.m_shank * p.c_shank * p.ankle_offset * s418;
-    let x1714 = dq[0] * dq[0] * p.m_shank * p.l_thigh * p.l_shank * s352;
-    let x1715 = dq[0] * dq[0] * p.m_shank * p.l_shank * p.c_shank * s421;
-    let x1717 = dq[0] * dq[0] * p.m_shank * p.l_thigh * p.c_shank * s424;
-    let x1718 = dq[0] * dq[0] * p.m_foot * p.l_thigh * p.ankle_offset * s349;
-    let x1719 = dq[0] * dq[0] * p.m_foot * p.l_thigh * p.l_shank * s352;
-    let x1721 = dq[0] * dq[0] * p.m_foot * p.l_shank * p.ankle_offset * s418;
-    let x1722 = dq[0] * dq[0] * p.m_foot * p.ankle_offset * p.foot_com_offset * s540;
-    let x1723 = dq[0] * dq[0] * p.m_foot * p.l_shank * p.l_shank * s421;
-    let x1724 = dq[0] * dq[0] * p.m_foot * p.l_shank * p.foot_com_offset * s543;
-    let x1725 = dq[0] * dq[0] * p.m_foot * p.l_thigh * p.l_shank * s424;
-    let x1726 = dq[0] * dq[0] * p.m_foot * p.l_thigh * p.foot_com_offset * s546;
-    let x1734 = dq[0] * dq[0] * p.m_thigh * p.l_thigh * p.ankle_offset * s275;
-    let x1735 = dq[0] * dq[0] * p.m_thigh * p.c_thigh * p.ankle_offset * s275;
-    let x1738 = dq[0] * dq[0] * p.m_shank * p.l_thigh * p.ankle_offset * s275;
-    let x1740 = dq[0] * dq[0] * p.m_foot * p.l_thigh * p.ankle_offset * s275;
-    let x1742 = dq[0] * dq[0] * p.m_hat * p.l_thigh * p.ankle_offset * s275;
-    let x1753 = dq[0] * dq[0] * p.m_foot * p.l_thigh * p.foot_com_offset * s549;
-    let x1756 = dq[0] * dq[1] * p.m_foot * p.l_thigh * p.foot_com_offset * s549;
-    let x1760 = dq[1] * dq[1] * p.m_foot * p.l_thigh * p.foot_com_offset * s549;
-    d[(0, 0)] = 2.0 * p.i_thigh + 2.0 * p.i_shank + 2.0 * p.i_foot + 2.0 * x209 + 4.0 * x210 - 2.0 * x211 + 2.0 * x212 - 2.0 * x213 + 2.0 * x214 + 2.0 * x245 + 4.0 * x246 + 2.0 * x247 + 4.0 * x248 - 2.0 * x249 + 4.0 * x250 - 2.0 * x251 + 2.0 * x252 - 2.0 * x253 + 2.0 * x254 + 2.0 * x304 + 4.0 * x305 + 2.0 * x306 + 4.0 * x307 + 4.0 * x308 + 2.0 * x309 + 4.0 * x310 - 2.0 * x311 + 4.0 * x312 - 2.0 * x313 + 4.0 * x314 - 2.0 * x315 + 2.0 * p.m_thigh * p.l_thigh * p.l_thigh - 2.0 * p.m_thigh * p.l_thigh * p.c_thigh + 2.0 * x318 - 2.0 * x374 - 2.0 * x375 - 2.0 * x376 - 2.0 * x377 + 2.0 * x458 + 2.0 * x459 + 2.0 * x460 + 2.0 * x461 - 2.0 * x462 - 2.0 * x463 - 2.0 * x464 - 2.0 * x465 - 2.0 * x466 - 2.0 * x467 - 2.0 * x468 - 2.0 * x469 + 2.0 * x470 + 2.0 * x589 + 2.0 * x590 + 2.0 * x591 + 2.0 * x592 + 2.0 * x593 + 2.0 * x594 + 2.0 * x595 - 2.0 * x596 - 2.0 * x597 - 2.0 * x598 - 2.0 * x599 - 2.0 * x600 - 2.0 * x601 - 2.0 * x602 - 2.0 * x603 - 2.0 * x604 - 2.0 * x605 - 2.0 * x606 - 2.0 * x607 + 2.0 * x608 + 2.0 * x609 + 2.0 * x610 + x705 + 2.0 * x706 + x707 + 2.0 * x708 + 2.0 * x709 + x710 + 2.0 * x711 + 2.0 * x712 + 2.0 * x713 + p.m_hat * p.l_thigh * p.l_thigh;
-    d[(0, 1)] = p.i_thigh + p.i_shank + p.i_foot + x214 + x254 + x318 - x374 - x375 - x376 - x377 + x461 - x462 - x463 - x464 - x465 - x466 - x467 - x468 - x469 + 2.0 * x470 + x591 + x595 - x596 - x597 - x598 - x599 - x600 - x601 - x602 - x603 - x604 - x605 - x606 - x607 + 2.0 * x608 + 2.0 * x609 + 2.0 * x610;
-    d[(0, 2)] = p.i_shank + p.i_foot + 2.0 * x209 + 4.0 * x210 - 2.0 * x211 + 2.0 * x212 - 2.0 * x213 + x214 + 2.0 * x245 + 4.0 * x246 + 2.0 * x247 + 4.0 * x248 - 2.0 * x249 + 4.0 * x250 - 2.0 * x251 + 2.0 * x252 - 2.0 * x253 + x254 + 2.0 * x304 + 4.0 * x305 + 2.0 * x306 + 4.0 * x307 + 4.0 * x308 + 2.0 * x309 + 2.0 * x310 - x311 + 2.0 * x312 - x313 + 2.0 * x314 - x315 - x374 - x375 - x376 + x458 + x459 + x460 - x462 - x463 - x464 - x465 - x466 - x467 + 2.0 * x589 + 2.0 * x590 + x591 + x592 + x593 + x594 - x596 - x597 - x598 - x600 - x601 - x602 - x603 - x604 - x605 + x705 + 2.0 * x706 + x707 + 2.0 * x708 + 2.0 * x709 + x710 + x711 + x712 + x713;
-    d[(0, 3)] = p.i_shank + p.i_foot + x214 + x254 - x463 - x465 - x467 - x469 + x470 + x591 - x600 - x601 - x602 - x603 - x604 - x605 - x606 - x607 + x608 + x609 + 2.0 * x610;
-    d[(0, 4)] = p.i_foot + 2.0 * x209 + 4.0 * x210 - 2.0 * x211 + 2.0 * x212 - 2.0 * x213 + x214 + 2.0 * x245 + 4.0 * x246 + 2.0 * x247 + 2.0 * x248 - x249 + 2.0 * x250 - x251 + 2.0 * x304 + 4.0 * x305 + 2.0 * x306 + 2.0 * x307 + 2.0 * x308 + 2.0 * x310 - x311 + 2.0 * x312 - x313 - x374 - x375 + x458 + x459 - x462 - x463 - x464 - x465 + x589 + x590 + x592 + x593 - x596 - x597 - x600 - x601 - x602 - x603 + x705 + 2.0 * x706 + x707 + x708 + x709 + x711 + x712;
-    d[(0, 5)] = p.i_foot + x214 - x601 - x603 - x605 - x607 + x609 + x610;
-    d[(1, 1)] = p.i_thigh + p.i_shank + p.i_foot + x214 + x254 + x318 + x461 + 2.0 * x470 + x591 + x595 + 2.0 * x608 + 2.0 * x609 + 2.0 * x610;
-    d[(1, 2)] = -x374 - x375 - x376 - x462 - x463 - x464 - x465 - x466 - x467 - x596 - x597 - x598 - x600 - x601 - x602 - x603 - x604 - x605;
-    d[(1, 3)] = p.i_shank + p.i_foot + x214 + x254 + x470 + x591 + x608 + x609 + 2.0 * x610;
-    d[(1, 4)] = -x374 - x375 - x462 - x463 - x464 - x465 - x596 - x597 - x600 - x601 - x602 - x603;
-    d[(1, 5)] = p.i_foot + x214 + x609 + x610;
-    d[(2, 2)] = p.i_shank + p.i_foot + 2.0 * x209 + 4.0 * x210 - 2.0 * x211 + 2.0 * x212 - 2.0 * x213 + x214 + 2.0 * x245 + 4.0 * x246 + 2.0 * x247 + 4.0 * x248 - 2.0 * x249 + 4.0 * x250 - 2.0 * x251 + 2.0 * x252 - 2.0 * x253 + x254 + 2.0 * x304 + 4.0 * x305 + 2.0 * x306 + 4.0 * x307 + 4.0 * x308 + 2.0 * x309 + 2.0 * x589 + 2.0 * x590 + x591 + x705 + 2.0 * x706 + x707 + 2.0 * x708 + 2.0 * x709 + x710;
-    d[(2, 3)] = -x463 - x465 - x467 - x600 - x601 - x602 - x603 - x604 - x605;
-    d[(2, 4)] = p.i_foot + 2.0 * x209 + 4.0 * x210 - 2.0 * x211 + 2.0 * x212 - 2.0 * x213 + x214 + 2.0 * x245 + 4.0 * x246 + 2.0 * x247 + 2.0 * x248 - x249 + 2.0 * x250 - x251 + 2.0 * x304 + 4.0 * x305 + 2.0 * x306 + 2.0 * x307 + 2.0 * x308 + x589 + x590 + x705 + 2.0 * x706 + x707 + x708 + x709;
-    d[(2, 5)] = -x601 - x603 - x605;
-    d[(3, 3)] = p.i_shank + p.i_foot + x214 + x254 + x591 + 2.0 * x610;
-    d[(3, 4)] = -x463 - x465 - x600 - x601 - x602 - x603;
-    d[(3, 5)] = p.i_foot + x214 + x610;
-    d[(4, 4)] = p.i_foot + 2.0 * x209 + 4.0 * x210 - 2.0 * x211 + 2.0 * x212 - 2.0 * x213 + x214 + 2.0 * x245 + 4.0 * x246 + 2.0 * x247 + 2.0 * x304 + 4.0 * x305 + 2.0 * x306 + x705 + 2.0 * x706 + x707;
-    d[(4, 5)] = -x601 - x603;
-    d[(5, 5)] = p.i_foot + x214;
-    h[0] = -2.0 * x1437 + x1438 - 2.0 * x1439 - 2.0 * x1440 + x1441 - 2.0 * x1442 - 2.0 * x1443 - 2.0 * x1444 + x1445 + x1446 - x1447 + x1448 + x1449 - x1450 - x1451 + x1452 + x1453 + x1454 - x1455 - x1456 - x1457 + 2.0 * x1458 + 2.0 * x1459 + 2.0 * x1460 + 2.0 * x1461 + 2.0 * x1462 + 2.0 * x1463 + 2.0 * x1464 + 2.0 * x1465 + 2.0 * dq[0] * dq[1] * p.m_thigh * p.l_thigh * p.c_thigh * s1 + 2.0 * x1467 + 2.0 * x1468 + 2.0 * x1469 + 2.0 * x1470 + 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * p.l_thigh * s1 + 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * p.c_shank * s424 + 2.0 * x1473 + 2.0 * x1474 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * p.l_thigh * s1 + 2.0 * x1476 + 2.0 * x1477 + 2.0 * x1478 + 2.0 * x1479 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * p.l_shank * s424 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * p.foot_com_offset * s546 - 4.0 * x1482 + 2.0 * x1483 - 4.0 * x1484 - 4.0 * x1485 + 2.0 * x1486 - 4.0 * x1487 - 4.0 * x1488 - 2.0 * x1489 - 2.0 * x1490 - 2.0 * x1491 - 2.0 * x1492 - 2.0 * x1493 - 2.0 * x1494 - 2.0 * x1495 - 2.0 * x1496 - 2.0 * x1497 - 2.0 * x1498 - 2.0 * x1499 - 2.0 * x1500 - 2.0 * x1501 - 2.0 * x1502 - 2.0 * x1503 - 4.0 * dq[0] * dq[2] * p.m_thigh * p.l_thigh * p.ankle_offset * s275 + 2.0 * dq[0] * dq[2] * p.m_thigh * p.c_thigh * p.ankle_offset * s275 - 4.0 * dq[0] * dq[2] * p.m_thigh * p.l_thigh * p.l_shank * s2 + 2.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * p.c_thigh * s2 - 2.0 * dq[0] * dq[2] * p.m_shank * p.l_thigh * p.ankle_offset * s275 - 2.0 * dq[0] * dq[2] * p.m_shank * p.l_thigh * p.l_shank * s2 - 2.0 * dq[0] * dq[2] * p.m_foot * p.l_thigh * p.ankle_offset * s275 - 2.0 * dq[0] * dq[2] * p.m_foot * p.l_thigh * p.l_shank * s2 - 2.0 * dq[0] * dq[2] * p.m_hat * p.l_thigh * p.ankle_offset * s275 - 2.0 * dq[0] * dq[2] * p.m_hat * p.l_thigh * p.l_shank * s2 + 2.0 * x1514 + 2.0 * x1515 + 2.0 * x1516 + 2.0 * x1517 + 2.0 * x1518 + 2.0 * dq[0] * dq[3] * p.m_shank * p.l_thigh * p.c_shank * s424 + 2.0 * x1520 + 2.0 * x1521 + 2.0 * x1522 + 2.0 * x1523 + 2.0 * dq[0] * dq[3] * p.m_foot * p.l_thigh * p.l_shank * s424 + 2.0 * dq[0] * dq[3] * p.m_foot * p.l_thigh * p.foot_com_offset * s546 - 2.0 * x1526 - 2.0 * x1527 - 2.0 * x1528 - 4.0 * x1529 + 2.0 * x1530 - 4.0 * x1531 - 4.0 * x1532 - 2.0 * x1533 - 2.0 * x1534 - 2.0 * x1535 - 2.0 * x1536 - 2.0 * x1537 - 2.0 * x1538 - 2.0 * x1539 - 4.0 * dq[0] * dq[4] * p.m_thigh * p.l_thigh * p.ankle_offset * s275 + 2.0 * dq[0] * dq[4] * p.m_thigh * p.c_thigh * p.ankle_offset * s275 - 2.0 * dq[0] * dq[4] * p.m_shank * p.l_thigh * p.ankle_offset * s275 - 2.0 * dq[0] * dq[4] * p.m_foot * p.l_thigh * p.ankle_offset * s275 - 2.0 * dq[0] * dq[4] * p.m_hat * p.l_thigh * p.ankle_offset * s275 - 4.0 * x1545 + 2.0 * x1546 - 4.0 * x1547 - 2.0 * x1548 - 2.0 * x1549 + 2.0 * x1550 + 2.0 * x1551 + 2.0 * x1552 + 2.0 * dq[0] * dq[5] * p.m_foot * p.l_thigh * p.foot_com_offset * s546 - 2.0 * x1554 - 2.0 * x1555 + x1557 + x1558 + x1559 + x1560 + x1561 + x1562 + x1563 + x1564 + dq[1] * dq[1] * p.m_thigh * p.l_thigh * p.c_thigh * s1 + x1566 + x1567 + x1568 + x1569 + dq[1] * dq[1] * p.m_shank * p.l_thigh * p.l_thigh * s1 + dq[1] * dq[1] * p.m_shank * p.l_thigh * p.c_shank * s424 + x1572 + x1573 + dq[1] * dq[1] * p.m_foot * p.l_thigh * p.l_thigh * s1 + x1575 + x1576 + x1577 + x1578 + dq[1] * dq[1] * p.m_foot * p.l_thigh * p.l_shank * s424 + dq[1] * dq[1] * p.m_foot * p.l_thigh * p.foot_com_offset * s546 + 2.0 * x1581 + 2.0 * x1582 + 2.0 * x1583 + 2.0 * x1584 + 2.0 * x1585 + 2.0 * dq[1] * dq[3] * p.m_shank * p.l_thigh * p.c_shank * s424 + 2.0 * x1587 + 2.0 * x1588 + 2.0 * x1589 + 2.0 * x1590 + 2.0 * dq[1] * dq[3] * p.m_foot * p.l_thigh * p.l_shank * s424 + 2.0 * dq[1] * dq[3] * p.m_foot * p.l_thigh * p.foot_com_offset * s546 - 2.0 * x1593 - 2.0 * x1594 - 2.0 * x1595 + 2.0 * x1596 + 2.0 * x1597 + 2.0 * x1598 + 2.0 * dq[1] * dq[5] * p.m_foot * p.l_thigh * p.foot_com_offset * s546 - 2.0 * x1600 - 2.0 * x1601 - 2.0 * x1603 + x1604 - 2.0 * x1605 - 2.0 * x1606 + x1607 - 2.0 * x1608 - 2.0 * x1609 - x1610 - x1611 - x1612 - x1613 - x1614 - x1615 - x1616 - x1617 - x1618 - x1619 - x1620 - x1621 - x1622 - x1623 - x1624 - 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_thigh * p.ankle_offset * s275 + dq[2] * dq[2] * p.m_thigh * p.c_thigh * p.ankle_offset * s275 - 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_thigh * p.l_shank * s2 + dq[2] * dq[2] * p.m_thigh * p.l_shank * p.c_thigh * s2 - dq[2] * dq[2] * p.m_shank * p.l_thigh * p.ankle_offset * s275 - dq[2] * dq[2] * p.m_shank * p.l_thigh * p.l_shank * s2 - dq[2] * dq[2] * p.m_foot * p.l_thigh * p.ankle_offset * s275 - dq[2] * dq[2] * p.m_foot * p.l_thigh * p.l_shank * s2 - dq[2] * dq[2] * p.m_hat * p.l_thigh * p.ankle_offset * s275 - dq[2] * dq[2] * p.m_hat * p.l_thigh * p.l_shank * s2 - 4.0 * x1635 + 2.0 * x1636 - 4.0 * x1637 - 4.0 * x1638 - 2.0 * x1639 - 2.0 * x1640 - 2.0 * x1641 - 2.0 * x1642 - 2.0 * x1643 - 2.0 * x1644 - 2.0 * x1645 - 4.0 * dq[2] * dq[4] * p.m_thigh * p.l_thigh * p.ankle_offset * s275 + 2.0 * dq[2] * dq[4] * p.m_thigh * p.c_thigh * p.ankle_offset * s275 - 2.0 * dq[2] * dq[4] * p.m_shank * p.l_thigh * p.ankle_offset * s275 - 2.0 * dq[2] * dq[4] * p.m_foot * p.l_thigh * p.ankle_offset * s275 - 2.0 * dq[2] * dq[4] * p.m_hat * p.l_thigh * p.ankle_offset * s275 - 4.0 * x1651 + 2.0 * x1652 - 4.0 * x1653 - 2.0 * x1654 - 2.0 * x1655 + x1657 + x1658 + x1659 + x1660 + x1661 + dq[3] * dq[3] * p.m_shank * p.l_thigh * p.c_shank * s424 + x1663 + x1664 + x1665 + x1666 + dq[3] * dq[3] * p.m_foot * p.l_thigh * p.l_shank * s424 + dq[3] * dq[3] * p.m_foot * p.l_thigh * p.foot_com_offset * s546 - x1669 - x1670 - x1671 + 2.0 * x1672 + 2.0 * x1673 + 2.0 * x1674 + 2.0 * dq[3] * dq[5] * p.m_foot * p.l_thigh * p.foot_com_offset * s546 - 2.0 * x1676 - 2.0 * x1677 - 2.0 * x1679 + x1680 - 2.0 * x1681 - 2.0 * x1682 - x1683 - x1684 - x1685 - x1686 - x1687 - x1688 - x1689 - 2.0 * dq[4] * dq[4] * p.m_thigh * p.l_thigh * p.ankle_offset * s275 + dq[4] * dq[4] * p.m_thigh * p.c_thigh * p.ankle_offset * s275 - dq[4] * dq[4] * p.m_shank * p.l_thigh * p.ankle_offset * s275 - dq[4] * dq[4] * p.m_foot * p.l_thigh * p.ankle_offset * s275 - dq[4] * dq[4] * p.m_hat * p.l_thigh * p.ankle_offset * s275 - 2.0 * x1695 + x1696 - 2.0 * x1697 - x1698 - x1699 + x1701 + x1702 + x1703 + dq[5] * dq[5] * p.m_foot * p.l_thigh * p.foot_com_offset * s546 - x1705 - x1706 + 2.0 * x2684 - 2.0 * x2689 + x2696 + 2.0 * x2699 - 2.0 * x2703 - 2.0 * x2709 + x2713 + 2.0 * x2716 - 2.0 * x2720 - 2.0 * x2724 - 2.0 * p.m_thigh * p.l_thigh * p.g * s2600 + p.m_thigh * p.c_thigh * p.g * s2600 + x2738 - p.m_shank * p.l_thigh * p.g * s2600 + x2743 + x2747 - x2750 - p.m_foot * p.l_thigh * p.g * s2600 + x2755 + x2757 + x2761 + x2764 - x2767 - x2770 - p.m_hat * p.l_thigh * p.g * s2600;
-    h[1] = -2.0 * x1492 - 2.0 * x1493 - 2.0 * x1494 - 2.0 * x1495 - 2.0 * x1496 - 2.0 * x1497 - 2.0 * x1498 - 2.0 * x1499 - 2.0 * x1500 - 2.0 * x1501 - 2.0 * x1502 - 2.0 * x1503 - 2.0 * x1526 - 2.0 * x1527 - 2.0 * x1528 - 2.0 * x1534 - 2.0 * x1535 - 2.0 * x1536 - 2.0 * x1537 - 2.0 * x1538 - 2.0 * x1539 - 2.0 * x1554 - 2.0 * x1555 - 2.0 * x1593 - 2.0 * x1594 - 2.0 * x1595 - 2.0 * x1600 - 2.0 * x1601 - x1613 - x1614 - x1615 - x1616 - x1617 - x1618 - x1619 - x1620 - x1621 - x1622 - x1623 - x1624 - 2.0 * x1640 - 2.0 * x1641 - 2.0 * x1642 - 2.0 * x1643 - 2.0 * x1644 - 2.0 * x1645 - x1669 - x1670 - x1671 - 2.0 * x1676 - 2.0 * x1677 - x1684 - x1685 - x1686 - x1687 - x1688 - x1689 - x1705 - x1706 - x1709 - x1710 - dq[0] * dq[0] * p.m_thigh * p.l_thigh * p.c_thigh * s1 - x1712 - x1713 - x1714 - x1715 - dq[0] * dq[0] * p.m_shank * p.l_thigh * p.l_thigh * s1 - x1717 - x1718 - x1719 - dq[0] * dq[0] * p.m_foot * p.l_thigh * p.l_thigh * s1 - x1721 - x1722 - x1723 - x1724 - x1725 - x1726 + x2738 + x2743 + x2747 + x2755 + x2757 + x2761;
-    h[2] = -2.0 * x1437 + x1438 - 2.0 * x1439 - 2.0 * x1440 + x1441 - 2.0 * x1442 - 2.0 * x1443 - 2.0 * x1444 + x1445 + x1446 - x1447 + x1448 + x1449 - x1450 - x1451 + x1452 + x1453 + x1454 - x1455 - x1456 - x1457 + 2.0 * x1458 + 2.0 * x1459 + 2.0 * x1460 + 2.0 * x1461 + 2.0 * x1462 + 2.0 * x1463 + 2.0 * x1464 + 2.0 * x1465 + 2.0 * x1467 + 2.0 * x1468 + 2.0 * x1469 + 2.0 * x1470 + 2.0 * x1473 + 2.0 * x1474 + 2.0 * x1476 + 2.0 * x1477 + 2.0 * x1478 + 2.0 * x1479 - 4.0 * x1482 + 2.0 * x1483 - 4.0 * x1484 - 4.0 * x1485 + 2.0 * x1486 - 4.0 * x1487 - 4.0 * x1488 - 2.0 * x1489 - 2.0 * x1490 - 2.0 * x1491 + 2.0 * x1514 + 2.0 * x1515 + 2.0 * x1516 + 2.0 * x1517 + 2.0 * x1518 + 2.0 * x1520 + 2.0 * x1521 + 2.0 * x1522 + 2.0 * x1523 - 4.0 * x1529 + 2.0 * x1530 - 4.0 * x1531 - 4.0 * x1532 - 2.0 * x1533 - 4.0 * x1545 + 2.0 * x1546 - 4.0 * x1547 - 2.0 * x1548 - 2.0 * x1549 + 2.0 * x1550 + 2.0 * x1551 + 2.0 * x1552 + x1557 + x1558 + x1559 + x1560 + x1561 + x1562 + x1563 + x1564 + x1566 + x1567 + x1568 + x1569 + x1572 + x1573 + x1575 + x1576 + x1577 + x1578 + 2.0 * x1581 + 2.0 * x1582 + 2.0 * x1583 + 2.0 * x1584 + 2.0 * x1585 + 2.0 * x1587 + 2.0 * x1588 + 2.0 * x1589 + 2.0 * x1590 + 2.0 * x1596 + 2.0 * x1597 + 2.0 * x1598 - 2.0 * x1603 + x1604 - 2.0 * x1605 - 2.0 * x1606 + x1607 - 2.0 * x1608 - 2.0 * x1609 - x1610 - x1611 - x1612 - 4.0 * x1635 + 2.0 * x1636 - 4.0 * x1637 - 4.0 * x1638 - 2.0 * x1639 - 4.0 * x1651 + 2.0 * x1652 - 4.0 * x1653 - 2.0 * x1654 - 2.0 * x1655 + x1657 + x1658 + x1659 + x1660 + x1661 + x1663 + x1664 + x1665 + x1666 + 2.0 * x1672 + 2.0 * x1673 + 2.0 * x1674 - 2.0 * x1679 + x1680 - 2.0 * x1681 - 2.0 * x1682 - x1683 - 2.0 * x1695 + x1696 - 2.0 * x1697 - x1698 - x1699 + x1701 + x1702 + x1703 + x1709 + x1710 + x1712 + x1713 + x1714 + x1715 + x1718 + x1719 + x1721 + x1722 + x1723 + x1724 + 2.0 * x1734 - x1735 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_thigh * p.l_shank * s2 - dq[0] * dq[0] * p.m_thigh * p.l_shank * p.c_thigh * s2 + x1738 + dq[0] * dq[0] * p.m_shank * p.l_thigh * p.l_shank * s2 + x1740 + dq[0] * dq[0] * p.m_foot * p.l_thigh * p.l_shank * s2 + x1742 + dq[0] * dq[0] * p.m_hat * p.l_thigh * p.l_shank * s2 + 2.0 * x2684 - 2.0 * x2689 + x2696 + 2.0 * x2699 - 2.0 * x2703 - 2.0 * x2709 + x2713 + 2.0 * x2716 - 2.0 * x2720 - 2.0 * x2724 - x2750 + x2764 - x2767 - x2770;
-    h[3] = -2.0 * x1495 - 2.0 * x1497 - 2.0 * x1500 - 2.0 * x1501 - 2.0 * x1502 - 2.0 * x1503 - 2.0 * x1536 - 2.0 * x1538 - 2.0 * x1539 - 2.0 * x1555 - 2.0 * x1601 - x1616 - x1618 - x1621 - x1622 - x1623 - x1624 - 2.0 * x1642 - 2.0 * x1644 - 2.0 * x1645 - 2.0 * x1677 - x1686 - x1688 - x1689 - x1706 - x1713 - x1715 - x1717 - x1721 - x1722 - x1723 - x1724 - x1725 - x1726 + dq[0] * dq[0] * p.m_shank * p.l_thigh * p.c_shank * s3 + dq[0] * dq[0] * p.m_foot * p.l_thigh * p.l_shank * s3 + x1753 + 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * p.c_shank * s3 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * p.l_shank * s3 + 2.0 * x1756 + dq[1] * dq[1] * p.m_shank * p.l_thigh * p.c_shank * s3 + dq[1] * dq[1] * p.m_foot * p.l_thigh * p.l_shank * s3 + x1760 + x2747 + x2757 + x2761;
-    h[4] = -2.0 * x1437 + x1438 - 2.0 * x1439 - 2.0 * x1440 + x1441 - 2.0 * x1442 - 2.0 * x1443 - 2.0 * x1444 + x1445 + x1446 - x1447 + x1448 + x1449 - x1450 - x1451 + x1452 + x1453 + x1454 - x1455 - x1456 - x1457 + 2.0 * x1458 + 2.0 * x1459 + 2.0 * x1460 + 2.0 * x1461 + 2.0 * x1462 + 2.0 * x1463 + 2.0 * x1464 + 2.0 * x1467 + 2.0 * x1468 + 2.0 * x1473 + 2.0 * x1476 + 2.0 * x1477 - 4.0 * x1482 + 2.0 * x1483 - 4.0 * x1484 - 4.0 * x1485 + 2.0 * x1486 - 4.0 * x1487 - 4.0 * x1488 - 2.0 * x1489 - 2.0 * x1490 - 2.0 * x1491 + 2.0 * x1514 + 2.0 * x1515 + 2.0 * x1516 + 2.0 * x1517 + 2.0 * x1520 + 2.0 * x1521 - 4.0 * x1529 + 2.0 * x1530 - 4.0 * x1531 - 4.0 * x1532 - 2.0 * x1533 + 2.0 * x1550 + 2.0 * x1551 + x1557 + x1558 + x1559 + x1560 + x1561 + x1562 + x1563 + x1566 + x1567 + x1572 + x1575 + x1576 + 2.0 * x1581 + 2.0 * x1582 + 2.0 * x1583 + 2.0 * x1584 + 2.0 * x1587 + 2.0 * x1588 + 2.0 * x1596 + 2.0 * x1597 - 2.0 * x1603 + x1604 - 2.0 * x1605 - 2.0 * x1606 + x1607 - 2.0 * x1608 - 2.0 * x1609 - x1610 - x1611 - x1612 - 4.0 * x1635 + 2.0 * x1636 - 4.0 * x1637 - 4.0 * x1638 - 2.0 * x1639 + x1657 + x1658 + x1659 + x1660 + x1663 + x1664 + 2.0 * x1672 + 2.0 * x1673 - 2.0 * x1679 + x1680 - 2.0 * x1681 - 2.0 * x1682 - x1683 + x1701 + x1702 + x1709 + x1712 + x1713 + x1718 + x1721 + x1722 + 2.0 * x1734 - x1735 + x1738 + x1740 + x1742 + 2.0 * dq[0] * dq[0] * p.m_shank * p.l_shank * p.ankle_offset * s224 - dq[0] * dq[0] * p.m_shank * p.c_shank * p.ankle_offset * s224 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_shank * p.ankle_offset * s224 + dq[0] * dq[0] * p.m_foot * p.l_shank * p.ankle_offset * s224 + dq[0] * dq[0] * p.m_hat * p.l_shank * p.ankle_offset * s224 + 4.0 * dq[0] * dq[2] * p.m_shank * p.l_shank * p.ankle_offset * s224 - 2.0 * dq[0] * dq[2] * p.m_shank * p.c_shank * p.ankle_offset * s224 + 4.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * p.ankle_offset * s224 + 2.0 * dq[0] * dq[2] * p.m_foot * p.l_shank * p.ankle_offset * s224 + 2.0 * dq[0] * dq[2] * p.m_hat * p.l_shank * p.ankle_offset * s224 + 2.0 * dq[2] * dq[2] * p.m_shank * p.l_shank * p.ankle_offset * s224 - dq[2] * dq[2] * p.m_shank * p.c_shank * p.ankle_offset * s224 + 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_shank * p.ankle_offset * s224 + dq[2] * dq[2] * p.m_foot * p.l_shank * p.ankle_offset * s224 + dq[2] * dq[2] * p.m_hat * p.l_shank * p.ankle_offset * s224 + 2.0 * x2684 - 2.0 * x2689 + x2696 + 2.0 * x2699 - 2.0 * x2703 + 2.0 * x2716 - 2.0 * x2720 + x2764 - x2767;
-    h[5] = -2.0 * x1501 - 2.0 * x1503 - 2.0 * x1539 - x1622 - x1624 - 2.0 * x1645 - x1689 - x1722 - x1724 - x1726 + x1753 + 2.0 * x1756 + x1760 + dq[0] * dq[0] * p.m_foot * p.l_shank * p.foot_com_offset * s5 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_shank * p.foot_com_offset * s5 + 2.0 * dq[0] * dq[3] * p.m_foot * p.l_shank * p.foot_com_offset * s5 + dq[1] * dq[1] * p.m_foot * p.l_shank * p.foot_com_offset * s5 + 2.0 * dq[1] * dq[3] * p.m_foot * p.l_shank * p.foot_com_offset * s5 + dq[3] * dq[3] * p.m_foot * p.l_shank * p.foot_com_offset * s5 + x2761;
+    let m105 = dq[0] * dq[0] * s349;
+    let m106 = dq[0] * dq[0] * s352;
+    let m107 = dq[0] * dq[0] * s418;
+    let m108 = dq[0] * dq[0] * s421;
+    let m109 = dq[0] * dq[0] * s424;
+    let m110 = dq[0] * dq[0] * s540;
+    let m111 = dq[0] * dq[0] * s543;
+    let m112 = dq[0] * dq[0] * s546;
+    let m113 = dq[0] * dq[0] * s275;
+    let m114 = dq[0] * dq[0] * s549;
+    let m115 = dq[0] * dq[1] * s549;
+    let m116 = dq[1] * dq[1] * s549;
+    d[(0, 0)] = k.0[0] + k.0[1] * c50 + k.0[2] * c41 + k.0[3] * c40 + k.0[4] * c224 + k.0[5] * c0 + k.0[6] * c275 + k.0[7] * c2 + k.0[8] * c42 + k.0[9] * c349 + k.0[10] * c352 + k.0[11] * c1 + k.0[12] * c43 + k.0[13] * c418 + k.0[14] * c421 + k.0[15] * c424 + k.0[16] * c3 + k.0[2] * c44 + k.0[17] * c540 + k.0[18] * c543 + k.0[19] * c546 + k.0[20] * c549 + k.0[21] * c5;
+    d[(0, 1)] = k.0[22] + k.0[23] * c42 + k.0[24] * c349 + k.0[25] * c352 + k.0[26] * c1 + k.0[27] * c43 + k.0[28] * c418 + k.0[29] * c421 + k.0[30] * c424 + k.0[16] * c3 + k.0[31] * c44 + k.0[32] * c540 + k.0[33] * c543 + k.0[34] * c546 + k.0[20] * c549 + k.0[21] * c5;
+    d[(0, 2)] = k.0[35] + k.0[1] * c50 + k.0[2] * c41 + k.0[3] * c40 + k.0[4] * c224 + k.0[36] * c0 + k.0[37] * c275 + k.0[38] * c2 + k.0[23] * c42 + k.0[24] * c349 + k.0[25] * c352 + k.0[27] * c43 + k.0[28] * c418 + k.0[29] * c421 + k.0[31] * c44 + k.0[32] * c540 + k.0[33] * c543;
+    d[(0, 3)] = k.0[39] + k.0[27] * c43 + k.0[28] * c418 + k.0[29] * c421 + k.0[30] * c424 + k.0[40] * c3 + k.0[31] * c44 + k.0[32] * c540 + k.0[33] * c543 + k.0[34] * c546 + k.0[41] * c549 + k.0[21] * c5;
+    d[(0, 4)] = k.0[42] + k.0[1] * c50 + k.0[2] * c41 + k.0[43] * c40 + k.0[44] * c224 + k.0[36] * c0 + k.0[37] * c275 + k.0[23] * c42 + k.0[24] * c349 + k.0[27] * c43 + k.0[28] * c418 + k.0[31] * c44 + k.0[32] * c540;
+    d[(0, 5)] = k.0[45] + k.0[31] * c44 + k.0[32] * c540 + k.0[33] * c543 + k.0[34] * c546 + k.0[41] * c549 + k.0[46] * c5;
+    d[(1, 1)] = k.0[22] + k.0[16] * c3 + k.0[20] * c549 + k.0[21] * c5;
+    d[(1, 2)] = k.0[23] * c42 + k.0[24] * c349 + k.0[25] * c352 + k.0[27] * c43 + k.0[28] * c418 + k.0[29] * c421 + k.0[31] * c44 + k.0[32] * c540 + k.0[33] * c543;
+    d[(1, 3)] = k.0[39] + k.0[40] * c3 + k.0[41] * c549 + k.0[21] * c5;
+    d[(1, 4)] = k.0[23] * c42 + k.0[24] * c349 + k.0[27] * c43 + k.0[28] * c418 + k.0[31] * c44 + k.0[32] * c540;
+    d[(1, 5)] = k.0[45] + k.0[41] * c549 + k.0[46] * c5;
+    d[(2, 2)] = k.0[35] + k.0[1] * c50 + k.0[2] * c41 + k.0[3] * c40 + k.0[4] * c224;
+    d[(2, 3)] = k.0[27] * c43 + k.0[28] * c418 + k.0[29] * c421 + k.0[31] * c44 + k.0[32] * c540 + k.0[33] * c543;
+    d[(2, 4)] = k.0[42] + k.0[1] * c50 + k.0[2] * c41 + k.0[43] * c40 + k.0[44] * c224;
+    d[(2, 5)] = k.0[31] * c44 + k.0[32] * c540 + k.0[33] * c543;
+    d[(3, 3)] = k.0[39] + k.0[21] * c5;
+    d[(3, 4)] = k.0[27] * c43 + k.0[28] * c418 + k.0[31] * c44 + k.0[32] * c540;
+    d[(3, 5)] = k.0[45] + k.0[46] * c5;
+    d[(4, 4)] = k.0[42] + k.0[1] * c50 + k.0[2] * c41;
+    d[(4, 5)] = k.0[31] * c44 + k.0[32] * c540;
+    d[(5, 5)] = k.0[45];
+    h[0] = k.0[47] * m0 + k.0[48] * m1 + k.0[49] * m2 + k.0[50] * m3 + k.0[51] * m4 + k.0[52] * m5 + k.0[48] * m6 + k.0[53] * m7 + k.0[54] * m8 + k.0[55] * m9 + k.0[56] * m10 + k.0[57] * m11 + k.0[58] * dq[0] * dq[1] * s1 + k.0[59] * m12 + k.0[60] * m13 + k.0[16] * dq[0] * dq[1] * s424 + k.0[61] * m14 + k.0[21] * m15 + k.0[20] * dq[0] * dq[1] * s546 + k.0[62] * m16 + k.0[55] * m17 + k.0[63] * m18 + k.0[9] * m19 + k.0[10] * m20 + k.0[13] * m21 + k.0[14] * m22 + k.0[17] * m23 + k.0[18] * m24 + k.0[64] * dq[0] * dq[2] * s275 + k.0[65] * dq[0] * dq[2] * s2 + k.0[54] * m25 + k.0[55] * m26 + k.0[59] * m27 + k.0[60] * m28 + k.0[16] * dq[0] * dq[3] * s424 + k.0[61] * m29 + k.0[21] * m30 + k.0[20] * dq[0] * dq[3] * s546 + k.0[15] * m31 + k.0[19] * m32 + k.0[62] * m33 + k.0[55] * m34 + k.0[9] * m35 + k.0[13] * m36 + k.0[17] * m37 + k.0[64] * dq[0] * dq[4] * s275 + k.0[66] * m38 + k.0[55] * m39 + k.0[61] * m40 + k.0[21] * m41 + k.0[20] * dq[0] * dq[5] * s546 + k.0[19] * m42 + k.0[18] * m43 + k.0[51] * m44 + k.0[52] * m45 + k.0[48] * m46 + k.0[67] * m47 + k.0[68] * m48 + k.0[69] * dq[1] * dq[1] * s1 + k.0[70] * m49 + k.0[71] * m50 + k.0[40] * dq[1] * dq[1] * s424 + k.0[72] * m51 + k.0[46] * m52 + k.0[41] * dq[1] * dq[1] * s546 + k.0[54] * m53 + k.0[55] * m54 + k.0[59] * m55 + k.0[60] * m56 + k.0[16] * dq[1] * dq[3] * s424 + k.0[61] * m57 + k.0[21] * m58 + k.0[20] * dq[1] * dq[3] * s546 + k.0[15] * m59 + k.0[19] * m60 + k.0[55] * m61 + k.0[61] * m62 + k.0[21] * m63 + k.0[20] * dq[1] * dq[5] * s546 + k.0[19] * m64 + k.0[18] * m65 + k.0[47] * m66 + k.0[48] * m67 + k.0[49] * m68 + k.0[24] * m69 + k.0[25] * m70 + k.0[28] * m71 + k.0[29] * m72 + k.0[32] * m73 + k.0[33] * m74 + k.0[73] * dq[2] * dq[2] * s275 + k.0[74] * dq[2] * dq[2] * s2 + k.0[62] * m75 + k.0[55] * m76 + k.0[9] * m77 + k.0[13] * m78 + k.0[17] * m79 + k.0[64] * dq[2] * dq[4] * s275 + k.0[66] * m80 + k.0[52] * m81 + k.0[48] * m82 + k.0[70] * m83 + k.0[71] * m84 + k.0[40] * dq[3] * dq[3] * s424 + k.0[72] * m85 + k.0[46] * m86 + k.0[41] * dq[3] * dq[3] * s546 + k.0[30] * m87 + k.0[34] * m88 + k.0[55] * m89 + k.0[61] * m90 + k.0[21] * m91 + k.0[20] * dq[3] * dq[5] * s546 + k.0[19] * m92 + k.0[18] * m93 + k.0[47] * m94 + k.0[48] * m95 + k.0[24] * m96 + k.0[28] * m97 + k.0[32] * m98 + k.0[73] * dq[4] * dq[4] * s275 + k.0[75] * m99 + k.0[48] * m100 + k.0[72] * m101 + k.0[46] * m102 + k.0[41] * dq[5] * dq[5] * s546 + k.0[34] * m103 + k.0[33] * m104 + k.0[76] + k.0[77] * s2550 + k.0[78] * s2553 + k.0[79] * s2579 + k.0[80] * s2600 + k.0[81] * s2622 + k.0[82] * s2635 + k.0[78] * s2652;
+    h[1] = k.0[9] * m19 + k.0[10] * m20 + k.0[13] * m21 + k.0[14] * m22 + k.0[17] * m23 + k.0[18] * m24 + k.0[15] * m31 + k.0[19] * m32 + k.0[9] * m35 + k.0[13] * m36 + k.0[17] * m37 + k.0[19] * m42 + k.0[18] * m43 + k.0[15] * m59 + k.0[19] * m60 + k.0[19] * m64 + k.0[18] * m65 + k.0[24] * m69 + k.0[25] * m70 + k.0[28] * m71 + k.0[29] * m72 + k.0[32] * m73 + k.0[33] * m74 + k.0[9] * m77 + k.0[13] * m78 + k.0[17] * m79 + k.0[30] * m87 + k.0[34] * m88 + k.0[19] * m92 + k.0[18] * m93 + k.0[24] * m96 + k.0[28] * m97 + k.0[32] * m98 + k.0[34] * m103 + k.0[33] * m104 + k.0[24] * m105 + k.0[25] * m106 + k.0[26] * dq[0] * dq[0] * s1 + k.0[28] * m107 + k.0[29] * m108 + k.0[30] * m109 + k.0[32] * m110 + k.0[33] * m111 + k.0[34] * m112 + k.0[81] * s2622 + k.0[82] * s2635 + k.0[78] * s2652;
+    h[2] = k.0[47] * m0 + k.0[48] * m1 + k.0[49] * m2 + k.0[50] * m3 + k.0[51] * m4 + k.0[52] * m5 + k.0[48] * m6 + k.0[53] * m7 + k.0[54] * m8 + k.0[55] * m9 + k.0[56] * m10 + k.0[57] * m11 + k.0[59] * m12 + k.0[60] * m13 + k.0[61] * m14 + k.0[21] * m15 + k.0[62] * m16 + k.0[55] * m17 + k.0[63] * m18 + k.0[54] * m25 + k.0[55] * m26 + k.0[59] * m27 + k.0[60] * m28 + k.0[61] * m29 + k.0[21] * m30 + k.0[62] * m33 + k.0[55] * m34 + k.0[66] * m38 + k.0[55] * m39 + k.0[61] * m40 + k.0[21] * m41 + k.0[51] * m44 + k.0[52] * m45 + k.0[48] * m46 + k.0[67] * m47 + k.0[68] * m48 + k.0[70] * m49 + k.0[71] * m50 + k.0[72] * m51 + k.0[46] * m52 + k.0[54] * m53 + k.0[55] * m54 + k.0[59] * m55 + k.0[60] * m56 + k.0[61] * m57 + k.0[21] * m58 + k.0[55] * m61 + k.0[61] * m62 + k.0[21] * m63 + k.0[47] * m66 + k.0[48] * m67 + k.0[49] * m68 + k.0[62] * m75 + k.0[55] * m76 + k.0[66] * m80 + k.0[52] * m81 + k.0[48] * m82 + k.0[70] * m83 + k.0[71] * m84 + k.0[72] * m85 + k.0[46] * m86 + k.0[55] * m89 + k.0[61] * m90 + k.0[21] * m91 + k.0[47] * m94 + k.0[48] * m95 + k.0[75] * m99 + k.0[48] * m100 + k.0[72] * m101 + k.0[46] * m102 + k.0[67] * m105 + k.0[68] * m106 + k.0[70] * m107 + k.0[71] * m108 + k.0[72] * m110 + k.0[46] * m111 + k.0[37] * m113 + k.0[38] * dq[0] * dq[0] * s2 + k.0[76] + k.0[77] * s2550 + k.0[78] * s2553 + k.0[79] * s2579;
+    h[3] = k.0[13] * m21 + k.0[14] * m22 + k.0[17] * m23 + k.0[18] * m24 + k.0[13] * m36 + k.0[17] * m37 + k.0[18] * m43 + k.0[18] * m65 + k.0[28] * m71 + k.0[29] * m72 + k.0[32] * m73 + k.0[33] * m74 + k.0[13] * m78 + k.0[17] * m79 + k.0[18] * m93 + k.0[28] * m97 + k.0[32] * m98 + k.0[33] * m104 + k.0[28] * m107 + k.0[29] * m108 + k.0[30] * m109 + k.0[32] * m110 + k.0[33] * m111 + k.0[34] * m112 + k.0[40] * dq[0] * dq[0] * s3 + k.0[41] * m114 + k.0[16] * dq[0] * dq[1] * s3 + k.0[20] * m115 + k.0[40] * dq[1] * dq[1] * s3 + k.0[41] * m116 + k.0[82] * s2635 + k.0[78] * s2652;
+    h[4] = k.0[47] * m0 + k.0[48] * m1 + k.0[49] * m2 + k.0[50] * m3 + k.0[51] * m4 + k.0[52] * m5 + k.0[48] * m6 + k.0[53] * m7 + k.0[54] * m8 + k.0[55] * m9 + k.0[56] * m10 + k.0[59] * m12 + k.0[61] * m14 + k.0[62] * m16 + k.0[55] * m17 + k.0[63] * m18 + k.0[54] * m25 + k.0[55] * m26 + k.0[59] * m27 + k.0[61] * m29 + k.0[62] * m33 + k.0[55] * m34 + k.0[55] * m39 + k.0[61] * m40 + k.0[51] * m44 + k.0[52] * m45 + k.0[48] * m46 + k.0[67] * m47 + k.0[70] * m49 + k.0[72] * m51 + k.0[54] * m53 + k.0[55] * m54 + k.0[59] * m55 + k.0[61] * m57 + k.0[55] * m61 + k.0[61] * m62 + k.0[47] * m66 + k.0[48] * m67 + k.0[49] * m68 + k.0[62] * m75 + k.0[55] * m76 + k.0[52] * m81 + k.0[48] * m82 + k.0[70] * m83 + k.0[72] * m85 + k.0[55] * m89 + k.0[61] * m90 + k.0[47] * m94 + k.0[48] * m95 + k.0[48] * m100 + k.0[72] * m101 + k.0[67] * m105 + k.0[70] * m107 + k.0[72] * m110 + k.0[37] * m113 + k.0[44] * dq[0] * dq[0] * s224 + k.0[4] * dq[0] * dq[2] * s224 + k.0[44] * dq[2] * dq[2] * s224 + k.0[76] + k.0[77] * s2550 + k.0[78] * s2553;
+    h[5] = k.0[17] * m23 + k.0[18] * m24 + k.0[17] * m37 + k.0[32] * m73 + k.0[33] * m74 + k.0[17] * m79 + k.0[32] * m98 + k.0[32] * m110 + k.0[33] * m111 + k.0[34] * m112 + k.0[41] * m114 + k.0[20] * m115 + k.0[41] * m116 + k.0[46] * dq[0] * dq[0] * s5 + k.0[21] * dq[0] * dq[1] * s5 + k.0[21] * dq[0] * dq[3] * s5 + k.0[46] * dq[1] * dq[1] * s5 + k.0[21] * dq[1] * dq[3] * s5 + k.0[46] * dq[3] * dq[3] * s5 + k.0[78] * s2652;
     d[(1, 0)] = d[(0, 1)];
     d[(2, 0)] = d[(0, 2)];
     d[(2, 1)] = d[(1, 2)];
@@ -895,6 +685,100 @@ pub fn dynamics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatr
     d[(5, 3)] = d[(3, 5)];
     d[(5, 4)] = d[(4, 5)];
     (d, h)
+}
+
+/// The parameter-only coefficients of [`dynamics`]: 83 products of parameters, computed once
+/// per parameter set so the hot path multiplies each state monomial once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Constants(pub [f64; 83]);
+
+/// [`Constants`] of `p`.
+pub fn constants(p: &Params) -> Constants {
+    Constants([
+        /* 0 */ 1.0 * p.m_hat * p.l_thigh.powi(2) + 1.0 * p.m_hat * p.l_shank.powi(2) + 1.0 * p.m_hat * p.radius.powi(2) + 1.0 * p.m_hat * p.ankle_offset.powi(2) + -2.0 * p.m_thigh * p.l_thigh * p.c_thigh + 2.0 * p.m_thigh * p.l_thigh.powi(2) + 2.0 * p.m_thigh * p.l_shank.powi(2) + 2.0 * p.m_thigh * p.c_thigh.powi(2) + 2.0 * p.m_thigh * p.radius.powi(2) + 2.0 * p.m_thigh * p.ankle_offset.powi(2) + 2.0 * p.m_shank * p.l_thigh.powi(2) + -2.0 * p.m_shank * p.l_shank * p.c_shank + 2.0 * p.m_shank * p.l_shank.powi(2) + 2.0 * p.m_shank * p.c_shank.powi(2) + 2.0 * p.m_shank * p.radius.powi(2) + 2.0 * p.m_shank * p.ankle_offset.powi(2) + 2.0 * p.m_foot * p.l_thigh.powi(2) + 2.0 * p.m_foot * p.l_shank.powi(2) + 2.0 * p.m_foot * p.radius.powi(2) + -2.0 * p.m_foot * p.ankle_offset * p.foot_com_offset * p.ankle_offset_angle.cos() + 2.0 * p.m_foot * p.ankle_offset.powi(2) + 2.0 * p.m_foot * p.foot_com_offset.powi(2) + 2.0 * p.i_thigh + 2.0 * p.i_shank + 2.0 * p.i_foot,
+        /* 1 */ 2.0 * p.m_hat * p.radius * p.ankle_offset + 4.0 * p.m_thigh * p.radius * p.ankle_offset + 4.0 * p.m_shank * p.radius * p.ankle_offset + 4.0 * p.m_foot * p.radius * p.ankle_offset,
+        /* 2 */ -2.0 * p.m_foot * p.radius * p.foot_com_offset,
+        /* 3 */ 2.0 * p.m_hat * p.l_shank * p.radius + 4.0 * p.m_thigh * p.l_shank * p.radius + 4.0 * p.m_shank * p.l_shank * p.radius + -2.0 * p.m_shank * p.c_shank * p.radius + 2.0 * p.m_foot * p.l_shank * p.radius,
+        /* 4 */ 2.0 * p.m_hat * p.l_shank * p.ankle_offset + 4.0 * p.m_thigh * p.l_shank * p.ankle_offset + 4.0 * p.m_shank * p.l_shank * p.ankle_offset + -2.0 * p.m_shank * p.c_shank * p.ankle_offset + 2.0 * p.m_foot * p.l_shank * p.ankle_offset,
+        /* 5 */ 2.0 * p.m_hat * p.l_thigh * p.radius + 4.0 * p.m_thigh * p.l_thigh * p.radius + -2.0 * p.m_thigh * p.c_thigh * p.radius + 2.0 * p.m_shank * p.l_thigh * p.radius + 2.0 * p.m_foot * p.l_thigh * p.radius,
+        /* 6 */ 2.0 * p.m_hat * p.l_thigh * p.ankle_offset + 4.0 * p.m_thigh * p.l_thigh * p.ankle_offset + -2.0 * p.m_thigh * p.c_thigh * p.ankle_offset + 2.0 * p.m_shank * p.l_thigh * p.ankle_offset + 2.0 * p.m_foot * p.l_thigh * p.ankle_offset,
+        /* 7 */ 2.0 * p.m_hat * p.l_thigh * p.l_shank + 4.0 * p.m_thigh * p.l_thigh * p.l_shank + -2.0 * p.m_thigh * p.l_shank * p.c_thigh + 2.0 * p.m_shank * p.l_thigh * p.l_shank + 2.0 * p.m_foot * p.l_thigh * p.l_shank,
+        /* 8 */ -2.0 * p.m_thigh * p.c_thigh * p.radius + -2.0 * p.m_shank * p.l_thigh * p.radius + -2.0 * p.m_foot * p.l_thigh * p.radius,
+        /* 9 */ -2.0 * p.m_thigh * p.c_thigh * p.ankle_offset + -2.0 * p.m_shank * p.l_thigh * p.ankle_offset + -2.0 * p.m_foot * p.l_thigh * p.ankle_offset,
+        /* 10 */ -2.0 * p.m_thigh * p.l_shank * p.c_thigh + -2.0 * p.m_shank * p.l_thigh * p.l_shank + -2.0 * p.m_foot * p.l_thigh * p.l_shank,
+        /* 11 */ -2.0 * p.m_thigh * p.l_thigh * p.c_thigh + -2.0 * p.m_shank * p.l_thigh.powi(2) + -2.0 * p.m_foot * p.l_thigh.powi(2),
+        /* 12 */ -2.0 * p.m_shank * p.c_shank * p.radius + -2.0 * p.m_foot * p.l_shank * p.radius,
+        /* 13 */ -2.0 * p.m_shank * p.c_shank * p.ankle_offset + -2.0 * p.m_foot * p.l_shank * p.ankle_offset,
+        /* 14 */ -2.0 * p.m_shank * p.l_shank * p.c_shank + -2.0 * p.m_foot * p.l_shank.powi(2),
+        /* 15 */ -2.0 * p.m_shank * p.l_thigh * p.c_shank + -2.0 * p.m_foot * p.l_thigh * p.l_shank,
+        /* 16 */ 2.0 * p.m_shank * p.l_thigh * p.c_shank + 2.0 * p.m_foot * p.l_thigh * p.l_shank,
+        /* 17 */ -2.0 * p.m_foot * p.ankle_offset * p.foot_com_offset,
+        /* 18 */ -2.0 * p.m_foot * p.l_shank * p.foot_com_offset,
+        /* 19 */ -2.0 * p.m_foot * p.l_thigh * p.foot_com_offset,
+        /* 20 */ 2.0 * p.m_foot * p.l_thigh * p.foot_com_offset,
+        /* 21 */ 2.0 * p.m_foot * p.l_shank * p.foot_com_offset,
+        /* 22 */ 1.0 * p.m_thigh * p.c_thigh.powi(2) + 1.0 * p.m_shank * p.l_thigh.powi(2) + 1.0 * p.m_shank * p.c_shank.powi(2) + 1.0 * p.m_foot * p.l_thigh.powi(2) + 1.0 * p.m_foot * p.l_shank.powi(2) + 1.0 * p.m_foot * p.foot_com_offset.powi(2) + 1.0 * p.i_thigh + 1.0 * p.i_shank + 1.0 * p.i_foot,
+        /* 23 */ -1.0 * p.m_thigh * p.c_thigh * p.radius + -1.0 * p.m_shank * p.l_thigh * p.radius + -1.0 * p.m_foot * p.l_thigh * p.radius,
+        /* 24 */ -1.0 * p.m_thigh * p.c_thigh * p.ankle_offset + -1.0 * p.m_shank * p.l_thigh * p.ankle_offset + -1.0 * p.m_foot * p.l_thigh * p.ankle_offset,
+        /* 25 */ -1.0 * p.m_thigh * p.l_shank * p.c_thigh + -1.0 * p.m_shank * p.l_thigh * p.l_shank + -1.0 * p.m_foot * p.l_thigh * p.l_shank,
+        /* 26 */ -1.0 * p.m_thigh * p.l_thigh * p.c_thigh + -1.0 * p.m_shank * p.l_thigh.powi(2) + -1.0 * p.m_foot * p.l_thigh.powi(2),
+        /* 27 */ -1.0 * p.m_shank * p.c_shank * p.radius + -1.0 * p.m_foot * p.l_shank * p.radius,
+        /* 28 */ -1.0 * p.m_shank * p.c_shank * p.ankle_offset + -1.0 * p.m_foot * p.l_shank * p.ankle_offset,
+        /* 29 */ -1.0 * p.m_shank * p.l_shank * p.c_shank + -1.0 * p.m_foot * p.l_shank.powi(2),
+        /* 30 */ -1.0 * p.m_shank * p.l_thigh * p.c_shank + -1.0 * p.m_foot * p.l_thigh * p.l_shank,
+        /* 31 */ -1.0 * p.m_foot * p.radius * p.foot_com_offset,
+        /* 32 */ -1.0 * p.m_foot * p.ankle_offset * p.foot_com_offset,
+        /* 33 */ -1.0 * p.m_foot * p.l_shank * p.foot_com_offset,
+        /* 34 */ -1.0 * p.m_foot * p.l_thigh * p.foot_com_offset,
+        /* 35 */ 1.0 * p.m_hat * p.l_shank.powi(2) + 1.0 * p.m_hat * p.radius.powi(2) + 1.0 * p.m_hat * p.ankle_offset.powi(2) + 2.0 * p.m_thigh * p.l_shank.powi(2) + 2.0 * p.m_thigh * p.radius.powi(2) + 2.0 * p.m_thigh * p.ankle_offset.powi(2) + -2.0 * p.m_shank * p.l_shank * p.c_shank + 2.0 * p.m_shank * p.l_shank.powi(2) + 1.0 * p.m_shank * p.c_shank.powi(2) + 2.0 * p.m_shank * p.radius.powi(2) + 2.0 * p.m_shank * p.ankle_offset.powi(2) + 1.0 * p.m_foot * p.l_shank.powi(2) + 2.0 * p.m_foot * p.radius.powi(2) + -2.0 * p.m_foot * p.ankle_offset * p.foot_com_offset * p.ankle_offset_angle.cos() + 2.0 * p.m_foot * p.ankle_offset.powi(2) + 1.0 * p.m_foot * p.foot_com_offset.powi(2) + 1.0 * p.i_shank + 1.0 * p.i_foot,
+        /* 36 */ 1.0 * p.m_hat * p.l_thigh * p.radius + 2.0 * p.m_thigh * p.l_thigh * p.radius + -1.0 * p.m_thigh * p.c_thigh * p.radius + 1.0 * p.m_shank * p.l_thigh * p.radius + 1.0 * p.m_foot * p.l_thigh * p.radius,
+        /* 37 */ 1.0 * p.m_hat * p.l_thigh * p.ankle_offset + 2.0 * p.m_thigh * p.l_thigh * p.ankle_offset + -1.0 * p.m_thigh * p.c_thigh * p.ankle_offset + 1.0 * p.m_shank * p.l_thigh * p.ankle_offset + 1.0 * p.m_foot * p.l_thigh * p.ankle_offset,
+        /* 38 */ 1.0 * p.m_hat * p.l_thigh * p.l_shank + 2.0 * p.m_thigh * p.l_thigh * p.l_shank + -1.0 * p.m_thigh * p.l_shank * p.c_thigh + 1.0 * p.m_shank * p.l_thigh * p.l_shank + 1.0 * p.m_foot * p.l_thigh * p.l_shank,
+        /* 39 */ 1.0 * p.m_shank * p.c_shank.powi(2) + 1.0 * p.m_foot * p.l_shank.powi(2) + 1.0 * p.m_foot * p.foot_com_offset.powi(2) + 1.0 * p.i_shank + 1.0 * p.i_foot,
+        /* 40 */ 1.0 * p.m_shank * p.l_thigh * p.c_shank + 1.0 * p.m_foot * p.l_thigh * p.l_shank,
+        /* 41 */ 1.0 * p.m_foot * p.l_thigh * p.foot_com_offset,
+        /* 42 */ 1.0 * p.m_hat * p.radius.powi(2) + 1.0 * p.m_hat * p.ankle_offset.powi(2) + 2.0 * p.m_thigh * p.radius.powi(2) + 2.0 * p.m_thigh * p.ankle_offset.powi(2) + 2.0 * p.m_shank * p.radius.powi(2) + 2.0 * p.m_shank * p.ankle_offset.powi(2) + 2.0 * p.m_foot * p.radius.powi(2) + -2.0 * p.m_foot * p.ankle_offset * p.foot_com_offset * p.ankle_offset_angle.cos() + 2.0 * p.m_foot * p.ankle_offset.powi(2) + 1.0 * p.m_foot * p.foot_com_offset.powi(2) + 1.0 * p.i_foot,
+        /* 43 */ 1.0 * p.m_hat * p.l_shank * p.radius + 2.0 * p.m_thigh * p.l_shank * p.radius + 2.0 * p.m_shank * p.l_shank * p.radius + -1.0 * p.m_shank * p.c_shank * p.radius + 1.0 * p.m_foot * p.l_shank * p.radius,
+        /* 44 */ 1.0 * p.m_hat * p.l_shank * p.ankle_offset + 2.0 * p.m_thigh * p.l_shank * p.ankle_offset + 2.0 * p.m_shank * p.l_shank * p.ankle_offset + -1.0 * p.m_shank * p.c_shank * p.ankle_offset + 1.0 * p.m_foot * p.l_shank * p.ankle_offset,
+        /* 45 */ 1.0 * p.m_foot * p.foot_com_offset.powi(2) + 1.0 * p.i_foot,
+        /* 46 */ 1.0 * p.m_foot * p.l_shank * p.foot_com_offset,
+        /* 47 */ -1.0 * p.m_hat * p.radius * p.ankle_offset + -2.0 * p.m_thigh * p.radius * p.ankle_offset + -2.0 * p.m_shank * p.radius * p.ankle_offset + -2.0 * p.m_foot * p.radius * p.ankle_offset,
+        /* 48 */ 1.0 * p.m_foot * p.radius * p.foot_com_offset,
+        /* 49 */ -1.0 * p.m_hat * p.l_shank * p.radius + -2.0 * p.m_thigh * p.l_shank * p.radius + -2.0 * p.m_shank * p.l_shank * p.radius + 1.0 * p.m_shank * p.c_shank * p.radius + -1.0 * p.m_foot * p.l_shank * p.radius,
+        /* 50 */ -1.0 * p.m_hat * p.l_thigh * p.radius + -2.0 * p.m_thigh * p.l_thigh * p.radius + 1.0 * p.m_thigh * p.c_thigh * p.radius + -1.0 * p.m_shank * p.l_thigh * p.radius + -1.0 * p.m_foot * p.l_thigh * p.radius,
+        /* 51 */ 1.0 * p.m_thigh * p.c_thigh * p.radius + 1.0 * p.m_shank * p.l_thigh * p.radius + 1.0 * p.m_foot * p.l_thigh * p.radius,
+        /* 52 */ 1.0 * p.m_shank * p.c_shank * p.radius + 1.0 * p.m_foot * p.l_shank * p.radius,
+        /* 53 */ 2.0 * p.m_thigh * p.c_thigh * p.radius + 2.0 * p.m_shank * p.l_thigh * p.radius + 2.0 * p.m_foot * p.l_thigh * p.radius,
+        /* 54 */ 2.0 * p.m_shank * p.c_shank * p.radius + 2.0 * p.m_foot * p.l_shank * p.radius,
+        /* 55 */ 2.0 * p.m_foot * p.radius * p.foot_com_offset,
+        /* 56 */ 2.0 * p.m_thigh * p.c_thigh * p.ankle_offset + 2.0 * p.m_shank * p.l_thigh * p.ankle_offset + 2.0 * p.m_foot * p.l_thigh * p.ankle_offset,
+        /* 57 */ 2.0 * p.m_thigh * p.l_shank * p.c_thigh + 2.0 * p.m_shank * p.l_thigh * p.l_shank + 2.0 * p.m_foot * p.l_thigh * p.l_shank,
+        /* 58 */ 2.0 * p.m_thigh * p.l_thigh * p.c_thigh + 2.0 * p.m_shank * p.l_thigh.powi(2) + 2.0 * p.m_foot * p.l_thigh.powi(2),
+        /* 59 */ 2.0 * p.m_shank * p.c_shank * p.ankle_offset + 2.0 * p.m_foot * p.l_shank * p.ankle_offset,
+        /* 60 */ 2.0 * p.m_shank * p.l_shank * p.c_shank + 2.0 * p.m_foot * p.l_shank.powi(2),
+        /* 61 */ 2.0 * p.m_foot * p.ankle_offset * p.foot_com_offset,
+        /* 62 */ -2.0 * p.m_hat * p.radius * p.ankle_offset + -4.0 * p.m_thigh * p.radius * p.ankle_offset + -4.0 * p.m_shank * p.radius * p.ankle_offset + -4.0 * p.m_foot * p.radius * p.ankle_offset,
+        /* 63 */ -2.0 * p.m_hat * p.l_shank * p.radius + -4.0 * p.m_thigh * p.l_shank * p.radius + -4.0 * p.m_shank * p.l_shank * p.radius + 2.0 * p.m_shank * p.c_shank * p.radius + -2.0 * p.m_foot * p.l_shank * p.radius,
+        /* 64 */ -2.0 * p.m_hat * p.l_thigh * p.ankle_offset + -4.0 * p.m_thigh * p.l_thigh * p.ankle_offset + 2.0 * p.m_thigh * p.c_thigh * p.ankle_offset + -2.0 * p.m_shank * p.l_thigh * p.ankle_offset + -2.0 * p.m_foot * p.l_thigh * p.ankle_offset,
+        /* 65 */ -2.0 * p.m_hat * p.l_thigh * p.l_shank + -4.0 * p.m_thigh * p.l_thigh * p.l_shank + 2.0 * p.m_thigh * p.l_shank * p.c_thigh + -2.0 * p.m_shank * p.l_thigh * p.l_shank + -2.0 * p.m_foot * p.l_thigh * p.l_shank,
+        /* 66 */ -2.0 * p.m_hat * p.l_shank * p.ankle_offset + -4.0 * p.m_thigh * p.l_shank * p.ankle_offset + -4.0 * p.m_shank * p.l_shank * p.ankle_offset + 2.0 * p.m_shank * p.c_shank * p.ankle_offset + -2.0 * p.m_foot * p.l_shank * p.ankle_offset,
+        /* 67 */ 1.0 * p.m_thigh * p.c_thigh * p.ankle_offset + 1.0 * p.m_shank * p.l_thigh * p.ankle_offset + 1.0 * p.m_foot * p.l_thigh * p.ankle_offset,
+        /* 68 */ 1.0 * p.m_thigh * p.l_shank * p.c_thigh + 1.0 * p.m_shank * p.l_thigh * p.l_shank + 1.0 * p.m_foot * p.l_thigh * p.l_shank,
+        /* 69 */ 1.0 * p.m_thigh * p.l_thigh * p.c_thigh + 1.0 * p.m_shank * p.l_thigh.powi(2) + 1.0 * p.m_foot * p.l_thigh.powi(2),
+        /* 70 */ 1.0 * p.m_shank * p.c_shank * p.ankle_offset + 1.0 * p.m_foot * p.l_shank * p.ankle_offset,
+        /* 71 */ 1.0 * p.m_shank * p.l_shank * p.c_shank + 1.0 * p.m_foot * p.l_shank.powi(2),
+        /* 72 */ 1.0 * p.m_foot * p.ankle_offset * p.foot_com_offset,
+        /* 73 */ -1.0 * p.m_hat * p.l_thigh * p.ankle_offset + -2.0 * p.m_thigh * p.l_thigh * p.ankle_offset + 1.0 * p.m_thigh * p.c_thigh * p.ankle_offset + -1.0 * p.m_shank * p.l_thigh * p.ankle_offset + -1.0 * p.m_foot * p.l_thigh * p.ankle_offset,
+        /* 74 */ -1.0 * p.m_hat * p.l_thigh * p.l_shank + -2.0 * p.m_thigh * p.l_thigh * p.l_shank + 1.0 * p.m_thigh * p.l_shank * p.c_thigh + -1.0 * p.m_shank * p.l_thigh * p.l_shank + -1.0 * p.m_foot * p.l_thigh * p.l_shank,
+        /* 75 */ -1.0 * p.m_hat * p.l_shank * p.ankle_offset + -2.0 * p.m_thigh * p.l_shank * p.ankle_offset + -2.0 * p.m_shank * p.l_shank * p.ankle_offset + 1.0 * p.m_shank * p.c_shank * p.ankle_offset + -1.0 * p.m_foot * p.l_shank * p.ankle_offset,
+        /* 76 */ 1.0 * p.m_hat * p.radius * p.g * p.slope.sin() + 2.0 * p.m_thigh * p.radius * p.g * p.slope.sin() + 2.0 * p.m_shank * p.radius * p.g * p.slope.sin() + 2.0 * p.m_foot * p.radius * p.g * p.slope.sin(),
+        /* 77 */ -1.0 * p.m_hat * p.ankle_offset * p.g + -2.0 * p.m_thigh * p.ankle_offset * p.g + -2.0 * p.m_shank * p.ankle_offset * p.g + -2.0 * p.m_foot * p.ankle_offset * p.g,
+        /* 78 */ 1.0 * p.m_foot * p.foot_com_offset * p.g,
+        /* 79 */ -1.0 * p.m_hat * p.l_shank * p.g + -2.0 * p.m_thigh * p.l_shank * p.g + -2.0 * p.m_shank * p.l_shank * p.g + 1.0 * p.m_shank * p.c_shank * p.g + -1.0 * p.m_foot * p.l_shank * p.g,
+        /* 80 */ -1.0 * p.m_hat * p.l_thigh * p.g + -2.0 * p.m_thigh * p.l_thigh * p.g + 1.0 * p.m_thigh * p.c_thigh * p.g + -1.0 * p.m_shank * p.l_thigh * p.g + -1.0 * p.m_foot * p.l_thigh * p.g,
+        /* 81 */ 1.0 * p.m_thigh * p.c_thigh * p.g + 1.0 * p.m_shank * p.l_thigh * p.g + 1.0 * p.m_foot * p.l_thigh * p.g,
+        /* 82 */ 1.0 * p.m_shank * p.c_shank * p.g + 1.0 * p.m_foot * p.l_shank * p.g,
+    ])
 }
 
 /// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].

@@ -80,26 +80,46 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 2>) -> SVector<f64, 2> {
 }
 
 /// Mass matrix D(q) and bias h(q, q̇) = C(q, q̇) q̇ + G(q), computed together (the hot path).
-pub fn dynamics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
     let mut d = SMatrix::<f64, 2, 2>::zeros();
     let mut h = SMatrix::<f64, 2, 1>::zeros();
     let x20 = q[0] - p.slope;
     let (s20, c20) = (x20).sin_cos();
-    let x102 = p.m_leg * p.c * p.c;
     let x21 = q[1] - p.slope;
     let (s21, c21) = (x21).sin_cos();
     let x112 = q[0] - q[1];
     let (s112, c112) = (x112).sin_cos();
-    let s18 = (p.slope).sin();
     let s0 = (q[0]).sin();
     let s1 = (q[1]).sin();
-    d[(0, 0)] = p.inertia + 2.0 * p.m_leg * p.radius * p.radius + 4.0 * p.m_leg * p.l * p.radius * c20 - 2.0 * p.m_leg * p.c * p.radius * c20 + 2.0 * p.m_leg * p.l * p.l - 2.0 * p.m_leg * p.c * p.l + x102 + p.m_hip * p.radius * p.radius + 2.0 * p.m_hip * p.l * p.radius * c20 + p.m_hip * p.l * p.l;
-    d[(0, 1)] = -p.m_leg * p.c * p.radius * c21 - p.m_leg * p.c * p.l * c112;
-    d[(1, 1)] = p.inertia + x102;
-    h[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * p.radius * s20 + dq[0] * dq[0] * p.m_leg * p.c * p.radius * s20 - dq[0] * dq[0] * p.m_hip * p.l * p.radius * s20 - dq[1] * dq[1] * p.m_leg * p.c * p.l * s112 + dq[1] * dq[1] * p.m_leg * p.c * p.radius * s21 - 2.0 * p.m_leg * p.radius * p.g * s18 - 2.0 * p.m_leg * p.l * p.g * s0 + p.m_leg * p.c * p.g * s0 - p.m_hip * p.radius * p.g * s18 - p.m_hip * p.l * p.g * s0;
-    h[1] = dq[0] * dq[0] * p.m_leg * p.c * p.l * s112 + p.m_leg * p.c * p.g * s1;
+    d[(0, 0)] = k.0[0] + k.0[1] * c20;
+    d[(0, 1)] = k.0[2] * c21 + k.0[3] * c112;
+    d[(1, 1)] = k.0[4];
+    h[0] = k.0[5] * dq[0] * dq[0] * s20 + k.0[3] * dq[1] * dq[1] * s112 + k.0[6] * dq[1] * dq[1] * s21 + k.0[7] + k.0[8] * s0;
+    h[1] = k.0[9] * dq[0] * dq[0] * s112 + k.0[10] * s1;
     d[(1, 0)] = d[(0, 1)];
     (d, h)
+}
+
+/// The parameter-only coefficients of [`dynamics`]: 11 products of parameters, computed once
+/// per parameter set so the hot path multiplies each state monomial once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Constants(pub [f64; 11]);
+
+/// [`Constants`] of `p`.
+pub fn constants(p: &Params) -> Constants {
+    Constants([
+        /* 0 */ 1.0 * p.m_hip * p.l.powi(2) + 1.0 * p.m_hip * p.radius.powi(2) + -2.0 * p.m_leg * p.c * p.l + 1.0 * p.m_leg * p.c.powi(2) + 2.0 * p.m_leg * p.l.powi(2) + 2.0 * p.m_leg * p.radius.powi(2) + 1.0 * p.inertia,
+        /* 1 */ 2.0 * p.m_hip * p.l * p.radius + -2.0 * p.m_leg * p.c * p.radius + 4.0 * p.m_leg * p.l * p.radius,
+        /* 2 */ -1.0 * p.m_leg * p.c * p.radius,
+        /* 3 */ -1.0 * p.m_leg * p.c * p.l,
+        /* 4 */ 1.0 * p.m_leg * p.c.powi(2) + 1.0 * p.inertia,
+        /* 5 */ -1.0 * p.m_hip * p.l * p.radius + 1.0 * p.m_leg * p.c * p.radius + -2.0 * p.m_leg * p.l * p.radius,
+        /* 6 */ 1.0 * p.m_leg * p.c * p.radius,
+        /* 7 */ -1.0 * p.m_hip * p.radius * p.g * p.slope.sin() + -2.0 * p.m_leg * p.radius * p.g * p.slope.sin(),
+        /* 8 */ -1.0 * p.m_hip * p.l * p.g + 1.0 * p.m_leg * p.c * p.g + -2.0 * p.m_leg * p.l * p.g,
+        /* 9 */ 1.0 * p.m_leg * p.c * p.l,
+        /* 10 */ 1.0 * p.m_leg * p.c * p.g,
+    ])
 }
 
 /// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].

@@ -83,10 +83,9 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 3>) -> SVector<f64, 3> {
 }
 
 /// Mass matrix D(q) and bias h(q, q̇) = C(q, q̇) q̇ + G(q), computed together (the hot path).
-pub fn dynamics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatrix<f64, 3, 3>, SVector<f64, 3>) {
+pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatrix<f64, 3, 3>, SVector<f64, 3>) {
     let mut d = SMatrix::<f64, 3, 3>::zeros();
     let mut h = SMatrix::<f64, 3, 1>::zeros();
-    let x81 = p.r * p.r * p.m_leg;
     let x90 = q[0] - q[1];
     let (s90, c90) = (x90).sin_cos();
     let x113 = q[0] - q[2];
@@ -94,18 +93,39 @@ pub fn dynamics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatr
     let s0 = (q[0]).sin();
     let s1 = (q[1]).sin();
     let s2 = (q[2]).sin();
-    d[(0, 0)] = 1.25 * x81 + p.r * p.r * p.m_hip + p.r * p.r * p.m_torso;
-    d[(0, 1)] = -0.5 * p.r * p.r * p.m_leg * c90;
-    d[(0, 2)] = p.r * p.m_torso * p.l_torso * c113;
-    d[(1, 1)] = 0.25 * x81;
-    d[(2, 2)] = p.m_torso * p.l_torso * p.l_torso;
-    h[0] = -0.5 * dq[1] * dq[1] * p.r * p.r * p.m_leg * s90 + dq[2] * dq[2] * p.r * p.m_torso * p.l_torso * s113 - 1.5 * p.r * p.m_leg * p.g * s0 - p.r * p.m_hip * p.g * s0 - p.r * p.m_torso * p.g * s0;
-    h[1] = 0.5 * dq[0] * dq[0] * p.r * p.r * p.m_leg * s90 + 0.5 * p.r * p.m_leg * p.g * s1;
-    h[2] = -dq[0] * dq[0] * p.r * p.m_torso * p.l_torso * s113 - p.m_torso * p.l_torso * p.g * s2;
+    d[(0, 0)] = k.0[0];
+    d[(0, 1)] = k.0[1] * c90;
+    d[(0, 2)] = k.0[2] * c113;
+    d[(1, 1)] = k.0[3];
+    d[(2, 2)] = k.0[4];
+    h[0] = k.0[1] * dq[1] * dq[1] * s90 + k.0[2] * dq[2] * dq[2] * s113 + k.0[5] * s0;
+    h[1] = k.0[6] * dq[0] * dq[0] * s90 + k.0[7] * s1;
+    h[2] = k.0[8] * dq[0] * dq[0] * s113 + k.0[9] * s2;
     d[(1, 0)] = d[(0, 1)];
     d[(2, 0)] = d[(0, 2)];
     d[(2, 1)] = d[(1, 2)];
     (d, h)
+}
+
+/// The parameter-only coefficients of [`dynamics`]: 10 products of parameters, computed once
+/// per parameter set so the hot path multiplies each state monomial once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Constants(pub [f64; 10]);
+
+/// [`Constants`] of `p`.
+pub fn constants(p: &Params) -> Constants {
+    Constants([
+        /* 0 */ 1.25 * p.r.powi(2) * p.m_leg + 1.0 * p.r.powi(2) * p.m_hip + 1.0 * p.r.powi(2) * p.m_torso,
+        /* 1 */ -0.5 * p.r.powi(2) * p.m_leg,
+        /* 2 */ 1.0 * p.r * p.m_torso * p.l_torso,
+        /* 3 */ 0.25 * p.r.powi(2) * p.m_leg,
+        /* 4 */ 1.0 * p.m_torso * p.l_torso.powi(2),
+        /* 5 */ -1.5 * p.r * p.m_leg * p.g + -1.0 * p.r * p.m_hip * p.g + -1.0 * p.r * p.m_torso * p.g,
+        /* 6 */ 0.5 * p.r.powi(2) * p.m_leg,
+        /* 7 */ 0.5 * p.r * p.m_leg * p.g,
+        /* 8 */ -1.0 * p.r * p.m_torso * p.l_torso,
+        /* 9 */ -1.0 * p.m_torso * p.l_torso * p.g,
+    ])
 }
 
 /// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].
