@@ -412,3 +412,26 @@ fn the_shipped_lambdas_are_what_the_procedure_chooses() {
         assert_eq!((j.lambda_p, j.lambda_v), expect);
     }
 }
+
+#[test]
+fn the_feedback_of_a_walk_can_be_chosen() {
+    use biped_control::controller::Feedback;
+    use biped_variability::walk::walk_version_with;
+    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    let m = VariabilityModel::bundled(3).unwrap();
+    let default = walk_version(&f, &m, 6, 9, 1);
+    let same = walk_version_with(&f, &m, Feedback::default(), 6, 9, 1, None);
+    assert_eq!(
+        format!("{:?}", default.record),
+        format!("{:?}", same.record)
+    );
+    let soft = walk_version_with(&f, &m, Feedback::Pd { epsilon: 0.2 }, 6, 9, 1, None);
+    assert_eq!(
+        soft.draws[0], default.draws[0],
+        "the first draw does not depend on the feedback"
+    );
+    assert_ne!(
+        soft.record.steps[0].duration, default.record.steps[0].duration,
+        "a softer feedback changes the motion"
+    );
+}
