@@ -19,7 +19,7 @@ use crate::gait::{
     solve_touchdown, surface_point, zero_dynamics,
 };
 use crate::motion::MeanMotion;
-use crate::phase::{Phase, PhaseVariable};
+use crate::phase::PhaseVariable;
 use crate::reference::{ReferenceSet, SpeedClass};
 use biped_model::{Human6, Model, Subject};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
@@ -291,16 +291,28 @@ pub fn late_touchdown_reaction(
     let controller = Controller {
         model,
         motion: MeanMotion::new(shape.motion),
-        phase: Phase {
-            variable: shape.variable,
-            theta_plus: shape.theta_plus,
-            theta_minus: shape.theta_minus,
-        },
+        phase: shape.phase(),
         actuators,
         feedback: Feedback::default(),
     };
     let state = controller.evaluate_at(&imp.q_plus, &imp.dq_plus).ok()?;
     Some(model.ground_reaction(&imp.q_plus, &imp.dq_plus, &state.qdd))
+}
+
+/// Penalty residual of a normal force `normal` below `fraction` of body `weight`.
+fn normal_shortfall(fraction: f64, weight: f64, normal: f64) -> f64 {
+    (fraction * weight - normal).max(0.0) / (NORMAL_SCALE * weight)
+}
+
+/// Penalty residual of friction use |tangential| / normal above the design margin (no contact
+/// counts as [`NO_CONTACT_RATIO`]).
+fn friction_excess(st: &DesignSettings, tangential: f64, normal: f64) -> f64 {
+    let ratio = if normal > 0.0 {
+        tangential.abs() / normal
+    } else {
+        NO_CONTACT_RATIO
+    };
+    (ratio - st.friction_margin * st.friction).max(0.0) / RATIO_SCALE
 }
 
 /// The design problem of one subject.
@@ -432,32 +444,16 @@ impl<'a> Problem<'a> {
             let f = smp.ground_reaction;
             push(
                 &mut r,
-                (st.min_normal_fraction * weight - f.y).max(0.0) / (NORMAL_SCALE * weight),
+                normal_shortfall(st.min_normal_fraction, weight, f.y),
             );
-            let ratio = if f.y > 0.0 {
-                f.x.abs() / f.y
-            } else {
-                NO_CONTACT_RATIO
-            };
-            push(
-                &mut r,
-                (ratio - st.friction_margin * st.friction).max(0.0) / RATIO_SCALE,
-            );
+            push(&mut r, friction_excess(st, f.x, f.y));
         }
         let dq_minus = map.dq_minus_unit * step.z[ZERO_DYNAMICS_STEPS].max(0.0).sqrt();
         match biped_hybrid::impact(self.model, &map.q_minus, &dq_minus) {
             Ok(imp) => {
                 let (ft, fnn) = (imp.impulse.x, imp.impulse.y);
                 push(&mut r, (-fnn).max(0.0));
-                let ratio = if fnn > 0.0 {
-                    ft.abs() / fnn
-                } else {
-                    NO_CONTACT_RATIO
-                };
-                push(
-                    &mut r,
-                    (ratio - st.friction_margin * st.friction).max(0.0) / RATIO_SCALE,
-                );
+                push(&mut r, friction_excess(st, ft, fnn));
                 push(
                     &mut r,
                     (-imp.old_stance_liftoff_velocity()).max(0.0) / LIFTOFF_SCALE,
@@ -482,18 +478,10 @@ impl<'a> Problem<'a> {
                 ds_minus,
                 st.late_touchdown_shift,
             ) {
-                Some(f) => {
-                    let ratio = if f.y > 0.0 {
-                        f.x.abs() / f.y
-                    } else {
-                        NO_CONTACT_RATIO
-                    };
-                    (
-                        (st.late_touchdown_min_normal * weight - f.y).max(0.0)
-                            / (NORMAL_SCALE * weight),
-                        (ratio - st.friction_margin * st.friction).max(0.0) / RATIO_SCALE,
-                    )
-                }
+                Some(f) => (
+                    normal_shortfall(st.late_touchdown_min_normal, weight, f.y),
+                    friction_excess(st, f.x, f.y),
+                ),
                 None => (INFEASIBLE, INFEASIBLE),
             }
         };

@@ -112,11 +112,7 @@ impl GaitFixture {
 
     /// The phase variable with θ⁺, θ⁻.
     pub fn phase(&self) -> Phase<6> {
-        Phase {
-            variable: PhaseVariable::HipProgression,
-            theta_plus: self.theta_plus,
-            theta_minus: self.theta_minus,
-        }
+        self.shape().phase()
     }
 
     /// The completed gait shape (mean motion and phase variable with θ⁺, θ⁻).

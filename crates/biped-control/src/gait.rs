@@ -12,7 +12,7 @@
 use crate::bezier::Bezier;
 use crate::controller::Actuators;
 use crate::linalg;
-use crate::phase::PhaseVariable;
+use crate::phase::{Phase, PhaseVariable};
 use biped_model::Model;
 use nalgebra::{SMatrix, SVector};
 
@@ -82,6 +82,17 @@ pub struct GaitShape<const N: usize, const NU: usize, const K: usize> {
     pub theta_plus: f64,
     /// θ⁻ (a design variable).
     pub theta_minus: f64,
+}
+
+impl<const N: usize, const NU: usize, const K: usize> GaitShape<N, NU, K> {
+    /// The phase variable with this shape's θ⁺, θ⁻.
+    pub fn phase(&self) -> Phase<N> {
+        Phase {
+            variable: self.variable,
+            theta_plus: self.theta_plus,
+            theta_minus: self.theta_minus,
+        }
+    }
 }
 
 /// A gait with its analysis on the zero dynamics.
