@@ -11,7 +11,7 @@ use biped_control::reference::{Joint, ReferenceSet, SpeedClass};
 use biped_control::walk::StepTrajectory;
 use biped_model::Subject;
 use biped_variability::VariabilityModel;
-use biped_variability::walk::walk_version_recorded;
+use biped_variability::walk::walk_version_with;
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -70,7 +70,15 @@ pub fn fig2(spec: &StudySpec, subject: Subject, class: SpeedClass) -> Result<Fig
     let half = CYCLE_POINTS / 2; // 25 intervals per step
     for index in walks {
         let mut traj: Vec<StepTrajectory> = Vec::new();
-        let w = walk_version_recorded(&f, &model, spec.steps, spec.seed, index, Some(&mut traj));
+        let w = walk_version_with(
+            &f,
+            &model,
+            &spec.walk_settings(),
+            spec.steps,
+            spec.seed,
+            index,
+            Some(&mut traj),
+        );
         for pair in traj.chunks_exact(2).zip(w.record.steps.chunks_exact(2)) {
             let ([stance, swing], [s0, s1]) = (pair.0, pair.1) else {
                 continue;

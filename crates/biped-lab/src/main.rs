@@ -113,6 +113,10 @@ enum Command {
         /// Continue an interrupted run in `--out` (same options), keeping its finished walks.
         #[arg(long)]
         resume: bool,
+        /// Do not count stance-foot lift-off, slipping or invalid impacts as falls (only the
+        /// kinematic falls), as a simulation that does not look at contact forces.
+        #[arg(long)]
+        no_contact_checks: bool,
     },
     /// Animate a walk as an SVG stick figure (open it in a browser).
     Animate {
@@ -415,6 +419,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             out,
             shard,
             resume,
+            no_contact_checks,
         } => {
             let spec = biped_lab::study::StudySpec {
                 versions,
@@ -422,6 +427,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 sims,
                 steps,
                 seed,
+                contact_checks: !no_contact_checks,
             };
             spec.validate()?;
             let total = spec.walks().len() as u64;
@@ -436,12 +442,13 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 .expect("valid template"),
             );
             eprintln!(
-                "Table I study: versions {:?} x subjects {:?} x {} simulations x {} steps, seed {}",
+                "Table I study: versions {:?} x subjects {:?} x {} simulations x {} steps, seed {}{}",
                 spec.versions,
                 spec.subjects.iter().map(|s| s.name()).collect::<Vec<_>>(),
                 spec.sims,
                 spec.steps,
-                spec.seed
+                spec.seed,
+                spec.contact_note()
             );
             let start = std::time::Instant::now();
             let rows =

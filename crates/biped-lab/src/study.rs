@@ -10,7 +10,7 @@ use biped_control::fixture::GaitFixture;
 use biped_control::walk::{FallDirection, WalkOutcome};
 use biped_model::Subject;
 use biped_variability::VariabilityModel;
-use biped_variability::walk::walk_version;
+use biped_variability::walk::{WalkSettings, walk_version_with};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -28,9 +28,34 @@ pub struct StudySpec {
     pub steps: usize,
     /// Study seed.
     pub seed: u64,
+    /// Whether stance-foot lift-off, slipping and invalid impacts count as falls (default: yes,
+    /// method.md §5); see [`WalkSettings::contact_checks`].
+    #[serde(default = "contact_checks_default")]
+    pub contact_checks: bool,
+}
+
+fn contact_checks_default() -> bool {
+    true
 }
 
 impl StudySpec {
+    /// `""` normally; a note when the contact checks are off.
+    pub fn contact_note(&self) -> &'static str {
+        if self.contact_checks {
+            ""
+        } else {
+            "; contact checks off (lift-off, slipping and invalid impacts are not falls)"
+        }
+    }
+
+    /// How each walk of the study is simulated.
+    pub fn walk_settings(&self) -> WalkSettings {
+        WalkSettings {
+            contact_checks: self.contact_checks,
+            ..WalkSettings::default()
+        }
+    }
+
     /// The paper's study: 3 versions × 3 subjects × 10 simulations × 100 steps.
     pub fn paper(seed: u64) -> Self {
         StudySpec {
@@ -39,6 +64,7 @@ impl StudySpec {
             sims: 10,
             steps: 100,
             seed,
+            contact_checks: true,
         }
     }
 
@@ -269,7 +295,15 @@ pub fn run(
                     .find(|(v, _)| *v == version)
                     .expect("loaded")
                     .1;
-                let w = walk_version(f, m, spec.steps, spec.seed, index);
+                let w = walk_version_with(
+                    f,
+                    m,
+                    &spec.walk_settings(),
+                    spec.steps,
+                    spec.seed,
+                    index,
+                    None,
+                );
                 let (fall, reason) = match &w.record.outcome {
                     WalkOutcome::Completed => (None, None),
                     WalkOutcome::Fell {
@@ -354,8 +388,10 @@ pub fn table1_markdown(rows: &[Table1Row], spec: &StudySpec) -> String {
     );
     let _ = writeln!(
         s,
-        "seed {}, {} simulations per version and subject\n",
-        spec.seed, spec.sims
+        "seed {}, {} simulations per version and subject{}\n",
+        spec.seed,
+        spec.sims,
+        spec.contact_note()
     );
     let _ = writeln!(
         s,
@@ -936,12 +972,13 @@ pub fn report_markdown(spec: &StudySpec, rows: &[Table1Row], t3: &[Table3Row]) -
     let mut s = String::from("# Reproduction report: Martin & Gregg (2016)\n\n");
     let _ = writeln!(
         s,
-        "Study: versions {:?} × subjects {:?} × {} simulations × {} steps, seed {}.\n",
+        "Study: versions {:?} × subjects {:?} × {} simulations × {} steps, seed {}{}.\n",
         spec.versions,
         spec.subjects.iter().map(|x| x.name()).collect::<Vec<_>>(),
         spec.sims,
         spec.steps,
-        spec.seed
+        spec.seed,
+        spec.contact_note()
     );
     s.push_str("| paper | here | agree |\n|---|---|---|\n");
     let of = |v: u8| rows.iter().filter(move |r| r.version == v);

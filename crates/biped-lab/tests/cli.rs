@@ -684,3 +684,70 @@ fn variability_calibrate_and_tune_report_and_check_input() {
     let v = json(&o);
     assert_eq!(v["trials"].as_array().unwrap().len(), 25);
 }
+
+#[test]
+fn contact_checks_can_be_switched_off_and_are_part_of_the_study() {
+    let base = std::env::temp_dir().join(format!("biped-contact-{}", std::process::id()));
+    let dir = base.join("study");
+    let args = |extra: &[&str]| -> Vec<String> {
+        let mut a: Vec<String> = [
+            "table1",
+            "--sims",
+            "4",
+            "--steps",
+            "30",
+            "--versions",
+            "2",
+            "--subjects",
+            "fast",
+            "--out",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        a.push(dir.to_str().unwrap().to_string());
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    let run = |extra: &[&str]| {
+        let a = args(extra);
+        biped(&a.iter().map(String::as_str).collect::<Vec<_>>())
+    };
+    let contact_falls = || {
+        std::fs::read_to_string(dir.join("walks.jsonl"))
+            .unwrap()
+            .lines()
+            .filter(|l| {
+                let w: serde_json::Value = serde_json::from_str(l).unwrap();
+                let reason = w["reason"].as_str().unwrap_or("");
+                reason.contains("lifts off")
+                    || reason.contains("slips")
+                    || reason.contains("impact")
+            })
+            .count()
+    };
+    let o = run(&[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        contact_falls() > 0,
+        "the checked study has contact falls to switch off"
+    );
+    let with: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("table1.json")).unwrap()).unwrap();
+    assert_eq!(with["spec"]["contact_checks"], true);
+    // Resuming with the other setting is a different study: refused, results kept.
+    let o = run(&["--resume", "--no-contact-checks"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("different study"));
+    let kept: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("table1.json")).unwrap()).unwrap();
+    assert_eq!(kept, with);
+    // Without contact checks no fall is a lift-off, slip or invalid impact.
+    std::fs::remove_dir_all(&dir).unwrap();
+    let o = run(&["--no-contact-checks"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(contact_falls(), 0);
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(report.contains("contact checks off"));
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -61,6 +61,27 @@ pub fn walk_version(
     walk_version_recorded(fixture, model, steps, seed, walk_index, None)
 }
 
+/// How a walk is simulated beyond its variability model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WalkSettings {
+    /// Stabilising feedback (default: PD with ε = 0.1 s, method.md §3).
+    pub feedback: Feedback,
+    /// Check the stance foot's ground reaction (lift-off, slip) along every step and the
+    /// impact's physical validity (default: on, method.md §5). Off, only the kinematic falls
+    /// count (hip too low, backwards, no or early touchdown, touchdown behind), as in a
+    /// simulation that does not look at contact forces.
+    pub contact_checks: bool,
+}
+
+impl Default for WalkSettings {
+    fn default() -> Self {
+        WalkSettings {
+            feedback: Feedback::default(),
+            contact_checks: true,
+        }
+    }
+}
+
 /// [`walk_version`], also recording each completed step's joint angles into `trajectories`.
 pub fn walk_version_recorded(
     fixture: &GaitFixture,
@@ -73,7 +94,7 @@ pub fn walk_version_recorded(
     walk_version_with(
         fixture,
         model,
-        Feedback::default(),
+        &WalkSettings::default(),
         steps,
         seed,
         walk_index,
@@ -81,11 +102,11 @@ pub fn walk_version_recorded(
     )
 }
 
-/// [`walk_version_recorded`] with a chosen stabilising feedback.
+/// [`walk_version_recorded`] with chosen [`WalkSettings`].
 pub fn walk_version_with(
     fixture: &GaitFixture,
     model: &VariabilityModel,
-    feedback: Feedback,
+    settings: &WalkSettings,
     steps: usize,
     seed: u64,
     walk_index: u64,
@@ -106,9 +127,11 @@ pub fn walk_version_with(
         },
         phase: fixture.phase(),
         actuators: Actuators::human6(),
-        feedback,
+        feedback: settings.feedback,
     };
-    let opts = walk_options(fixture, &human);
+    let mut opts = walk_options(fixture, &human);
+    opts.check_ground_reaction = settings.contact_checks;
+    opts.check_impact = settings.contact_checks;
     let phase = fixture.phase();
     let s_of = |q: &SVector<f64, 6>| phase.s_of_theta(phase.variable.theta(&human, q));
     let mut draws = Vec::with_capacity(steps);

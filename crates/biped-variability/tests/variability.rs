@@ -416,16 +416,20 @@ fn the_shipped_lambdas_are_what_the_procedure_chooses() {
 #[test]
 fn the_feedback_of_a_walk_can_be_chosen() {
     use biped_control::controller::Feedback;
-    use biped_variability::walk::walk_version_with;
+    use biped_variability::walk::{WalkSettings, walk_version_with};
     let f = GaitFixture::bundled(Subject::Average).unwrap();
     let m = VariabilityModel::bundled(3).unwrap();
     let default = walk_version(&f, &m, 6, 9, 1);
-    let same = walk_version_with(&f, &m, Feedback::default(), 6, 9, 1, None);
+    let same = walk_version_with(&f, &m, &WalkSettings::default(), 6, 9, 1, None);
     assert_eq!(
         format!("{:?}", default.record),
         format!("{:?}", same.record)
     );
-    let soft = walk_version_with(&f, &m, Feedback::Pd { epsilon: 0.2 }, 6, 9, 1, None);
+    let settings = WalkSettings {
+        feedback: Feedback::Pd { epsilon: 0.2 },
+        ..WalkSettings::default()
+    };
+    let soft = walk_version_with(&f, &m, &settings, 6, 9, 1, None);
     assert_eq!(
         soft.draws[0], default.draws[0],
         "the first draw does not depend on the feedback"
