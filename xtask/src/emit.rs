@@ -373,8 +373,8 @@ fn factor_output(a: &Arena, e: Id) -> Vec<(Vec<(Id, i32)>, ParamPoly)> {
     groups
 }
 
-/// Like [`body`], but each output is written as Σ k[i] · (state monomial) with the
-/// parameter-only coefficients k[i] taken from `table` (the function receives `k: &Constants`).
+/// Like [`body`], but each output is written as Σ `k[i]` · (state monomial) with the
+/// parameter-only coefficients `k[i]` taken from `table` (the function receives `k: &Constants`).
 /// The expanded trigonometric polynomials repeat the same products of parameters in many
 /// terms; collecting them by state monomial turns ~4 multiplications per term into one.
 pub fn factored_body(
