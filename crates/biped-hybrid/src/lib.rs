@@ -4,13 +4,14 @@
 //!   event location (method.md §2, §5);
 //! * [`impact`](mod@impact): the rigid impact and relabelling map (method.md §2);
 //! * [`step`]: one step — flow until touchdown, failure detection, impact;
-//! * [`periodic`]: Poincaré map, fixed points by Newton, eigenvalues;
-//! * [`spd`]: the fixed-size Cholesky factor of the mass matrix.
+//! * [`periodic`]: Poincaré map, fixed points by Newton, eigenvalues.
 
 pub mod impact;
 pub mod integrator;
 pub mod periodic;
-pub mod spd;
 pub mod step;
+
+/// The fixed-size Cholesky factor of the mass matrix (defined in `biped-model`).
+pub use biped_model::spd;
 
 pub use impact::{Impact, ImpactError, InvalidImpact, impact, project_velocity};

@@ -30,6 +30,7 @@
 pub mod generated;
 mod models;
 mod params;
+pub mod spd;
 
 pub use models::{Compass, Human6, RoundFoot, ThreeLink};
 pub use params::{ParamError, Subject};
@@ -120,8 +121,8 @@ pub trait Model<const N: usize, const NE: usize>: Clone + Send + Sync {
     /// The relabelling matrix S (swap the legs' roles at impact); S² = I.
     fn relabel_matrix(&self) -> SMatrix<f64, N, N>;
 
-    /// q̈ = D⁻¹(Γ − C q̇ − G) for generalised forces Γ, by Cholesky; `None` if D is not
-    /// numerically positive definite (a non-physical state).
+    /// q̈ = D⁻¹(Γ − C q̇ − G) for generalised forces Γ, by Cholesky ([`spd::SpdFactor`]);
+    /// `None` if D is not numerically positive definite (a non-physical state).
     fn forward_dynamics(
         &self,
         q: &SVector<f64, N>,
@@ -129,7 +130,7 @@ pub trait Model<const N: usize, const NE: usize>: Clone + Send + Sync {
         generalized_force: &SVector<f64, N>,
     ) -> Option<SVector<f64, N>> {
         let (d, h) = self.dynamics(q, dq);
-        let chol = d.cholesky()?;
+        let chol = spd::SpdFactor::new(&d)?;
         Some(chol.solve(&(generalized_force - h)))
     }
 

@@ -2,6 +2,7 @@
 //! matrix), with plain loops over compile-time sizes so the compiler unrolls them. The
 //! closed-loop right-hand side factors D and solves with six right-hand sides at every
 //! evaluation; nalgebra's generic factor and matrix solve cost about a quarter of a walk.
+//! Also behind [`crate::Model::forward_dynamics`].
 
 use nalgebra::{SMatrix, SVector};
 
