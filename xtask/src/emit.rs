@@ -1,8 +1,9 @@
 //! Emission of straight-line Rust from the expression DAG.
 //!
 //! Within one function every node that is used more than once, and every trigonometric factor,
-//! becomes a `let`; `sin` and `cos` of the same argument are computed together with
-//! `sin_cos()`. Everything else is inlined. The traversal order depends only on the order of the
+//! becomes a `let`; `sin` and `cos` of a symbol are computed together with `sin_cos()`, and
+//! those of sums of symbols (the chain's absolute angles) by angle addition from them.
+//! Everything else is inlined. The traversal order depends only on the order of the
 //! outputs and on node ids, so the text is deterministic.
 
 use crate::sym::{Arena, Id, Node, Q, Trig};
@@ -22,6 +23,8 @@ struct Emitter<'a> {
     lines: Vec<String>,
     /// Trigonometric arguments whose sine or cosine is used: arg -> (sin used, cos used).
     trig_args: HashMap<Id, (bool, bool)>,
+    /// Sine and cosine names of the angles built so far, keyed by their terms.
+    angles: HashMap<Vec<(Id, i8)>, (String, String)>,
 }
 
 fn children(n: &Node) -> Vec<Id> {
@@ -70,6 +73,16 @@ impl<'a> Emitter<'a> {
             Node::Num(q) => q.literal(),
             Node::Sym(s) => self.a.symbol_name(s).to_string(),
             Node::Trig(k, arg) => {
+                if let Some(terms) = self.angle_terms(arg) {
+                    let (s_name, c_name) = self.angle(&terms);
+                    if let Some(i) = self.find_trig(Trig::Sin, arg) {
+                        self.names.insert(i, s_name.clone());
+                    }
+                    if let Some(i) = self.find_trig(Trig::Cos, arg) {
+                        self.names.insert(i, c_name.clone());
+                    }
+                    return if k == Trig::Sin { s_name } else { c_name };
+                }
                 let (s_used, c_used) = self.trig_args[&arg];
                 let arg_text = self.expr(arg);
                 let s_name = format!("s{arg}");
@@ -154,6 +167,64 @@ impl<'a> Emitter<'a> {
         }
     }
 
+    /// The argument as terms ±v or ±2v of symbols with no constant, if it is of that form.
+    fn angle_terms(&self, arg: Id) -> Option<Vec<(Id, i8)>> {
+        match self.a.node(arg) {
+            Node::Sym(_) => Some(vec![(arg, 1)]),
+            Node::Sum(c, ts) if c.is_zero() => ts
+                .iter()
+                .map(|&(t, k)| {
+                    let sign = if k.is_negative() { -1 } else { 1 };
+                    let mag = k.abs();
+                    let m = if mag.is_one() {
+                        1
+                    } else if mag == Q::int(2) {
+                        2
+                    } else {
+                        return None;
+                    };
+                    matches!(self.a.node(t), Node::Sym(_)).then_some((t, sign * m))
+                })
+                .collect(),
+            _ => None,
+        }
+    }
+
+    /// Names of sin and cos of Σ k·v over `terms`, emitting what is missing.
+    fn angle(&mut self, terms: &[(Id, i8)]) -> (String, String) {
+        if let Some(sc) = self.angles.get(terms) {
+            return sc.clone();
+        }
+        let value = match *terms {
+            [(v, 1)] => format!("({}).sin_cos()", self.expr(v)),
+            [(v, -1)] => {
+                let (s, c) = self.angle(&[(v, 1)]);
+                format!("(-{s}, {c})")
+            }
+            [(v, 2)] => {
+                let (s, c) = self.angle(&[(v, 1)]);
+                format!("(2.0 * {s} * {c}, {c} * {c} - {s} * {s})")
+            }
+            [(v, -2)] => {
+                let (s, c) = self.angle(&[(v, 2)]);
+                format!("(-{s}, {c})")
+            }
+            _ => {
+                let (last, prefix) = terms.split_last().expect("non-empty angle");
+                let (sp, cp) = self.angle(prefix);
+                let (sl, cl) = self.angle(std::slice::from_ref(last));
+                format!("({sp} * {cl} + {cp} * {sl}, {cp} * {cl} - {sp} * {sl})")
+            }
+        };
+        let n = self.angles.len();
+        let (s_name, c_name) = (format!("sa{n}"), format!("ca{n}"));
+        self.lines
+            .push(format!("let ({s_name}, {c_name}) = {value};"));
+        self.angles
+            .insert(terms.to_vec(), (s_name.clone(), c_name.clone()));
+        (s_name, c_name)
+    }
+
     fn find_trig(&self, k: Trig, arg: Id) -> Option<Id> {
         self.a
             .lookup(&Node::Trig(k, arg))
@@ -170,6 +241,7 @@ pub fn body(a: &Arena, outputs: &[Output], indent: &str) -> String {
         names: HashMap::new(),
         lines: Vec::new(),
         trig_args: HashMap::new(),
+        angles: HashMap::new(),
     };
     for o in outputs {
         em.count(o.expr);
@@ -389,6 +461,7 @@ pub fn factored_body(
         names: HashMap::new(),
         lines: Vec::new(),
         trig_args: HashMap::new(),
+        angles: HashMap::new(),
     };
     let factored: Vec<Vec<(Vec<(Id, i32)>, ParamPoly)>> =
         outputs.iter().map(|o| factor_output(a, o.expr)).collect();

@@ -42,9 +42,12 @@ pub const PARAM_NAMES: &[&str] = &["m_hip", "m_leg", "a", "b", "g", "slope"];
 pub fn mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut d = SMatrix::<f64, 2, 2>::zeros();
     let x82 = p.m_leg * p.b * p.b;
-    let c87 = (q[0] - q[1]).cos();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     d[(0, 0)] = 2.0 * p.m_leg * p.a * p.a + 2.0 * p.m_leg * p.a * p.b + x82 + p.m_hip * p.a * p.a + 2.0 * p.m_hip * p.a * p.b + p.m_hip * p.b * p.b;
-    d[(0, 1)] = -p.m_leg * p.a * p.b * c87 - p.m_leg * p.b * p.b * c87;
+    d[(0, 1)] = -p.m_leg * p.a * p.b * ca3 - p.m_leg * p.b * p.b * ca3;
     d[(1, 1)] = x82;
     d[(1, 0)] = d[(0, 1)];
     d
@@ -53,19 +56,22 @@ pub fn mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
 /// Coriolis matrix C(q, q̇) from the Christoffel symbols (Ḋ − 2C is skew-symmetric).
 pub fn coriolis_matrix(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut c = SMatrix::<f64, 2, 2>::zeros();
-    let s87 = (q[0] - q[1]).sin();
-    c[(0, 1)] = -dq[1] * p.m_leg * p.a * p.b * s87 - dq[1] * p.m_leg * p.b * p.b * s87;
-    c[(1, 0)] = dq[0] * p.m_leg * p.a * p.b * s87 + dq[0] * p.m_leg * p.b * p.b * s87;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    c[(0, 1)] = -dq[1] * p.m_leg * p.a * p.b * sa3 - dq[1] * p.m_leg * p.b * p.b * sa3;
+    c[(1, 0)] = dq[0] * p.m_leg * p.a * p.b * sa3 + dq[0] * p.m_leg * p.b * p.b * sa3;
     c
 }
 
 /// Gravity vector G(q) = ∂V/∂q.
 pub fn gravity_vector(p: &Params, q: &SVector<f64, 2>) -> SVector<f64, 2> {
     let mut g = SMatrix::<f64, 2, 1>::zeros();
-    let s0 = (q[0]).sin();
-    let s1 = (q[1]).sin();
-    g[0] = -2.0 * p.m_leg * p.a * p.g * s0 - p.m_leg * p.b * p.g * s0 - p.m_hip * p.a * p.g * s0 - p.m_hip * p.b * p.g * s0;
-    g[1] = p.m_leg * p.b * p.g * s1;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    g[0] = -2.0 * p.m_leg * p.a * p.g * sa0 - p.m_leg * p.b * p.g * sa0 - p.m_hip * p.a * p.g * sa0 - p.m_hip * p.b * p.g * sa0;
+    g[1] = p.m_leg * p.b * p.g * sa1;
     g
 }
 
@@ -73,15 +79,15 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 2>) -> SVector<f64, 2> {
 pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
     let mut d = SMatrix::<f64, 2, 2>::zeros();
     let mut h = SMatrix::<f64, 2, 1>::zeros();
-    let x87 = q[0] - q[1];
-    let (s87, c87) = (x87).sin_cos();
-    let s0 = (q[0]).sin();
-    let s1 = (q[1]).sin();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     d[(0, 0)] = k.0[0];
-    d[(0, 1)] = k.0[1] * c87;
+    d[(0, 1)] = k.0[1] * ca3;
     d[(1, 1)] = k.0[2];
-    h[0] = k.0[1] * dq[1] * dq[1] * s87 + k.0[3] * s0;
-    h[1] = k.0[4] * dq[0] * dq[0] * s87 + k.0[5] * s1;
+    h[0] = k.0[1] * dq[1] * dq[1] * sa3 + k.0[3] * sa0;
+    h[1] = k.0[4] * dq[0] * dq[0] * sa3 + k.0[5] * sa1;
     d[(1, 0)] = d[(0, 1)];
     (d, h)
 }
@@ -105,16 +111,19 @@ pub fn constants(p: &Params) -> Constants {
 
 /// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].
 pub fn kinetic_energy(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> f64 {
-    let c87 = (q[0] - q[1]).cos();
-    let value = dq[0] * dq[0] * p.m_leg * p.a * p.a + dq[0] * dq[0] * p.m_leg * p.a * p.b + 0.5 * dq[0] * dq[0] * p.m_leg * p.b * p.b + 0.5 * dq[0] * dq[0] * p.m_hip * p.a * p.a + dq[0] * dq[0] * p.m_hip * p.a * p.b + 0.5 * dq[0] * dq[0] * p.m_hip * p.b * p.b - dq[0] * dq[1] * p.m_leg * p.a * p.b * c87 - dq[0] * dq[1] * p.m_leg * p.b * p.b * c87 + 0.5 * dq[1] * dq[1] * p.m_leg * p.b * p.b;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let value = dq[0] * dq[0] * p.m_leg * p.a * p.a + dq[0] * dq[0] * p.m_leg * p.a * p.b + 0.5 * dq[0] * dq[0] * p.m_leg * p.b * p.b + 0.5 * dq[0] * dq[0] * p.m_hip * p.a * p.a + dq[0] * dq[0] * p.m_hip * p.a * p.b + 0.5 * dq[0] * dq[0] * p.m_hip * p.b * p.b - dq[0] * dq[1] * p.m_leg * p.a * p.b * ca3 - dq[0] * dq[1] * p.m_leg * p.b * p.b * ca3 + 0.5 * dq[1] * dq[1] * p.m_leg * p.b * p.b;
     value
 }
 
 /// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level \[J\].
 pub fn potential_energy(p: &Params, q: &SVector<f64, 2>) -> f64 {
-    let c0 = (q[0]).cos();
-    let c1 = (q[1]).cos();
-    let value = 2.0 * p.m_leg * p.a * p.g * c0 + p.m_leg * p.b * p.g * c0 - p.m_leg * p.b * p.g * c1 + p.m_hip * p.a * p.g * c0 + p.m_hip * p.b * p.g * c0;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let value = 2.0 * p.m_leg * p.a * p.g * ca0 + p.m_leg * p.b * p.g * ca0 - p.m_leg * p.b * p.g * ca1 + p.m_hip * p.a * p.g * ca0 + p.m_hip * p.b * p.g * ca0;
     value
 }
 
@@ -127,30 +136,36 @@ pub fn total_mass(p: &Params) -> f64 {
 /// Hip \[m\].
 pub fn hip(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    r[0] = p.a * s20 + p.b * s20;
-    r[1] = p.a * c20 + p.b * c20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    r[0] = p.a * sa3 + p.b * sa3;
+    r[1] = p.a * ca3 + p.b * ca3;
     r
 }
 
 /// Jacobian ∂p/∂q of [`hip`].
 pub fn hip_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    j[(0, 0)] = p.a * c20 + p.b * c20;
-    j[(1, 0)] = -p.a * s20 - p.b * s20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    j[(0, 0)] = p.a * ca3 + p.b * ca3;
+    j[(1, 0)] = -p.a * sa3 - p.b * sa3;
     j
 }
 
 /// J̇(q, q̇) q̇ of [`hip`]: its acceleration is J q̈ + J̇ q̇.
 pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    r[0] = -dq[0] * dq[0] * p.a * s20 - dq[0] * dq[0] * p.b * s20;
-    r[1] = -dq[0] * dq[0] * p.a * c20 - dq[0] * dq[0] * p.b * c20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    r[0] = -dq[0] * dq[0] * p.a * sa3 - dq[0] * dq[0] * p.b * sa3;
+    r[1] = -dq[0] * dq[0] * p.a * ca3 - dq[0] * dq[0] * p.b * ca3;
     r
 }
 
@@ -159,17 +174,19 @@ pub fn hip_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> 
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x26 = p.a * s20;
-    let x27 = p.b * s20;
-    let x31 = p.a * c20 + p.b * c20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x26 = p.a * sa3;
+    let x27 = p.b * sa3;
+    let x31 = p.a * ca3 + p.b * ca3;
     r[0] = x26 + x27;
     r[1] = x31;
     j[(0, 0)] = x31;
     j[(1, 0)] = -x26 - x27;
-    b[0] = -dq[0] * dq[0] * p.a * s20 - dq[0] * dq[0] * p.b * s20;
-    b[1] = -dq[0] * dq[0] * p.a * c20 - dq[0] * dq[0] * p.b * c20;
+    b[0] = -dq[0] * dq[0] * p.a * sa3 - dq[0] * dq[0] * p.b * sa3;
+    b[1] = -dq[0] * dq[0] * p.a * ca3 - dq[0] * dq[0] * p.b * ca3;
     (r, j, b)
 }
 
@@ -202,38 +219,44 @@ pub fn stance_foot_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
 /// Swing foot (point contact) \[m\].
 pub fn swing_foot(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x23 = q[1] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    r[0] = p.a * s20 + p.b * s20 - p.b * s23 - p.a * s23;
-    r[1] = p.a * c20 + p.b * c20 - p.b * c23 - p.a * c23;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = p.a * sa3 + p.b * sa3 - p.b * sa5 - p.a * sa5;
+    r[1] = p.a * ca3 + p.b * ca3 - p.b * ca5 - p.a * ca5;
     r
 }
 
 /// Jacobian ∂p/∂q of [`swing_foot`].
 pub fn swing_foot_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x23 = q[1] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    j[(0, 0)] = p.a * c20 + p.b * c20;
-    j[(1, 0)] = -p.a * s20 - p.b * s20;
-    j[(0, 1)] = -p.b * c23 - p.a * c23;
-    j[(1, 1)] = p.b * s23 + p.a * s23;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    j[(0, 0)] = p.a * ca3 + p.b * ca3;
+    j[(1, 0)] = -p.a * sa3 - p.b * sa3;
+    j[(0, 1)] = -p.b * ca5 - p.a * ca5;
+    j[(1, 1)] = p.b * sa5 + p.a * sa5;
     j
 }
 
 /// J̇(q, q̇) q̇ of [`swing_foot`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_foot_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x23 = q[1] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    r[0] = -dq[0] * dq[0] * p.a * s20 - dq[0] * dq[0] * p.b * s20 + dq[1] * dq[1] * p.b * s23 + dq[1] * dq[1] * p.a * s23;
-    r[1] = -dq[0] * dq[0] * p.a * c20 - dq[0] * dq[0] * p.b * c20 + dq[1] * dq[1] * p.b * c23 + dq[1] * dq[1] * p.a * c23;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = -dq[0] * dq[0] * p.a * sa3 - dq[0] * dq[0] * p.b * sa3 + dq[1] * dq[1] * p.b * sa5 + dq[1] * dq[1] * p.a * sa5;
+    r[1] = -dq[0] * dq[0] * p.a * ca3 - dq[0] * dq[0] * p.b * ca3 + dq[1] * dq[1] * p.b * ca5 + dq[1] * dq[1] * p.a * ca5;
     r
 }
 
@@ -242,64 +265,72 @@ pub fn swing_foot_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x26 = p.a * s20;
-    let x27 = p.b * s20;
-    let x23 = q[1] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x33 = p.b * s23;
-    let x40 = p.a * s23;
-    let x29 = p.a * c20;
-    let x30 = p.b * c20;
-    let x35 = p.b * c23;
-    let x42 = p.a * c23;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x26 = p.a * sa3;
+    let x27 = p.b * sa3;
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let x33 = p.b * sa5;
+    let x40 = p.a * sa5;
+    let x29 = p.a * ca3;
+    let x30 = p.b * ca3;
+    let x35 = p.b * ca5;
+    let x42 = p.a * ca5;
     r[0] = x26 + x27 - x33 - x40;
     r[1] = x29 + x30 - x35 - x42;
     j[(0, 0)] = x29 + x30;
     j[(1, 0)] = -x26 - x27;
     j[(0, 1)] = -x35 - x42;
     j[(1, 1)] = x33 + x40;
-    b[0] = -dq[0] * dq[0] * p.a * s20 - dq[0] * dq[0] * p.b * s20 + dq[1] * dq[1] * p.b * s23 + dq[1] * dq[1] * p.a * s23;
-    b[1] = -dq[0] * dq[0] * p.a * c20 - dq[0] * dq[0] * p.b * c20 + dq[1] * dq[1] * p.b * c23 + dq[1] * dq[1] * p.a * c23;
+    b[0] = -dq[0] * dq[0] * p.a * sa3 - dq[0] * dq[0] * p.b * sa3 + dq[1] * dq[1] * p.b * sa5 + dq[1] * dq[1] * p.a * sa5;
+    b[1] = -dq[0] * dq[0] * p.a * ca3 - dq[0] * dq[0] * p.b * ca3 + dq[1] * dq[1] * p.b * ca5 + dq[1] * dq[1] * p.a * ca5;
     (r, j, b)
 }
 
 /// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) \[kg·m\]
 pub fn mass_moment(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x23 = q[1] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    r[0] = 2.0 * p.m_leg * p.a * s20 + p.m_leg * p.b * s20 - p.m_leg * p.b * s23 + p.m_hip * p.a * s20 + p.m_hip * p.b * s20;
-    r[1] = 2.0 * p.m_leg * p.a * c20 + p.m_leg * p.b * c20 - p.m_leg * p.b * c23 + p.m_hip * p.a * c20 + p.m_hip * p.b * c20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = 2.0 * p.m_leg * p.a * sa3 + p.m_leg * p.b * sa3 - p.m_leg * p.b * sa5 + p.m_hip * p.a * sa3 + p.m_hip * p.b * sa3;
+    r[1] = 2.0 * p.m_leg * p.a * ca3 + p.m_leg * p.b * ca3 - p.m_leg * p.b * ca5 + p.m_hip * p.a * ca3 + p.m_hip * p.b * ca3;
     r
 }
 
 /// Jacobian ∂p/∂q of [`mass_moment`].
 pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x23 = q[1] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    j[(0, 0)] = 2.0 * p.m_leg * p.a * c20 + p.m_leg * p.b * c20 + p.m_hip * p.a * c20 + p.m_hip * p.b * c20;
-    j[(1, 0)] = -2.0 * p.m_leg * p.a * s20 - p.m_leg * p.b * s20 - p.m_hip * p.a * s20 - p.m_hip * p.b * s20;
-    j[(0, 1)] = -p.m_leg * p.b * c23;
-    j[(1, 1)] = p.m_leg * p.b * s23;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    j[(0, 0)] = 2.0 * p.m_leg * p.a * ca3 + p.m_leg * p.b * ca3 + p.m_hip * p.a * ca3 + p.m_hip * p.b * ca3;
+    j[(1, 0)] = -2.0 * p.m_leg * p.a * sa3 - p.m_leg * p.b * sa3 - p.m_hip * p.a * sa3 - p.m_hip * p.b * sa3;
+    j[(0, 1)] = -p.m_leg * p.b * ca5;
+    j[(1, 1)] = p.m_leg * p.b * sa5;
     j
 }
 
 /// J̇(q, q̇) q̇ of [`mass_moment`]: its acceleration is J q̈ + J̇ q̇.
 pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x23 = q[1] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    r[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * s20 - dq[0] * dq[0] * p.m_leg * p.b * s20 - dq[0] * dq[0] * p.m_hip * p.a * s20 - dq[0] * dq[0] * p.m_hip * p.b * s20 + dq[1] * dq[1] * p.m_leg * p.b * s23;
-    r[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * c20 - dq[0] * dq[0] * p.m_leg * p.b * c20 - dq[0] * dq[0] * p.m_hip * p.a * c20 - dq[0] * dq[0] * p.m_hip * p.b * c20 + dq[1] * dq[1] * p.m_leg * p.b * c23;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * sa3 - dq[0] * dq[0] * p.m_leg * p.b * sa3 - dq[0] * dq[0] * p.m_hip * p.a * sa3 - dq[0] * dq[0] * p.m_hip * p.b * sa3 + dq[1] * dq[1] * p.m_leg * p.b * sa5;
+    r[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * ca3 - dq[0] * dq[0] * p.m_leg * p.b * ca3 - dq[0] * dq[0] * p.m_hip * p.a * ca3 - dq[0] * dq[0] * p.m_hip * p.b * ca3 + dq[1] * dq[1] * p.m_leg * p.b * ca5;
     r
 }
 
@@ -308,28 +339,30 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x219 = p.m_leg * p.a * s20;
-    let x221 = p.m_leg * p.b * s20;
-    let x23 = q[1] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x222 = p.m_leg * p.b * s23;
-    let x227 = p.m_hip * p.a * s20;
-    let x228 = p.m_hip * p.b * s20;
-    let x220 = p.m_leg * p.a * c20;
-    let x224 = p.m_leg * p.b * c20;
-    let x225 = p.m_leg * p.b * c23;
-    let x230 = p.m_hip * p.a * c20;
-    let x231 = p.m_hip * p.b * c20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x219 = p.m_leg * p.a * sa3;
+    let x221 = p.m_leg * p.b * sa3;
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let x222 = p.m_leg * p.b * sa5;
+    let x227 = p.m_hip * p.a * sa3;
+    let x228 = p.m_hip * p.b * sa3;
+    let x220 = p.m_leg * p.a * ca3;
+    let x224 = p.m_leg * p.b * ca3;
+    let x225 = p.m_leg * p.b * ca5;
+    let x230 = p.m_hip * p.a * ca3;
+    let x231 = p.m_hip * p.b * ca3;
     r[0] = 2.0 * x219 + x221 - x222 + x227 + x228;
     r[1] = 2.0 * x220 + x224 - x225 + x230 + x231;
     j[(0, 0)] = 2.0 * x220 + x224 + x230 + x231;
     j[(1, 0)] = -2.0 * x219 - x221 - x227 - x228;
     j[(0, 1)] = -x225;
     j[(1, 1)] = x222;
-    b[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * s20 - dq[0] * dq[0] * p.m_leg * p.b * s20 - dq[0] * dq[0] * p.m_hip * p.a * s20 - dq[0] * dq[0] * p.m_hip * p.b * s20 + dq[1] * dq[1] * p.m_leg * p.b * s23;
-    b[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * c20 - dq[0] * dq[0] * p.m_leg * p.b * c20 - dq[0] * dq[0] * p.m_hip * p.a * c20 - dq[0] * dq[0] * p.m_hip * p.b * c20 + dq[1] * dq[1] * p.m_leg * p.b * c23;
+    b[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * sa3 - dq[0] * dq[0] * p.m_leg * p.b * sa3 - dq[0] * dq[0] * p.m_hip * p.a * sa3 - dq[0] * dq[0] * p.m_hip * p.b * sa3 + dq[1] * dq[1] * p.m_leg * p.b * sa5;
+    b[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * ca3 - dq[0] * dq[0] * p.m_leg * p.b * ca3 - dq[0] * dq[0] * p.m_hip * p.a * ca3 - dq[0] * dq[0] * p.m_hip * p.b * ca3 + dq[1] * dq[1] * p.m_leg * p.b * ca5;
     (r, j, b)
 }
 
@@ -338,19 +371,22 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
 pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 4, 4> {
     let mut d = SMatrix::<f64, 4, 4>::zeros();
     let x82 = p.m_leg * p.b * p.b;
-    let c87 = (q[0] - q[1]).cos();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x23 = q[1] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (p.slope).sin_cos();
+    let (sa5, ca5) = (-sa4, ca4);
+    let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
+    let (sa7, ca7) = (sa1 * ca5 + ca1 * sa5, ca1 * ca5 - sa1 * sa5);
     let x195 = p.m_hip + 2.0 * p.m_leg;
     d[(0, 0)] = 2.0 * p.m_leg * p.a * p.a + 2.0 * p.m_leg * p.a * p.b + x82 + p.m_hip * p.a * p.a + 2.0 * p.m_hip * p.a * p.b + p.m_hip * p.b * p.b;
-    d[(0, 1)] = -p.m_leg * p.a * p.b * c87 - p.m_leg * p.b * p.b * c87;
-    d[(0, 2)] = 2.0 * p.m_leg * p.a * c20 + p.m_leg * p.b * c20 + p.m_hip * p.a * c20 + p.m_hip * p.b * c20;
-    d[(0, 3)] = -2.0 * p.m_leg * p.a * s20 - p.m_leg * p.b * s20 - p.m_hip * p.a * s20 - p.m_hip * p.b * s20;
+    d[(0, 1)] = -p.m_leg * p.a * p.b * ca3 - p.m_leg * p.b * p.b * ca3;
+    d[(0, 2)] = 2.0 * p.m_leg * p.a * ca6 + p.m_leg * p.b * ca6 + p.m_hip * p.a * ca6 + p.m_hip * p.b * ca6;
+    d[(0, 3)] = -2.0 * p.m_leg * p.a * sa6 - p.m_leg * p.b * sa6 - p.m_hip * p.a * sa6 - p.m_hip * p.b * sa6;
     d[(1, 1)] = x82;
-    d[(1, 2)] = -p.m_leg * p.b * c23;
-    d[(1, 3)] = p.m_leg * p.b * s23;
+    d[(1, 2)] = -p.m_leg * p.b * ca7;
+    d[(1, 3)] = p.m_leg * p.b * sa7;
     d[(2, 2)] = x195;
     d[(3, 3)] = x195;
     d[(1, 0)] = d[(0, 1)];
@@ -365,15 +401,17 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 4, 
 /// Jacobian E(q) of the swing foot's contact constraint over q_e (rows: tangential, normal).
 pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 4> {
     let mut e = SMatrix::<f64, 2, 4>::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x23 = q[1] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    e[(0, 0)] = p.a * c20 + p.b * c20;
-    e[(0, 1)] = -p.b * c23 - p.a * c23;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    e[(0, 0)] = p.a * ca3 + p.b * ca3;
+    e[(0, 1)] = -p.b * ca5 - p.a * ca5;
     e[(0, 2)] = 1.0;
-    e[(1, 0)] = -p.a * s20 - p.b * s20;
-    e[(1, 1)] = p.b * s23 + p.a * s23;
+    e[(1, 0)] = -p.a * sa3 - p.b * sa3;
+    e[(1, 1)] = p.b * sa5 + p.a * sa5;
     e[(1, 3)] = 1.0;
     e
 }
@@ -381,11 +419,14 @@ pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2
 /// Angular momentum of the whole biped about the point `about`, from the extended state
 /// (q, base position, q̇_e) [kg·m²/s], counter-clockwise positive.
 pub fn extended_angular_momentum(p: &Params, q: &SVector<f64, 2>, base: &Vector2<f64>, dqe: &SVector<f64, 4>, about: &Vector2<f64>) -> f64 {
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x23 = q[1] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let c87 = (q[0] - q[1]).cos();
-    let value = 2.0 * base.x * dqe[3] * p.m_leg - 2.0 * base.x * dqe[0] * p.m_leg * p.a * s20 - 2.0 * dqe[3] * about.x * p.m_leg + 2.0 * dqe[0] * about.x * p.m_leg * p.a * s20 + 2.0 * dqe[3] * p.m_leg * p.a * s20 - 2.0 * dqe[0] * p.m_leg * p.a * p.a - 2.0 * base.y * dqe[2] * p.m_leg - 2.0 * base.y * dqe[0] * p.m_leg * p.a * c20 + 2.0 * dqe[2] * about.y * p.m_leg + 2.0 * dqe[0] * about.y * p.m_leg * p.a * c20 - 2.0 * dqe[2] * p.m_leg * p.a * c20 - base.x * dqe[0] * p.m_leg * p.b * s20 + base.x * dqe[1] * p.m_leg * p.b * s23 + dqe[0] * about.x * p.m_leg * p.b * s20 - dqe[1] * about.x * p.m_leg * p.b * s23 - 2.0 * dqe[0] * p.m_leg * p.a * p.b + dqe[1] * p.m_leg * p.a * p.b * c87 + dqe[3] * p.m_leg * p.b * s20 - dqe[0] * p.m_leg * p.b * p.b + dqe[1] * p.m_leg * p.b * p.b * c87 - dqe[3] * p.m_leg * p.b * s23 + dqe[0] * p.m_leg * p.a * p.b * c87 + dqe[0] * p.m_leg * p.b * p.b * c87 - dqe[1] * p.m_leg * p.b * p.b - base.y * dqe[0] * p.m_leg * p.b * c20 + base.y * dqe[1] * p.m_leg * p.b * c23 + dqe[0] * about.y * p.m_leg * p.b * c20 - dqe[1] * about.y * p.m_leg * p.b * c23 - dqe[2] * p.m_leg * p.b * c20 + dqe[2] * p.m_leg * p.b * c23 + base.x * dqe[3] * p.m_hip - base.x * dqe[0] * p.m_hip * p.a * s20 - dqe[3] * about.x * p.m_hip + dqe[0] * about.x * p.m_hip * p.a * s20 + dqe[3] * p.m_hip * p.a * s20 - dqe[0] * p.m_hip * p.a * p.a - base.y * dqe[2] * p.m_hip - base.y * dqe[0] * p.m_hip * p.a * c20 + dqe[2] * about.y * p.m_hip + dqe[0] * about.y * p.m_hip * p.a * c20 - dqe[2] * p.m_hip * p.a * c20 - base.x * dqe[0] * p.m_hip * p.b * s20 + dqe[0] * about.x * p.m_hip * p.b * s20 - 2.0 * dqe[0] * p.m_hip * p.a * p.b + dqe[3] * p.m_hip * p.b * s20 - dqe[0] * p.m_hip * p.b * p.b - base.y * dqe[0] * p.m_hip * p.b * c20 + dqe[0] * about.y * p.m_hip * p.b * c20 - dqe[2] * p.m_hip * p.b * c20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let (sa6, ca6) = (-sa4, ca4);
+    let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
+    let value = 2.0 * base.x * dqe[3] * p.m_leg - 2.0 * base.x * dqe[0] * p.m_leg * p.a * sa3 - 2.0 * dqe[3] * about.x * p.m_leg + 2.0 * dqe[0] * about.x * p.m_leg * p.a * sa3 + 2.0 * dqe[3] * p.m_leg * p.a * sa3 - 2.0 * dqe[0] * p.m_leg * p.a * p.a - 2.0 * base.y * dqe[2] * p.m_leg - 2.0 * base.y * dqe[0] * p.m_leg * p.a * ca3 + 2.0 * dqe[2] * about.y * p.m_leg + 2.0 * dqe[0] * about.y * p.m_leg * p.a * ca3 - 2.0 * dqe[2] * p.m_leg * p.a * ca3 - base.x * dqe[0] * p.m_leg * p.b * sa3 + base.x * dqe[1] * p.m_leg * p.b * sa5 + dqe[0] * about.x * p.m_leg * p.b * sa3 - dqe[1] * about.x * p.m_leg * p.b * sa5 - 2.0 * dqe[0] * p.m_leg * p.a * p.b + dqe[1] * p.m_leg * p.a * p.b * ca7 + dqe[3] * p.m_leg * p.b * sa3 - dqe[0] * p.m_leg * p.b * p.b + dqe[1] * p.m_leg * p.b * p.b * ca7 - dqe[3] * p.m_leg * p.b * sa5 + dqe[0] * p.m_leg * p.a * p.b * ca7 + dqe[0] * p.m_leg * p.b * p.b * ca7 - dqe[1] * p.m_leg * p.b * p.b - base.y * dqe[0] * p.m_leg * p.b * ca3 + base.y * dqe[1] * p.m_leg * p.b * ca5 + dqe[0] * about.y * p.m_leg * p.b * ca3 - dqe[1] * about.y * p.m_leg * p.b * ca5 - dqe[2] * p.m_leg * p.b * ca3 + dqe[2] * p.m_leg * p.b * ca5 + base.x * dqe[3] * p.m_hip - base.x * dqe[0] * p.m_hip * p.a * sa3 - dqe[3] * about.x * p.m_hip + dqe[0] * about.x * p.m_hip * p.a * sa3 + dqe[3] * p.m_hip * p.a * sa3 - dqe[0] * p.m_hip * p.a * p.a - base.y * dqe[2] * p.m_hip - base.y * dqe[0] * p.m_hip * p.a * ca3 + dqe[2] * about.y * p.m_hip + dqe[0] * about.y * p.m_hip * p.a * ca3 - dqe[2] * p.m_hip * p.a * ca3 - base.x * dqe[0] * p.m_hip * p.b * sa3 + dqe[0] * about.x * p.m_hip * p.b * sa3 - 2.0 * dqe[0] * p.m_hip * p.a * p.b + dqe[3] * p.m_hip * p.b * sa3 - dqe[0] * p.m_hip * p.b * p.b - base.y * dqe[0] * p.m_hip * p.b * ca3 + dqe[0] * about.y * p.m_hip * p.b * ca3 - dqe[2] * p.m_hip * p.b * ca3;
     value
 }

@@ -45,12 +45,17 @@ pub const PARAM_NAMES: &[&str] = &["m_hip", "m_leg", "c", "inertia", "l", "radiu
 /// Mass matrix D(q) of `D q̈ + C q̇ + G = B u` (symmetric, positive definite).
 pub fn mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut d = SMatrix::<f64, 2, 2>::zeros();
-    let c20 = (q[0] - p.slope).cos();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x102 = p.m_leg * p.c * p.c;
-    let c21 = (q[1] - p.slope).cos();
-    let c112 = (q[0] - q[1]).cos();
-    d[(0, 0)] = p.inertia + 2.0 * p.m_leg * p.radius * p.radius + 4.0 * p.m_leg * p.l * p.radius * c20 - 2.0 * p.m_leg * p.c * p.radius * c20 + 2.0 * p.m_leg * p.l * p.l - 2.0 * p.m_leg * p.c * p.l + x102 + p.m_hip * p.radius * p.radius + 2.0 * p.m_hip * p.l * p.radius * c20 + p.m_hip * p.l * p.l;
-    d[(0, 1)] = -p.m_leg * p.c * p.radius * c21 - p.m_leg * p.c * p.l * c112;
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let (sa6, ca6) = (-sa4, ca4);
+    let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
+    d[(0, 0)] = p.inertia + 2.0 * p.m_leg * p.radius * p.radius + 4.0 * p.m_leg * p.l * p.radius * ca3 - 2.0 * p.m_leg * p.c * p.radius * ca3 + 2.0 * p.m_leg * p.l * p.l - 2.0 * p.m_leg * p.c * p.l + x102 + p.m_hip * p.radius * p.radius + 2.0 * p.m_hip * p.l * p.radius * ca3 + p.m_hip * p.l * p.l;
+    d[(0, 1)] = -p.m_leg * p.c * p.radius * ca5 - p.m_leg * p.c * p.l * ca7;
     d[(1, 1)] = p.inertia + x102;
     d[(1, 0)] = d[(0, 1)];
     d
@@ -59,23 +64,28 @@ pub fn mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
 /// Coriolis matrix C(q, q̇) from the Christoffel symbols (Ḋ − 2C is skew-symmetric).
 pub fn coriolis_matrix(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut c = SMatrix::<f64, 2, 2>::zeros();
-    let s20 = (q[0] - p.slope).sin();
-    let s112 = (q[0] - q[1]).sin();
-    let s21 = (q[1] - p.slope).sin();
-    c[(0, 0)] = -2.0 * dq[0] * p.m_leg * p.l * p.radius * s20 + dq[0] * p.m_leg * p.c * p.radius * s20 - dq[0] * p.m_hip * p.l * p.radius * s20;
-    c[(0, 1)] = -dq[1] * p.m_leg * p.c * p.l * s112 + dq[1] * p.m_leg * p.c * p.radius * s21;
-    c[(1, 0)] = dq[0] * p.m_leg * p.c * p.l * s112;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (-sa4, ca4);
+    let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
+    let (sa7, ca7) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    c[(0, 0)] = -2.0 * dq[0] * p.m_leg * p.l * p.radius * sa3 + dq[0] * p.m_leg * p.c * p.radius * sa3 - dq[0] * p.m_hip * p.l * p.radius * sa3;
+    c[(0, 1)] = -dq[1] * p.m_leg * p.c * p.l * sa6 + dq[1] * p.m_leg * p.c * p.radius * sa7;
+    c[(1, 0)] = dq[0] * p.m_leg * p.c * p.l * sa6;
     c
 }
 
 /// Gravity vector G(q) = ∂V/∂q.
 pub fn gravity_vector(p: &Params, q: &SVector<f64, 2>) -> SVector<f64, 2> {
     let mut g = SMatrix::<f64, 2, 1>::zeros();
-    let s18 = (p.slope).sin();
-    let s0 = (q[0]).sin();
-    let s1 = (q[1]).sin();
-    g[0] = -2.0 * p.m_leg * p.radius * p.g * s18 - 2.0 * p.m_leg * p.l * p.g * s0 + p.m_leg * p.c * p.g * s0 - p.m_hip * p.radius * p.g * s18 - p.m_hip * p.l * p.g * s0;
-    g[1] = p.m_leg * p.c * p.g * s1;
+    let (sa0, ca0) = (p.slope).sin_cos();
+    let (sa1, ca1) = (q[0]).sin_cos();
+    let (sa2, ca2) = (q[1]).sin_cos();
+    g[0] = -2.0 * p.m_leg * p.radius * p.g * sa0 - 2.0 * p.m_leg * p.l * p.g * sa1 + p.m_leg * p.c * p.g * sa1 - p.m_hip * p.radius * p.g * sa0 - p.m_hip * p.l * p.g * sa1;
+    g[1] = p.m_leg * p.c * p.g * sa2;
     g
 }
 
@@ -83,19 +93,19 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 2>) -> SVector<f64, 2> {
 pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
     let mut d = SMatrix::<f64, 2, 2>::zeros();
     let mut h = SMatrix::<f64, 2, 1>::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    let x112 = q[0] - q[1];
-    let (s112, c112) = (x112).sin_cos();
-    let s0 = (q[0]).sin();
-    let s1 = (q[1]).sin();
-    d[(0, 0)] = k.0[0] + k.0[1] * c20;
-    d[(0, 1)] = k.0[2] * c21 + k.0[3] * c112;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let (sa6, ca6) = (-sa4, ca4);
+    let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
+    d[(0, 0)] = k.0[0] + k.0[1] * ca3;
+    d[(0, 1)] = k.0[2] * ca5 + k.0[3] * ca7;
     d[(1, 1)] = k.0[4];
-    h[0] = k.0[5] * dq[0] * dq[0] * s20 + k.0[3] * dq[1] * dq[1] * s112 + k.0[6] * dq[1] * dq[1] * s21 + k.0[7] + k.0[8] * s0;
-    h[1] = k.0[9] * dq[0] * dq[0] * s112 + k.0[10] * s1;
+    h[0] = k.0[5] * dq[0] * dq[0] * sa3 + k.0[3] * dq[1] * dq[1] * sa7 + k.0[6] * dq[1] * dq[1] * sa5 + k.0[7] + k.0[8] * sa0;
+    h[1] = k.0[9] * dq[0] * dq[0] * sa7 + k.0[10] * sa4;
     d[(1, 0)] = d[(0, 1)];
     (d, h)
 }
@@ -124,19 +134,24 @@ pub fn constants(p: &Params) -> Constants {
 
 /// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].
 pub fn kinetic_energy(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> f64 {
-    let c20 = (q[0] - p.slope).cos();
-    let c21 = (q[1] - p.slope).cos();
-    let c112 = (q[0] - q[1]).cos();
-    let value = 0.5 * dq[0] * dq[0] * p.inertia + dq[0] * dq[0] * p.m_leg * p.radius * p.radius + 2.0 * dq[0] * dq[0] * p.m_leg * p.l * p.radius * c20 - dq[0] * dq[0] * p.m_leg * p.c * p.radius * c20 + dq[0] * dq[0] * p.m_leg * p.l * p.l - dq[0] * dq[0] * p.m_leg * p.c * p.l + 0.5 * dq[0] * dq[0] * p.m_leg * p.c * p.c + 0.5 * dq[0] * dq[0] * p.m_hip * p.radius * p.radius + dq[0] * dq[0] * p.m_hip * p.l * p.radius * c20 + 0.5 * dq[0] * dq[0] * p.m_hip * p.l * p.l - dq[0] * dq[1] * p.m_leg * p.c * p.radius * c21 - dq[0] * dq[1] * p.m_leg * p.c * p.l * c112 + 0.5 * dq[1] * dq[1] * p.inertia + 0.5 * dq[1] * dq[1] * p.m_leg * p.c * p.c;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let (sa6, ca6) = (-sa4, ca4);
+    let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
+    let value = 0.5 * dq[0] * dq[0] * p.inertia + dq[0] * dq[0] * p.m_leg * p.radius * p.radius + 2.0 * dq[0] * dq[0] * p.m_leg * p.l * p.radius * ca3 - dq[0] * dq[0] * p.m_leg * p.c * p.radius * ca3 + dq[0] * dq[0] * p.m_leg * p.l * p.l - dq[0] * dq[0] * p.m_leg * p.c * p.l + 0.5 * dq[0] * dq[0] * p.m_leg * p.c * p.c + 0.5 * dq[0] * dq[0] * p.m_hip * p.radius * p.radius + dq[0] * dq[0] * p.m_hip * p.l * p.radius * ca3 + 0.5 * dq[0] * dq[0] * p.m_hip * p.l * p.l - dq[0] * dq[1] * p.m_leg * p.c * p.radius * ca5 - dq[0] * dq[1] * p.m_leg * p.c * p.l * ca7 + 0.5 * dq[1] * dq[1] * p.inertia + 0.5 * dq[1] * dq[1] * p.m_leg * p.c * p.c;
     value
 }
 
 /// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level \[J\].
 pub fn potential_energy(p: &Params, q: &SVector<f64, 2>) -> f64 {
-    let (s18, c18) = (p.slope).sin_cos();
-    let c0 = (q[0]).cos();
-    let c1 = (q[1]).cos();
-    let value = -2.0 * q[0] * p.m_leg * p.radius * p.g * s18 + 2.0 * p.m_leg * p.radius * p.slope * p.g * s18 + 2.0 * p.m_leg * p.l * p.g * c0 - p.m_leg * p.c * p.g * c0 + 2.0 * p.m_leg * p.radius * p.g * c18 - p.m_leg * p.c * p.g * c1 - q[0] * p.m_hip * p.radius * p.g * s18 + p.m_hip * p.radius * p.slope * p.g * s18 + p.m_hip * p.l * p.g * c0 + p.m_hip * p.radius * p.g * c18;
+    let (sa0, ca0) = (p.slope).sin_cos();
+    let (sa1, ca1) = (q[0]).sin_cos();
+    let (sa2, ca2) = (q[1]).sin_cos();
+    let value = -2.0 * q[0] * p.m_leg * p.radius * p.g * sa0 + 2.0 * p.m_leg * p.radius * p.slope * p.g * sa0 + 2.0 * p.m_leg * p.l * p.g * ca1 - p.m_leg * p.c * p.g * ca1 + 2.0 * p.m_leg * p.radius * p.g * ca0 - p.m_leg * p.c * p.g * ca2 - q[0] * p.m_hip * p.radius * p.g * sa0 + p.m_hip * p.radius * p.slope * p.g * sa0 + p.m_hip * p.l * p.g * ca1 + p.m_hip * p.radius * p.g * ca0;
     value
 }
 
@@ -149,30 +164,36 @@ pub fn total_mass(p: &Params) -> f64 {
 /// Hip \[m\].
 pub fn hip(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    r[0] = q[0] * p.radius - p.radius * p.slope + p.l * s20;
-    r[1] = p.radius + p.l * c20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    r[0] = q[0] * p.radius - p.radius * p.slope + p.l * sa3;
+    r[1] = p.radius + p.l * ca3;
     r
 }
 
 /// Jacobian ∂p/∂q of [`hip`].
 pub fn hip_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    j[(0, 0)] = p.radius + p.l * c20;
-    j[(1, 0)] = -p.l * s20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    j[(0, 0)] = p.radius + p.l * ca3;
+    j[(1, 0)] = -p.l * sa3;
     j
 }
 
 /// J̇(q, q̇) q̇ of [`hip`]: its acceleration is J q̈ + J̇ q̇.
 pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    r[0] = -dq[0] * dq[0] * p.l * s20;
-    r[1] = -dq[0] * dq[0] * p.l * c20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    r[0] = -dq[0] * dq[0] * p.l * sa3;
+    r[1] = -dq[0] * dq[0] * p.l * ca3;
     r
 }
 
@@ -181,16 +202,18 @@ pub fn hip_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> 
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x29 = p.l * s20;
-    let x32 = p.radius + p.l * c20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x29 = p.l * sa3;
+    let x32 = p.radius + p.l * ca3;
     r[0] = q[0] * p.radius - p.radius * p.slope + x29;
     r[1] = x32;
     j[(0, 0)] = x32;
     j[(1, 0)] = -x29;
-    b[0] = -dq[0] * dq[0] * p.l * s20;
-    b[1] = -dq[0] * dq[0] * p.l * c20;
+    b[0] = -dq[0] * dq[0] * p.l * sa3;
+    b[1] = -dq[0] * dq[0] * p.l * ca3;
     (r, j, b)
 }
 
@@ -229,38 +252,44 @@ pub fn stance_center_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f6
 /// Centre of the swing foot's arc \[m\].
 pub fn swing_center(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    r[0] = q[0] * p.radius - p.radius * p.slope + p.l * s20 - p.l * s21;
-    r[1] = p.radius + p.l * c20 - p.l * c21;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = q[0] * p.radius - p.radius * p.slope + p.l * sa3 - p.l * sa5;
+    r[1] = p.radius + p.l * ca3 - p.l * ca5;
     r
 }
 
 /// Jacobian ∂p/∂q of [`swing_center`].
 pub fn swing_center_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    j[(0, 0)] = p.radius + p.l * c20;
-    j[(1, 0)] = -p.l * s20;
-    j[(0, 1)] = -p.l * c21;
-    j[(1, 1)] = p.l * s21;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    j[(0, 0)] = p.radius + p.l * ca3;
+    j[(1, 0)] = -p.l * sa3;
+    j[(0, 1)] = -p.l * ca5;
+    j[(1, 1)] = p.l * sa5;
     j
 }
 
 /// J̇(q, q̇) q̇ of [`swing_center`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_center_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    r[0] = -dq[0] * dq[0] * p.l * s20 + dq[1] * dq[1] * p.l * s21;
-    r[1] = -dq[0] * dq[0] * p.l * c20 + dq[1] * dq[1] * p.l * c21;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = -dq[0] * dq[0] * p.l * sa3 + dq[1] * dq[1] * p.l * sa5;
+    r[1] = -dq[0] * dq[0] * p.l * ca3 + dq[1] * dq[1] * p.l * ca5;
     r
 }
 
@@ -269,60 +298,68 @@ pub fn swing_center_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x29 = p.l * s20;
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    let x47 = p.l * s21;
-    let x30 = p.l * c20;
-    let x49 = p.l * c21;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x29 = p.l * sa3;
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let x47 = p.l * sa5;
+    let x30 = p.l * ca3;
+    let x49 = p.l * ca5;
     r[0] = q[0] * p.radius - p.radius * p.slope + x29 - x47;
     r[1] = p.radius + x30 - x49;
     j[(0, 0)] = p.radius + x30;
     j[(1, 0)] = -x29;
     j[(0, 1)] = -x49;
     j[(1, 1)] = x47;
-    b[0] = -dq[0] * dq[0] * p.l * s20 + dq[1] * dq[1] * p.l * s21;
-    b[1] = -dq[0] * dq[0] * p.l * c20 + dq[1] * dq[1] * p.l * c21;
+    b[0] = -dq[0] * dq[0] * p.l * sa3 + dq[1] * dq[1] * p.l * sa5;
+    b[1] = -dq[0] * dq[0] * p.l * ca3 + dq[1] * dq[1] * p.l * ca5;
     (r, j, b)
 }
 
 /// Lowest point of the swing foot's arc \[m\].
 pub fn swing_foot_bottom(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    r[0] = q[0] * p.radius - p.radius * p.slope + p.l * s20 - p.l * s21;
-    r[1] = p.l * c20 - p.l * c21;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = q[0] * p.radius - p.radius * p.slope + p.l * sa3 - p.l * sa5;
+    r[1] = p.l * ca3 - p.l * ca5;
     r
 }
 
 /// Jacobian ∂p/∂q of [`swing_foot_bottom`].
 pub fn swing_foot_bottom_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    j[(0, 0)] = p.radius + p.l * c20;
-    j[(1, 0)] = -p.l * s20;
-    j[(0, 1)] = -p.l * c21;
-    j[(1, 1)] = p.l * s21;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    j[(0, 0)] = p.radius + p.l * ca3;
+    j[(1, 0)] = -p.l * sa3;
+    j[(0, 1)] = -p.l * ca5;
+    j[(1, 1)] = p.l * sa5;
     j
 }
 
 /// J̇(q, q̇) q̇ of [`swing_foot_bottom`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_foot_bottom_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    r[0] = -dq[0] * dq[0] * p.l * s20 + dq[1] * dq[1] * p.l * s21;
-    r[1] = -dq[0] * dq[0] * p.l * c20 + dq[1] * dq[1] * p.l * c21;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = -dq[0] * dq[0] * p.l * sa3 + dq[1] * dq[1] * p.l * sa5;
+    r[1] = -dq[0] * dq[0] * p.l * ca3 + dq[1] * dq[1] * p.l * ca5;
     r
 }
 
@@ -331,60 +368,68 @@ pub fn swing_foot_bottom_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVecto
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x29 = p.l * s20;
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    let x47 = p.l * s21;
-    let x30 = p.l * c20;
-    let x49 = p.l * c21;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x29 = p.l * sa3;
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let x47 = p.l * sa5;
+    let x30 = p.l * ca3;
+    let x49 = p.l * ca5;
     r[0] = q[0] * p.radius - p.radius * p.slope + x29 - x47;
     r[1] = x30 - x49;
     j[(0, 0)] = p.radius + x30;
     j[(1, 0)] = -x29;
     j[(0, 1)] = -x49;
     j[(1, 1)] = x47;
-    b[0] = -dq[0] * dq[0] * p.l * s20 + dq[1] * dq[1] * p.l * s21;
-    b[1] = -dq[0] * dq[0] * p.l * c20 + dq[1] * dq[1] * p.l * c21;
+    b[0] = -dq[0] * dq[0] * p.l * sa3 + dq[1] * dq[1] * p.l * sa5;
+    b[1] = -dq[0] * dq[0] * p.l * ca3 + dq[1] * dq[1] * p.l * ca5;
     (r, j, b)
 }
 
 /// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) \[kg·m\]
 pub fn mass_moment(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    r[0] = 2.0 * q[0] * p.m_leg * p.radius - 2.0 * p.m_leg * p.radius * p.slope + 2.0 * p.m_leg * p.l * s20 - p.m_leg * p.c * s20 - p.m_leg * p.c * s21 + q[0] * p.m_hip * p.radius - p.m_hip * p.radius * p.slope + p.m_hip * p.l * s20;
-    r[1] = 2.0 * p.m_leg * p.radius + p.m_hip * p.radius + 2.0 * p.m_leg * p.l * c20 - p.m_leg * p.c * c20 - p.m_leg * p.c * c21 + p.m_hip * p.l * c20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = 2.0 * q[0] * p.m_leg * p.radius - 2.0 * p.m_leg * p.radius * p.slope + 2.0 * p.m_leg * p.l * sa3 - p.m_leg * p.c * sa3 - p.m_leg * p.c * sa5 + q[0] * p.m_hip * p.radius - p.m_hip * p.radius * p.slope + p.m_hip * p.l * sa3;
+    r[1] = 2.0 * p.m_leg * p.radius + p.m_hip * p.radius + 2.0 * p.m_leg * p.l * ca3 - p.m_leg * p.c * ca3 - p.m_leg * p.c * ca5 + p.m_hip * p.l * ca3;
     r
 }
 
 /// Jacobian ∂p/∂q of [`mass_moment`].
 pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    j[(0, 0)] = 2.0 * p.m_leg * p.radius + p.m_hip * p.radius + 2.0 * p.m_leg * p.l * c20 - p.m_leg * p.c * c20 + p.m_hip * p.l * c20;
-    j[(1, 0)] = -2.0 * p.m_leg * p.l * s20 + p.m_leg * p.c * s20 - p.m_hip * p.l * s20;
-    j[(0, 1)] = -p.m_leg * p.c * c21;
-    j[(1, 1)] = p.m_leg * p.c * s21;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    j[(0, 0)] = 2.0 * p.m_leg * p.radius + p.m_hip * p.radius + 2.0 * p.m_leg * p.l * ca3 - p.m_leg * p.c * ca3 + p.m_hip * p.l * ca3;
+    j[(1, 0)] = -2.0 * p.m_leg * p.l * sa3 + p.m_leg * p.c * sa3 - p.m_hip * p.l * sa3;
+    j[(0, 1)] = -p.m_leg * p.c * ca5;
+    j[(1, 1)] = p.m_leg * p.c * sa5;
     j
 }
 
 /// J̇(q, q̇) q̇ of [`mass_moment`]: its acceleration is J q̈ + J̇ q̇.
 pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    r[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * s20 + dq[0] * dq[0] * p.m_leg * p.c * s20 - dq[0] * dq[0] * p.m_hip * p.l * s20 + dq[1] * dq[1] * p.m_leg * p.c * s21;
-    r[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * c20 + dq[0] * dq[0] * p.m_leg * p.c * c20 - dq[0] * dq[0] * p.m_hip * p.l * c20 + dq[1] * dq[1] * p.m_leg * p.c * c21;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * sa3 + dq[0] * dq[0] * p.m_leg * p.c * sa3 - dq[0] * dq[0] * p.m_hip * p.l * sa3 + dq[1] * dq[1] * p.m_leg * p.c * sa5;
+    r[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * ca3 + dq[0] * dq[0] * p.m_leg * p.c * ca3 - dq[0] * dq[0] * p.m_hip * p.l * ca3 + dq[1] * dq[1] * p.m_leg * p.c * ca5;
     r
 }
 
@@ -393,28 +438,30 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x291 = p.m_leg * p.l * s20;
-    let x292 = p.m_leg * p.c * s20;
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    let x297 = p.m_leg * p.c * s21;
-    let x303 = p.m_hip * p.l * s20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x291 = p.m_leg * p.l * sa3;
+    let x292 = p.m_leg * p.c * sa3;
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let x297 = p.m_leg * p.c * sa5;
+    let x303 = p.m_hip * p.l * sa3;
     let x264 = p.m_leg * p.radius;
     let x277 = p.m_hip * p.radius;
-    let x294 = p.m_leg * p.l * c20;
-    let x295 = p.m_leg * p.c * c20;
-    let x299 = p.m_leg * p.c * c21;
-    let x305 = p.m_hip * p.l * c20;
+    let x294 = p.m_leg * p.l * ca3;
+    let x295 = p.m_leg * p.c * ca3;
+    let x299 = p.m_leg * p.c * ca5;
+    let x305 = p.m_hip * p.l * ca3;
     r[0] = 2.0 * q[0] * p.m_leg * p.radius - 2.0 * p.m_leg * p.radius * p.slope + 2.0 * x291 - x292 - x297 + q[0] * p.m_hip * p.radius - p.m_hip * p.radius * p.slope + x303;
     r[1] = 2.0 * x264 + x277 + 2.0 * x294 - x295 - x299 + x305;
     j[(0, 0)] = 2.0 * x264 + x277 + 2.0 * x294 - x295 + x305;
     j[(1, 0)] = -2.0 * x291 + x292 - x303;
     j[(0, 1)] = -x299;
     j[(1, 1)] = x297;
-    b[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * s20 + dq[0] * dq[0] * p.m_leg * p.c * s20 - dq[0] * dq[0] * p.m_hip * p.l * s20 + dq[1] * dq[1] * p.m_leg * p.c * s21;
-    b[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * c20 + dq[0] * dq[0] * p.m_leg * p.c * c20 - dq[0] * dq[0] * p.m_hip * p.l * c20 + dq[1] * dq[1] * p.m_leg * p.c * c21;
+    b[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * sa3 + dq[0] * dq[0] * p.m_leg * p.c * sa3 - dq[0] * dq[0] * p.m_hip * p.l * sa3 + dq[1] * dq[1] * p.m_leg * p.c * sa5;
+    b[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * ca3 + dq[0] * dq[0] * p.m_leg * p.c * ca3 - dq[0] * dq[0] * p.m_hip * p.l * ca3 + dq[1] * dq[1] * p.m_leg * p.c * ca5;
     (r, j, b)
 }
 
@@ -423,19 +470,22 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
 pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 4, 4> {
     let mut d = SMatrix::<f64, 4, 4>::zeros();
     let x102 = p.m_leg * p.c * p.c;
-    let c112 = (q[0] - q[1]).cos();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (p.slope).sin_cos();
+    let (sa5, ca5) = (-sa4, ca4);
+    let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
+    let (sa7, ca7) = (sa1 * ca5 + ca1 * sa5, ca1 * ca5 - sa1 * sa5);
     let x263 = p.m_hip + 2.0 * p.m_leg;
     d[(0, 0)] = p.inertia + 2.0 * p.m_leg * p.l * p.l - 2.0 * p.m_leg * p.c * p.l + x102 + p.m_hip * p.l * p.l;
-    d[(0, 1)] = -p.m_leg * p.c * p.l * c112;
-    d[(0, 2)] = 2.0 * p.m_leg * p.l * c20 - p.m_leg * p.c * c20 + p.m_hip * p.l * c20;
-    d[(0, 3)] = -2.0 * p.m_leg * p.l * s20 + p.m_leg * p.c * s20 - p.m_hip * p.l * s20;
+    d[(0, 1)] = -p.m_leg * p.c * p.l * ca3;
+    d[(0, 2)] = 2.0 * p.m_leg * p.l * ca6 - p.m_leg * p.c * ca6 + p.m_hip * p.l * ca6;
+    d[(0, 3)] = -2.0 * p.m_leg * p.l * sa6 + p.m_leg * p.c * sa6 - p.m_hip * p.l * sa6;
     d[(1, 1)] = p.inertia + x102;
-    d[(1, 2)] = -p.m_leg * p.c * c21;
-    d[(1, 3)] = p.m_leg * p.c * s21;
+    d[(1, 2)] = -p.m_leg * p.c * ca7;
+    d[(1, 3)] = p.m_leg * p.c * sa7;
     d[(2, 2)] = x263;
     d[(3, 3)] = x263;
     d[(1, 0)] = d[(0, 1)];
@@ -450,15 +500,17 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 4, 
 /// Jacobian E(q) of the swing foot's contact constraint over q_e (rows: tangential, normal).
 pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 4> {
     let mut e = SMatrix::<f64, 2, 4>::zeros();
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    e[(0, 0)] = p.l * c20;
-    e[(0, 1)] = -p.radius - p.l * c21;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    e[(0, 0)] = p.l * ca3;
+    e[(0, 1)] = -p.radius - p.l * ca5;
     e[(0, 2)] = 1.0;
-    e[(1, 0)] = -p.l * s20;
-    e[(1, 1)] = p.l * s21;
+    e[(1, 0)] = -p.l * sa3;
+    e[(1, 1)] = p.l * sa5;
     e[(1, 3)] = 1.0;
     e
 }
@@ -466,11 +518,14 @@ pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2
 /// Angular momentum of the whole biped about the point `about`, from the extended state
 /// (q, base position, q̇_e) [kg·m²/s], counter-clockwise positive.
 pub fn extended_angular_momentum(p: &Params, q: &SVector<f64, 2>, base: &Vector2<f64>, dqe: &SVector<f64, 4>, about: &Vector2<f64>) -> f64 {
-    let x20 = q[0] - p.slope;
-    let (s20, c20) = (x20).sin_cos();
-    let x21 = q[1] - p.slope;
-    let (s21, c21) = (x21).sin_cos();
-    let c112 = (q[0] - q[1]).cos();
-    let value = 2.0 * base.x * dqe[3] * p.m_leg - 2.0 * base.x * dqe[0] * p.m_leg * p.l * s20 + base.x * dqe[0] * p.m_leg * p.c * s20 - 2.0 * dqe[3] * about.x * p.m_leg + 2.0 * dqe[0] * about.x * p.m_leg * p.l * s20 - dqe[0] * about.x * p.m_leg * p.c * s20 + 2.0 * dqe[3] * p.m_leg * p.l * s20 - 2.0 * dqe[0] * p.m_leg * p.l * p.l + 2.0 * dqe[0] * p.m_leg * p.c * p.l - dqe[3] * p.m_leg * p.c * s20 - dqe[0] * p.m_leg * p.c * p.c - 2.0 * base.y * dqe[2] * p.m_leg - 2.0 * base.y * dqe[0] * p.m_leg * p.l * c20 + base.y * dqe[0] * p.m_leg * p.c * c20 + 2.0 * dqe[2] * about.y * p.m_leg + 2.0 * dqe[0] * about.y * p.m_leg * p.l * c20 - dqe[0] * about.y * p.m_leg * p.c * c20 - 2.0 * dqe[2] * p.m_leg * p.l * c20 + dqe[2] * p.m_leg * p.c * c20 - dqe[0] * p.inertia + base.x * dqe[1] * p.m_leg * p.c * s21 - dqe[1] * about.x * p.m_leg * p.c * s21 + dqe[1] * p.m_leg * p.c * p.l * c112 - dqe[3] * p.m_leg * p.c * s21 + dqe[0] * p.m_leg * p.c * p.l * c112 - dqe[1] * p.m_leg * p.c * p.c + base.y * dqe[1] * p.m_leg * p.c * c21 - dqe[1] * about.y * p.m_leg * p.c * c21 + dqe[2] * p.m_leg * p.c * c21 - dqe[1] * p.inertia + base.x * dqe[3] * p.m_hip - base.x * dqe[0] * p.m_hip * p.l * s20 - dqe[3] * about.x * p.m_hip + dqe[0] * about.x * p.m_hip * p.l * s20 + dqe[3] * p.m_hip * p.l * s20 - dqe[0] * p.m_hip * p.l * p.l - base.y * dqe[2] * p.m_hip - base.y * dqe[0] * p.m_hip * p.l * c20 + dqe[2] * about.y * p.m_hip + dqe[0] * about.y * p.m_hip * p.l * c20 - dqe[2] * p.m_hip * p.l * c20;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let (sa6, ca6) = (-sa4, ca4);
+    let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
+    let value = 2.0 * base.x * dqe[3] * p.m_leg - 2.0 * base.x * dqe[0] * p.m_leg * p.l * sa3 + base.x * dqe[0] * p.m_leg * p.c * sa3 - 2.0 * dqe[3] * about.x * p.m_leg + 2.0 * dqe[0] * about.x * p.m_leg * p.l * sa3 - dqe[0] * about.x * p.m_leg * p.c * sa3 + 2.0 * dqe[3] * p.m_leg * p.l * sa3 - 2.0 * dqe[0] * p.m_leg * p.l * p.l + 2.0 * dqe[0] * p.m_leg * p.c * p.l - dqe[3] * p.m_leg * p.c * sa3 - dqe[0] * p.m_leg * p.c * p.c - 2.0 * base.y * dqe[2] * p.m_leg - 2.0 * base.y * dqe[0] * p.m_leg * p.l * ca3 + base.y * dqe[0] * p.m_leg * p.c * ca3 + 2.0 * dqe[2] * about.y * p.m_leg + 2.0 * dqe[0] * about.y * p.m_leg * p.l * ca3 - dqe[0] * about.y * p.m_leg * p.c * ca3 - 2.0 * dqe[2] * p.m_leg * p.l * ca3 + dqe[2] * p.m_leg * p.c * ca3 - dqe[0] * p.inertia + base.x * dqe[1] * p.m_leg * p.c * sa5 - dqe[1] * about.x * p.m_leg * p.c * sa5 + dqe[1] * p.m_leg * p.c * p.l * ca7 - dqe[3] * p.m_leg * p.c * sa5 + dqe[0] * p.m_leg * p.c * p.l * ca7 - dqe[1] * p.m_leg * p.c * p.c + base.y * dqe[1] * p.m_leg * p.c * ca5 - dqe[1] * about.y * p.m_leg * p.c * ca5 + dqe[2] * p.m_leg * p.c * ca5 - dqe[1] * p.inertia + base.x * dqe[3] * p.m_hip - base.x * dqe[0] * p.m_hip * p.l * sa3 - dqe[3] * about.x * p.m_hip + dqe[0] * about.x * p.m_hip * p.l * sa3 + dqe[3] * p.m_hip * p.l * sa3 - dqe[0] * p.m_hip * p.l * p.l - base.y * dqe[2] * p.m_hip - base.y * dqe[0] * p.m_hip * p.l * ca3 + dqe[2] * about.y * p.m_hip + dqe[0] * about.y * p.m_hip * p.l * ca3 - dqe[2] * p.m_hip * p.l * ca3;
     value
 }

@@ -45,11 +45,16 @@ pub const PARAM_NAMES: &[&str] = &["r", "m_leg", "m_hip", "m_torso", "l_torso", 
 pub fn mass_matrix(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 3, 3> {
     let mut d = SMatrix::<f64, 3, 3>::zeros();
     let x81 = p.r * p.r * p.m_leg;
-    let c90 = (q[0] - q[1]).cos();
-    let c113 = (q[0] - q[2]).cos();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa5, ca5) = (-sa4, ca4);
+    let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
     d[(0, 0)] = 1.25 * x81 + p.r * p.r * p.m_hip + p.r * p.r * p.m_torso;
-    d[(0, 1)] = -0.5 * p.r * p.r * p.m_leg * c90;
-    d[(0, 2)] = p.r * p.m_torso * p.l_torso * c113;
+    d[(0, 1)] = -0.5 * p.r * p.r * p.m_leg * ca3;
+    d[(0, 2)] = p.r * p.m_torso * p.l_torso * ca6;
     d[(1, 1)] = 0.25 * x81;
     d[(2, 2)] = p.m_torso * p.l_torso * p.l_torso;
     d[(1, 0)] = d[(0, 1)];
@@ -61,24 +66,29 @@ pub fn mass_matrix(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 3, 3> {
 /// Coriolis matrix C(q, q̇) from the Christoffel symbols (Ḋ − 2C is skew-symmetric).
 pub fn coriolis_matrix(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> SMatrix<f64, 3, 3> {
     let mut c = SMatrix::<f64, 3, 3>::zeros();
-    let s90 = (q[0] - q[1]).sin();
-    let s113 = (q[0] - q[2]).sin();
-    c[(0, 1)] = -0.5 * dq[1] * p.r * p.r * p.m_leg * s90;
-    c[(0, 2)] = dq[2] * p.r * p.m_torso * p.l_torso * s113;
-    c[(1, 0)] = 0.5 * dq[0] * p.r * p.r * p.m_leg * s90;
-    c[(2, 0)] = -dq[0] * p.r * p.m_torso * p.l_torso * s113;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa5, ca5) = (-sa4, ca4);
+    let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
+    c[(0, 1)] = -0.5 * dq[1] * p.r * p.r * p.m_leg * sa3;
+    c[(0, 2)] = dq[2] * p.r * p.m_torso * p.l_torso * sa6;
+    c[(1, 0)] = 0.5 * dq[0] * p.r * p.r * p.m_leg * sa3;
+    c[(2, 0)] = -dq[0] * p.r * p.m_torso * p.l_torso * sa6;
     c
 }
 
 /// Gravity vector G(q) = ∂V/∂q.
 pub fn gravity_vector(p: &Params, q: &SVector<f64, 3>) -> SVector<f64, 3> {
     let mut g = SMatrix::<f64, 3, 1>::zeros();
-    let s0 = (q[0]).sin();
-    let s1 = (q[1]).sin();
-    let s2 = (q[2]).sin();
-    g[0] = -1.5 * p.r * p.m_leg * p.g * s0 - p.r * p.m_hip * p.g * s0 - p.r * p.m_torso * p.g * s0;
-    g[1] = 0.5 * p.r * p.m_leg * p.g * s1;
-    g[2] = -p.m_torso * p.l_torso * p.g * s2;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (q[2]).sin_cos();
+    g[0] = -1.5 * p.r * p.m_leg * p.g * sa0 - p.r * p.m_hip * p.g * sa0 - p.r * p.m_torso * p.g * sa0;
+    g[1] = 0.5 * p.r * p.m_leg * p.g * sa1;
+    g[2] = -p.m_torso * p.l_torso * p.g * sa2;
     g
 }
 
@@ -86,21 +96,21 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 3>) -> SVector<f64, 3> {
 pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatrix<f64, 3, 3>, SVector<f64, 3>) {
     let mut d = SMatrix::<f64, 3, 3>::zeros();
     let mut h = SMatrix::<f64, 3, 1>::zeros();
-    let x90 = q[0] - q[1];
-    let (s90, c90) = (x90).sin_cos();
-    let x113 = q[0] - q[2];
-    let (s113, c113) = (x113).sin_cos();
-    let s0 = (q[0]).sin();
-    let s1 = (q[1]).sin();
-    let s2 = (q[2]).sin();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa5, ca5) = (-sa4, ca4);
+    let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
     d[(0, 0)] = k.0[0];
-    d[(0, 1)] = k.0[1] * c90;
-    d[(0, 2)] = k.0[2] * c113;
+    d[(0, 1)] = k.0[1] * ca3;
+    d[(0, 2)] = k.0[2] * ca6;
     d[(1, 1)] = k.0[3];
     d[(2, 2)] = k.0[4];
-    h[0] = k.0[1] * dq[1] * dq[1] * s90 + k.0[2] * dq[2] * dq[2] * s113 + k.0[5] * s0;
-    h[1] = k.0[6] * dq[0] * dq[0] * s90 + k.0[7] * s1;
-    h[2] = k.0[8] * dq[0] * dq[0] * s113 + k.0[9] * s2;
+    h[0] = k.0[1] * dq[1] * dq[1] * sa3 + k.0[2] * dq[2] * dq[2] * sa6 + k.0[5] * sa0;
+    h[1] = k.0[6] * dq[0] * dq[0] * sa3 + k.0[7] * sa1;
+    h[2] = k.0[8] * dq[0] * dq[0] * sa6 + k.0[9] * sa4;
     d[(1, 0)] = d[(0, 1)];
     d[(2, 0)] = d[(0, 2)];
     d[(2, 1)] = d[(1, 2)];
@@ -130,18 +140,23 @@ pub fn constants(p: &Params) -> Constants {
 
 /// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].
 pub fn kinetic_energy(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> f64 {
-    let c90 = (q[0] - q[1]).cos();
-    let c113 = (q[0] - q[2]).cos();
-    let value = 0.625 * dq[0] * dq[0] * p.r * p.r * p.m_leg + 0.5 * dq[0] * dq[0] * p.r * p.r * p.m_hip + 0.5 * dq[0] * dq[0] * p.r * p.r * p.m_torso - 0.5 * dq[0] * dq[1] * p.r * p.r * p.m_leg * c90 + dq[0] * dq[2] * p.r * p.m_torso * p.l_torso * c113 + 0.125 * dq[1] * dq[1] * p.r * p.r * p.m_leg + 0.5 * dq[2] * dq[2] * p.m_torso * p.l_torso * p.l_torso;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa5, ca5) = (-sa4, ca4);
+    let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
+    let value = 0.625 * dq[0] * dq[0] * p.r * p.r * p.m_leg + 0.5 * dq[0] * dq[0] * p.r * p.r * p.m_hip + 0.5 * dq[0] * dq[0] * p.r * p.r * p.m_torso - 0.5 * dq[0] * dq[1] * p.r * p.r * p.m_leg * ca3 + dq[0] * dq[2] * p.r * p.m_torso * p.l_torso * ca6 + 0.125 * dq[1] * dq[1] * p.r * p.r * p.m_leg + 0.5 * dq[2] * dq[2] * p.m_torso * p.l_torso * p.l_torso;
     value
 }
 
 /// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level \[J\].
 pub fn potential_energy(p: &Params, q: &SVector<f64, 3>) -> f64 {
-    let c0 = (q[0]).cos();
-    let c1 = (q[1]).cos();
-    let c2 = (q[2]).cos();
-    let value = 1.5 * p.r * p.m_leg * p.g * c0 - 0.5 * p.r * p.m_leg * p.g * c1 + p.r * p.m_hip * p.g * c0 + p.r * p.m_torso * p.g * c0 + p.m_torso * p.l_torso * p.g * c2;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (q[2]).sin_cos();
+    let value = 1.5 * p.r * p.m_leg * p.g * ca0 - 0.5 * p.r * p.m_leg * p.g * ca1 + p.r * p.m_hip * p.g * ca0 + p.r * p.m_torso * p.g * ca0 + p.m_torso * p.l_torso * p.g * ca2;
     value
 }
 
@@ -154,30 +169,36 @@ pub fn total_mass(p: &Params) -> f64 {
 /// Hip \[m\].
 pub fn hip(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    r[0] = p.r * s23;
-    r[1] = p.r * c23;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    r[0] = p.r * sa3;
+    r[1] = p.r * ca3;
     r
 }
 
 /// Jacobian ∂p/∂q of [`hip`].
 pub fn hip_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
     let mut j = SMatrix::<f64, 2, 3>::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    j[(0, 0)] = p.r * c23;
-    j[(1, 0)] = -p.r * s23;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    j[(0, 0)] = p.r * ca3;
+    j[(1, 0)] = -p.r * sa3;
     j
 }
 
 /// J̇(q, q̇) q̇ of [`hip`]: its acceleration is J q̈ + J̇ q̇.
 pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    r[0] = -dq[0] * dq[0] * p.r * s23;
-    r[1] = -dq[0] * dq[0] * p.r * c23;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    r[0] = -dq[0] * dq[0] * p.r * sa3;
+    r[1] = -dq[0] * dq[0] * p.r * ca3;
     r
 }
 
@@ -186,16 +207,18 @@ pub fn hip_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> 
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 3>::zeros();
     let mut b = Vector2::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x33 = p.r * s23;
-    let x34 = p.r * c23;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x33 = p.r * sa3;
+    let x34 = p.r * ca3;
     r[0] = x33;
     r[1] = x34;
     j[(0, 0)] = x34;
     j[(1, 0)] = -x33;
-    b[0] = -dq[0] * dq[0] * p.r * s23;
-    b[1] = -dq[0] * dq[0] * p.r * c23;
+    b[0] = -dq[0] * dq[0] * p.r * sa3;
+    b[1] = -dq[0] * dq[0] * p.r * ca3;
     (r, j, b)
 }
 
@@ -228,38 +251,44 @@ pub fn stance_foot_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64,
 /// Swing foot (point contact) \[m\].
 pub fn swing_foot(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x26 = q[1] - p.slope;
-    let (s26, c26) = (x26).sin_cos();
-    r[0] = p.r * s23 - p.r * s26;
-    r[1] = p.r * c23 - p.r * c26;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = p.r * sa3 - p.r * sa5;
+    r[1] = p.r * ca3 - p.r * ca5;
     r
 }
 
 /// Jacobian ∂p/∂q of [`swing_foot`].
 pub fn swing_foot_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
     let mut j = SMatrix::<f64, 2, 3>::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x26 = q[1] - p.slope;
-    let (s26, c26) = (x26).sin_cos();
-    j[(0, 0)] = p.r * c23;
-    j[(1, 0)] = -p.r * s23;
-    j[(0, 1)] = -p.r * c26;
-    j[(1, 1)] = p.r * s26;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    j[(0, 0)] = p.r * ca3;
+    j[(1, 0)] = -p.r * sa3;
+    j[(0, 1)] = -p.r * ca5;
+    j[(1, 1)] = p.r * sa5;
     j
 }
 
 /// J̇(q, q̇) q̇ of [`swing_foot`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_foot_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x26 = q[1] - p.slope;
-    let (s26, c26) = (x26).sin_cos();
-    r[0] = -dq[0] * dq[0] * p.r * s23 + dq[1] * dq[1] * p.r * s26;
-    r[1] = -dq[0] * dq[0] * p.r * c23 + dq[1] * dq[1] * p.r * c26;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = -dq[0] * dq[0] * p.r * sa3 + dq[1] * dq[1] * p.r * sa5;
+    r[1] = -dq[0] * dq[0] * p.r * ca3 + dq[1] * dq[1] * p.r * ca5;
     r
 }
 
@@ -268,80 +297,90 @@ pub fn swing_foot_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 3>::zeros();
     let mut b = Vector2::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x33 = p.r * s23;
-    let x26 = q[1] - p.slope;
-    let (s26, c26) = (x26).sin_cos();
-    let x38 = p.r * s26;
-    let x34 = p.r * c23;
-    let x40 = p.r * c26;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x33 = p.r * sa3;
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let x38 = p.r * sa5;
+    let x34 = p.r * ca3;
+    let x40 = p.r * ca5;
     r[0] = x33 - x38;
     r[1] = x34 - x40;
     j[(0, 0)] = x34;
     j[(1, 0)] = -x33;
     j[(0, 1)] = -x40;
     j[(1, 1)] = x38;
-    b[0] = -dq[0] * dq[0] * p.r * s23 + dq[1] * dq[1] * p.r * s26;
-    b[1] = -dq[0] * dq[0] * p.r * c23 + dq[1] * dq[1] * p.r * c26;
+    b[0] = -dq[0] * dq[0] * p.r * sa3 + dq[1] * dq[1] * p.r * sa5;
+    b[1] = -dq[0] * dq[0] * p.r * ca3 + dq[1] * dq[1] * p.r * ca5;
     (r, j, b)
 }
 
 /// Torso mass \[m\].
 pub fn torso(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x29 = q[2] - p.slope;
-    let (s29, c29) = (x29).sin_cos();
-    r[0] = p.r * s23 + p.l_torso * s29;
-    r[1] = p.r * c23 + p.l_torso * c29;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = p.r * sa3 + p.l_torso * sa5;
+    r[1] = p.r * ca3 + p.l_torso * ca5;
     r
 }
 
 /// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) \[kg·m\]
 pub fn mass_moment(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x26 = q[1] - p.slope;
-    let (s26, c26) = (x26).sin_cos();
-    let x29 = q[2] - p.slope;
-    let (s29, c29) = (x29).sin_cos();
-    r[0] = 1.5 * p.r * p.m_leg * s23 - 0.5 * p.r * p.m_leg * s26 + p.r * p.m_hip * s23 + p.r * p.m_torso * s23 + p.m_torso * p.l_torso * s29;
-    r[1] = 1.5 * p.r * p.m_leg * c23 - 0.5 * p.r * p.m_leg * c26 + p.r * p.m_hip * c23 + p.r * p.m_torso * c23 + p.m_torso * p.l_torso * c29;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let (sa6, ca6) = (q[2]).sin_cos();
+    let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
+    r[0] = 1.5 * p.r * p.m_leg * sa3 - 0.5 * p.r * p.m_leg * sa5 + p.r * p.m_hip * sa3 + p.r * p.m_torso * sa3 + p.m_torso * p.l_torso * sa7;
+    r[1] = 1.5 * p.r * p.m_leg * ca3 - 0.5 * p.r * p.m_leg * ca5 + p.r * p.m_hip * ca3 + p.r * p.m_torso * ca3 + p.m_torso * p.l_torso * ca7;
     r
 }
 
 /// Jacobian ∂p/∂q of [`mass_moment`].
 pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
     let mut j = SMatrix::<f64, 2, 3>::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x26 = q[1] - p.slope;
-    let (s26, c26) = (x26).sin_cos();
-    let x29 = q[2] - p.slope;
-    let (s29, c29) = (x29).sin_cos();
-    j[(0, 0)] = 1.5 * p.r * p.m_leg * c23 + p.r * p.m_hip * c23 + p.r * p.m_torso * c23;
-    j[(1, 0)] = -1.5 * p.r * p.m_leg * s23 - p.r * p.m_hip * s23 - p.r * p.m_torso * s23;
-    j[(0, 1)] = -0.5 * p.r * p.m_leg * c26;
-    j[(1, 1)] = 0.5 * p.r * p.m_leg * s26;
-    j[(0, 2)] = p.m_torso * p.l_torso * c29;
-    j[(1, 2)] = -p.m_torso * p.l_torso * s29;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let (sa6, ca6) = (q[2]).sin_cos();
+    let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
+    j[(0, 0)] = 1.5 * p.r * p.m_leg * ca3 + p.r * p.m_hip * ca3 + p.r * p.m_torso * ca3;
+    j[(1, 0)] = -1.5 * p.r * p.m_leg * sa3 - p.r * p.m_hip * sa3 - p.r * p.m_torso * sa3;
+    j[(0, 1)] = -0.5 * p.r * p.m_leg * ca5;
+    j[(1, 1)] = 0.5 * p.r * p.m_leg * sa5;
+    j[(0, 2)] = p.m_torso * p.l_torso * ca7;
+    j[(1, 2)] = -p.m_torso * p.l_torso * sa7;
     j
 }
 
 /// J̇(q, q̇) q̇ of [`mass_moment`]: its acceleration is J q̈ + J̇ q̇.
 pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x26 = q[1] - p.slope;
-    let (s26, c26) = (x26).sin_cos();
-    let x29 = q[2] - p.slope;
-    let (s29, c29) = (x29).sin_cos();
-    r[0] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * s23 - dq[0] * dq[0] * p.r * p.m_hip * s23 - dq[0] * dq[0] * p.r * p.m_torso * s23 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * s26 - dq[2] * dq[2] * p.m_torso * p.l_torso * s29;
-    r[1] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * c23 - dq[0] * dq[0] * p.r * p.m_hip * c23 - dq[0] * dq[0] * p.r * p.m_torso * c23 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * c26 - dq[2] * dq[2] * p.m_torso * p.l_torso * c29;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let (sa6, ca6) = (q[2]).sin_cos();
+    let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
+    r[0] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * sa3 - dq[0] * dq[0] * p.r * p.m_hip * sa3 - dq[0] * dq[0] * p.r * p.m_torso * sa3 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * sa5 - dq[2] * dq[2] * p.m_torso * p.l_torso * sa7;
+    r[1] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * ca3 - dq[0] * dq[0] * p.r * p.m_hip * ca3 - dq[0] * dq[0] * p.r * p.m_torso * ca3 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * ca5 - dq[2] * dq[2] * p.m_torso * p.l_torso * ca7;
     r
 }
 
@@ -350,22 +389,24 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64,
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 3>::zeros();
     let mut b = Vector2::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x253 = p.r * p.m_leg * s23;
-    let x26 = q[1] - p.slope;
-    let (s26, c26) = (x26).sin_cos();
-    let x257 = p.r * p.m_leg * s26;
-    let x261 = p.r * p.m_hip * s23;
-    let x263 = p.r * p.m_torso * s23;
-    let x29 = q[2] - p.slope;
-    let (s29, c29) = (x29).sin_cos();
-    let x264 = p.m_torso * p.l_torso * s29;
-    let x255 = p.r * p.m_leg * c23;
-    let x259 = p.r * p.m_leg * c26;
-    let x262 = p.r * p.m_hip * c23;
-    let x266 = p.r * p.m_torso * c23;
-    let x267 = p.m_torso * p.l_torso * c29;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x253 = p.r * p.m_leg * sa3;
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let x257 = p.r * p.m_leg * sa5;
+    let x261 = p.r * p.m_hip * sa3;
+    let x263 = p.r * p.m_torso * sa3;
+    let (sa6, ca6) = (q[2]).sin_cos();
+    let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
+    let x264 = p.m_torso * p.l_torso * sa7;
+    let x255 = p.r * p.m_leg * ca3;
+    let x259 = p.r * p.m_leg * ca5;
+    let x262 = p.r * p.m_hip * ca3;
+    let x266 = p.r * p.m_torso * ca3;
+    let x267 = p.m_torso * p.l_torso * ca7;
     r[0] = 1.5 * x253 - 0.5 * x257 + x261 + x263 + x264;
     r[1] = 1.5 * x255 - 0.5 * x259 + x262 + x266 + x267;
     j[(0, 0)] = 1.5 * x255 + x262 + x266;
@@ -374,8 +415,8 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64,
     j[(1, 1)] = 0.5 * x257;
     j[(0, 2)] = x267;
     j[(1, 2)] = -x264;
-    b[0] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * s23 - dq[0] * dq[0] * p.r * p.m_hip * s23 - dq[0] * dq[0] * p.r * p.m_torso * s23 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * s26 - dq[2] * dq[2] * p.m_torso * p.l_torso * s29;
-    b[1] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * c23 - dq[0] * dq[0] * p.r * p.m_hip * c23 - dq[0] * dq[0] * p.r * p.m_torso * c23 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * c26 - dq[2] * dq[2] * p.m_torso * p.l_torso * c29;
+    b[0] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * sa3 - dq[0] * dq[0] * p.r * p.m_hip * sa3 - dq[0] * dq[0] * p.r * p.m_torso * sa3 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * sa5 - dq[2] * dq[2] * p.m_torso * p.l_torso * sa7;
+    b[1] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * ca3 - dq[0] * dq[0] * p.r * p.m_hip * ca3 - dq[0] * dq[0] * p.r * p.m_torso * ca3 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * ca5 - dq[2] * dq[2] * p.m_torso * p.l_torso * ca7;
     (r, j, b)
 }
 
@@ -384,26 +425,30 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64,
 pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 5, 5> {
     let mut d = SMatrix::<f64, 5, 5>::zeros();
     let x81 = p.r * p.r * p.m_leg;
-    let c90 = (q[0] - q[1]).cos();
-    let c113 = (q[0] - q[2]).cos();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x26 = q[1] - p.slope;
-    let (s26, c26) = (x26).sin_cos();
-    let x29 = q[2] - p.slope;
-    let (s29, c29) = (x29).sin_cos();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa5, ca5) = (-sa4, ca4);
+    let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
+    let (sa7, ca7) = (p.slope).sin_cos();
+    let (sa8, ca8) = (-sa7, ca7);
+    let (sa9, ca9) = (sa0 * ca8 + ca0 * sa8, ca0 * ca8 - sa0 * sa8);
+    let (sa10, ca10) = (sa1 * ca8 + ca1 * sa8, ca1 * ca8 - sa1 * sa8);
+    let (sa11, ca11) = (sa4 * ca8 + ca4 * sa8, ca4 * ca8 - sa4 * sa8);
     let x226 = 2.0 * p.m_leg + p.m_hip + p.m_torso;
     d[(0, 0)] = 1.25 * x81 + p.r * p.r * p.m_hip + p.r * p.r * p.m_torso;
-    d[(0, 1)] = -0.5 * p.r * p.r * p.m_leg * c90;
-    d[(0, 2)] = p.r * p.m_torso * p.l_torso * c113;
-    d[(0, 3)] = 1.5 * p.r * p.m_leg * c23 + p.r * p.m_hip * c23 + p.r * p.m_torso * c23;
-    d[(0, 4)] = -1.5 * p.r * p.m_leg * s23 - p.r * p.m_hip * s23 - p.r * p.m_torso * s23;
+    d[(0, 1)] = -0.5 * p.r * p.r * p.m_leg * ca3;
+    d[(0, 2)] = p.r * p.m_torso * p.l_torso * ca6;
+    d[(0, 3)] = 1.5 * p.r * p.m_leg * ca9 + p.r * p.m_hip * ca9 + p.r * p.m_torso * ca9;
+    d[(0, 4)] = -1.5 * p.r * p.m_leg * sa9 - p.r * p.m_hip * sa9 - p.r * p.m_torso * sa9;
     d[(1, 1)] = 0.25 * x81;
-    d[(1, 3)] = -0.5 * p.r * p.m_leg * c26;
-    d[(1, 4)] = 0.5 * p.r * p.m_leg * s26;
+    d[(1, 3)] = -0.5 * p.r * p.m_leg * ca10;
+    d[(1, 4)] = 0.5 * p.r * p.m_leg * sa10;
     d[(2, 2)] = p.m_torso * p.l_torso * p.l_torso;
-    d[(2, 3)] = p.m_torso * p.l_torso * c29;
-    d[(2, 4)] = -p.m_torso * p.l_torso * s29;
+    d[(2, 3)] = p.m_torso * p.l_torso * ca11;
+    d[(2, 4)] = -p.m_torso * p.l_torso * sa11;
     d[(3, 3)] = x226;
     d[(4, 4)] = x226;
     d[(1, 0)] = d[(0, 1)];
@@ -422,15 +467,17 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 5, 
 /// Jacobian E(q) of the swing foot's contact constraint over q_e (rows: tangential, normal).
 pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 5> {
     let mut e = SMatrix::<f64, 2, 5>::zeros();
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x26 = q[1] - p.slope;
-    let (s26, c26) = (x26).sin_cos();
-    e[(0, 0)] = p.r * c23;
-    e[(0, 1)] = -p.r * c26;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    e[(0, 0)] = p.r * ca3;
+    e[(0, 1)] = -p.r * ca5;
     e[(0, 3)] = 1.0;
-    e[(1, 0)] = -p.r * s23;
-    e[(1, 1)] = p.r * s26;
+    e[(1, 0)] = -p.r * sa3;
+    e[(1, 1)] = p.r * sa5;
     e[(1, 4)] = 1.0;
     e
 }
@@ -438,14 +485,18 @@ pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2
 /// Angular momentum of the whole biped about the point `about`, from the extended state
 /// (q, base position, q̇_e) [kg·m²/s], counter-clockwise positive.
 pub fn extended_angular_momentum(p: &Params, q: &SVector<f64, 3>, base: &Vector2<f64>, dqe: &SVector<f64, 5>, about: &Vector2<f64>) -> f64 {
-    let x23 = q[0] - p.slope;
-    let (s23, c23) = (x23).sin_cos();
-    let x26 = q[1] - p.slope;
-    let (s26, c26) = (x26).sin_cos();
-    let c90 = (q[0] - q[1]).cos();
-    let x29 = q[2] - p.slope;
-    let (s29, c29) = (x29).sin_cos();
-    let c113 = (q[0] - q[2]).cos();
-    let value = 2.0 * base.x * dqe[4] * p.m_leg - 1.5 * base.x * dqe[0] * p.r * p.m_leg * s23 - 2.0 * dqe[4] * about.x * p.m_leg + 1.5 * dqe[0] * about.x * p.r * p.m_leg * s23 + 1.5 * dqe[4] * p.r * p.m_leg * s23 - 1.25 * dqe[0] * p.r * p.r * p.m_leg - 2.0 * base.y * dqe[3] * p.m_leg - 1.5 * base.y * dqe[0] * p.r * p.m_leg * c23 + 2.0 * dqe[3] * about.y * p.m_leg + 1.5 * dqe[0] * about.y * p.r * p.m_leg * c23 - 1.5 * dqe[3] * p.r * p.m_leg * c23 + 0.5 * base.x * dqe[1] * p.r * p.m_leg * s26 - 0.5 * dqe[1] * about.x * p.r * p.m_leg * s26 + 0.5 * dqe[1] * p.r * p.r * p.m_leg * c90 - 0.5 * dqe[4] * p.r * p.m_leg * s26 + 0.5 * dqe[0] * p.r * p.r * p.m_leg * c90 - 0.25 * dqe[1] * p.r * p.r * p.m_leg + 0.5 * base.y * dqe[1] * p.r * p.m_leg * c26 - 0.5 * dqe[1] * about.y * p.r * p.m_leg * c26 + 0.5 * dqe[3] * p.r * p.m_leg * c26 + base.x * dqe[4] * p.m_hip - base.x * dqe[0] * p.r * p.m_hip * s23 - dqe[4] * about.x * p.m_hip + dqe[0] * about.x * p.r * p.m_hip * s23 + dqe[4] * p.r * p.m_hip * s23 - dqe[0] * p.r * p.r * p.m_hip - base.y * dqe[3] * p.m_hip - base.y * dqe[0] * p.r * p.m_hip * c23 + dqe[3] * about.y * p.m_hip + dqe[0] * about.y * p.r * p.m_hip * c23 - dqe[3] * p.r * p.m_hip * c23 + base.x * dqe[4] * p.m_torso - base.x * dqe[0] * p.r * p.m_torso * s23 - dqe[4] * about.x * p.m_torso + dqe[0] * about.x * p.r * p.m_torso * s23 + dqe[4] * p.r * p.m_torso * s23 - dqe[0] * p.r * p.r * p.m_torso - base.y * dqe[3] * p.m_torso - base.y * dqe[0] * p.r * p.m_torso * c23 + dqe[3] * about.y * p.m_torso + dqe[0] * about.y * p.r * p.m_torso * c23 - dqe[3] * p.r * p.m_torso * c23 - base.x * dqe[2] * p.m_torso * p.l_torso * s29 + dqe[2] * about.x * p.m_torso * p.l_torso * s29 - dqe[2] * p.r * p.m_torso * p.l_torso * c113 + dqe[4] * p.m_torso * p.l_torso * s29 - dqe[0] * p.r * p.m_torso * p.l_torso * c113 - dqe[2] * p.m_torso * p.l_torso * p.l_torso - base.y * dqe[2] * p.m_torso * p.l_torso * c29 + dqe[2] * about.y * p.m_torso * p.l_torso * c29 - dqe[3] * p.m_torso * p.l_torso * c29;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let (sa6, ca6) = (-sa4, ca4);
+    let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
+    let (sa8, ca8) = (q[2]).sin_cos();
+    let (sa9, ca9) = (sa8 * ca2 + ca8 * sa2, ca8 * ca2 - sa8 * sa2);
+    let (sa10, ca10) = (-sa8, ca8);
+    let (sa11, ca11) = (sa0 * ca10 + ca0 * sa10, ca0 * ca10 - sa0 * sa10);
+    let value = 2.0 * base.x * dqe[4] * p.m_leg - 1.5 * base.x * dqe[0] * p.r * p.m_leg * sa3 - 2.0 * dqe[4] * about.x * p.m_leg + 1.5 * dqe[0] * about.x * p.r * p.m_leg * sa3 + 1.5 * dqe[4] * p.r * p.m_leg * sa3 - 1.25 * dqe[0] * p.r * p.r * p.m_leg - 2.0 * base.y * dqe[3] * p.m_leg - 1.5 * base.y * dqe[0] * p.r * p.m_leg * ca3 + 2.0 * dqe[3] * about.y * p.m_leg + 1.5 * dqe[0] * about.y * p.r * p.m_leg * ca3 - 1.5 * dqe[3] * p.r * p.m_leg * ca3 + 0.5 * base.x * dqe[1] * p.r * p.m_leg * sa5 - 0.5 * dqe[1] * about.x * p.r * p.m_leg * sa5 + 0.5 * dqe[1] * p.r * p.r * p.m_leg * ca7 - 0.5 * dqe[4] * p.r * p.m_leg * sa5 + 0.5 * dqe[0] * p.r * p.r * p.m_leg * ca7 - 0.25 * dqe[1] * p.r * p.r * p.m_leg + 0.5 * base.y * dqe[1] * p.r * p.m_leg * ca5 - 0.5 * dqe[1] * about.y * p.r * p.m_leg * ca5 + 0.5 * dqe[3] * p.r * p.m_leg * ca5 + base.x * dqe[4] * p.m_hip - base.x * dqe[0] * p.r * p.m_hip * sa3 - dqe[4] * about.x * p.m_hip + dqe[0] * about.x * p.r * p.m_hip * sa3 + dqe[4] * p.r * p.m_hip * sa3 - dqe[0] * p.r * p.r * p.m_hip - base.y * dqe[3] * p.m_hip - base.y * dqe[0] * p.r * p.m_hip * ca3 + dqe[3] * about.y * p.m_hip + dqe[0] * about.y * p.r * p.m_hip * ca3 - dqe[3] * p.r * p.m_hip * ca3 + base.x * dqe[4] * p.m_torso - base.x * dqe[0] * p.r * p.m_torso * sa3 - dqe[4] * about.x * p.m_torso + dqe[0] * about.x * p.r * p.m_torso * sa3 + dqe[4] * p.r * p.m_torso * sa3 - dqe[0] * p.r * p.r * p.m_torso - base.y * dqe[3] * p.m_torso - base.y * dqe[0] * p.r * p.m_torso * ca3 + dqe[3] * about.y * p.m_torso + dqe[0] * about.y * p.r * p.m_torso * ca3 - dqe[3] * p.r * p.m_torso * ca3 - base.x * dqe[2] * p.m_torso * p.l_torso * sa9 + dqe[2] * about.x * p.m_torso * p.l_torso * sa9 - dqe[2] * p.r * p.m_torso * p.l_torso * ca11 + dqe[4] * p.m_torso * p.l_torso * sa9 - dqe[0] * p.r * p.m_torso * p.l_torso * ca11 - dqe[2] * p.m_torso * p.l_torso * p.l_torso - base.y * dqe[2] * p.m_torso * p.l_torso * ca9 + dqe[2] * about.y * p.m_torso * p.l_torso * ca9 - dqe[3] * p.m_torso * p.l_torso * ca9;
     value
 }
