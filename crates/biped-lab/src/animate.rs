@@ -48,7 +48,7 @@ fn record(
         );
         r.steps.iter().map(|s| s.speed * s.duration).collect()
     } else {
-        let m = VariabilityModel::bundled(version).map_err(|e| LabError::Usage(e.to_string()))?;
+        let m = VariabilityModel::bundled(version)?;
         let w = walk_version_recorded(&f, &m, steps, seed, 0, Some(&mut traj));
         w.record
             .steps

@@ -52,6 +52,9 @@ pub enum LabError {
         /// Why.
         reason: String,
     },
+    /// A variability model could not be read or is out of range.
+    #[error(transparent)]
+    Variability(#[from] biped_variability::ModelError),
     /// An option that does not apply to the chosen model.
     #[error("{0}")]
     Usage(String),

@@ -58,7 +58,7 @@ fn angles(q: &nalgebra::SVector<f64, 6>, stance: bool) -> [f64; 3] {
 /// as the study, so the same walks), with the reference class of matching speed.
 pub fn fig2(spec: &StudySpec, subject: Subject, class: SpeedClass) -> Result<Fig2, LabError> {
     let f = GaitFixture::bundled(subject)?;
-    let model = VariabilityModel::bundled(3).map_err(|e| LabError::Usage(e.to_string()))?;
+    let model = VariabilityModel::bundled(3)?;
     let walks: Vec<u64> = spec
         .walks()
         .into_iter()

@@ -222,8 +222,7 @@ pub fn walk_variable(
         Some(d) => GaitFixture::load(d, subject)?,
         None => GaitFixture::bundled(subject)?,
     };
-    let model = biped_variability::VariabilityModel::bundled(version)
-        .map_err(|e| LabError::Usage(e.to_string()))?;
+    let model = biped_variability::VariabilityModel::bundled(version)?;
     let w = biped_variability::walk::walk_version(&f, &model, steps, seed, 0);
     let steps_out = w
         .record

@@ -267,10 +267,7 @@ pub fn run(
     }
     let mut models = Vec::new();
     for &v in &spec.versions {
-        models.push((
-            v,
-            VariabilityModel::bundled(v).map_err(|e| LabError::Usage(e.to_string()))?,
-        ));
+        models.push((v, VariabilityModel::bundled(v)?));
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -771,8 +768,7 @@ pub fn table2_markdown() -> Result<String, LabError> {
     let mut s = String::from(
         "# Table II: correction polynomial constants\n\n| joint | version 2 λ_P | version 2 λ_V | version 3 λ_P | version 3 λ_V |\n|---|---|---|---|---|\n",
     );
-    let load = |v| VariabilityModel::bundled(v).map_err(|e| LabError::Usage(e.to_string()));
-    let (v2, v3) = (load(2)?, load(3)?);
+    let (v2, v3) = (VariabilityModel::bundled(2)?, VariabilityModel::bundled(3)?);
     for (name, (a, b)) in biped_variability::model::JOINTS
         .iter()
         .zip(v2.joints().into_iter().zip(v3.joints()))

@@ -10,10 +10,6 @@ use biped_variability::tuning::{LAMBDA_P_GRID, LAMBDA_V_GRID, LambdaTrial, choos
 use rayon::prelude::*;
 use serde::Serialize;
 
-fn bundled(version: u8) -> Result<VariabilityModel, LabError> {
-    VariabilityModel::bundled(version).map_err(|e| LabError::Usage(e.to_string()))
-}
-
 /// The kinematic stride-to-stride SDs of the shipped versions, and the multipliers that would
 /// bring version 1 to the targets (1.000 when the shipped calibration holds).
 #[derive(Debug, Serialize)]
@@ -46,9 +42,12 @@ pub fn calibration(
     let f = GaitFixture::bundled(subject)?;
     let mut versions = Vec::new();
     for v in 1..=3 {
-        versions.push((v, measure(&f, &bundled(v)?, strides, seed)));
+        versions.push((
+            v,
+            measure(&f, &VariabilityModel::bundled(v)?, strides, seed),
+        ));
     }
-    let (multipliers, _) = calibrate(&f, &bundled(1)?, strides, seed, 3);
+    let (multipliers, _) = calibrate(&f, &VariabilityModel::bundled(1)?, strides, seed, 3);
     Ok(CalibrationReport {
         subject,
         strides,
@@ -121,7 +120,7 @@ pub fn tuning(
         )));
     }
     let f = GaitFixture::bundled(subject)?;
-    let model = bundled(2)?;
+    let model = VariabilityModel::bundled(2)?;
     let pairs: Vec<(f64, f64)> = LAMBDA_P_GRID
         .iter()
         .flat_map(|&p| LAMBDA_V_GRID.iter().map(move |&v| (p, v)))
