@@ -199,6 +199,10 @@ pub struct VariableWalkReport {
     pub version: u8,
     /// Seed.
     pub seed: u64,
+    /// Index of the walk's random stream (its index in a study).
+    pub walk_index: u64,
+    /// Whether contact forces were checked.
+    pub contact_checks: bool,
     /// Steps requested.
     pub steps_requested: usize,
     /// Completed steps.
@@ -210,12 +214,16 @@ pub struct VariableWalkReport {
     pub draws: Vec<biped_variability::generator::StepDraw>,
 }
 
-/// Walk `subject` with variability version `version` (bundled model) and `seed`.
+/// Walk `subject` with variability version `version` (bundled model), random stream
+/// (`seed`, `walk_index`): walk `index` of a study's `walks.jsonl` with the study's seed and
+/// settings replays exactly.
 pub fn walk_variable(
     subject: Subject,
     version: u8,
     steps: usize,
     seed: u64,
+    walk_index: u64,
+    settings: &biped_variability::walk::WalkSettings,
     dir: Option<&Path>,
 ) -> Result<VariableWalkReport, LabError> {
     let f = match dir {
@@ -223,7 +231,9 @@ pub fn walk_variable(
         None => GaitFixture::bundled(subject)?,
     };
     let model = biped_variability::VariabilityModel::bundled(version)?;
-    let w = biped_variability::walk::walk_version(&f, &model, steps, seed, 0);
+    let w = biped_variability::walk::walk_version_with(
+        &f, &model, settings, steps, seed, walk_index, None,
+    );
     let steps_out = w
         .record
         .steps
@@ -242,6 +252,8 @@ pub fn walk_variable(
         subject,
         version,
         seed,
+        walk_index,
+        contact_checks: settings.contact_checks,
         steps_requested: steps,
         steps: steps_out,
         outcome: w.record.outcome,

@@ -172,6 +172,13 @@ enum Command {
         /// Folder of the gait fixtures (default: the committed `fixtures/gaits`).
         #[arg(long)]
         gaits: Option<PathBuf>,
+        /// Random stream of the walk (versions 1–3): `index` in a study's `walks.jsonl`, which
+        /// this replays with the study's `--seed`.
+        #[arg(long, default_value_t = 0)]
+        walk: u64,
+        /// Do not count stance-foot lift-off, slipping or invalid impacts as falls.
+        #[arg(long)]
+        no_contact_checks: bool,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -530,6 +537,8 @@ fn run(cli: Cli) -> Result<(), LabError> {
             seed,
             steps,
             gaits,
+            walk,
+            no_contact_checks,
             json,
         } => match parse_version(&version)? {
             0 => {
@@ -547,7 +556,19 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 }
             }
             v => {
-                let r = biped_lab::gait::walk_variable(subject, v, steps, seed, gaits.as_deref())?;
+                let settings = biped_variability::walk::WalkSettings {
+                    contact_checks: !no_contact_checks,
+                    ..Default::default()
+                };
+                let r = biped_lab::gait::walk_variable(
+                    subject,
+                    v,
+                    steps,
+                    seed,
+                    walk,
+                    &settings,
+                    gaits.as_deref(),
+                )?;
                 if json {
                     print_json(&r);
                 } else {

@@ -751,3 +751,64 @@ fn contact_checks_can_be_switched_off_and_are_part_of_the_study() {
     assert!(report.contains("contact checks off"));
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// Any walk of a study replays alone: `biped walk --walk i` with the study's seed gives the
+/// durations recorded for walk `i` in `walks.jsonl`, bit for bit.
+#[test]
+fn a_study_walk_replays_alone() {
+    let dir = std::env::temp_dir().join(format!("biped-replay-{}", std::process::id()));
+    let o = biped(&[
+        "table1",
+        "--sims",
+        "3",
+        "--steps",
+        "15",
+        "--seed",
+        "11",
+        "--versions",
+        "1,3",
+        "--subjects",
+        "average",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let lines = std::fs::read_to_string(dir.join("walks.jsonl")).unwrap();
+    let mut checked = 0;
+    for l in lines.lines() {
+        let rec: serde_json::Value = serde_json::from_str(l).unwrap();
+        let index = rec["index"].as_u64().unwrap().to_string();
+        let version = rec["version"].as_u64().unwrap().to_string();
+        let w = json(&biped(&[
+            "walk",
+            "--subject",
+            "average",
+            "--version",
+            &version,
+            "--steps",
+            "15",
+            "--seed",
+            "11",
+            "--walk",
+            &index,
+            "--json",
+        ]));
+        assert_eq!(w["walk_index"].as_u64().unwrap().to_string(), index);
+        let replayed: Vec<f64> = w["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["duration"].as_f64().unwrap())
+            .collect();
+        let recorded: Vec<f64> = rec["durations"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|d| d.as_f64().unwrap())
+            .collect();
+        assert_eq!(replayed, recorded, "walk {index}");
+        checked += 1;
+    }
+    assert_eq!(checked, 6);
+    let _ = std::fs::remove_dir_all(&dir);
+}
