@@ -37,6 +37,26 @@ fn children(n: &Node) -> Vec<Id> {
 }
 
 impl<'a> Emitter<'a> {
+    fn new(a: &'a Arena) -> Self {
+        Emitter {
+            a,
+            uses: HashMap::new(),
+            names: HashMap::new(),
+            lines: Vec::new(),
+            trig_args: HashMap::new(),
+            angles: HashMap::new(),
+        }
+    }
+
+    /// The function body: the `let` lines emitted so far, then `assigns`, each indented.
+    fn finish(&self, assigns: &[String], indent: &str) -> String {
+        let mut s = String::new();
+        for l in self.lines.iter().chain(assigns) {
+            let _ = writeln!(s, "{indent}{l}");
+        }
+        s
+    }
+
     fn count(&mut self, id: Id) {
         let c = self.uses.entry(id).or_insert(0);
         *c += 1;
@@ -235,14 +255,7 @@ impl<'a> Emitter<'a> {
 /// The body of a function computing `outputs`: `let` lines, then one assignment per output
 /// (`place = expr;`), zero outputs skipped (the caller starts from zeros).
 pub fn body(a: &Arena, outputs: &[Output], indent: &str) -> String {
-    let mut em = Emitter {
-        a,
-        uses: HashMap::new(),
-        names: HashMap::new(),
-        lines: Vec::new(),
-        trig_args: HashMap::new(),
-        angles: HashMap::new(),
-    };
+    let mut em = Emitter::new(a);
     for o in outputs {
         em.count(o.expr);
     }
@@ -254,11 +267,7 @@ pub fn body(a: &Arena, outputs: &[Output], indent: &str) -> String {
         let t = em.expr(o.expr);
         assigns.push(format!("{} = {t};", o.place));
     }
-    let mut s = String::new();
-    for l in em.lines.iter().chain(assigns.iter()) {
-        let _ = writeln!(s, "{indent}{l}");
-    }
-    s
+    em.finish(&assigns, indent)
 }
 
 /// A single scalar expression as a function body returning it.
@@ -456,14 +465,7 @@ pub fn factored_body(
     indent: &str,
     table: &mut ConstTable,
 ) -> String {
-    let mut em = Emitter {
-        a,
-        uses: HashMap::new(),
-        names: HashMap::new(),
-        lines: Vec::new(),
-        trig_args: HashMap::new(),
-        angles: HashMap::new(),
-    };
+    let mut em = Emitter::new(a);
     let factored: Vec<Vec<(Vec<(Id, i32)>, ParamPoly)>> =
         outputs.iter().map(|o| factor_output(a, o.expr)).collect();
     // Register the state factors (sin/cos pairing) and count state-monomial uses.
@@ -518,11 +520,7 @@ pub fn factored_body(
         }
         assigns.push(format!("{} = {};", o.place, parts.join(" + ")));
     }
-    let mut s = String::new();
-    for l in em.lines.iter().chain(assigns.iter()) {
-        let _ = writeln!(s, "{indent}{l}");
-    }
-    s
+    em.finish(&assigns, indent)
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@ use biped_lab::eom::{self, ModelName};
 use biped_lab::input::parse_list;
 use biped_lab::passive::{self, PassiveModel};
 use biped_model::Subject;
+use biped_variability::{calibrate, tuning};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -190,13 +191,13 @@ enum VariabilityCommand {
     /// Stride-to-stride SDs of kinematic curves (no dynamics) for the shipped versions.
     Calibrate {
         /// Subject whose mean motion carries the curves.
-        #[arg(long, default_value = "average")]
+        #[arg(long, default_value_t = calibrate::CALIBRATION_SUBJECT)]
         subject: Subject,
         /// Strides measured.
-        #[arg(long, default_value_t = 400)]
+        #[arg(long, default_value_t = calibrate::CALIBRATION_STRIDES)]
         strides: usize,
         /// Seed of the draws.
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = calibrate::CALIBRATION_SEED)]
         seed: u64,
         /// Print JSON.
         #[arg(long)]
@@ -205,16 +206,16 @@ enum VariabilityCommand {
     /// Sweep λ_P, λ_V on version 2 and choose them by the written criterion (Table II).
     Tune {
         /// Subject (the paper tuned on gaits near the self-selected speed).
-        #[arg(long, default_value = "average")]
+        #[arg(long, default_value_t = tuning::TUNING_SUBJECT)]
         subject: Subject,
         /// Walks per λ pair.
-        #[arg(long, default_value_t = 10)]
+        #[arg(long, default_value_t = tuning::TUNING_WALKS)]
         sims: usize,
         /// Steps per walk.
-        #[arg(long, default_value_t = 100)]
+        #[arg(long, default_value_t = tuning::TUNING_STEPS)]
         steps: usize,
         /// Seed.
-        #[arg(long, default_value_t = 2016)]
+        #[arg(long, default_value_t = tuning::TUNING_SEED)]
         seed: u64,
         /// Worker threads (0: all cores). Results do not depend on it.
         #[arg(long, default_value_t = 0)]

@@ -6,6 +6,7 @@
 //! index order.
 
 use crate::LabError;
+use biped_control::design::HumanReference;
 use biped_control::fixture::GaitFixture;
 use biped_control::walk::{FallDirection, WalkOutcome};
 use biped_model::Subject;
@@ -726,18 +727,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn human_reference_matches_the_design_targets() {
-        let h = HumanReference::bundled().unwrap();
-        assert_eq!(h.subjects.len(), 3);
-        for subject in Subject::ALL {
-            let t = biped_control::design::SubjectTargets::for_subject(subject);
-            let r = h.subject(subject).unwrap();
-            assert_eq!((r.speed, r.stride_period), (t.speed, t.stride_period));
-        }
-        assert!(0.0 < h.stride_time_cv.0 && h.stride_time_cv.0 < h.stride_time_cv.1);
-    }
-
-    #[test]
     fn wilson_interval_matches_known_values() {
         let close =
             |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() < 1e-4 && (a.1 - b.1).abs() < 1e-4;
@@ -802,49 +791,6 @@ pub struct Table3Row {
     pub stride_period_sd_range: Option<(f64, f64)>,
 }
 
-/// `fixtures/human_reference.toml`: Table III's human reference, with its sources.
-#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HumanReference {
-    /// Stride-time coefficient of variation of healthy adults, \[low, high\].
-    pub stride_time_cv: (f64, f64),
-    /// The subjects.
-    pub subjects: Vec<HumanSubject>,
-}
-
-/// One subject of the human reference.
-#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HumanSubject {
-    /// `slow`, `average` or `fast`.
-    pub name: String,
-    /// Speed \[m/s\].
-    pub speed: f64,
-    /// Stride period \[s\].
-    pub stride_period: f64,
-}
-
-impl HumanReference {
-    /// The bundled `fixtures/human_reference.toml`.
-    pub fn bundled() -> Result<Self, LabError> {
-        toml::from_str(include_str!("../../../fixtures/human_reference.toml"))
-            .map_err(|e| LabError::Usage(format!("fixtures/human_reference.toml: {e}")))
-    }
-
-    /// The reference of `subject`.
-    pub fn subject(&self, subject: Subject) -> Result<&HumanSubject, LabError> {
-        self.subjects
-            .iter()
-            .find(|s| s.name == subject.name())
-            .ok_or_else(|| {
-                LabError::Usage(format!(
-                    "fixtures/human_reference.toml has no subject `{}`",
-                    subject.name()
-                ))
-            })
-    }
-}
-
 fn mean_sd(x: &[f64]) -> (f64, f64) {
     let n = x.len().max(1) as f64;
     let m = x.iter().sum::<f64>() / n;
@@ -855,11 +801,11 @@ fn mean_sd(x: &[f64]) -> (f64, f64) {
 /// Table III from the walk lines (version 3), the periodic gaits and the human reference of
 /// `fixtures/human_reference.toml`.
 pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, LabError> {
-    let human = HumanReference::bundled()?;
+    let human = HumanReference::bundled();
     let mut rows = Vec::new();
     for &subject in &spec.subjects {
         let f = GaitFixture::bundled(subject)?;
-        let h = human.subject(subject)?;
+        let h = human.subject(subject);
         rows.push(Table3Row {
             source: "human reference".into(),
             subject,

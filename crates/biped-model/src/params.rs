@@ -131,6 +131,12 @@ impl Subject {
     }
 }
 
+impl std::fmt::Display for Subject {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl std::str::FromStr for Subject {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {

@@ -112,6 +112,12 @@ pub fn measure(
 
 /// SD targets of the calibration \[deg\]: the middle of the human ranges.
 pub const TARGET_SD_DEG: [f64; 3] = [2.0, 2.0, 1.75];
+/// Strides the shipped calibration measures (after 10 warm-up strides).
+pub const CALIBRATION_STRIDES: usize = 400;
+/// Seed of the shipped calibration's draws.
+pub const CALIBRATION_SEED: u64 = 1;
+/// Subject whose mean motion carries the shipped calibration's curves.
+pub const CALIBRATION_SUBJECT: biped_model::Subject = biped_model::Subject::Average;
 
 /// Per-joint magnitude multipliers (hip, knee, ankle) that bring the kinematic SDs of `model`
 /// to [`TARGET_SD_DEG`], by fixed-point iteration of `scale ← scale · target/measured`

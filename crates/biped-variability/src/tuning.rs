@@ -23,6 +23,14 @@ use serde::Serialize;
 
 /// Largest admissible share of magnitude coefficients at their range limit (1 %).
 pub const MAX_AT_LIMIT_FRACTION: f64 = 0.01;
+/// The subject the procedure walks (the paper tuned on gaits near the self-selected speed).
+pub const TUNING_SUBJECT: biped_model::Subject = biped_model::Subject::Average;
+/// Walks per (λ_P, λ_V) pair.
+pub const TUNING_WALKS: usize = 10;
+/// Steps per walk (Table I's walk length).
+pub const TUNING_STEPS: usize = 100;
+/// Seed of the walks (the study's default seed).
+pub const TUNING_SEED: u64 = 2016;
 /// The λ_P values of the sweep.
 pub const LAMBDA_P_GRID: [f64; 5] = [0.5, 0.6, 0.7, 0.8, 0.9];
 /// The λ_V values of the sweep.

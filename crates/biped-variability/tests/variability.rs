@@ -343,9 +343,17 @@ fn kinematic_sd_follows_the_magnitudes() {
 
 #[test]
 fn the_shipped_magnitudes_hold_their_kinematic_calibration() {
-    use biped_variability::calibrate::{TARGET_SD_DEG, calibrate};
-    let f = GaitFixture::bundled(Subject::Average).unwrap();
-    let (multipliers, table) = calibrate(&f, &VariabilityModel::bundled(1).unwrap(), 400, 1, 1);
+    use biped_variability::calibrate::{
+        CALIBRATION_SEED, CALIBRATION_STRIDES, CALIBRATION_SUBJECT, TARGET_SD_DEG, calibrate,
+    };
+    let f = GaitFixture::bundled(CALIBRATION_SUBJECT).unwrap();
+    let (multipliers, table) = calibrate(
+        &f,
+        &VariabilityModel::bundled(1).unwrap(),
+        CALIBRATION_STRIDES,
+        CALIBRATION_SEED,
+        1,
+    );
     for (m, j) in multipliers.iter().zip(&table) {
         assert!((m - 1.0).abs() < 0.01, "{}: multiplier {m}", j.joint);
     }
@@ -385,13 +393,16 @@ fn the_lambda_criterion_prefers_variability_within_the_ranges() {
 /// pair, seed 2016; about 7 s in release).
 #[test]
 fn the_shipped_lambdas_are_what_the_procedure_chooses() {
-    use biped_variability::tuning::{LAMBDA_P_GRID, LAMBDA_V_GRID, choose, trial};
-    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    use biped_variability::tuning::{
+        LAMBDA_P_GRID, LAMBDA_V_GRID, TUNING_SEED, TUNING_STEPS, TUNING_SUBJECT, TUNING_WALKS,
+        choose, trial,
+    };
+    let f = GaitFixture::bundled(TUNING_SUBJECT).unwrap();
     let v2 = VariabilityModel::bundled(2).unwrap();
     let trials: Vec<_> = LAMBDA_P_GRID
         .iter()
         .flat_map(|&p| LAMBDA_V_GRID.iter().map(move |&v| (p, v)))
-        .map(|(p, v)| trial(&f, &v2, p, v, 10, 100, 2016))
+        .map(|(p, v)| trial(&f, &v2, p, v, TUNING_WALKS, TUNING_STEPS, TUNING_SEED))
         .collect();
     let chosen = choose(&trials).expect("an admissible pair");
     for (name, j) in biped_variability::model::JOINTS.iter().zip(v2.joints()) {
