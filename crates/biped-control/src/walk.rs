@@ -1,9 +1,9 @@
 //! Multi-step walks of the human model and how they end (method.md §5).
 
 use crate::fixture::GaitFixture;
-use biped_hybrid::step::{Actuation, StepFailure, StepOptions, step_observed};
+use biped_hybrid::step::{Actuation, DynamicsAt, StepFailure, StepOptions, split, step_observed};
 use biped_model::{Human6, Model};
-use nalgebra::SVector;
+use nalgebra::{SVector, Vector2};
 use serde::Serialize;
 
 /// A fall is the hip below this fraction of its minimum height on the periodic step
@@ -101,29 +101,73 @@ pub struct WalkRecord {
     pub outcome: WalkOutcome,
 }
 
-/// The joint angles of one step, sampled on the integrator's dense output (each accepted
-/// integration step at its start and three interior points, plus the touchdown).
+/// The trajectory of one step, sampled on the integrator's dense output (each accepted
+/// integration step at its start and three interior points, plus the touchdown): the joint
+/// angles and velocities, the stance foot's ground reaction under the step's own feedback, and
+/// the swing foot's height (the human-likeness measures of docs/human-likeness.md read them).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct StepTrajectory {
     /// Times since the step's start \[s\].
     pub t: Vec<f64>,
     /// Configurations.
     pub q: Vec<SVector<f64, 6>>,
+    /// Velocities.
+    pub dq: Vec<SVector<f64, 6>>,
+    /// Ground reaction on the stance foot (x forward, y up) \[N\]; NaN where the feedback
+    /// could not be evaluated.
+    pub ground_reaction: Vec<Vector2<f64>>,
+    /// Height of the swing foot's lowest point above the ground \[m\].
+    pub swing_height: Vec<f64>,
 }
 
 impl StepTrajectory {
-    /// q at time `t` by linear interpolation (clamped to the step).
-    pub fn at(&self, t: f64) -> SVector<f64, 6> {
+    /// Index and weight for linear interpolation at time `t` (clamped to the step).
+    fn bracket(&self, t: f64) -> (usize, usize, f64) {
+        let last = self.t.len() - 1;
         let i = self.t.partition_point(|&x| x < t);
         if i == 0 {
-            return self.q[0];
+            return (0, 0, 0.0);
         }
-        if i >= self.t.len() {
-            return *self.q.last().expect("non-empty trajectory");
+        if i > last {
+            return (last, last, 0.0);
         }
         let (t0, t1) = (self.t[i - 1], self.t[i]);
         let w = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
-        self.q[i - 1] * (1.0 - w) + self.q[i] * w
+        (i - 1, i, w)
+    }
+
+    /// q at time `t` by linear interpolation (clamped to the step).
+    pub fn at(&self, t: f64) -> SVector<f64, 6> {
+        let (a, b, w) = self.bracket(t);
+        self.q[a] * (1.0 - w) + self.q[b] * w
+    }
+
+    /// The ground reaction at time `t` by linear interpolation (clamped to the step).
+    pub fn ground_reaction_at(&self, t: f64) -> Vector2<f64> {
+        let (a, b, w) = self.bracket(t);
+        self.ground_reaction[a] * (1.0 - w) + self.ground_reaction[b] * w
+    }
+
+    /// Append the sample at (t, q, q̇), evaluating the ground reaction under `actuation`.
+    fn push<A: Actuation<6>>(
+        &mut self,
+        model: &Human6,
+        actuation: &mut A,
+        t: f64,
+        q: SVector<f64, 6>,
+        dq: SVector<f64, 6>,
+    ) {
+        let reaction = DynamicsAt::new(model, &q, &dq)
+            .and_then(|d| {
+                let force = actuation.generalized_force(&q, &dq, &d).ok()?;
+                Some(model.ground_reaction(&q, &dq, &d.acceleration(&force)))
+            })
+            .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
+        self.t.push(t);
+        self.q.push(q);
+        self.dq.push(dq);
+        self.ground_reaction.push(reaction);
+        self.swing_height.push(model.swing_foot_bottom(&q).y);
     }
 }
 
@@ -159,22 +203,27 @@ pub fn walk<A: Actuation<6>>(
     let mut records = Vec::with_capacity(steps);
     for index in 0..steps {
         plan(actuation, index, &q, &dq);
-        let mut traj = StepTrajectory::default();
+        // Dense-output samples (t, x) of the step; the ground reaction is evaluated after the
+        // step, when the actuation is free again (it is borrowed by the integration).
+        let mut samples: Vec<(f64, SVector<f64, 12>)> = Vec::new();
         let recording = trajectories.is_some();
         let result = step_observed::<_, _, 6, 8, 12>(model, actuation, &q, &dq, opts, &mut |d| {
             if recording {
                 for k in 0..4 {
                     let t = d.t_start() + (d.t_end() - d.t_start()) * k as f64 / 4.0;
-                    traj.t.push(t);
-                    traj.q.push(d.eval(t).fixed_rows::<6>(0).into_owned());
+                    samples.push((t, d.eval(t)));
                 }
             }
         });
         match result {
             Ok(s) => {
                 if let Some(list) = trajectories.as_deref_mut() {
-                    traj.t.push(s.duration);
-                    traj.q.push(s.q_minus);
+                    let mut traj = StepTrajectory::default();
+                    for (t, x) in &samples {
+                        let (sq, sdq) = split::<6, 12>(x);
+                        traj.push(model, actuation, *t, sq, sdq);
+                    }
+                    traj.push(model, actuation, s.duration, s.q_minus, s.dq_minus);
                     list.push(traj);
                 }
                 records.push(StepRecord {
@@ -208,6 +257,15 @@ pub fn walk<A: Actuation<6>>(
 
 /// Walk the periodic gait of a fixture.
 pub fn walk_periodic(fixture: &GaitFixture, steps: usize) -> WalkRecord {
+    walk_periodic_recorded(fixture, steps, None)
+}
+
+/// [`walk_periodic`], also recording each completed step's trajectory into `trajectories`.
+pub fn walk_periodic_recorded(
+    fixture: &GaitFixture,
+    steps: usize,
+    trajectories: Option<&mut Vec<StepTrajectory>>,
+) -> WalkRecord {
     let model = fixture.model();
     let mut controller = fixture.controller(&model);
     let (q, dq) = fixture.fixed_point();
@@ -223,6 +281,6 @@ pub fn walk_periodic(fixture: &GaitFixture, steps: usize) -> WalkRecord {
         &opts,
         &s_of,
         &mut |_, _, _, _| {},
-        None,
+        trajectories,
     )
 }

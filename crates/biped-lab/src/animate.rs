@@ -6,7 +6,7 @@
 
 use crate::LabError;
 use biped_control::fixture::GaitFixture;
-use biped_control::walk::{StepTrajectory, walk, walk_options};
+use biped_control::walk::{StepTrajectory, walk_periodic_recorded};
 use biped_model::generated::human6;
 use biped_model::{Model, Subject};
 use biped_variability::VariabilityModel;
@@ -29,23 +29,7 @@ fn record(
     let f = GaitFixture::bundled(subject)?;
     let mut traj = Vec::new();
     let advances: Vec<f64> = if version == 0 {
-        let model = f.model();
-        let mut c = f.controller(&model);
-        let (q, dq) = f.fixed_point();
-        let opts = walk_options(&f, &model);
-        let phase = f.phase();
-        let s_of = |q: &SVector<f64, 6>| phase.s_of_theta(phase.variable.theta(&model, q));
-        let r = walk(
-            &model,
-            &mut c,
-            q,
-            dq,
-            steps,
-            &opts,
-            &s_of,
-            &mut |_, _, _, _| {},
-            Some(&mut traj),
-        );
+        let r = walk_periodic_recorded(&f, steps, Some(&mut traj));
         r.steps.iter().map(|s| s.speed * s.duration).collect()
     } else {
         let m = VariabilityModel::bundled(version)?;

@@ -55,6 +55,17 @@ pub enum LabError {
     /// A variability model could not be read or is out of range.
     #[error(transparent)]
     Variability(#[from] biped_variability::ModelError),
+    /// A file could not be read.
+    #[error("cannot read `{path}`: {reason}")]
+    Read {
+        /// Path.
+        path: String,
+        /// Why.
+        reason: String,
+    },
+    /// A series could not be measured (too short, not finite, a bad line).
+    #[error(transparent)]
+    Measure(#[from] biped_measures::MeasureError),
     /// An option that does not apply to the chosen model.
     #[error("{0}")]
     Usage(String),

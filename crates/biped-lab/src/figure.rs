@@ -1,36 +1,41 @@
 //! Fig. 2: hip, knee and ankle angles over the gait cycle (biomechanics convention), mean ± SD,
-//! version-3 simulation against the human reference (paper Fig. 2, method.md §5–6).
+//! version-3 simulation against adults (paper Fig. 2; docs/human-likeness.md): one adult's mean
+//! ± stride-to-stride SD (Dorschky et al. 2019, P01), so that the widths of the bands compare,
+//! and Winter's normal-cadence mean as a second line.
 //!
 //! The SVG is written directly (a few dozen elements) so that no font or rendering library is
 //! needed; the data beside it (`fig2.json`) is what it shows.
 
 use crate::LabError;
+use crate::cycles::stride_cycles;
 use crate::study::StudySpec;
 use biped_control::fixture::GaitFixture;
-use biped_control::reference::{Joint, ReferenceSet, SpeedClass};
 use biped_control::walk::StepTrajectory;
-use biped_model::Subject;
+use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS, cycle_variability};
+use biped_model::{Model, Subject};
 use biped_variability::VariabilityModel;
 use biped_variability::walk::walk_version_with;
 use serde::Serialize;
 use std::fmt::Write as _;
 
-/// Points over the gait cycle (0, 2, …, 100 %), as the reference data.
-pub const CYCLE_POINTS: usize = 51;
+/// Points over the gait cycle (0, 1, …, 100 %), as the measures.
+pub const CYCLE_POINTS: usize = CYCLE_SAMPLES;
 
 /// One joint's curves.
 #[derive(Clone, Debug, Serialize)]
 pub struct JointCurves {
     /// Joint name.
     pub joint: &'static str,
-    /// Simulation mean \[deg\] at 0, 2, …, 100 %.
+    /// Simulation mean \[deg\] at 0, 1, …, 100 %.
     pub sim_mean: Vec<f64>,
-    /// Simulation SD \[deg\].
+    /// Simulation stride-to-stride SD \[deg\].
     pub sim_sd: Vec<f64>,
-    /// Human reference mean \[deg\].
-    pub human_mean: Vec<f64>,
-    /// Human reference SD \[deg\].
-    pub human_sd: Vec<f64>,
+    /// Adult mean (Dorschky P01) \[deg\].
+    pub adult_mean: Vec<f64>,
+    /// Adult stride-to-stride SD (Dorschky P01) \[deg\].
+    pub adult_sd: Vec<f64>,
+    /// Winter's normal-cadence mean \[deg\].
+    pub winter_mean: Vec<f64>,
 }
 
 /// The data of Fig. 2.
@@ -38,36 +43,27 @@ pub struct JointCurves {
 pub struct Fig2 {
     /// Subject simulated.
     pub subject: Subject,
-    /// Strides averaged.
+    /// Strides averaged (each walk's strides after its warm-up).
     pub strides: usize,
     /// Hip, knee, ankle.
     pub joints: Vec<JointCurves>,
 }
 
-/// Joint angles (hip, knee, ankle) \[deg\] of the leg in stance (`stance`) or swing.
-fn angles(q: &nalgebra::SVector<f64, 6>, stance: bool) -> [f64; 3] {
-    let [hip, knee, ankle] = if stance {
-        [q[0], -q[2], q[4]]
-    } else {
-        [q[0] + q[1], -q[3], q[5]]
-    };
-    [hip.to_degrees(), knee.to_degrees(), ankle.to_degrees()]
-}
-
 /// Compute Fig. 2 from the version-3 walks of `subject` in `spec` (same seeds and walk indices
-/// as the study, so the same walks), with the reference class of matching speed.
-pub fn fig2(spec: &StudySpec, subject: Subject, class: SpeedClass) -> Result<Fig2, LabError> {
+/// as the study, so the same walks): every walk's strides after the 10-step warm-up of the
+/// human-likeness measures.
+pub fn fig2(spec: &StudySpec, subject: Subject) -> Result<Fig2, LabError> {
     let f = GaitFixture::bundled(subject)?;
     let model = VariabilityModel::bundled(3)?;
+    let human = f.model();
+    let body_weight = human.total_mass() * human.gravity_field().norm();
     let walks: Vec<u64> = spec
         .walks()
         .into_iter()
         .filter(|w| w.1 == 3 && w.2 == subject)
         .map(|w| w.0)
         .collect();
-    // strides[k][joint][point]
-    let mut strides: Vec<[[f64; CYCLE_POINTS]; 3]> = Vec::new();
-    let half = CYCLE_POINTS / 2; // 25 intervals per step
+    let mut angles: [Vec<[f64; CYCLE_POINTS]>; 3] = Default::default();
     for index in walks {
         let mut traj: Vec<StepTrajectory> = Vec::new();
         let w = walk_version_with(
@@ -79,63 +75,36 @@ pub fn fig2(spec: &StudySpec, subject: Subject, class: SpeedClass) -> Result<Fig
             index,
             Some(&mut traj),
         );
-        for pair in traj.chunks_exact(2).zip(w.record.steps.chunks_exact(2)) {
-            let ([stance, swing], [s0, s1]) = (pair.0, pair.1) else {
-                continue;
-            };
-            let mut c = [[0.0; CYCLE_POINTS]; 3];
-            for i in 0..CYCLE_POINTS {
-                let (tr, dur, is_stance, p) = if i <= half {
-                    (stance, s0.duration, true, i as f64 / half as f64)
-                } else {
-                    (swing, s1.duration, false, (i - half) as f64 / half as f64)
-                };
-                let a = angles(&tr.at(p * dur), is_stance);
-                for j in 0..3 {
-                    c[j][i] = a[j];
-                }
-            }
-            strides.push(c);
+        let c = stride_cycles(&w.record.steps, &traj, WARM_UP_STEPS, body_weight);
+        for j in 0..3 {
+            angles[j].extend_from_slice(&c.angles[j]);
         }
     }
-    let reference = ReferenceSet::bundled();
+    let (dorschky, winter) = (crate::adult::dorschky_p01(), crate::adult::winter());
     let mut joints = Vec::new();
-    for (j, (name, joint)) in [
-        ("hip", Joint::Hip),
-        ("knee", Joint::Knee),
-        ("ankle", Joint::Ankle),
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        let n = strides.len() as f64;
-        let mean: Vec<f64> = (0..CYCLE_POINTS)
-            .map(|i| strides.iter().map(|s| s[j][i]).sum::<f64>() / n.max(1.0))
-            .collect();
-        let sd: Vec<f64> = (0..CYCLE_POINTS)
-            .map(|i| {
-                let v = strides
-                    .iter()
-                    .map(|s| (s[j][i] - mean[i]).powi(2))
-                    .sum::<f64>()
-                    / (n - 1.0).max(1.0);
-                v.sqrt()
-            })
-            .collect();
-        let curve = reference.curve(class, joint);
-        let (hm, hs): (Vec<f64>, Vec<f64>) =
-            (0..CYCLE_POINTS).map(|i| curve.at(2.0 * i as f64)).unzip();
+    for (j, name) in ["hip", "knee", "ankle"].into_iter().enumerate() {
+        let (sim_mean, sim_sd) = match cycle_variability(&angles[j]) {
+            Ok(v) => (v.mean, v.sd),
+            // Fewer than two strides: no band to draw.
+            Err(_) => (vec![f64::NAN; CYCLE_POINTS], vec![f64::NAN; CYCLE_POINTS]),
+        };
+        let (d, w) = match j {
+            0 => (&dorschky.hip, &winter.hip),
+            1 => (&dorschky.knee, &winter.knee),
+            _ => (&dorschky.ankle, &winter.ankle),
+        };
         joints.push(JointCurves {
             joint: name,
-            sim_mean: mean,
-            sim_sd: sd,
-            human_mean: hm,
-            human_sd: hs,
+            sim_mean,
+            sim_sd,
+            adult_mean: d.on_cycle(false).to_vec(),
+            adult_sd: d.on_cycle(true).to_vec(),
+            winter_mean: w.on_cycle(false).to_vec(),
         });
     }
     Ok(Fig2 {
         subject,
-        strides: strides.len(),
+        strides: angles[0].len(),
         joints,
     })
 }
@@ -148,6 +117,7 @@ pub fn fig2_svg(fig: &Fig2) -> String {
     let height = ph + mt + mb + 40.0;
     let sim_colour = "#1f77b4";
     let human_colour = "#d62728";
+    let winter_colour = "#555555";
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -162,7 +132,8 @@ pub fn fig2_svg(fig: &Fig2) -> String {
             .sim_mean
             .iter()
             .zip(&jc.sim_sd)
-            .chain(jc.human_mean.iter().zip(&jc.human_sd))
+            .chain(jc.adult_mean.iter().zip(&jc.adult_sd))
+            .chain(jc.winter_mean.iter().map(|m| (m, &0.0)))
             .flat_map(|(m, d)| [m - d, m + d])
             .filter(|v| v.is_finite());
         let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
@@ -220,8 +191,10 @@ pub fn fig2_svg(fig: &Fig2) -> String {
             x0 - 38.0,
             y0 + ph / 2.0
         );
+        let zero = vec![0.0; CYCLE_POINTS];
         for (mean, sd, colour) in [
-            (&jc.human_mean, &jc.human_sd, human_colour),
+            (&jc.adult_mean, &jc.adult_sd, human_colour),
+            (&jc.winter_mean, &zero, winter_colour),
             (&jc.sim_mean, &jc.sim_sd, sim_colour),
         ] {
             let pts = |sign: f64| -> Vec<String> {
@@ -229,7 +202,7 @@ pub fn fig2_svg(fig: &Fig2) -> String {
                     .map(|i| {
                         format!(
                             "{:.1},{:.1}",
-                            px(2.0 * i as f64),
+                            px(100.0 * i as f64 / (CYCLE_POINTS - 1) as f64),
                             py(mean[i] + sign * sd[i])
                         )
                     })
@@ -237,6 +210,10 @@ pub fn fig2_svg(fig: &Fig2) -> String {
             };
             let mut band = pts(1.0);
             band.extend(pts(-1.0).into_iter().rev());
+            if sd.iter().all(|v| *v == 0.0) {
+                // A mean without a band (Winter's line).
+                band.clear();
+            }
             let _ = writeln!(
                 s,
                 r#"<polygon points="{}" fill="{colour}" fill-opacity="0.2" stroke="none"/>"#,
@@ -261,10 +238,19 @@ pub fn fig2_svg(fig: &Fig2) -> String {
     );
     let _ = writeln!(
         s,
-        r#"<rect x="{:.1}" y="{:.1}" width="24" height="10" fill="{human_colour}" fill-opacity="0.4"/><text x="{:.1}" y="{ly:.1}">human reference (Schwartz et al. 2008, Free): mean ± between-subject SD</text>"#,
-        ml + 520.0,
+        r#"<rect x="{:.1}" y="{:.1}" width="24" height="10" fill="{human_colour}" fill-opacity="0.4"/><text x="{:.1}" y="{ly:.1}">adult (Dorschky et al. 2019, P01, 1.29 m/s): mean ± stride-to-stride SD</text>"#,
+        ml + 440.0,
         ly - 9.0,
-        ml + 550.0
+        ml + 470.0
+    );
+    let _ = writeln!(
+        s,
+        r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{winter_colour}" stroke-width="2"/><text x="{:.1}" y="{ly:.1}">adults (Winter 1991, normal cadence): mean</text>"#,
+        ml + 880.0,
+        ly - 4.0,
+        ml + 904.0,
+        ly - 4.0,
+        ml + 910.0
     );
     s.push_str("</svg>\n");
     s

@@ -184,6 +184,43 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Stride-interval statistics and DFA alpha of a recording (CSV, no header, the interval
+    /// in seconds in the last column), exactly as the model's strides are measured.
+    Dfa {
+        /// The CSV file (one or two columns, like the stride-interval files of gait labs).
+        file: PathBuf,
+        /// 1-based column of the interval (default: the last).
+        #[arg(long)]
+        column: Option<usize>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// One long walk measured against adult human walking: stride-time CV and DFA alpha,
+    /// joint-angle variability, ground reaction (docs/human-likeness.md).
+    HumanLikeness {
+        /// Subject (slow, average, fast).
+        #[arg(long, default_value = "average")]
+        subject: Subject,
+        /// `periodic`, or 1, 2, 3.
+        #[arg(long, default_value = "3")]
+        version: String,
+        /// Strides measured after a warm-up of 10 steps (1 to 5000).
+        #[arg(long, default_value_t = biped_lab::human_likeness::DEFAULT_STRIDES)]
+        strides: usize,
+        /// Seed of the variability draws.
+        #[arg(long, default_value_t = 2016)]
+        seed: u64,
+        /// Random stream of the walk (as `biped walk --walk`).
+        #[arg(long, default_value_t = 0)]
+        walk: u64,
+        /// Do not count stance-foot lift-off, slipping or invalid impacts as falls.
+        #[arg(long)]
+        no_contact_checks: bool,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 #[derive(Subcommand)]
@@ -583,6 +620,38 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 }
             }
         },
+        Command::Dfa { file, column, json } => {
+            let r = biped_lab::dfa::run(&file, column)?;
+            if json {
+                print_json(&r);
+            } else {
+                print!("{}", biped_lab::dfa::render(&r));
+            }
+        }
+        Command::HumanLikeness {
+            subject,
+            version,
+            strides,
+            seed,
+            walk,
+            no_contact_checks,
+            json,
+        } => {
+            let spec = biped_lab::human_likeness::HumanLikenessSpec {
+                subject,
+                version: parse_version(&version)?,
+                strides,
+                seed,
+                walk,
+                contact_checks: !no_contact_checks,
+            };
+            let r = biped_lab::human_likeness::run(&spec)?;
+            if json {
+                print_json(&r);
+            } else {
+                print!("{}", biped_lab::human_likeness::render(&r));
+            }
+        }
     }
     Ok(())
 }

@@ -129,6 +129,37 @@ pub struct WalkLine {
     pub durations: Vec<f64>,
     /// Step speeds \[m/s\].
     pub speeds: Vec<f64>,
+    /// For a walk that fell after at least one step: the last completed step, against the
+    /// periodic gait (how walks fall, docs/reproduction.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub before_fall: Option<StepBeforeFall>,
+}
+
+/// The step completed just before a fall, relative to the subject's periodic gait.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepBeforeFall {
+    /// Its duration over the periodic step period T*.
+    pub duration_ratio: f64,
+    /// Its speed over the periodic gait's speed.
+    pub speed_ratio: f64,
+    /// Its phase at touchdown s⁻ (1 on the periodic gait; above 1: landed late in phase).
+    pub s_minus: f64,
+}
+
+impl StepBeforeFall {
+    /// The context of a fall at step `fell_at` of `steps` (none when it fell in its first step).
+    pub fn of(
+        fixture: &GaitFixture,
+        steps: &[biped_control::walk::StepRecord],
+        fell: bool,
+    ) -> Option<Self> {
+        let last = steps.last().filter(|_| fell)?;
+        Some(StepBeforeFall {
+            duration_ratio: last.duration / fixture.step_period,
+            speed_ratio: last.speed / fixture.speed,
+            s_minus: last.s_minus,
+        })
+    }
 }
 
 /// One row of Table I.
@@ -315,6 +346,7 @@ pub fn run(
                         (Some(d.to_string()), Some(reason.clone()))
                     }
                 };
+                let before_fall = StepBeforeFall::of(f, &w.record.steps, fall.is_some());
                 let line = WalkLine {
                     index,
                     version,
@@ -326,6 +358,7 @@ pub fn run(
                     reason,
                     durations: w.record.steps.iter().map(|s| s.duration).collect(),
                     speeds: w.record.steps.iter().map(|s| s.speed).collect(),
+                    before_fall,
                 };
                 on_line(&line);
                 line
@@ -681,6 +714,29 @@ pub fn merge(
     write_results(&spec, &all, out)
 }
 
+/// The human-likeness of version 3 for each subject of a study with version 3: one long walk
+/// each (stream 0 of the study's seed, the default strides), as `biped human-likeness`.
+pub fn human_likeness_of_study(
+    spec: &StudySpec,
+) -> Result<Vec<crate::human_likeness::HumanLikeness>, LabError> {
+    if !spec.versions.contains(&3) {
+        return Ok(Vec::new());
+    }
+    spec.subjects
+        .par_iter()
+        .map(|&subject| {
+            crate::human_likeness::run(&crate::human_likeness::HumanLikenessSpec {
+                subject,
+                version: 3,
+                strides: crate::human_likeness::DEFAULT_STRIDES,
+                seed: spec.seed,
+                walk: 0,
+                contact_checks: spec.contact_checks,
+            })
+        })
+        .collect()
+}
+
 /// Tables I–III and Fig. 2 of a complete set of walk lines.
 pub fn write_results(
     spec: &StudySpec,
@@ -703,14 +759,18 @@ pub fn write_results(
         &out.join("table3.json"),
         &(serde_json::to_string_pretty(&t3).expect("serialises") + "\n"),
     )?;
-    write_atomic(&out.join("report.md"), report_markdown(spec, &rows, &t3))?;
+    let human = human_likeness_of_study(spec)?;
+    write_atomic(
+        &out.join("human_likeness.json"),
+        &(serde_json::to_string_pretty(&human).expect("serialises") + "\n"),
+    )?;
+    write_atomic(
+        &out.join("report.md"),
+        report_markdown(spec, &rows, &t3, &human, lines),
+    )?;
     // Fig. 2 is at the average subject's speed (paper: 1.30 m/s), when it is in the study.
     if spec.versions.contains(&3) && spec.subjects.contains(&Subject::Average) {
-        let fig = crate::figure::fig2(
-            spec,
-            Subject::Average,
-            biped_control::reference::SpeedClass::Free,
-        )?;
+        let fig = crate::figure::fig2(spec, Subject::Average)?;
         let svg = crate::figure::fig2_svg(&fig);
         write_atomic(&out.join("fig2.svg"), &svg)?;
         write_atomic(&out.join("fig2.png"), crate::figure::svg_to_png(&svg, 2.0)?)?;
@@ -774,21 +834,20 @@ pub fn table2_markdown() -> Result<String, LabError> {
 /// One row of Table III: mean ± SD of speed and stride period.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Table3Row {
-    /// Source (`human reference`, `periodic`, `version 3`).
+    /// Source: `adult: <name>` (fixtures/adult_reference.toml), `design target` (the subject's
+    /// targets, fixtures/human_reference.toml), `periodic`, `version 3`.
     pub source: String,
-    /// Subject.
-    pub subject: Subject,
-    /// Mean speed \[m/s\].
-    pub speed_mean: f64,
-    /// SD of the per-step speed \[m/s\] (`null` where not available).
+    /// Subject (`null` for the adult sources, who are not one of the model's subjects).
+    pub subject: Option<Subject>,
+    /// Mean speed \[m/s\] (`null` where the source has none).
+    pub speed_mean: Option<f64>,
+    /// Stride-to-stride SD of the speed \[m/s\] (per step for the model; `null` where not
+    /// available).
     pub speed_sd: Option<f64>,
     /// Mean stride period \[s\].
     pub stride_period_mean: f64,
-    /// SD of the stride period \[s\] (`null` where not available).
+    /// Stride-to-stride SD of the stride period \[s\] (`null` where not available).
     pub stride_period_sd: Option<f64>,
-    /// Range of the stride-period SD expected (human reference: the healthy-adult stride-time
-    /// CV range times the stride period) \[s\].
-    pub stride_period_sd_range: Option<(f64, f64)>,
 }
 
 fn mean_sd(x: &[f64]) -> (f64, f64) {
@@ -798,34 +857,40 @@ fn mean_sd(x: &[f64]) -> (f64, f64) {
     (m, v.sqrt())
 }
 
-/// Table III from the walk lines (version 3), the periodic gaits and the human reference of
-/// `fixtures/human_reference.toml`.
+/// Table III: the adult sources (`fixtures/adult_reference.toml`), then per subject its design
+/// targets (`fixtures/human_reference.toml`), its periodic gait and its version-3 walks.
 pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, LabError> {
+    let mut rows: Vec<Table3Row> = crate::adult::AdultReference::bundled()
+        .adult
+        .iter()
+        .map(|a| Table3Row {
+            source: format!("adult: {}", a.name),
+            subject: None,
+            speed_mean: a.speed,
+            speed_sd: a.speed_sd,
+            stride_period_mean: a.stride_period,
+            stride_period_sd: a.stride_period_sd,
+        })
+        .collect();
     let human = HumanReference::bundled();
-    let mut rows = Vec::new();
     for &subject in &spec.subjects {
         let f = GaitFixture::bundled(subject)?;
         let h = human.subject(subject);
         rows.push(Table3Row {
-            source: "human reference".into(),
-            subject,
-            speed_mean: h.speed,
+            source: "design target".into(),
+            subject: Some(subject),
+            speed_mean: Some(h.speed),
             speed_sd: None,
             stride_period_mean: h.stride_period,
             stride_period_sd: None,
-            stride_period_sd_range: Some((
-                human.stride_time_cv.0 * h.stride_period,
-                human.stride_time_cv.1 * h.stride_period,
-            )),
         });
         rows.push(Table3Row {
             source: "periodic".into(),
-            subject,
-            speed_mean: f.speed,
+            subject: Some(subject),
+            speed_mean: Some(f.speed),
             speed_sd: Some(0.0),
             stride_period_mean: f.stride_period,
             stride_period_sd: Some(0.0),
-            stride_period_sd_range: None,
         });
         let mine: Vec<&WalkLine> = lines
             .iter()
@@ -846,12 +911,11 @@ pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, La
             let (pm, ps) = mean_sd(&strides);
             rows.push(Table3Row {
                 source: "version 3".into(),
-                subject,
-                speed_mean: sm,
+                subject: Some(subject),
+                speed_mean: Some(sm),
                 speed_sd: Some(ss),
                 stride_period_mean: pm,
                 stride_period_sd: Some(ps),
-                stride_period_sd_range: None,
             });
         }
     }
@@ -860,29 +924,25 @@ pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, La
 
 /// Table III as Markdown.
 pub fn table3_markdown(rows: &[Table3Row]) -> String {
-    let fmt = |m: f64, sd: Option<f64>, range: Option<(f64, f64)>| match (sd, range) {
-        (Some(sd), _) => format!("{m:.3} ± {sd:.3}"),
-        (None, Some((lo, hi))) => format!("{m:.3} ± {lo:.3}–{hi:.3}"),
-        (None, None) => format!("{m:.3}"),
+    let fmt = |m: Option<f64>, sd: Option<f64>| match (m, sd) {
+        (Some(m), Some(sd)) => format!("{m:.3} ± {sd:.3}"),
+        (Some(m), None) => format!("{m:.3}"),
+        (None, _) => "–".into(),
     };
     let mut s = String::from(
-        "# Table III: temporal data (mean ± SD)\n\n| subject | source | speed [m/s] | stride period [s] |\n|---|---|---|---|\n",
+        "# Table III: temporal data (mean ± stride-to-stride SD)\n\n| subject | source | speed [m/s] | stride period [s] |\n|---|---|---|---|\n",
     );
     for r in rows {
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} |",
-            r.subject.name(),
+            r.subject.map_or("–", |x| x.name()),
             r.source,
-            fmt(r.speed_mean, r.speed_sd, None),
-            fmt(
-                r.stride_period_mean,
-                r.stride_period_sd,
-                r.stride_period_sd_range
-            )
+            fmt(r.speed_mean, r.speed_sd),
+            fmt(Some(r.stride_period_mean), r.stride_period_sd)
         );
     }
-    s.push_str("\nHuman reference: `fixtures/human_reference.toml` (the subjects of method.md §1, a reconstruction; the stride SD is the healthy-adult stride-time CV range, 1.3–3 %, times the stride period; the speed SD is not known). Version 3: all completed steps of all walks (strides: consecutive step pairs).\n");
+    s.push_str("\nAdults: real recordings (`fixtures/adult_reference.toml`, with sources: Dorschky et al. 2019 participant P01; Winter 1991 normal cadence, means only; two self-paced overground stride-interval series, no speed). Design target: the subject's reconstructed targets (`fixtures/human_reference.toml`), not data. Version 3: all completed steps of all walks (strides: consecutive step pairs; the model's speed SD is per step, Dorschky's per stride).\n");
     s
 }
 
@@ -890,27 +950,79 @@ pub fn table3_markdown(rows: &[Table3Row]) -> String {
 pub fn table3_csv(rows: &[Table3Row]) -> String {
     let cell = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
     let mut s = String::from(
-        "subject,source,speed_mean,speed_sd,stride_period_mean,stride_period_sd,stride_period_sd_low,stride_period_sd_high\n",
+        "subject,source,speed_mean,speed_sd,stride_period_mean,stride_period_sd\n",
     );
     for r in rows {
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{}",
-            r.subject.name(),
+            "{},{},{},{},{},{}",
+            r.subject.map_or("", |x| x.name()),
             r.source,
-            r.speed_mean,
+            cell(r.speed_mean),
             cell(r.speed_sd),
             r.stride_period_mean,
             cell(r.stride_period_sd),
-            cell(r.stride_period_sd_range.map(|x| x.0)),
-            cell(r.stride_period_sd_range.map(|x| x.1)),
+        );
+    }
+    s
+}
+
+/// How the walks fell: the step before each fall against the periodic gait (Markdown).
+pub fn falls_markdown(lines: &[WalkLine]) -> String {
+    let fell: Vec<&WalkLine> = lines.iter().filter(|l| !l.completed).collect();
+    let mut s = String::from("\n## How the walks fell\n\n");
+    if fell.is_empty() {
+        s.push_str("No walk fell.\n");
+        return s;
+    }
+    let ctx: Vec<(&WalkLine, StepBeforeFall)> = fell
+        .iter()
+        .filter_map(|l| Some((*l, l.before_fall?)))
+        .collect();
+    let count = |f: &dyn Fn(&StepBeforeFall) -> bool| ctx.iter().filter(|(_, c)| f(c)).count();
+    let _ = writeln!(
+        s,
+        "{} falls; {} after at least one completed step. Of those, the step just before the fall was: shorter than T* {}; faster than the periodic gait {}; landed late in phase (s⁻ > 1) {}; fast and late {}; slow and early (s⁻ < 1) {}.\n",
+        fell.len(),
+        ctx.len(),
+        count(&|c| c.duration_ratio < 1.0),
+        count(&|c| c.speed_ratio > 1.0),
+        count(&|c| c.s_minus > 1.0),
+        count(&|c| c.speed_ratio > 1.0 && c.s_minus > 1.0),
+        count(&|c| c.speed_ratio < 1.0 && c.s_minus < 1.0),
+    );
+    s.push_str("| version | subject | walk | fell in step | direction | why | step before: duration / T* | speed / periodic | s⁻ |\n|---|---|---|---|---|---|---|---|---|\n");
+    for l in &fell {
+        let (d, v, sm) = match l.before_fall {
+            Some(c) => (
+                format!("{:.3}", c.duration_ratio),
+                format!("{:.3}", c.speed_ratio),
+                format!("{:.4}", c.s_minus),
+            ),
+            None => ("–".into(), "–".into(), "–".into()),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {d} | {v} | {sm} |",
+            l.version,
+            l.subject.name(),
+            l.index,
+            l.steps_completed,
+            l.fall.as_deref().unwrap_or("–"),
+            l.reason.as_deref().unwrap_or("–"),
         );
     }
     s
 }
 
 /// `report.md`: each result beside the paper's statement, and whether they agree.
-pub fn report_markdown(spec: &StudySpec, rows: &[Table1Row], t3: &[Table3Row]) -> String {
+pub fn report_markdown(
+    spec: &StudySpec,
+    rows: &[Table1Row],
+    t3: &[Table3Row],
+    human: &[crate::human_likeness::HumanLikeness],
+    lines: &[WalkLine],
+) -> String {
     let mut s = String::from("# Reproduction report: Martin & Gregg (2016)\n\n");
     let _ = writeln!(
         s,
@@ -997,28 +1109,50 @@ pub fn report_markdown(spec: &StudySpec, rows: &[Table1Row], t3: &[Table3Row]) -
     }
     let v3: Vec<&Table3Row> = t3.iter().filter(|r| r.source == "version 3").collect();
     if !v3.is_empty() {
-        let periodic = |r: &Table3Row| {
+        let find = |r: &Table3Row, source: &str| {
             t3.iter()
-                .find(|p| p.source == "periodic" && p.subject == r.subject)
+                .find(|p| p.source == source && p.subject == r.subject)
+                .cloned()
         };
-        let slower = v3
-            .iter()
-            .filter(|r| periodic(r).is_some_and(|p| r.speed_mean < p.speed_mean))
-            .count();
-        let longer = v3
-            .iter()
-            .filter(|r| {
-                periodic(r).is_some_and(|p| {
-                    r.stride_period_mean > p.stride_period_mean
-                        && r.stride_period_sd > p.stride_period_sd
-                })
-            })
-            .count();
+        let name = |r: &Table3Row| r.subject.map_or("–", |x| x.name());
+        let mut slower_periodic = 0;
+        let mut slower_target = 0;
+        let mut longer = 0;
+        let mut directions = Vec::new();
+        for r in &v3 {
+            let (Some(p), Some(t)) = (find(r, "periodic"), find(r, "design target")) else {
+                continue;
+            };
+            let (v, vp, vt) = (
+                r.speed_mean.unwrap_or(f64::NAN),
+                p.speed_mean.unwrap_or(f64::NAN),
+                t.speed_mean.unwrap_or(f64::NAN),
+            );
+            slower_periodic += usize::from(v < vp);
+            slower_target += usize::from(v < vt);
+            longer += usize::from(
+                r.stride_period_mean > p.stride_period_mean
+                    && r.stride_period_sd > p.stride_period_sd,
+            );
+            directions.push(format!(
+                "{}: speed {:+.1} % against periodic, stride period {:+.1} %",
+                name(r),
+                100.0 * (v / vp - 1.0),
+                100.0 * (r.stride_period_mean / p.stride_period_mean - 1.0)
+            ));
+        }
         let _ = writeln!(
             s,
-            "| Simulated speed slower than the periodic gait | slower for {slower} of {} subjects (table3.md) | {} |",
+            "| Simulated speed slower than the periodic gait | slower for {slower_periodic} of {} subjects ({}) | {} |",
             v3.len(),
-            share(slower, v3.len())
+            directions.join("; "),
+            share(slower_periodic, v3.len())
+        );
+        let _ = writeln!(
+            s,
+            "| Simulated speed slower than experiment | slower than the design target (the stand-in for the paper's subject) for {slower_target} of {} subjects | {} |",
+            v3.len(),
+            share(slower_target, v3.len())
         );
         let _ = writeln!(
             s,
@@ -1026,7 +1160,45 @@ pub fn report_markdown(spec: &StudySpec, rows: &[Table1Row], t3: &[Table3Row]) -
             v3.len(),
             share(longer, v3.len())
         );
+        if let Some(range) = crate::adult::AdultReference::bundled().measure("speed_cv_percent")
+            && let (Some(lo), Some(hi)) = (range.low, range.high)
+        {
+            let cvs: Vec<(String, f64)> = v3
+                .iter()
+                .filter_map(|r| Some((name(r).to_string(), 100.0 * r.speed_sd? / r.speed_mean?)))
+                .collect();
+            let ok = cvs.iter().filter(|(_, c)| (lo..=hi).contains(c)).count();
+            let list: Vec<String> = cvs.iter().map(|(n, c)| format!("{n} {c:.1} %")).collect();
+            let _ = writeln!(
+                s,
+                "| Speed variability similar to experiment | per-step speed CV {} against the adult {lo:.2}–{hi:.2} % ({}) | {} |",
+                list.join(", "),
+                range.source,
+                share(ok, cvs.len())
+            );
+        }
     }
+    if !human.is_empty() {
+        s.push_str("\n## Human-likeness of version 3 against adults\n\n");
+        s.push_str("One long walk per subject (`biped human-likeness --subject S --version 3 --seed <study seed>`: walk 0, 10 warm-up steps, then the strides); ranges and sources in `fixtures/adult_reference.toml`, measures defined in docs/human-likeness.md.\n");
+        for h in human {
+            let _ = writeln!(
+                s,
+                "\n### {} subject: {} strides{}\n",
+                h.spec.subject.name(),
+                h.strides_measured,
+                match h.falls {
+                    None => String::new(),
+                    Some(k) => format!(" (fell at step {k}: measures of the completed part)"),
+                }
+            );
+            s.push_str(&crate::human_likeness::measures_markdown(&h.measures));
+            let judged = h.measures.iter().filter(|m| m.within.is_some()).count();
+            let within = h.measures.iter().filter(|m| m.within == Some(true)).count();
+            let _ = writeln!(s, "\n{within} of {judged} judged measures within the adult range.");
+        }
+    }
+    s.push_str(&falls_markdown(lines));
     s.push_str("\nDetails: table1.md (with 95 % intervals), table2.md, table3.md, fig2.svg; how the model was built and why results differ: docs/variability.md and docs/reproduction.md in the repository.\n");
     s
 }

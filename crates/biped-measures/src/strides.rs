@@ -1,0 +1,204 @@
+//! From per-step series to strides, and the stride-time measures of a walk.
+
+use crate::dfa::{Dfa, dfa, dfa_min_len};
+use crate::error::{MeasureError, check_finite};
+use crate::series::{Summary, lag1_autocorrelation, summary};
+
+/// Steps discarded at the start of a walk by default: the transient from the initial
+/// condition (gait initiation in a lab) is not steady walking.
+pub const WARM_UP_STEPS: usize = 10;
+
+/// Stride times from step times: skip `warm_up` steps, then add consecutive non-overlapping
+/// pairs (a stride is two steps, heel strike to heel strike of the same foot). An odd last
+/// step is dropped. Fewer steps than `warm_up` give no strides.
+pub fn strides(step_durations: &[f64], warm_up: usize) -> Vec<f64> {
+    step_durations
+        .get(warm_up..)
+        .unwrap_or(&[])
+        .chunks_exact(2)
+        .map(|p| p[0] + p[1])
+        .collect()
+}
+
+/// The stride-time and step measures of one walk.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct GaitMeasures {
+    /// Steps used: after the warm-up, those that make up full strides (2·`strides`).
+    pub steps: usize,
+    /// Strides used.
+    pub strides: usize,
+    /// Stride time \[s\].
+    pub stride_time: Summary,
+    /// Step time \[s\] over the steps used.
+    pub step_time: Summary,
+    /// Step length over the steps used, in the unit given.
+    pub step_length: Summary,
+    /// Per-step speed over the steps used, in the unit given.
+    pub speed: Summary,
+    /// Lag-1 autocorrelation of stride time.
+    pub stride_time_lag1: f64,
+    /// DFA of stride time; `None` when there are fewer strides than [`dfa_min_len`].
+    pub stride_time_dfa: Option<Dfa>,
+}
+
+/// Stride-time and step measures of a walk given per step: duration \[s\], length, speed.
+///
+/// The three slices must have one value per step. The first `warm_up` steps are skipped and
+/// then only the steps that belong to a full stride are used, so that the step statistics and
+/// the stride statistics describe the same part of the walk; only those values are checked
+/// (durations finite and > 0, the others finite; error indices refer to the given slices).
+/// Needs ≥ 3 strides. A walk whose strides are all equal has no lag-1 autocorrelation:
+/// `ZeroVariance`.
+pub fn gait_measures(
+    durations: &[f64],
+    lengths: &[f64],
+    speeds: &[f64],
+    warm_up: usize,
+) -> Result<GaitMeasures, MeasureError> {
+    for (what, x) in [("step lengths", lengths), ("step speeds", speeds)] {
+        if x.len() != durations.len() {
+            return Err(MeasureError::LengthMismatch {
+                what,
+                expected: durations.len(),
+                found: x.len(),
+            });
+        }
+    }
+    let n_strides = durations.len().saturating_sub(warm_up) / 2;
+    if n_strides < 3 {
+        return Err(MeasureError::TooShort {
+            what: "strides after warm-up",
+            len: n_strides,
+            min: 3,
+        });
+    }
+    let used = warm_up..warm_up + 2 * n_strides;
+    let offset = |e: MeasureError| match e {
+        MeasureError::NonFinite { what, index } => MeasureError::NonFinite {
+            what,
+            index: index + warm_up,
+        },
+        e => e,
+    };
+    let (d, l, v) = (&durations[used.clone()], &lengths[used.clone()], &speeds[used]);
+    check_finite("step durations", d).map_err(offset)?;
+    if let Some(i) = d.iter().position(|x| !(*x > 0.0)) {
+        return Err(MeasureError::NotPositive {
+            what: "step durations",
+            index: i + warm_up,
+        });
+    }
+    check_finite("step lengths", l).map_err(offset)?;
+    check_finite("step speeds", v).map_err(offset)?;
+
+    let stride = strides(durations, warm_up);
+    let stride_time_dfa = if stride.len() >= dfa_min_len() {
+        Some(dfa(&stride)?)
+    } else {
+        None
+    };
+    Ok(GaitMeasures {
+        steps: d.len(),
+        strides: stride.len(),
+        stride_time: summary("stride times", &stride)?,
+        step_time: summary("step durations", d)?,
+        step_length: summary("step lengths", l)?,
+        speed: summary("step speeds", v)?,
+        stride_time_lag1: lag1_autocorrelation("stride times", &stride)?,
+        stride_time_dfa,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn strides_skip_warm_up_and_drop_odd_step() {
+        let steps = [9.0, 9.0, 0.5, 0.6, 0.55, 0.45, 0.7];
+        assert_eq!(strides(&steps, 2), vec![1.1, 1.0]);
+        assert_eq!(strides(&steps, 3), vec![0.6 + 0.55, 0.45 + 0.7]);
+        assert!(strides(&steps, 7).is_empty());
+        assert!(strides(&steps, 100).is_empty());
+    }
+
+    #[test]
+    fn measures_use_only_full_strides_after_warm_up() {
+        // 2 warm-up steps, 7 steps after: 3 strides, the 7th step (and its 99s) dropped.
+        let d = [5.0, 5.0, 0.5, 0.5, 0.6, 0.6, 0.4, 0.4, 99.0];
+        let l = [9.0, 9.0, 0.7, 0.7, 0.8, 0.8, 0.6, 0.6, 99.0];
+        let v = [9.0, 9.0, 1.0, 1.0, 1.2, 1.2, 0.9, 0.9, 99.0];
+        let g = gait_measures(&d, &l, &v, 2).unwrap();
+        assert_eq!((g.steps, g.strides), (6, 3));
+        assert!((g.stride_time.mean - 1.0).abs() < 1e-15);
+        // Strides 1.0, 1.2, 0.8: sd = sqrt((0 + 0.04 + 0.04)/2) = 0.2.
+        assert!((g.stride_time.sd - 0.2).abs() < 1e-15);
+        assert!((g.step_time.mean - 0.5).abs() < 1e-15);
+        assert!((g.step_length.mean - 4.2 / 6.0).abs() < 1e-15);
+        assert!((g.speed.mean - 6.2 / 6.0).abs() < 1e-15);
+        // Deviations 0, 0.2, −0.2: r₁ = (0·0.2 + 0.2·(−0.2)) / 0.08 = −0.5.
+        assert!((g.stride_time_lag1 + 0.5).abs() < 1e-12);
+        assert_eq!(g.stride_time_dfa, None);
+    }
+
+    #[test]
+    fn dfa_is_computed_when_long_enough() {
+        let d: Vec<f64> = (0..2 * 160).map(|i| 0.5 + 0.01 * ((i * 37 % 11) as f64)).collect();
+        let g = gait_measures(&d, &d, &d, 0).unwrap();
+        assert_eq!(g.stride_time_dfa.map(|x| x.n), Some(160));
+    }
+
+    #[test]
+    fn errors() {
+        let d = [0.5; 10];
+        assert_eq!(
+            gait_measures(&d, &d[..9], &d, 0),
+            Err(MeasureError::LengthMismatch {
+                what: "step lengths",
+                expected: 10,
+                found: 9
+            })
+        );
+        assert_eq!(
+            gait_measures(&d, &d, &d, 5),
+            Err(MeasureError::TooShort {
+                what: "strides after warm-up",
+                len: 2,
+                min: 3
+            })
+        );
+        let mut bad = d;
+        bad[4] = 0.0;
+        assert_eq!(
+            gait_measures(&bad, &d, &d, 2),
+            Err(MeasureError::NotPositive {
+                what: "step durations",
+                index: 4
+            })
+        );
+        bad[4] = f64::NAN;
+        assert_eq!(
+            gait_measures(&d, &d, &bad, 2),
+            Err(MeasureError::NonFinite {
+                what: "step speeds",
+                index: 4
+            })
+        );
+        // A NaN in the warm-up is not looked at (the walk then fails only because its strides
+        // are all equal).
+        let mut warm = d;
+        warm[1] = f64::NAN;
+        assert_eq!(
+            gait_measures(&warm, &d, &d, 2),
+            Err(MeasureError::ZeroVariance {
+                what: "stride times"
+            })
+        );
+        assert_eq!(
+            gait_measures(&d, &d, &d, 0),
+            Err(MeasureError::ZeroVariance {
+                what: "stride times"
+            })
+        );
+    }
+}
