@@ -114,7 +114,7 @@ pub fn fig2_svg(fig: &Fig2) -> String {
     let (pw, ph) = (360.0, 260.0); // panel size
     let (ml, mr, mt, mb) = (55.0, 15.0, 35.0, 45.0); // margins
     let width = 3.0 * (pw + ml + mr);
-    let height = ph + mt + mb + 40.0;
+    let height = ph + mt + mb + 58.0; // two legend rows
     let sim_colour = "#1f77b4";
     let human_colour = "#d62728";
     let winter_colour = "#555555";
@@ -227,7 +227,7 @@ pub fn fig2_svg(fig: &Fig2) -> String {
         }
     }
     // Legend.
-    let ly = height - 14.0;
+    let ly = height - 32.0;
     let _ = writeln!(
         s,
         r#"<rect x="{ml}" y="{:.1}" width="24" height="10" fill="{sim_colour}" fill-opacity="0.4"/><text x="{:.1}" y="{ly:.1}">simulation, version 3, {} subject ({} strides): mean ± SD</text>"#,
@@ -245,12 +245,12 @@ pub fn fig2_svg(fig: &Fig2) -> String {
     );
     let _ = writeln!(
         s,
-        r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{winter_colour}" stroke-width="2"/><text x="{:.1}" y="{ly:.1}">adults (Winter 1991, normal cadence): mean</text>"#,
-        ml + 880.0,
-        ly - 4.0,
-        ml + 904.0,
-        ly - 4.0,
-        ml + 910.0
+        r#"<line x1="{ml}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{winter_colour}" stroke-width="2"/><text x="{:.1}" y="{:.1}">adults (Winter 1991, normal cadence): mean</text>"#,
+        ly + 14.0,
+        ml + 24.0,
+        ly + 14.0,
+        ml + 30.0,
+        ly + 18.0
     );
     s.push_str("</svg>\n");
     s

@@ -243,13 +243,7 @@ pub fn measure(
     };
     let clearance = (!cycles.clearance.is_empty())
         .then(|| cycles.clearance.iter().sum::<f64>() / cycles.clearance.len() as f64);
-    let lag1 = gait.as_ref().and_then(|g| {
-        if g.stride_time_lag1.is_finite() {
-            Some(g.stride_time_lag1)
-        } else {
-            None
-        }
-    });
+    let lag1 = gait.as_ref().and_then(|g| g.stride_time_lag1);
     let values: [Option<f64>; 18] = [
         gait.as_ref().map(|g| g.stride_time.mean),
         gait.as_ref().map(|g| g.stride_time.cv_percent),

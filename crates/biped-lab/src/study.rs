@@ -975,22 +975,29 @@ pub fn falls_markdown(lines: &[WalkLine]) -> String {
         s.push_str("No walk fell.\n");
         return s;
     }
-    let ctx: Vec<(&WalkLine, StepBeforeFall)> = fell
-        .iter()
-        .filter_map(|l| Some((*l, l.before_fall?)))
-        .collect();
-    let count = |f: &dyn Fn(&StepBeforeFall) -> bool| ctx.iter().filter(|(_, c)| f(c)).count();
-    let _ = writeln!(
-        s,
-        "{} falls; {} after at least one completed step. Of those, the step just before the fall was: shorter than T* {}; faster than the periodic gait {}; landed late in phase (s⁻ > 1) {}; fast and late {}; slow and early (s⁻ < 1) {}.\n",
-        fell.len(),
-        ctx.len(),
-        count(&|c| c.duration_ratio < 1.0),
-        count(&|c| c.speed_ratio > 1.0),
-        count(&|c| c.s_minus > 1.0),
-        count(&|c| c.speed_ratio > 1.0 && c.s_minus > 1.0),
-        count(&|c| c.speed_ratio < 1.0 && c.s_minus < 1.0),
-    );
+    s.push_str("The step completed just before each fall, against the subject's periodic gait (T*, its speed, and s⁻ = 1 at its touchdown).\n\n| version | falls | after ≥ 1 step | step before shorter than T* | faster than periodic | landed late (s⁻ > 1) | fast and late | slow and early (s⁻ < 1) |\n|---|---|---|---|---|---|---|---|\n");
+    let mut versions: Vec<u8> = fell.iter().map(|l| l.version).collect();
+    versions.dedup();
+    for v in versions {
+        let ctx: Vec<StepBeforeFall> = fell
+            .iter()
+            .filter(|l| l.version == v)
+            .filter_map(|l| l.before_fall)
+            .collect();
+        let count = |f: &dyn Fn(&StepBeforeFall) -> bool| ctx.iter().filter(|c| f(c)).count();
+        let _ = writeln!(
+            s,
+            "| {v} | {} | {} | {} | {} | {} | {} | {} |",
+            fell.iter().filter(|l| l.version == v).count(),
+            ctx.len(),
+            count(&|c| c.duration_ratio < 1.0),
+            count(&|c| c.speed_ratio > 1.0),
+            count(&|c| c.s_minus > 1.0),
+            count(&|c| c.speed_ratio > 1.0 && c.s_minus > 1.0),
+            count(&|c| c.speed_ratio < 1.0 && c.s_minus < 1.0),
+        );
+    }
+    s.push('\n');
     s.push_str("| version | subject | walk | fell in step | direction | why | step before: duration / T* | speed / periodic | s⁻ |\n|---|---|---|---|---|---|---|---|---|\n");
     for l in &fell {
         let (d, v, sm) = match l.before_fall {

@@ -381,7 +381,8 @@ fn table1_is_identical_on_one_and_two_threads_and_checks_its_input() {
     let (t1, w1) = run("1", "one");
     let csv = std::fs::read_to_string(base.join("one/table3.csv")).unwrap();
     assert!(csv.starts_with("subject,source,speed_mean"));
-    assert_eq!(csv.lines().count(), 1 + 3 * 2, "{csv}");
+    // The four adult sources, then design target and periodic gait per subject (no version 3).
+    assert_eq!(csv.lines().count(), 1 + 4 + 3 * 2, "{csv}");
     // The other tables are written beside it.
     let t3: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(base.join("one/table3.json")).unwrap())
@@ -393,7 +394,8 @@ fn table1_is_identical_on_one_and_two_threads_and_checks_its_input() {
         .map(|r| r["source"].as_str().unwrap())
         .collect();
     assert!(
-        sources.contains(&"human reference")
+        sources.contains(&"adult: Dorschky P01")
+            && sources.contains(&"design target")
             && sources.contains(&"periodic")
             && sources.contains(&"version 3"),
         "{sources:?}"

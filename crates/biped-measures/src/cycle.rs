@@ -113,11 +113,11 @@ pub fn cycle_variability(
     if mean.iter().chain(&sd).any(|v| !v.is_finite()) {
         return Err(MeasureError::Overflow { what: WHAT });
     }
-    let (imax, max_sd) = sd
-        .iter()
-        .copied()
-        .enumerate()
-        .fold((0, sd[0]), |best, (i, v)| if v > best.1 { (i, v) } else { best });
+    let (imax, max_sd) =
+        sd.iter().copied().enumerate().fold(
+            (0, sd[0]),
+            |best, (i, v)| if v > best.1 { (i, v) } else { best },
+        );
     Ok(CycleVariability {
         strides: strides.len(),
         mean_sd: sd.iter().sum::<f64>() / CYCLE_SAMPLES as f64,
@@ -186,7 +186,10 @@ mod tests {
         let mut out = [0.0; 4];
         assert_eq!(
             resample(&[0.0, 1.0, 1.0], &[0.0; 3], 0.0, 1.0, &mut out),
-            Err(MeasureError::NotAscending { what: "t", index: 2 })
+            Err(MeasureError::NotAscending {
+                what: "t",
+                index: 2
+            })
         );
         assert_eq!(
             resample(&[0.0, 1.0], &[0.0; 3], 0.0, 1.0, &mut out),
@@ -202,7 +205,10 @@ mod tests {
         ));
         assert_eq!(
             resample(&[0.0, 1.0], &[0.0, f64::NAN], 0.0, 1.0, &mut out),
-            Err(MeasureError::NonFinite { what: "y", index: 1 })
+            Err(MeasureError::NonFinite {
+                what: "y",
+                index: 1
+            })
         );
         assert_eq!(
             resample(&[0.0, 1.0], &[0.0; 2], 0.0, 1.0, &mut []),
@@ -249,14 +255,18 @@ mod tests {
 
     #[test]
     fn rms() {
-        assert!((rms_difference(&[1.0, 2.0, 3.0, 4.0], &[1.0, 0.0, 3.0, 6.0]).unwrap()
-            - 2f64.sqrt())
-        .abs()
-            < 1e-15);
+        assert!(
+            (rms_difference(&[1.0, 2.0, 3.0, 4.0], &[1.0, 0.0, 3.0, 6.0]).unwrap() - 2f64.sqrt())
+                .abs()
+                < 1e-15
+        );
         assert_eq!(rms_difference(&[2.0; 3], &[2.0; 3]), Ok(0.0));
         let big = rms_difference(&[1e300, -1e300], &[-1e300, 1e300]).unwrap();
         assert!((big / 2e300 - 1.0).abs() < 1e-15);
-        assert_eq!(rms_difference(&[], &[]), Err(MeasureError::Empty { what: "a" }));
+        assert_eq!(
+            rms_difference(&[], &[]),
+            Err(MeasureError::Empty { what: "a" })
+        );
         assert!(matches!(
             rms_difference(&[1.0], &[1.0, 2.0]),
             Err(MeasureError::LengthMismatch { .. })

@@ -1,9 +1,10 @@
 //! Detrended fluctuation analysis (DFA-1) of a series: the scaling exponent α of stride-time
 //! fluctuations, the classic measure of their long-range correlation (Hausdorff et al. 1995).
 //!
-//! The variant is pinned down exactly, because α depends on it (chiefly on the box-size range):
-//! it is the one of the UNO Nonlinear Analysis Core's `dfa.m` with its workshop defaults
-//! (box sizes 16 … N/9, 18 of them, log-spaced), which the human fixtures were computed with.
+//! The variant is pinned down exactly, because α depends on it (chiefly on the box-size range,
+//! a single box size more or less moves α of a 600-stride series by ~0.01). The range is the
+//! default of the UNO Nonlinear Analysis Core's workshop `dfa.m`: 16 … N/9, 18 log-spaced sizes
+//! (Damouras et al. 2010).
 //!
 //! 1. profile y = cumulative sum of (x − mean x);
 //! 2. box sizes nₖ = ⌊10^(log₁₀16 + k·(log₁₀(N/9) − log₁₀16)/17)⌋, k = 0..17, duplicates removed;
@@ -15,6 +16,11 @@
 //!
 //! White noise gives α ≈ 0.5, 1/f noise α ≈ 1, a random walk α ≈ 1.5; fractional Gaussian noise
 //! of Hurst exponent H gives α ≈ H. Healthy adults walk at α ≈ 0.75–1.
+//!
+//! `fixtures/nonan-stride-intervals/summary_computed.csv` (α = 0.943, 0.957) was computed with
+//! the same layout but the largest box ⌊N/9⌋ and a floor without tolerance, which made S206's
+//! largest box 64 (10^(log₁₀ 65) = 64.99999999999999). [`dfa_with_box_sizes`] with those sizes
+//! reproduces it; [`dfa`] gives 0.931 and 0.949 for the two series.
 
 use std::sync::OnceLock;
 
@@ -47,17 +53,18 @@ pub struct Dfa {
 
 /// The distinct box sizes for a series of `len` samples, ascending; none if len/9 < 16.
 fn box_sizes_iter(len: usize) -> impl Iterator<Item = usize> {
-    let hi = (len as f64 / DFA_MAX_BOX_DIVISOR).floor();
+    let hi = len as f64 / DFA_MAX_BOX_DIVISOR;
     let valid = hi >= DFA_MIN_BOX as f64;
     let (l0, l1) = ((DFA_MIN_BOX as f64).log10(), hi.log10());
     let steps = (DFA_BOX_COUNT - 1) as f64;
     let mut last = 0;
     (0..if valid { DFA_BOX_COUNT } else { 0 }).filter_map(move |k| {
         let v = 10f64.powf(l0 + k as f64 * (l1 - l0) / steps);
-        // 10^(log₁₀ m) is often a hair below the integer m (10^(log₁₀ 16) can come out as
-        // 15.999…), and a bare floor would then give m − 1: a box below the minimum at k = 0 and
-        // a different set of sizes than the definition. The tolerance is far above that rounding
-        // (a few ulp) and far below the spacing of the true values from integers.
+        // 10^(log₁₀ m) is often a hair below the integer m (10^(log₁₀ 65) = 64.99999999999999,
+        // and 10^(log₁₀ 16) can come out as 15.999… on some libms), and a bare floor would then
+        // give m − 1: a box below the minimum at k = 0, or one short of N/9 at k = 17, and sizes
+        // that depend on the platform's `pow`. The tolerance is far above that rounding (a few
+        // ulp); only an exact value within 1e-9 below an integer would be read differently.
         let n = (v + 1e-9_f64.max(v * 1e-12)).floor() as usize;
         (n != last).then(|| {
             last = n;
@@ -178,7 +185,10 @@ pub fn dfa_with_box_sizes(x: &[f64], box_sizes: &[usize]) -> Result<Dfa, Measure
         return Err(MeasureError::Overflow { what: WHAT });
     }
     let fluctuations: Vec<f64> = box_sizes.iter().map(|&n| fluctuation(&y, n)).collect();
-    if let Some(i) = fluctuations.iter().position(|f| !(*f > 0.0) || !f.is_finite()) {
+    if let Some(i) = fluctuations
+        .iter()
+        .position(|f| !(*f > 0.0) || !f.is_finite())
+    {
         return Err(if fluctuations[i] == 0.0 {
             MeasureError::ZeroFluctuation {
                 box_size: box_sizes[i],
@@ -226,17 +236,75 @@ mod tests {
         // interior value is within 0.008 of an integer, so the floors are unambiguous).
         assert_eq!(
             dfa_box_sizes(589),
-            vec![16, 17, 18, 20, 22, 24, 26, 28, 31, 33, 36, 39, 43, 46, 51, 55, 60, 65]
+            vec![
+                16, 17, 18, 20, 22, 24, 26, 28, 31, 33, 36, 39, 43, 46, 51, 55, 60, 65
+            ]
         );
         assert_eq!(
             dfa_box_sizes(652),
-            vec![16, 17, 19, 20, 22, 24, 27, 29, 32, 35, 38, 42, 46, 50, 55, 60, 66, 72]
+            vec![
+                16, 17, 19, 20, 22, 24, 27, 29, 32, 35, 38, 42, 46, 50, 55, 60, 66, 72
+            ]
         );
         // Starts at 16, not 15 (the floating-point trap), ends at ⌊4096/9⌋ = 455.
         assert_eq!(
             dfa_box_sizes(4096),
-            vec![16, 19, 23, 28, 35, 42, 52, 63, 77, 94, 114, 139, 170, 207, 252, 306, 373, 455]
+            vec![
+                16, 19, 23, 28, 35, 42, 52, 63, 77, 94, 114, 139, 170, 207, 252, 306, 373, 455
+            ]
         );
+    }
+
+    #[test]
+    fn box_sizes_end_exactly_at_16_and_n_over_9() {
+        // 10^(log₁₀ 65) = 64.99999999999999: without the tolerance N = 585 would end at 64.
+        assert_eq!(dfa_box_sizes(585).last(), Some(&65));
+        for n in 144..20_000 {
+            let s = dfa_box_sizes(n);
+            assert_eq!(s[0], DFA_MIN_BOX, "N = {n}");
+            assert_eq!(*s.last().unwrap(), n / 9, "N = {n}");
+            assert!(s.windows(2).all(|w| w[0] < w[1]), "N = {n}");
+            assert!(s.len() <= DFA_BOX_COUNT);
+        }
+    }
+
+    #[test]
+    fn custom_box_sizes_are_checked() {
+        let x: Vec<f64> = (0..200).map(|i| ((i * 37) % 11) as f64).collect();
+        assert!(dfa_with_box_sizes(&x, &[4, 8, 16]).is_ok());
+        assert_eq!(
+            dfa_with_box_sizes(&x, &[16]),
+            Err(MeasureError::TooShort {
+                what: "box_sizes",
+                len: 1,
+                min: 2
+            })
+        );
+        assert_eq!(
+            dfa_with_box_sizes(&x, &[8, 8, 16]),
+            Err(MeasureError::NotAscending {
+                what: "box_sizes",
+                index: 1
+            })
+        );
+        assert_eq!(
+            dfa_with_box_sizes(&x, &[2, 8]),
+            Err(MeasureError::BoxSize {
+                size: 2,
+                min: 3,
+                max: 200
+            })
+        );
+        assert_eq!(
+            dfa_with_box_sizes(&x, &[8, 201]),
+            Err(MeasureError::BoxSize {
+                size: 201,
+                min: 3,
+                max: 200
+            })
+        );
+        // Same as `dfa` with its own sizes.
+        assert_eq!(dfa_with_box_sizes(&x, &dfa_box_sizes(200)), dfa(&x));
     }
 
     #[test]

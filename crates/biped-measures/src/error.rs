@@ -69,7 +69,7 @@ pub enum MeasureError {
         what: &'static str,
     },
     /// Sample times that must increase strictly do not.
-    #[error("`{what}`: value at index {index} is not greater than the one before (must increase strictly)")]
+    #[error("`{what}`: value at index {index} is not above the one before (must increase)")]
     NotAscending {
         /// Which input.
         what: &'static str,

@@ -46,7 +46,10 @@ pub fn stance_reaction(
     // Tolerance: 0.2·100 may not be exactly 20 in floating point.
     let lo = (MIDSTANCE.0 * last - 1e-9).ceil() as usize;
     let hi = (MIDSTANCE.1 * last + 1e-9).floor() as usize;
-    let midstance_min_bw = stance[lo..=hi].iter().copied().fold(f64::INFINITY, f64::min);
+    let midstance_min_bw = stance[lo..=hi]
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
     let rms_difference_bw = match reference {
         Some(r) => {
             check_finite("reference", r)?;
@@ -88,7 +91,9 @@ pub fn stance_of_cycle(
     check_ascending("cycle_percent", cycle_percent)?;
     let (t, g) = (cycle_percent, grf_bw);
     let toe_off = (1..t.len())
-        .filter(|&i| t[i] > TOE_OFF_SEARCH_FROM_PERCENT && g[i - 1] >= threshold_bw && g[i] < threshold_bw)
+        .filter(|&i| {
+            t[i] > TOE_OFF_SEARCH_FROM_PERCENT && g[i - 1] >= threshold_bw && g[i] < threshold_bw
+        })
         .map(|i| t[i - 1] + (threshold_bw - g[i - 1]) / (g[i] - g[i - 1]) * (t[i] - t[i - 1]))
         .find(|&tc| tc >= TOE_OFF_SEARCH_FROM_PERCENT)
         .ok_or(MeasureError::NoCrossing {
@@ -111,7 +116,11 @@ mod tests {
         let mut s = [0.0; CYCLE_SAMPLES];
         for (i, v) in s.iter_mut().enumerate() {
             let p = i as f64;
-            *v = if p <= 30.0 { 1.2 * p / 30.0 } else { 1.2 * (100.0 - p) / 70.0 };
+            *v = if p <= 30.0 {
+                1.2 * p / 30.0
+            } else {
+                1.2 * (100.0 - p) / 70.0
+            };
         }
         let r = stance_reaction(&s, None).unwrap();
         assert_eq!((r.peak_bw, r.peak_at_percent), (1.2, 30.0));
@@ -139,7 +148,13 @@ mod tests {
         let t: Vec<f64> = (0..=50).map(|i| 2.0 * i as f64).collect();
         let g: Vec<f64> = t
             .iter()
-            .map(|&p| if p == 10.0 { 0.0 } else { (1.0 - p / 62.0).max(0.0) })
+            .map(|&p| {
+                if p == 10.0 {
+                    0.0
+                } else {
+                    (1.0 - p / 62.0).max(0.0)
+                }
+            })
             .collect();
         let s = stance_of_cycle(&t, &g, TOE_OFF_THRESHOLD_BW).unwrap();
         let toe = 62.0 * 0.98;

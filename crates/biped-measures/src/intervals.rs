@@ -70,7 +70,10 @@ mod tests {
             parse_stride_intervals(text, Some(1)).unwrap(),
             vec![1.0, 2.0, 3.0]
         );
-        assert_eq!(parse_stride_intervals("1.1\n1.2", None).unwrap(), vec![1.1, 1.2]);
+        assert_eq!(
+            parse_stride_intervals("1.1\n1.2", None).unwrap(),
+            vec![1.1, 1.2]
+        );
     }
 
     #[test]
@@ -102,11 +105,17 @@ mod tests {
         ));
         assert_eq!(
             parse_stride_intervals("1,1.2\n", Some(3)),
-            Err(MeasureError::BadColumn { column: 3, columns: 2 })
+            Err(MeasureError::BadColumn {
+                column: 3,
+                columns: 2
+            })
         );
         assert_eq!(
             parse_stride_intervals("1,1.2\n", Some(0)),
-            Err(MeasureError::BadColumn { column: 0, columns: 2 })
+            Err(MeasureError::BadColumn {
+                column: 0,
+                columns: 2
+            })
         );
         for empty in ["", "\n \r\n", "\u{feff}"] {
             assert_eq!(

@@ -6,8 +6,8 @@
 //! compare like with like.
 //!
 //! * [`series`]: mean, sample SD, CV, lag-1 autocorrelation;
-//! * [`dfa`]: detrended fluctuation analysis (DFA-1, boxes 16 … N/9) and its exponent α;
-//! * [`strides`]: steps → strides after a warm-up, and the stride-time measures of a walk;
+//! * [`dfa`](mod@dfa): detrended fluctuation analysis (DFA-1, boxes 16 … N/9) and its exponent α;
+//! * [`strides`](mod@strides): steps → strides after a warm-up; the stride-time measures of a walk;
 //! * [`intervals`]: reading a lab's stride-interval CSV file;
 //! * [`cycle`]: resampling to 0–100 % of the cycle, stride-to-stride joint-angle variability;
 //! * [`grf`]: vertical ground reaction over stance (peak, mid-stance minimum, toe-off);

@@ -42,11 +42,7 @@ pub fn summary(what: &'static str, x: &[f64]) -> Result<Summary, MeasureError> {
     check_finite(what, x)?;
     let m = mean(what, x)?;
     let sd = (sum_sq_dev(what, x, m)? / (x.len() - 1) as f64).sqrt();
-    let cv_percent = if sd == 0.0 {
-        0.0
-    } else {
-        100.0 * sd / m.abs()
-    };
+    let cv_percent = if sd == 0.0 { 0.0 } else { 100.0 * sd / m.abs() };
     Ok(Summary {
         n: x.len(),
         mean: m,
@@ -104,7 +100,9 @@ mod tests {
         let x = [1.0, -1.0, 1.0, -1.0, 1.0, -1.0];
         assert!((lag1_autocorrelation("x", &x).unwrap() + 5.0 / 6.0).abs() < 1e-15);
         // Long alternating series: r₁ = −(n − 1)/n → −1.
-        let y: Vec<f64> = (0..1000).map(|i| if i % 2 == 0 { 2.0 } else { 1.0 }).collect();
+        let y: Vec<f64> = (0..1000)
+            .map(|i| if i % 2 == 0 { 2.0 } else { 1.0 })
+            .collect();
         assert!((lag1_autocorrelation("y", &y).unwrap() + 0.999).abs() < 1e-12);
     }
 
@@ -120,15 +118,26 @@ mod tests {
     fn bad_input() {
         assert_eq!(
             summary("x", &[1.0]),
-            Err(MeasureError::TooShort { what: "x", len: 1, min: 2 })
+            Err(MeasureError::TooShort {
+                what: "x",
+                len: 1,
+                min: 2
+            })
         );
         assert_eq!(
             summary("x", &[1.0, f64::NAN]),
-            Err(MeasureError::NonFinite { what: "x", index: 1 })
+            Err(MeasureError::NonFinite {
+                what: "x",
+                index: 1
+            })
         );
         assert_eq!(
             lag1_autocorrelation("x", &[1.0, 2.0]),
-            Err(MeasureError::TooShort { what: "x", len: 2, min: 3 })
+            Err(MeasureError::TooShort {
+                what: "x",
+                len: 2,
+                min: 3
+            })
         );
         assert_eq!(
             summary("x", &[f64::MAX, f64::MAX]),

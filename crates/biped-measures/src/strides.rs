@@ -35,9 +35,10 @@ pub struct GaitMeasures {
     pub step_length: Summary,
     /// Per-step speed over the steps used, in the unit given.
     pub speed: Summary,
-    /// Lag-1 autocorrelation of stride time.
-    pub stride_time_lag1: f64,
-    /// DFA of stride time; `None` when there are fewer strides than [`dfa_min_len`].
+    /// Lag-1 autocorrelation of stride time; `None` when all strides are equal.
+    pub stride_time_lag1: Option<f64>,
+    /// DFA of stride time; `None` when there are fewer strides than [`dfa_min_len`] or all are
+    /// equal.
     pub stride_time_dfa: Option<Dfa>,
 }
 
@@ -47,8 +48,8 @@ pub struct GaitMeasures {
 /// then only the steps that belong to a full stride are used, so that the step statistics and
 /// the stride statistics describe the same part of the walk; only those values are checked
 /// (durations finite and > 0, the others finite; error indices refer to the given slices).
-/// Needs ≥ 3 strides. A walk whose strides are all equal has no lag-1 autocorrelation:
-/// `ZeroVariance`.
+/// Needs ≥ 3 strides. A walk whose strides are all equal (a periodic gait) has CVs of zero and
+/// no lag-1 autocorrelation or DFA (`None`).
 pub fn gait_measures(
     durations: &[f64],
     lengths: &[f64],
@@ -80,7 +81,11 @@ pub fn gait_measures(
         },
         e => e,
     };
-    let (d, l, v) = (&durations[used.clone()], &lengths[used.clone()], &speeds[used]);
+    let (d, l, v) = (
+        &durations[used.clone()],
+        &lengths[used.clone()],
+        &speeds[used],
+    );
     check_finite("step durations", d).map_err(offset)?;
     if let Some(i) = d.iter().position(|x| !(*x > 0.0)) {
         return Err(MeasureError::NotPositive {
@@ -92,8 +97,19 @@ pub fn gait_measures(
     check_finite("step speeds", v).map_err(offset)?;
 
     let stride = strides(durations, warm_up);
+    // A walk without stride-to-stride variability (a periodic gait) has its means and a CV of
+    // zero, but no correlation and no fractal exponent: those are `None`, not an error.
+    let stride_time_lag1 = match lag1_autocorrelation("stride times", &stride) {
+        Ok(r) => Some(r),
+        Err(MeasureError::ZeroVariance { .. }) => None,
+        Err(e) => return Err(e),
+    };
     let stride_time_dfa = if stride.len() >= dfa_min_len() {
-        Some(dfa(&stride)?)
+        match dfa(&stride) {
+            Ok(d) => Some(d),
+            Err(MeasureError::ZeroVariance { .. }) => None,
+            Err(e) => return Err(e),
+        }
     } else {
         None
     };
@@ -104,7 +120,7 @@ pub fn gait_measures(
         step_time: summary("step durations", d)?,
         step_length: summary("step lengths", l)?,
         speed: summary("step speeds", v)?,
-        stride_time_lag1: lag1_autocorrelation("stride times", &stride)?,
+        stride_time_lag1,
         stride_time_dfa,
     })
 }
@@ -137,15 +153,22 @@ mod tests {
         assert!((g.step_length.mean - 4.2 / 6.0).abs() < 1e-15);
         assert!((g.speed.mean - 6.2 / 6.0).abs() < 1e-15);
         // Deviations 0, 0.2, −0.2: r₁ = (0·0.2 + 0.2·(−0.2)) / 0.08 = −0.5.
-        assert!((g.stride_time_lag1 + 0.5).abs() < 1e-12);
+        assert!((g.stride_time_lag1.unwrap() + 0.5).abs() < 1e-12);
         assert_eq!(g.stride_time_dfa, None);
     }
 
     #[test]
     fn dfa_is_computed_when_long_enough() {
-        let d: Vec<f64> = (0..2 * 160).map(|i| 0.5 + 0.01 * ((i * 37 % 11) as f64)).collect();
+        let d: Vec<f64> = (0..2 * 160)
+            .map(|i| 0.5 + 0.01 * ((i * 37 % 11) as f64))
+            .collect();
         let g = gait_measures(&d, &d, &d, 0).unwrap();
         assert_eq!(g.stride_time_dfa.map(|x| x.n), Some(160));
+        // Equal strides, long enough for DFA: zero CV, no correlation, no DFA.
+        let e = [0.5; 2 * 160];
+        let g = gait_measures(&e, &e, &e, 0).unwrap();
+        assert_eq!(g.stride_time.cv_percent, 0.0);
+        assert_eq!((g.stride_time_lag1, g.stride_time_dfa), (None, None));
     }
 
     #[test]
@@ -184,21 +207,9 @@ mod tests {
                 index: 4
             })
         );
-        // A NaN in the warm-up is not looked at (the walk then fails only because its strides
-        // are all equal).
+        // A NaN in the warm-up is not looked at.
         let mut warm = d;
         warm[1] = f64::NAN;
-        assert_eq!(
-            gait_measures(&warm, &d, &d, 2),
-            Err(MeasureError::ZeroVariance {
-                what: "stride times"
-            })
-        );
-        assert_eq!(
-            gait_measures(&d, &d, &d, 0),
-            Err(MeasureError::ZeroVariance {
-                what: "stride times"
-            })
-        );
+        assert!(gait_measures(&warm, &d, &d, 2).is_ok());
     }
 }

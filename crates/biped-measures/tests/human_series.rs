@@ -98,15 +98,22 @@ fn alpha_reproduces_with_the_fixtures_box_sizes() {
     // ⌊10^(log₁₀16 + k·(log₁₀⌊N/9⌋ − log₁₀16)/17)⌋ with no tolerance, as the fixture was made.
     let fixture_sizes = |n: usize| -> Vec<usize> {
         match n {
-            589 => vec![16, 17, 18, 20, 22, 24, 26, 28, 30, 33, 36, 39, 43, 46, 50, 55, 59, 64],
-            652 => vec![16, 17, 19, 20, 22, 24, 27, 29, 32, 35, 38, 42, 46, 50, 55, 60, 65, 72],
+            589 => vec![
+                16, 17, 18, 20, 22, 24, 26, 28, 30, 33, 36, 39, 43, 46, 50, 55, 59, 64,
+            ],
+            652 => vec![
+                16, 17, 19, 20, 22, 24, 27, 29, 32, 35, 38, 42, 46, 50, 55, 60, 65, 72,
+            ],
             _ => unreachable!(),
         }
     };
     for r in rows() {
         let x = intervals(&r.file);
         let d = dfa_with_box_sizes(&x, &fixture_sizes(x.len())).unwrap();
-        println!("{}: alpha with the fixture's box sizes = {:.5}", r.file, d.alpha);
+        println!(
+            "{}: alpha with the fixture's box sizes = {:.5}",
+            r.file, d.alpha
+        );
         matches_printed(&r.file, d.alpha, &r.alpha);
     }
 }
@@ -124,7 +131,11 @@ fn alpha_with_the_crates_box_sizes() {
         let d = dfa(&x).unwrap();
         assert_eq!(d.box_sizes, dfa_box_sizes(x.len()));
         println!("{file}: alpha = {:.5}", d.alpha);
-        assert!((d.alpha - want).abs() < 1e-9, "{file}: {} vs {want}", d.alpha);
+        assert!(
+            (d.alpha - want).abs() < 1e-9,
+            "{file}: {} vs {want}",
+            d.alpha
+        );
         // The healthy-adult range (Hausdorff et al. 1997: 0.87 ± 0.15).
         assert!((0.72..=1.02).contains(&d.alpha));
     }

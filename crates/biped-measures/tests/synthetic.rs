@@ -60,7 +60,8 @@ fn mean(x: &[f64]) -> f64 {
     x.iter().sum::<f64>() / x.len() as f64
 }
 
-// Observed over seeds 0..20 with N = 4096 (box sizes 16..455):
+// Observed over seeds 0..20 with N = 4096 (box sizes 16..455) (the fGn test below uses seeds
+// 100..108: means 0.310, 0.752, 0.903):
 //   white noise   α 0.447 … 0.527, mean 0.492 (SD 0.022)
 //   running sum   α 1.387 … 1.558, mean 1.468 (SD 0.04; DFA-1 reads a random walk a little low)
 //   fGn H = 0.75  α 0.678 … 0.793, mean 0.736
@@ -75,8 +76,10 @@ fn mean(x: &[f64]) -> f64 {
 //     (and every other test here);
 //   * forward boxes only: these tests still pass (the layout matters little for long series),
 //     but `human_series::alpha_with_the_crates_box_sizes` fails (S206 0.9997 vs 0.9311);
-//   * box sizes without the floor tolerance or with ⌊N/9⌋ as the largest: the unit test
-//     `dfa::tests::box_sizes_of_the_fixtures` and the human-series pins fail.
+//   * largest box ⌊N/9⌋ instead of N/9: `dfa::tests::box_sizes_of_the_fixtures` and the
+//     human-series pin fail;
+//   * floor without its tolerance: `dfa::tests::box_sizes_end_exactly_at_16_and_n_over_9`
+//     fails (N = 585 ends at 64); nothing else does, the fixtures' N are not affected.
 
 const N: usize = 4096;
 const SEEDS: std::ops::Range<u64> = 0..12;
@@ -110,7 +113,11 @@ fn fractional_gaussian_noise_has_alpha_h() {
             .map(|s| dfa(&fgn_hosking(N, h, 100 + s)).unwrap().alpha)
             .collect();
         println!("fGn H = {h}: {alphas:.3?}, mean {:.4}", mean(&alphas));
-        assert!((mean(&alphas) - h).abs() < 0.06, "H = {h}: mean {}", mean(&alphas));
+        assert!(
+            (mean(&alphas) - h).abs() < 0.06,
+            "H = {h}: mean {}",
+            mean(&alphas)
+        );
         for a in &alphas {
             assert!((a - h).abs() < 0.15, "H = {h}: alpha {a}");
         }

@@ -1,0 +1,301 @@
+//! `biped human-likeness` and `biped dfa`, and the recorded quantities they rest on.
+
+use biped_control::fixture::GaitFixture;
+use biped_control::walk::{StepTrajectory, walk_periodic_recorded};
+use biped_lab::cycles::{joint_angles, stride_cycles};
+use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS};
+use biped_model::{Model, Subject};
+use nalgebra::SVector;
+use std::process::{Command, Output};
+
+fn biped(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_biped"))
+        .args(args)
+        .output()
+        .expect("biped runs")
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+fn fails_with(out: &Output, needle: &str) {
+    assert!(!out.status.success(), "should fail");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(needle), "stderr `{err}` lacks `{needle}`");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+fn fixture(name: &str) -> String {
+    format!(
+        "{}/../../fixtures/nonan-stride-intervals/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+/// The ground reaction recorded along a step is the rate of change of the walker's linear
+/// momentum plus its weight (Newton's second law for the whole body): integrated over the
+/// step it must equal the momentum change minus the impulse of gravity. The reaction comes
+/// from the controller's accelerations, the momentum from the integrated states, so the two
+/// are independent.
+#[test]
+fn recorded_ground_reaction_integrates_to_the_momentum_change() {
+    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    let model = f.model();
+    let mut traj: Vec<StepTrajectory> = Vec::new();
+    let w = walk_periodic_recorded(&f, 2, Some(&mut traj));
+    assert_eq!(traj.len(), 2);
+    let tr = &traj[0];
+    let n = tr.t.len();
+    assert!(n > 20, "{n} samples");
+    assert_eq!(tr.dq.len(), n);
+    assert_eq!(tr.ground_reaction.len(), n);
+    assert_eq!(tr.swing_height.len(), n);
+    let mut impulse = nalgebra::Vector2::zeros();
+    for k in 1..n {
+        let dt = tr.t[k] - tr.t[k - 1];
+        impulse += (tr.ground_reaction[k] + tr.ground_reaction[k - 1]) * (0.5 * dt);
+    }
+    let momentum = |k: usize| model.mass_moment_jacobian(&tr.q[k]) * tr.dq[k];
+    let weight = -model.gravity_field() * model.total_mass();
+    let expected = momentum(n - 1) - momentum(0) + weight * w.steps[0].duration;
+    let scale = weight.norm() * w.steps[0].duration;
+    assert!(
+        (impulse - expected).norm() < 2e-3 * scale,
+        "impulse {impulse:?} against momentum change {expected:?}"
+    );
+    // The stance foot carries the walker: the mean vertical reaction over a periodic step is
+    // near the body weight (not equal: the impact turns the centre of mass from falling to
+    // rising, so its vertical momentum at the step's end differs from its start).
+    let mean_bw = impulse.y / scale;
+    assert!((0.85..1.15).contains(&mean_bw), "{mean_bw}");
+    // The swing foot starts and ends on the ground and is above it in mid-swing.
+    assert!(tr.swing_height[0].abs() < 1e-6 && tr.swing_height[n - 1].abs() < 1e-6);
+    assert!(tr.swing_height[n / 2] > 0.005, "{}", tr.swing_height[n / 2]);
+}
+
+#[test]
+fn joint_angles_follow_the_biomechanics_convention() {
+    // Stance thigh 0.3 rad forward, knees flexed by 0.2 and 0.5 rad, ankles 0.1 and −0.05.
+    let q = SVector::<f64, 6>::from_column_slice(&[0.3, -0.6, -0.2, -0.5, 0.1, -0.05]);
+    let st = joint_angles(&q, true);
+    let sw = joint_angles(&q, false);
+    let deg = f64::to_degrees;
+    assert!((st[0] - deg(0.3)).abs() < 1e-12 && (st[1] - deg(0.2)).abs() < 1e-12);
+    assert!((st[2] - deg(0.1)).abs() < 1e-12);
+    assert!((sw[0] - deg(-0.3)).abs() < 1e-12 && (sw[1] - deg(0.5)).abs() < 1e-12);
+    assert!((sw[2] - deg(-0.05)).abs() < 1e-12);
+}
+
+#[test]
+fn periodic_strides_repeat_and_close_the_cycle() {
+    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    let model = f.model();
+    let bw = model.total_mass() * model.gravity_field().norm();
+    let mut traj = Vec::new();
+    let w = walk_periodic_recorded(&f, WARM_UP_STEPS + 6, Some(&mut traj));
+    let c = stride_cycles(&w.steps, &traj, WARM_UP_STEPS, bw);
+    assert_eq!(c.len(), 3);
+    assert_eq!(c.clearance.len(), 6);
+    for j in 0..3 {
+        let (a, b) = (&c.angles[j][0], &c.angles[j][2]);
+        let diff = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        assert!(diff < 1e-3, "joint {j}: strides differ by {diff} deg");
+        // 100 % of one stride is 0 % of the next (the periodic gait closes its cycle).
+        let close = (c.angles[j][0][CYCLE_SAMPLES - 1] - c.angles[j][1][0]).abs();
+        assert!(close < 1e-3, "joint {j}: cycle does not close by {close} deg");
+    }
+    // Mid-stance the stance foot carries roughly the body weight.
+    let mid = c.stance_grf[0][50];
+    assert!(mid > 0.3 && mid < 1.7, "{mid}");
+}
+
+#[test]
+fn human_likeness_of_a_short_walk_agrees_with_biped_walk() {
+    let strides = 20;
+    let hl = json(&biped(&[
+        "human-likeness",
+        "--subject",
+        "average",
+        "--version",
+        "3",
+        "--strides",
+        &strides.to_string(),
+        "--seed",
+        "7",
+        "--json",
+    ]));
+    let steps = WARM_UP_STEPS + 2 * strides;
+    let walk = json(&biped(&[
+        "walk",
+        "--subject",
+        "average",
+        "--version",
+        "3",
+        "--seed",
+        "7",
+        "--steps",
+        &steps.to_string(),
+        "--json",
+    ]));
+    assert!(hl["falls"].is_null(), "this walk completes: {}", hl["falls"]);
+    let d: Vec<f64> = walk["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["duration"].as_f64().unwrap())
+        .collect();
+    assert_eq!(d.len(), steps);
+    let stride: Vec<f64> = d[WARM_UP_STEPS..]
+        .chunks_exact(2)
+        .map(|c| c[0] + c[1])
+        .collect();
+    let n = stride.len() as f64;
+    let mean = stride.iter().sum::<f64>() / n;
+    let sd = (stride.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    let measure = |name: &str| -> serde_json::Value {
+        hl["measures"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["name"] == name)
+            .unwrap_or_else(|| panic!("{name}"))
+            .clone()
+    };
+    for name in [
+        "stride_time_mean_s",
+        "stride_time_cv_percent",
+        "stride_time_dfa_alpha",
+        "step_length_cv_percent",
+        "speed_mean_m_s",
+        "speed_cv_percent",
+        "hip_sd_deg",
+        "knee_sd_deg",
+        "ankle_sd_deg",
+        "grf_peak_bw",
+    ] {
+        let m = measure(name);
+        for key in ["model", "reference_low", "reference_high", "source", "within"] {
+            assert!(m.get(key).is_some(), "{name} lacks {key}");
+        }
+    }
+    assert_eq!(hl["strides_measured"], strides);
+    let m = measure("stride_time_mean_s")["model"].as_f64().unwrap();
+    assert!((m - mean).abs() < 1e-12, "{m} against {mean}");
+    let cv = measure("stride_time_cv_percent")["model"].as_f64().unwrap();
+    assert!((cv - 100.0 * sd / mean).abs() < 1e-9, "{cv}");
+    // 20 strides are too few for DFA: no value, and a note says how many are needed.
+    assert!(measure("stride_time_dfa_alpha")["model"].is_null());
+    let notes = hl["notes"].to_string();
+    assert!(notes.contains("153"), "{notes}");
+    // A verdict is exactly whether the value lies in the range.
+    let g = measure("grf_peak_bw");
+    let (v, lo, hi) = (
+        g["model"].as_f64().unwrap(),
+        g["reference_low"].as_f64().unwrap(),
+        g["reference_high"].as_f64().unwrap(),
+    );
+    assert_eq!(g["within"].as_bool().unwrap(), lo <= v && v <= hi);
+    // The text table has the same rows.
+    let out = biped(&[
+        "human-likeness",
+        "--strides",
+        "20",
+        "--seed",
+        "7",
+        "--version",
+        "periodic",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("| measure | model | adult reference (range) | source | within? |"));
+    assert!(text.contains("stride time, CV [%] | 0"), "periodic: no variability\n{text}");
+}
+
+#[test]
+fn a_walk_that_falls_is_measured_up_to_its_fall() {
+    // Version 1 falls within ten steps: nothing after the warm-up to measure, and it says so.
+    let v = json(&biped(&[
+        "human-likeness",
+        "--version",
+        "1",
+        "--strides",
+        "10",
+        "--json",
+    ]));
+    let step = v["falls"].as_u64().expect("version 1 falls");
+    assert!(step < 10);
+    assert_eq!(v["strides_measured"], 0);
+    assert!(v["notes"].to_string().contains("fell at step"));
+    assert!(
+        v["measures"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|m| m["model"].is_null() && m["within"].is_null())
+    );
+}
+
+#[test]
+fn human_likeness_rejects_bad_input() {
+    fails_with(&biped(&["human-likeness", "--strides", "0"]), "`strides` = 0");
+    fails_with(
+        &biped(&["human-likeness", "--strides", "18446744073709551615"]),
+        "allowed 1 to 5000",
+    );
+    fails_with(&biped(&["human-likeness", "--version", "4"]), "--version 4");
+}
+
+#[test]
+fn dfa_reproduces_the_published_summary_of_the_adult_series() {
+    for (file, n, cv, alpha) in [
+        // α by the definition here (largest box ⌊N/9⌋ exactly); `summary_computed.csv`'s 0.943
+        // and 0.957 come from a box list that ends one box smaller (a floating-point floor of
+        // 10^log10(65) = 64.99…), reproduced in biped-measures' tests with that list.
+        ("s206_selfpaced.csv", 589, 2.61, 0.9311),
+        ("s208_selfpaced.csv", 652, 1.32, 0.9491),
+    ] {
+        let v = json(&biped(&["dfa", &fixture(file), "--json"]));
+        assert_eq!(v["intervals"]["n"], n);
+        assert!((v["intervals"]["cv_percent"].as_f64().unwrap() - cv).abs() < 0.005);
+        assert!((v["dfa"]["alpha"].as_f64().unwrap() - alpha).abs() < 1e-4);
+        let text = biped(&["dfa", &fixture(file)]);
+        assert!(String::from_utf8_lossy(&text.stdout).contains("DFA alpha"));
+    }
+    // Column 2 is the default (the last); column 1 is the stride index, also positive.
+    let v = json(&biped(&["dfa", &fixture("s206_selfpaced.csv"), "--column", "2", "--json"]));
+    assert_eq!(v["intervals"]["n"], 589);
+}
+
+#[test]
+fn dfa_rejects_bad_files() {
+    let dir = std::env::temp_dir().join(format!("biped-dfa-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    fails_with(&biped(&["dfa", &write("empty.csv", "")]), "empty");
+    fails_with(
+        &biped(&["dfa", &write("word.csv", "1,1.1\n2,abc\n")]),
+        "line 2",
+    );
+    let short: String = (1..=100).map(|i| format!("{i},1.{i:03}\n")).collect();
+    fails_with(&biped(&["dfa", &write("short.csv", &short)]), "153");
+    fails_with(
+        &biped(&["dfa", &write("neg.csv", "1,1.1\n2,-1.0\n")]),
+        "line 2",
+    );
+    fails_with(
+        &biped(&["dfa", &fixture("s206_selfpaced.csv"), "--column", "3"]),
+        "column",
+    );
+    fails_with(&biped(&["dfa", "/nonexistent/file.csv"]), "cannot read");
+    std::fs::remove_dir_all(&dir).ok();
+}
