@@ -86,13 +86,12 @@ pub fn stride_cycles(
         out.stance_grf.push(grf);
         for (tr, d) in [(stance, d0), (swing, d1)] {
             let (a, b) = (CLEARANCE_WINDOW.0 * d, CLEARANCE_WINDOW.1 * d);
-            let lowest = tr
-                .t
-                .iter()
-                .zip(&tr.swing_height)
-                .filter(|(t, _)| (a..=b).contains(*t))
-                .map(|(_, h)| *h)
-                .fold(f64::INFINITY, f64::min);
+            let lowest =
+                tr.t.iter()
+                    .zip(&tr.swing_height)
+                    .filter(|(t, _)| (a..=b).contains(*t))
+                    .map(|(_, h)| *h)
+                    .fold(f64::INFINITY, f64::min);
             if lowest.is_finite() {
                 out.clearance.push(lowest);
             }

@@ -121,7 +121,15 @@ pub struct HumanLikeness {
 /// Walk `spec` with its trajectories recorded.
 pub fn simulate(
     spec: &HumanLikenessSpec,
-) -> Result<(GaitFixture, Vec<StepRecord>, WalkOutcome, Vec<StepTrajectory>), LabError> {
+) -> Result<
+    (
+        GaitFixture,
+        Vec<StepRecord>,
+        WalkOutcome,
+        Vec<StepTrajectory>,
+    ),
+    LabError,
+> {
     spec.validate()?;
     let f = GaitFixture::bundled(spec.subject)?;
     let mut traj = Vec::new();
@@ -169,22 +177,55 @@ fn mean_curve(curves: &[[f64; CYCLE_SAMPLES]]) -> [f64; CYCLE_SAMPLES] {
 pub const MEASURES: [(&str, &str); 18] = [
     ("stride_time_mean_s", "stride time, mean [s]"),
     ("stride_time_cv_percent", "stride time, CV [%]"),
-    ("stride_time_dfa_alpha", "stride time, DFA alpha (boxes 16..N/9)"),
+    (
+        "stride_time_dfa_alpha",
+        "stride time, DFA alpha (boxes 16..N/9)",
+    ),
     ("stride_time_lag1", "stride time, lag-1 autocorrelation"),
     ("step_time_cv_percent", "step time, CV [%]"),
     ("step_length_cv_percent", "step length, CV [%]"),
     ("speed_mean_m_s", "speed per step, mean [m/s]"),
     ("speed_cv_percent", "speed per step, CV [%]"),
-    ("hip_sd_deg", "hip flexion, stride-to-stride SD, mean over cycle [deg]"),
-    ("knee_sd_deg", "knee flexion, stride-to-stride SD, mean over cycle [deg]"),
-    ("ankle_sd_deg", "ankle dorsiflexion, stride-to-stride SD, mean over cycle [deg]"),
-    ("hip_sd_max_deg", "hip flexion, stride-to-stride SD, largest [deg]"),
-    ("knee_sd_max_deg", "knee flexion, stride-to-stride SD, largest [deg]"),
-    ("ankle_sd_max_deg", "ankle dorsiflexion, stride-to-stride SD, largest [deg]"),
-    ("grf_peak_bw", "vertical ground reaction in stance, peak of the mean [BW]"),
-    ("grf_midstance_min_bw", "vertical ground reaction, minimum over 20-80 % of stance [BW]"),
-    ("grf_rms_difference_bw", "vertical ground reaction, RMS difference to Dorschky P01 [BW]"),
-    ("min_foot_clearance_m", "swing foot clearance, mean of the mid-swing minima [m]"),
+    (
+        "hip_sd_deg",
+        "hip flexion, stride-to-stride SD, mean over cycle [deg]",
+    ),
+    (
+        "knee_sd_deg",
+        "knee flexion, stride-to-stride SD, mean over cycle [deg]",
+    ),
+    (
+        "ankle_sd_deg",
+        "ankle dorsiflexion, stride-to-stride SD, mean over cycle [deg]",
+    ),
+    (
+        "hip_sd_max_deg",
+        "hip flexion, stride-to-stride SD, largest [deg]",
+    ),
+    (
+        "knee_sd_max_deg",
+        "knee flexion, stride-to-stride SD, largest [deg]",
+    ),
+    (
+        "ankle_sd_max_deg",
+        "ankle dorsiflexion, stride-to-stride SD, largest [deg]",
+    ),
+    (
+        "grf_peak_bw",
+        "vertical ground reaction in stance, peak of the mean [BW]",
+    ),
+    (
+        "grf_midstance_min_bw",
+        "vertical ground reaction, minimum over 20-80 % of stance [BW]",
+    ),
+    (
+        "grf_rms_difference_bw",
+        "vertical ground reaction, RMS difference to Dorschky P01 [BW]",
+    ),
+    (
+        "min_foot_clearance_m",
+        "swing foot clearance, mean of the mid-swing minima [m]",
+    ),
 ];
 
 /// Measure a walk's completed steps and trajectories against the adult reference.
@@ -341,7 +382,7 @@ pub fn run(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabError> {
 pub fn cell(v: Option<f64>) -> String {
     match v {
         None => "–".into(),
-        Some(x) if x == 0.0 => "0".into(),
+        Some(0.0) => "0".into(),
         Some(x) => {
             let digits = (3 - x.abs().log10().floor() as i32).clamp(0, 6) as usize;
             format!("{x:.digits$}")

@@ -949,9 +949,8 @@ pub fn table3_markdown(rows: &[Table3Row]) -> String {
 /// Table III as CSV (empty cells where a value is not available).
 pub fn table3_csv(rows: &[Table3Row]) -> String {
     let cell = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
-    let mut s = String::from(
-        "subject,source,speed_mean,speed_sd,stride_period_mean,stride_period_sd\n",
-    );
+    let mut s =
+        String::from("subject,source,speed_mean,speed_sd,stride_period_mean,stride_period_sd\n");
     for r in rows {
         let _ = writeln!(
             s,
@@ -1202,7 +1201,10 @@ pub fn report_markdown(
             s.push_str(&crate::human_likeness::measures_markdown(&h.measures));
             let judged = h.measures.iter().filter(|m| m.within.is_some()).count();
             let within = h.measures.iter().filter(|m| m.within == Some(true)).count();
-            let _ = writeln!(s, "\n{within} of {judged} judged measures within the adult range.");
+            let _ = writeln!(
+                s,
+                "\n{within} of {judged} judged measures within the adult range."
+            );
         }
     }
     s.push_str(&falls_markdown(lines));

@@ -13,11 +13,7 @@ fn range(name: &str) -> (f64, f64, String) {
     let m = AdultReference::bundled()
         .measure(name)
         .unwrap_or_else(|| panic!("{name} has an entry"));
-    (
-        m.low.expect("low"),
-        m.high.expect("high"),
-        m.rule.clone(),
-    )
+    (m.low.expect("low"), m.high.expect("high"), m.rule.clone())
 }
 
 fn close(a: f64, b: f64, tol: f64, what: &str) {
@@ -42,7 +38,11 @@ fn every_measure_has_exactly_one_reference_entry() {
             "{name}"
         );
     }
-    assert_eq!(r.measure.len(), MEASURES.len(), "no entry without a measure");
+    assert_eq!(
+        r.measure.len(),
+        MEASURES.len(),
+        "no entry without a measure"
+    );
     for m in &r.measure {
         assert!(
             ["span", "band", "published", "none"].contains(&m.rule.as_str()),
@@ -92,8 +92,18 @@ fn stride_ranges_span_the_adult_series() {
     close(hi, a.cv_percent, 0.005, "S206 CV");
     assert!(lo < b.cv_percent && b.cv_percent < hi);
     let (lo, hi, _) = range("stride_time_lag1");
-    close(lo, lag1_autocorrelation("s208", &s208).unwrap(), 1e-4, "S208 lag-1");
-    close(hi, lag1_autocorrelation("s206", &s206).unwrap(), 1e-4, "S206 lag-1");
+    close(
+        lo,
+        lag1_autocorrelation("s208", &s208).unwrap(),
+        1e-4,
+        "S208 lag-1",
+    );
+    close(
+        hi,
+        lag1_autocorrelation("s206", &s206).unwrap(),
+        1e-4,
+        "S206 lag-1",
+    );
     let (lo, hi, _) = range("stride_time_mean_s");
     close(lo, b.mean, 1e-4, "S208 mean");
     close(hi, a.mean, 1e-4, "S206 mean");
@@ -108,9 +118,19 @@ fn stride_ranges_span_the_adult_series() {
     let adults = &AdultReference::bundled().adult;
     let row = |n: &str| adults.iter().find(|a| a.name == n).unwrap();
     close(row("S206").stride_period, a.mean, 1e-4, "S206 row");
-    close(row("S206").stride_period_sd.unwrap(), a.sd, 1e-4, "S206 row SD");
+    close(
+        row("S206").stride_period_sd.unwrap(),
+        a.sd,
+        1e-4,
+        "S206 row SD",
+    );
     close(row("S208").stride_period, b.mean, 1e-4, "S208 row");
-    close(row("S208").stride_period_sd.unwrap(), b.sd, 1e-4, "S208 row SD");
+    close(
+        row("S208").stride_period_sd.unwrap(),
+        b.sd,
+        1e-4,
+        "S208 row SD",
+    );
 }
 
 #[test]
@@ -132,8 +152,18 @@ fn ground_reaction_ranges_span_the_two_adult_curves() {
     close(lo, rw.peak_bw.min(rd.peak_bw), 1e-4, "peak low");
     close(hi, rw.peak_bw.max(rd.peak_bw), 1e-4, "peak high");
     let (lo, hi, _) = range("grf_midstance_min_bw");
-    close(lo, rw.midstance_min_bw.min(rd.midstance_min_bw), 1e-4, "min low");
-    close(hi, rw.midstance_min_bw.max(rd.midstance_min_bw), 1e-4, "min high");
+    close(
+        lo,
+        rw.midstance_min_bw.min(rd.midstance_min_bw),
+        1e-4,
+        "min low",
+    );
+    close(
+        hi,
+        rw.midstance_min_bw.max(rd.midstance_min_bw),
+        1e-4,
+        "min high",
+    );
     let (lo, hi, _) = range("grf_rms_difference_bw");
     close(lo, 0.0, 0.0, "rms low");
     close(hi, rms_difference(&d, &w).unwrap(), 1e-4, "rms high");

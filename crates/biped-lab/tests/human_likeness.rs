@@ -104,11 +104,18 @@ fn periodic_strides_repeat_and_close_the_cycle() {
     assert_eq!(c.clearance.len(), 6);
     for j in 0..3 {
         let (a, b) = (&c.angles[j][0], &c.angles[j][2]);
-        let diff = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        let diff = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
         assert!(diff < 1e-3, "joint {j}: strides differ by {diff} deg");
         // 100 % of one stride is 0 % of the next (the periodic gait closes its cycle).
         let close = (c.angles[j][0][CYCLE_SAMPLES - 1] - c.angles[j][1][0]).abs();
-        assert!(close < 1e-3, "joint {j}: cycle does not close by {close} deg");
+        assert!(
+            close < 1e-3,
+            "joint {j}: cycle does not close by {close} deg"
+        );
     }
     // Mid-stance the stance foot carries roughly the body weight.
     let mid = c.stance_grf[0][50];
@@ -143,7 +150,11 @@ fn human_likeness_of_a_short_walk_agrees_with_biped_walk() {
         &steps.to_string(),
         "--json",
     ]));
-    assert!(hl["falls"].is_null(), "this walk completes: {}", hl["falls"]);
+    assert!(
+        hl["falls"].is_null(),
+        "this walk completes: {}",
+        hl["falls"]
+    );
     let d: Vec<f64> = walk["steps"]
         .as_array()
         .unwrap()
@@ -180,7 +191,13 @@ fn human_likeness_of_a_short_walk_agrees_with_biped_walk() {
         "grf_peak_bw",
     ] {
         let m = measure(name);
-        for key in ["model", "reference_low", "reference_high", "source", "within"] {
+        for key in [
+            "model",
+            "reference_low",
+            "reference_high",
+            "source",
+            "within",
+        ] {
             assert!(m.get(key).is_some(), "{name} lacks {key}");
         }
     }
@@ -214,7 +231,10 @@ fn human_likeness_of_a_short_walk_agrees_with_biped_walk() {
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("| measure | model | adult reference (range) | source | within? |"));
-    assert!(text.contains("stride time, CV [%] | 0"), "periodic: no variability\n{text}");
+    assert!(
+        text.contains("stride time, CV [%] | 0"),
+        "periodic: no variability\n{text}"
+    );
 }
 
 #[test]
@@ -243,7 +263,10 @@ fn a_walk_that_falls_is_measured_up_to_its_fall() {
 
 #[test]
 fn human_likeness_rejects_bad_input() {
-    fails_with(&biped(&["human-likeness", "--strides", "0"]), "`strides` = 0");
+    fails_with(
+        &biped(&["human-likeness", "--strides", "0"]),
+        "`strides` = 0",
+    );
     fails_with(
         &biped(&["human-likeness", "--strides", "18446744073709551615"]),
         "allowed 1 to 5000",
@@ -268,7 +291,13 @@ fn dfa_reproduces_the_published_summary_of_the_adult_series() {
         assert!(String::from_utf8_lossy(&text.stdout).contains("DFA alpha"));
     }
     // Column 2 is the default (the last); column 1 is the stride index, also positive.
-    let v = json(&biped(&["dfa", &fixture("s206_selfpaced.csv"), "--column", "2", "--json"]));
+    let v = json(&biped(&[
+        "dfa",
+        &fixture("s206_selfpaced.csv"),
+        "--column",
+        "2",
+        "--json",
+    ]));
     assert_eq!(v["intervals"]["n"], 589);
 }
 
@@ -297,5 +326,73 @@ fn dfa_rejects_bad_files() {
         "column",
     );
     fails_with(&biped(&["dfa", "/nonexistent/file.csv"]), "cannot read");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn every_fall_records_the_step_before_it() {
+    let dir = std::env::temp_dir().join(format!("biped-falls-{}", std::process::id()));
+    let out = biped(&[
+        "table1",
+        "--versions",
+        "1",
+        "--subjects",
+        "average",
+        "--sims",
+        "3",
+        "--steps",
+        "20",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let gait = json(&biped(&["gait", "show", "--subject", "average", "--json"]));
+    let (stride, speed) = (
+        gait["stride_period"].as_f64().unwrap(),
+        gait["speed"].as_f64().unwrap(),
+    );
+    let lines = std::fs::read_to_string(dir.join("walks.jsonl")).unwrap();
+    let mut checked = 0;
+    for line in lines.lines() {
+        let l: serde_json::Value = serde_json::from_str(line).unwrap();
+        if l["completed"].as_bool().unwrap() {
+            assert!(l.get("before_fall").is_none());
+            continue;
+        }
+        // Version 1 always completes a step before it falls.
+        let b = &l["before_fall"];
+        let last = |key: &str| l[key].as_array().unwrap().last().unwrap().as_f64().unwrap();
+        assert!(
+            (b["duration_ratio"].as_f64().unwrap() - last("durations") / (stride / 2.0)).abs()
+                < 1e-12
+        );
+        assert!((b["speed_ratio"].as_f64().unwrap() - last("speeds") / speed).abs() < 1e-12);
+        // s⁻ is the replayed walk's last completed step's.
+        let index = l["index"].as_u64().unwrap().to_string();
+        let w = json(&biped(&[
+            "walk",
+            "--subject",
+            "average",
+            "--version",
+            "1",
+            "--steps",
+            "20",
+            "--walk",
+            &index,
+            "--json",
+        ]));
+        let steps = w["steps"].as_array().unwrap();
+        let s_minus = steps.last().unwrap()["s_minus"].as_f64().unwrap();
+        assert_eq!(b["s_minus"].as_f64().unwrap(), s_minus);
+        checked += 1;
+    }
+    assert_eq!(checked, 3, "version 1 falls within 20 steps");
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(report.contains("## How the walks fell"));
+    assert!(report.contains("| 1 | 3 | 3 |"), "{report}");
     std::fs::remove_dir_all(&dir).ok();
 }
