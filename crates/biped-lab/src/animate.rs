@@ -33,7 +33,14 @@ fn record(
         r.steps.iter().map(|s| s.speed * s.duration).collect()
     } else {
         let m = VariabilityModel::bundled(version)?;
-        let w = walk_version_recorded(&f, &m, steps, seed, 0, Some(&mut traj));
+        let w = walk_version_recorded(
+            &f,
+            &m,
+            steps,
+            seed,
+            biped_variability::walk::study_stream(subject, 0),
+            Some(&mut traj),
+        );
         w.record
             .steps
             .iter()

@@ -14,7 +14,7 @@ use biped_control::walk::StepTrajectory;
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS, cycle_variability};
 use biped_model::{Model, Subject};
 use biped_variability::VariabilityModel;
-use biped_variability::walk::walk_version_with;
+use biped_variability::walk::{study_stream, walk_version_with};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -49,8 +49,8 @@ pub struct Fig2 {
     pub joints: Vec<JointCurves>,
 }
 
-/// Compute Fig. 2 from the version-3 walks of `subject` in `spec` (same seeds and walk indices
-/// as the study, so the same walks): every walk's strides after the 10-step warm-up of the
+/// Compute Fig. 2 from the version-3 walks of `subject` in `spec` (same seed and streams as
+/// the study, so the same walks): every walk's strides after the 10-step warm-up of the
 /// human-likeness measures.
 pub fn fig2(spec: &StudySpec, subject: Subject) -> Result<Fig2, LabError> {
     let f = GaitFixture::bundled(subject)?;
@@ -61,10 +61,10 @@ pub fn fig2(spec: &StudySpec, subject: Subject) -> Result<Fig2, LabError> {
         .walks()
         .into_iter()
         .filter(|w| w.1 == 3 && w.2 == subject)
-        .map(|w| w.0)
+        .map(|w| study_stream(subject, w.3 as u64))
         .collect();
     let mut angles: [Vec<[f64; CYCLE_POINTS]>; 3] = Default::default();
-    for index in walks {
+    for stream in walks {
         let mut traj: Vec<StepTrajectory> = Vec::new();
         let w = walk_version_with(
             &f,
@@ -72,7 +72,7 @@ pub fn fig2(spec: &StudySpec, subject: Subject) -> Result<Fig2, LabError> {
             &spec.walk_settings(),
             spec.steps,
             spec.seed,
-            index,
+            stream,
             Some(&mut traj),
         );
         let c = stride_cycles(&w.record.steps, &traj, WARM_UP_STEPS, body_weight);

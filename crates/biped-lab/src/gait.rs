@@ -199,8 +199,9 @@ pub struct VariableWalkReport {
     pub version: u8,
     /// Seed.
     pub seed: u64,
-    /// Index of the walk's random stream (its index in a study).
-    pub walk_index: u64,
+    /// Simulation number (with the subject, the random stream: `sim` in a study's
+    /// `walks.jsonl`).
+    pub sim: u64,
     /// Whether contact forces were checked.
     pub contact_checks: bool,
     /// Steps requested.
@@ -215,14 +216,14 @@ pub struct VariableWalkReport {
 }
 
 /// Walk `subject` with variability version `version` (bundled model), random stream
-/// (`seed`, `walk_index`): walk `index` of a study's `walks.jsonl` with the study's seed and
-/// settings replays exactly.
+/// (`seed`, `subject`, `sim`): the walk of simulation `sim` of this subject and version in a
+/// study's `walks.jsonl`, with the study's seed and settings, replays exactly.
 pub fn walk_variable(
     subject: Subject,
     version: u8,
     steps: usize,
     seed: u64,
-    walk_index: u64,
+    sim: u64,
     settings: &biped_variability::walk::WalkSettings,
     dir: Option<&Path>,
 ) -> Result<VariableWalkReport, LabError> {
@@ -232,7 +233,13 @@ pub fn walk_variable(
     };
     let model = biped_variability::VariabilityModel::bundled(version)?;
     let w = biped_variability::walk::walk_version_with(
-        &f, &model, settings, steps, seed, walk_index, None,
+        &f,
+        &model,
+        settings,
+        steps,
+        seed,
+        biped_variability::walk::study_stream(subject, sim),
+        None,
     );
     let steps_out = w
         .record
@@ -252,7 +259,7 @@ pub fn walk_variable(
         subject,
         version,
         seed,
-        walk_index,
+        sim,
         contact_checks: settings.contact_checks,
         steps_requested: steps,
         steps: steps_out,

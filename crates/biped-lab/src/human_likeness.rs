@@ -35,8 +35,9 @@ pub struct HumanLikenessSpec {
     pub strides: usize,
     /// Seed of the variability draws.
     pub seed: u64,
-    /// Random stream of the walk (as `biped walk --walk`).
-    pub walk: u64,
+    /// Simulation number: with the subject, the walk's random stream (as `biped walk --sim`;
+    /// a study's version-3 walk with this `sim` starts with the same draws).
+    pub sim: u64,
     /// Whether stance-foot lift-off, slipping and invalid impacts are falls.
     pub contact_checks: bool,
 }
@@ -53,6 +54,13 @@ impl HumanLikenessSpec {
             return Err(LabError::Usage(format!(
                 "`strides` = {}: allowed 1 to {MAX_STRIDES}",
                 self.strides
+            )));
+        }
+        if self.sim >= biped_variability::walk::MAX_SIMULATIONS {
+            return Err(LabError::Usage(format!(
+                "`sim` = {}: allowed 0 to {}",
+                self.sim,
+                biped_variability::walk::MAX_SIMULATIONS - 1
             )));
         }
         if self.version > 3 {
@@ -147,7 +155,7 @@ pub fn simulate(
             &settings,
             spec.steps(),
             spec.seed,
-            spec.walk,
+            biped_variability::walk::study_stream(spec.subject, spec.sim),
             Some(&mut traj),
         )
         .record
@@ -419,11 +427,11 @@ pub fn measures_markdown(rows: &[MeasureRow]) -> String {
 /// The report as text.
 pub fn render(r: &HumanLikeness) -> String {
     let mut s = format!(
-        "Human-likeness: {} subject, version {}, seed {}, walk {}: {} of {} steps ({} warm-up), {} strides measured\n\n",
+        "Human-likeness: {} subject, version {}, seed {}, simulation {}: {} of {} steps ({} warm-up), {} strides measured\n\n",
         r.spec.subject.name(),
         r.version,
         r.spec.seed,
-        r.spec.walk,
+        r.spec.sim,
         r.steps_completed,
         r.steps_requested,
         r.warm_up_steps,

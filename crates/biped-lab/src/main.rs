@@ -173,10 +173,11 @@ enum Command {
         /// Folder of the gait fixtures (default: the committed `fixtures/gaits`).
         #[arg(long)]
         gaits: Option<PathBuf>,
-        /// Random stream of the walk (versions 1–3): `index` in a study's `walks.jsonl`, which
-        /// this replays with the study's `--seed`.
-        #[arg(long, default_value_t = 0)]
-        walk: u64,
+        /// Simulation number (versions 1–3): with the subject, the walk's random stream. The
+        /// walk with this `sim`, subject and version in a study's `walks.jsonl` replays with the
+        /// study's `--seed` (versions share streams).
+        #[arg(long = "sim", visible_alias = "walk", default_value_t = 0)]
+        sim: u64,
         /// Do not count stance-foot lift-off, slipping or invalid impacts as falls.
         #[arg(long)]
         no_contact_checks: bool,
@@ -211,9 +212,9 @@ enum Command {
         /// Seed of the variability draws.
         #[arg(long, default_value_t = 2016)]
         seed: u64,
-        /// Random stream of the walk (as `biped walk --walk`).
-        #[arg(long, default_value_t = 0)]
-        walk: u64,
+        /// Simulation number: with the subject, the walk's random stream (as `biped walk --sim`).
+        #[arg(long = "sim", visible_alias = "walk", default_value_t = 0)]
+        sim: u64,
         /// Do not count stance-foot lift-off, slipping or invalid impacts as falls.
         #[arg(long)]
         no_contact_checks: bool,
@@ -575,7 +576,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             seed,
             steps,
             gaits,
-            walk,
+            sim,
             no_contact_checks,
             json,
         } => match parse_version(&version)? {
@@ -603,7 +604,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
                     v,
                     steps,
                     seed,
-                    walk,
+                    sim,
                     &settings,
                     gaits.as_deref(),
                 )?;
@@ -633,7 +634,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             version,
             strides,
             seed,
-            walk,
+            sim,
             no_contact_checks,
             json,
         } => {
@@ -642,7 +643,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 version: parse_version(&version)?,
                 strides,
                 seed,
-                walk,
+                sim,
                 contact_checks: !no_contact_checks,
             };
             let r = biped_lab::human_likeness::run(&spec)?;

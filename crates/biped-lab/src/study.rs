@@ -1,8 +1,9 @@
 //! The Monte-Carlo study of Table I (method.md §5): versions × subjects × simulations × steps.
 //!
 //! Every walk has a global index in a fixed order (version, subject, simulation); its random
-//! stream is (seed, index), so each walk's result depends on nothing else — not on the thread
-//! count, nor on which other walks run. Walks run in parallel (rayon) and are collected in
+//! stream is (seed, subject, simulation) (`biped_variability::walk::study_stream`, shared by
+//! the versions), so each walk's result depends on nothing else: not on the thread count, nor
+//! on which other walks run, nor on its place in the study. Walks run in parallel (rayon) and are collected in
 //! index order.
 
 use crate::LabError;
@@ -11,7 +12,7 @@ use biped_control::fixture::GaitFixture;
 use biped_control::walk::{FallDirection, WalkOutcome};
 use biped_model::Subject;
 use biped_variability::VariabilityModel;
-use biped_variability::walk::{WalkSettings, walk_version_with};
+use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -109,13 +110,13 @@ impl StudySpec {
 /// The record of one walk (one JSON line of `walks.jsonl`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WalkLine {
-    /// Global index (the random stream).
+    /// Global index (the walk's place in the study's order).
     pub index: u64,
     /// Version.
     pub version: u8,
     /// Subject.
     pub subject: Subject,
-    /// Simulation number within its version × subject.
+    /// Simulation number within its version × subject (with the subject, the random stream).
     pub sim: usize,
     /// Steps completed.
     pub steps_completed: usize,
@@ -330,7 +331,7 @@ pub fn run(
                     &spec.walk_settings(),
                     spec.steps,
                     spec.seed,
-                    index,
+                    study_stream(subject, sim as u64),
                     None,
                 );
                 let (fall, reason) = match &w.record.outcome {
@@ -715,7 +716,8 @@ pub fn merge(
 }
 
 /// The human-likeness of version 3 for each subject of a study with version 3: one long walk
-/// each (stream 0 of the study's seed, the default strides), as `biped human-likeness`.
+/// each (simulation 0's stream with the study's seed, the default strides), as
+/// `biped human-likeness`.
 pub fn human_likeness_of_study(
     spec: &StudySpec,
 ) -> Result<Vec<crate::human_likeness::HumanLikeness>, LabError> {
@@ -730,7 +732,7 @@ pub fn human_likeness_of_study(
                 version: 3,
                 strides: crate::human_likeness::DEFAULT_STRIDES,
                 seed: spec.seed,
-                walk: 0,
+                sim: 0,
                 contact_checks: spec.contact_checks,
             })
         })
@@ -1186,7 +1188,7 @@ pub fn report_markdown(
     }
     if !human.is_empty() {
         s.push_str("\n## Human-likeness of version 3 against adults\n\n");
-        s.push_str("One long walk per subject (`biped human-likeness --subject S --version 3 --seed <study seed>`: walk 0, 10 warm-up steps, then the strides); ranges and sources in `fixtures/adult_reference.toml`, measures defined in docs/human-likeness.md.\n");
+        s.push_str("One long walk per subject (`biped human-likeness --subject S --version 3 --seed <study seed>`: simulation 0's stream, 10 warm-up steps, then the strides); ranges and sources in `fixtures/adult_reference.toml`, measures defined in docs/human-likeness.md.\n");
         for h in human {
             let _ = writeln!(
                 s,

@@ -754,8 +754,8 @@ fn contact_checks_can_be_switched_off_and_are_part_of_the_study() {
     let _ = std::fs::remove_dir_all(&base);
 }
 
-/// Any walk of a study replays alone: `biped walk --walk i` with the study's seed gives the
-/// durations recorded for walk `i` in `walks.jsonl`, bit for bit.
+/// Any walk of a study replays alone: `biped walk --sim k` with the study's seed, subject and
+/// version gives the durations recorded for that walk in `walks.jsonl`, bit for bit.
 #[test]
 fn a_study_walk_replays_alone() {
     let dir = std::env::temp_dir().join(format!("biped-replay-{}", std::process::id()));
@@ -779,7 +779,7 @@ fn a_study_walk_replays_alone() {
     let mut checked = 0;
     for l in lines.lines() {
         let rec: serde_json::Value = serde_json::from_str(l).unwrap();
-        let index = rec["index"].as_u64().unwrap().to_string();
+        let index = rec["sim"].as_u64().unwrap().to_string();
         let version = rec["version"].as_u64().unwrap().to_string();
         let w = json(&biped(&[
             "walk",
@@ -791,11 +791,11 @@ fn a_study_walk_replays_alone() {
             "15",
             "--seed",
             "11",
-            "--walk",
+            "--sim",
             &index,
             "--json",
         ]));
-        assert_eq!(w["walk_index"].as_u64().unwrap().to_string(), index);
+        assert_eq!(w["sim"].as_u64().unwrap().to_string(), index);
         let replayed: Vec<f64> = w["steps"]
             .as_array()
             .unwrap()
@@ -813,4 +813,54 @@ fn a_study_walk_replays_alone() {
     }
     assert_eq!(checked, 6);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A walk's random stream is what it is (seed, subject, simulation), not its place in the
+/// study: a study of one cell gives the same walks as that cell of the full study, and the
+/// versions share streams (common random numbers: the first draw of simulation k is the same
+/// in every version that has the same distributions for it).
+#[test]
+fn a_subset_of_a_study_gives_the_same_walks() {
+    let base = std::env::temp_dir().join(format!("biped-subset-{}", std::process::id()));
+    let run = |name: &str, versions: &str, subjects: &str| -> Vec<serde_json::Value> {
+        let out = base.join(name);
+        let o = biped(&[
+            "table1",
+            "--sims",
+            "2",
+            "--steps",
+            "12",
+            "--seed",
+            "5",
+            "--versions",
+            versions,
+            "--subjects",
+            subjects,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out.join("walks.jsonl"))
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect()
+    };
+    let full = run("full", "1,2,3", "slow,average,fast");
+    let part = run("part", "2", "fast");
+    assert_eq!(part.len(), 2);
+    for p in &part {
+        let same = full
+            .iter()
+            .find(|f| {
+                f["version"] == p["version"] && f["subject"] == p["subject"] && f["sim"] == p["sim"]
+            })
+            .unwrap();
+        assert_eq!(same["durations"], p["durations"], "{}", p["sim"]);
+        assert_ne!(
+            same["index"], p["index"],
+            "the index differs, the walk does not"
+        );
+    }
+    std::fs::remove_dir_all(&base).ok();
 }

@@ -372,7 +372,7 @@ fn every_fall_records_the_step_before_it() {
         );
         assert!((b["speed_ratio"].as_f64().unwrap() - last("speeds") / speed).abs() < 1e-12);
         // s⁻ is the replayed walk's last completed step's.
-        let index = l["index"].as_u64().unwrap().to_string();
+        let index = l["sim"].as_u64().unwrap().to_string();
         let w = json(&biped(&[
             "walk",
             "--subject",

@@ -26,6 +26,25 @@ pub struct VariabilityWalk {
     pub draws: Vec<StepDraw>,
 }
 
+/// Simulations per subject that have streams of their own: [`study_stream`] keeps 32 bits for
+/// the simulation number.
+pub const MAX_SIMULATIONS: u64 = 1 << 32;
+
+/// The random stream of simulation `sim` of `subject` in a study (docs/variability.md, "Random
+/// streams"). A walk's draws depend on what it is, not on where it sits in a study, so any
+/// subset of a study, a shard or a replay gives the same walk. The versions share the stream
+/// (common random numbers): simulation k of versions 1, 2 and 3 starts from the same underlying
+/// random numbers, which makes the comparison of versions a paired one. `sim` must be below
+/// [`MAX_SIMULATIONS`] (studies refuse more).
+pub fn study_stream(subject: biped_model::Subject, sim: u64) -> u64 {
+    let s = match subject {
+        biped_model::Subject::Slow => 0u64,
+        biped_model::Subject::Average => 1,
+        biped_model::Subject::Fast => 2,
+    };
+    (s << 32) | (sim % MAX_SIMULATIONS)
+}
+
 /// The start-of-step difference of state (q⁺, q̇⁺) against the mean motion.
 pub fn start_difference(
     model: &Human6,
