@@ -499,7 +499,7 @@ pub fn run_from(omega1_minus: f64, steps: usize) -> Result<ThreeLinkResult, Thre
     let (q0, dq0) = zero_dynamics_state(&ThreeLinkMotion::default(), THETA1_D, omega1_minus);
     let first = impact(&walker, &q0, &dq0)?;
     let mut x: SVector<f64, 6> = join::<3, 6>(&first.q_plus, &first.dq_plus);
-    let mut transient = Vec::with_capacity(steps);
+    let mut transient = Vec::new();
     for k in 0..steps {
         let (q, dq) = split::<3, 6>(&x);
         let s = step::<_, _, 3, 5, 6>(&walker, &mut ctrl, &q, &dq, &opts)

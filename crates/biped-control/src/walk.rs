@@ -200,7 +200,8 @@ pub fn walk<A: Actuation<6>>(
     mut trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> WalkRecord {
     let (mut q, mut dq) = (q0, dq0);
-    let mut records = Vec::with_capacity(steps);
+    // Grown as steps complete: a walk may fall long before `steps`, and `steps` is the user's.
+    let mut records = Vec::new();
     for index in 0..steps {
         plan(actuation, index, &q, &dq);
         // Dense-output samples (t, x) of the step; the ground reaction is evaluated after the

@@ -14,6 +14,7 @@ pub mod gait;
 pub mod human_likeness;
 pub mod impact;
 pub mod input;
+pub mod limits;
 pub mod passive;
 pub mod study;
 pub mod variability;

@@ -153,7 +153,8 @@ pub fn walk_version_with(
     opts.check_impact = settings.contact_checks;
     let phase = fixture.phase();
     let s_of = |q: &SVector<f64, 6>| phase.s_of_theta(phase.variable.theta(&human, q));
-    let mut draws = Vec::with_capacity(steps);
+    // Grown as steps are drawn, never sized by the requested count.
+    let mut draws = Vec::new();
     let record = walk(
         &human,
         &mut controller,
