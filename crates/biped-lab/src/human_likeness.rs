@@ -21,6 +21,11 @@ use std::fmt::Write as _;
 
 /// Strides measured by default: about 12 minutes of walking, like the adult series.
 pub const DEFAULT_STRIDES: usize = 600;
+/// Stride-time SD below which a walk has no stride-to-stride variability to analyse \[s\]: the
+/// walks' integration resolves step durations to about 1e-6 s (docs/benchmarks.md), so a
+/// periodic walk's strides differ by numerical noise only, whose correlation and DFA α mean
+/// nothing about gait.
+pub const STRIDE_NOISE_FLOOR_S: f64 = 1e-5;
 /// Largest `--strides`: a walk's trajectories are kept in memory (about 40 kB per stride).
 pub const MAX_STRIDES: usize = 5000;
 
@@ -292,12 +297,24 @@ pub fn measure(
     };
     let clearance = (!cycles.clearance.is_empty())
         .then(|| cycles.clearance.iter().sum::<f64>() / cycles.clearance.len() as f64);
-    let lag1 = gait.as_ref().and_then(|g| g.stride_time_lag1);
+    let noise_only = gait
+        .as_ref()
+        .is_some_and(|g| g.stride_time.sd < STRIDE_NOISE_FLOOR_S);
+    if noise_only {
+        notes.push(format!(
+            "the strides vary by less than {STRIDE_NOISE_FLOOR_S} s (integration noise): no lag-1 autocorrelation or DFA alpha"
+        ));
+    }
+    let lag1 = gait
+        .as_ref()
+        .and_then(|g| g.stride_time_lag1)
+        .filter(|_| !noise_only);
     let values: [Option<f64>; 18] = [
         gait.as_ref().map(|g| g.stride_time.mean),
         gait.as_ref().map(|g| g.stride_time.cv_percent),
         gait.as_ref()
-            .and_then(|g| g.stride_time_dfa.as_ref().map(|d| d.alpha)),
+            .and_then(|g| g.stride_time_dfa.as_ref().map(|d| d.alpha))
+            .filter(|_| !noise_only),
         lag1,
         gait.as_ref().map(|g| g.step_time.cv_percent),
         gait.as_ref().map(|g| g.step_length.cv_percent),
