@@ -34,6 +34,11 @@ fn main() -> ExitCode {
         ["reproduce-table-1", rest @ ..] => {
             let mut args = vec!["table1"];
             args.extend_from_slice(rest);
+            // A reproduction replaces the previous one (its own files only: `--force` still
+            // refuses a folder holding anything else), unless it continues one.
+            if !rest.iter().any(|a| *a == "--resume" || *a == "--force") {
+                args.push("--force");
+            }
             run_biped(&args)
         }
         ["help" | "--help" | "-h"] => {

@@ -73,10 +73,8 @@ pub const CSV_HEADER: &str = "speed_class,variable,gait_cycle_pct,mean_deg,sd_de
 
 /// The reference file, embedded at compile time so downstream users need no files
 /// (`fixtures/schwartz2008/schwartz2008_sagittal_angles.csv`).
-pub const BUNDLED_CSV: &str = include_str!(concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../fixtures/schwartz2008/schwartz2008_sagittal_angles.csv"
-));
+pub const BUNDLED_CSV: &str =
+    include_str!("../../../fixtures/schwartz2008/schwartz2008_sagittal_angles.csv");
 
 /// The five speed classes of Schwartz et al. (2008), by dimensionless walking speed.
 /// `Free` is the self-selected speed.

@@ -1,7 +1,7 @@
 //! `biped eom`: the equations of motion of a model at one state.
 
 use crate::LabError;
-use crate::input::{read_params, vector};
+use crate::input::{check_finite, check_finite_rows, read_params, vector};
 use biped_model::{Compass, Human6, Model, RoundFoot, Subject, ThreeLink};
 use serde::Serialize;
 use std::path::Path;
@@ -60,7 +60,7 @@ fn report<M: Model<N, NE>, const N: usize, const NE: usize>(
     let q = vector::<N>("q", M::NAME, q)?;
     let dq = vector::<N>("dq", M::NAME, dq)?;
     let hip = model.hip(&q);
-    Ok(EomReport {
+    let report = EomReport {
         model: M::NAME,
         coordinates: M::COORDINATES.to_vec(),
         q: q.iter().copied().collect(),
@@ -74,7 +74,27 @@ fn report<M: Model<N, NE>, const N: usize, const NE: usize>(
             .forward_dynamics(&q, &dq, &nalgebra::SVector::zeros())
             .map(|a| a.iter().copied().collect()),
         hip: [hip.x, hip.y],
-    })
+    };
+    report.check_finite()?;
+    Ok(report)
+}
+
+impl EomReport {
+    /// Every number of the report is finite; otherwise the error names the first output that
+    /// is not (a finite but huge input, e.g. q̇ = 1e308 or a mass of 1e308, overflows).
+    pub fn check_finite(&self) -> Result<(), LabError> {
+        check_finite("q", &self.q)?;
+        check_finite("dq", &self.dq)?;
+        check_finite_rows("mass_matrix", &self.mass_matrix)?;
+        check_finite_rows("coriolis", &self.coriolis)?;
+        check_finite("gravity", &self.gravity)?;
+        check_finite("kinetic_energy", &[self.kinetic_energy])?;
+        check_finite("potential_energy", &[self.potential_energy])?;
+        if let Some(a) = &self.passive_acceleration {
+            check_finite("passive_acceleration", a)?;
+        }
+        check_finite("hip", &self.hip)
+    }
 }
 
 /// Something to do with a model whatever its type (the program's commands are generic over

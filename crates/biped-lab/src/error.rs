@@ -69,4 +69,42 @@ pub enum LabError {
     /// An option that does not apply to the chosen model.
     #[error("{0}")]
     Usage(String),
+    /// A computed output is NaN or infinite: it is never printed as a result.
+    #[error(
+        "`{output}` is not finite ({value}): the input is too large for f64 arithmetic \
+         (use smaller magnitudes)"
+    )]
+    NotFinite {
+        /// Which output, with its position (`dq_plus[0]`, `mass_matrix[1][2]`).
+        output: String,
+        /// The value computed.
+        value: f64,
+    },
+    /// A finite input outside its documented range.
+    #[error("{input} = {value:?} is out of range: allowed {allowed}")]
+    OutOfRange {
+        /// Which input, quoted, with its position (`` `slope` ``, `` `guess` entry 2 ``).
+        input: String,
+        /// The value given.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// A study's walk records (`walks.jsonl`) cannot be used: unreadable, or a record that is
+    /// not a consistent, unedited walk of the study.
+    #[error("cannot use walk records `{path}`: {reason}")]
+    WalkRecords {
+        /// The file.
+        path: String,
+        /// Why, with the line.
+        reason: String,
+    },
+    /// A study folder cannot be used as asked (in use, another study, not empty).
+    #[error("study folder `{path}`: {reason}")]
+    StudyFolder {
+        /// The folder (or its file).
+        path: String,
+        /// Why, and how to proceed.
+        reason: String,
+    },
 }

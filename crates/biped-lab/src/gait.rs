@@ -40,6 +40,15 @@ pub fn design(
     Ok(out)
 }
 
+/// The gait of `subject`: `dir/<subject>.json` (read at run time, every field checked) or the
+/// bundled fixture compiled into the program.
+pub fn load(subject: Subject, dir: Option<&Path>) -> Result<GaitFixture, LabError> {
+    Ok(match dir {
+        Some(d) => GaitFixture::load(d, subject)?,
+        None => GaitFixture::bundled(subject)?,
+    })
+}
+
 /// What `biped gait show` prints.
 #[derive(Debug, Serialize)]
 pub struct GaitReport {
@@ -99,10 +108,7 @@ pub struct FitErrors {
 
 /// Read a subject's gait.
 pub fn show(subject: Subject, dir: Option<&Path>) -> Result<GaitReport, LabError> {
-    let f = match dir {
-        Some(d) => GaitFixture::load(d, subject)?,
-        None => GaitFixture::bundled(subject)?,
-    };
+    let f = load(subject, dir)?;
     Ok(GaitReport {
         subject,
         fixed_point: FixedPoint {
@@ -161,10 +167,7 @@ pub struct WalkReport {
 
 /// Walk the periodic gait of `subject` for `steps` steps.
 pub fn walk(subject: Subject, steps: usize, dir: Option<&Path>) -> Result<WalkReport, LabError> {
-    let f = match dir {
-        Some(d) => GaitFixture::load(d, subject)?,
-        None => GaitFixture::bundled(subject)?,
-    };
+    let f = load(subject, dir)?;
     Ok(WalkReport {
         subject,
         version: "periodic",
@@ -227,10 +230,7 @@ pub fn walk_variable(
     settings: &biped_variability::walk::WalkSettings,
     dir: Option<&Path>,
 ) -> Result<VariableWalkReport, LabError> {
-    let f = match dir {
-        Some(d) => GaitFixture::load(d, subject)?,
-        None => GaitFixture::bundled(subject)?,
-    };
+    let f = load(subject, dir)?;
     let model = biped_variability::VariabilityModel::bundled(version)?;
     let w = biped_variability::walk::walk_version_with(
         &f,

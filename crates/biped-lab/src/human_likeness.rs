@@ -131,41 +131,49 @@ pub struct HumanLikeness {
     pub stance_reaction: Option<StanceReaction>,
 }
 
-/// Walk `spec` with its trajectories recorded.
+/// Walk `spec` with its trajectories recorded (the bundled gait and model).
 pub fn simulate(
     spec: &HumanLikenessSpec,
-) -> Result<
-    (
-        GaitFixture,
-        Vec<StepRecord>,
-        WalkOutcome,
-        Vec<StepTrajectory>,
-    ),
-    LabError,
-> {
+) -> Result<(GaitFixture, Vec<StepRecord>, WalkOutcome, Vec<StepTrajectory>), LabError> {
     spec.validate()?;
     let f = GaitFixture::bundled(spec.subject)?;
-    let mut traj = Vec::new();
-    let record = if spec.version == 0 {
-        walk_periodic_recorded(&f, spec.steps(), Some(&mut traj))
-    } else {
-        let model = VariabilityModel::bundled(spec.version)?;
-        let settings = WalkSettings {
-            contact_checks: spec.contact_checks,
-            ..WalkSettings::default()
-        };
-        walk_version_with(
-            &f,
-            &model,
-            &settings,
-            spec.steps(),
-            spec.seed,
-            biped_variability::walk::study_stream(spec.subject, spec.sim),
-            Some(&mut traj),
-        )
-        .record
+    let model = match spec.version {
+        0 => None,
+        v => Some(VariabilityModel::bundled(v)?),
     };
-    Ok((f, record.steps, record.outcome, traj))
+    let (steps, outcome, traj) = simulate_with(&f, model.as_ref(), spec)?;
+    Ok((f, steps, outcome, traj))
+}
+
+/// Walk `spec` on the gait `f` with the variability `model` (`None`: the periodic gait), with
+/// its trajectories recorded (a sweep's point).
+pub fn simulate_with(
+    f: &GaitFixture,
+    model: Option<&VariabilityModel>,
+    spec: &HumanLikenessSpec,
+) -> Result<(Vec<StepRecord>, WalkOutcome, Vec<StepTrajectory>), LabError> {
+    spec.validate()?;
+    let mut traj = Vec::new();
+    let record = match model {
+        None => walk_periodic_recorded(f, spec.steps(), Some(&mut traj)),
+        Some(model) => {
+            let settings = WalkSettings {
+                contact_checks: spec.contact_checks,
+                ..WalkSettings::default()
+            };
+            walk_version_with(
+                f,
+                model,
+                &settings,
+                spec.steps(),
+                spec.seed,
+                biped_variability::walk::study_stream(spec.subject, spec.sim),
+                Some(&mut traj),
+            )
+            .record
+        }
+    };
+    Ok((record.steps, record.outcome, traj))
 }
 
 /// The adult stance reaction of Dorschky P01 on 0–100 % of stance.
@@ -401,6 +409,16 @@ pub fn version_name(version: u8) -> String {
 pub fn run(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabError> {
     let (f, steps, outcome, traj) = simulate(spec)?;
     Ok(measure(&f, spec, &steps, &outcome, &traj))
+}
+
+/// Walk and measure on a given gait and model (a sweep's point).
+pub fn run_with(
+    f: &GaitFixture,
+    model: Option<&VariabilityModel>,
+    spec: &HumanLikenessSpec,
+) -> Result<HumanLikeness, LabError> {
+    let (steps, outcome, traj) = simulate_with(f, model, spec)?;
+    Ok(measure(f, spec, &steps, &outcome, &traj))
 }
 
 /// A value for a table: 4 significant digits, `–` where missing.

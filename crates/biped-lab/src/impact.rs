@@ -2,7 +2,7 @@
 
 use crate::LabError;
 use crate::eom::{ModelName, ModelTask, with_model};
-use crate::input::vector;
+use crate::input::{check_finite, vector};
 use biped_model::{Model, Subject};
 use serde::Serialize;
 use std::path::Path;
@@ -45,7 +45,7 @@ fn report<M: Model<N, NE>, const N: usize, const NE: usize>(
     let dq = vector::<N>("dq", M::NAME, dq)?;
     let imp = biped_hybrid::impact(model, &q, &dq)
         .map_err(|e| LabError::Usage(format!("impact at this state: {e}")))?;
-    Ok(ImpactReport {
+    let report = ImpactReport {
         model: M::NAME,
         q_plus: imp.q_plus.iter().copied().collect(),
         dq_plus: imp.dq_plus.iter().copied().collect(),
@@ -55,7 +55,21 @@ fn report<M: Model<N, NE>, const N: usize, const NE: usize>(
         },
         energy_loss: imp.energy_loss,
         invalid_because: imp.validity(FRICTION).err().map(|e| e.to_string()),
-    })
+    };
+    report.check_finite()?;
+    Ok(report)
+}
+
+impl ImpactReport {
+    /// Every number of the report is finite; otherwise the error names the first output that
+    /// is not (a NaN impact is not judged physical or not: it is no result).
+    pub fn check_finite(&self) -> Result<(), LabError> {
+        check_finite("q_plus", &self.q_plus)?;
+        check_finite("dq_plus", &self.dq_plus)?;
+        check_finite("impulse.tangential", &[self.impulse.tangential])?;
+        check_finite("impulse.normal", &[self.impulse.normal])?;
+        check_finite("energy_loss", &[self.energy_loss])
+    }
 }
 
 struct ImpactTask<'a> {

@@ -17,6 +17,7 @@ pub mod input;
 pub mod limits;
 pub mod passive;
 pub mod study;
+pub mod sweep;
 pub mod variability;
 
 pub use error::LabError;

@@ -3,6 +3,7 @@
 use biped_lab::LabError;
 use biped_lab::eom::{self, ModelName};
 use biped_lab::input::parse_list;
+use biped_lab::limits;
 use biped_lab::passive::{self, PassiveModel};
 use biped_model::Subject;
 use biped_variability::{calibrate, tuning};
@@ -87,33 +88,39 @@ enum Command {
     },
     /// Run the Monte-Carlo study of Table I and write its results.
     Table1 {
-        /// Simulations per version × subject.
+        /// Simulations per version × subject (1 to 1000000).
         #[arg(long, default_value_t = 10)]
         sims: usize,
-        /// Steps per walk.
+        /// Steps per walk (1 to 100000).
         #[arg(long, default_value_t = 100)]
         steps: usize,
         /// Study seed.
         #[arg(long, default_value_t = 2016)]
         seed: u64,
-        /// Versions (comma-separated: 1,2,3).
+        /// Versions (comma-separated: 1,2,3; each once).
         #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
         versions: Vec<u8>,
-        /// Subjects (comma-separated).
+        /// Subjects (comma-separated; each once).
         #[arg(long, value_delimiter = ',', default_value = "slow,average,fast")]
         subjects: Vec<Subject>,
-        /// Worker threads (0: all cores). Results do not depend on it.
+        /// Worker threads (0: all cores; at most 1024; never more than the walks to run).
+        /// Results do not depend on it.
         #[arg(long, default_value_t = 0)]
         threads: usize,
-        /// Output folder.
+        /// Output folder (locked while the study runs: `DIR/.lock`).
         #[arg(long, default_value = "target/reproduction")]
         out: PathBuf,
         /// Run only part i of n of the walks (for job arrays; combine with `biped merge`).
         #[arg(long)]
         shard: Option<biped_lab::study::Shard>,
-        /// Continue an interrupted run in `--out` (same options), keeping its finished walks.
+        /// Continue the study in `--out` (same options), keeping its checked walk records; a
+        /// missing or empty `--out` starts the study (one script for first runs and requeues).
         #[arg(long)]
         resume: bool,
+        /// Replace the study (or other files biped wrote) in a non-empty `--out`: biped's own
+        /// files are removed first; a folder with other files is refused all the same.
+        #[arg(long, conflicts_with = "resume")]
+        force: bool,
         /// Do not count stance-foot lift-off, slipping or invalid impacts as falls (only the
         /// kinematic falls), as a simulation that does not look at contact forces.
         #[arg(long)]
@@ -127,7 +134,7 @@ enum Command {
         /// `periodic`, or 1, 2, 3.
         #[arg(long, default_value = "periodic")]
         version: String,
-        /// Steps.
+        /// Steps (1 to 1000).
         #[arg(long, default_value_t = 10)]
         steps: usize,
         /// Seed of the variability draws.
@@ -142,9 +149,45 @@ enum Command {
         /// Shard folders.
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
+        /// Output folder: new or empty, and none of the shard folders.
+        #[arg(long)]
+        out: PathBuf,
+        /// Replace the merged study (or other files biped wrote) in a non-empty `--out`; a
+        /// folder with other files is refused all the same.
+        #[arg(long)]
+        force: bool,
+    },
+    /// A study over a space of settings: each point designs its gaits, runs the Table I study
+    /// and the version-3 human-likeness walks (docs/calibration.md).
+    Sweep {
+        /// The sweep's configuration (TOML: seed, sims, steps, [axes]).
+        #[arg(long)]
+        config: PathBuf,
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
+        /// Worker threads (0: all cores; at most 1024). Results do not depend on it.
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Run only part i of n of the points (combine with `biped merge`).
+        #[arg(long)]
+        shard: Option<biped_lab::study::Shard>,
+        /// Continue an interrupted sweep in `--out` (same config and options).
+        #[arg(long, conflicts_with = "force")]
+        resume: bool,
+        /// Replace the sweep in a non-empty `--out`.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Rank a sweep's points by the calibration objective (fixtures/calibration_objective.toml,
+    /// adult data only; Table I is not in it) and print the choice.
+    Calibrate {
+        /// A finished sweep folder.
+        #[arg(long)]
+        sweep: PathBuf,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
     },
     /// Worked examples of the library on other walkers.
     Example {
@@ -167,7 +210,7 @@ enum Command {
         /// Seed of the variability draws (versions 1–3).
         #[arg(long, default_value_t = 2016)]
         seed: u64,
-        /// Number of steps.
+        /// Number of steps (1 to 1000000).
         #[arg(long, default_value_t = 100)]
         steps: usize,
         /// Folder of the gait fixtures (default: the committed `fixtures/gaits`).
@@ -231,7 +274,7 @@ enum VariabilityCommand {
         /// Subject whose mean motion carries the curves.
         #[arg(long, default_value_t = calibrate::CALIBRATION_SUBJECT)]
         subject: Subject,
-        /// Strides measured.
+        /// Strides measured (2 to 1000000).
         #[arg(long, default_value_t = calibrate::CALIBRATION_STRIDES)]
         strides: usize,
         /// Seed of the draws.
@@ -246,16 +289,16 @@ enum VariabilityCommand {
         /// Subject (the paper tuned on gaits near the self-selected speed).
         #[arg(long, default_value_t = tuning::TUNING_SUBJECT)]
         subject: Subject,
-        /// Walks per λ pair.
+        /// Walks per λ pair (1 to 100000).
         #[arg(long, default_value_t = tuning::TUNING_WALKS)]
         sims: usize,
-        /// Steps per walk.
+        /// Steps per walk (1 to 100000).
         #[arg(long, default_value_t = tuning::TUNING_STEPS)]
         steps: usize,
         /// Seed.
         #[arg(long, default_value_t = tuning::TUNING_SEED)]
         seed: u64,
-        /// Worker threads (0: all cores). Results do not depend on it.
+        /// Worker threads (0: all cores; at most 1024). Results do not depend on it.
         #[arg(long, default_value_t = 0)]
         threads: usize,
         /// Print JSON.
@@ -268,7 +311,7 @@ enum VariabilityCommand {
 enum ExampleCommand {
     /// The three-link walker with torso of Westervelt et al. (2007): finite-time HZD control.
     ThreeLink {
-        /// Transient steps before the orbit is refined.
+        /// Transient steps before the orbit is refined (1 to 10000).
         #[arg(long, default_value_t = biped_control::three_link::DEFAULT_STEPS)]
         steps: usize,
         /// Print JSON.
@@ -443,16 +486,80 @@ fn run(cli: Cli) -> Result<(), LabError> {
             out,
         } => {
             let v = parse_version(&version)?;
+            let steps = limits::count("steps", steps, 1, limits::MAX_ANIMATION_STEPS)?;
             let svg = biped_lab::animate::animate(subject, v, steps, seed)?;
             biped_lab::study::write_atomic(&out, &svg)?;
             eprintln!("wrote {}", out.display());
         }
-        Command::Merge { dirs, out } => {
-            let rows = biped_lab::study::merge(&dirs, &out)?;
-            let text = std::fs::read_to_string(out.join("study.json")).expect("merge wrote it");
-            let record: biped_lab::study::StudyRecord =
-                serde_json::from_str(&text).expect("merge wrote a valid record");
-            print!("{}", biped_lab::study::table1_markdown(&rows, &record.spec));
+        Command::Merge { dirs, out, .. }
+            if dirs.first().is_some_and(|d| d.join("sweep_config.json").is_file()) =>
+        {
+            let records = biped_lab::sweep::run::merge_sweeps(&dirs, &out)?;
+            eprintln!(
+                "merged {} sweep folders ({} points) into {}",
+                dirs.len(),
+                records.len(),
+                out.display()
+            );
+        }
+        Command::Sweep {
+            config,
+            out,
+            threads,
+            shard,
+            resume,
+            force,
+        } => {
+            let text = std::fs::read_to_string(&config).map_err(|e| LabError::Read {
+                path: config.display().to_string(),
+                reason: e.to_string(),
+            })?;
+            let cfg = biped_lab::sweep::config::SweepConfig::from_toml(
+                &text,
+                &config.display().to_string(),
+            )?;
+            limits::count("threads", threads, 0, limits::MAX_THREADS)?;
+            let points = cfg.point_count() as u64;
+            let mine = shard.map_or(points, |s| s.len_of(points));
+            eprintln!(
+                "sweep: {mine} of {points} points, each {} walks x {} steps per version and subject and a {}-stride version-3 walk per subject",
+                cfg.sims, cfg.steps, cfg.strides
+            );
+            let bar = indicatif::ProgressBar::new(mine);
+            if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+                bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+            }
+            let start = std::time::Instant::now();
+            let opts = biped_lab::sweep::run::SweepOptions {
+                threads,
+                shard,
+                resume,
+                force,
+            };
+            let records = biped_lab::sweep::run::run_sweep(&cfg, &out, &opts, &|_| bar.inc(1))?;
+            bar.finish_and_clear();
+            eprintln!(
+                "{} points in {:.1} s; results in {}",
+                records.len(),
+                start.elapsed().as_secs_f64(),
+                out.display()
+            );
+        }
+        Command::Calibrate { sweep, json } => {
+            let r = biped_lab::sweep::calibrate::calibrate(&sweep)?;
+            if json {
+                print_json(&r);
+            } else {
+                print!("{}", biped_lab::sweep::calibrate::render(&r));
+            }
+        }
+        Command::Merge { dirs, out, force } => {
+            let merged =
+                biped_lab::study::merge_into(&dirs, &out, force, &|n| eprintln!("note: {n}"))?;
+            print!(
+                "{}",
+                biped_lab::study::table1_markdown(&merged.rows, &merged.spec)
+            );
             eprintln!("merged {} folders into {}", dirs.len(), out.display());
         }
         Command::Table1 {
@@ -465,6 +572,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             out,
             shard,
             resume,
+            force,
             no_contact_checks,
         } => {
             let spec = biped_lab::study::StudySpec {
@@ -476,8 +584,10 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 contact_checks: !no_contact_checks,
             };
             spec.validate()?;
-            let total = spec.walks().len() as u64;
-            let bar = indicatif::ProgressBar::new(total);
+            let threads =
+                biped_lab::limits::count("threads", threads, 0, biped_lab::limits::MAX_THREADS)?;
+            let part = spec.walks().in_shard(shard).len();
+            let bar = indicatif::ProgressBar::new(part);
             if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
                 bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
             }
@@ -488,37 +598,54 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 .expect("valid template"),
             );
             eprintln!(
-                "Table I study: versions {:?} x subjects {:?} x {} simulations x {} steps, seed {}{}",
+                "Table I study: versions {:?} x subjects {:?} x {} simulations x {} steps, seed {}{}{}",
                 spec.versions,
                 spec.subjects.iter().map(|s| s.name()).collect::<Vec<_>>(),
                 spec.sims,
                 spec.steps,
                 spec.seed,
-                spec.contact_note()
+                spec.contact_note(),
+                match shard {
+                    Some(s) => format!("; shard {s}: {part} of its {} walks", spec.walk_count()),
+                    None => String::new(),
+                }
             );
             let start = std::time::Instant::now();
-            let rows =
-                biped_lab::study::run_to_folder(&spec, threads, &out, shard, resume, &|| {
-                    bar.inc(1)
-                })?;
+            let options = biped_lab::study::StudyOptions {
+                threads,
+                shard,
+                resume,
+                force,
+            };
+            let done = biped_lab::study::run_study(
+                &spec,
+                &out,
+                &options,
+                &|n| bar.suspend(|| eprintln!("note: {n}")),
+                &|| bar.inc(1),
+            )?;
             bar.finish_and_clear();
             match shard {
-                Some(s) => eprintln!(
-                    "shard {}/{} done: combine the shards with `biped merge`",
-                    s.part, s.count
-                ),
-                None => print!("{}", biped_lab::study::table1_markdown(&rows, &spec)),
+                Some(s) => eprintln!("shard {s} done: combine the shards with `biped merge`"),
+                None => print!("{}", biped_lab::study::table1_markdown(&done.rows, &spec)),
             }
+            let kept = if done.kept > 0 {
+                format!(" ({} kept from before)", done.kept)
+            } else {
+                String::new()
+            };
             eprintln!(
-                "{} walks in {:.1} s; results in {}",
-                total,
+                "ran {} walks in {:.1} s{kept}, {} in all; results in {}",
+                done.ran,
                 start.elapsed().as_secs_f64(),
+                done.walks,
                 out.display()
             );
         }
         Command::Example {
             command: ExampleCommand::ThreeLink { steps, json },
         } => {
+            let steps = limits::count("steps", steps, 1, limits::MAX_EXAMPLE_STEPS)?;
             let r = biped_control::three_link::run(steps)
                 .map_err(|e| LabError::Usage(format!("three-link example: {e}")))?;
             if json {
@@ -547,6 +674,8 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 seed,
                 json,
             } => {
+                let strides =
+                    limits::count("strides", strides, 2, limits::MAX_CALIBRATION_STRIDES)?;
                 let r = biped_lab::variability::calibration(subject, strides, seed)?;
                 if json {
                     print_json(&r);
@@ -562,6 +691,9 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 threads,
                 json,
             } => {
+                let sims = limits::count("sims", sims, 1, limits::MAX_TUNING_WALKS)?;
+                let steps = limits::count("steps", steps, 1, limits::MAX_TUNING_STEPS)?;
+                let threads = limits::count("threads", threads, 0, limits::MAX_THREADS)?;
                 let r = biped_lab::variability::tuning(subject, sims, steps, seed, threads)?;
                 if json {
                     print_json(&r);
@@ -579,48 +711,51 @@ fn run(cli: Cli) -> Result<(), LabError> {
             sim,
             no_contact_checks,
             json,
-        } => match parse_version(&version)? {
-            0 => {
-                let r = biped_lab::gait::walk(subject, steps, gaits.as_deref())?;
-                if json {
-                    print_json(&r);
-                } else {
-                    for (i, s) in r.walk.steps.iter().enumerate() {
-                        println!(
-                            "step {i:>4}: duration {:.5} s, length {:.5} m, speed {:.5} m/s",
-                            s.duration, s.length, s.speed
-                        );
+        } => {
+            let steps = limits::count("steps", steps, 1, limits::MAX_WALK_STEPS)?;
+            match parse_version(&version)? {
+                0 => {
+                    let r = biped_lab::gait::walk(subject, steps, gaits.as_deref())?;
+                    if json {
+                        print_json(&r);
+                    } else {
+                        for (i, s) in r.walk.steps.iter().enumerate() {
+                            println!(
+                                "step {i:>4}: duration {:.5} s, length {:.5} m, speed {:.5} m/s",
+                                s.duration, s.length, s.speed
+                            );
+                        }
+                        println!("outcome: {:?}", r.walk.outcome);
                     }
-                    println!("outcome: {:?}", r.walk.outcome);
+                }
+                v => {
+                    let settings = biped_variability::walk::WalkSettings {
+                        contact_checks: !no_contact_checks,
+                        ..Default::default()
+                    };
+                    let r = biped_lab::gait::walk_variable(
+                        subject,
+                        v,
+                        steps,
+                        seed,
+                        sim,
+                        &settings,
+                        gaits.as_deref(),
+                    )?;
+                    if json {
+                        print_json(&r);
+                    } else {
+                        for (i, s) in r.steps.iter().enumerate() {
+                            println!(
+                                "step {i:>4}: duration {:.5} s, length {:.5} m, speed {:.5} m/s, s+ {:+.4}, s- {:.4}, max |coef| {:.4} rad",
+                                s.duration, s.length, s.speed, s.s_plus, s.s_minus, s.max_magnitude
+                            );
+                        }
+                        println!("outcome: {:?}", r.outcome);
+                    }
                 }
             }
-            v => {
-                let settings = biped_variability::walk::WalkSettings {
-                    contact_checks: !no_contact_checks,
-                    ..Default::default()
-                };
-                let r = biped_lab::gait::walk_variable(
-                    subject,
-                    v,
-                    steps,
-                    seed,
-                    sim,
-                    &settings,
-                    gaits.as_deref(),
-                )?;
-                if json {
-                    print_json(&r);
-                } else {
-                    for (i, s) in r.steps.iter().enumerate() {
-                        println!(
-                            "step {i:>4}: duration {:.5} s, length {:.5} m, speed {:.5} m/s, s+ {:+.4}, s- {:.4}, max |coef| {:.4} rad",
-                            s.duration, s.length, s.speed, s.s_plus, s.s_minus, s.max_magnitude
-                        );
-                    }
-                    println!("outcome: {:?}", r.outcome);
-                }
-            }
-        },
+        }
         Command::Dfa { file, column, json } => {
             let r = biped_lab::dfa::run(&file, column)?;
             if json {

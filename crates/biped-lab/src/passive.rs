@@ -1,6 +1,7 @@
 //! `biped passive`: the passive period-one gait of the compass or round-foot walker.
 
 use crate::LabError;
+use crate::input::check_finite;
 use biped_hybrid::periodic::{Eigenvalue, PeriodicOptions, PeriodicOrbit, find_periodic_orbit};
 use biped_hybrid::step::Passive;
 use biped_model::{Compass, Model, RoundFoot};
@@ -57,6 +58,53 @@ pub const CONTINUATION_STEP: f64 = 0.005;
 
 /// Post-impact guesses (θ_st − γ, θ_sw − γ, θ̇_st, θ̇_sw) at the default slopes, near the known
 /// gaits; other slopes are reached by continuation from them.
+/// Largest slope accepted \[rad\] (exclusive), as the models' parameter check: slopes steeper
+/// than 45° are not walking.
+pub const MAX_SLOPE: f64 = std::f64::consts::FRAC_PI_4;
+
+/// Largest |angle| of a guess \[rad\] (exclusive): both legs point down from the hip.
+pub const MAX_GUESS_ANGLE: f64 = std::f64::consts::FRAC_PI_2;
+
+/// Largest |angular velocity| of a guess \[rad/s\]: the passive gaits turn at about 1 rad/s.
+pub const MAX_GUESS_RATE: f64 = 100.0;
+
+/// Check `--slope` and `--guess` against their ranges before anything is solved, echoing the
+/// value given.
+pub fn check_input(slope: Option<f64>, guess: Option<&[f64; 4]>) -> Result<(), LabError> {
+    if let Some(s) = slope {
+        if !(s > 0.0) {
+            return Err(LabError::Usage(format!(
+                "`slope` = {s:?}: passive walking needs a downhill slope, allowed 0 < slope < pi/4"
+            )));
+        }
+        if !(s < MAX_SLOPE) {
+            return Err(LabError::OutOfRange {
+                input: "`slope`".into(),
+                value: s,
+                allowed: "0 < slope < pi/4 rad (0.785398)",
+            });
+        }
+    }
+    if let Some(g) = guess {
+        const NAMES: [&str; 4] = ["theta_st", "theta_sw", "dtheta_st", "dtheta_sw"];
+        for (i, (&v, name)) in g.iter().zip(NAMES).enumerate() {
+            let (ok, allowed) = if i < 2 {
+                (v.abs() < MAX_GUESS_ANGLE, "|angle| < pi/2 rad (1.570796)")
+            } else {
+                (v.abs() <= MAX_GUESS_RATE, "|angular velocity| <= 100 rad/s")
+            };
+            if !ok {
+                return Err(LabError::OutOfRange {
+                    input: format!("`guess` entry {i} ({name})"),
+                    value: v,
+                    allowed,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 const COMPASS_GUESS: [f64; 4] = [-0.27, 0.27, 1.1, 0.4];
 const ROUNDFOOT_GUESS: [f64; 4] = [-0.15, 0.15, 0.4, -0.4];
 
@@ -116,13 +164,7 @@ pub fn run(
             got: g.len(),
         })?),
     };
-    if let Some(s) = slope
-        && !(s > 0.0)
-    {
-        return Err(LabError::Usage(format!(
-            "`slope` = {s}: passive walking needs a downhill slope, allowed 0 < slope < pi/4"
-        )));
-    }
+    check_input(slope, guess.as_ref())?;
     match model {
         PassiveModel::Compass => {
             let d = Compass::DEFAULT;
@@ -139,7 +181,7 @@ pub fn run(
                 guess,
                 COMPASS_GUESS,
             )?;
-            Ok(report(&m, &o, m.params().slope))
+            report(&m, &o, m.params().slope)
         }
         PassiveModel::Roundfoot => {
             let d = RoundFoot::DEFAULT;
@@ -156,13 +198,17 @@ pub fn run(
                 guess,
                 ROUNDFOOT_GUESS,
             )?;
-            Ok(report(&m, &o, m.params().slope))
+            report(&m, &o, m.params().slope)
         }
     }
 }
 
-fn report<M: Model<2, 4>>(_m: &M, o: &PeriodicOrbit<2, 4, 4>, slope: f64) -> PassiveReport {
-    PassiveReport {
+fn report<M: Model<2, 4>>(
+    _m: &M,
+    o: &PeriodicOrbit<2, 4, 4>,
+    slope: f64,
+) -> Result<PassiveReport, LabError> {
+    let report = PassiveReport {
         model: M::NAME,
         slope,
         fixed_point: FixedPoint {
@@ -177,5 +223,26 @@ fn report<M: Model<2, 4>>(_m: &M, o: &PeriodicOrbit<2, 4, 4>, slope: f64) -> Pas
         stable: o.is_stable(),
         iterations: o.iterations,
         residual: o.residual,
+    };
+    report.check_finite()?;
+    Ok(report)
+}
+
+impl PassiveReport {
+    /// Every number of the report is finite; otherwise the error names the first output that
+    /// is not.
+    pub fn check_finite(&self) -> Result<(), LabError> {
+        check_finite("slope", &[self.slope])?;
+        check_finite("fixed_point.q", &self.fixed_point.q)?;
+        check_finite("fixed_point.dq", &self.fixed_point.dq)?;
+        check_finite("step_period", &[self.step_period])?;
+        check_finite("step_length", &[self.step_length])?;
+        check_finite("speed", &[self.speed])?;
+        check_finite("energy_lost_at_impact", &[self.energy_lost_at_impact])?;
+        for (i, e) in self.eigenvalues.iter().enumerate() {
+            check_finite(&format!("eigenvalues[{i}].re"), &[e.re])?;
+            check_finite(&format!("eigenvalues[{i}].im"), &[e.im])?;
+        }
+        check_finite("residual", &[self.residual])
     }
 }

@@ -437,7 +437,7 @@ fn table1_is_identical_on_one_and_two_threads_and_checks_its_input() {
     for (args, needle) in [
         (vec!["table1", "--versions", "4"], "allowed 1, 2, 3"),
         (vec!["table1", "--subjects", "tall"], "slow, average, fast"),
-        (vec!["table1", "--sims", "0"], "at least 1"),
+        (vec!["table1", "--sims", "0"], "`--sims 0`: allowed 1 to"),
         (
             vec![
                 "table1",

@@ -1,0 +1,341 @@
+//! Walk records (`walks.jsonl`): one JSON line per walk, each carrying its study's identity and a
+//! checksum, and the checks that every record read back (on `--resume`, in `merge`) passes.
+
+use super::{Shard, StudySpec, fnv1a64};
+use crate::LabError;
+use biped_control::fixture::GaitFixture;
+use biped_model::Subject;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The record of one walk (one JSON line of `walks.jsonl`).
+///
+/// Besides the walk, each record names its study (`study`, `seed`) and ends with `check`, a
+/// checksum (see [`WalkLine::checksum`]); a record read back must pass [`WalkLine::verify`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WalkLine {
+    /// Global index (the walk's place in the study's order).
+    pub index: u64,
+    /// Version.
+    pub version: u8,
+    /// Subject.
+    pub subject: Subject,
+    /// Simulation number within its version × subject (with the subject, the random stream).
+    pub sim: usize,
+    /// Steps completed.
+    pub steps_completed: usize,
+    /// Whether all steps were completed.
+    pub completed: bool,
+    /// Fall direction (`forward`, `backward`, `other`) when it fell.
+    pub fall: Option<String>,
+    /// What ended it.
+    pub reason: Option<String>,
+    /// Step durations \[s\].
+    pub durations: Vec<f64>,
+    /// Step speeds \[m/s\].
+    pub speeds: Vec<f64>,
+    /// For a walk that fell after at least one step: the last completed step, against the
+    /// periodic gait (how walks fall, docs/reproduction.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub before_fall: Option<StepBeforeFall>,
+    /// The study's identity ([`StudySpec::id`]).
+    #[serde(default)]
+    pub study: String,
+    /// The study's seed.
+    #[serde(default)]
+    pub seed: u64,
+    /// Checksum of the record and its study ([`WalkLine::checksum`]); last on the line.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub check: String,
+}
+
+impl WalkLine {
+    /// The record's canonical JSON: the line as written (fields in declaration order, no
+    /// spaces, numbers in their shortest round-trip form) without its `check` member.
+    pub fn canonical_json(&self) -> String {
+        let mut bare = self.clone();
+        bare.check.clear();
+        serde_json::to_string(&bare).expect("a walk record serialises")
+    }
+
+    /// The checksum: 16 hex digits of the 64-bit FNV-1a hash of the record's
+    /// [`canonical_json`](Self::canonical_json), a newline, and the study's
+    /// [`StudySpec::canonical_json`] (seed, steps, versions, subjects, sims, contact checks).
+    pub fn checksum(&self, spec: &StudySpec) -> String {
+        let record = self.canonical_json();
+        let study = spec.canonical_json();
+        format!(
+            "{:016x}",
+            fnv1a64(&[record.as_bytes(), b"\n", study.as_bytes()])
+        )
+    }
+
+    /// Give the record its study's identity and its checksum.
+    pub fn seal(&mut self, spec: &StudySpec) {
+        self.study = spec.id();
+        self.seed = spec.seed;
+        self.check = self.checksum(spec);
+    }
+
+    /// Check that the record is a walk of `spec` (and of `shard`), consistent in itself and
+    /// unedited; the error says what is wrong, naming the field.
+    pub fn verify(&self, spec: &StudySpec, shard: Option<Shard>) -> Result<(), String> {
+        if self.study.is_empty() || self.check.is_empty() {
+            return Err(
+                "the record has no `study` or `check` (written by an older biped?): run the study again"
+                    .into(),
+            );
+        }
+        if self.study != spec.id() || self.seed != spec.seed {
+            return Err(format!(
+                "the record belongs to another study (`study` {}, `seed` {}); this one is study {}, seed {}",
+                self.study,
+                self.seed,
+                spec.id(),
+                spec.seed
+            ));
+        }
+        let Some((_, version, subject, sim)) = spec.walk(self.index) else {
+            return Err(format!(
+                "`index` {} is outside the study (walks 0 to {})",
+                self.index,
+                spec.walk_count().saturating_sub(1)
+            ));
+        };
+        if (version, subject, sim) != (self.version, self.subject, self.sim) {
+            return Err(format!(
+                "walk {} is version {version}, subject {}, sim {sim} in this study, but the record says version {}, subject {}, sim {}",
+                self.index,
+                subject.name(),
+                self.version,
+                self.subject.name(),
+                self.sim
+            ));
+        }
+        if let Some(s) = shard
+            && !s.contains(self.index)
+        {
+            return Err(format!("walk {} is not in shard {s}", self.index));
+        }
+        if self.steps_completed > spec.steps {
+            return Err(format!(
+                "`steps_completed` is {}, more than the study's {} steps",
+                self.steps_completed, spec.steps
+            ));
+        }
+        for (name, n) in [
+            ("durations", self.durations.len()),
+            ("speeds", self.speeds.len()),
+        ] {
+            if n != self.steps_completed {
+                return Err(format!(
+                    "`steps_completed` is {} but `{name}` has {n} entries",
+                    self.steps_completed
+                ));
+            }
+        }
+        let all_steps = self.steps_completed == spec.steps;
+        if self.completed != (all_steps && self.fall.is_none()) {
+            return Err(format!(
+                "`completed` is {} with {} of {} steps and `fall` {}",
+                self.completed,
+                self.steps_completed,
+                spec.steps,
+                self.fall.as_deref().unwrap_or("null")
+            ));
+        }
+        match self.fall.as_deref() {
+            None | Some("forward" | "backward" | "other") => {}
+            Some(other) => {
+                return Err(format!(
+                    "`fall` is `{other}`: allowed forward, backward, other or null"
+                ));
+            }
+        }
+        if self.completed == self.fall.is_some() || self.fall.is_some() != self.reason.is_some() {
+            return Err(
+                "`completed`, `fall` and `reason` disagree (a walk either completes, or falls with a direction and a reason)"
+                    .into(),
+            );
+        }
+        if self.before_fall.is_some() != (self.fall.is_some() && self.steps_completed > 0) {
+            return Err(
+                "`before_fall` is given exactly for the walks that fell after at least one step"
+                    .into(),
+            );
+        }
+        let numbers = self
+            .durations
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (format!("durations[{i}]"), *v))
+            .chain(
+                self.speeds
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| (format!("speeds[{i}]"), *v)),
+            )
+            .chain(self.before_fall.iter().flat_map(|b| {
+                [
+                    ("before_fall.duration_ratio".to_string(), b.duration_ratio),
+                    ("before_fall.speed_ratio".to_string(), b.speed_ratio),
+                    ("before_fall.s_minus".to_string(), b.s_minus),
+                ]
+            }));
+        for (name, v) in numbers {
+            if !v.is_finite() {
+                return Err(format!("`{name}` is {v}: not a finite number"));
+            }
+        }
+        if self.check != self.checksum(spec) {
+            return Err(
+                "`check` does not match the record: it was edited or corrupted after it was written"
+                    .into(),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// The step completed just before a fall, relative to the subject's periodic gait.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StepBeforeFall {
+    /// Its duration over the periodic step period T*.
+    pub duration_ratio: f64,
+    /// Its speed over the periodic gait's speed.
+    pub speed_ratio: f64,
+    /// Its phase at touchdown s⁻ (1 on the periodic gait; above 1: landed late in phase).
+    pub s_minus: f64,
+}
+
+impl StepBeforeFall {
+    /// The context of a fall at step `fell_at` of `steps` (none when it fell in its first step).
+    pub fn of(
+        fixture: &GaitFixture,
+        steps: &[biped_control::walk::StepRecord],
+        fell: bool,
+    ) -> Option<Self> {
+        let last = steps.last().filter(|_| fell)?;
+        Some(StepBeforeFall {
+            duration_ratio: last.duration / fixture.step_period,
+            speed_ratio: last.speed / fixture.speed,
+            s_minus: last.s_minus,
+        })
+    }
+}
+
+/// What a results folder records about its study (`study.json`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StudyRecord {
+    /// The study.
+    pub spec: StudySpec,
+    /// The part this folder holds (`None`: all of it).
+    pub shard: Option<Shard>,
+}
+
+impl StudyRecord {
+    /// How `other` differs (each field with both values; see [`StudySpec::differences`]).
+    pub fn differences(&self, other: &StudyRecord, mine: &str, theirs: &str) -> Vec<String> {
+        let mut out = self.spec.differences(&other.spec, mine, theirs);
+        if self.shard != other.shard {
+            let part = |s: Option<Shard>| s.map_or("the whole study".into(), |s| format!("{s}"));
+            out.push(format!(
+                "`--shard`: {mine} has {}, {theirs} {}",
+                part(self.shard),
+                part(other.shard)
+            ));
+        }
+        out
+    }
+}
+
+/// Read `dir/study.json` (`None` when there is none) and check it: a valid study and shard.
+pub fn read_record(dir: &Path) -> Result<Option<StudyRecord>, LabError> {
+    let path = dir.join("study.json");
+    let bad = |reason: String| LabError::StudyFolder {
+        path: path.display().to_string(),
+        reason,
+    };
+    let text = match read_regular(&path) {
+        Ok(None) => return Ok(None),
+        Ok(Some(t)) => t,
+        Err(e) => return Err(bad(e)),
+    };
+    let record: StudyRecord =
+        serde_json::from_str(&text).map_err(|e| bad(format!("not a study record: {e}")))?;
+    record
+        .spec
+        .validate()
+        .and_then(|()| record.shard.map_or(Ok(()), |s| s.validate()))
+        .map_err(|e| bad(format!("not a study record: {e}")))?;
+    Ok(Some(record))
+}
+
+/// The text of `path` if it is a regular file (`None` when it does not exist); a FIFO, device
+/// or folder is refused without reading it.
+pub(crate) fn read_regular(path: &Path) -> Result<Option<String>, String> {
+    match std::fs::metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(e.to_string()),
+        Ok(m) if !m.is_file() => {
+            return Err(format!("{}, not a regular file", super::kind_of(&m)));
+        }
+        Ok(_) => {}
+    }
+    std::fs::read_to_string(path)
+        .map(Some)
+        .map_err(|e| e.to_string())
+}
+
+/// Read and check `dir/walks.jsonl` against `record`: every line must parse (a truncated last
+/// line — an interrupted write — is dropped), pass [`WalkLine::verify`] and not repeat.
+/// Errors name the file, the line and what is wrong.
+pub fn read_lines(dir: &Path, record: &StudyRecord) -> Result<Vec<WalkLine>, LabError> {
+    let path = dir.join("walks.jsonl");
+    let bad = |reason: String| LabError::WalkRecords {
+        path: path.display().to_string(),
+        reason,
+    };
+    let text = match read_regular(&path) {
+        Ok(None) => return Ok(Vec::new()),
+        Ok(Some(t)) => t,
+        Err(e) => return Err(bad(e)),
+    };
+    let n = text.lines().count();
+    let mut seen = std::collections::BTreeSet::new();
+    let mut lines = Vec::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line: WalkLine = match serde_json::from_str(raw) {
+            Ok(l) => l,
+            Err(_) if i + 1 == n && !text.ends_with('\n') => break, // cut short by an interruption
+            Err(e) => {
+                return Err(bad(format!(
+                    "line {}: not a walk record of this study: {e}",
+                    i + 1
+                )));
+            }
+        };
+        line.verify(&record.spec, record.shard)
+            .map_err(|why| bad(format!("line {}: {why}", i + 1)))?;
+        if !seen.insert(line.index) {
+            return Err(bad(format!(
+                "line {}: walk {} appears twice",
+                i + 1,
+                line.index
+            )));
+        }
+        lines.push(line);
+    }
+    Ok(lines)
+}
+
+/// Write `lines` as JSON lines to `w`.
+pub(crate) fn write_jsonl(w: &mut dyn std::io::Write, lines: &[WalkLine]) -> std::io::Result<()> {
+    for l in lines {
+        serde_json::to_writer(&mut *w, l)?;
+        w.write_all(b"\n")?;
+    }
+    Ok(())
+}

@@ -1,0 +1,325 @@
+//! The study's results folder content beyond Table I–III: report, falls, human-likeness, and
+//! [`write_results`], which writes them all.
+
+use super::{
+    StepBeforeFall, StudySpec, Table1Row, Table3Row, WalkLine, table1, table1_csv, table1_markdown,
+    table2_markdown, table3, table3_csv, table3_markdown, write_atomic,
+};
+use crate::LabError;
+use biped_model::Subject;
+use rayon::prelude::*;
+use std::fmt::Write as _;
+
+/// each (simulation 0's stream with the study's seed, the default strides), as
+/// `biped human-likeness`.
+pub fn human_likeness_of_study(
+    spec: &StudySpec,
+) -> Result<Vec<crate::human_likeness::HumanLikeness>, LabError> {
+    if !spec.versions.contains(&3) {
+        return Ok(Vec::new());
+    }
+    spec.subjects
+        .par_iter()
+        .map(|&subject| {
+            crate::human_likeness::run(&crate::human_likeness::HumanLikenessSpec {
+                subject,
+                version: 3,
+                strides: crate::human_likeness::DEFAULT_STRIDES,
+                seed: spec.seed,
+                sim: 0,
+                contact_checks: spec.contact_checks,
+            })
+        })
+        .collect()
+}
+
+/// Tables I–III and Fig. 2 of a complete set of walk lines.
+pub fn write_results(
+    spec: &StudySpec,
+    lines: &[WalkLine],
+    out: &std::path::Path,
+) -> Result<Vec<Table1Row>, LabError> {
+    let rows = table1(spec, lines);
+    write_atomic(&out.join("table1.md"), table1_markdown(&rows, spec))?;
+    write_atomic(&out.join("table1.csv"), table1_csv(&rows))?;
+    let json = serde_json::json!({ "spec": spec, "rows": rows });
+    write_atomic(
+        &out.join("table1.json"),
+        &(serde_json::to_string_pretty(&json).expect("serialises") + "\n"),
+    )?;
+    write_atomic(&out.join("table2.md"), &table2_markdown()?)?;
+    let t3 = table3(spec, lines)?;
+    write_atomic(&out.join("table3.md"), table3_markdown(&t3))?;
+    write_atomic(&out.join("table3.csv"), table3_csv(&t3))?;
+    write_atomic(
+        &out.join("table3.json"),
+        &(serde_json::to_string_pretty(&t3).expect("serialises") + "\n"),
+    )?;
+    let human = human_likeness_of_study(spec)?;
+    write_atomic(
+        &out.join("human_likeness.json"),
+        &(serde_json::to_string_pretty(&human).expect("serialises") + "\n"),
+    )?;
+    write_atomic(
+        &out.join("report.md"),
+        report_markdown(spec, &rows, &t3, &human, lines),
+    )?;
+    // Fig. 2 is at the average subject's speed (paper: 1.30 m/s), when it is in the study.
+    if spec.versions.contains(&3) && spec.subjects.contains(&Subject::Average) {
+        let fig = crate::figure::fig2(spec, Subject::Average)?;
+        let svg = crate::figure::fig2_svg(&fig);
+        write_atomic(&out.join("fig2.svg"), &svg)?;
+        write_atomic(&out.join("fig2.png"), crate::figure::svg_to_png(&svg, 2.0)?)?;
+        write_atomic(
+            &out.join("fig2.json"),
+            &(serde_json::to_string_pretty(&fig).expect("serialises") + "\n"),
+        )?;
+    }
+    Ok(rows)
+}
+
+/// How the walks fell: the step before each fall against the periodic gait (Markdown).
+pub fn falls_markdown(lines: &[WalkLine]) -> String {
+    let fell: Vec<&WalkLine> = lines.iter().filter(|l| !l.completed).collect();
+    let mut s = String::from("\n## How the walks fell\n\n");
+    if fell.is_empty() {
+        s.push_str("No walk fell.\n");
+        return s;
+    }
+    s.push_str("The step completed just before each fall, against the subject's periodic gait (T*, its speed, and s⁻ = 1 at its touchdown).\n\n| version | falls | after ≥ 1 step | step before shorter than T* | faster than periodic | landed late (s⁻ > 1) | fast and late | slow and early (s⁻ < 1) |\n|---|---|---|---|---|---|---|---|\n");
+    let mut versions: Vec<u8> = fell.iter().map(|l| l.version).collect();
+    versions.dedup();
+    for v in versions {
+        let ctx: Vec<StepBeforeFall> = fell
+            .iter()
+            .filter(|l| l.version == v)
+            .filter_map(|l| l.before_fall)
+            .collect();
+        let count = |f: &dyn Fn(&StepBeforeFall) -> bool| ctx.iter().filter(|c| f(c)).count();
+        let _ = writeln!(
+            s,
+            "| {v} | {} | {} | {} | {} | {} | {} | {} |",
+            fell.iter().filter(|l| l.version == v).count(),
+            ctx.len(),
+            count(&|c| c.duration_ratio < 1.0),
+            count(&|c| c.speed_ratio > 1.0),
+            count(&|c| c.s_minus > 1.0),
+            count(&|c| c.speed_ratio > 1.0 && c.s_minus > 1.0),
+            count(&|c| c.speed_ratio < 1.0 && c.s_minus < 1.0),
+        );
+    }
+    s.push('\n');
+    s.push_str("| version | subject | walk | fell in step | direction | why | step before: duration / T* | speed / periodic | s⁻ |\n|---|---|---|---|---|---|---|---|---|\n");
+    for l in &fell {
+        let (d, v, sm) = match l.before_fall {
+            Some(c) => (
+                format!("{:.3}", c.duration_ratio),
+                format!("{:.3}", c.speed_ratio),
+                format!("{:.4}", c.s_minus),
+            ),
+            None => ("–".into(), "–".into(), "–".into()),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {d} | {v} | {sm} |",
+            l.version,
+            l.subject.name(),
+            l.index,
+            l.steps_completed,
+            l.fall.as_deref().unwrap_or("–"),
+            l.reason.as_deref().unwrap_or("–"),
+        );
+    }
+    s
+}
+
+/// `report.md`: each result beside the paper's statement, and whether they agree.
+pub fn report_markdown(
+    spec: &StudySpec,
+    rows: &[Table1Row],
+    t3: &[Table3Row],
+    human: &[crate::human_likeness::HumanLikeness],
+    lines: &[WalkLine],
+) -> String {
+    let mut s = String::from("# Reproduction report: Martin & Gregg (2016)\n\n");
+    let _ = writeln!(
+        s,
+        "Study: versions {:?} × subjects {:?} × {} simulations × {} steps, seed {}{}.\n",
+        spec.versions,
+        spec.subjects.iter().map(|x| x.name()).collect::<Vec<_>>(),
+        spec.sims,
+        spec.steps,
+        spec.seed,
+        spec.contact_note()
+    );
+    s.push_str("| paper | here | agree |\n|---|---|---|\n");
+    let of = |v: u8| rows.iter().filter(move |r| r.version == v);
+    let verdict = |ok: bool| if ok { "yes" } else { "no" };
+    // Of `n` cases `k` agree: all, some or none.
+    let share = |k: usize, n: usize| {
+        if k == n {
+            "yes"
+        } else if k > 0 {
+            "partly"
+        } else {
+            "no"
+        }
+    };
+    if of(1).next().is_some() {
+        let all_fell = of(1).all(|r| r.completed == 0);
+        let max_steps = of(1)
+            .flat_map(|r| r.steps_before_fall.iter().copied())
+            .max()
+            .unwrap_or(0);
+        let _ = writeln!(
+            s,
+            "| Version 1 always falls within ten steps | {} of {} walks fell; latest fall after {} steps | {} |",
+            of(1).map(|r| r.sims - r.completed).sum::<usize>(),
+            of(1).map(|r| r.sims).sum::<usize>(),
+            max_steps,
+            verdict(all_fell && max_steps < 10)
+        );
+    }
+    let mean_steps = |v: u8| {
+        let (n, total): (usize, usize) = of(v).fold((0, 0), |(n, t), r| {
+            (n + r.sims, t + r.statistics.steps_at_risk)
+        });
+        total as f64 / n.max(1) as f64
+    };
+    if of(1).next().is_some() && of(2).next().is_some() {
+        let (m1, m2) = (mean_steps(1), mean_steps(2));
+        let back = of(2).map(|r| r.falls.backward).sum::<usize>();
+        let forward = of(2).map(|r| r.falls.forward).sum::<usize>();
+        let other = of(2).map(|r| r.falls.other).sum::<usize>();
+        let falls = of(2).map(|r| r.sims - r.completed).sum::<usize>();
+        let _ = writeln!(
+            s,
+            "| Version 2 walks far longer than version 1 | mean steps per walk {m2:.1} against {m1:.1} | {} |",
+            verdict(m2 > 2.0 * m1)
+        );
+        let _ = writeln!(
+            s,
+            "| Version 2 still falls, mostly backwards | {falls} falls: {back} backward, {forward} forward, {other} other | {} |",
+            if falls == 0 {
+                "no"
+            } else if 2 * back > falls {
+                "yes"
+            } else {
+                "partly (falls, not mostly backwards)"
+            }
+        );
+    }
+    if of(3).next().is_some() {
+        let done = of(3).map(|r| r.completed).sum::<usize>();
+        let n = of(3).map(|r| r.sims).sum::<usize>();
+        let _ = writeln!(
+            s,
+            "| Version 3 consistently walks {} steps | {done} of {n} walks completed | {} |",
+            spec.steps,
+            if done == n {
+                "yes"
+            } else if 10 * done >= 9 * n {
+                "mostly (at least 90 %)"
+            } else {
+                "no"
+            }
+        );
+    }
+    let v3: Vec<&Table3Row> = t3.iter().filter(|r| r.source == "version 3").collect();
+    if !v3.is_empty() {
+        let find = |r: &Table3Row, source: &str| {
+            t3.iter()
+                .find(|p| p.source == source && p.subject == r.subject)
+                .cloned()
+        };
+        let name = |r: &Table3Row| r.subject.map_or("–", |x| x.name());
+        let mut slower_periodic = 0;
+        let mut slower_target = 0;
+        let mut longer = 0;
+        let mut directions = Vec::new();
+        for r in &v3 {
+            let (Some(p), Some(t)) = (find(r, "periodic"), find(r, "design target")) else {
+                continue;
+            };
+            let (v, vp, vt) = (
+                r.speed_mean.unwrap_or(f64::NAN),
+                p.speed_mean.unwrap_or(f64::NAN),
+                t.speed_mean.unwrap_or(f64::NAN),
+            );
+            slower_periodic += usize::from(v < vp);
+            slower_target += usize::from(v < vt);
+            longer += usize::from(
+                r.stride_period_mean > p.stride_period_mean
+                    && r.stride_period_sd > p.stride_period_sd,
+            );
+            directions.push(format!(
+                "{}: speed {:+.1} % against periodic, stride period {:+.1} %",
+                name(r),
+                100.0 * (v / vp - 1.0),
+                100.0 * (r.stride_period_mean / p.stride_period_mean - 1.0)
+            ));
+        }
+        let _ = writeln!(
+            s,
+            "| Simulated speed slower than the periodic gait | slower for {slower_periodic} of {} subjects ({}) | {} |",
+            v3.len(),
+            directions.join("; "),
+            share(slower_periodic, v3.len())
+        );
+        let _ = writeln!(
+            s,
+            "| Simulated speed slower than experiment | slower than the design target (the stand-in for the paper's subject) for {slower_target} of {} subjects | {} |",
+            v3.len(),
+            share(slower_target, v3.len())
+        );
+        let _ = writeln!(
+            s,
+            "| Stride period somewhat longer, with a higher SD | longer and more variable for {longer} of {} subjects (table3.md) | {} |",
+            v3.len(),
+            share(longer, v3.len())
+        );
+        if let Some(range) = crate::adult::AdultReference::bundled().measure("speed_cv_percent")
+            && let (Some(lo), Some(hi)) = (range.low, range.high)
+        {
+            let cvs: Vec<(String, f64)> = v3
+                .iter()
+                .filter_map(|r| Some((name(r).to_string(), 100.0 * r.speed_sd? / r.speed_mean?)))
+                .collect();
+            let ok = cvs.iter().filter(|(_, c)| (lo..=hi).contains(c)).count();
+            let list: Vec<String> = cvs.iter().map(|(n, c)| format!("{n} {c:.1} %")).collect();
+            let _ = writeln!(
+                s,
+                "| Speed variability similar to experiment | per-step speed CV {} against the adult {lo:.2}–{hi:.2} % ({}) | {} |",
+                list.join(", "),
+                range.source,
+                share(ok, cvs.len())
+            );
+        }
+    }
+    if !human.is_empty() {
+        s.push_str("\n## Human-likeness of version 3 against adults\n\n");
+        s.push_str("One long walk per subject (`biped human-likeness --subject S --version 3 --seed <study seed>`: simulation 0's stream, 10 warm-up steps, then the strides); ranges and sources in `fixtures/adult_reference.toml`, measures defined in docs/human-likeness.md.\n");
+        for h in human {
+            let _ = writeln!(
+                s,
+                "\n### {} subject: {} strides{}\n",
+                h.spec.subject.name(),
+                h.strides_measured,
+                match h.falls {
+                    None => String::new(),
+                    Some(k) => format!(" (fell at step {k}: measures of the completed part)"),
+                }
+            );
+            s.push_str(&crate::human_likeness::measures_markdown(&h.measures));
+            let judged = h.measures.iter().filter(|m| m.within.is_some()).count();
+            let within = h.measures.iter().filter(|m| m.within == Some(true)).count();
+            let _ = writeln!(
+                s,
+                "\n{within} of {judged} judged measures within the adult range."
+            );
+        }
+    }
+    s.push_str(&falls_markdown(lines));
+    s.push_str("\nDetails: table1.md (with 95 % intervals), table2.md, table3.md, fig2.svg; how the model was built and why results differ: docs/variability.md and docs/reproduction.md in the repository.\n");
+    s
+}

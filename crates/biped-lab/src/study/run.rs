@@ -1,0 +1,248 @@
+//! Running the walks of a study in parallel, and appending their records as they finish.
+
+use super::{Shard, StepBeforeFall, StudySpec, WalkLine};
+use crate::LabError;
+use crate::limits;
+use biped_control::fixture::GaitFixture;
+use biped_control::walk::{FallDirection, WalkOutcome};
+use biped_model::Subject;
+use biped_variability::VariabilityModel;
+use biped_variability::walk::{study_stream, walk_version_with};
+use rayon::prelude::*;
+use std::collections::BTreeSet;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+/// How many worker threads run `walks` walks when `threads` are asked for (0: all cores, or
+/// `RAYON_NUM_THREADS`): never more than the walks (at least 1), nor [`limits::MAX_THREADS`].
+pub fn worker_threads(threads: usize, walks: u64) -> usize {
+    let asked = if threads > 0 {
+        threads
+    } else {
+        std::env::var("RAYON_NUM_THREADS")
+            .ok()
+            .and_then(|v| v.parse::<usize>().ok())
+            .filter(|&n| n > 0)
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+    };
+    let walks = usize::try_from(walks.max(1)).unwrap_or(usize::MAX);
+    asked.min(walks).min(limits::MAX_THREADS)
+}
+
+/// Run the walks of `spec` that are in `shard` (all when `None`) and not in `done`, on
+/// `threads` threads (0: all cores; at most [`limits::MAX_THREADS`]), calling `on_line` as each
+/// walk finishes (from worker threads; in no particular order). Returns the new lines in index
+/// order.
+pub fn run(
+    spec: &StudySpec,
+    threads: usize,
+    shard: Option<Shard>,
+    done: &BTreeSet<u64>,
+    on_line: &(dyn Fn(&WalkLine) + Sync),
+) -> Result<Vec<WalkLine>, LabError> {
+    run_until(spec, threads, shard, done, &AtomicBool::new(false), on_line)
+}
+
+/// What a study's walks walk: a gait per subject and a variability model per version.
+#[derive(Clone, Debug)]
+pub struct StudyInputs {
+    /// The gait of each subject.
+    pub fixtures: Vec<(Subject, GaitFixture)>,
+    /// The variability model of each version.
+    pub models: Vec<(u8, VariabilityModel)>,
+}
+
+impl StudyInputs {
+    /// The bundled gaits and models of `spec`'s subjects and versions.
+    pub fn bundled(spec: &StudySpec) -> Result<Self, LabError> {
+        let mut fixtures = Vec::new();
+        for &s in &spec.subjects {
+            fixtures.push((s, GaitFixture::bundled(s)?));
+        }
+        let mut models = Vec::new();
+        for &v in &spec.versions {
+            models.push((v, VariabilityModel::bundled(v)?));
+        }
+        Ok(StudyInputs { fixtures, models })
+    }
+}
+
+/// [`run`], except that no walk starts once `stop` is set (the walks under way finish); the
+/// lines of the walks that ran, in index order.
+pub fn run_until(
+    spec: &StudySpec,
+    threads: usize,
+    shard: Option<Shard>,
+    done: &BTreeSet<u64>,
+    stop: &AtomicBool,
+    on_line: &(dyn Fn(&WalkLine) + Sync),
+) -> Result<Vec<WalkLine>, LabError> {
+    spec.validate()?;
+    run_with(
+        spec,
+        &StudyInputs::bundled(spec)?,
+        threads,
+        shard,
+        done,
+        stop,
+        on_line,
+    )
+}
+
+/// [`run_until`] with the gaits and models given (a sweep's point), not the bundled ones.
+/// Every subject and version of `spec` must be in `inputs`.
+pub fn run_with(
+    spec: &StudySpec,
+    inputs: &StudyInputs,
+    threads: usize,
+    shard: Option<Shard>,
+    done: &BTreeSet<u64>,
+    stop: &AtomicBool,
+    on_line: &(dyn Fn(&WalkLine) + Sync),
+) -> Result<Vec<WalkLine>, LabError> {
+    spec.validate()?;
+    limits::count("threads", threads, 0, limits::MAX_THREADS)?;
+    if let Some(s) = shard {
+        s.validate()?;
+    }
+    let (fixtures, models) = (&inputs.fixtures, &inputs.models);
+    if let Some(s) = spec
+        .subjects
+        .iter()
+        .find(|s| !fixtures.iter().any(|(x, _)| x == *s))
+    {
+        return Err(LabError::Usage(format!("no gait given for subject {}", s.name())));
+    }
+    if let Some(v) = spec
+        .versions
+        .iter()
+        .find(|v| !models.iter().any(|(x, _)| x == *v))
+    {
+        return Err(LabError::Usage(format!("no variability model given for version {v}")));
+    }
+    let walks = spec.walks().in_shard(shard);
+    let already = done
+        .iter()
+        .filter(|&&i| i < spec.walk_count() && shard.is_none_or(|s| s.contains(i)))
+        .count() as u64;
+    let to_run = walks.len().saturating_sub(already);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(worker_threads(threads, to_run))
+        .build()
+        .map_err(|e| LabError::Usage(format!("thread pool: {e}")))?;
+    let count = usize::try_from(walks.len()).map_err(|_| {
+        LabError::Usage("the study has more walks than this machine can count".into())
+    })?;
+    let settings = spec.walk_settings();
+    let lines = pool.install(|| {
+        (0..count)
+            .into_par_iter()
+            .filter_map(|k| {
+                let (index, version, subject, sim) = walks.get(k as u64)?;
+                if done.contains(&index) || stop.load(Ordering::SeqCst) {
+                    return None;
+                }
+                let f = &fixtures.iter().find(|(s, _)| *s == subject)?.1;
+                let m = &models.iter().find(|(v, _)| *v == version)?.1;
+                let w = walk_version_with(
+                    f,
+                    m,
+                    &settings,
+                    spec.steps,
+                    spec.seed,
+                    study_stream(subject, sim as u64),
+                    None,
+                );
+                let (fall, reason) = match &w.record.outcome {
+                    WalkOutcome::Completed => (None, None),
+                    WalkOutcome::Fell {
+                        direction, reason, ..
+                    } => {
+                        let d = match direction {
+                            FallDirection::Forward => "forward",
+                            FallDirection::Backward => "backward",
+                            FallDirection::Other => "other",
+                        };
+                        (Some(d.to_string()), Some(reason.clone()))
+                    }
+                };
+                let before_fall = StepBeforeFall::of(f, &w.record.steps, fall.is_some());
+                let mut line = WalkLine {
+                    index,
+                    version,
+                    subject,
+                    sim,
+                    steps_completed: w.record.steps.len(),
+                    completed: fall.is_none(),
+                    fall,
+                    reason,
+                    durations: w.record.steps.iter().map(|s| s.duration).collect(),
+                    speeds: w.record.steps.iter().map(|s| s.speed).collect(),
+                    before_fall,
+                    study: String::new(),
+                    seed: 0,
+                    check: String::new(),
+                };
+                line.seal(spec);
+                on_line(&line);
+                Some(line)
+            })
+            .collect::<Vec<_>>()
+    });
+    Ok(lines)
+}
+
+/// What [`run_appending`] did.
+#[derive(Debug)]
+pub struct Appended {
+    /// The lines of the walks that ran, in index order (also the one whose record could not be
+    /// written, if a write failed).
+    pub lines: Vec<WalkLine>,
+    /// Records written to the sink, each a whole line.
+    pub written: u64,
+    /// The first write that failed: no walk started after it and nothing more was written.
+    pub failed: Option<std::io::Error>,
+}
+
+/// [`run`], appending each record to `sink` as its walk finishes (one JSON line, then a flush).
+/// At the first write that fails, no further walk starts and nothing more is written (so the
+/// sink holds whole records, at most followed by one cut short), and the error is returned in
+/// [`Appended::failed`]. `progress` is called for each record written.
+pub fn run_appending(
+    spec: &StudySpec,
+    threads: usize,
+    shard: Option<Shard>,
+    done: &BTreeSet<u64>,
+    sink: &mut (dyn std::io::Write + Send),
+    progress: &(dyn Fn() + Sync),
+) -> Result<Appended, LabError> {
+    let stop = AtomicBool::new(false);
+    let written = AtomicU64::new(0);
+    let sink = Mutex::new((sink, None::<std::io::Error>));
+    let lines = run_until(spec, threads, shard, done, &stop, &|line| {
+        let mut text = serde_json::to_string(line).expect("walk line serialises");
+        text.push('\n');
+        let mut guard = sink.lock().unwrap_or_else(|p| p.into_inner());
+        let (w, failed) = &mut *guard;
+        if failed.is_some() {
+            return;
+        }
+        match w.write_all(text.as_bytes()).and_then(|()| w.flush()) {
+            Ok(()) => {
+                written.fetch_add(1, Ordering::SeqCst);
+                drop(guard);
+                progress();
+            }
+            Err(e) => {
+                *failed = Some(e);
+                stop.store(true, Ordering::SeqCst);
+            }
+        }
+    })?;
+    let failed = sink.into_inner().unwrap_or_else(|p| p.into_inner()).1;
+    Ok(Appended {
+        lines,
+        written: written.into_inner(),
+        failed,
+    })
+}

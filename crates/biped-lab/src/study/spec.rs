@@ -1,0 +1,341 @@
+//! What a study is: its spec and bounds, its walks in index order (computed, never listed), the
+//! shards it splits into, and its identity (the short hash every walk record carries).
+
+use crate::LabError;
+use crate::limits;
+use biped_model::Subject;
+use biped_variability::walk::{MAX_SIMULATIONS, WalkSettings};
+use serde::{Deserialize, Serialize};
+
+/// Most simulations per version × subject (`biped table1 --sims`): a million is 9 million walks
+/// for the full study, far beyond any Monte-Carlo estimate of a fall rate.
+pub const MAX_SIMS: usize = 1_000_000;
+/// Most steps per walk (`biped table1 --steps`); each step is kept in the walk's record.
+pub const MAX_STEPS: usize = 100_000;
+const _: () = assert!((MAX_SIMS as u64) <= MAX_SIMULATIONS);
+
+/// What to run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StudySpec {
+    /// Versions (1, 2, 3), each once.
+    pub versions: Vec<u8>,
+    /// Subjects, each once.
+    pub subjects: Vec<Subject>,
+    /// Simulations per version × subject (paper: 10; 1 to [`MAX_SIMS`]).
+    pub sims: usize,
+    /// Steps per walk (paper: 100; 1 to [`MAX_STEPS`]).
+    pub steps: usize,
+    /// Study seed.
+    pub seed: u64,
+    /// Whether stance-foot lift-off, slipping and invalid impacts count as falls (default: yes,
+    /// method.md §5); see [`WalkSettings::contact_checks`].
+    #[serde(default = "contact_checks_default")]
+    pub contact_checks: bool,
+}
+
+fn contact_checks_default() -> bool {
+    true
+}
+
+/// One walk of a study: (index, version, subject, simulation).
+pub type Walk = (u64, u8, Subject, usize);
+
+impl StudySpec {
+    /// `""` normally; a note when the contact checks are off.
+    pub fn contact_note(&self) -> &'static str {
+        if self.contact_checks {
+            ""
+        } else {
+            "; contact checks off (lift-off, slipping and invalid impacts are not falls)"
+        }
+    }
+
+    /// How each walk of the study is simulated.
+    pub fn walk_settings(&self) -> WalkSettings {
+        WalkSettings {
+            contact_checks: self.contact_checks,
+            ..WalkSettings::default()
+        }
+    }
+
+    /// The paper's study: 3 versions × 3 subjects × 10 simulations × 100 steps.
+    pub fn paper(seed: u64) -> Self {
+        StudySpec {
+            versions: vec![1, 2, 3],
+            subjects: Subject::ALL.to_vec(),
+            sims: 10,
+            steps: 100,
+            seed,
+            contact_checks: true,
+        }
+    }
+
+    /// Check the ranges: versions among 1, 2, 3 and subjects each given once, `sims` in
+    /// 1..=[`MAX_SIMS`], `steps` in 1..=[`MAX_STEPS`]. Errors name the `biped table1` flag.
+    pub fn validate(&self) -> Result<(), LabError> {
+        let versions = list(&self.versions, |v| v.to_string());
+        if self.versions.is_empty() {
+            return Err(LabError::Usage(
+                "`--versions`: at least one of 1, 2, 3".into(),
+            ));
+        }
+        if self.versions.iter().any(|v| !(1..=3).contains(v)) {
+            return Err(LabError::Usage(format!(
+                "`--versions {versions}`: allowed 1, 2, 3"
+            )));
+        }
+        if let Some(v) = first_repeat(&self.versions) {
+            return Err(LabError::Usage(format!(
+                "`--versions {versions}`: version {v} is given twice (each version once)"
+            )));
+        }
+        let subjects = list(&self.subjects, |s| s.name().to_string());
+        if self.subjects.is_empty() {
+            return Err(LabError::Usage(
+                "`--subjects`: at least one of slow, average, fast".into(),
+            ));
+        }
+        if let Some(s) = first_repeat(&self.subjects) {
+            return Err(LabError::Usage(format!(
+                "`--subjects {subjects}`: subject {} is given twice (each subject once)",
+                s.name()
+            )));
+        }
+        limits::count("sims", self.sims, 1, MAX_SIMS)?;
+        limits::count("steps", self.steps, 1, MAX_STEPS)?;
+        Ok(())
+    }
+
+    /// The walks in index order (computed from the index, not listed: any size is free).
+    pub fn walks(&self) -> Walks<'_> {
+        Walks {
+            spec: self,
+            shard: None,
+        }
+    }
+
+    /// Number of walks: versions × subjects × sims.
+    pub fn walk_count(&self) -> u64 {
+        (self.versions.len() as u64)
+            .saturating_mul(self.subjects.len() as u64)
+            .saturating_mul(self.sims as u64)
+    }
+
+    /// Walk `index` (`None` outside the study): index = (version position × subjects +
+    /// subject position) × sims + sim.
+    pub fn walk(&self, index: u64) -> Option<Walk> {
+        if index >= self.walk_count() {
+            return None;
+        }
+        let sims = self.sims as u64;
+        let cell = index / sims;
+        let subjects = self.subjects.len() as u64;
+        Some((
+            index,
+            self.versions[(cell / subjects) as usize],
+            self.subjects[(cell % subjects) as usize],
+            (index % sims) as usize,
+        ))
+    }
+
+    /// The study's canonical JSON (its fields in declaration order, no spaces): what its
+    /// identity and the checksums of its records are computed from.
+    pub fn canonical_json(&self) -> String {
+        serde_json::to_string(self).expect("a study spec serialises")
+    }
+
+    /// The study's identity: 16 hex digits of the 64-bit FNV-1a hash of
+    /// [`canonical_json`](Self::canonical_json). Every walk record carries it (`study`), so a
+    /// record cannot be adopted by another study (another seed, steps, versions, …).
+    pub fn id(&self) -> String {
+        format!("{:016x}", fnv1a64(&[self.canonical_json().as_bytes()]))
+    }
+
+    /// How `other` differs from this study, one entry per field, with the flag and both values:
+    /// "`--seed`: {mine} has 11, {theirs} 12".
+    pub fn differences(&self, other: &StudySpec, mine: &str, theirs: &str) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut field = |flag: &str, a: String, b: String| {
+            if a != b {
+                out.push(format!("`{flag}`: {mine} has {a}, {theirs} {b}"));
+            }
+        };
+        let versions = |s: &StudySpec| list(&s.versions, |v| v.to_string());
+        let subjects = |s: &StudySpec| list(&s.subjects, |x| x.name().to_string());
+        field("--versions", versions(self), versions(other));
+        field("--subjects", subjects(self), subjects(other));
+        field("--sims", self.sims.to_string(), other.sims.to_string());
+        field("--steps", self.steps.to_string(), other.steps.to_string());
+        field("--seed", self.seed.to_string(), other.seed.to_string());
+        let checks = |s: &StudySpec| {
+            if s.contact_checks {
+                "contact checks on".to_string()
+            } else {
+                "contact checks off".to_string()
+            }
+        };
+        field("--no-contact-checks", checks(self), checks(other));
+        out
+    }
+}
+
+fn list<T>(items: &[T], name: impl Fn(&T) -> String) -> String {
+    items.iter().map(name).collect::<Vec<_>>().join(",")
+}
+
+fn first_repeat<T: PartialEq + Copy>(items: &[T]) -> Option<T> {
+    items
+        .iter()
+        .enumerate()
+        .find(|(i, x)| items[..*i].contains(x))
+        .map(|(_, x)| *x)
+}
+
+/// The 64-bit FNV-1a hash of the concatenated `parts` (offset basis 0xcbf29ce484222325, prime
+/// 0x100000001b3): detects edits and corruption, not a defence against forgery.
+pub fn fnv1a64(parts: &[&[u8]]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for part in parts {
+        for &b in *part {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    h
+}
+
+/// The walks of a study (or of one shard of it) in index order, computed from their place:
+/// nothing is allocated whatever the study's size.
+#[derive(Clone, Copy, Debug)]
+pub struct Walks<'a> {
+    spec: &'a StudySpec,
+    shard: Option<Shard>,
+}
+
+impl<'a> Walks<'a> {
+    /// Only the walks of `shard` (all when `None`).
+    pub fn in_shard(self, shard: Option<Shard>) -> Self {
+        Walks { shard, ..self }
+    }
+
+    /// How many walks.
+    pub fn len(&self) -> u64 {
+        let total = self.spec.walk_count();
+        match self.shard {
+            None => total,
+            Some(s) => s.len_of(total),
+        }
+    }
+
+    /// Whether there are none (a shard of a study smaller than its number of parts).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The `k`-th walk (0-based) of this list.
+    pub fn get(&self, k: u64) -> Option<Walk> {
+        if k >= self.len() {
+            return None;
+        }
+        let index = match self.shard {
+            None => k,
+            Some(s) => (s.part as u64 - 1) + k * s.count as u64,
+        };
+        self.spec.walk(index)
+    }
+
+    /// Iterate over the walks.
+    pub fn iter(&self) -> WalksIter<'a> {
+        WalksIter {
+            walks: *self,
+            next: 0,
+        }
+    }
+}
+
+impl<'a> IntoIterator for Walks<'a> {
+    type Item = Walk;
+    type IntoIter = WalksIter<'a>;
+    fn into_iter(self) -> WalksIter<'a> {
+        self.iter()
+    }
+}
+
+/// Iterator over [`Walks`].
+#[derive(Clone, Debug)]
+pub struct WalksIter<'a> {
+    walks: Walks<'a>,
+    next: u64,
+}
+
+impl Iterator for WalksIter<'_> {
+    type Item = Walk;
+    fn next(&mut self) -> Option<Walk> {
+        let w = self.walks.get(self.next)?;
+        self.next += 1;
+        Some(w)
+    }
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let left = self.walks.len().saturating_sub(self.next);
+        let n = usize::try_from(left).unwrap_or(usize::MAX);
+        (n, usize::try_from(left).ok())
+    }
+}
+
+/// Which part of a study a process runs: walks with `index % count == part − 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 1-based part.
+    pub part: usize,
+    /// Number of parts.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(text: &str) -> Result<Self, String> {
+        let bad = || format!("`--shard {text}`: expected i/n with 1 <= i <= n");
+        let (a, b) = text.split_once('/').ok_or_else(bad)?;
+        let (part, count): (usize, usize) = (
+            a.trim().parse().map_err(|_| bad())?,
+            b.trim().parse().map_err(|_| bad())?,
+        );
+        let shard = Shard { part, count };
+        shard.validate().map_err(|_| bad())?;
+        Ok(shard)
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.part, self.count)
+    }
+}
+
+impl Shard {
+    /// `1 <= part <= count`.
+    pub fn validate(&self) -> Result<(), LabError> {
+        if self.part == 0 || self.count == 0 || self.part > self.count {
+            return Err(LabError::Usage(format!(
+                "`--shard {}/{}`: expected i/n with 1 <= i <= n",
+                self.part, self.count
+            )));
+        }
+        Ok(())
+    }
+
+    /// Whether walk `index` belongs to this shard.
+    pub fn contains(&self, index: u64) -> bool {
+        index % self.count as u64 == (self.part as u64).wrapping_sub(1)
+    }
+
+    /// How many of the walks `0..total` belong to this shard.
+    pub fn len_of(&self, total: u64) -> u64 {
+        let first = (self.part as u64).saturating_sub(1);
+        if first >= total || self.count == 0 {
+            0
+        } else {
+            (total - first - 1) / self.count as u64 + 1
+        }
+    }
+}

@@ -1,0 +1,129 @@
+//! `biped calibrate --sweep DIR`: rank a finished sweep's points by the calibration objective
+//! alone (`fixtures/calibration_objective.toml`; Table I is not in it) and report the choice
+//! with its Table I beside it, as it falls.
+
+use super::config::SweepConfig;
+use super::objective::{Objective, Score};
+use super::run::{PointRecord, read_records};
+use crate::LabError;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The ranking of a sweep.
+#[derive(Clone, Debug, Serialize)]
+pub struct Calibration {
+    /// Points ranked best first.
+    pub ranking: Vec<Score>,
+    /// The chosen point's record.
+    pub chosen: PointRecord,
+}
+
+/// A point's version-3 measures by subject, as the objective reads them.
+pub fn measures_of(r: &PointRecord) -> BTreeMap<String, BTreeMap<String, Option<f64>>> {
+    r.human
+        .iter()
+        .map(|h| (h.subject.name().to_string(), h.measures.clone()))
+        .collect()
+}
+
+/// Rank `records` by `objective`. A point whose design failed for a subject has no measures
+/// for it: every criterion of that subject is a shortfall of 1.
+pub fn rank(objective: &Objective, records: &[PointRecord]) -> Vec<Score> {
+    let scores = records
+        .iter()
+        .map(|r| {
+            let mut m = measures_of(r);
+            for d in &r.designs {
+                m.entry(d.subject.name().to_string()).or_default();
+            }
+            objective.score(r.index, &m)
+        })
+        .collect();
+    Objective::rank(scores)
+}
+
+/// Read the sweep in `dir` and rank it.
+pub fn calibrate(dir: &Path) -> Result<Calibration, LabError> {
+    let path = dir.join("sweep_config.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| LabError::Read {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| LabError::Read {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    let config: SweepConfig =
+        serde_json::from_value(v["config"].clone()).map_err(|e| LabError::Read {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+    let records = read_records(dir, &config)?;
+    if records.len() != config.point_count() {
+        return Err(LabError::Usage(format!(
+            "calibrate: {} holds {} of the sweep's {} points (unfinished, or one shard: merge the shards first)",
+            dir.display(),
+            records.len(),
+            config.point_count()
+        )));
+    }
+    let ranking = rank(Objective::bundled(), &records);
+    let best = ranking.first().map(|s| s.index).ok_or_else(|| {
+        LabError::Usage("calibrate: the sweep has no points".into())
+    })?;
+    let chosen = records
+        .into_iter()
+        .find(|r| r.index == best)
+        .expect("ranked from these records");
+    Ok(Calibration { ranking, chosen })
+}
+
+/// The ranking as text: the best points, then the choice with its settings and Table I.
+pub fn render(c: &Calibration) -> String {
+    let mut s = String::from(
+        "Calibration objective: fixtures/calibration_objective.toml (adult data only; Table I is not in it)\nrank | point | criteria missed | shortfall\n",
+    );
+    for (k, sc) in c.ranking.iter().take(10).enumerate() {
+        let _ = writeln!(s, "{:>4} | {:>5} | {:>15} | {:.3}", k + 1, sc.index, sc.missed, sc.shortfall);
+    }
+    let r = &c.chosen;
+    let _ = writeln!(s, "\nchosen: point {}", r.index);
+    for (k, v) in &r.values {
+        let _ = writeln!(s, "  {k} = {v}");
+    }
+    if let Some(best) = c.ranking.first() {
+        let missed: Vec<String> = best
+            .details
+            .iter()
+            .filter(|d| !d.3)
+            .map(|d| {
+                format!(
+                    "{} {} = {}",
+                    d.0,
+                    d.1,
+                    d.2.map_or("none".into(), |v| format!("{v:.4}"))
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            s,
+            "  criteria missed: {}",
+            if missed.is_empty() {
+                "none".into()
+            } else {
+                missed.join("; ")
+            }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  Table I as it falls (completed, pooled over the subjects): version 1 {:.2}, version 2 {:.2}, version 3 {:.2}; separation {}",
+        r.completion.get(&1).copied().unwrap_or(f64::NAN),
+        r.completion.get(&2).copied().unwrap_or(f64::NAN),
+        r.completion.get(&3).copied().unwrap_or(f64::NAN),
+        r.separation.map_or("–".into(), |x| format!("{x:.2}"))
+    );
+    s
+}

@@ -1,0 +1,661 @@
+//! Running a sweep (docs/calibration.md): every point designs the gaits it needs (shared by the
+//! points with the same design settings, cached in `designs/`), runs the Table I study and the
+//! version-3 human-likeness walks of all three subjects, and appends one checked record to
+//! `sweep.jsonl`. Deterministic (a point's record depends on the config and the point only),
+//! resumable, shardable, locked like a study folder.
+
+use super::config::{Point, SweepConfig};
+use super::settings::{self, Target};
+use crate::LabError;
+use crate::human_likeness::{self, HumanLikenessSpec};
+use crate::study::{
+    FolderLock, Shard, StudyInputs, StudySpec, fnv1a64, run_with, table1, write_atomic,
+};
+use biped_control::design::{DesignSettings, HumanReference};
+use biped_control::fixture::GaitFixture;
+use biped_model::Subject;
+use biped_variability::VariabilityModel;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+/// How the gait design of one subject at a point came out.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DesignOutcome {
+    /// Subject.
+    pub subject: Subject,
+    /// Why the design failed (`null`: it succeeded).
+    pub failure: Option<String>,
+    /// Hip/knee/ankle fit to the reference curves, RMS \[deg\].
+    pub fit_rms_deg: Option<f64>,
+    /// Largest restricted-Poincaré eigenvalue of the periodic gait.
+    pub restricted_eigenvalue: Option<f64>,
+    /// Periodic gait's speed \[m/s\].
+    pub speed: Option<f64>,
+    /// Periodic gait's stride period \[s\].
+    pub stride_period: Option<f64>,
+    /// Periodic gait's peak vertical ground reaction in stance \[BW\].
+    pub grf_peak_bw: Option<f64>,
+}
+
+/// One version × subject cell of the point's Table I.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Cell {
+    /// Version.
+    pub version: u8,
+    /// Subject.
+    pub subject: Subject,
+    /// Walks.
+    pub sims: usize,
+    /// Walks that completed.
+    pub completed: usize,
+    /// Per-step fall probability.
+    pub fall_probability_per_step: f64,
+    /// Its 95 % Wilson interval.
+    pub fall_probability_per_step_95: (f64, f64),
+}
+
+/// One subject's version-3 human-likeness walk at the point.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SubjectMeasures {
+    /// Subject.
+    pub subject: Subject,
+    /// `null`, or the step at which the walk fell.
+    pub falls: Option<usize>,
+    /// Strides measured.
+    pub strides_measured: usize,
+    /// Measure name → value (`biped human-likeness`'s names, plus `completed_fraction`,
+    /// `stride_time_target_error_percent`, `speed_target_error_percent`).
+    pub measures: BTreeMap<String, Option<f64>>,
+}
+
+/// One point's record (a line of `sweep.jsonl`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointRecord {
+    /// Point index.
+    pub index: usize,
+    /// Its settings.
+    pub values: BTreeMap<String, f64>,
+    /// Hash of its design settings (`bundled`: the shipped gaits).
+    pub design: String,
+    /// The three subjects' designs.
+    pub designs: Vec<DesignOutcome>,
+    /// Table I (empty when a design failed).
+    pub cells: Vec<Cell>,
+    /// Completion rate per version, pooled over the subjects.
+    pub completion: BTreeMap<u8, f64>,
+    /// Table I's separation of the versions: min(c₂ − c₁, c₃ − c₂) of the pooled completion
+    /// rates; positive when version 1 < version 2 < version 3, 0.5 at most.
+    pub separation: Option<f64>,
+    /// Version 3's human-likeness per subject.
+    pub human: Vec<SubjectMeasures>,
+    /// Identity of the sweep (hash of its config).
+    pub sweep: String,
+    /// Checksum of this record with the sweep's identity.
+    pub check: String,
+}
+
+/// The sweep's identity: a hash of its canonical configuration.
+pub fn sweep_id(config: &SweepConfig) -> String {
+    let c = serde_json::to_string(config).expect("config serialises");
+    format!("{:016x}", fnv1a64(&[c.as_bytes()]))
+}
+
+impl PointRecord {
+    fn canonical(&self) -> String {
+        let mut r = self.clone();
+        r.check = String::new();
+        serde_json::to_string(&r).expect("record serialises")
+    }
+
+    /// Set identity and checksum.
+    pub fn seal(&mut self, config: &SweepConfig) {
+        self.sweep = sweep_id(config);
+        self.check = format!(
+            "{:016x}",
+            fnv1a64(&[self.canonical().as_bytes(), sweep_id(config).as_bytes()])
+        );
+    }
+
+    /// Whether the record belongs to `config` and is unedited.
+    pub fn verify(&self, config: &SweepConfig) -> Result<(), String> {
+        if self.sweep != sweep_id(config) {
+            return Err(format!("record of another sweep ({})", self.sweep));
+        }
+        let expected = format!(
+            "{:016x}",
+            fnv1a64(&[self.canonical().as_bytes(), self.sweep.as_bytes()])
+        );
+        if self.check != expected {
+            return Err("checksum does not match: the record was edited".into());
+        }
+        Ok(())
+    }
+}
+
+/// Options of a sweep run.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SweepOptions {
+    /// Worker threads (0: all cores).
+    pub threads: usize,
+    /// Run only this part of the points.
+    pub shard: Option<Shard>,
+    /// Continue `out`.
+    pub resume: bool,
+    /// Replace a sweep in `out`.
+    pub force: bool,
+}
+
+/// The files a sweep writes.
+pub const SWEEP_FILES: [&str; 6] = [
+    "sweep_config.json",
+    "sweep.jsonl",
+    "sweep.json",
+    "sweep.csv",
+    "tradeoff.svg",
+    "tradeoff.png",
+];
+
+/// The design settings of a point and their hash (`bundled` when they are the shipped ones).
+pub fn design_settings(point: &Point) -> (DesignSettings, String) {
+    let mut d = DesignSettings::default();
+    for (name, v) in &point.values {
+        if let Some(settings::Setting {
+            target: Target::Design(apply),
+            ..
+        }) = settings::find(name)
+        {
+            apply(&mut d, *v);
+        }
+    }
+    let key = if d == DesignSettings::default() {
+        "bundled".to_string()
+    } else {
+        let text = serde_json::to_string(&d).expect("settings serialise");
+        format!("{:016x}", fnv1a64(&[text.as_bytes()]))
+    };
+    (d, key)
+}
+
+/// The variability model of `version` at a point.
+pub fn variability_model(point: &Point, version: u8) -> Result<VariabilityModel, LabError> {
+    let mut m = VariabilityModel::bundled(version)?;
+    for (name, v) in &point.values {
+        if let Some(settings::Setting {
+            target: Target::Variability(apply),
+            ..
+        }) = settings::find(name)
+        {
+            apply(version, &mut m, *v);
+        }
+    }
+    m.validate().map_err(|e| {
+        LabError::Usage(format!(
+            "sweep point {}: version {version}'s model is out of range: {e}",
+            point.index
+        ))
+    })?;
+    Ok(m)
+}
+
+/// The gait of `subject` for design settings `d` with key `key`: the bundled one, the cached
+/// one in `cache`, or a new design (written to the cache).
+fn gait(
+    subject: Subject,
+    d: &DesignSettings,
+    key: &str,
+    cache: Option<&Path>,
+) -> Result<GaitFixture, String> {
+    if key == "bundled" {
+        return GaitFixture::bundled(subject).map_err(|e| e.to_string());
+    }
+    if let Some(dir) = cache {
+        let dir = dir.join(key);
+        if dir.join(format!("{}.json", subject.name())).is_file()
+            && let Ok(f) = GaitFixture::load(&dir, subject)
+            && f.settings == *d
+        {
+            return Ok(f);
+        }
+    }
+    let f = biped_control::fixture::design_with(subject, d).map_err(|e| e.to_string())?;
+    if let Some(dir) = cache {
+        let dir = dir.join(key);
+        // A cache that cannot be written only costs time: the design is still used.
+        if std::fs::create_dir_all(&dir).is_ok() {
+            let _ = write_atomic(&dir.join(format!("{}.json", subject.name())), f.to_json());
+        }
+    }
+    Ok(f)
+}
+
+fn design_outcome(subject: Subject, r: &Result<GaitFixture, String>) -> DesignOutcome {
+    match r {
+        Err(e) => DesignOutcome {
+            subject,
+            failure: Some(e.clone()),
+            fit_rms_deg: None,
+            restricted_eigenvalue: None,
+            speed: None,
+            stride_period: None,
+            grf_peak_bw: None,
+        },
+        Ok(f) => {
+            // The periodic gait's stance reaction, from 20 strides of the periodic walk.
+            let spec = HumanLikenessSpec {
+                subject,
+                version: 0,
+                strides: 20,
+                seed: 0,
+                sim: 0,
+                contact_checks: true,
+            };
+            let grf = human_likeness::run_with(f, None, &spec)
+                .ok()
+                .and_then(|h| h.stance_reaction.map(|r| r.peak_bw));
+            DesignOutcome {
+                subject,
+                failure: None,
+                fit_rms_deg: Some(f.fit_rms_deg),
+                restricted_eigenvalue: Some(f.restricted_eigenvalue),
+                speed: Some(f.speed),
+                stride_period: Some(f.stride_period),
+                grf_peak_bw: grf,
+            }
+        }
+    }
+}
+
+/// Compute one point's record.
+pub fn run_point(
+    config: &SweepConfig,
+    point: &Point,
+    threads: usize,
+    cache: Option<&Path>,
+) -> Result<PointRecord, LabError> {
+    let (d, key) = design_settings(point);
+    let gaits: Vec<(Subject, Result<GaitFixture, String>)> = Subject::ALL
+        .par_iter()
+        .map(|&s| (s, gait(s, &d, &key, cache)))
+        .collect();
+    let designs: Vec<DesignOutcome> = gaits
+        .par_iter()
+        .map(|(s, r)| design_outcome(*s, r))
+        .collect();
+    let mut record = PointRecord {
+        index: point.index,
+        values: point.values.clone(),
+        design: key,
+        designs,
+        cells: Vec::new(),
+        completion: BTreeMap::new(),
+        separation: None,
+        human: Vec::new(),
+        sweep: String::new(),
+        check: String::new(),
+    };
+    if gaits.iter().any(|(_, r)| r.is_err()) {
+        record.seal(config);
+        return Ok(record);
+    }
+    let fixtures: Vec<(Subject, GaitFixture)> = gaits
+        .into_iter()
+        .map(|(s, r)| (s, r.expect("checked above")))
+        .collect();
+    let mut models = Vec::new();
+    for v in 1..=3u8 {
+        models.push((v, variability_model(point, v)?));
+    }
+    let spec = StudySpec {
+        versions: vec![1, 2, 3],
+        subjects: Subject::ALL.to_vec(),
+        sims: config.sims,
+        steps: config.steps,
+        seed: config.seed,
+        contact_checks: true,
+    };
+    let inputs = StudyInputs {
+        fixtures: fixtures.clone(),
+        models: models.clone(),
+    };
+    let lines = run_with(
+        &spec,
+        &inputs,
+        threads,
+        None,
+        &BTreeSet::new(),
+        &AtomicBool::new(false),
+        &|_| {},
+    )?;
+    let rows = table1(&spec, &lines);
+    for r in &rows {
+        record.cells.push(Cell {
+            version: r.version,
+            subject: r.subject,
+            sims: r.sims,
+            completed: r.completed,
+            fall_probability_per_step: r.statistics.fall_probability_per_step,
+            fall_probability_per_step_95: r.statistics.fall_probability_per_step_95,
+        });
+    }
+    for v in 1..=3u8 {
+        let (done, n) = rows
+            .iter()
+            .filter(|r| r.version == v)
+            .fold((0, 0), |(a, b), r| (a + r.completed, b + r.sims));
+        record.completion.insert(v, done as f64 / n.max(1) as f64);
+    }
+    let c = |v: u8| record.completion[&v];
+    record.separation = Some((c(2) - c(1)).min(c(3) - c(2)));
+    let human = HumanReference::bundled();
+    let v3 = &models.iter().find(|(v, _)| *v == 3).expect("version 3").1;
+    let measured: Vec<Result<SubjectMeasures, LabError>> = fixtures
+        .par_iter()
+        .map(|(subject, f)| {
+            let spec = HumanLikenessSpec {
+                subject: *subject,
+                version: 3,
+                strides: config.strides,
+                seed: config.seed,
+                sim: 0,
+                contact_checks: true,
+            };
+            let h = human_likeness::run_with(f, Some(v3), &spec)?;
+            let mut measures: BTreeMap<String, Option<f64>> = h
+                .measures
+                .iter()
+                .map(|m| (m.name.to_string(), m.model))
+                .collect();
+            let target = human.subject(*subject);
+            let get = |n: &str| measures.get(n).copied().flatten();
+            let stride = get("stride_time_mean_s")
+                .map(|m| 100.0 * (m / target.stride_period - 1.0));
+            let speed = get("speed_mean_m_s").map(|m| 100.0 * (m / target.speed - 1.0));
+            measures.insert(
+                "completed_fraction".into(),
+                Some(h.strides_measured as f64 / config.strides as f64),
+            );
+            measures.insert("stride_time_target_error_percent".into(), stride);
+            measures.insert("speed_target_error_percent".into(), speed);
+            Ok(SubjectMeasures {
+                subject: *subject,
+                falls: h.falls,
+                strides_measured: h.strides_measured,
+                measures,
+            })
+        })
+        .collect();
+    for m in measured {
+        record.human.push(m?);
+    }
+    record.seal(config);
+    Ok(record)
+}
+
+fn folder_error(dir: &Path, reason: String) -> LabError {
+    LabError::StudyFolder {
+        path: dir.display().to_string(),
+        reason,
+    }
+}
+
+/// Read the checked records of `dir/sweep.jsonl` (a cut-short last line is dropped).
+pub fn read_records(dir: &Path, config: &SweepConfig) -> Result<Vec<PointRecord>, LabError> {
+    let path = dir.join("sweep.jsonl");
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => {
+            return Err(LabError::Read {
+                path: path.display().to_string(),
+                reason: e.to_string(),
+            });
+        }
+    };
+    let n = text.lines().count();
+    let points = config.point_count();
+    let mut seen = BTreeSet::new();
+    let mut out = Vec::new();
+    for (i, raw) in text.lines().enumerate() {
+        let bad = |why: String| LabError::WalkRecords {
+            path: path.display().to_string(),
+            reason: format!("line {}: {why}", i + 1),
+        };
+        let r: PointRecord = match serde_json::from_str(raw) {
+            Ok(r) => r,
+            Err(_) if i + 1 == n && !text.ends_with('\n') => break,
+            Err(e) => return Err(bad(format!("not a sweep record: {e}"))),
+        };
+        r.verify(config).map_err(&bad)?;
+        if r.index >= points {
+            return Err(bad(format!("point {} is not in this sweep", r.index)));
+        }
+        if !seen.insert(r.index) {
+            return Err(bad(format!("point {} appears twice", r.index)));
+        }
+        out.push(r);
+    }
+    Ok(out)
+}
+
+/// Run `config` into `out`; returns every record of the folder, in point order.
+pub fn run_sweep(
+    config: &SweepConfig,
+    out: &Path,
+    opts: &SweepOptions,
+    progress: &(dyn Fn(&PointRecord) + Sync),
+) -> Result<Vec<PointRecord>, LabError> {
+    config.validate()?;
+    if let Some(s) = opts.shard {
+        s.validate()?;
+    }
+    if opts.resume && opts.force {
+        return Err(LabError::Usage(
+            "`--resume` and `--force` exclude each other".into(),
+        ));
+    }
+    std::fs::create_dir_all(out).map_err(|e| folder_error(out, e.to_string()))?;
+    let _lock = FolderLock::acquire(out, "biped sweep")?;
+    let config_path = out.join("sweep_config.json");
+    let stored = std::fs::read_to_string(&config_path).ok();
+    let mine = serde_json::json!({ "config": config, "shard": opts.shard.map(|s| s.to_string()) });
+    let entries: Vec<String> = std::fs::read_dir(out)
+        .map_err(|e| folder_error(out, e.to_string()))?
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n != ".lock" && n != "designs" && !n.ends_with(".tmp"))
+        .collect();
+    let unknown: Vec<&String> = entries
+        .iter()
+        .filter(|n| !SWEEP_FILES.contains(&n.as_str()))
+        .collect();
+    if !unknown.is_empty() {
+        return Err(folder_error(
+            out,
+            format!(
+                "holds files that are not a sweep's ({}): choose another --out",
+                unknown.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ")
+            ),
+        ));
+    }
+    let mut existing = Vec::new();
+    match (&stored, opts.resume, opts.force) {
+        (Some(text), true, _) => {
+            let old: serde_json::Value = serde_json::from_str(text)
+                .map_err(|e| folder_error(out, format!("sweep_config.json: {e}")))?;
+            if old != mine {
+                let diff = differences(&old, &mine);
+                return Err(folder_error(
+                    out,
+                    format!(
+                        "--resume: the folder holds a different sweep: {}; run with the same config and options or another --out",
+                        diff.join("; ")
+                    ),
+                ));
+            }
+            existing = read_records(out, config)?;
+        }
+        (Some(_), false, false) => {
+            return Err(folder_error(
+                out,
+                "holds a sweep: continue it with --resume, or replace it with --force".into(),
+            ));
+        }
+        (None, false, false) if !entries.is_empty() => {
+            return Err(folder_error(
+                out,
+                "is not empty: continue with --resume, or replace with --force".into(),
+            ));
+        }
+        _ => {
+            for n in &entries {
+                let _ = std::fs::remove_file(out.join(n));
+            }
+        }
+    }
+    write_atomic(
+        &config_path,
+        serde_json::to_string_pretty(&mine).expect("serialises") + "\n",
+    )?;
+    let jsonl = out.join("sweep.jsonl");
+    write_atomic(&jsonl, records_jsonl(&existing))?;
+    let done: BTreeSet<usize> = existing.iter().map(|r| r.index).collect();
+    let cache = out.join("designs");
+    let mut all = existing;
+    for point in config.points() {
+        if done.contains(&point.index)
+            || opts.shard.is_some_and(|s| !s.contains(point.index as u64))
+        {
+            continue;
+        }
+        let r = run_point(config, &point, opts.threads, Some(&cache))?;
+        append_line(&jsonl, &r)?;
+        progress(&r);
+        all.push(r);
+    }
+    all.sort_by_key(|r| r.index);
+    write_atomic(&jsonl, records_jsonl(&all))?;
+    if opts.shard.is_none() {
+        write_outputs(config, &all, out)?;
+    }
+    Ok(all)
+}
+
+fn differences(old: &serde_json::Value, new: &serde_json::Value) -> Vec<String> {
+    let mut out = Vec::new();
+    let (o, n) = (&old["config"], &new["config"]);
+    for key in ["seed", "sims", "steps", "strides", "lhs_points", "axes"] {
+        if o[key] != n[key] {
+            out.push(format!("`{key}`: the folder's sweep has {}, this run {}", o[key], n[key]));
+        }
+    }
+    if old["shard"] != new["shard"] {
+        out.push(format!(
+            "`--shard`: the folder's sweep has {}, this run {}",
+            old["shard"], new["shard"]
+        ));
+    }
+    out
+}
+
+fn records_jsonl(records: &[PointRecord]) -> String {
+    let mut s = String::new();
+    for r in records {
+        s.push_str(&serde_json::to_string(r).expect("record serialises"));
+        s.push('\n');
+    }
+    s
+}
+
+fn append_line(path: &Path, r: &PointRecord) -> Result<(), LabError> {
+    use std::io::Write;
+    let mut f = std::fs::OpenOptions::new()
+        .append(true)
+        .open(path)
+        .map_err(|e| LabError::Write {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+    let line = serde_json::to_string(r).expect("record serialises") + "\n";
+    f.write_all(line.as_bytes())
+        .and_then(|_| f.flush())
+        .map_err(|e| LabError::Write {
+            path: path.display().to_string(),
+            reason: format!("{e}; the records written so far are kept: continue with --resume"),
+        })
+}
+
+/// Write `sweep.json`, `sweep.csv` and the trade-off figure of a complete sweep.
+pub fn write_outputs(
+    config: &SweepConfig,
+    records: &[PointRecord],
+    out: &Path,
+) -> Result<(), LabError> {
+    let json = serde_json::json!({ "config": config, "points": records });
+    write_atomic(
+        &out.join("sweep.json"),
+        serde_json::to_string_pretty(&json).expect("serialises") + "\n",
+    )?;
+    write_atomic(&out.join("sweep.csv"), super::output::csv(config, records))?;
+    let svg = super::output::tradeoff_svg(config, records);
+    write_atomic(&out.join("tradeoff.svg"), &svg)?;
+    write_atomic(
+        &out.join("tradeoff.png"),
+        crate::figure::svg_to_png(&svg, 2.0)?,
+    )?;
+    Ok(())
+}
+
+/// Combine shard folders of one sweep into `out`.
+pub fn merge_sweeps(dirs: &[PathBuf], out: &Path) -> Result<Vec<PointRecord>, LabError> {
+    let mut config: Option<SweepConfig> = None;
+    let mut all = Vec::new();
+    for d in dirs {
+        let text = std::fs::read_to_string(d.join("sweep_config.json")).map_err(|e| {
+            LabError::Read {
+                path: d.join("sweep_config.json").display().to_string(),
+                reason: e.to_string(),
+            }
+        })?;
+        let v: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| folder_error(d, format!("sweep_config.json: {e}")))?;
+        let c: SweepConfig = serde_json::from_value(v["config"].clone())
+            .map_err(|e| folder_error(d, format!("sweep_config.json: {e}")))?;
+        match &config {
+            None => config = Some(c.clone()),
+            Some(x) if *x != c => {
+                return Err(folder_error(d, "holds a different sweep".into()));
+            }
+            _ => {}
+        }
+        all.extend(read_records(d, &c)?);
+    }
+    let config = config.ok_or_else(|| LabError::Usage("merge: no folders given".into()))?;
+    all.sort_by_key(|r| r.index);
+    if let Some(w) = all.windows(2).find(|w| w[0].index == w[1].index) {
+        return Err(LabError::Usage(format!(
+            "merge: sweep point {} appears in two folders",
+            w[0].index
+        )));
+    }
+    if all.len() != config.point_count() {
+        return Err(LabError::Usage(format!(
+            "merge: {} of the sweep's {} points are missing (a shard not finished?)",
+            config.point_count() - all.len(),
+            config.point_count()
+        )));
+    }
+    std::fs::create_dir_all(out).map_err(|e| folder_error(out, e.to_string()))?;
+    let _lock = FolderLock::acquire(out, "biped merge")?;
+    let mine = serde_json::json!({ "config": config, "shard": serde_json::Value::Null });
+    write_atomic(
+        &out.join("sweep_config.json"),
+        serde_json::to_string_pretty(&mine).expect("serialises") + "\n",
+    )?;
+    write_atomic(&out.join("sweep.jsonl"), records_jsonl(&all))?;
+    write_outputs(&config, &all, out)?;
+    Ok(all)
+}

@@ -1,0 +1,259 @@
+//! The settings a sweep may vary (docs/calibration.md): each a named, documented number with
+//! its allowed range and where it acts (the gait design or the variability model).
+//!
+//! Variability settings act on all three versions' models alike, so a sweep point changes the
+//! model, not the difference between the versions, unless the setting says otherwise.
+
+use biped_control::design::DesignSettings;
+use biped_variability::VariabilityModel;
+
+/// Where a setting acts.
+#[derive(Clone, Copy)]
+pub enum Target {
+    /// A gait-design setting: points that differ in it need new gaits.
+    Design(fn(&mut DesignSettings, f64)),
+    /// A variability setting, applied to the model of each version (the `u8`).
+    Variability(fn(u8, &mut VariabilityModel, f64)),
+}
+
+/// One setting a sweep can vary.
+#[derive(Clone, Copy)]
+pub struct Setting {
+    /// Dotted name (`design.…`, `variability.…`).
+    pub name: &'static str,
+    /// Smallest allowed value.
+    pub min: f64,
+    /// Largest allowed value.
+    pub max: f64,
+    /// What it is.
+    pub doc: &'static str,
+    /// Where it acts.
+    pub target: Target,
+}
+
+impl Setting {
+    /// Whether it acts on the gait design.
+    pub fn is_design(&self) -> bool {
+        matches!(self.target, Target::Design(_))
+    }
+}
+
+fn scale_joints(m: &mut VariabilityModel, joints: &[usize], f: f64) {
+    let all = m.joints_mut();
+    for &j in joints {
+        all[j].magnitude_scale *= f;
+    }
+}
+
+fn set_lambda_p(m: &mut VariabilityModel, joints: &[usize], v: f64) {
+    let all = m.joints_mut();
+    for &j in joints {
+        all[j].lambda_p = v;
+    }
+}
+
+fn set_lambda_v(m: &mut VariabilityModel, joints: &[usize], v: f64) {
+    let all = m.joints_mut();
+    for &j in joints {
+        all[j].lambda_v = v;
+    }
+}
+
+/// Joints in output order: hip 0, stance knee 1, swing knee 2, stance ankle 3, swing ankle 4.
+const ALL: [usize; 5] = [0, 1, 2, 3, 4];
+/// The stance ankle, which version 3 treats apart.
+const STANCE_ANKLE: usize = 3;
+
+/// Every setting a sweep may name.
+pub const SETTINGS: &[Setting] = &[
+    Setting {
+        name: "design.max_restricted_eigenvalue",
+        min: 0.3,
+        max: 0.99,
+        doc: "largest admissible eigenvalue of the restricted Poincaré map (default 0.9): how fast a speed disturbance decays per step",
+        target: Target::Design(|d, v| d.max_eigenvalue = v),
+    },
+    Setting {
+        name: "design.late_touchdown_shift",
+        min: 0.0,
+        max: 0.1,
+        doc: "phase shift of the late-touchdown robustness constraint (default 0.02; 0 switches it off)",
+        target: Target::Design(|d, v| d.late_touchdown_shift = v),
+    },
+    Setting {
+        name: "design.late_touchdown_min_normal",
+        min: 0.0,
+        max: 1.5,
+        doc: "minimum normal force after that late touchdown, body weights (default 0.8)",
+        target: Target::Design(|d, v| d.late_touchdown_min_normal = v),
+    },
+    Setting {
+        name: "design.min_normal_fraction",
+        min: 0.0,
+        max: 0.9,
+        doc: "minimum normal ground force along the periodic step, body weights (default 0.1)",
+        target: Target::Design(|d, v| d.min_normal_fraction = v),
+    },
+    Setting {
+        name: "design.fit_scale_deg",
+        min: 0.5,
+        max: 30.0,
+        doc: "joint-angle error that counts as one unit of fit residual, degrees (default 5): smaller fits the reference curves harder",
+        target: Target::Design(|d, v| d.fit_scale = v.to_radians()),
+    },
+    Setting {
+        name: "design.ankle_fit_weight",
+        min: 0.0,
+        max: 1.0,
+        doc: "weight of the ankle outputs' fit (default 0.2)",
+        target: Target::Design(|d, v| d.ankle_fit_weight = v),
+    },
+    Setting {
+        name: "design.torque_scale",
+        min: 5.0,
+        max: 1000.0,
+        doc: "torque that counts as one unit of the torque² term, N·m (default 40)",
+        target: Target::Design(|d, v| d.torque_scale = v),
+    },
+    Setting {
+        name: "variability.magnitude_scale",
+        min: 0.0,
+        max: 4.0,
+        doc: "common multiplier of every joint's magnitude scale, all versions (default 1)",
+        target: Target::Variability(|_, m, v| scale_joints(m, &ALL, v)),
+    },
+    Setting {
+        name: "variability.hip_scale",
+        min: 0.0,
+        max: 4.0,
+        doc: "multiplier of the hip's magnitude scale, all versions (default 1)",
+        target: Target::Variability(|_, m, v| scale_joints(m, &[0], v)),
+    },
+    Setting {
+        name: "variability.knee_scale",
+        min: 0.0,
+        max: 4.0,
+        doc: "multiplier of both knees' magnitude scales, all versions (default 1)",
+        target: Target::Variability(|_, m, v| scale_joints(m, &[1, 2], v)),
+    },
+    Setting {
+        name: "variability.ankle_scale",
+        min: 0.0,
+        max: 4.0,
+        doc: "multiplier of both ankles' magnitude scales, all versions (default 1)",
+        target: Target::Variability(|_, m, v| scale_joints(m, &[3, 4], v)),
+    },
+    Setting {
+        name: "variability.frequency_scale",
+        min: 0.25,
+        max: 4.0,
+        doc: "multiplier of the four frequency distributions (means and SDs), all versions (default 1)",
+        target: Target::Variability(|_, m, v| {
+            for f in &mut m.frequencies {
+                f.mean *= v;
+                f.sd *= v;
+            }
+        }),
+    },
+    Setting {
+        name: "variability.lambda_p",
+        min: 0.0,
+        max: 1.0,
+        doc: "λ_P of every joint of versions 2 and 3 except version 3's stance ankle (default 0.5)",
+        target: Target::Variability(|version, m, v| match version {
+            2 => set_lambda_p(m, &ALL, v),
+            3 => set_lambda_p(m, &[0, 1, 2, 4], v),
+            _ => {}
+        }),
+    },
+    Setting {
+        name: "variability.lambda_v",
+        min: 0.0,
+        max: 1.0,
+        doc: "λ_V of every joint of versions 2 and 3 except version 3's stance ankle (default 0.9)",
+        target: Target::Variability(|version, m, v| match version {
+            2 => set_lambda_v(m, &ALL, v),
+            3 => set_lambda_v(m, &[0, 1, 2, 4], v),
+            _ => {}
+        }),
+    },
+    Setting {
+        name: "variability.v3_stance_ankle_scale",
+        min: 0.0,
+        max: 1.0,
+        doc: "version 3's stance-ankle magnitude scale relative to version 2's (default 1/12, the paper's 12× reduction)",
+        target: Target::Variability(|version, m, v| {
+            if version == 3 {
+                // The bundled version 3 holds version 2's scale divided by 12.
+                m.joints_mut()[STANCE_ANKLE].magnitude_scale *= v * 12.0;
+            }
+        }),
+    },
+    Setting {
+        name: "variability.s_c",
+        min: 0.1,
+        max: 0.9,
+        doc: "phase where the correction polynomial joins the mean motion, versions 2 and 3 (default 0.5)",
+        target: Target::Variability(|_, m, v| m.s_c = v),
+    },
+];
+
+/// The setting called `name`.
+pub fn find(name: &str) -> Option<&'static Setting> {
+    SETTINGS.iter().find(|s| s.name == name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_ranges_sane() {
+        for (i, a) in SETTINGS.iter().enumerate() {
+            assert!(a.min < a.max, "{}", a.name);
+            assert!(
+                a.name.starts_with("design.") == a.is_design(),
+                "{}: the prefix says where it acts",
+                a.name
+            );
+            for b in &SETTINGS[i + 1..] {
+                assert_ne!(a.name, b.name);
+            }
+        }
+    }
+
+    #[test]
+    fn neutral_values_leave_the_bundled_models_unchanged() {
+        for version in 1..=3u8 {
+            let bundled = VariabilityModel::bundled(version).unwrap();
+            for (name, neutral) in [
+                ("variability.magnitude_scale", 1.0),
+                ("variability.hip_scale", 1.0),
+                ("variability.frequency_scale", 1.0),
+                ("variability.v3_stance_ankle_scale", 1.0 / 12.0),
+                ("variability.s_c", bundled.s_c),
+            ] {
+                let mut m = bundled.clone();
+                let Target::Variability(apply) = find(name).unwrap().target else {
+                    panic!("{name} acts on the variability");
+                };
+                apply(version, &mut m, neutral);
+                let (a, b) = (m.joints(), bundled.joints());
+                for j in 0..5 {
+                    assert!(
+                        (a[j].magnitude_scale - b[j].magnitude_scale).abs()
+                            <= 1e-12 * b[j].magnitude_scale.abs(),
+                        "{name} v{version} joint {j}"
+                    );
+                }
+                assert_eq!(m.frequencies, bundled.frequencies, "{name}");
+            }
+        }
+        let mut d = DesignSettings::default();
+        let Target::Design(apply) = find("design.max_restricted_eigenvalue").unwrap().target else {
+            panic!()
+        };
+        apply(&mut d, 0.9);
+        assert_eq!(d, DesignSettings::default());
+    }
+}
