@@ -83,10 +83,18 @@ pub fn calibrate(dir: &Path) -> Result<Calibration, LabError> {
 /// The ranking as text: the best points, then the choice with its settings and Table I.
 pub fn render(c: &Calibration) -> String {
     let mut s = String::from(
-        "Calibration objective: fixtures/calibration_objective.toml (adult data only; Table I is not in it)\nrank | point | criteria missed | shortfall\n",
+        "Calibration objective: fixtures/calibration_objective.toml (adult data only; Table I is not in it)\nrank | point | hard missed | criteria missed | shortfall\n",
     );
     for (k, sc) in c.ranking.iter().take(10).enumerate() {
-        let _ = writeln!(s, "{:>4} | {:>5} | {:>15} | {:.3}", k + 1, sc.index, sc.missed, sc.shortfall);
+        let _ = writeln!(
+            s,
+            "{:>4} | {:>5} | {:>11} | {:>15} | {:.3}",
+            k + 1,
+            sc.index,
+            sc.hard_missed,
+            sc.missed,
+            sc.shortfall
+        );
     }
     let r = &c.chosen;
     let _ = writeln!(s, "\nchosen: point {}", r.index);

@@ -17,6 +17,10 @@ pub struct Criterion {
     pub high: f64,
     /// Where the range comes from.
     pub source: String,
+    /// A hard criterion is ranked before all others (a point that misses fewer hard criteria
+    /// is better whatever else).
+    #[serde(default)]
+    pub hard: bool,
 }
 
 /// The objective.
@@ -32,6 +36,8 @@ pub struct Objective {
 pub struct Score {
     /// Point index.
     pub index: usize,
+    /// Hard criteria missed, over all subjects.
+    pub hard_missed: usize,
     /// Criteria missed, over all subjects.
     pub missed: usize,
     /// Sum of the shortfalls.
@@ -77,6 +83,7 @@ impl Objective {
     ) -> Score {
         let mut s = Score {
             index,
+            hard_missed: 0,
             missed: 0,
             shortfall: 0.0,
             details: Vec::new(),
@@ -86,6 +93,7 @@ impl Objective {
                 let v = measures.get(&c.measure).copied().flatten();
                 let d = c.shortfall(v);
                 s.missed += usize::from(d > 0.0);
+                s.hard_missed += usize::from(d > 0.0 && c.hard);
                 s.shortfall += d;
                 s.details
                     .push((subject.clone(), c.measure.clone(), v, d == 0.0));
@@ -94,11 +102,13 @@ impl Objective {
         s
     }
 
-    /// Rank scores: fewest missed, then smallest shortfall, then lowest index.
+    /// Rank scores: fewest hard criteria missed, then fewest missed, then smallest shortfall,
+    /// then lowest index.
     pub fn rank(mut scores: Vec<Score>) -> Vec<Score> {
         scores.sort_by(|a, b| {
-            a.missed
-                .cmp(&b.missed)
+            a.hard_missed
+                .cmp(&b.hard_missed)
+                .then(a.missed.cmp(&b.missed))
                 .then(a.shortfall.total_cmp(&b.shortfall))
                 .then(a.index.cmp(&b.index))
         });
@@ -131,23 +141,27 @@ mod tests {
                     low: 1.0,
                     high: 3.0,
                     source: String::new(),
+                    hard: false,
                 },
                 Criterion {
                     measure: "done".into(),
                     low: 1.0,
                     high: 1.0,
                     source: String::new(),
+                    hard: true,
                 },
             ],
         };
         // 0: both subjects meet both; 1: one cv far off; 2: one cv a little off; 3: same as 2.
-        // 4: a subject fell before any stride (missing cv).
+        // 4: a subject fell before any stride (missing cv). 5: a fall (hard) but every cv in
+        // range: ranked after all points without a fall, even 1 with its far-off cv.
         let scores = vec![
             o.score(0, &point(&[("a", &[("cv", Some(2.0)), ("done", Some(1.0))]), ("b", &[("cv", Some(1.5)), ("done", Some(1.0))])])),
             o.score(1, &point(&[("a", &[("cv", Some(12.0)), ("done", Some(1.0))]), ("b", &[("cv", Some(1.5)), ("done", Some(1.0))])])),
             o.score(2, &point(&[("a", &[("cv", Some(3.5)), ("done", Some(1.0))]), ("b", &[("cv", Some(1.5)), ("done", Some(1.0))])])),
             o.score(3, &point(&[("a", &[("cv", Some(3.5)), ("done", Some(1.0))]), ("b", &[("cv", Some(1.5)), ("done", Some(1.0))])])),
             o.score(4, &point(&[("a", &[("cv", None), ("done", Some(0.2))]), ("b", &[("cv", Some(1.5)), ("done", Some(1.0))])])),
+            o.score(5, &point(&[("a", &[("cv", Some(2.0)), ("done", Some(0.9))]), ("b", &[("cv", Some(1.5)), ("done", Some(1.0))])])),
         ];
         assert_eq!(scores[1].missed, 1);
         assert!((scores[1].shortfall - 4.5).abs() < 1e-12);
@@ -155,7 +169,7 @@ mod tests {
         // 4 misses two criteria: cv (missing → 1) and done (0.8 below a one-point range).
         assert_eq!(scores[4].missed, 2);
         let order: Vec<usize> = Objective::rank(scores).iter().map(|s| s.index).collect();
-        assert_eq!(order, vec![0, 2, 3, 1, 4]);
+        assert_eq!(order, vec![0, 2, 3, 1, 5, 4]);
     }
 
     #[test]

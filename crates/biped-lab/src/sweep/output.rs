@@ -104,19 +104,24 @@ pub fn mean_stride_cv(r: &PointRecord) -> Option<f64> {
 /// The trade-off figure.
 pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
     let (w, h) = (640.0, 440.0);
-    let (ml, mr, mt, mb) = (70.0, 150.0, 40.0, 60.0);
+    let (w, ml, mr, mt, mb) = (w + 80.0, 70.0, 230.0, 40.0, 60.0);
     let (pw, ph) = (w - ml - mr, h - mt - mb);
     let colour_axis = config
         .colour_by
         .clone()
         .or_else(|| config.axes.keys().next().cloned())
         .unwrap_or_default();
-    let pts: Vec<(f64, f64, Option<f64>)> = records
+    // (CV, separation, colour value, every subject walked all its strides)
+    let pts: Vec<(f64, f64, Option<f64>, bool)> = records
         .iter()
-        .filter_map(|r| Some((mean_stride_cv(r)?, r.separation?, r.values.get(&colour_axis).copied())))
+        .filter_map(|r| {
+            let all = r.human.len() == 3 && r.human.iter().all(|h| h.falls.is_none());
+            Some((mean_stride_cv(r)?, r.separation?, r.values.get(&colour_axis).copied(), all))
+        })
         .collect();
     let xmax = pts.iter().map(|p| p.0).fold(4.0_f64, f64::max) * 1.1;
-    let (ymin, ymax) = (-1.0, 0.5);
+    let ymin = pts.iter().map(|p| p.1).fold(-0.1_f64, f64::min).max(-1.0);
+    let ymax = 0.5;
     let cvals: Vec<f64> = pts.iter().filter_map(|p| p.2).collect();
     let (cmin, cmax) = cvals
         .iter()
@@ -165,7 +170,7 @@ pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
         );
         x += step;
     }
-    for y in [-1.0, -0.5, 0.0, 0.25, 0.5] {
+    for y in [-1.0, -0.75, -0.5, -0.25, 0.0, 0.25, 0.5].into_iter().filter(|y| *y >= ymin) {
         let _ = writeln!(
             s,
             r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{y}</text>"#,
@@ -190,19 +195,33 @@ pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
         r#"<text x="{ml}" y="24" font-size="14">Sweep: human-likeness against the paper's pattern ({} points)</text>"#,
         records.len()
     );
-    for (x, y, c) in &pts {
+    for (x, y, c, all) in &pts {
+        let (fill, stroke) = if *all {
+            (colour(*c), "#333".to_string())
+        } else {
+            ("white".to_string(), colour(*c))
+        };
         let _ = writeln!(
             s,
-            r##"<circle cx="{:.1}" cy="{:.1}" r="5" fill="{}" stroke="#333" stroke-width="0.5"/>"##,
+            r#"<circle cx="{:.1}" cy="{:.1}" r="5" fill="{fill}" stroke="{stroke}" stroke-width="1.5"/>"#,
             px(x.min(xmax)),
             py(y.clamp(ymin, ymax)),
-            colour(*c)
         );
     }
     // Legend of the colour axis.
     let lx = ml + pw + 20.0;
     let _ = writeln!(s, r#"<text x="{lx}" y="{:.1}">colour:</text>"#, mt + 10.0);
     let _ = writeln!(s, r#"<text x="{lx}" y="{:.1}" font-size="10">{colour_axis}</text>"#, mt + 26.0);
+    let _ = writeln!(
+        s,
+        r##"<circle cx="{:.1}" cy="{:.1}" r="5" fill="white" stroke="#333" stroke-width="1.5"/><text x="{:.1}" y="{:.1}" font-size="10">a subject fell in its</text><text x="{:.1}" y="{:.1}" font-size="10">600-stride walk (CV of the rest)</text>"##,
+        lx + 6.0,
+        mt + 130.0,
+        lx + 16.0,
+        mt + 134.0,
+        lx + 16.0,
+        mt + 147.0
+    );
     if cmin.is_finite() {
         for (k, v) in [cmin, 0.5 * (cmin + cmax), cmax].iter().enumerate() {
             let y = mt + 50.0 + 20.0 * k as f64;
@@ -215,6 +234,179 @@ pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
                 y + 4.0
             );
         }
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The dose–response axis: a sweep whose only axis is the common magnitude multiplier gets a
+/// table and figure of the per-step fall probability against it.
+pub const DOSE_AXIS: &str = "variability.magnitude_scale";
+
+/// Whether `config` is a dose–response sweep.
+pub fn is_dose_response(config: &SweepConfig) -> bool {
+    config.axes.len() == 1 && config.axes.contains_key(DOSE_AXIS)
+}
+
+/// The dose–response table (Markdown): per multiplier, version and subject, the per-step fall
+/// probability with its 95 % interval and the walks completed.
+pub fn dose_response_markdown(config: &SweepConfig, records: &[PointRecord]) -> String {
+    let mut s = format!(
+        "# Fall risk against variability: per-step fall probability (95 % interval), {} walks of {} steps per cell, seed {}\n\n| magnitude × | version | slow | average | fast |\n|---|---|---|---|---|\n",
+        config.sims, config.steps, config.seed
+    );
+    for r in records {
+        let x = r.values.get(DOSE_AXIS).copied().unwrap_or(f64::NAN);
+        for v in 1..=3u8 {
+            let _ = write!(s, "| {x} | {v} |");
+            for sub in SUBJECTS {
+                match r.cells.iter().find(|c| c.version == v && c.subject.name() == sub) {
+                    Some(c) => {
+                        let _ = write!(
+                            s,
+                            " {:.4} ({:.4}–{:.4}), {}/{} |",
+                            c.fall_probability_per_step,
+                            c.fall_probability_per_step_95.0,
+                            c.fall_probability_per_step_95.1,
+                            c.completed,
+                            c.sims
+                        );
+                    }
+                    None => s.push_str(" design failed |"),
+                }
+            }
+            s.push('\n');
+        }
+    }
+    s
+}
+
+/// The dose–response figure: per-step fall probability (log scale) against the multiplier, one
+/// line per version and subject, with the 95 % intervals as bars.
+pub fn dose_response_svg(records: &[PointRecord]) -> String {
+    let (w, h) = (640.0, 420.0);
+    let (ml, mr, mt, mb) = (70.0, 160.0, 40.0, 55.0);
+    let (pw, ph) = (w - ml - mr, h - mt - mb);
+    let xs: Vec<f64> = records
+        .iter()
+        .filter_map(|r| r.values.get(DOSE_AXIS).copied())
+        .collect();
+    let (xmin, xmax) = xs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    let (xmin, xmax) = if xmax > xmin { (0.0_f64.min(xmin), xmax) } else { (0.0, 2.0) };
+    // log10 of the probability from 1e-4 to 1; zero falls are drawn at the floor.
+    let (lmin, lmax) = (-4.0, 0.0);
+    let px = |x: f64| ml + (x - xmin) / (xmax - xmin) * pw;
+    let py = |p: f64| {
+        let l = p.max(1e-4).log10().clamp(lmin, lmax);
+        mt + (lmax - l) / (lmax - lmin) * ph
+    };
+    let colours = ["#d62728", "#ff7f0e", "#1f77b4"];
+    let dashes = ["", "6 3", "2 2"];
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = writeln!(
+        s,
+        r#"<rect x="{ml}" y="{mt}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
+    );
+    for l in [-4, -3, -2, -1, 0] {
+        let y = mt + (lmax - l as f64) / (lmax - lmin) * ph;
+        let _ = writeln!(
+            s,
+            r##"<line x1="{ml}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">1e{l}</text>"##,
+            ml + pw,
+            ml - 6.0,
+            y + 4.0
+        );
+    }
+    for x in &xs {
+        let _ = writeln!(
+            s,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{x}</text>"#,
+            px(*x),
+            mt + ph + 16.0
+        );
+    }
+    let _ = writeln!(
+        s,
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">common multiplier of the variability magnitudes</text>"#,
+        ml + pw / 2.0,
+        h - 18.0
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="16" y="{:.1}" text-anchor="middle" transform="rotate(-90 16 {:.1})">per-step fall probability</text>"#,
+        mt + ph / 2.0,
+        mt + ph / 2.0
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="{ml}" y="24" font-size="14">Fall risk against joint variability (95 % intervals)</text>"#
+    );
+    for (vi, v) in (1..=3u8).enumerate() {
+        for (si, sub) in SUBJECTS.iter().enumerate() {
+            let pts: Vec<(f64, f64, (f64, f64))> = records
+                .iter()
+                .filter_map(|r| {
+                    let c = r.cells.iter().find(|c| c.version == v && c.subject.name() == *sub)?;
+                    Some((
+                        *r.values.get(DOSE_AXIS)?,
+                        c.fall_probability_per_step,
+                        c.fall_probability_per_step_95,
+                    ))
+                })
+                .collect();
+            let line: Vec<String> = pts
+                .iter()
+                .map(|(x, p, _)| format!("{:.1},{:.1}", px(*x), py(*p)))
+                .collect();
+            let _ = writeln!(
+                s,
+                r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="1.5" stroke-dasharray="{}"/>"#,
+                line.join(" "),
+                colours[vi],
+                dashes[si]
+            );
+            for (x, _, (lo, hi)) in &pts {
+                let _ = writeln!(
+                    s,
+                    r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{}" stroke-opacity="0.5"/>"#,
+                    px(*x),
+                    py(*lo),
+                    px(*x),
+                    py(*hi),
+                    colours[vi]
+                );
+            }
+        }
+    }
+    let lx = ml + pw + 16.0;
+    for (vi, v) in (1..=3u8).enumerate() {
+        let y = mt + 14.0 + 18.0 * vi as f64;
+        let _ = writeln!(
+            s,
+            r#"<line x1="{lx}" y1="{y}" x2="{:.1}" y2="{y}" stroke="{}" stroke-width="2"/><text x="{:.1}" y="{:.1}">version {v}</text>"#,
+            lx + 24.0,
+            colours[vi],
+            lx + 30.0,
+            y + 4.0
+        );
+    }
+    for (si, sub) in SUBJECTS.iter().enumerate() {
+        let y = mt + 80.0 + 18.0 * si as f64;
+        let _ = writeln!(
+            s,
+            r#"<line x1="{lx}" y1="{y}" x2="{:.1}" y2="{y}" stroke="black" stroke-dasharray="{}"/><text x="{:.1}" y="{:.1}">{sub}</text>"#,
+            lx + 24.0,
+            dashes[si],
+            lx + 30.0,
+            y + 4.0
+        );
     }
     s.push_str("</svg>\n");
     s

@@ -150,13 +150,16 @@ pub struct SweepOptions {
 }
 
 /// The files a sweep writes.
-pub const SWEEP_FILES: [&str; 6] = [
+pub const SWEEP_FILES: [&str; 9] = [
     "sweep_config.json",
     "sweep.jsonl",
     "sweep.json",
     "sweep.csv",
     "tradeoff.svg",
     "tradeoff.png",
+    "dose_response.md",
+    "dose_response.svg",
+    "dose_response.png",
 ];
 
 /// The design settings of a point and their hash (`bundled` when they are the shipped ones).
@@ -606,6 +609,18 @@ pub fn write_outputs(
         &out.join("tradeoff.png"),
         crate::figure::svg_to_png(&svg, 2.0)?,
     )?;
+    if super::output::is_dose_response(config) {
+        write_atomic(
+            &out.join("dose_response.md"),
+            super::output::dose_response_markdown(config, records),
+        )?;
+        let svg = super::output::dose_response_svg(records);
+        write_atomic(&out.join("dose_response.svg"), &svg)?;
+        write_atomic(
+            &out.join("dose_response.png"),
+            crate::figure::svg_to_png(&svg, 2.0)?,
+        )?;
+    }
     Ok(())
 }
 
