@@ -134,7 +134,15 @@ pub struct HumanLikeness {
 /// Walk `spec` with its trajectories recorded (the bundled gait and model).
 pub fn simulate(
     spec: &HumanLikenessSpec,
-) -> Result<(GaitFixture, Vec<StepRecord>, WalkOutcome, Vec<StepTrajectory>), LabError> {
+) -> Result<
+    (
+        GaitFixture,
+        Vec<StepRecord>,
+        WalkOutcome,
+        Vec<StepTrajectory>,
+    ),
+    LabError,
+> {
     spec.validate()?;
     let f = GaitFixture::bundled(spec.subject)?;
     let model = match spec.version {

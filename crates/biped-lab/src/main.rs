@@ -492,7 +492,9 @@ fn run(cli: Cli) -> Result<(), LabError> {
             eprintln!("wrote {}", out.display());
         }
         Command::Merge { dirs, out, .. }
-            if dirs.first().is_some_and(|d| d.join("sweep_config.json").is_file()) =>
+            if dirs
+                .first()
+                .is_some_and(|d| d.join("sweep_config.json").is_file()) =>
         {
             let records = biped_lab::sweep::run::merge_sweeps(&dirs, &out)?;
             eprintln!(

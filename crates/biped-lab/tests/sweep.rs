@@ -66,7 +66,11 @@ fn a_sweep_is_the_same_on_any_threads_as_shards_and_after_a_resume() {
     let one = run("one", &["--threads", "1"]);
     let two = run("two", &["--threads", "2"]);
     let json = |d: &Path| std::fs::read_to_string(d.join("sweep.json")).unwrap();
-    assert_eq!(json(&one), json(&two), "sweep.json depends on the thread count");
+    assert_eq!(
+        json(&one),
+        json(&two),
+        "sweep.json depends on the thread count"
+    );
     let v: serde_json::Value = serde_json::from_str(&json(&one)).unwrap();
     assert_eq!(v["points"].as_array().unwrap().len(), 6);
     // Two shards merged.
@@ -80,30 +84,53 @@ fn a_sweep_is_the_same_on_any_threads_as_shards_and_after_a_resume() {
         "--out",
         merged.to_str().unwrap(),
     ]));
-    assert_eq!(json(&one), json(&merged), "merged shards differ from the whole sweep");
+    assert_eq!(
+        json(&one),
+        json(&merged),
+        "merged shards differ from the whole sweep"
+    );
     // An interrupted sweep (its last two records lost, the last line cut short) resumes to the
     // same result.
     let cut = base.join("cut");
     std::fs::create_dir_all(&cut).unwrap();
-    for f in ["sweep_config.json"] {
-        std::fs::copy(one.join(f), cut.join(f)).unwrap();
-    }
+    std::fs::copy(one.join("sweep_config.json"), cut.join("sweep_config.json")).unwrap();
     let lines = std::fs::read_to_string(one.join("sweep.jsonl")).unwrap();
     let kept: Vec<&str> = lines.lines().take(4).collect();
     std::fs::write(cut.join("sweep.jsonl"), kept.join("\n") + "\n{\"index\":4,").unwrap();
-    ok(&biped(&["sweep", "--config", &cfg, "--out", cut.to_str().unwrap(), "--resume"]));
+    ok(&biped(&[
+        "sweep",
+        "--config",
+        &cfg,
+        "--out",
+        cut.to_str().unwrap(),
+        "--resume",
+    ]));
     assert_eq!(json(&one), json(&cut));
     // An edited record is refused on resume, naming the file and line.
     let edited = lines.replacen("\"completed\":", "\"completed\":9", 1);
     std::fs::write(cut.join("sweep.jsonl"), edited).unwrap();
     fails_with(
-        &biped(&["sweep", "--config", &cfg, "--out", cut.to_str().unwrap(), "--resume"]),
+        &biped(&[
+            "sweep",
+            "--config",
+            &cfg,
+            "--out",
+            cut.to_str().unwrap(),
+            "--resume",
+        ]),
         "sweep.jsonl",
     );
     // Resume with another config: refused, naming what differs.
     let other = write(&base, "other.toml", &SMALL.replace("seed = 3", "seed = 4"));
     fails_with(
-        &biped(&["sweep", "--config", &other, "--out", one.to_str().unwrap(), "--resume"]),
+        &biped(&[
+            "sweep",
+            "--config",
+            &other,
+            "--out",
+            one.to_str().unwrap(),
+            "--resume",
+        ]),
         "`seed`: the folder's sweep has 3, this run 4",
     );
     // A finished sweep is not overwritten without --force.
@@ -115,10 +142,17 @@ fn a_sweep_is_the_same_on_any_threads_as_shards_and_after_a_resume() {
     let c = biped(&["calibrate", "--sweep", one.to_str().unwrap()]);
     ok(&c);
     assert!(String::from_utf8_lossy(&c.stdout).contains("chosen: point"));
-    fails_with(&biped(&["calibrate", "--sweep", a.to_str().unwrap()]), "merge the shards first");
+    fails_with(
+        &biped(&["calibrate", "--sweep", a.to_str().unwrap()]),
+        "merge the shards first",
+    );
     let csv = std::fs::read_to_string(one.join("sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 7);
-    assert!(std::fs::read_to_string(one.join("tradeoff.svg")).unwrap().contains("<circle"));
+    assert!(
+        std::fs::read_to_string(one.join("tradeoff.svg"))
+            .unwrap()
+            .contains("<circle")
+    );
     std::fs::remove_dir_all(&base).ok();
 }
 
@@ -127,18 +161,42 @@ fn sweep_configs_are_checked_before_any_work() {
     let base = temp("cfg");
     let out = base.join("out");
     for (text, needle) in [
-        ("seed = 1\nsims = 2\nsteps = 3\n[axes]\n\"design.nonsense\" = [1.0]\n", "`design.nonsense`: unknown setting"),
-        ("seed = 1\nsims = 2\nsteps = 3\n[axes]\n\"variability.magnitude_scale\" = []\n", "empty list"),
-        ("seed = 1\nsims = 2\nsteps = 3\n[axes]\n\"variability.hip_scale\" = { low = 2.0, high = 1.0 }\n", "low 2 > high 1"),
-        ("seed = 1\nsims = 2\nsteps = 3\n[axes]\n\"design.max_restricted_eigenvalue\" = [1.5]\n", "outside the allowed"),
-        ("seed = 1\nsims = 0\nsteps = 3\n[axes]\n\"variability.s_c\" = [0.5]\n", "`sims` = 0"),
-        ("sims = 2\nsteps = 3\n[axes]\n\"variability.s_c\" = [0.5]\n", "seed"),
+        (
+            "seed = 1\nsims = 2\nsteps = 3\n[axes]\n\"design.nonsense\" = [1.0]\n",
+            "`design.nonsense`: unknown setting",
+        ),
+        (
+            "seed = 1\nsims = 2\nsteps = 3\n[axes]\n\"variability.magnitude_scale\" = []\n",
+            "empty list",
+        ),
+        (
+            "seed = 1\nsims = 2\nsteps = 3\n[axes]\n\"variability.hip_scale\" = { low = 2.0, high = 1.0 }\n",
+            "low 2 > high 1",
+        ),
+        (
+            "seed = 1\nsims = 2\nsteps = 3\n[axes]\n\"design.max_restricted_eigenvalue\" = [1.5]\n",
+            "outside the allowed",
+        ),
+        (
+            "seed = 1\nsims = 0\nsteps = 3\n[axes]\n\"variability.s_c\" = [0.5]\n",
+            "`sims` = 0",
+        ),
+        (
+            "sims = 2\nsteps = 3\n[axes]\n\"variability.s_c\" = [0.5]\n",
+            "seed",
+        ),
     ] {
         let cfg = write(&base, "c.toml", text);
-        fails_with(&biped(&["sweep", "--config", &cfg, "--out", out.to_str().unwrap()]), needle);
+        fails_with(
+            &biped(&["sweep", "--config", &cfg, "--out", out.to_str().unwrap()]),
+            needle,
+        );
         assert!(!out.exists(), "no folder before the config is checked");
     }
-    fails_with(&biped(&["sweep", "--config", "/nonexistent.toml", "--out", "x"]), "cannot read");
+    fails_with(
+        &biped(&["sweep", "--config", "/nonexistent.toml", "--out", "x"]),
+        "cannot read",
+    );
     std::fs::remove_dir_all(&base).ok();
 }
 
@@ -153,17 +211,27 @@ fn the_example_sweep_runs_as_written() {
         "seed = 1\nsims = 4\nsteps = 30\n[axes]\n\"design.max_restricted_eigenvalue\" = [0.7, 0.9]\n\"variability.magnitude_scale\" = [0.5, 1.0]\n",
     );
     let out = base.join("out");
-    ok(&biped(&["sweep", "--config", &cfg, "--out", out.to_str().unwrap()]));
+    ok(&biped(&[
+        "sweep",
+        "--config",
+        &cfg,
+        "--out",
+        out.to_str().unwrap(),
+    ]));
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).unwrap()).unwrap();
     let points = v["points"].as_array().unwrap();
     assert_eq!(points.len(), 4);
-    let designs: std::collections::BTreeSet<&str> =
-        points.iter().map(|p| p["design"].as_str().unwrap()).collect();
+    let designs: std::collections::BTreeSet<&str> = points
+        .iter()
+        .map(|p| p["design"].as_str().unwrap())
+        .collect();
     assert_eq!(designs.len(), 2, "points that share a design share it");
     assert!(designs.contains("bundled"));
     for p in points {
-        let limit = p["values"]["design.max_restricted_eigenvalue"].as_f64().unwrap();
+        let limit = p["values"]["design.max_restricted_eigenvalue"]
+            .as_f64()
+            .unwrap();
         for d in p["designs"].as_array().unwrap() {
             // The confirmed eigenvalue may exceed the design limit by the zero-dynamics grid
             // error (docs/control.md).

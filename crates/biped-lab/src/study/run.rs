@@ -111,14 +111,19 @@ pub fn run_with(
         .iter()
         .find(|s| !fixtures.iter().any(|(x, _)| x == *s))
     {
-        return Err(LabError::Usage(format!("no gait given for subject {}", s.name())));
+        return Err(LabError::Usage(format!(
+            "no gait given for subject {}",
+            s.name()
+        )));
     }
     if let Some(v) = spec
         .versions
         .iter()
         .find(|v| !models.iter().any(|(x, _)| x == *v))
     {
-        return Err(LabError::Usage(format!("no variability model given for version {v}")));
+        return Err(LabError::Usage(format!(
+            "no variability model given for version {v}"
+        )));
     }
     let walks = spec.walks().in_shard(shard);
     let already = done

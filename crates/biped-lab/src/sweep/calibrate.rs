@@ -70,9 +70,10 @@ pub fn calibrate(dir: &Path) -> Result<Calibration, LabError> {
         )));
     }
     let ranking = rank(Objective::bundled(), &records);
-    let best = ranking.first().map(|s| s.index).ok_or_else(|| {
-        LabError::Usage("calibrate: the sweep has no points".into())
-    })?;
+    let best = ranking
+        .first()
+        .map(|s| s.index)
+        .ok_or_else(|| LabError::Usage("calibrate: the sweep has no points".into()))?;
     let chosen = records
         .into_iter()
         .find(|r| r.index == best)

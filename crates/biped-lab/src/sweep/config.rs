@@ -122,7 +122,10 @@ impl SweepConfig {
         for (name, axis) in &self.axes {
             let s: &Setting = settings::find(name).ok_or_else(|| {
                 let known: Vec<&str> = settings::SETTINGS.iter().map(|s| s.name).collect();
-                bad(name, format!("unknown setting; known: {}", known.join(", ")))
+                bad(
+                    name,
+                    format!("unknown setting; known: {}", known.join(", ")),
+                )
             })?;
             let in_range = |v: f64| v.is_finite() && s.min <= v && v <= s.max;
             match axis {
@@ -209,7 +212,11 @@ impl SweepConfig {
             })
             .collect();
         let grid: usize = lists.iter().map(|(_, v)| v.len()).product();
-        let samples = if ranges.is_empty() { 1 } else { self.lhs_points };
+        let samples = if ranges.is_empty() {
+            1
+        } else {
+            self.lhs_points
+        };
         // One Latin hypercube, reused at every grid point, so the grid's cells compare.
         let lhs = latin_hypercube(self.seed, ranges.len(), samples);
         let mut out = Vec::with_capacity(grid * samples);
@@ -315,11 +322,29 @@ steps = 30
     fn bad_configs_name_what_is_wrong() {
         let err = |text: &str| SweepConfig::from_toml(text, "t").unwrap_err().to_string();
         let head = "seed = 1\nsims = 2\nsteps = 3\n[axes]\n";
-        assert!(err(&format!("{head}\"design.nonsense\" = [1.0]\n")).contains("`design.nonsense`: unknown setting"));
-        assert!(err(&format!("{head}\"variability.magnitude_scale\" = []\n")).contains("empty list"));
-        assert!(err(&format!("{head}\"variability.magnitude_scale\" = {{ low = 2.0, high = 1.0 }}\n")).contains("low 2 > high 1"));
-        assert!(err(&format!("{head}\"design.max_restricted_eigenvalue\" = [0.5, 1.5]\n")).contains("value 1.5 outside the allowed 0.3 to 0.99"));
-        assert!(err("seed = 1\nsims = 0\nsteps = 3\n[axes]\n\"variability.s_c\" = [0.5]\n").contains("`sims` = 0: allowed 1 to 1000"));
+        assert!(
+            err(&format!("{head}\"design.nonsense\" = [1.0]\n"))
+                .contains("`design.nonsense`: unknown setting")
+        );
+        assert!(
+            err(&format!("{head}\"variability.magnitude_scale\" = []\n")).contains("empty list")
+        );
+        assert!(
+            err(&format!(
+                "{head}\"variability.magnitude_scale\" = {{ low = 2.0, high = 1.0 }}\n"
+            ))
+            .contains("low 2 > high 1")
+        );
+        assert!(
+            err(&format!(
+                "{head}\"design.max_restricted_eigenvalue\" = [0.5, 1.5]\n"
+            ))
+            .contains("value 1.5 outside the allowed 0.3 to 0.99")
+        );
+        assert!(
+            err("seed = 1\nsims = 0\nsteps = 3\n[axes]\n\"variability.s_c\" = [0.5]\n")
+                .contains("`sims` = 0: allowed 1 to 1000")
+        );
         assert!(err(head).contains("names no setting"));
         assert!(err("seed = 1\nsims = 1\nsteps = 1\nbogus = 2\n[axes]\n").contains("bogus"));
     }

@@ -1,9 +1,9 @@
 //! `biped sweep` and `biped calibrate`: studies over a space of settings, and the choice of
 //! settings by an objective written from adult human data alone (docs/calibration.md).
 
+pub mod calibrate;
 pub mod config;
-pub mod settings;
 pub mod objective;
 pub mod output;
 pub mod run;
-pub mod calibrate;
+pub mod settings;

@@ -70,8 +70,10 @@ impl Objective {
     pub fn bundled() -> &'static Objective {
         static DATA: OnceLock<Objective> = OnceLock::new();
         DATA.get_or_init(|| {
-            toml::from_str(include_str!("../../../../fixtures/calibration_objective.toml"))
-                .expect("fixtures/calibration_objective.toml parses")
+            toml::from_str(include_str!(
+                "../../../../fixtures/calibration_objective.toml"
+            ))
+            .expect("fixtures/calibration_objective.toml parses")
         })
     }
 
@@ -120,7 +122,9 @@ impl Objective {
 mod tests {
     use super::*;
 
-    fn point(values: &[(&str, &[(&str, Option<f64>)])]) -> BTreeMap<String, BTreeMap<String, Option<f64>>> {
+    fn point(
+        values: &[(&str, &[(&str, Option<f64>)])],
+    ) -> BTreeMap<String, BTreeMap<String, Option<f64>>> {
         values
             .iter()
             .map(|(s, m)| {
@@ -156,12 +160,48 @@ mod tests {
         // 4: a subject fell before any stride (missing cv). 5: a fall (hard) but every cv in
         // range: ranked after all points without a fall, even 1 with its far-off cv.
         let scores = vec![
-            o.score(0, &point(&[("a", &[("cv", Some(2.0)), ("done", Some(1.0))]), ("b", &[("cv", Some(1.5)), ("done", Some(1.0))])])),
-            o.score(1, &point(&[("a", &[("cv", Some(12.0)), ("done", Some(1.0))]), ("b", &[("cv", Some(1.5)), ("done", Some(1.0))])])),
-            o.score(2, &point(&[("a", &[("cv", Some(3.5)), ("done", Some(1.0))]), ("b", &[("cv", Some(1.5)), ("done", Some(1.0))])])),
-            o.score(3, &point(&[("a", &[("cv", Some(3.5)), ("done", Some(1.0))]), ("b", &[("cv", Some(1.5)), ("done", Some(1.0))])])),
-            o.score(4, &point(&[("a", &[("cv", None), ("done", Some(0.2))]), ("b", &[("cv", Some(1.5)), ("done", Some(1.0))])])),
-            o.score(5, &point(&[("a", &[("cv", Some(2.0)), ("done", Some(0.9))]), ("b", &[("cv", Some(1.5)), ("done", Some(1.0))])])),
+            o.score(
+                0,
+                &point(&[
+                    ("a", &[("cv", Some(2.0)), ("done", Some(1.0))]),
+                    ("b", &[("cv", Some(1.5)), ("done", Some(1.0))]),
+                ]),
+            ),
+            o.score(
+                1,
+                &point(&[
+                    ("a", &[("cv", Some(12.0)), ("done", Some(1.0))]),
+                    ("b", &[("cv", Some(1.5)), ("done", Some(1.0))]),
+                ]),
+            ),
+            o.score(
+                2,
+                &point(&[
+                    ("a", &[("cv", Some(3.5)), ("done", Some(1.0))]),
+                    ("b", &[("cv", Some(1.5)), ("done", Some(1.0))]),
+                ]),
+            ),
+            o.score(
+                3,
+                &point(&[
+                    ("a", &[("cv", Some(3.5)), ("done", Some(1.0))]),
+                    ("b", &[("cv", Some(1.5)), ("done", Some(1.0))]),
+                ]),
+            ),
+            o.score(
+                4,
+                &point(&[
+                    ("a", &[("cv", None), ("done", Some(0.2))]),
+                    ("b", &[("cv", Some(1.5)), ("done", Some(1.0))]),
+                ]),
+            ),
+            o.score(
+                5,
+                &point(&[
+                    ("a", &[("cv", Some(2.0)), ("done", Some(0.9))]),
+                    ("b", &[("cv", Some(1.5)), ("done", Some(1.0))]),
+                ]),
+            ),
         ];
         assert_eq!(scores[1].missed, 1);
         assert!((scores[1].shortfall - 4.5).abs() < 1e-12);
@@ -177,7 +217,11 @@ mod tests {
         let o = Objective::bundled();
         assert!(o.criterion.iter().all(|c| c.low <= c.high));
         let names: Vec<&str> = o.criterion.iter().map(|c| c.measure.as_str()).collect();
-        assert!(!names.iter().any(|n| n.contains("table") || n.contains("completion_rate")));
+        assert!(
+            !names
+                .iter()
+                .any(|n| n.contains("table") || n.contains("completion_rate"))
+        );
         let adult = crate::adult::AdultReference::bundled();
         for n in ["stride_time_cv_percent", "speed_cv_percent"] {
             let (a, c) = (
@@ -191,7 +235,10 @@ mod tests {
         for (n, sd) in [("hip_sd_deg", &d.hip.sd), ("knee_sd_deg", &d.knee.sd)] {
             let m = sd.iter().sum::<f64>() / sd.len() as f64;
             let c = o.criterion.iter().find(|c| c.measure == n).unwrap();
-            assert!((c.low - 0.7 * m).abs() < 1e-3 && (c.high - 1.3 * m).abs() < 1e-3, "{n}");
+            assert!(
+                (c.low - 0.7 * m).abs() < 1e-3 && (c.high - 1.3 * m).abs() < 1e-3,
+                "{n}"
+            );
         }
     }
 }

@@ -19,7 +19,8 @@ const MEASURES: [&str; 9] = [
 ];
 
 fn cell(v: Option<f64>) -> String {
-    v.filter(|x| x.is_finite()).map_or(String::new(), |x| format!("{x}"))
+    v.filter(|x| x.is_finite())
+        .map_or(String::new(), |x| format!("{x}"))
 }
 
 /// One row per point: settings, design outcomes, Table I, version 3's measures.
@@ -31,12 +32,18 @@ pub fn csv(config: &SweepConfig, records: &[PointRecord]) -> String {
     }
     s.push_str(",design,design_failures");
     for sub in SUBJECTS {
-        let _ = write!(s, ",{sub}_fit_rms_deg,{sub}_restricted_eigenvalue,{sub}_periodic_grf_peak_bw");
+        let _ = write!(
+            s,
+            ",{sub}_fit_rms_deg,{sub}_restricted_eigenvalue,{sub}_periodic_grf_peak_bw"
+        );
     }
     s.push_str(",completion_v1,completion_v2,completion_v3,separation");
     for v in 1..=3 {
         for sub in SUBJECTS {
-            let _ = write!(s, ",v{v}_{sub}_completed,v{v}_{sub}_fall_probability_per_step");
+            let _ = write!(
+                s,
+                ",v{v}_{sub}_completed,v{v}_{sub}_fall_probability_per_step"
+            );
         }
     }
     for sub in SUBJECTS {
@@ -83,7 +90,11 @@ pub fn csv(config: &SweepConfig, records: &[PointRecord]) -> String {
         for sub in SUBJECTS {
             let h = r.human.iter().find(|h| h.subject.name() == sub);
             for m in MEASURES {
-                let _ = write!(s, ",{}", cell(h.and_then(|h| h.measures.get(m).copied().flatten())));
+                let _ = write!(
+                    s,
+                    ",{}",
+                    cell(h.and_then(|h| h.measures.get(m).copied().flatten()))
+                );
             }
         }
         s.push('\n');
@@ -116,7 +127,12 @@ pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
         .iter()
         .filter_map(|r| {
             let all = r.human.len() == 3 && r.human.iter().all(|h| h.falls.is_none());
-            Some((mean_stride_cv(r)?, r.separation?, r.values.get(&colour_axis).copied(), all))
+            Some((
+                mean_stride_cv(r)?,
+                r.separation?,
+                r.values.get(&colour_axis).copied(),
+                all,
+            ))
         })
         .collect();
     let xmax = pts.iter().map(|p| p.0).fold(4.0_f64, f64::max) * 1.1;
@@ -125,12 +141,22 @@ pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
     let cvals: Vec<f64> = pts.iter().filter_map(|p| p.2).collect();
     let (cmin, cmax) = cvals
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
     let colour = |v: Option<f64>| -> String {
         let Some(v) = v else { return "#888".into() };
-        let t = if cmax > cmin { (v - cmin) / (cmax - cmin) } else { 0.5 };
+        let t = if cmax > cmin {
+            (v - cmin) / (cmax - cmin)
+        } else {
+            0.5
+        };
         // Blue (low) to red (high).
-        let (r, g, b) = (30.0 + 200.0 * t, 80.0 + 40.0 * (1.0 - (2.0 * t - 1.0).abs()), 220.0 - 190.0 * t);
+        let (r, g, b) = (
+            30.0 + 200.0 * t,
+            80.0 + 40.0 * (1.0 - (2.0 * t - 1.0).abs()),
+            220.0 - 190.0 * t,
+        );
         format!("rgb({:.0},{:.0},{:.0})", r, g, b)
     };
     let px = |x: f64| ml + x / xmax * pw;
@@ -160,7 +186,13 @@ pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
         r#"<rect x="{ml}" y="{mt}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
     );
     let mut x = 0.0;
-    let step = if xmax > 20.0 { 5.0 } else if xmax > 8.0 { 2.0 } else { 1.0 };
+    let step = if xmax > 20.0 {
+        5.0
+    } else if xmax > 8.0 {
+        2.0
+    } else {
+        1.0
+    };
     while x <= xmax {
         let _ = writeln!(
             s,
@@ -170,7 +202,10 @@ pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
         );
         x += step;
     }
-    for y in [-1.0, -0.75, -0.5, -0.25, 0.0, 0.25, 0.5].into_iter().filter(|y| *y >= ymin) {
+    for y in [-1.0, -0.75, -0.5, -0.25, 0.0, 0.25, 0.5]
+        .into_iter()
+        .filter(|y| *y >= ymin)
+    {
         let _ = writeln!(
             s,
             r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{y}</text>"#,
@@ -211,7 +246,11 @@ pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
     // Legend of the colour axis.
     let lx = ml + pw + 20.0;
     let _ = writeln!(s, r#"<text x="{lx}" y="{:.1}">colour:</text>"#, mt + 10.0);
-    let _ = writeln!(s, r#"<text x="{lx}" y="{:.1}" font-size="10">{colour_axis}</text>"#, mt + 26.0);
+    let _ = writeln!(
+        s,
+        r#"<text x="{lx}" y="{:.1}" font-size="10">{colour_axis}</text>"#,
+        mt + 26.0
+    );
     let _ = writeln!(
         s,
         r##"<circle cx="{:.1}" cy="{:.1}" r="5" fill="white" stroke="#333" stroke-width="1.5"/><text x="{:.1}" y="{:.1}" font-size="10">a subject fell in its</text><text x="{:.1}" y="{:.1}" font-size="10">600-stride walk (CV of the rest)</text>"##,
@@ -260,7 +299,11 @@ pub fn dose_response_markdown(config: &SweepConfig, records: &[PointRecord]) -> 
         for v in 1..=3u8 {
             let _ = write!(s, "| {x} | {v} |");
             for sub in SUBJECTS {
-                match r.cells.iter().find(|c| c.version == v && c.subject.name() == sub) {
+                match r
+                    .cells
+                    .iter()
+                    .find(|c| c.version == v && c.subject.name() == sub)
+                {
                     Some(c) => {
                         let _ = write!(
                             s,
@@ -293,8 +336,14 @@ pub fn dose_response_svg(records: &[PointRecord]) -> String {
         .collect();
     let (xmin, xmax) = xs
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
-    let (xmin, xmax) = if xmax > xmin { (0.0_f64.min(xmin), xmax) } else { (0.0, 2.0) };
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    let (xmin, xmax) = if xmax > xmin {
+        (0.0_f64.min(xmin), xmax)
+    } else {
+        (0.0, 2.0)
+    };
     // log10 of the probability from 1e-4 to 1; zero falls are drawn at the floor.
     let (lmin, lmax) = (-4.0, 0.0);
     let px = |x: f64| ml + (x - xmin) / (xmax - xmin) * pw;
@@ -353,7 +402,10 @@ pub fn dose_response_svg(records: &[PointRecord]) -> String {
             let pts: Vec<(f64, f64, (f64, f64))> = records
                 .iter()
                 .filter_map(|r| {
-                    let c = r.cells.iter().find(|c| c.version == v && c.subject.name() == *sub)?;
+                    let c = r
+                        .cells
+                        .iter()
+                        .find(|c| c.version == v && c.subject.name() == *sub)?;
                     Some((
                         *r.values.get(DOSE_AXIS)?,
                         c.fall_probability_per_step,

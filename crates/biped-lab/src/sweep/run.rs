@@ -374,8 +374,8 @@ pub fn run_point(
                 .collect();
             let target = human.subject(*subject);
             let get = |n: &str| measures.get(n).copied().flatten();
-            let stride = get("stride_time_mean_s")
-                .map(|m| 100.0 * (m / target.stride_period - 1.0));
+            let stride =
+                get("stride_time_mean_s").map(|m| 100.0 * (m / target.stride_period - 1.0));
             let speed = get("speed_mean_m_s").map(|m| 100.0 * (m / target.speed - 1.0));
             measures.insert(
                 "completed_fraction".into(),
@@ -480,7 +480,11 @@ pub fn run_sweep(
             out,
             format!(
                 "holds files that are not a sweep's ({}): choose another --out",
-                unknown.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ")
+                unknown
+                    .iter()
+                    .map(|s| format!("`{s}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
         ));
     }
@@ -552,7 +556,10 @@ fn differences(old: &serde_json::Value, new: &serde_json::Value) -> Vec<String> 
     let (o, n) = (&old["config"], &new["config"]);
     for key in ["seed", "sims", "steps", "strides", "lhs_points", "axes"] {
         if o[key] != n[key] {
-            out.push(format!("`{key}`: the folder's sweep has {}, this run {}", o[key], n[key]));
+            out.push(format!(
+                "`{key}`: the folder's sweep has {}, this run {}",
+                o[key], n[key]
+            ));
         }
     }
     if old["shard"] != new["shard"] {
@@ -629,12 +636,11 @@ pub fn merge_sweeps(dirs: &[PathBuf], out: &Path) -> Result<Vec<PointRecord>, La
     let mut config: Option<SweepConfig> = None;
     let mut all = Vec::new();
     for d in dirs {
-        let text = std::fs::read_to_string(d.join("sweep_config.json")).map_err(|e| {
-            LabError::Read {
+        let text =
+            std::fs::read_to_string(d.join("sweep_config.json")).map_err(|e| LabError::Read {
                 path: d.join("sweep_config.json").display().to_string(),
                 reason: e.to_string(),
-            }
-        })?;
+            })?;
         let v: serde_json::Value = serde_json::from_str(&text)
             .map_err(|e| folder_error(d, format!("sweep_config.json: {e}")))?;
         let c: SweepConfig = serde_json::from_value(v["config"].clone())
