@@ -14,7 +14,7 @@
 //! * kinetic and potential energy;
 //! * positions, Jacobians and `J̇q̇ = Σᵢⱼ ∂²p/∂qᵢ∂qⱼ q̇ᵢ q̇ⱼ` of named points;
 //! * the extended (floating-base) mass matrix `D_e` and the Jacobian `E` of the swing contact,
-//!   for the impact map (method.md §2).
+//!   for the impact map (docs/hybrid.md).
 
 use crate::sym::{Arena, Id, Q};
 

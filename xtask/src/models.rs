@@ -47,7 +47,7 @@ fn axmy(a: &mut Arena, u: [Id; 2], k: Id, v: [Id; 2]) -> [Id; 2] {
     axpy(a, u, nk, v)
 }
 
-/// Counter-clockwise unit vector of method.md §1: e(θ) = (−sin θ, cos θ).
+/// Counter-clockwise unit vector of docs/model.md: e(θ) = (−sin θ, cos θ).
 fn e_ccw(a: &mut Arena, angle: Id) -> [Id; 2] {
     let s = a.sin(angle);
     [a.neg(s), a.cos(angle)]
@@ -351,7 +351,7 @@ fn threelink(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
     }
 }
 
-// ---- six-link human model (method.md §1) ---------------------------------------------------
+// ---- six-link human model (docs/model.md) ---------------------------------------------------
 
 const HUMAN6_PARAMS: &[Param] = &[
     Param {
@@ -461,7 +461,7 @@ fn human6(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
         d_f,
     ] = v.try_into().expect("fifteen parameters");
     let zero = a.zero();
-    // Absolute angles (method.md §1).
+    // Absolute angles (docs/model.md).
     let th_st = q[0];
     let sh_st = a.add(q[0], q[2]);
     let phi_st = a.add(sh_st, q[4]);
@@ -634,7 +634,7 @@ pub fn all() -> Vec<ModelSpec> {
         },
         ModelSpec {
             name: "human6",
-            title: "Six-link human model with rolling circular feet and a hip point mass (Martin & Gregg 2016; method.md §1).",
+            title: "Six-link human model with rolling circular feet and a hip point mass (Martin & Gregg 2016; docs/model.md).",
             coords: &[
                 (
                     "q1",

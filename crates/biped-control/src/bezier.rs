@@ -1,5 +1,5 @@
 //! Vector-valued Bézier curves in the phase variable s: the mean commanded motion h_cM(s) of
-//! Martin & Gregg (2016), paper eq. 8 (method.md §4).
+//! Martin & Gregg (2016), paper eq. 8 (docs/variability.md).
 //!
 //! # The curve
 //!
@@ -21,7 +21,7 @@
 //!
 //! # Hybrid invariance fixes α₀ and α₁
 //!
-//! For a periodic gait the first two coefficients are not free (method.md §4, standard HZD,
+//! For a periodic gait the first two coefficients are not free (docs/variability.md, standard HZD,
 //! Westervelt et al. 2003): with the impact and relabelling map Δ, S the relabelling matrix,
 //! H0 = [0 I₅] and θ the phase quantity (s = (θ − θ⁺)/(θ⁻ − θ⁺)),
 //!
@@ -38,9 +38,9 @@
 //!
 //! # Outside \[0, 1\]
 //!
-//! With variability on, the actual s at impact differs from 0 and 1 (method.md §3: θ⁺, θ⁻ are
+//! With variability on, the actual s at impact differs from 0 and 1 (docs/control.md: θ⁺, θ⁻ are
 //! those of the periodic gait and are not reset). The paper continues the curve "with constant
-//! velocity" for s > 1, and we do so, by symmetry, for s < 0 (method.md §4):
+//! velocity" for s > 1, and we do so, by symmetry, for s < 0 (docs/variability.md):
 //!
 //! ```text
 //! s > 1:  b(1) + b′(1)(s − 1),   b′(1),   0
@@ -121,7 +121,7 @@ impl<const M: usize, const K: usize> Bezier<M, K> {
     }
 
     /// Value, d/ds and d²/ds² with the constant-velocity extension outside \[0, 1\]
-    /// (method.md §4): the polynomial inside, `b(1) + b′(1)(s − 1)`, `b′(1)`, 0 for s > 1 and
+    /// (docs/variability.md): the polynomial inside, `b(1) + b′(1)(s − 1)`, `b′(1)`, 0 for s > 1 and
     /// `b(0) + b′(0) s`, `b′(0)`, 0 for s < 0. A NaN `s` gives NaN values.
     pub fn eval(&self, s: f64) -> Eval<M> {
         if s > 1.0 {
@@ -191,7 +191,7 @@ impl<const M: usize, const K: usize> Bezier<M, K> {
 ///
 /// `Σ_k basis[k] · α_k` is [`Bezier::eval_polynomial`]'s value, so a row of these values per
 /// sample is the design matrix of a linear least-squares fit of the coefficients to data
-/// (method.md §7, step 1). Computed by the de Casteljau-style recursion
+/// (docs/control.md, step 1). Computed by the de Casteljau-style recursion
 /// B_k^j = (1 − s) B_k^{j−1} + s B_{k−1}^{j−1}, which is stable and sums to 1 up to rounding.
 /// No extension is applied outside \[0, 1\].
 pub fn bernstein_basis<const K: usize>(s: f64) -> [f64; K] {

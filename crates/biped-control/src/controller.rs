@@ -1,5 +1,5 @@
 //! The virtual-constraint controller: outputs `y = H0 q − h_c(s)` zeroed by feedback
-//! linearisation (paper eqs. 4–6, method.md §3).
+//! linearisation (paper eqs. 4–6, docs/control.md).
 //!
 //! With `q̈ = D⁻¹(B u − C q̇ − G)`, `ṡ = k ∇θ q̇` and `s̈ = k(∇θ q̈ + q̇ᵀ∇²θ q̇)`, `k = 1/(θ⁻ − θ⁺)`:
 //!
@@ -20,7 +20,7 @@ use biped_hybrid::step::{Actuation, DynamicsAt};
 use biped_model::Model;
 use nalgebra::{SMatrix, SVector};
 
-/// Default ε of the PD gains \[s\] (method.md §3, reconstruction).
+/// Default ε of the PD gains \[s\] (docs/control.md, reconstruction).
 pub const DEFAULT_EPSILON: f64 = 0.1;
 
 /// A pivot of the decoupling matrix below this fraction of its largest entry is singular.

@@ -1,4 +1,4 @@
-//! Design of the periodic gait of each subject (method.md §4 "Periodic gaits", §7).
+//! Design of the periodic gait of each subject (docs/variability.md "Periodic gaits", §7).
 //!
 //! **Optimiser.** The decision variables are the free Bézier coefficients α₂…α₅ of the five
 //! outputs and θ⁻ (21 numbers); α₀, α₁ follow from hybrid invariance ([`crate::gait::complete`]).
@@ -55,7 +55,7 @@ const LIFTOFF_SCALE: f64 = 0.01;
 /// Restricted eigenvalue excess per unit.
 const EIGENVALUE_SCALE: f64 = 0.01;
 
-/// `fixtures/human_reference.toml`: the subjects' target speed and stride period (method.md §1,
+/// `fixtures/human_reference.toml`: the subjects' target speed and stride period (docs/model.md,
 /// reconstruction) and the healthy-adult stride-time CV range, with their sources. The one place
 /// these numbers live: the design targets and Table III's human reference both read it.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize)]
@@ -99,7 +99,7 @@ impl HumanReference {
     }
 }
 
-/// Targets of one subject (method.md §1, reconstruction; values in [`HumanReference`]).
+/// Targets of one subject (docs/model.md, reconstruction; values in [`HumanReference`]).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct SubjectTargets {
     /// Target walking speed \[m/s\].
@@ -664,7 +664,7 @@ impl<'a> Problem<'a> {
 mod tests {
     use super::*;
 
-    /// The bundled reference parses, names every subject once, and holds method.md §1's table.
+    /// The bundled reference parses, names every subject once, and holds docs/model.md's table.
     #[test]
     fn the_human_reference_holds_the_subjects_of_the_method() {
         let h = HumanReference::bundled();

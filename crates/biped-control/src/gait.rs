@@ -1,4 +1,4 @@
-//! Periodic gaits on the hybrid zero dynamics (method.md §4, §7).
+//! Periodic gaits on the hybrid zero dynamics (docs/variability.md, §7).
 //!
 //! A gait is a Bézier commanded motion whose first two coefficients follow from the last two
 //! through the impact map (periodic hybrid invariance), plus θ⁻. On the constraint surface
@@ -244,7 +244,7 @@ pub fn surface_point<
     })
 }
 
-/// Impose periodic hybrid invariance (method.md §4): from α₄, α₅ (the last two
+/// Impose periodic hybrid invariance (docs/variability.md): from α₄, α₅ (the last two
 /// coefficients) and θ⁻, find q⁻, θ⁺ and set α₀ = H0 q⁺, α₁ = α₀ + H0 q̇⁺/(n ṡ⁺).
 ///
 /// Returns the completed shape, q⁻, the unit pre-impact velocity (ṡ⁻ = 1), the post-impact

@@ -26,7 +26,7 @@ impl<const M: usize, T: CommandedMotion<M> + ?Sized> CommandedMotion<M> for &T {
 /// extension (reconstruction; see [`MeanMotion`]).
 pub const EXTENSION_BLEND: f64 = 0.05;
 
-/// The mean motion h_cM as the controller uses it (paper eq. 8, method.md §4): the Bézier
+/// The mean motion h_cM as the controller uses it (paper eq. 8, docs/variability.md): the Bézier
 /// polynomial on \[0, 1\], continued outside with constant velocity.
 ///
 /// The paper switches to constant velocity at s = 1 (and, by symmetry, s = 0), which makes

@@ -1,4 +1,4 @@
-//! The phase variable (method.md §3): horizontal hip progression θ(q) = x(H), rolling
+//! The phase variable (docs/control.md): horizontal hip progression θ(q) = x(H), rolling
 //! included, normalised to s = (θ − θ⁺)/(θ⁻ − θ⁺); or the linearised θ = c·q of the author's
 //! code. θ⁺ and θ⁻ are fixed by the periodic gait, so with variability s⁺ ≠ 0 and s⁻ ≠ 1.
 

@@ -1,5 +1,5 @@
 //! Human reference joint angles (Schwartz et al. 2008) and their conversion to the six-link
-//! model's coordinates (method.md §1, §6).
+//! model's coordinates (docs/model.md, §6).
 //!
 //! # Source
 //!
@@ -18,9 +18,9 @@
 //! dorsiflexion +, pelvis anterior tilt +. Gait cycle in per cent of the stride, 0 % = heel
 //! strike of the leg, 51 samples at 0, 2, …, 100 %.
 //!
-//! # Model convention (method.md §6) — what this module implements
+//! # Model convention (docs/control.md) — what this module implements
 //!
-//! The chain of method.md §1 walks toward +x with counter-clockwise angles positive and
+//! The chain of docs/model.md walks toward +x with counter-clockwise angles positive and
 //! e(a) = (−sin a, cos a); a positive thigh angle puts the knee *ahead* of the hip. Then, for
 //! the leg in each role,
 //!
@@ -31,7 +31,7 @@
 //! | ankle dorsiflexion | q5 | q6 |
 //!
 //! * **Hip.** The model has no trunk or pelvis, so the thigh's absolute angle from the vertical
-//!   stands for hip flexion (method.md §6). [`HipMeasure::ThighFromVertical`] offers the
+//!   stands for hip flexion (docs/control.md). [`HipMeasure::ThighFromVertical`] offers the
 //!   alternative of subtracting the pelvic tilt from the reference (thigh angle in space =
 //!   hip flexion − anterior pelvic tilt) when building targets; it is not the default.
 //! * **Knee.** Flexion turns the shank backwards relative to the thigh, i.e. a negative
@@ -41,7 +41,7 @@
 //!   dorsiflexion. We take dorsiflexion = q5 (stance), q6 (swing), zero at q = 0, where the
 //!   foot's axis (model ankle → centre of curvature of the arc) is aligned with the shank
 //!   ([`AnkleConvention::DEFAULT`]; sign and neutral offset are parameters). The model ankle is
-//!   *not* the physiological ankle (method.md §1: the foot is a rolling arc, x_f a small offset
+//!   *not* the physiological ankle (docs/model.md: the foot is a rolling arc, x_f a small offset
 //!   of its centre of curvature from the "ankle" point), so model and human ankle curves are
 //!   expected to differ, as in the paper's Fig. 2.
 //!
@@ -396,7 +396,7 @@ pub struct ReferenceSet {
 /// Which model angle the reference hip curve is compared with (a named reconstruction choice).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum HipMeasure {
-    /// The reference hip flexion is the model thigh's angle from the vertical (method.md §6;
+    /// The reference hip flexion is the model thigh's angle from the vertical (docs/control.md;
     /// the default).
     #[default]
     HipFlexion,
@@ -417,7 +417,7 @@ pub struct AnkleConvention {
 }
 
 impl AnkleConvention {
-    /// dorsiflexion = q5 / q6, zero at q = 0 (foot axis along the shank, method.md §1 chain with
+    /// dorsiflexion = q5 / q6, zero at q = 0 (foot axis along the shank, docs/model.md chain with
     /// the default ankle-offset direction along the foot axis).
     pub const DEFAULT: AnkleConvention = AnkleConvention {
         sign: 1.0,
@@ -431,7 +431,7 @@ impl Default for AnkleConvention {
     }
 }
 
-/// Options of [`ReferenceSet::step_targets_with`]; the defaults follow method.md §6.
+/// Options of [`ReferenceSet::step_targets_with`]; the defaults follow docs/control.md.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct TargetOptions {
     /// What the hip curve stands for in the model.
@@ -495,8 +495,8 @@ impl StepTargets {
         ])
     }
 
-    /// The targets of the controlled outputs H0 q = (q2, q3, q4, q5, q6) (method.md §3), the
-    /// data for a least-squares fit of the Bézier coefficients (method.md §7).
+    /// The targets of the controlled outputs H0 q = (q2, q3, q4, q5, q6) (docs/control.md), the
+    /// data for a least-squares fit of the Bézier coefficients (docs/control.md).
     pub fn outputs(&self) -> SVector<f64, 5> {
         self.to_q().fixed_rows::<5>(1).into_owned()
     }
@@ -511,7 +511,7 @@ pub fn cycle_pct(role: LegRole, p: f64) -> f64 {
     }
 }
 
-/// Joint angles of the leg in `role` for the model configuration `q` (method.md §6; see the
+/// Joint angles of the leg in `role` for the model configuration `q` (docs/control.md; see the
 /// [module documentation](self)): hip = q1 / q1 + q2, knee = −q3 / −q4, ankle = q5 / q6, in
 /// degrees.
 pub fn model_to_biomechanics(q: &SVector<f64, 6>, role: LegRole) -> JointAngles {
@@ -693,7 +693,7 @@ impl ReferenceSet {
     }
 
     /// Mean targets at step phase `p` of the step that starts with the impact of the leg whose
-    /// cycle begins at 0 %, in radians and model signs (method.md §6, default
+    /// cycle begins at 0 %, in radians and model signs (docs/control.md, default
     /// [`TargetOptions`]): the stance leg at 50 p %, the swing leg (the other leg, assumed
     /// symmetric) at 50 + 50 p % of the same curves. `p` is not clamped; percentages wrap, so
     /// the targets at p = 1 are those at p = 0 with the legs exchanged, as the relabelling at

@@ -1,4 +1,4 @@
-//! Multi-step walks of the human model and how they end (method.md §5).
+//! Multi-step walks of the human model and how they end (docs/reproduction.md).
 
 use crate::fixture::GaitFixture;
 use biped_hybrid::step::{Actuation, DynamicsAt, StepFailure, StepOptions, split, step_observed};
@@ -7,9 +7,9 @@ use nalgebra::{SVector, Vector2};
 use serde::Serialize;
 
 /// A fall is the hip below this fraction of its minimum height on the periodic step
-/// (method.md §5, reconstruction).
+/// (docs/reproduction.md, reconstruction).
 pub const HIP_HEIGHT_FRACTION: f64 = 0.7;
-/// A step longer than this multiple of T* is a failure (method.md §5, reconstruction). Slow
+/// A step longer than this multiple of T* is a failure (docs/reproduction.md, reconstruction). Slow
 /// steps are the paper's own failure route (a slow step starts the next with too little kinetic
 /// energy), so the limit must not pre-empt them: at 2T* stalling walkers that would recover or
 /// fall backwards were cut off; at 5T* no step of the Table I study reaches the limit.

@@ -1,4 +1,4 @@
-//! Tests of the Bézier curves of paper eq. 8 (method.md §4).
+//! Tests of the Bézier curves of paper eq. 8 (docs/variability.md).
 //!
 //! Independent checks: central finite differences for the derivatives, the direct Bernstein
 //! sum with binomial coefficients (not de Casteljau) for the values, degree elevation and

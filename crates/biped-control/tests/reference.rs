@@ -1,5 +1,5 @@
 //! Tests of the Schwartz et al. (2008) reference curves and of the model ↔ biomechanics
-//! conventions (method.md §1, §6).
+//! conventions (docs/model.md, §6).
 
 use biped_control::reference::{
     AnkleConvention, BUNDLED_CSV, Curve, HipMeasure, Joint, JointAngles, LegRole, ReferenceError,
@@ -381,7 +381,7 @@ fn known_configuration() {
     assert!((back - q).amax() < 1e-15, "{back}");
 }
 
-/// Points of method.md §1's chain with e(a) = (−sin a, cos a), from the hip (lengths 1).
+/// Points of docs/model.md's chain with e(a) = (−sin a, cos a), from the hip (lengths 1).
 struct Chain {
     hip: Vector2<f64>,
     knee: [Vector2<f64>; 2],

@@ -1,4 +1,4 @@
-//! The rigid impact and relabelling map (method.md §2; paper eqs. 2–3).
+//! The rigid impact and relabelling map (docs/hybrid.md; paper eqs. 2–3).
 //!
 //! At touchdown the swing foot's contact becomes a constraint `E(q) q̇_e = 0` over the extended
 //! coordinates `q_e = (q, x_b, y_b)`. Velocities jump by an impulse `F`:
@@ -98,7 +98,7 @@ pub enum InvalidImpact {
     },
 }
 
-/// Apply the impact map to the pre-impact state `(q⁻, q̇⁻)` (method.md §2).
+/// Apply the impact map to the pre-impact state `(q⁻, q̇⁻)` (docs/hybrid.md).
 pub fn impact<M: Model<N, NE>, const N: usize, const NE: usize>(
     model: &M,
     q_minus: &SVector<f64, N>,

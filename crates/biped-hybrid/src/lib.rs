@@ -1,8 +1,8 @@
 //! Hybrid simulation of walking: the single-support flow, guard location and the impact map.
 //!
 //! * [`integrator`]: adaptive Dormand–Prince 5(4) over fixed-size vectors, with dense output and
-//!   event location (method.md §2, §5);
-//! * [`impact`](mod@impact): the rigid impact and relabelling map (method.md §2);
+//!   event location (docs/hybrid.md, §5);
+//! * [`impact`](mod@impact): the rigid impact and relabelling map (docs/hybrid.md);
 //! * [`step`]: one step — flow until touchdown, failure detection, impact;
 //! * [`periodic`]: Poincaré map, fixed points by Newton, eigenvalues.
 

@@ -84,7 +84,7 @@ pub struct StepOptions {
     pub integrator: IntegratorOptions,
     /// A step longer than this \[s\] is a failure.
     pub max_duration: f64,
-    /// Friction coefficient μ for stance and impact (method.md §2 default 0.8).
+    /// Friction coefficient μ for stance and impact (docs/hybrid.md default 0.8).
     pub friction: f64,
     /// The hip below this height \[m\] is a fall.
     pub min_hip_height: f64,
@@ -357,7 +357,7 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
 }
 
 /// Simulate one step from the post-impact state `(q0, dq0)` (swing foot on the ground) until
-/// touchdown and apply the impact map (method.md §2). `D` is the state dimension `2N`.
+/// touchdown and apply the impact map (docs/hybrid.md). `D` is the state dimension `2N`.
 pub fn step<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D: usize>(
     model: &M,
     actuation: &mut A,

@@ -9,7 +9,7 @@ use std::path::Path;
 /// The models the program knows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum ModelName {
-    /// Six-link human model with rolling feet (method.md §1).
+    /// Six-link human model with rolling feet (docs/model.md).
     Human6,
     /// Passive compass gait.
     Compass,

@@ -33,7 +33,7 @@ pub struct ImpactReport {
     pub invalid_because: Option<String>,
 }
 
-/// Friction coefficient used to judge the impact (method.md §2 default).
+/// Friction coefficient used to judge the impact (docs/hybrid.md default).
 pub const FRICTION: f64 = 0.8;
 
 fn report<M: Model<N, NE>, const N: usize, const NE: usize>(

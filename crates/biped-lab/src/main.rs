@@ -160,7 +160,7 @@ enum Command {
     /// A study over a space of settings: each point designs its gaits, runs the Table I study
     /// and the version-3 human-likeness walks (docs/calibration.md).
     Sweep {
-        /// The sweep's configuration (TOML: seed, sims, steps, [axes]).
+        /// The sweep's configuration (TOML: seed, sims, steps, an `[axes]` table).
         #[arg(long)]
         config: PathBuf,
         /// Output folder.

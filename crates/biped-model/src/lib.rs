@@ -4,7 +4,7 @@
 //!
 //! | model | coordinates | feet | source |
 //! |---|---|---|---|
-//! | [`Human6`] | q1…q6 (method.md §1) | rolling circular arcs | Martin & Gregg (2016) |
+//! | [`Human6`] | q1…q6 (docs/model.md) | rolling circular arcs | Martin & Gregg (2016) |
 //! | [`Compass`] | θ_st, θ_sw | points | Goswami et al. (1998) |
 //! | [`RoundFoot`] | θ_st, θ_sw | rolling circular arcs | passive round-foot walker |
 //! | [`ThreeLink`] | θ1, θ2, θ3 | points | Westervelt et al. (2007) |

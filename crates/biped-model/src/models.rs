@@ -350,7 +350,7 @@ delegate_model!(ThreeLink, threelink, 3, 5, "threelink", ["theta1", "theta2", "t
 
 // ---- human six-link ---------------------------------------------------------------------------
 
-/// The six-link human model of Martin & Gregg (2016) with rolling circular feet (method.md §1).
+/// The six-link human model of Martin & Gregg (2016) with rolling circular feet (docs/model.md).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Human6 {
     params: human6::Params,
@@ -429,7 +429,7 @@ impl Default for Human6 {
     }
 }
 
-/// S of method.md §2: q1⁺ = q1 + q2, q2⁺ = −q2, q3 ↔ q4, q5 ↔ q6.
+/// S of docs/hybrid.md: q1⁺ = q1 + q2, q2⁺ = −q2, q3 ↔ q4, q5 ↔ q6.
 fn human6_relabel() -> SMatrix<f64, 6, 6> {
     #[rustfmt::skip]
     let s = SMatrix::<f64, 6, 6>::from_row_slice(&[

@@ -86,7 +86,7 @@ pub(crate) fn check(
     Ok(())
 }
 
-/// One of the three subjects of the paper (method.md §1; heights and masses are a
+/// One of the three subjects of the paper (docs/model.md; heights and masses are a
 /// reconstruction: the paper used a slower, an about-average and a faster subject of its ref. \[5\]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -103,7 +103,7 @@ impl Subject {
     /// All subjects, slow to fast.
     pub const ALL: [Subject; 3] = [Subject::Slow, Subject::Average, Subject::Fast];
 
-    /// Body height \[m\] (reconstruction, method.md §1).
+    /// Body height \[m\] (reconstruction, docs/model.md).
     pub fn height(self) -> f64 {
         match self {
             Subject::Slow => 1.70,
@@ -112,7 +112,7 @@ impl Subject {
         }
     }
 
-    /// Body mass \[kg\] (reconstruction, method.md §1).
+    /// Body mass \[kg\] (reconstruction, docs/model.md).
     pub fn mass(self) -> f64 {
         match self {
             Subject::Slow => 65.0,
@@ -151,7 +151,7 @@ impl std::str::FromStr for Subject {
     }
 }
 
-/// Winter (2009) segment fractions used by the human model (method.md §1, "Parameters").
+/// Winter (2009) segment fractions used by the human model (docs/model.md, "Parameters").
 pub mod winter {
     /// Thigh mass / body mass.
     pub const THIGH_MASS: f64 = 0.100;
@@ -180,7 +180,7 @@ pub mod winter {
     pub const FOOT_GYRATION: f64 = 0.475;
 }
 
-/// Foot geometry of the author's code for a 1.81 m subject, scaled with height (method.md §1).
+/// Foot geometry of the author's code for a 1.81 m subject, scaled with height (docs/model.md).
 pub mod foot {
     /// Height of the subject the author's foot numbers belong to \[m\].
     pub const REFERENCE_HEIGHT: f64 = 1.81;
@@ -194,7 +194,7 @@ pub mod foot {
     pub const COM_OFFSET: f64 = 0.0;
 }
 
-/// Standard gravity \[m/s²\] (method.md §1).
+/// Standard gravity \[m/s²\] (docs/model.md).
 pub const GRAVITY: f64 = 9.81;
 
 /// Human-model parameters for body height `h` \[m\] and mass `m` \[kg\] from Winter's tables.

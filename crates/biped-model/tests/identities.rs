@@ -228,7 +228,7 @@ fn threelink_closed_form() {
 }
 
 /// A standing human (all angles zero) has the subject's mass and the centre-of-mass height
-/// that the point chain of method.md §1 gives by hand.
+/// that the point chain of docs/model.md gives by hand.
 #[test]
 fn human6_standing_mass_and_com() {
     for subject in Subject::ALL {

@@ -4,7 +4,7 @@
 //! against a second derivation that shares nothing with the first except the parameter structs:
 //!
 //! * each model's bodies (centre-of-mass positions and orientations), its hip, swing-foot and
-//!   stance-base points are written by hand from the models' verbal definitions (method.md §1 and
+//!   stance-base points are written by hand from the models' verbal definitions (docs/model.md and
 //!   the model notes below), NOT from `xtask/src/models.rs`, as plain Rust generic over a scalar;
 //! * every derivative comes from forward-mode hyper-dual numbers, which give exact first and mixed
 //!   second derivatives (no step size, no truncation error), so the oracle is accurate to
@@ -364,7 +364,7 @@ impl Walker<3> for threelink::Params {
     }
 }
 
-/// Counter-clockwise unit vector of method.md §1, e(a) = (−sin a, cos a).
+/// Counter-clockwise unit vector of docs/model.md, e(a) = (−sin a, cos a).
 fn e<S: Scalar>(a: S) -> V2<S> {
     V2 {
         x: -a.sin(),
@@ -377,7 +377,7 @@ fn phi_st<S: Scalar>(q: &[S; 6]) -> S {
     q[0] + q[2] + q[4]
 }
 
-/// Six-link human model, method.md §1: the point chain from the stance foot's centre of curvature.
+/// Six-link human model, docs/model.md: the point chain from the stance foot's centre of curvature.
 impl Walker<6> for human6::Params {
     fn gravity(&self) -> (f64, f64) {
         (self.g, self.slope)

@@ -1,4 +1,4 @@
-//! Kinematic calibration (method.md §4; as the variability's source, ref. \[5\], did): generate
+//! Kinematic calibration (docs/variability.md; as the variability's source, ref. \[5\], did): generate
 //! many multi-step joint-angle curves from the commanded motion alone, without the dynamics —
 //! continuity of angle and velocity enforced across steps through the relabelling — and
 //! measure the stride-to-stride SD over the gait cycle of each joint.
@@ -13,7 +13,7 @@ use serde::Serialize;
 /// Points per step on the s grid (one gait cycle is two steps).
 pub const POINTS_PER_STEP: usize = 26;
 
-/// Human stride-to-stride SD ranges this calibration aims at \[deg\] (method.md §4,
+/// Human stride-to-stride SD ranges this calibration aims at \[deg\] (docs/variability.md,
 /// reconstruction from typical adult values): hip and knee 1.5–2.5°, ankle 1.5–2°.
 pub const HUMAN_SD_DEG: [(&str, f64, f64); 3] =
     [("hip", 1.5, 2.5), ("knee", 1.5, 2.5), ("ankle", 1.5, 2.0)];

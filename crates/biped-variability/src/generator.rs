@@ -1,4 +1,4 @@
-//! The per-step generator (paper Sec. III-B, C; method.md §4): at every impact, from the
+//! The per-step generator (paper Sec. III-B, C; docs/variability.md): at every impact, from the
 //! post-impact state, draw ω, then b (velocity hybrid invariance, eq. 10), then a (position
 //! hybrid invariance, eq. 11) with the blend, build the correction polynomial (eqs. 12–15), and
 //! compose h_c = h_cM + h_cV + h_cC.
@@ -161,7 +161,7 @@ impl CommandedMotion<5> for StepMotion {
     }
 }
 
-/// The start-of-step differences the terms must absorb, per joint (method.md §4):
+/// The start-of-step differences the terms must absorb, per joint (docs/variability.md):
 /// Δ_P = H0 q⁺ − h_cM(s⁺), Δ_V = H0 q̇⁺/ṡ⁺ − h_cM′(s⁺).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StartDifference {

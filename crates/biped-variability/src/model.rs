@@ -1,4 +1,4 @@
-//! The variability model (method.md §4 "Variability", paper Sec. III-B, ref. \[5\]): what is
+//! The variability model (docs/variability.md "Variability", paper Sec. III-B, ref. \[5\]): what is
 //! drawn at every step, from which distributions, how it is blended, and how much the
 //! correction polynomial takes. Loaded from TOML (`fixtures/variability/version{1,2,3}.toml`)
 //! and validated with errors that name the field and the allowed range.

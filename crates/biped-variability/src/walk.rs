@@ -83,10 +83,10 @@ pub fn walk_version(
 /// How a walk is simulated beyond its variability model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WalkSettings {
-    /// Stabilising feedback (default: PD with ε = 0.1 s, method.md §3).
+    /// Stabilising feedback (default: PD with ε = 0.1 s, docs/control.md).
     pub feedback: Feedback,
     /// Check the stance foot's ground reaction (lift-off, slip) along every step and the
-    /// impact's physical validity (default: on, method.md §5). Off, only the kinematic falls
+    /// impact's physical validity (default: on, docs/reproduction.md). Off, only the kinematic falls
     /// count (hip too low, backwards, no or early touchdown, touchdown behind), as in a
     /// simulation that does not look at contact forces.
     pub contact_checks: bool,

@@ -1,4 +1,4 @@
-//! The Monte-Carlo study of Table I (method.md §5): versions × subjects × simulations × steps.
+//! The Monte-Carlo study of Table I (docs/reproduction.md): versions × subjects × simulations × steps.
 //!
 //! Every walk has a global index in a fixed order (version, subject, simulation); its random
 //! stream is (seed, subject, simulation) (`biped_variability::walk::study_stream`, shared by

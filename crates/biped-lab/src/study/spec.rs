@@ -28,7 +28,7 @@ pub struct StudySpec {
     /// Study seed.
     pub seed: u64,
     /// Whether stance-foot lift-off, slipping and invalid impacts count as falls (default: yes,
-    /// method.md §5); see [`WalkSettings::contact_checks`].
+    /// docs/reproduction.md); see [`WalkSettings::contact_checks`].
     #[serde(default = "contact_checks_default")]
     pub contact_checks: bool,
 }
