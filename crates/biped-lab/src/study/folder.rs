@@ -645,7 +645,15 @@ pub fn run_study(
     let rows = if shard.is_some() {
         Vec::new()
     } else {
-        write_results(spec, &lines, out)?
+        // The report's own walks (Fig. 2, human-likeness) keep to `--threads` too.
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(super::worker_threads(
+                options.threads,
+                spec.subjects.len() as u64,
+            ))
+            .build()
+            .map_err(|e| LabError::Usage(format!("thread pool: {e}")))?;
+        pool.install(|| write_results(spec, &lines, out))?
     };
     Ok(FolderRun {
         rows,

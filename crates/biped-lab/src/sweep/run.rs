@@ -460,6 +460,13 @@ pub fn run_sweep(
             "`--resume` and `--force` exclude each other".into(),
         ));
     }
+    // Every point's variability models are checked before any work (a product of scales may
+    // leave a model's allowed ranges even when each axis is within its own).
+    for point in config.points() {
+        for v in 1..=3u8 {
+            variability_model(&point, v)?;
+        }
+    }
     std::fs::create_dir_all(out).map_err(|e| folder_error(out, e.to_string()))?;
     let _lock = FolderLock::acquire(out, "biped sweep")?;
     let config_path = out.join("sweep_config.json");
