@@ -162,6 +162,10 @@ pub struct DesignSettings {
     /// version-3 walks complete as often as any larger one (the periodic start of designs
     /// without this constraint has 0.54–0.71).
     pub late_touchdown_min_normal: f64,
+    /// Which reference curves the gait is fitted to (default: the children's classes of
+    /// Schwartz et al. 2008; docs/calibration.md).
+    #[serde(default)]
+    pub reference: ReferenceCurves,
     /// Levenberg–Marquardt iterations at most.
     pub max_iterations: usize,
     /// Number of fit samples along the step.
@@ -183,8 +187,31 @@ impl Default for DesignSettings {
             max_eigenvalue: 0.9,
             late_touchdown_shift: 0.02,
             late_touchdown_min_normal: 0.8,
+            reference: ReferenceCurves::Schwartz,
             max_iterations: 150,
             samples: 21,
+        }
+    }
+}
+
+/// The reference curves a gait design fits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReferenceCurves {
+    /// Schwartz et al. (2008), the speed class of each subject (children; the shipped gaits).
+    #[default]
+    Schwartz,
+    /// Winter (1991) normal-cadence adult means for every subject
+    /// ([`ReferenceSet::winter`]).
+    Winter,
+}
+
+impl ReferenceCurves {
+    /// The curves.
+    pub fn set(self) -> &'static ReferenceSet {
+        match self {
+            ReferenceCurves::Schwartz => ReferenceSet::bundled(),
+            ReferenceCurves::Winter => ReferenceSet::winter(),
         }
     }
 }

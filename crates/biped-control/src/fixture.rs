@@ -7,7 +7,6 @@ use crate::design::{COEFFS, DesignError, DesignSettings, Problem, SubjectTargets
 use crate::gait::GaitShape;
 use crate::motion::MeanMotion;
 use crate::phase::{Phase, PhaseVariable};
-use crate::reference::ReferenceSet;
 use biped_hybrid::periodic::{Eigenvalue, PeriodicOptions, find_periodic_orbit};
 use biped_model::generated::human6;
 use biped_model::{Human6, Subject};
@@ -677,7 +676,7 @@ pub fn design_with(
     let model = Human6::for_subject(subject);
     let targets = SubjectTargets::for_subject(subject);
     let settings = *settings;
-    let problem = Problem::new(&model, targets, ReferenceSet::bundled(), settings);
+    let problem = Problem::new(&model, targets, settings.reference.set(), settings);
     let designed = problem.solve().map_err(|source| FixtureError::Design {
         subject: name,
         source,

@@ -583,6 +583,61 @@ impl ReferenceSet {
         })
     }
 
+    /// The design reference with adult curves (docs/calibration.md): hip, knee and ankle of
+    /// every speed class replaced by Winter's (1991) normal-cadence adult means and
+    /// between-subject SDs (`fixtures/winter-normal-gait/`, 0–98 % in 2 % steps; 100 % closes the
+    /// cycle on 0 %), the pelvis kept from the bundled set (Winter gives none). Winter's data are
+    /// of one speed (1.325 m/s): every subject is designed to the same curves, only its speed and
+    /// stride targets differ.
+    ///
+    /// # Panics
+    /// Only if the embedded file is malformed, which the crate's tests rule out.
+    pub fn winter() -> &'static ReferenceSet {
+        static SET: OnceLock<ReferenceSet> = OnceLock::new();
+        SET.get_or_init(|| {
+            let text =
+                include_str!("../../../fixtures/winter-normal-gait/winter_normal_mean_sd.csv");
+            let mut lines = text.lines();
+            let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+            let rows: Vec<Vec<f64>> = lines
+                .filter(|l| !l.trim().is_empty())
+                .map(|l| {
+                    l.split(',')
+                        .map(|v| v.trim().parse().expect("Winter numbers parse"))
+                        .collect()
+                })
+                .collect();
+            assert_eq!(rows.len(), SAMPLES - 1, "Winter: 0-98 % in 2 % steps");
+            let column = |key: &str| {
+                let c = header
+                    .iter()
+                    .position(|h| *h == key)
+                    .unwrap_or_else(|| panic!("Winter column {key}"));
+                let mut out = [0.0; SAMPLES];
+                for (i, r) in rows.iter().enumerate() {
+                    out[i] = r[c];
+                }
+                out[SAMPLES - 1] = out[0];
+                out
+            };
+            let mut set = ReferenceSet::bundled().clone();
+            for (joint, var) in [
+                (Joint::Hip, "hip_flexion_deg"),
+                (Joint::Knee, "knee_flexion_deg"),
+                (Joint::Ankle, "ankle_dorsiflexion_deg"),
+            ] {
+                let curve = Curve::from_samples(
+                    column(&format!("{var}_mean")),
+                    column(&format!("{var}_sd")),
+                );
+                for class in 0..5 {
+                    set.curves[class][joint.index()] = curve.clone();
+                }
+            }
+            set
+        })
+    }
+
     /// Parse CSV text: header [`CSV_HEADER`], then one line per sample
     /// (`speed_class,variable,gait_cycle_pct,mean_deg,sd_deg`) in any order. Blank lines are
     /// skipped; every class × variable needs all 51 samples, each exactly once.

@@ -538,3 +538,33 @@ fn step_targets_use_the_tabulated_curves() {
     assert!((t.stance_hip - tv.stance_hip - rad(pelvis)).abs() < 1e-12);
     assert_eq!(t.stance_knee, tv.stance_knee);
 }
+
+/// The adult design reference holds Winter's samples for hip, knee and ankle in every class,
+/// closes the cycle on 0 %, and keeps the bundled pelvis.
+#[test]
+fn winter_reference_is_the_adult_file_in_every_class() {
+    let text = include_str!("../../../fixtures/winter-normal-gait/winter_normal_mean_sd.csv");
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| l.split(',').map(|v| v.trim().parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 50);
+    let w = ReferenceSet::winter();
+    // Columns: pct, hip mean, hip sd, knee mean, knee sd, ankle mean, ankle sd, …
+    for class in SpeedClass::ALL {
+        for (joint, col) in [(Joint::Hip, 1), (Joint::Knee, 3), (Joint::Ankle, 5)] {
+            let c = w.curve(class, joint);
+            for (i, r) in rows.iter().enumerate() {
+                assert_eq!(c.mean_deg()[i], r[col], "{class:?} {joint:?} {i}");
+                assert_eq!(c.sd_deg()[i], r[col + 1]);
+            }
+            assert_eq!(c.mean_deg()[50], rows[0][col], "100 % closes on 0 %");
+        }
+        assert_eq!(
+            w.curve(class, Joint::Pelvis),
+            set().curve(class, Joint::Pelvis)
+        );
+    }
+}

@@ -116,6 +116,19 @@ pub const SETTINGS: &[Setting] = &[
         target: Target::Design(|d, v| d.torque_scale = v),
     },
     Setting {
+        name: "design.adult_reference",
+        min: 0.0,
+        max: 1.0,
+        doc: "reference curves the gaits are fitted to: 0 the children's classes of Schwartz et al. 2008 (default), 1 Winter's normal-cadence adults (values of 0.5 and above)",
+        target: Target::Design(|d, v| {
+            d.reference = if v >= 0.5 {
+                biped_control::design::ReferenceCurves::Winter
+            } else {
+                biped_control::design::ReferenceCurves::Schwartz
+            }
+        }),
+    },
+    Setting {
         name: "variability.magnitude_scale",
         min: 0.0,
         max: 4.0,
