@@ -358,9 +358,25 @@ fn check_kind(field: &str, v: &serde_json::Value, kind: Kind) -> Result<(), Fiel
             check_numbers_object(field, v, &template, true)
         }
         Kind::Settings => {
-            let template =
+            let mut template =
                 serde_json::to_value(DesignSettings::default()).expect("settings serialise");
-            check_numbers_object(field, v, &template, false)
+            // `reference` is a name, not a number, and optional (gait files from before it
+            // existed fit the default curves): checked on its own.
+            template
+                .as_object_mut()
+                .expect("settings are an object")
+                .remove("reference");
+            let mut numbers = v.clone();
+            if let Some(obj) = numbers.as_object_mut()
+                && let Some(r) = obj.remove("reference")
+                && serde_json::from_value::<crate::design::ReferenceCurves>(r.clone()).is_err()
+            {
+                return Err(bad(
+                    "settings.reference",
+                    format!("is {r}: allowed \"schwartz\" or \"winter\""),
+                ));
+            }
+            check_numbers_object(field, &numbers, &template, false)
         }
     }
 }
