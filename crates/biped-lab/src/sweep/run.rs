@@ -21,6 +21,10 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
+/// Strides of the periodic walk whose mean stance reaction gives a design's ground-reaction
+/// peak: the periodic gait repeats itself, so a few strides after the warm-up suffice.
+pub const PERIODIC_GRF_STRIDES: usize = 20;
+
 /// How the gait design of one subject at a point came out.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DesignOutcome {
@@ -247,11 +251,10 @@ fn design_outcome(subject: Subject, r: &Result<GaitFixture, String>) -> DesignOu
             grf_peak_bw: None,
         },
         Ok(f) => {
-            // The periodic gait's stance reaction, from 20 strides of the periodic walk.
             let spec = HumanLikenessSpec {
                 subject,
                 version: 0,
-                strides: 20,
+                strides: PERIODIC_GRF_STRIDES,
                 seed: 0,
                 sim: 0,
                 contact_checks: true,
