@@ -387,6 +387,70 @@ impl Curve {
     }
 }
 
+/// Winter's (1991) normal-cadence adult means and between-subject SDs, as converted in
+/// `fixtures/winter-normal-gait/` (read by [`ReferenceSet::winter`] and by the harness's adult
+/// reference).
+pub const WINTER_CSV: &str =
+    include_str!("../../../fixtures/winter-normal-gait/winter_normal_mean_sd.csv");
+
+/// A table of the adult fixtures' form: a header row (`gait_cycle_pct`, then `<var>_mean`,
+/// `<var>_sd`, …) and one row of numbers per sample of the gait cycle. The one reader of those
+/// files, for the design's reference and the human-likeness measures alike.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeanSdTable {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl MeanSdTable {
+    /// Parse a bundled table.
+    ///
+    /// # Panics
+    /// If the text is not such a table: only bundled fixtures are read this way, and their tests
+    /// parse them.
+    pub fn parse(text: &str) -> Self {
+        let mut lines = text.lines();
+        let header = lines
+            .next()
+            .expect("a header row")
+            .split(',')
+            .map(|h| h.trim().to_string())
+            .collect();
+        let rows = lines
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| {
+                l.split(',')
+                    .map(|v| v.trim().parse().expect("fixture numbers parse"))
+                    .collect()
+            })
+            .collect();
+        MeanSdTable { header, rows }
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Whether it has no samples.
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+
+    /// The column `key`, one value per sample.
+    ///
+    /// # Panics
+    /// If there is no such column (a bundled fixture's layout is fixed).
+    pub fn column(&self, key: &str) -> Vec<f64> {
+        let c = self
+            .header
+            .iter()
+            .position(|h| h == key)
+            .unwrap_or_else(|| panic!("fixture column {key}"));
+        self.rows.iter().map(|r| r[c]).collect()
+    }
+}
+
 /// The four sagittal curves of the five speed classes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReferenceSet {
@@ -595,28 +659,11 @@ impl ReferenceSet {
     pub fn winter() -> &'static ReferenceSet {
         static SET: OnceLock<ReferenceSet> = OnceLock::new();
         SET.get_or_init(|| {
-            let text =
-                include_str!("../../../fixtures/winter-normal-gait/winter_normal_mean_sd.csv");
-            let mut lines = text.lines();
-            let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-            let rows: Vec<Vec<f64>> = lines
-                .filter(|l| !l.trim().is_empty())
-                .map(|l| {
-                    l.split(',')
-                        .map(|v| v.trim().parse().expect("Winter numbers parse"))
-                        .collect()
-                })
-                .collect();
-            assert_eq!(rows.len(), SAMPLES - 1, "Winter: 0-98 % in 2 % steps");
+            let table = MeanSdTable::parse(WINTER_CSV);
+            assert_eq!(table.len(), SAMPLES - 1, "Winter: 0-98 % in 2 % steps");
             let column = |key: &str| {
-                let c = header
-                    .iter()
-                    .position(|h| *h == key)
-                    .unwrap_or_else(|| panic!("Winter column {key}"));
                 let mut out = [0.0; SAMPLES];
-                for (i, r) in rows.iter().enumerate() {
-                    out[i] = r[c];
-                }
+                out[..SAMPLES - 1].copy_from_slice(&table.column(key));
                 out[SAMPLES - 1] = out[0];
                 out
             };

@@ -4,6 +4,7 @@
 //! (`fixtures/adult_reference.toml`). All are embedded at compile time from `fixtures/`, where
 //! each folder keeps its source note and licence.
 
+use biped_control::reference::{MeanSdTable, WINTER_CSV};
 use biped_measures::CYCLE_SAMPLES;
 use serde::Deserialize;
 use std::sync::OnceLock;
@@ -56,29 +57,13 @@ pub struct AdultGait {
     pub grf_vertical: AdultCurve,
 }
 
-/// Parse a source CSV (header row, `gait_cycle_pct` first, then `<var>_mean`, `<var>_sd`).
+/// Read a source table (`gait_cycle_pct` first, then `<var>_mean`, `<var>_sd`).
 fn parse(name: &'static str, text: &str) -> AdultGait {
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let rows: Vec<Vec<f64>> = lines
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| {
-            l.split(',')
-                .map(|v| v.trim().parse().expect("fixture numbers parse"))
-                .collect()
-        })
-        .collect();
-    let column = |key: &str| -> Vec<f64> {
-        let c = header
-            .iter()
-            .position(|h| *h == key)
-            .unwrap_or_else(|| panic!("fixture column {key}"));
-        rows.iter().map(|r| r[c]).collect()
-    };
+    let table = MeanSdTable::parse(text);
     let curve = |var: &str| AdultCurve {
-        percent: column("gait_cycle_pct"),
-        mean: column(&format!("{var}_mean")),
-        sd: column(&format!("{var}_sd")),
+        percent: table.column("gait_cycle_pct"),
+        mean: table.column(&format!("{var}_mean")),
+        sd: table.column(&format!("{var}_sd")),
     };
     AdultGait {
         name,
@@ -105,12 +90,7 @@ pub fn dorschky_p01() -> &'static AdultGait {
 /// 0, 2, …, 98 % (`fixtures/winter-normal-gait/`; see its rights caveat).
 pub fn winter() -> &'static AdultGait {
     static DATA: OnceLock<AdultGait> = OnceLock::new();
-    DATA.get_or_init(|| {
-        parse(
-            "Winter",
-            include_str!("../../../fixtures/winter-normal-gait/winter_normal_mean_sd.csv"),
-        )
-    })
+    DATA.get_or_init(|| parse("Winter", WINTER_CSV))
 }
 
 /// The reference of one human-likeness measure.

@@ -345,6 +345,21 @@ enum GaitCommand {
     },
 }
 
+/// A progress bar of `len` `unit`s on stderr, hidden when stderr is not a terminal.
+fn progress_bar(len: u64, unit: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(len);
+    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{pos}}/{{len}} {unit}, {{elapsed}} elapsed, ~{{eta}} left"
+        ))
+        .expect("valid template"),
+    );
+    bar
+}
+
 fn print_json<T: serde::Serialize>(value: &T) {
     println!(
         "{}",
@@ -527,10 +542,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 "sweep: {mine} of {points} points, each {} walks x {} steps per version and subject and a {}-stride version-3 walk per subject",
                 cfg.sims, cfg.steps, cfg.strides
             );
-            let bar = indicatif::ProgressBar::new(mine);
-            if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-                bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-            }
+            let bar = progress_bar(mine, "points");
             let start = std::time::Instant::now();
             let opts = biped_lab::sweep::run::SweepOptions {
                 threads,
@@ -589,16 +601,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             let threads =
                 biped_lab::limits::count("threads", threads, 0, biped_lab::limits::MAX_THREADS)?;
             let part = spec.walks().in_shard(shard).len();
-            let bar = indicatif::ProgressBar::new(part);
-            if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-                bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-            }
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{bar:40} {pos}/{len} walks, {elapsed} elapsed, ~{eta} left",
-                )
-                .expect("valid template"),
-            );
+            let bar = progress_bar(part, "walks");
             eprintln!(
                 "Table I study: versions {:?} x subjects {:?} x {} simulations x {} steps, seed {}{}{}",
                 spec.versions,

@@ -167,12 +167,17 @@ pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
     );
     let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    // The adult stride-time CV range and the paper's pattern (separation > 0).
+    // The adult stride-time CV range (fixtures/adult_reference.toml) and the paper's pattern
+    // (separation > 0).
+    let adult = crate::adult::AdultReference::bundled()
+        .measure("stride_time_cv_percent")
+        .expect("the adult reference has the stride-time CV");
+    let (adult_low, adult_high) = (adult.low.unwrap_or(0.0), adult.high.unwrap_or(0.0));
     let _ = writeln!(
         s,
         r##"<rect x="{:.1}" y="{mt}" width="{:.1}" height="{ph}" fill="#2ca02c" fill-opacity="0.12"/>"##,
-        px(0.99),
-        px(2.61) - px(0.99)
+        px(adult_low),
+        px(adult_high) - px(adult_low)
     );
     let _ = writeln!(
         s,

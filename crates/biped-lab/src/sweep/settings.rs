@@ -64,6 +64,18 @@ const ALL: [usize; 5] = [0, 1, 2, 3, 4];
 /// The stance ankle, which version 3 treats apart.
 const STANCE_ANKLE: usize = 3;
 
+/// Version 3's stance-ankle magnitude scale over version 2's in the bundled models (the paper's
+/// 12× reduction: 1/12).
+fn bundled_v3_ankle_ratio() -> f64 {
+    let scale = |v| {
+        VariabilityModel::bundled(v)
+            .expect("bundled models load")
+            .joints()[STANCE_ANKLE]
+            .magnitude_scale
+    };
+    scale(3) / scale(2)
+}
+
 /// Every setting a sweep may name.
 pub const SETTINGS: &[Setting] = &[
     Setting {
@@ -197,8 +209,8 @@ pub const SETTINGS: &[Setting] = &[
         doc: "version 3's stance-ankle magnitude scale relative to version 2's (default 1/12, the paper's 12× reduction)",
         target: Target::Variability(|version, m, v| {
             if version == 3 {
-                // The bundled version 3 holds version 2's scale divided by 12.
-                m.joints_mut()[STANCE_ANKLE].magnitude_scale *= v * 12.0;
+                // Relative to the bundled ratio, so the other axes' multipliers still compose.
+                m.joints_mut()[STANCE_ANKLE].magnitude_scale *= v / bundled_v3_ankle_ratio();
             }
         }),
     },
@@ -243,7 +255,10 @@ mod tests {
                 ("variability.magnitude_scale", 1.0),
                 ("variability.hip_scale", 1.0),
                 ("variability.frequency_scale", 1.0),
-                ("variability.v3_stance_ankle_scale", 1.0 / 12.0),
+                (
+                    "variability.v3_stance_ankle_scale",
+                    bundled_v3_ankle_ratio(),
+                ),
                 ("variability.s_c", bundled.s_c),
             ] {
                 let mut m = bundled.clone();
