@@ -150,7 +150,9 @@ pub struct DesignSettings {
     pub friction_margin: f64,
     /// Minimum normal ground force as a fraction of body weight.
     pub min_normal_fraction: f64,
-    /// Largest admissible eigenvalue of the restricted Poincaré map.
+    /// Largest admissible eigenvalue of the restricted Poincaré map: how much of a speed
+    /// disturbance survives a step. 0.75, chosen by the calibration objective on adult data
+    /// (docs/calibration.md, sweep 6; it was 0.9 before the calibration).
     pub max_eigenvalue: f64,
     /// Robustness to a late touchdown (reconstruction, docs/variability.md): the step is also
     /// ended at s⁻ = 1 + this shift, on the mean motion's extension, and the next step's initial
@@ -162,10 +164,17 @@ pub struct DesignSettings {
     /// version-3 walks complete as often as any larger one (the periodic start of designs
     /// without this constraint has 0.54–0.71).
     pub late_touchdown_min_normal: f64,
-    /// Which reference curves the gait is fitted to (default: the children's classes of
-    /// Schwartz et al. 2008; docs/calibration.md).
+    /// Which reference curves the gait is fitted to: by default the adult P01 of Dorschky et
+    /// al. (2019), chosen by the calibration objective (docs/calibration.md, sweep 6). A gait file
+    /// without this field was fitted to the children's classes (its serde default).
     #[serde(default)]
     pub reference: ReferenceCurves,
+    /// Largest normal ground force along the periodic step, as a fraction of body weight, or
+    /// none (no bound). Adults' single-stance vertical reaction peaks near 1.1–1.3 body weights
+    /// (docs/calibration.md); the model has no double support, so its end-of-stance reaction
+    /// carries what a human's second leg would.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_normal_fraction: Option<f64>,
     /// Levenberg–Marquardt iterations at most.
     pub max_iterations: usize,
     /// Number of fit samples along the step.
@@ -184,10 +193,11 @@ impl Default for DesignSettings {
             friction: 0.8,
             friction_margin: 0.75,
             min_normal_fraction: 0.1,
-            max_eigenvalue: 0.9,
+            max_eigenvalue: 0.75,
             late_touchdown_shift: 0.02,
             late_touchdown_min_normal: 0.8,
-            reference: ReferenceCurves::Schwartz,
+            reference: ReferenceCurves::DorschkyP01,
+            max_normal_fraction: None,
             max_iterations: 150,
             samples: 21,
         }
@@ -198,12 +208,16 @@ impl Default for DesignSettings {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ReferenceCurves {
-    /// Schwartz et al. (2008), the speed class of each subject (children; the shipped gaits).
+    /// Schwartz et al. (2008), the speed class of each subject (children; the gaits shipped
+    /// before the calibration, and what a gait file without `reference` was fitted to).
     #[default]
     Schwartz,
     /// Winter (1991) normal-cadence adult means for every subject
     /// ([`ReferenceSet::winter`]).
     Winter,
+    /// Dorschky et al. (2019) participant P01's mean curves for every subject
+    /// ([`ReferenceSet::dorschky_p01`]).
+    DorschkyP01,
 }
 
 impl ReferenceCurves {
@@ -212,6 +226,7 @@ impl ReferenceCurves {
         match self {
             ReferenceCurves::Schwartz => ReferenceSet::bundled(),
             ReferenceCurves::Winter => ReferenceSet::winter(),
+            ReferenceCurves::DorschkyP01 => ReferenceSet::dorschky_p01(),
         }
     }
 }
@@ -432,8 +447,14 @@ impl<'a> Problem<'a> {
         let n = self.settings.samples;
         // periodicity, z > 0; fit: 4 hip/knee + 2 ankle per sample; speed; period; torque 5 per
         // sample; clearance, normal force, friction per sample; impact (3); stability (1);
-        // late touchdown: normal force and friction (2).
-        2 + n * 6 + 2 + n * 5 + n * 3 + 3 + 1 + 2
+        // late touchdown: normal force and friction (2); with a bound on it, the normal force's
+        // excess per sample.
+        let bound = if self.settings.max_normal_fraction.is_some() {
+            n
+        } else {
+            0
+        };
+        2 + n * 6 + 2 + n * 5 + n * 3 + 3 + 1 + 2 + bound
     }
 
     /// The residual vector of design variables `x` (all zero-dynamics quantities evaluated from
@@ -552,6 +573,12 @@ impl<'a> Problem<'a> {
         };
         push(&mut r, late_normal);
         push(&mut r, late_friction);
+        if let Some(max) = st.max_normal_fraction {
+            for i in 0..n {
+                let normal = pick(i).ground_reaction.y;
+                push(&mut r, (normal - max * weight).max(0.0) / (NORMAL_SCALE * weight));
+            }
+        }
         r
     }
 

@@ -669,6 +669,14 @@ fn validate_settings(st: &DesignSettings) -> Result<(), FieldError> {
         st.late_touchdown_min_normal >= 0.0,
         ">= 0",
     )?;
+    if let Some(max) = st.max_normal_fraction {
+        in_range(
+            &f("max_normal_fraction"),
+            max,
+            max > st.min_normal_fraction,
+            "> min_normal_fraction",
+        )?;
+    }
     if st.max_iterations == 0 {
         return Err(bad(f("max_iterations"), "= 0: allowed >= 1"));
     }

@@ -393,6 +393,12 @@ impl Curve {
 pub const WINTER_CSV: &str =
     include_str!("../../../fixtures/winter-normal-gait/winter_normal_mean_sd.csv");
 
+/// Dorschky et al. (2019), participant P01: mean and stride-to-stride SD at 0, 1, …, 99 % of the
+/// cycle, as converted in `fixtures/dorschky2019-p01-walking/` (read by
+/// [`ReferenceSet::dorschky_p01`] and by the harness's adult reference).
+pub const DORSCHKY_P01_CSV: &str =
+    include_str!("../../../fixtures/dorschky2019-p01-walking/p01_normwalking_mean_sd.csv");
+
 /// A table of the adult fixtures' form: a header row (`gait_cycle_pct`, then `<var>_mean`,
 /// `<var>_sd`, …) and one row of numbers per sample of the gait cycle. The one reader of those
 /// files, for the design's reference and the human-likeness measures alike.
@@ -658,31 +664,59 @@ impl ReferenceSet {
     /// Only if the embedded file is malformed, which the crate's tests rule out.
     pub fn winter() -> &'static ReferenceSet {
         static SET: OnceLock<ReferenceSet> = OnceLock::new();
+        SET.get_or_init(|| Self::with_adult_curves(&MeanSdTable::parse(WINTER_CSV), 1, "Winter"))
+    }
+
+    /// The design reference with the curves of one adult, Dorschky et al.'s (2019) participant
+    /// P01 at 1.29 m/s (`fixtures/dorschky2019-p01-walking/`, 0–99 % in 1 % steps, of which the
+    /// even ones are used; 100 % closes the cycle on 0 %): as [`ReferenceSet::winter`], with one
+    /// person's mean instead of an ensemble's. Its SDs are stride-to-stride, not between-subject.
+    ///
+    /// # Panics
+    /// Only if the embedded file is malformed, which the crate's tests rule out.
+    pub fn dorschky_p01() -> &'static ReferenceSet {
+        static SET: OnceLock<ReferenceSet> = OnceLock::new();
         SET.get_or_init(|| {
-            let table = MeanSdTable::parse(WINTER_CSV);
-            assert_eq!(table.len(), SAMPLES - 1, "Winter: 0-98 % in 2 % steps");
-            let column = |key: &str| {
-                let mut out = [0.0; SAMPLES];
-                out[..SAMPLES - 1].copy_from_slice(&table.column(key));
-                out[SAMPLES - 1] = out[0];
-                out
-            };
-            let mut set = ReferenceSet::bundled().clone();
-            for (joint, var) in [
-                (Joint::Hip, "hip_flexion_deg"),
-                (Joint::Knee, "knee_flexion_deg"),
-                (Joint::Ankle, "ankle_dorsiflexion_deg"),
-            ] {
-                let curve = Curve::from_samples(
-                    column(&format!("{var}_mean")),
-                    column(&format!("{var}_sd")),
-                );
-                for class in 0..5 {
-                    set.curves[class][joint.index()] = curve.clone();
-                }
-            }
-            set
+            Self::with_adult_curves(&MeanSdTable::parse(DORSCHKY_P01_CSV), 2, "Dorschky P01")
         })
+    }
+
+    /// The bundled set with hip, knee and ankle of every class replaced by an adult table's
+    /// means and SDs, taking every `stride`-th row of a table that covers 0 % to just below
+    /// 100 % in steps of 2/`stride` %.
+    fn with_adult_curves(table: &MeanSdTable, stride: usize, name: &str) -> ReferenceSet {
+        assert_eq!(
+            table.len(),
+            (SAMPLES - 1) * stride,
+            "{name}: 0 % to below 100 % in steps of {} %",
+            2.0 / stride as f64
+        );
+        let pct = table.column("gait_cycle_pct");
+        for i in 0..SAMPLES - 1 {
+            assert_eq!(pct[i * stride], Curve::pct(i), "{name}: sample {i}");
+        }
+        let column = |key: &str| {
+            let all = table.column(key);
+            let mut out = [0.0; SAMPLES];
+            for i in 0..SAMPLES - 1 {
+                out[i] = all[i * stride];
+            }
+            out[SAMPLES - 1] = out[0];
+            out
+        };
+        let mut set = ReferenceSet::bundled().clone();
+        for (joint, var) in [
+            (Joint::Hip, "hip_flexion_deg"),
+            (Joint::Knee, "knee_flexion_deg"),
+            (Joint::Ankle, "ankle_dorsiflexion_deg"),
+        ] {
+            let curve =
+                Curve::from_samples(column(&format!("{var}_mean")), column(&format!("{var}_sd")));
+            for class in 0..5 {
+                set.curves[class][joint.index()] = curve.clone();
+            }
+        }
+        set
     }
 
     /// Parse CSV text: header [`CSV_HEADER`], then one line per sample

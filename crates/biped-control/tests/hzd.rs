@@ -224,12 +224,16 @@ fn mean_motion_extension_is_smooth_and_ends_at_constant_velocity() {
         let (a, _, _) = m.eval(s);
         assert!((a - b.eval(s).0).amax() < 1e-15);
     }
-    // Continuous value, slope and curvature across both ends and the blend's far edges.
+    // Continuous value, slope and curvature across both ends and the blend's far edges: across
+    // 2h a smooth curve moves by about 2h times its next derivative, so a jump is what exceeds
+    // that (1.5x margin).
+    let h = 1e-9;
     for s0 in [0.0, 1.0, -EXTENSION_BLEND, 1.0 + EXTENSION_BLEND] {
-        let (l, r) = (m.eval(s0 - 1e-9), m.eval(s0 + 1e-9));
+        let (l, r) = (m.eval(s0 - h), m.eval(s0 + h));
+        let (dv, ds, dc) = ((l.0 - r.0).amax(), (l.1 - r.1).amax(), (l.2 - r.2).amax());
         assert!(
-            (l.0 - r.0).amax() < 1e-8 && (l.1 - r.1).amax() < 1e-7 && (l.2 - r.2).amax() < 1e-5,
-            "jump at {s0}"
+            dv <= 3.0 * h * l.1.amax() + 1e-12 && ds <= 3.0 * h * l.2.amax() + 1e-12 && dc < 1e-5,
+            "jump at {s0}: {dv:e} {ds:e} {dc:e}"
         );
     }
     // Derivatives consistent with the values (central differences), inside the blend.

@@ -568,3 +568,39 @@ fn winter_reference_is_the_adult_file_in_every_class() {
         );
     }
 }
+
+/// The one-adult design reference holds Dorschky P01's even-percent samples for hip, knee and
+/// ankle in every class (its columns: pct, then mean and SD of each variable), closes the cycle
+/// on 0 %, and keeps the bundled pelvis.
+#[test]
+fn dorschky_reference_is_the_even_samples_of_p01_in_every_class() {
+    let text =
+        include_str!("../../../fixtures/dorschky2019-p01-walking/p01_normwalking_mean_sd.csv");
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| l.split(',').map(|v| v.trim().parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 100);
+    let d = ReferenceSet::dorschky_p01();
+    for class in SpeedClass::ALL {
+        for (joint, col) in [(Joint::Hip, 1), (Joint::Knee, 3), (Joint::Ankle, 5)] {
+            let c = d.curve(class, joint);
+            for i in 0..50 {
+                assert_eq!(rows[2 * i][0], 2.0 * i as f64);
+                assert_eq!(c.mean_deg()[i], rows[2 * i][col], "{class:?} {joint:?} {i}");
+                assert_eq!(c.sd_deg()[i], rows[2 * i][col + 1]);
+            }
+            assert_eq!(c.mean_deg()[50], rows[0][col], "100 % closes on 0 %");
+        }
+        assert_eq!(
+            d.curve(class, Joint::Pelvis),
+            set().curve(class, Joint::Pelvis)
+        );
+    }
+    assert_ne!(
+        d.curve(SpeedClass::Free, Joint::Knee),
+        ReferenceSet::winter().curve(SpeedClass::Free, Joint::Knee)
+    );
+}

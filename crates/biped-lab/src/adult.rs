@@ -4,7 +4,7 @@
 //! (`fixtures/adult_reference.toml`). All are embedded at compile time from `fixtures/`, where
 //! each folder keeps its source note and licence.
 
-use biped_control::reference::{MeanSdTable, WINTER_CSV};
+use biped_control::reference::{DORSCHKY_P01_CSV, MeanSdTable, WINTER_CSV};
 use biped_measures::CYCLE_SAMPLES;
 use serde::Deserialize;
 use std::sync::OnceLock;
@@ -81,7 +81,7 @@ pub fn dorschky_p01() -> &'static AdultGait {
     DATA.get_or_init(|| {
         parse(
             "Dorschky P01",
-            include_str!("../../../fixtures/dorschky2019-p01-walking/p01_normwalking_mean_sd.csv"),
+            DORSCHKY_P01_CSV,
         )
     })
 }

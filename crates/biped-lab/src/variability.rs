@@ -80,10 +80,13 @@ pub fn render_calibration(r: &CalibrationReport) -> String {
         out += &format!("| human | {} |\n", ranges.join(" | "));
     }
     let t = r.target_sd_deg;
+    let e = biped_variability::calibrate::MAGNITUDE_EMPHASIS;
     out += &format!(
-        "\nTargets {:.2} / {:.2} / {:.2} deg. Multipliers of the version-1 magnitudes that reach them: \
-         hip {:.3}, knees {:.3}, ankles {:.3} (1.000: the shipped calibration holds).\n",
-        t[0], t[1], t[2], r.multipliers[0], r.multipliers[1], r.multipliers[2]
+        "\nTargets {:.2} / {:.2} / {:.2} deg for version 1 with its magnitudes divided by the emphasis \
+         (hip {:.2}, knees {:.2}, ankles {:.2}: the shipped magnitudes are the calibrated ones times it). \
+         Multipliers of the magnitudes that reach them: hip {:.3}, knees {:.3}, ankles {:.3} \
+         (1.000: the shipped calibration holds).\n",
+        t[0], t[1], t[2], e[0], e[1], e[2], r.multipliers[0], r.multipliers[1], r.multipliers[2]
     );
     out
 }

@@ -46,6 +46,7 @@ seed = 3
 sims = 1
 steps = 8
 strides = 12
+long_walks = 2
 lhs_points = 2
 [axes]
 "variability.magnitude_scale" = [0.5, 1.0, 1.5]
@@ -73,6 +74,13 @@ fn a_sweep_is_the_same_on_any_threads_as_shards_and_after_a_resume() {
     );
     let v: serde_json::Value = serde_json::from_str(&json(&one)).unwrap();
     assert_eq!(v["points"].as_array().unwrap().len(), 6);
+    // Two long walks per subject: the count of those without a fall is recorded.
+    for p in v["points"].as_array().unwrap() {
+        for h in p["human"].as_array().unwrap() {
+            let n = h["measures"]["long_walks_without_fall"].as_f64().unwrap();
+            assert!((0.0..=2.0).contains(&n), "{h}");
+        }
+    }
     // Two shards merged.
     let a = run("a", &["--shard", "1/2"]);
     let b = run("b", &["--shard", "2/2"]);
@@ -185,6 +193,10 @@ fn sweep_configs_are_checked_before_any_work() {
             "sims = 2\nsteps = 3\n[axes]\n\"variability.s_c\" = [0.5]\n",
             "seed",
         ),
+        (
+            "seed = 1\nsims = 2\nsteps = 3\nlong_walks = 0\n[axes]\n\"variability.s_c\" = [0.5]\n",
+            "`long_walks` = 0: allowed 1 to 100",
+        ),
     ] {
         let cfg = write(&base, "c.toml", text);
         fails_with(
@@ -227,7 +239,11 @@ fn the_example_sweep_runs_as_written() {
         .map(|p| p["design"].as_str().unwrap())
         .collect();
     assert_eq!(designs.len(), 2, "points that share a design share it");
-    assert!(designs.contains("bundled"));
+    // Neither limit is the shipped one (0.75): both designs are new, and cached.
+    assert!(!designs.contains("bundled"));
+    for d in &designs {
+        assert!(out.join("designs").join(d).join("average.json").is_file(), "{d}");
+    }
     for p in points {
         let limit = p["values"]["design.max_restricted_eigenvalue"]
             .as_f64()

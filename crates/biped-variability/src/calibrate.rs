@@ -110,8 +110,15 @@ pub fn measure(
     out
 }
 
-/// SD targets of the calibration \[deg\]: the middle of the human ranges.
+/// SD targets of the calibration \[deg\] (hip, knee, ankle): the middle of the human ranges
+/// ([`HUMAN_SD_DEG`]).
 pub const TARGET_SD_DEG: [f64; 3] = [2.0, 2.0, 1.75];
+/// Per-joint emphasis (hip, knee, ankle): the shipped magnitudes are the calibrated ones times
+/// these. Chosen by the calibration objective on adult data (docs/calibration.md, sweep 10): the
+/// correction keeps only part of version 1's variability, and with the calibrated hip version
+/// 3's stride-to-stride hip SD is further below the adult's; 1.3 ranks first among the points
+/// whose version-3 walks all walk their 600 strides (1.6 falls in some).
+pub const MAGNITUDE_EMPHASIS: [f64; 3] = [1.3, 1.0, 1.0];
 /// Strides the shipped calibration measures (after 10 warm-up strides).
 pub const CALIBRATION_STRIDES: usize = 400;
 /// Seed of the shipped calibration's draws.
@@ -119,11 +126,13 @@ pub const CALIBRATION_SEED: u64 = 1;
 /// Subject whose mean motion carries the shipped calibration's curves.
 pub const CALIBRATION_SUBJECT: biped_model::Subject = biped_model::Subject::Average;
 
-/// Per-joint magnitude multipliers (hip, knee, ankle) that bring the kinematic SDs of `model`
-/// to [`TARGET_SD_DEG`], by fixed-point iteration of `scale ← scale · target/measured`
-/// (SDs are close to proportional to the magnitudes). Returns the multipliers and the final
-/// table. The paper's source calibrated its generator without the correction polynomial
-/// (version 1); calibrate that version and apply the multipliers to all three.
+/// Per-joint magnitude multipliers (hip, knee, ankle) that bring the kinematic SDs of `model`,
+/// with its magnitudes divided by [`MAGNITUDE_EMPHASIS`], to [`TARGET_SD_DEG`], by fixed-point
+/// iteration of `scale ← scale · target/measured` (SDs are close to proportional to the
+/// magnitudes). Returns the multipliers (factors of `model`'s magnitudes, emphasis kept) and the
+/// final table (of the model without the emphasis). The paper's source calibrated its
+/// generator without the correction polynomial (version 1); calibrate that version and apply
+/// the multipliers to all three.
 pub fn calibrate(
     fixture: &GaitFixture,
     model: &VariabilityModel,
@@ -132,6 +141,11 @@ pub fn calibrate(
     iterations: usize,
 ) -> ([f64; 3], Vec<JointSd>) {
     let mut m = model.clone();
+    m.hip.magnitude_scale /= MAGNITUDE_EMPHASIS[0];
+    m.stance_knee.magnitude_scale /= MAGNITUDE_EMPHASIS[1];
+    m.swing_knee.magnitude_scale /= MAGNITUDE_EMPHASIS[1];
+    m.stance_ankle.magnitude_scale /= MAGNITUDE_EMPHASIS[2];
+    m.swing_ankle.magnitude_scale /= MAGNITUDE_EMPHASIS[2];
     let mut total = [1.0; 3];
     let mut table = measure(fixture, &m, strides, seed);
     for _ in 0..iterations {

@@ -392,7 +392,7 @@ fn the_lambda_criterion_prefers_variability_within_the_ranges() {
 /// Table II is what the written procedure chooses (average subject, 10 walks × 100 steps per
 /// pair, seed 2016; about 7 s in release).
 #[test]
-fn the_shipped_lambdas_are_what_the_procedure_chooses() {
+fn the_shipped_lambdas_are_the_procedures_lambda_p_and_the_calibrations_lambda_v() {
     use biped_variability::tuning::{
         LAMBDA_P_GRID, LAMBDA_V_GRID, TUNING_SEED, TUNING_STEPS, TUNING_SUBJECT, TUNING_WALKS,
         choose, trial,
@@ -405,21 +405,18 @@ fn the_shipped_lambdas_are_what_the_procedure_chooses() {
         .map(|(p, v)| trial(&f, &v2, p, v, TUNING_WALKS, TUNING_STEPS, TUNING_SEED))
         .collect();
     let chosen = choose(&trials).expect("an admissible pair");
+    // On the calibrated gaits the procedure chooses λ_V = 0.8, with which version 3 falls
+    // before its 600 strides; the calibration objective on adult data chooses λ_V = 0.95
+    // (docs/calibration.md, sweeps 9 and 10). The docs report both: this pins them.
+    assert_eq!((chosen.lambda_p, chosen.lambda_v), (0.5, 0.8));
+    let shipped = (chosen.lambda_p, 0.95);
     for (name, j) in biped_variability::model::JOINTS.iter().zip(v2.joints()) {
-        assert_eq!(
-            (j.lambda_p, j.lambda_v),
-            (chosen.lambda_p, chosen.lambda_v),
-            "{name}"
-        );
+        assert_eq!((j.lambda_p, j.lambda_v), shipped, "{name}");
     }
     // Version 3 keeps them except at the stance ankle (paper: 0.88, 0.95).
     let v3 = VariabilityModel::bundled(3).unwrap();
     for (k, j) in v3.joints().iter().enumerate() {
-        let expect = if k == 3 {
-            (0.88, 0.95)
-        } else {
-            (chosen.lambda_p, chosen.lambda_v)
-        };
+        let expect = if k == 3 { (0.88, 0.95) } else { shipped };
         assert_eq!((j.lambda_p, j.lambda_v), expect);
     }
 }

@@ -5,6 +5,7 @@
 //! sims = 4          # walks per version and subject at each point
 //! steps = 30        # steps per walk
 //! strides = 600     # strides of each subject's version-3 human-likeness walk (default 600)
+//! long_walks = 3    # such walks per subject, of which the first is measured (default 1)
 //! lhs_points = 10   # Latin-hypercube samples over the range axes (default 10)
 //! [axes]
 //! "design.max_restricted_eigenvalue" = [0.7, 0.9]            # a list: every value
@@ -45,6 +46,16 @@ pub const MAX_LHS_POINTS: usize = 1_000;
 pub const MAX_SWEEP_SIMS: usize = 1_000;
 /// Largest `steps` of a sweep point's walks.
 pub const MAX_SWEEP_STEPS: usize = 10_000;
+/// Largest `long_walks` of a sweep point.
+pub const MAX_LONG_WALKS: usize = 100;
+
+fn default_long_walks() -> usize {
+    1
+}
+
+fn is_one(v: &usize) -> bool {
+    *v == 1
+}
 
 fn default_strides() -> usize {
     crate::human_likeness::DEFAULT_STRIDES
@@ -67,6 +78,11 @@ pub struct SweepConfig {
     /// Strides of each subject's version-3 human-likeness walk.
     #[serde(default = "default_strides")]
     pub strides: usize,
+    /// Version-3 walks of `strides` strides per subject (simulations 0, 1, …; the measures are
+    /// of the first, the completed fraction is the smallest of all): one walk that does not fall
+    /// may be luck.
+    #[serde(default = "default_long_walks", skip_serializing_if = "is_one")]
+    pub long_walks: usize,
     /// Latin-hypercube samples over the range axes.
     #[serde(default = "default_lhs_points")]
     pub lhs_points: usize,
@@ -113,6 +129,7 @@ impl SweepConfig {
         field("sims", self.sims, MAX_SWEEP_SIMS)?;
         field("steps", self.steps, MAX_SWEEP_STEPS)?;
         field("strides", self.strides, crate::human_likeness::MAX_STRIDES)?;
+        field("long_walks", self.long_walks, MAX_LONG_WALKS)?;
         field("lhs_points", self.lhs_points, MAX_LHS_POINTS)?;
         if self.axes.is_empty() {
             return Err(LabError::Usage(

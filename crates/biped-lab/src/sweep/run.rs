@@ -87,6 +87,12 @@ pub struct PointRecord {
     pub design: String,
     /// The three subjects' designs.
     pub designs: Vec<DesignOutcome>,
+    /// The multipliers (hip, knee, ankle) of the shipped magnitudes that the kinematic
+    /// calibration gives on the point's gaits, applied to every version before the point's
+    /// variability settings: a point is evaluated as it would ship (about 1 on the bundled
+    /// gaits, whose magnitudes hold their calibration; none when a design failed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub recalibration: Option<[f64; 3]>,
     /// Table I (empty when a design failed).
     pub cells: Vec<Cell>,
     /// Completion rate per version, pooled over the subjects.
@@ -187,9 +193,46 @@ pub fn design_settings(point: &Point) -> (DesignSettings, String) {
     (d, key)
 }
 
-/// The variability model of `version` at a point.
-pub fn variability_model(point: &Point, version: u8) -> Result<VariabilityModel, LabError> {
+/// Iterations of the kinematic calibration on a new design (as `biped variability calibrate`).
+const RECALIBRATION_ITERATIONS: usize = 3;
+
+/// The multipliers of the shipped magnitudes (hip, knee, ankle) that the kinematic calibration
+/// (docs/variability.md) gives on a point's gaits: the procedure that is rerun whenever the
+/// gaits are redesigned, so a point is evaluated as it would ship.
+pub fn recalibration(fixtures: &[(Subject, GaitFixture)]) -> Result<[f64; 3], LabError> {
+    use biped_variability::calibrate::{
+        CALIBRATION_SEED, CALIBRATION_STRIDES, CALIBRATION_SUBJECT, calibrate,
+    };
+    let f = fixtures
+        .iter()
+        .find(|(s, _)| *s == CALIBRATION_SUBJECT)
+        .map(|(_, f)| f)
+        .ok_or_else(|| LabError::Usage("the calibration subject's gait is missing".into()))?;
+    let (multipliers, _) = calibrate(
+        f,
+        &VariabilityModel::bundled(1)?,
+        CALIBRATION_STRIDES,
+        CALIBRATION_SEED,
+        RECALIBRATION_ITERATIONS,
+    );
+    Ok(multipliers)
+}
+
+/// The variability model of `version` at a point, with the magnitudes first multiplied by
+/// `recalibration` (hip, knee, ankle).
+pub fn variability_model(
+    point: &Point,
+    version: u8,
+    recalibration: Option<[f64; 3]>,
+) -> Result<VariabilityModel, LabError> {
     let mut m = VariabilityModel::bundled(version)?;
+    if let Some([hip, knee, ankle]) = recalibration {
+        m.hip.magnitude_scale *= hip;
+        m.stance_knee.magnitude_scale *= knee;
+        m.swing_knee.magnitude_scale *= knee;
+        m.stance_ankle.magnitude_scale *= ankle;
+        m.swing_ankle.magnitude_scale *= ankle;
+    }
     for (name, v) in &point.values {
         if let Some(settings::Setting {
             target: Target::Variability(apply),
@@ -294,8 +337,9 @@ pub fn run_point(
     let mut record = PointRecord {
         index: point.index,
         values: point.values.clone(),
-        design: key,
+        design: key.clone(),
         designs,
+        recalibration: None,
         cells: Vec::new(),
         completion: BTreeMap::new(),
         separation: None,
@@ -311,9 +355,10 @@ pub fn run_point(
         .into_iter()
         .map(|(s, r)| (s, r.expect("checked above")))
         .collect();
+    record.recalibration = Some(recalibration(&fixtures)?);
     let mut models = Vec::new();
     for v in 1..=3u8 {
-        models.push((v, variability_model(point, v)?));
+        models.push((v, variability_model(point, v, record.recalibration)?));
     }
     let spec = StudySpec {
         versions: vec![1, 2, 3],
@@ -358,18 +403,41 @@ pub fn run_point(
     record.separation = Some((c(2) - c(1)).min(c(3) - c(2)));
     let human = HumanReference::bundled();
     let v3 = &models.iter().find(|(v, _)| *v == 3).expect("version 3").1;
+    let long_walk = |f: &GaitFixture, subject: Subject, sim: u64| {
+        let spec = HumanLikenessSpec {
+            subject,
+            version: 3,
+            strides: config.strides,
+            seed: config.seed,
+            sim,
+            contact_checks: true,
+        };
+        human_likeness::run_with(f, Some(v3), &spec)
+    };
+    // The further long walks only count completed strides (the first is measured).
+    let extra: Vec<(Subject, Result<usize, String>)> = fixtures
+        .iter()
+        .flat_map(|(s, f)| (1..config.long_walks as u64).map(move |k| (*s, f, k)))
+        .collect::<Vec<_>>()
+        .par_iter()
+        .map(|&(s, f, k)| {
+            let r = long_walk(f, s, k).map(|h| h.strides_measured);
+            (s, r.map_err(|e| e.to_string()))
+        })
+        .collect();
     let measured: Vec<Result<SubjectMeasures, LabError>> = fixtures
         .par_iter()
         .map(|(subject, f)| {
-            let spec = HumanLikenessSpec {
-                subject: *subject,
-                version: 3,
-                strides: config.strides,
-                seed: config.seed,
-                sim: 0,
-                contact_checks: true,
-            };
-            let h = human_likeness::run_with(f, Some(v3), &spec)?;
+            let h = long_walk(f, *subject, 0)?;
+            let mut fewest = h.strides_measured;
+            let mut without_fall = usize::from(h.falls.is_none());
+            for (s, r) in &extra {
+                if s == subject {
+                    let n = *r.as_ref().map_err(|e| LabError::Usage(e.clone()))?;
+                    fewest = fewest.min(n);
+                    without_fall += usize::from(n == config.strides);
+                }
+            }
             let mut measures: BTreeMap<String, Option<f64>> = h
                 .measures
                 .iter()
@@ -382,8 +450,14 @@ pub fn run_point(
             let speed = get("speed_mean_m_s").map(|m| 100.0 * (m / target.speed - 1.0));
             measures.insert(
                 "completed_fraction".into(),
-                Some(h.strides_measured as f64 / config.strides as f64),
+                Some(fewest as f64 / config.strides as f64),
             );
+            if config.long_walks > 1 {
+                measures.insert(
+                    "long_walks_without_fall".into(),
+                    Some(without_fall as f64),
+                );
+            }
             measures.insert("stride_time_target_error_percent".into(), stride);
             measures.insert("speed_target_error_percent".into(), speed);
             Ok(SubjectMeasures {
@@ -467,7 +541,7 @@ pub fn run_sweep(
     // leave a model's allowed ranges even when each axis is within its own).
     for point in config.points() {
         for v in 1..=3u8 {
-            variability_model(&point, v)?;
+            variability_model(&point, v, None)?;
         }
     }
     std::fs::create_dir_all(out).map_err(|e| folder_error(out, e.to_string()))?;

@@ -130,15 +130,23 @@ pub const SETTINGS: &[Setting] = &[
     Setting {
         name: "design.adult_reference",
         min: 0.0,
-        max: 1.0,
-        doc: "reference curves the gaits are fitted to: 0 the children's classes of Schwartz et al. 2008 (default), 1 Winter's normal-cadence adults (values of 0.5 and above)",
+        max: 2.0,
+        doc: "reference curves the gaits are fitted to, rounded to the nearest of: 0 the children's classes of Schwartz et al. 2008 (default), 1 Winter's normal-cadence adult means, 2 Dorschky et al.'s adult P01",
         target: Target::Design(|d, v| {
-            d.reference = if v >= 0.5 {
-                biped_control::design::ReferenceCurves::Winter
-            } else {
-                biped_control::design::ReferenceCurves::Schwartz
+            use biped_control::design::ReferenceCurves;
+            d.reference = match v.round() as u8 {
+                0 => ReferenceCurves::Schwartz,
+                1 => ReferenceCurves::Winter,
+                _ => ReferenceCurves::DorschkyP01,
             }
         }),
+    },
+    Setting {
+        name: "design.max_normal_fraction",
+        min: 1.0,
+        max: 10.0,
+        doc: "bound on the normal ground force along the periodic step, body weights (default: none; adults peak near 1.1-1.3)",
+        target: Target::Design(|d, v| d.max_normal_fraction = Some(v)),
     },
     Setting {
         name: "variability.magnitude_scale",
@@ -277,11 +285,19 @@ mod tests {
                 assert_eq!(m.frequencies, bundled.frequencies, "{name}");
             }
         }
-        let mut d = DesignSettings::default();
-        let Target::Design(apply) = find("design.max_restricted_eigenvalue").unwrap().target else {
-            panic!()
-        };
-        apply(&mut d, 0.9);
-        assert_eq!(d, DesignSettings::default());
+        for (name, neutral) in [
+            (
+                "design.max_restricted_eigenvalue",
+                DesignSettings::default().max_eigenvalue,
+            ),
+            ("design.adult_reference", 2.0),
+        ] {
+            let mut d = DesignSettings::default();
+            let Target::Design(apply) = find(name).unwrap().target else {
+                panic!("{name} acts on the design")
+            };
+            apply(&mut d, neutral);
+            assert_eq!(d, DesignSettings::default(), "{name}");
+        }
     }
 }
