@@ -2,7 +2,7 @@
 
 use crate::LabError;
 use biped_control::fixture::{self, GaitFixture};
-use biped_control::walk::{WalkRecord, walk_periodic};
+use biped_control::walk::{StepTrajectory, WalkRecord, walk_periodic_recorded};
 use biped_hybrid::periodic::Eigenvalue;
 use biped_model::Subject;
 use serde::Serialize;
@@ -167,12 +167,23 @@ pub struct WalkReport {
 
 /// Walk the periodic gait of `subject` for `steps` steps.
 pub fn walk(subject: Subject, steps: usize, dir: Option<&Path>) -> Result<WalkReport, LabError> {
+    walk_recorded(subject, steps, dir, None)
+}
+
+/// [`walk`], also recording each completed step's trajectory into `trajectories` (the Python
+/// package's `biped.walk(..., record=True)`, docs/python.md); the steps are the same.
+pub fn walk_recorded(
+    subject: Subject,
+    steps: usize,
+    dir: Option<&Path>,
+    trajectories: Option<&mut Vec<StepTrajectory>>,
+) -> Result<WalkReport, LabError> {
     let f = load(subject, dir)?;
     Ok(WalkReport {
         subject,
         version: "periodic",
         steps_requested: steps,
-        walk: walk_periodic(&f, steps),
+        walk: walk_periodic_recorded(&f, steps, trajectories),
     })
 }
 
@@ -230,6 +241,21 @@ pub fn walk_variable(
     settings: &biped_variability::walk::WalkSettings,
     dir: Option<&Path>,
 ) -> Result<VariableWalkReport, LabError> {
+    walk_variable_recorded(subject, version, steps, seed, sim, settings, dir, None)
+}
+
+/// [`walk_variable`], also recording each completed step's trajectory into `trajectories` (the
+/// Python package's `biped.walk(..., record=True)`, docs/python.md); the steps are the same.
+pub fn walk_variable_recorded(
+    subject: Subject,
+    version: u8,
+    steps: usize,
+    seed: u64,
+    sim: u64,
+    settings: &biped_variability::walk::WalkSettings,
+    dir: Option<&Path>,
+    trajectories: Option<&mut Vec<StepTrajectory>>,
+) -> Result<VariableWalkReport, LabError> {
     let f = load(subject, dir)?;
     let model = biped_variability::VariabilityModel::bundled(version)?;
     let w = biped_variability::walk::walk_version_with(
@@ -239,7 +265,7 @@ pub fn walk_variable(
         steps,
         seed,
         biped_variability::walk::study_stream(subject, sim),
-        None,
+        trajectories,
     );
     let steps_out = w
         .record
