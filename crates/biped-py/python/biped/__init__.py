@@ -1,0 +1,122 @@
+"""The biped walking simulator (Martin & Gregg 2016) from Python, with NumPy arrays.
+
+Built from the project's Rust crates (crates/biped-py): every function calls the same library
+function as the ``biped`` program, so the numbers are the same. See docs/python.md.
+
+>>> import biped, numpy as np
+>>> m = biped.Model("human6", subject="average")
+>>> D, bias = m.dynamics(np.zeros(6), np.zeros(6))
+>>> D.shape, bias.shape
+((6, 6), (6,))
+"""
+
+from __future__ import annotations
+
+from typing import Any, Iterable, Optional, Sequence
+
+from . import _biped
+from ._biped import (
+    Model,
+    cycle_variability,
+    dfa,
+    dfa_box_sizes,
+    dfa_min_len,
+    gait,
+    gait_measures,
+    human_likeness,
+    lag1_autocorrelation,
+    resample,
+    rms_difference,
+    stance_of_cycle,
+    stance_reaction,
+    strides,
+    summary,
+    walk,
+)
+
+__version__: str = _biped.__version__
+
+__all__ = [
+    "Model",
+    "Table1",
+    "cycle_variability",
+    "dfa",
+    "dfa_box_sizes",
+    "dfa_min_len",
+    "gait",
+    "gait_measures",
+    "human_likeness",
+    "lag1_autocorrelation",
+    "resample",
+    "rms_difference",
+    "stance_of_cycle",
+    "stance_reaction",
+    "strides",
+    "summary",
+    "table1",
+    "walk",
+]
+
+
+class Table1(list):
+    """The rows of Table I, one dict per version and subject (as in ``table1.json``).
+
+    ``spec`` is the study that produced them and ``walks`` one dict per walk (as the lines of
+    ``walks.jsonl``: steps completed, fall, per-step durations and speeds).
+    """
+
+    spec: dict[str, Any]
+    walks: list[dict[str, Any]]
+
+    def __init__(
+        self,
+        rows: Iterable[dict[str, Any]],
+        spec: dict[str, Any],
+        walks: list[dict[str, Any]],
+    ) -> None:
+        super().__init__(rows)
+        self.spec = spec
+        self.walks = walks
+
+    def to_pandas(self) -> Any:
+        """The rows as a pandas DataFrame, nested fields flattened (``falls_forward``,
+        ``statistics_completion_rate``, …). Needs pandas."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("Table1.to_pandas() needs pandas (pip install pandas)") from e
+        return pd.json_normalize(list(self), sep="_")
+
+    def __repr__(self) -> str:
+        cells = ", ".join(
+            f"v{r['version']} {r['subject']}: {r['completed']}/{r['sims']}" for r in self
+        )
+        return f"Table1([{cells}])"
+
+
+def table1(
+    sims: int = 10,
+    steps: int = 100,
+    seed: int = 2016,
+    versions: Sequence[int] = (1, 2, 3),
+    subjects: Sequence[str] = ("slow", "average", "fast"),
+    threads: Optional[int] = None,
+    contact_checks: bool = True,
+) -> Table1:
+    """Run the Monte-Carlo study of Table I (what ``biped table1`` runs; no files written).
+
+    ``sims`` walks of ``steps`` steps per version and subject, with study seed ``seed``, on
+    ``threads`` worker threads (``None``: all cores; the results do not depend on it). The GIL
+    is released while the walks run. Returns the rows of Table I as a :class:`Table1` (a list
+    of dicts equal to the ``rows`` of ``table1.json``).
+    """
+    spec, rows, walks = _biped.table1(
+        sims=sims,
+        steps=steps,
+        seed=seed,
+        versions=list(versions),
+        subjects=list(subjects),
+        threads=threads,
+        contact_checks=contact_checks,
+    )
+    return Table1(rows, spec, walks)

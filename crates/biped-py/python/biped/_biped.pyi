@@ -1,0 +1,170 @@
+"""Type stubs of the compiled module `biped._biped` (crates/biped-py/src; docs/python.md).
+
+Arrays are float64 NumPy arrays. Functions taking states accept one state, shape ``(N,)``, or
+many, shape ``(n, N)`` (one per row), and return unbatched or batched results accordingly.
+Bad input raises ``ValueError`` with the field named and the allowed range.
+"""
+
+from typing import Any, Literal, Optional, Sequence, TypedDict, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+FloatArray = npt.NDArray[np.float64]
+ArrayLike = npt.ArrayLike
+ModelName = Literal["human6", "compass", "roundfoot", "threelink"]
+SubjectName = Literal["slow", "average", "fast"]
+Version = Union[Literal["periodic", 0, 1, 2, 3], int, str]
+
+class Model:
+    """A planar biped model, ``D(q) q̈ + C(q, q̇) q̇ + G(q) = Γ`` (docs/model.md).
+
+    ``name``: ``human6`` (6 coordinates), ``compass``, ``roundfoot`` (2), ``threelink`` (3).
+    ``subject``: the human model's subject (default ``average``; human6 only). ``params``: a
+    dict of parameters replacing the defaults (the subject's for human6), each range-checked.
+    """
+
+    def __init__(
+        self,
+        name: ModelName,
+        subject: Optional[SubjectName] = None,
+        params: Optional[dict[str, float]] = None,
+    ) -> None: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def dof(self) -> int:
+        """Number of coordinates N."""
+    @property
+    def coordinates(self) -> list[str]: ...
+    @property
+    def params(self) -> dict[str, float]:
+        """Every field of the model's parameter struct."""
+    @property
+    def total_mass(self) -> float: ...
+    def dynamics(self, q: ArrayLike, dq: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """``(D, bias)``: D(q) ``(N, N)`` and C(q, q̇) q̇ + G(q) ``(N,)``; for ``(n, N)``
+        states ``(n, N, N)`` and ``(n, N)``."""
+    def mass_matrix(self, q: ArrayLike) -> FloatArray:
+        """D(q): ``(N, N)`` or ``(n, N, N)``."""
+    def coriolis(self, q: ArrayLike, dq: ArrayLike) -> FloatArray:
+        """C(q, q̇) (Christoffel form): ``(N, N)`` or ``(n, N, N)``."""
+    def gravity(self, q: ArrayLike) -> FloatArray:
+        """G(q) = ∂V/∂q: ``(N,)`` or ``(n, N)``."""
+    def forward_dynamics(
+        self, q: ArrayLike, dq: ArrayLike, u: Optional[ArrayLike] = None
+    ) -> FloatArray:
+        """q̈ = D⁻¹(Γ − C q̇ − G) for generalised forces ``u`` = Γ (N per state, default 0;
+        for human6 Γ = (0, u₁…u₅)). ``ValueError`` where D is not positive definite."""
+    def energy(self, q: ArrayLike, dq: ArrayLike) -> Union[float, FloatArray]:
+        """½ q̇ᵀ D q̇ + V(q) [J]: a float for one state, ``(n,)`` for many."""
+    def kinetic_energy(self, q: ArrayLike, dq: ArrayLike) -> Union[float, FloatArray]: ...
+    def potential_energy(self, q: ArrayLike) -> Union[float, FloatArray]: ...
+    def hip(self, q: ArrayLike) -> FloatArray:
+        """Hip position (x, y) [m]: ``(2,)`` or ``(n, 2)``."""
+
+class Gait(TypedDict):
+    subject: str
+    step_period: float
+    t_star: float
+    stride_period: float
+    speed: float
+    step_length: float
+    q_plus: FloatArray
+    dq_plus: FloatArray
+    theta_plus: float
+    theta_minus: float
+    alpha: FloatArray
+    restricted_eigenvalue: float
+    eigenvalues: npt.NDArray[np.complex128]
+    fit_errors: dict[str, float]
+    target_speed: float
+    target_stride_period: float
+    late_touchdown_normal: Optional[float]
+    late_touchdown_shift: float
+
+def gait(subject: SubjectName) -> Gait:
+    """The subject's designed periodic gait (``biped gait show``): T* (``t_star``), the
+    post-impact fixed point, the Bézier coefficients ``alpha`` (5 outputs × M+1), the restricted
+    and the full-order Poincaré eigenvalues."""
+
+def walk(
+    subject: SubjectName,
+    version: Optional[Version] = None,
+    seed: Optional[int] = None,
+    steps: int = 100,
+    walk: Optional[int] = None,
+    record: bool = False,
+    contact_checks: bool = True,
+) -> dict[str, Any]:
+    """A walk (``biped walk --json``): per step ``duration``, ``length``, ``speed``,
+    ``s_plus``, ``s_minus`` (arrays), ``outcome``, ``completed``, ``steps_completed``; for
+    versions 1–3 also ``max_magnitude`` and ``draws``; with ``record=True`` the trajectory
+    ``t`` (from the walk's start), ``step``, ``q``, ``dq``, ``ground_reaction``,
+    ``swing_height``. Defaults: version ``periodic``, seed 2016, walk 0."""
+
+def table1(
+    sims: int = 10,
+    steps: int = 100,
+    seed: Optional[int] = None,
+    versions: Optional[Sequence[int]] = None,
+    subjects: Optional[Sequence[str]] = None,
+    threads: Optional[int] = None,
+    contact_checks: bool = True,
+) -> list[Any]:
+    """``[spec, rows, walks]`` of the Table I study; use ``biped.table1``."""
+
+def human_likeness(
+    subject: SubjectName = "average",
+    version: Optional[Version] = None,
+    strides: int = 600,
+    seed: Optional[int] = None,
+    walk: Optional[int] = None,
+    contact_checks: bool = True,
+) -> dict[str, Any]:
+    """One long walk measured against adult walking (``biped human-likeness --json``)."""
+
+class Summary(TypedDict):
+    n: int
+    mean: float
+    sd: float
+    cv_percent: float
+
+class Dfa(TypedDict):
+    n: int
+    alpha: float
+    box_sizes: npt.NDArray[np.int64]
+    fluctuations: FloatArray
+
+def summary(x: ArrayLike) -> Summary:
+    """Mean, sample SD and CV [%] (n ≥ 2, finite)."""
+
+def lag1_autocorrelation(x: ArrayLike) -> float: ...
+def dfa(x: ArrayLike, box_sizes: Optional[Sequence[int]] = None) -> Dfa:
+    """DFA-1 with boxes 16 … N/9 (18 log-spaced sizes), or the ``box_sizes`` given."""
+
+def dfa_box_sizes(n: int) -> list[int]: ...
+def dfa_min_len() -> int: ...
+def strides(step_durations: ArrayLike, warm_up: int = 10) -> FloatArray:
+    """Stride times: skip ``warm_up`` steps, then sum consecutive pairs."""
+
+def gait_measures(
+    durations: ArrayLike, lengths: ArrayLike, speeds: ArrayLike, warm_up: int = 10
+) -> dict[str, Any]:
+    """Stride-time and step statistics, lag-1 autocorrelation and DFA of a walk."""
+
+def resample(
+    t: ArrayLike, y: ArrayLike, t0: float, t1: float, n: int = 101
+) -> FloatArray: ...
+def cycle_variability(strides: ArrayLike) -> dict[str, Any]:
+    """Stride-to-stride mean and SD at each percent of ``(k, 101)`` normalised strides."""
+
+def rms_difference(a: ArrayLike, b: ArrayLike) -> float: ...
+def stance_reaction(
+    stance: ArrayLike, reference: Optional[ArrayLike] = None
+) -> dict[str, Optional[float]]: ...
+def stance_of_cycle(
+    cycle_percent: ArrayLike, grf_bw: ArrayLike, threshold_bw: float = 0.02
+) -> FloatArray: ...

@@ -1,0 +1,331 @@
+//! Gaits, walks, the Table I study and the human-likeness walk: the same library functions the
+//! `biped` program calls (crates/biped-lab), so the results are the same numbers.
+
+use crate::convert::{count, lab_error, subject, to_python, value_error};
+use biped_control::walk::{StepRecord, StepTrajectory, WalkOutcome};
+use biped_lab::gait::{self as lab_gait, VariableStep};
+use biped_lab::limits;
+use biped_lab::study::{self, StudySpec};
+use biped_variability::walk::WalkSettings;
+use numpy::ndarray::Array2;
+use numpy::{Complex64, IntoPyArray, PyArray1};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyInt, PyList, PyString};
+use std::collections::BTreeSet;
+
+/// `version`: `"periodic"` or 0 is the designed mean gait; 1, 2, 3 the variability versions.
+fn version(v: &Bound<'_, PyAny>) -> PyResult<u8> {
+    let bad = || value_error(format!("`version` = {v}: allowed \"periodic\", 0, 1, 2, 3"));
+    if let Ok(s) = v.cast::<PyString>() {
+        return match s.to_str()? {
+            "periodic" | "0" => Ok(0),
+            "1" => Ok(1),
+            "2" => Ok(2),
+            "3" => Ok(3),
+            _ => Err(bad()),
+        };
+    }
+    if v.is_instance_of::<PyInt>() && !v.is_instance_of::<pyo3::types::PyBool>() {
+        return match v.extract::<i64>() {
+            Ok(x @ 0..=3) => Ok(x as u8),
+            _ => Err(bad()),
+        };
+    }
+    Err(bad())
+}
+
+/// A non-negative integer argument that fits 64 bits (seeds, walk numbers).
+fn u64_arg(field: &str, v: &Bound<'_, PyAny>) -> PyResult<u64> {
+    if v.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(value_error(format!(
+            "`{field}` must be an integer, got {v}"
+        )));
+    }
+    v.extract::<u64>().map_err(|_| {
+        value_error(format!(
+            "`{field}` = {v}: allowed integers 0 to 18446744073709551615"
+        ))
+    })
+}
+
+/// The periodic gait of `subject` (what `biped gait show --json` prints), with NumPy arrays.
+#[pyfunction]
+pub fn gait<'py>(py: Python<'py>, subject: &str) -> PyResult<Bound<'py, PyDict>> {
+    let s = crate::convert::subject(subject)?;
+    let r = lab_gait::show(s, None).map_err(lab_error)?;
+    let d = PyDict::new(py);
+    d.set_item("subject", s.name())?;
+    d.set_item("step_period", r.step_period)?;
+    d.set_item("t_star", r.step_period)?;
+    d.set_item("stride_period", r.stride_period)?;
+    d.set_item("speed", r.speed)?;
+    d.set_item("step_length", r.step_length)?;
+    d.set_item("q_plus", PyArray1::from_slice(py, &r.fixed_point.q))?;
+    d.set_item("dq_plus", PyArray1::from_slice(py, &r.fixed_point.dq))?;
+    d.set_item("theta_plus", r.theta[0])?;
+    d.set_item("theta_minus", r.theta[1])?;
+    let cols = r.alpha.first().map_or(0, Vec::len);
+    if r.alpha.iter().any(|row| row.len() != cols) {
+        return Err(value_error("the gait's Bézier coefficients are ragged"));
+    }
+    let alpha = Array2::from_shape_vec(
+        (r.alpha.len(), cols),
+        r.alpha.iter().flatten().copied().collect(),
+    )
+    .map_err(|e| value_error(e.to_string()))?;
+    d.set_item("alpha", alpha.into_pyarray(py))?;
+    d.set_item("restricted_eigenvalue", r.restricted_eigenvalue)?;
+    let eig: Vec<Complex64> = r
+        .eigenvalues
+        .iter()
+        .map(|e| Complex64::new(e.re, e.im))
+        .collect();
+    d.set_item("eigenvalues", eig.into_pyarray(py))?;
+    d.set_item("fit_errors", to_python(py, &r.fit_errors)?)?;
+    d.set_item("target_speed", r.target_speed)?;
+    d.set_item("target_stride_period", r.target_stride_period)?;
+    d.set_item("late_touchdown_normal", r.late_touchdown_normal)?;
+    d.set_item("late_touchdown_shift", r.late_touchdown_shift)?;
+    Ok(d)
+}
+
+/// Per-step columns of a walk into `d`.
+fn put_steps<'py>(py: Python<'py>, d: &Bound<'py, PyDict>, steps: &[StepRecord]) -> PyResult<()> {
+    let col = |f: fn(&StepRecord) -> f64| PyArray1::from_iter(py, steps.iter().map(f));
+    d.set_item("duration", col(|s| s.duration))?;
+    d.set_item("length", col(|s| s.length))?;
+    d.set_item("speed", col(|s| s.speed))?;
+    d.set_item("s_plus", col(|s| s.s_plus))?;
+    d.set_item("s_minus", col(|s| s.s_minus))?;
+    Ok(())
+}
+
+fn put_outcome<'py>(
+    py: Python<'py>,
+    d: &Bound<'py, PyDict>,
+    outcome: &WalkOutcome,
+    steps: usize,
+) -> PyResult<()> {
+    d.set_item("outcome", to_python(py, outcome)?)?;
+    d.set_item("completed", matches!(outcome, WalkOutcome::Completed))?;
+    d.set_item("steps_completed", steps)?;
+    Ok(())
+}
+
+/// The recorded trajectory, all steps one after another: `t` from the walk's start, `step` the
+/// step of each sample, `q`, `dq` `(samples, 6)`, the stance foot's ground reaction
+/// `(samples, 2)` and the swing foot's height.
+fn put_trajectory<'py>(
+    py: Python<'py>,
+    d: &Bound<'py, PyDict>,
+    traj: &[StepTrajectory],
+    durations: &[f64],
+) -> PyResult<()> {
+    let samples: usize = traj.iter().map(|s| s.t.len()).sum();
+    let mut t = Vec::with_capacity(samples);
+    let mut step = Vec::with_capacity(samples);
+    let mut q = Vec::with_capacity(samples * 6);
+    let mut dq = Vec::with_capacity(samples * 6);
+    let mut grf = Vec::with_capacity(samples * 2);
+    let mut swing = Vec::with_capacity(samples);
+    let mut start = 0.0;
+    for (k, s) in traj.iter().enumerate() {
+        t.extend(s.t.iter().map(|x| start + x));
+        step.extend(std::iter::repeat_n(k as i64, s.t.len()));
+        q.extend(s.q.iter().flat_map(|v| v.iter().copied()));
+        dq.extend(s.dq.iter().flat_map(|v| v.iter().copied()));
+        grf.extend(s.ground_reaction.iter().flat_map(|v| [v.x, v.y]));
+        swing.extend_from_slice(&s.swing_height);
+        start += durations.get(k).copied().unwrap_or(0.0);
+    }
+    let shape = |v: Vec<f64>, w: usize| {
+        Array2::from_shape_vec((v.len() / w, w), v).map_err(|e| value_error(e.to_string()))
+    };
+    d.set_item("t", t.into_pyarray(py))?;
+    d.set_item("step", step.into_pyarray(py))?;
+    d.set_item("q", shape(q, 6)?.into_pyarray(py))?;
+    d.set_item("dq", shape(dq, 6)?.into_pyarray(py))?;
+    d.set_item("ground_reaction", shape(grf, 2)?.into_pyarray(py))?;
+    d.set_item("swing_height", swing.into_pyarray(py))?;
+    Ok(())
+}
+
+/// A walk of `subject` (what `biped walk --json` prints), per step as NumPy arrays.
+#[pyfunction]
+#[pyo3(signature = (subject, version=None, seed=None, steps=100, walk=None, record=false, contact_checks=true))]
+pub fn walk<'py>(
+    py: Python<'py>,
+    subject: &str,
+    version: Option<&Bound<'py, PyAny>>,
+    seed: Option<&Bound<'py, PyAny>>,
+    steps: i64,
+    walk: Option<&Bound<'py, PyAny>>,
+    record: bool,
+    contact_checks: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = crate::convert::subject(subject)?;
+    let v = version.map(self::version).transpose()?.unwrap_or(0);
+    let seed = seed
+        .map(|x| u64_arg("seed", x))
+        .transpose()?
+        .unwrap_or(2016);
+    let sim = walk.map(|x| u64_arg("walk", x)).transpose()?.unwrap_or(0);
+    let steps = count("steps", steps, 1, limits::MAX_WALK_STEPS)?;
+    let mut traj = Vec::new();
+    let d = PyDict::new(py);
+    d.set_item("subject", s.name())?;
+    if v == 0 {
+        let r = py
+            .detach(|| lab_gait::walk_recorded(s, steps, None, record.then_some(&mut traj)))
+            .map_err(lab_error)?;
+        d.set_item("version", "periodic")?;
+        d.set_item("steps_requested", steps)?;
+        put_steps(py, &d, &r.walk.steps)?;
+        put_outcome(py, &d, &r.walk.outcome, r.walk.steps.len())?;
+        if record {
+            let durations: Vec<f64> = r.walk.steps.iter().map(|x| x.duration).collect();
+            put_trajectory(py, &d, &traj, &durations)?;
+        }
+    } else {
+        let settings = WalkSettings {
+            contact_checks,
+            ..Default::default()
+        };
+        let r = py
+            .detach(|| {
+                lab_gait::walk_variable_recorded(
+                    s,
+                    v,
+                    steps,
+                    seed,
+                    sim,
+                    &settings,
+                    None,
+                    record.then_some(&mut traj),
+                )
+            })
+            .map_err(lab_error)?;
+        d.set_item("version", v)?;
+        d.set_item("seed", seed)?;
+        d.set_item("walk", sim)?;
+        d.set_item("contact_checks", contact_checks)?;
+        d.set_item("steps_requested", steps)?;
+        let records: Vec<StepRecord> = r
+            .steps
+            .iter()
+            .map(|x: &VariableStep| StepRecord {
+                duration: x.duration,
+                length: x.length,
+                speed: x.speed,
+                s_plus: x.s_plus,
+                s_minus: x.s_minus,
+            })
+            .collect();
+        put_steps(py, &d, &records)?;
+        d.set_item(
+            "max_magnitude",
+            PyArray1::from_iter(py, r.steps.iter().map(|x| x.max_magnitude)),
+        )?;
+        put_outcome(py, &d, &r.outcome, r.steps.len())?;
+        d.set_item("draws", to_python(py, &r.draws)?)?;
+        if record {
+            let durations: Vec<f64> = records.iter().map(|x| x.duration).collect();
+            put_trajectory(py, &d, &traj, &durations)?;
+        }
+    }
+    Ok(d)
+}
+
+/// The Table I study (what `biped table1` runs; no files written): `(spec, rows, walks)` as
+/// Python objects, the rows as in its `table1.json`. The GIL is released while the walks run.
+#[pyfunction]
+#[pyo3(signature = (sims=10, steps=100, seed=None, versions=None, subjects=None, threads=None, contact_checks=true))]
+pub fn table1<'py>(
+    py: Python<'py>,
+    sims: i64,
+    steps: i64,
+    seed: Option<&Bound<'py, PyAny>>,
+    versions: Option<Vec<i64>>,
+    subjects: Option<Vec<String>>,
+    threads: Option<i64>,
+    contact_checks: bool,
+) -> PyResult<Bound<'py, PyList>> {
+    let sims = count("sims", sims, 1, study::MAX_SIMS)?;
+    let steps = count("steps", steps, 1, study::MAX_STEPS)?;
+    let seed = seed
+        .map(|x| u64_arg("seed", x))
+        .transpose()?
+        .unwrap_or(2016);
+    let threads = count("threads", threads.unwrap_or(0), 0, limits::MAX_THREADS)?;
+    let versions = match versions {
+        None => vec![1, 2, 3],
+        Some(v) => v
+            .iter()
+            .map(|&x| match x {
+                1..=3 => Ok(x as u8),
+                _ => Err(value_error(format!(
+                    "`versions`: {x} is not a version: allowed 1, 2, 3"
+                ))),
+            })
+            .collect::<PyResult<Vec<u8>>>()?,
+    };
+    let subjects = match subjects {
+        None => biped_model::Subject::ALL.to_vec(),
+        Some(v) => v.iter().map(|x| subject(x)).collect::<PyResult<Vec<_>>>()?,
+    };
+    let spec = StudySpec {
+        versions,
+        subjects,
+        sims,
+        steps,
+        seed,
+        contact_checks,
+    };
+    spec.validate().map_err(lab_error)?;
+    let lines = py
+        .detach(|| study::run(&spec, threads, None, &BTreeSet::new(), &|_| {}))
+        .map_err(lab_error)?;
+    let rows = study::table1(&spec, &lines);
+    PyList::new(
+        py,
+        [
+            to_python(py, &spec)?,
+            to_python(py, &rows)?,
+            to_python(py, &lines)?,
+        ],
+    )
+}
+
+/// One long walk measured against adult walking (what `biped human-likeness --json` prints).
+#[pyfunction]
+#[pyo3(signature = (subject="average", version=None, strides=600, seed=None, walk=None, contact_checks=true))]
+pub fn human_likeness<'py>(
+    py: Python<'py>,
+    subject: &str,
+    version: Option<&Bound<'py, PyAny>>,
+    strides: i64,
+    seed: Option<&Bound<'py, PyAny>>,
+    walk: Option<&Bound<'py, PyAny>>,
+    contact_checks: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let spec = biped_lab::human_likeness::HumanLikenessSpec {
+        subject: crate::convert::subject(subject)?,
+        version: version.map(self::version).transpose()?.unwrap_or(3),
+        strides: count(
+            "strides",
+            strides,
+            1,
+            biped_lab::human_likeness::MAX_STRIDES,
+        )?,
+        seed: seed
+            .map(|x| u64_arg("seed", x))
+            .transpose()?
+            .unwrap_or(2016),
+        sim: walk.map(|x| u64_arg("walk", x)).transpose()?.unwrap_or(0),
+        contact_checks,
+    };
+    let r = py
+        .detach(|| biped_lab::human_likeness::run(&spec))
+        .map_err(lab_error)?;
+    to_python(py, &r)
+}
