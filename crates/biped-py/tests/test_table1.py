@@ -1,0 +1,47 @@
+"""`biped.table1` against `biped table1`'s table1.json: the same rows."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+
+import pytest
+
+import biped
+
+from conftest import REPO
+
+
+def test_table1_equals_cli(cli, tmp_path):
+    out = tmp_path / "study"
+    subprocess.run(
+        [
+            str(cli), "table1", "--sims", "3", "--steps", "25", "--seed", "11",
+            "--subjects", "slow,fast", "--out", str(out),
+        ],
+        check=True,
+        capture_output=True,
+        cwd=REPO,
+    )
+    ref = json.loads((out / "table1.json").read_text())
+    t = biped.table1(sims=3, steps=25, seed=11, subjects=["slow", "fast"])
+    assert list(t) == ref["rows"]
+    assert t.spec == ref["spec"]
+    lines = [json.loads(x) for x in (out / "walks.jsonl").read_text().splitlines()]
+    assert t.walks == lines
+    assert len(t) == 6 and [r["version"] for r in t] == [1, 1, 2, 2, 3, 3]
+
+
+def test_threads_do_not_change_results():
+    a = biped.table1(sims=2, steps=15, versions=[3], subjects=["average"], threads=1)
+    b = biped.table1(sims=2, steps=15, versions=[3], subjects=["average"], threads=2)
+    assert list(a) == list(b) and a.walks == b.walks
+
+
+def test_to_pandas():
+    pd = pytest.importorskip("pandas")
+    t = biped.table1(sims=1, steps=5, versions=[3], subjects=["slow"])
+    df = t.to_pandas()
+    assert isinstance(df, pd.DataFrame)
+    assert list(df["completed"]) == [t[0]["completed"]]
+    assert "falls_forward" in df.columns
