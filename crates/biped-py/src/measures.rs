@@ -128,7 +128,7 @@ pub fn resample<'py>(
     t1: f64,
     n: i64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let mut out = vec![0.0; count("n", n, 1, 100_000_000)?];
+    let mut out = vec![0.0; count("n", n, 1, 10_000_000)?];
     m::resample(&series("t", &t)?, &series("y", &y)?, t0, t1, &mut out).map_err(err)?;
     Ok(out.into_pyarray(py))
 }

@@ -13,6 +13,10 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyInt, PyList, PyString};
 use std::collections::BTreeSet;
 
+/// Most steps of a walk whose trajectory is recorded: about 100 samples of 16 numbers per step,
+/// so 20,000 steps keep about 250 MB (the human-likeness walks record at most 10,010).
+const MAX_RECORDED_STEPS: usize = 20_000;
+
 /// `version`: `"periodic"` or 0 is the designed mean gait; 1, 2, 3 the variability versions.
 fn version(v: &Bound<'_, PyAny>) -> PyResult<u8> {
     let bad = || value_error(format!("`version` = {v}: allowed \"periodic\", 0, 1, 2, 3"));
@@ -170,7 +174,15 @@ pub fn walk<'py>(
         .transpose()?
         .unwrap_or(2016);
     let sim = walk.map(|x| u64_arg("walk", x)).transpose()?.unwrap_or(0);
-    let steps = count("steps", steps, 1, limits::MAX_WALK_STEPS)?;
+    let steps = if record {
+        count("steps", steps, 1, MAX_RECORDED_STEPS).map_err(|e| {
+            value_error(format!(
+                "{e} with record=True (each step keeps about 100 samples of the state)"
+            ))
+        })?
+    } else {
+        count("steps", steps, 1, limits::MAX_WALK_STEPS)?
+    };
     let mut traj = Vec::new();
     let d = PyDict::new(py);
     d.set_item("subject", s.name())?;

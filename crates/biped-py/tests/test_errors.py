@@ -34,6 +34,8 @@ BAD = [
     (lambda: biped.walk("average", 3, steps=-5), "`steps`"),
     (lambda: biped.walk("average", 3, seed=-1), "`seed`"),
     (lambda: biped.walk("average", 3, walk=-1), "`walk`"),
+    (lambda: biped.walk("average", 3, steps=10**6, record=True), "`steps`"),
+    (lambda: biped.resample([0.0, 1.0], [0.0, 1.0], 1.0, 0.0), "t0"),
     (lambda: biped.table1(sims=0), "`sims`"),
     (lambda: biped.table1(steps=10**9), "`steps`"),
     (lambda: biped.table1(versions=[4]), "`versions`"),
