@@ -9,9 +9,12 @@ use biped_lab::study::{self, StudySpec};
 use biped_variability::walk::WalkSettings;
 use numpy::ndarray::Array2;
 use numpy::{Complex64, IntoPyArray, PyArray1};
+use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyInt, PyList, PyString};
 use std::collections::BTreeSet;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 /// Most steps of a walk whose trajectory is recorded: about 100 samples of 16 numbers per step,
 /// so 20,000 steps keep about 250 MB (the human-likeness walks record at most 10,010).
@@ -249,7 +252,8 @@ pub fn walk<'py>(
 }
 
 /// The Table I study (what `biped table1` runs; no files written): `(spec, rows, walks)` as
-/// Python objects, the rows as in its `table1.json`. The GIL is released while the walks run.
+/// Python objects, the rows as in its `table1.json`. The GIL is released while the walks run,
+/// and Ctrl-C stops the study (KeyboardInterrupt) once the walks under way have finished.
 #[pyfunction]
 #[pyo3(signature = (sims=10, steps=100, seed=None, versions=None, subjects=None, threads=None, contact_checks=true))]
 pub fn table1<'py>(
@@ -294,9 +298,10 @@ pub fn table1<'py>(
         contact_checks,
     };
     spec.validate().map_err(lab_error)?;
-    let lines = py
-        .detach(|| study::run(&spec, threads, None, &BTreeSet::new(), &|_| {}))
-        .map_err(lab_error)?;
+    let lines = interruptible(py, |stop| {
+        study::run_until(&spec, threads, None, &BTreeSet::new(), stop, &|_| {})
+    })?
+    .map_err(lab_error)?;
     let rows = study::table1(&spec, &lines);
     PyList::new(
         py,
@@ -306,6 +311,38 @@ pub fn table1<'py>(
             to_python(py, &lines)?,
         ],
     )
+}
+
+/// Run `work` on another thread without the GIL, checking for Python signals (Ctrl-C) every
+/// few milliseconds: on one, `stop` is set (no further walk starts, those under way finish) and
+/// the signal's exception is raised.
+fn interruptible<T: Send>(
+    py: Python<'_>,
+    work: impl FnOnce(&AtomicBool) -> T + Send,
+) -> PyResult<T> {
+    let stop = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        let handle = scope.spawn(|| work(&stop));
+        loop {
+            py.detach(|| {
+                let start = Instant::now();
+                while !handle.is_finished() && start.elapsed() < Duration::from_millis(50) {
+                    std::thread::sleep(Duration::from_millis(2));
+                }
+            });
+            if handle.is_finished() {
+                return handle
+                    .join()
+                    .map_err(|_| PyRuntimeError::new_err("the study's thread panicked"));
+            }
+            if let Err(e) = py.check_signals() {
+                stop.store(true, Ordering::SeqCst);
+                // The walks under way finish; their result is dropped.
+                let _ = py.detach(|| handle.join());
+                return Err(e);
+            }
+        }
+    })
 }
 
 /// One long walk measured against adult walking (what `biped human-likeness --json` prints).

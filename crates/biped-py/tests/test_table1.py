@@ -45,3 +45,42 @@ def test_to_pandas():
     assert isinstance(df, pd.DataFrame)
     assert list(df["completed"]) == [t[0]["completed"]]
     assert "falls_forward" in df.columns
+
+
+def test_gil_is_released_while_the_study_runs():
+    import threading
+    import time
+
+    done = threading.Event()
+    gaps = []
+
+    def study():
+        biped.table1(sims=10, steps=100, versions=[3], subjects=["average"], threads=1)
+        done.set()
+
+    t = threading.Thread(target=study)
+    start = time.perf_counter()
+    t.start()
+    last = time.perf_counter()
+    while not done.is_set():
+        now = time.perf_counter()
+        gaps.append(now - last)
+        last = now
+        time.sleep(0.001)
+    t.join()
+    took = time.perf_counter() - start
+    # Held, the GIL would stop this loop for the whole study; released, it keeps turning.
+    assert took > 0.05 and max(gaps) < took / 2, (took, max(gaps))
+
+
+def test_ctrl_c_stops_a_study():
+    import _thread
+    import threading
+    import time
+
+    threading.Timer(0.3, _thread.interrupt_main).start()
+    start = time.perf_counter()
+    with pytest.raises(KeyboardInterrupt):
+        # About a minute of walks on two cores if it were not stopped.
+        biped.table1(sims=300, steps=100, threads=1)
+    assert time.perf_counter() - start < 10
