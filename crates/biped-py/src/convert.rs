@@ -72,7 +72,8 @@ pub fn states<'a>(
         [count, len] if len == n => (count, false),
         _ => {
             return Err(value_error(format!(
-                "`{field}` has shape {shape:?} but model `{model}` needs ({n},) for one state or (count, {n}) for several"
+                "`{field}` has shape {} but model `{model}` needs ({n},) for one state or (count, {n}) for several",
+                py_shape(shape)
             )));
         }
     };
@@ -98,6 +99,21 @@ pub fn states<'a>(
         count,
         single,
     })
+}
+
+/// A shape as Python writes it: `(4, 6)`, `(5,)`, `()`.
+pub fn py_shape(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(usize::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
 }
 
 /// Two arguments given for the same states must have the same shape.

@@ -1,6 +1,6 @@
 //! The human-likeness measures (crate biped-measures, docs/human-likeness.md) on any series.
 
-use crate::convert::{FloatArray, count, to_python, value_error, values};
+use crate::convert::{FloatArray, count, py_shape, to_python, value_error, values};
 use biped_measures::{self as m, CYCLE_SAMPLES, MeasureError};
 use numpy::{IntoPyArray, PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -13,8 +13,8 @@ fn err(e: MeasureError) -> PyErr {
 fn series(field: &str, a: &FloatArray<'_>) -> PyResult<Vec<f64>> {
     if a.ndim() != 1 {
         return Err(value_error(format!(
-            "`{field}` has shape {:?}: expected a 1-D series",
-            a.shape()
+            "`{field}` has shape {}: expected a 1-D series",
+            py_shape(a.shape())
         )));
     }
     Ok(values(a).into_owned())
@@ -142,7 +142,8 @@ pub fn cycle_variability<'py>(
     let shape = strides.shape().to_vec();
     if shape.len() != 2 || shape[1] != CYCLE_SAMPLES {
         return Err(value_error(format!(
-            "`strides` has shape {shape:?}: expected (strides, {CYCLE_SAMPLES})"
+            "`strides` has shape {}: expected (strides, {CYCLE_SAMPLES})",
+            py_shape(&shape)
         )));
     }
     let flat = values(&strides);
@@ -172,9 +173,12 @@ pub fn stance_reaction<'py>(
     to_python(py, &m::stance_reaction(&s, r.as_ref()).map_err(err)?)
 }
 
+// The default above is written out so that Python's signature shows it; it is the library's.
+const _: () = assert!(m::TOE_OFF_THRESHOLD_BW == 0.02);
+
 /// The stance part of a whole-cycle force curve, resampled to 0, 1, …, 100 % of stance.
 #[pyfunction]
-#[pyo3(signature = (cycle_percent, grf_bw, threshold_bw=m::TOE_OFF_THRESHOLD_BW))]
+#[pyo3(signature = (cycle_percent, grf_bw, threshold_bw=0.02))]
 pub fn stance_of_cycle<'py>(
     py: Python<'py>,
     cycle_percent: FloatArray<'py>,

@@ -58,7 +58,7 @@ __all__ = [
 ]
 
 
-class Table1(list):
+class Table1(list[dict[str, Any]]):
     """The rows of Table I, one dict per version and subject (as in ``table1.json``).
 
     ``spec`` is the study that produced them and ``walks`` one dict per walk (as the lines of
@@ -82,7 +82,7 @@ class Table1(list):
         """The rows as a pandas DataFrame, nested fields flattened (``falls_forward``,
         ``statistics_completion_rate``, …). Needs pandas."""
         try:
-            import pandas as pd
+            import pandas as pd  # type: ignore[import-untyped, unused-ignore]
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("Table1.to_pandas() needs pandas (pip install pandas)") from e
         return pd.json_normalize(list(self), sep="_")

@@ -5,19 +5,40 @@ many, shape ``(n, N)`` (one per row), and return unbatched or batched results ac
 Bad input raises ``ValueError`` with the field named and the allowed range.
 """
 
-from typing import Any, Literal, Optional, Sequence, TypedDict, Union
+from typing import Any, Literal, Optional, Sequence, TypedDict, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__all__ = [
+    "Model",
+    "gait",
+    "walk",
+    "table1",
+    "human_likeness",
+    "summary",
+    "lag1_autocorrelation",
+    "dfa",
+    "dfa_box_sizes",
+    "dfa_min_len",
+    "strides",
+    "gait_measures",
+    "resample",
+    "cycle_variability",
+    "rms_difference",
+    "stance_reaction",
+    "stance_of_cycle",
+    "__version__",
+]
 
-FloatArray = npt.NDArray[np.float64]
-ArrayLike = npt.ArrayLike
-ModelName = Literal["human6", "compass", "roundfoot", "threelink"]
-SubjectName = Literal["slow", "average", "fast"]
-Version = Union[Literal["periodic", 0, 1, 2, 3], int, str]
+_FloatArray = npt.NDArray[np.float64]
+_ArrayLike = npt.ArrayLike
+_ModelName = Literal["human6", "compass", "roundfoot", "threelink"]
+_SubjectName = Literal["slow", "average", "fast"]
+_Version = Union[Literal["periodic", 0, 1, 2, 3], int, str]
 
+@final
 class Model:
     """A planar biped model, ``D(q) q̈ + C(q, q̇) q̇ + G(q) = Γ`` (docs/model.md).
 
@@ -26,12 +47,12 @@ class Model:
     dict of parameters replacing the defaults (the subject's for human6), each range-checked.
     """
 
-    def __init__(
-        self,
-        name: ModelName,
-        subject: Optional[SubjectName] = None,
+    def __new__(
+        cls,
+        name: _ModelName,
+        subject: Optional[_SubjectName] = None,
         params: Optional[dict[str, float]] = None,
-    ) -> None: ...
+    ) -> "Model": ...
     @property
     def name(self) -> str: ...
     @property
@@ -44,39 +65,39 @@ class Model:
         """Every field of the model's parameter struct."""
     @property
     def total_mass(self) -> float: ...
-    def dynamics(self, q: ArrayLike, dq: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    def dynamics(self, q: _ArrayLike, dq: _ArrayLike) -> tuple[_FloatArray, _FloatArray]:
         """``(D, bias)``: D(q) ``(N, N)`` and C(q, q̇) q̇ + G(q) ``(N,)``; for ``(n, N)``
         states ``(n, N, N)`` and ``(n, N)``."""
-    def mass_matrix(self, q: ArrayLike) -> FloatArray:
+    def mass_matrix(self, q: _ArrayLike) -> _FloatArray:
         """D(q): ``(N, N)`` or ``(n, N, N)``."""
-    def coriolis(self, q: ArrayLike, dq: ArrayLike) -> FloatArray:
+    def coriolis(self, q: _ArrayLike, dq: _ArrayLike) -> _FloatArray:
         """C(q, q̇) (Christoffel form): ``(N, N)`` or ``(n, N, N)``."""
-    def gravity(self, q: ArrayLike) -> FloatArray:
+    def gravity(self, q: _ArrayLike) -> _FloatArray:
         """G(q) = ∂V/∂q: ``(N,)`` or ``(n, N)``."""
     def forward_dynamics(
-        self, q: ArrayLike, dq: ArrayLike, u: Optional[ArrayLike] = None
-    ) -> FloatArray:
+        self, q: _ArrayLike, dq: _ArrayLike, u: Optional[_ArrayLike] = None
+    ) -> _FloatArray:
         """q̈ = D⁻¹(Γ − C q̇ − G) for generalised forces ``u`` = Γ (N per state, default 0;
         for human6 Γ = (0, u₁…u₅)). ``ValueError`` where D is not positive definite."""
-    def energy(self, q: ArrayLike, dq: ArrayLike) -> Union[float, FloatArray]:
+    def energy(self, q: _ArrayLike, dq: _ArrayLike) -> Union[float, _FloatArray]:
         """½ q̇ᵀ D q̇ + V(q) [J]: a float for one state, ``(n,)`` for many."""
-    def kinetic_energy(self, q: ArrayLike, dq: ArrayLike) -> Union[float, FloatArray]: ...
-    def potential_energy(self, q: ArrayLike) -> Union[float, FloatArray]: ...
-    def hip(self, q: ArrayLike) -> FloatArray:
+    def kinetic_energy(self, q: _ArrayLike, dq: _ArrayLike) -> Union[float, _FloatArray]: ...
+    def potential_energy(self, q: _ArrayLike) -> Union[float, _FloatArray]: ...
+    def hip(self, q: _ArrayLike) -> _FloatArray:
         """Hip position (x, y) [m]: ``(2,)`` or ``(n, 2)``."""
 
-class Gait(TypedDict):
+class _Gait(TypedDict):
     subject: str
     step_period: float
     t_star: float
     stride_period: float
     speed: float
     step_length: float
-    q_plus: FloatArray
-    dq_plus: FloatArray
+    q_plus: _FloatArray
+    dq_plus: _FloatArray
     theta_plus: float
     theta_minus: float
-    alpha: FloatArray
+    alpha: _FloatArray
     restricted_eigenvalue: float
     eigenvalues: npt.NDArray[np.complex128]
     fit_errors: dict[str, float]
@@ -85,14 +106,14 @@ class Gait(TypedDict):
     late_touchdown_normal: Optional[float]
     late_touchdown_shift: float
 
-def gait(subject: SubjectName) -> Gait:
+def gait(subject: _SubjectName) -> _Gait:
     """The subject's designed periodic gait (``biped gait show``): T* (``t_star``), the
     post-impact fixed point, the Bézier coefficients ``alpha`` (5 outputs × M+1), the restricted
     and the full-order Poincaré eigenvalues."""
 
 def walk(
-    subject: SubjectName,
-    version: Optional[Version] = None,
+    subject: _SubjectName,
+    version: Optional[_Version] = None,
     seed: Optional[int] = None,
     steps: int = 100,
     walk: Optional[int] = None,
@@ -103,7 +124,9 @@ def walk(
     ``s_plus``, ``s_minus`` (arrays), ``outcome``, ``completed``, ``steps_completed``; for
     versions 1–3 also ``max_magnitude`` and ``draws``; with ``record=True`` the trajectory
     ``t`` (from the walk's start), ``step``, ``q``, ``dq``, ``ground_reaction``,
-    ``swing_height``. Defaults: version ``periodic``, seed 2016, walk 0."""
+    ``swing_height``. Defaults: version ``periodic``, seed 2016, walk 0; ``seed``, ``walk``
+    (with the subject, the random stream: simulation ``walk`` of a study) and
+    ``contact_checks`` apply to versions 1–3."""
 
 def table1(
     sims: int = 10,
@@ -117,8 +140,8 @@ def table1(
     """``[spec, rows, walks]`` of the Table I study; use ``biped.table1``."""
 
 def human_likeness(
-    subject: SubjectName = "average",
-    version: Optional[Version] = None,
+    subject: _SubjectName = "average",
+    version: Optional[_Version] = None,
     strides: int = 600,
     seed: Optional[int] = None,
     walk: Optional[int] = None,
@@ -126,45 +149,45 @@ def human_likeness(
 ) -> dict[str, Any]:
     """One long walk measured against adult walking (``biped human-likeness --json``)."""
 
-class Summary(TypedDict):
+class _Summary(TypedDict):
     n: int
     mean: float
     sd: float
     cv_percent: float
 
-class Dfa(TypedDict):
+class _Dfa(TypedDict):
     n: int
     alpha: float
     box_sizes: npt.NDArray[np.int64]
-    fluctuations: FloatArray
+    fluctuations: _FloatArray
 
-def summary(x: ArrayLike) -> Summary:
+def summary(x: _ArrayLike) -> _Summary:
     """Mean, sample SD and CV [%] (n ≥ 2, finite)."""
 
-def lag1_autocorrelation(x: ArrayLike) -> float: ...
-def dfa(x: ArrayLike, box_sizes: Optional[Sequence[int]] = None) -> Dfa:
+def lag1_autocorrelation(x: _ArrayLike) -> float: ...
+def dfa(x: _ArrayLike, box_sizes: Optional[Sequence[int]] = None) -> _Dfa:
     """DFA-1 with boxes 16 … N/9 (18 log-spaced sizes), or the ``box_sizes`` given."""
 
 def dfa_box_sizes(n: int) -> list[int]: ...
 def dfa_min_len() -> int: ...
-def strides(step_durations: ArrayLike, warm_up: int = 10) -> FloatArray:
+def strides(step_durations: _ArrayLike, warm_up: int = 10) -> _FloatArray:
     """Stride times: skip ``warm_up`` steps, then sum consecutive pairs."""
 
 def gait_measures(
-    durations: ArrayLike, lengths: ArrayLike, speeds: ArrayLike, warm_up: int = 10
+    durations: _ArrayLike, lengths: _ArrayLike, speeds: _ArrayLike, warm_up: int = 10
 ) -> dict[str, Any]:
     """Stride-time and step statistics, lag-1 autocorrelation and DFA of a walk."""
 
 def resample(
-    t: ArrayLike, y: ArrayLike, t0: float, t1: float, n: int = 101
-) -> FloatArray: ...
-def cycle_variability(strides: ArrayLike) -> dict[str, Any]:
+    t: _ArrayLike, y: _ArrayLike, t0: float, t1: float, n: int = 101
+) -> _FloatArray: ...
+def cycle_variability(strides: _ArrayLike) -> dict[str, Any]:
     """Stride-to-stride mean and SD at each percent of ``(k, 101)`` normalised strides."""
 
-def rms_difference(a: ArrayLike, b: ArrayLike) -> float: ...
+def rms_difference(a: _ArrayLike, b: _ArrayLike) -> float: ...
 def stance_reaction(
-    stance: ArrayLike, reference: Optional[ArrayLike] = None
+    stance: _ArrayLike, reference: Optional[_ArrayLike] = None
 ) -> dict[str, Optional[float]]: ...
 def stance_of_cycle(
-    cycle_percent: ArrayLike, grf_bw: ArrayLike, threshold_bw: float = 0.02
-) -> FloatArray: ...
+    cycle_percent: _ArrayLike, grf_bw: _ArrayLike, threshold_bw: float = 0.02
+) -> _FloatArray: ...
