@@ -163,7 +163,7 @@ fn each_state<const N: usize>(
                 let name = if single {
                     output.to_string()
                 } else {
-                    format!("{output} of state {k}")
+                    format!("{output}[{k}]")
                 };
                 return Err(check_finite(&name, chunk)
                     .err()
@@ -365,7 +365,7 @@ fn dynamics<'py, M: biped_model::Model<N, NE>, const N: usize, const NE: usize>(
                     if single {
                         name.to_string()
                     } else {
-                        format!("{name} of state {k}")
+                        format!("{name}[{k}]")
                     }
                 };
                 let e = check_finite(&at("mass_matrix"), &d[k * N * N..])
