@@ -576,7 +576,10 @@ impl<'a> Problem<'a> {
         if let Some(max) = st.max_normal_fraction {
             for i in 0..n {
                 let normal = pick(i).ground_reaction.y;
-                push(&mut r, (normal - max * weight).max(0.0) / (NORMAL_SCALE * weight));
+                push(
+                    &mut r,
+                    (normal - max * weight).max(0.0) / (NORMAL_SCALE * weight),
+                );
             }
         }
         r

@@ -78,12 +78,7 @@ fn parse(name: &'static str, text: &str) -> AdultGait {
 /// stride-to-stride SD at 0–99 % (`fixtures/dorschky2019-p01-walking/`, Apache-2.0).
 pub fn dorschky_p01() -> &'static AdultGait {
     static DATA: OnceLock<AdultGait> = OnceLock::new();
-    DATA.get_or_init(|| {
-        parse(
-            "Dorschky P01",
-            DORSCHKY_P01_CSV,
-        )
-    })
+    DATA.get_or_init(|| parse("Dorschky P01", DORSCHKY_P01_CSV))
 }
 
 /// Winter (1991), normal cadence (1.325 m/s): ensemble means and between-subject SDs at

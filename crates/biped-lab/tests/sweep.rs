@@ -242,7 +242,10 @@ fn the_example_sweep_runs_as_written() {
     // Neither limit is the shipped one (0.75): both designs are new, and cached.
     assert!(!designs.contains("bundled"));
     for d in &designs {
-        assert!(out.join("designs").join(d).join("average.json").is_file(), "{d}");
+        assert!(
+            out.join("designs").join(d).join("average.json").is_file(),
+            "{d}"
+        );
     }
     for p in points {
         let limit = p["values"]["design.max_restricted_eigenvalue"]

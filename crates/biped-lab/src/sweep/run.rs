@@ -453,10 +453,7 @@ pub fn run_point(
                 Some(fewest as f64 / config.strides as f64),
             );
             if config.long_walks > 1 {
-                measures.insert(
-                    "long_walks_without_fall".into(),
-                    Some(without_fall as f64),
-                );
+                measures.insert("long_walks_without_fall".into(), Some(without_fall as f64));
             }
             measures.insert("stride_time_target_error_percent".into(), stride);
             measures.insert("speed_target_error_percent".into(), speed);
