@@ -55,6 +55,23 @@ fn main() -> ExitCode {
 /// Run the `biped` program (release build) from the workspace root.
 fn run_biped(args: &[&str]) -> ExitCode {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    // Build first, without `--quiet`, so a first run shows cargo's own progress (the release
+    // build takes minutes) instead of silence; then run the program quietly.
+    let build = std::process::Command::new(&cargo)
+        .current_dir(codegen::workspace_root())
+        .args(["build", "--release", "-p", "biped-lab", "--bin", "biped"])
+        .status();
+    match build {
+        Ok(s) if s.success() => {}
+        Ok(s) => {
+            eprintln!("building biped failed ({s})");
+            return ExitCode::FAILURE;
+        }
+        Err(e) => {
+            eprintln!("cannot run cargo: {e}");
+            return ExitCode::FAILURE;
+        }
+    }
     let status = std::process::Command::new(cargo)
         .current_dir(codegen::workspace_root())
         .args([

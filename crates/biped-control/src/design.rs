@@ -85,7 +85,7 @@ impl HumanReference {
     pub fn bundled() -> &'static HumanReference {
         static REFERENCE: std::sync::OnceLock<HumanReference> = std::sync::OnceLock::new();
         REFERENCE.get_or_init(|| {
-            toml::from_str(include_str!("../../../fixtures/human_reference.toml"))
+            toml::from_str(include_str!("../data/human_reference.toml"))
                 .expect("fixtures/human_reference.toml parses (tested)")
         })
     }

@@ -18,9 +18,9 @@ use std::path::Path;
 /// program so that it needs no files at run time: the bytes `cargo xtask design-gaits` wrote.
 pub fn bundled_json(subject: Subject) -> &'static str {
     match subject {
-        Subject::Slow => include_str!("../../../fixtures/gaits/slow.json"),
-        Subject::Average => include_str!("../../../fixtures/gaits/average.json"),
-        Subject::Fast => include_str!("../../../fixtures/gaits/fast.json"),
+        Subject::Slow => include_str!("../data/gaits/slow.json"),
+        Subject::Average => include_str!("../data/gaits/average.json"),
+        Subject::Fast => include_str!("../data/gaits/fast.json"),
     }
 }
 

@@ -74,7 +74,7 @@ pub const CSV_HEADER: &str = "speed_class,variable,gait_cycle_pct,mean_deg,sd_de
 /// The reference file, embedded at compile time so downstream users need no files
 /// (`fixtures/schwartz2008/schwartz2008_sagittal_angles.csv`).
 pub const BUNDLED_CSV: &str =
-    include_str!("../../../fixtures/schwartz2008/schwartz2008_sagittal_angles.csv");
+    include_str!("../data/schwartz2008/schwartz2008_sagittal_angles.csv");
 
 /// The five speed classes of Schwartz et al. (2008), by dimensionless walking speed.
 /// `Free` is the self-selected speed.
@@ -391,13 +391,13 @@ impl Curve {
 /// `fixtures/winter-normal-gait/` (read by [`ReferenceSet::winter`] and by the harness's adult
 /// reference).
 pub const WINTER_CSV: &str =
-    include_str!("../../../fixtures/winter-normal-gait/winter_normal_mean_sd.csv");
+    include_str!("../data/winter-normal-gait/winter_normal_mean_sd.csv");
 
 /// Dorschky et al. (2019), participant P01: mean and stride-to-stride SD at 0, 1, …, 99 % of the
 /// cycle, as converted in `fixtures/dorschky2019-p01-walking/` (read by
 /// [`ReferenceSet::dorschky_p01`] and by the harness's adult reference).
 pub const DORSCHKY_P01_CSV: &str =
-    include_str!("../../../fixtures/dorschky2019-p01-walking/p01_normwalking_mean_sd.csv");
+    include_str!("../data/dorschky2019-p01-walking/p01_normwalking_mean_sd.csv");
 
 /// A table of the adult fixtures' form: a header row (`gait_cycle_pct`, then `<var>_mean`,
 /// `<var>_sd`, …) and one row of numbers per sample of the gait cycle. The one reader of those

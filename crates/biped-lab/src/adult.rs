@@ -140,7 +140,7 @@ impl AdultReference {
     pub fn bundled() -> &'static AdultReference {
         static DATA: OnceLock<AdultReference> = OnceLock::new();
         DATA.get_or_init(|| {
-            toml::from_str(include_str!("../../../fixtures/adult_reference.toml"))
+            toml::from_str(include_str!("../data/adult_reference.toml"))
                 .expect("fixtures/adult_reference.toml parses")
         })
     }

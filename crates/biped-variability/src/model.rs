@@ -330,9 +330,9 @@ impl VariabilityModel {
     /// The shipped default of a version (1, 2, 3), from `fixtures/variability/`.
     pub fn bundled(version: u8) -> Result<Self, ModelError> {
         let text = match version {
-            1 => include_str!("../../../fixtures/variability/version1.toml"),
-            2 => include_str!("../../../fixtures/variability/version2.toml"),
-            3 => include_str!("../../../fixtures/variability/version3.toml"),
+            1 => include_str!("../data/variability/version1.toml"),
+            2 => include_str!("../data/variability/version2.toml"),
+            3 => include_str!("../data/variability/version3.toml"),
             v => {
                 return Err(ModelError::OutOfRange {
                     field: "version".into(),

@@ -71,7 +71,7 @@ impl Objective {
         static DATA: OnceLock<Objective> = OnceLock::new();
         DATA.get_or_init(|| {
             toml::from_str(include_str!(
-                "../../../../fixtures/calibration_objective.toml"
+                "../../data/calibration_objective.toml"
             ))
             .expect("fixtures/calibration_objective.toml parses")
         })
