@@ -6,10 +6,25 @@
 use crate::mechanics::{Body, Chain, Point};
 use crate::sym::{Arena, Id, Q};
 
-/// A documented field of a generated parameter struct.
+/// A documented field of a generated parameter struct, with its allowed range: the single
+/// source of the parameter (the struct, its validation and the docs are generated from it).
 pub struct Param {
     pub name: &'static str,
+    pub range: Range,
     pub doc: &'static str,
+}
+
+/// The allowed range of a parameter (`biped_model`'s `Range`, by name).
+#[derive(Clone, Copy, Debug)]
+pub enum Range {
+    /// `> 0`.
+    Positive,
+    /// `>= 0`.
+    NonNegative,
+    /// `|slope| < π/4`.
+    Slope,
+    /// `|angle| <= π`.
+    Angle,
 }
 
 /// What the generator needs to know about one model.
@@ -75,26 +90,32 @@ fn point_mass(a: &mut Arena, mass: Id, at: [Id; 2]) -> Body {
 const COMPASS_PARAMS: &[Param] = &[
     Param {
         name: "m_hip",
+        range: Range::NonNegative,
         doc: "Hip point mass m_h [kg].",
     },
     Param {
         name: "m_leg",
+        range: Range::Positive,
         doc: "Point mass of each leg, m [kg].",
     },
     Param {
         name: "a",
+        range: Range::Positive,
         doc: "Distance from the foot to a leg's mass [m].",
     },
     Param {
         name: "b",
+        range: Range::Positive,
         doc: "Distance from the hip to a leg's mass [m]; leg length l = a + b.",
     },
     Param {
         name: "g",
+        range: Range::Positive,
         doc: "Gravitational acceleration [m/s²].",
     },
     Param {
         name: "slope",
+        range: Range::Slope,
         doc: "Ground slope γ [rad], positive descending toward +x.",
     },
 ];
@@ -151,34 +172,42 @@ fn compass(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
 const ROUNDFOOT_PARAMS: &[Param] = &[
     Param {
         name: "m_hip",
+        range: Range::NonNegative,
         doc: "Hip point mass M [kg].",
     },
     Param {
         name: "m_leg",
+        range: Range::Positive,
         doc: "Mass of each leg, m [kg].",
     },
     Param {
         name: "c",
+        range: Range::NonNegative,
         doc: "Distance from the hip to a leg's centre of mass, on the leg line [m].",
     },
     Param {
         name: "inertia",
+        range: Range::NonNegative,
         doc: "Moment of inertia of a leg about its centre of mass [kg·m²].",
     },
     Param {
         name: "l",
+        range: Range::Positive,
         doc: "Distance from the hip to the centre of the foot's arc [m].",
     },
     Param {
         name: "radius",
+        range: Range::NonNegative,
         doc: "Radius r of the circular foot [m].",
     },
     Param {
         name: "g",
+        range: Range::Positive,
         doc: "Gravitational acceleration [m/s²].",
     },
     Param {
         name: "slope",
+        range: Range::Slope,
         doc: "Ground slope γ [rad], positive descending toward +x.",
     },
 ];
@@ -266,30 +295,37 @@ fn roundfoot(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
 const THREELINK_PARAMS: &[Param] = &[
     Param {
         name: "r",
+        range: Range::Positive,
         doc: "Leg length r [m].",
     },
     Param {
         name: "m_leg",
+        range: Range::Positive,
         doc: "Point mass of each leg at mid-leg, m [kg].",
     },
     Param {
         name: "m_hip",
+        range: Range::NonNegative,
         doc: "Hip point mass M_H [kg].",
     },
     Param {
         name: "m_torso",
+        range: Range::NonNegative,
         doc: "Torso point mass M_T [kg].",
     },
     Param {
         name: "l_torso",
+        range: Range::NonNegative,
         doc: "Distance from the hip to the torso mass, L [m].",
     },
     Param {
         name: "g",
+        range: Range::Positive,
         doc: "Gravitational acceleration [m/s²].",
     },
     Param {
         name: "slope",
+        range: Range::Slope,
         doc: "Ground slope γ [rad], positive descending toward +x.",
     },
 ];
@@ -356,70 +392,87 @@ fn threelink(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
 const HUMAN6_PARAMS: &[Param] = &[
     Param {
         name: "m_hat",
+        range: Range::NonNegative,
         doc: "Head-arms-trunk point mass at the hip [kg].",
     },
     Param {
         name: "m_thigh",
+        range: Range::Positive,
         doc: "Mass of one thigh [kg].",
     },
     Param {
         name: "m_shank",
+        range: Range::Positive,
         doc: "Mass of one shank [kg].",
     },
     Param {
         name: "m_foot",
+        range: Range::NonNegative,
         doc: "Mass of one foot [kg].",
     },
     Param {
         name: "l_thigh",
+        range: Range::Positive,
         doc: "Thigh length L_t, hip to knee [m].",
     },
     Param {
         name: "l_shank",
+        range: Range::Positive,
         doc: "Model shank length L_s, knee to the model ankle point [m].",
     },
     Param {
         name: "c_thigh",
+        range: Range::NonNegative,
         doc: "Distance from the hip to the thigh's centre of mass [m].",
     },
     Param {
         name: "c_shank",
+        range: Range::NonNegative,
         doc: "Distance from the knee to the shank's centre of mass [m].",
     },
     Param {
         name: "i_thigh",
+        range: Range::NonNegative,
         doc: "Thigh moment of inertia about its centre of mass [kg·m²].",
     },
     Param {
         name: "i_shank",
+        range: Range::NonNegative,
         doc: "Shank moment of inertia about its centre of mass [kg·m²].",
     },
     Param {
         name: "i_foot",
+        range: Range::NonNegative,
         doc: "Foot moment of inertia about its centre of mass [kg·m²].",
     },
     Param {
         name: "radius",
+        range: Range::NonNegative,
         doc: "Radius R of the circular foot [m].",
     },
     Param {
         name: "ankle_offset",
+        range: Range::NonNegative,
         doc: "Distance x_f from the foot's centre of curvature to the model ankle [m].",
     },
     Param {
         name: "ankle_offset_angle",
+        range: Range::Angle,
         doc: "Direction of the ankle offset relative to the foot axis e(φ) [rad].",
     },
     Param {
         name: "foot_com_offset",
+        range: Range::NonNegative,
         doc: "Distance from the model ankle to the foot's centre of mass along −e(φ) (toward the sole) [m].",
     },
     Param {
         name: "g",
+        range: Range::Positive,
         doc: "Gravitational acceleration [m/s²].",
     },
     Param {
         name: "slope",
+        range: Range::Slope,
         doc: "Ground slope γ [rad], positive descending toward +x.",
     },
 ];

@@ -8,7 +8,6 @@ use crate::gait::GaitShape;
 use crate::motion::MeanMotion;
 use crate::phase::{Phase, PhaseVariable};
 use biped_hybrid::periodic::{Eigenvalue, PeriodicOptions, find_periodic_orbit};
-use biped_model::generated::human6;
 use biped_model::{Human6, Subject};
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
@@ -55,7 +54,7 @@ pub struct GaitFixture {
     /// Which subject.
     pub subject: Subject,
     /// Model parameters.
-    pub params: human6::Params,
+    pub params: biped_model::Human6Params,
     /// Target speed \[m/s\].
     pub target_speed: f64,
     /// Target stride period \[s\].

@@ -2,7 +2,6 @@
 
 use biped_hybrid::periodic::{PeriodicOptions, PeriodicOrbit, find_periodic_orbit, poincare_map};
 use biped_hybrid::step::{Passive, StepFailure, StepOptions, join, step};
-use biped_model::generated::roundfoot;
 use biped_model::{Compass, Model, RoundFoot};
 use nalgebra::{SVector, Vector2};
 
@@ -103,7 +102,7 @@ fn roundfoot_with_zero_radius_agrees_with_the_point_foot_model() {
     let c = Compass::DEFAULT;
     let point = Compass::new(c).unwrap();
     let mk = |radius: f64| {
-        RoundFoot::new(roundfoot::Params {
+        RoundFoot::new(biped_model::RoundfootParams {
             m_hip: c.m_hip,
             m_leg: c.m_leg,
             c: c.b,

@@ -7,8 +7,7 @@
 use crate::LabError;
 use biped_control::fixture::GaitFixture;
 use biped_control::walk::{StepTrajectory, walk_periodic_recorded};
-use biped_model::generated::human6;
-use biped_model::{Model, Subject};
+use biped_model::{Human6, Model, Subject};
 use biped_variability::VariabilityModel;
 use biped_variability::walk::walk_version_recorded;
 use nalgebra::{SVector, Vector2};
@@ -51,17 +50,9 @@ fn record(
 }
 
 /// The points of the stick figure at configuration q, shifted by `x0` along the ground.
-fn figure(p: &human6::Params, q: &SVector<f64, 6>, x0: f64) -> [Vector2<f64>; 7] {
+fn figure(model: &Human6, q: &SVector<f64, 6>, x0: f64) -> [Vector2<f64>; 7] {
     let o = Vector2::new(x0, 0.0);
-    [
-        human6::stance_center(p, q) + o,
-        human6::stance_ankle(p, q) + o,
-        human6::stance_knee(p, q) + o,
-        human6::hip(p, q) + o,
-        human6::swing_knee(p, q) + o,
-        human6::swing_ankle(p, q) + o,
-        human6::swing_center(p, q) + o,
-    ]
+    model.skeleton(q).map(|p| p + o)
 }
 
 /// Animate a walk of `subject` (`version` 0: periodic) into an SVG document.
@@ -78,7 +69,6 @@ pub fn animate(subject: Subject, version: u8, steps: usize, seed: u64) -> Result
         ));
     }
     let model = f.model();
-    let p = model.params();
     // Frames: every 1/FPS s through each completed step, with the contact origin advanced.
     let mut frames: Vec<[Vector2<f64>; 7]> = Vec::new();
     let mut x0 = 0.0;
@@ -88,7 +78,7 @@ pub fn animate(subject: Subject, version: u8, steps: usize, seed: u64) -> Result
         let start = model.stance_base(&tr.q[0]).x;
         let mut t = 0.0;
         while t < duration {
-            frames.push(figure(p, &tr.at(t), x0 - start));
+            frames.push(figure(&model, &tr.at(t), x0 - start));
             t += 1.0 / FPS;
         }
         x0 += adv;
@@ -154,7 +144,7 @@ pub fn animate(subject: Subject, version: u8, steps: usize, seed: u64) -> Result
         );
         m += 1;
     }
-    let r = p.radius * SCALE;
+    let r = model.params().radius * SCALE;
     for (c, colour) in [(0usize, "#1f77b4"), (6, "#d62728")] {
         let _ = writeln!(
             s,

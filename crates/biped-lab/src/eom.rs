@@ -2,13 +2,15 @@
 
 use crate::LabError;
 use crate::input::{check_finite, check_finite_rows, read_params, vector};
-use biped_model::{Compass, Human6, Model, RoundFoot, Subject, ThreeLink};
+use biped_model::{
+    AnyModel, Compass, Human6, Model, ModelName, ModelTask, RoundFoot, Subject, ThreeLink,
+};
 use serde::Serialize;
 use std::path::Path;
 
-/// The models the program knows.
+/// The models the program knows (`biped_model::ModelName`, as a command-line value).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum ModelName {
+pub enum ModelArg {
     /// Six-link human model with rolling feet (docs/model.md).
     Human6,
     /// Passive compass gait.
@@ -17,6 +19,17 @@ pub enum ModelName {
     Roundfoot,
     /// Three-link walker with torso.
     Threelink,
+}
+
+impl From<ModelArg> for ModelName {
+    fn from(m: ModelArg) -> Self {
+        match m {
+            ModelArg::Human6 => ModelName::Human6,
+            ModelArg::Compass => ModelName::Compass,
+            ModelArg::Roundfoot => ModelName::Roundfoot,
+            ModelArg::Threelink => ModelName::Threelink,
+        }
+    }
 }
 
 /// D, C, G and the energies at one state.
@@ -97,60 +110,25 @@ impl EomReport {
     }
 }
 
-/// Something to do with a model whatever its type (the program's commands are generic over
-/// [`Model`]; this picks the concrete model once).
-pub trait ModelTask {
-    /// What the task produces.
-    type Output;
-    /// Run on `model`.
-    fn run<M: Model<N, NE>, const N: usize, const NE: usize>(
-        self,
-        model: &M,
-    ) -> Result<Self::Output, LabError>;
-}
-
 /// Build model `name` from `params` (JSON) or its defaults (`subject` chooses the human
 /// model's subject) and run `task` on it.
-pub fn with_model<T: ModelTask>(
+pub fn with_model<T: ModelTask<Output = Result<O, LabError>>, O>(
     name: ModelName,
     params: Option<&Path>,
     subject: Option<Subject>,
     task: T,
-) -> Result<T::Output, LabError> {
+) -> Result<O, LabError> {
     check_subject(name, params, subject)?;
-    match name {
-        ModelName::Human6 => {
-            let model = match params {
-                Some(path) => Human6::new(read_params(path)?)?,
-                None => Human6::for_subject(subject.unwrap_or(Subject::Average)),
-            };
-            task.run(&model)
-        }
-        ModelName::Compass => {
-            let model = params
-                .map(read_params)
-                .transpose()?
-                .map(Compass::new)
-                .transpose()?;
-            task.run(&model.unwrap_or_default())
-        }
-        ModelName::Roundfoot => {
-            let model = params
-                .map(read_params)
-                .transpose()?
-                .map(RoundFoot::new)
-                .transpose()?;
-            task.run(&model.unwrap_or_default())
-        }
-        ModelName::Threelink => {
-            let model = params
-                .map(read_params)
-                .transpose()?
-                .map(ThreeLink::new)
-                .transpose()?;
-            task.run(&model.unwrap_or_default())
-        }
-    }
+    let model = match params {
+        None => AnyModel::default_of(name, subject),
+        Some(path) => match name {
+            ModelName::Human6 => AnyModel::Human6(Human6::new(read_params(path)?)?),
+            ModelName::Compass => AnyModel::Compass(Compass::new(read_params(path)?)?),
+            ModelName::Roundfoot => AnyModel::RoundFoot(RoundFoot::new(read_params(path)?)?),
+            ModelName::Threelink => AnyModel::ThreeLink(ThreeLink::new(read_params(path)?)?),
+        },
+    };
+    model.run(task)
 }
 
 struct EomTask<'a> {
@@ -159,7 +137,7 @@ struct EomTask<'a> {
 }
 
 impl ModelTask for EomTask<'_> {
-    type Output = EomReport;
+    type Output = Result<EomReport, LabError>;
     fn run<M: Model<N, NE>, const N: usize, const NE: usize>(
         self,
         model: &M,

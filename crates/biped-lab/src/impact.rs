@@ -1,9 +1,9 @@
 //! `biped impact`: the impact and relabelling map at one pre-impact state.
 
 use crate::LabError;
-use crate::eom::{ModelName, ModelTask, with_model};
+use crate::eom::with_model;
 use crate::input::{check_finite, vector};
-use biped_model::{Model, Subject};
+use biped_model::{Model, ModelName, ModelTask, Subject};
 use serde::Serialize;
 use std::path::Path;
 
@@ -78,7 +78,7 @@ struct ImpactTask<'a> {
 }
 
 impl ModelTask for ImpactTask<'_> {
-    type Output = ImpactReport;
+    type Output = Result<ImpactReport, LabError>;
     fn run<M: Model<N, NE>, const N: usize, const NE: usize>(
         self,
         model: &M,

@@ -1,7 +1,7 @@
 //! `biped`: the command-line program of the biped walking simulator.
 
 use biped_lab::LabError;
-use biped_lab::eom::{self, ModelName};
+use biped_lab::eom::{self, ModelArg};
 use biped_lab::input::parse_list;
 use biped_lab::limits;
 use biped_lab::passive::{self, PassiveModel};
@@ -28,7 +28,7 @@ enum Command {
     Eom {
         /// Which model.
         #[arg(long, value_enum)]
-        model: ModelName,
+        model: ModelArg,
         /// Coordinates, comma-separated (radians).
         #[arg(long, allow_hyphen_values = true)]
         q: String,
@@ -49,7 +49,7 @@ enum Command {
     Impact {
         /// Which model.
         #[arg(long, value_enum)]
-        model: ModelName,
+        model: ModelArg,
         /// Pre-impact coordinates, comma-separated (radians).
         #[arg(long, allow_hyphen_values = true)]
         q: String,
@@ -379,7 +379,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
         } => {
             let q = parse_list("q", &q)?;
             let dq = parse_list("dq", &dq)?;
-            let report = eom::run(model, &q, &dq, params.as_deref(), subject)?;
+            let report = eom::run(model.into(), &q, &dq, params.as_deref(), subject)?;
             if json {
                 print_json(&report);
             } else {
@@ -396,7 +396,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
         } => {
             let q = parse_list("q", &q)?;
             let dq = parse_list("dq", &dq)?;
-            let r = biped_lab::impact::run(model, &q, &dq, params.as_deref(), subject)?;
+            let r = biped_lab::impact::run(model.into(), &q, &dq, params.as_deref(), subject)?;
             if json {
                 print_json(&r);
             } else {

@@ -169,7 +169,7 @@ pub fn run(
         PassiveModel::Compass => {
             let d = Compass::DEFAULT;
             let make = |s: f64| {
-                Ok(Compass::new(biped_model::generated::compass::Params {
+                Ok(Compass::new(biped_model::CompassParams {
                     slope: s,
                     ..d
                 })?)
@@ -186,7 +186,7 @@ pub fn run(
         PassiveModel::Roundfoot => {
             let d = RoundFoot::DEFAULT;
             let make = |s: f64| {
-                Ok(RoundFoot::new(biped_model::generated::roundfoot::Params {
+                Ok(RoundFoot::new(biped_model::RoundfootParams {
                     slope: s,
                     ..d
                 })?)

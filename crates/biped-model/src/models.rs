@@ -182,18 +182,8 @@ impl Compass {
 
     /// A model with validated parameters.
     pub fn new(params: compass::Params) -> Result<Self, ParamError> {
-        let p = &params;
-        check(
-            "compass",
-            &[
-                ("m_hip", p.m_hip, Range::NonNegative),
-                ("m_leg", p.m_leg, Range::Positive),
-                ("a", p.a, Range::Positive),
-                ("b", p.b, Range::Positive),
-                ("g", p.g, Range::Positive),
-                ("slope", p.slope, Range::Slope),
-            ],
-        )?;
+        // Ranges from the model description (xtask/src/models.rs), generated.
+        compass::validate(&params)?;
         Ok(Compass {
             constants: compass::constants(&params),
             params,
@@ -243,20 +233,8 @@ impl RoundFoot {
 
     /// A model with validated parameters.
     pub fn new(params: roundfoot::Params) -> Result<Self, ParamError> {
-        let p = &params;
-        check(
-            "roundfoot",
-            &[
-                ("m_hip", p.m_hip, Range::NonNegative),
-                ("m_leg", p.m_leg, Range::Positive),
-                ("c", p.c, Range::NonNegative),
-                ("inertia", p.inertia, Range::NonNegative),
-                ("l", p.l, Range::Positive),
-                ("radius", p.radius, Range::NonNegative),
-                ("g", p.g, Range::Positive),
-                ("slope", p.slope, Range::Slope),
-            ],
-        )?;
+        // Ranges from the model description (xtask/src/models.rs), generated.
+        roundfoot::validate(&params)?;
         Ok(RoundFoot {
             constants: roundfoot::constants(&params),
             params,
@@ -305,19 +283,8 @@ impl ThreeLink {
 
     /// A model with validated parameters.
     pub fn new(params: threelink::Params) -> Result<Self, ParamError> {
-        let p = &params;
-        check(
-            "threelink",
-            &[
-                ("r", p.r, Range::Positive),
-                ("m_leg", p.m_leg, Range::Positive),
-                ("m_hip", p.m_hip, Range::NonNegative),
-                ("m_torso", p.m_torso, Range::NonNegative),
-                ("l_torso", p.l_torso, Range::NonNegative),
-                ("g", p.g, Range::Positive),
-                ("slope", p.slope, Range::Slope),
-            ],
-        )?;
+        // Ranges from the model description (xtask/src/models.rs), generated.
+        threelink::validate(&params)?;
         Ok(ThreeLink {
             constants: threelink::constants(&params),
             params,
@@ -361,29 +328,8 @@ pub struct Human6 {
 impl Human6 {
     /// A model with validated parameters.
     pub fn new(params: human6::Params) -> Result<Self, ParamError> {
-        let p = &params;
-        check(
-            "human6",
-            &[
-                ("m_hat", p.m_hat, Range::NonNegative),
-                ("m_thigh", p.m_thigh, Range::Positive),
-                ("m_shank", p.m_shank, Range::Positive),
-                ("m_foot", p.m_foot, Range::NonNegative),
-                ("l_thigh", p.l_thigh, Range::Positive),
-                ("l_shank", p.l_shank, Range::Positive),
-                ("c_thigh", p.c_thigh, Range::NonNegative),
-                ("c_shank", p.c_shank, Range::NonNegative),
-                ("i_thigh", p.i_thigh, Range::NonNegative),
-                ("i_shank", p.i_shank, Range::NonNegative),
-                ("i_foot", p.i_foot, Range::NonNegative),
-                ("radius", p.radius, Range::NonNegative),
-                ("ankle_offset", p.ankle_offset, Range::NonNegative),
-                ("ankle_offset_angle", p.ankle_offset_angle, Range::Angle),
-                ("foot_com_offset", p.foot_com_offset, Range::NonNegative),
-                ("g", p.g, Range::Positive),
-                ("slope", p.slope, Range::Slope),
-            ],
-        )?;
+        // Ranges from the model description (xtask/src/models.rs), generated.
+        human6::validate(&params)?;
         Ok(Human6 {
             constants: human6::constants(&params),
             params,
@@ -414,6 +360,21 @@ impl Human6 {
     /// The parameters.
     pub fn params(&self) -> &human6::Params {
         &self.params
+    }
+
+    /// The skeleton's points in the ground frame: stance foot centre, stance ankle, stance
+    /// knee, hip, swing knee, swing ankle, swing foot centre (for drawings and animations).
+    pub fn skeleton(&self, q: &SVector<f64, 6>) -> [Vector2<f64>; 7] {
+        let p = &self.params;
+        [
+            human6::stance_center(p, q),
+            human6::stance_ankle(p, q),
+            human6::stance_knee(p, q),
+            human6::hip(p, q),
+            human6::swing_knee(p, q),
+            human6::swing_ankle(p, q),
+            human6::swing_center(p, q),
+        ]
     }
 
     /// Input matrix B = [0; I₅]: torques at q2…q6, none at the unactuated q1.

@@ -2,7 +2,6 @@
 //!
 //! Random states come from proptest with a fixed seed (see `config`), so every run is the same.
 
-use biped_model::generated::human6 as h6;
 use biped_model::{Compass, Human6, Model, RoundFoot, Subject, ThreeLink};
 use nalgebra::{SMatrix, SVector};
 use proptest::prelude::*;
@@ -309,6 +308,6 @@ fn bad_parameters_are_rejected_with_the_field_name() {
             .to_string()
             .contains("height")
     );
-    let p: h6::Params = *Human6::default().params();
+    let p: biped_model::Human6Params = *Human6::default().params();
     assert!(Human6::new(p).is_ok());
 }

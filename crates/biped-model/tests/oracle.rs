@@ -19,7 +19,7 @@
 //!
 //! Run with `-- --nocapture` to see, per model and quantity, the largest discrepancy found.
 
-use biped_model::generated::{compass, human6, roundfoot, threelink};
+use biped_model::{CompassParams, Human6Params, RoundfootParams, ThreelinkParams};
 use biped_model::{Compass, Human6, Model, RoundFoot, Subject, ThreeLink};
 use nalgebra::{SMatrix, SVector, Vector2};
 use std::collections::BTreeMap;
@@ -266,7 +266,7 @@ fn point_mass<S: Scalar>(mass: f64, com: V2<S>) -> Body<S> {
 }
 
 /// Compass gait: toe at the origin; point masses on the legs and at the hip.
-impl Walker<2> for compass::Params {
+impl Walker<2> for CompassParams {
     fn gravity(&self) -> (f64, f64) {
         (self.g, self.slope)
     }
@@ -294,7 +294,7 @@ impl Walker<2> for compass::Params {
 }
 
 /// Round-foot walker: the stance arc rolls, so its centre sits at height r and advances r·ψ.
-impl Walker<2> for roundfoot::Params {
+impl Walker<2> for RoundfootParams {
     fn gravity(&self) -> (f64, f64) {
         (self.g, self.slope)
     }
@@ -336,7 +336,7 @@ impl Walker<2> for roundfoot::Params {
 }
 
 /// Three-link walker: point-foot legs with mid-leg masses, a hip mass and a torso mass.
-impl Walker<3> for threelink::Params {
+impl Walker<3> for ThreelinkParams {
     fn gravity(&self) -> (f64, f64) {
         (self.g, self.slope)
     }
@@ -378,7 +378,7 @@ fn phi_st<S: Scalar>(q: &[S; 6]) -> S {
 }
 
 /// Six-link human model, docs/model.md: the point chain from the stance foot's centre of curvature.
-impl Walker<6> for human6::Params {
+impl Walker<6> for Human6Params {
     fn gravity(&self) -> (f64, f64) {
         (self.g, self.slope)
     }
@@ -926,9 +926,9 @@ fn random_slope(rng: &mut Rng) -> f64 {
     rng.uniform(-0.2, 0.2)
 }
 
-fn random_compass(rng: &mut Rng) -> compass::Params {
+fn random_compass(rng: &mut Rng) -> CompassParams {
     let d = Compass::DEFAULT;
-    compass::Params {
+    CompassParams {
         m_hip: rng.around(d.m_hip),
         m_leg: rng.around(d.m_leg),
         a: rng.around(d.a),
@@ -938,9 +938,9 @@ fn random_compass(rng: &mut Rng) -> compass::Params {
     }
 }
 
-fn random_roundfoot(rng: &mut Rng) -> roundfoot::Params {
+fn random_roundfoot(rng: &mut Rng) -> RoundfootParams {
     let d = RoundFoot::DEFAULT;
-    roundfoot::Params {
+    RoundfootParams {
         m_hip: rng.around(d.m_hip),
         m_leg: rng.around(d.m_leg),
         c: rng.around(d.c),
@@ -952,9 +952,9 @@ fn random_roundfoot(rng: &mut Rng) -> roundfoot::Params {
     }
 }
 
-fn random_threelink(rng: &mut Rng) -> threelink::Params {
+fn random_threelink(rng: &mut Rng) -> ThreelinkParams {
     let d = ThreeLink::DEFAULT;
-    threelink::Params {
+    ThreelinkParams {
         r: rng.around(d.r),
         m_leg: rng.around(d.m_leg),
         m_hip: rng.around(d.m_hip),
@@ -967,14 +967,14 @@ fn random_threelink(rng: &mut Rng) -> threelink::Params {
 
 /// Around the average subject, with the parameters whose defaults are zero (slope, ankle offset
 /// angle, foot COM offset) made clearly non-zero: a zero default would hide any term they enter.
-fn random_human6(rng: &mut Rng) -> human6::Params {
+fn random_human6(rng: &mut Rng) -> Human6Params {
     let d = *Human6::for_subject(Subject::Average).params();
     let sign = if rng.uniform(0.0, 1.0) < 0.5 {
         -1.0
     } else {
         1.0
     };
-    human6::Params {
+    Human6Params {
         m_hat: rng.around(d.m_hat),
         m_thigh: rng.around(d.m_thigh),
         m_shank: rng.around(d.m_shank),
@@ -1163,7 +1163,7 @@ fn oracle_detects_small_parameter_errors() {
     let model = Compass::default();
     let p = *model.params();
     rejects(
-        &compass::Params {
+        &CompassParams {
             m_leg: p.m_leg * (1.0 + eps),
             ..p
         },
@@ -1172,7 +1172,7 @@ fn oracle_detects_small_parameter_errors() {
     );
     // With world-vertical angles the compass's G does not depend on γ; the ground-frame points do.
     rejects(
-        &compass::Params {
+        &CompassParams {
             slope: p.slope * (1.0 + eps),
             ..p
         },
@@ -1183,7 +1183,7 @@ fn oracle_detects_small_parameter_errors() {
     let model = RoundFoot::default();
     let p = *model.params();
     rejects(
-        &roundfoot::Params {
+        &RoundfootParams {
             inertia: p.inertia * (1.0 + eps),
             ..p
         },
@@ -1191,7 +1191,7 @@ fn oracle_detects_small_parameter_errors() {
         "D (mass_matrix)",
     );
     rejects(
-        &roundfoot::Params {
+        &RoundfootParams {
             radius: p.radius * (1.0 + eps),
             ..p
         },
@@ -1202,7 +1202,7 @@ fn oracle_detects_small_parameter_errors() {
     let model = ThreeLink::default();
     let p = *model.params();
     rejects(
-        &threelink::Params {
+        &ThreelinkParams {
             l_torso: p.l_torso * (1.0 + eps),
             ..p
         },
@@ -1213,7 +1213,7 @@ fn oracle_detects_small_parameter_errors() {
     let model = Human6::default();
     let p = *model.params();
     rejects(
-        &human6::Params {
+        &Human6Params {
             foot_com_offset: 1e-6,
             ..p
         },
@@ -1221,7 +1221,7 @@ fn oracle_detects_small_parameter_errors() {
         "D (mass_matrix)",
     );
     rejects(
-        &human6::Params {
+        &Human6Params {
             ankle_offset_angle: 1e-6,
             ..p
         },
@@ -1229,12 +1229,12 @@ fn oracle_detects_small_parameter_errors() {
         "swing_foot_bottom",
     );
     rejects(
-        &human6::Params { slope: 1e-6, ..p },
+        &Human6Params { slope: 1e-6, ..p },
         &model,
         "potential_energy",
     );
     rejects(
-        &human6::Params {
+        &Human6Params {
             m_foot: p.m_foot * (1.0 + eps),
             ..p
         },

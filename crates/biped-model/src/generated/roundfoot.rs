@@ -9,6 +9,7 @@
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
 
+use crate::params::{ParamError, Range, check};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Number of generalised coordinates.
@@ -41,6 +42,24 @@ pub struct Params {
 
 /// Field names of [`Params`], in declaration order.
 pub const PARAM_NAMES: &[&str] = &["m_hip", "m_leg", "c", "inertia", "l", "radius", "g", "slope"];
+
+/// Check every field of `p` against its allowed range (from the model description); the
+/// first violation is reported.
+pub(crate) fn validate(p: &Params) -> Result<(), ParamError> {
+    check(
+        "roundfoot",
+        &[
+            ("m_hip", p.m_hip, Range::NonNegative),
+            ("m_leg", p.m_leg, Range::Positive),
+            ("c", p.c, Range::NonNegative),
+            ("inertia", p.inertia, Range::NonNegative),
+            ("l", p.l, Range::Positive),
+            ("radius", p.radius, Range::NonNegative),
+            ("g", p.g, Range::Positive),
+            ("slope", p.slope, Range::Slope),
+        ],
+    )
+}
 
 /// Mass matrix D(q) of `D q̈ + C q̇ + G = B u` (symmetric, positive definite).
 pub fn mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
