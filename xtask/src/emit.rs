@@ -11,7 +11,7 @@ use std::collections::HashMap;
 use std::fmt::Write;
 
 /// One output of a function: the Rust place it is written to and its expression.
-pub struct Output {
+pub(crate) struct Output {
     pub place: String,
     pub expr: Id,
 }
@@ -254,7 +254,7 @@ impl<'a> Emitter<'a> {
 
 /// The body of a function computing `outputs`: `let` lines, then one assignment per output
 /// (`place = expr;`), zero outputs skipped (the caller starts from zeros).
-pub fn body(a: &Arena, outputs: &[Output], indent: &str) -> String {
+pub(crate) fn body(a: &Arena, outputs: &[Output], indent: &str) -> String {
     let mut em = Emitter::new(a);
     for o in outputs {
         em.count(o.expr);
@@ -271,7 +271,7 @@ pub fn body(a: &Arena, outputs: &[Output], indent: &str) -> String {
 }
 
 /// A single scalar expression as a function body returning it.
-pub fn scalar_body(a: &Arena, e: Id, indent: &str) -> String {
+pub(crate) fn scalar_body(a: &Arena, e: Id, indent: &str) -> String {
     let mut s = body(
         a,
         &[Output {
@@ -297,7 +297,7 @@ type ParamPoly = Vec<(Q, Vec<(Id, i32)>)>;
 /// The parameter-only coefficients of a model's factored functions: computed once per parameter
 /// set (`constants(p)`), read by index in the hot path.
 #[derive(Default)]
-pub struct ConstTable {
+pub(crate) struct ConstTable {
     entries: Vec<ParamPoly>,
     index: HashMap<ParamPoly, usize>,
 }
@@ -313,12 +313,12 @@ impl ConstTable {
     }
 
     /// Number of constants.
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.entries.len()
     }
 
     /// The body of `constants(p)`: one array entry per constant.
-    pub fn body(&self, a: &Arena, indent: &str) -> String {
+    pub(crate) fn body(&self, a: &Arena, indent: &str) -> String {
         let mut s = String::new();
         let _ = writeln!(s, "{indent}Constants([");
         for (i, poly) in self.entries.iter().enumerate() {
@@ -459,7 +459,7 @@ fn factor_output(a: &Arena, e: Id) -> Vec<(Vec<(Id, i32)>, ParamPoly)> {
 /// parameter-only coefficients `k[i]` taken from `table` (the function receives `k: &Constants`).
 /// The expanded trigonometric polynomials repeat the same products of parameters in many
 /// terms; collecting them by state monomial turns ~4 multiplications per term into one.
-pub fn factored_body(
+pub(crate) fn factored_body(
     a: &Arena,
     outputs: &[Output],
     indent: &str,

@@ -19,7 +19,7 @@
 use crate::sym::{Arena, Id, Q};
 
 /// A rigid body of the chain.
-pub struct Body {
+pub(crate) struct Body {
     pub mass: Id,
     /// Moment of inertia about the centre of mass.
     pub inertia: Id,
@@ -29,7 +29,7 @@ pub struct Body {
 }
 
 /// A named point whose position (and optionally kinematics) is emitted.
-pub struct Point {
+pub(crate) struct Point {
     pub name: &'static str,
     pub doc: &'static str,
     pub position: [Id; 2],
@@ -39,7 +39,7 @@ pub struct Point {
 
 /// The chain of a model for one choice of base: the stance contact either follows from the
 /// coordinates (rolling or pinned: the equations of motion) or is free (the extended model).
-pub struct Chain {
+pub(crate) struct Chain {
     pub bodies: Vec<Body>,
     pub points: Vec<Point>,
     /// The swing foot's contact function; its Jacobian is the impact constraint `E`.
@@ -47,7 +47,7 @@ pub struct Chain {
 }
 
 /// The derived quantities of one model.
-pub struct Derived {
+pub(crate) struct Derived {
     pub n: usize,
     pub mass_matrix: Vec<Vec<Id>>,
     pub coriolis: Vec<Vec<Id>>,
@@ -62,7 +62,7 @@ pub struct Derived {
     pub extended_angular_momentum: Id,
 }
 
-pub struct DerivedPoint {
+pub(crate) struct DerivedPoint {
     pub name: &'static str,
     pub doc: &'static str,
     pub position: [Id; 2],
@@ -71,7 +71,7 @@ pub struct DerivedPoint {
 }
 
 /// Gravity in the ground frame for slope γ: g·(sin γ, −cos γ).
-pub fn gravity_vector(a: &mut Arena, g: Id, slope: Id) -> [Id; 2] {
+pub(crate) fn gravity_vector(a: &mut Arena, g: Id, slope: Id) -> [Id; 2] {
     let s = a.sin(slope);
     let c = a.cos(slope);
     let gx = a.mul(g, s);
@@ -112,7 +112,7 @@ fn mass_matrix_of(a: &mut Arena, bodies: &[Body], coords: &[Id]) -> Vec<Vec<Id>>
 ///
 /// `coords`/`vels` are the symbols q, q̇; `ext_coords`/`ext_vels` those of q_e = (q, x_b, y_b);
 /// `about` the symbols of the point for the angular momentum.
-pub fn derive(
+pub(crate) fn derive(
     a: &mut Arena,
     chain: &Chain,
     ext: &Chain,

@@ -8,7 +8,7 @@ use crate::sym::{Arena, Id, Q};
 
 /// A documented field of a generated parameter struct, with its allowed range: the single
 /// source of the parameter (the struct, its validation and the docs are generated from it).
-pub struct Param {
+pub(crate) struct Param {
     pub name: &'static str,
     pub range: Range,
     pub doc: &'static str,
@@ -16,7 +16,7 @@ pub struct Param {
 
 /// The allowed range of a parameter (`biped_model`'s `Range`, by name).
 #[derive(Clone, Copy, Debug)]
-pub enum Range {
+pub(crate) enum Range {
     /// `> 0`.
     Positive,
     /// `>= 0`.
@@ -28,7 +28,7 @@ pub enum Range {
 }
 
 /// What the generator needs to know about one model.
-pub struct ModelSpec {
+pub(crate) struct ModelSpec {
     /// Module and file name.
     pub name: &'static str,
     pub title: &'static str,
@@ -652,7 +652,7 @@ fn human6(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
 }
 
 /// All models, in the order they are generated.
-pub fn all() -> Vec<ModelSpec> {
+pub(crate) fn all() -> Vec<ModelSpec> {
     vec![
         ModelSpec {
             name: "compass",

@@ -23,7 +23,7 @@ use std::fmt;
 
 /// An exact rational number `num/den`, `den > 0`, in lowest terms.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Q {
+pub(crate) struct Q {
     num: i128,
     den: i128,
 }
@@ -40,12 +40,12 @@ fn gcd(mut a: i128, mut b: i128) -> i128 {
 }
 
 impl Q {
-    pub const ZERO: Q = Q { num: 0, den: 1 };
-    pub const ONE: Q = Q { num: 1, den: 1 };
-    pub const HALF: Q = Q { num: 1, den: 2 };
+    pub(crate) const ZERO: Q = Q { num: 0, den: 1 };
+    pub(crate) const ONE: Q = Q { num: 1, den: 1 };
+    pub(crate) const HALF: Q = Q { num: 1, den: 2 };
 
     /// `num/den`; panics on a zero denominator (a bug in a model description).
-    pub fn new(num: i128, den: i128) -> Q {
+    pub(crate) fn new(num: i128, den: i128) -> Q {
         assert!(den != 0, "rational with zero denominator");
         let g = gcd(num, den).max(1);
         let s = if den < 0 { -1 } else { 1 };
@@ -54,31 +54,31 @@ impl Q {
             den: s * den / g,
         }
     }
-    pub fn int(n: i128) -> Q {
+    pub(crate) fn int(n: i128) -> Q {
         Q { num: n, den: 1 }
     }
-    pub fn is_zero(self) -> bool {
+    pub(crate) fn is_zero(self) -> bool {
         self.num == 0
     }
-    pub fn is_one(self) -> bool {
+    pub(crate) fn is_one(self) -> bool {
         self.num == 1 && self.den == 1
     }
-    pub fn is_negative(self) -> bool {
+    pub(crate) fn is_negative(self) -> bool {
         self.num < 0
     }
-    pub fn neg(self) -> Q {
+    pub(crate) fn neg(self) -> Q {
         Q {
             num: -self.num,
             den: self.den,
         }
     }
-    pub fn abs(self) -> Q {
+    pub(crate) fn abs(self) -> Q {
         Q {
             num: self.num.abs(),
             den: self.den,
         }
     }
-    pub fn add(self, o: Q) -> Q {
+    pub(crate) fn add(self, o: Q) -> Q {
         let num = self
             .num
             .checked_mul(o.den)
@@ -86,7 +86,7 @@ impl Q {
             .expect("rational overflow");
         Q::new(num, self.den.checked_mul(o.den).expect("rational overflow"))
     }
-    pub fn mul(self, o: Q) -> Q {
+    pub(crate) fn mul(self, o: Q) -> Q {
         // Cross-reduce first to keep numbers small.
         let g1 = gcd(self.num, o.den).max(1);
         let g2 = gcd(o.num, self.den).max(1);
@@ -98,11 +98,11 @@ impl Q {
             .expect("rational overflow");
         Q::new(num, den)
     }
-    pub fn to_f64(self) -> f64 {
+    pub(crate) fn to_f64(self) -> f64 {
         self.num as f64 / self.den as f64
     }
     /// The coefficient as a Rust `f64` literal that round-trips exactly where possible.
-    pub fn literal(self) -> String {
+    pub(crate) fn literal(self) -> String {
         if self.den == 1 {
             format!("{}.0", self.num)
         } else {
@@ -128,21 +128,21 @@ impl fmt::Debug for Q {
 }
 
 /// Index of a node in the [`Arena`].
-pub type Id = u32;
+pub(crate) type Id = u32;
 
 /// Index of a symbol in the [`Arena`]'s symbol table.
-pub type Sym = u32;
+pub(crate) type Sym = u32;
 
 /// Which trigonometric function a factor is.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
-pub enum Trig {
+pub(crate) enum Trig {
     Sin,
     Cos,
 }
 
 /// A node of the DAG. Sums and monomials are canonical (sorted, merged, no zero coefficients).
 #[derive(Clone, PartialEq, Eq, Hash, Debug)]
-pub enum Node {
+pub(crate) enum Node {
     Num(Q),
     Sym(Sym),
     /// `sin` or `cos` of a linear form (a node id), sign-normalised.
@@ -167,7 +167,7 @@ struct Term {
 
 /// The hash-consed expression store.
 #[derive(Default)]
-pub struct Arena {
+pub(crate) struct Arena {
     nodes: Vec<Node>,
     index: HashMap<Node, Id>,
     symbols: Vec<String>,
@@ -176,15 +176,15 @@ pub struct Arena {
 }
 
 impl Arena {
-    pub fn new() -> Arena {
+    pub(crate) fn new() -> Arena {
         Arena::default()
     }
 
-    pub fn node(&self, id: Id) -> &Node {
+    pub(crate) fn node(&self, id: Id) -> &Node {
         &self.nodes[id as usize]
     }
 
-    pub fn symbol_name(&self, s: Sym) -> &str {
+    pub(crate) fn symbol_name(&self, s: Sym) -> &str {
         &self.symbols[s as usize]
     }
 
@@ -199,7 +199,7 @@ impl Arena {
     }
 
     /// The symbol called `name` (created on first use).
-    pub fn sym(&mut self, name: &str) -> Id {
+    pub(crate) fn sym(&mut self, name: &str) -> Id {
         if let Some(&id) = self.symbol_nodes.get(name) {
             return id;
         }
@@ -210,28 +210,28 @@ impl Arena {
         id
     }
 
-    pub fn num(&mut self, q: Q) -> Id {
+    pub(crate) fn num(&mut self, q: Q) -> Id {
         self.intern(Node::Num(q))
     }
-    pub fn int(&mut self, n: i128) -> Id {
+    pub(crate) fn int(&mut self, n: i128) -> Id {
         self.num(Q::int(n))
     }
-    pub fn zero(&mut self) -> Id {
+    pub(crate) fn zero(&mut self) -> Id {
         self.num(Q::ZERO)
     }
-    pub fn one(&mut self) -> Id {
+    pub(crate) fn one(&mut self) -> Id {
         self.num(Q::ONE)
     }
 
     /// The constant value of `id`, if it is a number.
-    pub fn as_const(&self, id: Id) -> Option<Q> {
+    pub(crate) fn as_const(&self, id: Id) -> Option<Q> {
         match self.node(id) {
             Node::Num(q) => Some(*q),
             _ => None,
         }
     }
 
-    pub fn is_zero(&self, id: Id) -> bool {
+    pub(crate) fn is_zero(&self, id: Id) -> bool {
         self.as_const(id).is_some_and(Q::is_zero)
     }
 
@@ -319,14 +319,14 @@ impl Arena {
 
     // ---- arithmetic ------------------------------------------------------------------------
 
-    pub fn add(&mut self, a: Id, b: Id) -> Id {
+    pub(crate) fn add(&mut self, a: Id, b: Id) -> Id {
         let (ca, mut ta) = self.decode(a);
         let (cb, tb) = self.decode(b);
         ta.extend(tb);
         self.encode(ca.add(cb), ta)
     }
 
-    pub fn sum(&mut self, items: &[Id]) -> Id {
+    pub(crate) fn sum(&mut self, items: &[Id]) -> Id {
         let mut c = Q::ZERO;
         let mut all = Vec::new();
         for &i in items {
@@ -337,7 +337,7 @@ impl Arena {
         self.encode(c, all)
     }
 
-    pub fn scale(&mut self, k: Q, a: Id) -> Id {
+    pub(crate) fn scale(&mut self, k: Q, a: Id) -> Id {
         let (c, mut t) = self.decode(a);
         for term in &mut t {
             term.coef = term.coef.mul(k);
@@ -345,17 +345,17 @@ impl Arena {
         self.encode(c.mul(k), t)
     }
 
-    pub fn neg(&mut self, a: Id) -> Id {
+    pub(crate) fn neg(&mut self, a: Id) -> Id {
         self.scale(Q::int(-1), a)
     }
 
-    pub fn sub(&mut self, a: Id, b: Id) -> Id {
+    pub(crate) fn sub(&mut self, a: Id, b: Id) -> Id {
         let nb = self.neg(b);
         self.add(a, nb)
     }
 
     /// Product, fully expanded, with product-to-sum rewriting of trigonometric pairs.
-    pub fn mul(&mut self, a: Id, b: Id) -> Id {
+    pub(crate) fn mul(&mut self, a: Id, b: Id) -> Id {
         let (ca, ta) = self.decode(a);
         let (cb, tb) = self.decode(b);
         let mut out: Vec<Term> = Vec::new();
@@ -380,7 +380,7 @@ impl Arena {
         self.encode(c, out)
     }
 
-    pub fn product(&mut self, items: &[Id]) -> Id {
+    pub(crate) fn product(&mut self, items: &[Id]) -> Id {
         let mut acc = self.one();
         for &i in items {
             acc = self.mul(acc, i);
@@ -477,7 +477,7 @@ impl Arena {
         }
     }
 
-    pub fn trig(&mut self, k: Trig, arg: Id) -> Id {
+    pub(crate) fn trig(&mut self, k: Trig, arg: Id) -> Id {
         let (sign, v) = self.trig_value(k, arg);
         match v {
             TrigValue::Const(c) => self.num(sign.mul(c)),
@@ -487,17 +487,17 @@ impl Arena {
             }
         }
     }
-    pub fn sin(&mut self, arg: Id) -> Id {
+    pub(crate) fn sin(&mut self, arg: Id) -> Id {
         self.trig(Trig::Sin, arg)
     }
-    pub fn cos(&mut self, arg: Id) -> Id {
+    pub(crate) fn cos(&mut self, arg: Id) -> Id {
         self.trig(Trig::Cos, arg)
     }
 
     // ---- differentiation -------------------------------------------------------------------
 
     /// ∂e/∂s for a symbol node `s`, memoised.
-    pub fn diff(&mut self, e: Id, s: Id) -> Id {
+    pub(crate) fn diff(&mut self, e: Id, s: Id) -> Id {
         if let Some(&d) = self.diff_memo.get(&(e, s)) {
             return d;
         }
@@ -582,7 +582,7 @@ impl Arena {
 
     /// Evaluate with `value(symbol name)` (self-checks).
     #[cfg(test)]
-    pub fn eval(&self, e: Id, value: &dyn Fn(&str) -> f64) -> f64 {
+    pub(crate) fn eval(&self, e: Id, value: &dyn Fn(&str) -> f64) -> f64 {
         match self.node(e) {
             Node::Num(q) => q.to_f64(),
             Node::Sym(s) => value(self.symbol_name(*s)),
@@ -602,13 +602,13 @@ impl Arena {
     }
 
     /// The id of `n` if it is stored.
-    pub fn lookup(&self, n: &Node) -> Option<Id> {
+    pub(crate) fn lookup(&self, n: &Node) -> Option<Id> {
         self.index.get(n).copied()
     }
 
     /// Number of nodes stored.
     #[allow(dead_code)]
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.nodes.len()
     }
 }

@@ -86,14 +86,14 @@ mod serde_vector {
     use nalgebra::SVector;
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-    pub fn serialize<S: Serializer, const N: usize>(
+    pub(super) fn serialize<S: Serializer, const N: usize>(
         v: &SVector<f64, N>,
         s: S,
     ) -> Result<S::Ok, S::Error> {
         v.as_slice().serialize(s)
     }
 
-    pub fn deserialize<'de, D: Deserializer<'de>, const N: usize>(
+    pub(super) fn deserialize<'de, D: Deserializer<'de>, const N: usize>(
         d: D,
     ) -> Result<SVector<f64, N>, D::Error> {
         let v = Vec::<f64>::deserialize(d)?;

@@ -73,8 +73,7 @@ pub const CSV_HEADER: &str = "speed_class,variable,gait_cycle_pct,mean_deg,sd_de
 
 /// The reference file, embedded at compile time so downstream users need no files
 /// (`fixtures/schwartz2008/schwartz2008_sagittal_angles.csv`).
-pub const BUNDLED_CSV: &str =
-    include_str!("../data/schwartz2008/schwartz2008_sagittal_angles.csv");
+pub const BUNDLED_CSV: &str = include_str!("../data/schwartz2008/schwartz2008_sagittal_angles.csv");
 
 /// The five speed classes of Schwartz et al. (2008), by dimensionless walking speed.
 /// `Free` is the self-selected speed.
@@ -390,8 +389,7 @@ impl Curve {
 /// Winter's (1991) normal-cadence adult means and between-subject SDs, as converted in
 /// `fixtures/winter-normal-gait/` (read by [`ReferenceSet::winter`] and by the harness's adult
 /// reference).
-pub const WINTER_CSV: &str =
-    include_str!("../data/winter-normal-gait/winter_normal_mean_sd.csv");
+pub const WINTER_CSV: &str = include_str!("../data/winter-normal-gait/winter_normal_mean_sd.csv");
 
 /// Dorschky et al. (2019), participant P01: mean and stride-to-stride SD at 0, 1, …, 99 % of the
 /// cycle, as converted in `fixtures/dorschky2019-p01-walking/` (read by

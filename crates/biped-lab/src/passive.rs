@@ -168,12 +168,7 @@ pub fn run(
     match model {
         PassiveModel::Compass => {
             let d = Compass::DEFAULT;
-            let make = |s: f64| {
-                Ok(Compass::new(biped_model::CompassParams {
-                    slope: s,
-                    ..d
-                })?)
-            };
+            let make = |s: f64| Ok(Compass::new(biped_model::CompassParams { slope: s, ..d })?);
             let (o, m) = solve(
                 make,
                 d.slope,

@@ -152,53 +152,53 @@ impl std::str::FromStr for Subject {
 }
 
 /// Winter (2009) segment fractions used by the human model (docs/model.md, "Parameters").
-pub mod winter {
+pub(crate) mod winter {
     /// Thigh mass / body mass.
-    pub const THIGH_MASS: f64 = 0.100;
+    pub(crate) const THIGH_MASS: f64 = 0.100;
     /// Shank mass / body mass.
-    pub const SHANK_MASS: f64 = 0.0465;
+    pub(crate) const SHANK_MASS: f64 = 0.0465;
     /// Foot mass / body mass.
-    pub const FOOT_MASS: f64 = 0.0145;
+    pub(crate) const FOOT_MASS: f64 = 0.0145;
     /// Thigh length / body height.
-    pub const THIGH_LENGTH: f64 = 0.245;
+    pub(crate) const THIGH_LENGTH: f64 = 0.245;
     /// Thigh centre of mass from the hip / thigh length.
-    pub const THIGH_COM: f64 = 0.433;
+    pub(crate) const THIGH_COM: f64 = 0.433;
     /// Thigh radius of gyration about its centre of mass / thigh length.
-    pub const THIGH_GYRATION: f64 = 0.323;
+    pub(crate) const THIGH_GYRATION: f64 = 0.323;
     /// Knee height / body height; the model shank runs from the knee to the model ankle,
     /// `KNEE_HEIGHT·h − R`.
-    pub const KNEE_HEIGHT: f64 = 0.285;
+    pub(crate) const KNEE_HEIGHT: f64 = 0.285;
     /// Physiological shank length / body height (reference for the shank's COM and gyration).
-    pub const SHANK_LENGTH: f64 = 0.246;
+    pub(crate) const SHANK_LENGTH: f64 = 0.246;
     /// Shank centre of mass from the knee / physiological shank length.
-    pub const SHANK_COM: f64 = 0.433;
+    pub(crate) const SHANK_COM: f64 = 0.433;
     /// Shank radius of gyration about its centre of mass / physiological shank length.
-    pub const SHANK_GYRATION: f64 = 0.302;
+    pub(crate) const SHANK_GYRATION: f64 = 0.302;
     /// Foot length / body height (reference for the foot's gyration).
-    pub const FOOT_LENGTH: f64 = 0.152;
+    pub(crate) const FOOT_LENGTH: f64 = 0.152;
     /// Foot radius of gyration about its centre of mass / foot length.
-    pub const FOOT_GYRATION: f64 = 0.475;
+    pub(crate) const FOOT_GYRATION: f64 = 0.475;
 }
 
 /// Foot geometry of the author's code for a 1.81 m subject, scaled with height (docs/model.md).
-pub mod foot {
+pub(crate) mod foot {
     /// Height of the subject the author's foot numbers belong to \[m\].
-    pub const REFERENCE_HEIGHT: f64 = 1.81;
+    pub(crate) const REFERENCE_HEIGHT: f64 = 1.81;
     /// Foot radius R for the reference subject \[m\] (author code).
-    pub const REFERENCE_RADIUS: f64 = 0.26245;
+    pub(crate) const REFERENCE_RADIUS: f64 = 0.26245;
     /// Ankle offset x_f for the reference subject \[m\] (author code).
-    pub const REFERENCE_ANKLE_OFFSET: f64 = 0.0158;
+    pub(crate) const REFERENCE_ANKLE_OFFSET: f64 = 0.0158;
     /// Direction of the ankle offset relative to the foot axis \[rad\] (reconstruction: along it).
-    pub const ANKLE_OFFSET_ANGLE: f64 = 0.0;
+    pub(crate) const ANKLE_OFFSET_ANGLE: f64 = 0.0;
     /// Foot centre of mass below the model ankle \[m\] (reconstruction: at the ankle point).
-    pub const COM_OFFSET: f64 = 0.0;
+    pub(crate) const COM_OFFSET: f64 = 0.0;
 }
 
 /// Standard gravity \[m/s²\] (docs/model.md).
-pub const GRAVITY: f64 = 9.81;
+pub(crate) const GRAVITY: f64 = 9.81;
 
 /// Human-model parameters for body height `h` \[m\] and mass `m` \[kg\] from Winter's tables.
-pub fn human6_from_anthropometry(h: f64, m: f64) -> human6::Params {
+pub(crate) fn human6_from_anthropometry(h: f64, m: f64) -> human6::Params {
     use winter::*;
     let radius = foot::REFERENCE_RADIUS / foot::REFERENCE_HEIGHT * h;
     let l_thigh = THIGH_LENGTH * h;

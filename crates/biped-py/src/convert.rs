@@ -11,12 +11,12 @@ use pyo3::types::{PyDict, PyList};
 use std::borrow::Cow;
 
 /// Any array-like of floats (NumPy array of any dtype, list, tuple), converted by NumPy.
-pub type FloatArray<'py> = PyArrayLike<'py, f64, IxDyn, AllowTypeChange>;
+pub(crate) type FloatArray<'py> = PyArrayLike<'py, f64, IxDyn, AllowTypeChange>;
 
 /// A library error as a Python exception carrying its message: bad input (a field out of range,
 /// a wrong length, a non-finite number) is a `ValueError`; files that cannot be read or written
 /// are an `OSError`.
-pub fn lab_error(e: LabError) -> PyErr {
+pub(crate) fn lab_error(e: LabError) -> PyErr {
     match e {
         LabError::Read { .. }
         | LabError::Write { .. }
@@ -27,12 +27,12 @@ pub fn lab_error(e: LabError) -> PyErr {
 }
 
 /// A `ValueError` with `message`.
-pub fn value_error(message: impl Into<String>) -> PyErr {
+pub(crate) fn value_error(message: impl Into<String>) -> PyErr {
     PyValueError::new_err(message.into())
 }
 
 /// The values of an array in C order (borrowed when the array is contiguous).
-pub fn values<'a>(a: &'a FloatArray<'_>) -> Cow<'a, [f64]> {
+pub(crate) fn values<'a>(a: &'a FloatArray<'_>) -> Cow<'a, [f64]> {
     // `as_slice` is memory order, which is C order only for a C-contiguous array (a Fortran
     // array is contiguous too); otherwise the logical (C) order is copied out.
     match a.as_slice() {
@@ -42,7 +42,7 @@ pub fn values<'a>(a: &'a FloatArray<'_>) -> Cow<'a, [f64]> {
 }
 
 /// States of a model with `n` coordinates: one state `(n,)` or `count` of them `(count, n)`.
-pub struct States<'a> {
+pub(crate) struct States<'a> {
     /// The states, state after state.
     pub data: Cow<'a, [f64]>,
     /// Number of states.
@@ -52,7 +52,7 @@ pub struct States<'a> {
 }
 
 /// Read argument `field` as states of model `model` with `n` coordinates; every entry finite.
-pub fn states<'a>(
+pub(crate) fn states<'a>(
     field: &'static str,
     model: &'static str,
     n: usize,
@@ -102,7 +102,7 @@ pub fn states<'a>(
 }
 
 /// A shape as Python writes it: `(4, 6)`, `(5,)`, `()`.
-pub fn py_shape(shape: &[usize]) -> String {
+pub(crate) fn py_shape(shape: &[usize]) -> String {
     match shape {
         [n] => format!("({n},)"),
         _ => format!(
@@ -117,7 +117,7 @@ pub fn py_shape(shape: &[usize]) -> String {
 }
 
 /// Two arguments given for the same states must have the same shape.
-pub fn same_count(field: &str, a: &States<'_>, other: &str, b: &States<'_>) -> PyResult<()> {
+pub(crate) fn same_count(field: &str, a: &States<'_>, other: &str, b: &States<'_>) -> PyResult<()> {
     if a.single != b.single || a.count != b.count {
         let shape = |s: &States<'_>| {
             if s.single {
@@ -137,7 +137,7 @@ pub fn same_count(field: &str, a: &States<'_>, other: &str, b: &States<'_>) -> P
 
 /// `rows × cols` matrices, one per state: `(rows, cols)` for a single state, else
 /// `(count, rows, cols)`.
-pub fn matrices<'py>(
+pub(crate) fn matrices<'py>(
     py: Python<'py>,
     single: bool,
     count: usize,
@@ -155,7 +155,7 @@ pub fn matrices<'py>(
 }
 
 /// Vectors of length `len`, one per state: `(len,)` for a single state, else `(count, len)`.
-pub fn vectors<'py>(
+pub(crate) fn vectors<'py>(
     py: Python<'py>,
     single: bool,
     count: usize,
@@ -171,7 +171,11 @@ pub fn vectors<'py>(
 }
 
 /// One number per state: a float for a single state, else an array `(count,)`.
-pub fn scalars<'py>(py: Python<'py>, single: bool, data: Vec<f64>) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn scalars<'py>(
+    py: Python<'py>,
+    single: bool,
+    data: Vec<f64>,
+) -> PyResult<Bound<'py, PyAny>> {
     if single {
         Ok(data[0].into_pyobject(py)?.into_any())
     } else {
@@ -186,7 +190,7 @@ fn shape_error(e: numpy::ndarray::ShapeError) -> PyErr {
 /// A serialisable report as Python objects (dicts, lists, floats, ints, strings, `None`), the
 /// same structure as the `biped` program's `--json` output (non-finite numbers are `None`, as
 /// there).
-pub fn to_python<'py, T: serde::Serialize>(
+pub(crate) fn to_python<'py, T: serde::Serialize>(
     py: Python<'py>,
     value: &T,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -196,7 +200,10 @@ pub fn to_python<'py, T: serde::Serialize>(
 }
 
 /// A JSON value as Python objects.
-pub fn json_to_python<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn json_to_python<'py>(
+    py: Python<'py>,
+    v: &serde_json::Value,
+) -> PyResult<Bound<'py, PyAny>> {
     use serde_json::Value;
     Ok(match v {
         Value::Null => py.None().into_bound(py),
@@ -230,7 +237,7 @@ pub fn json_to_python<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<B
 
 /// A count argument `field` in `min..=max`, as the `biped` program checks its flags
 /// (biped_lab::limits), named as the Python argument.
-pub fn count(field: &str, value: i64, min: usize, max: usize) -> PyResult<usize> {
+pub(crate) fn count(field: &str, value: i64, min: usize, max: usize) -> PyResult<usize> {
     match usize::try_from(value) {
         Ok(v) if (min..=max).contains(&v) => Ok(v),
         _ => Err(value_error(format!(
@@ -240,7 +247,7 @@ pub fn count(field: &str, value: i64, min: usize, max: usize) -> PyResult<usize>
 }
 
 /// A subject by name (`slow`, `average`, `fast`).
-pub fn subject(name: &str) -> PyResult<biped_model::Subject> {
+pub(crate) fn subject(name: &str) -> PyResult<biped_model::Subject> {
     name.parse()
         .map_err(|e: String| value_error(format!("`subject`: {e}")))
 }

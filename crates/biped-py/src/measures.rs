@@ -33,20 +33,20 @@ fn curve(field: &str, a: &FloatArray<'_>) -> PyResult<[f64; CYCLE_SAMPLES]> {
 
 /// Mean, sample SD and CV [%] of `x` (n ≥ 2, all finite).
 #[pyfunction]
-pub fn summary<'py>(py: Python<'py>, x: FloatArray<'py>) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn summary<'py>(py: Python<'py>, x: FloatArray<'py>) -> PyResult<Bound<'py, PyAny>> {
     to_python(py, &m::summary("x", &series("x", &x)?).map_err(err)?)
 }
 
 /// Lag-1 autocorrelation of `x` (n ≥ 3, all finite, not constant).
 #[pyfunction]
-pub fn lag1_autocorrelation(x: FloatArray<'_>) -> PyResult<f64> {
+pub(crate) fn lag1_autocorrelation(x: FloatArray<'_>) -> PyResult<f64> {
     m::lag1_autocorrelation("x", &series("x", &x)?).map_err(err)
 }
 
 /// DFA-1 of `x`: `{n, alpha, box_sizes, fluctuations}` (boxes 16 … N/9, or `box_sizes`).
 #[pyfunction]
 #[pyo3(signature = (x, box_sizes=None))]
-pub fn dfa<'py>(
+pub(crate) fn dfa<'py>(
     py: Python<'py>,
     x: FloatArray<'py>,
     box_sizes: Option<Vec<i64>>,
@@ -74,20 +74,20 @@ pub fn dfa<'py>(
 
 /// The box sizes DFA uses for a series of `n` values (empty when n/9 < 16).
 #[pyfunction]
-pub fn dfa_box_sizes(n: i64) -> PyResult<Vec<usize>> {
+pub(crate) fn dfa_box_sizes(n: i64) -> PyResult<Vec<usize>> {
     Ok(m::dfa_box_sizes(count("n", n, 0, usize::MAX)?))
 }
 
 /// The shortest series DFA accepts (two box sizes at least).
 #[pyfunction]
-pub fn dfa_min_len() -> usize {
+pub(crate) fn dfa_min_len() -> usize {
     m::dfa_min_len()
 }
 
 /// Stride times from step times: skip `warm_up` steps, then add consecutive pairs.
 #[pyfunction]
 #[pyo3(signature = (step_durations, warm_up=10))]
-pub fn strides<'py>(
+pub(crate) fn strides<'py>(
     py: Python<'py>,
     step_durations: FloatArray<'py>,
     warm_up: i64,
@@ -100,7 +100,7 @@ pub fn strides<'py>(
 /// Stride-time and step measures of a walk given per step (duration [s], length, speed).
 #[pyfunction]
 #[pyo3(signature = (durations, lengths, speeds, warm_up=10))]
-pub fn gait_measures<'py>(
+pub(crate) fn gait_measures<'py>(
     py: Python<'py>,
     durations: FloatArray<'py>,
     lengths: FloatArray<'py>,
@@ -120,7 +120,7 @@ pub fn gait_measures<'py>(
 /// Linear interpolation of (t, y) at `n` equally spaced times from `t0` to `t1` (clamped).
 #[pyfunction]
 #[pyo3(signature = (t, y, t0, t1, n=101))]
-pub fn resample<'py>(
+pub(crate) fn resample<'py>(
     py: Python<'py>,
     t: FloatArray<'py>,
     y: FloatArray<'py>,
@@ -135,7 +135,7 @@ pub fn resample<'py>(
 
 /// Stride-to-stride variability of normalised strides `(k, 101)`: mean and SD at each percent.
 #[pyfunction]
-pub fn cycle_variability<'py>(
+pub(crate) fn cycle_variability<'py>(
     py: Python<'py>,
     strides: FloatArray<'py>,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -156,14 +156,14 @@ pub fn cycle_variability<'py>(
 
 /// RMS difference of two curves of equal length.
 #[pyfunction]
-pub fn rms_difference(a: FloatArray<'_>, b: FloatArray<'_>) -> PyResult<f64> {
+pub(crate) fn rms_difference(a: FloatArray<'_>, b: FloatArray<'_>) -> PyResult<f64> {
     m::rms_difference(&series("a", &a)?, &series("b", &b)?).map_err(err)
 }
 
 /// Peak, mid-stance minimum and RMS difference from `reference` of a stance curve (101 points).
 #[pyfunction]
 #[pyo3(signature = (stance, reference=None))]
-pub fn stance_reaction<'py>(
+pub(crate) fn stance_reaction<'py>(
     py: Python<'py>,
     stance: FloatArray<'py>,
     reference: Option<FloatArray<'py>>,
@@ -179,7 +179,7 @@ const _: () = assert!(m::TOE_OFF_THRESHOLD_BW == 0.02);
 /// The stance part of a whole-cycle force curve, resampled to 0, 1, …, 100 % of stance.
 #[pyfunction]
 #[pyo3(signature = (cycle_percent, grf_bw, threshold_bw=0.02))]
-pub fn stance_of_cycle<'py>(
+pub(crate) fn stance_of_cycle<'py>(
     py: Python<'py>,
     cycle_percent: FloatArray<'py>,
     grf_bw: FloatArray<'py>,

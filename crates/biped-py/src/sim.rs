@@ -57,7 +57,7 @@ fn u64_arg(field: &str, v: &Bound<'_, PyAny>) -> PyResult<u64> {
 
 /// The periodic gait of `subject` (what `biped gait show --json` prints), with NumPy arrays.
 #[pyfunction]
-pub fn gait<'py>(py: Python<'py>, subject: &str) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn gait<'py>(py: Python<'py>, subject: &str) -> PyResult<Bound<'py, PyDict>> {
     let s = crate::convert::subject(subject)?;
     let r = lab_gait::show(s, None).map_err(lab_error)?;
     let d = PyDict::new(py);
@@ -160,7 +160,7 @@ fn put_trajectory<'py>(
 /// A walk of `subject` (what `biped walk --json` prints), per step as NumPy arrays.
 #[pyfunction]
 #[pyo3(signature = (subject, version=None, seed=None, steps=100, walk=None, record=false, contact_checks=true))]
-pub fn walk<'py>(
+pub(crate) fn walk<'py>(
     py: Python<'py>,
     subject: &str,
     version: Option<&Bound<'py, PyAny>>,
@@ -256,7 +256,7 @@ pub fn walk<'py>(
 /// and Ctrl-C stops the study (KeyboardInterrupt) once the walks under way have finished.
 #[pyfunction]
 #[pyo3(signature = (sims=10, steps=100, seed=None, versions=None, subjects=None, threads=None, contact_checks=true))]
-pub fn table1<'py>(
+pub(crate) fn table1<'py>(
     py: Python<'py>,
     sims: i64,
     steps: i64,
@@ -348,7 +348,7 @@ fn interruptible<T: Send>(
 /// One long walk measured against adult walking (what `biped human-likeness --json` prints).
 #[pyfunction]
 #[pyo3(signature = (subject="average", version=None, strides=600, seed=None, walk=None, contact_checks=true))]
-pub fn human_likeness<'py>(
+pub(crate) fn human_likeness<'py>(
     py: Python<'py>,
     subject: &str,
     version: Option<&Bound<'py, PyAny>>,

@@ -70,10 +70,8 @@ impl Objective {
     pub fn bundled() -> &'static Objective {
         static DATA: OnceLock<Objective> = OnceLock::new();
         DATA.get_or_init(|| {
-            toml::from_str(include_str!(
-                "../../data/calibration_objective.toml"
-            ))
-            .expect("fixtures/calibration_objective.toml parses")
+            toml::from_str(include_str!("../../data/calibration_objective.toml"))
+                .expect("fixtures/calibration_objective.toml parses")
         })
     }
 
