@@ -6,7 +6,7 @@ use crate::convert::{
 };
 use biped_lab::LabError;
 use biped_lab::input::check_finite;
-use biped_model::{Compass, Human6, Model as _, RoundFoot, Subject, ThreeLink};
+use biped_model::{AnyModel, Compass, Human6, Model as _, RoundFoot, Subject, ThreeLink};
 use nalgebra::SVector;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyString};
@@ -16,17 +16,8 @@ use serde::de::DeserializeOwned;
 /// Above this many states a vectorised call releases the GIL while it computes.
 const DETACH_STATES: usize = 64;
 
-// One model per Python object, read on every call: boxing the large human model would only add
-// an indirection to the hot path.
-#[allow(clippy::large_enum_variant)]
-enum AnyModel {
-    Human6(Human6),
-    Compass(Compass),
-    RoundFoot(RoundFoot),
-    ThreeLink(ThreeLink),
-}
-
-/// Runs `$body` with `$m` bound to the concrete model.
+/// Runs `$body` with `$m` bound to the concrete model (a macro rather than a
+/// `biped_model::ModelTask`, so each method's body stays one expression).
 macro_rules! with_model {
     ($self:expr, $m:ident => $body:expr) => {
         match &$self.inner {
