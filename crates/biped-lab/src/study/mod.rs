@@ -16,14 +16,18 @@
 //!
 //! The folder's files and the record format are described in docs/scaling.md.
 
+mod atomic;
 mod folder;
+mod lock;
 mod records;
 mod report;
 mod run;
 mod spec;
 mod tables;
 
+pub use atomic::*;
 pub use folder::*;
+pub use lock::*;
 pub use records::*;
 pub use report::*;
 pub use run::*;
