@@ -291,3 +291,48 @@ fn designs_keep_the_stance_foot_loaded_after_a_late_touchdown() {
         assert!(late.x.abs() / late.y < settings.friction_margin * settings.friction * 1.02);
     }
 }
+
+/// The optional bound on the periodic step's normal force (`max_normal_fraction`,
+/// docs/calibration.md) acts: the shipped design peaks near 2.2 BW at the end of stance, and a
+/// design bounded to 1.6 BW stays within the penalty's few per cent of it over the whole step.
+#[test]
+fn a_normal_force_bound_caps_the_periodic_ground_reaction() {
+    use biped_control::design::{DesignSettings, Problem, SubjectTargets};
+    use biped_control::reference::ReferenceSet;
+    use biped_model::Human6;
+    let subject = Subject::Average;
+    let model = Human6::for_subject(subject);
+    let weight = model.total_mass() * model.gravity_field().norm();
+    let peak = |samples: &[biped_control::gait::GaitSample<6, 5>]| {
+        samples
+            .iter()
+            .map(|s| s.ground_reaction.y / weight)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let problem = |settings: DesignSettings| {
+        let reference: &ReferenceSet = settings.reference.set();
+        Problem::new(
+            &model,
+            SubjectTargets::for_subject(subject),
+            reference,
+            settings,
+        )
+    };
+    let shipped = problem(DesignSettings::default())
+        .analyse(&fixture(subject).shape())
+        .expect("the shipped gait");
+    let unbounded = peak(&shipped.samples);
+    assert!(unbounded > 2.0, "the shipped gait peaks at {unbounded} BW");
+    let bound = 1.6;
+    let designed = problem(DesignSettings {
+        max_normal_fraction: Some(bound),
+        ..DesignSettings::default()
+    })
+    .solve()
+    .expect("a bounded design");
+    let bounded = peak(&designed.gait.samples);
+    assert!(
+        bounded < bound * 1.05,
+        "bounded to {bound} BW, the design peaks at {bounded} BW"
+    );
+}
