@@ -42,7 +42,7 @@ impl Default for AnkleConvention {
     }
 }
 
-/// Options of [`ReferenceSet::step_targets_with`]; the defaults follow docs/control.md.
+/// Options of [`ReferenceSet::step_targets_with`](super::ReferenceSet::step_targets_with); the defaults follow docs/control.md.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct TargetOptions {
     /// What the hip curve stands for in the model.
@@ -74,8 +74,8 @@ pub struct JointAngles {
 
 /// Reference targets for one instant of a step, in radians and the model's sign convention.
 ///
-/// Means from [`ReferenceSet::step_targets`]; SDs (all non-negative) from
-/// [`ReferenceSet::step_target_sds`].
+/// Means from [`ReferenceSet::step_targets`](super::ReferenceSet::step_targets); SDs (all non-negative) from
+/// [`ReferenceSet::step_target_sds`](super::ReferenceSet::step_target_sds).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StepTargets {
     /// Stance thigh angle from the vertical, target for q1.
@@ -123,7 +123,7 @@ pub fn cycle_pct(role: LegRole, p: f64) -> f64 {
 }
 
 /// Joint angles of the leg in `role` for the model configuration `q` (docs/control.md; see the
-/// [module documentation](self)): hip = q1 / q1 + q2, knee = −q3 / −q4, ankle = q5 / q6, in
+/// [module documentation](super)): hip = q1 / q1 + q2, knee = −q3 / −q4, ankle = q5 / q6, in
 /// degrees.
 pub fn model_to_biomechanics(q: &SVector<f64, 6>, role: LegRole) -> JointAngles {
     model_to_biomechanics_with(q, role, &AnkleConvention::DEFAULT)
