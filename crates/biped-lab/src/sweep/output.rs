@@ -126,7 +126,12 @@ pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
     let pts: Vec<(f64, f64, Option<f64>, bool)> = records
         .iter()
         .filter_map(|r| {
-            let all = r.human.len() == 3 && r.human.iter().all(|h| h.falls.is_none());
+            // Every long walk of every subject (the smallest completed fraction, `long_walks`).
+            let all = r.human.len() == 3
+                && r.human.iter().all(|h| {
+                    h.falls.is_none()
+                        && h.measures.get("completed_fraction").copied().flatten() == Some(1.0)
+                });
             Some((
                 mean_stride_cv(r)?,
                 r.separation?,
@@ -258,7 +263,7 @@ pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
     );
     let _ = writeln!(
         s,
-        r##"<circle cx="{:.1}" cy="{:.1}" r="5" fill="white" stroke="#333" stroke-width="1.5"/><text x="{:.1}" y="{:.1}" font-size="10">a subject fell in its</text><text x="{:.1}" y="{:.1}" font-size="10">600-stride walk (CV of the rest)</text>"##,
+        r##"<circle cx="{:.1}" cy="{:.1}" r="5" fill="white" stroke="#333" stroke-width="1.5"/><text x="{:.1}" y="{:.1}" font-size="10">a subject fell in a</text><text x="{:.1}" y="{:.1}" font-size="10">long walk (CV of the rest)</text>"##,
         lx + 6.0,
         mt + 130.0,
         lx + 16.0,
