@@ -8,13 +8,12 @@
 
 use crate::LabError;
 use crate::cycles::stride_cycles;
-use crate::study::StudySpec;
 use biped_control::fixture::GaitFixture;
 use biped_control::walk::StepTrajectory;
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS, cycle_variability};
 use biped_model::{Model, Subject};
 use biped_variability::VariabilityModel;
-use biped_variability::walk::{study_stream, walk_version_with};
+use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -49,30 +48,39 @@ pub struct Fig2 {
     pub joints: Vec<JointCurves>,
 }
 
-/// Compute Fig. 2 from the version-3 walks of `subject` in `spec` (same seed and streams as
-/// the study, so the same walks): every walk's strides after the 10-step warm-up of the
-/// human-likeness measures.
-pub fn fig2(spec: &StudySpec, subject: Subject) -> Result<Fig2, LabError> {
+/// The walks Fig. 2 is computed from: a study's version-3 walks of one subject.
+#[derive(Clone, Debug)]
+pub struct Fig2Walks {
+    /// The subject.
+    pub subject: Subject,
+    /// The simulations (each walk's stream is `study_stream(subject, sim)`, as in the study).
+    pub sims: Vec<u64>,
+    /// Steps per walk.
+    pub steps: usize,
+    /// The study's seed.
+    pub seed: u64,
+    /// How the walks are simulated (contact checks, …), as in the study.
+    pub settings: WalkSettings,
+}
+
+/// Compute Fig. 2 from `walks` (the same seed and streams as the study, so the same walks):
+/// every walk's strides after the 10-step warm-up of the human-likeness measures.
+pub fn fig2(walks: &Fig2Walks) -> Result<Fig2, LabError> {
+    let subject = walks.subject;
     let f = GaitFixture::bundled(subject)?;
     let model = VariabilityModel::bundled(3)?;
     let human = f.model();
     let body_weight = human.total_mass() * human.gravity_field().norm();
-    let walks: Vec<u64> = spec
-        .walks()
-        .into_iter()
-        .filter(|w| w.1 == 3 && w.2 == subject)
-        .map(|w| study_stream(subject, w.3 as u64))
-        .collect();
     let mut angles: [Vec<[f64; CYCLE_POINTS]>; 3] = Default::default();
-    for stream in walks {
+    for &sim in &walks.sims {
         let mut traj: Vec<StepTrajectory> = Vec::new();
         let w = walk_version_with(
             &f,
             &model,
-            &spec.walk_settings(),
-            spec.steps,
-            spec.seed,
-            stream,
+            &walks.settings,
+            walks.steps,
+            walks.seed,
+            study_stream(subject, sim),
             Some(&mut traj),
         );
         let c = stride_cycles(&w.record.steps, &traj, WARM_UP_STEPS, body_weight);

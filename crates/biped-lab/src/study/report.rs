@@ -66,7 +66,18 @@ pub fn write_results(
     )?;
     // Fig. 2 is at the average subject's speed (paper: 1.30 m/s), when it is in the study.
     if spec.versions.contains(&3) && spec.subjects.contains(&Subject::Average) {
-        let fig = crate::figure::fig2(spec, Subject::Average)?;
+        let fig = crate::figure::fig2(&crate::figure::Fig2Walks {
+            subject: Subject::Average,
+            sims: spec
+                .walks()
+                .into_iter()
+                .filter(|w| w.1 == 3 && w.2 == Subject::Average)
+                .map(|w| w.3 as u64)
+                .collect(),
+            steps: spec.steps,
+            seed: spec.seed,
+            settings: spec.walk_settings(),
+        })?;
         let svg = crate::figure::fig2_svg(&fig);
         write_atomic(&out.join("fig2.svg"), &svg)?;
         write_atomic(&out.join("fig2.png"), crate::figure::svg_to_png(&svg, 2.0)?)?;
