@@ -12,22 +12,9 @@ use biped_hybrid::integrator::{
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Vector2, Vector4};
 
-/// Slope of the simplest walker (Garcia et al. 1998).
-const GAMMA: f64 = 0.009;
-
-/// Simplest walking model (Garcia, Chatterjee, Ruina & Coleman 1998), state (θ, φ, θ̇, φ̇):
-/// θ̈ = sin(θ − γ), φ̈ = sin(θ − γ) + sin φ (θ̇² − cos(θ − γ)).
-fn simplest_walker(_t: f64, s: &Vector4<f64>) -> Vector4<f64> {
-    let (th, ph, dth, dph) = (s[0], s[1], s[2], s[3]);
-    let a = (th - GAMMA).sin();
-    Vector4::new(dth, dph, a, a + ph.sin() * (dth * dth - (th - GAMMA).cos()))
-}
-
-/// Start of a step near the long-period gait: φ = 2θ (both feet on the ground).
-fn walker_start() -> Vector4<f64> {
-    let (th, dth) = (0.2003, -0.1998);
-    Vector4::new(th, 2.0 * th, dth, dth * (1.0 - (2.0 * th).cos()))
-}
+// The simplest walker (Garcia et al. 1998) and its start are the workspace's canonical test
+// problem (crates/biped-testkit).
+use biped_testkit::ode::{simplest_walker, simplest_walker_start as walker_start};
 
 fn bench_method(c: &mut Criterion, method: Method, prefix: &str) {
     let tight = Integrator::new(IntegratorOptions {

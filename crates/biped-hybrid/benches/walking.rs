@@ -3,25 +3,16 @@
 //! Figures: docs/benchmarks.md.
 
 use biped_hybrid::integrator::{Integrator, IntegratorOptions, NoEvents};
-use biped_hybrid::periodic::{PeriodicOptions, find_periodic_orbit};
 use biped_hybrid::step::{Flow, Passive, StepOptions, join, step};
 use biped_model::{Compass, Human6, Subject};
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::{SVector, Vector2};
+use nalgebra::SVector;
 use std::cell::RefCell;
 use std::hint::black_box;
 
 fn compass_steps(c: &mut Criterion) {
     let model = Compass::default();
-    let slope = model.params().slope;
-    let orbit = find_periodic_orbit::<_, _, 2, 4, 4>(
-        &model,
-        &mut Passive,
-        &Vector2::new(slope - 0.27, slope + 0.27),
-        &Vector2::new(1.1, 0.4),
-        &PeriodicOptions::default(),
-    )
-    .unwrap();
+    let orbit = biped_testkit::walkers::compass_orbit(&model);
     let mut opts = StepOptions::default();
     opts.integrator.rtol = 1e-10;
     opts.integrator.atol = 1e-10;

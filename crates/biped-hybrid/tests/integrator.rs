@@ -45,21 +45,9 @@ fn step_evals(method: Method, accepted: usize, rejected: usize) -> usize {
     }
 }
 
-/// x'' = −x as (x, v).
-fn oscillator() -> FnSystem<impl FnMut(f64, &Vector2<f64>) -> Vector2<f64>> {
-    FnSystem(|_t: f64, x: &Vector2<f64>| Vector2::new(x[1], -x[0]))
-}
-
-/// Projectile height (y, v) under gravity g.
-const G: f64 = 9.81;
-fn projectile() -> FnSystem<impl FnMut(f64, &Vector2<f64>) -> Vector2<f64>> {
-    FnSystem(|_t: f64, x: &Vector2<f64>| Vector2::new(x[1], -G))
-}
-
-/// First positive root of y0 + v0 t − g t²/2.
-fn projectile_impact(y0: f64, v0: f64) -> f64 {
-    (v0 + (v0 * v0 + 2.0 * G * y0).sqrt()) / G
-}
+// The problems (oscillator, projectile, Kepler, simplest walker) are the workspace's canonical
+// ones (crates/biped-testkit).
+use biped_testkit::ode::{G, oscillator, projectile, projectile_impact};
 
 // ------------------------------------------------------------------------------------------
 // Accuracy
@@ -715,31 +703,9 @@ proptest! {
     }
 }
 
-/// Simplest walking model (Garcia, Chatterjee, Ruina & Coleman 1998) on slope γ = 0.009, state
-/// (θ, φ, θ̇, φ̇), and its heelstrike guard φ − 2θ (zero at the start, armed once positive).
+/// The simplest walker's step until heelstrike (crates/biped-testkit) at rtol = atol = 1e-10.
 fn simplest_walker_step(method: Method) -> biped_hybrid::integrator::Solution<4> {
-    const GAMMA: f64 = 0.009;
-    let mut walker = FnSystem(|_t: f64, s: &Vector4<f64>| {
-        let (th, ph, dth, dph) = (s[0], s[1], s[2], s[3]);
-        let a = (th - GAMMA).sin();
-        Vector4::new(dth, dph, a, a + ph.sin() * (dth * dth - (th - GAMMA).cos()))
-    });
-    let mut heelstrike = FnEvent::new(
-        EventSpec::terminal(Direction::Rising).armed_when_positive(),
-        |_t: f64, s: &Vector4<f64>| s[1] - 2.0 * s[0],
-    );
-    let (th, dth): (f64, f64) = (0.2003, -0.1998);
-    let x0 = Vector4::new(th, 2.0 * th, dth, dth * (1.0 - (2.0 * th).cos()));
-    integrate(
-        &mut walker,
-        &mut heelstrike,
-        0.0,
-        x0,
-        20.0,
-        &opts_m(method, 1e-10, 1e-10),
-        &mut no_observer,
-    )
-    .unwrap()
+    biped_testkit::ode::simplest_walker_step(method, 1e-10)
 }
 
 #[test]

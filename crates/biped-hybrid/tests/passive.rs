@@ -3,31 +3,17 @@
 use biped_hybrid::periodic::{PeriodicOptions, PeriodicOrbit, find_periodic_orbit, poincare_map};
 use biped_hybrid::step::{Passive, StepFailure, StepOptions, join, step};
 use biped_model::{Compass, Model, RoundFoot};
+use biped_testkit::walkers::{compass_guess, compass_orbit, energy_imbalance, roundfoot_guess};
 use nalgebra::{SVector, Vector2};
-
-/// Post-impact guess (θ_st, θ_sw, θ̇_st, θ̇_sw) near the 3° compass gait of Goswami et al.
-fn compass_guess(slope: f64) -> (SVector<f64, 2>, SVector<f64, 2>) {
-    (
-        Vector2::new(slope - 0.27, slope + 0.27),
-        Vector2::new(1.1, 0.4),
-    )
-}
-
-fn compass_orbit(model: &Compass) -> PeriodicOrbit<2, 4, 4> {
-    let (q, dq) = compass_guess(model.params().slope);
-    find_periodic_orbit::<_, _, 2, 4, 4>(model, &mut Passive, &q, &dq, &PeriodicOptions::default())
-        .expect("the compass gait has a period-one orbit")
-}
 
 /// Energy balance of a period-one passive gait: what the impact dissipates, gravity supplies
 /// over one step's progression along the slope.
 fn assert_energy_balance<M: Model<2, 4>>(model: &M, orbit: &PeriodicOrbit<2, 4, 4>, slope: f64) {
-    let g = model.gravity_field().norm();
-    let supplied = model.total_mass() * g * orbit.step.advance * slope.sin();
-    let lost = orbit.step.impact.energy_loss;
+    let imbalance = energy_imbalance(model, orbit, slope);
     assert!(
-        (lost - supplied).abs() < 1e-9,
-        "impact loss {lost} vs M g L sin γ {supplied}"
+        imbalance.abs() < 1e-9,
+        "impact loss {} vs M g L sin γ: imbalance {imbalance}",
+        orbit.step.impact.energy_loss
     );
 }
 
@@ -79,8 +65,7 @@ fn perturbed_compass_gait_converges_at_the_predicted_rate() {
 fn roundfoot_gait_balances_energy_and_is_stable() {
     let model = RoundFoot::default();
     let slope = model.params().slope;
-    let q = Vector2::new(slope - 0.15, slope + 0.15);
-    let dq = Vector2::new(0.4, -0.4);
+    let (q, dq) = roundfoot_guess(slope);
     let orbit = find_periodic_orbit::<_, _, 2, 4, 4>(
         &model,
         &mut Passive,

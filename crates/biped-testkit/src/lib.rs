@@ -1,0 +1,12 @@
+//! The workspace's canonical test problems, in one place (the way diffsol shares its test
+//! problems across solvers): a dev-dependency of the tests and benches of every layer, never of a
+//! library.
+//!
+//! * [`walkers`]: the passive reference walkers with their known gaits (starts near the published
+//!   period-one orbits, and the orbits themselves);
+//! * [`ode`]: ordinary differential equations with exact solutions or invariants (the harmonic
+//!   oscillator, a projectile, the Kepler problem) and the simplest walking model of Garcia et
+//!   al. (1998) with its heelstrike guard.
+
+pub mod ode;
+pub mod walkers;
