@@ -171,11 +171,22 @@ impl StepTrajectory {
     }
 }
 
-/// Step options of walks for a designed gait: hip and duration limits from the periodic step.
+/// Smallest and largest integration tolerance a walk accepts (`--tolerance`,
+/// docs/benchmarks.md): below 1e-13 the step-size control works against rounding; above
+/// 1e-2 the step durations are no longer resolved.
+pub const TOLERANCE_RANGE: (f64, f64) = (1e-13, 1e-2);
+
+/// Step options of walks for a designed gait: hip and duration limits from the periodic step,
+/// integration tolerance [`WALK_TOLERANCE`].
 pub fn walk_options(fixture: &GaitFixture, model: &Human6) -> StepOptions {
+    walk_options_at(fixture, model, WALK_TOLERANCE)
+}
+
+/// [`walk_options`] at integration tolerance `tolerance` (relative and absolute).
+pub fn walk_options_at(fixture: &GaitFixture, model: &Human6, tolerance: f64) -> StepOptions {
     let mut opts = StepOptions::default();
-    opts.integrator.rtol = WALK_TOLERANCE;
-    opts.integrator.atol = WALK_TOLERANCE;
+    opts.integrator.rtol = tolerance;
+    opts.integrator.atol = tolerance;
     let (q, _) = fixture.fixed_point();
     let qm = SVector::<f64, 6>::from_column_slice(&fixture.q_minus);
     // Hip height is lowest at the ends of the periodic step.
@@ -267,10 +278,20 @@ pub fn walk_periodic_recorded(
     steps: usize,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> WalkRecord {
+    walk_periodic_at(fixture, steps, WALK_TOLERANCE, trajectories)
+}
+
+/// [`walk_periodic_recorded`] at integration tolerance `tolerance` (docs/benchmarks.md).
+pub fn walk_periodic_at(
+    fixture: &GaitFixture,
+    steps: usize,
+    tolerance: f64,
+    trajectories: Option<&mut Vec<StepTrajectory>>,
+) -> WalkRecord {
     let model = fixture.model();
     let mut controller = fixture.controller(&model);
     let (q, dq) = fixture.fixed_point();
-    let opts = walk_options(fixture, &model);
+    let opts = walk_options_at(fixture, &model, tolerance);
     let phase = fixture.phase();
     let s_of = |q: &SVector<f64, 6>| phase.s_of_theta(phase.variable.theta(&model, q));
     walk(

@@ -2,7 +2,7 @@
 
 use crate::LabError;
 use biped_control::fixture::{self, GaitFixture};
-use biped_control::walk::{StepTrajectory, WalkRecord, walk_periodic_recorded};
+use biped_control::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord, walk_periodic_at};
 use biped_hybrid::periodic::Eigenvalue;
 use biped_model::Subject;
 use serde::Serialize;
@@ -170,6 +170,23 @@ pub fn walk(subject: Subject, steps: usize, dir: Option<&Path>) -> Result<WalkRe
     walk_recorded(subject, steps, dir, None)
 }
 
+/// [`walk`] at integration tolerance `tolerance` (`biped walk --tolerance`, checked by
+/// [`crate::limits::tolerance`]).
+pub fn walk_at(
+    subject: Subject,
+    steps: usize,
+    tolerance: f64,
+    dir: Option<&Path>,
+) -> Result<WalkReport, LabError> {
+    let f = load(subject, dir)?;
+    Ok(WalkReport {
+        subject,
+        version: "periodic",
+        steps_requested: steps,
+        walk: walk_periodic_at(&f, steps, tolerance, None),
+    })
+}
+
 /// [`walk`], also recording each completed step's trajectory into `trajectories` (the Python
 /// package's `biped.walk(..., record=True)`, docs/python.md); the steps are the same.
 pub fn walk_recorded(
@@ -183,7 +200,7 @@ pub fn walk_recorded(
         subject,
         version: "periodic",
         steps_requested: steps,
-        walk: walk_periodic_recorded(&f, steps, trajectories),
+        walk: walk_periodic_at(&f, steps, WALK_TOLERANCE, trajectories),
     })
 }
 

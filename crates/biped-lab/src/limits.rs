@@ -35,6 +35,22 @@ pub fn count(flag: &str, value: usize, min: usize, max: usize) -> Result<usize, 
     }
 }
 
+/// Integration tolerance of walks (`--tolerance`, relative and absolute): the allowed range.
+pub const TOLERANCE_RANGE: (f64, f64) = biped_control::walk::TOLERANCE_RANGE;
+
+/// `value` of `--flag` must be a finite tolerance in [`TOLERANCE_RANGE`] (NaN, zero and negative
+/// values are refused with the range).
+pub fn tolerance(flag: &str, value: f64) -> Result<f64, LabError> {
+    let (min, max) = TOLERANCE_RANGE;
+    if value.is_finite() && (min..=max).contains(&value) {
+        Ok(value)
+    } else {
+        Err(LabError::Usage(format!(
+            "`--{flag} {value}`: allowed {min:e} to {max:e}"
+        )))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -46,5 +62,18 @@ mod tests {
         assert_eq!(e, "`--steps 0`: allowed 1 to 10");
         let e = count("sims", usize::MAX, 1, 10).unwrap_err().to_string();
         assert!(e.contains("--sims 18446744073709551615") && e.contains("1 to 10"));
+    }
+
+    #[test]
+    fn tolerances_outside_their_range_name_the_flag_and_the_range() {
+        assert_eq!(tolerance("tolerance", 1e-6).unwrap(), 1e-6);
+        assert_eq!(tolerance("tolerance", 1e-10).unwrap(), 1e-10);
+        for bad in [0.0, -1e-6, f64::NAN, f64::INFINITY, 0.5, 1e-20] {
+            let e = tolerance("tolerance", bad).unwrap_err().to_string();
+            assert!(
+                e.contains("--tolerance") && e.contains("1e-13 to 1e-2"),
+                "{e}"
+            );
+        }
     }
 }

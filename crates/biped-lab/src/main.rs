@@ -125,6 +125,10 @@ enum Command {
         /// kinematic falls), as a simulation that does not look at contact forces.
         #[arg(long)]
         no_contact_checks: bool,
+        /// Integration tolerance of the walks, relative and absolute (1e-13 to 1e-2;
+        /// docs/benchmarks.md)
+        #[arg(long, default_value_t = biped_control::walk::WALK_TOLERANCE)]
+        tolerance: f64,
     },
     /// Animate a walk as an SVG stick figure (open it in a browser).
     Animate {
@@ -224,6 +228,9 @@ enum Command {
         /// Do not count stance-foot lift-off, slipping or invalid impacts as falls.
         #[arg(long)]
         no_contact_checks: bool,
+        /// Integration tolerance, relative and absolute (1e-13 to 1e-2; docs/benchmarks.md)
+        #[arg(long, default_value_t = biped_control::walk::WALK_TOLERANCE)]
+        tolerance: f64,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -588,6 +595,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             resume,
             force,
             no_contact_checks,
+            tolerance,
         } => {
             let spec = biped_lab::study::StudySpec {
                 versions,
@@ -596,6 +604,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 steps,
                 seed,
                 contact_checks: !no_contact_checks,
+                tolerance,
             };
             spec.validate()?;
             let threads =
@@ -715,12 +724,14 @@ fn run(cli: Cli) -> Result<(), LabError> {
             gaits,
             sim,
             no_contact_checks,
+            tolerance,
             json,
         } => {
             let steps = limits::count("steps", steps, 1, limits::MAX_WALK_STEPS)?;
+            let tolerance = limits::tolerance("tolerance", tolerance)?;
             match parse_version(&version)? {
                 0 => {
-                    let r = biped_lab::gait::walk(subject, steps, gaits.as_deref())?;
+                    let r = biped_lab::gait::walk_at(subject, steps, tolerance, gaits.as_deref())?;
                     if json {
                         print_json(&r);
                     } else {
@@ -736,6 +747,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 v => {
                     let settings = biped_variability::walk::WalkSettings {
                         contact_checks: !no_contact_checks,
+                        tolerance,
                         ..Default::default()
                     };
                     let r = biped_lab::gait::walk_variable(

@@ -80,6 +80,7 @@ fn small_spec(seed: u64) -> StudySpec {
         steps: 30,
         seed,
         contact_checks: true,
+        tolerance: biped_control::walk::WALK_TOLERANCE,
     }
 }
 
@@ -944,6 +945,7 @@ fn a_failing_write_stops_the_study_and_keeps_the_records() {
         steps: 10,
         seed: 3,
         contact_checks: true,
+        tolerance: biped_control::walk::WALK_TOLERANCE,
     };
     let none = BTreeSet::new();
     for threads in [1, 2] {

@@ -296,6 +296,7 @@ pub fn table1<'py>(
         steps,
         seed,
         contact_checks,
+        tolerance: biped_control::walk::WALK_TOLERANCE,
     };
     spec.validate().map_err(lab_error)?;
     let lines = interruptible(py, |stop| {

@@ -5,7 +5,9 @@ use crate::model::VariabilityModel;
 use biped_control::controller::{Actuators, Controller, Feedback};
 use biped_control::fixture::GaitFixture;
 use biped_control::motion::{CommandedMotion, MeanMotion};
-use biped_control::walk::{StepTrajectory, WalkRecord, walk, walk_options};
+use biped_control::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord, walk, walk_options_at};
+use biped_hybrid::integrator::Method;
+use biped_hybrid::step::{ReferencePath, StepOptions};
 use biped_model::Human6;
 use nalgebra::SVector;
 use serde::Serialize;
@@ -90,6 +92,16 @@ pub struct WalkSettings {
     /// count (hip too low, backwards, no or early touchdown, touchdown behind), as in a
     /// simulation that does not look at contact forces.
     pub contact_checks: bool,
+    /// Integration tolerance, relative and absolute (default
+    /// [`biped_control::walk::WALK_TOLERANCE`], docs/benchmarks.md).
+    pub tolerance: f64,
+    /// Runge–Kutta pair of the walks (default: that of `StepOptions::default()`,
+    /// docs/benchmarks.md).
+    pub method: Method,
+    /// Integrate through [`ReferencePath`]: `q̈ = D⁻¹(Γ − C q̇ − G)` with the Cholesky factor,
+    /// instead of the controller's joint solve (default: off; tests compare the two,
+    /// docs/benchmarks.md).
+    pub reference_path: bool,
 }
 
 impl Default for WalkSettings {
@@ -97,6 +109,9 @@ impl Default for WalkSettings {
         WalkSettings {
             feedback: Feedback::default(),
             contact_checks: true,
+            tolerance: WALK_TOLERANCE,
+            method: StepOptions::default().integrator.method,
+            reference_path: false,
         }
     }
 }
@@ -148,32 +163,50 @@ pub fn walk_version_with(
         actuators: Actuators::human6(),
         feedback: settings.feedback,
     };
-    let mut opts = walk_options(fixture, &human);
+    let mut opts = walk_options_at(fixture, &human, settings.tolerance);
     opts.check_ground_reaction = settings.contact_checks;
     opts.check_impact = settings.contact_checks;
+    opts.integrator.method = settings.method;
     let phase = fixture.phase();
     let s_of = |q: &SVector<f64, 6>| phase.s_of_theta(phase.variable.theta(&human, q));
     // Grown as steps are drawn, never sized by the requested count.
     let mut draws = Vec::new();
-    let record = walk(
-        &human,
-        &mut controller,
-        q0,
-        dq0,
-        steps,
-        &opts,
-        &s_of,
-        &mut |c, index, q, dq| {
+    let mut plan =
+        |motion: &mut StepMotion, index: usize, q: &SVector<f64, 6>, dq: &SVector<f64, 6>| {
             let draw = if index == 0 {
                 first
             } else {
                 generator.draw(&start_difference(&human, fixture, &mean, q, dq))
             };
-            c.motion.draw = draw;
+            motion.draw = draw;
             draws.push(draw);
-        },
-        trajectories,
-    );
+        };
+    let record = if settings.reference_path {
+        let mut reference = ReferencePath(controller);
+        walk(
+            &human,
+            &mut reference,
+            q0,
+            dq0,
+            steps,
+            &opts,
+            &s_of,
+            &mut |c, index, q, dq| plan(&mut c.0.motion, index, q, dq),
+            trajectories,
+        )
+    } else {
+        walk(
+            &human,
+            &mut controller,
+            q0,
+            dq0,
+            steps,
+            &opts,
+            &s_of,
+            &mut |c, index, q, dq| plan(&mut c.motion, index, q, dq),
+            trajectories,
+        )
+    };
     VariabilityWalk {
         version: model.version,
         seed,

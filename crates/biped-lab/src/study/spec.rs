@@ -3,6 +3,7 @@
 
 use crate::LabError;
 use crate::limits;
+use biped_control::walk::WALK_TOLERANCE;
 use biped_model::Subject;
 use biped_variability::walk::{MAX_SIMULATIONS, WalkSettings};
 use serde::{Deserialize, Serialize};
@@ -31,10 +32,26 @@ pub struct StudySpec {
     /// docs/reproduction.md); see [`WalkSettings::contact_checks`].
     #[serde(default = "contact_checks_default")]
     pub contact_checks: bool,
+    /// Integration tolerance of the walks (`biped table1 --tolerance`, default
+    /// [`WALK_TOLERANCE`], docs/benchmarks.md). Left out of the canonical JSON at its default,
+    /// so that the default study keeps its identity.
+    #[serde(
+        default = "tolerance_default",
+        skip_serializing_if = "is_default_tolerance"
+    )]
+    pub tolerance: f64,
 }
 
 fn contact_checks_default() -> bool {
     true
+}
+
+fn tolerance_default() -> f64 {
+    WALK_TOLERANCE
+}
+
+fn is_default_tolerance(t: &f64) -> bool {
+    *t == WALK_TOLERANCE
 }
 
 /// One walk of a study: (index, version, subject, simulation).
@@ -54,6 +71,7 @@ impl StudySpec {
     pub fn walk_settings(&self) -> WalkSettings {
         WalkSettings {
             contact_checks: self.contact_checks,
+            tolerance: self.tolerance,
             ..WalkSettings::default()
         }
     }
@@ -67,6 +85,7 @@ impl StudySpec {
             steps: 100,
             seed,
             contact_checks: true,
+            tolerance: WALK_TOLERANCE,
         }
     }
 
@@ -103,6 +122,7 @@ impl StudySpec {
         }
         limits::count("sims", self.sims, 1, MAX_SIMS)?;
         limits::count("steps", self.steps, 1, MAX_STEPS)?;
+        limits::tolerance("tolerance", self.tolerance)?;
         Ok(())
     }
 

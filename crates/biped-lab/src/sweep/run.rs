@@ -367,6 +367,7 @@ pub fn run_point(
         steps: config.steps,
         seed: config.seed,
         contact_checks: true,
+        tolerance: biped_control::walk::WALK_TOLERANCE,
     };
     let inputs = StudyInputs {
         fixtures: fixtures.clone(),

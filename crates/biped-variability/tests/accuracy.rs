@@ -1,0 +1,87 @@
+//! The walks' integration: accuracy at the default tolerance and the fast closed-loop path
+//! against the reference path (docs/benchmarks.md, "Accuracy and cost").
+
+use biped_control::fixture::GaitFixture;
+use biped_control::walk::{WALK_TOLERANCE, walk_periodic_at};
+use biped_model::Subject;
+use biped_variability::VariabilityModel;
+use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
+
+fn durations(subject: Subject, sim: u64, settings: &WalkSettings, steps: usize) -> Vec<f64> {
+    let f = GaitFixture::bundled(subject).unwrap();
+    let m = VariabilityModel::bundled(3).unwrap();
+    let w = walk_version_with(
+        &f,
+        &m,
+        settings,
+        steps,
+        2016,
+        study_stream(subject, sim),
+        None,
+    );
+    w.record.steps.iter().map(|s| s.duration).collect()
+}
+
+fn max_difference(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len(), "the same steps complete");
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// The bound: the first 40 steps of a version-3 walk (the default study's first
+/// walk of the average subject) at the default tolerance within 1e-5 s of the same steps
+/// at 1e-10.
+#[test]
+fn version3_step_durations_at_the_default_tolerance_are_within_1e_5_s() {
+    let fine = WalkSettings {
+        tolerance: 1e-10,
+        ..WalkSettings::default()
+    };
+    let d = durations(Subject::Average, 0, &WalkSettings::default(), 40);
+    let r = durations(Subject::Average, 0, &fine, 40);
+    assert_eq!(d.len(), 40);
+    let e = max_difference(&d, &r);
+    assert!(e <= 1e-5, "max |ΔT| = {e:e} s");
+}
+
+/// The periodic walk at the default tolerance repeats T* (the fixture's, computed at 1e-10).
+#[test]
+fn the_periodic_step_duration_is_within_1e_5_s_of_the_fixture() {
+    for subject in Subject::ALL {
+        let f = GaitFixture::bundled(subject).unwrap();
+        let w = walk_periodic_at(&f, 40, WALK_TOLERANCE, None);
+        assert_eq!(w.steps.len(), 40);
+        for s in &w.steps {
+            let e = (s.duration - f.step_period).abs();
+            assert!(e <= 1e-5, "{subject:?}: |T − T*| = {e:e} s");
+        }
+    }
+}
+
+/// The controller's joint solve for q̈ and the reference path (Cholesky of D, D⁻¹B, the
+/// decoupling solve) give the same walk: at 1e-10 the step durations agree to 1e-8 s, and
+/// at the default tolerance within the accuracy bound (1e-5 s).
+#[test]
+fn the_joint_solve_walks_like_the_reference_path() {
+    for (tolerance, bound) in [(1e-10, 1e-8), (WALK_TOLERANCE, 1e-5)] {
+        let fast = WalkSettings {
+            tolerance,
+            ..WalkSettings::default()
+        };
+        let reference = WalkSettings {
+            reference_path: true,
+            ..fast
+        };
+        for subject in [Subject::Slow, Subject::Fast] {
+            let a = durations(subject, 1, &fast, 20);
+            let b = durations(subject, 1, &reference, 20);
+            let e = max_difference(&a, &b);
+            assert!(
+                e <= bound,
+                "{subject:?} at {tolerance:e}: max |ΔT| = {e:e} s"
+            );
+        }
+    }
+}
