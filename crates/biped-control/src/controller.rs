@@ -241,4 +241,60 @@ where
         let c = self.evaluate(q, dq, dynamics)?;
         Ok(self.actuators.b * c.u)
     }
+
+    fn closed_loop_acceleration(
+        &mut self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        mass_matrix: &SMatrix<f64, N, N>,
+        bias: &SVector<f64, N>,
+    ) -> Option<Result<SVector<f64, N>, SingularDecoupling>> {
+        if N != NU + 1 {
+            return None;
+        }
+        Some(self.joint_acceleration(q, dq, mass_matrix, bias))
+    }
+}
+
+impl<Mo, C, const N: usize, const NE: usize, const NU: usize> Controller<'_, Mo, C, N, NE, NU>
+where
+    Mo: Model<N, NE>,
+    C: CommandedMotion<NU>,
+{
+    /// The closed-loop q̈ by one joint solve, for one unactuated direction (N = NU + 1,
+    /// docs/benchmarks.md): the unactuated row of the dynamics, `a (D q̈ + C q̇ + G) = 0` with
+    /// `a B = 0`, and the outputs' `ÿ = Ψ q̈ − h_c″ ṡ² − k h_c′ q̇ᵀ∇²θ q̇ = v` are N equations in
+    /// q̈: `[a D; Ψ] q̈ = [−a (C q̇ + G); v + h_c″ ṡ² + k h_c′ q̇ᵀ∇²θ q̇]`. The same q̈ as
+    /// [`Self::evaluate`] (to rounding; tested) without the Cholesky factor of D, D⁻¹B and the
+    /// 5 × 5 decoupling solve. The system is singular exactly when L_gL_f y is.
+    fn joint_acceleration(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        mass_matrix: &SMatrix<f64, N, N>,
+        bias: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, SingularDecoupling> {
+        let (s, ds, y, dy, dh, ddh, grad, curvature) = self.outputs(q, dq);
+        let k = self.phase.scale();
+        let v = self.feedback.v(&y, &dy);
+        let w = v + ddh * (ds * ds) + dh * (k * curvature);
+        let a = &self.actuators.annihilator;
+        let mut m = [[0.0; N]; N];
+        let mut r = [0.0; N];
+        let unactuated = a * mass_matrix;
+        for c in 0..N {
+            m[0][c] = unactuated[c];
+        }
+        r[0] = -(a * bias)[0];
+        for i in 0..NU {
+            let dhi = dh[i] * k;
+            for c in 0..N {
+                m[i + 1][c] = self.actuators.h0[(i, c)] - dhi * grad[c];
+            }
+            r[i + 1] = w[i];
+        }
+        linalg::solve_rows(m, r, SINGULAR_PIVOT)
+            .map(SVector::<f64, N>::from)
+            .ok_or(SingularDecoupling { s })
+    }
 }

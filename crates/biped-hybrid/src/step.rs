@@ -26,6 +26,38 @@ pub trait Actuation<const N: usize> {
         dq: &SVector<f64, N>,
         dynamics: &DynamicsAt<N>,
     ) -> Result<SVector<f64, N>, Self::Error>;
+
+    /// The closed-loop q̈ straight from `D(q)` and `C q̇ + G`, for an actuation that can compute
+    /// it without the Cholesky factor of D and the separate solves (the feedback-linearising
+    /// controller: one joint solve, docs/benchmarks.md). `None` (the default): the flow uses
+    /// [`Self::generalized_force`] and `D⁻¹(Γ − C q̇ − G)`, the reference path.
+    fn closed_loop_acceleration(
+        &mut self,
+        _q: &SVector<f64, N>,
+        _dq: &SVector<f64, N>,
+        _mass_matrix: &SMatrix<f64, N, N>,
+        _bias: &SVector<f64, N>,
+    ) -> Option<Result<SVector<f64, N>, Self::Error>> {
+        None
+    }
+}
+
+/// An actuation restricted to its [`Actuation::generalized_force`]: the flow then always takes
+/// the reference path `q̈ = D⁻¹(Γ − C q̇ − G)` (Cholesky factor of D, docs/benchmarks.md). Tests
+/// compare walks through it with the fast path.
+#[derive(Clone, Debug)]
+pub struct ReferencePath<A>(pub A);
+
+impl<A: Actuation<N>, const N: usize> Actuation<N> for ReferencePath<A> {
+    type Error = A::Error;
+    fn generalized_force(
+        &mut self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        dynamics: &DynamicsAt<N>,
+    ) -> Result<SVector<f64, N>, Self::Error> {
+        self.0.generalized_force(q, dq, dynamics)
+    }
 }
 
 /// The open-loop dynamics at one state: `D(q)`, the bias `C q̇ + G`, and the Cholesky factor
@@ -237,8 +269,21 @@ impl<'a, M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize> Flow
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, String> {
-        let dynamics = DynamicsAt::new(self.model, q, dq)
+        let (mass_matrix, bias) = self.model.dynamics(q, dq);
+        if let Some(qdd) =
+            self.actuation
+                .borrow_mut()
+                .closed_loop_acceleration(q, dq, &mass_matrix, &bias)
+        {
+            return qdd.map_err(|e| e.to_string());
+        }
+        let cholesky = SpdFactor::new(&mass_matrix)
             .ok_or_else(|| "mass matrix not positive definite".to_string())?;
+        let dynamics = DynamicsAt {
+            mass_matrix,
+            bias,
+            cholesky,
+        };
         let force = self
             .actuation
             .borrow_mut()
@@ -426,6 +471,15 @@ impl<A: Actuation<N>, const N: usize> Actuation<N> for ActuationRef<'_, A> {
         dynamics: &DynamicsAt<N>,
     ) -> Result<SVector<f64, N>, Self::Error> {
         self.0.generalized_force(q, dq, dynamics)
+    }
+    fn closed_loop_acceleration(
+        &mut self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        mass_matrix: &SMatrix<f64, N, N>,
+        bias: &SVector<f64, N>,
+    ) -> Option<Result<SVector<f64, N>, Self::Error>> {
+        self.0.closed_loop_acceleration(q, dq, mass_matrix, bias)
     }
 }
 

@@ -95,13 +95,21 @@ impl Fourier {
     /// (value, d/ds, d²/ds²) at s for step start s⁺ and periodic step duration T*.
     pub fn eval(&self, s: f64, s_plus: f64, t_star: f64) -> (f64, f64, f64) {
         let tau = (s - s_plus) * t_star;
+        // One sin_cos per joint, the higher harmonics by the angle-addition recurrence
+        // (docs/benchmarks.md: the Fourier terms' sines were 12 % of a walk).
+        let (sn1, cs1) = (self.omega * tau).sin_cos();
         let (mut v, mut d, mut dd) = (0.0, 0.0, 0.0);
+        let (mut sn, mut cs) = (sn1, cs1);
         for k in 0..self.order {
+            if k >= 1 {
+                (sn, cs) = (sn * cs1 + cs * sn1, cs * cs1 - sn * sn1);
+            }
             let w = (k + 1) as f64 * self.omega;
-            let (sn, cs) = (w * tau).sin_cos();
-            v += self.a[k] * cs + self.b[k] * sn;
-            d += w * t_star * (-self.a[k] * sn + self.b[k] * cs);
-            dd -= (w * t_star).powi(2) * (self.a[k] * cs + self.b[k] * sn);
+            let wt = w * t_star;
+            let value = self.a[k] * cs + self.b[k] * sn;
+            v += value;
+            d += wt * (-self.a[k] * sn + self.b[k] * cs);
+            dd -= wt * wt * value;
         }
         (v, d, dd)
     }
