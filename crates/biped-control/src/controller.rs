@@ -37,6 +37,18 @@ pub struct Actuators<const N: usize, const NU: usize> {
     pub annihilator: SMatrix<f64, 1, N>,
 }
 
+impl<const N: usize, const NU: usize> Actuators<N, NU> {
+    /// H0 = [0 I] (the outputs are joints 1…NU) and the unactuated direction is coordinate 0,
+    /// with N = NU + 1: the structure of the human model, where the closed loop's q̈ has a
+    /// closed form (docs/benchmarks.md).
+    pub fn is_joint_space(&self) -> bool {
+        N == NU + 1
+            && (0..NU)
+                .all(|i| (0..N).all(|c| self.h0[(i, c)] == if c == i + 1 { 1.0 } else { 0.0 }))
+            && (0..N).all(|c| self.annihilator[c] == if c == 0 { 1.0 } else { 0.0 })
+    }
+}
+
 impl Actuators<6, 5> {
     /// The human model: H0 = [0 I₅], B = [0; I₅] (paper eq. 1, 4).
     pub fn human6() -> Self {
@@ -278,6 +290,9 @@ where
         let k = self.phase.scale();
         let v = self.feedback.v(&y, &dy);
         let w = v + ddh * (ds * ds) + dh * (k * curvature);
+        if self.actuators.is_joint_space() {
+            return self.joint_space_acceleration(s, mass_matrix, bias, &w, &dh, &grad, k);
+        }
         let a = &self.actuators.annihilator;
         let mut m = [[0.0; N]; N];
         let mut r = [0.0; N];
@@ -296,5 +311,49 @@ where
         linalg::solve_rows(m, r, SINGULAR_PIVOT)
             .map(SVector::<f64, N>::from)
             .ok_or(SingularDecoupling { s })
+    }
+
+    /// [`Self::joint_acceleration`] for H0 = [0 I] and the unactuated row 0 (the human model):
+    /// Ψ = H0 − c ∇θ with c = k h_c′ is the identity plus a rank-one term, so with σ = ∇θ q̈
+    /// the outputs give q̈ⱼ = wⱼ₋₁ + cⱼ₋₁ σ (j ≥ 1), and the unactuated row and σ's own
+    /// definition leave a 2 × 2 system in (q̈₀, σ) (docs/benchmarks.md):
+    ///
+    /// ```text
+    /// [ −g₀   1 − Σ gⱼcⱼ₋₁  ] [q̈₀]   [ Σ gⱼwⱼ₋₁            ]
+    /// [ D₀₀   Σ D₀ⱼcⱼ₋₁     ] [σ ] = [ −b₀ − Σ D₀ⱼwⱼ₋₁     ]
+    /// ```
+    #[allow(clippy::too_many_arguments)]
+    fn joint_space_acceleration(
+        &self,
+        s: f64,
+        mass_matrix: &SMatrix<f64, N, N>,
+        bias: &SVector<f64, N>,
+        w: &SVector<f64, NU>,
+        dh: &SVector<f64, NU>,
+        grad: &SMatrix<f64, 1, N>,
+        k: f64,
+    ) -> Result<SVector<f64, N>, SingularDecoupling> {
+        let (mut a12, mut r1, mut a22, mut r2) = (1.0, 0.0, 0.0, -bias[0]);
+        for j in 1..N {
+            let c = k * dh[j - 1];
+            a12 -= grad[j] * c;
+            r1 += grad[j] * w[j - 1];
+            a22 += mass_matrix[(0, j)] * c;
+            r2 -= mass_matrix[(0, j)] * w[j - 1];
+        }
+        let (a11, a21) = (-grad[0], mass_matrix[(0, 0)]);
+        let det = a11 * a22 - a12 * a21;
+        let size = (a11 * a22).abs() + (a12 * a21).abs();
+        if !(det.abs() > SINGULAR_PIVOT * size && det.is_finite()) {
+            return Err(SingularDecoupling { s });
+        }
+        let x0 = (r1 * a22 - a12 * r2) / det;
+        let sigma = (a11 * r2 - r1 * a21) / det;
+        let mut qdd = SVector::<f64, N>::zeros();
+        qdd[0] = x0;
+        for j in 1..N {
+            qdd[j] = w[j - 1] + k * dh[j - 1] * sigma;
+        }
+        Ok(qdd)
     }
 }
