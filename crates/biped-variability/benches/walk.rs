@@ -1,10 +1,11 @@
 //! A 100-step version-3 walk of the average subject (issue 6 target: ≤ 60 ms on one core).
-//! Walk 76 of the default study (seed 2016) is one that completes all 100 steps.
+//! Walk 76 of the default study (seed 2016) is one that completes all 100 steps. Also one cell
+//! of the default study and the walk through the reference path (docs/benchmarks.md).
 
 use biped_control::fixture::GaitFixture;
 use biped_model::Subject;
 use biped_variability::VariabilityModel;
-use biped_variability::walk::walk_version;
+use biped_variability::walk::{WalkSettings, study_stream, walk_version, walk_version_with};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
@@ -17,6 +18,37 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("version3_walk_100_steps", |b| {
         b.iter(|| walk_version(&f, &m, 100, black_box(2016), 76))
+    });
+    // One cell of the default study (`biped table1`): version 3, average subject, its 10
+    // simulations of 100 steps (seed 2016), as the study runs them on one thread.
+    let settings = WalkSettings::default();
+    g.bench_function("study_cell_v3_average_10x100", |b| {
+        b.iter(|| {
+            (0..10)
+                .map(|sim| {
+                    walk_version_with(
+                        &f,
+                        &m,
+                        &settings,
+                        100,
+                        black_box(2016),
+                        study_stream(Subject::Average, sim),
+                        None,
+                    )
+                    .record
+                    .steps
+                    .len()
+                })
+                .sum::<usize>()
+        })
+    });
+    // The same walk through the reference path (Cholesky of D, D⁻¹B, decoupling solve).
+    let reference = WalkSettings {
+        reference_path: true,
+        ..WalkSettings::default()
+    };
+    g.bench_function("version3_walk_100_steps_reference_path", |b| {
+        b.iter(|| walk_version_with(&f, &m, &reference, 100, black_box(2016), 76, None))
     });
     g.finish();
 }
