@@ -266,7 +266,36 @@ where
         }
         Some(self.joint_acceleration(q, dq, mass_matrix, bias))
     }
+
+    fn next_breakpoint(&self, q: &SVector<f64, N>) -> Option<(f64, f64)> {
+        let b = self.motion.breakpoints();
+        if b.iter().all(|x| x.is_infinite()) {
+            return None;
+        }
+        let s = self
+            .phase
+            .s_of_theta(self.phase.variable.theta(self.model, q));
+        // A breakpoint just passed (where the last integration stopped) is not the next one.
+        let next = b
+            .iter()
+            .copied()
+            .filter(|&x| x > s + BREAKPOINT_MARGIN)
+            .fold(f64::INFINITY, f64::min);
+        next.is_finite().then_some((s, next))
+    }
+
+    fn start_segment(&mut self, q: Option<&SVector<f64, N>>) {
+        let at = q.map(|q| {
+            self.phase
+                .s_of_theta(self.phase.variable.theta(self.model, q))
+                + BREAKPOINT_MARGIN
+        });
+        self.motion.set_segment(at);
+    }
 }
+
+/// A breakpoint less than this far ahead in s is taken as passed (the integration stopped there).
+pub const BREAKPOINT_MARGIN: f64 = 1e-6;
 
 impl<Mo, C, const N: usize, const NE: usize, const NU: usize> Controller<'_, Mo, C, N, NE, NU>
 where

@@ -70,8 +70,14 @@ pub fn solve_rows<const M: usize>(
     mut b: [f64; M],
     tolerance: f64,
 ) -> Option<[f64; M]> {
-    let scale = a.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
-    if !(scale.is_finite() && scale > 0.0) {
+    let mut scale = 0.0_f64;
+    for x in a.iter().flatten() {
+        if !x.is_finite() {
+            return None;
+        }
+        scale = scale.max(x.abs());
+    }
+    if scale == 0.0 {
         return None;
     }
     for col in 0..M {
@@ -82,7 +88,7 @@ pub fn solve_rows<const M: usize>(
                 pivot_row = r;
             }
         }
-        if best <= tolerance * scale {
+        if !(best > tolerance * scale) {
             return None;
         }
         a.swap(col, pivot_row);

@@ -8,7 +8,23 @@ use nalgebra::SVector;
 pub trait CommandedMotion<const M: usize> {
     /// (h_c, ∂h_c/∂s, ∂²h_c/∂s²) at s.
     fn eval(&self, s: f64) -> (SVector<f64, M>, SVector<f64, M>, SVector<f64, M>);
+
+    /// Values of s where h_c is less smooth than elsewhere (∂³h/∂s³ or ∂⁴h/∂s⁴ jumps), in any
+    /// order, unused entries +∞: a step restarts its integration there (docs/benchmarks.md).
+    /// Default: none.
+    fn breakpoints(&self) -> [f64; BREAKPOINTS] {
+        [f64::INFINITY; BREAKPOINTS]
+    }
+
+    /// Evaluate, until the next call, every piece of h_c as the smooth continuation of the
+    /// piece that holds `at` (`Some`), or piece by piece at s itself (`None`, the default).
+    /// A step integrates between breakpoints on one piece, so no stage sees a kink
+    /// (docs/benchmarks.md). Default: ignored.
+    fn set_segment(&mut self, _at: Option<f64>) {}
 }
+
+/// Length of [`CommandedMotion::breakpoints`].
+pub const BREAKPOINTS: usize = 4;
 
 impl<const M: usize, const K: usize> CommandedMotion<M> for Bezier<M, K> {
     fn eval(&self, s: f64) -> (SVector<f64, M>, SVector<f64, M>, SVector<f64, M>) {
@@ -19,6 +35,9 @@ impl<const M: usize, const K: usize> CommandedMotion<M> for Bezier<M, K> {
 impl<const M: usize, T: CommandedMotion<M> + ?Sized> CommandedMotion<M> for &T {
     fn eval(&self, s: f64) -> (SVector<f64, M>, SVector<f64, M>, SVector<f64, M>) {
         (**self).eval(s)
+    }
+    fn breakpoints(&self) -> [f64; BREAKPOINTS] {
+        (**self).breakpoints()
     }
 }
 
@@ -73,13 +92,27 @@ impl<const M: usize, const K: usize> MeanMotion<M, K> {
 
     /// `u ≥ 0` beyond an end (`sign` = +1 past s = 1, −1 before s = 0), in the coordinate
     /// u = sign·(s − end): H″ = P(u) with P(0) = c, P′(0) = sign·e, P(w) = P′(w) = 0.
-    fn outside(&self, u: f64, sign: f64, (v, d, c): Jet<M>, e: SVector<f64, M>) -> Jet<M> {
+    /// On the piece (blend or constant velocity) that holds `u_at` (`u_at == u`: the piece of
+    /// u itself).
+    fn outside_on(
+        &self,
+        u: f64,
+        u_at: f64,
+        sign: f64,
+        (v, d, c): Jet<M>,
+        e: SVector<f64, M>,
+    ) -> Jet<M> {
         let w = self.blend;
         if w <= 0.0 {
             return (v + d * (sign * u), d, SVector::zeros());
         }
+        if u_at > w {
+            // Constant velocity: the blend's end values, continued linearly.
+            let (h, hp, _) = self.outside_on(w, w, sign, (v, d, c), e);
+            return (h + hp * sign * (u - w), hp, SVector::zeros());
+        }
         let es = e * (sign * w);
-        let t = (u / w).min(1.0);
+        let t = if u_at == u { (u / w).min(1.0) } else { u / w };
         // Hermite basis h00 = 2t³ − 3t² + 1, h10 = t³ − 2t² + t and their first two integrals.
         let (h00, h10) = (
             2.0 * t.powi(3) - 3.0 * t * t + 1.0,
@@ -95,28 +128,27 @@ impl<const M: usize, const K: usize> MeanMotion<M, K> {
         );
         let hpp = c * h00 + es * h10;
         let hp = d * sign + (c * i00 + es * i10) * w;
-        let h = v + d * (sign * u.min(w)) + (c * j00 + es * j10) * (w * w);
-        let (h, hpp) = if u > w {
-            (h + hp * (u - w), SVector::zeros())
-        } else {
-            (h, hpp)
-        };
+        let reach = if u_at == u { u.min(w) } else { u };
+        let h = v + d * (sign * reach) + (c * j00 + es * j10) * (w * w);
         (h, hp * sign, hpp)
     }
-}
 
-impl<const M: usize, const K: usize> CommandedMotion<M> for MeanMotion<M, K> {
-    fn eval(&self, s: f64) -> Jet<M> {
-        if s > 1.0 {
-            self.outside(
+    /// h_c on the piece that holds `at` (the polynomial on \[0, 1\], the blends, the
+    /// constant-velocity extensions), continued smoothly to `s` (docs/benchmarks.md). Equal to
+    /// [`CommandedMotion::eval`] when `at == s`.
+    pub fn eval_on(&self, s: f64, at: f64) -> Jet<M> {
+        if at > 1.0 {
+            self.outside_on(
                 s - 1.0,
+                at - 1.0,
                 1.0,
                 self.bezier.eval_polynomial(1.0),
                 self.third(true),
             )
-        } else if s < 0.0 {
-            self.outside(
+        } else if at < 0.0 {
+            self.outside_on(
                 -s,
+                -at,
                 -1.0,
                 self.bezier.eval_polynomial(0.0),
                 self.third(false),
@@ -124,5 +156,11 @@ impl<const M: usize, const K: usize> CommandedMotion<M> for MeanMotion<M, K> {
         } else {
             self.bezier.eval_polynomial(s)
         }
+    }
+}
+
+impl<const M: usize, const K: usize> CommandedMotion<M> for MeanMotion<M, K> {
+    fn eval(&self, s: f64) -> Jet<M> {
+        self.eval_on(s, s)
     }
 }

@@ -40,11 +40,27 @@ pub trait Actuation<const N: usize> {
     ) -> Option<Result<SVector<f64, N>, Self::Error>> {
         None
     }
+
+    /// Where along the step the right-hand side is less smooth than elsewhere (a kink of the
+    /// commanded motion): a phase function of q, and the next value of it, above `after`,
+    /// at which the step should restart the integration (docs/benchmarks.md). `None` (the
+    /// default): no breakpoints, one integration per step.
+    fn next_breakpoint(&self, _q: &SVector<f64, N>) -> Option<(f64, f64)> {
+        None
+    }
+
+    /// An integration between breakpoints starts at `q` (`Some`): evaluate the forces as the
+    /// smooth continuation of the piece that holds q until the next call; `None`: the step is
+    /// over, evaluate piece by piece again (docs/benchmarks.md). Default: ignored.
+    fn start_segment(&mut self, _q: Option<&SVector<f64, N>>) {}
 }
 
+/// Most restarts of the integration at breakpoints in one step.
+pub const MAX_BREAKPOINTS: usize = 8;
+
 /// An actuation restricted to its [`Actuation::generalized_force`]: the flow then always takes
-/// the reference path `q̈ = D⁻¹(Γ − C q̇ − G)` (Cholesky factor of D, docs/benchmarks.md). Tests
-/// compare walks through it with the fast path.
+/// the reference path `q̈ = D⁻¹(Γ − C q̇ − G)` (Cholesky factor of D) in one integration per step,
+/// without breakpoints (docs/benchmarks.md). Tests compare walks through it with the fast path.
 #[derive(Clone, Debug)]
 pub struct ReferencePath<A>(pub A);
 
@@ -239,6 +255,8 @@ pub struct Step<const N: usize, const NE: usize> {
     pub advance: f64,
     /// Right-hand-side evaluations used.
     pub rhs_evals: usize,
+    /// The integrator's work: accepted and rejected steps, evaluations (docs/benchmarks.md).
+    pub stats: crate::integrator::Stats,
 }
 
 /// Events of a step, in order: touchdown, hip height, hip forward velocity, normal force,
@@ -327,11 +345,22 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
 struct StepEvents<'a, M, A, const N: usize, const NE: usize> {
     flow: Flow<'a, M, A, N, NE>,
     opts: StepOptions,
+    /// The next breakpoint (phase value) and whether there is one.
+    breakpoint: Option<f64>,
 }
 
 impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize>
     StepEvents<'_, M, A, N, NE>
 {
+    /// Index of the breakpoint event: after the contact events when they are checked.
+    fn break_index(&self) -> usize {
+        if self.opts.check_ground_reaction {
+            5
+        } else {
+            3
+        }
+    }
+
     /// The lift-off and slip values from the acceleration (`None`: the actuation failed, NaN).
     fn contact_values(
         &self,
@@ -352,11 +381,7 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
     for StepEvents<'_, M, A, N, NE>
 {
     fn len(&self) -> usize {
-        if self.opts.check_ground_reaction {
-            5
-        } else {
-            3
-        }
+        self.break_index() + 1
     }
     fn values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
         self.sample_values(t, x, out);
@@ -390,8 +415,19 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
         out[TOUCHDOWN] = model.touchdown_guard(&q);
         out[HIP_LOW] = model.hip(&q).y - self.opts.min_hip_height;
         out[BACKWARDS] = (model.hip_jacobian(&q) * dq).x;
+        // The distance in phase to the next breakpoint (falls through zero there).
+        out[self.break_index()] = match self.breakpoint {
+            Some(b) => match self.flow.actuation.borrow().next_breakpoint(&q) {
+                Some((phase, _)) => b - phase,
+                None => 1.0,
+            },
+            None => 1.0,
+        };
     }
     fn spec(&self, i: usize) -> EventSpec {
+        if i == self.break_index() {
+            return EventSpec::terminal(Direction::Falling);
+        }
         match i {
             TOUCHDOWN => EventSpec::terminal(Direction::Falling).armed_when_positive(),
             // Contact forces cost a full dynamics evaluation and cannot cross twice in a step.
@@ -441,11 +477,12 @@ pub fn step_observed<
     let mut events = StepEvents {
         flow: Flow::new(model, &cell),
         opts: *opts,
+        breakpoint: None,
     };
     let x0 = join::<N, D>(q0, dq0);
     // Likewise the contact limits are falling-crossing events: check them at the start.
     if opts.check_ground_reaction {
-        let mut g = [0.0; 5];
+        let mut g = [0.0; 6];
         EventSet::<D>::values(&mut events, 0.0, &x0, &mut g);
         if !(g[LIFT_OFF] > 0.0) {
             return Err(StepFailure::StanceLiftOff { t: 0.0 });
@@ -454,9 +491,47 @@ pub fn step_observed<
             return Err(StepFailure::StanceSlip { t: 0.0 });
         }
     }
-    let solution =
-        integrator.integrate(&mut sys, &mut events, 0.0, x0, opts.max_duration, observer);
-    finish(model, solution, opts, q0)
+    // The integration restarts at each breakpoint of the actuation (a kink of the commanded
+    // motion), so that no integration step straddles one: the step-size control would otherwise
+    // reject several steps there (docs/benchmarks.md).
+    let (mut t, mut x) = (0.0, x0);
+    let mut integrator = integrator;
+    let mut spent = crate::integrator::Stats::default();
+    for restart in 0..=MAX_BREAKPOINTS {
+        let (q, _) = split::<N, D>(&x);
+        events.breakpoint = if restart < MAX_BREAKPOINTS {
+            cell.borrow().next_breakpoint(&q).map(|(_, b)| b)
+        } else {
+            None
+        };
+        cell.borrow_mut().start_segment(Some(&q));
+        let mut solution =
+            integrator.integrate(&mut sys, &mut events, t, x, opts.max_duration, observer);
+        if let Ok(sol) = &mut solution {
+            add_stats(&mut sol.stats, &spent);
+            if let Some(hit) = sol.event
+                && events.breakpoint.is_some()
+                && hit.index == events.break_index()
+            {
+                spent = sol.stats;
+                (t, x) = (hit.t, hit.x);
+                let mut o = opts.integrator;
+                o.h_initial = Some(sol.h_next);
+                integrator = Integrator::new(o)?;
+                continue;
+            }
+        }
+        cell.borrow_mut().start_segment(None);
+        return finish(model, solution, opts, q0);
+    }
+    unreachable!("the last pass has no breakpoint")
+}
+
+fn add_stats(total: &mut crate::integrator::Stats, earlier: &crate::integrator::Stats) {
+    total.accepted += earlier.accepted;
+    total.rejected += earlier.rejected;
+    total.rhs_evals += earlier.rhs_evals;
+    total.event_evals += earlier.event_evals;
 }
 
 /// `&mut A` as an [`Actuation`].
@@ -480,6 +555,12 @@ impl<A: Actuation<N>, const N: usize> Actuation<N> for ActuationRef<'_, A> {
         bias: &SVector<f64, N>,
     ) -> Option<Result<SVector<f64, N>, Self::Error>> {
         self.0.closed_loop_acceleration(q, dq, mass_matrix, bias)
+    }
+    fn next_breakpoint(&self, q: &SVector<f64, N>) -> Option<(f64, f64)> {
+        self.0.next_breakpoint(q)
+    }
+    fn start_segment(&mut self, q: Option<&SVector<f64, N>>) {
+        self.0.start_segment(q)
     }
 }
 
@@ -529,6 +610,7 @@ fn finish<M: Model<N, NE>, const N: usize, const NE: usize, const D: usize>(
         contact_travel,
         advance: contact_travel + length,
         rhs_evals: sol.stats.rhs_evals,
+        stats: sol.stats,
     })
 }
 
@@ -547,6 +629,7 @@ mod tests {
         let mut events = StepEvents {
             flow: Flow::new(&model, &actuation),
             opts: StepOptions::default(),
+            breakpoint: None,
         };
         for k in 0..20 {
             let a = k as f64 * 0.37;
@@ -555,7 +638,7 @@ mod tests {
             let x = join::<6, 12>(&q, &dq);
             let qdd = events.flow.acceleration(&q, &dq).unwrap();
             let rate = join::<6, 12>(&dq, &qdd);
-            let (mut plain, mut with_rate) = ([0.0; 5], [0.0; 5]);
+            let (mut plain, mut with_rate) = ([0.0; 6], [0.0; 6]);
             EventSet::<12>::values(&mut events, 0.0, &x, &mut plain);
             events.values_with_rate(0.0, &x, &rate, &mut with_rate);
             assert_eq!(plain, with_rate);

@@ -63,7 +63,7 @@ pub fn measure(
             velocity: dy_start - dh0,
         };
         let draw = generator.draw(&diff);
-        let motion = StepMotion { mean, draw, t_star };
+        let motion = StepMotion::new(mean, draw, t_star);
         let stride = step / 2;
         let stance = step % 2 == 0; // leg A is the stance leg on even steps
         if stride >= warmup {

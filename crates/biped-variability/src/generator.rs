@@ -66,7 +66,13 @@ impl Correction {
 
     /// (value, d/ds, d²/ds²) at s.
     pub fn eval(&self, s: f64) -> (f64, f64, f64) {
-        if s >= self.s_c {
+        self.eval_on(s, s)
+    }
+
+    /// On the piece that holds `at` (the polynomial before s_c, zero after), continued to s
+    /// (docs/benchmarks.md).
+    pub fn eval_on(&self, s: f64, at: f64) -> (f64, f64, f64) {
+        if at >= self.s_c {
             return (0.0, 0.0, 0.0);
         }
         let x = s - self.s_plus;
@@ -153,14 +159,49 @@ pub struct StepMotion {
     pub draw: StepDraw,
     /// T* \[s\].
     pub t_star: f64,
+    /// The piece every term is evaluated on while a step integrates between breakpoints
+    /// ([`CommandedMotion::set_segment`]); `None`: piece by piece at s.
+    pub segment: Option<f64>,
+}
+
+impl StepMotion {
+    /// The motion of a step with `draw`.
+    pub fn new(mean: MeanMotion<5, 6>, draw: StepDraw, t_star: f64) -> Self {
+        StepMotion {
+            mean,
+            draw,
+            t_star,
+            segment: None,
+        }
+    }
 }
 
 impl CommandedMotion<5> for StepMotion {
+    fn set_segment(&mut self, at: Option<f64>) {
+        self.segment = at;
+    }
+
+    /// The correction's end s_c (h″ has a kink there: c is C² by eqs. 12–15), the ends s = 0
+    /// and s = 1 of the Bézier polynomial and the end of the mean motion's blend (h is C³
+    /// there; docs/variability.md).
+    fn breakpoints(&self) -> [f64; biped_control::motion::BREAKPOINTS] {
+        let s_c = self
+            .draw
+            .correction
+            .iter()
+            .filter(|c| **c != Correction::ZERO)
+            .fold(f64::INFINITY, |m, c| {
+                if m.is_finite() { m.max(c.s_c) } else { c.s_c }
+            });
+        [s_c, 0.0, 1.0, 1.0 + self.mean.blend]
+    }
+
     fn eval(&self, s: f64) -> (SVector<f64, 5>, SVector<f64, 5>, SVector<f64, 5>) {
-        let (mut h, mut dh, mut ddh) = self.mean.eval(s);
+        let at = self.segment.unwrap_or(s);
+        let (mut h, mut dh, mut ddh) = self.mean.eval_on(s, at);
         for j in 0..5 {
             let (v, d, dd) = self.draw.fourier[j].eval(s, self.draw.s_plus, self.t_star);
-            let (cv, cd, cdd) = self.draw.correction[j].eval(s);
+            let (cv, cd, cdd) = self.draw.correction[j].eval_on(s, at);
             h[j] += v + cv;
             dh[j] += d + cd;
             ddh[j] += dd + cdd;

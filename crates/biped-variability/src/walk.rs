@@ -154,11 +154,7 @@ pub fn walk_version_with(
     let first = generator.draw(&start_difference(&human, fixture, &mean, &q0, &dq0));
     let mut controller = Controller {
         model: &human,
-        motion: StepMotion {
-            mean,
-            draw: first,
-            t_star,
-        },
+        motion: StepMotion::new(mean, first, t_star),
         phase: fixture.phase(),
         actuators: Actuators::human6(),
         feedback: settings.feedback,

@@ -93,11 +93,7 @@ fn outputs_after_draw(
     let diff = start_difference(&model, f, &mean, q, dq);
     let draw = Generator::new(m, f.step_period, seed, 0).draw(&diff);
     let c = f.controller(&model);
-    let motion = StepMotion {
-        mean,
-        draw,
-        t_star: f.step_period,
-    };
+    let motion = StepMotion::new(mean, draw, f.step_period);
     let phase = c.phase;
     let controller = biped_control::controller::Controller {
         model: &model,
@@ -184,11 +180,7 @@ fn commanded_motion_is_continuous_at_s_c() {
     let (q, dq) = f.fixed_point();
     let diff = start_difference(&model, &f, &mean, &(q * 1.01), &(dq * 0.97));
     let draw = Generator::new(&m, f.step_period, 7, 3).draw(&diff);
-    let motion = StepMotion {
-        mean,
-        draw,
-        t_star: f.step_period,
-    };
+    let motion = StepMotion::new(mean, draw, f.step_period);
     // Across s_c the change is what the slope (curvature) accounts for: no jump.
     let e = 1e-9;
     let (l, r) = (motion.eval(m.s_c - e), motion.eval(m.s_c + e));
