@@ -267,21 +267,24 @@ where
         Some(self.joint_acceleration(q, dq, mass_matrix, bias))
     }
 
-    fn next_breakpoint(&self, q: &SVector<f64, N>) -> Option<(f64, f64)> {
+    fn breakpoint_phase(&self, q: &SVector<f64, N>) -> f64 {
+        self.phase
+            .s_of_theta(self.phase.variable.theta(self.model, q))
+    }
+
+    fn next_breakpoint(&self, q: &SVector<f64, N>) -> Option<f64> {
         let b = self.motion.breakpoints();
         if b.iter().all(|x| x.is_infinite()) {
             return None;
         }
-        let s = self
-            .phase
-            .s_of_theta(self.phase.variable.theta(self.model, q));
+        let s = self.breakpoint_phase(q);
         // A breakpoint just passed (where the last integration stopped) is not the next one.
         let next = b
             .iter()
             .copied()
             .filter(|&x| x > s + BREAKPOINT_MARGIN)
             .fold(f64::INFINITY, f64::min);
-        next.is_finite().then_some((s, next))
+        next.is_finite().then_some(next)
     }
 
     fn start_segment(&mut self, q: Option<&SVector<f64, N>>) {

@@ -42,11 +42,17 @@ pub trait Actuation<const N: usize> {
     }
 
     /// Where along the step the right-hand side is less smooth than elsewhere (a kink of the
-    /// commanded motion): a phase function of q, and the next value of it, above `after`,
-    /// at which the step should restart the integration (docs/benchmarks.md). `None` (the
-    /// default): no breakpoints, one integration per step.
-    fn next_breakpoint(&self, _q: &SVector<f64, N>) -> Option<(f64, f64)> {
+    /// commanded motion): the next value of [`Self::breakpoint_phase`] ahead of q at which
+    /// the step should restart the integration (docs/benchmarks.md). `None` (the default): no
+    /// breakpoints ahead, one integration for the rest of the step.
+    fn next_breakpoint(&self, _q: &SVector<f64, N>) -> Option<f64> {
         None
+    }
+
+    /// The phase function of q in which [`Self::next_breakpoint`] is measured (increasing
+    /// along a step). Default: 0.
+    fn breakpoint_phase(&self, _q: &SVector<f64, N>) -> f64 {
+        0.0
     }
 
     /// An integration between breakpoints starts at `q` (`Some`): evaluate the forces as the
@@ -417,10 +423,7 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
         out[BACKWARDS] = (model.hip_jacobian(&q) * dq).x;
         // The distance in phase to the next breakpoint (falls through zero there).
         out[self.break_index()] = match self.breakpoint {
-            Some(b) => match self.flow.actuation.borrow().next_breakpoint(&q) {
-                Some((phase, _)) => b - phase,
-                None => 1.0,
-            },
+            Some(b) => b - self.flow.actuation.borrow().breakpoint_phase(&q),
             None => 1.0,
         };
     }
@@ -500,7 +503,7 @@ pub fn step_observed<
     for restart in 0..=MAX_BREAKPOINTS {
         let (q, _) = split::<N, D>(&x);
         events.breakpoint = if restart < MAX_BREAKPOINTS {
-            cell.borrow().next_breakpoint(&q).map(|(_, b)| b)
+            cell.borrow().next_breakpoint(&q)
         } else {
             None
         };
@@ -556,8 +559,11 @@ impl<A: Actuation<N>, const N: usize> Actuation<N> for ActuationRef<'_, A> {
     ) -> Option<Result<SVector<f64, N>, Self::Error>> {
         self.0.closed_loop_acceleration(q, dq, mass_matrix, bias)
     }
-    fn next_breakpoint(&self, q: &SVector<f64, N>) -> Option<(f64, f64)> {
+    fn next_breakpoint(&self, q: &SVector<f64, N>) -> Option<f64> {
         self.0.next_breakpoint(q)
+    }
+    fn breakpoint_phase(&self, q: &SVector<f64, N>) -> f64 {
+        self.0.breakpoint_phase(q)
     }
     fn start_segment(&mut self, q: Option<&SVector<f64, N>>) {
         self.0.start_segment(q)

@@ -85,3 +85,51 @@ fn the_joint_solve_walks_like_the_reference_path() {
         }
     }
 }
+
+/// Version 1 walks start off the constraint surface and fall within a few steps; without
+/// contact checks they end by kinematic falls (touchdown behind, backwards) found by the
+/// guard. With breakpoints (fast path) and in one integration per step (reference path) they
+/// take the same steps and end the same way; none ends by a numerical failure.
+#[test]
+fn version1_walks_fall_alike_on_both_paths() {
+    let f = GaitFixture::bundled(Subject::Slow).unwrap();
+    let m = VariabilityModel::bundled(1).unwrap();
+    for sim in [3, 4, 6] {
+        let fast = WalkSettings {
+            tolerance: 1e-9,
+            contact_checks: false,
+            ..WalkSettings::default()
+        };
+        let reference = WalkSettings {
+            reference_path: true,
+            ..fast
+        };
+        let stream = study_stream(Subject::Slow, sim);
+        let a = walk_version_with(&f, &m, &fast, 30, 2016, stream, None).record;
+        let b = walk_version_with(&f, &m, &reference, 30, 2016, stream, None).record;
+        assert_eq!(
+            a.steps.len(),
+            b.steps.len(),
+            "sim {sim}: {:?} / {:?}",
+            a.outcome,
+            b.outcome
+        );
+        let reason = |o: &biped_control::walk::WalkOutcome| match o {
+            biped_control::walk::WalkOutcome::Fell { reason, .. } => {
+                reason.split(' ').next().unwrap_or("").to_string()
+            }
+            biped_control::walk::WalkOutcome::Completed => "completed".into(),
+        };
+        assert_eq!(reason(&a.outcome), reason(&b.outcome), "sim {sim}");
+        assert!(
+            !reason(&a.outcome).contains("size"),
+            "sim {sim}: {:?}",
+            a.outcome
+        );
+        let e = max_difference(
+            &a.steps.iter().map(|s| s.duration).collect::<Vec<_>>(),
+            &b.steps.iter().map(|s| s.duration).collect::<Vec<_>>(),
+        );
+        assert!(e <= 1e-6, "sim {sim}: max |ΔT| = {e:e} s");
+    }
+}
