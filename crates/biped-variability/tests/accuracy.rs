@@ -122,7 +122,7 @@ fn version1_walks_fall_alike_on_both_paths() {
         };
         assert_eq!(reason(&a.outcome), reason(&b.outcome), "sim {sim}");
         assert!(
-            !reason(&a.outcome).contains("size"),
+            !["step", "non-finite", "integration"].contains(&reason(&a.outcome).as_str()),
             "sim {sim}: {:?}",
             a.outcome
         );
