@@ -157,11 +157,18 @@ impl StepTrajectory {
         q: SVector<f64, 6>,
         dq: SVector<f64, 6>,
     ) {
-        let reaction = DynamicsAt::new(model, &q, &dq)
-            .and_then(|d| {
+        // q̈ as the flow computes it: the actuation's closed form where it has one
+        // (docs/benchmarks.md), else D⁻¹(Γ − C q̇ − G).
+        let (mass_matrix, bias) = model.dynamics(&q, &dq);
+        let qdd = match actuation.closed_loop_acceleration(&q, &dq, &mass_matrix, &bias) {
+            Some(qdd) => qdd.ok(),
+            None => DynamicsAt::new(model, &q, &dq).and_then(|d| {
                 let force = actuation.generalized_force(&q, &dq, &d).ok()?;
-                Some(model.ground_reaction(&q, &dq, &d.acceleration(&force)))
-            })
+                Some(d.acceleration(&force))
+            }),
+        };
+        let reaction = qdd
+            .map(|a| model.ground_reaction(&q, &dq, &a))
             .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
         self.t.push(t);
         self.q.push(q);

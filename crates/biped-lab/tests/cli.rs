@@ -840,3 +840,70 @@ fn a_subset_of_a_study_gives_the_same_walks() {
     }
     std::fs::remove_dir_all(&base).ok();
 }
+
+/// `--tolerance` of `biped walk` and `biped table1`: outside 1e-13 to 1e-2 (zero, negative,
+/// NaN, too loose) a clear error naming the flag and the range, never a panic; inside, it runs.
+#[test]
+fn tolerance_is_checked_and_used() {
+    for cmd in [
+        vec!["walk", "--subject", "average", "--steps", "1"],
+        vec![
+            "walk",
+            "--subject",
+            "average",
+            "--version",
+            "3",
+            "--steps",
+            "1",
+        ],
+        vec![
+            "table1",
+            "--sims",
+            "1",
+            "--steps",
+            "1",
+            "--out",
+            "/proc/forbidden",
+        ],
+    ] {
+        for bad in ["0", "-1e-6", "NaN", "inf", "0.5", "1e-20"] {
+            let flag = format!("--tolerance={bad}");
+            let mut args = cmd.clone();
+            args.push(&flag);
+            let o = biped(&args);
+            assert!(!o.status.success(), "{args:?}");
+            let e = String::from_utf8_lossy(&o.stderr);
+            assert!(
+                e.contains("--tolerance") && e.contains("1e-13 to 1e-2") && !e.contains("panicked"),
+                "{args:?}: {e}"
+            );
+        }
+    }
+    let fine = json(&biped(&[
+        "walk",
+        "--subject",
+        "average",
+        "--version",
+        "3",
+        "--steps",
+        "2",
+        "--tolerance",
+        "1e-9",
+        "--json",
+    ]));
+    let default = json(&biped(&[
+        "walk",
+        "--subject",
+        "average",
+        "--version",
+        "3",
+        "--steps",
+        "2",
+        "--json",
+    ]));
+    let d = |v: &serde_json::Value, i: usize| v["steps"][i]["duration"].as_f64().unwrap();
+    for i in 0..2 {
+        let e = (d(&fine, i) - d(&default, i)).abs();
+        assert!(e > 0.0 && e < 1e-5, "step {i}: {e:e}");
+    }
+}
