@@ -37,6 +37,18 @@ pub struct Actuators<const N: usize, const NU: usize> {
     pub annihilator: SMatrix<f64, 1, N>,
 }
 
+impl<const N: usize, const NU: usize> Actuators<N, NU> {
+    /// H0 = [0 I] (the outputs are joints 1…NU) and the unactuated direction is coordinate 0,
+    /// with N = NU + 1: the structure of the human model, where the closed loop's q̈ has a
+    /// closed form (docs/benchmarks.md).
+    pub fn is_joint_space(&self) -> bool {
+        N == NU + 1
+            && (0..NU)
+                .all(|i| (0..N).all(|c| self.h0[(i, c)] == if c == i + 1 { 1.0 } else { 0.0 }))
+            && (0..N).all(|c| self.annihilator[c] == if c == 0 { 1.0 } else { 0.0 })
+    }
+}
+
 impl Actuators<6, 5> {
     /// The human model: H0 = [0 I₅], B = [0; I₅] (paper eq. 1, 4).
     pub fn human6() -> Self {
@@ -240,5 +252,140 @@ where
     ) -> Result<SVector<f64, N>, SingularDecoupling> {
         let c = self.evaluate(q, dq, dynamics)?;
         Ok(self.actuators.b * c.u)
+    }
+
+    fn closed_loop_acceleration(
+        &mut self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        mass_matrix: &SMatrix<f64, N, N>,
+        bias: &SVector<f64, N>,
+    ) -> Option<Result<SVector<f64, N>, SingularDecoupling>> {
+        if N != NU + 1 {
+            return None;
+        }
+        Some(self.joint_acceleration(q, dq, mass_matrix, bias))
+    }
+
+    fn breakpoint_phase(&self, q: &SVector<f64, N>) -> f64 {
+        self.phase
+            .s_of_theta(self.phase.variable.theta(self.model, q))
+    }
+
+    fn next_breakpoint(&self, q: &SVector<f64, N>) -> Option<f64> {
+        let b = self.motion.breakpoints();
+        if b.iter().all(|x| x.is_infinite()) {
+            return None;
+        }
+        let s = self.breakpoint_phase(q);
+        // A breakpoint just passed (where the last integration stopped) is not the next one.
+        let next = b
+            .iter()
+            .copied()
+            .filter(|&x| x > s + BREAKPOINT_MARGIN)
+            .fold(f64::INFINITY, f64::min);
+        next.is_finite().then_some(next)
+    }
+
+    fn start_segment(&mut self, q: Option<&SVector<f64, N>>) {
+        let at = q.map(|q| {
+            self.phase
+                .s_of_theta(self.phase.variable.theta(self.model, q))
+                + BREAKPOINT_MARGIN
+        });
+        self.motion.set_segment(at);
+    }
+}
+
+/// A breakpoint less than this far ahead in s is taken as passed (the integration stopped there).
+pub const BREAKPOINT_MARGIN: f64 = 1e-6;
+
+impl<Mo, C, const N: usize, const NE: usize, const NU: usize> Controller<'_, Mo, C, N, NE, NU>
+where
+    Mo: Model<N, NE>,
+    C: CommandedMotion<NU>,
+{
+    /// The closed-loop q̈ by one joint solve, for one unactuated direction (N = NU + 1,
+    /// docs/benchmarks.md): the unactuated row of the dynamics, `a (D q̈ + C q̇ + G) = 0` with
+    /// `a B = 0`, and the outputs' `ÿ = Ψ q̈ − h_c″ ṡ² − k h_c′ q̇ᵀ∇²θ q̇ = v` are N equations in
+    /// q̈: `[a D; Ψ] q̈ = [−a (C q̇ + G); v + h_c″ ṡ² + k h_c′ q̇ᵀ∇²θ q̇]`. The same q̈ as
+    /// [`Self::evaluate`] (to rounding; tested) without the Cholesky factor of D, D⁻¹B and the
+    /// 5 × 5 decoupling solve. The system is singular exactly when L_gL_f y is.
+    fn joint_acceleration(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        mass_matrix: &SMatrix<f64, N, N>,
+        bias: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, SingularDecoupling> {
+        let (s, ds, y, dy, dh, ddh, grad, curvature) = self.outputs(q, dq);
+        let k = self.phase.scale();
+        let v = self.feedback.v(&y, &dy);
+        let w = v + ddh * (ds * ds) + dh * (k * curvature);
+        if self.actuators.is_joint_space() {
+            return self.joint_space_acceleration(s, mass_matrix, bias, &w, &dh, &grad, k);
+        }
+        let a = &self.actuators.annihilator;
+        let mut m = [[0.0; N]; N];
+        let mut r = [0.0; N];
+        let unactuated = a * mass_matrix;
+        for c in 0..N {
+            m[0][c] = unactuated[c];
+        }
+        r[0] = -(a * bias)[0];
+        for i in 0..NU {
+            let dhi = dh[i] * k;
+            for c in 0..N {
+                m[i + 1][c] = self.actuators.h0[(i, c)] - dhi * grad[c];
+            }
+            r[i + 1] = w[i];
+        }
+        linalg::solve_rows(m, r, SINGULAR_PIVOT)
+            .map(SVector::<f64, N>::from)
+            .ok_or(SingularDecoupling { s })
+    }
+
+    /// [`Self::joint_acceleration`] for H0 = [0 I] and the unactuated row 0 (the human model):
+    /// Ψ = H0 − c ∇θ with c = k h_c′ is the identity plus a rank-one term, so with σ = ∇θ q̈
+    /// the outputs give q̈ⱼ = wⱼ₋₁ + cⱼ₋₁ σ (j ≥ 1), and the unactuated row and σ's own
+    /// definition leave a 2 × 2 system in (q̈₀, σ) (docs/benchmarks.md):
+    ///
+    /// ```text
+    /// [ −g₀   1 − Σ gⱼcⱼ₋₁  ] [q̈₀]   [ Σ gⱼwⱼ₋₁            ]
+    /// [ D₀₀   Σ D₀ⱼcⱼ₋₁     ] [σ ] = [ −b₀ − Σ D₀ⱼwⱼ₋₁     ]
+    /// ```
+    #[allow(clippy::too_many_arguments)]
+    fn joint_space_acceleration(
+        &self,
+        s: f64,
+        mass_matrix: &SMatrix<f64, N, N>,
+        bias: &SVector<f64, N>,
+        w: &SVector<f64, NU>,
+        dh: &SVector<f64, NU>,
+        grad: &SMatrix<f64, 1, N>,
+        k: f64,
+    ) -> Result<SVector<f64, N>, SingularDecoupling> {
+        let (mut a12, mut r1, mut a22, mut r2) = (1.0, 0.0, 0.0, -bias[0]);
+        for j in 1..N {
+            let c = k * dh[j - 1];
+            a12 -= grad[j] * c;
+            r1 += grad[j] * w[j - 1];
+            a22 += mass_matrix[(0, j)] * c;
+            r2 -= mass_matrix[(0, j)] * w[j - 1];
+        }
+        let (a11, a21) = (-grad[0], mass_matrix[(0, 0)]);
+        let det = a11 * a22 - a12 * a21;
+        let size = (a11 * a22).abs() + (a12 * a21).abs();
+        if !(det.abs() > SINGULAR_PIVOT * size && det.is_finite()) {
+            return Err(SingularDecoupling { s });
+        }
+        let x0 = (r1 * a22 - a12 * r2) / det;
+        let sigma = (a11 * r2 - r1 * a21) / det;
+        let mut qdd = SVector::<f64, N>::zeros();
+        qdd[0] = x0;
+        for j in 1..N {
+            qdd[j] = w[j - 1] + k * dh[j - 1] * sigma;
+        }
+        Ok(qdd)
     }
 }

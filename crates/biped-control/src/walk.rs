@@ -157,11 +157,18 @@ impl StepTrajectory {
         q: SVector<f64, 6>,
         dq: SVector<f64, 6>,
     ) {
-        let reaction = DynamicsAt::new(model, &q, &dq)
-            .and_then(|d| {
+        // q̈ as the flow computes it: the actuation's closed form where it has one
+        // (docs/benchmarks.md), else D⁻¹(Γ − C q̇ − G).
+        let (mass_matrix, bias) = model.dynamics(&q, &dq);
+        let qdd = match actuation.closed_loop_acceleration(&q, &dq, &mass_matrix, &bias) {
+            Some(qdd) => qdd.ok(),
+            None => DynamicsAt::new(model, &q, &dq).and_then(|d| {
                 let force = actuation.generalized_force(&q, &dq, &d).ok()?;
-                Some(model.ground_reaction(&q, &dq, &d.acceleration(&force)))
-            })
+                Some(d.acceleration(&force))
+            }),
+        };
+        let reaction = qdd
+            .map(|a| model.ground_reaction(&q, &dq, &a))
             .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
         self.t.push(t);
         self.q.push(q);
@@ -171,11 +178,22 @@ impl StepTrajectory {
     }
 }
 
-/// Step options of walks for a designed gait: hip and duration limits from the periodic step.
+/// Smallest and largest integration tolerance a walk accepts (`--tolerance`,
+/// docs/benchmarks.md): below 1e-13 the step-size control works against rounding; above
+/// 1e-2 the step durations are no longer resolved.
+pub const TOLERANCE_RANGE: (f64, f64) = (1e-13, 1e-2);
+
+/// Step options of walks for a designed gait: hip and duration limits from the periodic step,
+/// integration tolerance [`WALK_TOLERANCE`].
 pub fn walk_options(fixture: &GaitFixture, model: &Human6) -> StepOptions {
+    walk_options_at(fixture, model, WALK_TOLERANCE)
+}
+
+/// [`walk_options`] at integration tolerance `tolerance` (relative and absolute).
+pub fn walk_options_at(fixture: &GaitFixture, model: &Human6, tolerance: f64) -> StepOptions {
     let mut opts = StepOptions::default();
-    opts.integrator.rtol = WALK_TOLERANCE;
-    opts.integrator.atol = WALK_TOLERANCE;
+    opts.integrator.rtol = tolerance;
+    opts.integrator.atol = tolerance;
     let (q, _) = fixture.fixed_point();
     let qm = SVector::<f64, 6>::from_column_slice(&fixture.q_minus);
     // Hip height is lowest at the ends of the periodic step.
@@ -267,10 +285,20 @@ pub fn walk_periodic_recorded(
     steps: usize,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> WalkRecord {
+    walk_periodic_at(fixture, steps, WALK_TOLERANCE, trajectories)
+}
+
+/// [`walk_periodic_recorded`] at integration tolerance `tolerance` (docs/benchmarks.md).
+pub fn walk_periodic_at(
+    fixture: &GaitFixture,
+    steps: usize,
+    tolerance: f64,
+    trajectories: Option<&mut Vec<StepTrajectory>>,
+) -> WalkRecord {
     let model = fixture.model();
     let mut controller = fixture.controller(&model);
     let (q, dq) = fixture.fixed_point();
-    let opts = walk_options(fixture, &model);
+    let opts = walk_options_at(fixture, &model, tolerance);
     let phase = fixture.phase();
     let s_of = |q: &SVector<f64, 6>| phase.s_of_theta(phase.variable.theta(&model, q));
     walk(

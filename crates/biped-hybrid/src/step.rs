@@ -26,6 +26,60 @@ pub trait Actuation<const N: usize> {
         dq: &SVector<f64, N>,
         dynamics: &DynamicsAt<N>,
     ) -> Result<SVector<f64, N>, Self::Error>;
+
+    /// The closed-loop q̈ straight from `D(q)` and `C q̇ + G`, for an actuation that can compute
+    /// it without the Cholesky factor of D and the separate solves (the feedback-linearising
+    /// controller: one joint solve, docs/benchmarks.md). `None` (the default): the flow uses
+    /// [`Self::generalized_force`] and `D⁻¹(Γ − C q̇ − G)`, the reference path.
+    fn closed_loop_acceleration(
+        &mut self,
+        _q: &SVector<f64, N>,
+        _dq: &SVector<f64, N>,
+        _mass_matrix: &SMatrix<f64, N, N>,
+        _bias: &SVector<f64, N>,
+    ) -> Option<Result<SVector<f64, N>, Self::Error>> {
+        None
+    }
+
+    /// Where along the step the right-hand side is less smooth than elsewhere (a kink of the
+    /// commanded motion): the next value of [`Self::breakpoint_phase`] ahead of q at which
+    /// the step should restart the integration (docs/benchmarks.md). `None` (the default): no
+    /// breakpoints ahead, one integration for the rest of the step.
+    fn next_breakpoint(&self, _q: &SVector<f64, N>) -> Option<f64> {
+        None
+    }
+
+    /// The phase function of q in which [`Self::next_breakpoint`] is measured (increasing
+    /// along a step). Default: 0.
+    fn breakpoint_phase(&self, _q: &SVector<f64, N>) -> f64 {
+        0.0
+    }
+
+    /// An integration between breakpoints starts at `q` (`Some`): evaluate the forces as the
+    /// smooth continuation of the piece that holds q until the next call; `None`: the step is
+    /// over, evaluate piece by piece again (docs/benchmarks.md). Default: ignored.
+    fn start_segment(&mut self, _q: Option<&SVector<f64, N>>) {}
+}
+
+/// Most restarts of the integration at breakpoints in one step.
+pub const MAX_BREAKPOINTS: usize = 8;
+
+/// An actuation restricted to its [`Actuation::generalized_force`]: the flow then always takes
+/// the reference path `q̈ = D⁻¹(Γ − C q̇ − G)` (Cholesky factor of D) in one integration per step,
+/// without breakpoints (docs/benchmarks.md). Tests compare walks through it with the fast path.
+#[derive(Clone, Debug)]
+pub struct ReferencePath<A>(pub A);
+
+impl<A: Actuation<N>, const N: usize> Actuation<N> for ReferencePath<A> {
+    type Error = A::Error;
+    fn generalized_force(
+        &mut self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        dynamics: &DynamicsAt<N>,
+    ) -> Result<SVector<f64, N>, Self::Error> {
+        self.0.generalized_force(q, dq, dynamics)
+    }
 }
 
 /// The open-loop dynamics at one state: `D(q)`, the bias `C q̇ + G`, and the Cholesky factor
@@ -207,6 +261,8 @@ pub struct Step<const N: usize, const NE: usize> {
     pub advance: f64,
     /// Right-hand-side evaluations used.
     pub rhs_evals: usize,
+    /// The integrator's work: accepted and rejected steps, evaluations (docs/benchmarks.md).
+    pub stats: crate::integrator::Stats,
 }
 
 /// Events of a step, in order: touchdown, hip height, hip forward velocity, normal force,
@@ -237,8 +293,21 @@ impl<'a, M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize> Flow
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, String> {
-        let dynamics = DynamicsAt::new(self.model, q, dq)
+        let (mass_matrix, bias) = self.model.dynamics(q, dq);
+        if let Some(qdd) =
+            self.actuation
+                .borrow_mut()
+                .closed_loop_acceleration(q, dq, &mass_matrix, &bias)
+        {
+            return qdd.map_err(|e| e.to_string());
+        }
+        let cholesky = SpdFactor::new(&mass_matrix)
             .ok_or_else(|| "mass matrix not positive definite".to_string())?;
+        let dynamics = DynamicsAt {
+            mass_matrix,
+            bias,
+            cholesky,
+        };
         let force = self
             .actuation
             .borrow_mut()
@@ -282,11 +351,22 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
 struct StepEvents<'a, M, A, const N: usize, const NE: usize> {
     flow: Flow<'a, M, A, N, NE>,
     opts: StepOptions,
+    /// The next breakpoint (phase value) and whether there is one.
+    breakpoint: Option<f64>,
 }
 
 impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize>
     StepEvents<'_, M, A, N, NE>
 {
+    /// Index of the breakpoint event: after the contact events when they are checked.
+    fn break_index(&self) -> usize {
+        if self.opts.check_ground_reaction {
+            5
+        } else {
+            3
+        }
+    }
+
     /// The lift-off and slip values from the acceleration (`None`: the actuation failed, NaN).
     fn contact_values(
         &self,
@@ -307,11 +387,7 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
     for StepEvents<'_, M, A, N, NE>
 {
     fn len(&self) -> usize {
-        if self.opts.check_ground_reaction {
-            5
-        } else {
-            3
-        }
+        self.break_index() + 1
     }
     fn values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
         self.sample_values(t, x, out);
@@ -345,8 +421,16 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
         out[TOUCHDOWN] = model.touchdown_guard(&q);
         out[HIP_LOW] = model.hip(&q).y - self.opts.min_hip_height;
         out[BACKWARDS] = (model.hip_jacobian(&q) * dq).x;
+        // The distance in phase to the next breakpoint (falls through zero there).
+        out[self.break_index()] = match self.breakpoint {
+            Some(b) => b - self.flow.actuation.borrow().breakpoint_phase(&q),
+            None => 1.0,
+        };
     }
     fn spec(&self, i: usize) -> EventSpec {
+        if i == self.break_index() {
+            return EventSpec::terminal(Direction::Falling);
+        }
         match i {
             TOUCHDOWN => EventSpec::terminal(Direction::Falling).armed_when_positive(),
             // Contact forces cost a full dynamics evaluation and cannot cross twice in a step.
@@ -396,11 +480,12 @@ pub fn step_observed<
     let mut events = StepEvents {
         flow: Flow::new(model, &cell),
         opts: *opts,
+        breakpoint: None,
     };
     let x0 = join::<N, D>(q0, dq0);
     // Likewise the contact limits are falling-crossing events: check them at the start.
     if opts.check_ground_reaction {
-        let mut g = [0.0; 5];
+        let mut g = [0.0; 6];
         EventSet::<D>::values(&mut events, 0.0, &x0, &mut g);
         if !(g[LIFT_OFF] > 0.0) {
             return Err(StepFailure::StanceLiftOff { t: 0.0 });
@@ -409,9 +494,47 @@ pub fn step_observed<
             return Err(StepFailure::StanceSlip { t: 0.0 });
         }
     }
-    let solution =
-        integrator.integrate(&mut sys, &mut events, 0.0, x0, opts.max_duration, observer);
-    finish(model, solution, opts, q0)
+    // The integration restarts at each breakpoint of the actuation (a kink of the commanded
+    // motion), so that no integration step straddles one: the step-size control would otherwise
+    // reject several steps there (docs/benchmarks.md).
+    let (mut t, mut x) = (0.0, x0);
+    let mut integrator = integrator;
+    let mut spent = crate::integrator::Stats::default();
+    for restart in 0..=MAX_BREAKPOINTS {
+        let (q, _) = split::<N, D>(&x);
+        events.breakpoint = if restart < MAX_BREAKPOINTS {
+            cell.borrow().next_breakpoint(&q)
+        } else {
+            None
+        };
+        cell.borrow_mut().start_segment(Some(&q));
+        let mut solution =
+            integrator.integrate(&mut sys, &mut events, t, x, opts.max_duration, observer);
+        if let Ok(sol) = &mut solution {
+            add_stats(&mut sol.stats, &spent);
+            if let Some(hit) = sol.event
+                && events.breakpoint.is_some()
+                && hit.index == events.break_index()
+            {
+                spent = sol.stats;
+                (t, x) = (hit.t, hit.x);
+                let mut o = opts.integrator;
+                o.h_initial = Some(sol.h_next);
+                integrator = Integrator::new(o)?;
+                continue;
+            }
+        }
+        cell.borrow_mut().start_segment(None);
+        return finish(model, solution, opts, q0);
+    }
+    unreachable!("the last pass has no breakpoint")
+}
+
+fn add_stats(total: &mut crate::integrator::Stats, earlier: &crate::integrator::Stats) {
+    total.accepted += earlier.accepted;
+    total.rejected += earlier.rejected;
+    total.rhs_evals += earlier.rhs_evals;
+    total.event_evals += earlier.event_evals;
 }
 
 /// `&mut A` as an [`Actuation`].
@@ -426,6 +549,24 @@ impl<A: Actuation<N>, const N: usize> Actuation<N> for ActuationRef<'_, A> {
         dynamics: &DynamicsAt<N>,
     ) -> Result<SVector<f64, N>, Self::Error> {
         self.0.generalized_force(q, dq, dynamics)
+    }
+    fn closed_loop_acceleration(
+        &mut self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        mass_matrix: &SMatrix<f64, N, N>,
+        bias: &SVector<f64, N>,
+    ) -> Option<Result<SVector<f64, N>, Self::Error>> {
+        self.0.closed_loop_acceleration(q, dq, mass_matrix, bias)
+    }
+    fn next_breakpoint(&self, q: &SVector<f64, N>) -> Option<f64> {
+        self.0.next_breakpoint(q)
+    }
+    fn breakpoint_phase(&self, q: &SVector<f64, N>) -> f64 {
+        self.0.breakpoint_phase(q)
+    }
+    fn start_segment(&mut self, q: Option<&SVector<f64, N>>) {
+        self.0.start_segment(q)
     }
 }
 
@@ -475,6 +616,7 @@ fn finish<M: Model<N, NE>, const N: usize, const NE: usize, const D: usize>(
         contact_travel,
         advance: contact_travel + length,
         rhs_evals: sol.stats.rhs_evals,
+        stats: sol.stats,
     })
 }
 
@@ -493,6 +635,7 @@ mod tests {
         let mut events = StepEvents {
             flow: Flow::new(&model, &actuation),
             opts: StepOptions::default(),
+            breakpoint: None,
         };
         for k in 0..20 {
             let a = k as f64 * 0.37;
@@ -501,7 +644,7 @@ mod tests {
             let x = join::<6, 12>(&q, &dq);
             let qdd = events.flow.acceleration(&q, &dq).unwrap();
             let rate = join::<6, 12>(&dq, &qdd);
-            let (mut plain, mut with_rate) = ([0.0; 5], [0.0; 5]);
+            let (mut plain, mut with_rate) = ([0.0; 6], [0.0; 6]);
             EventSet::<12>::values(&mut events, 0.0, &x, &mut plain);
             events.values_with_rate(0.0, &x, &rate, &mut with_rate);
             assert_eq!(plain, with_rate);
