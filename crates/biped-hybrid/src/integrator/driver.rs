@@ -1,0 +1,320 @@
+//! The integrator: step-size control, the accepted-step loop, dense output to the observer, and event location.
+
+use super::*;
+use nalgebra::SVector;
+
+// ---------------------------------------------------------------------------------------------
+// Integrator
+// ---------------------------------------------------------------------------------------------
+
+/// Embedded Runge–Kutta integrator (Dormand–Prince 5(4) or 8(5,3), see [`Method`]) with validated
+/// options. Cheap to copy; all step workspace is on the stack of [`Integrator::integrate`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Integrator {
+    pub(crate) opts: IntegratorOptions,
+}
+
+/// Integrate `sys` from `(t0, x0)` to `t_end` or to the first terminal event, calling `observer`
+/// after every accepted step. Validates `opts` on each call; see [`Integrator`] to validate once.
+pub fn integrate<const D: usize, S, E, O>(
+    sys: &mut S,
+    events: &mut E,
+    t0: f64,
+    x0: SVector<f64, D>,
+    t_end: f64,
+    opts: &IntegratorOptions,
+    observer: &mut O,
+) -> Result<Solution<D>, IntegrationError<S::Error>>
+where
+    S: OdeSystem<D> + ?Sized,
+    E: EventSet<D> + ?Sized,
+    O: FnMut(&DenseStep<D>) + ?Sized,
+{
+    Integrator::new(*opts)?.integrate(sys, events, t0, x0, t_end, observer)
+}
+
+pub(crate) fn all_finite<const D: usize>(v: &SVector<f64, D>) -> bool {
+    v.iter().all(|c| c.is_finite())
+}
+
+/// RMS norm of `e` scaled by `atol + rtol·max(|x|, |y|)` (HNW I eq. (II.4.11)).
+pub(crate) fn error_norm<const D: usize>(
+    e: &SVector<f64, D>,
+    x: &SVector<f64, D>,
+    y: &SVector<f64, D>,
+    atol: f64,
+    rtol: f64,
+) -> f64 {
+    if D == 0 {
+        return 0.0;
+    }
+    let mut sum = 0.0;
+    for i in 0..D {
+        let sc = atol + rtol * x[i].abs().max(y[i].abs());
+        let r = if sc > 0.0 {
+            e[i] / sc
+        } else if e[i] == 0.0 {
+            0.0
+        } else {
+            f64::INFINITY
+        };
+        sum += r * r;
+    }
+    (sum / D as f64).sqrt()
+}
+
+impl Integrator {
+    /// Validate `opts` and build the integrator.
+    pub fn new(opts: IntegratorOptions) -> Result<Self, OptionsError> {
+        opts.validate()?;
+        Ok(Self { opts })
+    }
+
+    /// The options.
+    pub fn options(&self) -> &IntegratorOptions {
+        &self.opts
+    }
+
+    /// Integrate `sys` from `(t0, x0)` to `t_end` (`t_end ≥ t0`) or to the first terminal event.
+    ///
+    /// `observer` is called after every accepted step with its dense output (for the step cut
+    /// short by a terminal event, after truncation to the event time). Nothing on this path
+    /// allocates.
+    pub fn integrate<const D: usize, S, E, O>(
+        &self,
+        sys: &mut S,
+        events: &mut E,
+        t0: f64,
+        x0: SVector<f64, D>,
+        t_end: f64,
+        observer: &mut O,
+    ) -> Result<Solution<D>, IntegrationError<S::Error>>
+    where
+        S: OdeSystem<D> + ?Sized,
+        E: EventSet<D> + ?Sized,
+        O: FnMut(&DenseStep<D>) + ?Sized,
+    {
+        // One monomorphised driver per method: no per-stage dispatch on the hot path.
+        match self.opts.method {
+            Method::DormandPrince54 => {
+                self.run::<D, Dp54, S, E, O>(sys, events, t0, x0, t_end, observer)
+            }
+            Method::DormandPrince853 => {
+                self.run::<D, Dop853, S, E, O>(sys, events, t0, x0, t_end, observer)
+            }
+        }
+    }
+
+    /// The driver shared by both methods: validation, starting step, controller, events.
+    pub(crate) fn run<const D: usize, M, S, E, O>(
+        &self,
+        sys: &mut S,
+        events: &mut E,
+        t0: f64,
+        x0: SVector<f64, D>,
+        t_end: f64,
+        observer: &mut O,
+    ) -> Result<Solution<D>, IntegrationError<S::Error>>
+    where
+        M: Scheme<D>,
+        S: OdeSystem<D> + ?Sized,
+        E: EventSet<D> + ?Sized,
+        O: FnMut(&DenseStep<D>) + ?Sized,
+    {
+        let o = &self.opts;
+        if !(t0.is_finite() && t_end.is_finite() && t_end >= t0) {
+            return Err(IntegrationError::InvalidInterval { t0, t_end });
+        }
+        let n_ev = events.len();
+        if n_ev > MAX_EVENTS {
+            return Err(IntegrationError::TooManyEvents {
+                len: n_ev,
+                max: MAX_EVENTS,
+            });
+        }
+        if !all_finite(&x0) {
+            return Err(IntegrationError::NonFinite { t: t0 });
+        }
+        let mut stats = Stats::default();
+        let mut ev = EventState::new(events, n_ev, t0, &x0, &mut stats)?;
+        if t_end == t0 {
+            return Ok(Solution {
+                t: t0,
+                x: x0,
+                event: None,
+                stats,
+                h_next: o.h_initial.unwrap_or(0.0),
+                event_counts: ev.counts,
+            });
+        }
+
+        let mut rhs = |stats: &mut Stats, t: f64, x: &SVector<f64, D>| {
+            stats.rhs_evals += 1;
+            sys.rhs(t, x)
+                .map_err(|source| IntegrationError::Rhs { t, source })
+        };
+
+        let mut k1 = rhs(&mut stats, t0, &x0)?;
+        if !all_finite(&k1) {
+            return Err(IntegrationError::NonFinite { t: t0 });
+        }
+
+        // Below this step size time itself is no longer resolved (or the user's h_min is hit).
+        let floor_at = |t: f64| o.h_min.max(16.0 * f64::EPSILON * t.abs().max(t_end.abs()));
+        let h_fixed = o.h_initial.unwrap_or(t_end - t0);
+        let mut h = if o.fixed_step {
+            h_fixed
+        } else {
+            let h = match o.h_initial {
+                Some(h) => h,
+                None => initial_step(
+                    &mut rhs,
+                    &mut stats,
+                    t0,
+                    &x0,
+                    &k1,
+                    t_end - t0,
+                    M::METHOD.order(),
+                    o,
+                )?,
+            };
+            h.min(o.h_max).max(floor_at(t0))
+        };
+        let mut t = t0;
+        let mut x = x0;
+
+        // PI controller state (DOPRI5 / DOP853): previous accepted error, exponent α0 − α1 β.
+        let expo1 = M::EXPONENT.0 - M::EXPONENT.1 * o.pi_beta;
+        let mut err_old = 1e-4_f64;
+        let mut prev_rejected = false;
+        // A trial stage left the domain or overflowed: retry with a smaller step; if that is
+        // impossible the non-finiteness is genuine.
+        let shrink_non_finite = |h: f64, floor: f64, t: f64| {
+            if h <= floor {
+                Err(IntegrationError::NonFinite { t })
+            } else {
+                Ok((h * o.fac_min).max(floor))
+            }
+        };
+
+        loop {
+            if stats.accepted + stats.rejected >= o.max_steps {
+                return Err(IntegrationError::MaxSteps {
+                    t,
+                    max_steps: o.max_steps,
+                });
+            }
+            // Land exactly on t_end: take the remainder if it is at most 1 % more than the
+            // planned step (avoids a sliver of a last step), but never exceed h_max in adaptive
+            // mode beyond rounding.
+            let remaining = t_end - t;
+            let last =
+                remaining <= 1.01 * h && (o.fixed_step || remaining <= o.h_max * (1.0 + 1e-9));
+            if last {
+                h = remaining;
+            }
+            let t_new = if last { t_end } else { t + h };
+
+            let trial = M::trial(&mut rhs, &mut stats, t, t_new, h, &x, &k1, o)?;
+            // Error of the step (for the PI controller) and the proposed next step size.
+            let (err, h_next) = if o.fixed_step {
+                if !trial.finite {
+                    return Err(IntegrationError::NonFinite { t });
+                }
+                (0.0, h_fixed)
+            } else {
+                let floor = floor_at(t);
+                if !trial.finite {
+                    stats.rejected += 1;
+                    h = shrink_non_finite(h, floor, t)?;
+                    prev_rejected = true;
+                    continue;
+                }
+                let err = trial.err;
+                let fac11 = err.powf(expo1);
+                if err > 1.0 {
+                    stats.rejected += 1;
+                    if h <= floor {
+                        return Err(IntegrationError::StepUnderflow { t, h, h_min: floor });
+                    }
+                    h = (h / (fac11 / o.safety).min(1.0 / o.fac_min)).max(floor);
+                    prev_rejected = true;
+                    continue;
+                }
+                // Lund stabilisation: divide by err_old^β (HNW II §IV.2, DOPRI5, DOP853).
+                let fac = (fac11 / err_old.powf(o.pi_beta) / o.safety)
+                    .clamp(1.0 / o.fac_max, 1.0 / o.fac_min);
+                let mut h_next = h / fac;
+                if prev_rejected {
+                    // Do not grow right after a rejection (HNW I §II.4).
+                    h_next = h_next.min(h);
+                }
+                (err, h_next.min(o.h_max).max(o.h_min))
+            };
+
+            // Accepted by the error test: derivative at the new point and dense output.
+            let Some((k_new, r)) = M::complete(&mut rhs, &mut stats, t, t_new, h, &x, &k1, &trial)?
+            else {
+                // Only DOP853 evaluates after the error test; a non-finite value there is
+                // handled like a non-finite trial stage.
+                if o.fixed_step {
+                    return Err(IntegrationError::NonFinite { t });
+                }
+                stats.rejected += 1;
+                h = shrink_non_finite(h, floor_at(t), t)?;
+                prev_rejected = true;
+                continue;
+            };
+            if !o.fixed_step {
+                err_old = err.max(1e-4);
+                prev_rejected = false;
+            }
+
+            stats.accepted += 1;
+            let x_new = trial.x_new;
+            let mut dense = DenseStep {
+                t_start: t,
+                h,
+                t_end: t_new,
+                truncated: false,
+                method: M::METHOD,
+                r,
+                x_end: x_new,
+            };
+
+            if n_ev > 0
+                && let Some(hit) =
+                    ev.process_step::<D, M, E, _>(events, &dense, &x_new, &k_new, o, &mut stats)?
+            {
+                dense.t_end = hit.t;
+                dense.x_end = hit.x;
+                dense.truncated = true;
+                observer(&dense);
+                return Ok(Solution {
+                    t: hit.t,
+                    x: hit.x,
+                    event: Some(hit),
+                    stats,
+                    h_next,
+                    event_counts: ev.counts,
+                });
+            }
+            observer(&dense);
+
+            t = t_new;
+            x = x_new;
+            k1 = k_new; // FSAL (DP5(4)) / first stage of the next step (DOP853)
+            if last {
+                return Ok(Solution {
+                    t,
+                    x,
+                    event: None,
+                    stats,
+                    h_next,
+                    event_counts: ev.counts,
+                });
+            }
+            h = h_next;
+        }
+    }
+}

@@ -1,0 +1,285 @@
+//! Event bookkeeping: sign changes of the event functions on the dense output, armed events, interior samples and root finding.
+
+use super::*;
+use nalgebra::SVector;
+
+// ---------------------------------------------------------------------------------------------
+// Event bookkeeping
+// ---------------------------------------------------------------------------------------------
+
+pub(crate) struct EventState {
+    pub(crate) n: usize,
+    pub(crate) specs: [EventSpec; MAX_EVENTS],
+    pub(crate) armed: [bool; MAX_EVENTS],
+    /// Values at the end of the last accepted step.
+    pub(crate) g: [f64; MAX_EVENTS],
+    pub(crate) counts: [usize; MAX_EVENTS],
+}
+
+/// For a crossing between values `ga` and `gb` in `dir`, the sign σ making `σ g` fall from
+/// `≥ 0` to `< 0`.
+pub(crate) fn crossing(dir: Direction, ga: f64, gb: f64) -> Option<f64> {
+    let falling = ga >= 0.0 && gb < 0.0;
+    let rising = ga <= 0.0 && gb > 0.0;
+    match dir {
+        Direction::Falling if falling => Some(1.0),
+        Direction::Rising if rising => Some(-1.0),
+        Direction::Either if falling => Some(1.0),
+        Direction::Either if rising => Some(-1.0),
+        _ => None,
+    }
+}
+
+pub(crate) fn eval_events<const D: usize, E: EventSet<D> + ?Sized, Er>(
+    events: &mut E,
+    n: usize,
+    t: f64,
+    x: &SVector<f64, D>,
+    out: &mut [f64; MAX_EVENTS],
+    stats: &mut Stats,
+) -> Result<(), IntegrationError<Er>> {
+    eval_events_with(events, n, t, x, None, out, stats, None)
+}
+
+/// [`eval_events`], through [`EventSet::sample_values`] at an interior sample point when the
+/// specs are given (then only the sampled events' values must be finite).
+pub(crate) fn eval_events_with<const D: usize, E: EventSet<D> + ?Sized, Er>(
+    events: &mut E,
+    n: usize,
+    t: f64,
+    x: &SVector<f64, D>,
+    rate: Option<&SVector<f64, D>>,
+    out: &mut [f64; MAX_EVENTS],
+    stats: &mut Stats,
+    sample: Option<&[EventSpec; MAX_EVENTS]>,
+) -> Result<(), IntegrationError<Er>> {
+    stats.event_evals += 1;
+    if let Some(specs) = sample {
+        events.sample_values(t, x, &mut out[..n]);
+        for i in 0..n {
+            if !specs[i].sampled {
+                out[i] = 0.0;
+            }
+        }
+    } else if let Some(r) = rate {
+        events.values_with_rate(t, x, r, &mut out[..n]);
+    } else {
+        events.values(t, x, &mut out[..n]);
+    }
+    match out[..n].iter().position(|g| !g.is_finite()) {
+        Some(index) => Err(IntegrationError::NonFiniteEvent { index, t }),
+        None => Ok(()),
+    }
+}
+
+impl EventState {
+    pub(crate) fn new<const D: usize, E: EventSet<D> + ?Sized, Er>(
+        events: &mut E,
+        n: usize,
+        t0: f64,
+        x0: &SVector<f64, D>,
+        stats: &mut Stats,
+    ) -> Result<Self, IntegrationError<Er>> {
+        let mut s = EventState {
+            n,
+            specs: [EventSpec::terminal(Direction::Either); MAX_EVENTS],
+            armed: [false; MAX_EVENTS],
+            g: [0.0; MAX_EVENTS],
+            counts: [0; MAX_EVENTS],
+        };
+        if n == 0 {
+            return Ok(s);
+        }
+        eval_events(events, n, t0, x0, &mut s.g, stats)?;
+        for i in 0..n {
+            s.specs[i] = events.spec(i);
+            s.armed[i] = !s.specs[i].arm_when_positive || s.g[i] > 0.0;
+        }
+        Ok(s)
+    }
+
+    /// Scan one accepted step for crossings; report non-terminal ones and return the earliest
+    /// terminal one.
+    pub(crate) fn process_step<const D: usize, M: Scheme<D>, E: EventSet<D> + ?Sized, Er>(
+        &mut self,
+        events: &mut E,
+        dense: &DenseStep<D>,
+        x_new: &SVector<f64, D>,
+        k_new: &SVector<f64, D>,
+        o: &IntegratorOptions,
+        stats: &mut Stats,
+    ) -> Result<Option<EventHit<D>>, IntegrationError<Er>> {
+        let n = self.n;
+        let m = o.event_samples;
+        let mut ta = dense.t_start;
+        let mut ga = self.g;
+        let mut gb = [0.0; MAX_EVENTS];
+        // End-point-only events: bracket over the whole step first, so their crossings can be
+        // merged in time order with the sampled ones below.
+        let mut g_end = [0.0; MAX_EVENTS];
+        eval_events_with(
+            events,
+            n,
+            dense.t_end,
+            x_new,
+            Some(k_new),
+            &mut g_end,
+            stats,
+            None,
+        )?;
+        let mut unsampled = [(0.0_f64, 0_usize); MAX_EVENTS];
+        let mut nu = 0;
+        for i in 0..n {
+            if self.specs[i].sampled || !self.armed[i] {
+                continue;
+            }
+            if let Some(sigma) = crossing(self.specs[i].direction, ga[i], g_end[i]) {
+                let tr = locate::<D, M, E, Er>(
+                    events,
+                    n,
+                    i,
+                    sigma,
+                    (dense.t_start, ga[i]),
+                    (dense.t_end, g_end[i]),
+                    dense,
+                    o,
+                    stats,
+                )?;
+                unsampled[nu] = (tr, i);
+                nu += 1;
+            }
+        }
+        for j in 1..=m + 1 {
+            let (tb, xb) = if j == m + 1 {
+                (dense.t_end, *x_new)
+            } else {
+                let tb = dense.t_start + dense.h * (j as f64 / (m + 1) as f64);
+                (tb, M::eval(dense, tb))
+            };
+            if j == m + 1 {
+                gb = g_end;
+            } else {
+                eval_events_with(events, n, tb, &xb, None, &mut gb, stats, Some(&self.specs))?;
+            }
+
+            // Crossings in [ta, tb], located and sorted by time (ties: lower index first).
+            let mut found = [(0.0_f64, 0_usize); MAX_EVENTS];
+            let mut nf = 0;
+            let insert =
+                |found: &mut [(f64, usize); MAX_EVENTS], nf: &mut usize, tr: f64, i: usize| {
+                    let mut k = *nf;
+                    while k > 0 && found[k - 1].0 > tr {
+                        found[k] = found[k - 1];
+                        k -= 1;
+                    }
+                    found[k] = (tr, i);
+                    *nf += 1;
+                };
+            for &(tr, i) in &unsampled[..nu] {
+                if tr > ta && tr <= tb || (j == 1 && tr == ta) {
+                    insert(&mut found, &mut nf, tr, i);
+                }
+            }
+            for i in 0..n {
+                if !self.armed[i] || !self.specs[i].sampled {
+                    continue;
+                }
+                if let Some(sigma) = crossing(self.specs[i].direction, ga[i], gb[i]) {
+                    let tr = locate::<D, M, E, Er>(
+                        events,
+                        n,
+                        i,
+                        sigma,
+                        (ta, ga[i]),
+                        (tb, gb[i]),
+                        dense,
+                        o,
+                        stats,
+                    )?;
+                    insert(&mut found, &mut nf, tr, i);
+                }
+            }
+            for &(tr, i) in &found[..nf] {
+                self.counts[i] += 1;
+                let xr = if tr == tb { xb } else { M::eval(dense, tr) };
+                events.on_event(i, tr, &xr);
+                if self.specs[i].terminal {
+                    return Ok(Some(EventHit {
+                        index: i,
+                        t: tr,
+                        x: xr,
+                    }));
+                }
+                if self.specs[i].arm_when_positive {
+                    self.armed[i] = false;
+                }
+            }
+            for i in 0..n {
+                if gb[i] > 0.0 && (self.specs[i].sampled || j == m + 1) {
+                    self.armed[i] = true;
+                }
+            }
+            ta = tb;
+            ga = gb;
+        }
+        self.g = ga;
+        Ok(None)
+    }
+}
+
+/// Illinois regula falsi on `u = σ g_i` along the dense output, keeping `u(a) ≥ 0 > u(b)`, until
+/// `b − a ≤ event_tolerance`; returns `b` (the first point known to be past the crossing).
+pub(crate) fn locate<const D: usize, M: Scheme<D>, E: EventSet<D> + ?Sized, Er>(
+    events: &mut E,
+    n: usize,
+    i: usize,
+    sigma: f64,
+    (mut a, ga): (f64, f64),
+    (mut b, gb): (f64, f64),
+    dense: &DenseStep<D>,
+    o: &IntegratorOptions,
+    stats: &mut Stats,
+) -> Result<f64, IntegrationError<Er>> {
+    let tol = o.event_tolerance;
+    let (mut ua, mut ub) = (sigma * ga, sigma * gb);
+    let mut buf = [0.0; MAX_EVENTS];
+    // Which end was replaced last: +1 = a, −1 = b.
+    let mut side = 0;
+    for iter in 0..200 {
+        if b - a <= tol {
+            break;
+        }
+        let mid = 0.5 * (a + b);
+        // Regula falsi (ub < 0 ≤ ua, so the denominator is negative) kept at least tol/2 inside
+        // the bracket so that it shrinks by at least that much; plain bisection as a fallback.
+        let mut t = if iter < 60 {
+            (b - ub * (b - a) / (ub - ua)).clamp(a + 0.5 * tol, b - 0.5 * tol)
+        } else {
+            mid
+        };
+        if !(t > a && t < b) {
+            t = mid;
+            if !(t > a && t < b) {
+                break; // bracket at floating-point resolution
+            }
+        }
+        eval_events(events, n, t, &M::eval(dense, t), &mut buf, stats)?;
+        let u = sigma * buf[i];
+        if u < 0.0 {
+            b = t;
+            ub = u;
+            if side == -1 {
+                ua *= 0.5; // a retained twice: Illinois modification
+            }
+            side = -1;
+        } else {
+            a = t;
+            ua = u;
+            if side == 1 {
+                ub *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    Ok(b)
+}
