@@ -79,6 +79,9 @@ fn a_sweep_is_the_same_on_any_threads_as_shards_and_after_a_resume() {
         for h in p["human"].as_array().unwrap() {
             let n = h["measures"]["long_walks_without_fall"].as_f64().unwrap();
             assert!((0.0..=2.0).contains(&n), "{h}");
+            // Every walk completes exactly when the smallest completed fraction is 1.
+            let fewest = h["measures"]["completed_fraction"].as_f64().unwrap();
+            assert_eq!(n == 2.0, fewest == 1.0, "{h}");
         }
     }
     // Two shards merged.

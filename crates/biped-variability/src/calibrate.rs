@@ -4,7 +4,7 @@
 //! measure the stride-to-stride SD over the gait cycle of each joint.
 
 use crate::generator::{Generator, StartDifference, StepMotion};
-use crate::model::VariabilityModel;
+use crate::model::{MAGNITUDE_GROUPS, VariabilityModel};
 use biped_control::fixture::GaitFixture;
 use biped_control::motion::{CommandedMotion, MeanMotion};
 use nalgebra::SVector;
@@ -141,11 +141,9 @@ pub fn calibrate(
     iterations: usize,
 ) -> ([f64; 3], Vec<JointSd>) {
     let mut m = model.clone();
-    m.hip.magnitude_scale /= MAGNITUDE_EMPHASIS[0];
-    m.stance_knee.magnitude_scale /= MAGNITUDE_EMPHASIS[1];
-    m.swing_knee.magnitude_scale /= MAGNITUDE_EMPHASIS[1];
-    m.stance_ankle.magnitude_scale /= MAGNITUDE_EMPHASIS[2];
-    m.swing_ankle.magnitude_scale /= MAGNITUDE_EMPHASIS[2];
+    for (joint, group) in m.joints_mut().into_iter().zip(MAGNITUDE_GROUPS) {
+        joint.magnitude_scale /= MAGNITUDE_EMPHASIS[group];
+    }
     let mut total = [1.0; 3];
     let mut table = measure(fixture, &m, strides, seed);
     for _ in 0..iterations {
@@ -160,11 +158,7 @@ pub fn calibrate(
                 }
             })
             .collect();
-        m.hip.magnitude_scale *= factors[0];
-        m.stance_knee.magnitude_scale *= factors[1];
-        m.swing_knee.magnitude_scale *= factors[1];
-        m.stance_ankle.magnitude_scale *= factors[2];
-        m.swing_ankle.magnitude_scale *= factors[2];
+        m.scale_magnitudes([factors[0], factors[1], factors[2]]);
         for (t, f) in total.iter_mut().zip(&factors) {
             *t *= f;
         }

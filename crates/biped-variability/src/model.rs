@@ -164,7 +164,19 @@ fn check(field: String, value: f64, ok: bool, allowed: &'static str) -> Result<(
     }
 }
 
+/// The calibration group of each joint in output order: 0 the hip, 1 the knees, 2 the ankles
+/// (magnitude multipliers come per group, docs/variability.md).
+pub const MAGNITUDE_GROUPS: [usize; 5] = [0, 1, 1, 2, 2];
+
 impl VariabilityModel {
+    /// Multiply each joint's magnitude scale by its group's factor (hip, knees, ankles;
+    /// [`MAGNITUDE_GROUPS`]).
+    pub fn scale_magnitudes(&mut self, by: [f64; 3]) {
+        for (joint, group) in self.joints_mut().into_iter().zip(MAGNITUDE_GROUPS) {
+            joint.magnitude_scale *= by[group];
+        }
+    }
+
     /// The joints mutably, in output order.
     pub fn joints_mut(&mut self) -> [&mut JointVariability; 5] {
         [

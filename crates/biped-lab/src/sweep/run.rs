@@ -7,7 +7,7 @@
 use super::config::{Point, SweepConfig};
 use super::settings::{self, Target};
 use crate::LabError;
-use crate::human_likeness::{self, HumanLikenessSpec};
+use crate::human_likeness::{self, HumanLikeness, HumanLikenessSpec};
 use crate::study::{
     FolderLock, Shard, StudyInputs, StudySpec, fnv1a64, run_with, table1, write_atomic,
 };
@@ -226,12 +226,8 @@ pub fn variability_model(
     recalibration: Option<[f64; 3]>,
 ) -> Result<VariabilityModel, LabError> {
     let mut m = VariabilityModel::bundled(version)?;
-    if let Some([hip, knee, ankle]) = recalibration {
-        m.hip.magnitude_scale *= hip;
-        m.stance_knee.magnitude_scale *= knee;
-        m.swing_knee.magnitude_scale *= knee;
-        m.stance_ankle.magnitude_scale *= ankle;
-        m.swing_ankle.magnitude_scale *= ankle;
+    if let Some(by) = recalibration {
+        m.scale_magnitudes(by);
     }
     for (name, v) in &point.values {
         if let Some(settings::Setting {
@@ -404,73 +400,73 @@ pub fn run_point(
     record.separation = Some((c(2) - c(1)).min(c(3) - c(2)));
     let human = HumanReference::bundled();
     let v3 = &models.iter().find(|(v, _)| *v == 3).expect("version 3").1;
-    let long_walk = |f: &GaitFixture, subject: Subject, sim: u64| {
-        let spec = HumanLikenessSpec {
-            subject,
-            version: 3,
-            strides: config.strides,
-            seed: config.seed,
-            sim,
-            contact_checks: true,
-        };
-        human_likeness::run_with(f, Some(v3), &spec)
-    };
-    // The further long walks only count completed strides (the first is measured).
-    let extra: Vec<(Subject, Result<usize, String>)> = fixtures
-        .iter()
-        .flat_map(|(s, f)| (1..config.long_walks as u64).map(move |k| (*s, f, k)))
-        .collect::<Vec<_>>()
-        .par_iter()
-        .map(|&(s, f, k)| {
-            let r = long_walk(f, s, k).map(|h| h.strides_measured);
-            (s, r.map_err(|e| e.to_string()))
-        })
-        .collect();
-    let measured: Vec<Result<SubjectMeasures, LabError>> = fixtures
-        .par_iter()
-        .map(|(subject, f)| {
-            let h = long_walk(f, *subject, 0)?;
-            let mut fewest = h.strides_measured;
-            let mut without_fall = usize::from(h.falls.is_none());
-            for (s, r) in &extra {
-                if s == subject {
-                    let n = *r.as_ref().map_err(|e| LabError::Usage(e.clone()))?;
-                    fewest = fewest.min(n);
-                    without_fall += usize::from(n == config.strides);
-                }
-            }
-            let mut measures: BTreeMap<String, Option<f64>> = h
-                .measures
-                .iter()
-                .map(|m| (m.name.to_string(), m.model))
-                .collect();
-            let target = human.subject(*subject);
-            let get = |n: &str| measures.get(n).copied().flatten();
-            let stride =
-                get("stride_time_mean_s").map(|m| 100.0 * (m / target.stride_period - 1.0));
-            let speed = get("speed_mean_m_s").map(|m| 100.0 * (m / target.speed - 1.0));
-            measures.insert(
-                "completed_fraction".into(),
-                Some(fewest as f64 / config.strides as f64),
-            );
-            if config.long_walks > 1 {
-                measures.insert("long_walks_without_fall".into(), Some(without_fall as f64));
-            }
-            measures.insert("stride_time_target_error_percent".into(), stride);
-            measures.insert("speed_target_error_percent".into(), speed);
-            Ok(SubjectMeasures {
+    // Every long walk of every subject, in parallel: simulations 0, 1, … of `long_walks`; the
+    // first is measured, the others count their completed strides.
+    let walks = config.long_walks;
+    let long: Vec<Result<HumanLikeness, LabError>> = (0..fixtures.len() * walks)
+        .into_par_iter()
+        .map(|i| {
+            let (subject, f) = &fixtures[i / walks];
+            let spec = HumanLikenessSpec {
                 subject: *subject,
-                falls: h.falls,
-                strides_measured: h.strides_measured,
-                measures,
-            })
+                version: 3,
+                strides: config.strides,
+                seed: config.seed,
+                sim: (i % walks) as u64,
+                contact_checks: true,
+            };
+            human_likeness::run_with(f, Some(v3), &spec)
         })
         .collect();
-    for m in measured {
-        record.human.push(m?);
+    let mut long = long.into_iter();
+    for (subject, _) in &fixtures {
+        let these = long.by_ref().take(walks);
+        record
+            .human
+            .push(subject_measures(config, human, *subject, these)?);
     }
     record.seal(config);
     Ok(record)
+}
+
+/// One subject's record from its long walks (the first measured, all counted).
+fn subject_measures(
+    config: &SweepConfig,
+    human: &HumanReference,
+    subject: Subject,
+    mut walks: impl Iterator<Item = Result<HumanLikeness, LabError>>,
+) -> Result<SubjectMeasures, LabError> {
+    let h = walks.next().expect("long_walks >= 1 (checked)")?;
+    let (mut fewest, mut without_fall) = (h.strides_measured, usize::from(h.falls.is_none()));
+    for other in walks {
+        let other = other?;
+        fewest = fewest.min(other.strides_measured);
+        without_fall += usize::from(other.falls.is_none());
+    }
+    let mut measures: BTreeMap<String, Option<f64>> = h
+        .measures
+        .iter()
+        .map(|m| (m.name.to_string(), m.model))
+        .collect();
+    let target = human.subject(subject);
+    let get = |n: &str| measures.get(n).copied().flatten();
+    let stride = get("stride_time_mean_s").map(|m| 100.0 * (m / target.stride_period - 1.0));
+    let speed = get("speed_mean_m_s").map(|m| 100.0 * (m / target.speed - 1.0));
+    measures.insert(
+        "completed_fraction".into(),
+        Some(fewest as f64 / config.strides as f64),
+    );
+    if config.long_walks > 1 {
+        measures.insert("long_walks_without_fall".into(), Some(without_fall as f64));
+    }
+    measures.insert("stride_time_target_error_percent".into(), stride);
+    measures.insert("speed_target_error_percent".into(), speed);
+    Ok(SubjectMeasures {
+        subject,
+        falls: h.falls,
+        strides_measured: h.strides_measured,
+        measures,
+    })
 }
 
 fn folder_error(dir: &Path, reason: String) -> LabError {
