@@ -1,6 +1,7 @@
 //! `cargo xtask codegen`: derive every model and write `crates/biped-model/src/generated/`.
 
 use crate::emit::{self, Output};
+use crate::glue;
 use crate::mechanics::{self, Derived};
 use crate::models::{self, ModelSpec};
 use crate::sym::{Arena, Id};
@@ -17,14 +18,18 @@ fn doc_escape(text: &str) -> String {
     text.replace('[', "\\[").replace(']', "\\]")
 }
 
-/// The generated files: (file name, text).
+/// Where the generated table of every model's parameters lives, relative to the workspace root.
+pub(crate) const PARAMETERS_DOC: &str = "docs/parameters.md";
+
+/// The generated files: (path relative to the workspace root, text).
 pub(crate) fn generate() -> Vec<(String, String)> {
     let specs = models::all();
     let mut files: Vec<(String, String)> = specs
         .iter()
-        .map(|s| (format!("{}.rs", s.name), generate_model(s)))
+        .map(|s| (format!("{GENERATED_DIR}/{}.rs", s.name), generate_model(s)))
         .collect();
-    files.push(("mod.rs".to_string(), module_index(&specs)));
+    files.push((format!("{GENERATED_DIR}/mod.rs"), module_index(&specs)));
+    files.push((PARAMETERS_DOC.to_string(), glue::parameters_doc(&specs)));
     files
 }
 
@@ -85,7 +90,7 @@ fn generate_model(spec: &ModelSpec) -> String {
         let _ = writeln!(s, "//! * `q[{i}]` ({name}): {}", doc_escape(doc));
     }
     s.push_str("//!\n//! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point\n//! (point foot: the contact; round foot: the centre of curvature) for the impact map.\n\n");
-    s.push_str("use crate::params::{ParamError, Range, check};\nuse nalgebra::{SMatrix, SVector, Vector2};\n\n");
+    s.push_str("use crate::params::{ParamError, ParamSpec, Range, check};\nuse nalgebra::{SMatrix, SVector, Vector2};\n\n");
     let _ = writeln!(
         s,
         "/// Number of generalised coordinates.\npub const DOF: usize = {n};"
@@ -105,18 +110,7 @@ fn generate_model(spec: &ModelSpec) -> String {
         );
     }
     s.push_str("}\n\n");
-    s.push_str(
-        "/// Field names of [`Params`], in declaration order.\npub const PARAM_NAMES: &[&str] = &[",
-    );
-    s.push_str(
-        &spec
-            .params
-            .iter()
-            .map(|p| format!("\"{}\"", p.name))
-            .collect::<Vec<_>>()
-            .join(", "),
-    );
-    s.push_str("];\n\n");
+    s.push_str(&glue::param_table(spec));
     let _ = writeln!(
         s,
         "/// Check every field of `p` against its allowed range (from the model description); the\n/// first violation is reported.\npub(crate) fn validate(p: &Params) -> Result<(), ParamError> {{\n    check(\n        \"{}\",\n        &[",
@@ -130,6 +124,8 @@ fn generate_model(spec: &ModelSpec) -> String {
         );
     }
     s.push_str("        ],\n    )\n}\n\n");
+    s.push_str(&glue::model_type(spec, n));
+    s.push('\n');
 
     let qv = format!("SVector<f64, {n}>");
     let mat = |r: usize, c: usize| format!("SMatrix<f64, {r}, {c}>");
@@ -436,15 +432,16 @@ pub(crate) fn workspace_root() -> PathBuf {
 
 /// Write the generated files, or with `check` report which are stale. Returns the stale files.
 pub(crate) fn run(check: bool) -> Result<Vec<PathBuf>, String> {
-    let dir = workspace_root().join(GENERATED_DIR);
+    let root = workspace_root();
     let mut stale = Vec::new();
     for (name, text) in generate() {
-        let path = dir.join(&name);
+        let path = root.join(&name);
         let current = std::fs::read_to_string(&path).unwrap_or_default();
         if current != text {
             stale.push(path.clone());
             if !check {
-                std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+                let dir = path.parent().expect("generated files live in a folder");
+                std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
                 std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
             }
         }

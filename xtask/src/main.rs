@@ -9,6 +9,7 @@
 
 mod codegen;
 mod emit;
+mod glue;
 mod mechanics;
 mod models;
 mod sym;

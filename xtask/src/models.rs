@@ -12,6 +12,12 @@ pub(crate) struct Param {
     pub name: &'static str,
     pub range: Range,
     pub doc: &'static str,
+    /// The value of the model's `DEFAULT` parameter set (`None` where the defaults come from
+    /// elsewhere: the human model's from anthropometry).
+    pub default: Option<f64>,
+    /// A span of physically typical values, for tests that draw random parameter sets where
+    /// scaling the default would not do (a zero default hides every term the parameter enters).
+    pub typical: Option<(f64, f64)>,
 }
 
 /// The allowed range of a parameter (`biped_model`'s `Range`, by name).
@@ -27,6 +33,18 @@ pub(crate) enum Range {
     Angle,
 }
 
+impl Range {
+    /// The range as a Markdown table cell (bars escaped).
+    pub(crate) fn markdown(self) -> &'static str {
+        match self {
+            Range::Positive => "> 0",
+            Range::NonNegative => "≥ 0",
+            Range::Slope => "\\|γ\\| < π/4 rad",
+            Range::Angle => "\\|angle\\| ≤ π rad",
+        }
+    }
+}
+
 /// What the generator needs to know about one model.
 pub(crate) struct ModelSpec {
     /// Module and file name.
@@ -39,6 +57,37 @@ pub(crate) struct ModelSpec {
     /// from q: pinned or rolling) and `Some((x_b, y_b))` for the extended model, where the
     /// stance foot's reference point (toe or centre of curvature) is free.
     pub build: fn(&mut Arena, &[Id], Option<[Id; 2]>) -> Chain,
+    /// How the model plugs into `biped_model::Model`.
+    pub model: ModelGlue,
+}
+
+/// What the generated `impl Model` needs beyond the mechanics: the type's name and doc, which
+/// generated points are the stance base and the swing contact, the touchdown guard and the
+/// relabelling of coordinates at impact.
+pub(crate) struct ModelGlue {
+    /// The model type (`Compass`, …), generated with its constructor and `impl Model`.
+    pub type_name: &'static str,
+    pub doc: &'static str,
+    /// Generated point that is the stance foot's reference (contact or centre of curvature).
+    pub base_point: &'static str,
+    /// Generated point that touches the ground at touchdown.
+    pub swing_point: &'static str,
+    /// Parameter holding the foot radius (`None`: point feet).
+    pub foot_radius: Option<&'static str>,
+    pub guard: Guard,
+    /// The relabelling matrix S (q⁺ = S q⁻), row-major.
+    pub relabel: &'static [i8],
+}
+
+/// The touchdown guard (`Model::touchdown_guard`), by kind; the functions are hand-written in
+/// biped-model.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Guard {
+    /// Knee-less walkers: the legs symmetric about the ground normal, swing leg ahead
+    /// (`leg_symmetry_guard(q[0], q[1], slope)`).
+    LegSymmetry,
+    /// The swing foot's lowest point's height above the ground.
+    SwingFootHeight,
 }
 
 fn p(a: &mut Arena, name: &str) -> Id {
@@ -92,31 +141,43 @@ const COMPASS_PARAMS: &[Param] = &[
         name: "m_hip",
         range: Range::NonNegative,
         doc: "Hip point mass m_h [kg].",
+        default: Some(10.0),
+        typical: None,
     },
     Param {
         name: "m_leg",
         range: Range::Positive,
         doc: "Point mass of each leg, m [kg].",
+        default: Some(5.0),
+        typical: None,
     },
     Param {
         name: "a",
         range: Range::Positive,
         doc: "Distance from the foot to a leg's mass [m].",
+        default: Some(0.5),
+        typical: None,
     },
     Param {
         name: "b",
         range: Range::Positive,
         doc: "Distance from the hip to a leg's mass [m]; leg length l = a + b.",
+        default: Some(0.5),
+        typical: None,
     },
     Param {
         name: "g",
         range: Range::Positive,
         doc: "Gravitational acceleration [m/s²].",
+        default: Some(9.81),
+        typical: None,
     },
     Param {
         name: "slope",
         range: Range::Slope,
         doc: "Ground slope γ [rad], positive descending toward +x.",
+        default: Some(0.0525),
+        typical: None,
     },
 ];
 
@@ -174,41 +235,57 @@ const ROUNDFOOT_PARAMS: &[Param] = &[
         name: "m_hip",
         range: Range::NonNegative,
         doc: "Hip point mass M [kg].",
+        default: Some(1.0),
+        typical: None,
     },
     Param {
         name: "m_leg",
         range: Range::Positive,
         doc: "Mass of each leg, m [kg].",
+        default: Some(0.5),
+        typical: None,
     },
     Param {
         name: "c",
         range: Range::NonNegative,
         doc: "Distance from the hip to a leg's centre of mass, on the leg line [m].",
+        default: Some(0.5),
+        typical: None,
     },
     Param {
         name: "inertia",
         range: Range::NonNegative,
         doc: "Moment of inertia of a leg about its centre of mass [kg·m²].",
+        default: Some(0.02),
+        typical: None,
     },
     Param {
         name: "l",
         range: Range::Positive,
         doc: "Distance from the hip to the centre of the foot's arc [m].",
+        default: Some(1.0),
+        typical: None,
     },
     Param {
         name: "radius",
         range: Range::NonNegative,
         doc: "Radius r of the circular foot [m].",
+        default: Some(0.2),
+        typical: None,
     },
     Param {
         name: "g",
         range: Range::Positive,
         doc: "Gravitational acceleration [m/s²].",
+        default: Some(1.0),
+        typical: None,
     },
     Param {
         name: "slope",
         range: Range::Slope,
         doc: "Ground slope γ [rad], positive descending toward +x.",
+        default: Some(0.01),
+        typical: None,
     },
 ];
 
@@ -297,36 +374,50 @@ const THREELINK_PARAMS: &[Param] = &[
         name: "r",
         range: Range::Positive,
         doc: "Leg length r [m].",
+        default: Some(1.0),
+        typical: None,
     },
     Param {
         name: "m_leg",
         range: Range::Positive,
         doc: "Point mass of each leg at mid-leg, m [kg].",
+        default: Some(5.0),
+        typical: None,
     },
     Param {
         name: "m_hip",
         range: Range::NonNegative,
         doc: "Hip point mass M_H [kg].",
+        default: Some(15.0),
+        typical: None,
     },
     Param {
         name: "m_torso",
         range: Range::NonNegative,
         doc: "Torso point mass M_T [kg].",
+        default: Some(10.0),
+        typical: None,
     },
     Param {
         name: "l_torso",
         range: Range::NonNegative,
         doc: "Distance from the hip to the torso mass, L [m].",
+        default: Some(0.5),
+        typical: None,
     },
     Param {
         name: "g",
         range: Range::Positive,
         doc: "Gravitational acceleration [m/s²].",
+        default: Some(9.8),
+        typical: None,
     },
     Param {
         name: "slope",
         range: Range::Slope,
         doc: "Ground slope γ [rad], positive descending toward +x.",
+        default: Some(0.0),
+        typical: None,
     },
 ];
 
@@ -394,86 +485,120 @@ const HUMAN6_PARAMS: &[Param] = &[
         name: "m_hat",
         range: Range::NonNegative,
         doc: "Head-arms-trunk point mass at the hip [kg].",
+        default: None,
+        typical: None,
     },
     Param {
         name: "m_thigh",
         range: Range::Positive,
         doc: "Mass of one thigh [kg].",
+        default: None,
+        typical: None,
     },
     Param {
         name: "m_shank",
         range: Range::Positive,
         doc: "Mass of one shank [kg].",
+        default: None,
+        typical: None,
     },
     Param {
         name: "m_foot",
         range: Range::NonNegative,
         doc: "Mass of one foot [kg].",
+        default: None,
+        typical: None,
     },
     Param {
         name: "l_thigh",
         range: Range::Positive,
         doc: "Thigh length L_t, hip to knee [m].",
+        default: None,
+        typical: None,
     },
     Param {
         name: "l_shank",
         range: Range::Positive,
         doc: "Model shank length L_s, knee to the model ankle point [m].",
+        default: None,
+        typical: None,
     },
     Param {
         name: "c_thigh",
         range: Range::NonNegative,
         doc: "Distance from the hip to the thigh's centre of mass [m].",
+        default: None,
+        typical: None,
     },
     Param {
         name: "c_shank",
         range: Range::NonNegative,
         doc: "Distance from the knee to the shank's centre of mass [m].",
+        default: None,
+        typical: None,
     },
     Param {
         name: "i_thigh",
         range: Range::NonNegative,
         doc: "Thigh moment of inertia about its centre of mass [kg·m²].",
+        default: None,
+        typical: None,
     },
     Param {
         name: "i_shank",
         range: Range::NonNegative,
         doc: "Shank moment of inertia about its centre of mass [kg·m²].",
+        default: None,
+        typical: None,
     },
     Param {
         name: "i_foot",
         range: Range::NonNegative,
         doc: "Foot moment of inertia about its centre of mass [kg·m²].",
+        default: None,
+        typical: None,
     },
     Param {
         name: "radius",
         range: Range::NonNegative,
         doc: "Radius R of the circular foot [m].",
+        default: None,
+        typical: None,
     },
     Param {
         name: "ankle_offset",
         range: Range::NonNegative,
         doc: "Distance x_f from the foot's centre of curvature to the model ankle [m].",
+        default: None,
+        typical: Some((0.005, 0.05)),
     },
     Param {
         name: "ankle_offset_angle",
         range: Range::Angle,
         doc: "Direction of the ankle offset relative to the foot axis e(φ) [rad].",
+        default: None,
+        typical: Some((0.1, 1.5)),
     },
     Param {
         name: "foot_com_offset",
         range: Range::NonNegative,
         doc: "Distance from the model ankle to the foot's centre of mass along −e(φ) (toward the sole) [m].",
+        default: None,
+        typical: Some((0.01, 0.08)),
     },
     Param {
         name: "g",
         range: Range::Positive,
         doc: "Gravitational acceleration [m/s²].",
+        default: None,
+        typical: None,
     },
     Param {
         name: "slope",
         range: Range::Slope,
         doc: "Ground slope γ [rad], positive descending toward +x.",
+        default: None,
+        typical: None,
     },
 ];
 
@@ -663,6 +788,15 @@ pub(crate) fn all() -> Vec<ModelSpec> {
             ],
             params: COMPASS_PARAMS,
             build: compass,
+            model: ModelGlue {
+                type_name: "Compass",
+                doc: "The passive compass gait (point feet, two point-mass legs, hip mass).",
+                base_point: "stance_foot",
+                swing_point: "swing_foot",
+                foot_radius: None,
+                guard: Guard::LegSymmetry,
+                relabel: &[0, 1, 1, 0],
+            },
         },
         ModelSpec {
             name: "roundfoot",
@@ -673,6 +807,15 @@ pub(crate) fn all() -> Vec<ModelSpec> {
             ],
             params: ROUNDFOOT_PARAMS,
             build: roundfoot,
+            model: ModelGlue {
+                type_name: "RoundFoot",
+                doc: "A passive walker with circular feet rolling without slip.",
+                base_point: "stance_center",
+                swing_point: "swing_foot_bottom",
+                foot_radius: Some("radius"),
+                guard: Guard::LegSymmetry,
+                relabel: &[0, 1, 1, 0],
+            },
         },
         ModelSpec {
             name: "threelink",
@@ -684,6 +827,15 @@ pub(crate) fn all() -> Vec<ModelSpec> {
             ],
             params: THREELINK_PARAMS,
             build: threelink,
+            model: ModelGlue {
+                type_name: "ThreeLink",
+                doc: "The three-link walker with torso of Westervelt et al. (2007).",
+                base_point: "stance_foot",
+                swing_point: "swing_foot",
+                foot_radius: None,
+                guard: Guard::LegSymmetry,
+                relabel: &[0, 1, 0, 1, 0, 0, 0, 0, 1],
+            },
         },
         ModelSpec {
             name: "human6",
@@ -707,6 +859,23 @@ pub(crate) fn all() -> Vec<ModelSpec> {
             ],
             params: HUMAN6_PARAMS,
             build: human6,
+            model: ModelGlue {
+                type_name: "Human6",
+                doc: "The six-link human model of Martin & Gregg (2016) with rolling circular feet (docs/model.md).",
+                base_point: "stance_center",
+                swing_point: "swing_foot_bottom",
+                foot_radius: Some("radius"),
+                guard: Guard::SwingFootHeight,
+                // docs/hybrid.md: q1⁺ = q1 + q2, q2⁺ = −q2, q3 ↔ q4, q5 ↔ q6.
+                relabel: &[
+                    1, 1, 0, 0, 0, 0, //
+                    0, -1, 0, 0, 0, 0, //
+                    0, 0, 0, 1, 0, 0, //
+                    0, 0, 1, 0, 0, 0, //
+                    0, 0, 0, 0, 0, 1, //
+                    0, 0, 0, 0, 1, 0,
+                ],
+            },
         },
     ]
 }

@@ -44,7 +44,7 @@ pub use generated::human6::Params as Human6Params;
 pub use generated::roundfoot::Params as RoundfootParams;
 pub use generated::threelink::Params as ThreelinkParams;
 pub use models::{Compass, Human6, RoundFoot, ThreeLink};
-pub use params::{ParamError, Subject};
+pub use params::{ParamError, ParamSpec, Range, Subject};
 pub use picker::{AnyModel, ModelName, ModelTask, UnknownModel};
 
 use nalgebra::{SMatrix, SVector, Vector2};

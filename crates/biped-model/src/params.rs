@@ -30,8 +30,8 @@ pub enum ParamError {
 }
 
 /// The allowed range of one parameter.
-#[derive(Clone, Copy, Debug)]
-pub(crate) enum Range {
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Range {
     /// `> 0`.
     Positive,
     /// `≥ 0`.
@@ -43,7 +43,8 @@ pub(crate) enum Range {
 }
 
 impl Range {
-    fn allows(self, v: f64) -> bool {
+    /// Whether the finite value `v` is in the range.
+    pub fn allows(self, v: f64) -> bool {
         match self {
             Range::Positive => v > 0.0,
             Range::NonNegative => v >= 0.0,
@@ -51,7 +52,8 @@ impl Range {
             Range::Angle => v.abs() <= std::f64::consts::PI,
         }
     }
-    fn words(self) -> &'static str {
+    /// The range in words, as errors state it.
+    pub fn words(self) -> &'static str {
         match self {
             Range::Positive => "> 0",
             Range::NonNegative => ">= 0",
@@ -59,6 +61,22 @@ impl Range {
             Range::Angle => "|angle| <= pi rad",
         }
     }
+}
+
+/// One parameter of a model as its description states it (generated: `CompassParams::SPECS`
+/// and the like, in field order).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamSpec {
+    /// Field name.
+    pub name: &'static str,
+    /// Allowed range, checked by the model's `new`.
+    pub range: Range,
+    /// Meaning and unit.
+    pub doc: &'static str,
+    /// A span of physically typical values for tests that draw random parameter sets where
+    /// scaling the default would not do (a zero default hides the terms the parameter enters);
+    /// `None`: scale the default.
+    pub typical: Option<(f64, f64)>,
 }
 
 /// Check each `(field, value, range)`; the first violation is reported.

@@ -9,7 +9,7 @@
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
 
-use crate::params::{ParamError, Range, check};
+use crate::params::{ParamError, ParamSpec, Range, check};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Number of generalised coordinates.
@@ -36,8 +36,36 @@ pub struct Params {
     pub slope: f64,
 }
 
-/// Field names of [`Params`], in declaration order.
-pub const PARAM_NAMES: &[&str] = &["m_hip", "m_leg", "a", "b", "g", "slope"];
+impl Params {
+    /// Each field's name, allowed range, doc and typical span, in declaration order (from
+    /// the model description).
+    pub const SPECS: [ParamSpec; 6] = [
+        ParamSpec { name: "m_hip", range: Range::NonNegative, doc: "Hip point mass m_h [kg].", typical: None },
+        ParamSpec { name: "m_leg", range: Range::Positive, doc: "Point mass of each leg, m [kg].", typical: None },
+        ParamSpec { name: "a", range: Range::Positive, doc: "Distance from the foot to a leg's mass [m].", typical: None },
+        ParamSpec { name: "b", range: Range::Positive, doc: "Distance from the hip to a leg's mass [m]; leg length l = a + b.", typical: None },
+        ParamSpec { name: "g", range: Range::Positive, doc: "Gravitational acceleration [m/s²].", typical: None },
+        ParamSpec { name: "slope", range: Range::Slope, doc: "Ground slope γ [rad], positive descending toward +x.", typical: None },
+    ];
+
+    /// The fields in the order of [`Params::SPECS`].
+    pub fn to_array(&self) -> [f64; 6] {
+        [self.m_hip, self.m_leg, self.a, self.b, self.g, self.slope]
+    }
+
+    /// The parameter set of `values`, in the order of [`Params::SPECS`] (not validated: a
+    /// model's `new` validates).
+    pub fn from_array(values: [f64; 6]) -> Self {
+        Params {
+            m_hip: values[0],
+            m_leg: values[1],
+            a: values[2],
+            b: values[3],
+            g: values[4],
+            slope: values[5],
+        }
+    }
+}
 
 /// Check every field of `p` against its allowed range (from the model description); the
 /// first violation is reported.
@@ -53,6 +81,136 @@ pub(crate) fn validate(p: &Params) -> Result<(), ParamError> {
             ("slope", p.slope, Range::Slope),
         ],
     )
+}
+
+/// The passive compass gait (point feet, two point-mass legs, hip mass).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Compass {
+    params: Params,
+    /// Parameter-only coefficients of [`dynamics`] (computed once).
+    constants: Constants,
+}
+
+impl Compass {
+    /// A model with validated parameters (the ranges of [`Params::SPECS`]).
+    pub fn new(params: Params) -> Result<Self, ParamError> {
+        validate(&params)?;
+        Ok(Self::from_valid(params))
+    }
+
+    /// A model of parameters known to be valid (the crate's own sets).
+    pub(crate) fn from_valid(params: Params) -> Self {
+        Compass {
+            constants: constants(&params),
+            params,
+        }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+}
+
+impl Compass {
+    /// The default parameters (from the model description): m_hip = 10, m_leg = 5, a = 0.5, b = 0.5, g = 9.81, slope = 0.0525.
+    pub const DEFAULT: Params = Params {
+        m_hip: 10.0,
+        m_leg: 5.0,
+        a: 0.5,
+        b: 0.5,
+        g: 9.81,
+        slope: 0.0525,
+    };
+}
+
+impl Default for Compass {
+    fn default() -> Self {
+        Self::from_valid(Self::DEFAULT)
+    }
+}
+
+impl crate::Model<2, 4> for Compass {
+    const NAME: &'static str = "compass";
+    const COORDINATES: [&'static str; 2] = ["theta_st", "theta_sw"];
+
+    fn mass_matrix(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        mass_matrix(&self.params, q)
+    }
+    fn coriolis_matrix(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        coriolis_matrix(&self.params, q, dq)
+    }
+    fn gravity(&self, q: &SVector<f64, 2>) -> SVector<f64, 2> {
+        gravity_vector(&self.params, q)
+    }
+    #[inline]
+    fn dynamics(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+        dynamics(&self.params, &self.constants, q, dq)
+    }
+    fn kinetic_energy(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> f64 {
+        kinetic_energy(&self.params, q, dq)
+    }
+    fn potential_energy(&self, q: &SVector<f64, 2>) -> f64 {
+        potential_energy(&self.params, q)
+    }
+    fn total_mass(&self) -> f64 {
+        total_mass(&self.params)
+    }
+    fn hip(&self, q: &SVector<f64, 2>) -> Vector2<f64> {
+        hip(&self.params, q)
+    }
+    fn hip_jacobian(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        hip_jacobian(&self.params, q)
+    }
+    fn hip_jdot_qdot(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
+        hip_jdot_qdot(&self.params, q, dq)
+    }
+    fn hip_kinematics(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+        hip_kinematics(&self.params, q, dq)
+    }
+    fn stance_base(&self, q: &SVector<f64, 2>) -> Vector2<f64> {
+        stance_foot(&self.params, q)
+    }
+    fn stance_base_jacobian(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        stance_foot_jacobian(&self.params, q)
+    }
+    fn swing_foot_bottom(&self, q: &SVector<f64, 2>) -> Vector2<f64> {
+        swing_foot(&self.params, q)
+    }
+    fn swing_foot_bottom_jacobian(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        swing_foot_jacobian(&self.params, q)
+    }
+    fn mass_moment(&self, q: &SVector<f64, 2>) -> Vector2<f64> {
+        mass_moment(&self.params, q)
+    }
+    fn mass_moment_jacobian(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        mass_moment_jacobian(&self.params, q)
+    }
+    fn mass_moment_jdot_qdot(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
+        mass_moment_jdot_qdot(&self.params, q, dq)
+    }
+    fn extended_mass_matrix(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 4, 4> {
+        extended_mass_matrix(&self.params, q)
+    }
+    fn swing_contact_jacobian(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 4> {
+        swing_contact_jacobian(&self.params, q)
+    }
+    fn extended_angular_momentum(&self, q: &SVector<f64, 2>, base: &Vector2<f64>, dqe: &SVector<f64, 4>, about: &Vector2<f64>) -> f64 {
+        extended_angular_momentum(&self.params, q, base, dqe, about)
+    }
+    fn touchdown_guard(&self, q: &SVector<f64, 2>) -> f64 {
+        crate::models::leg_symmetry_guard(q[0], q[1], self.params.slope)
+    }
+    fn gravity_field(&self) -> Vector2<f64> {
+        let p = &self.params;
+        Vector2::new(p.g * p.slope.sin(), -p.g * p.slope.cos())
+    }
+    fn foot_radius(&self) -> f64 {
+        0.0
+    }
+    fn relabel_matrix(&self) -> SMatrix<f64, 2, 2> {
+        SMatrix::<f64, 2, 2>::from_row_slice(&[0.0, 1.0, 1.0, 0.0])
+    }
 }
 
 /// Mass matrix D(q) of `D q̈ + C q̇ + G = B u` (symmetric, positive definite).

@@ -13,7 +13,7 @@
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
 
-use crate::params::{ParamError, Range, check};
+use crate::params::{ParamError, ParamSpec, Range, check};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Number of generalised coordinates.
@@ -62,8 +62,58 @@ pub struct Params {
     pub slope: f64,
 }
 
-/// Field names of [`Params`], in declaration order.
-pub const PARAM_NAMES: &[&str] = &["m_hat", "m_thigh", "m_shank", "m_foot", "l_thigh", "l_shank", "c_thigh", "c_shank", "i_thigh", "i_shank", "i_foot", "radius", "ankle_offset", "ankle_offset_angle", "foot_com_offset", "g", "slope"];
+impl Params {
+    /// Each field's name, allowed range, doc and typical span, in declaration order (from
+    /// the model description).
+    pub const SPECS: [ParamSpec; 17] = [
+        ParamSpec { name: "m_hat", range: Range::NonNegative, doc: "Head-arms-trunk point mass at the hip [kg].", typical: None },
+        ParamSpec { name: "m_thigh", range: Range::Positive, doc: "Mass of one thigh [kg].", typical: None },
+        ParamSpec { name: "m_shank", range: Range::Positive, doc: "Mass of one shank [kg].", typical: None },
+        ParamSpec { name: "m_foot", range: Range::NonNegative, doc: "Mass of one foot [kg].", typical: None },
+        ParamSpec { name: "l_thigh", range: Range::Positive, doc: "Thigh length L_t, hip to knee [m].", typical: None },
+        ParamSpec { name: "l_shank", range: Range::Positive, doc: "Model shank length L_s, knee to the model ankle point [m].", typical: None },
+        ParamSpec { name: "c_thigh", range: Range::NonNegative, doc: "Distance from the hip to the thigh's centre of mass [m].", typical: None },
+        ParamSpec { name: "c_shank", range: Range::NonNegative, doc: "Distance from the knee to the shank's centre of mass [m].", typical: None },
+        ParamSpec { name: "i_thigh", range: Range::NonNegative, doc: "Thigh moment of inertia about its centre of mass [kg·m²].", typical: None },
+        ParamSpec { name: "i_shank", range: Range::NonNegative, doc: "Shank moment of inertia about its centre of mass [kg·m²].", typical: None },
+        ParamSpec { name: "i_foot", range: Range::NonNegative, doc: "Foot moment of inertia about its centre of mass [kg·m²].", typical: None },
+        ParamSpec { name: "radius", range: Range::NonNegative, doc: "Radius R of the circular foot [m].", typical: None },
+        ParamSpec { name: "ankle_offset", range: Range::NonNegative, doc: "Distance x_f from the foot's centre of curvature to the model ankle [m].", typical: Some((0.005, 0.05)) },
+        ParamSpec { name: "ankle_offset_angle", range: Range::Angle, doc: "Direction of the ankle offset relative to the foot axis e(φ) [rad].", typical: Some((0.1, 1.5)) },
+        ParamSpec { name: "foot_com_offset", range: Range::NonNegative, doc: "Distance from the model ankle to the foot's centre of mass along −e(φ) (toward the sole) [m].", typical: Some((0.01, 0.08)) },
+        ParamSpec { name: "g", range: Range::Positive, doc: "Gravitational acceleration [m/s²].", typical: None },
+        ParamSpec { name: "slope", range: Range::Slope, doc: "Ground slope γ [rad], positive descending toward +x.", typical: None },
+    ];
+
+    /// The fields in the order of [`Params::SPECS`].
+    pub fn to_array(&self) -> [f64; 17] {
+        [self.m_hat, self.m_thigh, self.m_shank, self.m_foot, self.l_thigh, self.l_shank, self.c_thigh, self.c_shank, self.i_thigh, self.i_shank, self.i_foot, self.radius, self.ankle_offset, self.ankle_offset_angle, self.foot_com_offset, self.g, self.slope]
+    }
+
+    /// The parameter set of `values`, in the order of [`Params::SPECS`] (not validated: a
+    /// model's `new` validates).
+    pub fn from_array(values: [f64; 17]) -> Self {
+        Params {
+            m_hat: values[0],
+            m_thigh: values[1],
+            m_shank: values[2],
+            m_foot: values[3],
+            l_thigh: values[4],
+            l_shank: values[5],
+            c_thigh: values[6],
+            c_shank: values[7],
+            i_thigh: values[8],
+            i_shank: values[9],
+            i_foot: values[10],
+            radius: values[11],
+            ankle_offset: values[12],
+            ankle_offset_angle: values[13],
+            foot_com_offset: values[14],
+            g: values[15],
+            slope: values[16],
+        }
+    }
+}
 
 /// Check every field of `p` against its allowed range (from the model description); the
 /// first violation is reported.
@@ -90,6 +140,118 @@ pub(crate) fn validate(p: &Params) -> Result<(), ParamError> {
             ("slope", p.slope, Range::Slope),
         ],
     )
+}
+
+/// The six-link human model of Martin & Gregg (2016) with rolling circular feet (docs/model.md).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Human6 {
+    params: Params,
+    /// Parameter-only coefficients of [`dynamics`] (computed once).
+    constants: Constants,
+}
+
+impl Human6 {
+    /// A model with validated parameters (the ranges of [`Params::SPECS`]).
+    pub fn new(params: Params) -> Result<Self, ParamError> {
+        validate(&params)?;
+        Ok(Self::from_valid(params))
+    }
+
+    /// A model of parameters known to be valid (the crate's own sets).
+    pub(crate) fn from_valid(params: Params) -> Self {
+        Human6 {
+            constants: constants(&params),
+            params,
+        }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+}
+
+impl crate::Model<6, 8> for Human6 {
+    const NAME: &'static str = "human6";
+    const COORDINATES: [&'static str; 6] = ["q1", "q2", "q3", "q4", "q5", "q6"];
+
+    fn mass_matrix(&self, q: &SVector<f64, 6>) -> SMatrix<f64, 6, 6> {
+        mass_matrix(&self.params, q)
+    }
+    fn coriolis_matrix(&self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> SMatrix<f64, 6, 6> {
+        coriolis_matrix(&self.params, q, dq)
+    }
+    fn gravity(&self, q: &SVector<f64, 6>) -> SVector<f64, 6> {
+        gravity_vector(&self.params, q)
+    }
+    #[inline]
+    fn dynamics(&self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatrix<f64, 6, 6>, SVector<f64, 6>) {
+        dynamics(&self.params, &self.constants, q, dq)
+    }
+    fn kinetic_energy(&self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> f64 {
+        kinetic_energy(&self.params, q, dq)
+    }
+    fn potential_energy(&self, q: &SVector<f64, 6>) -> f64 {
+        potential_energy(&self.params, q)
+    }
+    fn total_mass(&self) -> f64 {
+        total_mass(&self.params)
+    }
+    fn hip(&self, q: &SVector<f64, 6>) -> Vector2<f64> {
+        hip(&self.params, q)
+    }
+    fn hip_jacobian(&self, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
+        hip_jacobian(&self.params, q)
+    }
+    fn hip_jdot_qdot(&self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> Vector2<f64> {
+        hip_jdot_qdot(&self.params, q, dq)
+    }
+    fn hip_kinematics(&self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+        hip_kinematics(&self.params, q, dq)
+    }
+    fn stance_base(&self, q: &SVector<f64, 6>) -> Vector2<f64> {
+        stance_center(&self.params, q)
+    }
+    fn stance_base_jacobian(&self, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
+        stance_center_jacobian(&self.params, q)
+    }
+    fn swing_foot_bottom(&self, q: &SVector<f64, 6>) -> Vector2<f64> {
+        swing_foot_bottom(&self.params, q)
+    }
+    fn swing_foot_bottom_jacobian(&self, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
+        swing_foot_bottom_jacobian(&self.params, q)
+    }
+    fn mass_moment(&self, q: &SVector<f64, 6>) -> Vector2<f64> {
+        mass_moment(&self.params, q)
+    }
+    fn mass_moment_jacobian(&self, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
+        mass_moment_jacobian(&self.params, q)
+    }
+    fn mass_moment_jdot_qdot(&self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> Vector2<f64> {
+        mass_moment_jdot_qdot(&self.params, q, dq)
+    }
+    fn extended_mass_matrix(&self, q: &SVector<f64, 6>) -> SMatrix<f64, 8, 8> {
+        extended_mass_matrix(&self.params, q)
+    }
+    fn swing_contact_jacobian(&self, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 8> {
+        swing_contact_jacobian(&self.params, q)
+    }
+    fn extended_angular_momentum(&self, q: &SVector<f64, 6>, base: &Vector2<f64>, dqe: &SVector<f64, 8>, about: &Vector2<f64>) -> f64 {
+        extended_angular_momentum(&self.params, q, base, dqe, about)
+    }
+    fn touchdown_guard(&self, q: &SVector<f64, 6>) -> f64 {
+        swing_foot_bottom(&self.params, q).y
+    }
+    fn gravity_field(&self) -> Vector2<f64> {
+        let p = &self.params;
+        Vector2::new(p.g * p.slope.sin(), -p.g * p.slope.cos())
+    }
+    fn foot_radius(&self) -> f64 {
+        self.params.radius
+    }
+    fn relabel_matrix(&self) -> SMatrix<f64, 6, 6> {
+        SMatrix::<f64, 6, 6>::from_row_slice(&[1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0])
+    }
 }
 
 /// Mass matrix D(q) of `D q̈ + C q̇ + G = B u` (symmetric, positive definite).

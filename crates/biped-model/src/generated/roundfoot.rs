@@ -9,7 +9,7 @@
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
 
-use crate::params::{ParamError, Range, check};
+use crate::params::{ParamError, ParamSpec, Range, check};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Number of generalised coordinates.
@@ -40,8 +40,40 @@ pub struct Params {
     pub slope: f64,
 }
 
-/// Field names of [`Params`], in declaration order.
-pub const PARAM_NAMES: &[&str] = &["m_hip", "m_leg", "c", "inertia", "l", "radius", "g", "slope"];
+impl Params {
+    /// Each field's name, allowed range, doc and typical span, in declaration order (from
+    /// the model description).
+    pub const SPECS: [ParamSpec; 8] = [
+        ParamSpec { name: "m_hip", range: Range::NonNegative, doc: "Hip point mass M [kg].", typical: None },
+        ParamSpec { name: "m_leg", range: Range::Positive, doc: "Mass of each leg, m [kg].", typical: None },
+        ParamSpec { name: "c", range: Range::NonNegative, doc: "Distance from the hip to a leg's centre of mass, on the leg line [m].", typical: None },
+        ParamSpec { name: "inertia", range: Range::NonNegative, doc: "Moment of inertia of a leg about its centre of mass [kg·m²].", typical: None },
+        ParamSpec { name: "l", range: Range::Positive, doc: "Distance from the hip to the centre of the foot's arc [m].", typical: None },
+        ParamSpec { name: "radius", range: Range::NonNegative, doc: "Radius r of the circular foot [m].", typical: None },
+        ParamSpec { name: "g", range: Range::Positive, doc: "Gravitational acceleration [m/s²].", typical: None },
+        ParamSpec { name: "slope", range: Range::Slope, doc: "Ground slope γ [rad], positive descending toward +x.", typical: None },
+    ];
+
+    /// The fields in the order of [`Params::SPECS`].
+    pub fn to_array(&self) -> [f64; 8] {
+        [self.m_hip, self.m_leg, self.c, self.inertia, self.l, self.radius, self.g, self.slope]
+    }
+
+    /// The parameter set of `values`, in the order of [`Params::SPECS`] (not validated: a
+    /// model's `new` validates).
+    pub fn from_array(values: [f64; 8]) -> Self {
+        Params {
+            m_hip: values[0],
+            m_leg: values[1],
+            c: values[2],
+            inertia: values[3],
+            l: values[4],
+            radius: values[5],
+            g: values[6],
+            slope: values[7],
+        }
+    }
+}
 
 /// Check every field of `p` against its allowed range (from the model description); the
 /// first violation is reported.
@@ -59,6 +91,138 @@ pub(crate) fn validate(p: &Params) -> Result<(), ParamError> {
             ("slope", p.slope, Range::Slope),
         ],
     )
+}
+
+/// A passive walker with circular feet rolling without slip.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoundFoot {
+    params: Params,
+    /// Parameter-only coefficients of [`dynamics`] (computed once).
+    constants: Constants,
+}
+
+impl RoundFoot {
+    /// A model with validated parameters (the ranges of [`Params::SPECS`]).
+    pub fn new(params: Params) -> Result<Self, ParamError> {
+        validate(&params)?;
+        Ok(Self::from_valid(params))
+    }
+
+    /// A model of parameters known to be valid (the crate's own sets).
+    pub(crate) fn from_valid(params: Params) -> Self {
+        RoundFoot {
+            constants: constants(&params),
+            params,
+        }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+}
+
+impl RoundFoot {
+    /// The default parameters (from the model description): m_hip = 1, m_leg = 0.5, c = 0.5, inertia = 0.02, l = 1, radius = 0.2, g = 1, slope = 0.01.
+    pub const DEFAULT: Params = Params {
+        m_hip: 1.0,
+        m_leg: 0.5,
+        c: 0.5,
+        inertia: 0.02,
+        l: 1.0,
+        radius: 0.2,
+        g: 1.0,
+        slope: 0.01,
+    };
+}
+
+impl Default for RoundFoot {
+    fn default() -> Self {
+        Self::from_valid(Self::DEFAULT)
+    }
+}
+
+impl crate::Model<2, 4> for RoundFoot {
+    const NAME: &'static str = "roundfoot";
+    const COORDINATES: [&'static str; 2] = ["theta_st", "theta_sw"];
+
+    fn mass_matrix(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        mass_matrix(&self.params, q)
+    }
+    fn coriolis_matrix(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        coriolis_matrix(&self.params, q, dq)
+    }
+    fn gravity(&self, q: &SVector<f64, 2>) -> SVector<f64, 2> {
+        gravity_vector(&self.params, q)
+    }
+    #[inline]
+    fn dynamics(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+        dynamics(&self.params, &self.constants, q, dq)
+    }
+    fn kinetic_energy(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> f64 {
+        kinetic_energy(&self.params, q, dq)
+    }
+    fn potential_energy(&self, q: &SVector<f64, 2>) -> f64 {
+        potential_energy(&self.params, q)
+    }
+    fn total_mass(&self) -> f64 {
+        total_mass(&self.params)
+    }
+    fn hip(&self, q: &SVector<f64, 2>) -> Vector2<f64> {
+        hip(&self.params, q)
+    }
+    fn hip_jacobian(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        hip_jacobian(&self.params, q)
+    }
+    fn hip_jdot_qdot(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
+        hip_jdot_qdot(&self.params, q, dq)
+    }
+    fn hip_kinematics(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+        hip_kinematics(&self.params, q, dq)
+    }
+    fn stance_base(&self, q: &SVector<f64, 2>) -> Vector2<f64> {
+        stance_center(&self.params, q)
+    }
+    fn stance_base_jacobian(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        stance_center_jacobian(&self.params, q)
+    }
+    fn swing_foot_bottom(&self, q: &SVector<f64, 2>) -> Vector2<f64> {
+        swing_foot_bottom(&self.params, q)
+    }
+    fn swing_foot_bottom_jacobian(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        swing_foot_bottom_jacobian(&self.params, q)
+    }
+    fn mass_moment(&self, q: &SVector<f64, 2>) -> Vector2<f64> {
+        mass_moment(&self.params, q)
+    }
+    fn mass_moment_jacobian(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        mass_moment_jacobian(&self.params, q)
+    }
+    fn mass_moment_jdot_qdot(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
+        mass_moment_jdot_qdot(&self.params, q, dq)
+    }
+    fn extended_mass_matrix(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 4, 4> {
+        extended_mass_matrix(&self.params, q)
+    }
+    fn swing_contact_jacobian(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 4> {
+        swing_contact_jacobian(&self.params, q)
+    }
+    fn extended_angular_momentum(&self, q: &SVector<f64, 2>, base: &Vector2<f64>, dqe: &SVector<f64, 4>, about: &Vector2<f64>) -> f64 {
+        extended_angular_momentum(&self.params, q, base, dqe, about)
+    }
+    fn touchdown_guard(&self, q: &SVector<f64, 2>) -> f64 {
+        crate::models::leg_symmetry_guard(q[0], q[1], self.params.slope)
+    }
+    fn gravity_field(&self) -> Vector2<f64> {
+        let p = &self.params;
+        Vector2::new(p.g * p.slope.sin(), -p.g * p.slope.cos())
+    }
+    fn foot_radius(&self) -> f64 {
+        self.params.radius
+    }
+    fn relabel_matrix(&self) -> SMatrix<f64, 2, 2> {
+        SMatrix::<f64, 2, 2>::from_row_slice(&[0.0, 1.0, 1.0, 0.0])
+    }
 }
 
 /// Mass matrix D(q) of `D q̈ + C q̇ + G = B u` (symmetric, positive definite).

@@ -10,7 +10,7 @@
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
 
-use crate::params::{ParamError, Range, check};
+use crate::params::{ParamError, ParamSpec, Range, check};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Number of generalised coordinates.
@@ -39,8 +39,38 @@ pub struct Params {
     pub slope: f64,
 }
 
-/// Field names of [`Params`], in declaration order.
-pub const PARAM_NAMES: &[&str] = &["r", "m_leg", "m_hip", "m_torso", "l_torso", "g", "slope"];
+impl Params {
+    /// Each field's name, allowed range, doc and typical span, in declaration order (from
+    /// the model description).
+    pub const SPECS: [ParamSpec; 7] = [
+        ParamSpec { name: "r", range: Range::Positive, doc: "Leg length r [m].", typical: None },
+        ParamSpec { name: "m_leg", range: Range::Positive, doc: "Point mass of each leg at mid-leg, m [kg].", typical: None },
+        ParamSpec { name: "m_hip", range: Range::NonNegative, doc: "Hip point mass M_H [kg].", typical: None },
+        ParamSpec { name: "m_torso", range: Range::NonNegative, doc: "Torso point mass M_T [kg].", typical: None },
+        ParamSpec { name: "l_torso", range: Range::NonNegative, doc: "Distance from the hip to the torso mass, L [m].", typical: None },
+        ParamSpec { name: "g", range: Range::Positive, doc: "Gravitational acceleration [m/s²].", typical: None },
+        ParamSpec { name: "slope", range: Range::Slope, doc: "Ground slope γ [rad], positive descending toward +x.", typical: None },
+    ];
+
+    /// The fields in the order of [`Params::SPECS`].
+    pub fn to_array(&self) -> [f64; 7] {
+        [self.r, self.m_leg, self.m_hip, self.m_torso, self.l_torso, self.g, self.slope]
+    }
+
+    /// The parameter set of `values`, in the order of [`Params::SPECS`] (not validated: a
+    /// model's `new` validates).
+    pub fn from_array(values: [f64; 7]) -> Self {
+        Params {
+            r: values[0],
+            m_leg: values[1],
+            m_hip: values[2],
+            m_torso: values[3],
+            l_torso: values[4],
+            g: values[5],
+            slope: values[6],
+        }
+    }
+}
 
 /// Check every field of `p` against its allowed range (from the model description); the
 /// first violation is reported.
@@ -57,6 +87,137 @@ pub(crate) fn validate(p: &Params) -> Result<(), ParamError> {
             ("slope", p.slope, Range::Slope),
         ],
     )
+}
+
+/// The three-link walker with torso of Westervelt et al. (2007).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ThreeLink {
+    params: Params,
+    /// Parameter-only coefficients of [`dynamics`] (computed once).
+    constants: Constants,
+}
+
+impl ThreeLink {
+    /// A model with validated parameters (the ranges of [`Params::SPECS`]).
+    pub fn new(params: Params) -> Result<Self, ParamError> {
+        validate(&params)?;
+        Ok(Self::from_valid(params))
+    }
+
+    /// A model of parameters known to be valid (the crate's own sets).
+    pub(crate) fn from_valid(params: Params) -> Self {
+        ThreeLink {
+            constants: constants(&params),
+            params,
+        }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+}
+
+impl ThreeLink {
+    /// The default parameters (from the model description): r = 1, m_leg = 5, m_hip = 15, m_torso = 10, l_torso = 0.5, g = 9.8, slope = 0.
+    pub const DEFAULT: Params = Params {
+        r: 1.0,
+        m_leg: 5.0,
+        m_hip: 15.0,
+        m_torso: 10.0,
+        l_torso: 0.5,
+        g: 9.8,
+        slope: 0.0,
+    };
+}
+
+impl Default for ThreeLink {
+    fn default() -> Self {
+        Self::from_valid(Self::DEFAULT)
+    }
+}
+
+impl crate::Model<3, 5> for ThreeLink {
+    const NAME: &'static str = "threelink";
+    const COORDINATES: [&'static str; 3] = ["theta1", "theta2", "theta3"];
+
+    fn mass_matrix(&self, q: &SVector<f64, 3>) -> SMatrix<f64, 3, 3> {
+        mass_matrix(&self.params, q)
+    }
+    fn coriolis_matrix(&self, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> SMatrix<f64, 3, 3> {
+        coriolis_matrix(&self.params, q, dq)
+    }
+    fn gravity(&self, q: &SVector<f64, 3>) -> SVector<f64, 3> {
+        gravity_vector(&self.params, q)
+    }
+    #[inline]
+    fn dynamics(&self, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatrix<f64, 3, 3>, SVector<f64, 3>) {
+        dynamics(&self.params, &self.constants, q, dq)
+    }
+    fn kinetic_energy(&self, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> f64 {
+        kinetic_energy(&self.params, q, dq)
+    }
+    fn potential_energy(&self, q: &SVector<f64, 3>) -> f64 {
+        potential_energy(&self.params, q)
+    }
+    fn total_mass(&self) -> f64 {
+        total_mass(&self.params)
+    }
+    fn hip(&self, q: &SVector<f64, 3>) -> Vector2<f64> {
+        hip(&self.params, q)
+    }
+    fn hip_jacobian(&self, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
+        hip_jacobian(&self.params, q)
+    }
+    fn hip_jdot_qdot(&self, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
+        hip_jdot_qdot(&self.params, q, dq)
+    }
+    fn hip_kinematics(&self, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+        hip_kinematics(&self.params, q, dq)
+    }
+    fn stance_base(&self, q: &SVector<f64, 3>) -> Vector2<f64> {
+        stance_foot(&self.params, q)
+    }
+    fn stance_base_jacobian(&self, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
+        stance_foot_jacobian(&self.params, q)
+    }
+    fn swing_foot_bottom(&self, q: &SVector<f64, 3>) -> Vector2<f64> {
+        swing_foot(&self.params, q)
+    }
+    fn swing_foot_bottom_jacobian(&self, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
+        swing_foot_jacobian(&self.params, q)
+    }
+    fn mass_moment(&self, q: &SVector<f64, 3>) -> Vector2<f64> {
+        mass_moment(&self.params, q)
+    }
+    fn mass_moment_jacobian(&self, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
+        mass_moment_jacobian(&self.params, q)
+    }
+    fn mass_moment_jdot_qdot(&self, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
+        mass_moment_jdot_qdot(&self.params, q, dq)
+    }
+    fn extended_mass_matrix(&self, q: &SVector<f64, 3>) -> SMatrix<f64, 5, 5> {
+        extended_mass_matrix(&self.params, q)
+    }
+    fn swing_contact_jacobian(&self, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 5> {
+        swing_contact_jacobian(&self.params, q)
+    }
+    fn extended_angular_momentum(&self, q: &SVector<f64, 3>, base: &Vector2<f64>, dqe: &SVector<f64, 5>, about: &Vector2<f64>) -> f64 {
+        extended_angular_momentum(&self.params, q, base, dqe, about)
+    }
+    fn touchdown_guard(&self, q: &SVector<f64, 3>) -> f64 {
+        crate::models::leg_symmetry_guard(q[0], q[1], self.params.slope)
+    }
+    fn gravity_field(&self) -> Vector2<f64> {
+        let p = &self.params;
+        Vector2::new(p.g * p.slope.sin(), -p.g * p.slope.cos())
+    }
+    fn foot_radius(&self) -> f64 {
+        0.0
+    }
+    fn relabel_matrix(&self) -> SMatrix<f64, 3, 3> {
+        SMatrix::<f64, 3, 3>::from_row_slice(&[0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0])
+    }
 }
 
 /// Mass matrix D(q) of `D q̈ + C q̇ + G = B u` (symmetric, positive definite).

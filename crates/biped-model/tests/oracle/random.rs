@@ -54,75 +54,52 @@ impl<const N: usize, const NE: usize> RandomState<N, NE> {
     }
 }
 
-pub(crate) fn random_slope(rng: &mut Rng) -> f64 {
-    rng.uniform(-0.2, 0.2)
+/// A random parameter set around `defaults`, drawn field by field in the order of the model
+/// description's `SPECS` (so a new parameter is drawn without touching this file): a slope
+/// uniformly in ±0.2 rad; a parameter with a typical span uniformly in it (an angle with a random
+/// sign), since a zero default would hide every term it enters; any other its default scaled by
+/// [0.6, 1.4).
+fn random_params<const K: usize>(
+    rng: &mut Rng,
+    specs: &[ParamSpec; K],
+    defaults: [f64; K],
+) -> [f64; K] {
+    let mut out = defaults;
+    for (value, spec) in out.iter_mut().zip(specs) {
+        *value = match (spec.range, spec.typical) {
+            (Range::Slope, _) => rng.uniform(-0.2, 0.2),
+            (range, Some((lo, hi))) => {
+                let sign = if range == Range::Angle && rng.uniform(0.0, 1.0) < 0.5 {
+                    -1.0
+                } else {
+                    1.0
+                };
+                sign * rng.uniform(lo, hi)
+            }
+            (_, None) => rng.around(*value),
+        };
+    }
+    out
 }
 
 pub(crate) fn random_compass(rng: &mut Rng) -> CompassParams {
-    let d = Compass::DEFAULT;
-    CompassParams {
-        m_hip: rng.around(d.m_hip),
-        m_leg: rng.around(d.m_leg),
-        a: rng.around(d.a),
-        b: rng.around(d.b),
-        g: rng.around(d.g),
-        slope: random_slope(rng),
-    }
+    let d = Compass::DEFAULT.to_array();
+    CompassParams::from_array(random_params(rng, &CompassParams::SPECS, d))
 }
 
 pub(crate) fn random_roundfoot(rng: &mut Rng) -> RoundfootParams {
-    let d = RoundFoot::DEFAULT;
-    RoundfootParams {
-        m_hip: rng.around(d.m_hip),
-        m_leg: rng.around(d.m_leg),
-        c: rng.around(d.c),
-        inertia: rng.around(d.inertia),
-        l: rng.around(d.l),
-        radius: rng.around(d.radius),
-        g: rng.around(d.g),
-        slope: random_slope(rng),
-    }
+    let d = RoundFoot::DEFAULT.to_array();
+    RoundfootParams::from_array(random_params(rng, &RoundfootParams::SPECS, d))
 }
 
 pub(crate) fn random_threelink(rng: &mut Rng) -> ThreelinkParams {
-    let d = ThreeLink::DEFAULT;
-    ThreelinkParams {
-        r: rng.around(d.r),
-        m_leg: rng.around(d.m_leg),
-        m_hip: rng.around(d.m_hip),
-        m_torso: rng.around(d.m_torso),
-        l_torso: rng.around(d.l_torso),
-        g: rng.around(d.g),
-        slope: random_slope(rng),
-    }
+    let d = ThreeLink::DEFAULT.to_array();
+    ThreelinkParams::from_array(random_params(rng, &ThreelinkParams::SPECS, d))
 }
 
-/// Around the average subject, with the parameters whose defaults are zero (slope, ankle offset
-/// angle, foot COM offset) made clearly non-zero: a zero default would hide any term they enter.
+/// Around the average subject; the parameters whose defaults are zero (slope, ankle offset
+/// angle, foot COM offset) are drawn from their typical spans.
 pub(crate) fn random_human6(rng: &mut Rng) -> Human6Params {
-    let d = *Human6::for_subject(Subject::Average).params();
-    let sign = if rng.uniform(0.0, 1.0) < 0.5 {
-        -1.0
-    } else {
-        1.0
-    };
-    Human6Params {
-        m_hat: rng.around(d.m_hat),
-        m_thigh: rng.around(d.m_thigh),
-        m_shank: rng.around(d.m_shank),
-        m_foot: rng.around(d.m_foot),
-        l_thigh: rng.around(d.l_thigh),
-        l_shank: rng.around(d.l_shank),
-        c_thigh: rng.around(d.c_thigh),
-        c_shank: rng.around(d.c_shank),
-        i_thigh: rng.around(d.i_thigh),
-        i_shank: rng.around(d.i_shank),
-        i_foot: rng.around(d.i_foot),
-        radius: rng.around(d.radius),
-        ankle_offset: rng.uniform(0.005, 0.05),
-        ankle_offset_angle: sign * rng.uniform(0.1, 1.5),
-        foot_com_offset: rng.uniform(0.01, 0.08),
-        g: rng.around(d.g),
-        slope: random_slope(rng),
-    }
+    let d = Human6::for_subject(Subject::Average).params().to_array();
+    Human6Params::from_array(random_params(rng, &Human6Params::SPECS, d))
 }
