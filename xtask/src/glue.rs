@@ -263,7 +263,11 @@ mod tests {
         for v in [10.0, 0.0525, 9.81, 0.02, 1e-7, 0.0, -0.3, 1.0 / 3.0] {
             let text = float_literal(v);
             assert!(text.contains('.') || text.contains('e'), "{text}");
-            assert_eq!(text.parse::<f64>().unwrap().to_bits(), v.to_bits(), "{text}");
+            assert_eq!(
+                text.parse::<f64>().unwrap().to_bits(),
+                v.to_bits(),
+                "{text}"
+            );
         }
     }
 }

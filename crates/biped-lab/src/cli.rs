@@ -5,7 +5,7 @@ use biped_lab::eom::ModelArg;
 use biped_lab::passive::PassiveModel;
 use biped_model::Subject;
 use biped_variability::{calibrate, tuning};
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -19,50 +19,36 @@ pub(crate) struct Cli {
     pub(crate) command: Command,
 }
 
+/// A model and one state of it: what `eom` evaluates, and what `impact` maps (the state just
+/// before touchdown).
+#[derive(Args)]
+pub(crate) struct ModelState {
+    /// Which model.
+    #[arg(long, value_enum)]
+    pub(crate) model: ModelArg,
+    /// Coordinates, comma-separated (radians; for `impact`, just before touchdown).
+    #[arg(long, allow_hyphen_values = true)]
+    pub(crate) q: String,
+    /// Velocities, comma-separated (rad/s; for `impact`, just before touchdown).
+    #[arg(long, allow_hyphen_values = true)]
+    pub(crate) dq: String,
+    /// JSON file with the model's parameter struct (all fields).
+    #[arg(long)]
+    pub(crate) params: Option<PathBuf>,
+    /// Subject of the human model (slow, average, fast); default average.
+    #[arg(long)]
+    pub(crate) subject: Option<Subject>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
 #[derive(Subcommand)]
 pub(crate) enum Command {
     /// Equations of motion D, C, G and the energies of a model at one state.
-    Eom {
-        /// Which model.
-        #[arg(long, value_enum)]
-        model: ModelArg,
-        /// Coordinates, comma-separated (radians).
-        #[arg(long, allow_hyphen_values = true)]
-        q: String,
-        /// Velocities, comma-separated (rad/s).
-        #[arg(long, allow_hyphen_values = true)]
-        dq: String,
-        /// JSON file with the model's parameter struct (all fields).
-        #[arg(long)]
-        params: Option<PathBuf>,
-        /// Subject of the human model (slow, average, fast); default average.
-        #[arg(long)]
-        subject: Option<Subject>,
-        /// Print JSON instead of a table.
-        #[arg(long)]
-        json: bool,
-    },
+    Eom(#[command(flatten)] ModelState),
     /// The impact and relabelling map at a pre-impact state.
-    Impact {
-        /// Which model.
-        #[arg(long, value_enum)]
-        model: ModelArg,
-        /// Pre-impact coordinates, comma-separated (radians).
-        #[arg(long, allow_hyphen_values = true)]
-        q: String,
-        /// Pre-impact velocities, comma-separated (rad/s).
-        #[arg(long, allow_hyphen_values = true)]
-        dq: String,
-        /// JSON file with the model's parameter struct (all fields).
-        #[arg(long)]
-        params: Option<PathBuf>,
-        /// Subject of the human model (slow, average, fast); default average.
-        #[arg(long)]
-        subject: Option<Subject>,
-        /// Print JSON.
-        #[arg(long)]
-        json: bool,
-    },
+    Impact(#[command(flatten)] ModelState),
     /// The passive period-one gait of a walker on a slope, with its stability.
     Passive {
         /// Which walker.

@@ -36,14 +36,14 @@ fn print_json<T: serde::Serialize>(value: &T) {
 
 fn run(cli: Cli) -> Result<(), LabError> {
     match cli.command {
-        Command::Eom {
+        Command::Eom(ModelState {
             model,
             q,
             dq,
             params,
             subject,
             json,
-        } => {
+        }) => {
             let q = parse_list("q", &q)?;
             let dq = parse_list("dq", &dq)?;
             let report = eom::run(model.into(), &q, &dq, params.as_deref(), subject)?;
@@ -53,14 +53,14 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 print!("{}", eom::render(&report));
             }
         }
-        Command::Impact {
+        Command::Impact(ModelState {
             model,
             q,
             dq,
             params,
             subject,
             json,
-        } => {
+        }) => {
             let q = parse_list("q", &q)?;
             let dq = parse_list("dq", &dq)?;
             let r = biped_lab::impact::run(model.into(), &q, &dq, params.as_deref(), subject)?;

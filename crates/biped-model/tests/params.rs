@@ -28,18 +28,38 @@ fn check_table<P, M, const K: usize, const N: usize, const NE: usize>(
     M: Model<N, NE>,
 {
     let json = serde_json::to_value(valid).unwrap();
-    let keys: Vec<&str> = json.as_object().unwrap().keys().map(String::as_str).collect();
+    let keys: Vec<&str> = json
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
     let names: Vec<&str> = specs.iter().map(|s| s.name).collect();
     let mut sorted = names.clone();
     sorted.sort_unstable();
     let mut sorted_keys = keys.clone();
     sorted_keys.sort_unstable();
-    assert_eq!(sorted, sorted_keys, "{}: SPECS names vs struct fields", M::NAME);
+    assert_eq!(
+        sorted,
+        sorted_keys,
+        "{}: SPECS names vs struct fields",
+        M::NAME
+    );
     let values = to_array(&valid);
     for (spec, v) in specs.iter().zip(values) {
-        assert_eq!(json[spec.name].as_f64(), Some(v), "{}.{}", M::NAME, spec.name);
+        assert_eq!(
+            json[spec.name].as_f64(),
+            Some(v),
+            "{}.{}",
+            M::NAME,
+            spec.name
+        );
         if let Some((lo, hi)) = spec.typical {
-            assert!(lo < hi && spec.range.allows(lo) && spec.range.allows(hi), "{}", spec.name);
+            assert!(
+                lo < hi && spec.range.allows(lo) && spec.range.allows(hi),
+                "{}",
+                spec.name
+            );
         }
     }
     assert_eq!(from_array(values), valid, "{}: array round trip", M::NAME);
@@ -109,7 +129,12 @@ fn human6_table_matches_its_struct_and_validation() {
 fn relabelling_is_an_involution_for_every_model() {
     fn check<M: Model<N, NE>, const N: usize, const NE: usize>(m: &M) {
         let s = m.relabel_matrix();
-        assert_eq!(s * s, nalgebra::SMatrix::<f64, N, N>::identity(), "{}", M::NAME);
+        assert_eq!(
+            s * s,
+            nalgebra::SMatrix::<f64, N, N>::identity(),
+            "{}",
+            M::NAME
+        );
     }
     check(&Compass::default());
     check(&RoundFoot::default());

@@ -20,7 +20,9 @@
 //! Run with `-- --nocapture` to see, per model and quantity, the largest discrepancy found.
 
 use biped_model::{Compass, Human6, Model, RoundFoot, Subject, ThreeLink};
-use biped_model::{CompassParams, Human6Params, ParamSpec, Range, RoundfootParams, ThreelinkParams};
+use biped_model::{
+    CompassParams, Human6Params, ParamSpec, Range, RoundfootParams, ThreelinkParams,
+};
 use nalgebra::{SMatrix, SVector, Vector2};
 use std::collections::BTreeMap;
 use std::ops::{Add, Mul, Neg, Sub};
