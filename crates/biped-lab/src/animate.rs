@@ -8,8 +8,8 @@ use crate::LabError;
 use biped_control::fixture::GaitFixture;
 use biped_control::walk::{StepTrajectory, walk_periodic_recorded};
 use biped_model::{Human6, Model, Subject};
-use biped_variability::VariabilityModel;
 use biped_variability::walk::walk_version_recorded;
+use biped_variability::{VariabilityModel, Version};
 use nalgebra::{SVector, Vector2};
 use std::fmt::Write as _;
 
@@ -18,16 +18,16 @@ pub const FPS: f64 = 30.0;
 /// Pixels per metre.
 const SCALE: f64 = 220.0;
 
-/// Record a walk's steps: `version` 0 is the periodic gait, 1–3 the variability versions.
+/// Record a walk's steps.
 fn record(
     subject: Subject,
-    version: u8,
+    version: Version,
     steps: usize,
     seed: u64,
 ) -> Result<(GaitFixture, Vec<StepTrajectory>, Vec<f64>), LabError> {
     let f = GaitFixture::bundled(subject)?;
     let mut traj = Vec::new();
-    let advances: Vec<f64> = if version == 0 {
+    let advances: Vec<f64> = if version.is_periodic() {
         let r = walk_periodic_recorded(&f, steps, Some(&mut traj));
         r.steps.iter().map(|s| s.speed * s.duration).collect()
     } else {
@@ -55,13 +55,13 @@ fn figure(model: &Human6, q: &SVector<f64, 6>, x0: f64) -> [Vector2<f64>; 7] {
     model.skeleton(q).map(|p| p + o)
 }
 
-/// Animate a walk of `subject` (`version` 0: periodic) into an SVG document.
-pub fn animate(subject: Subject, version: u8, steps: usize, seed: u64) -> Result<String, LabError> {
-    if version > 3 {
-        return Err(LabError::Usage(format!(
-            "`--version {version}`: allowed periodic, 1, 2, 3"
-        )));
-    }
+/// Animate a walk of `subject` into an SVG document.
+pub fn animate(
+    subject: Subject,
+    version: Version,
+    steps: usize,
+    seed: u64,
+) -> Result<String, LabError> {
     let (f, traj, advances) = record(subject, version, steps, seed)?;
     if traj.is_empty() {
         return Err(LabError::Usage(
@@ -104,7 +104,7 @@ pub fn animate(subject: Subject, version: u8, steps: usize, seed: u64) -> Result
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="13">"#
     );
     let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    let label = if version == 0 {
+    let label = if version.is_periodic() {
         "periodic gait".to_string()
     } else {
         format!("version {version}, seed {seed}")

@@ -4,7 +4,7 @@
 use biped_lab::eom::ModelArg;
 use biped_lab::passive::PassiveModel;
 use biped_model::Subject;
-use biped_variability::{calibrate, tuning};
+use biped_variability::{Version, calibrate, tuning};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -95,8 +95,9 @@ pub(crate) enum Command {
         #[arg(long, default_value_t = 2016)]
         seed: u64,
         /// Versions (comma-separated: 1,2,3; each once).
-        #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
-        versions: Vec<u8>,
+        #[arg(long, value_delimiter = ',', default_value = "1,2,3",
+              value_parser = Version::parse_variability)]
+        versions: Vec<Version>,
         /// Subjects (comma-separated; each once).
         #[arg(long, value_delimiter = ',', default_value = "slow,average,fast")]
         subjects: Vec<Subject>,
@@ -134,7 +135,7 @@ pub(crate) enum Command {
         subject: Subject,
         /// `periodic`, or 1, 2, 3.
         #[arg(long, default_value = "periodic")]
-        version: String,
+        version: Version,
         /// Steps (1 to 1000).
         #[arg(long, default_value_t = 10)]
         steps: usize,
@@ -207,7 +208,7 @@ pub(crate) enum Command {
         subject: Subject,
         /// Commanded-motion version: `periodic` (the designed mean gait), or 1, 2, 3 (Table I).
         #[arg(long, default_value = "periodic")]
-        version: String,
+        version: Version,
         /// Seed of the variability draws (versions 1–3).
         #[arg(long, default_value_t = 2016)]
         seed: u64,
@@ -252,7 +253,7 @@ pub(crate) enum Command {
         subject: Subject,
         /// `periodic`, or 1, 2, 3.
         #[arg(long, default_value = "3")]
-        version: String,
+        version: Version,
         /// Strides measured after a warm-up of 10 steps (1 to 5000).
         #[arg(long, default_value_t = biped_lab::human_likeness::DEFAULT_STRIDES)]
         strides: usize,

@@ -12,8 +12,8 @@ use biped_control::fixture::GaitFixture;
 use biped_control::walk::StepTrajectory;
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS, cycle_variability};
 use biped_model::{Model, Subject};
-use biped_variability::VariabilityModel;
 use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
+use biped_variability::{VariabilityModel, Version};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -68,7 +68,7 @@ pub struct Fig2Walks {
 pub fn fig2(walks: &Fig2Walks) -> Result<Fig2, LabError> {
     let subject = walks.subject;
     let f = GaitFixture::bundled(subject)?;
-    let model = VariabilityModel::bundled(3)?;
+    let model = VariabilityModel::bundled(Version::V3)?;
     let human = f.model();
     let body_weight = human.total_mass() * human.gravity_field().norm();
     let mut angles: [Vec<[f64; CYCLE_POINTS]>; 3] = Default::default();

@@ -5,6 +5,7 @@ use biped_control::fixture::{self, GaitFixture};
 use biped_control::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord, walk_periodic_at};
 use biped_hybrid::periodic::Eigenvalue;
 use biped_model::Subject;
+use biped_variability::Version;
 use serde::Serialize;
 use std::path::Path;
 
@@ -227,7 +228,7 @@ pub struct VariableWalkReport {
     /// Subject.
     pub subject: Subject,
     /// Version.
-    pub version: u8,
+    pub version: Version,
     /// Seed.
     pub seed: u64,
     /// Simulation number (with the subject, the random stream: `sim` in a study's
@@ -251,7 +252,7 @@ pub struct VariableWalkReport {
 /// study's `walks.jsonl`, with the study's seed and settings, replays exactly.
 pub fn walk_variable(
     subject: Subject,
-    version: u8,
+    version: Version,
     steps: usize,
     seed: u64,
     sim: u64,
@@ -265,7 +266,7 @@ pub fn walk_variable(
 /// Python package's `biped.walk(..., record=True)`, docs/python.md); the steps are the same.
 pub fn walk_variable_recorded(
     subject: Subject,
-    version: u8,
+    version: Version,
     steps: usize,
     seed: u64,
     sim: u64,

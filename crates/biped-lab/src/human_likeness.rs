@@ -14,8 +14,8 @@ use biped_measures::{
     WARM_UP_STEPS, cycle_variability, gait_measures, stance_of_cycle, stance_reaction,
 };
 use biped_model::{Model, Subject};
-use biped_variability::VariabilityModel;
 use biped_variability::walk::{WalkSettings, walk_version_with};
+use biped_variability::{VariabilityModel, Version};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -34,8 +34,8 @@ pub const MAX_STRIDES: usize = 5000;
 pub struct HumanLikenessSpec {
     /// Subject.
     pub subject: Subject,
-    /// 0: the periodic gait; 1, 2, 3: the variability versions.
-    pub version: u8,
+    /// The periodic gait or a variability version (written 0, 1, 2, 3).
+    pub version: Version,
     /// Strides measured after the warm-up.
     pub strides: usize,
     /// Seed of the variability draws.
@@ -66,12 +66,6 @@ impl HumanLikenessSpec {
                 "`sim` = {}: allowed 0 to {}",
                 self.sim,
                 biped_variability::walk::MAX_SIMULATIONS - 1
-            )));
-        }
-        if self.version > 3 {
-            return Err(LabError::Usage(format!(
-                "`version` = {}: allowed periodic, 1, 2, 3",
-                self.version
             )));
         }
         Ok(())
@@ -146,7 +140,7 @@ pub fn simulate(
     spec.validate()?;
     let f = GaitFixture::bundled(spec.subject)?;
     let model = match spec.version {
-        0 => None,
+        Version::Periodic => None,
         v => Some(VariabilityModel::bundled(v)?),
     };
     let (steps, outcome, traj) = simulate_with(&f, model.as_ref(), spec)?;
@@ -389,7 +383,7 @@ pub fn measure(
     };
     HumanLikeness {
         spec: *spec,
-        version: version_name(spec.version),
+        version: spec.version.to_string(),
         warm_up_steps: WARM_UP_STEPS,
         steps_requested: spec.steps(),
         steps_completed: steps.len(),
@@ -401,15 +395,6 @@ pub fn measure(
         gait,
         joints,
         stance_reaction: reaction,
-    }
-}
-
-/// `periodic` for 0, else the number.
-pub fn version_name(version: u8) -> String {
-    if version == 0 {
-        "periodic".into()
-    } else {
-        version.to_string()
     }
 }
 

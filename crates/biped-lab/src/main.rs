@@ -6,6 +6,7 @@ use biped_lab::input::parse_list;
 use biped_lab::limits;
 use biped_lab::passive;
 use biped_model::Subject;
+use biped_variability::Version;
 use clap::Parser;
 use std::process::ExitCode;
 
@@ -167,9 +168,8 @@ fn run(cli: Cli) -> Result<(), LabError> {
             seed,
             out,
         } => {
-            let v = parse_version(&version)?;
             let steps = limits::count("steps", steps, 1, limits::MAX_ANIMATION_STEPS)?;
-            let svg = biped_lab::animate::animate(subject, v, steps, seed)?;
+            let svg = biped_lab::animate::animate(subject, version, steps, seed)?;
             biped_lab::study::write_atomic(&out, &svg)?;
             eprintln!("wrote {}", out.display());
         }
@@ -273,7 +273,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             let bar = progress_bar(part, "walks");
             eprintln!(
                 "Table I study: versions {:?} x subjects {:?} x {} simulations x {} steps, seed {}{}{}",
-                spec.versions,
+                spec.versions.iter().map(|v| v.number()).collect::<Vec<_>>(),
                 spec.subjects.iter().map(|s| s.name()).collect::<Vec<_>>(),
                 spec.sims,
                 spec.steps,
@@ -389,8 +389,8 @@ fn run(cli: Cli) -> Result<(), LabError> {
         } => {
             let steps = limits::count("steps", steps, 1, limits::MAX_WALK_STEPS)?;
             let tolerance = limits::tolerance("tolerance", tolerance)?;
-            match parse_version(&version)? {
-                0 => {
+            match version {
+                Version::Periodic => {
                     let r = biped_lab::gait::walk_at(subject, steps, tolerance, gaits.as_deref())?;
                     if json {
                         print_json(&r);
@@ -452,7 +452,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
         } => {
             let spec = biped_lab::human_likeness::HumanLikenessSpec {
                 subject,
-                version: parse_version(&version)?,
+                version,
                 strides,
                 seed,
                 sim,
@@ -467,19 +467,6 @@ fn run(cli: Cli) -> Result<(), LabError> {
         }
     }
     Ok(())
-}
-
-/// `--version`: `periodic` is 0, then the variability versions 1, 2, 3.
-fn parse_version(text: &str) -> Result<u8, LabError> {
-    match text {
-        "periodic" => Ok(0),
-        "1" => Ok(1),
-        "2" => Ok(2),
-        "3" => Ok(3),
-        other => Err(LabError::Usage(format!(
-            "`--version {other}`: allowed periodic, 1, 2, 3"
-        ))),
-    }
 }
 
 fn main() -> ExitCode {

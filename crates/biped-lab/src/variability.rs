@@ -4,9 +4,9 @@
 use crate::LabError;
 use biped_control::fixture::GaitFixture;
 use biped_model::Subject;
-use biped_variability::VariabilityModel;
 use biped_variability::calibrate::{JointSd, TARGET_SD_DEG, calibrate, measure};
 use biped_variability::tuning::{LAMBDA_P_GRID, LAMBDA_V_GRID, LambdaTrial, choose, trial};
+use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -23,7 +23,7 @@ pub struct CalibrationReport {
     /// Target SDs (hip, knee, ankle) \[deg\].
     pub target_sd_deg: [f64; 3],
     /// Per version (1, 2, 3): the SDs of hip, knee, ankle.
-    pub versions: Vec<(u8, Vec<JointSd>)>,
+    pub versions: Vec<(Version, Vec<JointSd>)>,
     /// Multipliers of the hip, knee and ankle magnitudes that bring version 1 to the targets.
     pub multipliers: [f64; 3],
 }
@@ -41,13 +41,19 @@ pub fn calibration(
     }
     let f = GaitFixture::bundled(subject)?;
     let mut versions = Vec::new();
-    for v in 1..=3 {
+    for v in Version::VARIABILITY {
         versions.push((
             v,
             measure(&f, &VariabilityModel::bundled(v)?, strides, seed),
         ));
     }
-    let (multipliers, _) = calibrate(&f, &VariabilityModel::bundled(1)?, strides, seed, 3);
+    let (multipliers, _) = calibrate(
+        &f,
+        &VariabilityModel::bundled(Version::V1)?,
+        strides,
+        seed,
+        3,
+    );
     Ok(CalibrationReport {
         subject,
         strides,
@@ -123,7 +129,7 @@ pub fn tuning(
         )));
     }
     let f = GaitFixture::bundled(subject)?;
-    let model = VariabilityModel::bundled(2)?;
+    let model = VariabilityModel::bundled(Version::V2)?;
     let pairs: Vec<(f64, f64)> = LAMBDA_P_GRID
         .iter()
         .flat_map(|&p| LAMBDA_V_GRID.iter().map(move |&v| (p, v)))

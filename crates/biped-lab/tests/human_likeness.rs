@@ -271,7 +271,10 @@ fn human_likeness_rejects_bad_input() {
         &biped(&["human-likeness", "--strides", "18446744073709551615"]),
         "allowed 1 to 5000",
     );
-    fails_with(&biped(&["human-likeness", "--version", "4"]), "--version 4");
+    fails_with(
+        &biped(&["human-likeness", "--version", "4"]),
+        "invalid value '4' for '--version <VERSION>'",
+    );
 }
 
 #[test]

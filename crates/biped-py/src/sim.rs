@@ -6,6 +6,7 @@ use biped_control::walk::{StepRecord, StepTrajectory, WalkOutcome};
 use biped_lab::gait::{self as lab_gait, VariableStep};
 use biped_lab::limits;
 use biped_lab::study::{self, StudySpec};
+use biped_variability::Version;
 use biped_variability::walk::WalkSettings;
 use numpy::ndarray::Array2;
 use numpy::{Complex64, IntoPyArray, PyArray1};
@@ -21,20 +22,14 @@ use std::time::{Duration, Instant};
 const MAX_RECORDED_STEPS: usize = 20_000;
 
 /// `version`: `"periodic"` or 0 is the designed mean gait; 1, 2, 3 the variability versions.
-fn version(v: &Bound<'_, PyAny>) -> PyResult<u8> {
+fn version(v: &Bound<'_, PyAny>) -> PyResult<Version> {
     let bad = || value_error(format!("`version` = {v}: allowed \"periodic\", 0, 1, 2, 3"));
     if let Ok(s) = v.cast::<PyString>() {
-        return match s.to_str()? {
-            "periodic" | "0" => Ok(0),
-            "1" => Ok(1),
-            "2" => Ok(2),
-            "3" => Ok(3),
-            _ => Err(bad()),
-        };
+        return s.to_str()?.parse().map_err(|_| bad());
     }
     if v.is_instance_of::<PyInt>() && !v.is_instance_of::<pyo3::types::PyBool>() {
-        return match v.extract::<i64>() {
-            Ok(x @ 0..=3) => Ok(x as u8),
+        return match v.extract::<u8>() {
+            Ok(x) => Version::try_from(x).map_err(|_| bad()),
             _ => Err(bad()),
         };
     }
@@ -171,7 +166,10 @@ pub(crate) fn walk<'py>(
     contact_checks: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = crate::convert::subject(subject)?;
-    let v = version.map(self::version).transpose()?.unwrap_or(0);
+    let v = version
+        .map(self::version)
+        .transpose()?
+        .unwrap_or(Version::Periodic);
     let seed = seed
         .map(|x| u64_arg("seed", x))
         .transpose()?
@@ -189,7 +187,7 @@ pub(crate) fn walk<'py>(
     let mut traj = Vec::new();
     let d = PyDict::new(py);
     d.set_item("subject", s.name())?;
-    if v == 0 {
+    if v.is_periodic() {
         let r = py
             .detach(|| lab_gait::walk_recorded(s, steps, None, record.then_some(&mut traj)))
             .map_err(lab_error)?;
@@ -220,7 +218,7 @@ pub(crate) fn walk<'py>(
                 )
             })
             .map_err(lab_error)?;
-        d.set_item("version", v)?;
+        d.set_item("version", v.number())?;
         d.set_item("seed", seed)?;
         d.set_item("walk", sim)?;
         d.set_item("contact_checks", contact_checks)?;
@@ -274,16 +272,18 @@ pub(crate) fn table1<'py>(
         .unwrap_or(2016);
     let threads = count("threads", threads.unwrap_or(0), 0, limits::MAX_THREADS)?;
     let versions = match versions {
-        None => vec![1, 2, 3],
+        None => Version::VARIABILITY.to_vec(),
         Some(v) => v
             .iter()
-            .map(|&x| match x {
-                1..=3 => Ok(x as u8),
-                _ => Err(value_error(format!(
-                    "`versions`: {x} is not a version: allowed 1, 2, 3"
-                ))),
-            })
-            .collect::<PyResult<Vec<u8>>>()?,
+            .map(
+                |&x| match u8::try_from(x).ok().and_then(|n| Version::try_from(n).ok()) {
+                    Some(v) if !v.is_periodic() => Ok(v),
+                    _ => Err(value_error(format!(
+                        "`versions`: {x} is not a version: allowed 1, 2, 3"
+                    ))),
+                },
+            )
+            .collect::<PyResult<Vec<Version>>>()?,
     };
     let subjects = match subjects {
         None => biped_model::Subject::ALL.to_vec(),
@@ -360,7 +360,10 @@ pub(crate) fn human_likeness<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let spec = biped_lab::human_likeness::HumanLikenessSpec {
         subject: crate::convert::subject(subject)?,
-        version: version.map(self::version).transpose()?.unwrap_or(3),
+        version: version
+            .map(self::version)
+            .transpose()?
+            .unwrap_or(Version::V3),
         strides: count(
             "strides",
             strides,

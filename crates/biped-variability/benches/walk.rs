@@ -4,14 +4,14 @@
 
 use biped_control::fixture::GaitFixture;
 use biped_model::Subject;
-use biped_variability::VariabilityModel;
 use biped_variability::walk::{WalkSettings, study_stream, walk_version, walk_version_with};
+use biped_variability::{VariabilityModel, Version};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let f = GaitFixture::bundled(Subject::Average).expect("gait fixture");
-    let m = VariabilityModel::bundled(3).expect("variability model");
+    let m = VariabilityModel::bundled(Version::V3).expect("variability model");
     let w = walk_version(&f, &m, 100, 2016, 76);
     assert_eq!(w.record.steps.len(), 100, "walk 76 completes");
     let mut g = c.benchmark_group("variability");

@@ -7,8 +7,8 @@
 use biped_control::fixture::GaitFixture;
 use biped_hybrid::integrator::Method;
 use biped_model::Subject;
-use biped_variability::VariabilityModel;
 use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
+use biped_variability::{VariabilityModel, Version};
 use std::time::Instant;
 
 fn durations(
@@ -23,7 +23,7 @@ fn durations(
 }
 
 fn main() {
-    let model = VariabilityModel::bundled(3).expect("model");
+    let model = VariabilityModel::bundled(Version::V3).expect("model");
     let sims: u64 = std::env::args()
         .nth(1)
         .and_then(|a| a.parse().ok())

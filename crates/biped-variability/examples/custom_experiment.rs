@@ -10,8 +10,8 @@
 use biped_control::fixture::GaitFixture;
 use biped_control::walk::WalkOutcome;
 use biped_model::Subject;
-use biped_variability::VariabilityModel;
 use biped_variability::walk::walk_version;
+use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
 
 /// Walks of `model` (out of `walks`) that complete `steps` steps.
@@ -27,8 +27,8 @@ fn completed(gait: &GaitFixture, model: &VariabilityModel, walks: u64, steps: us
 
 fn main() {
     let gait = GaitFixture::bundled(Subject::Average).expect("bundled gait");
-    let v2 = VariabilityModel::bundled(2).expect("bundled variability model");
-    let v3 = VariabilityModel::bundled(3).expect("bundled variability model");
+    let v2 = VariabilityModel::bundled(Version::V2).expect("bundled variability model");
+    let v3 = VariabilityModel::bundled(Version::V3).expect("bundled variability model");
     let (walks, steps) = (30, 100);
     let mut range_only = v2.clone();
     range_only.stance_ankle.magnitude_scale = v3.stance_ankle.magnitude_scale;

@@ -9,14 +9,14 @@ use biped_control::motion::MeanMotion;
 use biped_control::walk::walk_options;
 use biped_hybrid::step::{split, step_observed};
 use biped_model::Subject;
-use biped_variability::VariabilityModel;
 use biped_variability::generator::{Generator, StepMotion};
 use biped_variability::walk::start_difference;
+use biped_variability::{VariabilityModel, Version};
 use std::time::Instant;
 
 fn main() {
     let f = GaitFixture::bundled(Subject::Average).expect("fixture");
-    let m = VariabilityModel::bundled(3).expect("model");
+    let m = VariabilityModel::bundled(Version::V3).expect("model");
     let human = f.model();
     let mean = MeanMotion::new(f.motion());
     let mut generator = Generator::new(&m, f.step_period, 2016, 76);

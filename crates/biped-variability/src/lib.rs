@@ -4,12 +4,15 @@
 //! * [`generator`]: per-step draws with hybrid invariance and the correction polynomial;
 //! * [`walk`]: walks of versions 1, 2, 3;
 //! * [`calibrate`]: kinematic stride-to-stride SDs, for calibrating the defaults;
-//! * [`tuning`]: the λ_P, λ_V procedure of Table II.
+//! * [`tuning`]: the λ_P, λ_V procedure of Table II;
+//! * [`version`]: which commanded motion a walk follows (periodic, versions 1–3).
 
 pub mod calibrate;
 pub mod generator;
 pub mod model;
 pub mod tuning;
+pub mod version;
 pub mod walk;
 
 pub use model::{ModelError, VariabilityModel};
+pub use version::{Version, VersionError};

@@ -6,6 +6,7 @@
 //! Ref. \[5\]'s numbers are not recoverable: every default is a reconstruction, documented in the
 //! fixture files, and calibrated kinematically (see `calibrate`).
 
+use crate::version::Version;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -105,8 +106,8 @@ pub struct Relationships {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VariabilityModel {
-    /// Version of Table I (1, 2 or 3).
-    pub version: u8,
+    /// Version of Table I (1, 2 or 3; a file saying 0, the periodic gait, is refused).
+    pub version: Version,
     /// Whether the correction polynomial is used (false for version 1).
     pub correction: bool,
     /// Phase where the correction polynomial joins the mean motion (paper: mid-step, 0.5).
@@ -203,8 +204,8 @@ impl VariabilityModel {
     pub fn validate(&self) -> Result<(), ModelError> {
         check(
             "version".into(),
-            self.version as f64,
-            (1..=3).contains(&self.version),
+            f64::from(self.version.number()),
+            !self.version.is_periodic(),
             "1, 2 or 3",
         )?;
         check(
@@ -340,15 +341,15 @@ impl VariabilityModel {
     }
 
     /// The shipped default of a version (1, 2, 3), from `fixtures/variability/`.
-    pub fn bundled(version: u8) -> Result<Self, ModelError> {
+    pub fn bundled(version: Version) -> Result<Self, ModelError> {
         let text = match version {
-            1 => include_str!("../data/variability/version1.toml"),
-            2 => include_str!("../data/variability/version2.toml"),
-            3 => include_str!("../data/variability/version3.toml"),
-            v => {
+            Version::V1 => include_str!("../data/variability/version1.toml"),
+            Version::V2 => include_str!("../data/variability/version2.toml"),
+            Version::V3 => include_str!("../data/variability/version3.toml"),
+            Version::Periodic => {
                 return Err(ModelError::OutOfRange {
                     field: "version".into(),
-                    value: v as f64,
+                    value: 0.0,
                     allowed: "1, 2 or 3",
                 });
             }

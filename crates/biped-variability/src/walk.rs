@@ -16,7 +16,7 @@ use serde::Serialize;
 #[derive(Clone, Debug, Serialize)]
 pub struct VariabilityWalk {
     /// Version (1, 2, 3).
-    pub version: u8,
+    pub version: crate::Version,
     /// Study seed.
     pub seed: u64,
     /// Index of the walk in the study (its random stream).

@@ -4,12 +4,12 @@
 use biped_control::fixture::GaitFixture;
 use biped_control::walk::{WALK_TOLERANCE, walk_periodic_at};
 use biped_model::Subject;
-use biped_variability::VariabilityModel;
 use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
+use biped_variability::{VariabilityModel, Version};
 
 fn durations(subject: Subject, sim: u64, settings: &WalkSettings, steps: usize) -> Vec<f64> {
     let f = GaitFixture::bundled(subject).unwrap();
-    let m = VariabilityModel::bundled(3).unwrap();
+    let m = VariabilityModel::bundled(Version::V3).unwrap();
     let w = walk_version_with(
         &f,
         &m,
@@ -93,7 +93,7 @@ fn the_joint_solve_walks_like_the_reference_path() {
 #[test]
 fn version1_walks_fall_alike_on_both_paths() {
     let f = GaitFixture::bundled(Subject::Slow).unwrap();
-    let m = VariabilityModel::bundled(1).unwrap();
+    let m = VariabilityModel::bundled(Version::V1).unwrap();
     for sim in [3, 4, 6] {
         let fast = WalkSettings {
             tolerance: 1e-9,

@@ -3,9 +3,9 @@
 use biped_control::fixture::GaitFixture;
 use biped_control::motion::{CommandedMotion, MeanMotion};
 use biped_model::Subject;
-use biped_variability::VariabilityModel;
 use biped_variability::generator::{Correction, Generator, StepMotion};
 use biped_variability::walk::{start_difference, walk_version};
+use biped_variability::{VariabilityModel, Version};
 use nalgebra::SVector;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
@@ -110,7 +110,7 @@ fn outputs_after_draw(
 fn full_invariance_weight_or_full_correction_gives_zero_outputs_at_the_start() {
     let f = GaitFixture::bundled(Subject::Average).unwrap();
     // All blend weight on hybrid invariance (with and without correction).
-    for version in [1u8, 2] {
+    for version in [Version::V1, Version::V2] {
         let m = with_invariance_only(VariabilityModel::bundled(version).unwrap());
         runner(64)
             .run(&(perturbed(&f), 0u64..1000), |((q, dq), seed)| {
@@ -121,7 +121,7 @@ fn full_invariance_weight_or_full_correction_gives_zero_outputs_at_the_start() {
             .unwrap();
     }
     // λ_P = λ_V = 1: the correction alone enforces invariance, whatever the blend.
-    let mut m = VariabilityModel::bundled(2).unwrap();
+    let mut m = VariabilityModel::bundled(Version::V2).unwrap();
     for j in [
         &mut m.hip,
         &mut m.stance_knee,
@@ -147,7 +147,7 @@ fn full_invariance_weight_or_full_correction_gives_zero_outputs_at_the_start() {
 #[test]
 fn with_partial_lambda_the_variability_covers_the_rest_of_the_difference() {
     let f = GaitFixture::bundled(Subject::Average).unwrap();
-    let mut m = with_invariance_only(VariabilityModel::bundled(2).unwrap());
+    let mut m = with_invariance_only(VariabilityModel::bundled(Version::V2).unwrap());
     m.hip.lambda_p = 0.3;
     m.hip.lambda_v = 0.6;
     let model = f.model();
@@ -174,7 +174,7 @@ fn with_partial_lambda_the_variability_covers_the_rest_of_the_difference() {
 #[test]
 fn commanded_motion_is_continuous_at_s_c() {
     let f = GaitFixture::bundled(Subject::Fast).unwrap();
-    let m = VariabilityModel::bundled(2).unwrap();
+    let m = VariabilityModel::bundled(Version::V2).unwrap();
     let model = f.model();
     let mean = MeanMotion::new(f.motion());
     let (q, dq) = f.fixed_point();
@@ -196,11 +196,11 @@ fn commanded_motion_is_continuous_at_s_c() {
 #[test]
 fn version3_stance_ankle_stays_in_its_reduced_range() {
     let f = GaitFixture::bundled(Subject::Average).unwrap();
-    let m = VariabilityModel::bundled(3).unwrap();
+    let m = VariabilityModel::bundled(Version::V3).unwrap();
     let j = m.stance_ankle;
     let limit = j.range_sd * m.magnitudes[j.magnitude].sd * j.magnitude_scale;
     // Version 3: the stance ankle's range is version 2's reduced 12×, with λ 0.88 / 0.95.
-    let v2 = VariabilityModel::bundled(2).unwrap().stance_ankle;
+    let v2 = VariabilityModel::bundled(Version::V2).unwrap().stance_ankle;
     assert!(
         (j.magnitude_scale * 12.0 / v2.magnitude_scale - 1.0).abs() < 1e-4,
         "{} vs {}",
@@ -228,7 +228,7 @@ fn version3_stance_ankle_stays_in_its_reduced_range() {
 #[test]
 fn walks_are_reproducible_and_independent_of_their_batch() {
     let f = GaitFixture::bundled(Subject::Slow).unwrap();
-    let m = VariabilityModel::bundled(2).unwrap();
+    let m = VariabilityModel::bundled(Version::V2).unwrap();
     let a = walk_version(&f, &m, 12, 42, 2);
     let b = walk_version(&f, &m, 12, 42, 2);
     assert_eq!(
@@ -268,8 +268,16 @@ fn bad_models_name_the_field_and_range() {
             .to_string()
             .contains("unknown")
     );
-    for v in 1..=3 {
+    for v in Version::VARIABILITY {
         assert_eq!(VariabilityModel::bundled(v).unwrap().version, v);
+    }
+    assert!(VariabilityModel::bundled(Version::Periodic).is_err());
+    for v in [0, 4] {
+        let bad = text.replace("version = 2", &format!("version = {v}"));
+        let e = VariabilityModel::from_toml(&bad, "bad.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("version") && e.contains("1, 2"), "{e}");
     }
 }
 
@@ -277,7 +285,7 @@ fn bad_models_name_the_field_and_range() {
 fn kinematic_sd_follows_the_magnitudes() {
     use biped_variability::calibrate::measure;
     let f = GaitFixture::bundled(Subject::Average).unwrap();
-    let mut m = VariabilityModel::bundled(1).unwrap();
+    let mut m = VariabilityModel::bundled(Version::V1).unwrap();
     // Random draws only, no clamping: the SD is proportional to the magnitude scale.
     for j in [
         &mut m.hip,
@@ -341,7 +349,7 @@ fn the_shipped_magnitudes_hold_their_kinematic_calibration() {
     let f = GaitFixture::bundled(CALIBRATION_SUBJECT).unwrap();
     let (multipliers, table) = calibrate(
         &f,
-        &VariabilityModel::bundled(1).unwrap(),
+        &VariabilityModel::bundled(Version::V1).unwrap(),
         CALIBRATION_STRIDES,
         CALIBRATION_SEED,
         1,
@@ -390,7 +398,7 @@ fn the_shipped_lambdas_are_the_procedures_lambda_p_and_the_calibrations_lambda_v
         choose, trial,
     };
     let f = GaitFixture::bundled(TUNING_SUBJECT).unwrap();
-    let v2 = VariabilityModel::bundled(2).unwrap();
+    let v2 = VariabilityModel::bundled(Version::V2).unwrap();
     let trials: Vec<_> = LAMBDA_P_GRID
         .iter()
         .flat_map(|&p| LAMBDA_V_GRID.iter().map(move |&v| (p, v)))
@@ -406,7 +414,7 @@ fn the_shipped_lambdas_are_the_procedures_lambda_p_and_the_calibrations_lambda_v
         assert_eq!((j.lambda_p, j.lambda_v), shipped, "{name}");
     }
     // Version 3 keeps them except at the stance ankle (paper: 0.88, 0.95).
-    let v3 = VariabilityModel::bundled(3).unwrap();
+    let v3 = VariabilityModel::bundled(Version::V3).unwrap();
     for (k, j) in v3.joints().iter().enumerate() {
         let expect = if k == 3 { (0.88, 0.95) } else { shipped };
         assert_eq!((j.lambda_p, j.lambda_v), expect);
@@ -418,7 +426,7 @@ fn the_feedback_of_a_walk_can_be_chosen() {
     use biped_control::controller::Feedback;
     use biped_variability::walk::{WalkSettings, walk_version_with};
     let f = GaitFixture::bundled(Subject::Average).unwrap();
-    let m = VariabilityModel::bundled(3).unwrap();
+    let m = VariabilityModel::bundled(Version::V3).unwrap();
     let default = walk_version(&f, &m, 6, 9, 1);
     let same = walk_version_with(&f, &m, &WalkSettings::default(), 6, 9, 1, None);
     assert_eq!(

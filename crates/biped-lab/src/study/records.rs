@@ -5,6 +5,7 @@ use super::{Shard, StudySpec, fnv1a64};
 use crate::LabError;
 use biped_control::fixture::GaitFixture;
 use biped_model::Subject;
+use biped_variability::Version;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -18,7 +19,7 @@ pub struct WalkLine {
     /// Global index (the walk's place in the study's order).
     pub index: u64,
     /// Version.
-    pub version: u8,
+    pub version: Version,
     /// Subject.
     pub subject: Subject,
     /// Simulation number within its version × subject (with the subject, the random stream).

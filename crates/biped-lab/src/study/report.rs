@@ -7,6 +7,7 @@ use super::{
 };
 use crate::LabError;
 use biped_model::Subject;
+use biped_variability::Version;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 
@@ -15,7 +16,7 @@ use std::fmt::Write as _;
 pub fn human_likeness_of_study(
     spec: &StudySpec,
 ) -> Result<Vec<crate::human_likeness::HumanLikeness>, LabError> {
-    if !spec.versions.contains(&3) {
+    if !spec.versions.contains(&Version::V3) {
         return Ok(Vec::new());
     }
     spec.subjects
@@ -23,7 +24,7 @@ pub fn human_likeness_of_study(
         .map(|&subject| {
             crate::human_likeness::run(&crate::human_likeness::HumanLikenessSpec {
                 subject,
-                version: 3,
+                version: Version::V3,
                 strides: crate::human_likeness::DEFAULT_STRIDES,
                 seed: spec.seed,
                 sim: 0,
@@ -65,13 +66,13 @@ pub fn write_results(
         report_markdown(spec, &rows, &t3, &human, lines),
     )?;
     // Fig. 2 is at the average subject's speed (paper: 1.30 m/s), when it is in the study.
-    if spec.versions.contains(&3) && spec.subjects.contains(&Subject::Average) {
+    if spec.versions.contains(&Version::V3) && spec.subjects.contains(&Subject::Average) {
         let fig = crate::figure::fig2(&crate::figure::Fig2Walks {
             subject: Subject::Average,
             sims: spec
                 .walks()
                 .into_iter()
-                .filter(|w| w.1 == 3 && w.2 == Subject::Average)
+                .filter(|w| w.1 == Version::V3 && w.2 == Subject::Average)
                 .map(|w| w.3 as u64)
                 .collect(),
             steps: spec.steps,
@@ -98,7 +99,7 @@ pub fn falls_markdown(lines: &[WalkLine]) -> String {
         return s;
     }
     s.push_str("The step completed just before each fall, against the subject's periodic gait (T*, its speed, and s⁻ = 1 at its touchdown).\n\n| version | falls | after ≥ 1 step | step before shorter than T* | faster than periodic | landed late (s⁻ > 1) | fast and late | slow and early (s⁻ < 1) |\n|---|---|---|---|---|---|---|---|\n");
-    let mut versions: Vec<u8> = fell.iter().map(|l| l.version).collect();
+    let mut versions: Vec<Version> = fell.iter().map(|l| l.version).collect();
     versions.dedup();
     for v in versions {
         let ctx: Vec<StepBeforeFall> = fell
@@ -156,7 +157,7 @@ pub fn report_markdown(
     let _ = writeln!(
         s,
         "Study: versions {:?} × subjects {:?} × {} simulations × {} steps, seed {}{}.\n",
-        spec.versions,
+        spec.versions.iter().map(|v| v.number()).collect::<Vec<_>>(),
         spec.subjects.iter().map(|x| x.name()).collect::<Vec<_>>(),
         spec.sims,
         spec.steps,
@@ -164,7 +165,7 @@ pub fn report_markdown(
         spec.contact_note()
     );
     s.push_str("| paper | here | agree |\n|---|---|---|\n");
-    let of = |v: u8| rows.iter().filter(move |r| r.version == v);
+    let of = |v: Version| rows.iter().filter(move |r| r.version == v);
     let verdict = |ok: bool| if ok { "yes" } else { "no" };
     // Of `n` cases `k` agree: all, some or none.
     let share = |k: usize, n: usize| {
@@ -176,33 +177,33 @@ pub fn report_markdown(
             "no"
         }
     };
-    if of(1).next().is_some() {
-        let all_fell = of(1).all(|r| r.completed == 0);
-        let max_steps = of(1)
+    if of(Version::V1).next().is_some() {
+        let all_fell = of(Version::V1).all(|r| r.completed == 0);
+        let max_steps = of(Version::V1)
             .flat_map(|r| r.steps_before_fall.iter().copied())
             .max()
             .unwrap_or(0);
         let _ = writeln!(
             s,
             "| Version 1 always falls within ten steps | {} of {} walks fell; latest fall after {} steps | {} |",
-            of(1).map(|r| r.sims - r.completed).sum::<usize>(),
-            of(1).map(|r| r.sims).sum::<usize>(),
+            of(Version::V1).map(|r| r.sims - r.completed).sum::<usize>(),
+            of(Version::V1).map(|r| r.sims).sum::<usize>(),
             max_steps,
             verdict(all_fell && max_steps < 10)
         );
     }
-    let mean_steps = |v: u8| {
+    let mean_steps = |v: Version| {
         let (n, total): (usize, usize) = of(v).fold((0, 0), |(n, t), r| {
             (n + r.sims, t + r.statistics.steps_at_risk)
         });
         total as f64 / n.max(1) as f64
     };
-    if of(1).next().is_some() && of(2).next().is_some() {
-        let (m1, m2) = (mean_steps(1), mean_steps(2));
-        let back = of(2).map(|r| r.falls.backward).sum::<usize>();
-        let forward = of(2).map(|r| r.falls.forward).sum::<usize>();
-        let other = of(2).map(|r| r.falls.other).sum::<usize>();
-        let falls = of(2).map(|r| r.sims - r.completed).sum::<usize>();
+    if of(Version::V1).next().is_some() && of(Version::V2).next().is_some() {
+        let (m1, m2) = (mean_steps(Version::V1), mean_steps(Version::V2));
+        let back = of(Version::V2).map(|r| r.falls.backward).sum::<usize>();
+        let forward = of(Version::V2).map(|r| r.falls.forward).sum::<usize>();
+        let other = of(Version::V2).map(|r| r.falls.other).sum::<usize>();
+        let falls = of(Version::V2).map(|r| r.sims - r.completed).sum::<usize>();
         let _ = writeln!(
             s,
             "| Version 2 walks far longer than version 1 | mean steps per walk {m2:.1} against {m1:.1} | {} |",
@@ -220,9 +221,9 @@ pub fn report_markdown(
             }
         );
     }
-    if of(3).next().is_some() {
-        let done = of(3).map(|r| r.completed).sum::<usize>();
-        let n = of(3).map(|r| r.sims).sum::<usize>();
+    if of(Version::V3).next().is_some() {
+        let done = of(Version::V3).map(|r| r.completed).sum::<usize>();
+        let n = of(Version::V3).map(|r| r.sims).sum::<usize>();
         let _ = writeln!(
             s,
             "| Version 3 consistently walks {} steps | {done} of {n} walks completed | {} |",

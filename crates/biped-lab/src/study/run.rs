@@ -6,8 +6,8 @@ use crate::limits;
 use biped_control::fixture::GaitFixture;
 use biped_control::walk::{FallDirection, WalkOutcome};
 use biped_model::Subject;
-use biped_variability::VariabilityModel;
 use biped_variability::walk::{study_stream, walk_version_with};
+use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
 use std::collections::BTreeSet;
 use std::sync::Mutex;
@@ -49,7 +49,7 @@ pub struct StudyInputs {
     /// The gait of each subject.
     pub fixtures: Vec<(Subject, GaitFixture)>,
     /// The variability model of each version.
-    pub models: Vec<(u8, VariabilityModel)>,
+    pub models: Vec<(Version, VariabilityModel)>,
 }
 
 impl StudyInputs {

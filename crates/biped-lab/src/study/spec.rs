@@ -5,6 +5,7 @@ use crate::LabError;
 use crate::limits;
 use biped_control::walk::WALK_TOLERANCE;
 use biped_model::Subject;
+use biped_variability::Version;
 use biped_variability::walk::{MAX_SIMULATIONS, WalkSettings};
 use serde::{Deserialize, Serialize};
 
@@ -19,7 +20,7 @@ const _: () = assert!((MAX_SIMS as u64) <= MAX_SIMULATIONS);
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StudySpec {
     /// Versions (1, 2, 3), each once.
-    pub versions: Vec<u8>,
+    pub versions: Vec<Version>,
     /// Subjects, each once.
     pub subjects: Vec<Subject>,
     /// Simulations per version × subject (paper: 10; 1 to [`MAX_SIMS`]).
@@ -55,7 +56,7 @@ fn is_default_tolerance(t: &f64) -> bool {
 }
 
 /// One walk of a study: (index, version, subject, simulation).
-pub type Walk = (u64, u8, Subject, usize);
+pub type Walk = (u64, Version, Subject, usize);
 
 impl StudySpec {
     /// `""` normally; a note when the contact checks are off.
@@ -79,7 +80,7 @@ impl StudySpec {
     /// The paper's study: 3 versions × 3 subjects × 10 simulations × 100 steps.
     pub fn paper(seed: u64) -> Self {
         StudySpec {
-            versions: vec![1, 2, 3],
+            versions: Version::VARIABILITY.to_vec(),
             subjects: Subject::ALL.to_vec(),
             sims: 10,
             steps: 100,
@@ -98,7 +99,7 @@ impl StudySpec {
                 "`--versions`: at least one of 1, 2, 3".into(),
             ));
         }
-        if self.versions.iter().any(|v| !(1..=3).contains(v)) {
+        if self.versions.iter().any(|v| v.is_periodic()) {
             return Err(LabError::Usage(format!(
                 "`--versions {versions}`: allowed 1, 2, 3"
             )));

@@ -5,7 +5,7 @@ use crate::LabError;
 use biped_control::design::HumanReference;
 use biped_control::fixture::GaitFixture;
 use biped_model::Subject;
-use biped_variability::VariabilityModel;
+use biped_variability::{VariabilityModel, Version};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Table1Row {
     /// Version.
-    pub version: u8,
+    pub version: Version,
     /// Subject.
     pub subject: Subject,
     /// Simulations.
@@ -212,7 +212,10 @@ pub fn table2_markdown() -> Result<String, LabError> {
     let mut s = String::from(
         "# Table II: correction polynomial constants\n\n| joint | version 2 λ_P | version 2 λ_V | version 3 λ_P | version 3 λ_V |\n|---|---|---|---|---|\n",
     );
-    let (v2, v3) = (VariabilityModel::bundled(2)?, VariabilityModel::bundled(3)?);
+    let (v2, v3) = (
+        VariabilityModel::bundled(Version::V2)?,
+        VariabilityModel::bundled(Version::V3)?,
+    );
     for (name, (a, b)) in biped_variability::model::JOINTS
         .iter()
         .zip(v2.joints().into_iter().zip(v3.joints()))
@@ -289,7 +292,7 @@ pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, La
         });
         let mine: Vec<&WalkLine> = lines
             .iter()
-            .filter(|l| l.version == 3 && l.subject == subject)
+            .filter(|l| l.version == Version::V3 && l.subject == subject)
             .collect();
         let speeds: Vec<f64> = mine.iter().flat_map(|l| l.speeds.iter().copied()).collect();
         let strides: Vec<f64> = mine

@@ -6,6 +6,7 @@ use super::config::SweepConfig;
 use super::objective::{Objective, Score};
 use super::run::{PointRecord, read_records};
 use crate::LabError;
+use biped_variability::Version;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -129,9 +130,9 @@ pub fn render(c: &Calibration) -> String {
     let _ = writeln!(
         s,
         "  Table I as it falls (completed, pooled over the subjects): version 1 {:.2}, version 2 {:.2}, version 3 {:.2}; separation {}",
-        r.completion.get(&1).copied().unwrap_or(f64::NAN),
-        r.completion.get(&2).copied().unwrap_or(f64::NAN),
-        r.completion.get(&3).copied().unwrap_or(f64::NAN),
+        r.completion.get(&Version::V1).copied().unwrap_or(f64::NAN),
+        r.completion.get(&Version::V2).copied().unwrap_or(f64::NAN),
+        r.completion.get(&Version::V3).copied().unwrap_or(f64::NAN),
         r.separation.map_or("–".into(), |x| format!("{x:.2}"))
     );
     s

@@ -3,6 +3,7 @@
 
 use super::config::SweepConfig;
 use super::run::PointRecord;
+use biped_variability::Version;
 use std::fmt::Write as _;
 
 const SUBJECTS: [&str; 3] = ["slow", "average", "fast"];
@@ -69,11 +70,11 @@ pub fn csv(config: &SweepConfig, records: &[PointRecord]) -> String {
                 cell(d.and_then(|d| d.grf_peak_bw))
             );
         }
-        for v in 1..=3u8 {
+        for v in Version::VARIABILITY {
             let _ = write!(s, ",{}", cell(r.completion.get(&v).copied()));
         }
         let _ = write!(s, ",{}", cell(r.separation));
-        for v in 1..=3u8 {
+        for v in Version::VARIABILITY {
             for sub in SUBJECTS {
                 let c = r
                     .cells
@@ -306,7 +307,7 @@ pub fn dose_response_markdown(config: &SweepConfig, records: &[PointRecord]) -> 
     );
     for r in records {
         let x = r.values.get(DOSE_AXIS).copied().unwrap_or(f64::NAN);
-        for v in 1..=3u8 {
+        for v in Version::VARIABILITY {
             let _ = write!(s, "| {x} | {v} |");
             for sub in SUBJECTS {
                 match r
@@ -407,7 +408,7 @@ pub fn dose_response_svg(records: &[PointRecord]) -> String {
         s,
         r#"<text x="{ml}" y="24" font-size="14">Fall risk against joint variability (95 % intervals)</text>"#
     );
-    for (vi, v) in (1..=3u8).enumerate() {
+    for (vi, v) in Version::VARIABILITY.into_iter().enumerate() {
         for (si, sub) in SUBJECTS.iter().enumerate() {
             let pts: Vec<(f64, f64, (f64, f64))> = records
                 .iter()
@@ -448,7 +449,7 @@ pub fn dose_response_svg(records: &[PointRecord]) -> String {
         }
     }
     let lx = ml + pw + 16.0;
-    for (vi, v) in (1..=3u8).enumerate() {
+    for (vi, v) in Version::VARIABILITY.into_iter().enumerate() {
         let y = mt + 14.0 + 18.0 * vi as f64;
         let _ = writeln!(
             s,

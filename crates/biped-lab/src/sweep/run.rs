@@ -14,7 +14,7 @@ use crate::study::{
 use biped_control::design::{DesignSettings, HumanReference};
 use biped_control::fixture::GaitFixture;
 use biped_model::Subject;
-use biped_variability::VariabilityModel;
+use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
@@ -48,7 +48,7 @@ pub struct DesignOutcome {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Cell {
     /// Version.
-    pub version: u8,
+    pub version: Version,
     /// Subject.
     pub subject: Subject,
     /// Walks.
@@ -96,7 +96,7 @@ pub struct PointRecord {
     /// Table I (empty when a design failed).
     pub cells: Vec<Cell>,
     /// Completion rate per version, pooled over the subjects.
-    pub completion: BTreeMap<u8, f64>,
+    pub completion: BTreeMap<Version, f64>,
     /// Table I's separation of the versions: min(c₂ − c₁, c₃ − c₂) of the pooled completion
     /// rates; positive when version 1 < version 2 < version 3, 0.5 at most.
     pub separation: Option<f64>,
@@ -210,7 +210,7 @@ pub fn recalibration(fixtures: &[(Subject, GaitFixture)]) -> Result<[f64; 3], La
         .ok_or_else(|| LabError::Usage("the calibration subject's gait is missing".into()))?;
     let (multipliers, _) = calibrate(
         f,
-        &VariabilityModel::bundled(1)?,
+        &VariabilityModel::bundled(Version::V1)?,
         CALIBRATION_STRIDES,
         CALIBRATION_SEED,
         RECALIBRATION_ITERATIONS,
@@ -222,7 +222,7 @@ pub fn recalibration(fixtures: &[(Subject, GaitFixture)]) -> Result<[f64; 3], La
 /// `recalibration` (hip, knee, ankle).
 pub fn variability_model(
     point: &Point,
-    version: u8,
+    version: Version,
     recalibration: Option<[f64; 3]>,
 ) -> Result<VariabilityModel, LabError> {
     let mut m = VariabilityModel::bundled(version)?;
@@ -292,7 +292,7 @@ fn design_outcome(subject: Subject, r: &Result<GaitFixture, String>) -> DesignOu
         Ok(f) => {
             let spec = HumanLikenessSpec {
                 subject,
-                version: 0,
+                version: Version::Periodic,
                 strides: PERIODIC_GRF_STRIDES,
                 seed: 0,
                 sim: 0,
@@ -353,11 +353,11 @@ pub fn run_point(
         .collect();
     record.recalibration = Some(recalibration(&fixtures)?);
     let mut models = Vec::new();
-    for v in 1..=3u8 {
+    for v in Version::VARIABILITY {
         models.push((v, variability_model(point, v, record.recalibration)?));
     }
     let spec = StudySpec {
-        versions: vec![1, 2, 3],
+        versions: Version::VARIABILITY.to_vec(),
         subjects: Subject::ALL.to_vec(),
         sims: config.sims,
         steps: config.steps,
@@ -389,17 +389,22 @@ pub fn run_point(
             fall_probability_per_step_95: r.statistics.fall_probability_per_step_95,
         });
     }
-    for v in 1..=3u8 {
+    for v in Version::VARIABILITY {
         let (done, n) = rows
             .iter()
             .filter(|r| r.version == v)
             .fold((0, 0), |(a, b), r| (a + r.completed, b + r.sims));
         record.completion.insert(v, done as f64 / n.max(1) as f64);
     }
-    let c = |v: u8| record.completion[&v];
-    record.separation = Some((c(2) - c(1)).min(c(3) - c(2)));
+    let c = |v: Version| record.completion[&v];
+    record.separation =
+        Some((c(Version::V2) - c(Version::V1)).min(c(Version::V3) - c(Version::V2)));
     let human = HumanReference::bundled();
-    let v3 = &models.iter().find(|(v, _)| *v == 3).expect("version 3").1;
+    let v3 = &models
+        .iter()
+        .find(|(v, _)| *v == Version::V3)
+        .expect("version 3")
+        .1;
     // Every long walk of every subject, in parallel: simulations 0, 1, … of `long_walks`; the
     // first is measured, the others count their completed strides.
     let walks = config.long_walks;
@@ -409,7 +414,7 @@ pub fn run_point(
             let (subject, f) = &fixtures[i / walks];
             let spec = HumanLikenessSpec {
                 subject: *subject,
-                version: 3,
+                version: Version::V3,
                 strides: config.strides,
                 seed: config.seed,
                 sim: (i % walks) as u64,
@@ -534,7 +539,7 @@ pub fn run_sweep(
     // Every point's variability models are checked before any work (a product of scales may
     // leave a model's allowed ranges even when each axis is within its own).
     for point in config.points() {
-        for v in 1..=3u8 {
+        for v in Version::VARIABILITY {
             variability_model(&point, v, None)?;
         }
     }

@@ -5,15 +5,15 @@
 //! model, not the difference between the versions, unless the setting says otherwise.
 
 use biped_control::design::DesignSettings;
-use biped_variability::VariabilityModel;
+use biped_variability::{VariabilityModel, Version};
 
 /// Where a setting acts.
 #[derive(Clone, Copy)]
 pub enum Target {
     /// A gait-design setting: points that differ in it need new gaits.
     Design(fn(&mut DesignSettings, f64)),
-    /// A variability setting, applied to the model of each version (the `u8`).
-    Variability(fn(u8, &mut VariabilityModel, f64)),
+    /// A variability setting, applied to the model of each version (the [`Version`]).
+    Variability(fn(Version, &mut VariabilityModel, f64)),
 }
 
 /// One setting a sweep can vary.
@@ -73,7 +73,7 @@ fn bundled_v3_ankle_ratio() -> f64 {
             .joints()[STANCE_ANKLE]
             .magnitude_scale
     };
-    scale(3) / scale(2)
+    scale(Version::V3) / scale(Version::V2)
 }
 
 /// Every setting a sweep may name.
@@ -194,8 +194,8 @@ pub const SETTINGS: &[Setting] = &[
         max: 1.0,
         doc: "λ_P of every joint of versions 2 and 3 except version 3's stance ankle (default 0.5)",
         target: Target::Variability(|version, m, v| match version {
-            2 => set_lambda_p(m, &ALL, v),
-            3 => set_lambda_p(m, &[0, 1, 2, 4], v),
+            Version::V2 => set_lambda_p(m, &ALL, v),
+            Version::V3 => set_lambda_p(m, &[0, 1, 2, 4], v),
             _ => {}
         }),
     },
@@ -205,8 +205,8 @@ pub const SETTINGS: &[Setting] = &[
         max: 1.0,
         doc: "λ_V of every joint of versions 2 and 3 except version 3's stance ankle (default 0.9)",
         target: Target::Variability(|version, m, v| match version {
-            2 => set_lambda_v(m, &ALL, v),
-            3 => set_lambda_v(m, &[0, 1, 2, 4], v),
+            Version::V2 => set_lambda_v(m, &ALL, v),
+            Version::V3 => set_lambda_v(m, &[0, 1, 2, 4], v),
             _ => {}
         }),
     },
@@ -216,7 +216,7 @@ pub const SETTINGS: &[Setting] = &[
         max: 1.0,
         doc: "version 3's stance-ankle magnitude scale relative to version 2's (default 1/12, the paper's 12× reduction)",
         target: Target::Variability(|version, m, v| {
-            if version == 3 {
+            if version == Version::V3 {
                 // Relative to the bundled ratio, so the other axes' multipliers still compose.
                 m.joints_mut()[STANCE_ANKLE].magnitude_scale *= v / bundled_v3_ankle_ratio();
             }
@@ -257,7 +257,7 @@ mod tests {
 
     #[test]
     fn neutral_values_leave_the_bundled_models_unchanged() {
-        for version in 1..=3u8 {
+        for version in Version::VARIABILITY {
             let bundled = VariabilityModel::bundled(version).unwrap();
             for (name, neutral) in [
                 ("variability.magnitude_scale", 1.0),

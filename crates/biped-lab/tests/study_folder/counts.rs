@@ -54,12 +54,12 @@ fn study_counts_are_bounded_and_the_walks_are_never_listed() {
     assert_eq!(huge.walks().len(), n);
     assert_eq!(
         huge.walks().get(n - 1),
-        Some((n - 1, 3, Subject::Fast, MAX_SIMS - 1))
+        Some((n - 1, Version::V3, Subject::Fast, MAX_SIMS - 1))
     );
     assert_eq!(huge.walk(n), None);
     assert_eq!(
         huge.walks().get(MAX_SIMS as u64 + 5),
-        Some((MAX_SIMS as u64 + 5, 1, Subject::Average, 5))
+        Some((MAX_SIMS as u64 + 5, Version::V1, Subject::Average, 5))
     );
     let sh = Shard {
         part: 3,
@@ -69,7 +69,7 @@ fn study_counts_are_bounded_and_the_walks_are_never_listed() {
     assert!(t.elapsed() < Duration::from_secs(1));
     // A small study: the index order is versions, then subjects, then simulations.
     let spec = StudySpec {
-        versions: vec![3, 1],
+        versions: vec![Version::V3, Version::V1],
         subjects: vec![Subject::Fast, Subject::Slow],
         sims: 3,
         ..StudySpec::paper(1)
@@ -153,14 +153,14 @@ fn repeated_versions_or_subjects_are_refused() {
     );
     assert!(!out.exists());
     let mut spec = StudySpec::paper(1);
-    spec.versions = vec![1, 2, 1];
+    spec.versions = vec![Version::V1, Version::V2, Version::V1];
     assert!(
         spec.validate()
             .unwrap_err()
             .to_string()
             .contains("--versions")
     );
-    spec.versions = vec![2];
+    spec.versions = vec![Version::V2];
     spec.subjects = vec![Subject::Fast, Subject::Slow, Subject::Fast];
     assert!(
         spec.validate()

@@ -8,6 +8,7 @@ use biped_lab::study::{
     worker_threads, write_atomic, write_atomic_with,
 };
 use biped_model::Subject;
+use biped_variability::Version;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -74,7 +75,7 @@ pub(crate) fn small(extra: &[&str]) -> Output {
 
 pub(crate) fn small_spec(seed: u64) -> StudySpec {
     StudySpec {
-        versions: vec![1, 2],
+        versions: vec![Version::V1, Version::V2],
         subjects: vec![Subject::Average],
         sims: 2,
         steps: 30,

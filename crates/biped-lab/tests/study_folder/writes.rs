@@ -98,7 +98,7 @@ fn atomic_writes_use_unique_temporaries_and_refuse_special_files() {
 #[test]
 fn a_failing_write_stops_the_study_and_keeps_the_records() {
     let spec = StudySpec {
-        versions: vec![1, 2],
+        versions: vec![Version::V1, Version::V2],
         subjects: vec![Subject::Slow, Subject::Average],
         sims: 4,
         steps: 10,
