@@ -2,7 +2,7 @@
 //! one periodic step (≤ 0.5 ms) and a 100-step periodic walk (≤ 50 ms), one core.
 //! Figures: docs/benchmarks.md.
 
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_control::walk::{walk, walk_options};
 use biped_hybrid::integrator::OdeSystem;
 use biped_hybrid::step::{Flow, join, step};
@@ -12,12 +12,12 @@ use std::cell::RefCell;
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
-    let f = GaitFixture::bundled(Subject::Average).expect("gait fixture");
+    let f = Gait::bundled(Subject::Average).expect("gait fixture");
     let model = f.model();
     let (q, dq) = f.fixed_point();
-    let controller = f.controller(&model);
+    let controller = f.controller();
     let cell = RefCell::new(controller.clone());
-    let mut flow = Flow::<_, _, 6, 8>::new(&model, &cell);
+    let mut flow = Flow::<_, _, 6, 8>::new(model, &cell);
     let x = join::<6, 12>(&q, &dq);
     c.bench_function("human6/closed_loop_rhs", |b| {
         b.iter(|| flow.rhs(0.0, black_box(&x)).unwrap())
@@ -25,10 +25,10 @@ fn benches(c: &mut Criterion) {
     // Its parts: the open-loop dynamics with the Cholesky factor, and the feedback law.
     c.bench_function("human6/dynamics_and_cholesky", |b| {
         b.iter(|| {
-            biped_hybrid::step::DynamicsAt::new(&model, black_box(&q), black_box(&dq)).unwrap()
+            biped_hybrid::step::DynamicsAt::new(model, black_box(&q), black_box(&dq)).unwrap()
         })
     });
-    let dynamics = biped_hybrid::step::DynamicsAt::new(&model, &q, &dq).unwrap();
+    let dynamics = biped_hybrid::step::DynamicsAt::new(model, &q, &dq).unwrap();
     c.bench_function("human6/feedback_law", |b| {
         b.iter(|| {
             controller
@@ -36,25 +36,23 @@ fn benches(c: &mut Criterion) {
                 .unwrap()
         })
     });
-    let opts = walk_options(&f, &model);
+    let opts = walk_options(&f);
     let mut ctrl = controller.clone();
     c.bench_function("human6/periodic_step", |b| {
         b.iter(|| {
-            step::<_, _, 6, 8, 12>(&model, &mut ctrl, black_box(&q), black_box(&dq), &opts).unwrap()
+            step::<_, _, 6, 8, 12>(model, &mut ctrl, black_box(&q), black_box(&dq), &opts).unwrap()
         })
     });
-    let s = step::<_, _, 6, 8, 12>(&model, &mut ctrl, &q, &dq, &opts).unwrap();
+    let s = step::<_, _, 6, 8, 12>(model, &mut ctrl, &q, &dq, &opts).unwrap();
     eprintln!("periodic step: {} rhs evaluations", s.rhs_evals);
     let mut group = c.benchmark_group("human6");
     group.sample_size(10);
     group.bench_function("periodic_walk_100_steps", |b| {
         b.iter(|| {
             let mut ctrl = controller.clone();
-            let phase = f.phase();
-            let s_of =
-                |q: &nalgebra::SVector<f64, 6>| phase.s_of_theta(phase.variable.theta(&model, q));
+            let s_of = |q: &nalgebra::SVector<f64, 6>| f.s_of(q);
             walk(
-                &model,
+                model,
                 &mut ctrl,
                 q,
                 dq,

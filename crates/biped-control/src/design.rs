@@ -18,18 +18,13 @@ use crate::gait::{
     GaitError, GaitSample, GaitShape, ZERO_DYNAMICS_STEPS, ZeroDynamicsGait, analyse,
     solve_touchdown, surface_point, zero_dynamics,
 };
+use crate::human_gait::{COEFFS, HumanShape};
 use crate::motion::MeanMotion;
 use crate::phase::PhaseVariable;
 use crate::reference::{ReferenceSet, SpeedClass};
 use biped_model::{Human6, Model, Subject};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
-/// Bézier order of the mean motion (paper eq. 8).
-pub const ORDER: usize = 5;
-/// Coefficients per output.
-pub const COEFFS: usize = ORDER + 1;
-/// The designed shapes.
-pub type HumanShape = GaitShape<6, 5, COEFFS>;
 /// Decision variables: α₂…α₅ for five outputs and z⁺ = ṡ⁺² (the periodicity of z⁺ is a
 /// residual, so every candidate can be evaluated even off the periodic orbit). θ⁻ is not free:
 /// it is the hip progression at which the swing foot touches the ground with the actuated

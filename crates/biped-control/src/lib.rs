@@ -7,6 +7,7 @@
 //! * [`controller`]: outputs and feedback linearisation (paper eqs. 4–6);
 //! * [`gait`]: periodic hybrid invariance and the zero dynamics (docs/variability.md, §7);
 //! * [`design`]: the optimisation that designs each subject's periodic gait;
+//! * [`human_gait`]: a designed gait read once from its file, as walks take it;
 //! * [`fixture`]: designed gaits as files (`fixtures/gaits/`);
 //! * [`reference`](mod@reference): the human reference curves (Schwartz et al. 2008) in model coordinates;
 //! * [`three_link`]: the three-link walker of Westervelt et al. (2007) under the same controller;
@@ -18,6 +19,7 @@ pub mod controller;
 pub mod design;
 pub mod fixture;
 pub mod gait;
+pub mod human_gait;
 pub mod linalg;
 pub mod motion;
 pub mod phase;

@@ -1,6 +1,6 @@
 //! Multi-step walks of the human model and how they end (docs/reproduction.md).
 
-use crate::fixture::GaitFixture;
+use crate::human_gait::Gait;
 use biped_hybrid::step::{Actuation, DynamicsAt, StepFailure, StepOptions, split, step_observed};
 use biped_model::{Human6, Model};
 use nalgebra::{SVector, Vector2};
@@ -185,21 +185,22 @@ pub const TOLERANCE_RANGE: (f64, f64) = (1e-13, 1e-2);
 
 /// Step options of walks for a designed gait: hip and duration limits from the periodic step,
 /// integration tolerance [`WALK_TOLERANCE`].
-pub fn walk_options(fixture: &GaitFixture, model: &Human6) -> StepOptions {
-    walk_options_at(fixture, model, WALK_TOLERANCE)
+pub fn walk_options(gait: &Gait) -> StepOptions {
+    walk_options_at(gait, WALK_TOLERANCE)
 }
 
 /// [`walk_options`] at integration tolerance `tolerance` (relative and absolute).
-pub fn walk_options_at(fixture: &GaitFixture, model: &Human6, tolerance: f64) -> StepOptions {
+pub fn walk_options_at(gait: &Gait, tolerance: f64) -> StepOptions {
     let mut opts = StepOptions::default();
     opts.integrator.rtol = tolerance;
     opts.integrator.atol = tolerance;
-    let (q, _) = fixture.fixed_point();
-    let qm = SVector::<f64, 6>::from_column_slice(&fixture.q_minus);
+    let model = gait.model();
+    let (q, _) = gait.fixed_point();
+    let qm = gait.q_minus();
     // Hip height is lowest at the ends of the periodic step.
     let h_min = model.hip(&q).y.min(model.hip(&qm).y);
     opts.min_hip_height = HIP_HEIGHT_FRACTION * h_min;
-    opts.max_duration = STEP_DURATION_MULTIPLE * fixture.step_period;
+    opts.max_duration = STEP_DURATION_MULTIPLE * gait.step_period();
     opts
 }
 
@@ -274,35 +275,34 @@ pub fn walk<A: Actuation<6>>(
     }
 }
 
-/// Walk the periodic gait of a fixture.
-pub fn walk_periodic(fixture: &GaitFixture, steps: usize) -> WalkRecord {
-    walk_periodic_recorded(fixture, steps, None)
+/// Walk the periodic gait.
+pub fn walk_periodic(gait: &Gait, steps: usize) -> WalkRecord {
+    walk_periodic_recorded(gait, steps, None)
 }
 
 /// [`walk_periodic`], also recording each completed step's trajectory into `trajectories`.
 pub fn walk_periodic_recorded(
-    fixture: &GaitFixture,
+    gait: &Gait,
     steps: usize,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> WalkRecord {
-    walk_periodic_at(fixture, steps, WALK_TOLERANCE, trajectories)
+    walk_periodic_at(gait, steps, WALK_TOLERANCE, trajectories)
 }
 
 /// [`walk_periodic_recorded`] at integration tolerance `tolerance` (docs/benchmarks.md).
 pub fn walk_periodic_at(
-    fixture: &GaitFixture,
+    gait: &Gait,
     steps: usize,
     tolerance: f64,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> WalkRecord {
-    let model = fixture.model();
-    let mut controller = fixture.controller(&model);
-    let (q, dq) = fixture.fixed_point();
-    let opts = walk_options_at(fixture, &model, tolerance);
-    let phase = fixture.phase();
-    let s_of = |q: &SVector<f64, 6>| phase.s_of_theta(phase.variable.theta(&model, q));
+    let model = gait.model();
+    let mut controller = gait.controller();
+    let (q, dq) = gait.fixed_point();
+    let opts = walk_options_at(gait, tolerance);
+    let s_of = |q: &SVector<f64, 6>| gait.s_of(q);
     walk(
-        &model,
+        model,
         &mut controller,
         q,
         dq,

@@ -18,6 +18,7 @@ fn fixture(subject: Subject) -> GaitFixture {
 fn fixtures_meet_their_targets_and_are_stable_fixed_points_of_the_current_code() {
     for subject in Subject::ALL {
         let f = fixture(subject);
+        let g = f.gait().unwrap();
         assert!(
             (f.speed / f.target_speed - 1.0).abs() < 0.02,
             "{subject:?} speed {}",
@@ -33,9 +34,9 @@ fn fixtures_meet_their_targets_and_are_stable_fixed_points_of_the_current_code()
             "{subject:?} unstable {:?}",
             f.eigenvalues
         );
-        let model = f.model();
-        let mut c = f.controller(&model);
-        let x = join::<6, 12>(&f.fixed_point().0, &f.fixed_point().1);
+        let model = g.model().clone();
+        let mut c = g.controller();
+        let x = join::<6, 12>(&g.fixed_point().0, &g.fixed_point().1);
         let (px, s) =
             poincare_map::<_, _, 6, 8, 12>(&model, &mut c, &x, &confirm_options().step).unwrap();
         assert!(
@@ -50,17 +51,18 @@ fn fixtures_meet_their_targets_and_are_stable_fixed_points_of_the_current_code()
 #[test]
 fn outputs_stay_zero_along_the_periodic_step_and_after_impact() {
     let f = fixture(Subject::Average);
-    let model = f.model();
-    let controller = f.controller(&model);
+    let g = f.gait().unwrap();
+    let model = g.model().clone();
+    let controller = g.controller();
     // The exact periodic state on the zero dynamics (the fixture's full-order fixed point carries
     // the integration error, ~1e-8 in ẏ).
     let shape = GaitShape {
-        motion: f.motion(),
-        variable: f.phase().variable,
+        motion: g.motion(),
+        variable: g.phase().variable,
         theta_plus: f.theta_plus,
         theta_minus: f.theta_minus,
     };
-    let zd = analyse(&model, &Actuators::human6(), &shape, &f.fixed_point().0).unwrap();
+    let zd = analyse(&model, &Actuators::human6(), &shape, &g.fixed_point().0).unwrap();
     let (q0, dq0) = (zd.q_plus, zd.dq_plus);
     let (_, _, y0, dy0) = controller.output_state(&q0, &dq0);
     assert!(
@@ -130,9 +132,10 @@ fn restricted_and_full_order_stability_agree() {
 #[test]
 fn a_perturbation_decays_at_the_rate_the_eigenvalues_predict() {
     let f = fixture(Subject::Average);
-    let model = f.model();
-    let mut c = f.controller(&model);
-    let (q, dq) = f.fixed_point();
+    let g = f.gait().unwrap();
+    let model = g.model().clone();
+    let mut c = g.controller();
+    let (q, dq) = g.fixed_point();
     let star = join::<6, 12>(&q, &dq);
     // Perturb the speed along the periodic velocity (the slow, zero-dynamics direction).
     let mut x = join::<6, 12>(&q, &(dq * 1.01));
@@ -155,9 +158,10 @@ fn a_perturbation_decays_at_the_rate_the_eigenvalues_predict() {
 #[test]
 fn feedback_torques_reproduce_the_acceleration_and_linearise_the_outputs() {
     let f = fixture(Subject::Fast);
-    let model = f.model();
-    let controller = f.controller(&model);
-    let (q0, dq0) = f.fixed_point();
+    let g = f.gait().unwrap();
+    let model = g.model().clone();
+    let controller = g.controller();
+    let (q0, dq0) = g.fixed_point();
     // Off the manifold: perturbed joints and velocities.
     let q = q0 + SVector::<f64, 6>::from([0.0, 0.02, -0.03, 0.01, 0.02, -0.01]);
     let dq = dq0 + SVector::<f64, 6>::from([0.05, -0.1, 0.1, 0.0, -0.05, 0.1]);
@@ -189,7 +193,8 @@ fn feedback_torques_reproduce_the_acceleration_and_linearise_the_outputs() {
 #[test]
 fn the_periodic_walk_repeats_itself() {
     let f = fixture(Subject::Slow);
-    let record = biped_control::walk::walk_periodic(&f, 5);
+    let g = f.gait().unwrap();
+    let record = biped_control::walk::walk_periodic(&g, 5);
     assert_eq!(record.outcome, biped_control::walk::WalkOutcome::Completed);
     for s in &record.steps {
         assert!((s.duration - f.step_period).abs() < 1e-6);
@@ -197,15 +202,15 @@ fn the_periodic_walk_repeats_itself() {
         assert!(s.s_plus.abs() < 1e-6 && (s.s_minus - 1.0).abs() < 1e-6);
     }
     // And a walk pushed too hard falls, with a reason.
-    let model = f.model();
-    let mut c = f.controller(&model);
-    let (q, dq) = f.fixed_point();
+    let model = g.model().clone();
+    let mut c = g.controller();
+    let (q, dq) = g.fixed_point();
     let r = step::<_, _, 6, 8, 12>(
         &model,
         &mut c,
         &q,
         &(dq * 0.2),
-        &biped_control::walk::walk_options(&f, &model),
+        &biped_control::walk::walk_options(&g),
     );
     assert!(
         r.is_err(),
@@ -217,8 +222,9 @@ fn the_periodic_walk_repeats_itself() {
 fn mean_motion_extension_is_smooth_and_ends_at_constant_velocity() {
     use biped_control::motion::{CommandedMotion, EXTENSION_BLEND, MeanMotion};
     let f = fixture(Subject::Average);
-    let m = MeanMotion::new(f.motion());
-    let b = f.motion();
+    let g = f.gait().unwrap();
+    let m = MeanMotion::new(g.motion());
+    let b = g.motion();
     // Inside [0, 1] it is the Bézier polynomial.
     for s in [0.0, 0.3, 0.77, 1.0] {
         let (a, _, _) = m.eval(s);
@@ -259,16 +265,17 @@ fn designs_keep_the_stance_foot_loaded_after_a_late_touchdown() {
     let settings = DesignSettings::default();
     for subject in Subject::ALL {
         let f = fixture(subject);
-        let model = f.model();
-        let shape = f.shape();
-        let q_minus = SVector::<f64, 6>::from_column_slice(&f.q_minus);
+        let g = f.gait().unwrap();
+        let model = g.model().clone();
+        let shape = g.shape();
+        let q_minus = g.q_minus();
         let weight = model.total_mass() * model.gravity_field().norm();
         // With no shift the construction is the periodic touchdown: its reaction must be the
         // periodic start's, computed independently from the fixed point.
-        let at_zero = late_touchdown_reaction(&model, &shape, &q_minus, f.ds_minus(), 0.0)
+        let at_zero = late_touchdown_reaction(&model, &shape, &q_minus, g.ds_minus(), 0.0)
             .expect("periodic touchdown");
-        let (q, dq) = f.fixed_point();
-        let start = f.controller(&model).evaluate_at(&q, &dq).unwrap();
+        let (q, dq) = g.fixed_point();
+        let start = g.controller().evaluate_at(&q, &dq).unwrap();
         let periodic = model.ground_reaction(&q, &dq, &start.qdd);
         assert!(
             (at_zero - periodic).amax() < 1e-6 * weight,
@@ -279,7 +286,7 @@ fn designs_keep_the_stance_foot_loaded_after_a_late_touchdown() {
             &model,
             &shape,
             &q_minus,
-            f.ds_minus(),
+            g.ds_minus(),
             settings.late_touchdown_shift,
         )
         .expect("late touchdown");
@@ -319,7 +326,7 @@ fn a_normal_force_bound_caps_the_periodic_ground_reaction() {
         )
     };
     let shipped = problem(DesignSettings::default())
-        .analyse(&fixture(subject).shape())
+        .analyse(&fixture(subject).gait().unwrap().shape())
         .expect("the shipped gait");
     let unbounded = peak(&shipped.samples);
     assert!(unbounded > 2.0, "the shipped gait peaks at {unbounded} BW");

@@ -5,7 +5,7 @@
 //! metre ticks, and a camera that follows the hip.
 
 use crate::LabError;
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_control::walk::{StepTrajectory, walk_periodic_recorded};
 use biped_model::{Human6, Model, Subject};
 use biped_variability::walk::walk_version_recorded;
@@ -24,8 +24,8 @@ fn record(
     version: Version,
     steps: usize,
     seed: u64,
-) -> Result<(GaitFixture, Vec<StepTrajectory>, Vec<f64>), LabError> {
-    let f = GaitFixture::bundled(subject)?;
+) -> Result<(Gait, Vec<StepTrajectory>, Vec<f64>), LabError> {
+    let f = Gait::bundled(subject)?;
     let mut traj = Vec::new();
     let advances: Vec<f64> = if version.is_periodic() {
         let r = walk_periodic_recorded(&f, steps, Some(&mut traj));

@@ -8,7 +8,7 @@
 
 use crate::LabError;
 use crate::cycles::stride_cycles;
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_control::walk::StepTrajectory;
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS, cycle_variability};
 use biped_model::{Model, Subject};
@@ -67,7 +67,7 @@ pub struct Fig2Walks {
 /// every walk's strides after the 10-step warm-up of the human-likeness measures.
 pub fn fig2(walks: &Fig2Walks) -> Result<Fig2, LabError> {
     let subject = walks.subject;
-    let f = GaitFixture::bundled(subject)?;
+    let f = Gait::bundled(subject)?;
     let model = VariabilityModel::bundled(Version::V3)?;
     let human = f.model();
     let body_weight = human.total_mass() * human.gravity_field().norm();

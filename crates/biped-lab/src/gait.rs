@@ -139,14 +139,14 @@ pub fn show(subject: Subject, dir: Option<&Path>) -> Result<GaitReport, LabError
 /// The normal force after a late touchdown of `f`'s design setting, in body weights.
 fn late_touchdown_normal(f: &GaitFixture) -> Option<f64> {
     use biped_model::Model;
-    let model = f.model();
-    let q_minus = nalgebra::SVector::<f64, 6>::from_column_slice(&f.q_minus);
+    let g = f.gait().ok()?;
+    let model = g.model();
     let weight = model.total_mass() * model.gravity_field().norm();
     biped_control::design::late_touchdown_reaction(
-        &model,
-        &f.shape(),
-        &q_minus,
-        f.ds_minus(),
+        model,
+        &g.shape(),
+        &g.q_minus(),
+        g.ds_minus(),
         f.settings.late_touchdown_shift,
     )
     .map(|r| r.y / weight)
@@ -179,12 +179,12 @@ pub fn walk_at(
     tolerance: f64,
     dir: Option<&Path>,
 ) -> Result<WalkReport, LabError> {
-    let f = load(subject, dir)?;
+    let g = load(subject, dir)?.gait()?;
     Ok(WalkReport {
         subject,
         version: "periodic",
         steps_requested: steps,
-        walk: walk_periodic_at(&f, steps, tolerance, None),
+        walk: walk_periodic_at(&g, steps, tolerance, None),
     })
 }
 
@@ -196,12 +196,12 @@ pub fn walk_recorded(
     dir: Option<&Path>,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> Result<WalkReport, LabError> {
-    let f = load(subject, dir)?;
+    let g = load(subject, dir)?.gait()?;
     Ok(WalkReport {
         subject,
         version: "periodic",
         steps_requested: steps,
-        walk: walk_periodic_at(&f, steps, WALK_TOLERANCE, trajectories),
+        walk: walk_periodic_at(&g, steps, WALK_TOLERANCE, trajectories),
     })
 }
 
@@ -274,7 +274,7 @@ pub fn walk_variable_recorded(
     dir: Option<&Path>,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> Result<VariableWalkReport, LabError> {
-    let f = load(subject, dir)?;
+    let f = load(subject, dir)?.gait()?;
     let model = biped_variability::VariabilityModel::bundled(version)?;
     let w = biped_variability::walk::walk_version_with(
         &f,

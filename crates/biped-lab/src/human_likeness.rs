@@ -7,7 +7,7 @@
 use crate::LabError;
 use crate::adult::{self, AdultReference};
 use crate::cycles::{StrideCycles, stride_cycles};
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_control::walk::{StepRecord, StepTrajectory, WalkOutcome, walk_periodic_recorded};
 use biped_measures::{
     CYCLE_SAMPLES, CycleVariability, GaitMeasures, StanceReaction, TOE_OFF_THRESHOLD_BW,
@@ -128,17 +128,9 @@ pub struct HumanLikeness {
 /// Walk `spec` with its trajectories recorded (the bundled gait and model).
 pub fn simulate(
     spec: &HumanLikenessSpec,
-) -> Result<
-    (
-        GaitFixture,
-        Vec<StepRecord>,
-        WalkOutcome,
-        Vec<StepTrajectory>,
-    ),
-    LabError,
-> {
+) -> Result<(Gait, Vec<StepRecord>, WalkOutcome, Vec<StepTrajectory>), LabError> {
     spec.validate()?;
-    let f = GaitFixture::bundled(spec.subject)?;
+    let f = Gait::bundled(spec.subject)?;
     let model = match spec.version {
         Version::Periodic => None,
         v => Some(VariabilityModel::bundled(v)?),
@@ -150,7 +142,7 @@ pub fn simulate(
 /// Walk `spec` on the gait `f` with the variability `model` (`None`: the periodic gait), with
 /// its trajectories recorded (a sweep's point).
 pub fn simulate_with(
-    f: &GaitFixture,
+    f: &Gait,
     model: Option<&VariabilityModel>,
     spec: &HumanLikenessSpec,
 ) -> Result<(Vec<StepRecord>, WalkOutcome, Vec<StepTrajectory>), LabError> {
@@ -253,7 +245,7 @@ pub const MEASURES: [(&str, &str); 18] = [
 
 /// Measure a walk's completed steps and trajectories against the adult reference.
 pub fn measure(
-    fixture: &GaitFixture,
+    walked: &Gait,
     spec: &HumanLikenessSpec,
     steps: &[StepRecord],
     outcome: &WalkOutcome,
@@ -279,7 +271,7 @@ pub fn measure(
             None
         }
     };
-    let model = fixture.model();
+    let model = walked.model();
     let body_weight = model.total_mass() * model.gravity_field().norm();
     let cycles: StrideCycles = stride_cycles(steps, trajectories, WARM_UP_STEPS, body_weight);
     let joints = match (
@@ -406,7 +398,7 @@ pub fn run(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabError> {
 
 /// Walk and measure on a given gait and model (a sweep's point).
 pub fn run_with(
-    f: &GaitFixture,
+    f: &Gait,
     model: Option<&VariabilityModel>,
     spec: &HumanLikenessSpec,
 ) -> Result<HumanLikeness, LabError> {

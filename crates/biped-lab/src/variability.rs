@@ -2,7 +2,7 @@
 //! variability magnitudes and the λ procedure of Table II, as tables.
 
 use crate::LabError;
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_model::Subject;
 use biped_variability::calibrate::{JointSd, TARGET_SD_DEG, calibrate, measure};
 use biped_variability::tuning::{LAMBDA_P_GRID, LAMBDA_V_GRID, LambdaTrial, choose, trial};
@@ -39,7 +39,7 @@ pub fn calibration(
             "`--strides {strides}`: at least 2 strides are needed for an SD"
         )));
     }
-    let f = GaitFixture::bundled(subject)?;
+    let f = Gait::bundled(subject)?;
     let mut versions = Vec::new();
     for v in Version::VARIABILITY {
         versions.push((
@@ -128,7 +128,7 @@ pub fn tuning(
             "`--sims {sims}`, `--steps {steps}`: both must be at least 1"
         )));
     }
-    let f = GaitFixture::bundled(subject)?;
+    let f = Gait::bundled(subject)?;
     let model = VariabilityModel::bundled(Version::V2)?;
     let pairs: Vec<(f64, f64)> = LAMBDA_P_GRID
         .iter()

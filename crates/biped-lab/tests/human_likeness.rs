@@ -1,6 +1,6 @@
 //! `biped human-likeness` and `biped dfa`, and the recorded quantities they rest on.
 
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_control::walk::{StepTrajectory, walk_periodic_recorded};
 use biped_lab::cycles::{joint_angles, stride_cycles};
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS};
@@ -45,8 +45,8 @@ fn fixture(name: &str) -> String {
 /// are independent.
 #[test]
 fn recorded_ground_reaction_integrates_to_the_momentum_change() {
-    let f = GaitFixture::bundled(Subject::Average).unwrap();
-    let model = f.model();
+    let f = Gait::bundled(Subject::Average).unwrap();
+    let model = f.model().clone();
     let mut traj: Vec<StepTrajectory> = Vec::new();
     let w = walk_periodic_recorded(&f, 2, Some(&mut traj));
     assert_eq!(traj.len(), 2);
@@ -94,8 +94,8 @@ fn joint_angles_follow_the_biomechanics_convention() {
 
 #[test]
 fn periodic_strides_repeat_and_close_the_cycle() {
-    let f = GaitFixture::bundled(Subject::Average).unwrap();
-    let model = f.model();
+    let f = Gait::bundled(Subject::Average).unwrap();
+    let model = f.model().clone();
     let bw = model.total_mass() * model.gravity_field().norm();
     let mut traj = Vec::new();
     let w = walk_periodic_recorded(&f, WARM_UP_STEPS + 6, Some(&mut traj));

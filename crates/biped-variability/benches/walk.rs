@@ -2,7 +2,7 @@
 //! Walk 76 of the default study (seed 2016) is one that completes all 100 steps. Also one cell
 //! of the default study and the walk through the reference path (docs/benchmarks.md).
 
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_model::Subject;
 use biped_variability::walk::{WalkSettings, study_stream, walk_version, walk_version_with};
 use biped_variability::{VariabilityModel, Version};
@@ -10,7 +10,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let f = GaitFixture::bundled(Subject::Average).expect("gait fixture");
+    let f = Gait::bundled(Subject::Average).expect("gait fixture");
     let m = VariabilityModel::bundled(Version::V3).expect("variability model");
     let w = walk_version(&f, &m, 100, 2016, 76);
     assert_eq!(w.record.steps.len(), 100, "walk 76 completes");

@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release -p biped-variability --example accuracy`
 
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_hybrid::integrator::Method;
 use biped_model::Subject;
 use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
@@ -12,7 +12,7 @@ use biped_variability::{VariabilityModel, Version};
 use std::time::Instant;
 
 fn durations(
-    f: &GaitFixture,
+    f: &Gait,
     m: &VariabilityModel,
     s: &WalkSettings,
     subject: Subject,
@@ -31,7 +31,7 @@ fn main() {
     let subjects = [Subject::Slow, Subject::Average, Subject::Fast];
     let fixtures: Vec<_> = subjects
         .iter()
-        .map(|&s| GaitFixture::bundled(s).expect("fixture"))
+        .map(|&s| Gait::bundled(s).expect("fixture"))
         .collect();
     let reference_settings = WalkSettings {
         tolerance: 1e-10,

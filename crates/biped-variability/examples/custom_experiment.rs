@@ -7,7 +7,7 @@
 //!
 //! Run: `cargo run --release -p biped-variability --example custom_experiment`
 
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_control::walk::WalkOutcome;
 use biped_model::Subject;
 use biped_variability::walk::walk_version;
@@ -15,7 +15,7 @@ use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
 
 /// Walks of `model` (out of `walks`) that complete `steps` steps.
-fn completed(gait: &GaitFixture, model: &VariabilityModel, walks: u64, steps: usize) -> usize {
+fn completed(gait: &Gait, model: &VariabilityModel, walks: u64, steps: usize) -> usize {
     model.validate().expect("a valid model");
     (0..walks)
         .into_par_iter()
@@ -26,7 +26,7 @@ fn completed(gait: &GaitFixture, model: &VariabilityModel, walks: u64, steps: us
 }
 
 fn main() {
-    let gait = GaitFixture::bundled(Subject::Average).expect("bundled gait");
+    let gait = Gait::bundled(Subject::Average).expect("bundled gait");
     let v2 = VariabilityModel::bundled(Version::V2).expect("bundled variability model");
     let v3 = VariabilityModel::bundled(Version::V3).expect("bundled variability model");
     let (walks, steps) = (30, 100);

@@ -4,7 +4,7 @@
 //! `cargo run --release -p biped-variability --example step_cost`
 
 use biped_control::controller::{Actuators, Controller, Feedback};
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_control::motion::MeanMotion;
 use biped_control::walk::walk_options;
 use biped_hybrid::step::{split, step_observed};
@@ -15,24 +15,24 @@ use biped_variability::{VariabilityModel, Version};
 use std::time::Instant;
 
 fn main() {
-    let f = GaitFixture::bundled(Subject::Average).expect("fixture");
+    let f = Gait::bundled(Subject::Average).expect("fixture");
     let m = VariabilityModel::bundled(Version::V3).expect("model");
-    let human = f.model();
+    let human = f.model().clone();
     let mean = MeanMotion::new(f.motion());
-    let mut generator = Generator::new(&m, f.step_period, 2016, 76);
+    let mut generator = Generator::new(&m, f.step_period(), 2016, 76);
     let (mut q, mut dq) = f.fixed_point();
     let mut controller = Controller {
         model: &human,
         motion: StepMotion::new(
             mean,
             generator.draw(&start_difference(&human, &f, &mean, &q, &dq)),
-            f.step_period,
+            f.step_period(),
         ),
         phase: f.phase(),
         actuators: Actuators::human6(),
         feedback: Feedback::default(),
     };
-    let opts = walk_options(&f, &human);
+    let opts = walk_options(&f);
     let (mut rhs, mut n, mut acc_steps, mut rej, mut ev) = (0usize, 0usize, 0usize, 0usize, 0usize);
     let phase = f.phase();
     let t0 = Instant::now();

@@ -5,7 +5,7 @@
 
 use crate::generator::{Generator, StartDifference, StepMotion};
 use crate::model::{MAGNITUDE_GROUPS, VariabilityModel};
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_control::motion::{CommandedMotion, MeanMotion};
 use nalgebra::SVector;
 use serde::Serialize;
@@ -38,14 +38,9 @@ fn relabel(y: &SVector<f64, 5>) -> SVector<f64, 5> {
 
 /// Stride-to-stride SDs of hip (swing half: the hip output q2), knee and ankle of one leg over
 /// `strides` kinematic strides.
-pub fn measure(
-    fixture: &GaitFixture,
-    model: &VariabilityModel,
-    strides: usize,
-    seed: u64,
-) -> Vec<JointSd> {
-    let mean = MeanMotion::new(fixture.motion());
-    let t_star = fixture.step_period;
+pub fn measure(gait: &Gait, model: &VariabilityModel, strides: usize, seed: u64) -> Vec<JointSd> {
+    let mean = MeanMotion::new(gait.motion());
+    let t_star = gait.step_period();
     let mut generator = Generator::new(model, t_star, seed, 0);
     let (h0, dh0, _) = mean.eval(0.0);
     // Outputs and slopes at the start of the current step; the periodic start has Δ = 0.
@@ -134,7 +129,7 @@ pub const CALIBRATION_SUBJECT: biped_model::Subject = biped_model::Subject::Aver
 /// generator without the correction polynomial (version 1); calibrate that version and apply
 /// the multipliers to all three.
 pub fn calibrate(
-    fixture: &GaitFixture,
+    gait: &Gait,
     model: &VariabilityModel,
     strides: usize,
     seed: u64,
@@ -145,7 +140,7 @@ pub fn calibrate(
         joint.magnitude_scale /= MAGNITUDE_EMPHASIS[group];
     }
     let mut total = [1.0; 3];
-    let mut table = measure(fixture, &m, strides, seed);
+    let mut table = measure(gait, &m, strides, seed);
     for _ in 0..iterations {
         let factors: Vec<f64> = table
             .iter()
@@ -162,7 +157,7 @@ pub fn calibrate(
         for (t, f) in total.iter_mut().zip(&factors) {
             *t *= f;
         }
-        table = measure(fixture, &m, strides, seed);
+        table = measure(gait, &m, strides, seed);
     }
     (total, table)
 }

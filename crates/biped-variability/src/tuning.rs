@@ -17,7 +17,7 @@
 use crate::generator::StepDraw;
 use crate::model::VariabilityModel;
 use crate::walk::walk_version;
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_control::walk::WalkOutcome;
 use serde::Serialize;
 
@@ -95,7 +95,7 @@ impl LambdaTrial {
 /// Walk `sims` walks of `steps` steps (streams (seed, 0..sims)) with λ set on every joint of
 /// `model` (a version with the correction polynomial).
 pub fn trial(
-    fixture: &GaitFixture,
+    gait: &Gait,
     model: &VariabilityModel,
     lambda_p: f64,
     lambda_v: f64,
@@ -106,7 +106,7 @@ pub fn trial(
     let m = with_lambda(model, lambda_p, lambda_v);
     let (mut completed, mut taken, mut n, mut at_limit, mut sq) = (0, 0, 0, 0, 0.0);
     for index in 0..sims as u64 {
-        let w = walk_version(fixture, &m, steps, seed, index);
+        let w = walk_version(gait, &m, steps, seed, index);
         if w.record.outcome == WalkOutcome::Completed {
             completed += 1;
         }

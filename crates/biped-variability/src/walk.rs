@@ -3,7 +3,7 @@
 use crate::generator::{Generator, StartDifference, StepDraw, StepMotion};
 use crate::model::VariabilityModel;
 use biped_control::controller::{Actuators, Controller, Feedback};
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_control::motion::{CommandedMotion, MeanMotion};
 use biped_control::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord, walk, walk_options_at};
 use biped_hybrid::integrator::Method;
@@ -50,12 +50,12 @@ pub fn study_stream(subject: biped_model::Subject, sim: u64) -> u64 {
 /// The start-of-step difference of state (q⁺, q̇⁺) against the mean motion.
 pub fn start_difference(
     model: &Human6,
-    fixture: &GaitFixture,
+    gait: &Gait,
     mean: &MeanMotion<5, 6>,
     q: &SVector<f64, 6>,
     dq: &SVector<f64, 6>,
 ) -> StartDifference {
-    let phase = fixture.phase();
+    let phase = gait.phase();
     let pk = phase.variable.kinematics(model, q, dq);
     let s_plus = phase.s_of_theta(pk.theta);
     let ds = phase.scale() * (pk.gradient * dq)[0];
@@ -70,16 +70,16 @@ pub fn start_difference(
     }
 }
 
-/// Walk `steps` steps of `fixture`'s subject with variability `model`, random stream
+/// Walk `steps` steps of `gait`'s subject with variability `model`, random stream
 /// (seed, walk_index).
 pub fn walk_version(
-    fixture: &GaitFixture,
+    gait: &Gait,
     model: &VariabilityModel,
     steps: usize,
     seed: u64,
     walk_index: u64,
 ) -> VariabilityWalk {
-    walk_version_recorded(fixture, model, steps, seed, walk_index, None)
+    walk_version_recorded(gait, model, steps, seed, walk_index, None)
 }
 
 /// How a walk is simulated beyond its variability model.
@@ -118,7 +118,7 @@ impl Default for WalkSettings {
 
 /// [`walk_version`], also recording each completed step's joint angles into `trajectories`.
 pub fn walk_version_recorded(
-    fixture: &GaitFixture,
+    gait: &Gait,
     model: &VariabilityModel,
     steps: usize,
     seed: u64,
@@ -126,7 +126,7 @@ pub fn walk_version_recorded(
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> VariabilityWalk {
     walk_version_with(
-        fixture,
+        gait,
         model,
         &WalkSettings::default(),
         steps,
@@ -138,7 +138,7 @@ pub fn walk_version_recorded(
 
 /// [`walk_version_recorded`] with chosen [`WalkSettings`].
 pub fn walk_version_with(
-    fixture: &GaitFixture,
+    gait: &Gait,
     model: &VariabilityModel,
     settings: &WalkSettings,
     steps: usize,
@@ -146,25 +146,24 @@ pub fn walk_version_with(
     walk_index: u64,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> VariabilityWalk {
-    let human = fixture.model();
-    let mean = MeanMotion::new(fixture.motion());
-    let t_star = fixture.step_period;
+    let human = gait.model();
+    let mean = MeanMotion::new(gait.motion());
+    let t_star = gait.step_period();
     let mut generator = Generator::new(model, t_star, seed, walk_index);
-    let (q0, dq0) = fixture.fixed_point();
-    let first = generator.draw(&start_difference(&human, fixture, &mean, &q0, &dq0));
+    let (q0, dq0) = gait.fixed_point();
+    let first = generator.draw(&start_difference(human, gait, &mean, &q0, &dq0));
     let mut controller = Controller {
-        model: &human,
+        model: human,
         motion: StepMotion::new(mean, first, t_star),
-        phase: fixture.phase(),
+        phase: gait.phase(),
         actuators: Actuators::human6(),
         feedback: settings.feedback,
     };
-    let mut opts = walk_options_at(fixture, &human, settings.tolerance);
+    let mut opts = walk_options_at(gait, settings.tolerance);
     opts.check_ground_reaction = settings.contact_checks;
     opts.check_impact = settings.contact_checks;
     opts.integrator.method = settings.method;
-    let phase = fixture.phase();
-    let s_of = |q: &SVector<f64, 6>| phase.s_of_theta(phase.variable.theta(&human, q));
+    let s_of = |q: &SVector<f64, 6>| gait.s_of(q);
     // Grown as steps are drawn, never sized by the requested count.
     let mut draws = Vec::new();
     let mut plan =
@@ -172,7 +171,7 @@ pub fn walk_version_with(
             let draw = if index == 0 {
                 first
             } else {
-                generator.draw(&start_difference(&human, fixture, &mean, q, dq))
+                generator.draw(&start_difference(human, gait, &mean, q, dq))
             };
             motion.draw = draw;
             draws.push(draw);
@@ -180,7 +179,7 @@ pub fn walk_version_with(
     let record = if settings.reference_path {
         let mut reference = ReferencePath(controller);
         walk(
-            &human,
+            human,
             &mut reference,
             q0,
             dq0,
@@ -192,7 +191,7 @@ pub fn walk_version_with(
         )
     } else {
         walk(
-            &human,
+            human,
             &mut controller,
             q0,
             dq0,

@@ -1,14 +1,14 @@
 //! The walks' integration: accuracy at the default tolerance and the fast closed-loop path
 //! against the reference path (docs/benchmarks.md, "Accuracy and cost").
 
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_control::walk::{WALK_TOLERANCE, walk_periodic_at};
 use biped_model::Subject;
 use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
 use biped_variability::{VariabilityModel, Version};
 
 fn durations(subject: Subject, sim: u64, settings: &WalkSettings, steps: usize) -> Vec<f64> {
-    let f = GaitFixture::bundled(subject).unwrap();
+    let f = Gait::bundled(subject).unwrap();
     let m = VariabilityModel::bundled(Version::V3).unwrap();
     let w = walk_version_with(
         &f,
@@ -50,11 +50,11 @@ fn version3_step_durations_at_the_default_tolerance_are_within_1e_5_s() {
 #[test]
 fn the_periodic_step_duration_is_within_1e_5_s_of_the_fixture() {
     for subject in Subject::ALL {
-        let f = GaitFixture::bundled(subject).unwrap();
+        let f = Gait::bundled(subject).unwrap();
         let w = walk_periodic_at(&f, 40, WALK_TOLERANCE, None);
         assert_eq!(w.steps.len(), 40);
         for s in &w.steps {
-            let e = (s.duration - f.step_period).abs();
+            let e = (s.duration - f.step_period()).abs();
             assert!(e <= 1e-5, "{subject:?}: |T − T*| = {e:e} s");
         }
     }
@@ -92,7 +92,7 @@ fn the_joint_solve_walks_like_the_reference_path() {
 /// take the same steps and end the same way; none ends by a numerical failure.
 #[test]
 fn version1_walks_fall_alike_on_both_paths() {
-    let f = GaitFixture::bundled(Subject::Slow).unwrap();
+    let f = Gait::bundled(Subject::Slow).unwrap();
     let m = VariabilityModel::bundled(Version::V1).unwrap();
     for sim in [3, 4, 6] {
         let fast = WalkSettings {

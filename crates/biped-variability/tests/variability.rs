@@ -1,6 +1,6 @@
 //! Properties of the variability generator and the correction polynomial (seeded proptest).
 
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_control::motion::{CommandedMotion, MeanMotion};
 use biped_model::Subject;
 use biped_variability::generator::{Correction, Generator, StepMotion};
@@ -49,7 +49,7 @@ fn correction_polynomial_meets_its_five_conditions() {
 }
 
 /// Perturbed post-impact states of the average gait.
-fn perturbed(f: &GaitFixture) -> impl Strategy<Value = (SVector<f64, 6>, SVector<f64, 6>)> {
+fn perturbed(f: &Gait) -> impl Strategy<Value = (SVector<f64, 6>, SVector<f64, 6>)> {
     let (q, dq) = f.fixed_point();
     (
         proptest::collection::vec(-0.03..0.03f64, 6),
@@ -82,18 +82,18 @@ fn with_invariance_only(mut m: VariabilityModel) -> VariabilityModel {
 }
 
 fn outputs_after_draw(
-    f: &GaitFixture,
+    f: &Gait,
     m: &VariabilityModel,
     q: &SVector<f64, 6>,
     dq: &SVector<f64, 6>,
     seed: u64,
 ) -> (f64, f64) {
-    let model = f.model();
+    let model = f.model().clone();
     let mean = MeanMotion::new(f.motion());
     let diff = start_difference(&model, f, &mean, q, dq);
-    let draw = Generator::new(m, f.step_period, seed, 0).draw(&diff);
-    let c = f.controller(&model);
-    let motion = StepMotion::new(mean, draw, f.step_period);
+    let draw = Generator::new(m, f.step_period(), seed, 0).draw(&diff);
+    let c = f.controller();
+    let motion = StepMotion::new(mean, draw, f.step_period());
     let phase = c.phase;
     let controller = biped_control::controller::Controller {
         model: &model,
@@ -108,7 +108,7 @@ fn outputs_after_draw(
 
 #[test]
 fn full_invariance_weight_or_full_correction_gives_zero_outputs_at_the_start() {
-    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    let f = Gait::bundled(Subject::Average).unwrap();
     // All blend weight on hybrid invariance (with and without correction).
     for version in [Version::V1, Version::V2] {
         let m = with_invariance_only(VariabilityModel::bundled(version).unwrap());
@@ -146,17 +146,17 @@ fn full_invariance_weight_or_full_correction_gives_zero_outputs_at_the_start() {
 
 #[test]
 fn with_partial_lambda_the_variability_covers_the_rest_of_the_difference() {
-    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    let f = Gait::bundled(Subject::Average).unwrap();
     let mut m = with_invariance_only(VariabilityModel::bundled(Version::V2).unwrap());
     m.hip.lambda_p = 0.3;
     m.hip.lambda_v = 0.6;
-    let model = f.model();
+    let model = f.model().clone();
     let mean = MeanMotion::new(f.motion());
     runner(64)
         .run(&(perturbed(&f), 0u64..1000), |((q, dq), seed)| {
             let diff = start_difference(&model, &f, &mean, &q, &dq);
-            let draw = Generator::new(&m, f.step_period, seed, 0).draw(&diff);
-            let (v, d, _) = draw.fourier[0].eval(diff.s_plus, diff.s_plus, f.step_period);
+            let draw = Generator::new(&m, f.step_period(), seed, 0).draw(&diff);
+            let (v, d, _) = draw.fourier[0].eval(diff.s_plus, diff.s_plus, f.step_period());
             prop_assert!((v - 0.7 * diff.position[0]).abs() < 1e-12);
             prop_assert!(
                 (d - 0.4 * diff.velocity[0]).abs() < 1e-10 * (1.0 + diff.velocity[0].abs())
@@ -173,14 +173,14 @@ fn with_partial_lambda_the_variability_covers_the_rest_of_the_difference() {
 
 #[test]
 fn commanded_motion_is_continuous_at_s_c() {
-    let f = GaitFixture::bundled(Subject::Fast).unwrap();
+    let f = Gait::bundled(Subject::Fast).unwrap();
     let m = VariabilityModel::bundled(Version::V2).unwrap();
-    let model = f.model();
+    let model = f.model().clone();
     let mean = MeanMotion::new(f.motion());
     let (q, dq) = f.fixed_point();
     let diff = start_difference(&model, &f, &mean, &(q * 1.01), &(dq * 0.97));
-    let draw = Generator::new(&m, f.step_period, 7, 3).draw(&diff);
-    let motion = StepMotion::new(mean, draw, f.step_period);
+    let draw = Generator::new(&m, f.step_period(), 7, 3).draw(&diff);
+    let motion = StepMotion::new(mean, draw, f.step_period());
     // Across s_c the change is what the slope (curvature) accounts for: no jump.
     let e = 1e-9;
     let (l, r) = (motion.eval(m.s_c - e), motion.eval(m.s_c + e));
@@ -195,7 +195,7 @@ fn commanded_motion_is_continuous_at_s_c() {
 
 #[test]
 fn version3_stance_ankle_stays_in_its_reduced_range() {
-    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    let f = Gait::bundled(Subject::Average).unwrap();
     let m = VariabilityModel::bundled(Version::V3).unwrap();
     let j = m.stance_ankle;
     let limit = j.range_sd * m.magnitudes[j.magnitude].sd * j.magnitude_scale;
@@ -208,12 +208,12 @@ fn version3_stance_ankle_stays_in_its_reduced_range() {
         v2.magnitude_scale
     );
     assert!(j.lambda_p == 0.88 && j.lambda_v == 0.95);
-    let model = f.model();
+    let model = f.model().clone();
     let mean = MeanMotion::new(f.motion());
     runner(128)
         .run(&(perturbed(&f), 0u64..10_000), |((q, dq), seed)| {
             let diff = start_difference(&model, &f, &mean, &q, &dq);
-            let draw = Generator::new(&m, f.step_period, seed, 1).draw(&diff);
+            let draw = Generator::new(&m, f.step_period(), seed, 1).draw(&diff);
             let ankle = draw.fourier[3];
             prop_assert!(
                 ankle.max_magnitude() <= limit * (1.0 + 1e-12),
@@ -227,7 +227,7 @@ fn version3_stance_ankle_stays_in_its_reduced_range() {
 
 #[test]
 fn walks_are_reproducible_and_independent_of_their_batch() {
-    let f = GaitFixture::bundled(Subject::Slow).unwrap();
+    let f = Gait::bundled(Subject::Slow).unwrap();
     let m = VariabilityModel::bundled(Version::V2).unwrap();
     let a = walk_version(&f, &m, 12, 42, 2);
     let b = walk_version(&f, &m, 12, 42, 2);
@@ -284,7 +284,7 @@ fn bad_models_name_the_field_and_range() {
 #[test]
 fn kinematic_sd_follows_the_magnitudes() {
     use biped_variability::calibrate::measure;
-    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    let f = Gait::bundled(Subject::Average).unwrap();
     let mut m = VariabilityModel::bundled(Version::V1).unwrap();
     // Random draws only, no clamping: the SD is proportional to the magnitude scale.
     for j in [
@@ -346,7 +346,7 @@ fn the_shipped_magnitudes_hold_their_kinematic_calibration() {
     use biped_variability::calibrate::{
         CALIBRATION_SEED, CALIBRATION_STRIDES, CALIBRATION_SUBJECT, TARGET_SD_DEG, calibrate,
     };
-    let f = GaitFixture::bundled(CALIBRATION_SUBJECT).unwrap();
+    let f = Gait::bundled(CALIBRATION_SUBJECT).unwrap();
     let (multipliers, table) = calibrate(
         &f,
         &VariabilityModel::bundled(Version::V1).unwrap(),
@@ -397,7 +397,7 @@ fn the_shipped_lambdas_are_the_procedures_lambda_p_and_the_calibrations_lambda_v
         LAMBDA_P_GRID, LAMBDA_V_GRID, TUNING_SEED, TUNING_STEPS, TUNING_SUBJECT, TUNING_WALKS,
         choose, trial,
     };
-    let f = GaitFixture::bundled(TUNING_SUBJECT).unwrap();
+    let f = Gait::bundled(TUNING_SUBJECT).unwrap();
     let v2 = VariabilityModel::bundled(Version::V2).unwrap();
     let trials: Vec<_> = LAMBDA_P_GRID
         .iter()
@@ -425,7 +425,7 @@ fn the_shipped_lambdas_are_the_procedures_lambda_p_and_the_calibrations_lambda_v
 fn the_feedback_of_a_walk_can_be_chosen() {
     use biped_control::controller::Feedback;
     use biped_variability::walk::{WalkSettings, walk_version_with};
-    let f = GaitFixture::bundled(Subject::Average).unwrap();
+    let f = Gait::bundled(Subject::Average).unwrap();
     let m = VariabilityModel::bundled(Version::V3).unwrap();
     let default = walk_version(&f, &m, 6, 9, 1);
     let same = walk_version_with(&f, &m, &WalkSettings::default(), 6, 9, 1, None);

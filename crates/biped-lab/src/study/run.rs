@@ -3,7 +3,7 @@
 use super::{Shard, StepBeforeFall, StudySpec, WalkLine};
 use crate::LabError;
 use crate::limits;
-use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_control::walk::{FallDirection, WalkOutcome};
 use biped_model::Subject;
 use biped_variability::walk::{study_stream, walk_version_with};
@@ -47,7 +47,7 @@ pub fn run(
 #[derive(Clone, Debug)]
 pub struct StudyInputs {
     /// The gait of each subject.
-    pub fixtures: Vec<(Subject, GaitFixture)>,
+    pub gaits: Vec<(Subject, Gait)>,
     /// The variability model of each version.
     pub models: Vec<(Version, VariabilityModel)>,
 }
@@ -55,15 +55,15 @@ pub struct StudyInputs {
 impl StudyInputs {
     /// The bundled gaits and models of `spec`'s subjects and versions.
     pub fn bundled(spec: &StudySpec) -> Result<Self, LabError> {
-        let mut fixtures = Vec::new();
+        let mut gaits = Vec::new();
         for &s in &spec.subjects {
-            fixtures.push((s, GaitFixture::bundled(s)?));
+            gaits.push((s, Gait::bundled(s)?));
         }
         let mut models = Vec::new();
         for &v in &spec.versions {
             models.push((v, VariabilityModel::bundled(v)?));
         }
-        Ok(StudyInputs { fixtures, models })
+        Ok(StudyInputs { gaits, models })
     }
 }
 
@@ -105,11 +105,11 @@ pub fn run_with(
     if let Some(s) = shard {
         s.validate()?;
     }
-    let (fixtures, models) = (&inputs.fixtures, &inputs.models);
+    let (gaits, models) = (&inputs.gaits, &inputs.models);
     if let Some(s) = spec
         .subjects
         .iter()
-        .find(|s| !fixtures.iter().any(|(x, _)| x == *s))
+        .find(|s| !gaits.iter().any(|(x, _)| x == *s))
     {
         return Err(LabError::Usage(format!(
             "no gait given for subject {}",
@@ -147,7 +147,7 @@ pub fn run_with(
                 if done.contains(&index) || stop.load(Ordering::SeqCst) {
                     return None;
                 }
-                let f = &fixtures.iter().find(|(s, _)| *s == subject)?.1;
+                let f = &gaits.iter().find(|(s, _)| *s == subject)?.1;
                 let m = &models.iter().find(|(v, _)| *v == version)?.1;
                 let w = walk_version_with(
                     f,

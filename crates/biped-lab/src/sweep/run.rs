@@ -13,6 +13,7 @@ use crate::study::{
 };
 use biped_control::design::{DesignSettings, HumanReference};
 use biped_control::fixture::GaitFixture;
+use biped_control::human_gait::Gait;
 use biped_model::Subject;
 use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
@@ -199,11 +200,11 @@ const RECALIBRATION_ITERATIONS: usize = 3;
 /// The multipliers of the shipped magnitudes (hip, knee, ankle) that the kinematic calibration
 /// (docs/variability.md) gives on a point's gaits: the procedure that is rerun whenever the
 /// gaits are redesigned, so a point is evaluated as it would ship.
-pub fn recalibration(fixtures: &[(Subject, GaitFixture)]) -> Result<[f64; 3], LabError> {
+pub fn recalibration(gaits: &[(Subject, Gait)]) -> Result<[f64; 3], LabError> {
     use biped_variability::calibrate::{
         CALIBRATION_SEED, CALIBRATION_STRIDES, CALIBRATION_SUBJECT, calibrate,
     };
-    let f = fixtures
+    let f = gaits
         .iter()
         .find(|(s, _)| *s == CALIBRATION_SUBJECT)
         .map(|(_, f)| f)
@@ -298,8 +299,10 @@ fn design_outcome(subject: Subject, r: &Result<GaitFixture, String>) -> DesignOu
                 sim: 0,
                 contact_checks: true,
             };
-            let grf = human_likeness::run_with(f, None, &spec)
+            let grf = f
+                .gait()
                 .ok()
+                .and_then(|g| human_likeness::run_with(&g, None, &spec).ok())
                 .and_then(|h| h.stance_reaction.map(|r| r.peak_bw));
             DesignOutcome {
                 subject,
@@ -322,11 +325,11 @@ pub fn run_point(
     cache: Option<&Path>,
 ) -> Result<PointRecord, LabError> {
     let (d, key) = design_settings(point);
-    let gaits: Vec<(Subject, Result<GaitFixture, String>)> = Subject::ALL
+    let designed: Vec<(Subject, Result<GaitFixture, String>)> = Subject::ALL
         .par_iter()
         .map(|&s| (s, gait(s, &d, &key, cache)))
         .collect();
-    let designs: Vec<DesignOutcome> = gaits
+    let designs: Vec<DesignOutcome> = designed
         .par_iter()
         .map(|(s, r)| design_outcome(*s, r))
         .collect();
@@ -343,15 +346,15 @@ pub fn run_point(
         sweep: String::new(),
         check: String::new(),
     };
-    if gaits.iter().any(|(_, r)| r.is_err()) {
+    if designed.iter().any(|(_, r)| r.is_err()) {
         record.seal(config);
         return Ok(record);
     }
-    let fixtures: Vec<(Subject, GaitFixture)> = gaits
+    let gaits: Vec<(Subject, Gait)> = designed
         .into_iter()
-        .map(|(s, r)| (s, r.expect("checked above")))
-        .collect();
-    record.recalibration = Some(recalibration(&fixtures)?);
+        .map(|(s, r)| Ok((s, r.expect("checked above").gait()?)))
+        .collect::<Result<_, LabError>>()?;
+    record.recalibration = Some(recalibration(&gaits)?);
     let mut models = Vec::new();
     for v in Version::VARIABILITY {
         models.push((v, variability_model(point, v, record.recalibration)?));
@@ -366,7 +369,7 @@ pub fn run_point(
         tolerance: biped_control::walk::WALK_TOLERANCE,
     };
     let inputs = StudyInputs {
-        fixtures: fixtures.clone(),
+        gaits: gaits.clone(),
         models: models.clone(),
     };
     let lines = run_with(
@@ -408,10 +411,10 @@ pub fn run_point(
     // Every long walk of every subject, in parallel: simulations 0, 1, … of `long_walks`; the
     // first is measured, the others count their completed strides.
     let walks = config.long_walks;
-    let long: Vec<Result<HumanLikeness, LabError>> = (0..fixtures.len() * walks)
+    let long: Vec<Result<HumanLikeness, LabError>> = (0..gaits.len() * walks)
         .into_par_iter()
         .map(|i| {
-            let (subject, f) = &fixtures[i / walks];
+            let (subject, f) = &gaits[i / walks];
             let spec = HumanLikenessSpec {
                 subject: *subject,
                 version: Version::V3,
@@ -424,7 +427,7 @@ pub fn run_point(
         })
         .collect();
     let mut long = long.into_iter();
-    for (subject, _) in &fixtures {
+    for (subject, _) in &gaits {
         let these = long.by_ref().take(walks);
         record
             .human

@@ -1,0 +1,166 @@
+//! A designed gait of the human model as walks use it: read once from its gait file
+//! ([`crate::fixture::GaitFixture::gait`]) into fixed-size vectors, with its model, its Bézier
+//! mean motion, its phase variable and its fixed point. Walks and controllers take this type,
+//! so they depend neither on the file format nor on the design optimiser.
+
+use crate::bezier::Bezier;
+use crate::controller::{Actuators, Controller, Feedback};
+use crate::gait::GaitShape;
+use crate::motion::MeanMotion;
+use crate::phase::{Phase, PhaseVariable};
+use biped_model::{Human6, Subject};
+use nalgebra::SVector;
+
+/// Bézier order of the mean motion (paper eq. 8).
+pub const ORDER: usize = 5;
+/// Coefficients per output.
+pub const COEFFS: usize = ORDER + 1;
+/// Number of coordinates of the human model (q1…q6).
+pub const COORDINATES: usize = 6;
+/// Number of outputs (q2…q6).
+pub const OUTPUTS: usize = 5;
+/// The shape of a human gait: mean motion, phase variable, θ⁺ and θ⁻.
+pub type HumanShape = GaitShape<COORDINATES, OUTPUTS, COEFFS>;
+/// The controller of a human gait under its mean motion.
+pub type HumanController<'m> =
+    Controller<'m, Human6, MeanMotion<OUTPUTS, COEFFS>, COORDINATES, 8, OUTPUTS>;
+
+/// A periodic gait of the human model, built once from a checked gait file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gait {
+    subject: Subject,
+    model: Human6,
+    motion: Bezier<OUTPUTS, COEFFS>,
+    phase: Phase<COORDINATES>,
+    q_plus: SVector<f64, COORDINATES>,
+    dq_plus: SVector<f64, COORDINATES>,
+    q_minus: SVector<f64, COORDINATES>,
+    dq_minus: SVector<f64, COORDINATES>,
+    step_period: f64,
+    speed: f64,
+}
+
+/// The parts of a [`Gait`], for [`Gait::new`].
+#[derive(Clone, Debug)]
+pub struct GaitParts {
+    /// Which subject.
+    pub subject: Subject,
+    /// The model.
+    pub model: Human6,
+    /// The shape: mean motion h_cM, phase variable, θ⁺ < θ⁻.
+    pub shape: HumanShape,
+    /// Post-impact fixed point (q⁺, q̇⁺).
+    pub fixed_point: (SVector<f64, COORDINATES>, SVector<f64, COORDINATES>),
+    /// Pre-impact state (q⁻, q̇⁻) of the periodic step.
+    pub pre_impact: (SVector<f64, COORDINATES>, SVector<f64, COORDINATES>),
+    /// Step period T* \[s\].
+    pub step_period: f64,
+    /// Speed of the periodic gait \[m/s\].
+    pub speed: f64,
+}
+
+impl Gait {
+    /// The gait of `parts` (checked by whoever read them: the gait file's validation).
+    pub fn new(parts: GaitParts) -> Self {
+        let GaitParts {
+            subject,
+            model,
+            shape,
+            fixed_point: (q_plus, dq_plus),
+            pre_impact: (q_minus, dq_minus),
+            step_period,
+            speed,
+        } = parts;
+        Gait {
+            subject,
+            model,
+            motion: shape.motion,
+            phase: shape.phase(),
+            q_plus,
+            dq_plus,
+            q_minus,
+            dq_minus,
+            step_period,
+            speed,
+        }
+    }
+
+    /// Which subject.
+    pub fn subject(&self) -> Subject {
+        self.subject
+    }
+
+    /// The model of this gait.
+    pub fn model(&self) -> &Human6 {
+        &self.model
+    }
+
+    /// The mean motion h_cM.
+    pub fn motion(&self) -> Bezier<OUTPUTS, COEFFS> {
+        self.motion
+    }
+
+    /// The phase variable with θ⁺, θ⁻.
+    pub fn phase(&self) -> Phase<COORDINATES> {
+        self.phase
+    }
+
+    /// The completed gait shape (mean motion and phase variable with θ⁺, θ⁻).
+    pub fn shape(&self) -> HumanShape {
+        GaitShape {
+            motion: self.motion,
+            variable: PhaseVariable::HipProgression,
+            theta_plus: self.phase.theta_plus,
+            theta_minus: self.phase.theta_minus,
+        }
+    }
+
+    /// Post-impact fixed point (q⁺, q̇⁺).
+    pub fn fixed_point(&self) -> (SVector<f64, COORDINATES>, SVector<f64, COORDINATES>) {
+        (self.q_plus, self.dq_plus)
+    }
+
+    /// Pre-impact configuration q⁻ of the periodic step.
+    pub fn q_minus(&self) -> SVector<f64, COORDINATES> {
+        self.q_minus
+    }
+
+    /// Pre-impact velocity q̇⁻ of the periodic step.
+    pub fn dq_minus(&self) -> SVector<f64, COORDINATES> {
+        self.dq_minus
+    }
+
+    /// Step period T* \[s\].
+    pub fn step_period(&self) -> f64 {
+        self.step_period
+    }
+
+    /// Speed of the periodic gait \[m/s\].
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    /// ṡ just before the periodic touchdown.
+    pub fn ds_minus(&self) -> f64 {
+        let phase = self.phase;
+        let (q, dq) = (self.q_minus, self.dq_minus);
+        phase.scale() * (phase.variable.kinematics(&self.model, &q, &dq).gradient * dq)[0]
+    }
+
+    /// The phase s of configuration `q`.
+    pub fn s_of(&self, q: &SVector<f64, COORDINATES>) -> f64 {
+        self.phase
+            .s_of_theta(self.phase.variable.theta(&self.model, q))
+    }
+
+    /// The controller of the periodic gait, on this gait's model.
+    pub fn controller(&self) -> HumanController<'_> {
+        Controller {
+            model: &self.model,
+            motion: MeanMotion::new(self.motion),
+            phase: self.phase,
+            actuators: Actuators::human6(),
+            feedback: Feedback::default(),
+        }
+    }
+}
