@@ -2,8 +2,8 @@
 //! one periodic step (≤ 0.5 ms) and a 100-step periodic walk (≤ 50 ms), one core.
 //! Figures: docs/benchmarks.md.
 
-use biped_control::human_gait::Gait;
-use biped_control::walk::{walk, walk_options};
+use biped_control::human::gait::Gait;
+use biped_control::human::walk::{walk, walk_options};
 use biped_hybrid::integrator::OdeSystem;
 use biped_hybrid::step::{Flow, join, step};
 use biped_model::Subject;

@@ -4,7 +4,7 @@
 //! sum with binomial coefficients (not de Casteljau) for the values, degree elevation and
 //! curves with known closed forms.
 
-use biped_control::bezier::{Bezier, Bezier5, bernstein_basis};
+use biped_control::hzd::bezier::{Bezier, Bezier5, bernstein_basis};
 use nalgebra::{SMatrix, SVector, Vector1, Vector3};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;

@@ -1,8 +1,9 @@
 //! The controller and the designed gaits, against the physics they promise.
 
-use biped_control::controller::{Actuators, Feedback};
-use biped_control::fixture::{GaitFixture, confirm_options};
-use biped_control::gait::{GaitShape, analyse};
+use biped_control::human::design::confirm_options;
+use biped_control::human::fixture::GaitFixture;
+use biped_control::hzd::controller::{Actuators, Feedback};
+use biped_control::hzd::zero_dynamics::{GaitShape, analyse};
 use biped_hybrid::integrator::{DenseStep, Direction, EventSpec, FnEvent, Integrator};
 use biped_hybrid::periodic::poincare_map;
 use biped_hybrid::step::{DynamicsAt, Flow, join, split, step};
@@ -194,8 +195,11 @@ fn feedback_torques_reproduce_the_acceleration_and_linearise_the_outputs() {
 fn the_periodic_walk_repeats_itself() {
     let f = fixture(Subject::Slow);
     let g = f.gait().unwrap();
-    let record = biped_control::walk::walk_periodic(&g, 5);
-    assert_eq!(record.outcome, biped_control::walk::WalkOutcome::Completed);
+    let record = biped_control::human::walk::walk_periodic(&g, 5);
+    assert_eq!(
+        record.outcome,
+        biped_control::human::walk::WalkOutcome::Completed
+    );
     for s in &record.steps {
         assert!((s.duration - f.step_period).abs() < 1e-6);
         assert!((s.speed - f.speed).abs() < 1e-5);
@@ -210,7 +214,7 @@ fn the_periodic_walk_repeats_itself() {
         &mut c,
         &q,
         &(dq * 0.2),
-        &biped_control::walk::walk_options(&g),
+        &biped_control::human::walk::walk_options(&g),
     );
     assert!(
         r.is_err(),
@@ -220,7 +224,7 @@ fn the_periodic_walk_repeats_itself() {
 
 #[test]
 fn mean_motion_extension_is_smooth_and_ends_at_constant_velocity() {
-    use biped_control::motion::{CommandedMotion, EXTENSION_BLEND, MeanMotion};
+    use biped_control::hzd::motion::{CommandedMotion, EXTENSION_BLEND, MeanMotion};
     let f = fixture(Subject::Average);
     let g = f.gait().unwrap();
     let m = MeanMotion::new(g.motion());
@@ -261,7 +265,7 @@ fn mean_motion_extension_is_smooth_and_ends_at_constant_velocity() {
 
 #[test]
 fn designs_keep_the_stance_foot_loaded_after_a_late_touchdown() {
-    use biped_control::design::{DesignSettings, late_touchdown_reaction};
+    use biped_control::human::design::{DesignSettings, late_touchdown_reaction};
     let settings = DesignSettings::default();
     for subject in Subject::ALL {
         let f = fixture(subject);
@@ -304,13 +308,14 @@ fn designs_keep_the_stance_foot_loaded_after_a_late_touchdown() {
 /// design bounded to 1.6 BW stays within the penalty's few per cent of it over the whole step.
 #[test]
 fn a_normal_force_bound_caps_the_periodic_ground_reaction() {
-    use biped_control::design::{DesignSettings, Problem, SubjectTargets};
-    use biped_control::reference::ReferenceSet;
+    use biped_control::human::design::{DesignSettings, Problem};
+    use biped_control::human::reference::ReferenceSet;
+    use biped_control::human::targets::SubjectTargets;
     use biped_model::Human6;
     let subject = Subject::Average;
     let model = Human6::for_subject(subject);
     let weight = model.total_mass() * model.gravity_field().norm();
-    let peak = |samples: &[biped_control::gait::GaitSample<6, 5>]| {
+    let peak = |samples: &[biped_control::hzd::zero_dynamics::GaitSample<6, 5>]| {
         samples
             .iter()
             .map(|s| s.ground_reaction.y / weight)

@@ -1,7 +1,7 @@
 //! Tests of the Schwartz et al. (2008) reference curves and of the model ↔ biomechanics
 //! conventions (docs/model.md, §6).
 
-use biped_control::reference::{
+use biped_control::human::reference::{
     AnkleConvention, BUNDLED_CSV, Curve, HipMeasure, Joint, JointAngles, LegRole, ReferenceError,
     ReferenceSet, SAMPLES, SpeedClass, TargetOptions, biomechanics_to_model,
     biomechanics_to_model_with, cycle_pct, model_to_biomechanics, model_to_biomechanics_with,

@@ -1,8 +1,8 @@
 //! The three-link walker of Westervelt et al. (2007) under the generic controller: commanded
 //! motion, actuators, the switching surface, the transient and the period-one orbit.
 
-use biped_control::motion::CommandedMotion;
-use biped_control::three_link::{
+use biped_control::hzd::motion::CommandedMotion;
+use biped_control::hzd::three_link::{
     ALPHA, COEFFICIENTS, DEFAULT_STEPS, EPSILON, OMEGA1_MINUS, SwitchingAngleThreeLink, THETA1_D,
     ThreeLinkError, ThreeLinkMotion, ThreeLinkResult, actuators, controller, initial_pre_impact,
     phase, run, run_from, step_options, zero_dynamics_state,

@@ -4,7 +4,7 @@
 //! (`fixtures/adult_reference.toml`). All are embedded at compile time from `fixtures/`, where
 //! each folder keeps its source note and licence.
 
-use biped_control::reference::{DORSCHKY_P01_CSV, MeanSdTable, WINTER_CSV};
+use biped_control::human::reference::{DORSCHKY_P01_CSV, MeanSdTable, WINTER_CSV};
 use biped_measures::CYCLE_SAMPLES;
 use serde::Deserialize;
 use std::sync::OnceLock;

@@ -5,8 +5,8 @@
 //! metre ticks, and a camera that follows the hip.
 
 use crate::LabError;
-use biped_control::human_gait::Gait;
-use biped_control::walk::{StepTrajectory, walk_periodic_recorded};
+use biped_control::human::gait::Gait;
+use biped_control::human::walk::{StepTrajectory, walk_periodic_recorded};
 use biped_model::{Human6, Model, Subject};
 use biped_variability::walk::walk_version_recorded;
 use biped_variability::{VariabilityModel, Version};
@@ -78,7 +78,7 @@ pub fn animate(
         let start = model.stance_base(&tr.q[0]).x;
         let mut t = 0.0;
         while t < duration {
-            frames.push(figure(&model, &tr.at(t), x0 - start));
+            frames.push(figure(model, &tr.at(t), x0 - start));
             t += 1.0 / FPS;
         }
         x0 += adv;

@@ -125,7 +125,7 @@ pub(crate) enum Command {
         no_contact_checks: bool,
         /// Integration tolerance of the walks, relative and absolute (1e-13 to 1e-2;
         /// docs/benchmarks.md)
-        #[arg(long, default_value_t = biped_control::walk::WALK_TOLERANCE)]
+        #[arg(long, default_value_t = biped_control::human::walk::WALK_TOLERANCE)]
         tolerance: f64,
     },
     /// Animate a walk as an SVG stick figure (open it in a browser).
@@ -227,7 +227,7 @@ pub(crate) enum Command {
         #[arg(long)]
         no_contact_checks: bool,
         /// Integration tolerance, relative and absolute (1e-13 to 1e-2; docs/benchmarks.md)
-        #[arg(long, default_value_t = biped_control::walk::WALK_TOLERANCE)]
+        #[arg(long, default_value_t = biped_control::human::walk::WALK_TOLERANCE)]
         tolerance: f64,
         /// Print JSON.
         #[arg(long)]
@@ -317,7 +317,7 @@ pub(crate) enum ExampleCommand {
     /// The three-link walker with torso of Westervelt et al. (2007): finite-time HZD control.
     ThreeLink {
         /// Transient steps before the orbit is refined (1 to 10000).
-        #[arg(long, default_value_t = biped_control::three_link::DEFAULT_STEPS)]
+        #[arg(long, default_value_t = biped_control::hzd::three_link::DEFAULT_STEPS)]
         steps: usize,
         /// Print JSON.
         #[arg(long)]

@@ -7,7 +7,7 @@
 //! support, so stance is the first step). The cycle is normalised in time, as in gait labs: point
 //! p lies at p/100 of the stride's duration.
 
-use biped_control::walk::{StepRecord, StepTrajectory};
+use biped_control::human::walk::{StepRecord, StepTrajectory};
 use biped_measures::CYCLE_SAMPLES;
 use nalgebra::SVector;
 

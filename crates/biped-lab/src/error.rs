@@ -43,7 +43,7 @@ pub enum LabError {
     NoGait(String),
     /// A gait fixture could not be designed or read.
     #[error(transparent)]
-    Fixture(#[from] biped_control::fixture::FixtureError),
+    Fixture(#[from] biped_control::human::fixture::FixtureError),
     /// Writing a result.
     #[error("cannot write `{path}`: {reason}")]
     Write {

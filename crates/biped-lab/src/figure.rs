@@ -8,8 +8,8 @@
 
 use crate::LabError;
 use crate::cycles::stride_cycles;
-use biped_control::human_gait::Gait;
-use biped_control::walk::StepTrajectory;
+use biped_control::human::gait::Gait;
+use biped_control::human::walk::StepTrajectory;
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS, cycle_variability};
 use biped_model::{Model, Subject};
 use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};

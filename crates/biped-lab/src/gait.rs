@@ -1,8 +1,8 @@
 //! `biped gait design|show` and `biped walk`: the subjects' periodic gaits.
 
 use crate::LabError;
-use biped_control::fixture::{self, GaitFixture};
-use biped_control::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord, walk_periodic_at};
+use biped_control::human::fixture::GaitFixture;
+use biped_control::human::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord, walk_periodic_at};
 use biped_hybrid::periodic::Eigenvalue;
 use biped_model::Subject;
 use biped_variability::Version;
@@ -22,7 +22,7 @@ pub fn design(
     let mut out = Vec::new();
     for &subject in subjects {
         let start = std::time::Instant::now();
-        let f = fixture::design(subject)?;
+        let f = biped_control::human::design::design(subject)?;
         let path = dir.join(format!("{}.json", subject.name()));
         crate::study::write_atomic(&path, f.to_json())?;
         progress(&format!(
@@ -142,7 +142,7 @@ fn late_touchdown_normal(f: &GaitFixture) -> Option<f64> {
     let g = f.gait().ok()?;
     let model = g.model();
     let weight = model.total_mass() * model.gravity_field().norm();
-    biped_control::design::late_touchdown_reaction(
+    biped_control::human::design::late_touchdown_reaction(
         model,
         &g.shape(),
         &g.q_minus(),
@@ -241,7 +241,7 @@ pub struct VariableWalkReport {
     /// Completed steps.
     pub steps: Vec<VariableStep>,
     /// How it ended.
-    pub outcome: biped_control::walk::WalkOutcome,
+    pub outcome: biped_control::human::walk::WalkOutcome,
     /// Every attempted step's draw (s⁺, the Fourier terms ω, a, b and the correction
     /// polynomials), for inspection: one more than the completed steps when the walk fell.
     pub draws: Vec<biped_variability::generator::StepDraw>,

@@ -7,8 +7,8 @@
 use crate::LabError;
 use crate::adult::{self, AdultReference};
 use crate::cycles::{StrideCycles, stride_cycles};
-use biped_control::human_gait::Gait;
-use biped_control::walk::{StepRecord, StepTrajectory, WalkOutcome, walk_periodic_recorded};
+use biped_control::human::gait::Gait;
+use biped_control::human::walk::{StepRecord, StepTrajectory, WalkOutcome, walk_periodic_recorded};
 use biped_measures::{
     CYCLE_SAMPLES, CycleVariability, GaitMeasures, StanceReaction, TOE_OFF_THRESHOLD_BW,
     WARM_UP_STEPS, cycle_variability, gait_measures, stance_of_cycle, stance_reaction,

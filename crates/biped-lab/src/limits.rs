@@ -36,7 +36,7 @@ pub fn count(flag: &str, value: usize, min: usize, max: usize) -> Result<usize, 
 }
 
 /// Integration tolerance of walks (`--tolerance`, relative and absolute): the allowed range.
-pub const TOLERANCE_RANGE: (f64, f64) = biped_control::walk::TOLERANCE_RANGE;
+pub const TOLERANCE_RANGE: (f64, f64) = biped_control::human::walk::TOLERANCE_RANGE;
 
 /// `value` of `--flag` must be a finite tolerance in [`TOLERANCE_RANGE`] (NaN, zero and negative
 /// values are refused with the range).

@@ -320,7 +320,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             command: ExampleCommand::ThreeLink { steps, json },
         } => {
             let steps = limits::count("steps", steps, 1, limits::MAX_EXAMPLE_STEPS)?;
-            let r = biped_control::three_link::run(steps)
+            let r = biped_control::hzd::three_link::run(steps)
                 .map_err(|e| LabError::Usage(format!("three-link example: {e}")))?;
             if json {
                 print_json(&r);

@@ -2,7 +2,7 @@
 //! variability magnitudes and the λ procedure of Table II, as tables.
 
 use crate::LabError;
-use biped_control::human_gait::Gait;
+use biped_control::human::gait::Gait;
 use biped_model::Subject;
 use biped_variability::calibrate::{JointSd, TARGET_SD_DEG, calibrate, measure};
 use biped_variability::tuning::{LAMBDA_P_GRID, LAMBDA_V_GRID, LambdaTrial, choose, trial};

@@ -1,7 +1,7 @@
 //! `biped human-likeness` and `biped dfa`, and the recorded quantities they rest on.
 
-use biped_control::human_gait::Gait;
-use biped_control::walk::{StepTrajectory, walk_periodic_recorded};
+use biped_control::human::gait::Gait;
+use biped_control::human::walk::{StepTrajectory, walk_periodic_recorded};
 use biped_lab::cycles::{joint_angles, stride_cycles};
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS};
 use biped_model::{Model, Subject};

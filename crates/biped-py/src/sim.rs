@@ -2,7 +2,7 @@
 //! `biped` program calls (crates/biped-lab), so the results are the same numbers.
 
 use crate::convert::{count, lab_error, subject, to_python, value_error};
-use biped_control::walk::{StepRecord, StepTrajectory, WalkOutcome};
+use biped_control::human::walk::{StepRecord, StepTrajectory, WalkOutcome};
 use biped_lab::gait::{self as lab_gait, VariableStep};
 use biped_lab::limits;
 use biped_lab::study::{self, StudySpec};
@@ -296,7 +296,7 @@ pub(crate) fn table1<'py>(
         steps,
         seed,
         contact_checks,
-        tolerance: biped_control::walk::WALK_TOLERANCE,
+        tolerance: biped_control::human::walk::WALK_TOLERANCE,
     };
     spec.validate().map_err(lab_error)?;
     let lines = interruptible(py, |stop| {

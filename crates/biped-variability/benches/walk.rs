@@ -2,7 +2,7 @@
 //! Walk 76 of the default study (seed 2016) is one that completes all 100 steps. Also one cell
 //! of the default study and the walk through the reference path (docs/benchmarks.md).
 
-use biped_control::human_gait::Gait;
+use biped_control::human::gait::Gait;
 use biped_model::Subject;
 use biped_variability::walk::{WalkSettings, study_stream, walk_version, walk_version_with};
 use biped_variability::{VariabilityModel, Version};

@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release -p biped-variability --example accuracy`
 
-use biped_control::human_gait::Gait;
+use biped_control::human::gait::Gait;
 use biped_hybrid::integrator::Method;
 use biped_model::Subject;
 use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};

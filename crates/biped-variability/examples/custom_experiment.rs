@@ -7,8 +7,8 @@
 //!
 //! Run: `cargo run --release -p biped-variability --example custom_experiment`
 
-use biped_control::human_gait::Gait;
-use biped_control::walk::WalkOutcome;
+use biped_control::human::gait::Gait;
+use biped_control::human::walk::WalkOutcome;
 use biped_model::Subject;
 use biped_variability::walk::walk_version;
 use biped_variability::{VariabilityModel, Version};

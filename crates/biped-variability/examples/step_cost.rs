@@ -3,10 +3,10 @@
 //!
 //! `cargo run --release -p biped-variability --example step_cost`
 
-use biped_control::controller::{Actuators, Controller, Feedback};
-use biped_control::human_gait::Gait;
-use biped_control::motion::MeanMotion;
-use biped_control::walk::walk_options;
+use biped_control::human::gait::Gait;
+use biped_control::human::walk::walk_options;
+use biped_control::hzd::controller::{Actuators, Controller, Feedback};
+use biped_control::hzd::motion::MeanMotion;
 use biped_hybrid::step::{split, step_observed};
 use biped_model::Subject;
 use biped_variability::generator::{Generator, StepMotion};

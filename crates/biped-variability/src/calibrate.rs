@@ -5,8 +5,8 @@
 
 use crate::generator::{Generator, StartDifference, StepMotion};
 use crate::model::{MAGNITUDE_GROUPS, VariabilityModel};
-use biped_control::human_gait::Gait;
-use biped_control::motion::{CommandedMotion, MeanMotion};
+use biped_control::human::gait::Gait;
+use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use nalgebra::SVector;
 use serde::Serialize;
 

@@ -4,8 +4,8 @@
 //! compose h_c = h_cM + h_cV + h_cC.
 
 use crate::model::{JointVariability, VariabilityModel};
-use biped_control::linalg;
-use biped_control::motion::{CommandedMotion, MeanMotion};
+use biped_control::hzd::linalg;
+use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use nalgebra::{SMatrix, SVector};
 use rand_chacha::ChaCha20Rng;
 use rand_distr::{Distribution, Normal as NormalDist};
@@ -184,7 +184,7 @@ impl CommandedMotion<5> for StepMotion {
     /// The correction's end s_c (h″ has a kink there: c is C² by eqs. 12–15), the ends s = 0
     /// and s = 1 of the Bézier polynomial and the end of the mean motion's blend (h is C³
     /// there; docs/variability.md).
-    fn breakpoints(&self) -> [f64; biped_control::motion::BREAKPOINTS] {
+    fn breakpoints(&self) -> [f64; biped_control::hzd::motion::BREAKPOINTS] {
         let s_c = self
             .draw
             .correction

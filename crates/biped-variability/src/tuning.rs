@@ -17,8 +17,8 @@
 use crate::generator::StepDraw;
 use crate::model::VariabilityModel;
 use crate::walk::walk_version;
-use biped_control::human_gait::Gait;
-use biped_control::walk::WalkOutcome;
+use biped_control::human::gait::Gait;
+use biped_control::human::walk::WalkOutcome;
 use serde::Serialize;
 
 /// Largest admissible share of magnitude coefficients at their range limit (1 %).

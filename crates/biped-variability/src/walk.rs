@@ -2,10 +2,12 @@
 
 use crate::generator::{Generator, StartDifference, StepDraw, StepMotion};
 use crate::model::VariabilityModel;
-use biped_control::controller::{Actuators, Controller, Feedback};
-use biped_control::human_gait::Gait;
-use biped_control::motion::{CommandedMotion, MeanMotion};
-use biped_control::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord, walk, walk_options_at};
+use biped_control::human::gait::Gait;
+use biped_control::human::walk::{
+    StepTrajectory, WALK_TOLERANCE, WalkRecord, walk, walk_options_at,
+};
+use biped_control::hzd::controller::{Actuators, Controller, Feedback};
+use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use biped_hybrid::integrator::Method;
 use biped_hybrid::step::{ReferencePath, StepOptions};
 use biped_model::Human6;
@@ -93,7 +95,7 @@ pub struct WalkSettings {
     /// simulation that does not look at contact forces.
     pub contact_checks: bool,
     /// Integration tolerance, relative and absolute (default
-    /// [`biped_control::walk::WALK_TOLERANCE`], docs/benchmarks.md).
+    /// [`biped_control::human::walk::WALK_TOLERANCE`], docs/benchmarks.md).
     pub tolerance: f64,
     /// Runge–Kutta pair of the walks (default: that of `StepOptions::default()`,
     /// docs/benchmarks.md).

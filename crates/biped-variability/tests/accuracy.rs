@@ -1,8 +1,8 @@
 //! The walks' integration: accuracy at the default tolerance and the fast closed-loop path
 //! against the reference path (docs/benchmarks.md, "Accuracy and cost").
 
-use biped_control::human_gait::Gait;
-use biped_control::walk::{WALK_TOLERANCE, walk_periodic_at};
+use biped_control::human::gait::Gait;
+use biped_control::human::walk::{WALK_TOLERANCE, walk_periodic_at};
 use biped_model::Subject;
 use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
 use biped_variability::{VariabilityModel, Version};
@@ -114,11 +114,11 @@ fn version1_walks_fall_alike_on_both_paths() {
             a.outcome,
             b.outcome
         );
-        let reason = |o: &biped_control::walk::WalkOutcome| match o {
-            biped_control::walk::WalkOutcome::Fell { reason, .. } => {
+        let reason = |o: &biped_control::human::walk::WalkOutcome| match o {
+            biped_control::human::walk::WalkOutcome::Fell { reason, .. } => {
                 reason.split(' ').next().unwrap_or("").to_string()
             }
-            biped_control::walk::WalkOutcome::Completed => "completed".into(),
+            biped_control::human::walk::WalkOutcome::Completed => "completed".into(),
         };
         assert_eq!(reason(&a.outcome), reason(&b.outcome), "sim {sim}");
         assert!(

@@ -1,7 +1,7 @@
 //! Properties of the variability generator and the correction polynomial (seeded proptest).
 
-use biped_control::human_gait::Gait;
-use biped_control::motion::{CommandedMotion, MeanMotion};
+use biped_control::human::gait::Gait;
+use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use biped_model::Subject;
 use biped_variability::generator::{Correction, Generator, StepMotion};
 use biped_variability::walk::{start_difference, walk_version};
@@ -95,7 +95,7 @@ fn outputs_after_draw(
     let c = f.controller();
     let motion = StepMotion::new(mean, draw, f.step_period());
     let phase = c.phase;
-    let controller = biped_control::controller::Controller {
+    let controller = biped_control::hzd::controller::Controller {
         model: &model,
         motion,
         phase,
@@ -423,7 +423,7 @@ fn the_shipped_lambdas_are_the_procedures_lambda_p_and_the_calibrations_lambda_v
 
 #[test]
 fn the_feedback_of_a_walk_can_be_chosen() {
-    use biped_control::controller::Feedback;
+    use biped_control::hzd::controller::Feedback;
     use biped_variability::walk::{WalkSettings, walk_version_with};
     let f = Gait::bundled(Subject::Average).unwrap();
     let m = VariabilityModel::bundled(Version::V3).unwrap();

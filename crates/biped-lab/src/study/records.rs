@@ -3,7 +3,7 @@
 
 use super::{Shard, StudySpec, fnv1a64};
 use crate::LabError;
-use biped_control::human_gait::Gait;
+use biped_control::human::gait::Gait;
 use biped_model::Subject;
 use biped_variability::Version;
 use serde::{Deserialize, Serialize};
@@ -213,7 +213,11 @@ pub struct StepBeforeFall {
 
 impl StepBeforeFall {
     /// The context of a fall at step `fell_at` of `steps` (none when it fell in its first step).
-    pub fn of(gait: &Gait, steps: &[biped_control::walk::StepRecord], fell: bool) -> Option<Self> {
+    pub fn of(
+        gait: &Gait,
+        steps: &[biped_control::human::walk::StepRecord],
+        fell: bool,
+    ) -> Option<Self> {
         let last = steps.last().filter(|_| fell)?;
         Some(StepBeforeFall {
             duration_ratio: last.duration / gait.step_period(),

@@ -3,8 +3,8 @@
 use super::{Shard, StepBeforeFall, StudySpec, WalkLine};
 use crate::LabError;
 use crate::limits;
-use biped_control::human_gait::Gait;
-use biped_control::walk::{FallDirection, WalkOutcome};
+use biped_control::human::gait::Gait;
+use biped_control::human::walk::{FallDirection, WalkOutcome};
 use biped_model::Subject;
 use biped_variability::walk::{study_stream, walk_version_with};
 use biped_variability::{VariabilityModel, Version};

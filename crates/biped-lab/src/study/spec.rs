@@ -3,7 +3,7 @@
 
 use crate::LabError;
 use crate::limits;
-use biped_control::walk::WALK_TOLERANCE;
+use biped_control::human::walk::WALK_TOLERANCE;
 use biped_model::Subject;
 use biped_variability::Version;
 use biped_variability::walk::{MAX_SIMULATIONS, WalkSettings};

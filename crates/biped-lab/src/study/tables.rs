@@ -2,8 +2,8 @@
 
 use super::{StudySpec, WalkLine};
 use crate::LabError;
-use biped_control::design::HumanReference;
-use biped_control::fixture::GaitFixture;
+use biped_control::human::fixture::GaitFixture;
+use biped_control::human::targets::HumanReference;
 use biped_model::Subject;
 use biped_variability::{VariabilityModel, Version};
 use serde::Serialize;

@@ -11,9 +11,10 @@ use crate::human_likeness::{self, HumanLikeness, HumanLikenessSpec};
 use crate::study::{
     FolderLock, Shard, StudyInputs, StudySpec, fnv1a64, run_with, table1, write_atomic,
 };
-use biped_control::design::{DesignSettings, HumanReference};
-use biped_control::fixture::GaitFixture;
-use biped_control::human_gait::Gait;
+use biped_control::human::design::DesignSettings;
+use biped_control::human::fixture::GaitFixture;
+use biped_control::human::gait::Gait;
+use biped_control::human::targets::HumanReference;
 use biped_model::Subject;
 use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
@@ -268,7 +269,7 @@ fn gait(
             return Ok(f);
         }
     }
-    let f = biped_control::fixture::design_with(subject, d).map_err(|e| e.to_string())?;
+    let f = biped_control::human::design::design_with(subject, d).map_err(|e| e.to_string())?;
     if let Some(dir) = cache {
         let dir = dir.join(key);
         // A cache that cannot be written only costs time: the design is still used.
@@ -366,7 +367,7 @@ pub fn run_point(
         steps: config.steps,
         seed: config.seed,
         contact_checks: true,
-        tolerance: biped_control::walk::WALK_TOLERANCE,
+        tolerance: biped_control::human::walk::WALK_TOLERANCE,
     };
     let inputs = StudyInputs {
         gaits: gaits.clone(),

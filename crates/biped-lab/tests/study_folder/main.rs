@@ -81,7 +81,7 @@ pub(crate) fn small_spec(seed: u64) -> StudySpec {
         steps: 30,
         seed,
         contact_checks: true,
-        tolerance: biped_control::walk::WALK_TOLERANCE,
+        tolerance: biped_control::human::walk::WALK_TOLERANCE,
     }
 }
 

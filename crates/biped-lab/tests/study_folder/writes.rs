@@ -104,7 +104,7 @@ fn a_failing_write_stops_the_study_and_keeps_the_records() {
         steps: 10,
         seed: 3,
         contact_checks: true,
-        tolerance: biped_control::walk::WALK_TOLERANCE,
+        tolerance: biped_control::human::walk::WALK_TOLERANCE,
     };
     let none = BTreeSet::new();
     for threads in [1, 2] {

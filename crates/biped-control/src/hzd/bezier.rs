@@ -65,7 +65,7 @@ use nalgebra::{SMatrix, SVector};
 /// identities at the end points and the extension outside \[0, 1\].
 ///
 /// ```
-/// use biped_control::bezier::Bezier;
+/// use biped_control::hzd::bezier::Bezier;
 /// use nalgebra::Vector1;
 ///
 /// // Coefficients evenly spaced on a line (α_k = k / n) give b(s) = s.

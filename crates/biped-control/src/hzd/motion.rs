@@ -1,6 +1,6 @@
 //! Commanded motions h_c(s) for the outputs y = H0 q − h_c(s) (paper eq. 4, 7).
 
-use crate::bezier::Bezier;
+use crate::hzd::bezier::Bezier;
 use nalgebra::SVector;
 
 /// h_c(s) with its first and second derivatives in s. Implemented by the mean Bézier motion

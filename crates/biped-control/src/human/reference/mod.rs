@@ -76,4 +76,4 @@ pub const CSV_HEADER: &str = "speed_class,variable,gait_cycle_pct,mean_deg,sd_de
 /// The reference file, embedded at compile time so downstream users need no files
 /// (`fixtures/schwartz2008/schwartz2008_sagittal_angles.csv`).
 pub const BUNDLED_CSV: &str =
-    include_str!("../../data/schwartz2008/schwartz2008_sagittal_angles.csv");
+    include_str!("../../../data/schwartz2008/schwartz2008_sagittal_angles.csv");

@@ -1,9 +1,10 @@
-//! Design of the periodic gait of each subject (docs/variability.md "Periodic gaits", §7).
+//! Design of the periodic gait of each subject (docs/variability.md "Periodic gaits", §7), and
+//! its confirmation on the full-order model, written as a gait file ([`GaitFixture`]).
 //!
 //! **Optimiser.** The decision variables are the free Bézier coefficients α₂…α₅ of the five
-//! outputs and θ⁻ (21 numbers); α₀, α₁ follow from hybrid invariance ([`crate::gait::complete`]).
+//! outputs and θ⁻ (21 numbers); α₀, α₁ follow from hybrid invariance ([`crate::hzd::zero_dynamics::complete`]).
 //! Every candidate is evaluated exactly and cheaply on the two-dimensional zero dynamics
-//! ([`crate::gait::analyse`]: ~1 ms), which gives existence, speed, period, stability, torques
+//! ([`crate::hzd::zero_dynamics::analyse`]: ~1 ms), which gives existence, speed, period, stability, torques
 //! and contact forces at once. The objective is a sum of squares — fit to the human reference,
 //! speed and stride-period targets, torque², and smooth penalties for the constraints — so
 //! Levenberg–Marquardt (Moré 1978) with a forward-difference Jacobian is the natural choice:
@@ -12,23 +13,28 @@
 //! would need thousands of evaluations. Constraints enter as penalty residuals that vanish
 //! when satisfied; the final gait is checked against the hard constraints.
 
-use crate::bezier::{Bezier, bernstein_basis};
-use crate::controller::{Actuators, Controller, Feedback};
-use crate::gait::{
+use crate::human::fixture::{FixtureError, GaitFixture};
+use crate::human::gait::{COEFFS, HumanShape};
+use crate::human::reference::{ReferenceSet, SpeedClass};
+use crate::human::targets::SubjectTargets;
+use crate::hzd::bezier::{Bezier, bernstein_basis};
+use crate::hzd::controller::{Actuators, Controller, Feedback};
+use crate::hzd::motion::MeanMotion;
+use crate::hzd::phase::PhaseVariable;
+use crate::hzd::zero_dynamics::{
     GaitError, GaitSample, GaitShape, ZERO_DYNAMICS_STEPS, ZeroDynamicsGait, analyse,
     solve_touchdown, surface_point, zero_dynamics,
 };
-use crate::human_gait::{COEFFS, HumanShape};
-use crate::motion::MeanMotion;
-use crate::phase::PhaseVariable;
-use crate::reference::{ReferenceSet, SpeedClass};
+use biped_hybrid::periodic::{PeriodicOptions, find_periodic_orbit};
 use biped_model::{Human6, Model, Subject};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+
+pub mod lm;
 
 /// Decision variables: α₂…α₅ for five outputs and z⁺ = ṡ⁺² (the periodicity of z⁺ is a
 /// residual, so every candidate can be evaluated even off the periodic orbit). θ⁻ is not free:
 /// it is the hip progression at which the swing foot touches the ground with the actuated
-/// joints at α₅ ([`crate::gait::solve_touchdown`]), so the step ends at s = 1 exactly.
+/// joints at α₅ ([`crate::hzd::zero_dynamics::solve_touchdown`]), so the step ends at s = 1 exactly.
 pub const VARIABLES: usize = 4 * 5 + 1;
 /// Relative periodicity error of z⁺ that counts as one unit.
 const PERIODICITY_TOLERANCE: f64 = 1e-4;
@@ -49,79 +55,6 @@ const NO_CONTACT_RATIO: f64 = 10.0;
 const LIFTOFF_SCALE: f64 = 0.01;
 /// Restricted eigenvalue excess per unit.
 const EIGENVALUE_SCALE: f64 = 0.01;
-
-/// `fixtures/human_reference.toml`: the subjects' target speed and stride period (docs/model.md,
-/// reconstruction) and the healthy-adult stride-time CV range, with their sources. The one place
-/// these numbers live: the design targets and Table III's human reference both read it.
-#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HumanReference {
-    /// Stride-time coefficient of variation of healthy adults, \[low, high\].
-    pub stride_time_cv: (f64, f64),
-    /// The subjects.
-    pub subjects: Vec<HumanSubject>,
-}
-
-/// One subject of the human reference.
-#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HumanSubject {
-    /// `slow`, `average` or `fast`.
-    pub name: String,
-    /// Speed \[m/s\].
-    pub speed: f64,
-    /// Stride period \[s\].
-    pub stride_period: f64,
-}
-
-impl HumanReference {
-    /// The bundled `fixtures/human_reference.toml`, parsed once. It is compiled in and checked
-    /// by the tests (parses, every subject once), so it cannot fail at run time.
-    pub fn bundled() -> &'static HumanReference {
-        static REFERENCE: std::sync::OnceLock<HumanReference> = std::sync::OnceLock::new();
-        REFERENCE.get_or_init(|| {
-            toml::from_str(include_str!("../data/human_reference.toml"))
-                .expect("fixtures/human_reference.toml parses (tested)")
-        })
-    }
-
-    /// The reference of `subject`.
-    pub fn subject(&self, subject: Subject) -> &HumanSubject {
-        self.subjects
-            .iter()
-            .find(|s| s.name == subject.name())
-            .expect("fixtures/human_reference.toml has every subject (tested)")
-    }
-}
-
-/// Targets of one subject (docs/model.md, reconstruction; values in [`HumanReference`]).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct SubjectTargets {
-    /// Target walking speed \[m/s\].
-    pub speed: f64,
-    /// Target stride period (two steps) \[s\].
-    pub stride_period: f64,
-    /// Speed class of the human reference curves.
-    #[serde(skip)]
-    pub speed_class: SpeedClass,
-}
-
-impl SubjectTargets {
-    /// The subject's targets from [`HumanReference::bundled`], with the speed class of its
-    /// reference curves.
-    pub fn for_subject(subject: Subject) -> Self {
-        let h = HumanReference::bundled().subject(subject);
-        SubjectTargets {
-            speed: h.speed,
-            stride_period: h.stride_period,
-            speed_class: match subject {
-                Subject::Slow => SpeedClass::Slow,
-                Subject::Average => SpeedClass::Free,
-                Subject::Fast => SpeedClass::Fast,
-            },
-        }
-    }
-}
 
 /// Weights and constraint limits of the design problem. Every number is a documented choice.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -603,68 +536,20 @@ impl<'a> Problem<'a> {
         observe: &mut dyn FnMut(usize, f64, &DVector<f64>),
     ) -> Result<DesignedGait, DesignError> {
         let step_period = 0.5 * self.targets.stride_period;
-        let mut x = pack(&self.base, (1.0 / step_period).powi(2));
+        let x = pack(&self.base, (1.0 / step_period).powi(2));
         let start = unpack(self.model, &self.base, &x).ok_or(DesignError::InfeasibleStart(
             GaitError::Configuration { s: 1.0 },
         ))?;
         if let Err(e) = zero_dynamics(self.model, &self.actuators, &start, &guess_for(&start)) {
             return Err(DesignError::InfeasibleStart(e));
         }
-        let mut r = self.residuals(&x);
-        let mut cost = r.norm_squared();
-        observe(0, cost, &r);
-        let mut lambda = 1e-2;
-        let mut iterations = 0;
-        for it in 0..self.settings.max_iterations {
-            iterations = it + 1;
-            let j = self.jacobian(&x, &r);
-            let jtj = j.transpose() * &j;
-            let g = j.transpose() * &r;
-            let mut improved = false;
-            for _ in 0..12 {
-                let mut a = jtj.clone();
-                for d in 0..VARIABLES {
-                    a[(d, d)] += lambda * (jtj[(d, d)] + 1e-9);
-                }
-                let Some(step) = a.lu().solve(&(-&g)) else {
-                    lambda *= 10.0;
-                    continue;
-                };
-                let trial = &x + &step;
-                let rt = self.residuals(&trial);
-                let ct = rt.norm_squared();
-                if ct.is_finite() && ct < cost {
-                    let rel = (cost - ct) / cost;
-                    x = trial;
-                    r = rt;
-                    cost = ct;
-                    lambda = (lambda / 3.0).max(1e-9);
-                    improved = true;
-                    observe(it, cost, &r);
-                    if rel < 1e-10 {
-                        return self.finish(&x, cost, iterations);
-                    }
-                    break;
-                }
-                lambda *= 4.0;
-            }
-            if !improved {
-                break;
-            }
-        }
-        self.finish(&x, cost, iterations)
-    }
-
-    fn jacobian(&self, x: &DVector<f64>, r: &DVector<f64>) -> DMatrix<f64> {
-        let mut j = DMatrix::<f64>::zeros(r.len(), VARIABLES);
-        for c in 0..VARIABLES {
-            let h = 1e-6 * (1.0 + x[c].abs());
-            let mut xp = x.clone();
-            xp[c] += h;
-            let rp = self.residuals(&xp);
-            j.set_column(c, &((rp - r) / h));
-        }
-        j
+        let fit = lm::minimise(
+            &|x| self.residuals(x),
+            x,
+            self.settings.max_iterations,
+            observe,
+        );
+        self.finish(&fit.x, fit.cost, fit.iterations)
     }
 
     fn finish(
@@ -712,26 +597,88 @@ impl<'a> Problem<'a> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// Integration tolerance of the full-order confirmation.
+pub const CONFIRM_TOLERANCE: f64 = 1e-10;
 
-    /// The bundled reference parses, names every subject once, and holds docs/model.md's table.
-    #[test]
-    fn the_human_reference_holds_the_subjects_of_the_method() {
-        let h = HumanReference::bundled();
-        assert_eq!(h.subjects.len(), Subject::ALL.len());
-        let method = [
-            (Subject::Slow, 1.10, 1.16),
-            (Subject::Average, 1.30, 1.08),
-            (Subject::Fast, 1.50, 1.02),
-        ];
-        for (subject, speed, stride) in method {
-            let r = h.subject(subject);
-            assert_eq!((r.speed, r.stride_period), (speed, stride), "{subject:?}");
-            let t = SubjectTargets::for_subject(subject);
-            assert_eq!((t.speed, t.stride_period), (speed, stride));
-        }
-        assert!(0.0 < h.stride_time_cv.0 && h.stride_time_cv.0 < h.stride_time_cv.1);
-    }
+/// Design the gait of `subject` and confirm it with the full-order Poincaré map.
+pub fn design(subject: Subject) -> Result<GaitFixture, FixtureError> {
+    design_with(subject, &DesignSettings::default())
+}
+
+/// [`design`] with other design settings (a sweep's point, docs/calibration.md).
+pub fn design_with(
+    subject: Subject,
+    settings: &DesignSettings,
+) -> Result<GaitFixture, FixtureError> {
+    let name = subject.name();
+    let model = Human6::for_subject(subject);
+    let targets = SubjectTargets::for_subject(subject);
+    let settings = *settings;
+    let problem = Problem::new(&model, targets, settings.reference.set(), settings);
+    let designed = problem.solve().map_err(|source| FixtureError::Design {
+        subject: name,
+        source,
+    })?;
+    let g = &designed.gait;
+    let shape: GaitShape<6, 5, COEFFS> = g.shape;
+    let mut fixture = GaitFixture {
+        subject,
+        params: *model.params(),
+        target_speed: targets.speed,
+        target_stride_period: targets.stride_period,
+        alpha: (0..5)
+            .map(|j| shape.motion.coefficients().iter().map(|c| c[j]).collect())
+            .collect(),
+        theta_plus: shape.theta_plus,
+        theta_minus: shape.theta_minus,
+        q_plus: g.q_plus.iter().copied().collect(),
+        dq_plus: g.dq_plus.iter().copied().collect(),
+        q_minus: g.q_minus.iter().copied().collect(),
+        dq_minus: g.dq_minus.iter().copied().collect(),
+        step_period: g.step_period,
+        stride_period: 2.0 * g.step_period,
+        speed: designed.speed,
+        step_length: designed.step_length,
+        restricted_eigenvalue: g.eigenvalue,
+        eigenvalues: Vec::new(),
+        fit_rms_deg: designed.fit_rms.to_degrees(),
+        cost: designed.cost,
+        iterations: designed.iterations,
+        settings,
+    };
+    let mut controller = Controller {
+        model: &model,
+        motion: MeanMotion::new(shape.motion),
+        phase: shape.phase(),
+        actuators: Actuators::human6(),
+        feedback: Feedback::default(),
+    };
+    let (q, dq) = (g.q_plus, g.dq_plus);
+    let orbit =
+        find_periodic_orbit::<_, _, 6, 8, 12>(&model, &mut controller, &q, &dq, &confirm_options())
+            .map_err(|e| FixtureError::Confirm {
+                subject: name,
+                reason: e.to_string(),
+            })?;
+    fixture.eigenvalues = orbit.eigenvalues.clone();
+    // The full-order fixed point refines the zero-dynamics one (they agree to the grid error).
+    fixture.q_plus = orbit.q.iter().copied().collect();
+    fixture.dq_plus = orbit.dq.iter().copied().collect();
+    fixture.step_period = orbit.step_period();
+    fixture.stride_period = 2.0 * orbit.step_period();
+    fixture.speed = orbit.speed();
+    fixture.step_length = orbit.step_length();
+    fixture.q_minus = orbit.step.q_minus.iter().copied().collect();
+    fixture.dq_minus = orbit.step.dq_minus.iter().copied().collect();
+    Ok(fixture)
+}
+
+/// Options of the full-order fixed-point search for the human gaits.
+pub fn confirm_options() -> PeriodicOptions {
+    let mut o = PeriodicOptions::default();
+    o.step.integrator.rtol = CONFIRM_TOLERANCE;
+    o.step.integrator.atol = CONFIRM_TOLERANCE;
+    // The residual is limited by the integration tolerance, not by Newton.
+    o.tolerance = 1e-8;
+    o
 }

@@ -13,9 +13,9 @@
 //! and `v` a stabilising feedback on (y, ẏ). A singular decoupling matrix is an error of that
 //! evaluation (a failed walk), never a panic.
 
-use crate::linalg;
-use crate::motion::CommandedMotion;
-use crate::phase::Phase;
+use crate::hzd::linalg;
+use crate::hzd::motion::CommandedMotion;
+use crate::hzd::phase::Phase;
 use biped_hybrid::step::{Actuation, DynamicsAt};
 use biped_model::Model;
 use nalgebra::{SMatrix, SVector};

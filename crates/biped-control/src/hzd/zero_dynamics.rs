@@ -9,10 +9,10 @@
 //! z(s) along the step are positive, and is exponentially stable iff `δ²Φ < 1` (Westervelt et
 //! al. 2007, Thm. 5.3, in these coordinates).
 
-use crate::bezier::Bezier;
-use crate::controller::Actuators;
-use crate::linalg;
-use crate::phase::{Phase, PhaseVariable};
+use crate::hzd::bezier::Bezier;
+use crate::hzd::controller::Actuators;
+use crate::hzd::linalg;
+use crate::hzd::phase::{Phase, PhaseVariable};
 use biped_model::Model;
 use nalgebra::{SMatrix, SVector};
 

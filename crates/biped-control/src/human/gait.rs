@@ -1,13 +1,13 @@
 //! A designed gait of the human model as walks use it: read once from its gait file
-//! ([`crate::fixture::GaitFixture::gait`]) into fixed-size vectors, with its model, its Bézier
+//! ([`crate::human::fixture::GaitFixture::gait`]) into fixed-size vectors, with its model, its Bézier
 //! mean motion, its phase variable and its fixed point. Walks and controllers take this type,
 //! so they depend neither on the file format nor on the design optimiser.
 
-use crate::bezier::Bezier;
-use crate::controller::{Actuators, Controller, Feedback};
-use crate::gait::GaitShape;
-use crate::motion::MeanMotion;
-use crate::phase::{Phase, PhaseVariable};
+use crate::hzd::bezier::Bezier;
+use crate::hzd::controller::{Actuators, Controller, Feedback};
+use crate::hzd::motion::MeanMotion;
+use crate::hzd::phase::{Phase, PhaseVariable};
+use crate::hzd::zero_dynamics::GaitShape;
 use biped_model::{Human6, Subject};
 use nalgebra::SVector;
 

@@ -1,6 +1,6 @@
 //! Multi-step walks of the human model and how they end (docs/reproduction.md).
 
-use crate::human_gait::Gait;
+use crate::human::gait::Gait;
 use biped_hybrid::step::{Actuation, DynamicsAt, StepFailure, StepOptions, split, step_observed};
 use biped_model::{Human6, Model};
 use nalgebra::{SVector, Vector2};

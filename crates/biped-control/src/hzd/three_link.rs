@@ -73,9 +73,9 @@
 //! 2 r sin θ1d ≈ 0.765 m, speed ≈ 0.682 m/s, and multiplier ≈ 0.577. The stance foot stays loaded
 //! and inside the μ = 0.8 friction cone, and the impact impulse ratio is ≈ 0.60.
 
-use crate::controller::{Actuators, Controller, Feedback};
-use crate::motion::CommandedMotion;
-use crate::phase::{Phase, PhaseVariable};
+use crate::hzd::controller::{Actuators, Controller, Feedback};
+use crate::hzd::motion::CommandedMotion;
+use crate::hzd::phase::{Phase, PhaseVariable};
 use biped_hybrid::periodic::{Eigenvalue, PeriodicError, PeriodicOptions, find_periodic_orbit};
 use biped_hybrid::step::{StepFailure, StepOptions, join, split, step};
 use biped_hybrid::{ImpactError, impact};
