@@ -9,12 +9,13 @@
 use crate::LabError;
 use crate::cycles::stride_cycles;
 use biped_control::human::gait::Gait;
-use biped_control::human::walk::StepTrajectory;
+use biped_control::human::walk::{StepRecord, StepTrajectory};
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS, cycle_variability};
 use biped_model::{Model, Subject};
 use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
 use biped_variability::{VariabilityModel, Version};
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 /// Points over the gait cycle (0, 1, …, 100 %), as the measures.
@@ -63,29 +64,57 @@ pub struct Fig2Walks {
     pub settings: WalkSettings,
 }
 
+/// What Fig. 2 reads of one walk: its hip, knee and ankle angles over each stride after the
+/// 10-step warm-up of the human-likeness measures \[deg\]. A study's walk keeps this when it
+/// records (the study writes Fig. 2), instead of its trajectories, so nothing is walked twice.
+pub type WalkCycles = [Vec<[f64; CYCLE_POINTS]>; 3];
+
+/// The stride cycles of a walk of `gait` from its completed `steps` and their `trajectories`.
+pub fn walk_cycles(
+    gait: &Gait,
+    steps: &[StepRecord],
+    trajectories: &[StepTrajectory],
+) -> WalkCycles {
+    let human = gait.model();
+    let body_weight = human.total_mass() * human.gravity_field().norm();
+    stride_cycles(steps, trajectories, WARM_UP_STEPS, body_weight).angles
+}
+
 /// Compute Fig. 2 from `walks` (the same seed and streams as the study, so the same walks):
-/// every walk's strides after the 10-step warm-up of the human-likeness measures.
+/// every walk's strides after the 10-step warm-up of the human-likeness measures. Every walk
+/// is simulated; [`fig2_with`] takes those a study has already walked.
 pub fn fig2(walks: &Fig2Walks) -> Result<Fig2, LabError> {
+    fig2_with(walks, &BTreeMap::new())
+}
+
+/// [`fig2`], with the cycles of the simulations in `walked` (keyed by simulation number) taken
+/// from the study's own walks and only the others simulated (a resumed study's earlier walks).
+pub fn fig2_with(walks: &Fig2Walks, walked: &BTreeMap<u64, &WalkCycles>) -> Result<Fig2, LabError> {
     let subject = walks.subject;
     let f = Gait::bundled(subject)?;
     let model = VariabilityModel::bundled(Version::V3)?;
-    let human = f.model();
-    let body_weight = human.total_mass() * human.gravity_field().norm();
-    let mut angles: [Vec<[f64; CYCLE_POINTS]>; 3] = Default::default();
+    let mut angles: WalkCycles = Default::default();
     for &sim in &walks.sims {
-        let mut traj: Vec<StepTrajectory> = Vec::new();
-        let w = walk_version_with(
-            &f,
-            &model,
-            &walks.settings,
-            walks.steps,
-            walks.seed,
-            study_stream(subject, sim),
-            Some(&mut traj),
-        );
-        let c = stride_cycles(&w.record.steps, &traj, WARM_UP_STEPS, body_weight);
+        let simulated;
+        let cycles = match walked.get(&sim) {
+            Some(c) => *c,
+            None => {
+                let mut traj: Vec<StepTrajectory> = Vec::new();
+                let w = walk_version_with(
+                    &f,
+                    &model,
+                    &walks.settings,
+                    walks.steps,
+                    walks.seed,
+                    study_stream(subject, sim),
+                    Some(&mut traj),
+                );
+                simulated = walk_cycles(&f, &w.record.steps, &traj);
+                &simulated
+            }
+        };
         for j in 0..3 {
-            angles[j].extend_from_slice(&c.angles[j]);
+            angles[j].extend_from_slice(&cycles[j]);
         }
     }
     let (dorschky, winter) = (crate::adult::dorschky_p01(), crate::adult::winter());

@@ -347,7 +347,17 @@ pub fn run_study(
             path: walks_path.display().to_string(),
             reason: e.to_string(),
         })?;
-    let appended = run_appending(spec, options.threads, shard, &done, &mut file, progress)?;
+    // Fig. 2's walks keep their stride cycles when this run writes the results (no shard).
+    let record = |w: &super::Walk| shard.is_none() && super::is_fig2_walk(w);
+    let appended = run_appending(
+        spec,
+        options.threads,
+        shard,
+        &done,
+        &mut file,
+        progress,
+        &record,
+    )?;
     drop(file);
     if let Some(e) = appended.failed {
         return Err(LabError::Write {
@@ -361,6 +371,7 @@ pub fn run_study(
     }
     let kept = existing.len() as u64;
     let ran = appended.lines.len() as u64;
+    let cycles = appended.cycles;
     let mut lines = existing;
     lines.extend(appended.lines);
     lines.sort_by_key(|l| l.index);
@@ -376,7 +387,7 @@ pub fn run_study(
             ))
             .build()
             .map_err(|e| LabError::Usage(format!("thread pool: {e}")))?;
-        pool.install(|| write_results(spec, &lines, out))?
+        pool.install(|| write_results(spec, &lines, &cycles, out))?
     };
     Ok(FolderRun {
         rows,
@@ -524,6 +535,6 @@ pub fn merge_into(
         serde_json::to_string_pretty(&record).expect("serialises") + "\n",
     )?;
     write_atomic_with(&out.join("walks.jsonl"), |w| write_jsonl(w, &lines))?;
-    let rows = write_results(&spec, &lines, out)?;
+    let rows = write_results(&spec, &lines, &std::collections::BTreeMap::new(), out)?;
     Ok(Merged { spec, rows })
 }

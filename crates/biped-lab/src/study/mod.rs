@@ -9,7 +9,8 @@
 //! - [`spec`](StudySpec): what a study is, its bounds ([`MAX_SIMS`], [`MAX_STEPS`]), its walks
 //!   (computed from their index, never listed) and its identity;
 //! - records ([`WalkLine`]): one checked line of `walks.jsonl` per walk;
-//! - [`run`], [`run_appending`]: the walks, in parallel;
+//! - [`run`], [`run_appending`]: the walks, in parallel; [`run_recorded`]: also keeping what
+//!   Fig. 2 reads of its walks ([`StudyWalks`]), so the figure does not walk them again;
 //! - folders ([`run_study`], [`merge_into`], [`write_atomic`]): locking, refusing to overwrite,
 //!   resuming, merging, atomic writes;
 //! - tables and the report ([`table1`], [`write_results`]).

@@ -2,13 +2,15 @@
 //! [`write_results`], which writes them all.
 
 use super::{
-    StepBeforeFall, StudySpec, Table1Row, Table3Row, WalkLine, table1, table1_csv, table1_markdown,
-    table2_markdown, table3, table3_csv, table3_markdown, write_atomic,
+    StepBeforeFall, StudySpec, Table1Row, Table3Row, WalkLine, is_fig2_walk, table1, table1_csv,
+    table1_markdown, table2_markdown, table3, table3_csv, table3_markdown, write_atomic,
 };
 use crate::LabError;
+use crate::figure::WalkCycles;
 use biped_model::Subject;
 use biped_variability::Version;
 use rayon::prelude::*;
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 /// each (simulation 0's stream with the study's seed, the default strides), as
@@ -34,10 +36,12 @@ pub fn human_likeness_of_study(
         .collect()
 }
 
-/// Tables I–III and Fig. 2 of a complete set of walk lines.
+/// Tables I–III and Fig. 2 of a complete set of walk lines. Fig. 2 reads the stride cycles
+/// of the walks in `cycles` (by walk index, from [`super::run_recorded`]) and walks the others.
 pub fn write_results(
     spec: &StudySpec,
     lines: &[WalkLine],
+    cycles: &BTreeMap<u64, WalkCycles>,
     out: &std::path::Path,
 ) -> Result<Vec<Table1Row>, LabError> {
     let rows = table1(spec, lines);
@@ -67,18 +71,19 @@ pub fn write_results(
     )?;
     // Fig. 2 is at the average subject's speed (paper: 1.30 m/s), when it is in the study.
     if spec.versions.contains(&Version::V3) && spec.subjects.contains(&Subject::Average) {
-        let fig = crate::figure::fig2(&crate::figure::Fig2Walks {
+        let fig2_walks: Vec<_> = spec.walks().into_iter().filter(is_fig2_walk).collect();
+        let walked: BTreeMap<u64, &WalkCycles> = fig2_walks
+            .iter()
+            .filter_map(|w| Some((w.3 as u64, cycles.get(&w.0)?)))
+            .collect();
+        let walks = crate::figure::Fig2Walks {
             subject: Subject::Average,
-            sims: spec
-                .walks()
-                .into_iter()
-                .filter(|w| w.1 == Version::V3 && w.2 == Subject::Average)
-                .map(|w| w.3 as u64)
-                .collect(),
+            sims: fig2_walks.iter().map(|w| w.3 as u64).collect(),
             steps: spec.steps,
             seed: spec.seed,
             settings: spec.walk_settings(),
-        })?;
+        };
+        let fig = crate::figure::fig2_with(&walks, &walked)?;
         let svg = crate::figure::fig2_svg(&fig);
         write_atomic(&out.join("fig2.svg"), &svg)?;
         write_atomic(&out.join("fig2.png"), crate::figure::svg_to_png(&svg, 2.0)?)?;

@@ -1,7 +1,8 @@
 //! Running the walks of a study in parallel, and appending their records as they finish.
 
-use super::{Shard, StepBeforeFall, StudySpec, WalkLine};
+use super::{Shard, StepBeforeFall, StudySpec, Walk, WalkLine};
 use crate::LabError;
+use crate::figure::{WalkCycles, walk_cycles};
 use crate::limits;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::{FallDirection, WalkOutcome};
@@ -9,7 +10,7 @@ use biped_model::Subject;
 use biped_variability::walk::{study_stream, walk_version_with};
 use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
@@ -100,6 +101,39 @@ pub fn run_with(
     stop: &AtomicBool,
     on_line: &(dyn Fn(&WalkLine) + Sync),
 ) -> Result<Vec<WalkLine>, LabError> {
+    let walks = run_recorded(spec, inputs, threads, shard, done, stop, on_line, &|_| {
+        false
+    })?;
+    Ok(walks.lines)
+}
+
+/// The walks a study ran: their lines and, for those that recorded, what Fig. 2 reads of them.
+#[derive(Clone, Debug, Default)]
+pub struct StudyWalks {
+    /// The lines of the walks that ran, in index order.
+    pub lines: Vec<WalkLine>,
+    /// The stride cycles of the walks `record` chose, by walk index (empty when none did).
+    pub cycles: BTreeMap<u64, WalkCycles>,
+}
+
+/// The walks of a study's Fig. 2 ([`crate::figure`]): version 3 of the average subject.
+pub fn is_fig2_walk(walk: &Walk) -> bool {
+    walk.1 == Version::V3 && walk.2 == Subject::Average
+}
+
+/// [`run_with`], also keeping the stride cycles of the walks for which `record` is true
+/// (opt-in: a walk that does not record keeps nothing beyond its line), so that the figure of
+/// the study reads them instead of walking them again.
+pub fn run_recorded(
+    spec: &StudySpec,
+    inputs: &StudyInputs,
+    threads: usize,
+    shard: Option<Shard>,
+    done: &BTreeSet<u64>,
+    stop: &AtomicBool,
+    on_line: &(dyn Fn(&WalkLine) + Sync),
+    record: &(dyn Fn(&Walk) -> bool + Sync),
+) -> Result<StudyWalks, LabError> {
     spec.validate()?;
     limits::count("threads", threads, 0, limits::MAX_THREADS)?;
     if let Some(s) = shard {
@@ -139,16 +173,19 @@ pub fn run_with(
         LabError::Usage("the study has more walks than this machine can count".into())
     })?;
     let settings = spec.walk_settings();
-    let lines = pool.install(|| {
+    let ran = pool.install(|| {
         (0..count)
             .into_par_iter()
             .filter_map(|k| {
-                let (index, version, subject, sim) = walks.get(k as u64)?;
+                let walk = walks.get(k as u64)?;
+                let (index, version, subject, sim) = walk;
                 if done.contains(&index) || stop.load(Ordering::SeqCst) {
                     return None;
                 }
                 let f = &gaits.iter().find(|(s, _)| *s == subject)?.1;
                 let m = &models.iter().find(|(v, _)| *v == version)?.1;
+                let mut trajectories = Vec::new();
+                let recording = record(&walk);
                 let w = walk_version_with(
                     f,
                     m,
@@ -156,8 +193,10 @@ pub fn run_with(
                     spec.steps,
                     spec.seed,
                     study_stream(subject, sim as u64),
-                    None,
+                    recording.then_some(&mut trajectories),
                 );
+                let cycles = recording.then(|| walk_cycles(f, &w.record.steps, &trajectories));
+                drop(trajectories);
                 let (fall, reason) = match &w.record.outcome {
                     WalkOutcome::Completed => (None, None),
                     WalkOutcome::Fell {
@@ -190,11 +229,18 @@ pub fn run_with(
                 };
                 line.seal(spec);
                 on_line(&line);
-                Some(line)
+                Some((line, cycles))
             })
             .collect::<Vec<_>>()
     });
-    Ok(lines)
+    let mut out = StudyWalks::default();
+    for (line, cycles) in ran {
+        if let Some(c) = cycles {
+            out.cycles.insert(line.index, c);
+        }
+        out.lines.push(line);
+    }
+    Ok(out)
 }
 
 /// What [`run_appending`] did.
@@ -203,6 +249,8 @@ pub struct Appended {
     /// The lines of the walks that ran, in index order (also the one whose record could not be
     /// written, if a write failed).
     pub lines: Vec<WalkLine>,
+    /// The stride cycles of the walks that recorded ([`StudyWalks::cycles`]).
+    pub cycles: BTreeMap<u64, WalkCycles>,
     /// Records written to the sink, each a whole line.
     pub written: u64,
     /// The first write that failed: no walk started after it and nothing more was written.
@@ -212,7 +260,8 @@ pub struct Appended {
 /// [`run`], appending each record to `sink` as its walk finishes (one JSON line, then a flush).
 /// At the first write that fails, no further walk starts and nothing more is written (so the
 /// sink holds whole records, at most followed by one cut short), and the error is returned in
-/// [`Appended::failed`]. `progress` is called for each record written.
+/// [`Appended::failed`]. `progress` is called for each record written. The walks for which
+/// `record` is true keep their stride cycles ([`run_recorded`]).
 pub fn run_appending(
     spec: &StudySpec,
     threads: usize,
@@ -220,11 +269,14 @@ pub fn run_appending(
     done: &BTreeSet<u64>,
     sink: &mut (dyn std::io::Write + Send),
     progress: &(dyn Fn() + Sync),
+    record: &(dyn Fn(&Walk) -> bool + Sync),
 ) -> Result<Appended, LabError> {
+    spec.validate()?;
+    let inputs = StudyInputs::bundled(spec)?;
     let stop = AtomicBool::new(false);
     let written = AtomicU64::new(0);
     let sink = Mutex::new((sink, None::<std::io::Error>));
-    let lines = run_until(spec, threads, shard, done, &stop, &|line| {
+    let on_line = |line: &WalkLine| {
         let mut text = serde_json::to_string(line).expect("walk line serialises");
         text.push('\n');
         let mut guard = sink.lock().unwrap_or_else(|p| p.into_inner());
@@ -243,10 +295,12 @@ pub fn run_appending(
                 stop.store(true, Ordering::SeqCst);
             }
         }
-    })?;
+    };
+    let walks = run_recorded(spec, &inputs, threads, shard, done, &stop, &on_line, record)?;
     let failed = sink.into_inner().unwrap_or_else(|p| p.into_inner()).1;
     Ok(Appended {
-        lines,
+        lines: walks.lines,
+        cycles: walks.cycles,
         written: written.into_inner(),
         failed,
     })

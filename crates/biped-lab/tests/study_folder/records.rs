@@ -261,3 +261,51 @@ fn messages_name_the_fields_the_file_and_the_walks_run() {
     );
     let _ = std::fs::remove_dir_all(&b);
 }
+
+/// Fig. 2 reads the stride cycles the study's own walks kept: the same figure as walking them
+/// again, and recording changes no walk's record.
+#[test]
+fn fig2_reuses_the_walks_the_study_recorded() {
+    use biped_lab::figure::{Fig2Walks, fig2, fig2_with};
+    use biped_lab::study::{StudyInputs, is_fig2_walk, run_recorded, run_with};
+    use std::sync::atomic::AtomicBool;
+    let spec = StudySpec {
+        versions: vec![Version::V1, Version::V3],
+        subjects: vec![Subject::Average],
+        sims: 2,
+        steps: 30,
+        ..StudySpec::paper(7)
+    };
+    let inputs = StudyInputs::bundled(&spec).unwrap();
+    let (none, stop) = (BTreeSet::new(), AtomicBool::new(false));
+    let walks = run_recorded(
+        &spec,
+        &inputs,
+        2,
+        None,
+        &none,
+        &stop,
+        &|_| {},
+        &is_fig2_walk,
+    )
+    .unwrap();
+    let plain = run_with(&spec, &inputs, 2, None, &none, &stop, &|_| {}).unwrap();
+    assert_eq!(walks.lines, plain);
+    // Only version 3's walks recorded: indices 2 and 3.
+    assert_eq!(walks.cycles.keys().copied().collect::<Vec<_>>(), vec![2, 3]);
+    let fig2_walks = Fig2Walks {
+        subject: Subject::Average,
+        sims: vec![0, 1],
+        steps: spec.steps,
+        seed: spec.seed,
+        settings: spec.walk_settings(),
+    };
+    let walked = [(0, &walks.cycles[&2]), (1, &walks.cycles[&3])].into();
+    let reused = serde_json::to_string(&fig2_with(&fig2_walks, &walked).unwrap()).unwrap();
+    let again = serde_json::to_string(&fig2(&fig2_walks).unwrap()).unwrap();
+    assert_eq!(reused, again);
+    // Half recorded (a resumed study): the other half is walked.
+    let half = [(1, &walks.cycles[&3])].into();
+    let mixed = serde_json::to_string(&fig2_with(&fig2_walks, &half).unwrap()).unwrap();
+    assert_eq!(mixed, again);
+}

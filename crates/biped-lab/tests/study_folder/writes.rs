@@ -112,7 +112,7 @@ fn a_failing_write_stops_the_study_and_keeps_the_records() {
             records: 3,
             bytes: Vec::new(),
         };
-        let r = run_appending(&spec, threads, None, &none, &mut sink, &|| {}).unwrap();
+        let r = run_appending(&spec, threads, None, &none, &mut sink, &|| {}, &|_| false).unwrap();
         assert_eq!(r.written, 3);
         assert!(r.failed.unwrap().to_string().contains("injected"));
         assert!(
@@ -129,7 +129,7 @@ fn a_failing_write_stops_the_study_and_keeps_the_records() {
     }
     // A real full disk: /dev/full.
     if let Ok(mut full) = std::fs::OpenOptions::new().write(true).open("/dev/full") {
-        let r = run_appending(&spec, 1, None, &none, &mut full, &|| {}).unwrap();
+        let r = run_appending(&spec, 1, None, &none, &mut full, &|| {}, &|_| false).unwrap();
         assert_eq!(r.written, 0);
         assert_eq!(r.failed.unwrap().kind(), std::io::ErrorKind::StorageFull);
         assert_eq!(r.lines.len(), 1, "one walk ran, then the study stopped");
