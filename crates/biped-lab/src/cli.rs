@@ -4,7 +4,7 @@
 use biped_lab::eom::ModelArg;
 use biped_lab::passive::PassiveModel;
 use biped_model::Subject;
-use biped_variability::{calibrate, tuning};
+use biped_variability::{Version, calibrate, tuning};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -81,8 +81,9 @@ pub(crate) enum Command {
         #[arg(long, default_value_t = 2016)]
         seed: u64,
         /// Versions (comma-separated: 1,2,3; each once).
-        #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
-        versions: Vec<u8>,
+        #[arg(long, value_delimiter = ',', default_value = "1,2,3",
+              value_parser = Version::parse_variability)]
+        versions: Vec<Version>,
         /// Subjects (comma-separated; each once).
         #[arg(long, value_delimiter = ',', default_value = "slow,average,fast")]
         subjects: Vec<Subject>,
@@ -110,7 +111,7 @@ pub(crate) enum Command {
         no_contact_checks: bool,
         /// Integration tolerance of the walks, relative and absolute (1e-13 to 1e-2;
         /// docs/benchmarks.md)
-        #[arg(long, default_value_t = biped_control::walk::WALK_TOLERANCE)]
+        #[arg(long, default_value_t = biped_control::human::walk::WALK_TOLERANCE)]
         tolerance: f64,
     },
     /// Animate a walk as an SVG stick figure (open it in a browser).
@@ -120,7 +121,7 @@ pub(crate) enum Command {
         subject: Subject,
         /// `periodic`, or 1, 2, 3.
         #[arg(long, default_value = "periodic")]
-        version: String,
+        version: Version,
         /// Steps (1 to 1000).
         #[arg(long, default_value_t = 10)]
         steps: usize,
@@ -193,7 +194,7 @@ pub(crate) enum Command {
         subject: Subject,
         /// Commanded-motion version: `periodic` (the designed mean gait), or 1, 2, 3 (Table I).
         #[arg(long, default_value = "periodic")]
-        version: String,
+        version: Version,
         /// Seed of the variability draws (versions 1–3).
         #[arg(long, default_value_t = 2016)]
         seed: u64,
@@ -212,7 +213,7 @@ pub(crate) enum Command {
         #[arg(long)]
         no_contact_checks: bool,
         /// Integration tolerance, relative and absolute (1e-13 to 1e-2; docs/benchmarks.md)
-        #[arg(long, default_value_t = biped_control::walk::WALK_TOLERANCE)]
+        #[arg(long, default_value_t = biped_control::human::walk::WALK_TOLERANCE)]
         tolerance: f64,
         /// Print JSON.
         #[arg(long)]
@@ -238,7 +239,7 @@ pub(crate) enum Command {
         subject: Subject,
         /// `periodic`, or 1, 2, 3.
         #[arg(long, default_value = "3")]
-        version: String,
+        version: Version,
         /// Strides measured after a warm-up of 10 steps (1 to 5000).
         #[arg(long, default_value_t = biped_lab::human_likeness::DEFAULT_STRIDES)]
         strides: usize,
@@ -302,7 +303,7 @@ pub(crate) enum ExampleCommand {
     /// The three-link walker with torso of Westervelt et al. (2007): finite-time HZD control.
     ThreeLink {
         /// Transient steps before the orbit is refined (1 to 10000).
-        #[arg(long, default_value_t = biped_control::three_link::DEFAULT_STEPS)]
+        #[arg(long, default_value_t = biped_control::hzd::three_link::DEFAULT_STEPS)]
         steps: usize,
         /// Print JSON.
         #[arg(long)]

@@ -1,10 +1,11 @@
 //! `biped gait design|show` and `biped walk`: the subjects' periodic gaits.
 
 use crate::LabError;
-use biped_control::fixture::{self, GaitFixture};
-use biped_control::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord, walk_periodic_at};
+use biped_control::human::fixture::GaitFixture;
+use biped_control::human::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord, walk_periodic_at};
 use biped_hybrid::periodic::Eigenvalue;
 use biped_model::Subject;
+use biped_variability::Version;
 use serde::Serialize;
 use std::path::Path;
 
@@ -21,7 +22,7 @@ pub fn design(
     let mut out = Vec::new();
     for &subject in subjects {
         let start = std::time::Instant::now();
-        let f = fixture::design(subject)?;
+        let f = biped_control::human::design::design(subject)?;
         let path = dir.join(format!("{}.json", subject.name()));
         crate::study::write_atomic(&path, f.to_json())?;
         progress(&format!(
@@ -138,14 +139,14 @@ pub fn show(subject: Subject, dir: Option<&Path>) -> Result<GaitReport, LabError
 /// The normal force after a late touchdown of `f`'s design setting, in body weights.
 fn late_touchdown_normal(f: &GaitFixture) -> Option<f64> {
     use biped_model::Model;
-    let model = f.model();
-    let q_minus = nalgebra::SVector::<f64, 6>::from_column_slice(&f.q_minus);
+    let g = f.gait().ok()?;
+    let model = g.model();
     let weight = model.total_mass() * model.gravity_field().norm();
-    biped_control::design::late_touchdown_reaction(
-        &model,
-        &f.shape(),
-        &q_minus,
-        f.ds_minus(),
+    biped_control::human::design::late_touchdown_reaction(
+        model,
+        &g.shape(),
+        &g.q_minus(),
+        g.ds_minus(),
         f.settings.late_touchdown_shift,
     )
     .map(|r| r.y / weight)
@@ -178,12 +179,12 @@ pub fn walk_at(
     tolerance: f64,
     dir: Option<&Path>,
 ) -> Result<WalkReport, LabError> {
-    let f = load(subject, dir)?;
+    let g = load(subject, dir)?.gait()?;
     Ok(WalkReport {
         subject,
         version: "periodic",
         steps_requested: steps,
-        walk: walk_periodic_at(&f, steps, tolerance, None),
+        walk: walk_periodic_at(&g, steps, tolerance, None),
     })
 }
 
@@ -195,12 +196,12 @@ pub fn walk_recorded(
     dir: Option<&Path>,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> Result<WalkReport, LabError> {
-    let f = load(subject, dir)?;
+    let g = load(subject, dir)?.gait()?;
     Ok(WalkReport {
         subject,
         version: "periodic",
         steps_requested: steps,
-        walk: walk_periodic_at(&f, steps, WALK_TOLERANCE, trajectories),
+        walk: walk_periodic_at(&g, steps, WALK_TOLERANCE, trajectories),
     })
 }
 
@@ -227,7 +228,7 @@ pub struct VariableWalkReport {
     /// Subject.
     pub subject: Subject,
     /// Version.
-    pub version: u8,
+    pub version: Version,
     /// Seed.
     pub seed: u64,
     /// Simulation number (with the subject, the random stream: `sim` in a study's
@@ -240,7 +241,7 @@ pub struct VariableWalkReport {
     /// Completed steps.
     pub steps: Vec<VariableStep>,
     /// How it ended.
-    pub outcome: biped_control::walk::WalkOutcome,
+    pub outcome: biped_control::human::walk::WalkOutcome,
     /// Every attempted step's draw (s⁺, the Fourier terms ω, a, b and the correction
     /// polynomials), for inspection: one more than the completed steps when the walk fell.
     pub draws: Vec<biped_variability::generator::StepDraw>,
@@ -251,7 +252,7 @@ pub struct VariableWalkReport {
 /// study's `walks.jsonl`, with the study's seed and settings, replays exactly.
 pub fn walk_variable(
     subject: Subject,
-    version: u8,
+    version: Version,
     steps: usize,
     seed: u64,
     sim: u64,
@@ -265,7 +266,7 @@ pub fn walk_variable(
 /// Python package's `biped.walk(..., record=True)`, docs/python.md); the steps are the same.
 pub fn walk_variable_recorded(
     subject: Subject,
-    version: u8,
+    version: Version,
     steps: usize,
     seed: u64,
     sim: u64,
@@ -273,7 +274,7 @@ pub fn walk_variable_recorded(
     dir: Option<&Path>,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> Result<VariableWalkReport, LabError> {
-    let f = load(subject, dir)?;
+    let f = load(subject, dir)?.gait()?;
     let model = biped_variability::VariabilityModel::bundled(version)?;
     let w = biped_variability::walk::walk_version_with(
         &f,

@@ -7,15 +7,15 @@
 use crate::LabError;
 use crate::adult::{self, AdultReference};
 use crate::cycles::{StrideCycles, stride_cycles};
-use biped_control::fixture::GaitFixture;
-use biped_control::walk::{StepRecord, StepTrajectory, WalkOutcome, walk_periodic_recorded};
+use biped_control::human::gait::Gait;
+use biped_control::human::walk::{StepRecord, StepTrajectory, WalkOutcome, walk_periodic_recorded};
 use biped_measures::{
     CYCLE_SAMPLES, CycleVariability, GaitMeasures, StanceReaction, TOE_OFF_THRESHOLD_BW,
     WARM_UP_STEPS, cycle_variability, gait_measures, stance_of_cycle, stance_reaction,
 };
 use biped_model::{Model, Subject};
-use biped_variability::VariabilityModel;
 use biped_variability::walk::{WalkSettings, walk_version_with};
+use biped_variability::{VariabilityModel, Version};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -34,8 +34,8 @@ pub const MAX_STRIDES: usize = 5000;
 pub struct HumanLikenessSpec {
     /// Subject.
     pub subject: Subject,
-    /// 0: the periodic gait; 1, 2, 3: the variability versions.
-    pub version: u8,
+    /// The periodic gait or a variability version (written 0, 1, 2, 3).
+    pub version: Version,
     /// Strides measured after the warm-up.
     pub strides: usize,
     /// Seed of the variability draws.
@@ -66,12 +66,6 @@ impl HumanLikenessSpec {
                 "`sim` = {}: allowed 0 to {}",
                 self.sim,
                 biped_variability::walk::MAX_SIMULATIONS - 1
-            )));
-        }
-        if self.version > 3 {
-            return Err(LabError::Usage(format!(
-                "`version` = {}: allowed periodic, 1, 2, 3",
-                self.version
             )));
         }
         Ok(())
@@ -134,19 +128,11 @@ pub struct HumanLikeness {
 /// Walk `spec` with its trajectories recorded (the bundled gait and model).
 pub fn simulate(
     spec: &HumanLikenessSpec,
-) -> Result<
-    (
-        GaitFixture,
-        Vec<StepRecord>,
-        WalkOutcome,
-        Vec<StepTrajectory>,
-    ),
-    LabError,
-> {
+) -> Result<(Gait, Vec<StepRecord>, WalkOutcome, Vec<StepTrajectory>), LabError> {
     spec.validate()?;
-    let f = GaitFixture::bundled(spec.subject)?;
+    let f = Gait::bundled(spec.subject)?;
     let model = match spec.version {
-        0 => None,
+        Version::Periodic => None,
         v => Some(VariabilityModel::bundled(v)?),
     };
     let (steps, outcome, traj) = simulate_with(&f, model.as_ref(), spec)?;
@@ -156,7 +142,7 @@ pub fn simulate(
 /// Walk `spec` on the gait `f` with the variability `model` (`None`: the periodic gait), with
 /// its trajectories recorded (a sweep's point).
 pub fn simulate_with(
-    f: &GaitFixture,
+    f: &Gait,
     model: Option<&VariabilityModel>,
     spec: &HumanLikenessSpec,
 ) -> Result<(Vec<StepRecord>, WalkOutcome, Vec<StepTrajectory>), LabError> {
@@ -259,7 +245,7 @@ pub const MEASURES: [(&str, &str); 18] = [
 
 /// Measure a walk's completed steps and trajectories against the adult reference.
 pub fn measure(
-    fixture: &GaitFixture,
+    walked: &Gait,
     spec: &HumanLikenessSpec,
     steps: &[StepRecord],
     outcome: &WalkOutcome,
@@ -285,7 +271,7 @@ pub fn measure(
             None
         }
     };
-    let model = fixture.model();
+    let model = walked.model();
     let body_weight = model.total_mass() * model.gravity_field().norm();
     let cycles: StrideCycles = stride_cycles(steps, trajectories, WARM_UP_STEPS, body_weight);
     let joints = match (
@@ -389,7 +375,7 @@ pub fn measure(
     };
     HumanLikeness {
         spec: *spec,
-        version: version_name(spec.version),
+        version: spec.version.to_string(),
         warm_up_steps: WARM_UP_STEPS,
         steps_requested: spec.steps(),
         steps_completed: steps.len(),
@@ -404,15 +390,6 @@ pub fn measure(
     }
 }
 
-/// `periodic` for 0, else the number.
-pub fn version_name(version: u8) -> String {
-    if version == 0 {
-        "periodic".into()
-    } else {
-        version.to_string()
-    }
-}
-
 /// Walk and measure.
 pub fn run(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabError> {
     let (f, steps, outcome, traj) = simulate(spec)?;
@@ -421,7 +398,7 @@ pub fn run(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabError> {
 
 /// Walk and measure on a given gait and model (a sweep's point).
 pub fn run_with(
-    f: &GaitFixture,
+    f: &Gait,
     model: Option<&VariabilityModel>,
     spec: &HumanLikenessSpec,
 ) -> Result<HumanLikeness, LabError> {

@@ -2,11 +2,11 @@
 //! variability magnitudes and the λ procedure of Table II, as tables.
 
 use crate::LabError;
-use biped_control::fixture::GaitFixture;
+use biped_control::human::gait::Gait;
 use biped_model::Subject;
-use biped_variability::VariabilityModel;
 use biped_variability::calibrate::{JointSd, TARGET_SD_DEG, calibrate, measure};
 use biped_variability::tuning::{LAMBDA_P_GRID, LAMBDA_V_GRID, LambdaTrial, choose, trial};
+use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -23,7 +23,7 @@ pub struct CalibrationReport {
     /// Target SDs (hip, knee, ankle) \[deg\].
     pub target_sd_deg: [f64; 3],
     /// Per version (1, 2, 3): the SDs of hip, knee, ankle.
-    pub versions: Vec<(u8, Vec<JointSd>)>,
+    pub versions: Vec<(Version, Vec<JointSd>)>,
     /// Multipliers of the hip, knee and ankle magnitudes that bring version 1 to the targets.
     pub multipliers: [f64; 3],
 }
@@ -39,15 +39,21 @@ pub fn calibration(
             "`--strides {strides}`: at least 2 strides are needed for an SD"
         )));
     }
-    let f = GaitFixture::bundled(subject)?;
+    let f = Gait::bundled(subject)?;
     let mut versions = Vec::new();
-    for v in 1..=3 {
+    for v in Version::VARIABILITY {
         versions.push((
             v,
             measure(&f, &VariabilityModel::bundled(v)?, strides, seed),
         ));
     }
-    let (multipliers, _) = calibrate(&f, &VariabilityModel::bundled(1)?, strides, seed, 3);
+    let (multipliers, _) = calibrate(
+        &f,
+        &VariabilityModel::bundled(Version::V1)?,
+        strides,
+        seed,
+        3,
+    );
     Ok(CalibrationReport {
         subject,
         strides,
@@ -122,8 +128,8 @@ pub fn tuning(
             "`--sims {sims}`, `--steps {steps}`: both must be at least 1"
         )));
     }
-    let f = GaitFixture::bundled(subject)?;
-    let model = VariabilityModel::bundled(2)?;
+    let f = Gait::bundled(subject)?;
+    let model = VariabilityModel::bundled(Version::V2)?;
     let pairs: Vec<(f64, f64)> = LAMBDA_P_GRID
         .iter()
         .flat_map(|&p| LAMBDA_V_GRID.iter().map(move |&v| (p, v)))

@@ -2,16 +2,16 @@
 //! Walk 76 of the default study (seed 2016) is one that completes all 100 steps. Also one cell
 //! of the default study and the walk through the reference path (docs/benchmarks.md).
 
-use biped_control::fixture::GaitFixture;
+use biped_control::human::gait::Gait;
 use biped_model::Subject;
-use biped_variability::VariabilityModel;
 use biped_variability::walk::{WalkSettings, study_stream, walk_version, walk_version_with};
+use biped_variability::{VariabilityModel, Version};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let f = GaitFixture::bundled(Subject::Average).expect("gait fixture");
-    let m = VariabilityModel::bundled(3).expect("variability model");
+    let f = Gait::bundled(Subject::Average).expect("gait fixture");
+    let m = VariabilityModel::bundled(Version::V3).expect("variability model");
     let w = walk_version(&f, &m, 100, 2016, 76);
     assert_eq!(w.record.steps.len(), 100, "walk 76 completes");
     let mut g = c.benchmark_group("variability");

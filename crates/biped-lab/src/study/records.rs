@@ -3,8 +3,9 @@
 
 use super::{Shard, StudySpec, fnv1a64};
 use crate::LabError;
-use biped_control::fixture::GaitFixture;
+use biped_control::human::gait::Gait;
 use biped_model::Subject;
+use biped_variability::Version;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -18,7 +19,7 @@ pub struct WalkLine {
     /// Global index (the walk's place in the study's order).
     pub index: u64,
     /// Version.
-    pub version: u8,
+    pub version: Version,
     /// Subject.
     pub subject: Subject,
     /// Simulation number within its version × subject (with the subject, the random stream).
@@ -213,14 +214,14 @@ pub struct StepBeforeFall {
 impl StepBeforeFall {
     /// The context of a fall at step `fell_at` of `steps` (none when it fell in its first step).
     pub fn of(
-        fixture: &GaitFixture,
-        steps: &[biped_control::walk::StepRecord],
+        gait: &Gait,
+        steps: &[biped_control::human::walk::StepRecord],
         fell: bool,
     ) -> Option<Self> {
         let last = steps.last().filter(|_| fell)?;
         Some(StepBeforeFall {
-            duration_ratio: last.duration / fixture.step_period,
-            speed_ratio: last.speed / fixture.speed,
+            duration_ratio: last.duration / gait.step_period(),
+            speed_ratio: last.speed / gait.speed(),
             s_minus: last.s_minus,
         })
     }

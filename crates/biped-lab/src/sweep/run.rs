@@ -11,10 +11,12 @@ use crate::human_likeness::{self, HumanLikeness, HumanLikenessSpec};
 use crate::study::{
     FolderLock, Shard, StudyInputs, StudySpec, fnv1a64, run_with, table1, write_atomic,
 };
-use biped_control::design::{DesignSettings, HumanReference};
-use biped_control::fixture::GaitFixture;
+use biped_control::human::design::DesignSettings;
+use biped_control::human::fixture::GaitFixture;
+use biped_control::human::gait::Gait;
+use biped_control::human::targets::HumanReference;
 use biped_model::Subject;
-use biped_variability::VariabilityModel;
+use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
@@ -48,7 +50,7 @@ pub struct DesignOutcome {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Cell {
     /// Version.
-    pub version: u8,
+    pub version: Version,
     /// Subject.
     pub subject: Subject,
     /// Walks.
@@ -96,7 +98,7 @@ pub struct PointRecord {
     /// Table I (empty when a design failed).
     pub cells: Vec<Cell>,
     /// Completion rate per version, pooled over the subjects.
-    pub completion: BTreeMap<u8, f64>,
+    pub completion: BTreeMap<Version, f64>,
     /// Table I's separation of the versions: min(c₂ − c₁, c₃ − c₂) of the pooled completion
     /// rates; positive when version 1 < version 2 < version 3, 0.5 at most.
     pub separation: Option<f64>,
@@ -199,18 +201,18 @@ const RECALIBRATION_ITERATIONS: usize = 3;
 /// The multipliers of the shipped magnitudes (hip, knee, ankle) that the kinematic calibration
 /// (docs/variability.md) gives on a point's gaits: the procedure that is rerun whenever the
 /// gaits are redesigned, so a point is evaluated as it would ship.
-pub fn recalibration(fixtures: &[(Subject, GaitFixture)]) -> Result<[f64; 3], LabError> {
+pub fn recalibration(gaits: &[(Subject, Gait)]) -> Result<[f64; 3], LabError> {
     use biped_variability::calibrate::{
         CALIBRATION_SEED, CALIBRATION_STRIDES, CALIBRATION_SUBJECT, calibrate,
     };
-    let f = fixtures
+    let f = gaits
         .iter()
         .find(|(s, _)| *s == CALIBRATION_SUBJECT)
         .map(|(_, f)| f)
         .ok_or_else(|| LabError::Usage("the calibration subject's gait is missing".into()))?;
     let (multipliers, _) = calibrate(
         f,
-        &VariabilityModel::bundled(1)?,
+        &VariabilityModel::bundled(Version::V1)?,
         CALIBRATION_STRIDES,
         CALIBRATION_SEED,
         RECALIBRATION_ITERATIONS,
@@ -222,7 +224,7 @@ pub fn recalibration(fixtures: &[(Subject, GaitFixture)]) -> Result<[f64; 3], La
 /// `recalibration` (hip, knee, ankle).
 pub fn variability_model(
     point: &Point,
-    version: u8,
+    version: Version,
     recalibration: Option<[f64; 3]>,
 ) -> Result<VariabilityModel, LabError> {
     let mut m = VariabilityModel::bundled(version)?;
@@ -267,7 +269,7 @@ fn gait(
             return Ok(f);
         }
     }
-    let f = biped_control::fixture::design_with(subject, d).map_err(|e| e.to_string())?;
+    let f = biped_control::human::design::design_with(subject, d).map_err(|e| e.to_string())?;
     if let Some(dir) = cache {
         let dir = dir.join(key);
         // A cache that cannot be written only costs time: the design is still used.
@@ -292,14 +294,16 @@ fn design_outcome(subject: Subject, r: &Result<GaitFixture, String>) -> DesignOu
         Ok(f) => {
             let spec = HumanLikenessSpec {
                 subject,
-                version: 0,
+                version: Version::Periodic,
                 strides: PERIODIC_GRF_STRIDES,
                 seed: 0,
                 sim: 0,
                 contact_checks: true,
             };
-            let grf = human_likeness::run_with(f, None, &spec)
+            let grf = f
+                .gait()
                 .ok()
+                .and_then(|g| human_likeness::run_with(&g, None, &spec).ok())
                 .and_then(|h| h.stance_reaction.map(|r| r.peak_bw));
             DesignOutcome {
                 subject,
@@ -322,11 +326,11 @@ pub fn run_point(
     cache: Option<&Path>,
 ) -> Result<PointRecord, LabError> {
     let (d, key) = design_settings(point);
-    let gaits: Vec<(Subject, Result<GaitFixture, String>)> = Subject::ALL
+    let designed: Vec<(Subject, Result<GaitFixture, String>)> = Subject::ALL
         .par_iter()
         .map(|&s| (s, gait(s, &d, &key, cache)))
         .collect();
-    let designs: Vec<DesignOutcome> = gaits
+    let designs: Vec<DesignOutcome> = designed
         .par_iter()
         .map(|(s, r)| design_outcome(*s, r))
         .collect();
@@ -343,30 +347,30 @@ pub fn run_point(
         sweep: String::new(),
         check: String::new(),
     };
-    if gaits.iter().any(|(_, r)| r.is_err()) {
+    if designed.iter().any(|(_, r)| r.is_err()) {
         record.seal(config);
         return Ok(record);
     }
-    let fixtures: Vec<(Subject, GaitFixture)> = gaits
+    let gaits: Vec<(Subject, Gait)> = designed
         .into_iter()
-        .map(|(s, r)| (s, r.expect("checked above")))
-        .collect();
-    record.recalibration = Some(recalibration(&fixtures)?);
+        .map(|(s, r)| Ok((s, r.expect("checked above").gait()?)))
+        .collect::<Result<_, LabError>>()?;
+    record.recalibration = Some(recalibration(&gaits)?);
     let mut models = Vec::new();
-    for v in 1..=3u8 {
+    for v in Version::VARIABILITY {
         models.push((v, variability_model(point, v, record.recalibration)?));
     }
     let spec = StudySpec {
-        versions: vec![1, 2, 3],
+        versions: Version::VARIABILITY.to_vec(),
         subjects: Subject::ALL.to_vec(),
         sims: config.sims,
         steps: config.steps,
         seed: config.seed,
         contact_checks: true,
-        tolerance: biped_control::walk::WALK_TOLERANCE,
+        tolerance: biped_control::human::walk::WALK_TOLERANCE,
     };
     let inputs = StudyInputs {
-        fixtures: fixtures.clone(),
+        gaits: gaits.clone(),
         models: models.clone(),
     };
     let lines = run_with(
@@ -389,27 +393,32 @@ pub fn run_point(
             fall_probability_per_step_95: r.statistics.fall_probability_per_step_95,
         });
     }
-    for v in 1..=3u8 {
+    for v in Version::VARIABILITY {
         let (done, n) = rows
             .iter()
             .filter(|r| r.version == v)
             .fold((0, 0), |(a, b), r| (a + r.completed, b + r.sims));
         record.completion.insert(v, done as f64 / n.max(1) as f64);
     }
-    let c = |v: u8| record.completion[&v];
-    record.separation = Some((c(2) - c(1)).min(c(3) - c(2)));
+    let c = |v: Version| record.completion[&v];
+    record.separation =
+        Some((c(Version::V2) - c(Version::V1)).min(c(Version::V3) - c(Version::V2)));
     let human = HumanReference::bundled();
-    let v3 = &models.iter().find(|(v, _)| *v == 3).expect("version 3").1;
+    let v3 = &models
+        .iter()
+        .find(|(v, _)| *v == Version::V3)
+        .expect("version 3")
+        .1;
     // Every long walk of every subject, in parallel: simulations 0, 1, … of `long_walks`; the
     // first is measured, the others count their completed strides.
     let walks = config.long_walks;
-    let long: Vec<Result<HumanLikeness, LabError>> = (0..fixtures.len() * walks)
+    let long: Vec<Result<HumanLikeness, LabError>> = (0..gaits.len() * walks)
         .into_par_iter()
         .map(|i| {
-            let (subject, f) = &fixtures[i / walks];
+            let (subject, f) = &gaits[i / walks];
             let spec = HumanLikenessSpec {
                 subject: *subject,
-                version: 3,
+                version: Version::V3,
                 strides: config.strides,
                 seed: config.seed,
                 sim: (i % walks) as u64,
@@ -419,7 +428,7 @@ pub fn run_point(
         })
         .collect();
     let mut long = long.into_iter();
-    for (subject, _) in &fixtures {
+    for (subject, _) in &gaits {
         let these = long.by_ref().take(walks);
         record
             .human
@@ -534,7 +543,7 @@ pub fn run_sweep(
     // Every point's variability models are checked before any work (a product of scales may
     // leave a model's allowed ranges even when each axis is within its own).
     for point in config.points() {
-        for v in 1..=3u8 {
+        for v in Version::VARIABILITY {
             variability_model(&point, v, None)?;
         }
     }
