@@ -1,6 +1,6 @@
 //! One reference curve, and the adult mean/SD tables of `fixtures/`.
 
-use super::*;
+use super::{PCT_STEP, SAMPLES};
 
 /// One reference curve: mean and SD (degrees, biomechanics convention) at 0, 2, …, 100 % of
 /// the gait cycle.

@@ -1,6 +1,7 @@
 //! The speed classes, joints and the reference errors.
 
-use super::*;
+use super::{CSV_HEADER, SAMPLES};
+
 use std::fmt;
 use std::path::PathBuf;
 use std::str::FromStr;

@@ -1,10 +1,16 @@
 //! The reference set: four sagittal curves of five speed classes, the bundled children's
 //! set and the adult sets, and the step targets built from them.
 
+use super::convention::{
+    HipMeasure, JointAngles, LegRole, StepTargets, TargetOptions, biomechanics_to_model_with,
+    cycle_pct,
+};
+use super::curve::{Curve, DORSCHKY_P01_CSV, MeanSdTable, WINTER_CSV};
+use super::names::{Joint, ReferenceError, SpeedClass};
+use super::{BUNDLED_CSV, CSV_HEADER, PCT_STEP, SAMPLES};
+
 use std::path::Path;
 use std::sync::OnceLock;
-
-use super::*;
 
 /// The four sagittal curves of the five speed classes.
 #[derive(Debug, Clone, PartialEq)]
