@@ -11,8 +11,9 @@ use biped_model::{Model, Subject};
 use nalgebra::SVector;
 use std::cell::RefCell;
 
+/// The committed gait file of `subject` (the workspace's canonical test gaits).
 fn fixture(subject: Subject) -> GaitFixture {
-    GaitFixture::bundled(subject).expect("committed gait fixture (cargo xtask design-gaits)")
+    biped_testkit::gaits::fixture(subject).clone()
 }
 
 #[test]

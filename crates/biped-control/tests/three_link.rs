@@ -12,12 +12,10 @@ use biped_hybrid::integrator::{Direction, EventSpec, FnEvent, Integrator};
 use biped_hybrid::step::{Flow, join, split, step};
 use biped_model::{Model, ThreeLink};
 use nalgebra::{SMatrix, SVector};
-use std::sync::OnceLock;
 
-/// The orbit, computed once for all tests of this binary.
+/// The orbit, computed once for all tests of this binary (the workspace's canonical one).
 fn orbit() -> &'static ThreeLinkResult {
-    static ORBIT: OnceLock<ThreeLinkResult> = OnceLock::new();
-    ORBIT.get_or_init(|| run(DEFAULT_STEPS).expect("the book's example walks"))
+    biped_testkit::gaits::three_link_orbit()
 }
 
 /// The book's outputs written out from their definition (Westervelt et al. 2007,

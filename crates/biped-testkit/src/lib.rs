@@ -4,9 +4,12 @@
 //!
 //! * [`walkers`]: the passive reference walkers with their known gaits (starts near the published
 //!   period-one orbits, and the orbits themselves);
+//! * [`gaits`]: the controlled ones, the human model's three designed gaits and the three-link
+//!   walker's orbit, built once per test binary;
 //! * [`ode`]: ordinary differential equations with exact solutions or invariants (the harmonic
 //!   oscillator, a projectile, the Kepler problem) and the simplest walking model of Garcia et
 //!   al. (1998) with its heelstrike guard.
 
+pub mod gaits;
 pub mod ode;
 pub mod walkers;

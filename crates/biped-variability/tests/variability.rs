@@ -3,6 +3,7 @@
 use biped_control::human::gait::Gait;
 use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use biped_model::Subject;
+use biped_testkit::gaits::gait;
 use biped_variability::generator::{Correction, Generator, StepMotion};
 use biped_variability::walk::{start_difference, walk_version};
 use biped_variability::{VariabilityModel, Version};
@@ -108,13 +109,13 @@ fn outputs_after_draw(
 
 #[test]
 fn full_invariance_weight_or_full_correction_gives_zero_outputs_at_the_start() {
-    let f = Gait::bundled(Subject::Average).unwrap();
+    let f = gait(Subject::Average);
     // All blend weight on hybrid invariance (with and without correction).
     for version in [Version::V1, Version::V2] {
         let m = with_invariance_only(VariabilityModel::bundled(version).unwrap());
         runner(64)
-            .run(&(perturbed(&f), 0u64..1000), |((q, dq), seed)| {
-                let (y, dy) = outputs_after_draw(&f, &m, &q, &dq, seed);
+            .run(&(perturbed(f), 0u64..1000), |((q, dq), seed)| {
+                let (y, dy) = outputs_after_draw(f, &m, &q, &dq, seed);
                 prop_assert!(y < 1e-9 && dy < 1e-9, "v{version}: y {y} dy {dy}");
                 Ok(())
             })
@@ -136,8 +137,8 @@ fn full_invariance_weight_or_full_correction_gives_zero_outputs_at_the_start() {
     // terms remain: zero them too by giving them no weight of their own.
     let m = with_invariance_only(m);
     runner(64)
-        .run(&(perturbed(&f), 0u64..1000), |((q, dq), seed)| {
-            let (y, dy) = outputs_after_draw(&f, &m, &q, &dq, seed);
+        .run(&(perturbed(f), 0u64..1000), |((q, dq), seed)| {
+            let (y, dy) = outputs_after_draw(f, &m, &q, &dq, seed);
             prop_assert!(y < 1e-9 && dy < 1e-9, "λ = 1: y {y} dy {dy}");
             Ok(())
         })
@@ -146,15 +147,15 @@ fn full_invariance_weight_or_full_correction_gives_zero_outputs_at_the_start() {
 
 #[test]
 fn with_partial_lambda_the_variability_covers_the_rest_of_the_difference() {
-    let f = Gait::bundled(Subject::Average).unwrap();
+    let f = gait(Subject::Average);
     let mut m = with_invariance_only(VariabilityModel::bundled(Version::V2).unwrap());
     m.hip.lambda_p = 0.3;
     m.hip.lambda_v = 0.6;
     let model = f.model().clone();
     let mean = MeanMotion::new(f.motion());
     runner(64)
-        .run(&(perturbed(&f), 0u64..1000), |((q, dq), seed)| {
-            let diff = start_difference(&model, &f, &mean, &q, &dq);
+        .run(&(perturbed(f), 0u64..1000), |((q, dq), seed)| {
+            let diff = start_difference(&model, f, &mean, &q, &dq);
             let draw = Generator::new(&m, f.step_period(), seed, 0).draw(&diff);
             let (v, d, _) = draw.fourier[0].eval(diff.s_plus, diff.s_plus, f.step_period());
             prop_assert!((v - 0.7 * diff.position[0]).abs() < 1e-12);
@@ -173,12 +174,12 @@ fn with_partial_lambda_the_variability_covers_the_rest_of_the_difference() {
 
 #[test]
 fn commanded_motion_is_continuous_at_s_c() {
-    let f = Gait::bundled(Subject::Fast).unwrap();
+    let f = gait(Subject::Fast);
     let m = VariabilityModel::bundled(Version::V2).unwrap();
     let model = f.model().clone();
     let mean = MeanMotion::new(f.motion());
     let (q, dq) = f.fixed_point();
-    let diff = start_difference(&model, &f, &mean, &(q * 1.01), &(dq * 0.97));
+    let diff = start_difference(&model, f, &mean, &(q * 1.01), &(dq * 0.97));
     let draw = Generator::new(&m, f.step_period(), 7, 3).draw(&diff);
     let motion = StepMotion::new(mean, draw, f.step_period());
     // Across s_c the change is what the slope (curvature) accounts for: no jump.
@@ -195,7 +196,7 @@ fn commanded_motion_is_continuous_at_s_c() {
 
 #[test]
 fn version3_stance_ankle_stays_in_its_reduced_range() {
-    let f = Gait::bundled(Subject::Average).unwrap();
+    let f = gait(Subject::Average);
     let m = VariabilityModel::bundled(Version::V3).unwrap();
     let j = m.stance_ankle;
     let limit = j.range_sd * m.magnitudes[j.magnitude].sd * j.magnitude_scale;
@@ -211,8 +212,8 @@ fn version3_stance_ankle_stays_in_its_reduced_range() {
     let model = f.model().clone();
     let mean = MeanMotion::new(f.motion());
     runner(128)
-        .run(&(perturbed(&f), 0u64..10_000), |((q, dq), seed)| {
-            let diff = start_difference(&model, &f, &mean, &q, &dq);
+        .run(&(perturbed(f), 0u64..10_000), |((q, dq), seed)| {
+            let diff = start_difference(&model, f, &mean, &q, &dq);
             let draw = Generator::new(&m, f.step_period(), seed, 1).draw(&diff);
             let ankle = draw.fourier[3];
             prop_assert!(
@@ -227,10 +228,10 @@ fn version3_stance_ankle_stays_in_its_reduced_range() {
 
 #[test]
 fn walks_are_reproducible_and_independent_of_their_batch() {
-    let f = Gait::bundled(Subject::Slow).unwrap();
+    let f = gait(Subject::Slow);
     let m = VariabilityModel::bundled(Version::V2).unwrap();
-    let a = walk_version(&f, &m, 12, 42, 2);
-    let b = walk_version(&f, &m, 12, 42, 2);
+    let a = walk_version(f, &m, 12, 42, 2);
+    let b = walk_version(f, &m, 12, 42, 2);
     assert_eq!(
         format!("{:?}", a.record),
         format!("{:?}", b.record),
@@ -238,7 +239,7 @@ fn walks_are_reproducible_and_independent_of_their_batch() {
     );
     assert_eq!(a.draws, b.draws);
     // Inside a batch (walks 0..4 in order) walk 2 is the same walk.
-    let batch: Vec<_> = (0..4).map(|w| walk_version(&f, &m, 12, 42, w)).collect();
+    let batch: Vec<_> = (0..4).map(|w| walk_version(f, &m, 12, 42, w)).collect();
     assert_eq!(batch[2].draws, a.draws);
     // Different streams differ.
     assert_ne!(batch[1].draws, a.draws);
@@ -284,7 +285,7 @@ fn bad_models_name_the_field_and_range() {
 #[test]
 fn kinematic_sd_follows_the_magnitudes() {
     use biped_variability::calibrate::measure;
-    let f = Gait::bundled(Subject::Average).unwrap();
+    let f = gait(Subject::Average);
     let mut m = VariabilityModel::bundled(Version::V1).unwrap();
     // Random draws only, no clamping: the SD is proportional to the magnitude scale.
     for j in [
@@ -301,7 +302,7 @@ fn kinematic_sd_follows_the_magnitudes() {
         }
         j.range_sd = 1e9;
     }
-    let base = measure(&f, &m, 200, 3);
+    let base = measure(f, &m, 200, 3);
     let mut doubled = m.clone();
     for j in [
         &mut doubled.hip,
@@ -312,7 +313,7 @@ fn kinematic_sd_follows_the_magnitudes() {
     ] {
         j.magnitude_scale *= 2.0;
     }
-    let twice = measure(&f, &doubled, 200, 3);
+    let twice = measure(f, &doubled, 200, 3);
     for (a, b) in base.iter().zip(&twice) {
         assert!(a.mean_sd_deg > 0.1, "{} has no variability", a.joint);
         assert!(
@@ -335,7 +336,7 @@ fn kinematic_sd_follows_the_magnitudes() {
         j.magnitude_scale = 0.0;
     }
     assert!(
-        measure(&f, &zero, 50, 3)
+        measure(f, &zero, 50, 3)
             .iter()
             .all(|j| j.mean_sd_deg < 1e-12)
     );
@@ -425,10 +426,10 @@ fn the_shipped_lambdas_are_the_procedures_lambda_p_and_the_calibrations_lambda_v
 fn the_feedback_of_a_walk_can_be_chosen() {
     use biped_control::hzd::controller::Feedback;
     use biped_variability::walk::{WalkSettings, walk_version_with};
-    let f = Gait::bundled(Subject::Average).unwrap();
+    let f = gait(Subject::Average);
     let m = VariabilityModel::bundled(Version::V3).unwrap();
-    let default = walk_version(&f, &m, 6, 9, 1);
-    let same = walk_version_with(&f, &m, &WalkSettings::default(), 6, 9, 1, None);
+    let default = walk_version(f, &m, 6, 9, 1);
+    let same = walk_version_with(f, &m, &WalkSettings::default(), 6, 9, 1, None);
     assert_eq!(
         format!("{:?}", default.record),
         format!("{:?}", same.record)
@@ -437,7 +438,7 @@ fn the_feedback_of_a_walk_can_be_chosen() {
         feedback: Feedback::Pd { epsilon: 0.2 },
         ..WalkSettings::default()
     };
-    let soft = walk_version_with(&f, &m, &settings, 6, 9, 1, None);
+    let soft = walk_version_with(f, &m, &settings, 6, 9, 1, None);
     assert_eq!(
         soft.draws[0], default.draws[0],
         "the first draw does not depend on the feedback"
