@@ -136,8 +136,8 @@ impl Integrator {
             return Err(IntegrationError::NonFinite { t: t0 });
         }
         let mut stats = Stats::default();
-        let mut ev = EventState::new(events, n_ev, t0, &x0, &mut stats)?;
         if t_end == t0 {
+            let ev = EventState::new(events, n_ev, t0, &x0, None, &mut stats)?;
             return Ok(Solution {
                 t: t0,
                 x: x0,
@@ -158,6 +158,8 @@ impl Integrator {
         if !all_finite(&k1) {
             return Err(IntegrationError::NonFinite { t: t0 });
         }
+        // The events at t0 take the rate just computed (contact forces need it).
+        let mut ev = EventState::new(events, n_ev, t0, &x0, Some(&k1), &mut stats)?;
 
         // Below this step size time itself is no longer resolved (or the user's h_min is hit).
         let floor_at = |t: f64| o.h_min.max(16.0 * f64::EPSILON * t.abs().max(t_end.abs()));

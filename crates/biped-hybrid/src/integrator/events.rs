@@ -30,19 +30,9 @@ pub(crate) fn crossing(dir: Direction, ga: f64, gb: f64) -> Option<f64> {
     }
 }
 
-pub(crate) fn eval_events<const D: usize, E: EventSet<D> + ?Sized, Er>(
-    events: &mut E,
-    n: usize,
-    t: f64,
-    x: &SVector<f64, D>,
-    out: &mut [f64; MAX_EVENTS],
-    stats: &mut Stats,
-) -> Result<(), IntegrationError<Er>> {
-    eval_events_with(events, n, t, x, None, out, stats, None)
-}
-
-/// [`eval_events`], through [`EventSet::sample_values`] at an interior sample point when the
-/// specs are given (then only the sampled events' values must be finite).
+/// The event values at `(t, x)`: through [`EventSet::values_with_rate`] when the rate is given,
+/// through [`EventSet::sample_values`] at an interior sample point when the specs are given
+/// (then only the sampled events' values must be finite), else [`EventSet::values`].
 pub(crate) fn eval_events_with<const D: usize, E: EventSet<D> + ?Sized, Er>(
     events: &mut E,
     n: usize,
@@ -73,11 +63,14 @@ pub(crate) fn eval_events_with<const D: usize, E: EventSet<D> + ?Sized, Er>(
 }
 
 impl EventState {
+    /// The state at `(t0, x0)`; `rate` is `f(t0, x0)` when the driver has it (the events then
+    /// take it through [`EventSet::values_with_rate`] instead of evaluating the system again).
     pub(crate) fn new<const D: usize, E: EventSet<D> + ?Sized, Er>(
         events: &mut E,
         n: usize,
         t0: f64,
         x0: &SVector<f64, D>,
+        rate: Option<&SVector<f64, D>>,
         stats: &mut Stats,
     ) -> Result<Self, IntegrationError<Er>> {
         let mut s = EventState {
@@ -90,7 +83,7 @@ impl EventState {
         if n == 0 {
             return Ok(s);
         }
-        eval_events(events, n, t0, x0, &mut s.g, stats)?;
+        eval_events_with(events, n, t0, x0, rate, &mut s.g, stats, None)?;
         for i in 0..n {
             s.specs[i] = events.spec(i);
             s.armed[i] = !s.specs[i].arm_when_positive || s.g[i] > 0.0;
@@ -138,6 +131,7 @@ impl EventState {
                     events,
                     n,
                     i,
+                    &self.specs,
                     sigma,
                     (dense.t_start, ga[i]),
                     (dense.t_end, g_end[i]),
@@ -189,6 +183,7 @@ impl EventState {
                         events,
                         n,
                         i,
+                        &self.specs,
                         sigma,
                         (ta, ga[i]),
                         (tb, gb[i]),
@@ -229,10 +224,14 @@ impl EventState {
 
 /// Illinois regula falsi on `u = σ g_i` along the dense output, keeping `u(a) ≥ 0 > u(b)`, until
 /// `b − a ≤ event_tolerance`; returns `b` (the first point known to be past the crossing).
+/// A sampled event is evaluated through [`EventSet::sample_values`], which must give its value
+/// (the end-point-only functions, such as contact forces, are then not computed at every
+/// iteration: docs/benchmarks.md).
 pub(crate) fn locate<const D: usize, M: Scheme<D>, E: EventSet<D> + ?Sized, Er>(
     events: &mut E,
     n: usize,
     i: usize,
+    specs: &[EventSpec; MAX_EVENTS],
     sigma: f64,
     (mut a, ga): (f64, f64),
     (mut b, gb): (f64, f64),
@@ -263,7 +262,17 @@ pub(crate) fn locate<const D: usize, M: Scheme<D>, E: EventSet<D> + ?Sized, Er>(
                 break; // bracket at floating-point resolution
             }
         }
-        eval_events(events, n, t, &M::eval(dense, t), &mut buf, stats)?;
+        let sample = specs[i].sampled.then_some(specs);
+        eval_events_with(
+            events,
+            n,
+            t,
+            &M::eval(dense, t),
+            None,
+            &mut buf,
+            stats,
+            sample,
+        )?;
         let u = sigma * buf[i];
         if u < 0.0 {
             b = t;

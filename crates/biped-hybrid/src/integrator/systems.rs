@@ -113,20 +113,22 @@ pub trait EventSet<const D: usize> {
     }
     /// Write the values `g_i(t, x)` into `out[..len()]` (`out` has exactly `len()` entries).
     ///
-    /// Called at `t0`, at the sample points and end of every accepted step, and by the root
-    /// finder at points inside a step, so calls are not monotone in `t`; it should be a pure
+    /// Called where the rate is not at hand: by the root finder locating an end-point-only
+    /// event at points inside a step (a sampled event is located through
+    /// [`EventSet::sample_values`]), so calls are not monotone in `t`; it should be a pure
     /// function of `(t, x)`. A non-finite value stops the integration
     /// ([`IntegrationError::NonFiniteEvent`]).
     fn values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]);
-    /// Values at the interior sample points of an accepted step (scuff detection). The default
-    /// is [`EventSet::values`]; a set whose functions are expensive and cannot cross twice
-    /// within a step may return the last computed value for those entries (a crossing is then
-    /// found between the last sample and the step's end, where `values` is used).
+    /// Values at the interior sample points of an accepted step (scuff detection) and where the
+    /// root finder locates a sampled event: the sampled events' entries must equal
+    /// [`EventSet::values`]. The default is [`EventSet::values`]; a set whose functions are
+    /// expensive and cannot cross twice within a step may leave any value in the other entries
+    /// (their crossings are bracketed between the step's end points).
     fn sample_values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
         self.values(t, x, out)
     }
-    /// Values at the end of an accepted step, where the integrator already has the rate
-    /// `ẋ = f(t, x)`: a set whose functions need ẋ (contact forces need q̈) can take it from
+    /// Values at `t0` and at the end of an accepted step, where the integrator already has the
+    /// rate `ẋ = f(t, x)`: a set whose functions need ẋ (contact forces need q̈) can take it from
     /// here instead of evaluating the system again. Must equal [`EventSet::values`]; the
     /// default calls it.
     fn values_with_rate(

@@ -261,13 +261,81 @@ fn step_end_events_receive_the_exact_rate() {
             &mut no_observer,
         )
         .unwrap();
-        assert_eq!(rec.with_rate, sol.stats.accepted, "{method:?}");
+        // The start and every step's end.
+        assert_eq!(rec.with_rate, sol.stats.accepted + 1, "{method:?}");
         assert_eq!(
             rec.worst, 0.0,
             "{method:?}: rate differs from f(t, x) by {}",
             rec.worst
         );
-        // Only the start is evaluated without a rate (sample points call sample_values).
-        assert_eq!(rec.plain, 1, "{method:?}");
+        // Nothing is evaluated without a rate (sample points call sample_values).
+        assert_eq!(rec.plain, 0, "{method:?}");
+    }
+}
+
+/// Locating a sampled event goes through `sample_values` only: the expensive end-point-only
+/// values (contact forces) are not computed at the root finder's points, and the crossing is
+/// located as precisely as with the full values.
+#[test]
+fn locating_a_sampled_event_does_not_evaluate_the_end_point_only_ones() {
+    struct Pair {
+        plain: usize,
+    }
+    impl EventSet<2> for Pair {
+        fn len(&self) -> usize {
+            2
+        }
+        fn values(&mut self, t: f64, x: &Vector2<f64>, out: &mut [f64]) {
+            self.plain += 1;
+            self.sample_values(t, x, out);
+            out[1] = x[0] + 2.0; // expensive, never crosses
+        }
+        fn values_with_rate(
+            &mut self,
+            t: f64,
+            x: &Vector2<f64>,
+            _rate: &Vector2<f64>,
+            out: &mut [f64],
+        ) {
+            self.sample_values(t, x, out);
+            out[1] = x[0] + 2.0; // cheap given the rate
+        }
+        fn sample_values(&mut self, _t: f64, x: &Vector2<f64>, out: &mut [f64]) {
+            out[0] = x[0]; // cos t: falls through zero at π/2
+            out[1] = f64::NAN; // not computed here
+        }
+        fn spec(&self, i: usize) -> EventSpec {
+            let s = EventSpec::terminal(Direction::Falling);
+            if i == 1 { s.endpoints_only() } else { s }
+        }
+    }
+    for method in METHODS {
+        let mut pair = Pair { plain: 0 };
+        let o = IntegratorOptions {
+            event_tolerance: 1e-12,
+            ..opts_m(method, 1e-12, 1e-12)
+        };
+        let sol = integrate(
+            &mut oscillator(),
+            &mut pair,
+            0.0,
+            Vector2::new(1.0, 0.0),
+            10.0,
+            &o,
+            &mut no_observer,
+        )
+        .unwrap();
+        let hit = sol.event.expect("the sampled event fires");
+        assert_eq!(hit.index, 0, "{method:?}");
+        assert!(
+            (hit.t - std::f64::consts::FRAC_PI_2).abs() < 2e-12,
+            "{method:?}: located at {}",
+            hit.t
+        );
+        assert_eq!(
+            pair.plain, 0,
+            "{method:?}: values called {} times",
+            pair.plain
+        );
     }
 }
