@@ -236,9 +236,126 @@ fn generate_model(spec: &ModelSpec) -> String {
     s.push_str(&emit::factored_body(&a, &outs, "    ", &mut table));
     s.push_str(&mirror(n, "d"));
     s.push_str("    (d, h)\n}\n\n");
+
+    // The closed loop's hot path when coordinate 0 is the unactuated one and the phase variable
+    // is the hip's progression: row 0 of D and of the bias, and the hip's kinematics, sharing
+    // their trigonometry (docs/benchmarks.md).
+    let point = |name: &str| {
+        d.points
+            .iter()
+            .find(|p| p.name == name)
+            .unwrap_or_else(|| panic!("{}: no point {name}", spec.name))
+    };
+    let hip = point("hip");
+    let (hip_jac, hip_jdq) = (
+        hip.jacobian.as_ref().expect("the hip's Jacobian"),
+        hip.jdot_qdot.expect("the hip's J̇q̇"),
+    );
+    let keep: Vec<bool> = outs
+        .iter()
+        .map(|o| o.place.starts_with("d[(0, ") || o.place == "h[0]")
+        .collect();
+    let mut plain = vec![
+        Output {
+            place: "r[0]".into(),
+            expr: hip.position[0],
+        },
+        Output {
+            place: "r[1]".into(),
+            expr: hip.position[1],
+        },
+    ];
+    for (col, e) in hip_jac.iter().enumerate() {
+        for (row, &x) in e.iter().enumerate() {
+            plain.push(Output {
+                place: format!("j[({row}, {col})]"),
+                expr: x,
+            });
+        }
+    }
+    for (i, &e) in hip_jdq.iter().enumerate() {
+        plain.push(Output {
+            place: format!("b[{i}]"),
+            expr: e,
+        });
+    }
     let _ = writeln!(
         s,
-        "/// The parameter-only coefficients of [`dynamics`]: {} products of parameters, computed once\n/// per parameter set so the hot path multiplies each state monomial once.\n#[derive(Clone, Copy, Debug, PartialEq)]\npub struct Constants(pub [f64; {}]);\n",
+        "/// Row 0 of D(q) and of the bias C(q, q̇) q̇ + G(q), and the hip's position, Jacobian and\n/// J̇q̇, computed together: all the closed loop's q̈ needs when q\\[0\\] is unactuated and the\n/// phase variable is the hip's progression. Each value equals that of [`dynamics`] and\n/// [`hip_kinematics`] to the bit."
+    );
+    let _ = writeln!(
+        s,
+        "pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &{qv}, dq: &{qv}) -> ({}, f64, Vector2<f64>, {}, Vector2<f64>) {{",
+        mat(1, n),
+        mat(2, n)
+    );
+    let _ = writeln!(s, "    let mut d = {};", zeros(1, n));
+    let _ = writeln!(s, "    let mut h = {};", zeros(1, 1));
+    s.push_str("    let mut r = Vector2::zeros();\n");
+    let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
+    s.push_str("    let mut b = Vector2::zeros();\n");
+    s.push_str(&emit::subset_and_plain_body(
+        &a, &outs, &keep, &plain, "    ", &mut table,
+    ));
+    s.push_str("    (d, h[0], r, j, b)\n}\n\n");
+
+    // The touchdown events' kinematics at every sample point: the swing point and the hip.
+    let swing = d
+        .points
+        .iter()
+        .find(|p| p.name == "swing_foot_bottom")
+        .unwrap_or_else(|| point("swing_foot"));
+    let mut plain = vec![
+        Output {
+            place: "r[0]".into(),
+            expr: hip.position[0],
+        },
+        Output {
+            place: "r[1]".into(),
+            expr: hip.position[1],
+        },
+    ];
+    for (col, e) in hip_jac.iter().enumerate() {
+        for (row, &x) in e.iter().enumerate() {
+            plain.push(Output {
+                place: format!("j[({row}, {col})]"),
+                expr: x,
+            });
+        }
+    }
+    plain.push(Output {
+        place: "w[0]".into(),
+        expr: swing.position[0],
+    });
+    plain.push(Output {
+        place: "w[1]".into(),
+        expr: swing.position[1],
+    });
+    let _ = writeln!(
+        s,
+        "/// The hip's position and Jacobian and [`{}`], computed together (the touchdown events'\n/// sample points). Each value equals that of the separate functions to the bit.",
+        swing.name
+    );
+    let _ = writeln!(
+        s,
+        "pub fn hip_and_swing(p: &Params, k: &Constants, q: &{qv}) -> (Vector2<f64>, {}, Vector2<f64>) {{",
+        mat(2, n)
+    );
+    s.push_str("    let mut r = Vector2::zeros();\n");
+    let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
+    s.push_str("    let mut w = Vector2::zeros();\n");
+    s.push_str(&emit::subset_and_plain_body(
+        &a,
+        &[],
+        &[],
+        &plain,
+        "    ",
+        &mut table,
+    ));
+    s.push_str("    (r, j, w)\n}\n\n");
+    let _ = writeln!(
+        s,
+        "/// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: {} products\n/// of parameters and parameters' sines and cosines, computed once per parameter set so the hot\n/// path multiplies each state monomial once.\n#[derive(Clone, Copy, Debug, PartialEq)]\npub struct Constants(pub [f64; {}]);\n",
         table.len(),
         table.len()
     );

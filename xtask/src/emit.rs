@@ -25,6 +25,11 @@ struct Emitter<'a> {
     trig_args: HashMap<Id, (bool, bool)>,
     /// Sine and cosine names of the angles built so far, keyed by their terms.
     angles: HashMap<Vec<(Id, i8)>, (String, String)>,
+    /// The parameter-only constants of a factored function (`k.0[i]`).
+    table: Option<ConstTable>,
+    /// Read the sine and cosine of a parameter from `table` instead of computing them on
+    /// every call.
+    param_trig: bool,
 }
 
 fn children(n: &Node) -> Vec<Id> {
@@ -45,6 +50,8 @@ impl<'a> Emitter<'a> {
             lines: Vec::new(),
             trig_args: HashMap::new(),
             angles: HashMap::new(),
+            table: None,
+            param_trig: false,
         }
     }
 
@@ -216,6 +223,13 @@ impl<'a> Emitter<'a> {
             return sc.clone();
         }
         let value = match *terms {
+            [(v, 1)] if self.param_trig && is_param_symbol(self.a, v) => {
+                let name = self.expr(v);
+                let table = self.table.as_mut().expect("a table with param_trig");
+                let i = table.intern_text(format!("{name}.sin()"));
+                let j = table.intern_text(format!("{name}.cos()"));
+                format!("(k.0[{i}], k.0[{j}])")
+            }
             [(v, 1)] => format!("({}).sin_cos()", self.expr(v)),
             [(v, -1)] => {
                 let (s, c) = self.angle(&[(v, 1)]);
@@ -298,8 +312,16 @@ type ParamPoly = Vec<(Q, Vec<(Id, i32)>)>;
 /// set (`constants(p)`), read by index in the hot path.
 #[derive(Default)]
 pub(crate) struct ConstTable {
-    entries: Vec<ParamPoly>,
+    entries: Vec<ConstEntry>,
     index: HashMap<ParamPoly, usize>,
+    text_index: HashMap<String, usize>,
+}
+
+/// One constant: a polynomial in the parameters, or a parameter expression's text (the sine or
+/// cosine of a parameter angle).
+enum ConstEntry {
+    Poly(ParamPoly),
+    Text(String),
 }
 
 impl ConstTable {
@@ -307,8 +329,17 @@ impl ConstTable {
         if let Some(&i) = self.index.get(&poly) {
             return i;
         }
-        self.entries.push(poly.clone());
+        self.entries.push(ConstEntry::Poly(poly.clone()));
         self.index.insert(poly, self.entries.len() - 1);
+        self.entries.len() - 1
+    }
+
+    fn intern_text(&mut self, text: String) -> usize {
+        if let Some(&i) = self.text_index.get(&text) {
+            return i;
+        }
+        self.entries.push(ConstEntry::Text(text.clone()));
+        self.text_index.insert(text, self.entries.len() - 1);
         self.entries.len() - 1
     }
 
@@ -321,7 +352,14 @@ impl ConstTable {
     pub(crate) fn body(&self, a: &Arena, indent: &str) -> String {
         let mut s = String::new();
         let _ = writeln!(s, "{indent}Constants([");
-        for (i, poly) in self.entries.iter().enumerate() {
+        for (i, entry) in self.entries.iter().enumerate() {
+            let poly = match entry {
+                ConstEntry::Poly(poly) => poly,
+                ConstEntry::Text(text) => {
+                    let _ = writeln!(s, "{indent}    /* {i} */ {text},");
+                    continue;
+                }
+            };
             let terms: Vec<String> = poly
                 .iter()
                 .map(|(q, fs)| {
@@ -466,29 +504,86 @@ pub(crate) fn factored_body(
     table: &mut ConstTable,
 ) -> String {
     let mut em = Emitter::new(a);
+    em.table = Some(std::mem::take(table));
+    let assigns = factored_assigns(&mut em, outputs);
+    *table = em.table.take().expect("set above");
+    em.finish(&assigns, indent)
+}
+
+/// Some of the outputs of a [`factored_body`] (`keep`), followed by `plain` written as [`body`]
+/// writes them, in one function: they share their sines, cosines and angle sums, and the
+/// parameters' own sines and cosines are read from `table`. Every kept and plain output is
+/// the same text as in the functions computing all of them (the monomials are bound as they
+/// are there, the plain part counts its own shared subexpressions), so its value is the same
+/// to the bit (given that a parameter's `sin()` and `cos()` equal its `sin_cos()`).
+pub(crate) fn subset_and_plain_body(
+    a: &Arena,
+    factored: &[Output],
+    keep: &[bool],
+    plain: &[Output],
+    indent: &str,
+    table: &mut ConstTable,
+) -> String {
+    let mut em = Emitter::new(a);
+    em.table = Some(std::mem::take(table));
+    em.param_trig = true;
+    let mut assigns = factored_assigns_kept(&mut em, factored, keep);
+    let mut em2 = Emitter::new(a);
+    em2.table = em.table.take();
+    em2.param_trig = true;
+    em2.angles = std::mem::take(&mut em.angles);
+    em2.lines = std::mem::take(&mut em.lines);
+    for o in plain {
+        em2.count(o.expr);
+    }
+    for o in plain {
+        if a.is_zero(o.expr) {
+            continue;
+        }
+        let t = em2.expr(o.expr);
+        assigns.push(format!("{} = {t};", o.place));
+    }
+    *table = em2.table.take().expect("set above");
+    em2.finish(&assigns, indent)
+}
+
+/// The assignments of [`factored_body`], interning into the emitter's table.
+fn factored_assigns(em: &mut Emitter<'_>, outputs: &[Output]) -> Vec<String> {
+    factored_assigns_kept(em, outputs, &vec![true; outputs.len()])
+}
+
+/// [`factored_assigns`] of the outputs with `keep`; the monomials shared by all the outputs
+/// are bound as in the function computing all of them.
+fn factored_assigns_kept(em: &mut Emitter<'_>, outputs: &[Output], keep: &[bool]) -> Vec<String> {
+    let a = em.a;
     let factored: Vec<Vec<(Vec<(Id, i32)>, ParamPoly)>> =
         outputs.iter().map(|o| factor_output(a, o.expr)).collect();
     // Register the state factors (sin/cos pairing) and count state-monomial uses.
     let mut mono_uses: HashMap<Vec<(Id, i32)>, usize> = HashMap::new();
-    for groups in &factored {
+    for (groups, &kept) in factored.iter().zip(keep) {
         for (state, _) in groups {
             *mono_uses.entry(state.clone()).or_insert(0) += 1;
-            for &(f, _) in state {
-                em.count(f);
+            if kept {
+                for &(f, _) in state {
+                    em.count(f);
+                }
             }
         }
     }
     let mut mono_names: HashMap<Vec<(Id, i32)>, String> = HashMap::new();
     let mut assigns = Vec::new();
-    for (o, groups) in outputs.iter().zip(&factored) {
-        if groups.is_empty() {
+    for ((o, groups), &kept) in outputs.iter().zip(&factored).zip(keep) {
+        if groups.is_empty() || !kept {
             continue;
         }
         let mut parts = Vec::new();
         for (state, poly) in groups {
             let coef = match poly.as_slice() {
                 [(q, p)] if p.is_empty() => q.literal(),
-                _ => format!("k.0[{}]", table.intern(poly.clone())),
+                _ => format!(
+                    "k.0[{}]",
+                    em.table.as_mut().expect("a table").intern(poly.clone())
+                ),
             };
             if state.is_empty() {
                 parts.push(coef);
@@ -520,7 +615,7 @@ pub(crate) fn factored_body(
         }
         assigns.push(format!("{} = {};", o.place, parts.join(" + ")));
     }
-    em.finish(&assigns, indent)
+    assigns
 }
 
 #[cfg(test)]

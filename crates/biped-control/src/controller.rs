@@ -15,10 +15,10 @@
 
 use crate::linalg;
 use crate::motion::CommandedMotion;
-use crate::phase::Phase;
+use crate::phase::{Phase, PhaseKinematics, PhaseVariable};
 use biped_hybrid::step::{Actuation, DynamicsAt};
-use biped_model::Model;
-use nalgebra::{SMatrix, SVector};
+use biped_model::{Model, RowAndHip};
+use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Default ε of the PD gains \[s\] (docs/control.md, reconstruction).
 pub const DEFAULT_EPSILON: f64 = 0.1;
@@ -169,6 +169,26 @@ where
         f64,
     ) {
         let pk = self.phase.variable.kinematics(self.model, q, dq);
+        self.outputs_with(q, dq, &pk)
+    }
+
+    /// [`Self::outputs`] with the phase variable's kinematics given.
+    #[allow(clippy::type_complexity)]
+    fn outputs_with(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        pk: &PhaseKinematics<N>,
+    ) -> (
+        f64,
+        f64,
+        SVector<f64, NU>,
+        SVector<f64, NU>,
+        SVector<f64, NU>,
+        SVector<f64, NU>,
+        SMatrix<f64, 1, N>,
+        f64,
+    ) {
         let k = self.phase.scale();
         let s = self.phase.s_of_theta(pk.theta);
         let ds = k * (pk.gradient * dq)[0];
@@ -267,9 +287,46 @@ where
         Some(self.joint_acceleration(q, dq, mass_matrix, bias))
     }
 
+    fn uses_unactuated_row(&self) -> bool {
+        N == NU + 1
+            && self.actuators.is_joint_space()
+            && self.phase.variable == PhaseVariable::HipProgression
+    }
+
+    fn closed_loop_acceleration_from_row(
+        &mut self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        terms: &RowAndHip<N>,
+    ) -> Option<Result<SVector<f64, N>, SingularDecoupling>> {
+        if !self.uses_unactuated_row() {
+            return None;
+        }
+        // The phase variable's kinematics as PhaseVariable::kinematics takes them from the hip.
+        let pk = PhaseKinematics {
+            theta: terms.hip.x,
+            gradient: terms.hip_jacobian.row(0).into_owned(),
+            curvature: terms.hip_jdot_qdot.x,
+        };
+        let (s, ds, y, dy, dh, ddh, grad, curvature) = self.outputs_with(q, dq, &pk);
+        let k = self.phase.scale();
+        let v = self.feedback.v(&y, &dy);
+        let w = v + ddh * (ds * ds) + dh * (k * curvature);
+        Some(self.joint_space_acceleration(s, &terms.mass_row, terms.bias, &w, &dh, &grad, k))
+    }
+
     fn breakpoint_phase(&self, q: &SVector<f64, N>) -> f64 {
         self.phase
             .s_of_theta(self.phase.variable.theta(self.model, q))
+    }
+
+    fn breakpoint_phase_at(&self, q: &SVector<f64, N>, hip: &Vector2<f64>) -> f64 {
+        // θ as PhaseVariable::theta computes it, from the hip already at hand.
+        let theta = match self.phase.variable {
+            PhaseVariable::HipProgression => hip.x,
+            PhaseVariable::Linear(c) => c.dot(q),
+        };
+        self.phase.s_of_theta(theta)
     }
 
     fn next_breakpoint(&self, q: &SVector<f64, N>) -> Option<f64> {
@@ -323,7 +380,8 @@ where
         let v = self.feedback.v(&y, &dy);
         let w = v + ddh * (ds * ds) + dh * (k * curvature);
         if self.actuators.is_joint_space() {
-            return self.joint_space_acceleration(s, mass_matrix, bias, &w, &dh, &grad, k);
+            let row = mass_matrix.row(0).into_owned();
+            return self.joint_space_acceleration(s, &row, bias[0], &w, &dh, &grad, k);
         }
         let a = &self.actuators.annihilator;
         let mut m = [[0.0; N]; N];
@@ -345,7 +403,8 @@ where
             .ok_or(SingularDecoupling { s })
     }
 
-    /// [`Self::joint_acceleration`] for H0 = [0 I] and the unactuated row 0 (the human model):
+    /// [`Self::joint_acceleration`] for H0 = [0 I] and the unactuated row 0 (the human model),
+    /// from that row of D (`mass_row`) and of C q̇ + G (`bias`):
     /// Ψ = H0 − c ∇θ with c = k h_c′ is the identity plus a rank-one term, so with σ = ∇θ q̈
     /// the outputs give q̈ⱼ = wⱼ₋₁ + cⱼ₋₁ σ (j ≥ 1), and the unactuated row and σ's own
     /// definition leave a 2 × 2 system in (q̈₀, σ) (docs/benchmarks.md):
@@ -358,22 +417,22 @@ where
     fn joint_space_acceleration(
         &self,
         s: f64,
-        mass_matrix: &SMatrix<f64, N, N>,
-        bias: &SVector<f64, N>,
+        mass_row: &SMatrix<f64, 1, N>,
+        bias: f64,
         w: &SVector<f64, NU>,
         dh: &SVector<f64, NU>,
         grad: &SMatrix<f64, 1, N>,
         k: f64,
     ) -> Result<SVector<f64, N>, SingularDecoupling> {
-        let (mut a12, mut r1, mut a22, mut r2) = (1.0, 0.0, 0.0, -bias[0]);
+        let (mut a12, mut r1, mut a22, mut r2) = (1.0, 0.0, 0.0, -bias);
         for j in 1..N {
             let c = k * dh[j - 1];
             a12 -= grad[j] * c;
             r1 += grad[j] * w[j - 1];
-            a22 += mass_matrix[(0, j)] * c;
-            r2 -= mass_matrix[(0, j)] * w[j - 1];
+            a22 += mass_row[j] * c;
+            r2 -= mass_row[j] * w[j - 1];
         }
-        let (a11, a21) = (-grad[0], mass_matrix[(0, 0)]);
+        let (a11, a21) = (-grad[0], mass_row[0]);
         let det = a11 * a22 - a12 * a21;
         let size = (a11 * a22).abs() + (a12 * a21).abs();
         if !(det.abs() > SINGULAR_PIVOT * size && det.is_finite()) {

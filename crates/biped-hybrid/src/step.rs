@@ -11,7 +11,7 @@ use crate::integrator::{
     OdeSystem, OptionsError,
 };
 use crate::spd::SpdFactor;
-use biped_model::Model;
+use biped_model::{Model, RowAndHip};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Generalised forces acting in single support.
@@ -41,6 +41,25 @@ pub trait Actuation<const N: usize> {
         None
     }
 
+    /// Whether [`Self::closed_loop_acceleration_from_row`] gives q̈: the flow then evaluates
+    /// only [`Model::unactuated_row_and_hip`] instead of the full dynamics. Default: no.
+    fn uses_unactuated_row(&self) -> bool {
+        false
+    }
+
+    /// The closed-loop q̈ from row 0 of `D` and of `C q̇ + G` and the hip's kinematics, for an
+    /// actuation whose unactuated direction is q₀ and whose phase variable is the hip's
+    /// progression (docs/benchmarks.md). Called only when [`Self::uses_unactuated_row`];
+    /// `None` (the default): use [`Self::closed_loop_acceleration`].
+    fn closed_loop_acceleration_from_row(
+        &mut self,
+        _q: &SVector<f64, N>,
+        _dq: &SVector<f64, N>,
+        _terms: &RowAndHip<N>,
+    ) -> Option<Result<SVector<f64, N>, Self::Error>> {
+        None
+    }
+
     /// Where along the step the right-hand side is less smooth than elsewhere (a kink of the
     /// commanded motion): the next value of [`Self::breakpoint_phase`] ahead of q at which
     /// the step should restart the integration (docs/benchmarks.md). `None` (the default): no
@@ -53,6 +72,12 @@ pub trait Actuation<const N: usize> {
     /// along a step). Default: 0.
     fn breakpoint_phase(&self, _q: &SVector<f64, N>) -> f64 {
         0.0
+    }
+
+    /// [`Self::breakpoint_phase`] given the hip's position at q as well (the step's events
+    /// have it): must equal it. Default: [`Self::breakpoint_phase`].
+    fn breakpoint_phase_at(&self, q: &SVector<f64, N>, _hip: &Vector2<f64>) -> f64 {
+        self.breakpoint_phase(q)
     }
 
     /// An integration between breakpoints starts at `q` (`Some`): evaluate the forces as the
@@ -293,6 +318,16 @@ impl<'a, M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize> Flow
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, String> {
+        if self.actuation.borrow().uses_unactuated_row() {
+            let terms = self.model.unactuated_row_and_hip(q, dq);
+            if let Some(qdd) = self
+                .actuation
+                .borrow_mut()
+                .closed_loop_acceleration_from_row(q, dq, &terms)
+            {
+                return qdd.map_err(|e| e.to_string());
+            }
+        }
         let (mass_matrix, bias) = self.model.dynamics(q, dq);
         if let Some(qdd) =
             self.actuation
@@ -417,13 +452,14 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
         // The touchdown guard (scuffing) and the cheap kinematic limits. The contact-force
         // events are end-point-only: the integrator ignores their entries at sample points.
         let (q, dq) = split::<N, D>(x);
-        let model = self.flow.model;
-        out[TOUCHDOWN] = model.touchdown_guard(&q);
-        out[HIP_LOW] = model.hip(&q).y - self.opts.min_hip_height;
-        out[BACKWARDS] = (model.hip_jacobian(&q) * dq).x;
+        // One pass over the kinematics for all four (they share their sines and cosines).
+        let (hip, hip_jacobian, guard) = self.flow.model.hip_and_guard(&q);
+        out[TOUCHDOWN] = guard;
+        out[HIP_LOW] = hip.y - self.opts.min_hip_height;
+        out[BACKWARDS] = (hip_jacobian * dq).x;
         // The distance in phase to the next breakpoint (falls through zero there).
         out[self.break_index()] = match self.breakpoint {
-            Some(b) => b - self.flow.actuation.borrow().breakpoint_phase(&q),
+            Some(b) => b - self.flow.actuation.borrow().breakpoint_phase_at(&q, &hip),
             None => 1.0,
         };
     }
@@ -559,11 +595,25 @@ impl<A: Actuation<N>, const N: usize> Actuation<N> for ActuationRef<'_, A> {
     ) -> Option<Result<SVector<f64, N>, Self::Error>> {
         self.0.closed_loop_acceleration(q, dq, mass_matrix, bias)
     }
+    fn uses_unactuated_row(&self) -> bool {
+        self.0.uses_unactuated_row()
+    }
+    fn closed_loop_acceleration_from_row(
+        &mut self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        terms: &RowAndHip<N>,
+    ) -> Option<Result<SVector<f64, N>, Self::Error>> {
+        self.0.closed_loop_acceleration_from_row(q, dq, terms)
+    }
     fn next_breakpoint(&self, q: &SVector<f64, N>) -> Option<f64> {
         self.0.next_breakpoint(q)
     }
     fn breakpoint_phase(&self, q: &SVector<f64, N>) -> f64 {
         self.0.breakpoint_phase(q)
+    }
+    fn breakpoint_phase_at(&self, q: &SVector<f64, N>, hip: &Vector2<f64>) -> f64 {
+        self.0.breakpoint_phase_at(q, hip)
     }
     fn start_segment(&mut self, q: Option<&SVector<f64, N>>) {
         self.0.start_segment(q)

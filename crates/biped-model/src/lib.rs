@@ -49,6 +49,22 @@ pub use picker::{AnyModel, ModelName, ModelTask, UnknownModel};
 
 use nalgebra::{SMatrix, SVector, Vector2};
 
+/// Row 0 of the dynamics and the hip's kinematics at one state
+/// ([`Model::unactuated_row_and_hip`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RowAndHip<const N: usize> {
+    /// Row 0 of D(q).
+    pub mass_row: SMatrix<f64, 1, N>,
+    /// (C(q, q̇) q̇ + G(q))₀.
+    pub bias: f64,
+    /// The hip's position.
+    pub hip: Vector2<f64>,
+    /// ∂(hip)/∂q.
+    pub hip_jacobian: SMatrix<f64, 2, N>,
+    /// J̇q̇ of the hip.
+    pub hip_jdot_qdot: Vector2<f64>,
+}
+
 /// The interface every planar biped model offers (`N` coordinates, `NE = N + 2` extended ones).
 ///
 /// Angles are in radians, lengths in metres, time in seconds. The *base point* is the stance
@@ -94,6 +110,27 @@ pub trait Model<const N: usize, const NE: usize>: Clone + Send + Sync {
     fn stance_base(&self, q: &SVector<f64, N>) -> Vector2<f64>;
     /// ∂(stance base)/∂q.
     fn stance_base_jacobian(&self, q: &SVector<f64, N>) -> SMatrix<f64, 2, N>;
+    /// Row 0 of D and of the bias C q̇ + G with the hip's [`Model::hip_kinematics`], computed
+    /// together: what the closed loop's q̈ needs when q₀ is the unactuated coordinate and the
+    /// phase variable is the hip's progression (docs/benchmarks.md). Each value equals that of
+    /// [`Model::dynamics`] and [`Model::hip_kinematics`]; the generated models compute them in
+    /// one pass over shared sines and cosines, to the same bits.
+    fn unactuated_row_and_hip(&self, q: &SVector<f64, N>, dq: &SVector<f64, N>) -> RowAndHip<N> {
+        let (d, h) = self.dynamics(q, dq);
+        let (hip, hip_jacobian, hip_jdot_qdot) = self.hip_kinematics(q, dq);
+        RowAndHip {
+            mass_row: d.row(0).into_owned(),
+            bias: h[0],
+            hip,
+            hip_jacobian,
+            hip_jdot_qdot,
+        }
+    }
+    /// The hip's position and Jacobian and the [`Model::touchdown_guard`] together (the step's
+    /// events at every sample point), equal to the separate functions' values.
+    fn hip_and_guard(&self, q: &SVector<f64, N>) -> (Vector2<f64>, SMatrix<f64, 2, N>, f64) {
+        (self.hip(q), self.hip_jacobian(q), self.touchdown_guard(q))
+    }
     /// The swing foot's lowest point: its y is the height above ground (the guard).
     fn swing_foot_bottom(&self, q: &SVector<f64, N>) -> Vector2<f64>;
     /// ∂(swing foot lowest point)/∂q.

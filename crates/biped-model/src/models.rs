@@ -1,16 +1,16 @@
 //! The four models: validated parameters, defaults, and the [`Model`] interface over the
 //! generated functions.
 
-use crate::Model;
 use crate::generated::{compass, human6, roundfoot, threelink};
 use crate::params::{ParamError, Range, Subject, check, human6_from_anthropometry};
+use crate::{Model, RowAndHip};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Implements [`Model`] by delegating to a generated module.
 macro_rules! delegate_model {
     ($ty:ident, $module:ident, $n:literal, $ne:literal, $name:literal, $coords:expr,
      base: $base:ident, swing: $swing:ident, radius: |$sp:ident| $radius:expr,
-     guard: |$gs:ident, $gq:ident| $guard:expr,
+     guard: |$gs:ident, $gq:ident, $gw:ident| $guard:expr,
      relabel: $relabel:expr) => {
         impl Model<$n, $ne> for $ty {
             const NAME: &'static str = $name;
@@ -104,7 +104,34 @@ macro_rules! delegate_model {
             }
             fn touchdown_guard(&self, $gq: &SVector<f64, $n>) -> f64 {
                 let $gs = self;
+                let $gw = $module::$swing(&self.params, $gq);
                 $guard
+            }
+            #[inline]
+            fn unactuated_row_and_hip(
+                &self,
+                q: &SVector<f64, $n>,
+                dq: &SVector<f64, $n>,
+            ) -> RowAndHip<$n> {
+                let (mass_row, bias, hip, hip_jacobian, hip_jdot_qdot) =
+                    $module::unactuated_row_and_hip(&self.params, &self.constants, q, dq);
+                RowAndHip {
+                    mass_row,
+                    bias,
+                    hip,
+                    hip_jacobian,
+                    hip_jdot_qdot,
+                }
+            }
+            #[inline]
+            fn hip_and_guard(
+                &self,
+                $gq: &SVector<f64, $n>,
+            ) -> (Vector2<f64>, SMatrix<f64, 2, $n>, f64) {
+                let $gs = self;
+                let (hip, jacobian, $gw) =
+                    $module::hip_and_swing(&self.params, &self.constants, $gq);
+                (hip, jacobian, $guard)
             }
             fn gravity_field(&self) -> Vector2<f64> {
                 let p = &self.params;
@@ -206,7 +233,7 @@ impl Default for Compass {
 
 delegate_model!(Compass, compass, 2, 4, "compass", ["theta_st", "theta_sw"],
     base: stance_foot, swing: swing_foot, radius: |_p| 0.0,
-    guard: |s, q| leg_symmetry_guard(q[0], q[1], s.params.slope), relabel: swap2());
+    guard: |s, q, _swing| leg_symmetry_guard(q[0], q[1], s.params.slope), relabel: swap2());
 
 // ---- round foot -------------------------------------------------------------------------------
 
@@ -257,7 +284,7 @@ impl Default for RoundFoot {
 
 delegate_model!(RoundFoot, roundfoot, 2, 4, "roundfoot", ["theta_st", "theta_sw"],
     base: stance_center, swing: swing_foot_bottom, radius: |p| p.radius,
-    guard: |s, q| leg_symmetry_guard(q[0], q[1], s.params.slope), relabel: swap2());
+    guard: |s, q, _swing| leg_symmetry_guard(q[0], q[1], s.params.slope), relabel: swap2());
 
 // ---- three-link -------------------------------------------------------------------------------
 
@@ -312,7 +339,7 @@ impl Default for ThreeLink {
 
 delegate_model!(ThreeLink, threelink, 3, 5, "threelink", ["theta1", "theta2", "theta3"],
     base: stance_foot, swing: swing_foot, radius: |_p| 0.0,
-    guard: |s, q| leg_symmetry_guard(q[0], q[1], s.params.slope),
+    guard: |s, q, _swing| leg_symmetry_guard(q[0], q[1], s.params.slope),
     relabel: SMatrix::<f64, 3, 3>::new(0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0));
 
 // ---- human six-link ---------------------------------------------------------------------------
@@ -406,4 +433,4 @@ fn human6_relabel() -> SMatrix<f64, 6, 6> {
 
 delegate_model!(Human6, human6, 6, 8, "human6", ["q1", "q2", "q3", "q4", "q5", "q6"],
     base: stance_center, swing: swing_foot_bottom, radius: |p| p.radius,
-    guard: |s, q| s.swing_foot_bottom(q).y, relabel: human6_relabel());
+    guard: |_s, _q, swing| swing.y, relabel: human6_relabel());

@@ -38,6 +38,23 @@ fn check_identities<M: Model<N, NE>, const N: usize, const NE: usize>(model: &M)
         vec_strategy::<N>(1.0),
     );
     run.run(&strategy, |(q, dq, x)| {
+        // The hot path's combined functions give the separate functions' values to the bit
+        // (the step's fast path relies on it: docs/benchmarks.md).
+        let (dyn_d, dyn_h) = model.dynamics(&q, &dq);
+        let (hip, hip_j, hip_b) = model.hip_kinematics(&q, &dq);
+        let row = model.unactuated_row_and_hip(&q, &dq);
+        prop_assert_eq!(row.mass_row, dyn_d.row(0).into_owned());
+        prop_assert_eq!(row.bias.to_bits(), dyn_h[0].to_bits());
+        prop_assert_eq!(
+            (row.hip, row.hip_jacobian, row.hip_jdot_qdot),
+            (hip, hip_j, hip_b)
+        );
+        prop_assert_eq!(row.hip, model.hip(&q));
+        prop_assert_eq!(row.hip_jacobian, model.hip_jacobian(&q));
+        let (g_hip, g_jac, guard) = model.hip_and_guard(&q);
+        prop_assert_eq!((g_hip, g_jac), (model.hip(&q), model.hip_jacobian(&q)));
+        prop_assert_eq!(guard.to_bits(), model.touchdown_guard(&q).to_bits());
+
         let d = model.mass_matrix(&q);
         // D symmetric positive definite.
         prop_assert!(
@@ -148,6 +165,10 @@ fn human6_identities() {
     for s in Subject::ALL {
         check_identities(&Human6::for_subject(s));
     }
+    // On a slope too: the gravity terms' angle then enters the combined functions' table.
+    let mut p = *Human6::for_subject(Subject::Average).params();
+    p.slope = 0.07;
+    check_identities(&Human6::new(p).expect("valid parameters"));
 }
 
 #[test]

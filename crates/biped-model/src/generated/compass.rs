@@ -109,10 +109,69 @@ pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64
     (d, h)
 }
 
-/// The parameter-only coefficients of [`dynamics`]: 6 products of parameters, computed once
-/// per parameter set so the hot path multiplies each state monomial once.
+/// Row 0 of D(q) and of the bias C(q, q̇) q̇ + G(q), and the hip's position, Jacobian and
+/// J̇q̇, computed together: all the closed loop's q̈ needs when q\[0\] is unactuated and the
+/// phase variable is the hip's progression. Each value equals that of [`dynamics`] and
+/// [`hip_kinematics`] to the bit.
+pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 1, 2>, f64, Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut d = SMatrix::<f64, 1, 2>::zeros();
+    let mut h = SMatrix::<f64, 1, 1>::zeros();
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (k.0[6], k.0[7]);
+    let (sa5, ca5) = (-sa4, ca4);
+    let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
+    let x26 = p.a * sa6;
+    let x27 = p.b * sa6;
+    let x31 = p.a * ca6 + p.b * ca6;
+    d[(0, 0)] = k.0[0];
+    d[(0, 1)] = k.0[1] * ca3;
+    h[0] = k.0[1] * dq[1] * dq[1] * sa3 + k.0[3] * sa0;
+    r[0] = x26 + x27;
+    r[1] = x31;
+    j[(0, 0)] = x31;
+    j[(1, 0)] = -x26 - x27;
+    b[0] = -dq[0] * dq[0] * p.a * sa6 - dq[0] * dq[0] * p.b * sa6;
+    b[1] = -dq[0] * dq[0] * p.a * ca6 - dq[0] * dq[0] * p.b * ca6;
+    (d, h[0], r, j, b)
+}
+
+/// The hip's position and Jacobian and [`swing_foot`], computed together (the touchdown events'
+/// sample points). Each value equals that of the separate functions to the bit.
+pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut w = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (k.0[6], k.0[7]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x26 = p.a * sa3;
+    let x27 = p.b * sa3;
+    let x29 = p.a * ca3;
+    let x30 = p.b * ca3;
+    let x31 = x29 + x30;
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = x26 + x27;
+    r[1] = x31;
+    j[(0, 0)] = x31;
+    j[(1, 0)] = -x26 - x27;
+    w[0] = x26 + x27 - p.b * sa5 - p.a * sa5;
+    w[1] = x29 + x30 - p.b * ca5 - p.a * ca5;
+    (r, j, w)
+}
+
+/// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: 8 products
+/// of parameters and parameters' sines and cosines, computed once per parameter set so the hot
+/// path multiplies each state monomial once.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Constants(pub [f64; 6]);
+pub struct Constants(pub [f64; 8]);
 
 /// [`Constants`] of `p`.
 pub fn constants(p: &Params) -> Constants {
@@ -123,6 +182,8 @@ pub fn constants(p: &Params) -> Constants {
         /* 3 */ -1.0 * p.m_hip * p.a * p.g + -1.0 * p.m_hip * p.b * p.g + -2.0 * p.m_leg * p.a * p.g + -1.0 * p.m_leg * p.b * p.g,
         /* 4 */ 1.0 * p.m_leg * p.a * p.b + 1.0 * p.m_leg * p.b.powi(2),
         /* 5 */ 1.0 * p.m_leg * p.b * p.g,
+        /* 6 */ p.slope.sin(),
+        /* 7 */ p.slope.cos(),
     ])
 }
 

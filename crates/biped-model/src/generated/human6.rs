@@ -740,10 +740,234 @@ pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq: &SVector<f64
     (d, h)
 }
 
-/// The parameter-only coefficients of [`dynamics`]: 83 products of parameters, computed once
-/// per parameter set so the hot path multiplies each state monomial once.
+/// Row 0 of D(q) and of the bias C(q, q̇) q̇ + G(q), and the hip's position, Jacobian and
+/// J̇q̇, computed together: all the closed loop's q̈ needs when q\[0\] is unactuated and the
+/// phase variable is the hip's progression. Each value equals that of [`dynamics`] and
+/// [`hip_kinematics`] to the bit.
+pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatrix<f64, 1, 6>, f64, Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+    let mut d = SMatrix::<f64, 1, 6>::zeros();
+    let mut h = SMatrix::<f64, 1, 1>::zeros();
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 6>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
+    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
+    let (sa5, ca5) = (k.0[83], k.0[84]);
+    let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
+    let (sa7, ca7) = (sa3 * ca5 + ca3 * sa5, ca3 * ca5 - sa3 * sa5);
+    let (sa8, ca8) = (sa1 * ca3 + ca1 * sa3, ca1 * ca3 - sa1 * sa3);
+    let (sa9, ca9) = (sa8 * ca5 + ca8 * sa5, ca8 * ca5 - sa8 * sa5);
+    let (sa10, ca10) = (q[1]).sin_cos();
+    let (sa11, ca11) = (sa0 * ca10 + ca0 * sa10, ca0 * ca10 - sa0 * sa10);
+    let (sa12, ca12) = (-sa1, ca1);
+    let (sa13, ca13) = (sa10 * ca12 + ca10 * sa12, ca10 * ca12 - sa10 * sa12);
+    let (sa14, ca14) = (-sa3, ca3);
+    let (sa15, ca15) = (sa13 * ca14 + ca13 * sa14, ca13 * ca14 - sa13 * sa14);
+    let (sa16, ca16) = (-sa5, ca5);
+    let (sa17, ca17) = (sa15 * ca16 + ca15 * sa16, ca15 * ca16 - sa15 * sa16);
+    let (sa18, ca18) = (q[3]).sin_cos();
+    let (sa19, ca19) = (sa11 * ca18 + ca11 * sa18, ca11 * ca18 - sa11 * sa18);
+    let (sa20, ca20) = (sa13 * ca18 + ca13 * sa18, ca13 * ca18 - sa13 * sa18);
+    let (sa21, ca21) = (sa20 * ca14 + ca20 * sa14, ca20 * ca14 - sa20 * sa14);
+    let (sa22, ca22) = (sa21 * ca16 + ca21 * sa16, ca21 * ca16 - sa21 * sa16);
+    let (sa23, ca23) = (sa10 * ca18 + ca10 * sa18, ca10 * ca18 - sa10 * sa18);
+    let (sa24, ca24) = (q[5]).sin_cos();
+    let (sa25, ca25) = (sa19 * ca24 + ca19 * sa24, ca19 * ca24 - sa19 * sa24);
+    let (sa26, ca26) = (sa21 * ca24 + ca21 * sa24, ca21 * ca24 - sa21 * sa24);
+    let (sa27, ca27) = (sa26 * ca16 + ca26 * sa16, ca26 * ca16 - sa26 * sa16);
+    let (sa28, ca28) = (sa20 * ca24 + ca20 * sa24, ca20 * ca24 - sa20 * sa24);
+    let (sa29, ca29) = (sa23 * ca24 + ca23 * sa24, ca23 * ca24 - sa23 * sa24);
+    let (sa30, ca30) = (sa18 * ca24 + ca18 * sa24, ca18 * ca24 - sa18 * sa24);
+    let m0 = dq[0] * dq[0] * sa6;
+    let m1 = dq[0] * dq[0] * sa4;
+    let m2 = dq[0] * dq[0] * sa2;
+    let m3 = dq[0] * dq[0] * sa0;
+    let m4 = dq[0] * dq[0] * sa11;
+    let m5 = dq[0] * dq[0] * sa19;
+    let m6 = dq[0] * dq[0] * sa25;
+    let m7 = dq[0] * dq[1] * sa11;
+    let m8 = dq[0] * dq[1] * sa19;
+    let m9 = dq[0] * dq[1] * sa25;
+    let m10 = dq[0] * dq[1] * sa17;
+    let m11 = dq[0] * dq[1] * sa13;
+    let m12 = dq[0] * dq[1] * sa22;
+    let m13 = dq[0] * dq[1] * sa20;
+    let m14 = dq[0] * dq[1] * sa27;
+    let m15 = dq[0] * dq[1] * sa28;
+    let m16 = dq[0] * dq[2] * sa6;
+    let m17 = dq[0] * dq[2] * sa4;
+    let m18 = dq[0] * dq[2] * sa2;
+    let m19 = dq[0] * dq[2] * sa17;
+    let m20 = dq[0] * dq[2] * sa13;
+    let m21 = dq[0] * dq[2] * sa22;
+    let m22 = dq[0] * dq[2] * sa20;
+    let m23 = dq[0] * dq[2] * sa27;
+    let m24 = dq[0] * dq[2] * sa28;
+    let m25 = dq[0] * dq[3] * sa19;
+    let m26 = dq[0] * dq[3] * sa25;
+    let m27 = dq[0] * dq[3] * sa22;
+    let m28 = dq[0] * dq[3] * sa20;
+    let m29 = dq[0] * dq[3] * sa27;
+    let m30 = dq[0] * dq[3] * sa28;
+    let m31 = dq[0] * dq[3] * sa18;
+    let m32 = dq[0] * dq[3] * sa30;
+    let m33 = dq[0] * dq[4] * sa6;
+    let m34 = dq[0] * dq[4] * sa4;
+    let m35 = dq[0] * dq[4] * sa17;
+    let m36 = dq[0] * dq[4] * sa22;
+    let m37 = dq[0] * dq[4] * sa27;
+    let m38 = dq[0] * dq[4] * sa7;
+    let m39 = dq[0] * dq[5] * sa25;
+    let m40 = dq[0] * dq[5] * sa27;
+    let m41 = dq[0] * dq[5] * sa28;
+    let m42 = dq[0] * dq[5] * sa30;
+    let m43 = dq[0] * dq[5] * sa24;
+    let m44 = dq[1] * dq[1] * sa11;
+    let m45 = dq[1] * dq[1] * sa19;
+    let m46 = dq[1] * dq[1] * sa25;
+    let m47 = dq[1] * dq[1] * sa17;
+    let m48 = dq[1] * dq[1] * sa13;
+    let m49 = dq[1] * dq[1] * sa22;
+    let m50 = dq[1] * dq[1] * sa20;
+    let m51 = dq[1] * dq[1] * sa27;
+    let m52 = dq[1] * dq[1] * sa28;
+    let m53 = dq[1] * dq[3] * sa19;
+    let m54 = dq[1] * dq[3] * sa25;
+    let m55 = dq[1] * dq[3] * sa22;
+    let m56 = dq[1] * dq[3] * sa20;
+    let m57 = dq[1] * dq[3] * sa27;
+    let m58 = dq[1] * dq[3] * sa28;
+    let m59 = dq[1] * dq[3] * sa18;
+    let m60 = dq[1] * dq[3] * sa30;
+    let m61 = dq[1] * dq[5] * sa25;
+    let m62 = dq[1] * dq[5] * sa27;
+    let m63 = dq[1] * dq[5] * sa28;
+    let m64 = dq[1] * dq[5] * sa30;
+    let m65 = dq[1] * dq[5] * sa24;
+    let m66 = dq[2] * dq[2] * sa6;
+    let m67 = dq[2] * dq[2] * sa4;
+    let m68 = dq[2] * dq[2] * sa2;
+    let m69 = dq[2] * dq[2] * sa17;
+    let m70 = dq[2] * dq[2] * sa13;
+    let m71 = dq[2] * dq[2] * sa22;
+    let m72 = dq[2] * dq[2] * sa20;
+    let m73 = dq[2] * dq[2] * sa27;
+    let m74 = dq[2] * dq[2] * sa28;
+    let m75 = dq[2] * dq[4] * sa6;
+    let m76 = dq[2] * dq[4] * sa4;
+    let m77 = dq[2] * dq[4] * sa17;
+    let m78 = dq[2] * dq[4] * sa22;
+    let m79 = dq[2] * dq[4] * sa27;
+    let m80 = dq[2] * dq[4] * sa7;
+    let m81 = dq[3] * dq[3] * sa19;
+    let m82 = dq[3] * dq[3] * sa25;
+    let m83 = dq[3] * dq[3] * sa22;
+    let m84 = dq[3] * dq[3] * sa20;
+    let m85 = dq[3] * dq[3] * sa27;
+    let m86 = dq[3] * dq[3] * sa28;
+    let m87 = dq[3] * dq[3] * sa18;
+    let m88 = dq[3] * dq[3] * sa30;
+    let m89 = dq[3] * dq[5] * sa25;
+    let m90 = dq[3] * dq[5] * sa27;
+    let m91 = dq[3] * dq[5] * sa28;
+    let m92 = dq[3] * dq[5] * sa30;
+    let m93 = dq[3] * dq[5] * sa24;
+    let m94 = dq[4] * dq[4] * sa6;
+    let m95 = dq[4] * dq[4] * sa4;
+    let m96 = dq[4] * dq[4] * sa17;
+    let m97 = dq[4] * dq[4] * sa22;
+    let m98 = dq[4] * dq[4] * sa27;
+    let m99 = dq[4] * dq[4] * sa7;
+    let m100 = dq[5] * dq[5] * sa25;
+    let m101 = dq[5] * dq[5] * sa27;
+    let m102 = dq[5] * dq[5] * sa28;
+    let m103 = dq[5] * dq[5] * sa30;
+    let m104 = dq[5] * dq[5] * sa24;
+    let (sa31, ca31) = (k.0[85], k.0[86]);
+    let (sa32, ca32) = (-sa31, ca31);
+    let (sa33, ca33) = (sa6 * ca32 + ca6 * sa32, ca6 * ca32 - sa6 * sa32);
+    let (sa34, ca34) = (sa4 * ca32 + ca4 * sa32, ca4 * ca32 - sa4 * sa32);
+    let (sa35, ca35) = (sa2 * ca32 + ca2 * sa32, ca2 * ca32 - sa2 * sa32);
+    let (sa36, ca36) = (sa0 * ca32 + ca0 * sa32, ca0 * ca32 - sa0 * sa32);
+    let (sa37, ca37) = (sa11 * ca32 + ca11 * sa32, ca11 * ca32 - sa11 * sa32);
+    let (sa38, ca38) = (sa19 * ca32 + ca19 * sa32, ca19 * ca32 - sa19 * sa32);
+    let (sa39, ca39) = (sa25 * ca32 + ca25 * sa32, ca25 * ca32 - sa25 * sa32);
+    let x76 = p.ankle_offset * sa6;
+    let x81 = p.l_shank * sa2;
+    let x86 = p.l_thigh * sa0;
+    let x78 = p.ankle_offset * ca6;
+    let x83 = p.l_shank * ca2;
+    let x88 = p.l_thigh * ca0;
+    d[(0, 0)] = k.0[0] + k.0[1] * ca6 + k.0[2] * ca4 + k.0[3] * ca2 + k.0[4] * ca7 + k.0[5] * ca0 + k.0[6] * ca9 + k.0[7] * ca1 + k.0[8] * ca11 + k.0[9] * ca17 + k.0[10] * ca13 + k.0[11] * ca10 + k.0[12] * ca19 + k.0[13] * ca22 + k.0[14] * ca20 + k.0[15] * ca23 + k.0[16] * ca18 + k.0[2] * ca25 + k.0[17] * ca27 + k.0[18] * ca28 + k.0[19] * ca29 + k.0[20] * ca30 + k.0[21] * ca24;
+    d[(0, 1)] = k.0[22] + k.0[23] * ca11 + k.0[24] * ca17 + k.0[25] * ca13 + k.0[26] * ca10 + k.0[27] * ca19 + k.0[28] * ca22 + k.0[29] * ca20 + k.0[30] * ca23 + k.0[16] * ca18 + k.0[31] * ca25 + k.0[32] * ca27 + k.0[33] * ca28 + k.0[34] * ca29 + k.0[20] * ca30 + k.0[21] * ca24;
+    d[(0, 2)] = k.0[35] + k.0[1] * ca6 + k.0[2] * ca4 + k.0[3] * ca2 + k.0[4] * ca7 + k.0[36] * ca0 + k.0[37] * ca9 + k.0[38] * ca1 + k.0[23] * ca11 + k.0[24] * ca17 + k.0[25] * ca13 + k.0[27] * ca19 + k.0[28] * ca22 + k.0[29] * ca20 + k.0[31] * ca25 + k.0[32] * ca27 + k.0[33] * ca28;
+    d[(0, 3)] = k.0[39] + k.0[27] * ca19 + k.0[28] * ca22 + k.0[29] * ca20 + k.0[30] * ca23 + k.0[40] * ca18 + k.0[31] * ca25 + k.0[32] * ca27 + k.0[33] * ca28 + k.0[34] * ca29 + k.0[41] * ca30 + k.0[21] * ca24;
+    d[(0, 4)] = k.0[42] + k.0[1] * ca6 + k.0[2] * ca4 + k.0[43] * ca2 + k.0[44] * ca7 + k.0[36] * ca0 + k.0[37] * ca9 + k.0[23] * ca11 + k.0[24] * ca17 + k.0[27] * ca19 + k.0[28] * ca22 + k.0[31] * ca25 + k.0[32] * ca27;
+    d[(0, 5)] = k.0[45] + k.0[31] * ca25 + k.0[32] * ca27 + k.0[33] * ca28 + k.0[34] * ca29 + k.0[41] * ca30 + k.0[46] * ca24;
+    h[0] = k.0[47] * m0 + k.0[48] * m1 + k.0[49] * m2 + k.0[50] * m3 + k.0[51] * m4 + k.0[52] * m5 + k.0[48] * m6 + k.0[53] * m7 + k.0[54] * m8 + k.0[55] * m9 + k.0[56] * m10 + k.0[57] * m11 + k.0[58] * dq[0] * dq[1] * sa10 + k.0[59] * m12 + k.0[60] * m13 + k.0[16] * dq[0] * dq[1] * sa23 + k.0[61] * m14 + k.0[21] * m15 + k.0[20] * dq[0] * dq[1] * sa29 + k.0[62] * m16 + k.0[55] * m17 + k.0[63] * m18 + k.0[9] * m19 + k.0[10] * m20 + k.0[13] * m21 + k.0[14] * m22 + k.0[17] * m23 + k.0[18] * m24 + k.0[64] * dq[0] * dq[2] * sa9 + k.0[65] * dq[0] * dq[2] * sa1 + k.0[54] * m25 + k.0[55] * m26 + k.0[59] * m27 + k.0[60] * m28 + k.0[16] * dq[0] * dq[3] * sa23 + k.0[61] * m29 + k.0[21] * m30 + k.0[20] * dq[0] * dq[3] * sa29 + k.0[15] * m31 + k.0[19] * m32 + k.0[62] * m33 + k.0[55] * m34 + k.0[9] * m35 + k.0[13] * m36 + k.0[17] * m37 + k.0[64] * dq[0] * dq[4] * sa9 + k.0[66] * m38 + k.0[55] * m39 + k.0[61] * m40 + k.0[21] * m41 + k.0[20] * dq[0] * dq[5] * sa29 + k.0[19] * m42 + k.0[18] * m43 + k.0[51] * m44 + k.0[52] * m45 + k.0[48] * m46 + k.0[67] * m47 + k.0[68] * m48 + k.0[69] * dq[1] * dq[1] * sa10 + k.0[70] * m49 + k.0[71] * m50 + k.0[40] * dq[1] * dq[1] * sa23 + k.0[72] * m51 + k.0[46] * m52 + k.0[41] * dq[1] * dq[1] * sa29 + k.0[54] * m53 + k.0[55] * m54 + k.0[59] * m55 + k.0[60] * m56 + k.0[16] * dq[1] * dq[3] * sa23 + k.0[61] * m57 + k.0[21] * m58 + k.0[20] * dq[1] * dq[3] * sa29 + k.0[15] * m59 + k.0[19] * m60 + k.0[55] * m61 + k.0[61] * m62 + k.0[21] * m63 + k.0[20] * dq[1] * dq[5] * sa29 + k.0[19] * m64 + k.0[18] * m65 + k.0[47] * m66 + k.0[48] * m67 + k.0[49] * m68 + k.0[24] * m69 + k.0[25] * m70 + k.0[28] * m71 + k.0[29] * m72 + k.0[32] * m73 + k.0[33] * m74 + k.0[73] * dq[2] * dq[2] * sa9 + k.0[74] * dq[2] * dq[2] * sa1 + k.0[62] * m75 + k.0[55] * m76 + k.0[9] * m77 + k.0[13] * m78 + k.0[17] * m79 + k.0[64] * dq[2] * dq[4] * sa9 + k.0[66] * m80 + k.0[52] * m81 + k.0[48] * m82 + k.0[70] * m83 + k.0[71] * m84 + k.0[40] * dq[3] * dq[3] * sa23 + k.0[72] * m85 + k.0[46] * m86 + k.0[41] * dq[3] * dq[3] * sa29 + k.0[30] * m87 + k.0[34] * m88 + k.0[55] * m89 + k.0[61] * m90 + k.0[21] * m91 + k.0[20] * dq[3] * dq[5] * sa29 + k.0[19] * m92 + k.0[18] * m93 + k.0[47] * m94 + k.0[48] * m95 + k.0[24] * m96 + k.0[28] * m97 + k.0[32] * m98 + k.0[73] * dq[4] * dq[4] * sa9 + k.0[75] * m99 + k.0[48] * m100 + k.0[72] * m101 + k.0[46] * m102 + k.0[41] * dq[5] * dq[5] * sa29 + k.0[34] * m103 + k.0[33] * m104 + k.0[76] + k.0[77] * sa33 + k.0[78] * sa34 + k.0[79] * sa35 + k.0[80] * sa36 + k.0[81] * sa37 + k.0[82] * sa38 + k.0[78] * sa39;
+    r[0] = -q[0] * p.radius - q[2] * p.radius - q[4] * p.radius - x76 - x81 - x86;
+    r[1] = p.radius + x78 + x83 + x88;
+    j[(0, 0)] = -p.radius - x78 - x83 - x88;
+    j[(1, 0)] = -x76 - x81 - x86;
+    j[(0, 2)] = -p.radius - x78 - x83;
+    j[(1, 2)] = -x76 - x81;
+    j[(0, 4)] = -p.radius - x78;
+    j[(1, 4)] = -x76;
+    b[0] = dq[0] * dq[0] * p.ankle_offset * sa6 + dq[0] * dq[0] * p.l_shank * sa2 + dq[0] * dq[0] * p.l_thigh * sa0 + 2.0 * dq[0] * dq[2] * p.ankle_offset * sa6 + 2.0 * dq[0] * dq[2] * p.l_shank * sa2 + 2.0 * dq[0] * dq[4] * p.ankle_offset * sa6 + dq[2] * dq[2] * p.ankle_offset * sa6 + dq[2] * dq[2] * p.l_shank * sa2 + 2.0 * dq[2] * dq[4] * p.ankle_offset * sa6 + dq[4] * dq[4] * p.ankle_offset * sa6;
+    b[1] = -dq[0] * dq[0] * p.ankle_offset * ca6 - dq[0] * dq[0] * p.l_shank * ca2 - dq[0] * dq[0] * p.l_thigh * ca0 - 2.0 * dq[0] * dq[2] * p.ankle_offset * ca6 - 2.0 * dq[0] * dq[2] * p.l_shank * ca2 - 2.0 * dq[0] * dq[4] * p.ankle_offset * ca6 - dq[2] * dq[2] * p.ankle_offset * ca6 - dq[2] * dq[2] * p.l_shank * ca2 - 2.0 * dq[2] * dq[4] * p.ankle_offset * ca6 - dq[4] * dq[4] * p.ankle_offset * ca6;
+    (d, h[0], r, j, b)
+}
+
+/// The hip's position and Jacobian and [`swing_foot_bottom`], computed together (the touchdown events'
+/// sample points). Each value equals that of the separate functions to the bit.
+pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 6>::zeros();
+    let mut w = Vector2::zeros();
+    let x45 = q[0] * p.radius;
+    let x46 = q[2] * p.radius;
+    let x47 = q[4] * p.radius;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
+    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
+    let (sa5, ca5) = (k.0[83], k.0[84]);
+    let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
+    let x76 = p.ankle_offset * sa6;
+    let x81 = p.l_shank * sa2;
+    let x86 = p.l_thigh * sa0;
+    let x78 = p.ankle_offset * ca6;
+    let x83 = p.l_shank * ca2;
+    let x88 = p.l_thigh * ca0;
+    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
+    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
+    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
+    let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
+    r[0] = -x45 - x46 - x47 - x76 - x81 - x86;
+    r[1] = p.radius + x78 + x83 + x88;
+    j[(0, 0)] = -p.radius - x78 - x83 - x88;
+    j[(1, 0)] = -x76 - x81 - x86;
+    j[(0, 2)] = -p.radius - x78 - x83;
+    j[(1, 2)] = -x76 - x81;
+    j[(0, 4)] = -p.radius - x78;
+    j[(1, 4)] = -x76;
+    w[0] = -x45 - x46 - x47 - x76 - x81 - x86 + p.l_thigh * sa8 + p.l_shank * sa10 + p.ankle_offset * sa13;
+    w[1] = x78 + x83 + x88 - p.l_thigh * ca8 - p.l_shank * ca10 - p.ankle_offset * ca13;
+    (r, j, w)
+}
+
+/// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: 87 products
+/// of parameters and parameters' sines and cosines, computed once per parameter set so the hot
+/// path multiplies each state monomial once.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Constants(pub [f64; 83]);
+pub struct Constants(pub [f64; 87]);
 
 /// [`Constants`] of `p`.
 pub fn constants(p: &Params) -> Constants {
@@ -831,6 +1055,10 @@ pub fn constants(p: &Params) -> Constants {
         /* 80 */ -1.0 * p.m_hat * p.l_thigh * p.g + -2.0 * p.m_thigh * p.l_thigh * p.g + 1.0 * p.m_thigh * p.c_thigh * p.g + -1.0 * p.m_shank * p.l_thigh * p.g + -1.0 * p.m_foot * p.l_thigh * p.g,
         /* 81 */ 1.0 * p.m_thigh * p.c_thigh * p.g + 1.0 * p.m_shank * p.l_thigh * p.g + 1.0 * p.m_foot * p.l_thigh * p.g,
         /* 82 */ 1.0 * p.m_shank * p.c_shank * p.g + 1.0 * p.m_foot * p.l_shank * p.g,
+        /* 83 */ p.ankle_offset_angle.sin(),
+        /* 84 */ p.ankle_offset_angle.cos(),
+        /* 85 */ p.slope.sin(),
+        /* 86 */ p.slope.cos(),
     ])
 }
 

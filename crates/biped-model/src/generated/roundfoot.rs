@@ -129,10 +129,69 @@ pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64
     (d, h)
 }
 
-/// The parameter-only coefficients of [`dynamics`]: 11 products of parameters, computed once
-/// per parameter set so the hot path multiplies each state monomial once.
+/// Row 0 of D(q) and of the bias C(q, q̇) q̇ + G(q), and the hip's position, Jacobian and
+/// J̇q̇, computed together: all the closed loop's q̈ needs when q\[0\] is unactuated and the
+/// phase variable is the hip's progression. Each value equals that of [`dynamics`] and
+/// [`hip_kinematics`] to the bit.
+pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 1, 2>, f64, Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut d = SMatrix::<f64, 1, 2>::zeros();
+    let mut h = SMatrix::<f64, 1, 1>::zeros();
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (k.0[11], k.0[12]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let (sa6, ca6) = (-sa4, ca4);
+    let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
+    let x29 = p.l * sa3;
+    let x32 = p.radius + p.l * ca3;
+    d[(0, 0)] = k.0[0] + k.0[1] * ca3;
+    d[(0, 1)] = k.0[2] * ca5 + k.0[3] * ca7;
+    h[0] = k.0[5] * dq[0] * dq[0] * sa3 + k.0[3] * dq[1] * dq[1] * sa7 + k.0[6] * dq[1] * dq[1] * sa5 + k.0[7] + k.0[8] * sa0;
+    r[0] = q[0] * p.radius - p.radius * p.slope + x29;
+    r[1] = x32;
+    j[(0, 0)] = x32;
+    j[(1, 0)] = -x29;
+    b[0] = -dq[0] * dq[0] * p.l * sa3;
+    b[1] = -dq[0] * dq[0] * p.l * ca3;
+    (d, h[0], r, j, b)
+}
+
+/// The hip's position and Jacobian and [`swing_foot_bottom`], computed together (the touchdown events'
+/// sample points). Each value equals that of the separate functions to the bit.
+pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut w = Vector2::zeros();
+    let x22 = q[0] * p.radius;
+    let x23 = p.radius * p.slope;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (k.0[11], k.0[12]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x29 = p.l * sa3;
+    let x30 = p.l * ca3;
+    let x32 = p.radius + x30;
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = x22 - x23 + x29;
+    r[1] = x32;
+    j[(0, 0)] = x32;
+    j[(1, 0)] = -x29;
+    w[0] = x22 - x23 + x29 - p.l * sa5;
+    w[1] = x30 - p.l * ca5;
+    (r, j, w)
+}
+
+/// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: 13 products
+/// of parameters and parameters' sines and cosines, computed once per parameter set so the hot
+/// path multiplies each state monomial once.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Constants(pub [f64; 11]);
+pub struct Constants(pub [f64; 13]);
 
 /// [`Constants`] of `p`.
 pub fn constants(p: &Params) -> Constants {
@@ -148,6 +207,8 @@ pub fn constants(p: &Params) -> Constants {
         /* 8 */ -1.0 * p.m_hip * p.l * p.g + 1.0 * p.m_leg * p.c * p.g + -2.0 * p.m_leg * p.l * p.g,
         /* 9 */ 1.0 * p.m_leg * p.c * p.l,
         /* 10 */ 1.0 * p.m_leg * p.c * p.g,
+        /* 11 */ p.slope.sin(),
+        /* 12 */ p.slope.cos(),
     ])
 }
 

@@ -135,10 +135,69 @@ pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq: &SVector<f64
     (d, h)
 }
 
-/// The parameter-only coefficients of [`dynamics`]: 10 products of parameters, computed once
-/// per parameter set so the hot path multiplies each state monomial once.
+/// Row 0 of D(q) and of the bias C(q, q̇) q̇ + G(q), and the hip's position, Jacobian and
+/// J̇q̇, computed together: all the closed loop's q̈ needs when q\[0\] is unactuated and the
+/// phase variable is the hip's progression. Each value equals that of [`dynamics`] and
+/// [`hip_kinematics`] to the bit.
+pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatrix<f64, 1, 3>, f64, Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+    let mut d = SMatrix::<f64, 1, 3>::zeros();
+    let mut h = SMatrix::<f64, 1, 1>::zeros();
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 3>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa5, ca5) = (-sa4, ca4);
+    let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
+    let (sa7, ca7) = (k.0[10], k.0[11]);
+    let (sa8, ca8) = (-sa7, ca7);
+    let (sa9, ca9) = (sa0 * ca8 + ca0 * sa8, ca0 * ca8 - sa0 * sa8);
+    let x33 = p.r * sa9;
+    let x34 = p.r * ca9;
+    d[(0, 0)] = k.0[0];
+    d[(0, 1)] = k.0[1] * ca3;
+    d[(0, 2)] = k.0[2] * ca6;
+    h[0] = k.0[1] * dq[1] * dq[1] * sa3 + k.0[2] * dq[2] * dq[2] * sa6 + k.0[5] * sa0;
+    r[0] = x33;
+    r[1] = x34;
+    j[(0, 0)] = x34;
+    j[(1, 0)] = -x33;
+    b[0] = -dq[0] * dq[0] * p.r * sa9;
+    b[1] = -dq[0] * dq[0] * p.r * ca9;
+    (d, h[0], r, j, b)
+}
+
+/// The hip's position and Jacobian and [`swing_foot`], computed together (the touchdown events'
+/// sample points). Each value equals that of the separate functions to the bit.
+pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 3>::zeros();
+    let mut w = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (k.0[10], k.0[11]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x33 = p.r * sa3;
+    let x34 = p.r * ca3;
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = x33;
+    r[1] = x34;
+    j[(0, 0)] = x34;
+    j[(1, 0)] = -x33;
+    w[0] = x33 - p.r * sa5;
+    w[1] = x34 - p.r * ca5;
+    (r, j, w)
+}
+
+/// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: 12 products
+/// of parameters and parameters' sines and cosines, computed once per parameter set so the hot
+/// path multiplies each state monomial once.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Constants(pub [f64; 10]);
+pub struct Constants(pub [f64; 12]);
 
 /// [`Constants`] of `p`.
 pub fn constants(p: &Params) -> Constants {
@@ -153,6 +212,8 @@ pub fn constants(p: &Params) -> Constants {
         /* 7 */ 0.5 * p.r * p.m_leg * p.g,
         /* 8 */ -1.0 * p.r * p.m_torso * p.l_torso,
         /* 9 */ -1.0 * p.m_torso * p.l_torso * p.g,
+        /* 10 */ p.slope.sin(),
+        /* 11 */ p.slope.cos(),
     ])
 }
 
