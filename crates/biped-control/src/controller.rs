@@ -299,7 +299,9 @@ where
         dq: &SVector<f64, N>,
         terms: &RowAndHip<N>,
     ) -> Option<Result<SVector<f64, N>, SingularDecoupling>> {
-        if !self.uses_unactuated_row() {
+        // The flow asks uses_unactuated_row once per step, not at every evaluation.
+        debug_assert!(self.uses_unactuated_row());
+        if N != NU + 1 {
             return None;
         }
         // The phase variable's kinematics as PhaseVariable::kinematics takes them from the hip.

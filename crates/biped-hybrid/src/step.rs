@@ -42,14 +42,15 @@ pub trait Actuation<const N: usize> {
     }
 
     /// Whether [`Self::closed_loop_acceleration_from_row`] gives q̈: the flow then evaluates
-    /// only [`Model::unactuated_row_and_hip`] instead of the full dynamics. Default: no.
+    /// only [`Model::unactuated_row_and_hip`] instead of the full dynamics. Asked once per
+    /// [`Flow`]: the answer must not change while the flow is in use. Default: no.
     fn uses_unactuated_row(&self) -> bool {
         false
     }
 
     /// The closed-loop q̈ from row 0 of `D` and of `C q̇ + G` and the hip's kinematics, for an
     /// actuation whose unactuated direction is q₀ and whose phase variable is the hip's
-    /// progression (docs/benchmarks.md). Called only when [`Self::uses_unactuated_row`];
+    /// progression (docs/benchmarks.md). Called only when [`Self::uses_unactuated_row`] is true;
     /// `None` (the default): use [`Self::closed_loop_acceleration`].
     fn closed_loop_acceleration_from_row(
         &mut self,
@@ -304,12 +305,19 @@ const SLIP: usize = 4;
 pub struct Flow<'a, M, A, const N: usize, const NE: usize> {
     model: &'a M,
     actuation: &'a std::cell::RefCell<A>,
+    /// [`Actuation::uses_unactuated_row`], asked once (it does not change along a flow).
+    unactuated_row: bool,
 }
 
 impl<'a, M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize> Flow<'a, M, A, N, NE> {
     /// The flow of `model` under `actuation`.
     pub fn new(model: &'a M, actuation: &'a std::cell::RefCell<A>) -> Self {
-        Flow { model, actuation }
+        let unactuated_row = actuation.borrow().uses_unactuated_row();
+        Flow {
+            model,
+            actuation,
+            unactuated_row,
+        }
     }
 
     /// q̈ at (q, q̇), or why not.
@@ -318,7 +326,7 @@ impl<'a, M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize> Flow
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, String> {
-        if self.actuation.borrow().uses_unactuated_row() {
+        if self.unactuated_row {
             let terms = self.model.unactuated_row_and_hip(q, dq);
             if let Some(qdd) = self
                 .actuation
