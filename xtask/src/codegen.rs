@@ -295,7 +295,12 @@ fn generate_model(spec: &ModelSpec) -> String {
     let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
     s.push_str("    let mut b = Vector2::zeros();\n");
     s.push_str(&emit::subset_and_plain_body(
-        &a, &outs, &keep, &plain, "    ", &mut table,
+        &a,
+        &outs,
+        &keep,
+        &[&plain],
+        "    ",
+        &mut table,
     ));
     s.push_str("    (d, h[0], r, j, b)\n}\n\n");
 
@@ -305,7 +310,8 @@ fn generate_model(spec: &ModelSpec) -> String {
         .iter()
         .find(|p| p.name == "swing_foot_bottom")
         .unwrap_or_else(|| point("swing_foot"));
-    let mut plain = vec![
+    // Each group as its own function computes it: [`hip`], [`hip_jacobian`], the swing point.
+    let hip_position = [
         Output {
             place: "r[0]".into(),
             expr: hip.position[0],
@@ -315,22 +321,29 @@ fn generate_model(spec: &ModelSpec) -> String {
             expr: hip.position[1],
         },
     ];
-    for (col, e) in hip_jac.iter().enumerate() {
-        for (row, &x) in e.iter().enumerate() {
-            plain.push(Output {
-                place: format!("j[({row}, {col})]"),
-                expr: x,
-            });
+    let jacobian_outputs = |name: &str, jac: &[[Id; 2]]| -> Vec<Output> {
+        let mut o = Vec::new();
+        for (col, e) in jac.iter().enumerate() {
+            for (row, &x) in e.iter().enumerate() {
+                o.push(Output {
+                    place: format!("{name}[({row}, {col})]"),
+                    expr: x,
+                });
+            }
         }
-    }
-    plain.push(Output {
-        place: "w[0]".into(),
-        expr: swing.position[0],
-    });
-    plain.push(Output {
-        place: "w[1]".into(),
-        expr: swing.position[1],
-    });
+        o
+    };
+    let hip_jacobian = jacobian_outputs("j", hip_jac);
+    let swing_position = [
+        Output {
+            place: "w[0]".into(),
+            expr: swing.position[0],
+        },
+        Output {
+            place: "w[1]".into(),
+            expr: swing.position[1],
+        },
+    ];
     let _ = writeln!(
         s,
         "/// The hip's position and Jacobian and [`{}`], computed together (the touchdown events'\n/// sample points). Each value equals that of the separate functions to the bit.",
@@ -348,11 +361,52 @@ fn generate_model(spec: &ModelSpec) -> String {
         &a,
         &[],
         &[],
-        &plain,
+        &[&hip_position, &hip_jacobian, &swing_position],
         "    ",
         &mut table,
     ));
     s.push_str("    (r, j, w)\n}\n\n");
+
+    // The ground reaction at every accepted step's end: the mass moment's Jacobian and J̇q̇.
+    let moment = point("mass_moment");
+    let moment_jacobian = jacobian_outputs(
+        "j",
+        moment
+            .jacobian
+            .as_ref()
+            .expect("the mass moment's Jacobian"),
+    );
+    let moment_jdq = moment.jdot_qdot.expect("the mass moment's J̇q̇");
+    let moment_rate = [
+        Output {
+            place: "b[0]".into(),
+            expr: moment_jdq[0],
+        },
+        Output {
+            place: "b[1]".into(),
+            expr: moment_jdq[1],
+        },
+    ];
+    let _ = writeln!(
+        s,
+        "/// [`mass_moment_jacobian`] and [`mass_moment_jdot_qdot`] computed together (the ground\n/// reaction). Each value equals that of the separate functions to the bit."
+    );
+    let _ = writeln!(
+        s,
+        "pub fn mass_moment_rate(p: &Params, k: &Constants, q: &{qv}, dq: &{qv}) -> ({}, Vector2<f64>) {{",
+        mat(2, n)
+    );
+    let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
+    s.push_str("    let mut b = Vector2::zeros();\n");
+    s.push_str(&emit::subset_and_plain_body(
+        &a,
+        &[],
+        &[],
+        &[&moment_jacobian, &moment_rate],
+        "    ",
+        &mut table,
+    ));
+    s.push_str("    (j, b)\n}\n\n");
     let _ = writeln!(
         s,
         "/// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: {} products\n/// of parameters and parameters' sines and cosines, computed once per parameter set so the hot\n/// path multiplies each state monomial once.\n#[derive(Clone, Copy, Debug, PartialEq)]\npub struct Constants(pub [f64; {}]);\n",

@@ -30,6 +30,8 @@ struct Emitter<'a> {
     /// Read the sine and cosine of a parameter from `table` instead of computing them on
     /// every call.
     param_trig: bool,
+    /// Prefix of the names of shared subexpressions (several output groups in one function).
+    prefix: String,
 }
 
 fn children(n: &Node) -> Vec<Id> {
@@ -52,6 +54,7 @@ impl<'a> Emitter<'a> {
             angles: HashMap::new(),
             table: None,
             param_trig: false,
+            prefix: String::new(),
         }
     }
 
@@ -112,8 +115,8 @@ impl<'a> Emitter<'a> {
                 }
                 let (s_used, c_used) = self.trig_args[&arg];
                 let arg_text = self.expr(arg);
-                let s_name = format!("s{arg}");
-                let c_name = format!("c{arg}");
+                let s_name = format!("{}s{arg}", self.prefix);
+                let c_name = format!("{}c{arg}", self.prefix);
                 if s_used && c_used {
                     self.lines.push(format!(
                         "let ({s_name}, {c_name}) = ({arg_text}).sin_cos();"
@@ -175,7 +178,7 @@ impl<'a> Emitter<'a> {
             }
         };
         if self.needs_let(id) {
-            let name = format!("x{id}");
+            let name = format!("{}x{id}", self.prefix);
             self.lines.push(format!("let {name} = {text};"));
             self.names.insert(id, name.clone());
             name
@@ -510,17 +513,19 @@ pub(crate) fn factored_body(
     em.finish(&assigns, indent)
 }
 
-/// Some of the outputs of a [`factored_body`] (`keep`), followed by `plain` written as [`body`]
-/// writes them, in one function: they share their sines, cosines and angle sums, and the
-/// parameters' own sines and cosines are read from `table`. Every kept and plain output is
-/// the same text as in the functions computing all of them (the monomials are bound as they
-/// are there, the plain part counts its own shared subexpressions), so its value is the same
-/// to the bit (given that a parameter's `sin()` and `cos()` equal its `sin_cos()`).
+/// Some of the outputs of a [`factored_body`] (`keep`), followed by groups of `plain` outputs
+/// each written as [`body`] writes them, in one function: they share their sines, cosines and
+/// angle sums, and the parameters' own sines and cosines are read from `table`. Every kept
+/// output is the same text as in the factored function computing all of them (the monomials
+/// are bound as they are there), and every group's as in a function computing that group
+/// alone (each group counts its own shared subexpressions, under its own names), so each
+/// value is the same to the bit (given that a parameter's `sin()` and `cos()` equal its
+/// `sin_cos()`; the model's tests check it).
 pub(crate) fn subset_and_plain_body(
     a: &Arena,
     factored: &[Output],
     keep: &[bool],
-    plain: &[Output],
+    plain: &[&[Output]],
     indent: &str,
     table: &mut ConstTable,
 ) -> String {
@@ -528,23 +533,27 @@ pub(crate) fn subset_and_plain_body(
     em.table = Some(std::mem::take(table));
     em.param_trig = true;
     let mut assigns = factored_assigns_kept(&mut em, factored, keep);
-    let mut em2 = Emitter::new(a);
-    em2.table = em.table.take();
-    em2.param_trig = true;
-    em2.angles = std::mem::take(&mut em.angles);
-    em2.lines = std::mem::take(&mut em.lines);
-    for o in plain {
-        em2.count(o.expr);
-    }
-    for o in plain {
-        if a.is_zero(o.expr) {
-            continue;
+    for (g, group) in plain.iter().enumerate() {
+        let mut next = Emitter::new(a);
+        next.table = em.table.take();
+        next.param_trig = true;
+        next.prefix = format!("g{g}");
+        next.angles = std::mem::take(&mut em.angles);
+        next.lines = std::mem::take(&mut em.lines);
+        em = next;
+        for o in group.iter() {
+            em.count(o.expr);
         }
-        let t = em2.expr(o.expr);
-        assigns.push(format!("{} = {t};", o.place));
+        for o in group.iter() {
+            if a.is_zero(o.expr) {
+                continue;
+            }
+            let t = em.expr(o.expr);
+            assigns.push(format!("{} = {t};", o.place));
+        }
     }
-    *table = em2.table.take().expect("set above");
-    em2.finish(&assigns, indent)
+    *table = em.table.take().expect("set above");
+    em.finish(&assigns, indent)
 }
 
 /// The assignments of [`factored_body`], interning into the emitter's table.

@@ -123,6 +123,17 @@ macro_rules! delegate_model {
                     hip_jdot_qdot,
                 }
             }
+            fn ground_reaction(
+                &self,
+                q: &SVector<f64, $n>,
+                dq: &SVector<f64, $n>,
+                qdd: &SVector<f64, $n>,
+            ) -> Vector2<f64> {
+                // The Jacobian and J̇q̇ in one pass (shared sines and cosines, the same values).
+                let (jacobian, jdq) =
+                    $module::mass_moment_rate(&self.params, &self.constants, q, dq);
+                jacobian * qdd + jdq - self.gravity_field() * self.total_mass()
+            }
             #[inline]
             fn hip_and_guard(
                 &self,

@@ -54,6 +54,9 @@ fn check_identities<M: Model<N, NE>, const N: usize, const NE: usize>(model: &M)
         let (g_hip, g_jac, guard) = model.hip_and_guard(&q);
         prop_assert_eq!((g_hip, g_jac), (model.hip(&q), model.hip_jacobian(&q)));
         prop_assert_eq!(guard.to_bits(), model.touchdown_guard(&q).to_bits());
+        let reaction = model.mass_moment_jacobian(&q) * x + model.mass_moment_jdot_qdot(&q, &dq)
+            - model.gravity_field() * model.total_mass();
+        prop_assert_eq!(model.ground_reaction(&q, &dq, &x), reaction);
 
         let d = model.mass_matrix(&q);
         // D symmetric positive definite.

@@ -126,16 +126,16 @@ pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq
     let (sa4, ca4) = (k.0[6], k.0[7]);
     let (sa5, ca5) = (-sa4, ca4);
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
-    let x26 = p.a * sa6;
-    let x27 = p.b * sa6;
-    let x31 = p.a * ca6 + p.b * ca6;
+    let g0x26 = p.a * sa6;
+    let g0x27 = p.b * sa6;
+    let g0x31 = p.a * ca6 + p.b * ca6;
     d[(0, 0)] = k.0[0];
     d[(0, 1)] = k.0[1] * ca3;
     h[0] = k.0[1] * dq[1] * dq[1] * sa3 + k.0[3] * sa0;
-    r[0] = x26 + x27;
-    r[1] = x31;
-    j[(0, 0)] = x31;
-    j[(1, 0)] = -x26 - x27;
+    r[0] = g0x26 + g0x27;
+    r[1] = g0x31;
+    j[(0, 0)] = g0x31;
+    j[(1, 0)] = -g0x26 - g0x27;
     b[0] = -dq[0] * dq[0] * p.a * sa6 - dq[0] * dq[0] * p.b * sa6;
     b[1] = -dq[0] * dq[0] * p.a * ca6 - dq[0] * dq[0] * p.b * ca6;
     (d, h[0], r, j, b)
@@ -151,20 +151,35 @@ pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 2>) -> (Vector2
     let (sa1, ca1) = (k.0[6], k.0[7]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let x26 = p.a * sa3;
-    let x27 = p.b * sa3;
-    let x29 = p.a * ca3;
-    let x30 = p.b * ca3;
-    let x31 = x29 + x30;
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    r[0] = x26 + x27;
-    r[1] = x31;
-    j[(0, 0)] = x31;
-    j[(1, 0)] = -x26 - x27;
-    w[0] = x26 + x27 - p.b * sa5 - p.a * sa5;
-    w[1] = x29 + x30 - p.b * ca5 - p.a * ca5;
+    r[0] = p.a * sa3 + p.b * sa3;
+    r[1] = p.a * ca3 + p.b * ca3;
+    j[(0, 0)] = p.a * ca3 + p.b * ca3;
+    j[(1, 0)] = -p.a * sa3 - p.b * sa3;
+    w[0] = p.a * sa3 + p.b * sa3 - p.b * sa5 - p.a * sa5;
+    w[1] = p.a * ca3 + p.b * ca3 - p.b * ca5 - p.a * ca5;
     (r, j, w)
+}
+
+/// [`mass_moment_jacobian`] and [`mass_moment_jdot_qdot`] computed together (the ground
+/// reaction). Each value equals that of the separate functions to the bit.
+pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (k.0[6], k.0[7]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    j[(0, 0)] = 2.0 * p.m_leg * p.a * ca3 + p.m_leg * p.b * ca3 + p.m_hip * p.a * ca3 + p.m_hip * p.b * ca3;
+    j[(1, 0)] = -2.0 * p.m_leg * p.a * sa3 - p.m_leg * p.b * sa3 - p.m_hip * p.a * sa3 - p.m_hip * p.b * sa3;
+    j[(0, 1)] = -p.m_leg * p.b * ca5;
+    j[(1, 1)] = p.m_leg * p.b * sa5;
+    b[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * sa3 - dq[0] * dq[0] * p.m_leg * p.b * sa3 - dq[0] * dq[0] * p.m_hip * p.a * sa3 - dq[0] * dq[0] * p.m_hip * p.b * sa3 + dq[1] * dq[1] * p.m_leg * p.b * sa5;
+    b[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * ca3 - dq[0] * dq[0] * p.m_leg * p.b * ca3 - dq[0] * dq[0] * p.m_hip * p.a * ca3 - dq[0] * dq[0] * p.m_hip * p.b * ca3 + dq[1] * dq[1] * p.m_leg * p.b * ca5;
+    (j, b)
 }
 
 /// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: 8 products

@@ -895,12 +895,12 @@ pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq
     let (sa37, ca37) = (sa11 * ca32 + ca11 * sa32, ca11 * ca32 - sa11 * sa32);
     let (sa38, ca38) = (sa19 * ca32 + ca19 * sa32, ca19 * ca32 - sa19 * sa32);
     let (sa39, ca39) = (sa25 * ca32 + ca25 * sa32, ca25 * ca32 - sa25 * sa32);
-    let x76 = p.ankle_offset * sa6;
-    let x81 = p.l_shank * sa2;
-    let x86 = p.l_thigh * sa0;
-    let x78 = p.ankle_offset * ca6;
-    let x83 = p.l_shank * ca2;
-    let x88 = p.l_thigh * ca0;
+    let g0x76 = p.ankle_offset * sa6;
+    let g0x81 = p.l_shank * sa2;
+    let g0x86 = p.l_thigh * sa0;
+    let g0x78 = p.ankle_offset * ca6;
+    let g0x83 = p.l_shank * ca2;
+    let g0x88 = p.l_thigh * ca0;
     d[(0, 0)] = k.0[0] + k.0[1] * ca6 + k.0[2] * ca4 + k.0[3] * ca2 + k.0[4] * ca7 + k.0[5] * ca0 + k.0[6] * ca9 + k.0[7] * ca1 + k.0[8] * ca11 + k.0[9] * ca17 + k.0[10] * ca13 + k.0[11] * ca10 + k.0[12] * ca19 + k.0[13] * ca22 + k.0[14] * ca20 + k.0[15] * ca23 + k.0[16] * ca18 + k.0[2] * ca25 + k.0[17] * ca27 + k.0[18] * ca28 + k.0[19] * ca29 + k.0[20] * ca30 + k.0[21] * ca24;
     d[(0, 1)] = k.0[22] + k.0[23] * ca11 + k.0[24] * ca17 + k.0[25] * ca13 + k.0[26] * ca10 + k.0[27] * ca19 + k.0[28] * ca22 + k.0[29] * ca20 + k.0[30] * ca23 + k.0[16] * ca18 + k.0[31] * ca25 + k.0[32] * ca27 + k.0[33] * ca28 + k.0[34] * ca29 + k.0[20] * ca30 + k.0[21] * ca24;
     d[(0, 2)] = k.0[35] + k.0[1] * ca6 + k.0[2] * ca4 + k.0[3] * ca2 + k.0[4] * ca7 + k.0[36] * ca0 + k.0[37] * ca9 + k.0[38] * ca1 + k.0[23] * ca11 + k.0[24] * ca17 + k.0[25] * ca13 + k.0[27] * ca19 + k.0[28] * ca22 + k.0[29] * ca20 + k.0[31] * ca25 + k.0[32] * ca27 + k.0[33] * ca28;
@@ -908,14 +908,14 @@ pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq
     d[(0, 4)] = k.0[42] + k.0[1] * ca6 + k.0[2] * ca4 + k.0[43] * ca2 + k.0[44] * ca7 + k.0[36] * ca0 + k.0[37] * ca9 + k.0[23] * ca11 + k.0[24] * ca17 + k.0[27] * ca19 + k.0[28] * ca22 + k.0[31] * ca25 + k.0[32] * ca27;
     d[(0, 5)] = k.0[45] + k.0[31] * ca25 + k.0[32] * ca27 + k.0[33] * ca28 + k.0[34] * ca29 + k.0[41] * ca30 + k.0[46] * ca24;
     h[0] = k.0[47] * m0 + k.0[48] * m1 + k.0[49] * m2 + k.0[50] * m3 + k.0[51] * m4 + k.0[52] * m5 + k.0[48] * m6 + k.0[53] * m7 + k.0[54] * m8 + k.0[55] * m9 + k.0[56] * m10 + k.0[57] * m11 + k.0[58] * dq[0] * dq[1] * sa10 + k.0[59] * m12 + k.0[60] * m13 + k.0[16] * dq[0] * dq[1] * sa23 + k.0[61] * m14 + k.0[21] * m15 + k.0[20] * dq[0] * dq[1] * sa29 + k.0[62] * m16 + k.0[55] * m17 + k.0[63] * m18 + k.0[9] * m19 + k.0[10] * m20 + k.0[13] * m21 + k.0[14] * m22 + k.0[17] * m23 + k.0[18] * m24 + k.0[64] * dq[0] * dq[2] * sa9 + k.0[65] * dq[0] * dq[2] * sa1 + k.0[54] * m25 + k.0[55] * m26 + k.0[59] * m27 + k.0[60] * m28 + k.0[16] * dq[0] * dq[3] * sa23 + k.0[61] * m29 + k.0[21] * m30 + k.0[20] * dq[0] * dq[3] * sa29 + k.0[15] * m31 + k.0[19] * m32 + k.0[62] * m33 + k.0[55] * m34 + k.0[9] * m35 + k.0[13] * m36 + k.0[17] * m37 + k.0[64] * dq[0] * dq[4] * sa9 + k.0[66] * m38 + k.0[55] * m39 + k.0[61] * m40 + k.0[21] * m41 + k.0[20] * dq[0] * dq[5] * sa29 + k.0[19] * m42 + k.0[18] * m43 + k.0[51] * m44 + k.0[52] * m45 + k.0[48] * m46 + k.0[67] * m47 + k.0[68] * m48 + k.0[69] * dq[1] * dq[1] * sa10 + k.0[70] * m49 + k.0[71] * m50 + k.0[40] * dq[1] * dq[1] * sa23 + k.0[72] * m51 + k.0[46] * m52 + k.0[41] * dq[1] * dq[1] * sa29 + k.0[54] * m53 + k.0[55] * m54 + k.0[59] * m55 + k.0[60] * m56 + k.0[16] * dq[1] * dq[3] * sa23 + k.0[61] * m57 + k.0[21] * m58 + k.0[20] * dq[1] * dq[3] * sa29 + k.0[15] * m59 + k.0[19] * m60 + k.0[55] * m61 + k.0[61] * m62 + k.0[21] * m63 + k.0[20] * dq[1] * dq[5] * sa29 + k.0[19] * m64 + k.0[18] * m65 + k.0[47] * m66 + k.0[48] * m67 + k.0[49] * m68 + k.0[24] * m69 + k.0[25] * m70 + k.0[28] * m71 + k.0[29] * m72 + k.0[32] * m73 + k.0[33] * m74 + k.0[73] * dq[2] * dq[2] * sa9 + k.0[74] * dq[2] * dq[2] * sa1 + k.0[62] * m75 + k.0[55] * m76 + k.0[9] * m77 + k.0[13] * m78 + k.0[17] * m79 + k.0[64] * dq[2] * dq[4] * sa9 + k.0[66] * m80 + k.0[52] * m81 + k.0[48] * m82 + k.0[70] * m83 + k.0[71] * m84 + k.0[40] * dq[3] * dq[3] * sa23 + k.0[72] * m85 + k.0[46] * m86 + k.0[41] * dq[3] * dq[3] * sa29 + k.0[30] * m87 + k.0[34] * m88 + k.0[55] * m89 + k.0[61] * m90 + k.0[21] * m91 + k.0[20] * dq[3] * dq[5] * sa29 + k.0[19] * m92 + k.0[18] * m93 + k.0[47] * m94 + k.0[48] * m95 + k.0[24] * m96 + k.0[28] * m97 + k.0[32] * m98 + k.0[73] * dq[4] * dq[4] * sa9 + k.0[75] * m99 + k.0[48] * m100 + k.0[72] * m101 + k.0[46] * m102 + k.0[41] * dq[5] * dq[5] * sa29 + k.0[34] * m103 + k.0[33] * m104 + k.0[76] + k.0[77] * sa33 + k.0[78] * sa34 + k.0[79] * sa35 + k.0[80] * sa36 + k.0[81] * sa37 + k.0[82] * sa38 + k.0[78] * sa39;
-    r[0] = -q[0] * p.radius - q[2] * p.radius - q[4] * p.radius - x76 - x81 - x86;
-    r[1] = p.radius + x78 + x83 + x88;
-    j[(0, 0)] = -p.radius - x78 - x83 - x88;
-    j[(1, 0)] = -x76 - x81 - x86;
-    j[(0, 2)] = -p.radius - x78 - x83;
-    j[(1, 2)] = -x76 - x81;
-    j[(0, 4)] = -p.radius - x78;
-    j[(1, 4)] = -x76;
+    r[0] = -q[0] * p.radius - q[2] * p.radius - q[4] * p.radius - g0x76 - g0x81 - g0x86;
+    r[1] = p.radius + g0x78 + g0x83 + g0x88;
+    j[(0, 0)] = -p.radius - g0x78 - g0x83 - g0x88;
+    j[(1, 0)] = -g0x76 - g0x81 - g0x86;
+    j[(0, 2)] = -p.radius - g0x78 - g0x83;
+    j[(1, 2)] = -g0x76 - g0x81;
+    j[(0, 4)] = -p.radius - g0x78;
+    j[(1, 4)] = -g0x76;
     b[0] = dq[0] * dq[0] * p.ankle_offset * sa6 + dq[0] * dq[0] * p.l_shank * sa2 + dq[0] * dq[0] * p.l_thigh * sa0 + 2.0 * dq[0] * dq[2] * p.ankle_offset * sa6 + 2.0 * dq[0] * dq[2] * p.l_shank * sa2 + 2.0 * dq[0] * dq[4] * p.ankle_offset * sa6 + dq[2] * dq[2] * p.ankle_offset * sa6 + dq[2] * dq[2] * p.l_shank * sa2 + 2.0 * dq[2] * dq[4] * p.ankle_offset * sa6 + dq[4] * dq[4] * p.ankle_offset * sa6;
     b[1] = -dq[0] * dq[0] * p.ankle_offset * ca6 - dq[0] * dq[0] * p.l_shank * ca2 - dq[0] * dq[0] * p.l_thigh * ca0 - 2.0 * dq[0] * dq[2] * p.ankle_offset * ca6 - 2.0 * dq[0] * dq[2] * p.l_shank * ca2 - 2.0 * dq[0] * dq[4] * p.ankle_offset * ca6 - dq[2] * dq[2] * p.ankle_offset * ca6 - dq[2] * dq[2] * p.l_shank * ca2 - 2.0 * dq[2] * dq[4] * p.ankle_offset * ca6 - dq[4] * dq[4] * p.ankle_offset * ca6;
     (d, h[0], r, j, b)
@@ -927,9 +927,6 @@ pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 6>) -> (Vector2
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 6>::zeros();
     let mut w = Vector2::zeros();
-    let x45 = q[0] * p.radius;
-    let x46 = q[2] * p.radius;
-    let x47 = q[4] * p.radius;
     let (sa0, ca0) = (q[0]).sin_cos();
     let (sa1, ca1) = (q[2]).sin_cos();
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
@@ -937,12 +934,10 @@ pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 6>) -> (Vector2
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
     let (sa5, ca5) = (k.0[83], k.0[84]);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
-    let x76 = p.ankle_offset * sa6;
-    let x81 = p.l_shank * sa2;
-    let x86 = p.l_thigh * sa0;
-    let x78 = p.ankle_offset * ca6;
-    let x83 = p.l_shank * ca2;
-    let x88 = p.l_thigh * ca0;
+    let g1x78 = p.ankle_offset * ca6;
+    let g1x83 = p.l_shank * ca2;
+    let g1x76 = p.ankle_offset * sa6;
+    let g1x81 = p.l_shank * sa2;
     let (sa7, ca7) = (q[1]).sin_cos();
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
     let (sa9, ca9) = (q[3]).sin_cos();
@@ -950,17 +945,88 @@ pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 6>) -> (Vector2
     let (sa11, ca11) = (q[5]).sin_cos();
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
-    r[0] = -x45 - x46 - x47 - x76 - x81 - x86;
-    r[1] = p.radius + x78 + x83 + x88;
-    j[(0, 0)] = -p.radius - x78 - x83 - x88;
-    j[(1, 0)] = -x76 - x81 - x86;
-    j[(0, 2)] = -p.radius - x78 - x83;
-    j[(1, 2)] = -x76 - x81;
-    j[(0, 4)] = -p.radius - x78;
-    j[(1, 4)] = -x76;
-    w[0] = -x45 - x46 - x47 - x76 - x81 - x86 + p.l_thigh * sa8 + p.l_shank * sa10 + p.ankle_offset * sa13;
-    w[1] = x78 + x83 + x88 - p.l_thigh * ca8 - p.l_shank * ca10 - p.ankle_offset * ca13;
+    r[0] = -q[0] * p.radius - q[2] * p.radius - q[4] * p.radius - p.ankle_offset * sa6 - p.l_shank * sa2 - p.l_thigh * sa0;
+    r[1] = p.radius + p.ankle_offset * ca6 + p.l_shank * ca2 + p.l_thigh * ca0;
+    j[(0, 0)] = -p.radius - g1x78 - g1x83 - p.l_thigh * ca0;
+    j[(1, 0)] = -g1x76 - g1x81 - p.l_thigh * sa0;
+    j[(0, 2)] = -p.radius - g1x78 - g1x83;
+    j[(1, 2)] = -g1x76 - g1x81;
+    j[(0, 4)] = -p.radius - g1x78;
+    j[(1, 4)] = -g1x76;
+    w[0] = -q[0] * p.radius - q[2] * p.radius - q[4] * p.radius - p.ankle_offset * sa6 - p.l_shank * sa2 - p.l_thigh * sa0 + p.l_thigh * sa8 + p.l_shank * sa10 + p.ankle_offset * sa13;
+    w[1] = p.ankle_offset * ca6 + p.l_shank * ca2 + p.l_thigh * ca0 - p.l_thigh * ca8 - p.l_shank * ca10 - p.ankle_offset * ca13;
     (r, j, w)
+}
+
+/// [`mass_moment_jacobian`] and [`mass_moment_jdot_qdot`] computed together (the ground
+/// reaction). Each value equals that of the separate functions to the bit.
+pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatrix<f64, 2, 6>, Vector2<f64>) {
+    let mut j = SMatrix::<f64, 2, 6>::zeros();
+    let mut b = Vector2::zeros();
+    let g0x733 = p.m_foot * p.radius;
+    let g0x742 = p.m_shank * p.radius;
+    let g0x757 = p.m_thigh * p.radius;
+    let g0x810 = p.m_hat * p.radius;
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
+    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
+    let (sa5, ca5) = (k.0[83], k.0[84]);
+    let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
+    let g0x2786 = p.m_foot * p.ankle_offset * ca6;
+    let g0x2787 = p.m_foot * p.foot_com_offset * ca4;
+    let g0x2796 = p.m_shank * p.ankle_offset * ca6;
+    let g0x2797 = p.m_shank * p.l_shank * ca2;
+    let g0x2798 = p.m_shank * p.c_shank * ca2;
+    let g0x2808 = p.m_thigh * p.ankle_offset * ca6;
+    let g0x2809 = p.m_thigh * p.l_shank * ca2;
+    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
+    let g0x2815 = p.m_thigh * p.c_thigh * ca8;
+    let g0x2822 = p.m_shank * p.l_thigh * ca8;
+    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
+    let g0x2823 = p.m_shank * p.c_shank * ca10;
+    let g0x2831 = p.m_foot * p.l_shank * ca2;
+    let g0x2833 = p.m_foot * p.l_thigh * ca8;
+    let g0x2834 = p.m_foot * p.l_shank * ca10;
+    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
+    let g0x2835 = p.m_foot * p.foot_com_offset * ca12;
+    let g0x2844 = p.m_hat * p.ankle_offset * ca6;
+    let g0x2845 = p.m_hat * p.l_shank * ca2;
+    let g0x2783 = p.m_foot * p.ankle_offset * sa6;
+    let g0x2784 = p.m_foot * p.foot_com_offset * sa4;
+    let g0x2792 = p.m_shank * p.ankle_offset * sa6;
+    let g0x2793 = p.m_shank * p.l_shank * sa2;
+    let g0x2794 = p.m_shank * p.c_shank * sa2;
+    let g0x2803 = p.m_thigh * p.ankle_offset * sa6;
+    let g0x2804 = p.m_thigh * p.l_shank * sa2;
+    let g0x2813 = p.m_thigh * p.c_thigh * sa8;
+    let g0x2818 = p.m_shank * p.l_thigh * sa8;
+    let g0x2819 = p.m_shank * p.c_shank * sa10;
+    let g0x2825 = p.m_foot * p.l_shank * sa2;
+    let g0x2827 = p.m_foot * p.l_thigh * sa8;
+    let g0x2828 = p.m_foot * p.l_shank * sa10;
+    let g0x2829 = p.m_foot * p.foot_com_offset * sa12;
+    let g0x2840 = p.m_hat * p.ankle_offset * sa6;
+    let g0x2841 = p.m_hat * p.l_shank * sa2;
+    j[(0, 0)] = -2.0 * g0x733 - 2.0 * g0x742 - 2.0 * g0x757 - g0x810 - 2.0 * g0x2786 + g0x2787 - 2.0 * g0x2796 - 2.0 * g0x2797 + g0x2798 - 2.0 * g0x2808 - 2.0 * g0x2809 - 2.0 * p.m_thigh * p.l_thigh * ca0 + p.m_thigh * p.c_thigh * ca0 + g0x2815 - p.m_shank * p.l_thigh * ca0 + g0x2822 + g0x2823 - g0x2831 - p.m_foot * p.l_thigh * ca0 + g0x2833 + g0x2834 + g0x2835 - g0x2844 - g0x2845 - p.m_hat * p.l_thigh * ca0;
+    j[(1, 0)] = -2.0 * g0x2783 + g0x2784 - 2.0 * g0x2792 - 2.0 * g0x2793 + g0x2794 - 2.0 * g0x2803 - 2.0 * g0x2804 - 2.0 * p.m_thigh * p.l_thigh * sa0 + p.m_thigh * p.c_thigh * sa0 + g0x2813 - p.m_shank * p.l_thigh * sa0 + g0x2818 + g0x2819 - g0x2825 - p.m_foot * p.l_thigh * sa0 + g0x2827 + g0x2828 + g0x2829 - g0x2840 - g0x2841 - p.m_hat * p.l_thigh * sa0;
+    j[(0, 1)] = g0x2815 + g0x2822 + g0x2823 + g0x2833 + g0x2834 + g0x2835;
+    j[(1, 1)] = g0x2813 + g0x2818 + g0x2819 + g0x2827 + g0x2828 + g0x2829;
+    j[(0, 2)] = -2.0 * g0x733 - 2.0 * g0x742 - 2.0 * g0x757 - g0x810 - 2.0 * g0x2786 + g0x2787 - 2.0 * g0x2796 - 2.0 * g0x2797 + g0x2798 - 2.0 * g0x2808 - 2.0 * g0x2809 - g0x2831 - g0x2844 - g0x2845;
+    j[(1, 2)] = -2.0 * g0x2783 + g0x2784 - 2.0 * g0x2792 - 2.0 * g0x2793 + g0x2794 - 2.0 * g0x2803 - 2.0 * g0x2804 - g0x2825 - g0x2840 - g0x2841;
+    j[(0, 3)] = g0x2823 + g0x2834 + g0x2835;
+    j[(1, 3)] = g0x2819 + g0x2828 + g0x2829;
+    j[(0, 4)] = -2.0 * g0x733 - 2.0 * g0x742 - 2.0 * g0x757 - g0x810 - 2.0 * g0x2786 + g0x2787 - 2.0 * g0x2796 - 2.0 * g0x2808 - g0x2844;
+    j[(1, 4)] = -2.0 * g0x2783 + g0x2784 - 2.0 * g0x2792 - 2.0 * g0x2803 - g0x2840;
+    j[(0, 5)] = g0x2835;
+    j[(1, 5)] = g0x2829;
+    b[0] = 2.0 * dq[0] * dq[0] * p.m_foot * p.ankle_offset * sa6 - dq[0] * dq[0] * p.m_foot * p.foot_com_offset * sa4 + 2.0 * dq[0] * dq[0] * p.m_shank * p.ankle_offset * sa6 + 2.0 * dq[0] * dq[0] * p.m_shank * p.l_shank * sa2 - dq[0] * dq[0] * p.m_shank * p.c_shank * sa2 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.ankle_offset * sa6 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_shank * sa2 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_thigh * sa0 - dq[0] * dq[0] * p.m_thigh * p.c_thigh * sa0 - dq[0] * dq[0] * p.m_thigh * p.c_thigh * sa8 + dq[0] * dq[0] * p.m_shank * p.l_thigh * sa0 - dq[0] * dq[0] * p.m_shank * p.l_thigh * sa8 - dq[0] * dq[0] * p.m_shank * p.c_shank * sa10 + dq[0] * dq[0] * p.m_foot * p.l_shank * sa2 + dq[0] * dq[0] * p.m_foot * p.l_thigh * sa0 - dq[0] * dq[0] * p.m_foot * p.l_thigh * sa8 - dq[0] * dq[0] * p.m_foot * p.l_shank * sa10 - dq[0] * dq[0] * p.m_foot * p.foot_com_offset * sa12 + dq[0] * dq[0] * p.m_hat * p.ankle_offset * sa6 + dq[0] * dq[0] * p.m_hat * p.l_shank * sa2 + dq[0] * dq[0] * p.m_hat * p.l_thigh * sa0 - 2.0 * dq[0] * dq[1] * p.m_thigh * p.c_thigh * sa8 - 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * sa8 - 2.0 * dq[0] * dq[1] * p.m_shank * p.c_shank * sa10 - 2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * sa8 - 2.0 * dq[0] * dq[1] * p.m_foot * p.l_shank * sa10 - 2.0 * dq[0] * dq[1] * p.m_foot * p.foot_com_offset * sa12 + 4.0 * dq[0] * dq[2] * p.m_foot * p.ankle_offset * sa6 - 2.0 * dq[0] * dq[2] * p.m_foot * p.foot_com_offset * sa4 + 4.0 * dq[0] * dq[2] * p.m_shank * p.ankle_offset * sa6 + 4.0 * dq[0] * dq[2] * p.m_shank * p.l_shank * sa2 - 2.0 * dq[0] * dq[2] * p.m_shank * p.c_shank * sa2 + 4.0 * dq[0] * dq[2] * p.m_thigh * p.ankle_offset * sa6 + 4.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * sa2 + 2.0 * dq[0] * dq[2] * p.m_foot * p.l_shank * sa2 + 2.0 * dq[0] * dq[2] * p.m_hat * p.ankle_offset * sa6 + 2.0 * dq[0] * dq[2] * p.m_hat * p.l_shank * sa2 - 2.0 * dq[0] * dq[3] * p.m_shank * p.c_shank * sa10 - 2.0 * dq[0] * dq[3] * p.m_foot * p.l_shank * sa10 - 2.0 * dq[0] * dq[3] * p.m_foot * p.foot_com_offset * sa12 + 4.0 * dq[0] * dq[4] * p.m_foot * p.ankle_offset * sa6 - 2.0 * dq[0] * dq[4] * p.m_foot * p.foot_com_offset * sa4 + 4.0 * dq[0] * dq[4] * p.m_shank * p.ankle_offset * sa6 + 4.0 * dq[0] * dq[4] * p.m_thigh * p.ankle_offset * sa6 + 2.0 * dq[0] * dq[4] * p.m_hat * p.ankle_offset * sa6 - 2.0 * dq[0] * dq[5] * p.m_foot * p.foot_com_offset * sa12 - dq[1] * dq[1] * p.m_thigh * p.c_thigh * sa8 - dq[1] * dq[1] * p.m_shank * p.l_thigh * sa8 - dq[1] * dq[1] * p.m_shank * p.c_shank * sa10 - dq[1] * dq[1] * p.m_foot * p.l_thigh * sa8 - dq[1] * dq[1] * p.m_foot * p.l_shank * sa10 - dq[1] * dq[1] * p.m_foot * p.foot_com_offset * sa12 - 2.0 * dq[1] * dq[3] * p.m_shank * p.c_shank * sa10 - 2.0 * dq[1] * dq[3] * p.m_foot * p.l_shank * sa10 - 2.0 * dq[1] * dq[3] * p.m_foot * p.foot_com_offset * sa12 - 2.0 * dq[1] * dq[5] * p.m_foot * p.foot_com_offset * sa12 + 2.0 * dq[2] * dq[2] * p.m_foot * p.ankle_offset * sa6 - dq[2] * dq[2] * p.m_foot * p.foot_com_offset * sa4 + 2.0 * dq[2] * dq[2] * p.m_shank * p.ankle_offset * sa6 + 2.0 * dq[2] * dq[2] * p.m_shank * p.l_shank * sa2 - dq[2] * dq[2] * p.m_shank * p.c_shank * sa2 + 2.0 * dq[2] * dq[2] * p.m_thigh * p.ankle_offset * sa6 + 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_shank * sa2 + dq[2] * dq[2] * p.m_foot * p.l_shank * sa2 + dq[2] * dq[2] * p.m_hat * p.ankle_offset * sa6 + dq[2] * dq[2] * p.m_hat * p.l_shank * sa2 + 4.0 * dq[2] * dq[4] * p.m_foot * p.ankle_offset * sa6 - 2.0 * dq[2] * dq[4] * p.m_foot * p.foot_com_offset * sa4 + 4.0 * dq[2] * dq[4] * p.m_shank * p.ankle_offset * sa6 + 4.0 * dq[2] * dq[4] * p.m_thigh * p.ankle_offset * sa6 + 2.0 * dq[2] * dq[4] * p.m_hat * p.ankle_offset * sa6 - dq[3] * dq[3] * p.m_shank * p.c_shank * sa10 - dq[3] * dq[3] * p.m_foot * p.l_shank * sa10 - dq[3] * dq[3] * p.m_foot * p.foot_com_offset * sa12 - 2.0 * dq[3] * dq[5] * p.m_foot * p.foot_com_offset * sa12 + 2.0 * dq[4] * dq[4] * p.m_foot * p.ankle_offset * sa6 - dq[4] * dq[4] * p.m_foot * p.foot_com_offset * sa4 + 2.0 * dq[4] * dq[4] * p.m_shank * p.ankle_offset * sa6 + 2.0 * dq[4] * dq[4] * p.m_thigh * p.ankle_offset * sa6 + dq[4] * dq[4] * p.m_hat * p.ankle_offset * sa6 - dq[5] * dq[5] * p.m_foot * p.foot_com_offset * sa12;
+    b[1] = -2.0 * dq[0] * dq[0] * p.m_foot * p.ankle_offset * ca6 + dq[0] * dq[0] * p.m_foot * p.foot_com_offset * ca4 - 2.0 * dq[0] * dq[0] * p.m_shank * p.ankle_offset * ca6 - 2.0 * dq[0] * dq[0] * p.m_shank * p.l_shank * ca2 + dq[0] * dq[0] * p.m_shank * p.c_shank * ca2 - 2.0 * dq[0] * dq[0] * p.m_thigh * p.ankle_offset * ca6 - 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_shank * ca2 - 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_thigh * ca0 + dq[0] * dq[0] * p.m_thigh * p.c_thigh * ca0 + dq[0] * dq[0] * p.m_thigh * p.c_thigh * ca8 - dq[0] * dq[0] * p.m_shank * p.l_thigh * ca0 + dq[0] * dq[0] * p.m_shank * p.l_thigh * ca8 + dq[0] * dq[0] * p.m_shank * p.c_shank * ca10 - dq[0] * dq[0] * p.m_foot * p.l_shank * ca2 - dq[0] * dq[0] * p.m_foot * p.l_thigh * ca0 + dq[0] * dq[0] * p.m_foot * p.l_thigh * ca8 + dq[0] * dq[0] * p.m_foot * p.l_shank * ca10 + dq[0] * dq[0] * p.m_foot * p.foot_com_offset * ca12 - dq[0] * dq[0] * p.m_hat * p.ankle_offset * ca6 - dq[0] * dq[0] * p.m_hat * p.l_shank * ca2 - dq[0] * dq[0] * p.m_hat * p.l_thigh * ca0 + 2.0 * dq[0] * dq[1] * p.m_thigh * p.c_thigh * ca8 + 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * ca8 + 2.0 * dq[0] * dq[1] * p.m_shank * p.c_shank * ca10 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * ca8 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_shank * ca10 + 2.0 * dq[0] * dq[1] * p.m_foot * p.foot_com_offset * ca12 - 4.0 * dq[0] * dq[2] * p.m_foot * p.ankle_offset * ca6 + 2.0 * dq[0] * dq[2] * p.m_foot * p.foot_com_offset * ca4 - 4.0 * dq[0] * dq[2] * p.m_shank * p.ankle_offset * ca6 - 4.0 * dq[0] * dq[2] * p.m_shank * p.l_shank * ca2 + 2.0 * dq[0] * dq[2] * p.m_shank * p.c_shank * ca2 - 4.0 * dq[0] * dq[2] * p.m_thigh * p.ankle_offset * ca6 - 4.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * ca2 - 2.0 * dq[0] * dq[2] * p.m_foot * p.l_shank * ca2 - 2.0 * dq[0] * dq[2] * p.m_hat * p.ankle_offset * ca6 - 2.0 * dq[0] * dq[2] * p.m_hat * p.l_shank * ca2 + 2.0 * dq[0] * dq[3] * p.m_shank * p.c_shank * ca10 + 2.0 * dq[0] * dq[3] * p.m_foot * p.l_shank * ca10 + 2.0 * dq[0] * dq[3] * p.m_foot * p.foot_com_offset * ca12 - 4.0 * dq[0] * dq[4] * p.m_foot * p.ankle_offset * ca6 + 2.0 * dq[0] * dq[4] * p.m_foot * p.foot_com_offset * ca4 - 4.0 * dq[0] * dq[4] * p.m_shank * p.ankle_offset * ca6 - 4.0 * dq[0] * dq[4] * p.m_thigh * p.ankle_offset * ca6 - 2.0 * dq[0] * dq[4] * p.m_hat * p.ankle_offset * ca6 + 2.0 * dq[0] * dq[5] * p.m_foot * p.foot_com_offset * ca12 + dq[1] * dq[1] * p.m_thigh * p.c_thigh * ca8 + dq[1] * dq[1] * p.m_shank * p.l_thigh * ca8 + dq[1] * dq[1] * p.m_shank * p.c_shank * ca10 + dq[1] * dq[1] * p.m_foot * p.l_thigh * ca8 + dq[1] * dq[1] * p.m_foot * p.l_shank * ca10 + dq[1] * dq[1] * p.m_foot * p.foot_com_offset * ca12 + 2.0 * dq[1] * dq[3] * p.m_shank * p.c_shank * ca10 + 2.0 * dq[1] * dq[3] * p.m_foot * p.l_shank * ca10 + 2.0 * dq[1] * dq[3] * p.m_foot * p.foot_com_offset * ca12 + 2.0 * dq[1] * dq[5] * p.m_foot * p.foot_com_offset * ca12 - 2.0 * dq[2] * dq[2] * p.m_foot * p.ankle_offset * ca6 + dq[2] * dq[2] * p.m_foot * p.foot_com_offset * ca4 - 2.0 * dq[2] * dq[2] * p.m_shank * p.ankle_offset * ca6 - 2.0 * dq[2] * dq[2] * p.m_shank * p.l_shank * ca2 + dq[2] * dq[2] * p.m_shank * p.c_shank * ca2 - 2.0 * dq[2] * dq[2] * p.m_thigh * p.ankle_offset * ca6 - 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_shank * ca2 - dq[2] * dq[2] * p.m_foot * p.l_shank * ca2 - dq[2] * dq[2] * p.m_hat * p.ankle_offset * ca6 - dq[2] * dq[2] * p.m_hat * p.l_shank * ca2 - 4.0 * dq[2] * dq[4] * p.m_foot * p.ankle_offset * ca6 + 2.0 * dq[2] * dq[4] * p.m_foot * p.foot_com_offset * ca4 - 4.0 * dq[2] * dq[4] * p.m_shank * p.ankle_offset * ca6 - 4.0 * dq[2] * dq[4] * p.m_thigh * p.ankle_offset * ca6 - 2.0 * dq[2] * dq[4] * p.m_hat * p.ankle_offset * ca6 + dq[3] * dq[3] * p.m_shank * p.c_shank * ca10 + dq[3] * dq[3] * p.m_foot * p.l_shank * ca10 + dq[3] * dq[3] * p.m_foot * p.foot_com_offset * ca12 + 2.0 * dq[3] * dq[5] * p.m_foot * p.foot_com_offset * ca12 - 2.0 * dq[4] * dq[4] * p.m_foot * p.ankle_offset * ca6 + dq[4] * dq[4] * p.m_foot * p.foot_com_offset * ca4 - 2.0 * dq[4] * dq[4] * p.m_shank * p.ankle_offset * ca6 - 2.0 * dq[4] * dq[4] * p.m_thigh * p.ankle_offset * ca6 - dq[4] * dq[4] * p.m_hat * p.ankle_offset * ca6 + dq[5] * dq[5] * p.m_foot * p.foot_com_offset * ca12;
+    (j, b)
 }
 
 /// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: 87 products

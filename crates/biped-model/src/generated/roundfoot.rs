@@ -147,15 +147,15 @@ pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (-sa4, ca4);
     let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
-    let x29 = p.l * sa3;
-    let x32 = p.radius + p.l * ca3;
+    let g0x29 = p.l * sa3;
+    let g0x32 = p.radius + p.l * ca3;
     d[(0, 0)] = k.0[0] + k.0[1] * ca3;
     d[(0, 1)] = k.0[2] * ca5 + k.0[3] * ca7;
     h[0] = k.0[5] * dq[0] * dq[0] * sa3 + k.0[3] * dq[1] * dq[1] * sa7 + k.0[6] * dq[1] * dq[1] * sa5 + k.0[7] + k.0[8] * sa0;
-    r[0] = q[0] * p.radius - p.radius * p.slope + x29;
-    r[1] = x32;
-    j[(0, 0)] = x32;
-    j[(1, 0)] = -x29;
+    r[0] = q[0] * p.radius - p.radius * p.slope + g0x29;
+    r[1] = g0x32;
+    j[(0, 0)] = g0x32;
+    j[(1, 0)] = -g0x29;
     b[0] = -dq[0] * dq[0] * p.l * sa3;
     b[1] = -dq[0] * dq[0] * p.l * ca3;
     (d, h[0], r, j, b)
@@ -167,24 +167,39 @@ pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 2>) -> (Vector2
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut w = Vector2::zeros();
-    let x22 = q[0] * p.radius;
-    let x23 = p.radius * p.slope;
     let (sa0, ca0) = (q[0]).sin_cos();
     let (sa1, ca1) = (k.0[11], k.0[12]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let x29 = p.l * sa3;
-    let x30 = p.l * ca3;
-    let x32 = p.radius + x30;
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    r[0] = x22 - x23 + x29;
-    r[1] = x32;
-    j[(0, 0)] = x32;
-    j[(1, 0)] = -x29;
-    w[0] = x22 - x23 + x29 - p.l * sa5;
-    w[1] = x30 - p.l * ca5;
+    r[0] = q[0] * p.radius - p.radius * p.slope + p.l * sa3;
+    r[1] = p.radius + p.l * ca3;
+    j[(0, 0)] = p.radius + p.l * ca3;
+    j[(1, 0)] = -p.l * sa3;
+    w[0] = q[0] * p.radius - p.radius * p.slope + p.l * sa3 - p.l * sa5;
+    w[1] = p.l * ca3 - p.l * ca5;
     (r, j, w)
+}
+
+/// [`mass_moment_jacobian`] and [`mass_moment_jdot_qdot`] computed together (the ground
+/// reaction). Each value equals that of the separate functions to the bit.
+pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (k.0[11], k.0[12]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    j[(0, 0)] = 2.0 * p.m_leg * p.radius + p.m_hip * p.radius + 2.0 * p.m_leg * p.l * ca3 - p.m_leg * p.c * ca3 + p.m_hip * p.l * ca3;
+    j[(1, 0)] = -2.0 * p.m_leg * p.l * sa3 + p.m_leg * p.c * sa3 - p.m_hip * p.l * sa3;
+    j[(0, 1)] = -p.m_leg * p.c * ca5;
+    j[(1, 1)] = p.m_leg * p.c * sa5;
+    b[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * sa3 + dq[0] * dq[0] * p.m_leg * p.c * sa3 - dq[0] * dq[0] * p.m_hip * p.l * sa3 + dq[1] * dq[1] * p.m_leg * p.c * sa5;
+    b[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * ca3 + dq[0] * dq[0] * p.m_leg * p.c * ca3 - dq[0] * dq[0] * p.m_hip * p.l * ca3 + dq[1] * dq[1] * p.m_leg * p.c * ca5;
+    (j, b)
 }
 
 /// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: 13 products

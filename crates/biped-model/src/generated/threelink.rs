@@ -155,16 +155,16 @@ pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq
     let (sa7, ca7) = (k.0[10], k.0[11]);
     let (sa8, ca8) = (-sa7, ca7);
     let (sa9, ca9) = (sa0 * ca8 + ca0 * sa8, ca0 * ca8 - sa0 * sa8);
-    let x33 = p.r * sa9;
-    let x34 = p.r * ca9;
+    let g0x33 = p.r * sa9;
+    let g0x34 = p.r * ca9;
     d[(0, 0)] = k.0[0];
     d[(0, 1)] = k.0[1] * ca3;
     d[(0, 2)] = k.0[2] * ca6;
     h[0] = k.0[1] * dq[1] * dq[1] * sa3 + k.0[2] * dq[2] * dq[2] * sa6 + k.0[5] * sa0;
-    r[0] = x33;
-    r[1] = x34;
-    j[(0, 0)] = x34;
-    j[(1, 0)] = -x33;
+    r[0] = g0x33;
+    r[1] = g0x34;
+    j[(0, 0)] = g0x34;
+    j[(1, 0)] = -g0x33;
     b[0] = -dq[0] * dq[0] * p.r * sa9;
     b[1] = -dq[0] * dq[0] * p.r * ca9;
     (d, h[0], r, j, b)
@@ -180,17 +180,39 @@ pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 3>) -> (Vector2
     let (sa1, ca1) = (k.0[10], k.0[11]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let x33 = p.r * sa3;
-    let x34 = p.r * ca3;
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    r[0] = x33;
-    r[1] = x34;
-    j[(0, 0)] = x34;
-    j[(1, 0)] = -x33;
-    w[0] = x33 - p.r * sa5;
-    w[1] = x34 - p.r * ca5;
+    r[0] = p.r * sa3;
+    r[1] = p.r * ca3;
+    j[(0, 0)] = p.r * ca3;
+    j[(1, 0)] = -p.r * sa3;
+    w[0] = p.r * sa3 - p.r * sa5;
+    w[1] = p.r * ca3 - p.r * ca5;
     (r, j, w)
+}
+
+/// [`mass_moment_jacobian`] and [`mass_moment_jdot_qdot`] computed together (the ground
+/// reaction). Each value equals that of the separate functions to the bit.
+pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatrix<f64, 2, 3>, Vector2<f64>) {
+    let mut j = SMatrix::<f64, 2, 3>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (k.0[10], k.0[11]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let (sa6, ca6) = (q[2]).sin_cos();
+    let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
+    j[(0, 0)] = 1.5 * p.r * p.m_leg * ca3 + p.r * p.m_hip * ca3 + p.r * p.m_torso * ca3;
+    j[(1, 0)] = -1.5 * p.r * p.m_leg * sa3 - p.r * p.m_hip * sa3 - p.r * p.m_torso * sa3;
+    j[(0, 1)] = -0.5 * p.r * p.m_leg * ca5;
+    j[(1, 1)] = 0.5 * p.r * p.m_leg * sa5;
+    j[(0, 2)] = p.m_torso * p.l_torso * ca7;
+    j[(1, 2)] = -p.m_torso * p.l_torso * sa7;
+    b[0] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * sa3 - dq[0] * dq[0] * p.r * p.m_hip * sa3 - dq[0] * dq[0] * p.r * p.m_torso * sa3 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * sa5 - dq[2] * dq[2] * p.m_torso * p.l_torso * sa7;
+    b[1] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * ca3 - dq[0] * dq[0] * p.r * p.m_hip * ca3 - dq[0] * dq[0] * p.r * p.m_torso * ca3 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * ca5 - dq[2] * dq[2] * p.m_torso * p.l_torso * ca7;
+    (j, b)
 }
 
 /// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: 12 products
