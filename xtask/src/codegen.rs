@@ -285,7 +285,7 @@ fn generate_model(spec: &ModelSpec) -> String {
     );
     let _ = writeln!(
         s,
-        "pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &{qv}, dq: &{qv}) -> ({}, f64, Vector2<f64>, {}, Vector2<f64>) {{",
+        "#[inline]\npub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &{qv}, dq: &{qv}) -> ({}, f64, Vector2<f64>, {}, Vector2<f64>) {{",
         mat(1, n),
         mat(2, n)
     );
@@ -351,7 +351,7 @@ fn generate_model(spec: &ModelSpec) -> String {
     );
     let _ = writeln!(
         s,
-        "pub fn hip_and_swing(p: &Params, k: &Constants, q: &{qv}) -> (Vector2<f64>, {}, Vector2<f64>) {{",
+        "#[inline]\npub fn hip_and_swing(p: &Params, k: &Constants, q: &{qv}) -> (Vector2<f64>, {}, Vector2<f64>) {{",
         mat(2, n)
     );
     s.push_str("    let mut r = Vector2::zeros();\n");
@@ -393,7 +393,7 @@ fn generate_model(spec: &ModelSpec) -> String {
     );
     let _ = writeln!(
         s,
-        "pub fn mass_moment_rate(p: &Params, k: &Constants, q: &{qv}, dq: &{qv}) -> ({}, Vector2<f64>) {{",
+        "#[inline]\npub fn mass_moment_rate(p: &Params, k: &Constants, q: &{qv}, dq: &{qv}) -> ({}, Vector2<f64>) {{",
         mat(2, n)
     );
     let _ = writeln!(s, "    let mut j = {};", zeros(2, n));

@@ -113,6 +113,7 @@ pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64
 /// J̇q̇, computed together: all the closed loop's q̈ needs when q\[0\] is unactuated and the
 /// phase variable is the hip's progression. Each value equals that of [`dynamics`] and
 /// [`hip_kinematics`] to the bit.
+#[inline]
 pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 1, 2>, f64, Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
     let mut d = SMatrix::<f64, 1, 2>::zeros();
     let mut h = SMatrix::<f64, 1, 1>::zeros();
@@ -143,6 +144,7 @@ pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq
 
 /// The hip's position and Jacobian and [`swing_foot`], computed together (the touchdown events'
 /// sample points). Each value equals that of the separate functions to the bit.
+#[inline]
 pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
@@ -164,6 +166,7 @@ pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 2>) -> (Vector2
 
 /// [`mass_moment_jacobian`] and [`mass_moment_jdot_qdot`] computed together (the ground
 /// reaction). Each value equals that of the separate functions to the bit.
+#[inline]
 pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, Vector2<f64>) {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
