@@ -169,16 +169,18 @@ where
         f64,
     ) {
         let pk = self.phase.variable.kinematics(self.model, q, dq);
-        self.outputs_with(q, dq, &pk)
+        self.outputs_with(q, dq, &pk, false)
     }
 
-    /// [`Self::outputs`] with the phase variable's kinematics given.
+    /// [`Self::outputs`] with the phase variable's kinematics given; `joint_space`: the
+    /// actuators are [`Actuators::is_joint_space`], so H0 q is q₁…q_NU itself.
     #[allow(clippy::type_complexity)]
     fn outputs_with(
         &self,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
         pk: &PhaseKinematics<N>,
+        joint_space: bool,
     ) -> (
         f64,
         f64,
@@ -193,8 +195,17 @@ where
         let s = self.phase.s_of_theta(pk.theta);
         let ds = k * (pk.gradient * dq)[0];
         let (h, dh, ddh) = self.motion.eval(s);
-        let y = self.actuators.h0 * q - h;
-        let dy = self.actuators.h0 * dq - dh * ds;
+        let (h0q, h0dq) = if joint_space && N == NU + 1 {
+            // The product with H0 = [0 I] without its 0 · qⱼ terms (the same values).
+            (
+                SVector::<f64, NU>::from_fn(|i, _| q[i + 1]),
+                SVector::<f64, NU>::from_fn(|i, _| dq[i + 1]),
+            )
+        } else {
+            (self.actuators.h0 * q, self.actuators.h0 * dq)
+        };
+        let y = h0q - h;
+        let dy = h0dq - dh * ds;
         (s, ds, y, dy, dh, ddh, pk.gradient, pk.curvature)
     }
 
@@ -310,7 +321,7 @@ where
             gradient: terms.hip_jacobian.row(0).into_owned(),
             curvature: terms.hip_jdot_qdot.x,
         };
-        let (s, ds, y, dy, dh, ddh, grad, curvature) = self.outputs_with(q, dq, &pk);
+        let (s, ds, y, dy, dh, ddh, grad, curvature) = self.outputs_with(q, dq, &pk, true);
         let k = self.phase.scale();
         let v = self.feedback.v(&y, &dy);
         let w = v + ddh * (ds * ds) + dh * (k * curvature);

@@ -186,6 +186,48 @@ fn feedback_torques_reproduce_the_acceleration_and_linearise_the_outputs() {
     assert!(controller.decoupling_condition(&q, &dq).is_finite());
 }
 
+/// The flow's fast path (row 0 of the dynamics with the hip's kinematics, one 2 × 2 solve)
+/// gives the q̈ of the closed form from the full D and C q̇ + G to the bit, and the reference
+/// path's (Cholesky of D, D⁻¹B, the decoupling solve) to rounding, off the manifold; a
+/// controller whose phase variable is not the hip's progression does not take it.
+#[test]
+fn the_unactuated_row_path_gives_the_closed_loop_acceleration() {
+    use biped_control::phase::PhaseVariable;
+    use biped_hybrid::step::Actuation;
+    for subject in Subject::ALL {
+        let f = fixture(subject);
+        let model = f.model();
+        let mut controller = f.controller(&model);
+        assert!(controller.uses_unactuated_row());
+        let (q0, dq0) = f.fixed_point();
+        for k in 0..10 {
+            let a = k as f64;
+            let q = q0 + SVector::<f64, 6>::from_fn(|i, _| 0.03 * (a + 1.7 * i as f64).sin());
+            let dq = dq0 + SVector::<f64, 6>::from_fn(|i, _| 0.2 * (0.5 * a + i as f64).cos());
+            let terms = model.unactuated_row_and_hip(&q, &dq);
+            let fast = controller
+                .closed_loop_acceleration_from_row(&q, &dq, &terms)
+                .expect("the row path applies")
+                .expect("regular");
+            let (d, h) = model.dynamics(&q, &dq);
+            let full = controller
+                .closed_loop_acceleration(&q, &dq, &d, &h)
+                .expect("the closed form applies")
+                .expect("regular");
+            assert_eq!(fast, full, "{subject:?}, state {k}");
+            let dynamics = DynamicsAt::new(&model, &q, &dq).unwrap();
+            let reference = controller.evaluate(&q, &dq, &dynamics).unwrap().qdd;
+            assert!(
+                (fast - reference).amax() < 1e-9 * (1.0 + reference.amax()),
+                "{subject:?}, state {k}: {fast} vs {reference}"
+            );
+        }
+        controller.phase.variable =
+            PhaseVariable::Linear(SVector::from([1.0, 0.5, 0.0, 0.0, 0.0, 0.0]));
+        assert!(!controller.uses_unactuated_row());
+    }
+}
+
 #[test]
 fn the_periodic_walk_repeats_itself() {
     let f = fixture(Subject::Slow);
