@@ -157,10 +157,19 @@ impl StepTrajectory {
         q: SVector<f64, 6>,
         dq: SVector<f64, 6>,
     ) {
-        // q̈ as the flow computes it: the actuation's closed form where it has one
-        // (docs/benchmarks.md), else D⁻¹(Γ − C q̇ − G).
-        let (mass_matrix, bias) = model.dynamics(&q, &dq);
-        let qdd = match actuation.closed_loop_acceleration(&q, &dq, &mass_matrix, &bias) {
+        // q̈ as the flow computes it: from the unactuated row or the actuation's closed form
+        // where it has one (docs/benchmarks.md), else D⁻¹(Γ − C q̇ − G).
+        let from_row = if actuation.uses_unactuated_row() {
+            let terms = model.unactuated_row_and_hip(&q, &dq);
+            actuation.closed_loop_acceleration_from_row(&q, &dq, &terms)
+        } else {
+            None
+        };
+        let closed_form = from_row.or_else(|| {
+            let (mass_matrix, bias) = model.dynamics(&q, &dq);
+            actuation.closed_loop_acceleration(&q, &dq, &mass_matrix, &bias)
+        });
+        let qdd = match closed_form {
             Some(qdd) => qdd.ok(),
             None => DynamicsAt::new(model, &q, &dq).and_then(|d| {
                 let force = actuation.generalized_force(&q, &dq, &d).ok()?;

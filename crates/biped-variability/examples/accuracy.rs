@@ -2,7 +2,10 @@
 //! for each method and tolerance, the largest difference of the first 40 step durations of
 //! version-3 walks from the same walks at tolerance 1e-10 (DOP853), and the time per step.
 //!
-//! `cargo run --release -p biped-variability --example accuracy`
+//! `cargo run --release -p biped-variability --example accuracy [SIMS] [REPEATS]`: SIMS walks of
+//! each subject (default 10); the time per step is the fastest of REPEATS runs (default 1), for
+//! a shared machine, in this thread's CPU time where Linux reports it (`/proc/thread-self/schedstat`),
+//! else in wall-clock time.
 
 use biped_control::fixture::GaitFixture;
 use biped_hybrid::integrator::Method;
@@ -10,6 +13,15 @@ use biped_model::Subject;
 use biped_variability::VariabilityModel;
 use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
 use std::time::Instant;
+
+/// This thread's CPU time \[s\] (Linux), or the wall clock's.
+fn now(wall: &Instant) -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|t| t.split_whitespace().next()?.parse::<f64>().ok())
+        .map(|ns| ns * 1e-9)
+        .unwrap_or_else(|| wall.elapsed().as_secs_f64())
+}
 
 fn durations(
     f: &GaitFixture,
@@ -28,6 +40,11 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(10);
+    let repeats: usize = std::env::args()
+        .nth(2)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(1)
+        .max(1);
     let subjects = [Subject::Slow, Subject::Average, Subject::Fast];
     let fixtures: Vec<_> = subjects
         .iter()
@@ -61,26 +78,29 @@ fn main() {
                 method,
                 ..WalkSettings::default()
             };
-            let mut err = 0.0_f64;
-            let mut n = 0usize;
-            let mut k = 0;
-            let t0 = Instant::now();
-            for (i, &su) in subjects.iter().enumerate() {
-                for sim in 0..sims {
-                    let d = durations(&fixtures[i], &model, &s, su, sim);
-                    let r = &reference[k];
-                    k += 1;
-                    let common = d.len().min(r.len());
-                    if d.len() != r.len() {
-                        err = f64::INFINITY;
+            let (mut err, mut n, mut per_step) = (0.0_f64, 0usize, f64::INFINITY);
+            for _ in 0..repeats {
+                (err, n) = (0.0, 0);
+                let mut k = 0;
+                let wall = Instant::now();
+                let t0 = now(&wall);
+                for (i, &su) in subjects.iter().enumerate() {
+                    for sim in 0..sims {
+                        let d = durations(&fixtures[i], &model, &s, su, sim);
+                        let r = &reference[k];
+                        k += 1;
+                        let common = d.len().min(r.len());
+                        if d.len() != r.len() {
+                            err = f64::INFINITY;
+                        }
+                        for j in 0..common {
+                            err = err.max((d[j] - r[j]).abs());
+                        }
+                        n += d.len();
                     }
-                    for j in 0..common {
-                        err = err.max((d[j] - r[j]).abs());
-                    }
-                    n += d.len();
                 }
+                per_step = per_step.min((now(&wall) - t0) / n.max(1) as f64 * 1e6);
             }
-            let per_step = t0.elapsed().as_secs_f64() / n.max(1) as f64 * 1e6;
             println!("| {method:?} | {tol:e} | {err:.2e} | {n} | {per_step:.0} |");
         }
     }
