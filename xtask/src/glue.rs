@@ -103,9 +103,18 @@ pub(crate) fn model_type(spec: &ModelSpec, n: usize) -> String {
         .map(|(c, _)| format!("\"{c}\""))
         .collect::<Vec<_>>()
         .join(", ");
-    let guard = match g.guard {
-        Guard::LegSymmetry => "crate::models::leg_symmetry_guard(q[0], q[1], self.params.slope)",
-        Guard::SwingFootHeight => "swing_foot_bottom(&self.params, q).y",
+    // The guard from q and the swing contact point `swing` (which the events' one-pass
+    // `hip_and_swing` computes anyway).
+    let (guard, swing_binding) = match g.guard {
+        Guard::LegSymmetry => (
+            "crate::models::leg_symmetry_guard(q[0], q[1], self.params.slope)",
+            "_swing",
+        ),
+        Guard::SwingFootHeight => ("swing.y", "swing"),
+    };
+    let touchdown_guard = match g.guard {
+        Guard::LegSymmetry => guard.to_string(),
+        Guard::SwingFootHeight => format!("{}(&self.params, q).y", g.swing_point),
     };
     let radius = match g.foot_radius {
         Some(name) => format!("self.params.{name}"),
@@ -195,7 +204,23 @@ pub(crate) fn model_type(spec: &ModelSpec, n: usize) -> String {
         extended_angular_momentum(&self.params, q, base, dqe, about)
     }}
     fn touchdown_guard(&self, q: &{qv}) -> f64 {{
-        {guard}
+        {touchdown_guard}
+    }}
+    #[inline]
+    fn unactuated_row_and_hip(&self, q: &{qv}, dq: &{qv}) -> crate::RowAndHip<{n}> {{
+        let (mass_row, bias, hip, hip_jacobian, hip_jdot_qdot) =
+            unactuated_row_and_hip(&self.params, &self.constants, q, dq);
+        crate::RowAndHip {{ mass_row, bias, hip, hip_jacobian, hip_jdot_qdot }}
+    }}
+    fn ground_reaction(&self, q: &{qv}, dq: &{qv}, qdd: &{qv}) -> Vector2<f64> {{
+        // The Jacobian and J̇q̇ in one pass (shared sines and cosines, the same values).
+        let (jacobian, jdq) = mass_moment_rate(&self.params, &self.constants, q, dq);
+        jacobian * qdd + jdq - self.gravity_field() * self.total_mass()
+    }}
+    #[inline]
+    fn hip_and_guard(&self, q: &{qv}) -> (Vector2<f64>, SMatrix<f64, 2, {n}>, f64) {{
+        let (hip, jacobian, {swing_binding}) = hip_and_swing(&self.params, &self.constants, q);
+        (hip, jacobian, {guard})
     }}
     fn gravity_field(&self) -> Vector2<f64> {{
         let p = &self.params;

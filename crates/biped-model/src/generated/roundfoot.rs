@@ -213,6 +213,22 @@ impl crate::Model<2, 4> for RoundFoot {
     fn touchdown_guard(&self, q: &SVector<f64, 2>) -> f64 {
         crate::models::leg_symmetry_guard(q[0], q[1], self.params.slope)
     }
+    #[inline]
+    fn unactuated_row_and_hip(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> crate::RowAndHip<2> {
+        let (mass_row, bias, hip, hip_jacobian, hip_jdot_qdot) =
+            unactuated_row_and_hip(&self.params, &self.constants, q, dq);
+        crate::RowAndHip { mass_row, bias, hip, hip_jacobian, hip_jdot_qdot }
+    }
+    fn ground_reaction(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>, qdd: &SVector<f64, 2>) -> Vector2<f64> {
+        // The Jacobian and J̇q̇ in one pass (shared sines and cosines, the same values).
+        let (jacobian, jdq) = mass_moment_rate(&self.params, &self.constants, q, dq);
+        jacobian * qdd + jdq - self.gravity_field() * self.total_mass()
+    }
+    #[inline]
+    fn hip_and_guard(&self, q: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, f64) {
+        let (hip, jacobian, _swing) = hip_and_swing(&self.params, &self.constants, q);
+        (hip, jacobian, crate::models::leg_symmetry_guard(q[0], q[1], self.params.slope))
+    }
     fn gravity_field(&self) -> Vector2<f64> {
         let p = &self.params;
         Vector2::new(p.g * p.slope.sin(), -p.g * p.slope.cos())
@@ -293,10 +309,87 @@ pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64
     (d, h)
 }
 
-/// The parameter-only coefficients of [`dynamics`]: 11 products of parameters, computed once
-/// per parameter set so the hot path multiplies each state monomial once.
+/// Row 0 of D(q) and of the bias C(q, q̇) q̇ + G(q), and the hip's position, Jacobian and
+/// J̇q̇, computed together: all the closed loop's q̈ needs when q\[0\] is unactuated and the
+/// phase variable is the hip's progression. Each value equals that of [`dynamics`] and
+/// [`hip_kinematics`] to the bit.
+#[inline]
+pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 1, 2>, f64, Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut d = SMatrix::<f64, 1, 2>::zeros();
+    let mut h = SMatrix::<f64, 1, 1>::zeros();
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (k.0[11], k.0[12]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let (sa6, ca6) = (-sa4, ca4);
+    let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
+    let g0x29 = p.l * sa3;
+    let g0x32 = p.radius + p.l * ca3;
+    d[(0, 0)] = k.0[0] + k.0[1] * ca3;
+    d[(0, 1)] = k.0[2] * ca5 + k.0[3] * ca7;
+    h[0] = k.0[5] * dq[0] * dq[0] * sa3 + k.0[3] * dq[1] * dq[1] * sa7 + k.0[6] * dq[1] * dq[1] * sa5 + k.0[7] + k.0[8] * sa0;
+    r[0] = q[0] * p.radius - p.radius * p.slope + g0x29;
+    r[1] = g0x32;
+    j[(0, 0)] = g0x32;
+    j[(1, 0)] = -g0x29;
+    b[0] = -dq[0] * dq[0] * p.l * sa3;
+    b[1] = -dq[0] * dq[0] * p.l * ca3;
+    (d, h[0], r, j, b)
+}
+
+/// The hip's position and Jacobian and [`swing_foot_bottom`], computed together (the touchdown events'
+/// sample points). Each value equals that of the separate functions to the bit.
+#[inline]
+pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut w = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (k.0[11], k.0[12]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = q[0] * p.radius - p.radius * p.slope + p.l * sa3;
+    r[1] = p.radius + p.l * ca3;
+    j[(0, 0)] = p.radius + p.l * ca3;
+    j[(1, 0)] = -p.l * sa3;
+    w[0] = q[0] * p.radius - p.radius * p.slope + p.l * sa3 - p.l * sa5;
+    w[1] = p.l * ca3 - p.l * ca5;
+    (r, j, w)
+}
+
+/// [`mass_moment_jacobian`] and [`mass_moment_jdot_qdot`] computed together (the ground
+/// reaction). Each value equals that of the separate functions to the bit.
+#[inline]
+pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (k.0[11], k.0[12]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    j[(0, 0)] = 2.0 * p.m_leg * p.radius + p.m_hip * p.radius + 2.0 * p.m_leg * p.l * ca3 - p.m_leg * p.c * ca3 + p.m_hip * p.l * ca3;
+    j[(1, 0)] = -2.0 * p.m_leg * p.l * sa3 + p.m_leg * p.c * sa3 - p.m_hip * p.l * sa3;
+    j[(0, 1)] = -p.m_leg * p.c * ca5;
+    j[(1, 1)] = p.m_leg * p.c * sa5;
+    b[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * sa3 + dq[0] * dq[0] * p.m_leg * p.c * sa3 - dq[0] * dq[0] * p.m_hip * p.l * sa3 + dq[1] * dq[1] * p.m_leg * p.c * sa5;
+    b[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * ca3 + dq[0] * dq[0] * p.m_leg * p.c * ca3 - dq[0] * dq[0] * p.m_hip * p.l * ca3 + dq[1] * dq[1] * p.m_leg * p.c * ca5;
+    (j, b)
+}
+
+/// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: 13 products
+/// of parameters and parameters' sines and cosines, computed once per parameter set so the hot
+/// path multiplies each state monomial once.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Constants(pub [f64; 11]);
+pub struct Constants(pub [f64; 13]);
 
 /// [`Constants`] of `p`.
 pub fn constants(p: &Params) -> Constants {
@@ -312,6 +405,8 @@ pub fn constants(p: &Params) -> Constants {
         /* 8 */ -1.0 * p.m_hip * p.l * p.g + 1.0 * p.m_leg * p.c * p.g + -2.0 * p.m_leg * p.l * p.g,
         /* 9 */ 1.0 * p.m_leg * p.c * p.l,
         /* 10 */ 1.0 * p.m_leg * p.c * p.g,
+        /* 11 */ p.slope.sin(),
+        /* 12 */ p.slope.cos(),
     ])
 }
 
