@@ -70,14 +70,14 @@ impl Curve {
 }
 
 /// Winter's (1991) normal-cadence adult means and between-subject SDs, as converted in
-/// `fixtures/winter-normal-gait/` (read by [`ReferenceSet::winter`] and by the harness's adult
+/// `fixtures/winter-normal-gait/` (read by [`ReferenceSet::winter`](super::ReferenceSet::winter) and by the harness's adult
 /// reference).
 pub const WINTER_CSV: &str =
     include_str!("../../../data/winter-normal-gait/winter_normal_mean_sd.csv");
 
 /// Dorschky et al. (2019), participant P01: mean and stride-to-stride SD at 0, 1, …, 99 % of the
 /// cycle, as converted in `fixtures/dorschky2019-p01-walking/` (read by
-/// [`ReferenceSet::dorschky_p01`] and by the harness's adult reference).
+/// [`ReferenceSet::dorschky_p01`](super::ReferenceSet::dorschky_p01) and by the harness's adult reference).
 pub const DORSCHKY_P01_CSV: &str =
     include_str!("../../../data/dorschky2019-p01-walking/p01_normwalking_mean_sd.csv");
 
