@@ -3,7 +3,8 @@
 use crate::emit::{self, Output};
 use crate::glue;
 use crate::mechanics::{self, Derived};
-use crate::models::{self, ModelSpec};
+use crate::models;
+use crate::spec::ModelSpec;
 use crate::sym::{Arena, Id};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};

@@ -2,7 +2,7 @@
 //! (`Params::SPECS`, `to_array`, `from_array`, the default set) and the model type with its
 //! constructor and `impl Model`, all from the model description (docs/codegen.md).
 
-use crate::models::{Guard, ModelSpec};
+use crate::spec::{Guard, ModelSpec};
 use std::fmt::Write;
 
 /// A Rust `f64` literal that reads back to the same value.

@@ -12,6 +12,7 @@ mod emit;
 mod glue;
 mod mechanics;
 mod models;
+mod spec;
 mod sym;
 
 use std::process::ExitCode;
