@@ -1,6 +1,12 @@
 //! The integrator: step-size control, the accepted-step loop, dense output to the observer, and event location.
 
-use super::*;
+use super::MAX_EVENTS;
+use super::events::EventState;
+use super::options::{IntegrationError, IntegratorOptions, Method, OptionsError};
+use super::results::{DenseStep, Solution, Stats};
+use super::systems::{EventSet, OdeSystem};
+use super::tableaus::{Dop853, Dp54, Scheme, initial_step};
+
 use nalgebra::SVector;
 
 // ---------------------------------------------------------------------------------------------

@@ -1,6 +1,11 @@
 //! Event bookkeeping: sign changes of the event functions on the dense output, armed events, interior samples and root finding.
 
-use super::*;
+use super::MAX_EVENTS;
+use super::options::{IntegrationError, IntegratorOptions};
+use super::results::{DenseStep, EventHit, Stats};
+use super::systems::{Direction, EventSet, EventSpec};
+use super::tableaus::Scheme;
+
 use nalgebra::SVector;
 
 // ---------------------------------------------------------------------------------------------

@@ -141,11 +141,9 @@ mod tableau_tests;
 mod tableaus;
 
 pub use driver::*;
-pub(crate) use events::*;
 pub use options::*;
 pub use results::*;
 pub use systems::*;
-pub(crate) use tableaus::*;
 
 /// Maximum number of event functions an [`EventSet`] may report.
 pub const MAX_EVENTS: usize = 8;

@@ -1,6 +1,7 @@
 //! Options of an integration, their checks, and the errors an integration reports.
 
-use super::*;
+use super::MAX_EVENT_SAMPLES;
+
 use thiserror::Error;
 
 // ---------------------------------------------------------------------------------------------
@@ -30,7 +31,7 @@ impl Method {
         }
     }
 
-    /// Order of the continuous extension [`DenseStep::eval`] (4 or 7): its error on a step of
+    /// Order of the continuous extension [`DenseStep::eval`](super::DenseStep::eval) (4 or 7): its error on a step of
     /// size `h` is `O(h^(order + 1))`.
     pub const fn dense_order(self) -> u32 {
         match self {
@@ -41,7 +42,7 @@ impl Method {
 }
 
 /// Tolerances and limits of the integrator. Check them with [`IntegratorOptions::validate`]
-/// (done by [`Integrator::new`] and [`integrate`]).
+/// (done by [`Integrator::new`](super::Integrator::new) and [`integrate`](super::integrate)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IntegratorOptions {
     /// The Runge–Kutta pair (default [`Method::DormandPrince54`]). All other options apply to
@@ -232,12 +233,12 @@ pub enum IntegrationError<E> {
         /// End time.
         t_end: f64,
     },
-    /// The event set reports more than [`MAX_EVENTS`] functions.
+    /// The event set reports more than [`MAX_EVENTS`](super::MAX_EVENTS) functions.
     #[error("the event set has {len} event functions; at most {max} are supported")]
     TooManyEvents {
         /// Reported number of events.
         len: usize,
-        /// [`MAX_EVENTS`].
+        /// [`MAX_EVENTS`](super::MAX_EVENTS).
         max: usize,
     },
     /// The right-hand side returned an error.

@@ -1,6 +1,8 @@
 //! What an integration returns: work counters, the located event, the solution and each accepted step's dense output.
 
-use super::*;
+use super::MAX_EVENTS;
+use super::options::Method;
+
 use nalgebra::SVector;
 
 // ---------------------------------------------------------------------------------------------
@@ -24,7 +26,7 @@ pub struct Stats {
 /// A located event.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EventHit<const D: usize> {
-    /// Index of the event in the [`EventSet`].
+    /// Index of the event in the [`EventSet`](super::EventSet).
     pub index: usize,
     /// Located time (see the module documentation for its side of the crossing).
     pub t: f64,

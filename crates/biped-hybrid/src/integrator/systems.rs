@@ -1,6 +1,7 @@
 //! The systems and events an integration takes: `OdeSystem`, event functions and their specs.
 
-use super::*;
+use super::results::DenseStep;
+
 use nalgebra::SVector;
 
 // ---------------------------------------------------------------------------------------------
@@ -10,7 +11,7 @@ use nalgebra::SVector;
 /// A first-order system `x' = f(t, x)` of fixed dimension `D`.
 pub trait OdeSystem<const D: usize> {
     /// Error the right-hand side may report (e.g. a singular decoupling matrix); the integration
-    /// stops with it ([`IntegrationError::Rhs`]).
+    /// stops with it ([`IntegrationError::Rhs`](super::IntegrationError::Rhs)).
     type Error;
     /// Evaluate `f(t, x)`.
     ///
@@ -103,9 +104,9 @@ impl EventSpec {
     }
 }
 
-/// A set of at most [`MAX_EVENTS`] event functions `g_i(t, x)`.
+/// A set of at most [`MAX_EVENTS`](super::MAX_EVENTS) event functions `g_i(t, x)`.
 pub trait EventSet<const D: usize> {
-    /// Number of event functions (at most [`MAX_EVENTS`]).
+    /// Number of event functions (at most [`MAX_EVENTS`](super::MAX_EVENTS)).
     fn len(&self) -> usize;
     /// Whether there are no event functions.
     fn is_empty(&self) -> bool {
@@ -117,7 +118,7 @@ pub trait EventSet<const D: usize> {
     /// event at points inside a step (a sampled event is located through
     /// [`EventSet::sample_values`]), so calls are not monotone in `t`; it should be a pure
     /// function of `(t, x)`. A non-finite value stops the integration
-    /// ([`IntegrationError::NonFiniteEvent`]).
+    /// ([`IntegrationError::NonFiniteEvent`](super::IntegrationError::NonFiniteEvent)).
     fn values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]);
     /// Values at the interior sample points of an accepted step (scuff detection) and where the
     /// root finder locates a sampled event: the sampled events' entries must equal

@@ -1,6 +1,9 @@
 //! The two Runge–Kutta methods: Dormand–Prince 5(4) and 8(5,3), each with its tableau, error estimate and continuous extension, and the initial step size.
 
-use super::*;
+use super::driver::{all_finite, error_norm};
+use super::options::{IntegratorOptions, Method};
+use super::results::{DenseStep, Stats};
+
 use nalgebra::SVector;
 
 // ---------------------------------------------------------------------------------------------
