@@ -40,28 +40,29 @@ pub struct Gait {
     speed: f64,
 }
 
-/// The parts of a [`Gait`], for [`Gait::new`].
+/// The parts of a [`Gait`], for [`Gait::new`] (inside the crate only: every gait comes from a
+/// checked gait file, [`crate::human::fixture::GaitFixture::gait`]).
 #[derive(Clone, Debug)]
-pub struct GaitParts {
+pub(crate) struct GaitParts {
     /// Which subject.
-    pub subject: Subject,
+    pub(crate) subject: Subject,
     /// The model.
-    pub model: Human6,
+    pub(crate) model: Human6,
     /// The shape: mean motion h_cM, phase variable, θ⁺ < θ⁻.
-    pub shape: HumanShape,
+    pub(crate) shape: HumanShape,
     /// Post-impact fixed point (q⁺, q̇⁺).
-    pub fixed_point: (SVector<f64, COORDINATES>, SVector<f64, COORDINATES>),
+    pub(crate) fixed_point: (SVector<f64, COORDINATES>, SVector<f64, COORDINATES>),
     /// Pre-impact state (q⁻, q̇⁻) of the periodic step.
-    pub pre_impact: (SVector<f64, COORDINATES>, SVector<f64, COORDINATES>),
+    pub(crate) pre_impact: (SVector<f64, COORDINATES>, SVector<f64, COORDINATES>),
     /// Step period T* \[s\].
-    pub step_period: f64,
+    pub(crate) step_period: f64,
     /// Speed of the periodic gait \[m/s\].
-    pub speed: f64,
+    pub(crate) speed: f64,
 }
 
 impl Gait {
-    /// The gait of `parts` (checked by whoever read them: the gait file's validation).
-    pub fn new(parts: GaitParts) -> Self {
+    /// The gait of `parts`, checked by the gait file's validation that read them.
+    pub(crate) fn new(parts: GaitParts) -> Self {
         let GaitParts {
             subject,
             model,
