@@ -9,7 +9,7 @@ use crate::hzd::motion::MeanMotion;
 use crate::hzd::phase::{Phase, PhaseVariable};
 use crate::hzd::zero_dynamics::GaitShape;
 use biped_model::{Human6, Subject};
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
 /// Bézier order of the mean motion (paper eq. 8).
 pub const ORDER: usize = 5;
@@ -24,6 +24,23 @@ pub type HumanShape = GaitShape<COORDINATES, OUTPUTS, COEFFS>;
 /// The controller of a human gait under its mean motion.
 pub type HumanController<'m> =
     Controller<'m, Human6, MeanMotion<OUTPUTS, COEFFS>, COORDINATES, 8, OUTPUTS>;
+
+// The human model's actuators, beside its gait: the generic controller knows nothing of it.
+impl Actuators<COORDINATES, OUTPUTS> {
+    /// The human model: H0 = [0 I₅], B = [0; I₅] (paper eq. 1, 4).
+    pub fn human6() -> Self {
+        let b = SMatrix::<f64, COORDINATES, OUTPUTS>::from_fn(
+            |i, j| if i == j + 1 { 1.0 } else { 0.0 },
+        );
+        let mut annihilator = SMatrix::<f64, 1, COORDINATES>::zeros();
+        annihilator[0] = 1.0;
+        Actuators {
+            h0: b.transpose(),
+            b,
+            annihilator,
+        }
+    }
+}
 
 /// A periodic gait of the human model, built once from a checked gait file.
 #[derive(Clone, Debug, PartialEq)]

@@ -49,20 +49,6 @@ impl<const N: usize, const NU: usize> Actuators<N, NU> {
     }
 }
 
-impl Actuators<6, 5> {
-    /// The human model: H0 = [0 I₅], B = [0; I₅] (paper eq. 1, 4).
-    pub fn human6() -> Self {
-        let b = SMatrix::<f64, 6, 5>::from_fn(|i, j| if i == j + 1 { 1.0 } else { 0.0 });
-        let mut annihilator = SMatrix::<f64, 1, 6>::zeros();
-        annihilator[0] = 1.0;
-        Actuators {
-            h0: b.transpose(),
-            b,
-            annihilator,
-        }
-    }
-}
-
 /// The stabilising feedback v(y, ẏ).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Feedback {
