@@ -91,7 +91,7 @@ fn generate_model(spec: &ModelSpec) -> String {
         let _ = writeln!(s, "//! * `q[{i}]` ({name}): {}", doc_escape(doc));
     }
     s.push_str("//!\n//! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point\n//! (point foot: the contact; round foot: the centre of curvature) for the impact map.\n\n");
-    s.push_str("use crate::params::{ParamError, ParamSpec, Range, check};\nuse nalgebra::{SMatrix, SVector, Vector2};\n\n");
+    s.push_str("use crate::params::{ParamError, ParamSpec, Range, check_specs};\nuse nalgebra::{SMatrix, SVector, Vector2};\n\n");
     let _ = writeln!(
         s,
         "/// Number of generalised coordinates.\npub const DOF: usize = {n};"
@@ -112,19 +112,6 @@ fn generate_model(spec: &ModelSpec) -> String {
     }
     s.push_str("}\n\n");
     s.push_str(&glue::param_table(spec));
-    let _ = writeln!(
-        s,
-        "/// Check every field of `p` against its allowed range (from the model description); the\n/// first violation is reported.\npub(crate) fn validate(p: &Params) -> Result<(), ParamError> {{\n    check(\n        \"{}\",\n        &[",
-        spec.name
-    );
-    for prm in spec.params {
-        let _ = writeln!(
-            s,
-            "            (\"{0}\", p.{0}, Range::{1:?}),",
-            prm.name, prm.range
-        );
-    }
-    s.push_str("        ],\n    )\n}\n\n");
     s.push_str(&glue::model_type(spec, n));
     s.push('\n');
 

@@ -16,7 +16,8 @@ fn float_literal(v: f64) -> String {
 }
 
 /// `Params::SPECS`, `to_array` and `from_array`: the description's table of parameters, for
-/// code that walks over them (tests drawing random sets, user interfaces listing them).
+/// code that walks over them (the validation, tests drawing random sets, user interfaces), and
+/// `validate` over it.
 pub(crate) fn param_table(spec: &ModelSpec) -> String {
     let k = spec.params.len();
     let mut s = String::new();
@@ -56,6 +57,11 @@ pub(crate) fn param_table(spec: &ModelSpec) -> String {
         let _ = writeln!(s, "            {}: values[{i}],", p.name);
     }
     s.push_str("        }\n    }\n}\n\n");
+    let _ = writeln!(
+        s,
+        "/// Check every field of `p` against its allowed range in [`Params::SPECS`]; the first\n/// violation is reported.\npub(crate) fn validate(p: &Params) -> Result<(), ParamError> {{\n    check_specs(\"{}\", &Params::SPECS, &p.to_array())\n}}\n",
+        spec.name
+    );
     s
 }
 

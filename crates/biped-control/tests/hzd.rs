@@ -1,20 +1,15 @@
 //! The controller and the designed gaits, against the physics they promise.
 
 use biped_control::human::design::confirm_options;
-use biped_control::human::fixture::GaitFixture;
 use biped_control::hzd::controller::{Actuators, Feedback};
 use biped_control::hzd::zero_dynamics::{GaitShape, analyse};
 use biped_hybrid::integrator::{DenseStep, Direction, EventSpec, FnEvent, Integrator};
 use biped_hybrid::periodic::poincare_map;
 use biped_hybrid::step::{DynamicsAt, Flow, join, split, step};
 use biped_model::{Model, Subject};
+use biped_testkit::gaits::fixture;
 use nalgebra::SVector;
 use std::cell::RefCell;
-
-/// The committed gait file of `subject` (the workspace's canonical test gaits).
-fn fixture(subject: Subject) -> GaitFixture {
-    biped_testkit::gaits::fixture(subject).clone()
-}
 
 #[test]
 fn fixtures_meet_their_targets_and_are_stable_fixed_points_of_the_current_code() {

@@ -85,21 +85,44 @@ pub(crate) fn check(
     fields: &[(&'static str, f64, Range)],
 ) -> Result<(), ParamError> {
     for &(field, value, range) in fields {
-        if !value.is_finite() {
-            return Err(ParamError::NotFinite {
-                model,
-                field,
-                value,
-            });
-        }
-        if !range.allows(value) {
-            return Err(ParamError::OutOfRange {
-                model,
-                field,
-                value,
-                allowed: range.words(),
-            });
-        }
+        check_field(model, field, value, range)?;
+    }
+    Ok(())
+}
+
+/// Check each value against the spec of its field (`values` in the order of `specs`); the first
+/// violation is reported. Generated parameter structs validate through this.
+pub(crate) fn check_specs(
+    model: &'static str,
+    specs: &[ParamSpec],
+    values: &[f64],
+) -> Result<(), ParamError> {
+    for (spec, &value) in specs.iter().zip(values) {
+        check_field(model, spec.name, value, spec.range)?;
+    }
+    Ok(())
+}
+
+fn check_field(
+    model: &'static str,
+    field: &'static str,
+    value: f64,
+    range: Range,
+) -> Result<(), ParamError> {
+    if !value.is_finite() {
+        return Err(ParamError::NotFinite {
+            model,
+            field,
+            value,
+        });
+    }
+    if !range.allows(value) {
+        return Err(ParamError::OutOfRange {
+            model,
+            field,
+            value,
+            allowed: range.words(),
+        });
     }
     Ok(())
 }

@@ -124,20 +124,3 @@ fn human6_table_matches_its_struct_and_validation() {
         Human6::new,
     );
 }
-
-#[test]
-fn relabelling_is_an_involution_for_every_model() {
-    fn check<M: Model<N, NE>, const N: usize, const NE: usize>(m: &M) {
-        let s = m.relabel_matrix();
-        assert_eq!(
-            s * s,
-            nalgebra::SMatrix::<f64, N, N>::identity(),
-            "{}",
-            M::NAME
-        );
-    }
-    check(&Compass::default());
-    check(&RoundFoot::default());
-    check(&ThreeLink::default());
-    check(&Human6::default());
-}

@@ -138,45 +138,21 @@ where
     Mo: Model<N, NE>,
     C: CommandedMotion<NU>,
 {
-    /// s, ṡ, y, ẏ at (q, q̇), plus ∇θ and q̇ᵀ∇²θq̇ for the second derivative.
-    #[allow(clippy::type_complexity)]
-    fn outputs(
-        &self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-    ) -> (
-        f64,
-        f64,
-        SVector<f64, NU>,
-        SVector<f64, NU>,
-        SVector<f64, NU>,
-        SVector<f64, NU>,
-        SMatrix<f64, 1, N>,
-        f64,
-    ) {
+    /// s, ṡ, y, ẏ at (q, q̇), with what their second derivative needs.
+    fn outputs(&self, q: &SVector<f64, N>, dq: &SVector<f64, N>) -> OutputTerms<N, NU> {
         let pk = self.phase.variable.kinematics(self.model, q, dq);
         self.outputs_with(q, dq, &pk, false)
     }
 
     /// [`Self::outputs`] with the phase variable's kinematics given; `joint_space`: the
     /// actuators are [`Actuators::is_joint_space`], so H0 q is q₁…q_NU itself.
-    #[allow(clippy::type_complexity)]
     fn outputs_with(
         &self,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
         pk: &PhaseKinematics<N>,
         joint_space: bool,
-    ) -> (
-        f64,
-        f64,
-        SVector<f64, NU>,
-        SVector<f64, NU>,
-        SVector<f64, NU>,
-        SVector<f64, NU>,
-        SMatrix<f64, 1, N>,
-        f64,
-    ) {
+    ) -> OutputTerms<N, NU> {
         let k = self.phase.scale();
         let s = self.phase.s_of_theta(pk.theta);
         let ds = k * (pk.gradient * dq)[0];
@@ -190,9 +166,16 @@ where
         } else {
             (self.actuators.h0 * q, self.actuators.h0 * dq)
         };
-        let y = h0q - h;
-        let dy = h0dq - dh * ds;
-        (s, ds, y, dy, dh, ddh, pk.gradient, pk.curvature)
+        OutputTerms {
+            s,
+            ds,
+            y: h0q - h,
+            dy: h0dq - dh * ds,
+            dh,
+            ddh,
+            gradient: pk.gradient,
+            curvature: pk.curvature,
+        }
     }
 
     /// Outputs only: (s, ṡ, y, ẏ).
@@ -201,8 +184,8 @@ where
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
     ) -> (f64, f64, SVector<f64, NU>, SVector<f64, NU>) {
-        let (s, ds, y, dy, ..) = self.outputs(q, dq);
-        (s, ds, y, dy)
+        let o = self.outputs(q, dq);
+        (o.s, o.ds, o.y, o.dy)
     }
 
     /// The full evaluation of the feedback law at (q, q̇) given the open-loop dynamics there.
@@ -212,7 +195,16 @@ where
         dq: &SVector<f64, N>,
         dynamics: &DynamicsAt<N>,
     ) -> Result<ControlState<N, NU>, SingularDecoupling> {
-        let (s, ds, y, dy, dh, ddh, grad, curvature) = self.outputs(q, dq);
+        let OutputTerms {
+            s,
+            ds,
+            y,
+            dy,
+            dh,
+            ddh,
+            gradient: grad,
+            curvature,
+        } = self.outputs(q, dq);
         let k = self.phase.scale();
         let psi = self.actuators.h0 - dh * grad * k;
         let x = dynamics.cholesky.solve_matrix(&self.actuators.b); // D⁻¹B
@@ -307,11 +299,10 @@ where
             gradient: terms.hip_jacobian.row(0).into_owned(),
             curvature: terms.hip_jdot_qdot.x,
         };
-        let (s, ds, y, dy, dh, ddh, grad, curvature) = self.outputs_with(q, dq, &pk, true);
+        let o = self.outputs_with(q, dq, &pk, true);
         let k = self.phase.scale();
-        let v = self.feedback.v(&y, &dy);
-        let w = v + ddh * (ds * ds) + dh * (k * curvature);
-        Some(self.joint_space_acceleration(s, &terms.mass_row, terms.bias, &w, &dh, &grad, k))
+        let w = o.commanded_rate(&self.feedback.v(&o.y, &o.dy), k);
+        Some(self.joint_space_acceleration(&o, &terms.mass_row, terms.bias, &w, k))
     }
 
     fn breakpoint_phase(&self, q: &SVector<f64, N>) -> f64 {
@@ -353,6 +344,28 @@ where
     }
 }
 
+/// The outputs at one state and what their second derivative needs: ÿ = Ψ q̈ − h_c″ ṡ² −
+/// k h_c′ q̇ᵀ∇²θ q̇ with Ψ = H0 − k h_c′ ∇θ.
+struct OutputTerms<const N: usize, const NU: usize> {
+    s: f64,
+    ds: f64,
+    y: SVector<f64, NU>,
+    dy: SVector<f64, NU>,
+    /// h_c′(s), h_c″(s).
+    dh: SVector<f64, NU>,
+    ddh: SVector<f64, NU>,
+    /// ∇θ and q̇ᵀ∇²θ q̇ of the phase variable.
+    gradient: SMatrix<f64, 1, N>,
+    curvature: f64,
+}
+
+impl<const N: usize, const NU: usize> OutputTerms<N, NU> {
+    /// What Ψ q̈ must equal for ÿ = v: v + h_c″ ṡ² + k h_c′ q̇ᵀ∇²θ q̇ (`k`: the phase's scale).
+    fn commanded_rate(&self, v: &SVector<f64, NU>, k: f64) -> SVector<f64, NU> {
+        v + self.ddh * (self.ds * self.ds) + self.dh * (k * self.curvature)
+    }
+}
+
 /// A breakpoint less than this far ahead in s is taken as passed (the integration stopped there).
 pub const BREAKPOINT_MARGIN: f64 = 1e-6;
 
@@ -374,14 +387,14 @@ where
         mass_matrix: &SMatrix<f64, N, N>,
         bias: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, SingularDecoupling> {
-        let (s, ds, y, dy, dh, ddh, grad, curvature) = self.outputs(q, dq);
+        let o = self.outputs(q, dq);
         let k = self.phase.scale();
-        let v = self.feedback.v(&y, &dy);
-        let w = v + ddh * (ds * ds) + dh * (k * curvature);
+        let w = o.commanded_rate(&self.feedback.v(&o.y, &o.dy), k);
         if self.actuators.is_joint_space() {
             let row = mass_matrix.row(0).into_owned();
-            return self.joint_space_acceleration(s, &row, bias[0], &w, &dh, &grad, k);
+            return self.joint_space_acceleration(&o, &row, bias[0], &w, k);
         }
+        let (s, dh, grad) = (o.s, o.dh, o.gradient);
         let a = &self.actuators.annihilator;
         let mut m = [[0.0; N]; N];
         let mut r = [0.0; N];
@@ -412,17 +425,15 @@ where
     /// [ −g₀   1 − Σ gⱼcⱼ₋₁  ] [q̈₀]   [ Σ gⱼwⱼ₋₁            ]
     /// [ D₀₀   Σ D₀ⱼcⱼ₋₁     ] [σ ] = [ −b₀ − Σ D₀ⱼwⱼ₋₁     ]
     /// ```
-    #[allow(clippy::too_many_arguments)]
     fn joint_space_acceleration(
         &self,
-        s: f64,
+        outputs: &OutputTerms<N, NU>,
         mass_row: &SMatrix<f64, 1, N>,
         bias: f64,
         w: &SVector<f64, NU>,
-        dh: &SVector<f64, NU>,
-        grad: &SMatrix<f64, 1, N>,
         k: f64,
     ) -> Result<SVector<f64, N>, SingularDecoupling> {
+        let (s, dh, grad) = (outputs.s, &outputs.dh, &outputs.gradient);
         let (mut a12, mut r1, mut a22, mut r2) = (1.0, 0.0, 0.0, -bias);
         for j in 1..N {
             let c = k * dh[j - 1];

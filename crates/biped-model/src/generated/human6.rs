@@ -13,7 +13,7 @@
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
 
-use crate::params::{ParamError, ParamSpec, Range, check};
+use crate::params::{ParamError, ParamSpec, Range, check_specs};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Number of generalised coordinates.
@@ -115,31 +115,10 @@ impl Params {
     }
 }
 
-/// Check every field of `p` against its allowed range (from the model description); the
-/// first violation is reported.
+/// Check every field of `p` against its allowed range in [`Params::SPECS`]; the first
+/// violation is reported.
 pub(crate) fn validate(p: &Params) -> Result<(), ParamError> {
-    check(
-        "human6",
-        &[
-            ("m_hat", p.m_hat, Range::NonNegative),
-            ("m_thigh", p.m_thigh, Range::Positive),
-            ("m_shank", p.m_shank, Range::Positive),
-            ("m_foot", p.m_foot, Range::NonNegative),
-            ("l_thigh", p.l_thigh, Range::Positive),
-            ("l_shank", p.l_shank, Range::Positive),
-            ("c_thigh", p.c_thigh, Range::NonNegative),
-            ("c_shank", p.c_shank, Range::NonNegative),
-            ("i_thigh", p.i_thigh, Range::NonNegative),
-            ("i_shank", p.i_shank, Range::NonNegative),
-            ("i_foot", p.i_foot, Range::NonNegative),
-            ("radius", p.radius, Range::NonNegative),
-            ("ankle_offset", p.ankle_offset, Range::NonNegative),
-            ("ankle_offset_angle", p.ankle_offset_angle, Range::Angle),
-            ("foot_com_offset", p.foot_com_offset, Range::NonNegative),
-            ("g", p.g, Range::Positive),
-            ("slope", p.slope, Range::Slope),
-        ],
-    )
+    check_specs("human6", &Params::SPECS, &p.to_array())
 }
 
 /// The six-link human model of Martin & Gregg (2016) with rolling circular feet (docs/model.md).

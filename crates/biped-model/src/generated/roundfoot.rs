@@ -9,7 +9,7 @@
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
 
-use crate::params::{ParamError, ParamSpec, Range, check};
+use crate::params::{ParamError, ParamSpec, Range, check_specs};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Number of generalised coordinates.
@@ -75,22 +75,10 @@ impl Params {
     }
 }
 
-/// Check every field of `p` against its allowed range (from the model description); the
-/// first violation is reported.
+/// Check every field of `p` against its allowed range in [`Params::SPECS`]; the first
+/// violation is reported.
 pub(crate) fn validate(p: &Params) -> Result<(), ParamError> {
-    check(
-        "roundfoot",
-        &[
-            ("m_hip", p.m_hip, Range::NonNegative),
-            ("m_leg", p.m_leg, Range::Positive),
-            ("c", p.c, Range::NonNegative),
-            ("inertia", p.inertia, Range::NonNegative),
-            ("l", p.l, Range::Positive),
-            ("radius", p.radius, Range::NonNegative),
-            ("g", p.g, Range::Positive),
-            ("slope", p.slope, Range::Slope),
-        ],
-    )
+    check_specs("roundfoot", &Params::SPECS, &p.to_array())
 }
 
 /// A passive walker with circular feet rolling without slip.

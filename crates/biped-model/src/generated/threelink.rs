@@ -10,7 +10,7 @@
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
 
-use crate::params::{ParamError, ParamSpec, Range, check};
+use crate::params::{ParamError, ParamSpec, Range, check_specs};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Number of generalised coordinates.
@@ -72,21 +72,10 @@ impl Params {
     }
 }
 
-/// Check every field of `p` against its allowed range (from the model description); the
-/// first violation is reported.
+/// Check every field of `p` against its allowed range in [`Params::SPECS`]; the first
+/// violation is reported.
 pub(crate) fn validate(p: &Params) -> Result<(), ParamError> {
-    check(
-        "threelink",
-        &[
-            ("r", p.r, Range::Positive),
-            ("m_leg", p.m_leg, Range::Positive),
-            ("m_hip", p.m_hip, Range::NonNegative),
-            ("m_torso", p.m_torso, Range::NonNegative),
-            ("l_torso", p.l_torso, Range::NonNegative),
-            ("g", p.g, Range::Positive),
-            ("slope", p.slope, Range::Slope),
-        ],
-    )
+    check_specs("threelink", &Params::SPECS, &p.to_array())
 }
 
 /// The three-link walker with torso of Westervelt et al. (2007).
