@@ -299,6 +299,20 @@ const BACKWARDS: usize = 2;
 const LIFT_OFF: usize = 3;
 const SLIP: usize = 4;
 
+/// How far from zero the sampled events must stay for a step's interior samples to be taken on
+/// the integrator's cubic interpolant ([`EventSpec::screen_margin`]; nearer, the step is
+/// sampled on DOP853's dense output). Measured errors of the cubic in the human walks, largest
+/// over the study's walks (docs/benchmarks.md): touchdown guard 1e-4 m, hip height 4e-5 m, hip
+/// velocity 8e-4 m/s, breakpoint phase 3e-5; the margins are ten or more times those, and the
+/// test `unobserved_steps_equal_observed_ones` shows the walks unchanged to the bit.
+pub const SCREEN_MARGIN_GUARD: f64 = 1e-3;
+/// The hip-height margin \[m\] (see [`SCREEN_MARGIN_GUARD`]).
+pub const SCREEN_MARGIN_HIP_HEIGHT: f64 = 1e-3;
+/// The hip-velocity margin \[m/s\] (see [`SCREEN_MARGIN_GUARD`]).
+pub const SCREEN_MARGIN_HIP_VELOCITY: f64 = 1e-2;
+/// The breakpoint-phase margin (see [`SCREEN_MARGIN_GUARD`]).
+pub const SCREEN_MARGIN_PHASE: f64 = 1e-3;
+
 /// The single-support flow: state x = (q, q̇), `D = 2N`. The actuation sits in a `RefCell`
 /// because the guard set evaluates the same forces (for the ground reaction); the integrator
 /// never calls the two re-entrantly.
@@ -472,14 +486,18 @@ impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D:
         };
     }
     fn spec(&self, i: usize) -> EventSpec {
+        let falling = EventSpec::terminal(Direction::Falling);
         if i == self.break_index() {
-            return EventSpec::terminal(Direction::Falling);
+            return falling.screened_within(SCREEN_MARGIN_PHASE);
         }
         match i {
-            TOUCHDOWN => EventSpec::terminal(Direction::Falling).armed_when_positive(),
+            TOUCHDOWN => falling
+                .armed_when_positive()
+                .screened_within(SCREEN_MARGIN_GUARD),
+            HIP_LOW => falling.screened_within(SCREEN_MARGIN_HIP_HEIGHT),
+            BACKWARDS => falling.screened_within(SCREEN_MARGIN_HIP_VELOCITY),
             // Contact forces cost a full dynamics evaluation and cannot cross twice in a step.
-            LIFT_OFF | SLIP => EventSpec::terminal(Direction::Falling).endpoints_only(),
-            _ => EventSpec::terminal(Direction::Falling),
+            _ => falling.endpoints_only(),
         }
     }
 }
@@ -493,11 +511,13 @@ pub fn step<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, c
     dq0: &SVector<f64, N>,
     opts: &StepOptions,
 ) -> Result<Step<N, NE>, StepFailure> {
-    step_observed::<M, A, N, NE, D>(model, actuation, q0, dq0, opts, &mut |_| {})
+    step_with::<M, A, N, NE, D>(model, actuation, q0, dq0, opts, None)
 }
 
 /// [`step`], calling `observer` with the dense output of every accepted integration step (the
 /// last one cut at touchdown): for recording trajectories without allocation in the step.
+/// The same step as [`step`]'s (test `unobserved_steps_equal_observed_ones`), which computes
+/// DOP853's dense output only where the events need it.
 pub fn step_observed<
     M: Model<N, NE>,
     A: Actuation<N>,
@@ -511,6 +531,17 @@ pub fn step_observed<
     dq0: &SVector<f64, N>,
     opts: &StepOptions,
     observer: &mut dyn FnMut(&crate::integrator::DenseStep<D>),
+) -> Result<Step<N, NE>, StepFailure> {
+    step_with::<M, A, N, NE, D>(model, actuation, q0, dq0, opts, Some(observer))
+}
+
+fn step_with<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D: usize>(
+    model: &M,
+    actuation: &mut A,
+    q0: &SVector<f64, N>,
+    dq0: &SVector<f64, N>,
+    opts: &StepOptions,
+    mut observer: Option<&mut dyn FnMut(&crate::integrator::DenseStep<D>)>,
 ) -> Result<Step<N, NE>, StepFailure> {
     let integrator = Integrator::new(opts.integrator)?;
     // The backwards event catches the hip's forward velocity falling through zero; a step that
@@ -552,8 +583,12 @@ pub fn step_observed<
             None
         };
         cell.borrow_mut().start_segment(Some(&q));
-        let mut solution =
-            integrator.integrate(&mut sys, &mut events, t, x, opts.max_duration, observer);
+        let mut solution = match observer.as_deref_mut() {
+            Some(observer) => {
+                integrator.integrate(&mut sys, &mut events, t, x, opts.max_duration, observer)
+            }
+            None => integrator.integrate_unobserved(&mut sys, &mut events, t, x, opts.max_duration),
+        };
         if let Ok(sol) = &mut solution {
             add_stats(&mut sol.stats, &spent);
             if let Some(hit) = sol.event

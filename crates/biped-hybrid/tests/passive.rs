@@ -1,9 +1,11 @@
 //! Passive walkers whose behaviour is known: the compass gait and the round-foot walker.
 
 use biped_hybrid::periodic::{PeriodicOptions, PeriodicOrbit, find_periodic_orbit, poincare_map};
-use biped_hybrid::step::{Passive, StepFailure, StepOptions, join, step};
+use biped_hybrid::step::{Passive, StepFailure, StepOptions, join, step, step_observed};
 use biped_model::{Compass, Model, RoundFoot};
-use biped_testkit::walkers::{compass_guess, compass_orbit, energy_imbalance, roundfoot_guess};
+use biped_testkit::walkers::{
+    compass_guess, compass_orbit, energy_imbalance, roundfoot_guess, roundfoot_orbit,
+};
 use nalgebra::{SVector, Vector2};
 
 /// Energy balance of a period-one passive gait: what the impact dissipates, gravity supplies
@@ -174,4 +176,56 @@ fn failures_are_typed_outcomes() {
     bad.integrator.rtol = -1.0;
     let r = step::<_, _, 2, 4, 4>(&model, &mut Passive, &gq, &gdq, &bad);
     assert!(matches!(r, Err(StepFailure::Options(_))), "{r:?}");
+}
+
+/// A step without an observer passes integration steps on the cubic interpolant while the
+/// events stay clear of zero (docs/benchmarks.md); with one, every step is sampled on DOP853's
+/// dense output. The passive walkers take the same steps both ways, to the bit (and fail the
+/// same way), and the unobserved step saves evaluations.
+#[test]
+fn unobserved_steps_equal_observed_ones() {
+    fn check<M: Model<2, 4>>(model: &M, q: SVector<f64, 2>, dq: SVector<f64, 2>) -> usize {
+        let opts = StepOptions::default();
+        let (mut q, mut dq) = (q, dq);
+        for completed in 0..10 {
+            let plain = step::<_, _, 2, 4, 4>(model, &mut Passive, &q, &dq, &opts);
+            let mut samples = 0;
+            let observed =
+                step_observed::<_, _, 2, 4, 4>(model, &mut Passive, &q, &dq, &opts, &mut |_| {
+                    samples += 1
+                });
+            let (plain, observed) = match (plain, observed) {
+                (Ok(p), Ok(o)) => (p, o),
+                (p, o) => {
+                    assert_eq!(p.err(), o.err(), "the same failure");
+                    return completed;
+                }
+            };
+            assert_eq!(plain.duration, observed.duration);
+            assert_eq!(plain.q_minus, observed.q_minus);
+            assert_eq!(plain.dq_minus, observed.dq_minus);
+            assert_eq!(plain.impact, observed.impact);
+            assert_eq!(plain.stats.accepted, observed.stats.accepted);
+            assert_eq!(samples, observed.stats.accepted);
+            assert!(
+                plain.rhs_evals < observed.rhs_evals,
+                "{} vs {}",
+                plain.rhs_evals,
+                observed.rhs_evals
+            );
+            (q, dq) = (plain.impact.q_plus, plain.impact.dq_plus);
+        }
+        10
+    }
+    // Off the orbits, so the steps differ from each other.
+    let compass = Compass::default();
+    let orbit = compass_orbit(&compass);
+    let kick = SVector::<f64, 2>::new(2e-3, -1e-3);
+    assert_eq!(check(&compass, orbit.q, orbit.dq + kick), 10);
+    let roundfoot = RoundFoot::default();
+    let orbit = roundfoot_orbit(&roundfoot);
+    assert_eq!(check(&roundfoot, orbit.q, orbit.dq + kick), 10);
+    // A start that fails.
+    let (q, dq) = roundfoot_guess(roundfoot.params().slope);
+    check(&roundfoot, q, dq * 3.0);
 }

@@ -7,7 +7,7 @@ use biped_control::human::gait::Gait;
 use biped_control::human::walk::walk_options;
 use biped_control::hzd::controller::{Actuators, Controller, Feedback};
 use biped_control::hzd::motion::MeanMotion;
-use biped_hybrid::step::{split, step_observed};
+use biped_hybrid::step::{split, step, step_observed};
 use biped_model::Subject;
 use biped_variability::generator::{Generator, StepMotion};
 use biped_variability::walk::start_difference;
@@ -41,14 +41,17 @@ fn main() {
             controller.motion.draw = generator.draw(&start_difference(&human, &f, &mean, &q, &dq));
         }
         let mut trace = Vec::new();
-        let s =
+        // Step 10 is observed to print its integration steps; the others, as in a study's
+        // walks, have no observer (the same steps, fewer evaluations: docs/benchmarks.md).
+        let s = if i == 10 {
             step_observed::<_, _, 6, 8, 12>(&human, &mut controller, &q, &dq, &opts, &mut |d| {
-                if i == 10 {
-                    let (qs, _) = split::<6, 12>(d.x_start());
-                    trace.push((phase.s_of_theta(phase.variable.theta(&human, &qs)), d.h()));
-                }
+                let (qs, _) = split::<6, 12>(d.x_start());
+                trace.push((phase.s_of_theta(phase.variable.theta(&human, &qs)), d.h()));
             })
-            .expect("step");
+        } else {
+            step::<_, _, 6, 8, 12>(&human, &mut controller, &q, &dq, &opts)
+        }
+        .expect("step");
         if i == 10 {
             let s_c = m.s_c;
             println!("step 10 (s_c = {s_c}): accepted steps (s at start, h):");

@@ -133,3 +133,46 @@ fn version1_walks_fall_alike_on_both_paths() {
         assert!(e <= 1e-6, "sim {sim}: max |ΔT| = {e:e} s");
     }
 }
+
+/// Unrecorded walks let the integrator pass a step on its cubic interpolant while the events
+/// stay clear of zero (`EventSpec::screen_margin`, docs/benchmarks.md); recorded walks have an
+/// observer and sample every step on DOP853's dense output. The two must be the same walks to
+/// the bit: every version, every subject, with and without the contact checks.
+#[test]
+fn unrecorded_walks_equal_recorded_ones_to_the_bit() {
+    for version in [Version::V1, Version::V2, Version::V3] {
+        let m = VariabilityModel::bundled(version).unwrap();
+        for subject in Subject::ALL {
+            let f = Gait::bundled(subject).unwrap();
+            for contact_checks in [true, false] {
+                let settings = WalkSettings {
+                    contact_checks,
+                    ..WalkSettings::default()
+                };
+                // Version 1 falls within a few steps: more of its walks, as cheap.
+                let sims = if version == Version::V1 { 0..12 } else { 0..3 };
+                for sim in sims {
+                    let stream = study_stream(subject, sim);
+                    let plain = walk_version_with(&f, &m, &settings, 60, 2016, stream, None);
+                    let mut trajectories = Vec::new();
+                    let recorded = walk_version_with(
+                        &f,
+                        &m,
+                        &settings,
+                        60,
+                        2016,
+                        stream,
+                        Some(&mut trajectories),
+                    );
+                    // Compared through their printed form: a fall's time may be NaN, and
+                    // floats print with every digit that distinguishes them.
+                    assert_eq!(
+                        format!("{:?} {:?}", plain.record, plain.draws),
+                        format!("{:?} {:?}", recorded.record, recorded.draws),
+                        "{version:?} {subject:?} sim {sim} contact checks {contact_checks}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -1,7 +1,9 @@
 //! Multi-step walks of the human model and how they end (docs/reproduction.md).
 
 use crate::human::gait::Gait;
-use biped_hybrid::step::{Actuation, DynamicsAt, StepFailure, StepOptions, split, step_observed};
+use biped_hybrid::step::{
+    Actuation, DynamicsAt, StepFailure, StepOptions, split, step, step_observed,
+};
 use biped_model::{Human6, Model};
 use nalgebra::{SVector, Vector2};
 use serde::Serialize;
@@ -235,15 +237,18 @@ pub fn walk<A: Actuation<6>>(
         // Dense-output samples (t, x) of the step; the ground reaction is evaluated after the
         // step, when the actuation is free again (it is borrowed by the integration).
         let mut samples: Vec<(f64, SVector<f64, 12>)> = Vec::new();
-        let recording = trajectories.is_some();
-        let result = step_observed::<_, _, 6, 8, 12>(model, actuation, &q, &dq, opts, &mut |d| {
-            if recording {
+        // Unrecorded steps go without an observer: the integrator then computes its dense
+        // output only where the events need it (the same step: docs/benchmarks.md).
+        let result = if trajectories.is_some() {
+            step_observed::<_, _, 6, 8, 12>(model, actuation, &q, &dq, opts, &mut |d| {
                 for k in 0..4 {
                     let t = d.t_start() + (d.t_end() - d.t_start()) * k as f64 / 4.0;
                     samples.push((t, d.eval(t)));
                 }
-            }
-        });
+            })
+        } else {
+            step::<_, _, 6, 8, 12>(model, actuation, &q, &dq, opts)
+        };
         match result {
             Ok(s) => {
                 if let Some(list) = trajectories.as_deref_mut() {

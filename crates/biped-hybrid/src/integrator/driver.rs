@@ -103,10 +103,41 @@ impl Integrator {
         // One monomorphised driver per method: no per-stage dispatch on the hot path.
         match self.opts.method {
             Method::DormandPrince54 => {
-                self.run::<D, Dp54, S, E, O>(sys, events, t0, x0, t_end, observer)
+                self.run::<D, Dp54, S, E, O>(sys, events, t0, x0, t_end, Some(observer))
             }
             Method::DormandPrince853 => {
-                self.run::<D, Dop853, S, E, O>(sys, events, t0, x0, t_end, observer)
+                self.run::<D, Dop853, S, E, O>(sys, events, t0, x0, t_end, Some(observer))
+            }
+        }
+    }
+
+    /// [`Integrator::integrate`] without an observer. With nobody to see the dense output, a
+    /// DOP853 step computes it (three more evaluations of the system) only when its events need
+    /// it: when every sampled event has a finite [`EventSpec::screen_margin`](super::EventSpec::screen_margin),
+    /// a step whose events stay clear of zero by their margins on the cubic Hermite interpolant
+    /// is passed on that (docs/benchmarks.md). The result is the same as
+    /// [`Integrator::integrate`]'s while the margins hold, with one difference: a step whose
+    /// skipped dense-output stages would have been non-finite (or failed) is not rejected for
+    /// them.
+    pub fn integrate_unobserved<const D: usize, S, E>(
+        &self,
+        sys: &mut S,
+        events: &mut E,
+        t0: f64,
+        x0: SVector<f64, D>,
+        t_end: f64,
+    ) -> Result<Solution<D>, IntegrationError<S::Error>>
+    where
+        S: OdeSystem<D> + ?Sized,
+        E: EventSet<D> + ?Sized,
+    {
+        type Unseen<const D: usize> = fn(&DenseStep<D>);
+        match self.opts.method {
+            Method::DormandPrince54 => {
+                self.run::<D, Dp54, S, E, Unseen<D>>(sys, events, t0, x0, t_end, None)
+            }
+            Method::DormandPrince853 => {
+                self.run::<D, Dop853, S, E, Unseen<D>>(sys, events, t0, x0, t_end, None)
             }
         }
     }
@@ -119,7 +150,7 @@ impl Integrator {
         t0: f64,
         x0: SVector<f64, D>,
         t_end: f64,
-        observer: &mut O,
+        mut observer: Option<&mut O>,
     ) -> Result<Solution<D>, IntegrationError<S::Error>>
     where
         M: Scheme<D>,
@@ -166,6 +197,10 @@ impl Integrator {
         }
         // The events at t0 take the rate just computed (contact forces need it).
         let mut ev = EventState::new(events, n_ev, t0, &x0, Some(&k1), &mut stats)?;
+        // Every accepted step's dense output is computed when someone looks at it; else only
+        // when the events need it (see `integrate_unobserved`).
+        let dense_always =
+            !M::DENSE_NEEDS_STAGES || observer.is_some() || (n_ev > 0 && !ev.screenable());
 
         // Below this step size time itself is no longer resolved (or the user's h_min is hit).
         let floor_at = |t: f64| o.h_min.max(16.0 * f64::EPSILON * t.abs().max(t_end.abs()));
@@ -260,9 +295,57 @@ impl Integrator {
                 (err, h_next.min(o.h_max).max(o.h_min))
             };
 
-            // Accepted by the error test: derivative at the new point and dense output.
-            let Some((k_new, r)) = M::complete(&mut rhs, &mut stats, t, t_new, h, &x, &k1, &trial)?
-            else {
+            // Accepted by the error test: derivative at the new point and dense output (for
+            // DOP853 its cubic part first; the rest when needed, below).
+            let x_new = trial.x_new;
+            let completed = match M::complete_end(&mut rhs, &mut stats, t_new, h, &x, &k1, &trial)?
+            {
+                Some((k_new, r)) => {
+                    let mut dense = DenseStep {
+                        t_start: t,
+                        h,
+                        t_end: t_new,
+                        truncated: false,
+                        method: M::METHOD,
+                        r,
+                        x_end: x_new,
+                    };
+                    let mut complete_dense = |dense: &mut DenseStep<D>, stats: &mut Stats| {
+                        M::complete_dense(
+                            &mut rhs,
+                            stats,
+                            t,
+                            h,
+                            &x,
+                            &k1,
+                            &trial,
+                            &k_new,
+                            &mut dense.r,
+                        )
+                    };
+                    if dense_always {
+                        if complete_dense(&mut dense, &mut stats)? {
+                            let g_end = ev.end_values(events, t_new, &x_new, &k_new, &mut stats)?;
+                            Some((k_new, dense, g_end, false))
+                        } else {
+                            None
+                        }
+                    } else {
+                        let g_end = ev.end_values(events, t_new, &x_new, &k_new, &mut stats)?;
+                        // Passed: the events are past this step on its cubic interpolant.
+                        let passed = n_ev == 0
+                            || ev
+                                .screen_step::<D, M, E, _>(events, &dense, &g_end, o, &mut stats)?;
+                        if passed || complete_dense(&mut dense, &mut stats)? {
+                            Some((k_new, dense, g_end, passed))
+                        } else {
+                            None
+                        }
+                    }
+                }
+                None => None,
+            };
+            let Some((k_new, mut dense, g_end, passed)) = completed else {
                 // Only DOP853 evaluates after the error test; a non-finite value there is
                 // handled like a non-finite trial stage.
                 if o.fixed_step {
@@ -279,25 +362,17 @@ impl Integrator {
             }
 
             stats.accepted += 1;
-            let x_new = trial.x_new;
-            let mut dense = DenseStep {
-                t_start: t,
-                h,
-                t_end: t_new,
-                truncated: false,
-                method: M::METHOD,
-                r,
-                x_end: x_new,
-            };
-
             if n_ev > 0
+                && !passed
                 && let Some(hit) =
-                    ev.process_step::<D, M, E, _>(events, &dense, &x_new, &k_new, o, &mut stats)?
+                    ev.process_step::<D, M, E, _>(events, &dense, &x_new, &g_end, o, &mut stats)?
             {
                 dense.t_end = hit.t;
                 dense.x_end = hit.x;
                 dense.truncated = true;
-                observer(&dense);
+                if let Some(observer) = observer.as_deref_mut() {
+                    observer(&dense);
+                }
                 return Ok(Solution {
                     t: hit.t,
                     x: hit.x,
@@ -307,7 +382,9 @@ impl Integrator {
                     event_counts: ev.counts,
                 });
             }
-            observer(&dense);
+            if let Some(observer) = observer.as_deref_mut() {
+                observer(&dense);
+            }
 
             t = t_new;
             x = x_new;

@@ -96,14 +96,106 @@ impl EventState {
         Ok(s)
     }
 
-    /// Scan one accepted step for crossings; report non-terminal ones and return the earliest
-    /// terminal one.
+    /// Whether the interior samples may be screened on a step's cubic interpolant: every
+    /// sampled event has a finite [`EventSpec::screen_margin`].
+    pub(crate) fn screenable(&self) -> bool {
+        self.specs[..self.n]
+            .iter()
+            .all(|s| !s.sampled || s.screen_margin.is_finite())
+    }
+
+    /// The event values at the end `(t_new, x_new)` of an accepted step, with its rate `k_new`.
+    pub(crate) fn end_values<const D: usize, E: EventSet<D> + ?Sized, Er>(
+        &self,
+        events: &mut E,
+        t_new: f64,
+        x_new: &SVector<f64, D>,
+        k_new: &SVector<f64, D>,
+        stats: &mut Stats,
+    ) -> Result<[f64; MAX_EVENTS], IntegrationError<Er>> {
+        let mut g_end = [0.0; MAX_EVENTS];
+        if self.n > 0 {
+            eval_events_with(
+                events,
+                self.n,
+                t_new,
+                x_new,
+                Some(k_new),
+                &mut g_end,
+                stats,
+                None,
+            )?;
+        }
+        Ok(g_end)
+    }
+
+    /// Try to pass an accepted step on its cubic Hermite interpolant `cubic` (end values
+    /// `g_end`): if no armed event crosses and every sampled event's value stays at least its
+    /// [`EventSpec::screen_margin`] from zero at the interior samples, the step has no event and
+    /// every arming decision is the one [`EventState::process_step`] would take on the dense
+    /// output (the values there differ from the cubic's by less than the margin, so their signs
+    /// agree); the state moves past the step and `true` is returned. Otherwise nothing changes
+    /// and `false` says that the step needs its dense output.
+    pub(crate) fn screen_step<const D: usize, M: Scheme<D>, E: EventSet<D> + ?Sized, Er>(
+        &mut self,
+        events: &mut E,
+        cubic: &DenseStep<D>,
+        g_end: &[f64; MAX_EVENTS],
+        o: &IntegratorOptions,
+        stats: &mut Stats,
+    ) -> Result<bool, IntegrationError<Er>> {
+        let n = self.n;
+        let m = o.event_samples;
+        for i in 0..n {
+            if !self.specs[i].sampled
+                && self.armed[i]
+                && crossing(self.specs[i].direction, self.g[i], g_end[i]).is_some()
+            {
+                return Ok(false);
+            }
+        }
+        let mut armed = self.armed;
+        let mut ga = self.g;
+        let mut gb = [0.0; MAX_EVENTS];
+        for j in 1..=m + 1 {
+            if j == m + 1 {
+                gb = *g_end;
+            } else {
+                let tb = cubic.t_start + cubic.h * (j as f64 / (m + 1) as f64);
+                // Through `sample_values` directly: a non-finite value here sends the step to
+                // its dense output, which reports it if it is there too.
+                stats.event_evals += 1;
+                events.sample_values(tb, &M::eval(cubic, tb), &mut gb[..n]);
+            }
+            for i in 0..n {
+                if !self.specs[i].sampled {
+                    continue;
+                }
+                let near = j <= m && !(gb[i].abs() >= self.specs[i].screen_margin);
+                if near || armed[i] && crossing(self.specs[i].direction, ga[i], gb[i]).is_some() {
+                    return Ok(false);
+                }
+            }
+            for i in 0..n {
+                if gb[i] > 0.0 && (self.specs[i].sampled || j == m + 1) {
+                    armed[i] = true;
+                }
+            }
+            ga = gb;
+        }
+        self.armed = armed;
+        self.g = *g_end;
+        Ok(true)
+    }
+
+    /// Scan one accepted step (end values `g_end`) for crossings on its dense output; report
+    /// non-terminal ones and return the earliest terminal one.
     pub(crate) fn process_step<const D: usize, M: Scheme<D>, E: EventSet<D> + ?Sized, Er>(
         &mut self,
         events: &mut E,
         dense: &DenseStep<D>,
         x_new: &SVector<f64, D>,
-        k_new: &SVector<f64, D>,
+        g_end: &[f64; MAX_EVENTS],
         o: &IntegratorOptions,
         stats: &mut Stats,
     ) -> Result<Option<EventHit<D>>, IntegrationError<Er>> {
@@ -114,17 +206,7 @@ impl EventState {
         let mut gb = [0.0; MAX_EVENTS];
         // End-point-only events: bracket over the whole step first, so their crossings can be
         // merged in time order with the sampled ones below.
-        let mut g_end = [0.0; MAX_EVENTS];
-        eval_events_with(
-            events,
-            n,
-            dense.t_end,
-            x_new,
-            Some(k_new),
-            &mut g_end,
-            stats,
-            None,
-        )?;
+        let g_end = *g_end;
         let mut unsampled = [(0.0_f64, 0_usize); MAX_EVENTS];
         let mut nu = 0;
         for i in 0..n {

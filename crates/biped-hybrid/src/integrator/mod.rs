@@ -107,6 +107,16 @@
 //! matters. The location is exact for the interpolant, which is 4th-order accurate with DP5(4) and
 //! 7th-order accurate with DOP853.
 //!
+//! **Screening on the cubic.** DOP853's dense output costs three evaluations of the system per
+//! step beyond the step itself. [`Integrator::integrate_unobserved`] (no observer wants the dense
+//! output) first samples a step's events on the cubic Hermite interpolant of its end points and
+//! their derivatives, which is free; if no armed event crosses and every sampled event stays at
+//! least its [`EventSpec::screen_margin`] from zero, the step is passed, with the same arming
+//! decisions the dense output would give (their values differ by less than the margin). Otherwise
+//! the three stages are evaluated and the step is sampled and located on the dense output as
+//! always. Where the margins exceed the cubic's error, the result is bit for bit that of
+//! [`Integrator::integrate`].
+//!
 //! # Allocation
 //!
 //! All workspace is fixed size (stage vectors `SVector<f64, D>`, event buffers

@@ -54,7 +54,7 @@ pub enum Direction {
 }
 
 /// Direction, arming and terminal flags of one event function.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EventSpec {
     /// Which crossings count.
     pub direction: Direction,
@@ -68,6 +68,16 @@ pub struct EventSpec {
     /// step's end points only (for expensive functions that cannot cross twice within a step,
     /// such as contact forces); [`EventSet::sample_values`] then need not compute it.
     pub sampled: bool,
+    /// How far from zero the event's value must stay at a step's interior sample points for the
+    /// integrator to take those samples from the step's cubic Hermite interpolant (end points
+    /// and their derivatives) instead of the method's dense output, which for DOP853 costs three
+    /// more evaluations of the system. A step whose cubic samples come nearer than this, or
+    /// cross, is sampled again on the dense output, so the result is the same as with the dense
+    /// output whenever the margin exceeds the cubic's error in the event's value (choose it well
+    /// above: docs/benchmarks.md). Infinite (the default): always the dense output. Only
+    /// integrations without an observer ([`Integrator::integrate_unobserved`](super::Integrator::integrate_unobserved))
+    /// screen, and only when every sampled event has a finite margin.
+    pub screen_margin: f64,
 }
 
 impl EventSpec {
@@ -78,6 +88,7 @@ impl EventSpec {
             arm_when_positive: false,
             terminal: true,
             sampled: true,
+            screen_margin: f64::INFINITY,
         }
     }
 
@@ -88,12 +99,20 @@ impl EventSpec {
             arm_when_positive: false,
             terminal: false,
             sampled: true,
+            screen_margin: f64::INFINITY,
         }
     }
 
     /// The same event, bracketed between step end points only (see [`EventSpec::sampled`]).
     pub const fn endpoints_only(mut self) -> Self {
         self.sampled = false;
+        self
+    }
+
+    /// The same event, its interior samples screened on the cubic interpolant while they stay
+    /// `margin` or more from zero (see [`EventSpec::screen_margin`]).
+    pub const fn screened_within(mut self, margin: f64) -> Self {
+        self.screen_margin = margin;
         self
     }
 

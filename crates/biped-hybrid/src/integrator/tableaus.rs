@@ -275,19 +275,39 @@ pub(crate) trait Scheme<const D: usize> {
         o: &IntegratorOptions,
     ) -> Result<Trial<D, Self::Stages>, Er>;
 
+    /// Whether the dense output needs evaluations of its own ([`Scheme::complete_dense`]).
+    const DENSE_NEEDS_STAGES: bool;
+
     /// Complete a step accepted by the error test: the derivative at the new point (the first
-    /// stage of the next step) and the dense-output coefficients; `None` if a value needed for
-    /// them is not finite.
-    fn complete<Er>(
+    /// stage of the next step) and the dense-output coefficients, of which, when
+    /// [`Scheme::DENSE_NEEDS_STAGES`], only the cubic Hermite part `r0…r3` (the rest zero: the
+    /// cubic Hermite interpolant of the end points and their derivatives); `None` if a value
+    /// needed for them is not finite.
+    fn complete_end<Er>(
         rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
         stats: &mut Stats,
-        t: f64,
         t_new: f64,
         h: f64,
         x: &SVector<f64, D>,
         k1: &SVector<f64, D>,
         trial: &Trial<D, Self::Stages>,
     ) -> Result<Option<(SVector<f64, D>, DenseCoeffs<D>)>, Er>;
+
+    /// The rest of the dense-output coefficients (`r4…r7`) into `r`, after
+    /// [`Scheme::complete_end`] gave `k_new` and `r0…r3`; `false` if a value needed for them is
+    /// not finite. Nothing to do when not [`Scheme::DENSE_NEEDS_STAGES`].
+    #[allow(clippy::too_many_arguments)]
+    fn complete_dense<Er>(
+        rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
+        stats: &mut Stats,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, D>,
+        k1: &SVector<f64, D>,
+        trial: &Trial<D, Self::Stages>,
+        k_new: &SVector<f64, D>,
+        r: &mut DenseCoeffs<D>,
+    ) -> Result<bool, Er>;
 }
 
 /// Dormand–Prince 5(4), `DOPRI5`.
@@ -353,11 +373,12 @@ impl<const D: usize> Scheme<D> for Dp54 {
         })
     }
 
+    const DENSE_NEEDS_STAGES: bool = false;
+
     #[inline(always)]
-    fn complete<Er>(
+    fn complete_end<Er>(
         _rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
         _stats: &mut Stats,
-        _t: f64,
         _t_new: f64,
         h: f64,
         x: &SVector<f64, D>,
@@ -381,6 +402,21 @@ impl<const D: usize> Scheme<D> for Dp54 {
                 zero,
             ],
         )))
+    }
+
+    #[inline(always)]
+    fn complete_dense<Er>(
+        _rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
+        _stats: &mut Stats,
+        _t: f64,
+        _h: f64,
+        _x: &SVector<f64, D>,
+        _k1: &SVector<f64, D>,
+        _trial: &Trial<D, Self::Stages>,
+        _k_new: &SVector<f64, D>,
+        _r: &mut DenseCoeffs<D>,
+    ) -> Result<bool, Er> {
+        Ok(true) // the 4th-order extension uses the step's own stages
     }
 }
 
@@ -507,25 +543,56 @@ impl<const D: usize> Scheme<D> for Dop853 {
         })
     }
 
+    const DENSE_NEEDS_STAGES: bool = true;
+
     #[inline(always)]
-    fn complete<Er>(
+    fn complete_end<Er>(
         rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
         stats: &mut Stats,
-        t: f64,
         t_new: f64,
         h: f64,
         x: &SVector<f64, D>,
         k1: &SVector<f64, D>,
         trial: &Trial<D, Self::Stages>,
     ) -> Result<Option<(SVector<f64, D>, DenseCoeffs<D>)>, Er> {
-        use dop853::*;
-        let [k6, k7, k8, k9, k10, k11, k12] = &trial.k;
         let x_new = &trial.x_new;
         // Stage 13: f at the new point, the first stage of the next step.
         let k13 = rhs(stats, t_new, x_new)?;
         if !all_finite(&k13) {
             return Ok(None);
         }
+        let ydiff = x_new - x;
+        let bspl = k1 * h - ydiff;
+        let zero = SVector::<f64, D>::zeros();
+        Ok(Some((
+            k13,
+            [
+                *x,
+                ydiff,
+                bspl,
+                ydiff - k13 * h - bspl,
+                zero,
+                zero,
+                zero,
+                zero,
+            ],
+        )))
+    }
+
+    #[inline(always)]
+    fn complete_dense<Er>(
+        rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
+        stats: &mut Stats,
+        t: f64,
+        h: f64,
+        x: &SVector<f64, D>,
+        k1: &SVector<f64, D>,
+        trial: &Trial<D, Self::Stages>,
+        k13: &SVector<f64, D>,
+        r: &mut DenseCoeffs<D>,
+    ) -> Result<bool, Er> {
+        use dop853::*;
+        let [k6, k7, k8, k9, k10, k11, k12] = &trial.k;
         // The three extra stages of the 7th-order continuous extension.
         let k14 = rhs(
             stats,
@@ -567,10 +634,8 @@ impl<const D: usize> Scheme<D> for Dop853 {
                 * h),
         )?;
         if !(all_finite(&k14) && all_finite(&k15) && all_finite(&k16)) {
-            return Ok(None);
+            return Ok(false);
         }
-        let ydiff = x_new - x;
-        let bspl = k1 * h - ydiff;
         let r4 = (k1 * D41
             + k6 * D46
             + k7 * D47
@@ -623,10 +688,11 @@ impl<const D: usize> Scheme<D> for Dop853 {
             + k15 * D715
             + k16 * D716)
             * h;
-        Ok(Some((
-            k13,
-            [*x, ydiff, bspl, ydiff - k13 * h - bspl, r4, r5, r6, r7],
-        )))
+        r[4] = r4;
+        r[5] = r5;
+        r[6] = r6;
+        r[7] = r7;
+        Ok(true)
     }
 }
 

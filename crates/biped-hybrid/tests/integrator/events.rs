@@ -540,3 +540,76 @@ fn non_terminal_events_repeat_and_arming_resets() {
         }
     }
 }
+
+/// `integrate_unobserved` passes a DOP853 step on its cubic interpolant while every sampled
+/// event stays its `screen_margin` from zero, else samples it on the dense output: the same
+/// solution, events and counts as `integrate` to the bit, with fewer evaluations; an event
+/// without a margin keeps the dense output on every step.
+#[test]
+fn unobserved_integration_screens_on_the_cubic_with_the_same_result() {
+    for method in METHODS {
+        for margin in [1e-3, f64::INFINITY] {
+            // Non-terminal crossings of cos t + 0.3 (both ways) and shallow dips of
+            // cos t + 1 − 1e-5 below zero near t = π, 3π, …, until the terminal t = 20.
+            let run = |observed: bool| {
+                let spec = |s: EventSpec| s.screened_within(margin);
+                let mut ev = StateEvents([
+                    (
+                        spec(EventSpec::non_terminal(Direction::Either)),
+                        |_t, x: &Vector2<f64>| x[0] + 0.3,
+                    ),
+                    (
+                        spec(EventSpec::non_terminal(Direction::Either)),
+                        |_t, x: &Vector2<f64>| x[0] + 1.0 - 1e-5,
+                    ),
+                    (
+                        spec(EventSpec::terminal(Direction::Falling)),
+                        |t, _x: &Vector2<f64>| 20.0 - t,
+                    ),
+                ]);
+                let o = base(method);
+                let integrator = Integrator::new(o).unwrap();
+                let x0 = Vector2::new(1.0, 0.0);
+                if observed {
+                    integrator
+                        .integrate(&mut oscillator(), &mut ev, 0.0, x0, 30.0, &mut no_observer)
+                        .unwrap()
+                } else {
+                    integrator
+                        .integrate_unobserved(&mut oscillator(), &mut ev, 0.0, x0, 30.0)
+                        .unwrap()
+                }
+            };
+            let (seen, unseen) = (run(true), run(false));
+            assert_eq!(seen.t, unseen.t, "{method:?} margin {margin}");
+            assert_eq!(seen.x, unseen.x);
+            assert_eq!(seen.event, unseen.event);
+            assert_eq!(seen.event_counts, unseen.event_counts);
+            assert_eq!(seen.stats.accepted, unseen.stats.accepted);
+            assert!(seen.event_counts[0] >= 6, "{:?}", seen.event_counts);
+            let saves = method == Method::DormandPrince853 && margin.is_finite();
+            if saves {
+                assert!(unseen.stats.rhs_evals < seen.stats.rhs_evals);
+            } else {
+                assert_eq!(unseen.stats.rhs_evals, seen.stats.rhs_evals);
+            }
+        }
+    }
+}
+
+/// Events given as plain functions of (t, x).
+struct StateEvents<const N: usize>([(EventSpec, fn(f64, &Vector2<f64>) -> f64); N]);
+
+impl<const N: usize> EventSet<2> for StateEvents<N> {
+    fn len(&self) -> usize {
+        N
+    }
+    fn values(&mut self, t: f64, x: &Vector2<f64>, out: &mut [f64]) {
+        for (o, (_, g)) in out.iter_mut().zip(&self.0) {
+            *o = g(t, x);
+        }
+    }
+    fn spec(&self, i: usize) -> EventSpec {
+        self.0[i].0
+    }
+}
