@@ -3,8 +3,9 @@
 //! Within one function every node that is used more than once, and every trigonometric factor,
 //! becomes a `let`; `sin` and `cos` of a symbol are computed together with `sin_cos()`, and
 //! those of sums of symbols (the chain's absolute angles) by angle addition from them.
-//! Everything else is inlined. The traversal order depends only on the order of the
-//! outputs and on node ids, so the text is deterministic.
+//! Everything else is inlined. Sums are written as balanced trees (`balanced_sum`), so that
+//! their additions do not wait for each other. The traversal order depends only on the order
+//! of the outputs and on node ids, so the text is deterministic.
 
 use crate::sym::{Arena, Id, Node, Q, Trig};
 use std::collections::HashMap;
@@ -152,9 +153,9 @@ impl<'a> Emitter<'a> {
                 parts.join(" * ")
             }
             Node::Sum(c, ts) => {
-                let mut s = String::new();
+                let mut parts = Vec::new();
                 if !c.is_zero() {
-                    s.push_str(&c.literal());
+                    parts.push(c.literal());
                 }
                 for (t, k) in ts {
                     let body = self.factor(t);
@@ -164,17 +165,10 @@ impl<'a> Emitter<'a> {
                     } else {
                         format!("{} * {body}", mag.literal())
                     };
-                    if s.is_empty() {
-                        if neg {
-                            s.push('-');
-                        }
-                        s.push_str(&term);
-                    } else {
-                        s.push_str(if neg { " - " } else { " + " });
-                        s.push_str(&term);
-                    }
+                    // a + (−b) is a − b to the bit: negation is exact.
+                    parts.push(if neg { format!("-{term}") } else { term });
                 }
-                s
+                balanced_sum(&parts)
             }
         };
         if self.needs_let(id) {
@@ -622,14 +616,65 @@ fn factored_assigns_kept(em: &mut Emitter<'_>, outputs: &[Output], keep: &[bool]
             };
             parts.push(format!("{coef} * {mono}"));
         }
-        assigns.push(format!("{} = {};", o.place, parts.join(" + ")));
+        assigns.push(format!("{} = {};", o.place, balanced_sum(&parts)));
     }
     assigns
+}
+
+/// `parts` summed as a balanced tree, `(a + b) + (c + d)`, instead of left to right: the
+/// additions of a long sum then do not wait for each other (a chain of n dependent additions
+/// costs n times the latency of one; the tree, log₂ n), and the rounding error grows with
+/// log₂ n instead of n.
+fn balanced_sum(parts: &[String]) -> String {
+    match parts {
+        [] => "0.0".to_string(),
+        [one] => one.clone(),
+        [a, b] => match b.strip_prefix('-') {
+            Some(b) => format!("{a} - {b}"),
+            None => format!("{a} + {b}"),
+        },
+        _ => {
+            let (left, right) = parts.split_at(parts.len().div_ceil(2));
+            format!("({}) + ({})", balanced_sum(left), balanced_sum(right))
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A sum is split in halves down to pairs: every term once, in order, nested log₂ n deep,
+    /// a negative term subtracted.
+    #[test]
+    fn sums_are_balanced_trees() {
+        let parts: Vec<String> = (0..7).map(|i| format!("t{i}")).collect();
+        assert_eq!(
+            balanced_sum(&parts),
+            "((t0 + t1) + (t2 + t3)) + ((t4 + t5) + (t6))"
+        );
+        let signed = ["a".to_string(), "-b".to_string()];
+        assert_eq!(balanced_sum(&signed), "a - b");
+        assert_eq!(balanced_sum(&["x".to_string()]), "x");
+        let long: Vec<String> = (0..130).map(|i| format!("t{i}")).collect();
+        let text = balanced_sum(&long);
+        let (mut depth, mut deepest) = (0, 0);
+        for c in text.chars() {
+            match c {
+                '(' => depth += 1,
+                ')' => depth -= 1,
+                _ => {}
+            }
+            deepest = deepest.max(depth);
+        }
+        assert_eq!(deepest, 7, "130 terms nest ⌈log₂ 130⌉ − 1 deep");
+        for i in 0..130 {
+            assert_eq!(
+                text.matches(&format!("t{i})")).count() + text.matches(&format!("t{i} ")).count(),
+                1
+            );
+        }
+    }
 
     /// p.a·p.b·cos q + 2·p.a·p.b·cos q + p.c·cos(p.d)·dq + p.c becomes
     /// k0·cos q + k1·dq + k2 with k0 = 3·p.a·p.b, k1 = p.c·cos(p.d), k2 = p.c.

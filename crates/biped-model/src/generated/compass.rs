@@ -227,7 +227,7 @@ pub fn mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let (sa1, ca1) = (q[1]).sin_cos();
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    d[(0, 0)] = 2.0 * p.m_leg * p.a * p.a + 2.0 * p.m_leg * p.a * p.b + x82 + p.m_hip * p.a * p.a + 2.0 * p.m_hip * p.a * p.b + p.m_hip * p.b * p.b;
+    d[(0, 0)] = ((2.0 * p.m_leg * p.a * p.a + 2.0 * p.m_leg * p.a * p.b) + (x82)) + ((p.m_hip * p.a * p.a + 2.0 * p.m_hip * p.a * p.b) + (p.m_hip * p.b * p.b));
     d[(0, 1)] = -p.m_leg * p.a * p.b * ca3 - p.m_leg * p.b * p.b * ca3;
     d[(1, 1)] = x82;
     d[(1, 0)] = d[(0, 1)];
@@ -251,7 +251,7 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 2>) -> SVector<f64, 2> {
     let mut g = SMatrix::<f64, 2, 1>::zeros();
     let (sa0, ca0) = (q[0]).sin_cos();
     let (sa1, ca1) = (q[1]).sin_cos();
-    g[0] = -2.0 * p.m_leg * p.a * p.g * sa0 - p.m_leg * p.b * p.g * sa0 - p.m_hip * p.a * p.g * sa0 - p.m_hip * p.b * p.g * sa0;
+    g[0] = (-2.0 * p.m_leg * p.a * p.g * sa0 - p.m_leg * p.b * p.g * sa0) + (-p.m_hip * p.a * p.g * sa0 - p.m_hip * p.b * p.g * sa0);
     g[1] = p.m_leg * p.b * p.g * sa1;
     g
 }
@@ -323,8 +323,8 @@ pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 2>) -> (Vector2
     r[1] = p.a * ca3 + p.b * ca3;
     j[(0, 0)] = p.a * ca3 + p.b * ca3;
     j[(1, 0)] = -p.a * sa3 - p.b * sa3;
-    w[0] = p.a * sa3 + p.b * sa3 - p.b * sa5 - p.a * sa5;
-    w[1] = p.a * ca3 + p.b * ca3 - p.b * ca5 - p.a * ca5;
+    w[0] = (p.a * sa3 + p.b * sa3) + (-p.b * sa5 - p.a * sa5);
+    w[1] = (p.a * ca3 + p.b * ca3) + (-p.b * ca5 - p.a * ca5);
     (r, j, w)
 }
 
@@ -340,12 +340,12 @@ pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVe
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    j[(0, 0)] = 2.0 * p.m_leg * p.a * ca3 + p.m_leg * p.b * ca3 + p.m_hip * p.a * ca3 + p.m_hip * p.b * ca3;
-    j[(1, 0)] = -2.0 * p.m_leg * p.a * sa3 - p.m_leg * p.b * sa3 - p.m_hip * p.a * sa3 - p.m_hip * p.b * sa3;
+    j[(0, 0)] = (2.0 * p.m_leg * p.a * ca3 + p.m_leg * p.b * ca3) + (p.m_hip * p.a * ca3 + p.m_hip * p.b * ca3);
+    j[(1, 0)] = (-2.0 * p.m_leg * p.a * sa3 - p.m_leg * p.b * sa3) + (-p.m_hip * p.a * sa3 - p.m_hip * p.b * sa3);
     j[(0, 1)] = -p.m_leg * p.b * ca5;
     j[(1, 1)] = p.m_leg * p.b * sa5;
-    b[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * sa3 - dq[0] * dq[0] * p.m_leg * p.b * sa3 - dq[0] * dq[0] * p.m_hip * p.a * sa3 - dq[0] * dq[0] * p.m_hip * p.b * sa3 + dq[1] * dq[1] * p.m_leg * p.b * sa5;
-    b[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * ca3 - dq[0] * dq[0] * p.m_leg * p.b * ca3 - dq[0] * dq[0] * p.m_hip * p.a * ca3 - dq[0] * dq[0] * p.m_hip * p.b * ca3 + dq[1] * dq[1] * p.m_leg * p.b * ca5;
+    b[0] = ((-2.0 * dq[0] * dq[0] * p.m_leg * p.a * sa3 - dq[0] * dq[0] * p.m_leg * p.b * sa3) + (-dq[0] * dq[0] * p.m_hip * p.a * sa3)) + (-dq[0] * dq[0] * p.m_hip * p.b * sa3 + dq[1] * dq[1] * p.m_leg * p.b * sa5);
+    b[1] = ((-2.0 * dq[0] * dq[0] * p.m_leg * p.a * ca3 - dq[0] * dq[0] * p.m_leg * p.b * ca3) + (-dq[0] * dq[0] * p.m_hip * p.a * ca3)) + (-dq[0] * dq[0] * p.m_hip * p.b * ca3 + dq[1] * dq[1] * p.m_leg * p.b * ca5);
     (j, b)
 }
 
@@ -375,7 +375,7 @@ pub fn kinetic_energy(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> 
     let (sa1, ca1) = (q[1]).sin_cos();
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let value = dq[0] * dq[0] * p.m_leg * p.a * p.a + dq[0] * dq[0] * p.m_leg * p.a * p.b + 0.5 * dq[0] * dq[0] * p.m_leg * p.b * p.b + 0.5 * dq[0] * dq[0] * p.m_hip * p.a * p.a + dq[0] * dq[0] * p.m_hip * p.a * p.b + 0.5 * dq[0] * dq[0] * p.m_hip * p.b * p.b - dq[0] * dq[1] * p.m_leg * p.a * p.b * ca3 - dq[0] * dq[1] * p.m_leg * p.b * p.b * ca3 + 0.5 * dq[1] * dq[1] * p.m_leg * p.b * p.b;
+    let value = (((dq[0] * dq[0] * p.m_leg * p.a * p.a + dq[0] * dq[0] * p.m_leg * p.a * p.b) + (0.5 * dq[0] * dq[0] * p.m_leg * p.b * p.b)) + (0.5 * dq[0] * dq[0] * p.m_hip * p.a * p.a + dq[0] * dq[0] * p.m_hip * p.a * p.b)) + ((0.5 * dq[0] * dq[0] * p.m_hip * p.b * p.b - dq[0] * dq[1] * p.m_leg * p.a * p.b * ca3) + (-dq[0] * dq[1] * p.m_leg * p.b * p.b * ca3 + 0.5 * dq[1] * dq[1] * p.m_leg * p.b * p.b));
     value
 }
 
@@ -383,7 +383,7 @@ pub fn kinetic_energy(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> 
 pub fn potential_energy(p: &Params, q: &SVector<f64, 2>) -> f64 {
     let (sa0, ca0) = (q[0]).sin_cos();
     let (sa1, ca1) = (q[1]).sin_cos();
-    let value = 2.0 * p.m_leg * p.a * p.g * ca0 + p.m_leg * p.b * p.g * ca0 - p.m_leg * p.b * p.g * ca1 + p.m_hip * p.a * p.g * ca0 + p.m_hip * p.b * p.g * ca0;
+    let value = ((2.0 * p.m_leg * p.a * p.g * ca0 + p.m_leg * p.b * p.g * ca0) + (-p.m_leg * p.b * p.g * ca1)) + (p.m_hip * p.a * p.g * ca0 + p.m_hip * p.b * p.g * ca0);
     value
 }
 
@@ -485,8 +485,8 @@ pub fn swing_foot(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    r[0] = p.a * sa3 + p.b * sa3 - p.b * sa5 - p.a * sa5;
-    r[1] = p.a * ca3 + p.b * ca3 - p.b * ca5 - p.a * ca5;
+    r[0] = (p.a * sa3 + p.b * sa3) + (-p.b * sa5 - p.a * sa5);
+    r[1] = (p.a * ca3 + p.b * ca3) + (-p.b * ca5 - p.a * ca5);
     r
 }
 
@@ -515,8 +515,8 @@ pub fn swing_foot_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    r[0] = -dq[0] * dq[0] * p.a * sa3 - dq[0] * dq[0] * p.b * sa3 + dq[1] * dq[1] * p.b * sa5 + dq[1] * dq[1] * p.a * sa5;
-    r[1] = -dq[0] * dq[0] * p.a * ca3 - dq[0] * dq[0] * p.b * ca3 + dq[1] * dq[1] * p.b * ca5 + dq[1] * dq[1] * p.a * ca5;
+    r[0] = (-dq[0] * dq[0] * p.a * sa3 - dq[0] * dq[0] * p.b * sa3) + (dq[1] * dq[1] * p.b * sa5 + dq[1] * dq[1] * p.a * sa5);
+    r[1] = (-dq[0] * dq[0] * p.a * ca3 - dq[0] * dq[0] * p.b * ca3) + (dq[1] * dq[1] * p.b * ca5 + dq[1] * dq[1] * p.a * ca5);
     r
 }
 
@@ -539,14 +539,14 @@ pub fn swing_foot_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 
     let x30 = p.b * ca3;
     let x35 = p.b * ca5;
     let x42 = p.a * ca5;
-    r[0] = x26 + x27 - x33 - x40;
-    r[1] = x29 + x30 - x35 - x42;
+    r[0] = (x26 + x27) + (-x33 - x40);
+    r[1] = (x29 + x30) + (-x35 - x42);
     j[(0, 0)] = x29 + x30;
     j[(1, 0)] = -x26 - x27;
     j[(0, 1)] = -x35 - x42;
     j[(1, 1)] = x33 + x40;
-    b[0] = -dq[0] * dq[0] * p.a * sa3 - dq[0] * dq[0] * p.b * sa3 + dq[1] * dq[1] * p.b * sa5 + dq[1] * dq[1] * p.a * sa5;
-    b[1] = -dq[0] * dq[0] * p.a * ca3 - dq[0] * dq[0] * p.b * ca3 + dq[1] * dq[1] * p.b * ca5 + dq[1] * dq[1] * p.a * ca5;
+    b[0] = (-dq[0] * dq[0] * p.a * sa3 - dq[0] * dq[0] * p.b * sa3) + (dq[1] * dq[1] * p.b * sa5 + dq[1] * dq[1] * p.a * sa5);
+    b[1] = (-dq[0] * dq[0] * p.a * ca3 - dq[0] * dq[0] * p.b * ca3) + (dq[1] * dq[1] * p.b * ca5 + dq[1] * dq[1] * p.a * ca5);
     (r, j, b)
 }
 
@@ -559,8 +559,8 @@ pub fn mass_moment(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    r[0] = 2.0 * p.m_leg * p.a * sa3 + p.m_leg * p.b * sa3 - p.m_leg * p.b * sa5 + p.m_hip * p.a * sa3 + p.m_hip * p.b * sa3;
-    r[1] = 2.0 * p.m_leg * p.a * ca3 + p.m_leg * p.b * ca3 - p.m_leg * p.b * ca5 + p.m_hip * p.a * ca3 + p.m_hip * p.b * ca3;
+    r[0] = ((2.0 * p.m_leg * p.a * sa3 + p.m_leg * p.b * sa3) + (-p.m_leg * p.b * sa5)) + (p.m_hip * p.a * sa3 + p.m_hip * p.b * sa3);
+    r[1] = ((2.0 * p.m_leg * p.a * ca3 + p.m_leg * p.b * ca3) + (-p.m_leg * p.b * ca5)) + (p.m_hip * p.a * ca3 + p.m_hip * p.b * ca3);
     r
 }
 
@@ -573,8 +573,8 @@ pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    j[(0, 0)] = 2.0 * p.m_leg * p.a * ca3 + p.m_leg * p.b * ca3 + p.m_hip * p.a * ca3 + p.m_hip * p.b * ca3;
-    j[(1, 0)] = -2.0 * p.m_leg * p.a * sa3 - p.m_leg * p.b * sa3 - p.m_hip * p.a * sa3 - p.m_hip * p.b * sa3;
+    j[(0, 0)] = (2.0 * p.m_leg * p.a * ca3 + p.m_leg * p.b * ca3) + (p.m_hip * p.a * ca3 + p.m_hip * p.b * ca3);
+    j[(1, 0)] = (-2.0 * p.m_leg * p.a * sa3 - p.m_leg * p.b * sa3) + (-p.m_hip * p.a * sa3 - p.m_hip * p.b * sa3);
     j[(0, 1)] = -p.m_leg * p.b * ca5;
     j[(1, 1)] = p.m_leg * p.b * sa5;
     j
@@ -589,8 +589,8 @@ pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    r[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * sa3 - dq[0] * dq[0] * p.m_leg * p.b * sa3 - dq[0] * dq[0] * p.m_hip * p.a * sa3 - dq[0] * dq[0] * p.m_hip * p.b * sa3 + dq[1] * dq[1] * p.m_leg * p.b * sa5;
-    r[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * ca3 - dq[0] * dq[0] * p.m_leg * p.b * ca3 - dq[0] * dq[0] * p.m_hip * p.a * ca3 - dq[0] * dq[0] * p.m_hip * p.b * ca3 + dq[1] * dq[1] * p.m_leg * p.b * ca5;
+    r[0] = ((-2.0 * dq[0] * dq[0] * p.m_leg * p.a * sa3 - dq[0] * dq[0] * p.m_leg * p.b * sa3) + (-dq[0] * dq[0] * p.m_hip * p.a * sa3)) + (-dq[0] * dq[0] * p.m_hip * p.b * sa3 + dq[1] * dq[1] * p.m_leg * p.b * sa5);
+    r[1] = ((-2.0 * dq[0] * dq[0] * p.m_leg * p.a * ca3 - dq[0] * dq[0] * p.m_leg * p.b * ca3) + (-dq[0] * dq[0] * p.m_hip * p.a * ca3)) + (-dq[0] * dq[0] * p.m_hip * p.b * ca3 + dq[1] * dq[1] * p.m_leg * p.b * ca5);
     r
 }
 
@@ -615,14 +615,14 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
     let x225 = p.m_leg * p.b * ca5;
     let x230 = p.m_hip * p.a * ca3;
     let x231 = p.m_hip * p.b * ca3;
-    r[0] = 2.0 * x219 + x221 - x222 + x227 + x228;
-    r[1] = 2.0 * x220 + x224 - x225 + x230 + x231;
-    j[(0, 0)] = 2.0 * x220 + x224 + x230 + x231;
-    j[(1, 0)] = -2.0 * x219 - x221 - x227 - x228;
+    r[0] = ((2.0 * x219 + x221) + (-x222)) + (x227 + x228);
+    r[1] = ((2.0 * x220 + x224) + (-x225)) + (x230 + x231);
+    j[(0, 0)] = (2.0 * x220 + x224) + (x230 + x231);
+    j[(1, 0)] = (-2.0 * x219 - x221) + (-x227 - x228);
     j[(0, 1)] = -x225;
     j[(1, 1)] = x222;
-    b[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * sa3 - dq[0] * dq[0] * p.m_leg * p.b * sa3 - dq[0] * dq[0] * p.m_hip * p.a * sa3 - dq[0] * dq[0] * p.m_hip * p.b * sa3 + dq[1] * dq[1] * p.m_leg * p.b * sa5;
-    b[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.a * ca3 - dq[0] * dq[0] * p.m_leg * p.b * ca3 - dq[0] * dq[0] * p.m_hip * p.a * ca3 - dq[0] * dq[0] * p.m_hip * p.b * ca3 + dq[1] * dq[1] * p.m_leg * p.b * ca5;
+    b[0] = ((-2.0 * dq[0] * dq[0] * p.m_leg * p.a * sa3 - dq[0] * dq[0] * p.m_leg * p.b * sa3) + (-dq[0] * dq[0] * p.m_hip * p.a * sa3)) + (-dq[0] * dq[0] * p.m_hip * p.b * sa3 + dq[1] * dq[1] * p.m_leg * p.b * sa5);
+    b[1] = ((-2.0 * dq[0] * dq[0] * p.m_leg * p.a * ca3 - dq[0] * dq[0] * p.m_leg * p.b * ca3) + (-dq[0] * dq[0] * p.m_hip * p.a * ca3)) + (-dq[0] * dq[0] * p.m_hip * p.b * ca3 + dq[1] * dq[1] * p.m_leg * p.b * ca5);
     (r, j, b)
 }
 
@@ -640,10 +640,10 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 4, 
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
     let (sa7, ca7) = (sa1 * ca5 + ca1 * sa5, ca1 * ca5 - sa1 * sa5);
     let x195 = p.m_hip + 2.0 * p.m_leg;
-    d[(0, 0)] = 2.0 * p.m_leg * p.a * p.a + 2.0 * p.m_leg * p.a * p.b + x82 + p.m_hip * p.a * p.a + 2.0 * p.m_hip * p.a * p.b + p.m_hip * p.b * p.b;
+    d[(0, 0)] = ((2.0 * p.m_leg * p.a * p.a + 2.0 * p.m_leg * p.a * p.b) + (x82)) + ((p.m_hip * p.a * p.a + 2.0 * p.m_hip * p.a * p.b) + (p.m_hip * p.b * p.b));
     d[(0, 1)] = -p.m_leg * p.a * p.b * ca3 - p.m_leg * p.b * p.b * ca3;
-    d[(0, 2)] = 2.0 * p.m_leg * p.a * ca6 + p.m_leg * p.b * ca6 + p.m_hip * p.a * ca6 + p.m_hip * p.b * ca6;
-    d[(0, 3)] = -2.0 * p.m_leg * p.a * sa6 - p.m_leg * p.b * sa6 - p.m_hip * p.a * sa6 - p.m_hip * p.b * sa6;
+    d[(0, 2)] = (2.0 * p.m_leg * p.a * ca6 + p.m_leg * p.b * ca6) + (p.m_hip * p.a * ca6 + p.m_hip * p.b * ca6);
+    d[(0, 3)] = (-2.0 * p.m_leg * p.a * sa6 - p.m_leg * p.b * sa6) + (-p.m_hip * p.a * sa6 - p.m_hip * p.b * sa6);
     d[(1, 1)] = x82;
     d[(1, 2)] = -p.m_leg * p.b * ca7;
     d[(1, 3)] = p.m_leg * p.b * sa7;
@@ -687,6 +687,6 @@ pub fn extended_angular_momentum(p: &Params, q: &SVector<f64, 2>, base: &Vector2
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (-sa4, ca4);
     let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
-    let value = 2.0 * base.x * dqe[3] * p.m_leg - 2.0 * base.x * dqe[0] * p.m_leg * p.a * sa3 - 2.0 * dqe[3] * about.x * p.m_leg + 2.0 * dqe[0] * about.x * p.m_leg * p.a * sa3 + 2.0 * dqe[3] * p.m_leg * p.a * sa3 - 2.0 * dqe[0] * p.m_leg * p.a * p.a - 2.0 * base.y * dqe[2] * p.m_leg - 2.0 * base.y * dqe[0] * p.m_leg * p.a * ca3 + 2.0 * dqe[2] * about.y * p.m_leg + 2.0 * dqe[0] * about.y * p.m_leg * p.a * ca3 - 2.0 * dqe[2] * p.m_leg * p.a * ca3 - base.x * dqe[0] * p.m_leg * p.b * sa3 + base.x * dqe[1] * p.m_leg * p.b * sa5 + dqe[0] * about.x * p.m_leg * p.b * sa3 - dqe[1] * about.x * p.m_leg * p.b * sa5 - 2.0 * dqe[0] * p.m_leg * p.a * p.b + dqe[1] * p.m_leg * p.a * p.b * ca7 + dqe[3] * p.m_leg * p.b * sa3 - dqe[0] * p.m_leg * p.b * p.b + dqe[1] * p.m_leg * p.b * p.b * ca7 - dqe[3] * p.m_leg * p.b * sa5 + dqe[0] * p.m_leg * p.a * p.b * ca7 + dqe[0] * p.m_leg * p.b * p.b * ca7 - dqe[1] * p.m_leg * p.b * p.b - base.y * dqe[0] * p.m_leg * p.b * ca3 + base.y * dqe[1] * p.m_leg * p.b * ca5 + dqe[0] * about.y * p.m_leg * p.b * ca3 - dqe[1] * about.y * p.m_leg * p.b * ca5 - dqe[2] * p.m_leg * p.b * ca3 + dqe[2] * p.m_leg * p.b * ca5 + base.x * dqe[3] * p.m_hip - base.x * dqe[0] * p.m_hip * p.a * sa3 - dqe[3] * about.x * p.m_hip + dqe[0] * about.x * p.m_hip * p.a * sa3 + dqe[3] * p.m_hip * p.a * sa3 - dqe[0] * p.m_hip * p.a * p.a - base.y * dqe[2] * p.m_hip - base.y * dqe[0] * p.m_hip * p.a * ca3 + dqe[2] * about.y * p.m_hip + dqe[0] * about.y * p.m_hip * p.a * ca3 - dqe[2] * p.m_hip * p.a * ca3 - base.x * dqe[0] * p.m_hip * p.b * sa3 + dqe[0] * about.x * p.m_hip * p.b * sa3 - 2.0 * dqe[0] * p.m_hip * p.a * p.b + dqe[3] * p.m_hip * p.b * sa3 - dqe[0] * p.m_hip * p.b * p.b - base.y * dqe[0] * p.m_hip * p.b * ca3 + dqe[0] * about.y * p.m_hip * p.b * ca3 - dqe[2] * p.m_hip * p.b * ca3;
+    let value = (((((2.0 * base.x * dqe[3] * p.m_leg - 2.0 * base.x * dqe[0] * p.m_leg * p.a * sa3) + (-2.0 * dqe[3] * about.x * p.m_leg + 2.0 * dqe[0] * about.x * p.m_leg * p.a * sa3)) + ((2.0 * dqe[3] * p.m_leg * p.a * sa3 - 2.0 * dqe[0] * p.m_leg * p.a * p.a) + (-2.0 * base.y * dqe[2] * p.m_leg))) + (((-2.0 * base.y * dqe[0] * p.m_leg * p.a * ca3 + 2.0 * dqe[2] * about.y * p.m_leg) + (2.0 * dqe[0] * about.y * p.m_leg * p.a * ca3)) + ((-2.0 * dqe[2] * p.m_leg * p.a * ca3 - base.x * dqe[0] * p.m_leg * p.b * sa3) + (base.x * dqe[1] * p.m_leg * p.b * sa5)))) + ((((dqe[0] * about.x * p.m_leg * p.b * sa3 - dqe[1] * about.x * p.m_leg * p.b * sa5) + (-2.0 * dqe[0] * p.m_leg * p.a * p.b)) + ((dqe[1] * p.m_leg * p.a * p.b * ca7 + dqe[3] * p.m_leg * p.b * sa3) + (-dqe[0] * p.m_leg * p.b * p.b))) + (((dqe[1] * p.m_leg * p.b * p.b * ca7 - dqe[3] * p.m_leg * p.b * sa5) + (dqe[0] * p.m_leg * p.a * p.b * ca7)) + ((dqe[0] * p.m_leg * p.b * p.b * ca7 - dqe[1] * p.m_leg * p.b * p.b) + (-base.y * dqe[0] * p.m_leg * p.b * ca3))))) + (((((base.y * dqe[1] * p.m_leg * p.b * ca5 + dqe[0] * about.y * p.m_leg * p.b * ca3) + (-dqe[1] * about.y * p.m_leg * p.b * ca5)) + ((-dqe[2] * p.m_leg * p.b * ca3 + dqe[2] * p.m_leg * p.b * ca5) + (base.x * dqe[3] * p.m_hip))) + (((-base.x * dqe[0] * p.m_hip * p.a * sa3 - dqe[3] * about.x * p.m_hip) + (dqe[0] * about.x * p.m_hip * p.a * sa3)) + ((dqe[3] * p.m_hip * p.a * sa3 - dqe[0] * p.m_hip * p.a * p.a) + (-base.y * dqe[2] * p.m_hip)))) + ((((-base.y * dqe[0] * p.m_hip * p.a * ca3 + dqe[2] * about.y * p.m_hip) + (dqe[0] * about.y * p.m_hip * p.a * ca3)) + ((-dqe[2] * p.m_hip * p.a * ca3 - base.x * dqe[0] * p.m_hip * p.b * sa3) + (dqe[0] * about.x * p.m_hip * p.b * sa3))) + (((-2.0 * dqe[0] * p.m_hip * p.a * p.b + dqe[3] * p.m_hip * p.b * sa3) + (-dqe[0] * p.m_hip * p.b * p.b)) + ((-base.y * dqe[0] * p.m_hip * p.b * ca3 + dqe[0] * about.y * p.m_hip * p.b * ca3) + (-dqe[2] * p.m_hip * p.b * ca3)))));
     value
 }

@@ -241,7 +241,7 @@ pub fn mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (-sa4, ca4);
     let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
-    d[(0, 0)] = p.inertia + 2.0 * p.m_leg * p.radius * p.radius + 4.0 * p.m_leg * p.l * p.radius * ca3 - 2.0 * p.m_leg * p.c * p.radius * ca3 + 2.0 * p.m_leg * p.l * p.l - 2.0 * p.m_leg * p.c * p.l + x102 + p.m_hip * p.radius * p.radius + 2.0 * p.m_hip * p.l * p.radius * ca3 + p.m_hip * p.l * p.l;
+    d[(0, 0)] = (((p.inertia + 2.0 * p.m_leg * p.radius * p.radius) + (4.0 * p.m_leg * p.l * p.radius * ca3)) + (-2.0 * p.m_leg * p.c * p.radius * ca3 + 2.0 * p.m_leg * p.l * p.l)) + (((-2.0 * p.m_leg * p.c * p.l + x102) + (p.m_hip * p.radius * p.radius)) + (2.0 * p.m_hip * p.l * p.radius * ca3 + p.m_hip * p.l * p.l));
     d[(0, 1)] = -p.m_leg * p.c * p.radius * ca5 - p.m_leg * p.c * p.l * ca7;
     d[(1, 1)] = p.inertia + x102;
     d[(1, 0)] = d[(0, 1)];
@@ -259,7 +259,7 @@ pub fn coriolis_matrix(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) ->
     let (sa5, ca5) = (-sa4, ca4);
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
     let (sa7, ca7) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    c[(0, 0)] = -2.0 * dq[0] * p.m_leg * p.l * p.radius * sa3 + dq[0] * p.m_leg * p.c * p.radius * sa3 - dq[0] * p.m_hip * p.l * p.radius * sa3;
+    c[(0, 0)] = (-2.0 * dq[0] * p.m_leg * p.l * p.radius * sa3 + dq[0] * p.m_leg * p.c * p.radius * sa3) + (-dq[0] * p.m_hip * p.l * p.radius * sa3);
     c[(0, 1)] = -dq[1] * p.m_leg * p.c * p.l * sa6 + dq[1] * p.m_leg * p.c * p.radius * sa7;
     c[(1, 0)] = dq[0] * p.m_leg * p.c * p.l * sa6;
     c
@@ -271,7 +271,7 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 2>) -> SVector<f64, 2> {
     let (sa0, ca0) = (p.slope).sin_cos();
     let (sa1, ca1) = (q[0]).sin_cos();
     let (sa2, ca2) = (q[1]).sin_cos();
-    g[0] = -2.0 * p.m_leg * p.radius * p.g * sa0 - 2.0 * p.m_leg * p.l * p.g * sa1 + p.m_leg * p.c * p.g * sa1 - p.m_hip * p.radius * p.g * sa0 - p.m_hip * p.l * p.g * sa1;
+    g[0] = ((-2.0 * p.m_leg * p.radius * p.g * sa0 - 2.0 * p.m_leg * p.l * p.g * sa1) + (p.m_leg * p.c * p.g * sa1)) + (-p.m_hip * p.radius * p.g * sa0 - p.m_hip * p.l * p.g * sa1);
     g[1] = p.m_leg * p.c * p.g * sa2;
     g
 }
@@ -291,7 +291,7 @@ pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64
     d[(0, 0)] = k.0[0] + k.0[1] * ca3;
     d[(0, 1)] = k.0[2] * ca5 + k.0[3] * ca7;
     d[(1, 1)] = k.0[4];
-    h[0] = k.0[5] * dq[0] * dq[0] * sa3 + k.0[3] * dq[1] * dq[1] * sa7 + k.0[6] * dq[1] * dq[1] * sa5 + k.0[7] + k.0[8] * sa0;
+    h[0] = ((k.0[5] * dq[0] * dq[0] * sa3 + k.0[3] * dq[1] * dq[1] * sa7) + (k.0[6] * dq[1] * dq[1] * sa5)) + (k.0[7] + k.0[8] * sa0);
     h[1] = k.0[9] * dq[0] * dq[0] * sa7 + k.0[10] * sa4;
     d[(1, 0)] = d[(0, 1)];
     (d, h)
@@ -320,8 +320,8 @@ pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq
     let g0x32 = p.radius + p.l * ca3;
     d[(0, 0)] = k.0[0] + k.0[1] * ca3;
     d[(0, 1)] = k.0[2] * ca5 + k.0[3] * ca7;
-    h[0] = k.0[5] * dq[0] * dq[0] * sa3 + k.0[3] * dq[1] * dq[1] * sa7 + k.0[6] * dq[1] * dq[1] * sa5 + k.0[7] + k.0[8] * sa0;
-    r[0] = q[0] * p.radius - p.radius * p.slope + g0x29;
+    h[0] = ((k.0[5] * dq[0] * dq[0] * sa3 + k.0[3] * dq[1] * dq[1] * sa7) + (k.0[6] * dq[1] * dq[1] * sa5)) + (k.0[7] + k.0[8] * sa0);
+    r[0] = (q[0] * p.radius - p.radius * p.slope) + (g0x29);
     r[1] = g0x32;
     j[(0, 0)] = g0x32;
     j[(1, 0)] = -g0x29;
@@ -343,11 +343,11 @@ pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 2>) -> (Vector2
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    r[0] = q[0] * p.radius - p.radius * p.slope + p.l * sa3;
+    r[0] = (q[0] * p.radius - p.radius * p.slope) + (p.l * sa3);
     r[1] = p.radius + p.l * ca3;
     j[(0, 0)] = p.radius + p.l * ca3;
     j[(1, 0)] = -p.l * sa3;
-    w[0] = q[0] * p.radius - p.radius * p.slope + p.l * sa3 - p.l * sa5;
+    w[0] = (q[0] * p.radius - p.radius * p.slope) + (p.l * sa3 - p.l * sa5);
     w[1] = p.l * ca3 - p.l * ca5;
     (r, j, w)
 }
@@ -364,12 +364,12 @@ pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVe
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    j[(0, 0)] = 2.0 * p.m_leg * p.radius + p.m_hip * p.radius + 2.0 * p.m_leg * p.l * ca3 - p.m_leg * p.c * ca3 + p.m_hip * p.l * ca3;
-    j[(1, 0)] = -2.0 * p.m_leg * p.l * sa3 + p.m_leg * p.c * sa3 - p.m_hip * p.l * sa3;
+    j[(0, 0)] = ((2.0 * p.m_leg * p.radius + p.m_hip * p.radius) + (2.0 * p.m_leg * p.l * ca3)) + (-p.m_leg * p.c * ca3 + p.m_hip * p.l * ca3);
+    j[(1, 0)] = (-2.0 * p.m_leg * p.l * sa3 + p.m_leg * p.c * sa3) + (-p.m_hip * p.l * sa3);
     j[(0, 1)] = -p.m_leg * p.c * ca5;
     j[(1, 1)] = p.m_leg * p.c * sa5;
-    b[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * sa3 + dq[0] * dq[0] * p.m_leg * p.c * sa3 - dq[0] * dq[0] * p.m_hip * p.l * sa3 + dq[1] * dq[1] * p.m_leg * p.c * sa5;
-    b[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * ca3 + dq[0] * dq[0] * p.m_leg * p.c * ca3 - dq[0] * dq[0] * p.m_hip * p.l * ca3 + dq[1] * dq[1] * p.m_leg * p.c * ca5;
+    b[0] = (-2.0 * dq[0] * dq[0] * p.m_leg * p.l * sa3 + dq[0] * dq[0] * p.m_leg * p.c * sa3) + (-dq[0] * dq[0] * p.m_hip * p.l * sa3 + dq[1] * dq[1] * p.m_leg * p.c * sa5);
+    b[1] = (-2.0 * dq[0] * dq[0] * p.m_leg * p.l * ca3 + dq[0] * dq[0] * p.m_leg * p.c * ca3) + (-dq[0] * dq[0] * p.m_hip * p.l * ca3 + dq[1] * dq[1] * p.m_leg * p.c * ca5);
     (j, b)
 }
 
@@ -408,7 +408,7 @@ pub fn kinetic_energy(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> 
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (-sa4, ca4);
     let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
-    let value = 0.5 * dq[0] * dq[0] * p.inertia + dq[0] * dq[0] * p.m_leg * p.radius * p.radius + 2.0 * dq[0] * dq[0] * p.m_leg * p.l * p.radius * ca3 - dq[0] * dq[0] * p.m_leg * p.c * p.radius * ca3 + dq[0] * dq[0] * p.m_leg * p.l * p.l - dq[0] * dq[0] * p.m_leg * p.c * p.l + 0.5 * dq[0] * dq[0] * p.m_leg * p.c * p.c + 0.5 * dq[0] * dq[0] * p.m_hip * p.radius * p.radius + dq[0] * dq[0] * p.m_hip * p.l * p.radius * ca3 + 0.5 * dq[0] * dq[0] * p.m_hip * p.l * p.l - dq[0] * dq[1] * p.m_leg * p.c * p.radius * ca5 - dq[0] * dq[1] * p.m_leg * p.c * p.l * ca7 + 0.5 * dq[1] * dq[1] * p.inertia + 0.5 * dq[1] * dq[1] * p.m_leg * p.c * p.c;
+    let value = (((0.5 * dq[0] * dq[0] * p.inertia + dq[0] * dq[0] * p.m_leg * p.radius * p.radius) + (2.0 * dq[0] * dq[0] * p.m_leg * p.l * p.radius * ca3 - dq[0] * dq[0] * p.m_leg * p.c * p.radius * ca3)) + ((dq[0] * dq[0] * p.m_leg * p.l * p.l - dq[0] * dq[0] * p.m_leg * p.c * p.l) + (0.5 * dq[0] * dq[0] * p.m_leg * p.c * p.c))) + (((0.5 * dq[0] * dq[0] * p.m_hip * p.radius * p.radius + dq[0] * dq[0] * p.m_hip * p.l * p.radius * ca3) + (0.5 * dq[0] * dq[0] * p.m_hip * p.l * p.l - dq[0] * dq[1] * p.m_leg * p.c * p.radius * ca5)) + ((-dq[0] * dq[1] * p.m_leg * p.c * p.l * ca7 + 0.5 * dq[1] * dq[1] * p.inertia) + (0.5 * dq[1] * dq[1] * p.m_leg * p.c * p.c)));
     value
 }
 
@@ -417,7 +417,7 @@ pub fn potential_energy(p: &Params, q: &SVector<f64, 2>) -> f64 {
     let (sa0, ca0) = (p.slope).sin_cos();
     let (sa1, ca1) = (q[0]).sin_cos();
     let (sa2, ca2) = (q[1]).sin_cos();
-    let value = -2.0 * q[0] * p.m_leg * p.radius * p.g * sa0 + 2.0 * p.m_leg * p.radius * p.slope * p.g * sa0 + 2.0 * p.m_leg * p.l * p.g * ca1 - p.m_leg * p.c * p.g * ca1 + 2.0 * p.m_leg * p.radius * p.g * ca0 - p.m_leg * p.c * p.g * ca2 - q[0] * p.m_hip * p.radius * p.g * sa0 + p.m_hip * p.radius * p.slope * p.g * sa0 + p.m_hip * p.l * p.g * ca1 + p.m_hip * p.radius * p.g * ca0;
+    let value = (((-2.0 * q[0] * p.m_leg * p.radius * p.g * sa0 + 2.0 * p.m_leg * p.radius * p.slope * p.g * sa0) + (2.0 * p.m_leg * p.l * p.g * ca1)) + (-p.m_leg * p.c * p.g * ca1 + 2.0 * p.m_leg * p.radius * p.g * ca0)) + (((-p.m_leg * p.c * p.g * ca2 - q[0] * p.m_hip * p.radius * p.g * sa0) + (p.m_hip * p.radius * p.slope * p.g * sa0)) + (p.m_hip * p.l * p.g * ca1 + p.m_hip * p.radius * p.g * ca0));
     value
 }
 
@@ -434,7 +434,7 @@ pub fn hip(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let (sa1, ca1) = (p.slope).sin_cos();
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    r[0] = q[0] * p.radius - p.radius * p.slope + p.l * sa3;
+    r[0] = (q[0] * p.radius - p.radius * p.slope) + (p.l * sa3);
     r[1] = p.radius + p.l * ca3;
     r
 }
@@ -474,7 +474,7 @@ pub fn hip_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> 
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x29 = p.l * sa3;
     let x32 = p.radius + p.l * ca3;
-    r[0] = q[0] * p.radius - p.radius * p.slope + x29;
+    r[0] = (q[0] * p.radius - p.radius * p.slope) + (x29);
     r[1] = x32;
     j[(0, 0)] = x32;
     j[(1, 0)] = -x29;
@@ -524,8 +524,8 @@ pub fn swing_center(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    r[0] = q[0] * p.radius - p.radius * p.slope + p.l * sa3 - p.l * sa5;
-    r[1] = p.radius + p.l * ca3 - p.l * ca5;
+    r[0] = (q[0] * p.radius - p.radius * p.slope) + (p.l * sa3 - p.l * sa5);
+    r[1] = (p.radius + p.l * ca3) + (-p.l * ca5);
     r
 }
 
@@ -574,8 +574,8 @@ pub fn swing_center_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64
     let x47 = p.l * sa5;
     let x30 = p.l * ca3;
     let x49 = p.l * ca5;
-    r[0] = q[0] * p.radius - p.radius * p.slope + x29 - x47;
-    r[1] = p.radius + x30 - x49;
+    r[0] = (q[0] * p.radius - p.radius * p.slope) + (x29 - x47);
+    r[1] = (p.radius + x30) + (-x49);
     j[(0, 0)] = p.radius + x30;
     j[(1, 0)] = -x29;
     j[(0, 1)] = -x49;
@@ -594,7 +594,7 @@ pub fn swing_foot_bottom(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    r[0] = q[0] * p.radius - p.radius * p.slope + p.l * sa3 - p.l * sa5;
+    r[0] = (q[0] * p.radius - p.radius * p.slope) + (p.l * sa3 - p.l * sa5);
     r[1] = p.l * ca3 - p.l * ca5;
     r
 }
@@ -644,7 +644,7 @@ pub fn swing_foot_bottom_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVecto
     let x47 = p.l * sa5;
     let x30 = p.l * ca3;
     let x49 = p.l * ca5;
-    r[0] = q[0] * p.radius - p.radius * p.slope + x29 - x47;
+    r[0] = (q[0] * p.radius - p.radius * p.slope) + (x29 - x47);
     r[1] = x30 - x49;
     j[(0, 0)] = p.radius + x30;
     j[(1, 0)] = -x29;
@@ -664,8 +664,8 @@ pub fn mass_moment(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    r[0] = 2.0 * q[0] * p.m_leg * p.radius - 2.0 * p.m_leg * p.radius * p.slope + 2.0 * p.m_leg * p.l * sa3 - p.m_leg * p.c * sa3 - p.m_leg * p.c * sa5 + q[0] * p.m_hip * p.radius - p.m_hip * p.radius * p.slope + p.m_hip * p.l * sa3;
-    r[1] = 2.0 * p.m_leg * p.radius + p.m_hip * p.radius + 2.0 * p.m_leg * p.l * ca3 - p.m_leg * p.c * ca3 - p.m_leg * p.c * ca5 + p.m_hip * p.l * ca3;
+    r[0] = ((2.0 * q[0] * p.m_leg * p.radius - 2.0 * p.m_leg * p.radius * p.slope) + (2.0 * p.m_leg * p.l * sa3 - p.m_leg * p.c * sa3)) + ((-p.m_leg * p.c * sa5 + q[0] * p.m_hip * p.radius) + (-p.m_hip * p.radius * p.slope + p.m_hip * p.l * sa3));
+    r[1] = ((2.0 * p.m_leg * p.radius + p.m_hip * p.radius) + (2.0 * p.m_leg * p.l * ca3)) + ((-p.m_leg * p.c * ca3 - p.m_leg * p.c * ca5) + (p.m_hip * p.l * ca3));
     r
 }
 
@@ -678,8 +678,8 @@ pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    j[(0, 0)] = 2.0 * p.m_leg * p.radius + p.m_hip * p.radius + 2.0 * p.m_leg * p.l * ca3 - p.m_leg * p.c * ca3 + p.m_hip * p.l * ca3;
-    j[(1, 0)] = -2.0 * p.m_leg * p.l * sa3 + p.m_leg * p.c * sa3 - p.m_hip * p.l * sa3;
+    j[(0, 0)] = ((2.0 * p.m_leg * p.radius + p.m_hip * p.radius) + (2.0 * p.m_leg * p.l * ca3)) + (-p.m_leg * p.c * ca3 + p.m_hip * p.l * ca3);
+    j[(1, 0)] = (-2.0 * p.m_leg * p.l * sa3 + p.m_leg * p.c * sa3) + (-p.m_hip * p.l * sa3);
     j[(0, 1)] = -p.m_leg * p.c * ca5;
     j[(1, 1)] = p.m_leg * p.c * sa5;
     j
@@ -694,8 +694,8 @@ pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (q[1]).sin_cos();
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    r[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * sa3 + dq[0] * dq[0] * p.m_leg * p.c * sa3 - dq[0] * dq[0] * p.m_hip * p.l * sa3 + dq[1] * dq[1] * p.m_leg * p.c * sa5;
-    r[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * ca3 + dq[0] * dq[0] * p.m_leg * p.c * ca3 - dq[0] * dq[0] * p.m_hip * p.l * ca3 + dq[1] * dq[1] * p.m_leg * p.c * ca5;
+    r[0] = (-2.0 * dq[0] * dq[0] * p.m_leg * p.l * sa3 + dq[0] * dq[0] * p.m_leg * p.c * sa3) + (-dq[0] * dq[0] * p.m_hip * p.l * sa3 + dq[1] * dq[1] * p.m_leg * p.c * sa5);
+    r[1] = (-2.0 * dq[0] * dq[0] * p.m_leg * p.l * ca3 + dq[0] * dq[0] * p.m_leg * p.c * ca3) + (-dq[0] * dq[0] * p.m_hip * p.l * ca3 + dq[1] * dq[1] * p.m_leg * p.c * ca5);
     r
 }
 
@@ -720,14 +720,14 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
     let x295 = p.m_leg * p.c * ca3;
     let x299 = p.m_leg * p.c * ca5;
     let x305 = p.m_hip * p.l * ca3;
-    r[0] = 2.0 * q[0] * p.m_leg * p.radius - 2.0 * p.m_leg * p.radius * p.slope + 2.0 * x291 - x292 - x297 + q[0] * p.m_hip * p.radius - p.m_hip * p.radius * p.slope + x303;
-    r[1] = 2.0 * x264 + x277 + 2.0 * x294 - x295 - x299 + x305;
-    j[(0, 0)] = 2.0 * x264 + x277 + 2.0 * x294 - x295 + x305;
-    j[(1, 0)] = -2.0 * x291 + x292 - x303;
+    r[0] = ((2.0 * q[0] * p.m_leg * p.radius - 2.0 * p.m_leg * p.radius * p.slope) + (2.0 * x291 - x292)) + ((-x297 + q[0] * p.m_hip * p.radius) + (-p.m_hip * p.radius * p.slope + x303));
+    r[1] = ((2.0 * x264 + x277) + (2.0 * x294)) + ((-x295 - x299) + (x305));
+    j[(0, 0)] = ((2.0 * x264 + x277) + (2.0 * x294)) + (-x295 + x305);
+    j[(1, 0)] = (-2.0 * x291 + x292) + (-x303);
     j[(0, 1)] = -x299;
     j[(1, 1)] = x297;
-    b[0] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * sa3 + dq[0] * dq[0] * p.m_leg * p.c * sa3 - dq[0] * dq[0] * p.m_hip * p.l * sa3 + dq[1] * dq[1] * p.m_leg * p.c * sa5;
-    b[1] = -2.0 * dq[0] * dq[0] * p.m_leg * p.l * ca3 + dq[0] * dq[0] * p.m_leg * p.c * ca3 - dq[0] * dq[0] * p.m_hip * p.l * ca3 + dq[1] * dq[1] * p.m_leg * p.c * ca5;
+    b[0] = (-2.0 * dq[0] * dq[0] * p.m_leg * p.l * sa3 + dq[0] * dq[0] * p.m_leg * p.c * sa3) + (-dq[0] * dq[0] * p.m_hip * p.l * sa3 + dq[1] * dq[1] * p.m_leg * p.c * sa5);
+    b[1] = (-2.0 * dq[0] * dq[0] * p.m_leg * p.l * ca3 + dq[0] * dq[0] * p.m_leg * p.c * ca3) + (-dq[0] * dq[0] * p.m_hip * p.l * ca3 + dq[1] * dq[1] * p.m_leg * p.c * ca5);
     (r, j, b)
 }
 
@@ -745,10 +745,10 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 4, 
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
     let (sa7, ca7) = (sa1 * ca5 + ca1 * sa5, ca1 * ca5 - sa1 * sa5);
     let x263 = p.m_hip + 2.0 * p.m_leg;
-    d[(0, 0)] = p.inertia + 2.0 * p.m_leg * p.l * p.l - 2.0 * p.m_leg * p.c * p.l + x102 + p.m_hip * p.l * p.l;
+    d[(0, 0)] = ((p.inertia + 2.0 * p.m_leg * p.l * p.l) + (-2.0 * p.m_leg * p.c * p.l)) + (x102 + p.m_hip * p.l * p.l);
     d[(0, 1)] = -p.m_leg * p.c * p.l * ca3;
-    d[(0, 2)] = 2.0 * p.m_leg * p.l * ca6 - p.m_leg * p.c * ca6 + p.m_hip * p.l * ca6;
-    d[(0, 3)] = -2.0 * p.m_leg * p.l * sa6 + p.m_leg * p.c * sa6 - p.m_hip * p.l * sa6;
+    d[(0, 2)] = (2.0 * p.m_leg * p.l * ca6 - p.m_leg * p.c * ca6) + (p.m_hip * p.l * ca6);
+    d[(0, 3)] = (-2.0 * p.m_leg * p.l * sa6 + p.m_leg * p.c * sa6) + (-p.m_hip * p.l * sa6);
     d[(1, 1)] = p.inertia + x102;
     d[(1, 2)] = -p.m_leg * p.c * ca7;
     d[(1, 3)] = p.m_leg * p.c * sa7;
@@ -792,6 +792,6 @@ pub fn extended_angular_momentum(p: &Params, q: &SVector<f64, 2>, base: &Vector2
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (-sa4, ca4);
     let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
-    let value = 2.0 * base.x * dqe[3] * p.m_leg - 2.0 * base.x * dqe[0] * p.m_leg * p.l * sa3 + base.x * dqe[0] * p.m_leg * p.c * sa3 - 2.0 * dqe[3] * about.x * p.m_leg + 2.0 * dqe[0] * about.x * p.m_leg * p.l * sa3 - dqe[0] * about.x * p.m_leg * p.c * sa3 + 2.0 * dqe[3] * p.m_leg * p.l * sa3 - 2.0 * dqe[0] * p.m_leg * p.l * p.l + 2.0 * dqe[0] * p.m_leg * p.c * p.l - dqe[3] * p.m_leg * p.c * sa3 - dqe[0] * p.m_leg * p.c * p.c - 2.0 * base.y * dqe[2] * p.m_leg - 2.0 * base.y * dqe[0] * p.m_leg * p.l * ca3 + base.y * dqe[0] * p.m_leg * p.c * ca3 + 2.0 * dqe[2] * about.y * p.m_leg + 2.0 * dqe[0] * about.y * p.m_leg * p.l * ca3 - dqe[0] * about.y * p.m_leg * p.c * ca3 - 2.0 * dqe[2] * p.m_leg * p.l * ca3 + dqe[2] * p.m_leg * p.c * ca3 - dqe[0] * p.inertia + base.x * dqe[1] * p.m_leg * p.c * sa5 - dqe[1] * about.x * p.m_leg * p.c * sa5 + dqe[1] * p.m_leg * p.c * p.l * ca7 - dqe[3] * p.m_leg * p.c * sa5 + dqe[0] * p.m_leg * p.c * p.l * ca7 - dqe[1] * p.m_leg * p.c * p.c + base.y * dqe[1] * p.m_leg * p.c * ca5 - dqe[1] * about.y * p.m_leg * p.c * ca5 + dqe[2] * p.m_leg * p.c * ca5 - dqe[1] * p.inertia + base.x * dqe[3] * p.m_hip - base.x * dqe[0] * p.m_hip * p.l * sa3 - dqe[3] * about.x * p.m_hip + dqe[0] * about.x * p.m_hip * p.l * sa3 + dqe[3] * p.m_hip * p.l * sa3 - dqe[0] * p.m_hip * p.l * p.l - base.y * dqe[2] * p.m_hip - base.y * dqe[0] * p.m_hip * p.l * ca3 + dqe[2] * about.y * p.m_hip + dqe[0] * about.y * p.m_hip * p.l * ca3 - dqe[2] * p.m_hip * p.l * ca3;
+    let value = (((((2.0 * base.x * dqe[3] * p.m_leg - 2.0 * base.x * dqe[0] * p.m_leg * p.l * sa3) + (base.x * dqe[0] * p.m_leg * p.c * sa3)) + ((-2.0 * dqe[3] * about.x * p.m_leg + 2.0 * dqe[0] * about.x * p.m_leg * p.l * sa3) + (-dqe[0] * about.x * p.m_leg * p.c * sa3))) + (((2.0 * dqe[3] * p.m_leg * p.l * sa3 - 2.0 * dqe[0] * p.m_leg * p.l * p.l) + (2.0 * dqe[0] * p.m_leg * p.c * p.l)) + (-dqe[3] * p.m_leg * p.c * sa3 - dqe[0] * p.m_leg * p.c * p.c))) + ((((-2.0 * base.y * dqe[2] * p.m_leg - 2.0 * base.y * dqe[0] * p.m_leg * p.l * ca3) + (base.y * dqe[0] * p.m_leg * p.c * ca3)) + (2.0 * dqe[2] * about.y * p.m_leg + 2.0 * dqe[0] * about.y * p.m_leg * p.l * ca3)) + (((-dqe[0] * about.y * p.m_leg * p.c * ca3 - 2.0 * dqe[2] * p.m_leg * p.l * ca3) + (dqe[2] * p.m_leg * p.c * ca3)) + (-dqe[0] * p.inertia + base.x * dqe[1] * p.m_leg * p.c * sa5)))) + (((((-dqe[1] * about.x * p.m_leg * p.c * sa5 + dqe[1] * p.m_leg * p.c * p.l * ca7) + (-dqe[3] * p.m_leg * p.c * sa5)) + (dqe[0] * p.m_leg * p.c * p.l * ca7 - dqe[1] * p.m_leg * p.c * p.c)) + (((base.y * dqe[1] * p.m_leg * p.c * ca5 - dqe[1] * about.y * p.m_leg * p.c * ca5) + (dqe[2] * p.m_leg * p.c * ca5)) + (-dqe[1] * p.inertia + base.x * dqe[3] * p.m_hip))) + ((((-base.x * dqe[0] * p.m_hip * p.l * sa3 - dqe[3] * about.x * p.m_hip) + (dqe[0] * about.x * p.m_hip * p.l * sa3)) + (dqe[3] * p.m_hip * p.l * sa3 - dqe[0] * p.m_hip * p.l * p.l)) + (((-base.y * dqe[2] * p.m_hip - base.y * dqe[0] * p.m_hip * p.l * ca3) + (dqe[2] * about.y * p.m_hip)) + (dqe[0] * about.y * p.m_hip * p.l * ca3 - dqe[2] * p.m_hip * p.l * ca3))));
     value
 }

@@ -236,7 +236,7 @@ pub fn mass_matrix(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 3, 3> {
     let (sa4, ca4) = (q[2]).sin_cos();
     let (sa5, ca5) = (-sa4, ca4);
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
-    d[(0, 0)] = 1.25 * x81 + p.r * p.r * p.m_hip + p.r * p.r * p.m_torso;
+    d[(0, 0)] = (1.25 * x81 + p.r * p.r * p.m_hip) + (p.r * p.r * p.m_torso);
     d[(0, 1)] = -0.5 * p.r * p.r * p.m_leg * ca3;
     d[(0, 2)] = p.r * p.m_torso * p.l_torso * ca6;
     d[(1, 1)] = 0.25 * x81;
@@ -270,7 +270,7 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 3>) -> SVector<f64, 3> {
     let (sa0, ca0) = (q[0]).sin_cos();
     let (sa1, ca1) = (q[1]).sin_cos();
     let (sa2, ca2) = (q[2]).sin_cos();
-    g[0] = -1.5 * p.r * p.m_leg * p.g * sa0 - p.r * p.m_hip * p.g * sa0 - p.r * p.m_torso * p.g * sa0;
+    g[0] = (-1.5 * p.r * p.m_leg * p.g * sa0 - p.r * p.m_hip * p.g * sa0) + (-p.r * p.m_torso * p.g * sa0);
     g[1] = 0.5 * p.r * p.m_leg * p.g * sa1;
     g[2] = -p.m_torso * p.l_torso * p.g * sa2;
     g
@@ -292,7 +292,7 @@ pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq: &SVector<f64
     d[(0, 2)] = k.0[2] * ca6;
     d[(1, 1)] = k.0[3];
     d[(2, 2)] = k.0[4];
-    h[0] = k.0[1] * dq[1] * dq[1] * sa3 + k.0[2] * dq[2] * dq[2] * sa6 + k.0[5] * sa0;
+    h[0] = (k.0[1] * dq[1] * dq[1] * sa3 + k.0[2] * dq[2] * dq[2] * sa6) + (k.0[5] * sa0);
     h[1] = k.0[6] * dq[0] * dq[0] * sa3 + k.0[7] * sa1;
     h[2] = k.0[8] * dq[0] * dq[0] * sa6 + k.0[9] * sa4;
     d[(1, 0)] = d[(0, 1)];
@@ -327,7 +327,7 @@ pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq
     d[(0, 0)] = k.0[0];
     d[(0, 1)] = k.0[1] * ca3;
     d[(0, 2)] = k.0[2] * ca6;
-    h[0] = k.0[1] * dq[1] * dq[1] * sa3 + k.0[2] * dq[2] * dq[2] * sa6 + k.0[5] * sa0;
+    h[0] = (k.0[1] * dq[1] * dq[1] * sa3 + k.0[2] * dq[2] * dq[2] * sa6) + (k.0[5] * sa0);
     r[0] = g0x33;
     r[1] = g0x34;
     j[(0, 0)] = g0x34;
@@ -373,14 +373,14 @@ pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq: &SVe
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (q[2]).sin_cos();
     let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
-    j[(0, 0)] = 1.5 * p.r * p.m_leg * ca3 + p.r * p.m_hip * ca3 + p.r * p.m_torso * ca3;
-    j[(1, 0)] = -1.5 * p.r * p.m_leg * sa3 - p.r * p.m_hip * sa3 - p.r * p.m_torso * sa3;
+    j[(0, 0)] = (1.5 * p.r * p.m_leg * ca3 + p.r * p.m_hip * ca3) + (p.r * p.m_torso * ca3);
+    j[(1, 0)] = (-1.5 * p.r * p.m_leg * sa3 - p.r * p.m_hip * sa3) + (-p.r * p.m_torso * sa3);
     j[(0, 1)] = -0.5 * p.r * p.m_leg * ca5;
     j[(1, 1)] = 0.5 * p.r * p.m_leg * sa5;
     j[(0, 2)] = p.m_torso * p.l_torso * ca7;
     j[(1, 2)] = -p.m_torso * p.l_torso * sa7;
-    b[0] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * sa3 - dq[0] * dq[0] * p.r * p.m_hip * sa3 - dq[0] * dq[0] * p.r * p.m_torso * sa3 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * sa5 - dq[2] * dq[2] * p.m_torso * p.l_torso * sa7;
-    b[1] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * ca3 - dq[0] * dq[0] * p.r * p.m_hip * ca3 - dq[0] * dq[0] * p.r * p.m_torso * ca3 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * ca5 - dq[2] * dq[2] * p.m_torso * p.l_torso * ca7;
+    b[0] = ((-1.5 * dq[0] * dq[0] * p.r * p.m_leg * sa3 - dq[0] * dq[0] * p.r * p.m_hip * sa3) + (-dq[0] * dq[0] * p.r * p.m_torso * sa3)) + (0.5 * dq[1] * dq[1] * p.r * p.m_leg * sa5 - dq[2] * dq[2] * p.m_torso * p.l_torso * sa7);
+    b[1] = ((-1.5 * dq[0] * dq[0] * p.r * p.m_leg * ca3 - dq[0] * dq[0] * p.r * p.m_hip * ca3) + (-dq[0] * dq[0] * p.r * p.m_torso * ca3)) + (0.5 * dq[1] * dq[1] * p.r * p.m_leg * ca5 - dq[2] * dq[2] * p.m_torso * p.l_torso * ca7);
     (j, b)
 }
 
@@ -417,7 +417,7 @@ pub fn kinetic_energy(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> 
     let (sa4, ca4) = (q[2]).sin_cos();
     let (sa5, ca5) = (-sa4, ca4);
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
-    let value = 0.625 * dq[0] * dq[0] * p.r * p.r * p.m_leg + 0.5 * dq[0] * dq[0] * p.r * p.r * p.m_hip + 0.5 * dq[0] * dq[0] * p.r * p.r * p.m_torso - 0.5 * dq[0] * dq[1] * p.r * p.r * p.m_leg * ca3 + dq[0] * dq[2] * p.r * p.m_torso * p.l_torso * ca6 + 0.125 * dq[1] * dq[1] * p.r * p.r * p.m_leg + 0.5 * dq[2] * dq[2] * p.m_torso * p.l_torso * p.l_torso;
+    let value = ((0.625 * dq[0] * dq[0] * p.r * p.r * p.m_leg + 0.5 * dq[0] * dq[0] * p.r * p.r * p.m_hip) + (0.5 * dq[0] * dq[0] * p.r * p.r * p.m_torso - 0.5 * dq[0] * dq[1] * p.r * p.r * p.m_leg * ca3)) + ((dq[0] * dq[2] * p.r * p.m_torso * p.l_torso * ca6 + 0.125 * dq[1] * dq[1] * p.r * p.r * p.m_leg) + (0.5 * dq[2] * dq[2] * p.m_torso * p.l_torso * p.l_torso));
     value
 }
 
@@ -426,13 +426,13 @@ pub fn potential_energy(p: &Params, q: &SVector<f64, 3>) -> f64 {
     let (sa0, ca0) = (q[0]).sin_cos();
     let (sa1, ca1) = (q[1]).sin_cos();
     let (sa2, ca2) = (q[2]).sin_cos();
-    let value = 1.5 * p.r * p.m_leg * p.g * ca0 - 0.5 * p.r * p.m_leg * p.g * ca1 + p.r * p.m_hip * p.g * ca0 + p.r * p.m_torso * p.g * ca0 + p.m_torso * p.l_torso * p.g * ca2;
+    let value = ((1.5 * p.r * p.m_leg * p.g * ca0 - 0.5 * p.r * p.m_leg * p.g * ca1) + (p.r * p.m_hip * p.g * ca0)) + (p.r * p.m_torso * p.g * ca0 + p.m_torso * p.l_torso * p.g * ca2);
     value
 }
 
 /// Total mass \[kg\].
 pub fn total_mass(p: &Params) -> f64 {
-    let value = 2.0 * p.m_leg + p.m_hip + p.m_torso;
+    let value = (2.0 * p.m_leg + p.m_hip) + (p.m_torso);
     value
 }
 
@@ -613,8 +613,8 @@ pub fn mass_moment(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (q[2]).sin_cos();
     let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
-    r[0] = 1.5 * p.r * p.m_leg * sa3 - 0.5 * p.r * p.m_leg * sa5 + p.r * p.m_hip * sa3 + p.r * p.m_torso * sa3 + p.m_torso * p.l_torso * sa7;
-    r[1] = 1.5 * p.r * p.m_leg * ca3 - 0.5 * p.r * p.m_leg * ca5 + p.r * p.m_hip * ca3 + p.r * p.m_torso * ca3 + p.m_torso * p.l_torso * ca7;
+    r[0] = ((1.5 * p.r * p.m_leg * sa3 - 0.5 * p.r * p.m_leg * sa5) + (p.r * p.m_hip * sa3)) + (p.r * p.m_torso * sa3 + p.m_torso * p.l_torso * sa7);
+    r[1] = ((1.5 * p.r * p.m_leg * ca3 - 0.5 * p.r * p.m_leg * ca5) + (p.r * p.m_hip * ca3)) + (p.r * p.m_torso * ca3 + p.m_torso * p.l_torso * ca7);
     r
 }
 
@@ -629,8 +629,8 @@ pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (q[2]).sin_cos();
     let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
-    j[(0, 0)] = 1.5 * p.r * p.m_leg * ca3 + p.r * p.m_hip * ca3 + p.r * p.m_torso * ca3;
-    j[(1, 0)] = -1.5 * p.r * p.m_leg * sa3 - p.r * p.m_hip * sa3 - p.r * p.m_torso * sa3;
+    j[(0, 0)] = (1.5 * p.r * p.m_leg * ca3 + p.r * p.m_hip * ca3) + (p.r * p.m_torso * ca3);
+    j[(1, 0)] = (-1.5 * p.r * p.m_leg * sa3 - p.r * p.m_hip * sa3) + (-p.r * p.m_torso * sa3);
     j[(0, 1)] = -0.5 * p.r * p.m_leg * ca5;
     j[(1, 1)] = 0.5 * p.r * p.m_leg * sa5;
     j[(0, 2)] = p.m_torso * p.l_torso * ca7;
@@ -649,8 +649,8 @@ pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (q[2]).sin_cos();
     let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
-    r[0] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * sa3 - dq[0] * dq[0] * p.r * p.m_hip * sa3 - dq[0] * dq[0] * p.r * p.m_torso * sa3 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * sa5 - dq[2] * dq[2] * p.m_torso * p.l_torso * sa7;
-    r[1] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * ca3 - dq[0] * dq[0] * p.r * p.m_hip * ca3 - dq[0] * dq[0] * p.r * p.m_torso * ca3 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * ca5 - dq[2] * dq[2] * p.m_torso * p.l_torso * ca7;
+    r[0] = ((-1.5 * dq[0] * dq[0] * p.r * p.m_leg * sa3 - dq[0] * dq[0] * p.r * p.m_hip * sa3) + (-dq[0] * dq[0] * p.r * p.m_torso * sa3)) + (0.5 * dq[1] * dq[1] * p.r * p.m_leg * sa5 - dq[2] * dq[2] * p.m_torso * p.l_torso * sa7);
+    r[1] = ((-1.5 * dq[0] * dq[0] * p.r * p.m_leg * ca3 - dq[0] * dq[0] * p.r * p.m_hip * ca3) + (-dq[0] * dq[0] * p.r * p.m_torso * ca3)) + (0.5 * dq[1] * dq[1] * p.r * p.m_leg * ca5 - dq[2] * dq[2] * p.m_torso * p.l_torso * ca7);
     r
 }
 
@@ -677,16 +677,16 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64,
     let x262 = p.r * p.m_hip * ca3;
     let x266 = p.r * p.m_torso * ca3;
     let x267 = p.m_torso * p.l_torso * ca7;
-    r[0] = 1.5 * x253 - 0.5 * x257 + x261 + x263 + x264;
-    r[1] = 1.5 * x255 - 0.5 * x259 + x262 + x266 + x267;
-    j[(0, 0)] = 1.5 * x255 + x262 + x266;
-    j[(1, 0)] = -1.5 * x253 - x261 - x263;
+    r[0] = ((1.5 * x253 - 0.5 * x257) + (x261)) + (x263 + x264);
+    r[1] = ((1.5 * x255 - 0.5 * x259) + (x262)) + (x266 + x267);
+    j[(0, 0)] = (1.5 * x255 + x262) + (x266);
+    j[(1, 0)] = (-1.5 * x253 - x261) + (-x263);
     j[(0, 1)] = -0.5 * x259;
     j[(1, 1)] = 0.5 * x257;
     j[(0, 2)] = x267;
     j[(1, 2)] = -x264;
-    b[0] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * sa3 - dq[0] * dq[0] * p.r * p.m_hip * sa3 - dq[0] * dq[0] * p.r * p.m_torso * sa3 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * sa5 - dq[2] * dq[2] * p.m_torso * p.l_torso * sa7;
-    b[1] = -1.5 * dq[0] * dq[0] * p.r * p.m_leg * ca3 - dq[0] * dq[0] * p.r * p.m_hip * ca3 - dq[0] * dq[0] * p.r * p.m_torso * ca3 + 0.5 * dq[1] * dq[1] * p.r * p.m_leg * ca5 - dq[2] * dq[2] * p.m_torso * p.l_torso * ca7;
+    b[0] = ((-1.5 * dq[0] * dq[0] * p.r * p.m_leg * sa3 - dq[0] * dq[0] * p.r * p.m_hip * sa3) + (-dq[0] * dq[0] * p.r * p.m_torso * sa3)) + (0.5 * dq[1] * dq[1] * p.r * p.m_leg * sa5 - dq[2] * dq[2] * p.m_torso * p.l_torso * sa7);
+    b[1] = ((-1.5 * dq[0] * dq[0] * p.r * p.m_leg * ca3 - dq[0] * dq[0] * p.r * p.m_hip * ca3) + (-dq[0] * dq[0] * p.r * p.m_torso * ca3)) + (0.5 * dq[1] * dq[1] * p.r * p.m_leg * ca5 - dq[2] * dq[2] * p.m_torso * p.l_torso * ca7);
     (r, j, b)
 }
 
@@ -707,12 +707,12 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 5, 
     let (sa9, ca9) = (sa0 * ca8 + ca0 * sa8, ca0 * ca8 - sa0 * sa8);
     let (sa10, ca10) = (sa1 * ca8 + ca1 * sa8, ca1 * ca8 - sa1 * sa8);
     let (sa11, ca11) = (sa4 * ca8 + ca4 * sa8, ca4 * ca8 - sa4 * sa8);
-    let x226 = 2.0 * p.m_leg + p.m_hip + p.m_torso;
-    d[(0, 0)] = 1.25 * x81 + p.r * p.r * p.m_hip + p.r * p.r * p.m_torso;
+    let x226 = (2.0 * p.m_leg + p.m_hip) + (p.m_torso);
+    d[(0, 0)] = (1.25 * x81 + p.r * p.r * p.m_hip) + (p.r * p.r * p.m_torso);
     d[(0, 1)] = -0.5 * p.r * p.r * p.m_leg * ca3;
     d[(0, 2)] = p.r * p.m_torso * p.l_torso * ca6;
-    d[(0, 3)] = 1.5 * p.r * p.m_leg * ca9 + p.r * p.m_hip * ca9 + p.r * p.m_torso * ca9;
-    d[(0, 4)] = -1.5 * p.r * p.m_leg * sa9 - p.r * p.m_hip * sa9 - p.r * p.m_torso * sa9;
+    d[(0, 3)] = (1.5 * p.r * p.m_leg * ca9 + p.r * p.m_hip * ca9) + (p.r * p.m_torso * ca9);
+    d[(0, 4)] = (-1.5 * p.r * p.m_leg * sa9 - p.r * p.m_hip * sa9) + (-p.r * p.m_torso * sa9);
     d[(1, 1)] = 0.25 * x81;
     d[(1, 3)] = -0.5 * p.r * p.m_leg * ca10;
     d[(1, 4)] = 0.5 * p.r * p.m_leg * sa10;
@@ -767,6 +767,6 @@ pub fn extended_angular_momentum(p: &Params, q: &SVector<f64, 3>, base: &Vector2
     let (sa9, ca9) = (sa8 * ca2 + ca8 * sa2, ca8 * ca2 - sa8 * sa2);
     let (sa10, ca10) = (-sa8, ca8);
     let (sa11, ca11) = (sa0 * ca10 + ca0 * sa10, ca0 * ca10 - sa0 * sa10);
-    let value = 2.0 * base.x * dqe[4] * p.m_leg - 1.5 * base.x * dqe[0] * p.r * p.m_leg * sa3 - 2.0 * dqe[4] * about.x * p.m_leg + 1.5 * dqe[0] * about.x * p.r * p.m_leg * sa3 + 1.5 * dqe[4] * p.r * p.m_leg * sa3 - 1.25 * dqe[0] * p.r * p.r * p.m_leg - 2.0 * base.y * dqe[3] * p.m_leg - 1.5 * base.y * dqe[0] * p.r * p.m_leg * ca3 + 2.0 * dqe[3] * about.y * p.m_leg + 1.5 * dqe[0] * about.y * p.r * p.m_leg * ca3 - 1.5 * dqe[3] * p.r * p.m_leg * ca3 + 0.5 * base.x * dqe[1] * p.r * p.m_leg * sa5 - 0.5 * dqe[1] * about.x * p.r * p.m_leg * sa5 + 0.5 * dqe[1] * p.r * p.r * p.m_leg * ca7 - 0.5 * dqe[4] * p.r * p.m_leg * sa5 + 0.5 * dqe[0] * p.r * p.r * p.m_leg * ca7 - 0.25 * dqe[1] * p.r * p.r * p.m_leg + 0.5 * base.y * dqe[1] * p.r * p.m_leg * ca5 - 0.5 * dqe[1] * about.y * p.r * p.m_leg * ca5 + 0.5 * dqe[3] * p.r * p.m_leg * ca5 + base.x * dqe[4] * p.m_hip - base.x * dqe[0] * p.r * p.m_hip * sa3 - dqe[4] * about.x * p.m_hip + dqe[0] * about.x * p.r * p.m_hip * sa3 + dqe[4] * p.r * p.m_hip * sa3 - dqe[0] * p.r * p.r * p.m_hip - base.y * dqe[3] * p.m_hip - base.y * dqe[0] * p.r * p.m_hip * ca3 + dqe[3] * about.y * p.m_hip + dqe[0] * about.y * p.r * p.m_hip * ca3 - dqe[3] * p.r * p.m_hip * ca3 + base.x * dqe[4] * p.m_torso - base.x * dqe[0] * p.r * p.m_torso * sa3 - dqe[4] * about.x * p.m_torso + dqe[0] * about.x * p.r * p.m_torso * sa3 + dqe[4] * p.r * p.m_torso * sa3 - dqe[0] * p.r * p.r * p.m_torso - base.y * dqe[3] * p.m_torso - base.y * dqe[0] * p.r * p.m_torso * ca3 + dqe[3] * about.y * p.m_torso + dqe[0] * about.y * p.r * p.m_torso * ca3 - dqe[3] * p.r * p.m_torso * ca3 - base.x * dqe[2] * p.m_torso * p.l_torso * sa9 + dqe[2] * about.x * p.m_torso * p.l_torso * sa9 - dqe[2] * p.r * p.m_torso * p.l_torso * ca11 + dqe[4] * p.m_torso * p.l_torso * sa9 - dqe[0] * p.r * p.m_torso * p.l_torso * ca11 - dqe[2] * p.m_torso * p.l_torso * p.l_torso - base.y * dqe[2] * p.m_torso * p.l_torso * ca9 + dqe[2] * about.y * p.m_torso * p.l_torso * ca9 - dqe[3] * p.m_torso * p.l_torso * ca9;
+    let value = (((((2.0 * base.x * dqe[4] * p.m_leg - 1.5 * base.x * dqe[0] * p.r * p.m_leg * sa3) + (-2.0 * dqe[4] * about.x * p.m_leg + 1.5 * dqe[0] * about.x * p.r * p.m_leg * sa3)) + ((1.5 * dqe[4] * p.r * p.m_leg * sa3 - 1.25 * dqe[0] * p.r * p.r * p.m_leg) + (-2.0 * base.y * dqe[3] * p.m_leg))) + (((-1.5 * base.y * dqe[0] * p.r * p.m_leg * ca3 + 2.0 * dqe[3] * about.y * p.m_leg) + (1.5 * dqe[0] * about.y * p.r * p.m_leg * ca3)) + ((-1.5 * dqe[3] * p.r * p.m_leg * ca3 + 0.5 * base.x * dqe[1] * p.r * p.m_leg * sa5) + (-0.5 * dqe[1] * about.x * p.r * p.m_leg * sa5)))) + ((((0.5 * dqe[1] * p.r * p.r * p.m_leg * ca7 - 0.5 * dqe[4] * p.r * p.m_leg * sa5) + (0.5 * dqe[0] * p.r * p.r * p.m_leg * ca7 - 0.25 * dqe[1] * p.r * p.r * p.m_leg)) + ((0.5 * base.y * dqe[1] * p.r * p.m_leg * ca5 - 0.5 * dqe[1] * about.y * p.r * p.m_leg * ca5) + (0.5 * dqe[3] * p.r * p.m_leg * ca5))) + (((base.x * dqe[4] * p.m_hip - base.x * dqe[0] * p.r * p.m_hip * sa3) + (-dqe[4] * about.x * p.m_hip)) + ((dqe[0] * about.x * p.r * p.m_hip * sa3 + dqe[4] * p.r * p.m_hip * sa3) + (-dqe[0] * p.r * p.r * p.m_hip))))) + (((((-base.y * dqe[3] * p.m_hip - base.y * dqe[0] * p.r * p.m_hip * ca3) + (dqe[3] * about.y * p.m_hip + dqe[0] * about.y * p.r * p.m_hip * ca3)) + ((-dqe[3] * p.r * p.m_hip * ca3 + base.x * dqe[4] * p.m_torso) + (-base.x * dqe[0] * p.r * p.m_torso * sa3))) + (((-dqe[4] * about.x * p.m_torso + dqe[0] * about.x * p.r * p.m_torso * sa3) + (dqe[4] * p.r * p.m_torso * sa3)) + ((-dqe[0] * p.r * p.r * p.m_torso - base.y * dqe[3] * p.m_torso) + (-base.y * dqe[0] * p.r * p.m_torso * ca3)))) + ((((dqe[3] * about.y * p.m_torso + dqe[0] * about.y * p.r * p.m_torso * ca3) + (-dqe[3] * p.r * p.m_torso * ca3)) + ((-base.x * dqe[2] * p.m_torso * p.l_torso * sa9 + dqe[2] * about.x * p.m_torso * p.l_torso * sa9) + (-dqe[2] * p.r * p.m_torso * p.l_torso * ca11))) + (((dqe[4] * p.m_torso * p.l_torso * sa9 - dqe[0] * p.r * p.m_torso * p.l_torso * ca11) + (-dqe[2] * p.m_torso * p.l_torso * p.l_torso)) + ((-base.y * dqe[2] * p.m_torso * p.l_torso * ca9 + dqe[2] * about.y * p.m_torso * p.l_torso * ca9) + (-dqe[3] * p.m_torso * p.l_torso * ca9)))));
     value
 }
