@@ -289,6 +289,9 @@ pub struct Step<const N: usize, const NE: usize> {
     pub rhs_evals: usize,
     /// The integrator's work: accepted and rejected steps, evaluations (docs/benchmarks.md).
     pub stats: crate::integrator::Stats,
+    /// Size of the integrator's first accepted step \[s\]: the next step of a walk starts with
+    /// it ([`StepOptions::integrator`]'s `h_initial`) instead of the starting-step heuristic.
+    pub first_step_size: f64,
 }
 
 /// Events of a step, in order: touchdown, hip height, hip forward velocity, normal force,
@@ -575,6 +578,7 @@ fn step_with<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, 
     let (mut t, mut x) = (0.0, x0);
     let mut integrator = integrator;
     let mut spent = crate::integrator::Stats::default();
+    let mut first_step_size = 0.0;
     for restart in 0..=MAX_BREAKPOINTS {
         let (q, _) = split::<N, D>(&x);
         events.breakpoint = if restart < MAX_BREAKPOINTS {
@@ -590,6 +594,9 @@ fn step_with<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, 
             None => integrator.integrate_unobserved(&mut sys, &mut events, t, x, opts.max_duration),
         };
         if let Ok(sol) = &mut solution {
+            if restart == 0 {
+                first_step_size = sol.h_first;
+            }
             add_stats(&mut sol.stats, &spent);
             if let Some(hit) = sol.event
                 && events.breakpoint.is_some()
@@ -604,7 +611,10 @@ fn step_with<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, 
             }
         }
         cell.borrow_mut().start_segment(None);
-        return finish(model, solution, opts, q0);
+        return finish(model, solution, opts, q0).map(|step| Step {
+            first_step_size,
+            ..step
+        });
     }
     unreachable!("the last pass has no breakpoint")
 }
@@ -710,6 +720,7 @@ fn finish<M: Model<N, NE>, const N: usize, const NE: usize, const D: usize>(
         advance: contact_travel + length,
         rhs_evals: sol.stats.rhs_evals,
         stats: sol.stats,
+        first_step_size: 0.0, // set by the caller, from the first integration of the step
     })
 }
 

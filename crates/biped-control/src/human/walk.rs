@@ -230,6 +230,11 @@ pub fn walk<A: Actuation<6>>(
     mut trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> WalkRecord {
     let (mut q, mut dq) = (q0, dq0);
+    // Each step starts integrating with the previous step's first step size: the steps are
+    // alike, and the starting-step heuristic's guess was rejected in half the steps of a
+    // version-3 walk (docs/benchmarks.md, "Third round").
+    let mut opts = *opts;
+    let opts = &mut opts;
     // Grown as steps complete: a walk may fall long before `steps`, and `steps` is the user's.
     let mut records = Vec::new();
     for index in 0..steps {
@@ -269,6 +274,9 @@ pub fn walk<A: Actuation<6>>(
                 });
                 q = s.impact.q_plus;
                 dq = s.impact.dq_plus;
+                if s.first_step_size > 0.0 {
+                    opts.integrator.h_initial = Some(s.first_step_size);
+                }
             }
             Err(failure) => {
                 return WalkRecord {

@@ -181,6 +181,7 @@ impl Integrator {
                 event: None,
                 stats,
                 h_next: o.h_initial.unwrap_or(0.0),
+                h_first: 0.0,
                 event_counts: ev.counts,
             });
         }
@@ -229,6 +230,7 @@ impl Integrator {
         // PI controller state (DOPRI5 / DOP853): previous accepted error, exponent α0 − α1 β.
         let expo1 = M::EXPONENT.0 - M::EXPONENT.1 * o.pi_beta;
         let mut err_old = 1e-4_f64;
+        let mut h_first = 0.0;
         let mut prev_rejected = false;
         // A trial stage left the domain or overflowed: retry with a smaller step; if that is
         // impossible the non-finiteness is genuine.
@@ -361,6 +363,9 @@ impl Integrator {
                 prev_rejected = false;
             }
 
+            if stats.accepted == 0 {
+                h_first = h;
+            }
             stats.accepted += 1;
             if n_ev > 0
                 && !passed
@@ -379,6 +384,7 @@ impl Integrator {
                     event: Some(hit),
                     stats,
                     h_next,
+                    h_first,
                     event_counts: ev.counts,
                 });
             }
@@ -396,6 +402,7 @@ impl Integrator {
                     event: None,
                     stats,
                     h_next,
+                    h_first,
                     event_counts: ev.counts,
                 });
             }

@@ -47,6 +47,9 @@ pub struct Solution<const D: usize> {
     pub stats: Stats,
     /// Step size the controller proposes for continuing from `t` (usable as `h_initial`).
     pub h_next: f64,
+    /// Size of the first accepted step (zero if none was taken): a good `h_initial` for a
+    /// similar integration from a similar start, such as the next step of a walk.
+    pub h_first: f64,
     /// Number of located crossings of each event (terminal and non-terminal).
     pub event_counts: [usize; MAX_EVENTS],
 }
