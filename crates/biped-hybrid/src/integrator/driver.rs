@@ -358,6 +358,8 @@ impl Integrator {
                 prev_rejected = true;
                 continue;
             };
+            // A passed step's dense output is only its cubic: nobody may see it.
+            debug_assert!(!passed || observer.is_none());
             if !o.fixed_step {
                 err_old = err.max(1e-4);
                 prev_rejected = false;
