@@ -131,7 +131,7 @@ pub const SETTINGS: &[Setting] = &[
         name: "design.adult_reference",
         min: 0.0,
         max: 2.0,
-        doc: "reference curves the gaits are fitted to, rounded to the nearest of: 0 the children's classes of Schwartz et al. 2008 (default), 1 Winter's normal-cadence adult means, 2 Dorschky et al.'s adult P01",
+        doc: "reference curves the gaits are fitted to, rounded to the nearest of: 0 the children's classes of Schwartz et al. 2008, 1 Winter's normal-cadence adult means, 2 Dorschky et al.'s adult P01 (default)",
         target: Target::Design(|d, v| {
             use biped_control::human::design::ReferenceCurves;
             d.reference = match v.round() as u8 {
