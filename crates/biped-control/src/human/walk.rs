@@ -232,9 +232,9 @@ pub fn walk<A: Actuation<6>>(
     let (mut q, mut dq) = (q0, dq0);
     // Each step starts integrating with the previous step's first step size: the steps are
     // alike, and the starting-step heuristic's guess was rejected in half the steps of a
-    // version-3 walk (docs/benchmarks.md, "Third round").
-    let mut opts = *opts;
-    let opts = &mut opts;
+    // version-3 walk (docs/benchmarks.md, "Third round"). A caller's `h_initial` serves the
+    // first step only.
+    let mut step_opts = *opts;
     // Grown as steps complete: a walk may fall long before `steps`, and `steps` is the user's.
     let mut records = Vec::new();
     for index in 0..steps {
@@ -245,14 +245,14 @@ pub fn walk<A: Actuation<6>>(
         // Unrecorded steps go without an observer: the integrator then computes its dense
         // output only where the events need it (the same step: docs/benchmarks.md).
         let result = if trajectories.is_some() {
-            step_observed::<_, _, 6, 8, 12>(model, actuation, &q, &dq, opts, &mut |d| {
+            step_observed::<_, _, 6, 8, 12>(model, actuation, &q, &dq, &step_opts, &mut |d| {
                 for k in 0..4 {
                     let t = d.t_start() + (d.t_end() - d.t_start()) * k as f64 / 4.0;
                     samples.push((t, d.eval(t)));
                 }
             })
         } else {
-            step::<_, _, 6, 8, 12>(model, actuation, &q, &dq, opts)
+            step::<_, _, 6, 8, 12>(model, actuation, &q, &dq, &step_opts)
         };
         match result {
             Ok(s) => {
@@ -275,7 +275,7 @@ pub fn walk<A: Actuation<6>>(
                 q = s.impact.q_plus;
                 dq = s.impact.dq_plus;
                 if s.first_step_size > 0.0 {
-                    opts.integrator.h_initial = Some(s.first_step_size);
+                    step_opts.integrator.h_initial = Some(s.first_step_size);
                 }
             }
             Err(failure) => {
