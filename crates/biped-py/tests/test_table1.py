@@ -75,12 +75,19 @@ def test_gil_is_released_while_the_study_runs():
 
 def test_ctrl_c_stops_a_study():
     import _thread
+    import signal
     import threading
     import time
 
-    threading.Timer(0.3, _thread.interrupt_main).start()
-    start = time.perf_counter()
-    with pytest.raises(KeyboardInterrupt):
-        # About a minute of walks on two cores if it were not stopped.
-        biped.table1(sims=300, steps=100, threads=1)
-    assert time.perf_counter() - start < 10
+    # A process started in the background by a non-interactive shell ignores SIGINT, and then
+    # interrupt_main() does nothing: install Python's own handler for the test.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        threading.Timer(0.3, _thread.interrupt_main).start()
+        start = time.perf_counter()
+        with pytest.raises(KeyboardInterrupt):
+            # About 17 s of walks on one core if it were not stopped.
+            biped.table1(sims=300, steps=100, threads=1)
+        assert time.perf_counter() - start < 10
+    finally:
+        signal.signal(signal.SIGINT, previous)
