@@ -310,6 +310,24 @@ pub(crate) trait Scheme<const D: usize> {
     ) -> Result<bool, Er>;
 }
 
+/// The cubic Hermite part of both methods' continuous extensions in Hairer's form
+/// ([`DenseStep`]): `r0 = x`, `r1 = x_new − x`, `r2 = h f − r1`, `r3 = r1 − h f_new − r2`, and
+/// the method's own coefficients `r4…r7` zero (the cubic Hermite interpolant itself).
+#[inline(always)]
+fn hermite<const D: usize>(
+    x: &SVector<f64, D>,
+    x_new: &SVector<f64, D>,
+    k1: &SVector<f64, D>,
+    k_new: &SVector<f64, D>,
+    h: f64,
+) -> DenseCoeffs<D> {
+    let ydiff = x_new - x;
+    let bspl = k1 * h - ydiff;
+    let zero = SVector::<f64, D>::zeros();
+    let r3 = ydiff - k_new * h - bspl;
+    [*x, ydiff, bspl, r3, zero, zero, zero, zero]
+}
+
 /// Dormand–Prince 5(4), `DOPRI5`.
 pub(crate) struct Dp54;
 
@@ -386,22 +404,9 @@ impl<const D: usize> Scheme<D> for Dp54 {
         trial: &Trial<D, Self::Stages>,
     ) -> Result<Option<(SVector<f64, D>, DenseCoeffs<D>)>, Er> {
         let [k3, k4, k5, k6, k7] = &trial.k;
-        let ydiff = trial.x_new - x;
-        let bspl = k1 * h - ydiff;
-        let zero = SVector::<f64, D>::zeros();
-        Ok(Some((
-            *k7,
-            [
-                *x,
-                ydiff,
-                bspl,
-                ydiff - k7 * h - bspl,
-                (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h,
-                zero,
-                zero,
-                zero,
-            ],
-        )))
+        let mut r = hermite(x, &trial.x_new, k1, k7, h);
+        r[4] = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
+        Ok(Some((*k7, r)))
     }
 
     #[inline(always)]
@@ -561,22 +566,7 @@ impl<const D: usize> Scheme<D> for Dop853 {
         if !all_finite(&k13) {
             return Ok(None);
         }
-        let ydiff = x_new - x;
-        let bspl = k1 * h - ydiff;
-        let zero = SVector::<f64, D>::zeros();
-        Ok(Some((
-            k13,
-            [
-                *x,
-                ydiff,
-                bspl,
-                ydiff - k13 * h - bspl,
-                zero,
-                zero,
-                zero,
-                zero,
-            ],
-        )))
+        Ok(Some((k13, hermite(x, x_new, k1, &k13, h))))
     }
 
     #[inline(always)]
