@@ -307,7 +307,9 @@ const SLIP: usize = 4;
 /// sampled on DOP853's dense output). Measured errors of the cubic in the human walks, largest
 /// over the study's walks (docs/benchmarks.md): touchdown guard 1e-4 m, hip height 4e-5 m, hip
 /// velocity 8e-4 m/s, breakpoint phase 3e-5; the margins are ten or more times those, and the
-/// test `unobserved_steps_equal_observed_ones` shows the walks unchanged to the bit.
+/// tests `unobserved_steps_equal_observed_ones` (passive walkers) and
+/// `unrecorded_walks_equal_recorded_ones_to_the_bit` (every variability version) show the
+/// steps unchanged to the bit.
 pub const SCREEN_MARGIN_GUARD: f64 = 1e-3;
 /// The hip-height margin \[m\] (see [`SCREEN_MARGIN_GUARD`]).
 pub const SCREEN_MARGIN_HIP_HEIGHT: f64 = 1e-3;
@@ -611,10 +613,7 @@ fn step_with<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, 
             }
         }
         cell.borrow_mut().start_segment(None);
-        return finish(model, solution, opts, q0).map(|step| Step {
-            first_step_size,
-            ..step
-        });
+        return finish(model, solution, opts, q0, first_step_size);
     }
     unreachable!("the last pass has no breakpoint")
 }
@@ -678,6 +677,7 @@ fn finish<M: Model<N, NE>, const N: usize, const NE: usize, const D: usize>(
     solution: Result<crate::integrator::Solution<D>, IntegrationError<String>>,
     opts: &StepOptions,
     q0: &SVector<f64, N>,
+    first_step_size: f64,
 ) -> Result<Step<N, NE>, StepFailure> {
     let sol = solution.map_err(|e| match e {
         IntegrationError::Rhs { t, source } => StepFailure::Actuation { t, reason: source },
@@ -720,7 +720,7 @@ fn finish<M: Model<N, NE>, const N: usize, const NE: usize, const D: usize>(
         advance: contact_travel + length,
         rhs_evals: sol.stats.rhs_evals,
         stats: sol.stats,
-        first_step_size: 0.0, // set by the caller, from the first integration of the step
+        first_step_size,
     })
 }
 

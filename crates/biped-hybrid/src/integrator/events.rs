@@ -35,6 +35,26 @@ pub(crate) fn crossing(dir: Direction, ga: f64, gb: f64) -> Option<f64> {
     }
 }
 
+/// The `j`-th of the `m` equally spaced interior sample points of a step (`j = m + 1`: its end).
+fn sample_time<const D: usize>(step: &DenseStep<D>, j: usize, m: usize) -> f64 {
+    step.t_start + step.h * (j as f64 / (m + 1) as f64)
+}
+
+/// Arm the events whose value `g` is strictly positive at a sample point: sampled events at
+/// every sample, end-point-only events at the step's end only.
+fn arm_positive(
+    specs: &[EventSpec],
+    armed: &mut [bool; MAX_EVENTS],
+    g: &[f64; MAX_EVENTS],
+    at_end: bool,
+) {
+    for (i, spec) in specs.iter().enumerate() {
+        if g[i] > 0.0 && (spec.sampled || at_end) {
+            armed[i] = true;
+        }
+    }
+}
+
 /// The event values at `(t, x)`: through [`EventSet::values_with_rate`] when the rate is given,
 /// through [`EventSet::sample_values`] at an interior sample point when the specs are given
 /// (then only the sampled events' values must be finite), else [`EventSet::values`].
@@ -161,7 +181,7 @@ impl EventState {
             if j == m + 1 {
                 gb = *g_end;
             } else {
-                let tb = cubic.t_start + cubic.h * (j as f64 / (m + 1) as f64);
+                let tb = sample_time(cubic, j, m);
                 // Through `sample_values` directly: a non-finite value here sends the step to
                 // its dense output, which reports it if it is there too.
                 stats.event_evals += 1;
@@ -176,11 +196,7 @@ impl EventState {
                     return Ok(false);
                 }
             }
-            for i in 0..n {
-                if gb[i] > 0.0 && (self.specs[i].sampled || j == m + 1) {
-                    armed[i] = true;
-                }
-            }
+            arm_positive(&self.specs[..n], &mut armed, &gb, j == m + 1);
             ga = gb;
         }
         self.armed = armed;
@@ -234,7 +250,7 @@ impl EventState {
             let (tb, xb) = if j == m + 1 {
                 (dense.t_end, *x_new)
             } else {
-                let tb = dense.t_start + dense.h * (j as f64 / (m + 1) as f64);
+                let tb = sample_time(dense, j, m);
                 (tb, M::eval(dense, tb))
             };
             if j == m + 1 {
@@ -296,11 +312,7 @@ impl EventState {
                     self.armed[i] = false;
                 }
             }
-            for i in 0..n {
-                if gb[i] > 0.0 && (self.specs[i].sampled || j == m + 1) {
-                    self.armed[i] = true;
-                }
-            }
+            arm_positive(&self.specs[..n], &mut self.armed, &gb, j == m + 1);
             ta = tb;
             ga = gb;
         }
