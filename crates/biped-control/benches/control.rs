@@ -50,15 +50,13 @@ fn benches(c: &mut Criterion) {
     group.bench_function("periodic_walk_100_steps", |b| {
         b.iter(|| {
             let mut ctrl = controller.clone();
-            let s_of = |q: &nalgebra::SVector<f64, 6>| f.s_of(q);
             walk(
-                model,
+                &f,
                 &mut ctrl,
                 q,
                 dq,
                 100,
                 &opts,
-                &s_of,
                 &mut |_, _, _, _| {},
                 None,
             )

@@ -85,6 +85,9 @@ pub struct GaitReport {
     pub late_touchdown_normal: Option<f64>,
     /// The shift in phase of that touchdown.
     pub late_touchdown_shift: f64,
+    /// Energy margin of the periodic step on its zero dynamics (docs/control.md, "Energy
+    /// margin"): the fraction of the starting kinetic energy left at the top of the barrier.
+    pub energy_margin: Option<f64>,
 }
 
 /// Post-impact state.
@@ -133,6 +136,7 @@ pub fn show(subject: Subject, dir: Option<&Path>) -> Result<GaitReport, LabError
         alpha: f.alpha.clone(),
         late_touchdown_normal: late_touchdown_normal(&f),
         late_touchdown_shift: f.settings.late_touchdown_shift,
+        energy_margin: f.gait().ok().and_then(|g| g.energy_margin()),
     })
 }
 
@@ -218,6 +222,8 @@ pub struct VariableStep {
     pub s_plus: f64,
     /// Phase at touchdown.
     pub s_minus: f64,
+    /// Energy margin of the step's start on the mean motion's zero dynamics (docs/control.md).
+    pub energy_margin: f64,
     /// Largest |magnitude coefficient| drawn for the step \[rad\].
     pub max_magnitude: f64,
 }
@@ -296,6 +302,7 @@ pub fn walk_variable_recorded(
             speed: s.speed,
             s_plus: s.s_plus,
             s_minus: s.s_minus,
+            energy_margin: s.energy_margin,
             max_magnitude: d.max_magnitude(),
         })
         .collect();

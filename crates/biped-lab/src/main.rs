@@ -151,6 +151,12 @@ fn run(cli: Cli) -> Result<(), LabError> {
                     ),
                     None => println!("no valid step start after a late touchdown"),
                 }
+                if let Some(m) = r.energy_margin {
+                    println!(
+                        "energy margin {m:.3}: the periodic step keeps {:.1} % of its starting zero-dynamics kinetic energy over the barrier",
+                        100.0 * m
+                    );
+                }
                 for e in &r.eigenvalues {
                     println!(
                         "eigenvalue {:+.6} {:+.6}i  |{:.6}|",
@@ -265,6 +271,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 seed,
                 contact_checks: !no_contact_checks,
                 tolerance,
+        step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
             };
             spec.validate()?;
             let threads =

@@ -99,6 +99,7 @@ fn put_steps<'py>(py: Python<'py>, d: &Bound<'py, PyDict>, steps: &[StepRecord])
     d.set_item("speed", col(|s| s.speed))?;
     d.set_item("s_plus", col(|s| s.s_plus))?;
     d.set_item("s_minus", col(|s| s.s_minus))?;
+    d.set_item("energy_margin", col(|s| s.energy_margin))?;
     Ok(())
 }
 
@@ -232,6 +233,7 @@ pub(crate) fn walk<'py>(
                 speed: x.speed,
                 s_plus: x.s_plus,
                 s_minus: x.s_minus,
+                energy_margin: x.energy_margin,
             })
             .collect();
         put_steps(py, &d, &records)?;
@@ -297,6 +299,7 @@ pub(crate) fn table1<'py>(
         seed,
         contact_checks,
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
+        step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
     };
     spec.validate().map_err(lab_error)?;
     let lines = interruptible(py, |stop| {

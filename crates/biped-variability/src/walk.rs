@@ -4,7 +4,7 @@ use crate::generator::{Generator, StartDifference, StepDraw, StepMotion};
 use crate::model::VariabilityModel;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::{
-    StepTrajectory, WALK_TOLERANCE, WalkRecord, walk, walk_options_at,
+    STEP_DURATION_MULTIPLE, StepTrajectory, WALK_TOLERANCE, WalkRecord, walk, walk_options_at,
 };
 use biped_control::hzd::controller::{Actuators, Controller, Feedback};
 use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
@@ -104,6 +104,11 @@ pub struct WalkSettings {
     /// instead of the controller's joint solve (default: off; tests compare the two,
     /// docs/benchmarks.md).
     pub reference_path: bool,
+    /// A step longer than this multiple of T* is a failure (default
+    /// [`biped_control::human::walk::STEP_DURATION_MULTIPLE`]; docs/reproduction.md). A sweep
+    /// setting of the paper's reconstruction (`walk.step_duration_multiple`,
+    /// docs/calibration.md): a step that stalls counts as a forward fall when it hits the limit.
+    pub step_duration_multiple: f64,
 }
 
 impl Default for WalkSettings {
@@ -114,6 +119,7 @@ impl Default for WalkSettings {
             tolerance: WALK_TOLERANCE,
             method: StepOptions::default().integrator.method,
             reference_path: false,
+            step_duration_multiple: STEP_DURATION_MULTIPLE,
         }
     }
 }
@@ -165,7 +171,7 @@ pub fn walk_version_with(
     opts.check_ground_reaction = settings.contact_checks;
     opts.check_impact = settings.contact_checks;
     opts.integrator.method = settings.method;
-    let s_of = |q: &SVector<f64, 6>| gait.s_of(q);
+    opts.max_duration = settings.step_duration_multiple * t_star;
     // Grown as steps are drawn, never sized by the requested count.
     let mut draws = Vec::new();
     let mut plan =
@@ -181,25 +187,23 @@ pub fn walk_version_with(
     let record = if settings.reference_path {
         let mut reference = ReferencePath(controller);
         walk(
-            human,
+            gait,
             &mut reference,
             q0,
             dq0,
             steps,
             &opts,
-            &s_of,
             &mut |c, index, q, dq| plan(&mut c.0.motion, index, q, dq),
             trajectories,
         )
     } else {
         walk(
-            human,
+            gait,
             &mut controller,
             q0,
             dq0,
             steps,
             &opts,
-            &s_of,
             &mut |c, index, q, dq| plan(&mut c.motion, index, q, dq),
             trajectories,
         )

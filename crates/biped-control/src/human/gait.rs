@@ -7,7 +7,8 @@ use crate::hzd::bezier::Bezier;
 use crate::hzd::controller::{Actuators, Controller, Feedback};
 use crate::hzd::motion::MeanMotion;
 use crate::hzd::phase::{Phase, PhaseVariable};
-use crate::hzd::zero_dynamics::GaitShape;
+use crate::hzd::zero_dynamics::{EnergyBarrier, GaitShape, zero_dynamics};
+use std::sync::OnceLock;
 use biped_model::{Human6, Subject};
 use nalgebra::{SMatrix, SVector};
 
@@ -42,6 +43,10 @@ impl Actuators<COORDINATES, OUTPUTS> {
     }
 }
 
+/// Energy margins below this are reported as it (a start with ṡ⁺ ≤ 0 has margin −∞: it is
+/// already falling back).
+pub const MARGIN_FLOOR: f64 = -10.0;
+
 /// A periodic gait of the human model, built once from a checked gait file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Gait {
@@ -55,6 +60,8 @@ pub struct Gait {
     dq_minus: SVector<f64, COORDINATES>,
     step_period: f64,
     speed: f64,
+    /// The zero dynamics' potential barrier, computed on first use (about 1 ms).
+    barrier: OnceLock<Option<EnergyBarrier>>,
 }
 
 /// The parts of a [`Gait`], for [`Gait::new`] (inside the crate only: every gait comes from a
@@ -100,7 +107,54 @@ impl Gait {
             dq_minus,
             step_period,
             speed,
+            barrier: OnceLock::new(),
         }
+    }
+
+    /// The potential barrier of this gait's step on its zero dynamics (docs/control.md, "Energy
+    /// margin"); `None` if the zero dynamics cannot be evaluated (a checked gait file always
+    /// can).
+    pub fn energy_barrier(&self) -> Option<&EnergyBarrier> {
+        self.barrier
+            .get_or_init(|| {
+                zero_dynamics(
+                    &self.model,
+                    &Actuators::human6(),
+                    &self.shape(),
+                    &self.q_minus,
+                )
+                .ok()
+                .map(|map| map.barrier())
+            })
+            .as_ref()
+    }
+
+    /// ṡ at the state (q, q̇) of this gait's model.
+    pub fn ds_of(&self, q: &SVector<f64, COORDINATES>, dq: &SVector<f64, COORDINATES>) -> f64 {
+        let phase = self.phase;
+        phase.scale() * (phase.variable.kinematics(&self.model, q, dq).gradient * dq)[0]
+    }
+
+    /// The energy margin of a step that starts at (q⁺, q̇⁺), at least [`MARGIN_FLOOR`] (docs/control.md, "Energy margin"):
+    /// the fraction of its starting zero-dynamics kinetic energy left at the top of the mean
+    /// motion's potential barrier; 0 stalls, below 0 falls back. Measured on the mean motion's
+    /// zero dynamics, so for a step with variability it is the margin its start state would
+    /// have under the periodic gait's constraints.
+    pub fn energy_margin_at(
+        &self,
+        q: &SVector<f64, COORDINATES>,
+        dq: &SVector<f64, COORDINATES>,
+    ) -> Option<f64> {
+        let ds = self.ds_of(q, dq);
+        let s = self.s_of(q);
+        let z = if ds > 0.0 { ds * ds } else { 0.0 };
+        self.energy_barrier()
+            .map(|b| b.margin(z, s).max(MARGIN_FLOOR))
+    }
+
+    /// The periodic gait's energy margin (at its fixed point).
+    pub fn energy_margin(&self) -> Option<f64> {
+        self.energy_margin_at(&self.q_plus, &self.dq_plus)
     }
 
     /// Which subject.
@@ -160,9 +214,7 @@ impl Gait {
 
     /// ṡ just before the periodic touchdown.
     pub fn ds_minus(&self) -> f64 {
-        let phase = self.phase;
-        let (q, dq) = (self.q_minus, self.dq_minus);
-        phase.scale() * (phase.variable.kinematics(&self.model, &q, &dq).gradient * dq)[0]
+        self.ds_of(&self.q_minus, &self.dq_minus)
     }
 
     /// The phase s of configuration `q`.

@@ -37,6 +37,8 @@ pub enum WalkOutcome {
         direction: FallDirection,
         /// What happened.
         reason: String,
+        /// Energy margin of the failing step's start state ([`Gait::energy_margin_at`]).
+        energy_margin: f64,
     },
 }
 
@@ -92,6 +94,9 @@ pub struct StepRecord {
     pub s_plus: f64,
     /// Phase at touchdown.
     pub s_minus: f64,
+    /// Energy margin of the step's start state on the mean motion's zero dynamics
+    /// ([`Gait::energy_margin_at`], docs/control.md): 0 stalls, below 0 falls back.
+    pub energy_margin: f64,
 }
 
 /// A walk: its steps and how it ended.
@@ -215,20 +220,21 @@ pub fn walk_options_at(gait: &Gait, tolerance: f64) -> StepOptions {
     opts
 }
 
-/// Walk `steps` steps from the post-impact state `(q, q̇)`, with `plan` called before every
-/// step with its index and start state to set up the actuation (the periodic gait ignores it;
-/// the variability versions draw new coefficients there).
+/// Walk `steps` steps of `gait`'s model from the post-impact state `(q, q̇)`, with `plan`
+/// called before every step with its index and start state to set up the actuation (the
+/// periodic gait ignores it; the variability versions draw new coefficients there). Phases and
+/// energy margins are measured on `gait`.
 pub fn walk<A: Actuation<6>>(
-    model: &Human6,
+    gait: &Gait,
     actuation: &mut A,
     q0: SVector<f64, 6>,
     dq0: SVector<f64, 6>,
     steps: usize,
     opts: &StepOptions,
-    phase: &dyn Fn(&SVector<f64, 6>) -> f64,
     plan: &mut dyn FnMut(&mut A, usize, &SVector<f64, 6>, &SVector<f64, 6>),
     mut trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> WalkRecord {
+    let model = gait.model();
     let (mut q, mut dq) = (q0, dq0);
     // Each step starts integrating with the previous step's first step size: the steps are
     // alike, and the starting-step heuristic's guess was rejected in half the steps of a
@@ -239,6 +245,7 @@ pub fn walk<A: Actuation<6>>(
     let mut records = Vec::new();
     for index in 0..steps {
         plan(actuation, index, &q, &dq);
+        let energy_margin = gait.energy_margin_at(&q, &dq).unwrap_or(f64::NAN);
         // Dense-output samples (t, x) of the step; the ground reaction is evaluated after the
         // step, when the actuation is free again (it is borrowed by the integration).
         let mut samples: Vec<(f64, SVector<f64, 12>)> = Vec::new();
@@ -269,8 +276,9 @@ pub fn walk<A: Actuation<6>>(
                     duration: s.duration,
                     length: s.length,
                     speed: s.advance / s.duration,
-                    s_plus: phase(&q),
-                    s_minus: phase(&s.q_minus),
+                    s_plus: gait.s_of(&q),
+                    s_minus: gait.s_of(&s.q_minus),
+                    energy_margin,
                 });
                 q = s.impact.q_plus;
                 dq = s.impact.dq_plus;
@@ -286,6 +294,7 @@ pub fn walk<A: Actuation<6>>(
                         time: FallDirection::time(&failure),
                         direction: FallDirection::of(&failure),
                         reason: failure.to_string(),
+                        energy_margin,
                     },
                 };
             }
@@ -318,19 +327,16 @@ pub fn walk_periodic_at(
     tolerance: f64,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> WalkRecord {
-    let model = gait.model();
     let mut controller = gait.controller();
     let (q, dq) = gait.fixed_point();
     let opts = walk_options_at(gait, tolerance);
-    let s_of = |q: &SVector<f64, 6>| gait.s_of(q);
     walk(
-        model,
+        gait,
         &mut controller,
         q,
         dq,
         steps,
         &opts,
-        &s_of,
         &mut |_, _, _, _| {},
         trajectories,
     )

@@ -36,6 +36,18 @@ pub struct WalkLine {
     pub durations: Vec<f64>,
     /// Step speeds \[m/s\].
     pub speeds: Vec<f64>,
+    /// Energy margin of each completed step's start on the mean motion's zero dynamics
+    /// (docs/control.md, "Energy margin"): 0 stalls, below 0 falls back (`null` where it could
+    /// not be evaluated).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub margins: Vec<Option<f64>>,
+    /// Largest |magnitude coefficient| of each attempted step's draw \[rad\] (one more than
+    /// the completed steps when the walk fell): the paper's "uncontrolled growth".
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub magnitudes: Vec<f64>,
+    /// For a walk that fell: the energy margin at the start of the step that failed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fall_margin: Option<f64>,
     /// For a walk that fell after at least one step: the last completed step, against the
     /// periodic gait (how walks fall, docs/reproduction.md).
     #[serde(default, skip_serializing_if = "Option::is_none")]

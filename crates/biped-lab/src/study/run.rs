@@ -197,17 +197,24 @@ pub fn run_recorded(
                 );
                 let cycles = recording.then(|| walk_cycles(f, &w.record.steps, &trajectories));
                 drop(trajectories);
-                let (fall, reason) = match &w.record.outcome {
-                    WalkOutcome::Completed => (None, None),
+                let (fall, reason, fall_margin) = match &w.record.outcome {
+                    WalkOutcome::Completed => (None, None, None),
                     WalkOutcome::Fell {
-                        direction, reason, ..
+                        direction,
+                        reason,
+                        energy_margin,
+                        ..
                     } => {
                         let d = match direction {
                             FallDirection::Forward => "forward",
                             FallDirection::Backward => "backward",
                             FallDirection::Other => "other",
                         };
-                        (Some(d.to_string()), Some(reason.clone()))
+                        (
+                            Some(d.to_string()),
+                            Some(reason.clone()),
+                            Some(*energy_margin).filter(|m| m.is_finite()),
+                        )
                     }
                 };
                 let before_fall = StepBeforeFall::of(f, &w.record.steps, fall.is_some());
@@ -222,6 +229,14 @@ pub fn run_recorded(
                     reason,
                     durations: w.record.steps.iter().map(|s| s.duration).collect(),
                     speeds: w.record.steps.iter().map(|s| s.speed).collect(),
+                    margins: w
+                        .record
+                        .steps
+                        .iter()
+                        .map(|s| Some(s.energy_margin).filter(|m| m.is_finite()))
+                        .collect(),
+                    magnitudes: w.draws.iter().map(|d| d.max_magnitude()).collect(),
+                    fall_margin,
                     before_fall,
                     study: String::new(),
                     seed: 0,

@@ -3,7 +3,7 @@
 
 use crate::LabError;
 use crate::limits;
-use biped_control::human::walk::WALK_TOLERANCE;
+use biped_control::human::walk::{STEP_DURATION_MULTIPLE, WALK_TOLERANCE};
 use biped_model::Subject;
 use biped_variability::Version;
 use biped_variability::walk::{MAX_SIMULATIONS, WalkSettings};
@@ -41,6 +41,27 @@ pub struct StudySpec {
         skip_serializing_if = "is_default_tolerance"
     )]
     pub tolerance: f64,
+    /// A step longer than this multiple of T* is a failure (default
+    /// [`STEP_DURATION_MULTIPLE`]; a setting of the paper's reconstruction,
+    /// docs/calibration.md). Left out of the canonical JSON at its default.
+    #[serde(
+        default = "step_duration_multiple_default",
+        skip_serializing_if = "is_default_step_duration_multiple"
+    )]
+    pub step_duration_multiple: f64,
+}
+
+/// Smallest and largest step-duration limit, in multiples of T*: below 1.2 a slightly slow
+/// step of human-like variability would already fail; above 20 a stalled walker is integrated
+/// for tens of seconds.
+pub const STEP_DURATION_MULTIPLE_RANGE: (f64, f64) = (1.2, 20.0);
+
+fn step_duration_multiple_default() -> f64 {
+    STEP_DURATION_MULTIPLE
+}
+
+fn is_default_step_duration_multiple(m: &f64) -> bool {
+    *m == STEP_DURATION_MULTIPLE
 }
 
 fn contact_checks_default() -> bool {
@@ -73,6 +94,7 @@ impl StudySpec {
         WalkSettings {
             contact_checks: self.contact_checks,
             tolerance: self.tolerance,
+            step_duration_multiple: self.step_duration_multiple,
             ..WalkSettings::default()
         }
     }
@@ -87,6 +109,7 @@ impl StudySpec {
             seed,
             contact_checks: true,
             tolerance: WALK_TOLERANCE,
+        step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
         }
     }
 
@@ -124,6 +147,13 @@ impl StudySpec {
         limits::count("sims", self.sims, 1, MAX_SIMS)?;
         limits::count("steps", self.steps, 1, MAX_STEPS)?;
         limits::tolerance("tolerance", self.tolerance)?;
+        let (lo, hi) = STEP_DURATION_MULTIPLE_RANGE;
+        if !(lo..=hi).contains(&self.step_duration_multiple) {
+            return Err(LabError::Usage(format!(
+                "`step_duration_multiple` = {}: allowed {lo} to {hi}",
+                self.step_duration_multiple
+            )));
+        }
         Ok(())
     }
 
@@ -196,6 +226,11 @@ impl StudySpec {
             }
         };
         field("--no-contact-checks", checks(self), checks(other));
+        field(
+            "step_duration_multiple",
+            self.step_duration_multiple.to_string(),
+            other.step_duration_multiple.to_string(),
+        );
         out
     }
 }

@@ -368,6 +368,7 @@ pub fn run_point(
         seed: config.seed,
         contact_checks: true,
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
+        step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
     };
     let inputs = StudyInputs {
         gaits: gaits.clone(),

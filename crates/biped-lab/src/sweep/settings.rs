@@ -149,6 +149,13 @@ pub const SETTINGS: &[Setting] = &[
         target: Target::Design(|d, v| d.max_normal_fraction = Some(v)),
     },
     Setting {
+        name: "design.max_energy_margin",
+        min: 0.02,
+        max: 1.0,
+        doc: "bound on the periodic step's energy margin on its zero dynamics, the fraction of its starting kinetic energy left over the barrier (default: none; the adult gaits keep 0.57-0.69)",
+        target: Target::Design(|d, v| d.max_energy_margin = Some(v)),
+    },
+    Setting {
         name: "variability.magnitude_scale",
         min: 0.0,
         max: 4.0,

@@ -53,6 +53,8 @@ const RATIO_SCALE: f64 = 0.01;
 const NO_CONTACT_RATIO: f64 = 10.0;
 /// Downward lift-off velocity of the old stance foot per unit [m/s].
 const LIFTOFF_SCALE: f64 = 0.01;
+/// Energy-margin excess per unit.
+const MARGIN_SCALE: f64 = 0.01;
 /// Restricted eigenvalue excess per unit.
 const EIGENVALUE_SCALE: f64 = 0.01;
 
@@ -103,6 +105,13 @@ pub struct DesignSettings {
     /// carries what a human's second leg would.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_normal_fraction: Option<f64>,
+    /// Largest energy margin of the periodic step on its zero dynamics, or none (no bound;
+    /// docs/control.md, "Energy margin"): the fraction of the step's starting kinetic energy
+    /// left at the top of its potential barrier. A hypothesis of the paper's reconstruction
+    /// (docs/calibration.md): the paper's version 2 fell backwards, which a gait with a large
+    /// margin cannot do; the shipped adult gaits keep 0.57–0.69.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_energy_margin: Option<f64>,
     /// Levenberg–Marquardt iterations at most.
     pub max_iterations: usize,
     /// Number of fit samples along the step.
@@ -126,6 +135,7 @@ impl Default for DesignSettings {
             late_touchdown_min_normal: 0.8,
             reference: ReferenceCurves::DorschkyP01,
             max_normal_fraction: None,
+            max_energy_margin: None,
             max_iterations: 150,
             samples: 21,
         }
@@ -382,7 +392,8 @@ impl<'a> Problem<'a> {
         } else {
             0
         };
-        2 + n * 6 + 2 + n * 5 + n * 3 + 3 + 1 + 2 + bound
+        let margin = usize::from(self.settings.max_energy_margin.is_some());
+        2 + n * 6 + 2 + n * 5 + n * 3 + 3 + 1 + 2 + bound + margin
     }
 
     /// The residual vector of design variables `x` (all zero-dynamics quantities evaluated from
@@ -509,6 +520,10 @@ impl<'a> Problem<'a> {
                     (normal - max * weight).max(0.0) / (NORMAL_SCALE * weight),
                 );
             }
+        }
+        if let Some(max) = st.max_energy_margin {
+            let margin = map.barrier().margin(z_plus, 0.0);
+            push(&mut r, (margin - max).max(0.0) / MARGIN_SCALE);
         }
         r
     }
