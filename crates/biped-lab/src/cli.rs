@@ -173,6 +173,11 @@ pub(crate) enum Command {
         /// A finished sweep folder.
         #[arg(long)]
         sweep: PathBuf,
+        /// The written objective that ranks the points: `adult` (fixtures/calibration_objective.toml,
+        /// adult data only) or `paper` (fixtures/paper_objective.toml, the paper's statements
+        /// about its results; ties by the adult terms).
+        #[arg(long, default_value = "adult")]
+        objective: biped_lab::sweep::objective::ObjectiveName,
         /// Print JSON.
         #[arg(long)]
         json: bool,

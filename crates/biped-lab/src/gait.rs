@@ -88,6 +88,9 @@ pub struct GaitReport {
     /// Energy margin of the periodic step on its zero dynamics (docs/control.md, "Energy
     /// margin"): the fraction of the starting kinetic energy left at the top of the barrier.
     pub energy_margin: Option<f64>,
+    /// Push-off: the stance ankle's positive work over the last fifth of the periodic step on
+    /// its zero dynamics \[J/kg\] (the design bound `min_push_off_work`).
+    pub push_off_work_j_per_kg: Option<f64>,
 }
 
 /// Post-impact state.
@@ -137,7 +140,22 @@ pub fn show(subject: Subject, dir: Option<&Path>) -> Result<GaitReport, LabError
         late_touchdown_normal: late_touchdown_normal(&f),
         late_touchdown_shift: f.settings.late_touchdown_shift,
         energy_margin: f.gait().ok().and_then(|g| g.energy_margin()),
+        push_off_work_j_per_kg: push_off(&f),
     })
+}
+
+/// The push-off work of `f`'s periodic step on its zero dynamics, per kilogram.
+fn push_off(f: &GaitFixture) -> Option<f64> {
+    use biped_model::Model;
+    let g = f.gait().ok()?;
+    let z = biped_control::hzd::zero_dynamics::analyse(
+        g.model(),
+        &biped_control::hzd::controller::Actuators::human6(),
+        &g.shape(),
+        &g.q_minus(),
+    )
+    .ok()?;
+    Some(biped_control::human::design::push_off_work(&z.samples) / g.model().total_mass())
 }
 
 /// The normal force after a late touchdown of `f`'s design setting, in body weights.

@@ -151,6 +151,11 @@ fn run(cli: Cli) -> Result<(), LabError> {
                     ),
                     None => println!("no valid step start after a late touchdown"),
                 }
+                if let Some(w) = r.push_off_work_j_per_kg {
+                    println!(
+                        "push-off: stance-ankle positive work over the last fifth of the step {w:.4} J/kg"
+                    );
+                }
                 if let Some(m) = r.energy_margin {
                     println!(
                         "energy margin {m:.3}: the periodic step keeps {:.1} % of its starting zero-dynamics kinetic energy over the barrier",
@@ -232,8 +237,12 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 out.display()
             );
         }
-        Command::Calibrate { sweep, json } => {
-            let r = biped_lab::sweep::calibrate::calibrate(&sweep)?;
+        Command::Calibrate {
+            sweep,
+            objective,
+            json,
+        } => {
+            let r = biped_lab::sweep::calibrate::calibrate(&sweep, objective)?;
             if json {
                 print_json(&r);
             } else {

@@ -1,9 +1,11 @@
-//! `biped calibrate --sweep DIR`: rank a finished sweep's points by the calibration objective
-//! alone (`fixtures/calibration_objective.toml`; Table I is not in it) and report the choice
-//! with its Table I beside it, as it falls.
+//! `biped calibrate --objective adult|paper --sweep DIR`: rank a finished sweep's points by one
+//! written objective and report the choice. The adult objective
+//! (`fixtures/calibration_objective.toml`) holds adult data only, and Table I is reported beside
+//! its choice as it falls; the paper objective (`fixtures/paper_objective.toml`) holds the paper's
+//! statements about its results, ties broken by the adult terms (docs/calibration.md).
 
 use super::config::SweepConfig;
-use super::objective::{Objective, Score};
+use super::objective::{Objective, ObjectiveName, PaperObjective, PaperScore, Score};
 use super::run::{PointRecord, read_records};
 use crate::LabError;
 use biped_variability::Version;
@@ -15,10 +17,33 @@ use std::path::Path;
 /// The ranking of a sweep.
 #[derive(Clone, Debug, Serialize)]
 pub struct Calibration {
-    /// Points ranked best first.
+    /// The objective that ranked it.
+    pub objective: ObjectiveName,
+    /// Points ranked best first by the adult objective (`--objective adult`), or each point's
+    /// adult score in the paper ranking's order (`--objective paper`).
     pub ranking: Vec<Score>,
+    /// Points ranked best first by the paper objective (`--objective paper` only).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub paper_ranking: Vec<PaperScore>,
     /// The chosen point's record.
     pub chosen: PointRecord,
+}
+
+/// Rank `records` by the paper objective (ties by the adult objective's terms).
+pub fn rank_paper(paper: &PaperObjective, adult: &Objective, records: &[PointRecord]) -> Vec<PaperScore> {
+    let adult_scores = rank(adult, records);
+    let scores = records
+        .iter()
+        .map(|r| {
+            let a = adult_scores
+                .iter()
+                .find(|s| s.index == r.index)
+                .expect("every record is scored")
+                .clone();
+            paper.score(&r.paper, a)
+        })
+        .collect();
+    PaperObjective::rank(scores)
 }
 
 /// A point's version-3 measures by subject, as the objective reads them.
@@ -45,8 +70,8 @@ pub fn rank(objective: &Objective, records: &[PointRecord]) -> Vec<Score> {
     Objective::rank(scores)
 }
 
-/// Read the sweep in `dir` and rank it.
-pub fn calibrate(dir: &Path) -> Result<Calibration, LabError> {
+/// Read the sweep in `dir` and rank it by `objective`.
+pub fn calibrate(dir: &Path, objective: ObjectiveName) -> Result<Calibration, LabError> {
     let path = dir.join("sweep_config.json");
     let text = std::fs::read_to_string(&path).map_err(|e| LabError::Read {
         path: path.display().to_string(),
@@ -70,7 +95,19 @@ pub fn calibrate(dir: &Path) -> Result<Calibration, LabError> {
             config.point_count()
         )));
     }
-    let ranking = rank(Objective::bundled(), &records);
+    let (ranking, paper_ranking) = match objective {
+        ObjectiveName::Adult => (rank(Objective::bundled(), &records), Vec::new()),
+        ObjectiveName::Paper => {
+            if records.iter().all(|r| r.paper.is_empty()) {
+                return Err(LabError::Usage(format!(
+                    "calibrate --objective paper: {} has no paper measures (a sweep of an older version: run it again)",
+                    dir.display()
+                )));
+            }
+            let p = rank_paper(PaperObjective::bundled(), Objective::bundled(), &records);
+            (p.iter().map(|s| s.adult.clone()).collect(), p)
+        }
+    };
     let best = ranking
         .first()
         .map(|s| s.index)
@@ -79,11 +116,19 @@ pub fn calibrate(dir: &Path) -> Result<Calibration, LabError> {
         .into_iter()
         .find(|r| r.index == best)
         .expect("ranked from these records");
-    Ok(Calibration { ranking, chosen })
+    Ok(Calibration {
+        objective,
+        ranking,
+        paper_ranking,
+        chosen,
+    })
 }
 
 /// The ranking as text: the best points, then the choice with its settings and Table I.
 pub fn render(c: &Calibration) -> String {
+    if c.objective == ObjectiveName::Paper {
+        return render_paper(c);
+    }
     let mut s = String::from(
         "Calibration objective: fixtures/calibration_objective.toml (adult data only; Table I is not in it)\nrank | point | hard missed | criteria missed | shortfall\n",
     );
@@ -135,5 +180,44 @@ pub fn render(c: &Calibration) -> String {
         r.completion.get(&Version::V3).copied().unwrap_or(f64::NAN),
         r.separation.map_or("–".into(), |x| format!("{x:.2}"))
     );
+    s
+}
+
+/// The paper ranking as text: the best points, then the choice with every statement's measure.
+fn render_paper(c: &Calibration) -> String {
+    let mut s = String::from(
+        "Paper objective: fixtures/paper_objective.toml (the paper's statements; ties by the adult objective)\nrank | point | paper missed | adult hard missed | adult missed | adult shortfall | paper shortfall\n",
+    );
+    for (k, sc) in c.paper_ranking.iter().take(10).enumerate() {
+        let _ = writeln!(
+            s,
+            "{:>4} | {:>5} | {:>12} | {:>17} | {:>12} | {:>15.3} | {:.3}",
+            k + 1,
+            sc.index,
+            sc.missed,
+            sc.adult.hard_missed,
+            sc.adult.missed,
+            sc.adult.shortfall,
+            sc.shortfall
+        );
+    }
+    let r = &c.chosen;
+    let _ = writeln!(s, "\nchosen: point {}", r.index);
+    for (k, v) in &r.values {
+        let _ = writeln!(s, "  {k} = {v}");
+    }
+    if let Some(best) = c.paper_ranking.first() {
+        let o = PaperObjective::bundled();
+        for ((measure, value, met), crit) in best.details.iter().zip(&o.criterion) {
+            let _ = writeln!(
+                s,
+                "  {} {measure} = {} (wanted {} to {})",
+                if *met { "met   " } else { "MISSED" },
+                value.map_or("none".into(), |v| format!("{v:.4}")),
+                crit.low,
+                crit.high
+            );
+        }
+    }
     s
 }

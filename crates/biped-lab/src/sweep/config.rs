@@ -46,6 +46,8 @@ pub const MAX_LHS_POINTS: usize = 1_000;
 pub const MAX_SWEEP_SIMS: usize = 1_000;
 /// Largest `steps` of a sweep point's walks.
 pub const MAX_SWEEP_STEPS: usize = 10_000;
+/// Largest number of `seeds` of a sweep point's Table I study.
+pub const MAX_SEEDS: usize = 100;
 /// Largest `long_walks` of a sweep point.
 pub const MAX_LONG_WALKS: usize = 100;
 
@@ -71,6 +73,11 @@ fn default_lhs_points() -> usize {
 pub struct SweepConfig {
     /// Seed of the walks and of the Latin hypercube.
     pub seed: u64,
+    /// Seeds of each point's Table I study, pooled (default: `seed` alone). The paper
+    /// objective is evaluated over seeds 1–5 so that luck does not decide
+    /// (docs/calibration.md).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub seeds: Vec<u64>,
     /// Walks per version and subject at each point.
     pub sims: usize,
     /// Steps per walk.
@@ -131,6 +138,22 @@ impl SweepConfig {
         field("strides", self.strides, crate::human_likeness::MAX_STRIDES)?;
         field("long_walks", self.long_walks, MAX_LONG_WALKS)?;
         field("lhs_points", self.lhs_points, MAX_LHS_POINTS)?;
+        if self.seeds.len() > MAX_SEEDS {
+            return Err(LabError::Usage(format!(
+                "sweep config `seeds`: {} seeds, at most {MAX_SEEDS}",
+                self.seeds.len()
+            )));
+        }
+        if let Some((i, s)) = self
+            .seeds
+            .iter()
+            .enumerate()
+            .find(|(i, s)| self.seeds[..*i].contains(s))
+        {
+            return Err(LabError::Usage(format!(
+                "sweep config `seeds`: seed {s} is given twice (position {i})"
+            )));
+        }
         if self.axes.is_empty() {
             return Err(LabError::Usage(
                 "sweep config: `[axes]` names no setting".into(),
@@ -186,6 +209,15 @@ impl SweepConfig {
             )));
         }
         Ok(())
+    }
+
+    /// The seeds of each point's Table I study: `seeds`, or `seed` alone.
+    pub fn study_seeds(&self) -> Vec<u64> {
+        if self.seeds.is_empty() {
+            vec![self.seed]
+        } else {
+            self.seeds.clone()
+        }
     }
 
     fn has_ranges(&self) -> bool {

@@ -5,5 +5,6 @@ pub mod calibrate;
 pub mod config;
 pub mod objective;
 pub mod output;
+pub mod paper;
 pub mod run;
 pub mod settings;

@@ -1,5 +1,6 @@
-//! The calibration objective (`fixtures/calibration_objective.toml`, docs/calibration.md) and
-//! the ranking of a sweep's points by it.
+//! The two objectives a sweep's points are ranked by (docs/calibration.md): the adult objective
+//! (`fixtures/calibration_objective.toml`, adult human data only) and the paper objective
+//! (`fixtures/paper_objective.toml`, the paper's own statements about its results).
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -116,6 +117,150 @@ impl Objective {
     }
 }
 
+/// Which objective ranks a sweep (`biped calibrate --objective`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObjectiveName {
+    /// `fixtures/calibration_objective.toml`: adult human data only.
+    Adult,
+    /// `fixtures/paper_objective.toml`: the paper's statements, then the adult terms.
+    Paper,
+}
+
+impl ObjectiveName {
+    /// Every objective, as `--objective` spells them.
+    pub const ALL: [ObjectiveName; 2] = [ObjectiveName::Paper, ObjectiveName::Adult];
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ObjectiveName::Adult => "adult",
+            ObjectiveName::Paper => "paper",
+        }
+    }
+
+    /// Its fixture.
+    pub fn fixture(self) -> &'static str {
+        match self {
+            ObjectiveName::Adult => "fixtures/calibration_objective.toml",
+            ObjectiveName::Paper => "fixtures/paper_objective.toml",
+        }
+    }
+}
+
+impl std::str::FromStr for ObjectiveName {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        ObjectiveName::ALL
+            .into_iter()
+            .find(|o| o.name() == s)
+            .ok_or_else(|| format!("unknown objective `{s}`: allowed paper, adult"))
+    }
+}
+
+impl std::fmt::Display for ObjectiveName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One of the paper's statements and the criterion that stands for it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperCriterion {
+    /// The paper's words.
+    pub statement: String,
+    /// Measure name (a key of the sweep record's `paper`, `sweep/paper.rs`).
+    pub measure: String,
+    /// Low end.
+    pub low: f64,
+    /// High end.
+    pub high: f64,
+    /// Why this criterion stands for the statement.
+    pub why: String,
+}
+
+impl PaperCriterion {
+    fn as_range(&self) -> Criterion {
+        Criterion {
+            measure: self.measure.clone(),
+            low: self.low,
+            high: self.high,
+            source: String::new(),
+            hard: false,
+        }
+    }
+}
+
+/// The paper objective (`fixtures/paper_objective.toml`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperObjective {
+    /// The statements, in the paper's order.
+    pub criterion: Vec<PaperCriterion>,
+}
+
+/// How one point fares on the paper objective, with its adult score for the tie-break.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PaperScore {
+    /// Point index.
+    pub index: usize,
+    /// Paper criteria missed.
+    pub missed: usize,
+    /// Sum of the paper criteria's shortfalls.
+    pub shortfall: f64,
+    /// Per criterion: (measure, value, met).
+    pub details: Vec<(String, Option<f64>, bool)>,
+    /// The point's adult score.
+    pub adult: Score,
+}
+
+impl PaperObjective {
+    /// The bundled objective.
+    pub fn bundled() -> &'static PaperObjective {
+        static DATA: OnceLock<PaperObjective> = OnceLock::new();
+        DATA.get_or_init(|| {
+            toml::from_str(include_str!("../../data/paper_objective.toml"))
+                .expect("fixtures/paper_objective.toml parses")
+        })
+    }
+
+    /// Score one point from its paper measures and its adult score.
+    pub fn score(&self, measures: &BTreeMap<String, Option<f64>>, adult: Score) -> PaperScore {
+        let mut s = PaperScore {
+            index: adult.index,
+            missed: 0,
+            shortfall: 0.0,
+            details: Vec::new(),
+            adult,
+        };
+        for c in &self.criterion {
+            let v = measures.get(&c.measure).copied().flatten();
+            let d = c.as_range().shortfall(v);
+            s.missed += usize::from(d > 0.0);
+            s.shortfall += d;
+            s.details.push((c.measure.clone(), v, d == 0.0));
+        }
+        s
+    }
+
+    /// Rank scores by the rule written in the fixture: fewest paper criteria missed, then the
+    /// adult objective's terms in its order, then the paper shortfall, then the lower index.
+    pub fn rank(mut scores: Vec<PaperScore>) -> Vec<PaperScore> {
+        scores.sort_by(|a, b| {
+            a.missed
+                .cmp(&b.missed)
+                .then(a.adult.hard_missed.cmp(&b.adult.hard_missed))
+                .then(a.adult.missed.cmp(&b.adult.missed))
+                .then(a.adult.shortfall.total_cmp(&b.adult.shortfall))
+                .then(a.shortfall.total_cmp(&b.shortfall))
+                .then(a.index.cmp(&b.index))
+        });
+        scores
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -208,6 +353,76 @@ mod tests {
         assert_eq!(scores[4].missed, 2);
         let order: Vec<usize> = Objective::rank(scores).iter().map(|s| s.index).collect();
         assert_eq!(order, vec![0, 2, 3, 1, 5, 4]);
+    }
+
+    #[test]
+    fn the_paper_ranking_follows_its_written_rule_on_a_hand_made_table() {
+        let o = PaperObjective {
+            criterion: vec![
+                PaperCriterion {
+                    statement: "v2 falls often".into(),
+                    measure: "v2".into(),
+                    low: 0.1,
+                    high: 0.8,
+                    why: String::new(),
+                },
+                PaperCriterion {
+                    statement: "v3 completes".into(),
+                    measure: "v3".into(),
+                    low: 0.98,
+                    high: 1.0,
+                    why: String::new(),
+                },
+            ],
+        };
+        let adult = |index: usize, hard: usize, missed: usize, shortfall: f64| Score {
+            index,
+            hard_missed: hard,
+            missed,
+            shortfall,
+            details: Vec::new(),
+        };
+        let m = |v2: Option<f64>, v3: f64| {
+            BTreeMap::from([("v2".to_string(), v2), ("v3".to_string(), Some(v3))])
+        };
+        let scores = vec![
+            // 0: meets both, but far from the adults.
+            o.score(&m(Some(0.5), 1.0), adult(0, 0, 5, 3.0)),
+            // 1: meets both, closer to the adults: ranked first.
+            o.score(&m(Some(0.3), 0.99), adult(1, 0, 2, 1.0)),
+            // 2: misses one (v2 never falls), the most human-like of all.
+            o.score(&m(Some(1.0), 1.0), adult(2, 0, 0, 0.0)),
+            // 3: meets both but misses a hard adult criterion: after 0 and 1, before 2.
+            o.score(&m(Some(0.5), 1.0), adult(3, 1, 0, 0.0)),
+            // 4: a missing measure misses its criterion, like 2; further from the adults.
+            o.score(&m(None, 1.0), adult(4, 0, 1, 0.5)),
+            // 5: misses both.
+            o.score(&m(Some(0.9), 0.5), adult(5, 0, 0, 0.0)),
+        ];
+        assert_eq!(scores[2].missed, 1);
+        assert_eq!(scores[4].missed, 1);
+        assert!((scores[4].shortfall - 1.0).abs() < 1e-12);
+        let order: Vec<usize> = PaperObjective::rank(scores).iter().map(|s| s.index).collect();
+        assert_eq!(order, vec![1, 0, 3, 2, 4, 5]);
+    }
+
+    #[test]
+    fn the_bundled_paper_objective_names_only_measures_the_sweep_computes() {
+        let o = PaperObjective::bundled();
+        assert!(o.criterion.len() >= 10);
+        let computed = crate::sweep::paper::measures(&[], &[], None);
+        for c in &o.criterion {
+            assert!(c.low <= c.high, "{}", c.measure);
+            assert!(!c.statement.is_empty() && !c.why.is_empty(), "{}", c.measure);
+            assert!(
+                computed.contains_key(&c.measure),
+                "{} is not a measure of sweep/paper.rs",
+                c.measure
+            );
+        }
+        assert_eq!("paper".parse::<ObjectiveName>(), Ok(ObjectiveName::Paper));
+        let e = "papers".parse::<ObjectiveName>().unwrap_err();
+        assert!(e.contains("paper, adult"), "{e}");
     }
 
     #[test]

@@ -61,6 +61,9 @@ pub struct Cell {
     pub fall_probability_per_step: f64,
     /// Its 95 % Wilson interval.
     pub fall_probability_per_step_95: (f64, f64),
+    /// Falls by direction: forward, backward, other (Table I's columns).
+    #[serde(default)]
+    pub falls: [usize; 3],
 }
 
 /// One subject's version-3 human-likeness walk at the point.
@@ -104,6 +107,10 @@ pub struct PointRecord {
     pub separation: Option<f64>,
     /// Version 3's human-likeness per subject.
     pub human: Vec<SubjectMeasures>,
+    /// The measures of the paper's statements about its results (`sweep/paper.rs`,
+    /// `fixtures/paper_objective.toml`), over every seed's walks.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub paper: BTreeMap<String, Option<f64>>,
     /// Identity of the sweep (hash of its config).
     pub sweep: String,
     /// Checksum of this record with the sweep's identity.
@@ -173,6 +180,21 @@ pub const SWEEP_FILES: [&str; 9] = [
     "dose_response.svg",
     "dose_response.png",
 ];
+
+/// The walk settings of a point.
+pub fn walk_knobs(point: &Point) -> settings::WalkKnobs {
+    let mut w = settings::WalkKnobs::default();
+    for (name, v) in &point.values {
+        if let Some(settings::Setting {
+            target: Target::Walk(apply),
+            ..
+        }) = settings::find(name)
+        {
+            apply(&mut w, *v);
+        }
+    }
+    w
+}
 
 /// The design settings of a point and their hash (`bundled` when they are the shipped ones).
 pub fn design_settings(point: &Point) -> (DesignSettings, String) {
@@ -344,6 +366,7 @@ pub fn run_point(
         completion: BTreeMap::new(),
         separation: None,
         human: Vec::new(),
+        paper: BTreeMap::new(),
         sweep: String::new(),
         check: String::new(),
     };
@@ -360,29 +383,35 @@ pub fn run_point(
     for v in Version::VARIABILITY {
         models.push((v, variability_model(point, v, record.recalibration)?));
     }
-    let spec = StudySpec {
+    let knobs = walk_knobs(point);
+    let spec_at = |seed: u64| StudySpec {
         versions: Version::VARIABILITY.to_vec(),
         subjects: Subject::ALL.to_vec(),
         sims: config.sims,
         steps: config.steps,
-        seed: config.seed,
-        contact_checks: true,
+        seed,
+        contact_checks: knobs.contact_checks,
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
-        step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
+        step_duration_multiple: knobs.step_duration_multiple,
     };
     let inputs = StudyInputs {
         gaits: gaits.clone(),
         models: models.clone(),
     };
-    let lines = run_with(
-        &spec,
-        &inputs,
-        threads,
-        None,
-        &BTreeSet::new(),
-        &AtomicBool::new(false),
-        &|_| {},
-    )?;
+    // Every seed's study, pooled: the walks of one seed are those of `biped table1 --seed`.
+    let mut lines = Vec::new();
+    for seed in config.study_seeds() {
+        lines.extend(run_with(
+            &spec_at(seed),
+            &inputs,
+            threads,
+            None,
+            &BTreeSet::new(),
+            &AtomicBool::new(false),
+            &|_| {},
+        )?);
+    }
+    let spec = spec_at(config.seed);
     let rows = table1(&spec, &lines);
     for r in &rows {
         record.cells.push(Cell {
@@ -392,6 +421,7 @@ pub fn run_point(
             completed: r.completed,
             fall_probability_per_step: r.statistics.fall_probability_per_step,
             fall_probability_per_step_95: r.statistics.fall_probability_per_step_95,
+            falls: [r.falls.forward, r.falls.backward, r.falls.other],
         });
     }
     for v in Version::VARIABILITY {
@@ -423,18 +453,25 @@ pub fn run_point(
                 strides: config.strides,
                 seed: config.seed,
                 sim: (i % walks) as u64,
-                contact_checks: true,
+                contact_checks: knobs.contact_checks,
             };
             human_likeness::run_with(f, Some(v3), &spec)
         })
         .collect();
     let mut long = long.into_iter();
+    let mut average_walk = None;
     for (subject, _) in &gaits {
-        let these = long.by_ref().take(walks);
+        let mut these: Vec<_> = long.by_ref().take(walks).collect();
+        if *subject == Subject::Average
+            && let Some(Ok(first)) = these.first()
+        {
+            average_walk = Some(first.clone());
+        }
         record
             .human
-            .push(subject_measures(config, human, *subject, these)?);
+            .push(subject_measures(config, human, *subject, these.drain(..))?);
     }
+    record.paper = super::paper::measures(&lines, &gaits, average_walk.as_ref());
     record.seal(config);
     Ok(record)
 }

@@ -14,6 +14,26 @@ pub enum Target {
     Design(fn(&mut DesignSettings, f64)),
     /// A variability setting, applied to the model of each version (the [`Version`]).
     Variability(fn(Version, &mut VariabilityModel, f64)),
+    /// A setting of how walks are simulated and judged (every walk of the point).
+    Walk(fn(&mut WalkKnobs, f64)),
+}
+
+/// The walk settings a sweep may vary (defaults: those of `biped table1`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WalkKnobs {
+    /// Whether stance-foot lift-off, slipping and invalid impacts are falls.
+    pub contact_checks: bool,
+    /// A step longer than this multiple of T* is a failure.
+    pub step_duration_multiple: f64,
+}
+
+impl Default for WalkKnobs {
+    fn default() -> Self {
+        WalkKnobs {
+            contact_checks: true,
+            step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
+        }
+    }
 }
 
 /// One setting a sweep can vary.
@@ -35,6 +55,11 @@ impl Setting {
     /// Whether it acts on the gait design.
     pub fn is_design(&self) -> bool {
         matches!(self.target, Target::Design(_))
+    }
+
+    /// Whether it acts on how walks are simulated and judged.
+    pub fn is_walk(&self) -> bool {
+        matches!(self.target, Target::Walk(_))
     }
 }
 
@@ -156,6 +181,13 @@ pub const SETTINGS: &[Setting] = &[
         target: Target::Design(|d, v| d.max_energy_margin = Some(v)),
     },
     Setting {
+        name: "design.min_push_off_work",
+        min: 0.0,
+        max: 2.0,
+        doc: "smallest stance-ankle positive work over the last fifth of the periodic step, J per kg of body mass (default: none): the paper's stated push-off mechanism",
+        target: Target::Design(|d, v| d.min_push_off_work = Some(v)),
+    },
+    Setting {
         name: "variability.magnitude_scale",
         min: 0.0,
         max: 4.0,
@@ -236,6 +268,20 @@ pub const SETTINGS: &[Setting] = &[
         doc: "phase where the correction polynomial joins the mean motion, versions 2 and 3 (default 0.5)",
         target: Target::Variability(|_, m, v| m.s_c = v),
     },
+    Setting {
+        name: "walk.contact_checks",
+        min: 0.0,
+        max: 1.0,
+        doc: "whether stance-foot lift-off, slipping and invalid impacts are falls, rounded: 1 yes (default), 0 no (the paper does not say that it checked contact forces)",
+        target: Target::Walk(|w, v| w.contact_checks = v >= 0.5),
+    },
+    Setting {
+        name: "walk.step_duration_multiple",
+        min: 1.2,
+        max: 20.0,
+        doc: "a step longer than this multiple of the periodic step period T* is a (forward) fall (default 5)",
+        target: Target::Walk(|w, v| w.step_duration_multiple = v),
+    },
 ];
 
 /// The setting called `name`.
@@ -252,7 +298,8 @@ mod tests {
         for (i, a) in SETTINGS.iter().enumerate() {
             assert!(a.min < a.max, "{}", a.name);
             assert!(
-                a.name.starts_with("design.") == a.is_design(),
+                a.name.starts_with("design.") == a.is_design()
+                    && a.name.starts_with("walk.") == a.is_walk(),
                 "{}: the prefix says where it acts",
                 a.name
             );

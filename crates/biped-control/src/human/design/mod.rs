@@ -53,6 +53,22 @@ const RATIO_SCALE: f64 = 0.01;
 const NO_CONTACT_RATIO: f64 = 10.0;
 /// Downward lift-off velocity of the old stance foot per unit [m/s].
 const LIFTOFF_SCALE: f64 = 0.01;
+/// Push-off work shortfall per unit \[J/kg\].
+const PUSH_OFF_SCALE: f64 = 0.005;
+/// The push-off is the stance ankle's positive work from this phase to the step's end.
+pub const PUSH_OFF_FROM: f64 = 0.8;
+
+/// The stance ankle's positive work over s ≥ [`PUSH_OFF_FROM`] of a zero-dynamics step \[J\]
+/// (trapezoids over the step's grid samples; output 3 is the stance ankle, coordinate q5).
+pub fn push_off_work(samples: &[GaitSample<6, 5>]) -> f64 {
+    let power = |g: &GaitSample<6, 5>| (g.u[3] * g.dq[4]).max(0.0);
+    samples
+        .windows(2)
+        .filter(|w| w[0].s >= PUSH_OFF_FROM)
+        .map(|w| 0.5 * (power(&w[0]) + power(&w[1])) * (w[1].t - w[0].t))
+        .sum()
+}
+
 /// Energy-margin excess per unit.
 const MARGIN_SCALE: f64 = 0.01;
 /// Restricted eigenvalue excess per unit.
@@ -112,6 +128,13 @@ pub struct DesignSettings {
     /// margin cannot do; the shipped adult gaits keep 0.57–0.69.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_energy_margin: Option<f64>,
+    /// Smallest push-off: the stance ankle's positive work over the last fifth of the periodic
+    /// step (s ≥ [`PUSH_OFF_FROM`]), per kilogram of body mass \[J/kg\], or none (no bound). The
+    /// paper's stated mechanism for version 2's backward falls (docs/calibration.md): "the stance
+    /// ankle generates a significant percentage of its work at the end of the step, so if a step
+    /// ends too soon, the following step begins with much less kinetic energy than usual".
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_push_off_work: Option<f64>,
     /// Levenberg–Marquardt iterations at most.
     pub max_iterations: usize,
     /// Number of fit samples along the step.
@@ -136,6 +159,7 @@ impl Default for DesignSettings {
             reference: ReferenceCurves::DorschkyP01,
             max_normal_fraction: None,
             max_energy_margin: None,
+            min_push_off_work: None,
             max_iterations: 150,
             samples: 21,
         }
@@ -393,7 +417,8 @@ impl<'a> Problem<'a> {
             0
         };
         let margin = usize::from(self.settings.max_energy_margin.is_some());
-        2 + n * 6 + 2 + n * 5 + n * 3 + 3 + 1 + 2 + bound + margin
+        let push_off = usize::from(self.settings.min_push_off_work.is_some());
+        2 + n * 6 + 2 + n * 5 + n * 3 + 3 + 1 + 2 + bound + margin + push_off
     }
 
     /// The residual vector of design variables `x` (all zero-dynamics quantities evaluated from
@@ -524,6 +549,10 @@ impl<'a> Problem<'a> {
         if let Some(max) = st.max_energy_margin {
             let margin = map.barrier().margin(z_plus, 0.0);
             push(&mut r, (margin - max).max(0.0) / MARGIN_SCALE);
+        }
+        if let Some(min) = st.min_push_off_work {
+            let work = push_off_work(&step.samples) / self.model.total_mass();
+            push(&mut r, (min - work).max(0.0) / PUSH_OFF_SCALE);
         }
         r
     }
