@@ -50,16 +50,7 @@ fn benches(c: &mut Criterion) {
     group.bench_function("periodic_walk_100_steps", |b| {
         b.iter(|| {
             let mut ctrl = controller.clone();
-            walk(
-                &f,
-                &mut ctrl,
-                q,
-                dq,
-                100,
-                &opts,
-                &mut |_, _, _, _| {},
-                None,
-            )
+            walk(&f, &mut ctrl, q, dq, 100, &opts, &mut |_, _, _, _| {}, None)
         })
     });
     group.finish();

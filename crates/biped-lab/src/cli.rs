@@ -178,6 +178,10 @@ pub(crate) enum Command {
         /// about its results; ties by the adult terms).
         #[arg(long, default_value = "adult")]
         objective: biped_lab::sweep::objective::ObjectiveName,
+        /// Write the chosen point as a preset's files into this folder: gaits/*.json and
+        /// variability/version*.toml (docs/presets.md).
+        #[arg(long)]
+        export: Option<PathBuf>,
         /// Print JSON.
         #[arg(long)]
         json: bool,

@@ -240,9 +240,15 @@ fn run(cli: Cli) -> Result<(), LabError> {
         Command::Calibrate {
             sweep,
             objective,
+            export,
             json,
         } => {
             let r = biped_lab::sweep::calibrate::calibrate(&sweep, objective)?;
+            if let Some(out) = &export {
+                for path in biped_lab::sweep::calibrate::export_chosen(&sweep, &r, out)? {
+                    eprintln!("wrote {}", path.display());
+                }
+            }
             if json {
                 print_json(&r);
             } else {
@@ -280,7 +286,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 seed,
                 contact_checks: !no_contact_checks,
                 tolerance,
-        step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
+                step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
             };
             spec.validate()?;
             let threads =

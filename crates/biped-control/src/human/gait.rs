@@ -8,9 +8,9 @@ use crate::hzd::controller::{Actuators, Controller, Feedback};
 use crate::hzd::motion::MeanMotion;
 use crate::hzd::phase::{Phase, PhaseVariable};
 use crate::hzd::zero_dynamics::{EnergyBarrier, GaitShape, zero_dynamics};
-use std::sync::OnceLock;
 use biped_model::{Human6, Subject};
 use nalgebra::{SMatrix, SVector};
+use std::sync::OnceLock;
 
 /// Bézier order of the mean motion (paper eq. 8).
 pub const ORDER: usize = 5;

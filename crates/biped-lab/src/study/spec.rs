@@ -109,7 +109,7 @@ impl StudySpec {
             seed,
             contact_checks: true,
             tolerance: WALK_TOLERANCE,
-        step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
+            step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
         }
     }
 

@@ -402,7 +402,10 @@ mod tests {
         assert_eq!(scores[2].missed, 1);
         assert_eq!(scores[4].missed, 1);
         assert!((scores[4].shortfall - 1.0).abs() < 1e-12);
-        let order: Vec<usize> = PaperObjective::rank(scores).iter().map(|s| s.index).collect();
+        let order: Vec<usize> = PaperObjective::rank(scores)
+            .iter()
+            .map(|s| s.index)
+            .collect();
         assert_eq!(order, vec![1, 0, 3, 2, 4, 5]);
     }
 
@@ -413,7 +416,11 @@ mod tests {
         let computed = crate::sweep::paper::measures(&[], &[], None);
         for c in &o.criterion {
             assert!(c.low <= c.high, "{}", c.measure);
-            assert!(!c.statement.is_empty() && !c.why.is_empty(), "{}", c.measure);
+            assert!(
+                !c.statement.is_empty() && !c.why.is_empty(),
+                "{}",
+                c.measure
+            );
             assert!(
                 computed.contains_key(&c.measure),
                 "{} is not a measure of sweep/paper.rs",

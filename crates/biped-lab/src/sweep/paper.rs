@@ -22,7 +22,9 @@ pub const EARLY_FALL_STEPS: usize = 10;
 pub const FIG2_BAND_SDS: f64 = 2.0;
 
 fn mean(x: impl IntoIterator<Item = f64>) -> Option<f64> {
-    let (s, n) = x.into_iter().fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+    let (s, n) = x
+        .into_iter()
+        .fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
     (n > 0).then(|| s / n as f64)
 }
 
@@ -97,7 +99,8 @@ pub fn measures(
     };
     let falls = |v: Version| of(v).filter(|l| !l.completed).collect::<Vec<_>>();
     let share = |items: &[&WalkLine], pick: &dyn Fn(&WalkLine) -> bool| {
-        (!items.is_empty()).then(|| items.iter().filter(|l| pick(l)).count() as f64 / items.len() as f64)
+        (!items.is_empty())
+            .then(|| items.iter().filter(|l| pick(l)).count() as f64 / items.len() as f64)
     };
     // Version 1.
     let v1_falls = falls(Version::V1);
@@ -140,14 +143,11 @@ pub fn measures(
                 .is_some_and(|b| b.speed_ratio < 1.0 && b.s_minus < 1.0)
         }),
     );
-    out.insert(
-        "v2_fall_margin_median".into(),
-        {
-            let mut m: Vec<f64> = v2_falls.iter().filter_map(|l| l.fall_margin).collect();
-            m.sort_by(f64::total_cmp);
-            (!m.is_empty()).then(|| m[m.len() / 2])
-        },
-    );
+    out.insert("v2_fall_margin_median".into(), {
+        let mut m: Vec<f64> = v2_falls.iter().filter_map(|l| l.fall_margin).collect();
+        m.sort_by(f64::total_cmp);
+        (!m.is_empty()).then(|| m[m.len() / 2])
+    });
     // Version 3 against the periodic gait, the design targets and experiment (Table III).
     out.insert("v3_completed_fraction".into(), fraction(Version::V3));
     let targets = HumanReference::bundled();
@@ -173,7 +173,10 @@ pub fn measures(
         speed_cvs.push(100.0 * speed_sd / speed);
     }
     let counted_or_none = |x: f64| (counted == gaits.len()).then_some(x);
-    out.insert("v3_slower_than_periodic_subjects".into(), counted_or_none(slower));
+    out.insert(
+        "v3_slower_than_periodic_subjects".into(),
+        counted_or_none(slower),
+    );
     out.insert(
         "v3_stride_longer_than_target_subjects".into(),
         counted_or_none(longer),
@@ -186,8 +189,14 @@ pub fn measures(
         (speed_cvs.len() == gaits.len() && !speed_cvs.is_empty())
             .then(|| speed_cvs.iter().copied().fold(init, f))
     };
-    out.insert("v3_speed_cv_min_percent".into(), fold(f64::min, f64::INFINITY));
-    out.insert("v3_speed_cv_max_percent".into(), fold(f64::max, f64::NEG_INFINITY));
+    out.insert(
+        "v3_speed_cv_min_percent".into(),
+        fold(f64::min, f64::INFINITY),
+    );
+    out.insert(
+        "v3_speed_cv_max_percent".into(),
+        fold(f64::max, f64::NEG_INFINITY),
+    );
     // Fig. 2: the average subject's version-3 mean hip and knee against the adult population:
     // Winter's normal-cadence means ± 2 between-subject SDs (a model's mean curve against other
     // people's, so the between-subject spread is the scale; one adult's stride-to-stride SD
