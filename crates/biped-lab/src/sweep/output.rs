@@ -52,6 +52,15 @@ pub fn csv(config: &SweepConfig, records: &[PointRecord]) -> String {
             let _ = write!(s, ",v3_{sub}_{m}");
         }
     }
+    // The paper objective's measures (sweep/paper.rs), the same names at every point.
+    let paper: Vec<&String> = records
+        .iter()
+        .find(|r| !r.paper.is_empty())
+        .map(|r| r.paper.keys().collect())
+        .unwrap_or_default();
+    for m in &paper {
+        let _ = write!(s, ",paper_{m}");
+    }
     s.push('\n');
     for r in records {
         let _ = write!(s, "{}", r.index);
@@ -97,6 +106,9 @@ pub fn csv(config: &SweepConfig, records: &[PointRecord]) -> String {
                     cell(h.and_then(|h| h.measures.get(m).copied().flatten()))
                 );
             }
+        }
+        for m in &paper {
+            let _ = write!(s, ",{}", cell(r.paper.get(*m).copied().flatten()));
         }
         s.push('\n');
     }
