@@ -64,6 +64,19 @@ pub struct Cell {
     /// Falls by direction: forward, backward, other (Table I's columns).
     #[serde(default)]
     pub falls: [usize; 3],
+    /// Falls by what ended them ([`failure_kind`] of the walk's reason).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub reasons: BTreeMap<String, usize>,
+}
+
+/// What ended a walk, without its numbers: the reason's words up to its first number or
+/// ` at t` (`stance foot slips`, `touchdown`, `no touchdown within`, `falling backwards`, …).
+pub fn failure_kind(reason: &str) -> String {
+    let cut = reason
+        .find(|c: char| c.is_ascii_digit() || c == '-')
+        .unwrap_or(reason.len())
+        .min(reason.find(" at t").unwrap_or(reason.len()));
+    reason[..cut].trim().to_string()
 }
 
 /// One subject's version-3 human-likeness walk at the point.
@@ -422,6 +435,14 @@ pub fn run_point(
             fall_probability_per_step: r.statistics.fall_probability_per_step,
             fall_probability_per_step_95: r.statistics.fall_probability_per_step_95,
             falls: [r.falls.forward, r.falls.backward, r.falls.other],
+            reasons: lines
+                .iter()
+                .filter(|l| l.version == r.version && l.subject == r.subject)
+                .filter_map(|l| l.reason.as_deref())
+                .fold(BTreeMap::new(), |mut m, reason| {
+                    *m.entry(failure_kind(reason)).or_insert(0) += 1;
+                    m
+                }),
         });
     }
     for v in Version::VARIABILITY {
