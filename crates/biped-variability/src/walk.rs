@@ -4,7 +4,7 @@ use crate::generator::{Generator, StartDifference, StepDraw, StepMotion};
 use crate::model::VariabilityModel;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::{
-    StepTrajectory, WALK_TOLERANCE, WalkRecord, walk, walk_options_at,
+    STEP_DURATION_MULTIPLE, StepTrajectory, WALK_TOLERANCE, WalkRecord, walk, walk_options_with,
 };
 use biped_control::hzd::controller::{Actuators, Controller, Feedback};
 use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
@@ -100,6 +100,10 @@ pub struct WalkSettings {
     /// Runge–Kutta pair of the walks (default: that of `StepOptions::default()`,
     /// docs/benchmarks.md).
     pub method: Method,
+    /// A step longer than this multiple of the gait's step period T* is a failure (default
+    /// [`biped_control::human::walk::STEP_DURATION_MULTIPLE`]; a preset's
+    /// `walk.step_duration_multiple`, [`crate::preset`]).
+    pub step_duration_multiple: f64,
     /// Integrate through [`ReferencePath`]: `q̈ = D⁻¹(Γ − C q̇ − G)` with the Cholesky factor,
     /// instead of the controller's joint solve (default: off; tests compare the two,
     /// docs/benchmarks.md).
@@ -113,6 +117,7 @@ impl Default for WalkSettings {
             contact_checks: true,
             tolerance: WALK_TOLERANCE,
             method: StepOptions::default().integrator.method,
+            step_duration_multiple: STEP_DURATION_MULTIPLE,
             reference_path: false,
         }
     }
@@ -161,7 +166,7 @@ pub fn walk_version_with(
         actuators: Actuators::human6(),
         feedback: settings.feedback,
     };
-    let mut opts = walk_options_at(gait, settings.tolerance);
+    let mut opts = walk_options_with(gait, settings.tolerance, settings.step_duration_multiple);
     opts.check_ground_reaction = settings.contact_checks;
     opts.check_impact = settings.contact_checks;
     opts.integrator.method = settings.method;

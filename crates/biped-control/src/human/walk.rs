@@ -202,6 +202,13 @@ pub fn walk_options(gait: &Gait) -> StepOptions {
 
 /// [`walk_options`] at integration tolerance `tolerance` (relative and absolute).
 pub fn walk_options_at(gait: &Gait, tolerance: f64) -> StepOptions {
+    walk_options_with(gait, tolerance, STEP_DURATION_MULTIPLE)
+}
+
+/// [`walk_options_at`] with a step longer than `step_duration_multiple` × T* a failure instead
+/// of [`STEP_DURATION_MULTIPLE`] × T* (a preset's walk setting; at the default the options are
+/// those of [`walk_options_at`], bit for bit).
+pub fn walk_options_with(gait: &Gait, tolerance: f64, step_duration_multiple: f64) -> StepOptions {
     let mut opts = StepOptions::default();
     opts.integrator.rtol = tolerance;
     opts.integrator.atol = tolerance;
@@ -211,7 +218,7 @@ pub fn walk_options_at(gait: &Gait, tolerance: f64) -> StepOptions {
     // Hip height is lowest at the ends of the periodic step.
     let h_min = model.hip(&q).y.min(model.hip(&qm).y);
     opts.min_hip_height = HIP_HEIGHT_FRACTION * h_min;
-    opts.max_duration = STEP_DURATION_MULTIPLE * gait.step_period();
+    opts.max_duration = step_duration_multiple * gait.step_period();
     opts
 }
 
@@ -318,10 +325,22 @@ pub fn walk_periodic_at(
     tolerance: f64,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> WalkRecord {
+    walk_periodic_with(gait, steps, tolerance, STEP_DURATION_MULTIPLE, trajectories)
+}
+
+/// [`walk_periodic_at`] with the step-duration limit `step_duration_multiple` × T*
+/// ([`walk_options_with`]).
+pub fn walk_periodic_with(
+    gait: &Gait,
+    steps: usize,
+    tolerance: f64,
+    step_duration_multiple: f64,
+    trajectories: Option<&mut Vec<StepTrajectory>>,
+) -> WalkRecord {
     let model = gait.model();
     let mut controller = gait.controller();
     let (q, dq) = gait.fixed_point();
-    let opts = walk_options_at(gait, tolerance);
+    let opts = walk_options_with(gait, tolerance, step_duration_multiple);
     let s_of = |q: &SVector<f64, 6>| gait.s_of(q);
     walk(
         model,
