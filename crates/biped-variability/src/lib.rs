@@ -3,6 +3,8 @@
 //! * [`model`]: the variability model (distributions, relationships, blend, λ) from TOML;
 //! * [`generator`]: per-step draws with hybrid invariance and the correction polynomial;
 //! * [`walk`]: walks of versions 1, 2, 3;
+//! * [`preset`]: named presets (`paper`, `adult`) of gaits, variability models and walk
+//!   settings, with their provenance;
 //! * [`calibrate`]: kinematic stride-to-stride SDs, for calibrating the defaults;
 //! * [`tuning`]: the λ_P, λ_V procedure of Table II;
 //! * [`version`]: which commanded motion a walk follows (periodic, versions 1–3).
@@ -10,9 +12,11 @@
 pub mod calibrate;
 pub mod generator;
 pub mod model;
+pub mod preset;
 pub mod tuning;
 pub mod version;
 pub mod walk;
 
 pub use model::{ModelError, VariabilityModel};
+pub use preset::{Preset, PresetError};
 pub use version::{Version, VersionError};
