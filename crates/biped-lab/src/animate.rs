@@ -6,10 +6,10 @@
 
 use crate::LabError;
 use biped_control::human::gait::Gait;
-use biped_control::human::walk::{StepTrajectory, walk_periodic_recorded};
+use biped_control::human::walk::{StepTrajectory, walk_periodic_with};
 use biped_model::{Human6, Model, Subject};
-use biped_variability::walk::walk_version_recorded;
-use biped_variability::{VariabilityModel, Version};
+use biped_variability::walk::walk_version_with;
+use biped_variability::{Preset, Version};
 use nalgebra::{SVector, Vector2};
 use std::fmt::Write as _;
 
@@ -18,23 +18,32 @@ pub const FPS: f64 = 30.0;
 /// Pixels per metre.
 const SCALE: f64 = 220.0;
 
-/// Record a walk's steps.
+/// Record a walk's steps (the gait, model and walk settings of `preset`).
 fn record(
     subject: Subject,
     version: Version,
     steps: usize,
     seed: u64,
+    preset: Preset,
 ) -> Result<(Gait, Vec<StepTrajectory>, Vec<f64>), LabError> {
-    let f = Gait::bundled(subject)?;
+    let f = preset.gait(subject)?;
+    let settings = preset.walk_settings()?;
     let mut traj = Vec::new();
     let advances: Vec<f64> = if version.is_periodic() {
-        let r = walk_periodic_recorded(&f, steps, Some(&mut traj));
+        let r = walk_periodic_with(
+            &f,
+            steps,
+            settings.tolerance,
+            settings.step_duration_multiple,
+            Some(&mut traj),
+        );
         r.steps.iter().map(|s| s.speed * s.duration).collect()
     } else {
-        let m = VariabilityModel::bundled(version)?;
-        let w = walk_version_recorded(
+        let m = preset.model(version)?;
+        let w = walk_version_with(
             &f,
             &m,
+            &settings,
             steps,
             seed,
             biped_variability::walk::study_stream(subject, 0),
@@ -55,14 +64,15 @@ fn figure(model: &Human6, q: &SVector<f64, 6>, x0: f64) -> [Vector2<f64>; 7] {
     model.skeleton(q).map(|p| p + o)
 }
 
-/// Animate a walk of `subject` into an SVG document.
+/// Animate a walk of `subject` in `preset` into an SVG document.
 pub fn animate(
     subject: Subject,
     version: Version,
     steps: usize,
     seed: u64,
+    preset: Preset,
 ) -> Result<String, LabError> {
-    let (f, traj, advances) = record(subject, version, steps, seed)?;
+    let (f, traj, advances) = record(subject, version, steps, seed, preset)?;
     if traj.is_empty() {
         return Err(LabError::Usage(
             "the walk fell in its first step: nothing to animate".into(),

@@ -4,7 +4,7 @@
 use biped_lab::eom::ModelArg;
 use biped_lab::passive::PassiveModel;
 use biped_model::Subject;
-use biped_variability::{Version, calibrate, tuning};
+use biped_variability::{Preset, Version, calibrate, tuning};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -105,6 +105,9 @@ pub(crate) enum Command {
         /// files are removed first; a folder with other files is refused all the same.
         #[arg(long, conflicts_with = "resume")]
         force: bool,
+        /// Preset of gaits, variability models and walk settings of the study: paper, adult (docs/presets.md; `cargo xtask reproduce-table-1` runs paper).
+        #[arg(long, default_value_t = Preset::DEFAULT)]
+        preset: Preset,
         /// Do not count stance-foot lift-off, slipping or invalid impacts as falls (only the
         /// kinematic falls), as a simulation that does not look at contact forces.
         #[arg(long)]
@@ -128,6 +131,9 @@ pub(crate) enum Command {
         /// Seed of the variability draws.
         #[arg(long, default_value_t = 2016)]
         seed: u64,
+        /// Preset of gaits, variability models and walk settings: paper, adult (docs/presets.md).
+        #[arg(long, default_value_t = Preset::DEFAULT)]
+        preset: Preset,
         /// Output SVG file.
         #[arg(long, default_value = "walk.svg")]
         out: PathBuf,
@@ -209,6 +215,9 @@ pub(crate) enum Command {
         /// study's `--seed` (versions share streams).
         #[arg(long = "sim", visible_alias = "walk", default_value_t = 0)]
         sim: u64,
+        /// Preset of gaits, variability models and walk settings: paper, adult (docs/presets.md).
+        #[arg(long, default_value_t = Preset::DEFAULT)]
+        preset: Preset,
         /// Do not count stance-foot lift-off, slipping or invalid impacts as falls.
         #[arg(long)]
         no_contact_checks: bool,
@@ -249,6 +258,9 @@ pub(crate) enum Command {
         /// Simulation number: with the subject, the walk's random stream (as `biped walk --sim`).
         #[arg(long = "sim", visible_alias = "walk", default_value_t = 0)]
         sim: u64,
+        /// Preset of gaits, variability models and walk settings: paper, adult (docs/presets.md).
+        #[arg(long, default_value_t = Preset::DEFAULT)]
+        preset: Preset,
         /// Do not count stance-foot lift-off, slipping or invalid impacts as falls.
         #[arg(long)]
         no_contact_checks: bool,

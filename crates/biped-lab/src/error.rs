@@ -55,6 +55,9 @@ pub enum LabError {
     /// A variability model could not be read or is out of range.
     #[error(transparent)]
     Variability(#[from] biped_variability::ModelError),
+    /// A preset is unknown, or one of its files cannot be used.
+    #[error(transparent)]
+    Preset(#[from] biped_variability::PresetError),
     /// A file could not be read.
     #[error("cannot read `{path}`: {reason}")]
     Read {

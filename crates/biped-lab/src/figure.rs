@@ -13,7 +13,7 @@ use biped_control::human::walk::{StepRecord, StepTrajectory};
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS, cycle_variability};
 use biped_model::{Model, Subject};
 use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
-use biped_variability::{VariabilityModel, Version};
+use biped_variability::{Preset, Version};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -62,6 +62,8 @@ pub struct Fig2Walks {
     pub seed: u64,
     /// How the walks are simulated (contact checks, …), as in the study.
     pub settings: WalkSettings,
+    /// The preset whose average gait and version-3 model the walks use, as in the study.
+    pub preset: Preset,
 }
 
 /// What Fig. 2 reads of one walk: its hip, knee and ankle angles over each stride after the
@@ -91,8 +93,8 @@ pub fn fig2(walks: &Fig2Walks) -> Result<Fig2, LabError> {
 /// from the study's own walks and only the others simulated (a resumed study's earlier walks).
 pub fn fig2_with(walks: &Fig2Walks, walked: &BTreeMap<u64, &WalkCycles>) -> Result<Fig2, LabError> {
     let subject = walks.subject;
-    let f = Gait::bundled(subject)?;
-    let model = VariabilityModel::bundled(Version::V3)?;
+    let f = walks.preset.gait(subject)?;
+    let model = walks.preset.model(Version::V3)?;
     let mut angles: WalkCycles = Default::default();
     for &sim in &walks.sims {
         let simulated;

@@ -2,10 +2,10 @@
 
 use crate::LabError;
 use biped_control::human::fixture::GaitFixture;
-use biped_control::human::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord, walk_periodic_at};
+use biped_control::human::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord, walk_periodic_with};
 use biped_hybrid::periodic::Eigenvalue;
 use biped_model::Subject;
-use biped_variability::Version;
+use biped_variability::{Preset, Version};
 use serde::Serialize;
 use std::path::Path;
 
@@ -44,9 +44,19 @@ pub fn design(
 /// The gait of `subject`: `dir/<subject>.json` (read at run time, every field checked) or the
 /// bundled fixture compiled into the program.
 pub fn load(subject: Subject, dir: Option<&Path>) -> Result<GaitFixture, LabError> {
+    load_in(subject, dir, Preset::DEFAULT)
+}
+
+/// [`load`], the gait compiled into the program being `preset`'s (`dir`, when given, is read
+/// instead).
+pub fn load_in(
+    subject: Subject,
+    dir: Option<&Path>,
+    preset: Preset,
+) -> Result<GaitFixture, LabError> {
     Ok(match dir {
         Some(d) => GaitFixture::load(d, subject)?,
-        None => GaitFixture::bundled(subject)?,
+        None => preset.gait_fixture(subject)?,
     })
 }
 
@@ -157,6 +167,9 @@ fn late_touchdown_normal(f: &GaitFixture) -> Option<f64> {
 pub struct WalkReport {
     /// Subject.
     pub subject: Subject,
+    /// The preset walked (left out of the JSON at its default, `adult`).
+    #[serde(skip_serializing_if = "Preset::is_default")]
+    pub preset: Preset,
     /// `periodic`.
     pub version: &'static str,
     /// Steps requested.
@@ -166,42 +179,53 @@ pub struct WalkReport {
     pub walk: WalkRecord,
 }
 
-/// Walk the periodic gait of `subject` for `steps` steps.
+/// Walk the periodic gait of `subject` for `steps` steps (the default preset).
 pub fn walk(subject: Subject, steps: usize, dir: Option<&Path>) -> Result<WalkReport, LabError> {
-    walk_recorded(subject, steps, dir, None)
+    walk_recorded(subject, steps, dir, Preset::DEFAULT, None)
 }
 
 /// [`walk`] at integration tolerance `tolerance` (`biped walk --tolerance`, checked by
-/// [`crate::limits::tolerance`]).
+/// [`crate::limits::tolerance`]) in `preset` (its gait unless `dir` is given, and its step
+/// limit).
 pub fn walk_at(
     subject: Subject,
     steps: usize,
     tolerance: f64,
     dir: Option<&Path>,
+    preset: Preset,
 ) -> Result<WalkReport, LabError> {
-    let g = load(subject, dir)?.gait()?;
-    Ok(WalkReport {
-        subject,
-        version: "periodic",
-        steps_requested: steps,
-        walk: walk_periodic_at(&g, steps, tolerance, None),
-    })
+    walk_periodic_in(subject, steps, tolerance, dir, preset, None)
 }
 
-/// [`walk`], also recording each completed step's trajectory into `trajectories` (the Python
-/// package's `biped.walk(..., record=True)`, docs/python.md); the steps are the same.
+/// [`walk`] in `preset`, also recording each completed step's trajectory into `trajectories`
+/// (the Python package's `biped.walk(..., record=True)`, docs/python.md); the steps are the
+/// same.
 pub fn walk_recorded(
     subject: Subject,
     steps: usize,
     dir: Option<&Path>,
+    preset: Preset,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> Result<WalkReport, LabError> {
-    let g = load(subject, dir)?.gait()?;
+    walk_periodic_in(subject, steps, WALK_TOLERANCE, dir, preset, trajectories)
+}
+
+fn walk_periodic_in(
+    subject: Subject,
+    steps: usize,
+    tolerance: f64,
+    dir: Option<&Path>,
+    preset: Preset,
+    trajectories: Option<&mut Vec<StepTrajectory>>,
+) -> Result<WalkReport, LabError> {
+    let g = load_in(subject, dir, preset)?.gait()?;
+    let multiple = preset.walk()?.step_duration_multiple;
     Ok(WalkReport {
         subject,
+        preset,
         version: "periodic",
         steps_requested: steps,
-        walk: walk_periodic_at(&g, steps, WALK_TOLERANCE, trajectories),
+        walk: walk_periodic_with(&g, steps, tolerance, multiple, trajectories),
     })
 }
 
@@ -227,6 +251,9 @@ pub struct VariableStep {
 pub struct VariableWalkReport {
     /// Subject.
     pub subject: Subject,
+    /// The preset walked (left out of the JSON at its default, `adult`).
+    #[serde(skip_serializing_if = "Preset::is_default")]
+    pub preset: Preset,
     /// Version.
     pub version: Version,
     /// Seed.
@@ -247,9 +274,10 @@ pub struct VariableWalkReport {
     pub draws: Vec<biped_variability::generator::StepDraw>,
 }
 
-/// Walk `subject` with variability version `version` (bundled model), random stream
+/// Walk `subject` with variability version `version` in `preset` (its model, its gait unless
+/// `dir` is given, and its walk settings over `settings`: [`biped_variability::preset::PresetWalk::apply`]), random stream
 /// (`seed`, `subject`, `sim`): the walk of simulation `sim` of this subject and version in a
-/// study's `walks.jsonl`, with the study's seed and settings, replays exactly.
+/// study's `walks.jsonl`, with the study's seed, settings and preset, replays exactly.
 pub fn walk_variable(
     subject: Subject,
     version: Version,
@@ -258,8 +286,11 @@ pub fn walk_variable(
     sim: u64,
     settings: &biped_variability::walk::WalkSettings,
     dir: Option<&Path>,
+    preset: Preset,
 ) -> Result<VariableWalkReport, LabError> {
-    walk_variable_recorded(subject, version, steps, seed, sim, settings, dir, None)
+    walk_variable_recorded(
+        subject, version, steps, seed, sim, settings, dir, preset, None,
+    )
 }
 
 /// [`walk_variable`], also recording each completed step's trajectory into `trajectories` (the
@@ -272,14 +303,16 @@ pub fn walk_variable_recorded(
     sim: u64,
     settings: &biped_variability::walk::WalkSettings,
     dir: Option<&Path>,
+    preset: Preset,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> Result<VariableWalkReport, LabError> {
-    let f = load(subject, dir)?.gait()?;
-    let model = biped_variability::VariabilityModel::bundled(version)?;
+    let f = load_in(subject, dir, preset)?.gait()?;
+    let model = preset.model(version)?;
+    let settings = preset.walk()?.apply(*settings);
     let w = biped_variability::walk::walk_version_with(
         &f,
         &model,
-        settings,
+        &settings,
         steps,
         seed,
         biped_variability::walk::study_stream(subject, sim),
@@ -301,6 +334,7 @@ pub fn walk_variable_recorded(
         .collect();
     Ok(VariableWalkReport {
         subject,
+        preset,
         version,
         seed,
         sim,

@@ -8,14 +8,14 @@ use crate::LabError;
 use crate::adult::{self, AdultReference};
 use crate::cycles::{StrideCycles, stride_cycles};
 use biped_control::human::gait::Gait;
-use biped_control::human::walk::{StepRecord, StepTrajectory, WalkOutcome, walk_periodic_recorded};
+use biped_control::human::walk::{StepRecord, StepTrajectory, WalkOutcome, walk_periodic_with};
 use biped_measures::{
     CYCLE_SAMPLES, CycleVariability, GaitMeasures, StanceReaction, TOE_OFF_THRESHOLD_BW,
     WARM_UP_STEPS, cycle_variability, gait_measures, stance_of_cycle, stance_reaction,
 };
 use biped_model::{Model, Subject};
 use biped_variability::walk::{WalkSettings, walk_version_with};
-use biped_variability::{VariabilityModel, Version};
+use biped_variability::{Preset, VariabilityModel, Version};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -45,6 +45,10 @@ pub struct HumanLikenessSpec {
     pub sim: u64,
     /// Whether stance-foot lift-off, slipping and invalid impacts are falls.
     pub contact_checks: bool,
+    /// The preset whose gait, variability model and walk settings the walk uses (docs/presets.md;
+    /// left out of the JSON at its default, `adult`, so that the default report is unchanged).
+    #[serde(skip_serializing_if = "Preset::is_default")]
+    pub preset: Preset,
 }
 
 impl HumanLikenessSpec {
@@ -125,36 +129,42 @@ pub struct HumanLikeness {
     pub stance_reaction: Option<StanceReaction>,
 }
 
-/// Walk `spec` with its trajectories recorded (the bundled gait and model).
+/// Walk `spec` with its trajectories recorded (the gait and model of its preset).
 pub fn simulate(
     spec: &HumanLikenessSpec,
 ) -> Result<(Gait, Vec<StepRecord>, WalkOutcome, Vec<StepTrajectory>), LabError> {
     spec.validate()?;
-    let f = Gait::bundled(spec.subject)?;
+    let f = spec.preset.gait(spec.subject)?;
     let model = match spec.version {
         Version::Periodic => None,
-        v => Some(VariabilityModel::bundled(v)?),
+        v => Some(spec.preset.model(v)?),
     };
     let (steps, outcome, traj) = simulate_with(&f, model.as_ref(), spec)?;
     Ok((f, steps, outcome, traj))
 }
 
 /// Walk `spec` on the gait `f` with the variability `model` (`None`: the periodic gait), with
-/// its trajectories recorded (a sweep's point).
+/// its trajectories recorded (a sweep's point). The walk settings are `spec`'s preset's.
 pub fn simulate_with(
     f: &Gait,
     model: Option<&VariabilityModel>,
     spec: &HumanLikenessSpec,
 ) -> Result<(Vec<StepRecord>, WalkOutcome, Vec<StepTrajectory>), LabError> {
     spec.validate()?;
+    let settings = spec.preset.walk()?.apply(WalkSettings {
+        contact_checks: spec.contact_checks,
+        ..WalkSettings::default()
+    });
     let mut traj = Vec::new();
     let record = match model {
-        None => walk_periodic_recorded(f, spec.steps(), Some(&mut traj)),
+        None => walk_periodic_with(
+            f,
+            spec.steps(),
+            settings.tolerance,
+            settings.step_duration_multiple,
+            Some(&mut traj),
+        ),
         Some(model) => {
-            let settings = WalkSettings {
-                contact_checks: spec.contact_checks,
-                ..WalkSettings::default()
-            };
             walk_version_with(
                 f,
                 model,

@@ -166,10 +166,11 @@ fn run(cli: Cli) -> Result<(), LabError> {
             version,
             steps,
             seed,
+            preset,
             out,
         } => {
             let steps = limits::count("steps", steps, 1, limits::MAX_ANIMATION_STEPS)?;
-            let svg = biped_lab::animate::animate(subject, version, steps, seed)?;
+            let svg = biped_lab::animate::animate(subject, version, steps, seed, preset)?;
             biped_lab::study::write_atomic(&out, &svg)?;
             eprintln!("wrote {}", out.display());
         }
@@ -254,6 +255,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             shard,
             resume,
             force,
+            preset,
             no_contact_checks,
             tolerance,
         } => {
@@ -263,8 +265,9 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 sims,
                 steps,
                 seed,
-                contact_checks: !no_contact_checks,
+                contact_checks: !no_contact_checks && preset.walk()?.contact_checks,
                 tolerance,
+                preset,
             };
             spec.validate()?;
             let threads =
@@ -272,13 +275,14 @@ fn run(cli: Cli) -> Result<(), LabError> {
             let part = spec.walks().in_shard(shard).len();
             let bar = progress_bar(part, "walks");
             eprintln!(
-                "Table I study: versions {:?} x subjects {:?} x {} simulations x {} steps, seed {}{}{}",
+                "Table I study: versions {:?} x subjects {:?} x {} simulations x {} steps, seed {}{}{}{}",
                 spec.versions.iter().map(|v| v.number()).collect::<Vec<_>>(),
                 spec.subjects.iter().map(|s| s.name()).collect::<Vec<_>>(),
                 spec.sims,
                 spec.steps,
                 spec.seed,
                 spec.contact_note(),
+                spec.preset_note(),
                 match shard {
                     Some(s) => format!("; shard {s}: {part} of its {} walks", spec.walk_count()),
                     None => String::new(),
@@ -383,6 +387,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             steps,
             gaits,
             sim,
+            preset,
             no_contact_checks,
             tolerance,
             json,
@@ -391,7 +396,13 @@ fn run(cli: Cli) -> Result<(), LabError> {
             let tolerance = limits::tolerance("tolerance", tolerance)?;
             match version {
                 Version::Periodic => {
-                    let r = biped_lab::gait::walk_at(subject, steps, tolerance, gaits.as_deref())?;
+                    let r = biped_lab::gait::walk_at(
+                        subject,
+                        steps,
+                        tolerance,
+                        gaits.as_deref(),
+                        preset,
+                    )?;
                     if json {
                         print_json(&r);
                     } else {
@@ -418,6 +429,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
                         sim,
                         &settings,
                         gaits.as_deref(),
+                        preset,
                     )?;
                     if json {
                         print_json(&r);
@@ -447,6 +459,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             strides,
             seed,
             sim,
+            preset,
             no_contact_checks,
             json,
         } => {
@@ -456,7 +469,8 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 strides,
                 seed,
                 sim,
-                contact_checks: !no_contact_checks,
+                contact_checks: !no_contact_checks && preset.walk()?.contact_checks,
+                preset,
             };
             let r = biped_lab::human_likeness::run(&spec)?;
             if json {

@@ -6,8 +6,8 @@ use biped_control::human::walk::{StepRecord, StepTrajectory, WalkOutcome};
 use biped_lab::gait::{self as lab_gait, VariableStep};
 use biped_lab::limits;
 use biped_lab::study::{self, StudySpec};
-use biped_variability::Version;
 use biped_variability::walk::WalkSettings;
+use biped_variability::{Preset, Version};
 use numpy::ndarray::Array2;
 use numpy::{Complex64, IntoPyArray, PyArray1};
 use pyo3::exceptions::PyRuntimeError;
@@ -34,6 +34,18 @@ fn version(v: &Bound<'_, PyAny>) -> PyResult<Version> {
         };
     }
     Err(bad())
+}
+
+/// The preset named `name` (`paper`, `adult`); any other name is a ValueError naming the
+/// allowed values.
+fn preset(name: &str) -> PyResult<Preset> {
+    name.parse::<Preset>()
+        .map_err(|e| value_error(format!("`preset`: {e}")))
+}
+
+/// A preset's file that cannot be used, as a ValueError.
+fn preset_error(e: biped_variability::PresetError) -> PyErr {
+    value_error(e.to_string())
 }
 
 /// A non-negative integer argument that fits 64 bits (seeds, walk numbers).
@@ -154,7 +166,7 @@ fn put_trajectory<'py>(
 
 /// A walk of `subject` (what `biped walk --json` prints), per step as NumPy arrays.
 #[pyfunction]
-#[pyo3(signature = (subject, version=None, seed=None, steps=100, walk=None, record=false, contact_checks=true))]
+#[pyo3(signature = (subject, version=None, seed=None, steps=100, walk=None, record=false, contact_checks=true, preset="adult"))]
 pub(crate) fn walk<'py>(
     py: Python<'py>,
     subject: &str,
@@ -164,8 +176,10 @@ pub(crate) fn walk<'py>(
     walk: Option<&Bound<'py, PyAny>>,
     record: bool,
     contact_checks: bool,
+    preset: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = crate::convert::subject(subject)?;
+    let preset = self::preset(preset)?;
     let v = version
         .map(self::version)
         .transpose()?
@@ -189,7 +203,7 @@ pub(crate) fn walk<'py>(
     d.set_item("subject", s.name())?;
     if v.is_periodic() {
         let r = py
-            .detach(|| lab_gait::walk_recorded(s, steps, None, record.then_some(&mut traj)))
+            .detach(|| lab_gait::walk_recorded(s, steps, None, preset, record.then_some(&mut traj)))
             .map_err(lab_error)?;
         d.set_item("version", "periodic")?;
         d.set_item("steps_requested", steps)?;
@@ -214,6 +228,7 @@ pub(crate) fn walk<'py>(
                     sim,
                     &settings,
                     None,
+                    preset,
                     record.then_some(&mut traj),
                 )
             })
@@ -221,7 +236,7 @@ pub(crate) fn walk<'py>(
         d.set_item("version", v.number())?;
         d.set_item("seed", seed)?;
         d.set_item("walk", sim)?;
-        d.set_item("contact_checks", contact_checks)?;
+        d.set_item("contact_checks", r.contact_checks)?;
         d.set_item("steps_requested", steps)?;
         let records: Vec<StepRecord> = r
             .steps
@@ -253,7 +268,7 @@ pub(crate) fn walk<'py>(
 /// Python objects, the rows as in its `table1.json`. The GIL is released while the walks run,
 /// and Ctrl-C stops the study (KeyboardInterrupt) once the walks under way have finished.
 #[pyfunction]
-#[pyo3(signature = (sims=10, steps=100, seed=None, versions=None, subjects=None, threads=None, contact_checks=true))]
+#[pyo3(signature = (sims=10, steps=100, seed=None, versions=None, subjects=None, threads=None, contact_checks=true, preset="adult"))]
 pub(crate) fn table1<'py>(
     py: Python<'py>,
     sims: i64,
@@ -263,7 +278,9 @@ pub(crate) fn table1<'py>(
     subjects: Option<Vec<String>>,
     threads: Option<i64>,
     contact_checks: bool,
+    preset: &str,
 ) -> PyResult<Bound<'py, PyList>> {
+    let preset = self::preset(preset)?;
     let sims = count("sims", sims, 1, study::MAX_SIMS)?;
     let steps = count("steps", steps, 1, study::MAX_STEPS)?;
     let seed = seed
@@ -295,8 +312,9 @@ pub(crate) fn table1<'py>(
         sims,
         steps,
         seed,
-        contact_checks,
+        contact_checks: contact_checks && preset.walk().map_err(preset_error)?.contact_checks,
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
+        preset,
     };
     spec.validate().map_err(lab_error)?;
     let lines = interruptible(py, |stop| {
@@ -348,7 +366,7 @@ fn interruptible<T: Send>(
 
 /// One long walk measured against adult walking (what `biped human-likeness --json` prints).
 #[pyfunction]
-#[pyo3(signature = (subject="average", version=None, strides=600, seed=None, walk=None, contact_checks=true))]
+#[pyo3(signature = (subject="average", version=None, strides=600, seed=None, walk=None, contact_checks=true, preset="adult"))]
 pub(crate) fn human_likeness<'py>(
     py: Python<'py>,
     subject: &str,
@@ -357,7 +375,9 @@ pub(crate) fn human_likeness<'py>(
     seed: Option<&Bound<'py, PyAny>>,
     walk: Option<&Bound<'py, PyAny>>,
     contact_checks: bool,
+    preset: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let preset = self::preset(preset)?;
     let spec = biped_lab::human_likeness::HumanLikenessSpec {
         subject: crate::convert::subject(subject)?,
         version: version
@@ -375,7 +395,8 @@ pub(crate) fn human_likeness<'py>(
             .transpose()?
             .unwrap_or(2016),
         sim: walk.map(|x| u64_arg("walk", x)).transpose()?.unwrap_or(0),
-        contact_checks,
+        contact_checks: contact_checks && preset.walk().map_err(preset_error)?.contact_checks,
+        preset,
     };
     let r = py
         .detach(|| biped_lab::human_likeness::run(&spec))

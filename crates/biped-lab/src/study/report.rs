@@ -31,6 +31,7 @@ pub fn human_likeness_of_study(
                 seed: spec.seed,
                 sim: 0,
                 contact_checks: spec.contact_checks,
+                preset: spec.preset,
             })
         })
         .collect()
@@ -52,7 +53,7 @@ pub fn write_results(
         &out.join("table1.json"),
         &(serde_json::to_string_pretty(&json).expect("serialises") + "\n"),
     )?;
-    write_atomic(&out.join("table2.md"), &table2_markdown()?)?;
+    write_atomic(&out.join("table2.md"), &table2_markdown(spec.preset)?)?;
     let t3 = table3(spec, lines)?;
     write_atomic(&out.join("table3.md"), table3_markdown(&t3))?;
     write_atomic(&out.join("table3.csv"), table3_csv(&t3))?;
@@ -81,7 +82,8 @@ pub fn write_results(
             sims: fig2_walks.iter().map(|w| w.3 as u64).collect(),
             steps: spec.steps,
             seed: spec.seed,
-            settings: spec.walk_settings(),
+            settings: spec.walk_settings()?,
+            preset: spec.preset,
         };
         let fig = crate::figure::fig2_with(&walks, &walked)?;
         let svg = crate::figure::fig2_svg(&fig);
@@ -161,14 +163,30 @@ pub fn report_markdown(
     let mut s = String::from("# Reproduction report: Martin & Gregg (2016)\n\n");
     let _ = writeln!(
         s,
-        "Study: versions {:?} × subjects {:?} × {} simulations × {} steps, seed {}{}.\n",
+        "Study: versions {:?} × subjects {:?} × {} simulations × {} steps, seed {}{}{}.\n",
         spec.versions.iter().map(|v| v.number()).collect::<Vec<_>>(),
         spec.subjects.iter().map(|x| x.name()).collect::<Vec<_>>(),
         spec.sims,
         spec.steps,
         spec.seed,
-        spec.contact_note()
+        spec.contact_note(),
+        spec.preset_note()
     );
+    if !spec.preset.is_default()
+        && let Ok(f) = spec.preset.file()
+    {
+        let p = &f.provenance;
+        let _ = writeln!(
+            s,
+            "Preset `{}`: {}. Chosen by the {} objective ({}), point {} of the sweep `{}`.\n",
+            f.name,
+            f.summary,
+            p.objective,
+            p.objective_file().unwrap_or("?"),
+            p.point,
+            p.sweep
+        );
+    }
     s.push_str("| paper | here | agree |\n|---|---|---|\n");
     let of = |v: Version| rows.iter().filter(move |r| r.version == v);
     let verdict = |ok: bool| if ok { "yes" } else { "no" };

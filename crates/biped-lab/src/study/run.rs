@@ -54,15 +54,17 @@ pub struct StudyInputs {
 }
 
 impl StudyInputs {
-    /// The bundled gaits and models of `spec`'s subjects and versions.
+    /// The gaits and models of `spec`'s subjects and versions in `spec`'s preset (compiled
+    /// into the program; the default preset's are the shipped `fixtures/gaits/` and
+    /// `fixtures/variability/`).
     pub fn bundled(spec: &StudySpec) -> Result<Self, LabError> {
         let mut gaits = Vec::new();
         for &s in &spec.subjects {
-            gaits.push((s, Gait::bundled(s)?));
+            gaits.push((s, spec.preset.gait(s)?));
         }
         let mut models = Vec::new();
         for &v in &spec.versions {
-            models.push((v, VariabilityModel::bundled(v)?));
+            models.push((v, spec.preset.model(v)?));
         }
         Ok(StudyInputs { gaits, models })
     }
@@ -172,7 +174,7 @@ pub fn run_recorded(
     let count = usize::try_from(walks.len()).map_err(|_| {
         LabError::Usage("the study has more walks than this machine can count".into())
     })?;
-    let settings = spec.walk_settings();
+    let settings = spec.walk_settings()?;
     let ran = pool.install(|| {
         (0..count)
             .into_par_iter()

@@ -5,8 +5,8 @@ use crate::LabError;
 use crate::limits;
 use biped_control::human::walk::WALK_TOLERANCE;
 use biped_model::Subject;
-use biped_variability::Version;
 use biped_variability::walk::{MAX_SIMULATIONS, WalkSettings};
+use biped_variability::{Preset, Version};
 use serde::{Deserialize, Serialize};
 
 /// Most simulations per version × subject (`biped table1 --sims`): a million is 9 million walks
@@ -41,6 +41,12 @@ pub struct StudySpec {
         skip_serializing_if = "is_default_tolerance"
     )]
     pub tolerance: f64,
+    /// The preset whose gaits, variability models and walk settings the walks use
+    /// (`biped table1 --preset`, docs/presets.md; default [`Preset::DEFAULT`], `adult`). Left
+    /// out of the canonical JSON at its default, so that the default study keeps its identity;
+    /// a study folder of another preset is another study (resume and merge refuse it).
+    #[serde(default, skip_serializing_if = "Preset::is_default")]
+    pub preset: Preset,
 }
 
 fn contact_checks_default() -> bool {
@@ -68,16 +74,28 @@ impl StudySpec {
         }
     }
 
-    /// How each walk of the study is simulated.
-    pub fn walk_settings(&self) -> WalkSettings {
-        WalkSettings {
-            contact_checks: self.contact_checks,
-            tolerance: self.tolerance,
-            ..WalkSettings::default()
+    /// `""` for the default preset; a note naming the preset otherwise (tables and report).
+    pub fn preset_note(&self) -> String {
+        if self.preset.is_default() {
+            String::new()
+        } else {
+            format!("; preset {} (docs/presets.md)", self.preset)
         }
     }
 
-    /// The paper's study: 3 versions × 3 subjects × 10 simulations × 100 steps.
+    /// How each walk of the study is simulated: its contact checks and tolerance, with the
+    /// preset's walk settings (a preset without contact checks turns them off; its step limit).
+    pub fn walk_settings(&self) -> Result<WalkSettings, LabError> {
+        Ok(self.preset.walk()?.apply(WalkSettings {
+            contact_checks: self.contact_checks,
+            tolerance: self.tolerance,
+            ..WalkSettings::default()
+        }))
+    }
+
+    /// The paper's study design: 3 versions × 3 subjects × 10 simulations × 100 steps, with the
+    /// default preset ([`Preset::DEFAULT`]; `cargo xtask reproduce-table-1` runs it with
+    /// [`Preset::Paper`]).
     pub fn paper(seed: u64) -> Self {
         StudySpec {
             versions: Version::VARIABILITY.to_vec(),
@@ -87,6 +105,7 @@ impl StudySpec {
             seed,
             contact_checks: true,
             tolerance: WALK_TOLERANCE,
+            preset: Preset::DEFAULT,
         }
     }
 
@@ -196,6 +215,11 @@ impl StudySpec {
             }
         };
         field("--no-contact-checks", checks(self), checks(other));
+        field(
+            "--preset",
+            self.preset.name().to_string(),
+            other.preset.name().to_string(),
+        );
         out
     }
 }

@@ -2,10 +2,9 @@
 
 use super::{StudySpec, WalkLine};
 use crate::LabError;
-use biped_control::human::fixture::GaitFixture;
 use biped_control::human::targets::HumanReference;
 use biped_model::Subject;
-use biped_variability::{VariabilityModel, Version};
+use biped_variability::{Preset, Version};
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -148,10 +147,11 @@ pub fn table1_markdown(rows: &[Table1Row], spec: &StudySpec) -> String {
     );
     let _ = writeln!(
         s,
-        "seed {}, {} simulations per version and subject{}\n",
+        "seed {}, {} simulations per version and subject{}{}\n",
         spec.seed,
         spec.sims,
-        spec.contact_note()
+        spec.contact_note(),
+        spec.preset_note()
     );
     let _ = writeln!(
         s,
@@ -207,15 +207,13 @@ pub fn table1_csv(rows: &[Table1Row]) -> String {
     }
     s
 }
-/// Table II: λ_P, λ_V per joint of versions 2 and 3 (from the variability models used).
-pub fn table2_markdown() -> Result<String, LabError> {
+/// Table II: λ_P, λ_V per joint of versions 2 and 3 (from the variability models of
+/// `preset`, those the study used).
+pub fn table2_markdown(preset: Preset) -> Result<String, LabError> {
     let mut s = String::from(
         "# Table II: correction polynomial constants\n\n| joint | version 2 λ_P | version 2 λ_V | version 3 λ_P | version 3 λ_V |\n|---|---|---|---|---|\n",
     );
-    let (v2, v3) = (
-        VariabilityModel::bundled(Version::V2)?,
-        VariabilityModel::bundled(Version::V3)?,
-    );
+    let (v2, v3) = (preset.model(Version::V2)?, preset.model(Version::V3)?);
     for (name, (a, b)) in biped_variability::model::JOINTS
         .iter()
         .zip(v2.joints().into_iter().zip(v3.joints()))
@@ -272,7 +270,7 @@ pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, La
         .collect();
     let human = HumanReference::bundled();
     for &subject in &spec.subjects {
-        let f = GaitFixture::bundled(subject)?;
+        let f = spec.preset.gait_fixture(subject)?;
         let h = human.subject(subject);
         rows.push(Table3Row {
             source: "design target".into(),

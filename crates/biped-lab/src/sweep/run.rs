@@ -299,6 +299,7 @@ fn design_outcome(subject: Subject, r: &Result<GaitFixture, String>) -> DesignOu
                 seed: 0,
                 sim: 0,
                 contact_checks: true,
+                preset: biped_variability::Preset::DEFAULT,
             };
             let grf = f
                 .gait()
@@ -368,6 +369,7 @@ pub fn run_point(
         seed: config.seed,
         contact_checks: true,
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
+        preset: biped_variability::Preset::DEFAULT,
     };
     let inputs = StudyInputs {
         gaits: gaits.clone(),
@@ -423,6 +425,7 @@ pub fn run_point(
                 seed: config.seed,
                 sim: (i % walks) as u64,
                 contact_checks: true,
+                preset: biped_variability::Preset::DEFAULT,
             };
             human_likeness::run_with(f, Some(v3), &spec)
         })

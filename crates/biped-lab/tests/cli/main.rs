@@ -19,5 +19,6 @@ pub(crate) fn json(out: &Output) -> serde_json::Value {
 }
 
 mod model;
+mod presets;
 mod study;
 mod walks;

@@ -82,6 +82,7 @@ pub(crate) fn small_spec(seed: u64) -> StudySpec {
         seed,
         contact_checks: true,
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
+        preset: biped_variability::Preset::DEFAULT,
     }
 }
 

@@ -298,7 +298,8 @@ fn fig2_reuses_the_walks_the_study_recorded() {
         sims: vec![0, 1],
         steps: spec.steps,
         seed: spec.seed,
-        settings: spec.walk_settings(),
+        settings: spec.walk_settings().unwrap(),
+        preset: spec.preset,
     };
     let walked = [(0, &walks.cycles[&2]), (1, &walks.cycles[&3])].into();
     let reused = serde_json::to_string(&fig2_with(&fig2_walks, &walked).unwrap()).unwrap();

@@ -105,6 +105,7 @@ fn a_failing_write_stops_the_study_and_keeps_the_records() {
         seed: 3,
         contact_checks: true,
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
+        preset: biped_variability::Preset::DEFAULT,
     };
     let none = BTreeSet::new();
     for threads in [1, 2] {

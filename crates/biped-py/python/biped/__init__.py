@@ -12,7 +12,7 @@ function as the ``biped`` program, so the numbers are the same. See docs/python.
 
 from __future__ import annotations
 
-from typing import Any, Iterable, Optional, Sequence
+from typing import Any, Iterable, Literal, Optional, Sequence
 
 from . import _biped
 from ._biped import (
@@ -102,13 +102,16 @@ def table1(
     subjects: Sequence[str] = ("slow", "average", "fast"),
     threads: Optional[int] = None,
     contact_checks: bool = True,
+    preset: Literal["paper", "adult"] = "adult",
 ) -> Table1:
     """Run the Monte-Carlo study of Table I (what ``biped table1`` runs; no files written).
 
     ``sims`` walks of ``steps`` steps per version and subject, with study seed ``seed``, on
     ``threads`` worker threads (``None``: all cores; the results do not depend on it). The GIL
     is released while the walks run. Returns the rows of Table I as a :class:`Table1` (a list
-    of dicts equal to the ``rows`` of ``table1.json``).
+    of dicts equal to the ``rows`` of ``table1.json``). ``preset`` (``"paper"`` or
+    ``"adult"``, the default; docs/presets.md) chooses the gaits, variability models and walk
+    settings; another name is a ValueError naming the allowed ones.
     """
     spec, rows, walks = _biped.table1(
         sims=sims,
@@ -118,5 +121,6 @@ def table1(
         subjects=list(subjects),
         threads=threads,
         contact_checks=contact_checks,
+        preset=preset,
     )
     return Table1(rows, spec, walks)

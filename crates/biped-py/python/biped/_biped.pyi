@@ -36,6 +36,9 @@ _FloatArray = npt.NDArray[np.float64]
 _ArrayLike = npt.ArrayLike
 _ModelName = Literal["human6", "compass", "roundfoot", "threelink"]
 _SubjectName = Literal["slow", "average", "fast"]
+# A preset of gaits, variability models and walk settings (docs/presets.md); another name is a
+# ValueError naming the allowed ones.
+_PresetName = Literal["paper", "adult"]
 _Version = Union[Literal["periodic", 0, 1, 2, 3], int, str]
 
 @final
@@ -119,6 +122,7 @@ def walk(
     walk: Optional[int] = None,
     record: bool = False,
     contact_checks: bool = True,
+    preset: _PresetName = "adult",
 ) -> dict[str, Any]:
     """A walk (``biped walk --json``): per step ``duration``, ``length``, ``speed``,
     ``s_plus``, ``s_minus`` (arrays), ``outcome``, ``completed``, ``steps_completed``; for
@@ -126,7 +130,8 @@ def walk(
     ``t`` (from the walk's start), ``step``, ``q``, ``dq``, ``ground_reaction``,
     ``swing_height``. Defaults: version ``periodic``, seed 2016, walk 0; ``seed``, ``walk``
     (with the subject, the random stream: simulation ``walk`` of a study) and
-    ``contact_checks`` apply to versions 1–3."""
+    ``contact_checks`` apply to versions 1–3. ``preset`` (``"paper"`` or ``"adult"``, the
+    default) chooses the gait, variability model and walk settings (docs/presets.md)."""
 
 def table1(
     sims: int = 10,
@@ -136,6 +141,7 @@ def table1(
     subjects: Optional[Sequence[str]] = None,
     threads: Optional[int] = None,
     contact_checks: bool = True,
+    preset: _PresetName = "adult",
 ) -> list[Any]:
     """``[spec, rows, walks]`` of the Table I study; use ``biped.table1``."""
 
@@ -146,8 +152,10 @@ def human_likeness(
     seed: Optional[int] = None,
     walk: Optional[int] = None,
     contact_checks: bool = True,
+    preset: _PresetName = "adult",
 ) -> dict[str, Any]:
-    """One long walk measured against adult walking (``biped human-likeness --json``)."""
+    """One long walk measured against adult walking (``biped human-likeness --json``), in
+    ``preset`` (``"paper"`` or ``"adult"``, the default; docs/presets.md)."""
 
 class _Summary(TypedDict):
     n: int
