@@ -4,7 +4,8 @@
 //!   `crates/biped-model/src/generated/`; with `--check`, fail if the committed files are stale.
 //! * `design-gaits`: design the three subjects' periodic gaits and write `fixtures/gaits/`
 //!   (runs `biped gait design` in release mode, so the xtask itself stays dependency-free).
-//! * `reproduce-table-1 [ARGS]`: the paper's Table I study (`biped table1`).
+//! * `reproduce-table-1 [ARGS]`: the paper's Table I study (`biped table1 --preset paper`,
+//!   docs/presets.md; `--preset adult` among ARGS runs the default preset instead).
 #![allow(missing_docs)]
 
 mod codegen;
@@ -23,8 +24,9 @@ const USAGE: &str = "usage: cargo xtask <command>
 commands:
   codegen [--check]   regenerate crates/biped-model/src/generated/ (with --check: only verify it is fresh)
   design-gaits        design the periodic gaits of the three subjects into fixtures/gaits/
-  reproduce-table-1   run the paper's study (3 versions x 3 subjects x 10 x 100 steps) into
-                      target/reproduction/ (extra arguments go to `biped table1`, e.g. --out DIR)";
+  reproduce-table-1   run the paper's study (3 versions x 3 subjects x 10 x 100 steps) with the
+                      paper preset into target/reproduction/ (extra arguments go to
+                      `biped table1`, e.g. --out DIR or --preset adult)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -40,6 +42,14 @@ fn main() -> ExitCode {
             // refuses a folder holding anything else), unless it continues one.
             if !rest.iter().any(|a| *a == "--resume" || *a == "--force") {
                 args.push("--force");
+            }
+            // The reproduction runs the settings the paper objective chose (docs/presets.md),
+            // unless a preset is asked for.
+            if !rest
+                .iter()
+                .any(|a| *a == "--preset" || a.starts_with("--preset="))
+            {
+                args.extend_from_slice(&["--preset", "paper"]);
             }
             run_biped(&args)
         }
