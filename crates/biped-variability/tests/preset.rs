@@ -213,3 +213,23 @@ fn a_step_limit_reaches_the_walk() {
         "a limit at T* ends the variable walk at its first long step"
     );
 }
+
+#[test]
+fn a_preset_without_contact_checks_acts_as_no_contact_checks() {
+    use biped_variability::preset::PresetWalk;
+    let off = PresetWalk {
+        contact_checks: false,
+        step_duration_multiple: 3.0,
+    };
+    let s = off.apply(WalkSettings::default());
+    assert!(!s.contact_checks);
+    assert_eq!(s.step_duration_multiple, 3.0);
+    assert_eq!(s.tolerance, WalkSettings::default().tolerance);
+    // With the checks on, the flag still turns them off.
+    let on = Preset::Adult.walk().unwrap();
+    let flagged = on.apply(WalkSettings {
+        contact_checks: false,
+        ..WalkSettings::default()
+    });
+    assert!(!flagged.contact_checks);
+}
