@@ -6,6 +6,26 @@
 use super::*;
 use std::path::{Path, PathBuf};
 
+/// Whether the paper preset's files are still byte-copies of the adult ones (docs/presets.md):
+/// then both presets walk alike, and the tests below check that too.
+fn paper_is_a_copy() -> bool {
+    use biped_model::Subject;
+    use biped_variability::preset::embedded_file;
+    use biped_variability::{Preset, Version};
+    let (paper, adult) = (Preset::Paper.file().unwrap(), Preset::Adult.file().unwrap());
+    let same = |a: &str, b: &str| embedded_file(a).unwrap() == embedded_file(b).unwrap();
+    Subject::ALL
+        .iter()
+        .all(|&s| same(paper.gaits.of(s), adult.gaits.of(s)))
+        && Version::VARIABILITY.iter().all(|&v| {
+            same(
+                paper.variability.of(v).unwrap(),
+                adult.variability.of(v).unwrap(),
+            )
+        })
+        && paper.walk == adult.walk
+}
+
 fn temp(name: &str) -> PathBuf {
     std::env::temp_dir().join(format!("biped-preset-{name}-{}", std::process::id()))
 }
@@ -109,8 +129,8 @@ fn preset_adult_is_the_default_study_byte_for_byte_and_another_preset_is_another
             .unwrap();
     assert!(study["spec"].get("preset").is_none(), "{study}");
 
-    // The paper preset is recorded in its study and its report; its files are byte-copies of
-    // the adult ones for now, so its walks are the same.
+    // The paper preset is recorded in its study and its report; while its files are
+    // byte-copies of the adult ones, its walks are the same.
     let record: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(base.join("paper/study.json")).unwrap())
             .unwrap();
@@ -125,7 +145,9 @@ fn preset_adult_is_the_default_study_byte_for_byte_and_another_preset_is_another
         .unwrap();
         t["rows"].clone()
     };
-    assert_eq!(rows("paper"), rows("plain"));
+    if paper_is_a_copy() {
+        assert_eq!(rows("paper"), rows("plain"));
+    }
 
     // Resuming a study of one preset with another is refused, naming the flag and both values,
     // and the folder is left as it was.
@@ -180,7 +202,9 @@ fn walks_and_human_likeness_take_a_preset() {
     assert_eq!(walk(Some("adult")), plain);
     let paper = walk(Some("paper"));
     assert_eq!(paper["preset"], "paper");
-    assert_eq!(paper["steps"], plain["steps"]);
+    if paper_is_a_copy() {
+        assert_eq!(paper["steps"], plain["steps"]);
+    }
 
     let periodic = json(&biped(&[
         "walk",
@@ -207,7 +231,9 @@ fn walks_and_human_likeness_take_a_preset() {
     let (adult, paper) = (h("adult"), h("paper"));
     assert!(adult["spec"].get("preset").is_none());
     assert_eq!(paper["spec"]["preset"], "paper");
-    assert_eq!(adult["measures"], paper["measures"]);
+    if paper_is_a_copy() {
+        assert_eq!(adult["measures"], paper["measures"]);
+    }
 
     let svg = temp("walk.svg");
     let o = biped(&[
