@@ -3,10 +3,10 @@
 
 use crate::LabError;
 use crate::limits;
-use biped_control::human::walk::{STEP_DURATION_MULTIPLE, WALK_TOLERANCE};
+use biped_control::human::walk::WALK_TOLERANCE;
 use biped_model::Subject;
-use biped_variability::Version;
 use biped_variability::walk::{MAX_SIMULATIONS, WalkSettings};
+use biped_variability::{Preset, Version};
 use serde::{Deserialize, Serialize};
 
 /// Most simulations per version × subject (`biped table1 --sims`): a million is 9 million walks
@@ -41,28 +41,23 @@ pub struct StudySpec {
         skip_serializing_if = "is_default_tolerance"
     )]
     pub tolerance: f64,
-    /// A step longer than this multiple of T* is a failure (default
-    /// [`STEP_DURATION_MULTIPLE`]; a setting of the paper's reconstruction,
-    /// docs/calibration.md). Left out of the canonical JSON at its default.
-    #[serde(
-        default = "step_duration_multiple_default",
-        skip_serializing_if = "is_default_step_duration_multiple"
-    )]
-    pub step_duration_multiple: f64,
+    /// The preset whose gaits, variability models and walk settings the walks use
+    /// (`biped table1 --preset`, docs/presets.md; default [`Preset::DEFAULT`], `adult`). Left
+    /// out of the canonical JSON at its default, so that the default study keeps its identity;
+    /// a study folder of another preset is another study (resume and merge refuse it).
+    #[serde(default, skip_serializing_if = "Preset::is_default")]
+    pub preset: Preset,
+    /// A step-duration limit in multiples of T* that replaces the preset's (a sweep's
+    /// `walk.step_duration_multiple`, docs/calibration.md); `None`: the preset's. Left out of
+    /// the canonical JSON when `None`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step_duration_multiple: Option<f64>,
 }
 
 /// Smallest and largest step-duration limit, in multiples of T*: below 1.2 a slightly slow
 /// step of human-like variability would already fail; above 20 a stalled walker is integrated
 /// for tens of seconds.
 pub const STEP_DURATION_MULTIPLE_RANGE: (f64, f64) = (1.2, 20.0);
-
-fn step_duration_multiple_default() -> f64 {
-    STEP_DURATION_MULTIPLE
-}
-
-fn is_default_step_duration_multiple(m: &f64) -> bool {
-    *m == STEP_DURATION_MULTIPLE
-}
 
 fn contact_checks_default() -> bool {
     true
@@ -89,17 +84,32 @@ impl StudySpec {
         }
     }
 
-    /// How each walk of the study is simulated.
-    pub fn walk_settings(&self) -> WalkSettings {
-        WalkSettings {
-            contact_checks: self.contact_checks,
-            tolerance: self.tolerance,
-            step_duration_multiple: self.step_duration_multiple,
-            ..WalkSettings::default()
+    /// `""` for the default preset; a note naming the preset otherwise (tables and report).
+    pub fn preset_note(&self) -> String {
+        if self.preset.is_default() {
+            String::new()
+        } else {
+            format!("; preset {} (docs/presets.md)", self.preset)
         }
     }
 
-    /// The paper's study: 3 versions × 3 subjects × 10 simulations × 100 steps.
+    /// How each walk of the study is simulated: its contact checks and tolerance, with the
+    /// preset's walk settings (a preset without contact checks turns them off; its step limit).
+    pub fn walk_settings(&self) -> Result<WalkSettings, LabError> {
+        let mut w = self.preset.walk()?.apply(WalkSettings {
+            contact_checks: self.contact_checks,
+            tolerance: self.tolerance,
+            ..WalkSettings::default()
+        });
+        if let Some(m) = self.step_duration_multiple {
+            w.step_duration_multiple = m;
+        }
+        Ok(w)
+    }
+
+    /// The paper's study design: 3 versions × 3 subjects × 10 simulations × 100 steps, with the
+    /// default preset ([`Preset::DEFAULT`]; `cargo xtask reproduce-table-1` runs it with
+    /// [`Preset::Paper`]).
     pub fn paper(seed: u64) -> Self {
         StudySpec {
             versions: Version::VARIABILITY.to_vec(),
@@ -109,7 +119,8 @@ impl StudySpec {
             seed,
             contact_checks: true,
             tolerance: WALK_TOLERANCE,
-            step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
+            preset: Preset::DEFAULT,
+            step_duration_multiple: None,
         }
     }
 
@@ -148,10 +159,11 @@ impl StudySpec {
         limits::count("steps", self.steps, 1, MAX_STEPS)?;
         limits::tolerance("tolerance", self.tolerance)?;
         let (lo, hi) = STEP_DURATION_MULTIPLE_RANGE;
-        if !(lo..=hi).contains(&self.step_duration_multiple) {
+        if let Some(m) = self.step_duration_multiple
+            && !(lo..=hi).contains(&m)
+        {
             return Err(LabError::Usage(format!(
-                "`step_duration_multiple` = {}: allowed {lo} to {hi}",
-                self.step_duration_multiple
+                "`step_duration_multiple` = {m}: allowed {lo} to {hi}"
             )));
         }
         Ok(())
@@ -227,10 +239,15 @@ impl StudySpec {
         };
         field("--no-contact-checks", checks(self), checks(other));
         field(
-            "step_duration_multiple",
-            self.step_duration_multiple.to_string(),
-            other.step_duration_multiple.to_string(),
+            "--preset",
+            self.preset.name().to_string(),
+            other.preset.name().to_string(),
         );
+        let limit = |s: &StudySpec| {
+            s.step_duration_multiple
+                .map_or("the preset's step limit".to_string(), |m| format!("{m} T*"))
+        };
+        field("step_duration_multiple", limit(self), limit(other));
         out
     }
 }

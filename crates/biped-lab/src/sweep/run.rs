@@ -334,6 +334,7 @@ fn design_outcome(subject: Subject, r: &Result<GaitFixture, String>) -> DesignOu
                 seed: 0,
                 sim: 0,
                 contact_checks: true,
+                preset: biped_variability::Preset::DEFAULT,
             };
             let grf = f
                 .gait()
@@ -405,7 +406,9 @@ pub fn run_point(
         seed,
         contact_checks: knobs.contact_checks,
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
-        step_duration_multiple: knobs.step_duration_multiple,
+        preset: biped_variability::Preset::DEFAULT,
+        step_duration_multiple: Some(knobs.step_duration_multiple)
+            .filter(|m| *m != biped_control::human::walk::STEP_DURATION_MULTIPLE),
     };
     let inputs = StudyInputs {
         gaits: gaits.clone(),
@@ -475,6 +478,7 @@ pub fn run_point(
                 seed: config.seed,
                 sim: (i % walks) as u64,
                 contact_checks: knobs.contact_checks,
+                preset: biped_variability::Preset::DEFAULT,
             };
             human_likeness::run_with(f, Some(v3), &spec)
         })

@@ -82,7 +82,8 @@ pub(crate) fn small_spec(seed: u64) -> StudySpec {
         seed,
         contact_checks: true,
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
-        step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
+        preset: biped_variability::Preset::DEFAULT,
+        step_duration_multiple: None,
     }
 }
 

@@ -105,7 +105,8 @@ fn a_failing_write_stops_the_study_and_keeps_the_records() {
         seed: 3,
         contact_checks: true,
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
-        step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
+        preset: biped_variability::Preset::DEFAULT,
+        step_duration_multiple: None,
     };
     let none = BTreeSet::new();
     for threads in [1, 2] {
