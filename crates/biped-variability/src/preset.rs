@@ -113,6 +113,28 @@ pub struct PresetFile {
     pub variability: PresetVariability,
     /// How its walks are simulated.
     pub walk: PresetWalk,
+    /// Its Table I at one seed, as documented (a test reproduces it).
+    pub documented: DocumentedTable1,
+}
+
+/// A preset's Table I at one seed (`biped table1 --preset NAME --seed S --sims N`): walks that
+/// completed 100 steps per subject (slow, average, fast) for each version. Recorded so that a
+/// test can check that the preset's files still give it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DocumentedTable1 {
+    /// Study seed.
+    pub seed: u64,
+    /// Walks per version and subject.
+    pub sims: usize,
+    /// Steps per walk.
+    pub steps: usize,
+    /// Version 1's completed walks: slow, average, fast.
+    pub version1: [usize; 3],
+    /// Version 2's.
+    pub version2: [usize; 3],
+    /// Version 3's.
+    pub version3: [usize; 3],
 }
 
 /// Where a preset's settings came from: the objective and the sweep whose ranking chose them.

@@ -249,3 +249,61 @@ fn walks_and_human_likeness_take_a_preset() {
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
     let _ = std::fs::remove_file(&svg);
 }
+
+#[test]
+fn each_preset_reproduces_its_documented_table_1_and_says_where_it_came_from() {
+    use biped_lab::study::{StudyInputs, StudySpec, run_with};
+    use biped_model::Subject;
+    use biped_variability::{Preset, Version};
+    use std::collections::BTreeSet;
+    use std::sync::atomic::AtomicBool;
+    for preset in [Preset::Adult, Preset::Paper] {
+        let file = preset.file().unwrap();
+        let p = preset.provenance().unwrap();
+        assert_eq!(
+            p.objective,
+            preset.name(),
+            "{preset}: chosen by its own objective"
+        );
+        assert!(p.objective_file().is_some() && p.sweep.starts_with("docs/sweeps/"));
+        let sweep = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../..")
+            .join(&p.sweep);
+        assert!(
+            sweep.is_file(),
+            "{preset}: its sweep {} is in the repository",
+            p.sweep
+        );
+        assert!(!p.notes.is_empty());
+        let d = &file.documented;
+        let spec = StudySpec {
+            sims: d.sims,
+            steps: d.steps,
+            preset,
+            contact_checks: preset.walk().unwrap().contact_checks,
+            ..StudySpec::paper(d.seed)
+        };
+        let inputs = StudyInputs::bundled(&spec).unwrap();
+        let lines = run_with(
+            &spec,
+            &inputs,
+            2,
+            None,
+            &BTreeSet::new(),
+            &AtomicBool::new(false),
+            &|_| {},
+        )
+        .unwrap();
+        let completed = |v: Version| {
+            Subject::ALL.map(|s| {
+                lines
+                    .iter()
+                    .filter(|l| l.version == v && l.subject == s && l.completed)
+                    .count()
+            })
+        };
+        assert_eq!(completed(Version::V1), d.version1, "{preset} version 1");
+        assert_eq!(completed(Version::V2), d.version2, "{preset} version 2");
+        assert_eq!(completed(Version::V3), d.version3, "{preset} version 3");
+    }
+}
