@@ -51,6 +51,12 @@ fn main() -> ExitCode {
             {
                 args.extend_from_slice(&["--preset", "paper"]);
             }
+            // report.md sets both presets side by side (docs/presets.md).
+            if !rest.contains(&"--compare-presets")
+                && !rest.iter().any(|a| a.starts_with("--shard"))
+            {
+                args.push("--compare-presets");
+            }
             run_biped(&args)
         }
         ["help" | "--help" | "-h"] => {

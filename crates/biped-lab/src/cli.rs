@@ -105,6 +105,11 @@ pub(crate) enum Command {
         /// files are removed first; a folder with other files is refused all the same.
         #[arg(long, conflicts_with = "resume")]
         force: bool,
+        /// Also run the same study with the other preset and set both presets' Table I, Table III
+        /// and human-likeness side by side at the end of report.md (what `cargo xtask
+        /// reproduce-table-1` does; docs/presets.md). Not with --shard.
+        #[arg(long)]
+        compare_presets: bool,
         /// Preset of gaits, variability models and walk settings of the study: paper, adult (docs/presets.md; `cargo xtask reproduce-table-1` runs paper).
         #[arg(long, default_value_t = Preset::DEFAULT)]
         preset: Preset,

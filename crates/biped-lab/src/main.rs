@@ -277,9 +277,15 @@ fn run(cli: Cli) -> Result<(), LabError> {
             resume,
             force,
             preset,
+            compare_presets,
             no_contact_checks,
             tolerance,
         } => {
+            if compare_presets && shard.is_some() {
+                return Err(LabError::Usage(
+                    "`--compare-presets` compares whole studies: not with `--shard`".into(),
+                ));
+            }
             let spec = biped_lab::study::StudySpec {
                 versions,
                 subjects,
@@ -328,6 +334,16 @@ fn run(cli: Cli) -> Result<(), LabError> {
             match shard {
                 Some(s) => eprintln!("shard {s} done: combine the shards with `biped merge`"),
                 None => print!("{}", biped_lab::study::table1_markdown(&done.rows, &spec)),
+            }
+            if compare_presets {
+                eprintln!("comparing the presets: the same study with paper and adult");
+                let both = biped_lab::study::compare_presets(&spec, threads)?;
+                let report = out.join("report.md");
+                let text = std::fs::read_to_string(&report).map_err(|e| LabError::Read {
+                    path: report.display().to_string(),
+                    reason: e.to_string(),
+                })?;
+                biped_lab::study::write_atomic(&report, text + &both)?;
             }
             let kept = if done.kept > 0 {
                 format!(" ({} kept from before)", done.kept)

@@ -18,6 +18,7 @@
 //! The folder's files and the record format are described in docs/scaling.md.
 
 mod atomic;
+mod compare;
 mod folder;
 mod lock;
 mod records;
@@ -27,6 +28,7 @@ mod spec;
 mod tables;
 
 pub use atomic::*;
+pub use compare::*;
 pub use folder::*;
 pub use lock::*;
 pub use records::*;
