@@ -265,3 +265,124 @@ fn the_example_sweep_runs_as_written() {
     }
     std::fs::remove_dir_all(&base).ok();
 }
+
+/// Two seeds pooled, a walk axis, and the paper objective: quick (bundled gaits, short walks).
+const PAPER_SMALL: &str = r#"
+seed = 3
+seeds = [1, 2]
+sims = 2
+steps = 6
+strides = 12
+[axes]
+"walk.contact_checks" = [0, 1]
+"variability.ankle_scale" = [1.0, 4.0]
+"#;
+
+#[test]
+fn a_paper_sweep_pools_its_seeds_ranks_by_the_paper_objective_and_exports_its_choice() {
+    let base = temp("paper");
+    let cfg = write(&base, "paper.toml", PAPER_SMALL);
+    let out = base.join("out");
+    ok(&biped(&[
+        "sweep",
+        "--config",
+        &cfg,
+        "--out",
+        out.to_str().unwrap(),
+        "--threads",
+        "2",
+    ]));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).unwrap()).unwrap();
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 4);
+    for p in points {
+        // Each cell pools both seeds' walks; the falls by direction and by what ended them add
+        // up to the walks that did not complete.
+        for c in p["cells"].as_array().unwrap() {
+            assert_eq!(c["sims"], 4, "{c}");
+            let falls: u64 = c["falls"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_u64().unwrap())
+                .sum();
+            assert_eq!(falls, 4 - c["completed"].as_u64().unwrap(), "{c}");
+            let reasons: u64 = c
+                .get("reasons")
+                .and_then(|r| r.as_object())
+                .map_or(0, |r| r.values().map(|x| x.as_u64().unwrap()).sum());
+            assert_eq!(reasons, falls, "{c}");
+        }
+        // Every measure the paper objective names is recorded.
+        let paper = p["paper"].as_object().unwrap();
+        for m in [
+            "v1_completed_fraction",
+            "v2_backward_fall_share",
+            "v3_fig2_hip_knee_inside_band_fraction",
+        ] {
+            assert!(paper.contains_key(m), "{m} missing: {paper:?}");
+        }
+    }
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert!(
+        csv.lines()
+            .next()
+            .unwrap()
+            .contains("paper_v2_completed_fraction")
+    );
+    // The paper ranking, and its choice written as a preset's files.
+    let export = base.join("export");
+    let c = biped(&[
+        "calibrate",
+        "--objective",
+        "paper",
+        "--sweep",
+        out.to_str().unwrap(),
+        "--export",
+        export.to_str().unwrap(),
+        "--json",
+    ]);
+    ok(&c);
+    let r: serde_json::Value = serde_json::from_slice(&c.stdout).unwrap();
+    assert_eq!(r["objective"], "paper");
+    let ranking = r["paper_ranking"].as_array().unwrap();
+    assert_eq!(ranking.len(), 4);
+    let missed: Vec<u64> = ranking
+        .iter()
+        .map(|s| s["missed"].as_u64().unwrap())
+        .collect();
+    assert!(missed.windows(2).all(|w| w[0] <= w[1]), "{missed:?}");
+    assert_eq!(r["chosen"]["index"], ranking[0]["index"]);
+    for s in ["slow", "average", "fast"] {
+        biped_control::human::fixture::GaitFixture::load(&export.join("gaits"), s.parse().unwrap())
+            .unwrap();
+    }
+    let chosen = r["chosen"]["values"].as_object().unwrap();
+    for v in 1..=3 {
+        let path = export.join("variability").join(format!("version{v}.toml"));
+        let m = biped_variability::VariabilityModel::load(&path).unwrap();
+        // The point's recalibration and ankle setting are in the exported model.
+        let bundled = biped_variability::VariabilityModel::bundled(m.version).unwrap();
+        let scale = chosen["variability.ankle_scale"].as_f64().unwrap()
+            * r["chosen"]["recalibration"][2].as_f64().unwrap();
+        let ratio = m.swing_ankle.magnitude_scale / bundled.swing_ankle.magnitude_scale;
+        assert!(
+            (ratio / scale - 1.0).abs() < 1e-12,
+            "version {v}: {ratio} against {scale}"
+        );
+    }
+    // The adult ranking of the same sweep, and an unknown objective naming the allowed ones.
+    ok(&biped(&["calibrate", "--sweep", out.to_str().unwrap()]));
+    fails_with(
+        &biped(&[
+            "calibrate",
+            "--objective",
+            "papers",
+            "--sweep",
+            out.to_str().unwrap(),
+        ]),
+        "allowed paper, adult",
+    );
+    std::fs::remove_dir_all(&base).ok();
+}

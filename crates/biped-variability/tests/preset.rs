@@ -31,7 +31,9 @@ fn every_preset_loads_its_gaits_and_models_and_reports_its_provenance() {
             assert_eq!(preset.model(version).unwrap().version, version);
         }
         let walk = preset.walk().unwrap();
-        assert!(walk.contact_checks);
+        // The adult preset checks contact forces; the paper objective chose not to (the paper
+        // does not say that it did). Both keep the default step limit.
+        assert_eq!(walk.contact_checks, preset == Preset::Adult, "{preset}");
         assert_eq!(
             walk.step_duration_multiple,
             biped_control::human::walk::STEP_DURATION_MULTIPLE
@@ -42,6 +44,7 @@ fn every_preset_loads_its_gaits_and_models_and_reports_its_provenance() {
     assert_eq!(adult.point, 9);
     let paper = Preset::Paper.provenance().unwrap();
     assert_eq!(paper.sweep, "docs/sweeps/paper.toml");
+    assert_eq!(paper.point, 34);
 }
 
 #[test]

@@ -125,7 +125,7 @@ def walk(
     preset: _PresetName = "adult",
 ) -> dict[str, Any]:
     """A walk (``biped walk --json``): per step ``duration``, ``length``, ``speed``,
-    ``s_plus``, ``s_minus`` (arrays), ``outcome``, ``completed``, ``steps_completed``; for
+    ``s_plus``, ``s_minus``, ``energy_margin`` (arrays), ``outcome``, ``completed``, ``steps_completed``; for
     versions 1–3 also ``max_magnitude`` and ``draws``; with ``record=True`` the trajectory
     ``t`` (from the walk's start), ``step``, ``q``, ``dq``, ``ground_reaction``,
     ``swing_height``. Defaults: version ``periodic``, seed 2016, walk 0; ``seed``, ``walk``
