@@ -45,10 +45,10 @@ pub enum Preset {
 /// The allowed preset names, in words (as errors print them).
 pub const PRESET_NAMES: &str = "paper, adult";
 
-/// Smallest and largest `walk.step_duration_multiple` a preset may hold (exclusive, inclusive):
-/// a step must be allowed to last longer than the periodic step, and a limit beyond 20 T*
-/// (about 10 s) no longer tells a stalled walker from a slow step.
-pub const STEP_DURATION_MULTIPLE_RANGE: (f64, f64) = (1.0, 20.0);
+/// Smallest and largest step-duration limit, in multiples of T*, of a preset and of a study
+/// (inclusive): below 1.2 a slightly slow step of human-like variability would already fail, and
+/// a limit beyond 20 T* (about 10 s) no longer tells a stalled walker from a slow step.
+pub const STEP_DURATION_MULTIPLE_RANGE: (f64, f64) = (1.2, 20.0);
 
 /// Why a preset or one of its files cannot be used.
 #[derive(Debug, thiserror::Error)]
@@ -517,12 +517,12 @@ impl PresetFile {
         }
         let m = self.walk.step_duration_multiple;
         let (low, high) = STEP_DURATION_MULTIPLE_RANGE;
-        if !(m.is_finite() && m > low && m <= high) {
+        if !(m.is_finite() && (low..=high).contains(&m)) {
             return Err(PresetError::Field {
                 path: path.to_string(),
                 field: "walk.step_duration_multiple".into(),
                 value: m.to_string(),
-                allowed: format!("{low} < step_duration_multiple <= {high}"),
+                allowed: format!("{low} <= step_duration_multiple <= {high}"),
             });
         }
         Ok(())

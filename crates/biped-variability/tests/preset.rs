@@ -154,7 +154,7 @@ fn a_bad_field_is_an_error_naming_the_field_and_the_allowed_values() {
         .unwrap_err(),
     );
     assert_eq!(field, "walk.step_duration_multiple");
-    assert_eq!(allowed, "1 < step_duration_multiple <= 20");
+    assert_eq!(allowed, "1.2 <= step_duration_multiple <= 20");
 
     let (field, allowed) = field_error(
         edited("slow = \"gaits/slow.json\"", "slow = \"gaits/fast.json\"").unwrap_err(),

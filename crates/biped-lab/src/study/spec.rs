@@ -54,10 +54,7 @@ pub struct StudySpec {
     pub step_duration_multiple: Option<f64>,
 }
 
-/// Smallest and largest step-duration limit, in multiples of T*: below 1.2 a slightly slow
-/// step of human-like variability would already fail; above 20 a stalled walker is integrated
-/// for tens of seconds.
-pub const STEP_DURATION_MULTIPLE_RANGE: (f64, f64) = (1.2, 20.0);
+pub use biped_variability::preset::STEP_DURATION_MULTIPLE_RANGE;
 
 fn contact_checks_default() -> bool {
     true
