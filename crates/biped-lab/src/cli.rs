@@ -177,6 +177,10 @@ pub(crate) enum Command {
         /// Replace the sweep in a non-empty `--out`.
         #[arg(long)]
         force: bool,
+        /// The preset every point starts from (paper, adult; default: the config's `preset`,
+        /// else adult): its sweep settings where the axes do not set them (docs/presets.md).
+        #[arg(long)]
+        preset: Option<Preset>,
     },
     /// Rank a sweep's points by the calibration objective (fixtures/calibration_objective.toml,
     /// adult data only; Table I is not in it) and print the choice.

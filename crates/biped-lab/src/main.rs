@@ -205,15 +205,27 @@ fn run(cli: Cli) -> Result<(), LabError> {
             shard,
             resume,
             force,
+            preset,
         } => {
             let text = std::fs::read_to_string(&config).map_err(|e| LabError::Read {
                 path: config.display().to_string(),
                 reason: e.to_string(),
             })?;
-            let cfg = biped_lab::sweep::config::SweepConfig::from_toml(
+            let mut cfg = biped_lab::sweep::config::SweepConfig::from_toml(
                 &text,
                 &config.display().to_string(),
             )?;
+            if let Some(p) = preset {
+                if !cfg.preset.is_default() && cfg.preset != p {
+                    return Err(LabError::Usage(format!(
+                        "`--preset {p}`: the config `{}` names preset `{}`",
+                        config.display(),
+                        cfg.preset
+                    )));
+                }
+                cfg.preset = p;
+                cfg.validate()?;
+            }
             limits::count("threads", threads, 0, limits::MAX_THREADS)?;
             let points = cfg.point_count() as u64;
             let mine = shard.map_or(points, |s| s.len_of(points));

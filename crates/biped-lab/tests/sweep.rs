@@ -386,3 +386,71 @@ fn a_paper_sweep_pools_its_seeds_ranks_by_the_paper_objective_and_exports_its_ch
     );
     std::fs::remove_dir_all(&base).ok();
 }
+
+#[test]
+fn a_sweep_from_the_paper_preset_starts_from_its_settings_and_gives_its_table_1() {
+    use biped_variability::Preset;
+    let base = temp("from-paper");
+    let cfg = write(
+        &base,
+        "neutral.toml",
+        "seed = 1\nsims = 30\nsteps = 100\nstrides = 12\n[axes]\n\"variability.magnitude_scale\" = [1.0]\n",
+    );
+    let out = base.join("out");
+    ok(&biped(&[
+        "sweep",
+        "--config",
+        &cfg,
+        "--out",
+        out.to_str().unwrap(),
+        "--preset",
+        "paper",
+    ]));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).unwrap()).unwrap();
+    let p = &v["points"][0];
+    // The preset's own settings, under the axis.
+    let settings = Preset::Paper.provenance().unwrap().settings;
+    assert!(!settings.is_empty());
+    for (k, x) in &settings {
+        assert_eq!(p["values"][k].as_f64(), Some(*x), "{k}");
+    }
+    // A neutral axis on the paper preset's settings gives the preset's documented Table I: the
+    // preset's files are what its settings design and calibrate.
+    let d = Preset::Paper.file().unwrap().documented;
+    assert_eq!((d.seed, d.sims, d.steps), (1, 30, 100));
+    for (version, expected) in [(1, d.version1), (2, d.version2), (3, d.version3)] {
+        let got: Vec<u64> = ["slow", "average", "fast"]
+            .iter()
+            .map(|s| {
+                p["cells"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .find(|c| c["version"] == version && c["subject"] == *s)
+                    .unwrap()["completed"]
+                    .as_u64()
+                    .unwrap()
+            })
+            .collect();
+        let expected: Vec<u64> = expected.iter().map(|x| *x as u64).collect();
+        assert_eq!(got, expected, "version {version}");
+    }
+    // A config that names the paper preset refuses `--preset adult`, naming both.
+    let text = std::fs::read_to_string(&cfg).unwrap();
+    let paper = write(&base, "paper.toml", &format!("preset = \"paper\"\n{text}"));
+    let x = base.join("x");
+    fails_with(
+        &biped(&[
+            "sweep",
+            "--config",
+            &paper,
+            "--out",
+            x.to_str().unwrap(),
+            "--preset",
+            "adult",
+        ]),
+        "names preset `paper`",
+    );
+    std::fs::remove_dir_all(&base).ok();
+}

@@ -151,6 +151,11 @@ pub struct Provenance {
     pub point: u64,
     /// What fixed each setting, in words.
     pub notes: String,
+    /// The chosen point's sweep settings (`biped sweep`'s setting names, docs/calibration.md)
+    /// over the adult preset's: a sweep with this preset starts every point from them
+    /// (`preset` in a sweep config). Empty for the adult preset, the baseline.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub settings: std::collections::BTreeMap<String, f64>,
 }
 
 /// The allowed values of [`Provenance::objective`] with their files, relative to the

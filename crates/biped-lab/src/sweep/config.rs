@@ -19,6 +19,7 @@
 
 use super::settings::{self, Setting};
 use crate::LabError;
+use biped_variability::Preset;
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -96,6 +97,11 @@ pub struct SweepConfig {
     /// The axis that colours the trade-off figure (default: the first by name).
     #[serde(default)]
     pub colour_by: Option<String>,
+    /// The preset the points start from (default `adult`, the shipped fixtures): every point
+    /// takes the preset's own sweep settings (its provenance's `settings`) where its axes do not
+    /// set them (docs/calibration.md).
+    #[serde(default, skip_serializing_if = "Preset::is_default")]
+    pub preset: Preset,
     /// The axes by setting name.
     pub axes: BTreeMap<String, Axis>,
 }
@@ -195,6 +201,20 @@ impl SweepConfig {
                 }
             }
         }
+        for (name, v) in self.preset_settings()? {
+            let s = settings::find(&name).ok_or_else(|| {
+                LabError::Usage(format!(
+                    "preset `{}`: its setting `{name}` is not a sweep setting",
+                    self.preset
+                ))
+            })?;
+            if !(v.is_finite() && s.min <= v && v <= s.max) {
+                return Err(LabError::Usage(format!(
+                    "preset `{}`: its setting `{name}` = {v} is outside the allowed {} to {}",
+                    self.preset, s.min, s.max
+                )));
+            }
+        }
         if let Some(c) = &self.colour_by
             && !self.axes.contains_key(c)
         {
@@ -209,6 +229,11 @@ impl SweepConfig {
             )));
         }
         Ok(())
+    }
+
+    /// The sweep settings every point starts from: those of its preset.
+    pub fn preset_settings(&self) -> Result<BTreeMap<String, f64>, LabError> {
+        Ok(self.preset.provenance()?.settings)
     }
 
     /// The seeds of each point's Table I study: `seeds`, or `seed` alone.
@@ -261,6 +286,8 @@ impl SweepConfig {
             })
             .collect();
         let grid: usize = lists.iter().map(|(_, v)| v.len()).product();
+        // Checked by `validate`: a preset's settings are known and in range.
+        let preset = self.preset_settings().unwrap_or_default();
         let samples = if ranges.is_empty() {
             1
         } else {
@@ -280,6 +307,9 @@ impl SweepConfig {
                 let mut values = base.clone();
                 for ((name, low, high), u) in ranges.iter().zip(row) {
                     values.insert((*name).clone(), low + (high - low) * u);
+                }
+                for (name, v) in &preset {
+                    values.entry(name.clone()).or_insert(*v);
                 }
                 out.push(Point {
                     index: out.len(),
