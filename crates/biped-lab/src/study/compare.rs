@@ -4,15 +4,13 @@
 //! other, and what fixed each preset's settings. Appended to the study's `report.md`.
 
 use super::{
-    StudyInputs, StudySpec, Table1Row, Table3Row, human_likeness_of_study, run_with, table1, table3,
+    StudyInputs, StudySpec, Table1Row, Table3Row, human_likeness_of_study, run_all, table1, table3,
 };
 use crate::LabError;
 use crate::human_likeness::HumanLikeness;
 use biped_model::Subject;
 use biped_variability::{Preset, Version};
-use std::collections::BTreeSet;
 use std::fmt::Write as _;
-use std::sync::atomic::AtomicBool;
 
 /// One preset's results of a study design.
 struct PresetResults {
@@ -39,15 +37,7 @@ fn run_preset(spec: &StudySpec, preset: Preset, threads: usize) -> Result<Preset
         ..spec.clone()
     };
     let inputs = StudyInputs::bundled(&spec)?;
-    let lines = run_with(
-        &spec,
-        &inputs,
-        threads,
-        None,
-        &BTreeSet::new(),
-        &AtomicBool::new(false),
-        &|_| {},
-    )?;
+    let lines = run_all(&spec, &inputs, threads)?;
     Ok(PresetResults {
         preset,
         rows: table1(&spec, &lines),

@@ -92,6 +92,24 @@ pub fn run_until(
     )
 }
 
+/// Every walk of `spec` on `inputs`, uninterrupted and unobserved (a sweep's point, the preset
+/// comparison): [`run_with`] without a shard, finished walks, stop flag or callback.
+pub fn run_all(
+    spec: &StudySpec,
+    inputs: &StudyInputs,
+    threads: usize,
+) -> Result<Vec<WalkLine>, LabError> {
+    run_with(
+        spec,
+        inputs,
+        threads,
+        None,
+        &BTreeSet::new(),
+        &AtomicBool::new(false),
+        &|_| {},
+    )
+}
+
 /// [`run_until`] with the gaits and models given (a sweep's point), not the bundled ones.
 /// Every subject and version of `spec` must be in `inputs`.
 pub fn run_with(

@@ -9,7 +9,7 @@ use super::settings::{self, Target};
 use crate::LabError;
 use crate::human_likeness::{self, HumanLikeness, HumanLikenessSpec};
 use crate::study::{
-    FolderLock, Shard, StudyInputs, StudySpec, fnv1a64, run_with, table1, write_atomic,
+    FolderLock, Shard, StudyInputs, StudySpec, fnv1a64, run_all, table1, write_atomic,
 };
 use biped_control::human::design::DesignSettings;
 use biped_control::human::fixture::GaitFixture;
@@ -21,7 +21,6 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
 
 /// Strides of the periodic walk whose mean stance reaction gives a design's ground-reaction
 /// peak: the periodic gait repeats itself, so a few strides after the warm-up suffice.
@@ -417,15 +416,7 @@ pub fn run_point(
     // Every seed's study, pooled: the walks of one seed are those of `biped table1 --seed`.
     let mut lines = Vec::new();
     for seed in config.study_seeds() {
-        lines.extend(run_with(
-            &spec_at(seed),
-            &inputs,
-            threads,
-            None,
-            &BTreeSet::new(),
-            &AtomicBool::new(false),
-            &|_| {},
-        )?);
+        lines.extend(run_all(&spec_at(seed), &inputs, threads)?);
     }
     let spec = spec_at(config.seed);
     let rows = table1(&spec, &lines);
