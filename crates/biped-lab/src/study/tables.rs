@@ -253,6 +253,44 @@ fn mean_sd(x: &[f64]) -> (f64, f64) {
     (m, v.sqrt())
 }
 
+/// Version 3's temporal data of one subject over all its walks in `lines` (Table III's
+/// "version 3" row): per-step speed and stride period (consecutive step pairs), mean and SD.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Temporal {
+    /// Mean per-step speed \[m/s\].
+    pub speed_mean: f64,
+    /// Its SD.
+    pub speed_sd: f64,
+    /// Mean stride period \[s\].
+    pub stride_period_mean: f64,
+    /// Its SD.
+    pub stride_period_sd: f64,
+}
+
+/// [`Temporal`] of `subject`'s version-3 walks (`None` without a completed stride).
+pub fn version3_temporal(lines: &[WalkLine], subject: Subject) -> Option<Temporal> {
+    let mine: Vec<&WalkLine> = lines
+        .iter()
+        .filter(|l| l.version == Version::V3 && l.subject == subject)
+        .collect();
+    let speeds: Vec<f64> = mine.iter().flat_map(|l| l.speeds.iter().copied()).collect();
+    let strides: Vec<f64> = mine
+        .iter()
+        .flat_map(|l| l.durations.chunks_exact(2).map(|c| c[0] + c[1]))
+        .collect();
+    if speeds.is_empty() || strides.is_empty() {
+        return None;
+    }
+    let (speed_mean, speed_sd) = mean_sd(&speeds);
+    let (stride_period_mean, stride_period_sd) = mean_sd(&strides);
+    Some(Temporal {
+        speed_mean,
+        speed_sd,
+        stride_period_mean,
+        stride_period_sd,
+    })
+}
+
 /// Table III: the adult sources (`fixtures/adult_reference.toml`), then per subject its design
 /// targets (`fixtures/human_reference.toml`), its periodic gait and its version-3 walks.
 pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, LabError> {
@@ -288,30 +326,14 @@ pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, La
             stride_period_mean: f.stride_period,
             stride_period_sd: Some(0.0),
         });
-        let mine: Vec<&WalkLine> = lines
-            .iter()
-            .filter(|l| l.version == Version::V3 && l.subject == subject)
-            .collect();
-        let speeds: Vec<f64> = mine.iter().flat_map(|l| l.speeds.iter().copied()).collect();
-        let strides: Vec<f64> = mine
-            .iter()
-            .flat_map(|l| {
-                l.durations
-                    .chunks_exact(2)
-                    .map(|c| c[0] + c[1])
-                    .collect::<Vec<_>>()
-            })
-            .collect();
-        if !speeds.is_empty() && !strides.is_empty() {
-            let (sm, ss) = mean_sd(&speeds);
-            let (pm, ps) = mean_sd(&strides);
+        if let Some(t) = version3_temporal(lines, subject) {
             rows.push(Table3Row {
                 source: "version 3".into(),
                 subject: Some(subject),
-                speed_mean: Some(sm),
-                speed_sd: Some(ss),
-                stride_period_mean: pm,
-                stride_period_sd: Some(ps),
+                speed_mean: Some(t.speed_mean),
+                speed_sd: Some(t.speed_sd),
+                stride_period_mean: t.stride_period_mean,
+                stride_period_sd: Some(t.stride_period_sd),
             });
         }
     }

@@ -9,7 +9,7 @@
 use super::run::SubjectMeasures;
 use crate::adult;
 use crate::human_likeness::HumanLikeness;
-use crate::study::WalkLine;
+use crate::study::{WalkLine, version3_temporal};
 use biped_control::human::gait::Gait;
 use biped_control::human::targets::HumanReference;
 use biped_model::Subject;
@@ -26,15 +26,6 @@ fn mean(x: impl IntoIterator<Item = f64>) -> Option<f64> {
         .into_iter()
         .fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
     (n > 0).then(|| s / n as f64)
-}
-
-fn mean_sd(x: &[f64]) -> Option<(f64, f64)> {
-    if x.len() < 2 {
-        return None;
-    }
-    let m = x.iter().sum::<f64>() / x.len() as f64;
-    let v = x.iter().map(|a| (a - m).powi(2)).sum::<f64>() / (x.len() - 1) as f64;
-    Some((m, v.sqrt()))
 }
 
 /// Dorschky P01's stride-period SD \[s\]: the experimental row of Table III with a stride SD at a
@@ -152,27 +143,19 @@ pub fn measures(
     out.insert("v3_completed_fraction".into(), fraction(Version::V3));
     let targets = HumanReference::bundled();
     let experiment_sd = experimental_stride_sd();
-    let (mut slower, mut longer, mut more_variable, mut counted) = (0.0, 0.0, 0.0, 0usize);
+    let (mut slower, mut longer, mut more_variable, mut counted) = (0usize, 0usize, 0usize, 0usize);
     let mut speed_cvs = Vec::new();
     for (subject, gait) in gaits {
-        let mine: Vec<&WalkLine> = of(Version::V3).filter(|l| l.subject == *subject).collect();
-        let speeds: Vec<f64> = mine.iter().flat_map(|l| l.speeds.iter().copied()).collect();
-        let strides: Vec<f64> = mine
-            .iter()
-            .flat_map(|l| l.durations.chunks_exact(2).map(|c| c[0] + c[1]))
-            .collect();
-        let (Some((speed, speed_sd)), Some((stride, stride_sd))) =
-            (mean_sd(&speeds), mean_sd(&strides))
-        else {
+        let Some(t) = version3_temporal(lines, *subject) else {
             continue;
         };
         counted += 1;
-        slower += f64::from(u8::from(speed < gait.speed()));
-        longer += f64::from(u8::from(stride > targets.subject(*subject).stride_period));
-        more_variable += f64::from(u8::from(stride_sd > experiment_sd));
-        speed_cvs.push(100.0 * speed_sd / speed);
+        slower += usize::from(t.speed_mean < gait.speed());
+        longer += usize::from(t.stride_period_mean > targets.subject(*subject).stride_period);
+        more_variable += usize::from(t.stride_period_sd > experiment_sd);
+        speed_cvs.push(100.0 * t.speed_sd / t.speed_mean);
     }
-    let counted_or_none = |x: f64| (counted == gaits.len()).then_some(x);
+    let counted_or_none = |x: usize| (counted == gaits.len()).then_some(x as f64);
     out.insert(
         "v3_slower_than_periodic_subjects".into(),
         counted_or_none(slower),

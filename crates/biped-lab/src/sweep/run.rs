@@ -194,8 +194,8 @@ pub const SWEEP_FILES: [&str; 9] = [
 ];
 
 /// The walk settings of a point.
-pub fn walk_knobs(point: &Point) -> settings::WalkKnobs {
-    let mut w = settings::WalkKnobs::default();
+pub fn walk_settings(point: &Point) -> biped_variability::walk::WalkSettings {
+    let mut w = biped_variability::walk::WalkSettings::default();
     for (name, v) in &point.values {
         if let Some(settings::Setting {
             target: Target::Walk(apply),
@@ -396,17 +396,17 @@ pub fn run_point(
     for v in Version::VARIABILITY {
         models.push((v, variability_model(point, v, record.recalibration)?));
     }
-    let knobs = walk_knobs(point);
+    let walk = walk_settings(point);
     let spec_at = |seed: u64| StudySpec {
         versions: Version::VARIABILITY.to_vec(),
         subjects: Subject::ALL.to_vec(),
         sims: config.sims,
         steps: config.steps,
         seed,
-        contact_checks: knobs.contact_checks,
+        contact_checks: walk.contact_checks,
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
         preset: biped_variability::Preset::DEFAULT,
-        step_duration_multiple: Some(knobs.step_duration_multiple)
+        step_duration_multiple: Some(walk.step_duration_multiple)
             .filter(|m| *m != biped_control::human::walk::STEP_DURATION_MULTIPLE),
     };
     let inputs = StudyInputs {
@@ -468,7 +468,7 @@ pub fn run_point(
                 strides: config.strides,
                 seed: config.seed,
                 sim: (i % walks) as u64,
-                contact_checks: knobs.contact_checks,
+                contact_checks: walk.contact_checks,
                 preset: biped_variability::Preset::DEFAULT,
             };
             human_likeness::run_with(f, Some(v3), &spec)

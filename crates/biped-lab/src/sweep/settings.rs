@@ -5,6 +5,7 @@
 //! model, not the difference between the versions, unless the setting says otherwise.
 
 use biped_control::human::design::DesignSettings;
+use biped_variability::walk::WalkSettings;
 use biped_variability::{VariabilityModel, Version};
 
 /// Where a setting acts.
@@ -15,25 +16,7 @@ pub enum Target {
     /// A variability setting, applied to the model of each version (the [`Version`]).
     Variability(fn(Version, &mut VariabilityModel, f64)),
     /// A setting of how walks are simulated and judged (every walk of the point).
-    Walk(fn(&mut WalkKnobs, f64)),
-}
-
-/// The walk settings a sweep may vary (defaults: those of `biped table1`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WalkKnobs {
-    /// Whether stance-foot lift-off, slipping and invalid impacts are falls.
-    pub contact_checks: bool,
-    /// A step longer than this multiple of T* is a failure.
-    pub step_duration_multiple: f64,
-}
-
-impl Default for WalkKnobs {
-    fn default() -> Self {
-        WalkKnobs {
-            contact_checks: true,
-            step_duration_multiple: biped_control::human::walk::STEP_DURATION_MULTIPLE,
-        }
-    }
+    Walk(fn(&mut WalkSettings, f64)),
 }
 
 /// One setting a sweep can vary.
