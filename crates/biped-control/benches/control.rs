@@ -3,12 +3,12 @@
 //! Figures: docs/benchmarks.md.
 
 use biped_control::human::gait::Gait;
-use biped_control::human::walk::{walk, walk_options};
+use biped_control::human::walk::{walk_options, walk_periodic};
+use biped_hybrid::closed_loop::{DynamicsAt, Flow};
 use biped_hybrid::integrator::OdeSystem;
-use biped_hybrid::step::{Flow, join, step};
+use biped_hybrid::step::{join, step};
 use biped_model::Subject;
 use criterion::{Criterion, criterion_group, criterion_main};
-use std::cell::RefCell;
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
@@ -16,19 +16,16 @@ fn benches(c: &mut Criterion) {
     let model = f.model();
     let (q, dq) = f.fixed_point();
     let controller = f.controller();
-    let cell = RefCell::new(controller.clone());
-    let mut flow = Flow::<_, _, 6, 8>::new(model, &cell);
+    let mut flow = Flow(controller.clone());
     let x = join::<6, 12>(&q, &dq);
     c.bench_function("human6/closed_loop_rhs", |b| {
         b.iter(|| flow.rhs(0.0, black_box(&x)).unwrap())
     });
     // Its parts: the open-loop dynamics with the Cholesky factor, and the feedback law.
     c.bench_function("human6/dynamics_and_cholesky", |b| {
-        b.iter(|| {
-            biped_hybrid::step::DynamicsAt::new(model, black_box(&q), black_box(&dq)).unwrap()
-        })
+        b.iter(|| DynamicsAt::new(model, black_box(&q), black_box(&dq)).unwrap())
     });
-    let dynamics = biped_hybrid::step::DynamicsAt::new(model, &q, &dq).unwrap();
+    let dynamics = DynamicsAt::new(model, &q, &dq).unwrap();
     c.bench_function("human6/feedback_law", |b| {
         b.iter(|| {
             controller
@@ -48,10 +45,7 @@ fn benches(c: &mut Criterion) {
     let mut group = c.benchmark_group("human6");
     group.sample_size(10);
     group.bench_function("periodic_walk_100_steps", |b| {
-        b.iter(|| {
-            let mut ctrl = controller.clone();
-            walk(&f, &mut ctrl, q, dq, 100, &opts, &mut |_, _, _, _| {}, None)
-        })
+        b.iter(|| walk_periodic(black_box(&f), 100))
     });
     group.finish();
 }

@@ -3,13 +3,13 @@
 use biped_control::human::design::confirm_options;
 use biped_control::hzd::controller::{Actuators, Feedback};
 use biped_control::hzd::zero_dynamics::{GaitShape, analyse};
+use biped_hybrid::closed_loop::{DynamicsAt, Flow};
 use biped_hybrid::integrator::{DenseStep, Direction, EventSpec, FnEvent, Integrator};
 use biped_hybrid::periodic::poincare_map;
-use biped_hybrid::step::{DynamicsAt, Flow, join, split, step};
+use biped_hybrid::step::{join, split, step};
 use biped_model::{Model, Subject};
 use biped_testkit::gaits::fixture;
 use nalgebra::SVector;
-use std::cell::RefCell;
 
 #[test]
 fn fixtures_meet_their_targets_and_are_stable_fixed_points_of_the_current_code() {
@@ -74,8 +74,7 @@ fn outputs_stay_zero_along_the_periodic_step_and_after_impact() {
         y.amax() < 1e-9 && dy.amax() < 1e-9,
         "post-impact outputs {y} {dy}"
     );
-    let cell = RefCell::new(controller.clone());
-    let mut flow = Flow::<_, _, 6, 8>::new(&model, &cell);
+    let mut flow = Flow(controller.clone());
     let opts = confirm_options().step.integrator;
     let mut worst: f64 = 0.0;
     let mut guard = FnEvent::new(
@@ -187,45 +186,53 @@ fn feedback_torques_reproduce_the_acceleration_and_linearise_the_outputs() {
     assert!(controller.decoupling_condition(&q, &dq).is_finite());
 }
 
-/// The flow's fast path (row 0 of the dynamics with the hip's kinematics, one 2 × 2 solve)
-/// gives the q̈ of the closed form from the full D and C q̇ + G to the bit, and the reference
-/// path's (Cholesky of D, D⁻¹B, the decoupling solve) to rounding, off the manifold; a
-/// controller whose phase variable is not the hip's progression does not take it.
+/// The controller's acceleration paths agree off the manifold: the unactuated-row path (row 0
+/// of the dynamics with the hip's kinematics, one 2 × 2 solve) gives the q̈ of the joint solve
+/// from the full D and C q̇ + G to the bit, and the reference path's (Cholesky of D, D⁻¹B, the
+/// decoupling solve) to rounding; the controller picks the row path, and a controller whose
+/// phase variable is not the hip's progression does not.
 #[test]
-fn the_unactuated_row_path_gives_the_closed_loop_acceleration() {
+fn the_acceleration_paths_agree() {
+    use biped_control::hzd::controller::AccelerationPath;
     use biped_control::hzd::phase::PhaseVariable;
-    use biped_hybrid::step::Actuation;
+    use biped_hybrid::closed_loop::ClosedLoop;
     for subject in Subject::ALL {
         let f = biped_testkit::gaits::gait(subject);
         let model = f.model();
         let mut controller = f.controller();
-        assert!(controller.uses_unactuated_row());
+        assert_eq!(controller.path(), AccelerationPath::UnactuatedRow);
         let (q0, dq0) = f.fixed_point();
         for k in 0..10 {
             let a = k as f64;
             let q = q0 + SVector::<f64, 6>::from_fn(|i, _| 0.03 * (a + 1.7 * i as f64).sin());
             let dq = dq0 + SVector::<f64, 6>::from_fn(|i, _| 0.2 * (0.5 * a + i as f64).cos());
-            let terms = model.unactuated_row_and_hip(&q, &dq);
             let fast = controller
-                .closed_loop_acceleration_from_row(&q, &dq, &terms)
-                .expect("the row path applies")
+                .acceleration_by(AccelerationPath::UnactuatedRow, &q, &dq)
                 .expect("regular");
-            let (d, h) = model.dynamics(&q, &dq);
+            assert_eq!(fast, controller.acceleration(&q, &dq).unwrap());
             let full = controller
-                .closed_loop_acceleration(&q, &dq, &d, &h)
-                .expect("the closed form applies")
+                .acceleration_by(AccelerationPath::JointSolve, &q, &dq)
                 .expect("regular");
             assert_eq!(fast, full, "{subject:?}, state {k}");
             let dynamics = DynamicsAt::new(model, &q, &dq).unwrap();
             let reference = controller.evaluate(&q, &dq, &dynamics).unwrap().qdd;
-            assert!(
-                (fast - reference).amax() < 1e-9 * (1.0 + reference.amax()),
-                "{subject:?}, state {k}: {fast} vs {reference}"
-            );
+            let by_reference = controller
+                .acceleration_by(AccelerationPath::Reference, &q, &dq)
+                .unwrap();
+            for r in [reference, by_reference] {
+                assert!(
+                    (fast - r).amax() < 1e-9 * (1.0 + r.amax()),
+                    "{subject:?}, state {k}: {fast} vs {r}"
+                );
+            }
         }
         controller.phase.variable =
             PhaseVariable::Linear(SVector::from([1.0, 0.5, 0.0, 0.0, 0.0, 0.0]));
-        assert!(!controller.uses_unactuated_row());
+        assert_eq!(controller.path(), AccelerationPath::JointSolve);
+        assert_eq!(
+            controller.clone().on_reference_path().path(),
+            AccelerationPath::Reference
+        );
     }
 }
 

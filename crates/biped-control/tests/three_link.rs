@@ -7,9 +7,10 @@ use biped_control::hzd::three_link::{
     ThreeLinkError, ThreeLinkMotion, ThreeLinkResult, actuators, controller, initial_pre_impact,
     phase, run, run_from, step_options, zero_dynamics_state,
 };
+use biped_hybrid::closed_loop::Flow;
 use biped_hybrid::impact;
 use biped_hybrid::integrator::{Direction, EventSpec, FnEvent, Integrator};
-use biped_hybrid::step::{Flow, join, split, step};
+use biped_hybrid::step::{join, split, step};
 use biped_model::{Model, ThreeLink};
 use nalgebra::{SMatrix, SVector};
 
@@ -302,8 +303,7 @@ fn outputs_stay_on_the_constraint_surface_after_settling() {
     let walker = SwitchingAngleThreeLink::default();
     let ctrl = controller(&walker, &walker.model);
     let probe = ctrl.clone();
-    let cell = std::cell::RefCell::new(ctrl);
-    let mut flow = Flow::new(&walker, &cell);
+    let mut flow = Flow(ctrl);
     let mut guard = FnEvent::new(
         EventSpec::terminal(Direction::Falling).armed_when_positive(),
         |_t: f64, x: &SVector<f64, 6>| THETA1_D - x[0],

@@ -2,12 +2,12 @@
 //! on one core) and the human model's zero-torque single-support flow.
 //! Figures: docs/benchmarks.md.
 
+use biped_hybrid::closed_loop::{Flow, Passive};
 use biped_hybrid::integrator::{Integrator, IntegratorOptions, NoEvents};
-use biped_hybrid::step::{Flow, Passive, StepOptions, join, step};
+use biped_hybrid::step::{StepOptions, join, step};
 use biped_model::{Compass, Human6, Subject};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
-use std::cell::RefCell;
 use std::hint::black_box;
 
 fn compass_steps(c: &mut Criterion) {
@@ -20,7 +20,7 @@ fn compass_steps(c: &mut Criterion) {
         b.iter(|| {
             step::<_, _, 2, 4, 4>(
                 &model,
-                &mut Passive,
+                &mut Passive(&model),
                 black_box(&orbit.q),
                 black_box(&orbit.dq),
                 &opts,
@@ -35,7 +35,7 @@ fn compass_steps(c: &mut Criterion) {
         b.iter(|| {
             step::<_, _, 2, 4, 4>(
                 &model,
-                &mut Passive,
+                &mut Passive(&model),
                 black_box(&orbit.q),
                 black_box(&orbit.dq),
                 &light,
@@ -43,7 +43,8 @@ fn compass_steps(c: &mut Criterion) {
             .unwrap()
         })
     });
-    let s = step::<_, _, 2, 4, 4>(&model, &mut Passive, &orbit.q, &orbit.dq, &opts).unwrap();
+    let s =
+        step::<_, _, 2, 4, 4>(&model, &mut Passive(&model), &orbit.q, &orbit.dq, &opts).unwrap();
     eprintln!("compass step: {} rhs evaluations", s.rhs_evals);
 }
 
@@ -63,8 +64,7 @@ fn human6_flow(c: &mut Criterion) {
     let duration = 0.3;
     c.bench_function("human6/zero_torque_flow_0.3s_rtol1e-8", |b| {
         b.iter(|| {
-            let cell = RefCell::new(Passive);
-            let mut flow = Flow::<_, _, 6, 8>::new(&model, &cell);
+            let mut flow = Flow(Passive(&model));
             integrator
                 .integrate(
                     &mut flow,
@@ -77,8 +77,7 @@ fn human6_flow(c: &mut Criterion) {
                 .unwrap()
         })
     });
-    let cell = RefCell::new(Passive);
-    let mut flow = Flow::<_, _, 6, 8>::new(&model, &cell);
+    let mut flow = Flow(Passive(&model));
     let sol = integrator
         .integrate(&mut flow, &mut NoEvents, 0.0, x0, duration, &mut |_| {})
         .unwrap();

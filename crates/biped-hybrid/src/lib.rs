@@ -1,17 +1,36 @@
-//! Hybrid simulation of walking: the single-support flow, guard location and the impact map.
+//! Hybrid simulation of walking: domains and their witnesses, guard location and the impact map
+//! (docs/hybrid.md).
 //!
-//! * [`integrator`]: adaptive Dormand–Prince 5(4) over fixed-size vectors, with dense output and
+//! * [`integrator`]: adaptive Runge–Kutta pairs over fixed-size vectors, with dense output and
 //!   event location (docs/hybrid.md, §5);
+//! * [`domain`]: a continuous phase of a hybrid cycle, its flow and its named witnesses, each
+//!   paired with a reset or a typed failure;
+//! * [`cycle`]: one hybrid cycle, the domains run in turn until a reset closes it;
+//! * [`closed_loop`]: the closed-loop acceleration a domain flows by ([`Passive`] forward
+//!   dynamics, or a controller);
 //! * [`impact`](mod@impact): the rigid impact and relabelling map (docs/hybrid.md);
-//! * [`step`]: one step — flow until touchdown, failure detection, impact;
+//! * [`step`]: the single-support domain and one step — flow until touchdown, failure
+//!   detection, impact;
+//! * [`walker`]: steps taken one at a time, the caller owning the loop;
 //! * [`periodic`]: Poincaré map, fixed points by Newton, eigenvalues.
 
+pub mod closed_loop;
+pub mod cycle;
+pub mod domain;
 pub mod impact;
 pub mod integrator;
 pub mod periodic;
 pub mod step;
+pub mod walker;
 
 /// The fixed-size Cholesky factor of the mass matrix (defined in `biped-model`).
 pub use biped_model::spd;
 
+pub use closed_loop::{ClosedLoop, DynamicsAt, Passive};
+pub use cycle::{Cycle, CycleOptions, CycleRun, OneDomain, Segment};
+pub use domain::{Crossing, Domain, Evaluation, FlowFailure, Witness};
 pub use impact::{Impact, ImpactError, InvalidImpact, impact, project_velocity};
+pub use step::{
+    FailureKind, SingleSupport, Step, StepFailure, StepOptions, Touchdown, WalkingDomain,
+};
+pub use walker::Walker;

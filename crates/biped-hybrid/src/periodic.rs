@@ -7,7 +7,8 @@
 //! unit circle. One eigenvalue is ≈ 0 — the direction across the section, which the map
 //! collapses — and is reported like the others.
 
-use crate::step::{Actuation, Step, StepFailure, StepOptions, join, split, step};
+use crate::closed_loop::ClosedLoop;
+use crate::step::{Step, StepFailure, StepOptions, join, split, step};
 use biped_model::Model;
 use nalgebra::{SMatrix, SVector};
 
@@ -139,7 +140,7 @@ pub fn poincare_map<M, A, const N: usize, const NE: usize, const D: usize>(
 ) -> Result<(SVector<f64, D>, Step<N, NE>), StepFailure>
 where
     M: Model<N, NE>,
-    A: Actuation<N>,
+    A: ClosedLoop<N>,
 {
     let (q, dq) = split::<N, D>(x);
     let s = step::<M, A, N, NE, D>(model, actuation, &q, &dq, opts)?;
@@ -156,7 +157,7 @@ pub fn poincare_jacobian<M, A, const N: usize, const NE: usize, const D: usize>(
 ) -> Result<SMatrix<f64, D, D>, StepFailure>
 where
     M: Model<N, NE>,
-    A: Actuation<N>,
+    A: ClosedLoop<N>,
 {
     let mut j = SMatrix::<f64, D, D>::zeros();
     for k in 0..D {
@@ -202,7 +203,7 @@ pub fn find_periodic_orbit<M, A, const N: usize, const NE: usize, const D: usize
 ) -> Result<PeriodicOrbit<N, NE, D>, PeriodicError>
 where
     M: Model<N, NE>,
-    A: Actuation<N>,
+    A: ClosedLoop<N>,
 {
     let mut x = join::<N, D>(q_guess, dq_guess);
     let fail0 = |failure| PeriodicError::Step {

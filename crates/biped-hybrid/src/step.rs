@@ -1,161 +1,20 @@
-//! One step of walking: single-support flow until touchdown, then the impact map.
+//! One step of walking: the single-support domain, flowed until touchdown, then the impact map
+//! (docs/hybrid.md).
 //!
-//! The flow is `q̈ = D⁻¹(Γ − C q̇ − G)` with `Γ` from an [`Actuation`] (zero for passive
-//! walkers, the feedback law for controlled ones). Touchdown is the falling zero of the swing
-//! foot's height, armed only once the foot has lifted (it starts on the ground). Every way a
-//! step can fail is a typed [`StepFailure`] with the time it happened, never a panic.
+//! The flow is the closed loop's q̈ ([`ClosedLoop`]: a controller, or [`Passive`] forward
+//! dynamics). Touchdown is the falling zero of the swing foot's height, armed only once the
+//! foot has lifted (it starts on the ground); its reset is the impact map, which closes the
+//! cycle. The other witnesses are typed failures ([`StepFailure`]) with the time they happened,
+//! never a panic. [`step`] runs the [`SingleSupport`] domain as a one-domain [`crate::cycle`].
 
+use crate::closed_loop::ClosedLoop;
+pub use crate::closed_loop::{DynamicsAt, Passive};
+use crate::cycle::{self, CycleOptions, OneDomain};
+use crate::domain::{Crossing, Domain, Evaluation, FlowFailure, Witness};
 use crate::impact::{Impact, ImpactError, InvalidImpact, impact};
-use crate::integrator::{
-    Direction, EventSet, EventSpec, IntegrationError, Integrator, IntegratorOptions, Method,
-    OdeSystem, OptionsError,
-};
-use crate::spd::SpdFactor;
-use biped_model::{Model, RowAndHip};
-use nalgebra::{SMatrix, SVector, Vector2};
-
-/// Generalised forces acting in single support.
-pub trait Actuation<const N: usize> {
-    /// Why the forces could not be computed (e.g. a singular decoupling matrix).
-    type Error: std::fmt::Display;
-    /// Γ(q, q̇), given the open-loop dynamics at that state (computed once per evaluation and
-    /// shared, so a feedback-linearising controller does not recompute D and its factor).
-    fn generalized_force(
-        &mut self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-        dynamics: &DynamicsAt<N>,
-    ) -> Result<SVector<f64, N>, Self::Error>;
-
-    /// The closed-loop q̈ straight from `D(q)` and `C q̇ + G`, for an actuation that can compute
-    /// it without the Cholesky factor of D and the separate solves (the feedback-linearising
-    /// controller: one joint solve, docs/benchmarks.md). `None` (the default): the flow uses
-    /// [`Self::generalized_force`] and `D⁻¹(Γ − C q̇ − G)`, the reference path.
-    fn closed_loop_acceleration(
-        &mut self,
-        _q: &SVector<f64, N>,
-        _dq: &SVector<f64, N>,
-        _mass_matrix: &SMatrix<f64, N, N>,
-        _bias: &SVector<f64, N>,
-    ) -> Option<Result<SVector<f64, N>, Self::Error>> {
-        None
-    }
-
-    /// Whether [`Self::closed_loop_acceleration_from_row`] gives q̈: the flow then evaluates
-    /// only [`Model::unactuated_row_and_hip`] instead of the full dynamics. Asked once per
-    /// [`Flow`]: the answer must not change while the flow is in use. Default: no.
-    fn uses_unactuated_row(&self) -> bool {
-        false
-    }
-
-    /// The closed-loop q̈ from row 0 of `D` and of `C q̇ + G` and the hip's kinematics, for an
-    /// actuation whose unactuated direction is q₀ and whose phase variable is the hip's
-    /// progression (docs/benchmarks.md). Called only when [`Self::uses_unactuated_row`] is true;
-    /// `None` (the default): use [`Self::closed_loop_acceleration`].
-    fn closed_loop_acceleration_from_row(
-        &mut self,
-        _q: &SVector<f64, N>,
-        _dq: &SVector<f64, N>,
-        _terms: &RowAndHip<N>,
-    ) -> Option<Result<SVector<f64, N>, Self::Error>> {
-        None
-    }
-
-    /// Where along the step the right-hand side is less smooth than elsewhere (a kink of the
-    /// commanded motion): the next value of [`Self::breakpoint_phase`] ahead of q at which
-    /// the step should restart the integration (docs/benchmarks.md). `None` (the default): no
-    /// breakpoints ahead, one integration for the rest of the step.
-    fn next_breakpoint(&self, _q: &SVector<f64, N>) -> Option<f64> {
-        None
-    }
-
-    /// The phase function of q in which [`Self::next_breakpoint`] is measured (increasing
-    /// along a step). Default: 0.
-    fn breakpoint_phase(&self, _q: &SVector<f64, N>) -> f64 {
-        0.0
-    }
-
-    /// [`Self::breakpoint_phase`] given the hip's position at q as well (the step's events
-    /// have it): must equal it. Default: [`Self::breakpoint_phase`].
-    fn breakpoint_phase_at(&self, q: &SVector<f64, N>, _hip: &Vector2<f64>) -> f64 {
-        self.breakpoint_phase(q)
-    }
-
-    /// An integration between breakpoints starts at `q` (`Some`): evaluate the forces as the
-    /// smooth continuation of the piece that holds q until the next call; `None`: the step is
-    /// over, evaluate piece by piece again (docs/benchmarks.md). Default: ignored.
-    fn start_segment(&mut self, _q: Option<&SVector<f64, N>>) {}
-}
-
-/// Most restarts of the integration at breakpoints in one step.
-pub const MAX_BREAKPOINTS: usize = 8;
-
-/// An actuation restricted to its [`Actuation::generalized_force`]: the flow then always takes
-/// the reference path `q̈ = D⁻¹(Γ − C q̇ − G)` (Cholesky factor of D) in one integration per step,
-/// without breakpoints (docs/benchmarks.md). Tests compare walks through it with the fast path.
-#[derive(Clone, Debug)]
-pub struct ReferencePath<A>(pub A);
-
-impl<A: Actuation<N>, const N: usize> Actuation<N> for ReferencePath<A> {
-    type Error = A::Error;
-    fn generalized_force(
-        &mut self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-        dynamics: &DynamicsAt<N>,
-    ) -> Result<SVector<f64, N>, Self::Error> {
-        self.0.generalized_force(q, dq, dynamics)
-    }
-}
-
-/// The open-loop dynamics at one state: `D(q)`, the bias `C q̇ + G`, and the Cholesky factor
-/// of `D`.
-pub struct DynamicsAt<const N: usize> {
-    /// D(q).
-    pub mass_matrix: SMatrix<f64, N, N>,
-    /// C(q, q̇) q̇ + G(q).
-    pub bias: SVector<f64, N>,
-    /// Cholesky factor of D.
-    pub cholesky: SpdFactor<N>,
-}
-
-impl<const N: usize> DynamicsAt<N> {
-    /// Evaluate the model at (q, q̇); `None` if D is not numerically positive definite.
-    pub fn new<M: Model<N, NE>, const NE: usize>(
-        model: &M,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-    ) -> Option<Self> {
-        let (mass_matrix, bias) = model.dynamics(q, dq);
-        let cholesky = SpdFactor::new(&mass_matrix)?;
-        Some(DynamicsAt {
-            mass_matrix,
-            bias,
-            cholesky,
-        })
-    }
-
-    /// q̈ = D⁻¹(Γ − C q̇ − G).
-    pub fn acceleration(&self, generalized_force: &SVector<f64, N>) -> SVector<f64, N> {
-        self.cholesky.solve(&(generalized_force - self.bias))
-    }
-}
-
-/// No actuation: passive walking.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Passive;
-
-impl<const N: usize> Actuation<N> for Passive {
-    type Error = std::convert::Infallible;
-    fn generalized_force(
-        &mut self,
-        _q: &SVector<f64, N>,
-        _dq: &SVector<f64, N>,
-        _dynamics: &DynamicsAt<N>,
-    ) -> Result<SVector<f64, N>, Self::Error> {
-        Ok(SVector::zeros())
-    }
-}
+use crate::integrator::{DenseStep, Direction, EventSpec, IntegratorOptions, Method, OptionsError};
+use biped_model::Model;
+use nalgebra::{SVector, Vector2};
 
 /// Limits and tolerances of a step.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -294,88 +153,341 @@ pub struct Step<const N: usize, const NE: usize> {
     pub first_step_size: f64,
 }
 
-/// Events of a step, in order: touchdown, hip height, hip forward velocity, normal force,
-/// friction margin.
+/// What kind of failure a [`StepFailure`] is, without its data: the typed field of a record
+/// (`walks.jsonl`'s `failure`, snake_case), from which a fall's direction is recomputed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureKind {
+    /// [`StepFailure::Options`].
+    Options,
+    /// [`StepFailure::NonFinite`].
+    NonFinite,
+    /// [`StepFailure::StepSizeUnderflow`].
+    StepSizeUnderflow,
+    /// [`StepFailure::TooLong`].
+    TooLong,
+    /// [`StepFailure::StanceLiftOff`].
+    StanceLiftOff,
+    /// [`StepFailure::StanceSlip`].
+    StanceSlip,
+    /// [`StepFailure::HipTooLow`].
+    HipTooLow,
+    /// [`StepFailure::TouchdownBehind`].
+    TouchdownBehind,
+    /// [`StepFailure::FellBackwards`].
+    FellBackwards,
+    /// [`StepFailure::Actuation`].
+    Actuation,
+    /// [`StepFailure::Impact`].
+    Impact,
+    /// [`StepFailure::InvalidImpact`].
+    InvalidImpact,
+    /// [`StepFailure::Integration`].
+    Integration,
+}
+
+impl StepFailure {
+    /// The failure's kind.
+    pub fn kind(&self) -> FailureKind {
+        match self {
+            StepFailure::Options(_) => FailureKind::Options,
+            StepFailure::NonFinite { .. } => FailureKind::NonFinite,
+            StepFailure::StepSizeUnderflow { .. } => FailureKind::StepSizeUnderflow,
+            StepFailure::TooLong { .. } => FailureKind::TooLong,
+            StepFailure::StanceLiftOff { .. } => FailureKind::StanceLiftOff,
+            StepFailure::StanceSlip { .. } => FailureKind::StanceSlip,
+            StepFailure::HipTooLow { .. } => FailureKind::HipTooLow,
+            StepFailure::TouchdownBehind { .. } => FailureKind::TouchdownBehind,
+            StepFailure::FellBackwards { .. } => FailureKind::FellBackwards,
+            StepFailure::Actuation { .. } => FailureKind::Actuation,
+            StepFailure::Impact(_) => FailureKind::Impact,
+            StepFailure::InvalidImpact(_) => FailureKind::InvalidImpact,
+            StepFailure::Integration(_) => FailureKind::Integration,
+        }
+    }
+
+    /// The failure's time since the step's start \[s\], where it has one (a step over its
+    /// duration limit: the limit).
+    pub fn time(&self) -> Option<f64> {
+        match self {
+            StepFailure::NonFinite { t }
+            | StepFailure::StepSizeUnderflow { t }
+            | StepFailure::StanceLiftOff { t }
+            | StepFailure::StanceSlip { t }
+            | StepFailure::HipTooLow { t }
+            | StepFailure::FellBackwards { t }
+            | StepFailure::TouchdownBehind { t, .. }
+            | StepFailure::Actuation { t, .. } => Some(*t),
+            StepFailure::TooLong { max_duration } => Some(*max_duration),
+            _ => None,
+        }
+    }
+}
+
+impl From<FlowFailure> for StepFailure {
+    fn from(f: FlowFailure) -> Self {
+        match f {
+            FlowFailure::Options(e) => StepFailure::Options(e),
+            FlowFailure::Rhs { t, reason } => StepFailure::Actuation { t, reason },
+            FlowFailure::NonFinite { t } => StepFailure::NonFinite { t },
+            FlowFailure::StepSizeUnderflow { t } => StepFailure::StepSizeUnderflow { t },
+            FlowFailure::TooLong { max_duration } => StepFailure::TooLong { max_duration },
+            other @ FlowFailure::TooManySegments { .. } => {
+                StepFailure::Integration(format!("{other:?}"))
+            }
+            FlowFailure::Other(reason) => StepFailure::Integration(reason),
+        }
+    }
+}
+
+/// The domains of a walking cycle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WalkingDomain {
+    /// One foot on the ground, rolling; the other swings.
+    SingleSupport,
+}
+
+/// How far from zero the sampled witnesses must stay for a step's interior samples to be taken
+/// on the integrator's cubic interpolant ([`EventSpec::screen_margin`]; nearer, the step is
+/// sampled on DOP853's dense output). Measured errors of the cubic in the human walks, largest
+/// over the study's walks (docs/benchmarks.md): touchdown guard 1e-4 m, hip height 4e-5 m, hip
+/// velocity 8e-4 m/s, breakpoint phase 3e-5 ([`cycle::SCREEN_MARGIN_PHASE`]); the margins are
+/// ten or more times those, and the tests `unobserved_steps_equal_observed_ones` (passive
+/// walkers) and `unrecorded_walks_equal_recorded_ones_to_the_bit` (every variability version)
+/// show the steps unchanged to the bit.
+pub const SCREEN_MARGIN_GUARD: f64 = 1e-3;
+/// The hip-height margin \[m\] (see [`SCREEN_MARGIN_GUARD`]).
+pub const SCREEN_MARGIN_HIP_HEIGHT: f64 = 1e-3;
+/// The hip-velocity margin \[m/s\] (see [`SCREEN_MARGIN_GUARD`]).
+pub const SCREEN_MARGIN_HIP_VELOCITY: f64 = 1e-2;
+
+/// The single-support witnesses, in order: touchdown, hip height, hip forward velocity, and
+/// (with contact checks) the stance foot's normal force and friction margin.
 const TOUCHDOWN: usize = 0;
 const HIP_LOW: usize = 1;
 const BACKWARDS: usize = 2;
 const LIFT_OFF: usize = 3;
 const SLIP: usize = 4;
 
-/// How far from zero the sampled events must stay for a step's interior samples to be taken on
-/// the integrator's cubic interpolant ([`EventSpec::screen_margin`]; nearer, the step is
-/// sampled on DOP853's dense output). Measured errors of the cubic in the human walks, largest
-/// over the study's walks (docs/benchmarks.md): touchdown guard 1e-4 m, hip height 4e-5 m, hip
-/// velocity 8e-4 m/s, breakpoint phase 3e-5; the margins are ten or more times those, and the
-/// tests `unobserved_steps_equal_observed_ones` (passive walkers) and
-/// `unrecorded_walks_equal_recorded_ones_to_the_bit` (every variability version) show the
-/// steps unchanged to the bit.
-pub const SCREEN_MARGIN_GUARD: f64 = 1e-3;
-/// The hip-height margin \[m\] (see [`SCREEN_MARGIN_GUARD`]).
-pub const SCREEN_MARGIN_HIP_HEIGHT: f64 = 1e-3;
-/// The hip-velocity margin \[m/s\] (see [`SCREEN_MARGIN_GUARD`]).
-pub const SCREEN_MARGIN_HIP_VELOCITY: f64 = 1e-2;
-/// The breakpoint-phase margin (see [`SCREEN_MARGIN_GUARD`]).
-pub const SCREEN_MARGIN_PHASE: f64 = 1e-3;
-
-/// The single-support flow: state x = (q, q̇), `D = 2N`. The actuation sits in a `RefCell`
-/// because the guard set evaluates the same forces (for the ground reaction); the integrator
-/// never calls the two re-entrantly.
-pub struct Flow<'a, M, A, const N: usize, const NE: usize> {
-    model: &'a M,
-    actuation: &'a std::cell::RefCell<A>,
-    /// [`Actuation::uses_unactuated_row`], asked once (it does not change along a flow).
-    unactuated_row: bool,
+fn witness_table(closes_cycle: Option<WalkingDomain>) -> [Witness<WalkingDomain, StepFailure>; 5] {
+    let falling = EventSpec::terminal(Direction::Falling);
+    [
+        Witness {
+            name: "touchdown",
+            spec: falling
+                .armed_when_positive()
+                .screened_within(SCREEN_MARGIN_GUARD),
+            crossing: Crossing::Transition { next: closes_cycle },
+        },
+        Witness {
+            name: "hip too low",
+            spec: falling.screened_within(SCREEN_MARGIN_HIP_HEIGHT),
+            crossing: Crossing::Failure(|t| StepFailure::HipTooLow { t }),
+        },
+        Witness {
+            name: "hip moving backwards",
+            spec: falling.screened_within(SCREEN_MARGIN_HIP_VELOCITY),
+            crossing: Crossing::Failure(|t| StepFailure::FellBackwards { t }),
+        },
+        // Contact forces cost a full dynamics evaluation and cannot cross twice in a step.
+        Witness {
+            name: "stance foot unloaded",
+            spec: falling.endpoints_only(),
+            crossing: Crossing::Failure(|t| StepFailure::StanceLiftOff { t }),
+        },
+        Witness {
+            name: "stance foot slipping",
+            spec: falling.endpoints_only(),
+            crossing: Crossing::Failure(|t| StepFailure::StanceSlip { t }),
+        },
+    ]
 }
 
-impl<'a, M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize> Flow<'a, M, A, N, NE> {
-    /// The flow of `model` under `actuation`.
-    pub fn new(model: &'a M, actuation: &'a std::cell::RefCell<A>) -> Self {
-        let unactuated_row = actuation.borrow().uses_unactuated_row();
-        Flow {
+/// What the touchdown's reset yields: the impact and where the feet were.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Touchdown<const N: usize, const NE: usize> {
+    /// The impact (post-impact state relabelled, impulse, energy loss).
+    pub impact: Impact<N, NE>,
+    /// Step length: horizontal distance between the two contact points at impact \[m\].
+    pub length: f64,
+    /// How far the stance contact point rolled during the domain \[m\].
+    pub contact_travel: f64,
+}
+
+/// The single-support domain of model `M` under closed loop `L`: state x = (q, q̇), `D = 2N`.
+pub struct SingleSupport<'m, M, L, const N: usize, const NE: usize> {
+    model: &'m M,
+    /// The closed loop (a controller, [`Passive`], or `&mut` either).
+    pub closed_loop: L,
+    opts: StepOptions,
+    witnesses: [Witness<WalkingDomain, StepFailure>; 5],
+}
+
+impl<'m, M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize>
+    SingleSupport<'m, M, L, N, NE>
+{
+    /// Single support whose touchdown closes the cycle.
+    pub fn new(model: &'m M, closed_loop: L, opts: StepOptions) -> Self {
+        SingleSupport {
             model,
-            actuation,
-            unactuated_row,
+            closed_loop,
+            opts,
+            witnesses: witness_table(None),
         }
     }
 
-    /// q̈ at (q, q̇), or why not.
+    /// q̈ at (q, q̇), or why not: the closed loop's.
     pub fn acceleration(
         &self,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, String> {
-        if self.unactuated_row {
-            let terms = self.model.unactuated_row_and_hip(q, dq);
-            if let Some(qdd) = self
-                .actuation
-                .borrow_mut()
-                .closed_loop_acceleration_from_row(q, dq, &terms)
-            {
-                return qdd.map_err(|e| e.to_string());
+        self.closed_loop
+            .acceleration(q, dq)
+            .map_err(|e| e.to_string())
+    }
+
+    /// The unloading and slip witnesses from the acceleration (`None`: the closed loop failed,
+    /// NaN).
+    fn contact_values(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        qdd: Option<&SVector<f64, N>>,
+        out: &mut [f64],
+    ) {
+        let f = qdd
+            .map(|a| self.model.ground_reaction(q, dq, a))
+            .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
+        out[LIFT_OFF] = f.y;
+        out[SLIP] = self.opts.friction * f.y - f.x.abs();
+    }
+}
+
+impl<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D: usize> Domain<D>
+    for SingleSupport<'_, M, L, N, NE>
+{
+    type Label = WalkingDomain;
+    type Failure = StepFailure;
+    type Reset = Touchdown<N, NE>;
+
+    fn label(&self) -> WalkingDomain {
+        WalkingDomain::SingleSupport
+    }
+
+    fn witnesses(&self) -> &[Witness<WalkingDomain, StepFailure>] {
+        let count = if self.opts.check_ground_reaction {
+            5
+        } else {
+            3
+        };
+        &self.witnesses[..count]
+    }
+
+    fn flow(&self, _t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, String> {
+        let (q, dq) = split::<N, D>(x);
+        let qdd = self.acceleration(&q, &dq)?;
+        Ok(join::<N, D>(&dq, &qdd))
+    }
+
+    fn witness_values(
+        &self,
+        _t: f64,
+        x: &SVector<f64, D>,
+        evaluation: Evaluation<'_, D>,
+        out: &mut [f64],
+    ) -> f64 {
+        let (q, dq) = split::<N, D>(x);
+        // One pass over the kinematics for the guard, the hip and the phase (they share their
+        // sines and cosines).
+        let (hip, hip_jacobian, guard) = self.model.hip_and_guard(&q);
+        out[TOUCHDOWN] = guard;
+        out[HIP_LOW] = hip.y - self.opts.min_hip_height;
+        out[BACKWARDS] = (hip_jacobian * dq).x;
+        if self.opts.check_ground_reaction {
+            match evaluation {
+                // A failing closed loop gives NaN here; the integration then stops with an
+                // error.
+                Evaluation::Full => {
+                    let qdd = self.closed_loop.acceleration(&q, &dq).ok();
+                    self.contact_values(&q, &dq, qdd.as_ref(), out);
+                }
+                // At a step's end the integrator's rate holds q̈: no second evaluation.
+                Evaluation::WithRate(rate) => {
+                    let (_, qdd) = split::<N, D>(rate);
+                    self.contact_values(&q, &dq, Some(&qdd), out);
+                }
+                // The contact witnesses are end-point-only.
+                Evaluation::Sampled => {}
             }
         }
-        let (mass_matrix, bias) = self.model.dynamics(q, dq);
-        if let Some(qdd) =
-            self.actuation
-                .borrow_mut()
-                .closed_loop_acceleration(q, dq, &mass_matrix, &bias)
-        {
-            return qdd.map_err(|e| e.to_string());
+        self.closed_loop.breakpoint_phase_at(&q, &hip)
+    }
+
+    fn check_entry(&self, t: f64, x: &SVector<f64, D>) -> Result<(), StepFailure> {
+        // The backwards witness catches the hip's forward velocity falling through zero; a step
+        // that starts moving backwards has already failed. Likewise the contact limits.
+        let (q, dq) = split::<N, D>(x);
+        if (self.model.hip_jacobian(&q) * dq).x <= 0.0 {
+            return Err(StepFailure::FellBackwards { t });
         }
-        let cholesky = SpdFactor::new(&mass_matrix)
-            .ok_or_else(|| "mass matrix not positive definite".to_string())?;
-        let dynamics = DynamicsAt {
-            mass_matrix,
-            bias,
-            cholesky,
-        };
-        let force = self
-            .actuation
-            .borrow_mut()
-            .generalized_force(q, dq, &dynamics)
-            .map_err(|e| e.to_string())?;
-        Ok(dynamics.acceleration(&force))
+        if self.opts.check_ground_reaction {
+            let mut g = [0.0; 5];
+            Domain::<D>::witness_values(self, t, x, Evaluation::Full, &mut g);
+            if !(g[LIFT_OFF] > 0.0) {
+                return Err(StepFailure::StanceLiftOff { t });
+            }
+            if !(g[SLIP] >= 0.0) {
+                return Err(StepFailure::StanceSlip { t });
+            }
+        }
+        Ok(())
+    }
+
+    fn reset(
+        &self,
+        witness: usize,
+        t: f64,
+        x: &SVector<f64, D>,
+        entry: &SVector<f64, D>,
+    ) -> Result<(SVector<f64, D>, Touchdown<N, NE>), StepFailure> {
+        debug_assert_eq!(witness, TOUCHDOWN, "touchdown is the only transition");
+        let (q_minus, dq_minus) = split::<N, D>(x);
+        let stance = self.model.stance_base(&q_minus);
+        let swing = self.model.swing_foot_bottom(&q_minus);
+        let length = swing.x - stance.x;
+        if length <= 0.0 {
+            return Err(StepFailure::TouchdownBehind { t, length });
+        }
+        let imp = impact(self.model, &q_minus, &dq_minus)?;
+        if self.opts.check_impact {
+            imp.validity(self.opts.friction)?;
+        }
+        let (q0, _) = split::<N, D>(entry);
+        let contact_travel = stance.x - self.model.stance_base(&q0).x;
+        Ok((
+            join::<N, D>(&imp.q_plus, &imp.dq_plus),
+            Touchdown {
+                impact: imp,
+                length,
+                contact_travel,
+            },
+        ))
+    }
+
+    fn next_breakpoint(&self, x: &SVector<f64, D>) -> Option<f64> {
+        let (q, _) = split::<N, D>(x);
+        self.closed_loop.next_breakpoint(&q)
+    }
+
+    fn start_segment(&mut self, x: Option<&SVector<f64, D>>) {
+        match x {
+            Some(x) => {
+                let (q, _) = split::<N, D>(x);
+                self.closed_loop.start_segment(Some(&q));
+            }
+            None => self.closed_loop.start_segment(None),
+        }
     }
 }
 
@@ -399,328 +511,90 @@ pub fn join<const N: usize, const D: usize>(
     SVector::<f64, D>::from_fn(|i, _| if i < N { q[i] } else { dq[i - N] })
 }
 
-impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D: usize> OdeSystem<D>
-    for Flow<'_, M, A, N, NE>
-{
-    type Error = String;
-    fn rhs(&mut self, _t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, String> {
-        let (q, dq) = split::<N, D>(x);
-        let qdd = self.acceleration(&q, &dq)?;
-        Ok(join::<N, D>(&dq, &qdd))
-    }
-}
-
-struct StepEvents<'a, M, A, const N: usize, const NE: usize> {
-    flow: Flow<'a, M, A, N, NE>,
-    opts: StepOptions,
-    /// The next breakpoint (phase value) and whether there is one.
-    breakpoint: Option<f64>,
-}
-
-impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize>
-    StepEvents<'_, M, A, N, NE>
-{
-    /// Index of the breakpoint event: after the contact events when they are checked.
-    fn break_index(&self) -> usize {
-        if self.opts.check_ground_reaction {
-            5
-        } else {
-            3
-        }
-    }
-
-    /// The lift-off and slip values from the acceleration (`None`: the actuation failed, NaN).
-    fn contact_values(
-        &self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-        qdd: Option<&SVector<f64, N>>,
-        out: &mut [f64],
-    ) {
-        let f = qdd
-            .map(|a| self.flow.model.ground_reaction(q, dq, a))
-            .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
-        out[LIFT_OFF] = f.y;
-        out[SLIP] = self.opts.friction * f.y - f.x.abs();
-    }
-}
-
-impl<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D: usize> EventSet<D>
-    for StepEvents<'_, M, A, N, NE>
-{
-    fn len(&self) -> usize {
-        self.break_index() + 1
-    }
-    fn values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
-        self.sample_values(t, x, out);
-        if self.opts.check_ground_reaction {
-            let (q, dq) = split::<N, D>(x);
-            // A failing actuation gives NaN here; the integration then stops with an error.
-            let qdd = self.flow.acceleration(&q, &dq).ok();
-            self.contact_values(&q, &dq, qdd.as_ref(), out);
-        }
-    }
-    fn values_with_rate(
-        &mut self,
-        t: f64,
-        x: &SVector<f64, D>,
-        rate: &SVector<f64, D>,
-        out: &mut [f64],
-    ) {
-        // At a step's end the integrator's rate holds q̈: no second closed-loop evaluation.
-        self.sample_values(t, x, out);
-        if self.opts.check_ground_reaction {
-            let (q, dq) = split::<N, D>(x);
-            let (_, qdd) = split::<N, D>(rate);
-            self.contact_values(&q, &dq, Some(&qdd), out);
-        }
-    }
-    fn sample_values(&mut self, _t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
-        // The touchdown guard (scuffing) and the cheap kinematic limits. The contact-force
-        // events are end-point-only: the integrator ignores their entries at sample points.
-        let (q, dq) = split::<N, D>(x);
-        // One pass over the kinematics for all four (they share their sines and cosines).
-        let (hip, hip_jacobian, guard) = self.flow.model.hip_and_guard(&q);
-        out[TOUCHDOWN] = guard;
-        out[HIP_LOW] = hip.y - self.opts.min_hip_height;
-        out[BACKWARDS] = (hip_jacobian * dq).x;
-        // The distance in phase to the next breakpoint (falls through zero there).
-        out[self.break_index()] = match self.breakpoint {
-            Some(b) => b - self.flow.actuation.borrow().breakpoint_phase_at(&q, &hip),
-            None => 1.0,
-        };
-    }
-    fn spec(&self, i: usize) -> EventSpec {
-        let falling = EventSpec::terminal(Direction::Falling);
-        if i == self.break_index() {
-            return falling.screened_within(SCREEN_MARGIN_PHASE);
-        }
-        match i {
-            TOUCHDOWN => falling
-                .armed_when_positive()
-                .screened_within(SCREEN_MARGIN_GUARD),
-            HIP_LOW => falling.screened_within(SCREEN_MARGIN_HIP_HEIGHT),
-            BACKWARDS => falling.screened_within(SCREEN_MARGIN_HIP_VELOCITY),
-            // Contact forces cost a full dynamics evaluation and cannot cross twice in a step.
-            _ => falling.endpoints_only(),
-        }
-    }
-}
-
 /// Simulate one step from the post-impact state `(q0, dq0)` (swing foot on the ground) until
 /// touchdown and apply the impact map (docs/hybrid.md). `D` is the state dimension `2N`.
-pub fn step<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D: usize>(
+pub fn step<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D: usize>(
     model: &M,
-    actuation: &mut A,
+    closed_loop: &mut L,
     q0: &SVector<f64, N>,
     dq0: &SVector<f64, N>,
     opts: &StepOptions,
 ) -> Result<Step<N, NE>, StepFailure> {
-    step_with::<M, A, N, NE, D>(model, actuation, q0, dq0, opts, None)
+    step_with::<M, L, N, NE, D>(model, closed_loop, q0, dq0, opts, None)
 }
 
 /// [`step`], calling `observer` with the dense output of every accepted integration step (the
 /// last one cut at touchdown): for recording trajectories without allocation in the step.
 /// The same step as [`step`]'s (test `unobserved_steps_equal_observed_ones`), which computes
-/// DOP853's dense output only where the events need it.
+/// DOP853's dense output only where the witnesses need it.
 pub fn step_observed<
     M: Model<N, NE>,
-    A: Actuation<N>,
+    L: ClosedLoop<N>,
     const N: usize,
     const NE: usize,
     const D: usize,
 >(
     model: &M,
-    actuation: &mut A,
+    closed_loop: &mut L,
     q0: &SVector<f64, N>,
     dq0: &SVector<f64, N>,
     opts: &StepOptions,
-    observer: &mut dyn FnMut(&crate::integrator::DenseStep<D>),
+    observer: &mut dyn FnMut(&DenseStep<D>),
 ) -> Result<Step<N, NE>, StepFailure> {
-    step_with::<M, A, N, NE, D>(model, actuation, q0, dq0, opts, Some(observer))
+    step_with::<M, L, N, NE, D>(model, closed_loop, q0, dq0, opts, Some(observer))
 }
 
-fn step_with<M: Model<N, NE>, A: Actuation<N>, const N: usize, const NE: usize, const D: usize>(
+fn step_with<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D: usize>(
     model: &M,
-    actuation: &mut A,
+    closed_loop: &mut L,
     q0: &SVector<f64, N>,
     dq0: &SVector<f64, N>,
     opts: &StepOptions,
-    mut observer: Option<&mut dyn FnMut(&crate::integrator::DenseStep<D>)>,
+    observer: Option<&mut dyn FnMut(&DenseStep<D>)>,
 ) -> Result<Step<N, NE>, StepFailure> {
-    let integrator = Integrator::new(opts.integrator)?;
-    // The backwards event catches the hip's forward velocity falling through zero; a step that
-    // starts moving backwards has already failed.
-    if (model.hip_jacobian(q0) * dq0).x <= 0.0 {
-        return Err(StepFailure::FellBackwards { t: 0.0 });
-    }
-    // Borrow the caller's actuation through a RefCell for the duration of the step.
-    let cell = std::cell::RefCell::new(ActuationRef(actuation));
-    let mut sys = Flow::new(model, &cell);
-    let mut events = StepEvents {
-        flow: Flow::new(model, &cell),
-        opts: *opts,
-        breakpoint: None,
+    let mut cycle = OneDomain(SingleSupport::new(model, closed_loop, *opts));
+    let cycle_opts = CycleOptions {
+        integrator: opts.integrator,
+        max_duration: opts.max_duration,
     };
     let x0 = join::<N, D>(q0, dq0);
-    // Likewise the contact limits are falling-crossing events: check them at the start.
-    if opts.check_ground_reaction {
-        let mut g = [0.0; 6];
-        EventSet::<D>::values(&mut events, 0.0, &x0, &mut g);
-        if !(g[LIFT_OFF] > 0.0) {
-            return Err(StepFailure::StanceLiftOff { t: 0.0 });
+    let run = match observer {
+        Some(observe) => {
+            let mut labelled = |_: WalkingDomain, d: &DenseStep<D>| observe(d);
+            cycle::step(
+                &mut cycle,
+                WalkingDomain::SingleSupport,
+                &x0,
+                &cycle_opts,
+                Some(&mut labelled),
+            )?
         }
-        if !(g[SLIP] >= 0.0) {
-            return Err(StepFailure::StanceSlip { t: 0.0 });
-        }
-    }
-    // The integration restarts at each breakpoint of the actuation (a kink of the commanded
-    // motion), so that no integration step straddles one: the step-size control would otherwise
-    // reject several steps there (docs/benchmarks.md).
-    let (mut t, mut x) = (0.0, x0);
-    let mut integrator = integrator;
-    let mut spent = crate::integrator::Stats::default();
-    let mut first_step_size = 0.0;
-    for restart in 0..=MAX_BREAKPOINTS {
-        let (q, _) = split::<N, D>(&x);
-        events.breakpoint = if restart < MAX_BREAKPOINTS {
-            cell.borrow().next_breakpoint(&q)
-        } else {
-            None
-        };
-        cell.borrow_mut().start_segment(Some(&q));
-        let mut solution = match observer.as_deref_mut() {
-            Some(observer) => {
-                integrator.integrate(&mut sys, &mut events, t, x, opts.max_duration, observer)
-            }
-            None => integrator.integrate_unobserved(&mut sys, &mut events, t, x, opts.max_duration),
-        };
-        if let Ok(sol) = &mut solution {
-            if restart == 0 {
-                first_step_size = sol.h_first;
-            }
-            add_stats(&mut sol.stats, &spent);
-            if let Some(hit) = sol.event
-                && events.breakpoint.is_some()
-                && hit.index == events.break_index()
-            {
-                spent = sol.stats;
-                (t, x) = (hit.t, hit.x);
-                let mut o = opts.integrator;
-                o.h_initial = Some(sol.h_next);
-                integrator = Integrator::new(o)?;
-                continue;
-            }
-        }
-        cell.borrow_mut().start_segment(None);
-        return finish(model, solution, opts, q0, first_step_size);
-    }
-    unreachable!("the last pass has no breakpoint")
-}
-
-fn add_stats(total: &mut crate::integrator::Stats, earlier: &crate::integrator::Stats) {
-    total.accepted += earlier.accepted;
-    total.rejected += earlier.rejected;
-    total.rhs_evals += earlier.rhs_evals;
-    total.event_evals += earlier.event_evals;
-}
-
-/// `&mut A` as an [`Actuation`].
-struct ActuationRef<'a, A>(&'a mut A);
-
-impl<A: Actuation<N>, const N: usize> Actuation<N> for ActuationRef<'_, A> {
-    type Error = A::Error;
-    fn generalized_force(
-        &mut self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-        dynamics: &DynamicsAt<N>,
-    ) -> Result<SVector<f64, N>, Self::Error> {
-        self.0.generalized_force(q, dq, dynamics)
-    }
-    fn closed_loop_acceleration(
-        &mut self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-        mass_matrix: &SMatrix<f64, N, N>,
-        bias: &SVector<f64, N>,
-    ) -> Option<Result<SVector<f64, N>, Self::Error>> {
-        self.0.closed_loop_acceleration(q, dq, mass_matrix, bias)
-    }
-    fn uses_unactuated_row(&self) -> bool {
-        self.0.uses_unactuated_row()
-    }
-    fn closed_loop_acceleration_from_row(
-        &mut self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-        terms: &RowAndHip<N>,
-    ) -> Option<Result<SVector<f64, N>, Self::Error>> {
-        self.0.closed_loop_acceleration_from_row(q, dq, terms)
-    }
-    fn next_breakpoint(&self, q: &SVector<f64, N>) -> Option<f64> {
-        self.0.next_breakpoint(q)
-    }
-    fn breakpoint_phase(&self, q: &SVector<f64, N>) -> f64 {
-        self.0.breakpoint_phase(q)
-    }
-    fn breakpoint_phase_at(&self, q: &SVector<f64, N>, hip: &Vector2<f64>) -> f64 {
-        self.0.breakpoint_phase_at(q, hip)
-    }
-    fn start_segment(&mut self, q: Option<&SVector<f64, N>>) {
-        self.0.start_segment(q)
-    }
-}
-
-fn finish<M: Model<N, NE>, const N: usize, const NE: usize, const D: usize>(
-    model: &M,
-    solution: Result<crate::integrator::Solution<D>, IntegrationError<String>>,
-    opts: &StepOptions,
-    q0: &SVector<f64, N>,
-    first_step_size: f64,
-) -> Result<Step<N, NE>, StepFailure> {
-    let sol = solution.map_err(|e| match e {
-        IntegrationError::Rhs { t, source } => StepFailure::Actuation { t, reason: source },
-        IntegrationError::NonFinite { t } => StepFailure::NonFinite { t },
-        IntegrationError::StepUnderflow { t, .. } => StepFailure::StepSizeUnderflow { t },
-        other => StepFailure::Integration(other.to_string()),
-    })?;
-    let Some(hit) = sol.event else {
-        return Err(StepFailure::TooLong {
-            max_duration: opts.max_duration,
-        });
+        None => cycle::step(
+            &mut cycle,
+            WalkingDomain::SingleSupport,
+            &x0,
+            &cycle_opts,
+            None,
+        )?,
     };
-    let t = hit.t;
-    match hit.index {
-        TOUCHDOWN => {}
-        HIP_LOW => return Err(StepFailure::HipTooLow { t }),
-        BACKWARDS => return Err(StepFailure::FellBackwards { t }),
-        LIFT_OFF => return Err(StepFailure::StanceLiftOff { t }),
-        _ => return Err(StepFailure::StanceSlip { t }),
-    }
-    let (q_minus, dq_minus) = split::<N, D>(&hit.x);
-    let stance = model.stance_base(&q_minus);
-    let swing = model.swing_foot_bottom(&q_minus);
-    let length = swing.x - stance.x;
-    if length <= 0.0 {
-        return Err(StepFailure::TouchdownBehind { t, length });
-    }
-    let imp = impact(model, &q_minus, &dq_minus)?;
-    if opts.check_impact {
-        imp.validity(opts.friction)?;
-    }
-    let contact_travel = stance.x - model.stance_base(q0).x;
+    let touchdown = run.last();
+    let (q_minus, dq_minus) = split::<N, D>(&touchdown.x_end);
+    let Touchdown {
+        impact,
+        length,
+        contact_travel,
+    } = touchdown.reset;
     Ok(Step {
-        duration: t,
+        duration: touchdown.start + touchdown.duration,
         q_minus,
         dq_minus,
-        impact: imp,
+        impact,
         length,
         contact_travel,
         advance: contact_travel + length,
-        rhs_evals: sol.stats.rhs_evals,
-        stats: sol.stats,
-        first_step_size,
+        rhs_evals: run.stats.rhs_evals,
+        stats: run.stats,
+        first_step_size: run.first_step_size,
     })
 }
 
@@ -728,29 +602,29 @@ fn finish<M: Model<N, NE>, const N: usize, const NE: usize, const D: usize>(
 mod tests {
     use super::*;
     use biped_model::{Human6, Subject};
-    use std::cell::RefCell;
 
-    /// The contact values at a step's end from the integrator's rate equal those computed from
-    /// the state alone (bit for bit: the rate is the same closed-loop evaluation).
+    /// The contact witnesses at a step's end from the integrator's rate equal those computed
+    /// from the state alone (bit for bit: the rate is the same closed-loop evaluation).
     #[test]
     fn contact_values_from_the_rate_equal_those_from_the_state() {
         let model = Human6::for_subject(Subject::Average);
-        let actuation = RefCell::new(Passive);
-        let mut events = StepEvents {
-            flow: Flow::new(&model, &actuation),
-            opts: StepOptions::default(),
-            breakpoint: None,
-        };
+        let domain = SingleSupport::new(&model, Passive(&model), StepOptions::default());
         for k in 0..20 {
             let a = k as f64 * 0.37;
             let q = SVector::<f64, 6>::from_fn(|i, _| 0.3 * (a + i as f64).sin());
             let dq = SVector::<f64, 6>::from_fn(|i, _| (2.0 * a + i as f64).cos());
             let x = join::<6, 12>(&q, &dq);
-            let qdd = events.flow.acceleration(&q, &dq).unwrap();
+            let qdd = domain.acceleration(&q, &dq).unwrap();
             let rate = join::<6, 12>(&dq, &qdd);
-            let (mut plain, mut with_rate) = ([0.0; 6], [0.0; 6]);
-            EventSet::<12>::values(&mut events, 0.0, &x, &mut plain);
-            events.values_with_rate(0.0, &x, &rate, &mut with_rate);
+            let (mut plain, mut with_rate) = ([0.0; 5], [0.0; 5]);
+            Domain::<12>::witness_values(&domain, 0.0, &x, Evaluation::Full, &mut plain);
+            Domain::<12>::witness_values(
+                &domain,
+                0.0,
+                &x,
+                Evaluation::WithRate(&rate),
+                &mut with_rate,
+            );
             assert_eq!(plain, with_rate);
             assert!(plain.iter().all(|v| v.is_finite()));
         }

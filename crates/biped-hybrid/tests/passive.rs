@@ -49,7 +49,7 @@ fn perturbed_compass_gait_converges_at_the_predicted_rate() {
     let e0 = (x - star).norm();
     let steps = 12;
     for _ in 0..steps {
-        x = poincare_map::<_, _, 2, 4, 4>(&model, &mut Passive, &x, &opts)
+        x = poincare_map::<_, _, 2, 4, 4>(&model, &mut Passive(&model), &x, &opts)
             .unwrap()
             .0;
     }
@@ -70,7 +70,7 @@ fn roundfoot_gait_balances_energy_and_is_stable() {
     let (q, dq) = roundfoot_guess(slope);
     let orbit = find_periodic_orbit::<_, _, 2, 4, 4>(
         &model,
-        &mut Passive,
+        &mut Passive(&model),
         &q,
         &dq,
         &PeriodicOptions::default(),
@@ -114,7 +114,7 @@ fn roundfoot_with_zero_radius_agrees_with_the_point_foot_model() {
     let (gq, gdq) = compass_guess(c.slope);
     let orbit_round = find_periodic_orbit::<_, _, 2, 4, 4>(
         &round,
-        &mut Passive,
+        &mut Passive(&round),
         &gq,
         &gdq,
         &PeriodicOptions::default(),
@@ -123,9 +123,10 @@ fn roundfoot_with_zero_radius_agrees_with_the_point_foot_model() {
     assert!((orbit_round.q - orbit_point.q).amax() < 1e-9);
     assert!((orbit_round.dq - orbit_point.dq).amax() < 1e-9);
     // And a small radius moves the gait by a small amount (continuity in r).
+    let small = mk(1e-4);
     let orbit_small = find_periodic_orbit::<_, _, 2, 4, 4>(
-        &mk(1e-4),
-        &mut Passive,
+        &small,
+        &mut Passive(&small),
         &gq,
         &gdq,
         &PeriodicOptions::default(),
@@ -144,12 +145,18 @@ fn failures_are_typed_outcomes() {
     let q = Vector2::new(slope - 0.2, slope + 0.2);
     let mut grippy = opts;
     grippy.friction = 10.0;
-    let r = step::<_, _, 2, 4, 4>(&model, &mut Passive, &q, &Vector2::new(-1.0, 0.0), &grippy);
+    let r = step::<_, _, 2, 4, 4>(
+        &model,
+        &mut Passive(&model),
+        &q,
+        &Vector2::new(-1.0, 0.0),
+        &grippy,
+    );
     assert!(matches!(r, Err(StepFailure::FellBackwards { .. })), "{r:?}");
     // Not a number.
     let r = step::<_, _, 2, 4, 4>(
         &model,
-        &mut Passive,
+        &mut Passive(&model),
         &Vector2::new(f64::NAN, 0.0),
         &SVector::zeros(),
         &opts,
@@ -159,22 +166,22 @@ fn failures_are_typed_outcomes() {
     let mut short = opts;
     short.max_duration = 0.05;
     let (gq, gdq) = compass_guess(slope);
-    let r = step::<_, _, 2, 4, 4>(&model, &mut Passive, &gq, &gdq, &short);
+    let r = step::<_, _, 2, 4, 4>(&model, &mut Passive(&model), &gq, &gdq, &short);
     assert!(matches!(r, Err(StepFailure::TooLong { .. })), "{r:?}");
     // A hip-height limit above the standing hip.
     let mut high = opts;
     high.min_hip_height = 0.99;
-    let r = step::<_, _, 2, 4, 4>(&model, &mut Passive, &gq, &gdq, &high);
+    let r = step::<_, _, 2, 4, 4>(&model, &mut Passive(&model), &gq, &gdq, &high);
     assert!(matches!(r, Err(StepFailure::HipTooLow { .. })), "{r:?}");
     // Low friction: the stance foot slips.
     let mut icy = opts;
     icy.friction = 0.01;
-    let r = step::<_, _, 2, 4, 4>(&model, &mut Passive, &gq, &gdq, &icy);
+    let r = step::<_, _, 2, 4, 4>(&model, &mut Passive(&model), &gq, &gdq, &icy);
     assert!(matches!(r, Err(StepFailure::StanceSlip { .. })), "{r:?}");
     // Invalid options are reported, not a panic.
     let mut bad = opts;
     bad.integrator.rtol = -1.0;
-    let r = step::<_, _, 2, 4, 4>(&model, &mut Passive, &gq, &gdq, &bad);
+    let r = step::<_, _, 2, 4, 4>(&model, &mut Passive(&model), &gq, &gdq, &bad);
     assert!(matches!(r, Err(StepFailure::Options(_))), "{r:?}");
 }
 
@@ -188,12 +195,16 @@ fn unobserved_steps_equal_observed_ones() {
         let opts = StepOptions::default();
         let (mut q, mut dq) = (q, dq);
         for completed in 0..10 {
-            let plain = step::<_, _, 2, 4, 4>(model, &mut Passive, &q, &dq, &opts);
+            let plain = step::<_, _, 2, 4, 4>(model, &mut Passive(model), &q, &dq, &opts);
             let mut samples = 0;
-            let observed =
-                step_observed::<_, _, 2, 4, 4>(model, &mut Passive, &q, &dq, &opts, &mut |_| {
-                    samples += 1
-                });
+            let observed = step_observed::<_, _, 2, 4, 4>(
+                model,
+                &mut Passive(model),
+                &q,
+                &dq,
+                &opts,
+                &mut |_| samples += 1,
+            );
             let (plain, observed) = match (plain, observed) {
                 (Ok(p), Ok(o)) => (p, o),
                 (p, o) => {

@@ -6,9 +6,9 @@
 
 use crate::LabError;
 use biped_control::human::gait::Gait;
-use biped_control::human::walk::{StepTrajectory, walk_periodic_with};
+use biped_control::human::walk::StepTrajectory;
 use biped_model::{Human6, Model, Subject};
-use biped_variability::walk::walk_version_with;
+use biped_variability::walk::{WalkSettings, WalkSpec, walk};
 use biped_variability::{Preset, Version};
 use nalgebra::{SVector, Vector2};
 use std::fmt::Write as _;
@@ -28,27 +28,31 @@ fn record(
 ) -> Result<(Gait, Vec<StepTrajectory>, Vec<f64>), LabError> {
     let f = preset.gait(subject)?;
     let settings = preset.walk_settings()?;
-    let mut traj = Vec::new();
+    let traj;
     let advances: Vec<f64> = if version.is_periodic() {
-        let r = walk_periodic_with(
-            &f,
-            steps,
-            settings.tolerance,
-            settings.step_duration_multiple,
-            Some(&mut traj),
-        );
-        r.steps.iter().map(|s| s.speed * s.duration).collect()
+        // The periodic gait takes only the tolerance and the step-duration limit of the
+        // preset's walk settings.
+        let periodic = WalkSettings {
+            tolerance: settings.tolerance,
+            step_duration_multiple: settings.step_duration_multiple,
+            ..WalkSettings::default()
+        };
+        let mut w = walk(&WalkSpec::new(&f, None, steps).settings(periodic).recorded());
+        traj = std::mem::take(&mut w.trajectories);
+        w.record
+            .steps
+            .iter()
+            .map(|s| s.speed * s.duration)
+            .collect()
     } else {
         let m = preset.model(version)?;
-        let w = walk_version_with(
-            &f,
-            &m,
-            &settings,
-            steps,
-            seed,
-            biped_variability::walk::study_stream(subject, 0),
-            Some(&mut traj),
+        let mut w = walk(
+            &WalkSpec::new(&f, Some(&m), steps)
+                .stream(seed, biped_variability::walk::study_stream(subject, 0))
+                .settings(settings)
+                .recorded(),
         );
+        traj = std::mem::take(&mut w.trajectories);
         w.record
             .steps
             .iter()

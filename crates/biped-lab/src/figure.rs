@@ -12,7 +12,7 @@ use biped_control::human::gait::Gait;
 use biped_control::human::walk::{StepRecord, StepTrajectory};
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS, cycle_variability};
 use biped_model::{Model, Subject};
-use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
+use biped_variability::walk::{WalkSettings, WalkSpec, study_stream, walk};
 use biped_variability::{Preset, Version};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -101,17 +101,13 @@ pub fn fig2_with(walks: &Fig2Walks, walked: &BTreeMap<u64, &WalkCycles>) -> Resu
         let cycles = match walked.get(&sim) {
             Some(c) => *c,
             None => {
-                let mut traj: Vec<StepTrajectory> = Vec::new();
-                let w = walk_version_with(
-                    &f,
-                    &model,
-                    &walks.settings,
-                    walks.steps,
-                    walks.seed,
-                    study_stream(subject, sim),
-                    Some(&mut traj),
+                let w = walk(
+                    &WalkSpec::new(&f, Some(&model), walks.steps)
+                        .stream(walks.seed, study_stream(subject, sim))
+                        .settings(walks.settings)
+                        .recorded(),
                 );
-                simulated = walk_cycles(&f, &w.record.steps, &traj);
+                simulated = walk_cycles(&f, &w.record.steps, &w.trajectories);
                 &simulated
             }
         };

@@ -2,7 +2,7 @@
 
 use crate::LabError;
 use biped_control::human::fixture::GaitFixture;
-use biped_control::human::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord, walk_periodic_with};
+use biped_control::human::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord};
 use biped_hybrid::periodic::Eigenvalue;
 use biped_model::Subject;
 use biped_variability::{Preset, Version};
@@ -241,13 +241,23 @@ fn walk_periodic_in(
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> Result<WalkReport, LabError> {
     let g = load_in(subject, dir, preset)?.gait()?;
-    let multiple = preset.walk()?.step_duration_multiple;
+    let settings = biped_variability::walk::WalkSettings {
+        tolerance,
+        step_duration_multiple: preset.walk()?.step_duration_multiple,
+        ..Default::default()
+    };
+    let mut request = biped_variability::walk::WalkSpec::new(&g, None, steps).settings(settings);
+    request.record_trajectories = trajectories.is_some();
+    let mut w = biped_variability::walk::walk(&request);
+    if let Some(list) = trajectories {
+        list.append(&mut w.trajectories);
+    }
     Ok(WalkReport {
         subject,
         preset,
         version: "periodic",
         steps_requested: steps,
-        walk: walk_periodic_with(&g, steps, tolerance, multiple, trajectories),
+        walk: w.record,
     })
 }
 
@@ -333,15 +343,14 @@ pub fn walk_variable_recorded(
     let f = load_in(subject, dir, preset)?.gait()?;
     let model = preset.model(version)?;
     let settings = preset.walk()?.apply(*settings);
-    let w = biped_variability::walk::walk_version_with(
-        &f,
-        &model,
-        &settings,
-        steps,
-        seed,
-        biped_variability::walk::study_stream(subject, sim),
-        trajectories,
-    );
+    let mut request = biped_variability::walk::WalkSpec::new(&f, Some(&model), steps)
+        .stream(seed, biped_variability::walk::study_stream(subject, sim))
+        .settings(settings);
+    request.record_trajectories = trajectories.is_some();
+    let mut w = biped_variability::walk::walk(&request);
+    if let Some(list) = trajectories {
+        list.append(&mut w.trajectories);
+    }
     let steps_out = w
         .record
         .steps

@@ -8,13 +8,13 @@ use crate::LabError;
 use crate::adult::{self, AdultReference};
 use crate::cycles::{StrideCycles, stride_cycles};
 use biped_control::human::gait::Gait;
-use biped_control::human::walk::{StepRecord, StepTrajectory, WalkOutcome, walk_periodic_with};
+use biped_control::human::walk::{StepRecord, StepTrajectory, WalkOutcome};
 use biped_measures::{
     CYCLE_SAMPLES, CycleVariability, GaitMeasures, StanceReaction, TOE_OFF_THRESHOLD_BW,
     WARM_UP_STEPS, cycle_variability, gait_measures, stance_of_cycle, stance_reaction,
 };
 use biped_model::{Model, Subject};
-use biped_variability::walk::{WalkSettings, walk_version_with};
+use biped_variability::walk::{WalkSettings, WalkSpec, walk};
 use biped_variability::{Preset, VariabilityModel, Version};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -155,26 +155,35 @@ pub fn simulate_with(
         contact_checks: spec.contact_checks,
         ..WalkSettings::default()
     });
-    let mut traj = Vec::new();
+    let traj;
     let record = match model {
-        None => walk_periodic_with(
-            f,
-            spec.steps(),
-            settings.tolerance,
-            settings.step_duration_multiple,
-            Some(&mut traj),
-        ),
+        // The periodic gait takes only the tolerance and the step-duration limit.
+        None => {
+            let periodic = WalkSettings {
+                tolerance: settings.tolerance,
+                step_duration_multiple: settings.step_duration_multiple,
+                ..WalkSettings::default()
+            };
+            let w = walk(
+                &WalkSpec::new(f, None, spec.steps())
+                    .settings(periodic)
+                    .recorded(),
+            );
+            traj = w.trajectories;
+            w.record
+        }
         Some(model) => {
-            walk_version_with(
-                f,
-                model,
-                &settings,
-                spec.steps(),
-                spec.seed,
-                biped_variability::walk::study_stream(spec.subject, spec.sim),
-                Some(&mut traj),
-            )
-            .record
+            let w = walk(
+                &WalkSpec::new(f, Some(model), spec.steps())
+                    .stream(
+                        spec.seed,
+                        biped_variability::walk::study_stream(spec.subject, spec.sim),
+                    )
+                    .settings(settings)
+                    .recorded(),
+            );
+            traj = w.trajectories;
+            w.record
         }
     };
     Ok((record.steps, record.outcome, traj))

@@ -119,7 +119,7 @@ fn solve<M: Model<2, 4>>(
     let find = |model: &M, g: [f64; 4], s: f64| {
         let q = Vector2::new(g[0] + s, g[1] + s);
         let dq = Vector2::new(g[2], g[3]);
-        find_periodic_orbit::<_, _, 2, 4, 4>(model, &mut Passive, &q, &dq, &opts)
+        find_periodic_orbit::<_, _, 2, 4, 4>(model, &mut Passive(model), &q, &dq, &opts)
             .map_err(|e| LabError::NoGait(format!("slope {s}: {e}")))
     };
     if let Some(g) = guess {

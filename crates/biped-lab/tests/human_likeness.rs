@@ -1,10 +1,10 @@
 //! `biped human-likeness` and `biped dfa`, and the recorded quantities they rest on.
 
-use biped_control::human::walk::{StepTrajectory, walk_periodic_recorded};
 use biped_lab::cycles::{joint_angles, stride_cycles};
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS};
 use biped_model::{Model, Subject};
 use biped_testkit::gaits::gait;
+use biped_variability::walk::{WalkSpec, walk};
 use nalgebra::SVector;
 use std::process::{Command, Output};
 
@@ -47,8 +47,8 @@ fn fixture(name: &str) -> String {
 fn recorded_ground_reaction_integrates_to_the_momentum_change() {
     let f = gait(Subject::Average);
     let model = f.model().clone();
-    let mut traj: Vec<StepTrajectory> = Vec::new();
-    let w = walk_periodic_recorded(f, 2, Some(&mut traj));
+    let w = walk(&WalkSpec::new(f, None, 2).recorded());
+    let (w, traj) = (w.record, w.trajectories);
     assert_eq!(traj.len(), 2);
     let tr = &traj[0];
     let n = tr.t.len();
@@ -97,8 +97,8 @@ fn periodic_strides_repeat_and_close_the_cycle() {
     let f = gait(Subject::Average);
     let model = f.model().clone();
     let bw = model.total_mass() * model.gravity_field().norm();
-    let mut traj = Vec::new();
-    let w = walk_periodic_recorded(f, WARM_UP_STEPS + 6, Some(&mut traj));
+    let w = walk(&WalkSpec::new(f, None, WARM_UP_STEPS + 6).recorded());
+    let (w, traj) = (w.record, w.trajectories);
     let c = stride_cycles(&w.steps, &traj, WARM_UP_STEPS, bw);
     assert_eq!(c.len(), 3);
     assert_eq!(c.clearance.len(), 6);

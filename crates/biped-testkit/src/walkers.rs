@@ -20,8 +20,14 @@ pub fn compass_guess(slope: f64) -> (SVector<f64, 2>, SVector<f64, 2>) {
 /// If there is none near the guess (the default compass has one; tests rely on it).
 pub fn compass_orbit(model: &Compass) -> PeriodicOrbit<2, 4, 4> {
     let (q, dq) = compass_guess(model.params().slope);
-    find_periodic_orbit::<_, _, 2, 4, 4>(model, &mut Passive, &q, &dq, &PeriodicOptions::default())
-        .expect("the compass gait has a period-one orbit")
+    find_periodic_orbit::<_, _, 2, 4, 4>(
+        model,
+        &mut Passive(model),
+        &q,
+        &dq,
+        &PeriodicOptions::default(),
+    )
+    .expect("the compass gait has a period-one orbit")
 }
 
 /// Post-impact start near the round-foot walker's gait on `slope`.
@@ -38,8 +44,14 @@ pub fn roundfoot_guess(slope: f64) -> (SVector<f64, 2>, SVector<f64, 2>) {
 /// If there is none near the guess.
 pub fn roundfoot_orbit(model: &RoundFoot) -> PeriodicOrbit<2, 4, 4> {
     let (q, dq) = roundfoot_guess(model.params().slope);
-    find_periodic_orbit::<_, _, 2, 4, 4>(model, &mut Passive, &q, &dq, &PeriodicOptions::default())
-        .expect("the round-foot walker has a period-one orbit")
+    find_periodic_orbit::<_, _, 2, 4, 4>(
+        model,
+        &mut Passive(model),
+        &q,
+        &dq,
+        &PeriodicOptions::default(),
+    )
+    .expect("the round-foot walker has a period-one orbit")
 }
 
 /// Energy balance of a period-one passive gait on `slope`: gravity's work over one step's

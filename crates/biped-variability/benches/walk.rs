@@ -4,7 +4,7 @@
 
 use biped_control::human::gait::Gait;
 use biped_model::Subject;
-use biped_variability::walk::{WalkSettings, study_stream, walk_version, walk_version_with};
+use biped_variability::walk::{WalkSettings, WalkSpec, study_stream, walk};
 use biped_variability::{VariabilityModel, Version};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -12,12 +12,12 @@ use std::hint::black_box;
 fn bench(c: &mut Criterion) {
     let f = Gait::bundled(Subject::Average).expect("gait fixture");
     let m = VariabilityModel::bundled(Version::V3).expect("variability model");
-    let w = walk_version(&f, &m, 100, 2016, 76);
+    let w = walk(&WalkSpec::new(&f, Some(&m), 100).stream(2016, 76));
     assert_eq!(w.record.steps.len(), 100, "walk 76 completes");
     let mut g = c.benchmark_group("variability");
     g.sample_size(10);
     g.bench_function("version3_walk_100_steps", |b| {
-        b.iter(|| walk_version(&f, &m, 100, black_box(2016), 76))
+        b.iter(|| walk(&WalkSpec::new(&f, Some(&m), 100).stream(black_box(2016), 76)))
     });
     // One cell of the default study (`biped table1`): version 3, average subject, its 10
     // simulations of 100 steps (seed 2016), as the study runs them on one thread.
@@ -26,14 +26,10 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             (0..10)
                 .map(|sim| {
-                    walk_version_with(
-                        &f,
-                        &m,
-                        &settings,
-                        100,
-                        black_box(2016),
-                        study_stream(Subject::Average, sim),
-                        None,
+                    walk(
+                        &WalkSpec::new(&f, Some(&m), 100)
+                            .stream(black_box(2016), study_stream(Subject::Average, sim))
+                            .settings(settings),
                     )
                     .record
                     .steps
@@ -48,10 +44,16 @@ fn bench(c: &mut Criterion) {
         ..WalkSettings::default()
     };
     g.bench_function("version3_walk_100_steps_reference_path", |b| {
-        b.iter(|| walk_version_with(&f, &m, &reference, 100, black_box(2016), 76, None))
+        b.iter(|| {
+            walk(
+                &WalkSpec::new(&f, Some(&m), 100)
+                    .stream(black_box(2016), 76)
+                    .settings(reference),
+            )
+        })
     });
     g.finish();
 }
 
-criterion_group!(walk, bench);
-criterion_main!(walk);
+criterion_group!(walks, bench);
+criterion_main!(walks);

@@ -10,7 +10,7 @@
 use biped_control::human::gait::Gait;
 use biped_hybrid::integrator::Method;
 use biped_model::Subject;
-use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
+use biped_variability::walk::{WalkSettings, WalkSpec, study_stream, walk};
 use biped_variability::{VariabilityModel, Version};
 use std::time::Instant;
 
@@ -30,7 +30,11 @@ fn durations(
     subject: Subject,
     sim: u64,
 ) -> Vec<f64> {
-    let w = walk_version_with(f, m, s, 40, 2016, study_stream(subject, sim), None);
+    let w = walk(
+        &WalkSpec::new(f, Some(m), 40)
+            .stream(2016, study_stream(subject, sim))
+            .settings(*s),
+    );
     w.record.steps.iter().map(|x| x.duration).collect()
 }
 

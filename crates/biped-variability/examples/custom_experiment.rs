@@ -10,7 +10,7 @@
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::WalkOutcome;
 use biped_model::Subject;
-use biped_variability::walk::walk_version;
+use biped_variability::walk::{WalkSpec, walk};
 use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
 
@@ -20,7 +20,10 @@ fn completed(gait: &Gait, model: &VariabilityModel, walks: u64, steps: usize) ->
     (0..walks)
         .into_par_iter()
         .filter(|&i| {
-            walk_version(gait, model, steps, 7, i).record.outcome == WalkOutcome::Completed
+            walk(&WalkSpec::new(gait, Some(model), steps).stream(7, i))
+                .record
+                .outcome
+                == WalkOutcome::Completed
         })
         .count()
 }

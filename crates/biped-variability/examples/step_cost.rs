@@ -1,5 +1,6 @@
 //! Right-hand-side evaluations per step of a version-3 walk (docs/benchmarks.md, "Where a
-//! step's time goes"): the walk of `walk_version` stepped by hand to read each step's count.
+//! step's time goes"): the walk of `biped_variability::walk::walk` stepped by hand to read
+//! each step's count.
 //!
 //! `cargo run --release -p biped-variability --example step_cost`
 
@@ -7,6 +8,7 @@ use biped_control::human::gait::Gait;
 use biped_control::human::walk::walk_options;
 use biped_control::hzd::controller::{Actuators, Controller, Feedback};
 use biped_control::hzd::motion::MeanMotion;
+use biped_hybrid::closed_loop::ClosedLoop;
 use biped_hybrid::step::{split, step, step_observed};
 use biped_model::Subject;
 use biped_variability::generator::{Generator, StepMotion};
@@ -21,17 +23,17 @@ fn main() {
     let mean = MeanMotion::new(f.motion());
     let mut generator = Generator::new(&m, f.step_period(), 2016, 76);
     let (mut q, mut dq) = f.fixed_point();
-    let mut controller = Controller {
-        model: &human,
-        motion: StepMotion::new(
+    let mut controller = Controller::new(
+        &human,
+        StepMotion::new(
             mean,
             generator.draw(&start_difference(&human, &f, &mean, &q, &dq)),
             f.step_period(),
         ),
-        phase: f.phase(),
-        actuators: Actuators::human6(),
-        feedback: Feedback::default(),
-    };
+        f.phase(),
+        Actuators::human6(),
+        Feedback::default(),
+    );
     let opts = walk_options(&f);
     let (mut rhs, mut n, mut acc_steps, mut rej, mut ev) = (0usize, 0usize, 0usize, 0usize, 0usize);
     let phase = f.phase();
@@ -70,13 +72,11 @@ fn main() {
     }
     let per_step = t0.elapsed().as_secs_f64() / n as f64;
     // One closed-loop right-hand side, timed alone at the walk's last state.
-    let cell = std::cell::RefCell::new(controller);
-    let flow = biped_hybrid::step::Flow::new(&human, &cell);
     let reps = 200_000;
     let t1 = Instant::now();
     let mut acc = 0.0;
     for _ in 0..reps {
-        acc += flow
+        acc += controller
             .acceleration(std::hint::black_box(&q), &dq)
             .expect("rhs")[0];
     }

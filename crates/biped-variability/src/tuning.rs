@@ -16,7 +16,7 @@
 
 use crate::generator::StepDraw;
 use crate::model::VariabilityModel;
-use crate::walk::walk_version;
+use crate::walk::{WalkSpec, walk};
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::WalkOutcome;
 use serde::Serialize;
@@ -106,7 +106,7 @@ pub fn trial(
     let m = with_lambda(model, lambda_p, lambda_v);
     let (mut completed, mut taken, mut n, mut at_limit, mut sq) = (0, 0, 0, 0, 0.0);
     for index in 0..sims as u64 {
-        let w = walk_version(gait, &m, steps, seed, index);
+        let w = walk(&WalkSpec::new(gait, Some(&m), steps).stream(seed, index));
         if w.record.outcome == WalkOutcome::Completed {
             completed += 1;
         }

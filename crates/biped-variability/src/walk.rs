@@ -4,30 +4,90 @@ use crate::generator::{Generator, StartDifference, StepDraw, StepMotion};
 use crate::model::VariabilityModel;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::{
-    STEP_DURATION_MULTIPLE, StepTrajectory, WALK_TOLERANCE, WalkRecord, walk, walk_options_with,
+    GaitWalker, STEP_DURATION_MULTIPLE, StepTrajectory, WALK_TOLERANCE, WalkOutcome, WalkRecord,
+    walk_options_with,
 };
 use biped_control::hzd::controller::{Actuators, Controller, Feedback};
 use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use biped_hybrid::integrator::Method;
-use biped_hybrid::step::{ReferencePath, StepOptions};
+use biped_hybrid::step::StepOptions;
 use biped_model::Human6;
 use nalgebra::SVector;
 use serde::Serialize;
 
-/// One walk with variability: its steps, outcome and every step's draw.
-#[derive(Clone, Debug, Serialize)]
-pub struct VariabilityWalk {
-    /// Version (1, 2, 3).
-    pub version: crate::Version,
+/// One walk to simulate: the gait, its variability (none: the periodic gait), the random
+/// stream, how many steps, how, and what to record.
+#[derive(Clone, Copy, Debug)]
+pub struct WalkSpec<'a> {
+    /// The designed gait (its model, fixed point and mean motion).
+    pub gait: &'a Gait,
+    /// The variability model (versions 1–3); `None`: the periodic gait, no draws.
+    pub variability: Option<&'a VariabilityModel>,
     /// Study seed.
     pub seed: u64,
-    /// Index of the walk in the study (its random stream).
+    /// Index of the walk's random stream ([`study_stream`] in a study).
+    pub walk_index: u64,
+    /// Steps to take at most.
+    pub steps: usize,
+    /// How the walk is simulated.
+    pub settings: WalkSettings,
+    /// Keep each completed step's trajectory ([`WalkResult::trajectories`]).
+    pub record_trajectories: bool,
+}
+
+impl<'a> WalkSpec<'a> {
+    /// `steps` steps of `gait` with `variability`, at seed 0, stream 0, default settings, no
+    /// trajectories.
+    pub fn new(gait: &'a Gait, variability: Option<&'a VariabilityModel>, steps: usize) -> Self {
+        WalkSpec {
+            gait,
+            variability,
+            seed: 0,
+            walk_index: 0,
+            steps,
+            settings: WalkSettings::default(),
+            record_trajectories: false,
+        }
+    }
+
+    /// On random stream (`seed`, `walk_index`).
+    pub fn stream(mut self, seed: u64, walk_index: u64) -> Self {
+        self.seed = seed;
+        self.walk_index = walk_index;
+        self
+    }
+
+    /// With `settings`.
+    pub fn settings(mut self, settings: WalkSettings) -> Self {
+        self.settings = settings;
+        self
+    }
+
+    /// Recording each completed step's trajectory.
+    pub fn recorded(mut self) -> Self {
+        self.record_trajectories = true;
+        self
+    }
+}
+
+/// A simulated walk: its steps, outcome, every step's draw and, if asked, its trajectories.
+#[derive(Clone, Debug, Serialize)]
+pub struct WalkResult {
+    /// Version (1, 2, 3); `None` for the periodic gait.
+    pub version: Option<crate::Version>,
+    /// Study seed.
+    pub seed: u64,
+    /// Index of the walk's random stream.
     pub walk_index: u64,
     /// Steps and outcome.
     #[serde(flatten)]
     pub record: WalkRecord,
-    /// The draw of each attempted step (one more than completed steps when it fell).
+    /// The draw of each attempted step (one more than completed steps when it fell; empty for
+    /// the periodic gait).
     pub draws: Vec<StepDraw>,
+    /// Each completed step's trajectory, when [`WalkSpec::record_trajectories`].
+    #[serde(skip)]
+    pub trajectories: Vec<StepTrajectory>,
 }
 
 /// Simulations per subject that have streams of their own: [`study_stream`] keeps 32 bits for
@@ -72,18 +132,6 @@ pub fn start_difference(
     }
 }
 
-/// Walk `steps` steps of `gait`'s subject with variability `model`, random stream
-/// (seed, walk_index).
-pub fn walk_version(
-    gait: &Gait,
-    model: &VariabilityModel,
-    steps: usize,
-    seed: u64,
-    walk_index: u64,
-) -> VariabilityWalk {
-    walk_version_recorded(gait, model, steps, seed, walk_index, None)
-}
-
 /// How a walk is simulated beyond its variability model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WalkSettings {
@@ -104,9 +152,10 @@ pub struct WalkSettings {
     /// [`biped_control::human::walk::STEP_DURATION_MULTIPLE`]; a preset's
     /// `walk.step_duration_multiple`, [`crate::preset`]).
     pub step_duration_multiple: f64,
-    /// Integrate through [`ReferencePath`]: `q̈ = D⁻¹(Γ − C q̇ − G)` with the Cholesky factor,
-    /// instead of the controller's joint solve (default: off; tests compare the two,
-    /// docs/benchmarks.md).
+    /// Integrate on the controller's reference path
+    /// ([`biped_control::hzd::controller::Controller::on_reference_path`]): `q̈ = D⁻¹(B u − C q̇ −
+    /// G)` with the Cholesky factor, instead of its joint solve (default: off; tests compare the
+    /// two, docs/benchmarks.md).
     pub reference_path: bool,
 }
 
@@ -123,94 +172,95 @@ impl Default for WalkSettings {
     }
 }
 
-/// [`walk_version`], also recording each completed step's joint angles into `trajectories`.
-pub fn walk_version_recorded(
-    gait: &Gait,
-    model: &VariabilityModel,
-    steps: usize,
-    seed: u64,
-    walk_index: u64,
-    trajectories: Option<&mut Vec<StepTrajectory>>,
-) -> VariabilityWalk {
-    walk_version_with(
-        gait,
-        model,
-        &WalkSettings::default(),
-        steps,
-        seed,
-        walk_index,
-        trajectories,
-    )
-}
-
-/// [`walk_version_recorded`] with chosen [`WalkSettings`].
-pub fn walk_version_with(
-    gait: &Gait,
-    model: &VariabilityModel,
-    settings: &WalkSettings,
-    steps: usize,
-    seed: u64,
-    walk_index: u64,
-    trajectories: Option<&mut Vec<StepTrajectory>>,
-) -> VariabilityWalk {
-    let human = gait.model();
-    let mean = MeanMotion::new(gait.motion());
-    let t_star = gait.step_period();
-    let mut generator = Generator::new(model, t_star, seed, walk_index);
-    let (q0, dq0) = gait.fixed_point();
-    let first = generator.draw(&start_difference(human, gait, &mean, &q0, &dq0));
-    let mut controller = Controller {
-        model: human,
-        motion: StepMotion::new(mean, first, t_star),
-        phase: gait.phase(),
-        actuators: Actuators::human6(),
-        feedback: settings.feedback,
-    };
+/// Simulate the walk `spec` asks for (docs/reproduction.md): the periodic gait's controller,
+/// or with variability a new draw of the commanded motion at the start of every step.
+pub fn walk(spec: &WalkSpec<'_>) -> WalkResult {
+    let (gait, settings) = (spec.gait, &spec.settings);
     let mut opts = walk_options_with(gait, settings.tolerance, settings.step_duration_multiple);
     opts.check_ground_reaction = settings.contact_checks;
     opts.check_impact = settings.contact_checks;
     opts.integrator.method = settings.method;
-    // Grown as steps are drawn, never sized by the requested count.
-    let mut draws = Vec::new();
-    let mut plan =
-        |motion: &mut StepMotion, index: usize, q: &SVector<f64, 6>, dq: &SVector<f64, 6>| {
-            let draw = if index == 0 {
-                first
-            } else {
-                generator.draw(&start_difference(human, gait, &mean, q, dq))
-            };
-            motion.draw = draw;
-            draws.push(draw);
-        };
-    let record = if settings.reference_path {
-        let mut reference = ReferencePath(controller);
-        walk(
-            gait,
-            &mut reference,
-            q0,
-            dq0,
-            steps,
-            &opts,
-            &mut |c, index, q, dq| plan(&mut c.0.motion, index, q, dq),
-            trajectories,
-        )
-    } else {
-        walk(
-            gait,
-            &mut controller,
-            q0,
-            dq0,
-            steps,
-            &opts,
-            &mut |c, index, q, dq| plan(&mut c.motion, index, q, dq),
-            trajectories,
-        )
+    let (q0, dq0) = gait.fixed_point();
+    let human = gait.model();
+    let mean = MeanMotion::new(gait.motion());
+    let (record, draws, trajectories) = match spec.variability {
+        None => {
+            let walker = GaitWalker::new(
+                gait,
+                controller(gait, settings, mean),
+                q0,
+                dq0,
+                opts,
+                spec.record_trajectories,
+            );
+            let (record, trajectories) = walker.walk(spec.steps);
+            (record, Vec::new(), trajectories)
+        }
+        Some(model) => {
+            let t_star = gait.step_period();
+            let mut generator = Generator::new(model, t_star, spec.seed, spec.walk_index);
+            let first = generator.draw(&start_difference(human, gait, &mean, &q0, &dq0));
+            let motion = StepMotion::new(mean, first, t_star);
+            let mut walker = GaitWalker::new(
+                gait,
+                controller(gait, settings, motion),
+                q0,
+                dq0,
+                opts,
+                spec.record_trajectories,
+            );
+            // Grown as steps are drawn and taken, never sized by the requested count: a walk
+            // may fall long before `spec.steps`.
+            let (mut draws, mut steps) = (Vec::new(), Vec::new());
+            let mut outcome = WalkOutcome::Completed;
+            for index in 0..spec.steps {
+                // The plan of the step: a new draw from its start state.
+                let draw = if index == 0 {
+                    first
+                } else {
+                    let (q, dq) = walker.state();
+                    generator.draw(&start_difference(human, gait, &mean, q, dq))
+                };
+                walker.closed_loop().motion.draw = draw;
+                draws.push(draw);
+                match walker.step() {
+                    Ok(r) => steps.push(r),
+                    Err(fall) => {
+                        outcome = fall.outcome();
+                        break;
+                    }
+                }
+            }
+            let record = WalkRecord { steps, outcome };
+            (record, draws, walker.into_trajectories())
+        }
     };
-    VariabilityWalk {
-        version: model.version,
-        seed,
-        walk_index,
+    WalkResult {
+        version: spec.variability.map(|m| m.version),
+        seed: spec.seed,
+        walk_index: spec.walk_index,
         record,
         draws,
+        trajectories,
+    }
+}
+
+/// The controller of `motion` on `gait`'s model, as `settings` say.
+fn controller<'g, C: CommandedMotion<5>>(
+    gait: &'g Gait,
+    settings: &WalkSettings,
+    motion: C,
+) -> Controller<'g, Human6, C, 6, 8, 5> {
+    let c = Controller::new(
+        gait.model(),
+        motion,
+        gait.phase(),
+        Actuators::human6(),
+        settings.feedback,
+    );
+    if settings.reference_path {
+        c.on_reference_path()
+    } else {
+        c
     }
 }

@@ -2,22 +2,18 @@
 //! against the reference path (docs/benchmarks.md, "Accuracy and cost").
 
 use biped_control::human::gait::Gait;
-use biped_control::human::walk::{WALK_TOLERANCE, walk_periodic_at};
+use biped_control::human::walk::{WALK_TOLERANCE, walk_periodic};
 use biped_model::Subject;
-use biped_variability::walk::{WalkSettings, study_stream, walk_version_with};
+use biped_variability::walk::{WalkSettings, WalkSpec, study_stream, walk};
 use biped_variability::{VariabilityModel, Version};
 
 fn durations(subject: Subject, sim: u64, settings: &WalkSettings, steps: usize) -> Vec<f64> {
     let f = Gait::bundled(subject).unwrap();
     let m = VariabilityModel::bundled(Version::V3).unwrap();
-    let w = walk_version_with(
-        &f,
-        &m,
-        settings,
-        steps,
-        2016,
-        study_stream(subject, sim),
-        None,
+    let w = walk(
+        &WalkSpec::new(&f, Some(&m), steps)
+            .stream(2016, study_stream(subject, sim))
+            .settings(*settings),
     );
     w.record.steps.iter().map(|s| s.duration).collect()
 }
@@ -51,7 +47,7 @@ fn version3_step_durations_at_the_default_tolerance_are_within_1e_5_s() {
 fn the_periodic_step_duration_is_within_1e_5_s_of_the_fixture() {
     for subject in Subject::ALL {
         let f = Gait::bundled(subject).unwrap();
-        let w = walk_periodic_at(&f, 40, WALK_TOLERANCE, None);
+        let w = walk_periodic(&f, 40);
         assert_eq!(w.steps.len(), 40);
         for s in &w.steps {
             let e = (s.duration - f.step_period()).abs();
@@ -105,8 +101,18 @@ fn version1_walks_fall_alike_on_both_paths() {
             ..fast
         };
         let stream = study_stream(Subject::Slow, sim);
-        let a = walk_version_with(&f, &m, &fast, 30, 2016, stream, None).record;
-        let b = walk_version_with(&f, &m, &reference, 30, 2016, stream, None).record;
+        let a = walk(
+            &WalkSpec::new(&f, Some(&m), 30)
+                .stream(2016, stream)
+                .settings(fast),
+        )
+        .record;
+        let b = walk(
+            &WalkSpec::new(&f, Some(&m), 30)
+                .stream(2016, stream)
+                .settings(reference),
+        )
+        .record;
         assert_eq!(
             a.steps.len(),
             b.steps.len(),
@@ -153,16 +159,16 @@ fn unrecorded_walks_equal_recorded_ones_to_the_bit() {
                 let sims = if version == Version::V1 { 0..12 } else { 0..3 };
                 for sim in sims {
                     let stream = study_stream(subject, sim);
-                    let plain = walk_version_with(&f, &m, &settings, 60, 2016, stream, None);
-                    let mut trajectories = Vec::new();
-                    let recorded = walk_version_with(
-                        &f,
-                        &m,
-                        &settings,
-                        60,
-                        2016,
-                        stream,
-                        Some(&mut trajectories),
+                    let plain = walk(
+                        &WalkSpec::new(&f, Some(&m), 60)
+                            .stream(2016, stream)
+                            .settings(settings),
+                    );
+                    let recorded = walk(
+                        &WalkSpec::new(&f, Some(&m), 60)
+                            .stream(2016, stream)
+                            .settings(settings)
+                            .recorded(),
                     );
                     // Compared through their printed form: a fall's time may be NaN, and
                     // floats print with every digit that distinguishes them.

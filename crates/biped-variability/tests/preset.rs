@@ -200,16 +200,15 @@ fn a_step_limit_reaches_the_walk() {
         step_duration_multiple: 1.0001,
         ..WalkSettings::default()
     };
-    let tight =
-        biped_variability::walk::walk_version_with(&gait, &model, &settings, 20, 2016, 0, None);
-    let loose = biped_variability::walk::walk_version_with(
-        &gait,
-        &model,
-        &WalkSettings::default(),
-        20,
-        2016,
-        0,
-        None,
+    let tight = biped_variability::walk::walk(
+        &biped_variability::walk::WalkSpec::new(&gait, Some(&model), 20)
+            .stream(2016, 0)
+            .settings(settings),
+    );
+    let loose = biped_variability::walk::walk(
+        &biped_variability::walk::WalkSpec::new(&gait, Some(&model), 20)
+            .stream(2016, 0)
+            .settings(WalkSettings::default()),
     );
     assert!(
         tight.record.steps.len() < loose.record.steps.len(),

@@ -5,7 +5,7 @@ use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use biped_model::Subject;
 use biped_testkit::gaits::gait;
 use biped_variability::generator::{Correction, Generator, StepMotion};
-use biped_variability::walk::{start_difference, walk_version};
+use biped_variability::walk::{WalkSpec, start_difference, walk};
 use biped_variability::{VariabilityModel, Version};
 use nalgebra::SVector;
 use proptest::prelude::*;
@@ -96,13 +96,13 @@ fn outputs_after_draw(
     let c = f.controller();
     let motion = StepMotion::new(mean, draw, f.step_period());
     let phase = c.phase;
-    let controller = biped_control::hzd::controller::Controller {
-        model: &model,
+    let controller = biped_control::hzd::controller::Controller::new(
+        &model,
         motion,
         phase,
-        actuators: c.actuators,
-        feedback: c.feedback,
-    };
+        c.actuators,
+        c.feedback,
+    );
     let (_, _, y, dy) = controller.output_state(q, dq);
     (y.amax(), dy.amax())
 }
@@ -230,8 +230,8 @@ fn version3_stance_ankle_stays_in_its_reduced_range() {
 fn walks_are_reproducible_and_independent_of_their_batch() {
     let f = gait(Subject::Slow);
     let m = VariabilityModel::bundled(Version::V2).unwrap();
-    let a = walk_version(f, &m, 12, 42, 2);
-    let b = walk_version(f, &m, 12, 42, 2);
+    let a = walk(&WalkSpec::new(f, Some(&m), 12).stream(42, 2));
+    let b = walk(&WalkSpec::new(f, Some(&m), 12).stream(42, 2));
     assert_eq!(
         format!("{:?}", a.record),
         format!("{:?}", b.record),
@@ -239,7 +239,9 @@ fn walks_are_reproducible_and_independent_of_their_batch() {
     );
     assert_eq!(a.draws, b.draws);
     // Inside a batch (walks 0..4 in order) walk 2 is the same walk.
-    let batch: Vec<_> = (0..4).map(|w| walk_version(f, &m, 12, 42, w)).collect();
+    let batch: Vec<_> = (0..4)
+        .map(|w| walk(&WalkSpec::new(f, Some(&m), 12).stream(42, w)))
+        .collect();
     assert_eq!(batch[2].draws, a.draws);
     // Different streams differ.
     assert_ne!(batch[1].draws, a.draws);
@@ -425,11 +427,15 @@ fn the_shipped_lambdas_are_the_procedures_lambda_p_and_the_calibrations_lambda_v
 #[test]
 fn the_feedback_of_a_walk_can_be_chosen() {
     use biped_control::hzd::controller::Feedback;
-    use biped_variability::walk::{WalkSettings, walk_version_with};
+    use biped_variability::walk::WalkSettings;
     let f = gait(Subject::Average);
     let m = VariabilityModel::bundled(Version::V3).unwrap();
-    let default = walk_version(f, &m, 6, 9, 1);
-    let same = walk_version_with(f, &m, &WalkSettings::default(), 6, 9, 1, None);
+    let default = walk(&WalkSpec::new(f, Some(&m), 6).stream(9, 1));
+    let same = walk(
+        &WalkSpec::new(f, Some(&m), 6)
+            .stream(9, 1)
+            .settings(WalkSettings::default()),
+    );
     assert_eq!(
         format!("{:?}", default.record),
         format!("{:?}", same.record)
@@ -438,7 +444,11 @@ fn the_feedback_of_a_walk_can_be_chosen() {
         feedback: Feedback::Pd { epsilon: 0.2 },
         ..WalkSettings::default()
     };
-    let soft = walk_version_with(f, &m, &settings, 6, 9, 1, None);
+    let soft = walk(
+        &WalkSpec::new(f, Some(&m), 6)
+            .stream(9, 1)
+            .settings(settings),
+    );
     assert_eq!(
         soft.draws[0], default.draws[0],
         "the first draw does not depend on the feedback"

@@ -225,12 +225,12 @@ impl Gait {
 
     /// The controller of the periodic gait, on this gait's model.
     pub fn controller(&self) -> HumanController<'_> {
-        Controller {
-            model: &self.model,
-            motion: MeanMotion::new(self.motion),
-            phase: self.phase,
-            actuators: Actuators::human6(),
-            feedback: Feedback::default(),
-        }
+        Controller::new(
+            &self.model,
+            MeanMotion::new(self.motion),
+            self.phase,
+            Actuators::human6(),
+            Feedback::default(),
+        )
     }
 }

@@ -1,9 +1,9 @@
 //! Multi-step walks of the human model and how they end (docs/reproduction.md).
 
 use crate::human::gait::Gait;
-use biped_hybrid::step::{
-    Actuation, DynamicsAt, StepFailure, StepOptions, split, step, step_observed,
-};
+use biped_hybrid::closed_loop::ClosedLoop;
+use biped_hybrid::step::{FailureKind, StepFailure, StepOptions, split};
+use biped_hybrid::walker::Walker;
 use biped_model::{Human6, Model};
 use nalgebra::{SVector, Vector2};
 use serde::Serialize;
@@ -35,7 +35,9 @@ pub enum WalkOutcome {
         time: f64,
         /// Direction of the fall.
         direction: FallDirection,
-        /// What happened.
+        /// What kind of failure ended it (the direction follows from it, [`FallDirection::of`]).
+        failure: FailureKind,
+        /// What happened, readably.
         reason: String,
         /// Energy margin of the failing step's start state ([`Gait::energy_margin_at`]).
         energy_margin: f64,
@@ -55,28 +57,12 @@ pub enum FallDirection {
 }
 
 impl FallDirection {
-    /// Classify a step failure.
-    pub fn of(failure: &StepFailure) -> Self {
+    /// Classify a failure (Table I's columns, docs/reproduction.md).
+    pub fn of(failure: FailureKind) -> Self {
         match failure {
-            StepFailure::FellBackwards { .. } => FallDirection::Backward,
-            StepFailure::HipTooLow { .. } | StepFailure::TooLong { .. } => FallDirection::Forward,
+            FailureKind::FellBackwards => FallDirection::Backward,
+            FailureKind::HipTooLow | FailureKind::TooLong => FallDirection::Forward,
             _ => FallDirection::Other,
-        }
-    }
-
-    /// The failure's time, where it has one.
-    fn time(failure: &StepFailure) -> f64 {
-        match failure {
-            StepFailure::NonFinite { t }
-            | StepFailure::StepSizeUnderflow { t }
-            | StepFailure::StanceLiftOff { t }
-            | StepFailure::StanceSlip { t }
-            | StepFailure::HipTooLow { t }
-            | StepFailure::FellBackwards { t }
-            | StepFailure::TouchdownBehind { t, .. }
-            | StepFailure::Actuation { t, .. } => *t,
-            StepFailure::TooLong { max_duration } => *max_duration,
-            _ => f64::NAN,
         }
     }
 }
@@ -155,35 +141,19 @@ impl StepTrajectory {
         self.ground_reaction[a] * (1.0 - w) + self.ground_reaction[b] * w
     }
 
-    /// Append the sample at (t, q, q̇), evaluating the ground reaction under `actuation`.
-    fn push<A: Actuation<6>>(
+    /// Append the sample at (t, q, q̇), evaluating the ground reaction under `closed_loop`
+    /// (its q̈ as the flow computes it).
+    fn push<L: ClosedLoop<6>>(
         &mut self,
         model: &Human6,
-        actuation: &mut A,
+        closed_loop: &L,
         t: f64,
         q: SVector<f64, 6>,
         dq: SVector<f64, 6>,
     ) {
-        // q̈ as the flow computes it: from the unactuated row or the actuation's closed form
-        // where it has one (docs/benchmarks.md), else D⁻¹(Γ − C q̇ − G).
-        let from_row = if actuation.uses_unactuated_row() {
-            let terms = model.unactuated_row_and_hip(&q, &dq);
-            actuation.closed_loop_acceleration_from_row(&q, &dq, &terms)
-        } else {
-            None
-        };
-        let closed_form = from_row.or_else(|| {
-            let (mass_matrix, bias) = model.dynamics(&q, &dq);
-            actuation.closed_loop_acceleration(&q, &dq, &mass_matrix, &bias)
-        });
-        let qdd = match closed_form {
-            Some(qdd) => qdd.ok(),
-            None => DynamicsAt::new(model, &q, &dq).and_then(|d| {
-                let force = actuation.generalized_force(&q, &dq, &d).ok()?;
-                Some(d.acceleration(&force))
-            }),
-        };
-        let reaction = qdd
+        let reaction = closed_loop
+            .acceleration(&q, &dq)
+            .ok()
             .map(|a| model.ground_reaction(&q, &dq, &a))
             .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
         self.t.push(t);
@@ -227,136 +197,155 @@ pub fn walk_options_with(gait: &Gait, tolerance: f64, step_duration_multiple: f6
     opts
 }
 
-/// Walk `steps` steps of `gait`'s model from the post-impact state `(q, q̇)`, with `plan`
-/// called before every step with its index and start state to set up the actuation (the
-/// periodic gait ignores it; the variability versions draw new coefficients there). Phases and
-/// energy margins are measured on `gait`.
-pub fn walk<A: Actuation<6>>(
-    gait: &Gait,
-    actuation: &mut A,
-    q0: SVector<f64, 6>,
-    dq0: SVector<f64, 6>,
-    steps: usize,
-    opts: &StepOptions,
-    plan: &mut dyn FnMut(&mut A, usize, &SVector<f64, 6>, &SVector<f64, 6>),
-    mut trajectories: Option<&mut Vec<StepTrajectory>>,
-) -> WalkRecord {
-    let model = gait.model();
-    let (mut q, mut dq) = (q0, dq0);
-    // Each step starts integrating with the previous step's first step size: the steps are
-    // alike, and the starting-step heuristic's guess was rejected in half the steps of a
-    // version-3 walk (docs/benchmarks.md, "Third round"). A caller's `h_initial` serves the
-    // first step only.
-    let mut step_opts = *opts;
-    // Grown as steps complete: a walk may fall long before `steps`, and `steps` is the user's.
-    let mut records = Vec::new();
-    for index in 0..steps {
-        plan(actuation, index, &q, &dq);
-        let energy_margin = gait.energy_margin_at(&q, &dq).unwrap_or(f64::NAN);
-        // Dense-output samples (t, x) of the step; the ground reaction is evaluated after the
-        // step, when the actuation is free again (it is borrowed by the integration).
-        let mut samples: Vec<(f64, SVector<f64, 12>)> = Vec::new();
-        // Unrecorded steps go without an observer: the integrator then computes its dense
-        // output only where the events need it (the same step: docs/benchmarks.md).
-        let result = if trajectories.is_some() {
-            step_observed::<_, _, 6, 8, 12>(model, actuation, &q, &dq, &step_opts, &mut |d| {
-                for k in 0..4 {
-                    let t = d.t_start() + (d.t_end() - d.t_start()) * k as f64 / 4.0;
-                    samples.push((t, d.eval(t)));
-                }
-            })
-        } else {
-            step::<_, _, 6, 8, 12>(model, actuation, &q, &dq, &step_opts)
-        };
-        match result {
-            Ok(s) => {
-                if let Some(list) = trajectories.as_deref_mut() {
-                    let mut traj = StepTrajectory::default();
-                    for (t, x) in &samples {
-                        let (sq, sdq) = split::<6, 12>(x);
-                        traj.push(model, actuation, *t, sq, sdq);
-                    }
-                    traj.push(model, actuation, s.duration, s.q_minus, s.dq_minus);
-                    list.push(traj);
-                }
-                records.push(StepRecord {
-                    duration: s.duration,
-                    length: s.length,
-                    speed: s.advance / s.duration,
-                    s_plus: gait.s_of(&q),
-                    s_minus: gait.s_of(&s.q_minus),
-                    energy_margin,
-                });
-                q = s.impact.q_plus;
-                dq = s.impact.dq_plus;
-                if s.first_step_size > 0.0 {
-                    step_opts.integrator.h_initial = Some(s.first_step_size);
-                }
-            }
-            Err(failure) => {
-                return WalkRecord {
-                    steps: records,
-                    outcome: WalkOutcome::Fell {
-                        step: index,
-                        time: FallDirection::time(&failure),
-                        direction: FallDirection::of(&failure),
-                        reason: failure.to_string(),
-                        energy_margin,
-                    },
-                };
-            }
+/// How a step of a walk failed: the step, its failure and what the record keeps of it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fall {
+    /// Zero-based index of the step that failed.
+    pub step: usize,
+    /// The failure.
+    pub failure: StepFailure,
+    /// Energy margin of the failing step's start state ([`Gait::energy_margin_at`]).
+    pub energy_margin: f64,
+}
+
+impl Fall {
+    /// The walk's outcome.
+    pub fn outcome(&self) -> WalkOutcome {
+        WalkOutcome::Fell {
+            step: self.step,
+            time: self.failure.time().unwrap_or(f64::NAN),
+            direction: FallDirection::of(self.failure.kind()),
+            failure: self.failure.kind(),
+            reason: self.failure.to_string(),
+            energy_margin: self.energy_margin,
         }
     }
-    WalkRecord {
-        steps: records,
-        outcome: WalkOutcome::Completed,
+}
+
+/// Steps of a designed gait's model under a closed loop, one at a time: each completed step's
+/// [`StepRecord`] (phases and energy margins measured on the gait) and, if asked, its
+/// trajectory. The caller owns the loop and may change the closed loop between steps (the
+/// variability versions draw a new commanded motion there).
+pub struct GaitWalker<'g, L> {
+    gait: &'g Gait,
+    walker: Walker<'g, Human6, L, 6, 8, 12>,
+    trajectories: Option<Vec<StepTrajectory>>,
+}
+
+impl<'g, L: ClosedLoop<6>> GaitWalker<'g, L> {
+    /// A walker of `gait`'s model from the post-impact state `(q, q̇)`; `record_trajectories`:
+    /// keep each completed step's trajectory.
+    pub fn new(
+        gait: &'g Gait,
+        closed_loop: L,
+        q: SVector<f64, 6>,
+        dq: SVector<f64, 6>,
+        opts: StepOptions,
+        record_trajectories: bool,
+    ) -> Self {
+        GaitWalker {
+            gait,
+            walker: Walker::new(gait.model(), closed_loop, q, dq, opts),
+            trajectories: record_trajectories.then(Vec::new),
+        }
+    }
+
+    /// The closed loop the next step flows by.
+    pub fn closed_loop(&mut self) -> &mut L {
+        &mut self.walker.closed_loop
+    }
+
+    /// The next step's start state (q⁺, q̇⁺).
+    pub fn state(&self) -> (&SVector<f64, 6>, &SVector<f64, 6>) {
+        self.walker.state()
+    }
+
+    /// Take the next step.
+    pub fn step(&mut self) -> Result<StepRecord, Fall> {
+        let gait = self.gait;
+        let model = gait.model();
+        let (q, dq) = (*self.walker.state().0, *self.walker.state().1);
+        let energy_margin = gait.energy_margin_at(&q, &dq).unwrap_or(f64::NAN);
+        let index = self.walker.index();
+        // Unrecorded steps go without an observer: the integrator then computes its dense
+        // output only where the witnesses need it (the same step: docs/benchmarks.md).
+        let result = match self.trajectories {
+            Some(_) => {
+                // Dense-output samples (t, x) of the step: each accepted integration step at
+                // its start and three interior points.
+                let mut samples: Vec<(f64, SVector<f64, 12>)> = Vec::new();
+                let result = self.walker.step_observed(&mut |d| {
+                    for k in 0..4 {
+                        let t = d.t_start() + (d.t_end() - d.t_start()) * k as f64 / 4.0;
+                        samples.push((t, d.eval(t)));
+                    }
+                });
+                if let Ok(s) = &result {
+                    let mut traj = StepTrajectory::default();
+                    let closed_loop = &self.walker.closed_loop;
+                    for (t, x) in &samples {
+                        let (sq, sdq) = split::<6, 12>(x);
+                        traj.push(model, closed_loop, *t, sq, sdq);
+                    }
+                    traj.push(model, closed_loop, s.duration, s.q_minus, s.dq_minus);
+                    if let Some(list) = self.trajectories.as_mut() {
+                        list.push(traj);
+                    }
+                }
+                result
+            }
+            None => self.walker.step(),
+        };
+        match result {
+            Ok(s) => Ok(StepRecord {
+                duration: s.duration,
+                length: s.length,
+                speed: s.advance / s.duration,
+                s_plus: gait.s_of(&q),
+                s_minus: gait.s_of(&s.q_minus),
+                energy_margin,
+            }),
+            Err(failure) => Err(Fall {
+                step: index,
+                failure,
+                energy_margin,
+            }),
+        }
+    }
+
+    /// The recorded trajectories of the completed steps (empty if none were asked for).
+    pub fn into_trajectories(self) -> Vec<StepTrajectory> {
+        self.trajectories.unwrap_or_default()
+    }
+
+    /// Take up to `steps` steps under the same closed loop: the walk's record and the
+    /// trajectories asked for.
+    pub fn walk(mut self, steps: usize) -> (WalkRecord, Vec<StepTrajectory>) {
+        // Grown as steps complete: a walk may fall long before `steps`, and `steps` is the
+        // user's.
+        let mut records = Vec::new();
+        let mut outcome = WalkOutcome::Completed;
+        for _ in 0..steps {
+            match self.step() {
+                Ok(r) => records.push(r),
+                Err(fall) => {
+                    outcome = fall.outcome();
+                    break;
+                }
+            }
+        }
+        let record = WalkRecord {
+            steps: records,
+            outcome,
+        };
+        (record, self.into_trajectories())
     }
 }
 
-/// Walk the periodic gait.
+/// Walk the periodic gait `steps` steps ([`walk_options`]).
 pub fn walk_periodic(gait: &Gait, steps: usize) -> WalkRecord {
-    walk_periodic_recorded(gait, steps, None)
-}
-
-/// [`walk_periodic`], also recording each completed step's trajectory into `trajectories`.
-pub fn walk_periodic_recorded(
-    gait: &Gait,
-    steps: usize,
-    trajectories: Option<&mut Vec<StepTrajectory>>,
-) -> WalkRecord {
-    walk_periodic_at(gait, steps, WALK_TOLERANCE, trajectories)
-}
-
-/// [`walk_periodic_recorded`] at integration tolerance `tolerance` (docs/benchmarks.md).
-pub fn walk_periodic_at(
-    gait: &Gait,
-    steps: usize,
-    tolerance: f64,
-    trajectories: Option<&mut Vec<StepTrajectory>>,
-) -> WalkRecord {
-    walk_periodic_with(gait, steps, tolerance, STEP_DURATION_MULTIPLE, trajectories)
-}
-
-/// [`walk_periodic_at`] with the step-duration limit `step_duration_multiple` × T*
-/// ([`walk_options_with`]).
-pub fn walk_periodic_with(
-    gait: &Gait,
-    steps: usize,
-    tolerance: f64,
-    step_duration_multiple: f64,
-    trajectories: Option<&mut Vec<StepTrajectory>>,
-) -> WalkRecord {
-    let mut controller = gait.controller();
     let (q, dq) = gait.fixed_point();
-    let opts = walk_options_with(gait, tolerance, step_duration_multiple);
-    walk(
-        gait,
-        &mut controller,
-        q,
-        dq,
-        steps,
-        &opts,
-        &mut |_, _, _, _| {},
-        trajectories,
-    )
+    GaitWalker::new(gait, gait.controller(), q, dq, walk_options(gait), false)
+        .walk(steps)
+        .0
 }

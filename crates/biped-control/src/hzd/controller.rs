@@ -16,8 +16,8 @@
 use crate::hzd::linalg;
 use crate::hzd::motion::CommandedMotion;
 use crate::hzd::phase::{Phase, PhaseKinematics, PhaseVariable};
-use biped_hybrid::step::{Actuation, DynamicsAt};
-use biped_model::{Model, RowAndHip};
+use biped_hybrid::closed_loop::{ClosedLoop, DynamicsAt};
+use biped_model::Model;
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// Default ε of the PD gains \[s\] (docs/control.md, reconstruction).
@@ -118,6 +118,22 @@ pub struct ControlState<const N: usize, const NU: usize> {
     pub qdd: SVector<f64, N>,
 }
 
+/// How the controller computes the closed loop's q̈ (docs/benchmarks.md). All give the same q̈
+/// to rounding (test `hzd::the_acceleration_paths_agree`); the controller picks the fastest that
+/// applies ([`Controller::path`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AccelerationPath {
+    /// One unactuated direction q₀, outputs H0 = [0 I] and the hip's progression as phase: row
+    /// 0 of the dynamics with the hip's kinematics and one 2 × 2 solve.
+    UnactuatedRow,
+    /// One unactuated direction: the unactuated row of the full dynamics and the outputs, one
+    /// N × N solve.
+    JointSolve,
+    /// `q̈ = D⁻¹(B u − C q̇ − G)` with the Cholesky factor of D, `u` from the decoupling solve:
+    /// any actuation pattern.
+    Reference,
+}
+
 /// The feedback-linearising controller for a commanded motion `C`.
 #[derive(Clone, Debug)]
 pub struct Controller<'m, Mo, C, const N: usize, const NE: usize, const NU: usize> {
@@ -131,6 +147,12 @@ pub struct Controller<'m, Mo, C, const N: usize, const NE: usize, const NU: usiz
     pub actuators: Actuators<N, NU>,
     /// Stabilising feedback.
     pub feedback: Feedback,
+    /// Always take [`AccelerationPath::Reference`], in one integration per step without
+    /// breakpoints ([`Controller::on_reference_path`]).
+    reference_only: bool,
+    /// [`Controller::path`] as of construction or the last start of an integration: the flow
+    /// asks for q̈ thousands of times per step, the fields do not change in between.
+    path: AccelerationPath,
 }
 
 impl<'m, Mo, C, const N: usize, const NE: usize, const NU: usize> Controller<'m, Mo, C, N, NE, NU>
@@ -138,6 +160,85 @@ where
     Mo: Model<N, NE>,
     C: CommandedMotion<NU>,
 {
+    /// The controller of `motion` on `model`.
+    pub fn new(
+        model: &'m Mo,
+        motion: C,
+        phase: Phase<N>,
+        actuators: Actuators<N, NU>,
+        feedback: Feedback,
+    ) -> Self {
+        let mut c = Controller {
+            model,
+            motion,
+            phase,
+            actuators,
+            feedback,
+            reference_only: false,
+            path: AccelerationPath::Reference,
+        };
+        c.path = c.path();
+        c
+    }
+
+    /// This controller on [`AccelerationPath::Reference`] only, without breakpoints (tests
+    /// compare walks through it with the fast paths, docs/benchmarks.md).
+    pub fn on_reference_path(mut self) -> Self {
+        self.reference_only = true;
+        self.path = AccelerationPath::Reference;
+        self
+    }
+
+    /// The fastest [`AccelerationPath`] that applies to the current fields.
+    pub fn path(&self) -> AccelerationPath {
+        if self.reference_only || N != NU + 1 {
+            AccelerationPath::Reference
+        } else if self.actuators.is_joint_space()
+            && self.phase.variable == PhaseVariable::HipProgression
+        {
+            AccelerationPath::UnactuatedRow
+        } else {
+            AccelerationPath::JointSolve
+        }
+    }
+
+    /// The closed loop's q̈ at (q, q̇) by `path` (which must apply: [`AccelerationPath::JointSolve`]
+    /// and [`AccelerationPath::UnactuatedRow`] need one unactuated direction, the latter also
+    /// H0 = [0 I] and the hip's progression as phase).
+    pub fn acceleration_by(
+        &self,
+        path: AccelerationPath,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, SingularDecoupling> {
+        match path {
+            AccelerationPath::UnactuatedRow => {
+                let terms = self.model.unactuated_row_and_hip(q, dq);
+                // The phase variable's kinematics as PhaseVariable::kinematics takes them from
+                // the hip.
+                let pk = PhaseKinematics {
+                    theta: terms.hip.x,
+                    gradient: terms.hip_jacobian.row(0).into_owned(),
+                    curvature: terms.hip_jdot_qdot.x,
+                };
+                let o = self.outputs_with(q, dq, &pk, true);
+                let k = self.phase.scale();
+                let w = o.commanded_rate(&self.feedback.v(&o.y, &o.dy), k);
+                self.joint_space_acceleration(&o, &terms.mass_row, terms.bias, &w, k)
+            }
+            AccelerationPath::JointSolve => {
+                let (mass_matrix, bias) = self.model.dynamics(q, dq);
+                self.joint_acceleration(q, dq, &mass_matrix, &bias)
+            }
+            AccelerationPath::Reference => {
+                let dynamics =
+                    DynamicsAt::new(self.model, q, dq).ok_or(SingularDecoupling { s: f64::NAN })?;
+                let c = self.evaluate(q, dq, &dynamics)?;
+                Ok(dynamics.acceleration(&(self.actuators.b * c.u)))
+            }
+        }
+    }
+
     /// s, ṡ, y, ẏ at (q, q̇), with what their second derivative needs.
     fn outputs(&self, q: &SVector<f64, N>, dq: &SVector<f64, N>) -> OutputTerms<N, NU> {
         let pk = self.phase.variable.kinematics(self.model, q, dq);
@@ -246,68 +347,20 @@ where
     }
 }
 
-impl<Mo, C, const N: usize, const NE: usize, const NU: usize> Actuation<N>
+impl<Mo, C, const N: usize, const NE: usize, const NU: usize> ClosedLoop<N>
     for Controller<'_, Mo, C, N, NE, NU>
 where
     Mo: Model<N, NE>,
     C: CommandedMotion<NU>,
 {
     type Error = SingularDecoupling;
-    fn generalized_force(
-        &mut self,
+
+    fn acceleration(
+        &self,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
-        dynamics: &DynamicsAt<N>,
     ) -> Result<SVector<f64, N>, SingularDecoupling> {
-        let c = self.evaluate(q, dq, dynamics)?;
-        Ok(self.actuators.b * c.u)
-    }
-
-    fn closed_loop_acceleration(
-        &mut self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-        mass_matrix: &SMatrix<f64, N, N>,
-        bias: &SVector<f64, N>,
-    ) -> Option<Result<SVector<f64, N>, SingularDecoupling>> {
-        if N != NU + 1 {
-            return None;
-        }
-        Some(self.joint_acceleration(q, dq, mass_matrix, bias))
-    }
-
-    fn uses_unactuated_row(&self) -> bool {
-        N == NU + 1
-            && self.actuators.is_joint_space()
-            && self.phase.variable == PhaseVariable::HipProgression
-    }
-
-    fn closed_loop_acceleration_from_row(
-        &mut self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-        terms: &RowAndHip<N>,
-    ) -> Option<Result<SVector<f64, N>, SingularDecoupling>> {
-        // The flow asks uses_unactuated_row once per step, not at every evaluation.
-        debug_assert!(self.uses_unactuated_row());
-        if N != NU + 1 {
-            return None;
-        }
-        // The phase variable's kinematics as PhaseVariable::kinematics takes them from the hip.
-        let pk = PhaseKinematics {
-            theta: terms.hip.x,
-            gradient: terms.hip_jacobian.row(0).into_owned(),
-            curvature: terms.hip_jdot_qdot.x,
-        };
-        let o = self.outputs_with(q, dq, &pk, true);
-        let k = self.phase.scale();
-        let w = o.commanded_rate(&self.feedback.v(&o.y, &o.dy), k);
-        Some(self.joint_space_acceleration(&o, &terms.mass_row, terms.bias, &w, k))
-    }
-
-    fn breakpoint_phase(&self, q: &SVector<f64, N>) -> f64 {
-        self.phase
-            .s_of_theta(self.phase.variable.theta(self.model, q))
+        self.acceleration_by(self.path, q, dq)
     }
 
     fn breakpoint_phase_at(&self, q: &SVector<f64, N>, hip: &Vector2<f64>) -> f64 {
@@ -320,11 +373,16 @@ where
     }
 
     fn next_breakpoint(&self, q: &SVector<f64, N>) -> Option<f64> {
+        if self.reference_only {
+            return None;
+        }
         let b = self.motion.breakpoints();
         if b.iter().all(|x| x.is_infinite()) {
             return None;
         }
-        let s = self.breakpoint_phase(q);
+        let s = self
+            .phase
+            .s_of_theta(self.phase.variable.theta(self.model, q));
         // A breakpoint just passed (where the last integration stopped) is not the next one.
         let next = b
             .iter()
@@ -335,6 +393,10 @@ where
     }
 
     fn start_segment(&mut self, q: Option<&SVector<f64, N>>) {
+        self.path = self.path();
+        if self.reference_only {
+            return;
+        }
         let at = q.map(|q| {
             self.phase
                 .s_of_theta(self.phase.variable.theta(self.model, q))

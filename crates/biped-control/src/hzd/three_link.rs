@@ -336,13 +336,13 @@ pub fn controller<'a, M: Model<3, 5>>(
     model: &'a M,
     plant: &ThreeLink,
 ) -> Controller<'a, M, ThreeLinkMotion, 3, 5, 2> {
-    Controller {
+    Controller::new(
         model,
-        motion: ThreeLinkMotion::default(),
-        phase: phase(THETA1_D),
-        actuators: actuators(plant),
-        feedback: FEEDBACK,
-    }
+        ThreeLinkMotion::default(),
+        phase(THETA1_D),
+        actuators(plant),
+        FEEDBACK,
+    )
 }
 
 /// The state on the zero dynamics (y = 0, ẏ = 0) at stance angle θ1 with stance velocity θ̇1:

@@ -4,6 +4,8 @@
 use super::{Shard, StudySpec, fnv1a64};
 use crate::LabError;
 use biped_control::human::gait::Gait;
+use biped_control::human::walk::FallDirection;
+use biped_hybrid::step::FailureKind;
 use biped_model::Subject;
 use biped_variability::Version;
 use serde::{Deserialize, Serialize};
@@ -32,6 +34,10 @@ pub struct WalkLine {
     pub fall: Option<String>,
     /// What ended it.
     pub reason: Option<String>,
+    /// What kind of failure ended it (snake_case, `biped_hybrid::step::FailureKind`), from which
+    /// `fall` follows; absent from records written before it existed, which still read.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<FailureKind>,
     /// Step durations \[s\].
     pub durations: Vec<f64>,
     /// Step speeds \[m/s\].
@@ -171,6 +177,20 @@ impl WalkLine {
                 "`completed`, `fall` and `reason` disagree (a walk either completes, or falls with a direction and a reason)"
                     .into(),
             );
+        }
+        if let Some(kind) = self.failure {
+            let direction = match FallDirection::of(kind) {
+                FallDirection::Forward => "forward",
+                FallDirection::Backward => "backward",
+                FallDirection::Other => "other",
+            };
+            if self.fall.as_deref() != Some(direction) {
+                return Err(format!(
+                    "`failure` is `{}`, which is a {direction} fall, but `fall` is {}",
+                    serde_json::to_value(kind).expect("a kind serialises"),
+                    self.fall.as_deref().unwrap_or("null")
+                ));
+            }
         }
         if self.before_fall.is_some() != (self.fall.is_some() && self.steps_completed > 0) {
             return Err(

@@ -7,7 +7,7 @@ use crate::limits;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::{FallDirection, WalkOutcome};
 use biped_model::Subject;
-use biped_variability::walk::{study_stream, walk_version_with};
+use biped_variability::walk::{WalkSpec, study_stream, walk as run_walk};
 use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
@@ -204,23 +204,19 @@ pub fn run_recorded(
                 }
                 let f = &gaits.iter().find(|(s, _)| *s == subject)?.1;
                 let m = &models.iter().find(|(v, _)| *v == version)?.1;
-                let mut trajectories = Vec::new();
                 let recording = record(&walk);
-                let w = walk_version_with(
-                    f,
-                    m,
-                    &settings,
-                    spec.steps,
-                    spec.seed,
-                    study_stream(subject, sim as u64),
-                    recording.then_some(&mut trajectories),
-                );
-                let cycles = recording.then(|| walk_cycles(f, &w.record.steps, &trajectories));
-                drop(trajectories);
-                let (fall, reason, fall_margin) = match &w.record.outcome {
-                    WalkOutcome::Completed => (None, None, None),
+                let mut request = WalkSpec::new(f, Some(m), spec.steps)
+                    .stream(spec.seed, study_stream(subject, sim as u64))
+                    .settings(settings);
+                request.record_trajectories = recording;
+                let mut w = run_walk(&request);
+                let cycles = recording.then(|| walk_cycles(f, &w.record.steps, &w.trajectories));
+                w.trajectories = Vec::new();
+                let (fall, reason, failure, fall_margin) = match &w.record.outcome {
+                    WalkOutcome::Completed => (None, None, None, None),
                     WalkOutcome::Fell {
                         direction,
+                        failure,
                         reason,
                         energy_margin,
                         ..
@@ -233,6 +229,7 @@ pub fn run_recorded(
                         (
                             Some(d.to_string()),
                             Some(reason.clone()),
+                            Some(*failure),
                             Some(*energy_margin).filter(|m| m.is_finite()),
                         )
                     }
@@ -247,6 +244,7 @@ pub fn run_recorded(
                     completed: fall.is_none(),
                     fall,
                     reason,
+                    failure,
                     durations: w.record.steps.iter().map(|s| s.duration).collect(),
                     speeds: w.record.steps.iter().map(|s| s.speed).collect(),
                     margins: w

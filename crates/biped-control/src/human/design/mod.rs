@@ -330,13 +330,13 @@ pub fn late_touchdown_reaction(
     let actuators = Actuators::human6();
     let point = surface_point(model, &actuators, shape, 1.0 + shift, q_minus)?;
     let imp = biped_hybrid::impact(model, &point.q, &(point.dq_ds * ds_minus)).ok()?;
-    let controller = Controller {
+    let controller = Controller::new(
         model,
-        motion: MeanMotion::new(shape.motion),
-        phase: shape.phase(),
+        MeanMotion::new(shape.motion),
+        shape.phase(),
         actuators,
-        feedback: Feedback::default(),
-    };
+        Feedback::default(),
+    );
     let state = controller.evaluate_at(&imp.q_plus, &imp.dq_plus).ok()?;
     Some(model.ground_reaction(&imp.q_plus, &imp.dq_plus, &state.qdd))
 }
@@ -690,13 +690,13 @@ pub fn design_with(
         iterations: designed.iterations,
         settings,
     };
-    let mut controller = Controller {
-        model: &model,
-        motion: MeanMotion::new(shape.motion),
-        phase: shape.phase(),
-        actuators: Actuators::human6(),
-        feedback: Feedback::default(),
-    };
+    let mut controller = Controller::new(
+        &model,
+        MeanMotion::new(shape.motion),
+        shape.phase(),
+        Actuators::human6(),
+        Feedback::default(),
+    );
     let (q, dq) = (g.q_plus, g.dq_plus);
     let orbit =
         find_periodic_orbit::<_, _, 6, 8, 12>(&model, &mut controller, &q, &dq, &confirm_options())

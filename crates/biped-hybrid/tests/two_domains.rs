@@ -1,0 +1,865 @@
+//! Two-domain hybrid systems with closed-form solutions, run by [`cycle::step`] as it is
+//! (issue 21: "The test kit holds a two-domain system with a known solution, run by
+//! cycle::step with no change to the engine").
+//!
+//! * A ball that flies (ẍ = −g), sticks to the ground where it lands (a plastic impact), rests
+//!   there for a dwell time T_d measured by a clock coordinate, and is launched again with
+//!   velocity v₀, which closes the cycle. Flight time, impact velocity, the entry state handed
+//!   to the reset, the dwell and the next start are all closed form; a ceiling witness is a
+//!   typed failure at a closed-form time; the cycle is a fixed point of its Poincaré map.
+//! * A bilinear oscillator: a soft spring (ω₁) for x > 0 and a stiff one (ω₂) for x < 0, one
+//!   domain each. Started at x = 0 with velocity v₀ it takes half a period in each, π/ω₁ + π/ω₂
+//!   in all, and comes back to (0, v₀): a transcendental closed form that checks the
+//!   integration, the event location and the observer's dense output. With the stiff domain's
+//!   witness leading back to the soft one, the cycle never closes and the engine stops it after
+//!   [`MAX_SEGMENTS`] segments; a too short `max_duration` is [`FlowFailure::TooLong`].
+
+use biped_hybrid::cycle::{self, Cycle, CycleOptions, CycleRun, MAX_SEGMENTS};
+use biped_hybrid::domain::{Crossing, Domain, Evaluation, FlowFailure, Witness};
+use biped_hybrid::integrator::{DenseStep, Direction, EventSpec, IntegratorOptions, Method};
+use nalgebra::{SVector, Vector2, Vector3};
+use std::f64::consts::PI;
+
+/// Tolerance on times and states against their closed forms.
+const TOL: f64 = 1e-9;
+
+/// Gravity \[m/s²\].
+const G: f64 = 9.81;
+/// Launch velocity of the ball \[m/s\].
+const V0: f64 = 3.0;
+/// Time the ball rests on the ground \[s\].
+const DWELL: f64 = 0.25;
+/// A ceiling above the periodic flight's apex V0²/(2g) ≈ 0.459 m \[m\].
+const HIGH_CEILING: f64 = 1.0;
+
+/// Assert `|actual − expected| ≤ tol` with a message naming the quantity.
+fn assert_close(actual: f64, expected: f64, tol: f64, what: &str) {
+    assert!(
+        (actual - expected).abs() <= tol,
+        "{what}: {actual} vs {expected} (difference {:e}, tolerance {tol:e})",
+        actual - expected
+    );
+}
+
+/// Assert that two vectors agree component-wise to `tol`.
+fn assert_vec_close<const D: usize>(
+    actual: &SVector<f64, D>,
+    expected: &SVector<f64, D>,
+    tol: f64,
+    what: &str,
+) {
+    assert!(
+        (actual - expected).amax() <= tol,
+        "{what}: {actual:?} vs {expected:?} (max difference {:e})",
+        (actual - expected).amax()
+    );
+}
+
+/// Tight tolerances, so that the transcendental closed forms hold to [`TOL`].
+fn tight(max_duration: f64) -> CycleOptions {
+    CycleOptions {
+        integrator: IntegratorOptions {
+            method: Method::DormandPrince853,
+            rtol: 1e-12,
+            atol: 1e-13,
+            ..IntegratorOptions::default()
+        },
+        max_duration,
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The ball: flight, then stuck to the ground
+// ---------------------------------------------------------------------------------------------
+
+/// The ball's domains.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum BallDomain {
+    /// In the air: ḣ = v, v̇ = −g.
+    Flight,
+    /// On the ground, at rest, while the clock runs.
+    Stuck,
+}
+
+/// How the ball's cycle fails.
+#[derive(Debug, PartialEq)]
+enum BallFailure {
+    /// The ball reached the ceiling at time `t`.
+    TooHigh {
+        /// Time \[s\].
+        t: f64,
+    },
+    /// The stuck domain was entered with the ball off the ground or moving.
+    NotAtRest {
+        /// Time \[s\].
+        t: f64,
+    },
+    /// The flow failed.
+    Flow(FlowFailure),
+}
+
+impl From<FlowFailure> for BallFailure {
+    fn from(f: FlowFailure) -> Self {
+        BallFailure::Flow(f)
+    }
+}
+
+/// What the ball's resets yield.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum BallReset {
+    /// The plastic impact at touchdown.
+    Impact {
+        /// Velocity just before the impact \[m/s\].
+        velocity: f64,
+        /// Apex of the flight, h + v²/(2g) of the state the flight was entered with \[m\].
+        apex: f64,
+    },
+    /// The launch that ends the dwell.
+    Launch {
+        /// Time spent on the ground, from the clock \[s\].
+        dwell: f64,
+    },
+}
+
+/// Index of the ceiling witness in [`Flight`]'s list.
+const TOO_HIGH: usize = 0;
+/// Index of the ground-contact witness in [`Flight`]'s list (second, so that the engine has to
+/// take the crossing from the witness, not from its position).
+const CONTACT: usize = 1;
+
+/// The flight domain over (height, velocity, clock).
+struct Flight {
+    /// Height of the ceiling \[m\].
+    ceiling: f64,
+    /// "too high" (a failure), then "ground contact" (to [`BallDomain::Stuck`]).
+    witnesses: [Witness<BallDomain, BallFailure>; 2],
+}
+
+impl Flight {
+    /// Flight under a ceiling at height `ceiling`.
+    fn new(ceiling: f64) -> Self {
+        Flight {
+            ceiling,
+            witnesses: [
+                Witness {
+                    name: "too high",
+                    spec: EventSpec::terminal(Direction::Falling),
+                    crossing: Crossing::Failure(|t| BallFailure::TooHigh { t }),
+                },
+                Witness {
+                    name: "ground contact",
+                    spec: EventSpec::terminal(Direction::Falling).armed_when_positive(),
+                    crossing: Crossing::Transition {
+                        next: Some(BallDomain::Stuck),
+                    },
+                },
+            ],
+        }
+    }
+}
+
+impl Domain<3> for Flight {
+    type Label = BallDomain;
+    type Failure = BallFailure;
+    type Reset = BallReset;
+
+    fn label(&self) -> BallDomain {
+        BallDomain::Flight
+    }
+
+    fn witnesses(&self) -> &[Witness<BallDomain, BallFailure>] {
+        &self.witnesses
+    }
+
+    fn flow(&self, _t: f64, x: &Vector3<f64>) -> Result<Vector3<f64>, String> {
+        Ok(Vector3::new(x[1], -G, 0.0))
+    }
+
+    fn witness_values(
+        &self,
+        _t: f64,
+        x: &Vector3<f64>,
+        _evaluation: Evaluation<'_, 3>,
+        out: &mut [f64],
+    ) -> f64 {
+        out[TOO_HIGH] = self.ceiling - x[0];
+        out[CONTACT] = x[0];
+        0.0
+    }
+
+    fn reset(
+        &self,
+        witness: usize,
+        _t: f64,
+        x: &Vector3<f64>,
+        entry: &Vector3<f64>,
+    ) -> Result<(Vector3<f64>, BallReset), BallFailure> {
+        assert_eq!(witness, CONTACT, "only the ground contact is a transition");
+        let reset = BallReset::Impact {
+            velocity: x[1],
+            apex: entry[0] + entry[1] * entry[1] / (2.0 * G),
+        };
+        // Plastic impact: on the ground, at rest; the dwell clock starts.
+        Ok((Vector3::zeros(), reset))
+    }
+}
+
+/// The stuck domain over (height, velocity, clock): the ball rests while the clock runs.
+struct Stuck {
+    /// "dwell over" (closes the cycle).
+    witnesses: [Witness<BallDomain, BallFailure>; 1],
+}
+
+impl Stuck {
+    /// The stuck domain, closing the cycle when the dwell is over.
+    fn new() -> Self {
+        Stuck {
+            witnesses: [Witness {
+                name: "dwell over",
+                spec: EventSpec::terminal(Direction::Falling),
+                crossing: Crossing::Transition { next: None },
+            }],
+        }
+    }
+}
+
+impl Domain<3> for Stuck {
+    type Label = BallDomain;
+    type Failure = BallFailure;
+    type Reset = BallReset;
+
+    fn label(&self) -> BallDomain {
+        BallDomain::Stuck
+    }
+
+    fn witnesses(&self) -> &[Witness<BallDomain, BallFailure>] {
+        &self.witnesses
+    }
+
+    fn flow(&self, _t: f64, _x: &Vector3<f64>) -> Result<Vector3<f64>, String> {
+        Ok(Vector3::new(0.0, 0.0, 1.0))
+    }
+
+    fn witness_values(
+        &self,
+        _t: f64,
+        x: &Vector3<f64>,
+        _evaluation: Evaluation<'_, 3>,
+        out: &mut [f64],
+    ) -> f64 {
+        out[0] = DWELL - x[2];
+        0.0
+    }
+
+    fn check_entry(&self, t: f64, x: &Vector3<f64>) -> Result<(), BallFailure> {
+        if x[0] != 0.0 || x[1] != 0.0 {
+            return Err(BallFailure::NotAtRest { t });
+        }
+        Ok(())
+    }
+
+    fn reset(
+        &self,
+        witness: usize,
+        _t: f64,
+        x: &Vector3<f64>,
+        _entry: &Vector3<f64>,
+    ) -> Result<(Vector3<f64>, BallReset), BallFailure> {
+        assert_eq!(witness, 0);
+        Ok((
+            Vector3::new(0.0, V0, 0.0),
+            BallReset::Launch { dwell: x[2] },
+        ))
+    }
+}
+
+/// The ball's two domains.
+struct Ball {
+    /// In the air.
+    flight: Flight,
+    /// On the ground.
+    stuck: Stuck,
+}
+
+impl Ball {
+    /// The ball under a ceiling at height `ceiling`.
+    fn new(ceiling: f64) -> Self {
+        Ball {
+            flight: Flight::new(ceiling),
+            stuck: Stuck::new(),
+        }
+    }
+}
+
+impl Cycle<3> for Ball {
+    type Label = BallDomain;
+    type Failure = BallFailure;
+    type Reset = BallReset;
+
+    fn domain(
+        &mut self,
+        label: BallDomain,
+    ) -> &mut dyn Domain<3, Label = BallDomain, Failure = BallFailure, Reset = BallReset> {
+        match label {
+            BallDomain::Flight => &mut self.flight,
+            BallDomain::Stuck => &mut self.stuck,
+        }
+    }
+}
+
+/// Flight time from height `h0` with upward velocity `u0` down to the ground.
+fn flight_time(h0: f64, u0: f64) -> f64 {
+    (u0 + (u0 * u0 + 2.0 * G * h0).sqrt()) / G
+}
+
+/// Check one ball cycle from (h0, u0, ·) against its closed form.
+fn check_ball_cycle(run: &CycleRun<BallDomain, BallReset, 3>, h0: f64, u0: f64) {
+    let segments: Vec<_> = run.segments().collect();
+    let labels: Vec<_> = segments.iter().map(|s| (s.domain, s.witness)).collect();
+    assert_eq!(
+        labels,
+        [
+            (BallDomain::Flight, "ground contact"),
+            (BallDomain::Stuck, "dwell over")
+        ]
+    );
+    let (flight, stuck) = (segments[0], segments[1]);
+    let t_flight = flight_time(h0, u0);
+    let v_impact = -(u0 * u0 + 2.0 * G * h0).sqrt();
+
+    assert_eq!(flight.start, 0.0);
+    assert_close(flight.duration, t_flight, TOL, "flight time");
+    assert_vec_close(
+        &flight.x_end,
+        &Vector3::new(0.0, v_impact, 0.0),
+        TOL,
+        "state at touchdown",
+    );
+    let BallReset::Impact { velocity, apex } = flight.reset else {
+        panic!("the flight ends in an impact: {:?}", flight.reset);
+    };
+    assert_close(velocity, v_impact, TOL, "impact velocity");
+    assert_close(
+        apex,
+        h0 + u0 * u0 / (2.0 * G),
+        1e-15,
+        "apex from the entry state",
+    );
+
+    assert_close(stuck.start, t_flight, TOL, "start of the dwell");
+    assert_eq!(stuck.start, flight.start + flight.duration);
+    assert_close(stuck.duration, DWELL, TOL, "dwell");
+    assert_vec_close(
+        &stuck.x_end,
+        &Vector3::new(0.0, 0.0, DWELL),
+        TOL,
+        "state at the end of the dwell",
+    );
+    let BallReset::Launch { dwell } = stuck.reset else {
+        panic!("the dwell ends in a launch: {:?}", stuck.reset);
+    };
+    assert_close(dwell, DWELL, TOL, "dwell from the clock");
+
+    assert_eq!(run.last(), stuck);
+    assert_close(run.duration(), t_flight + DWELL, TOL, "cycle duration");
+    assert_eq!(run.x_next, Vector3::new(0.0, V0, 0.0));
+    assert!(run.stats.accepted >= 2, "both domains integrated");
+}
+
+/// The ball's cycle from a drop that is not periodic, then five periodic cycles from its
+/// `x_next`: segments, witnesses, durations, states and resets against the closed form.
+#[test]
+fn ball_cycle_matches_closed_form_and_repeats() {
+    let mut ball = Ball::new(HIGH_CEILING);
+    let opts = CycleOptions {
+        integrator: IntegratorOptions::default(),
+        max_duration: 10.0,
+    };
+    // Thrown up at 1 m/s from 0.5 m: not the periodic orbit; the launch makes it so.
+    let (h0, u0) = (0.5, 1.0);
+    let run = cycle::step(
+        &mut ball,
+        BallDomain::Flight,
+        &Vector3::new(h0, u0, 0.0),
+        &opts,
+        None,
+    )
+    .expect("the first cycle closes");
+    check_ball_cycle(&run, h0, u0);
+    assert_close(
+        run.duration(),
+        (1.0 + (1.0 + 2.0 * G * 0.5_f64).sqrt()) / G + DWELL,
+        TOL,
+        "first cycle",
+    );
+
+    let mut x = run.x_next;
+    for k in 0..5 {
+        let run = cycle::step(&mut ball, BallDomain::Flight, &x, &opts, None)
+            .unwrap_or_else(|e| panic!("periodic cycle {k}: {e:?}"));
+        check_ball_cycle(&run, 0.0, V0);
+        assert_close(run.duration(), 2.0 * V0 / G + DWELL, TOL, "period");
+        assert_eq!(run.x_next, x, "cycle {k} returns to its start");
+        x = run.x_next;
+    }
+}
+
+/// A cycle may start in its second domain: from rest in "stuck", one segment closes it.
+#[test]
+fn ball_cycle_starts_in_any_domain() {
+    let mut ball = Ball::new(HIGH_CEILING);
+    let opts = CycleOptions {
+        integrator: IntegratorOptions::default(),
+        max_duration: 10.0,
+    };
+    let run = cycle::step(&mut ball, BallDomain::Stuck, &Vector3::zeros(), &opts, None)
+        .expect("the dwell closes the cycle");
+    let segments: Vec<_> = run.segments().map(|s| (s.domain, s.witness)).collect();
+    assert_eq!(segments, [(BallDomain::Stuck, "dwell over")]);
+    assert_close(run.duration(), DWELL, TOL, "dwell alone");
+    assert_eq!(run.x_next, Vector3::new(0.0, V0, 0.0));
+
+    // A moving ball cannot start in the stuck domain: its entry check fails, before any
+    // integration.
+    let moving = cycle::step(
+        &mut ball,
+        BallDomain::Stuck,
+        &Vector3::new(0.0, 1.0, 0.0),
+        &opts,
+        None,
+    );
+    assert_eq!(moving.unwrap_err(), BallFailure::NotAtRest { t: 0.0 });
+}
+
+/// A ceiling below the apex: the "too high" witness fails the cycle at the closed-form time
+/// h(t) = ceiling, during the flight of the second cycle as well as the first.
+#[test]
+fn ball_hitting_the_ceiling_is_a_typed_failure_at_its_time() {
+    let ceiling = 0.3;
+    let mut ball = Ball::new(ceiling);
+    let opts = CycleOptions {
+        integrator: IntegratorOptions::default(),
+        max_duration: 10.0,
+    };
+    let expected = (V0 - (V0 * V0 - 2.0 * G * ceiling).sqrt()) / G;
+    let failure = cycle::step(
+        &mut ball,
+        BallDomain::Flight,
+        &Vector3::new(0.0, V0, 0.0),
+        &opts,
+        None,
+    )
+    .unwrap_err();
+    let BallFailure::TooHigh { t } = failure else {
+        panic!("expected the ceiling, got {failure:?}");
+    };
+    assert_close(t, expected, TOL, "time at the ceiling");
+
+    // The ceiling also fails a cycle that starts in "stuck": there the flight is the next
+    // cycle's (the launch closes the cycle), from its `x_next`, at the same time.
+    let run = cycle::step(&mut ball, BallDomain::Stuck, &Vector3::zeros(), &opts, None)
+        .expect("the dwell alone closes");
+    let failure = cycle::step(&mut ball, BallDomain::Flight, &run.x_next, &opts, None).unwrap_err();
+    let BallFailure::TooHigh { t } = failure else {
+        panic!("expected the ceiling, got {failure:?}");
+    };
+    assert_close(t, expected, TOL, "time at the ceiling after a dwell");
+}
+
+/// A `max_duration` shorter than the cycle is [`FlowFailure::TooLong`], whichever domain it
+/// falls in; invalid integrator options are [`FlowFailure::Options`].
+#[test]
+fn ball_flow_failures_convert_into_the_cycle_failure() {
+    let mut ball = Ball::new(HIGH_CEILING);
+    let x0 = Vector3::new(0.0, V0, 0.0);
+    let period = 2.0 * V0 / G + DWELL;
+    for max_duration in [0.5 * V0 / G, 2.0 * V0 / G + 0.5 * DWELL] {
+        let opts = CycleOptions {
+            integrator: IntegratorOptions::default(),
+            max_duration,
+        };
+        let failure = cycle::step(&mut ball, BallDomain::Flight, &x0, &opts, None).unwrap_err();
+        assert_eq!(
+            failure,
+            BallFailure::Flow(FlowFailure::TooLong { max_duration })
+        );
+    }
+    // Just long enough: the cycle closes.
+    let opts = CycleOptions {
+        integrator: IntegratorOptions::default(),
+        max_duration: period + 1e-6,
+    };
+    let run = cycle::step(&mut ball, BallDomain::Flight, &x0, &opts, None).expect("closes");
+    assert_close(run.duration(), period, TOL, "period");
+
+    let bad = CycleOptions {
+        integrator: IntegratorOptions {
+            rtol: -1.0,
+            ..IntegratorOptions::default()
+        },
+        max_duration: 10.0,
+    };
+    let failure = cycle::step(&mut ball, BallDomain::Flight, &x0, &bad, None).unwrap_err();
+    let BallFailure::Flow(FlowFailure::Options(e)) = failure else {
+        panic!("expected invalid options, got {failure:?}");
+    };
+    assert_eq!(e.field, "rtol");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The bilinear oscillator: a soft spring for x > 0, a stiff one for x < 0
+// ---------------------------------------------------------------------------------------------
+
+/// Angular frequency of the soft spring \[rad/s\].
+const OMEGA_SOFT: f64 = 2.0;
+/// Angular frequency of the stiff spring \[rad/s\].
+const OMEGA_STIFF: f64 = 5.0;
+/// Velocity at x = 0 \[m/s\].
+const SPEED: f64 = 1.5;
+
+/// A stretch limit the soft spring never reaches (finite: a witness's value must be) \[m\].
+const NO_LIMIT: f64 = 1e6;
+
+/// The oscillator's domains.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Spring {
+    /// x ≥ 0: ẍ = −ω₁² x.
+    Soft,
+    /// x ≤ 0: ẍ = −ω₂² x.
+    Stiff,
+}
+
+/// How the oscillator's cycle fails.
+#[derive(Debug, PartialEq)]
+enum SpringFailure {
+    /// The soft spring stretched beyond its limit at time `t`.
+    Overstretched {
+        /// Time \[s\].
+        t: f64,
+    },
+    /// The flow failed.
+    Flow(FlowFailure),
+}
+
+impl From<FlowFailure> for SpringFailure {
+    fn from(f: FlowFailure) -> Self {
+        SpringFailure::Flow(f)
+    }
+}
+
+/// One half of the oscillator over (x, v).
+struct Half {
+    /// Which half.
+    label: Spring,
+    /// Its angular frequency \[rad/s\].
+    omega: f64,
+    /// Largest x the spring takes (the soft half's "overstretched" witness) \[m\].
+    max_stretch: f64,
+    /// The crossing of x = 0 (to the other half, or closing the cycle), then, in the soft
+    /// half, "overstretched".
+    witnesses: [Witness<Spring, SpringFailure>; 2],
+}
+
+impl Half {
+    /// The soft half, ending at x falling through 0 into the stiff half.
+    fn soft(max_stretch: f64) -> Self {
+        Half {
+            label: Spring::Soft,
+            omega: OMEGA_SOFT,
+            max_stretch,
+            witnesses: [
+                Witness {
+                    name: "soft to stiff",
+                    spec: EventSpec::terminal(Direction::Falling).armed_when_positive(),
+                    crossing: Crossing::Transition {
+                        next: Some(Spring::Stiff),
+                    },
+                },
+                Witness {
+                    name: "overstretched",
+                    spec: EventSpec::terminal(Direction::Falling),
+                    crossing: Crossing::Failure(|t| SpringFailure::Overstretched { t }),
+                },
+            ],
+        }
+    }
+
+    /// The stiff half, ending at x rising through 0: the cycle closes there, or (`closes`
+    /// false) goes on in the soft half.
+    fn stiff(closes: bool) -> Self {
+        Half {
+            label: Spring::Stiff,
+            omega: OMEGA_STIFF,
+            max_stretch: NO_LIMIT,
+            witnesses: [
+                Witness {
+                    name: "stiff to soft",
+                    spec: EventSpec::terminal(Direction::Falling).armed_when_positive(),
+                    crossing: Crossing::Transition {
+                        next: if closes { None } else { Some(Spring::Soft) },
+                    },
+                },
+                // Unused placeholder, never listed by `witnesses()`.
+                Witness {
+                    name: "none",
+                    spec: EventSpec::terminal(Direction::Falling),
+                    crossing: Crossing::Transition { next: None },
+                },
+            ],
+        }
+    }
+
+    /// The sign of x inside this half.
+    fn side(&self) -> f64 {
+        match self.label {
+            Spring::Soft => 1.0,
+            Spring::Stiff => -1.0,
+        }
+    }
+}
+
+impl Domain<2> for Half {
+    type Label = Spring;
+    type Failure = SpringFailure;
+    type Reset = ();
+
+    fn label(&self) -> Spring {
+        self.label
+    }
+
+    fn witnesses(&self) -> &[Witness<Spring, SpringFailure>] {
+        match self.label {
+            Spring::Soft => &self.witnesses,
+            Spring::Stiff => &self.witnesses[..1],
+        }
+    }
+
+    fn flow(&self, _t: f64, x: &Vector2<f64>) -> Result<Vector2<f64>, String> {
+        Ok(Vector2::new(x[1], -self.omega * self.omega * x[0]))
+    }
+
+    fn witness_values(
+        &self,
+        _t: f64,
+        x: &Vector2<f64>,
+        _evaluation: Evaluation<'_, 2>,
+        out: &mut [f64],
+    ) -> f64 {
+        out[0] = self.side() * x[0];
+        if self.label == Spring::Soft {
+            out[1] = self.max_stretch - x[0];
+        }
+        0.0
+    }
+
+    fn reset(
+        &self,
+        witness: usize,
+        _t: f64,
+        x: &Vector2<f64>,
+        _entry: &Vector2<f64>,
+    ) -> Result<(Vector2<f64>, ()), SpringFailure> {
+        assert_eq!(witness, 0);
+        // Onto the switching surface x = 0 (the crossing is located to within the event
+        // tolerance past it), velocity unchanged.
+        Ok((Vector2::new(0.0, x[1]), ()))
+    }
+}
+
+/// The oscillator's two halves.
+struct Bilinear {
+    /// x ≥ 0.
+    soft: Half,
+    /// x ≤ 0.
+    stiff: Half,
+}
+
+impl Bilinear {
+    /// The oscillator; `closes`: whether the stiff half's crossing closes the cycle.
+    fn new(closes: bool, max_stretch: f64) -> Self {
+        Bilinear {
+            soft: Half::soft(max_stretch),
+            stiff: Half::stiff(closes),
+        }
+    }
+}
+
+impl Cycle<2> for Bilinear {
+    type Label = Spring;
+    type Failure = SpringFailure;
+    type Reset = ();
+
+    fn domain(
+        &mut self,
+        label: Spring,
+    ) -> &mut dyn Domain<2, Label = Spring, Failure = SpringFailure, Reset = ()> {
+        match label {
+            Spring::Soft => &mut self.soft,
+            Spring::Stiff => &mut self.stiff,
+        }
+    }
+}
+
+/// The closed-form state at time `t` of the cycle from (0, SPEED).
+fn oscillator_at(t: f64) -> Vector2<f64> {
+    let t_soft = PI / OMEGA_SOFT;
+    if t <= t_soft {
+        let w = OMEGA_SOFT;
+        Vector2::new(SPEED / w * (w * t).sin(), SPEED * (w * t).cos())
+    } else {
+        let (w, s) = (OMEGA_STIFF, t - t_soft);
+        Vector2::new(-SPEED / w * (w * s).sin(), -SPEED * (w * s).cos())
+    }
+}
+
+/// Half a period in each spring, checked five cycles in a row from each `x_next`, and the
+/// observer's dense output against the closed form.
+#[test]
+fn bilinear_oscillator_matches_closed_form_and_repeats() {
+    let mut spring = Bilinear::new(true, NO_LIMIT);
+    let opts = tight(100.0);
+    let (t_soft, t_stiff) = (PI / OMEGA_SOFT, PI / OMEGA_STIFF);
+    let mut x = Vector2::new(0.0, SPEED);
+    for k in 0..5 {
+        let mut steps: Vec<(Spring, DenseStep<2>)> = Vec::new();
+        let mut observe = |label: Spring, d: &DenseStep<2>| steps.push((label, *d));
+        let run = cycle::step(&mut spring, Spring::Soft, &x, &opts, Some(&mut observe))
+            .unwrap_or_else(|e| panic!("cycle {k}: {e:?}"));
+
+        let segments: Vec<_> = run.segments().collect();
+        let names: Vec<_> = segments.iter().map(|s| (s.domain, s.witness)).collect();
+        assert_eq!(
+            names,
+            [
+                (Spring::Soft, "soft to stiff"),
+                (Spring::Stiff, "stiff to soft")
+            ]
+        );
+        assert_close(segments[0].duration, t_soft, TOL, "soft half period");
+        assert_close(segments[1].start, t_soft, TOL, "switch time");
+        assert_close(segments[1].duration, t_stiff, TOL, "stiff half period");
+        assert_vec_close(
+            &segments[0].x_end,
+            &Vector2::new(0.0, -SPEED),
+            TOL,
+            "state at the switch",
+        );
+        assert_vec_close(
+            &segments[1].x_end,
+            &Vector2::new(0.0, SPEED),
+            TOL,
+            "state at the end",
+        );
+        assert_close(run.duration(), t_soft + t_stiff, TOL, "period");
+        assert_vec_close(&run.x_next, &Vector2::new(0.0, SPEED), TOL, "x_next");
+        assert_eq!(
+            run.x_next[0], 0.0,
+            "the reset lands on the switching surface"
+        );
+
+        // The observer saw the soft steps, then the stiff ones, back to back from 0 to the
+        // end of the cycle, each domain's last step cut at its crossing; the dense output
+        // follows the closed form.
+        let first_stiff = steps
+            .iter()
+            .position(|(l, _)| *l == Spring::Stiff)
+            .expect("stiff steps");
+        assert!(first_stiff > 0);
+        assert!(
+            steps[first_stiff..]
+                .iter()
+                .all(|(l, _)| *l == Spring::Stiff)
+        );
+        assert!(steps[first_stiff - 1].1.is_truncated());
+        assert!(steps.last().unwrap().1.is_truncated());
+        assert_eq!(steps[0].1.t_start(), 0.0);
+        assert_eq!(steps[first_stiff].1.t_start(), segments[1].start);
+        assert_eq!(steps.last().unwrap().1.t_end(), run.duration());
+        for pair in steps.windows(2) {
+            assert_eq!(pair[0].1.t_end(), pair[1].1.t_start(), "contiguous steps");
+        }
+        for (_, d) in &steps {
+            let t = 0.5 * (d.t_start() + d.t_end());
+            assert_vec_close(&d.eval(t), &oscillator_at(t), 1e-8, "dense output");
+        }
+        x = run.x_next;
+    }
+}
+
+/// The soft spring's stretch limit below the amplitude SPEED/ω₁: the typed failure at
+/// x(t) = limit, t = asin(limit ω₁ / SPEED)/ω₁.
+#[test]
+fn bilinear_oscillator_overstretched_at_its_time() {
+    let limit = 0.5 * SPEED / OMEGA_SOFT;
+    let mut spring = Bilinear::new(true, limit);
+    let failure = cycle::step(
+        &mut spring,
+        Spring::Soft,
+        &Vector2::new(0.0, SPEED),
+        &tight(100.0),
+        None,
+    )
+    .unwrap_err();
+    let SpringFailure::Overstretched { t } = failure else {
+        panic!("expected overstretched, got {failure:?}");
+    };
+    assert_close(t, (0.5_f64).asin() / OMEGA_SOFT, TOL, "time at the limit");
+}
+
+/// The stiff half leading back to the soft one: the cycle never closes, and the engine stops
+/// it after [`MAX_SEGMENTS`] segments with [`FlowFailure::TooManySegments`], not at its
+/// duration limit (which would take far more half periods).
+#[test]
+fn a_cycle_that_never_closes_is_too_many_segments() {
+    let mut spring = Bilinear::new(false, NO_LIMIT);
+    let max_duration = 100.0;
+    assert!(max_duration > MAX_SEGMENTS as f64 * PI / OMEGA_SOFT);
+    let mut labels = Vec::new();
+    let mut observe = |label: Spring, _d: &DenseStep<2>| {
+        if labels.last() != Some(&label) {
+            labels.push(label);
+        }
+    };
+    let failure = cycle::step(
+        &mut spring,
+        Spring::Soft,
+        &Vector2::new(0.0, SPEED),
+        &tight(max_duration),
+        Some(&mut observe),
+    )
+    .unwrap_err();
+    assert_eq!(
+        failure,
+        SpringFailure::Flow(FlowFailure::TooManySegments { max: MAX_SEGMENTS })
+    );
+    // It went back and forth MAX_SEGMENTS times.
+    let expected: Vec<_> = (0..MAX_SEGMENTS)
+        .map(|i| {
+            if i % 2 == 0 {
+                Spring::Soft
+            } else {
+                Spring::Stiff
+            }
+        })
+        .collect();
+    assert_eq!(labels, expected);
+}
+
+/// A `max_duration` that ends inside the second domain: [`FlowFailure::TooLong`].
+#[test]
+fn bilinear_oscillator_too_long() {
+    let mut spring = Bilinear::new(true, NO_LIMIT);
+    let max_duration = PI / OMEGA_SOFT + 0.5 * PI / OMEGA_STIFF;
+    let failure = cycle::step(
+        &mut spring,
+        Spring::Soft,
+        &Vector2::new(0.0, SPEED),
+        &tight(max_duration),
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(
+        failure,
+        SpringFailure::Flow(FlowFailure::TooLong { max_duration })
+    );
+}
