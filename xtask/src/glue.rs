@@ -191,6 +191,18 @@ pub(crate) fn model_type(spec: &ModelSpec, n: usize) -> String {
     fn swing_foot_bottom_jacobian(&self, q: &{qv}) -> SMatrix<f64, 2, {n}> {{
         {swing}_jacobian(&self.params, q)
     }}
+    fn swing_rolling_constraint(&self, q: &{qv}) -> Vector2<f64> {{
+        swing_rolling(&self.params, q)
+    }}
+    fn swing_rolling_jacobian(&self, q: &{qv}) -> SMatrix<f64, 2, {n}> {{
+        swing_rolling_jacobian(&self.params, q)
+    }}
+    fn swing_rolling_jdot_qdot(&self, q: &{qv}, dq: &{qv}) -> Vector2<f64> {{
+        swing_rolling_jdot_qdot(&self.params, q, dq)
+    }}
+    fn swing_rolling_kinematics(&self, q: &{qv}, dq: &{qv}) -> (Vector2<f64>, SMatrix<f64, 2, {n}>, Vector2<f64>) {{
+        swing_rolling_kinematics(&self.params, q, dq)
+    }}
     fn mass_moment(&self, q: &{qv}) -> Vector2<f64> {{
         mass_moment(&self.params, q)
     }}

@@ -14,7 +14,10 @@
 //! * kinetic and potential energy;
 //! * positions, Jacobians and `J̇q̇ = Σᵢⱼ ∂²p/∂qᵢ∂qⱼ q̇ᵢ q̇ⱼ` of named points;
 //! * the extended (floating-base) mass matrix `D_e` and the Jacobian `E` of the swing contact,
-//!   for the impact map (docs/hybrid.md).
+//!   for the impact map (docs/hybrid.md);
+//! * the same swing contact function over q in single support (the point `swing_rolling`): its
+//!   Jacobian J maps q̇ to the velocity of the swing foot's material point at the contact, for
+//!   a second foot rolling on the ground (docs/model.md, "The second foot's rolling contact").
 
 use crate::sym::{Arena, Id, Q};
 
@@ -42,7 +45,11 @@ pub(crate) struct Point {
 pub(crate) struct Chain {
     pub bodies: Vec<Body>,
     pub points: Vec<Point>,
-    /// The swing foot's contact function; its Jacobian is the impact constraint `E`.
+    /// The swing foot's contact function; its Jacobian is the impact constraint `E`. Over q
+    /// (the chain with the stance base following from q) it is also the rolling constraint of
+    /// the second foot: (x(C) + R·φ, y(C)) with C the foot's centre of curvature and φ its
+    /// counter-clockwise absolute angle (the point foot itself for point feet), constant while
+    /// the foot rolls without slip.
     pub swing_contact: [Id; 2],
 }
 
@@ -106,6 +113,39 @@ fn mass_matrix_of(a: &mut Arena, bodies: &[Body], coords: &[Id]) -> Vec<Vec<Id>>
         }
     }
     d
+}
+
+/// Position and, when `p.kinematics`, the Jacobian ∂p/∂q and J̇q̇ = Σᵢⱼ ∂²p/∂qᵢ∂qⱼ q̇ᵢ q̇ⱼ of a point.
+fn derive_point(a: &mut Arena, p: &Point, coords: &[Id], vels: &[Id]) -> DerivedPoint {
+    let n = coords.len();
+    let (jac, jdq) = if p.kinematics {
+        let jac: Vec<[Id; 2]> = coords
+            .iter()
+            .map(|&q| [a.diff(p.position[0], q), a.diff(p.position[1], q)])
+            .collect();
+        let mut jdq = [a.zero(), a.zero()];
+        for (axis, slot) in jdq.iter_mut().enumerate() {
+            let mut parts = Vec::new();
+            for i in 0..n {
+                for j in 0..n {
+                    let h = a.diff(jac[j][axis], coords[i]);
+                    let hi = a.mul(h, vels[i]);
+                    parts.push(a.mul(hi, vels[j]));
+                }
+            }
+            *slot = a.sum(&parts);
+        }
+        (Some(jac), Some(jdq))
+    } else {
+        (None, None)
+    };
+    DerivedPoint {
+        name: p.name,
+        doc: p.doc,
+        position: p.position,
+        jacobian: jac,
+        jdot_qdot: jdq,
+    }
 }
 
 /// Derive everything from the constrained chain (`chain`) and the extended chain (`ext`).
@@ -201,34 +241,7 @@ pub(crate) fn derive(
         kinematics: true,
     };
     for p in chain.points.iter().chain(std::iter::once(&moment_point)) {
-        let (jac, jdq) = if p.kinematics {
-            let jac: Vec<[Id; 2]> = coords
-                .iter()
-                .map(|&q| [a.diff(p.position[0], q), a.diff(p.position[1], q)])
-                .collect();
-            let mut jdq = [a.zero(), a.zero()];
-            for (axis, slot) in jdq.iter_mut().enumerate() {
-                let mut parts = Vec::new();
-                for i in 0..n {
-                    for j in 0..n {
-                        let h = a.diff(jac[j][axis], coords[i]);
-                        let hi = a.mul(h, vels[i]);
-                        parts.push(a.mul(hi, vels[j]));
-                    }
-                }
-                *slot = a.sum(&parts);
-            }
-            (Some(jac), Some(jdq))
-        } else {
-            (None, None)
-        };
-        points.push(DerivedPoint {
-            name: p.name,
-            doc: p.doc,
-            position: p.position,
-            jacobian: jac,
-            jdot_qdot: jdq,
-        });
+        points.push(derive_point(a, p, coords, vels));
     }
 
     // Extended model for the impact map.
@@ -265,6 +278,16 @@ pub(crate) fn derive(
         h_parts.push(a.add(lin, rot));
     }
     let extended_angular_momentum = a.sum(&h_parts);
+
+    // The swing foot's rolling constraint in single support, derived last so that the nodes of
+    // everything above (and the text emitted from them) are those they were without it.
+    let rolling = Point {
+        name: "swing_rolling",
+        doc: "Rolling constraint of the swing foot, (x(C) + R·φ, y(C)) with C its centre of curvature and φ its counter-clockwise absolute angle (the foot point itself for point feet): constant while the foot rolls on the ground without slip. Its Jacobian J maps q̇ to the velocity of the foot's material point at the contact, C − (0, R) (tangential, normal) [m].",
+        position: chain.swing_contact,
+        kinematics: true,
+    };
+    points.push(derive_point(a, &rolling, coords, vels));
 
     Derived {
         n,

@@ -135,6 +135,48 @@ pub trait Model<const N: usize, const NE: usize>: Clone + Send + Sync {
     fn swing_foot_bottom(&self, q: &SVector<f64, N>) -> Vector2<f64>;
     /// ∂(swing foot lowest point)/∂q.
     fn swing_foot_bottom_jacobian(&self, q: &SVector<f64, N>) -> SMatrix<f64, 2, N>;
+
+    /// The swing foot's rolling-contact point on flat ground: the lowest point of its circle,
+    /// `P = C − (0, R)` with `C` the centre of curvature and `R` [`Model::foot_radius`] (the foot
+    /// point itself for point feet). The same point as [`Model::swing_foot_bottom`]; its
+    /// Jacobian is the *geometric* point's, which moves along the ground as the foot rolls,
+    /// unlike the material point of [`Model::swing_rolling_jacobian`].
+    fn swing_contact_point(&self, q: &SVector<f64, N>) -> Vector2<f64> {
+        self.swing_foot_bottom(q)
+    }
+    /// The swing foot's rolling constraint `ρ(q) = (x(C) + R·φ, y(C))`, with `C` the centre of
+    /// curvature, `R` the foot radius and `φ` the foot's absolute orientation, counter-clockwise
+    /// positive (human6: `φ_sw = q1 + q2 + q4 + q6`; round-foot walker: `φ = −(θ_sw − γ)`; point
+    /// feet: `R = 0` and `ρ` is the foot point). `ρ` stays constant while the foot rolls on the
+    /// ground without slip: `x(C) + R·φ` is where the centre would be with the foot turned
+    /// back to `φ = 0`, and `y(C)` is `R` plus the contact point's height. It is the function
+    /// whose Jacobian over the extended coordinates is [`Model::swing_contact_jacobian`].
+    fn swing_rolling_constraint(&self, q: &SVector<f64, N>) -> Vector2<f64>;
+    /// Jacobian `J = ∂ρ/∂q` (2 × N) of [`Model::swing_rolling_constraint`] in single support (the
+    /// stance foot pinned or rolling). `J q̇ = (ẋ_C + R·φ̇, ẏ_C)` is the velocity of the swing
+    /// foot's material point at the contact point `C − (0, R)` (tangential, normal): zero when
+    /// the foot rolls without slip, so that a foot rolling forward (`ẋ_C > 0`) turns clockwise
+    /// (`φ̇ = −ẋ_C / R`), as the stance foot's `C_st = (−R·φ_st, R)` does. Equal to
+    /// `E·[I; J_base]`, E the impact's [`Model::swing_contact_jacobian`] and `J_base` the
+    /// [`Model::stance_base_jacobian`].
+    fn swing_rolling_jacobian(&self, q: &SVector<f64, N>) -> SMatrix<f64, 2, N>;
+    /// `J̇(q, q̇) q̇` of [`Model::swing_rolling_jacobian`]: the constraint's acceleration is
+    /// `J q̈ + J̇ q̇`, so the foot keeps rolling when `J q̈ = −J̇ q̇`.
+    fn swing_rolling_jdot_qdot(&self, q: &SVector<f64, N>, dq: &SVector<f64, N>) -> Vector2<f64>;
+    /// [`Model::swing_rolling_constraint`], [`Model::swing_rolling_jacobian`] and
+    /// [`Model::swing_rolling_jdot_qdot`] computed together; the generated models compute them in
+    /// one pass over shared sines and cosines, each equal to the separate function's value.
+    fn swing_rolling_kinematics(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> (Vector2<f64>, SMatrix<f64, 2, N>, Vector2<f64>) {
+        (
+            self.swing_rolling_constraint(q),
+            self.swing_rolling_jacobian(q),
+            self.swing_rolling_jdot_qdot(q, dq),
+        )
+    }
     /// First mass moment Σ mᵢ pᵢ (total mass × centre of mass).
     fn mass_moment(&self, q: &SVector<f64, N>) -> Vector2<f64>;
     /// ∂(mass moment)/∂q.

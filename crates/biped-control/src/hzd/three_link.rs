@@ -291,6 +291,22 @@ impl Model<3, 5> for SwitchingAngleThreeLink {
     fn swing_foot_bottom_jacobian(&self, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
         self.model.swing_foot_bottom_jacobian(q)
     }
+    fn swing_rolling_constraint(&self, q: &SVector<f64, 3>) -> Vector2<f64> {
+        self.model.swing_rolling_constraint(q)
+    }
+    fn swing_rolling_jacobian(&self, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
+        self.model.swing_rolling_jacobian(q)
+    }
+    fn swing_rolling_jdot_qdot(&self, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
+        self.model.swing_rolling_jdot_qdot(q, dq)
+    }
+    fn swing_rolling_kinematics(
+        &self,
+        q: &SVector<f64, 3>,
+        dq: &SVector<f64, 3>,
+    ) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+        self.model.swing_rolling_kinematics(q, dq)
+    }
     fn mass_moment(&self, q: &SVector<f64, 3>) -> Vector2<f64> {
         self.model.mass_moment(q)
     }

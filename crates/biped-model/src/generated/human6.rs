@@ -200,6 +200,18 @@ impl crate::Model<6, 8> for Human6 {
     fn swing_foot_bottom_jacobian(&self, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
         swing_foot_bottom_jacobian(&self.params, q)
     }
+    fn swing_rolling_constraint(&self, q: &SVector<f64, 6>) -> Vector2<f64> {
+        swing_rolling(&self.params, q)
+    }
+    fn swing_rolling_jacobian(&self, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
+        swing_rolling_jacobian(&self.params, q)
+    }
+    fn swing_rolling_jdot_qdot(&self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> Vector2<f64> {
+        swing_rolling_jdot_qdot(&self.params, q, dq)
+    }
+    fn swing_rolling_kinematics(&self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+        swing_rolling_kinematics(&self.params, q, dq)
+    }
     fn mass_moment(&self, q: &SVector<f64, 6>) -> Vector2<f64> {
         mass_moment(&self.params, q)
     }
@@ -2008,6 +2020,142 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64,
     j[(1, 5)] = x2829;
     b[0] = ((((((2.0 * dq[0] * dq[0] * p.m_foot * p.ankle_offset * sa6 - dq[0] * dq[0] * p.m_foot * p.foot_com_offset * sa4) + (2.0 * dq[0] * dq[0] * p.m_shank * p.ankle_offset * sa6)) + ((2.0 * dq[0] * dq[0] * p.m_shank * p.l_shank * sa2 - dq[0] * dq[0] * p.m_shank * p.c_shank * sa2) + (2.0 * dq[0] * dq[0] * p.m_thigh * p.ankle_offset * sa6))) + (((2.0 * dq[0] * dq[0] * p.m_thigh * p.l_shank * sa2 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_thigh * sa0) + (-dq[0] * dq[0] * p.m_thigh * p.c_thigh * sa0)) + (-dq[0] * dq[0] * p.m_thigh * p.c_thigh * sa8 + dq[0] * dq[0] * p.m_shank * p.l_thigh * sa0))) + ((((-dq[0] * dq[0] * p.m_shank * p.l_thigh * sa8 - dq[0] * dq[0] * p.m_shank * p.c_shank * sa10) + (dq[0] * dq[0] * p.m_foot * p.l_shank * sa2)) + (dq[0] * dq[0] * p.m_foot * p.l_thigh * sa0 - dq[0] * dq[0] * p.m_foot * p.l_thigh * sa8)) + (((-dq[0] * dq[0] * p.m_foot * p.l_shank * sa10 - dq[0] * dq[0] * p.m_foot * p.foot_com_offset * sa12) + (dq[0] * dq[0] * p.m_hat * p.ankle_offset * sa6)) + (dq[0] * dq[0] * p.m_hat * p.l_shank * sa2 + dq[0] * dq[0] * p.m_hat * p.l_thigh * sa0)))) + (((((-2.0 * dq[0] * dq[1] * p.m_thigh * p.c_thigh * sa8 - 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * sa8) + (-2.0 * dq[0] * dq[1] * p.m_shank * p.c_shank * sa10)) + (-2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * sa8 - 2.0 * dq[0] * dq[1] * p.m_foot * p.l_shank * sa10)) + (((-2.0 * dq[0] * dq[1] * p.m_foot * p.foot_com_offset * sa12 + 4.0 * dq[0] * dq[2] * p.m_foot * p.ankle_offset * sa6) + (-2.0 * dq[0] * dq[2] * p.m_foot * p.foot_com_offset * sa4)) + (4.0 * dq[0] * dq[2] * p.m_shank * p.ankle_offset * sa6 + 4.0 * dq[0] * dq[2] * p.m_shank * p.l_shank * sa2))) + ((((-2.0 * dq[0] * dq[2] * p.m_shank * p.c_shank * sa2 + 4.0 * dq[0] * dq[2] * p.m_thigh * p.ankle_offset * sa6) + (4.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * sa2)) + (2.0 * dq[0] * dq[2] * p.m_foot * p.l_shank * sa2 + 2.0 * dq[0] * dq[2] * p.m_hat * p.ankle_offset * sa6)) + (((2.0 * dq[0] * dq[2] * p.m_hat * p.l_shank * sa2 - 2.0 * dq[0] * dq[3] * p.m_shank * p.c_shank * sa10) + (-2.0 * dq[0] * dq[3] * p.m_foot * p.l_shank * sa10)) + (-2.0 * dq[0] * dq[3] * p.m_foot * p.foot_com_offset * sa12 + 4.0 * dq[0] * dq[4] * p.m_foot * p.ankle_offset * sa6))))) + ((((((-2.0 * dq[0] * dq[4] * p.m_foot * p.foot_com_offset * sa4 + 4.0 * dq[0] * dq[4] * p.m_shank * p.ankle_offset * sa6) + (4.0 * dq[0] * dq[4] * p.m_thigh * p.ankle_offset * sa6)) + (2.0 * dq[0] * dq[4] * p.m_hat * p.ankle_offset * sa6 - 2.0 * dq[0] * dq[5] * p.m_foot * p.foot_com_offset * sa12)) + (((-dq[1] * dq[1] * p.m_thigh * p.c_thigh * sa8 - dq[1] * dq[1] * p.m_shank * p.l_thigh * sa8) + (-dq[1] * dq[1] * p.m_shank * p.c_shank * sa10)) + (-dq[1] * dq[1] * p.m_foot * p.l_thigh * sa8 - dq[1] * dq[1] * p.m_foot * p.l_shank * sa10))) + ((((-dq[1] * dq[1] * p.m_foot * p.foot_com_offset * sa12 - 2.0 * dq[1] * dq[3] * p.m_shank * p.c_shank * sa10) + (-2.0 * dq[1] * dq[3] * p.m_foot * p.l_shank * sa10)) + (-2.0 * dq[1] * dq[3] * p.m_foot * p.foot_com_offset * sa12 - 2.0 * dq[1] * dq[5] * p.m_foot * p.foot_com_offset * sa12)) + (((2.0 * dq[2] * dq[2] * p.m_foot * p.ankle_offset * sa6 - dq[2] * dq[2] * p.m_foot * p.foot_com_offset * sa4) + (2.0 * dq[2] * dq[2] * p.m_shank * p.ankle_offset * sa6)) + (2.0 * dq[2] * dq[2] * p.m_shank * p.l_shank * sa2 - dq[2] * dq[2] * p.m_shank * p.c_shank * sa2)))) + (((((2.0 * dq[2] * dq[2] * p.m_thigh * p.ankle_offset * sa6 + 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_shank * sa2) + (dq[2] * dq[2] * p.m_foot * p.l_shank * sa2)) + (dq[2] * dq[2] * p.m_hat * p.ankle_offset * sa6 + dq[2] * dq[2] * p.m_hat * p.l_shank * sa2)) + (((4.0 * dq[2] * dq[4] * p.m_foot * p.ankle_offset * sa6 - 2.0 * dq[2] * dq[4] * p.m_foot * p.foot_com_offset * sa4) + (4.0 * dq[2] * dq[4] * p.m_shank * p.ankle_offset * sa6)) + (4.0 * dq[2] * dq[4] * p.m_thigh * p.ankle_offset * sa6 + 2.0 * dq[2] * dq[4] * p.m_hat * p.ankle_offset * sa6))) + ((((-dq[3] * dq[3] * p.m_shank * p.c_shank * sa10 - dq[3] * dq[3] * p.m_foot * p.l_shank * sa10) + (-dq[3] * dq[3] * p.m_foot * p.foot_com_offset * sa12)) + (-2.0 * dq[3] * dq[5] * p.m_foot * p.foot_com_offset * sa12 + 2.0 * dq[4] * dq[4] * p.m_foot * p.ankle_offset * sa6)) + (((-dq[4] * dq[4] * p.m_foot * p.foot_com_offset * sa4 + 2.0 * dq[4] * dq[4] * p.m_shank * p.ankle_offset * sa6) + (2.0 * dq[4] * dq[4] * p.m_thigh * p.ankle_offset * sa6)) + (dq[4] * dq[4] * p.m_hat * p.ankle_offset * sa6 - dq[5] * dq[5] * p.m_foot * p.foot_com_offset * sa12)))));
     b[1] = ((((((-2.0 * dq[0] * dq[0] * p.m_foot * p.ankle_offset * ca6 + dq[0] * dq[0] * p.m_foot * p.foot_com_offset * ca4) + (-2.0 * dq[0] * dq[0] * p.m_shank * p.ankle_offset * ca6)) + ((-2.0 * dq[0] * dq[0] * p.m_shank * p.l_shank * ca2 + dq[0] * dq[0] * p.m_shank * p.c_shank * ca2) + (-2.0 * dq[0] * dq[0] * p.m_thigh * p.ankle_offset * ca6))) + (((-2.0 * dq[0] * dq[0] * p.m_thigh * p.l_shank * ca2 - 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_thigh * ca0) + (dq[0] * dq[0] * p.m_thigh * p.c_thigh * ca0)) + (dq[0] * dq[0] * p.m_thigh * p.c_thigh * ca8 - dq[0] * dq[0] * p.m_shank * p.l_thigh * ca0))) + ((((dq[0] * dq[0] * p.m_shank * p.l_thigh * ca8 + dq[0] * dq[0] * p.m_shank * p.c_shank * ca10) + (-dq[0] * dq[0] * p.m_foot * p.l_shank * ca2)) + (-dq[0] * dq[0] * p.m_foot * p.l_thigh * ca0 + dq[0] * dq[0] * p.m_foot * p.l_thigh * ca8)) + (((dq[0] * dq[0] * p.m_foot * p.l_shank * ca10 + dq[0] * dq[0] * p.m_foot * p.foot_com_offset * ca12) + (-dq[0] * dq[0] * p.m_hat * p.ankle_offset * ca6)) + (-dq[0] * dq[0] * p.m_hat * p.l_shank * ca2 - dq[0] * dq[0] * p.m_hat * p.l_thigh * ca0)))) + (((((2.0 * dq[0] * dq[1] * p.m_thigh * p.c_thigh * ca8 + 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * ca8) + (2.0 * dq[0] * dq[1] * p.m_shank * p.c_shank * ca10)) + (2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * ca8 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_shank * ca10)) + (((2.0 * dq[0] * dq[1] * p.m_foot * p.foot_com_offset * ca12 - 4.0 * dq[0] * dq[2] * p.m_foot * p.ankle_offset * ca6) + (2.0 * dq[0] * dq[2] * p.m_foot * p.foot_com_offset * ca4)) + (-4.0 * dq[0] * dq[2] * p.m_shank * p.ankle_offset * ca6 - 4.0 * dq[0] * dq[2] * p.m_shank * p.l_shank * ca2))) + ((((2.0 * dq[0] * dq[2] * p.m_shank * p.c_shank * ca2 - 4.0 * dq[0] * dq[2] * p.m_thigh * p.ankle_offset * ca6) + (-4.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * ca2)) + (-2.0 * dq[0] * dq[2] * p.m_foot * p.l_shank * ca2 - 2.0 * dq[0] * dq[2] * p.m_hat * p.ankle_offset * ca6)) + (((-2.0 * dq[0] * dq[2] * p.m_hat * p.l_shank * ca2 + 2.0 * dq[0] * dq[3] * p.m_shank * p.c_shank * ca10) + (2.0 * dq[0] * dq[3] * p.m_foot * p.l_shank * ca10)) + (2.0 * dq[0] * dq[3] * p.m_foot * p.foot_com_offset * ca12 - 4.0 * dq[0] * dq[4] * p.m_foot * p.ankle_offset * ca6))))) + ((((((2.0 * dq[0] * dq[4] * p.m_foot * p.foot_com_offset * ca4 - 4.0 * dq[0] * dq[4] * p.m_shank * p.ankle_offset * ca6) + (-4.0 * dq[0] * dq[4] * p.m_thigh * p.ankle_offset * ca6)) + (-2.0 * dq[0] * dq[4] * p.m_hat * p.ankle_offset * ca6 + 2.0 * dq[0] * dq[5] * p.m_foot * p.foot_com_offset * ca12)) + (((dq[1] * dq[1] * p.m_thigh * p.c_thigh * ca8 + dq[1] * dq[1] * p.m_shank * p.l_thigh * ca8) + (dq[1] * dq[1] * p.m_shank * p.c_shank * ca10)) + (dq[1] * dq[1] * p.m_foot * p.l_thigh * ca8 + dq[1] * dq[1] * p.m_foot * p.l_shank * ca10))) + ((((dq[1] * dq[1] * p.m_foot * p.foot_com_offset * ca12 + 2.0 * dq[1] * dq[3] * p.m_shank * p.c_shank * ca10) + (2.0 * dq[1] * dq[3] * p.m_foot * p.l_shank * ca10)) + (2.0 * dq[1] * dq[3] * p.m_foot * p.foot_com_offset * ca12 + 2.0 * dq[1] * dq[5] * p.m_foot * p.foot_com_offset * ca12)) + (((-2.0 * dq[2] * dq[2] * p.m_foot * p.ankle_offset * ca6 + dq[2] * dq[2] * p.m_foot * p.foot_com_offset * ca4) + (-2.0 * dq[2] * dq[2] * p.m_shank * p.ankle_offset * ca6)) + (-2.0 * dq[2] * dq[2] * p.m_shank * p.l_shank * ca2 + dq[2] * dq[2] * p.m_shank * p.c_shank * ca2)))) + (((((-2.0 * dq[2] * dq[2] * p.m_thigh * p.ankle_offset * ca6 - 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_shank * ca2) + (-dq[2] * dq[2] * p.m_foot * p.l_shank * ca2)) + (-dq[2] * dq[2] * p.m_hat * p.ankle_offset * ca6 - dq[2] * dq[2] * p.m_hat * p.l_shank * ca2)) + (((-4.0 * dq[2] * dq[4] * p.m_foot * p.ankle_offset * ca6 + 2.0 * dq[2] * dq[4] * p.m_foot * p.foot_com_offset * ca4) + (-4.0 * dq[2] * dq[4] * p.m_shank * p.ankle_offset * ca6)) + (-4.0 * dq[2] * dq[4] * p.m_thigh * p.ankle_offset * ca6 - 2.0 * dq[2] * dq[4] * p.m_hat * p.ankle_offset * ca6))) + ((((dq[3] * dq[3] * p.m_shank * p.c_shank * ca10 + dq[3] * dq[3] * p.m_foot * p.l_shank * ca10) + (dq[3] * dq[3] * p.m_foot * p.foot_com_offset * ca12)) + (2.0 * dq[3] * dq[5] * p.m_foot * p.foot_com_offset * ca12 - 2.0 * dq[4] * dq[4] * p.m_foot * p.ankle_offset * ca6)) + (((dq[4] * dq[4] * p.m_foot * p.foot_com_offset * ca4 - 2.0 * dq[4] * dq[4] * p.m_shank * p.ankle_offset * ca6) + (-2.0 * dq[4] * dq[4] * p.m_thigh * p.ankle_offset * ca6)) + (-dq[4] * dq[4] * p.m_hat * p.ankle_offset * ca6 + dq[5] * dq[5] * p.m_foot * p.foot_com_offset * ca12)))));
+    (r, j, b)
+}
+
+/// Rolling constraint of the swing foot, (x(C) + R·φ, y(C)) with C its centre of curvature and φ its counter-clockwise absolute angle (the foot point itself for point feet): constant while the foot rolls on the ground without slip. Its Jacobian J maps q̇ to the velocity of the foot's material point at the contact, C − (0, R) (tangential, normal) \[m\].
+pub fn swing_rolling(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
+    let mut r = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
+    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
+    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
+    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
+    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
+    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
+    let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
+    r[0] = (((-q[2] * p.radius - q[4] * p.radius) + (-p.ankle_offset * sa6)) + ((-p.l_shank * sa2 - p.l_thigh * sa0) + (p.l_thigh * sa8))) + (((p.l_shank * sa10 + p.ankle_offset * sa13) + (q[1] * p.radius)) + (q[3] * p.radius + q[5] * p.radius));
+    r[1] = ((p.radius + p.ankle_offset * ca6) + (p.l_shank * ca2 + p.l_thigh * ca0)) + ((-p.l_thigh * ca8 - p.l_shank * ca10) + (-p.ankle_offset * ca13));
+    r
+}
+
+/// Jacobian ∂p/∂q of [`swing_rolling`].
+pub fn swing_rolling_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
+    let mut j = SMatrix::<f64, 2, 6>::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
+    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
+    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
+    let x78 = p.ankle_offset * ca6;
+    let x83 = p.l_shank * ca2;
+    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
+    let x93 = p.l_thigh * ca8;
+    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
+    let x99 = p.l_shank * ca10;
+    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
+    let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
+    let x105 = p.ankle_offset * ca13;
+    let x76 = p.ankle_offset * sa6;
+    let x81 = p.l_shank * sa2;
+    let x92 = p.l_thigh * sa8;
+    let x98 = p.l_shank * sa10;
+    let x104 = p.ankle_offset * sa13;
+    j[(0, 0)] = ((-x78 - x83) + (-p.l_thigh * ca0)) + ((x93 + x99) + (x105));
+    j[(1, 0)] = ((-x76 - x81) + (-p.l_thigh * sa0)) + ((x92 + x98) + (x104));
+    j[(0, 1)] = (p.radius + x93) + (x99 + x105);
+    j[(1, 1)] = (x92 + x98) + (x104);
+    j[(0, 2)] = (-p.radius - x78) + (-x83);
+    j[(1, 2)] = -x76 - x81;
+    j[(0, 3)] = (p.radius + x99) + (x105);
+    j[(1, 3)] = x98 + x104;
+    j[(0, 4)] = -p.radius - x78;
+    j[(1, 4)] = -x76;
+    j[(0, 5)] = p.radius + x105;
+    j[(1, 5)] = x104;
+    j
+}
+
+/// J̇(q, q̇) q̇ of [`swing_rolling`]: its acceleration is J q̈ + J̇ q̇.
+pub fn swing_rolling_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> Vector2<f64> {
+    let mut r = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
+    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
+    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
+    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
+    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
+    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
+    let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
+    r[0] = ((((dq[0] * dq[0] * p.ankle_offset * sa6 + dq[0] * dq[0] * p.l_shank * sa2) + (dq[0] * dq[0] * p.l_thigh * sa0 + 2.0 * dq[0] * dq[2] * p.ankle_offset * sa6)) + ((2.0 * dq[0] * dq[2] * p.l_shank * sa2 + 2.0 * dq[0] * dq[4] * p.ankle_offset * sa6) + (dq[2] * dq[2] * p.ankle_offset * sa6 + dq[2] * dq[2] * p.l_shank * sa2))) + (((2.0 * dq[2] * dq[4] * p.ankle_offset * sa6 + dq[4] * dq[4] * p.ankle_offset * sa6) + (-dq[0] * dq[0] * p.l_thigh * sa8 - dq[0] * dq[0] * p.l_shank * sa10)) + ((-dq[0] * dq[0] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[1] * p.l_thigh * sa8) + (-2.0 * dq[0] * dq[1] * p.l_shank * sa10)))) + ((((-2.0 * dq[0] * dq[1] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[3] * p.l_shank * sa10) + (-2.0 * dq[0] * dq[3] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[5] * p.ankle_offset * sa13)) + ((-dq[1] * dq[1] * p.l_thigh * sa8 - dq[1] * dq[1] * p.l_shank * sa10) + (-dq[1] * dq[1] * p.ankle_offset * sa13))) + (((-2.0 * dq[1] * dq[3] * p.l_shank * sa10 - 2.0 * dq[1] * dq[3] * p.ankle_offset * sa13) + (-2.0 * dq[1] * dq[5] * p.ankle_offset * sa13 - dq[3] * dq[3] * p.l_shank * sa10)) + ((-dq[3] * dq[3] * p.ankle_offset * sa13 - 2.0 * dq[3] * dq[5] * p.ankle_offset * sa13) + (-dq[5] * dq[5] * p.ankle_offset * sa13))));
+    r[1] = ((((-dq[0] * dq[0] * p.ankle_offset * ca6 - dq[0] * dq[0] * p.l_shank * ca2) + (-dq[0] * dq[0] * p.l_thigh * ca0 - 2.0 * dq[0] * dq[2] * p.ankle_offset * ca6)) + ((-2.0 * dq[0] * dq[2] * p.l_shank * ca2 - 2.0 * dq[0] * dq[4] * p.ankle_offset * ca6) + (-dq[2] * dq[2] * p.ankle_offset * ca6 - dq[2] * dq[2] * p.l_shank * ca2))) + (((-2.0 * dq[2] * dq[4] * p.ankle_offset * ca6 - dq[4] * dq[4] * p.ankle_offset * ca6) + (dq[0] * dq[0] * p.l_thigh * ca8 + dq[0] * dq[0] * p.l_shank * ca10)) + ((dq[0] * dq[0] * p.ankle_offset * ca13 + 2.0 * dq[0] * dq[1] * p.l_thigh * ca8) + (2.0 * dq[0] * dq[1] * p.l_shank * ca10)))) + ((((2.0 * dq[0] * dq[1] * p.ankle_offset * ca13 + 2.0 * dq[0] * dq[3] * p.l_shank * ca10) + (2.0 * dq[0] * dq[3] * p.ankle_offset * ca13 + 2.0 * dq[0] * dq[5] * p.ankle_offset * ca13)) + ((dq[1] * dq[1] * p.l_thigh * ca8 + dq[1] * dq[1] * p.l_shank * ca10) + (dq[1] * dq[1] * p.ankle_offset * ca13))) + (((2.0 * dq[1] * dq[3] * p.l_shank * ca10 + 2.0 * dq[1] * dq[3] * p.ankle_offset * ca13) + (2.0 * dq[1] * dq[5] * p.ankle_offset * ca13 + dq[3] * dq[3] * p.l_shank * ca10)) + ((dq[3] * dq[3] * p.ankle_offset * ca13 + 2.0 * dq[3] * dq[5] * p.ankle_offset * ca13) + (dq[5] * dq[5] * p.ankle_offset * ca13))));
+    r
+}
+
+/// Position, Jacobian and J̇q̇ of [`swing_rolling`] together (shared subexpressions).
+pub fn swing_rolling_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 6>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
+    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
+    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
+    let x76 = p.ankle_offset * sa6;
+    let x81 = p.l_shank * sa2;
+    let x86 = p.l_thigh * sa0;
+    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
+    let x92 = p.l_thigh * sa8;
+    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
+    let x98 = p.l_shank * sa10;
+    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
+    let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
+    let x104 = p.ankle_offset * sa13;
+    let x78 = p.ankle_offset * ca6;
+    let x83 = p.l_shank * ca2;
+    let x88 = p.l_thigh * ca0;
+    let x93 = p.l_thigh * ca8;
+    let x99 = p.l_shank * ca10;
+    let x105 = p.ankle_offset * ca13;
+    r[0] = (((-q[2] * p.radius - q[4] * p.radius) + (-x76)) + ((-x81 - x86) + (x92))) + (((x98 + x104) + (q[1] * p.radius)) + (q[3] * p.radius + q[5] * p.radius));
+    r[1] = ((p.radius + x78) + (x83 + x88)) + ((-x93 - x99) + (-x105));
+    j[(0, 0)] = ((-x78 - x83) + (-x88)) + ((x93 + x99) + (x105));
+    j[(1, 0)] = ((-x76 - x81) + (-x86)) + ((x92 + x98) + (x104));
+    j[(0, 1)] = (p.radius + x93) + (x99 + x105);
+    j[(1, 1)] = (x92 + x98) + (x104);
+    j[(0, 2)] = (-p.radius - x78) + (-x83);
+    j[(1, 2)] = -x76 - x81;
+    j[(0, 3)] = (p.radius + x99) + (x105);
+    j[(1, 3)] = x98 + x104;
+    j[(0, 4)] = -p.radius - x78;
+    j[(1, 4)] = -x76;
+    j[(0, 5)] = p.radius + x105;
+    j[(1, 5)] = x104;
+    b[0] = ((((dq[0] * dq[0] * p.ankle_offset * sa6 + dq[0] * dq[0] * p.l_shank * sa2) + (dq[0] * dq[0] * p.l_thigh * sa0 + 2.0 * dq[0] * dq[2] * p.ankle_offset * sa6)) + ((2.0 * dq[0] * dq[2] * p.l_shank * sa2 + 2.0 * dq[0] * dq[4] * p.ankle_offset * sa6) + (dq[2] * dq[2] * p.ankle_offset * sa6 + dq[2] * dq[2] * p.l_shank * sa2))) + (((2.0 * dq[2] * dq[4] * p.ankle_offset * sa6 + dq[4] * dq[4] * p.ankle_offset * sa6) + (-dq[0] * dq[0] * p.l_thigh * sa8 - dq[0] * dq[0] * p.l_shank * sa10)) + ((-dq[0] * dq[0] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[1] * p.l_thigh * sa8) + (-2.0 * dq[0] * dq[1] * p.l_shank * sa10)))) + ((((-2.0 * dq[0] * dq[1] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[3] * p.l_shank * sa10) + (-2.0 * dq[0] * dq[3] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[5] * p.ankle_offset * sa13)) + ((-dq[1] * dq[1] * p.l_thigh * sa8 - dq[1] * dq[1] * p.l_shank * sa10) + (-dq[1] * dq[1] * p.ankle_offset * sa13))) + (((-2.0 * dq[1] * dq[3] * p.l_shank * sa10 - 2.0 * dq[1] * dq[3] * p.ankle_offset * sa13) + (-2.0 * dq[1] * dq[5] * p.ankle_offset * sa13 - dq[3] * dq[3] * p.l_shank * sa10)) + ((-dq[3] * dq[3] * p.ankle_offset * sa13 - 2.0 * dq[3] * dq[5] * p.ankle_offset * sa13) + (-dq[5] * dq[5] * p.ankle_offset * sa13))));
+    b[1] = ((((-dq[0] * dq[0] * p.ankle_offset * ca6 - dq[0] * dq[0] * p.l_shank * ca2) + (-dq[0] * dq[0] * p.l_thigh * ca0 - 2.0 * dq[0] * dq[2] * p.ankle_offset * ca6)) + ((-2.0 * dq[0] * dq[2] * p.l_shank * ca2 - 2.0 * dq[0] * dq[4] * p.ankle_offset * ca6) + (-dq[2] * dq[2] * p.ankle_offset * ca6 - dq[2] * dq[2] * p.l_shank * ca2))) + (((-2.0 * dq[2] * dq[4] * p.ankle_offset * ca6 - dq[4] * dq[4] * p.ankle_offset * ca6) + (dq[0] * dq[0] * p.l_thigh * ca8 + dq[0] * dq[0] * p.l_shank * ca10)) + ((dq[0] * dq[0] * p.ankle_offset * ca13 + 2.0 * dq[0] * dq[1] * p.l_thigh * ca8) + (2.0 * dq[0] * dq[1] * p.l_shank * ca10)))) + ((((2.0 * dq[0] * dq[1] * p.ankle_offset * ca13 + 2.0 * dq[0] * dq[3] * p.l_shank * ca10) + (2.0 * dq[0] * dq[3] * p.ankle_offset * ca13 + 2.0 * dq[0] * dq[5] * p.ankle_offset * ca13)) + ((dq[1] * dq[1] * p.l_thigh * ca8 + dq[1] * dq[1] * p.l_shank * ca10) + (dq[1] * dq[1] * p.ankle_offset * ca13))) + (((2.0 * dq[1] * dq[3] * p.l_shank * ca10 + 2.0 * dq[1] * dq[3] * p.ankle_offset * ca13) + (2.0 * dq[1] * dq[5] * p.ankle_offset * ca13 + dq[3] * dq[3] * p.l_shank * ca10)) + ((dq[3] * dq[3] * p.ankle_offset * ca13 + 2.0 * dq[3] * dq[5] * p.ankle_offset * ca13) + (dq[5] * dq[5] * p.ankle_offset * ca13))));
     (r, j, b)
 }
 

@@ -180,6 +180,18 @@ impl crate::Model<2, 4> for RoundFoot {
     fn swing_foot_bottom_jacobian(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
         swing_foot_bottom_jacobian(&self.params, q)
     }
+    fn swing_rolling_constraint(&self, q: &SVector<f64, 2>) -> Vector2<f64> {
+        swing_rolling(&self.params, q)
+    }
+    fn swing_rolling_jacobian(&self, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        swing_rolling_jacobian(&self.params, q)
+    }
+    fn swing_rolling_jdot_qdot(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
+        swing_rolling_jdot_qdot(&self.params, q, dq)
+    }
+    fn swing_rolling_kinematics(&self, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+        swing_rolling_kinematics(&self.params, q, dq)
+    }
     fn mass_moment(&self, q: &SVector<f64, 2>) -> Vector2<f64> {
         mass_moment(&self.params, q)
     }
@@ -728,6 +740,76 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
     j[(1, 1)] = x297;
     b[0] = (-2.0 * dq[0] * dq[0] * p.m_leg * p.l * sa3 + dq[0] * dq[0] * p.m_leg * p.c * sa3) + (-dq[0] * dq[0] * p.m_hip * p.l * sa3 + dq[1] * dq[1] * p.m_leg * p.c * sa5);
     b[1] = (-2.0 * dq[0] * dq[0] * p.m_leg * p.l * ca3 + dq[0] * dq[0] * p.m_leg * p.c * ca3) + (-dq[0] * dq[0] * p.m_hip * p.l * ca3 + dq[1] * dq[1] * p.m_leg * p.c * ca5);
+    (r, j, b)
+}
+
+/// Rolling constraint of the swing foot, (x(C) + R·φ, y(C)) with C its centre of curvature and φ its counter-clockwise absolute angle (the foot point itself for point feet): constant while the foot rolls on the ground without slip. Its Jacobian J maps q̇ to the velocity of the foot's material point at the contact, C − (0, R) (tangential, normal) \[m\].
+pub fn swing_rolling(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
+    let mut r = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = (q[0] * p.radius + p.l * sa3) + (-p.l * sa5 - q[1] * p.radius);
+    r[1] = (p.radius + p.l * ca3) + (-p.l * ca5);
+    r
+}
+
+/// Jacobian ∂p/∂q of [`swing_rolling`].
+pub fn swing_rolling_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    j[(0, 0)] = p.radius + p.l * ca3;
+    j[(1, 0)] = -p.l * sa3;
+    j[(0, 1)] = -p.radius - p.l * ca5;
+    j[(1, 1)] = p.l * sa5;
+    j
+}
+
+/// J̇(q, q̇) q̇ of [`swing_rolling`]: its acceleration is J q̈ + J̇ q̇.
+pub fn swing_rolling_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
+    let mut r = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = -dq[0] * dq[0] * p.l * sa3 + dq[1] * dq[1] * p.l * sa5;
+    r[1] = -dq[0] * dq[0] * p.l * ca3 + dq[1] * dq[1] * p.l * ca5;
+    r
+}
+
+/// Position, Jacobian and J̇q̇ of [`swing_rolling`] together (shared subexpressions).
+pub fn swing_rolling_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x29 = p.l * sa3;
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let x47 = p.l * sa5;
+    let x30 = p.l * ca3;
+    let x49 = p.l * ca5;
+    r[0] = (q[0] * p.radius + x29) + (-x47 - q[1] * p.radius);
+    r[1] = (p.radius + x30) + (-x49);
+    j[(0, 0)] = p.radius + x30;
+    j[(1, 0)] = -x29;
+    j[(0, 1)] = -p.radius - x49;
+    j[(1, 1)] = x47;
+    b[0] = -dq[0] * dq[0] * p.l * sa3 + dq[1] * dq[1] * p.l * sa5;
+    b[1] = -dq[0] * dq[0] * p.l * ca3 + dq[1] * dq[1] * p.l * ca5;
     (r, j, b)
 }
 

@@ -176,6 +176,18 @@ impl crate::Model<3, 5> for ThreeLink {
     fn swing_foot_bottom_jacobian(&self, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
         swing_foot_jacobian(&self.params, q)
     }
+    fn swing_rolling_constraint(&self, q: &SVector<f64, 3>) -> Vector2<f64> {
+        swing_rolling(&self.params, q)
+    }
+    fn swing_rolling_jacobian(&self, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
+        swing_rolling_jacobian(&self.params, q)
+    }
+    fn swing_rolling_jdot_qdot(&self, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
+        swing_rolling_jdot_qdot(&self.params, q, dq)
+    }
+    fn swing_rolling_kinematics(&self, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+        swing_rolling_kinematics(&self.params, q, dq)
+    }
     fn mass_moment(&self, q: &SVector<f64, 3>) -> Vector2<f64> {
         mass_moment(&self.params, q)
     }
@@ -687,6 +699,76 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64,
     j[(1, 2)] = -x264;
     b[0] = ((-1.5 * dq[0] * dq[0] * p.r * p.m_leg * sa3 - dq[0] * dq[0] * p.r * p.m_hip * sa3) + (-dq[0] * dq[0] * p.r * p.m_torso * sa3)) + (0.5 * dq[1] * dq[1] * p.r * p.m_leg * sa5 - dq[2] * dq[2] * p.m_torso * p.l_torso * sa7);
     b[1] = ((-1.5 * dq[0] * dq[0] * p.r * p.m_leg * ca3 - dq[0] * dq[0] * p.r * p.m_hip * ca3) + (-dq[0] * dq[0] * p.r * p.m_torso * ca3)) + (0.5 * dq[1] * dq[1] * p.r * p.m_leg * ca5 - dq[2] * dq[2] * p.m_torso * p.l_torso * ca7);
+    (r, j, b)
+}
+
+/// Rolling constraint of the swing foot, (x(C) + R·φ, y(C)) with C its centre of curvature and φ its counter-clockwise absolute angle (the foot point itself for point feet): constant while the foot rolls on the ground without slip. Its Jacobian J maps q̇ to the velocity of the foot's material point at the contact, C − (0, R) (tangential, normal) \[m\].
+pub fn swing_rolling(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
+    let mut r = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = p.r * sa3 - p.r * sa5;
+    r[1] = p.r * ca3 - p.r * ca5;
+    r
+}
+
+/// Jacobian ∂p/∂q of [`swing_rolling`].
+pub fn swing_rolling_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
+    let mut j = SMatrix::<f64, 2, 3>::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    j[(0, 0)] = p.r * ca3;
+    j[(1, 0)] = -p.r * sa3;
+    j[(0, 1)] = -p.r * ca5;
+    j[(1, 1)] = p.r * sa5;
+    j
+}
+
+/// J̇(q, q̇) q̇ of [`swing_rolling`]: its acceleration is J q̈ + J̇ q̇.
+pub fn swing_rolling_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
+    let mut r = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    r[0] = -dq[0] * dq[0] * p.r * sa3 + dq[1] * dq[1] * p.r * sa5;
+    r[1] = -dq[0] * dq[0] * p.r * ca3 + dq[1] * dq[1] * p.r * ca5;
+    r
+}
+
+/// Position, Jacobian and J̇q̇ of [`swing_rolling`] together (shared subexpressions).
+pub fn swing_rolling_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 3>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x33 = p.r * sa3;
+    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let x38 = p.r * sa5;
+    let x34 = p.r * ca3;
+    let x40 = p.r * ca5;
+    r[0] = x33 - x38;
+    r[1] = x34 - x40;
+    j[(0, 0)] = x34;
+    j[(1, 0)] = -x33;
+    j[(0, 1)] = -x40;
+    j[(1, 1)] = x38;
+    b[0] = -dq[0] * dq[0] * p.r * sa3 + dq[1] * dq[1] * p.r * sa5;
+    b[1] = -dq[0] * dq[0] * p.r * ca3 + dq[1] * dq[1] * p.r * ca5;
     (r, j, b)
 }
 
