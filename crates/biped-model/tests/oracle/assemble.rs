@@ -1,4 +1,5 @@
-//! D, C, G, the energies, Jacobians, J̇q̇, D_e, E and the angular momentum from positions alone.
+//! D, C, G, the energies, Jacobians, J̇q̇, D_e, E, the angular momentum and the swing foot's
+//! material velocity at its contact, from positions alone.
 
 use super::*;
 
@@ -188,4 +189,24 @@ pub(crate) fn angular_momentum<const M: usize>(
             b.mass * (rx * b.com.y.e1 - ry * b.com.x.e1) + b.inertia * b.angle.e1
         })
         .sum()
+}
+
+/// Velocity, along ẋ, of the swing foot's material point that is at its contact point (the
+/// lowest point of its circle) at `x`, from the rigid-body motion of the foot: the point is
+/// `C + rot(θ − θ₀)·(0, −R)`, carried by the foot's centre C and turned with its orientation θ
+/// (θ₀ its value at `x`). Nothing here uses the rolling constraint's `x(C) + R·φ`.
+pub(crate) fn swing_contact_material_velocity<const M: usize>(
+    kin: &impl Kinematics<M>,
+    x: &[f64; M],
+    dx: &[f64; M],
+) -> [f64; 2] {
+    let c = kin.eval(&seed(x, dx, &[0.0; M]));
+    let turn = c.swing_foot_angle - HyperDual::cst(c.swing_foot_angle.re);
+    let r = c.swing_radius;
+    let offset = V2 {
+        x: turn.sin() * r,
+        y: -turn.cos() * r,
+    };
+    let material = c.swing_center + offset;
+    [material.x.e1, material.y.e1]
 }

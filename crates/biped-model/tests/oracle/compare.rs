@@ -141,6 +141,34 @@ impl Checker {
             &model.swing_foot_bottom_jacobian(&qv),
             &mat(tape.point_jacobian(|c| c.swing_bottom)),
         );
+        // The second foot's rolling contact: its point, the rolling constraint's Jacobian and
+        // J̇q̇, and J q̇ as the velocity of the foot's material point at the contact.
+        self.compare(
+            "swing_contact_point",
+            &model.swing_contact_point(&qv),
+            &point(plain.swing_bottom),
+        );
+        self.compare(
+            "swing_rolling_constraint",
+            &model.swing_rolling_constraint(&qv),
+            &point(plain.swing_contact),
+        );
+        let rolling_jacobian = model.swing_rolling_jacobian(&qv);
+        self.compare(
+            "swing_rolling_jacobian",
+            &rolling_jacobian,
+            &mat(tape.point_jacobian(|c| c.swing_contact)),
+        );
+        self.compare(
+            "swing_rolling J dq (material)",
+            &(rolling_jacobian * dqv),
+            &Vector2::from(swing_contact_material_velocity(&pinned, &q, &dq)),
+        );
+        self.compare(
+            "swing_rolling_jdot_qdot",
+            &model.swing_rolling_jdot_qdot(&qv, &dqv),
+            &Vector2::from(jdot_xdot(&pinned, &q, &dq, |c| c.swing_contact)),
+        );
         self.compare(
             "mass_moment",
             &model.mass_moment(&qv),

@@ -10,7 +10,10 @@
 //!   second derivatives (no step size, no truncation error), so the oracle is accurate to
 //!   rounding and a tight tolerance is meaningful;
 //! * D, C, G, the energies, the point Jacobians, J̇q̇, D_e, E and the angular momentum are then
-//!   assembled from the positions alone with the textbook formulas.
+//!   assembled from the positions alone with the textbook formulas;
+//! * the second foot's rolling contact: its point, the rolling constraint's Jacobian J and J̇q̇
+//!   from the hand-written constraint function, and J q̇ against the velocity of the foot's
+//!   material point at the contact, from the foot's rigid-body motion (centre and orientation).
 //!
 //! Agreement to 1e-10 of each quantity's scale at a few thousand seeded random states, for the
 //! default and for random parameter sets, is strong evidence that both paths describe the same
@@ -288,6 +291,15 @@ fn oracle_detects_small_parameter_errors() {
         &Human6Params { slope: 1e-6, ..p },
         &model,
         "potential_energy",
+    );
+    // The foot radius enters the swing foot's rolling constraint (R·φ_sw) beyond its geometry.
+    rejects(
+        &Human6Params {
+            radius: p.radius * (1.0 + eps),
+            ..p
+        },
+        &model,
+        "swing_rolling J dq (material)",
     );
     rejects(
         &Human6Params {

@@ -20,6 +20,12 @@ pub(crate) struct Chain<S> {
     pub(crate) swing_bottom: V2<S>,
     /// The swing foot's contact constraint function whose Jacobian is E (tangential, normal).
     pub(crate) swing_contact: V2<S>,
+    /// The centre of the swing foot's circle (the foot point for point feet), the swing foot's
+    /// counter-clockwise orientation and its radius: the rigid body whose material point at
+    /// the contact must stand still while the foot rolls.
+    pub(crate) swing_center: V2<S>,
+    pub(crate) swing_foot_angle: S,
+    pub(crate) swing_radius: f64,
     pub(crate) bodies: Vec<Body<S>>,
 }
 
@@ -77,6 +83,9 @@ impl Walker<2> for CompassParams {
             hip,
             swing_bottom: swing_foot,
             swing_contact: swing_foot,
+            swing_center: swing_foot,
+            swing_foot_angle: leg_angle(q[1]),
+            swing_radius: 0.0,
             bodies: vec![
                 point_mass(self.m_leg, base + u_st * self.a),
                 point_mass(self.m_hip, hip),
@@ -119,6 +128,9 @@ impl Walker<2> for RoundfootParams {
                 x: swing_center.x - psi_sw * self.radius,
                 y: swing_center.y,
             },
+            swing_center,
+            swing_foot_angle: leg_angle(q[1]),
+            swing_radius: self.radius,
             bodies: vec![
                 leg(q[0], u_st),
                 point_mass(self.m_hip, hip),
@@ -147,6 +159,9 @@ impl Walker<3> for ThreelinkParams {
             hip,
             swing_bottom: swing_foot,
             swing_contact: swing_foot,
+            swing_center: swing_foot,
+            swing_foot_angle: leg_angle(q[1]),
+            swing_radius: 0.0,
             bodies: vec![
                 point_mass(self.m_leg, base + u1 * (0.5 * self.r)),
                 point_mass(self.m_hip, hip),
@@ -214,6 +229,9 @@ impl Walker<6> for Human6Params {
                 x: c_sw.x + foot_sw * self.radius,
                 y: c_sw.y,
             },
+            swing_center: c_sw,
+            swing_foot_angle: foot_sw,
+            swing_radius: self.radius,
             bodies: vec![
                 body(
                     self.m_foot,
