@@ -20,3 +20,4 @@ pub mod walk;
 pub use model::{ModelError, VariabilityModel};
 pub use preset::{Preset, PresetError};
 pub use version::{Version, VersionError};
+pub use walk::{WalkResult, WalkSettings, WalkSpec, walk};

@@ -150,10 +150,12 @@ mod systems;
 mod tableau_tests;
 mod tableaus;
 
-pub use driver::*;
-pub use options::*;
-pub use results::*;
-pub use systems::*;
+pub use driver::{Integrator, integrate};
+pub use options::{IntegrationError, IntegratorOptions, Method, OptionsError};
+pub use results::{DenseStep, EventHit, Solution, Stats};
+pub use systems::{
+    Direction, EventSet, EventSpec, FnEvent, FnSystem, NoEvents, OdeSystem, no_observer,
+};
 
 /// Maximum number of event functions an [`EventSet`] may report.
 pub const MAX_EVENTS: usize = 8;

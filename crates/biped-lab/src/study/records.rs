@@ -372,3 +372,65 @@ pub(crate) fn write_jsonl(w: &mut dyn std::io::Write, lines: &[WalkLine]) -> std
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec() -> StudySpec {
+        StudySpec {
+            versions: vec![Version::V1],
+            subjects: vec![Subject::Average],
+            sims: 3,
+            steps: 20,
+            seed: 5,
+            contact_checks: true,
+            tolerance: biped_control::human::walk::WALK_TOLERANCE,
+            preset: biped_variability::Preset::DEFAULT,
+            step_duration_multiple: None,
+        }
+    }
+
+    /// The typed `failure` of a fall gives its direction (Table I recomputed from the
+    /// records); a record without it (written before it existed) still verifies, with the
+    /// canonical form it had; a `failure` that contradicts `fall` is refused, naming both.
+    #[test]
+    fn the_typed_failure_gives_the_fall_and_old_records_still_read() {
+        let spec = spec();
+        let lines = super::super::run(&spec, 1, None, &Default::default(), &|_| {}).unwrap();
+        let fell: Vec<&WalkLine> = lines.iter().filter(|l| !l.completed).collect();
+        assert!(!fell.is_empty(), "version 1 falls");
+        for line in &fell {
+            let kind = line.failure.expect("a fall has its kind");
+            let direction = match FallDirection::of(kind) {
+                FallDirection::Forward => "forward",
+                FallDirection::Backward => "backward",
+                FallDirection::Other => "other",
+            };
+            assert_eq!(line.fall.as_deref(), Some(direction));
+            assert!(line.verify(&spec, None).is_ok());
+            assert!(line.canonical_json().contains("\"failure\":\""));
+            // As written before the field existed.
+            let mut old = (*line).clone();
+            old.failure = None;
+            old.seal(&spec);
+            assert!(!old.canonical_json().contains("failure"));
+            assert_eq!(old.verify(&spec, None), Ok(()));
+            let reread: WalkLine = serde_json::from_str(&old.canonical_json()).unwrap();
+            assert_eq!(reread.failure, None);
+            // A kind of another direction.
+            let mut wrong = (*line).clone();
+            wrong.failure = Some(if direction == "backward" {
+                FailureKind::HipTooLow
+            } else {
+                FailureKind::FellBackwards
+            });
+            wrong.seal(&spec);
+            let e = wrong.verify(&spec, None).unwrap_err();
+            assert!(e.contains("`failure`") && e.contains("`fall`"), "{e}");
+        }
+        for line in lines.iter().filter(|l| l.completed) {
+            assert_eq!(line.failure, None);
+        }
+    }
+}

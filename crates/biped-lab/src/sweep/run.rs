@@ -63,7 +63,9 @@ pub struct Cell {
     /// Falls by direction: forward, backward, other (Table I's columns).
     #[serde(default)]
     pub falls: [usize; 3],
-    /// Falls by what ended them ([`failure_kind`] of the walk's reason).
+    /// Falls by what ended them: the record's typed `failure` (snake_case,
+    /// `biped_hybrid::step::FailureKind`), or for records without it [`failure_kind`] of the
+    /// walk's reason.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub reasons: BTreeMap<String, usize>,
 }
@@ -432,9 +434,18 @@ pub fn run_point(
             reasons: lines
                 .iter()
                 .filter(|l| l.version == r.version && l.subject == r.subject)
-                .filter_map(|l| l.reason.as_deref())
-                .fold(BTreeMap::new(), |mut m, reason| {
-                    *m.entry(failure_kind(reason)).or_insert(0) += 1;
+                .filter_map(|l| match (l.failure, l.reason.as_deref()) {
+                    (Some(kind), _) => Some(
+                        serde_json::to_value(kind)
+                            .ok()?
+                            .as_str()
+                            .map(str::to_string)?,
+                    ),
+                    // Records from before the typed field: the reason's words.
+                    (None, reason) => reason.map(failure_kind),
+                })
+                .fold(BTreeMap::new(), |mut m, kind| {
+                    *m.entry(kind).or_insert(0) += 1;
                     m
                 }),
         });

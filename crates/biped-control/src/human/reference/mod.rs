@@ -59,10 +59,14 @@ mod curve;
 mod names;
 mod set;
 
-pub use convention::*;
-pub use curve::*;
-pub use names::*;
-pub use set::*;
+pub use convention::{
+    AnkleConvention, HipMeasure, JointAngles, LegRole, StepTargets, TargetOptions,
+    biomechanics_to_model, biomechanics_to_model_with, cycle_pct, model_to_biomechanics,
+    model_to_biomechanics_with,
+};
+pub use curve::{Curve, DORSCHKY_P01_CSV, MeanSdTable, WINTER_CSV};
+pub use names::{Joint, ParseNameError, ReferenceError, SpeedClass};
+pub use set::ReferenceSet;
 
 /// Number of samples per curve (0, 2, …, 100 % of the gait cycle).
 pub const SAMPLES: usize = 51;
