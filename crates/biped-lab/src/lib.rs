@@ -16,6 +16,7 @@ pub mod impact;
 pub mod input;
 pub mod limits;
 pub mod passive;
+pub mod store;
 pub mod study;
 pub mod sweep;
 pub mod variability;

@@ -185,19 +185,6 @@ fn run(cli: Cli) -> Result<(), LabError> {
             biped_lab::study::write_atomic(&out, &svg)?;
             eprintln!("wrote {}", out.display());
         }
-        Command::Merge { dirs, out, .. }
-            if dirs
-                .first()
-                .is_some_and(|d| d.join("sweep_config.json").is_file()) =>
-        {
-            let records = biped_lab::sweep::run::merge_sweeps(&dirs, &out)?;
-            eprintln!(
-                "merged {} sweep folders ({} points) into {}",
-                dirs.len(),
-                records.len(),
-                out.display()
-            );
-        }
         Command::Sweep {
             config,
             out,
@@ -241,7 +228,13 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 resume,
                 force,
             };
-            let records = biped_lab::sweep::run::run_sweep(&cfg, &out, &opts, &|_| bar.inc(1))?;
+            let records = biped_lab::sweep::run::run_sweep(
+                &cfg,
+                &out,
+                &opts,
+                &|n| bar.suspend(|| eprintln!("note: {n}")),
+                &|_| bar.inc(1),
+            )?;
             bar.finish_and_clear();
             eprintln!(
                 "{} points in {:.1} s; results in {}",
@@ -269,6 +262,24 @@ fn run(cli: Cli) -> Result<(), LabError> {
             }
         }
         Command::Merge { dirs, out, force } => {
+            // The kind of run from the first folder's manifest (or, written before it, its
+            // files); the store refuses inputs of another kind.
+            let kind = match dirs.first() {
+                Some(d) if d.is_dir() => biped_lab::store::kind_of_folder(d)?,
+                _ => None,
+            };
+            if kind == Some("sweep") {
+                let records = biped_lab::sweep::run::merge_sweeps(&dirs, &out, force, &|n| {
+                    eprintln!("note: {n}")
+                })?;
+                eprintln!(
+                    "merged {} sweep folders ({} points) into {}",
+                    dirs.len(),
+                    records.len(),
+                    out.display()
+                );
+                return Ok(());
+            }
             let merged =
                 biped_lab::study::merge_into(&dirs, &out, force, &|n| eprintln!("note: {n}"))?;
             print!(

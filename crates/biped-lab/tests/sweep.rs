@@ -454,3 +454,155 @@ fn a_sweep_from_the_paper_preset_starts_from_its_settings_and_gives_its_table_1(
     );
     std::fs::remove_dir_all(&base).ok();
 }
+
+/// Everything in `dir` with its bytes (files only, by name).
+fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_type().unwrap().is_file())
+        .map(|e| {
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                std::fs::read(e.path()).unwrap(),
+            )
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// Two points, one long walk each: the quickest sweep.
+const TINY: &str = r#"
+seed = 5
+sims = 1
+steps = 6
+strides = 8
+[axes]
+"variability.magnitude_scale" = [0.5, 1.0]
+"#;
+
+/// The sweep's folder is the results store's, as a study's: `--resume` on a folder whose
+/// `sweep_config.json` is gone keeps its records, and `merge` refuses its own input as output,
+/// a merged sweep without `--force`, and a folder holding files biped did not write.
+#[test]
+fn a_sweep_folder_refuses_what_a_study_folder_refuses() {
+    let base = temp("store");
+    let cfg = write(&base, "tiny.toml", TINY);
+    let p = |d: &Path| d.to_str().unwrap().to_string();
+    let sweep = |out: &Path, extra: &[&str]| {
+        let o = p(out);
+        let mut a = vec!["sweep", "--config", &cfg, "--out", &o];
+        a.extend_from_slice(extra);
+        biped(&a)
+    };
+    let (sh1, sh2) = (base.join("sh1"), base.join("sh2"));
+    ok(&sweep(&sh1, &["--shard", "1/2"]));
+    ok(&sweep(&sh2, &["--shard", "2/2"]));
+    let manifest = std::fs::read_to_string(sh1.join("manifest.json")).unwrap();
+    assert!(manifest.contains("\"kind\": \"sweep\""), "{manifest}");
+    // 1. --resume without `sweep_config.json`: refused, the records kept.
+    let lost = base.join("lost");
+    std::fs::create_dir_all(&lost).unwrap();
+    std::fs::copy(sh1.join("sweep.jsonl"), lost.join("sweep.jsonl")).unwrap();
+    let before = snapshot(&lost);
+    fails_with(&sweep(&lost, &["--resume"]), "no `sweep_config.json`");
+    assert_eq!(snapshot(&lost), before, "the records are kept");
+    // Nor without --resume, nor with --force (a records file without its config: not
+    // replaced without --force).
+    fails_with(&sweep(&lost, &[]), "--force");
+    assert_eq!(snapshot(&lost), before);
+    // 2. merge into one of its own inputs, however spelled.
+    let shard1 = snapshot(&sh1);
+    for out in [p(&sh1), format!("{}/.", p(&sh1))] {
+        fails_with(
+            &biped(&["merge", &p(&sh1), &p(&sh2), "--out", &out]),
+            "is the input",
+        );
+        assert_eq!(snapshot(&sh1), shard1, "the shard is kept");
+    }
+    fails_with(
+        &biped(&["merge", &p(&sh1), &format!("{}/.", p(&sh1)), "--out", "x"]),
+        "are the same folder",
+    );
+    // 3. over a merged sweep without --force.
+    let merged = base.join("merged");
+    ok(&biped(&["merge", &p(&sh1), &p(&sh2), "--out", &p(&merged)]));
+    let whole = snapshot(&merged);
+    assert!(whole.iter().any(|(n, _)| n == "sweep.json"));
+    fails_with(
+        &biped(&["merge", &p(&sh1), &p(&sh2), "--out", &p(&merged)]),
+        "finished sweep",
+    );
+    assert_eq!(snapshot(&merged), whole);
+    ok(&biped(&[
+        "merge",
+        &p(&sh1),
+        &p(&sh2),
+        "--out",
+        &p(&merged),
+        "--force",
+    ]));
+    assert_eq!(snapshot(&merged), whole, "the same merge again");
+    // 4. into a folder holding files biped did not write: refused with and without --force.
+    std::fs::write(merged.join("notes.txt"), "mine").unwrap();
+    let with_notes = snapshot(&merged);
+    for extra in [&[][..], &["--force"][..]] {
+        let (a, b, o) = (p(&sh1), p(&sh2), p(&merged));
+        let mut args = vec!["merge", &a, &b, "--out", &o];
+        args.extend_from_slice(extra);
+        fails_with(&biped(&args), "`notes.txt`");
+        assert_eq!(snapshot(&merged), with_notes);
+    }
+    // The sweep's own run refuses it too, with and without --force (the old sweep removed
+    // every file on --force).
+    fails_with(&sweep(&merged, &["--force"]), "`notes.txt`");
+    assert_eq!(snapshot(&merged), with_notes);
+    // Folders written before the manifest: the kind is inferred from `sweep_config.json`.
+    let (old1, old2) = (base.join("old1"), base.join("old2"));
+    for (from, to) in [(&sh1, &old1), (&sh2, &old2)] {
+        std::fs::create_dir_all(to).unwrap();
+        for f in ["sweep_config.json", "sweep.jsonl"] {
+            std::fs::copy(from.join(f), to.join(f)).unwrap();
+        }
+    }
+    let m2 = base.join("m2");
+    ok(&biped(&["merge", &p(&old1), &p(&old2), "--out", &p(&m2)]));
+    assert_eq!(
+        std::fs::read(m2.join("sweep.json")).unwrap(),
+        std::fs::read(merged.join("sweep.json")).unwrap()
+    );
+    // A study and a sweep are not merged together; a study's run refuses a sweep's folder.
+    let study = base.join("study");
+    ok(&biped(&[
+        "table1",
+        "--sims",
+        "1",
+        "--steps",
+        "5",
+        "--versions",
+        "1",
+        "--subjects",
+        "average",
+        "--out",
+        &p(&study),
+    ]));
+    fails_with(
+        &biped(&["merge", &p(&sh1), &p(&study), "--out", &p(&base.join("m3"))]),
+        "merge folders of one kind",
+    );
+    fails_with(
+        &biped(&[
+            "table1",
+            "--sims",
+            "1",
+            "--steps",
+            "5",
+            "--out",
+            &p(&merged),
+            "--force",
+        ]),
+        "it holds a sweep, not a study",
+    );
+    std::fs::remove_dir_all(&base).ok();
+}

@@ -17,20 +17,17 @@
 //!
 //! The folder's files and the record format are described in docs/scaling.md.
 
-mod atomic;
 mod compare;
 mod folder;
-mod lock;
 mod records;
 mod report;
 mod run;
 mod spec;
 mod tables;
 
-pub use atomic::*;
+pub use crate::store::{FolderLock, LOCK_FILE, write_atomic, write_atomic_with};
 pub use compare::*;
 pub use folder::*;
-pub use lock::*;
 pub use records::*;
 pub use report::*;
 pub use run::*;

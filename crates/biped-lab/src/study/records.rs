@@ -266,89 +266,26 @@ impl StudyRecord {
 
 /// Read `dir/study.json` (`None` when there is none) and check it: a valid study and shard.
 pub fn read_record(dir: &Path) -> Result<Option<StudyRecord>, LabError> {
-    let path = dir.join("study.json");
-    let bad = |reason: String| LabError::StudyFolder {
-        path: path.display().to_string(),
-        reason,
-    };
-    let text = match read_regular(&path) {
-        Ok(None) => return Ok(None),
-        Ok(Some(t)) => t,
-        Err(e) => return Err(bad(e)),
-    };
-    let record: StudyRecord =
-        serde_json::from_str(&text).map_err(|e| bad(format!("not a study record: {e}")))?;
-    record
-        .spec
-        .validate()
-        .and_then(|()| record.shard.map_or(Ok(()), |s| s.validate()))
-        .map_err(|e| bad(format!("not a study record: {e}")))?;
-    Ok(Some(record))
-}
-
-/// The text of `path` if it is a regular file (`None` when it does not exist); a FIFO, device
-/// or folder is refused without reading it.
-pub(crate) fn read_regular(path: &Path) -> Result<Option<String>, String> {
-    match std::fs::metadata(path) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(e.to_string()),
-        Ok(m) if !m.is_file() => {
-            return Err(format!("{}, not a regular file", super::kind_of(&m)));
-        }
-        Ok(_) => {}
-    }
-    std::fs::read_to_string(path)
-        .map(Some)
-        .map_err(|e| e.to_string())
+    Ok(crate::store::read_config::<super::StudyKind>(dir)?
+        .map(|(spec, shard)| StudyRecord { spec, shard }))
 }
 
 /// Read and check `dir/walks.jsonl` against `record`: every line must parse (a truncated last
 /// line — an interrupted write — is dropped), pass [`WalkLine::verify`] and not repeat.
 /// Errors name the file, the line and what is wrong.
 pub fn read_lines(dir: &Path, record: &StudyRecord) -> Result<Vec<WalkLine>, LabError> {
-    let path = dir.join("walks.jsonl");
-    let bad = |reason: String| LabError::WalkRecords {
-        path: path.display().to_string(),
-        reason,
-    };
-    let text = match read_regular(&path) {
-        Ok(None) => return Ok(Vec::new()),
-        Ok(Some(t)) => t,
-        Err(e) => return Err(bad(e)),
-    };
-    let n = text.lines().count();
-    let mut seen = std::collections::BTreeSet::new();
-    let mut lines = Vec::new();
-    for (i, raw) in text.lines().enumerate() {
-        let line: WalkLine = match serde_json::from_str(raw) {
-            Ok(l) => l,
-            Err(_) if i + 1 == n && !text.ends_with('\n') => break, // cut short by an interruption
-            Err(e) => {
-                return Err(bad(format!(
-                    "line {}: not a walk record of this study: {e}",
-                    i + 1
-                )));
-            }
-        };
-        line.verify(&record.spec, record.shard)
-            .map_err(|why| bad(format!("line {}: {why}", i + 1)))?;
-        if !seen.insert(line.index) {
-            return Err(bad(format!(
-                "line {}: walk {} appears twice",
-                i + 1,
-                line.index
-            )));
-        }
-        lines.push(line);
-    }
-    Ok(lines)
+    crate::store::read_records::<super::StudyKind>(dir, &record.spec, record.shard)
 }
 
-/// Write `lines` as JSON lines to `w`.
-pub(crate) fn write_jsonl(w: &mut dyn std::io::Write, lines: &[WalkLine]) -> std::io::Result<()> {
-    for l in lines {
-        serde_json::to_writer(&mut *w, l)?;
-        w.write_all(b"\n")?;
+impl crate::store::Record for WalkLine {
+    type Run = StudySpec;
+    fn index(&self) -> u64 {
+        self.index
     }
-    Ok(())
+    fn seal(&mut self, spec: &StudySpec) {
+        WalkLine::seal(self, spec);
+    }
+    fn verify(&self, spec: &StudySpec, shard: Option<Shard>) -> Result<(), String> {
+        WalkLine::verify(self, spec, shard)
+    }
 }

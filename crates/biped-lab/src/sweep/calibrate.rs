@@ -4,7 +4,6 @@
 //! its choice as it falls; the paper objective (`fixtures/paper_objective.toml`) holds the paper's
 //! statements about its results, ties broken by the adult terms (docs/calibration.md).
 
-use super::config::SweepConfig;
 use super::objective::{Objective, ObjectiveName, PaperObjective, PaperScore, Score};
 use super::run::{PointRecord, read_records};
 use crate::LabError;
@@ -76,20 +75,7 @@ pub fn rank(objective: &Objective, records: &[PointRecord]) -> Vec<Score> {
 
 /// Read the sweep in `dir` and rank it by `objective`.
 pub fn calibrate(dir: &Path, objective: ObjectiveName) -> Result<Calibration, LabError> {
-    let path = dir.join("sweep_config.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| LabError::Read {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    })?;
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| LabError::Read {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    })?;
-    let config: SweepConfig =
-        serde_json::from_value(v["config"].clone()).map_err(|e| LabError::Read {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })?;
+    let (config, _) = super::run::read_config(dir)?;
     let records = read_records(dir, &config)?;
     if records.len() != config.point_count() {
         return Err(LabError::Usage(format!(

@@ -8,9 +8,7 @@ use super::config::{Point, SweepConfig};
 use super::settings::{self, Target};
 use crate::LabError;
 use crate::human_likeness::{self, HumanLikeness, HumanLikenessSpec};
-use crate::study::{
-    FolderLock, Shard, StudyInputs, StudySpec, fnv1a64, run_all, table1, write_atomic,
-};
+use crate::study::{Shard, StudyInputs, StudySpec, fnv1a64, run_all, table1, write_atomic};
 use biped_control::human::design::DesignSettings;
 use biped_control::human::fixture::GaitFixture;
 use biped_control::human::gait::Gait;
@@ -532,68 +530,122 @@ fn subject_measures(
     })
 }
 
-fn folder_error(dir: &Path, reason: String) -> LabError {
-    LabError::StudyFolder {
-        path: dir.display().to_string(),
-        reason,
+/// A sweep, as a kind of run of the results store (`crate::store`).
+#[derive(Clone, Copy, Debug)]
+pub struct SweepKind;
+
+impl crate::store::Kind for SweepKind {
+    const KIND: &'static str = "sweep";
+    const CONFIG_FILE: &'static str = "sweep_config.json";
+    const RECORDS_FILE: &'static str = "sweep.jsonl";
+    const FINISHED_FILE: &'static str = "sweep.json";
+    const FILES: &'static [&'static str] = &SWEEP_FILES;
+    const DIRS: &'static [&'static str] = &["designs"];
+    const ITEM: &'static str = "point";
+    const RECORD_NOUN: &'static str = "sweep record";
+    type Run = SweepConfig;
+    type Record = PointRecord;
+
+    fn config_text(config: &SweepConfig, shard: Option<Shard>) -> String {
+        let v = serde_json::json!({ "config": config, "shard": shard.map(|s| s.to_string()) });
+        serde_json::to_string_pretty(&v).expect("serialises") + "\n"
+    }
+
+    fn parse_config(text: &str) -> Result<(SweepConfig, Option<Shard>), String> {
+        let v: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| format!("not a sweep's config: {e}"))?;
+        let config: SweepConfig = serde_json::from_value(v["config"].clone())
+            .map_err(|e| format!("not a sweep's config: {e}"))?;
+        config
+            .validate()
+            .map_err(|e| format!("not a sweep's config: {e}"))?;
+        let shard = match &v["shard"] {
+            serde_json::Value::Null => None,
+            serde_json::Value::String(t) => Some(
+                t.parse::<Shard>()
+                    .map_err(|e| format!("not a sweep's config: {e}"))?,
+            ),
+            other => return Err(format!("not a sweep's config: `shard` is {other}")),
+        };
+        Ok((config, shard))
+    }
+
+    fn differences(old: &SweepConfig, new: &SweepConfig, mine: &str, theirs: &str) -> Vec<String> {
+        let (o, n) = (serde_json::json!(old), serde_json::json!(new));
+        let (Some(o), Some(n)) = (o.as_object(), n.as_object()) else {
+            return Vec::new();
+        };
+        let mut keys: Vec<&String> = o.keys().chain(n.keys()).collect();
+        keys.sort();
+        keys.dedup();
+        keys.into_iter()
+            .filter(|k| o.get(*k) != n.get(*k))
+            .map(|k| {
+                let show = |v: Option<&serde_json::Value>| {
+                    v.map_or("nothing".to_string(), |v| v.to_string())
+                };
+                format!(
+                    "`{k}`: {mine} has {}, {theirs} {}",
+                    show(o.get(k)),
+                    show(n.get(k))
+                )
+            })
+            .collect()
+    }
+
+    fn count(config: &SweepConfig) -> u64 {
+        config.point_count() as u64
+    }
+}
+
+impl crate::store::Record for PointRecord {
+    type Run = SweepConfig;
+    fn index(&self) -> u64 {
+        self.index as u64
+    }
+    fn seal(&mut self, config: &SweepConfig) {
+        PointRecord::seal(self, config);
+    }
+    fn verify(&self, config: &SweepConfig, shard: Option<Shard>) -> Result<(), String> {
+        PointRecord::verify(self, config)?;
+        if self.index >= config.point_count() {
+            return Err(format!("point {} is not in this sweep", self.index));
+        }
+        if let Some(s) = shard
+            && !s.contains(self.index as u64)
+        {
+            return Err(format!("point {} is not in shard {s}", self.index));
+        }
+        Ok(())
     }
 }
 
 /// Read the checked records of `dir/sweep.jsonl` (a cut-short last line is dropped).
 pub fn read_records(dir: &Path, config: &SweepConfig) -> Result<Vec<PointRecord>, LabError> {
-    let path = dir.join("sweep.jsonl");
-    let text = match std::fs::read_to_string(&path) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
-        Err(e) => {
-            return Err(LabError::Read {
-                path: path.display().to_string(),
-                reason: e.to_string(),
-            });
-        }
-    };
-    let n = text.lines().count();
-    let points = config.point_count();
-    let mut seen = BTreeSet::new();
-    let mut out = Vec::new();
-    for (i, raw) in text.lines().enumerate() {
-        let bad = |why: String| LabError::WalkRecords {
-            path: path.display().to_string(),
-            reason: format!("line {}: {why}", i + 1),
-        };
-        let r: PointRecord = match serde_json::from_str(raw) {
-            Ok(r) => r,
-            Err(_) if i + 1 == n && !text.ends_with('\n') => break,
-            Err(e) => return Err(bad(format!("not a sweep record: {e}"))),
-        };
-        r.verify(config).map_err(&bad)?;
-        if r.index >= points {
-            return Err(bad(format!("point {} is not in this sweep", r.index)));
-        }
-        if !seen.insert(r.index) {
-            return Err(bad(format!("point {} appears twice", r.index)));
-        }
-        out.push(r);
-    }
-    Ok(out)
+    crate::store::read_records::<SweepKind>(dir, config, None)
 }
 
-/// Run `config` into `out`; returns every record of the folder, in point order.
+/// Read `dir/sweep_config.json`: the sweep and the shard the folder holds.
+pub fn read_config(dir: &Path) -> Result<(SweepConfig, Option<Shard>), LabError> {
+    crate::store::read_config::<SweepKind>(dir)?.ok_or_else(|| {
+        crate::store::folder_error(dir, "no `sweep_config.json`: not a sweep folder".into())
+    })
+}
+
+/// Run `config` into `out`; returns every record of the folder, in point order. `note`
+/// receives remarks (starting on `--resume`, files removed, a stale lock taken over).
 pub fn run_sweep(
     config: &SweepConfig,
     out: &Path,
     opts: &SweepOptions,
+    note: &dyn Fn(&str),
     progress: &(dyn Fn(&PointRecord) + Sync),
 ) -> Result<Vec<PointRecord>, LabError> {
     config.validate()?;
     if let Some(s) = opts.shard {
         s.validate()?;
     }
-    if opts.resume && opts.force {
-        return Err(LabError::Usage(
-            "`--resume` and `--force` exclude each other".into(),
-        ));
-    }
+    let policy = crate::store::Policy::of_flags(opts.resume, opts.force)?;
     // Every point's variability models are checked before any work (a product of scales may
     // leave a model's allowed ranges even when each axis is within its own).
     for point in config.points() {
@@ -601,75 +653,9 @@ pub fn run_sweep(
             variability_model(&point, v, None)?;
         }
     }
-    std::fs::create_dir_all(out).map_err(|e| folder_error(out, e.to_string()))?;
-    let _lock = FolderLock::acquire(out, "biped sweep")?;
-    let config_path = out.join("sweep_config.json");
-    let stored = std::fs::read_to_string(&config_path).ok();
-    let mine = serde_json::json!({ "config": config, "shard": opts.shard.map(|s| s.to_string()) });
-    let entries: Vec<String> = std::fs::read_dir(out)
-        .map_err(|e| folder_error(out, e.to_string()))?
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n != ".lock" && n != "designs" && !n.ends_with(".tmp"))
-        .collect();
-    let unknown: Vec<&String> = entries
-        .iter()
-        .filter(|n| !SWEEP_FILES.contains(&n.as_str()))
-        .collect();
-    if !unknown.is_empty() {
-        return Err(folder_error(
-            out,
-            format!(
-                "holds files that are not a sweep's ({}): choose another --out",
-                unknown
-                    .iter()
-                    .map(|s| format!("`{s}`"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        ));
-    }
-    let mut existing = Vec::new();
-    match (&stored, opts.resume, opts.force) {
-        (Some(text), true, _) => {
-            let old: serde_json::Value = serde_json::from_str(text)
-                .map_err(|e| folder_error(out, format!("sweep_config.json: {e}")))?;
-            if old != mine {
-                let diff = differences(&old, &mine);
-                return Err(folder_error(
-                    out,
-                    format!(
-                        "--resume: the folder holds a different sweep: {}; run with the same config and options or another --out",
-                        diff.join("; ")
-                    ),
-                ));
-            }
-            existing = read_records(out, config)?;
-        }
-        (Some(_), false, false) => {
-            return Err(folder_error(
-                out,
-                "holds a sweep: continue it with --resume, or replace it with --force".into(),
-            ));
-        }
-        (None, false, false) if !entries.is_empty() => {
-            return Err(folder_error(
-                out,
-                "is not empty: continue with --resume, or replace with --force".into(),
-            ));
-        }
-        _ => {
-            for n in &entries {
-                let _ = std::fs::remove_file(out.join(n));
-            }
-        }
-    }
-    write_atomic(
-        &config_path,
-        serde_json::to_string_pretty(&mine).expect("serialises") + "\n",
-    )?;
-    let jsonl = out.join("sweep.jsonl");
-    write_atomic(&jsonl, records_jsonl(&existing))?;
+    let (folder, existing) =
+        crate::store::Folder::<SweepKind>::open(out, config, opts.shard, policy, "sweep", note)?;
+    let mut file = folder.appender()?;
     let done: BTreeSet<usize> = existing.iter().map(|r| r.index).collect();
     let cache = out.join("designs");
     let mut all = existing;
@@ -680,63 +666,16 @@ pub fn run_sweep(
             continue;
         }
         let r = run_point(config, &point, opts.threads, Some(&cache))?;
-        append_line(&jsonl, &r)?;
+        folder.append(&mut file, &r)?;
         progress(&r);
         all.push(r);
     }
-    all.sort_by_key(|r| r.index);
-    write_atomic(&jsonl, records_jsonl(&all))?;
+    drop(file);
+    folder.finish(&mut all)?;
     if opts.shard.is_none() {
         write_outputs(config, &all, out)?;
     }
     Ok(all)
-}
-
-fn differences(old: &serde_json::Value, new: &serde_json::Value) -> Vec<String> {
-    let mut out = Vec::new();
-    let (o, n) = (&old["config"], &new["config"]);
-    for key in ["seed", "sims", "steps", "strides", "lhs_points", "axes"] {
-        if o[key] != n[key] {
-            out.push(format!(
-                "`{key}`: the folder's sweep has {}, this run {}",
-                o[key], n[key]
-            ));
-        }
-    }
-    if old["shard"] != new["shard"] {
-        out.push(format!(
-            "`--shard`: the folder's sweep has {}, this run {}",
-            old["shard"], new["shard"]
-        ));
-    }
-    out
-}
-
-fn records_jsonl(records: &[PointRecord]) -> String {
-    let mut s = String::new();
-    for r in records {
-        s.push_str(&serde_json::to_string(r).expect("record serialises"));
-        s.push('\n');
-    }
-    s
-}
-
-fn append_line(path: &Path, r: &PointRecord) -> Result<(), LabError> {
-    use std::io::Write;
-    let mut f = std::fs::OpenOptions::new()
-        .append(true)
-        .open(path)
-        .map_err(|e| LabError::Write {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })?;
-    let line = serde_json::to_string(r).expect("record serialises") + "\n";
-    f.write_all(line.as_bytes())
-        .and_then(|_| f.flush())
-        .map_err(|e| LabError::Write {
-            path: path.display().to_string(),
-            reason: format!("{e}; the records written so far are kept: continue with --resume"),
-        })
 }
 
 /// Write `sweep.json`, `sweep.csv` and the trade-off figure of a complete sweep.
@@ -772,52 +711,15 @@ pub fn write_outputs(
     Ok(())
 }
 
-/// Combine shard folders of one sweep into `out`.
-pub fn merge_sweeps(dirs: &[PathBuf], out: &Path) -> Result<Vec<PointRecord>, LabError> {
-    let mut config: Option<SweepConfig> = None;
-    let mut all = Vec::new();
-    for d in dirs {
-        let text =
-            std::fs::read_to_string(d.join("sweep_config.json")).map_err(|e| LabError::Read {
-                path: d.join("sweep_config.json").display().to_string(),
-                reason: e.to_string(),
-            })?;
-        let v: serde_json::Value = serde_json::from_str(&text)
-            .map_err(|e| folder_error(d, format!("sweep_config.json: {e}")))?;
-        let c: SweepConfig = serde_json::from_value(v["config"].clone())
-            .map_err(|e| folder_error(d, format!("sweep_config.json: {e}")))?;
-        match &config {
-            None => config = Some(c.clone()),
-            Some(x) if *x != c => {
-                return Err(folder_error(d, "holds a different sweep".into()));
-            }
-            _ => {}
-        }
-        all.extend(read_records(d, &c)?);
-    }
-    let config = config.ok_or_else(|| LabError::Usage("merge: no folders given".into()))?;
-    all.sort_by_key(|r| r.index);
-    if let Some(w) = all.windows(2).find(|w| w[0].index == w[1].index) {
-        return Err(LabError::Usage(format!(
-            "merge: sweep point {} appears in two folders",
-            w[0].index
-        )));
-    }
-    if all.len() != config.point_count() {
-        return Err(LabError::Usage(format!(
-            "merge: {} of the sweep's {} points are missing (a shard not finished?)",
-            config.point_count() - all.len(),
-            config.point_count()
-        )));
-    }
-    std::fs::create_dir_all(out).map_err(|e| folder_error(out, e.to_string()))?;
-    let _lock = FolderLock::acquire(out, "biped merge")?;
-    let mine = serde_json::json!({ "config": config, "shard": serde_json::Value::Null });
-    write_atomic(
-        &out.join("sweep_config.json"),
-        serde_json::to_string_pretty(&mine).expect("serialises") + "\n",
-    )?;
-    write_atomic(&out.join("sweep.jsonl"), records_jsonl(&all))?;
-    write_outputs(&config, &all, out)?;
-    Ok(all)
+/// Combine shard folders of one sweep into `out`, with the refusals of the results store
+/// ([`crate::store::merge`]): a non-empty `out` is replaced only with `force`.
+pub fn merge_sweeps(
+    dirs: &[PathBuf],
+    out: &Path,
+    force: bool,
+    note: &dyn Fn(&str),
+) -> Result<Vec<PointRecord>, LabError> {
+    let merged = crate::store::merge::<SweepKind>(dirs, out, force, note)?;
+    write_outputs(&merged.run, &merged.records, out)?;
+    Ok(merged.records)
 }

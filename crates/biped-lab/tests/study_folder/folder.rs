@@ -256,3 +256,67 @@ fn merge_refuses_its_output_among_its_inputs() {
     ok(&biped(&["merge", s(&s1), s(&s2), "--out", s(&b.join("m"))]));
     let _ = std::fs::remove_dir_all(&b);
 }
+
+/// 8. The results store's manifest names the kind of run; `--resume` on a folder whose
+///    `study.json` is gone keeps its records (refused, nothing changed); folders written before
+///    the manifest still resume and merge; a merged study is not replaced without `--force`.
+#[test]
+fn the_store_keeps_records_without_their_config_and_reads_old_folders() {
+    let b = base("store");
+    let whole = b.join("whole");
+    ok(&small(&["--out", s(&whole)]));
+    let manifest = read(&whole.join("manifest.json"));
+    assert_eq!(manifest, "{\n  \"kind\": \"study\",\n  \"format\": 1\n}\n");
+    // No `study.json`: --resume refuses and keeps `walks.jsonl`.
+    let lost = b.join("lost");
+    std::fs::create_dir_all(&lost).unwrap();
+    std::fs::copy(whole.join("walks.jsonl"), lost.join("walks.jsonl")).unwrap();
+    let walks = read(&lost.join("walks.jsonl"));
+    refused(
+        &small(&["--out", s(&lost), "--resume"]),
+        &["no `study.json`", "`walks.jsonl`", "nothing was changed"],
+    );
+    assert_eq!(names(&lost), vec!["walks.jsonl"]);
+    assert_eq!(read(&lost.join("walks.jsonl")), walks);
+    // Shards written before the manifest (none in them): resumed and merged as studies.
+    let (s1, s2) = (b.join("s1"), b.join("s2"));
+    ok(&small(&["--shard", "1/2", "--out", s(&s1)]));
+    ok(&small(&["--shard", "2/2", "--out", s(&s2)]));
+    std::fs::remove_file(s1.join("manifest.json")).unwrap();
+    std::fs::remove_file(s2.join("manifest.json")).unwrap();
+    ok(&small(&["--shard", "1/2", "--out", s(&s1), "--resume"]));
+    assert!(s1.join("manifest.json").exists(), "written on resume");
+    std::fs::remove_file(s1.join("manifest.json")).unwrap();
+    // A manifest without the field (inferred as without a manifest).
+    std::fs::write(s2.join("manifest.json"), "{}\n").unwrap();
+    let m = b.join("m");
+    ok(&biped(&["merge", s(&s1), s(&s2), "--out", s(&m)]));
+    assert_eq!(
+        read(&m.join("walks.jsonl")),
+        read(&whole.join("walks.jsonl"))
+    );
+    assert_eq!(read(&m.join("table1.md")), read(&whole.join("table1.md")));
+    // Over the merged study: refused without --force, nothing changed.
+    let before = read(&m.join("walks.jsonl"));
+    refused(
+        &biped(&["merge", s(&s1), s(&s2), "--out", s(&m)]),
+        &["finished study", "--force"],
+    );
+    assert_eq!(read(&m.join("walks.jsonl")), before);
+    // A manifest of an unknown kind or a newer format is refused, naming the file.
+    std::fs::write(s2.join("manifest.json"), "{\"kind\":\"dance\"}\n").unwrap();
+    refused(
+        &biped(&["merge", s(&s1), s(&s2), "--out", s(&b.join("m2"))]),
+        &["manifest.json", "`dance`"],
+    );
+    std::fs::write(
+        s2.join("manifest.json"),
+        "{\"kind\":\"study\",\"format\":9}\n",
+    )
+    .unwrap();
+    refused(
+        &biped(&["merge", s(&s1), s(&s2), "--out", s(&b.join("m2"))]),
+        &["manifest.json", "newer"],
+    );
+    let _ = std::fs::remove_dir_all(&b);
+}

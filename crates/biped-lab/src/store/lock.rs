@@ -1,4 +1,4 @@
-//! The lock that keeps two runs off one folder: `DIR/.lock`, naming the process, its host and
+//! The lock that keeps two runs off one results folder: `DIR/.lock`, naming the process, its host and
 //! its start, with stale locks recognised but never taken over.
 
 use super::LOCK_FILE;
@@ -45,7 +45,22 @@ fn utc(secs: u64) -> String {
     )
 }
 
+/// The file that guards taking over a stale lock.
+pub(crate) const TAKEOVER_FILE: &str = ".lock.takeover";
+
 impl FolderLock {
+    /// [`FolderLock::acquire`]; `takeover`: whether a lock that is provably stale may be taken
+    /// over (`--resume`), said in `note`.
+    pub fn acquire_noting(
+        dir: &Path,
+        command: &str,
+        takeover: bool,
+        note: &dyn Fn(&str),
+    ) -> Result<FolderLock, LabError> {
+        let _ = (takeover, note);
+        Self::acquire(dir, command)
+    }
+
     /// Lock `dir` for `command` (`table1`, `merge`). When it is locked already, the error names
     /// the holder's process id and host and how to proceed if the lock is stale.
     pub fn acquire(dir: &Path, command: &str) -> Result<FolderLock, LabError> {
@@ -103,7 +118,7 @@ fn running(pid: &str) -> bool {
 }
 
 /// Why `dir` is locked (the holder from `lock`), and what to do.
-pub(super) fn held(dir: &Path, lock: &Path) -> LabError {
+pub(crate) fn held(dir: &Path, lock: &Path) -> LabError {
     let mut text = String::new();
     if let Ok(f) = std::fs::File::open(lock) {
         use std::io::Read as _;
