@@ -110,4 +110,16 @@ pub enum LabError {
         /// Why, and how to proceed.
         reason: String,
     },
+    /// A run stopped by SIGTERM or SIGINT: no new walk started, the records written are kept,
+    /// the lock released. The program exits with 128 + the signal's number.
+    #[error(
+        "stopped by {}: {kept}; continue with --resume",
+        crate::store::signals::name(*signal)
+    )]
+    Interrupted {
+        /// The signal's number.
+        signal: i32,
+        /// What was kept, in words.
+        kept: String,
+    },
 }

@@ -545,8 +545,17 @@ fn run(cli: Cli) -> Result<(), LabError> {
 }
 
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
+    let cli = Cli::parse();
+    if let Err(e) = biped_lab::store::signals::install() {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
+    match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e @ LabError::Interrupted { signal, .. }) => {
+            eprintln!("error: {e}");
+            ExitCode::from(u8::try_from(128 + signal).unwrap_or(1))
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)

@@ -7,7 +7,8 @@
 //!
 //! - `manifest.json`, naming the kind of run (`biped merge` reads it; a folder written before
 //!   it existed is recognised by its configuration file, [`kind_of_folder`]);
-//! - the lock (`lock.rs`) and atomic writes (`atomic.rs`);
+//! - the lock (`lock.rs`: a provably stale lock is taken over on `--resume`), atomic writes
+//!   (`atomic.rs`), and stopping cleanly on SIGTERM and SIGINT (`signals.rs`);
 //! - new, resume and force ([`Policy`]): a folder is replaced only when it holds nothing but
 //!   the program's own files, a resumed run keeps every checked record and drops a line cut
 //!   short at the end, and a folder whose configuration file is gone is refused, not emptied;
@@ -19,6 +20,7 @@
 mod atomic;
 mod folder;
 mod lock;
+pub mod signals;
 
 pub use atomic::*;
 pub use folder::*;

@@ -162,6 +162,14 @@ pub fn run_study(
             ),
         });
     }
+    crate::store::signals::check(|| {
+        format!(
+            "{} records are kept in `{}` ({} new), and the lock is released",
+            existing.len() as u64 + appended.written,
+            walks_path.display(),
+            appended.written
+        )
+    })?;
     let kept = existing.len() as u64;
     let ran = appended.lines.len() as u64;
     let cycles = appended.cycles;

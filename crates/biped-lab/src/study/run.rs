@@ -99,7 +99,7 @@ pub fn run_all(
     inputs: &StudyInputs,
     threads: usize,
 ) -> Result<Vec<WalkLine>, LabError> {
-    run_with(
+    let lines = run_with(
         spec,
         inputs,
         threads,
@@ -107,7 +107,10 @@ pub fn run_all(
         &BTreeSet::new(),
         &AtomicBool::new(false),
         &|_| {},
-    )
+    )?;
+    // Stopped by a signal: the walks are not all there, so nothing is made of them.
+    crate::store::signals::check(|| "the walks of this run are not kept".into())?;
+    Ok(lines)
 }
 
 /// [`run_until`] with the gaits and models given (a sweep's point), not the bundled ones.
@@ -199,7 +202,10 @@ pub fn run_recorded(
             .filter_map(|k| {
                 let walk = walks.get(k as u64)?;
                 let (index, version, subject, sim) = walk;
-                if done.contains(&index) || stop.load(Ordering::SeqCst) {
+                if done.contains(&index)
+                    || stop.load(Ordering::SeqCst)
+                    || crate::store::signals::requested().is_some()
+                {
                     return None;
                 }
                 let f = &gaits.iter().find(|(s, _)| *s == subject)?.1;

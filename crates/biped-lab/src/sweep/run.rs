@@ -665,7 +665,24 @@ pub fn run_sweep(
         {
             continue;
         }
-        let r = run_point(config, &point, opts.threads, Some(&cache))?;
+        let records = folder.records_path();
+        let kept = |n: usize| {
+            format!(
+                "{n} records are kept in `{}`, and the lock is released",
+                records.display()
+            )
+        };
+        crate::store::signals::check(|| kept(all.len()))?;
+        let r = match run_point(config, &point, opts.threads, Some(&cache)) {
+            // Stopped in the point's walks: the point is run again on --resume.
+            Err(LabError::Interrupted { signal, .. }) => {
+                return Err(LabError::Interrupted {
+                    signal,
+                    kept: kept(all.len()),
+                });
+            }
+            r => r?,
+        };
         folder.append(&mut file, &r)?;
         progress(&r);
         all.push(r);

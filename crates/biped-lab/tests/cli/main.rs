@@ -20,5 +20,6 @@ pub(crate) fn json(out: &Output) -> serde_json::Value {
 
 mod model;
 mod presets;
+mod signals;
 mod study;
 mod walks;
