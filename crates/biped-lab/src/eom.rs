@@ -110,6 +110,25 @@ impl EomReport {
     }
 }
 
+/// Model `name` from `params` (JSON) or its defaults (`subject` chooses the human model's
+/// subject).
+pub fn build_model(
+    name: ModelName,
+    params: Option<&Path>,
+    subject: Option<Subject>,
+) -> Result<AnyModel, LabError> {
+    check_subject(name, params, subject)?;
+    Ok(match params {
+        None => AnyModel::default_of(name, subject),
+        Some(path) => match name {
+            ModelName::Human6 => AnyModel::Human6(Human6::new(read_params(path)?)?),
+            ModelName::Compass => AnyModel::Compass(Compass::new(read_params(path)?)?),
+            ModelName::Roundfoot => AnyModel::RoundFoot(RoundFoot::new(read_params(path)?)?),
+            ModelName::Threelink => AnyModel::ThreeLink(ThreeLink::new(read_params(path)?)?),
+        },
+    })
+}
+
 /// Build model `name` from `params` (JSON) or its defaults (`subject` chooses the human
 /// model's subject) and run `task` on it.
 pub fn with_model<T: ModelTask<Output = Result<O, LabError>>, O>(
@@ -118,17 +137,99 @@ pub fn with_model<T: ModelTask<Output = Result<O, LabError>>, O>(
     subject: Option<Subject>,
     task: T,
 ) -> Result<O, LabError> {
-    check_subject(name, params, subject)?;
-    let model = match params {
-        None => AnyModel::default_of(name, subject),
-        Some(path) => match name {
-            ModelName::Human6 => AnyModel::Human6(Human6::new(read_params(path)?)?),
-            ModelName::Compass => AnyModel::Compass(Compass::new(read_params(path)?)?),
-            ModelName::Roundfoot => AnyModel::RoundFoot(RoundFoot::new(read_params(path)?)?),
-            ModelName::Threelink => AnyModel::ThreeLink(ThreeLink::new(read_params(path)?)?),
-        },
+    build_model(name, params, subject)?.run(task)
+}
+
+/// A model's parameters as a JSON object.
+fn params_value(m: &AnyModel) -> serde_json::Value {
+    match m {
+        AnyModel::Human6(m) => serde_json::to_value(m.params()),
+        AnyModel::Compass(m) => serde_json::to_value(m.params()),
+        AnyModel::RoundFoot(m) => serde_json::to_value(m.params()),
+        AnyModel::ThreeLink(m) => serde_json::to_value(m.params()),
+    }
+    .expect("parameters serialise")
+}
+
+/// Model `name` with the parameters `values` (a JSON object), if they are valid.
+fn model_with(name: ModelName, values: serde_json::Value) -> Option<AnyModel> {
+    Some(match name {
+        ModelName::Human6 => {
+            AnyModel::Human6(Human6::new(serde_json::from_value(values).ok()?).ok()?)
+        }
+        ModelName::Compass => {
+            AnyModel::Compass(Compass::new(serde_json::from_value(values).ok()?).ok()?)
+        }
+        ModelName::Roundfoot => {
+            AnyModel::RoundFoot(RoundFoot::new(serde_json::from_value(values).ok()?).ok()?)
+        }
+        ModelName::Threelink => {
+            AnyModel::ThreeLink(ThreeLink::new(serde_json::from_value(values).ok()?).ok()?)
+        }
+    })
+}
+
+/// Run `eval` on model `name` at (q, q̇). When an output is not finite although every input is
+/// (a finite but absurd input such as q̇ = 1e308 or a mass of 1e308 overflows), the error names
+/// the input that caused it: the first entry of `--dq` or `--q`, or field of `--params`, that
+/// alone gives finite outputs when it is set to 0 (to its default for a parameter); else the
+/// flag whose whole value does; else all of them.
+pub fn run_naming_input<O>(
+    name: ModelName,
+    q: &[f64],
+    dq: &[f64],
+    params: Option<&Path>,
+    subject: Option<Subject>,
+    eval: impl Fn(&AnyModel, &[f64], &[f64]) -> Result<O, LabError>,
+) -> Result<O, LabError> {
+    let model = build_model(name, params, subject)?;
+    let (output, value) = match eval(&model, q, dq) {
+        Err(LabError::NotFinite { output, value }) => (output, value),
+        r => return r,
     };
-    model.run(task)
+    let fine = |m: &AnyModel, q: &[f64], dq: &[f64]| {
+        !matches!(eval(m, q, dq), Err(LabError::NotFinite { .. }))
+    };
+    let entry = |flag: &str, v: &[f64], with: &dyn Fn(&[f64]) -> bool| {
+        (0..v.len()).find_map(|k| {
+            let mut w = v.to_vec();
+            w[k] = 0.0;
+            (v[k] != 0.0 && with(&w)).then(|| format!("`--{flag}` entry {k} ({:e})", v[k]))
+        })
+    };
+    let param = || -> Option<String> {
+        let path = params?;
+        let mine = params_value(&model);
+        let defaults = params_value(&AnyModel::default_of(name, None));
+        let (m, d) = (mine.as_object()?, defaults.as_object()?);
+        m.iter().find_map(|(k, v)| {
+            let default = d.get(k)?;
+            if v == default {
+                return None;
+            }
+            let mut changed = mine.clone();
+            changed[k] = default.clone();
+            let other = model_with(name, changed)?;
+            fine(&other, q, dq)
+                .then(|| format!("`--params` field `{k}` ({v}, in `{}`)", path.display()))
+        })
+    };
+    let zeros = |v: &[f64]| vec![0.0; v.len()];
+    let input = entry("dq", dq, &|w| fine(&model, q, w))
+        .or_else(|| entry("q", q, &|w| fine(&model, w, dq)))
+        .or_else(param)
+        .or_else(|| fine(&model, q, &zeros(dq)).then(|| "`--dq`".to_string()))
+        .or_else(|| fine(&model, &zeros(q), dq).then(|| "`--q`".to_string()))
+        .or_else(|| {
+            let defaults = AnyModel::default_of(name, None);
+            (params.is_some() && fine(&defaults, q, dq)).then(|| "`--params`".to_string())
+        })
+        .unwrap_or_else(|| "the inputs together (`--q`, `--dq`, `--params`)".to_string());
+    Err(LabError::InputTooLarge {
+        input,
+        output,
+        value,
+    })
 }
 
 struct EomTask<'a> {
@@ -155,7 +256,9 @@ pub fn run(
     params: Option<&Path>,
     subject: Option<Subject>,
 ) -> Result<EomReport, LabError> {
-    with_model(name, params, subject, EomTask { q, dq })
+    run_naming_input(name, q, dq, params, subject, |m, q, dq| {
+        m.run(EomTask { q, dq })
+    })
 }
 
 /// `--subject` applies only to the human model without a parameter file.

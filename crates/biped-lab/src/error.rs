@@ -83,6 +83,23 @@ pub enum LabError {
         /// The value computed.
         value: f64,
     },
+    /// Standard output was closed by its reader (a pipe into `head`): the program stops
+    /// quietly with exit status 141 (128 + SIGPIPE), as a program killed by SIGPIPE would.
+    #[error("standard output is closed")]
+    ClosedOutput,
+    /// A finite input so large that an output computed from it is not finite.
+    #[error(
+        "{input} is too large: `{output}` computed from it is not finite ({value}) in f64 \
+         arithmetic; use a smaller value"
+    )]
+    InputTooLarge {
+        /// The input, as its flag (`` `--dq` entry 0 (1e308) ``, `` `--params` field `m_hip` ``).
+        input: String,
+        /// The first output that is not finite (`coriolis[0][0]`).
+        output: String,
+        /// Its value.
+        value: f64,
+    },
     /// A finite input outside its documented range.
     #[error("{input} = {value:?} is out of range: allowed {allowed}")]
     OutOfRange {

@@ -1,7 +1,7 @@
 //! `biped impact`: the impact and relabelling map at one pre-impact state.
 
 use crate::LabError;
-use crate::eom::with_model;
+use crate::eom::run_naming_input;
 use crate::input::{check_finite, vector};
 use biped_model::{Model, ModelName, ModelTask, Subject};
 use serde::Serialize;
@@ -95,5 +95,7 @@ pub fn run(
     params: Option<&Path>,
     subject: Option<Subject>,
 ) -> Result<ImpactReport, LabError> {
-    with_model(name, params, subject, ImpactTask { q, dq })
+    run_naming_input(name, q, dq, params, subject, |m, q, dq| {
+        m.run(ImpactTask { q, dq })
+    })
 }

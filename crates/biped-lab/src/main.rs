@@ -28,11 +28,51 @@ fn progress_bar(len: u64, unit: &str) -> indicatif::ProgressBar {
     bar
 }
 
-fn print_json<T: serde::Serialize>(value: &T) {
-    println!(
+/// Write to stdout. A closed pipe (`biped dfa FILE --json | head -c1`) is
+/// [`LabError::ClosedOutput`], which ends the program quietly with status 141 (see `main`).
+fn emit(args: std::fmt::Arguments<'_>) -> Result<(), LabError> {
+    use std::io::Write as _;
+    std::io::stdout()
+        .lock()
+        .write_fmt(args)
+        .map_err(stdout_error)
+}
+
+fn stdout_error(e: std::io::Error) -> LabError {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        LabError::ClosedOutput
+    } else {
+        LabError::Write {
+            path: "standard output".into(),
+            reason: e.to_string(),
+        }
+    }
+}
+
+/// `print!` that returns a closed pipe as an error instead of panicking.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        emit(format_args!($($arg)*))?
+    };
+}
+
+/// `println!` that returns a closed pipe as an error instead of panicking.
+macro_rules! outln {
+    () => {
+        emit(format_args!("\n"))?
+    };
+    ($($arg:tt)*) => {{
+        emit(format_args!($($arg)*))?;
+        emit(format_args!("\n"))?;
+    }};
+}
+
+fn print_json<T: serde::Serialize>(value: &T) -> Result<(), LabError> {
+    outln!(
         "{}",
         serde_json::to_string_pretty(value).expect("report serialises")
     );
+    Ok(())
 }
 
 fn run(cli: Cli) -> Result<(), LabError> {
@@ -49,9 +89,9 @@ fn run(cli: Cli) -> Result<(), LabError> {
             let dq = parse_list("dq", &dq)?;
             let report = eom::run(model.into(), &q, &dq, params.as_deref(), subject)?;
             if json {
-                print_json(&report);
+                print_json(&report)?;
             } else {
-                print!("{}", eom::render(&report));
+                out!("{}", eom::render(&report));
             }
         }
         Command::Impact(ModelState {
@@ -66,18 +106,19 @@ fn run(cli: Cli) -> Result<(), LabError> {
             let dq = parse_list("dq", &dq)?;
             let r = biped_lab::impact::run(model.into(), &q, &dq, params.as_deref(), subject)?;
             if json {
-                print_json(&r);
+                print_json(&r)?;
             } else {
-                println!("model {}", r.model);
-                println!("q+   {:?}\ndq+  {:?}", r.q_plus, r.dq_plus);
-                println!(
+                outln!("model {}", r.model);
+                outln!("q+   {:?}\ndq+  {:?}", r.q_plus, r.dq_plus);
+                outln!(
                     "impulse: tangential {:.6} N s, normal {:.6} N s",
-                    r.impulse.tangential, r.impulse.normal
+                    r.impulse.tangential,
+                    r.impulse.normal
                 );
-                println!("energy lost {:.9} J", r.energy_loss);
+                outln!("energy lost {:.9} J", r.energy_loss);
                 match &r.invalid_because {
-                    None => println!("physical impact"),
-                    Some(why) => println!("not physical: {why}"),
+                    None => outln!("physical impact"),
+                    Some(why) => outln!("not physical: {why}"),
                 }
             }
         }
@@ -90,27 +131,30 @@ fn run(cli: Cli) -> Result<(), LabError> {
             let guess = guess.map(|g| parse_list("guess", &g)).transpose()?;
             let r = passive::run(model, slope, guess.as_deref())?;
             if json {
-                print_json(&r);
+                print_json(&r)?;
             } else {
-                println!("{} on slope {} rad", r.model, r.slope);
-                println!(
+                outln!("{} on slope {} rad", r.model, r.slope);
+                outln!(
                     "fixed point q+ {:?} dq+ {:?}",
-                    r.fixed_point.q, r.fixed_point.dq
+                    r.fixed_point.q,
+                    r.fixed_point.dq
                 );
-                println!(
+                outln!(
                     "step period {:.6} s, step length {:.6} m, speed {:.6} m/s",
-                    r.step_period, r.step_length, r.speed
+                    r.step_period,
+                    r.step_length,
+                    r.speed
                 );
-                println!("energy lost at impact {:.9} J", r.energy_lost_at_impact);
+                outln!("energy lost at impact {:.9} J", r.energy_lost_at_impact);
                 for e in &r.eigenvalues {
-                    println!(
+                    outln!(
                         "eigenvalue {:+.6} {:+.6}i  |{:.6}|",
                         e.re,
                         e.im,
                         e.modulus()
                     );
                 }
-                println!("{}", if r.stable { "stable" } else { "unstable" });
+                outln!("{}", if r.stable { "stable" } else { "unstable" });
             }
         }
         Command::Gait {
@@ -129,9 +173,9 @@ fn run(cli: Cli) -> Result<(), LabError> {
         } => {
             let r = biped_lab::gait::show(subject, gaits.as_deref())?;
             if json {
-                print_json(&r);
+                print_json(&r)?;
             } else {
-                println!(
+                outln!(
                     "{} subject: speed {:.4} m/s (target {:.2}), stride {:.4} s (target {:.2}), step length {:.4} m",
                     subject.name(),
                     r.speed,
@@ -140,30 +184,31 @@ fn run(cli: Cli) -> Result<(), LabError> {
                     r.target_stride_period,
                     r.step_length
                 );
-                println!(
+                outln!(
                     "hip/knee fit RMS {:.2} deg; restricted eigenvalue {:.4}",
-                    r.fit_errors.hip_knee_rms_deg, r.restricted_eigenvalue
+                    r.fit_errors.hip_knee_rms_deg,
+                    r.restricted_eigenvalue
                 );
                 match r.late_touchdown_normal {
-                    Some(n) => println!(
+                    Some(n) => outln!(
                         "normal force after a touchdown {:.0} % late in phase: {n:.3} body weights",
                         100.0 * r.late_touchdown_shift
                     ),
-                    None => println!("no valid step start after a late touchdown"),
+                    None => outln!("no valid step start after a late touchdown"),
                 }
                 if let Some(w) = r.push_off_work_j_per_kg {
-                    println!(
+                    outln!(
                         "push-off: stance-ankle positive work over the last fifth of the step {w:.4} J/kg"
                     );
                 }
                 if let Some(m) = r.energy_margin {
-                    println!(
+                    outln!(
                         "energy margin {m:.3}: the periodic step keeps {:.1} % of its starting zero-dynamics kinetic energy over the barrier",
                         100.0 * m
                     );
                 }
                 for e in &r.eigenvalues {
-                    println!(
+                    outln!(
                         "eigenvalue {:+.6} {:+.6}i  |{:.6}|",
                         e.re,
                         e.im,
@@ -256,9 +301,9 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 }
             }
             if json {
-                print_json(&r);
+                print_json(&r)?;
             } else {
-                print!("{}", biped_lab::sweep::calibrate::render(&r));
+                out!("{}", biped_lab::sweep::calibrate::render(&r));
             }
         }
         Command::Merge { dirs, out, force } => {
@@ -282,7 +327,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             }
             let merged =
                 biped_lab::study::merge_into(&dirs, &out, force, &|n| eprintln!("note: {n}"))?;
-            print!(
+            out!(
                 "{}",
                 biped_lab::study::table1_markdown(&merged.rows, &merged.spec)
             );
@@ -356,7 +401,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
             bar.finish_and_clear();
             match shard {
                 Some(s) => eprintln!("shard {s} done: combine the shards with `biped merge`"),
-                None => print!("{}", biped_lab::study::table1_markdown(&done.rows, &spec)),
+                None => out!("{}", biped_lab::study::table1_markdown(&done.rows, &spec)),
             }
             if compare_presets {
                 eprintln!("comparing the presets: the same study with paper and adult");
@@ -388,21 +433,23 @@ fn run(cli: Cli) -> Result<(), LabError> {
             let r = biped_control::hzd::three_link::run(steps)
                 .map_err(|e| LabError::Usage(format!("three-link example: {e}")))?;
             if json {
-                print_json(&r);
+                print_json(&r)?;
             } else {
-                println!(
+                outln!(
                     "three-link walker (Westervelt et al. 2007), periodic orbit after {steps} steps"
                 );
-                println!(
+                outln!(
                     "pre-impact q {:?}\n           dq {:?}",
-                    r.pre_impact.q, r.pre_impact.dq
+                    r.pre_impact.q,
+                    r.pre_impact.dq
                 );
-                println!(
+                outln!(
                     "step period {:.6} s, speed {:.6} m/s",
-                    r.step_period, r.speed
+                    r.step_period,
+                    r.speed
                 );
                 for e in &r.eigenvalues {
-                    println!("eigenvalue {:+.6e} {:+.6e}i", e.re, e.im);
+                    outln!("eigenvalue {:+.6e} {:+.6e}i", e.re, e.im);
                 }
             }
         }
@@ -417,9 +464,9 @@ fn run(cli: Cli) -> Result<(), LabError> {
                     limits::count("strides", strides, 2, limits::MAX_CALIBRATION_STRIDES)?;
                 let r = biped_lab::variability::calibration(subject, strides, seed)?;
                 if json {
-                    print_json(&r);
+                    print_json(&r)?;
                 } else {
-                    print!("{}", biped_lab::variability::render_calibration(&r));
+                    out!("{}", biped_lab::variability::render_calibration(&r));
                 }
             }
             VariabilityCommand::Tune {
@@ -435,9 +482,9 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 let threads = limits::count("threads", threads, 0, limits::MAX_THREADS)?;
                 let r = biped_lab::variability::tuning(subject, sims, steps, seed, threads)?;
                 if json {
-                    print_json(&r);
+                    print_json(&r)?;
                 } else {
-                    print!("{}", biped_lab::variability::render_tuning(&r));
+                    out!("{}", biped_lab::variability::render_tuning(&r));
                 }
             }
         },
@@ -465,15 +512,17 @@ fn run(cli: Cli) -> Result<(), LabError> {
                         preset,
                     )?;
                     if json {
-                        print_json(&r);
+                        print_json(&r)?;
                     } else {
                         for (i, s) in r.walk.steps.iter().enumerate() {
-                            println!(
+                            outln!(
                                 "step {i:>4}: duration {:.5} s, length {:.5} m, speed {:.5} m/s",
-                                s.duration, s.length, s.speed
+                                s.duration,
+                                s.length,
+                                s.speed
                             );
                         }
-                        println!("outcome: {:?}", r.walk.outcome);
+                        outln!("outcome: {:?}", r.walk.outcome);
                     }
                 }
                 v => {
@@ -493,15 +542,20 @@ fn run(cli: Cli) -> Result<(), LabError> {
                         preset,
                     )?;
                     if json {
-                        print_json(&r);
+                        print_json(&r)?;
                     } else {
                         for (i, s) in r.steps.iter().enumerate() {
-                            println!(
+                            outln!(
                                 "step {i:>4}: duration {:.5} s, length {:.5} m, speed {:.5} m/s, s+ {:+.4}, s- {:.4}, max |coef| {:.4} rad",
-                                s.duration, s.length, s.speed, s.s_plus, s.s_minus, s.max_magnitude
+                                s.duration,
+                                s.length,
+                                s.speed,
+                                s.s_plus,
+                                s.s_minus,
+                                s.max_magnitude
                             );
                         }
-                        println!("outcome: {:?}", r.outcome);
+                        outln!("outcome: {:?}", r.outcome);
                     }
                 }
             }
@@ -509,9 +563,9 @@ fn run(cli: Cli) -> Result<(), LabError> {
         Command::Dfa { file, column, json } => {
             let r = biped_lab::dfa::run(&file, column)?;
             if json {
-                print_json(&r);
+                print_json(&r)?;
             } else {
-                print!("{}", biped_lab::dfa::render(&r));
+                out!("{}", biped_lab::dfa::render(&r));
             }
         }
         Command::HumanLikeness {
@@ -535,9 +589,9 @@ fn run(cli: Cli) -> Result<(), LabError> {
             };
             let r = biped_lab::human_likeness::run(&spec)?;
             if json {
-                print_json(&r);
+                print_json(&r)?;
             } else {
-                print!("{}", biped_lab::human_likeness::render(&r));
+                out!("{}", biped_lab::human_likeness::render(&r));
             }
         }
     }
@@ -550,8 +604,15 @@ fn main() -> ExitCode {
         eprintln!("error: {e}");
         return ExitCode::from(2);
     }
-    match run(cli) {
+    let done = run(cli).and_then(|()| {
+        use std::io::Write as _;
+        std::io::stdout().flush().map_err(stdout_error)
+    });
+    match done {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of our output went away (`| head`): stop quietly with the status of a
+        // program ended by SIGPIPE (128 + 13), as `yes | head -1` reports for `yes`.
+        Err(LabError::ClosedOutput) => ExitCode::from(141),
         Err(e @ LabError::Interrupted { signal, .. }) => {
             eprintln!("error: {e}");
             ExitCode::from(u8::try_from(128 + signal).unwrap_or(1))

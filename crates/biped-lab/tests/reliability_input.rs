@@ -265,7 +265,7 @@ fn malformed_gait_files_name_the_field_and_the_expected_shape() {
 }
 
 #[test]
-fn huge_finite_input_is_an_error_naming_the_output_not_a_nan_result() {
+fn huge_finite_input_is_an_error_naming_the_input_not_a_nan_result() {
     let huge6 = "1e308,1e308,1e308,1e308,1e308,1e308";
     for json in [false, true] {
         let mut args = vec![
@@ -280,14 +280,17 @@ fn huge_finite_input_is_an_error_naming_the_output_not_a_nan_result() {
         if json {
             args.push("--json");
         }
-        refused(&args, &["is not finite", "too large for f64"]);
+        refused(&args, &["`--dq`", "is too large", "is not finite"]);
         let mut args = vec![
             "impact", "--model", "compass", "--q", "0.3,-0.3", "--dq", "1e308,1",
         ];
         if json {
             args.push("--json");
         }
-        refused(&args, &["`dq_plus[0]` is not finite (NaN)"]);
+        refused(
+            &args,
+            &["`--dq` entry 0 (1e308)", "`dq_plus[0]`", "not finite (NaN)"],
+        );
     }
     refused(
         &[
@@ -299,7 +302,10 @@ fn huge_finite_input_is_an_error_naming_the_output_not_a_nan_result() {
             "--dq",
             "1e200,0,0,0,0,0",
         ],
-        &["`kinetic_energy` is not finite"],
+        &[
+            "`--dq` entry 0 (1e200)",
+            "`kinetic_energy` computed from it is not finite",
+        ],
     );
     // A finite but absurd parameter.
     let dir = temp_dir("params");
@@ -314,7 +320,11 @@ fn huge_finite_input_is_an_error_naming_the_output_not_a_nan_result() {
         &[
             "eom", "--model", "compass", "--q", "0.1,-0.1", "--dq", "1,1", "--params", p,
         ],
-        &["`mass_matrix[0][0]` is not finite (inf)"],
+        &[
+            "`--params` field `m_hip`",
+            "`mass_matrix[0][0]`",
+            "not finite (inf)",
+        ],
     );
     refused(
         &[

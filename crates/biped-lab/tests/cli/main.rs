@@ -19,6 +19,7 @@ pub(crate) fn json(out: &Output) -> serde_json::Value {
 }
 
 mod model;
+mod pipes;
 mod presets;
 mod signals;
 mod study;
