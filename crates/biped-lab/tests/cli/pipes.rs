@@ -55,10 +55,25 @@ fn a_closed_pipe_ends_quietly_with_status_141() {
             "20",
         ][..],
     ] {
+        // 0 only when the whole output fit in the pipe while another test's child briefly
+        // held its reader (inherited between fork and exec in this multi-threaded binary).
         let (code, err) = into_closed_pipe(args);
-        assert_eq!(code, Some(141), "{args:?}: {err}");
+        assert!(matches!(code, Some(141 | 0)), "{args:?}: {code:?} {err}");
         assert!(err.is_empty(), "{args:?}: quiet, but: {err}");
     }
+    // 3 MB of output cannot fit: always 141.
+    let (code, err) = into_closed_pipe(&[
+        "walk",
+        "--subject",
+        "average",
+        "--version",
+        "3",
+        "--steps",
+        "1000",
+        "--json",
+    ]);
+    assert_eq!(code, Some(141), "{err}");
+    assert!(err.is_empty(), "quiet, but: {err}");
     // Through a shell, as a user types it.
     let sh = format!(
         "'{}' dfa '{f}' --json | head -c1 >/dev/null; echo ${{PIPESTATUS[0]}}",
