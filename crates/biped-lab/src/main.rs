@@ -267,6 +267,8 @@ fn run(cli: Cli) -> Result<(), LabError> {
             );
             let bar = progress_bar(mine, "points");
             let start = std::time::Instant::now();
+            // SIGTERM / SIGINT stop the sweep before its next point (docs/scaling.md).
+            biped_lab::store::signals::install()?;
             let opts = biped_lab::sweep::run::SweepOptions {
                 threads,
                 shard,
@@ -385,6 +387,8 @@ fn run(cli: Cli) -> Result<(), LabError> {
                 }
             );
             let start = std::time::Instant::now();
+            // SIGTERM / SIGINT stop the study before its next walk (docs/scaling.md).
+            biped_lab::store::signals::install()?;
             let options = biped_lab::study::StudyOptions {
                 threads,
                 shard,
@@ -600,10 +604,6 @@ fn run(cli: Cli) -> Result<(), LabError> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    if let Err(e) = biped_lab::store::signals::install() {
-        eprintln!("error: {e}");
-        return ExitCode::from(2);
-    }
     let done = run(cli).and_then(|()| {
         use std::io::Write as _;
         std::io::stdout().flush().map_err(stdout_error)

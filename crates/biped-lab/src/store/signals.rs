@@ -22,7 +22,8 @@ fn flags() -> &'static Flags {
     })
 }
 
-/// Catch SIGTERM and SIGINT from now on (the program calls it once, at its start).
+/// Catch SIGTERM and SIGINT from now on (the program calls it once, when a study or a sweep
+/// starts; other commands keep the default: a signal ends them at once).
 pub fn install() -> Result<(), LabError> {
     use signal_hook::consts::{SIGINT, SIGTERM};
     let f = flags();
