@@ -604,5 +604,32 @@ fn a_sweep_folder_refuses_what_a_study_folder_refuses() {
         ]),
         "it holds a sweep, not a study",
     );
+    // A shard missing, a shard of another sweep, an input in use: refused as for studies.
+    let m4 = base.join("m4");
+    fails_with(
+        &biped(&["merge", &p(&sh1), "--out", &p(&m4)]),
+        "1 of the sweep's 2 points are missing, the first point 1",
+    );
+    let other_cfg = write(&base, "other.toml", &TINY.replace("seed = 5", "seed = 6"));
+    let other = base.join("other2");
+    ok(&biped(&[
+        "sweep",
+        "--config",
+        &other_cfg,
+        "--shard",
+        "2/2",
+        "--out",
+        &p(&other),
+    ]));
+    fails_with(
+        &biped(&["merge", &p(&sh1), &p(&other), "--out", &p(&m4)]),
+        "holds a different sweep: `seed`",
+    );
+    std::fs::write(sh2.join(".lock"), "pid 1\nhost elsewhere\n").unwrap();
+    fails_with(
+        &biped(&["merge", &p(&sh1), &p(&sh2), "--out", &p(&m4)]),
+        "in use by PID 1",
+    );
+    assert!(!m4.exists(), "nothing written for a refused merge");
     std::fs::remove_dir_all(&base).ok();
 }
