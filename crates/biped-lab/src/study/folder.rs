@@ -197,25 +197,6 @@ pub fn run_study(
     })
 }
 
-/// [`run_study`] without `force` (a non-empty folder is refused unless `resume`) and without
-/// notes. Returns Table I (empty for a shard).
-pub fn run_to_folder(
-    spec: &StudySpec,
-    threads: usize,
-    out: &Path,
-    shard: Option<Shard>,
-    resume: bool,
-    progress: &(dyn Fn() + Sync),
-) -> Result<Vec<Table1Row>, LabError> {
-    let options = StudyOptions {
-        threads,
-        shard,
-        resume,
-        force: false,
-    };
-    Ok(run_study(spec, out, &options, &|_| {}, progress)?.rows)
-}
-
 /// What [`merge_into`] wrote.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Merged {
@@ -223,11 +204,6 @@ pub struct Merged {
     pub spec: StudySpec,
     /// Table I.
     pub rows: Vec<Table1Row>,
-}
-
-/// Combine shard folders into `out` (see [`merge_into`]); a non-empty `out` is refused.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<Table1Row>, LabError> {
-    Ok(merge_into(dirs, out, false, &|_| {})?.rows)
 }
 
 /// Combine shard folders into `out`: the same study in each, every record checked, every walk

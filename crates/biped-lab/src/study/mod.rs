@@ -26,10 +26,17 @@ mod spec;
 mod tables;
 
 pub use crate::store::{FolderLock, LOCK_FILE, write_atomic, write_atomic_with};
-pub use compare::*;
-pub use folder::*;
-pub use records::*;
-pub use report::*;
-pub use run::*;
-pub use spec::*;
-pub use tables::*;
+pub use compare::compare_presets;
+pub use folder::{FolderRun, Merged, STUDY_FILES, StudyKind, StudyOptions, merge_into, run_study};
+pub use records::{StepBeforeFall, StudyRecord, WalkLine};
+pub use report::{falls_markdown, human_likeness_of_study, report_markdown, write_results};
+pub use run::{
+    Appended, StudyInputs, StudyWalks, is_fig2_walk, run, run_all, run_appending, run_recorded,
+    run_until, run_with, worker_threads,
+};
+pub use spec::{MAX_SIMS, MAX_STEPS, Shard, StudySpec, Walk, Walks, WalksIter, fnv1a64};
+pub use tables::{
+    FallStatistics, Falls, Table1Row, Table3Row, Temporal, Z_95, table1, table1_csv,
+    table1_markdown, table2_markdown, table3, table3_csv, table3_markdown, version3_temporal,
+    wilson_interval,
+};

@@ -2,14 +2,12 @@
 //! checksum, and the checks that every record read back (on `--resume`, in `merge`) passes.
 
 use super::{Shard, StudySpec, fnv1a64};
-use crate::LabError;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::FallDirection;
 use biped_hybrid::step::FailureKind;
 use biped_model::Subject;
 use biped_variability::Version;
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 /// The record of one walk (one JSON line of `walks.jsonl`).
 ///
@@ -282,19 +280,6 @@ impl StudyRecord {
         }
         out
     }
-}
-
-/// Read `dir/study.json` (`None` when there is none) and check it: a valid study and shard.
-pub fn read_record(dir: &Path) -> Result<Option<StudyRecord>, LabError> {
-    Ok(crate::store::read_config::<super::StudyKind>(dir)?
-        .map(|(spec, shard)| StudyRecord { spec, shard }))
-}
-
-/// Read and check `dir/walks.jsonl` against `record`: every line must parse (a truncated last
-/// line — an interrupted write — is dropped), pass [`WalkLine::verify`] and not repeat.
-/// Errors name the file, the line and what is wrong.
-pub fn read_lines(dir: &Path, record: &StudyRecord) -> Result<Vec<WalkLine>, LabError> {
-    crate::store::read_records::<super::StudyKind>(dir, &record.spec, record.shard)
 }
 
 impl crate::store::Record for WalkLine {

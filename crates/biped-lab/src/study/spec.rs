@@ -54,7 +54,7 @@ pub struct StudySpec {
     pub step_duration_multiple: Option<f64>,
 }
 
-pub use biped_variability::preset::STEP_DURATION_MULTIPLE_RANGE;
+use biped_variability::preset::STEP_DURATION_MULTIPLE_RANGE;
 
 fn contact_checks_default() -> bool {
     true
