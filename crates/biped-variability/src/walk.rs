@@ -250,7 +250,7 @@ fn controller<'g, C: CommandedMotion<5>>(
     gait: &'g Gait,
     settings: &WalkSettings,
     motion: C,
-) -> Controller<'g, Human6, C, 6, 8, 5> {
+) -> Controller<'g, Human6, C, 6, 8, 5, 5> {
     let c = Controller::new(
         gait.model(),
         motion,

@@ -24,10 +24,10 @@ pub const OUTPUTS: usize = 5;
 pub type HumanShape = GaitShape<COORDINATES, OUTPUTS, COEFFS>;
 /// The controller of a human gait under its mean motion.
 pub type HumanController<'m> =
-    Controller<'m, Human6, MeanMotion<OUTPUTS, COEFFS>, COORDINATES, 8, OUTPUTS>;
+    Controller<'m, Human6, MeanMotion<OUTPUTS, COEFFS>, COORDINATES, 8, OUTPUTS, OUTPUTS>;
 
 // The human model's actuators, beside its gait: the generic controller knows nothing of it.
-impl Actuators<COORDINATES, OUTPUTS> {
+impl Actuators<COORDINATES, OUTPUTS, OUTPUTS> {
     /// The human model: H0 = [0 I₅], B = [0; I₅] (paper eq. 1, 4).
     pub fn human6() -> Self {
         let b = SMatrix::<f64, COORDINATES, OUTPUTS>::from_fn(
@@ -35,11 +35,7 @@ impl Actuators<COORDINATES, OUTPUTS> {
         );
         let mut annihilator = SMatrix::<f64, 1, COORDINATES>::zeros();
         annihilator[0] = 1.0;
-        Actuators {
-            h0: b.transpose(),
-            b,
-            annihilator,
-        }
+        Actuators::new(b.transpose(), b, annihilator)
     }
 }
 

@@ -7,11 +7,18 @@
 //! ÿ = Ψ q̈ − h_c″ ṡ² − k h_c′ q̇ᵀ∇²θ q̇,      Ψ = H0 − k h_c′ ∇θ
 //!   = L_gL_f y · u + L_f² y,                L_gL_f y = Ψ D⁻¹ B,
 //!                                           L_f² y = −Ψ D⁻¹(C q̇ + G) − h_c″ ṡ² − k h_c′ q̇ᵀ∇²θ q̇
-//! u = (L_gL_f y)⁻¹ (v − L_f² y)
+//! u = (L_gL_f y)⁻¹ (v − L_f² y)                         (NY = NU)
+//! u = W⁻¹Aᵀ(A W⁻¹Aᵀ)⁻¹ (v − L_f² y),  A = L_gL_f y      (NU > NY)
 //! ```
 //!
-//! and `v` a stabilising feedback on (y, ẏ). A singular decoupling matrix is an error of that
-//! evaluation (a failed walk), never a panic.
+//! and `v` a stabilising feedback on (y, ẏ). The NY outputs and the NU inputs need not be as
+//! many (docs/control.md, "Any actuation pattern"): with as many inputs as outputs the square
+//! decoupling matrix is solved directly; with more inputs than outputs (over-actuated, or fully
+//! actuated with fewer outputs than coordinates) the redundant input is resolved by the
+//! weighted minimum norm, the `u` minimising `uᵀW u` subject to `A u = v − L_f² y`, with
+//! `W = diag(weights)` a setting of the [`Actuators`]. Fewer inputs than outputs does not
+//! compile. A singular decoupling matrix (or `A W⁻¹Aᵀ`) is an error of that evaluation (a
+//! failed walk), never a panic.
 
 use crate::hzd::linalg;
 use crate::hzd::motion::CommandedMotion;
@@ -26,26 +33,123 @@ pub const DEFAULT_EPSILON: f64 = 0.1;
 /// A pivot of the decoupling matrix below this fraction of its largest entry is singular.
 pub const SINGULAR_PIVOT: f64 = 1e-10;
 
-/// Where the actuators act and which combinations of q the outputs control.
+/// Where the actuators act, which combinations of q the outputs control, and how a redundant
+/// input is shared: N coordinates, NY outputs, NU ≥ NY inputs.
+///
+/// Built by [`Actuators::new`] (weights all one); [`Actuators::with_weights`] sets the
+/// weights, refusing any that is not finite and positive, so every `Actuators` has valid ones.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Actuators<const N: usize, const NU: usize> {
-    /// H0: q ↦ controlled quantities (NU × N).
-    pub h0: SMatrix<f64, NU, N>,
+pub struct Actuators<const N: usize, const NY: usize, const NU: usize> {
+    /// H0: q ↦ controlled quantities (NY × N).
+    pub h0: SMatrix<f64, NY, N>,
     /// B: torques ↦ generalised forces (N × NU).
     pub b: SMatrix<f64, N, NU>,
-    /// A row with `annihilator · B = 0`: the unactuated direction of the dynamics.
+    /// A row with `annihilator · B = 0`: the unactuated direction of the dynamics, used by the
+    /// fast acceleration paths and the zero dynamics, which are for one unactuated direction
+    /// (NY = NU = N − 1); with no unactuated direction it is not used (zero will do).
     pub annihilator: SMatrix<f64, 1, N>,
+    /// The diagonal of W > 0 in the weighted minimum-norm resolution of a redundant input
+    /// (NU > NY): the controller minimises `Σ weights[i] u[i]²` subject to the outputs'
+    /// linearisation. A larger weight makes input `i` dearer. Unused when NU = NY.
+    weights: SVector<f64, NU>,
 }
 
-impl<const N: usize, const NU: usize> Actuators<N, NU> {
-    /// H0 = [0 I] (the outputs are joints 1…NU) and the unactuated direction is coordinate 0,
-    /// with N = NU + 1: the structure of the human model, where the closed loop's q̈ has a
+/// An actuator weight that is not finite and positive ([`Actuators::with_weights`]).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("actuator weights[{index}] = {value} is out of range: allowed finite and > 0 (0 < w < ∞)")]
+pub struct InvalidWeight {
+    /// Index of the offending weight (the input it weighs).
+    pub index: usize,
+    /// Its value.
+    pub value: f64,
+}
+
+impl<const N: usize, const NY: usize, const NU: usize> Actuators<N, NY, NU> {
+    /// Actuators with outputs `h0`, input matrix `b` and unactuated direction `annihilator`,
+    /// every input weighted one. Fewer inputs than outputs (NU < NY) does not compile: the
+    /// outputs could not all be linearised.
+    ///
+    /// ```compile_fail,E0080
+    /// use biped_control::hzd::controller::Actuators;
+    /// use nalgebra::SMatrix;
+    /// // Two outputs, one input.
+    /// let _ = Actuators::<3, 2, 1>::new(SMatrix::zeros(), SMatrix::zeros(), SMatrix::zeros());
+    /// ```
+    pub fn new(
+        h0: SMatrix<f64, NY, N>,
+        b: SMatrix<f64, N, NU>,
+        annihilator: SMatrix<f64, 1, N>,
+    ) -> Self {
+        const {
+            assert!(
+                NU >= NY,
+                "Actuators: fewer inputs than outputs (NU < NY) cannot linearise every output"
+            )
+        };
+        Actuators {
+            h0,
+            b,
+            annihilator,
+            weights: SVector::repeat(1.0),
+        }
+    }
+
+    /// These actuators with the weights of the redundancy resolution set to `weights` (the
+    /// diagonal of W); every weight must be finite and > 0, else the first that is not is
+    /// named in the error.
+    pub fn with_weights(mut self, weights: SVector<f64, NU>) -> Result<Self, InvalidWeight> {
+        if let Some((index, &value)) = weights
+            .iter()
+            .enumerate()
+            .find(|(_, w)| !(w.is_finite() && **w > 0.0))
+        {
+            return Err(InvalidWeight { index, value });
+        }
+        self.weights = weights;
+        Ok(self)
+    }
+
+    /// The weights of the redundancy resolution (the diagonal of W; all one by default).
+    pub fn weights(&self) -> &SVector<f64, NU> {
+        &self.weights
+    }
+
+    /// One unactuated direction and as many inputs as outputs, NY = NU = N − 1: where the fast
+    /// acceleration paths ([`AccelerationPath::UnactuatedRow`], [`AccelerationPath::JointSolve`])
+    /// apply.
+    pub const fn one_unactuated_direction() -> bool {
+        NY == NU && N == NY + 1
+    }
+
+    /// H0 = [0 I] (the outputs are joints 1…NY) and the unactuated direction is coordinate 0,
+    /// with NY = NU = N − 1: the structure of the human model, where the closed loop's q̈ has a
     /// closed form (docs/benchmarks.md).
     pub fn is_joint_space(&self) -> bool {
-        N == NU + 1
-            && (0..NU)
+        Self::one_unactuated_direction()
+            && (0..NY)
                 .all(|i| (0..N).all(|c| self.h0[(i, c)] == if c == i + 1 { 1.0 } else { 0.0 }))
             && (0..N).all(|c| self.annihilator[c] == if c == 0 { 1.0 } else { 0.0 })
+    }
+
+    /// The inputs that give the outputs' second derivatives `rate` through the decoupling
+    /// matrix `a` (NY × NU): `a⁻¹ rate` when NY = NU (the elimination of the square solve, so
+    /// the under-actuated-by-one walks are as before), else the weighted minimum norm
+    /// `W⁻¹aᵀ(a W⁻¹aᵀ)⁻¹ rate`. `None` if the square system is singular.
+    fn resolve(
+        &self,
+        a: &SMatrix<f64, NY, NU>,
+        rate: &SVector<f64, NY>,
+    ) -> Option<SVector<f64, NU>> {
+        if NY == NU {
+            let square = SMatrix::<f64, NY, NY>::from_fn(|i, j| a[(i, j)]);
+            let u = linalg::solve_vector(&square, rate, SINGULAR_PIVOT)?;
+            return Some(SVector::<f64, NU>::from_fn(|i, _| u[i]));
+        }
+        // W⁻¹Aᵀ (NU × NY), then the NY × NY system A W⁻¹Aᵀ λ = rate.
+        let w_inv_at = SMatrix::<f64, NU, NY>::from_fn(|j, i| a[(i, j)] / self.weights[j]);
+        let normal = a * w_inv_at;
+        let lambda = linalg::solve_vector(&normal, rate, SINGULAR_PIVOT)?;
+        Some(w_inv_at * lambda)
     }
 }
 
@@ -91,7 +195,7 @@ impl Feedback {
     }
 }
 
-/// The decoupling matrix is singular at this state.
+/// The decoupling matrix (with more inputs than outputs, `A W⁻¹Aᵀ`) is singular at this state.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[error("decoupling matrix L_gL_f y is singular at s = {s}")]
 pub struct SingularDecoupling {
@@ -101,19 +205,19 @@ pub struct SingularDecoupling {
 
 /// Everything the controller computes at one state.
 #[derive(Clone, Copy, Debug)]
-pub struct ControlState<const N: usize, const NU: usize> {
+pub struct ControlState<const N: usize, const NY: usize, const NU: usize> {
     /// Phase s.
     pub s: f64,
     /// ṡ.
     pub ds: f64,
     /// Outputs y.
-    pub y: SVector<f64, NU>,
+    pub y: SVector<f64, NY>,
     /// ẏ.
-    pub dy: SVector<f64, NU>,
+    pub dy: SVector<f64, NY>,
     /// Joint torques u.
     pub u: SVector<f64, NU>,
-    /// L_gL_f y.
-    pub decoupling: SMatrix<f64, NU, NU>,
+    /// L_gL_f y (NY × NU).
+    pub decoupling: SMatrix<f64, NY, NU>,
     /// q̈ under u.
     pub qdd: SVector<f64, N>,
 }
@@ -123,20 +227,24 @@ pub struct ControlState<const N: usize, const NU: usize> {
 /// applies ([`Controller::path`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AccelerationPath {
-    /// One unactuated direction q₀, outputs H0 = [0 I] and the hip's progression as phase: row
-    /// 0 of the dynamics with the hip's kinematics and one 2 × 2 solve.
+    /// One unactuated direction q₀ (NY = NU = N − 1), outputs H0 = [0 I] and the hip's
+    /// progression as phase: row 0 of the dynamics with the hip's kinematics and one 2 × 2 solve.
     UnactuatedRow,
-    /// One unactuated direction: the unactuated row of the full dynamics and the outputs, one
-    /// N × N solve.
+    /// One unactuated direction (NY = NU = N − 1): the unactuated row of the full dynamics and
+    /// the outputs, one N × N solve.
     JointSolve,
-    /// `q̈ = D⁻¹(B u − C q̇ − G)` with the Cholesky factor of D, `u` from the decoupling solve:
-    /// any actuation pattern.
+    /// `q̈ = D⁻¹(B u − C q̇ − G)` with the Cholesky factor of D, `u` from the decoupling solve
+    /// (or the weighted minimum norm with more inputs than outputs): any actuation pattern.
     Reference,
 }
 
 /// The feedback-linearising controller for a commanded motion `C`.
 #[derive(Clone, Debug)]
-pub struct Controller<'m, Mo, C, const N: usize, const NE: usize, const NU: usize> {
+///
+/// N coordinates, NE extended coordinates of the model, NY outputs (`C` commands NY
+/// quantities), NU ≥ NY inputs.
+pub struct Controller<'m, Mo, C, const N: usize, const NE: usize, const NY: usize, const NU: usize>
+{
     /// The plant.
     pub model: &'m Mo,
     /// Commanded motion h_c(s).
@@ -144,7 +252,7 @@ pub struct Controller<'m, Mo, C, const N: usize, const NE: usize, const NU: usiz
     /// Phase variable.
     pub phase: Phase<N>,
     /// Actuators and outputs.
-    pub actuators: Actuators<N, NU>,
+    pub actuators: Actuators<N, NY, NU>,
     /// Stabilising feedback.
     pub feedback: Feedback,
     /// Always take [`AccelerationPath::Reference`], in one integration per step without
@@ -155,19 +263,26 @@ pub struct Controller<'m, Mo, C, const N: usize, const NE: usize, const NU: usiz
     path: AccelerationPath,
 }
 
-impl<'m, Mo, C, const N: usize, const NE: usize, const NU: usize> Controller<'m, Mo, C, N, NE, NU>
+impl<'m, Mo, C, const N: usize, const NE: usize, const NY: usize, const NU: usize>
+    Controller<'m, Mo, C, N, NE, NY, NU>
 where
     Mo: Model<N, NE>,
-    C: CommandedMotion<NU>,
+    C: CommandedMotion<NY>,
 {
     /// The controller of `motion` on `model`.
     pub fn new(
         model: &'m Mo,
         motion: C,
         phase: Phase<N>,
-        actuators: Actuators<N, NU>,
+        actuators: Actuators<N, NY, NU>,
         feedback: Feedback,
     ) -> Self {
+        const {
+            assert!(
+                NU >= NY,
+                "Controller: fewer inputs than outputs (NU < NY) cannot linearise every output"
+            )
+        };
         let mut c = Controller {
             model,
             motion,
@@ -189,9 +304,11 @@ where
         self
     }
 
-    /// The fastest [`AccelerationPath`] that applies to the current fields.
+    /// The fastest [`AccelerationPath`] that applies to the current fields: the fast paths need
+    /// one unactuated direction, NY = NU = N − 1 ([`Actuators::one_unactuated_direction`]);
+    /// any other actuation pattern takes [`AccelerationPath::Reference`].
     pub fn path(&self) -> AccelerationPath {
-        if self.reference_only || N != NU + 1 {
+        if self.reference_only || !Actuators::<N, NY, NU>::one_unactuated_direction() {
             AccelerationPath::Reference
         } else if self.actuators.is_joint_space()
             && self.phase.variable == PhaseVariable::HipProgression
@@ -204,13 +321,19 @@ where
 
     /// The closed loop's q̈ at (q, q̇) by `path` (which must apply: [`AccelerationPath::JointSolve`]
     /// and [`AccelerationPath::UnactuatedRow`] need one unactuated direction, the latter also
-    /// H0 = [0 I] and the hip's progression as phase).
+    /// H0 = [0 I] and the hip's progression as phase). A fast path asked of a controller whose
+    /// dimensions are not NY = NU = N − 1 is taken as [`AccelerationPath::Reference`].
     pub fn acceleration_by(
         &self,
         path: AccelerationPath,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, SingularDecoupling> {
+        let path = if Actuators::<N, NY, NU>::one_unactuated_direction() {
+            path
+        } else {
+            AccelerationPath::Reference
+        };
         match path {
             AccelerationPath::UnactuatedRow => {
                 let terms = self.model.unactuated_row_and_hip(q, dq);
@@ -240,29 +363,29 @@ where
     }
 
     /// s, ṡ, y, ẏ at (q, q̇), with what their second derivative needs.
-    fn outputs(&self, q: &SVector<f64, N>, dq: &SVector<f64, N>) -> OutputTerms<N, NU> {
+    fn outputs(&self, q: &SVector<f64, N>, dq: &SVector<f64, N>) -> OutputTerms<N, NY> {
         let pk = self.phase.variable.kinematics(self.model, q, dq);
         self.outputs_with(q, dq, &pk, false)
     }
 
     /// [`Self::outputs`] with the phase variable's kinematics given; `joint_space`: the
-    /// actuators are [`Actuators::is_joint_space`], so H0 q is q₁…q_NU itself.
+    /// actuators are [`Actuators::is_joint_space`], so H0 q is q₁…q_NY itself.
     fn outputs_with(
         &self,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
         pk: &PhaseKinematics<N>,
         joint_space: bool,
-    ) -> OutputTerms<N, NU> {
+    ) -> OutputTerms<N, NY> {
         let k = self.phase.scale();
         let s = self.phase.s_of_theta(pk.theta);
         let ds = k * (pk.gradient * dq)[0];
         let (h, dh, ddh) = self.motion.eval(s);
-        let (h0q, h0dq) = if joint_space && N == NU + 1 {
+        let (h0q, h0dq) = if joint_space && N == NY + 1 {
             // The product with H0 = [0 I] without its 0 · qⱼ terms (the same values).
             (
-                SVector::<f64, NU>::from_fn(|i, _| q[i + 1]),
-                SVector::<f64, NU>::from_fn(|i, _| dq[i + 1]),
+                SVector::<f64, NY>::from_fn(|i, _| q[i + 1]),
+                SVector::<f64, NY>::from_fn(|i, _| dq[i + 1]),
             )
         } else {
             (self.actuators.h0 * q, self.actuators.h0 * dq)
@@ -284,18 +407,20 @@ where
         &self,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
-    ) -> (f64, f64, SVector<f64, NU>, SVector<f64, NU>) {
+    ) -> (f64, f64, SVector<f64, NY>, SVector<f64, NY>) {
         let o = self.outputs(q, dq);
         (o.s, o.ds, o.y, o.dy)
     }
 
-    /// The full evaluation of the feedback law at (q, q̇) given the open-loop dynamics there.
+    /// The full evaluation of the feedback law at (q, q̇) given the open-loop dynamics there:
+    /// `u` solves the decoupling system (NY = NU) or is its weighted minimum-norm solution
+    /// (NU > NY, [`Actuators::with_weights`]).
     pub fn evaluate(
         &self,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
         dynamics: &DynamicsAt<N>,
-    ) -> Result<ControlState<N, NU>, SingularDecoupling> {
+    ) -> Result<ControlState<N, NY, NU>, SingularDecoupling> {
         let OutputTerms {
             s,
             ds,
@@ -313,7 +438,9 @@ where
         let decoupling = psi * x;
         let lf2 = -(psi * z) - ddh * (ds * ds) - dh * (k * curvature);
         let v = self.feedback.v(&y, &dy);
-        let u = linalg::solve_vector(&decoupling, &(v - lf2), SINGULAR_PIVOT)
+        let u = self
+            .actuators
+            .resolve(&decoupling, &(v - lf2))
             .ok_or(SingularDecoupling { s })?;
         let qdd = x * u - z;
         Ok(ControlState {
@@ -332,7 +459,7 @@ where
         &self,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
-    ) -> Result<ControlState<N, NU>, SingularDecoupling> {
+    ) -> Result<ControlState<N, NY, NU>, SingularDecoupling> {
         let dynamics =
             DynamicsAt::new(self.model, q, dq).ok_or(SingularDecoupling { s: f64::NAN })?;
         self.evaluate(q, dq, &dynamics)
@@ -347,11 +474,11 @@ where
     }
 }
 
-impl<Mo, C, const N: usize, const NE: usize, const NU: usize> ClosedLoop<N>
-    for Controller<'_, Mo, C, N, NE, NU>
+impl<Mo, C, const N: usize, const NE: usize, const NY: usize, const NU: usize> ClosedLoop<N>
+    for Controller<'_, Mo, C, N, NE, NY, NU>
 where
     Mo: Model<N, NE>,
-    C: CommandedMotion<NU>,
+    C: CommandedMotion<NY>,
 {
     type Error = SingularDecoupling;
 
@@ -408,22 +535,22 @@ where
 
 /// The outputs at one state and what their second derivative needs: ÿ = Ψ q̈ − h_c″ ṡ² −
 /// k h_c′ q̇ᵀ∇²θ q̇ with Ψ = H0 − k h_c′ ∇θ.
-struct OutputTerms<const N: usize, const NU: usize> {
+struct OutputTerms<const N: usize, const NY: usize> {
     s: f64,
     ds: f64,
-    y: SVector<f64, NU>,
-    dy: SVector<f64, NU>,
+    y: SVector<f64, NY>,
+    dy: SVector<f64, NY>,
     /// h_c′(s), h_c″(s).
-    dh: SVector<f64, NU>,
-    ddh: SVector<f64, NU>,
+    dh: SVector<f64, NY>,
+    ddh: SVector<f64, NY>,
     /// ∇θ and q̇ᵀ∇²θ q̇ of the phase variable.
     gradient: SMatrix<f64, 1, N>,
     curvature: f64,
 }
 
-impl<const N: usize, const NU: usize> OutputTerms<N, NU> {
+impl<const N: usize, const NY: usize> OutputTerms<N, NY> {
     /// What Ψ q̈ must equal for ÿ = v: v + h_c″ ṡ² + k h_c′ q̇ᵀ∇²θ q̇ (`k`: the phase's scale).
-    fn commanded_rate(&self, v: &SVector<f64, NU>, k: f64) -> SVector<f64, NU> {
+    fn commanded_rate(&self, v: &SVector<f64, NY>, k: f64) -> SVector<f64, NY> {
         v + self.ddh * (self.ds * self.ds) + self.dh * (k * self.curvature)
     }
 }
@@ -431,12 +558,13 @@ impl<const N: usize, const NU: usize> OutputTerms<N, NU> {
 /// A breakpoint less than this far ahead in s is taken as passed (the integration stopped there).
 pub const BREAKPOINT_MARGIN: f64 = 1e-6;
 
-impl<Mo, C, const N: usize, const NE: usize, const NU: usize> Controller<'_, Mo, C, N, NE, NU>
+impl<Mo, C, const N: usize, const NE: usize, const NY: usize, const NU: usize>
+    Controller<'_, Mo, C, N, NE, NY, NU>
 where
     Mo: Model<N, NE>,
-    C: CommandedMotion<NU>,
+    C: CommandedMotion<NY>,
 {
-    /// The closed-loop q̈ by one joint solve, for one unactuated direction (N = NU + 1,
+    /// The closed-loop q̈ by one joint solve, for one unactuated direction (NY = NU = N − 1,
     /// docs/benchmarks.md): the unactuated row of the dynamics, `a (D q̈ + C q̇ + G) = 0` with
     /// `a B = 0`, and the outputs' `ÿ = Ψ q̈ − h_c″ ṡ² − k h_c′ q̇ᵀ∇²θ q̇ = v` are N equations in
     /// q̈: `[a D; Ψ] q̈ = [−a (C q̇ + G); v + h_c″ ṡ² + k h_c′ q̇ᵀ∇²θ q̇]`. The same q̈ as
@@ -465,7 +593,7 @@ where
             m[0][c] = unactuated[c];
         }
         r[0] = -(a * bias)[0];
-        for i in 0..NU {
+        for i in 0..NY {
             let dhi = dh[i] * k;
             for c in 0..N {
                 m[i + 1][c] = self.actuators.h0[(i, c)] - dhi * grad[c];
@@ -489,10 +617,10 @@ where
     /// ```
     fn joint_space_acceleration(
         &self,
-        outputs: &OutputTerms<N, NU>,
+        outputs: &OutputTerms<N, NY>,
         mass_row: &SMatrix<f64, 1, N>,
         bias: f64,
-        w: &SVector<f64, NU>,
+        w: &SVector<f64, NY>,
         k: f64,
     ) -> Result<SVector<f64, N>, SingularDecoupling> {
         let (s, dh, grad) = (outputs.s, &outputs.dh, &outputs.gradient);

@@ -5,7 +5,8 @@
 //!   extension outside \[0, 1\] (paper eq. 8);
 //! * [`phase`]: the phase variable θ(q) and s (docs/control.md);
 //! * [`motion`]: commanded motions h_c(s) (paper eq. 7) and the mean motion's extension;
-//! * [`controller`]: outputs and feedback linearisation (paper eqs. 4–6);
+//! * [`controller`]: outputs and feedback linearisation (paper eqs. 4–6), for any actuation
+//!   pattern (as many inputs as outputs, or more, resolved by a weighted minimum norm);
 //! * [`zero_dynamics`]: periodic hybrid invariance and the zero dynamics (docs/variability.md,
 //!   §7);
 //! * [`linalg`]: small allocation-free solves;

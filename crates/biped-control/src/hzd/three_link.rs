@@ -117,17 +117,17 @@ pub const DEFAULT_STEPS: usize = 20;
 /// `H0 q = (θ3, θ1 + θ2)`: the torso angle and the leg "scissor" sum, which vanishes when the
 /// legs are symmetric about the vertical (the two quantities the book's outputs regulate).
 /// `B` is [`ThreeLink::input_matrix`]; the annihilator is `(1, 1, 1)`.
-pub fn actuators(model: &ThreeLink) -> Actuators<3, 2> {
+pub fn actuators(model: &ThreeLink) -> Actuators<3, 2, 2> {
     #[rustfmt::skip]
     let h0 = SMatrix::<f64, 2, 3>::new(
         0.0, 0.0, 1.0,
         1.0, 1.0, 0.0,
     );
-    Actuators {
+    Actuators::new(
         h0,
-        b: model.input_matrix(),
-        annihilator: SMatrix::<f64, 1, 3>::new(1.0, 1.0, 1.0),
-    }
+        model.input_matrix(),
+        SMatrix::<f64, 1, 3>::new(1.0, 1.0, 1.0),
+    )
 }
 
 /// The phase variable θ = θ1 (c = (1, 0, 0)) with θ⁺ = −θ1d, θ⁻ = θ1d.
@@ -351,7 +351,7 @@ impl Model<3, 5> for SwitchingAngleThreeLink {
 pub fn controller<'a, M: Model<3, 5>>(
     model: &'a M,
     plant: &ThreeLink,
-) -> Controller<'a, M, ThreeLinkMotion, 3, 5, 2> {
+) -> Controller<'a, M, ThreeLinkMotion, 3, 5, 2, 2> {
     Controller::new(
         model,
         ThreeLinkMotion::default(),

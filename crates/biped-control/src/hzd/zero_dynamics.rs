@@ -8,6 +8,9 @@
 //! Poincaré map is `z ↦ δ²(Φ z + Ψ)`: a fixed point `z* = δ²Ψ/(1 − δ²Φ)` exists when it and
 //! z(s) along the step are positive, and is exponentially stable iff `δ²Φ < 1` (Westervelt et
 //! al. 2007, Thm. 5.3, in these coordinates).
+//!
+//! The zero dynamics here are for one unactuated direction: as many inputs as outputs,
+//! NU = N − 1 ([`Actuators<N, NU, NU>`](Actuators)).
 
 use crate::hzd::bezier::Bezier;
 use crate::hzd::controller::Actuators;
@@ -154,7 +157,7 @@ fn surface_jacobian<const N: usize, const NU: usize>(
 /// Solve H0 q = target, θ(q) = theta by Newton from `guess`.
 pub fn solve_configuration<M: Model<N, NE>, const N: usize, const NE: usize, const NU: usize>(
     model: &M,
-    actuators: &Actuators<N, NU>,
+    actuators: &Actuators<N, NU, NU>,
     variable: &PhaseVariable<N>,
     target: &SVector<f64, NU>,
     theta: f64,
@@ -183,7 +186,7 @@ pub fn solve_configuration<M: Model<N, NE>, const N: usize, const NE: usize, con
 /// foot on the ground (touchdown at s = 1 exactly). Returns q⁻; θ⁻ = θ(q⁻).
 pub fn solve_touchdown<M: Model<N, NE>, const N: usize, const NE: usize, const NU: usize>(
     model: &M,
-    actuators: &Actuators<N, NU>,
+    actuators: &Actuators<N, NU, NU>,
     alpha_end: &SVector<f64, NU>,
     guess: &SVector<f64, N>,
 ) -> Option<SVector<f64, N>> {
@@ -214,7 +217,7 @@ pub fn surface_point<
     const K: usize,
 >(
     model: &M,
-    actuators: &Actuators<N, NU>,
+    actuators: &Actuators<N, NU, NU>,
     shape: &GaitShape<N, NU, K>,
     s: f64,
     guess: &SVector<f64, N>,
@@ -258,7 +261,7 @@ pub fn complete<
     const K: usize,
 >(
     model: &M,
-    actuators: &Actuators<N, NU>,
+    actuators: &Actuators<N, NU, NU>,
     shape: &GaitShape<N, NU, K>,
     guess: &SVector<f64, N>,
 ) -> Result<
@@ -367,7 +370,7 @@ pub fn zero_dynamics<
     const K: usize,
 >(
     model: &M,
-    actuators: &Actuators<N, NU>,
+    actuators: &Actuators<N, NU, NU>,
     shape: &GaitShape<N, NU, K>,
     guess: &SVector<f64, N>,
 ) -> Result<ZeroDynamicsMap<N, NU, K>, GaitError> {
@@ -463,7 +466,7 @@ impl<const N: usize, const NU: usize, const K: usize> ZeroDynamicsMap<N, NU, K> 
     pub fn step<M: Model<N, NE>, const NE: usize>(
         &self,
         model: &M,
-        actuators: &Actuators<N, NU>,
+        actuators: &Actuators<N, NU, NU>,
         z_plus: f64,
     ) -> ZeroDynamicsStep<N, NU> {
         let n = ZERO_DYNAMICS_STEPS;
@@ -589,7 +592,7 @@ pub fn analyse<
     const K: usize,
 >(
     model: &M,
-    actuators: &Actuators<N, NU>,
+    actuators: &Actuators<N, NU, NU>,
     shape: &GaitShape<N, NU, K>,
     guess: &SVector<f64, N>,
 ) -> Result<ZeroDynamicsGait<N, NU, K>, GaitError> {

@@ -367,7 +367,7 @@ pub struct Problem<'a> {
     pub reference: &'a ReferenceSet,
     /// Settings.
     pub settings: DesignSettings,
-    actuators: Actuators<6, 5>,
+    actuators: Actuators<6, 5, 5>,
     base: HumanShape,
 }
 
