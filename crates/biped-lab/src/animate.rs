@@ -8,7 +8,7 @@ use crate::LabError;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::StepTrajectory;
 use biped_model::{Human6, Model, Subject};
-use biped_variability::walk::{WalkSettings, WalkSpec, walk};
+use biped_variability::walk::{WalkSpec, walk};
 use biped_variability::{Preset, Version};
 use nalgebra::{SVector, Vector2};
 use std::fmt::Write as _;
@@ -28,38 +28,23 @@ fn record(
 ) -> Result<(Gait, Vec<StepTrajectory>, Vec<f64>), LabError> {
     let f = preset.gait(subject)?;
     let settings = preset.walk_settings()?;
-    let traj;
-    let advances: Vec<f64> = if version.is_periodic() {
-        // The periodic gait takes only the tolerance and the step-duration limit of the
-        // preset's walk settings.
-        let periodic = WalkSettings {
-            tolerance: settings.tolerance,
-            step_duration_multiple: settings.step_duration_multiple,
-            ..WalkSettings::default()
-        };
-        let mut w = walk(&WalkSpec::new(&f, None, steps).settings(periodic).recorded());
-        traj = std::mem::take(&mut w.trajectories);
-        w.record
-            .steps
-            .iter()
-            .map(|s| s.speed * s.duration)
-            .collect()
-    } else {
-        let m = preset.model(version)?;
-        let mut w = walk(
-            &WalkSpec::new(&f, Some(&m), steps)
-                .stream(seed, biped_variability::walk::study_stream(subject, 0))
-                .settings(settings)
-                .recorded(),
-        );
-        traj = std::mem::take(&mut w.trajectories);
-        w.record
-            .steps
-            .iter()
-            .map(|s| s.speed * s.duration)
-            .collect()
+    let model = (!version.is_periodic())
+        .then(|| preset.model(version))
+        .transpose()?;
+    let request = match &model {
+        None => WalkSpec::new(&f, None, steps).settings(settings.for_periodic_gait()),
+        Some(m) => WalkSpec::new(&f, Some(m), steps)
+            .stream(seed, biped_variability::walk::study_stream(subject, 0))
+            .settings(settings),
     };
-    Ok((f, traj, advances))
+    let w = walk(&request.recorded());
+    let advances = w
+        .record
+        .steps
+        .iter()
+        .map(|s| s.speed * s.duration)
+        .collect();
+    Ok((f, w.trajectories, advances))
 }
 
 /// The points of the stick figure at configuration q, shifted by `x0` along the ground.

@@ -243,9 +243,9 @@ fn walk_periodic_in(
     let g = load_in(subject, dir, preset)?.gait()?;
     let settings = biped_variability::walk::WalkSettings {
         tolerance,
-        step_duration_multiple: preset.walk()?.step_duration_multiple,
-        ..Default::default()
-    };
+        ..preset.walk()?.apply(Default::default())
+    }
+    .for_periodic_gait();
     let mut request = biped_variability::walk::WalkSpec::new(&g, None, steps).settings(settings);
     request.record_trajectories = trajectories.is_some();
     let mut w = biped_variability::walk::walk(&request);

@@ -155,37 +155,17 @@ pub fn simulate_with(
         contact_checks: spec.contact_checks,
         ..WalkSettings::default()
     });
-    let traj;
-    let record = match model {
-        // The periodic gait takes only the tolerance and the step-duration limit.
-        None => {
-            let periodic = WalkSettings {
-                tolerance: settings.tolerance,
-                step_duration_multiple: settings.step_duration_multiple,
-                ..WalkSettings::default()
-            };
-            let w = walk(
-                &WalkSpec::new(f, None, spec.steps())
-                    .settings(periodic)
-                    .recorded(),
-            );
-            traj = w.trajectories;
-            w.record
-        }
-        Some(model) => {
-            let w = walk(
-                &WalkSpec::new(f, Some(model), spec.steps())
-                    .stream(
-                        spec.seed,
-                        biped_variability::walk::study_stream(spec.subject, spec.sim),
-                    )
-                    .settings(settings)
-                    .recorded(),
-            );
-            traj = w.trajectories;
-            w.record
-        }
+    let request = match model {
+        None => WalkSpec::new(f, None, spec.steps()).settings(settings.for_periodic_gait()),
+        Some(model) => WalkSpec::new(f, Some(model), spec.steps())
+            .stream(
+                spec.seed,
+                biped_variability::walk::study_stream(spec.subject, spec.sim),
+            )
+            .settings(settings),
     };
+    let w = walk(&request.recorded());
+    let (record, traj) = (w.record, w.trajectories);
     Ok((record.steps, record.outcome, traj))
 }
 

@@ -159,6 +159,20 @@ pub struct WalkSettings {
     pub reference_path: bool,
 }
 
+impl WalkSettings {
+    /// The settings the periodic gait walks with in the program's commands: the integration
+    /// tolerance and the step-duration limit of these, the rest at their defaults (the
+    /// periodic gait is the reference walk, with contact checks and the default feedback,
+    /// whatever the versions are run with).
+    pub fn for_periodic_gait(&self) -> WalkSettings {
+        WalkSettings {
+            tolerance: self.tolerance,
+            step_duration_multiple: self.step_duration_multiple,
+            ..WalkSettings::default()
+        }
+    }
+}
+
 impl Default for WalkSettings {
     fn default() -> Self {
         WalkSettings {
