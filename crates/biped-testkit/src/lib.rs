@@ -2,6 +2,8 @@
 //! problems across solvers): a dev-dependency of the tests and benches of every layer, never of a
 //! library.
 //!
+//! * [`cycles`]: two-domain hybrid systems with closed-form solutions (a ball with a sticking
+//!   phase, a bilinear oscillator), run by the cycle engine as it is;
 //! * [`walkers`]: the passive reference walkers with their known gaits (starts near the published
 //!   period-one orbits, and the orbits themselves);
 //! * [`gaits`]: the controlled ones, the human model's three designed gaits and the three-link
@@ -10,6 +12,7 @@
 //!   oscillator, a projectile, the Kepler problem) and the simplest walking model of Garcia et
 //!   al. (1998) with its heelstrike guard.
 
+pub mod cycles;
 pub mod gaits;
 pub mod ode;
 pub mod walkers;
