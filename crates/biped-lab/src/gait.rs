@@ -2,7 +2,7 @@
 
 use crate::LabError;
 use biped_control::human::fixture::GaitFixture;
-use biped_control::human::walk::{StepTrajectory, WALK_TOLERANCE, WalkRecord};
+use biped_control::human::walk::{StepTrajectory, WalkRecord};
 use biped_hybrid::periodic::Eigenvalue;
 use biped_model::Subject;
 use biped_variability::{Preset, Version};
@@ -201,38 +201,12 @@ pub struct WalkReport {
     pub walk: WalkRecord,
 }
 
-/// Walk the periodic gait of `subject` for `steps` steps (the default preset).
-pub fn walk(subject: Subject, steps: usize, dir: Option<&Path>) -> Result<WalkReport, LabError> {
-    walk_recorded(subject, steps, dir, Preset::DEFAULT, None)
-}
-
-/// [`walk`] at integration tolerance `tolerance` (`biped walk --tolerance`, checked by
-/// [`crate::limits::tolerance`]) in `preset` (its gait unless `dir` is given, and its step
-/// limit).
-pub fn walk_at(
-    subject: Subject,
-    steps: usize,
-    tolerance: f64,
-    dir: Option<&Path>,
-    preset: Preset,
-) -> Result<WalkReport, LabError> {
-    walk_periodic_in(subject, steps, tolerance, dir, preset, None)
-}
-
-/// [`walk`] in `preset`, also recording each completed step's trajectory into `trajectories`
-/// (the Python package's `biped.walk(..., record=True)`, docs/python.md); the steps are the
-/// same.
-pub fn walk_recorded(
-    subject: Subject,
-    steps: usize,
-    dir: Option<&Path>,
-    preset: Preset,
-    trajectories: Option<&mut Vec<StepTrajectory>>,
-) -> Result<WalkReport, LabError> {
-    walk_periodic_in(subject, steps, WALK_TOLERANCE, dir, preset, trajectories)
-}
-
-fn walk_periodic_in(
+/// Walk the periodic gait of `subject` for `steps` steps at integration tolerance `tolerance`
+/// (`biped walk --tolerance`, checked by [`crate::limits::tolerance`]) in `preset` (its gait
+/// unless `dir` is given, and its step limit), also recording each completed step's trajectory
+/// into `trajectories` if given (the Python package's `biped.walk(..., record=True)`,
+/// docs/python.md); the steps are the same.
+pub fn walk_periodic(
     subject: Subject,
     steps: usize,
     tolerance: f64,
@@ -312,24 +286,9 @@ pub struct VariableWalkReport {
 /// `dir` is given, and its walk settings over `settings`: [`biped_variability::preset::PresetWalk::apply`]), random stream
 /// (`seed`, `subject`, `sim`): the walk of simulation `sim` of this subject and version in a
 /// study's `walks.jsonl`, with the study's seed, settings and preset, replays exactly.
+/// Each completed step's trajectory goes into `trajectories` if given (the Python package's
+/// `biped.walk(..., record=True)`, docs/python.md); the steps are the same.
 pub fn walk_variable(
-    subject: Subject,
-    version: Version,
-    steps: usize,
-    seed: u64,
-    sim: u64,
-    settings: &biped_variability::walk::WalkSettings,
-    dir: Option<&Path>,
-    preset: Preset,
-) -> Result<VariableWalkReport, LabError> {
-    walk_variable_recorded(
-        subject, version, steps, seed, sim, settings, dir, preset, None,
-    )
-}
-
-/// [`walk_variable`], also recording each completed step's trajectory into `trajectories` (the
-/// Python package's `biped.walk(..., record=True)`, docs/python.md); the steps are the same.
-pub fn walk_variable_recorded(
     subject: Subject,
     version: Version,
     steps: usize,

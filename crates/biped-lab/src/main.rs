@@ -508,12 +508,13 @@ fn run(cli: Cli) -> Result<(), LabError> {
             let tolerance = limits::tolerance("tolerance", tolerance)?;
             match version {
                 Version::Periodic => {
-                    let r = biped_lab::gait::walk_at(
+                    let r = biped_lab::gait::walk_periodic(
                         subject,
                         steps,
                         tolerance,
                         gaits.as_deref(),
                         preset,
+                        None,
                     )?;
                     if json {
                         print_json(&r)?;
@@ -544,6 +545,7 @@ fn run(cli: Cli) -> Result<(), LabError> {
                         &settings,
                         gaits.as_deref(),
                         preset,
+                        None,
                     )?;
                     if json {
                         print_json(&r)?;

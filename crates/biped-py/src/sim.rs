@@ -204,7 +204,16 @@ pub(crate) fn walk<'py>(
     d.set_item("subject", s.name())?;
     if v.is_periodic() {
         let r = py
-            .detach(|| lab_gait::walk_recorded(s, steps, None, preset, record.then_some(&mut traj)))
+            .detach(|| {
+                lab_gait::walk_periodic(
+                    s,
+                    steps,
+                    biped_control::human::walk::WALK_TOLERANCE,
+                    None,
+                    preset,
+                    record.then_some(&mut traj),
+                )
+            })
             .map_err(lab_error)?;
         d.set_item("version", "periodic")?;
         d.set_item("steps_requested", steps)?;
@@ -221,7 +230,7 @@ pub(crate) fn walk<'py>(
         };
         let r = py
             .detach(|| {
-                lab_gait::walk_variable_recorded(
+                lab_gait::walk_variable(
                     s,
                     v,
                     steps,
