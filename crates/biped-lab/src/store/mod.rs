@@ -22,9 +22,12 @@ mod folder;
 mod lock;
 pub mod signals;
 
-pub use atomic::*;
-pub use folder::*;
-pub use lock::*;
+pub(crate) use atomic::kind_of;
+pub use atomic::{write_atomic, write_atomic_with};
+pub(crate) use folder::folder_error;
+pub use folder::{Folder, MergedRun, Policy, merge};
+pub(crate) use lock::held;
+pub use lock::{FolderLock, stale_because};
 
 use crate::LabError;
 use crate::study::Shard;

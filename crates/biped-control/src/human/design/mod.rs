@@ -557,11 +557,6 @@ impl<'a> Problem<'a> {
         r
     }
 
-    /// The residuals at a designed gait (for reporting which constraints are active).
-    pub fn residuals_of_gait(&self, designed: &DesignedGait) -> DVector<f64> {
-        self.residuals(&pack(&designed.gait.shape, designed.gait.z_star))
-    }
-
     /// Progression of the stance contact from one step's start to the next's.
     fn advance(&self, q_plus: &SVector<f64, 6>, q_minus: &SVector<f64, 6>) -> f64 {
         let m = self.model;
