@@ -310,7 +310,8 @@ fn mean_motion_extension_is_smooth_and_ends_at_constant_velocity() {
 
 #[test]
 fn designs_keep_the_stance_foot_loaded_after_a_late_touchdown() {
-    use biped_control::human::design::{DesignSettings, late_touchdown_reaction};
+    use biped_control::human::design::late_touchdown_reaction;
+    use biped_control::human::design_settings::DesignSettings;
     let settings = DesignSettings::default();
     for subject in Subject::ALL {
         let f = fixture(subject);
@@ -353,7 +354,8 @@ fn designs_keep_the_stance_foot_loaded_after_a_late_touchdown() {
 /// design bounded to 1.6 BW stays within the penalty's few per cent of it over the whole step.
 #[test]
 fn a_normal_force_bound_caps_the_periodic_ground_reaction() {
-    use biped_control::human::design::{DesignSettings, Problem};
+    use biped_control::human::design::Problem;
+    use biped_control::human::design_settings::DesignSettings;
     use biped_control::human::reference::ReferenceSet;
     use biped_control::human::targets::SubjectTargets;
     use biped_model::Human6;

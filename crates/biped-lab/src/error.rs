@@ -41,9 +41,12 @@ pub enum LabError {
     /// No periodic gait could be found.
     #[error("no periodic gait found: {0}")]
     NoGait(String),
-    /// A gait fixture could not be designed or read.
+    /// A gait file could not be read.
     #[error(transparent)]
     Fixture(#[from] biped_control::human::fixture::FixtureError),
+    /// A gait could not be designed or confirmed.
+    #[error(transparent)]
+    Design(#[from] biped_control::human::design::GaitDesignError),
     /// Writing a result.
     #[error("cannot write `{path}`: {reason}")]
     Write {

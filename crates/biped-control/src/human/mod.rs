@@ -5,6 +5,7 @@
 //!   Dorschky P01) in model coordinates;
 //! * [`targets`]: each subject's design targets and the healthy-adult stride-time CV
 //!   (`fixtures/human_reference.toml`), read by the design and by Table III;
+//! * [`design_settings`]: the weights and limits of a design, recorded in its gait file;
 //! * [`design`]: the design problem of each subject's periodic gait, with its
 //!   Levenberg–Marquardt solver in [`design::lm`];
 //! * [`fixture`]: designed gaits as files (`fixtures/gaits/`), checked field by field;
@@ -14,6 +15,7 @@
 //! Walks depend on [`gait`] only, not on the design or the file format.
 
 pub mod design;
+pub mod design_settings;
 pub mod fixture;
 pub mod gait;
 pub mod reference;

@@ -1,11 +1,14 @@
 //! The integrator: step-size control, the accepted-step loop, dense output to the observer, and event location.
 
 use super::MAX_EVENTS;
+use super::dop853::Dop853;
+use super::dopri5::Dp54;
 use super::events::EventState;
+use super::norm::all_finite;
 use super::options::{IntegrationError, IntegratorOptions, Method, OptionsError};
 use super::results::{DenseStep, Solution, Stats};
+use super::scheme::Scheme;
 use super::systems::{EventSet, OdeSystem};
-use super::tableaus::{Dop853, Dp54, Scheme, initial_step};
 
 use nalgebra::SVector;
 
@@ -37,36 +40,6 @@ where
     O: FnMut(&DenseStep<D>) + ?Sized,
 {
     Integrator::new(*opts)?.integrate(sys, events, t0, x0, t_end, observer)
-}
-
-pub(crate) fn all_finite<const D: usize>(v: &SVector<f64, D>) -> bool {
-    v.iter().all(|c| c.is_finite())
-}
-
-/// RMS norm of `e` scaled by `atol + rtol·max(|x|, |y|)` (HNW I eq. (II.4.11)).
-pub(crate) fn error_norm<const D: usize>(
-    e: &SVector<f64, D>,
-    x: &SVector<f64, D>,
-    y: &SVector<f64, D>,
-    atol: f64,
-    rtol: f64,
-) -> f64 {
-    if D == 0 {
-        return 0.0;
-    }
-    let mut sum = 0.0;
-    for i in 0..D {
-        let sc = atol + rtol * x[i].abs().max(y[i].abs());
-        let r = if sc > 0.0 {
-            e[i] / sc
-        } else if e[i] == 0.0 {
-            0.0
-        } else {
-            f64::INFINITY
-        };
-        sum += r * r;
-    }
-    (sum / D as f64).sqrt()
 }
 
 impl Integrator {
@@ -411,4 +384,49 @@ impl Integrator {
             h = h_next;
         }
     }
+}
+
+/// Starting step size, HNW I §II.4 (algorithm "(a)–(f)") with exponent `1/order` (1/5 as in
+/// `DOPRI5`, 1/8 as in `DOP853`). The norms are RMS norms for both methods (`dop853.f` uses
+/// unnormalised sums in part of it, which changes the guess by at most a factor `D^(1/16)`).
+pub(crate) fn initial_step<const D: usize, Er>(
+    rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
+    stats: &mut Stats,
+    t0: f64,
+    x0: &SVector<f64, D>,
+    f0: &SVector<f64, D>,
+    span: f64,
+    order: u32,
+    o: &IntegratorOptions,
+) -> Result<f64, Er> {
+    // Components with a zero scale (atol = 0 and x = 0) are left out of these rough norms.
+    let norm = |v: &SVector<f64, D>| {
+        let mut s = 0.0;
+        for i in 0..D {
+            let sc = o.atol + o.rtol * x0[i].abs();
+            if sc > 0.0 {
+                s += (v[i] / sc).powi(2);
+            }
+        }
+        (s / D.max(1) as f64).sqrt()
+    };
+    let d0 = norm(x0);
+    let d1 = norm(f0);
+    let mut h0 = 0.01 * d0 / d1;
+    if d0 < 1e-5 || d1 < 1e-5 || !(h0.is_finite() && h0 > 0.0) {
+        h0 = 1e-6;
+    }
+    h0 = h0.min(o.h_max).min(span);
+    let f1 = rhs(stats, t0 + h0, &(x0 + f0 * h0))?;
+    if !all_finite(&f1) {
+        return Ok(h0);
+    }
+    let d2 = norm(&(f1 - f0)) / h0;
+    let dmax = d1.max(d2);
+    let h1 = if dmax <= 1e-15 || !dmax.is_finite() {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        (0.01 / dmax).powf(1.0 / f64::from(order))
+    };
+    Ok((100.0 * h0).min(h1).min(o.h_max).min(span))
 }

@@ -3,8 +3,8 @@
 use super::MAX_EVENTS;
 use super::options::{IntegrationError, IntegratorOptions};
 use super::results::{DenseStep, EventHit, Stats};
+use super::scheme::Scheme;
 use super::systems::{Direction, EventSet, EventSpec};
-use super::tableaus::Scheme;
 
 use nalgebra::SVector;
 

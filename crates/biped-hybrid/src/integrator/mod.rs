@@ -141,14 +141,17 @@
 //! assert!((hit.t - (2.0_f64 / 9.81).sqrt()).abs() < 1e-11);
 //! ```
 
+mod dop853;
+#[cfg(test)]
+mod dop853_tests;
+mod dopri5;
 mod driver;
 mod events;
+mod norm;
 mod options;
 mod results;
+mod scheme;
 mod systems;
-#[cfg(test)]
-mod tableau_tests;
-mod tableaus;
 
 pub use driver::{Integrator, integrate};
 pub use options::{IntegrationError, IntegratorOptions, Method, OptionsError};

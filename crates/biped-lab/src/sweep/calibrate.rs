@@ -5,7 +5,8 @@
 //! statements about its results, ties broken by the adult terms (docs/calibration.md).
 
 use super::objective::{Objective, ObjectiveName, PaperObjective, PaperScore, Score};
-use super::run::{PointRecord, read_records};
+use super::record::PointRecord;
+use super::run::read_records;
 use crate::LabError;
 use biped_variability::Version;
 use serde::Serialize;

@@ -6,5 +6,6 @@ pub mod config;
 pub mod objective;
 pub mod output;
 pub mod paper;
+pub mod record;
 pub mod run;
 pub mod settings;

@@ -2,7 +2,7 @@
 //! of the versions against version 3's stride-time CV, one mark per point, coloured by an axis.
 
 use super::config::SweepConfig;
-use super::run::PointRecord;
+use super::record::PointRecord;
 use biped_variability::Version;
 use std::fmt::Write as _;
 

@@ -6,7 +6,7 @@
 //! about all subjects, counted over them), named as the objective names it; a measure that has
 //! nothing to measure (no falls to classify) is `None`.
 
-use super::run::SubjectMeasures;
+use super::record::SubjectMeasures;
 use crate::adult;
 use crate::human_likeness::HumanLikeness;
 use crate::study::{WalkLine, version3_temporal};

@@ -4,7 +4,7 @@
 //! Variability settings act on all three versions' models alike, so a sweep point changes the
 //! model, not the difference between the versions, unless the setting says otherwise.
 
-use biped_control::human::design::DesignSettings;
+use biped_control::human::design_settings::DesignSettings;
 use biped_variability::walk::WalkSettings;
 use biped_variability::{VariabilityModel, Version};
 
@@ -141,7 +141,7 @@ pub const SETTINGS: &[Setting] = &[
         max: 2.0,
         doc: "reference curves the gaits are fitted to, rounded to the nearest of: 0 the children's classes of Schwartz et al. 2008, 1 Winter's normal-cadence adult means, 2 Dorschky et al.'s adult P01 (default)",
         target: Target::Design(|d, v| {
-            use biped_control::human::design::ReferenceCurves;
+            use biped_control::human::design_settings::ReferenceCurves;
             d.reference = match v.round() as u8 {
                 0 => ReferenceCurves::Schwartz,
                 1 => ReferenceCurves::Winter,

@@ -2,7 +2,7 @@
 //! every rooted tree `τ` with `ρ(τ) ≤ 8` gives `Σ b_i Φ_i(τ) = 1/γ(τ)`. This checks each
 //! transcribed digit that matters in double precision, independently of any ODE.
 
-use super::tableaus::dop853::*;
+use super::dop853::coeffs::*;
 
 const S: usize = 16;
 

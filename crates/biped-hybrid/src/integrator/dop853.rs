@@ -1,55 +1,11 @@
-//! The two Runge–Kutta methods: Dormand–Prince 5(4) and 8(5,3), each with its tableau, error estimate and continuous extension, and the initial step size.
+//! Dormand–Prince 8(5,3), `DOP853`: its tableau, error estimate and continuous extension.
 
-use super::driver::{all_finite, error_norm};
+use super::norm::{all_finite, dop853_error_norm};
 use super::options::{IntegratorOptions, Method};
 use super::results::{DenseStep, Stats};
+use super::scheme::{DenseCoeffs, Scheme, Trial, hermite};
 
 use nalgebra::SVector;
-
-// ---------------------------------------------------------------------------------------------
-// Dormand–Prince 5(4) coefficients (Dormand & Prince 1980; HNW I, Table II.5.2).
-// ---------------------------------------------------------------------------------------------
-
-pub(crate) const C2: f64 = 1.0 / 5.0;
-pub(crate) const C3: f64 = 3.0 / 10.0;
-pub(crate) const C4: f64 = 4.0 / 5.0;
-pub(crate) const C5: f64 = 8.0 / 9.0;
-
-pub(crate) const A21: f64 = 1.0 / 5.0;
-pub(crate) const A31: f64 = 3.0 / 40.0;
-pub(crate) const A32: f64 = 9.0 / 40.0;
-pub(crate) const A41: f64 = 44.0 / 45.0;
-pub(crate) const A42: f64 = -56.0 / 15.0;
-pub(crate) const A43: f64 = 32.0 / 9.0;
-pub(crate) const A51: f64 = 19372.0 / 6561.0;
-pub(crate) const A52: f64 = -25360.0 / 2187.0;
-pub(crate) const A53: f64 = 64448.0 / 6561.0;
-pub(crate) const A54: f64 = -212.0 / 729.0;
-pub(crate) const A61: f64 = 9017.0 / 3168.0;
-pub(crate) const A62: f64 = -355.0 / 33.0;
-pub(crate) const A63: f64 = 46732.0 / 5247.0;
-pub(crate) const A64: f64 = 49.0 / 176.0;
-pub(crate) const A65: f64 = -5103.0 / 18656.0;
-// 5th-order weights = last row of A (FSAL); b2 = b7 = 0.
-pub(crate) const B1: f64 = 35.0 / 384.0;
-pub(crate) const B3: f64 = 500.0 / 1113.0;
-pub(crate) const B4: f64 = 125.0 / 192.0;
-pub(crate) const B5: f64 = -2187.0 / 6784.0;
-pub(crate) const B6: f64 = 11.0 / 84.0;
-// Error weights b_i − b̂_i (5th minus embedded 4th order); e2 = 0.
-pub(crate) const E1: f64 = 71.0 / 57600.0;
-pub(crate) const E3: f64 = -71.0 / 16695.0;
-pub(crate) const E4: f64 = 71.0 / 1920.0;
-pub(crate) const E5: f64 = -17253.0 / 339200.0;
-pub(crate) const E6: f64 = 22.0 / 525.0;
-pub(crate) const E7: f64 = -1.0 / 40.0;
-// Dense output (HNW I §II.6; Hairer's DOPRI5, d2 = 0).
-pub(crate) const D1: f64 = -12715105075.0 / 11282082432.0;
-pub(crate) const D3: f64 = 87487479700.0 / 32700410799.0;
-pub(crate) const D4: f64 = -10690763975.0 / 1880347072.0;
-pub(crate) const D5: f64 = 701980252875.0 / 199316789632.0;
-pub(crate) const D6: f64 = -1453857185.0 / 822651844.0;
-pub(crate) const D7: f64 = 69997945.0 / 29380423.0;
 
 // ---------------------------------------------------------------------------------------------
 // Dormand–Prince 8(5,3) coefficients, transcribed from E. Hairer's `dop853.f` (version of
@@ -59,7 +15,7 @@ pub(crate) const D7: f64 = 69997945.0 / 29380423.0;
 // ---------------------------------------------------------------------------------------------
 
 #[allow(clippy::excessive_precision)]
-pub(crate) mod dop853 {
+pub(crate) mod coeffs {
     pub(crate) const C2: f64 = 0.526001519587677318785587544488e-01;
     pub(crate) const C3: f64 = 0.789002279381515978178381316732e-01;
     pub(crate) const C4: f64 = 0.118350341907227396726757197510e+00;
@@ -230,201 +186,6 @@ pub(crate) mod dop853 {
     pub(crate) const D716: f64 = -0.14972683625798562581422125276e+03;
 }
 
-// ---------------------------------------------------------------------------------------------
-// The two Runge–Kutta schemes
-// ---------------------------------------------------------------------------------------------
-
-/// The result of the trial stages of one step.
-pub(crate) struct Trial<const D: usize, K> {
-    /// The propagated solution at `t + h`.
-    pub(crate) x_new: SVector<f64, D>,
-    /// Scaled error norm (accept when `≤ 1`); 0 in fixed-step mode.
-    pub(crate) err: f64,
-    /// Whether the solution and the error estimate are finite.
-    pub(crate) finite: bool,
-    /// Stage derivatives kept for [`Scheme::complete`].
-    pub(crate) k: K,
-}
-
-/// Dense-output coefficient vectors `r0…r7` of a [`DenseStep`].
-pub(crate) type DenseCoeffs<const D: usize> = [SVector<f64, D>; 8];
-
-/// The method-specific part of a step.
-pub(crate) trait Scheme<const D: usize> {
-    /// The method implemented.
-    const METHOD: Method;
-    /// `(α0, α1)`: the controller exponent of `err` is `α0 − α1 β`.
-    const EXPONENT: (f64, f64);
-    /// Stage derivatives the completion needs besides `k1`.
-    type Stages;
-
-    /// [`DenseStep::eval`] of a step of this method, without the dispatch on the method.
-    fn eval(dense: &DenseStep<D>, t: f64) -> SVector<f64, D>;
-
-    /// Evaluate the stages of a step of size `h` from `(t, x)` with `k1 = f(t, x)` (ending at
-    /// `t_new`, which is `t + h` up to rounding), the solution and, unless in fixed-step mode,
-    /// the error estimate.
-    fn trial<Er>(
-        rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
-        stats: &mut Stats,
-        t: f64,
-        t_new: f64,
-        h: f64,
-        x: &SVector<f64, D>,
-        k1: &SVector<f64, D>,
-        o: &IntegratorOptions,
-    ) -> Result<Trial<D, Self::Stages>, Er>;
-
-    /// Whether the dense output needs evaluations of its own ([`Scheme::complete_dense`]).
-    const DENSE_NEEDS_STAGES: bool;
-
-    /// Complete a step accepted by the error test: the derivative at the new point (the first
-    /// stage of the next step) and the dense-output coefficients, of which, when
-    /// [`Scheme::DENSE_NEEDS_STAGES`], only the cubic Hermite part `r0…r3` (the rest zero: the
-    /// cubic Hermite interpolant of the end points and their derivatives); `None` if a value
-    /// needed for them is not finite.
-    fn complete_end<Er>(
-        rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
-        stats: &mut Stats,
-        t_new: f64,
-        h: f64,
-        x: &SVector<f64, D>,
-        k1: &SVector<f64, D>,
-        trial: &Trial<D, Self::Stages>,
-    ) -> Result<Option<(SVector<f64, D>, DenseCoeffs<D>)>, Er>;
-
-    /// The rest of the dense-output coefficients (`r4…r7`) into `r`, after
-    /// [`Scheme::complete_end`] gave `k_new` and `r0…r3`; `false` if a value needed for them is
-    /// not finite. Nothing to do when not [`Scheme::DENSE_NEEDS_STAGES`].
-    #[allow(clippy::too_many_arguments)]
-    fn complete_dense<Er>(
-        rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
-        stats: &mut Stats,
-        t: f64,
-        h: f64,
-        x: &SVector<f64, D>,
-        k1: &SVector<f64, D>,
-        trial: &Trial<D, Self::Stages>,
-        k_new: &SVector<f64, D>,
-        r: &mut DenseCoeffs<D>,
-    ) -> Result<bool, Er>;
-}
-
-/// The cubic Hermite part of both methods' continuous extensions in Hairer's form
-/// ([`DenseStep`]): `r0 = x`, `r1 = x_new − x`, `r2 = h f − r1`, `r3 = r1 − h f_new − r2`, and
-/// the method's own coefficients `r4…r7` zero (the cubic Hermite interpolant itself).
-#[inline(always)]
-fn hermite<const D: usize>(
-    x: &SVector<f64, D>,
-    x_new: &SVector<f64, D>,
-    k1: &SVector<f64, D>,
-    k_new: &SVector<f64, D>,
-    h: f64,
-) -> DenseCoeffs<D> {
-    let ydiff = x_new - x;
-    let bspl = k1 * h - ydiff;
-    let zero = SVector::<f64, D>::zeros();
-    let r3 = ydiff - k_new * h - bspl;
-    [*x, ydiff, bspl, r3, zero, zero, zero, zero]
-}
-
-/// Dormand–Prince 5(4), `DOPRI5`.
-pub(crate) struct Dp54;
-
-impl<const D: usize> Scheme<D> for Dp54 {
-    const METHOD: Method = Method::DormandPrince54;
-    const EXPONENT: (f64, f64) = (0.2, 0.75);
-    /// `k3…k7` (`k2` has zero weight in the solution, the error and the dense output).
-    type Stages = [SVector<f64, D>; 5];
-
-    #[inline(always)]
-    fn eval(dense: &DenseStep<D>, t: f64) -> SVector<f64, D> {
-        dense.eval_dp54(t)
-    }
-
-    #[inline(always)]
-    fn trial<Er>(
-        rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
-        stats: &mut Stats,
-        t: f64,
-        t_new: f64,
-        h: f64,
-        x: &SVector<f64, D>,
-        k1: &SVector<f64, D>,
-        o: &IntegratorOptions,
-    ) -> Result<Trial<D, Self::Stages>, Er> {
-        let k2 = rhs(stats, t + C2 * h, &(x + k1 * (A21 * h)))?;
-        let k3 = rhs(stats, t + C3 * h, &(x + (k1 * A31 + k2 * A32) * h))?;
-        let k4 = rhs(
-            stats,
-            t + C4 * h,
-            &(x + (k1 * A41 + k2 * A42 + k3 * A43) * h),
-        )?;
-        let k5 = rhs(
-            stats,
-            t + C5 * h,
-            &(x + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h),
-        )?;
-        let k6 = rhs(
-            stats,
-            t_new,
-            &(x + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
-        )?;
-        let x_new = x + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * h;
-        // FSAL: the 7th stage is f at the new point, needed by the error estimate.
-        let k7 = rhs(stats, t_new, &x_new)?;
-        let mut finite = all_finite(&x_new) && all_finite(&k7);
-        let mut err = 0.0;
-        if !o.fixed_step {
-            let e = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
-            if finite && all_finite(&e) {
-                err = error_norm(&e, x, &x_new, o.atol, o.rtol);
-            } else {
-                finite = false;
-            }
-        }
-        Ok(Trial {
-            x_new,
-            err,
-            finite,
-            k: [k3, k4, k5, k6, k7],
-        })
-    }
-
-    const DENSE_NEEDS_STAGES: bool = false;
-
-    #[inline(always)]
-    fn complete_end<Er>(
-        _rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
-        _stats: &mut Stats,
-        _t_new: f64,
-        h: f64,
-        x: &SVector<f64, D>,
-        k1: &SVector<f64, D>,
-        trial: &Trial<D, Self::Stages>,
-    ) -> Result<Option<(SVector<f64, D>, DenseCoeffs<D>)>, Er> {
-        let [k3, k4, k5, k6, k7] = &trial.k;
-        let mut r = hermite(x, &trial.x_new, k1, k7, h);
-        r[4] = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
-        Ok(Some((*k7, r)))
-    }
-
-    #[inline(always)]
-    fn complete_dense<Er>(
-        _rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
-        _stats: &mut Stats,
-        _t: f64,
-        _h: f64,
-        _x: &SVector<f64, D>,
-        _k1: &SVector<f64, D>,
-        _trial: &Trial<D, Self::Stages>,
-        _k_new: &SVector<f64, D>,
-        _r: &mut DenseCoeffs<D>,
-    ) -> Result<bool, Er> {
-        Ok(true) // the 4th-order extension uses the step's own stages
-    }
-}
-
 /// Dormand–Prince 8(5,3), `DOP853`.
 pub(crate) struct Dop853;
 
@@ -450,7 +211,7 @@ impl<const D: usize> Scheme<D> for Dop853 {
         k1: &SVector<f64, D>,
         o: &IntegratorOptions,
     ) -> Result<Trial<D, Self::Stages>, Er> {
-        use dop853::*;
+        use coeffs::*;
         let k2 = rhs(stats, t + C2 * h, &(x + k1 * (A21 * h)))?;
         let k3 = rhs(stats, t + C3 * h, &(x + (k1 * A31 + k2 * A32) * h))?;
         let k4 = rhs(stats, t + C4 * h, &(x + (k1 * A41 + k3 * A43) * h))?;
@@ -581,7 +342,7 @@ impl<const D: usize> Scheme<D> for Dop853 {
         k13: &SVector<f64, D>,
         r: &mut DenseCoeffs<D>,
     ) -> Result<bool, Er> {
-        use dop853::*;
+        use coeffs::*;
         let [k6, k7, k8, k9, k10, k11, k12] = &trial.k;
         // The three extra stages of the 7th-order continuous extension.
         let k14 = rhs(
@@ -684,89 +445,4 @@ impl<const D: usize> Scheme<D> for Dop853 {
         r[7] = r7;
         Ok(true)
     }
-}
-
-/// The combined error of `dop853.f`: with the RMS norms `n5 = ‖h e5‖` and `n3 = ‖h e3‖` (scale
-/// `atol + rtol·max(|x|, |y|)`), `err = n5² / sqrt(n5² + 0.01 n3²)`.
-pub(crate) fn dop853_error_norm<const D: usize>(
-    e5: &SVector<f64, D>,
-    e3: &SVector<f64, D>,
-    h: f64,
-    x: &SVector<f64, D>,
-    y: &SVector<f64, D>,
-    atol: f64,
-    rtol: f64,
-) -> f64 {
-    if D == 0 {
-        return 0.0;
-    }
-    let (mut s5, mut s3) = (0.0, 0.0);
-    for i in 0..D {
-        let sc = atol + rtol * x[i].abs().max(y[i].abs());
-        let scaled = |e: f64| {
-            if sc > 0.0 {
-                e / sc
-            } else if e == 0.0 {
-                0.0
-            } else {
-                f64::INFINITY
-            }
-        };
-        s5 += scaled(e5[i]).powi(2);
-        s3 += scaled(e3[i]).powi(2);
-    }
-    let deno = s5 + 0.01 * s3;
-    if deno == 0.0 {
-        0.0
-    } else if !deno.is_finite() {
-        // A component with zero scale and nonzero error, or overflow: reject.
-        f64::INFINITY
-    } else {
-        h.abs() * s5 / (D as f64 * deno).sqrt()
-    }
-}
-
-/// Starting step size, HNW I §II.4 (algorithm "(a)–(f)") with exponent `1/order` (1/5 as in
-/// `DOPRI5`, 1/8 as in `DOP853`). The norms are RMS norms for both methods (`dop853.f` uses
-/// unnormalised sums in part of it, which changes the guess by at most a factor `D^(1/16)`).
-pub(crate) fn initial_step<const D: usize, Er>(
-    rhs: &mut impl FnMut(&mut Stats, f64, &SVector<f64, D>) -> Result<SVector<f64, D>, Er>,
-    stats: &mut Stats,
-    t0: f64,
-    x0: &SVector<f64, D>,
-    f0: &SVector<f64, D>,
-    span: f64,
-    order: u32,
-    o: &IntegratorOptions,
-) -> Result<f64, Er> {
-    // Components with a zero scale (atol = 0 and x = 0) are left out of these rough norms.
-    let norm = |v: &SVector<f64, D>| {
-        let mut s = 0.0;
-        for i in 0..D {
-            let sc = o.atol + o.rtol * x0[i].abs();
-            if sc > 0.0 {
-                s += (v[i] / sc).powi(2);
-            }
-        }
-        (s / D.max(1) as f64).sqrt()
-    };
-    let d0 = norm(x0);
-    let d1 = norm(f0);
-    let mut h0 = 0.01 * d0 / d1;
-    if d0 < 1e-5 || d1 < 1e-5 || !(h0.is_finite() && h0 > 0.0) {
-        h0 = 1e-6;
-    }
-    h0 = h0.min(o.h_max).min(span);
-    let f1 = rhs(stats, t0 + h0, &(x0 + f0 * h0))?;
-    if !all_finite(&f1) {
-        return Ok(h0);
-    }
-    let d2 = norm(&(f1 - f0)) / h0;
-    let dmax = d1.max(d2);
-    let h1 = if dmax <= 1e-15 || !dmax.is_finite() {
-        (h0 * 1e-3).max(1e-6)
-    } else {
-        (0.01 / dmax).powf(1.0 / f64::from(order))
-    };
-    Ok((100.0 * h0).min(h1).min(o.h_max).min(span))
 }

@@ -1,0 +1,123 @@
+//! The weights and constraint limits of the gait design ([`crate::human::design`]), which a gait
+//! file ([`crate::human::fixture`]) records: shared by both, so it depends on neither.
+
+use crate::human::reference::ReferenceSet;
+
+/// Weights and constraint limits of the design problem. Every number is a documented choice.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct DesignSettings {
+    /// Joint-angle error that counts as one unit of fit residual \[rad\] (5°).
+    pub fit_scale: f64,
+    /// Relative speed error that counts as one unit (0.4 %: the issue allows 2 %).
+    pub speed_tolerance: f64,
+    /// Relative stride-period error that counts as one unit (0.6 %: the issue allows 3 %).
+    pub period_tolerance: f64,
+    /// Torque that counts as one unit of the torque² term \[N·m\] (40: keeps end-of-step ankle and
+    /// knee torques near human magnitudes, ~140 N·m peak, at a 0.05° cost in fit).
+    pub torque_scale: f64,
+    /// Weight of the ankle outputs' fit (the model ankle is not physiological: weak).
+    pub ankle_fit_weight: f64,
+    /// Minimum swing-foot clearance over s ∈ [0.15, 0.85] \[m\].
+    pub clearance: f64,
+    /// Friction coefficient μ of the constraints (single support and impact).
+    pub friction: f64,
+    /// Design margin: friction use at most this fraction of μ.
+    pub friction_margin: f64,
+    /// Minimum normal ground force as a fraction of body weight.
+    pub min_normal_fraction: f64,
+    /// Largest admissible eigenvalue of the restricted Poincaré map: how much of a speed
+    /// disturbance survives a step. 0.75, chosen by the calibration objective on adult data
+    /// (docs/calibration.md, sweep 6; it was 0.9 before the calibration).
+    pub max_eigenvalue: f64,
+    /// Robustness to a late touchdown (reconstruction, docs/variability.md): the step is also
+    /// ended at s⁻ = 1 + this shift, on the mean motion's extension, and the next step's initial
+    /// ground reaction must meet `late_touchdown_min_normal` and the friction margin. 0.02
+    /// covers the late touchdowns of version-3 walks (s⁻ − 1 up to about 0.02).
+    pub late_touchdown_shift: f64,
+    /// Minimum normal force at the start of the step after that late touchdown, as a fraction
+    /// of body weight. 0.8 from the sweep in docs/variability.md: the smallest value whose
+    /// version-3 walks complete as often as any larger one (the periodic start of designs
+    /// without this constraint has 0.54–0.71).
+    pub late_touchdown_min_normal: f64,
+    /// Which reference curves the gait is fitted to: by default the adult P01 of Dorschky et
+    /// al. (2019), chosen by the calibration objective (docs/calibration.md, sweep 6). A gait file
+    /// without this field was fitted to the children's classes (its serde default).
+    #[serde(default)]
+    pub reference: ReferenceCurves,
+    /// Largest normal ground force along the periodic step, as a fraction of body weight, or
+    /// none (no bound). Adults' single-stance vertical reaction peaks near 1.1–1.3 body weights
+    /// (docs/calibration.md); the model has no double support, so its end-of-stance reaction
+    /// carries what a human's second leg would.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_normal_fraction: Option<f64>,
+    /// Largest energy margin of the periodic step on its zero dynamics, or none (no bound;
+    /// docs/control.md, "Energy margin"): the fraction of the step's starting kinetic energy
+    /// left at the top of its potential barrier. A hypothesis of the paper's reconstruction
+    /// (docs/calibration.md): the paper's version 2 fell backwards, which a gait with a large
+    /// margin cannot do; the shipped adult gaits keep 0.57–0.69.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_energy_margin: Option<f64>,
+    /// Smallest push-off: the stance ankle's positive work over the last fifth of the periodic
+    /// step (s ≥ [`PUSH_OFF_FROM`](crate::human::design::PUSH_OFF_FROM)), per kilogram of body mass \[J/kg\], or none (no bound). The
+    /// paper's stated mechanism for version 2's backward falls (docs/calibration.md): "the stance
+    /// ankle generates a significant percentage of its work at the end of the step, so if a step
+    /// ends too soon, the following step begins with much less kinetic energy than usual".
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_push_off_work: Option<f64>,
+    /// Levenberg–Marquardt iterations at most.
+    pub max_iterations: usize,
+    /// Number of fit samples along the step.
+    pub samples: usize,
+}
+
+impl Default for DesignSettings {
+    fn default() -> Self {
+        DesignSettings {
+            fit_scale: 5f64.to_radians(),
+            speed_tolerance: 0.004,
+            period_tolerance: 0.006,
+            torque_scale: 40.0,
+            ankle_fit_weight: 0.2,
+            clearance: 0.01,
+            friction: 0.8,
+            friction_margin: 0.75,
+            min_normal_fraction: 0.1,
+            max_eigenvalue: 0.75,
+            late_touchdown_shift: 0.02,
+            late_touchdown_min_normal: 0.8,
+            reference: ReferenceCurves::DorschkyP01,
+            max_normal_fraction: None,
+            max_energy_margin: None,
+            min_push_off_work: None,
+            max_iterations: 150,
+            samples: 21,
+        }
+    }
+}
+
+/// The reference curves a gait design fits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReferenceCurves {
+    /// Schwartz et al. (2008), the speed class of each subject (children; the gaits shipped
+    /// before the calibration, and what a gait file without `reference` was fitted to).
+    #[default]
+    Schwartz,
+    /// Winter (1991) normal-cadence adult means for every subject
+    /// ([`ReferenceSet::winter`]).
+    Winter,
+    /// Dorschky et al. (2019) participant P01's mean curves for every subject
+    /// ([`ReferenceSet::dorschky_p01`]).
+    DorschkyP01,
+}
+
+impl ReferenceCurves {
+    /// The curves.
+    pub fn set(self) -> &'static ReferenceSet {
+        match self {
+            ReferenceCurves::Schwartz => ReferenceSet::bundled(),
+            ReferenceCurves::Winter => ReferenceSet::winter(),
+            ReferenceCurves::DorschkyP01 => ReferenceSet::dorschky_p01(),
+        }
+    }
+}
