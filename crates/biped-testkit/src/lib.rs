@@ -8,8 +8,11 @@
 //!   walker's orbit, built once per test binary;
 //! * [`ode`]: ordinary differential equations with exact solutions or invariants (the harmonic
 //!   oscillator, a projectile, the Kepler problem) and the simplest walking model of Garcia et
-//!   al. (1998) with its heelstrike guard.
+//!   al. (1998) with its heelstrike guard;
+//! * [`cli`]: running the `biped` program in a test (its output, its JSON, a refusal, a fresh
+//!   folder), for the one CLI test binary of `biped-lab`.
 
+pub mod cli;
 pub mod gaits;
 pub mod ode;
 pub mod walkers;

@@ -1,26 +1,28 @@
-//! The `biped` program end to end: output fields, and clear errors with a non-zero exit.
+//! The `biped` program end to end, in one test binary (the helpers that run it are
+//! `biped_testkit::cli`): output fields, clear errors with a non-zero exit, study and sweep
+//! folders, signals, pipes, presets and the reliability of every input.
 
-use std::process::{Command, Output};
+use biped_testkit::cli;
+use std::process::Output;
 
+/// The program under test.
+pub(crate) const BIPED: &str = env!("CARGO_BIN_EXE_biped");
+
+/// Run `biped args`.
 pub(crate) fn biped(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_biped"))
-        .args(args)
-        .output()
-        .expect("biped runs")
+    cli::run(BIPED, args)
 }
 
-pub(crate) fn json(out: &Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
+pub(crate) use biped_testkit::cli::json;
 
+mod human_likeness;
 mod model;
 mod pipes;
 mod presets;
+mod reliability_counts;
+mod reliability_input;
 mod signals;
 mod study;
+mod study_folder;
+mod sweep;
 mod walks;

@@ -5,7 +5,7 @@ use std::process::{Command, Stdio};
 
 /// Run `biped args` with its stdout a pipe whose reader is gone before anything is written.
 fn into_closed_pipe(args: &[&str]) -> (Option<i32>, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_biped"))
+    let mut child = Command::new(super::BIPED)
         .args(args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

@@ -4,6 +4,7 @@
 //! preset refusing to resume with another.
 
 use super::*;
+use biped_testkit::cli::stderr;
 use std::path::{Path, PathBuf};
 
 /// Whether the paper preset's files are still byte-copies of the adult ones (docs/presets.md):
@@ -28,10 +29,6 @@ fn paper_is_a_copy() -> bool {
 
 fn temp(name: &str) -> PathBuf {
     std::env::temp_dir().join(format!("biped-preset-{name}-{}", std::process::id()))
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 #[test]

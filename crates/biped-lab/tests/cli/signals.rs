@@ -3,15 +3,14 @@
 //! records whole, the lock released, exit 128 + signal). Both give the uninterrupted results
 //! byte for byte, for studies and sweeps alike.
 
+use super::BIPED;
+use biped_testkit::cli::{self, ok};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("biped-signals-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    cli::temp_dir(&format!("signals-{name}"))
 }
 
 fn s(p: &Path) -> String {
@@ -19,7 +18,7 @@ fn s(p: &Path) -> String {
 }
 
 fn run(args: &[String], env: &[(&str, &str)]) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_biped"));
+    let mut c = Command::new(BIPED);
     c.args(args)
         .env_remove("SLURM_JOB_ID")
         .env_remove("SLURM_ARRAY_TASK_ID");
@@ -29,14 +28,8 @@ fn run(args: &[String], env: &[(&str, &str)]) -> Output {
     c.output().expect("biped runs")
 }
 
-fn ok(o: &Output) -> String {
-    let e = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert!(o.status.success(), "failed: {e}");
-    e
-}
-
 fn spawn(args: &[String]) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_biped"))
+    Command::new(BIPED)
         .args(args)
         .env_remove("SLURM_JOB_ID")
         .env_remove("SLURM_ARRAY_TASK_ID")

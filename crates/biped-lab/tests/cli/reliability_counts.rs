@@ -1,24 +1,11 @@
 //! Every count a user gives is bounded and zero is refused (issue: no panic, no allocation in
 //! proportion to a typo): a clear error naming the flag and the range, a non-zero exit, fast.
 
-use std::process::{Command, Output};
-
-fn biped(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_biped"))
-        .args(args)
-        .output()
-        .expect("biped runs")
-}
+use super::biped;
+use biped_testkit::cli;
 
 fn refused(args: &[&str], needle: &str) {
-    let out = biped(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "{args:?} should fail");
-    assert!(
-        err.contains(needle),
-        "{args:?}: stderr `{err}` lacks `{needle}`"
-    );
-    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    cli::refused(&biped(args), &[needle]);
 }
 
 const HUGE: &str = "18446744073709551615";

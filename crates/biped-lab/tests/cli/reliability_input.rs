@@ -1,30 +1,17 @@
 //! Bad input gives a clear error naming the field and its allowed range, never a panic, and
 //! nothing non-finite is printed as a result; the program needs no files of the checkout.
 
+use super::biped;
+use biped_testkit::cli;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn biped(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_biped"))
-        .args(args)
-        .output()
-        .expect("biped runs")
-}
+use std::process::Command;
 
 /// `args` fail with a non-zero exit, without a panic, with every one of `needles` in stderr
 /// and nothing on stdout.
 fn refused(args: &[&str], needles: &[&str]) {
     let out = biped(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "{args:?} should fail");
-    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
-    for needle in needles {
-        assert!(
-            err.contains(needle),
-            "{args:?}: stderr `{err}` lacks `{needle}`"
-        );
-    }
+    cli::refused(&out, needles);
     assert!(
         out.stdout.is_empty(),
         "{args:?} printed a result: {}",
@@ -34,13 +21,7 @@ fn refused(args: &[&str], needles: &[&str]) {
 
 /// A fresh empty folder of this test.
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "biped-reliability-input-{}-{name}",
-        std::process::id()
-    ));
-    std::fs::remove_dir_all(&dir).ok();
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
+    cli::temp_dir(&format!("reliability-input-{name}"))
 }
 
 fn committed_gait(subject: &str) -> String {

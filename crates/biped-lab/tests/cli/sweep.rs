@@ -2,36 +2,17 @@
 //! the threads or shards, resumable, refusing what does not belong, and the example file
 //! running as written.
 
+use super::biped;
+use biped_testkit::cli::{self, ok};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn biped(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_biped"))
-        .args(args)
-        .output()
-        .expect("biped runs")
-}
-
-fn ok(out: &Output) {
-    assert!(
-        out.status.success(),
-        "failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
+use std::process::Output;
 
 fn fails_with(out: &Output, needle: &str) {
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "should fail");
-    assert!(err.contains(needle), "stderr `{err}` lacks `{needle}`");
-    assert!(!err.contains("panicked"), "{err}");
+    cli::refused(out, &[needle]);
 }
 
 fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("biped-sweep-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    cli::temp_dir(&format!("sweep-{name}"))
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> String {

@@ -14,38 +14,12 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-pub(crate) fn biped(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_biped"))
-        .args(args)
-        .output()
-        .expect("biped runs")
-}
-
-pub(crate) fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-pub(crate) fn ok(o: &Output) {
-    assert!(o.status.success(), "{}", stderr(o));
-}
-
-/// Fails with a clear message (no panic) containing every needle.
-pub(crate) fn refused(o: &Output, needles: &[&str]) -> String {
-    let e = stderr(o);
-    assert!(!o.status.success(), "should have failed: {e}");
-    assert!(!e.contains("panicked"), "{e}");
-    for n in needles {
-        assert!(e.contains(n), "`{n}` not in: {e}");
-    }
-    e
-}
+pub(crate) use super::biped;
+pub(crate) use biped_testkit::cli::{ok, refused, stderr};
 
 /// A fresh folder for one test.
 pub(crate) fn base(name: &str) -> PathBuf {
-    let b = std::env::temp_dir().join(format!("biped-folder-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&b);
-    std::fs::create_dir_all(&b).unwrap();
-    b
+    biped_testkit::cli::temp_dir(&format!("folder-{name}"))
 }
 
 pub(crate) fn s(p: &Path) -> &str {
