@@ -65,6 +65,16 @@ pub struct RowAndHip<const N: usize> {
     pub hip_jdot_qdot: Vector2<f64>,
 }
 
+/// The double-support dynamics at one state ([`Model::double_support_dynamics`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DoubleSupportDynamics<const N: usize> {
+    /// q̈ with both feet rolling without slip.
+    pub qdd: SVector<f64, N>,
+    /// The ground's force on the second (swing) foot at its contact point (tangential, normal)
+    /// \[N\].
+    pub second_foot_force: Vector2<f64>,
+}
+
 /// The interface every planar biped model offers (`N` coordinates, `NE = N + 2` extended ones).
 ///
 /// Angles are in radians, lengths in metres, time in seconds. The *base point* is the stance
@@ -223,6 +233,44 @@ pub trait Model<const N: usize, const NE: usize>: Clone + Send + Sync {
         let (d, h) = self.dynamics(q, dq);
         let chol = spd::SpdFactor::new(&d)?;
         Some(chol.solve(&(generalized_force - h)))
+    }
+
+    /// The dynamics with both feet on the ground (double support), the swing foot rolling
+    /// without slip as well as the stance foot: `D q̈ + C q̇ + G = Γ + Jᵀλ` with `J q̈ + J̇ q̇ = 0`,
+    /// `J` the [`Model::swing_rolling_jacobian`]. `λ` is the ground's force on the second foot
+    /// (tangential, normal) at its contact point, since `J q̇` is that point's velocity. Solved
+    /// by the Schur complement: with `D` factored, `(J D⁻¹ Jᵀ) λ = −J̇ q̇ − J D⁻¹(Γ − C q̇ − G)`,
+    /// then `q̈ = D⁻¹(Γ − C q̇ − G + Jᵀλ)`. The stance foot's force is then
+    /// [`Model::ground_reaction`]`(q, q̇, q̈) − λ` (the total is the momentum's rate less gravity).
+    /// `None` if D is not numerically positive definite or the two contacts are not independent
+    /// (J D⁻¹ Jᵀ singular: e.g. two point feet at one place). Point-footed models with two
+    /// coordinates cannot move at all with both feet down; the result is still consistent.
+    fn double_support_dynamics(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        generalized_force: &SVector<f64, N>,
+    ) -> Option<DoubleSupportDynamics<N>> {
+        let (d, h) = self.dynamics(q, dq);
+        let chol = spd::SpdFactor::new(&d)?;
+        let (_, j, jdot_qdot) = self.swing_rolling_kinematics(q, dq);
+        let free = chol.solve(&(generalized_force - h));
+        let d_inv_jt = chol.solve_matrix(&j.transpose());
+        let schur = j * d_inv_jt;
+        let rhs = -jdot_qdot - j * free;
+        let det = schur[(0, 0)] * schur[(1, 1)] - schur[(0, 1)] * schur[(1, 0)];
+        let size = (schur[(0, 0)] * schur[(1, 1)]).abs() + (schur[(0, 1)] * schur[(1, 0)]).abs();
+        if !(det.abs() > 1e-12 * size && det.is_finite()) {
+            return None;
+        }
+        let lambda = Vector2::new(
+            (schur[(1, 1)] * rhs.x - schur[(0, 1)] * rhs.y) / det,
+            (schur[(0, 0)] * rhs.y - schur[(1, 0)] * rhs.x) / det,
+        );
+        Some(DoubleSupportDynamics {
+            qdd: free + d_inv_jt * lambda,
+            second_foot_force: lambda,
+        })
     }
 
     /// Ground reaction force on the stance foot (tangential, normal) for the acceleration q̈:
