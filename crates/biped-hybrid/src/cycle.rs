@@ -134,12 +134,24 @@ struct WitnessesOf<'d, Dom: ?Sized> {
 }
 
 impl<Dom: ?Sized> WitnessesOf<'_, Dom> {
-    fn breakpoint_value(&self, phase: f64) -> f64 {
-        // The distance in phase to the next breakpoint (falls through zero there).
-        match self.breakpoint {
+    /// The witnesses' values, then the distance in phase to the next breakpoint (falls through
+    /// zero there).
+    fn fill<const D: usize>(
+        &self,
+        t: f64,
+        x: &SVector<f64, D>,
+        evaluation: Evaluation<'_, D>,
+        out: &mut [f64],
+    ) where
+        Dom: Domain<D>,
+    {
+        let phase = self
+            .domain
+            .witness_values(t, x, evaluation, &mut out[..self.count]);
+        out[self.count] = match self.breakpoint {
             Some(b) => b - phase,
             None => 1.0,
-        }
+        };
     }
 }
 
@@ -148,10 +160,7 @@ impl<Dom: Domain<D> + ?Sized, const D: usize> EventSet<D> for WitnessesOf<'_, Do
         self.count + 1
     }
     fn values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
-        let phase = self
-            .domain
-            .witness_values(t, x, Evaluation::Full, &mut out[..self.count]);
-        out[self.count] = self.breakpoint_value(phase);
+        self.fill(t, x, Evaluation::Full, out);
     }
     fn values_with_rate(
         &mut self,
@@ -160,16 +169,10 @@ impl<Dom: Domain<D> + ?Sized, const D: usize> EventSet<D> for WitnessesOf<'_, Do
         rate: &SVector<f64, D>,
         out: &mut [f64],
     ) {
-        let phase =
-            self.domain
-                .witness_values(t, x, Evaluation::WithRate(rate), &mut out[..self.count]);
-        out[self.count] = self.breakpoint_value(phase);
+        self.fill(t, x, Evaluation::WithRate(rate), out);
     }
     fn sample_values(&mut self, t: f64, x: &SVector<f64, D>, out: &mut [f64]) {
-        let phase = self
-            .domain
-            .witness_values(t, x, Evaluation::Sampled, &mut out[..self.count]);
-        out[self.count] = self.breakpoint_value(phase);
+        self.fill(t, x, Evaluation::Sampled, out);
     }
     fn spec(&self, i: usize) -> EventSpec {
         if i == self.count {

@@ -186,6 +186,44 @@ pub enum FailureKind {
     Integration,
 }
 
+impl FailureKind {
+    /// Every kind, in declaration order.
+    pub const ALL: [FailureKind; 13] = [
+        FailureKind::Options,
+        FailureKind::NonFinite,
+        FailureKind::StepSizeUnderflow,
+        FailureKind::TooLong,
+        FailureKind::StanceLiftOff,
+        FailureKind::StanceSlip,
+        FailureKind::HipTooLow,
+        FailureKind::TouchdownBehind,
+        FailureKind::FellBackwards,
+        FailureKind::Actuation,
+        FailureKind::Impact,
+        FailureKind::InvalidImpact,
+        FailureKind::Integration,
+    ];
+
+    /// The kind's name in records (snake_case: its serde name).
+    pub fn name(self) -> &'static str {
+        match self {
+            FailureKind::Options => "options",
+            FailureKind::NonFinite => "non_finite",
+            FailureKind::StepSizeUnderflow => "step_size_underflow",
+            FailureKind::TooLong => "too_long",
+            FailureKind::StanceLiftOff => "stance_lift_off",
+            FailureKind::StanceSlip => "stance_slip",
+            FailureKind::HipTooLow => "hip_too_low",
+            FailureKind::TouchdownBehind => "touchdown_behind",
+            FailureKind::FellBackwards => "fell_backwards",
+            FailureKind::Actuation => "actuation",
+            FailureKind::Impact => "impact",
+            FailureKind::InvalidImpact => "invalid_impact",
+            FailureKind::Integration => "integration",
+        }
+    }
+}
+
 impl StepFailure {
     /// The failure's kind.
     pub fn kind(&self) -> FailureKind {

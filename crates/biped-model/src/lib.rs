@@ -65,6 +65,12 @@ pub struct RowAndHip<const N: usize> {
     pub hip_jdot_qdot: Vector2<f64>,
 }
 
+/// `J D⁻¹ Jᵀ` of [`Model::double_support_dynamics`] is singular (the two contacts are not
+/// independent) when its determinant is below this fraction of the size of its two products:
+/// a relative pivot, well above the products' rounding (1e-16) and far below what two
+/// independent contacts give (a determinant of the order of the products themselves).
+pub const DOUBLE_SUPPORT_SINGULAR: f64 = 1e-12;
+
 /// The double-support dynamics at one state ([`Model::double_support_dynamics`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DoubleSupportDynamics<const N: usize> {
@@ -260,7 +266,7 @@ pub trait Model<const N: usize, const NE: usize>: Clone + Send + Sync {
         let rhs = -jdot_qdot - j * free;
         let det = schur[(0, 0)] * schur[(1, 1)] - schur[(0, 1)] * schur[(1, 0)];
         let size = (schur[(0, 0)] * schur[(1, 1)]).abs() + (schur[(0, 1)] * schur[(1, 0)]).abs();
-        if !(det.abs() > 1e-12 * size && det.is_finite()) {
+        if !(det.abs() > DOUBLE_SUPPORT_SINGULAR * size && det.is_finite()) {
             return None;
         }
         let lambda = Vector2::new(

@@ -57,6 +57,15 @@ pub enum FallDirection {
 }
 
 impl FallDirection {
+    /// The direction's name in records (`forward`, `backward`, `other`: its serde name).
+    pub fn name(self) -> &'static str {
+        match self {
+            FallDirection::Forward => "forward",
+            FallDirection::Backward => "backward",
+            FallDirection::Other => "other",
+        }
+    }
+
     /// Classify a failure (Table I's columns, docs/reproduction.md).
     pub fn of(failure: FailureKind) -> Self {
         match failure {
@@ -348,4 +357,32 @@ pub fn walk_periodic(gait: &Gait, steps: usize) -> WalkRecord {
     GaitWalker::new(gait, gait.controller(), q, dq, walk_options(gait), false)
         .walk(steps)
         .0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The names records use are the serde names, for every failure kind and direction, and
+    /// every kind has the direction Table I gives it.
+    #[test]
+    fn record_names_are_the_serde_names() {
+        for kind in FailureKind::ALL {
+            assert_eq!(
+                serde_json::to_value(kind).unwrap(),
+                serde_json::Value::from(kind.name())
+            );
+            let direction = FallDirection::of(kind);
+            assert_eq!(
+                serde_json::to_value(direction).unwrap(),
+                serde_json::Value::from(direction.name())
+            );
+        }
+        assert_eq!(
+            FallDirection::of(FailureKind::FellBackwards).name(),
+            "backward"
+        );
+        assert_eq!(FallDirection::of(FailureKind::TooLong).name(), "forward");
+        assert_eq!(FallDirection::of(FailureKind::StanceSlip).name(), "other");
+    }
 }

@@ -177,15 +177,11 @@ impl WalkLine {
             );
         }
         if let Some(kind) = self.failure {
-            let direction = match FallDirection::of(kind) {
-                FallDirection::Forward => "forward",
-                FallDirection::Backward => "backward",
-                FallDirection::Other => "other",
-            };
+            let direction = FallDirection::of(kind).name();
             if self.fall.as_deref() != Some(direction) {
                 return Err(format!(
                     "`failure` is `{}`, which is a {direction} fall, but `fall` is {}",
-                    serde_json::to_value(kind).expect("a kind serialises"),
+                    kind.name(),
                     self.fall.as_deref().unwrap_or("null")
                 ));
             }
@@ -324,11 +320,7 @@ mod tests {
         assert!(!fell.is_empty(), "version 1 falls");
         for line in &fell {
             let kind = line.failure.expect("a fall has its kind");
-            let direction = match FallDirection::of(kind) {
-                FallDirection::Forward => "forward",
-                FallDirection::Backward => "backward",
-                FallDirection::Other => "other",
-            };
+            let direction = FallDirection::of(kind).name();
             assert_eq!(line.fall.as_deref(), Some(direction));
             assert!(line.verify(&spec, None).is_ok());
             assert!(line.canonical_json().contains("\"failure\":\""));

@@ -5,7 +5,7 @@ use crate::LabError;
 use crate::figure::{WalkCycles, walk_cycles};
 use crate::limits;
 use biped_control::human::gait::Gait;
-use biped_control::human::walk::{FallDirection, WalkOutcome};
+use biped_control::human::walk::WalkOutcome;
 use biped_model::Subject;
 use biped_variability::walk::{WalkSpec, study_stream, walk as run_walk};
 use biped_variability::{VariabilityModel, Version};
@@ -226,19 +226,12 @@ pub fn run_recorded(
                         reason,
                         energy_margin,
                         ..
-                    } => {
-                        let d = match direction {
-                            FallDirection::Forward => "forward",
-                            FallDirection::Backward => "backward",
-                            FallDirection::Other => "other",
-                        };
-                        (
-                            Some(d.to_string()),
-                            Some(reason.clone()),
-                            Some(*failure),
-                            Some(*energy_margin).filter(|m| m.is_finite()),
-                        )
-                    }
+                    } => (
+                        Some(direction.name().to_string()),
+                        Some(reason.clone()),
+                        Some(*failure),
+                        Some(*energy_margin).filter(|m| m.is_finite()),
+                    ),
                 };
                 let before_fall = StepBeforeFall::of(f, &w.record.steps, fall.is_some());
                 let mut line = WalkLine {

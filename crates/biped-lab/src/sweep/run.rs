@@ -290,12 +290,7 @@ pub fn run_point(
                 .iter()
                 .filter(|l| l.version == r.version && l.subject == r.subject)
                 .filter_map(|l| match (l.failure, l.reason.as_deref()) {
-                    (Some(kind), _) => Some(
-                        serde_json::to_value(kind)
-                            .ok()?
-                            .as_str()
-                            .map(str::to_string)?,
-                    ),
+                    (Some(kind), _) => Some(kind.name().to_string()),
                     // Records from before the typed field: the reason's words.
                     (None, reason) => reason.map(failure_kind),
                 })
