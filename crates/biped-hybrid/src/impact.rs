@@ -96,6 +96,24 @@ pub enum InvalidImpact {
         /// Vertical velocity of the old stance foot after impact.
         vertical_velocity: f64,
     },
+    /// With both feet kept down, the ground would have to pull the trailing foot.
+    #[error("trailing foot's normal impulse {normal} < 0")]
+    TrailingPulled {
+        /// Its normal impulse.
+        normal: f64,
+    },
+    /// With both feet kept down, the trailing foot would slip.
+    #[error(
+        "trailing foot's impulse ({tangential}, {normal}) outside the friction cone mu = {friction}"
+    )]
+    TrailingSlip {
+        /// Its tangential impulse.
+        tangential: f64,
+        /// Its normal impulse.
+        normal: f64,
+        /// Friction coefficient.
+        friction: f64,
+    },
 }
 
 /// Apply the impact map to the pre-impact state `(q⁻, q̇⁻)` (docs/hybrid.md).
@@ -142,4 +160,106 @@ pub fn project_velocity<M: Model<N, NE>, const N: usize, const NE: usize>(
         .ok_or(ImpactError::Singular)?
         .solve(&(-(e * dqe_minus)));
     Ok((dqe_minus + de_inv_et * impulse, impulse))
+}
+
+/// A heel strike with both feet on the ground afterwards (docs/hybrid.md, "Double support"):
+/// the leading foot's contact becomes a rolling constraint and the trailing foot keeps its own,
+/// so both receive an impulse and neither moves after the impact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TwoFootImpact<const N: usize> {
+    /// Post-impact coordinates, relabelled (the leading foot is the new stance foot).
+    pub q_plus: SVector<f64, N>,
+    /// Post-impact velocities, relabelled: both feet's contact points at rest.
+    pub dq_plus: SVector<f64, N>,
+    /// Impulse on the leading foot (tangential, normal) \[N·s\].
+    pub leading_impulse: Vector2<f64>,
+    /// Impulse on the trailing foot (tangential, normal) \[N·s\]: the momentum's jump less the
+    /// leading foot's impulse.
+    pub trailing_impulse: Vector2<f64>,
+    /// Kinetic energy lost, ½(q̇⁻ − q̇⁺)ᵀ D (q̇⁻ − q̇⁺) \[J\] (Carnot: plastic constraints).
+    pub energy_loss: f64,
+}
+
+impl<const N: usize> TwoFootImpact<N> {
+    /// As an [`Impact`] over the extended coordinates (the old stance foot's base point moving
+    /// with its rolling, so its lift-off velocity is zero), for records shared with the
+    /// classical impact. `(q⁻, q̇⁻)` is the pre-impact state it was computed from.
+    pub fn as_impact<M: Model<N, NE>, const NE: usize>(
+        &self,
+        model: &M,
+        q_minus: &SVector<f64, N>,
+        dq_minus: &SVector<f64, N>,
+    ) -> Impact<N, NE> {
+        let s = model.relabel_matrix();
+        let dq_after = s * self.dq_plus;
+        Impact {
+            q_plus: self.q_plus,
+            dq_plus: self.dq_plus,
+            dqe_plus: model.extended_velocity(q_minus, &dq_after),
+            dqe_minus: model.extended_velocity(q_minus, dq_minus),
+            impulse: self.leading_impulse,
+            energy_loss: self.energy_loss,
+        }
+    }
+
+    /// Whether both feet can stay down: each normal impulse positive (the trailing one may be
+    /// zero) and each inside the friction cone, `|P_t| ≤ μ P_n`.
+    pub fn validity(&self, friction: f64) -> Result<(), InvalidImpact> {
+        let (lead, trail) = (self.leading_impulse, self.trailing_impulse);
+        if lead.y <= 0.0 {
+            return Err(InvalidImpact::NonPositiveNormal { normal: lead.y });
+        }
+        if lead.x.abs() > friction * lead.y {
+            return Err(InvalidImpact::Slip {
+                ratio: lead.x / lead.y,
+                friction,
+            });
+        }
+        if trail.y < 0.0 {
+            return Err(InvalidImpact::TrailingPulled { normal: trail.y });
+        }
+        if trail.x.abs() > friction * trail.y {
+            return Err(InvalidImpact::TrailingSlip {
+                tangential: trail.x,
+                normal: trail.y,
+                friction,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The heel-strike impact with both feet constrained, in the reduced coordinates: the trailing
+/// (stance) foot's rolling is built into q, so only the leading foot's constraint `J q̇⁺ = 0`
+/// is added (`J` the [`Model::swing_rolling_jacobian`] at q⁻): `D (q̇⁺ − q̇⁻) = Jᵀ P` gives
+/// `(J D⁻¹ Jᵀ) P = −J q̇⁻`, a 2×2 system. The trailing impulse follows from the momentum's jump,
+/// `J_m (q̇⁺ − q̇⁻) − P`. Then the legs are relabelled as in [`impact`].
+pub fn two_foot_impact<M: Model<N, NE>, const N: usize, const NE: usize>(
+    model: &M,
+    q_minus: &SVector<f64, N>,
+    dq_minus: &SVector<f64, N>,
+) -> Result<TwoFootImpact<N>, ImpactError> {
+    if !q_minus.iter().chain(dq_minus.iter()).all(|v| v.is_finite()) {
+        return Err(ImpactError::NotFinite);
+    }
+    let d = model.mass_matrix(q_minus);
+    let chol = crate::spd::SpdFactor::new(&d).ok_or(ImpactError::Singular)?;
+    let j = model.swing_rolling_jacobian(q_minus);
+    let d_inv_jt = chol.solve_matrix(&j.transpose());
+    let leading_impulse = (j * d_inv_jt)
+        .cholesky()
+        .ok_or(ImpactError::Singular)?
+        .solve(&(-(j * dq_minus)));
+    let dq_after = dq_minus + d_inv_jt * leading_impulse;
+    let jump = dq_after - dq_minus;
+    let momentum_jump = model.mass_moment_jacobian(q_minus) * jump;
+    let energy_loss = 0.5 * (jump.transpose() * d * jump)[(0, 0)];
+    let s = model.relabel_matrix();
+    Ok(TwoFootImpact {
+        q_plus: s * q_minus,
+        dq_plus: s * dq_after,
+        leading_impulse,
+        trailing_impulse: momentum_jump - leading_impulse,
+        energy_loss,
+    })
 }

@@ -12,16 +12,20 @@
 //! * [`step`]: the single-support domain and one step — flow until touchdown, failure
 //!   detection, impact;
 //! * [`walker`]: steps taken one at a time, the caller owning the loop;
+//! * [`double_support`]: both feet rolling, lift-off at the trailing foot's zero normal force;
+//! * [`walking`]: the cycle with a finite double support, heel strike to heel strike;
 //! * [`periodic`]: Poincaré map, fixed points by Newton, eigenvalues.
 
 pub mod closed_loop;
 pub mod cycle;
 pub mod domain;
+pub mod double_support;
 pub mod impact;
 pub mod integrator;
 pub mod periodic;
 pub mod step;
 pub mod walker;
+pub mod walking;
 
 /// The fixed-size Cholesky factor of the mass matrix (defined in `biped-model`).
 pub use biped_model::spd;
@@ -29,8 +33,14 @@ pub use biped_model::spd;
 pub use closed_loop::{ClosedLoop, DynamicsAt, Passive};
 pub use cycle::{Cycle, CycleOptions, CycleRun, OneDomain, Segment};
 pub use domain::{Crossing, Domain, Evaluation, FlowFailure, Witness};
-pub use impact::{Impact, ImpactError, InvalidImpact, impact, project_velocity};
+pub use double_support::{
+    ConstrainedLoop, ConstrainedMotion, ContactForces, DoubleSupport, PassiveDoubleSupport,
+};
+pub use impact::{
+    Impact, ImpactError, InvalidImpact, TwoFootImpact, impact, project_velocity, two_foot_impact,
+};
 pub use step::{
     FailureKind, SingleSupport, Step, StepFailure, StepOptions, Touchdown, WalkingDomain,
 };
 pub use walker::Walker;
+pub use walking::{Walking, WalkingReset, WalkingStep, walking_step};

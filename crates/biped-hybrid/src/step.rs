@@ -11,7 +11,7 @@ use crate::closed_loop::ClosedLoop;
 pub use crate::closed_loop::{DynamicsAt, Passive};
 use crate::cycle::{self, CycleOptions, OneDomain};
 use crate::domain::{Crossing, Domain, Evaluation, FlowFailure, Witness};
-use crate::impact::{Impact, ImpactError, InvalidImpact, impact};
+use crate::impact::{Impact, ImpactError, InvalidImpact, impact, two_foot_impact};
 use crate::integrator::{DenseStep, Direction, EventSpec, IntegratorOptions, Method, OptionsError};
 use biped_model::Model;
 use nalgebra::{SVector, Vector2};
@@ -124,6 +124,30 @@ pub enum StepFailure {
     /// The integration failed in another way.
     #[error("integration failed: {0}")]
     Integration(String),
+    /// In double support, the ground would have to pull the leading foot.
+    #[error("leading foot unloaded in double support at t = {t}")]
+    LeadingUnloaded {
+        /// Time.
+        t: f64,
+    },
+    /// In double support, a foot would slip (|F_t| > μ F_n).
+    #[error("a foot slips in double support at t = {t}")]
+    DoubleSupportSlip {
+        /// Time.
+        t: f64,
+    },
+    /// After lift-off the single-support torques would push the trailing foot into the ground.
+    #[error("the trailing foot cannot leave the ground at t = {t}")]
+    LiftOffFailed {
+        /// Time.
+        t: f64,
+    },
+    /// Double support lasted past its back-stop.
+    #[error("double support too long at t = {t}")]
+    DoubleSupportTooLong {
+        /// Time.
+        t: f64,
+    },
 }
 
 /// A completed step.
@@ -184,11 +208,19 @@ pub enum FailureKind {
     InvalidImpact,
     /// [`StepFailure::Integration`].
     Integration,
+    /// [`StepFailure::LeadingUnloaded`].
+    LeadingUnloaded,
+    /// [`StepFailure::DoubleSupportSlip`].
+    DoubleSupportSlip,
+    /// [`StepFailure::LiftOffFailed`].
+    LiftOffFailed,
+    /// [`StepFailure::DoubleSupportTooLong`].
+    DoubleSupportTooLong,
 }
 
 impl FailureKind {
     /// Every kind, in declaration order.
-    pub const ALL: [FailureKind; 13] = [
+    pub const ALL: [FailureKind; 17] = [
         FailureKind::Options,
         FailureKind::NonFinite,
         FailureKind::StepSizeUnderflow,
@@ -202,6 +234,10 @@ impl FailureKind {
         FailureKind::Impact,
         FailureKind::InvalidImpact,
         FailureKind::Integration,
+        FailureKind::LeadingUnloaded,
+        FailureKind::DoubleSupportSlip,
+        FailureKind::LiftOffFailed,
+        FailureKind::DoubleSupportTooLong,
     ];
 
     /// The kind's name in records (snake_case: its serde name).
@@ -220,6 +256,10 @@ impl FailureKind {
             FailureKind::Impact => "impact",
             FailureKind::InvalidImpact => "invalid_impact",
             FailureKind::Integration => "integration",
+            FailureKind::LeadingUnloaded => "leading_unloaded",
+            FailureKind::DoubleSupportSlip => "double_support_slip",
+            FailureKind::LiftOffFailed => "lift_off_failed",
+            FailureKind::DoubleSupportTooLong => "double_support_too_long",
         }
     }
 }
@@ -241,6 +281,10 @@ impl StepFailure {
             StepFailure::Impact(_) => FailureKind::Impact,
             StepFailure::InvalidImpact(_) => FailureKind::InvalidImpact,
             StepFailure::Integration(_) => FailureKind::Integration,
+            StepFailure::LeadingUnloaded { .. } => FailureKind::LeadingUnloaded,
+            StepFailure::DoubleSupportSlip { .. } => FailureKind::DoubleSupportSlip,
+            StepFailure::LiftOffFailed { .. } => FailureKind::LiftOffFailed,
+            StepFailure::DoubleSupportTooLong { .. } => FailureKind::DoubleSupportTooLong,
         }
     }
 
@@ -255,7 +299,11 @@ impl StepFailure {
             | StepFailure::HipTooLow { t }
             | StepFailure::FellBackwards { t }
             | StepFailure::TouchdownBehind { t, .. }
-            | StepFailure::Actuation { t, .. } => Some(*t),
+            | StepFailure::Actuation { t, .. }
+            | StepFailure::LeadingUnloaded { t }
+            | StepFailure::DoubleSupportSlip { t }
+            | StepFailure::LiftOffFailed { t }
+            | StepFailure::DoubleSupportTooLong { t } => Some(*t),
             StepFailure::TooLong { max_duration } => Some(*max_duration),
             _ => None,
         }
@@ -283,6 +331,8 @@ impl From<FlowFailure> for StepFailure {
 pub enum WalkingDomain {
     /// One foot on the ground, rolling; the other swings.
     SingleSupport,
+    /// Both feet on the ground, rolling (docs/hybrid.md, "Double support").
+    DoubleSupport,
 }
 
 /// How far from zero the sampled witnesses must stay for a step's interior samples to be taken
@@ -298,6 +348,11 @@ pub const SCREEN_MARGIN_GUARD: f64 = 1e-3;
 pub const SCREEN_MARGIN_HIP_HEIGHT: f64 = 1e-3;
 /// The hip-velocity margin \[m/s\] (see [`SCREEN_MARGIN_GUARD`]).
 pub const SCREEN_MARGIN_HIP_VELOCITY: f64 = 1e-2;
+
+/// The swing foot's contact point counts as at rest on the ground (just lifted off) when its
+/// vertical velocity is below this \[m/s\]: lift-off leaves it at rounding level, a classical
+/// impact at a lift-off velocity of order 0.1 m/s.
+pub const LIFT_OFF_REST_VELOCITY: f64 = 1e-9;
 
 /// The single-support witnesses, in order: touchdown, hip height, hip forward velocity, and
 /// (with contact checks) the stance foot's normal force and friction margin.
@@ -350,6 +405,10 @@ pub struct Touchdown<const N: usize, const NE: usize> {
     pub length: f64,
     /// How far the stance contact point rolled during the domain \[m\].
     pub contact_travel: f64,
+    /// With a finite double support ([`SingleSupport::with_double_support`]): the heel strike
+    /// that keeps both feet down, when it is physical; `None`: the trailing foot lifts at the
+    /// impact ([`Touchdown::impact`]) and single support follows at once.
+    pub double_support: Option<crate::impact::TwoFootImpact<N>>,
 }
 
 /// The single-support domain of model `M` under closed loop `L`: state x = (q, q̇), `D = 2N`.
@@ -359,6 +418,9 @@ pub struct SingleSupport<'m, M, L, const N: usize, const NE: usize> {
     pub closed_loop: L,
     opts: StepOptions,
     witnesses: [Witness<WalkingDomain, StepFailure>; 5],
+    /// Touchdown keeps both feet down where that is physical, and entry from rest checks the
+    /// lift-off ([`SingleSupport::with_double_support`]).
+    double_support: bool,
 }
 
 impl<'m, M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize>
@@ -371,7 +433,19 @@ impl<'m, M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize>
             closed_loop,
             opts,
             witnesses: witness_table(None),
+            double_support: false,
         }
+    }
+
+    /// Single support in a walking cycle with a finite double support (docs/hybrid.md,
+    /// "Double support"). Touchdown is the heel strike with both feet kept down
+    /// ([`crate::impact::two_foot_impact`]); where its trailing impulse is not physical, the
+    /// classical impact applies (the trailing foot lifts at once). An entry with the swing foot
+    /// at rest on the ground (after lift-off) needs the foot to accelerate upwards under this
+    /// domain's closed loop ([`StepFailure::LiftOffFailed`]).
+    pub fn with_double_support(mut self) -> Self {
+        self.double_support = true;
+        self
     }
 
     /// q̈ at (q, q̇), or why not: the closed loop's.
@@ -469,6 +543,18 @@ impl<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D
         if (self.model.hip_jacobian(&q) * dq).x <= 0.0 {
             return Err(StepFailure::FellBackwards { t });
         }
+        if self.double_support {
+            let (_, j, jdot_qdot) = self.model.swing_rolling_kinematics(&q, &dq);
+            // At rest on the ground: the foot must accelerate upwards (a lift-off).
+            if (j * dq).y.abs() <= LIFT_OFF_REST_VELOCITY {
+                let qdd = self
+                    .acceleration(&q, &dq)
+                    .map_err(|reason| StepFailure::Actuation { t, reason })?;
+                if (j * qdd + jdot_qdot).y < 0.0 {
+                    return Err(StepFailure::LiftOffFailed { t });
+                }
+            }
+        }
         if self.opts.check_ground_reaction {
             let mut g = [0.0; 5];
             Domain::<D>::witness_values(self, t, x, Evaluation::Full, &mut g);
@@ -497,19 +583,48 @@ impl<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D
         if length <= 0.0 {
             return Err(StepFailure::TouchdownBehind { t, length });
         }
+        let (q0, _) = split::<N, D>(entry);
+        let contact_travel = stance.x - self.model.stance_base(&q0).x;
+        let touchdown = |impact: Impact<N, NE>, double_support| Touchdown {
+            impact,
+            length,
+            contact_travel,
+            double_support,
+        };
+        if self.double_support {
+            let both = two_foot_impact(self.model, &q_minus, &dq_minus)?;
+            let kept = if self.opts.check_impact {
+                both.validity(self.opts.friction)
+            } else {
+                Ok(())
+            };
+            match kept {
+                Ok(()) => {
+                    let imp = both.as_impact(self.model, &q_minus, &dq_minus);
+                    return Ok((
+                        join::<N, D>(&imp.q_plus, &imp.dq_plus),
+                        touchdown(imp, Some(both)),
+                    ));
+                }
+                // The classical impact, where it is physical; otherwise both modes fail, and
+                // the failure named is the double support's.
+                Err(why) => {
+                    let imp = impact(self.model, &q_minus, &dq_minus)?;
+                    imp.validity(self.opts.friction).map_err(|_| why)?;
+                    return Ok((
+                        join::<N, D>(&imp.q_plus, &imp.dq_plus),
+                        touchdown(imp, None),
+                    ));
+                }
+            }
+        }
         let imp = impact(self.model, &q_minus, &dq_minus)?;
         if self.opts.check_impact {
             imp.validity(self.opts.friction)?;
         }
-        let (q0, _) = split::<N, D>(entry);
-        let contact_travel = stance.x - self.model.stance_base(&q0).x;
         Ok((
             join::<N, D>(&imp.q_plus, &imp.dq_plus),
-            Touchdown {
-                impact: imp,
-                length,
-                contact_travel,
-            },
+            touchdown(imp, None),
         ))
     }
 
@@ -621,6 +736,7 @@ fn step_with<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize,
         impact,
         length,
         contact_travel,
+        ..
     } = touchdown.reset;
     Ok(Step {
         duration: touchdown.start + touchdown.duration,

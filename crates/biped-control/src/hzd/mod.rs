@@ -7,6 +7,8 @@
 //! * [`motion`]: commanded motions h_c(s) (paper eq. 7) and the mean motion's extension;
 //! * [`controller`]: outputs and feedback linearisation (paper eqs. 4–6), for any actuation
 //!   pattern (as many inputs as outputs, or more, resolved by a weighted minimum norm);
+//! * [`double_support`]: the fully actuated double support's controller (a hip-velocity output,
+//!   joint outputs, the spare input fixed by sharing friction between the feet);
 //! * [`zero_dynamics`]: periodic hybrid invariance and the zero dynamics (docs/variability.md,
 //!   §7);
 //! * [`linalg`]: small allocation-free solves;
@@ -15,6 +17,7 @@
 
 pub mod bezier;
 pub mod controller;
+pub mod double_support;
 pub mod linalg;
 pub mod motion;
 pub mod phase;

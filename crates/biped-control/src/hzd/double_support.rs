@@ -1,0 +1,254 @@
+//! The controller of a finite double support (docs/control.md, "Double support").
+//!
+//! With both feet rolling the closed chain has N − 2 degrees of freedom and N − 1 actuators: it
+//! is fully actuated, with one input to spare. Its outputs are one velocity output, the hip's
+//! forward velocity against a commanded profile, `y₁ = ẋ_H − v_d(σ)` (relative degree 1), and
+//! N − 3 joint-angle outputs against Bézier curves, `y₂ = H q − h(σ)` (relative degree 2), on
+//! the phase σ = (x_H − θ₀)/(θ₁ − θ₀) that runs from the heel strike (θ₀) to the nominal
+//! lift-off (θ₁), the same hip progression as single support's phase.
+//!
+//! **q̈ from the outputs.** The commanded `ẏ₁ = −k_v y₁` and `ÿ₂ = −K_P y₂ − K_D ẏ₂`, with the
+//! trailing foot's rolling `J q̈ = −J̇ q̇`, are N linear equations in q̈: the closed loop's
+//! acceleration needs no mass matrix.
+//!
+//! **The spare input** is fixed by a written rule on the contact forces: the horizontal force
+//! is shared between the feet in proportion to their normal forces, `λ_t N = λ_n F_t` (λ the
+//! trailing foot's force, F the total). Both feet then use the same fraction of friction,
+//! `|F_t|/N`, the smallest largest fraction any split can give, and the trailing foot's
+//! tangential force falls to zero with its normal force at lift-off. The null space of the
+//! torques only moves an internal horizontal squeeze between the feet (the vertical split
+//! follows from the motion), so this rule is the whole choice. With the total force known
+//! from q̈, the unactuated row of `D q̈ + C q̇ + G = B u + Jᵀλ` and the rule give λ (2×2), and
+//! the actuated rows give u.
+
+use crate::hzd::bezier::Bezier;
+use biped_hybrid::double_support::{ConstrainedLoop, ConstrainedMotion};
+use biped_model::Model;
+use nalgebra::{SMatrix, SVector, Vector2};
+
+/// The commanded motion of a double support: joint curves and the hip-velocity profile.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DoubleSupportMotion<const NP: usize, const K: usize> {
+    /// The joint-angle outputs' curves h(σ), σ ∈ \[0, 1\] (extended with constant velocity
+    /// outside).
+    pub curves: Bezier<NP, K>,
+    /// Which coordinates the joint outputs are (indices into q).
+    pub joints: [usize; NP],
+    /// Hip progression at the heel strike θ₀ (σ = 0) \[m\].
+    pub theta_start: f64,
+    /// Hip progression at the nominal lift-off θ₁ (σ = 1) \[m\].
+    pub theta_end: f64,
+    /// The hip's commanded forward velocity at σ = 0 and σ = 1 \[m/s\], linear in σ between
+    /// (and held constant outside \[0, 1\]'s ends by the same line).
+    pub speed: [f64; 2],
+}
+
+impl<const NP: usize, const K: usize> DoubleSupportMotion<NP, K> {
+    /// σ at hip progression θ.
+    pub fn sigma(&self, theta: f64) -> f64 {
+        (theta - self.theta_start) / (self.theta_end - self.theta_start)
+    }
+
+    /// v_d(σ) and dv_d/dσ.
+    pub fn commanded_speed(&self, sigma: f64) -> (f64, f64) {
+        let slope = self.speed[1] - self.speed[0];
+        (self.speed[0] + slope * sigma, slope)
+    }
+}
+
+/// Gains of the double-support outputs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DoubleSupportGains {
+    /// ε of the joint outputs' PD law, K_P = 1/ε², K_D = 2/ε \[s\] (single support's default).
+    pub epsilon: f64,
+    /// The hip-velocity output's gain k_v \[1/s\]: a speed error decays as exp(−k_v t).
+    pub speed_gain: f64,
+}
+
+/// The default hip-velocity gain k_v \[1/s\] (docs/control.md, "Double support"): a speed error
+/// left at heel strike is reduced to about exp(−k_v T_DS) ≈ 0.3 over an adult double support
+/// of 0.12 s.
+pub const DEFAULT_SPEED_GAIN: f64 = 10.0;
+
+impl Default for DoubleSupportGains {
+    fn default() -> Self {
+        DoubleSupportGains {
+            epsilon: crate::hzd::controller::DEFAULT_EPSILON,
+            speed_gain: DEFAULT_SPEED_GAIN,
+        }
+    }
+}
+
+/// Smallest relative pivot of the output equations' solve: below it the outputs and the
+/// constraint do not determine q̈ (the controller's [`crate::hzd::controller::SINGULAR_PIVOT`]).
+const OUTPUT_PIVOT: f64 = crate::hzd::controller::SINGULAR_PIVOT;
+
+/// Why the double-support controller could not act at a state.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum DoubleSupportError {
+    /// The outputs and the constraint do not determine q̈ (a closed-chain singularity).
+    #[error("double-support outputs singular at sigma = {sigma}")]
+    SingularOutputs {
+        /// Phase σ.
+        sigma: f64,
+    },
+    /// The contact forces are not determined by the rule (a degenerate contact geometry or no
+    /// normal force at all).
+    #[error("double-support contact forces undetermined at sigma = {sigma}")]
+    SingularForces {
+        /// Phase σ.
+        sigma: f64,
+    },
+}
+
+/// The controlled double support at one state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DoubleSupportState<const N: usize, const NU: usize> {
+    /// σ.
+    pub sigma: f64,
+    /// q̈.
+    pub qdd: SVector<f64, N>,
+    /// Joint torques u = (Γ₂ … Γ_N).
+    pub u: SVector<f64, NU>,
+    /// The ground's force on the trailing foot (tangential, normal) \[N\].
+    pub trailing_force: Vector2<f64>,
+    /// The total ground force (tangential, normal) \[N\].
+    pub total_force: Vector2<f64>,
+}
+
+/// The double-support controller of model `M` (coordinates q1 … qN, actuators on q2 … qN).
+#[derive(Clone, Debug)]
+pub struct DoubleSupportController<'m, M, const NP: usize, const K: usize> {
+    model: &'m M,
+    /// The commanded motion.
+    pub motion: DoubleSupportMotion<NP, K>,
+    /// Its gains.
+    pub gains: DoubleSupportGains,
+}
+
+impl<'m, M, const NP: usize, const K: usize> DoubleSupportController<'m, M, NP, K> {
+    /// The controller.
+    pub fn new(
+        model: &'m M,
+        motion: DoubleSupportMotion<NP, K>,
+        gains: DoubleSupportGains,
+    ) -> Self {
+        DoubleSupportController {
+            model,
+            motion,
+            gains,
+        }
+    }
+
+    /// The outputs (y₁, y₂) and ẏ₂ at (q, q̇), for tests and records.
+    pub fn outputs<const N: usize, const NE: usize>(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> (f64, SVector<f64, NP>, SVector<f64, NP>)
+    where
+        M: Model<N, NE>,
+    {
+        let (hip, jh, _) = self.model.hip_kinematics(q, dq);
+        let theta_dot = (jh * dq).x;
+        let sigma = self.motion.sigma(hip.x);
+        let sigma_dot = theta_dot / (self.motion.theta_end - self.motion.theta_start);
+        let (h, dh, _) = self.motion.curves.eval(sigma);
+        let hq = SVector::<f64, NP>::from_fn(|i, _| q[self.motion.joints[i]]);
+        let hdq = SVector::<f64, NP>::from_fn(|i, _| dq[self.motion.joints[i]]);
+        let (v, _) = self.motion.commanded_speed(sigma);
+        (theta_dot - v, hq - h, hdq - dh * sigma_dot)
+    }
+
+    /// q̈, the torques and the contact forces at (q, q̇). `NU` = N − 1 actuators.
+    pub fn evaluate<const N: usize, const NE: usize, const NU: usize>(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<DoubleSupportState<N, NU>, DoubleSupportError>
+    where
+        M: Model<N, NE>,
+    {
+        const {
+            assert!(
+                N == NP + 3,
+                "N − 2 degrees of freedom: one velocity and N − 3 joint outputs"
+            )
+        };
+        const { assert!(NU + 1 == N, "actuators on q2 … qN") };
+        let m = &self.motion;
+        let (hip, jh, jh_dot) = self.model.hip_kinematics(q, dq);
+        let scale = 1.0 / (m.theta_end - m.theta_start);
+        let theta_dot = (jh * dq).x;
+        let sigma = m.sigma(hip.x);
+        let sigma_dot = theta_dot * scale;
+        let (v, dv) = m.commanded_speed(sigma);
+        // ẍ_H commanded: v_d′ σ̇ − k_v (ẋ_H − v_d).
+        let hip_acc = dv * sigma_dot - self.gains.speed_gain * (theta_dot - v);
+        let sigma_ddot = hip_acc * scale;
+        let (h, dh, ddh) = m.curves.eval(sigma);
+        let eps = self.gains.epsilon;
+        let (kp, kd) = (1.0 / (eps * eps), 2.0 / eps);
+        let (_, j, j_dot) = self.model.swing_rolling_kinematics(q, dq);
+        let mut a = SMatrix::<f64, N, N>::zeros();
+        let mut b = SVector::<f64, N>::zeros();
+        for c in 0..N {
+            a[(0, c)] = jh[(0, c)];
+            a[(N - 2, c)] = j[(0, c)];
+            a[(N - 1, c)] = j[(1, c)];
+        }
+        b[0] = hip_acc - jh_dot.x;
+        for i in 0..NP {
+            let k = m.joints[i];
+            a[(1 + i, k)] = 1.0;
+            let y = q[k] - h[i];
+            let dy = dq[k] - dh[i] * sigma_dot;
+            b[1 + i] = -kp * y - kd * dy + ddh[i] * sigma_dot * sigma_dot + dh[i] * sigma_ddot;
+        }
+        b[N - 2] = -j_dot.x;
+        b[N - 1] = -j_dot.y;
+        let qdd: SVector<f64, N> = crate::hzd::linalg::solve_vector(&a, &b, OUTPUT_PIVOT)
+            .filter(|x| x.iter().all(|v| v.is_finite()))
+            .ok_or(DoubleSupportError::SingularOutputs { sigma })?;
+        let (d, bias) = self.model.dynamics(q, dq);
+        let gamma = d * qdd + bias;
+        let total = self.model.ground_reaction(q, dq, &qdd);
+        // Row 0 (unactuated): Γ₀ = J₀₀ λ_t + J₁₀ λ_n; the rule: N λ_t − F_t λ_n = 0.
+        let (a11, a12, a21, a22) = (j[(0, 0)], j[(1, 0)], total.y, -total.x);
+        let det = a11 * a22 - a12 * a21;
+        let size = (a11 * a22).abs() + (a12 * a21).abs();
+        if !(det.abs() > 1e-12 * size && det.is_finite()) {
+            return Err(DoubleSupportError::SingularForces { sigma });
+        }
+        let lambda = Vector2::new(gamma[0] * a22 / det, -gamma[0] * a21 / det);
+        let generalised = gamma - j.transpose() * lambda;
+        let u = SVector::<f64, NU>::from_fn(|i, _| generalised[i + 1]);
+        Ok(DoubleSupportState {
+            sigma,
+            qdd,
+            u,
+            trailing_force: lambda,
+            total_force: total,
+        })
+    }
+}
+
+impl<M: Model<6, 8>, const NP: usize, const K: usize> ConstrainedLoop<6>
+    for DoubleSupportController<'_, M, NP, K>
+{
+    type Error = DoubleSupportError;
+    fn motion(
+        &self,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+    ) -> Result<ConstrainedMotion<6>, DoubleSupportError> {
+        let state = self.evaluate::<6, 8, 5>(q, dq)?;
+        Ok(ConstrainedMotion {
+            qdd: state.qdd,
+            trailing_force: state.trailing_force,
+        })
+    }
+    fn progress(&self, q: &SVector<f64, 6>) -> f64 {
+        self.motion.sigma(self.model.hip(q).x)
+    }
+}

@@ -1,0 +1,341 @@
+//! The double-support domain: both feet rolling on the ground from heel strike until the
+//! trailing foot's normal force falls to zero (docs/hybrid.md, "Double support").
+//!
+//! After the heel strike's relabelling the leading foot is the stance foot, whose rolling is
+//! built into the coordinates; the trailing foot (labelled "swing") adds its rolling constraint
+//! `J q̇ = 0` ([`Model::swing_rolling_jacobian`]), so the closed chain has N − 2 degrees of
+//! freedom. Its closed loop ([`ConstrainedLoop`]) gives q̈ and the trailing foot's ground force
+//! λ. Lift-off is the falling zero of λ's normal component: an input-dependent witness, so it is
+//! evaluated with the controller's own forces. Its reset is the identity; the walk goes on in
+//! single support. The other witnesses are typed failures: the leading foot unloaded or
+//! slipping, the trailing foot slipping, the hip too low or moving backwards, and the back-stop
+//! (double support lasting past its limit).
+
+use crate::domain::{Crossing, Domain, Evaluation, Witness};
+use crate::integrator::{Direction, EventSpec};
+use crate::step::{
+    SCREEN_MARGIN_HIP_HEIGHT, SCREEN_MARGIN_HIP_VELOCITY, StepFailure, StepOptions, WalkingDomain,
+    split,
+};
+use biped_model::Model;
+use nalgebra::{SVector, Vector2};
+
+/// q̈ and the trailing foot's force at one double-support state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ConstrainedMotion<const N: usize> {
+    /// q̈, with `J q̈ + J̇ q̇ = 0`.
+    pub qdd: SVector<f64, N>,
+    /// The ground's force on the trailing foot at its contact point (tangential, normal) \[N\].
+    pub trailing_force: Vector2<f64>,
+}
+
+/// The closed loop of double support: what drives the closed chain.
+pub trait ConstrainedLoop<const N: usize> {
+    /// Why the motion could not be computed.
+    type Error: std::fmt::Display;
+
+    /// q̈ and the trailing foot's force at (q, q̇), both feet rolling.
+    fn motion(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<ConstrainedMotion<N>, Self::Error>;
+
+    /// How far through its double support the walker is at q: 0 at the nominal heel strike,
+    /// 1 at the nominal lift-off (the back-stop is a limit on it). Default: 0 (no back-stop).
+    fn progress(&self, _q: &SVector<f64, N>) -> f64 {
+        0.0
+    }
+}
+
+impl<L: ConstrainedLoop<N> + ?Sized, const N: usize> ConstrainedLoop<N> for &mut L {
+    type Error = L::Error;
+    fn motion(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<ConstrainedMotion<N>, Self::Error> {
+        (**self).motion(q, dq)
+    }
+    fn progress(&self, q: &SVector<f64, N>) -> f64 {
+        (**self).progress(q)
+    }
+}
+
+/// No actuation in double support ([`Model::double_support_dynamics`] with Γ = 0): for tests.
+#[derive(Clone, Copy, Debug)]
+pub struct PassiveDoubleSupport<'m, M, const NE: usize>(pub &'m M);
+
+/// The double-support dynamics could not be evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("double-support dynamics singular (mass matrix or the contacts' coupling)")]
+pub struct SingularDoubleSupport;
+
+impl<M: Model<N, NE>, const N: usize, const NE: usize> ConstrainedLoop<N>
+    for PassiveDoubleSupport<'_, M, NE>
+{
+    type Error = SingularDoubleSupport;
+    fn motion(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<ConstrainedMotion<N>, SingularDoubleSupport> {
+        let ds = self
+            .0
+            .double_support_dynamics(q, dq, &SVector::zeros())
+            .ok_or(SingularDoubleSupport)?;
+        Ok(ConstrainedMotion {
+            qdd: ds.qdd,
+            trailing_force: ds.second_foot_force,
+        })
+    }
+}
+
+/// Both feet's ground forces at one double-support state, (tangential, normal) \[N\].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactForces {
+    /// On the leading (stance) foot.
+    pub leading: Vector2<f64>,
+    /// On the trailing foot.
+    pub trailing: Vector2<f64>,
+}
+
+impl ContactForces {
+    /// The leading foot's force is the total (the momentum's rate less gravity,
+    /// [`Model::ground_reaction`]) less the trailing foot's.
+    pub fn of<M: Model<N, NE>, const N: usize, const NE: usize>(
+        model: &M,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        motion: &ConstrainedMotion<N>,
+    ) -> Self {
+        let total = model.ground_reaction(q, dq, &motion.qdd);
+        ContactForces {
+            leading: total - motion.trailing_force,
+            trailing: motion.trailing_force,
+        }
+    }
+}
+
+/// The back-stop: double support longer than this many times its nominal progress is a
+/// failure ([`StepFailure::DoubleSupportTooLong`]).
+pub const DEFAULT_MAX_PROGRESS: f64 = 2.0;
+
+/// The double-support witnesses, in order.
+const LIFT_OFF: usize = 0;
+const HIP_LOW: usize = 1;
+const BACKWARDS: usize = 2;
+const LEAD_UNLOADED: usize = 3;
+const LEAD_SLIP: usize = 4;
+const TRAIL_SLIP: usize = 5;
+const TOO_LONG: usize = 6;
+/// How many.
+const WITNESSES: usize = 7;
+
+fn witness_table() -> [Witness<WalkingDomain, StepFailure>; WITNESSES] {
+    let falling = EventSpec::terminal(Direction::Falling);
+    [
+        // Contact forces cost a dynamics evaluation and cross once in a double support.
+        Witness {
+            name: "trailing foot lift-off",
+            spec: falling.endpoints_only(),
+            crossing: Crossing::Transition {
+                next: Some(WalkingDomain::SingleSupport),
+            },
+        },
+        Witness {
+            name: "hip too low",
+            spec: falling.screened_within(SCREEN_MARGIN_HIP_HEIGHT),
+            crossing: Crossing::Failure(|t| StepFailure::HipTooLow { t }),
+        },
+        Witness {
+            name: "hip moving backwards",
+            spec: falling.screened_within(SCREEN_MARGIN_HIP_VELOCITY),
+            crossing: Crossing::Failure(|t| StepFailure::FellBackwards { t }),
+        },
+        Witness {
+            name: "leading foot unloaded",
+            spec: falling.endpoints_only(),
+            crossing: Crossing::Failure(|t| StepFailure::LeadingUnloaded { t }),
+        },
+        Witness {
+            name: "leading foot slipping",
+            spec: falling.endpoints_only(),
+            crossing: Crossing::Failure(|t| StepFailure::DoubleSupportSlip { t }),
+        },
+        Witness {
+            name: "trailing foot slipping",
+            spec: falling.endpoints_only(),
+            crossing: Crossing::Failure(|t| StepFailure::DoubleSupportSlip { t }),
+        },
+        Witness {
+            name: "double support too long",
+            spec: falling.endpoints_only(),
+            crossing: Crossing::Failure(|t| StepFailure::DoubleSupportTooLong { t }),
+        },
+    ]
+}
+
+/// The double-support domain of model `M` under closed loop `L`: state x = (q, q̇), `D = 2N`.
+pub struct DoubleSupport<'m, M, L, const N: usize, const NE: usize> {
+    model: &'m M,
+    /// The closed loop.
+    pub closed_loop: L,
+    opts: StepOptions,
+    max_progress: f64,
+    witnesses: [Witness<WalkingDomain, StepFailure>; WITNESSES],
+}
+
+impl<'m, M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize>
+    DoubleSupport<'m, M, L, N, NE>
+{
+    /// Double support whose lift-off leads to single support, with the back-stop at
+    /// [`DEFAULT_MAX_PROGRESS`].
+    pub fn new(model: &'m M, closed_loop: L, opts: StepOptions) -> Self {
+        DoubleSupport {
+            model,
+            closed_loop,
+            opts,
+            max_progress: DEFAULT_MAX_PROGRESS,
+            witnesses: witness_table(),
+        }
+    }
+
+    /// The back-stop at `max_progress` ([`ConstrainedLoop::progress`]).
+    pub fn with_max_progress(mut self, max_progress: f64) -> Self {
+        self.max_progress = max_progress;
+        self
+    }
+
+    /// The motion and both feet's forces at (q, q̇), or why not.
+    pub fn forces(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<(ConstrainedMotion<N>, ContactForces), String> {
+        let motion = self.closed_loop.motion(q, dq).map_err(|e| e.to_string())?;
+        Ok((motion, ContactForces::of(self.model, q, dq, &motion)))
+    }
+
+    fn contact_values(&self, forces: Option<&ContactForces>, out: &mut [f64]) {
+        let mu = self.opts.friction;
+        let Some(f) = forces else {
+            for v in &mut out[LIFT_OFF..] {
+                *v = f64::NAN;
+            }
+            return;
+        };
+        out[LIFT_OFF] = f.trailing.y;
+        out[LEAD_UNLOADED] = f.leading.y;
+        out[LEAD_SLIP] = mu * f.leading.y - f.leading.x.abs();
+        // The ratio, not μN − |F_t|: the trailing normal force falls to zero at lift-off, where
+        // the product would cross zero with it. A controller that unloads the foot brings its
+        // tangential force down with the normal one (docs/hybrid.md).
+        out[TRAIL_SLIP] = if f.trailing.y > 0.0 {
+            mu - f.trailing.x.abs() / f.trailing.y
+        } else {
+            mu
+        };
+    }
+}
+
+impl<M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize, const D: usize>
+    Domain<D> for DoubleSupport<'_, M, L, N, NE>
+{
+    type Label = WalkingDomain;
+    type Failure = StepFailure;
+    type Reset = crate::walking::WalkingReset<N, NE>;
+
+    fn label(&self) -> WalkingDomain {
+        WalkingDomain::DoubleSupport
+    }
+
+    fn witnesses(&self) -> &[Witness<WalkingDomain, StepFailure>] {
+        &self.witnesses
+    }
+
+    fn flow(&self, _t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, String> {
+        let (q, dq) = split::<N, D>(x);
+        let motion = self
+            .closed_loop
+            .motion(&q, &dq)
+            .map_err(|e| e.to_string())?;
+        Ok(crate::step::join::<N, D>(&dq, &motion.qdd))
+    }
+
+    fn witness_values(
+        &self,
+        _t: f64,
+        x: &SVector<f64, D>,
+        evaluation: Evaluation<'_, D>,
+        out: &mut [f64],
+    ) -> f64 {
+        let (q, dq) = split::<N, D>(x);
+        let (hip, hip_jacobian, _) = self.model.hip_and_guard(&q);
+        out[HIP_LOW] = hip.y - self.opts.min_hip_height;
+        out[BACKWARDS] = (hip_jacobian * dq).x;
+        out[TOO_LONG] = self.max_progress - self.closed_loop.progress(&q);
+        match evaluation {
+            // The trailing force is not in the rate: one evaluation of the closed loop.
+            Evaluation::Full | Evaluation::WithRate(_) => {
+                let forces = self.forces(&q, &dq).ok().map(|(_, f)| f);
+                self.contact_values(forces.as_ref(), out);
+            }
+            Evaluation::Sampled => {}
+        }
+        0.0
+    }
+
+    fn check_entry(&self, t: f64, x: &SVector<f64, D>) -> Result<(), StepFailure> {
+        let (q, dq) = split::<N, D>(x);
+        if (self.model.hip_jacobian(&q) * dq).x <= 0.0 {
+            return Err(StepFailure::FellBackwards { t });
+        }
+        let mut g = [0.0; WITNESSES];
+        Domain::<D>::witness_values(self, t, x, Evaluation::Full, &mut g);
+        if g[LIFT_OFF].is_nan() {
+            let reason = self.forces(&q, &dq).err().unwrap_or_default();
+            return Err(StepFailure::Actuation { t, reason });
+        }
+        if !(g[LEAD_UNLOADED] > 0.0) {
+            return Err(StepFailure::LeadingUnloaded { t });
+        }
+        if !(g[LEAD_SLIP] >= 0.0 && g[TRAIL_SLIP] >= 0.0) {
+            return Err(StepFailure::DoubleSupportSlip { t });
+        }
+        Ok(())
+    }
+
+    fn reset(
+        &self,
+        witness: usize,
+        _t: f64,
+        x: &SVector<f64, D>,
+        _entry: &SVector<f64, D>,
+    ) -> Result<(SVector<f64, D>, crate::walking::WalkingReset<N, NE>), StepFailure> {
+        debug_assert_eq!(witness, LIFT_OFF, "lift-off is the only transition");
+        Ok((*x, crate::walking::WalkingReset::LiftOff))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The leading foot's friction witness is μN − |F_t| of the leading force alone.
+    #[test]
+    fn leading_slip_witness_is_the_leading_cone() {
+        let model = biped_model::Human6::for_subject(biped_model::Subject::Average);
+        let ds = DoubleSupport::new(&model, PassiveDoubleSupport(&model), StepOptions::default());
+        let f = ContactForces {
+            leading: Vector2::new(-30.0, 400.0),
+            trailing: Vector2::new(10.0, 100.0),
+        };
+        let mut out = [0.0; WITNESSES];
+        ds.contact_values(Some(&f), &mut out);
+        assert_eq!(out[LEAD_SLIP], 0.8 * 400.0 - 30.0);
+        assert_eq!(out[TRAIL_SLIP], 0.8 - 0.1);
+        assert_eq!(out[LIFT_OFF], 100.0);
+        assert_eq!(out[LEAD_UNLOADED], 400.0);
+    }
+}
