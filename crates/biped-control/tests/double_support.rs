@@ -319,3 +319,89 @@ fn the_outputs_obey_their_commanded_rates() {
     );
     assert!((ConstrainedLoop::progress(&ctrl, &q) - 0.25).abs() < 1e-12);
 }
+
+/// The designed two-domain gait (periodic by construction; about 10 s).
+fn designed_two_domain_gait(
+    subject: Subject,
+) -> (
+    Human6,
+    biped_control::human::design::double_support::TwoDomainGait,
+) {
+    use biped_control::human::design::double_support::{DoubleSupportSettings, TwoDomainProblem};
+    use biped_control::human::design_settings::DesignSettings;
+    use biped_control::human::reference::ReferenceSet;
+    use biped_control::human::targets::SubjectTargets;
+    let model = Human6::for_subject(subject);
+    let gait = {
+        let problem = TwoDomainProblem::new(
+            &model,
+            SubjectTargets::for_subject(subject),
+            ReferenceSet::dorschky_p01(),
+            DesignSettings::default(),
+            DoubleSupportSettings::default(),
+        );
+        problem.solve(&mut |_, _| {}).unwrap().0
+    };
+    (model, gait)
+}
+
+#[test]
+fn a_designed_two_domain_cycle_runs_as_designed() {
+    use biped_control::hzd::controller::{Actuators, Controller, Feedback};
+    use biped_control::hzd::motion::MeanMotion;
+    use biped_hybrid::step::{StepOptions, WalkingDomain};
+    use biped_hybrid::walking::{Walking, walking_step};
+    let subject = Subject::Average;
+    let (model, gait) = designed_two_domain_gait(subject);
+    let double = DoubleSupportController::new(&model, gait.double, DoubleSupportGains::default());
+    let single = Controller::new(
+        &model,
+        MeanMotion::new(gait.single.motion),
+        gait.single.phase(),
+        Actuators::human6(),
+        Feedback::default(),
+    );
+    let opts = StepOptions::default();
+    let mut cycle = Walking::new(&model, double, single, opts, 2.0);
+    let step = walking_step::<_, _, _, 6, 8, 12>(
+        &mut cycle,
+        WalkingDomain::DoubleSupport,
+        &gait.q_plus,
+        &gait.dq_plus,
+        &opts,
+        None,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    // The simulated cycle is the designed one: the design computes the double support in
+    // closed form from its kinematic path and single support on its zero dynamics (RK4 on a
+    // grid of 200, errors of order 1e-5); the simulation integrates the two closed loops and
+    // finds lift-off as the trailing force's zero.
+    let (ql, dql) = step.lift_off.expect("a double support");
+    assert!(
+        (step.double_support_duration - gait.double_support_duration).abs() < 1e-4,
+        "double support {} s, designed {} s",
+        step.double_support_duration,
+        gait.double_support_duration
+    );
+    assert!(
+        (ql - gait.q_lift_off).amax() < 1e-4,
+        "lift-off configuration"
+    );
+    assert!((dql - gait.dq_lift_off).amax() < 1e-3, "lift-off velocity");
+    assert!(
+        (step.duration() - gait.step_period()).abs() < 1e-4,
+        "period {} s, designed {} s",
+        step.duration(),
+        gait.step_period()
+    );
+    let hs = (step.q_minus - gait.q_minus).amax();
+    assert!(hs < 1e-3, "heel-strike configuration off by {hs}");
+    // The heel strike keeps both feet down exactly when the design's trailing impulse presses.
+    let keeps = gait.impulses.1.y >= 0.0;
+    assert_eq!(
+        step.next_domain() == WalkingDomain::DoubleSupport,
+        keeps,
+        "trailing impulse {:?}",
+        gait.impulses.1
+    );
+}

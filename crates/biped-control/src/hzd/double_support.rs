@@ -29,8 +29,11 @@ use nalgebra::{SMatrix, SVector, Vector2};
 /// The commanded motion of a double support: joint curves and the hip-velocity profile.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DoubleSupportMotion<const NP: usize, const K: usize> {
-    /// The joint-angle outputs' curves h(σ), σ ∈ \[0, 1\] (extended with constant velocity
-    /// outside).
+    /// The joint-angle outputs' curves h(σ), designed on σ ∈ \[0, 1\] and evaluated as
+    /// polynomials outside it: lift-off is where the trailing force vanishes, which may be a
+    /// little past σ = 1, and the polynomial keeps the commanded acceleration continuous there
+    /// (single support's constant-velocity extension would make it jump, and the contact forces
+    /// with it).
     pub curves: Bezier<NP, K>,
     /// Which coordinates the joint outputs are (indices into q).
     pub joints: [usize; NP],
@@ -153,7 +156,7 @@ impl<'m, M, const NP: usize, const K: usize> DoubleSupportController<'m, M, NP, 
         let theta_dot = (jh * dq).x;
         let sigma = self.motion.sigma(hip.x);
         let sigma_dot = theta_dot / (self.motion.theta_end - self.motion.theta_start);
-        let (h, dh, _) = self.motion.curves.eval(sigma);
+        let (h, dh, _) = self.motion.curves.eval_polynomial(sigma);
         let hq = SVector::<f64, NP>::from_fn(|i, _| q[self.motion.joints[i]]);
         let hdq = SVector::<f64, NP>::from_fn(|i, _| dq[self.motion.joints[i]]);
         let (v, _) = self.motion.commanded_speed(sigma);
@@ -186,7 +189,7 @@ impl<'m, M, const NP: usize, const K: usize> DoubleSupportController<'m, M, NP, 
         // ẍ_H commanded: v_d′ σ̇ − k_v (ẋ_H − v_d).
         let hip_acc = dv * sigma_dot - self.gains.speed_gain * (theta_dot - v);
         let sigma_ddot = hip_acc * scale;
-        let (h, dh, ddh) = m.curves.eval(sigma);
+        let (h, dh, ddh) = m.curves.eval_polynomial(sigma);
         let eps = self.gains.epsilon;
         let (kp, kd) = (1.0 / (eps * eps), 2.0 / eps);
         let (_, j, j_dot) = self.model.swing_rolling_kinematics(q, dq);

@@ -376,16 +376,49 @@ pub fn zero_dynamics<
 ) -> Result<ZeroDynamicsMap<N, NU, K>, GaitError> {
     let (shape, q_minus, dq_minus_unit, q_plus, dq_plus_unit, delta) =
         complete(model, actuators, shape, guess)?;
+    let (points, coeff, phi_s, psi_s) = surface_tables(model, actuators, &shape, &q_plus)?;
+    let n = ZERO_DYNAMICS_STEPS;
+    Ok(ZeroDynamicsMap {
+        shape,
+        q_minus,
+        dq_minus_unit,
+        q_plus,
+        dq_plus_unit,
+        delta,
+        phi: phi_s[n],
+        psi: psi_s[n],
+        points,
+        coeff,
+        phi_s,
+        psi_s,
+    })
+}
+
+/// The surface points and the zero dynamics' coefficient tables of a completed shape: the
+/// points on a grid with midpoints, (a₁, a₂) there, and Φ(s), Ψ(s) on the grid.
+#[allow(clippy::type_complexity)]
+fn surface_tables<
+    M: Model<N, NE>,
+    const N: usize,
+    const NE: usize,
+    const NU: usize,
+    const K: usize,
+>(
+    model: &M,
+    actuators: &Actuators<N, NU, NU>,
+    shape: &GaitShape<N, NU, K>,
+    start_guess: &SVector<f64, N>,
+) -> Result<(Vec<SurfacePoint<N>>, Vec<(f64, f64)>, Vec<f64>, Vec<f64>), GaitError> {
     // Coefficients a₁(s), a₂(s) of s̈ = a₁ ṡ² + a₂ on a grid with midpoints (RK4).
     let n = ZERO_DYNAMICS_STEPS;
     let h = 1.0 / n as f64;
     let mut points = Vec::with_capacity(2 * n + 1);
     let mut coeff = Vec::with_capacity(2 * n + 1);
-    let mut guess_q = q_plus;
+    let mut guess_q = *start_guess;
     let row = actuators.annihilator;
     for i in 0..=2 * n {
         let s = i as f64 * h / 2.0;
-        let p = surface_point(model, actuators, &shape, s, &guess_q)
+        let p = surface_point(model, actuators, shape, s, &guess_q)
             .ok_or(GaitError::Configuration { s })?;
         guess_q = p.q;
         let d = model.mass_matrix(&p.q);
@@ -414,13 +447,35 @@ pub fn zero_dynamics<
         phi_s[i + 1] = p0 + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
         psi_s[i + 1] = s0 + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
     }
+    Ok((points, coeff, phi_s, psi_s))
+}
+
+/// The zero dynamics of a shape completed elsewhere (α₀, α₁ and θ⁺ set by the caller: after a
+/// double support, from the lift-off state). The map's `q_plus`, `dq_plus_unit` are the surface
+/// at s = 0 (for ṡ = 1), `q_minus`, `dq_minus_unit` at s = 1, and `delta` is 1: it has no
+/// impact of its own.
+pub fn zero_dynamics_of_completed<
+    M: Model<N, NE>,
+    const N: usize,
+    const NE: usize,
+    const NU: usize,
+    const K: usize,
+>(
+    model: &M,
+    actuators: &Actuators<N, NU, NU>,
+    shape: &GaitShape<N, NU, K>,
+    start_guess: &SVector<f64, N>,
+) -> Result<ZeroDynamicsMap<N, NU, K>, GaitError> {
+    let (points, coeff, phi_s, psi_s) = surface_tables(model, actuators, shape, start_guess)?;
+    let n = ZERO_DYNAMICS_STEPS;
+    let (first, last) = (points[0], points[2 * n]);
     Ok(ZeroDynamicsMap {
-        shape,
-        q_minus,
-        dq_minus_unit,
-        q_plus,
-        dq_plus_unit,
-        delta,
+        shape: *shape,
+        q_minus: last.q,
+        dq_minus_unit: last.dq_ds,
+        q_plus: first.q,
+        dq_plus_unit: first.dq_ds,
+        delta: 1.0,
         phi: phi_s[n],
         psi: psi_s[n],
         points,
@@ -431,6 +486,12 @@ pub fn zero_dynamics<
 }
 
 impl<const N: usize, const NU: usize, const K: usize> ZeroDynamicsMap<N, NU, K> {
+    /// q̈ on the surface at s = 0 for ṡ² = `z`: q_d′ s̈ + q_d″ ṡ², s̈ = a₁ z + a₂.
+    pub fn start_acceleration(&self, z: f64) -> SVector<f64, N> {
+        let (p, (a1, a2)) = (&self.points[0], self.coeff[0]);
+        p.dq_ds * (a1 * z + a2) + p.ddq_ds * z
+    }
+
     /// The step's potential barrier in the zero dynamics ([`EnergyBarrier`]).
     pub fn barrier(&self) -> EnergyBarrier {
         EnergyBarrier::from_tables(&self.phi_s, &self.psi_s)

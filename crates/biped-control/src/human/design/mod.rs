@@ -30,6 +30,7 @@ use biped_hybrid::periodic::{PeriodicOptions, find_periodic_orbit};
 use biped_model::{Human6, Model, Subject};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
+pub mod double_support;
 pub mod lm;
 
 /// Decision variables: α₂…α₅ for five outputs and z⁺ = ṡ⁺² (the periodicity of z⁺ is a
