@@ -17,7 +17,20 @@ fn main() {
         SubjectTargets::for_subject(subject),
         ReferenceSet::dorschky_p01(),
         DesignSettings::default(),
-        DoubleSupportSettings::default(),
+        {
+            let mut d = DoubleSupportSettings::default();
+            let env = |k: &str, v: f64| {
+                std::env::var(k)
+                    .ok()
+                    .and_then(|s| s.parse().ok())
+                    .unwrap_or(v)
+            };
+            d.fraction_tolerance = env("FRACTION_TOL", d.fraction_tolerance);
+            d.lift_off_scale = env("LIFT_OFF_SCALE", d.lift_off_scale);
+            d.grf_scale = env("GRF_SCALE", d.grf_scale);
+            d.fraction = env("FRACTION", d.fraction);
+            d
+        },
     );
     let x0 = problem.initial();
     match problem.evaluate(&x0) {
@@ -110,11 +123,12 @@ fn main() {
     }
     for s in &gait.samples {
         println!(
-            "t {:.3} {} lead {:.3} other {:.3} BW  q {:?}",
+            "t {:.3} {} lead {:.3} other {:.3} BW h {:.4} q {:?}",
             s.t,
             if s.double_support { "DS" } else { "SS" },
             s.stance_force.y / w,
             s.other_force.y / w,
+            s.swing_height,
             s.q.iter()
                 .map(|v| (v.to_degrees() * 10.0).round() / 10.0)
                 .collect::<Vec<_>>()

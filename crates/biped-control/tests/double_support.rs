@@ -320,29 +320,38 @@ fn the_outputs_obey_their_commanded_rates() {
     assert!((ConstrainedLoop::progress(&ctrl, &q) - 0.25).abs() < 1e-12);
 }
 
-/// The designed two-domain gait (periodic by construction; about 10 s).
+/// The designed two-domain gait of `Average` (about 10 s, once for the tests that share it).
 fn designed_two_domain_gait(
     subject: Subject,
 ) -> (
     Human6,
     biped_control::human::design::double_support::TwoDomainGait,
 ) {
-    use biped_control::human::design::double_support::{DoubleSupportSettings, TwoDomainProblem};
+    use biped_control::human::design::double_support::{
+        DoubleSupportSettings, TwoDomainGait, TwoDomainProblem,
+    };
     use biped_control::human::design_settings::DesignSettings;
     use biped_control::human::reference::ReferenceSet;
     use biped_control::human::targets::SubjectTargets;
-    let model = Human6::for_subject(subject);
-    let gait = {
-        let problem = TwoDomainProblem::new(
-            &model,
-            SubjectTargets::for_subject(subject),
-            ReferenceSet::dorschky_p01(),
-            DesignSettings::default(),
-            DoubleSupportSettings::default(),
-        );
-        problem.solve(&mut |_, _| {}).unwrap().0
-    };
-    (model, gait)
+    use std::sync::OnceLock;
+    static AVERAGE: OnceLock<(Human6, TwoDomainGait)> = OnceLock::new();
+    assert_eq!(subject, Subject::Average, "the shared design is Average's");
+    AVERAGE
+        .get_or_init(|| {
+            let model = Human6::for_subject(subject);
+            let gait = {
+                let problem = TwoDomainProblem::new(
+                    &model,
+                    SubjectTargets::for_subject(subject),
+                    ReferenceSet::dorschky_p01(),
+                    DesignSettings::default(),
+                    DoubleSupportSettings::default(),
+                );
+                problem.solve(&mut |_, _| {}).unwrap().0
+            };
+            (model, gait)
+        })
+        .clone()
 }
 
 #[test]
@@ -396,12 +405,115 @@ fn a_designed_two_domain_cycle_runs_as_designed() {
     );
     let hs = (step.q_minus - gait.q_minus).amax();
     assert!(hs < 1e-3, "heel-strike configuration off by {hs}");
-    // The heel strike keeps both feet down exactly when the design's trailing impulse presses.
-    let keeps = gait.impulses.1.y >= 0.0;
+    // The heel strike keeps both feet down: the design's trailing pull is within the runtime's
+    // tolerance, with its margin.
+    let tolerance = biped_hybrid::impact::trailing_pull_tolerance(&model);
+    assert!(
+        gait.impulses.1.y >= -0.5 * tolerance - 1e-9,
+        "{:?}",
+        gait.impulses
+    );
+    assert!(
+        gait.impulses.0.y > 0.0,
+        "a definite heel strike: {:?}",
+        gait.impulses
+    );
+    let keeps = true;
     assert_eq!(
         step.next_domain() == WalkingDomain::DoubleSupport,
         keeps,
         "trailing impulse {:?}",
         gait.impulses.1
     );
+}
+
+#[test]
+fn the_designed_two_domain_gait_has_a_stable_periodic_orbit_on_the_full_model() {
+    use biped_control::hzd::controller::{Actuators, Controller, Feedback};
+    use biped_control::hzd::motion::MeanMotion;
+    use biped_hybrid::periodic::{PeriodicOptions, fixed_point};
+    use biped_hybrid::step::WalkingDomain;
+    use biped_hybrid::walking::{Walking, walking_step};
+    let (model, gait) = designed_two_domain_gait(Subject::Average);
+    let double = DoubleSupportController::new(&model, gait.double, DoubleSupportGains::default());
+    let single = Controller::new(
+        &model,
+        MeanMotion::new(gait.single.motion),
+        gait.single.phase(),
+        Actuators::human6(),
+        Feedback::default(),
+    );
+    let popts = PeriodicOptions::default();
+    let mut cycle = Walking::new(&model, double, single, popts.step, 2.0);
+    let mut map = |x: &SVector<f64, 12>| {
+        let q = Q::from_fn(|i, _| x[i]);
+        let dq = Q::from_fn(|i, _| x[6 + i]);
+        let step = walking_step::<_, _, _, 6, 8, 12>(
+            &mut cycle,
+            WalkingDomain::DoubleSupport,
+            &q,
+            &dq,
+            &popts.step,
+            None,
+        )?;
+        let (qn, dqn) = step.next_state();
+        Ok((
+            SVector::<f64, 12>::from_fn(|i, _| if i < 6 { qn[i] } else { dqn[i - 6] }),
+            step,
+        ))
+    };
+    let x0 = SVector::<f64, 12>::from_fn(|i, _| {
+        if i < 6 {
+            gait.q_plus[i]
+        } else {
+            gait.dq_plus[i - 6]
+        }
+    });
+    let orbit = fixed_point(
+        &mut map,
+        &x0,
+        popts.tolerance,
+        popts.max_iterations,
+        popts.fd_step,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let step = orbit.report;
+    assert_eq!(step.next_domain(), WalkingDomain::DoubleSupport);
+    // The full model's orbit is the design's, to the design's grid accuracy.
+    assert!(
+        (step.duration() / gait.step_period() - 1.0).abs() < 0.01,
+        "period {} s, designed {} s",
+        step.duration(),
+        gait.step_period()
+    );
+    assert!(
+        (step.double_support_duration / gait.double_support_duration - 1.0).abs() < 0.01,
+        "double support {} s, designed {} s",
+        step.double_support_duration,
+        gait.double_support_duration
+    );
+    let radius = orbit.eigenvalues[0].modulus();
+    assert!(radius < 1.0, "eigenvalues {:?}", orbit.eigenvalues);
+    // From the fixed point every step repeats the periodic one.
+    let (mut q, mut dq) = (
+        Q::from_fn(|i, _| orbit.x[i]),
+        Q::from_fn(|i, _| orbit.x[6 + i]),
+    );
+    for k in 0..20 {
+        let s = walking_step::<_, _, _, 6, 8, 12>(
+            &mut cycle,
+            WalkingDomain::DoubleSupport,
+            &q,
+            &dq,
+            &popts.step,
+            None,
+        )
+        .unwrap();
+        assert!(
+            (s.duration() - step.duration()).abs() < 1e-6,
+            "step {k}: {} s",
+            s.duration()
+        );
+        (q, dq) = s.next_state();
+    }
 }

@@ -202,9 +202,10 @@ impl<const N: usize> TwoFootImpact<N> {
         }
     }
 
-    /// Whether both feet can stay down: each normal impulse positive (the trailing one may be
-    /// zero) and each inside the friction cone, `|P_t| ≤ μ P_n`.
-    pub fn validity(&self, friction: f64) -> Result<(), InvalidImpact> {
+    /// Whether both feet can stay down: the leading normal impulse positive, the trailing one
+    /// at least `−pull_tolerance` ([`trailing_pull_tolerance`]), and each inside its friction
+    /// cone `|P_t| ≤ μ P_n` (the trailing one's widened by μ · `pull_tolerance`).
+    pub fn validity(&self, friction: f64, pull_tolerance: f64) -> Result<(), InvalidImpact> {
         let (lead, trail) = (self.leading_impulse, self.trailing_impulse);
         if lead.y <= 0.0 {
             return Err(InvalidImpact::NonPositiveNormal { normal: lead.y });
@@ -215,10 +216,10 @@ impl<const N: usize> TwoFootImpact<N> {
                 friction,
             });
         }
-        if trail.y < 0.0 {
+        if trail.y < -pull_tolerance {
             return Err(InvalidImpact::TrailingPulled { normal: trail.y });
         }
-        if trail.x.abs() > friction * trail.y {
+        if trail.x.abs() > friction * (trail.y.max(0.0) + pull_tolerance) {
             return Err(InvalidImpact::TrailingSlip {
                 tangential: trail.x,
                 normal: trail.y,
@@ -227,6 +228,21 @@ impl<const N: usize> TwoFootImpact<N> {
         }
         Ok(())
     }
+}
+
+/// How long the trailing foot's load takes to absorb a pull at heel strike \[s\]: a rigid
+/// heel strike with both feet kept down generically pulls the trailing foot a little (its
+/// normal impulse is a few per cent of the leading one's, negative; docs/hybrid.md, "Double
+/// support"), while that foot carries most of the body's weight. A pull smaller than the body
+/// weight times this time is absorbed by that load within it (a real foot's contact is
+/// compliant over milliseconds), so the foot stays down; a larger pull lifts it (the classical
+/// impact).
+pub const TRAILING_PULL_TIME: f64 = 1e-3;
+
+/// The largest pull on the trailing foot at heel strike that leaves it down \[N·s\]:
+/// body weight × [`TRAILING_PULL_TIME`].
+pub fn trailing_pull_tolerance<M: Model<N, NE>, const N: usize, const NE: usize>(model: &M) -> f64 {
+    model.total_mass() * model.gravity_field().norm() * TRAILING_PULL_TIME
 }
 
 /// The heel-strike impact with both feet constrained, in the reduced coordinates: the trailing

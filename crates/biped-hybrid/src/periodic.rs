@@ -159,18 +159,8 @@ where
     M: Model<N, NE>,
     A: ClosedLoop<N>,
 {
-    let mut j = SMatrix::<f64, D, D>::zeros();
-    for k in 0..D {
-        let h = fd_step * (1.0 + x[k].abs());
-        let mut xp = *x;
-        let mut xm = *x;
-        xp[k] += h;
-        xm[k] -= h;
-        let (pp, _) = poincare_map::<M, A, N, NE, D>(model, actuation, &xp, opts)?;
-        let (pm, _) = poincare_map::<M, A, N, NE, D>(model, actuation, &xm, opts)?;
-        j.set_column(k, &((pp - pm) / (2.0 * h)));
-    }
-    Ok(j)
+    let mut map = |x: &SVector<f64, D>| poincare_map::<M, A, N, NE, D>(model, actuation, x, opts);
+    map_jacobian(&mut map, x, fd_step)
 }
 
 /// Eigenvalues of a small real matrix, largest modulus first (faer's real Schur form).
@@ -193,37 +183,66 @@ pub fn eigenvalues<const D: usize>(m: &SMatrix<f64, D, D>) -> Vec<Eigenvalue> {
     ev
 }
 
-/// Find the period-one gait near the post-impact guess `(q, q̇)` by Newton's method.
-pub fn find_periodic_orbit<M, A, const N: usize, const NE: usize, const D: usize>(
-    model: &M,
-    actuation: &mut A,
-    q_guess: &SVector<f64, N>,
-    dq_guess: &SVector<f64, N>,
-    opts: &PeriodicOptions,
-) -> Result<PeriodicOrbit<N, NE, D>, PeriodicError>
-where
-    M: Model<N, NE>,
-    A: ClosedLoop<N>,
-{
-    let mut x = join::<N, D>(q_guess, dq_guess);
+/// A fixed point of a map, its Jacobian and eigenvalues ([`fixed_point`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FixedPoint<S, const D: usize> {
+    /// The fixed point.
+    pub x: SVector<f64, D>,
+    /// What the map reported at it (its step).
+    pub report: S,
+    /// Jacobian of the map at the fixed point (central differences).
+    pub jacobian: SMatrix<f64, D, D>,
+    /// Its eigenvalues, largest modulus first.
+    pub eigenvalues: Vec<Eigenvalue>,
+    /// Newton iterations used.
+    pub iterations: usize,
+    /// Final residual ‖P(x) − x‖∞.
+    pub residual: f64,
+}
+
+/// Central-difference Jacobian of `map` at `x`.
+pub fn map_jacobian<S, const D: usize>(
+    map: &mut dyn FnMut(&SVector<f64, D>) -> Result<(SVector<f64, D>, S), StepFailure>,
+    x: &SVector<f64, D>,
+    fd_step: f64,
+) -> Result<SMatrix<f64, D, D>, StepFailure> {
+    let mut j = SMatrix::<f64, D, D>::zeros();
+    for k in 0..D {
+        let h = fd_step * (1.0 + x[k].abs());
+        let mut xp = *x;
+        let mut xm = *x;
+        xp[k] += h;
+        xm[k] -= h;
+        let (pp, _) = map(&xp)?;
+        let (pm, _) = map(&xm)?;
+        j.set_column(k, &((pp - pm) / (2.0 * h)));
+    }
+    Ok(j)
+}
+
+/// The fixed point of a Poincaré map `map` (any hybrid cycle's) near `x0`, by Newton's method
+/// on `P(x) − x` with a central-difference Jacobian and backtracking.
+pub fn fixed_point<S, const D: usize>(
+    map: &mut dyn FnMut(&SVector<f64, D>) -> Result<(SVector<f64, D>, S), StepFailure>,
+    x0: &SVector<f64, D>,
+    tolerance: f64,
+    max_iterations: usize,
+    fd_step: f64,
+) -> Result<FixedPoint<S, D>, PeriodicError> {
+    let mut x = *x0;
     let fail0 = |failure| PeriodicError::Step {
         iteration: 0,
         failure,
     };
-    let (mut px, mut s) =
-        poincare_map::<M, A, N, NE, D>(model, actuation, &x, &opts.step).map_err(fail0)?;
+    let (mut px, mut s) = map(&x).map_err(fail0)?;
     let mut residual = (px - x).amax();
-    for iteration in 0..opts.max_iterations {
+    for iteration in 0..max_iterations {
         let fail = |failure| PeriodicError::Step { iteration, failure };
-        if residual < opts.tolerance {
-            let jacobian =
-                poincare_jacobian::<M, A, N, NE, D>(model, actuation, &x, &opts.step, opts.fd_step)
-                    .map_err(fail)?;
-            let (q, dq) = split::<N, D>(&x);
-            return Ok(PeriodicOrbit {
-                q,
-                dq,
-                step: s,
+        if residual < tolerance {
+            let jacobian = map_jacobian(map, &x, fd_step).map_err(fail)?;
+            return Ok(FixedPoint {
+                x,
+                report: s,
                 eigenvalues: eigenvalues(&jacobian),
                 jacobian,
                 iterations: iteration,
@@ -231,8 +250,7 @@ where
             });
         }
         let r = px - x;
-        let j = poincare_jacobian::<M, A, N, NE, D>(model, actuation, &x, &opts.step, opts.fd_step)
-            .map_err(fail)?;
+        let j = map_jacobian(map, &x, fd_step).map_err(fail)?;
         // (DP − I) δ = −r; dynamic LU: off the hot path, and generic fixed-size LU needs
         // dimension bounds const generics cannot state.
         let newton = nalgebra::DMatrix::<f64>::from_fn(D, D, |a, b| {
@@ -250,7 +268,7 @@ where
         let mut accepted = false;
         for _ in 0..MAX_BACKTRACKS {
             let trial = x + delta * scale;
-            match poincare_map::<M, A, N, NE, D>(model, actuation, &trial, &opts.step) {
+            match map(&trial) {
                 Ok((p_trial, s_trial)) if (p_trial - trial).amax() < residual => {
                     x = trial;
                     px = p_trial;
@@ -275,7 +293,40 @@ where
         }
     }
     Err(PeriodicError::NoConvergence {
-        iterations: opts.max_iterations,
+        iterations: max_iterations,
         residual,
+    })
+}
+
+/// Find the period-one gait near the post-impact guess `(q, q̇)` by Newton's method.
+pub fn find_periodic_orbit<M, A, const N: usize, const NE: usize, const D: usize>(
+    model: &M,
+    actuation: &mut A,
+    q_guess: &SVector<f64, N>,
+    dq_guess: &SVector<f64, N>,
+    opts: &PeriodicOptions,
+) -> Result<PeriodicOrbit<N, NE, D>, PeriodicError>
+where
+    M: Model<N, NE>,
+    A: ClosedLoop<N>,
+{
+    let mut map =
+        |x: &SVector<f64, D>| poincare_map::<M, A, N, NE, D>(model, actuation, x, &opts.step);
+    let found = fixed_point(
+        &mut map,
+        &join::<N, D>(q_guess, dq_guess),
+        opts.tolerance,
+        opts.max_iterations,
+        opts.fd_step,
+    )?;
+    let (q, dq) = split::<N, D>(&found.x);
+    Ok(PeriodicOrbit {
+        q,
+        dq,
+        step: found.report,
+        jacobian: found.jacobian,
+        eigenvalues: found.eigenvalues,
+        iterations: found.iterations,
+        residual: found.residual,
     })
 }

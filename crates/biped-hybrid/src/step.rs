@@ -439,8 +439,9 @@ impl<'m, M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize>
 
     /// Single support in a walking cycle with a finite double support (docs/hybrid.md,
     /// "Double support"). Touchdown is the heel strike with both feet kept down
-    /// ([`crate::impact::two_foot_impact`]); where its trailing impulse is not physical, the
-    /// classical impact applies (the trailing foot lifts at once). An entry with the swing foot
+    /// ([`crate::impact::two_foot_impact`]); where its impulses are not physical (the trailing
+    /// foot pulled by more than [`crate::impact::trailing_pull_tolerance`]), the classical
+    /// impact applies (the trailing foot lifts at once). An entry with the swing foot
     /// at rest on the ground (after lift-off) needs the foot to accelerate upwards under this
     /// domain's closed loop ([`StepFailure::LiftOffFailed`]).
     pub fn with_double_support(mut self) -> Self {
@@ -594,7 +595,10 @@ impl<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D
         if self.double_support {
             let both = two_foot_impact(self.model, &q_minus, &dq_minus)?;
             let kept = if self.opts.check_impact {
-                both.validity(self.opts.friction)
+                both.validity(
+                    self.opts.friction,
+                    crate::impact::trailing_pull_tolerance(self.model),
+                )
             } else {
                 Ok(())
             };

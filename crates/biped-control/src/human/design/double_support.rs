@@ -67,6 +67,9 @@ pub struct DoubleSupportSettings {
     pub max_leg_force: f64,
     /// Largest total vertical force \[BW\] (1.45, under the 1.5).
     pub max_total_force: f64,
+    /// The trailing normal force at the nominal lift-off per unit, as a fraction of body
+    /// weight (0.0005: about 0.4 N, so that lift-off is at σ = 1 to 1e-5 s).
+    pub lift_off_scale: f64,
     /// The released foot's smallest upward acceleration at lift-off \[m/s²\] (0.5).
     pub min_lift_off_acceleration: f64,
     /// The double support's gains (the hip-velocity gain k_v is the hypothesis test's knob).
@@ -77,10 +80,11 @@ impl Default for DoubleSupportSettings {
     fn default() -> Self {
         DoubleSupportSettings {
             fraction: 0.12,
-            fraction_tolerance: 0.005,
-            grf_scale: 0.1,
+            fraction_tolerance: 0.001,
+            grf_scale: 1.0,
             max_leg_force: 1.2,
             max_total_force: 1.45,
+            lift_off_scale: 0.0005,
             min_lift_off_acceleration: 0.5,
             gains: DoubleSupportGains::default(),
         }
@@ -137,6 +141,8 @@ pub struct TwoDomainGait {
     pub impulses: (Vector2<f64>, Vector2<f64>),
     /// The released foot's vertical acceleration at lift-off under single support \[m/s²\].
     pub lift_off_acceleration: f64,
+    /// The swing foot's smallest height above its approach line to touchdown \[m\].
+    pub approach_margin: f64,
     /// Samples: the double support's grid, then single support's.
     pub samples: Vec<TwoDomainSample>,
 }
@@ -287,8 +293,8 @@ pub struct TwoDomainProblem<'a> {
 
 /// Impulse violation per unit \[N·s\].
 const IMPULSE_SCALE: f64 = 0.01;
-/// The heel strike's smallest trailing normal impulse \[N·s\].
-const MIN_TRAILING_IMPULSE: f64 = 0.0;
+/// The heel strike's smallest leading normal impulse \[N·s\]: a definite impact.
+const MIN_LEADING_IMPULSE: f64 = 0.05;
 
 /// Stages of the continuation in the double support's length ([`TwoDomainProblem::solve`]).
 const CONTINUATION_STAGES: usize = 6;
@@ -300,16 +306,19 @@ const INITIAL_SPAN: f64 = 0.03;
 const INFEASIBLE: f64 = f64::INFINITY;
 /// Normal-force shortfall per unit, as a fraction of body weight.
 const NORMAL_SCALE: f64 = 0.02;
-/// The trailing normal force at lift-off per unit, as a fraction of body weight.
-const LIFT_OFF_SCALE: f64 = 0.002;
 /// Excess friction use per unit.
 const RATIO_SCALE: f64 = 0.01;
 /// Swing clearance shortfall per unit \[m\].
 const CLEARANCE_SCALE: f64 = 0.002;
+/// The approach's shortfall per unit \[m\]: tight, since a grazing touchdown moves with any
+/// perturbation.
+const APPROACH_SCALE: f64 = 0.0002;
+/// The swing foot's approach to touchdown is checked from this phase of single support on.
+const APPROACH_FROM: f64 = 0.85;
 /// Single-support samples used by the residuals.
 const SS_SAMPLES: usize = 17;
 /// Double-support samples used by the residuals (σ = i/(n − 1)).
-const DS_SAMPLES: usize = 9;
+const DS_SAMPLES: usize = 21;
 
 impl<'a> TwoDomainProblem<'a> {
     /// The problem. Single support's initial curves are fitted to the reference over the part
@@ -563,6 +572,15 @@ impl<'a> TwoDomainProblem<'a> {
                 swing_height: smp.swing_height,
             });
         }
+        // The swing foot's approach: above the line from the clearance at s = 0.85 to zero at
+        // s = 1, on every grid point of the zero dynamics (a grazing approach touches down
+        // early between samples).
+        let approach = step
+            .samples
+            .iter()
+            .filter(|g| (APPROACH_FROM..1.0).contains(&g.s))
+            .map(|g| g.swing_height - self.settings.clearance * (1.0 - g.s) / (1.0 - APPROACH_FROM))
+            .fold(f64::INFINITY, f64::min);
         // Lift-off consistency: the released foot's vertical acceleration under single support.
         let qdd_lo = map.start_acceleration(z_lo);
         let (_, jr, jr_dot) = model.swing_rolling_kinematics(&q_lift_off, &dq_lift_off);
@@ -585,6 +603,7 @@ impl<'a> TwoDomainProblem<'a> {
             speed: advance / period,
             impulses: (imp.leading_impulse, imp.trailing_impulse),
             lift_off_acceleration,
+            approach_margin: approach,
             samples,
         })
     }
@@ -595,17 +614,22 @@ impl<'a> TwoDomainProblem<'a> {
         // fit 6, torque 5, contact 4 (normal, friction, other normal, clearance), GRF 2,
         // peak 2 per sample; speed, period, fraction, lift-off force, lift-off acceleration,
         // impulses 3 (leading normal, trailing normal, trailing friction).
-        n * (6 + 5 + 4 + 2 + 2) + 8
+        n * (6 + 5 + 4 + 2 + 2) + 9
     }
 
     /// The residuals of variables `x`.
     pub fn residuals(&self, x: &DVector<f64>) -> DVector<f64> {
-        self.residuals_towards(x, self.double.fraction)
+        self.residuals_towards(x, self.double.fraction, APPROACH_SCALE)
     }
 
-    /// [`Self::residuals`] with the double support's fraction target `fraction` (the
-    /// continuation of [`Self::solve`]).
-    fn residuals_towards(&self, x: &DVector<f64>, fraction: f64) -> DVector<f64> {
+    /// [`Self::residuals`] with the double support's fraction target `fraction` and the
+    /// approach's scale `approach_scale` (the continuation of [`Self::solve`]).
+    fn residuals_towards(
+        &self,
+        x: &DVector<f64>,
+        fraction: f64,
+        approach_scale: f64,
+    ) -> DVector<f64> {
         let mut r = DVector::<f64>::from_element(self.residual_len(), INFEASIBLE);
         let Ok(gait) = self.evaluate(x) else {
             return r;
@@ -673,15 +697,20 @@ impl<'a> TwoDomainProblem<'a> {
         push((2.0 * period / self.targets.stride_period - 1.0) / st.period_tolerance);
         push((gait.double_support_fraction() - fraction) / ds.fraction_tolerance);
         let lift_off = gait.samples[DS_SAMPLES - 1].other_force.y;
-        push(lift_off / (LIFT_OFF_SCALE * weight));
+        push(lift_off / (ds.lift_off_scale * weight));
         push((ds.min_lift_off_acceleration - gait.lift_off_acceleration).max(0.0) / 0.5);
+        push((-gait.approach_margin).max(0.0) / approach_scale);
         let (lead_imp, trail_imp) = gait.impulses;
         // Both feet stay down at the heel strike (mode (a) of docs/double-support.md), with a
         // margin: each impulse inside its friction cone, the trailing one pressing.
-        let cone = |p: Vector2<f64>| (p.x.abs() - friction * p.y).max(0.0) / IMPULSE_SCALE;
-        push(cone(lead_imp));
-        push((MIN_TRAILING_IMPULSE - trail_imp.y).max(0.0) / IMPULSE_SCALE);
-        push(cone(trail_imp));
+        let cone = |p: Vector2<f64>| (p.x.abs() - friction * p.y.max(0.0)).max(0.0) / IMPULSE_SCALE;
+        push(cone(lead_imp) + (MIN_LEADING_IMPULSE - lead_imp.y).max(0.0) / IMPULSE_SCALE);
+        // The trailing foot may be pulled a little: half the runtime's tolerance, a margin.
+        let pull = 0.5 * biped_hybrid::impact::trailing_pull_tolerance(self.model);
+        push((-pull - trail_imp.y).max(0.0) / IMPULSE_SCALE);
+        push(
+            (trail_imp.x.abs() - friction * (trail_imp.y.max(0.0) + pull)).max(0.0) / IMPULSE_SCALE,
+        );
         r
     }
 
@@ -694,20 +723,27 @@ impl<'a> TwoDomainProblem<'a> {
         let mut x = self.initial();
         self.evaluate(&x)?;
         // Continuation in the double support's length: from the short initial one to the
-        // target in CONTINUATION_STAGES stages, each warm-started from the last.
+        // target in CONTINUATION_STAGES stages, each warm-started from the last, with the
+        // approach to touchdown at the clearance's scale; then a last stage at the approach's
+        // own, tight, scale.
         let start = self.evaluate(&x)?.double_support_fraction();
         let mut cost = f64::NAN;
         let mut done = 0;
-        for stage in 1..=CONTINUATION_STAGES {
-            let w = stage as f64 / CONTINUATION_STAGES as f64;
+        for stage in 1..=CONTINUATION_STAGES + 1 {
+            let w = (stage as f64 / CONTINUATION_STAGES as f64).min(1.0);
             let fraction = start + (self.double.fraction - start) * w;
-            let iterations = if stage == CONTINUATION_STAGES {
-                self.settings.max_iterations
+            let (iterations, approach) = if stage > CONTINUATION_STAGES {
+                (self.settings.max_iterations, APPROACH_SCALE)
+            } else if stage == CONTINUATION_STAGES {
+                (self.settings.max_iterations, CLEARANCE_SCALE)
             } else {
-                self.settings.max_iterations / CONTINUATION_STAGES
+                (
+                    self.settings.max_iterations / CONTINUATION_STAGES,
+                    CLEARANCE_SCALE,
+                )
             };
             let fit = lm::minimise(
-                &|x| self.residuals_towards(x, fraction),
+                &|x| self.residuals_towards(x, fraction, approach),
                 x,
                 iterations,
                 &mut |i, c, _| observe(done + i, c),
