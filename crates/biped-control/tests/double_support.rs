@@ -517,3 +517,54 @@ fn the_designed_two_domain_gait_has_a_stable_periodic_orbit_on_the_full_model() 
         (q, dq) = s.next_state();
     }
 }
+
+#[test]
+fn the_bundled_two_domain_gaits_walk_100_steps_at_their_period() {
+    use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
+    use biped_hybrid::step::StepOptions;
+    for subject in Subject::ALL {
+        let file = TwoDomainGaitFixture::bundled(subject).unwrap();
+        let gait = file.gait().unwrap();
+        let walk = gait.walk(100, &StepOptions::default());
+        assert_eq!(walk.failure, None, "{subject:?}");
+        assert_eq!(walk.steps.len(), 100);
+        for (k, s) in walk.steps.iter().enumerate() {
+            assert!(
+                (s.duration() - file.step_period).abs() < 1e-6,
+                "{subject:?} step {k}: {} s, periodic {} s",
+                s.duration(),
+                file.step_period
+            );
+            assert!(
+                s.double_support_duration > 0.0,
+                "{subject:?} step {k}: a double support"
+            );
+        }
+        // What the file reports is what its gait does.
+        assert!(
+            (file.stats.double_support_fraction
+                - walk.steps[0].double_support_duration / (2.0 * file.step_period))
+                .abs()
+                < 1e-6
+        );
+        assert!(file.restricted_eigenvalue < 1.0);
+    }
+}
+
+#[test]
+fn a_two_domain_gait_file_names_a_wrong_field() {
+    use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
+    let text = biped_control::human::fixture::two_domain::bundled_json(Subject::Average);
+    let mut value: serde_json::Value = serde_json::from_str(text).unwrap();
+    value["domains"] = serde_json::json!(["single_support"]);
+    let error = TwoDomainGaitFixture::from_json(&value.to_string(), "test", Subject::Average)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("`domains`"), "{error}");
+    let mut value: serde_json::Value = serde_json::from_str(text).unwrap();
+    value["double_support"]["speed_gain"] = serde_json::json!(-1.0);
+    let error = TwoDomainGaitFixture::from_json(&value.to_string(), "test", Subject::Average)
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("double_support.speed_gain"), "{error}");
+}

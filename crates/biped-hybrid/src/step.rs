@@ -449,6 +449,11 @@ impl<'m, M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize>
         self
     }
 
+    /// The model.
+    pub fn model(&self) -> &'m M {
+        self.model
+    }
+
     /// q̈ at (q, q̇), or why not: the closed loop's.
     pub fn acceleration(
         &self,

@@ -148,6 +148,9 @@ pub struct WalkingStep<const N: usize, const NE: usize> {
     pub dq_minus: SVector<f64, N>,
     /// The heel strike.
     pub touchdown: Touchdown<N, NE>,
+    /// How far the walker progressed: from the stance contact at the cycle's start to the new
+    /// contact at heel strike \[m\] (both domains' rolling included).
+    pub advance: f64,
     /// The integrator's work.
     pub stats: Stats,
     /// Size of the first accepted integration step \[s\].
@@ -155,6 +158,11 @@ pub struct WalkingStep<const N: usize, const NE: usize> {
 }
 
 impl<const N: usize, const NE: usize> WalkingStep<N, NE> {
+    /// Mean speed over the cycle: [`WalkingStep::advance`] over its duration \[m/s\].
+    pub fn speed(&self) -> f64 {
+        self.advance / self.duration()
+    }
+
     /// The cycle's duration: the step period \[s\].
     pub fn duration(&self) -> f64 {
         self.double_support_duration + self.single_support_duration
@@ -219,7 +227,10 @@ pub fn walking_step<
         }
     }
     let (q_minus, dq_minus, touchdown) = step.expect("a walking cycle closes at touchdown");
+    let model = cycle.single.0.model();
+    let advance = model.swing_foot_bottom(&q_minus).x - model.stance_base(q0).x;
     Ok(WalkingStep {
+        advance,
         double_support_duration: ds,
         single_support_duration: ss,
         lift_off,

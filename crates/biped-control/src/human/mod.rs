@@ -10,7 +10,9 @@
 //!   Levenberg–Marquardt solver in [`design::lm`];
 //! * [`fixture`]: designed gaits as files (`fixtures/gaits/`), checked field by field;
 //! * [`gait`]: a gait file read once into fixed-size form, as walks and controllers take it;
-//! * [`walk`]: multi-step walks and how they end (docs/reproduction.md).
+//! * [`walk`]: multi-step walks and how they end (docs/reproduction.md);
+//! * [`two_domain`]: gaits with a finite double support, their walks and their cycle's ground
+//!   reaction (docs/double-support.md).
 //!
 //! Walks depend on [`gait`] only, not on the design or the file format.
 
@@ -20,4 +22,5 @@ pub mod fixture;
 pub mod gait;
 pub mod reference;
 pub mod targets;
+pub mod two_domain;
 pub mod walk;

@@ -60,7 +60,7 @@ impl<const NP: usize, const K: usize> DoubleSupportMotion<NP, K> {
 }
 
 /// Gains of the double-support outputs.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DoubleSupportGains {
     /// ε of the joint outputs' PD law, K_P = 1/ε², K_D = 2/ε \[s\] (single support's default).
     pub epsilon: f64,

@@ -55,7 +55,7 @@ pub const DS_VARIABLES: usize = 20 + 6 + 2;
 pub const DS_GRID: usize = 40;
 
 /// Settings of the double support's part of the design (docs/double-support.md).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DoubleSupportSettings {
     /// Each double support's target fraction of the stride (adults 0.11–0.13; 0.12).
     pub fraction: f64,
@@ -755,3 +755,163 @@ impl<'a> TwoDomainProblem<'a> {
         Ok((gait, x, cost))
     }
 }
+
+/// Why a two-domain gait could not be designed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TwoDomainDesignError {
+    /// The design found no gait.
+    #[error("{subject}: two-domain design failed: {source}")]
+    Design {
+        /// Subject name.
+        subject: &'static str,
+        /// Why.
+        source: TwoDomainError,
+    },
+    /// The full model has no periodic orbit near the design.
+    #[error("{subject}: no full-model periodic orbit near the two-domain design: {reason}")]
+    Confirm {
+        /// Subject name.
+        subject: &'static str,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// Design the two-domain gait of `subject` and confirm it on the full model: its fixed point
+/// (Newton on the two-domain Poincaré map), its eigenvalues, and its cycle's ground reaction
+/// and fit, written as a gait file.
+pub fn design_two_domain(
+    subject: biped_model::Subject,
+    settings: &DesignSettings,
+    double: &DoubleSupportSettings,
+) -> Result<crate::human::fixture::two_domain::TwoDomainGaitFixture, TwoDomainDesignError> {
+    use crate::human::fixture::two_domain::{
+        DOMAINS, DoubleSupportFile, SingleSupportFile, TwoDomainGaitFixture,
+    };
+    use crate::human::two_domain::{DoubleSupportGait, cycle_stats};
+    use biped_hybrid::periodic::fixed_point;
+    use biped_hybrid::step::WalkingDomain;
+    use biped_hybrid::walking::walking_step;
+    let name = subject.name();
+    let model = Human6::for_subject(subject);
+    let targets = SubjectTargets::for_subject(subject);
+    let reference = settings.reference.set();
+    let problem = TwoDomainProblem::new(&model, targets, reference, *settings, *double);
+    let (designed, _, cost) =
+        problem
+            .solve(&mut |_, _| {})
+            .map_err(|source| TwoDomainDesignError::Design {
+                subject: name,
+                source,
+            })?;
+    let mut gait = DoubleSupportGait {
+        subject,
+        model: model.clone(),
+        single: designed.single,
+        double: designed.double,
+        gains: double.gains,
+        q_plus: designed.q_plus,
+        dq_plus: designed.dq_plus,
+        step_period: designed.step_period(),
+        double_support_duration: designed.double_support_duration,
+    };
+    let confirm = |reason: String| TwoDomainDesignError::Confirm {
+        subject: name,
+        reason,
+    };
+    let popts = super::confirm_options();
+    let orbit = {
+        let mut cycle = gait.cycle(popts.step);
+        let mut map = |x: &SVector<f64, 12>| {
+            let q = SVector::<f64, 6>::from_fn(|i, _| x[i]);
+            let dq = SVector::<f64, 6>::from_fn(|i, _| x[6 + i]);
+            let step = walking_step::<_, _, _, 6, 8, 12>(
+                &mut cycle,
+                WalkingDomain::DoubleSupport,
+                &q,
+                &dq,
+                &popts.step,
+                None,
+            )?;
+            let (qn, dqn) = step.next_state();
+            let next = SVector::<f64, 12>::from_fn(|i, _| if i < 6 { qn[i] } else { dqn[i - 6] });
+            Ok((next, step))
+        };
+        let x0 = SVector::<f64, 12>::from_fn(|i, _| {
+            if i < 6 {
+                designed.q_plus[i]
+            } else {
+                designed.dq_plus[i - 6]
+            }
+        });
+        fixed_point(
+            &mut map,
+            &x0,
+            popts.tolerance,
+            popts.max_iterations,
+            popts.fd_step,
+        )
+        .map_err(|e| confirm(e.to_string()))?
+    };
+    let step = orbit.report;
+    if step.next_domain() != WalkingDomain::DoubleSupport {
+        return Err(confirm(
+            "the heel strike does not keep both feet down".to_string(),
+        ));
+    }
+    gait.q_plus = SVector::<f64, 6>::from_fn(|i, _| orbit.x[i]);
+    gait.dq_plus = SVector::<f64, 6>::from_fn(|i, _| orbit.x[6 + i]);
+    gait.step_period = step.duration();
+    gait.double_support_duration = step.double_support_duration;
+    let (sampled, samples) = gait
+        .sample_cycle(CYCLE_SAMPLES, &popts.step)
+        .map_err(|e| confirm(e.to_string()))?;
+    let stats = cycle_stats(&model, &sampled, &samples, reference, targets.speed_class);
+    let matrix = |get: &dyn Fn(usize, usize) -> f64, r: usize, c: usize| -> Vec<Vec<f64>> {
+        (0..r)
+            .map(|j| (0..c).map(|k| get(j, k)).collect())
+            .collect()
+    };
+    let ss = gait.single.motion.coefficients();
+    let dsc = gait.double.curves.coefficients();
+    let list = |v: &SVector<f64, 6>| v.iter().copied().collect::<Vec<f64>>();
+    Ok(TwoDomainGaitFixture {
+        subject,
+        params: *model.params(),
+        target_speed: targets.speed,
+        target_stride_period: targets.stride_period,
+        domains: DOMAINS.iter().map(|d| d.to_string()).collect(),
+        double_support: DoubleSupportFile {
+            joints: DS_JOINTS.to_vec(),
+            alpha: matrix(&|j, k| dsc[k][j], DS_JOINTS.len(), DS_COEFFS),
+            theta_start: gait.double.theta_start,
+            theta_end: gait.double.theta_end,
+            speed: gait.double.speed,
+            speed_gain: gait.gains.speed_gain,
+            epsilon: gait.gains.epsilon,
+        },
+        single_support: SingleSupportFile {
+            alpha: matrix(&|j, k| ss[k][j], 5, COEFFS),
+            theta_plus: gait.single.theta_plus,
+            theta_minus: gait.single.theta_minus,
+        },
+        q_plus: list(&gait.q_plus),
+        dq_plus: list(&gait.dq_plus),
+        q_minus: list(&step.q_minus),
+        dq_minus: list(&step.dq_minus),
+        step_period: step.duration(),
+        stride_period: 2.0 * step.duration(),
+        double_support_duration: step.double_support_duration,
+        speed: step.speed(),
+        stats,
+        restricted_eigenvalue: orbit.eigenvalues.first().map_or(f64::NAN, |e| e.modulus()),
+        eigenvalues: orbit.eigenvalues,
+        cost,
+        iterations: 0,
+        settings: *settings,
+        double_support_settings: *double,
+    })
+}
+
+/// Samples of the confirmed cycle for its statistics (equal times over a step).
+pub const CYCLE_SAMPLES: usize = 200;

@@ -111,7 +111,7 @@ pub struct DesignedGait {
 
 /// Gait-cycle targets in model coordinates at phase p of the first step: stance thigh (q1),
 /// swing thigh absolute (q1 + q2), stance knee q3, swing knee q4, ankles q5, q6.
-fn targets(reference: &ReferenceSet, class: SpeedClass, p: f64) -> [f64; 6] {
+pub(crate) fn targets(reference: &ReferenceSet, class: SpeedClass, p: f64) -> [f64; 6] {
     let t = reference.step_targets(class, p);
     [
         t.stance_hip,

@@ -1,0 +1,269 @@
+//! A periodic gait with a finite double support, as walks use it (docs/double-support.md): its
+//! two controllers, its walking cycle, walks of it, and its cycle sampled on the full model
+//! with each foot's ground reaction and the statistics gait files report.
+
+use crate::human::design::double_support::{DS_COEFFS, DsMotion};
+use crate::human::gait::{HumanController, HumanShape};
+use crate::human::reference::{ReferenceSet, SpeedClass};
+use crate::hzd::controller::{Actuators, Controller, Feedback};
+use crate::hzd::double_support::{DoubleSupportController, DoubleSupportGains};
+use crate::hzd::motion::MeanMotion;
+use biped_hybrid::integrator::DenseStep;
+use biped_hybrid::step::{StepFailure, StepOptions, WalkingDomain, split};
+use biped_hybrid::walking::{Walking, WalkingStep, walking_step};
+use biped_model::{Human6, Model, Subject};
+use nalgebra::{SVector, Vector2};
+
+/// The double-support controller of a human gait.
+pub type HumanDoubleSupportController<'m> = DoubleSupportController<'m, Human6, 3, DS_COEFFS>;
+
+/// A periodic two-domain gait of the human model.
+#[derive(Clone, Debug)]
+pub struct DoubleSupportGait {
+    /// Which subject.
+    pub subject: Subject,
+    /// The model.
+    pub model: Human6,
+    /// Single support's shape (θ⁺ at lift-off).
+    pub single: HumanShape,
+    /// Double support's commanded motion.
+    pub double: DsMotion,
+    /// Double support's gains.
+    pub gains: DoubleSupportGains,
+    /// The full model's fixed point just after heel strike.
+    pub q_plus: SVector<f64, 6>,
+    /// Its velocity.
+    pub dq_plus: SVector<f64, 6>,
+    /// Step period \[s\].
+    pub step_period: f64,
+    /// Double support's duration \[s\].
+    pub double_support_duration: f64,
+}
+
+/// A walk of a two-domain gait.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TwoDomainWalk {
+    /// The completed steps.
+    pub steps: Vec<WalkingStep<6, 8>>,
+    /// How the walk ended early, if it did.
+    pub failure: Option<StepFailure>,
+}
+
+/// One sample of a cycle on the full model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CycleSample {
+    /// Time since heel strike \[s\].
+    pub t: f64,
+    /// The domain.
+    pub domain: WalkingDomain,
+    /// q.
+    pub q: SVector<f64, 6>,
+    /// q̇.
+    pub dq: SVector<f64, 6>,
+    /// Ground force on the stance (leading) foot (tangential, normal) \[N\].
+    pub stance_force: Vector2<f64>,
+    /// Ground force on the other (trailing) foot; zero in single support \[N\].
+    pub other_force: Vector2<f64>,
+}
+
+/// What a two-domain gait file reports about its cycle (docs/double-support.md).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CycleStats {
+    /// Each double support as a fraction of the stride.
+    pub double_support_fraction: f64,
+    /// Toe-off (the trailing foot's lift-off) in per cent of that leg's gait cycle.
+    pub toe_off_percent: f64,
+    /// Largest vertical force on one leg over the stride \[BW\].
+    pub grf_peak_per_leg_bw: f64,
+    /// Smallest vertical force on the stance leg between its two peaks \[BW\].
+    pub grf_valley_per_leg_bw: f64,
+    /// Largest total vertical force \[BW\].
+    pub grf_peak_total_bw: f64,
+    /// RMS of the hip and knee angles against the reference \[deg\].
+    pub fit_rms_deg: f64,
+    /// RMS of the ankle angles against the reference \[deg\].
+    pub ankle_fit_rms_deg: f64,
+}
+
+impl DoubleSupportGait {
+    /// The double-support controller.
+    pub fn double_controller(&self) -> HumanDoubleSupportController<'_> {
+        DoubleSupportController::new(&self.model, self.double, self.gains)
+    }
+
+    /// The single-support controller.
+    pub fn single_controller(&self) -> HumanController<'_> {
+        Controller::new(
+            &self.model,
+            MeanMotion::new(self.single.motion),
+            self.single.phase(),
+            Actuators::human6(),
+            Feedback::default(),
+        )
+    }
+
+    /// The walking cycle, with the back-stop at [`biped_hybrid::double_support::DEFAULT_MAX_PROGRESS`].
+    pub fn cycle(
+        &self,
+        opts: StepOptions,
+    ) -> Walking<'_, Human6, HumanDoubleSupportController<'_>, HumanController<'_>, 6, 8> {
+        Walking::new(
+            &self.model,
+            self.double_controller(),
+            self.single_controller(),
+            opts,
+            biped_hybrid::double_support::DEFAULT_MAX_PROGRESS,
+        )
+    }
+
+    /// Walk `steps` steps from the fixed point; a failure ends the walk and is reported with
+    /// the steps before it.
+    pub fn walk(&self, steps: usize, opts: &StepOptions) -> TwoDomainWalk {
+        let mut cycle = self.cycle(*opts);
+        let mut opts = *opts;
+        let (mut q, mut dq) = (self.q_plus, self.dq_plus);
+        let mut start = WalkingDomain::DoubleSupport;
+        let mut done = Vec::with_capacity(steps);
+        for _ in 0..steps {
+            match walking_step::<_, _, _, 6, 8, 12>(&mut cycle, start, &q, &dq, &opts, None) {
+                Ok(step) => {
+                    (q, dq) = step.next_state();
+                    start = step.next_domain();
+                    if step.first_step_size > 0.0 {
+                        opts.integrator.h_initial = Some(step.first_step_size);
+                    }
+                    done.push(step);
+                }
+                Err(failure) => {
+                    return TwoDomainWalk {
+                        steps: done,
+                        failure: Some(failure),
+                    };
+                }
+            }
+        }
+        TwoDomainWalk {
+            steps: done,
+            failure: None,
+        }
+    }
+
+    /// The cycle from the fixed point sampled at `samples` equal times over the step
+    /// (heel strike included, the next one excluded), with both feet's forces.
+    pub fn sample_cycle(
+        &self,
+        samples: usize,
+        opts: &StepOptions,
+    ) -> Result<(WalkingStep<6, 8>, Vec<CycleSample>), StepFailure> {
+        let mut cycle = self.cycle(*opts);
+        let mut dense: Vec<(WalkingDomain, DenseStep<12>)> = Vec::new();
+        let mut observe = |label: WalkingDomain, d: &DenseStep<12>| dense.push((label, *d));
+        let step = walking_step::<_, _, _, 6, 8, 12>(
+            &mut cycle,
+            WalkingDomain::DoubleSupport,
+            &self.q_plus,
+            &self.dq_plus,
+            opts,
+            Some(&mut observe),
+        )?;
+        let period = step.duration();
+        let double = self.double_controller();
+        let single = self.single_controller();
+        let mut out = Vec::with_capacity(samples);
+        let mut k = 0;
+        for i in 0..samples {
+            let t = period * i as f64 / samples as f64;
+            while k + 1 < dense.len() && dense[k].1.t_end() < t {
+                k += 1;
+            }
+            let (domain, d) = dense[k];
+            let (q, dq) = split::<6, 12>(&d.eval(t.clamp(d.t_start(), d.t_end())));
+            let (stance_force, other_force) = match domain {
+                WalkingDomain::DoubleSupport => {
+                    let st = double.evaluate::<6, 8, 5>(&q, &dq).map_err(|e| {
+                        StepFailure::Actuation {
+                            t,
+                            reason: e.to_string(),
+                        }
+                    })?;
+                    (st.total_force - st.trailing_force, st.trailing_force)
+                }
+                WalkingDomain::SingleSupport => {
+                    use biped_hybrid::ClosedLoop;
+                    let qdd = single
+                        .acceleration(&q, &dq)
+                        .map_err(|e| StepFailure::Actuation {
+                            t,
+                            reason: e.to_string(),
+                        })?;
+                    (self.model.ground_reaction(&q, &dq, &qdd), Vector2::zeros())
+                }
+            };
+            out.push(CycleSample {
+                t,
+                domain,
+                q,
+                dq,
+                stance_force,
+                other_force,
+            });
+        }
+        Ok((step, out))
+    }
+}
+
+/// The statistics of a sampled cycle (equal times over one step, [`DoubleSupportGait::sample_cycle`])
+/// against the reference curves `reference` of class `class`.
+pub fn cycle_stats(
+    model: &Human6,
+    step: &WalkingStep<6, 8>,
+    samples: &[CycleSample],
+    reference: &ReferenceSet,
+    class: SpeedClass,
+) -> CycleStats {
+    let weight = model.total_mass() * model.gravity_field().norm();
+    let period = step.duration();
+    let stance: Vec<f64> = samples.iter().map(|s| s.stance_force.y / weight).collect();
+    let other: Vec<f64> = samples.iter().map(|s| s.other_force.y / weight).collect();
+    let total = stance
+        .iter()
+        .zip(&other)
+        .map(|(a, b)| a + b)
+        .fold(f64::NEG_INFINITY, f64::max);
+    // One leg over the stride: stance in this step, trailing in the next one's double support.
+    let leg_peak = stance
+        .iter()
+        .chain(&other)
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    let half = samples.len() / 2;
+    let argmax = |range: std::ops::Range<usize>| {
+        range
+            .clone()
+            .max_by(|&a, &b| stance[a].total_cmp(&stance[b]))
+            .unwrap_or(range.start)
+    };
+    let (first, second) = (argmax(0..half), argmax(half..samples.len()));
+    let valley = stance[first..=second]
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let (mut fit, mut ankle) = (0.0, 0.0);
+    for s in samples {
+        let t = crate::human::design::targets(reference, class, s.t / period);
+        let q = s.q;
+        let angles = [q[0], q[0] + q[1], q[2], q[3]];
+        fit += (0..4).map(|j| (angles[j] - t[j]).powi(2)).sum::<f64>();
+        ankle += (q[4] - t[4]).powi(2) + (q[5] - t[5]).powi(2);
+    }
+    let n = samples.len() as f64;
+    CycleStats {
+        double_support_fraction: step.double_support_duration / (2.0 * period),
+        toe_off_percent: 50.0 + 50.0 * step.double_support_duration / period,
+        grf_peak_per_leg_bw: leg_peak,
+        grf_valley_per_leg_bw: valley,
+        grf_peak_total_bw: total,
+        fit_rms_deg: (fit / (4.0 * n)).sqrt().to_degrees(),
+        ankle_fit_rms_deg: (ankle / (2.0 * n)).sqrt().to_degrees(),
+    }
+}
