@@ -41,16 +41,22 @@ use biped_hybrid::impact::two_foot_impact;
 use biped_model::{Human6, Model};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector2};
 
-/// Coefficients of the double support's joint curves (cubic Bézier).
-pub const DS_COEFFS: usize = 4;
-/// The double support's joint outputs: the leading knee q3, the leading ankle q5 and the
-/// trailing ankle q6 (the trailing hip and knee follow from the closed chain).
-pub const DS_JOINTS: [usize; 3] = [2, 4, 5];
+/// Coefficients of the double support's joint curves (quintic Bézier, as single support's:
+/// the cubic fitted the hip and knee 0.3° worse).
+pub const DS_COEFFS: usize = 6;
+/// The double support's joint outputs: both knees (q3 leading, q4 trailing) and the trailing
+/// ankle q6 (its push-off); the leading ankle and the trailing hip follow from the closed chain.
+/// The trailing knee as an output fits the early swing's knee flexion (with the leading ankle
+/// instead, the swing knee lagged the adult's by 20° after lift-off).
+pub const DS_JOINTS: [usize; 3] = [2, 3, 5];
 /// The double support's commanded motion.
 pub type DsMotion = DoubleSupportMotion<3, DS_COEFFS>;
-/// Decision variables: single support's α₂…α₅ (20), the double support's α₂, α₃ (6), its hip
-/// travel Δθ_DS and the lift-off hip speed v_LO.
-pub const DS_VARIABLES: usize = 20 + 6 + 2;
+/// Decision variables: single support's α₂…α₅ (20), the double support's α₂ … (3 per
+/// coefficient), its hip travel Δθ_DS and the lift-off hip speed v_LO.
+pub const DS_VARIABLES: usize = 20 + 3 * (DS_COEFFS - 2) + 2;
+/// Where the double support's hip travel and lift-off speed are among the variables.
+const V_SPAN: usize = DS_VARIABLES - 2;
+const V_SPEED: usize = DS_VARIABLES - 1;
 /// Grid of the double support's path (σ = i/n).
 pub const DS_GRID: usize = 40;
 
@@ -376,8 +382,8 @@ impl<'a> TwoDomainProblem<'a> {
         }
         // A short double support along the post-impact direction (a straight line in the
         // joint outputs: feasible by continuity), which the fraction residual then lengthens.
-        x[26] = INITIAL_SPAN;
-        x[27] = self.targets.speed;
+        x[V_SPAN] = INITIAL_SPAN;
+        x[V_SPEED] = self.targets.speed;
         if let Ok(start) = self.start_of(&x) {
             for k in 2..DS_COEFFS {
                 let c = start.a0 + (start.a1 - start.a0) * k as f64;
@@ -393,8 +399,8 @@ impl<'a> TwoDomainProblem<'a> {
     /// support's first two coefficients.
     fn start_of(&self, x: &DVector<f64>) -> Result<Start, TwoDomainError> {
         let model = self.model;
-        let span_ds = x[26];
-        if !(span_ds > 0.005 && x[27] > 0.05) {
+        let span_ds = x[V_SPAN];
+        if !(span_ds > 0.005 && x[V_SPEED] > 0.05) {
             return Err(TwoDomainError::Infeasible("double support's span or speed"));
         }
         // 1. Single support's end.
@@ -466,8 +472,8 @@ impl<'a> TwoDomainProblem<'a> {
     /// The gait of variables `x`.
     pub fn evaluate(&self, x: &DVector<f64>) -> Result<TwoDomainGait, TwoDomainError> {
         let model = self.model;
-        let span_ds = x[26];
-        let v_lo = x[27];
+        let span_ds = x[V_SPAN];
+        let v_lo = x[V_SPEED];
         let Start {
             mut single,
             q_minus,
@@ -481,7 +487,8 @@ impl<'a> TwoDomainProblem<'a> {
             a1,
         } = self.start_of(x)?;
         let n = (COEFFS - 1) as f64;
-        let mut coeffs = [a0, a1, a0, a0];
+        let mut coeffs = [a0; DS_COEFFS];
+        coeffs[1] = a1;
         for k in 2..DS_COEFFS {
             coeffs[k] = SVector::<f64, 3>::from_fn(|j, _| x[20 + (k - 2) * 3 + j]);
         }
@@ -915,3 +922,15 @@ pub fn design_two_domain(
 
 /// Samples of the confirmed cycle for its statistics (equal times over a step).
 pub const CYCLE_SAMPLES: usize = 200;
+
+/// The design settings of the two-domain gaits: the single-support design's, with the ankle's
+/// fit weighted 0.5 (double support is where the trailing ankle's push-off is made: at 0.2 its
+/// fit was 18° RMS, at 0.5 it is 6–7°, at 1.0 3.6° with the hip and knee 1.3° worse) and 300
+/// iterations (the continuation's stages share them).
+pub fn two_domain_design_settings() -> DesignSettings {
+    DesignSettings {
+        ankle_fit_weight: 0.5,
+        max_iterations: 300,
+        ..DesignSettings::default()
+    }
+}
