@@ -1,12 +1,15 @@
 //! Closed-loop benchmarks of the human model (issue 4): right-hand side (target ≤ 1.5 µs),
-//! one periodic step (≤ 0.5 ms) and a 100-step periodic walk (≤ 50 ms), one core.
-//! Figures: docs/benchmarks.md.
+//! one periodic step (≤ 0.5 ms) and a 100-step periodic walk (≤ 50 ms), one core; and a step
+//! of the two-domain gait, double support then single support (issue 23: at most 2× the
+//! single-support step, measured in the same run). Figures: docs/benchmarks.md.
 
+use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::{walk_options, walk_periodic};
 use biped_hybrid::closed_loop::{DynamicsAt, Flow};
 use biped_hybrid::integrator::OdeSystem;
-use biped_hybrid::step::{join, step};
+use biped_hybrid::step::{WalkingDomain, join, step};
+use biped_hybrid::walking::walking_step;
 use biped_model::Subject;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -42,6 +45,37 @@ fn benches(c: &mut Criterion) {
     });
     let s = step::<_, _, 6, 8, 12>(model, &mut ctrl, &q, &dq, &opts).unwrap();
     eprintln!("periodic step: {} rhs evaluations", s.rhs_evals);
+    let two = TwoDomainGaitFixture::bundled(Subject::Average)
+        .and_then(|f| f.gait())
+        .expect("two-domain gait fixture");
+    let mut cycle = two.cycle(opts);
+    c.bench_function("human6/two_domain_periodic_step", |b| {
+        b.iter(|| {
+            walking_step::<_, _, _, 6, 8, 12>(
+                &mut cycle,
+                WalkingDomain::DoubleSupport,
+                black_box(&two.q_plus),
+                black_box(&two.dq_plus),
+                &opts,
+                None,
+            )
+            .unwrap()
+        })
+    });
+    let ds = two.double_controller();
+    // The flow's q̈ (the outputs' equations), and with the torques and both feet's forces.
+    c.bench_function("human6/double_support_rhs", |b| {
+        b.iter(|| {
+            ds.acceleration::<6, 8>(black_box(&two.q_plus), black_box(&two.dq_plus))
+                .unwrap()
+        })
+    });
+    c.bench_function("human6/double_support_torques_and_forces", |b| {
+        b.iter(|| {
+            ds.evaluate::<6, 8, 5>(black_box(&two.q_plus), black_box(&two.dq_plus))
+                .unwrap()
+        })
+    });
     let mut group = c.benchmark_group("human6");
     group.sample_size(10);
     group.bench_function("periodic_walk_100_steps", |b| {

@@ -34,12 +34,35 @@ pub trait ConstrainedLoop<const N: usize> {
     /// Why the motion could not be computed.
     type Error: std::fmt::Display;
 
-    /// q̈ and the trailing foot's force at (q, q̇), both feet rolling.
+    /// q̈ at (q, q̇), both feet rolling: the flow needs no more.
+    fn acceleration(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, Self::Error>;
+
+    /// The trailing foot's force at (q, q̇) moving with acceleration q̈ (the closed loop's own,
+    /// from [`ConstrainedLoop::acceleration`]): what the witnesses need at a step's end.
+    fn trailing_force(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+    ) -> Result<Vector2<f64>, Self::Error>;
+
+    /// q̈ and the trailing foot's force at (q, q̇).
     fn motion(
         &self,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
-    ) -> Result<ConstrainedMotion<N>, Self::Error>;
+    ) -> Result<ConstrainedMotion<N>, Self::Error> {
+        let qdd = self.acceleration(q, dq)?;
+        let trailing_force = self.trailing_force(q, dq, &qdd)?;
+        Ok(ConstrainedMotion {
+            qdd,
+            trailing_force,
+        })
+    }
 
     /// How far through its double support the walker is at q: 0 at the nominal heel strike,
     /// 1 at the nominal lift-off (the back-stop is a limit on it). Default: 0 (no back-stop).
@@ -50,6 +73,21 @@ pub trait ConstrainedLoop<const N: usize> {
 
 impl<L: ConstrainedLoop<N> + ?Sized, const N: usize> ConstrainedLoop<N> for &mut L {
     type Error = L::Error;
+    fn acceleration(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, Self::Error> {
+        (**self).acceleration(q, dq)
+    }
+    fn trailing_force(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+    ) -> Result<Vector2<f64>, Self::Error> {
+        (**self).trailing_force(q, dq, qdd)
+    }
     fn motion(
         &self,
         q: &SVector<f64, N>,
@@ -75,6 +113,22 @@ impl<M: Model<N, NE>, const N: usize, const NE: usize> ConstrainedLoop<N>
     for PassiveDoubleSupport<'_, M, NE>
 {
     type Error = SingularDoubleSupport;
+    fn acceleration(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, SingularDoubleSupport> {
+        Ok(self.motion(q, dq)?.qdd)
+    }
+    /// The passive loop's own q̈ is implied (its argument is not needed).
+    fn trailing_force(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        _qdd: &SVector<f64, N>,
+    ) -> Result<Vector2<f64>, SingularDoubleSupport> {
+        Ok(self.motion(q, dq)?.trailing_force)
+    }
     fn motion(
         &self,
         q: &SVector<f64, N>,
@@ -256,11 +310,11 @@ impl<M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize, co
 
     fn flow(&self, _t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, String> {
         let (q, dq) = split::<N, D>(x);
-        let motion = self
+        let qdd = self
             .closed_loop
-            .motion(&q, &dq)
+            .acceleration(&q, &dq)
             .map_err(|e| e.to_string())?;
-        Ok(crate::step::join::<N, D>(&dq, &motion.qdd))
+        Ok(crate::step::join::<N, D>(&dq, &qdd))
     }
 
     fn witness_values(
@@ -276,9 +330,28 @@ impl<M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize, co
         out[BACKWARDS] = (hip_jacobian * dq).x;
         out[TOO_LONG] = self.max_progress - self.closed_loop.progress(&q);
         match evaluation {
-            // The trailing force is not in the rate: one evaluation of the closed loop.
-            Evaluation::Full | Evaluation::WithRate(_) => {
+            Evaluation::Full => {
                 let forces = self.forces(&q, &dq).ok().map(|(_, f)| f);
+                self.contact_values(forces.as_ref(), out);
+            }
+            // At a step's end the rate holds q̈: only the force is left to compute.
+            Evaluation::WithRate(rate) => {
+                let (_, qdd) = split::<N, D>(rate);
+                let forces =
+                    self.closed_loop
+                        .trailing_force(&q, &dq, &qdd)
+                        .ok()
+                        .map(|trailing_force| {
+                            ContactForces::of(
+                                self.model,
+                                &q,
+                                &dq,
+                                &ConstrainedMotion {
+                                    qdd,
+                                    trailing_force,
+                                },
+                            )
+                        });
                 self.contact_values(forces.as_ref(), out);
             }
             Evaluation::Sampled => {}

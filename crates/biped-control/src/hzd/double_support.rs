@@ -22,7 +22,7 @@
 //! the actuated rows give u.
 
 use crate::hzd::bezier::Bezier;
-use biped_hybrid::double_support::{ConstrainedLoop, ConstrainedMotion};
+use biped_hybrid::double_support::ConstrainedLoop;
 use biped_model::Model;
 use nalgebra::{SMatrix, SVector, Vector2};
 
@@ -172,13 +172,57 @@ impl<'m, M, const NP: usize, const K: usize> DoubleSupportController<'m, M, NP, 
     where
         M: Model<N, NE>,
     {
+        const { assert!(NU + 1 == N, "actuators on q2 … qN") };
+        let (sigma, qdd) = self.acceleration::<N, NE>(q, dq)?;
+        let (d, bias) = self.model.dynamics(q, dq);
+        let gamma = d * qdd + bias;
+        let j = self.model.swing_rolling_jacobian(q);
+        let total = self.model.ground_reaction(q, dq, &qdd);
+        let lambda = shared_friction(&j, gamma[0], &total, sigma)?;
+        let generalised = gamma - j.transpose() * lambda;
+        let u = SVector::<f64, NU>::from_fn(|i, _| generalised[i + 1]);
+        Ok(DoubleSupportState {
+            sigma,
+            qdd,
+            u,
+            trailing_force: lambda,
+            total_force: total,
+        })
+    }
+
+    /// The trailing foot's force for the acceleration q̈ at (q, q̇): from the dynamics'
+    /// unactuated row alone (no mass matrix).
+    pub fn trailing_force_at<const N: usize, const NE: usize>(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+    ) -> Result<Vector2<f64>, DoubleSupportError>
+    where
+        M: Model<N, NE>,
+    {
+        let row = self.model.unactuated_row_and_hip(q, dq);
+        let gamma0 = (row.mass_row * qdd)[0] + row.bias;
+        let j = self.model.swing_rolling_jacobian(q);
+        let total = self.model.ground_reaction(q, dq, qdd);
+        shared_friction(&j, gamma0, &total, self.motion.sigma(row.hip.x))
+    }
+
+    /// σ and the closed loop's q̈ at (q, q̇): the outputs' and the constraint's N equations.
+    pub fn acceleration<const N: usize, const NE: usize>(
+        &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<(f64, SVector<f64, N>), DoubleSupportError>
+    where
+        M: Model<N, NE>,
+    {
         const {
             assert!(
                 N == NP + 3,
                 "N − 2 degrees of freedom: one velocity and N − 3 joint outputs"
             )
         };
-        const { assert!(NU + 1 == N, "actuators on q2 … qN") };
         let m = &self.motion;
         let (hip, jh, jh_dot) = self.model.hip_kinematics(q, dq);
         let scale = 1.0 / (m.theta_end - m.theta_start);
@@ -213,43 +257,45 @@ impl<'m, M, const NP: usize, const K: usize> DoubleSupportController<'m, M, NP, 
         let qdd: SVector<f64, N> = crate::hzd::linalg::solve_vector(&a, &b, OUTPUT_PIVOT)
             .filter(|x| x.iter().all(|v| v.is_finite()))
             .ok_or(DoubleSupportError::SingularOutputs { sigma })?;
-        let (d, bias) = self.model.dynamics(q, dq);
-        let gamma = d * qdd + bias;
-        let total = self.model.ground_reaction(q, dq, &qdd);
-        // Row 0 (unactuated): Γ₀ = J₀₀ λ_t + J₁₀ λ_n; the rule: N λ_t − F_t λ_n = 0.
-        let (a11, a12, a21, a22) = (j[(0, 0)], j[(1, 0)], total.y, -total.x);
-        let det = a11 * a22 - a12 * a21;
-        let size = (a11 * a22).abs() + (a12 * a21).abs();
-        if !(det.abs() > 1e-12 * size && det.is_finite()) {
-            return Err(DoubleSupportError::SingularForces { sigma });
-        }
-        let lambda = Vector2::new(gamma[0] * a22 / det, -gamma[0] * a21 / det);
-        let generalised = gamma - j.transpose() * lambda;
-        let u = SVector::<f64, NU>::from_fn(|i, _| generalised[i + 1]);
-        Ok(DoubleSupportState {
-            sigma,
-            qdd,
-            u,
-            trailing_force: lambda,
-            total_force: total,
-        })
+        Ok((sigma, qdd))
     }
+}
+
+/// The trailing foot's force λ from the unactuated row Γ₀ = J₀₀ λ_t + J₁₀ λ_n and the rule
+/// N λ_t − F_t λ_n = 0 (F the total ground force).
+fn shared_friction<const N: usize>(
+    j: &SMatrix<f64, 2, N>,
+    gamma0: f64,
+    total: &Vector2<f64>,
+    sigma: f64,
+) -> Result<Vector2<f64>, DoubleSupportError> {
+    let (a11, a12, a21, a22) = (j[(0, 0)], j[(1, 0)], total.y, -total.x);
+    let det = a11 * a22 - a12 * a21;
+    let size = (a11 * a22).abs() + (a12 * a21).abs();
+    if !(det.abs() > 1e-12 * size && det.is_finite()) {
+        return Err(DoubleSupportError::SingularForces { sigma });
+    }
+    Ok(Vector2::new(gamma0 * a22 / det, -gamma0 * a21 / det))
 }
 
 impl<M: Model<6, 8>, const NP: usize, const K: usize> ConstrainedLoop<6>
     for DoubleSupportController<'_, M, NP, K>
 {
     type Error = DoubleSupportError;
-    fn motion(
+    fn acceleration(
         &self,
         q: &SVector<f64, 6>,
         dq: &SVector<f64, 6>,
-    ) -> Result<ConstrainedMotion<6>, DoubleSupportError> {
-        let state = self.evaluate::<6, 8, 5>(q, dq)?;
-        Ok(ConstrainedMotion {
-            qdd: state.qdd,
-            trailing_force: state.trailing_force,
-        })
+    ) -> Result<SVector<f64, 6>, DoubleSupportError> {
+        Ok(DoubleSupportController::acceleration::<6, 8>(self, q, dq)?.1)
+    }
+    fn trailing_force(
+        &self,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+        qdd: &SVector<f64, 6>,
+    ) -> Result<Vector2<f64>, DoubleSupportError> {
+        self.trailing_force_at::<6, 8>(q, dq, qdd)
     }
     fn progress(&self, q: &SVector<f64, 6>) -> f64 {
         self.motion.sigma(self.model.hip(q).x)
