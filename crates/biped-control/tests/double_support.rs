@@ -563,3 +563,53 @@ fn a_two_domain_gait_file_names_a_wrong_field() {
         .to_string();
     assert!(error.contains("double_support.speed_gain"), "{error}");
 }
+
+#[test]
+fn the_recorded_ground_reactions_integrate_to_the_momentum_change() {
+    use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
+    use biped_hybrid::step::{StepOptions, WalkingDomain};
+    let file = TwoDomainGaitFixture::bundled(Subject::Average).unwrap();
+    let gait = file.gait().unwrap();
+    let model = &gait.model;
+    let samples = 20_000;
+    let (walk, recorded) = gait.walk_recorded(2, &StepOptions::default(), samples);
+    assert_eq!(walk.failure, None);
+    for (step, trajectory) in walk.steps.iter().zip(&recorded) {
+        let dt = step.duration() / samples as f64;
+        // Left Riemann sum of both feet's forces: the force jumps at lift-off, so the error is
+        // of order dt times the jump.
+        let impulse: nalgebra::Vector2<f64> = trajectory
+            .iter()
+            .map(|s| (s.stance_force + s.other_force) * dt)
+            .sum();
+        let gravity = model.gravity_field() * (model.total_mass() * step.duration());
+        let start = &trajectory[0];
+        let p0 = model.mass_moment_jacobian(&start.q) * start.dq;
+        let p1 = model.mass_moment_jacobian(&step.q_minus) * step.dq_minus;
+        let change = p1 - p0;
+        let scale = gravity.norm();
+        assert!(
+            (impulse + gravity - change).amax() < 1e-3 * scale,
+            "∫F dt + M g T = {:?}, Δp = {:?}",
+            impulse + gravity,
+            change
+        );
+        // Both feet carry weight in double support, one in single support.
+        let ds: Vec<_> = trajectory
+            .iter()
+            .filter(|s| s.domain == WalkingDomain::DoubleSupport)
+            .collect();
+        assert!(
+            !ds.is_empty()
+                && ds
+                    .iter()
+                    .all(|s| s.other_force.y >= -1e-6 && s.stance_force.y > 0.0)
+        );
+        assert!(
+            trajectory
+                .iter()
+                .filter(|s| s.domain == WalkingDomain::SingleSupport)
+                .all(|s| s.other_force == nalgebra::Vector2::zeros())
+        );
+    }
+}

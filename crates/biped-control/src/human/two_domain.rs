@@ -156,19 +156,81 @@ impl DoubleSupportGait {
         opts: &StepOptions,
     ) -> Result<(WalkingStep<6, 8>, Vec<CycleSample>), StepFailure> {
         let mut cycle = self.cycle(*opts);
-        let mut dense: Vec<(WalkingDomain, DenseStep<12>)> = Vec::new();
-        let mut observe = |label: WalkingDomain, d: &DenseStep<12>| dense.push((label, *d));
-        let step = walking_step::<_, _, _, 6, 8, 12>(
+        self.recorded_step(
             &mut cycle,
             WalkingDomain::DoubleSupport,
             &self.q_plus,
             &self.dq_plus,
             opts,
-            Some(&mut observe),
-        )?;
+            samples,
+        )
+    }
+
+    /// [`Self::walk`], each step sampled at `samples` equal times as [`Self::sample_cycle`]
+    /// does: the trajectories with each foot's ground reaction.
+    pub fn walk_recorded(
+        &self,
+        steps: usize,
+        opts: &StepOptions,
+        samples: usize,
+    ) -> (TwoDomainWalk, Vec<Vec<CycleSample>>) {
+        let mut cycle = self.cycle(*opts);
+        let mut opts = *opts;
+        let (mut q, mut dq) = (self.q_plus, self.dq_plus);
+        let mut start = WalkingDomain::DoubleSupport;
+        let mut done = Vec::with_capacity(steps);
+        let mut recorded = Vec::with_capacity(steps);
+        for _ in 0..steps {
+            match self.recorded_step(&mut cycle, start, &q, &dq, &opts, samples) {
+                Ok((step, trajectory)) => {
+                    (q, dq) = step.next_state();
+                    start = step.next_domain();
+                    if step.first_step_size > 0.0 {
+                        opts.integrator.h_initial = Some(step.first_step_size);
+                    }
+                    done.push(step);
+                    recorded.push(trajectory);
+                }
+                Err(failure) => {
+                    let walk = TwoDomainWalk {
+                        steps: done,
+                        failure: Some(failure),
+                    };
+                    return (walk, recorded);
+                }
+            }
+        }
+        let walk = TwoDomainWalk {
+            steps: done,
+            failure: None,
+        };
+        (walk, recorded)
+    }
+
+    /// One cycle from (q, q̇) in `start`, sampled at `samples` equal times.
+    fn recorded_step(
+        &self,
+        cycle: &mut Walking<
+            '_,
+            Human6,
+            HumanDoubleSupportController<'_>,
+            HumanController<'_>,
+            6,
+            8,
+        >,
+        start: WalkingDomain,
+        q0: &SVector<f64, 6>,
+        dq0: &SVector<f64, 6>,
+        opts: &StepOptions,
+        samples: usize,
+    ) -> Result<(WalkingStep<6, 8>, Vec<CycleSample>), StepFailure> {
+        let mut dense: Vec<(WalkingDomain, DenseStep<12>)> = Vec::new();
+        let mut observe = |label: WalkingDomain, d: &DenseStep<12>| dense.push((label, *d));
+        let step =
+            walking_step::<_, _, _, 6, 8, 12>(cycle, start, q0, dq0, opts, Some(&mut observe))?;
         let period = step.duration();
-        let double = self.double_controller();
-        let single = self.single_controller();
+        let double = &cycle.double_support().closed_loop;
+        let single = &cycle.single_support().closed_loop;
         let mut out = Vec::with_capacity(samples);
         let mut k = 0;
         for i in 0..samples {
@@ -178,24 +240,19 @@ impl DoubleSupportGait {
             }
             let (domain, d) = dense[k];
             let (q, dq) = split::<6, 12>(&d.eval(t.clamp(d.t_start(), d.t_end())));
+            let actuation = |reason: String| StepFailure::Actuation { t, reason };
             let (stance_force, other_force) = match domain {
                 WalkingDomain::DoubleSupport => {
-                    let st = double.evaluate::<6, 8, 5>(&q, &dq).map_err(|e| {
-                        StepFailure::Actuation {
-                            t,
-                            reason: e.to_string(),
-                        }
-                    })?;
+                    let st = double
+                        .evaluate::<6, 8, 5>(&q, &dq)
+                        .map_err(|e| actuation(e.to_string()))?;
                     (st.total_force - st.trailing_force, st.trailing_force)
                 }
                 WalkingDomain::SingleSupport => {
                     use biped_hybrid::ClosedLoop;
                     let qdd = single
                         .acceleration(&q, &dq)
-                        .map_err(|e| StepFailure::Actuation {
-                            t,
-                            reason: e.to_string(),
-                        })?;
+                        .map_err(|e| actuation(e.to_string()))?;
                     (self.model.ground_reaction(&q, &dq, &qdd), Vector2::zeros())
                 }
             };
