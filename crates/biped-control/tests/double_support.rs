@@ -613,3 +613,43 @@ fn the_recorded_ground_reactions_integrate_to_the_momentum_change() {
         );
     }
 }
+
+/// Standing still in double support: the torques that hold the posture against gravity, for any
+/// horizontal squeeze between the feet. The vertical split follows the lever rule about the
+/// centre of mass whatever the squeeze (the spare input only moves the squeeze, docs/double-
+/// support.md), and the model's constrained dynamics under those torques keep q̈ = 0.
+#[test]
+fn standing_in_double_support_splits_the_weight_by_the_lever_rule() {
+    for subject in Subject::ALL {
+        let (model, _, _, imp) = heel_strike(subject);
+        let q = imp.q_plus;
+        let zero = Q::zeros();
+        let g = model.gravity(&q);
+        let j = model.swing_rolling_jacobian(&q);
+        assert!(
+            j[(0, 0)].abs() < 1e-12,
+            "the squeeze has no moment about the stance contact"
+        );
+        let weight = model.total_mass() * model.gravity_field().norm();
+        let com = model.mass_moment(&q).x / model.total_mass();
+        let lead = model.stance_base(&q).x;
+        let trail = model.swing_contact_point(&q).x;
+        let lever = weight * (com - lead) / (trail - lead);
+        for squeeze in [-50.0, 0.0, 50.0] {
+            // Row 0 (unactuated): G₀ = J₀₀ λ_t + J₁₀ λ_n; the actuated rows give the torques.
+            let lambda_n = (g[0] - j[(0, 0)] * squeeze) / j[(1, 0)];
+            let lambda = nalgebra::Vector2::new(squeeze, lambda_n);
+            let torques = g - j.transpose() * lambda;
+            let gamma = Q::from_fn(|i, _| if i == 0 { 0.0 } else { torques[i] });
+            let ds = model.double_support_dynamics(&q, &zero, &gamma).unwrap();
+            assert!(ds.qdd.amax() < 1e-9, "{subject:?}: q̈ = {:?}", ds.qdd);
+            assert!((ds.second_foot_force - lambda).amax() < 1e-7 * weight);
+            assert!(
+                (lambda_n - lever).abs() < 1e-9 * weight,
+                "{subject:?}: trailing foot carries {lambda_n} N, lever rule {lever} N"
+            );
+            let total = model.ground_reaction(&q, &zero, &ds.qdd);
+            assert!((total.y - weight).abs() < 1e-9 * weight && total.x.abs() < 1e-9 * weight);
+        }
+    }
+}
