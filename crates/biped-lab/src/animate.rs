@@ -2,39 +2,61 @@
 //!
 //! Segments: stance foot (centre of curvature → ankle), shanks, thighs, swing foot, with the
 //! feet's arcs drawn as circles of the foot radius around their centres, the ground with
-//! metre ticks, and a camera that follows the hip.
+//! metre ticks, and a camera that follows the hip. Written with `biped-plot`'s SVG layer.
 
 use crate::LabError;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::StepTrajectory;
 use biped_model::{Human6, Model, Subject};
-use biped_variability::walk::{WalkSpec, walk};
+use biped_plot::svg::{self, Document, Element};
+use biped_variability::walk::{WalkSettings, WalkSpec, walk};
 use biped_variability::{Preset, Version};
 use nalgebra::{SVector, Vector2};
-use std::fmt::Write as _;
 
 /// Frames per second of the animation.
 pub const FPS: f64 = 30.0;
 /// Pixels per metre.
 const SCALE: f64 = 220.0;
 
-/// Record a walk's steps (the gait, model and walk settings of `preset`).
-fn record(
-    subject: Subject,
-    version: Version,
-    steps: usize,
-    seed: u64,
-    preset: Preset,
-) -> Result<(Gait, Vec<StepTrajectory>, Vec<f64>), LabError> {
-    let f = preset.gait(subject)?;
-    let settings = preset.walk_settings()?;
-    let model = (!version.is_periodic())
-        .then(|| preset.model(version))
+/// What to animate: a walk of `subject` in `preset` (its gait, its model of `version` and its
+/// walk settings), the draws of simulation `sim` with `seed` (as `biped walk`: a study's walk
+/// with this subject, version and simulation replays with the study's seed).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AnimationSpec {
+    /// Subject.
+    pub subject: Subject,
+    /// The periodic gait or a variability version.
+    pub version: Version,
+    /// Steps walked.
+    pub steps: usize,
+    /// Seed of the variability draws.
+    pub seed: u64,
+    /// Simulation number: with the subject, the walk's random stream.
+    pub sim: u64,
+    /// Whether stance-foot lift-off, slipping and invalid impacts end the walk (as the
+    /// preset's settings allow).
+    pub contact_checks: bool,
+    /// The preset.
+    pub preset: Preset,
+}
+
+/// Record a walk's steps.
+fn record(a: &AnimationSpec) -> Result<(Gait, Vec<StepTrajectory>, Vec<f64>), LabError> {
+    let f = a.preset.gait(a.subject)?;
+    let settings = WalkSettings {
+        contact_checks: a.contact_checks,
+        ..a.preset.walk_settings()?
+    };
+    let model = (!a.version.is_periodic())
+        .then(|| a.preset.model(a.version))
         .transpose()?;
     let request = match &model {
-        None => WalkSpec::new(&f, None, steps).settings(settings.for_periodic_gait()),
-        Some(m) => WalkSpec::new(&f, Some(m), steps)
-            .stream(seed, biped_variability::walk::study_stream(subject, 0))
+        None => WalkSpec::new(&f, None, a.steps).settings(settings.for_periodic_gait()),
+        Some(m) => WalkSpec::new(&f, Some(m), a.steps)
+            .stream(
+                a.seed,
+                biped_variability::walk::study_stream(a.subject, a.sim),
+            )
             .settings(settings),
     };
     let w = walk(&request.recorded());
@@ -53,17 +75,18 @@ fn figure(model: &Human6, q: &SVector<f64, 6>, x0: f64) -> [Vector2<f64>; 7] {
     model.skeleton(q).map(|p| p + o)
 }
 
-/// Animate a walk of `subject` in `preset` into an SVG document.
-pub fn animate(
-    subject: Subject,
-    version: Version,
-    steps: usize,
-    seed: u64,
-    preset: Preset,
-) -> Result<String, LabError> {
-    let (f, traj, advances) = record(subject, version, steps, seed, preset)?;
+/// Animate the walk of `spec` into an SVG document.
+pub fn animate(spec: &AnimationSpec) -> Result<String, LabError> {
+    let AnimationSpec {
+        subject,
+        version,
+        seed,
+        sim,
+        ..
+    } = *spec;
+    let (f, traj, advances) = record(spec)?;
     if traj.is_empty() {
-        return Err(LabError::Usage(
+        return Err(LabError::Failed(
             "the walk fell in its first step: nothing to animate".into(),
         ));
     }
@@ -93,65 +116,83 @@ pub fn animate(
     let series = |f: &dyn Fn(&[Vector2<f64>; 7]) -> f64| -> String {
         frames
             .iter()
-            .map(|fr| format!("{:.1}", f(fr)))
+            .map(|fr| svg::num(f(fr)))
             .collect::<Vec<_>>()
             .join(";")
     };
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="13">"#
-    );
-    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    // One attribute through the frames, a frame each 1/FPS s, looping.
+    let animate = |attribute: &'static str, values: String| {
+        Element::new("animate")
+            .attr("attributeName", attribute)
+            .attr("values", values)
+            .attr("dur", format!("{dur:.3}s"))
+            .attr("repeatCount", "indefinite")
+            .attr("calcMode", "discrete")
+    };
+    let mut doc = Document::new(w, h, 13.0);
     let label = if version.is_periodic() {
         "periodic gait".to_string()
     } else {
         format!("version {version}, seed {seed}")
+    } + &if sim == 0 {
+        String::new()
+    } else {
+        format!(", simulation {sim}")
     };
-    let _ = writeln!(
-        s,
-        r#"<text x="12" y="22">{} subject, {label}: {} steps, {:.1} s</text>"#,
-        subject.name(),
-        traj.len(),
-        dur
-    );
+    doc.push(svg::text(
+        12.0,
+        22.0,
+        format!(
+            "{} subject, {label}: {} steps, {:.1} s",
+            subject.name(),
+            traj.len(),
+            dur
+        ),
+    ));
     // The camera keeps the hip at a third of the width.
     let camera = frames
         .iter()
-        .map(|fr| format!("{:.1} 0", w / 3.0 - sx(fr[3].x)))
+        .map(|fr| format!("{} 0", svg::num(w / 3.0 - sx(fr[3].x))))
         .collect::<Vec<_>>()
         .join(";");
-    let _ = writeln!(
-        s,
-        r#"<g transform="translate({:.1} 0)"><animateTransform attributeName="transform" type="translate" values="{camera}" dur="{dur:.3}s" repeatCount="indefinite" calcMode="discrete"/>"#,
-        w / 3.0 - sx(f0[3].x)
-    );
+    let mut world = Element::new("g")
+        .attr(
+            "transform",
+            format!("translate({} 0)", svg::num(w / 3.0 - sx(f0[3].x))),
+        )
+        .child(
+            Element::new("animateTransform")
+                .attr("attributeName", "transform")
+                .attr("type", "translate")
+                .attr("values", camera)
+                .attr("dur", format!("{dur:.3}s"))
+                .attr("repeatCount", "indefinite")
+                .attr("calcMode", "discrete"),
+        );
     let x_end = x0 + 2.0;
-    let _ = writeln!(
-        s,
-        r#"<line x1="-500" y1="{ground_y}" x2="{:.1}" y2="{ground_y}" stroke="black" stroke-width="2"/>"#,
-        sx(x_end)
+    world.push(
+        svg::line(-500.0, ground_y, sx(x_end), ground_y)
+            .attr("stroke", "black")
+            .attr("stroke-width", 2),
     );
     let mut m = -2;
     while (m as f64) < x_end {
         let x = sx(m as f64);
-        let _ = writeln!(
-            s,
-            r#"<line x1="{x:.1}" y1="{ground_y}" x2="{x:.1}" y2="{:.1}" stroke="black"/><text x="{x:.1}" y="{:.1}" text-anchor="middle">{m} m</text>"#,
-            ground_y + 8.0,
-            ground_y + 24.0
-        );
+        world.push(svg::line(x, ground_y, x, ground_y + 8.0).attr("stroke", "black"));
+        world.push(svg::text(x, ground_y + 24.0, format!("{m} m")).attr("text-anchor", "middle"));
         m += 1;
     }
+    // The feet's arcs: circles of the foot radius around their centres.
     let r = model.params().radius * SCALE;
     for (c, colour) in [(0usize, "#1f77b4"), (6, "#d62728")] {
-        let _ = writeln!(
-            s,
-            r#"<circle r="{r:.1}" cx="{:.1}" cy="{:.1}" fill="none" stroke="{colour}" stroke-opacity="0.35" stroke-dasharray="4 4"><animate attributeName="cx" values="{}" dur="{dur:.3}s" repeatCount="indefinite" calcMode="discrete"/><animate attributeName="cy" values="{}" dur="{dur:.3}s" repeatCount="indefinite" calcMode="discrete"/></circle>"#,
-            sx(f0[c].x),
-            sy(f0[c].y),
-            series(&|fr| sx(fr[c].x)),
-            series(&|fr| sy(fr[c].y))
+        world.push(
+            svg::circle(sx(f0[c].x), sy(f0[c].y), r)
+                .attr("fill", "none")
+                .attr("stroke", colour)
+                .attr("stroke-opacity", 0.35)
+                .attr("stroke-dasharray", "4 4")
+                .child(animate("cx", series(&|fr| sx(fr[c].x))))
+                .child(animate("cy", series(&|fr| sy(fr[c].y)))),
         );
     }
     // Segments: (from, to, colour): stance leg blue, swing leg red.
@@ -164,40 +205,24 @@ pub fn animate(
         (5, 6, "#d62728"),
     ];
     for (a, b, colour) in segments {
-        let _ = write!(
-            s,
-            r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{colour}" stroke-width="5" stroke-linecap="round">"#,
-            sx(f0[a].x),
-            sy(f0[a].y),
-            sx(f0[b].x),
-            sy(f0[b].y)
+        world.push(
+            svg::line(sx(f0[a].x), sy(f0[a].y), sx(f0[b].x), sy(f0[b].y))
+                .attr("stroke", colour)
+                .attr("stroke-width", 5)
+                .attr("stroke-linecap", "round")
+                .child(animate("x1", series(&|fr| sx(fr[a].x))))
+                .child(animate("y1", series(&|fr| sy(fr[a].y))))
+                .child(animate("x2", series(&|fr| sx(fr[b].x))))
+                .child(animate("y2", series(&|fr| sy(fr[b].y)))),
         );
-        for (attr, i, y) in [
-            ("x1", a, false),
-            ("y1", a, true),
-            ("x2", b, false),
-            ("y2", b, true),
-        ] {
-            let values = if y {
-                series(&|fr| sy(fr[i].y))
-            } else {
-                series(&|fr| sx(fr[i].x))
-            };
-            let _ = write!(
-                s,
-                r#"<animate attributeName="{attr}" values="{values}" dur="{dur:.3}s" repeatCount="indefinite" calcMode="discrete"/>"#
-            );
-        }
-        s.push_str("</line>\n");
     }
-    let _ = writeln!(
-        s,
-        r#"<circle r="9" cx="{:.1}" cy="{:.1}" fill="black"><animate attributeName="cx" values="{}" dur="{dur:.3}s" repeatCount="indefinite" calcMode="discrete"/><animate attributeName="cy" values="{}" dur="{dur:.3}s" repeatCount="indefinite" calcMode="discrete"/></circle>"#,
-        sx(f0[3].x),
-        sy(f0[3].y),
-        series(&|fr| sx(fr[3].x)),
-        series(&|fr| sy(fr[3].y))
+    // The hip.
+    world.push(
+        svg::circle(sx(f0[3].x), sy(f0[3].y), 9.0)
+            .attr("fill", "black")
+            .child(animate("cx", series(&|fr| sx(fr[3].x))))
+            .child(animate("cy", series(&|fr| sy(fr[3].y)))),
     );
-    s.push_str("</g>\n</svg>\n");
-    Ok(s)
+    doc.push(world);
+    Ok(doc.to_svg())
 }

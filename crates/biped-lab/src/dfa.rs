@@ -33,20 +33,3 @@ pub fn run(path: &Path, column: Option<usize>) -> Result<DfaReport, LabError> {
         dfa: dfa(&x)?,
     })
 }
-
-/// The report as text.
-pub fn render(r: &DfaReport) -> String {
-    format!(
-        "{}: N {} strides, mean {:.4} s, SD {:.4} s, CV {:.2} %, lag-1 autocorrelation {:.3}\nDFA alpha {:.3} (boxes {}..{}, {} sizes)\n",
-        r.file,
-        r.intervals.n,
-        r.intervals.mean,
-        r.intervals.sd,
-        r.intervals.cv_percent,
-        r.lag1,
-        r.dfa.alpha,
-        r.dfa.box_sizes.first().copied().unwrap_or(0),
-        r.dfa.box_sizes.last().copied().unwrap_or(0),
-        r.dfa.box_sizes.len()
-    )
-}

@@ -8,30 +8,6 @@ use biped_model::{
 use serde::Serialize;
 use std::path::Path;
 
-/// The models the program knows (`biped_model::ModelName`, as a command-line value).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum ModelArg {
-    /// Six-link human model with rolling feet (docs/model.md).
-    Human6,
-    /// Passive compass gait.
-    Compass,
-    /// Passive round-foot walker.
-    Roundfoot,
-    /// Three-link walker with torso.
-    Threelink,
-}
-
-impl From<ModelArg> for ModelName {
-    fn from(m: ModelArg) -> Self {
-        match m {
-            ModelArg::Human6 => ModelName::Human6,
-            ModelArg::Compass => ModelName::Compass,
-            ModelArg::Roundfoot => ModelName::Roundfoot,
-            ModelArg::Threelink => ModelName::Threelink,
-        }
-    }
-}
-
 /// D, C, G and the energies at one state.
 #[derive(Debug, Serialize)]
 pub struct EomReport {
@@ -273,42 +249,4 @@ pub fn check_subject(
         ));
     }
     Ok(())
-}
-
-/// A readable table of the report.
-pub fn render(r: &EomReport) -> String {
-    use std::fmt::Write;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "model {}  coordinates {}",
-        r.model,
-        r.coordinates.join(", ")
-    );
-    let fmt_row = |v: &[f64]| {
-        v.iter()
-            .map(|x| format!("{x:>12.6}"))
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
-    let _ = writeln!(s, "q      {}", fmt_row(&r.q));
-    let _ = writeln!(s, "dq     {}", fmt_row(&r.dq));
-    let _ = writeln!(s, "\nmass matrix D(q)");
-    for row in &r.mass_matrix {
-        let _ = writeln!(s, "       {}", fmt_row(row));
-    }
-    let _ = writeln!(s, "\nCoriolis matrix C(q, dq)");
-    for row in &r.coriolis {
-        let _ = writeln!(s, "       {}", fmt_row(row));
-    }
-    let _ = writeln!(s, "\ngravity G(q)\n       {}", fmt_row(&r.gravity));
-    if let Some(a) = &r.passive_acceleration {
-        let _ = writeln!(s, "\npassive acceleration (u = 0)\n       {}", fmt_row(a));
-    }
-    let _ = writeln!(
-        s,
-        "\nkinetic energy {:.9} J   potential energy {:.9} J   hip ({:.6}, {:.6}) m",
-        r.kinetic_energy, r.potential_energy, r.hip[0], r.hip[1]
-    );
-    s
 }

@@ -72,9 +72,14 @@ pub enum LabError {
     /// A series could not be measured (too short, not finite, a bad line).
     #[error(transparent)]
     Measure(#[from] biped_measures::MeasureError),
-    /// An option that does not apply to the chosen model.
+    /// A request refused for what it says: an option that does not apply, a count or setting
+    /// out of its range, options that do not go together.
     #[error("{0}")]
     Usage(String),
+    /// A valid request that failed while it ran (a thread pool, a signal handler, a sweep
+    /// folder without the points asked for, a walk with nothing to show).
+    #[error("{0}")]
+    Failed(String),
     /// A computed output is NaN or infinite: it is never printed as a result.
     #[error(
         "`{output}` is not finite ({value}): the input is too large for f64 arithmetic \
@@ -142,4 +147,46 @@ pub enum LabError {
         /// What was kept, in words.
         kept: String,
     },
+}
+
+impl LabError {
+    /// Whether the request itself is refused for what it says, so that the caller must change
+    /// it (the program exits with 2, as for the command line's own errors): a list of the wrong
+    /// length or with an entry that is not a finite number, a value out of its range (counts,
+    /// tolerances, slopes, guesses, model parameters, sweep axes and settings), a finite value
+    /// too large for f64 arithmetic, an option that does not apply or options that do not go
+    /// together, folders given to `merge` that are not parts of one run.
+    ///
+    /// Everything else is a failure of a valid request while it ran (the program exits with
+    /// 1): a file that cannot be read, parsed or written (parameter files, sweep configs,
+    /// recordings, gait and variability files, records), a results folder that cannot be used
+    /// (in use, another run's, not empty without `--force`), records that do not check, a gait
+    /// that cannot be designed or found, a walk or sweep with nothing to show — and the two
+    /// stops that are not errors of the work: a closed output ([`LabError::ClosedOutput`]) and
+    /// a signal ([`LabError::Interrupted`]).
+    pub fn is_usage(&self) -> bool {
+        match self {
+            LabError::WrongLength { .. }
+            | LabError::BadNumber { .. }
+            | LabError::Params(_)
+            | LabError::Usage(_)
+            | LabError::NotFinite { .. }
+            | LabError::InputTooLarge { .. }
+            | LabError::OutOfRange { .. } => true,
+            LabError::ParamsFile { .. }
+            | LabError::NoGait(_)
+            | LabError::Fixture(_)
+            | LabError::Design(_)
+            | LabError::Write { .. }
+            | LabError::Variability(_)
+            | LabError::Preset(_)
+            | LabError::Read { .. }
+            | LabError::Measure(_)
+            | LabError::Failed(_)
+            | LabError::ClosedOutput
+            | LabError::WalkRecords { .. }
+            | LabError::StudyFolder { .. }
+            | LabError::Interrupted { .. } => false,
+        }
+    }
 }

@@ -3,8 +3,8 @@
 //! ± stride-to-stride SD (Dorschky et al. 2019, P01), so that the widths of the bands compare,
 //! and Winter's normal-cadence mean as a second line.
 //!
-//! The SVG is written directly (a few dozen elements) so that no font or rendering library is
-//! needed; the data beside it (`fig2.json`) is what it shows.
+//! The figure is drawn by `biped-plot` (SVG; the program adds the PNG); the data beside it
+//! (`fig2.json`) is what it shows.
 
 use crate::LabError;
 use crate::cycles::stride_cycles;
@@ -12,11 +12,11 @@ use biped_control::human::gait::Gait;
 use biped_control::human::walk::{StepRecord, StepTrajectory};
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS, cycle_variability};
 use biped_model::{Model, Subject};
+use biped_plot::{Axis, Figure, Fill, Key, Legend, Panel, Stroke, TickFormat};
 use biped_variability::walk::{WalkSettings, WalkSpec, study_stream, walk};
 use biped_variability::{Preset, Version};
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 
 /// Points over the gait cycle (0, 1, …, 100 %), as the measures.
 pub const CYCLE_POINTS: usize = CYCLE_SAMPLES;
@@ -146,6 +146,12 @@ pub fn fig2_with(walks: &Fig2Walks, walked: &BTreeMap<u64, &WalkCycles>) -> Resu
 
 /// Fig. 2 as an SVG document: three panels, mean lines with ± SD bands.
 pub fn fig2_svg(fig: &Fig2) -> String {
+    fig2_figure(fig).to_svg()
+}
+
+/// Fig. 2 as a figure: a panel per joint, each with the adults' band and mean, Winter's mean
+/// and the simulation's band and mean, and the legend below.
+pub fn fig2_figure(fig: &Fig2) -> Figure {
     let (pw, ph) = (360.0, 260.0); // panel size
     let (ml, mr, mt, mb) = (55.0, 15.0, 35.0, 45.0); // margins
     let width = 3.0 * (pw + ml + mr);
@@ -153,192 +159,68 @@ pub fn fig2_svg(fig: &Fig2) -> String {
     let sim_colour = "#1f77b4";
     let human_colour = "#d62728";
     let winter_colour = "#555555";
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let mut figure = Figure::new(width, height);
     let titles = ["Hip flexion", "Knee flexion", "Ankle dorsiflexion"];
+    let pct = |i: usize| 100.0 * i as f64 / (CYCLE_POINTS - 1) as f64;
     for (k, jc) in fig.joints.iter().enumerate() {
-        let x0 = k as f64 * (pw + ml + mr) + ml;
-        let y0 = mt;
-        let all = jc
+        let values = jc
             .sim_mean
             .iter()
             .zip(&jc.sim_sd)
             .chain(jc.adult_mean.iter().zip(&jc.adult_sd))
             .chain(jc.winter_mean.iter().map(|m| (m, &0.0)))
-            .flat_map(|(m, d)| [m - d, m + d])
-            .filter(|v| v.is_finite());
-        let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
-        let step = nice_step((hi - lo).max(1.0) / 5.0);
-        let (lo, hi) = ((lo / step).floor() * step, (hi / step).ceil() * step);
-        let px = |pct: f64| x0 + pct / 100.0 * pw;
-        let py = |v: f64| y0 + ph - (v - lo) / (hi - lo) * ph;
-        // Grid and ticks; the frame comes after the grid so the grid cannot hide it.
-        let mut v = lo;
-        while v <= hi + 1e-9 {
-            let y = py(v);
-            let _ = writeln!(
-                s,
-                r##"<line x1="{x0}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">{v:.0}</text>"##,
-                x0 + pw,
-                x0 - 5.0,
-                y + 4.0
-            );
-            v += step;
-        }
-        let _ = writeln!(
-            s,
-            r#"<rect x="{x0}" y="{y0}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
-        );
-        for pct in (0..=100).step_by(20) {
-            let x = px(pct as f64);
-            let _ = writeln!(
-                s,
-                r#"<line x1="{x:.1}" y1="{:.1}" x2="{x:.1}" y2="{:.1}" stroke="black"/><text x="{x:.1}" y="{:.1}" text-anchor="middle">{pct}</text>"#,
-                y0 + ph,
-                y0 + ph + 5.0,
-                y0 + ph + 18.0
-            );
-        }
-        let _ = writeln!(
-            s,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="14">{}</text>"#,
-            x0 + pw / 2.0,
-            y0 - 12.0,
-            titles[k]
-        );
-        let _ = writeln!(
-            s,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">gait cycle [%]</text>"#,
-            x0 + pw / 2.0,
-            y0 + ph + 35.0
-        );
-        let _ = writeln!(
-            s,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle" transform="rotate(-90 {:.1} {:.1})">angle [deg]</text>"#,
-            x0 - 38.0,
-            y0 + ph / 2.0,
-            x0 - 38.0,
-            y0 + ph / 2.0
-        );
-        let zero = vec![0.0; CYCLE_POINTS];
+            .flat_map(|(m, d)| [m - d, m + d]);
+        let mut panel = Panel::new(
+            k as f64 * (pw + ml + mr) + ml,
+            mt,
+            pw,
+            ph,
+            Axis::linear("gait cycle [%]", 0.0, 100.0)
+                .ticks_every(20.0)
+                .format(TickFormat::Decimals(0)),
+            Axis::fitted("angle [deg]", values, 1.0)
+                .grid()
+                .format(TickFormat::Decimals(0))
+                .label_offset(38.0),
+        )
+        .title(titles[k]);
         for (mean, sd, colour) in [
-            (&jc.adult_mean, &jc.adult_sd, human_colour),
-            (&jc.winter_mean, &zero, winter_colour),
-            (&jc.sim_mean, &jc.sim_sd, sim_colour),
+            (&jc.adult_mean, Some(&jc.adult_sd), human_colour),
+            (&jc.winter_mean, None, winter_colour),
+            (&jc.sim_mean, Some(&jc.sim_sd), sim_colour),
         ] {
-            let pts = |sign: f64| -> Vec<String> {
-                (0..CYCLE_POINTS)
-                    .map(|i| {
-                        format!(
-                            "{:.1},{:.1}",
-                            px(100.0 * i as f64 / (CYCLE_POINTS - 1) as f64),
-                            py(mean[i] + sign * sd[i])
-                        )
-                    })
-                    .collect()
-            };
-            let mut band = pts(1.0);
-            band.extend(pts(-1.0).into_iter().rev());
-            if sd.iter().all(|v| *v == 0.0) {
-                // A mean without a band (Winter's line).
-                band.clear();
+            if let Some(sd) = sd {
+                panel.band(
+                    (0..CYCLE_POINTS).map(|i| (pct(i), mean[i] - sd[i], mean[i] + sd[i])),
+                    Fill::new(colour, 0.2),
+                );
             }
-            let _ = writeln!(
-                s,
-                r#"<polygon points="{}" fill="{colour}" fill-opacity="0.2" stroke="none"/>"#,
-                band.join(" ")
-            );
-            let _ = writeln!(
-                s,
-                r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="2"/>"#,
-                pts(0.0).join(" ")
+            panel.line(
+                (0..CYCLE_POINTS).map(|i| (pct(i), mean[i])),
+                Stroke::new(colour, 2.0),
             );
         }
+        figure.panel(panel);
     }
-    // Legend.
-    let ly = height - 32.0;
-    let _ = writeln!(
-        s,
-        r#"<rect x="{ml}" y="{:.1}" width="24" height="10" fill="{sim_colour}" fill-opacity="0.4"/><text x="{:.1}" y="{ly:.1}">simulation, version 3, {} subject ({} strides): mean ± SD</text>"#,
-        ly - 9.0,
-        ml + 30.0,
-        fig.subject.name(),
-        fig.strides
+    let mut legend = Legend::new(ml, height - 45.0)
+        .columns(2, 440.0)
+        .row_height(22.0);
+    legend.entry(
+        Key::Patch(Fill::new(sim_colour, 0.4)),
+        format!(
+            "simulation, version 3, {} subject ({} strides): mean ± SD",
+            fig.subject.name(),
+            fig.strides
+        ),
     );
-    let _ = writeln!(
-        s,
-        r#"<rect x="{:.1}" y="{:.1}" width="24" height="10" fill="{human_colour}" fill-opacity="0.4"/><text x="{:.1}" y="{ly:.1}">adult (Dorschky et al. 2019, P01, 1.29 m/s): mean ± stride-to-stride SD</text>"#,
-        ml + 440.0,
-        ly - 9.0,
-        ml + 470.0
+    legend.entry(
+        Key::Patch(Fill::new(human_colour, 0.4)),
+        "adult (Dorschky et al. 2019, P01, 1.29 m/s): mean ± stride-to-stride SD",
     );
-    let _ = writeln!(
-        s,
-        r#"<line x1="{ml}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{winter_colour}" stroke-width="2"/><text x="{:.1}" y="{:.1}">adults (Winter 1991, normal cadence): mean</text>"#,
-        ly + 14.0,
-        ml + 24.0,
-        ly + 14.0,
-        ml + 30.0,
-        ly + 18.0
+    legend.entry(
+        Key::Line(Stroke::new(winter_colour, 2.0)),
+        "adults (Winter 1991, normal cadence): mean",
     );
-    s.push_str("</svg>\n");
-    s
-}
-
-/// A round tick spacing near `raw` (1, 2 or 5 × 10ᵏ).
-fn nice_step(raw: f64) -> f64 {
-    let e = 10f64.powf(raw.log10().floor());
-    let m = raw / e;
-    let nice = if m < 1.5 {
-        1.0
-    } else if m < 3.5 {
-        2.0
-    } else if m < 7.5 {
-        5.0
-    } else {
-        10.0
-    };
-    nice * e
-}
-
-/// Rasterise an SVG document to PNG bytes at `scale` (text with the system's fonts; where none
-/// are installed, the labels are simply missing from the PNG — the SVG stays complete).
-pub fn svg_to_png(svg: &str, scale: f32) -> Result<Vec<u8>, LabError> {
-    let mut options = resvg::usvg::Options::default();
-    let db = options.fontdb_mut();
-    db.load_system_fonts();
-    // fontdb's generic `sans-serif` is Arial; use a sans-serif face that is installed.
-    for family in ["DejaVu Sans", "Liberation Sans", "Noto Sans", "FreeSans"] {
-        let query = resvg::usvg::fontdb::Query {
-            families: &[resvg::usvg::fontdb::Family::Name(family)],
-            ..Default::default()
-        };
-        if db.query(&query).is_some() {
-            db.set_sans_serif_family(family);
-            break;
-        }
-    }
-    let tree = resvg::usvg::Tree::from_str(svg, &options)
-        .map_err(|e| LabError::Usage(format!("figure SVG does not parse: {e}")))?;
-    let size = tree
-        .size()
-        .to_int_size()
-        .scale_by(scale)
-        .ok_or_else(|| LabError::Usage("figure too large".into()))?;
-    let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height())
-        .ok_or_else(|| LabError::Usage("figure has no area".into()))?;
-    resvg::render(
-        &tree,
-        resvg::tiny_skia::Transform::from_scale(scale, scale),
-        &mut pixmap.as_mut(),
-    );
-    pixmap
-        .encode_png()
-        .map_err(|e| LabError::Usage(format!("PNG encoding: {e}")))
+    figure.legend(legend);
+    figure
 }

@@ -1,6 +1,7 @@
 //! `biped gait design|show` and `biped walk`: the subjects' periodic gaits.
 
 use crate::LabError;
+use crate::progress::Progress;
 use biped_control::human::fixture::GaitFixture;
 use biped_control::human::walk::{StepTrajectory, WalkRecord};
 use biped_hybrid::periodic::Eigenvalue;
@@ -9,11 +10,12 @@ use biped_variability::{Preset, Version};
 use serde::Serialize;
 use std::path::Path;
 
-/// Design the gaits of `subjects` and write `dir/<subject>.json` atomically (write, then rename).
+/// Design the gaits of `subjects` and write `dir/<subject>.json` atomically (write, then
+/// rename); `progress` receives a line per gait designed and advances per gait.
 pub fn design(
     subjects: &[Subject],
     dir: &Path,
-    progress: &mut dyn FnMut(&str),
+    progress: &dyn Progress,
 ) -> Result<Vec<GaitFixture>, LabError> {
     std::fs::create_dir_all(dir).map_err(|e| LabError::Write {
         path: dir.display().to_string(),
@@ -25,7 +27,7 @@ pub fn design(
         let f = biped_control::human::design::design(subject)?;
         let path = dir.join(format!("{}.json", subject.name()));
         crate::study::write_atomic(&path, f.to_json())?;
-        progress(&format!(
+        progress.note(&format!(
             "{}: speed {:.4} m/s, stride {:.4} s, fit {:.2} deg, |lambda|max {:.4}, {} iterations, {:.1} s -> {}",
             subject.name(),
             f.speed,
@@ -36,6 +38,7 @@ pub fn design(
             start.elapsed().as_secs_f64(),
             path.display()
         ));
+        progress.advance();
         out.push(f);
     }
     Ok(out)

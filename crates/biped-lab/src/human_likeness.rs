@@ -442,28 +442,3 @@ pub fn measures_markdown(rows: &[MeasureRow]) -> String {
     }
     s
 }
-
-/// The report as text.
-pub fn render(r: &HumanLikeness) -> String {
-    let mut s = format!(
-        "Human-likeness: {} subject, version {}, seed {}, simulation {}{}: {} of {} steps ({} warm-up), {} strides measured\n\n",
-        r.spec.subject.name(),
-        r.version,
-        r.spec.seed,
-        r.spec.sim,
-        if r.spec.preset.is_default() {
-            String::new()
-        } else {
-            format!(", preset {}", r.spec.preset)
-        },
-        r.steps_completed,
-        r.steps_requested,
-        r.warm_up_steps,
-        r.strides_measured
-    );
-    s.push_str(&measures_markdown(&r.measures));
-    for n in &r.notes {
-        let _ = writeln!(s, "\nnote: {n}");
-    }
-    s
-}

@@ -9,7 +9,7 @@ use nalgebra::Vector2;
 use serde::Serialize;
 
 /// The passive walkers.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PassiveModel {
     /// Compass gait (default slope 0.0525 rad).
     Compass,

@@ -64,39 +64,6 @@ pub fn calibration(
     })
 }
 
-/// The calibration as a Markdown table.
-pub fn render_calibration(r: &CalibrationReport) -> String {
-    let mut out = format!(
-        "Kinematic stride-to-stride SD (mean over the gait cycle), {:?} subject, {} strides, seed {}\n\n\
-         | version | hip [deg] | knee [deg] | ankle [deg] |\n|---|---|---|---|\n",
-        r.subject, r.strides, r.seed
-    );
-    for (v, sds) in &r.versions {
-        let cells: Vec<String> = sds
-            .iter()
-            .map(|j| format!("{:.2}", j.mean_sd_deg))
-            .collect();
-        out += &format!("| {v} | {} |\n", cells.join(" | "));
-    }
-    if let Some((_, sds)) = r.versions.first() {
-        let ranges: Vec<String> = sds
-            .iter()
-            .map(|j| format!("{}–{}", j.human_range_deg.0, j.human_range_deg.1))
-            .collect();
-        out += &format!("| human | {} |\n", ranges.join(" | "));
-    }
-    let t = r.target_sd_deg;
-    let e = biped_variability::calibrate::MAGNITUDE_EMPHASIS;
-    out += &format!(
-        "\nTargets {:.2} / {:.2} / {:.2} deg for version 1 with its magnitudes divided by the emphasis \
-         (hip {:.2}, knees {:.2}, ankles {:.2}: the shipped magnitudes are the calibrated ones times it). \
-         Multipliers of the magnitudes that reach them: hip {:.3}, knees {:.3}, ankles {:.3} \
-         (1.000: the shipped calibration holds).\n",
-        t[0], t[1], t[2], e[0], e[1], e[2], r.multipliers[0], r.multipliers[1], r.multipliers[2]
-    );
-    out
-}
-
 /// The λ sweep of Table II and the pair its criterion chooses.
 #[derive(Debug, Serialize)]
 pub struct TuningReport {
@@ -137,7 +104,7 @@ pub fn tuning(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .map_err(|e| LabError::Usage(format!("thread pool: {e}")))?;
+        .map_err(|e| LabError::Failed(format!("thread pool: {e}")))?;
     let trials: Vec<LambdaTrial> = pool.install(|| {
         pairs
             .par_iter()
@@ -153,38 +120,4 @@ pub fn tuning(
         trials,
         chosen,
     })
-}
-
-/// The sweep as a Markdown table.
-pub fn render_tuning(r: &TuningReport) -> String {
-    let mut out = format!(
-        "λ sweep (version 2, the same λ on every joint), {:?} subject, {} walks x {} steps, seed {}\n\
-         Criterion: at most {:.0} % of magnitude coefficients at their range limit; among those, \
-         the largest RMS coefficient.\n\n\
-         | λ_P | λ_V | at range limit | RMS coefficient [deg] | completed | steps | admissible |\n\
-         |---|---|---|---|---|---|---|\n",
-        r.subject,
-        r.sims,
-        r.steps,
-        r.seed,
-        100.0 * biped_variability::tuning::MAX_AT_LIMIT_FRACTION
-    );
-    for t in &r.trials {
-        out += &format!(
-            "| {} | {} | {:.2} % | {:.3} | {}/{} | {} | {} |\n",
-            t.lambda_p,
-            t.lambda_v,
-            100.0 * t.at_limit_fraction,
-            t.rms_coefficient_deg,
-            t.completed,
-            t.walks,
-            t.steps,
-            if t.admissible() { "yes" } else { "no" }
-        );
-    }
-    match &r.chosen {
-        Some(t) => out += &format!("\nChosen: λ_P = {}, λ_V = {}\n", t.lambda_p, t.lambda_v),
-        None => out += "\nNo pair of the grid is admissible.\n",
-    }
-    out
 }

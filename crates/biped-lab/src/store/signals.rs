@@ -28,7 +28,7 @@ pub fn install() -> Result<(), LabError> {
     use signal_hook::consts::{SIGINT, SIGTERM};
     let f = flags();
     for sig in [SIGTERM, SIGINT] {
-        let err = |e: std::io::Error| LabError::Usage(format!("cannot catch signal {sig}: {e}"));
+        let err = |e: std::io::Error| LabError::Failed(format!("cannot catch signal {sig}: {e}"));
         // The second signal: the flag is set already, so exit at once.
         signal_hook::flag::register_conditional_shutdown(sig, 128 + sig, Arc::clone(&f.any))
             .map_err(err)?;

@@ -3,6 +3,8 @@
 
 use super::{Shard, StudyRecord, StudySpec, Table1Row, WalkLine, run_appending, write_results};
 use crate::LabError;
+use crate::figures::Figures;
+use crate::progress::Progress;
 use crate::store::{Folder, Kind, Policy};
 use std::path::{Path, PathBuf};
 
@@ -82,7 +84,7 @@ impl Kind for StudyKind {
 }
 
 /// How [`run_study`] uses its folder.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct StudyOptions {
     /// Worker threads (0: all cores; at most [`crate::limits::MAX_THREADS`]).
     pub threads: usize,
@@ -94,6 +96,8 @@ pub struct StudyOptions {
     /// Replace what the folder holds when it is not empty: the program's files are removed
     /// first; a folder with other files is refused all the same.
     pub force: bool,
+    /// The formats of the figure (SVG; PNG with a renderer).
+    pub figures: Figures,
 }
 
 /// What [`run_study`] did.
@@ -117,14 +121,13 @@ pub struct FolderRun {
 /// A folder that is not empty is refused unless `resume` (the same study: its records are
 /// checked and kept) or `force` (the program's files are removed first; a folder with other
 /// files is refused all the same). At the first write that fails no further walk starts, the
-/// records written are kept and the error names the file. `note` receives remarks (starting on
-/// `--resume`, files removed); `progress` is called per walk done.
+/// records written are kept and the error names the file. `progress` receives remarks
+/// (starting on `--resume`, files removed) and advances per walk done (the walks kept first).
 pub fn run_study(
     spec: &StudySpec,
     out: &Path,
     options: &StudyOptions,
-    note: &dyn Fn(&str),
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn Progress,
 ) -> Result<FolderRun, LabError> {
     spec.validate()?;
     crate::limits::count("threads", options.threads, 0, crate::limits::MAX_THREADS)?;
@@ -133,11 +136,12 @@ pub fn run_study(
         s.validate()?;
     }
     let policy = Policy::of_flags(options.resume, options.force)?;
-    let (folder, existing) = Folder::<StudyKind>::open(out, spec, shard, policy, "table1", note)?;
+    let note = |n: &str| progress.note(n);
+    let (folder, existing) = Folder::<StudyKind>::open(out, spec, shard, policy, "table1", &note)?;
     let walks_path = folder.records_path();
     let done: std::collections::BTreeSet<u64> = existing.iter().map(|l| l.index).collect();
     for _ in &existing {
-        progress();
+        progress.advance();
     }
     let mut file = folder.appender()?;
     // Fig. 2's walks keep their stride cycles when this run writes the results (no shard).
@@ -148,7 +152,7 @@ pub fn run_study(
         shard,
         &done,
         &mut file,
-        progress,
+        &|| progress.advance(),
         &record,
     )?;
     drop(file);
@@ -186,8 +190,8 @@ pub fn run_study(
                 spec.subjects.len() as u64,
             ))
             .build()
-            .map_err(|e| LabError::Usage(format!("thread pool: {e}")))?;
-        pool.install(|| write_results(spec, &lines, &cycles, out))?
+            .map_err(|e| LabError::Failed(format!("thread pool: {e}")))?;
+        pool.install(|| write_results(spec, &lines, &cycles, out, options.figures))?
     };
     Ok(FolderRun {
         rows,
@@ -209,18 +213,21 @@ pub struct Merged {
 /// Combine shard folders into `out`: the same study in each, every record checked, every walk
 /// exactly once. Refused: a folder given twice, `out` among the inputs, an input in use (locked),
 /// and a non-empty `out` unless `force` (as [`run_study`]). `out` is locked while it is written.
+/// The figure is written in the formats of `figures`; `progress` receives remarks.
 pub fn merge_into(
     dirs: &[PathBuf],
     out: &Path,
     force: bool,
-    note: &dyn Fn(&str),
+    figures: Figures,
+    progress: &dyn Progress,
 ) -> Result<Merged, LabError> {
-    let merged = crate::store::merge::<StudyKind>(dirs, out, force, note)?;
+    let merged = crate::store::merge::<StudyKind>(dirs, out, force, &|n| progress.note(n))?;
     let rows = write_results(
         &merged.run,
         &merged.records,
         &std::collections::BTreeMap::new(),
         out,
+        figures,
     )?;
     Ok(Merged {
         spec: merged.run,

@@ -7,6 +7,7 @@ use super::{
 };
 use crate::LabError;
 use crate::figure::WalkCycles;
+use crate::figures::Figures;
 use biped_model::Subject;
 use biped_variability::Version;
 use rayon::prelude::*;
@@ -38,12 +39,14 @@ pub fn human_likeness_of_study(
 }
 
 /// Tables I–III and Fig. 2 of a complete set of walk lines. Fig. 2 reads the stride cycles
-/// of the walks in `cycles` (by walk index, from [`super::run_recorded`]) and walks the others.
+/// of the walks in `cycles` (by walk index, from [`super::run_recorded`]) and walks the others;
+/// it is written in the formats of `figures`.
 pub fn write_results(
     spec: &StudySpec,
     lines: &[WalkLine],
     cycles: &BTreeMap<u64, WalkCycles>,
     out: &std::path::Path,
+    figures: Figures,
 ) -> Result<Vec<Table1Row>, LabError> {
     let rows = table1(spec, lines);
     write_atomic(&out.join("table1.md"), table1_markdown(&rows, spec))?;
@@ -86,9 +89,7 @@ pub fn write_results(
             preset: spec.preset,
         };
         let fig = crate::figure::fig2_with(&walks, &walked)?;
-        let svg = crate::figure::fig2_svg(&fig);
-        write_atomic(&out.join("fig2.svg"), &svg)?;
-        write_atomic(&out.join("fig2.png"), crate::figure::svg_to_png(&svg, 2.0)?)?;
+        figures.write(out, "fig2", &crate::figure::fig2_svg(&fig))?;
         write_atomic(
             &out.join("fig2.json"),
             &(serde_json::to_string_pretty(&fig).expect("serialises") + "\n"),

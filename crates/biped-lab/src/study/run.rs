@@ -191,7 +191,7 @@ pub fn run_recorded(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(worker_threads(threads, to_run))
         .build()
-        .map_err(|e| LabError::Usage(format!("thread pool: {e}")))?;
+        .map_err(|e| LabError::Failed(format!("thread pool: {e}")))?;
     let count = usize::try_from(walks.len()).map_err(|_| {
         LabError::Usage("the study has more walks than this machine can count".into())
     })?;

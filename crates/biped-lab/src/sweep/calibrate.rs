@@ -11,7 +11,6 @@ use crate::LabError;
 use biped_variability::Version;
 use serde::Serialize;
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// The ranking of a sweep.
@@ -79,7 +78,7 @@ pub fn calibrate(dir: &Path, objective: ObjectiveName) -> Result<Calibration, La
     let (config, _) = super::run::read_config(dir)?;
     let records = read_records(dir, &config)?;
     if records.len() != config.point_count() {
-        return Err(LabError::Usage(format!(
+        return Err(LabError::Failed(format!(
             "calibrate: {} holds {} of the sweep's {} points (unfinished, or one shard: merge the shards first)",
             dir.display(),
             records.len(),
@@ -90,7 +89,7 @@ pub fn calibrate(dir: &Path, objective: ObjectiveName) -> Result<Calibration, La
         ObjectiveName::Adult => (rank(Objective::bundled(), &records), Vec::new()),
         ObjectiveName::Paper => {
             if records.iter().all(|r| r.paper.is_empty()) {
-                return Err(LabError::Usage(format!(
+                return Err(LabError::Failed(format!(
                     "calibrate --objective paper: {} has no paper measures (a sweep of an older version: run it again)",
                     dir.display()
                 )));
@@ -102,7 +101,7 @@ pub fn calibrate(dir: &Path, objective: ObjectiveName) -> Result<Calibration, La
     let best = ranking
         .first()
         .map(|s| s.index)
-        .ok_or_else(|| LabError::Usage("calibrate: the sweep has no points".into()))?;
+        .ok_or_else(|| LabError::Failed("calibrate: the sweep has no points".into()))?;
     let chosen = records
         .into_iter()
         .find(|r| r.index == best)
@@ -113,104 +112,6 @@ pub fn calibrate(dir: &Path, objective: ObjectiveName) -> Result<Calibration, La
         paper_ranking,
         chosen,
     })
-}
-
-/// The ranking as text: the best points, then the choice with its settings and Table I.
-pub fn render(c: &Calibration) -> String {
-    if c.objective == ObjectiveName::Paper {
-        return render_paper(c);
-    }
-    let mut s = String::from(
-        "Calibration objective: fixtures/calibration_objective.toml (adult data only; Table I is not in it)\nrank | point | hard missed | criteria missed | shortfall\n",
-    );
-    for (k, sc) in c.ranking.iter().take(10).enumerate() {
-        let _ = writeln!(
-            s,
-            "{:>4} | {:>5} | {:>11} | {:>15} | {:.3}",
-            k + 1,
-            sc.index,
-            sc.hard_missed,
-            sc.missed,
-            sc.shortfall
-        );
-    }
-    let r = &c.chosen;
-    let _ = writeln!(s, "\nchosen: point {}", r.index);
-    for (k, v) in &r.values {
-        let _ = writeln!(s, "  {k} = {v}");
-    }
-    if let Some(best) = c.ranking.first() {
-        let missed: Vec<String> = best
-            .details
-            .iter()
-            .filter(|d| !d.3)
-            .map(|d| {
-                format!(
-                    "{} {} = {}",
-                    d.0,
-                    d.1,
-                    d.2.map_or("none".into(), |v| format!("{v:.4}"))
-                )
-            })
-            .collect();
-        let _ = writeln!(
-            s,
-            "  criteria missed: {}",
-            if missed.is_empty() {
-                "none".into()
-            } else {
-                missed.join("; ")
-            }
-        );
-    }
-    let _ = writeln!(
-        s,
-        "  Table I as it falls (completed, pooled over the subjects): version 1 {:.2}, version 2 {:.2}, version 3 {:.2}; separation {}",
-        r.completion.get(&Version::V1).copied().unwrap_or(f64::NAN),
-        r.completion.get(&Version::V2).copied().unwrap_or(f64::NAN),
-        r.completion.get(&Version::V3).copied().unwrap_or(f64::NAN),
-        r.separation.map_or("–".into(), |x| format!("{x:.2}"))
-    );
-    s
-}
-
-/// The paper ranking as text: the best points, then the choice with every statement's measure.
-fn render_paper(c: &Calibration) -> String {
-    let mut s = String::from(
-        "Paper objective: fixtures/paper_objective.toml (the paper's statements; ties by the adult objective)\nrank | point | paper missed | adult hard missed | adult missed | adult shortfall | paper shortfall\n",
-    );
-    for (k, sc) in c.paper_ranking.iter().take(10).enumerate() {
-        let _ = writeln!(
-            s,
-            "{:>4} | {:>5} | {:>12} | {:>17} | {:>12} | {:>15.3} | {:.3}",
-            k + 1,
-            sc.index,
-            sc.missed,
-            sc.adult.hard_missed,
-            sc.adult.missed,
-            sc.adult.shortfall,
-            sc.shortfall
-        );
-    }
-    let r = &c.chosen;
-    let _ = writeln!(s, "\nchosen: point {}", r.index);
-    for (k, v) in &r.values {
-        let _ = writeln!(s, "  {k} = {v}");
-    }
-    if let Some(best) = c.paper_ranking.first() {
-        let o = PaperObjective::bundled();
-        for ((measure, value, met), crit) in best.details.iter().zip(&o.criterion) {
-            let _ = writeln!(
-                s,
-                "  {} {measure} = {} (wanted {} to {})",
-                if *met { "met   " } else { "MISSED" },
-                value.map_or("none".into(), |v| format!("{v:.4}")),
-                crit.low,
-                crit.high
-            );
-        }
-    }
-    s
 }
 
 /// Write the chosen point of the sweep in `sweep_dir` as a preset's files into `out`:
@@ -228,7 +129,7 @@ pub fn export_chosen(
     use biped_model::Subject;
     let r = &c.chosen;
     if r.designs.iter().any(|d| d.failure.is_some()) {
-        return Err(LabError::Usage(format!(
+        return Err(LabError::Failed(format!(
             "calibrate --export: point {}'s design failed; nothing to export",
             r.index
         )));
@@ -263,7 +164,7 @@ pub fn export_chosen(
     let settings: Vec<String> = r.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
     for v in Version::VARIABILITY {
         let m = variability_model(&point, v, r.recalibration)?;
-        let body = toml::to_string(&m).map_err(|e| LabError::Usage(format!("export: {e}")))?;
+        let body = toml::to_string(&m).map_err(|e| LabError::Failed(format!("export: {e}")))?;
         let header = format!(
             "# Variability model, version {v}, of the point chosen by `biped calibrate --objective {}`\n\
              # (sweep {}, point {}: {}). Generated by `biped calibrate --export`: the shipped\n\

@@ -123,7 +123,7 @@ impl SweepConfig {
     /// Parse and check a configuration file's text.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self, LabError> {
         let c: SweepConfig = toml::from_str(text)
-            .map_err(|e| LabError::Usage(format!("sweep config `{origin}`: {e}")))?;
+            .map_err(|e| LabError::Failed(format!("sweep config `{origin}`: {e}")))?;
         c.validate()?;
         Ok(c)
     }

@@ -1,8 +1,12 @@
-//! A sweep's table (`sweep.csv`) and its trade-off figure (`tradeoff.svg`): Table I's separation
-//! of the versions against version 3's stride-time CV, one mark per point, coloured by an axis.
+//! A sweep's table (`sweep.csv`) and its figures, drawn by `biped-plot`: the trade-off
+//! (`tradeoff.svg`: Table I's separation of the versions against version 3's stride-time CV,
+//! one mark per point, coloured by an axis) and, for a dose–response sweep, the fall risk
+//! against the magnitudes (`dose_response.md`, `dose_response.svg`).
 
 use super::config::SweepConfig;
 use super::record::PointRecord;
+use biped_plot::plot::ramp;
+use biped_plot::{Axis, Figure, Fill, Key, Legend, Mark, Panel, Stroke, TickFormat};
 use biped_variability::Version;
 use std::fmt::Write as _;
 
@@ -127,8 +131,15 @@ pub fn mean_stride_cv(r: &PointRecord) -> Option<f64> {
 
 /// The trade-off figure.
 pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
-    let (w, h) = (640.0, 440.0);
-    let (w, ml, mr, mt, mb) = (w + 80.0, 70.0, 230.0, 40.0, 60.0);
+    tradeoff_figure(config, records).to_svg()
+}
+
+/// The trade-off figure: Table I's separation against version 3's stride-time CV, a mark per
+/// point coloured by the colour axis (hollow when a subject fell in a long walk), the adults'
+/// CV range shaded and the paper's pattern (separation > 0) above the dashed line.
+pub fn tradeoff_figure(config: &SweepConfig, records: &[PointRecord]) -> Figure {
+    let (w, h) = (720.0, 440.0);
+    let (ml, mr, mt, mb) = (70.0, 230.0, 40.0, 60.0);
     let (pw, ph) = (w - ml - mr, h - mt - mb);
     let colour_axis = config
         .colour_by
@@ -164,51 +175,13 @@ pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
         });
     let colour = |v: Option<f64>| -> String {
         let Some(v) = v else { return "#888".into() };
-        let t = if cmax > cmin {
+        // Blue (low) to red (high).
+        ramp(if cmax > cmin {
             (v - cmin) / (cmax - cmin)
         } else {
             0.5
-        };
-        // Blue (low) to red (high).
-        let (r, g, b) = (
-            30.0 + 200.0 * t,
-            80.0 + 40.0 * (1.0 - (2.0 * t - 1.0).abs()),
-            220.0 - 190.0 * t,
-        );
-        format!("rgb({:.0},{:.0},{:.0})", r, g, b)
+        })
     };
-    let px = |x: f64| ml + x / xmax * pw;
-    let py = |y: f64| mt + (ymax - y) / (ymax - ymin) * ph;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    // The adult stride-time CV range (fixtures/adult_reference.toml) and the paper's pattern
-    // (separation > 0).
-    let adult = crate::adult::AdultReference::bundled()
-        .measure("stride_time_cv_percent")
-        .expect("the adult reference has the stride-time CV");
-    let (adult_low, adult_high) = (adult.low.unwrap_or(0.0), adult.high.unwrap_or(0.0));
-    let _ = writeln!(
-        s,
-        r##"<rect x="{:.1}" y="{mt}" width="{:.1}" height="{ph}" fill="#2ca02c" fill-opacity="0.12"/>"##,
-        px(adult_low),
-        px(adult_high) - px(adult_low)
-    );
-    let _ = writeln!(
-        s,
-        r##"<line x1="{ml}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#999" stroke-dasharray="4 3"/>"##,
-        py(0.0),
-        ml + pw,
-        py(0.0)
-    );
-    let _ = writeln!(
-        s,
-        r#"<rect x="{ml}" y="{mt}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
-    );
-    let mut x = 0.0;
     let step = if xmax > 20.0 {
         5.0
     } else if xmax > 8.0 {
@@ -216,89 +189,82 @@ pub fn tradeoff_svg(config: &SweepConfig, records: &[PointRecord]) -> String {
     } else {
         1.0
     };
-    while x <= xmax {
-        let _ = writeln!(
-            s,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{x:.0}</text>"#,
-            px(x),
-            mt + ph + 16.0
-        );
-        x += step;
-    }
-    for y in [-1.0, -0.75, -0.5, -0.25, 0.0, 0.25, 0.5]
-        .into_iter()
-        .filter(|y| *y >= ymin)
-    {
-        let _ = writeln!(
-            s,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{y}</text>"#,
-            ml - 6.0,
-            py(y) + 4.0
-        );
-    }
-    let _ = writeln!(
-        s,
-        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">version 3 stride-time CV [%] (mean of the subjects; green: adults)</text>"#,
-        ml + pw / 2.0,
-        h - 20.0
+    let mut panel = Panel::new(
+        ml,
+        mt,
+        pw,
+        ph,
+        Axis::linear(
+            "version 3 stride-time CV [%] (mean of the subjects; green: adults)",
+            0.0,
+            xmax,
+        )
+        .ticks_every(step)
+        .format(TickFormat::Decimals(0))
+        .clamped()
+        .label_offset(40.0),
+        Axis::linear("Table I separation min(c2-c1, c3-c2)", ymin, ymax)
+            .ticks_at([-1.0, -0.75, -0.5, -0.25, 0.0, 0.25, 0.5])
+            .clamped()
+            .label_offset(54.0),
     );
-    let _ = writeln!(
-        s,
-        r#"<text x="16" y="{:.1}" text-anchor="middle" transform="rotate(-90 16 {:.1})">Table I separation min(c2-c1, c3-c2)</text>"#,
-        mt + ph / 2.0,
-        mt + ph / 2.0
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="{ml}" y="24" font-size="14">Sweep: human-likeness against the paper's pattern ({} points)</text>"#,
-        records.len()
-    );
-    for (x, y, c, all) in &pts {
-        let (fill, stroke) = if *all {
-            (colour(*c), "#333".to_string())
+    // The adult stride-time CV range (fixtures/adult_reference.toml) and the paper's pattern
+    // (separation > 0).
+    let adult = crate::adult::AdultReference::bundled()
+        .measure("stride_time_cv_percent")
+        .expect("the adult reference has the stride-time CV");
+    let (adult_low, adult_high) = (adult.low.unwrap_or(0.0), adult.high.unwrap_or(0.0));
+    panel.x_span(adult_low, adult_high, Fill::new("#2ca02c", 0.12));
+    panel.hline(0.0, Stroke::new("#999", 1.0).dashed("4 3"));
+    panel.marks(pts.iter().map(|&(x, y, c, all)| {
+        let (fill, outline) = if all {
+            (colour(c), "#333".to_string())
         } else {
-            ("white".to_string(), colour(*c))
+            ("white".to_string(), colour(c))
         };
-        let _ = writeln!(
-            s,
-            r#"<circle cx="{:.1}" cy="{:.1}" r="5" fill="{fill}" stroke="{stroke}" stroke-width="1.5"/>"#,
-            px(x.min(xmax)),
-            py(y.clamp(ymin, ymax)),
-        );
-    }
+        Mark {
+            x,
+            y,
+            radius: 5.0,
+            fill,
+            outline: Some(Stroke::new(outline, 1.5)),
+        }
+    }));
+    let mut figure = Figure::new(w, h);
+    figure.panel(panel);
+    figure.title(
+        ml,
+        24.0,
+        format!(
+            "Sweep: human-likeness against the paper's pattern ({} points)",
+            records.len()
+        ),
+    );
     // Legend of the colour axis.
-    let lx = ml + pw + 20.0;
-    let _ = writeln!(s, r#"<text x="{lx}" y="{:.1}">colour:</text>"#, mt + 10.0);
-    let _ = writeln!(
-        s,
-        r#"<text x="{lx}" y="{:.1}" font-size="10">{colour_axis}</text>"#,
-        mt + 26.0
-    );
-    let _ = writeln!(
-        s,
-        r##"<circle cx="{:.1}" cy="{:.1}" r="5" fill="white" stroke="#333" stroke-width="1.5"/><text x="{:.1}" y="{:.1}" font-size="10">a subject fell in a</text><text x="{:.1}" y="{:.1}" font-size="10">long walk (CV of the rest)</text>"##,
-        lx + 6.0,
-        mt + 130.0,
-        lx + 16.0,
-        mt + 134.0,
-        lx + 16.0,
-        mt + 147.0
-    );
+    let mut legend = Legend::new(ml + pw + 20.0, mt);
+    legend.entry(Key::None, "colour:");
+    legend.entry_sized(Key::None, colour_axis.clone(), 10.0);
     if cmin.is_finite() {
-        for (k, v) in [cmin, 0.5 * (cmin + cmax), cmax].iter().enumerate() {
-            let y = mt + 50.0 + 20.0 * k as f64;
-            let _ = writeln!(
-                s,
-                r#"<circle cx="{:.1}" cy="{y:.1}" r="5" fill="{}"/><text x="{:.1}" y="{:.1}">{v:.3}</text>"#,
-                lx + 6.0,
-                colour(Some(*v)),
-                lx + 16.0,
-                y + 4.0
+        for v in [cmin, 0.5 * (cmin + cmax), cmax] {
+            legend.entry(
+                Key::Mark {
+                    fill: colour(Some(v)),
+                    outline: None,
+                },
+                format!("{v:.3}"),
             );
         }
     }
-    s.push_str("</svg>\n");
-    s
+    legend.entry_sized(
+        Key::Mark {
+            fill: "white".into(),
+            outline: Some(Stroke::new("#333", 1.5)),
+        },
+        "a subject fell in a\nlong walk (CV of the rest)",
+        10.0,
+    );
+    figure.legend(legend);
+    figure
 }
 
 /// The dose–response axis: a sweep whose only axis is the common magnitude multiplier gets a
@@ -350,6 +316,11 @@ pub fn dose_response_markdown(config: &SweepConfig, records: &[PointRecord]) -> 
 /// The dose–response figure: per-step fall probability (log scale) against the multiplier, one
 /// line per version and subject, with the 95 % intervals as bars.
 pub fn dose_response_svg(records: &[PointRecord]) -> String {
+    dose_response_figure(records).to_svg()
+}
+
+/// The dose–response figure ([`dose_response_svg`]).
+pub fn dose_response_figure(records: &[PointRecord]) -> Figure {
     let (w, h) = (640.0, 420.0);
     let (ml, mr, mt, mb) = (70.0, 160.0, 40.0, 55.0);
     let (pw, ph) = (w - ml - mr, h - mt - mb);
@@ -367,58 +338,24 @@ pub fn dose_response_svg(records: &[PointRecord]) -> String {
     } else {
         (0.0, 2.0)
     };
-    // log10 of the probability from 1e-4 to 1; zero falls are drawn at the floor.
-    let (lmin, lmax) = (-4.0, 0.0);
-    let px = |x: f64| ml + (x - xmin) / (xmax - xmin) * pw;
-    let py = |p: f64| {
-        let l = p.max(1e-4).log10().clamp(lmin, lmax);
-        mt + (lmax - l) / (lmax - lmin) * ph
-    };
     let colours = ["#d62728", "#ff7f0e", "#1f77b4"];
     let dashes = ["", "6 3", "2 2"];
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    let _ = writeln!(
-        s,
-        r#"<rect x="{ml}" y="{mt}" width="{pw}" height="{ph}" fill="none" stroke="black"/>"#
-    );
-    for l in [-4, -3, -2, -1, 0] {
-        let y = mt + (lmax - l as f64) / (lmax - lmin) * ph;
-        let _ = writeln!(
-            s,
-            r##"<line x1="{ml}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">1e{l}</text>"##,
-            ml + pw,
-            ml - 6.0,
-            y + 4.0
-        );
-    }
-    for x in &xs {
-        let _ = writeln!(
-            s,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{x}</text>"#,
-            px(*x),
-            mt + ph + 16.0
-        );
-    }
-    let _ = writeln!(
-        s,
-        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">common multiplier of the variability magnitudes</text>"#,
-        ml + pw / 2.0,
-        h - 18.0
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="16" y="{:.1}" text-anchor="middle" transform="rotate(-90 16 {:.1})">per-step fall probability</text>"#,
-        mt + ph / 2.0,
-        mt + ph / 2.0
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="{ml}" y="24" font-size="14">Fall risk against joint variability (95 % intervals)</text>"#
+    // The probability from 1e-4 to 1; zero falls are drawn at the floor.
+    let mut panel = Panel::new(
+        ml,
+        mt,
+        pw,
+        ph,
+        Axis::linear(
+            "common multiplier of the variability magnitudes",
+            xmin,
+            xmax,
+        )
+        .ticks_at(xs.iter().copied())
+        .label_offset(37.0),
+        Axis::log10("per-step fall probability", 1e-4, 1.0)
+            .grid()
+            .label_offset(54.0),
     );
     for (vi, v) in Version::VARIABILITY.into_iter().enumerate() {
         for (si, sub) in SUBJECTS.iter().enumerate() {
@@ -436,53 +373,38 @@ pub fn dose_response_svg(records: &[PointRecord]) -> String {
                     ))
                 })
                 .collect();
-            let line: Vec<String> = pts
-                .iter()
-                .map(|(x, p, _)| format!("{:.1},{:.1}", px(*x), py(*p)))
-                .collect();
-            let _ = writeln!(
-                s,
-                r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="1.5" stroke-dasharray="{}"/>"#,
-                line.join(" "),
-                colours[vi],
-                dashes[si]
+            panel.line(
+                pts.iter().map(|&(x, p, _)| (x, p)),
+                Stroke::new(colours[vi], 1.5).dashed(dashes[si]),
             );
-            for (x, _, (lo, hi)) in &pts {
-                let _ = writeln!(
-                    s,
-                    r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{}" stroke-opacity="0.5"/>"#,
-                    px(*x),
-                    py(*lo),
-                    px(*x),
-                    py(*hi),
-                    colours[vi]
-                );
-            }
+            panel.error_bars(
+                pts.iter().map(|&(x, _, (lo, hi))| (x, lo, hi)),
+                Stroke::new(colours[vi], 1.0).opacity(0.5),
+            );
         }
     }
-    let lx = ml + pw + 16.0;
+    let mut figure = Figure::new(w, h);
+    figure.panel(panel);
+    figure.title(
+        ml,
+        24.0,
+        "Fall risk against joint variability (95 % intervals)",
+    );
+    let mut legend = Legend::new(ml + pw + 16.0, mt + 5.0);
     for (vi, v) in Version::VARIABILITY.into_iter().enumerate() {
-        let y = mt + 14.0 + 18.0 * vi as f64;
-        let _ = writeln!(
-            s,
-            r#"<line x1="{lx}" y1="{y}" x2="{:.1}" y2="{y}" stroke="{}" stroke-width="2"/><text x="{:.1}" y="{:.1}">version {v}</text>"#,
-            lx + 24.0,
-            colours[vi],
-            lx + 30.0,
-            y + 4.0
+        legend.entry(
+            Key::Line(Stroke::new(colours[vi], 2.0)),
+            format!("version {v}"),
         );
     }
+    figure.legend(legend);
+    let mut legend = Legend::new(ml + pw + 16.0, mt + 71.0);
     for (si, sub) in SUBJECTS.iter().enumerate() {
-        let y = mt + 80.0 + 18.0 * si as f64;
-        let _ = writeln!(
-            s,
-            r#"<line x1="{lx}" y1="{y}" x2="{:.1}" y2="{y}" stroke="black" stroke-dasharray="{}"/><text x="{:.1}" y="{:.1}">{sub}</text>"#,
-            lx + 24.0,
-            dashes[si],
-            lx + 30.0,
-            y + 4.0
+        legend.entry(
+            Key::Line(Stroke::new("black", 1.0).dashed(dashes[si])),
+            *sub,
         );
     }
-    s.push_str("</svg>\n");
-    s
+    figure.legend(legend);
+    figure
 }

@@ -8,7 +8,9 @@ use super::config::{Point, SweepConfig};
 use super::record::{Cell, DesignOutcome, PointRecord, SubjectMeasures, failure_kind};
 use super::settings::{self, Target};
 use crate::LabError;
+use crate::figures::Figures;
 use crate::human_likeness::{self, HumanLikeness, HumanLikenessSpec};
+use crate::progress::Progress;
 use crate::study::{Shard, StudyInputs, StudySpec, fnv1a64, run_all, table1, write_atomic};
 use biped_control::human::design_settings::DesignSettings;
 use biped_control::human::fixture::GaitFixture;
@@ -35,6 +37,8 @@ pub struct SweepOptions {
     pub resume: bool,
     /// Replace a sweep in `out`.
     pub force: bool,
+    /// The formats of the figures (SVG; PNG with a renderer).
+    pub figures: Figures,
 }
 
 /// The files a sweep writes.
@@ -100,7 +104,7 @@ pub fn recalibration(gaits: &[(Subject, Gait)]) -> Result<[f64; 3], LabError> {
         .iter()
         .find(|(s, _)| *s == CALIBRATION_SUBJECT)
         .map(|(_, f)| f)
-        .ok_or_else(|| LabError::Usage("the calibration subject's gait is missing".into()))?;
+        .ok_or_else(|| LabError::Failed("the calibration subject's gait is missing".into()))?;
     let (multipliers, _) = calibrate(
         f,
         &VariabilityModel::bundled(Version::V1)?,
@@ -473,14 +477,14 @@ pub fn read_config(dir: &Path) -> Result<(SweepConfig, Option<Shard>), LabError>
     })
 }
 
-/// Run `config` into `out`; returns every record of the folder, in point order. `note`
-/// receives remarks (starting on `--resume`, files removed, a stale lock taken over).
+/// Run `config` into `out`; returns every record of the folder, in point order. `progress`
+/// receives remarks (starting on `--resume`, files removed, a stale lock taken over) and
+/// advances per point run.
 pub fn run_sweep(
     config: &SweepConfig,
     out: &Path,
     opts: &SweepOptions,
-    note: &dyn Fn(&str),
-    progress: &(dyn Fn(&PointRecord) + Sync),
+    progress: &dyn Progress,
 ) -> Result<Vec<PointRecord>, LabError> {
     config.validate()?;
     if let Some(s) = opts.shard {
@@ -495,7 +499,9 @@ pub fn run_sweep(
         }
     }
     let (folder, existing) =
-        crate::store::Folder::<SweepKind>::open(out, config, opts.shard, policy, "sweep", note)?;
+        crate::store::Folder::<SweepKind>::open(out, config, opts.shard, policy, "sweep", &|n| {
+            progress.note(n)
+        })?;
     let mut file = folder.appender()?;
     let done: BTreeSet<usize> = existing.iter().map(|r| r.index).collect();
     let cache = out.join("designs");
@@ -525,22 +531,24 @@ pub fn run_sweep(
             r => r?,
         };
         folder.append(&mut file, &r)?;
-        progress(&r);
+        progress.advance();
         all.push(r);
     }
     drop(file);
     folder.finish(&mut all)?;
     if opts.shard.is_none() {
-        write_outputs(config, &all, out)?;
+        write_outputs(config, &all, out, opts.figures)?;
     }
     Ok(all)
 }
 
-/// Write `sweep.json`, `sweep.csv` and the trade-off figure of a complete sweep.
+/// Write `sweep.json`, `sweep.csv` and the figures of a complete sweep (in the formats of
+/// `figures`).
 pub fn write_outputs(
     config: &SweepConfig,
     records: &[PointRecord],
     out: &Path,
+    figures: Figures,
 ) -> Result<(), LabError> {
     let json = serde_json::json!({ "config": config, "points": records });
     write_atomic(
@@ -548,36 +556,36 @@ pub fn write_outputs(
         serde_json::to_string_pretty(&json).expect("serialises") + "\n",
     )?;
     write_atomic(&out.join("sweep.csv"), super::output::csv(config, records))?;
-    let svg = super::output::tradeoff_svg(config, records);
-    write_atomic(&out.join("tradeoff.svg"), &svg)?;
-    write_atomic(
-        &out.join("tradeoff.png"),
-        crate::figure::svg_to_png(&svg, 2.0)?,
+    figures.write(
+        out,
+        "tradeoff",
+        &super::output::tradeoff_svg(config, records),
     )?;
     if super::output::is_dose_response(config) {
         write_atomic(
             &out.join("dose_response.md"),
             super::output::dose_response_markdown(config, records),
         )?;
-        let svg = super::output::dose_response_svg(records);
-        write_atomic(&out.join("dose_response.svg"), &svg)?;
-        write_atomic(
-            &out.join("dose_response.png"),
-            crate::figure::svg_to_png(&svg, 2.0)?,
+        figures.write(
+            out,
+            "dose_response",
+            &super::output::dose_response_svg(records),
         )?;
     }
     Ok(())
 }
 
 /// Combine shard folders of one sweep into `out`, with the refusals of the results store
-/// ([`crate::store::merge`]): a non-empty `out` is replaced only with `force`.
+/// ([`crate::store::merge`]): a non-empty `out` is replaced only with `force`. The figures are
+/// written in the formats of `figures`; `progress` receives remarks.
 pub fn merge_sweeps(
     dirs: &[PathBuf],
     out: &Path,
     force: bool,
-    note: &dyn Fn(&str),
+    figures: Figures,
+    progress: &dyn Progress,
 ) -> Result<Vec<PointRecord>, LabError> {
-    let merged = crate::store::merge::<SweepKind>(dirs, out, force, note)?;
-    write_outputs(&merged.run, &merged.records, out)?;
+    let merged = crate::store::merge::<SweepKind>(dirs, out, force, &|n| progress.note(n))?;
+    write_outputs(&merged.run, &merged.records, out, figures)?;
     Ok(merged.records)
 }
