@@ -77,7 +77,7 @@ fn run_biped(args: &[&str]) -> ExitCode {
     // build takes minutes) instead of silence; then run the program quietly.
     let build = std::process::Command::new(&cargo)
         .current_dir(codegen::workspace_root())
-        .args(["build", "--release", "-p", "biped-lab", "--bin", "biped"])
+        .args(["build", "--release", "-p", "biped-cli", "--bin", "biped"])
         .status();
     match build {
         Ok(s) if s.success() => {}
@@ -97,7 +97,7 @@ fn run_biped(args: &[&str]) -> ExitCode {
             "--release",
             "--quiet",
             "-p",
-            "biped-lab",
+            "biped-cli",
             "--bin",
             "biped",
             "--",
