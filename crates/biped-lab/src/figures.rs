@@ -44,3 +44,31 @@ impl Figures {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_png_is_written_with_a_renderer_and_a_stale_one_removed_without() {
+        let dir = std::env::temp_dir().join(format!("biped-figures-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let svg = "<svg/>\n";
+        Figures::with_png(|svg| Ok(svg.len().to_le_bytes().to_vec()))
+            .write(&dir, "f", svg)
+            .unwrap();
+        assert_eq!(std::fs::read_to_string(dir.join("f.svg")).unwrap(), svg);
+        assert_eq!(
+            std::fs::read(dir.join("f.png")).unwrap(),
+            7usize.to_le_bytes()
+        );
+        Figures::SVG.write(&dir, "f", svg).unwrap();
+        assert!(dir.join("f.svg").exists() && !dir.join("f.png").exists());
+        // A renderer's failure names the PNG.
+        let e = Figures::with_png(|_| Err("no fonts".into()))
+            .write(&dir, "f", svg)
+            .unwrap_err();
+        assert!(e.to_string().contains("f.png") && e.to_string().contains("no fonts"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -121,6 +121,33 @@ fn animate_writes_an_svg_stick_figure() {
     );
 }
 
+/// `animate` takes the walk flags of `walk`: the draws of simulation `--sim` and
+/// `--no-contact-checks`.
+#[test]
+fn animate_replays_the_draws_of_a_simulation() {
+    let dir = biped_testkit::cli::temp_dir("animate-sim");
+    let run = |name: &str, extra: &[&str]| {
+        let path = dir.join(name);
+        let mut args = vec!["animate", "--version", "3", "--steps", "3", "--out"];
+        args.push(path.to_str().unwrap());
+        args.extend_from_slice(extra);
+        let o = biped(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(&path).unwrap()
+    };
+    let sim0 = run("sim0.svg", &[]);
+    let sim1 = run("sim1.svg", &["--sim", "1"]);
+    assert!(sim0.contains("version 3, seed 2016: 3 steps"), "{sim0}");
+    assert!(sim1.contains("version 3, seed 2016, simulation 1: 3 steps"));
+    assert_ne!(
+        sim0.replace(", simulation 1", ""),
+        sim1.replace(", simulation 1", "")
+    );
+    // Without contact checks the walk is animated all the same.
+    assert!(run("again.svg", &["--no-contact-checks"]).starts_with("<svg"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn variability_calibrate_and_tune_report_and_check_input() {
     let o = biped(&["variability", "calibrate", "--strides", "50", "--json"]);
