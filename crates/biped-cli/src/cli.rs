@@ -181,10 +181,25 @@ pub(crate) struct ModelState {
     pub(crate) json: Json,
 }
 
+/// `biped eom`: a model and one state, and the double support's options.
+#[derive(Args)]
+pub(crate) struct Eom {
+    #[command(flatten)]
+    pub(crate) state: ModelState,
+    /// Both feet on the ground (human6 only): print q̈ and each foot's ground force,
+    /// `force_stance` and `force_other` ([tangential, normal] in N, docs/double-support.md).
+    #[arg(long)]
+    pub(crate) double_support: bool,
+    /// Joint torques u2…u6 with `--double-support`, comma-separated (N·m; default zero).
+    #[arg(long, allow_hyphen_values = true, requires = "double_support")]
+    pub(crate) u: Option<String>,
+}
+
 #[derive(Subcommand)]
 pub(crate) enum Command {
-    /// Equations of motion D, C, G and the energies of a model at one state.
-    Eom(ModelState),
+    /// Equations of motion D, C, G and the energies of a model at one state; with
+    /// `--double-support`, the human model's constrained dynamics with both feet down.
+    Eom(Eom),
     /// The impact and relabelling map at a pre-impact state.
     Impact(ModelState),
     /// The passive period-one gait of a walker on a slope, with its stability.
@@ -352,6 +367,10 @@ pub(crate) struct Walk {
     /// Folder of the gait fixtures (default: the preset's, `fixtures/gaits` for adult).
     #[arg(long)]
     pub(crate) gaits: Option<PathBuf>,
+    /// Walk the two-domain gait with a finite double support (periodic only;
+    /// docs/double-support.md).
+    #[arg(long)]
+    pub(crate) double_support: bool,
     #[command(flatten)]
     pub(crate) draws: Draws,
     #[command(flatten)]
@@ -451,6 +470,10 @@ pub(crate) enum GaitCommand {
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
+        /// Design the two-domain gaits with a finite double support into `OUT/double_support/`
+        /// (docs/double-support.md).
+        #[arg(long)]
+        double_support: bool,
     },
     /// Show a designed gait.
     Show {
@@ -460,6 +483,13 @@ pub(crate) enum GaitCommand {
         /// Folder of the gait fixtures (default: the committed `fixtures/gaits`).
         #[arg(long)]
         gaits: Option<PathBuf>,
+        /// Show the two-domain gait with a finite double support (docs/double-support.md).
+        #[arg(long)]
+        double_support: bool,
+        /// With `--double-support`: write the figure of the vertical ground reaction over the
+        /// stride against the adults as `DIR/grf_<subject>.svg` and `.png`.
+        #[arg(long, requires = "double_support")]
+        figure: Option<PathBuf>,
         #[command(flatten)]
         json: Json,
     },

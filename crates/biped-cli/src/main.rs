@@ -69,9 +69,23 @@ fn figures() -> Figures {
     Figures::with_png(|svg| biped_plot::png::render(svg, 2.0).map_err(|e| e.to_string()))
 }
 
-fn eom(a: ModelState) -> Result<(), LabError> {
+fn eom(e: Eom) -> Result<(), LabError> {
+    let a = e.state;
     let q = biped_lab::input::parse_list("q", &a.q)?;
     let dq = biped_lab::input::parse_list("dq", &a.dq)?;
+    if e.double_support {
+        if !matches!(a.model, ModelArg::Human6) {
+            return Err(LabError::Usage(
+                "`--double-support` is for `--model human6`".to_string(),
+            ));
+        }
+        let u =
+            e.u.map(|u| biped_lab::input::parse_list("u", &u))
+                .transpose()?;
+        let r =
+            biped_lab::double_support::eom(&q, &dq, u.as_deref(), a.params.as_deref(), a.subject)?;
+        return show(&a.json, &r, render::eom_double_support);
+    }
     let r = biped_lab::eom::run(a.model.into(), &q, &dq, a.params.as_deref(), a.subject)?;
     show(&a.json, &r, render::eom)
 }
@@ -94,15 +108,45 @@ fn passive(a: Passive) -> Result<(), LabError> {
 
 fn gait(command: GaitCommand) -> Result<(), LabError> {
     match command {
-        GaitCommand::Design { subjects, out } => {
+        GaitCommand::Design {
+            subjects,
+            out,
+            double_support,
+        } => {
             let subjects = subjects.unwrap_or_else(|| Subject::ALL.to_vec());
-            biped_lab::gait::design(&subjects, &out, &progress::Lines)?;
+            if double_support {
+                biped_lab::double_support::design(&subjects, &out, &progress::Lines)?;
+            } else {
+                biped_lab::gait::design(&subjects, &out, &progress::Lines)?;
+            }
             Ok(())
         }
         GaitCommand::Show {
             subject,
             gaits,
+            double_support: true,
+            figure,
             json,
+        } => {
+            let r = biped_lab::double_support::show(subject, gaits.as_deref())?;
+            if let Some(dir) = figure {
+                let stem = format!("grf_{}", subject.name());
+                biped_lab::double_support::grf_figure(
+                    subject,
+                    gaits.as_deref(),
+                    &dir,
+                    &stem,
+                    figures(),
+                )?;
+                eprintln!("wrote {}", dir.join(format!("{stem}.svg")).display());
+            }
+            show(&json, &r, render::gait_show_double_support)
+        }
+        GaitCommand::Show {
+            subject,
+            gaits,
+            json,
+            ..
         } => {
             let r = biped_lab::gait::show(subject, gaits.as_deref())?;
             show(&json, &r, render::gait_show)
@@ -330,6 +374,17 @@ fn walk(a: Walk) -> Result<(), LabError> {
     let steps = limits::count("steps", a.steps, 1, limits::MAX_WALK_STEPS)?;
     let tolerance = limits::tolerance("tolerance", a.tolerance.tolerance)?;
     let preset = a.walk.preset;
+    if a.double_support {
+        if a.version != Version::Periodic {
+            return Err(LabError::Usage(format!(
+                "`--double-support` walks the periodic gait; `--version {}` with double support is the next issue's",
+                a.version
+            )));
+        }
+        let r =
+            biped_lab::double_support::walk(a.subject, steps, tolerance, a.gaits.as_deref(), None)?;
+        return show(&a.json, &r, render::walk_double_support);
+    }
     let walked = match a.version {
         Version::Periodic => Walked::Periodic(biped_lab::gait::walk_periodic(
             a.subject,

@@ -427,3 +427,83 @@ fn calibrate_paper(c: &Calibration) -> String {
     }
     s
 }
+
+/// `biped gait show --double-support`.
+pub(crate) fn gait_show_double_support(
+    f: &biped_control::human::fixture::two_domain::TwoDomainGaitFixture,
+) -> String {
+    let st = &f.stats;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{} subject, two-domain gait ({}): speed {:.4} m/s (target {:.2}), stride {:.4} s (target {:.2})",
+        f.subject.name(),
+        f.domains.join(" then "),
+        f.speed,
+        f.target_speed,
+        f.stride_period,
+        f.target_stride_period
+    );
+    let _ = writeln!(
+        s,
+        "double support {:.1} % of the stride each ({:.4} s), toe-off at {:.1} % of the cycle",
+        100.0 * st.double_support_fraction,
+        f.double_support_duration,
+        st.toe_off_percent
+    );
+    let _ = writeln!(
+        s,
+        "vertical ground reaction: per leg peak {:.3} BW, valley {:.3} BW; both legs peak {:.3} BW",
+        st.grf_peak_per_leg_bw, st.grf_valley_per_leg_bw, st.grf_peak_total_bw
+    );
+    let _ = writeln!(
+        s,
+        "fit RMS against the adult: hip/knee {:.2} deg, ankle {:.2} deg; largest eigenvalue modulus {:.4}",
+        st.fit_rms_deg, st.ankle_fit_rms_deg, f.restricted_eigenvalue
+    );
+    s
+}
+
+/// `biped walk --double-support`.
+pub(crate) fn walk_double_support(w: &biped_lab::double_support::DoubleSupportWalk) -> String {
+    let mut s = String::new();
+    let n = w.steps.len();
+    let mean = |f: fn(&biped_lab::double_support::DoubleSupportStep) -> f64| {
+        w.steps.iter().map(f).sum::<f64>() / n.max(1) as f64
+    };
+    let _ = writeln!(
+        s,
+        "{} subject, two-domain periodic gait: {n} of {} steps; mean step {:.4} s (periodic {:.4} s), double support {:.4} s, speed {:.4} m/s",
+        w.subject.name(),
+        w.steps_requested,
+        mean(|x| x.duration),
+        w.periodic_step,
+        mean(|x| x.double_support),
+        mean(|x| x.speed)
+    );
+    match &w.outcome {
+        biped_lab::double_support::DoubleSupportOutcome::Completed => s.push_str("completed\n"),
+        biped_lab::double_support::DoubleSupportOutcome::Fell { step, reason, .. } => {
+            let _ = writeln!(s, "fell at step {step}: {reason}");
+        }
+    }
+    s
+}
+
+/// `biped eom --double-support`.
+pub(crate) fn eom_double_support(r: &biped_lab::double_support::DoubleSupportEom) -> String {
+    let v = |x: &[f64]| {
+        x.iter()
+            .map(|a| format!("{a:.6}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    format!(
+        "{} with both feet rolling, u = [{}]\nqdd = [{}]\nforce on the stance foot [tangential, normal] = [{}] N\nforce on the other foot [tangential, normal] = [{}] N\n",
+        r.model,
+        v(&r.u),
+        v(&r.qdd),
+        v(&r.force_stance),
+        v(&r.force_other)
+    )
+}

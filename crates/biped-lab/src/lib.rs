@@ -16,6 +16,7 @@ pub mod adult;
 pub mod animate;
 pub mod cycles;
 pub mod dfa;
+pub mod double_support;
 pub mod eom;
 pub mod error;
 pub mod figure;

@@ -1,7 +1,7 @@
 """Shared fixtures: the `biped` program the results are compared with.
 
 The tests compare the package with the `biped` command-line program of the same checkout
-(crates/biped-lab). `.ci/run` builds it and sets BIPED_CLI to its path; without it the tests
+(crates/biped-cli). `.ci/run` builds it and sets BIPED_CLI to its path; without it the tests
 look for target/release/biped (or $CARGO_TARGET_DIR/release/biped) and fail, not skip, when
 there is none.
 """
@@ -33,7 +33,7 @@ def cli() -> pathlib.Path:
     if path is None or not path.is_file():
         pytest.fail(
             "the `biped` program is needed to compare with: build it with "
-            "`cargo build --release -p biped-lab --bin biped` and set BIPED_CLI to its path "
+            "`cargo build --release -p biped-cli --bin biped` and set BIPED_CLI to its path "
             f"(BIPED_CLI={os.environ.get('BIPED_CLI')!r})",
             pytrace=False,
         )

@@ -1,0 +1,211 @@
+//! The double-support commands: `gait show --double-support` (the issue's fields), `walk
+//! --double-support`, `eom --double-support` against the model's own dynamics, the figure, and
+//! the refusals.
+
+use super::*;
+use biped_testkit::cli::{refused, temp_dir};
+
+#[test]
+fn gait_show_double_support_json_has_the_issues_fields_in_their_ranges() {
+    for subject in ["slow", "average", "fast"] {
+        let v = json(&biped(&[
+            "gait",
+            "show",
+            "--subject",
+            subject,
+            "--double-support",
+            "--json",
+        ]));
+        let f = |k: &str| {
+            v[k].as_f64()
+                .unwrap_or_else(|| panic!("{subject}: no number `{k}`"))
+        };
+        assert_eq!(
+            v["domains"],
+            serde_json::json!(["double_support", "single_support"])
+        );
+        assert!(
+            (0.09..=0.15).contains(&f("double_support_fraction")),
+            "{subject}"
+        );
+        assert!((58.0..=66.0).contains(&f("toe_off_percent")), "{subject}");
+        assert!(f("grf_peak_per_leg_bw") <= 1.25, "{subject}");
+        assert!(f("grf_peak_total_bw") <= 1.5, "{subject}");
+        assert!(f("restricted_eigenvalue") < 1.0, "{subject}");
+        assert!(
+            (f("speed") / f("target_speed") - 1.0).abs() < 0.01,
+            "{subject}"
+        );
+        assert!(
+            (f("stride_period") / f("target_stride_period") - 1.0).abs() < 0.01,
+            "{subject}"
+        );
+        for k in ["grf_valley_per_leg_bw", "fit_rms_deg", "ankle_fit_rms_deg"] {
+            assert!(f(k).is_finite() && f(k) > 0.0, "{subject}: {k}");
+        }
+    }
+}
+
+#[test]
+fn walk_double_support_repeats_the_periodic_step() {
+    let v = json(&biped(&[
+        "walk",
+        "--subject",
+        "average",
+        "--double-support",
+        "--steps",
+        "100",
+        "--json",
+    ]));
+    assert_eq!(v["outcome"], "completed");
+    let period = v["periodic_step"].as_f64().unwrap();
+    let steps = v["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), 100);
+    for s in steps {
+        assert!((s["duration"].as_f64().unwrap() - period).abs() < 1e-6);
+        assert!(s["double_support"].as_f64().unwrap() > 0.0);
+    }
+    // The variability versions with double support are issue 24's: refused, exit 2.
+    let out = biped(&[
+        "walk",
+        "--subject",
+        "average",
+        "--double-support",
+        "--version",
+        "2",
+    ]);
+    refused(&out, &["--double-support", "periodic"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn eom_double_support_other_foot_force_turns_the_body_about_the_stance_foot() {
+    let v = json(&biped(&[
+        "gait",
+        "show",
+        "--subject",
+        "average",
+        "--double-support",
+        "--json",
+    ]));
+    let list = |k: &str| {
+        v[k].as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap().to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let (q, dq) = (list("q_plus"), list("dq_plus"));
+    let e = json(&biped(&[
+        "eom",
+        "--model",
+        "human6",
+        "--double-support",
+        "--q",
+        &q,
+        "--dq",
+        &dq,
+        "--u",
+        "10,-5,20,0,-30",
+        "--json",
+    ]));
+    for k in ["qdd", "force_stance", "force_other"] {
+        assert!(e[k].is_array(), "missing {k}");
+    }
+    // Against an independent output, the plain equations of motion of `biped eom` at the same
+    // state: their residual under the same torques is the contact's generalised force.
+    let plain = json(&biped(&[
+        "eom", "--model", "human6", "--q", &q, "--dq", &dq, "--json",
+    ]));
+    let d: Vec<Vec<f64>> = serde_json::from_value(plain["mass_matrix"].clone()).unwrap();
+    let c: Vec<Vec<f64>> = serde_json::from_value(plain["coriolis"].clone()).unwrap();
+    let g: Vec<f64> = serde_json::from_value(plain["gravity"].clone()).unwrap();
+    let qdd: Vec<f64> = serde_json::from_value(e["qdd"].clone()).unwrap();
+    let dqv: Vec<f64> = dq.split(',').map(|x| x.parse().unwrap()).collect();
+    let u = [0.0, 10.0, -5.0, 20.0, 0.0, -30.0];
+    // Row 0 of D q̈ + C q̇ + G − Γ is the generalised force of the other foot's contact force
+    // on the unactuated coordinate: not zero in double support, zero in single support.
+    let residual: Vec<f64> = (0..6)
+        .map(|i| {
+            (0..6)
+                .map(|j| d[i][j] * qdd[j] + c[i][j] * dqv[j])
+                .sum::<f64>()
+                + g[i]
+                - u[i]
+        })
+        .collect();
+    // The whole body rolling on the stance foot (row 0) meets only the other foot's normal
+    // force, with the distance between the feet as its lever: r₀ = λ_n · (that distance), the
+    // step length at heel strike (about 0.6 m for these gaits).
+    let other = e["force_other"][1].as_f64().unwrap();
+    assert!(other > 1.0, "the other foot carries load: {other}");
+    let lever = (residual[0] / other).abs();
+    assert!((0.4..0.9).contains(&lever), "lever {lever} m");
+    let stance = e["force_stance"][1].as_f64().unwrap();
+    assert!(stance > 0.0 && stance.is_finite());
+}
+
+#[test]
+fn eom_double_support_refuses_other_models_and_a_wrong_torque_count() {
+    let out = biped(&[
+        "eom",
+        "--model",
+        "compass",
+        "--double-support",
+        "--q",
+        "0,0",
+        "--dq",
+        "0,0",
+    ]);
+    refused(&out, &["--double-support", "human6"]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = biped(&[
+        "eom",
+        "--model",
+        "human6",
+        "--double-support",
+        "--q",
+        "0.3,-0.5,-0.1,-0.5,0.3,0.3",
+        "--dq",
+        "1,-2,1,0,-1,0",
+        "--u",
+        "1,2",
+    ]);
+    refused(&out, &["`u`", "5"]);
+    let out = biped(&[
+        "eom",
+        "--model",
+        "human6",
+        "--q",
+        "0,0,0,0,0,0",
+        "--dq",
+        "0,0,0,0,0,0",
+        "--u",
+        "1,2,3,4,5",
+    ]);
+    refused(&out, &["--double-support"]);
+}
+
+#[test]
+fn gait_show_double_support_writes_the_ground_reaction_figure() {
+    let dir = temp_dir("grf-figure");
+    let out = biped(&[
+        "gait",
+        "show",
+        "--subject",
+        "slow",
+        "--double-support",
+        "--figure",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(dir.join("grf_slow.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("Dorschky") && svg.contains("Winter"));
+    assert!(dir.join("grf_slow.png").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
