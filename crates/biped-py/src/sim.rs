@@ -62,10 +62,21 @@ fn u64_arg(field: &str, v: &Bound<'_, PyAny>) -> PyResult<u64> {
     })
 }
 
-/// The periodic gait of `subject` (what `biped gait show --json` prints), with NumPy arrays.
+/// The periodic gait of `subject` (what `biped gait show --json` prints), with NumPy arrays;
+/// with `double_support`, the two-domain gait's file (`biped gait show --double-support
+/// --json`) as a dict.
 #[pyfunction]
-pub(crate) fn gait<'py>(py: Python<'py>, subject: &str) -> PyResult<Bound<'py, PyDict>> {
+#[pyo3(signature = (subject, double_support=false))]
+pub(crate) fn gait<'py>(
+    py: Python<'py>,
+    subject: &str,
+    double_support: bool,
+) -> PyResult<Bound<'py, PyAny>> {
     let s = crate::convert::subject(subject)?;
+    if double_support {
+        let f = biped_lab::double_support::show(s, None).map_err(lab_error)?;
+        return to_python(py, &f);
+    }
     let r = lab_gait::show(s, None).map_err(lab_error)?;
     let d = PyDict::new(py);
     d.set_item("subject", s.name())?;
@@ -100,6 +111,75 @@ pub(crate) fn gait<'py>(py: Python<'py>, subject: &str) -> PyResult<Bound<'py, P
     d.set_item("target_stride_period", r.target_stride_period)?;
     d.set_item("late_touchdown_normal", r.late_touchdown_normal)?;
     d.set_item("late_touchdown_shift", r.late_touchdown_shift)?;
+    Ok(d.into_any())
+}
+
+/// A periodic walk of the two-domain gait (`biped walk --double-support --json`), per step as
+/// NumPy arrays; with `record`, the trajectory with both feet's ground reactions.
+fn walk_double_support<'py>(
+    py: Python<'py>,
+    s: biped_model::Subject,
+    steps: usize,
+    record: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut traj = Vec::new();
+    let r = py
+        .detach(|| {
+            biped_lab::double_support::walk(
+                s,
+                steps,
+                biped_control::human::walk::WALK_TOLERANCE,
+                None,
+                record.then_some(&mut traj),
+            )
+        })
+        .map_err(lab_error)?;
+    let d = PyDict::new(py);
+    d.set_item("subject", s.name())?;
+    d.set_item("version", "periodic")?;
+    d.set_item("double_support", true)?;
+    d.set_item("steps_requested", steps)?;
+    d.set_item("periodic_step", r.periodic_step)?;
+    type Step = biped_lab::double_support::DoubleSupportStep;
+    let col = |f: fn(&Step) -> f64| PyArray1::from_iter(py, r.steps.iter().map(f));
+    d.set_item("duration", col(|x| x.duration))?;
+    d.set_item("double_support_duration", col(|x| x.double_support))?;
+    d.set_item("single_support_duration", col(|x| x.single_support))?;
+    d.set_item("advance", col(|x| x.advance))?;
+    d.set_item("speed", col(|x| x.speed))?;
+    d.set_item("outcome", to_python(py, &r.outcome)?)?;
+    d.set_item(
+        "completed",
+        matches!(r.outcome, biped_lab::double_support::DoubleSupportOutcome::Completed),
+    )?;
+    d.set_item("steps_completed", r.steps.len())?;
+    if record {
+        let (mut t, mut step, mut domain) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut q, mut dq, mut stance, mut other) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut start = 0.0;
+        for (k, samples) in traj.iter().enumerate() {
+            for smp in samples {
+                t.push(start + smp.t);
+                step.push(k as i64);
+                domain.push(biped_lab::double_support::domain_name(smp.domain));
+                q.extend(smp.q.iter().copied());
+                dq.extend(smp.dq.iter().copied());
+                stance.extend([smp.stance_force.x, smp.stance_force.y]);
+                other.extend([smp.other_force.x, smp.other_force.y]);
+            }
+            start += r.steps.get(k).map_or(0.0, |x| x.duration);
+        }
+        let shape = |v: Vec<f64>, w: usize| {
+            Array2::from_shape_vec((v.len() / w, w), v).map_err(|e| value_error(e.to_string()))
+        };
+        d.set_item("t", t.into_pyarray(py))?;
+        d.set_item("step", step.into_pyarray(py))?;
+        d.set_item("domain", PyList::new(py, domain)?)?;
+        d.set_item("q", shape(q, 6)?.into_pyarray(py))?;
+        d.set_item("dq", shape(dq, 6)?.into_pyarray(py))?;
+        d.set_item("force_stance", shape(stance, 2)?.into_pyarray(py))?;
+        d.set_item("force_other", shape(other, 2)?.into_pyarray(py))?;
+    }
     Ok(d)
 }
 
@@ -167,7 +247,7 @@ fn put_trajectory<'py>(
 
 /// A walk of `subject` (what `biped walk --json` prints), per step as NumPy arrays.
 #[pyfunction]
-#[pyo3(signature = (subject, version=None, seed=None, steps=100, walk=None, record=false, contact_checks=true, preset="adult"))]
+#[pyo3(signature = (subject, version=None, seed=None, steps=100, walk=None, record=false, contact_checks=true, preset="adult", double_support=false))]
 pub(crate) fn walk<'py>(
     py: Python<'py>,
     subject: &str,
@@ -178,6 +258,7 @@ pub(crate) fn walk<'py>(
     record: bool,
     contact_checks: bool,
     preset: &str,
+    double_support: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = crate::convert::subject(subject)?;
     let preset = self::preset(preset)?;
@@ -185,6 +266,20 @@ pub(crate) fn walk<'py>(
         .map(self::version)
         .transpose()?
         .unwrap_or(Version::Periodic);
+    if double_support {
+        if !v.is_periodic() {
+            return Err(value_error(format!(
+                "`double_support`: walks the periodic gait only (`version` = \"periodic\" or 0), got version {}",
+                v.number()
+            )));
+        }
+        let steps = if record {
+            count("steps", steps, 1, MAX_RECORDED_STEPS)?
+        } else {
+            count("steps", steps, 1, limits::MAX_WALK_STEPS)?
+        };
+        return walk_double_support(py, s, steps, record);
+    }
     let seed = seed
         .map(|x| u64_arg("seed", x))
         .transpose()?

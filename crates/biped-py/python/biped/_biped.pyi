@@ -5,7 +5,7 @@ many, shape ``(n, N)`` (one per row), and return unbatched or batched results ac
 Bad input raises ``ValueError`` with the field named and the allowed range.
 """
 
-from typing import Any, Literal, Optional, Sequence, TypedDict, Union, final
+from typing import Any, Literal, Optional, Sequence, TypedDict, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -109,10 +109,19 @@ class _Gait(TypedDict):
     late_touchdown_normal: Optional[float]
     late_touchdown_shift: float
 
-def gait(subject: _SubjectName) -> _Gait:
+@overload
+def gait(subject: _SubjectName, double_support: Literal[False] = False) -> _Gait:
     """The subject's designed periodic gait (``biped gait show``): T* (``t_star``), the
     post-impact fixed point, the Bézier coefficients ``alpha`` (5 outputs × M+1), the restricted
     and the full-order Poincaré eigenvalues."""
+
+@overload
+def gait(subject: _SubjectName, double_support: Literal[True]) -> dict[str, Any]:
+    """The subject's two-domain gait with a finite double support (``biped gait show
+    --double-support --json``, docs/double-support.md): its file as a dict, with
+    ``double_support_fraction``, ``toe_off_percent``, ``grf_peak_per_leg_bw``,
+    ``grf_valley_per_leg_bw``, ``grf_peak_total_bw``, ``fit_rms_deg``, ``ankle_fit_rms_deg``,
+    ``restricted_eigenvalue`` and each domain's motion."""
 
 def walk(
     subject: _SubjectName,
@@ -123,6 +132,7 @@ def walk(
     record: bool = False,
     contact_checks: bool = True,
     preset: _PresetName = "adult",
+    double_support: bool = False,
 ) -> dict[str, Any]:
     """A walk (``biped walk --json``): per step ``duration``, ``length``, ``speed``,
     ``s_plus``, ``s_minus``, ``energy_margin`` (arrays), ``outcome``, ``completed``, ``steps_completed``; for
@@ -131,7 +141,12 @@ def walk(
     ``swing_height``. Defaults: version ``periodic``, seed 2016, walk 0; ``seed``, ``walk``
     (with the subject, the random stream: simulation ``walk`` of a study) and
     ``contact_checks`` apply to versions 1–3. ``preset`` (``"paper"`` or ``"adult"``, the
-    default) chooses the gait, variability model and walk settings (docs/presets.md)."""
+    default) chooses the gait, variability model and walk settings (docs/presets.md).
+    With ``double_support=True`` (periodic only) the two-domain gait walks (``biped walk
+    --double-support``): per step ``duration``, ``double_support_duration``,
+    ``single_support_duration``, ``advance``, ``speed``; with ``record=True`` the trajectory
+    ``t``, ``step``, ``domain``, ``q``, ``dq`` and both feet's forces ``force_stance``,
+    ``force_other`` ([tangential, normal] in N, shape ``(samples, 2)``)."""
 
 def table1(
     sims: int = 10,
