@@ -150,12 +150,16 @@ fn walk_double_support<'py>(
     d.set_item("outcome", to_python(py, &r.outcome)?)?;
     d.set_item(
         "completed",
-        matches!(r.outcome, biped_lab::double_support::DoubleSupportOutcome::Completed),
+        matches!(
+            r.outcome,
+            biped_lab::double_support::DoubleSupportOutcome::Completed
+        ),
     )?;
     d.set_item("steps_completed", r.steps.len())?;
     if record {
         let (mut t, mut step, mut domain) = (Vec::new(), Vec::new(), Vec::new());
-        let (mut q, mut dq, mut stance, mut other) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut q, mut dq, mut stance, mut other) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let mut start = 0.0;
         for (k, samples) in traj.iter().enumerate() {
             for smp in samples {

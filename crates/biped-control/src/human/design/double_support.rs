@@ -73,6 +73,10 @@ pub struct DoubleSupportSettings {
     pub max_leg_force: f64,
     /// Largest total vertical force \[BW\] (1.45, under the 1.5).
     pub max_total_force: f64,
+    /// Smallest stance force in mid-stance, the valley between the humps \[BW\] (0.62, above
+    /// the 0.6; adults 0.72–0.79).
+    #[serde(default = "default_min_valley")]
+    pub min_valley: f64,
     /// The trailing normal force at the nominal lift-off per unit, as a fraction of body
     /// weight (0.0005: about 0.4 N, so that lift-off is at σ = 1 to 1e-5 s).
     pub lift_off_scale: f64,
@@ -80,6 +84,10 @@ pub struct DoubleSupportSettings {
     pub min_lift_off_acceleration: f64,
     /// The double support's gains (the hip-velocity gain k_v is the hypothesis test's knob).
     pub gains: DoubleSupportGains,
+}
+
+fn default_min_valley() -> f64 {
+    0.62
 }
 
 impl Default for DoubleSupportSettings {
@@ -90,6 +98,7 @@ impl Default for DoubleSupportSettings {
             grf_scale: 1.0,
             max_leg_force: 1.2,
             max_total_force: 1.45,
+            min_valley: default_min_valley(),
             lift_off_scale: 0.0005,
             min_lift_off_acceleration: 0.5,
             gains: DoubleSupportGains::default(),
@@ -618,10 +627,10 @@ impl<'a> TwoDomainProblem<'a> {
     /// Number of residuals.
     pub fn residual_len(&self) -> usize {
         let n = DS_SAMPLES + SS_SAMPLES;
-        // fit 6, torque 5, contact 4 (normal, friction, other normal, clearance), GRF 2,
+        // fit 6, torque 5, contact 5 (normal, valley, friction, other normal, clearance), GRF 2,
         // peak 2 per sample; speed, period, fraction, lift-off force, lift-off acceleration,
         // impulses 3 (leading normal, trailing normal, trailing friction).
-        n * (6 + 5 + 4 + 2 + 2) + 9
+        n * (6 + 5 + 5 + 2 + 2) + 9
     }
 
     /// The residuals of variables `x`.
@@ -669,6 +678,13 @@ impl<'a> TwoDomainProblem<'a> {
             }
             let (lead, other) = (smp.stance_force, smp.other_force);
             push((st.min_normal_fraction * weight - lead.y).max(0.0) / (NORMAL_SCALE * weight));
+            // Mid-stance: the valley between the two humps no lower than the adults'.
+            let s_ss = (smp.t - gait.double_support_duration) / gait.single_support_duration;
+            push(if !smp.double_support && (0.2..=0.8).contains(&s_ss) {
+                (ds.min_valley * weight - lead.y).max(0.0) / (NORMAL_SCALE * weight)
+            } else {
+                0.0
+            });
             let total = lead + other;
             let ratio = if total.y > 0.0 {
                 total.x.abs() / total.y
