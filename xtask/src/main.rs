@@ -2,7 +2,8 @@
 //!
 //! * `codegen [--check]`: derive the equations of motion of every model symbolically and write
 //!   `crates/biped-model/src/generated/`; with `--check`, fail if the committed files are stale.
-//! * `design-gaits`: design the three subjects' periodic gaits and write `fixtures/gaits/`
+//! * `design-gaits`: design the three subjects' periodic gaits, single-support and two-domain,
+//!   and write `fixtures/gaits/`
 //!   (runs `biped gait design` in release mode, so the xtask itself stays dependency-free).
 //! * `reproduce-table-1 [ARGS]`: the paper's Table I study (`biped table1 --preset paper`,
 //!   docs/presets.md; `--preset adult` among ARGS runs the default preset instead).
@@ -34,7 +35,20 @@ fn main() -> ExitCode {
     match args.as_slice() {
         ["codegen"] => codegen_cmd(false),
         ["codegen", "--check"] => codegen_cmd(true),
-        ["design-gaits"] => run_biped(&["gait", "design", "--out", "fixtures/gaits"]),
+        ["design-gaits"] => {
+            // The single-support gaits, then the two-domain ones (fixtures/gaits/double_support/).
+            let single = run_biped(&["gait", "design", "--out", "fixtures/gaits"]);
+            if single != ExitCode::SUCCESS {
+                return single;
+            }
+            run_biped(&[
+                "gait",
+                "design",
+                "--double-support",
+                "--out",
+                "fixtures/gaits",
+            ])
+        }
         ["reproduce-table-1", rest @ ..] => {
             let mut args = vec!["table1"];
             args.extend_from_slice(rest);
