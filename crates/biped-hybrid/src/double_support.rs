@@ -13,10 +13,7 @@
 
 use crate::domain::{Crossing, Domain, Evaluation, Witness};
 use crate::integrator::{Direction, EventSpec};
-use crate::step::{
-    SCREEN_MARGIN_HIP_HEIGHT, SCREEN_MARGIN_HIP_VELOCITY, StepFailure, StepOptions, WalkingDomain,
-    split,
-};
+use crate::step::{StepFailure, StepOptions, WalkingDomain, split};
 use biped_model::Model;
 use nalgebra::{SVector, Vector2};
 
@@ -188,6 +185,7 @@ const WITNESSES: usize = 7;
 
 fn witness_table() -> [Witness<WalkingDomain, StepFailure>; WITNESSES] {
     let falling = EventSpec::terminal(Direction::Falling);
+    let hip = crate::step::hip_witnesses();
     [
         // Contact forces cost a dynamics evaluation and cross once in a double support.
         Witness {
@@ -197,16 +195,8 @@ fn witness_table() -> [Witness<WalkingDomain, StepFailure>; WITNESSES] {
                 next: Some(WalkingDomain::SingleSupport),
             },
         },
-        Witness {
-            name: "hip too low",
-            spec: falling.screened_within(SCREEN_MARGIN_HIP_HEIGHT),
-            crossing: Crossing::Failure(|t| StepFailure::HipTooLow { t }),
-        },
-        Witness {
-            name: "hip moving backwards",
-            spec: falling.screened_within(SCREEN_MARGIN_HIP_VELOCITY),
-            crossing: Crossing::Failure(|t| StepFailure::FellBackwards { t }),
-        },
+        hip[0],
+        hip[1],
         Witness {
             name: "leading foot unloaded",
             spec: falling.endpoints_only(),

@@ -364,6 +364,7 @@ const SLIP: usize = 4;
 
 fn witness_table(closes_cycle: Option<WalkingDomain>) -> [Witness<WalkingDomain, StepFailure>; 5] {
     let falling = EventSpec::terminal(Direction::Falling);
+    let hip = hip_witnesses();
     [
         Witness {
             name: "touchdown",
@@ -372,16 +373,8 @@ fn witness_table(closes_cycle: Option<WalkingDomain>) -> [Witness<WalkingDomain,
                 .screened_within(SCREEN_MARGIN_GUARD),
             crossing: Crossing::Transition { next: closes_cycle },
         },
-        Witness {
-            name: "hip too low",
-            spec: falling.screened_within(SCREEN_MARGIN_HIP_HEIGHT),
-            crossing: Crossing::Failure(|t| StepFailure::HipTooLow { t }),
-        },
-        Witness {
-            name: "hip moving backwards",
-            spec: falling.screened_within(SCREEN_MARGIN_HIP_VELOCITY),
-            crossing: Crossing::Failure(|t| StepFailure::FellBackwards { t }),
-        },
+        hip[0],
+        hip[1],
         // Contact forces cost a full dynamics evaluation and cannot cross twice in a step.
         Witness {
             name: "stance foot unloaded",
@@ -392,6 +385,23 @@ fn witness_table(closes_cycle: Option<WalkingDomain>) -> [Witness<WalkingDomain,
             name: "stance foot slipping",
             spec: falling.endpoints_only(),
             crossing: Crossing::Failure(|t| StepFailure::StanceSlip { t }),
+        },
+    ]
+}
+
+/// The falls every walking domain watches for: the hip too low, the hip moving backwards.
+pub(crate) fn hip_witnesses() -> [Witness<WalkingDomain, StepFailure>; 2] {
+    let falling = EventSpec::terminal(Direction::Falling);
+    [
+        Witness {
+            name: "hip too low",
+            spec: falling.screened_within(SCREEN_MARGIN_HIP_HEIGHT),
+            crossing: Crossing::Failure(|t| StepFailure::HipTooLow { t }),
+        },
+        Witness {
+            name: "hip moving backwards",
+            spec: falling.screened_within(SCREEN_MARGIN_HIP_VELOCITY),
+            crossing: Crossing::Failure(|t| StepFailure::FellBackwards { t }),
         },
     ]
 }

@@ -376,27 +376,18 @@ pub fn zero_dynamics<
 ) -> Result<ZeroDynamicsMap<N, NU, K>, GaitError> {
     let (shape, q_minus, dq_minus_unit, q_plus, dq_plus_unit, delta) =
         complete(model, actuators, shape, guess)?;
-    let (points, coeff, phi_s, psi_s) = surface_tables(model, actuators, &shape, &q_plus)?;
-    let n = ZERO_DYNAMICS_STEPS;
-    Ok(ZeroDynamicsMap {
+    let tables = surface_tables(model, actuators, &shape, &q_plus)?;
+    Ok(ZeroDynamicsMap::of(
         shape,
-        q_minus,
-        dq_minus_unit,
-        q_plus,
-        dq_plus_unit,
+        (q_plus, dq_plus_unit),
+        (q_minus, dq_minus_unit),
         delta,
-        phi: phi_s[n],
-        psi: psi_s[n],
-        points,
-        coeff,
-        phi_s,
-        psi_s,
-    })
+        tables,
+    ))
 }
 
 /// The surface points and the zero dynamics' coefficient tables of a completed shape: the
 /// points on a grid with midpoints, (a₁, a₂) there, and Φ(s), Ψ(s) on the grid.
-#[allow(clippy::type_complexity)]
 fn surface_tables<
     M: Model<N, NE>,
     const N: usize,
@@ -408,7 +399,7 @@ fn surface_tables<
     actuators: &Actuators<N, NU, NU>,
     shape: &GaitShape<N, NU, K>,
     start_guess: &SVector<f64, N>,
-) -> Result<(Vec<SurfacePoint<N>>, Vec<(f64, f64)>, Vec<f64>, Vec<f64>), GaitError> {
+) -> Result<SurfaceTables<N>, GaitError> {
     // Coefficients a₁(s), a₂(s) of s̈ = a₁ ṡ² + a₂ on a grid with midpoints (RK4).
     let n = ZERO_DYNAMICS_STEPS;
     let h = 1.0 / n as f64;
@@ -466,26 +457,47 @@ pub fn zero_dynamics_of_completed<
     shape: &GaitShape<N, NU, K>,
     start_guess: &SVector<f64, N>,
 ) -> Result<ZeroDynamicsMap<N, NU, K>, GaitError> {
-    let (points, coeff, phi_s, psi_s) = surface_tables(model, actuators, shape, start_guess)?;
-    let n = ZERO_DYNAMICS_STEPS;
-    let (first, last) = (points[0], points[2 * n]);
-    Ok(ZeroDynamicsMap {
-        shape: *shape,
-        q_minus: last.q,
-        dq_minus_unit: last.dq_ds,
-        q_plus: first.q,
-        dq_plus_unit: first.dq_ds,
-        delta: 1.0,
-        phi: phi_s[n],
-        psi: psi_s[n],
-        points,
-        coeff,
-        phi_s,
-        psi_s,
-    })
+    let tables = surface_tables(model, actuators, shape, start_guess)?;
+    let points = &tables.0;
+    let (first, last) = (points[0], points[2 * ZERO_DYNAMICS_STEPS]);
+    Ok(ZeroDynamicsMap::of(
+        *shape,
+        (first.q, first.dq_ds),
+        (last.q, last.dq_ds),
+        1.0,
+        tables,
+    ))
 }
 
+/// A surface's points, the coefficients (a₁, a₂) there, Φ(s) and Ψ(s) ([`surface_tables`]).
+type SurfaceTables<const N: usize> = (Vec<SurfacePoint<N>>, Vec<(f64, f64)>, Vec<f64>, Vec<f64>);
+
 impl<const N: usize, const NU: usize, const K: usize> ZeroDynamicsMap<N, NU, K> {
+    /// The map of `shape` with its start (s = 0) and end (s = 1) for ṡ = 1, δ and its tables.
+    fn of(
+        shape: GaitShape<N, NU, K>,
+        (q_plus, dq_plus_unit): (SVector<f64, N>, SVector<f64, N>),
+        (q_minus, dq_minus_unit): (SVector<f64, N>, SVector<f64, N>),
+        delta: f64,
+        (points, coeff, phi_s, psi_s): SurfaceTables<N>,
+    ) -> Self {
+        let n = ZERO_DYNAMICS_STEPS;
+        ZeroDynamicsMap {
+            shape,
+            q_minus,
+            dq_minus_unit,
+            q_plus,
+            dq_plus_unit,
+            delta,
+            phi: phi_s[n],
+            psi: psi_s[n],
+            points,
+            coeff,
+            phi_s,
+            psi_s,
+        }
+    }
+
     /// q̈ on the surface at s = 0 for ṡ² = `z`: q_d′ s̈ + q_d″ ṡ², s̈ = a₁ z + a₂.
     pub fn start_acceleration(&self, z: f64) -> SVector<f64, N> {
         let (p, (a1, a2)) = (&self.points[0], self.coeff[0]);
