@@ -263,9 +263,10 @@ impl<'m, M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize
 
     fn contact_values(&self, forces: Option<&ContactForces>, out: &mut [f64]) {
         let mu = self.opts.friction;
+        // A failing closed loop gives NaN here; the integration then stops with an error.
         let Some(f) = forces else {
-            for v in &mut out[LIFT_OFF..] {
-                *v = f64::NAN;
+            for i in [LIFT_OFF, LEAD_UNLOADED, LEAD_SLIP, TRAIL_SLIP] {
+                out[i] = f64::NAN;
             }
             return;
         };
