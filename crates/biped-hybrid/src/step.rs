@@ -335,6 +335,16 @@ pub enum WalkingDomain {
     DoubleSupport,
 }
 
+impl WalkingDomain {
+    /// The domain's name in records (snake_case).
+    pub fn name(self) -> &'static str {
+        match self {
+            WalkingDomain::SingleSupport => "single_support",
+            WalkingDomain::DoubleSupport => "double_support",
+        }
+    }
+}
+
 /// How far from zero the sampled witnesses must stay for a step's interior samples to be taken
 /// on the integrator's cubic interpolant ([`EventSpec::screen_margin`]; nearer, the step is
 /// sampled on DOP853's dense output). Measured errors of the cubic in the human walks, largest

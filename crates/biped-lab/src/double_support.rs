@@ -13,7 +13,7 @@ use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
 use biped_control::human::reference::{DORSCHKY_P01_CSV, MeanSdTable, WINTER_CSV};
 use biped_control::human::two_domain::CycleSample;
 use biped_control::human::walk::FallDirection;
-use biped_hybrid::step::{FailureKind, StepOptions, WalkingDomain};
+use biped_hybrid::step::{FailureKind, StepOptions};
 use biped_model::{AnyModel, Model, Subject};
 use biped_plot::{Axis, Figure, Fill, Key, Legend, Panel, Stroke, TickFormat};
 use serde::Serialize;
@@ -356,12 +356,4 @@ pub fn grf_figure(
         reason: e.to_string(),
     })?;
     figures.write(dir, stem, &figure.to_svg())
-}
-
-/// The domain a sample is in, for records.
-pub fn domain_name(d: WalkingDomain) -> &'static str {
-    match d {
-        WalkingDomain::DoubleSupport => "double_support",
-        WalkingDomain::SingleSupport => "single_support",
-    }
 }

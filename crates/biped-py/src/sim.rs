@@ -165,7 +165,7 @@ fn walk_double_support<'py>(
             for smp in samples {
                 t.push(start + smp.t);
                 step.push(k as i64);
-                domain.push(biped_lab::double_support::domain_name(smp.domain));
+                domain.push(smp.domain.name());
                 q.extend(smp.q.iter().copied());
                 dq.extend(smp.dq.iter().copied());
                 stance.extend([smp.stance_force.x, smp.stance_force.y]);

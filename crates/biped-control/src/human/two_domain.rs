@@ -119,33 +119,67 @@ impl DoubleSupportGait {
     /// Walk `steps` steps from the fixed point; a failure ends the walk and is reported with
     /// the steps before it.
     pub fn walk(&self, steps: usize, opts: &StepOptions) -> TwoDomainWalk {
+        self.walk_with(steps, opts, None).0
+    }
+
+    /// [`Self::walk`], each step sampled at `samples` equal times as [`Self::sample_cycle`]
+    /// does: the trajectories with each foot's ground reaction.
+    pub fn walk_recorded(
+        &self,
+        steps: usize,
+        opts: &StepOptions,
+        samples: usize,
+    ) -> (TwoDomainWalk, Vec<Vec<CycleSample>>) {
+        self.walk_with(steps, opts, Some(samples))
+    }
+
+    /// The walk loop: each step starts where the last ended, in the domain its heel strike
+    /// leads to, integrating with the last step's first step size; sampled when `samples` is
+    /// given.
+    fn walk_with(
+        &self,
+        steps: usize,
+        opts: &StepOptions,
+        samples: Option<usize>,
+    ) -> (TwoDomainWalk, Vec<Vec<CycleSample>>) {
         let mut cycle = self.cycle(*opts);
         let mut opts = *opts;
         let (mut q, mut dq) = (self.q_plus, self.dq_plus);
         let mut start = WalkingDomain::DoubleSupport;
         let mut done = Vec::with_capacity(steps);
+        let mut recorded = Vec::new();
         for _ in 0..steps {
-            match walking_step::<_, _, _, 6, 8, 12>(&mut cycle, start, &q, &dq, &opts, None) {
-                Ok(step) => {
+            let result = match samples {
+                Some(n) => self
+                    .recorded_step(&mut cycle, start, &q, &dq, &opts, n)
+                    .map(|(step, trajectory)| (step, Some(trajectory))),
+                None => walking_step::<_, _, _, 6, 8, 12>(&mut cycle, start, &q, &dq, &opts, None)
+                    .map(|step| (step, None)),
+            };
+            match result {
+                Ok((step, trajectory)) => {
                     (q, dq) = step.next_state();
                     start = step.next_domain();
                     if step.first_step_size > 0.0 {
                         opts.integrator.h_initial = Some(step.first_step_size);
                     }
                     done.push(step);
+                    recorded.extend(trajectory);
                 }
                 Err(failure) => {
-                    return TwoDomainWalk {
+                    let walk = TwoDomainWalk {
                         steps: done,
                         failure: Some(failure),
                     };
+                    return (walk, recorded);
                 }
             }
         }
-        TwoDomainWalk {
+        let walk = TwoDomainWalk {
             steps: done,
             failure: None,
-        }
+        };
+        (walk, recorded)
     }
 
     /// The cycle from the fixed point sampled at `samples` equal times over the step
@@ -164,47 +198,6 @@ impl DoubleSupportGait {
             opts,
             samples,
         )
-    }
-
-    /// [`Self::walk`], each step sampled at `samples` equal times as [`Self::sample_cycle`]
-    /// does: the trajectories with each foot's ground reaction.
-    pub fn walk_recorded(
-        &self,
-        steps: usize,
-        opts: &StepOptions,
-        samples: usize,
-    ) -> (TwoDomainWalk, Vec<Vec<CycleSample>>) {
-        let mut cycle = self.cycle(*opts);
-        let mut opts = *opts;
-        let (mut q, mut dq) = (self.q_plus, self.dq_plus);
-        let mut start = WalkingDomain::DoubleSupport;
-        let mut done = Vec::with_capacity(steps);
-        let mut recorded = Vec::with_capacity(steps);
-        for _ in 0..steps {
-            match self.recorded_step(&mut cycle, start, &q, &dq, &opts, samples) {
-                Ok((step, trajectory)) => {
-                    (q, dq) = step.next_state();
-                    start = step.next_domain();
-                    if step.first_step_size > 0.0 {
-                        opts.integrator.h_initial = Some(step.first_step_size);
-                    }
-                    done.push(step);
-                    recorded.push(trajectory);
-                }
-                Err(failure) => {
-                    let walk = TwoDomainWalk {
-                        steps: done,
-                        failure: Some(failure),
-                    };
-                    return (walk, recorded);
-                }
-            }
-        }
-        let walk = TwoDomainWalk {
-            steps: done,
-            failure: None,
-        };
-        (walk, recorded)
     }
 
     /// One cycle from (q, q̇) in `start`, sampled at `samples` equal times.

@@ -543,11 +543,15 @@ impl<'a> TwoDomainProblem<'a> {
         let v_plus = theta_dot_unit * ds_minus;
         double.speed = [v_plus, v_lo];
         // The double support's duration: ∫ Δθ dσ / v(σ) for the linear v.
-        let t_ds = if (v_lo - v_plus).abs() > 1e-9 * v_plus {
-            span_ds * (v_lo / v_plus).ln() / (v_lo - v_plus)
-        } else {
-            span_ds / v_plus
+        // Time to reach σ at speed v(σ) on the linear profile: ∫ Δθ dσ / v(σ).
+        let time_at = |sigma: f64, v: f64| {
+            if (v_lo - v_plus).abs() > 1e-9 * v_plus {
+                span_ds * (v / v_plus).ln() / (v_lo - v_plus)
+            } else {
+                sigma * span_ds / v_plus
+            }
         };
+        let t_ds = time_at(1.0, v_lo);
         // Samples: the double support's grid by the controller at its nominal states.
         let controller = DoubleSupportController::new(model, double, self.double.gains);
         let mut samples = Vec::with_capacity(DS_SAMPLES + SS_SAMPLES);
@@ -556,11 +560,7 @@ impl<'a> TwoDomainProblem<'a> {
             let p = &path[i * DS_GRID / (DS_SAMPLES - 1)];
             let (v, _) = double.commanded_speed(sigma);
             let dq = p.dq * (v / span_ds);
-            let t = if (v_lo - v_plus).abs() > 1e-9 * v_plus {
-                span_ds * (v / v_plus).ln() / (v_lo - v_plus)
-            } else {
-                sigma * span_ds / v_plus
-            };
+            let t = time_at(sigma, v);
             let state = controller
                 .evaluate::<6, 8, 5>(&p.q, &dq)
                 .map_err(|_| TwoDomainError::Infeasible("double-support controller"))?;
