@@ -285,6 +285,11 @@ pub(crate) struct Table1 {
     /// reproduce-table-1` does; docs/presets.md). Not with --shard.
     #[arg(long)]
     pub(crate) compare_presets: bool,
+    /// Walk the two-domain gaits, with a finite double support (`fixtures/gaits/double_support/`,
+    /// the preset's variability models and walk settings; docs/double-support.md). Fig. 2 is
+    /// then not drawn (it is of the single-support model).
+    #[arg(long)]
+    pub(crate) double_support: bool,
     #[command(flatten)]
     pub(crate) walk: WalkFlags,
     #[command(flatten)]
@@ -367,8 +372,8 @@ pub(crate) struct Walk {
     /// Folder of the gait fixtures (default: the preset's, `fixtures/gaits` for adult).
     #[arg(long)]
     pub(crate) gaits: Option<PathBuf>,
-    /// Walk the two-domain gait with a finite double support (periodic only;
-    /// docs/double-support.md).
+    /// Walk the two-domain gait with a finite double support (`fixtures/gaits/double_support/`;
+    /// the periodic gait, or a variability version; docs/double-support.md).
     #[arg(long)]
     pub(crate) double_support: bool,
     #[command(flatten)]

@@ -273,6 +273,7 @@ fn table1(a: Table1) -> Result<(), LabError> {
         tolerance: a.tolerance.tolerance,
         preset: a.walk.preset,
         step_duration_multiple: None,
+        double_support: a.double_support,
     };
     spec.validate()?;
     let threads = limits::count("threads", a.threads.threads, 0, limits::MAX_THREADS)?;
@@ -374,13 +375,29 @@ fn walk(a: Walk) -> Result<(), LabError> {
     let steps = limits::count("steps", a.steps, 1, limits::MAX_WALK_STEPS)?;
     let tolerance = limits::tolerance("tolerance", a.tolerance.tolerance)?;
     let preset = a.walk.preset;
-    if a.double_support {
-        if a.version != Version::Periodic {
-            return Err(LabError::Usage(format!(
-                "`--double-support` walks the periodic gait; `--version {}` with double support is the next issue's",
-                a.version
-            )));
+    if a.double_support && a.version != Version::Periodic {
+        if a.gaits.is_some() {
+            return Err(LabError::Usage(
+                "`--gaits` with `--double-support --version`: the variability walks use the bundled two-domain gaits".into(),
+            ));
         }
+        let settings = biped_variability::walk::WalkSettings {
+            contact_checks: !a.walk.no_contact_checks,
+            tolerance,
+            ..Default::default()
+        };
+        let r = biped_lab::gait::walk_variable_double_support(
+            a.subject,
+            a.version,
+            steps,
+            a.draws.seed,
+            a.draws.sim,
+            &settings,
+            preset,
+        )?;
+        return show(&a.json, &Walked::Variable(r), render::walk);
+    }
+    if a.double_support {
         let r =
             biped_lab::double_support::walk(a.subject, steps, tolerance, a.gaits.as_deref(), None)?;
         return show(&a.json, &r, render::walk_double_support);

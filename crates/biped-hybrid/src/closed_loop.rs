@@ -40,6 +40,10 @@ pub trait ClosedLoop<const N: usize> {
     /// continuation of the piece that holds q until the next call; `None`: the step is over,
     /// evaluate piece by piece again (docs/benchmarks.md). Default: ignored.
     fn start_segment(&mut self, _q: Option<&SVector<f64, N>>) {}
+
+    /// Its domain is entered at (q, q̇) ([`crate::domain::Domain::enter`]): plan the motion
+    /// from there (a per-domain variability draw). Default: nothing.
+    fn enter(&mut self, _q: &SVector<f64, N>, _dq: &SVector<f64, N>) {}
 }
 
 impl<L: ClosedLoop<N> + ?Sized, const N: usize> ClosedLoop<N> for &mut L {
@@ -59,6 +63,9 @@ impl<L: ClosedLoop<N> + ?Sized, const N: usize> ClosedLoop<N> for &mut L {
     }
     fn start_segment(&mut self, q: Option<&SVector<f64, N>>) {
         (**self).start_segment(q)
+    }
+    fn enter(&mut self, q: &SVector<f64, N>, dq: &SVector<f64, N>) {
+        (**self).enter(q, dq)
     }
 }
 

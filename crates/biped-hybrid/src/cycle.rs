@@ -209,6 +209,7 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
     let mut integrator = first;
     for count in 0..MAX_SEGMENTS {
         let domain = cycle.domain(label);
+        domain.enter(t, &x);
         domain.check_entry(t, &x)?;
         let (entry, entry_t) = (x, t);
         // The integration restarts at each breakpoint, so that no integration step straddles

@@ -146,6 +146,10 @@ pub trait Domain<const D: usize> {
         out: &mut [f64],
     ) -> f64;
 
+    /// The domain is entered at (t, x), before [`Domain::check_entry`]: a closed loop that
+    /// plans per domain (a variability draw from the entry state) plans here. Default: nothing.
+    fn enter(&mut self, _t: f64, _x: &SVector<f64, D>) {}
+
     /// Checks at the domain's entry, before the integration (a witness only sees crossings
     /// inside the domain). Default: none.
     fn check_entry(&self, _t: f64, _x: &SVector<f64, D>) -> Result<(), Self::Failure> {

@@ -66,6 +66,10 @@ pub trait ConstrainedLoop<const N: usize> {
     fn progress(&self, _q: &SVector<f64, N>) -> f64 {
         0.0
     }
+
+    /// Double support is entered at (q, q̇) (a heel strike): plan the motion from there (a
+    /// per-domain variability draw). Default: nothing.
+    fn enter(&mut self, _q: &SVector<f64, N>, _dq: &SVector<f64, N>) {}
 }
 
 impl<L: ConstrainedLoop<N> + ?Sized, const N: usize> ConstrainedLoop<N> for &mut L {
@@ -94,6 +98,9 @@ impl<L: ConstrainedLoop<N> + ?Sized, const N: usize> ConstrainedLoop<N> for &mut
     }
     fn progress(&self, q: &SVector<f64, N>) -> f64 {
         (**self).progress(q)
+    }
+    fn enter(&mut self, q: &SVector<f64, N>, dq: &SVector<f64, N>) {
+        (**self).enter(q, dq)
     }
 }
 
@@ -271,6 +278,14 @@ impl<'m, M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize
             return;
         };
         out[LIFT_OFF] = f.trailing.y;
+        // Without contact checks only the lift-off (a transition, not a check) is watched, as
+        // single support then watches no contact force (StepOptions::check_ground_reaction).
+        if !self.opts.check_ground_reaction {
+            for i in [LEAD_UNLOADED, LEAD_SLIP, TRAIL_SLIP] {
+                out[i] = 1.0;
+            }
+            return;
+        }
         out[LEAD_UNLOADED] = f.leading.y;
         out[LEAD_SLIP] = mu * f.leading.y - f.leading.x.abs();
         // The ratio, not μN − |F_t|: the trailing normal force falls to zero at lift-off, where
@@ -348,6 +363,11 @@ impl<M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize, co
             Evaluation::Sampled => {}
         }
         0.0
+    }
+
+    fn enter(&mut self, _t: f64, x: &SVector<f64, D>) {
+        let (q, dq) = split::<N, D>(x);
+        self.closed_loop.enter(&q, &dq);
     }
 
     fn check_entry(&self, t: f64, x: &SVector<f64, D>) -> Result<(), StepFailure> {

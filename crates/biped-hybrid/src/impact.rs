@@ -234,10 +234,13 @@ impl<const N: usize> TwoFootImpact<N> {
 /// heel strike with both feet kept down generically pulls the trailing foot a little (its
 /// normal impulse is a few per cent of the leading one's, negative; docs/hybrid.md, "Double
 /// support"), while that foot carries most of the body's weight. A pull smaller than the body
-/// weight times this time is absorbed by that load within it (a real foot's contact is
-/// compliant over milliseconds), so the foot stays down; a larger pull lifts it (the classical
-/// impact).
-pub const TRAILING_PULL_TIME: f64 = 1e-3;
+/// weight times this time is absorbed by that load within it (a real heel strike is spread
+/// over the 10–20 ms of the heel pad's compression, the adults' heel-strike transient), so the
+/// foot stays down; a larger pull lifts it (the classical impact). 10 ms, the short end: at
+/// 1 ms a touchdown had to graze the ground (its descent 0.05 m per unit s), and a 1 mm lift
+/// of the swing foot by the variability delayed it by 2 % of the step
+/// (docs/double-support.md, "Variability").
+pub const TRAILING_PULL_TIME: f64 = 1e-2;
 
 /// The largest pull on the trailing foot at heel strike that leaves it down \[N·s\]:
 /// body weight × [`TRAILING_PULL_TIME`].

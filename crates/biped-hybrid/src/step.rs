@@ -562,6 +562,11 @@ impl<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D
         self.closed_loop.breakpoint_phase_at(&q, &hip)
     }
 
+    fn enter(&mut self, _t: f64, x: &SVector<f64, D>) {
+        let (q, dq) = split::<N, D>(x);
+        self.closed_loop.enter(&q, &dq);
+    }
+
     fn check_entry(&self, t: f64, x: &SVector<f64, D>) -> Result<(), StepFailure> {
         // The backwards witness catches the hip's forward velocity falling through zero; a step
         // that starts moving backwards has already failed. Likewise the contact limits.

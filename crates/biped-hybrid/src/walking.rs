@@ -52,6 +52,9 @@ impl<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D
     ) -> f64 {
         self.0.witness_values(t, x, evaluation, out)
     }
+    fn enter(&mut self, t: f64, x: &SVector<f64, D>) {
+        Domain::<D>::enter(&mut self.0, t, x)
+    }
     fn check_entry(&self, t: f64, x: &SVector<f64, D>) -> Result<(), StepFailure> {
         self.0.check_entry(t, x)
     }

@@ -11,7 +11,7 @@ use biped_control::human::design::double_support::{
 };
 use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
 use biped_control::human::reference::{DORSCHKY_P01_CSV, MeanSdTable, WINTER_CSV};
-use biped_control::human::two_domain::CycleSample;
+use biped_control::human::two_domain::{CycleSample, DoubleSupportGait};
 use biped_control::human::walk::FallDirection;
 use biped_hybrid::step::{FailureKind, StepOptions};
 use biped_model::{AnyModel, Model, Subject};
@@ -55,6 +55,11 @@ pub fn design(
         out.push(f);
     }
     Ok(out)
+}
+
+/// The bundled two-domain gait of `subject` (`fixtures/gaits/double_support/`), ready to walk.
+pub fn bundled_gait(subject: Subject) -> Result<DoubleSupportGait, LabError> {
+    Ok(TwoDomainGaitFixture::bundled(subject)?.gait()?)
 }
 
 /// The two-domain gait file of `subject`: from `dir/double_support/` or the bundled one.

@@ -282,7 +282,15 @@ pub struct VariableWalkReport {
     pub outcome: biped_control::human::walk::WalkOutcome,
     /// Every attempted step's draw (s⁺, the Fourier terms ω, a, b and the correction
     /// polynomials), for inspection: one more than the completed steps when the walk fell.
+    /// With a finite double support, each single support's draw (from its lift-off).
     pub draws: Vec<biped_variability::generator::StepDraw>,
+    /// Walked with a finite double support (`--double-support`; left out of the JSON when not).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub double_support: bool,
+    /// Each double support's draw (from its heel strike; empty without double support, and
+    /// then left out).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub double_support_draws: Vec<biped_variability::generator::StepDraw>,
 }
 
 /// Walk `subject` with variability version `version` in `preset` (its model, its gait unless
@@ -313,6 +321,48 @@ pub fn walk_variable(
     if let Some(list) = trajectories {
         list.append(&mut w.trajectories);
     }
+    Ok(variable_report(
+        subject, preset, version, seed, sim, &settings, steps, w, false,
+    ))
+}
+
+/// Walk `subject`'s two-domain gait (`fixtures/gaits/double_support/`, docs/double-support.md)
+/// with variability version `version`: as [`walk_variable`], with the preset's variability
+/// model and walk settings and the same random stream.
+#[allow(clippy::too_many_arguments)]
+pub fn walk_variable_double_support(
+    subject: Subject,
+    version: Version,
+    steps: usize,
+    seed: u64,
+    sim: u64,
+    settings: &biped_variability::walk::WalkSettings,
+    preset: Preset,
+) -> Result<VariableWalkReport, LabError> {
+    let gait = crate::double_support::bundled_gait(subject)?;
+    let model = preset.model(version)?;
+    let settings = preset.walk()?.apply(*settings);
+    let request = biped_variability::two_domain::TwoDomainWalkSpec::new(&gait, Some(&model), steps)
+        .stream(seed, biped_variability::walk::study_stream(subject, sim))
+        .settings(settings);
+    let w = biped_variability::two_domain::walk_two_domain(&request);
+    Ok(variable_report(
+        subject, preset, version, seed, sim, &settings, steps, w, true,
+    ))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn variable_report(
+    subject: Subject,
+    preset: Preset,
+    version: Version,
+    seed: u64,
+    sim: u64,
+    settings: &biped_variability::walk::WalkSettings,
+    steps: usize,
+    w: biped_variability::walk::WalkResult,
+    double_support: bool,
+) -> VariableWalkReport {
     let steps_out = w
         .record
         .steps
@@ -328,7 +378,7 @@ pub fn walk_variable(
             max_magnitude: d.max_magnitude(),
         })
         .collect();
-    Ok(VariableWalkReport {
+    VariableWalkReport {
         subject,
         preset,
         version,
@@ -339,5 +389,7 @@ pub fn walk_variable(
         steps: steps_out,
         outcome: w.record.outcome,
         draws: w.draws,
-    })
+        double_support,
+        double_support_draws: w.double_support_draws,
+    }
 }

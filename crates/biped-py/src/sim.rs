@@ -426,6 +426,7 @@ pub(crate) fn table1<'py>(
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
         preset,
         step_duration_multiple: None,
+        double_support: false,
     };
     spec.validate().map_err(lab_error)?;
     let lines = interruptible(py, |stop| {

@@ -264,6 +264,21 @@ impl<'m> Generator<'m> {
 
     /// Draw the terms of the step that starts with difference `diff`.
     pub fn draw(&mut self, diff: &StartDifference) -> StepDraw {
+        self.draw_on(diff, self.t_star, self.model.s_c, false)
+    }
+
+    /// [`Self::draw`] for a domain of nominal duration `t_star` whose correction ends at phase
+    /// `s_c`; `continuous`: every first harmonic is the value that satisfies hybrid invariance
+    /// (its blend's random and relationship parts left out, and not clamped to the range), so
+    /// that the commanded function starts on the state (a double support:
+    /// docs/double-support.md, "Variability").
+    pub fn draw_on(
+        &mut self,
+        diff: &StartDifference,
+        t_star: f64,
+        s_c: f64,
+        continuous: bool,
+    ) -> StepDraw {
         let model = self.model;
         let joints = model.joints();
         let rel = model.relationships;
@@ -294,7 +309,7 @@ impl<'m> Generator<'m> {
                     lp * diff.position[j],
                     lv * diff.velocity[j],
                     diff.s_plus,
-                    model.s_c,
+                    s_c,
                 );
             }
             target_p[j] = (1.0 - lp) * diff.position[j];
@@ -340,13 +355,19 @@ impl<'m> Generator<'m> {
                     0.0
                 };
                 // First harmonic: the value that satisfies invariance given the second.
-                let wt = omega * self.t_star;
+                let wt = omega * t_star;
                 let invariant = if velocity {
                     (target_v[j] - 2.0 * wt * c2) / wt
                 } else {
                     target_p[j] - c2
                 };
-                let c1 = self.clamp(jv, blend(w, r1, relation(0, r1), invariant));
+                // Continuous: not clamped either, so that the curve starts on the state however
+                // far it is (its amplitude is that of the state's difference).
+                let c1 = if continuous {
+                    invariant
+                } else {
+                    self.clamp(jv, blend(w, r1, relation(0, r1), invariant))
+                };
                 if velocity {
                     fourier[j].b = [c1, c2];
                 } else {

@@ -3,6 +3,7 @@
 //! * [`model`]: the variability model (distributions, relationships, blend, λ) from TOML;
 //! * [`generator`]: per-step draws with hybrid invariance and the correction polynomial;
 //! * [`walk`]: walks of versions 1, 2, 3;
+//! * [`two_domain`]: walks of versions 1, 2, 3 with a finite double support;
 //! * [`preset`]: named presets (`paper`, `adult`) of gaits, variability models and walk
 //!   settings, with their provenance;
 //! * [`calibrate`]: kinematic stride-to-stride SDs, for calibrating the defaults;
@@ -14,6 +15,7 @@ pub mod generator;
 pub mod model;
 pub mod preset;
 pub mod tuning;
+pub mod two_domain;
 pub mod version;
 pub mod walk;
 

@@ -9,6 +9,7 @@ use biped_control::human::walk::{
 };
 use biped_control::hzd::controller::{Actuators, Controller, Feedback};
 use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
+use biped_control::hzd::phase::Phase;
 use biped_hybrid::integrator::Method;
 use biped_hybrid::step::StepOptions;
 use biped_model::Human6;
@@ -85,6 +86,10 @@ pub struct WalkResult {
     /// The draw of each attempted step (one more than completed steps when it fell; empty for
     /// the periodic gait).
     pub draws: Vec<StepDraw>,
+    /// The draw of each attempted double support, for a walk with a finite double support
+    /// ([`crate::two_domain`]); empty otherwise (and then left out of records).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub double_support_draws: Vec<StepDraw>,
     /// Each completed step's trajectory, when [`WalkSpec::record_trajectories`].
     #[serde(skip)]
     pub trajectories: Vec<StepTrajectory>,
@@ -117,7 +122,18 @@ pub fn start_difference(
     q: &SVector<f64, 6>,
     dq: &SVector<f64, 6>,
 ) -> StartDifference {
-    let phase = gait.phase();
+    start_difference_on(model, &gait.phase(), mean, q, dq)
+}
+
+/// [`start_difference`] on phase `phase` (a two-domain gait's single support, entered at
+/// lift-off).
+pub fn start_difference_on(
+    model: &Human6,
+    phase: &Phase<6>,
+    mean: &MeanMotion<5, 6>,
+    q: &SVector<f64, 6>,
+    dq: &SVector<f64, 6>,
+) -> StartDifference {
     let pk = phase.variable.kinematics(model, q, dq);
     let s_plus = phase.s_of_theta(pk.theta);
     let ds = phase.scale() * (pk.gradient * dq)[0];
@@ -255,6 +271,7 @@ pub fn walk(spec: &WalkSpec<'_>) -> WalkResult {
         walk_index: spec.walk_index,
         record,
         draws,
+        double_support_draws: Vec::new(),
         trajectories,
     }
 }

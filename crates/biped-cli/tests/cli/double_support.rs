@@ -65,7 +65,75 @@ fn walk_double_support_repeats_the_periodic_step() {
         assert!((s["duration"].as_f64().unwrap() - period).abs() < 1e-6);
         assert!(s["double_support"].as_f64().unwrap() > 0.0);
     }
-    // The variability versions with double support are issue 24's: refused, exit 2.
+}
+
+/// A variability version with double support: the study's walk of that simulation, step for
+/// step (`walk --sim` replays `table1`'s walks), its draws of both domains, and `--gaits`
+/// refused (the variability walks use the bundled two-domain gaits).
+#[test]
+fn walk_double_support_version_replays_the_studys_walk() {
+    let dir = temp_dir("ds-table1");
+    let out = dir.join("study");
+    let status = biped(&[
+        "table1",
+        "--double-support",
+        "--versions",
+        "3",
+        "--subjects",
+        "slow",
+        "--sims",
+        "2",
+        "--steps",
+        "12",
+        "--seed",
+        "5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let study: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("study.json")).unwrap()).unwrap();
+    assert_eq!(study["spec"]["double_support"], true);
+    let lines = std::fs::read_to_string(out.join("walks.jsonl")).unwrap();
+    let second: serde_json::Value =
+        serde_json::from_str(lines.lines().find(|l| l.contains("\"sim\":1")).unwrap()).unwrap();
+    let v = json(&biped(&[
+        "walk",
+        "--subject",
+        "slow",
+        "--double-support",
+        "--version",
+        "3",
+        "--steps",
+        "12",
+        "--seed",
+        "5",
+        "--sim",
+        "1",
+        "--json",
+    ]));
+    assert_eq!(v["double_support"], true);
+    let durations: Vec<f64> = v["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["duration"].as_f64().unwrap())
+        .collect();
+    let recorded: Vec<f64> = second["durations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d.as_f64().unwrap())
+        .collect();
+    assert_eq!(durations, recorded);
+    // One draw per double support and per single support entered.
+    let ds = v["double_support_draws"].as_array().unwrap().len();
+    let ss = v["draws"].as_array().unwrap().len();
+    assert!(ds >= durations.len() && ss >= durations.len(), "{ds} {ss}");
     let out = biped(&[
         "walk",
         "--subject",
@@ -73,8 +141,10 @@ fn walk_double_support_repeats_the_periodic_step() {
         "--double-support",
         "--version",
         "2",
+        "--gaits",
+        "fixtures/gaits",
     ]);
-    refused(&out, &["--double-support", "periodic"]);
+    refused(&out, &["--gaits", "--double-support"]);
     assert_eq!(out.status.code(), Some(2));
 }
 

@@ -38,6 +38,8 @@ pub struct DoubleSupportGait {
     pub step_period: f64,
     /// Double support's duration \[s\].
     pub double_support_duration: f64,
+    /// The periodic gait's speed \[m/s\].
+    pub speed: f64,
 }
 
 /// A walk of a two-domain gait.

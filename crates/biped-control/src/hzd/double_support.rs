@@ -59,6 +59,23 @@ impl<const NP: usize, const K: usize> DoubleSupportMotion<NP, K> {
     }
 }
 
+/// Terms added to the double support's joint curves, h(σ) + t(σ): a step's variability
+/// (docs/double-support.md, "Variability"). (value, d/dσ, d²/dσ²) at σ.
+pub trait CurveTerms<const NP: usize> {
+    /// t(σ), t′(σ), t″(σ).
+    fn eval(&self, sigma: f64) -> (SVector<f64, NP>, SVector<f64, NP>, SVector<f64, NP>);
+}
+
+/// No terms: the designed curves alone.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct NoTerms;
+
+impl<const NP: usize> CurveTerms<NP> for NoTerms {
+    fn eval(&self, _sigma: f64) -> (SVector<f64, NP>, SVector<f64, NP>, SVector<f64, NP>) {
+        (SVector::zeros(), SVector::zeros(), SVector::zeros())
+    }
+}
+
 /// Gains of the double-support outputs.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DoubleSupportGains {
@@ -73,10 +90,17 @@ pub struct DoubleSupportGains {
 /// of 0.12 s.
 pub const DEFAULT_SPEED_GAIN: f64 = 10.0;
 
+/// The default ε of the double support's joint outputs \[s\] (docs/control.md, "Double
+/// support"): half single support's. At single support's 0.1 s the output errors a perturbed
+/// heel strike leaves decay too little within the double support, and two of the three
+/// two-domain gaits designed with the margins of docs/double-support.md had full-model
+/// eigenvalues above 1 (0.98, 1.40); at 0.05 s, 0.13–0.24.
+pub const DEFAULT_DOUBLE_SUPPORT_EPSILON: f64 = 0.05;
+
 impl Default for DoubleSupportGains {
     fn default() -> Self {
         DoubleSupportGains {
-            epsilon: crate::hzd::controller::DEFAULT_EPSILON,
+            epsilon: DEFAULT_DOUBLE_SUPPORT_EPSILON,
             speed_gain: DEFAULT_SPEED_GAIN,
         }
     }
@@ -119,14 +143,17 @@ pub struct DoubleSupportState<const N: usize, const NU: usize> {
     pub total_force: Vector2<f64>,
 }
 
-/// The double-support controller of model `M` (coordinates q1 … qN, actuators on q2 … qN).
+/// The double-support controller of model `M` (coordinates q1 … qN, actuators on q2 … qN),
+/// its joint curves plus terms `T` ([`NoTerms`]: the designed curves alone).
 #[derive(Clone, Debug)]
-pub struct DoubleSupportController<'m, M, const NP: usize, const K: usize> {
+pub struct DoubleSupportController<'m, M, const NP: usize, const K: usize, T = NoTerms> {
     model: &'m M,
     /// The commanded motion.
     pub motion: DoubleSupportMotion<NP, K>,
     /// Its gains.
     pub gains: DoubleSupportGains,
+    /// Terms added to the joint curves.
+    pub terms: T,
 }
 
 impl<'m, M, const NP: usize, const K: usize> DoubleSupportController<'m, M, NP, K> {
@@ -140,7 +167,37 @@ impl<'m, M, const NP: usize, const K: usize> DoubleSupportController<'m, M, NP, 
             model,
             motion,
             gains,
+            terms: NoTerms,
         }
+    }
+}
+
+impl<'m, M, const NP: usize, const K: usize, T: CurveTerms<NP>>
+    DoubleSupportController<'m, M, NP, K, T>
+{
+    /// The same controller with `terms` added to its joint curves.
+    pub fn with_terms<U: CurveTerms<NP>>(
+        self,
+        terms: U,
+    ) -> DoubleSupportController<'m, M, NP, K, U> {
+        DoubleSupportController {
+            model: self.model,
+            motion: self.motion,
+            gains: self.gains,
+            terms,
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &'m M {
+        self.model
+    }
+
+    /// The commanded joint angles h(σ) + t(σ) and their first two σ-derivatives.
+    pub fn commanded(&self, sigma: f64) -> (SVector<f64, NP>, SVector<f64, NP>, SVector<f64, NP>) {
+        let (h, dh, ddh) = self.motion.curves.eval_polynomial(sigma);
+        let (t, dt, ddt) = self.terms.eval(sigma);
+        (h + t, dh + dt, ddh + ddt)
     }
 
     /// The outputs (y₁, y₂) and ẏ₂ at (q, q̇), for tests and records.
@@ -156,7 +213,7 @@ impl<'m, M, const NP: usize, const K: usize> DoubleSupportController<'m, M, NP, 
         let theta_dot = (jh * dq).x;
         let sigma = self.motion.sigma(hip.x);
         let sigma_dot = theta_dot / (self.motion.theta_end - self.motion.theta_start);
-        let (h, dh, _) = self.motion.curves.eval_polynomial(sigma);
+        let (h, dh, _) = self.commanded(sigma);
         let hq = SVector::<f64, NP>::from_fn(|i, _| q[self.motion.joints[i]]);
         let hdq = SVector::<f64, NP>::from_fn(|i, _| dq[self.motion.joints[i]]);
         let (v, _) = self.motion.commanded_speed(sigma);
@@ -233,7 +290,7 @@ impl<'m, M, const NP: usize, const K: usize> DoubleSupportController<'m, M, NP, 
         // ẍ_H commanded: v_d′ σ̇ − k_v (ẋ_H − v_d).
         let hip_acc = dv * sigma_dot - self.gains.speed_gain * (theta_dot - v);
         let sigma_ddot = hip_acc * scale;
-        let (h, dh, ddh) = m.curves.eval_polynomial(sigma);
+        let (h, dh, ddh) = self.commanded(sigma);
         let eps = self.gains.epsilon;
         let (kp, kd) = (1.0 / (eps * eps), 2.0 / eps);
         let (_, j, j_dot) = self.model.swing_rolling_kinematics(q, dq);
@@ -278,8 +335,8 @@ fn shared_friction<const N: usize>(
     Ok(Vector2::new(gamma0 * a22 / det, -gamma0 * a21 / det))
 }
 
-impl<M: Model<6, 8>, const NP: usize, const K: usize> ConstrainedLoop<6>
-    for DoubleSupportController<'_, M, NP, K>
+impl<M: Model<6, 8>, const NP: usize, const K: usize, T: CurveTerms<NP>> ConstrainedLoop<6>
+    for DoubleSupportController<'_, M, NP, K, T>
 {
     type Error = DoubleSupportError;
     fn acceleration(

@@ -244,10 +244,19 @@ impl StepBeforeFall {
         steps: &[biped_control::human::walk::StepRecord],
         fell: bool,
     ) -> Option<Self> {
+        Self::of_periodic((gait.step_period(), gait.speed()), steps, fell)
+    }
+
+    /// [`Self::of`] against a periodic step of (period \[s\], speed \[m/s\]).
+    pub fn of_periodic(
+        (step_period, speed): (f64, f64),
+        steps: &[biped_control::human::walk::StepRecord],
+        fell: bool,
+    ) -> Option<Self> {
         let last = steps.last().filter(|_| fell)?;
         Some(StepBeforeFall {
-            duration_ratio: last.duration / gait.step_period(),
-            speed_ratio: last.speed / gait.speed(),
+            duration_ratio: last.duration / step_period,
+            speed_ratio: last.speed / speed,
             s_minus: last.s_minus,
         })
     }
@@ -306,6 +315,7 @@ mod tests {
             tolerance: biped_control::human::walk::WALK_TOLERANCE,
             preset: biped_variability::Preset::DEFAULT,
             step_duration_multiple: None,
+            double_support: false,
         }
     }
 

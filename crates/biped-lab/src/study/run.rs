@@ -5,8 +5,10 @@ use crate::LabError;
 use crate::figure::{WalkCycles, walk_cycles};
 use crate::limits;
 use biped_control::human::gait::Gait;
+use biped_control::human::two_domain::DoubleSupportGait;
 use biped_control::human::walk::WalkOutcome;
 use biped_model::Subject;
+use biped_variability::two_domain::{TwoDomainWalkSpec, walk_two_domain};
 use biped_variability::walk::{WalkSpec, study_stream, walk as run_walk};
 use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
@@ -51,6 +53,9 @@ pub struct StudyInputs {
     pub gaits: Vec<(Subject, Gait)>,
     /// The variability model of each version.
     pub models: Vec<(Version, VariabilityModel)>,
+    /// The two-domain gait of each subject, for a study with a finite double support
+    /// ([`StudySpec::double_support`]; empty otherwise).
+    pub two_domain: Vec<(Subject, DoubleSupportGait)>,
 }
 
 impl StudyInputs {
@@ -66,7 +71,17 @@ impl StudyInputs {
         for &v in &spec.versions {
             models.push((v, spec.preset.model(v)?));
         }
-        Ok(StudyInputs { gaits, models })
+        let mut two_domain = Vec::new();
+        if spec.double_support {
+            for &s in &spec.subjects {
+                two_domain.push((s, crate::double_support::bundled_gait(s)?));
+            }
+        }
+        Ok(StudyInputs {
+            gaits,
+            models,
+            two_domain,
+        })
     }
 }
 
@@ -210,13 +225,28 @@ pub fn run_recorded(
                 }
                 let f = &gaits.iter().find(|(s, _)| *s == subject)?.1;
                 let m = &models.iter().find(|(v, _)| *v == version)?.1;
-                let recording = record(&walk);
-                let mut request = WalkSpec::new(f, Some(m), spec.steps)
-                    .stream(spec.seed, study_stream(subject, sim as u64))
-                    .settings(settings);
-                request.record_trajectories = recording;
-                let mut w = run_walk(&request);
-                let cycles = recording.then(|| walk_cycles(f, &w.record.steps, &w.trajectories));
+                let stream = study_stream(subject, sim as u64);
+                // With a finite double support: no stride cycles (Fig. 2 is of the
+                // single-support model), and the periodic step of the two-domain gait.
+                let (mut w, cycles, periodic) = if spec.double_support {
+                    let g = &inputs.two_domain.iter().find(|(s, _)| *s == subject)?.1;
+                    let request = TwoDomainWalkSpec::new(g, Some(m), spec.steps)
+                        .stream(spec.seed, stream)
+                        .settings(settings);
+                    let w = walk_two_domain(&request);
+                    let step = g.step_period;
+                    (w, None, (step, g.speed))
+                } else {
+                    let recording = record(&walk);
+                    let mut request = WalkSpec::new(f, Some(m), spec.steps)
+                        .stream(spec.seed, stream)
+                        .settings(settings);
+                    request.record_trajectories = recording;
+                    let w = run_walk(&request);
+                    let cycles =
+                        recording.then(|| walk_cycles(f, &w.record.steps, &w.trajectories));
+                    (w, cycles, (f.step_period(), f.speed()))
+                };
                 w.trajectories = Vec::new();
                 let (fall, reason, failure, fall_margin) = match &w.record.outcome {
                     WalkOutcome::Completed => (None, None, None, None),
@@ -233,7 +263,8 @@ pub fn run_recorded(
                         Some(*energy_margin).filter(|m| m.is_finite()),
                     ),
                 };
-                let before_fall = StepBeforeFall::of(f, &w.record.steps, fall.is_some());
+                let before_fall =
+                    StepBeforeFall::of_periodic(periodic, &w.record.steps, fall.is_some());
                 let mut line = WalkLine {
                     index,
                     version,

@@ -52,6 +52,12 @@ pub struct StudySpec {
     /// the canonical JSON when `None`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub step_duration_multiple: Option<f64>,
+    /// Walk the two-domain gaits, with a finite double support (`biped table1
+    /// --double-support`, docs/double-support.md): the bundled `fixtures/gaits/double_support/`
+    /// with the preset's variability models and walk settings. Left out of the canonical JSON
+    /// when off, so that the default study keeps its identity.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub double_support: bool,
 }
 
 use biped_variability::preset::STEP_DURATION_MULTIPLE_RANGE;
@@ -118,6 +124,7 @@ impl StudySpec {
             tolerance: WALK_TOLERANCE,
             preset: Preset::DEFAULT,
             step_duration_multiple: None,
+            double_support: false,
         }
     }
 
@@ -245,6 +252,14 @@ impl StudySpec {
                 .map_or("the preset's step limit".to_string(), |m| format!("{m} T*"))
         };
         field("step_duration_multiple", limit(self), limit(other));
+        let model = |s: &StudySpec| {
+            if s.double_support {
+                "double support".to_string()
+            } else {
+                "instantaneous double support".to_string()
+            }
+        };
+        field("--double-support", model(self), model(other));
         out
     }
 }

@@ -269,10 +269,12 @@ pub fn run_point(
         preset: biped_variability::Preset::DEFAULT,
         step_duration_multiple: Some(walk.step_duration_multiple)
             .filter(|m| *m != biped_control::human::walk::STEP_DURATION_MULTIPLE),
+        double_support: false,
     };
     let inputs = StudyInputs {
         gaits: gaits.clone(),
         models: models.clone(),
+        two_domain: Vec::new(),
     };
     // Every seed's study, pooled: the walks of one seed are those of `biped table1 --seed`.
     let mut lines = Vec::new();

@@ -58,6 +58,7 @@ pub(crate) fn small_spec(seed: u64) -> StudySpec {
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
         preset: biped_variability::Preset::DEFAULT,
         step_duration_multiple: None,
+        double_support: false,
     }
 }
 

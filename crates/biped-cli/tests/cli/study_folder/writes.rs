@@ -107,6 +107,7 @@ fn a_failing_write_stops_the_study_and_keeps_the_records() {
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
         preset: biped_variability::Preset::DEFAULT,
         step_duration_multiple: None,
+        double_support: false,
     };
     let none = BTreeSet::new();
     for threads in [1, 2] {

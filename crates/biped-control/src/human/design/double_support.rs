@@ -84,11 +84,35 @@ pub struct DoubleSupportSettings {
     pub min_lift_off_acceleration: f64,
     /// The double support's gains (the hip-velocity gain k_v is the hypothesis test's knob).
     pub gains: DoubleSupportGains,
+    /// The swing foot's smallest descent into touchdown, in metres per unit of single
+    /// support's phase: it stays above the line `min_touchdown_descent · (1 − s)` from s = 0.85
+    /// on (or the clearance's line, if steeper). A grazing approach (0.05 m per unit s without
+    /// it) turns a 1 mm lift of the swing foot by the variability into a touchdown 2 % of the
+    /// step late, and the walks fell by late touchdowns (docs/double-support.md, "Variability").
+    /// 0 (the files designed before it): the clearance's line alone.
+    #[serde(default)]
+    pub min_touchdown_descent: f64,
+    /// The leading foot's smallest normal force in double support, as a fraction of body
+    /// weight (the single-support design's `min_normal_fraction` if smaller): the margin by
+    /// which a perturbed heel strike does not unload it (docs/double-support.md,
+    /// "Variability"). 0 (the files designed before it): `min_normal_fraction` alone.
+    #[serde(default)]
+    pub min_leading_force: f64,
 }
 
 fn default_min_valley() -> f64 {
     0.62
 }
+
+/// The two-domain gaits' touchdown descent \[m per unit s\]
+/// ([`DoubleSupportSettings::min_touchdown_descent`]), chosen with
+/// [`DEFAULT_MIN_LEADING_FORCE`] by the robustness grid of docs/double-support.md
+/// ("Variability"; the single-support gaits descend 0.5 m per unit s into touchdown).
+pub const DEFAULT_MIN_TOUCHDOWN_DESCENT: f64 = 0.6;
+/// The two-domain gaits' leading-force margin in double support \[BW\]
+/// ([`DoubleSupportSettings::min_leading_force`]), from the same grid (adults carry 0.25 BW
+/// on the leading foot 2 % of the cycle after heel strike, 0.47 BW at 4 %).
+pub const DEFAULT_MIN_LEADING_FORCE: f64 = 0.45;
 
 impl Default for DoubleSupportSettings {
     fn default() -> Self {
@@ -102,6 +126,8 @@ impl Default for DoubleSupportSettings {
             lift_off_scale: 0.0005,
             min_lift_off_acceleration: 0.5,
             gains: DoubleSupportGains::default(),
+            min_touchdown_descent: DEFAULT_MIN_TOUCHDOWN_DESCENT,
+            min_leading_force: DEFAULT_MIN_LEADING_FORCE,
         }
     }
 }
@@ -591,11 +617,13 @@ impl<'a> TwoDomainProblem<'a> {
         // The swing foot's approach: above the line from the clearance at s = 0.85 to zero at
         // s = 1, on every grid point of the zero dynamics (a grazing approach touches down
         // early between samples).
+        let descent = (self.settings.clearance / (1.0 - APPROACH_FROM))
+            .max(self.double.min_touchdown_descent);
         let approach = step
             .samples
             .iter()
             .filter(|g| (APPROACH_FROM..1.0).contains(&g.s))
-            .map(|g| g.swing_height - self.settings.clearance * (1.0 - g.s) / (1.0 - APPROACH_FROM))
+            .map(|g| g.swing_height - descent * (1.0 - g.s))
             .fold(f64::INFINITY, f64::min);
         // Lift-off consistency: the released foot's vertical acceleration under single support.
         let qdd_lo = map.start_acceleration(z_lo);
@@ -677,7 +705,12 @@ impl<'a> TwoDomainProblem<'a> {
                 push(smp.u[j] * torque_w);
             }
             let (lead, other) = (smp.stance_force, smp.other_force);
-            push((st.min_normal_fraction * weight - lead.y).max(0.0) / (NORMAL_SCALE * weight));
+            let min_lead = if smp.double_support {
+                st.min_normal_fraction.max(ds.min_leading_force)
+            } else {
+                st.min_normal_fraction
+            };
+            push((min_lead * weight - lead.y).max(0.0) / (NORMAL_SCALE * weight));
             // Mid-stance: the valley between the two humps no lower than the adults'.
             let s_ss = (smp.t - gait.double_support_duration) / gait.single_support_duration;
             push(if !smp.double_support && (0.2..=0.8).contains(&s_ss) {
@@ -837,6 +870,7 @@ pub fn design_two_domain(
         dq_plus: designed.dq_plus,
         step_period: designed.step_period(),
         double_support_duration: designed.double_support_duration,
+        speed: designed.speed,
     };
     let confirm = |reason: String| TwoDomainDesignError::Confirm {
         subject: name,
@@ -886,6 +920,7 @@ pub fn design_two_domain(
     gait.dq_plus = SVector::<f64, 6>::from_fn(|i, _| orbit.x[6 + i]);
     gait.step_period = step.duration();
     gait.double_support_duration = step.double_support_duration;
+    gait.speed = step.speed();
     let (sampled, samples) = gait
         .sample_cycle(CYCLE_SAMPLES, &popts.step)
         .map_err(|e| confirm(e.to_string()))?;
