@@ -408,6 +408,10 @@ pub(crate) struct HumanLikeness {
     /// Strides measured after a warm-up of 10 steps (1 to 5000).
     #[arg(long, default_value_t = biped_lab::human_likeness::DEFAULT_STRIDES)]
     pub(crate) strides: usize,
+    /// Walk the two-domain gait, with a finite double support (`fixtures/gaits/double_support/`;
+    /// docs/double-support.md).
+    #[arg(long)]
+    pub(crate) double_support: bool,
     #[command(flatten)]
     pub(crate) draws: Draws,
     #[command(flatten)]

@@ -448,6 +448,7 @@ fn human_likeness(a: HumanLikeness) -> Result<(), LabError> {
         sim: a.draws.sim,
         contact_checks: a.walk.contact_checks()?,
         preset: a.walk.preset,
+        double_support: a.double_support,
     };
     let r = biped_lab::human_likeness::run(&spec)?;
     show(&a.json, &r, render::human_likeness)

@@ -78,7 +78,16 @@ pub fn stride_cycles(
             for j in 0..3 {
                 c[j][i] = a[j];
             }
-            grf[i] = stance.ground_reaction_at(d0 * i as f64 / last as f64).y / body_weight;
+            // The leg's stance: its step, and with a finite double support the next step's
+            // double support, where it is the trailing leg.
+            let stance_time = d0 + swing.double_support_duration;
+            let ts = stance_time * i as f64 / last as f64;
+            let force = if ts <= d0 {
+                stance.ground_reaction_at(ts)
+            } else {
+                swing.other_reaction_at(ts - d0)
+            };
+            grf[i] = force.y / body_weight;
         }
         for j in 0..3 {
             out.angles[j].push(c[j]);

@@ -49,6 +49,10 @@ pub struct HumanLikenessSpec {
     /// left out of the JSON at its default, `adult`, so that the default report is unchanged).
     #[serde(skip_serializing_if = "Preset::is_default")]
     pub preset: Preset,
+    /// Walk the two-domain gait, with a finite double support (`--double-support`,
+    /// docs/double-support.md; left out of the JSON when off).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub double_support: bool,
 }
 
 impl HumanLikenessSpec {
@@ -242,9 +246,9 @@ pub const MEASURES: [(&str, &str); 18] = [
     ),
 ];
 
-/// Measure a walk's completed steps and trajectories against the adult reference.
+/// Measure a walk's completed steps and trajectories (of `model`) against the adult reference.
 pub fn measure(
-    walked: &Gait,
+    model: &biped_model::Human6,
     spec: &HumanLikenessSpec,
     steps: &[StepRecord],
     outcome: &WalkOutcome,
@@ -270,7 +274,6 @@ pub fn measure(
             None
         }
     };
-    let model = walked.model();
     let body_weight = model.total_mass() * model.gravity_field().norm();
     let cycles: StrideCycles = stride_cycles(steps, trajectories, WARM_UP_STEPS, body_weight);
     let joints = match (
@@ -391,8 +394,43 @@ pub fn measure(
 
 /// Walk and measure.
 pub fn run(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabError> {
+    if spec.double_support {
+        return run_double_support(spec);
+    }
     let (f, steps, outcome, traj) = simulate(spec)?;
-    Ok(measure(&f, spec, &steps, &outcome, &traj))
+    Ok(measure(f.model(), spec, &steps, &outcome, &traj))
+}
+
+/// [`run`] on the subject's two-domain gait (`fixtures/gaits/double_support/`) with the
+/// preset's variability model and walk settings: each leg's stance runs from its heel strike to
+/// its lift-off in the next step's double support.
+fn run_double_support(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabError> {
+    spec.validate()?;
+    let gait = crate::double_support::bundled_gait(spec.subject)?;
+    let model = match spec.version {
+        Version::Periodic => None,
+        v => Some(spec.preset.model(v)?),
+    };
+    let settings = spec.preset.walk()?.apply(WalkSettings {
+        contact_checks: spec.contact_checks,
+        ..WalkSettings::default()
+    });
+    let request =
+        biped_variability::two_domain::TwoDomainWalkSpec::new(&gait, model.as_ref(), spec.steps())
+            .stream(
+                spec.seed,
+                biped_variability::walk::study_stream(spec.subject, spec.sim),
+            )
+            .settings(settings)
+            .recorded();
+    let w = biped_variability::two_domain::walk_two_domain(&request);
+    Ok(measure(
+        &gait.model,
+        spec,
+        &w.record.steps,
+        &w.record.outcome,
+        &w.trajectories,
+    ))
 }
 
 /// Walk and measure on a given gait and model (a sweep's point).
@@ -402,7 +440,7 @@ pub fn run_with(
     spec: &HumanLikenessSpec,
 ) -> Result<HumanLikeness, LabError> {
     let (steps, outcome, traj) = simulate_with(f, model, spec)?;
-    Ok(measure(f, spec, &steps, &outcome, &traj))
+    Ok(measure(f.model(), spec, &steps, &outcome, &traj))
 }
 
 /// A value for a table: 4 significant digits, `–` where missing.

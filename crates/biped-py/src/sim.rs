@@ -509,6 +509,7 @@ pub(crate) fn human_likeness<'py>(
         sim: walk.map(|x| u64_arg("walk", x)).transpose()?.unwrap_or(0),
         contact_checks: contact_checks && preset.walk().map_err(preset_error)?.contact_checks,
         preset,
+        double_support: false,
     };
     let r = py
         .detach(|| biped_lab::human_likeness::run(&spec))

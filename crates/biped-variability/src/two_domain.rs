@@ -20,7 +20,7 @@ use crate::walk::{WalkResult, WalkSettings, start_difference_on};
 use biped_control::human::design::double_support::{DS_COEFFS, DS_JOINTS};
 use biped_control::human::two_domain::DoubleSupportGait;
 use biped_control::human::walk::{
-    FallDirection, HIP_HEIGHT_FRACTION, StepRecord, WalkOutcome, WalkRecord,
+    FallDirection, HIP_HEIGHT_FRACTION, StepRecord, StepTrajectory, WalkOutcome, WalkRecord,
 };
 use biped_control::hzd::controller::{Actuators, Controller, SingularDecoupling};
 use biped_control::hzd::double_support::{CurveTerms, DoubleSupportController, DoubleSupportError};
@@ -28,8 +28,9 @@ use biped_control::hzd::motion::MeanMotion;
 use biped_control::hzd::phase::Phase;
 use biped_hybrid::ClosedLoop;
 use biped_hybrid::double_support::{ConstrainedLoop, DEFAULT_MAX_PROGRESS};
-use biped_hybrid::step::{StepOptions, WalkingDomain};
-use biped_hybrid::walking::{Walking, walking_step};
+use biped_hybrid::integrator::DenseStep;
+use biped_hybrid::step::{StepOptions, WalkingDomain, split};
+use biped_hybrid::walking::{Walking, WalkingStep, walking_step};
 use biped_model::{Human6, Model};
 use nalgebra::{SVector, Vector2};
 use std::cell::RefCell;
@@ -56,6 +57,9 @@ pub struct TwoDomainWalkSpec<'a> {
     /// How the walk is simulated (the reference path does not apply: single support uses the
     /// controller's joint solve).
     pub settings: WalkSettings,
+    /// Keep each completed step's trajectory, with both feet's ground reactions
+    /// ([`WalkResult::trajectories`]).
+    pub record_trajectories: bool,
 }
 
 impl<'a> TwoDomainWalkSpec<'a> {
@@ -72,7 +76,14 @@ impl<'a> TwoDomainWalkSpec<'a> {
             walk_index: 0,
             steps,
             settings: WalkSettings::default(),
+            record_trajectories: false,
         }
+    }
+
+    /// Recording each completed step's trajectory.
+    pub fn recorded(mut self) -> Self {
+        self.record_trajectories = true;
+        self
     }
 
     /// On random stream (`seed`, `walk_index`).
@@ -308,8 +319,8 @@ pub fn walk_two_domain(spec: &TwoDomainWalkSpec<'_>) -> WalkResult {
     match spec.variability {
         None => {
             let mut cycle = gait.cycle(opts);
-            let record = run(&mut cycle, gait, &phase, spec.steps, &opts);
-            result(spec, record, Vec::new(), Vec::new())
+            let (record, trajectories) = run(&mut cycle, gait, &phase, spec, &opts);
+            result(spec, record, Vec::new(), Vec::new(), trajectories)
         }
         Some(model) => {
             let t_single = gait.step_period - gait.double_support_duration;
@@ -340,10 +351,10 @@ pub fn walk_two_domain(spec: &TwoDomainWalkSpec<'_>) -> WalkResult {
                 draws: Vec::new(),
             };
             let mut cycle = Walking::new(&gait.model, double, single, opts, DEFAULT_MAX_PROGRESS);
-            let record = run(&mut cycle, gait, &phase, spec.steps, &opts);
+            let (record, trajectories) = run(&mut cycle, gait, &phase, spec, &opts);
             let ds_draws = cycle.double_support().closed_loop.draws.clone();
             let ss_draws = cycle.single_support().closed_loop.draws.clone();
-            result(spec, record, ss_draws, ds_draws)
+            result(spec, record, ss_draws, ds_draws, trajectories)
         }
     }
 }
@@ -353,6 +364,7 @@ fn result(
     record: WalkRecord,
     draws: Vec<StepDraw>,
     double_support_draws: Vec<StepDraw>,
+    trajectories: Vec<StepTrajectory>,
 ) -> WalkResult {
     WalkResult {
         version: spec.variability.map(|m| m.version),
@@ -361,27 +373,40 @@ fn result(
         record,
         draws,
         double_support_draws,
-        trajectories: Vec::new(),
+        trajectories,
     }
 }
 
 /// The walk loop: each step starts where the last ended, in the domain its heel strike leads
-/// to, integrating with the last step's first step size.
+/// to, integrating with the last step's first step size; each completed step's trajectory kept
+/// when `spec` asks.
 fn run<Ld: ConstrainedLoop<6>, Ls: ClosedLoop<6>>(
     cycle: &mut Walking<'_, Human6, Ld, Ls, 6, 8>,
     gait: &DoubleSupportGait,
     phase: &Phase<6>,
-    steps: usize,
+    spec: &TwoDomainWalkSpec<'_>,
     opts: &StepOptions,
-) -> WalkRecord {
+) -> (WalkRecord, Vec<StepTrajectory>) {
     let model = &gait.model;
     let mut opts = *opts;
     let (mut q, mut dq) = (gait.q_plus, gait.dq_plus);
     let mut start = WalkingDomain::DoubleSupport;
     let mut done = Vec::new();
-    for index in 0..steps {
-        match walking_step::<_, _, _, 6, 8, 12>(cycle, start, &q, &dq, &opts, None) {
+    let mut trajectories = Vec::new();
+    let mut dense: Vec<(WalkingDomain, DenseStep<12>)> = Vec::new();
+    for index in 0..spec.steps {
+        dense.clear();
+        let stepped = if spec.record_trajectories {
+            let mut observe = |label: WalkingDomain, d: &DenseStep<12>| dense.push((label, *d));
+            walking_step::<_, _, _, 6, 8, 12>(cycle, start, &q, &dq, &opts, Some(&mut observe))
+        } else {
+            walking_step::<_, _, _, 6, 8, 12>(cycle, start, &q, &dq, &opts, None)
+        };
+        match stepped {
             Ok(step) => {
+                if spec.record_trajectories {
+                    trajectories.push(trajectory(cycle, model, &dense, &step));
+                }
                 let entry = step.lift_off.map_or(q, |(q_lo, _)| q_lo);
                 done.push(StepRecord {
                     duration: step.duration(),
@@ -406,15 +431,74 @@ fn run<Ld: ConstrainedLoop<6>, Ls: ClosedLoop<6>>(
                     reason: failure.to_string(),
                     energy_margin: f64::NAN,
                 };
-                return WalkRecord {
+                let record = WalkRecord {
                     steps: done,
                     outcome,
                 };
+                return (record, trajectories);
             }
         }
     }
-    WalkRecord {
+    let record = WalkRecord {
         steps: done,
         outcome: WalkOutcome::Completed,
+    };
+    (record, trajectories)
+}
+
+/// A completed step's trajectory from its dense output, sampled as single-support walks are
+/// (each accepted integration step at its start and three interior points, and the touchdown),
+/// with both feet's ground reactions under the step's own closed loops (their terms are still
+/// this step's: the next draw comes when the next step enters its domains).
+fn trajectory<Ld: ConstrainedLoop<6>, Ls: ClosedLoop<6>>(
+    cycle: &Walking<'_, Human6, Ld, Ls, 6, 8>,
+    model: &Human6,
+    dense: &[(WalkingDomain, DenseStep<12>)],
+    step: &WalkingStep<6, 8>,
+) -> StepTrajectory {
+    let nan = Vector2::new(f64::NAN, f64::NAN);
+    let mut out = StepTrajectory {
+        double_support_duration: step.double_support_duration,
+        ..StepTrajectory::default()
+    };
+    let mut push = |domain: WalkingDomain, t: f64, q: SVector<f64, 6>, dq: SVector<f64, 6>| {
+        let (stance, other) = match domain {
+            WalkingDomain::DoubleSupport => cycle
+                .double_support()
+                .closed_loop
+                .motion(&q, &dq)
+                .map_or((nan, nan), |m| {
+                    let total = model.ground_reaction(&q, &dq, &m.qdd);
+                    (total - m.trailing_force, m.trailing_force)
+                }),
+            WalkingDomain::SingleSupport => (
+                cycle
+                    .single_support()
+                    .closed_loop
+                    .acceleration(&q, &dq)
+                    .map_or(nan, |a| model.ground_reaction(&q, &dq, &a)),
+                Vector2::zeros(),
+            ),
+        };
+        out.t.push(t);
+        out.q.push(q);
+        out.dq.push(dq);
+        out.ground_reaction.push(stance);
+        out.other_reaction.push(other);
+        out.swing_height.push(model.swing_foot_bottom(&q).y);
+    };
+    for (domain, d) in dense {
+        for k in 0..4 {
+            let t = d.t_start() + (d.t_end() - d.t_start()) * k as f64 / 4.0;
+            let (q, dq) = split::<6, 12>(&d.eval(t));
+            push(*domain, t, q, dq);
+        }
     }
+    push(
+        WalkingDomain::SingleSupport,
+        step.duration(),
+        step.q_minus,
+        step.dq_minus,
+    );
+    out
 }

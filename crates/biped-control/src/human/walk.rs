@@ -120,6 +120,12 @@ pub struct StepTrajectory {
     pub ground_reaction: Vec<Vector2<f64>>,
     /// Height of the swing foot's lowest point above the ground \[m\].
     pub swing_height: Vec<f64>,
+    /// With a finite double support: the ground reaction on the other (trailing) foot, zero in
+    /// single support \[N\]; empty for a walk without double support.
+    pub other_reaction: Vec<Vector2<f64>>,
+    /// With a finite double support: how long the step's double support lasted \[s\] (0
+    /// without one).
+    pub double_support_duration: f64,
 }
 
 impl StepTrajectory {
@@ -148,6 +154,16 @@ impl StepTrajectory {
     pub fn ground_reaction_at(&self, t: f64) -> Vector2<f64> {
         let (a, b, w) = self.bracket(t);
         self.ground_reaction[a] * (1.0 - w) + self.ground_reaction[b] * w
+    }
+
+    /// The other foot's ground reaction at time `t` by linear interpolation (clamped to the
+    /// step; zero for a walk without double support).
+    pub fn other_reaction_at(&self, t: f64) -> Vector2<f64> {
+        if self.other_reaction.is_empty() {
+            return Vector2::zeros();
+        }
+        let (a, b, w) = self.bracket(t);
+        self.other_reaction[a] * (1.0 - w) + self.other_reaction[b] * w
     }
 
     /// Append the sample at (t, q, q̇), evaluating the ground reaction under `closed_loop`

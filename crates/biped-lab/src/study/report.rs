@@ -33,6 +33,7 @@ pub fn human_likeness_of_study(
                 sim: 0,
                 contact_checks: spec.contact_checks,
                 preset: spec.preset,
+                double_support: spec.double_support,
             })
         })
         .collect()

@@ -195,6 +195,7 @@ fn design_outcome(subject: Subject, r: &Result<GaitFixture, String>) -> DesignOu
                 sim: 0,
                 contact_checks: true,
                 preset: biped_variability::Preset::DEFAULT,
+                double_support: false,
             };
             let grf = f
                 .gait()
@@ -337,6 +338,7 @@ pub fn run_point(
                 sim: (i % walks) as u64,
                 contact_checks: walk.contact_checks,
                 preset: biped_variability::Preset::DEFAULT,
+                double_support: false,
             };
             human_likeness::run_with(f, Some(v3), &spec)
         })
