@@ -71,6 +71,12 @@ fn main() -> ExitCode {
             {
                 args.push("--compare-presets");
             }
+            // And both models of double support (docs/double-support.md).
+            if !rest.contains(&"--compare-double-support")
+                && !rest.iter().any(|a| a.starts_with("--shard"))
+            {
+                args.push("--compare-double-support");
+            }
             run_biped(&args)
         }
         ["help" | "--help" | "-h"] => {

@@ -285,6 +285,12 @@ pub(crate) struct Table1 {
     /// reproduce-table-1` does; docs/presets.md). Not with --shard.
     #[arg(long)]
     pub(crate) compare_presets: bool,
+    /// Also run the same study with the other model of double support (instantaneous or
+    /// finite) and set both models' Table I, Table III and human-likeness side by side at the
+    /// end of report.md (what `cargo xtask reproduce-table-1` does; docs/double-support.md). Not
+    /// with --shard.
+    #[arg(long)]
+    pub(crate) compare_double_support: bool,
     /// Walk the two-domain gaits, with a finite double support (`fixtures/gaits/double_support/`,
     /// the preset's variability models and walk settings; docs/double-support.md). Fig. 2 is
     /// then not drawn (it is of the single-support model).

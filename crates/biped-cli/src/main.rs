@@ -263,6 +263,11 @@ fn table1(a: Table1) -> Result<(), LabError> {
             "`--compare-presets` compares whole studies: not with `--shard`".into(),
         ));
     }
+    if a.compare_double_support && shard.is_some() {
+        return Err(LabError::Usage(
+            "`--compare-double-support` compares whole studies: not with `--shard`".into(),
+        ));
+    }
     let spec = biped_lab::study::StudySpec {
         versions: a.versions,
         subjects: a.subjects,
@@ -312,6 +317,18 @@ fn table1(a: Table1) -> Result<(), LabError> {
     if a.compare_presets {
         eprintln!("comparing the presets: the same study with paper and adult");
         let both = biped_lab::study::compare_presets(&spec, threads)?;
+        let report = out.join("report.md");
+        let text = std::fs::read_to_string(&report).map_err(|e| LabError::Read {
+            path: report.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        biped_lab::study::write_atomic(&report, text + &both)?;
+    }
+    if a.compare_double_support {
+        eprintln!(
+            "comparing the models: the same study with an instantaneous and a finite double support"
+        );
+        let both = biped_lab::study::compare_double_support(&spec, threads)?;
         let report = out.join("report.md");
         let text = std::fs::read_to_string(&report).map_err(|e| LabError::Read {
             path: report.display().to_string(),

@@ -80,12 +80,12 @@ pub fn stride_cycles(
             }
             // The leg's stance: its step, and with a finite double support the next step's
             // double support, where it is the trailing leg.
-            let stance_time = d0 + swing.double_support_duration;
-            let ts = stance_time * i as f64 / last as f64;
-            let force = if ts <= d0 {
-                stance.ground_reaction_at(ts)
-            } else {
+            let ds = swing.double_support_duration;
+            let ts = (d0 + ds) * i as f64 / last as f64;
+            let force = if ds > 0.0 && ts > d0 {
                 swing.other_reaction_at(ts - d0)
+            } else {
+                stance.ground_reaction_at(ts)
             };
             grf[i] = force.y / body_weight;
         }

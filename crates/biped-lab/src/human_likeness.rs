@@ -411,18 +411,27 @@ fn run_double_support(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabErro
         Version::Periodic => None,
         v => Some(spec.preset.model(v)?),
     };
+    run_double_support_with(&gait, model.as_ref(), spec)
+}
+
+/// [`run_double_support`] on a given two-domain gait and variability model (a sweep's point).
+pub fn run_double_support_with(
+    gait: &biped_control::human::two_domain::DoubleSupportGait,
+    model: Option<&VariabilityModel>,
+    spec: &HumanLikenessSpec,
+) -> Result<HumanLikeness, LabError> {
+    spec.validate()?;
     let settings = spec.preset.walk()?.apply(WalkSettings {
         contact_checks: spec.contact_checks,
         ..WalkSettings::default()
     });
-    let request =
-        biped_variability::two_domain::TwoDomainWalkSpec::new(&gait, model.as_ref(), spec.steps())
-            .stream(
-                spec.seed,
-                biped_variability::walk::study_stream(spec.subject, spec.sim),
-            )
-            .settings(settings)
-            .recorded();
+    let request = biped_variability::two_domain::TwoDomainWalkSpec::new(gait, model, spec.steps())
+        .stream(
+            spec.seed,
+            biped_variability::walk::study_stream(spec.subject, spec.sim),
+        )
+        .settings(settings)
+        .recorded();
     let w = biped_variability::two_domain::walk_two_domain(&request);
     Ok(measure(
         &gait.model,

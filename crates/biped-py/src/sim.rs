@@ -270,13 +270,7 @@ pub(crate) fn walk<'py>(
         .map(self::version)
         .transpose()?
         .unwrap_or(Version::Periodic);
-    if double_support {
-        if !v.is_periodic() {
-            return Err(value_error(format!(
-                "`double_support`: walks the periodic gait only (`version` = \"periodic\" or 0), got version {}",
-                v.number()
-            )));
-        }
+    if double_support && v.is_periodic() {
         let steps = if record {
             count("steps", steps, 1, MAX_RECORDED_STEPS)?
         } else {
@@ -327,19 +321,30 @@ pub(crate) fn walk<'py>(
             contact_checks,
             ..Default::default()
         };
+        if double_support && record {
+            return Err(value_error(
+                "`record` with `double_support` and a variability version: not recorded yet (the periodic two-domain walk records)".to_string(),
+            ));
+        }
         let r = py
             .detach(|| {
-                lab_gait::walk_variable(
-                    s,
-                    v,
-                    steps,
-                    seed,
-                    sim,
-                    &settings,
-                    None,
-                    preset,
-                    record.then_some(&mut traj),
-                )
+                if double_support {
+                    lab_gait::walk_variable_double_support(
+                        s, v, steps, seed, sim, &settings, preset,
+                    )
+                } else {
+                    lab_gait::walk_variable(
+                        s,
+                        v,
+                        steps,
+                        seed,
+                        sim,
+                        &settings,
+                        None,
+                        preset,
+                        record.then_some(&mut traj),
+                    )
+                }
             })
             .map_err(lab_error)?;
         d.set_item("version", v.number())?;
@@ -366,6 +371,13 @@ pub(crate) fn walk<'py>(
         )?;
         put_outcome(py, &d, &r.outcome, r.steps.len())?;
         d.set_item("draws", to_python(py, &r.draws)?)?;
+        if r.double_support {
+            d.set_item("double_support", true)?;
+            d.set_item(
+                "double_support_draws",
+                to_python(py, &r.double_support_draws)?,
+            )?;
+        }
         if record {
             let durations: Vec<f64> = records.iter().map(|x| x.duration).collect();
             put_trajectory(py, &d, &traj, &durations)?;
@@ -378,7 +390,7 @@ pub(crate) fn walk<'py>(
 /// Python objects, the rows as in its `table1.json`. The GIL is released while the walks run,
 /// and Ctrl-C stops the study (KeyboardInterrupt) once the walks under way have finished.
 #[pyfunction]
-#[pyo3(signature = (sims=10, steps=100, seed=None, versions=None, subjects=None, threads=None, contact_checks=true, preset="adult"))]
+#[pyo3(signature = (sims=10, steps=100, seed=None, versions=None, subjects=None, threads=None, contact_checks=true, preset="adult", double_support=false))]
 pub(crate) fn table1<'py>(
     py: Python<'py>,
     sims: i64,
@@ -389,6 +401,7 @@ pub(crate) fn table1<'py>(
     threads: Option<i64>,
     contact_checks: bool,
     preset: &str,
+    double_support: bool,
 ) -> PyResult<Bound<'py, PyList>> {
     let preset = self::preset(preset)?;
     let sims = count("sims", sims, 1, study::MAX_SIMS)?;
@@ -426,7 +439,7 @@ pub(crate) fn table1<'py>(
         tolerance: biped_control::human::walk::WALK_TOLERANCE,
         preset,
         step_duration_multiple: None,
-        double_support: false,
+        double_support,
     };
     spec.validate().map_err(lab_error)?;
     let lines = interruptible(py, |stop| {
@@ -478,7 +491,7 @@ fn interruptible<T: Send>(
 
 /// One long walk measured against adult walking (what `biped human-likeness --json` prints).
 #[pyfunction]
-#[pyo3(signature = (subject="average", version=None, strides=600, seed=None, walk=None, contact_checks=true, preset="adult"))]
+#[pyo3(signature = (subject="average", version=None, strides=600, seed=None, walk=None, contact_checks=true, preset="adult", double_support=false))]
 pub(crate) fn human_likeness<'py>(
     py: Python<'py>,
     subject: &str,
@@ -488,6 +501,7 @@ pub(crate) fn human_likeness<'py>(
     walk: Option<&Bound<'py, PyAny>>,
     contact_checks: bool,
     preset: &str,
+    double_support: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let preset = self::preset(preset)?;
     let spec = biped_lab::human_likeness::HumanLikenessSpec {
@@ -509,7 +523,7 @@ pub(crate) fn human_likeness<'py>(
         sim: walk.map(|x| u64_arg("walk", x)).transpose()?.unwrap_or(0),
         contact_checks: contact_checks && preset.walk().map_err(preset_error)?.contact_checks,
         preset,
-        double_support: false,
+        double_support,
     };
     let r = py
         .detach(|| biped_lab::human_likeness::run(&spec))

@@ -55,6 +55,27 @@ def test_walk_double_support_records_both_feet():
     assert np.all(w["force_stance"][:, 1] > 0.0)
 
 
-def test_walk_double_support_refuses_a_variability_version():
+def test_walk_double_support_version_equals_cli(run_json):
+    ref = run_json(
+        "walk", "--subject", "fast", "--double-support", "--version", "3",
+        "--steps", "15", "--seed", "4",
+    )
+    w = biped.walk("fast", version=3, seed=4, steps=15, double_support=True)
+    assert w["double_support"] is True
+    expected = np.array([s["duration"] for s in ref["steps"]], dtype=float)
+    np.testing.assert_array_equal(w["duration"], expected)
+    assert len(w["double_support_draws"]) == len(ref["double_support_draws"])
+    # Recording a variability walk with double support is not offered yet: a clear error.
     with pytest.raises(ValueError, match="double_support"):
-        biped.walk("average", version=3, double_support=True)
+        biped.walk("average", version=3, double_support=True, record=True)
+
+
+def test_table1_and_human_likeness_double_support_equal_cli(run_json):
+    t = biped.table1(sims=2, steps=10, seed=3, versions=[3], subjects=["slow"], double_support=True)
+    assert t.spec["double_support"] is True
+    ref = run_json(
+        "human-likeness", "--subject", "slow", "--strides", "20", "--double-support",
+    )
+    h = biped.human_likeness("slow", strides=20, double_support=True)
+    assert h["spec"]["double_support"] is True
+    assert h["measures"] == ref["measures"]

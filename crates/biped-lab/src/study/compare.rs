@@ -1,7 +1,13 @@
-//! Both presets side by side (`biped table1 --compare-presets`, which `cargo xtask
-//! reproduce-table-1` passes; docs/presets.md): the same study design run with the `paper` and
-//! the `adult` preset, their Table I, version 3's Table III rows and human-likeness beside each
-//! other, and what fixed each preset's settings. Appended to the study's `report.md`.
+//! Two runs of a study design side by side, appended to the study's `report.md`, both of which
+//! `cargo xtask reproduce-table-1` passes:
+//!
+//! * both presets (`biped table1 --compare-presets`, docs/presets.md): the `paper` and the
+//!   `adult` preset, and what fixed each preset's settings;
+//! * both models of double support (`biped table1 --compare-double-support`,
+//!   docs/double-support.md): the instantaneous and the finite double support, in the study's
+//!   preset.
+//!
+//! Each with its Table I, version 3's Table III rows and human-likeness beside each other.
 
 use super::{
     StudyInputs, StudySpec, Table1Row, Table3Row, human_likeness_of_study, run_all, table1, table3,
@@ -12,7 +18,7 @@ use biped_model::Subject;
 use biped_variability::{Preset, Version};
 use std::fmt::Write as _;
 
-/// One preset's results of a study design.
+/// One run's results of a study design.
 struct PresetResults {
     preset: Preset,
     spec: StudySpec,
@@ -31,11 +37,18 @@ const MEASURES: [(&str, &str); 5] = [
 ];
 
 fn run_preset(spec: &StudySpec, preset: Preset, threads: usize) -> Result<PresetResults, LabError> {
-    let spec = StudySpec {
-        preset,
-        contact_checks: preset.walk()?.contact_checks,
-        ..spec.clone()
-    };
+    run_spec(
+        StudySpec {
+            preset,
+            contact_checks: preset.walk()?.contact_checks,
+            ..spec.clone()
+        },
+        threads,
+    )
+}
+
+fn run_spec(spec: StudySpec, threads: usize) -> Result<PresetResults, LabError> {
+    let preset = spec.preset;
     let inputs = StudyInputs::bundled(&spec)?;
     let lines = run_all(&spec, &inputs, threads)?;
     Ok(PresetResults {
@@ -79,6 +92,21 @@ pub fn compare_presets(spec: &StudySpec, threads: usize) -> Result<String, LabEr
         cell(&results[0])?,
         cell(&results[1])?
     );
+    side_by_side(&mut s, spec, &results);
+    s.push_str("\nWhat fixed each preset's settings:\n\n");
+    for r in &results {
+        let f = r.preset.file()?;
+        let _ = writeln!(s, "* `{}`: {}", f.name, f.provenance.notes);
+    }
+    if !spec.versions.contains(&Version::V3) {
+        s.push_str("\n(No version 3 in this study: Table III and human-likeness are empty.)\n");
+    }
+    Ok(s)
+}
+
+/// Table I, version 3's Table III rows and the human-likeness measures of two runs, as rows of a
+/// two-column Markdown table.
+fn side_by_side(s: &mut String, spec: &StudySpec, results: &[PresetResults; 2]) {
     for v in &spec.versions {
         for subject in &spec.subjects {
             let of = |r: &PresetResults| {
@@ -150,11 +178,38 @@ pub fn compare_presets(spec: &StudySpec, threads: usize) -> Result<String, LabEr
             of(&results[1])
         );
     }
-    s.push_str("\nWhat fixed each preset's settings:\n\n");
-    for r in &results {
-        let f = r.preset.file()?;
-        let _ = writeln!(s, "* `{}`: {}", f.name, f.provenance.notes);
-    }
+}
+
+/// Run `spec`'s design with an instantaneous and with a finite double support (its preset and
+/// walk settings; docs/double-support.md) and set the results side by side, as Markdown.
+pub fn compare_double_support(spec: &StudySpec, threads: usize) -> Result<String, LabError> {
+    let results = [
+        run_spec(
+            StudySpec {
+                double_support: false,
+                ..spec.clone()
+            },
+            threads,
+        )?,
+        run_spec(
+            StudySpec {
+                double_support: true,
+                ..spec.clone()
+            },
+            threads,
+        )?,
+    ];
+    let mut s = String::from("\n## Both models of double support\n\n");
+    let _ = writeln!(
+        s,
+        "The same study ({} simulations × {} steps, seed {}, preset {}) with the instantaneous double support of the single-support gaits and with the finite, over-actuated double support of the two-domain gaits (`fixtures/gaits/double_support/`; docs/double-support.md, where the hypothesis test is written up).\n",
+        spec.sims,
+        spec.steps,
+        spec.seed,
+        spec.preset.name()
+    );
+    s.push_str("| | instantaneous | finite |\n|---|---|---|\n");
+    side_by_side(&mut s, spec, &results);
     if !spec.versions.contains(&Version::V3) {
         s.push_str("\n(No version 3 in this study: Table III and human-likeness are empty.)\n");
     }

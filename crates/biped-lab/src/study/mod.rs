@@ -26,7 +26,7 @@ mod spec;
 mod tables;
 
 pub use crate::store::{FolderLock, LOCK_FILE, write_atomic, write_atomic_with};
-pub use compare::compare_presets;
+pub use compare::{compare_double_support, compare_presets};
 pub use folder::{FolderRun, Merged, STUDY_FILES, StudyKind, StudyOptions, merge_into, run_study};
 pub use records::{StepBeforeFall, StudyRecord, WalkLine};
 pub use report::{falls_markdown, human_likeness_of_study, report_markdown, write_results};

@@ -74,8 +74,12 @@ pub fn write_results(
         &out.join("report.md"),
         report_markdown(spec, &rows, &t3, &human, lines),
     )?;
-    // Fig. 2 is at the average subject's speed (paper: 1.30 m/s), when it is in the study.
-    if spec.versions.contains(&Version::V3) && spec.subjects.contains(&Subject::Average) {
+    // Fig. 2 is at the average subject's speed (paper: 1.30 m/s), when it is in the study; it
+    // is of the single-support model (a double-support study has no Fig. 2).
+    if spec.versions.contains(&Version::V3)
+        && spec.subjects.contains(&Subject::Average)
+        && !spec.double_support
+    {
         let fig2_walks: Vec<_> = spec.walks().into_iter().filter(is_fig2_walk).collect();
         let walked: BTreeMap<u64, &WalkCycles> = fig2_walks
             .iter()
@@ -357,6 +361,9 @@ pub fn report_markdown(
         }
     }
     s.push_str(&falls_markdown(lines));
+    if spec.double_support {
+        s.push_str("\nWalked with a finite double support: the two-domain gaits of fixtures/gaits/double_support/ (docs/double-support.md). Fig. 2 is of the single-support model and is not drawn.\n");
+    }
     s.push_str("\nDetails: table1.md (with 95 % intervals), table2.md, table3.md, fig2.svg; how the model was built and why results differ: docs/variability.md and docs/reproduction.md in the repository.\n");
     s
 }

@@ -308,7 +308,14 @@ pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, La
         .collect();
     let human = HumanReference::bundled();
     for &subject in &spec.subjects {
-        let f = spec.preset.gait_fixture(subject)?;
+        // The periodic gait walked: the two-domain one with a finite double support.
+        let (periodic_speed, periodic_stride) = if spec.double_support {
+            let f = crate::double_support::show(subject, None)?;
+            (f.speed, f.stride_period)
+        } else {
+            let f = spec.preset.gait_fixture(subject)?;
+            (f.speed, f.stride_period)
+        };
         let h = human.subject(subject);
         rows.push(Table3Row {
             source: "design target".into(),
@@ -321,9 +328,9 @@ pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, La
         rows.push(Table3Row {
             source: "periodic".into(),
             subject: Some(subject),
-            speed_mean: Some(f.speed),
+            speed_mean: Some(periodic_speed),
             speed_sd: Some(0.0),
-            stride_period_mean: f.stride_period,
+            stride_period_mean: periodic_stride,
             stride_period_sd: Some(0.0),
         });
         if let Some(t) = version3_temporal(lines, subject) {

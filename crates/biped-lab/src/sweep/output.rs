@@ -273,7 +273,14 @@ pub const DOSE_AXIS: &str = "variability.magnitude_scale";
 
 /// Whether `config` is a dose–response sweep.
 pub fn is_dose_response(config: &SweepConfig) -> bool {
-    config.axes.len() == 1 && config.axes.contains_key(DOSE_AXIS)
+    // The magnitude is the only axis that varies (others may fix a setting, such as
+    // `model.double_support = [1]`).
+    let fixed = |axis: &super::config::Axis| matches!(axis, super::config::Axis::List(values) if values.len() == 1);
+    config.axes.get(DOSE_AXIS).is_some_and(|a| !fixed(a))
+        && config
+            .axes
+            .iter()
+            .all(|(name, axis)| name == DOSE_AXIS || fixed(axis))
 }
 
 /// The dose–response table (Markdown): per multiplier, version and subject, the per-step fall

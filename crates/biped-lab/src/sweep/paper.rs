@@ -10,7 +10,6 @@ use super::record::SubjectMeasures;
 use crate::adult;
 use crate::human_likeness::HumanLikeness;
 use crate::study::{WalkLine, version3_temporal};
-use biped_control::human::gait::Gait;
 use biped_control::human::targets::HumanReference;
 use biped_model::Subject;
 use biped_variability::Version;
@@ -74,12 +73,13 @@ fn inside_band(model: &[f64], curve: &adult::AdultCurve) -> Option<f64> {
     Some(inside as f64 / n as f64)
 }
 
-/// The paper measures of a point: `lines` are its Table I walks at every seed, `gaits` its
-/// gaits, `average_walk` the average subject's version-3 human-likeness walk (Fig. 2's subject).
+/// The paper measures of a point: `lines` are its Table I walks at every seed, `periodic` its
+/// periodic gaits' speeds \[m/s\] (those walked: single- or two-domain), `average_walk` the
+/// average subject's version-3 human-likeness walk (Fig. 2's subject).
 /// The measures are named and explained in `fixtures/paper_objective.toml`.
 pub fn measures(
     lines: &[WalkLine],
-    gaits: &[(Subject, Gait)],
+    periodic: &[(Subject, f64)],
     average_walk: Option<&HumanLikeness>,
 ) -> BTreeMap<String, Option<f64>> {
     let mut out = BTreeMap::new();
@@ -145,17 +145,17 @@ pub fn measures(
     let experiment_sd = experimental_stride_sd();
     let (mut slower, mut longer, mut more_variable, mut counted) = (0usize, 0usize, 0usize, 0usize);
     let mut speed_cvs = Vec::new();
-    for (subject, gait) in gaits {
-        let Some(t) = version3_temporal(lines, *subject) else {
+    for &(subject, periodic_speed) in periodic {
+        let Some(t) = version3_temporal(lines, subject) else {
             continue;
         };
         counted += 1;
-        slower += usize::from(t.speed_mean < gait.speed());
-        longer += usize::from(t.stride_period_mean > targets.subject(*subject).stride_period);
+        slower += usize::from(t.speed_mean < periodic_speed);
+        longer += usize::from(t.stride_period_mean > targets.subject(subject).stride_period);
         more_variable += usize::from(t.stride_period_sd > experiment_sd);
         speed_cvs.push(100.0 * t.speed_sd / t.speed_mean);
     }
-    let counted_or_none = |x: usize| (counted == gaits.len()).then_some(x as f64);
+    let counted_or_none = |x: usize| (counted == periodic.len()).then_some(x as f64);
     out.insert(
         "v3_slower_than_periodic_subjects".into(),
         counted_or_none(slower),
@@ -169,7 +169,7 @@ pub fn measures(
         counted_or_none(more_variable),
     );
     let fold = |f: fn(f64, f64) -> f64, init: f64| {
-        (speed_cvs.len() == gaits.len() && !speed_cvs.is_empty())
+        (speed_cvs.len() == periodic.len() && !speed_cvs.is_empty())
             .then(|| speed_cvs.iter().copied().fold(init, f))
     };
     out.insert(

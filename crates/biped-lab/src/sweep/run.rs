@@ -12,10 +12,15 @@ use crate::figures::Figures;
 use crate::human_likeness::{self, HumanLikeness, HumanLikenessSpec};
 use crate::progress::Progress;
 use crate::study::{Shard, StudyInputs, StudySpec, fnv1a64, run_all, table1, write_atomic};
+use biped_control::human::design::double_support::{
+    DoubleSupportSettings, design_two_domain, two_domain_design_settings,
+};
 use biped_control::human::design_settings::DesignSettings;
 use biped_control::human::fixture::GaitFixture;
+use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
 use biped_control::human::gait::Gait;
 use biped_control::human::targets::HumanReference;
+use biped_control::human::two_domain::DoubleSupportGait;
 use biped_model::Subject;
 use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
@@ -67,6 +72,71 @@ pub fn walk_settings(point: &Point) -> biped_variability::walk::WalkSettings {
         }
     }
     w
+}
+
+/// How a point models double support ([`settings::DoubleSupportChoice`]).
+pub fn double_support_choice(point: &Point) -> settings::DoubleSupportChoice {
+    let mut c = settings::DoubleSupportChoice::default();
+    for (name, v) in &point.values {
+        if let Some(settings::Setting {
+            target: Target::DoubleSupport(apply),
+            ..
+        }) = settings::find(name)
+        {
+            apply(&mut c, *v);
+        }
+    }
+    c
+}
+
+/// The two-domain gait of `subject` for a point's double support: the bundled one, or designed
+/// for its fraction (cached under `cache/double_support-<fraction>/` when a cache is given),
+/// with the point's speed gain.
+fn two_domain_gait(
+    subject: Subject,
+    choice: &settings::DoubleSupportChoice,
+    cache: Option<&Path>,
+) -> Result<(TwoDomainGaitFixture, DoubleSupportGait), String> {
+    let fixture = match choice.fraction {
+        None => TwoDomainGaitFixture::bundled(subject).map_err(|e| e.to_string())?,
+        Some(fraction) => {
+            let dir = cache.map(|c| c.join(format!("double_support-{fraction}")));
+            let cached = dir.as_ref().and_then(|d| {
+                TwoDomainGaitFixture::load(d, subject)
+                    .ok()
+                    .filter(|f| f.double_support_settings.fraction == fraction)
+            });
+            match cached {
+                Some(f) => f,
+                None => {
+                    let double = DoubleSupportSettings {
+                        fraction,
+                        ..DoubleSupportSettings::default()
+                    };
+                    let f = design_two_domain(subject, &two_domain_design_settings(), &double)
+                        .map_err(|e| e.to_string())?;
+                    if let Some(d) = dir {
+                        let d = d.join("double_support");
+                        // A cache that cannot be written only costs time.
+                        if std::fs::create_dir_all(&d).is_ok() {
+                            let text =
+                                serde_json::to_string_pretty(&f).expect("a gait file serialises");
+                            let _ = write_atomic(
+                                &d.join(format!("{}.json", subject.name())),
+                                text + "\n",
+                            );
+                        }
+                    }
+                    f
+                }
+            }
+        }
+    };
+    let mut gait = fixture.gait().map_err(|e| e.to_string())?;
+    if let Some(k) = choice.speed_gain {
+        gait.gains.speed_gain = k;
+    }
+    Ok((fixture, gait))
 }
 
 /// The design settings of a point and their hash (`bundled` when they are the shipped ones).
@@ -175,6 +245,34 @@ fn gait(
     Ok(f)
 }
 
+/// A two-domain gait's outcome: its file's fit, eigenvalue (at its own speed gain), speed,
+/// stride and per-leg peak ground reaction.
+fn two_domain_outcome(
+    subject: Subject,
+    r: &Result<(TwoDomainGaitFixture, DoubleSupportGait), String>,
+) -> DesignOutcome {
+    match r {
+        Err(e) => DesignOutcome {
+            subject,
+            failure: Some(e.clone()),
+            fit_rms_deg: None,
+            restricted_eigenvalue: None,
+            speed: None,
+            stride_period: None,
+            grf_peak_bw: None,
+        },
+        Ok((f, _)) => DesignOutcome {
+            subject,
+            failure: None,
+            fit_rms_deg: Some(f.stats.fit_rms_deg),
+            restricted_eigenvalue: Some(f.restricted_eigenvalue),
+            speed: Some(f.speed),
+            stride_period: Some(f.stride_period),
+            grf_peak_bw: Some(f.stats.grf_peak_per_leg_bw),
+        },
+    }
+}
+
 fn design_outcome(subject: Subject, r: &Result<GaitFixture, String>) -> DesignOutcome {
     match r {
         Err(e) => DesignOutcome {
@@ -227,10 +325,30 @@ pub fn run_point(
         .par_iter()
         .map(|&s| (s, gait(s, &d, &key, cache)))
         .collect();
-    let designs: Vec<DesignOutcome> = designed
-        .par_iter()
-        .map(|(s, r)| design_outcome(*s, r))
-        .collect();
+    let choice = double_support_choice(point);
+    let two_domain: Vec<(
+        Subject,
+        Result<(TwoDomainGaitFixture, DoubleSupportGait), String>,
+    )> = if choice.finite {
+        Subject::ALL
+            .par_iter()
+            .map(|&s| (s, two_domain_gait(s, &choice, cache)))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    // The walked gaits' outcomes: the two-domain ones with a finite double support.
+    let designs: Vec<DesignOutcome> = if choice.finite {
+        two_domain
+            .iter()
+            .map(|(s, r)| two_domain_outcome(*s, r))
+            .collect()
+    } else {
+        designed
+            .par_iter()
+            .map(|(s, r)| design_outcome(*s, r))
+            .collect()
+    };
     let mut record = PointRecord {
         index: point.index,
         values: point.values.clone(),
@@ -245,10 +363,14 @@ pub fn run_point(
         sweep: String::new(),
         check: String::new(),
     };
-    if designed.iter().any(|(_, r)| r.is_err()) {
+    if designed.iter().any(|(_, r)| r.is_err()) || two_domain.iter().any(|(_, r)| r.is_err()) {
         record.seal(config);
         return Ok(record);
     }
+    let two_domain: Vec<(Subject, DoubleSupportGait)> = two_domain
+        .into_iter()
+        .map(|(s, r)| (s, r.expect("checked above").1))
+        .collect();
     let gaits: Vec<(Subject, Gait)> = designed
         .into_iter()
         .map(|(s, r)| Ok((s, r.expect("checked above").gait()?)))
@@ -270,12 +392,12 @@ pub fn run_point(
         preset: biped_variability::Preset::DEFAULT,
         step_duration_multiple: Some(walk.step_duration_multiple)
             .filter(|m| *m != biped_control::human::walk::STEP_DURATION_MULTIPLE),
-        double_support: false,
+        double_support: choice.finite,
     };
     let inputs = StudyInputs {
         gaits: gaits.clone(),
         models: models.clone(),
-        two_domain: Vec::new(),
+        two_domain: two_domain.clone(),
     };
     // Every seed's study, pooled: the walks of one seed are those of `biped table1 --seed`.
     let mut lines = Vec::new();
@@ -338,9 +460,12 @@ pub fn run_point(
                 sim: (i % walks) as u64,
                 contact_checks: walk.contact_checks,
                 preset: biped_variability::Preset::DEFAULT,
-                double_support: false,
+                double_support: choice.finite,
             };
-            human_likeness::run_with(f, Some(v3), &spec)
+            match two_domain.iter().find(|(s, _)| s == subject) {
+                Some((_, g)) => human_likeness::run_double_support_with(g, Some(v3), &spec),
+                None => human_likeness::run_with(f, Some(v3), &spec),
+            }
         })
         .collect();
     let mut long = long.into_iter();
@@ -356,7 +481,12 @@ pub fn run_point(
             .human
             .push(subject_measures(config, human, *subject, these.drain(..))?);
     }
-    record.paper = super::paper::measures(&lines, &gaits, average_walk.as_ref());
+    let periodic: Vec<(Subject, f64)> = if choice.finite {
+        two_domain.iter().map(|(s, g)| (*s, g.speed)).collect()
+    } else {
+        gaits.iter().map(|(s, g)| (*s, g.speed())).collect()
+    };
+    record.paper = super::paper::measures(&lines, &periodic, average_walk.as_ref());
     record.seal(config);
     Ok(record)
 }

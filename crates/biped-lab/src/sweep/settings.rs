@@ -17,6 +17,22 @@ pub enum Target {
     Variability(fn(Version, &mut VariabilityModel, f64)),
     /// A setting of how walks are simulated and judged (every walk of the point).
     Walk(fn(&mut WalkSettings, f64)),
+    /// Which double support the point's walks have, and its two-domain gaits' settings.
+    DoubleSupport(fn(&mut DoubleSupportChoice, f64)),
+}
+
+/// How a point models double support (docs/double-support.md): instantaneous (the default:
+/// the single-support gaits) or finite (the two-domain gaits, bundled unless their design
+/// settings are set), with the two-domain gaits' hip-velocity gain.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DoubleSupportChoice {
+    /// A finite double support.
+    pub finite: bool,
+    /// The hip-velocity gain k_v \[1/s\] that replaces the gaits' own (10).
+    pub speed_gain: Option<f64>,
+    /// Each double support's fraction of the stride the two-domain gaits are designed for
+    /// (default 0.12: the bundled gaits).
+    pub fraction: Option<f64>,
 }
 
 /// One setting a sweep can vary.
@@ -86,6 +102,27 @@ fn bundled_v3_ankle_ratio() -> f64 {
 
 /// Every setting a sweep may name.
 pub const SETTINGS: &[Setting] = &[
+    Setting {
+        name: "model.double_support",
+        min: 0.0,
+        max: 1.0,
+        doc: "1: walk the two-domain gaits with a finite, over-actuated double support (docs/double-support.md); 0: the instantaneous double support of the single-support gaits (default)",
+        target: Target::DoubleSupport(|c, v| c.finite = v >= 0.5),
+    },
+    Setting {
+        name: "double_support.speed_gain",
+        min: 0.0,
+        max: 100.0,
+        doc: "hip-velocity gain k_v of the double support's speed output, 1/s (default 10): a speed error decays as exp(-k_v t); with model.double_support = 1",
+        target: Target::DoubleSupport(|c, v| c.speed_gain = Some(v)),
+    },
+    Setting {
+        name: "double_support.fraction",
+        min: 0.05,
+        max: 0.15,
+        doc: "each double support's fraction of the stride in the two-domain design (default 0.12, the adults' 0.11-0.13): a new design per subject; with model.double_support = 1",
+        target: Target::DoubleSupport(|c, v| c.fraction = Some(v)),
+    },
     Setting {
         name: "design.max_restricted_eigenvalue",
         min: 0.3,

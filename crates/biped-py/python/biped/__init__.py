@@ -103,6 +103,7 @@ def table1(
     threads: Optional[int] = None,
     contact_checks: bool = True,
     preset: Literal["paper", "adult"] = "adult",
+    double_support: bool = False,
 ) -> Table1:
     """Run the Monte-Carlo study of Table I (what ``biped table1`` runs; no files written).
 
@@ -111,7 +112,8 @@ def table1(
     is released while the walks run. Returns the rows of Table I as a :class:`Table1` (a list
     of dicts equal to the ``rows`` of ``table1.json``). ``preset`` (``"paper"`` or
     ``"adult"``, the default; docs/presets.md) chooses the gaits, variability models and walk
-    settings; another name is a ValueError naming the allowed ones.
+    settings; another name is a ValueError naming the allowed ones. ``double_support=True``
+    walks the two-domain gaits with a finite double support (docs/double-support.md).
     """
     spec, rows, walks = _biped.table1(
         sims=sims,
@@ -122,5 +124,6 @@ def table1(
         threads=threads,
         contact_checks=contact_checks,
         preset=preset,
+        double_support=double_support,
     )
     return Table1(rows, spec, walks)

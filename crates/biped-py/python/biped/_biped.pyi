@@ -142,11 +142,12 @@ def walk(
     (with the subject, the random stream: simulation ``walk`` of a study) and
     ``contact_checks`` apply to versions 1–3. ``preset`` (``"paper"`` or ``"adult"``, the
     default) chooses the gait, variability model and walk settings (docs/presets.md).
-    With ``double_support=True`` (periodic only) the two-domain gait walks (``biped walk
-    --double-support``): per step ``duration``, ``double_support_duration``,
-    ``single_support_duration``, ``advance``, ``speed``; with ``record=True`` the trajectory
+    With ``double_support=True`` the two-domain gait walks (``biped walk --double-support``):
+    the periodic gait per step ``duration``, ``double_support_duration``,
+    ``single_support_duration``, ``advance``, ``speed``, and with ``record=True`` the trajectory
     ``t``, ``step``, ``domain``, ``q``, ``dq`` and both feet's forces ``force_stance``,
-    ``force_other`` ([tangential, normal] in N, shape ``(samples, 2)``)."""
+    ``force_other`` ([tangential, normal] in N, shape ``(samples, 2)``); versions 1–3 as without
+    it, plus ``double_support_draws`` (each double support's draw; not with ``record``)."""
 
 def table1(
     sims: int = 10,
@@ -157,8 +158,10 @@ def table1(
     threads: Optional[int] = None,
     contact_checks: bool = True,
     preset: _PresetName = "adult",
+    double_support: bool = False,
 ) -> list[Any]:
-    """``[spec, rows, walks]`` of the Table I study; use ``biped.table1``."""
+    """``[spec, rows, walks]`` of the Table I study; use ``biped.table1``. With
+    ``double_support=True`` the two-domain gaits walk (``biped table1 --double-support``)."""
 
 def human_likeness(
     subject: _SubjectName = "average",
@@ -168,9 +171,11 @@ def human_likeness(
     walk: Optional[int] = None,
     contact_checks: bool = True,
     preset: _PresetName = "adult",
+    double_support: bool = False,
 ) -> dict[str, Any]:
     """One long walk measured against adult walking (``biped human-likeness --json``), in
-    ``preset`` (``"paper"`` or ``"adult"``, the default; docs/presets.md)."""
+    ``preset`` (``"paper"`` or ``"adult"``, the default; docs/presets.md); with
+    ``double_support=True`` of the two-domain gait (``--double-support``)."""
 
 class _Summary(TypedDict):
     n: int
