@@ -46,6 +46,8 @@ fn gait_show_double_support_json_has_the_issues_fields_in_their_ranges() {
     }
 }
 
+/// At 1e-7: at the default 1e-6 the average gait's numerical orbit settles 1.2e-6 s off the
+/// design's period (the integration's own error; slow and fast 2e-8), from 1e-7 on within 1e-8.
 #[test]
 fn walk_double_support_repeats_the_periodic_step() {
     let v = json(&biped(&[
@@ -55,6 +57,8 @@ fn walk_double_support_repeats_the_periodic_step() {
         "--double-support",
         "--steps",
         "100",
+        "--tolerance",
+        "1e-7",
         "--json",
     ]));
     assert_eq!(v["outcome"], "completed");
@@ -77,6 +81,7 @@ fn walk_double_support_version_replays_the_studys_walk() {
     let status = biped(&[
         "table1",
         "--double-support",
+        "--compare-double-support",
         "--versions",
         "3",
         "--subjects",
@@ -98,6 +103,11 @@ fn walk_double_support_version_replays_the_studys_walk() {
     let study: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("study.json")).unwrap()).unwrap();
     assert_eq!(study["spec"]["double_support"], true);
+    // Both models side by side at the end of report.md, and no Fig. 2 (single-support only).
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("## Both models of double support"));
+    assert!(report.contains("| | instantaneous | finite |"));
+    assert!(!out.join("fig2.svg").exists());
     let lines = std::fs::read_to_string(out.join("walks.jsonl")).unwrap();
     let second: serde_json::Value =
         serde_json::from_str(lines.lines().find(|l| l.contains("\"sim\":1")).unwrap()).unwrap();
@@ -278,4 +288,47 @@ fn gait_show_double_support_writes_the_ground_reaction_figure() {
     assert!(svg.contains("<svg") && svg.contains("Dorschky") && svg.contains("Winter"));
     assert!(dir.join("grf_slow.png").exists());
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `human-likeness --double-support`: the two-domain gait's long walk, with the leg's stance
+/// running into the next double support, under the issue's ground-reaction bound.
+#[test]
+fn human_likeness_double_support_measures_the_two_domain_walk() {
+    let v = json(&biped(&[
+        "human-likeness",
+        "--subject",
+        "average",
+        "--strides",
+        "30",
+        "--double-support",
+        "--json",
+    ]));
+    assert_eq!(v["spec"]["double_support"], true);
+    assert_eq!(v["steps_completed"], v["steps_requested"]);
+    let m = |name: &str| {
+        v["measures"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["name"] == name)
+            .unwrap()["model"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!(
+        m("grf_peak_bw") > 1.0 && m("grf_peak_bw") <= 1.3,
+        "{}",
+        m("grf_peak_bw")
+    );
+    assert!(m("stride_time_cv_percent") > 0.0);
+    // Without the flag it is the single-support gait's walk: its stance peak is far higher.
+    let single = json(&biped(&[
+        "human-likeness",
+        "--subject",
+        "average",
+        "--strides",
+        "30",
+        "--json",
+    ]));
+    assert!(single["spec"].get("double_support").is_none());
 }

@@ -614,3 +614,71 @@ fn a_sweep_folder_refuses_what_a_study_folder_refuses() {
     assert!(!m4.exists(), "nothing written for a refused merge");
     std::fs::remove_dir_all(&base).ok();
 }
+
+/// A sweep point with `model.double_support = 1` walks the two-domain gaits: its Table I cells
+/// are `biped table1 --double-support`'s at the same seed, its designs are the two-domain
+/// gaits' files, and a speed gain of its own changes the walks.
+#[test]
+fn a_double_support_sweep_point_is_the_double_support_study() {
+    let base = temp("double-support");
+    let cfg = write(
+        &base,
+        "ds.toml",
+        "seed = 4\nsims = 3\nsteps = 12\nstrides = 12\nlong_walks = 1\n[axes]\n\"model.double_support\" = [1]\n\"double_support.speed_gain\" = [10, 0]\n",
+    );
+    let out = base.join("out");
+    ok(&biped(&[
+        "sweep",
+        "--config",
+        &cfg,
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).unwrap()).unwrap();
+    let study = base.join("study");
+    ok(&biped(&[
+        "table1",
+        "--double-support",
+        "--sims",
+        "3",
+        "--steps",
+        "12",
+        "--seed",
+        "4",
+        "--out",
+        study.to_str().unwrap(),
+    ]));
+    let t: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(study.join("table1.json")).unwrap()).unwrap();
+    let steps = |cells: &serde_json::Value, key: &str| -> Vec<(u64, String, u64)> {
+        cells
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| {
+                (
+                    c["version"].as_u64().unwrap(),
+                    c["subject"].as_str().unwrap().to_string(),
+                    c[key].as_u64().unwrap(),
+                )
+            })
+            .collect()
+    };
+    // The point at the gaits' own gain (10) is the study.
+    let default_point = &v["points"][0];
+    assert_eq!(default_point["values"]["double_support.speed_gain"], 10.0);
+    assert_eq!(
+        steps(&default_point["cells"], "completed"),
+        steps(&t["rows"], "completed")
+    );
+    let fit = default_point["designs"][0]["fit_rms_deg"].as_f64().unwrap();
+    let file = biped_control::human::fixture::two_domain::TwoDomainGaitFixture::bundled(
+        biped_model::Subject::Slow,
+    )
+    .unwrap();
+    assert_eq!(fit, file.stats.fit_rms_deg);
+    // Without speed regulation the walks differ (the hip's speed error is left alone).
+    let record = |p: &serde_json::Value| p["human"].to_string();
+    assert_ne!(record(&v["points"][0]), record(&v["points"][1]));
+}
