@@ -98,6 +98,14 @@ pub struct Fourier {
 }
 
 impl Fourier {
+    /// No variability (a term before its first draw).
+    pub const ZERO: Fourier = Fourier {
+        omega: 1.0,
+        a: [0.0; 2],
+        b: [0.0; 2],
+        order: 1,
+    };
+
     /// (value, d/ds, d²/ds²) at s for step start s⁺ and periodic step duration T*.
     pub fn eval(&self, s: f64, s_plus: f64, t_star: f64) -> (f64, f64, f64) {
         let tau = (s - s_plus) * t_star;
@@ -141,6 +149,13 @@ pub struct StepDraw {
 }
 
 impl StepDraw {
+    /// No terms at all (a motion before its first draw).
+    pub const NONE: StepDraw = StepDraw {
+        s_plus: 0.0,
+        fourier: [Fourier::ZERO; 5],
+        correction: [Correction::ZERO; 5],
+    };
+
     /// Largest |magnitude coefficient| over the joints.
     pub fn max_magnitude(&self) -> f64 {
         self.fourier
@@ -282,12 +297,7 @@ impl<'m> Generator<'m> {
         let model = self.model;
         let joints = model.joints();
         let rel = model.relationships;
-        let mut fourier = [Fourier {
-            omega: 1.0,
-            a: [0.0; 2],
-            b: [0.0; 2],
-            order: 1,
-        }; 5];
+        let mut fourier = [Fourier::ZERO; 5];
         let mut correction = [Correction::ZERO; 5];
         // 1. Frequencies.
         for (j, jv) in joints.iter().enumerate() {

@@ -117,16 +117,10 @@ pub struct DoubleSupportTerms {
 impl DoubleSupportTerms {
     /// No terms (before the first draw).
     pub fn none(t_star: f64) -> Self {
-        let zero = Fourier {
-            omega: 1.0,
-            a: [0.0; 2],
-            b: [0.0; 2],
-            order: 1,
-        };
         DoubleSupportTerms {
             sigma_plus: 0.0,
             t_star,
-            fourier: [zero; 3],
+            fourier: [Fourier::ZERO; 3],
             correction: [Correction::ZERO; 3],
         }
     }
@@ -332,15 +326,11 @@ pub fn walk_two_domain(spec: &TwoDomainWalkSpec<'_>) -> WalkResult {
                     .with_terms(DoubleSupportTerms::none(gait.double_support_duration)),
                 &generator,
             );
-            let empty = StepDraw {
-                s_plus: 0.0,
-                fourier: [DoubleSupportTerms::none(1.0).fourier[0]; 5],
-                correction: [Correction::ZERO; 5],
-            };
+            // The single support's draw comes at its entry (lift-off); none before.
             let single = DrawingSingleSupport {
                 controller: Controller::new(
                     &gait.model,
-                    StepMotion::new(mean, empty, t_single),
+                    StepMotion::new(mean, StepDraw::NONE, t_single),
                     phase,
                     Actuators::human6(),
                     spec.settings.feedback,
