@@ -247,8 +247,6 @@ pub struct DrawingSingleSupport<'m, 'r, 'v> {
     /// The controller (its motion's draw is this single support's).
     pub controller: VariableSingleSupport<'m>,
     generator: &'r RefCell<Generator<'v>>,
-    phase: Phase<6>,
-    mean: MeanMotion<5, 6>,
     /// Every draw, in order.
     pub draws: Vec<StepDraw>,
 }
@@ -272,8 +270,8 @@ impl ClosedLoop<6> for DrawingSingleSupport<'_, '_, '_> {
         self.controller.start_segment(q)
     }
     fn enter(&mut self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) {
-        let model = self.controller.model;
-        let diff = start_difference_on(model, &self.phase, &self.mean, q, dq);
+        let c = &self.controller;
+        let diff = start_difference_on(c.model, &c.phase, &c.motion.mean, q, dq);
         let draw = self.generator.borrow_mut().draw(&diff);
         self.controller.motion.draw = draw;
         self.draws.push(draw);
@@ -336,8 +334,6 @@ pub fn walk_two_domain(spec: &TwoDomainWalkSpec<'_>) -> WalkResult {
                     spec.settings.feedback,
                 ),
                 generator: &generator,
-                phase,
-                mean,
                 draws: Vec::new(),
             };
             let mut cycle = Walking::new(&gait.model, double, single, opts, DEFAULT_MAX_PROGRESS);
