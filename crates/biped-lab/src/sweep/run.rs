@@ -12,9 +12,7 @@ use crate::figures::Figures;
 use crate::human_likeness::{self, HumanLikeness, HumanLikenessSpec};
 use crate::progress::Progress;
 use crate::study::{Shard, StudyInputs, StudySpec, fnv1a64, run_all, table1, write_atomic};
-use biped_control::human::design::double_support::{
-    DoubleSupportSettings, design_two_domain, two_domain_design_settings,
-};
+use biped_control::human::design::double_support::{design_two_domain, two_domain_design_settings};
 use biped_control::human::design_settings::DesignSettings;
 use biped_control::human::fixture::GaitFixture;
 use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
@@ -90,29 +88,27 @@ pub fn double_support_choice(point: &Point) -> settings::DoubleSupportChoice {
 }
 
 /// The two-domain gait of `subject` for a point's double support: the bundled one, or designed
-/// for its fraction (cached under `cache/double_support-<fraction>/` when a cache is given),
-/// with the point's speed gain.
+/// with its design settings (cached under `cache/double_support-<hash>/` when a cache is
+/// given), with the point's speed gain.
 fn two_domain_gait(
     subject: Subject,
     choice: &settings::DoubleSupportChoice,
     cache: Option<&Path>,
 ) -> Result<(TwoDomainGaitFixture, DoubleSupportGait), String> {
-    let fixture = match choice.fraction {
+    let fixture = match choice.design() {
         None => TwoDomainGaitFixture::bundled(subject).map_err(|e| e.to_string())?,
-        Some(fraction) => {
-            let dir = cache.map(|c| c.join(format!("double_support-{fraction}")));
+        Some(double) => {
+            let text = serde_json::to_string(&double).expect("settings serialise");
+            let key = format!("{:016x}", fnv1a64(&[text.as_bytes()]));
+            let dir = cache.map(|c| c.join(format!("double_support-{key}")));
             let cached = dir.as_ref().and_then(|d| {
                 TwoDomainGaitFixture::load(d, subject)
                     .ok()
-                    .filter(|f| f.double_support_settings.fraction == fraction)
+                    .filter(|f| f.double_support_settings == double)
             });
             match cached {
                 Some(f) => f,
                 None => {
-                    let double = DoubleSupportSettings {
-                        fraction,
-                        ..DoubleSupportSettings::default()
-                    };
                     let f = design_two_domain(subject, &two_domain_design_settings(), &double)
                         .map_err(|e| e.to_string())?;
                     if let Some(d) = dir {

@@ -33,6 +33,38 @@ pub struct DoubleSupportChoice {
     /// Each double support's fraction of the stride the two-domain gaits are designed for
     /// (default 0.12: the bundled gaits).
     pub fraction: Option<f64>,
+    /// The leading foot's smallest normal force in the two-domain design \[BW\] (default
+    /// 0.45).
+    pub min_leading_force: Option<f64>,
+    /// The swing foot's smallest descent into touchdown in the two-domain design \[m per unit
+    /// s\] (default 0.6).
+    pub min_touchdown_descent: Option<f64>,
+}
+
+impl DoubleSupportChoice {
+    /// The two-domain design's settings, or `None` when they are the bundled gaits' (no axis
+    /// of the design is set).
+    pub fn design(
+        &self,
+    ) -> Option<biped_control::human::design::double_support::DoubleSupportSettings> {
+        if self.fraction.is_none()
+            && self.min_leading_force.is_none()
+            && self.min_touchdown_descent.is_none()
+        {
+            return None;
+        }
+        let mut d = biped_control::human::design::double_support::DoubleSupportSettings::default();
+        if let Some(v) = self.fraction {
+            d.fraction = v;
+        }
+        if let Some(v) = self.min_leading_force {
+            d.min_leading_force = v;
+        }
+        if let Some(v) = self.min_touchdown_descent {
+            d.min_touchdown_descent = v;
+        }
+        Some(d)
+    }
 }
 
 /// One setting a sweep can vary.
@@ -122,6 +154,20 @@ pub const SETTINGS: &[Setting] = &[
         max: 0.15,
         doc: "each double support's fraction of the stride in the two-domain design (default 0.12, the adults' 0.11-0.13): a new design per subject; with model.double_support = 1",
         target: Target::DoubleSupport(|c, v| c.fraction = Some(v)),
+    },
+    Setting {
+        name: "double_support.min_leading_force",
+        min: 0.0,
+        max: 0.9,
+        doc: "the leading foot's smallest normal force through double support in the two-domain design, body weights (default 0.45, docs/double-support.md): a new design per subject; with model.double_support = 1",
+        target: Target::DoubleSupport(|c, v| c.min_leading_force = Some(v)),
+    },
+    Setting {
+        name: "double_support.min_touchdown_descent",
+        min: 0.0,
+        max: 2.0,
+        doc: "the swing foot's smallest descent into touchdown in the two-domain design, metres per unit of single support's phase (default 0.6): a new design per subject; with model.double_support = 1",
+        target: Target::DoubleSupport(|c, v| c.min_touchdown_descent = Some(v)),
     },
     Setting {
         name: "design.max_restricted_eigenvalue",
