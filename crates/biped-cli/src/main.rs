@@ -314,27 +314,24 @@ fn table1(a: Table1) -> Result<(), LabError> {
         Some(s) => eprintln!("shard {s} done: combine the shards with `biped merge`"),
         None => emit(&render::table1(&done.rows, &spec))?,
     }
-    if a.compare_presets {
-        eprintln!("comparing the presets: the same study with paper and adult");
-        let both = biped_lab::study::compare_presets(&spec, threads)?;
+    // Each comparison is appended to report.md.
+    let append = |section: String| -> Result<(), LabError> {
         let report = out.join("report.md");
         let text = std::fs::read_to_string(&report).map_err(|e| LabError::Read {
             path: report.display().to_string(),
             reason: e.to_string(),
         })?;
-        biped_lab::study::write_atomic(&report, text + &both)?;
+        biped_lab::study::write_atomic(&report, text + &section)
+    };
+    if a.compare_presets {
+        eprintln!("comparing the presets: the same study with paper and adult");
+        append(biped_lab::study::compare_presets(&spec, threads)?)?;
     }
     if a.compare_double_support {
         eprintln!(
             "comparing the models: the same study with an instantaneous and a finite double support"
         );
-        let both = biped_lab::study::compare_double_support(&spec, threads)?;
-        let report = out.join("report.md");
-        let text = std::fs::read_to_string(&report).map_err(|e| LabError::Read {
-            path: report.display().to_string(),
-            reason: e.to_string(),
-        })?;
-        biped_lab::study::write_atomic(&report, text + &both)?;
+        append(biped_lab::study::compare_double_support(&spec, threads)?)?;
     }
     let kept = if done.kept > 0 {
         format!(" ({} kept from before)", done.kept)

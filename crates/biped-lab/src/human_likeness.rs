@@ -405,7 +405,6 @@ pub fn run(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabError> {
 /// preset's variability model and walk settings: each leg's stance runs from its heel strike to
 /// its lift-off in the next step's double support.
 fn run_double_support(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabError> {
-    spec.validate()?;
     let gait = crate::double_support::bundled_gait(spec.subject)?;
     let model = match spec.version {
         Version::Periodic => None,

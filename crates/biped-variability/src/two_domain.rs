@@ -15,8 +15,7 @@
 //! and at lift-off.
 
 use crate::generator::{Correction, Fourier, Generator, StartDifference, StepDraw, StepMotion};
-use crate::model::VariabilityModel;
-use crate::walk::{WalkResult, WalkSettings, start_difference_on};
+use crate::walk::{WalkResult, WalkSettings, WalkSpec, start_difference_on};
 use biped_control::human::design::double_support::{DS_COEFFS, DS_JOINTS};
 use biped_control::human::two_domain::DoubleSupportGait;
 use biped_control::human::walk::{
@@ -41,64 +40,10 @@ pub const DOUBLE_SUPPORT_MODEL_JOINTS: [usize; 3] = [1, 2, 4];
 /// Where a double support's correction polynomial joins the designed curve: lift-off.
 pub const DOUBLE_SUPPORT_CORRECTION_END: f64 = 1.0;
 
-/// One walk with a finite double support.
-#[derive(Clone, Copy, Debug)]
-pub struct TwoDomainWalkSpec<'a> {
-    /// The two-domain gait.
-    pub gait: &'a DoubleSupportGait,
-    /// The variability model; `None`: the periodic gait.
-    pub variability: Option<&'a VariabilityModel>,
-    /// Study seed.
-    pub seed: u64,
-    /// Index of the walk's random stream.
-    pub walk_index: u64,
-    /// Steps to take at most.
-    pub steps: usize,
-    /// How the walk is simulated (the reference path does not apply: single support uses the
-    /// controller's joint solve).
-    pub settings: WalkSettings,
-    /// Keep each completed step's trajectory, with both feet's ground reactions
-    /// ([`WalkResult::trajectories`]).
-    pub record_trajectories: bool,
-}
-
-impl<'a> TwoDomainWalkSpec<'a> {
-    /// `steps` steps of `gait` with `variability`, stream (0, 0), default settings.
-    pub fn new(
-        gait: &'a DoubleSupportGait,
-        variability: Option<&'a VariabilityModel>,
-        steps: usize,
-    ) -> Self {
-        TwoDomainWalkSpec {
-            gait,
-            variability,
-            seed: 0,
-            walk_index: 0,
-            steps,
-            settings: WalkSettings::default(),
-            record_trajectories: false,
-        }
-    }
-
-    /// Recording each completed step's trajectory.
-    pub fn recorded(mut self) -> Self {
-        self.record_trajectories = true;
-        self
-    }
-
-    /// On random stream (`seed`, `walk_index`).
-    pub fn stream(mut self, seed: u64, walk_index: u64) -> Self {
-        self.seed = seed;
-        self.walk_index = walk_index;
-        self
-    }
-
-    /// With `settings`.
-    pub fn settings(mut self, settings: WalkSettings) -> Self {
-        self.settings = settings;
-        self
-    }
-}
+/// One walk with a finite double support: a [`WalkSpec`] of a two-domain gait (the reference
+/// path of its settings does not apply: single support uses the controller's joint solve; the
+/// recorded trajectories carry both feet's ground reactions).
+pub type TwoDomainWalkSpec<'a> = WalkSpec<'a, DoubleSupportGait>;
 
 /// A double support's variability terms: the Fourier terms and corrections of its three joint
 /// outputs.
@@ -290,7 +235,9 @@ pub fn two_domain_options(gait: &DoubleSupportGait, settings: &WalkSettings) -> 
     opts.check_impact = settings.contact_checks;
     let model = &gait.model;
     let relabel = model.relabel_matrix();
-    // The periodic step's lowest hip is at its ends: the heel strike (q⁺, and q⁻ = R q⁺).
+    // The limit is a fraction of the hip's height at the heel strike, q⁺ and q⁻ = R q⁺, as for
+    // single-support gaits (there the lowest of the step). Here the hip sits 0.4–0.6 % lower in
+    // mid double support, far above the limit.
     let h_min = model
         .hip(&gait.q_plus)
         .y
@@ -451,12 +398,8 @@ fn trajectory<Ld: ConstrainedLoop<6>, Ls: ClosedLoop<6>>(
         let (stance, other) = match domain {
             WalkingDomain::DoubleSupport => cycle
                 .double_support()
-                .closed_loop
-                .motion(&q, &dq)
-                .map_or((nan, nan), |m| {
-                    let total = model.ground_reaction(&q, &dq, &m.qdd);
-                    (total - m.trailing_force, m.trailing_force)
-                }),
+                .forces(&q, &dq)
+                .map_or((nan, nan), |(_, f)| (f.leading, f.trailing)),
             WalkingDomain::SingleSupport => (
                 cycle
                     .single_support()

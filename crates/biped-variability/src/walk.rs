@@ -17,11 +17,12 @@ use nalgebra::SVector;
 use serde::Serialize;
 
 /// One walk to simulate: the gait, its variability (none: the periodic gait), the random
-/// stream, how many steps, how, and what to record.
-#[derive(Clone, Copy, Debug)]
-pub struct WalkSpec<'a> {
+/// stream, how many steps, how, and what to record. `G` is the kind of gait: a single-support
+/// [`Gait`] ([`walk`]) or a two-domain one ([`crate::two_domain::TwoDomainWalkSpec`]).
+#[derive(Debug)]
+pub struct WalkSpec<'a, G = Gait> {
     /// The designed gait (its model, fixed point and mean motion).
-    pub gait: &'a Gait,
+    pub gait: &'a G,
     /// The variability model (versions 1–3); `None`: the periodic gait, no draws.
     pub variability: Option<&'a VariabilityModel>,
     /// Study seed.
@@ -36,10 +37,19 @@ pub struct WalkSpec<'a> {
     pub record_trajectories: bool,
 }
 
-impl<'a> WalkSpec<'a> {
+// By hand: the derive would ask `G: Copy`, and the spec only borrows its gait.
+impl<G> Clone for WalkSpec<'_, G> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<G> Copy for WalkSpec<'_, G> {}
+
+impl<'a, G> WalkSpec<'a, G> {
     /// `steps` steps of `gait` with `variability`, at seed 0, stream 0, default settings, no
     /// trajectories.
-    pub fn new(gait: &'a Gait, variability: Option<&'a VariabilityModel>, steps: usize) -> Self {
+    pub fn new(gait: &'a G, variability: Option<&'a VariabilityModel>, steps: usize) -> Self {
         WalkSpec {
             gait,
             variability,

@@ -331,4 +331,13 @@ fn human_likeness_double_support_measures_the_two_domain_walk() {
         "--json",
     ]));
     assert!(single["spec"].get("double_support").is_none());
+    let single_peak = single["measures"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == "grf_peak_bw")
+        .unwrap()["model"]
+        .as_f64()
+        .unwrap();
+    assert!(single_peak > 1.5, "{single_peak}");
 }

@@ -91,10 +91,11 @@ pub struct DoubleSupportGains {
 pub const DEFAULT_SPEED_GAIN: f64 = 10.0;
 
 /// The default ε of the double support's joint outputs \[s\] (docs/control.md, "Double
-/// support"): half single support's. At single support's 0.1 s the output errors a perturbed
-/// heel strike leaves decay too little within the double support, and two of the three
-/// two-domain gaits designed with the margins of docs/double-support.md had full-model
-/// eigenvalues above 1 (0.98, 1.40); at 0.05 s, 0.13–0.24.
+/// support"): of single support's 0.1 s and half of it, the larger at which every subject's
+/// two-domain orbit is stable. At 0.1 s two of the three gaits designed with margins (leading
+/// force 0.45 BW, descent 0.5; docs/double-support.md) had full-model eigenvalues above 1
+/// (0.98, 1.40); at 0.05 s every design of the robustness grid has 0.12–0.28. (0.07 s was
+/// walked, not confirmed.)
 pub const DEFAULT_DOUBLE_SUPPORT_EPSILON: f64 = 0.05;
 
 impl Default for DoubleSupportGains {

@@ -19,7 +19,7 @@ use biped_variability::{Preset, Version};
 use std::fmt::Write as _;
 
 /// One run's results of a study design.
-struct PresetResults {
+struct RunResults {
     preset: Preset,
     spec: StudySpec,
     rows: Vec<Table1Row>,
@@ -36,7 +36,7 @@ const MEASURES: [(&str, &str); 5] = [
     ("grf_peak_bw", "stance ground-reaction peak [BW]"),
 ];
 
-fn run_preset(spec: &StudySpec, preset: Preset, threads: usize) -> Result<PresetResults, LabError> {
+fn run_preset(spec: &StudySpec, preset: Preset, threads: usize) -> Result<RunResults, LabError> {
     run_spec(
         StudySpec {
             preset,
@@ -47,11 +47,11 @@ fn run_preset(spec: &StudySpec, preset: Preset, threads: usize) -> Result<Preset
     )
 }
 
-fn run_spec(spec: StudySpec, threads: usize) -> Result<PresetResults, LabError> {
+fn run_spec(spec: StudySpec, threads: usize) -> Result<RunResults, LabError> {
     let preset = spec.preset;
     let inputs = StudyInputs::bundled(&spec)?;
     let lines = run_all(&spec, &inputs, threads)?;
-    Ok(PresetResults {
+    Ok(RunResults {
         preset,
         rows: table1(&spec, &lines),
         table3: table3(&spec, &lines)?,
@@ -74,7 +74,7 @@ pub fn compare_presets(spec: &StudySpec, threads: usize) -> Result<String, LabEr
         spec.sims, spec.steps, spec.seed
     );
     s.push_str("| | paper | adult |\n|---|---|---|\n");
-    let cell = |r: &PresetResults| -> Result<String, LabError> {
+    let cell = |r: &RunResults| -> Result<String, LabError> {
         let f = r.preset.file()?;
         let p = &f.provenance;
         Ok(format!(
@@ -106,10 +106,10 @@ pub fn compare_presets(spec: &StudySpec, threads: usize) -> Result<String, LabEr
 
 /// Table I, version 3's Table III rows and the human-likeness measures of two runs, as rows of a
 /// two-column Markdown table.
-fn side_by_side(s: &mut String, spec: &StudySpec, results: &[PresetResults; 2]) {
+fn side_by_side(s: &mut String, spec: &StudySpec, results: &[RunResults; 2]) {
     for v in &spec.versions {
         for subject in &spec.subjects {
-            let of = |r: &PresetResults| {
+            let of = |r: &RunResults| {
                 r.rows
                     .iter()
                     .find(|x| x.version == *v && x.subject == *subject)
@@ -130,7 +130,7 @@ fn side_by_side(s: &mut String, spec: &StudySpec, results: &[PresetResults; 2]) 
         }
     }
     for subject in &spec.subjects {
-        let row = |r: &PresetResults, source: &str| {
+        let row = |r: &RunResults, source: &str| {
             r.table3
                 .iter()
                 .find(|x| x.subject == Some(*subject) && x.source == source)
@@ -143,7 +143,7 @@ fn side_by_side(s: &mut String, spec: &StudySpec, results: &[PresetResults; 2]) 
                     )
                 })
         };
-        let both = |r: &PresetResults| match (row(r, "periodic"), row(r, "version 3")) {
+        let both = |r: &RunResults| match (row(r, "periodic"), row(r, "version 3")) {
             (Some(p), Some(v)) => format!("periodic {p}; version 3 {v}"),
             (Some(p), None) => format!("periodic {p}"),
             _ => "–".into(),
@@ -157,7 +157,7 @@ fn side_by_side(s: &mut String, spec: &StudySpec, results: &[PresetResults; 2]) 
         );
     }
     for (name, label) in MEASURES {
-        let of = |r: &PresetResults| {
+        let of = |r: &RunResults| {
             let values: Vec<String> = Subject::ALL
                 .iter()
                 .map(|sub| {

@@ -28,6 +28,21 @@ pub struct DesignOutcome {
     pub grf_peak_bw: Option<f64>,
 }
 
+impl DesignOutcome {
+    /// The outcome of a design that failed for `reason`.
+    pub fn failed(subject: Subject, reason: String) -> Self {
+        DesignOutcome {
+            subject,
+            failure: Some(reason),
+            fit_rms_deg: None,
+            restricted_eigenvalue: None,
+            speed: None,
+            stride_period: None,
+            grf_peak_bw: None,
+        }
+    }
+}
+
 /// One version × subject cell of the point's Table I.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Cell {

@@ -248,15 +248,7 @@ fn two_domain_outcome(
     r: &Result<(TwoDomainGaitFixture, DoubleSupportGait), String>,
 ) -> DesignOutcome {
     match r {
-        Err(e) => DesignOutcome {
-            subject,
-            failure: Some(e.clone()),
-            fit_rms_deg: None,
-            restricted_eigenvalue: None,
-            speed: None,
-            stride_period: None,
-            grf_peak_bw: None,
-        },
+        Err(e) => DesignOutcome::failed(subject, e.clone()),
         Ok((f, _)) => DesignOutcome {
             subject,
             failure: None,
@@ -271,15 +263,7 @@ fn two_domain_outcome(
 
 fn design_outcome(subject: Subject, r: &Result<GaitFixture, String>) -> DesignOutcome {
     match r {
-        Err(e) => DesignOutcome {
-            subject,
-            failure: Some(e.clone()),
-            fit_rms_deg: None,
-            restricted_eigenvalue: None,
-            speed: None,
-            stride_period: None,
-            grf_peak_bw: None,
-        },
+        Err(e) => DesignOutcome::failed(subject, e.clone()),
         Ok(f) => {
             let spec = HumanLikenessSpec {
                 subject,
