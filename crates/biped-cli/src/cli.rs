@@ -439,6 +439,9 @@ pub(crate) enum VariabilityCommand {
         /// Seed of the draws.
         #[arg(long, default_value_t = calibrate::CALIBRATION_SEED)]
         seed: u64,
+        /// The two-domain gait's single support (`fixtures/gaits/double_support/`; docs/double-support.md)
+        #[arg(long)]
+        double_support: bool,
         #[command(flatten)]
         json: Json,
     },
@@ -456,6 +459,9 @@ pub(crate) enum VariabilityCommand {
         /// Seed.
         #[arg(long, default_value_t = tuning::TUNING_SEED)]
         seed: u64,
+        /// Walk the two-domain gait (`fixtures/gaits/double_support/`; docs/double-support.md)
+        #[arg(long)]
+        double_support: bool,
         #[command(flatten)]
         threads: Threads,
         #[command(flatten)]

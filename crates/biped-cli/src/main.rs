@@ -362,10 +362,11 @@ fn variability(command: VariabilityCommand) -> Result<(), LabError> {
             subject,
             strides,
             seed,
+            double_support,
             json,
         } => {
             let strides = limits::count("strides", strides, 2, limits::MAX_CALIBRATION_STRIDES)?;
-            let r = biped_lab::variability::calibration(subject, strides, seed)?;
+            let r = biped_lab::variability::calibration(subject, strides, seed, double_support)?;
             show(&json, &r, render::variability_calibration)
         }
         VariabilityCommand::Tune {
@@ -373,13 +374,21 @@ fn variability(command: VariabilityCommand) -> Result<(), LabError> {
             sims,
             steps,
             seed,
+            double_support,
             threads,
             json,
         } => {
             let sims = limits::count("sims", sims, 1, limits::MAX_TUNING_WALKS)?;
             let steps = limits::count("steps", steps, 1, limits::MAX_TUNING_STEPS)?;
             let threads = limits::count("threads", threads.threads, 0, limits::MAX_THREADS)?;
-            let r = biped_lab::variability::tuning(subject, sims, steps, seed, threads)?;
+            let r = biped_lab::variability::tuning(
+                subject,
+                sims,
+                steps,
+                seed,
+                threads,
+                double_support,
+            )?;
             show(&json, &r, render::variability_tuning)
         }
     }

@@ -266,9 +266,16 @@ pub(crate) fn human_likeness(r: &HumanLikeness) -> String {
 /// `biped variability calibrate`: the kinematic SDs as a Markdown table.
 pub(crate) fn variability_calibration(r: &CalibrationReport) -> String {
     let mut out = format!(
-        "Kinematic stride-to-stride SD (mean over the gait cycle), {:?} subject, {} strides, seed {}\n\n\
+        "Kinematic stride-to-stride SD (mean over the gait cycle), {:?} subject{}, {} strides, seed {}\n\n\
          | version | hip [deg] | knee [deg] | ankle [deg] |\n|---|---|---|---|\n",
-        r.subject, r.strides, r.seed
+        r.subject,
+        if r.double_support {
+            " (the two-domain gait's single support)"
+        } else {
+            ""
+        },
+        r.strides,
+        r.seed
     );
     for (v, sds) in &r.versions {
         let cells: Vec<String> = sds
@@ -299,12 +306,17 @@ pub(crate) fn variability_calibration(r: &CalibrationReport) -> String {
 /// `biped variability tune`: the λ sweep as a Markdown table, and its choice.
 pub(crate) fn variability_tuning(r: &TuningReport) -> String {
     let mut out = format!(
-        "λ sweep (version 2, the same λ on every joint), {:?} subject, {} walks x {} steps, seed {}\n\
+        "λ sweep (version 2, the same λ on every joint), {:?} subject{}, {} walks x {} steps, seed {}\n\
          Criterion: at most {:.0} % of magnitude coefficients at their range limit; among those, \
          the largest RMS coefficient.\n\n\
          | λ_P | λ_V | at range limit | RMS coefficient [deg] | completed | steps | admissible |\n\
          |---|---|---|---|---|---|---|\n",
         r.subject,
+        if r.double_support {
+            " (two-domain gait)"
+        } else {
+            ""
+        },
         r.sims,
         r.steps,
         r.seed,

@@ -340,7 +340,7 @@ pub fn walk_variable_double_support(
     preset: Preset,
 ) -> Result<VariableWalkReport, LabError> {
     let gait = crate::double_support::bundled_gait(subject)?;
-    let model = preset.model(version)?;
+    let model = preset.two_domain_model(version)?;
     let settings = preset.walk()?.apply(*settings);
     let request = biped_variability::two_domain::TwoDomainWalkSpec::new(&gait, Some(&model), steps)
         .stream(seed, biped_variability::walk::study_stream(subject, sim))

@@ -408,7 +408,7 @@ fn run_double_support(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabErro
     let gait = crate::double_support::bundled_gait(spec.subject)?;
     let model = match spec.version {
         Version::Periodic => None,
-        v => Some(spec.preset.model(v)?),
+        v => Some(spec.preset.two_domain_model(v)?),
     };
     run_double_support_with(&gait, model.as_ref(), spec)
 }

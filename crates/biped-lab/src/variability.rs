@@ -4,8 +4,9 @@
 use crate::LabError;
 use biped_control::human::gait::Gait;
 use biped_model::Subject;
-use biped_variability::calibrate::{JointSd, TARGET_SD_DEG, calibrate, measure};
+use biped_variability::calibrate::{CommandedSteps, JointSd, TARGET_SD_DEG, calibrate, measure};
 use biped_variability::tuning::{LAMBDA_P_GRID, LAMBDA_V_GRID, LambdaTrial, choose, trial};
+use biped_variability::walk::Walkable;
 use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -16,6 +17,9 @@ use serde::Serialize;
 pub struct CalibrationReport {
     /// Subject whose mean motion carries the curves.
     pub subject: Subject,
+    /// Whether the curves are the two-domain gait's single support (docs/double-support.md).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub double_support: bool,
     /// Strides measured (after 10 warm-up strides).
     pub strides: usize,
     /// Seed of the draws.
@@ -28,27 +32,31 @@ pub struct CalibrationReport {
     pub multipliers: [f64; 3],
 }
 
-/// Measure the shipped versions of `subject` over `strides` strides with `seed`.
+/// Measure the shipped versions of `subject` over `strides` strides with `seed`, on the bundled
+/// single-support gait or, with `double_support`, on the bundled two-domain gait's single
+/// support.
 pub fn calibration(
     subject: Subject,
     strides: usize,
     seed: u64,
+    double_support: bool,
 ) -> Result<CalibrationReport, LabError> {
     if strides < 2 {
         return Err(LabError::Usage(format!(
             "`--strides {strides}`: at least 2 strides are needed for an SD"
         )));
     }
-    let f = Gait::bundled(subject)?;
+    let f: CommandedSteps = if double_support {
+        (&crate::double_support::bundled_gait(subject)?).into()
+    } else {
+        (&Gait::bundled(subject)?).into()
+    };
     let mut versions = Vec::new();
     for v in Version::VARIABILITY {
-        versions.push((
-            v,
-            measure(&f, &VariabilityModel::bundled(v)?, strides, seed),
-        ));
+        versions.push((v, measure(f, &VariabilityModel::bundled(v)?, strides, seed)));
     }
     let (multipliers, _) = calibrate(
-        &f,
+        f,
         &VariabilityModel::bundled(Version::V1)?,
         strides,
         seed,
@@ -56,6 +64,7 @@ pub fn calibration(
     );
     Ok(CalibrationReport {
         subject,
+        double_support,
         strides,
         seed,
         target_sd_deg: TARGET_SD_DEG,
@@ -69,6 +78,9 @@ pub fn calibration(
 pub struct TuningReport {
     /// Subject the sweep walks.
     pub subject: Subject,
+    /// Whether it walks the two-domain gait (docs/double-support.md).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub double_support: bool,
     /// Walks per pair.
     pub sims: usize,
     /// Steps per walk.
@@ -82,20 +94,52 @@ pub struct TuningReport {
 }
 
 /// Sweep the λ grid on version 2 of `subject` (walks in parallel on `threads`, 0 = all cores;
-/// results do not depend on it).
+/// results do not depend on it), on the bundled single-support gait or, with
+/// `double_support`, the bundled two-domain gait.
 pub fn tuning(
     subject: Subject,
     sims: usize,
     steps: usize,
     seed: u64,
     threads: usize,
+    double_support: bool,
 ) -> Result<TuningReport, LabError> {
     if sims == 0 || steps == 0 {
         return Err(LabError::Usage(format!(
             "`--sims {sims}`, `--steps {steps}`: both must be at least 1"
         )));
     }
-    let f = Gait::bundled(subject)?;
+    let trials = if double_support {
+        tuning_on(
+            &crate::double_support::bundled_gait(subject)?,
+            sims,
+            steps,
+            seed,
+            threads,
+        )?
+    } else {
+        tuning_on(&Gait::bundled(subject)?, sims, steps, seed, threads)?
+    };
+    let chosen = choose(&trials).cloned();
+    Ok(TuningReport {
+        subject,
+        double_support,
+        sims,
+        steps,
+        seed,
+        trials,
+        chosen,
+    })
+}
+
+/// Every pair of the λ grid walked on `f`.
+fn tuning_on<G: Walkable + Sync>(
+    f: &G,
+    sims: usize,
+    steps: usize,
+    seed: u64,
+    threads: usize,
+) -> Result<Vec<LambdaTrial>, LabError> {
     let model = VariabilityModel::bundled(Version::V2)?;
     let pairs: Vec<(f64, f64)> = LAMBDA_P_GRID
         .iter()
@@ -108,16 +152,8 @@ pub fn tuning(
     let trials: Vec<LambdaTrial> = pool.install(|| {
         pairs
             .par_iter()
-            .map(|&(p, v)| trial(&f, &model, p, v, sims, steps, seed))
+            .map(|&(p, v)| trial(f, &model, p, v, sims, steps, seed))
             .collect()
     });
-    let chosen = choose(&trials).cloned();
-    Ok(TuningReport {
-        subject,
-        sims,
-        steps,
-        seed,
-        trials,
-        chosen,
-    })
+    Ok(trials)
 }

@@ -5,7 +5,9 @@
 
 use crate::generator::{Generator, StartDifference, StepMotion};
 use crate::model::{MAGNITUDE_GROUPS, VariabilityModel};
-use biped_control::human::gait::Gait;
+use biped_control::human::gait::{COEFFS, Gait, OUTPUTS};
+use biped_control::human::two_domain::DoubleSupportGait;
+use biped_control::hzd::bezier::Bezier;
 use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use nalgebra::SVector;
 use serde::Serialize;
@@ -36,11 +38,48 @@ fn relabel(y: &SVector<f64, 5>) -> SVector<f64, 5> {
     SVector::<f64, 5>::new(-y[0], y[2], y[1], y[4], y[3])
 }
 
+/// What the calibration reads of a gait: the commanded curves of the domain that carries the
+/// per-step variability, and that domain's nominal duration T* (the draws' time scale).
+#[derive(Clone, Copy, Debug)]
+pub struct CommandedSteps {
+    /// The mean motion h_cM of single support.
+    pub motion: Bezier<OUTPUTS, COEFFS>,
+    /// Its nominal duration \[s\].
+    pub t_star: f64,
+}
+
+impl From<&Gait> for CommandedSteps {
+    /// A single-support gait: its curves over the whole step.
+    fn from(gait: &Gait) -> Self {
+        CommandedSteps {
+            motion: gait.motion(),
+            t_star: gait.step_period(),
+        }
+    }
+}
+
+impl From<&DoubleSupportGait> for CommandedSteps {
+    /// A two-domain gait: its single support's curves and duration, on which its walks draw the
+    /// generator's terms as a single-support gait's do over the whole step (the double support's
+    /// draws are continuous extensions of the same terms, docs/double-support.md).
+    fn from(gait: &DoubleSupportGait) -> Self {
+        CommandedSteps {
+            motion: gait.single.motion,
+            t_star: gait.step_period - gait.double_support_duration,
+        }
+    }
+}
+
 /// Stride-to-stride SDs of hip (swing half: the hip output q2), knee and ankle of one leg over
-/// `strides` kinematic strides.
-pub fn measure(gait: &Gait, model: &VariabilityModel, strides: usize, seed: u64) -> Vec<JointSd> {
-    let mean = MeanMotion::new(gait.motion());
-    let t_star = gait.step_period();
+/// `strides` kinematic strides of `gait`'s commanded curves.
+pub fn measure(
+    gait: impl Into<CommandedSteps>,
+    model: &VariabilityModel,
+    strides: usize,
+    seed: u64,
+) -> Vec<JointSd> {
+    let CommandedSteps { motion, t_star } = gait.into();
+    let mean = MeanMotion::new(motion);
     let mut generator = Generator::new(model, t_star, seed, 0);
     let (h0, dh0, _) = mean.eval(0.0);
     // Outputs and slopes at the start of the current step; the periodic start has Δ = 0.
@@ -129,7 +168,7 @@ pub const CALIBRATION_SUBJECT: biped_model::Subject = biped_model::Subject::Aver
 /// generator without the correction polynomial (version 1); calibrate that version and apply
 /// the multipliers to all three.
 pub fn calibrate(
-    gait: &Gait,
+    gait: impl Into<CommandedSteps>,
     model: &VariabilityModel,
     strides: usize,
     seed: u64,
@@ -140,6 +179,7 @@ pub fn calibrate(
         joint.magnitude_scale /= MAGNITUDE_EMPHASIS[group];
     }
     let mut total = [1.0; 3];
+    let gait: CommandedSteps = gait.into();
     let mut table = measure(gait, &m, strides, seed);
     for _ in 0..iterations {
         let factors: Vec<f64> = table

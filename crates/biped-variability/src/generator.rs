@@ -277,6 +277,11 @@ impl<'m> Generator<'m> {
         x.clamp(-limit, limit)
     }
 
+    /// The variability model it draws from.
+    pub fn model(&self) -> &'m VariabilityModel {
+        self.model
+    }
+
     /// Draw the terms of the step that starts with difference `diff`.
     pub fn draw(&mut self, diff: &StartDifference) -> StepDraw {
         self.draw_on(diff, self.t_star, self.model.s_c, false)

@@ -4,6 +4,7 @@
 //! * [`generator`]: per-step draws with hybrid invariance and the correction polynomial;
 //! * [`walk`]: walks of versions 1, 2, 3;
 //! * [`two_domain`]: walks of versions 1, 2, 3 with a finite double support;
+//! * [`two_domain_magnitudes`]: the multipliers of their magnitudes;
 //! * [`preset`]: named presets (`paper`, `adult`) of gaits, variability models and walk
 //!   settings, with their provenance;
 //! * [`calibrate`]: kinematic stride-to-stride SDs, for calibrating the defaults;
@@ -16,6 +17,7 @@ pub mod model;
 pub mod preset;
 pub mod tuning;
 pub mod two_domain;
+pub mod two_domain_magnitudes;
 pub mod version;
 pub mod walk;
 

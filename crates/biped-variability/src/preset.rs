@@ -371,6 +371,21 @@ impl Preset {
             })
     }
 
+    /// The variability model of `version` for walks with a finite double support: [`Self::model`]
+    /// with the two-domain multipliers of `fixtures/variability/double_support.toml`
+    /// ([`crate::two_domain_magnitudes`]).
+    pub fn two_domain_model(self, version: Version) -> Result<VariabilityModel, PresetError> {
+        let model = self.model(version)?;
+        let scales =
+            crate::two_domain_magnitudes::TwoDomainMagnitudes::bundled().map_err(|source| {
+                PresetError::Model {
+                    preset: self.name(),
+                    source,
+                }
+            })?;
+        Ok(scales.apply(&model))
+    }
+
     /// The variability model of `version` (1, 2, 3; the periodic gait has none and is an
     /// error naming the allowed versions).
     pub fn model(self, version: Version) -> Result<VariabilityModel, PresetError> {

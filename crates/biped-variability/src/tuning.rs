@@ -16,8 +16,7 @@
 
 use crate::generator::StepDraw;
 use crate::model::VariabilityModel;
-use crate::walk::{WalkSpec, walk};
-use biped_control::human::gait::Gait;
+use crate::walk::{WalkSpec, Walkable};
 use biped_control::human::walk::WalkOutcome;
 use serde::Serialize;
 
@@ -93,9 +92,12 @@ impl LambdaTrial {
 }
 
 /// Walk `sims` walks of `steps` steps (streams (seed, 0..sims)) with λ set on every joint of
-/// `model` (a version with the correction polynomial).
-pub fn trial(
-    gait: &Gait,
+/// `model` (a version with the correction polynomial), on a single-support or a two-domain gait.
+/// The coefficients counted are those of the draws the generator clamps: every step's of a
+/// single-support gait, every single support's of a two-domain gait (the double support's
+/// first harmonics are set by continuity and not clamped, docs/double-support.md).
+pub fn trial<G: Walkable>(
+    gait: &G,
     model: &VariabilityModel,
     lambda_p: f64,
     lambda_v: f64,
@@ -106,7 +108,7 @@ pub fn trial(
     let m = with_lambda(model, lambda_p, lambda_v);
     let (mut completed, mut taken, mut n, mut at_limit, mut sq) = (0, 0, 0, 0, 0.0);
     for index in 0..sims as u64 {
-        let w = walk(&WalkSpec::new(gait, Some(&m), steps).stream(seed, index));
+        let w = G::walk(&WalkSpec::new(gait, Some(&m), steps).stream(seed, index));
         if w.record.outcome == WalkOutcome::Completed {
             completed += 1;
         }

@@ -212,6 +212,19 @@ impl Default for WalkSettings {
     }
 }
 
+/// A kind of gait that walks a [`WalkSpec`] of itself: [`Gait`] by [`walk`], a two-domain gait by
+/// [`crate::two_domain::walk_two_domain`]. Procedures that only walk (the λ tuning) take either.
+pub trait Walkable: Sized {
+    /// Simulate `spec`.
+    fn walk(spec: &WalkSpec<'_, Self>) -> WalkResult;
+}
+
+impl Walkable for Gait {
+    fn walk(spec: &WalkSpec<'_, Self>) -> WalkResult {
+        walk(spec)
+    }
+}
+
 /// Simulate the walk `spec` asks for (docs/reproduction.md): the periodic gait's controller,
 /// or with variability a new draw of the commanded motion at the start of every step.
 pub fn walk(spec: &WalkSpec<'_>) -> WalkResult {

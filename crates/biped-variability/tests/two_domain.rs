@@ -133,3 +133,153 @@ fn version_3_walks_on_the_bundled_two_domain_gaits() {
         }
     }
 }
+
+/// The kinematic calibration on a two-domain gait reads its single support: those curves and
+/// their nominal duration, which the walks' single-support draws use. Recalibrated there, the
+/// magnitudes reach the calibration's targets, and they are the multipliers
+/// docs/double-support.md reports ("The magnitudes and λ on the two-domain gaits").
+#[test]
+fn the_kinematic_calibration_on_a_two_domain_gait_reads_its_single_support() {
+    use biped_variability::calibrate::{
+        CALIBRATION_SEED, CALIBRATION_STRIDES, CALIBRATION_SUBJECT, CommandedSteps, TARGET_SD_DEG,
+        calibrate,
+    };
+    let g = gait(CALIBRATION_SUBJECT);
+    let steps = CommandedSteps::from(&g);
+    assert_eq!(steps.motion, g.single.motion);
+    assert_eq!(steps.t_star, g.step_period - g.double_support_duration);
+    assert!(steps.t_star < 0.8 * g.step_period && steps.t_star > 0.7 * g.step_period);
+    let v1 = VariabilityModel::bundled(Version::V1).unwrap();
+    let (multipliers, table) = calibrate(&g, &v1, CALIBRATION_STRIDES, CALIBRATION_SEED, 3);
+    for (j, t) in table.iter().zip(TARGET_SD_DEG) {
+        assert!(
+            (j.mean_sd_deg - t).abs() < 0.03,
+            "{}: {}",
+            j.joint,
+            j.mean_sd_deg
+        );
+    }
+    for (m, documented) in multipliers.iter().zip([1.208, 0.476, 1.542]) {
+        assert!((m - documented).abs() < 0.005, "{m} against {documented}");
+    }
+}
+
+/// The λ procedure of Table II walked on the two-domain gait (version 2, average subject,
+/// 10 walks × 100 steps per pair, seed 2016) keeps the shipped λ_P and admits λ_V from 0.9 on,
+/// where on the single-support gaits it admits 0.8: the double support's correction leaves less
+/// of each difference to the single support's draw, and more of version 2's walks complete at
+/// the large λ_V (docs/double-support.md).
+#[test]
+fn the_lambda_procedure_on_the_two_domain_gait_keeps_the_shipped_lambda_p() {
+    use biped_variability::tuning::{
+        LAMBDA_P_GRID, LAMBDA_V_GRID, TUNING_SEED, TUNING_STEPS, TUNING_SUBJECT, TUNING_WALKS,
+        choose, trial,
+    };
+    let g = gait(TUNING_SUBJECT);
+    let v2 = VariabilityModel::bundled(Version::V2).unwrap();
+    let trials: Vec<_> = LAMBDA_P_GRID
+        .iter()
+        .flat_map(|&p| LAMBDA_V_GRID.iter().map(move |&v| (p, v)))
+        .map(|(p, v)| trial(&g, &v2, p, v, TUNING_WALKS, TUNING_STEPS, TUNING_SEED))
+        .collect();
+    let chosen = choose(&trials).expect("an admissible pair");
+    assert_eq!((chosen.lambda_p, chosen.lambda_v), (0.5, 0.9));
+    assert!(v2.joints().iter().all(|j| j.lambda_p == chosen.lambda_p));
+    // Every pair below λ_V = 0.9 leaves more than 1 % of its coefficients at their limits.
+    for t in trials.iter().filter(|t| t.lambda_v < 0.85) {
+        assert!(!t.admissible(), "{t:?}");
+    }
+}
+
+/// At lift-off single support's closed loop carries the double support's ground force (plus
+/// the designed gait's own difference there), whatever the draws: the force is continuous and
+/// the stance foot is not jolted into slipping (`LiftOffMatch`, docs/double-support.md,
+/// "Variability"). Without the match the same draws jump by tens of newtons.
+#[test]
+fn the_stance_force_is_continuous_at_lift_off() {
+    use biped_control::human::walk::StepTrajectory;
+    use biped_control::hzd::controller::{Actuators, Controller, Feedback};
+    use biped_control::hzd::motion::MeanMotion;
+    use biped_hybrid::ClosedLoop;
+    use biped_hybrid::step::StepOptions;
+    use biped_model::Model;
+    use biped_variability::generator::{StepDraw, StepMotion};
+    use biped_variability::two_domain::{
+        DrawingSingleSupport, LiftOffMatch, LiftOffMotion, designed_lift_off_gap,
+    };
+    use std::cell::Cell;
+    let g = gait(Subject::Average);
+    let m = model(Version::V3);
+    // Lift-off states of a version-3 walk (its recorded steps' first single-support samples are
+    // lift-offs).
+    let w = walk_two_domain(
+        &TwoDomainWalkSpec::new(&g, Some(&m), 12)
+            .stream(2016, study_stream(Subject::Average, 0))
+            .recorded(),
+    );
+    let lift_offs: Vec<(SVector<f64, 6>, SVector<f64, 6>)> = w
+        .trajectories
+        .iter()
+        .map(|t: &StepTrajectory| {
+            let i =
+                t.t.iter()
+                    .position(|&x| x >= t.double_support_duration)
+                    .unwrap();
+            (t.q[i], t.dq[i])
+        })
+        .collect();
+    assert!(lift_offs.len() >= 10);
+    let opts = StepOptions::default();
+    let gap = designed_lift_off_gap(&g, &opts);
+    assert!(
+        gap.norm() < 5.0,
+        "the design's own difference is small: {gap}"
+    );
+    let t_single = g.step_period - g.double_support_duration;
+    let generator = RefCell::new(Generator::new(&m, t_single, 5, 3));
+    let handoff = Cell::new(None);
+    let none = DoubleSupportTerms::none(g.double_support_duration);
+    let mut double = DrawingDoubleSupport::new(g.double_controller().with_terms(none), &generator)
+        .handing_off_to(&handoff);
+    let single_controller = || {
+        Controller::new(
+            &g.model,
+            LiftOffMotion {
+                step: StepMotion::new(MeanMotion::new(g.single.motion), StepDraw::NONE, t_single),
+                matching: LiftOffMatch::NONE,
+            },
+            g.single.phase(),
+            Actuators::human6(),
+            Feedback::default(),
+        )
+    };
+    let mut matched = DrawingSingleSupport::new(single_controller(), &generator)
+        .after_double_support(g.double_controller().with_terms(none), &handoff, gap);
+    let mut largest_jump_unmatched: f64 = 0.0;
+    for (q, dq) in &lift_offs {
+        // The double support of this step draws at its (perturbed) heel strike; its terms are
+        // handed over at lift-off.
+        double.enter(&g.q_plus, &g.dq_plus);
+        let ds_force = g.model.ground_reaction(
+            q,
+            dq,
+            &ConstrainedLoop::acceleration(&double, q, dq).unwrap(),
+        );
+        matched.enter(q, dq);
+        let ss_force = g
+            .model
+            .ground_reaction(q, dq, &matched.acceleration(q, dq).unwrap());
+        assert!(
+            (ss_force - (ds_force + gap)).norm() < 1e-6,
+            "{ss_force} against {ds_force} + {gap}"
+        );
+        // The same draw without the match.
+        let mut plain = single_controller();
+        plain.motion.step.draw = *matched.draws.last().unwrap();
+        let plain_force = g
+            .model
+            .ground_reaction(q, dq, &plain.acceleration(q, dq).unwrap());
+        largest_jump_unmatched = largest_jump_unmatched.max((plain_force - ds_force).norm());
+    }
+    assert!(largest_jump_unmatched > 20.0, "{largest_jump_unmatched}");
+}

@@ -3,7 +3,7 @@
 //! the refusals.
 
 use super::*;
-use biped_testkit::cli::{refused, temp_dir};
+use biped_testkit::cli::{ok, refused, temp_dir};
 
 #[test]
 fn gait_show_double_support_json_has_the_issues_fields_in_their_ranges() {
@@ -340,4 +340,43 @@ fn human_likeness_double_support_measures_the_two_domain_walk() {
         .as_f64()
         .unwrap();
     assert!(single_peak > 1.5, "{single_peak}");
+}
+
+/// `variability calibrate|tune --double-support`: the kinematic calibration on the two-domain
+/// gait's single support (its multipliers are not the shipped calibration's 1.0), and the λ
+/// procedure walking the two-domain gait; both say so in their JSON and text.
+#[test]
+fn variability_calibrate_and_tune_take_the_two_domain_gait() {
+    let ds = json(&biped(&[
+        "variability",
+        "calibrate",
+        "--double-support",
+        "--json",
+    ]));
+    assert_eq!(ds["double_support"], true);
+    let knee = ds["multipliers"][1].as_f64().unwrap();
+    assert!((knee - 0.476).abs() < 0.005, "{knee}");
+    let ss = json(&biped(&["variability", "calibrate", "--json"]));
+    assert!(ss.get("double_support").is_none());
+    assert!((ss["multipliers"][1].as_f64().unwrap() - 1.0).abs() < 0.01);
+    let text = ok(&biped(&[
+        "variability",
+        "calibrate",
+        "--double-support",
+        "--strides",
+        "20",
+    ]));
+    assert!(text.contains("two-domain gait's single support"), "{text}");
+    let tune = json(&biped(&[
+        "variability",
+        "tune",
+        "--double-support",
+        "--sims",
+        "1",
+        "--steps",
+        "5",
+        "--json",
+    ]));
+    assert_eq!(tune["double_support"], true);
+    assert_eq!(tune["trials"].as_array().unwrap().len(), 25);
 }

@@ -180,7 +180,8 @@ impl Default for Feedback {
 }
 
 impl Feedback {
-    fn v<const M: usize>(&self, y: &SVector<f64, M>, dy: &SVector<f64, M>) -> SVector<f64, M> {
+    /// The commanded output acceleration ÿ = v(y, ẏ).
+    pub fn v<const M: usize>(&self, y: &SVector<f64, M>, dy: &SVector<f64, M>) -> SVector<f64, M> {
         match *self {
             Feedback::Pd { epsilon } => -y / (epsilon * epsilon) - dy * (2.0 / epsilon),
             Feedback::FiniteTime { epsilon, alpha } => SVector::<f64, M>::from_fn(|i, _| {

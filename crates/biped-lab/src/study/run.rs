@@ -67,9 +67,16 @@ impl StudyInputs {
         for &s in &spec.subjects {
             gaits.push((s, spec.preset.gait(s)?));
         }
+        // Walks with a finite double support take the two-domain multipliers of the
+        // magnitudes (`fixtures/variability/double_support.toml`).
         let mut models = Vec::new();
         for &v in &spec.versions {
-            models.push((v, spec.preset.model(v)?));
+            let model = if spec.double_support {
+                spec.preset.two_domain_model(v)?
+            } else {
+                spec.preset.model(v)?
+            };
+            models.push((v, model));
         }
         let mut two_domain = Vec::new();
         if spec.double_support {

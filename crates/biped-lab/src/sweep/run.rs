@@ -160,9 +160,13 @@ pub fn design_settings(point: &Point) -> (DesignSettings, String) {
 const RECALIBRATION_ITERATIONS: usize = 3;
 
 /// The multipliers of the shipped magnitudes (hip, knee, ankle) that the kinematic calibration
-/// (docs/variability.md) gives on a point's gaits: the procedure that is rerun whenever the
-/// gaits are redesigned, so a point is evaluated as it would ship.
-pub fn recalibration(gaits: &[(Subject, Gait)]) -> Result<[f64; 3], LabError> {
+/// (docs/variability.md) gives on a point's walked gaits (with a finite double support, the
+/// two-domain gaits' single support: docs/double-support.md): the procedure that is rerun
+/// whenever the gaits are redesigned, so a point is evaluated as it would ship.
+pub fn recalibration<G>(gaits: &[(Subject, G)]) -> Result<[f64; 3], LabError>
+where
+    for<'g> &'g G: Into<biped_variability::calibrate::CommandedSteps>,
+{
     use biped_variability::calibrate::{
         CALIBRATION_SEED, CALIBRATION_STRIDES, CALIBRATION_SUBJECT, calibrate,
     };
@@ -355,7 +359,11 @@ pub fn run_point(
         .into_iter()
         .map(|(s, r)| Ok((s, r.expect("checked above").gait()?)))
         .collect::<Result<_, LabError>>()?;
-    record.recalibration = Some(recalibration(&gaits)?);
+    record.recalibration = Some(if choice.finite && choice.recalibrate {
+        recalibration(&two_domain)?
+    } else {
+        recalibration(&gaits)?
+    });
     let mut models = Vec::new();
     for v in Version::VARIABILITY {
         models.push((v, variability_model(point, v, record.recalibration)?));

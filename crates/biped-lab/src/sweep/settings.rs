@@ -39,6 +39,9 @@ pub struct DoubleSupportChoice {
     /// The swing foot's smallest descent into touchdown in the two-domain design \[m per unit
     /// s\] (default 0.6).
     pub min_touchdown_descent: Option<f64>,
+    /// The magnitudes recalibrated on the two-domain gaits (the kinematic procedure on their
+    /// single support) instead of the shipped ones, calibrated on the single-support gaits.
+    pub recalibrate: bool,
 }
 
 impl DoubleSupportChoice {
@@ -168,6 +171,13 @@ pub const SETTINGS: &[Setting] = &[
         max: 2.0,
         doc: "the swing foot's smallest descent into touchdown in the two-domain design, metres per unit of single support's phase (default 0.6): a new design per subject; with model.double_support = 1",
         target: Target::DoubleSupport(|c, v| c.min_touchdown_descent = Some(v)),
+    },
+    Setting {
+        name: "double_support.recalibrate",
+        min: 0.0,
+        max: 1.0,
+        doc: "1: the magnitudes recalibrated on the two-domain gaits by the kinematic procedure (on their single support, docs/variability.md); 0: the shipped ones, calibrated on the single-support gaits (default); with model.double_support = 1",
+        target: Target::DoubleSupport(|c, v| c.recalibrate = v >= 0.5),
     },
     Setting {
         name: "design.max_restricted_eigenvalue",

@@ -105,14 +105,18 @@ fn default_min_valley() -> f64 {
 }
 
 /// The two-domain gaits' touchdown descent \[m per unit s\]
-/// ([`DoubleSupportSettings::min_touchdown_descent`]), chosen with
-/// [`DEFAULT_MIN_LEADING_FORCE`] by the robustness grid of docs/double-support.md
-/// ("Variability"; the single-support gaits descend 0.5 m per unit s into touchdown).
+/// ([`DoubleSupportSettings::min_touchdown_descent`]), chosen by the robustness grid of
+/// docs/double-support.md ("Variability"; the single-support gaits descend 0.5 m per unit s
+/// into touchdown).
 pub const DEFAULT_MIN_TOUCHDOWN_DESCENT: f64 = 0.6;
 /// The two-domain gaits' leading-force margin in double support \[BW\]
-/// ([`DoubleSupportSettings::min_leading_force`]), from the same grid (adults carry 0.25 BW
-/// on the leading foot 2 % of the cycle after heel strike, 0.47 BW at 4 %).
-pub const DEFAULT_MIN_LEADING_FORCE: f64 = 0.45;
+/// ([`DoubleSupportSettings::min_leading_force`]): chosen by the adult objective over the
+/// two-domain walks (docs/sweeps/double-support-lift-off.toml, point 19, with the hip's and
+/// knees' magnitudes 1.3× and 1.15×; docs/double-support.md, "The adult point"). The robustness
+/// grid had chosen 0.45, before single support's entry kept the stance force continuous at
+/// lift-off. Adults carry 0.25 BW on the leading foot 2 % of the cycle after heel strike,
+/// 0.47 BW at 4 %.
+pub const DEFAULT_MIN_LEADING_FORCE: f64 = 0.5;
 
 impl Default for DoubleSupportSettings {
     fn default() -> Self {
