@@ -1,4 +1,4 @@
-//! The robustness grid that fixed the two-domain gaits' margins (docs/double-support.md,
+//! The robustness grid that first fixed the two-domain gaits' margins (docs/double-support.md,
 //! "Variability"): for each leading-force margin and touchdown descent, design the three
 //! subjects' two-domain gaits and walk versions 1–3 (30 walks × 100 steps per version and
 //! subject, seed 1, contact checks on, the adult preset's models). Prints one row per point.

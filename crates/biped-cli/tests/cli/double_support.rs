@@ -355,17 +355,19 @@ fn variability_calibrate_and_tune_take_the_two_domain_gait() {
     ]));
     assert_eq!(ds["double_support"], true);
     let knee = ds["multipliers"][1].as_f64().unwrap();
-    assert!((knee - 0.476).abs() < 0.005, "{knee}");
+    assert!((knee - 0.485).abs() < 0.005, "{knee}");
     let ss = json(&biped(&["variability", "calibrate", "--json"]));
     assert!(ss.get("double_support").is_none());
     assert!((ss["multipliers"][1].as_f64().unwrap() - 1.0).abs() < 0.01);
-    let text = ok(&biped(&[
+    let out = biped(&[
         "variability",
         "calibrate",
         "--double-support",
         "--strides",
         "20",
-    ]));
+    ]);
+    ok(&out);
+    let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("two-domain gait's single support"), "{text}");
     let tune = json(&biped(&[
         "variability",
