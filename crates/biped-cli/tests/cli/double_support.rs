@@ -46,28 +46,30 @@ fn gait_show_double_support_json_has_the_issues_fields_in_their_ranges() {
     }
 }
 
-/// At 1e-7: at the default 1e-6 the average gait's numerical orbit settles 1.2e-6 s off the
-/// design's period (the integration's own error; slow and fast 2e-8), from 1e-7 on within 1e-8.
+/// Issue 23's command as it stands, at the default tolerance: every subject's 100 steps repeat
+/// the periodic step within 1e-6 s (the 0.5 BW gaits within 9e-8 s; the 0.45 BW gaits' average
+/// one settled 1.2e-6 s off at this tolerance).
 #[test]
 fn walk_double_support_repeats_the_periodic_step() {
-    let v = json(&biped(&[
-        "walk",
-        "--subject",
-        "average",
-        "--double-support",
-        "--steps",
-        "100",
-        "--tolerance",
-        "1e-7",
-        "--json",
-    ]));
-    assert_eq!(v["outcome"], "completed");
-    let period = v["periodic_step"].as_f64().unwrap();
-    let steps = v["steps"].as_array().unwrap();
-    assert_eq!(steps.len(), 100);
-    for s in steps {
-        assert!((s["duration"].as_f64().unwrap() - period).abs() < 1e-6);
-        assert!(s["double_support"].as_f64().unwrap() > 0.0);
+    for subject in ["slow", "average", "fast"] {
+        let v = json(&biped(&[
+            "walk",
+            "--subject",
+            subject,
+            "--double-support",
+            "--steps",
+            "100",
+            "--json",
+        ]));
+        assert_eq!(v["outcome"], "completed");
+        let period = v["periodic_step"].as_f64().unwrap();
+        let steps = v["steps"].as_array().unwrap();
+        assert_eq!(steps.len(), 100);
+        for s in steps {
+            let d = s["duration"].as_f64().unwrap();
+            assert!((d - period).abs() < 1e-6, "{subject}: {d} against {period}");
+            assert!(s["double_support"].as_f64().unwrap() > 0.0);
+        }
     }
 }
 
