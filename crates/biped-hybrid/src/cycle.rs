@@ -205,6 +205,7 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
         std::array::from_fn(|_| None);
     let mut total = Stats::default();
     let mut first_step_size = 0.0;
+    let mut last_h_next: f64;
     let (mut label, mut t, mut x) = (start, 0.0, *x0);
     let mut integrator = first;
     for count in 0..MAX_SEGMENTS {
@@ -254,6 +255,7 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
                 first_step_size = sol.h_first;
             }
             add_stats(&mut total, &sol.stats);
+            last_h_next = sol.h_next;
             match sol.event {
                 Some(hit) if breakpoint.is_some() && hit.index == count_witnesses => {
                     (t, x) = (hit.t, hit.x);
@@ -299,7 +301,12 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
             }
             Some(n) => {
                 (label, t, x) = (n, hit.t, x_next);
-                integrator = Integrator::new(opts.integrator).map_err(FlowFailure::Options)?;
+                // The next domain starts with the step size the last one would have taken: a
+                // transition inside the cycle (lift-off) leaves the state where it was, and a
+                // fresh estimate cost a rejected step or two at every lift-off.
+                let mut o = opts.integrator;
+                o.h_initial = Some(last_h_next);
+                integrator = Integrator::new(o).map_err(FlowFailure::Options)?;
             }
         }
     }
