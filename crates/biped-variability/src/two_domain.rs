@@ -219,8 +219,7 @@ pub const LIFT_OFF_MATCH_MIN_SPAN: f64 = 0.05;
 /// would fight the design; matching the force changes the motion only as far as the stance
 /// foot's load needs. The force kept is the double support's plus the designed gait's own
 /// difference at its lift-off (0.5 N normal, 25 N tangential for the average subject,
-/// [`designed_lift_off_gap`]), so that a walk whose
-/// draws are all zero is the periodic gait.
+/// [`designed_lift_off_gap`]), so that a walk whose draws are all zero is the periodic gait.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LiftOffMatch {
     /// s⁺, where the term starts.
@@ -260,8 +259,8 @@ impl LiftOffMatch {
 pub struct LiftOffMotion {
     /// The mean motion and this single support's draw.
     pub step: StepMotion,
-    /// The acceleration match of its lift-off ([`LiftOffMatch::NONE`] after a heel strike that
-    /// lifted the trailing foot: no double support came before).
+    /// The force match of its lift-off ([`LiftOffMatch::NONE`] after a heel strike that lifted
+    /// the trailing foot: no double support came before).
     pub matching: LiftOffMatch,
 }
 
@@ -671,4 +670,40 @@ fn trajectory<Ld: ConstrainedLoop<6>, Ls: ClosedLoop<6>>(
         step.dq_minus,
     );
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// φ leaves the value and slope at s⁺ alone, adds c to the second derivative there, and
+    /// joins zero at s_end with its first two derivatives (C²); its derivatives are those of
+    /// its value (central differences).
+    #[test]
+    fn the_lift_off_match_is_a_c2_bump() {
+        let c = SVector::<f64, 5>::new(1.0, -2.0, 0.5, 3.0, -0.25);
+        let m = LiftOffMatch {
+            s_plus: -0.01,
+            s_end: 0.5,
+            c,
+        };
+        let (v, d, dd) = m.eval_on(m.s_plus, m.s_plus);
+        assert!(v.amax() < 1e-15 && d.amax() < 1e-15);
+        assert!((dd - c).amax() < 1e-12);
+        let (v, d, dd) = m.eval_on(m.s_end - 1e-12, 0.0);
+        assert!(v.amax() < 1e-12 && d.amax() < 1e-9 && dd.amax() < 1e-9);
+        assert_eq!(m.eval_on(0.7, 0.7).0, SVector::<f64, 5>::zeros());
+        let h = 1e-6;
+        for s in [0.0, 0.1, 0.3, 0.45] {
+            let (_, d, dd) = m.eval_on(s, 0.0);
+            let (vp, dp, _) = m.eval_on(s + h, 0.0);
+            let (vm, dm, _) = m.eval_on(s - h, 0.0);
+            assert!(((vp - vm) / (2.0 * h) - d).amax() < 1e-7, "s = {s}");
+            assert!(((dp - dm) / (2.0 * h) - dd).amax() < 1e-6, "s = {s}");
+        }
+        assert_eq!(
+            LiftOffMatch::NONE.eval_on(0.1, 0.1).2,
+            SVector::<f64, 5>::zeros()
+        );
+    }
 }
