@@ -295,26 +295,46 @@ impl<'m, M, const NP: usize, const K: usize, T: CurveTerms<NP>>
         let eps = self.gains.epsilon;
         let (kp, kd) = (1.0 / (eps * eps), 2.0 / eps);
         let (_, j, j_dot) = self.model.swing_rolling_kinematics(q, dq);
-        let mut a = SMatrix::<f64, N, N>::zeros();
-        let mut b = SVector::<f64, N>::zeros();
-        for c in 0..N {
-            a[(0, c)] = jh[(0, c)];
-            a[(N - 2, c)] = j[(0, c)];
-            a[(N - 1, c)] = j[(1, c)];
-        }
-        b[0] = hip_acc - jh_dot.x;
+        // The joint outputs fix their own coordinates' accelerations (their rows of the N
+        // equations are unit rows): put those in, and solve the hip row and the two rolling
+        // rows, 3 × 3, for the other three coordinates.
+        let mut qdd = SVector::<f64, N>::zeros();
+        let mut is_output = [false; N];
         for i in 0..NP {
             let k = m.joints[i];
-            a[(1 + i, k)] = 1.0;
             let y = q[k] - h[i];
             let dy = dq[k] - dh[i] * sigma_dot;
-            b[1 + i] = -kp * y - kd * dy + ddh[i] * sigma_dot * sigma_dot + dh[i] * sigma_ddot;
+            qdd[k] = -kp * y - kd * dy + ddh[i] * sigma_dot * sigma_dot + dh[i] * sigma_ddot;
+            is_output[k] = true;
         }
-        b[N - 2] = -j_dot.x;
-        b[N - 1] = -j_dot.y;
-        let qdd: SVector<f64, N> = crate::hzd::linalg::solve_vector(&a, &b, OUTPUT_PIVOT)
+        let mut free = [0usize; 3];
+        let mut n_free = 0;
+        for (k, &out) in is_output.iter().enumerate() {
+            if !out && n_free < 3 {
+                free[n_free] = k;
+                n_free += 1;
+            }
+        }
+        let rows = [
+            jh.row(0).into_owned(),
+            j.row(0).into_owned(),
+            j.row(1).into_owned(),
+        ];
+        let rhs = [hip_acc - jh_dot.x, -j_dot.x, -j_dot.y];
+        let mut a = [[0.0; 3]; 3];
+        let mut b = [0.0; 3];
+        for r in 0..3 {
+            b[r] = rhs[r] - (rows[r] * qdd)[0];
+            for (c, &k) in free.iter().enumerate() {
+                a[r][c] = rows[r][k];
+            }
+        }
+        let x = crate::hzd::linalg::solve_rows::<3>(a, b, OUTPUT_PIVOT)
             .filter(|x| x.iter().all(|v| v.is_finite()))
             .ok_or(DoubleSupportError::SingularOutputs { sigma })?;
+        for (c, &k) in free.iter().enumerate() {
+            qdd[k] = x[c];
+        }
         Ok((sigma, qdd))
     }
 }
