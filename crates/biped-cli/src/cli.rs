@@ -292,7 +292,8 @@ pub(crate) struct Table1 {
     #[arg(long)]
     pub(crate) compare_double_support: bool,
     /// Walk the two-domain gaits, with a finite double support (`fixtures/gaits/double_support/`,
-    /// the preset's variability models and walk settings; docs/double-support.md). Fig. 2 is
+    /// the preset's variability models with the two-domain multipliers of
+    /// `fixtures/variability/double_support.toml`, and its walk settings; docs/double-support.md). Fig. 2 is
     /// then not drawn (it is of the single-support model).
     #[arg(long)]
     pub(crate) double_support: bool,

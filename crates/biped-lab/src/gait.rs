@@ -327,8 +327,9 @@ pub fn walk_variable(
 }
 
 /// Walk `subject`'s two-domain gait (`fixtures/gaits/double_support/`, docs/double-support.md)
-/// with variability version `version`: as [`walk_variable`], with the preset's variability
-/// model and walk settings and the same random stream.
+/// with variability version `version`: as [`walk_variable`], with the preset's two-domain
+/// variability model ([`Preset::two_domain_model`]), its walk settings and the same random
+/// stream.
 #[allow(clippy::too_many_arguments)]
 pub fn walk_variable_double_support(
     subject: Subject,

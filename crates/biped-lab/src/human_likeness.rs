@@ -402,7 +402,7 @@ pub fn run(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabError> {
 }
 
 /// [`run`] on the subject's two-domain gait (`fixtures/gaits/double_support/`) with the
-/// preset's variability model and walk settings: each leg's stance runs from its heel strike to
+/// preset's two-domain variability model (`Preset::two_domain_model`) and walk settings: each leg's stance runs from its heel strike to
 /// its lift-off in the next step's double support.
 fn run_double_support(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabError> {
     let gait = crate::double_support::bundled_gait(spec.subject)?;

@@ -5,7 +5,7 @@ use crate::LabError;
 use biped_control::human::gait::Gait;
 use biped_model::Subject;
 use biped_variability::calibrate::{CommandedSteps, JointSd, TARGET_SD_DEG, calibrate, measure};
-use biped_variability::tuning::{LAMBDA_P_GRID, LAMBDA_V_GRID, LambdaTrial, choose, trial};
+use biped_variability::tuning::{LambdaTrial, choose, lambda_grid, trial};
 use biped_variability::walk::Walkable;
 use biped_variability::{VariabilityModel, Version};
 use rayon::prelude::*;
@@ -141,10 +141,7 @@ fn tuning_on<G: Walkable + Sync>(
     threads: usize,
 ) -> Result<Vec<LambdaTrial>, LabError> {
     let model = VariabilityModel::bundled(Version::V2)?;
-    let pairs: Vec<(f64, f64)> = LAMBDA_P_GRID
-        .iter()
-        .flat_map(|&p| LAMBDA_V_GRID.iter().map(move |&v| (p, v)))
-        .collect();
+    let pairs: Vec<(f64, f64)> = lambda_grid().collect();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

@@ -132,6 +132,27 @@ pub fn trial<G: Walkable>(
     }
 }
 
+/// Every (λ_P, λ_V) pair of the grid, λ_P-major ([`LAMBDA_P_GRID`] × [`LAMBDA_V_GRID`]).
+pub fn lambda_grid() -> impl Iterator<Item = (f64, f64)> {
+    LAMBDA_P_GRID
+        .iter()
+        .flat_map(|&p| LAMBDA_V_GRID.iter().map(move |&v| (p, v)))
+}
+
+/// [`trial`] of every pair of [`lambda_grid`] on `gait`, in order (one thread; the program runs
+/// the pairs in parallel, with the same results).
+pub fn sweep<G: Walkable>(
+    gait: &G,
+    model: &VariabilityModel,
+    sims: usize,
+    steps: usize,
+    seed: u64,
+) -> Vec<LambdaTrial> {
+    lambda_grid()
+        .map(|(p, v)| trial(gait, model, p, v, sims, steps, seed))
+        .collect()
+}
+
 /// The pair the criterion chooses: admissible, with the largest RMS coefficient (ties: the
 /// first in order). `None` if no pair is admissible.
 pub fn choose(trials: &[LambdaTrial]) -> Option<&LambdaTrial> {

@@ -484,7 +484,7 @@ pub fn walk_two_domain(spec: &TwoDomainWalkSpec<'_>) -> WalkResult {
         None => {
             let mut cycle = gait.cycle(opts);
             let (record, trajectories) = run(&mut cycle, gait, &phase, spec, &opts);
-            result(spec, record, Vec::new(), Vec::new(), trajectories)
+            spec.result(record, Vec::new(), Vec::new(), trajectories)
         }
         Some(model) => {
             let t_single = gait.step_period - gait.double_support_duration;
@@ -521,7 +521,7 @@ pub fn walk_two_domain(spec: &TwoDomainWalkSpec<'_>) -> WalkResult {
             let (record, trajectories) = run(&mut cycle, gait, &phase, spec, &opts);
             let ds_draws = cycle.double_support().closed_loop.draws.clone();
             let ss_draws = cycle.single_support().closed_loop.draws.clone();
-            result(spec, record, ss_draws, ds_draws, trajectories)
+            spec.result(record, ss_draws, ds_draws, trajectories)
         }
     }
 }
@@ -529,24 +529,6 @@ pub fn walk_two_domain(spec: &TwoDomainWalkSpec<'_>) -> WalkResult {
 impl Walkable for DoubleSupportGait {
     fn walk(spec: &WalkSpec<'_, Self>) -> WalkResult {
         walk_two_domain(spec)
-    }
-}
-
-fn result(
-    spec: &TwoDomainWalkSpec<'_>,
-    record: WalkRecord,
-    draws: Vec<StepDraw>,
-    double_support_draws: Vec<StepDraw>,
-    trajectories: Vec<StepTrajectory>,
-) -> WalkResult {
-    WalkResult {
-        version: spec.variability.map(|m| m.version),
-        seed: spec.seed,
-        walk_index: spec.walk_index,
-        record,
-        draws,
-        double_support_draws,
-        trajectories,
     }
 }
 

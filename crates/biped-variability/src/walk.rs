@@ -47,6 +47,26 @@ impl<G> Clone for WalkSpec<'_, G> {
 impl<G> Copy for WalkSpec<'_, G> {}
 
 impl<'a, G> WalkSpec<'a, G> {
+    /// The result of this walk: its record, each domain's draws and the kept trajectories,
+    /// labelled with the spec's version, seed and stream.
+    pub fn result(
+        &self,
+        record: WalkRecord,
+        draws: Vec<StepDraw>,
+        double_support_draws: Vec<StepDraw>,
+        trajectories: Vec<StepTrajectory>,
+    ) -> WalkResult {
+        WalkResult {
+            version: self.variability.map(|m| m.version),
+            seed: self.seed,
+            walk_index: self.walk_index,
+            record,
+            draws,
+            double_support_draws,
+            trajectories,
+        }
+    }
+
     /// `steps` steps of `gait` with `variability`, at seed 0, stream 0, default settings, no
     /// trajectories.
     pub fn new(gait: &'a G, variability: Option<&'a VariabilityModel>, steps: usize) -> Self {
@@ -288,15 +308,7 @@ pub fn walk(spec: &WalkSpec<'_>) -> WalkResult {
             (record, draws, walker.into_trajectories())
         }
     };
-    WalkResult {
-        version: spec.variability.map(|m| m.version),
-        seed: spec.seed,
-        walk_index: spec.walk_index,
-        record,
-        draws,
-        double_support_draws: Vec::new(),
-        trajectories,
-    }
+    spec.result(record, draws, Vec::new(), trajectories)
 }
 
 /// The controller of `motion` on `gait`'s model, as `settings` say.

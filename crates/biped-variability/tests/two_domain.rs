@@ -172,16 +172,11 @@ fn the_kinematic_calibration_on_a_two_domain_gait_reads_its_single_support() {
 #[test]
 fn the_lambda_procedure_on_the_two_domain_gait_keeps_the_shipped_lambda_p() {
     use biped_variability::tuning::{
-        LAMBDA_P_GRID, LAMBDA_V_GRID, TUNING_SEED, TUNING_STEPS, TUNING_SUBJECT, TUNING_WALKS,
-        choose, trial,
+        TUNING_SEED, TUNING_STEPS, TUNING_SUBJECT, TUNING_WALKS, choose, sweep,
     };
     let g = gait(TUNING_SUBJECT);
     let v2 = VariabilityModel::bundled(Version::V2).unwrap();
-    let trials: Vec<_> = LAMBDA_P_GRID
-        .iter()
-        .flat_map(|&p| LAMBDA_V_GRID.iter().map(move |&v| (p, v)))
-        .map(|(p, v)| trial(&g, &v2, p, v, TUNING_WALKS, TUNING_STEPS, TUNING_SEED))
-        .collect();
+    let trials = sweep(&g, &v2, TUNING_WALKS, TUNING_STEPS, TUNING_SEED);
     let chosen = choose(&trials).expect("an admissible pair");
     assert_eq!((chosen.lambda_p, chosen.lambda_v), (0.5, 0.9));
     assert!(v2.joints().iter().all(|j| j.lambda_p == chosen.lambda_p));
@@ -231,11 +226,10 @@ fn the_stance_force_is_continuous_at_lift_off() {
     assert!(lift_offs.len() >= 10);
     let opts = StepOptions::default();
     let gap = designed_lift_off_gap(&g, &opts);
-    // The design's own jump at lift-off is small: 0.5 N normal, 25 N tangential (0.04 BW).
-    let weight = g.model.total_mass() * g.model.gravity_field().norm();
+    // The design's own jump at lift-off, as documented: 0.5 N normal, 25 N tangential.
     assert!(
-        gap.y.abs() < 0.01 * weight && gap.x.abs() < 0.05 * weight,
-        "the design's own difference is small: {gap}"
+        (gap.y + 0.48).abs() < 0.05 && (gap.x + 25.4).abs() < 0.5,
+        "the design's own difference: {gap}"
     );
     let t_single = g.step_period - g.double_support_duration;
     let generator = RefCell::new(Generator::new(&m, t_single, 5, 3));

@@ -397,16 +397,11 @@ fn the_lambda_criterion_prefers_variability_within_the_ranges() {
 #[test]
 fn the_shipped_lambdas_are_the_procedures_lambda_p_and_the_calibrations_lambda_v() {
     use biped_variability::tuning::{
-        LAMBDA_P_GRID, LAMBDA_V_GRID, TUNING_SEED, TUNING_STEPS, TUNING_SUBJECT, TUNING_WALKS,
-        choose, trial,
+        TUNING_SEED, TUNING_STEPS, TUNING_SUBJECT, TUNING_WALKS, choose, sweep,
     };
     let f = Gait::bundled(TUNING_SUBJECT).unwrap();
     let v2 = VariabilityModel::bundled(Version::V2).unwrap();
-    let trials: Vec<_> = LAMBDA_P_GRID
-        .iter()
-        .flat_map(|&p| LAMBDA_V_GRID.iter().map(move |&v| (p, v)))
-        .map(|(p, v)| trial(&f, &v2, p, v, TUNING_WALKS, TUNING_STEPS, TUNING_SEED))
-        .collect();
+    let trials = sweep(&f, &v2, TUNING_WALKS, TUNING_STEPS, TUNING_SEED);
     let chosen = choose(&trials).expect("an admissible pair");
     // On the calibrated gaits the procedure chooses λ_V = 0.8, with which version 3 falls
     // before its 600 strides; the calibration objective on adult data chooses λ_V = 0.95
