@@ -22,6 +22,18 @@ pub trait ClosedLoop<const N: usize> {
         dq: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, Self::Error>;
 
+    /// q̈ at (q, q̇) at time `t` since the domain's cycle began: differs from
+    /// [`Self::acceleration`] only for a closed loop that depends on time (variability defined
+    /// in time, docs/variability.md "Clock"). The engine and the recorders ask for this one.
+    fn acceleration_at(
+        &self,
+        _t: f64,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, Self::Error> {
+        self.acceleration(q, dq)
+    }
+
     /// Where along the step the right-hand side is less smooth than elsewhere (a kink of the
     /// commanded motion): the next value of [`Self::breakpoint_phase_at`] ahead of q at which
     /// the step should restart the integration (docs/benchmarks.md). `None` (the default): no
@@ -54,6 +66,14 @@ impl<L: ClosedLoop<N> + ?Sized, const N: usize> ClosedLoop<N> for &mut L {
         dq: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, Self::Error> {
         (**self).acceleration(q, dq)
+    }
+    fn acceleration_at(
+        &self,
+        t: f64,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, Self::Error> {
+        (**self).acceleration_at(t, q, dq)
     }
     fn next_breakpoint(&self, q: &SVector<f64, N>) -> Option<f64> {
         (**self).next_breakpoint(q)
@@ -135,9 +155,12 @@ impl<L: ClosedLoop<N>, const N: usize, const D: usize> crate::integrator::OdeSys
     for Flow<L, N>
 {
     type Error = String;
-    fn rhs(&mut self, _t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, String> {
+    fn rhs(&mut self, t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, String> {
         let (q, dq) = crate::step::split::<N, D>(x);
-        let qdd = self.0.acceleration(&q, &dq).map_err(|e| e.to_string())?;
+        let qdd = self
+            .0
+            .acceleration_at(t, &q, &dq)
+            .map_err(|e| e.to_string())?;
         Ok(crate::step::join::<N, D>(&dq, &qdd))
     }
 }

@@ -474,14 +474,15 @@ impl<'m, M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize>
         self.model
     }
 
-    /// q̈ at (q, q̇), or why not: the closed loop's.
-    pub fn acceleration(
+    /// q̈ at (q, q̇) at time `t` since the step began, or why not: the closed loop's.
+    pub fn acceleration_at(
         &self,
+        t: f64,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, String> {
         self.closed_loop
-            .acceleration(q, dq)
+            .acceleration_at(t, q, dq)
             .map_err(|e| e.to_string())
     }
 
@@ -522,15 +523,15 @@ impl<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D
         &self.witnesses[..count]
     }
 
-    fn flow(&self, _t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, String> {
+    fn flow(&self, t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, String> {
         let (q, dq) = split::<N, D>(x);
-        let qdd = self.acceleration(&q, &dq)?;
+        let qdd = self.acceleration_at(t, &q, &dq)?;
         Ok(join::<N, D>(&dq, &qdd))
     }
 
     fn witness_values(
         &self,
-        _t: f64,
+        t: f64,
         x: &SVector<f64, D>,
         evaluation: Evaluation<'_, D>,
         out: &mut [f64],
@@ -547,7 +548,7 @@ impl<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D
                 // A failing closed loop gives NaN here; the integration then stops with an
                 // error.
                 Evaluation::Full => {
-                    let qdd = self.closed_loop.acceleration(&q, &dq).ok();
+                    let qdd = self.closed_loop.acceleration_at(t, &q, &dq).ok();
                     self.contact_values(&q, &dq, qdd.as_ref(), out);
                 }
                 // At a step's end the integrator's rate holds q̈: no second evaluation.
@@ -579,7 +580,7 @@ impl<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D
             // At rest on the ground: the foot must accelerate upwards (a lift-off).
             if (j * dq).y.abs() <= LIFT_OFF_REST_VELOCITY {
                 let qdd = self
-                    .acceleration(&q, &dq)
+                    .acceleration_at(t, &q, &dq)
                     .map_err(|reason| StepFailure::Actuation { t, reason })?;
                 if (j * qdd + jdot_qdot).y < 0.0 {
                     return Err(StepFailure::LiftOffFailed { t });
@@ -802,7 +803,7 @@ mod tests {
             let q = SVector::<f64, 6>::from_fn(|i, _| 0.3 * (a + i as f64).sin());
             let dq = SVector::<f64, 6>::from_fn(|i, _| (2.0 * a + i as f64).cos());
             let x = join::<6, 12>(&q, &dq);
-            let qdd = domain.acceleration(&q, &dq).unwrap();
+            let qdd = domain.acceleration_at(0.0, &q, &dq).unwrap();
             let rate = join::<6, 12>(&dq, &qdd);
             let (mut plain, mut with_rate) = ([0.0; 5], [0.0; 5]);
             Domain::<12>::witness_values(&domain, 0.0, &x, Evaluation::Full, &mut plain);

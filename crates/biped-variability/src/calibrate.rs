@@ -91,10 +91,13 @@ pub fn measure(
     let mut hip = vec![vec![0.0; n]; strides];
     let warmup = 10;
     for step in 0..2 * (strides + warmup) {
+        // Kinematically the phase runs at its nominal rate 1/T*, where the two clocks give
+        // the same draw and curves (docs/variability.md, "Clock").
         let diff = StartDifference {
             s_plus: 0.0,
             position: y_start - h0,
             velocity: dy_start - dh0,
+            phase_rate: 1.0 / t_star,
         };
         let draw = generator.draw(&diff);
         let motion = StepMotion::new(mean, draw, t_star);

@@ -3,7 +3,7 @@
 //! hybrid invariance, eq. 11) with the blend, build the correction polynomial (eqs. 12–15), and
 //! compose h_c = h_cM + h_cV + h_cC.
 
-use crate::model::{JointVariability, VariabilityModel};
+use crate::model::{Clock, JointVariability, VariabilityModel};
 use biped_control::hzd::linalg;
 use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use nalgebra::{SMatrix, SVector};
@@ -106,6 +106,11 @@ impl Fourier {
         order: 1,
     };
 
+    /// (value, d/dt, d²/dt²) at time t since the step began ([`Clock::Time`]: τ = t).
+    pub fn eval_in_time(&self, t: f64) -> (f64, f64, f64) {
+        self.eval(t, 0.0, 1.0)
+    }
+
     /// (value, d/ds, d²/ds²) at s for step start s⁺ and periodic step duration T*.
     pub fn eval(&self, s: f64, s_plus: f64, t_star: f64) -> (f64, f64, f64) {
         let tau = (s - s_plus) * t_star;
@@ -177,6 +182,9 @@ pub struct StepMotion {
     /// The piece every term is evaluated on while a step integrates between breakpoints
     /// ([`CommandedMotion::set_segment`]); `None`: piece by piece at s.
     pub segment: Option<f64>,
+    /// What the Fourier terms run on: with [`Clock::Time`] they are the motion's time terms
+    /// ([`CommandedMotion::time_terms`]) and `eval` leaves them out.
+    pub clock: Clock,
 }
 
 impl StepMotion {
@@ -187,7 +195,14 @@ impl StepMotion {
             draw,
             t_star,
             segment: None,
+            clock: Clock::Phase,
         }
+    }
+
+    /// This motion with its Fourier terms on `clock`.
+    pub fn on_clock(mut self, clock: Clock) -> Self {
+        self.clock = clock;
+        self
     }
 }
 
@@ -214,14 +229,31 @@ impl CommandedMotion<5> for StepMotion {
     fn eval(&self, s: f64) -> (SVector<f64, 5>, SVector<f64, 5>, SVector<f64, 5>) {
         let at = self.segment.unwrap_or(s);
         let (mut h, mut dh, mut ddh) = self.mean.eval_on(s, at);
+        let in_phase = self.clock == Clock::Phase;
         for j in 0..5 {
-            let (v, d, dd) = self.draw.fourier[j].eval(s, self.draw.s_plus, self.t_star);
             let (cv, cd, cdd) = self.draw.correction[j].eval_on(s, at);
-            h[j] += v + cv;
-            dh[j] += d + cd;
-            ddh[j] += dd + cdd;
+            h[j] += cv;
+            dh[j] += cd;
+            ddh[j] += cdd;
+            if in_phase {
+                let (v, d, dd) = self.draw.fourier[j].eval(s, self.draw.s_plus, self.t_star);
+                h[j] += v;
+                dh[j] += d;
+                ddh[j] += dd;
+            }
         }
         (h, dh, ddh)
+    }
+
+    fn time_terms(&self, t: f64) -> Option<biped_control::hzd::motion::Jet<5>> {
+        if self.clock == Clock::Phase {
+            return None;
+        }
+        let (mut v, mut d, mut dd) = (SVector::zeros(), SVector::zeros(), SVector::zeros());
+        for j in 0..5 {
+            (v[j], d[j], dd[j]) = self.draw.fourier[j].eval_in_time(t);
+        }
+        Some((v, d, dd))
     }
 }
 
@@ -235,6 +267,8 @@ pub struct StartDifference {
     pub position: SVector<f64, 5>,
     /// Δ_V (per unit s).
     pub velocity: SVector<f64, 5>,
+    /// ṡ⁺ \[1/s\]: a [`Clock::Time`] draw meets velocity invariance per second, Δ_V ṡ⁺.
+    pub phase_rate: f64,
 }
 
 fn blend(w: &crate::model::Blend, random: f64, relationship: f64, invariance: f64) -> f64 {
@@ -285,6 +319,11 @@ impl<'m> Generator<'m> {
     /// Draw the terms of the step that starts with difference `diff`.
     pub fn draw(&mut self, diff: &StartDifference) -> StepDraw {
         self.draw_on(diff, self.t_star, self.model.s_c, false)
+    }
+
+    /// The clock of the model it draws from.
+    pub fn clock(&self) -> Clock {
+        self.model.clock
     }
 
     /// [`Self::draw`] for a domain of nominal duration `t_star` whose correction ends at phase
@@ -369,10 +408,15 @@ impl<'m> Generator<'m> {
                 } else {
                     0.0
                 };
-                // First harmonic: the value that satisfies invariance given the second.
-                let wt = omega * t_star;
+                // First harmonic: the value that satisfies invariance given the second. In
+                // phase the slope is per unit s (dτ/ds = T*), in time per second, where the
+                // state's slope is Δ_V ṡ⁺.
+                let (wt, target) = match model.clock {
+                    Clock::Phase => (omega * t_star, target_v[j]),
+                    Clock::Time => (omega, target_v[j] * diff.phase_rate),
+                };
                 let invariant = if velocity {
-                    (target_v[j] - 2.0 * wt * c2) / wt
+                    (target - 2.0 * wt * c2) / wt
                 } else {
                     target_p[j] - c2
                 };

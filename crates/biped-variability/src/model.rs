@@ -112,6 +112,11 @@ pub struct VariabilityModel {
     pub correction: bool,
     /// Phase where the correction polynomial joins the mean motion (paper: mid-step, 0.5).
     pub s_c: f64,
+    /// What the Fourier terms run on (docs/variability.md, "Clock"): the phase rescaled to
+    /// seconds (`phase`, the default) or the time since the step began (`time`). Written only
+    /// when `time`, so phase models read and write as before.
+    #[serde(default, skip_serializing_if = "Clock::is_phase")]
+    pub clock: Clock,
     /// The four frequency distributions \[rad/s\].
     pub frequencies: [Normal; 4],
     /// The three magnitude distributions \[rad\].
@@ -128,6 +133,35 @@ pub struct VariabilityModel {
     pub swing_ankle: JointVariability,
     /// Between-coefficient relationships.
     pub relationships: Relationships,
+}
+
+/// What a step's Fourier variability terms are a function of (docs/variability.md, "Clock").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Clock {
+    /// τ = (s − s⁺)·T*: the phase rescaled to seconds, so the commanded motion depends on the
+    /// state alone and the controller is time-invariant (the reconstruction's default).
+    #[default]
+    Phase,
+    /// τ = t, the time since the step began: a slow step's terms run ahead of its phase, as a
+    /// fit of the variability against time (the paper's ref. [5]) would have them. The
+    /// correction polynomial stays a function of s.
+    Time,
+}
+
+impl Clock {
+    /// Whether this is [`Clock::Phase`].
+    pub fn is_phase(&self) -> bool {
+        *self == Clock::Phase
+    }
+
+    /// Its name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Clock::Phase => "phase",
+            Clock::Time => "time",
+        }
+    }
 }
 
 /// A variability model that cannot be used.

@@ -383,6 +383,10 @@ impl Preset {
                     source,
                 }
             })?;
+        crate::two_domain::check_clock(&model).map_err(|source| PresetError::Model {
+            preset: self.name(),
+            source,
+        })?;
         Ok(scales.apply(&model))
     }
 

@@ -17,6 +17,7 @@
 //! and at lift-off.
 
 use crate::generator::{Correction, Fourier, Generator, StartDifference, StepDraw, StepMotion};
+use crate::model::{Clock, VariabilityModel};
 use crate::walk::{WalkResult, WalkSettings, WalkSpec, Walkable, start_difference_on};
 use biped_control::human::design::double_support::{DS_COEFFS, DS_JOINTS};
 use biped_control::human::two_domain::DoubleSupportGait;
@@ -160,6 +161,7 @@ impl<'m, 'r, 'v> DrawingDoubleSupport<'m, 'r, 'v> {
             s_plus: sigma,
             position,
             velocity,
+            phase_rate: sigma_dot,
         }
     }
 }
@@ -470,6 +472,20 @@ pub fn two_domain_options(gait: &DoubleSupportGait, settings: &WalkSettings) -> 
     opts.min_hip_height = HIP_HEIGHT_FRACTION * h_min;
     opts.max_duration = settings.step_duration_multiple * gait.step_period;
     opts
+}
+
+/// Whether `model` can drive two-domain walks: its Fourier terms must run on the phase
+/// ([`Clock::Phase`]); the time clock is built for single support only (docs/variability.md,
+/// "Clock"), and an error names the field rather than walking on another clock.
+pub fn check_clock(model: &VariabilityModel) -> Result<(), crate::ModelError> {
+    if model.clock == Clock::Phase {
+        return Ok(());
+    }
+    Err(crate::ModelError::OutOfRange {
+        field: "clock".into(),
+        value: 1.0,
+        allowed: "\"phase\" in a walk with double support (the time clock is single-support only)",
+    })
 }
 
 /// Simulate the walk `spec` asks for: the periodic two-domain gait, or with variability a new

@@ -175,6 +175,7 @@ pub fn start_difference_on(
         s_plus,
         position: h0 * q - h,
         velocity: h0 * dq / ds - dh,
+        phase_rate: ds,
     }
 }
 
@@ -273,7 +274,7 @@ pub fn walk(spec: &WalkSpec<'_>) -> WalkResult {
             let t_star = gait.step_period();
             let mut generator = Generator::new(model, t_star, spec.seed, spec.walk_index);
             let first = generator.draw(&start_difference(human, gait, &mean, &q0, &dq0));
-            let motion = StepMotion::new(mean, first, t_star);
+            let motion = StepMotion::new(mean, first, t_star).on_clock(model.clock);
             let mut walker = GaitWalker::new(
                 gait,
                 controller(gait, settings, motion),

@@ -177,7 +177,7 @@ impl StepTrajectory {
         dq: SVector<f64, 6>,
     ) {
         let reaction = closed_loop
-            .acceleration(&q, &dq)
+            .acceleration_at(t, &q, &dq)
             .ok()
             .map(|a| model.ground_reaction(&q, &dq, &a))
             .unwrap_or(Vector2::new(f64::NAN, f64::NAN));

@@ -324,9 +324,24 @@ where
     /// and [`AccelerationPath::UnactuatedRow`] need one unactuated direction, the latter also
     /// H0 = [0 I] and the hip's progression as phase). A fast path asked of a controller whose
     /// dimensions are not NY = NU = N − 1 is taken as [`AccelerationPath::Reference`].
+    ///
+    /// A motion with time terms ([`CommandedMotion::time_terms`]) is evaluated at step time 0:
+    /// use [`Self::acceleration_by_at`].
     pub fn acceleration_by(
         &self,
         path: AccelerationPath,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, SingularDecoupling> {
+        self.acceleration_by_at(path, 0.0, q, dq)
+    }
+
+    /// [`Self::acceleration_by`] at time `t` since the step began (it matters only for a motion
+    /// with time terms).
+    pub fn acceleration_by_at(
+        &self,
+        path: AccelerationPath,
+        t: f64,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, SingularDecoupling> {
@@ -345,34 +360,35 @@ where
                     gradient: terms.hip_jacobian.row(0).into_owned(),
                     curvature: terms.hip_jdot_qdot.x,
                 };
-                let o = self.outputs_with(q, dq, &pk, true);
+                let o = self.outputs_with(t, q, dq, &pk, true);
                 let k = self.phase.scale();
                 let w = o.commanded_rate(&self.feedback.v(&o.y, &o.dy), k);
                 self.joint_space_acceleration(&o, &terms.mass_row, terms.bias, &w, k)
             }
             AccelerationPath::JointSolve => {
                 let (mass_matrix, bias) = self.model.dynamics(q, dq);
-                self.joint_acceleration(q, dq, &mass_matrix, &bias)
+                self.joint_acceleration(t, q, dq, &mass_matrix, &bias)
             }
             AccelerationPath::Reference => {
                 let dynamics =
                     DynamicsAt::new(self.model, q, dq).ok_or(SingularDecoupling { s: f64::NAN })?;
-                let c = self.evaluate(q, dq, &dynamics)?;
+                let c = self.evaluate_in_time(t, q, dq, &dynamics)?;
                 Ok(dynamics.acceleration(&(self.actuators.b * c.u)))
             }
         }
     }
 
     /// s, ṡ, y, ẏ at (q, q̇), with what their second derivative needs.
-    fn outputs(&self, q: &SVector<f64, N>, dq: &SVector<f64, N>) -> OutputTerms<N, NY> {
+    fn outputs(&self, t: f64, q: &SVector<f64, N>, dq: &SVector<f64, N>) -> OutputTerms<N, NY> {
         let pk = self.phase.variable.kinematics(self.model, q, dq);
-        self.outputs_with(q, dq, &pk, false)
+        self.outputs_with(t, q, dq, &pk, false)
     }
 
     /// [`Self::outputs`] with the phase variable's kinematics given; `joint_space`: the
     /// actuators are [`Actuators::is_joint_space`], so H0 q is q₁…q_NY itself.
     fn outputs_with(
         &self,
+        t: f64,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
         pk: &PhaseKinematics<N>,
@@ -391,13 +407,24 @@ where
         } else {
             (self.actuators.h0 * q, self.actuators.h0 * dq)
         };
+        let (mut y, mut dy) = (h0q - h, h0dq - dh * ds);
+        // y = H0 q − h_c(s) − δ(t): δ adds δ̇ to ẏ's subtrahend and δ̈ to what ÿ = v needs.
+        let time_acceleration = match self.motion.time_terms(t) {
+            Some((d, dd, ddd)) => {
+                y -= d;
+                dy -= dd;
+                ddd
+            }
+            None => SVector::zeros(),
+        };
         OutputTerms {
             s,
             ds,
-            y: h0q - h,
-            dy: h0dq - dh * ds,
+            y,
+            dy,
             dh,
             ddh,
+            time_acceleration,
             gradient: pk.gradient,
             curvature: pk.curvature,
         }
@@ -409,15 +436,38 @@ where
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
     ) -> (f64, f64, SVector<f64, NY>, SVector<f64, NY>) {
-        let o = self.outputs(q, dq);
+        self.output_state_at(0.0, q, dq)
+    }
+
+    /// [`Self::output_state`] at time `t` since the step began (a motion with time terms).
+    pub fn output_state_at(
+        &self,
+        t: f64,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> (f64, f64, SVector<f64, NY>, SVector<f64, NY>) {
+        let o = self.outputs(t, q, dq);
         (o.s, o.ds, o.y, o.dy)
     }
 
     /// The full evaluation of the feedback law at (q, q̇) given the open-loop dynamics there:
     /// `u` solves the decoupling system (NY = NU) or is its weighted minimum-norm solution
     /// (NU > NY, [`Actuators::with_weights`]).
+    ///
+    /// A motion with time terms is evaluated at step time 0: use [`Self::evaluate_in_time`].
     pub fn evaluate(
         &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        dynamics: &DynamicsAt<N>,
+    ) -> Result<ControlState<N, NY, NU>, SingularDecoupling> {
+        self.evaluate_in_time(0.0, q, dq, dynamics)
+    }
+
+    /// [`Self::evaluate`] at time `t` since the step began.
+    pub fn evaluate_in_time(
+        &self,
+        t: f64,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
         dynamics: &DynamicsAt<N>,
@@ -429,15 +479,16 @@ where
             dy,
             dh,
             ddh,
+            time_acceleration,
             gradient: grad,
             curvature,
-        } = self.outputs(q, dq);
+        } = self.outputs(t, q, dq);
         let k = self.phase.scale();
         let psi = self.actuators.h0 - dh * grad * k;
         let x = dynamics.cholesky.solve_matrix(&self.actuators.b); // D⁻¹B
         let z = dynamics.cholesky.solve(&dynamics.bias); // D⁻¹(Cq̇ + G)
         let decoupling = psi * x;
-        let lf2 = -(psi * z) - ddh * (ds * ds) - dh * (k * curvature);
+        let lf2 = -(psi * z) - ddh * (ds * ds) - dh * (k * curvature) - time_acceleration;
         let v = self.feedback.v(&y, &dy);
         let u = self
             .actuators
@@ -489,6 +540,15 @@ where
         dq: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, SingularDecoupling> {
         self.acceleration_by(self.path, q, dq)
+    }
+
+    fn acceleration_at(
+        &self,
+        t: f64,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<SVector<f64, N>, SingularDecoupling> {
+        self.acceleration_by_at(self.path, t, q, dq)
     }
 
     fn breakpoint_phase_at(&self, q: &SVector<f64, N>, hip: &Vector2<f64>) -> f64 {
@@ -544,15 +604,17 @@ struct OutputTerms<const N: usize, const NY: usize> {
     /// h_c′(s), h_c″(s).
     dh: SVector<f64, NY>,
     ddh: SVector<f64, NY>,
+    /// δ̈(t) of the motion's time terms (zero without).
+    time_acceleration: SVector<f64, NY>,
     /// ∇θ and q̇ᵀ∇²θ q̇ of the phase variable.
     gradient: SMatrix<f64, 1, N>,
     curvature: f64,
 }
 
 impl<const N: usize, const NY: usize> OutputTerms<N, NY> {
-    /// What Ψ q̈ must equal for ÿ = v: v + h_c″ ṡ² + k h_c′ q̇ᵀ∇²θ q̇ (`k`: the phase's scale).
+    /// What Ψ q̈ must equal for ÿ = v: v + h_c″ ṡ² + k h_c′ q̇ᵀ∇²θ q̇ + δ̈ (`k`: the phase's scale).
     fn commanded_rate(&self, v: &SVector<f64, NY>, k: f64) -> SVector<f64, NY> {
-        v + self.ddh * (self.ds * self.ds) + self.dh * (k * self.curvature)
+        v + self.ddh * (self.ds * self.ds) + self.dh * (k * self.curvature) + self.time_acceleration
     }
 }
 
@@ -573,12 +635,13 @@ where
     /// 5 × 5 decoupling solve. The system is singular exactly when L_gL_f y is.
     fn joint_acceleration(
         &self,
+        t: f64,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
         mass_matrix: &SMatrix<f64, N, N>,
         bias: &SVector<f64, N>,
     ) -> Result<SVector<f64, N>, SingularDecoupling> {
-        let o = self.outputs(q, dq);
+        let o = self.outputs(t, q, dq);
         let k = self.phase.scale();
         let w = o.commanded_rate(&self.feedback.v(&o.y, &o.dy), k);
         if self.actuators.is_joint_space() {

@@ -21,6 +21,14 @@ pub trait CommandedMotion<const M: usize> {
     /// A step integrates between breakpoints on one piece, so no stage sees a kink
     /// (docs/benchmarks.md). Default: ignored.
     fn set_segment(&mut self, _at: Option<f64>) {}
+
+    /// The part of h_c that depends on the time t since the step began instead of on s
+    /// (variability defined in time, docs/variability.md "Clock"): (δ, δ̇, δ̈) at t, so that the
+    /// outputs are y = H0 q − h_c(s) − δ(t). `None` (the default): h_c depends on s alone, the
+    /// controller is time-invariant.
+    fn time_terms(&self, _t: f64) -> Option<Jet<M>> {
+        None
+    }
 }
 
 /// Length of [`CommandedMotion::breakpoints`].
@@ -38,6 +46,9 @@ impl<const M: usize, T: CommandedMotion<M> + ?Sized> CommandedMotion<M> for &T {
     }
     fn breakpoints(&self) -> [f64; BREAKPOINTS] {
         (**self).breakpoints()
+    }
+    fn time_terms(&self, t: f64) -> Option<Jet<M>> {
+        (**self).time_terms(t)
     }
 }
 
@@ -64,7 +75,8 @@ pub struct MeanMotion<const M: usize, const K: usize> {
     pub blend: f64,
 }
 
-type Jet<const M: usize> = (SVector<f64, M>, SVector<f64, M>, SVector<f64, M>);
+/// (value, first, second derivative) of an M-vector function.
+pub type Jet<const M: usize> = (SVector<f64, M>, SVector<f64, M>, SVector<f64, M>);
 
 impl<const M: usize, const K: usize> MeanMotion<M, K> {
     /// The mean motion with the default blend.

@@ -185,6 +185,11 @@ pub fn run_recorded(
         s.validate()?;
     }
     let (gaits, models) = (&inputs.gaits, &inputs.models);
+    if spec.double_support {
+        for (_, model) in models {
+            biped_variability::two_domain::check_clock(model)?;
+        }
+    }
     if let Some(s) = spec
         .subjects
         .iter()

@@ -345,6 +345,19 @@ pub const SETTINGS: &[Setting] = &[
         target: Target::Variability(|_, m, v| m.s_c = v),
     },
     Setting {
+        name: "variability.clock",
+        min: 0.0,
+        max: 1.0,
+        doc: "what the Fourier variability terms run on, rounded: 0 the phase rescaled to seconds (default), 1 the time since the step began (single-support walks only)",
+        target: Target::Variability(|_, m, v| {
+            m.clock = if v >= 0.5 {
+                biped_variability::model::Clock::Time
+            } else {
+                biped_variability::model::Clock::Phase
+            }
+        }),
+    },
+    Setting {
         name: "walk.contact_checks",
         min: 0.0,
         max: 1.0,
