@@ -2,7 +2,13 @@
 //! confirm it on the full model and print what its cycle gives, from the library
 //! (`biped gait design --double-support` writes the gait files):
 //!
-//! `cargo run --release -p biped-control --example design_double_support -- [SUBJECT]`
+//! `cargo run --release -p biped-control --example design_double_support -- [SUBJECT] [KEY=VALUE ...]`
+//!
+//! Each `KEY=VALUE` overrides one design setting, so that what a bound costs the fit can be
+//! measured (docs/double-support.md, "What the fit costs"): `max_leg_force`,
+//! `max_total_force`, `min_valley`, `min_leading_force`, `min_touchdown_descent`,
+//! `min_lift_off_acceleration`, `grf_scale` (double support's settings), `fit_scale_deg`,
+//! `ankle_fit_weight`, `torque_scale`, `max_eigenvalue` (the design's).
 
 use biped_control::human::design::double_support::{
     DoubleSupportSettings, design_two_domain, two_domain_design_settings,
@@ -10,17 +16,43 @@ use biped_control::human::design::double_support::{
 use biped_model::Subject;
 
 fn main() {
-    let subject: Subject = std::env::args()
-        .nth(1)
+    let mut args = std::env::args().skip(1);
+    let subject: Subject = args
+        .next()
         .unwrap_or_else(|| "average".into())
         .parse()
         .expect("slow, average or fast");
+    let mut settings = two_domain_design_settings();
+    let mut double = DoubleSupportSettings::default();
+    for arg in args {
+        let Some((key, value)) = arg.split_once('=') else {
+            eprintln!("`{arg}`: expected KEY=VALUE");
+            std::process::exit(2);
+        };
+        let Ok(v) = value.parse::<f64>() else {
+            eprintln!("`{arg}`: the value is not a number");
+            std::process::exit(2);
+        };
+        match key {
+            "max_leg_force" => double.max_leg_force = v,
+            "max_total_force" => double.max_total_force = v,
+            "min_valley" => double.min_valley = v,
+            "min_leading_force" => double.min_leading_force = v,
+            "min_touchdown_descent" => double.min_touchdown_descent = v,
+            "min_lift_off_acceleration" => double.min_lift_off_acceleration = v,
+            "grf_scale" => double.grf_scale = v,
+            "fit_scale_deg" => settings.fit_scale = v.to_radians(),
+            "ankle_fit_weight" => settings.ankle_fit_weight = v,
+            "torque_scale" => settings.torque_scale = v,
+            "max_eigenvalue" => settings.max_eigenvalue = v,
+            _ => {
+                eprintln!("unknown setting `{key}` (see the example's header for the keys)");
+                std::process::exit(2);
+            }
+        }
+    }
     let started = std::time::Instant::now();
-    let fixture = match design_two_domain(
-        subject,
-        &two_domain_design_settings(),
-        &DoubleSupportSettings::default(),
-    ) {
+    let fixture = match design_two_domain(subject, &settings, &double) {
         Ok(f) => f,
         Err(e) => {
             eprintln!("{e}");

@@ -65,9 +65,9 @@ pub const DS_GRID: usize = 40;
 pub struct DoubleSupportSettings {
     /// Each double support's target fraction of the stride (adults 0.11–0.13; 0.12).
     pub fraction: f64,
-    /// Fraction error per unit (0.005).
+    /// Fraction error per unit (0.001).
     pub fraction_tolerance: f64,
-    /// Vertical ground-reaction error per unit, against P01's per-leg curve \[BW\] (0.1).
+    /// Vertical ground-reaction error per unit, against P01's per-leg curve \[BW\] (1.0).
     pub grf_scale: f64,
     /// Largest per-leg vertical force \[BW\] (1.2, under the 1.25).
     pub max_leg_force: f64,
