@@ -220,7 +220,7 @@ pub const LIFT_OFF_MATCH_MIN_SPAN: f64 = 0.05;
 /// change at lift-off (the released knee and ankle), so matching the joints' accelerations
 /// would fight the design; matching the force changes the motion only as far as the stance
 /// foot's load needs. The force kept is the double support's plus the designed gait's own
-/// difference at its lift-off (0.5 N normal, 25 N tangential for the average subject,
+/// difference at its lift-off (0.6 N normal, 27 N tangential for the average subject,
 /// [`designed_lift_off_gap`]), so that a walk whose draws are all zero is the periodic gait.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LiftOffMatch {

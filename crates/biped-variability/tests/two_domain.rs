@@ -226,9 +226,9 @@ fn the_stance_force_is_continuous_at_lift_off() {
     assert!(lift_offs.len() >= 10);
     let opts = StepOptions::default();
     let gap = designed_lift_off_gap(&g, &opts);
-    // The design's own jump at lift-off, as documented: 0.5 N normal, 25 N tangential.
+    // The design's own jump at lift-off, as documented: 0.6 N normal, 27 N tangential.
     assert!(
-        (gap.y + 0.48).abs() < 0.05 && (gap.x + 25.4).abs() < 0.5,
+        (gap.y + 0.63).abs() < 0.05 && (gap.x + 27.4).abs() < 0.5,
         "the design's own difference: {gap}"
     );
     let t_single = g.step_period - g.double_support_duration;

@@ -34,11 +34,13 @@ pub struct DoubleSupportChoice {
     /// (default 0.12: the bundled gaits).
     pub fraction: Option<f64>,
     /// The leading foot's smallest normal force in the two-domain design \[BW\] (default
-    /// 0.45).
+    /// 0.5).
     pub min_leading_force: Option<f64>,
     /// The swing foot's smallest descent into touchdown in the two-domain design \[m per unit
     /// s\] (default 0.6).
     pub min_touchdown_descent: Option<f64>,
+    /// The smallest mid-stance stance force in the two-domain design \[BW\] (default 0.63).
+    pub min_valley: Option<f64>,
     /// The magnitudes recalibrated on the two-domain gaits (the kinematic procedure on their
     /// single support) instead of the shipped ones, calibrated on the single-support gaits.
     pub recalibrate: bool,
@@ -53,6 +55,7 @@ impl DoubleSupportChoice {
         if self.fraction.is_none()
             && self.min_leading_force.is_none()
             && self.min_touchdown_descent.is_none()
+            && self.min_valley.is_none()
         {
             return None;
         }
@@ -65,6 +68,9 @@ impl DoubleSupportChoice {
         }
         if let Some(v) = self.min_touchdown_descent {
             d.min_touchdown_descent = v;
+        }
+        if let Some(v) = self.min_valley {
+            d.min_valley = v;
         }
         Some(d)
     }
@@ -162,7 +168,7 @@ pub const SETTINGS: &[Setting] = &[
         name: "double_support.min_leading_force",
         min: 0.0,
         max: 0.9,
-        doc: "the leading foot's smallest normal force through double support in the two-domain design, body weights (default 0.45, docs/double-support.md): a new design per subject; with model.double_support = 1",
+        doc: "the leading foot's smallest normal force through double support in the two-domain design, body weights (default 0.5, docs/double-support.md): a new design per subject; with model.double_support = 1",
         target: Target::DoubleSupport(|c, v| c.min_leading_force = Some(v)),
     },
     Setting {
@@ -171,6 +177,13 @@ pub const SETTINGS: &[Setting] = &[
         max: 2.0,
         doc: "the swing foot's smallest descent into touchdown in the two-domain design, metres per unit of single support's phase (default 0.6): a new design per subject; with model.double_support = 1",
         target: Target::DoubleSupport(|c, v| c.min_touchdown_descent = Some(v)),
+    },
+    Setting {
+        name: "double_support.min_valley",
+        min: 0.0,
+        max: 1.0,
+        doc: "the stance foot's smallest normal force in mid-stance (the valley between the two humps) in the two-domain design, body weights (default 0.63; adults 0.72-0.79): a new design per subject; with model.double_support = 1",
+        target: Target::DoubleSupport(|c, v| c.min_valley = Some(v)),
     },
     Setting {
         name: "double_support.recalibrate",

@@ -73,8 +73,9 @@ pub struct DoubleSupportSettings {
     pub max_leg_force: f64,
     /// Largest total vertical force \[BW\] (1.45, under the issue's 1.5).
     pub max_total_force: f64,
-    /// Smallest stance force in mid-stance, the valley between the humps \[BW\] (0.62, above
-    /// the issue's 0.6; adults 0.72–0.79).
+    /// Smallest stance force in mid-stance, the valley between the humps \[BW\] (0.63, so that
+    /// the fast subject's valley, 0.607, is above the issue's 0.6 at the leading-force floor 0.5
+    /// BW; adults 0.72–0.79; files without the field: 0.62, as they were designed).
     #[serde(default = "default_min_valley")]
     pub min_valley: f64,
     /// The trailing normal force at the nominal lift-off per unit, as a fraction of body
@@ -100,9 +101,17 @@ pub struct DoubleSupportSettings {
     pub min_leading_force: f64,
 }
 
+/// The valley floor of files designed before [`DEFAULT_MIN_VALLEY`] (their field's default).
 fn default_min_valley() -> f64 {
     0.62
 }
+
+/// The two-domain gaits' valley floor \[BW\] ([`DoubleSupportSettings::min_valley`]): at
+/// 0.62 the leading-force floor 0.5 BW left the fast subject's valley at 0.597, under issue 23's
+/// 0.6; 0.63 lifts it to 0.607 and moves the other two designs by 0.01° of fit. The adult
+/// objective over the two-domain walks chooses the same point on these gaits
+/// (docs/sweeps/double-support-lift-off.toml, point 19; docs/double-support.md).
+pub const DEFAULT_MIN_VALLEY: f64 = 0.63;
 
 /// The two-domain gaits' touchdown descent \[m per unit s\]
 /// ([`DoubleSupportSettings::min_touchdown_descent`]), chosen by the robustness grid of
@@ -126,7 +135,7 @@ impl Default for DoubleSupportSettings {
             grf_scale: 1.0,
             max_leg_force: 1.2,
             max_total_force: 1.45,
-            min_valley: default_min_valley(),
+            min_valley: DEFAULT_MIN_VALLEY,
             lift_off_scale: 0.0005,
             min_lift_off_acceleration: 0.5,
             gains: DoubleSupportGains::default(),
