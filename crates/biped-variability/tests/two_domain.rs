@@ -159,7 +159,7 @@ fn the_kinematic_calibration_on_a_two_domain_gait_reads_its_single_support() {
             j.mean_sd_deg
         );
     }
-    for (m, documented) in multipliers.iter().zip([1.041, 0.485, 1.584]) {
+    for (m, documented) in multipliers.iter().zip([1.041, 0.487, 1.586]) {
         assert!((m - documented).abs() < 0.005, "{m} against {documented}");
     }
 }

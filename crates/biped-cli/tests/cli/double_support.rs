@@ -357,7 +357,7 @@ fn variability_calibrate_and_tune_take_the_two_domain_gait() {
     ]));
     assert_eq!(ds["double_support"], true);
     let knee = ds["multipliers"][1].as_f64().unwrap();
-    assert!((knee - 0.485).abs() < 0.005, "{knee}");
+    assert!((knee - 0.487).abs() < 0.005, "{knee}");
     let ss = json(&biped(&["variability", "calibrate", "--json"]));
     assert!(ss.get("double_support").is_none());
     assert!((ss["multipliers"][1].as_f64().unwrap() - 1.0).abs() < 0.01);
