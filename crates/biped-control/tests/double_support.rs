@@ -653,4 +653,3 @@ fn standing_in_double_support_splits_the_weight_by_the_lever_rule() {
         }
     }
 }
-
