@@ -49,6 +49,19 @@ fn benches(c: &mut Criterion) {
         .and_then(|f| f.gait())
         .expect("two-domain gait fixture");
     let mut cycle = two.cycle(opts);
+    let w = walking_step::<_, _, _, 6, 8, 12>(
+        &mut cycle,
+        WalkingDomain::DoubleSupport,
+        &two.q_plus,
+        &two.dq_plus,
+        &opts,
+        None,
+    )
+    .unwrap();
+    eprintln!(
+        "two-domain periodic step: {} rhs evaluations, {} rejected steps",
+        w.stats.rhs_evals, w.stats.rejected
+    );
     c.bench_function("human6/two_domain_periodic_step", |b| {
         b.iter(|| {
             walking_step::<_, _, _, 6, 8, 12>(

@@ -245,6 +245,8 @@ impl CommandedMotion<5> for StepMotion {
         (h, dh, ddh)
     }
 
+    const HAS_TIME_TERMS: bool = true;
+
     fn time_terms(&self, t: f64) -> Option<biped_control::hzd::motion::Jet<5>> {
         if self.clock == Clock::Phase {
             return None;

@@ -409,7 +409,12 @@ where
         };
         let (mut y, mut dy) = (h0q - h, h0dq - dh * ds);
         // y = H0 q − h_c(s) − δ(t): δ adds δ̇ to ẏ's subtrahend and δ̈ to what ÿ = v needs.
-        let time_acceleration = match self.motion.time_terms(t) {
+        let time_terms = if C::HAS_TIME_TERMS {
+            self.motion.time_terms(t)
+        } else {
+            None
+        };
+        let time_acceleration = match time_terms {
             Some((d, dd, ddd)) => {
                 y -= d;
                 dy -= dd;

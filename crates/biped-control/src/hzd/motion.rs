@@ -29,6 +29,10 @@ pub trait CommandedMotion<const M: usize> {
     fn time_terms(&self, _t: f64) -> Option<Jet<M>> {
         None
     }
+
+    /// Whether [`Self::time_terms`] can return `Some` at all: `false` (the default) lets the
+    /// controller leave the time terms out of its hot path at compile time.
+    const HAS_TIME_TERMS: bool = false;
 }
 
 /// Length of [`CommandedMotion::breakpoints`].
@@ -50,6 +54,7 @@ impl<const M: usize, T: CommandedMotion<M> + ?Sized> CommandedMotion<M> for &T {
     fn time_terms(&self, t: f64) -> Option<Jet<M>> {
         (**self).time_terms(t)
     }
+    const HAS_TIME_TERMS: bool = T::HAS_TIME_TERMS;
 }
 
 /// Width in s of the blend that carries the Bézier mean motion into its constant-velocity
