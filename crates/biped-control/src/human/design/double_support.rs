@@ -106,9 +106,10 @@ fn default_min_valley() -> f64 {
     0.62
 }
 
-/// The two-domain gaits' valley floor \[BW\] ([`DoubleSupportSettings::min_valley`]): at
-/// 0.62 the leading-force floor 0.5 BW left the fast subject's valley at 0.597, under issue 23's
-/// 0.6; 0.63 lifts it to 0.607 and moves the other two designs by 0.01° of fit. The adult
+/// The two-domain gaits' valley floor \[BW\] ([`DoubleSupportSettings::min_valley`]): the
+/// smallest floor on a 0.01 BW grid at which every subject's valley meets issue 23's 0.6 (at
+/// 0.62 the leading-force floor 0.5 BW left the fast subject's at 0.597; 0.63 gives 0.607 and
+/// moves the other two designs by 0.01° of fit). The adult
 /// objective over the two-domain walks chooses the same point on these gaits
 /// (docs/sweeps/double-support-lift-off.toml, point 19; docs/double-support.md).
 pub const DEFAULT_MIN_VALLEY: f64 = 0.63;
