@@ -395,6 +395,45 @@ pub fn find(name: &str) -> Option<&'static Setting> {
 mod tests {
     use super::*;
 
+    /// Each two-domain design axis reaches the design's settings (and only a design axis asks
+    /// for a new design).
+    #[test]
+    fn the_double_support_design_axes_reach_the_design() {
+        use biped_control::human::design::double_support::DoubleSupportSettings;
+        let bundled = DoubleSupportSettings::default();
+        let cases: [(&str, f64, fn(&DoubleSupportSettings) -> f64); 4] = [
+            ("double_support.fraction", 0.1, |d| d.fraction),
+            ("double_support.min_leading_force", 0.3, |d| {
+                d.min_leading_force
+            }),
+            ("double_support.min_touchdown_descent", 0.2, |d| {
+                d.min_touchdown_descent
+            }),
+            ("double_support.min_valley", 0.7, |d| d.min_valley),
+        ];
+        for (name, value, read) in cases {
+            let Target::DoubleSupport(apply) = find(name).unwrap().target else {
+                panic!("{name} acts on the double support");
+            };
+            let mut choice = DoubleSupportChoice::default();
+            assert!(choice.design().is_none());
+            apply(&mut choice, value);
+            let d = choice.design().expect("a design axis asks for a design");
+            assert_eq!(read(&d), value, "{name}");
+            assert_ne!(
+                read(&bundled),
+                value,
+                "{name}: the test value is not the default"
+            );
+        }
+        let Target::DoubleSupport(gain) = find("double_support.speed_gain").unwrap().target else {
+            panic!("the speed gain acts on the double support");
+        };
+        let mut choice = DoubleSupportChoice::default();
+        gain(&mut choice, 5.0);
+        assert!(choice.design().is_none(), "the gain is not a design axis");
+    }
+
     #[test]
     fn names_are_unique_and_ranges_sane() {
         for (i, a) in SETTINGS.iter().enumerate() {
