@@ -323,11 +323,6 @@ impl<'m> Generator<'m> {
         self.draw_on(diff, self.t_star, self.model.s_c, false)
     }
 
-    /// The clock of the model it draws from.
-    pub fn clock(&self) -> Clock {
-        self.model.clock
-    }
-
     /// [`Self::draw`] for a domain of nominal duration `t_star` whose correction ends at phase
     /// `s_c`; `continuous`: every first harmonic is the value that satisfies hybrid invariance
     /// (its blend's random and relationship parts left out, and not clamped to the range), so

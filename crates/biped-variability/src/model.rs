@@ -154,14 +154,6 @@ impl Clock {
     pub fn is_phase(&self) -> bool {
         *self == Clock::Phase
     }
-
-    /// Its name in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Clock::Phase => "phase",
-            Clock::Time => "time",
-        }
-    }
 }
 
 /// A variability model that cannot be used.

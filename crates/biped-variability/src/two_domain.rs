@@ -491,7 +491,9 @@ pub fn check_clock(model: &VariabilityModel) -> Result<(), crate::ModelError> {
 /// Simulate the walk `spec` asks for: the periodic two-domain gait, or with variability a new
 /// draw at the entry of every domain (this module's doc). A step's phases `s_plus`, `s_minus`
 /// are single support's at lift-off and at touchdown; its energy margin is not defined for a
-/// two-domain gait (NaN, left out of records).
+/// two-domain gait (NaN, left out of records). The variability model's Fourier terms run on the
+/// phase whatever its `clock` says: callers refuse a time-clock model first with
+/// [`check_clock`] (the study and `Preset::two_domain_model` do).
 pub fn walk_two_domain(spec: &TwoDomainWalkSpec<'_>) -> WalkResult {
     let gait = spec.gait;
     let opts = two_domain_options(gait, &spec.settings);
