@@ -5,11 +5,11 @@
 
 use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
 use biped_control::human::gait::Gait;
-use biped_control::human::walk::{walk_options, walk_periodic};
+use biped_control::human::walk::walk_options;
 use biped_hybrid::closed_loop::{DynamicsAt, Flow};
 use biped_hybrid::integrator::OdeSystem;
-use biped_hybrid::step::{WalkingDomain, join, step};
-use biped_hybrid::walking::walking_step;
+use biped_hybrid::walking_step;
+use biped_hybrid::{OneDomain, SingleSupport, Walker, WalkingDomain, join, step};
 use biped_model::Subject;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -49,7 +49,8 @@ fn benches(c: &mut Criterion) {
         .and_then(|f| f.gait())
         .expect("two-domain gait fixture");
     let mut cycle = two.cycle(opts);
-    let w = walking_step::<_, _, _, 6, 8, 12>(
+    let w = walking_step::<_, _, 6, 8, 12>(
+        &two.model,
         &mut cycle,
         WalkingDomain::DoubleSupport,
         &two.q_plus,
@@ -64,7 +65,8 @@ fn benches(c: &mut Criterion) {
     );
     c.bench_function("human6/two_domain_periodic_step", |b| {
         b.iter(|| {
-            walking_step::<_, _, _, 6, 8, 12>(
+            walking_step::<_, _, 6, 8, 12>(
+                &two.model,
                 &mut cycle,
                 WalkingDomain::DoubleSupport,
                 black_box(&two.q_plus),
@@ -92,7 +94,24 @@ fn benches(c: &mut Criterion) {
     let mut group = c.benchmark_group("human6");
     group.sample_size(10);
     group.bench_function("periodic_walk_100_steps", |b| {
-        b.iter(|| walk_periodic(black_box(&f), 100))
+        b.iter(|| {
+            // 100 steps on the one walker (the walk loop's records are the variability
+            // crate's; this is the stepping alone).
+            let opts = walk_options(&f);
+            let (q0, dq0) = f.fixed_point();
+            let cycle = OneDomain(SingleSupport::new(f.model(), f.controller(), opts));
+            let mut walker = Walker::<_, _, 6, 8, 12>::new(
+                f.model(),
+                cycle,
+                black_box(q0),
+                dq0,
+                WalkingDomain::SingleSupport,
+                opts,
+            );
+            for _ in 0..100 {
+                walker.step().unwrap();
+            }
+        })
     });
     group.finish();
 }

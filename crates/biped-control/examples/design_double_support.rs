@@ -10,7 +10,7 @@
 //! `min_lift_off_acceleration`, `grf_scale` (double support's settings), `fit_scale_deg`,
 //! `ankle_fit_weight`, `torque_scale`, `max_eigenvalue` (the design's).
 
-use biped_control::human::design::double_support::{
+use biped_control::human::design::two_domain::{
     DoubleSupportSettings, design_two_domain, two_domain_design_settings,
 };
 use biped_model::Subject;

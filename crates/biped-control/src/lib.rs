@@ -16,5 +16,5 @@ pub mod human;
 pub mod hzd;
 
 pub use human::gait::Gait;
-pub use human::walk::{FallDirection, GaitWalker, StepRecord, WalkOutcome, WalkRecord};
+pub use human::walk::{FallDirection, StepRecord, WalkOutcome, WalkRecord};
 pub use hzd::controller::{AccelerationPath, Actuators, Controller, Feedback};

@@ -19,7 +19,7 @@ use biped_control::hzd::three_link::{
     self, FEEDBACK, SwitchingAngleThreeLink, THETA1_D, ThreeLinkMotion, zero_dynamics_state,
 };
 use biped_hybrid::closed_loop::ClosedLoop;
-use biped_hybrid::step::step;
+use biped_hybrid::step;
 use biped_model::{Model, ThreeLink};
 use nalgebra::{SMatrix, SVector, Vector2, Vector3};
 

@@ -325,9 +325,9 @@ fn designed_two_domain_gait(
     subject: Subject,
 ) -> (
     Human6,
-    biped_control::human::design::double_support::TwoDomainGait,
+    biped_control::human::design::two_domain::TwoDomainGait,
 ) {
-    use biped_control::human::design::double_support::{
+    use biped_control::human::design::two_domain::{
         DoubleSupportSettings, TwoDomainGait, TwoDomainProblem,
     };
     use biped_control::human::reference::ReferenceSet;
@@ -343,7 +343,7 @@ fn designed_two_domain_gait(
                     &model,
                     SubjectTargets::for_subject(subject),
                     ReferenceSet::dorschky_p01(),
-                    biped_control::human::design::double_support::two_domain_design_settings(),
+                    biped_control::human::design::two_domain::two_domain_design_settings(),
                     DoubleSupportSettings::default(),
                 );
                 problem.solve(&mut |_, _| {}).unwrap().0
@@ -357,8 +357,8 @@ fn designed_two_domain_gait(
 fn a_designed_two_domain_cycle_runs_as_designed() {
     use biped_control::hzd::controller::{Actuators, Controller, Feedback};
     use biped_control::hzd::motion::MeanMotion;
-    use biped_hybrid::step::{StepOptions, WalkingDomain};
-    use biped_hybrid::walking::{Walking, walking_step};
+    use biped_hybrid::{StepOptions, WalkingDomain};
+    use biped_hybrid::{TwoDomainCycle, walking_step};
     let subject = Subject::Average;
     let (model, gait) = designed_two_domain_gait(subject);
     let double = DoubleSupportController::new(&model, gait.double, DoubleSupportGains::default());
@@ -370,8 +370,9 @@ fn a_designed_two_domain_cycle_runs_as_designed() {
         Feedback::default(),
     );
     let opts = StepOptions::default();
-    let mut cycle = Walking::new(&model, double, single, opts, 2.0);
-    let step = walking_step::<_, _, _, 6, 8, 12>(
+    let mut cycle = TwoDomainCycle::new(&model, double, single, opts, 2.0);
+    let step = walking_step::<_, _, 6, 8, 12>(
+        &model,
         &mut cycle,
         WalkingDomain::DoubleSupport,
         &gait.q_plus,
@@ -426,9 +427,9 @@ fn a_designed_two_domain_cycle_runs_as_designed() {
 fn the_designed_two_domain_gait_has_a_stable_periodic_orbit_on_the_full_model() {
     use biped_control::hzd::controller::{Actuators, Controller, Feedback};
     use biped_control::hzd::motion::MeanMotion;
+    use biped_hybrid::WalkingDomain;
     use biped_hybrid::periodic::{PeriodicOptions, fixed_point};
-    use biped_hybrid::step::WalkingDomain;
-    use biped_hybrid::walking::{Walking, walking_step};
+    use biped_hybrid::{TwoDomainCycle, walking_step};
     let (model, gait) = designed_two_domain_gait(Subject::Average);
     let double = DoubleSupportController::new(&model, gait.double, DoubleSupportGains::default());
     let single = Controller::new(
@@ -439,11 +440,12 @@ fn the_designed_two_domain_gait_has_a_stable_periodic_orbit_on_the_full_model() 
         Feedback::default(),
     );
     let popts = PeriodicOptions::default();
-    let mut cycle = Walking::new(&model, double, single, popts.step, 2.0);
+    let mut cycle = TwoDomainCycle::new(&model, double, single, popts.step, 2.0);
     let mut map = |x: &SVector<f64, 12>| {
         let q = Q::from_fn(|i, _| x[i]);
         let dq = Q::from_fn(|i, _| x[6 + i]);
-        let step = walking_step::<_, _, _, 6, 8, 12>(
+        let step = walking_step::<_, _, 6, 8, 12>(
+            &model,
             &mut cycle,
             WalkingDomain::DoubleSupport,
             &q,
@@ -495,7 +497,8 @@ fn the_designed_two_domain_gait_has_a_stable_periodic_orbit_on_the_full_model() 
         Q::from_fn(|i, _| orbit.x[6 + i]),
     );
     for k in 0..20 {
-        let s = walking_step::<_, _, _, 6, 8, 12>(
+        let s = walking_step::<_, _, 6, 8, 12>(
+            &model,
             &mut cycle,
             WalkingDomain::DoubleSupport,
             &q,
@@ -516,7 +519,7 @@ fn the_designed_two_domain_gait_has_a_stable_periodic_orbit_on_the_full_model() 
 #[test]
 fn the_bundled_two_domain_gaits_walk_100_steps_at_their_period() {
     use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
-    use biped_hybrid::step::StepOptions;
+    use biped_hybrid::StepOptions;
     for subject in Subject::ALL {
         let file = TwoDomainGaitFixture::bundled(subject).unwrap();
         let gait = file.gait().unwrap();
@@ -567,7 +570,7 @@ fn a_two_domain_gait_file_names_a_wrong_field() {
 #[test]
 fn the_recorded_ground_reactions_integrate_to_the_momentum_change() {
     use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
-    use biped_hybrid::step::{StepOptions, WalkingDomain};
+    use biped_hybrid::{StepOptions, WalkingDomain};
     let file = TwoDomainGaitFixture::bundled(Subject::Average).unwrap();
     let gait = file.gait().unwrap();
     let model = &gait.model;

@@ -6,7 +6,7 @@ use biped_control::hzd::zero_dynamics::{GaitShape, analyse};
 use biped_hybrid::closed_loop::{DynamicsAt, Flow};
 use biped_hybrid::integrator::{DenseStep, Direction, EventSpec, FnEvent, Integrator};
 use biped_hybrid::periodic::poincare_map;
-use biped_hybrid::step::{join, split, step};
+use biped_hybrid::{OneDomain, SingleSupport, Walker, WalkingDomain, join, split, step};
 use biped_model::{Model, Subject};
 use biped_testkit::gaits::fixture;
 use nalgebra::SVector;
@@ -240,15 +240,26 @@ fn the_acceleration_paths_agree() {
 fn the_periodic_walk_repeats_itself() {
     let f = fixture(Subject::Slow);
     let g = f.gait().unwrap();
-    let record = biped_control::human::walk::walk_periodic(&g, 5);
-    assert_eq!(
-        record.outcome,
-        biped_control::human::walk::WalkOutcome::Completed
+    // Five steps on the one walker, single support alone under the designed controller.
+    let opts = biped_control::human::walk::walk_options(&g);
+    let (q0, dq0) = g.fixed_point();
+    let cycle = OneDomain(SingleSupport::new(g.model(), g.controller(), opts));
+    let mut walker = Walker::<_, _, 6, 8, 12>::new(
+        g.model(),
+        cycle,
+        q0,
+        dq0,
+        WalkingDomain::SingleSupport,
+        opts,
     );
-    for s in &record.steps {
-        assert!((s.duration - f.step_period).abs() < 1e-6);
-        assert!((s.speed - f.speed).abs() < 1e-5);
-        assert!(s.s_plus.abs() < 1e-6 && (s.s_minus - 1.0).abs() < 1e-6);
+    for _ in 0..5 {
+        let q_start = *walker.state().0;
+        let s = walker.step().expect("the periodic gait walks");
+        let speed = (s.touchdown.contact_travel + s.touchdown.length) / s.duration();
+        assert!((s.duration() - f.step_period).abs() < 1e-6);
+        assert!((speed - f.speed).abs() < 1e-5);
+        assert!(g.s_of(&q_start).abs() < 1e-6 && (g.s_of(&s.q_minus) - 1.0).abs() < 1e-6);
+        assert_eq!(s.next_domain(), WalkingDomain::SingleSupport);
     }
     // And a walk pushed too hard falls, with a reason.
     let model = g.model().clone();

@@ -10,7 +10,7 @@ use biped_control::hzd::three_link::{
 use biped_hybrid::closed_loop::Flow;
 use biped_hybrid::impact;
 use biped_hybrid::integrator::{Direction, EventSpec, FnEvent, Integrator};
-use biped_hybrid::step::{join, split, step};
+use biped_hybrid::{join, split, step};
 use biped_model::{Model, ThreeLink};
 use nalgebra::{SMatrix, SVector};
 

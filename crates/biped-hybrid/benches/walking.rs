@@ -4,7 +4,7 @@
 
 use biped_hybrid::closed_loop::{Flow, Passive};
 use biped_hybrid::integrator::{Integrator, IntegratorOptions, NoEvents};
-use biped_hybrid::step::{StepOptions, join, step};
+use biped_hybrid::{StepOptions, join, step};
 use biped_model::{Compass, Human6, Subject};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;

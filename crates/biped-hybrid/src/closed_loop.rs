@@ -6,7 +6,9 @@
 //! and nothing else, so there is one q̈ dispatch. Passive walking is the model's forward
 //! dynamics ([`Passive`]).
 
+use crate::domain::FlowError;
 use crate::spd::SpdFactor;
+use crate::state::{join, split};
 use biped_model::Model;
 use nalgebra::{SMatrix, SVector, Vector2};
 
@@ -154,13 +156,10 @@ pub struct Flow<L, const N: usize>(pub L);
 impl<L: ClosedLoop<N>, const N: usize, const D: usize> crate::integrator::OdeSystem<D>
     for Flow<L, N>
 {
-    type Error = String;
-    fn rhs(&mut self, t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, String> {
-        let (q, dq) = crate::step::split::<N, D>(x);
-        let qdd = self
-            .0
-            .acceleration_at(t, &q, &dq)
-            .map_err(|e| e.to_string())?;
-        Ok(crate::step::join::<N, D>(&dq, &qdd))
+    type Error = FlowError;
+    fn rhs(&mut self, t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, FlowError> {
+        let (q, dq) = split::<N, D>(x);
+        let qdd = self.0.acceleration_at(t, &q, &dq).map_err(FlowError::of)?;
+        Ok(join::<N, D>(&dq, &qdd))
     }
 }

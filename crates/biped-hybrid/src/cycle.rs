@@ -7,7 +7,7 @@
 //! (its reset, then the next domain or the end of the cycle) or a typed failure. Screening and
 //! dense output work per domain as the integrator provides them.
 
-use crate::domain::{Crossing, Domain, Evaluation, FlowFailure};
+use crate::domain::{Crossing, Domain, Evaluation, FlowError, FlowFailure};
 use crate::integrator::{
     DenseStep, Direction, EventSet, EventSpec, Integrator, IntegratorOptions, OdeSystem, Stats,
 };
@@ -118,8 +118,8 @@ impl<L, R, const D: usize> CycleRun<L, R, D> {
 struct FlowOf<'d, Dom: ?Sized>(&'d Dom);
 
 impl<Dom: Domain<D> + ?Sized, const D: usize> OdeSystem<D> for FlowOf<'_, Dom> {
-    type Error = String;
-    fn rhs(&mut self, t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, String> {
+    type Error = FlowError;
+    fn rhs(&mut self, t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, FlowError> {
         self.0.flow(t, x)
     }
 }

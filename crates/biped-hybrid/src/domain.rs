@@ -62,6 +62,24 @@ pub enum Evaluation<'a, const D: usize> {
     Sampled,
 }
 
+/// Why a domain's flow could not be evaluated at a state (the closed loop's error, e.g. a
+/// singular decoupling matrix, in words).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{reason}")]
+pub struct FlowError {
+    /// Why.
+    pub reason: String,
+}
+
+impl FlowError {
+    /// The flow failed because of `error` (a closed loop's error).
+    pub fn of(error: impl std::fmt::Display) -> Self {
+        FlowError {
+            reason: error.to_string(),
+        }
+    }
+}
+
 /// How the flow of a domain failed (the integrator's errors, named for a cycle). Every cycle's
 /// failure type converts from it.
 #[derive(Debug, Clone, PartialEq)]
@@ -101,9 +119,12 @@ pub enum FlowFailure {
 
 impl FlowFailure {
     /// Name an integration error.
-    pub fn of(error: IntegrationError<String>) -> Self {
+    pub fn of(error: IntegrationError<FlowError>) -> Self {
         match error {
-            IntegrationError::Rhs { t, source } => FlowFailure::Rhs { t, reason: source },
+            IntegrationError::Rhs { t, source } => FlowFailure::Rhs {
+                t,
+                reason: source.reason,
+            },
             IntegrationError::NonFinite { t } => FlowFailure::NonFinite { t },
             IntegrationError::StepUnderflow { t, .. } => FlowFailure::StepSizeUnderflow { t },
             IntegrationError::InvalidOptions(e) => FlowFailure::Options(e),
@@ -133,7 +154,7 @@ pub trait Domain<const D: usize> {
     fn witnesses(&self) -> &[Witness<Self::Label, Self::Failure>];
 
     /// The flow ẋ = f(x) (a failure is the integration's [`FlowFailure::Rhs`]).
-    fn flow(&self, t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, String>;
+    fn flow(&self, t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, FlowError>;
 
     /// Write the witnesses' values at x into `out` (one entry per witness) and return the
     /// breakpoint phase at x ([`Domain::next_breakpoint`]; any value if there are none), so that

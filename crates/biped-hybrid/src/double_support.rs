@@ -11,143 +11,15 @@
 //! slipping, the trailing foot slipping, the hip too low or moving backwards, and the back-stop
 //! (double support lasting past its limit).
 
-use crate::domain::{Crossing, Domain, Evaluation, Witness};
+use crate::constrained_loop::{ConstrainedLoop, ConstrainedMotion};
+use crate::domain::{Crossing, Domain, Evaluation, FlowError, Witness};
+use crate::failure::StepFailure;
 use crate::integrator::{Direction, EventSpec};
-use crate::step::{StepFailure, StepOptions, WalkingDomain, split};
+use crate::options::StepOptions;
+use crate::state::{join, split};
+use crate::walking_cycle::{WalkingDomain, WalkingReset, hip_witnesses};
 use biped_model::Model;
 use nalgebra::{SVector, Vector2};
-
-/// q̈ and the trailing foot's force at one double-support state.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ConstrainedMotion<const N: usize> {
-    /// q̈, with `J q̈ + J̇ q̇ = 0`.
-    pub qdd: SVector<f64, N>,
-    /// The ground's force on the trailing foot at its contact point (tangential, normal) \[N\].
-    pub trailing_force: Vector2<f64>,
-}
-
-/// The closed loop of double support: what drives the closed chain.
-pub trait ConstrainedLoop<const N: usize> {
-    /// Why the motion could not be computed.
-    type Error: std::fmt::Display;
-
-    /// q̈ at (q, q̇), both feet rolling: the flow needs no more.
-    fn acceleration(
-        &self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-    ) -> Result<SVector<f64, N>, Self::Error>;
-
-    /// The trailing foot's force at (q, q̇) moving with acceleration q̈ (the closed loop's own,
-    /// from [`ConstrainedLoop::acceleration`]): what the witnesses need at a step's end.
-    fn trailing_force(
-        &self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-        qdd: &SVector<f64, N>,
-    ) -> Result<Vector2<f64>, Self::Error>;
-
-    /// q̈ and the trailing foot's force at (q, q̇).
-    fn motion(
-        &self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-    ) -> Result<ConstrainedMotion<N>, Self::Error> {
-        let qdd = self.acceleration(q, dq)?;
-        let trailing_force = self.trailing_force(q, dq, &qdd)?;
-        Ok(ConstrainedMotion {
-            qdd,
-            trailing_force,
-        })
-    }
-
-    /// How far through its double support the walker is at q: 0 at the nominal heel strike,
-    /// 1 at the nominal lift-off (the back-stop is a limit on it). Default: 0 (no back-stop).
-    fn progress(&self, _q: &SVector<f64, N>) -> f64 {
-        0.0
-    }
-
-    /// Double support is entered at (q, q̇) (a heel strike): plan the motion from there (a
-    /// per-domain variability draw). Default: nothing.
-    fn enter(&mut self, _q: &SVector<f64, N>, _dq: &SVector<f64, N>) {}
-}
-
-impl<L: ConstrainedLoop<N> + ?Sized, const N: usize> ConstrainedLoop<N> for &mut L {
-    type Error = L::Error;
-    fn acceleration(
-        &self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-    ) -> Result<SVector<f64, N>, Self::Error> {
-        (**self).acceleration(q, dq)
-    }
-    fn trailing_force(
-        &self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-        qdd: &SVector<f64, N>,
-    ) -> Result<Vector2<f64>, Self::Error> {
-        (**self).trailing_force(q, dq, qdd)
-    }
-    fn motion(
-        &self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-    ) -> Result<ConstrainedMotion<N>, Self::Error> {
-        (**self).motion(q, dq)
-    }
-    fn progress(&self, q: &SVector<f64, N>) -> f64 {
-        (**self).progress(q)
-    }
-    fn enter(&mut self, q: &SVector<f64, N>, dq: &SVector<f64, N>) {
-        (**self).enter(q, dq)
-    }
-}
-
-/// No actuation in double support ([`Model::double_support_dynamics`] with Γ = 0): for tests.
-#[derive(Clone, Copy, Debug)]
-pub struct PassiveDoubleSupport<'m, M, const NE: usize>(pub &'m M);
-
-/// The double-support dynamics could not be evaluated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
-#[error("double-support dynamics singular (mass matrix or the contacts' coupling)")]
-pub struct SingularDoubleSupport;
-
-impl<M: Model<N, NE>, const N: usize, const NE: usize> ConstrainedLoop<N>
-    for PassiveDoubleSupport<'_, M, NE>
-{
-    type Error = SingularDoubleSupport;
-    fn acceleration(
-        &self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-    ) -> Result<SVector<f64, N>, SingularDoubleSupport> {
-        Ok(self.motion(q, dq)?.qdd)
-    }
-    /// The passive loop's own q̈ is implied (its argument is not needed).
-    fn trailing_force(
-        &self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-        _qdd: &SVector<f64, N>,
-    ) -> Result<Vector2<f64>, SingularDoubleSupport> {
-        Ok(self.motion(q, dq)?.trailing_force)
-    }
-    fn motion(
-        &self,
-        q: &SVector<f64, N>,
-        dq: &SVector<f64, N>,
-    ) -> Result<ConstrainedMotion<N>, SingularDoubleSupport> {
-        let ds = self
-            .0
-            .double_support_dynamics(q, dq, &SVector::zeros())
-            .ok_or(SingularDoubleSupport)?;
-        Ok(ConstrainedMotion {
-            qdd: ds.qdd,
-            trailing_force: ds.second_foot_force,
-        })
-    }
-}
 
 /// Both feet's ground forces at one double-support state, (tangential, normal) \[N\].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -192,7 +64,7 @@ const WITNESSES: usize = 7;
 
 fn witness_table() -> [Witness<WalkingDomain, StepFailure>; WITNESSES] {
     let falling = EventSpec::terminal(Direction::Falling);
-    let hip = crate::step::hip_witnesses();
+    let hip = hip_witnesses();
     [
         // Contact forces cost a dynamics evaluation and cross once in a double support.
         Witness {
@@ -263,8 +135,8 @@ impl<'m, M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize
         &self,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
-    ) -> Result<(ConstrainedMotion<N>, ContactForces), String> {
-        let motion = self.closed_loop.motion(q, dq).map_err(|e| e.to_string())?;
+    ) -> Result<(ConstrainedMotion<N>, ContactForces), L::Error> {
+        let motion = self.closed_loop.motion(q, dq)?;
         Ok((motion, ContactForces::of(self.model, q, dq, &motion)))
     }
 
@@ -304,7 +176,7 @@ impl<M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize, co
 {
     type Label = WalkingDomain;
     type Failure = StepFailure;
-    type Reset = crate::walking::WalkingReset<N, NE>;
+    type Reset = WalkingReset<N, NE>;
 
     fn label(&self) -> WalkingDomain {
         WalkingDomain::DoubleSupport
@@ -314,13 +186,13 @@ impl<M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize, co
         &self.witnesses
     }
 
-    fn flow(&self, _t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, String> {
+    fn flow(&self, _t: f64, x: &SVector<f64, D>) -> Result<SVector<f64, D>, FlowError> {
         let (q, dq) = split::<N, D>(x);
         let qdd = self
             .closed_loop
             .acceleration(&q, &dq)
-            .map_err(|e| e.to_string())?;
-        Ok(crate::step::join::<N, D>(&dq, &qdd))
+            .map_err(FlowError::of)?;
+        Ok(join::<N, D>(&dq, &qdd))
     }
 
     fn witness_values(
@@ -378,7 +250,11 @@ impl<M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize, co
         let mut g = [0.0; WITNESSES];
         Domain::<D>::witness_values(self, t, x, Evaluation::Full, &mut g);
         if g[LIFT_OFF].is_nan() {
-            let reason = self.forces(&q, &dq).err().unwrap_or_default();
+            let reason = self
+                .forces(&q, &dq)
+                .err()
+                .map(|e| e.to_string())
+                .unwrap_or_default();
             return Err(StepFailure::Actuation { t, reason });
         }
         if !(g[LEAD_UNLOADED] > 0.0) {
@@ -396,15 +272,16 @@ impl<M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize, co
         _t: f64,
         x: &SVector<f64, D>,
         _entry: &SVector<f64, D>,
-    ) -> Result<(SVector<f64, D>, crate::walking::WalkingReset<N, NE>), StepFailure> {
+    ) -> Result<(SVector<f64, D>, WalkingReset<N, NE>), StepFailure> {
         debug_assert_eq!(witness, LIFT_OFF, "lift-off is the only transition");
-        Ok((*x, crate::walking::WalkingReset::LiftOff))
+        Ok((*x, WalkingReset::LiftOff))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::constrained_loop::PassiveDoubleSupport;
 
     /// The leading foot's friction witness is μN − |F_t| of the leading force alone.
     #[test]

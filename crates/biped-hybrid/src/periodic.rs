@@ -8,7 +8,10 @@
 //! collapses — and is reported like the others.
 
 use crate::closed_loop::ClosedLoop;
-use crate::step::{Step, StepFailure, StepOptions, join, split, step};
+use crate::failure::StepFailure;
+use crate::options::StepOptions;
+use crate::state::{join, split};
+use crate::step::{Step, step};
 use biped_model::Model;
 use nalgebra::{SMatrix, SVector};
 

@@ -1,7 +1,7 @@
 //! Passive walkers whose behaviour is known: the compass gait and the round-foot walker.
 
 use biped_hybrid::periodic::{PeriodicOptions, PeriodicOrbit, find_periodic_orbit, poincare_map};
-use biped_hybrid::step::{Passive, StepFailure, StepOptions, join, step, step_observed};
+use biped_hybrid::{Passive, StepFailure, StepOptions, join, step, step_observed};
 use biped_model::{Compass, Model, RoundFoot};
 use biped_testkit::walkers::{
     compass_guess, compass_orbit, energy_imbalance, roundfoot_guess, roundfoot_orbit,

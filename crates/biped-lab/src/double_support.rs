@@ -6,14 +6,14 @@ use crate::LabError;
 use crate::figures::Figures;
 use crate::input::{check_finite, vector};
 use crate::progress::Progress;
-use biped_control::human::design::double_support::{
+use biped_control::human::design::two_domain::{
     DoubleSupportSettings, design_two_domain, two_domain_design_settings,
 };
 use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
 use biped_control::human::reference::{DORSCHKY_P01_CSV, MeanSdTable, WINTER_CSV};
 use biped_control::human::two_domain::{CycleSample, DoubleSupportGait};
 use biped_control::human::walk::FallDirection;
-use biped_hybrid::step::{FailureKind, StepOptions};
+use biped_hybrid::{FailureKind, StepOptions};
 use biped_model::{AnyModel, Model, Subject};
 use biped_plot::{Axis, Figure, Fill, Key, Legend, Panel, Stroke, TickFormat};
 use serde::Serialize;

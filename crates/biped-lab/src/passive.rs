@@ -2,8 +2,8 @@
 
 use crate::LabError;
 use crate::input::check_finite;
+use biped_hybrid::Passive;
 use biped_hybrid::periodic::{Eigenvalue, PeriodicOptions, PeriodicOrbit, find_periodic_orbit};
-use biped_hybrid::step::Passive;
 use biped_model::{Compass, Model, RoundFoot};
 use nalgebra::Vector2;
 use serde::Serialize;

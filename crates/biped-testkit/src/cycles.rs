@@ -12,7 +12,7 @@
 //!   half leading back to the soft one the cycle never closes.
 
 use biped_hybrid::cycle::{Cycle, CycleOptions};
-use biped_hybrid::domain::{Crossing, Domain, Evaluation, FlowFailure, Witness};
+use biped_hybrid::domain::{Crossing, Domain, Evaluation, FlowError, FlowFailure, Witness};
 use biped_hybrid::integrator::{Direction, EventSpec, IntegratorOptions, Method};
 use nalgebra::{Vector2, Vector3};
 use std::f64::consts::PI;
@@ -142,7 +142,7 @@ impl Domain<3> for Flight {
         &self.witnesses
     }
 
-    fn flow(&self, _t: f64, x: &Vector3<f64>) -> Result<Vector3<f64>, String> {
+    fn flow(&self, _t: f64, x: &Vector3<f64>) -> Result<Vector3<f64>, FlowError> {
         Ok(Vector3::new(x[1], -G, 0.0))
     }
 
@@ -213,7 +213,7 @@ impl Domain<3> for Stuck {
         &self.witnesses
     }
 
-    fn flow(&self, _t: f64, _x: &Vector3<f64>) -> Result<Vector3<f64>, String> {
+    fn flow(&self, _t: f64, _x: &Vector3<f64>) -> Result<Vector3<f64>, FlowError> {
         Ok(Vector3::new(0.0, 0.0, 1.0))
     }
 
@@ -417,7 +417,7 @@ impl Domain<2> for Half {
         }
     }
 
-    fn flow(&self, _t: f64, x: &Vector2<f64>) -> Result<Vector2<f64>, String> {
+    fn flow(&self, _t: f64, x: &Vector2<f64>) -> Result<Vector2<f64>, FlowError> {
         Ok(Vector2::new(x[1], -self.omega * self.omega * x[0]))
     }
 

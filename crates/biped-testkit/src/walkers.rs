@@ -1,7 +1,7 @@
 //! The passive reference walkers and their known gaits (docs/hybrid.md).
 
+use biped_hybrid::Passive;
 use biped_hybrid::periodic::{PeriodicOptions, PeriodicOrbit, find_periodic_orbit};
-use biped_hybrid::step::Passive;
 use biped_model::{Compass, Model, RoundFoot};
 use nalgebra::{SVector, Vector2};
 

@@ -5,7 +5,7 @@
 //!
 //! `cargo run --release -p biped-variability --example double_support_robustness`
 
-use biped_control::human::design::double_support::{
+use biped_control::human::design::two_domain::{
     DoubleSupportSettings, design_two_domain, two_domain_design_settings,
 };
 use biped_control::human::walk::WalkOutcome;

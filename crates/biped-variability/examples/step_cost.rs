@@ -9,7 +9,7 @@ use biped_control::human::walk::walk_options;
 use biped_control::hzd::controller::{Actuators, Controller, Feedback};
 use biped_control::hzd::motion::MeanMotion;
 use biped_hybrid::closed_loop::ClosedLoop;
-use biped_hybrid::step::{split, step, step_observed};
+use biped_hybrid::{split, step, step_observed};
 use biped_model::Subject;
 use biped_variability::generator::{Generator, StepMotion};
 use biped_variability::walk::start_difference;

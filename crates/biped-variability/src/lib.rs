@@ -2,8 +2,10 @@
 //!
 //! * [`model`]: the variability model (distributions, relationships, blend, λ) from TOML;
 //! * [`generator`]: per-step draws with hybrid invariance and the correction polynomial;
-//! * [`walk`]: walks of versions 1, 2, 3;
-//! * [`two_domain`]: walks of versions 1, 2, 3 with a finite double support;
+//! * [`spec`]: what a walk is ([`WalkSpec`]) and yields ([`WalkResult`]);
+//! * [`walk_loop`]: the one walk loop every gait walks through;
+//! * [`walk`]: walks of the single-support gait, periodic or versions 1, 2, 3;
+//! * [`two_domain`]: walks of the two-domain gait (a finite double support);
 //! * [`two_domain_magnitudes`]: the multipliers of their magnitudes;
 //! * [`preset`]: named presets (`paper`, `adult`) of gaits, variability models and walk
 //!   settings, with their provenance;
@@ -15,11 +17,13 @@ pub mod calibrate;
 pub mod generator;
 pub mod model;
 pub mod preset;
+pub mod spec;
 pub mod tuning;
 pub mod two_domain;
 pub mod two_domain_magnitudes;
 pub mod version;
 pub mod walk;
+pub mod walk_loop;
 
 pub use model::{ModelError, VariabilityModel};
 pub use preset::{Preset, PresetError};

@@ -1,148 +1,19 @@
-//! Walks of versions 1, 2, 3 (Table I): the designed gait with a new draw at every impact.
+//! Walks of the single-support gait: the periodic gait, or versions 1, 2, 3 (Table I) with a
+//! new draw at the entry of every step, through the one walk loop ([`crate::walk_loop`]).
 
 use crate::generator::{Generator, StartDifference, StepDraw, StepMotion};
-use crate::model::VariabilityModel;
-use biped_control::human::gait::Gait;
-use biped_control::human::walk::{
-    GaitWalker, STEP_DURATION_MULTIPLE, StepTrajectory, WALK_TOLERANCE, WalkOutcome, WalkRecord,
-    walk_options_with,
+pub use crate::spec::{
+    MAX_SIMULATIONS, WalkResult, WalkSettings, WalkSpec, Walkable, study_stream,
 };
-use biped_control::hzd::controller::{Actuators, Controller, Feedback};
+use crate::walk_loop::{StepMeasures, walk_steps};
+use biped_control::human::gait::Gait;
+use biped_control::human::walk::{StepRecord, WalkRecord, walk_options_with};
+use biped_control::hzd::controller::{Actuators, Controller, SingularDecoupling};
 use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use biped_control::hzd::phase::Phase;
-use biped_hybrid::integrator::Method;
-use biped_hybrid::step::StepOptions;
+use biped_hybrid::{ClosedLoop, OneDomain, SingleSupport, Walker, WalkingDomain, WalkingStep};
 use biped_model::Human6;
-use nalgebra::SVector;
-use serde::Serialize;
-
-/// One walk to simulate: the gait, its variability (none: the periodic gait), the random
-/// stream, how many steps, how, and what to record. `G` is the kind of gait: a single-support
-/// [`Gait`] ([`walk`]) or a two-domain one ([`crate::two_domain::TwoDomainWalkSpec`]).
-#[derive(Debug)]
-pub struct WalkSpec<'a, G = Gait> {
-    /// The designed gait (its model, fixed point and mean motion).
-    pub gait: &'a G,
-    /// The variability model (versions 1–3); `None`: the periodic gait, no draws.
-    pub variability: Option<&'a VariabilityModel>,
-    /// Study seed.
-    pub seed: u64,
-    /// Index of the walk's random stream ([`study_stream`] in a study).
-    pub walk_index: u64,
-    /// Steps to take at most.
-    pub steps: usize,
-    /// How the walk is simulated.
-    pub settings: WalkSettings,
-    /// Keep each completed step's trajectory ([`WalkResult::trajectories`]).
-    pub record_trajectories: bool,
-}
-
-// By hand: the derive would ask `G: Copy`, and the spec only borrows its gait.
-impl<G> Clone for WalkSpec<'_, G> {
-    fn clone(&self) -> Self {
-        *self
-    }
-}
-
-impl<G> Copy for WalkSpec<'_, G> {}
-
-impl<'a, G> WalkSpec<'a, G> {
-    /// The result of this walk: its record, each domain's draws and the kept trajectories,
-    /// labelled with the spec's version, seed and stream.
-    pub fn result(
-        &self,
-        record: WalkRecord,
-        draws: Vec<StepDraw>,
-        double_support_draws: Vec<StepDraw>,
-        trajectories: Vec<StepTrajectory>,
-    ) -> WalkResult {
-        WalkResult {
-            version: self.variability.map(|m| m.version),
-            seed: self.seed,
-            walk_index: self.walk_index,
-            record,
-            draws,
-            double_support_draws,
-            trajectories,
-        }
-    }
-
-    /// `steps` steps of `gait` with `variability`, at seed 0, stream 0, default settings, no
-    /// trajectories.
-    pub fn new(gait: &'a G, variability: Option<&'a VariabilityModel>, steps: usize) -> Self {
-        WalkSpec {
-            gait,
-            variability,
-            seed: 0,
-            walk_index: 0,
-            steps,
-            settings: WalkSettings::default(),
-            record_trajectories: false,
-        }
-    }
-
-    /// On random stream (`seed`, `walk_index`).
-    pub fn stream(mut self, seed: u64, walk_index: u64) -> Self {
-        self.seed = seed;
-        self.walk_index = walk_index;
-        self
-    }
-
-    /// With `settings`.
-    pub fn settings(mut self, settings: WalkSettings) -> Self {
-        self.settings = settings;
-        self
-    }
-
-    /// Recording each completed step's trajectory.
-    pub fn recorded(mut self) -> Self {
-        self.record_trajectories = true;
-        self
-    }
-}
-
-/// A simulated walk: its steps, outcome, every step's draw and, if asked, its trajectories.
-#[derive(Clone, Debug, Serialize)]
-pub struct WalkResult {
-    /// Version (1, 2, 3); `None` for the periodic gait.
-    pub version: Option<crate::Version>,
-    /// Study seed.
-    pub seed: u64,
-    /// Index of the walk's random stream.
-    pub walk_index: u64,
-    /// Steps and outcome.
-    #[serde(flatten)]
-    pub record: WalkRecord,
-    /// The draw of each attempted step (one more than completed steps when it fell; empty for
-    /// the periodic gait).
-    pub draws: Vec<StepDraw>,
-    /// The draw of each attempted double support, for a walk with a finite double support
-    /// ([`crate::two_domain`]); empty otherwise (and then left out of records).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub double_support_draws: Vec<StepDraw>,
-    /// Each completed step's trajectory, when [`WalkSpec::record_trajectories`].
-    #[serde(skip)]
-    pub trajectories: Vec<StepTrajectory>,
-}
-
-/// Simulations per subject that have streams of their own: [`study_stream`] keeps 32 bits for
-/// the simulation number.
-pub const MAX_SIMULATIONS: u64 = 1 << 32;
-
-/// The random stream of simulation `sim` of `subject` in a study (docs/variability.md, "Random
-/// streams"). A walk's draws depend on what it is, not on where it sits in a study, so any
-/// subset of a study, a shard or a replay gives the same walk. The versions share the stream
-/// (common random numbers): simulation k of versions 1, 2 and 3 starts from the same underlying
-/// random numbers, which makes the comparison of versions a paired one. `sim` must be below
-/// [`MAX_SIMULATIONS`] (studies refuse more).
-pub fn study_stream(subject: biped_model::Subject, sim: u64) -> u64 {
-    let s = match subject {
-        biped_model::Subject::Slow => 0u64,
-        biped_model::Subject::Average => 1,
-        biped_model::Subject::Fast => 2,
-    };
-    (s << 32) | (sim % MAX_SIMULATIONS)
-}
+use nalgebra::{SVector, Vector2};
 
 /// The start-of-step difference of state (q⁺, q̇⁺) against the mean motion.
 pub fn start_difference(
@@ -179,67 +50,6 @@ pub fn start_difference_on(
     }
 }
 
-/// How a walk is simulated beyond its variability model.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WalkSettings {
-    /// Stabilising feedback (default: PD with ε = 0.1 s, docs/control.md).
-    pub feedback: Feedback,
-    /// Check the stance foot's ground reaction (lift-off, slip) along every step and the
-    /// impact's physical validity (default: on, docs/reproduction.md). Off, only the kinematic falls
-    /// count (hip too low, backwards, no or early touchdown, touchdown behind), as in a
-    /// simulation that does not look at contact forces.
-    pub contact_checks: bool,
-    /// Integration tolerance, relative and absolute (default
-    /// [`biped_control::human::walk::WALK_TOLERANCE`], docs/benchmarks.md).
-    pub tolerance: f64,
-    /// Runge–Kutta pair of the walks (default: that of `StepOptions::default()`,
-    /// docs/benchmarks.md).
-    pub method: Method,
-    /// A step longer than this multiple of the gait's step period T* is a failure (default
-    /// [`biped_control::human::walk::STEP_DURATION_MULTIPLE`]; a preset's
-    /// `walk.step_duration_multiple`, [`crate::preset`]).
-    pub step_duration_multiple: f64,
-    /// Integrate on the controller's reference path
-    /// ([`biped_control::hzd::controller::Controller::on_reference_path`]): `q̈ = D⁻¹(B u − C q̇ −
-    /// G)` with the Cholesky factor, instead of its joint solve (default: off; tests compare the
-    /// two, docs/benchmarks.md).
-    pub reference_path: bool,
-}
-
-impl WalkSettings {
-    /// The settings the periodic gait walks with in the program's commands: the integration
-    /// tolerance and the step-duration limit of these, the rest at their defaults (the
-    /// periodic gait is the reference walk, with contact checks and the default feedback,
-    /// whatever the versions are run with).
-    pub fn for_periodic_gait(&self) -> WalkSettings {
-        WalkSettings {
-            tolerance: self.tolerance,
-            step_duration_multiple: self.step_duration_multiple,
-            ..WalkSettings::default()
-        }
-    }
-}
-
-impl Default for WalkSettings {
-    fn default() -> Self {
-        WalkSettings {
-            feedback: Feedback::default(),
-            contact_checks: true,
-            tolerance: WALK_TOLERANCE,
-            method: StepOptions::default().integrator.method,
-            step_duration_multiple: STEP_DURATION_MULTIPLE,
-            reference_path: false,
-        }
-    }
-}
-
-/// A kind of gait that walks a [`WalkSpec`] of itself: [`Gait`] by [`walk`], a two-domain gait by
-/// [`crate::two_domain::walk_two_domain`]. Procedures that only walk (the λ tuning) take either.
-pub trait Walkable: Sized {
-    /// Simulate `spec`.
-    fn walk(spec: &WalkSpec<'_, Self>) -> WalkResult;
-}
-
 impl Walkable for Gait {
     fn walk(spec: &WalkSpec<'_, Self>) -> WalkResult {
         walk(spec)
@@ -257,59 +67,116 @@ pub fn walk(spec: &WalkSpec<'_>) -> WalkResult {
     let (q0, dq0) = gait.fixed_point();
     let human = gait.model();
     let mean = MeanMotion::new(gait.motion());
-    let (record, draws, trajectories) = match spec.variability {
+    let measures = SingleSupportSteps(gait);
+    let steps = spec.steps;
+    match spec.variability {
         None => {
-            let walker = GaitWalker::new(
-                gait,
+            let cycle = OneDomain(SingleSupport::new(
+                human,
                 controller(gait, settings, mean),
-                q0,
-                dq0,
                 opts,
-                spec.record_trajectories,
-            );
-            let (record, trajectories) = walker.walk(spec.steps);
-            (record, Vec::new(), trajectories)
+            ));
+            let mut walker = Walker::new(human, cycle, q0, dq0, WalkingDomain::SingleSupport, opts);
+            let (record, trajectories) =
+                walk_steps(&mut walker, &measures, steps, spec.record_trajectories);
+            spec.result(record, Vec::new(), Vec::new(), trajectories)
         }
         Some(model) => {
             let t_star = gait.step_period();
-            let mut generator = Generator::new(model, t_star, spec.seed, spec.walk_index);
-            let first = generator.draw(&start_difference(human, gait, &mean, &q0, &dq0));
-            let motion = StepMotion::new(mean, first, t_star).on_clock(model.clock);
-            let mut walker = GaitWalker::new(
-                gait,
-                controller(gait, settings, motion),
-                q0,
-                dq0,
-                opts,
-                spec.record_trajectories,
-            );
-            // Grown as steps are drawn and taken, never sized by the requested count: a walk
-            // may fall long before `spec.steps`.
-            let (mut draws, mut steps) = (Vec::new(), Vec::new());
-            let mut outcome = WalkOutcome::Completed;
-            for index in 0..spec.steps {
-                // The plan of the step: a new draw from its start state.
-                let draw = if index == 0 {
-                    first
-                } else {
-                    let (q, dq) = walker.state();
-                    generator.draw(&start_difference(human, gait, &mean, q, dq))
-                };
-                walker.closed_loop().motion.draw = draw;
-                draws.push(draw);
-                match walker.step() {
-                    Ok(r) => steps.push(r),
-                    Err(fall) => {
-                        outcome = fall.outcome();
-                        break;
-                    }
-                }
-            }
-            let record = WalkRecord { steps, outcome };
-            (record, draws, walker.into_trajectories())
+            let generator = Generator::new(model, t_star, spec.seed, spec.walk_index);
+            // The step's draw comes at its entry ([`DrawingStep`]); none before.
+            let motion = StepMotion::new(mean, StepDraw::NONE, t_star).on_clock(model.clock);
+            let drawing = DrawingStep {
+                controller: controller(gait, settings, motion),
+                generator,
+                draws: Vec::new(),
+            };
+            let cycle = OneDomain(SingleSupport::new(human, drawing, opts));
+            let mut walker = Walker::new(human, cycle, q0, dq0, WalkingDomain::SingleSupport, opts);
+            let (record, trajectories) =
+                walk_steps(&mut walker, &measures, steps, spec.record_trajectories);
+            let draws = std::mem::take(&mut walker.cycle.0.closed_loop.draws);
+            spec.result(record, draws, Vec::new(), trajectories)
         }
-    };
-    spec.result(record, draws, Vec::new(), trajectories)
+    }
+}
+
+/// Walk the periodic gait `steps` steps at the default settings ([`WalkSettings::default`]:
+/// the options of [`biped_control::human::walk::walk_options`], the designed controller).
+pub fn walk_periodic(gait: &Gait, steps: usize) -> WalkRecord {
+    walk(&WalkSpec::new(gait, None, steps)).record
+}
+
+/// How a single-support gait's walks measure their steps: phases and energy margins on the
+/// gait, the step length between the contacts at touchdown.
+struct SingleSupportSteps<'g>(&'g Gait);
+
+impl StepMeasures for SingleSupportSteps<'_> {
+    fn energy_margin(&self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> f64 {
+        self.0.energy_margin_at(q, dq).unwrap_or(f64::NAN)
+    }
+
+    fn record(
+        &self,
+        q0: &SVector<f64, 6>,
+        step: &WalkingStep<6, 8>,
+        energy_margin: f64,
+    ) -> StepRecord {
+        let touchdown = &step.touchdown;
+        let duration = step.duration();
+        StepRecord {
+            duration,
+            length: touchdown.length,
+            speed: (touchdown.contact_travel + touchdown.length) / duration,
+            s_plus: self.0.s_of(q0),
+            s_minus: self.0.s_of(&step.q_minus),
+            energy_margin,
+        }
+    }
+}
+
+/// The single-support controller of a variable walk, drawing each step's terms where the step
+/// is entered (its post-impact state), from the walk's one random stream.
+struct DrawingStep<'g, 'v> {
+    controller: Controller<'g, Human6, StepMotion, 6, 8, 5, 5>,
+    generator: Generator<'v>,
+    /// Every draw, in order (one more than completed steps when the walk fell).
+    draws: Vec<StepDraw>,
+}
+
+impl ClosedLoop<6> for DrawingStep<'_, '_> {
+    type Error = SingularDecoupling;
+    fn acceleration(
+        &self,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+    ) -> Result<SVector<f64, 6>, SingularDecoupling> {
+        self.controller.acceleration(q, dq)
+    }
+    fn acceleration_at(
+        &self,
+        t: f64,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+    ) -> Result<SVector<f64, 6>, SingularDecoupling> {
+        self.controller.acceleration_at(t, q, dq)
+    }
+    fn next_breakpoint(&self, q: &SVector<f64, 6>) -> Option<f64> {
+        self.controller.next_breakpoint(q)
+    }
+    fn breakpoint_phase_at(&self, q: &SVector<f64, 6>, hip: &Vector2<f64>) -> f64 {
+        self.controller.breakpoint_phase_at(q, hip)
+    }
+    fn start_segment(&mut self, q: Option<&SVector<f64, 6>>) {
+        self.controller.start_segment(q)
+    }
+    fn enter(&mut self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) {
+        let c = &self.controller;
+        let diff = start_difference_on(c.model, &c.phase, &c.motion.mean, q, dq);
+        let draw = self.generator.draw(&diff);
+        self.controller.motion.draw = draw;
+        self.draws.push(draw);
+    }
 }
 
 /// The controller of `motion` on `gait`'s model, as `settings` say.

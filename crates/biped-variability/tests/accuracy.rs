@@ -2,9 +2,9 @@
 //! against the reference path (docs/benchmarks.md, "Accuracy and cost").
 
 use biped_control::human::gait::Gait;
-use biped_control::human::walk::{WALK_TOLERANCE, walk_periodic};
+use biped_control::human::walk::WALK_TOLERANCE;
 use biped_model::Subject;
-use biped_variability::walk::{WalkSettings, WalkSpec, study_stream, walk};
+use biped_variability::walk::{WalkSettings, WalkSpec, study_stream, walk, walk_periodic};
 use biped_variability::{VariabilityModel, Version};
 
 fn durations(subject: Subject, sim: u64, settings: &WalkSettings, steps: usize) -> Vec<f64> {

@@ -4,7 +4,7 @@
 
 use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
 use biped_control::human::walk::WalkOutcome;
-use biped_hybrid::double_support::ConstrainedLoop;
+use biped_hybrid::ClosedLoop;
 use biped_model::Subject;
 use biped_variability::generator::Generator;
 use biped_variability::two_domain::{
@@ -196,7 +196,7 @@ fn the_stance_force_is_continuous_at_lift_off() {
     use biped_control::hzd::controller::{Actuators, Controller, Feedback};
     use biped_control::hzd::motion::MeanMotion;
     use biped_hybrid::ClosedLoop;
-    use biped_hybrid::step::StepOptions;
+    use biped_hybrid::StepOptions;
     use biped_model::Model;
     use biped_variability::generator::{StepDraw, StepMotion};
     use biped_variability::two_domain::{
@@ -256,11 +256,9 @@ fn the_stance_force_is_continuous_at_lift_off() {
         // The double support of this step draws at its (perturbed) heel strike; its terms are
         // handed over at lift-off.
         double.enter(&g.q_plus, &g.dq_plus);
-        let ds_force = g.model.ground_reaction(
-            q,
-            dq,
-            &ConstrainedLoop::acceleration(&double, q, dq).unwrap(),
-        );
+        let ds_force =
+            g.model
+                .ground_reaction(q, dq, &ClosedLoop::acceleration(&double, q, dq).unwrap());
         matched.enter(q, dq);
         let ss_force = g
             .model

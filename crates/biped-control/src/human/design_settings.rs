@@ -1,7 +1,9 @@
 //! The weights and constraint limits of the gait design ([`crate::human::design`]), which a gait
-//! file ([`crate::human::fixture`]) records: shared by both, so it depends on neither.
+//! file ([`crate::human::fixture`]) records: shared by both, so it depends on neither. The
+//! two-domain design adds the double support's own ([`DoubleSupportSettings`]).
 
 use crate::human::reference::ReferenceSet;
+use crate::hzd::double_support::DoubleSupportGains;
 
 /// Weights and constraint limits of the design problem. Every number is a documented choice.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -118,6 +120,92 @@ impl ReferenceCurves {
             ReferenceCurves::Schwartz => ReferenceSet::bundled(),
             ReferenceCurves::Winter => ReferenceSet::winter(),
             ReferenceCurves::DorschkyP01 => ReferenceSet::dorschky_p01(),
+        }
+    }
+}
+
+/// Settings of the double support's part of the design (docs/double-support.md).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct DoubleSupportSettings {
+    /// Each double support's target fraction of the stride (adults 0.11–0.13; 0.12).
+    pub fraction: f64,
+    /// Fraction error per unit (0.001).
+    pub fraction_tolerance: f64,
+    /// Vertical ground-reaction error per unit, against P01's per-leg curve \[BW\] (1.0).
+    pub grf_scale: f64,
+    /// Largest per-leg vertical force \[BW\] (1.2, under the issue's 1.25).
+    pub max_leg_force: f64,
+    /// Largest total vertical force \[BW\] (1.45, under the issue's 1.5).
+    pub max_total_force: f64,
+    /// Smallest stance force in mid-stance, the valley between the humps \[BW\] (0.63, so that
+    /// the fast subject's valley, 0.607, is above the issue's 0.6 at the leading-force floor 0.5
+    /// BW; adults 0.72–0.79; files without the field: 0.62, as they were designed).
+    #[serde(default = "default_min_valley")]
+    pub min_valley: f64,
+    /// The trailing normal force at the nominal lift-off per unit, as a fraction of body
+    /// weight (0.0005: about 0.4 N, so that lift-off is at σ = 1 to 1e-5 s).
+    pub lift_off_scale: f64,
+    /// The released foot's smallest upward acceleration at lift-off \[m/s²\] (0.5).
+    pub min_lift_off_acceleration: f64,
+    /// The double support's gains (the hip-velocity gain k_v is the hypothesis test's knob).
+    pub gains: DoubleSupportGains,
+    /// The swing foot's smallest descent into touchdown, in metres per unit of single
+    /// support's phase: it stays above the line `min_touchdown_descent · (1 − s)` from s = 0.85
+    /// on (or the clearance's line, if steeper). A grazing approach (0.05 m per unit s without
+    /// it) turns a 1 mm lift of the swing foot by the variability into a touchdown 2 % of the
+    /// step late, and the walks fell by late touchdowns (docs/double-support.md, "Variability").
+    /// 0 (the files designed before it): the clearance's line alone.
+    #[serde(default)]
+    pub min_touchdown_descent: f64,
+    /// The leading foot's smallest normal force in double support, as a fraction of body
+    /// weight (the single-support design's `min_normal_fraction` if smaller): the margin by
+    /// which a perturbed heel strike does not unload it (docs/double-support.md,
+    /// "Variability"). 0 (the files designed before it): `min_normal_fraction` alone.
+    #[serde(default)]
+    pub min_leading_force: f64,
+}
+
+/// The valley floor of files designed before [`DEFAULT_MIN_VALLEY`] (their field's default).
+fn default_min_valley() -> f64 {
+    0.62
+}
+
+/// The two-domain gaits' valley floor \[BW\] ([`DoubleSupportSettings::min_valley`]): the
+/// smallest floor on a 0.01 BW grid at which every subject's valley meets issue 23's 0.6 (at
+/// 0.62 the leading-force floor 0.5 BW left the fast subject's at 0.597; 0.63 gives 0.607 and
+/// moves the other two designs by 0.01° of fit). The adult
+/// objective over the two-domain walks chooses the same point on these gaits
+/// (docs/sweeps/double-support-lift-off.toml, point 19; docs/double-support.md).
+pub const DEFAULT_MIN_VALLEY: f64 = 0.63;
+
+/// The two-domain gaits' touchdown descent \[m per unit s\]
+/// ([`DoubleSupportSettings::min_touchdown_descent`]), chosen by the robustness grid of
+/// docs/double-support.md ("Variability"; the single-support gaits descend 0.5 m per unit s
+/// into touchdown).
+pub const DEFAULT_MIN_TOUCHDOWN_DESCENT: f64 = 0.6;
+/// The two-domain gaits' leading-force margin in double support \[BW\]
+/// ([`DoubleSupportSettings::min_leading_force`]): chosen by the adult objective over the
+/// two-domain walks (docs/sweeps/double-support-lift-off.toml, point 19, with the hip's and
+/// knees' magnitudes 1.3× and 1.15×; docs/double-support.md, "The adult point"). The robustness
+/// grid had chosen 0.45, before single support's entry kept the stance force continuous at
+/// lift-off. Adults carry 0.25 BW on the leading foot 2 % of the cycle after heel strike,
+/// 0.47 BW at 4 %.
+pub const DEFAULT_MIN_LEADING_FORCE: f64 = 0.5;
+
+impl Default for DoubleSupportSettings {
+    fn default() -> Self {
+        DoubleSupportSettings {
+            fraction: 0.12,
+            fraction_tolerance: 0.001,
+            grf_scale: 1.0,
+            max_leg_force: 1.2,
+            max_total_force: 1.45,
+            min_valley: DEFAULT_MIN_VALLEY,
+            lift_off_scale: 0.0005,
+            min_lift_off_acceleration: 0.5,
+            gains: DoubleSupportGains::default(),
+            min_touchdown_descent: DEFAULT_MIN_TOUCHDOWN_DESCENT,
+            min_leading_force: DEFAULT_MIN_LEADING_FORCE,
         }
     }
 }

@@ -2,20 +2,35 @@
 //! two controllers, its walking cycle, walks of it, and its cycle sampled on the full model
 //! with each foot's ground reaction and the statistics gait files report.
 
-use crate::human::design::double_support::{DS_COEFFS, DsMotion};
 use crate::human::gait::{HumanController, HumanShape};
-use crate::human::reference::{ReferenceSet, SpeedClass};
 use crate::hzd::controller::{Actuators, Controller, Feedback};
-use crate::hzd::double_support::{DoubleSupportController, DoubleSupportGains};
+use crate::hzd::double_support::{
+    DoubleSupportController, DoubleSupportGains, DoubleSupportMotion,
+};
 use crate::hzd::motion::MeanMotion;
 use biped_hybrid::integrator::DenseStep;
-use biped_hybrid::step::{StepFailure, StepOptions, WalkingDomain, split};
-use biped_hybrid::walking::{Walking, WalkingStep, walking_step};
+use biped_hybrid::{ClosedLoop, TwoDomainCycle, Walker, WalkingStep, walking_step};
+use biped_hybrid::{StepFailure, StepOptions, WalkingDomain, split};
 use biped_model::{Human6, Model, Subject};
 use nalgebra::{SVector, Vector2};
 
+/// Coefficients of the double support's joint curves (quintic Bézier, as single support's:
+/// the cubic fitted the hip and knee 0.3° worse).
+pub const DS_COEFFS: usize = 6;
+/// The double support's joint outputs: both knees (q3 leading, q4 trailing) and the trailing
+/// ankle q6 (its push-off); the leading ankle and the trailing hip follow from the closed chain.
+/// The trailing knee as an output fits the early swing's knee flexion (with the leading ankle
+/// instead, the swing knee lagged the adult's by 20° after lift-off).
+pub const DS_JOINTS: [usize; 3] = [2, 3, 5];
+/// The double support's commanded motion.
+pub type DsMotion = DoubleSupportMotion<3, DS_COEFFS>;
+
 /// The double-support controller of a human gait.
 pub type HumanDoubleSupportController<'m> = DoubleSupportController<'m, Human6, 3, DS_COEFFS>;
+
+/// The two-domain walking cycle of a human gait under its designed controllers.
+pub type HumanCycle<'m> =
+    TwoDomainCycle<'m, Human6, HumanDoubleSupportController<'m>, HumanController<'m>, 6, 8>;
 
 /// A periodic two-domain gait of the human model.
 #[derive(Clone, Debug)]
@@ -104,17 +119,14 @@ impl DoubleSupportGait {
         )
     }
 
-    /// The walking cycle, with the back-stop at [`biped_hybrid::double_support::DEFAULT_MAX_PROGRESS`].
-    pub fn cycle(
-        &self,
-        opts: StepOptions,
-    ) -> Walking<'_, Human6, HumanDoubleSupportController<'_>, HumanController<'_>, 6, 8> {
-        Walking::new(
+    /// The walking cycle, with the back-stop at [`biped_hybrid::DEFAULT_MAX_PROGRESS`].
+    pub fn cycle(&self, opts: StepOptions) -> HumanCycle<'_> {
+        TwoDomainCycle::new(
             &self.model,
             self.double_controller(),
             self.single_controller(),
             opts,
-            biped_hybrid::double_support::DEFAULT_MAX_PROGRESS,
+            biped_hybrid::DEFAULT_MAX_PROGRESS,
         )
     }
 
@@ -135,51 +147,51 @@ impl DoubleSupportGait {
         self.walk_with(steps, opts, Some(samples))
     }
 
-    /// The walk loop: each step starts where the last ended, in the domain its heel strike
-    /// leads to, integrating with the last step's first step size; sampled when `samples` is
-    /// given.
+    /// Steps on the one walker ([`Walker`]: each step starts where the last ended, in the
+    /// domain its heel strike leads to, integrating with the last step's first step size);
+    /// sampled when `samples` is given.
     fn walk_with(
         &self,
         steps: usize,
         opts: &StepOptions,
         samples: Option<usize>,
     ) -> (TwoDomainWalk, Vec<Vec<CycleSample>>) {
-        let mut cycle = self.cycle(*opts);
-        let mut opts = *opts;
-        let (mut q, mut dq) = (self.q_plus, self.dq_plus);
-        let mut start = WalkingDomain::DoubleSupport;
+        let mut walker = Walker::<_, _, 6, 8, 12>::new(
+            &self.model,
+            self.cycle(*opts),
+            self.q_plus,
+            self.dq_plus,
+            WalkingDomain::DoubleSupport,
+            *opts,
+        );
         let mut done = Vec::with_capacity(steps);
         let mut recorded = Vec::new();
+        let mut failure = None;
         for _ in 0..steps {
             let result = match samples {
-                Some(n) => self
-                    .recorded_step(&mut cycle, start, &q, &dq, &opts, n)
-                    .map(|(step, trajectory)| (step, Some(trajectory))),
-                None => walking_step::<_, _, _, 6, 8, 12>(&mut cycle, start, &q, &dq, &opts, None)
-                    .map(|step| (step, None)),
+                Some(n) => {
+                    let mut dense: Vec<(WalkingDomain, DenseStep<12>)> = Vec::new();
+                    walker
+                        .step_observed(&mut |label, d| dense.push((label, *d)))
+                        .and_then(|step| {
+                            let sampled = self.sample(&walker.cycle, &step, &dense, n)?;
+                            recorded.push(sampled);
+                            Ok(step)
+                        })
+                }
+                None => walker.step(),
             };
             match result {
-                Ok((step, trajectory)) => {
-                    (q, dq) = step.next_state();
-                    start = step.next_domain();
-                    if step.first_step_size > 0.0 {
-                        opts.integrator.h_initial = Some(step.first_step_size);
-                    }
-                    done.push(step);
-                    recorded.extend(trajectory);
-                }
-                Err(failure) => {
-                    let walk = TwoDomainWalk {
-                        steps: done,
-                        failure: Some(failure),
-                    };
-                    return (walk, recorded);
+                Ok(step) => done.push(step),
+                Err(f) => {
+                    failure = Some(f);
+                    break;
                 }
             }
         }
         let walk = TwoDomainWalk {
             steps: done,
-            failure: None,
+            failure,
         };
         (walk, recorded)
     }
@@ -205,14 +217,7 @@ impl DoubleSupportGait {
     /// One cycle from (q, q̇) in `start`, sampled at `samples` equal times.
     fn recorded_step(
         &self,
-        cycle: &mut Walking<
-            '_,
-            Human6,
-            HumanDoubleSupportController<'_>,
-            HumanController<'_>,
-            6,
-            8,
-        >,
+        cycle: &mut HumanCycle<'_>,
         start: WalkingDomain,
         q0: &SVector<f64, 6>,
         dq0: &SVector<f64, 6>,
@@ -221,8 +226,28 @@ impl DoubleSupportGait {
     ) -> Result<(WalkingStep<6, 8>, Vec<CycleSample>), StepFailure> {
         let mut dense: Vec<(WalkingDomain, DenseStep<12>)> = Vec::new();
         let mut observe = |label: WalkingDomain, d: &DenseStep<12>| dense.push((label, *d));
-        let step =
-            walking_step::<_, _, _, 6, 8, 12>(cycle, start, q0, dq0, opts, Some(&mut observe))?;
+        let step = walking_step::<_, _, 6, 8, 12>(
+            &self.model,
+            cycle,
+            start,
+            q0,
+            dq0,
+            opts,
+            Some(&mut observe),
+        )?;
+        let out = self.sample(cycle, &step, &dense, samples)?;
+        Ok((step, out))
+    }
+
+    /// A completed cycle's dense output `dense` sampled at `samples` equal times, with both
+    /// feet's forces under `cycle`'s closed loops.
+    fn sample(
+        &self,
+        cycle: &HumanCycle<'_>,
+        step: &WalkingStep<6, 8>,
+        dense: &[(WalkingDomain, DenseStep<12>)],
+        samples: usize,
+    ) -> Result<Vec<CycleSample>, StepFailure> {
         let period = step.duration();
         let double = &cycle.double_support().closed_loop;
         let single = &cycle.single_support().closed_loop;
@@ -244,7 +269,6 @@ impl DoubleSupportGait {
                     (st.total_force - st.trailing_force, st.trailing_force)
                 }
                 WalkingDomain::SingleSupport => {
-                    use biped_hybrid::ClosedLoop;
                     let qdd = single
                         .acceleration(&q, &dq)
                         .map_err(|e| actuation(e.to_string()))?;
@@ -260,62 +284,6 @@ impl DoubleSupportGait {
                 other_force,
             });
         }
-        Ok((step, out))
-    }
-}
-
-/// The statistics of a sampled cycle (equal times over one step, [`DoubleSupportGait::sample_cycle`])
-/// against the reference curves `reference` of class `class`.
-pub fn cycle_stats(
-    model: &Human6,
-    step: &WalkingStep<6, 8>,
-    samples: &[CycleSample],
-    reference: &ReferenceSet,
-    class: SpeedClass,
-) -> CycleStats {
-    let weight = model.total_mass() * model.gravity_field().norm();
-    let period = step.duration();
-    let stance: Vec<f64> = samples.iter().map(|s| s.stance_force.y / weight).collect();
-    let other: Vec<f64> = samples.iter().map(|s| s.other_force.y / weight).collect();
-    let total = stance
-        .iter()
-        .zip(&other)
-        .map(|(a, b)| a + b)
-        .fold(f64::NEG_INFINITY, f64::max);
-    // One leg over the stride: stance in this step, trailing in the next one's double support.
-    let leg_peak = stance
-        .iter()
-        .chain(&other)
-        .copied()
-        .fold(f64::NEG_INFINITY, f64::max);
-    let half = samples.len() / 2;
-    let argmax = |range: std::ops::Range<usize>| {
-        range
-            .clone()
-            .max_by(|&a, &b| stance[a].total_cmp(&stance[b]))
-            .unwrap_or(range.start)
-    };
-    let (first, second) = (argmax(0..half), argmax(half..samples.len()));
-    let valley = stance[first..=second]
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min);
-    let (mut fit, mut ankle) = (0.0, 0.0);
-    for s in samples {
-        let t = crate::human::design::targets(reference, class, s.t / period);
-        let q = s.q;
-        let angles = [q[0], q[0] + q[1], q[2], q[3]];
-        fit += (0..4).map(|j| (angles[j] - t[j]).powi(2)).sum::<f64>();
-        ankle += (q[4] - t[4]).powi(2) + (q[5] - t[5]).powi(2);
-    }
-    let n = samples.len() as f64;
-    CycleStats {
-        double_support_fraction: step.double_support_duration / (2.0 * period),
-        toe_off_percent: 50.0 + 50.0 * step.double_support_duration / period,
-        grf_peak_per_leg_bw: leg_peak,
-        grf_valley_per_leg_bw: valley,
-        grf_peak_total_bw: total,
-        fit_rms_deg: (fit / (4.0 * n)).sqrt().to_degrees(),
-        ankle_fit_rms_deg: (ankle / (2.0 * n)).sqrt().to_degrees(),
+        Ok(out)
     }
 }

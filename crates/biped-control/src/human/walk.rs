@@ -1,10 +1,9 @@
-//! Multi-step walks of the human model and how they end (docs/reproduction.md).
+//! What a walk of the human model records, how it ends and its step options
+//! (docs/reproduction.md). The walks themselves are `biped_variability::walk`'s.
 
 use crate::human::gait::Gait;
-use biped_hybrid::closed_loop::ClosedLoop;
-use biped_hybrid::step::{FailureKind, StepFailure, StepOptions, split};
-use biped_hybrid::walker::Walker;
-use biped_model::{Human6, Model};
+use biped_hybrid::{FailureKind, StepFailure, StepOptions};
+use biped_model::Model;
 use nalgebra::{SVector, Vector2};
 use serde::Serialize;
 
@@ -165,28 +164,6 @@ impl StepTrajectory {
         let (a, b, w) = self.bracket(t);
         self.other_reaction[a] * (1.0 - w) + self.other_reaction[b] * w
     }
-
-    /// Append the sample at (t, q, q̇), evaluating the ground reaction under `closed_loop`
-    /// (its q̈ as the flow computes it).
-    fn push<L: ClosedLoop<6>>(
-        &mut self,
-        model: &Human6,
-        closed_loop: &L,
-        t: f64,
-        q: SVector<f64, 6>,
-        dq: SVector<f64, 6>,
-    ) {
-        let reaction = closed_loop
-            .acceleration_at(t, &q, &dq)
-            .ok()
-            .map(|a| model.ground_reaction(&q, &dq, &a))
-            .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
-        self.t.push(t);
-        self.q.push(q);
-        self.dq.push(dq);
-        self.ground_reaction.push(reaction);
-        self.swing_height.push(model.swing_foot_bottom(&q).y);
-    }
 }
 
 /// Smallest and largest integration tolerance a walk accepts (`--tolerance`,
@@ -245,134 +222,6 @@ impl Fall {
             energy_margin: self.energy_margin,
         }
     }
-}
-
-/// Steps of a designed gait's model under a closed loop, one at a time: each completed step's
-/// [`StepRecord`] (phases and energy margins measured on the gait) and, if asked, its
-/// trajectory. The caller owns the loop and may change the closed loop between steps (the
-/// variability versions draw a new commanded motion there).
-pub struct GaitWalker<'g, L> {
-    gait: &'g Gait,
-    walker: Walker<'g, Human6, L, 6, 8, 12>,
-    trajectories: Option<Vec<StepTrajectory>>,
-}
-
-impl<'g, L: ClosedLoop<6>> GaitWalker<'g, L> {
-    /// A walker of `gait`'s model from the post-impact state `(q, q̇)`; `record_trajectories`:
-    /// keep each completed step's trajectory.
-    pub fn new(
-        gait: &'g Gait,
-        closed_loop: L,
-        q: SVector<f64, 6>,
-        dq: SVector<f64, 6>,
-        opts: StepOptions,
-        record_trajectories: bool,
-    ) -> Self {
-        GaitWalker {
-            gait,
-            walker: Walker::new(gait.model(), closed_loop, q, dq, opts),
-            trajectories: record_trajectories.then(Vec::new),
-        }
-    }
-
-    /// The closed loop the next step flows by.
-    pub fn closed_loop(&mut self) -> &mut L {
-        &mut self.walker.closed_loop
-    }
-
-    /// The next step's start state (q⁺, q̇⁺).
-    pub fn state(&self) -> (&SVector<f64, 6>, &SVector<f64, 6>) {
-        self.walker.state()
-    }
-
-    /// Take the next step.
-    pub fn step(&mut self) -> Result<StepRecord, Fall> {
-        let gait = self.gait;
-        let model = gait.model();
-        let (q, dq) = (*self.walker.state().0, *self.walker.state().1);
-        let energy_margin = gait.energy_margin_at(&q, &dq).unwrap_or(f64::NAN);
-        let index = self.walker.index();
-        // Unrecorded steps go without an observer: the integrator then computes its dense
-        // output only where the witnesses need it (the same step: docs/benchmarks.md).
-        let result = match self.trajectories {
-            Some(_) => {
-                // Dense-output samples (t, x) of the step: each accepted integration step at
-                // its start and three interior points.
-                let mut samples: Vec<(f64, SVector<f64, 12>)> = Vec::new();
-                let result = self.walker.step_observed(&mut |d| {
-                    for k in 0..4 {
-                        let t = d.t_start() + (d.t_end() - d.t_start()) * k as f64 / 4.0;
-                        samples.push((t, d.eval(t)));
-                    }
-                });
-                if let Ok(s) = &result {
-                    let mut traj = StepTrajectory::default();
-                    let closed_loop = &self.walker.closed_loop;
-                    for (t, x) in &samples {
-                        let (sq, sdq) = split::<6, 12>(x);
-                        traj.push(model, closed_loop, *t, sq, sdq);
-                    }
-                    traj.push(model, closed_loop, s.duration, s.q_minus, s.dq_minus);
-                    if let Some(list) = self.trajectories.as_mut() {
-                        list.push(traj);
-                    }
-                }
-                result
-            }
-            None => self.walker.step(),
-        };
-        match result {
-            Ok(s) => Ok(StepRecord {
-                duration: s.duration,
-                length: s.length,
-                speed: s.advance / s.duration,
-                s_plus: gait.s_of(&q),
-                s_minus: gait.s_of(&s.q_minus),
-                energy_margin,
-            }),
-            Err(failure) => Err(Fall {
-                step: index,
-                failure,
-                energy_margin,
-            }),
-        }
-    }
-
-    /// The recorded trajectories of the completed steps (empty if none were asked for).
-    pub fn into_trajectories(self) -> Vec<StepTrajectory> {
-        self.trajectories.unwrap_or_default()
-    }
-
-    /// Take up to `steps` steps under the same closed loop: the walk's record and the
-    /// trajectories asked for.
-    pub fn walk(mut self, steps: usize) -> (WalkRecord, Vec<StepTrajectory>) {
-        // Grown as steps complete: a walk may fall long before `steps`, and `steps` is the
-        // user's.
-        let mut records = Vec::new();
-        let mut outcome = WalkOutcome::Completed;
-        for _ in 0..steps {
-            match self.step() {
-                Ok(r) => records.push(r),
-                Err(fall) => {
-                    outcome = fall.outcome();
-                    break;
-                }
-            }
-        }
-        let record = WalkRecord {
-            steps: records,
-            outcome,
-        };
-        (record, self.into_trajectories())
-    }
-}
-
-/// Walk the periodic gait `steps` steps ([`walk_options`]).
-pub fn walk_periodic(gait: &Gait, steps: usize) -> WalkRecord {
-    let (q, dq) = gait.fixed_point();
-    GaitWalker::new(gait, gait.controller(), q, dq, walk_options(gait), false)
-        .walk(steps)
-        .0
 }
 
 #[cfg(test)]

@@ -22,7 +22,7 @@
 //! the actuated rows give u.
 
 use crate::hzd::bezier::Bezier;
-use biped_hybrid::double_support::ConstrainedLoop;
+use biped_hybrid::{ClosedLoop, ConstrainedLoop};
 use biped_model::Model;
 use nalgebra::{SMatrix, SVector, Vector2};
 
@@ -356,7 +356,7 @@ fn shared_friction<const N: usize>(
     Ok(Vector2::new(gamma0 * a22 / det, -gamma0 * a21 / det))
 }
 
-impl<M: Model<6, 8>, const NP: usize, const K: usize, T: CurveTerms<NP>> ConstrainedLoop<6>
+impl<M: Model<6, 8>, const NP: usize, const K: usize, T: CurveTerms<NP>> ClosedLoop<6>
     for DoubleSupportController<'_, M, NP, K, T>
 {
     type Error = DoubleSupportError;
@@ -367,6 +367,11 @@ impl<M: Model<6, 8>, const NP: usize, const K: usize, T: CurveTerms<NP>> Constra
     ) -> Result<SVector<f64, 6>, DoubleSupportError> {
         Ok(DoubleSupportController::acceleration::<6, 8>(self, q, dq)?.1)
     }
+}
+
+impl<M: Model<6, 8>, const NP: usize, const K: usize, T: CurveTerms<NP>> ConstrainedLoop<6>
+    for DoubleSupportController<'_, M, NP, K, T>
+{
     fn trailing_force(
         &self,
         q: &SVector<f64, 6>,

@@ -77,8 +77,8 @@ use crate::hzd::controller::{Actuators, Controller, Feedback};
 use crate::hzd::motion::CommandedMotion;
 use crate::hzd::phase::{Phase, PhaseVariable};
 use biped_hybrid::periodic::{Eigenvalue, PeriodicError, PeriodicOptions, find_periodic_orbit};
-use biped_hybrid::step::{StepFailure, StepOptions, join, split, step};
 use biped_hybrid::{ImpactError, impact};
+use biped_hybrid::{StepFailure, StepOptions, join, split, step};
 use biped_model::{Model, ThreeLink};
 use nalgebra::{SMatrix, SVector, Vector2};
 
@@ -446,7 +446,7 @@ pub struct ThreeLinkResult {
     pub step_period: f64,
     /// Step length \[m\].
     pub step_length: f64,
-    /// Progression per step over its duration \[m/s\] ([`biped_hybrid::step::Step::advance`]).
+    /// Progression per step over its duration \[m/s\] ([`biped_hybrid::Step::advance`]).
     pub speed: f64,
     /// Eigenvalues of the full-order (6 × 6) Poincaré map's Jacobian, largest modulus first.
     pub eigenvalues: Vec<Eigenvalue>,

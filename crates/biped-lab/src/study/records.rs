@@ -4,7 +4,7 @@
 use super::{Shard, StudySpec, fnv1a64};
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::FallDirection;
-use biped_hybrid::step::FailureKind;
+use biped_hybrid::FailureKind;
 use biped_model::Subject;
 use biped_variability::Version;
 use serde::{Deserialize, Serialize};
@@ -32,7 +32,7 @@ pub struct WalkLine {
     pub fall: Option<String>,
     /// What ended it.
     pub reason: Option<String>,
-    /// What kind of failure ended it (snake_case, `biped_hybrid::step::FailureKind`), from which
+    /// What kind of failure ended it (snake_case, `biped_hybrid::FailureKind`), from which
     /// `fall` follows; absent from records written before it existed, which still read.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failure: Option<FailureKind>,

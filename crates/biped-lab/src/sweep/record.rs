@@ -62,7 +62,7 @@ pub struct Cell {
     #[serde(default)]
     pub falls: [usize; 3],
     /// Falls by what ended them: the record's typed `failure` (snake_case,
-    /// `biped_hybrid::step::FailureKind`), or for records without it [`failure_kind`] of the
+    /// `biped_hybrid::FailureKind`), or for records without it [`failure_kind`] of the
     /// walk's reason.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub reasons: BTreeMap<String, usize>,

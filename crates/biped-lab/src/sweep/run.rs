@@ -12,7 +12,7 @@ use crate::figures::Figures;
 use crate::human_likeness::{self, HumanLikeness, HumanLikenessSpec};
 use crate::progress::Progress;
 use crate::study::{Shard, StudyInputs, StudySpec, fnv1a64, run_all, table1, write_atomic};
-use biped_control::human::design::double_support::{design_two_domain, two_domain_design_settings};
+use biped_control::human::design::two_domain::{design_two_domain, two_domain_design_settings};
 use biped_control::human::design_settings::DesignSettings;
 use biped_control::human::fixture::GaitFixture;
 use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;

@@ -51,7 +51,7 @@ impl DoubleSupportChoice {
     /// of the design is set).
     pub fn design(
         &self,
-    ) -> Option<biped_control::human::design::double_support::DoubleSupportSettings> {
+    ) -> Option<biped_control::human::design::two_domain::DoubleSupportSettings> {
         if self.fraction.is_none()
             && self.min_leading_force.is_none()
             && self.min_touchdown_descent.is_none()
@@ -59,7 +59,7 @@ impl DoubleSupportChoice {
         {
             return None;
         }
-        let mut d = biped_control::human::design::double_support::DoubleSupportSettings::default();
+        let mut d = biped_control::human::design::two_domain::DoubleSupportSettings::default();
         if let Some(v) = self.fraction {
             d.fraction = v;
         }
@@ -399,7 +399,7 @@ mod tests {
     /// for a new design).
     #[test]
     fn the_double_support_design_axes_reach_the_design() {
-        use biped_control::human::design::double_support::DoubleSupportSettings;
+        use biped_control::human::design::two_domain::DoubleSupportSettings;
         let bundled = DoubleSupportSettings::default();
         let cases: [(&str, f64, fn(&DoubleSupportSettings) -> f64); 4] = [
             ("double_support.fraction", 0.1, |d| d.fraction),

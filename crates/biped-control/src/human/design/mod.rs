@@ -30,8 +30,8 @@ use biped_hybrid::periodic::{PeriodicOptions, find_periodic_orbit};
 use biped_model::{Human6, Model, Subject};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
-pub mod double_support;
 pub mod lm;
+pub mod two_domain;
 
 /// Decision variables: α₂…α₅ for five outputs and z⁺ = ṡ⁺² (the periodicity of z⁺ is a
 /// residual, so every candidate can be evaluated even off the periodic orbit). θ⁻ is not free:
