@@ -28,6 +28,7 @@ pub mod input;
 pub mod limits;
 pub mod passive;
 pub mod progress;
+mod shard;
 pub mod store;
 pub mod study;
 pub mod sweep;

@@ -6,7 +6,7 @@ use super::{
     read_config, read_records, write_atomic, write_atomic_with, write_jsonl,
 };
 use crate::LabError;
-use crate::study::Shard;
+use crate::shard::Shard;
 use std::marker::PhantomData;
 use std::path::{Path, PathBuf};
 

@@ -30,7 +30,7 @@ pub(crate) use lock::held;
 pub use lock::{FolderLock, stale_because};
 
 use crate::LabError;
-use crate::study::Shard;
+use crate::shard::Shard;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use std::path::Path;
