@@ -139,7 +139,7 @@ pub enum LabError {
     /// the lock released. The program exits with 128 + the signal's number.
     #[error(
         "stopped by {}: {kept}; continue with --resume",
-        crate::store::signals::name(*signal)
+        signal_name(*signal)
     )]
     Interrupted {
         /// The signal's number.
@@ -188,5 +188,14 @@ impl LabError {
             | LabError::StudyFolder { .. }
             | LabError::Interrupted { .. } => false,
         }
+    }
+}
+
+/// A signal's name, as a stopped run reports it.
+pub fn signal_name(signal: i32) -> String {
+    match signal {
+        15 => "SIGTERM".into(),
+        2 => "SIGINT".into(),
+        n => format!("signal {n}"),
     }
 }

@@ -7,7 +7,7 @@
 //! (`fig2.json`) is what it shows.
 
 use crate::LabError;
-use crate::cycles::stride_cycles;
+use crate::strides::stride_cycles;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::{StepRecord, StepTrajectory};
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS, cycle_variability};

@@ -6,7 +6,7 @@
 
 use crate::LabError;
 use crate::adult::{self, AdultReference};
-use crate::cycles::{StrideCycles, stride_cycles};
+use crate::strides::{StrideCycles, stride_cycles};
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::{StepRecord, StepTrajectory, WalkOutcome};
 use biped_measures::{

@@ -14,7 +14,7 @@
 
 pub mod adult;
 pub mod animate;
-pub mod cycles;
+pub mod strides;
 pub mod dfa;
 pub mod double_support;
 pub mod eom;

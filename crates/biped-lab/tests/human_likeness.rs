@@ -1,7 +1,7 @@
 //! The recorded quantities `biped human-likeness` rests on: the ground reaction, the joint
 //! angles and the stride cycles (the command itself is tested in `tests/cli/human_likeness.rs`).
 
-use biped_lab::cycles::{joint_angles, stride_cycles};
+use biped_lab::strides::{joint_angles, stride_cycles};
 use biped_measures::{CYCLE_SAMPLES, WARM_UP_STEPS};
 use biped_model::{Model, Subject};
 use biped_testkit::gaits::gait;

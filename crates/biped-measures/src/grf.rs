@@ -1,7 +1,7 @@
 //! Vertical ground reaction force over stance, in body weights (BW): the double-hump curve of
 //! human walking (two peaks ≈ 1.1–1.2 BW, a mid-stance dip ≈ 0.7–0.8 BW).
 
-use crate::cycle::{CYCLE_SAMPLES, check_ascending, percent_of, resample, rms_difference};
+use crate::gait_cycle::{CYCLE_SAMPLES, check_ascending, percent_of, resample, rms_difference};
 use crate::error::{MeasureError, check_finite, check_len};
 
 /// The part of stance (fraction of stance) where the mid-stance minimum is sought: the

@@ -9,7 +9,7 @@
 //! * [`dfa`](mod@dfa): detrended fluctuation analysis (DFA-1, boxes 16 … N/9) and its exponent α;
 //! * [`strides`](mod@strides): steps → strides after a warm-up; the stride-time measures of a walk;
 //! * [`intervals`]: reading a lab's stride-interval CSV file;
-//! * [`cycle`]: resampling to 0–100 % of the cycle, stride-to-stride joint-angle variability;
+//! * [`gait_cycle`]: resampling to 0–100 % of the gait cycle, stride-to-stride joint-angle variability;
 //! * [`grf`]: vertical ground reaction over stance (peak, mid-stance minimum, toe-off);
 //! * [`error`]: the error type.
 //!
@@ -30,7 +30,7 @@
 //! # Ok::<(), biped_measures::MeasureError>(())
 //! ```
 
-pub mod cycle;
+pub mod gait_cycle;
 pub mod dfa;
 pub mod error;
 pub mod grf;
@@ -38,7 +38,7 @@ pub mod intervals;
 pub mod series;
 pub mod strides;
 
-pub use cycle::{CYCLE_SAMPLES, CycleVariability, cycle_variability, resample, rms_difference};
+pub use gait_cycle::{CYCLE_SAMPLES, CycleVariability, cycle_variability, resample, rms_difference};
 pub use dfa::{
     DFA_BOX_COUNT, DFA_MAX_BOX_DIVISOR, DFA_MIN_BOX, Dfa, dfa, dfa_box_sizes, dfa_min_len,
     dfa_with_box_sizes,

@@ -18,54 +18,20 @@
 //! - outside a `use`, the last segment of a path is an item (a type, function, constant or
 //!   macro), never a module, so it is not looked up (`crate::study::run(…)` is the function
 //!   `run`, not the module file `study/run.rs`); in a `use` it may be a module and is looked up;
-//! - re-exports are not followed: `crate::LabError` resolves to `lib.rs`, the root, which is
-//!   every module's ancestor.
+//! - the crate root's own re-exports are followed (`pub use error::LabError;` in `lib.rs` makes
+//!   `crate::LabError` resolve to `error.rs`, not to the root, which is every module's
+//!   ancestor); re-exports elsewhere are not.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// Circles that existed when this test was written and are being removed in another branch.
-/// TEMPORARY: this list must become empty. An entry that no longer matches a circle fails the
-/// test too, so that it is taken out as soon as its circle is gone.
+/// Circles tolerated for now: none. A circle may only be listed here with the issue that
+/// removes it, and an entry that no longer matches a circle fails the test too, so that it is
+/// taken out as soon as its circle is gone.
 ///
 /// (crate, graph, the circle's nodes in sorted order)
-const ALLOWED: &[(&str, Graph, &[&str])] = &[
-    (
-        "biped-control",
-        Graph::Files,
-        &[
-            "src/human/design/double_support.rs",
-            "src/human/fixture/two_domain.rs",
-            "src/human/two_domain.rs",
-        ],
-    ),
-    (
-        "biped-control",
-        Graph::Folders,
-        &["src/human/design/", "src/human/fixture/"],
-    ),
-    (
-        "biped-hybrid",
-        Graph::Files,
-        &["src/closed_loop.rs", "src/step.rs"],
-    ),
-    (
-        "biped-hybrid",
-        Graph::Files,
-        &["src/double_support.rs", "src/walking.rs"],
-    ),
-    (
-        "biped-hybrid",
-        Graph::Folders,
-        &["src/closed_loop.rs", "src/step.rs"],
-    ),
-    (
-        "biped-hybrid",
-        Graph::Folders,
-        &["src/double_support.rs", "src/walking.rs"],
-    ),
-];
+const ALLOWED: &[(&str, Graph, &[&str])] = &[];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 enum Graph {
@@ -465,6 +431,47 @@ struct Circle {
     edges: Vec<((String, String), Vec<Why>)>,
 }
 
+/// The crate root's re-exports: each name `pub use` brings to the root, with the module path
+/// it comes from (`pub use error::{LabError, Other};` gives `LabError → [error]`), for the
+/// names whose path starts at one of the crate's modules.
+fn root_reexports(root: &str) -> BTreeMap<String, Vec<String>> {
+    let clean = strip(root);
+    let mut out = BTreeMap::new();
+    for stmt in clean.split(';') {
+        let stmt: String = stmt.split_whitespace().collect::<Vec<_>>().join(" ");
+        let Some(tree) = stmt
+            .strip_prefix("pub use ")
+            .or_else(|| stmt.rsplit_once(" pub use ").map(|(_, t)| t))
+        else {
+            continue;
+        };
+        let tree: String = tree.chars().filter(|c| !c.is_whitespace()).collect();
+        let tree = tree.strip_prefix("crate::").unwrap_or(&tree);
+        let (prefix, items): (&str, Vec<&str>) = match tree.split_once("::{") {
+            Some((p, rest)) => (p, rest.trim_end_matches('}').split(',').collect()),
+            None => ("", vec![tree]),
+        };
+        for item in items.into_iter().filter(|i| !i.is_empty() && !i.contains('{')) {
+            let (path, alias) = match item.split_once("as") {
+                Some((p, a)) if !a.is_empty() && !p.ends_with(':') => (p, Some(a)),
+                _ => (item, None),
+            };
+            let mut segs: Vec<String> = prefix
+                .split("::")
+                .chain(path.split("::"))
+                .filter(|x| !x.is_empty())
+                .map(str::to_string)
+                .collect();
+            let Some(last) = segs.pop() else { continue };
+            if segs.is_empty() || last == "self" || last == "*" {
+                continue;
+            }
+            out.insert(alias.unwrap_or(&last).to_string(), segs);
+        }
+    }
+    out
+}
+
 /// The two graphs of one crate (between files, between folders), from its files (path
 /// relative to the crate, source).
 fn graphs(files: &[(String, String)]) -> (Edges, Edges) {
@@ -472,16 +479,28 @@ fn graphs(files: &[(String, String)]) -> (Edges, Edges) {
         .iter()
         .map(|(rel, _)| (module_of(rel), rel.as_str()))
         .collect();
+    let reexports = files
+        .iter()
+        .find(|(rel, _)| module_of(rel).is_empty())
+        .map(|(_, src)| root_reexports(src))
+        .unwrap_or_default();
     let mut by_file = Edges::default();
     let mut by_folder = Edges::default();
     for (rel, src) in files {
         let from_mod = module_of(rel);
         for r in extract(src, &from_mod) {
-            let k = (0..=r.target.len())
+            // A root re-export stands for the module it comes from.
+            let target = match r.target.first().and_then(|n| reexports.get(n)) {
+                Some(origin) if !modules.contains_key(&r.target[..1]) => {
+                    origin.iter().chain(&r.target[1..]).cloned().collect()
+                }
+                _ => r.target.clone(),
+            };
+            let k = (0..=target.len())
                 .rev()
-                .find(|&k| modules.contains_key(&r.target[..k]));
+                .find(|&k| modules.contains_key(&target[..k]));
             let Some(k) = k else { continue };
-            let to = modules[&r.target[..k]];
+            let to = modules[&target[..k]];
             let to_mod = module_of(to);
             let why = (rel.clone(), r.line, to.to_string(), r.text.clone());
             if !related(&from_mod, &to_mod) {
@@ -878,6 +897,27 @@ fn files_map_to_modules_and_resolve_to_the_deepest_file() {
     )];
     assert_eq!(why[0].3, "crate::human::walk::WalkRecord");
     assert!(circles(&files).is_empty());
+}
+
+#[test]
+fn root_reexports_stand_for_their_modules() {
+    let root = "//! docs\npub mod error;\npub mod store;\npub use error::{LabError, Other as Renamed};\npub use store::Folder;\npub use nalgebra::SVector;\n";
+    let map = root_reexports(root);
+    assert_eq!(map["LabError"], vec!["error".to_string()]);
+    assert_eq!(map["Renamed"], vec!["error".to_string()]);
+    assert_eq!(map["Folder"], vec!["store".to_string()]);
+    // A re-export that closes a circle through the root is found.
+    let files = owned(&[
+        ("src/lib.rs", root),
+        ("src/error.rs", "pub fn name() { crate::store::signal(); }"),
+        ("src/store.rs", "use crate::LabError;\npub fn signal() {}"),
+    ]);
+    let found = circles(&files);
+    assert!(
+        found.iter().any(|c| c.nodes.iter().any(|n| n == "src/error.rs")),
+        "{:?}",
+        found.iter().map(|c| &c.nodes).collect::<Vec<_>>()
+    );
 }
 
 #[test]

@@ -46,15 +46,6 @@ pub fn requested() -> Option<i32> {
         .then(|| f.which.load(Ordering::SeqCst) as i32)
 }
 
-/// A signal's name.
-pub fn name(signal: i32) -> String {
-    match signal {
-        15 => "SIGTERM".into(),
-        2 => "SIGINT".into(),
-        n => format!("signal {n}"),
-    }
-}
-
 /// `Err(LabError::Interrupted)` when a signal asked the run to stop; `kept` says what was kept.
 pub fn check(kept: impl FnOnce() -> String) -> Result<(), LabError> {
     match requested() {
