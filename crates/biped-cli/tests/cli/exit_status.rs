@@ -1,4 +1,4 @@
-//! The exit status (README, "The `biped` program"): 2 for a usage error (the command line
+//! The exit status (docs/usage.md, "Exit status"): 2 for a usage error (the command line
 //! refused by clap, or a request the engine refuses for what it says), 1 for a run-time failure
 //! of a valid request, 0 on success. The signals' statuses are in `signals.rs`, the closed
 //! pipe's in `pipes.rs`.
