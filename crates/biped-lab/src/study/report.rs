@@ -152,7 +152,7 @@ pub fn falls_markdown(lines: &[WalkLine]) -> String {
             l.index,
             l.steps_completed,
             l.fall.as_deref().unwrap_or("–"),
-            l.reason.as_deref().unwrap_or("–"),
+            l.reason.as_deref().map_or("–".into(), round_numbers),
         );
     }
     s
@@ -366,4 +366,128 @@ pub fn report_markdown(
     }
     s.push_str("\nDetails: table1.md (with 95 % intervals), table2.md, table3.md, fig2.svg; how the model was built and why results differ: docs/variability.md and docs/reproduction.md in the repository.\n");
     s
+}
+
+/// Significant digits of the numbers [`round_numbers`] rewrites.
+const REPORT_DIGITS: usize = 4;
+
+/// A decimal number in `text` at byte `start`: its end, its significant digits and whether it
+/// has a fraction or an exponent (`None` unless a number starts there: a digit not preceded by
+/// a letter, digit, `_` or `.`).
+fn number_at(text: &str, start: usize) -> Option<(usize, usize, bool)> {
+    let b = text.as_bytes();
+    if !b[start].is_ascii_digit()
+        || (start > 0
+            && (b[start - 1].is_ascii_alphanumeric() || matches!(b[start - 1], b'_' | b'.')))
+    {
+        return None;
+    }
+    let digits = |mut i: usize| {
+        while i < b.len() && b[i].is_ascii_digit() {
+            i += 1;
+        }
+        i
+    };
+    let mut end = digits(start);
+    let mut real = false;
+    if end + 1 < b.len() && b[end] == b'.' && b[end + 1].is_ascii_digit() {
+        end = digits(end + 1);
+        real = true;
+    }
+    let mantissa = &text[start..end];
+    if end < b.len() && matches!(b[end], b'e' | b'E') {
+        let mut i = end + 1;
+        if i < b.len() && matches!(b[i], b'+' | b'-') {
+            i += 1;
+        }
+        if i < b.len() && b[i].is_ascii_digit() {
+            end = digits(i);
+            real = true;
+        }
+    }
+    // A version number (`0.24.4`) or a word (`1st`) is not a number.
+    if end < b.len() && (b[end].is_ascii_alphanumeric() || b[end] == b'_')
+        || (end + 1 < b.len() && b[end] == b'.' && b[end + 1].is_ascii_digit())
+    {
+        return None;
+    }
+    let significant = mantissa
+        .trim_start_matches(['0', '.'])
+        .chars()
+        .filter(char::is_ascii_digit)
+        .count();
+    Some((end, significant, real))
+}
+
+/// `text` (a walk's failure, written by the walker at full precision; `walks.jsonl` keeps it
+/// so) with each decimal number of more than [`REPORT_DIGITS`] significant digits rounded to
+/// that many: `t = 0.35123456789` becomes `t = 0.3512`, `1.234567e-5` `1.235e-5`. Integers are
+/// kept.
+fn round_numbers(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < text.len() {
+        let found = text
+            .is_char_boundary(i)
+            .then(|| number_at(text, i))
+            .flatten();
+        match found {
+            Some((end, n, real)) => {
+                let token = &text[i..end];
+                match token.parse::<f64>() {
+                    Ok(x) if real && n > REPORT_DIGITS && x.is_finite() && x != 0.0 => {
+                        out.push_str(&round_to(x, token.contains(['e', 'E'])));
+                    }
+                    _ => out.push_str(token),
+                }
+                i = end;
+            }
+            None => {
+                let c = text[i..].chars().next().expect("on a char boundary");
+                out.push(c);
+                i += c.len_utf8();
+            }
+        }
+    }
+    out
+}
+
+/// `x` (finite, non-zero, non-negative: the sign stays in the text) to [`REPORT_DIGITS`]
+/// significant digits: in exponent form when it was written so or is below 1e-3 or from 1e6.
+fn round_to(x: f64, exponent: bool) -> String {
+    let magnitude = x.abs().log10().floor() as i32;
+    if exponent || !(-3..6).contains(&magnitude) {
+        format!("{x:.prec$e}", prec = REPORT_DIGITS - 1)
+    } else {
+        let decimals = (REPORT_DIGITS as i32 - 1 - magnitude).max(0) as usize;
+        format!("{x:.decimals$}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rounds_long_numbers_only() {
+        assert_eq!(
+            round_numbers("stance foot slips at t = 0.35123456789012345"),
+            "stance foot slips at t = 0.3512"
+        );
+        assert_eq!(
+            round_numbers("residual 1.234567e-5, x -12.3456789"),
+            "residual 1.235e-5, x -12.35"
+        );
+        assert_eq!(round_numbers("12345.678 m"), "12346 m");
+        assert_eq!(round_numbers("0.000012345678 s"), "1.235e-5 s");
+        for kept in [
+            "step 12345678 of P01",
+            "0.25 s, mu = 0.8",
+            "v0.24.4",
+            "2026-12-20",
+            "–",
+        ] {
+            assert_eq!(round_numbers(kept), kept);
+        }
+    }
 }
