@@ -71,6 +71,25 @@ impl From<PassiveArg> for PassiveModel {
     }
 }
 
+/// What a variability walk's Fourier terms run on (`biped_variability::model::Clock`, as a
+/// command-line value).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub(crate) enum ClockArg {
+    /// The phase rescaled to seconds (the shipped models' clock).
+    Phase,
+    /// The time since the step began (single support only).
+    Time,
+}
+
+impl From<ClockArg> for biped_variability::model::Clock {
+    fn from(c: ClockArg) -> Self {
+        match c {
+            ClockArg::Phase => biped_variability::model::Clock::Phase,
+            ClockArg::Time => biped_variability::model::Clock::Time,
+        }
+    }
+}
+
 /// `--json`.
 #[derive(Args)]
 pub(crate) struct Json {
@@ -297,6 +316,11 @@ pub(crate) struct Table1 {
     /// then not drawn (it is of the single-support model).
     #[arg(long)]
     pub(crate) double_support: bool,
+    /// What the variability's Fourier terms run on, for every version's model: phase or time
+    /// (docs/variability.md, "Clock"; default: the preset's models' own, phase). A finite double
+    /// support runs on the phase only.
+    #[arg(long, value_enum)]
+    pub(crate) clock: Option<ClockArg>,
     #[command(flatten)]
     pub(crate) walk: WalkFlags,
     #[command(flatten)]
@@ -383,6 +407,11 @@ pub(crate) struct Walk {
     /// the periodic gait, or a variability version; docs/double-support.md).
     #[arg(long)]
     pub(crate) double_support: bool,
+    /// What the variability's Fourier terms run on, for every version's model: phase or time
+    /// (docs/variability.md, "Clock"; default: the preset's models' own, phase). A finite double
+    /// support runs on the phase only.
+    #[arg(long, value_enum)]
+    pub(crate) clock: Option<ClockArg>,
     #[command(flatten)]
     pub(crate) draws: Draws,
     #[command(flatten)]
@@ -419,6 +448,11 @@ pub(crate) struct HumanLikeness {
     /// docs/double-support.md).
     #[arg(long)]
     pub(crate) double_support: bool,
+    /// What the variability's Fourier terms run on, for every version's model: phase or time
+    /// (docs/variability.md, "Clock"; default: the preset's models' own, phase). A finite double
+    /// support runs on the phase only.
+    #[arg(long, value_enum)]
+    pub(crate) clock: Option<ClockArg>,
     #[command(flatten)]
     pub(crate) draws: Draws,
     #[command(flatten)]

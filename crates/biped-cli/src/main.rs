@@ -268,6 +268,11 @@ fn table1(a: Table1) -> Result<(), LabError> {
             "`--compare-double-support` compares whole studies: not with `--shard`".into(),
         ));
     }
+    let clock = biped_lab::variability::clock_override(
+        a.walk.preset,
+        &a.versions,
+        a.clock.map(Into::into),
+    )?;
     let spec = biped_lab::study::StudySpec {
         versions: a.versions,
         subjects: a.subjects,
@@ -279,8 +284,20 @@ fn table1(a: Table1) -> Result<(), LabError> {
         preset: a.walk.preset,
         step_duration_multiple: None,
         double_support: a.double_support,
+        clock,
     };
     spec.validate()?;
+    // The double-support comparison walks the finite double support too, on the phase only.
+    biped_lab::variability::check_clock_flag(
+        a.clock.map(Into::into),
+        a.double_support || a.compare_double_support,
+    )
+    .map_err(|e| match e {
+        LabError::Usage(m) if !a.double_support => LabError::Usage(format!(
+            "{m}; `--compare-double-support` walks the study with a finite double support too"
+        )),
+        e => e,
+    })?;
     let threads = limits::count("threads", a.threads.threads, 0, limits::MAX_THREADS)?;
     let part = spec.walks().in_shard(shard).len();
     let bar = progress::Bar::new(part, "walks");
@@ -398,6 +415,8 @@ fn walk(a: Walk) -> Result<(), LabError> {
     let steps = limits::count("steps", a.steps, 1, limits::MAX_WALK_STEPS)?;
     let tolerance = limits::tolerance("tolerance", a.tolerance.tolerance)?;
     let preset = a.walk.preset;
+    let clock = a.clock.map(Into::into);
+    biped_lab::variability::check_clock_flag(clock, a.double_support)?;
     if a.double_support && a.version != Version::Periodic {
         if a.gaits.is_some() {
             return Err(LabError::Usage(
@@ -417,6 +436,7 @@ fn walk(a: Walk) -> Result<(), LabError> {
             a.draws.sim,
             &settings,
             preset,
+            clock,
         )?;
         return show(&a.json, &Walked::Variable(r), render::walk);
     }
@@ -450,6 +470,7 @@ fn walk(a: Walk) -> Result<(), LabError> {
                 &settings,
                 a.gaits.as_deref(),
                 preset,
+                clock,
                 None,
             )?)
         }
@@ -472,6 +493,7 @@ fn human_likeness(a: HumanLikeness) -> Result<(), LabError> {
         contact_checks: a.walk.contact_checks()?,
         preset: a.walk.preset,
         double_support: a.double_support,
+        clock: a.clock.map(Into::into),
     };
     let r = biped_lab::human_likeness::run(&spec)?;
     show(&a.json, &r, render::human_likeness)

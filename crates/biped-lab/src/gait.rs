@@ -298,7 +298,8 @@ pub struct VariableWalkReport {
 /// (`seed`, `subject`, `sim`): the walk of simulation `sim` of this subject and version in a
 /// study's `walks.jsonl`, with the study's seed, settings and preset, replays exactly.
 /// Each completed step's trajectory goes into `trajectories` if given (the Python package's
-/// `biped.walk(..., record=True)`, docs/python.md); the steps are the same.
+/// `biped.walk(..., record=True)`, docs/python.md); the steps are the same. `clock` replaces
+/// the model's clock (`biped walk --clock`; `None`: the model's own).
 pub fn walk_variable(
     subject: Subject,
     version: Version,
@@ -308,10 +309,11 @@ pub fn walk_variable(
     settings: &biped_variability::walk::WalkSettings,
     dir: Option<&Path>,
     preset: Preset,
+    clock: Option<biped_variability::model::Clock>,
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> Result<VariableWalkReport, LabError> {
     let f = load_in(subject, dir, preset)?.gait()?;
-    let model = preset.model(version)?;
+    let model = crate::variability::with_clock(preset.model(version)?, clock, false)?;
     let settings = preset.walk()?.apply(*settings);
     let mut request = biped_variability::walk::WalkSpec::new(&f, Some(&model), steps)
         .stream(seed, biped_variability::walk::study_stream(subject, sim))
@@ -329,7 +331,7 @@ pub fn walk_variable(
 /// Walk `subject`'s two-domain gait (`fixtures/gaits/double_support/`, docs/double-support.md)
 /// with variability version `version`: as [`walk_variable`], with the preset's two-domain
 /// variability model ([`Preset::two_domain_model`]), its walk settings and the same random
-/// stream.
+/// stream. `clock` (`--clock`) may only be the phase: a time clock is a usage error.
 #[allow(clippy::too_many_arguments)]
 pub fn walk_variable_double_support(
     subject: Subject,
@@ -339,9 +341,10 @@ pub fn walk_variable_double_support(
     sim: u64,
     settings: &biped_variability::walk::WalkSettings,
     preset: Preset,
+    clock: Option<biped_variability::model::Clock>,
 ) -> Result<VariableWalkReport, LabError> {
     let gait = crate::double_support::bundled_gait(subject)?;
-    let model = preset.two_domain_model(version)?;
+    let model = crate::variability::with_clock(preset.two_domain_model(version)?, clock, true)?;
     let settings = preset.walk()?.apply(*settings);
     let request = biped_variability::two_domain::TwoDomainWalkSpec::new(&gait, Some(&model), steps)
         .stream(seed, biped_variability::walk::study_stream(subject, sim))

@@ -53,6 +53,11 @@ pub struct HumanLikenessSpec {
     /// docs/double-support.md; left out of the JSON when off).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub double_support: bool,
+    /// What the variability model's Fourier terms run on (`--clock`, docs/variability.md
+    /// "Clock"); `None`: the model's own. Left out of the JSON when `None`; the time clock is
+    /// refused with a finite double support.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub clock: Option<biped_variability::model::Clock>,
 }
 
 impl HumanLikenessSpec {
@@ -76,6 +81,7 @@ impl HumanLikenessSpec {
                 biped_variability::walk::MAX_SIMULATIONS - 1
             )));
         }
+        crate::variability::check_clock_flag(self.clock, self.double_support)?;
         Ok(())
     }
 }
@@ -141,7 +147,11 @@ pub fn simulate(
     let f = spec.preset.gait(spec.subject)?;
     let model = match spec.version {
         Version::Periodic => None,
-        v => Some(spec.preset.model(v)?),
+        v => Some(crate::variability::with_clock(
+            spec.preset.model(v)?,
+            spec.clock,
+            false,
+        )?),
     };
     let (steps, outcome, traj) = simulate_with(&f, model.as_ref(), spec)?;
     Ok((f, steps, outcome, traj))
@@ -408,7 +418,11 @@ fn run_double_support(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabErro
     let gait = crate::double_support::bundled_gait(spec.subject)?;
     let model = match spec.version {
         Version::Periodic => None,
-        v => Some(spec.preset.two_domain_model(v)?),
+        v => Some(crate::variability::with_clock(
+            spec.preset.two_domain_model(v)?,
+            spec.clock,
+            true,
+        )?),
     };
     run_double_support_with(&gait, model.as_ref(), spec)
 }

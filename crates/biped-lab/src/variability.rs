@@ -154,3 +154,68 @@ fn tuning_on<G: Walkable + Sync>(
     });
     Ok(trials)
 }
+
+/// `model` with its Fourier terms on `clock` (`--clock`, docs/variability.md "Clock"; `None`:
+/// the model's own clock). A walk with a finite double support (`double_support`) runs on the
+/// phase only ([`biped_variability::two_domain::check_clock`]): a time clock asked for there is
+/// a usage error naming `--clock`.
+pub fn with_clock(
+    mut model: VariabilityModel,
+    clock: Option<biped_variability::model::Clock>,
+    double_support: bool,
+) -> Result<VariabilityModel, LabError> {
+    if let Some(c) = clock {
+        model.clock = c;
+        if double_support {
+            biped_variability::two_domain::check_clock(&model).map_err(|e| {
+                LabError::Usage(format!(
+                    "`--clock {}` with `--double-support`: {e}",
+                    clock_name(c)
+                ))
+            })?;
+        }
+    }
+    Ok(model)
+}
+
+/// Refuse `--clock` `clock` for a walk with a finite double support unless it is the phase
+/// (the refusal of [`with_clock`], for walks without a variability model too).
+pub fn check_clock_flag(
+    clock: Option<biped_variability::model::Clock>,
+    double_support: bool,
+) -> Result<(), LabError> {
+    match clock {
+        Some(c) if double_support && !c.is_phase() => {
+            let model = biped_variability::Preset::DEFAULT.model(Version::V1)?;
+            with_clock(model, Some(c), true).map(|_| ())
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The `--clock` value of `clock`: `phase` or `time`.
+pub fn clock_name(clock: biped_variability::model::Clock) -> &'static str {
+    match clock {
+        biped_variability::model::Clock::Phase => "phase",
+        biped_variability::model::Clock::Time => "time",
+    }
+}
+
+/// The clock a study over `versions` of `preset` records for `--clock clock`: `None` when
+/// none is given or every version's model already runs on it (so that `--clock phase` is the
+/// default study, with the default study's identity), else `Some(clock)`.
+pub fn clock_override(
+    preset: biped_variability::Preset,
+    versions: &[Version],
+    clock: Option<biped_variability::model::Clock>,
+) -> Result<Option<biped_variability::model::Clock>, LabError> {
+    let Some(c) = clock else {
+        return Ok(None);
+    };
+    for &v in versions.iter().filter(|v| !v.is_periodic()) {
+        if preset.model(v)?.clock != c {
+            return Ok(Some(c));
+        }
+    }
+    Ok(None)
+}

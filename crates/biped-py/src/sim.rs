@@ -330,7 +330,7 @@ pub(crate) fn walk<'py>(
             .detach(|| {
                 if double_support {
                     lab_gait::walk_variable_double_support(
-                        s, v, steps, seed, sim, &settings, preset,
+                        s, v, steps, seed, sim, &settings, preset, None,
                     )
                 } else {
                     lab_gait::walk_variable(
@@ -342,6 +342,7 @@ pub(crate) fn walk<'py>(
                         &settings,
                         None,
                         preset,
+                        None,
                         record.then_some(&mut traj),
                     )
                 }
@@ -440,6 +441,7 @@ pub(crate) fn table1<'py>(
         preset,
         step_duration_multiple: None,
         double_support,
+        clock: None,
     };
     spec.validate().map_err(lab_error)?;
     let lines = interruptible(py, |stop| {
@@ -524,6 +526,7 @@ pub(crate) fn human_likeness<'py>(
         contact_checks: contact_checks && preset.walk().map_err(preset_error)?.contact_checks,
         preset,
         double_support,
+        clock: None,
     };
     let r = py
         .detach(|| biped_lab::human_likeness::run(&spec))

@@ -15,6 +15,7 @@ pub(crate) fn biped(args: &[&str]) -> Output {
 
 pub(crate) use biped_testkit::cli::json;
 
+mod clock;
 mod double_support;
 mod exit_status;
 mod human_likeness;

@@ -316,6 +316,7 @@ mod tests {
             preset: biped_variability::Preset::DEFAULT,
             step_duration_multiple: None,
             double_support: false,
+            clock: None,
         }
     }
 

@@ -34,6 +34,7 @@ pub fn human_likeness_of_study(
                 contact_checks: spec.contact_checks,
                 preset: spec.preset,
                 double_support: spec.double_support,
+                clock: spec.clock,
             })
         })
         .collect()

@@ -76,6 +76,8 @@ impl StudyInputs {
             } else {
                 spec.preset.model(v)?
             };
+            // `--clock` overrides every version's clock (`StudySpec::clock`).
+            let model = crate::variability::with_clock(model, spec.clock, spec.double_support)?;
             models.push((v, model));
         }
         let mut two_domain = Vec::new();

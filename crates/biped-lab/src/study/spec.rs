@@ -6,6 +6,7 @@ use crate::limits;
 use crate::shard::Shard;
 use biped_control::human::walk::WALK_TOLERANCE;
 use biped_model::Subject;
+use biped_variability::model::Clock;
 use biped_variability::walk::{MAX_SIMULATIONS, WalkSettings};
 use biped_variability::{Preset, Version};
 use serde::{Deserialize, Serialize};
@@ -59,6 +60,13 @@ pub struct StudySpec {
     /// when off, so that the default study keeps its identity.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub double_support: bool,
+    /// What every version's variability model runs its Fourier terms on (`biped table1
+    /// --clock`, docs/variability.md "Clock"); `None`: each model's own (phase in the shipped
+    /// presets). Left out of the canonical JSON when `None`, so that the default study keeps
+    /// its identity; a study of another clock is another study (resume and merge refuse it).
+    /// A finite double support runs on the phase only: `Some(Clock::Time)` with it is refused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clock: Option<Clock>,
 }
 
 use biped_variability::preset::STEP_DURATION_MULTIPLE_RANGE;
@@ -88,13 +96,20 @@ impl StudySpec {
         }
     }
 
-    /// `""` for the default preset; a note naming the preset otherwise (tables and report).
+    /// `""` for the default preset and clock; a note naming the preset and the clock
+    /// otherwise (tables and report).
     pub fn preset_note(&self) -> String {
-        if self.preset.is_default() {
-            String::new()
-        } else {
-            format!("; preset {} (docs/presets.md)", self.preset)
+        let mut note = String::new();
+        if !self.preset.is_default() {
+            note = format!("; preset {} (docs/presets.md)", self.preset);
         }
+        if let Some(c) = self.clock {
+            note += &format!(
+                "; variability on the {} clock (docs/variability.md, \"Clock\")",
+                crate::variability::clock_name(c)
+            );
+        }
+        note
     }
 
     /// How each walk of the study is simulated: its contact checks and tolerance, with the
@@ -126,6 +141,7 @@ impl StudySpec {
             preset: Preset::DEFAULT,
             step_duration_multiple: None,
             double_support: false,
+            clock: None,
         }
     }
 
@@ -171,6 +187,7 @@ impl StudySpec {
                 "`step_duration_multiple` = {m}: allowed {lo} to {hi}"
             )));
         }
+        crate::variability::check_clock_flag(self.clock, self.double_support)?;
         Ok(())
     }
 
@@ -261,6 +278,12 @@ impl StudySpec {
             }
         };
         field("--double-support", model(self), model(other));
+        let clock = |s: &StudySpec| {
+            s.clock.map_or("each model's own clock".to_string(), |c| {
+                crate::variability::clock_name(c).to_string()
+            })
+        };
+        field("--clock", clock(self), clock(other));
         out
     }
 }

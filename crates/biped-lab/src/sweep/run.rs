@@ -278,6 +278,7 @@ fn design_outcome(subject: Subject, r: &Result<GaitFixture, String>) -> DesignOu
                 contact_checks: true,
                 preset: biped_variability::Preset::DEFAULT,
                 double_support: false,
+                clock: None,
             };
             let grf = f
                 .gait()
@@ -381,6 +382,7 @@ pub fn run_point(
         step_duration_multiple: Some(walk.step_duration_multiple)
             .filter(|m| *m != biped_control::human::walk::STEP_DURATION_MULTIPLE),
         double_support: choice.finite,
+        clock: None,
     };
     let inputs = StudyInputs {
         gaits: gaits.clone(),
@@ -449,6 +451,7 @@ pub fn run_point(
                 contact_checks: walk.contact_checks,
                 preset: biped_variability::Preset::DEFAULT,
                 double_support: choice.finite,
+                clock: None,
             };
             match two_domain.iter().find(|(s, _)| s == subject) {
                 Some((_, g)) => human_likeness::run_double_support_with(g, Some(v3), &spec),

@@ -59,6 +59,7 @@ pub(crate) fn small_spec(seed: u64) -> StudySpec {
         preset: biped_variability::Preset::DEFAULT,
         step_duration_multiple: None,
         double_support: false,
+        clock: None,
     }
 }
 

@@ -108,6 +108,7 @@ fn a_failing_write_stops_the_study_and_keeps_the_records() {
         preset: biped_variability::Preset::DEFAULT,
         step_duration_multiple: None,
         double_support: false,
+        clock: None,
     };
     let none = BTreeSet::new();
     for threads in [1, 2] {
