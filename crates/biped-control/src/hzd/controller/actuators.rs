@@ -94,6 +94,9 @@ impl<const N: usize, const NY: usize, const NU: usize> Actuators<N, NY, NU> {
     /// One unactuated direction and as many inputs as outputs, NY = NU = N − 1: where the fast
     /// acceleration paths ([`AccelerationPath::UnactuatedRow`], [`AccelerationPath::JointSolve`])
     /// apply.
+    ///
+    /// [`AccelerationPath::UnactuatedRow`]: super::AccelerationPath::UnactuatedRow
+    /// [`AccelerationPath::JointSolve`]: super::AccelerationPath::JointSolve
     pub const fn one_unactuated_direction() -> bool {
         NY == NU && N == NY + 1
     }

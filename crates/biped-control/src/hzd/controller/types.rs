@@ -32,6 +32,8 @@ pub struct ControlState<const N: usize, const NY: usize, const NU: usize> {
 /// How the controller computes the closed loop's q̈ (docs/benchmarks.md). All give the same q̈
 /// to rounding (test `hzd::the_acceleration_paths_agree`); the controller picks the fastest that
 /// applies ([`Controller::path`]).
+///
+/// [`Controller::path`]: super::Controller::path
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AccelerationPath {
     /// One unactuated direction q₀ (NY = NU = N − 1), outputs H0 = [0 I] and the hip's
