@@ -17,6 +17,7 @@
 //! - 128 + the signal's number (143, 130): a study or sweep stopped by SIGTERM or SIGINT;
 //! - 141 (128 + SIGPIPE): the reader of the output went away, quietly.
 
+use biped_lab::figures::RenderError;
 use biped_lab::{Figures, LabError, limits};
 use biped_model::Subject;
 use biped_variability::Version;
@@ -66,7 +67,7 @@ fn show<T: serde::Serialize>(
 
 /// The figures the program writes: SVG, and PNG at twice the SVG's pixels.
 fn figures() -> Figures {
-    Figures::with_png(|svg| biped_plot::png::render(svg, 2.0).map_err(|e| e.to_string()))
+    Figures::with_png(|svg| biped_plot::png::render(svg, 2.0).map_err(RenderError::new))
 }
 
 fn eom(e: Eom) -> Result<(), LabError> {

@@ -7,8 +7,21 @@ use crate::LabError;
 use crate::store::write_atomic;
 use std::path::Path;
 
-/// Renders an SVG document to PNG bytes; the error in words.
-pub type PngRenderer = fn(&str) -> Result<Vec<u8>, String>;
+/// Renders an SVG document to PNG bytes; the error is the renderer's own.
+pub type PngRenderer = fn(&str) -> Result<Vec<u8>, RenderError>;
+
+/// Why a renderer could not draw a figure as PNG: the renderer's own error (its text is the
+/// reason of the [`LabError::Write`] of the PNG).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct RenderError(#[source] pub Box<dyn std::error::Error + Send + Sync>);
+
+impl RenderError {
+    /// The renderer's error `e` (an error, or its text).
+    pub fn new(e: impl Into<Box<dyn std::error::Error + Send + Sync>>) -> Self {
+        RenderError(e.into())
+    }
+}
 
 /// The formats a run writes its figures in: SVG always, PNG with a renderer.
 #[derive(Clone, Copy, Debug, Default)]
@@ -36,7 +49,7 @@ impl Figures {
             reason,
         };
         match self.png {
-            Some(render) => write_atomic(&png, render(svg).map_err(failed)?),
+            Some(render) => write_atomic(&png, render(svg).map_err(|e| failed(e.to_string()))?),
             None => match std::fs::remove_file(&png) {
                 Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(failed(e.to_string())),
                 _ => Ok(()),
@@ -65,7 +78,7 @@ mod tests {
         Figures::SVG.write(&dir, "f", svg).unwrap();
         assert!(dir.join("f.svg").exists() && !dir.join("f.png").exists());
         // A renderer's failure names the PNG.
-        let e = Figures::with_png(|_| Err("no fonts".into()))
+        let e = Figures::with_png(|_| Err(RenderError::new("no fonts")))
             .write(&dir, "f", svg)
             .unwrap_err();
         assert!(e.to_string().contains("f.png") && e.to_string().contains("no fonts"));

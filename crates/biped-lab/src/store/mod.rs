@@ -18,12 +18,14 @@
 //!   `--force`, and an output holding files the program did not write.
 
 mod atomic;
+mod error;
 mod folder;
 mod lock;
 pub mod signals;
 
 pub(crate) use atomic::kind_of;
 pub use atomic::{write_atomic, write_atomic_with};
+pub use error::{ConfigError, ReadError, RecordError};
 pub(crate) use folder::folder_error;
 pub use folder::{Folder, MergedRun, Policy, merge};
 pub(crate) use lock::held;
@@ -55,7 +57,7 @@ pub trait Record: Serialize + DeserializeOwned + Send {
     fn seal(&mut self, run: &Self::Run);
     /// Check that it belongs to `run` (and to `shard`), is consistent and unedited; the error
     /// says what is wrong.
-    fn verify(&self, run: &Self::Run, shard: Option<Shard>) -> Result<(), String>;
+    fn verify(&self, run: &Self::Run, shard: Option<Shard>) -> Result<(), RecordError>;
 }
 
 /// A kind of run stored in a results folder.
@@ -86,7 +88,7 @@ pub trait Kind {
     /// The configuration file's text for `run` and `shard`.
     fn config_text(run: &Self::Run, shard: Option<Shard>) -> String;
     /// Read the configuration file's text (checked).
-    fn parse_config(text: &str) -> Result<(Self::Run, Option<Shard>), String>;
+    fn parse_config(text: &str) -> Result<(Self::Run, Option<Shard>), ConfigError>;
     /// How `new` differs from `old`, each as "`flag`: {mine} has …, {theirs} …".
     fn differences(old: &Self::Run, new: &Self::Run, mine: &str, theirs: &str) -> Vec<String>;
     /// The number of records of a whole run.
@@ -123,7 +125,7 @@ pub fn kind_of_folder(dir: &Path) -> Result<Option<&'static str>, LabError> {
         path: path.display().to_string(),
         reason,
     };
-    if let Some(text) = read_regular(&path).map_err(&bad)? {
+    if let Some(text) = read_regular(&path).map_err(|e| bad(e.to_string()))? {
         let m: Manifest =
             serde_json::from_str(&text).map_err(|e| bad(format!("not a biped manifest: {e}")))?;
         if let Some(f) = m.format
@@ -154,18 +156,16 @@ pub fn kind_of_folder(dir: &Path) -> Result<Option<&'static str>, LabError> {
 
 /// The text of `path` if it is a regular file (`None` when it does not exist); a FIFO, device
 /// or folder is refused without reading it.
-pub(crate) fn read_regular(path: &Path) -> Result<Option<String>, String> {
+pub(crate) fn read_regular(path: &Path) -> Result<Option<String>, ReadError> {
     match std::fs::metadata(path) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(e.to_string()),
+        Err(e) => return Err(ReadError::Io(e)),
         Ok(m) if !m.is_file() => {
-            return Err(format!("{}, not a regular file", kind_of(&m)));
+            return Err(ReadError::NotRegular(kind_of(&m)));
         }
         Ok(_) => {}
     }
-    std::fs::read_to_string(path)
-        .map(Some)
-        .map_err(|e| e.to_string())
+    Ok(Some(std::fs::read_to_string(path)?))
 }
 
 /// Read `dir`'s configuration file (`None` when there is none) and check it.
@@ -175,10 +175,12 @@ pub fn read_config<K: Kind>(dir: &Path) -> Result<Option<(K::Run, Option<Shard>)
         path: path.display().to_string(),
         reason,
     };
-    let Some(text) = read_regular(&path).map_err(bad)? else {
+    let Some(text) = read_regular(&path).map_err(|e| bad(e.to_string()))? else {
         return Ok(None);
     };
-    K::parse_config(&text).map(Some).map_err(bad)
+    K::parse_config(&text)
+        .map(Some)
+        .map_err(|e| bad(e.to_string()))
 }
 
 /// Read and check `dir`'s records file against `run` and `shard`: every line must parse (a
@@ -197,7 +199,7 @@ pub fn read_records<K: Kind>(
     let text = match read_regular(&path) {
         Ok(None) => return Ok(Vec::new()),
         Ok(Some(t)) => t,
-        Err(e) => return Err(bad(e)),
+        Err(e) => return Err(bad(e.to_string())),
     };
     let n = text.lines().count();
     let mut seen = std::collections::BTreeSet::new();

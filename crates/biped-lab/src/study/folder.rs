@@ -5,7 +5,7 @@ use super::{Shard, StudyRecord, StudySpec, Table1Row, WalkLine, run_appending, w
 use crate::LabError;
 use crate::figures::Figures;
 use crate::progress::Progress;
-use crate::store::{Folder, Kind, Policy};
+use crate::store::{ConfigError, Folder, Kind, Policy};
 use std::path::{Path, PathBuf};
 
 /// The files a study run or a merge writes into its folder (and may remove with `--force`),
@@ -63,14 +63,18 @@ impl Kind for StudyKind {
         serde_json::to_string_pretty(&record).expect("serialises") + "\n"
     }
 
-    fn parse_config(text: &str) -> Result<(StudySpec, Option<Shard>), String> {
-        let record: StudyRecord =
-            serde_json::from_str(text).map_err(|e| format!("not a study record: {e}"))?;
+    fn parse_config(text: &str) -> Result<(StudySpec, Option<Shard>), ConfigError> {
+        const WHAT: &str = "study record";
+        let record: StudyRecord = serde_json::from_str(text)
+            .map_err(|source| ConfigError::Parse { what: WHAT, source })?;
         record
             .spec
             .validate()
             .and_then(|()| record.shard.map_or(Ok(()), |s| s.validate()))
-            .map_err(|e| format!("not a study record: {e}"))?;
+            .map_err(|e| ConfigError::Invalid {
+                what: WHAT,
+                reason: e.to_string(),
+            })?;
         Ok((record.spec, record.shard))
     }
 

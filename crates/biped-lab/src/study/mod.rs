@@ -34,7 +34,9 @@ pub use run::{
     Appended, StudyInputs, StudyWalks, is_fig2_walk, run, run_all, run_appending, run_recorded,
     run_until, run_with, worker_threads,
 };
-pub use spec::{MAX_SIMS, MAX_STEPS, Shard, StudySpec, Walk, Walks, WalksIter, fnv1a64};
+pub use spec::{
+    MAX_SIMS, MAX_STEPS, Shard, ShardParseError, StudySpec, Walk, Walks, WalksIter, fnv1a64,
+};
 pub use tables::{
     FallStatistics, Falls, Table1Row, Table3Row, Temporal, Z_95, table1, table1_csv,
     table1_markdown, table2_markdown, table3, table3_csv, table3_markdown, version3_temporal,

@@ -2,6 +2,7 @@
 //! checksum, and the checks that every record read back (on `--resume`, in `merge`) passes.
 
 use super::{Shard, StudySpec, fnv1a64};
+use crate::store::RecordError;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::FallDirection;
 use biped_hybrid::step::FailureKind;
@@ -97,100 +98,103 @@ impl WalkLine {
 
     /// Check that the record is a walk of `spec` (and of `shard`), consistent in itself and
     /// unedited; the error says what is wrong, naming the field.
-    pub fn verify(&self, spec: &StudySpec, shard: Option<Shard>) -> Result<(), String> {
+    pub fn verify(&self, spec: &StudySpec, shard: Option<Shard>) -> Result<(), RecordError> {
         if self.study.is_empty() || self.check.is_empty() {
-            return Err(
+            return Err(RecordError(
                 "the record has no `study` or `check` (written by an older biped?): run the study again"
                     .into(),
-            );
+            ));
         }
         if self.study != spec.id() || self.seed != spec.seed {
-            return Err(format!(
+            return Err(RecordError(format!(
                 "the record belongs to another study (`study` {}, `seed` {}); this one is study {}, seed {}",
                 self.study,
                 self.seed,
                 spec.id(),
                 spec.seed
-            ));
+            )));
         }
         let Some((_, version, subject, sim)) = spec.walk(self.index) else {
-            return Err(format!(
+            return Err(RecordError(format!(
                 "`index` {} is outside the study (walks 0 to {})",
                 self.index,
                 spec.walk_count().saturating_sub(1)
-            ));
+            )));
         };
         if (version, subject, sim) != (self.version, self.subject, self.sim) {
-            return Err(format!(
+            return Err(RecordError(format!(
                 "walk {} is version {version}, subject {}, sim {sim} in this study, but the record says version {}, subject {}, sim {}",
                 self.index,
                 subject.name(),
                 self.version,
                 self.subject.name(),
                 self.sim
-            ));
+            )));
         }
         if let Some(s) = shard
             && !s.contains(self.index)
         {
-            return Err(format!("walk {} is not in shard {s}", self.index));
+            return Err(RecordError(format!(
+                "walk {} is not in shard {s}",
+                self.index
+            )));
         }
         if self.steps_completed > spec.steps {
-            return Err(format!(
+            return Err(RecordError(format!(
                 "`steps_completed` is {}, more than the study's {} steps",
                 self.steps_completed, spec.steps
-            ));
+            )));
         }
         for (name, n) in [
             ("durations", self.durations.len()),
             ("speeds", self.speeds.len()),
         ] {
             if n != self.steps_completed {
-                return Err(format!(
+                return Err(RecordError(format!(
                     "`steps_completed` is {} but `{name}` has {n} entries",
                     self.steps_completed
-                ));
+                )));
             }
         }
         let all_steps = self.steps_completed == spec.steps;
         if self.completed != (all_steps && self.fall.is_none()) {
-            return Err(format!(
+            return Err(RecordError(format!(
                 "`completed` is {} with {} of {} steps and `fall` {}",
                 self.completed,
                 self.steps_completed,
                 spec.steps,
                 self.fall.as_deref().unwrap_or("null")
-            ));
+            )));
         }
         match self.fall.as_deref() {
             None | Some("forward" | "backward" | "other") => {}
             Some(other) => {
-                return Err(format!(
+                return Err(RecordError(format!(
                     "`fall` is `{other}`: allowed forward, backward, other or null"
-                ));
+                )));
             }
         }
         if self.completed == self.fall.is_some() || self.fall.is_some() != self.reason.is_some() {
-            return Err(
+            return Err(RecordError(
                 "`completed`, `fall` and `reason` disagree (a walk either completes, or falls with a direction and a reason)"
                     .into(),
-            );
+            ));
         }
         if let Some(kind) = self.failure {
             let direction = FallDirection::of(kind).name();
             if self.fall.as_deref() != Some(direction) {
-                return Err(format!(
+                return Err(RecordError(format!(
                     "`failure` is `{}`, which is a {direction} fall, but `fall` is {}",
                     kind.name(),
                     self.fall.as_deref().unwrap_or("null")
-                ));
+                )));
             }
         }
         if self.before_fall.is_some() != (self.fall.is_some() && self.steps_completed > 0) {
-            return Err(
+            return Err(RecordError(
                 "`before_fall` is given exactly for the walks that fell after at least one step"
                     .into(),
-            );
+            ));
         }
         let numbers = self
             .durations
@@ -212,14 +216,14 @@ impl WalkLine {
             }));
         for (name, v) in numbers {
             if !v.is_finite() {
-                return Err(format!("`{name}` is {v}: not a finite number"));
+                return Err(RecordError(format!("`{name}` is {v}: not a finite number")));
             }
         }
         if self.check != self.checksum(spec) {
-            return Err(
+            return Err(RecordError(
                 "`check` does not match the record: it was edited or corrupted after it was written"
                     .into(),
-            );
+            ));
         }
         Ok(())
     }
@@ -295,7 +299,7 @@ impl crate::store::Record for WalkLine {
     fn seal(&mut self, spec: &StudySpec) {
         WalkLine::seal(self, spec);
     }
-    fn verify(&self, spec: &StudySpec, shard: Option<Shard>) -> Result<(), String> {
+    fn verify(&self, spec: &StudySpec, shard: Option<Shard>) -> Result<(), RecordError> {
         WalkLine::verify(self, spec, shard)
     }
 }
@@ -351,7 +355,7 @@ mod tests {
             });
             wrong.seal(&spec);
             let e = wrong.verify(&spec, None).unwrap_err();
-            assert!(e.contains("`failure`") && e.contains("`fall`"), "{e}");
+            assert!(e.0.contains("`failure`") && e.0.contains("`fall`"), "{e}");
         }
         for line in lines.iter().filter(|l| l.completed) {
             assert_eq!(line.failure, None);

@@ -376,10 +376,20 @@ pub struct Shard {
     pub count: usize,
 }
 
+/// A shard's text that is not `i/n` with 1 <= i <= n (the error of `Shard`'s `from_str`).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("`--shard {text}`: expected i/n with 1 <= i <= n")]
+pub struct ShardParseError {
+    /// The text given.
+    pub text: String,
+}
+
 impl std::str::FromStr for Shard {
-    type Err = String;
-    fn from_str(text: &str) -> Result<Self, String> {
-        let bad = || format!("`--shard {text}`: expected i/n with 1 <= i <= n");
+    type Err = ShardParseError;
+    fn from_str(text: &str) -> Result<Self, ShardParseError> {
+        let bad = || ShardParseError {
+            text: text.to_string(),
+        };
         let (a, b) = text.split_once('/').ok_or_else(bad)?;
         let (part, count): (usize, usize) = (
             a.trim().parse().map_err(|_| bad())?,

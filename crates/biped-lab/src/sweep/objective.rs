@@ -148,14 +148,24 @@ impl ObjectiveName {
     }
 }
 
-impl std::str::FromStr for ObjectiveName {
-    type Err = String;
+/// A name that is no [`ObjectiveName`] (the error of its `from_str`).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown objective `{name}`: allowed paper, adult")]
+pub struct UnknownObjective {
+    /// The name given.
+    pub name: String,
+}
 
-    fn from_str(s: &str) -> Result<Self, String> {
+impl std::str::FromStr for ObjectiveName {
+    type Err = UnknownObjective;
+
+    fn from_str(s: &str) -> Result<Self, UnknownObjective> {
         ObjectiveName::ALL
             .into_iter()
             .find(|o| o.name() == s)
-            .ok_or_else(|| format!("unknown objective `{s}`: allowed paper, adult"))
+            .ok_or_else(|| UnknownObjective {
+                name: s.to_string(),
+            })
     }
 }
 
@@ -429,7 +439,7 @@ mod tests {
         }
         assert_eq!("paper".parse::<ObjectiveName>(), Ok(ObjectiveName::Paper));
         let e = "papers".parse::<ObjectiveName>().unwrap_err();
-        assert!(e.contains("paper, adult"), "{e}");
+        assert!(e.to_string().contains("paper, adult"), "{e}");
     }
 
     #[test]

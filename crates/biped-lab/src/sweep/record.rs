@@ -3,6 +3,7 @@
 //! calibration.
 
 use super::config::SweepConfig;
+use crate::store::RecordError;
 use crate::study::{Shard, fnv1a64};
 use biped_model::Subject;
 use biped_variability::Version;
@@ -152,16 +153,21 @@ impl PointRecord {
     }
 
     /// Whether the record belongs to `config` and is unedited.
-    pub fn verify(&self, config: &SweepConfig) -> Result<(), String> {
+    pub fn verify(&self, config: &SweepConfig) -> Result<(), RecordError> {
         if self.sweep != sweep_id(config) {
-            return Err(format!("record of another sweep ({})", self.sweep));
+            return Err(RecordError(format!(
+                "record of another sweep ({})",
+                self.sweep
+            )));
         }
         let expected = format!(
             "{:016x}",
             fnv1a64(&[self.canonical().as_bytes(), self.sweep.as_bytes()])
         );
         if self.check != expected {
-            return Err("checksum does not match: the record was edited".into());
+            return Err(RecordError(
+                "checksum does not match: the record was edited".into(),
+            ));
         }
         Ok(())
     }
@@ -175,15 +181,21 @@ impl crate::store::Record for PointRecord {
     fn seal(&mut self, config: &SweepConfig) {
         PointRecord::seal(self, config);
     }
-    fn verify(&self, config: &SweepConfig, shard: Option<Shard>) -> Result<(), String> {
+    fn verify(&self, config: &SweepConfig, shard: Option<Shard>) -> Result<(), RecordError> {
         PointRecord::verify(self, config)?;
         if self.index >= config.point_count() {
-            return Err(format!("point {} is not in this sweep", self.index));
+            return Err(RecordError(format!(
+                "point {} is not in this sweep",
+                self.index
+            )));
         }
         if let Some(s) = shard
             && !s.contains(self.index as u64)
         {
-            return Err(format!("point {} is not in shard {s}", self.index));
+            return Err(RecordError(format!(
+                "point {} is not in shard {s}",
+                self.index
+            )));
         }
         Ok(())
     }

@@ -162,7 +162,7 @@ fn edited_inconsistent_or_foreign_records_are_refused() {
         let mut m = l.clone();
         f(&mut m);
         let e = m.verify(&spec, None).unwrap_err();
-        assert!(e.contains(needle), "`{needle}` not in: {e}");
+        assert!(e.to_string().contains(needle), "`{needle}` not in: {e}");
     };
     bad(
         done_line,
@@ -206,7 +206,7 @@ fn edited_inconsistent_or_foreign_records_are_refused() {
     sealed.verify(&spec, None).unwrap();
     let half = Shard { part: 2, count: 2 };
     let e = fresh[0].verify(&spec, Some(half)).unwrap_err();
-    assert!(e.contains("not in shard 2/2"), "{e}");
+    assert!(e.to_string().contains("not in shard 2/2"), "{e}");
     let _ = std::fs::remove_dir_all(&b);
 }
 

@@ -2,6 +2,7 @@
 
 use super::point_settings::SWEEP_FILES;
 use crate::LabError;
+use crate::store::ConfigError;
 use crate::study::Shard;
 use crate::sweep::config::SweepConfig;
 use crate::sweep::record::PointRecord;
@@ -28,21 +29,19 @@ impl crate::store::Kind for SweepKind {
         serde_json::to_string_pretty(&v).expect("serialises") + "\n"
     }
 
-    fn parse_config(text: &str) -> Result<(SweepConfig, Option<Shard>), String> {
-        let v: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| format!("not a sweep's config: {e}"))?;
-        let config: SweepConfig = serde_json::from_value(v["config"].clone())
-            .map_err(|e| format!("not a sweep's config: {e}"))?;
-        config
-            .validate()
-            .map_err(|e| format!("not a sweep's config: {e}"))?;
+    fn parse_config(text: &str) -> Result<(SweepConfig, Option<Shard>), ConfigError> {
+        const WHAT: &str = "sweep's config";
+        let parse = |source| ConfigError::Parse { what: WHAT, source };
+        let invalid = |reason: String| ConfigError::Invalid { what: WHAT, reason };
+        let v: serde_json::Value = serde_json::from_str(text).map_err(parse)?;
+        let config: SweepConfig = serde_json::from_value(v["config"].clone()).map_err(parse)?;
+        config.validate().map_err(|e| invalid(e.to_string()))?;
         let shard = match &v["shard"] {
             serde_json::Value::Null => None,
-            serde_json::Value::String(t) => Some(
-                t.parse::<Shard>()
-                    .map_err(|e| format!("not a sweep's config: {e}"))?,
-            ),
-            other => return Err(format!("not a sweep's config: `shard` is {other}")),
+            serde_json::Value::String(t) => {
+                Some(t.parse::<Shard>().map_err(|e| invalid(e.to_string()))?)
+            }
+            other => return Err(invalid(format!("`shard` is {other}"))),
         };
         Ok((config, shard))
     }
