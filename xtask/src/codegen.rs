@@ -589,8 +589,30 @@ pub(crate) fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
+/// A generated file, or its folder, that could not be written. (Written out by hand, not with
+/// `thiserror`: the xtask has no dependencies, see its Cargo.toml.)
+#[derive(Debug)]
+pub(crate) struct WriteError {
+    /// The file or folder.
+    path: PathBuf,
+    /// The system's error.
+    source: std::io::Error,
+}
+
+impl std::fmt::Display for WriteError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.path.display(), self.source)
+    }
+}
+
+impl std::error::Error for WriteError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.source)
+    }
+}
+
 /// Write the generated files, or with `check` report which are stale. Returns the stale files.
-pub(crate) fn run(check: bool) -> Result<Vec<PathBuf>, String> {
+pub(crate) fn run(check: bool) -> Result<Vec<PathBuf>, WriteError> {
     let root = workspace_root();
     let mut stale = Vec::new();
     for (name, text) in generate() {
@@ -600,8 +622,14 @@ pub(crate) fn run(check: bool) -> Result<Vec<PathBuf>, String> {
             stale.push(path.clone());
             if !check {
                 let dir = path.parent().expect("generated files live in a folder");
-                std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-                std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+                std::fs::create_dir_all(dir).map_err(|source| WriteError {
+                    path: dir.to_path_buf(),
+                    source,
+                })?;
+                std::fs::write(&path, text).map_err(|source| WriteError {
+                    path: path.clone(),
+                    source,
+                })?;
             }
         }
     }

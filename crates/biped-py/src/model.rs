@@ -137,28 +137,35 @@ fn each_state<const N: usize>(
     output: &str,
     inputs: &[&States<'_>],
     width: usize,
-    f: impl Fn(&[SVector<f64, N>; 3], &mut [f64]) -> Result<(), String> + Send + Sync,
+    f: impl Fn(&[SVector<f64, N>; 3], &mut [f64]) -> Result<(), StateError> + Send + Sync,
 ) -> PyResult<Vec<f64>> {
     let count = inputs[0].count;
     let single = inputs[0].single;
     let slices: Vec<&[f64]> = inputs.iter().map(|s| &*s.data).collect();
-    let run = || -> Result<Vec<f64>, String> {
+    let run = || -> Result<Vec<f64>, StateError> {
         let mut out = vec![0.0; count * width];
         let mut x = [SVector::<f64, N>::zeros(); 3];
         for (k, chunk) in out.chunks_exact_mut(width.max(1)).enumerate() {
             for (j, s) in slices.iter().enumerate() {
                 x[j] = SVector::<f64, N>::from_column_slice(&s[k * N..(k + 1) * N]);
             }
-            f(&x, chunk).map_err(|e| if single { e } else { format!("state {k}: {e}") })?;
+            f(&x, chunk).map_err(|e| {
+                if single {
+                    e
+                } else {
+                    StateError::At {
+                        k,
+                        source: Box::new(e),
+                    }
+                }
+            })?;
             if !chunk.iter().all(|v| v.is_finite()) {
                 let name = if single {
                     output.to_string()
                 } else {
                     format!("{output}[{k}]")
                 };
-                return Err(check_finite(&name, chunk)
-                    .err()
-                    .map_or_else(String::new, |e| e.to_string()));
+                return Err(StateError::NotFinite(check_finite(&name, chunk).err()));
             }
         }
         Ok(out)
@@ -168,7 +175,7 @@ fn each_state<const N: usize>(
     } else {
         run()
     };
-    result.map_err(value_error)
+    result.map_err(|e| value_error(e.to_string()))
 }
 
 /// Row-major entries of a fixed-size matrix into `out`.
@@ -180,8 +187,25 @@ fn put_matrix<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>, 
     }
 }
 
-fn not_positive_definite() -> String {
-    "the mass matrix D(q) is not positive definite (a non-physical state)".into()
+/// Why a state could not be evaluated; its text (with the state's index among several) is the
+/// `ValueError`'s message.
+#[derive(Debug, thiserror::Error)]
+enum StateError {
+    /// D(q) is not positive definite.
+    #[error("the mass matrix D(q) is not positive definite (a non-physical state)")]
+    NotPositiveDefinite,
+    /// An output that is not finite: the first, named (none named: empty text).
+    #[error("{}", .0.as_ref().map_or_else(String::new, |e| e.to_string()))]
+    NotFinite(#[source] Option<LabError>),
+    /// The error of state `k` of several.
+    #[error("state {k}: {source}")]
+    At {
+        /// The state's index.
+        k: usize,
+        /// Its error.
+        #[source]
+        source: Box<StateError>,
+    },
 }
 
 #[pymethods]
@@ -334,7 +358,7 @@ fn dynamics<'py, M: biped_model::Model<N, NE>, const N: usize, const NE: usize>(
     let (n, single) = (q.count, q.single);
     let (qs, dqs) = (&*q.data, &*dq.data);
     // The hot path of the vectorised call: D and the bias written straight into their arrays.
-    let run = || -> Result<(Vec<f64>, Vec<f64>), String> {
+    let run = || -> Result<(Vec<f64>, Vec<f64>), StateError> {
         let mut d = Vec::with_capacity(n * N * N);
         let mut h = Vec::with_capacity(n * N);
         for k in 0..n {
@@ -361,7 +385,7 @@ fn dynamics<'py, M: biped_model::Model<N, NE>, const N: usize, const NE: usize>(
                 };
                 let e = check_finite(&at("mass_matrix"), &d[k * N * N..])
                     .and_then(|()| check_finite(&at("bias"), &h[k * N..]));
-                return Err(e.err().map_or_else(String::new, |e| e.to_string()));
+                return Err(StateError::NotFinite(e.err()));
             }
         }
         Ok((d, h))
@@ -371,7 +395,7 @@ fn dynamics<'py, M: biped_model::Model<N, NE>, const N: usize, const NE: usize>(
     } else {
         run()
     }
-    .map_err(value_error)?;
+    .map_err(|e| value_error(e.to_string()))?;
     Ok((
         matrices(py, single, n, N, N, d)?,
         vectors(py, single, n, N, h)?,
@@ -434,7 +458,7 @@ fn forward_dynamics<'py, M: biped_model::Model<N, NE>, const N: usize, const NE:
         None => each_state::<N>(py, "forward_dynamics", &[&q, &dq], N, |x, out| {
             let a = m
                 .forward_dynamics(&x[0], &x[1], &SVector::zeros())
-                .ok_or_else(not_positive_definite)?;
+                .ok_or(StateError::NotPositiveDefinite)?;
             out.copy_from_slice(a.as_slice());
             Ok(())
         })?,
@@ -444,7 +468,7 @@ fn forward_dynamics<'py, M: biped_model::Model<N, NE>, const N: usize, const NE:
             each_state::<N>(py, "forward_dynamics", &[&q, &dq, &u], N, |x, out| {
                 let a = m
                     .forward_dynamics(&x[0], &x[1], &x[2])
-                    .ok_or_else(not_positive_definite)?;
+                    .ok_or(StateError::NotPositiveDefinite)?;
                 out.copy_from_slice(a.as_slice());
                 Ok(())
             })?
