@@ -14,7 +14,6 @@
 
 pub mod adult;
 pub mod animate;
-pub mod strides;
 pub mod dfa;
 pub mod double_support;
 pub mod eom;
@@ -30,6 +29,7 @@ pub mod passive;
 pub mod progress;
 mod shard;
 pub mod store;
+pub mod strides;
 pub mod study;
 pub mod sweep;
 pub mod variability;

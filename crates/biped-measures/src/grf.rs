@@ -1,8 +1,8 @@
 //! Vertical ground reaction force over stance, in body weights (BW): the double-hump curve of
 //! human walking (two peaks ≈ 1.1–1.2 BW, a mid-stance dip ≈ 0.7–0.8 BW).
 
-use crate::gait_cycle::{CYCLE_SAMPLES, check_ascending, percent_of, resample, rms_difference};
 use crate::error::{MeasureError, check_finite, check_len};
+use crate::gait_cycle::{CYCLE_SAMPLES, check_ascending, percent_of, resample, rms_difference};
 
 /// The part of stance (fraction of stance) where the mid-stance minimum is sought: the
 /// ends of stance go to zero in humans, so the minimum over all of stance would be that zero.

@@ -30,20 +30,22 @@
 //! # Ok::<(), biped_measures::MeasureError>(())
 //! ```
 
-pub mod gait_cycle;
 pub mod dfa;
 pub mod error;
+pub mod gait_cycle;
 pub mod grf;
 pub mod intervals;
 pub mod series;
 pub mod strides;
 
-pub use gait_cycle::{CYCLE_SAMPLES, CycleVariability, cycle_variability, resample, rms_difference};
 pub use dfa::{
     DFA_BOX_COUNT, DFA_MAX_BOX_DIVISOR, DFA_MIN_BOX, Dfa, dfa, dfa_box_sizes, dfa_min_len,
     dfa_with_box_sizes,
 };
 pub use error::MeasureError;
+pub use gait_cycle::{
+    CYCLE_SAMPLES, CycleVariability, cycle_variability, resample, rms_difference,
+};
 pub use grf::{MIDSTANCE, StanceReaction, TOE_OFF_THRESHOLD_BW, stance_of_cycle, stance_reaction};
 pub use intervals::parse_stride_intervals;
 pub use series::{Summary, lag1_autocorrelation, summary};

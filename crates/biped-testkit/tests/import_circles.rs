@@ -451,7 +451,10 @@ fn root_reexports(root: &str) -> BTreeMap<String, Vec<String>> {
             Some((p, rest)) => (p, rest.trim_end_matches('}').split(',').collect()),
             None => ("", vec![tree]),
         };
-        for item in items.into_iter().filter(|i| !i.is_empty() && !i.contains('{')) {
+        for item in items
+            .into_iter()
+            .filter(|i| !i.is_empty() && !i.contains('{'))
+        {
             let (path, alias) = match item.split_once("as") {
                 Some((p, a)) if !a.is_empty() && !p.ends_with(':') => (p, Some(a)),
                 _ => (item, None),
@@ -914,7 +917,9 @@ fn root_reexports_stand_for_their_modules() {
     ]);
     let found = circles(&files);
     assert!(
-        found.iter().any(|c| c.nodes.iter().any(|n| n == "src/error.rs")),
+        found
+            .iter()
+            .any(|c| c.nodes.iter().any(|n| n == "src/error.rs")),
         "{:?}",
         found.iter().map(|c| &c.nodes).collect::<Vec<_>>()
     );

@@ -25,7 +25,7 @@ mod run;
 mod spec;
 mod tables;
 
-pub use crate::shard::Shard;
+pub use crate::shard::{Shard, ShardParseError};
 pub use crate::store::{FolderLock, LOCK_FILE, write_atomic, write_atomic_with};
 pub use compare::{compare_double_support, compare_presets};
 pub use folder::{FolderRun, Merged, STUDY_FILES, StudyKind, StudyOptions, merge_into, run_study};
