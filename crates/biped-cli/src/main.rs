@@ -83,8 +83,7 @@ fn eom(e: Eom) -> Result<(), LabError> {
         let u =
             e.u.map(|u| biped_lab::input::parse_list("u", &u))
                 .transpose()?;
-        let r =
-            biped_lab::double_support::eom(&q, &dq, u.as_deref(), a.params.as_deref(), a.subject)?;
+        let r = biped_lab::two_domain::eom(&q, &dq, u.as_deref(), a.params.as_deref(), a.subject)?;
         return show(&a.json, &r, render::eom_double_support);
     }
     let r = biped_lab::eom::run(a.model.into(), &q, &dq, a.params.as_deref(), a.subject)?;
@@ -116,7 +115,7 @@ fn gait(command: GaitCommand) -> Result<(), LabError> {
         } => {
             let subjects = subjects.unwrap_or_else(|| Subject::ALL.to_vec());
             if double_support {
-                biped_lab::double_support::design(&subjects, &out, &progress::Lines)?;
+                biped_lab::two_domain::design(&subjects, &out, &progress::Lines)?;
             } else {
                 biped_lab::gait::design(&subjects, &out, &progress::Lines)?;
             }
@@ -129,10 +128,10 @@ fn gait(command: GaitCommand) -> Result<(), LabError> {
             figure,
             json,
         } => {
-            let r = biped_lab::double_support::show(subject, gaits.as_deref())?;
+            let r = biped_lab::two_domain::show(subject, gaits.as_deref())?;
             if let Some(dir) = figure {
                 let stem = format!("grf_{}", subject.name());
-                biped_lab::double_support::grf_figure(
+                biped_lab::two_domain::grf_figure(
                     subject,
                     gaits.as_deref(),
                     &dir,
@@ -442,8 +441,7 @@ fn walk(a: Walk) -> Result<(), LabError> {
         return show(&a.json, &Walked::Variable(r), render::walk);
     }
     if a.double_support {
-        let r =
-            biped_lab::double_support::walk(a.subject, steps, tolerance, a.gaits.as_deref(), None)?;
+        let r = biped_lab::two_domain::walk(a.subject, steps, tolerance, a.gaits.as_deref(), None)?;
         return show(&a.json, &r, render::walk_double_support);
     }
     let walked = match a.version {

@@ -477,10 +477,10 @@ pub(crate) fn gait_show_double_support(
 }
 
 /// `biped walk --double-support`.
-pub(crate) fn walk_double_support(w: &biped_lab::double_support::DoubleSupportWalk) -> String {
+pub(crate) fn walk_double_support(w: &biped_lab::two_domain::TwoDomainWalkReport) -> String {
     let mut s = String::new();
     let n = w.steps.len();
-    let mean = |f: fn(&biped_lab::double_support::DoubleSupportStep) -> f64| {
+    let mean = |f: fn(&biped_lab::two_domain::TwoDomainWalkStep) -> f64| {
         w.steps.iter().map(f).sum::<f64>() / n.max(1) as f64
     };
     let _ = writeln!(
@@ -494,8 +494,8 @@ pub(crate) fn walk_double_support(w: &biped_lab::double_support::DoubleSupportWa
         mean(|x| x.speed)
     );
     match &w.outcome {
-        biped_lab::double_support::DoubleSupportOutcome::Completed => s.push_str("completed\n"),
-        biped_lab::double_support::DoubleSupportOutcome::Fell { step, reason, .. } => {
+        biped_lab::two_domain::TwoDomainWalkOutcome::Completed => s.push_str("completed\n"),
+        biped_lab::two_domain::TwoDomainWalkOutcome::Fell { step, reason, .. } => {
             let _ = writeln!(s, "fell at step {step}: {reason}");
         }
     }
@@ -503,7 +503,7 @@ pub(crate) fn walk_double_support(w: &biped_lab::double_support::DoubleSupportWa
 }
 
 /// `biped eom --double-support`.
-pub(crate) fn eom_double_support(r: &biped_lab::double_support::DoubleSupportEom) -> String {
+pub(crate) fn eom_double_support(r: &biped_lab::two_domain::DoubleSupportEom) -> String {
     let v = |x: &[f64]| {
         x.iter()
             .map(|a| format!("{a:.6}"))

@@ -325,15 +325,15 @@ fn designed_two_domain_gait(
     subject: Subject,
 ) -> (
     Human6,
-    biped_control::human::design::two_domain::TwoDomainGait,
+    biped_control::human::design::two_domain::TwoDomainDesign,
 ) {
     use biped_control::human::design::two_domain::{
-        DoubleSupportSettings, TwoDomainGait, TwoDomainProblem,
+        DoubleSupportSettings, TwoDomainDesign, TwoDomainProblem,
     };
     use biped_control::human::reference::ReferenceSet;
     use biped_control::human::targets::SubjectTargets;
     use std::sync::OnceLock;
-    static AVERAGE: OnceLock<(Human6, TwoDomainGait)> = OnceLock::new();
+    static AVERAGE: OnceLock<(Human6, TwoDomainDesign)> = OnceLock::new();
     assert_eq!(subject, Subject::Average, "the shared design is Average's");
     AVERAGE
         .get_or_init(|| {

@@ -343,7 +343,7 @@ pub fn walk_variable_double_support(
     preset: Preset,
     clock: Option<biped_variability::model::Clock>,
 ) -> Result<VariableWalkReport, LabError> {
-    let gait = crate::double_support::bundled_gait(subject)?;
+    let gait = crate::two_domain::bundled_gait(subject)?;
     let model = crate::variability::with_clock(preset.two_domain_model(version)?, clock, true)?;
     let settings = preset.walk()?.apply(*settings);
     let request = biped_variability::two_domain::TwoDomainWalkSpec::new(&gait, Some(&model), steps)

@@ -415,7 +415,7 @@ pub fn run(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabError> {
 /// preset's two-domain variability model (`Preset::two_domain_model`) and walk settings: each leg's stance runs from its heel strike to
 /// its lift-off in the next step's double support.
 fn run_double_support(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabError> {
-    let gait = crate::double_support::bundled_gait(spec.subject)?;
+    let gait = crate::two_domain::bundled_gait(spec.subject)?;
     let model = match spec.version {
         Version::Periodic => None,
         v => Some(crate::variability::with_clock(
@@ -429,7 +429,7 @@ fn run_double_support(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabErro
 
 /// [`run_double_support`] on a given two-domain gait and variability model (a sweep's point).
 pub fn run_double_support_with(
-    gait: &biped_control::human::two_domain::DoubleSupportGait,
+    gait: &biped_control::human::two_domain::TwoDomainGait,
     model: Option<&VariabilityModel>,
     spec: &HumanLikenessSpec,
 ) -> Result<HumanLikeness, LabError> {

@@ -15,7 +15,6 @@
 pub mod adult;
 pub mod animate;
 pub mod dfa;
-pub mod double_support;
 pub mod eom;
 pub mod error;
 pub mod figure;
@@ -32,6 +31,7 @@ pub mod store;
 pub mod strides;
 pub mod study;
 pub mod sweep;
+pub mod two_domain;
 pub mod variability;
 
 pub use error::LabError;

@@ -47,7 +47,7 @@ pub fn calibration(
         )));
     }
     let f: CommandedSteps = if double_support {
-        (&crate::double_support::bundled_gait(subject)?).into()
+        (&crate::two_domain::bundled_gait(subject)?).into()
     } else {
         (&Gait::bundled(subject)?).into()
     };
@@ -111,7 +111,7 @@ pub fn tuning(
     }
     let trials = if double_support {
         tuning_on(
-            &crate::double_support::bundled_gait(subject)?,
+            &crate::two_domain::bundled_gait(subject)?,
             sims,
             steps,
             seed,

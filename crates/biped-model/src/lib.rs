@@ -11,7 +11,7 @@
 //!
 //! Every model is `D(q) q̈ + C(q, q̇) q̇ + G(q) = Γ` in single support, with the stance contact
 //! (pinned or rolling without slip) eliminated. The equations are emitted by `cargo xtask
-//! codegen` from the model descriptions in `xtask/src/models.rs`, the single source of each
+//! codegen` from the model descriptions in `xtask/src/models/`, the single source of each
 //! model's parameters (their struct — [`Human6Params`], [`CompassParams`], [`RoundfootParams`],
 //! [`ThreelinkParams`] — and their allowed ranges, checked by each model's `new`); one generated
 //! file serves every parameter set. [`ModelName`] and [`AnyModel`] pick a model at run time. Positions are in a

@@ -74,7 +74,7 @@ pub(crate) fn gait<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let s = crate::convert::subject(subject)?;
     if double_support {
-        let f = biped_lab::double_support::show(s, None).map_err(lab_error)?;
+        let f = biped_lab::two_domain::show(s, None).map_err(lab_error)?;
         return to_python(py, &f);
     }
     let r = lab_gait::show(s, None).map_err(lab_error)?;
@@ -125,7 +125,7 @@ fn walk_double_support<'py>(
     let mut traj = Vec::new();
     let r = py
         .detach(|| {
-            biped_lab::double_support::walk(
+            biped_lab::two_domain::walk(
                 s,
                 steps,
                 biped_control::human::walk::WALK_TOLERANCE,
@@ -140,7 +140,7 @@ fn walk_double_support<'py>(
     d.set_item("double_support", true)?;
     d.set_item("steps_requested", steps)?;
     d.set_item("periodic_step", r.periodic_step)?;
-    type Step = biped_lab::double_support::DoubleSupportStep;
+    type Step = biped_lab::two_domain::TwoDomainWalkStep;
     let col = |f: fn(&Step) -> f64| PyArray1::from_iter(py, r.steps.iter().map(f));
     d.set_item("duration", col(|x| x.duration))?;
     d.set_item("double_support_duration", col(|x| x.double_support))?;
@@ -152,7 +152,7 @@ fn walk_double_support<'py>(
         "completed",
         matches!(
             r.outcome,
-            biped_lab::double_support::DoubleSupportOutcome::Completed
+            biped_lab::two_domain::TwoDomainWalkOutcome::Completed
         ),
     )?;
     d.set_item("steps_completed", r.steps.len())?;

@@ -6,7 +6,7 @@
 use crate::generator::{Generator, StartDifference, StepMotion};
 use crate::model::{MAGNITUDE_GROUPS, VariabilityModel};
 use biped_control::human::gait::{COEFFS, Gait, OUTPUTS};
-use biped_control::human::two_domain::DoubleSupportGait;
+use biped_control::human::two_domain::TwoDomainGait;
 use biped_control::hzd::bezier::Bezier;
 use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use nalgebra::SVector;
@@ -58,11 +58,11 @@ impl From<&Gait> for CommandedSteps {
     }
 }
 
-impl From<&DoubleSupportGait> for CommandedSteps {
+impl From<&TwoDomainGait> for CommandedSteps {
     /// A two-domain gait: its single support's curves and duration, on which its walks draw the
     /// generator's terms as a single-support gait's do over the whole step (the double support's
     /// draws are continuous extensions of the same terms, docs/double-support.md).
-    fn from(gait: &DoubleSupportGait) -> Self {
+    fn from(gait: &TwoDomainGait) -> Self {
         CommandedSteps {
             motion: gait.single.motion,
             t_star: gait.step_period - gait.double_support_duration,

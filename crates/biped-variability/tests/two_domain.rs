@@ -15,7 +15,7 @@ use biped_variability::{Preset, VariabilityModel, Version, WalkSettings};
 use nalgebra::SVector;
 use std::cell::RefCell;
 
-fn gait(subject: Subject) -> biped_control::human::two_domain::DoubleSupportGait {
+fn gait(subject: Subject) -> biped_control::human::two_domain::TwoDomainGait {
     TwoDomainGaitFixture::bundled(subject)
         .unwrap()
         .gait()

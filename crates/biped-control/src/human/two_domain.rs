@@ -34,7 +34,7 @@ pub type HumanCycle<'m> =
 
 /// A periodic two-domain gait of the human model.
 #[derive(Clone, Debug)]
-pub struct DoubleSupportGait {
+pub struct TwoDomainGait {
     /// Which subject.
     pub subject: Subject,
     /// The model.
@@ -102,7 +102,7 @@ pub struct CycleStats {
     pub ankle_fit_rms_deg: f64,
 }
 
-impl DoubleSupportGait {
+impl TwoDomainGait {
     /// The double-support controller.
     pub fn double_controller(&self) -> HumanDoubleSupportController<'_> {
         DoubleSupportController::new(&self.model, self.double, self.gains)

@@ -5,7 +5,7 @@ use crate::LabError;
 use crate::figure::{WalkCycles, walk_cycles};
 use crate::limits;
 use biped_control::human::gait::Gait;
-use biped_control::human::two_domain::DoubleSupportGait;
+use biped_control::human::two_domain::TwoDomainGait;
 use biped_control::human::walk::WalkOutcome;
 use biped_model::Subject;
 use biped_variability::two_domain::{TwoDomainWalkSpec, walk_two_domain};
@@ -55,7 +55,7 @@ pub struct StudyInputs {
     pub models: Vec<(Version, VariabilityModel)>,
     /// The two-domain gait of each subject, for a study with a finite double support
     /// ([`StudySpec::double_support`]; empty otherwise).
-    pub two_domain: Vec<(Subject, DoubleSupportGait)>,
+    pub two_domain: Vec<(Subject, TwoDomainGait)>,
 }
 
 impl StudyInputs {
@@ -83,7 +83,7 @@ impl StudyInputs {
         let mut two_domain = Vec::new();
         if spec.double_support {
             for &s in &spec.subjects {
-                two_domain.push((s, crate::double_support::bundled_gait(s)?));
+                two_domain.push((s, crate::two_domain::bundled_gait(s)?));
             }
         }
         Ok(StudyInputs {

@@ -310,7 +310,7 @@ pub fn table3(spec: &StudySpec, lines: &[WalkLine]) -> Result<Vec<Table3Row>, La
     for &subject in &spec.subjects {
         // The periodic gait walked: the two-domain one with a finite double support.
         let (periodic_speed, periodic_stride) = if spec.double_support {
-            let f = crate::double_support::show(subject, None)?;
+            let f = crate::two_domain::show(subject, None)?;
             (f.speed, f.stride_period)
         } else {
             let f = spec.preset.gait_fixture(subject)?;

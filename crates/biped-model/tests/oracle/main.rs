@@ -5,7 +5,7 @@
 //!
 //! * each model's bodies (centre-of-mass positions and orientations), its hip, swing-foot and
 //!   stance-base points are written by hand from the models' verbal definitions (docs/model.md and
-//!   the model notes below), NOT from `xtask/src/models.rs`, as plain Rust generic over a scalar;
+//!   the model notes below), NOT from `xtask/src/models/`, as plain Rust generic over a scalar;
 //! * every derivative comes from forward-mode hyper-dual numbers, which give exact first and mixed
 //!   second derivatives (no step size, no truncation error), so the oracle is accurate to
 //!   rounding and a tight tolerance is meaningful;

@@ -5,7 +5,7 @@
 use super::double_support_terms::{DoubleSupportTerms, VariableDoubleSupport};
 use crate::generator::{Generator, StepDraw, StepMotion};
 use crate::walk::start_difference_on;
-use biped_control::human::two_domain::DoubleSupportGait;
+use biped_control::human::two_domain::TwoDomainGait;
 use biped_control::hzd::controller::{Controller, SingularDecoupling};
 use biped_control::hzd::motion::CommandedMotion;
 use biped_hybrid::{ClosedLoop, StepOptions, WalkingDomain, walking_step};
@@ -197,7 +197,7 @@ impl<'m, 'r, 'v> DrawingSingleSupport<'m, 'r, 'v> {
 /// The designed gait's own ground-force difference at its lift-off, single support's closed
 /// loop less the double support's (the periodic step's lift-off state, `opts` as the walk's);
 /// zero if the periodic step does not lift off (every designed gait does).
-pub fn designed_lift_off_gap(gait: &DoubleSupportGait, opts: &StepOptions) -> Vector2<f64> {
+pub fn designed_lift_off_gap(gait: &TwoDomainGait, opts: &StepOptions) -> Vector2<f64> {
     let mut cycle = gait.cycle(*opts);
     let stepped = walking_step::<_, _, 6, 8, 12>(
         &gait.model,

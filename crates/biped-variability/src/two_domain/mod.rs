@@ -33,7 +33,7 @@ use crate::generator::{Generator, StepDraw, StepMotion};
 use crate::model::{Clock, VariabilityModel};
 use crate::walk::{WalkResult, WalkSettings, WalkSpec, Walkable};
 use crate::walk_loop::{StepMeasures, walk_steps};
-use biped_control::human::two_domain::DoubleSupportGait;
+use biped_control::human::two_domain::TwoDomainGait;
 use biped_control::human::walk::{HIP_HEIGHT_FRACTION, StepRecord};
 use biped_control::hzd::controller::{Actuators, Controller};
 use biped_control::hzd::motion::MeanMotion;
@@ -48,12 +48,12 @@ use std::cell::{Cell, RefCell};
 /// One walk with a finite double support: a [`WalkSpec`] of a two-domain gait (the reference
 /// path of its settings does not apply: single support uses the controller's joint solve; the
 /// recorded trajectories carry both feet's ground reactions).
-pub type TwoDomainWalkSpec<'a> = WalkSpec<'a, DoubleSupportGait>;
+pub type TwoDomainWalkSpec<'a> = WalkSpec<'a, TwoDomainGait>;
 
 /// The step options of a two-domain gait's walks: the tolerance, the hip-height limit (a
 /// fraction of the periodic step's lowest hip, as for single-support gaits) and the step's
 /// duration limit of `settings`, the contact checks as they say.
-pub fn two_domain_options(gait: &DoubleSupportGait, settings: &WalkSettings) -> StepOptions {
+pub fn two_domain_options(gait: &TwoDomainGait, settings: &WalkSettings) -> StepOptions {
     let mut opts = StepOptions::default();
     opts.integrator.rtol = settings.tolerance;
     opts.integrator.atol = settings.tolerance;
@@ -152,7 +152,7 @@ pub fn walk_two_domain(spec: &TwoDomainWalkSpec<'_>) -> WalkResult {
     }
 }
 
-impl Walkable for DoubleSupportGait {
+impl Walkable for TwoDomainGait {
     fn walk(spec: &WalkSpec<'_, Self>) -> WalkResult {
         walk_two_domain(spec)
     }

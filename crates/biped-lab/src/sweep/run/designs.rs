@@ -13,7 +13,7 @@ use biped_control::human::design_settings::DesignSettings;
 use biped_control::human::fixture::FixtureError;
 use biped_control::human::fixture::GaitFixture;
 use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
-use biped_control::human::two_domain::DoubleSupportGait;
+use biped_control::human::two_domain::TwoDomainGait;
 use biped_model::Subject;
 use biped_variability::Version;
 use std::path::Path;
@@ -37,8 +37,7 @@ pub(super) enum GaitSourceError {
 pub(super) type DesignedGait = Result<GaitFixture, GaitSourceError>;
 
 /// A point's two-domain gait (its file and its gait), or why there is none.
-pub(super) type TwoDomainDesign =
-    Result<(TwoDomainGaitFixture, DoubleSupportGait), GaitSourceError>;
+pub(super) type TwoDomainDesign = Result<(TwoDomainGaitFixture, TwoDomainGait), GaitSourceError>;
 
 /// The two-domain gait of `subject` for a point's double support: the bundled one, or designed
 /// with its design settings (cached under `cache/double_support-<hash>/` when a cache is

@@ -14,7 +14,7 @@ use crate::sweep::config::{Point, SweepConfig};
 use crate::sweep::record::{Cell, DesignOutcome, PointRecord, SubjectMeasures, failure_kind};
 use biped_control::human::gait::Gait;
 use biped_control::human::targets::HumanReference;
-use biped_control::human::two_domain::DoubleSupportGait;
+use biped_control::human::two_domain::TwoDomainGait;
 use biped_model::Subject;
 use biped_variability::Version;
 use rayon::prelude::*;
@@ -72,7 +72,7 @@ pub fn run_point(
         record.seal(config);
         return Ok(record);
     }
-    let two_domain: Vec<(Subject, DoubleSupportGait)> = two_domain
+    let two_domain: Vec<(Subject, TwoDomainGait)> = two_domain
         .into_iter()
         .map(|(s, r)| (s, r.expect("checked above").1))
         .collect();

@@ -77,7 +77,7 @@ pub struct TwoDomainSample {
 
 /// A periodic two-domain gait.
 #[derive(Clone, Debug)]
-pub struct TwoDomainGait {
+pub struct TwoDomainDesign {
     /// Single support's shape: θ⁺ is the lift-off's hip progression.
     pub single: HumanShape,
     /// Double support's motion.
@@ -110,7 +110,7 @@ pub struct TwoDomainGait {
     pub samples: Vec<TwoDomainSample>,
 }
 
-impl TwoDomainGait {
+impl TwoDomainDesign {
     /// Step period \[s\].
     pub fn step_period(&self) -> f64 {
         self.double_support_duration + self.single_support_duration
@@ -164,7 +164,7 @@ pub fn design_two_domain(
     use crate::human::fixture::two_domain::{
         DOMAINS, DoubleSupportFile, SingleSupportFile, TwoDomainGaitFixture,
     };
-    use crate::human::two_domain::DoubleSupportGait;
+    use crate::human::two_domain::TwoDomainGait;
     use biped_hybrid::WalkingDomain;
     use biped_hybrid::periodic::fixed_point;
     use biped_hybrid::walking_step;
@@ -180,7 +180,7 @@ pub fn design_two_domain(
                 subject: name,
                 source,
             })?;
-    let mut gait = DoubleSupportGait {
+    let mut gait = TwoDomainGait {
         subject,
         model: model.clone(),
         single: designed.single,
@@ -307,7 +307,7 @@ pub fn two_domain_design_settings() -> DesignSettings {
     }
 }
 
-/// The statistics of a sampled cycle (equal times over one step, [`DoubleSupportGait::sample_cycle`])
+/// The statistics of a sampled cycle (equal times over one step, [`TwoDomainGait::sample_cycle`])
 /// against the reference curves `reference` of class `class`.
 pub fn cycle_stats(
     model: &Human6,

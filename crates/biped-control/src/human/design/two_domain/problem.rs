@@ -226,7 +226,7 @@ impl<'a> TwoDomainProblem<'a> {
     }
 
     /// The gait of variables `x`.
-    pub fn evaluate(&self, x: &DVector<f64>) -> Result<TwoDomainGait, TwoDomainError> {
+    pub fn evaluate(&self, x: &DVector<f64>) -> Result<TwoDomainDesign, TwoDomainError> {
         let model = self.model;
         let span_ds = x[V_SPAN];
         let v_lo = x[V_SPEED];
@@ -354,7 +354,7 @@ impl<'a> TwoDomainProblem<'a> {
             .map_err(|_| TwoDomainError::Infeasible("heel strike"))?;
         let period = t_ds + step.duration;
         let advance = model.swing_foot_bottom(&q_minus).x - model.stance_base(&q_plus).x;
-        Ok(TwoDomainGait {
+        Ok(TwoDomainDesign {
             single,
             double,
             q_plus,
@@ -496,7 +496,7 @@ impl<'a> TwoDomainProblem<'a> {
     pub fn solve(
         &self,
         observe: &mut dyn FnMut(usize, f64),
-    ) -> Result<(TwoDomainGait, DVector<f64>, f64), TwoDomainError> {
+    ) -> Result<(TwoDomainDesign, DVector<f64>, f64), TwoDomainError> {
         let mut x = self.initial();
         self.evaluate(&x)?;
         // Continuation in the double support's length: from the short initial one to the

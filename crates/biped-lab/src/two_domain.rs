@@ -11,7 +11,7 @@ use biped_control::human::design::two_domain::{
 };
 use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
 use biped_control::human::reference::{DORSCHKY_P01_CSV, MeanSdTable, WINTER_CSV};
-use biped_control::human::two_domain::{CycleSample, DoubleSupportGait};
+use biped_control::human::two_domain::{CycleSample, TwoDomainGait};
 use biped_control::human::walk::FallDirection;
 use biped_hybrid::{FailureKind, StepOptions};
 use biped_model::{AnyModel, Model, Subject};
@@ -58,7 +58,7 @@ pub fn design(
 }
 
 /// The bundled two-domain gait of `subject` (`fixtures/gaits/double_support/`), ready to walk.
-pub fn bundled_gait(subject: Subject) -> Result<DoubleSupportGait, LabError> {
+pub fn bundled_gait(subject: Subject) -> Result<TwoDomainGait, LabError> {
     Ok(TwoDomainGaitFixture::bundled(subject)?.gait()?)
 }
 
@@ -72,7 +72,7 @@ pub fn show(subject: Subject, dir: Option<&Path>) -> Result<TwoDomainGaitFixture
 
 /// One step of a two-domain walk.
 #[derive(Clone, Debug, Serialize)]
-pub struct DoubleSupportStep {
+pub struct TwoDomainWalkStep {
     /// Step duration, heel strike to heel strike \[s\].
     pub duration: f64,
     /// Its double support \[s\].
@@ -88,7 +88,7 @@ pub struct DoubleSupportStep {
 /// How a two-domain walk ended.
 #[derive(Clone, Debug, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum DoubleSupportOutcome {
+pub enum TwoDomainWalkOutcome {
     /// Every requested step.
     Completed,
     /// A step failed.
@@ -106,7 +106,7 @@ pub enum DoubleSupportOutcome {
 
 /// A periodic walk of a two-domain gait (`biped walk --double-support`).
 #[derive(Clone, Debug, Serialize)]
-pub struct DoubleSupportWalk {
+pub struct TwoDomainWalkReport {
     /// Subject.
     pub subject: Subject,
     /// The gait's periodic step \[s\].
@@ -114,9 +114,9 @@ pub struct DoubleSupportWalk {
     /// Steps asked for.
     pub steps_requested: usize,
     /// The steps.
-    pub steps: Vec<DoubleSupportStep>,
+    pub steps: Vec<TwoDomainWalkStep>,
     /// How it ended.
-    pub outcome: DoubleSupportOutcome,
+    pub outcome: TwoDomainWalkOutcome,
 }
 
 /// Walk the periodic two-domain gait of `subject` for `steps` steps at integration tolerance
@@ -127,7 +127,7 @@ pub fn walk(
     tolerance: f64,
     dir: Option<&Path>,
     trajectories: Option<&mut Vec<Vec<CycleSample>>>,
-) -> Result<DoubleSupportWalk, LabError> {
+) -> Result<TwoDomainWalkReport, LabError> {
     let file = show(subject, dir)?;
     let gait = file.gait()?;
     let mut opts = StepOptions::default();
@@ -144,7 +144,7 @@ pub fn walk(
     let records = walked
         .steps
         .iter()
-        .map(|s| DoubleSupportStep {
+        .map(|s| TwoDomainWalkStep {
             duration: s.duration(),
             double_support: s.double_support_duration,
             single_support: s.single_support_duration,
@@ -153,15 +153,15 @@ pub fn walk(
         })
         .collect::<Vec<_>>();
     let outcome = match walked.failure {
-        None => DoubleSupportOutcome::Completed,
-        Some(f) => DoubleSupportOutcome::Fell {
+        None => TwoDomainWalkOutcome::Completed,
+        Some(f) => TwoDomainWalkOutcome::Fell {
             step: records.len(),
             failure: f.kind(),
             direction: FallDirection::of(f.kind()),
             reason: f.to_string(),
         },
     };
-    Ok(DoubleSupportWalk {
+    Ok(TwoDomainWalkReport {
         subject,
         periodic_step: file.step_period,
         steps_requested: steps,
