@@ -11,11 +11,15 @@
 //! * [`ode`]: ordinary differential equations with exact solutions or invariants (the harmonic
 //!   oscillator, a projectile, the Kepler problem) and the simplest walking model of Garcia et
 //!   al. (1998) with its heelstrike guard;
+//! * [`invariance`]: the hybrid-invariance properties (single support, the variability, the
+//!   two-domain cycle) as functions a test calls on its own case, with proptest strategies
+//!   for the human model's;
 //! * [`cli`]: running the `biped` program in a test (its output, its JSON, a refusal, a fresh
 //!   folder), for the one CLI test binary of `biped-lab`.
 
 pub mod cli;
 pub mod cycles;
 pub mod gaits;
+pub mod invariance;
 pub mod ode;
 pub mod walkers;
