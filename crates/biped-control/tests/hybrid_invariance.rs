@@ -65,29 +65,31 @@ fn built(
 }
 
 /// Run `property` on every case with `completion`; the largest error measured and how many
-/// cases it applied to.
+/// cases it applied to (the error is proptest's, with the shrunk case, boxed: it is large).
 fn run_property(
     completion: Completion,
     property: impl Fn(&SurfaceCase<'_, Human6, 6, 5, 6>) -> Result<Checked, InvarianceViolation>,
-) -> Result<(f64, u32), TestError<(&'static Gait, SingleSupportDraw)>> {
+) -> Result<(f64, u32), Box<TestError<(&'static Gait, SingleSupportDraw)>>> {
     let worst = Cell::new(0.0_f64);
     let applied = Cell::new(0_u32);
     let actuators = Actuators::human6();
-    runner().run(&cases(), |(g, d)| {
-        let (model, shape) = built(g, &d, completion)?;
-        let case = SurfaceCase {
-            model: &model,
-            actuators: &actuators,
-            shape,
-            guess: g.q_minus(),
-            ds_minus: d.ds_minus,
-        };
-        if let Some(e) = property(&case).map_err(fail)?.error() {
-            worst.set(worst.get().max(e));
-            applied.set(applied.get() + 1);
-        }
-        Ok(())
-    })?;
+    runner()
+        .run(&cases(), |(g, d)| {
+            let (model, shape) = built(g, &d, completion)?;
+            let case = SurfaceCase {
+                model: &model,
+                actuators: &actuators,
+                shape,
+                guess: g.q_minus(),
+                ds_minus: d.ds_minus,
+            };
+            if let Some(e) = property(&case).map_err(fail)?.error() {
+                worst.set(worst.get().max(e));
+                applied.set(applied.get() + 1);
+            }
+            Ok(())
+        })
+        .map_err(Box::new)?;
     Ok((worst.get(), applied.get()))
 }
 
@@ -134,7 +136,12 @@ fn completion_with_the_wrong_phase_rate(
 /// reproduces the pre-impact state.
 #[test]
 fn a_broken_invariance_condition_fails_with_a_shrunk_pasteable_case() {
-    match run_property(completion_with_the_wrong_phase_rate, impact_lands_on_the_surface) {
+    match run_property(
+        completion_with_the_wrong_phase_rate,
+        impact_lands_on_the_surface,
+    )
+    .map_err(|e| *e)
+    {
         Err(TestError::Fail(reason, (g, d))) => {
             let message = reason.message();
             assert!(

@@ -21,10 +21,14 @@ pub mod two_domain;
 pub mod variability;
 pub mod violation;
 
-pub use surface::{SurfaceCase, impact_lands_on_the_surface, restricted_fixed_point_is_the_full_orders};
+pub use surface::{
+    SurfaceCase, impact_lands_on_the_surface, restricted_fixed_point_is_the_full_orders,
+};
 pub use two_domain::{
     TwoDomainCase, double_support_starts_on_the_heel_strike, single_support_continues_at_lift_off,
     zero_length_double_support_is_the_classical_impact,
 };
-pub use variability::{VariabilityCase, every_step_starts_on_the_state, start_error_within_the_blend};
+pub use variability::{
+    VariabilityCase, every_step_starts_on_the_state, start_error_within_the_blend,
+};
 pub use violation::{Checked, CliModel, InvarianceViolation};

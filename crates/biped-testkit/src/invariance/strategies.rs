@@ -71,8 +71,12 @@ pub fn single_support_draw(gait: &Gait) -> impl Strategy<Value = SingleSupportDr
 
 /// A completion: a shape with α₂…α₅ and θ⁻ set gives the completed shape (α₀, α₁, θ⁺).
 /// [`biped_control::hzd::zero_dynamics::complete`] is the shipped one; a test may pass its own.
-pub type Completion =
-    fn(&Human6, &Actuators<6, 5, 5>, &HumanShape, &SVector<f64, 6>) -> Result<HumanShape, GaitError>;
+pub type Completion = fn(
+    &Human6,
+    &Actuators<6, 5, 5>,
+    &HumanShape,
+    &SVector<f64, 6>,
+) -> Result<HumanShape, GaitError>;
 
 /// The shipped completion as a [`Completion`].
 pub fn shipped_completion(

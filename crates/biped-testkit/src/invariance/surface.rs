@@ -24,11 +24,10 @@ pub const RATE_TOLERANCE: f64 = 1e-9;
 /// The phase s⁺ of the post-impact state: θ⁺ is θ(S q⁻) by construction, so s⁺ = 0 to rounding.
 pub const PHASE_TOLERANCE: f64 = 1e-9;
 /// The full-order Poincaré map at the restricted map's fixed point, `‖P(x*) − x*‖∞` (state
-/// units: rad and rad/s). Its sources are the zero dynamics' RK4 over 200 steps
-/// (`ZERO_DYNAMICS_STEPS`: z(s) to about 1e-9 relative, so q̇⁺ to a few 1e-9 rad/s) and the
-/// full model's integration ([`FULL_ORDER_TOLERANCE`]: its touchdown located to 1e-13, the
-/// state to ~1e-9); the worst of 255 random gaits with an orbit measured 1.8e-8. 1e-6 leaves a margin of 50
-/// and still catches an α₁ off by 1e-4 relative (the negative test: 1e-3).
+/// units: rad and rad/s). What is left is the zero dynamics' own error (RK4 over
+/// `ZERO_DYNAMICS_STEPS` = 200 steps in s) and the full model's integration
+/// ([`FULL_ORDER_TOLERANCE`]); the worst of 255 random gaits with an orbit measured 1.8e-8, and
+/// 1e-6 leaves a margin of 50.
 pub const FIXED_POINT_TOLERANCE: f64 = 1e-6;
 /// Integration tolerance (relative and absolute) of the full-order step.
 pub const FULL_ORDER_TOLERANCE: f64 = 1e-11;
@@ -69,7 +68,11 @@ impl<M, const N: usize, const NU: usize, const K: usize> SurfaceCase<'_, M, N, N
         )
     }
 
-    fn unevaluable(&self, property: &'static str, reason: impl Into<String>) -> InvarianceViolation {
+    fn unevaluable(
+        &self,
+        property: &'static str,
+        reason: impl Into<String>,
+    ) -> InvarianceViolation {
         InvarianceViolation::Unevaluable {
             property,
             reason: reason.into(),
@@ -77,7 +80,6 @@ impl<M, const N: usize, const NU: usize, const K: usize> SurfaceCase<'_, M, N, N
             reproduce: Vec::new(),
         }
     }
-
 }
 
 /// The surface's pre-impact state for ṡ⁻: q⁻ from α₅ with the swing foot on the ground
@@ -138,8 +140,16 @@ pub fn impact_lands_on_the_surface<
             reproduce,
         }
     };
-    let a = within(y.amax(), OUTPUT_TOLERANCE, exceeded("max |y| after the impact"))?;
-    let b = within(dy.amax(), RATE_TOLERANCE, exceeded("max |dy/dt| after the impact"))?;
+    let a = within(
+        y.amax(),
+        OUTPUT_TOLERANCE,
+        exceeded("max |y| after the impact"),
+    )?;
+    let b = within(
+        dy.amax(),
+        RATE_TOLERANCE,
+        exceeded("max |dy/dt| after the impact"),
+    )?;
     let c = within(s_plus.abs(), PHASE_TOLERANCE, exceeded("|s+|"))?;
     let worst = [a, b, c]
         .iter()
@@ -179,7 +189,9 @@ pub fn restricted_fixed_point_is_the_full_orders<
     let imp = biped_hybrid::impact(case.model, &q_minus, &dq_minus_unit)
         .map_err(|e| case.unevaluable(PROPERTY, format!("impact: {e}")))?;
     let phase = case.shape.phase();
-    let pk = phase.variable.kinematics(case.model, &imp.q_plus, &imp.dq_plus);
+    let pk = phase
+        .variable
+        .kinematics(case.model, &imp.q_plus, &imp.dq_plus);
     let delta = phase.scale() * (pk.gradient * imp.dq_plus)[0];
     let map = zero_dynamics_of_completed(case.model, case.actuators, &case.shape, &imp.q_plus)
         .map_err(|e| case.unevaluable(PROPERTY, format!("zero dynamics: {e}")))?;
@@ -204,7 +216,11 @@ pub fn restricted_fixed_point_is_the_full_orders<
     full.check_impact = false;
     let reproduce = vec![
         eom_command(case.model, &imp.q_plus, &dq_star),
-        impact_command(case.model, &q_minus, &(dq_minus_unit * (z_star.sqrt() / delta))),
+        impact_command(
+            case.model,
+            &q_minus,
+            &(dq_minus_unit * (z_star.sqrt() / delta)),
+        ),
     ];
     let s = step::<M, _, N, NE, D>(case.model, &mut controller, &imp.q_plus, &dq_star, &full)
         .map_err(|f| InvarianceViolation::Unevaluable {

@@ -118,7 +118,9 @@ pub fn double_support_starts_on_the_heel_strike(
     const PROPERTY: &str = "double support's curves start on the post-impact state";
     let ((q, dq), kept) = case.heel_strike(PROPERTY, None)?;
     if !kept {
-        return Ok(Checked::NotApplicable("the heel strike lifted the trailing foot"));
+        return Ok(Checked::NotApplicable(
+            "the heel strike lifted the trailing foot",
+        ));
     }
     let g = case.gait;
     let generator = RefCell::new(Generator::new(case.variability, 1.0, case.seed, 0));
@@ -142,8 +144,16 @@ pub fn double_support_starts_on_the_heel_strike(
             ],
         }
     };
-    within(y.amax(), CURVE_START_TOLERANCE, exceeded("max |y| of the joint outputs"))?;
-    within(dy.amax(), CURVE_RATE_TOLERANCE, exceeded("max |dy/dt| of the joint outputs"))?;
+    within(
+        y.amax(),
+        CURVE_START_TOLERANCE,
+        exceeded("max |y| of the joint outputs"),
+    )?;
+    within(
+        dy.amax(),
+        CURVE_RATE_TOLERANCE,
+        exceeded("max |dy/dt| of the joint outputs"),
+    )?;
     Ok(Checked::Held {
         error: y.amax().max(dy.amax()),
         tolerance: CURVE_START_TOLERANCE.max(CURVE_RATE_TOLERANCE),
@@ -228,8 +238,16 @@ pub fn single_support_continues_at_lift_off(
             reproduce,
         }
     };
-    within(y.amax(), CURVE_START_TOLERANCE, exceeded("max |y| after lift-off"))?;
-    within(dy.amax(), CURVE_RATE_TOLERANCE, exceeded("max |dy/dt| after lift-off"))?;
+    within(
+        y.amax(),
+        CURVE_START_TOLERANCE,
+        exceeded("max |y| after lift-off"),
+    )?;
+    within(
+        dy.amax(),
+        CURVE_RATE_TOLERANCE,
+        exceeded("max |dy/dt| after lift-off"),
+    )?;
     Ok(Checked::Held {
         error: y.amax().max(dy.amax()),
         tolerance: CURVE_START_TOLERANCE.max(CURVE_RATE_TOLERANCE),

@@ -112,7 +112,11 @@ pub fn every_step_starts_on_the_state(
                 reproduce: case.reproduce(k),
             }
         };
-        within(start.y.amax(), START_TOLERANCE, exceeded("max |y| at the step's start"))?;
+        within(
+            start.y.amax(),
+            START_TOLERANCE,
+            exceeded("max |y| at the step's start"),
+        )?;
         within(
             start.dy.amax(),
             START_RATE_TOLERANCE,
@@ -164,11 +168,21 @@ pub fn start_error_within_the_blend(
             for position in [true, false] {
                 let (c1, r, w, invariant) = if position {
                     let c1 = f.a[0];
-                    (c1, random.draw.fourier[j].a[0], jv.blend_a.invariance, c1 + start.y[j])
+                    (
+                        c1,
+                        random.draw.fourier[j].a[0],
+                        jv.blend_a.invariance,
+                        c1 + start.y[j],
+                    )
                 } else {
                     let c1 = f.b[0];
                     let slope = start.dy[j] / start.ds;
-                    (c1, random.draw.fourier[j].b[0], jv.blend_b.invariance, c1 + slope / wt)
+                    (
+                        c1,
+                        random.draw.fourier[j].b[0],
+                        jv.blend_b.invariance,
+                        c1 + slope / wt,
+                    )
                 };
                 let hip = if position {
                     start.draw.fourier[0].a[0]

@@ -26,7 +26,12 @@ macro_rules! cli_model {
         }
     )*};
 }
-cli_model!((Human6, 6, 8), (Compass, 2, 4), (RoundFoot, 2, 4), (ThreeLink, 3, 5));
+cli_model!(
+    (Human6, 6, 8),
+    (Compass, 2, 4),
+    (RoundFoot, 2, 4),
+    (ThreeLink, 3, 5)
+);
 
 /// The numbers of `v`, comma-separated, each in the shortest form that reads back to the same
 /// `f64` (so a pasted command is the case to the bit).
