@@ -109,7 +109,7 @@ pub fn drawn_shape(
     completion(model, &actuators, &shape, &q_minus)
 }
 
-/// States (q, q̇) around `(q, dq)`: each coordinate within ±`dq_span` rad, each rate within
+/// States (q, q̇) around `(q, dq)`: each coordinate within ±`q_span` rad, each rate within
 /// ±`rate_span` rad/s.
 pub fn state_near(
     q: SVector<f64, 6>,
