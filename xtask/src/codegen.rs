@@ -1,11 +1,12 @@
 //! `cargo xtask codegen`: derive every model and write `crates/biped-model/src/generated/`.
 
-use crate::emit::{self, Output};
+use crate::emit::{self, JointTrig, Output};
 use crate::glue;
 use crate::mechanics::{self, Derived};
 use crate::models;
 use crate::spec::ModelSpec;
 use crate::sym::{Arena, Id};
+use std::collections::BTreeSet;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -79,6 +80,27 @@ fn derive_model(a: &mut Arena, spec: &ModelSpec) -> Derived {
     d
 }
 
+/// A function computing its own joints' sines and cosines (those its `_with` form reads,
+/// `joints`) and calling its `_with` form: the simple form, for a caller that evaluates one
+/// function at a state.
+fn trig_wrapper(
+    name: &str,
+    params: &str,
+    leading_args: &str,
+    trailing_args: &str,
+    ret: &str,
+    joints: &BTreeSet<usize>,
+) -> String {
+    let list = joints
+        .iter()
+        .map(|i| i.to_string())
+        .collect::<Vec<_>>()
+        .join(", ");
+    format!(
+        "#[inline]\npub fn {name}({params}) -> {ret} {{\n    {name}_with({leading_args}, &JointTrig::of_joints(q, &[{list}]), {trailing_args})\n}}\n\n/// [`{name}`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the\n/// form for a caller that evaluates several functions at one state.\n"
+    )
+}
+
 fn generate_model(spec: &ModelSpec) -> String {
     let mut a = Arena::new();
     let d = derive_model(&mut a, spec);
@@ -91,7 +113,7 @@ fn generate_model(spec: &ModelSpec) -> String {
         let _ = writeln!(s, "//! * `q[{i}]` ({name}): {}", doc_escape(doc));
     }
     s.push_str("//!\n//! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point\n//! (point foot: the contact; round foot: the centre of curvature) for the impact map.\n\n");
-    s.push_str("use crate::params::{ParamError, ParamSpec, Range, check_specs};\nuse nalgebra::{SMatrix, SVector, Vector2};\n\n");
+    s.push_str("use crate::JointTrig;\nuse crate::params::{ParamError, ParamSpec, Range, check_specs};\nuse nalgebra::{SMatrix, SVector, Vector2};\n\n");
     let _ = writeln!(
         s,
         "/// Number of generalised coordinates.\npub const DOF: usize = {n};"
@@ -201,13 +223,6 @@ fn generate_model(spec: &ModelSpec) -> String {
         s,
         "/// Mass matrix D(q) and bias h(q, q̇) = C(q, q̇) q̇ + G(q), computed together (the hot path)."
     );
-    let _ = writeln!(
-        s,
-        "pub fn dynamics(p: &Params, k: &Constants, q: &{qv}, dq: &{qv}) -> ({}, {qv}) {{",
-        mat(n, n)
-    );
-    let _ = writeln!(s, "    let mut d = {};", zeros(n, n));
-    let _ = writeln!(s, "    let mut h = {};", zeros(n, 1));
     let mut outs = matrix_outputs(&d.mass_matrix, "d", true);
     for i in 0..n {
         let bias = a.add(d.coriolis_times_dq[i], d.gravity[i]);
@@ -217,7 +232,27 @@ fn generate_model(spec: &ModelSpec) -> String {
         });
     }
     let mut table = emit::ConstTable::default();
-    s.push_str(&emit::factored_body(&a, &outs, "    ", &mut table));
+    let mut joints = BTreeSet::new();
+    let body = emit::factored_body(
+        &a,
+        &outs,
+        "    ",
+        &mut table,
+        JointTrig::Shared(&mut joints),
+    );
+    let ret = format!("({}, {qv})", mat(n, n));
+    s.push_str(&trig_wrapper(
+        "dynamics",
+        &format!("p: &Params, k: &Constants, q: &{qv}, dq: &{qv}"),
+        "p, k",
+        "q, dq",
+        &ret,
+        &joints,
+    ));
+    let _ = writeln!(s, "pub fn dynamics_with(p: &Params, k: &Constants, t: &JointTrig<{n}>, q: &{qv}, dq: &{qv}) -> {ret} {{");
+    let _ = writeln!(s, "    let mut d = {};", zeros(n, n));
+    let _ = writeln!(s, "    let mut h = {};", zeros(n, 1));
+    s.push_str(&body);
     s.push_str(&mirror(n, "d"));
     s.push_str("    (d, h)\n}\n\n");
 
@@ -267,25 +302,35 @@ fn generate_model(spec: &ModelSpec) -> String {
         s,
         "/// Row 0 of D(q) and of the bias C(q, q̇) q̇ + G(q), and the hip's position, Jacobian and\n/// J̇q̇, computed together: all the closed loop's q̈ needs when q\\[0\\] is unactuated and the\n/// phase variable is the hip's progression. Each value equals that of [`dynamics`] and\n/// [`hip_kinematics`] to the bit."
     );
-    let _ = writeln!(
-        s,
-        "#[inline]\npub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &{qv}, dq: &{qv}) -> ({}, f64, Vector2<f64>, {}, Vector2<f64>) {{",
-        mat(1, n),
-        mat(2, n)
-    );
-    let _ = writeln!(s, "    let mut d = {};", zeros(1, n));
-    let _ = writeln!(s, "    let mut h = {};", zeros(1, 1));
-    s.push_str("    let mut r = Vector2::zeros();\n");
-    let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
-    s.push_str("    let mut b = Vector2::zeros();\n");
-    s.push_str(&emit::subset_and_plain_body(
+    let mut joints = BTreeSet::new();
+    let body = emit::subset_and_plain_body(
         &a,
         &outs,
         &keep,
         &[&plain],
         "    ",
         &mut table,
+        JointTrig::Shared(&mut joints),
+    );
+    let ret = format!("({}, f64, Vector2<f64>, {}, Vector2<f64>)", mat(1, n), mat(2, n));
+    s.push_str(&trig_wrapper(
+        "unactuated_row_and_hip",
+        &format!("p: &Params, k: &Constants, q: &{qv}, dq: &{qv}"),
+        "p, k",
+        "q, dq",
+        &ret,
+        &joints,
     ));
+    let _ = writeln!(
+        s,
+        "#[inline]\npub fn unactuated_row_and_hip_with(p: &Params, k: &Constants, t: &JointTrig<{n}>, q: &{qv}, dq: &{qv}) -> {ret} {{"
+    );
+    let _ = writeln!(s, "    let mut d = {};", zeros(1, n));
+    let _ = writeln!(s, "    let mut h = {};", zeros(1, 1));
+    s.push_str("    let mut r = Vector2::zeros();\n");
+    let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
+    s.push_str("    let mut b = Vector2::zeros();\n");
+    s.push_str(&body);
     s.push_str("    (d, h[0], r, j, b)\n}\n\n");
 
     // The touchdown events' kinematics at every sample point: the swing point and the hip.
@@ -333,22 +378,33 @@ fn generate_model(spec: &ModelSpec) -> String {
         "/// The hip's position and Jacobian and [`{}`], computed together (the touchdown events'\n/// sample points). Each value equals that of the separate functions to the bit.",
         swing.name
     );
-    let _ = writeln!(
-        s,
-        "#[inline]\npub fn hip_and_swing(p: &Params, k: &Constants, q: &{qv}) -> (Vector2<f64>, {}, Vector2<f64>) {{",
-        mat(2, n)
-    );
-    s.push_str("    let mut r = Vector2::zeros();\n");
-    let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
-    s.push_str("    let mut w = Vector2::zeros();\n");
-    s.push_str(&emit::subset_and_plain_body(
+    let mut joints = BTreeSet::new();
+    let body = emit::subset_and_plain_body(
         &a,
         &[],
         &[],
         &[&hip_position, &hip_jacobian, &swing_position],
         "    ",
         &mut table,
+        JointTrig::Shared(&mut joints),
+    );
+    let ret = format!("(Vector2<f64>, {}, Vector2<f64>)", mat(2, n));
+    s.push_str(&trig_wrapper(
+        "hip_and_swing",
+        &format!("p: &Params, k: &Constants, q: &{qv}"),
+        "p, k",
+        "q",
+        &ret,
+        &joints,
     ));
+    let _ = writeln!(
+        s,
+        "#[inline]\npub fn hip_and_swing_with(p: &Params, k: &Constants, t: &JointTrig<{n}>, q: &{qv}) -> {ret} {{"
+    );
+    s.push_str("    let mut r = Vector2::zeros();\n");
+    let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
+    s.push_str("    let mut w = Vector2::zeros();\n");
+    s.push_str(&body);
     s.push_str("    (r, j, w)\n}\n\n");
 
     // The ground reaction at every accepted step's end: the mass moment's Jacobian and J̇q̇.
@@ -375,22 +431,97 @@ fn generate_model(spec: &ModelSpec) -> String {
         s,
         "/// [`mass_moment_jacobian`] and [`mass_moment_jdot_qdot`] computed together (the ground\n/// reaction). Each value equals that of the separate functions to the bit."
     );
-    let _ = writeln!(
-        s,
-        "#[inline]\npub fn mass_moment_rate(p: &Params, k: &Constants, q: &{qv}, dq: &{qv}) -> ({}, Vector2<f64>) {{",
-        mat(2, n)
-    );
-    let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
-    s.push_str("    let mut b = Vector2::zeros();\n");
-    s.push_str(&emit::subset_and_plain_body(
+    let mut joints = BTreeSet::new();
+    let body = emit::subset_and_plain_body(
         &a,
         &[],
         &[],
         &[&moment_jacobian, &moment_rate],
         "    ",
         &mut table,
+        JointTrig::Shared(&mut joints),
+    );
+    let ret = format!("({}, Vector2<f64>)", mat(2, n));
+    s.push_str(&trig_wrapper(
+        "mass_moment_rate",
+        &format!("p: &Params, k: &Constants, q: &{qv}, dq: &{qv}"),
+        "p, k",
+        "q, dq",
+        &ret,
+        &joints,
     ));
+    let _ = writeln!(
+        s,
+        "#[inline]\npub fn mass_moment_rate_with(p: &Params, k: &Constants, t: &JointTrig<{n}>, q: &{qv}, dq: &{qv}) -> {ret} {{"
+    );
+    let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
+    s.push_str("    let mut b = Vector2::zeros();\n");
+    s.push_str(&body);
     s.push_str("    (j, b)\n}\n\n");
+
+    // The kinematics a constrained phase's flow and witnesses evaluate at one state with the
+    // functions above: the hip's and the swing foot's rolling contact's, in their shared form
+    // (the parameters' sines and cosines from the table).
+    for (name, with_rate) in [("hip", true), ("swing_rolling", true), ("swing_rolling", false)] {
+        let pt = point(name);
+        let jac = jacobian_outputs("j", pt.jacobian.as_ref().expect("a Jacobian"));
+        let mut joints = BTreeSet::new();
+        if with_rate {
+            let jdq = pt.jdot_qdot.expect("a J̇q̇");
+            let mut outs = vec![
+                Output {
+                    place: "r[0]".into(),
+                    expr: pt.position[0],
+                },
+                Output {
+                    place: "r[1]".into(),
+                    expr: pt.position[1],
+                },
+            ];
+            outs.extend(jac);
+            outs.push(Output {
+                place: "b[0]".into(),
+                expr: jdq[0],
+            });
+            outs.push(Output {
+                place: "b[1]".into(),
+                expr: jdq[1],
+            });
+            let body = emit::body_with(
+                &a,
+                &outs,
+                "    ",
+                JointTrig::Shared(&mut joints),
+                Some(&mut table),
+            );
+            let _ = writeln!(
+                s,
+                "/// [`{name}_kinematics`] with the joints' sines and cosines from `t` and the parameters'\n/// from `k`, the same values to the bit.\n#[inline]\npub fn {name}_kinematics_with(p: &Params, k: &Constants, t: &JointTrig<{n}>, q: &{qv}, dq: &{qv}) -> (Vector2<f64>, {}, Vector2<f64>) {{",
+                mat(2, n)
+            );
+            s.push_str("    let mut r = Vector2::zeros();\n");
+            let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
+            s.push_str("    let mut b = Vector2::zeros();\n");
+            s.push_str(&body);
+            s.push_str("    (r, j, b)\n}\n\n");
+        } else {
+            let body = emit::body_with(
+                &a,
+                &jac,
+                "    ",
+                JointTrig::Shared(&mut joints),
+                Some(&mut table),
+            );
+            let _ = writeln!(
+                s,
+                "/// [`{name}_jacobian`] with the joints' sines and cosines from `t` and the parameters'\n/// from `k`, the same values to the bit.\n#[inline]\npub fn {name}_jacobian_with(p: &Params, k: &Constants, t: &JointTrig<{n}>, q: &{qv}) -> {} {{",
+                mat(2, n)
+            );
+            let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
+            s.push_str(&body);
+            s.push_str("    j\n}\n\n");
+        }
+    }
     let _ = writeln!(
         s,
         "/// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: {} products\n/// of parameters and parameters' sines and cosines, computed once per parameter set so the hot\n/// path multiplies each state monomial once.\n#[derive(Clone, Copy, Debug, PartialEq)]\npub struct Constants(pub [f64; {}]);\n",

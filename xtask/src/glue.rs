@@ -240,6 +240,37 @@ pub(crate) fn model_type(spec: &ModelSpec, n: usize) -> String {
         let (hip, jacobian, {swing_binding}) = hip_and_swing(&self.params, &self.constants, q);
         (hip, jacobian, {guard})
     }}
+    #[inline]
+    fn dynamics_with(&self, t: &crate::JointTrig<{n}>, q: &{qv}, dq: &{qv}) -> (SMatrix<f64, {n}, {n}>, {qv}) {{
+        dynamics_with(&self.params, &self.constants, t, q, dq)
+    }}
+    #[inline]
+    fn unactuated_row_and_hip_with(&self, t: &crate::JointTrig<{n}>, q: &{qv}, dq: &{qv}) -> crate::RowAndHip<{n}> {{
+        let (mass_row, bias, hip, hip_jacobian, hip_jdot_qdot) =
+            unactuated_row_and_hip_with(&self.params, &self.constants, t, q, dq);
+        crate::RowAndHip {{ mass_row, bias, hip, hip_jacobian, hip_jdot_qdot }}
+    }}
+    #[inline]
+    fn hip_kinematics_with(&self, t: &crate::JointTrig<{n}>, q: &{qv}, dq: &{qv}) -> (Vector2<f64>, SMatrix<f64, 2, {n}>, Vector2<f64>) {{
+        hip_kinematics_with(&self.params, &self.constants, t, q, dq)
+    }}
+    #[inline]
+    fn hip_and_guard_with(&self, t: &crate::JointTrig<{n}>, q: &{qv}) -> (Vector2<f64>, SMatrix<f64, 2, {n}>, f64) {{
+        let (hip, jacobian, {swing_binding}) = hip_and_swing_with(&self.params, &self.constants, t, q);
+        (hip, jacobian, {guard})
+    }}
+    #[inline]
+    fn swing_rolling_kinematics_with(&self, t: &crate::JointTrig<{n}>, q: &{qv}, dq: &{qv}) -> (Vector2<f64>, SMatrix<f64, 2, {n}>, Vector2<f64>) {{
+        swing_rolling_kinematics_with(&self.params, &self.constants, t, q, dq)
+    }}
+    #[inline]
+    fn swing_rolling_jacobian_with(&self, t: &crate::JointTrig<{n}>, q: &{qv}) -> SMatrix<f64, 2, {n}> {{
+        swing_rolling_jacobian_with(&self.params, &self.constants, t, q)
+    }}
+    fn ground_reaction_with(&self, t: &crate::JointTrig<{n}>, q: &{qv}, dq: &{qv}, qdd: &{qv}) -> Vector2<f64> {{
+        let (jacobian, jdq) = mass_moment_rate_with(&self.params, &self.constants, t, q, dq);
+        jacobian * qdd + jdq - self.gravity_field() * self.total_mass()
+    }}
     fn gravity_field(&self) -> Vector2<f64> {{
         let p = &self.params;
         Vector2::new(p.g * p.slope.sin(), -p.g * p.slope.cos())

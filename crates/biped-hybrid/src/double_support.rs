@@ -18,7 +18,7 @@ use crate::integrator::{Direction, EventSpec};
 use crate::options::StepOptions;
 use crate::state::{join, split};
 use crate::walking_cycle::{WalkingDomain, WalkingReset, hip_witnesses};
-use biped_model::Model;
+use biped_model::{JointTrig, Model};
 use nalgebra::{SVector, Vector2};
 
 /// Both feet's ground forces at one double-support state, (tangential, normal) \[N\].
@@ -39,7 +39,18 @@ impl ContactForces {
         dq: &SVector<f64, N>,
         motion: &ConstrainedMotion<N>,
     ) -> Self {
-        let total = model.ground_reaction(q, dq, &motion.qdd);
+        Self::of_with(model, &model.joint_trig(q), q, dq, motion)
+    }
+
+    /// [`Self::of`] with q's joint sines and cosines given (`Model::joint_trig`).
+    pub fn of_with<M: Model<N, NE>, const N: usize, const NE: usize>(
+        model: &M,
+        trig: &JointTrig<N>,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        motion: &ConstrainedMotion<N>,
+    ) -> Self {
+        let total = model.ground_reaction_with(trig, q, dq, &motion.qdd);
         ContactForces {
             leading: total - motion.trailing_force,
             trailing: motion.trailing_force,
@@ -203,7 +214,8 @@ impl<M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize, co
         out: &mut [f64],
     ) -> f64 {
         let (q, dq) = split::<N, D>(x);
-        let (hip, hip_jacobian, _) = self.model.hip_and_guard(&q);
+        let trig = self.model.joint_trig(&q);
+        let (hip, hip_jacobian, _) = self.model.hip_and_guard_with(&trig, &q);
         out[HIP_LOW] = hip.y - self.opts.min_hip_height;
         out[BACKWARDS] = (hip_jacobian * dq).x;
         out[TOO_LONG] = self.max_progress - self.closed_loop.progress(&q);
@@ -220,8 +232,9 @@ impl<M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize, co
                         .trailing_force(&q, &dq, &qdd)
                         .ok()
                         .map(|trailing_force| {
-                            ContactForces::of(
+                            ContactForces::of_with(
                                 self.model,
+                                &trig,
                                 &q,
                                 &dq,
                                 &ConstrainedMotion {

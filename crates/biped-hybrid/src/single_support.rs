@@ -20,7 +20,7 @@ use crate::walking_cycle::{
     LIFT_OFF_REST_VELOCITY, SCREEN_MARGIN_GUARD, Touchdown, WalkingDomain, WalkingReset,
     hip_witnesses,
 };
-use biped_model::Model;
+use biped_model::{JointTrig, Model};
 use nalgebra::{SVector, Vector2};
 
 /// The single-support witnesses, in order: touchdown, hip height, hip forward velocity, and
@@ -128,13 +128,14 @@ impl<'m, M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize>
     /// NaN).
     fn contact_values(
         &self,
+        trig: &JointTrig<N>,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
         qdd: Option<&SVector<f64, N>>,
         out: &mut [f64],
     ) {
         let f = qdd
-            .map(|a| self.model.ground_reaction(q, dq, a))
+            .map(|a| self.model.ground_reaction_with(trig, q, dq, a))
             .unwrap_or(Vector2::new(f64::NAN, f64::NAN));
         out[LIFT_OFF] = f.y;
         out[SLIP] = self.opts.friction * f.y - f.x.abs();
@@ -177,7 +178,8 @@ impl<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D
         let (q, dq) = split::<N, D>(x);
         // One pass over the kinematics for the guard, the hip and the phase (they share their
         // sines and cosines).
-        let (hip, hip_jacobian, guard) = self.model.hip_and_guard(&q);
+        let trig = self.model.joint_trig(&q);
+        let (hip, hip_jacobian, guard) = self.model.hip_and_guard_with(&trig, &q);
         out[TOUCHDOWN] = guard;
         out[HIP_LOW] = hip.y - self.opts.min_hip_height;
         out[BACKWARDS] = (hip_jacobian * dq).x;
@@ -187,12 +189,12 @@ impl<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D
                 // error.
                 Evaluation::Full => {
                     let qdd = self.closed_loop.acceleration_at(t, &q, &dq).ok();
-                    self.contact_values(&q, &dq, qdd.as_ref(), out);
+                    self.contact_values(&trig, &q, &dq, qdd.as_ref(), out);
                 }
                 // At a step's end the integrator's rate holds q̈: no second evaluation.
                 Evaluation::WithRate(rate) => {
                     let (_, qdd) = split::<N, D>(rate);
-                    self.contact_values(&q, &dq, Some(&qdd), out);
+                    self.contact_values(&trig, &q, &dq, Some(&qdd), out);
                 }
                 // The contact witnesses are end-point-only.
                 Evaluation::Sampled => {}

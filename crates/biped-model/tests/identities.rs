@@ -58,6 +58,32 @@ fn check_identities<M: Model<N, NE>, const N: usize, const NE: usize>(model: &M)
             - model.gravity_field() * model.total_mass();
         prop_assert_eq!(model.ground_reaction(&q, &dq, &x), reaction);
 
+        // The shared-trigonometry forms give the plain forms' values to the bit.
+        let t = model.joint_trig(&q);
+        prop_assert_eq!(model.dynamics_with(&t, &q, &dq), (dyn_d, dyn_h));
+        let row_with = model.unactuated_row_and_hip_with(&t, &q, &dq);
+        prop_assert_eq!(
+            (row_with.mass_row, row_with.bias.to_bits(), row_with.hip),
+            (row.mass_row, row.bias.to_bits(), row.hip)
+        );
+        prop_assert_eq!(
+            (row_with.hip_jacobian, row_with.hip_jdot_qdot),
+            (row.hip_jacobian, row.hip_jdot_qdot)
+        );
+        prop_assert_eq!(model.hip_kinematics_with(&t, &q, &dq), (hip, hip_j, hip_b));
+        let (w_hip, w_jac, w_guard) = model.hip_and_guard_with(&t, &q);
+        prop_assert_eq!((w_hip, w_jac), (g_hip, g_jac));
+        prop_assert_eq!(w_guard.to_bits(), guard.to_bits());
+        prop_assert_eq!(
+            model.swing_rolling_kinematics_with(&t, &q, &dq),
+            model.swing_rolling_kinematics(&q, &dq)
+        );
+        prop_assert_eq!(
+            model.swing_rolling_jacobian_with(&t, &q),
+            model.swing_rolling_jacobian(&q)
+        );
+        prop_assert_eq!(model.ground_reaction_with(&t, &q, &dq, &x), reaction);
+
         let d = model.mass_matrix(&q);
         // D symmetric positive definite.
         prop_assert!(

@@ -4,8 +4,17 @@
 use super::params::{ConstTable, is_param_symbol};
 use super::sum::balanced_sum;
 use crate::sym::{Arena, Id, Node, Q, Trig};
-use std::collections::HashMap;
+use std::collections::{BTreeSet, HashMap};
 use std::fmt::Write;
+
+/// Where a function body takes the sines and cosines of the joint coordinates from.
+pub(crate) enum JointTrig<'a> {
+    /// It computes them itself (`q[i].sin_cos()`).
+    Own,
+    /// It reads them from the caller's `t: &JointTrig<N>` (`t.sin[i]`, `t.cos[i]`), recording
+    /// which joints it reads, so that the function computing its own can compute only those.
+    Shared(&'a mut BTreeSet<usize>),
+}
 
 /// One output of a function: the Rust place it is written to and its expression.
 pub(crate) struct Output {
@@ -29,6 +38,22 @@ pub(super) struct Emitter<'a> {
     pub(super) param_trig: bool,
     /// Prefix of the names of shared subexpressions (several output groups in one function).
     pub(super) prefix: String,
+    /// Read the joints' sines and cosines from `t` (a `JointTrig`) instead of computing them.
+    pub(super) shared_trig: bool,
+    /// The joints whose sine and cosine were read from `t`.
+    pub(super) joints: BTreeSet<usize>,
+}
+
+/// The joint index `i` of the symbol `q[i]`, if `id` is one.
+fn joint_index(a: &Arena, id: Id) -> Option<usize> {
+    match a.node(id) {
+        Node::Sym(s) => a
+            .symbol_name(*s)
+            .strip_prefix("q[")
+            .and_then(|r| r.strip_suffix(']'))
+            .and_then(|i| i.parse().ok()),
+        _ => None,
+    }
 }
 
 fn children(n: &Node) -> Vec<Id> {
@@ -52,6 +77,21 @@ impl<'a> Emitter<'a> {
             table: None,
             param_trig: false,
             prefix: String::new(),
+            shared_trig: false,
+            joints: BTreeSet::new(),
+        }
+    }
+
+    /// Set where the joints' sines and cosines come from.
+    pub(super) fn with_joint_trig(mut self, trig: &JointTrig<'_>) -> Self {
+        self.shared_trig = matches!(trig, JointTrig::Shared(_));
+        self
+    }
+
+    /// Hand the joints read from `t` to `trig`.
+    pub(super) fn record_joints(&mut self, trig: &mut JointTrig<'_>) {
+        if let JointTrig::Shared(used) = trig {
+            used.extend(std::mem::take(&mut self.joints));
         }
     }
 
@@ -223,6 +263,11 @@ impl<'a> Emitter<'a> {
                 let j = table.intern_text(format!("{name}.cos()"));
                 format!("(k.0[{i}], k.0[{j}])")
             }
+            [(v, 1)] if self.shared_trig && joint_index(self.a, v).is_some() => {
+                let i = joint_index(self.a, v).expect("checked");
+                self.joints.insert(i);
+                format!("(t.sin[{i}], t.cos[{i}])")
+            }
             [(v, 1)] => format!("({}).sin_cos()", self.expr(v)),
             [(v, -1)] => {
                 let (s, c) = self.angle(&[(v, 1)]);
@@ -262,7 +307,23 @@ impl<'a> Emitter<'a> {
 /// The body of a function computing `outputs`: `let` lines, then one assignment per output
 /// (`place = expr;`), zero outputs skipped (the caller starts from zeros).
 pub(crate) fn body(a: &Arena, outputs: &[Output], indent: &str) -> String {
-    let mut em = Emitter::new(a);
+    body_with(a, outputs, indent, JointTrig::Own, None)
+}
+
+/// [`body`] with the joints' sines and cosines from `trig`, and, with a `table`, the
+/// parameters' own sines and cosines read from it (the function receives `k: &Constants`).
+pub(crate) fn body_with(
+    a: &Arena,
+    outputs: &[Output],
+    indent: &str,
+    mut trig: JointTrig<'_>,
+    mut table: Option<&mut ConstTable>,
+) -> String {
+    let mut em = Emitter::new(a).with_joint_trig(&trig);
+    if let Some(t) = table.as_deref_mut() {
+        em.table = Some(std::mem::take(t));
+        em.param_trig = true;
+    }
     for o in outputs {
         em.count(o.expr);
     }
@@ -274,6 +335,10 @@ pub(crate) fn body(a: &Arena, outputs: &[Output], indent: &str) -> String {
         let t = em.expr(o.expr);
         assigns.push(format!("{} = {t};", o.place));
     }
+    if let Some(t) = table {
+        *t = em.table.take().expect("set above");
+    }
+    em.record_joints(&mut trig);
     em.finish(&assigns, indent)
 }
 

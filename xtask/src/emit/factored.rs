@@ -1,7 +1,7 @@
 //! Factored function bodies: outputs written as sums of parameter-only constants (read from
 //! the table) times state monomials.
 
-use super::emitter::{Emitter, Output};
+use super::emitter::{Emitter, JointTrig, Output};
 use super::params::{ConstTable, ParamPoly, factor_output};
 use super::sum::balanced_sum;
 use crate::sym::{Arena, Id};
@@ -16,11 +16,13 @@ pub(crate) fn factored_body(
     outputs: &[Output],
     indent: &str,
     table: &mut ConstTable,
+    mut trig: JointTrig<'_>,
 ) -> String {
-    let mut em = Emitter::new(a);
+    let mut em = Emitter::new(a).with_joint_trig(&trig);
     em.table = Some(std::mem::take(table));
     let assigns = factored_assigns(&mut em, outputs);
     *table = em.table.take().expect("set above");
+    em.record_joints(&mut trig);
     em.finish(&assigns, indent)
 }
 
@@ -39,13 +41,15 @@ pub(crate) fn subset_and_plain_body(
     plain: &[&[Output]],
     indent: &str,
     table: &mut ConstTable,
+    mut trig: JointTrig<'_>,
 ) -> String {
-    let mut em = Emitter::new(a);
+    let mut em = Emitter::new(a).with_joint_trig(&trig);
     em.table = Some(std::mem::take(table));
     em.param_trig = true;
     let mut assigns = factored_assigns_kept(&mut em, factored, keep);
     for (g, group) in plain.iter().enumerate() {
-        let mut next = Emitter::new(a);
+        let mut next = Emitter::new(a).with_joint_trig(&trig);
+        em.record_joints(&mut trig);
         next.table = em.table.take();
         next.param_trig = true;
         next.prefix = format!("g{g}");
@@ -64,6 +68,7 @@ pub(crate) fn subset_and_plain_body(
         }
     }
     *table = em.table.take().expect("set above");
+    em.record_joints(&mut trig);
     em.finish(&assigns, indent)
 }
 

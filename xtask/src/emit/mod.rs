@@ -12,7 +12,7 @@ mod factored;
 mod params;
 mod sum;
 
-pub(crate) use emitter::{Output, body, scalar_body};
+pub(crate) use emitter::{JointTrig, Output, body, body_with, scalar_body};
 pub(crate) use factored::{factored_body, subset_and_plain_body};
 pub(crate) use params::ConstTable;
 

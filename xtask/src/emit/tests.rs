@@ -1,4 +1,4 @@
-use super::emitter::Output;
+use super::emitter::{JointTrig, Output, body_with};
 use super::factored::factored_body;
 use super::params::{ConstTable, ParamPoly, factor_output};
 use super::sum::balanced_sum;
@@ -85,7 +85,38 @@ fn factored_terms_group_by_state_monomial() {
         }],
         "",
         &mut table,
+        JointTrig::Own,
     );
     assert_eq!(table.len(), 3, "{text}");
     assert_eq!(text.matches("k.0[").count(), 3, "{text}");
+}
+
+/// A shared-trigonometry body reads the joints' sines and cosines from `t`, says which, and
+/// builds the angle sums from them as the plain body does; the plain body computes its own.
+#[test]
+fn shared_trigonometry_reads_the_joints_from_t() {
+    let mut a = Arena::new();
+    let (q0, q2, l) = (a.sym("q[0]"), a.sym("q[2]"), a.sym("p.l"));
+    let sum = a.add(q0, q2);
+    let s = a.sin(sum);
+    let c0 = a.cos(q0);
+    let ls = a.mul(l, s);
+    let e = a.add(ls, c0);
+    let outs = [Output {
+        place: "x".into(),
+        expr: e,
+    }];
+    let own = body_with(&a, &outs, "", JointTrig::Own, None);
+    let mut joints = std::collections::BTreeSet::new();
+    let shared = body_with(&a, &outs, "", JointTrig::Shared(&mut joints), None);
+    assert!(own.contains("(q[0]).sin_cos()") && own.contains("(q[2]).sin_cos()"), "{own}");
+    assert!(!shared.contains("sin_cos"), "{shared}");
+    assert!(
+        shared.contains("(t.sin[0], t.cos[0])") && shared.contains("(t.sin[2], t.cos[2])"),
+        "{shared}"
+    );
+    assert_eq!(joints.into_iter().collect::<Vec<_>>(), vec![0, 2]);
+    // The same lines after the sines and cosines: the values are the same to the bit.
+    let tail = |text: &str| text.lines().skip(2).collect::<Vec<_>>().join("\n");
+    assert_eq!(tail(&own), tail(&shared));
 }

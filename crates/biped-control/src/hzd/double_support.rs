@@ -23,7 +23,7 @@
 
 use crate::hzd::bezier::Bezier;
 use biped_hybrid::{ClosedLoop, ConstrainedLoop};
-use biped_model::Model;
+use biped_model::{JointTrig, Model};
 use nalgebra::{SMatrix, SVector, Vector2};
 
 /// The commanded motion of a double support: joint curves and the hip-velocity profile.
@@ -231,11 +231,12 @@ impl<'m, M, const NP: usize, const K: usize, T: CurveTerms<NP>>
         M: Model<N, NE>,
     {
         const { assert!(NU + 1 == N, "actuators on q2 … qN") };
-        let (sigma, qdd) = self.acceleration::<N, NE>(q, dq)?;
-        let (d, bias) = self.model.dynamics(q, dq);
+        let t = self.model.joint_trig(q);
+        let (sigma, qdd) = self.acceleration_with::<N, NE>(&t, q, dq)?;
+        let (d, bias) = self.model.dynamics_with(&t, q, dq);
         let gamma = d * qdd + bias;
-        let j = self.model.swing_rolling_jacobian(q);
-        let total = self.model.ground_reaction(q, dq, &qdd);
+        let j = self.model.swing_rolling_jacobian_with(&t, q);
+        let total = self.model.ground_reaction_with(&t, q, dq, &qdd);
         let lambda = shared_friction(&j, gamma[0], &total, sigma)?;
         let generalised = gamma - j.transpose() * lambda;
         let u = SVector::<f64, NU>::from_fn(|i, _| generalised[i + 1]);
@@ -259,16 +260,32 @@ impl<'m, M, const NP: usize, const K: usize, T: CurveTerms<NP>>
     where
         M: Model<N, NE>,
     {
-        let row = self.model.unactuated_row_and_hip(q, dq);
+        // Three model functions at one state: one set of sines and cosines.
+        let t = self.model.joint_trig(q);
+        let row = self.model.unactuated_row_and_hip_with(&t, q, dq);
         let gamma0 = (row.mass_row * qdd)[0] + row.bias;
-        let j = self.model.swing_rolling_jacobian(q);
-        let total = self.model.ground_reaction(q, dq, qdd);
+        let j = self.model.swing_rolling_jacobian_with(&t, q);
+        let total = self.model.ground_reaction_with(&t, q, dq, qdd);
         shared_friction(&j, gamma0, &total, self.motion.sigma(row.hip.x))
     }
 
     /// σ and the closed loop's q̈ at (q, q̇): the outputs' and the constraint's N equations.
     pub fn acceleration<const N: usize, const NE: usize>(
         &self,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Result<(f64, SVector<f64, N>), DoubleSupportError>
+    where
+        M: Model<N, NE>,
+    {
+        self.acceleration_with::<N, NE>(&self.model.joint_trig(q), q, dq)
+    }
+
+    /// [`Self::acceleration`] with q's joint sines and cosines given (`Model::joint_trig`):
+    /// the hip's and the rolling contact's kinematics share them.
+    fn acceleration_with<const N: usize, const NE: usize>(
+        &self,
+        t: &JointTrig<N>,
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
     ) -> Result<(f64, SVector<f64, N>), DoubleSupportError>
@@ -282,7 +299,7 @@ impl<'m, M, const NP: usize, const K: usize, T: CurveTerms<NP>>
             )
         };
         let m = &self.motion;
-        let (hip, jh, jh_dot) = self.model.hip_kinematics(q, dq);
+        let (hip, jh, jh_dot) = self.model.hip_kinematics_with(t, q, dq);
         let scale = 1.0 / (m.theta_end - m.theta_start);
         let theta_dot = (jh * dq).x;
         let sigma = m.sigma(hip.x);
@@ -294,7 +311,7 @@ impl<'m, M, const NP: usize, const K: usize, T: CurveTerms<NP>>
         let (h, dh, ddh) = self.commanded(sigma);
         let eps = self.gains.epsilon;
         let (kp, kd) = (1.0 / (eps * eps), 2.0 / eps);
-        let (_, j, j_dot) = self.model.swing_rolling_kinematics(q, dq);
+        let (_, j, j_dot) = self.model.swing_rolling_kinematics_with(t, q, dq);
         // The joint outputs fix their own coordinates' accelerations (their rows of the N
         // equations are unit rows): put those in, and solve the hip row and the two rolling
         // rows, 3 × 3, for the other three coordinates.

@@ -9,6 +9,7 @@
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
 
+use crate::JointTrig;
 use crate::params::{ParamError, ParamSpec, Range, check_specs};
 use nalgebra::{SMatrix, SVector, Vector2};
 
@@ -219,6 +220,37 @@ impl crate::Model<2, 4> for Compass {
         let (hip, jacobian, _swing) = hip_and_swing(&self.params, &self.constants, q);
         (hip, jacobian, crate::models::leg_symmetry_guard(q[0], q[1], self.params.slope))
     }
+    #[inline]
+    fn dynamics_with(&self, t: &crate::JointTrig<2>, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+        dynamics_with(&self.params, &self.constants, t, q, dq)
+    }
+    #[inline]
+    fn unactuated_row_and_hip_with(&self, t: &crate::JointTrig<2>, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> crate::RowAndHip<2> {
+        let (mass_row, bias, hip, hip_jacobian, hip_jdot_qdot) =
+            unactuated_row_and_hip_with(&self.params, &self.constants, t, q, dq);
+        crate::RowAndHip { mass_row, bias, hip, hip_jacobian, hip_jdot_qdot }
+    }
+    #[inline]
+    fn hip_kinematics_with(&self, t: &crate::JointTrig<2>, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+        hip_kinematics_with(&self.params, &self.constants, t, q, dq)
+    }
+    #[inline]
+    fn hip_and_guard_with(&self, t: &crate::JointTrig<2>, q: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, f64) {
+        let (hip, jacobian, _swing) = hip_and_swing_with(&self.params, &self.constants, t, q);
+        (hip, jacobian, crate::models::leg_symmetry_guard(q[0], q[1], self.params.slope))
+    }
+    #[inline]
+    fn swing_rolling_kinematics_with(&self, t: &crate::JointTrig<2>, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+        swing_rolling_kinematics_with(&self.params, &self.constants, t, q, dq)
+    }
+    #[inline]
+    fn swing_rolling_jacobian_with(&self, t: &crate::JointTrig<2>, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+        swing_rolling_jacobian_with(&self.params, &self.constants, t, q)
+    }
+    fn ground_reaction_with(&self, t: &crate::JointTrig<2>, q: &SVector<f64, 2>, dq: &SVector<f64, 2>, qdd: &SVector<f64, 2>) -> Vector2<f64> {
+        let (jacobian, jdq) = mass_moment_rate_with(&self.params, &self.constants, t, q, dq);
+        jacobian * qdd + jdq - self.gravity_field() * self.total_mass()
+    }
     fn gravity_field(&self) -> Vector2<f64> {
         let p = &self.params;
         Vector2::new(p.g * p.slope.sin(), -p.g * p.slope.cos())
@@ -269,11 +301,18 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 2>) -> SVector<f64, 2> {
 }
 
 /// Mass matrix D(q) and bias h(q, q̇) = C(q, q̇) q̇ + G(q), computed together (the hot path).
+#[inline]
 pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
+    dynamics_with(p, k, &JointTrig::of_joints(q, &[0, 1]), q, dq)
+}
+
+/// [`dynamics`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the
+/// form for a caller that evaluates several functions at one state.
+pub fn dynamics_with(p: &Params, k: &Constants, t: &JointTrig<2>, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, SVector<f64, 2>) {
     let mut d = SMatrix::<f64, 2, 2>::zeros();
     let mut h = SMatrix::<f64, 2, 1>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (t.sin[1], t.cos[1]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     d[(0, 0)] = k.0[0];
@@ -291,13 +330,20 @@ pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64
 /// [`hip_kinematics`] to the bit.
 #[inline]
 pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 1, 2>, f64, Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    unactuated_row_and_hip_with(p, k, &JointTrig::of_joints(q, &[0, 1]), q, dq)
+}
+
+/// [`unactuated_row_and_hip`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the
+/// form for a caller that evaluates several functions at one state.
+#[inline]
+pub fn unactuated_row_and_hip_with(p: &Params, k: &Constants, t: &JointTrig<2>, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 1, 2>, f64, Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
     let mut d = SMatrix::<f64, 1, 2>::zeros();
     let mut h = SMatrix::<f64, 1, 1>::zeros();
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (t.sin[1], t.cos[1]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (k.0[6], k.0[7]);
@@ -322,14 +368,21 @@ pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq
 /// sample points). Each value equals that of the separate functions to the bit.
 #[inline]
 pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    hip_and_swing_with(p, k, &JointTrig::of_joints(q, &[0, 1]), q)
+}
+
+/// [`hip_and_swing`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the
+/// form for a caller that evaluates several functions at one state.
+#[inline]
+pub fn hip_and_swing_with(p: &Params, k: &Constants, t: &JointTrig<2>, q: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut w = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
     let (sa1, ca1) = (k.0[6], k.0[7]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = (t.sin[1], t.cos[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = p.a * sa3 + p.b * sa3;
     r[1] = p.a * ca3 + p.b * ca3;
@@ -344,13 +397,20 @@ pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 2>) -> (Vector2
 /// reaction). Each value equals that of the separate functions to the bit.
 #[inline]
 pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, Vector2<f64>) {
+    mass_moment_rate_with(p, k, &JointTrig::of_joints(q, &[0, 1]), q, dq)
+}
+
+/// [`mass_moment_rate`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the
+/// form for a caller that evaluates several functions at one state.
+#[inline]
+pub fn mass_moment_rate_with(p: &Params, k: &Constants, t: &JointTrig<2>, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (SMatrix<f64, 2, 2>, Vector2<f64>) {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
     let (sa1, ca1) = (k.0[6], k.0[7]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = (t.sin[1], t.cos[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     j[(0, 0)] = (2.0 * p.m_leg * p.a * ca3 + p.m_leg * p.b * ca3) + (p.m_hip * p.a * ca3 + p.m_hip * p.b * ca3);
     j[(1, 0)] = (-2.0 * p.m_leg * p.a * sa3 - p.m_leg * p.b * sa3) + (-p.m_hip * p.a * sa3 - p.m_hip * p.b * sa3);
@@ -359,6 +419,79 @@ pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 2>, dq: &SVe
     b[0] = ((-2.0 * dq[0] * dq[0] * p.m_leg * p.a * sa3 - dq[0] * dq[0] * p.m_leg * p.b * sa3) + (-dq[0] * dq[0] * p.m_hip * p.a * sa3)) + (-dq[0] * dq[0] * p.m_hip * p.b * sa3 + dq[1] * dq[1] * p.m_leg * p.b * sa5);
     b[1] = ((-2.0 * dq[0] * dq[0] * p.m_leg * p.a * ca3 - dq[0] * dq[0] * p.m_leg * p.b * ca3) + (-dq[0] * dq[0] * p.m_hip * p.a * ca3)) + (-dq[0] * dq[0] * p.m_hip * p.b * ca3 + dq[1] * dq[1] * p.m_leg * p.b * ca5);
     (j, b)
+}
+
+/// [`hip_kinematics`] with the joints' sines and cosines from `t` and the parameters'
+/// from `k`, the same values to the bit.
+#[inline]
+pub fn hip_kinematics_with(p: &Params, k: &Constants, t: &JointTrig<2>, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (k.0[6], k.0[7]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x26 = p.a * sa3;
+    let x27 = p.b * sa3;
+    let x31 = p.a * ca3 + p.b * ca3;
+    r[0] = x26 + x27;
+    r[1] = x31;
+    j[(0, 0)] = x31;
+    j[(1, 0)] = -x26 - x27;
+    b[0] = -dq[0] * dq[0] * p.a * sa3 - dq[0] * dq[0] * p.b * sa3;
+    b[1] = -dq[0] * dq[0] * p.a * ca3 - dq[0] * dq[0] * p.b * ca3;
+    (r, j, b)
+}
+
+/// [`swing_rolling_kinematics`] with the joints' sines and cosines from `t` and the parameters'
+/// from `k`, the same values to the bit.
+#[inline]
+pub fn swing_rolling_kinematics_with(p: &Params, k: &Constants, t: &JointTrig<2>, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> (Vector2<f64>, SMatrix<f64, 2, 2>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (k.0[6], k.0[7]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x26 = p.a * sa3;
+    let x27 = p.b * sa3;
+    let (sa4, ca4) = (t.sin[1], t.cos[1]);
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let x33 = p.b * sa5;
+    let x40 = p.a * sa5;
+    let x29 = p.a * ca3;
+    let x30 = p.b * ca3;
+    let x35 = p.b * ca5;
+    let x42 = p.a * ca5;
+    r[0] = (x26 + x27) + (-x33 - x40);
+    r[1] = (x29 + x30) + (-x35 - x42);
+    j[(0, 0)] = x29 + x30;
+    j[(1, 0)] = -x26 - x27;
+    j[(0, 1)] = -x35 - x42;
+    j[(1, 1)] = x33 + x40;
+    b[0] = (-dq[0] * dq[0] * p.a * sa3 - dq[0] * dq[0] * p.b * sa3) + (dq[1] * dq[1] * p.b * sa5 + dq[1] * dq[1] * p.a * sa5);
+    b[1] = (-dq[0] * dq[0] * p.a * ca3 - dq[0] * dq[0] * p.b * ca3) + (dq[1] * dq[1] * p.b * ca5 + dq[1] * dq[1] * p.a * ca5);
+    (r, j, b)
+}
+
+/// [`swing_rolling_jacobian`] with the joints' sines and cosines from `t` and the parameters'
+/// from `k`, the same values to the bit.
+#[inline]
+pub fn swing_rolling_jacobian_with(p: &Params, k: &Constants, t: &JointTrig<2>, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
+    let mut j = SMatrix::<f64, 2, 2>::zeros();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (k.0[6], k.0[7]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (t.sin[1], t.cos[1]);
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    j[(0, 0)] = p.a * ca3 + p.b * ca3;
+    j[(1, 0)] = -p.a * sa3 - p.b * sa3;
+    j[(0, 1)] = -p.b * ca5 - p.a * ca5;
+    j[(1, 1)] = p.b * sa5 + p.a * sa5;
+    j
 }
 
 /// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: 8 products

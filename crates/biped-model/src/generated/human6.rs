@@ -13,6 +13,7 @@
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
 
+use crate::JointTrig;
 use crate::params::{ParamError, ParamSpec, Range, check_specs};
 use nalgebra::{SMatrix, SVector, Vector2};
 
@@ -248,6 +249,37 @@ impl crate::Model<6, 8> for Human6 {
     fn hip_and_guard(&self, q: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, f64) {
         let (hip, jacobian, swing) = hip_and_swing(&self.params, &self.constants, q);
         (hip, jacobian, swing.y)
+    }
+    #[inline]
+    fn dynamics_with(&self, t: &crate::JointTrig<6>, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatrix<f64, 6, 6>, SVector<f64, 6>) {
+        dynamics_with(&self.params, &self.constants, t, q, dq)
+    }
+    #[inline]
+    fn unactuated_row_and_hip_with(&self, t: &crate::JointTrig<6>, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> crate::RowAndHip<6> {
+        let (mass_row, bias, hip, hip_jacobian, hip_jdot_qdot) =
+            unactuated_row_and_hip_with(&self.params, &self.constants, t, q, dq);
+        crate::RowAndHip { mass_row, bias, hip, hip_jacobian, hip_jdot_qdot }
+    }
+    #[inline]
+    fn hip_kinematics_with(&self, t: &crate::JointTrig<6>, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+        hip_kinematics_with(&self.params, &self.constants, t, q, dq)
+    }
+    #[inline]
+    fn hip_and_guard_with(&self, t: &crate::JointTrig<6>, q: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, f64) {
+        let (hip, jacobian, swing) = hip_and_swing_with(&self.params, &self.constants, t, q);
+        (hip, jacobian, swing.y)
+    }
+    #[inline]
+    fn swing_rolling_kinematics_with(&self, t: &crate::JointTrig<6>, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+        swing_rolling_kinematics_with(&self.params, &self.constants, t, q, dq)
+    }
+    #[inline]
+    fn swing_rolling_jacobian_with(&self, t: &crate::JointTrig<6>, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
+        swing_rolling_jacobian_with(&self.params, &self.constants, t, q)
+    }
+    fn ground_reaction_with(&self, t: &crate::JointTrig<6>, q: &SVector<f64, 6>, dq: &SVector<f64, 6>, qdd: &SVector<f64, 6>) -> Vector2<f64> {
+        let (jacobian, jdq) = mass_moment_rate_with(&self.params, &self.constants, t, q, dq);
+        jacobian * qdd + jdq - self.gravity_field() * self.total_mass()
     }
     fn gravity_field(&self) -> Vector2<f64> {
         let p = &self.params;
@@ -704,20 +736,27 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 6>) -> SVector<f64, 6> {
 }
 
 /// Mass matrix D(q) and bias h(q, q̇) = C(q, q̇) q̇ + G(q), computed together (the hot path).
+#[inline]
 pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatrix<f64, 6, 6>, SVector<f64, 6>) {
+    dynamics_with(p, k, &JointTrig::of_joints(q, &[0, 1, 2, 3, 4, 5]), q, dq)
+}
+
+/// [`dynamics`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the
+/// form for a caller that evaluates several functions at one state.
+pub fn dynamics_with(p: &Params, k: &Constants, t: &JointTrig<6>, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatrix<f64, 6, 6>, SVector<f64, 6>) {
     let mut d = SMatrix::<f64, 6, 6>::zeros();
     let mut h = SMatrix::<f64, 6, 1>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (t.sin[2], t.cos[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = (t.sin[4], t.cos[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
     let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let (sa7, ca7) = (sa3 * ca5 + ca3 * sa5, ca3 * ca5 - sa3 * sa5);
     let (sa8, ca8) = (sa1 * ca3 + ca1 * sa3, ca1 * ca3 - sa1 * sa3);
     let (sa9, ca9) = (sa8 * ca5 + ca8 * sa5, ca8 * ca5 - sa8 * sa5);
-    let (sa10, ca10) = (q[1]).sin_cos();
+    let (sa10, ca10) = (t.sin[1], t.cos[1]);
     let (sa11, ca11) = (sa0 * ca10 + ca0 * sa10, ca0 * ca10 - sa0 * sa10);
     let (sa12, ca12) = (-sa1, ca1);
     let (sa13, ca13) = (sa10 * ca12 + ca10 * sa12, ca10 * ca12 - sa10 * sa12);
@@ -725,13 +764,13 @@ pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq: &SVector<f64
     let (sa15, ca15) = (sa13 * ca14 + ca13 * sa14, ca13 * ca14 - sa13 * sa14);
     let (sa16, ca16) = (-sa5, ca5);
     let (sa17, ca17) = (sa15 * ca16 + ca15 * sa16, ca15 * ca16 - sa15 * sa16);
-    let (sa18, ca18) = (q[3]).sin_cos();
+    let (sa18, ca18) = (t.sin[3], t.cos[3]);
     let (sa19, ca19) = (sa11 * ca18 + ca11 * sa18, ca11 * ca18 - sa11 * sa18);
     let (sa20, ca20) = (sa13 * ca18 + ca13 * sa18, ca13 * ca18 - sa13 * sa18);
     let (sa21, ca21) = (sa20 * ca14 + ca20 * sa14, ca20 * ca14 - sa20 * sa14);
     let (sa22, ca22) = (sa21 * ca16 + ca21 * sa16, ca21 * ca16 - sa21 * sa16);
     let (sa23, ca23) = (sa10 * ca18 + ca10 * sa18, ca10 * ca18 - sa10 * sa18);
-    let (sa24, ca24) = (q[5]).sin_cos();
+    let (sa24, ca24) = (t.sin[5], t.cos[5]);
     let (sa25, ca25) = (sa19 * ca24 + ca19 * sa24, ca19 * ca24 - sa19 * sa24);
     let (sa26, ca26) = (sa21 * ca24 + ca21 * sa24, ca21 * ca24 - sa21 * sa24);
     let (sa27, ca27) = (sa26 * ca16 + ca26 * sa16, ca26 * ca16 - sa26 * sa16);
@@ -915,22 +954,29 @@ pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq: &SVector<f64
 /// [`hip_kinematics`] to the bit.
 #[inline]
 pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatrix<f64, 1, 6>, f64, Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+    unactuated_row_and_hip_with(p, k, &JointTrig::of_joints(q, &[0, 1, 2, 3, 4, 5]), q, dq)
+}
+
+/// [`unactuated_row_and_hip`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the
+/// form for a caller that evaluates several functions at one state.
+#[inline]
+pub fn unactuated_row_and_hip_with(p: &Params, k: &Constants, t: &JointTrig<6>, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatrix<f64, 1, 6>, f64, Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
     let mut d = SMatrix::<f64, 1, 6>::zeros();
     let mut h = SMatrix::<f64, 1, 1>::zeros();
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 6>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (t.sin[2], t.cos[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = (t.sin[4], t.cos[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
     let (sa5, ca5) = (k.0[83], k.0[84]);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let (sa7, ca7) = (sa3 * ca5 + ca3 * sa5, ca3 * ca5 - sa3 * sa5);
     let (sa8, ca8) = (sa1 * ca3 + ca1 * sa3, ca1 * ca3 - sa1 * sa3);
     let (sa9, ca9) = (sa8 * ca5 + ca8 * sa5, ca8 * ca5 - sa8 * sa5);
-    let (sa10, ca10) = (q[1]).sin_cos();
+    let (sa10, ca10) = (t.sin[1], t.cos[1]);
     let (sa11, ca11) = (sa0 * ca10 + ca0 * sa10, ca0 * ca10 - sa0 * sa10);
     let (sa12, ca12) = (-sa1, ca1);
     let (sa13, ca13) = (sa10 * ca12 + ca10 * sa12, ca10 * ca12 - sa10 * sa12);
@@ -938,13 +984,13 @@ pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq
     let (sa15, ca15) = (sa13 * ca14 + ca13 * sa14, ca13 * ca14 - sa13 * sa14);
     let (sa16, ca16) = (-sa5, ca5);
     let (sa17, ca17) = (sa15 * ca16 + ca15 * sa16, ca15 * ca16 - sa15 * sa16);
-    let (sa18, ca18) = (q[3]).sin_cos();
+    let (sa18, ca18) = (t.sin[3], t.cos[3]);
     let (sa19, ca19) = (sa11 * ca18 + ca11 * sa18, ca11 * ca18 - sa11 * sa18);
     let (sa20, ca20) = (sa13 * ca18 + ca13 * sa18, ca13 * ca18 - sa13 * sa18);
     let (sa21, ca21) = (sa20 * ca14 + ca20 * sa14, ca20 * ca14 - sa20 * sa14);
     let (sa22, ca22) = (sa21 * ca16 + ca21 * sa16, ca21 * ca16 - sa21 * sa16);
     let (sa23, ca23) = (sa10 * ca18 + ca10 * sa18, ca10 * ca18 - sa10 * sa18);
-    let (sa24, ca24) = (q[5]).sin_cos();
+    let (sa24, ca24) = (t.sin[5], t.cos[5]);
     let (sa25, ca25) = (sa19 * ca24 + ca19 * sa24, ca19 * ca24 - sa19 * sa24);
     let (sa26, ca26) = (sa21 * ca24 + ca21 * sa24, ca21 * ca24 - sa21 * sa24);
     let (sa27, ca27) = (sa26 * ca16 + ca26 * sa16, ca26 * ca16 - sa26 * sa16);
@@ -1095,13 +1141,20 @@ pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq
 /// sample points). Each value equals that of the separate functions to the bit.
 #[inline]
 pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+    hip_and_swing_with(p, k, &JointTrig::of_joints(q, &[0, 1, 2, 3, 4, 5]), q)
+}
+
+/// [`hip_and_swing`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the
+/// form for a caller that evaluates several functions at one state.
+#[inline]
+pub fn hip_and_swing_with(p: &Params, k: &Constants, t: &JointTrig<6>, q: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 6>::zeros();
     let mut w = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (t.sin[2], t.cos[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = (t.sin[4], t.cos[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
     let (sa5, ca5) = (k.0[83], k.0[84]);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
@@ -1109,11 +1162,11 @@ pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 6>) -> (Vector2
     let g1x83 = p.l_shank * ca2;
     let g1x76 = p.ankle_offset * sa6;
     let g1x81 = p.l_shank * sa2;
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = (t.sin[1], t.cos[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = (t.sin[3], t.cos[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = (t.sin[5], t.cos[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     r[0] = ((-q[0] * p.radius - q[2] * p.radius) + (-q[4] * p.radius)) + ((-p.ankle_offset * sa6 - p.l_shank * sa2) + (-p.l_thigh * sa0));
@@ -1133,16 +1186,23 @@ pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 6>) -> (Vector2
 /// reaction). Each value equals that of the separate functions to the bit.
 #[inline]
 pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatrix<f64, 2, 6>, Vector2<f64>) {
+    mass_moment_rate_with(p, k, &JointTrig::of_joints(q, &[0, 1, 2, 3, 4, 5]), q, dq)
+}
+
+/// [`mass_moment_rate`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the
+/// form for a caller that evaluates several functions at one state.
+#[inline]
+pub fn mass_moment_rate_with(p: &Params, k: &Constants, t: &JointTrig<6>, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (SMatrix<f64, 2, 6>, Vector2<f64>) {
     let mut j = SMatrix::<f64, 2, 6>::zeros();
     let mut b = Vector2::zeros();
     let g0x733 = p.m_foot * p.radius;
     let g0x742 = p.m_shank * p.radius;
     let g0x757 = p.m_thigh * p.radius;
     let g0x810 = p.m_hat * p.radius;
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (t.sin[2], t.cos[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = (t.sin[4], t.cos[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
     let (sa5, ca5) = (k.0[83], k.0[84]);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
@@ -1153,17 +1213,17 @@ pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq: &SVe
     let g0x2798 = p.m_shank * p.c_shank * ca2;
     let g0x2808 = p.m_thigh * p.ankle_offset * ca6;
     let g0x2809 = p.m_thigh * p.l_shank * ca2;
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = (t.sin[1], t.cos[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
     let g0x2815 = p.m_thigh * p.c_thigh * ca8;
     let g0x2822 = p.m_shank * p.l_thigh * ca8;
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = (t.sin[3], t.cos[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
     let g0x2823 = p.m_shank * p.c_shank * ca10;
     let g0x2831 = p.m_foot * p.l_shank * ca2;
     let g0x2833 = p.m_foot * p.l_thigh * ca8;
     let g0x2834 = p.m_foot * p.l_shank * ca10;
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = (t.sin[5], t.cos[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let g0x2835 = p.m_foot * p.foot_com_offset * ca12;
     let g0x2844 = p.m_hat * p.ankle_offset * ca6;
@@ -1199,6 +1259,135 @@ pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 6>, dq: &SVe
     b[0] = ((((((2.0 * dq[0] * dq[0] * p.m_foot * p.ankle_offset * sa6 - dq[0] * dq[0] * p.m_foot * p.foot_com_offset * sa4) + (2.0 * dq[0] * dq[0] * p.m_shank * p.ankle_offset * sa6)) + ((2.0 * dq[0] * dq[0] * p.m_shank * p.l_shank * sa2 - dq[0] * dq[0] * p.m_shank * p.c_shank * sa2) + (2.0 * dq[0] * dq[0] * p.m_thigh * p.ankle_offset * sa6))) + (((2.0 * dq[0] * dq[0] * p.m_thigh * p.l_shank * sa2 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_thigh * sa0) + (-dq[0] * dq[0] * p.m_thigh * p.c_thigh * sa0)) + (-dq[0] * dq[0] * p.m_thigh * p.c_thigh * sa8 + dq[0] * dq[0] * p.m_shank * p.l_thigh * sa0))) + ((((-dq[0] * dq[0] * p.m_shank * p.l_thigh * sa8 - dq[0] * dq[0] * p.m_shank * p.c_shank * sa10) + (dq[0] * dq[0] * p.m_foot * p.l_shank * sa2)) + (dq[0] * dq[0] * p.m_foot * p.l_thigh * sa0 - dq[0] * dq[0] * p.m_foot * p.l_thigh * sa8)) + (((-dq[0] * dq[0] * p.m_foot * p.l_shank * sa10 - dq[0] * dq[0] * p.m_foot * p.foot_com_offset * sa12) + (dq[0] * dq[0] * p.m_hat * p.ankle_offset * sa6)) + (dq[0] * dq[0] * p.m_hat * p.l_shank * sa2 + dq[0] * dq[0] * p.m_hat * p.l_thigh * sa0)))) + (((((-2.0 * dq[0] * dq[1] * p.m_thigh * p.c_thigh * sa8 - 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * sa8) + (-2.0 * dq[0] * dq[1] * p.m_shank * p.c_shank * sa10)) + (-2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * sa8 - 2.0 * dq[0] * dq[1] * p.m_foot * p.l_shank * sa10)) + (((-2.0 * dq[0] * dq[1] * p.m_foot * p.foot_com_offset * sa12 + 4.0 * dq[0] * dq[2] * p.m_foot * p.ankle_offset * sa6) + (-2.0 * dq[0] * dq[2] * p.m_foot * p.foot_com_offset * sa4)) + (4.0 * dq[0] * dq[2] * p.m_shank * p.ankle_offset * sa6 + 4.0 * dq[0] * dq[2] * p.m_shank * p.l_shank * sa2))) + ((((-2.0 * dq[0] * dq[2] * p.m_shank * p.c_shank * sa2 + 4.0 * dq[0] * dq[2] * p.m_thigh * p.ankle_offset * sa6) + (4.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * sa2)) + (2.0 * dq[0] * dq[2] * p.m_foot * p.l_shank * sa2 + 2.0 * dq[0] * dq[2] * p.m_hat * p.ankle_offset * sa6)) + (((2.0 * dq[0] * dq[2] * p.m_hat * p.l_shank * sa2 - 2.0 * dq[0] * dq[3] * p.m_shank * p.c_shank * sa10) + (-2.0 * dq[0] * dq[3] * p.m_foot * p.l_shank * sa10)) + (-2.0 * dq[0] * dq[3] * p.m_foot * p.foot_com_offset * sa12 + 4.0 * dq[0] * dq[4] * p.m_foot * p.ankle_offset * sa6))))) + ((((((-2.0 * dq[0] * dq[4] * p.m_foot * p.foot_com_offset * sa4 + 4.0 * dq[0] * dq[4] * p.m_shank * p.ankle_offset * sa6) + (4.0 * dq[0] * dq[4] * p.m_thigh * p.ankle_offset * sa6)) + (2.0 * dq[0] * dq[4] * p.m_hat * p.ankle_offset * sa6 - 2.0 * dq[0] * dq[5] * p.m_foot * p.foot_com_offset * sa12)) + (((-dq[1] * dq[1] * p.m_thigh * p.c_thigh * sa8 - dq[1] * dq[1] * p.m_shank * p.l_thigh * sa8) + (-dq[1] * dq[1] * p.m_shank * p.c_shank * sa10)) + (-dq[1] * dq[1] * p.m_foot * p.l_thigh * sa8 - dq[1] * dq[1] * p.m_foot * p.l_shank * sa10))) + ((((-dq[1] * dq[1] * p.m_foot * p.foot_com_offset * sa12 - 2.0 * dq[1] * dq[3] * p.m_shank * p.c_shank * sa10) + (-2.0 * dq[1] * dq[3] * p.m_foot * p.l_shank * sa10)) + (-2.0 * dq[1] * dq[3] * p.m_foot * p.foot_com_offset * sa12 - 2.0 * dq[1] * dq[5] * p.m_foot * p.foot_com_offset * sa12)) + (((2.0 * dq[2] * dq[2] * p.m_foot * p.ankle_offset * sa6 - dq[2] * dq[2] * p.m_foot * p.foot_com_offset * sa4) + (2.0 * dq[2] * dq[2] * p.m_shank * p.ankle_offset * sa6)) + (2.0 * dq[2] * dq[2] * p.m_shank * p.l_shank * sa2 - dq[2] * dq[2] * p.m_shank * p.c_shank * sa2)))) + (((((2.0 * dq[2] * dq[2] * p.m_thigh * p.ankle_offset * sa6 + 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_shank * sa2) + (dq[2] * dq[2] * p.m_foot * p.l_shank * sa2)) + (dq[2] * dq[2] * p.m_hat * p.ankle_offset * sa6 + dq[2] * dq[2] * p.m_hat * p.l_shank * sa2)) + (((4.0 * dq[2] * dq[4] * p.m_foot * p.ankle_offset * sa6 - 2.0 * dq[2] * dq[4] * p.m_foot * p.foot_com_offset * sa4) + (4.0 * dq[2] * dq[4] * p.m_shank * p.ankle_offset * sa6)) + (4.0 * dq[2] * dq[4] * p.m_thigh * p.ankle_offset * sa6 + 2.0 * dq[2] * dq[4] * p.m_hat * p.ankle_offset * sa6))) + ((((-dq[3] * dq[3] * p.m_shank * p.c_shank * sa10 - dq[3] * dq[3] * p.m_foot * p.l_shank * sa10) + (-dq[3] * dq[3] * p.m_foot * p.foot_com_offset * sa12)) + (-2.0 * dq[3] * dq[5] * p.m_foot * p.foot_com_offset * sa12 + 2.0 * dq[4] * dq[4] * p.m_foot * p.ankle_offset * sa6)) + (((-dq[4] * dq[4] * p.m_foot * p.foot_com_offset * sa4 + 2.0 * dq[4] * dq[4] * p.m_shank * p.ankle_offset * sa6) + (2.0 * dq[4] * dq[4] * p.m_thigh * p.ankle_offset * sa6)) + (dq[4] * dq[4] * p.m_hat * p.ankle_offset * sa6 - dq[5] * dq[5] * p.m_foot * p.foot_com_offset * sa12)))));
     b[1] = ((((((-2.0 * dq[0] * dq[0] * p.m_foot * p.ankle_offset * ca6 + dq[0] * dq[0] * p.m_foot * p.foot_com_offset * ca4) + (-2.0 * dq[0] * dq[0] * p.m_shank * p.ankle_offset * ca6)) + ((-2.0 * dq[0] * dq[0] * p.m_shank * p.l_shank * ca2 + dq[0] * dq[0] * p.m_shank * p.c_shank * ca2) + (-2.0 * dq[0] * dq[0] * p.m_thigh * p.ankle_offset * ca6))) + (((-2.0 * dq[0] * dq[0] * p.m_thigh * p.l_shank * ca2 - 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_thigh * ca0) + (dq[0] * dq[0] * p.m_thigh * p.c_thigh * ca0)) + (dq[0] * dq[0] * p.m_thigh * p.c_thigh * ca8 - dq[0] * dq[0] * p.m_shank * p.l_thigh * ca0))) + ((((dq[0] * dq[0] * p.m_shank * p.l_thigh * ca8 + dq[0] * dq[0] * p.m_shank * p.c_shank * ca10) + (-dq[0] * dq[0] * p.m_foot * p.l_shank * ca2)) + (-dq[0] * dq[0] * p.m_foot * p.l_thigh * ca0 + dq[0] * dq[0] * p.m_foot * p.l_thigh * ca8)) + (((dq[0] * dq[0] * p.m_foot * p.l_shank * ca10 + dq[0] * dq[0] * p.m_foot * p.foot_com_offset * ca12) + (-dq[0] * dq[0] * p.m_hat * p.ankle_offset * ca6)) + (-dq[0] * dq[0] * p.m_hat * p.l_shank * ca2 - dq[0] * dq[0] * p.m_hat * p.l_thigh * ca0)))) + (((((2.0 * dq[0] * dq[1] * p.m_thigh * p.c_thigh * ca8 + 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * ca8) + (2.0 * dq[0] * dq[1] * p.m_shank * p.c_shank * ca10)) + (2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * ca8 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_shank * ca10)) + (((2.0 * dq[0] * dq[1] * p.m_foot * p.foot_com_offset * ca12 - 4.0 * dq[0] * dq[2] * p.m_foot * p.ankle_offset * ca6) + (2.0 * dq[0] * dq[2] * p.m_foot * p.foot_com_offset * ca4)) + (-4.0 * dq[0] * dq[2] * p.m_shank * p.ankle_offset * ca6 - 4.0 * dq[0] * dq[2] * p.m_shank * p.l_shank * ca2))) + ((((2.0 * dq[0] * dq[2] * p.m_shank * p.c_shank * ca2 - 4.0 * dq[0] * dq[2] * p.m_thigh * p.ankle_offset * ca6) + (-4.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * ca2)) + (-2.0 * dq[0] * dq[2] * p.m_foot * p.l_shank * ca2 - 2.0 * dq[0] * dq[2] * p.m_hat * p.ankle_offset * ca6)) + (((-2.0 * dq[0] * dq[2] * p.m_hat * p.l_shank * ca2 + 2.0 * dq[0] * dq[3] * p.m_shank * p.c_shank * ca10) + (2.0 * dq[0] * dq[3] * p.m_foot * p.l_shank * ca10)) + (2.0 * dq[0] * dq[3] * p.m_foot * p.foot_com_offset * ca12 - 4.0 * dq[0] * dq[4] * p.m_foot * p.ankle_offset * ca6))))) + ((((((2.0 * dq[0] * dq[4] * p.m_foot * p.foot_com_offset * ca4 - 4.0 * dq[0] * dq[4] * p.m_shank * p.ankle_offset * ca6) + (-4.0 * dq[0] * dq[4] * p.m_thigh * p.ankle_offset * ca6)) + (-2.0 * dq[0] * dq[4] * p.m_hat * p.ankle_offset * ca6 + 2.0 * dq[0] * dq[5] * p.m_foot * p.foot_com_offset * ca12)) + (((dq[1] * dq[1] * p.m_thigh * p.c_thigh * ca8 + dq[1] * dq[1] * p.m_shank * p.l_thigh * ca8) + (dq[1] * dq[1] * p.m_shank * p.c_shank * ca10)) + (dq[1] * dq[1] * p.m_foot * p.l_thigh * ca8 + dq[1] * dq[1] * p.m_foot * p.l_shank * ca10))) + ((((dq[1] * dq[1] * p.m_foot * p.foot_com_offset * ca12 + 2.0 * dq[1] * dq[3] * p.m_shank * p.c_shank * ca10) + (2.0 * dq[1] * dq[3] * p.m_foot * p.l_shank * ca10)) + (2.0 * dq[1] * dq[3] * p.m_foot * p.foot_com_offset * ca12 + 2.0 * dq[1] * dq[5] * p.m_foot * p.foot_com_offset * ca12)) + (((-2.0 * dq[2] * dq[2] * p.m_foot * p.ankle_offset * ca6 + dq[2] * dq[2] * p.m_foot * p.foot_com_offset * ca4) + (-2.0 * dq[2] * dq[2] * p.m_shank * p.ankle_offset * ca6)) + (-2.0 * dq[2] * dq[2] * p.m_shank * p.l_shank * ca2 + dq[2] * dq[2] * p.m_shank * p.c_shank * ca2)))) + (((((-2.0 * dq[2] * dq[2] * p.m_thigh * p.ankle_offset * ca6 - 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_shank * ca2) + (-dq[2] * dq[2] * p.m_foot * p.l_shank * ca2)) + (-dq[2] * dq[2] * p.m_hat * p.ankle_offset * ca6 - dq[2] * dq[2] * p.m_hat * p.l_shank * ca2)) + (((-4.0 * dq[2] * dq[4] * p.m_foot * p.ankle_offset * ca6 + 2.0 * dq[2] * dq[4] * p.m_foot * p.foot_com_offset * ca4) + (-4.0 * dq[2] * dq[4] * p.m_shank * p.ankle_offset * ca6)) + (-4.0 * dq[2] * dq[4] * p.m_thigh * p.ankle_offset * ca6 - 2.0 * dq[2] * dq[4] * p.m_hat * p.ankle_offset * ca6))) + ((((dq[3] * dq[3] * p.m_shank * p.c_shank * ca10 + dq[3] * dq[3] * p.m_foot * p.l_shank * ca10) + (dq[3] * dq[3] * p.m_foot * p.foot_com_offset * ca12)) + (2.0 * dq[3] * dq[5] * p.m_foot * p.foot_com_offset * ca12 - 2.0 * dq[4] * dq[4] * p.m_foot * p.ankle_offset * ca6)) + (((dq[4] * dq[4] * p.m_foot * p.foot_com_offset * ca4 - 2.0 * dq[4] * dq[4] * p.m_shank * p.ankle_offset * ca6) + (-2.0 * dq[4] * dq[4] * p.m_thigh * p.ankle_offset * ca6)) + (-dq[4] * dq[4] * p.m_hat * p.ankle_offset * ca6 + dq[5] * dq[5] * p.m_foot * p.foot_com_offset * ca12)))));
     (j, b)
+}
+
+/// [`hip_kinematics`] with the joints' sines and cosines from `t` and the parameters'
+/// from `k`, the same values to the bit.
+#[inline]
+pub fn hip_kinematics_with(p: &Params, k: &Constants, t: &JointTrig<6>, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 6>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (t.sin[2], t.cos[2]);
+    let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
+    let (sa3, ca3) = (t.sin[4], t.cos[4]);
+    let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
+    let (sa5, ca5) = (k.0[83], k.0[84]);
+    let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
+    let x76 = p.ankle_offset * sa6;
+    let x81 = p.l_shank * sa2;
+    let x86 = p.l_thigh * sa0;
+    let x78 = p.ankle_offset * ca6;
+    let x83 = p.l_shank * ca2;
+    let x88 = p.l_thigh * ca0;
+    r[0] = ((-q[0] * p.radius - q[2] * p.radius) + (-q[4] * p.radius)) + ((-x76 - x81) + (-x86));
+    r[1] = (p.radius + x78) + (x83 + x88);
+    j[(0, 0)] = (-p.radius - x78) + (-x83 - x88);
+    j[(1, 0)] = (-x76 - x81) + (-x86);
+    j[(0, 2)] = (-p.radius - x78) + (-x83);
+    j[(1, 2)] = -x76 - x81;
+    j[(0, 4)] = -p.radius - x78;
+    j[(1, 4)] = -x76;
+    b[0] = (((dq[0] * dq[0] * p.ankle_offset * sa6 + dq[0] * dq[0] * p.l_shank * sa2) + (dq[0] * dq[0] * p.l_thigh * sa0)) + (2.0 * dq[0] * dq[2] * p.ankle_offset * sa6 + 2.0 * dq[0] * dq[2] * p.l_shank * sa2)) + (((2.0 * dq[0] * dq[4] * p.ankle_offset * sa6 + dq[2] * dq[2] * p.ankle_offset * sa6) + (dq[2] * dq[2] * p.l_shank * sa2)) + (2.0 * dq[2] * dq[4] * p.ankle_offset * sa6 + dq[4] * dq[4] * p.ankle_offset * sa6));
+    b[1] = (((-dq[0] * dq[0] * p.ankle_offset * ca6 - dq[0] * dq[0] * p.l_shank * ca2) + (-dq[0] * dq[0] * p.l_thigh * ca0)) + (-2.0 * dq[0] * dq[2] * p.ankle_offset * ca6 - 2.0 * dq[0] * dq[2] * p.l_shank * ca2)) + (((-2.0 * dq[0] * dq[4] * p.ankle_offset * ca6 - dq[2] * dq[2] * p.ankle_offset * ca6) + (-dq[2] * dq[2] * p.l_shank * ca2)) + (-2.0 * dq[2] * dq[4] * p.ankle_offset * ca6 - dq[4] * dq[4] * p.ankle_offset * ca6));
+    (r, j, b)
+}
+
+/// [`swing_rolling_kinematics`] with the joints' sines and cosines from `t` and the parameters'
+/// from `k`, the same values to the bit.
+#[inline]
+pub fn swing_rolling_kinematics_with(p: &Params, k: &Constants, t: &JointTrig<6>, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 6>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (t.sin[2], t.cos[2]);
+    let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
+    let (sa3, ca3) = (t.sin[4], t.cos[4]);
+    let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
+    let (sa5, ca5) = (k.0[83], k.0[84]);
+    let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
+    let x76 = p.ankle_offset * sa6;
+    let x81 = p.l_shank * sa2;
+    let x86 = p.l_thigh * sa0;
+    let (sa7, ca7) = (t.sin[1], t.cos[1]);
+    let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
+    let x92 = p.l_thigh * sa8;
+    let (sa9, ca9) = (t.sin[3], t.cos[3]);
+    let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
+    let x98 = p.l_shank * sa10;
+    let (sa11, ca11) = (t.sin[5], t.cos[5]);
+    let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
+    let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
+    let x104 = p.ankle_offset * sa13;
+    let x78 = p.ankle_offset * ca6;
+    let x83 = p.l_shank * ca2;
+    let x88 = p.l_thigh * ca0;
+    let x93 = p.l_thigh * ca8;
+    let x99 = p.l_shank * ca10;
+    let x105 = p.ankle_offset * ca13;
+    r[0] = (((-q[2] * p.radius - q[4] * p.radius) + (-x76)) + ((-x81 - x86) + (x92))) + (((x98 + x104) + (q[1] * p.radius)) + (q[3] * p.radius + q[5] * p.radius));
+    r[1] = ((p.radius + x78) + (x83 + x88)) + ((-x93 - x99) + (-x105));
+    j[(0, 0)] = ((-x78 - x83) + (-x88)) + ((x93 + x99) + (x105));
+    j[(1, 0)] = ((-x76 - x81) + (-x86)) + ((x92 + x98) + (x104));
+    j[(0, 1)] = (p.radius + x93) + (x99 + x105);
+    j[(1, 1)] = (x92 + x98) + (x104);
+    j[(0, 2)] = (-p.radius - x78) + (-x83);
+    j[(1, 2)] = -x76 - x81;
+    j[(0, 3)] = (p.radius + x99) + (x105);
+    j[(1, 3)] = x98 + x104;
+    j[(0, 4)] = -p.radius - x78;
+    j[(1, 4)] = -x76;
+    j[(0, 5)] = p.radius + x105;
+    j[(1, 5)] = x104;
+    b[0] = ((((dq[0] * dq[0] * p.ankle_offset * sa6 + dq[0] * dq[0] * p.l_shank * sa2) + (dq[0] * dq[0] * p.l_thigh * sa0 + 2.0 * dq[0] * dq[2] * p.ankle_offset * sa6)) + ((2.0 * dq[0] * dq[2] * p.l_shank * sa2 + 2.0 * dq[0] * dq[4] * p.ankle_offset * sa6) + (dq[2] * dq[2] * p.ankle_offset * sa6 + dq[2] * dq[2] * p.l_shank * sa2))) + (((2.0 * dq[2] * dq[4] * p.ankle_offset * sa6 + dq[4] * dq[4] * p.ankle_offset * sa6) + (-dq[0] * dq[0] * p.l_thigh * sa8 - dq[0] * dq[0] * p.l_shank * sa10)) + ((-dq[0] * dq[0] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[1] * p.l_thigh * sa8) + (-2.0 * dq[0] * dq[1] * p.l_shank * sa10)))) + ((((-2.0 * dq[0] * dq[1] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[3] * p.l_shank * sa10) + (-2.0 * dq[0] * dq[3] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[5] * p.ankle_offset * sa13)) + ((-dq[1] * dq[1] * p.l_thigh * sa8 - dq[1] * dq[1] * p.l_shank * sa10) + (-dq[1] * dq[1] * p.ankle_offset * sa13))) + (((-2.0 * dq[1] * dq[3] * p.l_shank * sa10 - 2.0 * dq[1] * dq[3] * p.ankle_offset * sa13) + (-2.0 * dq[1] * dq[5] * p.ankle_offset * sa13 - dq[3] * dq[3] * p.l_shank * sa10)) + ((-dq[3] * dq[3] * p.ankle_offset * sa13 - 2.0 * dq[3] * dq[5] * p.ankle_offset * sa13) + (-dq[5] * dq[5] * p.ankle_offset * sa13))));
+    b[1] = ((((-dq[0] * dq[0] * p.ankle_offset * ca6 - dq[0] * dq[0] * p.l_shank * ca2) + (-dq[0] * dq[0] * p.l_thigh * ca0 - 2.0 * dq[0] * dq[2] * p.ankle_offset * ca6)) + ((-2.0 * dq[0] * dq[2] * p.l_shank * ca2 - 2.0 * dq[0] * dq[4] * p.ankle_offset * ca6) + (-dq[2] * dq[2] * p.ankle_offset * ca6 - dq[2] * dq[2] * p.l_shank * ca2))) + (((-2.0 * dq[2] * dq[4] * p.ankle_offset * ca6 - dq[4] * dq[4] * p.ankle_offset * ca6) + (dq[0] * dq[0] * p.l_thigh * ca8 + dq[0] * dq[0] * p.l_shank * ca10)) + ((dq[0] * dq[0] * p.ankle_offset * ca13 + 2.0 * dq[0] * dq[1] * p.l_thigh * ca8) + (2.0 * dq[0] * dq[1] * p.l_shank * ca10)))) + ((((2.0 * dq[0] * dq[1] * p.ankle_offset * ca13 + 2.0 * dq[0] * dq[3] * p.l_shank * ca10) + (2.0 * dq[0] * dq[3] * p.ankle_offset * ca13 + 2.0 * dq[0] * dq[5] * p.ankle_offset * ca13)) + ((dq[1] * dq[1] * p.l_thigh * ca8 + dq[1] * dq[1] * p.l_shank * ca10) + (dq[1] * dq[1] * p.ankle_offset * ca13))) + (((2.0 * dq[1] * dq[3] * p.l_shank * ca10 + 2.0 * dq[1] * dq[3] * p.ankle_offset * ca13) + (2.0 * dq[1] * dq[5] * p.ankle_offset * ca13 + dq[3] * dq[3] * p.l_shank * ca10)) + ((dq[3] * dq[3] * p.ankle_offset * ca13 + 2.0 * dq[3] * dq[5] * p.ankle_offset * ca13) + (dq[5] * dq[5] * p.ankle_offset * ca13))));
+    (r, j, b)
+}
+
+/// [`swing_rolling_jacobian`] with the joints' sines and cosines from `t` and the parameters'
+/// from `k`, the same values to the bit.
+#[inline]
+pub fn swing_rolling_jacobian_with(p: &Params, k: &Constants, t: &JointTrig<6>, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
+    let mut j = SMatrix::<f64, 2, 6>::zeros();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (t.sin[2], t.cos[2]);
+    let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
+    let (sa3, ca3) = (t.sin[4], t.cos[4]);
+    let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
+    let (sa5, ca5) = (k.0[83], k.0[84]);
+    let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
+    let x78 = p.ankle_offset * ca6;
+    let x83 = p.l_shank * ca2;
+    let (sa7, ca7) = (t.sin[1], t.cos[1]);
+    let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
+    let x93 = p.l_thigh * ca8;
+    let (sa9, ca9) = (t.sin[3], t.cos[3]);
+    let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
+    let x99 = p.l_shank * ca10;
+    let (sa11, ca11) = (t.sin[5], t.cos[5]);
+    let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
+    let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
+    let x105 = p.ankle_offset * ca13;
+    let x76 = p.ankle_offset * sa6;
+    let x81 = p.l_shank * sa2;
+    let x92 = p.l_thigh * sa8;
+    let x98 = p.l_shank * sa10;
+    let x104 = p.ankle_offset * sa13;
+    j[(0, 0)] = ((-x78 - x83) + (-p.l_thigh * ca0)) + ((x93 + x99) + (x105));
+    j[(1, 0)] = ((-x76 - x81) + (-p.l_thigh * sa0)) + ((x92 + x98) + (x104));
+    j[(0, 1)] = (p.radius + x93) + (x99 + x105);
+    j[(1, 1)] = (x92 + x98) + (x104);
+    j[(0, 2)] = (-p.radius - x78) + (-x83);
+    j[(1, 2)] = -x76 - x81;
+    j[(0, 3)] = (p.radius + x99) + (x105);
+    j[(1, 3)] = x98 + x104;
+    j[(0, 4)] = -p.radius - x78;
+    j[(1, 4)] = -x76;
+    j[(0, 5)] = p.radius + x105;
+    j[(1, 5)] = x104;
+    j
 }
 
 /// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: 87 products

@@ -10,6 +10,7 @@
 //! Extended coordinates `q_e = (q, x_b, y_b)` add the stance foot's reference point
 //! (point foot: the contact; round foot: the centre of curvature) for the impact map.
 
+use crate::JointTrig;
 use crate::params::{ParamError, ParamSpec, Range, check_specs};
 use nalgebra::{SMatrix, SVector, Vector2};
 
@@ -225,6 +226,37 @@ impl crate::Model<3, 5> for ThreeLink {
         let (hip, jacobian, _swing) = hip_and_swing(&self.params, &self.constants, q);
         (hip, jacobian, crate::models::leg_symmetry_guard(q[0], q[1], self.params.slope))
     }
+    #[inline]
+    fn dynamics_with(&self, t: &crate::JointTrig<3>, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatrix<f64, 3, 3>, SVector<f64, 3>) {
+        dynamics_with(&self.params, &self.constants, t, q, dq)
+    }
+    #[inline]
+    fn unactuated_row_and_hip_with(&self, t: &crate::JointTrig<3>, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> crate::RowAndHip<3> {
+        let (mass_row, bias, hip, hip_jacobian, hip_jdot_qdot) =
+            unactuated_row_and_hip_with(&self.params, &self.constants, t, q, dq);
+        crate::RowAndHip { mass_row, bias, hip, hip_jacobian, hip_jdot_qdot }
+    }
+    #[inline]
+    fn hip_kinematics_with(&self, t: &crate::JointTrig<3>, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+        hip_kinematics_with(&self.params, &self.constants, t, q, dq)
+    }
+    #[inline]
+    fn hip_and_guard_with(&self, t: &crate::JointTrig<3>, q: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, f64) {
+        let (hip, jacobian, _swing) = hip_and_swing_with(&self.params, &self.constants, t, q);
+        (hip, jacobian, crate::models::leg_symmetry_guard(q[0], q[1], self.params.slope))
+    }
+    #[inline]
+    fn swing_rolling_kinematics_with(&self, t: &crate::JointTrig<3>, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+        swing_rolling_kinematics_with(&self.params, &self.constants, t, q, dq)
+    }
+    #[inline]
+    fn swing_rolling_jacobian_with(&self, t: &crate::JointTrig<3>, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
+        swing_rolling_jacobian_with(&self.params, &self.constants, t, q)
+    }
+    fn ground_reaction_with(&self, t: &crate::JointTrig<3>, q: &SVector<f64, 3>, dq: &SVector<f64, 3>, qdd: &SVector<f64, 3>) -> Vector2<f64> {
+        let (jacobian, jdq) = mass_moment_rate_with(&self.params, &self.constants, t, q, dq);
+        jacobian * qdd + jdq - self.gravity_field() * self.total_mass()
+    }
     fn gravity_field(&self) -> Vector2<f64> {
         let p = &self.params;
         Vector2::new(p.g * p.slope.sin(), -p.g * p.slope.cos())
@@ -289,14 +321,21 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 3>) -> SVector<f64, 3> {
 }
 
 /// Mass matrix D(q) and bias h(q, q̇) = C(q, q̇) q̇ + G(q), computed together (the hot path).
+#[inline]
 pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatrix<f64, 3, 3>, SVector<f64, 3>) {
+    dynamics_with(p, k, &JointTrig::of_joints(q, &[0, 1, 2]), q, dq)
+}
+
+/// [`dynamics`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the
+/// form for a caller that evaluates several functions at one state.
+pub fn dynamics_with(p: &Params, k: &Constants, t: &JointTrig<3>, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatrix<f64, 3, 3>, SVector<f64, 3>) {
     let mut d = SMatrix::<f64, 3, 3>::zeros();
     let mut h = SMatrix::<f64, 3, 1>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (t.sin[1], t.cos[1]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa4, ca4) = (t.sin[2], t.cos[2]);
     let (sa5, ca5) = (-sa4, ca4);
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
     d[(0, 0)] = k.0[0];
@@ -319,16 +358,23 @@ pub fn dynamics(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq: &SVector<f64
 /// [`hip_kinematics`] to the bit.
 #[inline]
 pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatrix<f64, 1, 3>, f64, Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+    unactuated_row_and_hip_with(p, k, &JointTrig::of_joints(q, &[0, 1, 2]), q, dq)
+}
+
+/// [`unactuated_row_and_hip`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the
+/// form for a caller that evaluates several functions at one state.
+#[inline]
+pub fn unactuated_row_and_hip_with(p: &Params, k: &Constants, t: &JointTrig<3>, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatrix<f64, 1, 3>, f64, Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
     let mut d = SMatrix::<f64, 1, 3>::zeros();
     let mut h = SMatrix::<f64, 1, 1>::zeros();
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 3>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (t.sin[1], t.cos[1]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa4, ca4) = (t.sin[2], t.cos[2]);
     let (sa5, ca5) = (-sa4, ca4);
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
     let (sa7, ca7) = (k.0[10], k.0[11]);
@@ -353,14 +399,21 @@ pub fn unactuated_row_and_hip(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq
 /// sample points). Each value equals that of the separate functions to the bit.
 #[inline]
 pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+    hip_and_swing_with(p, k, &JointTrig::of_joints(q, &[0, 1]), q)
+}
+
+/// [`hip_and_swing`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the
+/// form for a caller that evaluates several functions at one state.
+#[inline]
+pub fn hip_and_swing_with(p: &Params, k: &Constants, t: &JointTrig<3>, q: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 3>::zeros();
     let mut w = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
     let (sa1, ca1) = (k.0[10], k.0[11]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = (t.sin[1], t.cos[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = p.r * sa3;
     r[1] = p.r * ca3;
@@ -375,15 +428,22 @@ pub fn hip_and_swing(p: &Params, k: &Constants, q: &SVector<f64, 3>) -> (Vector2
 /// reaction). Each value equals that of the separate functions to the bit.
 #[inline]
 pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatrix<f64, 2, 3>, Vector2<f64>) {
+    mass_moment_rate_with(p, k, &JointTrig::of_joints(q, &[0, 1, 2]), q, dq)
+}
+
+/// [`mass_moment_rate`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the
+/// form for a caller that evaluates several functions at one state.
+#[inline]
+pub fn mass_moment_rate_with(p: &Params, k: &Constants, t: &JointTrig<3>, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (SMatrix<f64, 2, 3>, Vector2<f64>) {
     let mut j = SMatrix::<f64, 2, 3>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
     let (sa1, ca1) = (k.0[10], k.0[11]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = (t.sin[1], t.cos[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    let (sa6, ca6) = (q[2]).sin_cos();
+    let (sa6, ca6) = (t.sin[2], t.cos[2]);
     let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
     j[(0, 0)] = (1.5 * p.r * p.m_leg * ca3 + p.r * p.m_hip * ca3) + (p.r * p.m_torso * ca3);
     j[(1, 0)] = (-1.5 * p.r * p.m_leg * sa3 - p.r * p.m_hip * sa3) + (-p.r * p.m_torso * sa3);
@@ -394,6 +454,74 @@ pub fn mass_moment_rate(p: &Params, k: &Constants, q: &SVector<f64, 3>, dq: &SVe
     b[0] = ((-1.5 * dq[0] * dq[0] * p.r * p.m_leg * sa3 - dq[0] * dq[0] * p.r * p.m_hip * sa3) + (-dq[0] * dq[0] * p.r * p.m_torso * sa3)) + (0.5 * dq[1] * dq[1] * p.r * p.m_leg * sa5 - dq[2] * dq[2] * p.m_torso * p.l_torso * sa7);
     b[1] = ((-1.5 * dq[0] * dq[0] * p.r * p.m_leg * ca3 - dq[0] * dq[0] * p.r * p.m_hip * ca3) + (-dq[0] * dq[0] * p.r * p.m_torso * ca3)) + (0.5 * dq[1] * dq[1] * p.r * p.m_leg * ca5 - dq[2] * dq[2] * p.m_torso * p.l_torso * ca7);
     (j, b)
+}
+
+/// [`hip_kinematics`] with the joints' sines and cosines from `t` and the parameters'
+/// from `k`, the same values to the bit.
+#[inline]
+pub fn hip_kinematics_with(p: &Params, k: &Constants, t: &JointTrig<3>, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 3>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (k.0[10], k.0[11]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x33 = p.r * sa3;
+    let x34 = p.r * ca3;
+    r[0] = x33;
+    r[1] = x34;
+    j[(0, 0)] = x34;
+    j[(1, 0)] = -x33;
+    b[0] = -dq[0] * dq[0] * p.r * sa3;
+    b[1] = -dq[0] * dq[0] * p.r * ca3;
+    (r, j, b)
+}
+
+/// [`swing_rolling_kinematics`] with the joints' sines and cosines from `t` and the parameters'
+/// from `k`, the same values to the bit.
+#[inline]
+pub fn swing_rolling_kinematics_with(p: &Params, k: &Constants, t: &JointTrig<3>, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> (Vector2<f64>, SMatrix<f64, 2, 3>, Vector2<f64>) {
+    let mut r = Vector2::zeros();
+    let mut j = SMatrix::<f64, 2, 3>::zeros();
+    let mut b = Vector2::zeros();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (k.0[10], k.0[11]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let x33 = p.r * sa3;
+    let (sa4, ca4) = (t.sin[1], t.cos[1]);
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    let x38 = p.r * sa5;
+    let x34 = p.r * ca3;
+    let x40 = p.r * ca5;
+    r[0] = x33 - x38;
+    r[1] = x34 - x40;
+    j[(0, 0)] = x34;
+    j[(1, 0)] = -x33;
+    j[(0, 1)] = -x40;
+    j[(1, 1)] = x38;
+    b[0] = -dq[0] * dq[0] * p.r * sa3 + dq[1] * dq[1] * p.r * sa5;
+    b[1] = -dq[0] * dq[0] * p.r * ca3 + dq[1] * dq[1] * p.r * ca5;
+    (r, j, b)
+}
+
+/// [`swing_rolling_jacobian`] with the joints' sines and cosines from `t` and the parameters'
+/// from `k`, the same values to the bit.
+#[inline]
+pub fn swing_rolling_jacobian_with(p: &Params, k: &Constants, t: &JointTrig<3>, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
+    let mut j = SMatrix::<f64, 2, 3>::zeros();
+    let (sa0, ca0) = (t.sin[0], t.cos[0]);
+    let (sa1, ca1) = (k.0[10], k.0[11]);
+    let (sa2, ca2) = (-sa1, ca1);
+    let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
+    let (sa4, ca4) = (t.sin[1], t.cos[1]);
+    let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
+    j[(0, 0)] = p.r * ca3;
+    j[(1, 0)] = -p.r * sa3;
+    j[(0, 1)] = -p.r * ca5;
+    j[(1, 1)] = p.r * sa5;
+    j
 }
 
 /// The parameter-only coefficients of [`dynamics`] and the functions sharing its table: 12 products
