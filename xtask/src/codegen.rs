@@ -249,7 +249,10 @@ fn generate_model(spec: &ModelSpec) -> String {
         &ret,
         &joints,
     ));
-    let _ = writeln!(s, "pub fn dynamics_with(p: &Params, k: &Constants, t: &JointTrig<{n}>, q: &{qv}, dq: &{qv}) -> {ret} {{");
+    let _ = writeln!(
+        s,
+        "pub fn dynamics_with(p: &Params, k: &Constants, t: &JointTrig<{n}>, q: &{qv}, dq: &{qv}) -> {ret} {{"
+    );
     let _ = writeln!(s, "    let mut d = {};", zeros(n, n));
     let _ = writeln!(s, "    let mut h = {};", zeros(n, 1));
     s.push_str(&body);
@@ -312,7 +315,11 @@ fn generate_model(spec: &ModelSpec) -> String {
         &mut table,
         JointTrig::Shared(&mut joints),
     );
-    let ret = format!("({}, f64, Vector2<f64>, {}, Vector2<f64>)", mat(1, n), mat(2, n));
+    let ret = format!(
+        "({}, f64, Vector2<f64>, {}, Vector2<f64>)",
+        mat(1, n),
+        mat(2, n)
+    );
     s.push_str(&trig_wrapper(
         "unactuated_row_and_hip",
         &format!("p: &Params, k: &Constants, q: &{qv}, dq: &{qv}"),
@@ -462,7 +469,11 @@ fn generate_model(spec: &ModelSpec) -> String {
     // The kinematics a constrained phase's flow and witnesses evaluate at one state with the
     // functions above: the hip's and the swing foot's rolling contact's, in their shared form
     // (the parameters' sines and cosines from the table).
-    for (name, with_rate) in [("hip", true), ("swing_rolling", true), ("swing_rolling", false)] {
+    for (name, with_rate) in [
+        ("hip", true),
+        ("swing_rolling", true),
+        ("swing_rolling", false),
+    ] {
         let pt = point(name);
         let jac = jacobian_outputs("j", pt.jacobian.as_ref().expect("a Jacobian"));
         let mut joints = BTreeSet::new();

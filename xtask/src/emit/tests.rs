@@ -109,7 +109,10 @@ fn shared_trigonometry_reads_the_joints_from_t() {
     let own = body_with(&a, &outs, "", JointTrig::Own, None);
     let mut joints = std::collections::BTreeSet::new();
     let shared = body_with(&a, &outs, "", JointTrig::Shared(&mut joints), None);
-    assert!(own.contains("(q[0]).sin_cos()") && own.contains("(q[2]).sin_cos()"), "{own}");
+    assert!(
+        own.contains("(q[0]).sin_cos()") && own.contains("(q[2]).sin_cos()"),
+        "{own}"
+    );
     assert!(!shared.contains("sin_cos"), "{shared}");
     assert!(
         shared.contains("(t.sin[0], t.cos[0])") && shared.contains("(t.sin[2], t.cos[2])"),
