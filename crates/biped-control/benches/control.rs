@@ -44,7 +44,10 @@ fn benches(c: &mut Criterion) {
         })
     });
     let s = step::<_, _, 6, 8, 12>(model, &mut ctrl, &q, &dq, &opts).unwrap();
-    eprintln!("periodic step: {} rhs evaluations", s.rhs_evals);
+    eprintln!(
+        "periodic step: {} rhs evaluations, {} accepted and {} rejected steps",
+        s.rhs_evals, s.stats.accepted, s.stats.rejected
+    );
     let two = TwoDomainGaitFixture::bundled(Subject::Average)
         .and_then(|f| f.gait())
         .expect("two-domain gait fixture");
@@ -59,9 +62,19 @@ fn benches(c: &mut Criterion) {
         None,
     )
     .unwrap();
+    let ds = w.double_support_stats;
     eprintln!(
-        "two-domain periodic step: {} rhs evaluations, {} rejected steps",
-        w.stats.rhs_evals, w.stats.rejected
+        "two-domain periodic step: {} rhs evaluations, {} accepted and {} rejected steps; \
+         double support {} / {} / {}, single support {} / {} / {}",
+        w.stats.rhs_evals,
+        w.stats.accepted,
+        w.stats.rejected,
+        ds.rhs_evals,
+        ds.accepted,
+        ds.rejected,
+        w.stats.rhs_evals - ds.rhs_evals,
+        w.stats.accepted - ds.accepted,
+        w.stats.rejected - ds.rejected,
     );
     c.bench_function("human6/two_domain_periodic_step", |b| {
         b.iter(|| {

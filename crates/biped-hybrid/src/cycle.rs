@@ -80,6 +80,8 @@ pub struct Segment<L, R, const D: usize> {
     pub x_end: SVector<f64, D>,
     /// What the reset yielded.
     pub reset: R,
+    /// The integrator's work in this segment (its restarts at breakpoints included).
+    pub stats: Stats,
 }
 
 /// A closed cycle.
@@ -213,6 +215,7 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
         domain.enter(t, &x);
         domain.check_entry(t, &x)?;
         let (entry, entry_t) = (x, t);
+        let mut segment_stats = Stats::default();
         // The integration restarts at each breakpoint, so that no integration step straddles
         // one: the step-size control would otherwise reject several steps there.
         let mut restart = 0;
@@ -255,6 +258,7 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
                 first_step_size = sol.h_first;
             }
             add_stats(&mut total, &sol.stats);
+            add_stats(&mut segment_stats, &sol.stats);
             last_h_next = sol.h_next;
             match sol.event {
                 Some(hit) if breakpoint.is_some() && hit.index == count_witnesses => {
@@ -288,6 +292,7 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
             witness: witness.name,
             x_end: hit.x,
             reset,
+            stats: segment_stats,
         });
         match next {
             None => {

@@ -61,6 +61,8 @@ pub struct WalkingStep<const N: usize, const NE: usize> {
     pub advance: f64,
     /// The integrator's work.
     pub stats: Stats,
+    /// Its part in the double support (zero without one): where a two-domain step's work goes.
+    pub double_support_stats: Stats,
     /// Size of the first accepted integration step \[s\].
     pub first_step_size: f64,
 }
@@ -121,10 +123,12 @@ pub fn walking_step<
         cycle::step(cycle, start, &x0, &cycle_opts, observer)?;
     let mut step = None;
     let (mut ds, mut ss, mut lift_off) = (0.0, 0.0, None);
+    let mut ds_stats = Stats::default();
     for segment in run.segments() {
         match (segment.domain, segment.reset) {
             (WalkingDomain::DoubleSupport, _) => {
                 ds += segment.duration;
+                ds_stats = segment.stats;
                 lift_off = Some(split::<N, D>(&segment.x_end));
             }
             (WalkingDomain::SingleSupport, WalkingReset::Touchdown(touchdown)) => {
@@ -148,6 +152,7 @@ pub fn walking_step<
         dq_minus,
         touchdown,
         stats: run.stats,
+        double_support_stats: ds_stats,
         first_step_size: run.first_step_size,
     })
 }
