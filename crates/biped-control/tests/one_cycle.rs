@@ -73,7 +73,10 @@ fn a_zero_length_double_support_reproduces_the_single_support_walk() {
                 .step()
                 .expect("the zero-length two-domain cycle walks");
             assert_eq!(b.double_support_duration, 0.0, "{subject:?} step {k}");
-            assert_eq!(b.double_support_stats.rhs_evals, 0, "no double support, no work in it");
+            assert_eq!(
+                b.double_support_stats.rhs_evals, 0,
+                "no double support, no work in it"
+            );
             assert!(b.lift_off.is_none() && b.touchdown.double_support.is_none());
             assert_eq!(b.next_domain(), WalkingDomain::SingleSupport);
             assert_eq!(cycle.start_domain(), WalkingDomain::SingleSupport);
@@ -114,11 +117,10 @@ fn at_the_default_tolerance_the_heel_strike_keeps_both_feet_down() {
 /// is its segment's, the single support's the rest, and both did work.
 #[test]
 fn a_two_domain_step_reports_its_double_supports_share_of_the_work() {
-    let two = biped_control::human::fixture::two_domain::TwoDomainGaitFixture::bundled(
-        Subject::Average,
-    )
-    .and_then(|f| f.gait())
-    .expect("the bundled two-domain gait");
+    let two =
+        biped_control::human::fixture::two_domain::TwoDomainGaitFixture::bundled(Subject::Average)
+            .and_then(|f| f.gait())
+            .expect("the bundled two-domain gait");
     let opts = biped_control::human::walk::walk_options(gait(Subject::Average));
     let mut cycle = two.cycle(opts);
     let step = biped_hybrid::walking_step::<_, _, 6, 8, 12>(

@@ -38,7 +38,9 @@ impl Correction {
     /// Solve the square 5×5 system: c(s⁺) = p, c′(s⁺) = v, c(s_c) = c′(s_c) = c″(s_c) = 0.
     pub fn solve(p: f64, v: f64, s_plus: f64, s_c: f64) -> Correction {
         let d = s_c - s_plus;
-        if d < MIN_CORRECTION_SPAN {
+        // A span that is not finite (a NaN or infinite phase: a state that has already failed
+        // numerically) gets no correction, as a too-short one does, never a panic below.
+        if !(d >= MIN_CORRECTION_SPAN && d.is_finite()) {
             return Correction::ZERO;
         }
         let mut m = SMatrix::<f64, 5, 5>::zeros();
@@ -56,7 +58,9 @@ impl Correction {
         }
         let rhs = SVector::<f64, 5>::new(p, v, 0.0, 0.0, 0.0);
         let c = linalg::solve_vector(&m, &rhs, 1e-14)
-            .expect("the correction system is regular for s_c > s+");
+            // det = 2 d⁶ ≠ 0, and with d ≥ MIN_CORRECTION_SPAN every pivot is far above the
+            // solve's relative tolerance.
+            .expect("the correction system is regular for a finite s_c − s⁺ ≥ MIN_CORRECTION_SPAN");
         Correction {
             c: [c[0], c[1], c[2], c[3], c[4]],
             s_plus,

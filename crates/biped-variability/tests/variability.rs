@@ -49,6 +49,29 @@ fn correction_polynomial_meets_its_five_conditions() {
         .unwrap();
 }
 
+/// A span that is not finite, or too short, gets no correction (a state that already failed
+/// numerically must fail as a reported outcome later, not panic here); the shortest span
+/// allowed still solves.
+#[test]
+fn a_correction_over_a_span_that_is_not_finite_or_too_short_is_zero() {
+    use biped_variability::generator::MIN_CORRECTION_SPAN;
+    for (s_plus, s_c) in [
+        (f64::NAN, 0.5),
+        (0.0, f64::NAN),
+        (0.0, f64::INFINITY),
+        (f64::NEG_INFINITY, 0.5),
+        (0.2, 0.2 + 0.5 * MIN_CORRECTION_SPAN),
+    ] {
+        assert_eq!(Correction::solve(0.1, 1.0, s_plus, s_c), Correction::ZERO);
+    }
+    let c = Correction::solve(0.1, 1.0, 0.2, 0.2 + MIN_CORRECTION_SPAN);
+    let (v0, d0, _) = c.eval(0.2);
+    assert!(
+        (v0 - 0.1).abs() < 1e-12 && (d0 - 1.0).abs() < 1e-6,
+        "{v0} {d0}"
+    );
+}
+
 /// Perturbed post-impact states of the average gait.
 fn perturbed(f: &Gait) -> impl Strategy<Value = (SVector<f64, 6>, SVector<f64, 6>)> {
     let (q, dq) = f.fixed_point();
