@@ -3,7 +3,9 @@
 //! `mass_moment_rate`), the shared-trigonometry forms of the kinematics a flow evaluates
 //! together, and the table of parameter-only constants they read (docs/codegen.md).
 
-use super::text::{jacobian_outputs, mat, matrix_outputs, mirror, zeros};
+use super::text::{
+    jacobian_outputs, kinematics_outputs, mat, matrix_outputs, mirror, vector_outputs, zeros,
+};
 use crate::emit::{self, JointTrig, Output};
 use crate::mechanics::Derived;
 use crate::spec::ModelSpec;
@@ -11,25 +13,51 @@ use crate::sym::Arena;
 use std::collections::BTreeSet;
 use std::fmt::Write;
 
-/// A function computing its own joints' sines and cosines (those its `_with` form reads,
-/// `joints`) and calling its `_with` form: the simple form, for a caller that evaluates one
-/// function at a state.
-fn trig_wrapper(
-    name: &str,
-    params: &str,
-    leading_args: &str,
-    trailing_args: &str,
-    ret: &str,
-    joints: &BTreeSet<usize>,
-) -> String {
-    let list = joints
-        .iter()
-        .map(|i| i.to_string())
-        .collect::<Vec<_>>()
-        .join(", ");
-    format!(
-        "#[inline]\npub fn {name}({params}) -> {ret} {{\n    {name}_with({leading_args}, &JointTrig::of_joints(q, &[{list}]), {trailing_args})\n}}\n\n/// [`{name}`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the\n/// form for a caller that evaluates several functions at one state.\n"
-    )
+/// A factored hot-path function taking `(p, k, q[, dq])` in its two forms: the `_with` form,
+/// which reads the joints' sines and cosines from `t: &JointTrig<N>`, and the simple form,
+/// which computes those it reads (`joints`) and calls it, for a caller that evaluates one
+/// function at a state. `locals` are the `_with` form's output variables, `result` what it
+/// returns.
+struct TrigPair<'a> {
+    name: &'a str,
+    n: usize,
+    with_dq: bool,
+    /// Whether the `_with` form is `#[inline]` (the combined functions' are, so that a caller
+    /// using part of their outputs computes no more; the full dynamics' is not).
+    inline_with: bool,
+    ret: &'a str,
+    joints: &'a BTreeSet<usize>,
+    locals: &'a [String],
+    body: &'a str,
+    result: &'a str,
+}
+
+impl TrigPair<'_> {
+    fn write(&self, s: &mut String) {
+        let TrigPair { name, n, ret, .. } = *self;
+        let qv = format!("SVector<f64, {n}>");
+        let (dq_param, dq_arg) = if self.with_dq {
+            (format!(", dq: &{qv}"), ", dq")
+        } else {
+            (String::new(), "")
+        };
+        let list = self
+            .joints
+            .iter()
+            .map(|i| i.to_string())
+            .collect::<Vec<_>>()
+            .join(", ");
+        let inline = if self.inline_with { "#[inline]\n" } else { "" };
+        let _ = write!(
+            s,
+            "#[inline]\npub fn {name}(p: &Params, k: &Constants, q: &{qv}{dq_param}) -> {ret} {{\n    {name}_with(p, k, &JointTrig::of_joints(q, &[{list}]), q{dq_arg})\n}}\n\n/// [`{name}`] with the joints' sines and cosines from `t` ([`JointTrig`] of the same `q`): the\n/// form for a caller that evaluates several functions at one state.\n{inline}pub fn {name}_with(p: &Params, k: &Constants, t: &JointTrig<{n}>, q: &{qv}{dq_param}) -> {ret} {{\n"
+        );
+        for l in self.locals {
+            let _ = writeln!(s, "    {l}");
+        }
+        s.push_str(self.body);
+        let _ = write!(s, "    {}\n}}\n\n", self.result);
+    }
 }
 
 /// Append the hot-path functions of the model `d` (of `spec`) to `s`.
@@ -53,23 +81,21 @@ pub(super) fn emit(s: &mut String, a: &mut Arena, d: &Derived, spec: &ModelSpec)
     let mut joints = BTreeSet::new();
     let body = emit::factored_body(a, &outs, "    ", &mut table, JointTrig::Shared(&mut joints));
     let ret = format!("({}, {qv})", mat(n, n));
-    s.push_str(&trig_wrapper(
-        "dynamics",
-        &format!("p: &Params, k: &Constants, q: &{qv}, dq: &{qv}"),
-        "p, k",
-        "q, dq",
-        &ret,
-        &joints,
-    ));
-    let _ = writeln!(
-        s,
-        "pub fn dynamics_with(p: &Params, k: &Constants, t: &JointTrig<{n}>, q: &{qv}, dq: &{qv}) -> {ret} {{"
-    );
-    let _ = writeln!(s, "    let mut d = {};", zeros(n, n));
-    let _ = writeln!(s, "    let mut h = {};", zeros(n, 1));
-    s.push_str(&body);
-    s.push_str(&mirror(n, "d"));
-    s.push_str("    (d, h)\n}\n\n");
+    TrigPair {
+        name: "dynamics",
+        n,
+        with_dq: true,
+        inline_with: false,
+        ret: &ret,
+        joints: &joints,
+        locals: &[
+            format!("let mut d = {};", zeros(n, n)),
+            format!("let mut h = {};", zeros(n, 1)),
+        ],
+        body: &(body + &mirror(n, "d")),
+        result: "(d, h)",
+    }
+    .write(s);
 
     // The closed loop's hot path when coordinate 0 is the unactuated one and the phase variable
     // is the hip's progression: row 0 of D and of the bias, and the hip's kinematics, sharing
@@ -89,30 +115,7 @@ pub(super) fn emit(s: &mut String, a: &mut Arena, d: &Derived, spec: &ModelSpec)
         .iter()
         .map(|o| o.place.starts_with("d[(0, ") || o.place == "h[0]")
         .collect();
-    let mut plain = vec![
-        Output {
-            place: "r[0]".into(),
-            expr: hip.position[0],
-        },
-        Output {
-            place: "r[1]".into(),
-            expr: hip.position[1],
-        },
-    ];
-    for (col, e) in hip_jac.iter().enumerate() {
-        for (row, &x) in e.iter().enumerate() {
-            plain.push(Output {
-                place: format!("j[({row}, {col})]"),
-                expr: x,
-            });
-        }
-    }
-    for (i, &e) in hip_jdq.iter().enumerate() {
-        plain.push(Output {
-            place: format!("b[{i}]"),
-            expr: e,
-        });
-    }
+    let plain = kinematics_outputs(hip.position, hip_jac, hip_jdq);
     let _ = writeln!(
         s,
         "/// Row 0 of D(q) and of the bias C(q, q̇) q̇ + G(q), and the hip's position, Jacobian and\n/// J̇q̇, computed together: all the closed loop's q̈ needs when q\\[0\\] is unactuated and the\n/// phase variable is the hip's progression. Each value equals that of [`dynamics`] and\n/// [`hip_kinematics`] to the bit."
@@ -132,25 +135,24 @@ pub(super) fn emit(s: &mut String, a: &mut Arena, d: &Derived, spec: &ModelSpec)
         mat(1, n),
         mat(2, n)
     );
-    s.push_str(&trig_wrapper(
-        "unactuated_row_and_hip",
-        &format!("p: &Params, k: &Constants, q: &{qv}, dq: &{qv}"),
-        "p, k",
-        "q, dq",
-        &ret,
-        &joints,
-    ));
-    let _ = writeln!(
-        s,
-        "#[inline]\npub fn unactuated_row_and_hip_with(p: &Params, k: &Constants, t: &JointTrig<{n}>, q: &{qv}, dq: &{qv}) -> {ret} {{"
-    );
-    let _ = writeln!(s, "    let mut d = {};", zeros(1, n));
-    let _ = writeln!(s, "    let mut h = {};", zeros(1, 1));
-    s.push_str("    let mut r = Vector2::zeros();\n");
-    let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
-    s.push_str("    let mut b = Vector2::zeros();\n");
-    s.push_str(&body);
-    s.push_str("    (d, h[0], r, j, b)\n}\n\n");
+    TrigPair {
+        name: "unactuated_row_and_hip",
+        n,
+        with_dq: true,
+        inline_with: true,
+        ret: &ret,
+        joints: &joints,
+        locals: &[
+            format!("let mut d = {};", zeros(1, n)),
+            format!("let mut h = {};", zeros(1, 1)),
+            "let mut r = Vector2::zeros();".into(),
+            format!("let mut j = {};", zeros(2, n)),
+            "let mut b = Vector2::zeros();".into(),
+        ],
+        body: &body,
+        result: "(d, h[0], r, j, b)",
+    }
+    .write(s);
 
     // The touchdown events' kinematics at every sample point: the swing point and the hip.
     let swing = d
@@ -159,27 +161,9 @@ pub(super) fn emit(s: &mut String, a: &mut Arena, d: &Derived, spec: &ModelSpec)
         .find(|p| p.name == "swing_foot_bottom")
         .unwrap_or_else(|| point("swing_foot"));
     // Each group as its own function computes it: [`hip`], [`hip_jacobian`], the swing point.
-    let hip_position = [
-        Output {
-            place: "r[0]".into(),
-            expr: hip.position[0],
-        },
-        Output {
-            place: "r[1]".into(),
-            expr: hip.position[1],
-        },
-    ];
+    let hip_position = vector_outputs("r", hip.position);
     let hip_jacobian = jacobian_outputs("j", hip_jac);
-    let swing_position = [
-        Output {
-            place: "w[0]".into(),
-            expr: swing.position[0],
-        },
-        Output {
-            place: "w[1]".into(),
-            expr: swing.position[1],
-        },
-    ];
+    let swing_position = vector_outputs("w", swing.position);
     let _ = writeln!(
         s,
         "/// The hip's position and Jacobian and [`{}`], computed together (the touchdown events'\n/// sample points). Each value equals that of the separate functions to the bit.",
@@ -196,23 +180,22 @@ pub(super) fn emit(s: &mut String, a: &mut Arena, d: &Derived, spec: &ModelSpec)
         JointTrig::Shared(&mut joints),
     );
     let ret = format!("(Vector2<f64>, {}, Vector2<f64>)", mat(2, n));
-    s.push_str(&trig_wrapper(
-        "hip_and_swing",
-        &format!("p: &Params, k: &Constants, q: &{qv}"),
-        "p, k",
-        "q",
-        &ret,
-        &joints,
-    ));
-    let _ = writeln!(
-        s,
-        "#[inline]\npub fn hip_and_swing_with(p: &Params, k: &Constants, t: &JointTrig<{n}>, q: &{qv}) -> {ret} {{"
-    );
-    s.push_str("    let mut r = Vector2::zeros();\n");
-    let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
-    s.push_str("    let mut w = Vector2::zeros();\n");
-    s.push_str(&body);
-    s.push_str("    (r, j, w)\n}\n\n");
+    TrigPair {
+        name: "hip_and_swing",
+        n,
+        with_dq: false,
+        inline_with: true,
+        ret: &ret,
+        joints: &joints,
+        locals: &[
+            "let mut r = Vector2::zeros();".into(),
+            format!("let mut j = {};", zeros(2, n)),
+            "let mut w = Vector2::zeros();".into(),
+        ],
+        body: &body,
+        result: "(r, j, w)",
+    }
+    .write(s);
 
     // The ground reaction at every accepted step's end: the mass moment's Jacobian and J̇q̇.
     let moment = point("mass_moment");
@@ -224,16 +207,7 @@ pub(super) fn emit(s: &mut String, a: &mut Arena, d: &Derived, spec: &ModelSpec)
             .expect("the mass moment's Jacobian"),
     );
     let moment_jdq = moment.jdot_qdot.expect("the mass moment's J̇q̇");
-    let moment_rate = [
-        Output {
-            place: "b[0]".into(),
-            expr: moment_jdq[0],
-        },
-        Output {
-            place: "b[1]".into(),
-            expr: moment_jdq[1],
-        },
-    ];
+    let moment_rate = vector_outputs("b", moment_jdq);
     let _ = writeln!(
         s,
         "/// [`mass_moment_jacobian`] and [`mass_moment_jdot_qdot`] computed together (the ground\n/// reaction). Each value equals that of the separate functions to the bit."
@@ -249,22 +223,21 @@ pub(super) fn emit(s: &mut String, a: &mut Arena, d: &Derived, spec: &ModelSpec)
         JointTrig::Shared(&mut joints),
     );
     let ret = format!("({}, Vector2<f64>)", mat(2, n));
-    s.push_str(&trig_wrapper(
-        "mass_moment_rate",
-        &format!("p: &Params, k: &Constants, q: &{qv}, dq: &{qv}"),
-        "p, k",
-        "q, dq",
-        &ret,
-        &joints,
-    ));
-    let _ = writeln!(
-        s,
-        "#[inline]\npub fn mass_moment_rate_with(p: &Params, k: &Constants, t: &JointTrig<{n}>, q: &{qv}, dq: &{qv}) -> {ret} {{"
-    );
-    let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
-    s.push_str("    let mut b = Vector2::zeros();\n");
-    s.push_str(&body);
-    s.push_str("    (j, b)\n}\n\n");
+    TrigPair {
+        name: "mass_moment_rate",
+        n,
+        with_dq: true,
+        inline_with: true,
+        ret: &ret,
+        joints: &joints,
+        locals: &[
+            format!("let mut j = {};", zeros(2, n)),
+            "let mut b = Vector2::zeros();".into(),
+        ],
+        body: &body,
+        result: "(j, b)",
+    }
+    .write(s);
 
     // The kinematics a constrained phase's flow and witnesses evaluate at one state with the
     // functions above: the hip's and the swing foot's rolling contact's, in their shared form
@@ -279,25 +252,8 @@ pub(super) fn emit(s: &mut String, a: &mut Arena, d: &Derived, spec: &ModelSpec)
         let mut joints = BTreeSet::new();
         if with_rate {
             let jdq = pt.jdot_qdot.expect("a J̇q̇");
-            let mut outs = vec![
-                Output {
-                    place: "r[0]".into(),
-                    expr: pt.position[0],
-                },
-                Output {
-                    place: "r[1]".into(),
-                    expr: pt.position[1],
-                },
-            ];
-            outs.extend(jac);
-            outs.push(Output {
-                place: "b[0]".into(),
-                expr: jdq[0],
-            });
-            outs.push(Output {
-                place: "b[1]".into(),
-                expr: jdq[1],
-            });
+            let outs =
+                kinematics_outputs(pt.position, pt.jacobian.as_ref().expect("a Jacobian"), jdq);
             let body = emit::body_with(
                 a,
                 &outs,

@@ -11,7 +11,9 @@ use crate::spec::ModelSpec;
 use crate::sym::{Arena, Id};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
-use text::{mat, matrix_outputs, mirror, zeros};
+use text::{
+    jacobian_outputs, kinematics_outputs, mat, matrix_outputs, mirror, vector_outputs, zeros,
+};
 
 /// Where the generated modules live, relative to the workspace root.
 pub(crate) const GENERATED_DIR: &str = "crates/biped-model/src/generated";
@@ -204,17 +206,7 @@ fn generate_model(spec: &ModelSpec) -> String {
             pt.name
         );
         s.push_str("    let mut r = Vector2::zeros();\n");
-        let outs = vec![
-            Output {
-                place: "r[0]".into(),
-                expr: pt.position[0],
-            },
-            Output {
-                place: "r[1]".into(),
-                expr: pt.position[1],
-            },
-        ];
-        s.push_str(&emit::body(&a, &outs, "    "));
+        s.push_str(&emit::body(&a, &vector_outputs("r", pt.position), "    "));
         s.push_str("    r\n}\n\n");
         if let (Some(jac), Some(jdq)) = (&pt.jacobian, &pt.jdot_qdot) {
             let _ = writeln!(s, "/// Jacobian ∂p/∂q of [`{}`].", pt.name);
@@ -225,16 +217,7 @@ fn generate_model(spec: &ModelSpec) -> String {
                 mat(2, n)
             );
             let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
-            let mut outs = Vec::new();
-            for (col, e) in jac.iter().enumerate() {
-                for (row, &x) in e.iter().enumerate() {
-                    outs.push(Output {
-                        place: format!("j[({row}, {col})]"),
-                        expr: x,
-                    });
-                }
-            }
-            s.push_str(&emit::body(&a, &outs, "    "));
+            s.push_str(&emit::body(&a, &jacobian_outputs("j", jac), "    "));
             s.push_str("    j\n}\n\n");
             let _ = writeln!(
                 s,
@@ -247,17 +230,7 @@ fn generate_model(spec: &ModelSpec) -> String {
                 pt.name
             );
             s.push_str("    let mut r = Vector2::zeros();\n");
-            let outs = vec![
-                Output {
-                    place: "r[0]".into(),
-                    expr: jdq[0],
-                },
-                Output {
-                    place: "r[1]".into(),
-                    expr: jdq[1],
-                },
-            ];
-            s.push_str(&emit::body(&a, &outs, "    "));
+            s.push_str(&emit::body(&a, &vector_outputs("r", *jdq), "    "));
             s.push_str("    r\n}\n\n");
             // All three at once: they share their sines and cosines (the controller's hot path).
             let _ = writeln!(
@@ -274,32 +247,7 @@ fn generate_model(spec: &ModelSpec) -> String {
             s.push_str("    let mut r = Vector2::zeros();\n");
             let _ = writeln!(s, "    let mut j = {};", zeros(2, n));
             s.push_str("    let mut b = Vector2::zeros();\n");
-            let mut outs = vec![
-                Output {
-                    place: "r[0]".into(),
-                    expr: pt.position[0],
-                },
-                Output {
-                    place: "r[1]".into(),
-                    expr: pt.position[1],
-                },
-            ];
-            for (col, e) in jac.iter().enumerate() {
-                for (row, &x) in e.iter().enumerate() {
-                    outs.push(Output {
-                        place: format!("j[({row}, {col})]"),
-                        expr: x,
-                    });
-                }
-            }
-            outs.push(Output {
-                place: "b[0]".into(),
-                expr: jdq[0],
-            });
-            outs.push(Output {
-                place: "b[1]".into(),
-                expr: jdq[1],
-            });
+            let outs = kinematics_outputs(pt.position, jac, *jdq);
             s.push_str(&emit::body(&a, &outs, "    "));
             s.push_str("    (r, j, b)\n}\n\n");
         }

@@ -57,3 +57,22 @@ pub(super) fn jacobian_outputs(name: &str, jac: &[[Id; 2]]) -> Vec<Output> {
     }
     o
 }
+
+/// A 2-vector as outputs into `name[0]`, `name[1]`.
+pub(super) fn vector_outputs(name: &str, v: [Id; 2]) -> Vec<Output> {
+    (0..2)
+        .map(|i| Output {
+            place: format!("{name}[{i}]"),
+            expr: v[i],
+        })
+        .collect()
+}
+
+/// A point's position, Jacobian and J̇q̇ as the outputs of its `_kinematics` function
+/// (`r`, `j`, `b`), in that order.
+pub(super) fn kinematics_outputs(position: [Id; 2], jac: &[[Id; 2]], jdq: [Id; 2]) -> Vec<Output> {
+    let mut o = vector_outputs("r", position);
+    o.extend(jacobian_outputs("j", jac));
+    o.extend(vector_outputs("b", jdq));
+    o
+}
