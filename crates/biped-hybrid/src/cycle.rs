@@ -91,8 +91,6 @@ pub struct CycleRun<L, R, const D: usize> {
     count: usize,
     /// The state after the closing reset: the next cycle's start.
     pub x_next: SVector<f64, D>,
-    /// The integrator's work over all segments.
-    pub stats: Stats,
     /// Size of the first accepted integration step \[s\] (zero if none): a good `h_initial` for
     /// the next, similar cycle.
     pub first_step_size: f64,
@@ -108,6 +106,14 @@ impl<L, R, const D: usize> CycleRun<L, R, D> {
         self.segments[self.count - 1]
             .as_ref()
             .expect("a closed cycle has a segment")
+    }
+    /// The integrator's work over all segments.
+    pub fn stats(&self) -> Stats {
+        let mut total = Stats::default();
+        for segment in self.segments() {
+            add_stats(&mut total, &segment.stats);
+        }
+        total
     }
     /// The cycle's duration \[s\].
     pub fn duration(&self) -> f64 {
@@ -205,7 +211,6 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
     let first = Integrator::new(opts.integrator).map_err(FlowFailure::Options)?;
     let mut segments: [Option<Segment<C::Label, C::Reset, D>>; MAX_SEGMENTS] =
         std::array::from_fn(|_| None);
-    let mut total = Stats::default();
     let mut first_step_size = 0.0;
     let mut last_h_next: f64;
     let (mut label, mut t, mut x) = (start, 0.0, *x0);
@@ -257,7 +262,6 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
             if count == 0 && restart == 0 {
                 first_step_size = sol.h_first;
             }
-            add_stats(&mut total, &sol.stats);
             add_stats(&mut segment_stats, &sol.stats);
             last_h_next = sol.h_next;
             match sol.event {
@@ -300,7 +304,6 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
                     segments,
                     count: count + 1,
                     x_next,
-                    stats: total,
                     first_step_size,
                 });
             }

@@ -128,8 +128,8 @@ fn step_with<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize,
         length,
         contact_travel,
         advance: contact_travel + length,
-        rhs_evals: run.stats.rhs_evals,
-        stats: run.stats,
+        rhs_evals: run.stats().rhs_evals,
+        stats: run.stats(),
         first_step_size: run.first_step_size,
     })
 }

@@ -151,7 +151,7 @@ pub fn walking_step<
         q_minus,
         dq_minus,
         touchdown,
-        stats: run.stats,
+        stats: run.stats(),
         double_support_stats: ds_stats,
         first_step_size: run.first_step_size,
     })

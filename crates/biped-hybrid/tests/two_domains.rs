@@ -97,7 +97,7 @@ fn check_ball_cycle(run: &CycleRun<BallDomain, BallReset, 3>, h0: f64, u0: f64) 
     assert_eq!(run.last(), stuck);
     assert_close(run.duration(), t_flight + DWELL, TOL, "cycle duration");
     assert_eq!(run.x_next, Vector3::new(0.0, V0, 0.0));
-    assert!(run.stats.accepted >= 2, "both domains integrated");
+    assert!(run.stats().accepted >= 2, "both domains integrated");
 }
 
 /// The ball's cycle from a drop that is not periodic, then five periodic cycles from its
