@@ -10,7 +10,7 @@ use biped_control::hzd::zero_dynamics::{GaitError, complete};
 use biped_model::{Human6, Subject};
 use biped_testkit::gaits::gait;
 use biped_testkit::invariance::strategies::{
-    Completion, SingleSupportDraw, drawn_shape, human_model, shipped_completion,
+    Completion, SingleSupportDraw, drawn_shape, human_model, seeded_runner, shipped_completion,
     single_support_draw,
 };
 use biped_testkit::invariance::{
@@ -19,7 +19,7 @@ use biped_testkit::invariance::{
 };
 use nalgebra::SVector;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestError, TestRng, TestRunner};
+use proptest::test_runner::{TestCaseError, TestError, TestRunner};
 use std::cell::Cell;
 
 /// Cases per property (the minimum).
@@ -31,12 +31,7 @@ const SEED: [u8; 32] = [37; 32];
 const MIN_APPLICABLE: f64 = 0.9;
 
 fn runner() -> TestRunner {
-    let config = Config {
-        cases: CASES,
-        failure_persistence: None,
-        ..Config::default()
-    };
-    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &SEED))
+    seeded_runner(CASES, SEED)
 }
 
 /// A subject and a case around its shipped gait.

@@ -10,7 +10,7 @@ use biped_control::human::two_domain::TwoDomainGait;
 use biped_hybrid::StepOptions;
 use biped_model::Subject;
 use biped_testkit::gaits::gait;
-use biped_testkit::invariance::strategies::state_near;
+use biped_testkit::invariance::strategies::{seeded_runner, state_near};
 use biped_testkit::invariance::{
     Checked, InvarianceViolation, TwoDomainCase, VariabilityCase,
     double_support_starts_on_the_heel_strike, every_step_starts_on_the_state,
@@ -20,7 +20,7 @@ use biped_testkit::invariance::{
 use biped_variability::{VariabilityModel, Version};
 use nalgebra::SVector;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
+use proptest::test_runner::{TestCaseError, TestRunner};
 use std::cell::Cell;
 use std::sync::OnceLock;
 
@@ -43,12 +43,7 @@ const MIN_APPLICABLE: f64 = 0.9;
 const VISIBLE_START_ERROR: f64 = 1e-6;
 
 fn runner() -> TestRunner {
-    let config = Config {
-        cases: CASES,
-        failure_persistence: None,
-        ..Config::default()
-    };
-    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &SEED))
+    seeded_runner(CASES, SEED)
 }
 
 fn fail(v: InvarianceViolation) -> TestCaseError {

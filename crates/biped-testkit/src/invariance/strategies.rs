@@ -8,6 +8,7 @@ use biped_control::hzd::zero_dynamics::{GaitError, solve_touchdown};
 use biped_model::{Human6, Human6Params, ParamError, Range};
 use nalgebra::SVector;
 use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
 /// Relative spread of every subject parameter around the subject's value: ±5 % keeps the
 /// shipped gaits' neighbourhood walking (a restricted fixed point in most cases) while every
@@ -20,6 +21,17 @@ pub const COEFFICIENT_SPREAD: f64 = 0.01;
 /// Admissible pre-impact phase rates ṡ⁻ \[1/s\]: any forward rate (the shipped gaits' are
 /// 1.7–2.0/s); the impact is linear in it.
 pub const DS_MINUS_RANGE: (f64, f64) = (0.05, 5.0);
+
+/// A proptest runner drawing `cases` cases from the fixed `seed` (ChaCha), with no regression
+/// files: the same cases on every machine and every run, as CI needs.
+pub fn seeded_runner(cases: u32, seed: [u8; 32]) -> TestRunner {
+    let config = Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &seed))
+}
 
 /// A human model's parameters drawn around `base`'s: each field scaled by 1 ± [`PARAM_SPREAD`]
 /// (so inside its validated range: scaling keeps the sign), the slope in ±[`SLOPE_SPAN`].
