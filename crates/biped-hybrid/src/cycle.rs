@@ -264,7 +264,18 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
             }
             add_stats(&mut segment_stats, &sol.stats);
             last_h_next = sol.h_next;
-            match sol.event {
+            // A witness that crossed with the breakpoint, to the event tolerance, is the
+            // domain's event there: the restart would start past its crossing and miss it (a
+            // periodic step's touchdown is at the mean motion's breakpoint s = 1).
+            let event = sol.event.map(|mut hit| {
+                if hit.index == count_witnesses
+                    && let Some(i) = (0..count_witnesses).find(|&i| hit.simultaneous[i])
+                {
+                    hit.index = i;
+                }
+                hit
+            });
+            match event {
                 Some(hit) if breakpoint.is_some() && hit.index == count_witnesses => {
                     (t, x) = (hit.t, hit.x);
                     let mut o = opts.integrator;

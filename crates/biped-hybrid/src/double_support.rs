@@ -247,12 +247,22 @@ impl<M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize, co
             }
             Evaluation::Sampled => {}
         }
-        0.0
+        self.closed_loop.breakpoint_phase_at(&q, &hip)
     }
 
     fn enter(&mut self, _t: f64, x: &SVector<f64, D>) {
         let (q, dq) = split::<N, D>(x);
         self.closed_loop.enter(&q, &dq);
+    }
+
+    fn next_breakpoint(&self, x: &SVector<f64, D>) -> Option<f64> {
+        let (q, _) = split::<N, D>(x);
+        self.closed_loop.next_breakpoint(&q)
+    }
+
+    fn start_segment(&mut self, x: Option<&SVector<f64, D>>) {
+        let q = x.map(|x| split::<N, D>(x).0);
+        self.closed_loop.start_segment(q.as_ref());
     }
 
     fn check_entry(&self, t: f64, x: &SVector<f64, D>) -> Result<(), StepFailure> {

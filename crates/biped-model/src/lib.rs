@@ -38,6 +38,7 @@ mod generated;
 mod models;
 mod params;
 mod picker;
+mod sincos;
 pub mod spd;
 mod trig;
 
@@ -48,6 +49,7 @@ pub use generated::threelink::Params as ThreelinkParams;
 pub use models::{Compass, Human6, RoundFoot, ThreeLink};
 pub use params::{ParamError, ParamSpec, Range, Subject};
 pub use picker::{AnyModel, ModelName, ModelTask, UnknownModel};
+pub use sincos::sin_cos;
 pub use trig::JointTrig;
 
 use nalgebra::{SMatrix, SVector, Vector2};

@@ -7,7 +7,7 @@ use nalgebra::SVector;
 /// sin qᵢ and cos qᵢ of every joint coordinate of one configuration q. The `_with` forms of
 /// the [`Model`](crate::Model) functions take one instead of computing their own: a caller
 /// that evaluates several of them at the same q (a closed loop's flow, a domain's witnesses)
-/// computes the sines and cosines once. The values are those `q[i].sin_cos()` gives, so every
+/// computes the sines and cosines once. The values are those [`crate::sin_cos`] gives, so every
 /// result equals the plain function's to the bit. A `JointTrig` must be of the q it is passed
 /// with.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -27,7 +27,7 @@ impl<const N: usize> JointTrig<N> {
             cos: [1.0; N],
         };
         for i in 0..N {
-            (t.sin[i], t.cos[i]) = q[i].sin_cos();
+            (t.sin[i], t.cos[i]) = crate::sin_cos(q[i]);
         }
         t
     }
@@ -36,12 +36,16 @@ impl<const N: usize> JointTrig<N> {
     /// that reads only those computes for itself.
     #[inline]
     pub(crate) fn of_joints(q: &SVector<f64, N>, joints: &[usize]) -> Self {
+        if joints.len() == N {
+            // Every joint (the list is 0..N, as the generator writes it): the unrolled loop.
+            return Self::new(q);
+        }
         let mut t = JointTrig {
             sin: [0.0; N],
             cos: [1.0; N],
         };
         for &i in joints {
-            (t.sin[i], t.cos[i]) = q[i].sin_cos();
+            (t.sin[i], t.cos[i]) = crate::sin_cos(q[i]);
         }
         t
     }

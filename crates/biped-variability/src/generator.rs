@@ -118,20 +118,20 @@ impl Fourier {
     /// (value, d/ds, d²/ds²) at s for step start s⁺ and periodic step duration T*.
     pub fn eval(&self, s: f64, s_plus: f64, t_star: f64) -> (f64, f64, f64) {
         let tau = (s - s_plus) * t_star;
-        // One sin_cos per joint, the higher harmonics by the angle-addition recurrence
-        // (docs/benchmarks.md: the Fourier terms' sines were 12 % of a walk).
-        let (sn1, cs1) = (self.omega * tau).sin_cos();
-        let (mut v, mut d, mut dd) = (0.0, 0.0, 0.0);
-        let (mut sn, mut cs) = (sn1, cs1);
-        for k in 0..self.order {
-            if k >= 1 {
-                (sn, cs) = (sn * cs1 + cs * sn1, cs * cs1 - sn * sn1);
-            }
-            let w = (k + 1) as f64 * self.omega;
-            let wt = w * t_star;
-            let value = self.a[k] * cs + self.b[k] * sn;
+        // One sin_cos per joint, the second harmonic from the first by angle addition, written
+        // out rather than looped (docs/benchmarks.md: the loop was a fifth of the terms' cost).
+        let (sn1, cs1) = biped_model::sin_cos(self.omega * tau);
+        let wt = self.omega * t_star;
+        let value = self.a[0] * cs1 + self.b[0] * sn1;
+        let mut v = 0.0 + value;
+        let mut d = 0.0 + wt * (-self.a[0] * sn1 + self.b[0] * cs1);
+        let mut dd = 0.0 - wt * wt * value;
+        if self.order >= 2 {
+            let (sn, cs) = (sn1 * cs1 + cs1 * sn1, cs1 * cs1 - sn1 * sn1);
+            let wt = 2.0 * self.omega * t_star;
+            let value = self.a[1] * cs + self.b[1] * sn;
             v += value;
-            d += wt * (-self.a[k] * sn + self.b[k] * cs);
+            d += wt * (-self.a[1] * sn + self.b[1] * cs);
             dd -= wt * wt * value;
         }
         (v, d, dd)

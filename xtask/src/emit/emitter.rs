@@ -156,14 +156,14 @@ impl<'a> Emitter<'a> {
                 let c_name = format!("{}c{arg}", self.prefix);
                 if s_used && c_used {
                     self.lines.push(format!(
-                        "let ({s_name}, {c_name}) = ({arg_text}).sin_cos();"
+                        "let ({s_name}, {c_name}) = crate::sin_cos({arg_text});"
                     ));
                 } else if s_used {
                     self.lines
-                        .push(format!("let {s_name} = ({arg_text}).sin();"));
+                        .push(format!("let {s_name} = crate::sin_cos({arg_text}).0;"));
                 } else {
                     self.lines
-                        .push(format!("let {c_name} = ({arg_text}).cos();"));
+                        .push(format!("let {c_name} = crate::sin_cos({arg_text}).1;"));
                 }
                 let sin_id = self.find_trig(Trig::Sin, arg);
                 let cos_id = self.find_trig(Trig::Cos, arg);
@@ -268,7 +268,7 @@ impl<'a> Emitter<'a> {
                 self.joints.insert(i);
                 format!("(t.sin[{i}], t.cos[{i}])")
             }
-            [(v, 1)] => format!("({}).sin_cos()", self.expr(v)),
+            [(v, 1)] => format!("crate::sin_cos({})", self.expr(v)),
             [(v, -1)] => {
                 let (s, c) = self.angle(&[(v, 1)]);
                 format!("(-{s}, {c})")

@@ -110,7 +110,7 @@ fn shared_trigonometry_reads_the_joints_from_t() {
     let mut joints = std::collections::BTreeSet::new();
     let shared = body_with(&a, &outs, "", JointTrig::Shared(&mut joints), None);
     assert!(
-        own.contains("(q[0]).sin_cos()") && own.contains("(q[2]).sin_cos()"),
+        own.contains("crate::sin_cos(q[0])") && own.contains("crate::sin_cos(q[2])"),
         "{own}"
     );
     assert!(!shared.contains("sin_cos"), "{shared}");

@@ -46,29 +46,37 @@ fn gait_show_double_support_json_has_the_issues_fields_in_their_ranges() {
     }
 }
 
-/// Issue 23's command as it stands, at the default tolerance: every subject's 100 steps repeat
-/// the periodic step within 1e-6 s (the 0.5 BW gaits within 9e-8 s; the 0.45 BW gaits' average
-/// one settled 1.2e-6 s off at this tolerance).
+/// Issue 23's command as it stands: every subject's 100 steps repeat the periodic step (the
+/// fixture's, computed at 1e-10) within the walks' accuracy bound at the default tolerance
+/// (1e-5 s, docs/benchmarks.md "Accuracy and cost"; measured 8e-9 to 1.8e-6 s), and within
+/// 1e-8 s at a tolerance of 1e-9 (measured 7e-11 to 7e-10 s).
 #[test]
 fn walk_double_support_repeats_the_periodic_step() {
-    for subject in ["slow", "average", "fast"] {
-        let v = json(&biped(&[
-            "walk",
-            "--subject",
-            subject,
-            "--double-support",
-            "--steps",
-            "100",
-            "--json",
-        ]));
-        assert_eq!(v["outcome"], "completed");
-        let period = v["periodic_step"].as_f64().unwrap();
-        let steps = v["steps"].as_array().unwrap();
-        assert_eq!(steps.len(), 100);
-        for s in steps {
-            let d = s["duration"].as_f64().unwrap();
-            assert!((d - period).abs() < 1e-6, "{subject}: {d} against {period}");
-            assert!(s["double_support"].as_f64().unwrap() > 0.0);
+    for (tolerance, bound) in [("1e-6", 1e-5), ("1e-9", 1e-8)] {
+        for subject in ["slow", "average", "fast"] {
+            let v = json(&biped(&[
+                "walk",
+                "--subject",
+                subject,
+                "--double-support",
+                "--steps",
+                "100",
+                "--tolerance",
+                tolerance,
+                "--json",
+            ]));
+            assert_eq!(v["outcome"], "completed");
+            let period = v["periodic_step"].as_f64().unwrap();
+            let steps = v["steps"].as_array().unwrap();
+            assert_eq!(steps.len(), 100);
+            for s in steps {
+                let d = s["duration"].as_f64().unwrap();
+                assert!(
+                    (d - period).abs() < bound,
+                    "{subject} at {tolerance}: {d} against {period}"
+                );
+                assert!(s["double_support"].as_f64().unwrap() > 0.0);
+            }
         }
     }
 }

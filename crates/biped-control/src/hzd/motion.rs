@@ -78,6 +78,9 @@ pub struct MeanMotion<const M: usize, const K: usize> {
     pub bezier: Bezier<M, K>,
     /// Width of the blend window in s (≥ 0).
     pub blend: f64,
+    /// The piece evaluated while a step integrates between breakpoints
+    /// ([`CommandedMotion::set_segment`]); `None`: piece by piece at s.
+    pub segment: Option<f64>,
 }
 
 /// (value, first, second derivative) of an M-vector function.
@@ -89,6 +92,7 @@ impl<const M: usize, const K: usize> MeanMotion<M, K> {
         MeanMotion {
             bezier,
             blend: EXTENSION_BLEND,
+            segment: None,
         }
     }
 
@@ -176,8 +180,25 @@ impl<const M: usize, const K: usize> MeanMotion<M, K> {
     }
 }
 
+/// The pieces join at s = 0 and s = 1 (h‴ jumps from the polynomial's to the blend's) and at
+/// the blend's ends (h″ has a kink): the step restarts its integration there and evaluates each
+/// piece's smooth continuation in between, as a variability step's motion does. A periodic
+/// step ends at s = 1, so without this its last integration steps straddled the join and were
+/// rejected three or four times in a row (docs/benchmarks.md).
 impl<const M: usize, const K: usize> CommandedMotion<M> for MeanMotion<M, K> {
+    fn set_segment(&mut self, at: Option<f64>) {
+        self.segment = at;
+    }
+
+    fn breakpoints(&self) -> [f64; BREAKPOINTS] {
+        let mut b = [f64::INFINITY; BREAKPOINTS];
+        b[1] = 0.0;
+        b[2] = 1.0;
+        b[3] = 1.0 + self.blend;
+        b
+    }
+
     fn eval(&self, s: f64) -> Jet<M> {
-        self.eval_on(s, s)
+        self.eval_on(s, self.segment.unwrap_or(s))
     }
 }

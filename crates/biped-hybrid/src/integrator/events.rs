@@ -215,6 +215,10 @@ impl EventState {
         o: &IntegratorOptions,
         stats: &mut Stats,
     ) -> Result<Option<EventHit<D>>, IntegrationError<Er>> {
+        if self.specs[..self.n].iter().all(|s| s.terminal) {
+            return self
+                .process_step_terminal::<D, M, E, Er>(events, dense, x_new, g_end, o, stats);
+        }
         let n = self.n;
         let m = o.event_samples;
         let mut ta = dense.t_start;
@@ -225,11 +229,23 @@ impl EventState {
         let g_end = *g_end;
         let mut unsampled = [(0.0_f64, 0_usize); MAX_EVENTS];
         let mut nu = 0;
+        // The earliest terminal crossing located so far, with every event's value there.
+        let mut first_terminal: Option<(f64, [f64; MAX_EVENTS])> = None;
         for i in 0..n {
             if self.specs[i].sampled || !self.armed[i] {
                 continue;
             }
             if let Some(sigma) = crossing(self.specs[i].direction, ga[i], g_end[i]) {
+                // Not yet crossed where an earlier terminal event is: it crosses after that one
+                // and can never be reported, so it is not located (the lift-off and the
+                // trailing foot's slip ratio both change sign in a double support's last step;
+                // docs/benchmarks.md).
+                if let Some((_, g_first)) = &first_terminal
+                    && crossing(self.specs[i].direction, ga[i], g_first[i]).is_none()
+                {
+                    continue;
+                }
+                let mut at_root = g_end;
                 let tr = locate::<D, M, E, Er>(
                     events,
                     n,
@@ -238,12 +254,16 @@ impl EventState {
                     sigma,
                     (dense.t_start, ga[i]),
                     (dense.t_end, g_end[i]),
+                    &mut at_root,
                     dense,
                     o,
                     stats,
                 )?;
                 unsampled[nu] = (tr, i);
                 nu += 1;
+                if self.specs[i].terminal && first_terminal.is_none_or(|(t, _)| tr < t) {
+                    first_terminal = Some((tr, at_root));
+                }
             }
         }
         for j in 1..=m + 1 {
@@ -290,6 +310,7 @@ impl EventState {
                         sigma,
                         (ta, ga[i]),
                         (tb, gb[i]),
+                        &mut { gb },
                         dense,
                         o,
                         stats,
@@ -297,15 +318,20 @@ impl EventState {
                     insert(&mut found, &mut nf, tr, i);
                 }
             }
-            for &(tr, i) in &found[..nf] {
+            for (k, &(tr, i)) in found[..nf].iter().enumerate() {
                 self.counts[i] += 1;
                 let xr = if tr == tb { xb } else { M::eval(dense, tr) };
                 events.on_event(i, tr, &xr);
                 if self.specs[i].terminal {
+                    let mut simultaneous = [false; MAX_EVENTS];
+                    for &(tj, j) in &found[k + 1..nf] {
+                        simultaneous[j] = tj - tr <= o.event_tolerance;
+                    }
                     return Ok(Some(EventHit {
                         index: i,
                         t: tr,
                         x: xr,
+                        simultaneous,
                     }));
                 }
                 if self.specs[i].arm_when_positive {
@@ -321,8 +347,167 @@ impl EventState {
     }
 }
 
+impl EventState {
+    /// [`EventState::process_step`] when every event is terminal (a walking cycle's witnesses
+    /// and breakpoints): the step reports at most its earliest crossing, so the sampled events
+    /// are scanned first and an end-point-only event is located only if it has already crossed
+    /// where the earliest sampled one does (one evaluation there instead of a root search: the
+    /// contact witnesses often change sign just past a touchdown or a lift-off, in the same
+    /// step; docs/benchmarks.md). The crossing found is the one the general scan finds: the
+    /// earliest, end-point-only events before sampled ones at equal times, then lower indices.
+    fn process_step_terminal<const D: usize, M: Scheme<D>, E: EventSet<D> + ?Sized, Er>(
+        &mut self,
+        events: &mut E,
+        dense: &DenseStep<D>,
+        x_new: &SVector<f64, D>,
+        g_end: &[f64; MAX_EVENTS],
+        o: &IntegratorOptions,
+        stats: &mut Stats,
+    ) -> Result<Option<EventHit<D>>, IntegrationError<Er>> {
+        let n = self.n;
+        let m = o.event_samples;
+        // 1. The earliest crossing of a sampled event: the first sample interval with one.
+        let mut armed = self.armed;
+        let (mut ta, mut ga) = (dense.t_start, self.g);
+        let mut sampled_hit: Option<(f64, usize)> = None;
+        // Every crossing located, (time, index): the simultaneous ones are told with the hit.
+        let mut located = [(f64::INFINITY, 0_usize); MAX_EVENTS];
+        let mut nl = 0;
+        for j in 1..=m + 1 {
+            let (tb, xb) = if j == m + 1 {
+                (dense.t_end, *x_new)
+            } else {
+                let tb = sample_time(dense, j, m);
+                (tb, M::eval(dense, tb))
+            };
+            let mut gb = *g_end;
+            if j <= m {
+                eval_events_with(events, n, tb, &xb, None, &mut gb, stats, Some(&self.specs))?;
+            }
+            for i in 0..n {
+                if !armed[i] || !self.specs[i].sampled {
+                    continue;
+                }
+                if let Some(sigma) = crossing(self.specs[i].direction, ga[i], gb[i]) {
+                    let tr = locate::<D, M, E, Er>(
+                        events,
+                        n,
+                        i,
+                        &self.specs,
+                        sigma,
+                        (ta, ga[i]),
+                        (tb, gb[i]),
+                        &mut { gb },
+                        dense,
+                        o,
+                        stats,
+                    )?;
+                    located[nl] = (tr, i);
+                    nl += 1;
+                    if sampled_hit.is_none_or(|(t, _)| tr < t) {
+                        sampled_hit = Some((tr, i));
+                    }
+                }
+            }
+            if sampled_hit.is_some() {
+                break;
+            }
+            arm_positive(&self.specs[..n], &mut armed, &gb, j == m + 1);
+            ta = tb;
+            ga = gb;
+        }
+        // 2. The end-point-only events that cross over the step, each located unless it has
+        // not crossed yet where an earlier crossing is known (it would come after it).
+        let ga = self.g;
+        let mut best: Option<(f64, usize)> = None;
+        // The earliest crossing known so far and every event's value there (computed when
+        // first needed).
+        let mut earliest: Option<(f64, Option<[f64; MAX_EVENTS]>)> =
+            sampled_hit.map(|(t, _)| (t, None));
+        for i in 0..n {
+            if self.specs[i].sampled || !self.armed[i] {
+                continue;
+            }
+            let Some(sigma) = crossing(self.specs[i].direction, ga[i], g_end[i]) else {
+                continue;
+            };
+            if let Some((t, values)) = &mut earliest {
+                let g = match values {
+                    Some(g) => *g,
+                    None => {
+                        let mut g = [0.0; MAX_EVENTS];
+                        let x = if *t == dense.t_end {
+                            *x_new
+                        } else {
+                            M::eval(dense, *t)
+                        };
+                        eval_events_with(events, n, *t, &x, None, &mut g, stats, None)?;
+                        *values = Some(g);
+                        g
+                    }
+                };
+                if crossing(self.specs[i].direction, ga[i], g[i]).is_none() {
+                    continue;
+                }
+            }
+            let mut at_root = *g_end;
+            let tr = locate::<D, M, E, Er>(
+                events,
+                n,
+                i,
+                &self.specs,
+                sigma,
+                (dense.t_start, ga[i]),
+                (dense.t_end, g_end[i]),
+                &mut at_root,
+                dense,
+                o,
+                stats,
+            )?;
+            located[nl] = (tr, i);
+            nl += 1;
+            if best.is_none_or(|(t, _)| tr < t) {
+                best = Some((tr, i));
+            }
+            if earliest.is_none_or(|(t, _)| tr < t) {
+                earliest = Some((tr, Some(at_root)));
+            }
+        }
+        let hit = match (best, sampled_hit) {
+            (Some((tu, iu)), Some((ts, _))) if tu <= ts => Some((tu, iu)),
+            (Some(u), None) => Some(u),
+            (_, s) => s,
+        };
+        let Some((tr, i)) = hit else {
+            // No crossing: the scan above went through every sample, the end included.
+            self.armed = armed;
+            self.g = *g_end;
+            return Ok(None);
+        };
+        self.counts[i] += 1;
+        let xr = if tr == dense.t_end {
+            *x_new
+        } else {
+            M::eval(dense, tr)
+        };
+        events.on_event(i, tr, &xr);
+        let mut simultaneous = [false; MAX_EVENTS];
+        for &(tj, j) in &located[..nl] {
+            simultaneous[j] = j != i && tj - tr <= o.event_tolerance;
+        }
+        Ok(Some(EventHit {
+            index: i,
+            t: tr,
+            x: xr,
+            simultaneous,
+        }))
+    }
+}
+
 /// Illinois regula falsi on `u = σ g_i` along the dense output, keeping `u(a) ≥ 0 > u(b)`, until
-/// `b − a ≤ event_tolerance`; returns `b` (the first point known to be past the crossing).
+/// `b − a ≤ event_tolerance`; returns `b` (the first point known to be past the crossing) and
+/// leaves in `at_b` the events' values there (`at_b` comes in holding them at the bracket's
+/// end; for a sampled event only the sampled events' values are computed).
 /// A sampled event is evaluated through [`EventSet::sample_values`], which must give its value
 /// (the end-point-only functions, such as contact forces, are then not computed at every
 /// iteration: docs/benchmarks.md).
@@ -334,6 +519,7 @@ pub(crate) fn locate<const D: usize, M: Scheme<D>, E: EventSet<D> + ?Sized, Er>(
     sigma: f64,
     (mut a, ga): (f64, f64),
     (mut b, gb): (f64, f64),
+    at_b: &mut [f64; MAX_EVENTS],
     dense: &DenseStep<D>,
     o: &IntegratorOptions,
     stats: &mut Stats,
@@ -376,6 +562,7 @@ pub(crate) fn locate<const D: usize, M: Scheme<D>, E: EventSet<D> + ?Sized, Er>(
         if u < 0.0 {
             b = t;
             ub = u;
+            *at_b = buf;
             if side == -1 {
                 ua *= 0.5; // a retained twice: Illinois modification
             }

@@ -32,6 +32,11 @@ pub struct EventHit<const D: usize> {
     pub t: f64,
     /// State there, from the dense output.
     pub x: SVector<f64, D>,
+    /// The other events whose crossings were located in the same step no more than the event
+    /// tolerance after this one: simultaneous with it to the tolerance (the crossing reported
+    /// is the earliest located; a caller that restarts at an event of its own, such as a
+    /// breakpoint, must not lose these).
+    pub simultaneous: [bool; MAX_EVENTS],
 }
 
 /// Outcome of a successful integration.

@@ -267,8 +267,8 @@ impl crate::Model<2, 4> for Compass {
 pub fn mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut d = SMatrix::<f64, 2, 2>::zeros();
     let x82 = p.m_leg * p.b * p.b;
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[1]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     d[(0, 0)] = ((2.0 * p.m_leg * p.a * p.a + 2.0 * p.m_leg * p.a * p.b) + (x82)) + ((p.m_hip * p.a * p.a + 2.0 * p.m_hip * p.a * p.b) + (p.m_hip * p.b * p.b));
@@ -281,8 +281,8 @@ pub fn mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
 /// Coriolis matrix C(q, q̇) from the Christoffel symbols (Ḋ − 2C is skew-symmetric).
 pub fn coriolis_matrix(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut c = SMatrix::<f64, 2, 2>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[1]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     c[(0, 1)] = -dq[1] * p.m_leg * p.a * p.b * sa3 - dq[1] * p.m_leg * p.b * p.b * sa3;
@@ -293,8 +293,8 @@ pub fn coriolis_matrix(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) ->
 /// Gravity vector G(q) = ∂V/∂q.
 pub fn gravity_vector(p: &Params, q: &SVector<f64, 2>) -> SVector<f64, 2> {
     let mut g = SMatrix::<f64, 2, 1>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[1]);
     g[0] = (-2.0 * p.m_leg * p.a * p.g * sa0 - p.m_leg * p.b * p.g * sa0) + (-p.m_hip * p.a * p.g * sa0 - p.m_hip * p.b * p.g * sa0);
     g[1] = p.m_leg * p.b * p.g * sa1;
     g
@@ -516,8 +516,8 @@ pub fn constants(p: &Params) -> Constants {
 
 /// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].
 pub fn kinetic_energy(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> f64 {
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[1]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let value = (((dq[0] * dq[0] * p.m_leg * p.a * p.a + dq[0] * dq[0] * p.m_leg * p.a * p.b) + (0.5 * dq[0] * dq[0] * p.m_leg * p.b * p.b)) + (0.5 * dq[0] * dq[0] * p.m_hip * p.a * p.a + dq[0] * dq[0] * p.m_hip * p.a * p.b)) + ((0.5 * dq[0] * dq[0] * p.m_hip * p.b * p.b - dq[0] * dq[1] * p.m_leg * p.a * p.b * ca3) + (-dq[0] * dq[1] * p.m_leg * p.b * p.b * ca3 + 0.5 * dq[1] * dq[1] * p.m_leg * p.b * p.b));
@@ -526,8 +526,8 @@ pub fn kinetic_energy(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> 
 
 /// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level \[J\].
 pub fn potential_energy(p: &Params, q: &SVector<f64, 2>) -> f64 {
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[1]);
     let value = ((2.0 * p.m_leg * p.a * p.g * ca0 + p.m_leg * p.b * p.g * ca0) + (-p.m_leg * p.b * p.g * ca1)) + (p.m_hip * p.a * p.g * ca0 + p.m_hip * p.b * p.g * ca0);
     value
 }
@@ -541,8 +541,8 @@ pub fn total_mass(p: &Params) -> f64 {
 /// Hip \[m\].
 pub fn hip(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     r[0] = p.a * sa3 + p.b * sa3;
@@ -553,8 +553,8 @@ pub fn hip(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`hip`].
 pub fn hip_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     j[(0, 0)] = p.a * ca3 + p.b * ca3;
@@ -565,8 +565,8 @@ pub fn hip_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
 /// J̇(q, q̇) q̇ of [`hip`]: its acceleration is J q̈ + J̇ q̇.
 pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     r[0] = -dq[0] * dq[0] * p.a * sa3 - dq[0] * dq[0] * p.b * sa3;
@@ -579,8 +579,8 @@ pub fn hip_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> 
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x26 = p.a * sa3;
@@ -624,11 +624,11 @@ pub fn stance_foot_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
 /// Swing foot (point contact) \[m\].
 pub fn swing_foot(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = (p.a * sa3 + p.b * sa3) + (-p.b * sa5 - p.a * sa5);
     r[1] = (p.a * ca3 + p.b * ca3) + (-p.b * ca5 - p.a * ca5);
@@ -638,11 +638,11 @@ pub fn swing_foot(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`swing_foot`].
 pub fn swing_foot_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     j[(0, 0)] = p.a * ca3 + p.b * ca3;
     j[(1, 0)] = -p.a * sa3 - p.b * sa3;
@@ -654,11 +654,11 @@ pub fn swing_foot_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2
 /// J̇(q, q̇) q̇ of [`swing_foot`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_foot_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = (-dq[0] * dq[0] * p.a * sa3 - dq[0] * dq[0] * p.b * sa3) + (dq[1] * dq[1] * p.b * sa5 + dq[1] * dq[1] * p.a * sa5);
     r[1] = (-dq[0] * dq[0] * p.a * ca3 - dq[0] * dq[0] * p.b * ca3) + (dq[1] * dq[1] * p.b * ca5 + dq[1] * dq[1] * p.a * ca5);
@@ -670,13 +670,13 @@ pub fn swing_foot_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x26 = p.a * sa3;
     let x27 = p.b * sa3;
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let x33 = p.b * sa5;
     let x40 = p.a * sa5;
@@ -698,11 +698,11 @@ pub fn swing_foot_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 
 /// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) \[kg·m\]
 pub fn mass_moment(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = ((2.0 * p.m_leg * p.a * sa3 + p.m_leg * p.b * sa3) + (-p.m_leg * p.b * sa5)) + (p.m_hip * p.a * sa3 + p.m_hip * p.b * sa3);
     r[1] = ((2.0 * p.m_leg * p.a * ca3 + p.m_leg * p.b * ca3) + (-p.m_leg * p.b * ca5)) + (p.m_hip * p.a * ca3 + p.m_hip * p.b * ca3);
@@ -712,11 +712,11 @@ pub fn mass_moment(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`mass_moment`].
 pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     j[(0, 0)] = (2.0 * p.m_leg * p.a * ca3 + p.m_leg * p.b * ca3) + (p.m_hip * p.a * ca3 + p.m_hip * p.b * ca3);
     j[(1, 0)] = (-2.0 * p.m_leg * p.a * sa3 - p.m_leg * p.b * sa3) + (-p.m_hip * p.a * sa3 - p.m_hip * p.b * sa3);
@@ -728,11 +728,11 @@ pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 
 /// J̇(q, q̇) q̇ of [`mass_moment`]: its acceleration is J q̈ + J̇ q̇.
 pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = ((-2.0 * dq[0] * dq[0] * p.m_leg * p.a * sa3 - dq[0] * dq[0] * p.m_leg * p.b * sa3) + (-dq[0] * dq[0] * p.m_hip * p.a * sa3)) + (-dq[0] * dq[0] * p.m_hip * p.b * sa3 + dq[1] * dq[1] * p.m_leg * p.b * sa5);
     r[1] = ((-2.0 * dq[0] * dq[0] * p.m_leg * p.a * ca3 - dq[0] * dq[0] * p.m_leg * p.b * ca3) + (-dq[0] * dq[0] * p.m_hip * p.a * ca3)) + (-dq[0] * dq[0] * p.m_hip * p.b * ca3 + dq[1] * dq[1] * p.m_leg * p.b * ca5);
@@ -744,13 +744,13 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x219 = p.m_leg * p.a * sa3;
     let x221 = p.m_leg * p.b * sa3;
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let x222 = p.m_leg * p.b * sa5;
     let x227 = p.m_hip * p.a * sa3;
@@ -774,11 +774,11 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
 /// Rolling constraint of the swing foot, (x(C) + R·φ, y(C)) with C its centre of curvature and φ its counter-clockwise absolute angle (the foot point itself for point feet): constant while the foot rolls on the ground without slip. Its Jacobian J maps q̇ to the velocity of the foot's material point at the contact, C − (0, R) (tangential, normal) \[m\].
 pub fn swing_rolling(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = (p.a * sa3 + p.b * sa3) + (-p.b * sa5 - p.a * sa5);
     r[1] = (p.a * ca3 + p.b * ca3) + (-p.b * ca5 - p.a * ca5);
@@ -788,11 +788,11 @@ pub fn swing_rolling(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`swing_rolling`].
 pub fn swing_rolling_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     j[(0, 0)] = p.a * ca3 + p.b * ca3;
     j[(1, 0)] = -p.a * sa3 - p.b * sa3;
@@ -804,11 +804,11 @@ pub fn swing_rolling_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2
 /// J̇(q, q̇) q̇ of [`swing_rolling`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_rolling_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = (-dq[0] * dq[0] * p.a * sa3 - dq[0] * dq[0] * p.b * sa3) + (dq[1] * dq[1] * p.b * sa5 + dq[1] * dq[1] * p.a * sa5);
     r[1] = (-dq[0] * dq[0] * p.a * ca3 - dq[0] * dq[0] * p.b * ca3) + (dq[1] * dq[1] * p.b * ca5 + dq[1] * dq[1] * p.a * ca5);
@@ -820,13 +820,13 @@ pub fn swing_rolling_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f6
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x26 = p.a * sa3;
     let x27 = p.b * sa3;
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let x33 = p.b * sa5;
     let x40 = p.a * sa5;
@@ -850,11 +850,11 @@ pub fn swing_rolling_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f6
 pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 4, 4> {
     let mut d = SMatrix::<f64, 4, 4>::zeros();
     let x82 = p.m_leg * p.b * p.b;
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[1]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (p.slope).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(p.slope);
     let (sa5, ca5) = (-sa4, ca4);
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
     let (sa7, ca7) = (sa1 * ca5 + ca1 * sa5, ca1 * ca5 - sa1 * sa5);
@@ -880,11 +880,11 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 4, 
 /// Jacobian E(q) of the swing foot's contact constraint over q_e (rows: tangential, normal).
 pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 4> {
     let mut e = SMatrix::<f64, 2, 4>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     e[(0, 0)] = p.a * ca3 + p.b * ca3;
     e[(0, 1)] = -p.b * ca5 - p.a * ca5;
@@ -898,11 +898,11 @@ pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2
 /// Angular momentum of the whole biped about the point `about`, from the extended state
 /// (q, base position, q̇_e) [kg·m²/s], counter-clockwise positive.
 pub fn extended_angular_momentum(p: &Params, q: &SVector<f64, 2>, base: &Vector2<f64>, dqe: &SVector<f64, 4>, about: &Vector2<f64>) -> f64 {
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (-sa4, ca4);
     let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);

@@ -297,12 +297,12 @@ impl crate::Model<6, 8> for Human6 {
 pub fn mass_matrix(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 6, 6> {
     let mut d = SMatrix::<f64, 6, 6>::zeros();
     let x209 = p.m_foot * p.radius * p.radius;
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let x210 = p.m_foot * p.radius * p.ankle_offset * ca6;
     let x211 = p.m_foot * p.radius * p.foot_com_offset * ca4;
@@ -335,7 +335,7 @@ pub fn mass_matrix(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 6, 6> {
     let x314 = p.m_thigh * p.l_thigh * p.l_shank * ca1;
     let x315 = p.m_thigh * p.l_shank * p.c_thigh * ca1;
     let x318 = p.m_thigh * p.c_thigh * p.c_thigh;
-    let (sa10, ca10) = (q[1]).sin_cos();
+    let (sa10, ca10) = crate::sin_cos(q[1]);
     let (sa11, ca11) = (sa0 * ca10 + ca0 * sa10, ca0 * ca10 - sa0 * sa10);
     let x374 = p.m_thigh * p.c_thigh * p.radius * ca11;
     let (sa12, ca12) = (-sa1, ca1);
@@ -352,7 +352,7 @@ pub fn mass_matrix(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 6, 6> {
     let x460 = p.m_shank * p.l_thigh * p.l_shank * ca1;
     let x461 = p.m_shank * p.l_thigh * p.l_thigh;
     let x462 = p.m_shank * p.l_thigh * p.radius * ca11;
-    let (sa18, ca18) = (q[3]).sin_cos();
+    let (sa18, ca18) = crate::sin_cos(q[3]);
     let (sa19, ca19) = (sa11 * ca18 + ca11 * sa18, ca11 * ca18 - sa11 * sa18);
     let x463 = p.m_shank * p.c_shank * p.radius * ca19;
     let x464 = p.m_shank * p.l_thigh * p.ankle_offset * ca17;
@@ -378,7 +378,7 @@ pub fn mass_matrix(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 6, 6> {
     let x598 = p.m_foot * p.l_thigh * p.l_shank * ca13;
     let x599 = p.m_foot * p.l_thigh * p.l_thigh * ca10;
     let x600 = p.m_foot * p.l_shank * p.radius * ca19;
-    let (sa24, ca24) = (q[5]).sin_cos();
+    let (sa24, ca24) = crate::sin_cos(q[5]);
     let (sa25, ca25) = (sa19 * ca24 + ca19 * sa24, ca19 * ca24 - sa19 * sa24);
     let x601 = p.m_foot * p.radius * p.foot_com_offset * ca25;
     let x602 = p.m_foot * p.l_shank * p.ankle_offset * ca22;
@@ -446,12 +446,12 @@ pub fn mass_matrix(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 6, 6> {
 /// Coriolis matrix C(q, q̇) from the Christoffel symbols (Ḋ − 2C is skew-symmetric).
 pub fn coriolis_matrix(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> SMatrix<f64, 6, 6> {
     let mut c = SMatrix::<f64, 6, 6>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let x1053 = dq[0] * p.m_foot * p.radius * p.ankle_offset * sa6;
     let x1054 = dq[0] * p.m_foot * p.radius * p.foot_com_offset * sa4;
@@ -462,19 +462,19 @@ pub fn coriolis_matrix(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) ->
     let x1059 = dq[0] * p.m_thigh * p.l_shank * p.radius * sa2;
     let x1060 = dq[0] * p.m_thigh * p.l_thigh * p.radius * sa0;
     let x1061 = dq[0] * p.m_thigh * p.c_thigh * p.radius * sa0;
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
     let x1062 = dq[0] * p.m_thigh * p.c_thigh * p.radius * sa8;
     let x1063 = dq[0] * p.m_shank * p.l_thigh * p.radius * sa0;
     let x1064 = dq[0] * p.m_shank * p.l_thigh * p.radius * sa8;
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
     let x1065 = dq[0] * p.m_shank * p.c_shank * p.radius * sa10;
     let x1066 = dq[0] * p.m_foot * p.l_shank * p.radius * sa2;
     let x1067 = dq[0] * p.m_foot * p.l_thigh * p.radius * sa0;
     let x1068 = dq[0] * p.m_foot * p.l_thigh * p.radius * sa8;
     let x1069 = dq[0] * p.m_foot * p.l_shank * p.radius * sa10;
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let x1070 = dq[0] * p.m_foot * p.radius * p.foot_com_offset * sa12;
     let x1071 = dq[0] * p.m_hat * p.radius * p.ankle_offset * sa6;
@@ -684,14 +684,14 @@ pub fn coriolis_matrix(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) ->
 /// Gravity vector G(q) = ∂V/∂q.
 pub fn gravity_vector(p: &Params, q: &SVector<f64, 6>) -> SVector<f64, 6> {
     let mut g = SMatrix::<f64, 6, 1>::zeros();
-    let (sa0, ca0) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(p.slope);
     let x2684 = p.m_foot * p.radius * p.g * sa0;
-    let (sa1, ca1) = (q[0]).sin_cos();
-    let (sa2, ca2) = (q[2]).sin_cos();
+    let (sa1, ca1) = crate::sin_cos(q[0]);
+    let (sa2, ca2) = crate::sin_cos(q[2]);
     let (sa3, ca3) = (sa1 * ca2 + ca1 * sa2, ca1 * ca2 - sa1 * sa2);
-    let (sa4, ca4) = (q[4]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[4]);
     let (sa5, ca5) = (sa3 * ca4 + ca3 * sa4, ca3 * ca4 - sa3 * sa4);
-    let (sa6, ca6) = (p.ankle_offset_angle).sin_cos();
+    let (sa6, ca6) = crate::sin_cos(p.ankle_offset_angle);
     let (sa7, ca7) = (sa5 * ca6 + ca5 * sa6, ca5 * ca6 - sa5 * sa6);
     let (sa8, ca8) = (-sa0, ca0);
     let (sa9, ca9) = (sa7 * ca8 + ca7 * sa8, ca7 * ca8 - sa7 * sa8);
@@ -707,19 +707,19 @@ pub fn gravity_vector(p: &Params, q: &SVector<f64, 6>) -> SVector<f64, 6> {
     let x2720 = p.m_thigh * p.ankle_offset * p.g * sa9;
     let x2724 = p.m_thigh * p.l_shank * p.g * sa11;
     let (sa12, ca12) = (sa1 * ca8 + ca1 * sa8, ca1 * ca8 - sa1 * sa8);
-    let (sa13, ca13) = (q[1]).sin_cos();
+    let (sa13, ca13) = crate::sin_cos(q[1]);
     let (sa14, ca14) = (sa1 * ca13 + ca1 * sa13, ca1 * ca13 - sa1 * sa13);
     let (sa15, ca15) = (sa14 * ca8 + ca14 * sa8, ca14 * ca8 - sa14 * sa8);
     let x2738 = p.m_thigh * p.c_thigh * p.g * sa15;
     let x2743 = p.m_shank * p.l_thigh * p.g * sa15;
-    let (sa16, ca16) = (q[3]).sin_cos();
+    let (sa16, ca16) = crate::sin_cos(q[3]);
     let (sa17, ca17) = (sa14 * ca16 + ca14 * sa16, ca14 * ca16 - sa14 * sa16);
     let (sa18, ca18) = (sa17 * ca8 + ca17 * sa8, ca17 * ca8 - sa17 * sa8);
     let x2747 = p.m_shank * p.c_shank * p.g * sa18;
     let x2750 = p.m_foot * p.l_shank * p.g * sa11;
     let x2755 = p.m_foot * p.l_thigh * p.g * sa15;
     let x2757 = p.m_foot * p.l_shank * p.g * sa18;
-    let (sa19, ca19) = (q[5]).sin_cos();
+    let (sa19, ca19) = crate::sin_cos(q[5]);
     let (sa20, ca20) = (sa17 * ca19 + ca17 * sa19, ca17 * ca19 - sa17 * sa19);
     let (sa21, ca21) = (sa20 * ca8 + ca20 * sa8, ca20 * ca8 - sa20 * sa8);
     let x2761 = p.m_foot * p.foot_com_offset * p.g * sa21;
@@ -751,7 +751,7 @@ pub fn dynamics_with(p: &Params, k: &Constants, t: &JointTrig<6>, q: &SVector<f6
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
     let (sa3, ca3) = (t.sin[4], t.cos[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let (sa7, ca7) = (sa3 * ca5 + ca3 * sa5, ca3 * ca5 - sa3 * sa5);
     let (sa8, ca8) = (sa1 * ca3 + ca1 * sa3, ca1 * ca3 - sa1 * sa3);
@@ -882,7 +882,7 @@ pub fn dynamics_with(p: &Params, k: &Constants, t: &JointTrig<6>, q: &SVector<f6
     let m102 = dq[5] * dq[5] * sa28;
     let m103 = dq[5] * dq[5] * sa30;
     let m104 = dq[5] * dq[5] * sa24;
-    let (sa31, ca31) = (p.slope).sin_cos();
+    let (sa31, ca31) = crate::sin_cos(p.slope);
     let (sa32, ca32) = (-sa31, ca31);
     let (sa33, ca33) = (sa6 * ca32 + ca6 * sa32, ca6 * ca32 - sa6 * sa32);
     let (sa34, ca34) = (sa4 * ca32 + ca4 * sa32, ca4 * ca32 - sa4 * sa32);
@@ -1491,17 +1491,17 @@ pub fn constants(p: &Params) -> Constants {
 
 /// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].
 pub fn kinetic_energy(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> f64 {
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let (sa7, ca7) = (sa3 * ca5 + ca3 * sa5, ca3 * ca5 - sa3 * sa5);
     let (sa8, ca8) = (sa1 * ca3 + ca1 * sa3, ca1 * ca3 - sa1 * sa3);
     let (sa9, ca9) = (sa8 * ca5 + ca8 * sa5, ca8 * ca5 - sa8 * sa5);
-    let (sa10, ca10) = (q[1]).sin_cos();
+    let (sa10, ca10) = crate::sin_cos(q[1]);
     let (sa11, ca11) = (sa0 * ca10 + ca0 * sa10, ca0 * ca10 - sa0 * sa10);
     let (sa12, ca12) = (-sa1, ca1);
     let (sa13, ca13) = (sa10 * ca12 + ca10 * sa12, ca10 * ca12 - sa10 * sa12);
@@ -1509,13 +1509,13 @@ pub fn kinetic_energy(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> 
     let (sa15, ca15) = (sa13 * ca14 + ca13 * sa14, ca13 * ca14 - sa13 * sa14);
     let (sa16, ca16) = (-sa5, ca5);
     let (sa17, ca17) = (sa15 * ca16 + ca15 * sa16, ca15 * ca16 - sa15 * sa16);
-    let (sa18, ca18) = (q[3]).sin_cos();
+    let (sa18, ca18) = crate::sin_cos(q[3]);
     let (sa19, ca19) = (sa11 * ca18 + ca11 * sa18, ca11 * ca18 - sa11 * sa18);
     let (sa20, ca20) = (sa13 * ca18 + ca13 * sa18, ca13 * ca18 - sa13 * sa18);
     let (sa21, ca21) = (sa20 * ca14 + ca20 * sa14, ca20 * ca14 - sa20 * sa14);
     let (sa22, ca22) = (sa21 * ca16 + ca21 * sa16, ca21 * ca16 - sa21 * sa16);
     let (sa23, ca23) = (sa10 * ca18 + ca10 * sa18, ca10 * ca18 - sa10 * sa18);
-    let (sa24, ca24) = (q[5]).sin_cos();
+    let (sa24, ca24) = crate::sin_cos(q[5]);
     let (sa25, ca25) = (sa19 * ca24 + ca19 * sa24, ca19 * ca24 - sa19 * sa24);
     let (sa26, ca26) = (sa21 * ca24 + ca21 * sa24, ca21 * ca24 - sa21 * sa24);
     let (sa27, ca27) = (sa26 * ca16 + ca26 * sa16, ca26 * ca16 - sa26 * sa16);
@@ -1528,26 +1528,26 @@ pub fn kinetic_energy(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> 
 
 /// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level \[J\].
 pub fn potential_energy(p: &Params, q: &SVector<f64, 6>) -> f64 {
-    let (sa0, ca0) = (p.slope).sin_cos();
-    let (sa1, ca1) = (q[0]).sin_cos();
-    let (sa2, ca2) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(p.slope);
+    let (sa1, ca1) = crate::sin_cos(q[0]);
+    let (sa2, ca2) = crate::sin_cos(q[2]);
     let (sa3, ca3) = (sa1 * ca2 + ca1 * sa2, ca1 * ca2 - sa1 * sa2);
-    let (sa4, ca4) = (q[4]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[4]);
     let (sa5, ca5) = (sa3 * ca4 + ca3 * sa4, ca3 * ca4 - sa3 * sa4);
-    let (sa6, ca6) = (p.ankle_offset_angle).sin_cos();
+    let (sa6, ca6) = crate::sin_cos(p.ankle_offset_angle);
     let (sa7, ca7) = (sa5 * ca6 + ca5 * sa6, ca5 * ca6 - sa5 * sa6);
     let (sa8, ca8) = (-sa0, ca0);
     let (sa9, ca9) = (sa7 * ca8 + ca7 * sa8, ca7 * ca8 - sa7 * sa8);
     let (sa10, ca10) = (sa5 * ca8 + ca5 * sa8, ca5 * ca8 - sa5 * sa8);
     let (sa11, ca11) = (sa3 * ca8 + ca3 * sa8, ca3 * ca8 - sa3 * sa8);
     let (sa12, ca12) = (sa1 * ca8 + ca1 * sa8, ca1 * ca8 - sa1 * sa8);
-    let (sa13, ca13) = (q[1]).sin_cos();
+    let (sa13, ca13) = crate::sin_cos(q[1]);
     let (sa14, ca14) = (sa1 * ca13 + ca1 * sa13, ca1 * ca13 - sa1 * sa13);
     let (sa15, ca15) = (sa14 * ca8 + ca14 * sa8, ca14 * ca8 - sa14 * sa8);
-    let (sa16, ca16) = (q[3]).sin_cos();
+    let (sa16, ca16) = crate::sin_cos(q[3]);
     let (sa17, ca17) = (sa14 * ca16 + ca14 * sa16, ca14 * ca16 - sa14 * sa16);
     let (sa18, ca18) = (sa17 * ca8 + ca17 * sa8, ca17 * ca8 - sa17 * sa8);
-    let (sa19, ca19) = (q[5]).sin_cos();
+    let (sa19, ca19) = crate::sin_cos(q[5]);
     let (sa20, ca20) = (sa17 * ca19 + ca17 * sa19, ca17 * ca19 - sa17 * sa19);
     let (sa21, ca21) = (sa20 * ca8 + ca20 * sa8, ca20 * ca8 - sa20 * sa8);
     let value = (((((2.0 * q[0] * p.m_foot * p.radius * p.g * sa0 + 2.0 * q[2] * p.m_foot * p.radius * p.g * sa0) + (2.0 * q[4] * p.m_foot * p.radius * p.g * sa0)) + (2.0 * p.m_foot * p.ankle_offset * p.g * ca9 - p.m_foot * p.foot_com_offset * p.g * ca10)) + (((2.0 * p.m_foot * p.radius * p.g * ca0 + 2.0 * q[0] * p.m_shank * p.radius * p.g * sa0) + (2.0 * q[2] * p.m_shank * p.radius * p.g * sa0)) + (2.0 * q[4] * p.m_shank * p.radius * p.g * sa0 + 2.0 * p.m_shank * p.ankle_offset * p.g * ca9))) + ((((2.0 * p.m_shank * p.radius * p.g * ca0 + 2.0 * p.m_shank * p.l_shank * p.g * ca11) + (-p.m_shank * p.c_shank * p.g * ca11)) + (2.0 * q[0] * p.m_thigh * p.radius * p.g * sa0 + 2.0 * q[2] * p.m_thigh * p.radius * p.g * sa0)) + ((2.0 * q[4] * p.m_thigh * p.radius * p.g * sa0 + 2.0 * p.m_thigh * p.ankle_offset * p.g * ca9) + (2.0 * p.m_thigh * p.radius * p.g * ca0 + 2.0 * p.m_thigh * p.l_shank * p.g * ca11)))) + (((((2.0 * p.m_thigh * p.l_thigh * p.g * ca12 - p.m_thigh * p.c_thigh * p.g * ca12) + (-p.m_thigh * p.c_thigh * p.g * ca15)) + (p.m_shank * p.l_thigh * p.g * ca12 - p.m_shank * p.l_thigh * p.g * ca15)) + ((-p.m_shank * p.c_shank * p.g * ca18 + p.m_foot * p.l_shank * p.g * ca11) + (p.m_foot * p.l_thigh * p.g * ca12 - p.m_foot * p.l_thigh * p.g * ca15))) + ((((-p.m_foot * p.l_shank * p.g * ca18 - p.m_foot * p.foot_com_offset * p.g * ca21) + (q[0] * p.m_hat * p.radius * p.g * sa0)) + (q[2] * p.m_hat * p.radius * p.g * sa0 + q[4] * p.m_hat * p.radius * p.g * sa0)) + ((p.m_hat * p.ankle_offset * p.g * ca9 + p.m_hat * p.radius * p.g * ca0) + (p.m_hat * p.l_shank * p.g * ca11 + p.m_hat * p.l_thigh * p.g * ca12))));
@@ -1563,12 +1563,12 @@ pub fn total_mass(p: &Params) -> f64 {
 /// Hip H \[m\].
 pub fn hip(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     r[0] = ((-q[0] * p.radius - q[2] * p.radius) + (-q[4] * p.radius)) + ((-p.ankle_offset * sa6 - p.l_shank * sa2) + (-p.l_thigh * sa0));
     r[1] = (p.radius + p.ankle_offset * ca6) + (p.l_shank * ca2 + p.l_thigh * ca0);
@@ -1578,12 +1578,12 @@ pub fn hip(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`hip`].
 pub fn hip_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
     let mut j = SMatrix::<f64, 2, 6>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let x78 = p.ankle_offset * ca6;
     let x83 = p.l_shank * ca2;
@@ -1601,12 +1601,12 @@ pub fn hip_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
 /// J̇(q, q̇) q̇ of [`hip`]: its acceleration is J q̈ + J̇ q̇.
 pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     r[0] = (((dq[0] * dq[0] * p.ankle_offset * sa6 + dq[0] * dq[0] * p.l_shank * sa2) + (dq[0] * dq[0] * p.l_thigh * sa0)) + (2.0 * dq[0] * dq[2] * p.ankle_offset * sa6 + 2.0 * dq[0] * dq[2] * p.l_shank * sa2)) + (((2.0 * dq[0] * dq[4] * p.ankle_offset * sa6 + dq[2] * dq[2] * p.ankle_offset * sa6) + (dq[2] * dq[2] * p.l_shank * sa2)) + (2.0 * dq[2] * dq[4] * p.ankle_offset * sa6 + dq[4] * dq[4] * p.ankle_offset * sa6));
     r[1] = (((-dq[0] * dq[0] * p.ankle_offset * ca6 - dq[0] * dq[0] * p.l_shank * ca2) + (-dq[0] * dq[0] * p.l_thigh * ca0)) + (-2.0 * dq[0] * dq[2] * p.ankle_offset * ca6 - 2.0 * dq[0] * dq[2] * p.l_shank * ca2)) + (((-2.0 * dq[0] * dq[4] * p.ankle_offset * ca6 - dq[2] * dq[2] * p.ankle_offset * ca6) + (-dq[2] * dq[2] * p.l_shank * ca2)) + (-2.0 * dq[2] * dq[4] * p.ankle_offset * ca6 - dq[4] * dq[4] * p.ankle_offset * ca6));
@@ -1618,12 +1618,12 @@ pub fn hip_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> 
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 6>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let x76 = p.ankle_offset * sa6;
     let x81 = p.l_shank * sa2;
@@ -1685,18 +1685,18 @@ pub fn stance_center_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f6
 /// Centre of curvature C_sw of the swing foot \[m\].
 pub fn swing_center(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     r[0] = (((-q[0] * p.radius - q[2] * p.radius) + (-q[4] * p.radius)) + (-p.ankle_offset * sa6 - p.l_shank * sa2)) + ((-p.l_thigh * sa0 + p.l_thigh * sa8) + (p.l_shank * sa10 + p.ankle_offset * sa13));
@@ -1707,22 +1707,22 @@ pub fn swing_center(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`swing_center`].
 pub fn swing_center_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
     let mut j = SMatrix::<f64, 2, 6>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let x78 = p.ankle_offset * ca6;
     let x83 = p.l_shank * ca2;
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
     let x93 = p.l_thigh * ca8;
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
     let x99 = p.l_shank * ca10;
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     let x105 = p.ankle_offset * ca13;
@@ -1749,18 +1749,18 @@ pub fn swing_center_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2,
 /// J̇(q, q̇) q̇ of [`swing_center`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_center_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     r[0] = ((((dq[0] * dq[0] * p.ankle_offset * sa6 + dq[0] * dq[0] * p.l_shank * sa2) + (dq[0] * dq[0] * p.l_thigh * sa0 + 2.0 * dq[0] * dq[2] * p.ankle_offset * sa6)) + ((2.0 * dq[0] * dq[2] * p.l_shank * sa2 + 2.0 * dq[0] * dq[4] * p.ankle_offset * sa6) + (dq[2] * dq[2] * p.ankle_offset * sa6 + dq[2] * dq[2] * p.l_shank * sa2))) + (((2.0 * dq[2] * dq[4] * p.ankle_offset * sa6 + dq[4] * dq[4] * p.ankle_offset * sa6) + (-dq[0] * dq[0] * p.l_thigh * sa8 - dq[0] * dq[0] * p.l_shank * sa10)) + ((-dq[0] * dq[0] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[1] * p.l_thigh * sa8) + (-2.0 * dq[0] * dq[1] * p.l_shank * sa10)))) + ((((-2.0 * dq[0] * dq[1] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[3] * p.l_shank * sa10) + (-2.0 * dq[0] * dq[3] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[5] * p.ankle_offset * sa13)) + ((-dq[1] * dq[1] * p.l_thigh * sa8 - dq[1] * dq[1] * p.l_shank * sa10) + (-dq[1] * dq[1] * p.ankle_offset * sa13))) + (((-2.0 * dq[1] * dq[3] * p.l_shank * sa10 - 2.0 * dq[1] * dq[3] * p.ankle_offset * sa13) + (-2.0 * dq[1] * dq[5] * p.ankle_offset * sa13 - dq[3] * dq[3] * p.l_shank * sa10)) + ((-dq[3] * dq[3] * p.ankle_offset * sa13 - 2.0 * dq[3] * dq[5] * p.ankle_offset * sa13) + (-dq[5] * dq[5] * p.ankle_offset * sa13))));
@@ -1773,23 +1773,23 @@ pub fn swing_center_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 6>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let x76 = p.ankle_offset * sa6;
     let x81 = p.l_shank * sa2;
     let x86 = p.l_thigh * sa0;
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
     let x92 = p.l_thigh * sa8;
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
     let x98 = p.l_shank * sa10;
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     let x104 = p.ankle_offset * sa13;
@@ -1821,18 +1821,18 @@ pub fn swing_center_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64
 /// Lowest point of the swing foot's arc, C_sw − (0, R) \[m\].
 pub fn swing_foot_bottom(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     r[0] = (((-q[0] * p.radius - q[2] * p.radius) + (-q[4] * p.radius)) + (-p.ankle_offset * sa6 - p.l_shank * sa2)) + ((-p.l_thigh * sa0 + p.l_thigh * sa8) + (p.l_shank * sa10 + p.ankle_offset * sa13));
@@ -1843,22 +1843,22 @@ pub fn swing_foot_bottom(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`swing_foot_bottom`].
 pub fn swing_foot_bottom_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
     let mut j = SMatrix::<f64, 2, 6>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let x78 = p.ankle_offset * ca6;
     let x83 = p.l_shank * ca2;
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
     let x93 = p.l_thigh * ca8;
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
     let x99 = p.l_shank * ca10;
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     let x105 = p.ankle_offset * ca13;
@@ -1885,18 +1885,18 @@ pub fn swing_foot_bottom_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f6
 /// J̇(q, q̇) q̇ of [`swing_foot_bottom`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_foot_bottom_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     r[0] = ((((dq[0] * dq[0] * p.ankle_offset * sa6 + dq[0] * dq[0] * p.l_shank * sa2) + (dq[0] * dq[0] * p.l_thigh * sa0 + 2.0 * dq[0] * dq[2] * p.ankle_offset * sa6)) + ((2.0 * dq[0] * dq[2] * p.l_shank * sa2 + 2.0 * dq[0] * dq[4] * p.ankle_offset * sa6) + (dq[2] * dq[2] * p.ankle_offset * sa6 + dq[2] * dq[2] * p.l_shank * sa2))) + (((2.0 * dq[2] * dq[4] * p.ankle_offset * sa6 + dq[4] * dq[4] * p.ankle_offset * sa6) + (-dq[0] * dq[0] * p.l_thigh * sa8 - dq[0] * dq[0] * p.l_shank * sa10)) + ((-dq[0] * dq[0] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[1] * p.l_thigh * sa8) + (-2.0 * dq[0] * dq[1] * p.l_shank * sa10)))) + ((((-2.0 * dq[0] * dq[1] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[3] * p.l_shank * sa10) + (-2.0 * dq[0] * dq[3] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[5] * p.ankle_offset * sa13)) + ((-dq[1] * dq[1] * p.l_thigh * sa8 - dq[1] * dq[1] * p.l_shank * sa10) + (-dq[1] * dq[1] * p.ankle_offset * sa13))) + (((-2.0 * dq[1] * dq[3] * p.l_shank * sa10 - 2.0 * dq[1] * dq[3] * p.ankle_offset * sa13) + (-2.0 * dq[1] * dq[5] * p.ankle_offset * sa13 - dq[3] * dq[3] * p.l_shank * sa10)) + ((-dq[3] * dq[3] * p.ankle_offset * sa13 - 2.0 * dq[3] * dq[5] * p.ankle_offset * sa13) + (-dq[5] * dq[5] * p.ankle_offset * sa13))));
@@ -1909,23 +1909,23 @@ pub fn swing_foot_bottom_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVecto
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 6>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let x76 = p.ankle_offset * sa6;
     let x81 = p.l_shank * sa2;
     let x86 = p.l_thigh * sa0;
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
     let x92 = p.l_thigh * sa8;
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
     let x98 = p.l_shank * sa10;
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     let x104 = p.ankle_offset * sa13;
@@ -1957,12 +1957,12 @@ pub fn swing_foot_bottom_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVecto
 /// Stance model ankle A_st \[m\].
 pub fn stance_ankle(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     r[0] = (-q[0] * p.radius - q[2] * p.radius) + (-q[4] * p.radius - p.ankle_offset * sa6);
     r[1] = p.radius + p.ankle_offset * ca6;
@@ -1972,12 +1972,12 @@ pub fn stance_ankle(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
 /// Stance knee K_st \[m\].
 pub fn stance_knee(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     r[0] = ((-q[0] * p.radius - q[2] * p.radius) + (-q[4] * p.radius)) + (-p.ankle_offset * sa6 - p.l_shank * sa2);
     r[1] = (p.radius + p.ankle_offset * ca6) + (p.l_shank * ca2);
@@ -1987,14 +1987,14 @@ pub fn stance_knee(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
 /// Swing knee K_sw \[m\].
 pub fn swing_knee(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
     r[0] = ((-q[0] * p.radius - q[2] * p.radius) + (-q[4] * p.radius - p.ankle_offset * sa6)) + ((-p.l_shank * sa2 - p.l_thigh * sa0) + (p.l_thigh * sa8));
     r[1] = ((p.radius + p.ankle_offset * ca6) + (p.l_shank * ca2)) + (p.l_thigh * ca0 - p.l_thigh * ca8);
@@ -2004,16 +2004,16 @@ pub fn swing_knee(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
 /// Swing model ankle A_sw \[m\].
 pub fn swing_ankle(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
     r[0] = ((-q[0] * p.radius - q[2] * p.radius) + (-q[4] * p.radius - p.ankle_offset * sa6)) + ((-p.l_shank * sa2 - p.l_thigh * sa0) + (p.l_thigh * sa8 + p.l_shank * sa10));
     r[1] = ((p.radius + p.ankle_offset * ca6) + (p.l_shank * ca2)) + ((p.l_thigh * ca0 - p.l_thigh * ca8) + (-p.l_shank * ca10));
@@ -2023,18 +2023,18 @@ pub fn swing_ankle(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
 /// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) \[kg·m\]
 pub fn mass_moment(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     r[0] = (((((-2.0 * q[0] * p.m_foot * p.radius - 2.0 * q[2] * p.m_foot * p.radius) + (-2.0 * q[4] * p.m_foot * p.radius)) + (-2.0 * p.m_foot * p.ankle_offset * sa6 + p.m_foot * p.foot_com_offset * sa4)) + ((-2.0 * q[0] * p.m_shank * p.radius - 2.0 * q[2] * p.m_shank * p.radius) + (-2.0 * q[4] * p.m_shank * p.radius - 2.0 * p.m_shank * p.ankle_offset * sa6))) + (((-2.0 * p.m_shank * p.l_shank * sa2 + p.m_shank * p.c_shank * sa2) + (-2.0 * q[0] * p.m_thigh * p.radius - 2.0 * q[2] * p.m_thigh * p.radius)) + ((-2.0 * q[4] * p.m_thigh * p.radius - 2.0 * p.m_thigh * p.ankle_offset * sa6) + (-2.0 * p.m_thigh * p.l_shank * sa2 - 2.0 * p.m_thigh * p.l_thigh * sa0)))) + ((((p.m_thigh * p.c_thigh * sa0 + p.m_thigh * p.c_thigh * sa8) + (-p.m_shank * p.l_thigh * sa0 + p.m_shank * p.l_thigh * sa8)) + ((p.m_shank * p.c_shank * sa10 - p.m_foot * p.l_shank * sa2) + (-p.m_foot * p.l_thigh * sa0 + p.m_foot * p.l_thigh * sa8))) + (((p.m_foot * p.l_shank * sa10 + p.m_foot * p.foot_com_offset * sa12) + (-q[0] * p.m_hat * p.radius - q[2] * p.m_hat * p.radius)) + ((-q[4] * p.m_hat * p.radius - p.m_hat * p.ankle_offset * sa6) + (-p.m_hat * p.l_shank * sa2 - p.m_hat * p.l_thigh * sa0))));
     r[1] = ((((2.0 * p.m_foot * p.radius + 2.0 * p.m_shank * p.radius) + (2.0 * p.m_thigh * p.radius + p.m_hat * p.radius)) + ((2.0 * p.m_foot * p.ankle_offset * ca6 - p.m_foot * p.foot_com_offset * ca4) + (2.0 * p.m_shank * p.ankle_offset * ca6))) + (((2.0 * p.m_shank * p.l_shank * ca2 - p.m_shank * p.c_shank * ca2) + (2.0 * p.m_thigh * p.ankle_offset * ca6)) + ((2.0 * p.m_thigh * p.l_shank * ca2 + 2.0 * p.m_thigh * p.l_thigh * ca0) + (-p.m_thigh * p.c_thigh * ca0)))) + ((((-p.m_thigh * p.c_thigh * ca8 + p.m_shank * p.l_thigh * ca0) + (-p.m_shank * p.l_thigh * ca8)) + ((-p.m_shank * p.c_shank * ca10 + p.m_foot * p.l_shank * ca2) + (p.m_foot * p.l_thigh * ca0))) + (((-p.m_foot * p.l_thigh * ca8 - p.m_foot * p.l_shank * ca10) + (-p.m_foot * p.foot_com_offset * ca12)) + ((p.m_hat * p.ankle_offset * ca6 + p.m_hat * p.l_shank * ca2) + (p.m_hat * p.l_thigh * ca0))));
@@ -2048,12 +2048,12 @@ pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 
     let x742 = p.m_shank * p.radius;
     let x757 = p.m_thigh * p.radius;
     let x810 = p.m_hat * p.radius;
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let x2786 = p.m_foot * p.ankle_offset * ca6;
     let x2787 = p.m_foot * p.foot_com_offset * ca4;
@@ -2062,17 +2062,17 @@ pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 
     let x2798 = p.m_shank * p.c_shank * ca2;
     let x2808 = p.m_thigh * p.ankle_offset * ca6;
     let x2809 = p.m_thigh * p.l_shank * ca2;
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
     let x2815 = p.m_thigh * p.c_thigh * ca8;
     let x2822 = p.m_shank * p.l_thigh * ca8;
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
     let x2823 = p.m_shank * p.c_shank * ca10;
     let x2831 = p.m_foot * p.l_shank * ca2;
     let x2833 = p.m_foot * p.l_thigh * ca8;
     let x2834 = p.m_foot * p.l_shank * ca10;
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let x2835 = p.m_foot * p.foot_com_offset * ca12;
     let x2844 = p.m_hat * p.ankle_offset * ca6;
@@ -2111,18 +2111,18 @@ pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 
 /// J̇(q, q̇) q̇ of [`mass_moment`]: its acceleration is J q̈ + J̇ q̇.
 pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     r[0] = ((((((2.0 * dq[0] * dq[0] * p.m_foot * p.ankle_offset * sa6 - dq[0] * dq[0] * p.m_foot * p.foot_com_offset * sa4) + (2.0 * dq[0] * dq[0] * p.m_shank * p.ankle_offset * sa6)) + ((2.0 * dq[0] * dq[0] * p.m_shank * p.l_shank * sa2 - dq[0] * dq[0] * p.m_shank * p.c_shank * sa2) + (2.0 * dq[0] * dq[0] * p.m_thigh * p.ankle_offset * sa6))) + (((2.0 * dq[0] * dq[0] * p.m_thigh * p.l_shank * sa2 + 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_thigh * sa0) + (-dq[0] * dq[0] * p.m_thigh * p.c_thigh * sa0)) + (-dq[0] * dq[0] * p.m_thigh * p.c_thigh * sa8 + dq[0] * dq[0] * p.m_shank * p.l_thigh * sa0))) + ((((-dq[0] * dq[0] * p.m_shank * p.l_thigh * sa8 - dq[0] * dq[0] * p.m_shank * p.c_shank * sa10) + (dq[0] * dq[0] * p.m_foot * p.l_shank * sa2)) + (dq[0] * dq[0] * p.m_foot * p.l_thigh * sa0 - dq[0] * dq[0] * p.m_foot * p.l_thigh * sa8)) + (((-dq[0] * dq[0] * p.m_foot * p.l_shank * sa10 - dq[0] * dq[0] * p.m_foot * p.foot_com_offset * sa12) + (dq[0] * dq[0] * p.m_hat * p.ankle_offset * sa6)) + (dq[0] * dq[0] * p.m_hat * p.l_shank * sa2 + dq[0] * dq[0] * p.m_hat * p.l_thigh * sa0)))) + (((((-2.0 * dq[0] * dq[1] * p.m_thigh * p.c_thigh * sa8 - 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * sa8) + (-2.0 * dq[0] * dq[1] * p.m_shank * p.c_shank * sa10)) + (-2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * sa8 - 2.0 * dq[0] * dq[1] * p.m_foot * p.l_shank * sa10)) + (((-2.0 * dq[0] * dq[1] * p.m_foot * p.foot_com_offset * sa12 + 4.0 * dq[0] * dq[2] * p.m_foot * p.ankle_offset * sa6) + (-2.0 * dq[0] * dq[2] * p.m_foot * p.foot_com_offset * sa4)) + (4.0 * dq[0] * dq[2] * p.m_shank * p.ankle_offset * sa6 + 4.0 * dq[0] * dq[2] * p.m_shank * p.l_shank * sa2))) + ((((-2.0 * dq[0] * dq[2] * p.m_shank * p.c_shank * sa2 + 4.0 * dq[0] * dq[2] * p.m_thigh * p.ankle_offset * sa6) + (4.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * sa2)) + (2.0 * dq[0] * dq[2] * p.m_foot * p.l_shank * sa2 + 2.0 * dq[0] * dq[2] * p.m_hat * p.ankle_offset * sa6)) + (((2.0 * dq[0] * dq[2] * p.m_hat * p.l_shank * sa2 - 2.0 * dq[0] * dq[3] * p.m_shank * p.c_shank * sa10) + (-2.0 * dq[0] * dq[3] * p.m_foot * p.l_shank * sa10)) + (-2.0 * dq[0] * dq[3] * p.m_foot * p.foot_com_offset * sa12 + 4.0 * dq[0] * dq[4] * p.m_foot * p.ankle_offset * sa6))))) + ((((((-2.0 * dq[0] * dq[4] * p.m_foot * p.foot_com_offset * sa4 + 4.0 * dq[0] * dq[4] * p.m_shank * p.ankle_offset * sa6) + (4.0 * dq[0] * dq[4] * p.m_thigh * p.ankle_offset * sa6)) + (2.0 * dq[0] * dq[4] * p.m_hat * p.ankle_offset * sa6 - 2.0 * dq[0] * dq[5] * p.m_foot * p.foot_com_offset * sa12)) + (((-dq[1] * dq[1] * p.m_thigh * p.c_thigh * sa8 - dq[1] * dq[1] * p.m_shank * p.l_thigh * sa8) + (-dq[1] * dq[1] * p.m_shank * p.c_shank * sa10)) + (-dq[1] * dq[1] * p.m_foot * p.l_thigh * sa8 - dq[1] * dq[1] * p.m_foot * p.l_shank * sa10))) + ((((-dq[1] * dq[1] * p.m_foot * p.foot_com_offset * sa12 - 2.0 * dq[1] * dq[3] * p.m_shank * p.c_shank * sa10) + (-2.0 * dq[1] * dq[3] * p.m_foot * p.l_shank * sa10)) + (-2.0 * dq[1] * dq[3] * p.m_foot * p.foot_com_offset * sa12 - 2.0 * dq[1] * dq[5] * p.m_foot * p.foot_com_offset * sa12)) + (((2.0 * dq[2] * dq[2] * p.m_foot * p.ankle_offset * sa6 - dq[2] * dq[2] * p.m_foot * p.foot_com_offset * sa4) + (2.0 * dq[2] * dq[2] * p.m_shank * p.ankle_offset * sa6)) + (2.0 * dq[2] * dq[2] * p.m_shank * p.l_shank * sa2 - dq[2] * dq[2] * p.m_shank * p.c_shank * sa2)))) + (((((2.0 * dq[2] * dq[2] * p.m_thigh * p.ankle_offset * sa6 + 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_shank * sa2) + (dq[2] * dq[2] * p.m_foot * p.l_shank * sa2)) + (dq[2] * dq[2] * p.m_hat * p.ankle_offset * sa6 + dq[2] * dq[2] * p.m_hat * p.l_shank * sa2)) + (((4.0 * dq[2] * dq[4] * p.m_foot * p.ankle_offset * sa6 - 2.0 * dq[2] * dq[4] * p.m_foot * p.foot_com_offset * sa4) + (4.0 * dq[2] * dq[4] * p.m_shank * p.ankle_offset * sa6)) + (4.0 * dq[2] * dq[4] * p.m_thigh * p.ankle_offset * sa6 + 2.0 * dq[2] * dq[4] * p.m_hat * p.ankle_offset * sa6))) + ((((-dq[3] * dq[3] * p.m_shank * p.c_shank * sa10 - dq[3] * dq[3] * p.m_foot * p.l_shank * sa10) + (-dq[3] * dq[3] * p.m_foot * p.foot_com_offset * sa12)) + (-2.0 * dq[3] * dq[5] * p.m_foot * p.foot_com_offset * sa12 + 2.0 * dq[4] * dq[4] * p.m_foot * p.ankle_offset * sa6)) + (((-dq[4] * dq[4] * p.m_foot * p.foot_com_offset * sa4 + 2.0 * dq[4] * dq[4] * p.m_shank * p.ankle_offset * sa6) + (2.0 * dq[4] * dq[4] * p.m_thigh * p.ankle_offset * sa6)) + (dq[4] * dq[4] * p.m_hat * p.ankle_offset * sa6 - dq[5] * dq[5] * p.m_foot * p.foot_com_offset * sa12)))));
     r[1] = ((((((-2.0 * dq[0] * dq[0] * p.m_foot * p.ankle_offset * ca6 + dq[0] * dq[0] * p.m_foot * p.foot_com_offset * ca4) + (-2.0 * dq[0] * dq[0] * p.m_shank * p.ankle_offset * ca6)) + ((-2.0 * dq[0] * dq[0] * p.m_shank * p.l_shank * ca2 + dq[0] * dq[0] * p.m_shank * p.c_shank * ca2) + (-2.0 * dq[0] * dq[0] * p.m_thigh * p.ankle_offset * ca6))) + (((-2.0 * dq[0] * dq[0] * p.m_thigh * p.l_shank * ca2 - 2.0 * dq[0] * dq[0] * p.m_thigh * p.l_thigh * ca0) + (dq[0] * dq[0] * p.m_thigh * p.c_thigh * ca0)) + (dq[0] * dq[0] * p.m_thigh * p.c_thigh * ca8 - dq[0] * dq[0] * p.m_shank * p.l_thigh * ca0))) + ((((dq[0] * dq[0] * p.m_shank * p.l_thigh * ca8 + dq[0] * dq[0] * p.m_shank * p.c_shank * ca10) + (-dq[0] * dq[0] * p.m_foot * p.l_shank * ca2)) + (-dq[0] * dq[0] * p.m_foot * p.l_thigh * ca0 + dq[0] * dq[0] * p.m_foot * p.l_thigh * ca8)) + (((dq[0] * dq[0] * p.m_foot * p.l_shank * ca10 + dq[0] * dq[0] * p.m_foot * p.foot_com_offset * ca12) + (-dq[0] * dq[0] * p.m_hat * p.ankle_offset * ca6)) + (-dq[0] * dq[0] * p.m_hat * p.l_shank * ca2 - dq[0] * dq[0] * p.m_hat * p.l_thigh * ca0)))) + (((((2.0 * dq[0] * dq[1] * p.m_thigh * p.c_thigh * ca8 + 2.0 * dq[0] * dq[1] * p.m_shank * p.l_thigh * ca8) + (2.0 * dq[0] * dq[1] * p.m_shank * p.c_shank * ca10)) + (2.0 * dq[0] * dq[1] * p.m_foot * p.l_thigh * ca8 + 2.0 * dq[0] * dq[1] * p.m_foot * p.l_shank * ca10)) + (((2.0 * dq[0] * dq[1] * p.m_foot * p.foot_com_offset * ca12 - 4.0 * dq[0] * dq[2] * p.m_foot * p.ankle_offset * ca6) + (2.0 * dq[0] * dq[2] * p.m_foot * p.foot_com_offset * ca4)) + (-4.0 * dq[0] * dq[2] * p.m_shank * p.ankle_offset * ca6 - 4.0 * dq[0] * dq[2] * p.m_shank * p.l_shank * ca2))) + ((((2.0 * dq[0] * dq[2] * p.m_shank * p.c_shank * ca2 - 4.0 * dq[0] * dq[2] * p.m_thigh * p.ankle_offset * ca6) + (-4.0 * dq[0] * dq[2] * p.m_thigh * p.l_shank * ca2)) + (-2.0 * dq[0] * dq[2] * p.m_foot * p.l_shank * ca2 - 2.0 * dq[0] * dq[2] * p.m_hat * p.ankle_offset * ca6)) + (((-2.0 * dq[0] * dq[2] * p.m_hat * p.l_shank * ca2 + 2.0 * dq[0] * dq[3] * p.m_shank * p.c_shank * ca10) + (2.0 * dq[0] * dq[3] * p.m_foot * p.l_shank * ca10)) + (2.0 * dq[0] * dq[3] * p.m_foot * p.foot_com_offset * ca12 - 4.0 * dq[0] * dq[4] * p.m_foot * p.ankle_offset * ca6))))) + ((((((2.0 * dq[0] * dq[4] * p.m_foot * p.foot_com_offset * ca4 - 4.0 * dq[0] * dq[4] * p.m_shank * p.ankle_offset * ca6) + (-4.0 * dq[0] * dq[4] * p.m_thigh * p.ankle_offset * ca6)) + (-2.0 * dq[0] * dq[4] * p.m_hat * p.ankle_offset * ca6 + 2.0 * dq[0] * dq[5] * p.m_foot * p.foot_com_offset * ca12)) + (((dq[1] * dq[1] * p.m_thigh * p.c_thigh * ca8 + dq[1] * dq[1] * p.m_shank * p.l_thigh * ca8) + (dq[1] * dq[1] * p.m_shank * p.c_shank * ca10)) + (dq[1] * dq[1] * p.m_foot * p.l_thigh * ca8 + dq[1] * dq[1] * p.m_foot * p.l_shank * ca10))) + ((((dq[1] * dq[1] * p.m_foot * p.foot_com_offset * ca12 + 2.0 * dq[1] * dq[3] * p.m_shank * p.c_shank * ca10) + (2.0 * dq[1] * dq[3] * p.m_foot * p.l_shank * ca10)) + (2.0 * dq[1] * dq[3] * p.m_foot * p.foot_com_offset * ca12 + 2.0 * dq[1] * dq[5] * p.m_foot * p.foot_com_offset * ca12)) + (((-2.0 * dq[2] * dq[2] * p.m_foot * p.ankle_offset * ca6 + dq[2] * dq[2] * p.m_foot * p.foot_com_offset * ca4) + (-2.0 * dq[2] * dq[2] * p.m_shank * p.ankle_offset * ca6)) + (-2.0 * dq[2] * dq[2] * p.m_shank * p.l_shank * ca2 + dq[2] * dq[2] * p.m_shank * p.c_shank * ca2)))) + (((((-2.0 * dq[2] * dq[2] * p.m_thigh * p.ankle_offset * ca6 - 2.0 * dq[2] * dq[2] * p.m_thigh * p.l_shank * ca2) + (-dq[2] * dq[2] * p.m_foot * p.l_shank * ca2)) + (-dq[2] * dq[2] * p.m_hat * p.ankle_offset * ca6 - dq[2] * dq[2] * p.m_hat * p.l_shank * ca2)) + (((-4.0 * dq[2] * dq[4] * p.m_foot * p.ankle_offset * ca6 + 2.0 * dq[2] * dq[4] * p.m_foot * p.foot_com_offset * ca4) + (-4.0 * dq[2] * dq[4] * p.m_shank * p.ankle_offset * ca6)) + (-4.0 * dq[2] * dq[4] * p.m_thigh * p.ankle_offset * ca6 - 2.0 * dq[2] * dq[4] * p.m_hat * p.ankle_offset * ca6))) + ((((dq[3] * dq[3] * p.m_shank * p.c_shank * ca10 + dq[3] * dq[3] * p.m_foot * p.l_shank * ca10) + (dq[3] * dq[3] * p.m_foot * p.foot_com_offset * ca12)) + (2.0 * dq[3] * dq[5] * p.m_foot * p.foot_com_offset * ca12 - 2.0 * dq[4] * dq[4] * p.m_foot * p.ankle_offset * ca6)) + (((dq[4] * dq[4] * p.m_foot * p.foot_com_offset * ca4 - 2.0 * dq[4] * dq[4] * p.m_shank * p.ankle_offset * ca6) + (-2.0 * dq[4] * dq[4] * p.m_thigh * p.ankle_offset * ca6)) + (-dq[4] * dq[4] * p.m_hat * p.ankle_offset * ca6 + dq[5] * dq[5] * p.m_foot * p.foot_com_offset * ca12)))));
@@ -2134,12 +2134,12 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64,
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 6>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let x2783 = p.m_foot * p.ankle_offset * sa6;
     let x2784 = p.m_foot * p.foot_com_offset * sa4;
@@ -2150,19 +2150,19 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64,
     let x2804 = p.m_thigh * p.l_shank * sa2;
     let x2805 = p.m_thigh * p.l_thigh * sa0;
     let x2806 = p.m_thigh * p.c_thigh * sa0;
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
     let x2813 = p.m_thigh * p.c_thigh * sa8;
     let x2817 = p.m_shank * p.l_thigh * sa0;
     let x2818 = p.m_shank * p.l_thigh * sa8;
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
     let x2819 = p.m_shank * p.c_shank * sa10;
     let x2825 = p.m_foot * p.l_shank * sa2;
     let x2826 = p.m_foot * p.l_thigh * sa0;
     let x2827 = p.m_foot * p.l_thigh * sa8;
     let x2828 = p.m_foot * p.l_shank * sa10;
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let x2829 = p.m_foot * p.foot_com_offset * sa12;
     let x2840 = p.m_hat * p.ankle_offset * sa6;
@@ -2215,18 +2215,18 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64,
 /// Rolling constraint of the swing foot, (x(C) + R·φ, y(C)) with C its centre of curvature and φ its counter-clockwise absolute angle (the foot point itself for point feet): constant while the foot rolls on the ground without slip. Its Jacobian J maps q̇ to the velocity of the foot's material point at the contact, C − (0, R) (tangential, normal) \[m\].
 pub fn swing_rolling(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     r[0] = (((-q[2] * p.radius - q[4] * p.radius) + (-p.ankle_offset * sa6)) + ((-p.l_shank * sa2 - p.l_thigh * sa0) + (p.l_thigh * sa8))) + (((p.l_shank * sa10 + p.ankle_offset * sa13) + (q[1] * p.radius)) + (q[3] * p.radius + q[5] * p.radius));
@@ -2237,22 +2237,22 @@ pub fn swing_rolling(p: &Params, q: &SVector<f64, 6>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`swing_rolling`].
 pub fn swing_rolling_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 6> {
     let mut j = SMatrix::<f64, 2, 6>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let x78 = p.ankle_offset * ca6;
     let x83 = p.l_shank * ca2;
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
     let x93 = p.l_thigh * ca8;
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
     let x99 = p.l_shank * ca10;
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     let x105 = p.ankle_offset * ca13;
@@ -2279,18 +2279,18 @@ pub fn swing_rolling_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2
 /// J̇(q, q̇) q̇ of [`swing_rolling`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_rolling_jdot_qdot(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     r[0] = ((((dq[0] * dq[0] * p.ankle_offset * sa6 + dq[0] * dq[0] * p.l_shank * sa2) + (dq[0] * dq[0] * p.l_thigh * sa0 + 2.0 * dq[0] * dq[2] * p.ankle_offset * sa6)) + ((2.0 * dq[0] * dq[2] * p.l_shank * sa2 + 2.0 * dq[0] * dq[4] * p.ankle_offset * sa6) + (dq[2] * dq[2] * p.ankle_offset * sa6 + dq[2] * dq[2] * p.l_shank * sa2))) + (((2.0 * dq[2] * dq[4] * p.ankle_offset * sa6 + dq[4] * dq[4] * p.ankle_offset * sa6) + (-dq[0] * dq[0] * p.l_thigh * sa8 - dq[0] * dq[0] * p.l_shank * sa10)) + ((-dq[0] * dq[0] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[1] * p.l_thigh * sa8) + (-2.0 * dq[0] * dq[1] * p.l_shank * sa10)))) + ((((-2.0 * dq[0] * dq[1] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[3] * p.l_shank * sa10) + (-2.0 * dq[0] * dq[3] * p.ankle_offset * sa13 - 2.0 * dq[0] * dq[5] * p.ankle_offset * sa13)) + ((-dq[1] * dq[1] * p.l_thigh * sa8 - dq[1] * dq[1] * p.l_shank * sa10) + (-dq[1] * dq[1] * p.ankle_offset * sa13))) + (((-2.0 * dq[1] * dq[3] * p.l_shank * sa10 - 2.0 * dq[1] * dq[3] * p.ankle_offset * sa13) + (-2.0 * dq[1] * dq[5] * p.ankle_offset * sa13 - dq[3] * dq[3] * p.l_shank * sa10)) + ((-dq[3] * dq[3] * p.ankle_offset * sa13 - 2.0 * dq[3] * dq[5] * p.ankle_offset * sa13) + (-dq[5] * dq[5] * p.ankle_offset * sa13))));
@@ -2303,23 +2303,23 @@ pub fn swing_rolling_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f6
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 6>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let x76 = p.ankle_offset * sa6;
     let x81 = p.l_shank * sa2;
     let x86 = p.l_thigh * sa0;
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
     let x92 = p.l_thigh * sa8;
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
     let x98 = p.l_shank * sa10;
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     let x104 = p.ankle_offset * sa13;
@@ -2353,11 +2353,11 @@ pub fn swing_rolling_kinematics(p: &Params, q: &SVector<f64, 6>, dq: &SVector<f6
 pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 8, 8> {
     let mut d = SMatrix::<f64, 8, 8>::zeros();
     let x212 = p.m_foot * p.ankle_offset * p.ankle_offset;
-    let (sa0, ca0) = (p.ankle_offset_angle).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(p.ankle_offset_angle);
     let x213 = p.m_foot * p.ankle_offset * p.foot_com_offset * ca0;
     let x214 = p.m_foot * p.foot_com_offset * p.foot_com_offset;
     let x247 = p.m_shank * p.ankle_offset * p.ankle_offset;
-    let (sa1, ca1) = (q[4]).sin_cos();
+    let (sa1, ca1) = crate::sin_cos(q[4]);
     let (sa2, ca2) = (sa1 * ca0 + ca1 * sa0, ca1 * ca0 - sa1 * sa0);
     let x250 = p.m_shank * p.l_shank * p.ankle_offset * ca2;
     let x251 = p.m_shank * p.c_shank * p.ankle_offset * ca2;
@@ -2367,7 +2367,7 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 8, 
     let x306 = p.m_thigh * p.ankle_offset * p.ankle_offset;
     let x308 = p.m_thigh * p.l_shank * p.ankle_offset * ca2;
     let x309 = p.m_thigh * p.l_shank * p.l_shank;
-    let (sa3, ca3) = (q[2]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[2]);
     let (sa4, ca4) = (sa3 * ca1 + ca3 * sa1, ca3 * ca1 - sa3 * sa1);
     let (sa5, ca5) = (sa4 * ca0 + ca4 * sa0, ca4 * ca0 - sa4 * sa0);
     let x312 = p.m_thigh * p.l_thigh * p.ankle_offset * ca5;
@@ -2375,7 +2375,7 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 8, 
     let x314 = p.m_thigh * p.l_thigh * p.l_shank * ca3;
     let x315 = p.m_thigh * p.l_shank * p.c_thigh * ca3;
     let x318 = p.m_thigh * p.c_thigh * p.c_thigh;
-    let (sa6, ca6) = (q[1]).sin_cos();
+    let (sa6, ca6) = crate::sin_cos(q[1]);
     let (sa7, ca7) = (-sa3, ca3);
     let (sa8, ca8) = (sa6 * ca7 + ca6 * sa7, ca6 * ca7 - sa6 * sa7);
     let (sa9, ca9) = (-sa1, ca1);
@@ -2389,7 +2389,7 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 8, 
     let x460 = p.m_shank * p.l_thigh * p.l_shank * ca3;
     let x461 = p.m_shank * p.l_thigh * p.l_thigh;
     let x464 = p.m_shank * p.l_thigh * p.ankle_offset * ca12;
-    let (sa13, ca13) = (q[3]).sin_cos();
+    let (sa13, ca13) = crate::sin_cos(q[3]);
     let (sa14, ca14) = (sa8 * ca13 + ca8 * sa13, ca8 * ca13 - sa8 * sa13);
     let (sa15, ca15) = (sa14 * ca9 + ca14 * sa9, ca14 * ca9 - sa14 * sa9);
     let (sa16, ca16) = (sa15 * ca11 + ca15 * sa11, ca15 * ca11 - sa15 * sa11);
@@ -2409,7 +2409,7 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 8, 
     let x598 = p.m_foot * p.l_thigh * p.l_shank * ca8;
     let x599 = p.m_foot * p.l_thigh * p.l_thigh * ca6;
     let x602 = p.m_foot * p.l_shank * p.ankle_offset * ca16;
-    let (sa18, ca18) = (q[5]).sin_cos();
+    let (sa18, ca18) = crate::sin_cos(q[5]);
     let (sa19, ca19) = (sa15 * ca18 + ca15 * sa18, ca15 * ca18 - sa15 * sa18);
     let (sa20, ca20) = (sa19 * ca11 + ca19 * sa11, ca19 * ca11 - sa19 * sa11);
     let x603 = p.m_foot * p.ankle_offset * p.foot_com_offset * ca20;
@@ -2428,7 +2428,7 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 8, 
     let x710 = p.m_hat * p.l_shank * p.l_shank;
     let x712 = p.m_hat * p.l_thigh * p.ankle_offset * ca5;
     let x713 = p.m_hat * p.l_thigh * p.l_shank * ca3;
-    let (sa24, ca24) = (q[0]).sin_cos();
+    let (sa24, ca24) = crate::sin_cos(q[0]);
     let (sa25, ca25) = (sa24 * ca3 + ca24 * sa3, ca24 * ca3 - sa24 * sa3);
     let (sa26, ca26) = (sa25 * ca1 + ca25 * sa1, ca25 * ca1 - sa25 * sa1);
     let (sa27, ca27) = (sa26 * ca0 + ca26 * sa0, ca26 * ca0 - sa26 * sa0);
@@ -2537,22 +2537,22 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 8, 
 /// Jacobian E(q) of the swing foot's contact constraint over q_e (rows: tangential, normal).
 pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2, 8> {
     let mut e = SMatrix::<f64, 2, 8>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let x78 = p.ankle_offset * ca6;
     let x83 = p.l_shank * ca2;
-    let (sa7, ca7) = (q[1]).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(q[1]);
     let (sa8, ca8) = (sa0 * ca7 + ca0 * sa7, ca0 * ca7 - sa0 * sa7);
     let x93 = p.l_thigh * ca8;
-    let (sa9, ca9) = (q[3]).sin_cos();
+    let (sa9, ca9) = crate::sin_cos(q[3]);
     let (sa10, ca10) = (sa8 * ca9 + ca8 * sa9, ca8 * ca9 - sa8 * sa9);
     let x99 = p.l_shank * ca10;
-    let (sa11, ca11) = (q[5]).sin_cos();
+    let (sa11, ca11) = crate::sin_cos(q[5]);
     let (sa12, ca12) = (sa10 * ca11 + ca10 * sa11, ca10 * ca11 - sa10 * sa11);
     let (sa13, ca13) = (sa12 * ca5 + ca12 * sa5, ca12 * ca5 - sa12 * sa5);
     let x105 = p.ankle_offset * ca13;
@@ -2581,17 +2581,17 @@ pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 6>) -> SMatrix<f64, 2
 /// Angular momentum of the whole biped about the point `about`, from the extended state
 /// (q, base position, q̇_e) [kg·m²/s], counter-clockwise positive.
 pub fn extended_angular_momentum(p: &Params, q: &SVector<f64, 6>, base: &Vector2<f64>, dqe: &SVector<f64, 8>, about: &Vector2<f64>) -> f64 {
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[2]);
     let (sa2, ca2) = (sa0 * ca1 + ca0 * sa1, ca0 * ca1 - sa0 * sa1);
-    let (sa3, ca3) = (q[4]).sin_cos();
+    let (sa3, ca3) = crate::sin_cos(q[4]);
     let (sa4, ca4) = (sa2 * ca3 + ca2 * sa3, ca2 * ca3 - sa2 * sa3);
-    let (sa5, ca5) = (p.ankle_offset_angle).sin_cos();
+    let (sa5, ca5) = crate::sin_cos(p.ankle_offset_angle);
     let (sa6, ca6) = (sa4 * ca5 + ca4 * sa5, ca4 * ca5 - sa4 * sa5);
     let (sa7, ca7) = (sa3 * ca5 + ca3 * sa5, ca3 * ca5 - sa3 * sa5);
     let (sa8, ca8) = (sa1 * ca3 + ca1 * sa3, ca1 * ca3 - sa1 * sa3);
     let (sa9, ca9) = (sa8 * ca5 + ca8 * sa5, ca8 * ca5 - sa8 * sa5);
-    let (sa10, ca10) = (q[1]).sin_cos();
+    let (sa10, ca10) = crate::sin_cos(q[1]);
     let (sa11, ca11) = (sa0 * ca10 + ca0 * sa10, ca0 * ca10 - sa0 * sa10);
     let (sa12, ca12) = (-sa1, ca1);
     let (sa13, ca13) = (sa10 * ca12 + ca10 * sa12, ca10 * ca12 - sa10 * sa12);
@@ -2599,13 +2599,13 @@ pub fn extended_angular_momentum(p: &Params, q: &SVector<f64, 6>, base: &Vector2
     let (sa15, ca15) = (sa13 * ca14 + ca13 * sa14, ca13 * ca14 - sa13 * sa14);
     let (sa16, ca16) = (-sa5, ca5);
     let (sa17, ca17) = (sa15 * ca16 + ca15 * sa16, ca15 * ca16 - sa15 * sa16);
-    let (sa18, ca18) = (q[3]).sin_cos();
+    let (sa18, ca18) = crate::sin_cos(q[3]);
     let (sa19, ca19) = (sa11 * ca18 + ca11 * sa18, ca11 * ca18 - sa11 * sa18);
     let (sa20, ca20) = (sa13 * ca18 + ca13 * sa18, ca13 * ca18 - sa13 * sa18);
     let (sa21, ca21) = (sa20 * ca14 + ca20 * sa14, ca20 * ca14 - sa20 * sa14);
     let (sa22, ca22) = (sa21 * ca16 + ca21 * sa16, ca21 * ca16 - sa21 * sa16);
     let (sa23, ca23) = (sa10 * ca18 + ca10 * sa18, ca10 * ca18 - sa10 * sa18);
-    let (sa24, ca24) = (q[5]).sin_cos();
+    let (sa24, ca24) = crate::sin_cos(q[5]);
     let (sa25, ca25) = (sa19 * ca24 + ca19 * sa24, ca19 * ca24 - sa19 * sa24);
     let (sa26, ca26) = (sa21 * ca24 + ca21 * sa24, ca21 * ca24 - sa21 * sa24);
     let (sa27, ca27) = (sa26 * ca16 + ca26 * sa16, ca26 * ca16 - sa26 * sa16);

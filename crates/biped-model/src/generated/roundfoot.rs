@@ -276,12 +276,12 @@ impl crate::Model<2, 4> for RoundFoot {
 /// Mass matrix D(q) of `D q̈ + C q̇ + G = B u` (symmetric, positive definite).
 pub fn mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut d = SMatrix::<f64, 2, 2>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x102 = p.m_leg * p.c * p.c;
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (-sa4, ca4);
     let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
@@ -295,11 +295,11 @@ pub fn mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
 /// Coriolis matrix C(q, q̇) from the Christoffel symbols (Ḋ − 2C is skew-symmetric).
 pub fn coriolis_matrix(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut c = SMatrix::<f64, 2, 2>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (-sa4, ca4);
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
     let (sa7, ca7) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
@@ -312,9 +312,9 @@ pub fn coriolis_matrix(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) ->
 /// Gravity vector G(q) = ∂V/∂q.
 pub fn gravity_vector(p: &Params, q: &SVector<f64, 2>) -> SVector<f64, 2> {
     let mut g = SMatrix::<f64, 2, 1>::zeros();
-    let (sa0, ca0) = (p.slope).sin_cos();
-    let (sa1, ca1) = (q[0]).sin_cos();
-    let (sa2, ca2) = (q[1]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(p.slope);
+    let (sa1, ca1) = crate::sin_cos(q[0]);
+    let (sa2, ca2) = crate::sin_cos(q[1]);
     g[0] = ((-2.0 * p.m_leg * p.radius * p.g * sa0 - 2.0 * p.m_leg * p.l * p.g * sa1) + (p.m_leg * p.c * p.g * sa1)) + (-p.m_hip * p.radius * p.g * sa0 - p.m_hip * p.l * p.g * sa1);
     g[1] = p.m_leg * p.c * p.g * sa2;
     g
@@ -332,7 +332,7 @@ pub fn dynamics_with(p: &Params, k: &Constants, t: &JointTrig<2>, q: &SVector<f6
     let mut d = SMatrix::<f64, 2, 2>::zeros();
     let mut h = SMatrix::<f64, 2, 1>::zeros();
     let (sa0, ca0) = (t.sin[0], t.cos[0]);
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let (sa4, ca4) = (t.sin[1], t.cos[1]);
@@ -540,11 +540,11 @@ pub fn constants(p: &Params) -> Constants {
 
 /// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].
 pub fn kinetic_energy(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> f64 {
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (-sa4, ca4);
     let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
@@ -554,9 +554,9 @@ pub fn kinetic_energy(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> 
 
 /// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level \[J\].
 pub fn potential_energy(p: &Params, q: &SVector<f64, 2>) -> f64 {
-    let (sa0, ca0) = (p.slope).sin_cos();
-    let (sa1, ca1) = (q[0]).sin_cos();
-    let (sa2, ca2) = (q[1]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(p.slope);
+    let (sa1, ca1) = crate::sin_cos(q[0]);
+    let (sa2, ca2) = crate::sin_cos(q[1]);
     let value = (((-2.0 * q[0] * p.m_leg * p.radius * p.g * sa0 + 2.0 * p.m_leg * p.radius * p.slope * p.g * sa0) + (2.0 * p.m_leg * p.l * p.g * ca1)) + (-p.m_leg * p.c * p.g * ca1 + 2.0 * p.m_leg * p.radius * p.g * ca0)) + (((-p.m_leg * p.c * p.g * ca2 - q[0] * p.m_hip * p.radius * p.g * sa0) + (p.m_hip * p.radius * p.slope * p.g * sa0)) + (p.m_hip * p.l * p.g * ca1 + p.m_hip * p.radius * p.g * ca0));
     value
 }
@@ -570,8 +570,8 @@ pub fn total_mass(p: &Params) -> f64 {
 /// Hip \[m\].
 pub fn hip(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     r[0] = (q[0] * p.radius - p.radius * p.slope) + (p.l * sa3);
@@ -582,8 +582,8 @@ pub fn hip(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`hip`].
 pub fn hip_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     j[(0, 0)] = p.radius + p.l * ca3;
@@ -594,8 +594,8 @@ pub fn hip_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
 /// J̇(q, q̇) q̇ of [`hip`]: its acceleration is J q̈ + J̇ q̇.
 pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     r[0] = -dq[0] * dq[0] * p.l * sa3;
@@ -608,8 +608,8 @@ pub fn hip_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> 
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x29 = p.l * sa3;
@@ -658,11 +658,11 @@ pub fn stance_center_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f6
 /// Centre of the swing foot's arc \[m\].
 pub fn swing_center(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = (q[0] * p.radius - p.radius * p.slope) + (p.l * sa3 - p.l * sa5);
     r[1] = (p.radius + p.l * ca3) + (-p.l * ca5);
@@ -672,11 +672,11 @@ pub fn swing_center(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`swing_center`].
 pub fn swing_center_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     j[(0, 0)] = p.radius + p.l * ca3;
     j[(1, 0)] = -p.l * sa3;
@@ -688,11 +688,11 @@ pub fn swing_center_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2,
 /// J̇(q, q̇) q̇ of [`swing_center`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_center_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = -dq[0] * dq[0] * p.l * sa3 + dq[1] * dq[1] * p.l * sa5;
     r[1] = -dq[0] * dq[0] * p.l * ca3 + dq[1] * dq[1] * p.l * ca5;
@@ -704,12 +704,12 @@ pub fn swing_center_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x29 = p.l * sa3;
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let x47 = p.l * sa5;
     let x30 = p.l * ca3;
@@ -728,11 +728,11 @@ pub fn swing_center_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64
 /// Lowest point of the swing foot's arc \[m\].
 pub fn swing_foot_bottom(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = (q[0] * p.radius - p.radius * p.slope) + (p.l * sa3 - p.l * sa5);
     r[1] = p.l * ca3 - p.l * ca5;
@@ -742,11 +742,11 @@ pub fn swing_foot_bottom(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`swing_foot_bottom`].
 pub fn swing_foot_bottom_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     j[(0, 0)] = p.radius + p.l * ca3;
     j[(1, 0)] = -p.l * sa3;
@@ -758,11 +758,11 @@ pub fn swing_foot_bottom_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f6
 /// J̇(q, q̇) q̇ of [`swing_foot_bottom`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_foot_bottom_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = -dq[0] * dq[0] * p.l * sa3 + dq[1] * dq[1] * p.l * sa5;
     r[1] = -dq[0] * dq[0] * p.l * ca3 + dq[1] * dq[1] * p.l * ca5;
@@ -774,12 +774,12 @@ pub fn swing_foot_bottom_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVecto
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x29 = p.l * sa3;
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let x47 = p.l * sa5;
     let x30 = p.l * ca3;
@@ -798,11 +798,11 @@ pub fn swing_foot_bottom_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVecto
 /// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) \[kg·m\]
 pub fn mass_moment(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = ((2.0 * q[0] * p.m_leg * p.radius - 2.0 * p.m_leg * p.radius * p.slope) + (2.0 * p.m_leg * p.l * sa3 - p.m_leg * p.c * sa3)) + ((-p.m_leg * p.c * sa5 + q[0] * p.m_hip * p.radius) + (-p.m_hip * p.radius * p.slope + p.m_hip * p.l * sa3));
     r[1] = ((2.0 * p.m_leg * p.radius + p.m_hip * p.radius) + (2.0 * p.m_leg * p.l * ca3)) + ((-p.m_leg * p.c * ca3 - p.m_leg * p.c * ca5) + (p.m_hip * p.l * ca3));
@@ -812,11 +812,11 @@ pub fn mass_moment(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`mass_moment`].
 pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     j[(0, 0)] = ((2.0 * p.m_leg * p.radius + p.m_hip * p.radius) + (2.0 * p.m_leg * p.l * ca3)) + (-p.m_leg * p.c * ca3 + p.m_hip * p.l * ca3);
     j[(1, 0)] = (-2.0 * p.m_leg * p.l * sa3 + p.m_leg * p.c * sa3) + (-p.m_hip * p.l * sa3);
@@ -828,11 +828,11 @@ pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 
 /// J̇(q, q̇) q̇ of [`mass_moment`]: its acceleration is J q̈ + J̇ q̇.
 pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = (-2.0 * dq[0] * dq[0] * p.m_leg * p.l * sa3 + dq[0] * dq[0] * p.m_leg * p.c * sa3) + (-dq[0] * dq[0] * p.m_hip * p.l * sa3 + dq[1] * dq[1] * p.m_leg * p.c * sa5);
     r[1] = (-2.0 * dq[0] * dq[0] * p.m_leg * p.l * ca3 + dq[0] * dq[0] * p.m_leg * p.c * ca3) + (-dq[0] * dq[0] * p.m_hip * p.l * ca3 + dq[1] * dq[1] * p.m_leg * p.c * ca5);
@@ -844,13 +844,13 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x291 = p.m_leg * p.l * sa3;
     let x292 = p.m_leg * p.c * sa3;
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let x297 = p.m_leg * p.c * sa5;
     let x303 = p.m_hip * p.l * sa3;
@@ -874,11 +874,11 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64,
 /// Rolling constraint of the swing foot, (x(C) + R·φ, y(C)) with C its centre of curvature and φ its counter-clockwise absolute angle (the foot point itself for point feet): constant while the foot rolls on the ground without slip. Its Jacobian J maps q̇ to the velocity of the foot's material point at the contact, C − (0, R) (tangential, normal) \[m\].
 pub fn swing_rolling(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = (q[0] * p.radius + p.l * sa3) + (-p.l * sa5 - q[1] * p.radius);
     r[1] = (p.radius + p.l * ca3) + (-p.l * ca5);
@@ -888,11 +888,11 @@ pub fn swing_rolling(p: &Params, q: &SVector<f64, 2>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`swing_rolling`].
 pub fn swing_rolling_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 2> {
     let mut j = SMatrix::<f64, 2, 2>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     j[(0, 0)] = p.radius + p.l * ca3;
     j[(1, 0)] = -p.l * sa3;
@@ -904,11 +904,11 @@ pub fn swing_rolling_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2
 /// J̇(q, q̇) q̇ of [`swing_rolling`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_rolling_jdot_qdot(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f64, 2>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = -dq[0] * dq[0] * p.l * sa3 + dq[1] * dq[1] * p.l * sa5;
     r[1] = -dq[0] * dq[0] * p.l * ca3 + dq[1] * dq[1] * p.l * ca5;
@@ -920,12 +920,12 @@ pub fn swing_rolling_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f6
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 2>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x29 = p.l * sa3;
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let x47 = p.l * sa5;
     let x30 = p.l * ca3;
@@ -946,11 +946,11 @@ pub fn swing_rolling_kinematics(p: &Params, q: &SVector<f64, 2>, dq: &SVector<f6
 pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 4, 4> {
     let mut d = SMatrix::<f64, 4, 4>::zeros();
     let x102 = p.m_leg * p.c * p.c;
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[1]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (p.slope).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(p.slope);
     let (sa5, ca5) = (-sa4, ca4);
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
     let (sa7, ca7) = (sa1 * ca5 + ca1 * sa5, ca1 * ca5 - sa1 * sa5);
@@ -976,11 +976,11 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 4, 
 /// Jacobian E(q) of the swing foot's contact constraint over q_e (rows: tangential, normal).
 pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2, 4> {
     let mut e = SMatrix::<f64, 2, 4>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     e[(0, 0)] = p.l * ca3;
     e[(0, 1)] = -p.radius - p.l * ca5;
@@ -994,11 +994,11 @@ pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 2>) -> SMatrix<f64, 2
 /// Angular momentum of the whole biped about the point `about`, from the extended state
 /// (q, base position, q̇_e) [kg·m²/s], counter-clockwise positive.
 pub fn extended_angular_momentum(p: &Params, q: &SVector<f64, 2>, base: &Vector2<f64>, dqe: &SVector<f64, 4>, about: &Vector2<f64>) -> f64 {
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (-sa4, ca4);
     let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);

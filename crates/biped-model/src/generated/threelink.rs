@@ -273,11 +273,11 @@ impl crate::Model<3, 5> for ThreeLink {
 pub fn mass_matrix(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 3, 3> {
     let mut d = SMatrix::<f64, 3, 3>::zeros();
     let x81 = p.r * p.r * p.m_leg;
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[1]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[2]);
     let (sa5, ca5) = (-sa4, ca4);
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
     d[(0, 0)] = (1.25 * x81 + p.r * p.r * p.m_hip) + (p.r * p.r * p.m_torso);
@@ -294,11 +294,11 @@ pub fn mass_matrix(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 3, 3> {
 /// Coriolis matrix C(q, q̇) from the Christoffel symbols (Ḋ − 2C is skew-symmetric).
 pub fn coriolis_matrix(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> SMatrix<f64, 3, 3> {
     let mut c = SMatrix::<f64, 3, 3>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[1]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[2]);
     let (sa5, ca5) = (-sa4, ca4);
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
     c[(0, 1)] = -0.5 * dq[1] * p.r * p.r * p.m_leg * sa3;
@@ -311,9 +311,9 @@ pub fn coriolis_matrix(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) ->
 /// Gravity vector G(q) = ∂V/∂q.
 pub fn gravity_vector(p: &Params, q: &SVector<f64, 3>) -> SVector<f64, 3> {
     let mut g = SMatrix::<f64, 3, 1>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
-    let (sa2, ca2) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[1]);
+    let (sa2, ca2) = crate::sin_cos(q[2]);
     g[0] = (-1.5 * p.r * p.m_leg * p.g * sa0 - p.r * p.m_hip * p.g * sa0) + (-p.r * p.m_torso * p.g * sa0);
     g[1] = 0.5 * p.r * p.m_leg * p.g * sa1;
     g[2] = -p.m_torso * p.l_torso * p.g * sa2;
@@ -550,11 +550,11 @@ pub fn constants(p: &Params) -> Constants {
 
 /// Kinetic energy ½ q̇ᵀ D(q) q̇ \[J\].
 pub fn kinetic_energy(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> f64 {
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[1]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[2]);
     let (sa5, ca5) = (-sa4, ca4);
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
     let value = ((0.625 * dq[0] * dq[0] * p.r * p.r * p.m_leg + 0.5 * dq[0] * dq[0] * p.r * p.r * p.m_hip) + (0.5 * dq[0] * dq[0] * p.r * p.r * p.m_torso - 0.5 * dq[0] * dq[1] * p.r * p.r * p.m_leg * ca3)) + ((dq[0] * dq[2] * p.r * p.m_torso * p.l_torso * ca6 + 0.125 * dq[1] * dq[1] * p.r * p.r * p.m_leg) + (0.5 * dq[2] * dq[2] * p.m_torso * p.l_torso * p.l_torso));
@@ -563,9 +563,9 @@ pub fn kinetic_energy(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> 
 
 /// Potential energy V(q) = −Σ mᵢ g·pᵢ, zero at ground level \[J\].
 pub fn potential_energy(p: &Params, q: &SVector<f64, 3>) -> f64 {
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
-    let (sa2, ca2) = (q[2]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[1]);
+    let (sa2, ca2) = crate::sin_cos(q[2]);
     let value = ((1.5 * p.r * p.m_leg * p.g * ca0 - 0.5 * p.r * p.m_leg * p.g * ca1) + (p.r * p.m_hip * p.g * ca0)) + (p.r * p.m_torso * p.g * ca0 + p.m_torso * p.l_torso * p.g * ca2);
     value
 }
@@ -579,8 +579,8 @@ pub fn total_mass(p: &Params) -> f64 {
 /// Hip \[m\].
 pub fn hip(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     r[0] = p.r * sa3;
@@ -591,8 +591,8 @@ pub fn hip(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`hip`].
 pub fn hip_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
     let mut j = SMatrix::<f64, 2, 3>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     j[(0, 0)] = p.r * ca3;
@@ -603,8 +603,8 @@ pub fn hip_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
 /// J̇(q, q̇) q̇ of [`hip`]: its acceleration is J q̈ + J̇ q̇.
 pub fn hip_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     r[0] = -dq[0] * dq[0] * p.r * sa3;
@@ -617,8 +617,8 @@ pub fn hip_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> 
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 3>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x33 = p.r * sa3;
@@ -661,11 +661,11 @@ pub fn stance_foot_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64,
 /// Swing foot (point contact) \[m\].
 pub fn swing_foot(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = p.r * sa3 - p.r * sa5;
     r[1] = p.r * ca3 - p.r * ca5;
@@ -675,11 +675,11 @@ pub fn swing_foot(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`swing_foot`].
 pub fn swing_foot_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
     let mut j = SMatrix::<f64, 2, 3>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     j[(0, 0)] = p.r * ca3;
     j[(1, 0)] = -p.r * sa3;
@@ -691,11 +691,11 @@ pub fn swing_foot_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3
 /// J̇(q, q̇) q̇ of [`swing_foot`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_foot_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = -dq[0] * dq[0] * p.r * sa3 + dq[1] * dq[1] * p.r * sa5;
     r[1] = -dq[0] * dq[0] * p.r * ca3 + dq[1] * dq[1] * p.r * ca5;
@@ -707,12 +707,12 @@ pub fn swing_foot_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 3>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x33 = p.r * sa3;
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let x38 = p.r * sa5;
     let x34 = p.r * ca3;
@@ -731,11 +731,11 @@ pub fn swing_foot_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 
 /// Torso mass \[m\].
 pub fn torso(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[2]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = p.r * sa3 + p.l_torso * sa5;
     r[1] = p.r * ca3 + p.l_torso * ca5;
@@ -745,13 +745,13 @@ pub fn torso(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
 /// First mass moment Σ mᵢ pᵢ (total mass × centre of mass) \[kg·m\]
 pub fn mass_moment(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    let (sa6, ca6) = (q[2]).sin_cos();
+    let (sa6, ca6) = crate::sin_cos(q[2]);
     let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
     r[0] = ((1.5 * p.r * p.m_leg * sa3 - 0.5 * p.r * p.m_leg * sa5) + (p.r * p.m_hip * sa3)) + (p.r * p.m_torso * sa3 + p.m_torso * p.l_torso * sa7);
     r[1] = ((1.5 * p.r * p.m_leg * ca3 - 0.5 * p.r * p.m_leg * ca5) + (p.r * p.m_hip * ca3)) + (p.r * p.m_torso * ca3 + p.m_torso * p.l_torso * ca7);
@@ -761,13 +761,13 @@ pub fn mass_moment(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`mass_moment`].
 pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
     let mut j = SMatrix::<f64, 2, 3>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    let (sa6, ca6) = (q[2]).sin_cos();
+    let (sa6, ca6) = crate::sin_cos(q[2]);
     let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
     j[(0, 0)] = (1.5 * p.r * p.m_leg * ca3 + p.r * p.m_hip * ca3) + (p.r * p.m_torso * ca3);
     j[(1, 0)] = (-1.5 * p.r * p.m_leg * sa3 - p.r * p.m_hip * sa3) + (-p.r * p.m_torso * sa3);
@@ -781,13 +781,13 @@ pub fn mass_moment_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 
 /// J̇(q, q̇) q̇ of [`mass_moment`]: its acceleration is J q̈ + J̇ q̇.
 pub fn mass_moment_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
-    let (sa6, ca6) = (q[2]).sin_cos();
+    let (sa6, ca6) = crate::sin_cos(q[2]);
     let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
     r[0] = ((-1.5 * dq[0] * dq[0] * p.r * p.m_leg * sa3 - dq[0] * dq[0] * p.r * p.m_hip * sa3) + (-dq[0] * dq[0] * p.r * p.m_torso * sa3)) + (0.5 * dq[1] * dq[1] * p.r * p.m_leg * sa5 - dq[2] * dq[2] * p.m_torso * p.l_torso * sa7);
     r[1] = ((-1.5 * dq[0] * dq[0] * p.r * p.m_leg * ca3 - dq[0] * dq[0] * p.r * p.m_hip * ca3) + (-dq[0] * dq[0] * p.r * p.m_torso * ca3)) + (0.5 * dq[1] * dq[1] * p.r * p.m_leg * ca5 - dq[2] * dq[2] * p.m_torso * p.l_torso * ca7);
@@ -799,17 +799,17 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64,
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 3>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x253 = p.r * p.m_leg * sa3;
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let x257 = p.r * p.m_leg * sa5;
     let x261 = p.r * p.m_hip * sa3;
     let x263 = p.r * p.m_torso * sa3;
-    let (sa6, ca6) = (q[2]).sin_cos();
+    let (sa6, ca6) = crate::sin_cos(q[2]);
     let (sa7, ca7) = (sa6 * ca2 + ca6 * sa2, ca6 * ca2 - sa6 * sa2);
     let x264 = p.m_torso * p.l_torso * sa7;
     let x255 = p.r * p.m_leg * ca3;
@@ -833,11 +833,11 @@ pub fn mass_moment_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64,
 /// Rolling constraint of the swing foot, (x(C) + R·φ, y(C)) with C its centre of curvature and φ its counter-clockwise absolute angle (the foot point itself for point feet): constant while the foot rolls on the ground without slip. Its Jacobian J maps q̇ to the velocity of the foot's material point at the contact, C − (0, R) (tangential, normal) \[m\].
 pub fn swing_rolling(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = p.r * sa3 - p.r * sa5;
     r[1] = p.r * ca3 - p.r * ca5;
@@ -847,11 +847,11 @@ pub fn swing_rolling(p: &Params, q: &SVector<f64, 3>) -> Vector2<f64> {
 /// Jacobian ∂p/∂q of [`swing_rolling`].
 pub fn swing_rolling_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 3> {
     let mut j = SMatrix::<f64, 2, 3>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     j[(0, 0)] = p.r * ca3;
     j[(1, 0)] = -p.r * sa3;
@@ -863,11 +863,11 @@ pub fn swing_rolling_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2
 /// J̇(q, q̇) q̇ of [`swing_rolling`]: its acceleration is J q̈ + J̇ q̇.
 pub fn swing_rolling_jdot_qdot(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f64, 3>) -> Vector2<f64> {
     let mut r = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     r[0] = -dq[0] * dq[0] * p.r * sa3 + dq[1] * dq[1] * p.r * sa5;
     r[1] = -dq[0] * dq[0] * p.r * ca3 + dq[1] * dq[1] * p.r * ca5;
@@ -879,12 +879,12 @@ pub fn swing_rolling_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f6
     let mut r = Vector2::zeros();
     let mut j = SMatrix::<f64, 2, 3>::zeros();
     let mut b = Vector2::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
     let x33 = p.r * sa3;
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let x38 = p.r * sa5;
     let x34 = p.r * ca3;
@@ -905,14 +905,14 @@ pub fn swing_rolling_kinematics(p: &Params, q: &SVector<f64, 3>, dq: &SVector<f6
 pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 5, 5> {
     let mut d = SMatrix::<f64, 5, 5>::zeros();
     let x81 = p.r * p.r * p.m_leg;
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (q[1]).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(q[1]);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[2]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[2]);
     let (sa5, ca5) = (-sa4, ca4);
     let (sa6, ca6) = (sa0 * ca5 + ca0 * sa5, ca0 * ca5 - sa0 * sa5);
-    let (sa7, ca7) = (p.slope).sin_cos();
+    let (sa7, ca7) = crate::sin_cos(p.slope);
     let (sa8, ca8) = (-sa7, ca7);
     let (sa9, ca9) = (sa0 * ca8 + ca0 * sa8, ca0 * ca8 - sa0 * sa8);
     let (sa10, ca10) = (sa1 * ca8 + ca1 * sa8, ca1 * ca8 - sa1 * sa8);
@@ -947,11 +947,11 @@ pub fn extended_mass_matrix(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 5, 
 /// Jacobian E(q) of the swing foot's contact constraint over q_e (rows: tangential, normal).
 pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2, 5> {
     let mut e = SMatrix::<f64, 2, 5>::zeros();
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     e[(0, 0)] = p.r * ca3;
     e[(0, 1)] = -p.r * ca5;
@@ -965,15 +965,15 @@ pub fn swing_contact_jacobian(p: &Params, q: &SVector<f64, 3>) -> SMatrix<f64, 2
 /// Angular momentum of the whole biped about the point `about`, from the extended state
 /// (q, base position, q̇_e) [kg·m²/s], counter-clockwise positive.
 pub fn extended_angular_momentum(p: &Params, q: &SVector<f64, 3>, base: &Vector2<f64>, dqe: &SVector<f64, 5>, about: &Vector2<f64>) -> f64 {
-    let (sa0, ca0) = (q[0]).sin_cos();
-    let (sa1, ca1) = (p.slope).sin_cos();
+    let (sa0, ca0) = crate::sin_cos(q[0]);
+    let (sa1, ca1) = crate::sin_cos(p.slope);
     let (sa2, ca2) = (-sa1, ca1);
     let (sa3, ca3) = (sa0 * ca2 + ca0 * sa2, ca0 * ca2 - sa0 * sa2);
-    let (sa4, ca4) = (q[1]).sin_cos();
+    let (sa4, ca4) = crate::sin_cos(q[1]);
     let (sa5, ca5) = (sa4 * ca2 + ca4 * sa2, ca4 * ca2 - sa4 * sa2);
     let (sa6, ca6) = (-sa4, ca4);
     let (sa7, ca7) = (sa0 * ca6 + ca0 * sa6, ca0 * ca6 - sa0 * sa6);
-    let (sa8, ca8) = (q[2]).sin_cos();
+    let (sa8, ca8) = crate::sin_cos(q[2]);
     let (sa9, ca9) = (sa8 * ca2 + ca8 * sa2, ca8 * ca2 - sa8 * sa2);
     let (sa10, ca10) = (-sa8, ca8);
     let (sa11, ca11) = (sa0 * ca10 + ca0 * sa10, ca0 * ca10 - sa0 * sa10);

@@ -3,6 +3,7 @@
 
 use crate::generator::{Correction, Fourier, Generator, StartDifference, StepDraw};
 use biped_control::human::two_domain::{DS_COEFFS, DS_JOINTS};
+use biped_control::hzd::controller::BREAKPOINT_MARGIN;
 use biped_control::hzd::double_support::{CurveTerms, DoubleSupportController, DoubleSupportError};
 use biped_hybrid::{ClosedLoop, ConstrainedLoop};
 use biped_model::{Human6, Model};
@@ -27,6 +28,10 @@ pub struct DoubleSupportTerms {
     pub fourier: [Fourier; 3],
     /// Corrections, likewise.
     pub correction: [Correction; 3],
+    /// The piece the corrections are evaluated on while the double support integrates
+    /// between breakpoints (σ just past the segment's start; `None`: piece by piece at σ), as
+    /// single support's [`crate::generator::StepMotion::segment`].
+    pub segment: Option<f64>,
 }
 
 impl DoubleSupportTerms {
@@ -37,6 +42,7 @@ impl DoubleSupportTerms {
             t_star,
             fourier: [Fourier::ZERO; 3],
             correction: [Correction::ZERO; 3],
+            segment: None,
         }
     }
 
@@ -48,7 +54,18 @@ impl DoubleSupportTerms {
             t_star,
             fourier: pick.map(|j| draw.fourier[j]),
             correction: pick.map(|j| draw.correction[j]),
+            segment: None,
         }
+    }
+
+    /// The end σ_c of the corrections (where the drawn curve has a kink: each correction is
+    /// C² there), if any correction is drawn.
+    pub fn correction_end(&self) -> Option<f64> {
+        self.correction
+            .iter()
+            .filter(|c| **c != Correction::ZERO)
+            .map(|c| c.s_c)
+            .reduce(f64::max)
     }
 }
 
@@ -57,7 +74,7 @@ impl CurveTerms<3> for DoubleSupportTerms {
         let (mut v, mut d, mut dd) = (SVector::zeros(), SVector::zeros(), SVector::zeros());
         for i in 0..3 {
             let (fv, fd, fdd) = self.fourier[i].eval(sigma, self.sigma_plus, self.t_star);
-            let (cv, cd, cdd) = self.correction[i].eval(sigma);
+            let (cv, cd, cdd) = self.correction[i].eval_on(sigma, self.segment.unwrap_or(sigma));
             v[i] = fv + cv;
             d[i] = fd + cd;
             dd[i] = fdd + cdd;
@@ -101,6 +118,13 @@ impl<'m, 'r, 'v> DrawingDoubleSupport<'m, 'r, 'v> {
     pub fn handing_off_to(mut self, handoff: &'r Cell<Option<DoubleSupportTerms>>) -> Self {
         self.handoff = Some(handoff);
         self
+    }
+
+    /// σ at q.
+    fn sigma(&self, q: &SVector<f64, 6>) -> f64 {
+        self.controller
+            .motion
+            .sigma(self.controller.model().hip(q).x)
     }
 
     /// The difference of (q, q̇) from the designed curves at σ⁺, on the model's five joints
@@ -155,6 +179,20 @@ impl ClosedLoop<6> for DrawingDoubleSupport<'_, '_, '_> {
         dq: &SVector<f64, 6>,
     ) -> Result<SVector<f64, 6>, DoubleSupportError> {
         ClosedLoop::acceleration(&self.controller, q, dq)
+    }
+    /// The corrections' end σ_c, when it is ahead: the engine restarts the integration there,
+    /// so that no step straddles the corrections' kink (docs/benchmarks.md: four or five
+    /// rejected steps at every double support's end without it).
+    fn next_breakpoint(&self, q: &SVector<f64, 6>) -> Option<f64> {
+        let end = self.controller.terms.correction_end()?;
+        (end > self.sigma(q) + BREAKPOINT_MARGIN).then_some(end)
+    }
+    fn breakpoint_phase_at(&self, _q: &SVector<f64, 6>, hip: &Vector2<f64>) -> f64 {
+        self.controller.motion.sigma(hip.x)
+    }
+    fn start_segment(&mut self, q: Option<&SVector<f64, 6>>) {
+        let at = q.map(|q| self.sigma(q) + BREAKPOINT_MARGIN);
+        self.controller.terms.segment = at;
     }
     fn enter(&mut self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) {
         let diff = self.start_difference(q, dq);
