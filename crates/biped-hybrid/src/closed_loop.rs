@@ -58,6 +58,22 @@ pub trait ClosedLoop<const N: usize> {
     /// Its domain is entered at (q, q̇) ([`crate::domain::Domain::enter`]): plan the motion
     /// from there (a per-domain variability draw). Default: nothing.
     fn enter(&mut self, _q: &SVector<f64, N>, _dq: &SVector<f64, N>) {}
+
+    /// The next time after `t` (since the domain's cycle began) at which a sampled part of the
+    /// closed loop acts (a device controller called at its rate): the engine stops the
+    /// integration there, calls [`Self::sample`] and restarts, so the flow is smooth between
+    /// samples. `None` (the default): nothing sampled.
+    fn next_sample(&self, _t: f64) -> Option<f64> {
+        None
+    }
+
+    /// The integration reached the sample time `t` from [`Self::next_sample`] at (q, q̇).
+    /// Default: nothing.
+    fn sample(&mut self, _t: f64, _q: &SVector<f64, N>, _dq: &SVector<f64, N>) {}
+
+    /// The walking cycle this closed loop belongs to completed a step of `duration` \[s\]
+    /// (the walker tells it after each step: the legs have been relabelled). Default: nothing.
+    fn step_completed(&mut self, _duration: f64) {}
 }
 
 impl<L: ClosedLoop<N> + ?Sized, const N: usize> ClosedLoop<N> for &mut L {
@@ -88,6 +104,15 @@ impl<L: ClosedLoop<N> + ?Sized, const N: usize> ClosedLoop<N> for &mut L {
     }
     fn enter(&mut self, q: &SVector<f64, N>, dq: &SVector<f64, N>) {
         (**self).enter(q, dq)
+    }
+    fn next_sample(&self, t: f64) -> Option<f64> {
+        (**self).next_sample(t)
+    }
+    fn sample(&mut self, t: f64, q: &SVector<f64, N>, dq: &SVector<f64, N>) {
+        (**self).sample(t, q, dq)
+    }
+    fn step_completed(&mut self, duration: f64) {
+        (**self).step_completed(duration)
     }
 }
 

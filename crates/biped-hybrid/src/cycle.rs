@@ -231,6 +231,11 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
                 None
             };
             domain.start_segment(Some(&x));
+            // A sampled closed loop: integrate to its next sample, at most to the step's bound.
+            let sample_at = domain
+                .next_sample(t)
+                .filter(|&ts| ts > t && ts < opts.max_duration);
+            let t_end = sample_at.unwrap_or(opts.max_duration);
             let count_witnesses = domain.witnesses().len();
             let shared: &dyn Domain<D, Label = _, Failure = _, Reset = _> = &*domain;
             let mut sys = FlowOf(shared);
@@ -245,12 +250,10 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
                     &mut events,
                     t,
                     x,
-                    opts.max_duration,
+                    t_end,
                     &mut |d: &DenseStep<D>| observe(label, d),
                 ),
-                None => {
-                    integrator.integrate_unobserved(&mut sys, &mut events, t, x, opts.max_duration)
-                }
+                None => integrator.integrate_unobserved(&mut sys, &mut events, t, x, t_end),
             };
             let sol = match solution {
                 Ok(sol) => sol,
@@ -284,6 +287,14 @@ pub fn step<C: Cycle<D> + ?Sized, const D: usize>(
                     restart += 1;
                 }
                 Some(hit) => break hit,
+                // The closed loop's sample: it acts there, and the integration goes on.
+                None if sample_at.is_some() => {
+                    (t, x) = (sol.t, sol.x);
+                    domain.sample(t, &x);
+                    let mut o = opts.integrator;
+                    o.h_initial = Some(sol.h_next);
+                    integrator = Integrator::new(o).map_err(FlowFailure::Options)?;
+                }
                 None => {
                     domain.start_segment(None);
                     return Err(FlowFailure::TooLong {

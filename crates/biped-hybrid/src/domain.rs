@@ -198,4 +198,14 @@ pub trait Domain<const D: usize> {
     /// An integration between breakpoints starts at x (`Some`), or the segment is over
     /// (`None`). Default: ignored.
     fn start_segment(&mut self, _x: Option<&SVector<f64, D>>) {}
+
+    /// The next time after `t` at which the domain's closed loop samples (a device controller
+    /// at its rate, [`crate::ClosedLoop::next_sample`]): the engine integrates to it, calls
+    /// [`Domain::sample`] and restarts there. Default: none.
+    fn next_sample(&self, _t: f64) -> Option<f64> {
+        None
+    }
+
+    /// The integration reached the sample time `t` at x. Default: nothing.
+    fn sample(&mut self, _t: f64, _x: &SVector<f64, D>) {}
 }

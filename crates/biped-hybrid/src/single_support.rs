@@ -319,6 +319,15 @@ impl<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D
             None => self.closed_loop.start_segment(None),
         }
     }
+
+    fn next_sample(&self, t: f64) -> Option<f64> {
+        self.closed_loop.next_sample(t)
+    }
+
+    fn sample(&mut self, t: f64, x: &SVector<f64, D>) {
+        let (q, dq) = split::<N, D>(x);
+        self.closed_loop.sample(t, &q, &dq);
+    }
 }
 
 /// Single support alone is a walking cycle of one domain: each touchdown closes it, and the
@@ -346,6 +355,10 @@ impl<M: Model<N, NE>, L: ClosedLoop<N>, const N: usize, const NE: usize, const D
 
     fn has_double_support(&self) -> bool {
         false
+    }
+
+    fn step_completed(&mut self, duration: f64) {
+        self.0.closed_loop.step_completed(duration);
     }
 }
 

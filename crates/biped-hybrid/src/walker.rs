@@ -39,6 +39,11 @@ pub trait WalkingCycle<const N: usize, const NE: usize, const D: usize>:
     /// Whether the cycle has a finite double support (records then keep the other foot's
     /// force).
     fn has_double_support(&self) -> bool;
+
+    /// A step of `duration` \[s\] completed and the walker moved to the next one (the legs
+    /// relabelled): closed loops with state across steps (a device's leg role and clock) are
+    /// told here ([`crate::ClosedLoop::step_completed`]). Default: nothing.
+    fn step_completed(&mut self, _duration: f64) {}
 }
 
 /// One completed walking cycle, heel strike to heel strike.
@@ -251,6 +256,7 @@ impl<
         (self.q, self.dq) = s.next_state();
         self.start = s.next_domain();
         self.index += 1;
+        self.cycle.step_completed(s.duration());
         if s.first_step_size > 0.0 {
             self.opts.integrator.h_initial = Some(s.first_step_size);
         }

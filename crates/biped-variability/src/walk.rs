@@ -109,7 +109,7 @@ pub fn walk_periodic(gait: &Gait, steps: usize) -> WalkRecord {
 
 /// How a single-support gait's walks measure their steps: phases and energy margins on the
 /// gait, the step length between the contacts at touchdown.
-struct SingleSupportSteps<'g>(&'g Gait);
+pub struct SingleSupportSteps<'g>(pub &'g Gait);
 
 impl StepMeasures for SingleSupportSteps<'_> {
     fn energy_margin(&self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) -> f64 {
@@ -137,11 +137,13 @@ impl StepMeasures for SingleSupportSteps<'_> {
 
 /// The single-support controller of a variable walk, drawing each step's terms where the step
 /// is entered (its post-impact state), from the walk's one random stream.
-struct DrawingStep<'g, 'v> {
-    controller: Controller<'g, Human6, StepMotion, 6, 8, 5, 5>,
-    generator: Generator<'v>,
+pub struct DrawingStep<'g, 'v> {
+    /// The controller (its motion's draw is the current step's).
+    pub controller: Controller<'g, Human6, StepMotion, 6, 8, 5, 5>,
+    /// The walk's random stream.
+    pub generator: Generator<'v>,
     /// Every draw, in order (one more than completed steps when the walk fell).
-    draws: Vec<StepDraw>,
+    pub draws: Vec<StepDraw>,
 }
 
 impl ClosedLoop<6> for DrawingStep<'_, '_> {
@@ -180,7 +182,7 @@ impl ClosedLoop<6> for DrawingStep<'_, '_> {
 }
 
 /// The controller of `motion` on `gait`'s model, as `settings` say.
-fn controller<'g, C: CommandedMotion<5>>(
+pub fn controller<'g, C: CommandedMotion<5>>(
     gait: &'g Gait,
     settings: &WalkSettings,
     motion: C,

@@ -3,7 +3,7 @@
 
 use super::actuators::SINGULAR_PIVOT;
 use super::law::Controller;
-use super::types::{OutputTerms, SingularDecoupling};
+use super::types::{JointOutputLaw, OutputTerms, SingularDecoupling};
 use crate::hzd::linalg;
 use crate::hzd::motion::CommandedMotion;
 use biped_model::Model;
@@ -55,6 +55,29 @@ where
         linalg::solve_rows(m, r, SINGULAR_PIVOT)
             .map(SVector::<f64, N>::from)
             .ok_or(SingularDecoupling { s })
+    }
+
+    /// The outputs' law at (q, q̇) at time `t` since the step began, for joint-space outputs
+    /// (H0 = [0 I], [`super::Actuators::is_joint_space`]; `None` otherwise): the same w and c
+    /// the closed loop's own q̈ is solved with.
+    pub fn joint_output_law(
+        &self,
+        t: f64,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+    ) -> Option<JointOutputLaw<N, NY>> {
+        if !self.actuators.is_joint_space() || N != NY + 1 {
+            return None;
+        }
+        let o = self.outputs(t, q, dq);
+        let k = self.phase.scale();
+        let w = o.commanded_rate(&self.feedback.v(&o.y, &o.dy), k);
+        Some(JointOutputLaw {
+            s: o.s,
+            w,
+            c: o.dh * k,
+            gradient: o.gradient,
+        })
     }
 
     /// [`Self::joint_acceleration`] for H0 = [0 I] and the unactuated row 0 (the human model),

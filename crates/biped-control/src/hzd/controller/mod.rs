@@ -29,4 +29,4 @@ mod types;
 pub use actuators::{Actuators, DEFAULT_EPSILON, Feedback, InvalidWeight, SINGULAR_PIVOT};
 pub use closed_loop::BREAKPOINT_MARGIN;
 pub use law::Controller;
-pub use types::{AccelerationPath, ControlState, SingularDecoupling};
+pub use types::{AccelerationPath, ControlState, JointOutputLaw, SingularDecoupling};

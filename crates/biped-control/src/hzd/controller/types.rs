@@ -70,3 +70,19 @@ impl<const N: usize, const NY: usize> OutputTerms<N, NY> {
         v + self.ddh * (self.ds * self.ds) + self.dh * (k * self.curvature) + self.time_acceleration
     }
 }
+
+/// What a joint-space controller's outputs ask of q̈ at one state (H0 = [0 I]): each output
+/// joint's `q̈ⱼ = wⱼ₋₁ + cⱼ₋₁ σ` (j ≥ 1) with `σ = ∇θ · q̈`, whatever drives the other
+/// coordinates. A closed loop that leaves some joints to another torque source (a prosthesis's
+/// device) keeps the outputs of the rest with it ([`super::Controller::joint_output_law`]).
+#[derive(Clone, Copy, Debug)]
+pub struct JointOutputLaw<const N: usize, const NY: usize> {
+    /// Phase s.
+    pub s: f64,
+    /// w: the commanded q̈ of each output joint when σ = 0.
+    pub w: SVector<f64, NY>,
+    /// c = k h_c′(s): how each output joint's q̈ follows σ.
+    pub c: SVector<f64, NY>,
+    /// ∇θ, the phase variable's gradient.
+    pub gradient: SMatrix<f64, 1, N>,
+}

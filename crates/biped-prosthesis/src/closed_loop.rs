@@ -1,0 +1,530 @@
+//! The human-prosthesis closed loop (docs/prosthesis.md, "The closed loop"): the human keeps
+//! its outputs on the hip and the intact leg's knee and ankle, with the intact gait's commanded
+//! motion; the device's torque on the prosthetic knee and ankle is an exogenous generalised
+//! force, and the human's three torques follow from the dynamics.
+//!
+//! With `D q̈ + b = B u + F` (F the device's generalised force) and the outputs' law
+//! `q̈ⱼ = wⱼ₋₁ + cⱼ₋₁ σ`, `σ = ∇θ·q̈` on the human's joints ([`JointOutputLaw`]), the unknowns
+//! are q̈₀, the prosthetic knee's and ankle's q̈ and σ, and the equations the phase's definition,
+//! the unactuated row and the two prosthetic rows of the dynamics: one 4 × 4 solve.
+
+use crate::controller::DeviceController;
+use crate::limits::DeviceLimits;
+use crate::observation::{
+    LegRole, Observation, Oracle, Torque, device_joints, device_torque, flipped, generalised_force,
+    leg_joints, shank_load,
+};
+use biped_control::hzd::controller::{
+    Controller, JointOutputLaw, SINGULAR_PIVOT, SingularDecoupling,
+};
+use biped_control::hzd::linalg::solve_rows;
+use biped_control::hzd::motion::CommandedMotion;
+use biped_hybrid::ClosedLoop;
+use biped_hybrid::closed_loop::DynamicsAt;
+use biped_model::{Human6, Model};
+use nalgebra::{SVector, Vector2};
+use serde::Serialize;
+use std::collections::VecDeque;
+
+/// How the device controller is run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "mode", rename_all = "snake_case")]
+pub enum Execution {
+    /// As on hardware: called every 1/`rate_hz` s from the walk's start, its torque applied
+    /// `latency` samples later and held between samples; the integration restarts at every
+    /// sample.
+    Sampled {
+        /// Sample rate \[Hz\].
+        rate_hz: f64,
+        /// Delay of the torque, in samples.
+        latency: usize,
+    },
+    /// The torque at every evaluation of the dynamics (exact; stateless controllers only).
+    Continuous,
+}
+
+/// The default sample rate \[Hz\] (the Open-Source Leg's control loop, docs/prosthesis.md).
+pub const DEFAULT_RATE_HZ: f64 = 200.0;
+/// Allowed sample rates \[Hz\].
+pub const RATE_RANGE_HZ: (f64, f64) = (1.0, 100_000.0);
+/// The largest latency \[samples\].
+pub const MAX_LATENCY: usize = 1000;
+
+/// Why a device could not be run as asked.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExecutionError {
+    /// The rate is outside its range.
+    #[error("prosthesis rate {0} Hz: allowed 1 to 100000 Hz, or `continuous`")]
+    Rate(f64),
+    /// The latency is too long.
+    #[error("prosthesis latency {0} samples: allowed 0 to 1000")]
+    Latency(usize),
+    /// A controller with state in continuous mode.
+    #[error("prosthesis controller `{0}` has modes or state: it runs sampled only")]
+    ContinuousNeedsStateless(String),
+}
+
+impl Execution {
+    /// Checked against its ranges and against `controller`.
+    pub fn check<K: DeviceController>(&self, controller: &K) -> Result<(), ExecutionError> {
+        match *self {
+            Execution::Sampled { rate_hz, latency } => {
+                if !(rate_hz >= RATE_RANGE_HZ.0 && rate_hz <= RATE_RANGE_HZ.1) {
+                    return Err(ExecutionError::Rate(rate_hz));
+                }
+                if latency > MAX_LATENCY {
+                    return Err(ExecutionError::Latency(latency));
+                }
+                Ok(())
+            }
+            Execution::Continuous if !controller.is_stateless() => Err(
+                ExecutionError::ContinuousNeedsStateless(controller.name().to_string()),
+            ),
+            Execution::Continuous => Ok(()),
+        }
+    }
+}
+
+/// Why the human-prosthesis closed loop could not give q̈.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ProstheticError {
+    /// The human's outputs (its decoupling) are singular.
+    #[error(transparent)]
+    Human(#[from] SingularDecoupling),
+    /// The device controller returned a torque that is not finite.
+    #[error(
+        "prosthesis controller `{controller}` returned a non-finite torque at step {step}, t = {t} s"
+    )]
+    NonFiniteTorque {
+        /// The controller's name.
+        controller: String,
+        /// Steps completed before.
+        step: usize,
+        /// Time since the walk began \[s\].
+        t: f64,
+    },
+    /// The outputs, the unactuated row and the device's rows do not determine q̈.
+    #[error("human-prosthesis closed loop singular at s = {s}")]
+    Singular {
+        /// Phase.
+        s: f64,
+    },
+}
+
+/// The human side of the loop: a closed loop whose controller's outputs can be kept on some
+/// joints ([`Controller::joint_output_law`]) and whose torques the oracle reads.
+pub trait HumanLoop: ClosedLoop<6, Error = SingularDecoupling> {
+    /// The outputs' law at (q, q̇) at step time `t`.
+    fn output_law(
+        &self,
+        t: f64,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+    ) -> Option<JointOutputLaw<6, 5>>;
+    /// The intact controller's five joint torques at (q, q̇) at step time `t`.
+    fn intact_torques(
+        &self,
+        t: f64,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+    ) -> Result<SVector<f64, 5>, SingularDecoupling>;
+}
+
+impl<C: CommandedMotion<5>> HumanLoop for Controller<'_, Human6, C, 6, 8, 5, 5> {
+    fn output_law(
+        &self,
+        t: f64,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+    ) -> Option<JointOutputLaw<6, 5>> {
+        self.joint_output_law(t, q, dq)
+    }
+    fn intact_torques(
+        &self,
+        t: f64,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+    ) -> Result<SVector<f64, 5>, SingularDecoupling> {
+        let dynamics =
+            DynamicsAt::new(self.model, q, dq).ok_or(SingularDecoupling { s: f64::NAN })?;
+        Ok(self.evaluate_in_time(t, q, dq, &dynamics)?.u)
+    }
+}
+
+impl HumanLoop for biped_variability::walk::DrawingStep<'_, '_> {
+    fn output_law(
+        &self,
+        t: f64,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+    ) -> Option<JointOutputLaw<6, 5>> {
+        self.controller.output_law(t, q, dq)
+    }
+    fn intact_torques(
+        &self,
+        t: f64,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+    ) -> Result<SVector<f64, 5>, SingularDecoupling> {
+        self.controller.intact_torques(t, q, dq)
+    }
+}
+
+/// What the device did over one step (sampled mode: read at its samples).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DeviceStep {
+    /// The prosthetic leg's role in the step.
+    pub prosthesis_role: &'static str,
+    /// Largest |applied torque| \[N·m\], \[knee, ankle\].
+    pub device_peak_torque_nm: [f64; 2],
+    /// Largest |joint speed| \[rad/s\], \[knee, ankle\].
+    pub device_peak_speed_rad_s: [f64; 2],
+    /// Net work of the applied torques, Σ τ ω Δt over the samples \[J\].
+    pub device_net_work_j: f64,
+    /// Time the commanded torque was clipped to the peak \[s\].
+    pub time_saturated_s: f64,
+    /// Σ τ² Δt per joint, for the stride-RMS torque \[N²·m²·s\].
+    pub torque_squared_time: [f64; 2],
+    /// Whether a joint left the limits' range.
+    pub range_exceeded: bool,
+    /// The state machine's modes in the order visited (consecutive repeats merged).
+    pub modes: Vec<&'static str>,
+    /// Samples taken in the step.
+    pub samples: usize,
+}
+
+impl DeviceStep {
+    fn new(role: LegRole) -> Self {
+        DeviceStep {
+            prosthesis_role: role_name(role),
+            device_peak_torque_nm: [0.0; 2],
+            device_peak_speed_rad_s: [0.0; 2],
+            device_net_work_j: 0.0,
+            time_saturated_s: 0.0,
+            torque_squared_time: [0.0; 2],
+            range_exceeded: false,
+            modes: Vec::new(),
+            samples: 0,
+        }
+    }
+}
+
+/// "stance" or "swing".
+pub fn role_name(role: LegRole) -> &'static str {
+    match role {
+        LegRole::Stance => "stance",
+        LegRole::Swing => "swing",
+    }
+}
+
+/// A device controller on one leg of the human closed loop `H`.
+pub struct ProstheticLoop<'m, H, K: DeviceController> {
+    model: &'m Human6,
+    /// The human's closed loop (its controller keeps the hip and the intact leg).
+    pub human: H,
+    device: K,
+    state: Option<K::State>,
+    limits: DeviceLimits,
+    execution: Execution,
+    role: LegRole,
+    steps_completed: usize,
+    step_start: f64,
+    next_sample: u64,
+    held: Torque,
+    pending: VecDeque<Torque>,
+    current: DeviceStep,
+    /// One record per completed step.
+    pub device_steps: Vec<DeviceStep>,
+}
+
+impl<'m, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, H, K> {
+    /// `device` on the leg whose role in the first step is `first_role`, run as `execution`
+    /// (checked: [`Execution::check`]) within `limits`.
+    pub fn new(
+        model: &'m Human6,
+        human: H,
+        device: K,
+        first_role: LegRole,
+        execution: Execution,
+        limits: DeviceLimits,
+    ) -> Result<Self, ExecutionError> {
+        execution.check(&device)?;
+        Ok(ProstheticLoop {
+            model,
+            human,
+            device,
+            state: None,
+            limits,
+            execution,
+            role: first_role,
+            steps_completed: 0,
+            step_start: 0.0,
+            next_sample: 0,
+            held: Torque::default(),
+            pending: VecDeque::new(),
+            current: DeviceStep::new(first_role),
+            device_steps: Vec::new(),
+        })
+    }
+
+    /// The prosthetic leg's role in the current step.
+    pub fn role(&self) -> LegRole {
+        self.role
+    }
+
+    /// The record of the step under way (its samples so far).
+    pub fn current_step(&self) -> &DeviceStep {
+        &self.current
+    }
+
+    /// The torque the device applies (after saturation) at (q, q̇) at step time `t`.
+    fn applied_torque(
+        &self,
+        t: f64,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+    ) -> Result<Torque, ProstheticError> {
+        let torque = match self.execution {
+            Execution::Sampled { .. } => self.held,
+            Execution::Continuous => {
+                let obs = self.observe(t, q, dq, None)?;
+                let state = match &self.state {
+                    Some(s) => s.clone(),
+                    None => self.device.start(&obs),
+                };
+                self.limits.saturate(&self.device.torque(&state, &obs)).0
+            }
+        };
+        if torque.is_finite() {
+            Ok(torque)
+        } else {
+            Err(ProstheticError::NonFiniteTorque {
+                controller: self.device.name().to_string(),
+                step: self.steps_completed,
+                t: self.step_start + t,
+            })
+        }
+    }
+
+    /// The observation at (q, q̇) at step time `t`; with `qdd` (sampled mode) the load and the
+    /// ground reaction too.
+    fn observe(
+        &self,
+        t: f64,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+        qdd: Option<&SVector<f64, 6>>,
+    ) -> Result<Observation, ProstheticError> {
+        let [knee, ankle, thigh] = leg_joints(self.role, q, dq);
+        let grf = qdd.map(|qdd| match self.role {
+            LegRole::Stance => self.model.ground_reaction(q, dq, qdd),
+            LegRole::Swing => Vector2::zeros(),
+        });
+        let load = grf.map(|f| shank_load(thigh.angle - knee.angle, &f));
+        let oracle = if self.device.needs_oracle() {
+            let u = self.human.intact_torques(t, q, dq)?;
+            let (k, a) = device_joints(self.role);
+            Some(Oracle {
+                q: *q,
+                dq: *dq,
+                intact_torque: device_torque(u[k - 1], u[a - 1]),
+            })
+        } else {
+            None
+        };
+        Ok(Observation {
+            t: self.step_start + t,
+            t_in_step: t,
+            step: self.steps_completed,
+            role: self.role,
+            knee,
+            ankle,
+            thigh,
+            load,
+            grf: grf.map(|f| [f.x, f.y]),
+            oracle,
+        })
+    }
+
+    /// q̈ at (q, q̇) at step time `t` with the device applying `torque`.
+    fn acceleration_with(
+        &self,
+        t: f64,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+        torque: &Torque,
+    ) -> Result<SVector<f64, 6>, ProstheticError> {
+        let law = self
+            .human
+            .output_law(t, q, dq)
+            .ok_or(SingularDecoupling { s: f64::NAN })?;
+        let (d, bias) = self.model.dynamics(q, dq);
+        let force = generalised_force(self.role, torque);
+        let (k, a) = device_joints(self.role);
+        let unknowns = [0, k, a];
+        // The human's output joints: every actuated joint but the device's.
+        let mut outputs = [0usize; 3];
+        let mut n = 0;
+        for j in 1..6 {
+            if j != k && j != a {
+                outputs[n] = j;
+                n += 1;
+            }
+        }
+        let g = &law.gradient;
+        let mut m = [[0.0; 4]; 4];
+        let mut r = [0.0; 4];
+        // Row 0: σ's definition, Σ gᵢ q̈ᵢ − σ = 0.
+        for (c, &i) in unknowns.iter().enumerate() {
+            m[0][c] = g[i];
+        }
+        m[0][3] = -1.0;
+        for &j in &outputs {
+            m[0][3] += g[j] * law.c[j - 1];
+            r[0] -= g[j] * law.w[j - 1];
+        }
+        // Rows 1–3: the dynamics' rows of q₀ and the device's joints.
+        for (row, &i) in unknowns.iter().enumerate() {
+            for (c, &col) in unknowns.iter().enumerate() {
+                m[row + 1][c] = d[(i, col)];
+            }
+            r[row + 1] = force[i] - bias[i];
+            for &j in &outputs {
+                m[row + 1][3] += d[(i, j)] * law.c[j - 1];
+                r[row + 1] -= d[(i, j)] * law.w[j - 1];
+            }
+        }
+        let x = solve_rows::<4>(m, r, SINGULAR_PIVOT)
+            .filter(|x| x.iter().all(|v| v.is_finite()))
+            .ok_or(ProstheticError::Singular { s: law.s })?;
+        let mut qdd = SVector::<f64, 6>::zeros();
+        for (c, &i) in unknowns.iter().enumerate() {
+            qdd[i] = x[c];
+        }
+        for &j in &outputs {
+            qdd[j] = law.w[j - 1] + law.c[j - 1] * x[3];
+        }
+        Ok(qdd)
+    }
+
+    /// Call the controller at the sample at step time `t` and hold its torque.
+    fn take_sample(&mut self, t: f64, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) {
+        let Execution::Sampled { rate_hz, latency } = self.execution else {
+            return;
+        };
+        let dt = 1.0 / rate_hz;
+        // The load cell reads the motion under the torque held until now.
+        let qdd = self.acceleration_with(t, q, dq, &self.held).ok();
+        let obs = match self.observe(t, q, dq, qdd.as_ref()) {
+            Ok(o) => o,
+            Err(_) => {
+                self.held = Torque {
+                    knee: f64::NAN,
+                    ankle: f64::NAN,
+                };
+                return;
+            }
+        };
+        let state = self.state.get_or_insert_with(|| self.device.start(&obs));
+        self.device.update(state, &obs);
+        let commanded = self.device.torque(state, &obs);
+        let mode = self.device.mode(state);
+        let (torque, saturated) = self.limits.saturate(&commanded);
+        self.pending.push_back(torque);
+        let applied = if self.pending.len() > latency {
+            self.pending.pop_front().unwrap_or_default()
+        } else {
+            Torque::default()
+        };
+        self.held = applied;
+        // The step's record, at this sample.
+        let s = &mut self.current;
+        s.samples += 1;
+        for (i, (tau, joint)) in [(applied.knee, obs.knee), (applied.ankle, obs.ankle)]
+            .into_iter()
+            .enumerate()
+        {
+            s.device_peak_torque_nm[i] = s.device_peak_torque_nm[i].max(tau.abs());
+            s.device_peak_speed_rad_s[i] = s.device_peak_speed_rad_s[i].max(joint.velocity.abs());
+            s.device_net_work_j += tau * joint.velocity * dt;
+            s.torque_squared_time[i] += tau * tau * dt;
+            let (lo, hi) = self.limits.range[i];
+            if !(joint.angle >= lo && joint.angle <= hi) {
+                s.range_exceeded = true;
+            }
+        }
+        if saturated {
+            s.time_saturated_s += dt;
+        }
+        if let Some(m) = mode
+            && s.modes.last() != Some(&m)
+        {
+            s.modes.push(m);
+        }
+        self.next_sample += 1;
+    }
+}
+
+impl<H: HumanLoop, K: DeviceController> ClosedLoop<6> for ProstheticLoop<'_, H, K> {
+    type Error = ProstheticError;
+
+    fn acceleration(
+        &self,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+    ) -> Result<SVector<f64, 6>, ProstheticError> {
+        self.acceleration_at(0.0, q, dq)
+    }
+
+    fn acceleration_at(
+        &self,
+        t: f64,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+    ) -> Result<SVector<f64, 6>, ProstheticError> {
+        let torque = self.applied_torque(t, q, dq)?;
+        self.acceleration_with(t, q, dq, &torque)
+    }
+
+    fn next_breakpoint(&self, q: &SVector<f64, 6>) -> Option<f64> {
+        self.human.next_breakpoint(q)
+    }
+
+    fn breakpoint_phase_at(&self, q: &SVector<f64, 6>, hip: &Vector2<f64>) -> f64 {
+        self.human.breakpoint_phase_at(q, hip)
+    }
+
+    fn start_segment(&mut self, q: Option<&SVector<f64, 6>>) {
+        self.human.start_segment(q)
+    }
+
+    fn enter(&mut self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) {
+        self.human.enter(q, dq);
+        // The walk's first sample is at t = 0, where the first integration starts.
+        if self.next_sample == 0 && matches!(self.execution, Execution::Sampled { .. }) {
+            self.take_sample(0.0, q, dq);
+        }
+    }
+
+    fn next_sample(&self, _t: f64) -> Option<f64> {
+        match self.execution {
+            Execution::Sampled { rate_hz, .. } => {
+                Some(self.next_sample as f64 / rate_hz - self.step_start)
+            }
+            Execution::Continuous => None,
+        }
+    }
+
+    fn sample(&mut self, t: f64, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) {
+        self.take_sample(t, q, dq);
+    }
+
+    fn step_completed(&mut self, duration: f64) {
+        self.human.step_completed(duration);
+        self.role = flipped(self.role);
+        let done = std::mem::replace(&mut self.current, DeviceStep::new(self.role));
+        self.device_steps.push(done);
+        self.steps_completed += 1;
+        self.step_start += duration;
+    }
+}

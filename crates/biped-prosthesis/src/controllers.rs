@@ -1,0 +1,298 @@
+//! The bundled device controllers and their parameter files (docs/prosthesis.md, "Bundled
+//! controllers"; `fixtures/prosthesis/`).
+
+use crate::controller::DeviceController;
+use crate::observation::{Observation, Torque};
+use serde::Deserialize;
+use std::path::Path;
+
+/// The intact human controller's own torques on the prosthetic joints: with them the walker
+/// must walk exactly as the intact one (the plumbing's test).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct OracleController;
+
+impl DeviceController for OracleController {
+    type State = ();
+    fn name(&self) -> &str {
+        "oracle"
+    }
+    fn start(&self, _first: &Observation) {}
+    fn torque(&self, _state: &(), obs: &Observation) -> Torque {
+        // The loop computes the oracle for a controller that needs it; a missing one is NaN,
+        // which the loop reports as a failure of this controller.
+        obs.oracle.map_or(
+            Torque {
+                knee: f64::NAN,
+                ankle: f64::NAN,
+            },
+            |o| o.intact_torque,
+        )
+    }
+    fn is_stateless(&self) -> bool {
+        true
+    }
+    fn needs_oracle(&self) -> bool {
+        true
+    }
+}
+
+/// No torque: free joints.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ZeroController;
+
+impl DeviceController for ZeroController {
+    type State = ();
+    fn name(&self) -> &str {
+        "zero"
+    }
+    fn start(&self, _first: &Observation) {}
+    fn torque(&self, _state: &(), _obs: &Observation) -> Torque {
+        Torque::default()
+    }
+    fn is_stateless(&self) -> bool {
+        true
+    }
+}
+
+/// A joint's impedance: τ = −K (θ − θ_eq) − B ω, biomechanical signs.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Impedance {
+    /// K \[N·m/rad\].
+    pub stiffness_nm_per_rad: f64,
+    /// B \[N·m·s/rad\].
+    pub damping_nm_s_per_rad: f64,
+    /// θ_eq \[deg\].
+    pub equilibrium_deg: f64,
+}
+
+impl Impedance {
+    /// The torque at a joint angle and velocity (rad, rad/s).
+    pub fn torque(&self, angle: f64, velocity: f64) -> f64 {
+        -self.stiffness_nm_per_rad * (angle - self.equilibrium_deg.to_radians())
+            - self.damping_nm_s_per_rad * velocity
+    }
+
+    fn check(&self, joint: &str) -> Result<(), LoadError> {
+        let fields = [
+            (
+                "stiffness_nm_per_rad",
+                self.stiffness_nm_per_rad,
+                0.0,
+                1.0e4,
+            ),
+            (
+                "damping_nm_s_per_rad",
+                self.damping_nm_s_per_rad,
+                0.0,
+                1.0e3,
+            ),
+            ("equilibrium_deg", self.equilibrium_deg, -90.0, 150.0),
+        ];
+        for (name, value, lo, hi) in fields {
+            if !(value >= lo && value <= hi) {
+                return Err(LoadError::OutOfRange {
+                    field: format!("{joint}.{name}"),
+                    value,
+                    lo,
+                    hi,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A spring-damper at each joint (the bundled `passive`: the OSL's early-stance impedance).
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PassiveController {
+    /// The knee's impedance.
+    pub knee: Impedance,
+    /// The ankle's impedance.
+    pub ankle: Impedance,
+}
+
+impl DeviceController for PassiveController {
+    type State = ();
+    fn name(&self) -> &str {
+        "passive"
+    }
+    fn start(&self, _first: &Observation) {}
+    fn torque(&self, _state: &(), obs: &Observation) -> Torque {
+        Torque {
+            knee: self.knee.torque(obs.knee.angle, obs.knee.velocity),
+            ankle: self.ankle.torque(obs.ankle.angle, obs.ankle.velocity),
+        }
+    }
+    fn is_stateless(&self) -> bool {
+        true
+    }
+}
+
+/// Any bundled controller, chosen by name or parameter file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Bundled {
+    /// [`OracleController`].
+    Oracle(OracleController),
+    /// [`ZeroController`].
+    Zero(ZeroController),
+    /// [`PassiveController`].
+    Passive(PassiveController),
+}
+
+/// The names `--prosthesis` takes besides a file.
+pub const BUNDLED_NAMES: [&str; 3] = ["oracle", "zero", "passive"];
+
+/// Why a controller could not be loaded.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LoadError {
+    /// Neither a bundled name nor a readable file.
+    #[error(
+        "`{0}` is neither a bundled prosthesis controller (oracle, zero, passive) nor a readable file: {1}"
+    )]
+    Unknown(String, String),
+    /// The file is not a controller file (unknown or missing key, wrong type).
+    #[error("prosthesis controller file {file}: {message}")]
+    Parse {
+        /// The file.
+        file: String,
+        /// What the parser said (it names the key).
+        message: String,
+    },
+    /// A parameter outside its range.
+    #[error("prosthesis controller parameter `{field}` = {value}: allowed {lo} to {hi}")]
+    OutOfRange {
+        /// The field, `joint.name`.
+        field: String,
+        /// Its value.
+        value: f64,
+        /// Lower bound.
+        lo: f64,
+        /// Upper bound.
+        hi: f64,
+    },
+}
+
+/// A controller file: its kind, then the kind's parameters.
+#[derive(Deserialize)]
+#[serde(tag = "controller", deny_unknown_fields)]
+enum ControllerFile {
+    #[serde(rename = "oracle")]
+    Oracle {},
+    #[serde(rename = "zero")]
+    Zero {},
+    #[serde(rename = "passive")]
+    Passive { knee: Impedance, ankle: Impedance },
+}
+
+const PASSIVE_TOML: &str = include_str!("../data/prosthesis/passive.toml");
+
+impl Bundled {
+    /// The bundled controller `name`, or the controller file at `name`.
+    pub fn load(name: &str) -> Result<Bundled, LoadError> {
+        match name {
+            "oracle" => return Ok(Bundled::Oracle(OracleController)),
+            "zero" => return Ok(Bundled::Zero(ZeroController)),
+            "passive" => return Self::parse(PASSIVE_TOML, "fixtures/prosthesis/passive.toml"),
+            _ => {}
+        }
+        let text = std::fs::read_to_string(Path::new(name))
+            .map_err(|e| LoadError::Unknown(name.to_string(), e.to_string()))?;
+        Self::parse(&text, name)
+    }
+
+    /// A controller from a file's text (`file` names it in errors).
+    pub fn parse(text: &str, file: &str) -> Result<Bundled, LoadError> {
+        let parsed: ControllerFile = toml::from_str(text).map_err(|e| LoadError::Parse {
+            file: file.to_string(),
+            message: e.message().to_string(),
+        })?;
+        Ok(match parsed {
+            ControllerFile::Oracle {} => Bundled::Oracle(OracleController),
+            ControllerFile::Zero {} => Bundled::Zero(ZeroController),
+            ControllerFile::Passive { knee, ankle } => {
+                knee.check("knee")?;
+                ankle.check("ankle")?;
+                Bundled::Passive(PassiveController { knee, ankle })
+            }
+        })
+    }
+}
+
+impl DeviceController for Bundled {
+    type State = ();
+    fn name(&self) -> &str {
+        match self {
+            Bundled::Oracle(c) => c.name(),
+            Bundled::Zero(c) => c.name(),
+            Bundled::Passive(c) => c.name(),
+        }
+    }
+    fn start(&self, _first: &Observation) {}
+    fn torque(&self, state: &(), obs: &Observation) -> Torque {
+        match self {
+            Bundled::Oracle(c) => c.torque(state, obs),
+            Bundled::Zero(c) => c.torque(state, obs),
+            Bundled::Passive(c) => c.torque(state, obs),
+        }
+    }
+    fn is_stateless(&self) -> bool {
+        true
+    }
+    fn needs_oracle(&self) -> bool {
+        matches!(self, Bundled::Oracle(_))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bundled_names_load() {
+        for n in BUNDLED_NAMES {
+            assert_eq!(Bundled::load(n).unwrap().name(), n);
+        }
+        let Bundled::Passive(p) = Bundled::load("passive").unwrap() else {
+            panic!("passive")
+        };
+        assert_eq!(p.knee.stiffness_nm_per_rad, 99.372);
+        assert_eq!(p.ankle.equilibrium_deg, -2.0);
+    }
+
+    #[test]
+    fn bad_files_are_refused_naming_the_field() {
+        let unknown = "controller = \"passive\"\n[knee]\nstiffness_nm_per_rad = 1.0\ndamping_nm_s_per_rad = 0.0\nequilibrium_deg = 0.0\nspeed = 3\n[ankle]\nstiffness_nm_per_rad = 1.0\ndamping_nm_s_per_rad = 0.0\nequilibrium_deg = 0.0\n";
+        let e = Bundled::parse(unknown, "f.toml").unwrap_err().to_string();
+        assert!(e.contains("speed"), "{e}");
+        let missing = "controller = \"passive\"\n[knee]\nstiffness_nm_per_rad = 1.0\nequilibrium_deg = 0.0\n[ankle]\nstiffness_nm_per_rad = 1.0\ndamping_nm_s_per_rad = 0.0\nequilibrium_deg = 0.0\n";
+        let e = Bundled::parse(missing, "f.toml").unwrap_err().to_string();
+        assert!(e.contains("damping_nm_s_per_rad"), "{e}");
+        let range = "controller = \"passive\"\n[knee]\nstiffness_nm_per_rad = -1.0\ndamping_nm_s_per_rad = 0.0\nequilibrium_deg = 0.0\n[ankle]\nstiffness_nm_per_rad = 1.0\ndamping_nm_s_per_rad = 0.0\nequilibrium_deg = 0.0\n";
+        let e = Bundled::parse(range, "f.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("knee.stiffness_nm_per_rad") && e.contains("0 to 10000"),
+            "{e}"
+        );
+        let kind = "controller = \"fsm9\"\n";
+        let e = Bundled::parse(kind, "f.toml").unwrap_err().to_string();
+        assert!(e.contains("fsm9"), "{e}");
+        let e = Bundled::load("/nonexistent/x.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("oracle, zero, passive"), "{e}");
+    }
+
+    #[test]
+    fn a_spring_pulls_toward_its_equilibrium_and_a_damper_resists_motion() {
+        let z = Impedance {
+            stiffness_nm_per_rad: 100.0,
+            damping_nm_s_per_rad: 2.0,
+            equilibrium_deg: 10.0,
+        };
+        assert!(z.torque(0.0, 0.0) > 0.0);
+        assert!(z.torque(1.0, 0.0) < 0.0);
+        assert!((z.torque(10f64.to_radians(), 1.0) + 2.0).abs() < 1e-12);
+    }
+}

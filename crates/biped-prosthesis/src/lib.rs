@@ -1,0 +1,46 @@
+//! A powered knee-ankle prosthesis on one leg of the variable human walker (docs/prosthesis.md).
+//!
+//! The paper built its model for "preliminary testing of a powered above-knee prosthesis to
+//! check that the proposed prosthesis controller does not destabilize the human-prosthesis
+//! system". This crate is that screen's seam: a [`DeviceController`] sees a typed
+//! [`Observation`] of its own leg (SI units, biomechanical signs, read through the leg's
+//! [`LegRole`], which flips at every step) and returns a [`Torque`]; the [`ProstheticLoop`]
+//! keeps the human's outputs on the hip and the intact leg with the intact gait's commanded
+//! motion (versions 1–3 included) and applies the device's torque, saturated to its
+//! [`DeviceLimits`], as an exogenous generalised force, sampled as on hardware or continuously
+//! ([`Execution`]). [`walk()`] walks it through the project's one walker.
+//!
+//! ```no_run
+//! use biped_control::human::gait::Gait;
+//! use biped_model::Subject;
+//! use biped_prosthesis::{Bundled, Device, walk};
+//! use biped_variability::WalkSpec;
+//!
+//! let gait = Gait::bundled(Subject::Average).unwrap();
+//! let controller = Bundled::load("passive").unwrap();
+//! let w = walk(&WalkSpec::new(&gait, None, 20), &Device::new(&controller)).unwrap();
+//! println!("{:?} after {} steps", w.walk.record.outcome, w.walk.record.steps.len());
+//! ```
+
+mod closed_loop;
+mod controller;
+mod controllers;
+mod limits;
+mod observation;
+mod walk;
+
+pub use closed_loop::{
+    DEFAULT_RATE_HZ, DeviceStep, Execution, ExecutionError, HumanLoop, MAX_LATENCY,
+    ProstheticError, ProstheticLoop, RATE_RANGE_HZ, role_name,
+};
+pub use controller::DeviceController;
+pub use controllers::{
+    BUNDLED_NAMES, Bundled, Impedance, LoadError, OracleController, PassiveController,
+    ZeroController,
+};
+pub use limits::{DeviceLimits, OSL_CONTINUOUS_TORQUE, OSL_PEAK_TORQUE, OSL_SPEED};
+pub use observation::{
+    Joint, LegRole, Observation, Oracle, Torque, device_joints, device_torque, flipped,
+    generalised_force, leg_joints, shank_load,
+};
+pub use walk::{Device, DeviceWalk, walk};

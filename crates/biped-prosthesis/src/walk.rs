@@ -1,0 +1,152 @@
+//! Walks with a device on one leg, through the one walker and walk loop (docs/prosthesis.md,
+//! "Walking with a device"): the same gait, variability streams and records as an intact walk
+//! ([`biped_variability::walk()`]), the human's closed loop wrapped in a [`ProstheticLoop`].
+
+use crate::closed_loop::{DeviceStep, Execution, ExecutionError, HumanLoop, ProstheticLoop};
+use crate::controller::DeviceController;
+use crate::limits::DeviceLimits;
+use crate::observation::LegRole;
+use biped_control::hzd::motion::MeanMotion;
+use biped_hybrid::{OneDomain, SingleSupport, Walker, WalkingDomain};
+use biped_variability::WalkSpec;
+use biped_variability::generator::{Generator, StepDraw, StepMotion};
+use biped_variability::walk::{DrawingStep, SingleSupportSteps, WalkResult, controller};
+use biped_variability::walk_loop::walk_steps;
+use serde::Serialize;
+
+/// The device of a walk: its controller, how it runs, its ratings and its leg.
+#[derive(Clone, Copy, Debug)]
+pub struct Device<'a, K> {
+    /// The controller.
+    pub controller: &'a K,
+    /// Sampled (the default, 200 Hz) or continuous.
+    pub execution: Execution,
+    /// The ratings the torque is clipped to and reported against.
+    pub limits: DeviceLimits,
+    /// The prosthetic leg's role in the first step (the walk starts just after a heel strike:
+    /// `Stance`, the prosthetic foot just landed).
+    pub first_role: LegRole,
+}
+
+impl<'a, K: DeviceController> Device<'a, K> {
+    /// `controller` sampled at [`crate::DEFAULT_RATE_HZ`], without latency, within the OSL's
+    /// ratings, in stance in the first step.
+    pub fn new(controller: &'a K) -> Self {
+        Device {
+            controller,
+            execution: Execution::Sampled {
+                rate_hz: crate::DEFAULT_RATE_HZ,
+                latency: 0,
+            },
+            limits: DeviceLimits::OSL,
+            first_role: LegRole::Stance,
+        }
+    }
+}
+
+/// A walk with a device: the walk's record and draws as an intact walk's, and what the device
+/// did in each completed step.
+#[derive(Clone, Debug, Serialize)]
+pub struct DeviceWalk {
+    /// The walk (steps, outcome, draws).
+    #[serde(flatten)]
+    pub walk: WalkResult,
+    /// The controller's name.
+    pub controller: String,
+    /// How it ran.
+    pub execution: Execution,
+    /// The ratings' name.
+    pub limits: &'static str,
+    /// Per completed step (sampled mode: read at the samples; continuous mode: the roles only).
+    pub device_steps: Vec<DeviceStep>,
+}
+
+/// Walk `spec` (single support) with `device` on one leg.
+pub fn walk<K: DeviceController + Clone>(
+    spec: &WalkSpec<'_>,
+    device: &Device<'_, K>,
+) -> Result<DeviceWalk, ExecutionError> {
+    let (gait, settings) = (spec.gait, &spec.settings);
+    let mut opts = biped_control::human::walk::walk_options_with(
+        gait,
+        settings.tolerance,
+        settings.step_duration_multiple,
+    );
+    opts.check_ground_reaction = settings.contact_checks;
+    opts.check_impact = settings.contact_checks;
+    opts.integrator.method = settings.method;
+    let (q0, dq0) = gait.fixed_point();
+    let human = gait.model();
+    let mean = MeanMotion::new(gait.motion());
+    let measures = SingleSupportSteps(gait);
+    let finish = |walk: WalkResult, steps: Vec<DeviceStep>| DeviceWalk {
+        walk,
+        controller: device.controller.name().to_string(),
+        execution: device.execution,
+        limits: device.limits.name,
+        device_steps: steps,
+    };
+    match spec.variability {
+        None => {
+            let cycle = OneDomain(SingleSupport::new(
+                human,
+                wrap(human, controller(gait, settings, mean), device)?,
+                opts,
+            ));
+            let mut walker = Walker::new(human, cycle, q0, dq0, WalkingDomain::SingleSupport, opts);
+            let (record, trajectories) =
+                walk_steps(&mut walker, &measures, spec.steps, spec.record_trajectories);
+            let steps = take_steps(&mut walker.cycle.0.closed_loop);
+            Ok(finish(
+                spec.result(record, Vec::new(), Vec::new(), trajectories),
+                steps,
+            ))
+        }
+        Some(model) => {
+            let t_star = gait.step_period();
+            let motion = StepMotion::new(mean, StepDraw::NONE, t_star).on_clock(model.clock);
+            let drawing = DrawingStep {
+                controller: controller(gait, settings, motion),
+                generator: Generator::new(model, t_star, spec.seed, spec.walk_index),
+                draws: Vec::new(),
+            };
+            let cycle = OneDomain(SingleSupport::new(
+                human,
+                wrap(human, drawing, device)?,
+                opts,
+            ));
+            let mut walker = Walker::new(human, cycle, q0, dq0, WalkingDomain::SingleSupport, opts);
+            let (record, trajectories) =
+                walk_steps(&mut walker, &measures, spec.steps, spec.record_trajectories);
+            let closed_loop = &mut walker.cycle.0.closed_loop;
+            let draws = std::mem::take(&mut closed_loop.human.draws);
+            let steps = take_steps(closed_loop);
+            Ok(finish(
+                spec.result(record, draws, Vec::new(), trajectories),
+                steps,
+            ))
+        }
+    }
+}
+
+/// The human loop `h` with `device` on one leg.
+fn wrap<'m, H: HumanLoop, K: DeviceController + Clone>(
+    model: &'m biped_model::Human6,
+    h: H,
+    device: &Device<'_, K>,
+) -> Result<ProstheticLoop<'m, H, K>, ExecutionError> {
+    ProstheticLoop::new(
+        model,
+        h,
+        device.controller.clone(),
+        device.first_role,
+        device.execution,
+        device.limits,
+    )
+}
+
+fn take_steps<H: HumanLoop, K: DeviceController>(
+    l: &mut ProstheticLoop<'_, H, K>,
+) -> Vec<DeviceStep> {
+    std::mem::take(&mut l.device_steps)
+}
