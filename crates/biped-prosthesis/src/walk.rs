@@ -6,6 +6,7 @@ use crate::closed_loop::{DeviceStep, Execution, ExecutionError, HumanLoop, Prost
 use crate::controller::DeviceController;
 use crate::limits::DeviceLimits;
 use crate::observation::LegRole;
+use biped_control::human::walk::WalkOutcome;
 use biped_control::hzd::motion::MeanMotion;
 use biped_hybrid::{OneDomain, SingleSupport, Walker, WalkingDomain};
 use biped_variability::WalkSpec;
@@ -57,7 +58,8 @@ pub struct DeviceWalk {
     pub execution: Execution,
     /// The ratings' name.
     pub limits: &'static str,
-    /// Per completed step (sampled mode: read at the samples; continuous mode: the roles only).
+    /// Per step, the failed one last when the walk fell (sampled mode: read at the samples;
+    /// continuous mode: the roles only).
     pub device_steps: Vec<DeviceStep>,
 }
 
@@ -96,7 +98,8 @@ pub fn walk<K: DeviceController + Clone>(
             let mut walker = Walker::new(human, cycle, q0, dq0, WalkingDomain::SingleSupport, opts);
             let (record, trajectories) =
                 walk_steps(&mut walker, &measures, spec.steps, spec.record_trajectories);
-            let steps = take_steps(&mut walker.cycle.0.closed_loop);
+            let fell = record.outcome != WalkOutcome::Completed;
+            let steps = take_steps(&mut walker.cycle.0.closed_loop, fell);
             Ok(finish(
                 spec.result(record, Vec::new(), Vec::new(), trajectories),
                 steps,
@@ -118,9 +121,10 @@ pub fn walk<K: DeviceController + Clone>(
             let mut walker = Walker::new(human, cycle, q0, dq0, WalkingDomain::SingleSupport, opts);
             let (record, trajectories) =
                 walk_steps(&mut walker, &measures, spec.steps, spec.record_trajectories);
+            let fell = record.outcome != WalkOutcome::Completed;
             let closed_loop = &mut walker.cycle.0.closed_loop;
             let draws = std::mem::take(&mut closed_loop.human.draws);
-            let steps = take_steps(closed_loop);
+            let steps = take_steps(closed_loop, fell);
             Ok(finish(
                 spec.result(record, draws, Vec::new(), trajectories),
                 steps,
@@ -145,8 +149,15 @@ fn wrap<'m, H: HumanLoop, K: DeviceController + Clone>(
     )
 }
 
+/// The device's records: every completed step's, then the failed step's when the walk fell
+/// (one more than completed steps, as the draws).
 fn take_steps<H: HumanLoop, K: DeviceController>(
     l: &mut ProstheticLoop<'_, H, K>,
+    fell: bool,
 ) -> Vec<DeviceStep> {
-    std::mem::take(&mut l.device_steps)
+    let mut steps = std::mem::take(&mut l.device_steps);
+    if fell {
+        steps.push(l.current_step().clone());
+    }
+    steps
 }
