@@ -132,6 +132,62 @@ pub(crate) struct Draws {
     pub(crate) sim: u64,
 }
 
+/// A powered prosthesis on one leg (docs/prosthesis.md).
+#[derive(Args)]
+pub(crate) struct ProsthesisFlags {
+    /// A device controller on one leg: a bundled one (oracle, zero, passive;
+    /// `fixtures/prosthesis/`) or a controller file (docs/prosthesis.md).
+    #[arg(long, value_name = "NAME|FILE")]
+    pub(crate) prosthesis: Option<String>,
+    /// The controller's sample rate in Hz (1 to 100000), or `continuous` (stateless
+    /// controllers: the torque at every evaluation of the dynamics).
+    #[arg(long, default_value = "200", value_name = "HZ|continuous")]
+    pub(crate) prosthesis_rate: String,
+    /// Samples between the controller's call and its torque reaching the joints (0 to 1000).
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub(crate) prosthesis_latency: usize,
+    /// The device's ratings: `osl` (peak 145 N·m clipped; speed, continuous torque and range
+    /// reported) or `none`.
+    #[arg(long, default_value = "osl")]
+    pub(crate) prosthesis_limits: String,
+    /// The prosthetic leg's role in the first step: stance (it just landed) or swing.
+    #[arg(long, default_value = "stance", value_name = "stance|swing")]
+    pub(crate) prosthesis_leg: String,
+}
+
+impl ProsthesisFlags {
+    /// The device options, checked; `None` without `--prosthesis`.
+    pub(crate) fn options(&self) -> Result<Option<biped_lab::prosthesis::DeviceOptions>, LabError> {
+        let Some(controller) = &self.prosthesis else {
+            return Ok(None);
+        };
+        let rate_hz = match self.prosthesis_rate.as_str() {
+            "continuous" => None,
+            text => Some(text.parse::<f64>().map_err(|_| {
+                LabError::Usage(format!(
+                    "`--prosthesis-rate {text}`: a rate in Hz (1 to 100000) or `continuous`"
+                ))
+            })?),
+        };
+        let first_role = match self.prosthesis_leg.as_str() {
+            "stance" => biped_prosthesis::LegRole::Stance,
+            "swing" => biped_prosthesis::LegRole::Swing,
+            other => {
+                return Err(LabError::Usage(format!(
+                    "`--prosthesis-leg {other}`: allowed stance or swing"
+                )));
+            }
+        };
+        Ok(Some(biped_lab::prosthesis::DeviceOptions {
+            controller: controller.clone(),
+            rate_hz,
+            latency: self.prosthesis_latency,
+            limits: self.prosthesis_limits.clone(),
+            first_role,
+        }))
+    }
+}
+
 /// The integration tolerance of walks.
 #[derive(Args)]
 pub(crate) struct Tolerance {
@@ -325,6 +381,8 @@ pub(crate) struct Table1 {
     pub(crate) walk: WalkFlags,
     #[command(flatten)]
     pub(crate) tolerance: Tolerance,
+    #[command(flatten)]
+    pub(crate) prosthesis: ProsthesisFlags,
 }
 
 #[derive(Args)]
@@ -418,6 +476,8 @@ pub(crate) struct Walk {
     pub(crate) walk: WalkFlags,
     #[command(flatten)]
     pub(crate) tolerance: Tolerance,
+    #[command(flatten)]
+    pub(crate) prosthesis: ProsthesisFlags,
     #[command(flatten)]
     pub(crate) json: Json,
 }

@@ -298,6 +298,15 @@ fn table1(a: Table1) -> Result<(), LabError> {
         )),
         e => e,
     })?;
+    let device = a.prosthesis.options()?;
+    if let Some(d) = &device {
+        if shard.is_some() || a.double_support {
+            return Err(LabError::Usage(
+                "`--prosthesis` pairs whole single-support studies: not with `--shard` or `--double-support` yet".into(),
+            ));
+        }
+        d.check()?;
+    }
     let threads = limits::count("threads", a.threads.threads, 0, limits::MAX_THREADS)?;
     let part = spec.walks().in_shard(shard).len();
     let bar = progress::Bar::new(part, "walks");
@@ -349,6 +358,34 @@ fn table1(a: Table1) -> Result<(), LabError> {
             "comparing the models: the same study with an instantaneous and a finite double support"
         );
         append(biped_lab::study::compare_double_support(&spec, threads)?)?;
+    }
+    if let Some(d) = &device {
+        eprintln!(
+            "pairing the study with the prosthesis `{}`: the same streams with the device",
+            d.controller
+        );
+        let settings = biped_variability::walk::WalkSettings {
+            contact_checks: spec.contact_checks,
+            tolerance: spec.tolerance,
+            ..Default::default()
+        };
+        let paired = biped_lab::prosthesis::paired_study(
+            &spec.subjects,
+            &spec.versions,
+            spec.clock,
+            spec.sims,
+            spec.steps,
+            spec.seed,
+            &settings,
+            None,
+            spec.preset,
+            d,
+        )?;
+        let text =
+            serde_json::to_string_pretty(&paired).expect("the paired study serialises") + "\n";
+        biped_lab::study::write_atomic(&out.join("prosthesis.json"), text)?;
+        emit(&biped_lab::prosthesis::report_section(&paired))?;
+        append(biped_lab::prosthesis::report_section(&paired))?;
     }
     let kept = if done.kept > 0 {
         format!(" ({} kept from before)", done.kept)
@@ -417,6 +454,30 @@ fn walk(a: Walk) -> Result<(), LabError> {
     let preset = a.walk.preset;
     let clock = a.clock.map(Into::into);
     biped_lab::variability::check_clock_flag(clock, a.double_support)?;
+    if let Some(device) = a.prosthesis.options()? {
+        if a.double_support {
+            return Err(LabError::Usage(
+                "`--prosthesis` with `--double-support`: a device on the two-domain gait is not built yet (docs/prosthesis.md, \"Limits of the screen\")".into(),
+            ));
+        }
+        let settings = biped_variability::walk::WalkSettings {
+            contact_checks: !a.walk.no_contact_checks,
+            tolerance,
+            ..Default::default()
+        };
+        let r = biped_lab::prosthesis::walk(
+            a.subject,
+            a.version,
+            steps,
+            a.draws.seed,
+            a.draws.sim,
+            &settings,
+            a.gaits.as_deref(),
+            preset,
+            &device,
+        )?;
+        return show(&a.json, &r, render::prosthesis_walk);
+    }
     if a.double_support && a.version != Version::Periodic {
         if a.gaits.is_some() {
             return Err(LabError::Usage(

@@ -502,6 +502,66 @@ pub(crate) fn walk_double_support(w: &biped_lab::two_domain::TwoDomainWalkReport
     s
 }
 
+/// `biped walk --prosthesis`.
+pub(crate) fn prosthesis_walk(w: &biped_lab::prosthesis::ProsthesisWalkReport) -> String {
+    let mut s = String::new();
+    let mode = match w.execution {
+        biped_prosthesis::Execution::Sampled { rate_hz, latency } => {
+            format!("sampled at {rate_hz} Hz, latency {latency}")
+        }
+        biped_prosthesis::Execution::Continuous => "continuous".to_string(),
+    };
+    let _ = writeln!(
+        s,
+        "{} subject, version {}, prosthesis `{}` ({mode}, limits {}): {} of {} steps",
+        w.subject.name(),
+        w.version,
+        w.controller,
+        w.limits,
+        w.steps.len(),
+        w.steps_requested
+    );
+    for (i, st) in w.steps.iter().enumerate() {
+        let d = &st.device;
+        if d.samples == 0 {
+            // Continuous mode: the device is not sampled, so there is nothing to read.
+            let _ = writeln!(
+                s,
+                "step {i:4}: {:6} duration {:.5} s, length {:.5} m",
+                d.prosthesis_role, st.duration, st.length
+            );
+            continue;
+        }
+        let _ = writeln!(
+            s,
+            "step {i:4}: {:6} duration {:.5} s, length {:.5} m, peak torque knee {:.1} ankle {:.1} N·m, peak speed {:.2} / {:.2} rad/s, work {:+.2} J, saturated {:.3} s",
+            d.prosthesis_role,
+            st.duration,
+            st.length,
+            d.device_peak_torque_nm[0],
+            d.device_peak_torque_nm[1],
+            d.device_peak_speed_rad_s[0],
+            d.device_peak_speed_rad_s[1],
+            d.device_net_work_j,
+            d.time_saturated_s
+        );
+    }
+    if let Some(si) = &w.symmetry {
+        let _ = writeln!(
+            s,
+            "symmetry index (intact − prosthetic stance): step time {:+.2} %, step length {:+.2} %",
+            si.step_time, si.step_length
+        );
+    }
+    match &w.outcome {
+        biped_control::human::walk::WalkOutcome::Completed => s.push_str("outcome: Completed\n"),
+        biped_control::human::walk::WalkOutcome::Fell { step, reason, .. } => {
+            let _ = writeln!(s, "outcome: fell at step {step}: {reason}");
+        }
+    }
+    s
+}
+
 /// `biped eom --double-support`.
 pub(crate) fn eom_double_support(r: &biped_lab::two_domain::DoubleSupportEom) -> String {
     let v = |x: &[f64]| {

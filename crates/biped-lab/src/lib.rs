@@ -26,6 +26,7 @@ pub mod input;
 pub mod limits;
 pub mod passive;
 pub mod progress;
+pub mod prosthesis;
 mod shard;
 pub mod store;
 pub mod strides;

@@ -22,6 +22,7 @@ mod human_likeness;
 mod model;
 mod pipes;
 mod presets;
+mod prosthesis;
 mod reliability_counts;
 mod reliability_input;
 mod signals;

@@ -1,0 +1,209 @@
+//! `--prosthesis` on `biped walk` and `biped table1` (docs/prosthesis.md): the records, the
+//! paired study's contract, and bad input refused naming the flag.
+
+use super::*;
+use biped_testkit::cli::{ok, refused, temp_dir};
+
+/// The continuous oracle without limits walks the intact walk step for step (with the OSL's
+/// 145 N·m the intact torques are clipped near some touchdowns, and the walk differs); the sampled one reports the
+/// device's per-step figures, alternating roles.
+#[test]
+fn walk_with_a_device_reports_per_step_and_the_oracle_is_the_intact_walk() {
+    let intact = json(&biped(&[
+        "walk",
+        "--subject",
+        "fast",
+        "--version",
+        "3",
+        "--steps",
+        "20",
+        "--json",
+    ]));
+    let oracle = json(&biped(&[
+        "walk",
+        "--subject",
+        "fast",
+        "--version",
+        "3",
+        "--steps",
+        "20",
+        "--prosthesis",
+        "oracle",
+        "--prosthesis-rate",
+        "continuous",
+        "--prosthesis-limits",
+        "none",
+        "--json",
+    ]));
+    let d = |v: &serde_json::Value| -> Vec<f64> {
+        v["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["duration"].as_f64().unwrap())
+            .collect()
+    };
+    let (a, b) = (d(&intact), d(&oracle));
+    assert_eq!(a.len(), 20);
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() < 1e-9, "{x} {y}");
+    }
+    let sampled = json(&biped(&[
+        "walk",
+        "--subject",
+        "average",
+        "--steps",
+        "6",
+        "--prosthesis",
+        "oracle",
+        "--json",
+    ]));
+    assert_eq!(sampled["controller"], "oracle");
+    assert_eq!(sampled["execution"]["mode"], "sampled");
+    assert_eq!(sampled["execution"]["rate_hz"], 200.0);
+    assert_eq!(sampled["limits"], "osl");
+    let steps = sampled["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), 6, "{}", sampled["outcome"]);
+    for (i, s) in steps.iter().enumerate() {
+        let role = if i % 2 == 0 { "stance" } else { "swing" };
+        assert_eq!(s["prosthesis_role"], role);
+        for k in ["device_peak_torque_nm", "device_peak_speed_rad_s"] {
+            let v = s[k].as_array().unwrap();
+            assert_eq!(v.len(), 2);
+            assert!(v.iter().all(|x| x.as_f64().unwrap() >= 0.0));
+        }
+        assert!(s["device_peak_torque_nm"][0].as_f64().unwrap() <= 145.0);
+        assert!(s["device_net_work_j"].as_f64().unwrap().is_finite());
+        assert!(s["samples"].as_u64().unwrap() > 50);
+    }
+    assert!(sampled["symmetry"]["step_time"].as_f64().unwrap().abs() < 5.0);
+}
+
+/// `table1 --prosthesis` writes `prosthesis.json` with its contract, pairs the study's own
+/// walks (the intact counts are Table I's) and adds a section to report.md.
+#[test]
+fn table1_with_a_device_writes_the_paired_study() {
+    let dir = temp_dir("prosthesis-table1");
+    let out = dir.join("study");
+    let status = biped(&[
+        "table1",
+        "--sims",
+        "4",
+        "--steps",
+        "20",
+        "--seed",
+        "3",
+        "--versions",
+        "3",
+        "--prosthesis",
+        "zero",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    ok(&status);
+    let p: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("prosthesis.json")).unwrap())
+            .unwrap();
+    assert_eq!(p["controller"], "zero");
+    assert_eq!(p["rate_hz"], 200.0);
+    let t: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("table1.json")).unwrap()).unwrap();
+    let cells = p["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 3);
+    for c in cells {
+        for k in [
+            "intact_completed",
+            "device_completed",
+            "both",
+            "only_intact",
+            "only_device",
+            "neither",
+        ] {
+            assert!(c[k].is_u64(), "{k}");
+        }
+        let sum: u64 = ["both", "only_intact", "only_device", "neither"]
+            .iter()
+            .map(|k| c[k].as_u64().unwrap())
+            .sum();
+        assert_eq!(sum, 4);
+        let p = c["mcnemar_p"].as_f64().unwrap();
+        assert!(p > 0.0 && p <= 1.0);
+        let row = t["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["subject"] == c["subject"] && r["version"] == c["version"])
+            .unwrap();
+        assert_eq!(row["completed"], c["intact_completed"]);
+        // Free joints on one leg: no walk completes 20 steps.
+        assert_eq!(c["device_completed"], 0);
+    }
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("With the prosthesis `zero`"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Unknown controllers, bad files, rates, latencies, limits and roles are refused with exit 2
+/// naming the flag, before any folder is written.
+#[test]
+fn bad_prosthesis_input_is_refused_naming_the_flag() {
+    let dir = temp_dir("prosthesis-bad");
+    let file = dir.join("c.toml");
+    std::fs::write(&file, "controller = \"passive\"\n[knee]\nstiffness_nm_per_rad = 1e9\ndamping_nm_s_per_rad = 0\nequilibrium_deg = 0\n[ankle]\nstiffness_nm_per_rad = 1\ndamping_nm_s_per_rad = 0\nequilibrium_deg = 0\n").unwrap();
+    let f = file.to_str().unwrap();
+    for (args, needles) in [
+        (
+            vec!["--prosthesis", "nope"],
+            vec!["--prosthesis", "oracle, zero, passive"],
+        ),
+        (
+            vec!["--prosthesis", f],
+            vec!["knee.stiffness_nm_per_rad", "0 to 10000"],
+        ),
+        (
+            vec!["--prosthesis", "zero", "--prosthesis-rate", "0.5"],
+            vec!["--prosthesis-rate", "1 to 100000"],
+        ),
+        (
+            vec!["--prosthesis", "zero", "--prosthesis-rate", "fast"],
+            vec!["--prosthesis-rate"],
+        ),
+        (
+            vec!["--prosthesis", "zero", "--prosthesis-latency", "5000"],
+            vec!["latency", "0 to 1000"],
+        ),
+        (
+            vec!["--prosthesis", "zero", "--prosthesis-limits", "ossur"],
+            vec!["--prosthesis-limits", "osl or none"],
+        ),
+        (
+            vec!["--prosthesis", "zero", "--prosthesis-leg", "left"],
+            vec!["--prosthesis-leg", "stance or swing"],
+        ),
+        (
+            vec!["--prosthesis", "zero", "--double-support"],
+            vec!["--double-support"],
+        ),
+    ] {
+        let mut a = vec!["walk", "--subject", "average", "--steps", "2"];
+        a.extend(args);
+        let out = biped(&a);
+        refused(&out, &needles);
+        assert_eq!(out.status.code(), Some(2), "{a:?}");
+    }
+    let study = dir.join("s");
+    let out = biped(&[
+        "table1",
+        "--sims",
+        "2",
+        "--prosthesis",
+        "nope",
+        "--out",
+        study.to_str().unwrap(),
+    ]);
+    refused(&out, &["--prosthesis"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!study.exists(), "no folder before the device is checked");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,442 @@
+//! A device on one leg (docs/prosthesis.md): `biped walk --prosthesis` and the paired study of
+//! `biped table1 --prosthesis`, the same random streams with and without the device.
+
+use crate::error::LabError;
+use crate::gait::load_in;
+use crate::study::tables::wilson_interval;
+use biped_control::human::walk::WalkOutcome;
+use biped_model::Subject;
+use biped_prosthesis::{Bundled, Device, DeviceLimits, DeviceStep, Execution, LegRole};
+use biped_variability::walk::{WalkSettings, WalkSpec, study_stream};
+use biped_variability::{Preset, Version};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::path::Path;
+
+/// How the device of a walk or a study is chosen and run (the `--prosthesis*` flags).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DeviceOptions {
+    /// A bundled controller's name or a controller file.
+    pub controller: String,
+    /// The sample rate \[Hz\]; `None`: continuous.
+    pub rate_hz: Option<f64>,
+    /// Latency \[samples\].
+    pub latency: usize,
+    /// The ratings' name (`osl`, `none`).
+    pub limits: String,
+    /// The prosthetic leg's role in the first step.
+    pub first_role: LegRole,
+}
+
+impl DeviceOptions {
+    /// Whether the options can be run (the controller loads, the rate, latency and limits are
+    /// in range): a usage error naming the flag otherwise.
+    pub fn check(&self) -> Result<(), LabError> {
+        self.resolve().map(|_| ())
+    }
+
+    /// The controller, its execution and its limits, checked (a usage error names the flag).
+    fn resolve(&self) -> Result<(Bundled, Execution, DeviceLimits), LabError> {
+        let controller = Bundled::load(&self.controller)
+            .map_err(|e| LabError::Usage(format!("`--prosthesis`: {e}")))?;
+        let execution = match self.rate_hz {
+            Some(rate_hz) => Execution::Sampled {
+                rate_hz,
+                latency: self.latency,
+            },
+            None => Execution::Continuous,
+        };
+        let limits = DeviceLimits::named(&self.limits).ok_or_else(|| {
+            LabError::Usage(format!(
+                "`--prosthesis-limits {}`: allowed osl or none",
+                self.limits
+            ))
+        })?;
+        execution
+            .check(&controller)
+            .map_err(|e| LabError::Usage(format!("`--prosthesis-rate`: {e}")))?;
+        Ok((controller, execution, limits))
+    }
+}
+
+/// One step of a walk with a device.
+#[derive(Clone, Debug, Serialize)]
+pub struct ProsthesisStep {
+    /// Duration \[s\].
+    pub duration: f64,
+    /// Length \[m\].
+    pub length: f64,
+    /// Speed \[m/s\].
+    pub speed: f64,
+    /// What the device did.
+    #[serde(flatten)]
+    pub device: DeviceStep,
+}
+
+/// Symmetry indices SI = 100 (I − P) / ((I + P) / 2) of a walk's means, I over the steps with
+/// the intact leg in stance, P with the prosthetic leg in stance \[%\].
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Symmetry {
+    /// Of step time.
+    pub step_time: f64,
+    /// Of step length.
+    pub step_length: f64,
+}
+
+/// `biped walk --prosthesis`.
+#[derive(Clone, Debug, Serialize)]
+pub struct ProsthesisWalkReport {
+    /// Subject.
+    pub subject: Subject,
+    /// Version.
+    pub version: Version,
+    /// Seed and simulation (the walk's stream, as an intact walk's).
+    pub seed: u64,
+    /// Simulation number.
+    pub sim: u64,
+    /// The controller.
+    pub controller: String,
+    /// How it ran.
+    pub execution: Execution,
+    /// Its ratings.
+    pub limits: &'static str,
+    /// Steps requested.
+    pub steps_requested: usize,
+    /// Completed steps.
+    pub steps: Vec<ProsthesisStep>,
+    /// The failed step's device record, when the walk fell.
+    pub failed_step: Option<DeviceStep>,
+    /// How it ended.
+    pub outcome: WalkOutcome,
+    /// Symmetry of the completed steps (none with fewer than two).
+    pub symmetry: Option<Symmetry>,
+}
+
+/// SI of means `intact` and `prosthetic`.
+pub fn symmetry_index(intact: f64, prosthetic: f64) -> f64 {
+    100.0 * (intact - prosthetic) / (0.5 * (intact + prosthetic))
+}
+
+fn symmetry(steps: &[ProsthesisStep]) -> Option<Symmetry> {
+    let mean = |stance: &str, f: fn(&ProsthesisStep) -> f64| {
+        let v: Vec<f64> = steps
+            .iter()
+            .filter(|s| s.device.prosthesis_role == stance)
+            .map(f)
+            .collect();
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    let si =
+        |f: fn(&ProsthesisStep) -> f64| Some(symmetry_index(mean("swing", f)?, mean("stance", f)?));
+    Some(Symmetry {
+        step_time: si(|s| s.duration)?,
+        step_length: si(|s| s.length)?,
+    })
+}
+
+/// The walk of `subject`, `version` (periodic or 1–3), stream (`seed`, `sim`), with `device`.
+#[allow(clippy::too_many_arguments)]
+pub fn walk(
+    subject: Subject,
+    version: Version,
+    steps: usize,
+    seed: u64,
+    sim: u64,
+    settings: &WalkSettings,
+    dir: Option<&Path>,
+    preset: Preset,
+    device: &DeviceOptions,
+) -> Result<ProsthesisWalkReport, LabError> {
+    let (controller, execution, limits) = device.resolve()?;
+    let gait = load_in(subject, dir, preset)?.gait()?;
+    let model = match version {
+        Version::Periodic => None,
+        v => Some(preset.model(v)?),
+    };
+    let settings = preset.walk()?.apply(*settings);
+    let spec = WalkSpec::new(&gait, model.as_ref(), steps)
+        .stream(seed, study_stream(subject, sim))
+        .settings(settings);
+    let d = Device {
+        controller: &controller,
+        execution,
+        limits,
+        first_role: device.first_role,
+    };
+    let w = biped_prosthesis::walk(&spec, &d)
+        .map_err(|e| LabError::Usage(format!("`--prosthesis-rate`: {e}")))?;
+    let mut device_steps = w.device_steps.into_iter();
+    let steps_out: Vec<ProsthesisStep> = w
+        .walk
+        .record
+        .steps
+        .iter()
+        .zip(device_steps.by_ref())
+        .map(|(s, d)| ProsthesisStep {
+            duration: s.duration,
+            length: s.length,
+            speed: s.speed,
+            device: d,
+        })
+        .collect();
+    Ok(ProsthesisWalkReport {
+        subject,
+        version,
+        seed,
+        sim,
+        controller: w.controller,
+        execution: w.execution,
+        limits: w.limits,
+        steps_requested: steps,
+        symmetry: symmetry(&steps_out),
+        steps: steps_out,
+        failed_step: device_steps.next(),
+        outcome: w.walk.record.outcome,
+    })
+}
+
+/// One cell of the paired study: the same streams with and without the device.
+#[derive(Clone, Debug, Serialize)]
+pub struct PairedCell {
+    /// Subject.
+    pub subject: Subject,
+    /// Version.
+    pub version: Version,
+    /// Walks (pairs).
+    pub sims: usize,
+    /// Intact walks completed, with the Wilson 95 % interval of the rate.
+    pub intact_completed: usize,
+    /// Its interval.
+    pub intact_completed_95: (f64, f64),
+    /// Walks with the device completed.
+    pub device_completed: usize,
+    /// Its interval.
+    pub device_completed_95: (f64, f64),
+    /// Both completed.
+    pub both: usize,
+    /// Only the intact walk completed.
+    pub only_intact: usize,
+    /// Only the walk with the device completed.
+    pub only_device: usize,
+    /// Neither.
+    pub neither: usize,
+    /// Exact two-sided McNemar p of the discordant pairs.
+    pub mcnemar_p: f64,
+    /// How the walks with the device ended, by failure kind (counts).
+    pub device_failures: std::collections::BTreeMap<String, usize>,
+}
+
+/// `biped table1 --prosthesis`'s `prosthesis.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct PairedStudy {
+    /// The controller.
+    pub controller: String,
+    /// The sample rate \[Hz\] (`None`: continuous).
+    pub rate_hz: Option<f64>,
+    /// Latency \[samples\].
+    pub latency: usize,
+    /// The ratings.
+    pub limits: String,
+    /// Seed.
+    pub seed: u64,
+    /// Steps a walk must complete.
+    pub steps: usize,
+    /// One per subject × version.
+    pub cells: Vec<PairedCell>,
+}
+
+/// The exact two-sided McNemar p for discordant counts `b` and `c`: twice the binomial(b + c,
+/// ½) tail at min(b, c), at most 1 (1 with no discordant pairs).
+pub fn mcnemar_exact(b: usize, c: usize) -> f64 {
+    let n = b + c;
+    if n == 0 {
+        return 1.0;
+    }
+    let k = b.min(c);
+    // Σ_{i ≤ k} C(n, i) / 2ⁿ, in logs so that large n stay finite.
+    let ln_half_n = -(n as f64) * std::f64::consts::LN_2;
+    let mut ln_c = 0.0; // ln C(n, 0)
+    let mut tail = 0.0;
+    for i in 0..=k {
+        if i > 0 {
+            ln_c += ((n - i + 1) as f64).ln() - (i as f64).ln();
+        }
+        tail += (ln_c + ln_half_n).exp();
+    }
+    (2.0 * tail).min(1.0)
+}
+
+/// The paired study: for every subject and version, `sims` walks of `steps` steps on the study
+/// streams of `seed` (the Table I study's walks, with its clock and walk settings), each once
+/// intact and once with the device.
+#[allow(clippy::too_many_arguments)]
+pub fn paired_study(
+    subjects: &[Subject],
+    versions: &[Version],
+    clock: Option<biped_variability::model::Clock>,
+    sims: usize,
+    steps: usize,
+    seed: u64,
+    settings: &WalkSettings,
+    dir: Option<&Path>,
+    preset: Preset,
+    device: &DeviceOptions,
+) -> Result<PairedStudy, LabError> {
+    let (controller, execution, limits) = device.resolve()?;
+    let settings = preset.walk()?.apply(*settings);
+    let mut cells = Vec::new();
+    for &subject in subjects {
+        let gait = load_in(subject, dir, preset)?.gait()?;
+        for &version in versions {
+            let model = match version {
+                Version::Periodic => None,
+                v => Some(crate::variability::with_clock(
+                    preset.model(v)?,
+                    clock,
+                    false,
+                )?),
+            };
+            let d = Device {
+                controller: &controller,
+                execution,
+                limits,
+                first_role: device.first_role,
+            };
+            let pairs: Vec<(bool, bool, Option<String>)> = (0..sims as u64)
+                .into_par_iter()
+                .map(|sim| {
+                    let spec = WalkSpec::new(&gait, model.as_ref(), steps)
+                        .stream(seed, study_stream(subject, sim))
+                        .settings(settings);
+                    let intact = biped_variability::walk(&spec);
+                    let with = biped_prosthesis::walk(&spec, &d).map(|w| w.walk);
+                    let (done, kind) = match with {
+                        Ok(w) => match w.record.outcome {
+                            WalkOutcome::Completed => (true, None),
+                            WalkOutcome::Fell { failure, .. } => {
+                                (false, Some(format!("{failure:?}")))
+                            }
+                        },
+                        Err(e) => (false, Some(e.to_string())),
+                    };
+                    (intact.record.outcome == WalkOutcome::Completed, done, kind)
+                })
+                .collect();
+            let count = |f: fn(&(bool, bool, Option<String>)) -> bool| {
+                pairs.iter().filter(|p| f(p)).count()
+            };
+            let both = count(|p| p.0 && p.1);
+            let only_intact = count(|p| p.0 && !p.1);
+            let only_device = count(|p| !p.0 && p.1);
+            let neither = count(|p| !p.0 && !p.1);
+            let mut failures = std::collections::BTreeMap::new();
+            for k in pairs.iter().filter_map(|p| p.2.clone()) {
+                *failures.entry(k).or_insert(0) += 1;
+            }
+            let intact_completed = both + only_intact;
+            let device_completed = both + only_device;
+            cells.push(PairedCell {
+                subject,
+                version,
+                sims,
+                intact_completed,
+                intact_completed_95: wilson_interval(intact_completed, sims, 1.959_963_984_540_054),
+                device_completed,
+                device_completed_95: wilson_interval(device_completed, sims, 1.959_963_984_540_054),
+                both,
+                only_intact,
+                only_device,
+                neither,
+                mcnemar_p: mcnemar_exact(only_intact, only_device),
+                device_failures: failures,
+            });
+        }
+    }
+    Ok(PairedStudy {
+        controller: controller_name(&controller),
+        rate_hz: device.rate_hz,
+        latency: device.latency,
+        limits: device.limits.clone(),
+        seed,
+        steps,
+        cells,
+    })
+}
+
+/// The section of `report.md`: the paired table, per subject and version.
+pub fn report_section(p: &PairedStudy) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let rate = p
+        .rate_hz
+        .map_or("continuous".to_string(), |r| format!("{r} Hz"));
+    let _ = writeln!(
+        s,
+        "\n## With the prosthesis `{}` ({rate}, latency {}, limits {})\n",
+        p.controller, p.latency, p.limits
+    );
+    let _ = writeln!(
+        s,
+        "The same random streams with and without the device on one leg (docs/prosthesis.md): \
+         walks completing {} steps, the paired table and the exact McNemar p of the discordant \
+         pairs.\n",
+        p.steps
+    );
+    s.push_str("| subject | version | intact | with device | both | only intact | only device | neither | McNemar p | device falls |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    for c in &p.cells {
+        let falls = c
+            .device_failures
+            .iter()
+            .map(|(k, n)| format!("{k} {n}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let _ = writeln!(
+            s,
+            "| {} | {} | {}/{} | {}/{} | {} | {} | {} | {} | {:.4} | {} |",
+            c.subject.name(),
+            c.version,
+            c.intact_completed,
+            c.sims,
+            c.device_completed,
+            c.sims,
+            c.both,
+            c.only_intact,
+            c.only_device,
+            c.neither,
+            c.mcnemar_p,
+            falls
+        );
+    }
+    s
+}
+
+fn controller_name(c: &Bundled) -> String {
+    use biped_prosthesis::DeviceController;
+    c.name().to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mcnemar_exact_matches_the_binomial_tail() {
+        assert_eq!(mcnemar_exact(0, 0), 1.0);
+        // b = 0, c = 5: 2 · (1/32) = 0.0625.
+        assert!((mcnemar_exact(0, 5) - 0.0625).abs() < 1e-15);
+        assert!((mcnemar_exact(5, 0) - 0.0625).abs() < 1e-15);
+        // b = 1, c = 9: 2 · (1 + 10) / 1024.
+        assert!((mcnemar_exact(1, 9) - 22.0 / 1024.0).abs() < 1e-15);
+        assert_eq!(mcnemar_exact(3, 3), 1.0);
+        // Large counts stay finite and symmetric.
+        let p = mcnemar_exact(400, 600);
+        assert!(p > 0.0 && p < 1e-9 && p == mcnemar_exact(600, 400));
+    }
+
+    #[test]
+    fn the_symmetry_index_is_zero_for_equal_legs_and_signed() {
+        assert_eq!(symmetry_index(0.5, 0.5), 0.0);
+        assert!(symmetry_index(0.6, 0.5) > 0.0);
+        assert!((symmetry_index(0.6, 0.4) - 40.0).abs() < 1e-12);
+    }
+}
