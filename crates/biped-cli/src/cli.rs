@@ -135,7 +135,7 @@ pub(crate) struct Draws {
 /// A powered prosthesis on one leg (docs/prosthesis.md).
 #[derive(Args)]
 pub(crate) struct ProsthesisFlags {
-    /// A device controller on one leg: a bundled one (oracle, zero, passive;
+    /// A device controller on one leg: a bundled one (oracle, zero, passive, osl-fsm;
     /// `fixtures/prosthesis/`) or a controller file (docs/prosthesis.md).
     #[arg(long, value_name = "NAME|FILE")]
     pub(crate) prosthesis: Option<String>,

@@ -342,6 +342,7 @@ impl<'m, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, H, K> {
             thigh,
             load,
             grf: grf.map(|f| [f.x, f.y]),
+            body_weight: self.model.total_mass() * self.model.gravity_field().norm(),
             oracle,
         })
     }

@@ -2,6 +2,7 @@
 //! controllers"; `fixtures/prosthesis/`).
 
 use crate::controller::DeviceController;
+use crate::fsm::{FsmState, OslFsm};
 use crate::observation::{Observation, Torque};
 use serde::Deserialize;
 use std::path::Path;
@@ -73,7 +74,7 @@ impl Impedance {
             - self.damping_nm_s_per_rad * velocity
     }
 
-    fn check(&self, joint: &str) -> Result<(), LoadError> {
+    pub(crate) fn check(&self, joint: &str) -> Result<(), LoadError> {
         let fields = [
             (
                 "stiffness_nm_per_rad",
@@ -139,10 +140,21 @@ pub enum Bundled {
     Zero(ZeroController),
     /// [`PassiveController`].
     Passive(PassiveController),
+    /// [`OslFsm`].
+    OslFsm(OslFsm),
+}
+
+/// A bundled controller's state: none, or the state machine's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BundledState {
+    /// A stateless controller's.
+    Stateless,
+    /// [`OslFsm`]'s.
+    Fsm(FsmState),
 }
 
 /// The names `--prosthesis` takes besides a file.
-pub const BUNDLED_NAMES: [&str; 3] = ["oracle", "zero", "passive"];
+pub const BUNDLED_NAMES: [&str; 4] = ["oracle", "zero", "passive", "osl-fsm"];
 
 /// Why a controller could not be loaded.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -184,9 +196,12 @@ enum ControllerFile {
     Zero {},
     #[serde(rename = "passive")]
     Passive { knee: Impedance, ankle: Impedance },
+    #[serde(rename = "osl-fsm")]
+    OslFsm(OslFsm),
 }
 
 const PASSIVE_TOML: &str = include_str!("../data/prosthesis/passive.toml");
+const OSL_FSM_TOML: &str = include_str!("../data/prosthesis/osl-fsm.toml");
 
 impl Bundled {
     /// The bundled controller `name`, or the controller file at `name`.
@@ -195,6 +210,7 @@ impl Bundled {
             "oracle" => return Ok(Bundled::Oracle(OracleController)),
             "zero" => return Ok(Bundled::Zero(ZeroController)),
             "passive" => return Self::parse(PASSIVE_TOML, "fixtures/prosthesis/passive.toml"),
+            "osl-fsm" => return Self::parse(OSL_FSM_TOML, "fixtures/prosthesis/osl-fsm.toml"),
             _ => {}
         }
         let text = std::fs::read_to_string(Path::new(name))
@@ -216,29 +232,56 @@ impl Bundled {
                 ankle.check("ankle")?;
                 Bundled::Passive(PassiveController { knee, ankle })
             }
+            ControllerFile::OslFsm(f) => {
+                f.check()?;
+                Bundled::OslFsm(f)
+            }
         })
     }
 }
 
 impl DeviceController for Bundled {
-    type State = ();
+    type State = BundledState;
     fn name(&self) -> &str {
         match self {
             Bundled::Oracle(c) => c.name(),
             Bundled::Zero(c) => c.name(),
             Bundled::Passive(c) => c.name(),
+            Bundled::OslFsm(c) => c.name(),
         }
     }
-    fn start(&self, _first: &Observation) {}
-    fn torque(&self, state: &(), obs: &Observation) -> Torque {
+    fn start(&self, first: &Observation) -> BundledState {
         match self {
-            Bundled::Oracle(c) => c.torque(state, obs),
-            Bundled::Zero(c) => c.torque(state, obs),
-            Bundled::Passive(c) => c.torque(state, obs),
+            Bundled::OslFsm(c) => BundledState::Fsm(c.start(first)),
+            _ => BundledState::Stateless,
+        }
+    }
+    fn update(&self, state: &mut BundledState, obs: &Observation) {
+        if let (Bundled::OslFsm(c), BundledState::Fsm(s)) = (self, state) {
+            c.update(s, obs);
+        }
+    }
+    fn torque(&self, state: &BundledState, obs: &Observation) -> Torque {
+        match (self, state) {
+            (Bundled::Oracle(c), _) => c.torque(&(), obs),
+            (Bundled::Zero(c), _) => c.torque(&(), obs),
+            (Bundled::Passive(c), _) => c.torque(&(), obs),
+            (Bundled::OslFsm(c), BundledState::Fsm(s)) => c.torque(s, obs),
+            // A state machine without its state: not a torque (the loop reports it).
+            (Bundled::OslFsm(_), BundledState::Stateless) => Torque {
+                knee: f64::NAN,
+                ankle: f64::NAN,
+            },
+        }
+    }
+    fn mode(&self, state: &BundledState) -> Option<&'static str> {
+        match (self, state) {
+            (Bundled::OslFsm(c), BundledState::Fsm(s)) => c.mode(s),
+            _ => None,
         }
     }
     fn is_stateless(&self) -> bool {
-        true
+        !matches!(self, Bundled::OslFsm(_))
     }
     fn needs_oracle(&self) -> bool {
         matches!(self, Bundled::Oracle(_))

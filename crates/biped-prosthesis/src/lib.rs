@@ -25,6 +25,7 @@
 mod closed_loop;
 mod controller;
 mod controllers;
+mod fsm;
 mod limits;
 mod observation;
 mod walk;
@@ -35,9 +36,10 @@ pub use closed_loop::{
 };
 pub use controller::DeviceController;
 pub use controllers::{
-    BUNDLED_NAMES, Bundled, Impedance, LoadError, OracleController, PassiveController,
-    ZeroController,
+    BUNDLED_NAMES, Bundled, BundledState, Impedance, LoadError, OracleController,
+    PassiveController, ZeroController,
 };
+pub use fsm::{FsmMode, FsmState, OslFsm, StateImpedance, Transitions};
 pub use limits::{DeviceLimits, OSL_CONTINUOUS_TORQUE, OSL_PEAK_TORQUE, OSL_SPEED};
 pub use observation::{
     Joint, LegRole, Observation, Oracle, Torque, device_joints, device_torque, flipped,

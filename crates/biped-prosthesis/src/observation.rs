@@ -54,6 +54,9 @@ pub struct Observation {
     /// The ground's force on the prosthetic foot, (forward, up) \[N\] (zero in the air); `None`
     /// as for `load`.
     pub grf: Option<[f64; 2]>,
+    /// The user's body weight \[N\] (a setting of the device, as on hardware: load thresholds
+    /// are given in body weights).
+    pub body_weight: f64,
     /// The full state, only for a controller that asks for it ([`crate::DeviceController::needs_oracle`]).
     pub oracle: Option<Oracle>,
 }
