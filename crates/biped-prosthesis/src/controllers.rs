@@ -132,7 +132,7 @@ impl DeviceController for PassiveController {
 }
 
 /// Any bundled controller, chosen by name or parameter file.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Bundled {
     /// [`OracleController`].
     Oracle(OracleController),
@@ -141,7 +141,7 @@ pub enum Bundled {
     /// [`PassiveController`].
     Passive(PassiveController),
     /// [`OslFsm`].
-    OslFsm(OslFsm),
+    OslFsm(Box<OslFsm>),
 }
 
 /// A bundled controller's state: none, or the state machine's.
@@ -197,7 +197,7 @@ enum ControllerFile {
     #[serde(rename = "passive")]
     Passive { knee: Impedance, ankle: Impedance },
     #[serde(rename = "osl-fsm")]
-    OslFsm(OslFsm),
+    OslFsm(Box<OslFsm>),
 }
 
 const PASSIVE_TOML: &str = include_str!("../data/prosthesis/passive.toml");

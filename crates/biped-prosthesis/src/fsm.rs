@@ -267,7 +267,7 @@ mod tests {
 
     fn published() -> OslFsm {
         match Bundled::load("osl-fsm").unwrap() {
-            Bundled::OslFsm(f) => f,
+            Bundled::OslFsm(f) => *f,
             other => panic!("{other:?}"),
         }
     }
