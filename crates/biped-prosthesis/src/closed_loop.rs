@@ -21,7 +21,7 @@ use biped_control::hzd::linalg::solve_rows;
 use biped_control::hzd::motion::CommandedMotion;
 use biped_hybrid::ClosedLoop;
 use biped_hybrid::closed_loop::DynamicsAt;
-use biped_model::{Human6, Model};
+use biped_model::{Human6, JointTrig, Model};
 use nalgebra::{SVector, Vector2};
 use serde::Serialize;
 use std::collections::VecDeque;
@@ -114,12 +114,13 @@ pub enum ProstheticError {
 /// The human side of the loop: a closed loop whose controller's outputs can be kept on some
 /// joints ([`Controller::joint_output_law`]) and whose torques the oracle reads.
 pub trait HumanLoop: ClosedLoop<6, Error = SingularDecoupling> {
-    /// The outputs' law at (q, q̇) at step time `t`.
+    /// The outputs' law at (q, q̇) at step time `t`, with q's sines and cosines `trig`.
     fn output_law(
         &self,
         t: f64,
         q: &SVector<f64, 6>,
         dq: &SVector<f64, 6>,
+        trig: &JointTrig<6>,
     ) -> Option<JointOutputLaw<6, 5>>;
     /// The intact controller's five joint torques at (q, q̇) at step time `t`.
     fn intact_torques(
@@ -136,8 +137,9 @@ impl<C: CommandedMotion<5>> HumanLoop for Controller<'_, Human6, C, 6, 8, 5, 5> 
         t: f64,
         q: &SVector<f64, 6>,
         dq: &SVector<f64, 6>,
+        trig: &JointTrig<6>,
     ) -> Option<JointOutputLaw<6, 5>> {
-        self.joint_output_law(t, q, dq)
+        self.joint_output_law_with(t, q, dq, trig)
     }
     fn intact_torques(
         &self,
@@ -157,8 +159,9 @@ impl HumanLoop for biped_variability::walk::DrawingStep<'_, '_> {
         t: f64,
         q: &SVector<f64, 6>,
         dq: &SVector<f64, 6>,
+        trig: &JointTrig<6>,
     ) -> Option<JointOutputLaw<6, 5>> {
-        self.controller.output_law(t, q, dq)
+        self.controller.output_law(t, q, dq, trig)
     }
     fn intact_torques(
         &self,
@@ -355,11 +358,13 @@ impl<'m, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, H, K> {
         dq: &SVector<f64, 6>,
         torque: &Torque,
     ) -> Result<SVector<f64, 6>, ProstheticError> {
+        // One set of sines and cosines for the outputs' law and the dynamics.
+        let trig = self.model.joint_trig(q);
         let law = self
             .human
-            .output_law(t, q, dq)
+            .output_law(t, q, dq, &trig)
             .ok_or(SingularDecoupling { s: f64::NAN })?;
-        let (d, bias) = self.model.dynamics(q, dq);
+        let (d, bias) = self.model.dynamics_with(&trig, q, dq);
         let force = generalised_force(self.role, torque);
         let (k, a) = device_joints(self.role);
         let unknowns = [0, k, a];

@@ -45,4 +45,4 @@ pub use observation::{
     Joint, LegRole, Observation, Oracle, Torque, device_joints, device_torque, flipped,
     generalised_force, leg_joints, shank_load,
 };
-pub use walk::{Device, DeviceWalk, walk};
+pub use walk::{Device, DeviceWalk, SAMPLED_METHOD, walk};

@@ -8,12 +8,16 @@ use crate::limits::DeviceLimits;
 use crate::observation::LegRole;
 use biped_control::human::walk::WalkOutcome;
 use biped_control::hzd::motion::MeanMotion;
+use biped_hybrid::integrator::Method;
 use biped_hybrid::{OneDomain, SingleSupport, Walker, WalkingDomain};
 use biped_variability::WalkSpec;
 use biped_variability::generator::{Generator, StepDraw, StepMotion};
 use biped_variability::walk::{DrawingStep, SingleSupportSteps, WalkResult, controller};
 use biped_variability::walk_loop::walk_steps;
 use serde::Serialize;
+
+/// The Runge–Kutta pair of a sampled device's walks (at the walks' tolerance).
+pub const SAMPLED_METHOD: Method = Method::DormandPrince54;
 
 /// The device of a walk: its controller, how it runs, its ratings and its leg.
 #[derive(Clone, Copy, Debug)]
@@ -77,6 +81,12 @@ pub fn walk<K: DeviceController + Clone>(
     opts.check_ground_reaction = settings.contact_checks;
     opts.check_impact = settings.contact_checks;
     opts.integrator.method = settings.method;
+    if matches!(device.execution, Execution::Sampled { .. }) {
+        // Restarted at every sample (5 ms at 200 Hz, against about 40 ms for an intact walk's
+        // steps), the high order of DOP853 is wasted: one Dormand–Prince 5(4) step per sample
+        // meets the same tolerance with fewer stages (docs/benchmarks.md, "A device in the loop").
+        opts.integrator.method = SAMPLED_METHOD;
+    }
     let (q0, dq0) = gait.fixed_point();
     let human = gait.model();
     let mean = MeanMotion::new(gait.motion());

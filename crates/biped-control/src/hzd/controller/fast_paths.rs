@@ -66,10 +66,33 @@ where
         q: &SVector<f64, N>,
         dq: &SVector<f64, N>,
     ) -> Option<JointOutputLaw<N, NY>> {
+        self.joint_output_law_with(t, q, dq, &self.model.joint_trig(q))
+    }
+
+    /// [`Self::joint_output_law`] with q's joint sines and cosines given (`Model::joint_trig`,
+    /// shared with the dynamics a caller evaluates at the same q).
+    pub fn joint_output_law_with(
+        &self,
+        t: f64,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        trig: &biped_model::JointTrig<N>,
+    ) -> Option<JointOutputLaw<N, NY>> {
         if !self.actuators.is_joint_space() || N != NY + 1 {
             return None;
         }
-        let o = self.outputs(t, q, dq);
+        let pk = match self.phase.variable {
+            crate::hzd::phase::PhaseVariable::HipProgression => {
+                let (hip, jacobian, jdot_qdot) = self.model.hip_kinematics_with(trig, q, dq);
+                crate::hzd::phase::PhaseKinematics {
+                    theta: hip.x,
+                    gradient: jacobian.row(0).into_owned(),
+                    curvature: jdot_qdot.x,
+                }
+            }
+            _ => self.phase.variable.kinematics(self.model, q, dq),
+        };
+        let o = self.outputs_terms_with(t, q, dq, &pk);
         let k = self.phase.scale();
         let w = o.commanded_rate(&self.feedback.v(&o.y, &o.dy), k);
         Some(JointOutputLaw {

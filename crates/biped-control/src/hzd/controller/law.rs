@@ -160,6 +160,17 @@ where
         self.outputs_with(t, q, dq, &pk, false)
     }
 
+    /// [`Self::outputs`] with the phase variable's kinematics given (H0 applied in general).
+    pub(super) fn outputs_terms_with(
+        &self,
+        t: f64,
+        q: &SVector<f64, N>,
+        dq: &SVector<f64, N>,
+        pk: &PhaseKinematics<N>,
+    ) -> OutputTerms<N, NY> {
+        self.outputs_with(t, q, dq, pk, false)
+    }
+
     /// [`Self::outputs`] with the phase variable's kinematics given; `joint_space`: the
     /// actuators are [`Actuators::is_joint_space`], so H0 q is q₁…q_NY itself.
     fn outputs_with(
