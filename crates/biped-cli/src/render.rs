@@ -546,6 +546,16 @@ pub(crate) fn prosthesis_walk(w: &biped_lab::prosthesis::ProsthesisWalkReport) -
             d.time_saturated_s
         );
     }
+    if w.rms_torque_nm.iter().any(|&x| x > 0.0) {
+        let _ = writeln!(
+            s,
+            "RMS torque over the steps: knee {:.1}, ankle {:.1} N·m (continuous rating {} / {} N·m)",
+            w.rms_torque_nm[0],
+            w.rms_torque_nm[1],
+            w.continuous_rating_nm[0],
+            w.continuous_rating_nm[1]
+        );
+    }
     if let Some(si) = &w.symmetry {
         let _ = writeln!(
             s,

@@ -110,6 +110,11 @@ pub struct ProsthesisWalkReport {
     pub outcome: WalkOutcome,
     /// Symmetry of the completed steps (none with fewer than two).
     pub symmetry: Option<Symmetry>,
+    /// The RMS of the applied torque over the completed steps \[N·m\], \[knee, ankle\]
+    /// (sampled mode; zero continuous), against the limits' continuous rating.
+    pub rms_torque_nm: [f64; 2],
+    /// The limits' continuous rating \[N·m\], \[knee, ankle\].
+    pub continuous_rating_nm: [f64; 2],
 }
 
 /// SI of means `intact` and `prosthetic`.
@@ -179,7 +184,22 @@ pub fn walk(
             device: d,
         })
         .collect();
+    let time: f64 = steps_out
+        .iter()
+        .map(|s| s.device.samples as f64)
+        .sum::<f64>()
+        / device.rate_hz.unwrap_or(f64::INFINITY);
+    let rms = |i: usize| {
+        let sq: f64 = steps_out
+            .iter()
+            .map(|s| s.device.torque_squared_time[i])
+            .sum();
+        if time > 0.0 { (sq / time).sqrt() } else { 0.0 }
+    };
+    let rms_torque_nm = [rms(0), rms(1)];
     Ok(ProsthesisWalkReport {
+        rms_torque_nm,
+        continuous_rating_nm: limits.continuous_torque,
         subject,
         version,
         seed,

@@ -78,6 +78,14 @@ fn walk_with_a_device_reports_per_step_and_the_oracle_is_the_intact_walk() {
         assert!(s["samples"].as_u64().unwrap() > 50);
     }
     assert!(sampled["symmetry"]["step_time"].as_f64().unwrap().abs() < 5.0);
+    // The stride-RMS torque against the OSL's continuous rating.
+    assert_eq!(sampled["continuous_rating_nm"][0], 29.0);
+    let rms = sampled["rms_torque_nm"][0].as_f64().unwrap();
+    let peak = steps
+        .iter()
+        .map(|s| s["device_peak_torque_nm"][0].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(rms > 0.0 && rms <= peak, "{rms} {peak}");
 }
 
 /// `table1 --prosthesis` writes `prosthesis.json` with its contract, pairs the study's own
