@@ -4,7 +4,8 @@
 //! knee.
 
 use crate::controller::DeviceController;
-use crate::controllers::{Impedance, LoadError};
+use crate::error::LoadError;
+use crate::impedance::Impedance;
 use crate::observation::{LegRole, Observation, Torque};
 use serde::Deserialize;
 
@@ -233,7 +234,6 @@ impl DeviceController for OslFsm {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::controllers::Bundled;
     use crate::observation::Joint;
 
     fn obs(
@@ -265,11 +265,13 @@ mod tests {
         }
     }
 
+    /// The bundled file's machine (its `controller` key is the bundle's, not the machine's).
     fn published() -> OslFsm {
-        match Bundled::load("osl-fsm").unwrap() {
-            Bundled::OslFsm(f) => *f,
-            other => panic!("{other:?}"),
-        }
+        let text = include_str!("../data/prosthesis/osl-fsm.toml")
+            .replace("controller = \"osl-fsm\"\n", "");
+        let f: OslFsm = toml::from_str(&text).unwrap();
+        f.check().unwrap();
+        f
     }
 
     /// A scripted stride walks the four states once, in order, each on its published
@@ -310,17 +312,5 @@ mod tests {
         assert_eq!(s.mode, FsmMode::EarlyStance);
         f.update(&mut s, &obs(0.25, 1.0, 5.0, 0.0, 8.0));
         assert_eq!(s.mode, FsmMode::LateStance);
-    }
-
-    /// A file with a threshold out of range is refused naming it.
-    #[test]
-    fn out_of_range_thresholds_are_refused() {
-        let text = include_str!("../data/prosthesis/osl-fsm.toml")
-            .replace("late_stance_load_bw = 0.25", "late_stance_load_bw = 9.0");
-        let e = Bundled::parse(&text, "f.toml").unwrap_err().to_string();
-        assert!(
-            e.contains("transitions.late_stance_load_bw") && e.contains("0 to 3"),
-            "{e}"
-        );
     }
 }

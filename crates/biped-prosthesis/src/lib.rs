@@ -22,24 +22,27 @@
 //! println!("{:?} after {} steps", w.walk.record.outcome, w.walk.record.steps.len());
 //! ```
 
+mod bundled;
 mod closed_loop;
 mod controller;
 mod controllers;
+mod error;
 mod fsm;
+mod impedance;
 mod limits;
 mod observation;
 mod walk;
 
+pub use bundled::{BUNDLED_NAMES, Bundled, BundledState};
 pub use closed_loop::{
     DEFAULT_RATE_HZ, DeviceStep, Execution, ExecutionError, HumanLoop, MAX_LATENCY,
     ProstheticError, ProstheticLoop, RATE_RANGE_HZ, role_name,
 };
 pub use controller::DeviceController;
-pub use controllers::{
-    BUNDLED_NAMES, Bundled, BundledState, Impedance, LoadError, OracleController,
-    PassiveController, ZeroController,
-};
+pub use controllers::{OracleController, PassiveController, ZeroController};
+pub use error::LoadError;
 pub use fsm::{FsmMode, FsmState, OslFsm, StateImpedance, Transitions};
+pub use impedance::Impedance;
 pub use limits::{DeviceLimits, OSL_CONTINUOUS_TORQUE, OSL_PEAK_TORQUE, OSL_SPEED};
 pub use observation::{
     Joint, LegRole, Observation, Oracle, Torque, device_joints, device_torque, flipped,
