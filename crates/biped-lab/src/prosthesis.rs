@@ -3,10 +3,12 @@
 
 use crate::error::LabError;
 use crate::gait::load_in;
-use crate::study::tables::wilson_interval;
+use crate::study::{Z_95, wilson_interval};
 use biped_control::human::walk::WalkOutcome;
 use biped_model::Subject;
-use biped_prosthesis::{Bundled, Device, DeviceLimits, DeviceStep, Execution, LegRole};
+use biped_prosthesis::{
+    Bundled, Device, DeviceController, DeviceLimits, DeviceStep, Execution, LegRole,
+};
 use biped_variability::walk::{WalkSettings, WalkSpec, study_stream};
 use biped_variability::{Preset, Version};
 use rayon::prelude::*;
@@ -33,6 +35,21 @@ impl DeviceOptions {
     /// in range): a usage error naming the flag otherwise.
     pub fn check(&self) -> Result<(), LabError> {
         self.resolve().map(|_| ())
+    }
+
+    /// The device these options describe, with `controller` (from [`Self::resolve`]).
+    fn device<'c>(
+        &self,
+        controller: &'c Bundled,
+        execution: Execution,
+        limits: DeviceLimits,
+    ) -> Device<'c, Bundled> {
+        Device {
+            controller,
+            execution,
+            limits,
+            first_role: self.first_role,
+        }
     }
 
     /// The controller, its execution and its limits, checked (a usage error names the flag).
@@ -162,12 +179,7 @@ pub fn walk(
     let spec = WalkSpec::new(&gait, model.as_ref(), steps)
         .stream(seed, study_stream(subject, sim))
         .settings(settings);
-    let d = Device {
-        controller: &controller,
-        execution,
-        limits,
-        first_role: device.first_role,
-    };
+    let d = device.device(&controller, execution, limits);
     let w = biped_prosthesis::walk(&spec, &d)
         .map_err(|e| LabError::Usage(format!("`--prosthesis-rate`: {e}")))?;
     let mut device_steps = w.device_steps.into_iter();
@@ -316,12 +328,7 @@ pub fn paired_study(
                     false,
                 )?),
             };
-            let d = Device {
-                controller: &controller,
-                execution,
-                limits,
-                first_role: device.first_role,
-            };
+            let d = device.device(&controller, execution, limits);
             let pairs: Vec<(bool, bool, Option<String>)> = (0..sims as u64)
                 .into_par_iter()
                 .map(|sim| {
@@ -360,9 +367,9 @@ pub fn paired_study(
                 version,
                 sims,
                 intact_completed,
-                intact_completed_95: wilson_interval(intact_completed, sims, 1.959_963_984_540_054),
+                intact_completed_95: wilson_interval(intact_completed, sims, Z_95),
                 device_completed,
-                device_completed_95: wilson_interval(device_completed, sims, 1.959_963_984_540_054),
+                device_completed_95: wilson_interval(device_completed, sims, Z_95),
                 both,
                 only_intact,
                 only_device,
@@ -373,7 +380,7 @@ pub fn paired_study(
         }
     }
     Ok(PairedStudy {
-        controller: controller_name(&controller),
+        controller: controller.name().to_string(),
         rate_hz: device.rate_hz,
         latency: device.latency,
         limits: device.limits.clone(),
@@ -428,11 +435,6 @@ pub fn report_section(p: &PairedStudy) -> String {
         );
     }
     s
-}
-
-fn controller_name(c: &Bundled) -> String {
-    use biped_prosthesis::DeviceController;
-    c.name().to_string()
 }
 
 #[cfg(test)]

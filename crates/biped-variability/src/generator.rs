@@ -68,6 +68,16 @@ impl Correction {
         }
     }
 
+    /// Where a set of corrections ends (the latest s_c of those drawn; `None`: none drawn):
+    /// the commanded motion has a kink there (each correction is C² at its s_c).
+    pub fn end_of(corrections: &[Correction]) -> Option<f64> {
+        corrections
+            .iter()
+            .filter(|c| **c != Correction::ZERO)
+            .map(|c| c.s_c)
+            .reduce(f64::max)
+    }
+
     /// (value, d/ds, d²/ds²) at s.
     pub fn eval(&self, s: f64) -> (f64, f64, f64) {
         self.eval_on(s, s)
@@ -219,14 +229,7 @@ impl CommandedMotion<5> for StepMotion {
     /// and s = 1 of the Bézier polynomial and the end of the mean motion's blend (h is C³
     /// there; docs/variability.md).
     fn breakpoints(&self) -> [f64; biped_control::hzd::motion::BREAKPOINTS] {
-        let s_c = self
-            .draw
-            .correction
-            .iter()
-            .filter(|c| **c != Correction::ZERO)
-            .fold(f64::INFINITY, |m, c| {
-                if m.is_finite() { m.max(c.s_c) } else { c.s_c }
-            });
+        let s_c = Correction::end_of(&self.draw.correction).unwrap_or(f64::INFINITY);
         [s_c, 0.0, 1.0, 1.0 + self.mean.blend]
     }
 

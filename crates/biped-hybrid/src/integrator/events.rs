@@ -40,6 +40,30 @@ fn sample_time<const D: usize>(step: &DenseStep<D>, j: usize, m: usize) -> f64 {
     step.t_start + step.h * (j as f64 / (m + 1) as f64)
 }
 
+/// The `j`-th of a step's `m` interior sample points on its dense output (`j = m + 1`: its
+/// end, whose values `g_end` are known): time, state and the events' values (the sampled ones
+/// only at an interior point).
+fn sample_point<const D: usize, M: Scheme<D>, E: EventSet<D> + ?Sized, Er>(
+    events: &mut E,
+    n: usize,
+    dense: &DenseStep<D>,
+    x_new: &SVector<f64, D>,
+    g_end: &[f64; MAX_EVENTS],
+    j: usize,
+    m: usize,
+    specs: &[EventSpec; MAX_EVENTS],
+    stats: &mut Stats,
+) -> Result<(f64, SVector<f64, D>, [f64; MAX_EVENTS]), IntegrationError<Er>> {
+    if j == m + 1 {
+        return Ok((dense.t_end, *x_new, *g_end));
+    }
+    let tb = sample_time(dense, j, m);
+    let xb = M::eval(dense, tb);
+    let mut gb = [0.0; MAX_EVENTS];
+    eval_events_with(events, n, tb, &xb, None, &mut gb, stats, Some(specs))?;
+    Ok((tb, xb, gb))
+}
+
 /// Arm the events whose value `g` is strictly positive at a sample point: sampled events at
 /// every sample, end-point-only events at the step's end only.
 fn arm_positive(
@@ -223,29 +247,16 @@ impl EventState {
         let m = o.event_samples;
         let mut ta = dense.t_start;
         let mut ga = self.g;
-        let mut gb = [0.0; MAX_EVENTS];
         // End-point-only events: bracket over the whole step first, so their crossings can be
         // merged in time order with the sampled ones below.
         let g_end = *g_end;
         let mut unsampled = [(0.0_f64, 0_usize); MAX_EVENTS];
         let mut nu = 0;
-        // The earliest terminal crossing located so far, with every event's value there.
-        let mut first_terminal: Option<(f64, [f64; MAX_EVENTS])> = None;
         for i in 0..n {
             if self.specs[i].sampled || !self.armed[i] {
                 continue;
             }
             if let Some(sigma) = crossing(self.specs[i].direction, ga[i], g_end[i]) {
-                // Not yet crossed where an earlier terminal event is: it crosses after that one
-                // and can never be reported, so it is not located (the lift-off and the
-                // trailing foot's slip ratio both change sign in a double support's last step;
-                // docs/benchmarks.md).
-                if let Some((_, g_first)) = &first_terminal
-                    && crossing(self.specs[i].direction, ga[i], g_first[i]).is_none()
-                {
-                    continue;
-                }
-                let mut at_root = g_end;
                 let tr = locate::<D, M, E, Er>(
                     events,
                     n,
@@ -254,30 +265,27 @@ impl EventState {
                     sigma,
                     (dense.t_start, ga[i]),
                     (dense.t_end, g_end[i]),
-                    &mut at_root,
+                    &mut { g_end },
                     dense,
                     o,
                     stats,
                 )?;
                 unsampled[nu] = (tr, i);
                 nu += 1;
-                if self.specs[i].terminal && first_terminal.is_none_or(|(t, _)| tr < t) {
-                    first_terminal = Some((tr, at_root));
-                }
             }
         }
         for j in 1..=m + 1 {
-            let (tb, xb) = if j == m + 1 {
-                (dense.t_end, *x_new)
-            } else {
-                let tb = sample_time(dense, j, m);
-                (tb, M::eval(dense, tb))
-            };
-            if j == m + 1 {
-                gb = g_end;
-            } else {
-                eval_events_with(events, n, tb, &xb, None, &mut gb, stats, Some(&self.specs))?;
-            }
+            let (tb, xb, gb) = sample_point::<D, M, E, Er>(
+                events,
+                n,
+                dense,
+                x_new,
+                &g_end,
+                j,
+                m,
+                &self.specs,
+                stats,
+            )?;
 
             // Crossings in [ta, tb], located and sorted by time (ties: lower index first).
             let mut found = [(0.0_f64, 0_usize); MAX_EVENTS];
@@ -374,16 +382,17 @@ impl EventState {
         let mut located = [(f64::INFINITY, 0_usize); MAX_EVENTS];
         let mut nl = 0;
         for j in 1..=m + 1 {
-            let (tb, xb) = if j == m + 1 {
-                (dense.t_end, *x_new)
-            } else {
-                let tb = sample_time(dense, j, m);
-                (tb, M::eval(dense, tb))
-            };
-            let mut gb = *g_end;
-            if j <= m {
-                eval_events_with(events, n, tb, &xb, None, &mut gb, stats, Some(&self.specs))?;
-            }
+            let (tb, _, gb) = sample_point::<D, M, E, Er>(
+                events,
+                n,
+                dense,
+                x_new,
+                g_end,
+                j,
+                m,
+                &self.specs,
+                stats,
+            )?;
             for i in 0..n {
                 if !armed[i] || !self.specs[i].sampled {
                     continue;

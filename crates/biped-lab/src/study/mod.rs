@@ -23,7 +23,7 @@ mod records;
 mod report;
 mod run;
 mod spec;
-pub(crate) mod tables;
+mod tables;
 
 pub use crate::shard::{Shard, ShardParseError};
 pub use crate::store::{FolderLock, LOCK_FILE, write_atomic, write_atomic_with};

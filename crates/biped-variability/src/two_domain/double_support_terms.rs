@@ -61,11 +61,7 @@ impl DoubleSupportTerms {
     /// The end σ_c of the corrections (where the drawn curve has a kink: each correction is
     /// C² there), if any correction is drawn.
     pub fn correction_end(&self) -> Option<f64> {
-        self.correction
-            .iter()
-            .filter(|c| **c != Correction::ZERO)
-            .map(|c| c.s_c)
-            .reduce(f64::max)
+        Correction::end_of(&self.correction)
     }
 }
 
