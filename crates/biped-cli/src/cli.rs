@@ -135,7 +135,8 @@ pub(crate) struct Draws {
 /// A powered prosthesis on one leg (docs/prosthesis.md).
 #[derive(Args)]
 pub(crate) struct ProsthesisFlags {
-    /// A device controller on one leg: a bundled one (oracle, zero, passive, osl-fsm;
+    /// A device controller on one leg: a bundled one (oracle, zero, passive, osl-fsm,
+    /// osl-fsm-tuned, thigh-phase;
     /// `fixtures/prosthesis/`) or a controller file (docs/prosthesis.md).
     #[arg(long, value_name = "NAME|FILE")]
     pub(crate) prosthesis: Option<String>,

@@ -6,6 +6,7 @@ use crate::error::LoadError;
 use crate::fsm::{FsmState, OslFsm};
 use crate::impedance::Impedance;
 use crate::observation::{Observation, Torque};
+use crate::phase::{PhaseState, ThighPhase};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -20,6 +21,8 @@ pub enum Bundled {
     Passive(PassiveController),
     /// [`OslFsm`].
     OslFsm(Box<OslFsm>),
+    /// [`ThighPhase`].
+    ThighPhase(Box<ThighPhase>),
 }
 
 /// A bundled controller's state: none, or the state machine's.
@@ -29,10 +32,19 @@ pub enum BundledState {
     Stateless,
     /// [`OslFsm`]'s.
     Fsm(FsmState),
+    /// [`ThighPhase`]'s.
+    Phase(PhaseState),
 }
 
 /// The names `--prosthesis` takes besides a file.
-pub const BUNDLED_NAMES: [&str; 4] = ["oracle", "zero", "passive", "osl-fsm"];
+pub const BUNDLED_NAMES: [&str; 6] = [
+    "oracle",
+    "zero",
+    "passive",
+    "osl-fsm",
+    "osl-fsm-tuned",
+    "thigh-phase",
+];
 
 /// A controller file: its kind, then the kind's parameters.
 #[derive(Deserialize)]
@@ -46,10 +58,14 @@ enum ControllerFile {
     Passive { knee: Impedance, ankle: Impedance },
     #[serde(rename = "osl-fsm")]
     OslFsm(Box<OslFsm>),
+    #[serde(rename = "thigh-phase")]
+    ThighPhase(Box<ThighPhase>),
 }
 
 const PASSIVE_TOML: &str = include_str!("../data/prosthesis/passive.toml");
 const OSL_FSM_TOML: &str = include_str!("../data/prosthesis/osl-fsm.toml");
+const OSL_FSM_TUNED_TOML: &str = include_str!("../data/prosthesis/osl-fsm-tuned.toml");
+const THIGH_PHASE_TOML: &str = include_str!("../data/prosthesis/thigh-phase.toml");
 
 impl Bundled {
     /// The bundled controller `name`, or the controller file at `name`.
@@ -59,6 +75,12 @@ impl Bundled {
             "zero" => return Ok(Bundled::Zero(ZeroController)),
             "passive" => return Self::parse(PASSIVE_TOML, "fixtures/prosthesis/passive.toml"),
             "osl-fsm" => return Self::parse(OSL_FSM_TOML, "fixtures/prosthesis/osl-fsm.toml"),
+            "osl-fsm-tuned" => {
+                return Self::parse(OSL_FSM_TUNED_TOML, "fixtures/prosthesis/osl-fsm-tuned.toml");
+            }
+            "thigh-phase" => {
+                return Self::parse(THIGH_PHASE_TOML, "fixtures/prosthesis/thigh-phase.toml");
+            }
             _ => {}
         }
         let text = std::fs::read_to_string(Path::new(name))
@@ -84,6 +106,10 @@ impl Bundled {
                 f.check()?;
                 Bundled::OslFsm(f)
             }
+            ControllerFile::ThighPhase(c) => {
+                c.check()?;
+                Bundled::ThighPhase(c)
+            }
         })
     }
 }
@@ -96,17 +122,21 @@ impl DeviceController for Bundled {
             Bundled::Zero(c) => c.name(),
             Bundled::Passive(c) => c.name(),
             Bundled::OslFsm(c) => c.name(),
+            Bundled::ThighPhase(c) => c.name(),
         }
     }
     fn start(&self, first: &Observation) -> BundledState {
         match self {
             Bundled::OslFsm(c) => BundledState::Fsm(c.start(first)),
+            Bundled::ThighPhase(c) => BundledState::Phase(c.start(first)),
             _ => BundledState::Stateless,
         }
     }
     fn update(&self, state: &mut BundledState, obs: &Observation) {
-        if let (Bundled::OslFsm(c), BundledState::Fsm(s)) = (self, state) {
-            c.update(s, obs);
+        match (self, state) {
+            (Bundled::OslFsm(c), BundledState::Fsm(s)) => c.update(s, obs),
+            (Bundled::ThighPhase(c), BundledState::Phase(s)) => c.update(s, obs),
+            _ => {}
         }
     }
     fn torque(&self, state: &BundledState, obs: &Observation) -> Torque {
@@ -115,8 +145,9 @@ impl DeviceController for Bundled {
             (Bundled::Zero(c), _) => c.torque(&(), obs),
             (Bundled::Passive(c), _) => c.torque(&(), obs),
             (Bundled::OslFsm(c), BundledState::Fsm(s)) => c.torque(s, obs),
-            // A state machine without its state: not a torque (the loop reports it).
-            (Bundled::OslFsm(_), BundledState::Stateless) => Torque {
+            (Bundled::ThighPhase(c), BundledState::Phase(s)) => c.torque(s, obs),
+            // A controller without its own state: not a torque (the loop reports it).
+            (Bundled::OslFsm(_) | Bundled::ThighPhase(_), _) => Torque {
                 knee: f64::NAN,
                 ankle: f64::NAN,
             },
@@ -129,7 +160,7 @@ impl DeviceController for Bundled {
         }
     }
     fn is_stateless(&self) -> bool {
-        !matches!(self, Bundled::OslFsm(_))
+        !matches!(self, Bundled::OslFsm(_) | Bundled::ThighPhase(_))
     }
     fn needs_oracle(&self) -> bool {
         matches!(self, Bundled::Oracle(_))
@@ -172,7 +203,7 @@ mod tests {
         let e = Bundled::load("/nonexistent/x.toml")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("oracle, zero, passive"), "{e}");
+        assert!(e.contains("oracle, zero, passive, osl-fsm"), "{e}");
     }
 
     #[test]

@@ -346,6 +346,7 @@ impl<'m, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, H, K> {
             load,
             grf: grf.map(|f| [f.x, f.y]),
             body_weight: self.model.total_mass() * self.model.gravity_field().norm(),
+            body_mass: self.model.total_mass(),
             oracle,
         })
     }

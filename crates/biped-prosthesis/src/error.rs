@@ -5,7 +5,7 @@
 pub enum LoadError {
     /// Neither a bundled name nor a readable file.
     #[error(
-        "`{0}` is neither a bundled prosthesis controller (oracle, zero, passive) nor a readable file: {1}"
+        "`{0}` is neither a bundled prosthesis controller (oracle, zero, passive, osl-fsm, osl-fsm-tuned, thigh-phase) nor a readable file: {1}"
     )]
     Unknown(String, String),
     /// The file is not a controller file (unknown or missing key, wrong type).

@@ -65,9 +65,12 @@ pub struct Transitions {
 }
 
 /// The four-state impedance machine.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct OslFsm {
+    /// Its name in records (`osl-fsm` unless the file names a variant, e.g. `osl-fsm-tuned`).
+    #[serde(default = "published_name")]
+    pub name: String,
     /// Least time in a state before it may be left \[s\].
     pub min_time_in_state_s: f64,
     /// Early stance.
@@ -80,6 +83,10 @@ pub struct OslFsm {
     pub late_swing: StateImpedance,
     /// The thresholds.
     pub transitions: Transitions,
+}
+
+fn published_name() -> String {
+    "osl-fsm".to_string()
 }
 
 /// The machine's state: its mode and when it was entered.
@@ -162,6 +169,16 @@ impl OslFsm {
         Ok(())
     }
 
+    /// The impedances of `mode`, to set (the fit).
+    pub fn impedance_mut(&mut self, mode: FsmMode) -> &mut StateImpedance {
+        match mode {
+            FsmMode::EarlyStance => &mut self.early_stance,
+            FsmMode::LateStance => &mut self.late_stance,
+            FsmMode::EarlySwing => &mut self.early_swing,
+            FsmMode::LateSwing => &mut self.late_swing,
+        }
+    }
+
     fn impedance(&self, mode: FsmMode) -> &StateImpedance {
         match mode {
             FsmMode::EarlyStance => &self.early_stance,
@@ -193,7 +210,7 @@ impl OslFsm {
 impl DeviceController for OslFsm {
     type State = FsmState;
     fn name(&self) -> &str {
-        "osl-fsm"
+        &self.name
     }
     /// Early stance on a leg that starts in stance, early swing on one that starts in swing.
     fn start(&self, first: &Observation) -> FsmState {
@@ -261,6 +278,7 @@ mod tests {
             load: Some(load_bw * bw),
             grf: Some([0.0, load_bw * bw]),
             body_weight: bw,
+            body_mass: bw / 9.81,
             oracle: None,
         }
     }

@@ -27,10 +27,12 @@ mod closed_loop;
 mod controller;
 mod controllers;
 mod error;
+mod fit;
 mod fsm;
 mod impedance;
 mod limits;
 mod observation;
+mod phase;
 mod walk;
 
 pub use bundled::{BUNDLED_NAMES, Bundled, BundledState};
@@ -41,6 +43,7 @@ pub use closed_loop::{
 pub use controller::DeviceController;
 pub use controllers::{OracleController, PassiveController, ZeroController};
 pub use error::LoadError;
+pub use fit::{TraceSample, fit_fsm, fit_thigh_phase, intact_trace};
 pub use fsm::{FsmMode, FsmState, OslFsm, StateImpedance, Transitions};
 pub use impedance::Impedance;
 pub use limits::{DeviceLimits, OSL_CONTINUOUS_TORQUE, OSL_PEAK_TORQUE, OSL_SPEED};
@@ -48,4 +51,5 @@ pub use observation::{
     Joint, LegRole, Observation, Oracle, Torque, device_joints, device_torque, flipped,
     generalised_force, leg_joints, shank_load,
 };
+pub use phase::{Cosine, Fourier, part_of_stride, MAX_HARMONICS, PhaseEstimator, PhaseJoint, PhaseState, ThighPhase};
 pub use walk::{Device, DeviceWalk, SAMPLED_METHOD, walk};

@@ -57,6 +57,8 @@ pub struct Observation {
     /// The user's body weight \[N\] (a setting of the device, as on hardware: load thresholds
     /// are given in body weights).
     pub body_weight: f64,
+    /// The user's body mass \[kg\] (a setting, as the weight: torques given per kilogram).
+    pub body_mass: f64,
     /// The full state, only for a controller that asks for it ([`crate::DeviceController::needs_oracle`]).
     pub oracle: Option<Oracle>,
 }
