@@ -148,7 +148,10 @@ pub fn fit_thigh_phase(
     let mut phases = Vec::with_capacity(trace.len());
     for s in trace {
         c.update(&mut state, &s.obs);
-        phases.push((state.p, part_of_stride(s.obs.role, state.p, state.stance_fraction).1));
+        phases.push((
+            state.p,
+            part_of_stride(s.obs.role, state.p, state.stance_fraction).1,
+        ));
     }
     let first_stride_end = strikes.first().copied().unwrap_or(0.0);
     let used = |role: Option<LegRole>| -> Vec<usize> {
@@ -206,7 +209,11 @@ pub fn fit_thigh_phase(
 /// state the least-squares fit of τ = −K (θ − θ_eq) − B ω to the intact torques over the
 /// trace's samples in that state (the states as the machine itself visits them on the trace).
 /// K and B are kept non-negative (a negative one is refitted at zero), θ_eq within its range.
-pub fn fit_fsm(trace: &[TraceSample], transitions: Transitions, min_time_in_state_s: f64) -> OslFsm {
+pub fn fit_fsm(
+    trace: &[TraceSample],
+    transitions: Transitions,
+    min_time_in_state_s: f64,
+) -> OslFsm {
     let free = Impedance {
         stiffness_nm_per_rad: 0.0,
         damping_nm_s_per_rad: 0.0,

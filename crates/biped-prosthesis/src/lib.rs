@@ -51,5 +51,8 @@ pub use observation::{
     Joint, LegRole, Observation, Oracle, Torque, device_joints, device_torque, flipped,
     generalised_force, leg_joints, shank_load,
 };
-pub use phase::{Cosine, Fourier, part_of_stride, MAX_HARMONICS, PhaseEstimator, PhaseJoint, PhaseState, ThighPhase};
+pub use phase::{
+    Cosine, Fourier, MAX_HARMONICS, PhaseEstimator, PhaseJoint, PhaseState, ThighPhase,
+    part_of_stride,
+};
 pub use walk::{Device, DeviceWalk, SAMPLED_METHOD, walk};

@@ -344,7 +344,12 @@ impl ThighPhase {
                 100.0,
             ),
             ("phase.turns_per_stride", p.turns_per_stride, 0.5, 2.0),
-            ("phase.thigh_at_toe_off_deg", p.thigh_at_toe_off_deg, -60.0, 60.0),
+            (
+                "phase.thigh_at_toe_off_deg",
+                p.thigh_at_toe_off_deg,
+                -60.0,
+                60.0,
+            ),
             ("phase.stance_fraction", p.stance_fraction, 0.2, 0.9),
             ("phase.circle_at_toe_off", p.circle_at_toe_off, 0.2, 0.9),
         ] {
@@ -455,11 +460,12 @@ impl ThighPhase {
             // where that is further on (the thigh angle as phase variable).
             LegRole::Stance => {
                 let span = s.thigh_at_strike - s.thigh_at_toe_off;
-                let thigh_phase = if s.thigh_at_strike.is_finite() && span.abs() > 1.0f64.to_radians() {
-                    f * ((s.thigh_at_strike - thigh) / span).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
+                let thigh_phase =
+                    if s.thigh_at_strike.is_finite() && span.abs() > 1.0f64.to_radians() {
+                        f * ((s.thigh_at_strike - thigh) / span).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
                 (circle * f / s.circle_stance).min(f).max(thigh_phase)
             }
             // Swing: the circle's phase from where it was at toe-off, rescaled to end at 1.
@@ -599,18 +605,33 @@ mod tests {
                     continue;
                 }
                 if strike {
-                    assert!(last_p > 0.97, "period {period}: {last_p} before the heel strike");
+                    assert!(
+                        last_p > 0.97,
+                        "period {period}: {last_p} before the heel strike"
+                    );
                     assert!(s.p < 0.01, "period {period}: {} at the heel strike", s.p);
                 } else {
                     assert!(s.p >= last_p, "monotone");
                 }
                 if (within - 0.6).abs() < 0.5 * dt / period {
-                    assert!((s.p - 0.6).abs() < 0.02, "period {period}: {} at toe-off", s.p);
+                    assert!(
+                        (s.p - 0.6).abs() < 0.02,
+                        "period {period}: {} at toe-off",
+                        s.p
+                    );
                 }
                 last_p = s.p;
             }
-            assert!((s.stride_time - period).abs() < 2.0 * dt, "{}", s.stride_time);
-            assert!((s.stance_fraction - 0.6).abs() < 0.01, "{}", s.stance_fraction);
+            assert!(
+                (s.stride_time - period).abs() < 2.0 * dt,
+                "{}",
+                s.stride_time
+            );
+            assert!(
+                (s.stance_fraction - 0.6).abs() < 0.01,
+                "{}",
+                s.stance_fraction
+            );
         }
     }
 

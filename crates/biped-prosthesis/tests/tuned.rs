@@ -51,7 +51,10 @@ fn the_fitted_thigh_phase_reproduces_the_intact_torques_on_the_orbit() {
     }
     let rms = [(sq[0] / n).sqrt(), (sq[1] / n).sqrt()];
     eprintln!("RMS torque error on the orbit: {rms:?} N·m");
-    assert!(peak_knee > 100.0, "the intact knee torque peaks above 100 N·m");
+    assert!(
+        peak_knee > 100.0,
+        "the intact knee torque peaks above 100 N·m"
+    );
     assert!(rms[0] < 4.0 && rms[1] < 4.0, "RMS error {rms:?} N·m");
 }
 
