@@ -162,6 +162,15 @@ impl DeviceController for Bundled {
     fn is_stateless(&self) -> bool {
         !matches!(self, Bundled::OslFsm(_) | Bundled::ThighPhase(_))
     }
+    fn needs_load(&self) -> bool {
+        match self {
+            Bundled::Oracle(c) => c.needs_load(),
+            Bundled::Zero(c) => c.needs_load(),
+            Bundled::Passive(c) => c.needs_load(),
+            Bundled::OslFsm(c) => c.needs_load(),
+            Bundled::ThighPhase(c) => c.needs_load(),
+        }
+    }
     fn needs_oracle(&self) -> bool {
         matches!(self, Bundled::Oracle(_))
     }

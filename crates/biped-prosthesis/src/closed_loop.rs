@@ -420,8 +420,13 @@ impl<'m, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, H, K> {
             return;
         };
         let dt = 1.0 / rate_hz;
-        // The load cell reads the motion under the torque held until now.
-        let qdd = self.acceleration_with(t, q, dq, &self.held).ok();
+        // The load cell reads the motion under the torque held until now (one more evaluation
+        // of the dynamics, for a controller that reads it).
+        let qdd = if self.device.needs_load() {
+            self.acceleration_with(t, q, dq, &self.held).ok()
+        } else {
+            None
+        };
         let obs = match self.observe(t, q, dq, qdd.as_ref()) {
             Ok(o) => o,
             Err(_) => {

@@ -38,6 +38,13 @@ pub trait DeviceController {
     /// such a controller may run in continuous mode.
     fn is_stateless(&self) -> bool;
 
+    /// Whether the controller reads [`Observation::load`] and [`Observation::grf`] (sampled
+    /// mode): they cost one more evaluation of the dynamics at every sample, so a controller
+    /// that does not read them says so and sees `None`. Default: it reads them.
+    fn needs_load(&self) -> bool {
+        true
+    }
+
     /// Whether the controller reads [`Observation::oracle`] (the full state and the intact
     /// torques, computed only for it).
     fn needs_oracle(&self) -> bool {

@@ -31,6 +31,9 @@ impl DeviceController for OracleController {
     fn is_stateless(&self) -> bool {
         true
     }
+    fn needs_load(&self) -> bool {
+        false
+    }
     fn needs_oracle(&self) -> bool {
         true
     }
@@ -51,6 +54,9 @@ impl DeviceController for ZeroController {
     }
     fn is_stateless(&self) -> bool {
         true
+    }
+    fn needs_load(&self) -> bool {
+        false
     }
 }
 
@@ -78,5 +84,8 @@ impl DeviceController for PassiveController {
     }
     fn is_stateless(&self) -> bool {
         true
+    }
+    fn needs_load(&self) -> bool {
+        false
     }
 }

@@ -49,7 +49,8 @@ pub struct Observation {
     /// The prosthetic thigh's angle from the vertical: flexion (knee ahead of the hip) + \[rad\].
     pub thigh: Joint,
     /// The compressive force along the prosthetic shank (ankle to knee) \[N\]; `None` where
-    /// it is not measured (continuous mode, whose torque must not depend on q̈).
+    /// it is not measured (continuous mode, whose torque must not depend on q̈, and a
+    /// controller that does not read it, [`crate::DeviceController::needs_load`]).
     pub load: Option<f64>,
     /// The ground's force on the prosthetic foot, (forward, up) \[N\] (zero in the air); `None`
     /// as for `load`.

@@ -521,6 +521,10 @@ impl DeviceController for ThighPhase {
     fn is_stateless(&self) -> bool {
         false
     }
+    /// The heel strike is read from the role (a load cell's event), not from the load.
+    fn needs_load(&self) -> bool {
+        false
+    }
 }
 
 #[cfg(test)]

@@ -214,3 +214,66 @@ fn a_flexion_torque_flexes_and_a_dorsiflexion_torque_dorsiflexes() {
         assert!(a1 > a0, "{role:?}: ankle {a1} against {a0}");
     }
 }
+
+/// The oracle, reading the load or not as `load` says.
+#[derive(Clone)]
+struct LoadReader<'a> {
+    seen: &'a RefCell<Vec<Observation>>,
+    load: bool,
+}
+
+impl DeviceController for LoadReader<'_> {
+    type State = ();
+    fn name(&self) -> &str {
+        "load-reader"
+    }
+    fn start(&self, _first: &Observation) {}
+    fn update(&self, _state: &mut (), obs: &Observation) {
+        self.seen.borrow_mut().push(*obs);
+    }
+    fn torque(&self, _state: &(), obs: &Observation) -> Torque {
+        obs.oracle.map(|o| o.intact_torque).unwrap_or_default()
+    }
+    fn is_stateless(&self) -> bool {
+        false
+    }
+    fn needs_load(&self) -> bool {
+        self.load
+    }
+    fn needs_oracle(&self) -> bool {
+        true
+    }
+}
+
+/// A controller that does not read the load sees none (and saves its evaluation of the
+/// dynamics at every sample); one that does sees the stance leg loaded and the swing leg not;
+/// the walk is the same either way, bit for bit (the load is read, never applied).
+#[test]
+fn the_load_is_measured_only_for_a_controller_that_reads_it_and_changes_nothing() {
+    let gait = Gait::bundled(Subject::Average).unwrap();
+    let spec = WalkSpec::new(&gait, None, 6);
+    let mut walks = Vec::new();
+    for load in [true, false] {
+        let seen = RefCell::new(Vec::new());
+        let c = LoadReader { seen: &seen, load };
+        let w = walk(&spec, &Device::new(&c)).unwrap();
+        for o in seen.borrow().iter() {
+            match (load, o.role, o.load) {
+                (false, _, None) => {}
+                (true, LegRole::Stance, Some(f)) => assert!(f > 0.1 * o.body_weight, "{f}"),
+                (true, LegRole::Swing, Some(f)) => assert_eq!(f, 0.0),
+                other => panic!("{other:?}"),
+            }
+        }
+        walks.push(
+            w.walk
+                .record
+                .steps
+                .iter()
+                .map(|s| s.duration.to_bits())
+                .collect::<Vec<_>>(),
+        );
+    }
+    assert_eq!(walks[0].len(), 6);
+    assert_eq!(walks[0], walks[1]);
+}
