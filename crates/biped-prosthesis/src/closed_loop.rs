@@ -324,6 +324,15 @@ impl<'m, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, H, K> {
             LegRole::Swing => Vector2::zeros(),
         });
         let load = grf.map(|f| shank_load(thigh.angle - knee.angle, &f));
+        // The stance foot rolls: its contact point, under the centre of its arc, is the centre
+        // of pressure.
+        let cop = match self.role {
+            LegRole::Stance => {
+                let points = self.model.skeleton(q);
+                Some(points[0].x - points[1].x)
+            }
+            LegRole::Swing => None,
+        };
         let oracle = if self.device.needs_oracle() {
             let u = self.human.intact_torques(t, q, dq)?;
             let (k, a) = device_joints(self.role);
@@ -345,6 +354,7 @@ impl<'m, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, H, K> {
             thigh,
             load,
             grf: grf.map(|f| [f.x, f.y]),
+            cop,
             body_weight: self.model.total_mass() * self.model.gravity_field().norm(),
             body_mass: self.model.total_mass(),
             oracle,

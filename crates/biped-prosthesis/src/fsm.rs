@@ -277,6 +277,7 @@ mod tests {
             thigh: Joint::default(),
             load: Some(load_bw * bw),
             grf: Some([0.0, load_bw * bw]),
+            cop: Some(0.0),
             body_weight: bw,
             body_mass: bw / 9.81,
             oracle: None,

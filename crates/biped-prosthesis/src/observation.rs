@@ -55,6 +55,11 @@ pub struct Observation {
     /// The ground's force on the prosthetic foot, (forward, up) \[N\] (zero in the air); `None`
     /// as for `load`.
     pub grf: Option<[f64; 2]>,
+    /// The prosthetic foot's centre of pressure, forward of its ankle along the ground \[m\]:
+    /// the rolling foot's contact point, where the whole ground force acts, so the ground
+    /// force's lever arm about the ankle. `None` in the air. (This model's foot arc is centred
+    /// almost at the ankle: the value stays within about a centimetre of it.)
+    pub cop: Option<f64>,
     /// The user's body weight \[N\] (a setting of the device, as on hardware: load thresholds
     /// are given in body weights).
     pub body_weight: f64,

@@ -591,6 +591,7 @@ mod tests {
                 },
                 load: None,
                 grf: None,
+                cop: None,
                 body_weight: 700.0,
                 body_mass: 70.0,
                 oracle: None,

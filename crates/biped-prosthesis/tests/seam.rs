@@ -247,7 +247,8 @@ impl DeviceController for LoadReader<'_> {
 
 /// A controller that does not read the load sees none (and saves its evaluation of the
 /// dynamics at every sample); one that does sees the stance leg loaded and the swing leg not;
-/// the walk is the same either way, bit for bit (the load is read, never applied).
+/// the walk is the same either way, bit for bit (the load is read, never applied). The centre
+/// of pressure is seen in stance only, the ankle moving over it.
 #[test]
 fn the_load_is_measured_only_for_a_controller_that_reads_it_and_changes_nothing() {
     let gait = Gait::bundled(Subject::Average).unwrap();
@@ -265,6 +266,27 @@ fn the_load_is_measured_only_for_a_controller_that_reads_it_and_changes_nothing(
                 other => panic!("{other:?}"),
             }
         }
+        // The centre of pressure: under the stance foot only, the ankle passing over it.
+        let seen = seen.borrow();
+        for step in 0..6 {
+            let cop: Vec<Option<f64>> = seen
+                .iter()
+                .filter(|o| o.step == step)
+                .map(|o| o.cop)
+                .collect();
+            let role = seen.iter().find(|o| o.step == step).map(|o| o.role);
+            match role {
+                Some(LegRole::Stance) => {
+                    let c: Vec<f64> = cop.iter().map(|c| c.expect("in stance")).collect();
+                    // The round foot's arc is centred almost at the ankle: the point under
+                    // it stays within a centimetre of the ankle (docs/foot.md's wheel).
+                    assert!(c.iter().all(|v| v.abs() < 0.02), "{c:?}");
+                    assert!(c[0] > c[c.len() - 1], "the ankle passes over the contact");
+                }
+                _ => assert!(cop.iter().all(Option::is_none)),
+            }
+        }
+        drop(seen);
         walks.push(
             w.walk
                 .record
