@@ -401,6 +401,8 @@ pub(crate) struct Animate {
     pub(crate) draws: Draws,
     #[command(flatten)]
     pub(crate) walk: WalkFlags,
+    #[command(flatten)]
+    pub(crate) prosthesis: ProsthesisFlags,
     /// Output SVG file.
     #[arg(long, default_value = "walk.svg")]
     pub(crate) out: PathBuf,

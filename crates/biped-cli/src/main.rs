@@ -164,6 +164,7 @@ fn animate(a: Animate) -> Result<(), LabError> {
         sim: a.draws.sim,
         contact_checks: a.walk.contact_checks()?,
         preset: a.walk.preset,
+        prosthesis: a.prosthesis.options()?,
     })?;
     biped_lab::study::write_atomic(&a.out, &svg)?;
     eprintln!("wrote {}", a.out.display());

@@ -3,12 +3,16 @@
 //! Segments: stance foot (centre of curvature → ankle), shanks, thighs, swing foot, with the
 //! feet's arcs drawn as circles of the foot radius around their centres, the ground with
 //! metre ticks, and a camera that follows the hip. Written with `biped-plot`'s SVG layer.
+//! The stance leg is blue and the swing leg red; with a prosthesis on one leg the legs keep
+//! their colours through the steps instead, the prosthetic leg orange and the intact leg grey.
 
 use crate::LabError;
+use crate::prosthesis::DeviceOptions;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::StepTrajectory;
 use biped_model::{Human6, Model, Subject};
 use biped_plot::svg::{self, Document, Element};
+use biped_prosthesis::LegRole;
 use biped_variability::walk::{WalkSettings, WalkSpec, walk};
 use biped_variability::{Preset, Version};
 use nalgebra::{SVector, Vector2};
@@ -21,7 +25,7 @@ const SCALE: f64 = 220.0;
 /// What to animate: a walk of `subject` in `preset` (its gait, its model of `version` and its
 /// walk settings), the draws of simulation `sim` with `seed` (as `biped walk`: a study's walk
 /// with this subject, version and simulation replays with the study's seed).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct AnimationSpec {
     /// Subject.
     pub subject: Subject,
@@ -38,10 +42,28 @@ pub struct AnimationSpec {
     pub contact_checks: bool,
     /// The preset.
     pub preset: Preset,
+    /// A device on one leg, drawn in its own colour.
+    pub prosthesis: Option<DeviceOptions>,
+}
+
+/// The prosthetic leg's colour, and the intact leg's beside it.
+const PROSTHETIC: &str = "#ff7f0e";
+const INTACT: &str = "#7f7f7f";
+/// The stance and swing legs' colours without a device.
+const STANCE: &str = "#1f77b4";
+const SWING: &str = "#d62728";
+
+/// A recorded walk: its gait, each completed step's trajectory and advance, and, with a device,
+/// the prosthetic leg's role in each step.
+struct Recorded {
+    gait: Gait,
+    trajectories: Vec<StepTrajectory>,
+    advances: Vec<f64>,
+    roles: Option<Vec<LegRole>>,
 }
 
 /// Record a walk's steps.
-fn record(a: &AnimationSpec) -> Result<(Gait, Vec<StepTrajectory>, Vec<f64>), LabError> {
+fn record(a: &AnimationSpec) -> Result<Recorded, LabError> {
     let f = a.preset.gait(a.subject)?;
     let settings = WalkSettings {
         contact_checks: a.contact_checks,
@@ -59,14 +81,33 @@ fn record(a: &AnimationSpec) -> Result<(Gait, Vec<StepTrajectory>, Vec<f64>), La
             )
             .settings(settings),
     };
-    let w = walk(&request.recorded());
+    let (w, roles) = match &a.prosthesis {
+        None => (walk(&request.recorded()), None),
+        Some(device) => {
+            let d = device.walk(&request.recorded())?;
+            let roles = d
+                .device_steps
+                .iter()
+                .map(|s| match s.prosthesis_role {
+                    "stance" => LegRole::Stance,
+                    _ => LegRole::Swing,
+                })
+                .collect();
+            (d.walk, Some(roles))
+        }
+    };
     let advances = w
         .record
         .steps
         .iter()
         .map(|s| s.speed * s.duration)
         .collect();
-    Ok((f, w.trajectories, advances))
+    Ok(Recorded {
+        gait: f,
+        trajectories: w.trajectories,
+        advances,
+        roles,
+    })
 }
 
 /// The points of the stick figure at configuration q, shifted by `x0` along the ground.
@@ -84,7 +125,12 @@ pub fn animate(spec: &AnimationSpec) -> Result<String, LabError> {
         sim,
         ..
     } = *spec;
-    let (f, traj, advances) = record(spec)?;
+    let Recorded {
+        gait: f,
+        trajectories: traj,
+        advances,
+        roles,
+    } = record(spec)?;
     if traj.is_empty() {
         return Err(LabError::Failed(
             "the walk fell in its first step: nothing to animate".into(),
@@ -93,14 +139,22 @@ pub fn animate(spec: &AnimationSpec) -> Result<String, LabError> {
     let model = f.model();
     // Frames: every 1/FPS s through each completed step, with the contact origin advanced.
     let mut frames: Vec<[Vector2<f64>; 7]> = Vec::new();
+    // Per frame, the stance leg's and the swing leg's colours.
+    let mut colours: Vec<(&str, &str)> = Vec::new();
     let mut x0 = 0.0;
-    for (tr, adv) in traj.iter().zip(&advances) {
+    for (k, (tr, adv)) in traj.iter().zip(&advances).enumerate() {
+        let step_colours = match roles.as_ref().and_then(|r| r.get(k)) {
+            None => (STANCE, SWING),
+            Some(LegRole::Stance) => (PROSTHETIC, INTACT),
+            Some(LegRole::Swing) => (INTACT, PROSTHETIC),
+        };
         let duration = *tr.t.last().expect("non-empty step");
         // The model frame's contact origin: the stance centre's x at the start of the step.
         let start = model.stance_base(&tr.q[0]).x;
         let mut t = 0.0;
         while t < duration {
             frames.push(figure(model, &tr.at(t), x0 - start));
+            colours.push(step_colours);
             t += 1.0 / FPS;
         }
         x0 += adv;
@@ -138,6 +192,9 @@ pub fn animate(spec: &AnimationSpec) -> Result<String, LabError> {
         String::new()
     } else {
         format!(", simulation {sim}")
+    } + &match &spec.prosthesis {
+        None => String::new(),
+        Some(d) => format!(", prosthesis `{}` (orange)", d.controller),
     };
     doc.push(svg::text(
         12.0,
@@ -184,30 +241,43 @@ pub fn animate(spec: &AnimationSpec) -> Result<String, LabError> {
     }
     // The feet's arcs: circles of the foot radius around their centres.
     let r = model.params().radius * SCALE;
-    for (c, colour) in [(0usize, "#1f77b4"), (6, "#d62728")] {
+    // A leg's colour through the frames: discrete values of its stroke (the stance leg's or
+    // the swing leg's colour at each frame).
+    let stroke = |stance: bool| -> String {
+        colours
+            .iter()
+            .map(|(st, sw)| if stance { *st } else { *sw })
+            .collect::<Vec<_>>()
+            .join(";")
+    };
+    let (c0, c6) = colours[0];
+    for (c, colour, stance) in [(0usize, c0, true), (6, c6, false)] {
         world.push(
             svg::circle(sx(f0[c].x), sy(f0[c].y), r)
                 .attr("fill", "none")
                 .attr("stroke", colour)
+                .child(animate("stroke", stroke(stance)))
                 .attr("stroke-opacity", 0.35)
                 .attr("stroke-dasharray", "4 4")
                 .child(animate("cx", series(&|fr| sx(fr[c].x))))
                 .child(animate("cy", series(&|fr| sy(fr[c].y)))),
         );
     }
-    // Segments: (from, to, colour): stance leg blue, swing leg red.
+    // Segments: (from, to, in the stance leg).
     let segments = [
-        (0, 1, "#1f77b4"),
-        (1, 2, "#1f77b4"),
-        (2, 3, "#1f77b4"),
-        (3, 4, "#d62728"),
-        (4, 5, "#d62728"),
-        (5, 6, "#d62728"),
+        (0, 1, true),
+        (1, 2, true),
+        (2, 3, true),
+        (3, 4, false),
+        (4, 5, false),
+        (5, 6, false),
     ];
-    for (a, b, colour) in segments {
+    for (a, b, stance) in segments {
+        let colour = if stance { c0 } else { c6 };
         world.push(
             svg::line(sx(f0[a].x), sy(f0[a].y), sx(f0[b].x), sy(f0[b].y))
                 .attr("stroke", colour)
+                .child(animate("stroke", stroke(stance)))
                 .attr("stroke-width", 5)
                 .attr("stroke-linecap", "round")
                 .child(animate("x1", series(&|fr| sx(fr[a].x))))

@@ -37,6 +37,14 @@ impl DeviceOptions {
         self.resolve().map(|_| ())
     }
 
+    /// Walk `spec` with the device these options describe.
+    pub fn walk(&self, spec: &WalkSpec<'_>) -> Result<biped_prosthesis::DeviceWalk, LabError> {
+        let (controller, execution, limits) = self.resolve()?;
+        let d = self.device(&controller, execution, limits);
+        biped_prosthesis::walk(spec, &d)
+            .map_err(|e| LabError::Usage(format!("`--prosthesis-rate`: {e}")))
+    }
+
     /// The device these options describe, with `controller` (from [`Self::resolve`]).
     fn device<'c>(
         &self,

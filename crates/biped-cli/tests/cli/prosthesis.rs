@@ -215,3 +215,49 @@ fn bad_prosthesis_input_is_refused_naming_the_flag() {
     assert!(!study.exists(), "no folder before the device is checked");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `biped animate --prosthesis` draws the prosthetic leg in its own colour through the steps:
+/// the stance leg's stroke is the prosthesis's in the steps it stands on it and the intact
+/// leg's in the others; without a device the legs are drawn by role and no leg is orange.
+#[test]
+fn animate_draws_the_prosthetic_leg_in_its_own_colour() {
+    let dir = temp_dir("animate-prosthesis");
+    let with = dir.join("with.svg");
+    let without = dir.join("without.svg");
+    let w = with.to_str().unwrap();
+    ok(&biped(&[
+        "animate",
+        "--steps",
+        "3",
+        "--prosthesis",
+        "oracle",
+        "--out",
+        w,
+    ]));
+    ok(&biped(&[
+        "animate",
+        "--steps",
+        "3",
+        "--out",
+        without.to_str().unwrap(),
+    ]));
+    let svg = std::fs::read_to_string(&with).unwrap();
+    assert!(svg.contains("prosthesis `oracle` (orange)"));
+    // The stance leg's colours through the frames: orange in the first step (the prosthesis
+    // lands first), grey in the second, orange in the third.
+    let stance = svg
+        .split("attributeName=\"stroke\" values=\"")
+        .nth(1)
+        .and_then(|s| s.split('"').next())
+        .unwrap();
+    let mut runs: Vec<&str> = Vec::new();
+    for c in stance.split(';') {
+        if runs.last() != Some(&c) {
+            runs.push(c);
+        }
+    }
+    assert_eq!(runs, ["#ff7f0e", "#7f7f7f", "#ff7f0e"]);
+    let plain = std::fs::read_to_string(&without).unwrap();
+    assert!(!plain.contains("#ff7f0e"));
+    std::fs::remove_dir_all(&dir).ok();
+}
