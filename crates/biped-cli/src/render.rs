@@ -559,8 +559,17 @@ pub(crate) fn prosthesis_walk(w: &biped_lab::prosthesis::ProsthesisWalkReport) -
     if let Some(si) = &w.symmetry {
         let _ = writeln!(
             s,
-            "symmetry index (intact − prosthetic stance): step time {:+.2} %, step length {:+.2} %",
-            si.step_time, si.step_length
+            "symmetry index (intact − prosthetic stance): step time {:+.2} %, step length {:+.2} %, stance time {:+.2} %",
+            si.step_time, si.step_length, si.stance_time
+        );
+    }
+    if let Some(p) = &w.grf_first_peak_bw {
+        let _ = writeln!(
+            s,
+            "ground reaction's first peak: intact leg {:.3} BW, prosthetic leg {:.3} BW (symmetry index {:+.2} %)",
+            p.intact,
+            p.prosthetic,
+            biped_lab::prosthesis::symmetry_index(p.intact, p.prosthetic)
         );
     }
     match &w.outcome {

@@ -57,6 +57,7 @@ impl DeviceOptions {
             execution,
             limits,
             first_role: self.first_role,
+            measure_ground_reaction: false,
         }
     }
 
@@ -106,6 +107,22 @@ pub struct Symmetry {
     pub step_time: f64,
     /// Of step length.
     pub step_length: f64,
+    /// Of stance time: a leg's stance is the step it stands on, so with the instantaneous
+    /// double support it is the step time's.
+    pub stance_time: f64,
+    /// Of the stance foot's first peak of vertical ground force (sampled walks).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub grf_first_peak: Option<f64>,
+}
+
+/// The stance foot's first peak of vertical ground force \[body weights\], the mean over a
+/// walk's steps with each leg in stance.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct FirstPeakByLeg {
+    /// With the intact leg in stance.
+    pub intact: f64,
+    /// With the prosthetic leg in stance.
+    pub prosthetic: f64,
 }
 
 /// `biped walk --prosthesis`.
@@ -140,6 +157,8 @@ pub struct ProsthesisWalkReport {
     pub rms_torque_nm: [f64; 2],
     /// The limits' continuous rating \[N·m\], \[knee, ankle\].
     pub continuous_rating_nm: [f64; 2],
+    /// The stance foot's first peak of vertical ground force by leg (sampled walks).
+    pub grf_first_peak_bw: Option<FirstPeakByLeg>,
 }
 
 /// SI of means `intact` and `prosthetic`.
@@ -158,9 +177,29 @@ fn symmetry(steps: &[ProsthesisStep]) -> Option<Symmetry> {
     };
     let si =
         |f: fn(&ProsthesisStep) -> f64| Some(symmetry_index(mean("swing", f)?, mean("stance", f)?));
+    let peaks = first_peaks(steps);
     Some(Symmetry {
         step_time: si(|s| s.duration)?,
         step_length: si(|s| s.length)?,
+        stance_time: si(|s| s.duration)?,
+        grf_first_peak: peaks.map(|p| symmetry_index(p.intact, p.prosthetic)),
+    })
+}
+
+/// The first peaks' means by leg, where every step measured one.
+fn first_peaks(steps: &[ProsthesisStep]) -> Option<FirstPeakByLeg> {
+    let mean = |stance: &str| -> Option<f64> {
+        let v: Option<Vec<f64>> = steps
+            .iter()
+            .filter(|s| s.device.prosthesis_role == stance)
+            .map(|s| s.device.stance_grf_first_peak_bw)
+            .collect();
+        let v = v?;
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    Some(FirstPeakByLeg {
+        intact: mean("swing")?,
+        prosthetic: mean("stance")?,
     })
 }
 
@@ -187,7 +226,9 @@ pub fn walk(
     let spec = WalkSpec::new(&gait, model.as_ref(), steps)
         .stream(seed, study_stream(subject, sim))
         .settings(settings);
-    let d = device.device(&controller, execution, limits);
+    let mut d = device.device(&controller, execution, limits);
+    // A single walk's report includes the ground reaction's first peaks.
+    d.measure_ground_reaction = true;
     let w = biped_prosthesis::walk(&spec, &d)
         .map_err(|e| LabError::Usage(format!("`--prosthesis-rate`: {e}")))?;
     let mut device_steps = w.device_steps.into_iter();
@@ -229,6 +270,7 @@ pub fn walk(
         limits: w.limits,
         steps_requested: steps,
         symmetry: symmetry(&steps_out),
+        grf_first_peak_bw: first_peaks(&steps_out),
         steps: steps_out,
         failed_step: device_steps.next(),
         outcome: w.walk.record.outcome,

@@ -19,6 +19,7 @@ fn benches(c: &mut Criterion) {
         execution,
         limits: DeviceLimits::NONE,
         first_role: LegRole::Stance,
+        measure_ground_reaction: false,
     };
     let mut group = c.benchmark_group("device");
     group.sample_size(10);

@@ -194,6 +194,14 @@ pub struct DeviceStep {
     pub modes: Vec<&'static str>,
     /// Samples taken in the step.
     pub samples: usize,
+    /// The stance foot's vertical ground force at its first peak in the step, the first local
+    /// maximum over the samples \[body weights\] (when the walk measures it:
+    /// [`crate::Device::measure_ground_reaction`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stance_grf_first_peak_bw: Option<f64>,
+    /// Whether the first peak has passed (the force fell after it).
+    #[serde(skip)]
+    first_peak_passed: bool,
 }
 
 impl DeviceStep {
@@ -208,6 +216,19 @@ impl DeviceStep {
             range_exceeded: false,
             modes: Vec::new(),
             samples: 0,
+            stance_grf_first_peak_bw: None,
+            first_peak_passed: false,
+        }
+    }
+
+    /// Take the stance foot's vertical force `fy` \[BW\] at a sample into the first peak.
+    fn track_first_peak(&mut self, fy: f64) {
+        if self.first_peak_passed || !fy.is_finite() {
+            return;
+        }
+        match self.stance_grf_first_peak_bw {
+            Some(peak) if fy < peak => self.first_peak_passed = true,
+            _ => self.stance_grf_first_peak_bw = Some(fy),
         }
     }
 }
@@ -236,6 +257,7 @@ pub struct ProstheticLoop<'m, H, K: DeviceController> {
     held: Torque,
     pending: VecDeque<Torque>,
     current: DeviceStep,
+    measure_ground_reaction: bool,
     /// One record per completed step.
     pub device_steps: Vec<DeviceStep>,
 }
@@ -266,8 +288,16 @@ impl<'m, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, H, K> {
             held: Torque::default(),
             pending: VecDeque::new(),
             current: DeviceStep::new(first_role),
+            measure_ground_reaction: false,
             device_steps: Vec::new(),
         })
+    }
+
+    /// With the stance foot's ground reaction measured at every sample for the records
+    /// ([`DeviceStep::stance_grf_first_peak_bw`]).
+    pub fn measuring_ground_reaction(mut self, measure: bool) -> Self {
+        self.measure_ground_reaction = measure;
+        self
     }
 
     /// The prosthetic leg's role in the current step.
@@ -432,12 +462,20 @@ impl<'m, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, H, K> {
         let dt = 1.0 / rate_hz;
         // The load cell reads the motion under the torque held until now (one more evaluation
         // of the dynamics, for a controller that reads it).
-        let qdd = if self.device.needs_load() {
+        let reads_load = self.device.needs_load();
+        let qdd = if reads_load || self.measure_ground_reaction {
             self.acceleration_with(t, q, dq, &self.held).ok()
         } else {
             None
         };
-        let obs = match self.observe(t, q, dq, qdd.as_ref()) {
+        if self.measure_ground_reaction
+            && let Some(a) = &qdd
+        {
+            let weight = self.model.total_mass() * self.model.gravity_field().norm();
+            let fy = self.model.ground_reaction(q, dq, a).y / weight;
+            self.current.track_first_peak(fy);
+        }
+        let obs = match self.observe(t, q, dq, qdd.as_ref().filter(|_| reads_load)) {
             Ok(o) => o,
             Err(_) => {
                 self.held = Torque {

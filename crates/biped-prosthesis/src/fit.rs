@@ -66,6 +66,7 @@ pub fn intact_trace(spec: &WalkSpec<'_>, rate_hz: f64) -> Result<Vec<TraceSample
         },
         limits: DeviceLimits::NONE,
         first_role: LegRole::Stance,
+        measure_ground_reaction: false,
     };
     walk(spec, &device)?;
     Ok(rec.0.take())

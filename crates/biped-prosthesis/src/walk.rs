@@ -31,6 +31,10 @@ pub struct Device<'a, K> {
     /// The prosthetic leg's role in the first step (the walk starts just after a heel strike:
     /// `Stance`, the prosthetic foot just landed).
     pub first_role: LegRole,
+    /// Whether the records measure the stance foot's ground reaction at every sample (its
+    /// first peak per step, [`DeviceStep::stance_grf_first_peak_bw`]): one more evaluation of
+    /// the dynamics a sample when the controller does not read the load itself.
+    pub measure_ground_reaction: bool,
 }
 
 impl<'a, K: DeviceController> Device<'a, K> {
@@ -45,6 +49,7 @@ impl<'a, K: DeviceController> Device<'a, K> {
             },
             limits: DeviceLimits::OSL,
             first_role: LegRole::Stance,
+            measure_ground_reaction: false,
         }
     }
 }
@@ -157,6 +162,7 @@ fn wrap<'m, H: HumanLoop, K: DeviceController + Clone>(
         device.execution,
         device.limits,
     )
+    .map(|l| l.measuring_ground_reaction(device.measure_ground_reaction))
 }
 
 /// The device's records: every completed step's, then the failed step's when the walk fell

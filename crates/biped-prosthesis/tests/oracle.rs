@@ -37,6 +37,7 @@ fn the_continuous_oracle_walks_the_intact_walk() {
                     execution: Execution::Continuous,
                     limits: DeviceLimits::NONE,
                     first_role,
+                    measure_ground_reaction: false,
                 };
                 let w = walk(&spec, &device).unwrap();
                 assert_eq!(w.walk.record.outcome, intact.record.outcome, "{subject:?}");

@@ -55,6 +55,7 @@ fn oracle_walk(execution: Execution, steps: usize) -> Vec<f64> {
         execution,
         limits: DeviceLimits::NONE,
         first_role: LegRole::Stance,
+        measure_ground_reaction: false,
     };
     let w = walk(&WalkSpec::new(&gait, None, steps), &device).unwrap();
     w.walk.record.steps.iter().map(|s| s.duration).collect()

@@ -78,6 +78,27 @@ fn walk_with_a_device_reports_per_step_and_the_oracle_is_the_intact_walk() {
         assert!(s["samples"].as_u64().unwrap() > 50);
     }
     assert!(sampled["symmetry"]["step_time"].as_f64().unwrap().abs() < 5.0);
+    // The stance foot's first peak of vertical force, per step and by leg: above body weight
+    // (the heel strike's), and within a few per cent between the legs of the (symmetric)
+    // oracle, as far as 5 ms samples read the spike after the strike.
+    for leg in ["intact", "prosthetic"] {
+        let p = sampled["grf_first_peak_bw"][leg].as_f64().unwrap();
+        assert!(p > 1.0 && p < 3.0, "{leg}: {p}");
+    }
+    assert!(
+        sampled["symmetry"]["grf_first_peak"]
+            .as_f64()
+            .unwrap()
+            .abs()
+            < 5.0
+    );
+    assert_eq!(
+        sampled["symmetry"]["stance_time"],
+        sampled["symmetry"]["step_time"]
+    );
+    for step in sampled["steps"].as_array().unwrap() {
+        assert!(step["stance_grf_first_peak_bw"].as_f64().unwrap() > 1.0);
+    }
     // The stride-RMS torque against the OSL's continuous rating.
     assert_eq!(sampled["continuous_rating_nm"][0], 29.0);
     let rms = sampled["rms_torque_nm"][0].as_f64().unwrap();
