@@ -185,6 +185,7 @@ impl ProsthesisFlags {
             latency: self.prosthesis_latency,
             limits: self.prosthesis_limits.clone(),
             first_role,
+            digest: String::new(),
         }))
     }
 }

@@ -252,6 +252,9 @@ fn merge(a: Merge) -> Result<(), LabError> {
     }
     let merged = biped_lab::study::merge_into(dirs, out, force, figures(), &progress::Notes)?;
     emit(&render::table1(&merged.rows, &merged.spec))?;
+    if let Some(paired) = biped_lab::prosthesis::read_paired(out)? {
+        emit(&biped_lab::prosthesis::report_section(&paired))?;
+    }
     eprintln!("merged {} folders into {}", dirs.len(), out.display());
     Ok(())
 }
@@ -286,6 +289,11 @@ fn table1(a: Table1) -> Result<(), LabError> {
         step_duration_multiple: None,
         double_support: a.double_support,
         clock,
+        prosthesis: a
+            .prosthesis
+            .options()?
+            .map(biped_lab::prosthesis::DeviceOptions::fingerprinted)
+            .transpose()?,
     };
     spec.validate()?;
     // The double-support comparison walks the finite double support too, on the phase only.
@@ -299,15 +307,6 @@ fn table1(a: Table1) -> Result<(), LabError> {
         )),
         e => e,
     })?;
-    let device = a.prosthesis.options()?;
-    if let Some(d) = &device {
-        if shard.is_some() || a.double_support {
-            return Err(LabError::Usage(
-                "`--prosthesis` pairs whole single-support studies: not with `--shard` or `--double-support` yet".into(),
-            ));
-        }
-        d.check()?;
-    }
     let threads = limits::count("threads", a.threads.threads, 0, limits::MAX_THREADS)?;
     let part = spec.walks().in_shard(shard).len();
     let bar = progress::Bar::new(part, "walks");
@@ -360,33 +359,12 @@ fn table1(a: Table1) -> Result<(), LabError> {
         );
         append(biped_lab::study::compare_double_support(&spec, threads)?)?;
     }
-    if let Some(d) = &device {
-        eprintln!(
-            "pairing the study with the prosthesis `{}`: the same streams with the device",
-            d.controller
-        );
-        let settings = biped_variability::walk::WalkSettings {
-            contact_checks: spec.contact_checks,
-            tolerance: spec.tolerance,
-            ..Default::default()
-        };
-        let paired = biped_lab::prosthesis::paired_study(
-            &spec.subjects,
-            &spec.versions,
-            spec.clock,
-            spec.sims,
-            spec.steps,
-            spec.seed,
-            &settings,
-            None,
-            spec.preset,
-            d,
-        )?;
-        let text =
-            serde_json::to_string_pretty(&paired).expect("the paired study serialises") + "\n";
-        biped_lab::study::write_atomic(&out.join("prosthesis.json"), text)?;
+    // With a device the study's records hold both walks of every stream, and the results the
+    // paired study (written with the tables, by a run or a merge).
+    if shard.is_none()
+        && let Some(paired) = biped_lab::prosthesis::read_paired(out)?
+    {
         emit(&biped_lab::prosthesis::report_section(&paired))?;
-        append(biped_lab::prosthesis::report_section(&paired))?;
     }
     let kept = if done.kept > 0 {
         format!(" ({} kept from before)", done.kept)

@@ -11,12 +11,12 @@ use biped_prosthesis::{
 };
 use biped_variability::walk::{WalkSettings, WalkSpec, study_stream};
 use biped_variability::{Preset, Version};
-use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// How the device of a walk or a study is chosen and run (the `--prosthesis*` flags).
-#[derive(Clone, Debug, PartialEq)]
+/// How the device of a walk or a study is chosen and run (the `--prosthesis*` flags). A study
+/// keeps them in its spec (its identity: resume and merge refuse a folder of another device).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DeviceOptions {
     /// A bundled controller's name or a controller file.
     pub controller: String,
@@ -28,9 +28,48 @@ pub struct DeviceOptions {
     pub limits: String,
     /// The prosthetic leg's role in the first step.
     pub first_role: LegRole,
+    /// A fingerprint of the controller's parameters (a controller file's text), so that a
+    /// study folder's identity changes with the file's content ([`Self::fingerprinted`]);
+    /// empty until then.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub digest: String,
 }
 
 impl DeviceOptions {
+    /// These options with [`Self::digest`] set: of a controller file, its text's hash; of a
+    /// bundled controller, its name (its parameters are the program's).
+    pub fn fingerprinted(mut self) -> Result<Self, LabError> {
+        self.check()?;
+        self.digest = if biped_prosthesis::BUNDLED_NAMES.contains(&self.controller.as_str()) {
+            format!("bundled {}", self.controller)
+        } else {
+            let text = std::fs::read(&self.controller).map_err(|e| LabError::Read {
+                path: self.controller.clone(),
+                reason: e.to_string(),
+            })?;
+            format!("{:016x}", crate::study::fnv1a64(&[&text]))
+        };
+        Ok(self)
+    }
+
+    /// One line naming the device and how it runs (a study's differences name it).
+    pub fn describe(&self) -> String {
+        let rate = self
+            .rate_hz
+            .map_or("continuous".to_string(), |r| format!("{r} Hz"));
+        format!(
+            "`{}` ({rate}, latency {}, limits {}, first in {}{})",
+            self.controller,
+            self.latency,
+            self.limits,
+            crate::prosthesis::role_word(self.first_role),
+            if self.digest.is_empty() {
+                String::new()
+            } else {
+                format!(", {}", self.digest)
+            }
+        )
+    }
     /// Whether the options can be run (the controller loads, the rate, latency and limits are
     /// in range): a usage error naming the flag otherwise.
     pub fn check(&self) -> Result<(), LabError> {
@@ -46,7 +85,7 @@ impl DeviceOptions {
     }
 
     /// The device these options describe, with `controller` (from [`Self::resolve`]).
-    fn device<'c>(
+    pub(crate) fn device<'c>(
         &self,
         controller: &'c Bundled,
         execution: Execution,
@@ -62,7 +101,7 @@ impl DeviceOptions {
     }
 
     /// The controller, its execution and its limits, checked (a usage error names the flag).
-    fn resolve(&self) -> Result<(Bundled, Execution, DeviceLimits), LabError> {
+    pub(crate) fn resolve(&self) -> Result<(Bundled, Execution, DeviceLimits), LabError> {
         let controller = Bundled::load(&self.controller)
             .map_err(|e| LabError::Usage(format!("`--prosthesis`: {e}")))?;
         let execution = match self.rate_hz {
@@ -278,7 +317,7 @@ pub fn walk(
 }
 
 /// One cell of the paired study: the same streams with and without the device.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PairedCell {
     /// Subject.
     pub subject: Subject,
@@ -309,7 +348,7 @@ pub struct PairedCell {
 }
 
 /// `biped table1 --prosthesis`'s `prosthesis.json`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PairedStudy {
     /// The controller.
     pub controller: String,
@@ -325,6 +364,119 @@ pub struct PairedStudy {
     pub steps: usize,
     /// One per subject × version.
     pub cells: Vec<PairedCell>,
+}
+
+/// "stance" or "swing".
+pub(crate) fn role_word(role: LegRole) -> &'static str {
+    biped_prosthesis::role_name(role)
+}
+
+/// How a study's walk ended with the device (kept in its record, [`crate::study::WalkLine`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DeviceOutcome {
+    /// Whether it completed the study's steps.
+    pub completed: bool,
+    /// Steps completed.
+    pub steps_completed: usize,
+    /// What ended it: the failure kind, or the controller's or the loop's error.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
+}
+
+impl DeviceOutcome {
+    /// The outcome of a walk with the device.
+    pub fn of(
+        walk: Result<biped_prosthesis::DeviceWalk, biped_prosthesis::ExecutionError>,
+    ) -> Self {
+        match walk {
+            Ok(w) => DeviceOutcome {
+                completed: w.walk.record.outcome == WalkOutcome::Completed,
+                steps_completed: w.walk.record.steps.len(),
+                failure: match w.walk.record.outcome {
+                    WalkOutcome::Completed => None,
+                    WalkOutcome::Fell { failure, .. } => Some(format!("{failure:?}")),
+                },
+            },
+            Err(e) => DeviceOutcome {
+                completed: false,
+                steps_completed: 0,
+                failure: Some(e.to_string()),
+            },
+        }
+    }
+}
+
+/// A paired cell from its pairs (intact completed, with the device completed, the device's
+/// failure).
+fn cell(subject: Subject, version: Version, pairs: &[(bool, bool, Option<String>)]) -> PairedCell {
+    let count =
+        |f: fn(&(bool, bool, Option<String>)) -> bool| pairs.iter().filter(|p| f(p)).count();
+    let both = count(|p| p.0 && p.1);
+    let only_intact = count(|p| p.0 && !p.1);
+    let only_device = count(|p| !p.0 && p.1);
+    let neither = count(|p| !p.0 && !p.1);
+    let mut failures = std::collections::BTreeMap::new();
+    for k in pairs.iter().filter_map(|p| p.2.clone()) {
+        *failures.entry(k).or_insert(0) += 1;
+    }
+    let sims = pairs.len();
+    let intact_completed = both + only_intact;
+    let device_completed = both + only_device;
+    PairedCell {
+        subject,
+        version,
+        sims,
+        intact_completed,
+        intact_completed_95: wilson_interval(intact_completed, sims, Z_95),
+        device_completed,
+        device_completed_95: wilson_interval(device_completed, sims, Z_95),
+        both,
+        only_intact,
+        only_device,
+        neither,
+        mcnemar_p: mcnemar_exact(only_intact, only_device),
+        device_failures: failures,
+    }
+}
+
+/// The paired study of a study with a device, from its walks' records (each holds the intact
+/// walk's outcome and the device's on the same stream): `None` for a study without a device.
+pub fn paired_from_lines(
+    spec: &crate::study::StudySpec,
+    lines: &[crate::study::WalkLine],
+) -> Option<PairedStudy> {
+    let device = spec.prosthesis.as_ref()?;
+    let controller = Bundled::load(&device.controller)
+        .map(|c| c.name().to_string())
+        .unwrap_or_else(|_| device.controller.clone());
+    let mut cells = Vec::new();
+    for &subject in &spec.subjects {
+        for &version in &spec.versions {
+            let pairs: Vec<(bool, bool, Option<String>)> = lines
+                .iter()
+                .filter(|l| l.subject == subject && l.version == version)
+                .map(|l| {
+                    let d = l.device.as_ref();
+                    (
+                        l.completed,
+                        d.is_some_and(|d| d.completed),
+                        d.and_then(|d| d.failure.clone())
+                            .or_else(|| d.is_none().then(|| "not walked".to_string())),
+                    )
+                })
+                .collect();
+            cells.push(cell(subject, version, &pairs));
+        }
+    }
+    Some(PairedStudy {
+        controller,
+        rate_hz: device.rate_hz,
+        latency: device.latency,
+        limits: device.limits.clone(),
+        seed: spec.seed,
+        steps: spec.steps,
+        cells,
+    })
 }
 
 /// The exact two-sided McNemar p for discordant counts `b` and `c`: twice the binomial(b + c,
@@ -348,96 +500,22 @@ pub fn mcnemar_exact(b: usize, c: usize) -> f64 {
     (2.0 * tail).min(1.0)
 }
 
-/// The paired study: for every subject and version, `sims` walks of `steps` steps on the study
-/// streams of `seed` (the Table I study's walks, with its clock and walk settings), each once
-/// intact and once with the device.
-#[allow(clippy::too_many_arguments)]
-pub fn paired_study(
-    subjects: &[Subject],
-    versions: &[Version],
-    clock: Option<biped_variability::model::Clock>,
-    sims: usize,
-    steps: usize,
-    seed: u64,
-    settings: &WalkSettings,
-    dir: Option<&Path>,
-    preset: Preset,
-    device: &DeviceOptions,
-) -> Result<PairedStudy, LabError> {
-    let (controller, execution, limits) = device.resolve()?;
-    let settings = preset.walk()?.apply(*settings);
-    let mut cells = Vec::new();
-    for &subject in subjects {
-        let gait = load_in(subject, dir, preset)?.gait()?;
-        for &version in versions {
-            let model = match version {
-                Version::Periodic => None,
-                v => Some(crate::variability::with_clock(
-                    preset.model(v)?,
-                    clock,
-                    false,
-                )?),
-            };
-            let d = device.device(&controller, execution, limits);
-            let pairs: Vec<(bool, bool, Option<String>)> = (0..sims as u64)
-                .into_par_iter()
-                .map(|sim| {
-                    let spec = WalkSpec::new(&gait, model.as_ref(), steps)
-                        .stream(seed, study_stream(subject, sim))
-                        .settings(settings);
-                    let intact = biped_variability::walk(&spec);
-                    let with = biped_prosthesis::walk(&spec, &d).map(|w| w.walk);
-                    let (done, kind) = match with {
-                        Ok(w) => match w.record.outcome {
-                            WalkOutcome::Completed => (true, None),
-                            WalkOutcome::Fell { failure, .. } => {
-                                (false, Some(format!("{failure:?}")))
-                            }
-                        },
-                        Err(e) => (false, Some(e.to_string())),
-                    };
-                    (intact.record.outcome == WalkOutcome::Completed, done, kind)
-                })
-                .collect();
-            let count = |f: fn(&(bool, bool, Option<String>)) -> bool| {
-                pairs.iter().filter(|p| f(p)).count()
-            };
-            let both = count(|p| p.0 && p.1);
-            let only_intact = count(|p| p.0 && !p.1);
-            let only_device = count(|p| !p.0 && p.1);
-            let neither = count(|p| !p.0 && !p.1);
-            let mut failures = std::collections::BTreeMap::new();
-            for k in pairs.iter().filter_map(|p| p.2.clone()) {
-                *failures.entry(k).or_insert(0) += 1;
-            }
-            let intact_completed = both + only_intact;
-            let device_completed = both + only_device;
-            cells.push(PairedCell {
-                subject,
-                version,
-                sims,
-                intact_completed,
-                intact_completed_95: wilson_interval(intact_completed, sims, Z_95),
-                device_completed,
-                device_completed_95: wilson_interval(device_completed, sims, Z_95),
-                both,
-                only_intact,
-                only_device,
-                neither,
-                mcnemar_p: mcnemar_exact(only_intact, only_device),
-                device_failures: failures,
-            });
-        }
+/// The paired study a study folder holds (`prosthesis.json`), if it has one.
+pub fn read_paired(dir: &Path) -> Result<Option<PairedStudy>, LabError> {
+    let path = dir.join("prosthesis.json");
+    if !path.exists() {
+        return Ok(None);
     }
-    Ok(PairedStudy {
-        controller: controller.name().to_string(),
-        rate_hz: device.rate_hz,
-        latency: device.latency,
-        limits: device.limits.clone(),
-        seed,
-        steps,
-        cells,
-    })
+    let text = std::fs::read_to_string(&path).map_err(|e| LabError::Read {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    serde_json::from_str(&text)
+        .map(Some)
+        .map_err(|e| LabError::Read {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })
 }
 
 /// The section of `report.md`: the paired table, per subject and version.

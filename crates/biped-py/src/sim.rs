@@ -442,6 +442,7 @@ pub(crate) fn table1<'py>(
         step_duration_multiple: None,
         double_support,
         clock: None,
+        prosthesis: None,
     };
     spec.validate().map_err(lab_error)?;
     let lines = interruptible(py, |stop| {

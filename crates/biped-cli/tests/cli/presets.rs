@@ -73,6 +73,8 @@ fn study_files(dir: &Path) -> Vec<(String, String)> {
     let mut files: Vec<(String, String)> = biped_lab::study::STUDY_FILES
         .iter()
         .filter(|f| f.ends_with(".md") || f.ends_with(".csv") || f.ends_with(".json"))
+        // A study without a device writes no prosthesis.json.
+        .filter(|f| dir.join(f).exists() || **f != "prosthesis.json")
         .map(|f| (f.to_string(), std::fs::read_to_string(dir.join(f)).unwrap()))
         .collect();
     let mut walks: Vec<String> = std::fs::read_to_string(dir.join("walks.jsonl"))

@@ -282,3 +282,73 @@ fn animate_draws_the_prosthetic_leg_in_its_own_colour() {
     assert!(!plain.contains("#ff7f0e"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A study with a device shards, merges and resumes as any study: every record holds the walk
+/// intact and with the device on its stream, and the paired study (`prosthesis.json`, the
+/// report's section) of two merged shards and of a resumed run are the uninterrupted run's,
+/// byte for byte; resuming with another device is refused naming `--prosthesis`.
+#[test]
+fn a_study_with_a_device_shards_merges_and_resumes_to_the_same_paired_study() {
+    let base = temp_dir("prosthesis-shards");
+    let dir = |d: &str| base.join(d).to_str().unwrap().to_string();
+    let study = [
+        "table1",
+        "--sims",
+        "3",
+        "--steps",
+        "12",
+        "--seed",
+        "4",
+        "--versions",
+        "2,3",
+        "--subjects",
+        "average",
+        "--prosthesis",
+        "oracle",
+    ];
+    let run = |extra: &[&str]| {
+        let mut args: Vec<&str> = study.to_vec();
+        args.extend_from_slice(extra);
+        ok(&biped(&args));
+    };
+    let read = |d: &str, f: &str| std::fs::read_to_string(base.join(d).join(f)).unwrap();
+    run(&["--out", &dir("whole")]);
+    let paired = read("whole", "prosthesis.json");
+    assert!(paired.contains("\"controller\": \"oracle\""));
+    assert!(read("whole", "walks.jsonl").contains("\"device\":"));
+    assert!(read("whole", "report.md").contains("With the prosthesis `oracle`"));
+    run(&["--shard", "1/2", "--out", &dir("s1")]);
+    run(&["--shard", "2/2", "--out", &dir("s2")]);
+    assert!(!base.join("s1/prosthesis.json").exists());
+    ok(&biped(&[
+        "merge",
+        &dir("s1"),
+        &dir("s2"),
+        "--out",
+        &dir("merged"),
+    ]));
+    for f in ["prosthesis.json", "walks.jsonl", "report.md"] {
+        assert_eq!(read("merged", f), read("whole", f), "{f}");
+    }
+    // Cut the records short, resume: the same.
+    run(&["--out", &dir("cut")]);
+    let full = read("cut", "walks.jsonl");
+    let lines: Vec<&str> = full.lines().collect();
+    std::fs::write(
+        base.join("cut/walks.jsonl"),
+        lines[..lines.len() / 2].join("\n") + "\n",
+    )
+    .unwrap();
+    std::fs::remove_file(base.join("cut/prosthesis.json")).unwrap();
+    run(&["--out", &dir("cut"), "--resume"]);
+    assert_eq!(read("cut", "prosthesis.json"), paired);
+    assert_eq!(read("cut", "walks.jsonl"), full);
+    // Another device is another study.
+    let mut other: Vec<&str> = study.to_vec();
+    let last = other.len() - 1;
+    other[last] = "zero";
+    let cut = dir("cut");
+    other.extend_from_slice(&["--out", &cut, "--resume"]);
+    refused(&biped(&other), &["--prosthesis", "zero"]);
+    std::fs::remove_dir_all(&base).ok();
+}

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 /// The files a study run or a merge writes into its folder (and may remove with `--force`),
 /// besides temporary files `.{one of these}.{pid}.{counter}.tmp` and the `.lock`.
-pub const STUDY_FILES: [&str; 14] = [
+pub const STUDY_FILES: [&str; 15] = [
     "study.json",
     "walks.jsonl",
     "table1.md",
@@ -22,6 +22,7 @@ pub const STUDY_FILES: [&str; 14] = [
     "table3.json",
     "human_likeness.json",
     "report.md",
+    "prosthesis.json",
     "fig2.svg",
     "fig2.png",
     "fig2.json",

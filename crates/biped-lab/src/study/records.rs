@@ -57,6 +57,10 @@ pub struct WalkLine {
     /// periodic gait (how walks fall, docs/reproduction.md).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub before_fall: Option<StepBeforeFall>,
+    /// With a device on one leg ([`StudySpec::prosthesis`]): how the same stream's walk with
+    /// the device ended. Absent from the records of studies without one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub device: Option<crate::prosthesis::DeviceOutcome>,
     /// The study's identity ([`StudySpec::id`]).
     #[serde(default)]
     pub study: String,
@@ -321,6 +325,7 @@ mod tests {
             step_duration_multiple: None,
             double_support: false,
             clock: None,
+            prosthesis: None,
         }
     }
 

@@ -71,10 +71,16 @@ pub fn write_results(
         &out.join("human_likeness.json"),
         &(serde_json::to_string_pretty(&human).expect("serialises") + "\n"),
     )?;
-    write_atomic(
-        &out.join("report.md"),
-        report_markdown(spec, &rows, &t3, &human, lines),
-    )?;
+    let mut report = report_markdown(spec, &rows, &t3, &human, lines);
+    // With a device: the paired study from the same records (docs/prosthesis.md).
+    if let Some(paired) = crate::prosthesis::paired_from_lines(spec, lines) {
+        write_atomic(
+            &out.join("prosthesis.json"),
+            &(serde_json::to_string_pretty(&paired).expect("serialises") + "\n"),
+        )?;
+        report.push_str(&crate::prosthesis::report_section(&paired));
+    }
+    write_atomic(&out.join("report.md"), report)?;
     // Fig. 2 is at the average subject's speed (paper: 1.30 m/s), when it is in the study; it
     // is of the single-support model (a double-support study has no Fig. 2).
     if spec.versions.contains(&Version::V3)

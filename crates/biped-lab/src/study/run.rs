@@ -4,6 +4,7 @@ use super::{Shard, StepBeforeFall, StudySpec, Walk, WalkLine};
 use crate::LabError;
 use crate::figure::{WalkCycles, walk_cycles};
 use crate::limits;
+use crate::prosthesis::DeviceOutcome;
 use biped_control::human::gait::Gait;
 use biped_control::human::two_domain::TwoDomainGait;
 use biped_control::human::walk::WalkOutcome;
@@ -225,6 +226,12 @@ pub fn run_recorded(
         LabError::Usage("the study has more walks than this machine can count".into())
     })?;
     let settings = spec.walk_settings()?;
+    // With a device: the controller loaded once, each walk run again with it on its stream.
+    let device = spec
+        .prosthesis
+        .as_ref()
+        .map(|d| d.resolve().map(|r| (d, r)))
+        .transpose()?;
     let ran = pool.install(|| {
         (0..count)
             .into_par_iter()
@@ -242,6 +249,7 @@ pub fn run_recorded(
                 let stream = study_stream(subject, sim as u64);
                 // With a finite double support: no stride cycles (Fig. 2 is of the
                 // single-support model), and the periodic step of the two-domain gait.
+                let mut outcome = None;
                 let (mut w, cycles, periodic) = if spec.double_support {
                     let g = &inputs.two_domain.iter().find(|(s, _)| *s == subject)?.1;
                     let request = TwoDomainWalkSpec::new(g, Some(m), spec.steps)
@@ -255,6 +263,10 @@ pub fn run_recorded(
                     let mut request = WalkSpec::new(f, Some(m), spec.steps)
                         .stream(spec.seed, stream)
                         .settings(settings);
+                    if let Some((options, (controller, execution, limits))) = &device {
+                        let d = options.device(controller, *execution, *limits);
+                        outcome = Some(DeviceOutcome::of(biped_prosthesis::walk(&request, &d)));
+                    }
                     request.record_trajectories = recording;
                     let w = run_walk(&request);
                     let cycles =
@@ -300,6 +312,7 @@ pub fn run_recorded(
                     magnitudes: w.draws.iter().map(|d| d.max_magnitude()).collect(),
                     fall_margin,
                     before_fall,
+                    device: outcome,
                     study: String::new(),
                     seed: 0,
                     check: String::new(),

@@ -67,6 +67,13 @@ pub struct StudySpec {
     /// A finite double support runs on the phase only: `Some(Clock::Time)` with it is refused.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub clock: Option<Clock>,
+    /// A device on one leg (`biped table1 --prosthesis`, docs/prosthesis.md): every walk runs
+    /// once intact and once with the device on the same stream, its record holds both outcomes
+    /// and the results add `prosthesis.json`. Left out of the canonical JSON when `None`; a
+    /// study of another device is another study (resume and merge refuse it). Single support
+    /// only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prosthesis: Option<crate::prosthesis::DeviceOptions>,
 }
 
 use biped_variability::preset::STEP_DURATION_MULTIPLE_RANGE;
@@ -142,6 +149,7 @@ impl StudySpec {
             step_duration_multiple: None,
             double_support: false,
             clock: None,
+            prosthesis: None,
         }
     }
 
@@ -188,6 +196,14 @@ impl StudySpec {
             )));
         }
         crate::variability::check_clock_flag(self.clock, self.double_support)?;
+        if let Some(d) = &self.prosthesis {
+            if self.double_support {
+                return Err(LabError::Usage(
+                    "`--prosthesis` with `--double-support`: a device on the two-domain gait is not built yet (docs/prosthesis.md, \"Limits of the screen\")".into(),
+                ));
+            }
+            d.check()?;
+        }
         Ok(())
     }
 
@@ -284,6 +300,12 @@ impl StudySpec {
             })
         };
         field("--clock", clock(self), clock(other));
+        let device = |s: &StudySpec| {
+            s.prosthesis
+                .as_ref()
+                .map_or("no prosthesis".to_string(), |d| d.describe())
+        };
+        field("--prosthesis", device(self), device(other));
         out
     }
 }

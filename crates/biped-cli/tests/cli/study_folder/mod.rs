@@ -60,6 +60,7 @@ pub(crate) fn small_spec(seed: u64) -> StudySpec {
         step_duration_multiple: None,
         double_support: false,
         clock: None,
+        prosthesis: None,
     }
 }
 

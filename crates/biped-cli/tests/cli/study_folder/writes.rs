@@ -109,6 +109,7 @@ fn a_failing_write_stops_the_study_and_keeps_the_records() {
         step_duration_multiple: None,
         double_support: false,
         clock: None,
+        prosthesis: None,
     };
     let none = BTreeSet::new();
     for threads in [1, 2] {

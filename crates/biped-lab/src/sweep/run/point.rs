@@ -103,6 +103,7 @@ pub fn run_point(
             .filter(|m| *m != biped_control::human::walk::STEP_DURATION_MULTIPLE),
         double_support: choice.finite,
         clock: None,
+        prosthesis: None,
     };
     let inputs = StudyInputs {
         gaits: gaits.clone(),
