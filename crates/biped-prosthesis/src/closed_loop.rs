@@ -9,10 +9,10 @@
 //! the unactuated row and the two prosthetic rows of the dynamics: one 4 × 4 solve.
 
 use crate::controller::DeviceController;
+use crate::core::{DeviceCore, SampleInputs};
 use crate::limits::DeviceLimits;
 use crate::observation::{
-    LegRole, Observation, Oracle, Torque, device_joints, device_torque, flipped, generalised_force,
-    leg_joints, shank_load,
+    LegRole, Observation, Torque, device_joints, device_torque, generalised_force,
 };
 use biped_control::hzd::controller::{
     Controller, JointOutputLaw, SINGULAR_PIVOT, SingularDecoupling,
@@ -24,7 +24,7 @@ use biped_hybrid::closed_loop::DynamicsAt;
 use biped_model::{Human6, JointTrig, Model};
 use nalgebra::{SVector, Vector2};
 use serde::Serialize;
-use std::collections::VecDeque;
+use std::cell::RefCell;
 
 /// How the device controller is run.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -205,7 +205,7 @@ pub struct DeviceStep {
 }
 
 impl DeviceStep {
-    fn new(role: LegRole) -> Self {
+    pub(crate) fn new(role: LegRole) -> Self {
         DeviceStep {
             prosthesis_role: role_name(role),
             device_peak_torque_nm: [0.0; 2],
@@ -221,8 +221,44 @@ impl DeviceStep {
         }
     }
 
+    /// A sample: the applied torque `applied`, what the sensors read, whether the command
+    /// was clipped and the controller's mode.
+    pub(crate) fn record_sample(
+        &mut self,
+        limits: &DeviceLimits,
+        applied: Torque,
+        obs: &Observation,
+        saturated: bool,
+        mode: Option<&'static str>,
+        dt: f64,
+    ) {
+        self.samples += 1;
+        for (i, (tau, joint)) in [(applied.knee, obs.knee), (applied.ankle, obs.ankle)]
+            .into_iter()
+            .enumerate()
+        {
+            self.device_peak_torque_nm[i] = self.device_peak_torque_nm[i].max(tau.abs());
+            self.device_peak_speed_rad_s[i] =
+                self.device_peak_speed_rad_s[i].max(joint.velocity.abs());
+            self.device_net_work_j += tau * joint.velocity * dt;
+            self.torque_squared_time[i] += tau * tau * dt;
+            let (lo, hi) = limits.range[i];
+            if !(joint.angle >= lo && joint.angle <= hi) {
+                self.range_exceeded = true;
+            }
+        }
+        if saturated {
+            self.time_saturated_s += dt;
+        }
+        if let Some(m) = mode
+            && self.modes.last() != Some(&m)
+        {
+            self.modes.push(m);
+        }
+    }
+
     /// Take the stance foot's vertical force `fy` \[BW\] at a sample into the first peak.
-    fn track_first_peak(&mut self, fy: f64) {
+    pub(crate) fn track_first_peak(&mut self, fy: f64) {
         if self.first_peak_passed || !fy.is_finite() {
             return;
         }
@@ -241,159 +277,42 @@ pub fn role_name(role: LegRole) -> &'static str {
     }
 }
 
-/// A device controller on one leg of the human closed loop `H`.
-pub struct ProstheticLoop<'m, H, K: DeviceController> {
+/// A device controller on one leg of the human closed loop `H` in single support, on the
+/// walk's [`DeviceCore`].
+pub struct ProstheticLoop<'m, 'c, H, K: DeviceController> {
     model: &'m Human6,
     /// The human's closed loop (its controller keeps the hip and the intact leg).
     pub human: H,
-    device: K,
-    state: Option<K::State>,
-    limits: DeviceLimits,
-    execution: Execution,
-    role: LegRole,
-    steps_completed: usize,
-    step_start: f64,
-    next_sample: u64,
-    held: Torque,
-    pending: VecDeque<Torque>,
-    current: DeviceStep,
-    measure_ground_reaction: bool,
-    /// One record per completed step.
-    pub device_steps: Vec<DeviceStep>,
+    core: &'c RefCell<DeviceCore<'m, K>>,
 }
 
-impl<'m, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, H, K> {
-    /// `device` on the leg whose role in the first step is `first_role`, run as `execution`
-    /// (checked: [`Execution::check`]) within `limits`.
-    pub fn new(
-        model: &'m Human6,
-        human: H,
-        device: K,
-        first_role: LegRole,
-        execution: Execution,
-        limits: DeviceLimits,
-    ) -> Result<Self, ExecutionError> {
-        execution.check(&device)?;
-        Ok(ProstheticLoop {
-            model,
-            human,
-            device,
-            state: None,
-            limits,
-            execution,
-            role: first_role,
-            steps_completed: 0,
-            step_start: 0.0,
-            next_sample: 0,
-            held: Torque::default(),
-            pending: VecDeque::new(),
-            current: DeviceStep::new(first_role),
-            measure_ground_reaction: false,
-            device_steps: Vec::new(),
-        })
+impl<'m, 'c, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, 'c, H, K> {
+    /// The device of `core` on the human loop `human`.
+    pub fn new(model: &'m Human6, human: H, core: &'c RefCell<DeviceCore<'m, K>>) -> Self {
+        ProstheticLoop { model, human, core }
     }
 
-    /// With the stance foot's ground reaction measured at every sample for the records
-    /// ([`DeviceStep::stance_grf_first_peak_bw`]).
-    pub fn measuring_ground_reaction(mut self, measure: bool) -> Self {
-        self.measure_ground_reaction = measure;
-        self
-    }
-
-    /// The prosthetic leg's role in the current step.
-    pub fn role(&self) -> LegRole {
-        self.role
-    }
-
-    /// The record of the step under way (its samples so far).
-    pub fn current_step(&self) -> &DeviceStep {
-        &self.current
-    }
-
-    /// The torque the device applies (after saturation) at (q, q̇) at step time `t`.
-    fn applied_torque(
+    /// The intact controller's torques on the prosthetic joints at (q, q̇), for a controller
+    /// that reads them.
+    fn intact(
         &self,
+        core: &DeviceCore<'m, K>,
         t: f64,
         q: &SVector<f64, 6>,
         dq: &SVector<f64, 6>,
-    ) -> Result<Torque, ProstheticError> {
-        let torque = match self.execution {
-            Execution::Sampled { .. } => self.held,
-            Execution::Continuous => {
-                let obs = self.observe(t, q, dq, None)?;
-                let state = match &self.state {
-                    Some(s) => s.clone(),
-                    None => self.device.start(&obs),
-                };
-                self.limits.saturate(&self.device.torque(&state, &obs)).0
-            }
-        };
-        if torque.is_finite() {
-            Ok(torque)
-        } else {
-            Err(ProstheticError::NonFiniteTorque {
-                controller: self.device.name().to_string(),
-                step: self.steps_completed,
-                t: self.step_start + t,
-            })
+    ) -> Result<Option<Torque>, ProstheticError> {
+        if !core.needs_oracle() {
+            return Ok(None);
         }
+        let u = self.human.intact_torques(t, q, dq)?;
+        let (k, a) = core.joints();
+        Ok(Some(device_torque(u[k - 1], u[a - 1])))
     }
 
-    /// The observation at (q, q̇) at step time `t`; with `qdd` (sampled mode) the load and the
-    /// ground reaction too.
-    fn observe(
-        &self,
-        t: f64,
-        q: &SVector<f64, 6>,
-        dq: &SVector<f64, 6>,
-        qdd: Option<&SVector<f64, 6>>,
-    ) -> Result<Observation, ProstheticError> {
-        let [knee, ankle, thigh] = leg_joints(self.role, q, dq);
-        let grf = qdd.map(|qdd| match self.role {
-            LegRole::Stance => self.model.ground_reaction(q, dq, qdd),
-            LegRole::Swing => Vector2::zeros(),
-        });
-        let load = grf.map(|f| shank_load(thigh.angle - knee.angle, &f));
-        // The stance foot rolls: its contact point, under the centre of its arc, is the centre
-        // of pressure.
-        let cop = match self.role {
-            LegRole::Stance => {
-                let points = self.model.skeleton(q);
-                Some(points[0].x - points[1].x)
-            }
-            LegRole::Swing => None,
-        };
-        let oracle = if self.device.needs_oracle() {
-            let u = self.human.intact_torques(t, q, dq)?;
-            let (k, a) = device_joints(self.role);
-            Some(Oracle {
-                q: *q,
-                dq: *dq,
-                intact_torque: device_torque(u[k - 1], u[a - 1]),
-            })
-        } else {
-            None
-        };
-        Ok(Observation {
-            t: self.step_start + t,
-            t_in_step: t,
-            step: self.steps_completed,
-            role: self.role,
-            knee,
-            ankle,
-            thigh,
-            load,
-            grf: grf.map(|f| [f.x, f.y]),
-            cop,
-            body_weight: self.model.total_mass() * self.model.gravity_field().norm(),
-            body_mass: self.model.total_mass(),
-            oracle,
-        })
-    }
-
-    /// q̈ at (q, q̇) at step time `t` with the device applying `torque`.
+    /// q̈ at (q, q̇) at step time `t` with the device applying `torque` in `role`.
     fn acceleration_with(
         &self,
+        role: LegRole,
         t: f64,
         q: &SVector<f64, 6>,
         dq: &SVector<f64, 6>,
@@ -406,8 +325,8 @@ impl<'m, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, H, K> {
             .output_law(t, q, dq, &trig)
             .ok_or(SingularDecoupling { s: f64::NAN })?;
         let (d, bias) = self.model.dynamics_with(&trig, q, dq);
-        let force = generalised_force(self.role, torque);
-        let (k, a) = device_joints(self.role);
+        let force = generalised_force(role, torque);
+        let (k, a) = device_joints(role);
         let unknowns = [0, k, a];
         // The human's output joints: every actuated joint but the device's.
         let mut outputs = [0usize; 3];
@@ -454,78 +373,42 @@ impl<'m, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, H, K> {
         Ok(qdd)
     }
 
-    /// Call the controller at the sample at step time `t` and hold its torque.
+    /// The sample's inputs at step time `t`: the forces under the torque held until now (as a
+    /// load cell reads them) and the oracle's torques, as far as the device needs them.
+    fn sample_inputs(
+        &self,
+        core: &DeviceCore<'m, K>,
+        t: f64,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+    ) -> Option<SampleInputs> {
+        let qdd = core
+            .needs_forces()
+            .then(|| {
+                self.acceleration_with(core.role(), t, q, dq, &core.held())
+                    .ok()
+            })
+            .flatten();
+        let stance_grf = qdd.map(|a| self.model.ground_reaction(q, dq, &a));
+        let prosthetic_grf = stance_grf.map(|f| match core.role() {
+            LegRole::Stance => f,
+            LegRole::Swing => Vector2::zeros(),
+        });
+        let intact_torque = self.intact(core, t, q, dq).ok()?;
+        Some(SampleInputs {
+            prosthetic_grf,
+            stance_grf,
+            intact_torque,
+        })
+    }
+
     fn take_sample(&mut self, t: f64, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) {
-        let Execution::Sampled { rate_hz, latency } = self.execution else {
-            return;
-        };
-        let dt = 1.0 / rate_hz;
-        // The load cell reads the motion under the torque held until now (one more evaluation
-        // of the dynamics, for a controller that reads it).
-        let reads_load = self.device.needs_load();
-        let qdd = if reads_load || self.measure_ground_reaction {
-            self.acceleration_with(t, q, dq, &self.held).ok()
-        } else {
-            None
-        };
-        if self.measure_ground_reaction
-            && let Some(a) = &qdd
-        {
-            let weight = self.model.total_mass() * self.model.gravity_field().norm();
-            let fy = self.model.ground_reaction(q, dq, a).y / weight;
-            self.current.track_first_peak(fy);
-        }
-        let obs = match self.observe(t, q, dq, qdd.as_ref().filter(|_| reads_load)) {
-            Ok(o) => o,
-            Err(_) => {
-                self.held = Torque {
-                    knee: f64::NAN,
-                    ankle: f64::NAN,
-                };
-                return;
-            }
-        };
-        let state = self.state.get_or_insert_with(|| self.device.start(&obs));
-        self.device.update(state, &obs);
-        let commanded = self.device.torque(state, &obs);
-        let mode = self.device.mode(state);
-        let (torque, saturated) = self.limits.saturate(&commanded);
-        self.pending.push_back(torque);
-        let applied = if self.pending.len() > latency {
-            self.pending.pop_front().unwrap_or_default()
-        } else {
-            Torque::default()
-        };
-        self.held = applied;
-        // The step's record, at this sample.
-        let s = &mut self.current;
-        s.samples += 1;
-        for (i, (tau, joint)) in [(applied.knee, obs.knee), (applied.ankle, obs.ankle)]
-            .into_iter()
-            .enumerate()
-        {
-            s.device_peak_torque_nm[i] = s.device_peak_torque_nm[i].max(tau.abs());
-            s.device_peak_speed_rad_s[i] = s.device_peak_speed_rad_s[i].max(joint.velocity.abs());
-            s.device_net_work_j += tau * joint.velocity * dt;
-            s.torque_squared_time[i] += tau * tau * dt;
-            let (lo, hi) = self.limits.range[i];
-            if !(joint.angle >= lo && joint.angle <= hi) {
-                s.range_exceeded = true;
-            }
-        }
-        if saturated {
-            s.time_saturated_s += dt;
-        }
-        if let Some(m) = mode
-            && s.modes.last() != Some(&m)
-        {
-            s.modes.push(m);
-        }
-        self.next_sample += 1;
+        let inputs = self.sample_inputs(&self.core.borrow(), t, q, dq);
+        self.core.borrow_mut().take_sample(t, q, dq, inputs);
     }
 }
 
-impl<H: HumanLoop, K: DeviceController> ClosedLoop<6> for ProstheticLoop<'_, H, K> {
+impl<H: HumanLoop, K: DeviceController> ClosedLoop<6> for ProstheticLoop<'_, '_, H, K> {
     type Error = ProstheticError;
 
     fn acceleration(
@@ -542,8 +425,9 @@ impl<H: HumanLoop, K: DeviceController> ClosedLoop<6> for ProstheticLoop<'_, H, 
         q: &SVector<f64, 6>,
         dq: &SVector<f64, 6>,
     ) -> Result<SVector<f64, 6>, ProstheticError> {
-        let torque = self.applied_torque(t, q, dq)?;
-        self.acceleration_with(t, q, dq, &torque)
+        let core = self.core.borrow();
+        let torque = core.applied(t, q, dq, || self.intact(&core, t, q, dq))?;
+        self.acceleration_with(core.role(), t, q, dq, &torque)
     }
 
     fn next_breakpoint(&self, q: &SVector<f64, 6>) -> Option<f64> {
@@ -561,30 +445,23 @@ impl<H: HumanLoop, K: DeviceController> ClosedLoop<6> for ProstheticLoop<'_, H, 
     fn enter(&mut self, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) {
         self.human.enter(q, dq);
         // The walk's first sample is at t = 0, where the first integration starts.
-        if self.next_sample == 0 && matches!(self.execution, Execution::Sampled { .. }) {
+        if self.core.borrow().first_sample_due() {
             self.take_sample(0.0, q, dq);
         }
     }
 
     fn next_sample(&self, _t: f64) -> Option<f64> {
-        match self.execution {
-            Execution::Sampled { rate_hz, .. } => {
-                Some(self.next_sample as f64 / rate_hz - self.step_start)
-            }
-            Execution::Continuous => None,
-        }
+        self.core.borrow().next_sample()
     }
 
     fn sample(&mut self, t: f64, q: &SVector<f64, 6>, dq: &SVector<f64, 6>) {
         self.take_sample(t, q, dq);
     }
 
+    /// Single support ends every step (at the heel strike), in either cycle: its loop moves the
+    /// device's records and role on.
     fn step_completed(&mut self, duration: f64) {
         self.human.step_completed(duration);
-        self.role = flipped(self.role);
-        let done = std::mem::replace(&mut self.current, DeviceStep::new(self.role));
-        self.device_steps.push(done);
-        self.steps_completed += 1;
-        self.step_start += duration;
+        self.core.borrow_mut().step_completed(duration);
     }
 }

@@ -26,6 +26,7 @@ mod bundled;
 mod closed_loop;
 mod controller;
 mod controllers;
+mod core;
 mod error;
 mod fit;
 mod fsm;
@@ -42,6 +43,7 @@ pub use closed_loop::{
 };
 pub use controller::DeviceController;
 pub use controllers::{OracleController, PassiveController, ZeroController};
+pub use core::DeviceCore;
 pub use error::LoadError;
 pub use fit::{TraceSample, fit_fsm, fit_thigh_phase, intact_trace};
 pub use fsm::{FsmMode, FsmState, OslFsm, StateImpedance, Transitions};

@@ -2,8 +2,9 @@
 //! "Walking with a device"): the same gait, variability streams and records as an intact walk
 //! ([`biped_variability::walk()`]), the human's closed loop wrapped in a [`ProstheticLoop`].
 
-use crate::closed_loop::{DeviceStep, Execution, ExecutionError, HumanLoop, ProstheticLoop};
+use crate::closed_loop::{DeviceStep, Execution, ExecutionError, ProstheticLoop};
 use crate::controller::DeviceController;
+use crate::core::DeviceCore;
 use crate::limits::DeviceLimits;
 use crate::observation::LegRole;
 use biped_control::human::walk::WalkOutcome;
@@ -15,6 +16,7 @@ use biped_variability::generator::{Generator, StepDraw, StepMotion};
 use biped_variability::walk::{DrawingStep, SingleSupportSteps, WalkResult, controller};
 use biped_variability::walk_loop::walk_steps;
 use serde::Serialize;
+use std::cell::RefCell;
 
 /// The Runge–Kutta pair of a sampled device's walks (at the walks' tolerance).
 pub const SAMPLED_METHOD: Method = Method::DormandPrince54;
@@ -103,22 +105,31 @@ pub fn walk<K: DeviceController + Clone>(
         limits: device.limits.name,
         device_steps: steps,
     };
-    match spec.variability {
+    let core = RefCell::new(
+        DeviceCore::new(
+            human,
+            device.controller.clone(),
+            device.first_role,
+            device.execution,
+            device.limits,
+        )?
+        .measuring_ground_reaction(device.measure_ground_reaction),
+    );
+    let (walk, fell) = match spec.variability {
         None => {
             let cycle = OneDomain(SingleSupport::new(
                 human,
-                wrap(human, controller(gait, settings, mean), device)?,
+                ProstheticLoop::new(human, controller(gait, settings, mean), &core),
                 opts,
             ));
             let mut walker = Walker::new(human, cycle, q0, dq0, WalkingDomain::SingleSupport, opts);
             let (record, trajectories) =
                 walk_steps(&mut walker, &measures, spec.steps, spec.record_trajectories);
             let fell = record.outcome != WalkOutcome::Completed;
-            let steps = take_steps(&mut walker.cycle.0.closed_loop, fell);
-            Ok(finish(
+            (
                 spec.result(record, Vec::new(), Vec::new(), trajectories),
-                steps,
-            ))
+                fell,
+            )
         }
         Some(model) => {
             let t_star = gait.step_period();
@@ -130,50 +141,16 @@ pub fn walk<K: DeviceController + Clone>(
             };
             let cycle = OneDomain(SingleSupport::new(
                 human,
-                wrap(human, drawing, device)?,
+                ProstheticLoop::new(human, drawing, &core),
                 opts,
             ));
             let mut walker = Walker::new(human, cycle, q0, dq0, WalkingDomain::SingleSupport, opts);
             let (record, trajectories) =
                 walk_steps(&mut walker, &measures, spec.steps, spec.record_trajectories);
             let fell = record.outcome != WalkOutcome::Completed;
-            let closed_loop = &mut walker.cycle.0.closed_loop;
-            let draws = std::mem::take(&mut closed_loop.human.draws);
-            let steps = take_steps(closed_loop, fell);
-            Ok(finish(
-                spec.result(record, draws, Vec::new(), trajectories),
-                steps,
-            ))
+            let draws = std::mem::take(&mut walker.cycle.0.closed_loop.human.draws);
+            (spec.result(record, draws, Vec::new(), trajectories), fell)
         }
-    }
-}
-
-/// The human loop `h` with `device` on one leg.
-fn wrap<'m, H: HumanLoop, K: DeviceController + Clone>(
-    model: &'m biped_model::Human6,
-    h: H,
-    device: &Device<'_, K>,
-) -> Result<ProstheticLoop<'m, H, K>, ExecutionError> {
-    ProstheticLoop::new(
-        model,
-        h,
-        device.controller.clone(),
-        device.first_role,
-        device.execution,
-        device.limits,
-    )
-    .map(|l| l.measuring_ground_reaction(device.measure_ground_reaction))
-}
-
-/// The device's records: every completed step's, then the failed step's when the walk fell
-/// (one more than completed steps, as the draws).
-fn take_steps<H: HumanLoop, K: DeviceController>(
-    l: &mut ProstheticLoop<'_, H, K>,
-    fell: bool,
-) -> Vec<DeviceStep> {
-    let mut steps = std::mem::take(&mut l.device_steps);
-    if fell {
-        steps.push(l.current_step().clone());
-    }
-    steps
+    };
+    Ok(finish(walk, core.into_inner().into_steps(fell)))
 }
