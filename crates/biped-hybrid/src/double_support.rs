@@ -265,6 +265,15 @@ impl<M: Model<N, NE>, L: ConstrainedLoop<N>, const N: usize, const NE: usize, co
         self.closed_loop.start_segment(q.as_ref());
     }
 
+    fn next_sample(&self, t: f64) -> Option<f64> {
+        self.closed_loop.next_sample(t)
+    }
+
+    fn sample(&mut self, t: f64, x: &SVector<f64, D>) {
+        let (q, dq) = split::<N, D>(x);
+        self.closed_loop.sample(t, &q, &dq);
+    }
+
     fn check_entry(&self, t: f64, x: &SVector<f64, D>) -> Result<(), StepFailure> {
         let (q, dq) = split::<N, D>(x);
         if (self.model.hip_jacobian(&q) * dq).x <= 0.0 {

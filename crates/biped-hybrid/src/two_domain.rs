@@ -123,4 +123,10 @@ impl<
     fn has_double_support(&self) -> bool {
         true
     }
+
+    /// Both domains' closed loops are told (each keeps its own state across steps).
+    fn step_completed(&mut self, duration: f64) {
+        self.double.closed_loop.step_completed(duration);
+        self.single.closed_loop.step_completed(duration);
+    }
 }

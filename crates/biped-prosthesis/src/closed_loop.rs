@@ -91,6 +91,9 @@ pub enum ProstheticError {
     /// The human's outputs (its decoupling) are singular.
     #[error(transparent)]
     Human(#[from] SingularDecoupling),
+    /// The human's double support could not be evaluated.
+    #[error(transparent)]
+    DoubleSupport(#[from] biped_control::hzd::double_support::DoubleSupportError),
     /// The device controller returned a torque that is not finite.
     #[error(
         "prosthesis controller `{controller}` returned a non-finite torque at step {step}, t = {t} s"

@@ -27,6 +27,7 @@ mod closed_loop;
 mod controller;
 mod controllers;
 mod core;
+mod double_support;
 mod error;
 mod fit;
 mod fsm;
@@ -44,6 +45,7 @@ pub use closed_loop::{
 pub use controller::DeviceController;
 pub use controllers::{OracleController, PassiveController, ZeroController};
 pub use core::DeviceCore;
+pub use double_support::{HumanDoubleSupport, ProstheticDoubleSupport};
 pub use error::LoadError;
 pub use fit::{TraceSample, fit_fsm, fit_thigh_phase, intact_trace};
 pub use fsm::{FsmMode, FsmState, OslFsm, StateImpedance, Transitions};
@@ -57,4 +59,4 @@ pub use phase::{
     Cosine, Fourier, MAX_HARMONICS, PhaseEstimator, PhaseJoint, PhaseState, ThighPhase,
     part_of_stride,
 };
-pub use walk::{Device, DeviceWalk, SAMPLED_METHOD, walk};
+pub use walk::{Device, DeviceWalk, SAMPLED_METHOD, walk, walk_two_domain};

@@ -5,6 +5,13 @@
 use crate::closed_loop::{DeviceStep, Execution, ExecutionError, ProstheticLoop};
 use crate::controller::DeviceController;
 use crate::core::DeviceCore;
+use crate::double_support::ProstheticDoubleSupport;
+use biped_control::hzd::controller::{Actuators, Controller};
+use biped_hybrid::{DEFAULT_MAX_PROGRESS, TwoDomainCycle};
+use biped_variability::two_domain::{
+    DoubleSupportTerms, DrawingDoubleSupport, DrawingSingleSupport, LiftOffMatch, LiftOffMotion,
+    TwoDomainSteps, TwoDomainWalkSpec, designed_lift_off_gap, two_domain_options,
+};
 use crate::limits::DeviceLimits;
 use crate::observation::LegRole;
 use biped_control::human::walk::WalkOutcome;
@@ -150,6 +157,110 @@ pub fn walk<K: DeviceController + Clone>(
             let fell = record.outcome != WalkOutcome::Completed;
             let draws = std::mem::take(&mut walker.cycle.0.closed_loop.human.draws);
             (spec.result(record, draws, Vec::new(), trajectories), fell)
+        }
+    };
+    Ok(finish(walk, core.into_inner().into_steps(fell)))
+}
+
+/// Walk `spec` (a two-domain gait: a finite double support) with `device` on one leg: the same
+/// cycle, draws and records as [`biped_variability::two_domain::walk_two_domain`], each
+/// domain's human loop wrapped in the device's ([`ProstheticDoubleSupport`], [`ProstheticLoop`])
+/// on one [`DeviceCore`].
+pub fn walk_two_domain<K: DeviceController + Clone>(
+    spec: &TwoDomainWalkSpec<'_>,
+    device: &Device<'_, K>,
+) -> Result<DeviceWalk, ExecutionError> {
+    let gait = spec.gait;
+    let mut opts = two_domain_options(gait, &spec.settings);
+    if matches!(device.execution, Execution::Sampled { .. }) {
+        opts.integrator.method = SAMPLED_METHOD;
+    }
+    let model = &gait.model;
+    let measures = TwoDomainSteps::new(gait);
+    let (q0, dq0, start) = (gait.q_plus, gait.dq_plus, WalkingDomain::DoubleSupport);
+    let core = RefCell::new(
+        DeviceCore::new(
+            model,
+            device.controller.clone(),
+            device.first_role,
+            device.execution,
+            device.limits,
+        )?
+        .measuring_ground_reaction(device.measure_ground_reaction),
+    );
+    let finish = |walk: WalkResult, steps: Vec<DeviceStep>| DeviceWalk {
+        walk,
+        controller: device.controller.name().to_string(),
+        execution: device.execution,
+        limits: device.limits.name,
+        device_steps: steps,
+    };
+    let (walk, fell) = match spec.variability {
+        None => {
+            let cycle = TwoDomainCycle::new(
+                model,
+                ProstheticDoubleSupport::new(model, gait.double_controller(), &core),
+                ProstheticLoop::new(model, gait.single_controller(), &core),
+                opts,
+                DEFAULT_MAX_PROGRESS,
+            );
+            let mut walker = Walker::new(model, cycle, q0, dq0, start, opts);
+            let (record, trajectories) =
+                walk_steps(&mut walker, &measures, spec.steps, spec.record_trajectories);
+            let fell = record.outcome != WalkOutcome::Completed;
+            (
+                spec.result(record, Vec::new(), Vec::new(), trajectories),
+                fell,
+            )
+        }
+        Some(variability) => {
+            let t_single = gait.step_period - gait.double_support_duration;
+            let generator = std::cell::RefCell::new(Generator::new(
+                variability,
+                t_single,
+                spec.seed,
+                spec.walk_index,
+            ));
+            let mean = MeanMotion::new(gait.single.motion);
+            let handoff = std::cell::Cell::new(None);
+            let no_terms = DoubleSupportTerms::none(gait.double_support_duration);
+            let double = DrawingDoubleSupport::new(
+                gait.double_controller().with_terms(no_terms),
+                &generator,
+            )
+            .handing_off_to(&handoff);
+            let single = DrawingSingleSupport::new(
+                Controller::new(
+                    model,
+                    LiftOffMotion {
+                        step: StepMotion::new(mean, StepDraw::NONE, t_single),
+                        matching: LiftOffMatch::NONE,
+                    },
+                    gait.single.phase(),
+                    Actuators::human6(),
+                    spec.settings.feedback,
+                ),
+                &generator,
+            )
+            .after_double_support(
+                gait.double_controller().with_terms(no_terms),
+                &handoff,
+                designed_lift_off_gap(gait, &opts),
+            );
+            let cycle = TwoDomainCycle::new(
+                model,
+                ProstheticDoubleSupport::new(model, double, &core),
+                ProstheticLoop::new(model, single, &core),
+                opts,
+                DEFAULT_MAX_PROGRESS,
+            );
+            let mut walker = Walker::new(model, cycle, q0, dq0, start, opts);
+            let (record, trajectories) =
+                walk_steps(&mut walker, &measures, spec.steps, spec.record_trajectories);
+            let fell = record.outcome != WalkOutcome::Completed;
+            let ds_draws = walker.cycle.double_support().closed_loop.human.draws.clone();
+            let ss_draws = walker.cycle.single_support().closed_loop.human.draws.clone();
+            (spec.result(record, ss_draws, ds_draws, trajectories), fell)
         }
     };
     Ok(finish(walk, core.into_inner().into_steps(fell)))

@@ -97,10 +97,7 @@ pub fn check_clock(model: &VariabilityModel) -> Result<(), crate::ModelError> {
 pub fn walk_two_domain(spec: &TwoDomainWalkSpec<'_>) -> WalkResult {
     let gait = spec.gait;
     let opts = two_domain_options(gait, &spec.settings);
-    let measures = TwoDomainSteps {
-        model: &gait.model,
-        phase: gait.single.phase(),
-    };
+    let measures = TwoDomainSteps::new(gait);
     let (q0, dq0, start) = (gait.q_plus, gait.dq_plus, WalkingDomain::DoubleSupport);
     match spec.variability {
         None => {
@@ -160,10 +157,20 @@ impl Walkable for TwoDomainGait {
 
 /// How a two-domain gait's walks measure their steps: single support's phases at lift-off
 /// and at touchdown, the progression over the whole cycle, no energy margin.
-struct TwoDomainSteps<'g> {
+pub struct TwoDomainSteps<'g> {
     model: &'g Human6,
     /// Single support's phase.
     phase: Phase<6>,
+}
+
+impl<'g> TwoDomainSteps<'g> {
+    /// The measures of `gait`'s steps.
+    pub fn new(gait: &'g TwoDomainGait) -> Self {
+        TwoDomainSteps {
+            model: &gait.model,
+            phase: gait.single.phase(),
+        }
+    }
 }
 
 impl StepMeasures for TwoDomainSteps<'_> {
