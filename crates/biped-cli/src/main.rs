@@ -434,11 +434,6 @@ fn walk(a: Walk) -> Result<(), LabError> {
     let clock = a.clock.map(Into::into);
     biped_lab::variability::check_clock_flag(clock, a.double_support)?;
     if let Some(device) = a.prosthesis.options()? {
-        if a.double_support {
-            return Err(LabError::Usage(
-                "`--prosthesis` with `--double-support`: a device on the two-domain gait is not built yet (docs/prosthesis.md, \"Limits of the screen\")".into(),
-            ));
-        }
         let settings = biped_variability::walk::WalkSettings {
             contact_checks: !a.walk.no_contact_checks,
             tolerance,
@@ -454,6 +449,7 @@ fn walk(a: Walk) -> Result<(), LabError> {
             a.gaits.as_deref(),
             preset,
             &device,
+            a.double_support,
         )?;
         return show(&a.json, &r, render::prosthesis_walk);
     }

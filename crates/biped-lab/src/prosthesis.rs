@@ -254,22 +254,42 @@ pub fn walk(
     dir: Option<&Path>,
     preset: Preset,
     device: &DeviceOptions,
+    double_support: bool,
 ) -> Result<ProsthesisWalkReport, LabError> {
     let (controller, execution, limits) = device.resolve()?;
-    let gait = load_in(subject, dir, preset)?.gait()?;
-    let model = match version {
-        Version::Periodic => None,
-        v => Some(preset.model(v)?),
-    };
     let settings = preset.walk()?.apply(*settings);
-    let spec = WalkSpec::new(&gait, model.as_ref(), steps)
-        .stream(seed, study_stream(subject, sim))
-        .settings(settings);
     let mut d = device.device(&controller, execution, limits);
     // A single walk's report includes the ground reaction's first peaks.
     d.measure_ground_reaction = true;
-    let w = biped_prosthesis::walk(&spec, &d)
-        .map_err(|e| LabError::Usage(format!("`--prosthesis-rate`: {e}")))?;
+    let stream = study_stream(subject, sim);
+    let walked = if double_support {
+        if dir.is_some() {
+            return Err(LabError::Usage(
+                "`--gaits` with `--double-support --prosthesis`: the walks use the bundled two-domain gaits".into(),
+            ));
+        }
+        let gait = crate::two_domain::bundled_gait(subject)?;
+        let model = match version {
+            Version::Periodic => None,
+            v => Some(preset.two_domain_model(v)?),
+        };
+        let spec =
+            biped_variability::two_domain::TwoDomainWalkSpec::new(&gait, model.as_ref(), steps)
+                .stream(seed, stream)
+                .settings(settings);
+        biped_prosthesis::walk_two_domain(&spec, &d)
+    } else {
+        let gait = load_in(subject, dir, preset)?.gait()?;
+        let model = match version {
+            Version::Periodic => None,
+            v => Some(preset.model(v)?),
+        };
+        let spec = WalkSpec::new(&gait, model.as_ref(), steps)
+            .stream(seed, stream)
+            .settings(settings);
+        biped_prosthesis::walk(&spec, &d)
+    };
+    let w = walked.map_err(|e| LabError::Usage(format!("`--prosthesis-rate`: {e}")))?;
     let mut device_steps = w.device_steps.into_iter();
     let steps_out: Vec<ProsthesisStep> = w
         .walk

@@ -306,3 +306,65 @@ impl HumanLoop for biped_variability::two_domain::DrawingSingleSupport<'_, '_, '
         self.controller.intact_torques(t, q, dq)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::closed_loop::Execution;
+    use crate::controllers::OracleController;
+    use crate::core::DeviceCore;
+    use crate::limits::DeviceLimits;
+    use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
+    use biped_model::Subject;
+
+    /// With the intact double support's own torques on the device's joints, the solve is the
+    /// intact plan (q̈ and the trailing force), in either role, along the periodic double
+    /// support.
+    #[test]
+    fn the_intact_torques_give_the_intact_plan() {
+        let gait = TwoDomainGaitFixture::bundled(Subject::Average)
+            .unwrap()
+            .gait()
+            .unwrap();
+        let model = &gait.model;
+        for role in [LegRole::Stance, LegRole::Swing] {
+            let core = RefCell::new(
+                DeviceCore::new(
+                    model,
+                    OracleController,
+                    role,
+                    Execution::Continuous,
+                    DeviceLimits::NONE,
+                )
+                .unwrap(),
+            );
+            let l = ProstheticDoubleSupport::new(model, gait.double_controller(), &core);
+            let (q, dq) = (gait.q_plus, gait.dq_plus);
+            let plan = ClosedLoop::acceleration(&l.human, &q, &dq).unwrap();
+            let lambda = l.human.trailing_force(&q, &dq, &plan).unwrap();
+            let u = l.intact_torques(&q, &dq).unwrap();
+            let (k, a) = device_joints(role);
+            let tau = device_torque(u[k - 1], u[a - 1]);
+            let s = l.solve(role, &q, &dq, &tau).unwrap();
+            let e = (s.qdd - plan).amax();
+            let f = (s.trailing - lambda).amax();
+            assert!(e < 1e-8 * plan.amax().max(1.0), "{role:?}: q̈ off by {e}");
+            assert!(f < 1e-8 * lambda.amax().max(1.0), "{role:?}: λ off by {f}");
+            // A torque one N·m off moves the solution, and by little.
+            let off = Torque {
+                knee: tau.knee + 1.0,
+                ankle: tau.ankle,
+            };
+            let s1 = l.solve(role, &q, &dq, &off).unwrap();
+            let total = model.ground_reaction(&q, &dq, &plan);
+            eprintln!(
+                "{role:?}: 1 N·m at the knee moves q̈ by {:e}, λ by {:?} (λ = {:?}, leading {:?})",
+                (s1.qdd - plan).amax(),
+                s1.trailing - lambda,
+                lambda,
+                total - lambda
+            );
+            assert!((s1.qdd - plan).amax() > 1e-3, "the device's torque acts");
+        }
+    }
+}

@@ -6,20 +6,20 @@ use crate::closed_loop::{DeviceStep, Execution, ExecutionError, ProstheticLoop};
 use crate::controller::DeviceController;
 use crate::core::DeviceCore;
 use crate::double_support::ProstheticDoubleSupport;
+use crate::limits::DeviceLimits;
+use crate::observation::LegRole;
+use biped_control::human::walk::WalkOutcome;
 use biped_control::hzd::controller::{Actuators, Controller};
+use biped_control::hzd::motion::MeanMotion;
+use biped_hybrid::integrator::Method;
 use biped_hybrid::{DEFAULT_MAX_PROGRESS, TwoDomainCycle};
+use biped_hybrid::{OneDomain, SingleSupport, Walker, WalkingDomain};
+use biped_variability::WalkSpec;
+use biped_variability::generator::{Generator, StepDraw, StepMotion};
 use biped_variability::two_domain::{
     DoubleSupportTerms, DrawingDoubleSupport, DrawingSingleSupport, LiftOffMatch, LiftOffMotion,
     TwoDomainSteps, TwoDomainWalkSpec, designed_lift_off_gap, two_domain_options,
 };
-use crate::limits::DeviceLimits;
-use crate::observation::LegRole;
-use biped_control::human::walk::WalkOutcome;
-use biped_control::hzd::motion::MeanMotion;
-use biped_hybrid::integrator::Method;
-use biped_hybrid::{OneDomain, SingleSupport, Walker, WalkingDomain};
-use biped_variability::WalkSpec;
-use biped_variability::generator::{Generator, StepDraw, StepMotion};
 use biped_variability::walk::{DrawingStep, SingleSupportSteps, WalkResult, controller};
 use biped_variability::walk_loop::walk_steps;
 use serde::Serialize;
@@ -172,7 +172,7 @@ pub fn walk_two_domain<K: DeviceController + Clone>(
 ) -> Result<DeviceWalk, ExecutionError> {
     let gait = spec.gait;
     let mut opts = two_domain_options(gait, &spec.settings);
-    if matches!(device.execution, Execution::Sampled { .. }) {
+    if matches!(device.execution, Execution::Sampled { .. }) && std::env::var("NOSM").is_err() {
         opts.integrator.method = SAMPLED_METHOD;
     }
     let model = &gait.model;
@@ -258,8 +258,20 @@ pub fn walk_two_domain<K: DeviceController + Clone>(
             let (record, trajectories) =
                 walk_steps(&mut walker, &measures, spec.steps, spec.record_trajectories);
             let fell = record.outcome != WalkOutcome::Completed;
-            let ds_draws = walker.cycle.double_support().closed_loop.human.draws.clone();
-            let ss_draws = walker.cycle.single_support().closed_loop.human.draws.clone();
+            let ds_draws = walker
+                .cycle
+                .double_support()
+                .closed_loop
+                .human
+                .draws
+                .clone();
+            let ss_draws = walker
+                .cycle
+                .single_support()
+                .closed_loop
+                .human
+                .draws
+                .clone();
             (spec.result(record, ss_draws, ds_draws, trajectories), fell)
         }
     };

@@ -211,8 +211,14 @@ fn bad_prosthesis_input_is_refused_naming_the_flag() {
             vec!["--prosthesis-leg", "stance or swing"],
         ),
         (
-            vec!["--prosthesis", "zero", "--double-support"],
-            vec!["--double-support"],
+            vec![
+                "--prosthesis",
+                "zero",
+                "--double-support",
+                "--gaits",
+                "/nonexistent",
+            ],
+            vec!["--gaits", "bundled two-domain gaits"],
         ),
     ] {
         let mut a = vec!["walk", "--subject", "average", "--steps", "2"];

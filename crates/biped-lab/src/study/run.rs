@@ -255,6 +255,12 @@ pub fn run_recorded(
                     let request = TwoDomainWalkSpec::new(g, Some(m), spec.steps)
                         .stream(spec.seed, stream)
                         .settings(settings);
+                    if let Some((options, (controller, execution, limits))) = &device {
+                        let d = options.device(controller, *execution, *limits);
+                        outcome = Some(DeviceOutcome::of(biped_prosthesis::walk_two_domain(
+                            &request, &d,
+                        )));
+                    }
                     let w = walk_two_domain(&request);
                     let step = g.step_period;
                     (w, None, (step, g.speed))

@@ -70,8 +70,7 @@ pub struct StudySpec {
     /// A device on one leg (`biped table1 --prosthesis`, docs/prosthesis.md): every walk runs
     /// once intact and once with the device on the same stream, its record holds both outcomes
     /// and the results add `prosthesis.json`. Left out of the canonical JSON when `None`; a
-    /// study of another device is another study (resume and merge refuse it). Single support
-    /// only.
+    /// study of another device is another study (resume and merge refuse it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub prosthesis: Option<crate::prosthesis::DeviceOptions>,
 }
@@ -197,11 +196,6 @@ impl StudySpec {
         }
         crate::variability::check_clock_flag(self.clock, self.double_support)?;
         if let Some(d) = &self.prosthesis {
-            if self.double_support {
-                return Err(LabError::Usage(
-                    "`--prosthesis` with `--double-support`: a device on the two-domain gait is not built yet (docs/prosthesis.md, \"Limits of the screen\")".into(),
-                ));
-            }
             d.check()?;
         }
         Ok(())
