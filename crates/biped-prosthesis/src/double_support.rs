@@ -365,6 +365,35 @@ mod tests {
                 total - lambda
             );
             assert!((s1.qdd - plan).amax() > 1e-3, "the device's torque acts");
+            // The loop through the device: ∂q̈/∂τ (the solve) times the oracle's ∂τ/∂q̇ (its
+            // velocity feedback), by finite differences; a torque held for T is stable only
+            // for T ρ < 2 (ρ its spectral radius).
+            let h = 1e-6;
+            let mut dqdd_dtau = SMatrix::<f64, 6, 2>::zeros();
+            for (c, dt) in [(1.0, 0.0), (0.0, 1.0)].iter().enumerate() {
+                let t = Torque {
+                    knee: tau.knee + dt.0 * h,
+                    ankle: tau.ankle + dt.1 * h,
+                };
+                let sp = l.solve(role, &q, &dq, &t).unwrap();
+                dqdd_dtau.set_column(c, &((sp.qdd - s.qdd) / h));
+            }
+            let mut dtau_ddq = SMatrix::<f64, 2, 6>::zeros();
+            for i in 0..6 {
+                let mut v = dq;
+                v[i] += h;
+                let up = l.intact_torques(&q, &v).unwrap();
+                let t = device_torque(up[k - 1], up[a - 1]);
+                dtau_ddq[(0, i)] = (t.knee - tau.knee) / h;
+                dtau_ddq[(1, i)] = (t.ankle - tau.ankle) / h;
+            }
+            let loop_gain = dqdd_dtau * dtau_ddq;
+            let rho = loop_gain
+                .complex_eigenvalues()
+                .iter()
+                .map(|z| z.norm())
+                .fold(0.0, f64::max);
+            eprintln!("{role:?}: the held torque's velocity loop, spectral radius {rho:e} /s");
         }
     }
 }
