@@ -7,7 +7,7 @@
 //! their colours through the steps instead, the prosthetic leg orange and the intact leg grey.
 
 use crate::LabError;
-use crate::prosthesis::DeviceOptions;
+use crate::device::DeviceOptions;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::StepTrajectory;
 use biped_model::{Human6, Model, Subject};

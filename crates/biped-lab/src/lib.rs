@@ -14,12 +14,14 @@
 
 pub mod adult;
 pub mod animate;
+pub mod device;
 pub mod dfa;
 pub mod eom;
 pub mod error;
 pub mod figure;
 pub mod figures;
 pub mod gait;
+pub mod hash;
 pub mod human_likeness;
 pub mod impact;
 pub mod input;

@@ -10,10 +10,11 @@
 
 use crate::controller::DeviceController;
 use crate::core::{DeviceCore, SampleInputs};
-use crate::limits::DeviceLimits;
-use crate::observation::{
-    LegRole, Observation, Torque, device_joints, device_torque, generalised_force,
+pub use crate::execution::{
+    DEFAULT_RATE_HZ, Execution, ExecutionError, MAX_LATENCY, ProstheticError, RATE_RANGE_HZ,
 };
+use crate::observation::{LegRole, Torque, device_joints, device_torque, generalised_force};
+pub use crate::record::{DeviceStep, role_name};
 use biped_control::hzd::controller::{
     Controller, JointOutputLaw, SINGULAR_PIVOT, SingularDecoupling,
 };
@@ -23,96 +24,7 @@ use biped_hybrid::ClosedLoop;
 use biped_hybrid::closed_loop::DynamicsAt;
 use biped_model::{Human6, JointTrig, Model};
 use nalgebra::{SVector, Vector2};
-use serde::Serialize;
 use std::cell::RefCell;
-
-/// How the device controller is run.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-#[serde(tag = "mode", rename_all = "snake_case")]
-pub enum Execution {
-    /// As on hardware: called every 1/`rate_hz` s from the walk's start, its torque applied
-    /// `latency` samples later and held between samples; the integration restarts at every
-    /// sample.
-    Sampled {
-        /// Sample rate \[Hz\].
-        rate_hz: f64,
-        /// Delay of the torque, in samples.
-        latency: usize,
-    },
-    /// The torque at every evaluation of the dynamics (exact; stateless controllers only).
-    Continuous,
-}
-
-/// The default sample rate \[Hz\] (the Open-Source Leg's control loop, docs/prosthesis.md).
-pub const DEFAULT_RATE_HZ: f64 = 200.0;
-/// Allowed sample rates \[Hz\].
-pub const RATE_RANGE_HZ: (f64, f64) = (1.0, 100_000.0);
-/// The largest latency \[samples\].
-pub const MAX_LATENCY: usize = 1000;
-
-/// Why a device could not be run as asked.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ExecutionError {
-    /// The rate is outside its range.
-    #[error("prosthesis rate {0} Hz: allowed 1 to 100000 Hz, or `continuous`")]
-    Rate(f64),
-    /// The latency is too long.
-    #[error("prosthesis latency {0} samples: allowed 0 to 1000")]
-    Latency(usize),
-    /// A controller with state in continuous mode.
-    #[error("prosthesis controller `{0}` has modes or state: it runs sampled only")]
-    ContinuousNeedsStateless(String),
-}
-
-impl Execution {
-    /// Checked against its ranges and against `controller`.
-    pub fn check<K: DeviceController>(&self, controller: &K) -> Result<(), ExecutionError> {
-        match *self {
-            Execution::Sampled { rate_hz, latency } => {
-                if !(rate_hz >= RATE_RANGE_HZ.0 && rate_hz <= RATE_RANGE_HZ.1) {
-                    return Err(ExecutionError::Rate(rate_hz));
-                }
-                if latency > MAX_LATENCY {
-                    return Err(ExecutionError::Latency(latency));
-                }
-                Ok(())
-            }
-            Execution::Continuous if !controller.is_stateless() => Err(
-                ExecutionError::ContinuousNeedsStateless(controller.name().to_string()),
-            ),
-            Execution::Continuous => Ok(()),
-        }
-    }
-}
-
-/// Why the human-prosthesis closed loop could not give q̈.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ProstheticError {
-    /// The human's outputs (its decoupling) are singular.
-    #[error(transparent)]
-    Human(#[from] SingularDecoupling),
-    /// The human's double support could not be evaluated.
-    #[error(transparent)]
-    DoubleSupport(#[from] biped_control::hzd::double_support::DoubleSupportError),
-    /// The device controller returned a torque that is not finite.
-    #[error(
-        "prosthesis controller `{controller}` returned a non-finite torque at step {step}, t = {t} s"
-    )]
-    NonFiniteTorque {
-        /// The controller's name.
-        controller: String,
-        /// Steps completed before.
-        step: usize,
-        /// Time since the walk began \[s\].
-        t: f64,
-    },
-    /// The outputs, the unactuated row and the device's rows do not determine q̈.
-    #[error("human-prosthesis closed loop singular at s = {s}")]
-    Singular {
-        /// Phase.
-        s: f64,
-    },
-}
 
 /// The human side of the loop: a closed loop whose controller's outputs can be kept on some
 /// joints ([`Controller::joint_output_law`]) and whose torques the oracle reads.
@@ -173,110 +85,6 @@ impl HumanLoop for biped_variability::walk::DrawingStep<'_, '_> {
         dq: &SVector<f64, 6>,
     ) -> Result<SVector<f64, 5>, SingularDecoupling> {
         self.controller.intact_torques(t, q, dq)
-    }
-}
-
-/// What the device did over one step (sampled mode: read at its samples).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct DeviceStep {
-    /// The prosthetic leg's role in the step.
-    pub prosthesis_role: &'static str,
-    /// Largest |applied torque| \[N·m\], \[knee, ankle\].
-    pub device_peak_torque_nm: [f64; 2],
-    /// Largest |joint speed| \[rad/s\], \[knee, ankle\].
-    pub device_peak_speed_rad_s: [f64; 2],
-    /// Net work of the applied torques, Σ τ ω Δt over the samples \[J\].
-    pub device_net_work_j: f64,
-    /// Time the commanded torque was clipped to the peak \[s\].
-    pub time_saturated_s: f64,
-    /// Σ τ² Δt per joint, for the stride-RMS torque \[N²·m²·s\].
-    pub torque_squared_time: [f64; 2],
-    /// Whether a joint left the limits' range.
-    pub range_exceeded: bool,
-    /// The state machine's modes in the order visited (consecutive repeats merged).
-    pub modes: Vec<&'static str>,
-    /// Samples taken in the step.
-    pub samples: usize,
-    /// The stance foot's vertical ground force at its first peak in the step, the first local
-    /// maximum over the samples \[body weights\] (when the walk measures it:
-    /// [`crate::Device::measure_ground_reaction`]).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub stance_grf_first_peak_bw: Option<f64>,
-    /// Whether the first peak has passed (the force fell after it).
-    #[serde(skip)]
-    first_peak_passed: bool,
-}
-
-impl DeviceStep {
-    pub(crate) fn new(role: LegRole) -> Self {
-        DeviceStep {
-            prosthesis_role: role_name(role),
-            device_peak_torque_nm: [0.0; 2],
-            device_peak_speed_rad_s: [0.0; 2],
-            device_net_work_j: 0.0,
-            time_saturated_s: 0.0,
-            torque_squared_time: [0.0; 2],
-            range_exceeded: false,
-            modes: Vec::new(),
-            samples: 0,
-            stance_grf_first_peak_bw: None,
-            first_peak_passed: false,
-        }
-    }
-
-    /// A sample: the applied torque `applied`, what the sensors read, whether the command
-    /// was clipped and the controller's mode.
-    pub(crate) fn record_sample(
-        &mut self,
-        limits: &DeviceLimits,
-        applied: Torque,
-        obs: &Observation,
-        saturated: bool,
-        mode: Option<&'static str>,
-        dt: f64,
-    ) {
-        self.samples += 1;
-        for (i, (tau, joint)) in [(applied.knee, obs.knee), (applied.ankle, obs.ankle)]
-            .into_iter()
-            .enumerate()
-        {
-            self.device_peak_torque_nm[i] = self.device_peak_torque_nm[i].max(tau.abs());
-            self.device_peak_speed_rad_s[i] =
-                self.device_peak_speed_rad_s[i].max(joint.velocity.abs());
-            self.device_net_work_j += tau * joint.velocity * dt;
-            self.torque_squared_time[i] += tau * tau * dt;
-            let (lo, hi) = limits.range[i];
-            if !(joint.angle >= lo && joint.angle <= hi) {
-                self.range_exceeded = true;
-            }
-        }
-        if saturated {
-            self.time_saturated_s += dt;
-        }
-        if let Some(m) = mode
-            && self.modes.last() != Some(&m)
-        {
-            self.modes.push(m);
-        }
-    }
-
-    /// Take the stance foot's vertical force `fy` \[BW\] at a sample into the first peak.
-    pub(crate) fn track_first_peak(&mut self, fy: f64) {
-        if self.first_peak_passed || !fy.is_finite() {
-            return;
-        }
-        match self.stance_grf_first_peak_bw {
-            Some(peak) if fy < peak => self.first_peak_passed = true,
-            _ => self.stance_grf_first_peak_bw = Some(fy),
-        }
-    }
-}
-
-/// "stance" or "swing".
-pub fn role_name(role: LegRole) -> &'static str {
-    match role {
-        LegRole::Stance => "stance",
-        LegRole::Swing => "swing",
     }
 }
 

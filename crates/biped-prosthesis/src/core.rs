@@ -4,12 +4,13 @@
 //! have their own closed loop ([`crate::ProstheticLoop`], [`crate::ProstheticDoubleSupport`]),
 //! both reading and sampling the one core, so a walk's device state runs through its domains.
 
-use crate::closed_loop::{DeviceStep, Execution, ExecutionError, ProstheticError};
 use crate::controller::DeviceController;
+use crate::execution::{Execution, ExecutionError, ProstheticError};
 use crate::limits::DeviceLimits;
 use crate::observation::{
     LegRole, Observation, Oracle, Torque, device_joints, flipped, leg_joints, shank_load,
 };
+use crate::record::DeviceStep;
 use biped_model::{Human6, Model};
 use nalgebra::{SVector, Vector2};
 use std::collections::VecDeque;

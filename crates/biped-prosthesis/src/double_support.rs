@@ -13,9 +13,10 @@
 //! the total of its plan, so that it stays linear. With the intact torques as F (the oracle)
 //! the plan itself solves all eleven: the intact walk.
 
-use crate::closed_loop::{HumanLoop, ProstheticError};
+use crate::closed_loop::HumanLoop;
 use crate::controller::DeviceController;
 use crate::core::{DeviceCore, SampleInputs};
+use crate::execution::ProstheticError;
 use crate::observation::{LegRole, Torque, device_joints, device_torque, generalised_force};
 use biped_control::hzd::double_support::{DoubleSupportController, DoubleSupportError};
 use biped_hybrid::{ClosedLoop, ConstrainedLoop};
@@ -310,9 +311,9 @@ impl HumanLoop for biped_variability::two_domain::DrawingSingleSupport<'_, '_, '
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::closed_loop::Execution;
     use crate::controllers::OracleController;
     use crate::core::DeviceCore;
+    use crate::execution::Execution;
     use crate::limits::DeviceLimits;
     use biped_control::human::fixture::two_domain::TwoDomainGaitFixture;
     use biped_model::Subject;

@@ -29,12 +29,14 @@ mod controllers;
 mod core;
 mod double_support;
 mod error;
+mod execution;
 mod fit;
 mod fsm;
 mod impedance;
 mod limits;
 mod observation;
 mod phase;
+mod record;
 mod walk;
 
 pub use bundled::{BUNDLED_NAMES, Bundled, BundledState};

@@ -19,6 +19,7 @@
 
 mod compare;
 mod folder;
+pub mod paired;
 mod records;
 mod report;
 mod run;

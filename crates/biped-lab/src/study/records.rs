@@ -60,7 +60,7 @@ pub struct WalkLine {
     /// With a device on one leg ([`StudySpec::prosthesis`]): how the same stream's walk with
     /// the device ended. Absent from the records of studies without one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub device: Option<crate::prosthesis::DeviceOutcome>,
+    pub device: Option<crate::device::DeviceOutcome>,
     /// The study's identity ([`StudySpec::id`]).
     #[serde(default)]
     pub study: String,

@@ -73,12 +73,12 @@ pub fn write_results(
     )?;
     let mut report = report_markdown(spec, &rows, &t3, &human, lines);
     // With a device: the paired study from the same records (docs/prosthesis.md).
-    if let Some(paired) = crate::prosthesis::paired_from_lines(spec, lines) {
+    if let Some(paired) = super::paired::paired_from_lines(spec, lines) {
         write_atomic(
             &out.join("prosthesis.json"),
             &(serde_json::to_string_pretty(&paired).expect("serialises") + "\n"),
         )?;
-        report.push_str(&crate::prosthesis::report_section(&paired));
+        report.push_str(&super::paired::report_section(&paired));
     }
     write_atomic(&out.join("report.md"), report)?;
     // Fig. 2 is at the average subject's speed (paper: 1.30 m/s), when it is in the study; it

@@ -2,9 +2,9 @@
 
 use super::{Shard, StepBeforeFall, StudySpec, Walk, WalkLine};
 use crate::LabError;
+use crate::device::DeviceOutcome;
 use crate::figure::{WalkCycles, walk_cycles};
 use crate::limits;
-use crate::prosthesis::DeviceOutcome;
 use biped_control::human::gait::Gait;
 use biped_control::human::two_domain::TwoDomainGait;
 use biped_control::human::walk::WalkOutcome;

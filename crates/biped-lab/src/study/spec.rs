@@ -2,6 +2,7 @@
 //! shards it splits into, and its identity (the short hash every walk record carries).
 
 use crate::LabError;
+pub use crate::hash::fnv1a64;
 use crate::limits;
 use crate::shard::Shard;
 use biped_control::human::walk::WALK_TOLERANCE;
@@ -72,7 +73,7 @@ pub struct StudySpec {
     /// and the results add `prosthesis.json`. Left out of the canonical JSON when `None`; a
     /// study of another device is another study (resume and merge refuse it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub prosthesis: Option<crate::prosthesis::DeviceOptions>,
+    pub prosthesis: Option<crate::device::DeviceOptions>,
 }
 
 use biped_variability::preset::STEP_DURATION_MULTIPLE_RANGE;
@@ -314,19 +315,6 @@ fn first_repeat<T: PartialEq + Copy>(items: &[T]) -> Option<T> {
         .enumerate()
         .find(|(i, x)| items[..*i].contains(x))
         .map(|(_, x)| *x)
-}
-
-/// The 64-bit FNV-1a hash of the concatenated `parts` (offset basis 0xcbf29ce484222325, prime
-/// 0x100000001b3): detects edits and corruption, not a defence against forgery.
-pub fn fnv1a64(parts: &[&[u8]]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for part in parts {
-        for &b in *part {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
-    h
 }
 
 /// The walks of a study (or of one shard of it) in index order, computed from their place:
