@@ -106,6 +106,27 @@ impl<'m, 'c, H: HumanDoubleSupport, K: DeviceController> ProstheticDoubleSupport
         dq: &SVector<f64, 6>,
         torque: &Torque,
     ) -> Result<Solved, ProstheticError> {
+        let (m, r) = self.system(role, q, dq, torque)?;
+        let sigma = self.human.progress(q);
+        let x = m
+            .lu()
+            .solve(&r)
+            .filter(|x| x.iter().all(|v| v.is_finite()))
+            .ok_or(ProstheticError::Singular { s: sigma })?;
+        Ok(Solved {
+            qdd: SVector::<f64, 6>::from_fn(|i, _| x[i]),
+            trailing: Vector2::new(x[6], x[7]),
+        })
+    }
+
+    /// The eleven equations at (q, q̇) with the device applying `torque` in `role`.
+    fn system(
+        &self,
+        role: LegRole,
+        q: &SVector<f64, 6>,
+        dq: &SVector<f64, 6>,
+        torque: &Torque,
+    ) -> Result<(SMatrix<f64, 11, 11>, SVector<f64, 11>), ProstheticError> {
         let plan = self.human.acceleration(q, dq)?;
         let trig = self.model.joint_trig(q);
         let (d, bias) = self.model.dynamics_with(&trig, q, dq);
@@ -155,16 +176,7 @@ impl<'m, 'c, H: HumanDoubleSupport, K: DeviceController> ProstheticDoubleSupport
             m[(10, 7)] = -total.x;
             r[10] = 0.0;
         }
-        let sigma = self.human.progress(q);
-        let x = m
-            .lu()
-            .solve(&r)
-            .filter(|x| x.iter().all(|v| v.is_finite()))
-            .ok_or(ProstheticError::Singular { s: sigma })?;
-        Ok(Solved {
-            qdd: SVector::<f64, 6>::from_fn(|i, _| x[i]),
-            trailing: Vector2::new(x[6], x[7]),
-        })
+        Ok((m, r))
     }
 
     fn solve_applied(
@@ -395,6 +407,71 @@ mod tests {
                 .map(|z| z.norm())
                 .fold(0.0, f64::max);
             eprintln!("{role:?}: the held torque's velocity loop, spectral radius {rho:e} /s");
+        }
+    }
+
+    /// The eleven equations determine the motion all along the periodic double support (the
+    /// continuous oracle's walk), in either role: their smallest singular value relative to the
+    /// largest, rows and columns scaled to unit size, stays far from zero (printed).
+    #[test]
+    fn the_double_support_system_along_the_periodic_double_support() {
+        use biped_variability::two_domain::TwoDomainWalkSpec;
+        let gait = TwoDomainGaitFixture::bundled(Subject::Average)
+            .unwrap()
+            .gait()
+            .unwrap();
+        let model = &gait.model;
+        let oracle = OracleController;
+        for role in [LegRole::Stance, LegRole::Swing] {
+            let device = crate::walk::Device {
+                controller: &oracle,
+                execution: Execution::Continuous,
+                limits: DeviceLimits::NONE,
+                first_role: role,
+                measure_ground_reaction: false,
+            };
+            let spec = TwoDomainWalkSpec::new(&gait, None, 1).recorded();
+            let w = crate::walk::walk_two_domain(&spec, &device).unwrap();
+            let core = RefCell::new(
+                DeviceCore::new(
+                    model,
+                    OracleController,
+                    role,
+                    Execution::Continuous,
+                    DeviceLimits::NONE,
+                )
+                .unwrap(),
+            );
+            let l = ProstheticDoubleSupport::new(model, gait.double_controller(), &core);
+            let tr = &w.walk.trajectories[0];
+            let mut worst: f64 = f64::INFINITY;
+            let mut line = String::new();
+            for (i, t) in tr.t.iter().enumerate() {
+                if *t > gait.double_support_duration {
+                    break; // past the (nominal) lift-off: single support
+                }
+                let (q, dq) = (tr.q[i], tr.dq[i]);
+                let u = l.intact_torques(&q, &dq).unwrap();
+                let (k, a) = device_joints(role);
+                let tau = device_torque(u[k - 1], u[a - 1]);
+                let (mut m, _) = l.system(role, &q, &dq, &tau).unwrap();
+                for r in 0..11 {
+                    let n = m.row(r).norm();
+                    m.row_mut(r).scale_mut(1.0 / n);
+                }
+                for c in 0..11 {
+                    let n = m.column(c).norm();
+                    m.column_mut(c).scale_mut(1.0 / n);
+                }
+                let sv = m.singular_values();
+                let ratio = sv.min() / sv.max();
+                worst = worst.min(ratio);
+                if i % 2 == 0 {
+                    line += &format!(" t={t:.3}:{ratio:.1e}");
+                }
+            }
+            eprintln!("{role:?}: worst {worst:.1e};{line}");
+            assert!(worst > 1e-7, "{role:?}: near-singular ({worst:e})");
         }
     }
 }
