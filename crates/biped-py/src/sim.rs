@@ -251,7 +251,7 @@ fn put_trajectory<'py>(
 
 /// A walk of `subject` (what `biped walk --json` prints), per step as NumPy arrays.
 #[pyfunction]
-#[pyo3(signature = (subject, version=None, seed=None, steps=100, walk=None, record=false, contact_checks=true, preset="adult", double_support=false))]
+#[pyo3(signature = (subject, version=None, seed=None, steps=100, walk=None, record=false, contact_checks=true, preset="adult", double_support=false, prosthesis=None))]
 pub(crate) fn walk<'py>(
     py: Python<'py>,
     subject: &str,
@@ -263,6 +263,7 @@ pub(crate) fn walk<'py>(
     contact_checks: bool,
     preset: &str,
     double_support: bool,
+    prosthesis: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = crate::convert::subject(subject)?;
     let preset = self::preset(preset)?;
@@ -270,6 +271,41 @@ pub(crate) fn walk<'py>(
         .map(self::version)
         .transpose()?
         .unwrap_or(Version::Periodic);
+    if let Some(device) = prosthesis {
+        if record {
+            return Err(value_error(
+                "`record` with `prosthesis`: not recorded yet".to_string(),
+            ));
+        }
+        let device = device_options(device)?;
+        let seed = seed
+            .map(|x| u64_arg("seed", x))
+            .transpose()?
+            .unwrap_or(2016);
+        let sim = walk.map(|x| u64_arg("walk", x)).transpose()?.unwrap_or(0);
+        let steps = count("steps", steps, 1, limits::MAX_WALK_STEPS)?;
+        let settings = WalkSettings {
+            contact_checks,
+            ..Default::default()
+        };
+        let r = py
+            .detach(|| {
+                biped_lab::prosthesis::walk(
+                    s,
+                    v,
+                    steps,
+                    seed,
+                    sim,
+                    &settings,
+                    None,
+                    preset,
+                    &device,
+                    double_support,
+                )
+            })
+            .map_err(lab_error)?;
+        return prosthesis_walk(py, &r);
+    }
     if double_support && v.is_periodic() {
         let steps = if record {
             count("steps", steps, 1, MAX_RECORDED_STEPS)?
@@ -391,7 +427,7 @@ pub(crate) fn walk<'py>(
 /// Python objects, the rows as in its `table1.json`. The GIL is released while the walks run,
 /// and Ctrl-C stops the study (KeyboardInterrupt) once the walks under way have finished.
 #[pyfunction]
-#[pyo3(signature = (sims=10, steps=100, seed=None, versions=None, subjects=None, threads=None, contact_checks=true, preset="adult", double_support=false))]
+#[pyo3(signature = (sims=10, steps=100, seed=None, versions=None, subjects=None, threads=None, contact_checks=true, preset="adult", double_support=false, prosthesis=None))]
 pub(crate) fn table1<'py>(
     py: Python<'py>,
     sims: i64,
@@ -403,7 +439,15 @@ pub(crate) fn table1<'py>(
     contact_checks: bool,
     preset: &str,
     double_support: bool,
+    prosthesis: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
+    let device = prosthesis
+        .map(|d| {
+            device_options(d)?
+                .fingerprinted()
+                .map_err(lab_error)
+        })
+        .transpose()?;
     let preset = self::preset(preset)?;
     let sims = count("sims", sims, 1, study::MAX_SIMS)?;
     let steps = count("steps", steps, 1, study::MAX_STEPS)?;
@@ -442,7 +486,7 @@ pub(crate) fn table1<'py>(
         step_duration_multiple: None,
         double_support,
         clock: None,
-        prosthesis: None,
+        prosthesis: device,
     };
     spec.validate().map_err(lab_error)?;
     let lines = interruptible(py, |stop| {
@@ -450,14 +494,111 @@ pub(crate) fn table1<'py>(
     })?
     .map_err(lab_error)?;
     let rows = study::table1(&spec, &lines);
+    let paired = biped_lab::prosthesis::paired_from_lines(&spec, &lines);
     PyList::new(
         py,
         [
             to_python(py, &spec)?,
             to_python(py, &rows)?,
             to_python(py, &lines)?,
+            to_python(py, &paired)?,
         ],
     )
+}
+
+/// The device options a `prosthesis` argument gives: a bundled controller's name or a
+/// controller file (the defaults: 200 Hz, no latency, the OSL's limits, first in stance), or a
+/// `biped.Prosthesis` (its `controller`, `rate_hz` (None: continuous), `latency`, `limits`,
+/// `leg`, `mass`).
+fn device_options(obj: &Bound<'_, PyAny>) -> PyResult<biped_lab::prosthesis::DeviceOptions> {
+    let mut d = biped_lab::prosthesis::DeviceOptions {
+        controller: String::new(),
+        rate_hz: Some(biped_prosthesis::DEFAULT_RATE_HZ),
+        latency: 0,
+        limits: "osl".to_string(),
+        first_role: biped_prosthesis::LegRole::Stance,
+        digest: String::new(),
+    };
+    if let Ok(name) = obj.extract::<String>() {
+        d.controller = name;
+    } else {
+        let controller = obj.getattr("controller").map_err(|_| {
+            value_error(
+                "`prosthesis`: a bundled controller's name, a controller file, or a biped.Prosthesis"
+                    .to_string(),
+            )
+        })?;
+        d.controller = controller.extract::<String>().map_err(|_| {
+            value_error(
+                "`prosthesis.controller`: a bundled controller's name or a controller file \
+                 (controllers written in Python are not built yet)"
+                    .to_string(),
+            )
+        })?;
+        let rate = obj.getattr("rate_hz")?;
+        d.rate_hz = if rate.is_none() {
+            None
+        } else {
+            Some(rate.extract::<f64>().map_err(|_| {
+                value_error("`prosthesis.rate_hz`: a rate in Hz, or None (continuous)".to_string())
+            })?)
+        };
+        d.latency = usize::try_from(obj.getattr("latency")?.extract::<i64>()?).map_err(|_| {
+            value_error("`prosthesis.latency`: allowed 0 to 1000 samples".to_string())
+        })?;
+        d.limits = obj.getattr("limits")?.extract::<String>()?;
+        d.first_role = match obj.getattr("leg")?.extract::<String>()?.as_str() {
+            "stance" => biped_prosthesis::LegRole::Stance,
+            "swing" => biped_prosthesis::LegRole::Swing,
+            other => {
+                return Err(value_error(format!(
+                    "`prosthesis.leg` = {other:?}: allowed \"stance\" or \"swing\""
+                )));
+            }
+        };
+        let mass = obj.getattr("mass")?.extract::<String>()?;
+        if mass != "intact" {
+            return Err(value_error(format!(
+                "`prosthesis.mass` = {mass:?}: allowed \"intact\" (the prosthetic leg's own mass is not built yet)"
+            )));
+        }
+    }
+    d.check().map_err(lab_error)?;
+    Ok(d)
+}
+
+/// A walk with a device (what `biped walk --prosthesis --json` prints), with the per-step
+/// duration, length and speed and the prosthetic leg's role also as NumPy arrays.
+fn prosthesis_walk<'py>(
+    py: Python<'py>,
+    r: &biped_lab::prosthesis::ProsthesisWalkReport,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = to_python(py, r)?.cast_into::<PyDict>()?;
+    d.set_item(
+        "duration",
+        PyArray1::from_iter(py, r.steps.iter().map(|s| s.duration)),
+    )?;
+    d.set_item(
+        "length",
+        PyArray1::from_iter(py, r.steps.iter().map(|s| s.length)),
+    )?;
+    d.set_item(
+        "speed",
+        PyArray1::from_iter(py, r.steps.iter().map(|s| s.speed)),
+    )?;
+    d.set_item(
+        "prosthesis_role",
+        r.steps
+            .iter()
+            .map(|s| s.device.prosthesis_role)
+            .collect::<Vec<_>>(),
+    )?;
+    d.set_item("steps_completed", r.steps.len())?;
+    d.set_item(
+        "completed",
+        r.outcome == biped_control::human::walk::WalkOutcome::Completed,
+    )?;
+    Ok(d)
 }
 
 /// Run `work` on another thread without the GIL, checking for Python signals (Ctrl-C) every

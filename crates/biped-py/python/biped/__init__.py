@@ -12,7 +12,8 @@ function as the ``biped`` program, so the numbers are the same. See docs/python.
 
 from __future__ import annotations
 
-from typing import Any, Iterable, Literal, Optional, Sequence
+from dataclasses import dataclass
+from typing import Any, Iterable, Literal, Optional, Sequence, Union
 
 from . import _biped
 from ._biped import (
@@ -38,6 +39,7 @@ __version__: str = _biped.__version__
 
 __all__ = [
     "Model",
+    "Prosthesis",
     "Table1",
     "cycle_variability",
     "dfa",
@@ -58,25 +60,49 @@ __all__ = [
 ]
 
 
+@dataclass(frozen=True)
+class Prosthesis:
+    """A powered knee-ankle prosthesis on one leg (docs/prosthesis.md), for ``biped.walk`` and
+    ``biped.table1``: ``controller`` a bundled controller's name (``"oracle"``, ``"zero"``,
+    ``"passive"``, ``"osl-fsm"``, ``"osl-fsm-tuned"``, ``"thigh-phase"``) or a controller file;
+    ``rate_hz`` the sample rate (``None``: continuous, stateless controllers only); ``latency``
+    in samples; ``limits`` ``"osl"`` or ``"none"``; ``leg`` the prosthetic leg's role in the
+    first step (``"stance"`` or ``"swing"``); ``mass`` ``"intact"`` (the prosthetic leg's own
+    body is not built yet). A plain string is ``Prosthesis(that string)``. Bad values are a
+    ValueError naming the field and the allowed range."""
+
+    controller: str
+    rate_hz: Optional[float] = 200.0
+    latency: int = 0
+    limits: Literal["osl", "none"] = "osl"
+    leg: Literal["stance", "swing"] = "stance"
+    mass: Literal["intact"] = "intact"
+
+
 class Table1(list[dict[str, Any]]):
     """The rows of Table I, one dict per version and subject (as in ``table1.json``).
 
     ``spec`` is the study that produced them and ``walks`` one dict per walk (as the lines of
-    ``walks.jsonl``: steps completed, fall, per-step durations and speeds).
+    ``walks.jsonl``: steps completed, fall, per-step durations and speeds). With a device,
+    ``prosthesis`` is the paired study (as ``prosthesis.json``: per subject and version the
+    intact and device completions, the paired table and the exact McNemar p); otherwise None.
     """
 
     spec: dict[str, Any]
     walks: list[dict[str, Any]]
+    prosthesis: Optional[dict[str, Any]]
 
     def __init__(
         self,
         rows: Iterable[dict[str, Any]],
         spec: dict[str, Any],
         walks: list[dict[str, Any]],
+        prosthesis: Optional[dict[str, Any]] = None,
     ) -> None:
         super().__init__(rows)
         self.spec = spec
         self.walks = walks
+        self.prosthesis = prosthesis
 
     def to_pandas(self) -> Any:
         """The rows as a pandas DataFrame, nested fields flattened (``falls_forward``,
@@ -104,6 +130,7 @@ def table1(
     contact_checks: bool = True,
     preset: Literal["paper", "adult"] = "adult",
     double_support: bool = False,
+    prosthesis: Union[Prosthesis, str, None] = None,
 ) -> Table1:
     """Run the Monte-Carlo study of Table I (what ``biped table1`` runs; no files written).
 
@@ -114,8 +141,10 @@ def table1(
     ``"adult"``, the default; docs/presets.md) chooses the gaits, variability models and walk
     settings; another name is a ValueError naming the allowed ones. ``double_support=True``
     walks the two-domain gaits with a finite double support (docs/double-support.md).
+    With ``prosthesis`` every walk also runs with the device on its stream and
+    :attr:`Table1.prosthesis` holds the paired study (docs/prosthesis.md).
     """
-    spec, rows, walks = _biped.table1(
+    spec, rows, walks, paired = _biped.table1(
         sims=sims,
         steps=steps,
         seed=seed,
@@ -125,5 +154,6 @@ def table1(
         contact_checks=contact_checks,
         preset=preset,
         double_support=double_support,
+        prosthesis=prosthesis,
     )
-    return Table1(rows, spec, walks)
+    return Table1(rows, spec, walks, paired)

@@ -133,6 +133,7 @@ def walk(
     contact_checks: bool = True,
     preset: _PresetName = "adult",
     double_support: bool = False,
+    prosthesis: Any = None,
 ) -> dict[str, Any]:
     """A walk (``biped walk --json``): per step ``duration``, ``length``, ``speed``,
     ``s_plus``, ``s_minus``, ``energy_margin`` (arrays), ``outcome``, ``completed``, ``steps_completed``; for
@@ -147,7 +148,11 @@ def walk(
     ``single_support_duration``, ``advance``, ``speed``, and with ``record=True`` the trajectory
     ``t``, ``step``, ``domain``, ``q``, ``dq`` and both feet's forces ``force_stance``,
     ``force_other`` ([tangential, normal] in N, shape ``(samples, 2)``); versions 1–3 as without
-    it, plus ``double_support_draws`` (each double support's draw; not with ``record``)."""
+    it, plus ``double_support_draws`` (each double support's draw; not with ``record``).
+    With ``prosthesis`` (a ``biped.Prosthesis`` or a controller's name) the walk has the device
+    on one leg (``biped walk --prosthesis --json``): its report (per step ``steps`` with the
+    device's record, ``symmetry``, ``rms_torque_nm``, ``grf_first_peak_bw``, ``outcome``) and
+    ``duration``, ``length``, ``speed`` as arrays and ``prosthesis_role`` per step."""
 
 def table1(
     sims: int = 10,
@@ -159,9 +164,11 @@ def table1(
     contact_checks: bool = True,
     preset: _PresetName = "adult",
     double_support: bool = False,
+    prosthesis: Any = None,
 ) -> list[Any]:
-    """``[spec, rows, walks]`` of the Table I study; use ``biped.table1``. With
-    ``double_support=True`` the two-domain gaits walk (``biped table1 --double-support``)."""
+    """``[spec, rows, walks, paired]`` of the Table I study; use ``biped.table1``. With
+    ``double_support=True`` the two-domain gaits walk (``biped table1 --double-support``);
+    ``paired`` is the paired study with ``prosthesis``, else None."""
 
 def human_likeness(
     subject: _SubjectName = "average",
