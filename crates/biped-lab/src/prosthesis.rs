@@ -11,7 +11,7 @@ use crate::error::LabError;
 use crate::gait::load_in;
 use biped_control::human::walk::WalkOutcome;
 use biped_model::Subject;
-use biped_prosthesis::{DeviceStep, Execution};
+use biped_prosthesis::{Device, DeviceController, DeviceStep, DeviceWalk, Execution};
 use biped_variability::walk::{WalkSettings, WalkSpec, study_stream};
 use biped_variability::{Preset, Version};
 use serde::Serialize;
@@ -150,10 +150,40 @@ pub fn walk(
     double_support: bool,
 ) -> Result<ProsthesisWalkReport, LabError> {
     let (controller, execution, limits) = device.resolve()?;
-    let settings = preset.walk()?.apply(*settings);
     let mut d = device.device(&controller, execution, limits);
     // A single walk's report includes the ground reaction's first peaks.
     d.measure_ground_reaction = true;
+    let w = walk_with(
+        subject,
+        version,
+        steps,
+        seed,
+        sim,
+        settings,
+        dir,
+        preset,
+        &d,
+        double_support,
+    )?;
+    Ok(report(subject, version, seed, sim, steps, &d, w))
+}
+
+/// The walk of [`walk`] with any controller (one written in Rust, or in Python by
+/// `biped-py`): the device walk itself.
+#[allow(clippy::too_many_arguments)]
+pub fn walk_with<K: DeviceController + Clone>(
+    subject: Subject,
+    version: Version,
+    steps: usize,
+    seed: u64,
+    sim: u64,
+    settings: &WalkSettings,
+    dir: Option<&Path>,
+    preset: Preset,
+    d: &Device<'_, K>,
+    double_support: bool,
+) -> Result<DeviceWalk, LabError> {
+    let settings = preset.walk()?.apply(*settings);
     let stream = study_stream(subject, sim);
     let walked = if double_support {
         if dir.is_some() {
@@ -170,7 +200,7 @@ pub fn walk(
             biped_variability::two_domain::TwoDomainWalkSpec::new(&gait, model.as_ref(), steps)
                 .stream(seed, stream)
                 .settings(settings);
-        biped_prosthesis::walk_two_domain(&spec, &d)
+        biped_prosthesis::walk_two_domain(&spec, d)
     } else {
         let gait = load_in(subject, dir, preset)?.gait()?;
         let model = match version {
@@ -180,9 +210,26 @@ pub fn walk(
         let spec = WalkSpec::new(&gait, model.as_ref(), steps)
             .stream(seed, stream)
             .settings(settings);
-        biped_prosthesis::walk(&spec, &d)
+        biped_prosthesis::walk(&spec, d)
     };
-    let w = walked.map_err(|e| LabError::Usage(format!("`--prosthesis-rate`: {e}")))?;
+    walked.map_err(|e| LabError::Usage(format!("`--prosthesis-rate`: {e}")))
+}
+
+/// The report of a walk `w` with the device `d`.
+pub fn report<K: DeviceController>(
+    subject: Subject,
+    version: Version,
+    seed: u64,
+    sim: u64,
+    steps: usize,
+    d: &Device<'_, K>,
+    w: DeviceWalk,
+) -> ProsthesisWalkReport {
+    let limits = d.limits;
+    let rate_hz = match d.execution {
+        Execution::Sampled { rate_hz, .. } => Some(rate_hz),
+        Execution::Continuous => None,
+    };
     let mut device_steps = w.device_steps.into_iter();
     let steps_out: Vec<ProsthesisStep> = w
         .walk
@@ -201,7 +248,7 @@ pub fn walk(
         .iter()
         .map(|s| s.device.samples as f64)
         .sum::<f64>()
-        / device.rate_hz.unwrap_or(f64::INFINITY);
+        / rate_hz.unwrap_or(f64::INFINITY);
     let rms = |i: usize| {
         let sq: f64 = steps_out
             .iter()
@@ -210,7 +257,7 @@ pub fn walk(
         if time > 0.0 { (sq / time).sqrt() } else { 0.0 }
     };
     let rms_torque_nm = [rms(0), rms(1)];
-    Ok(ProsthesisWalkReport {
+    ProsthesisWalkReport {
         rms_torque_nm,
         continuous_rating_nm: limits.continuous_torque,
         subject,
@@ -226,7 +273,7 @@ pub fn walk(
         steps: steps_out,
         failed_step: device_steps.next(),
         outcome: w.walk.record.outcome,
-    })
+    }
 }
 
 #[cfg(test)]

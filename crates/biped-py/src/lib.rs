@@ -7,6 +7,7 @@
 //! allowed range); nothing here panics on input.
 
 mod convert;
+mod device;
 mod measures;
 mod model;
 mod sim;

@@ -277,6 +277,21 @@ pub(crate) fn walk<'py>(
                 "`record` with `prosthesis`: not recorded yet".to_string(),
             ));
         }
+        if let Some(python) = python_controller(device)? {
+            return python_walk(
+                py,
+                s,
+                v,
+                steps,
+                seed,
+                walk,
+                contact_checks,
+                preset,
+                double_support,
+                device,
+                python,
+            );
+        }
         let device = device_options(device)?;
         let seed = seed
             .map(|x| u64_arg("seed", x))
@@ -441,12 +456,15 @@ pub(crate) fn table1<'py>(
     double_support: bool,
     prosthesis: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
+    if let Some(d) = prosthesis
+        && python_controller(d)?.is_some()
+    {
+        return Err(value_error(
+            "`prosthesis.controller`: a controller written in Python runs in biped.walk; a study takes a bundled controller or a file".to_string(),
+        ));
+    }
     let device = prosthesis
-        .map(|d| {
-            device_options(d)?
-                .fingerprinted()
-                .map_err(lab_error)
-        })
+        .map(|d| device_options(d)?.fingerprinted().map_err(lab_error))
         .transpose()?;
     let preset = self::preset(preset)?;
     let sims = count("sims", sims, 1, study::MAX_SIMS)?;
@@ -504,6 +522,114 @@ pub(crate) fn table1<'py>(
             to_python(py, &paired)?,
         ],
     )
+}
+
+/// A `biped.Prosthesis` whose controller is a Python object (not a name or a file).
+fn python_controller(obj: &Bound<'_, PyAny>) -> PyResult<Option<crate::device::PyController>> {
+    if obj.extract::<String>().is_ok() {
+        return Ok(None);
+    }
+    let Ok(controller) = obj.getattr("controller") else {
+        return Ok(None);
+    };
+    if controller.extract::<String>().is_ok() {
+        return Ok(None);
+    }
+    crate::device::PyController::new(&controller).map(Some)
+}
+
+/// A walk with a controller written in Python: sampled only, its failure in the record.
+#[allow(clippy::too_many_arguments)]
+fn python_walk<'py>(
+    py: Python<'py>,
+    s: biped_model::Subject,
+    v: Version,
+    steps: i64,
+    seed: Option<&Bound<'py, PyAny>>,
+    walk: Option<&Bound<'py, PyAny>>,
+    contact_checks: bool,
+    preset: Preset,
+    double_support: bool,
+    options: &Bound<'py, PyAny>,
+    controller: crate::device::PyController,
+) -> PyResult<Bound<'py, PyDict>> {
+    let rate = options.getattr("rate_hz")?;
+    if rate.is_none() {
+        return Err(value_error(
+            "`prosthesis.rate_hz` = None: a controller written in Python runs sampled only"
+                .to_string(),
+        ));
+    }
+    // The other fields checked as for a bundled controller (`zero` stands in for it: the checks
+    // of the rate, latency and limits do not depend on which).
+    let mut checked = biped_lab::prosthesis::DeviceOptions {
+        controller: "zero".to_string(),
+        rate_hz: Some(
+            rate.extract::<f64>()
+                .map_err(|_| value_error("`prosthesis.rate_hz`: a rate in Hz".to_string()))?,
+        ),
+        latency: 0,
+        limits: String::new(),
+        first_role: biped_prosthesis::LegRole::Stance,
+        digest: String::new(),
+    };
+    checked.latency = usize::try_from(options.getattr("latency")?.extract::<i64>()?)
+        .map_err(|_| value_error("`prosthesis.latency`: allowed 0 to 1000 samples".to_string()))?;
+    checked.limits = options.getattr("limits")?.extract::<String>()?;
+    checked.first_role = match options.getattr("leg")?.extract::<String>()?.as_str() {
+        "stance" => biped_prosthesis::LegRole::Stance,
+        "swing" => biped_prosthesis::LegRole::Swing,
+        other => {
+            return Err(value_error(format!(
+                "`prosthesis.leg` = {other:?}: allowed \"stance\" or \"swing\""
+            )));
+        }
+    };
+    checked.check().map_err(lab_error)?;
+    let limits = biped_prosthesis::DeviceLimits::named(&checked.limits)
+        .ok_or_else(|| value_error("`prosthesis.limits`: allowed osl or none".to_string()))?;
+    let execution = biped_prosthesis::Execution::Sampled {
+        rate_hz: checked.rate_hz.unwrap_or(biped_prosthesis::DEFAULT_RATE_HZ),
+        latency: checked.latency,
+    };
+    let seed = seed
+        .map(|x| u64_arg("seed", x))
+        .transpose()?
+        .unwrap_or(2016);
+    let sim = walk.map(|x| u64_arg("walk", x)).transpose()?.unwrap_or(0);
+    let steps = count("steps", steps, 1, limits::MAX_WALK_STEPS)?;
+    let settings = WalkSettings {
+        contact_checks,
+        ..Default::default()
+    };
+    let device = biped_prosthesis::Device {
+        controller: &controller,
+        execution,
+        limits,
+        first_role: checked.first_role,
+        measure_ground_reaction: true,
+    };
+    let w = py
+        .detach(|| {
+            biped_lab::prosthesis::walk_with(
+                s,
+                v,
+                steps,
+                seed,
+                sim,
+                &settings,
+                None,
+                preset,
+                &device,
+                double_support,
+            )
+        })
+        .map_err(lab_error)?;
+    let r = biped_lab::prosthesis::report(s, v, seed, sim, steps, &device, w);
+    let d = prosthesis_walk(py, &r)?;
+    let error = controller.error.lock().ok().and_then(|e| e.clone());
+    d.set_item("controller_error", to_python(py, &error)?)?;
+    Ok(d)
 }
 
 /// The device options a `prosthesis` argument gives: a bundled controller's name or a

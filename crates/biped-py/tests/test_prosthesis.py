@@ -51,9 +51,104 @@ def test_table1_pairs_every_walk_with_the_device():
         (biped.Prosthesis("osl-fsm", rate_hz=None), "sampled only"),
         (biped.Prosthesis("oracle", leg="left"), "stance"),
         (biped.Prosthesis("oracle", mass="osl"), "intact"),
-        (biped.Prosthesis(lambda obs: (0.0, 0.0)), "Python"),  # type: ignore[arg-type]
+        (biped.Prosthesis(lambda obs: (0.0, 0.0)), "reset"),  # type: ignore[arg-type]
     ],
 )
 def test_bad_devices_are_refused_naming_the_field(device, needle):
     with pytest.raises(ValueError, match=needle):
         biped.walk("average", steps=2, prosthesis=device)
+
+
+class Passive:
+    """The bundled `passive` controller written in Python: a spring-damper at each joint,
+    computed as the Rust one computes it (the same operations in the same order)."""
+
+    name = "passive-in-python"
+
+    def __init__(self) -> None:
+        import math
+
+        self.knee = (99.372, 3.180, math.radians(5.0))
+        self.ankle = (19.874, 0.0, math.radians(-2.0))
+        self.calls = 0
+
+    def reset(self, obs) -> None:
+        self.calls = 0
+
+    def __call__(self, obs):
+        self.calls += 1
+        k, b, eq = self.knee
+        knee = -k * (obs.knee.angle - eq) - b * obs.knee.velocity
+        k, b, eq = self.ankle
+        ankle = -k * (obs.ankle.angle - eq) - b * obs.ankle.velocity
+        return knee, ankle
+
+
+def test_a_controller_in_python_walks_as_the_same_controller_in_rust_bit_for_bit():
+    rust = biped.walk("average", steps=3, prosthesis="passive")
+    c = Passive()
+    python = biped.walk("average", steps=3, prosthesis=biped.Prosthesis(c))
+    assert python["controller"] == "passive-in-python"
+    assert python["controller_error"] is None
+    assert python["outcome"] == rust["outcome"]
+    np.testing.assert_array_equal(python["duration"], rust["duration"])
+    assert [s["device_peak_torque_nm"] for s in python["steps"]] == [
+        s["device_peak_torque_nm"] for s in rust["steps"]
+    ]
+    assert c.calls > 0
+
+
+class Observer:
+    """Records what it sees; applies nothing."""
+
+    def __init__(self) -> None:
+        self.seen = []
+
+    def reset(self, obs) -> None:
+        self.seen.append(("reset", obs.role))
+
+    def __call__(self, obs):
+        self.seen.append((obs.role, obs.knee.angle, obs.load, obs.cop, obs.body_mass))
+        return 0.0, 0.0
+
+
+def test_a_python_controller_sees_named_fields():
+    o = Observer()
+    biped.walk("average", steps=1, prosthesis=biped.Prosthesis(o))
+    assert o.seen[0] == ("reset", "stance")
+    role, knee, load, cop, mass = o.seen[1]
+    assert role == "stance" and isinstance(knee, float) and load > 0 and cop is not None
+    assert mass > 50
+
+
+class Raises:
+    def reset(self, obs) -> None:
+        pass
+
+    def __call__(self, obs):
+        if obs.t > 0.02:
+            raise RuntimeError("the knee motor overheated")
+        return 0.0, 0.0
+
+
+class BadReturn:
+    def reset(self, obs) -> None:
+        pass
+
+    def __call__(self, obs):
+        return (float("nan"), 0.0)
+
+
+def test_a_failing_python_controller_ends_its_walk_with_the_exception_recorded():
+    w = biped.walk("average", steps=5, prosthesis=biped.Prosthesis(Raises()))
+    assert not w["completed"]
+    e = w["controller_error"]
+    assert e["kind"] == "RuntimeError" and "overheated" in e["message"]
+    assert "__call__" in e["traceback"] and e["t"] > 0.02
+    w = biped.walk("average", steps=5, prosthesis=biped.Prosthesis(BadReturn()))
+    assert not w["completed"]
+    assert "not two finite numbers" in w["controller_error"]["message"]
+    with pytest.raises(ValueError, match="sampled only"):
+        biped.walk("average", steps=2, prosthesis=biped.Prosthesis(Raises(), rate_hz=None))
+    with pytest.raises(ValueError, match="biped.walk"):
+        biped.table1(sims=1, steps=2, versions=[3], subjects=["average"], prosthesis=biped.Prosthesis(Raises()))

@@ -64,14 +64,20 @@ __all__ = [
 class Prosthesis:
     """A powered knee-ankle prosthesis on one leg (docs/prosthesis.md), for ``biped.walk`` and
     ``biped.table1``: ``controller`` a bundled controller's name (``"oracle"``, ``"zero"``,
-    ``"passive"``, ``"osl-fsm"``, ``"osl-fsm-tuned"``, ``"thigh-phase"``) or a controller file;
+    ``"passive"``, ``"osl-fsm"``, ``"osl-fsm-tuned"``, ``"thigh-phase"``), a controller file,
+    or (for ``biped.walk``) a Python object with ``reset(obs)`` and ``__call__(obs) -> (knee,
+    ankle)`` in N·m, called at every sample with the observation's named fields (``t``,
+    ``t_in_step``, ``step``, ``role``, ``knee``/``ankle``/``thigh`` with ``angle`` and
+    ``velocity``, ``load``, ``grf``, ``cop``, ``body_weight``, ``body_mass``; docs/python.md);
     ``rate_hz`` the sample rate (``None``: continuous, stateless controllers only); ``latency``
     in samples; ``limits`` ``"osl"`` or ``"none"``; ``leg`` the prosthetic leg's role in the
     first step (``"stance"`` or ``"swing"``); ``mass`` ``"intact"`` (the prosthetic leg's own
     body is not built yet). A plain string is ``Prosthesis(that string)``. Bad values are a
-    ValueError naming the field and the allowed range."""
+    ValueError naming the field and the allowed range. A Python controller that raises or
+    returns something other than two finite numbers ends its walk, with the exception in the
+    walk's ``controller_error``."""
 
-    controller: str
+    controller: Any
     rate_hz: Optional[float] = 200.0
     latency: int = 0
     limits: Literal["osl", "none"] = "osl"
