@@ -411,7 +411,7 @@ mod tests {
     }
 
     /// The eleven equations determine the motion all along the periodic double support (the
-    /// continuous oracle's walk), in either role: their smallest singular value relative to the
+    /// intact walk, which the continuous oracle walks), in either role: their smallest singular value relative to the
     /// largest, rows and columns scaled to unit size, stays far from zero (printed).
     #[test]
     fn the_double_support_system_along_the_periodic_double_support() {
@@ -421,17 +421,10 @@ mod tests {
             .gait()
             .unwrap();
         let model = &gait.model;
-        let oracle = OracleController;
+        // The intact walk's first step (the continuous oracle walks it: tests/oracle.rs).
+        let spec = TwoDomainWalkSpec::new(&gait, None, 1).recorded();
+        let intact = biped_variability::two_domain::walk_two_domain(&spec);
         for role in [LegRole::Stance, LegRole::Swing] {
-            let device = crate::walk::Device {
-                controller: &oracle,
-                execution: Execution::Continuous,
-                limits: DeviceLimits::NONE,
-                first_role: role,
-                measure_ground_reaction: false,
-            };
-            let spec = TwoDomainWalkSpec::new(&gait, None, 1).recorded();
-            let w = crate::walk::walk_two_domain(&spec, &device).unwrap();
             let core = RefCell::new(
                 DeviceCore::new(
                     model,
@@ -443,7 +436,7 @@ mod tests {
                 .unwrap(),
             );
             let l = ProstheticDoubleSupport::new(model, gait.double_controller(), &core);
-            let tr = &w.walk.trajectories[0];
+            let tr = &intact.trajectories[0];
             let mut worst: f64 = f64::INFINITY;
             let mut line = String::new();
             for (i, t) in tr.t.iter().enumerate() {
