@@ -6,7 +6,7 @@
 //!    prosthetic leg's sensors read, and the intact torques on its knee and ankle).
 //! 2. The free terms are fitted to it by least squares: the thigh-phase controller's reference
 //!    angles and feedforward torques over its phase; the state machine's impedances in each of
-//!    its states, with transitions placed for this model's stride.
+//!    its states, for each candidate of the two transitions the grid varies.
 //! 3. The gains the fit cannot fix (zero on the intact orbit) are chosen on a grid by the
 //!    written objective, lexicographic: the most of the six walks (three subjects, the
 //!    prosthesis first in stance and first in swing) completing 100 periodic steps at 200 Hz
@@ -80,42 +80,49 @@ fn main() {
     }
     let (_, phase, phase_steps, phase_peak) = best.expect("a grid");
 
-    // The state machine: transitions placed for this model's stride, impedances fitted, their
-    // stiffness and damping scaled on a grid.
-    let transitions = Transitions {
+    // The state machine: the published transitions, with the two that this model's stride may
+    // need moved put on the grid too (the published values first): late stance on the ankle's
+    // dorsiflexion (this model's stance ankle peaks at 30–33°), and early stance on the knee's
+    // extension (this model's swing knee passes 30° a tenth of a second before the heel
+    // strike; 0 turns it off). Each state's impedances fitted to the trace, their stiffness and
+    // damping then scaled on the grid.
+    let published = |late_stance_ankle_deg: f64, early_stance_knee_deg: f64| Transitions {
         late_stance_load_bw: 0.25,
-        // This model's stance ankle peaks at 30–33° dorsiflexion at mid-stance.
-        late_stance_ankle_deg: 20.0,
+        late_stance_ankle_deg,
         early_swing_load_bw: 0.15,
         late_swing_knee_deg: 50.0,
         late_swing_knee_velocity_deg_s: 3.0,
         early_stance_load_bw: 0.4,
-        // Off: this model's swing knee extends below 30° a tenth of a second before the heel
-        // strike, where the published threshold would enter early stance in the air.
-        early_stance_knee_deg: 0.0,
+        early_stance_knee_deg,
     };
-    let fitted = fit_fsm(&trace, transitions, 0.0);
     let mut best: Option<((usize, usize, usize, i64), OslFsm, Vec<usize>, f64)> = None;
-    for mk in [0.5, 1.0, 2.0, 4.0] {
-        for mb in [0.5, 1.0, 2.0, 4.0] {
-            let mut c = fitted.clone();
-            c.name = "osl-fsm-tuned".to_string();
-            for s in [
-                &mut c.early_stance,
-                &mut c.late_stance,
-                &mut c.early_swing,
-                &mut c.late_swing,
-            ] {
-                for z in [&mut s.knee, &mut s.ankle] {
-                    z.stiffness_nm_per_rad *= mk;
-                    z.damping_nm_s_per_rad *= mb;
+    for ankle in [6.0, 10.0, 15.0, 20.0, 25.0] {
+        for knee in [30.0, 0.0] {
+            let fitted = fit_fsm(&trace, published(ankle, knee), 0.0);
+            for mk in [0.5, 1.0, 2.0, 4.0] {
+                for mb in [0.5, 1.0, 2.0, 4.0] {
+                    let mut c = fitted.clone();
+                    c.name = "osl-fsm-tuned".to_string();
+                    for s in [
+                        &mut c.early_stance,
+                        &mut c.late_stance,
+                        &mut c.early_swing,
+                        &mut c.late_swing,
+                    ] {
+                        for z in [&mut s.knee, &mut s.ankle] {
+                            z.stiffness_nm_per_rad *= mk;
+                            z.damping_nm_s_per_rad *= mb;
+                        }
+                    }
+                    let (steps, peak) = screen(&c, &gaits);
+                    println!(
+                        "osl-fsm-tuned ankle {ankle}° knee {knee}° K x{mk} B x{mb}: steps {steps:?}, peak {peak:.0} N·m"
+                    );
+                    let score = key(&steps, peak);
+                    if best.as_ref().is_none_or(|b| score > b.0) {
+                        best = Some((score, c, steps, peak));
+                    }
                 }
-            }
-            let (steps, peak) = screen(&c, &gaits);
-            println!("osl-fsm-tuned K x{mk} B x{mb}: steps {steps:?}, peak {peak:.0} N·m");
-            let score = key(&steps, peak);
-            if best.as_ref().is_none_or(|b| score > b.0) {
-                best = Some((score, c, steps, peak));
             }
         }
     }

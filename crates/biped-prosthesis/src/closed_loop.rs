@@ -13,7 +13,9 @@ use crate::core::{DeviceCore, SampleInputs};
 pub use crate::execution::{
     DEFAULT_RATE_HZ, Execution, ExecutionError, MAX_LATENCY, ProstheticError, RATE_RANGE_HZ,
 };
-use crate::observation::{LegRole, Torque, device_joints, device_torque, generalised_force};
+use crate::observation::{
+    LegRole, Torque, device_joints, device_torque, generalised_force, human_joints,
+};
 pub use crate::record::{DeviceStep, role_name};
 use biped_control::hzd::controller::{
     Controller, JointOutputLaw, SINGULAR_PIVOT, SingularDecoupling,
@@ -140,14 +142,7 @@ impl<'m, 'c, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, 'c, H, K> {
         let (k, a) = device_joints(role);
         let unknowns = [0, k, a];
         // The human's output joints: every actuated joint but the device's.
-        let mut outputs = [0usize; 3];
-        let mut n = 0;
-        for j in 1..6 {
-            if j != k && j != a {
-                outputs[n] = j;
-                n += 1;
-            }
-        }
+        let outputs = human_joints(role);
         let g = &law.gradient;
         let mut m = [[0.0; 4]; 4];
         let mut r = [0.0; 4];

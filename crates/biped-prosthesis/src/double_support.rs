@@ -17,7 +17,9 @@ use crate::closed_loop::HumanLoop;
 use crate::controller::DeviceController;
 use crate::core::{DeviceCore, SampleInputs};
 use crate::execution::ProstheticError;
-use crate::observation::{LegRole, Torque, device_joints, device_torque, generalised_force};
+use crate::observation::{
+    LegRole, Torque, device_joints, device_torque, generalised_force, human_joints,
+};
 use biped_control::hzd::double_support::{DoubleSupportController, DoubleSupportError};
 use biped_hybrid::{ClosedLoop, ConstrainedLoop};
 use biped_model::{Human6, Model};
@@ -134,7 +136,7 @@ impl<'m, 'c, H: HumanDoubleSupport, K: DeviceController> ProstheticDoubleSupport
         let (_, jh, _) = self.model.hip_kinematics_with(&trig, q, dq);
         let force = generalised_force(role, torque);
         let (k, a) = device_joints(role);
-        let human_joints: Vec<usize> = (1..6).filter(|&i| i != k && i != a).collect();
+        let human_joints = human_joints(role);
         // Unknowns: q̈ (0–5), λ (6, 7), the human's torques (8–10).
         let mut m = SMatrix::<f64, 11, 11>::zeros();
         let mut r = SVector::<f64, 11>::zeros();

@@ -55,7 +55,7 @@ pub use impedance::Impedance;
 pub use limits::{DeviceLimits, OSL_CONTINUOUS_TORQUE, OSL_PEAK_TORQUE, OSL_SPEED};
 pub use observation::{
     Joint, LegRole, Observation, Oracle, Torque, device_joints, device_torque, flipped,
-    generalised_force, leg_joints, shank_load,
+    generalised_force, human_joints, leg_joints, shank_load,
 };
 pub use phase::{
     Cosine, Fourier, MAX_HARMONICS, PhaseEstimator, PhaseJoint, PhaseState, ThighPhase,

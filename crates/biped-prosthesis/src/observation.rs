@@ -101,6 +101,15 @@ pub fn device_joints(role: LegRole) -> (usize, usize) {
     }
 }
 
+/// The actuated joints the human keeps when the prosthetic leg is in `role`: every actuated
+/// joint (q₁…q₅) but the device's knee and ankle.
+pub fn human_joints(role: LegRole) -> [usize; 3] {
+    match role {
+        LegRole::Stance => [1, 3, 5],
+        LegRole::Swing => [1, 2, 4],
+    }
+}
+
 /// The generalised forces on q of a device torque in `role`: a knee flexion torque acts on
 /// −q_knee (flexion is −q), an ankle dorsiflexion torque on +q_ankle (its power τ·ω is the
 /// generalised force's times q̇ either way).

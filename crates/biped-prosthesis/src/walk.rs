@@ -63,6 +63,34 @@ impl<'a, K: DeviceController> Device<'a, K> {
     }
 }
 
+impl<K: DeviceController + Clone> Device<'_, K> {
+    /// The device's side of a walk on `model`.
+    fn core<'m>(
+        &self,
+        model: &'m biped_model::Human6,
+    ) -> Result<DeviceCore<'m, K>, ExecutionError> {
+        Ok(DeviceCore::new(
+            model,
+            self.controller.clone(),
+            self.first_role,
+            self.execution,
+            self.limits,
+        )?
+        .measuring_ground_reaction(self.measure_ground_reaction))
+    }
+
+    /// The walk `walk` with the device's records `steps`.
+    fn finish(&self, walk: WalkResult, steps: Vec<DeviceStep>) -> DeviceWalk {
+        DeviceWalk {
+            walk,
+            controller: self.controller.name().to_string(),
+            execution: self.execution,
+            limits: self.limits.name,
+            device_steps: steps,
+        }
+    }
+}
+
 /// A walk with a device: the walk's record and draws as an intact walk's, and what the device
 /// did in each completed step.
 #[derive(Clone, Debug, Serialize)]
@@ -105,23 +133,7 @@ pub fn walk<K: DeviceController + Clone>(
     let human = gait.model();
     let mean = MeanMotion::new(gait.motion());
     let measures = SingleSupportSteps(gait);
-    let finish = |walk: WalkResult, steps: Vec<DeviceStep>| DeviceWalk {
-        walk,
-        controller: device.controller.name().to_string(),
-        execution: device.execution,
-        limits: device.limits.name,
-        device_steps: steps,
-    };
-    let core = RefCell::new(
-        DeviceCore::new(
-            human,
-            device.controller.clone(),
-            device.first_role,
-            device.execution,
-            device.limits,
-        )?
-        .measuring_ground_reaction(device.measure_ground_reaction),
-    );
+    let core = RefCell::new(device.core(human)?);
     let (walk, fell) = match spec.variability {
         None => {
             let cycle = OneDomain(SingleSupport::new(
@@ -159,7 +171,7 @@ pub fn walk<K: DeviceController + Clone>(
             (spec.result(record, draws, Vec::new(), trajectories), fell)
         }
     };
-    Ok(finish(walk, core.into_inner().into_steps(fell)))
+    Ok(device.finish(walk, core.into_inner().into_steps(fell)))
 }
 
 /// Walk `spec` (a two-domain gait: a finite double support) with `device` on one leg: the same
@@ -178,23 +190,7 @@ pub fn walk_two_domain<K: DeviceController + Clone>(
     let model = &gait.model;
     let measures = TwoDomainSteps::new(gait);
     let (q0, dq0, start) = (gait.q_plus, gait.dq_plus, WalkingDomain::DoubleSupport);
-    let core = RefCell::new(
-        DeviceCore::new(
-            model,
-            device.controller.clone(),
-            device.first_role,
-            device.execution,
-            device.limits,
-        )?
-        .measuring_ground_reaction(device.measure_ground_reaction),
-    );
-    let finish = |walk: WalkResult, steps: Vec<DeviceStep>| DeviceWalk {
-        walk,
-        controller: device.controller.name().to_string(),
-        execution: device.execution,
-        limits: device.limits.name,
-        device_steps: steps,
-    };
+    let core = RefCell::new(device.core(model)?);
     let (walk, fell) = match spec.variability {
         None => {
             let cycle = TwoDomainCycle::new(
@@ -275,5 +271,5 @@ pub fn walk_two_domain<K: DeviceController + Clone>(
             (spec.result(record, ss_draws, ds_draws, trajectories), fell)
         }
     };
-    Ok(finish(walk, core.into_inner().into_steps(fell)))
+    Ok(device.finish(walk, core.into_inner().into_steps(fell)))
 }

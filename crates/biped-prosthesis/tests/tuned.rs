@@ -81,8 +81,14 @@ fn the_tuned_state_machine_visits_its_four_states_once_per_stride_in_order() {
                 visited.push(s.mode);
             }
         }
-        // Eight steps from a heel strike of the prosthetic leg: four strides.
-        let expected: Vec<FsmMode> = order.iter().copied().cycle().take(16).collect();
+        // Eight steps from a heel strike of the prosthetic leg: four strides, each visiting the
+        // four states once in order (the fifth stride's early stance may begin before the trace
+        // ends: the knee's threshold is met late in the swing).
+        assert!(
+            visited.len() == 16 || visited.len() == 17,
+            "{subject:?}: {visited:?}"
+        );
+        let expected: Vec<FsmMode> = order.iter().copied().cycle().take(visited.len()).collect();
         assert_eq!(visited, expected, "{subject:?}");
     }
 }

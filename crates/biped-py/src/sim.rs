@@ -277,22 +277,6 @@ pub(crate) fn walk<'py>(
                 "`record` with `prosthesis`: not recorded yet".to_string(),
             ));
         }
-        if let Some(python) = python_controller(device)? {
-            return python_walk(
-                py,
-                s,
-                v,
-                steps,
-                seed,
-                walk,
-                contact_checks,
-                preset,
-                double_support,
-                device,
-                python,
-            );
-        }
-        let device = device_options(device)?;
         let seed = seed
             .map(|x| u64_arg("seed", x))
             .transpose()?
@@ -303,6 +287,20 @@ pub(crate) fn walk<'py>(
             contact_checks,
             ..Default::default()
         };
+        let stream = WalkStream {
+            subject: s,
+            version: v,
+            steps,
+            seed,
+            sim,
+            settings,
+            preset,
+            double_support,
+        };
+        if let Some(python) = python_controller(device)? {
+            return python_walk(py, &stream, device, python);
+        }
+        let device = device_options(device)?;
         let r = py
             .detach(|| {
                 biped_lab::prosthesis::walk(
@@ -311,7 +309,7 @@ pub(crate) fn walk<'py>(
                     steps,
                     seed,
                     sim,
-                    &settings,
+                    &stream.settings,
                     None,
                     preset,
                     &device,
@@ -539,68 +537,39 @@ fn python_controller(obj: &Bound<'_, PyAny>) -> PyResult<Option<crate::device::P
 }
 
 /// A walk with a controller written in Python: sampled only, its failure in the record.
-#[allow(clippy::too_many_arguments)]
-fn python_walk<'py>(
-    py: Python<'py>,
-    s: biped_model::Subject,
-    v: Version,
-    steps: i64,
-    seed: Option<&Bound<'py, PyAny>>,
-    walk: Option<&Bound<'py, PyAny>>,
-    contact_checks: bool,
+/// A device walk's subject, version, stream, steps and settings.
+struct WalkStream {
+    subject: biped_model::Subject,
+    version: Version,
+    steps: usize,
+    seed: u64,
+    sim: u64,
+    settings: WalkSettings,
     preset: Preset,
     double_support: bool,
+}
+
+fn python_walk<'py>(
+    py: Python<'py>,
+    w: &WalkStream,
     options: &Bound<'py, PyAny>,
     controller: crate::device::PyController,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let rate = options.getattr("rate_hz")?;
-    if rate.is_none() {
+    // The fields checked as for a bundled controller (`zero` stands in for it: the checks of
+    // the rate, latency and limits do not depend on which).
+    let checked = device_fields(options, "zero".to_string())?;
+    if checked.rate_hz.is_none() {
         return Err(value_error(
             "`prosthesis.rate_hz` = None: a controller written in Python runs sampled only"
                 .to_string(),
         ));
     }
-    // The other fields checked as for a bundled controller (`zero` stands in for it: the checks
-    // of the rate, latency and limits do not depend on which).
-    let mut checked = biped_lab::prosthesis::DeviceOptions {
-        controller: "zero".to_string(),
-        rate_hz: Some(
-            rate.extract::<f64>()
-                .map_err(|_| value_error("`prosthesis.rate_hz`: a rate in Hz".to_string()))?,
-        ),
-        latency: 0,
-        limits: String::new(),
-        first_role: biped_prosthesis::LegRole::Stance,
-        digest: String::new(),
-    };
-    checked.latency = usize::try_from(options.getattr("latency")?.extract::<i64>()?)
-        .map_err(|_| value_error("`prosthesis.latency`: allowed 0 to 1000 samples".to_string()))?;
-    checked.limits = options.getattr("limits")?.extract::<String>()?;
-    checked.first_role = match options.getattr("leg")?.extract::<String>()?.as_str() {
-        "stance" => biped_prosthesis::LegRole::Stance,
-        "swing" => biped_prosthesis::LegRole::Swing,
-        other => {
-            return Err(value_error(format!(
-                "`prosthesis.leg` = {other:?}: allowed \"stance\" or \"swing\""
-            )));
-        }
-    };
     checked.check().map_err(lab_error)?;
     let limits = biped_prosthesis::DeviceLimits::named(&checked.limits)
         .ok_or_else(|| value_error("`prosthesis.limits`: allowed osl or none".to_string()))?;
     let execution = biped_prosthesis::Execution::Sampled {
         rate_hz: checked.rate_hz.unwrap_or(biped_prosthesis::DEFAULT_RATE_HZ),
         latency: checked.latency,
-    };
-    let seed = seed
-        .map(|x| u64_arg("seed", x))
-        .transpose()?
-        .unwrap_or(2016);
-    let sim = walk.map(|x| u64_arg("walk", x)).transpose()?.unwrap_or(0);
-    let steps = count("steps", steps, 1, limits::MAX_WALK_STEPS)?;
-    let settings = WalkSettings {
-        contact_checks,
-        ..Default::default()
     };
     let device = biped_prosthesis::Device {
         controller: &controller,
@@ -609,23 +578,25 @@ fn python_walk<'py>(
         first_role: checked.first_role,
         measure_ground_reaction: true,
     };
-    let w = py
+    let walked = py
         .detach(|| {
             biped_lab::prosthesis::walk_with(
-                s,
-                v,
-                steps,
-                seed,
-                sim,
-                &settings,
+                w.subject,
+                w.version,
+                w.steps,
+                w.seed,
+                w.sim,
+                &w.settings,
                 None,
-                preset,
+                w.preset,
                 &device,
-                double_support,
+                w.double_support,
             )
         })
         .map_err(lab_error)?;
-    let r = biped_lab::prosthesis::report(s, v, seed, sim, steps, &device, w);
+    let r = biped_lab::prosthesis::report(
+        w.subject, w.version, w.seed, w.sim, w.steps, &device, walked,
+    );
     let d = prosthesis_walk(py, &r)?;
     let error = controller.error.lock().ok().and_then(|e| e.clone());
     d.set_item("controller_error", to_python(py, &error)?)?;
@@ -637,16 +608,15 @@ fn python_walk<'py>(
 /// `biped.Prosthesis` (its `controller`, `rate_hz` (None: continuous), `latency`, `limits`,
 /// `leg`, `mass`).
 fn device_options(obj: &Bound<'_, PyAny>) -> PyResult<biped_lab::prosthesis::DeviceOptions> {
-    let mut d = biped_lab::prosthesis::DeviceOptions {
-        controller: String::new(),
-        rate_hz: Some(biped_prosthesis::DEFAULT_RATE_HZ),
-        latency: 0,
-        limits: "osl".to_string(),
-        first_role: biped_prosthesis::LegRole::Stance,
-        digest: String::new(),
-    };
-    if let Ok(name) = obj.extract::<String>() {
-        d.controller = name;
+    let d = if let Ok(name) = obj.extract::<String>() {
+        biped_lab::prosthesis::DeviceOptions {
+            controller: name,
+            rate_hz: Some(biped_prosthesis::DEFAULT_RATE_HZ),
+            latency: 0,
+            limits: "osl".to_string(),
+            first_role: biped_prosthesis::LegRole::Stance,
+            digest: String::new(),
+        }
     } else {
         let controller = obj.getattr("controller").map_err(|_| {
             value_error(
@@ -654,43 +624,56 @@ fn device_options(obj: &Bound<'_, PyAny>) -> PyResult<biped_lab::prosthesis::Dev
                     .to_string(),
             )
         })?;
-        d.controller = controller.extract::<String>().map_err(|_| {
+        let name = controller.extract::<String>().map_err(|_| {
             value_error(
-                "`prosthesis.controller`: a bundled controller's name or a controller file \
-                 (controllers written in Python are not built yet)"
+                "`prosthesis.controller`: a bundled controller's name or a controller file"
                     .to_string(),
             )
         })?;
-        let rate = obj.getattr("rate_hz")?;
-        d.rate_hz = if rate.is_none() {
-            None
-        } else {
-            Some(rate.extract::<f64>().map_err(|_| {
-                value_error("`prosthesis.rate_hz`: a rate in Hz, or None (continuous)".to_string())
-            })?)
-        };
-        d.latency = usize::try_from(obj.getattr("latency")?.extract::<i64>()?).map_err(|_| {
-            value_error("`prosthesis.latency`: allowed 0 to 1000 samples".to_string())
-        })?;
-        d.limits = obj.getattr("limits")?.extract::<String>()?;
-        d.first_role = match obj.getattr("leg")?.extract::<String>()?.as_str() {
-            "stance" => biped_prosthesis::LegRole::Stance,
-            "swing" => biped_prosthesis::LegRole::Swing,
-            other => {
-                return Err(value_error(format!(
-                    "`prosthesis.leg` = {other:?}: allowed \"stance\" or \"swing\""
-                )));
-            }
-        };
-        let mass = obj.getattr("mass")?.extract::<String>()?;
-        if mass != "intact" {
-            return Err(value_error(format!(
-                "`prosthesis.mass` = {mass:?}: allowed \"intact\" (the prosthetic leg's own mass is not built yet)"
-            )));
-        }
-    }
+        device_fields(obj, name)?
+    };
     d.check().map_err(lab_error)?;
     Ok(d)
+}
+
+/// A `biped.Prosthesis`'s fields (rate, latency, limits, leg, mass) for `controller`, unchecked.
+fn device_fields(
+    obj: &Bound<'_, PyAny>,
+    controller: String,
+) -> PyResult<biped_lab::prosthesis::DeviceOptions> {
+    let rate = obj.getattr("rate_hz")?;
+    let rate_hz = if rate.is_none() {
+        None
+    } else {
+        Some(rate.extract::<f64>().map_err(|_| {
+            value_error("`prosthesis.rate_hz`: a rate in Hz, or None (continuous)".to_string())
+        })?)
+    };
+    let latency = usize::try_from(obj.getattr("latency")?.extract::<i64>()?)
+        .map_err(|_| value_error("`prosthesis.latency`: allowed 0 to 1000 samples".to_string()))?;
+    let first_role = match obj.getattr("leg")?.extract::<String>()?.as_str() {
+        "stance" => biped_prosthesis::LegRole::Stance,
+        "swing" => biped_prosthesis::LegRole::Swing,
+        other => {
+            return Err(value_error(format!(
+                "`prosthesis.leg` = {other:?}: allowed \"stance\" or \"swing\""
+            )));
+        }
+    };
+    let mass = obj.getattr("mass")?.extract::<String>()?;
+    if mass != "intact" {
+        return Err(value_error(format!(
+            "`prosthesis.mass` = {mass:?}: allowed \"intact\" (the prosthetic leg's own mass is not built yet)"
+        )));
+    }
+    Ok(biped_lab::prosthesis::DeviceOptions {
+        controller,
+        rate_hz,
+        latency,
+        limits: obj.getattr("limits")?.extract::<String>()?,
+        first_role,
+        digest: String::new(),
+    })
 }
 
 /// A walk with a device (what `biped walk --prosthesis --json` prints), with the per-step
