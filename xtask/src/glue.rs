@@ -320,12 +320,17 @@ pub(crate) fn parameters_doc(specs: &[ModelSpec]) -> String {
     s
 }
 
-/// `human6` → `Human6`: the prefix of the re-exported parameter type.
+/// `human6` → `Human6`, `human6_arcs` → `Human6Arcs`: the prefix of the re-exported
+/// parameter type.
 fn capitalised(name: &str) -> String {
-    let mut c = name.chars();
-    c.next()
-        .map(|f| f.to_uppercase().chain(c).collect())
-        .unwrap_or_default()
+    name.split('_')
+        .map(|part| {
+            let mut c = part.chars();
+            c.next()
+                .map(|f| f.to_uppercase().chain(c).collect::<String>())
+                .unwrap_or_default()
+        })
+        .collect()
 }
 
 #[cfg(test)]

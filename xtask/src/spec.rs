@@ -7,6 +7,7 @@ use crate::sym::{Arena, Id};
 
 /// A documented field of a generated parameter struct, with its allowed range: the single
 /// source of the parameter (the struct, its validation and the docs are generated from it).
+#[derive(Clone, Copy)]
 pub(crate) struct Param {
     pub name: &'static str,
     pub range: Range,

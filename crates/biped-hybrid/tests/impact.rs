@@ -1,7 +1,7 @@
 //! The impact map's physics, for every model at random pre-impact states (seeded).
 
 use biped_hybrid::{impact, project_velocity};
-use biped_model::{Compass, Human6, Model, RoundFoot, Subject, ThreeLink};
+use biped_model::{Compass, HeelToe, Human6, Model, RoundFoot, Subject, ThreeLink};
 use nalgebra::{SVector, Vector2};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
@@ -94,6 +94,12 @@ fn threelink_impact() {
 #[test]
 fn human6_impact() {
     check_impact(&Human6::for_subject(Subject::Average));
+}
+
+#[test]
+fn heel_toe_impact() {
+    // Random states put either foot on any of its three arcs.
+    check_impact(&HeelToe::for_subject(Subject::Average));
 }
 
 #[test]

@@ -35,21 +35,26 @@
 // shared-trigonometry form may not read every argument of the plain form's signature.
 #[allow(dead_code, unreachable_pub, unused_variables)]
 mod generated;
+mod heel_toe;
 mod models;
 mod params;
 mod picker;
 mod sincos;
+pub mod sole;
 pub mod spd;
 mod trig;
 
 pub use generated::compass::Params as CompassParams;
 pub use generated::human6::Params as Human6Params;
+pub use generated::human6_arcs::Params as Human6ArcsParams;
 pub use generated::roundfoot::Params as RoundfootParams;
 pub use generated::threelink::Params as ThreelinkParams;
-pub use models::{Compass, Human6, RoundFoot, ThreeLink};
+pub use heel_toe::{FOOT_COM_FRACTION, HeelToe};
+pub use models::{Compass, Human6, Human6Arcs, RoundFoot, ThreeLink};
 pub use params::{ParamError, ParamSpec, Range, Subject};
 pub use picker::{AnyModel, ModelName, ModelTask, UnknownModel};
 pub use sincos::sin_cos;
+pub use sole::{Arc, Sole, SoleArc, SoleDesign};
 pub use trig::JointTrig;
 
 use nalgebra::{SMatrix, SVector, Vector2};

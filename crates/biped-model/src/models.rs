@@ -9,6 +9,7 @@ use nalgebra::{SMatrix, SVector, Vector2};
 
 pub use crate::generated::compass::Compass;
 pub use crate::generated::human6::Human6;
+pub use crate::generated::human6_arcs::Human6Arcs;
 pub use crate::generated::roundfoot::RoundFoot;
 pub use crate::generated::threelink::ThreeLink;
 

@@ -2,7 +2,7 @@
 //!
 //! Random states come from proptest with a fixed seed (see `config`), so every run is the same.
 
-use biped_model::{Compass, Human6, Model, RoundFoot, Subject, ThreeLink};
+use biped_model::{Arc, Compass, HeelToe, Human6, Model, RoundFoot, Subject, ThreeLink};
 use nalgebra::{SMatrix, SVector};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
@@ -198,6 +198,20 @@ fn human6_identities() {
     let mut p = *Human6::for_subject(Subject::Average).params();
     p.slope = 0.07;
     check_identities(&Human6::new(p).expect("valid parameters"));
+}
+
+#[test]
+fn heel_toe_identities() {
+    // The model as a whole (its pieces chosen by the feet's pitches) and every piece alone.
+    for s in Subject::ALL {
+        check_identities(&HeelToe::for_subject(s));
+    }
+    let model = HeelToe::default();
+    for stance in Arc::ALL {
+        for swing in Arc::ALL {
+            check_identities(model.piece(stance, swing));
+        }
+    }
 }
 
 #[test]

@@ -5,7 +5,7 @@ use crate::mechanics::{Body, Chain, Point};
 use crate::spec::{Guard, ModelGlue, ModelSpec, Param, Range};
 use crate::sym::{Arena, Id};
 
-const HUMAN6_PARAMS: &[Param] = &[
+pub(super) const HUMAN6_PARAMS: &[Param] = &[
     Param {
         name: "m_hat",
         range: Range::NonNegative,
@@ -127,6 +127,41 @@ const HUMAN6_PARAMS: &[Param] = &[
     },
 ];
 
+/// One foot's arc in the chain: its radius and the model ankle's offset from the arc's centre
+/// (distance and direction relative to the foot axis e(φ)).
+#[derive(Clone, Copy)]
+pub(super) struct FootArc {
+    pub radius: Id,
+    pub ankle_offset: Id,
+    pub ankle_offset_angle: Id,
+}
+
+/// Where the foot's centre of mass is.
+#[derive(Clone, Copy)]
+pub(super) enum FootCom {
+    /// At `d` from the model ankle along −e(φ) (human6).
+    AlongAxis(Id),
+    /// At `forward` along the foot's forward axis (cos φ, sin φ) and `below` along −e(φ) from
+    /// the ankle (human6_arcs).
+    InFootFrame { forward: Id, below: Id },
+}
+
+/// The six-link chain's segments (masses, lengths, centres of mass, inertias) in the order of
+/// the parameter tables: m_hat, m_thigh, m_shank, m_foot, l_thigh, l_shank, c_thigh, c_shank,
+/// i_thigh, i_shank, i_foot.
+pub(super) const SEGMENT_PARAMS: [&str; 11] = [
+    "m_hat", "m_thigh", "m_shank", "m_foot", "l_thigh", "l_shank", "c_thigh", "c_shank", "i_thigh",
+    "i_shank", "i_foot",
+];
+
+/// The feet of the six-link chain: the stance foot's arc (its centre is the base), the swing
+/// foot's arc (its lowest point and rolling contact), the foot's centre of mass.
+pub(super) struct Feet {
+    pub stance: FootArc,
+    pub swing: FootArc,
+    pub com: FootCom,
+}
+
 fn human6(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
     let names = [
         "m_hat",
@@ -146,23 +181,40 @@ fn human6(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
         "foot_com_offset",
     ];
     let v: Vec<Id> = names.iter().map(|n| p(a, n)).collect();
-    let [
-        m_hat,
-        m_t,
-        m_s,
-        m_f,
-        l_t,
-        l_s,
-        c_t,
-        c_s,
-        i_t,
-        i_s,
-        i_f,
-        r,
-        x_f,
-        beta,
-        d_f,
-    ] = v.try_into().expect("fifteen parameters");
+    let segments: [Id; 11] = v[..11].try_into().expect("eleven segment parameters");
+    let arc = FootArc {
+        radius: v[11],
+        ankle_offset: v[12],
+        ankle_offset_angle: v[13],
+    };
+    let feet = Feet {
+        stance: arc,
+        swing: arc,
+        com: FootCom::AlongAxis(v[14]),
+    };
+    six_link(a, q, base, segments, &feet)
+}
+
+/// The six-link chain from the stance foot's arc up to the hip and down to the swing foot's
+/// (docs/model.md): shared by human6 (one arc for both feet) and human6_arcs (an arc each).
+pub(super) fn six_link(
+    a: &mut Arena,
+    q: &[Id],
+    base: Option<[Id; 2]>,
+    segments: [Id; 11],
+    feet: &Feet,
+) -> Chain {
+    let [m_hat, m_t, m_s, m_f, l_t, l_s, c_t, c_s, i_t, i_s, i_f] = segments;
+    let (r, x_f, beta) = (
+        feet.stance.radius,
+        feet.stance.ankle_offset,
+        feet.stance.ankle_offset_angle,
+    );
+    let (r_sw, x_f_sw, beta_sw) = (
+        feet.swing.radius,
+        feet.swing.ankle_offset,
+        feet.swing.ankle_offset_angle,
+    );
     let zero = a.zero();
     // Absolute angles (docs/model.md).
     let th_st = q[0];
@@ -177,7 +229,7 @@ fn human6(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
         [a.neg(rp), r]
     });
     let off_st = a.add(phi_st, beta);
-    let off_sw = a.add(phi_sw, beta);
+    let off_sw = a.add(phi_sw, beta_sw);
     let e_off_st = e_ccw(a, off_st);
     let e_off_sw = e_ccw(a, off_sw);
     let e_phi_st = e_ccw(a, phi_st);
@@ -191,9 +243,18 @@ fn human6(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
     let hip = axpy(a, k_st, l_t, e_th_st);
     let k_sw = axmy(a, hip, l_t, e_th_sw);
     let a_sw = axmy(a, k_sw, l_s, e_sh_sw);
-    let c_sw = axmy(a, a_sw, x_f, e_off_sw);
-    let foot_st = axmy(a, a_st, d_f, e_phi_st);
-    let foot_sw = axmy(a, a_sw, d_f, e_phi_sw);
+    let c_sw = axmy(a, a_sw, x_f_sw, e_off_sw);
+    let (foot_st, foot_sw) = match feet.com {
+        FootCom::AlongAxis(d_f) => (axmy(a, a_st, d_f, e_phi_st), axmy(a, a_sw, d_f, e_phi_sw)),
+        FootCom::InFootFrame { forward, below } => {
+            let mut com = |ankle: [Id; 2], phi: Id, e_phi: [Id; 2]| {
+                let forward_axis = [a.cos(phi), a.sin(phi)];
+                let ahead = axpy(a, ankle, forward, forward_axis);
+                axmy(a, ahead, below, e_phi)
+            };
+            (com(a_st, phi_st, e_phi_st), com(a_sw, phi_sw, e_phi_sw))
+        }
+    };
     let shank_st = axmy(a, k_st, c_s, e_sh_st);
     let shank_sw = axmy(a, k_sw, c_s, e_sh_sw);
     let thigh_st = axmy(a, hip, c_t, e_th_st);
@@ -242,8 +303,8 @@ fn human6(a: &mut Arena, q: &[Id], base: Option<[Id; 2]>) -> Chain {
             angle: zero,
         },
     ];
-    let sw_bottom = [c_sw[0], a.sub(c_sw[1], r)];
-    let rphi = a.mul(r, phi_sw);
+    let sw_bottom = [c_sw[0], a.sub(c_sw[1], r_sw)];
+    let rphi = a.mul(r_sw, phi_sw);
     Chain {
         bodies,
         points: vec![
@@ -332,15 +393,20 @@ pub(super) fn spec() -> ModelSpec {
             swing_point: "swing_foot_bottom",
             foot_radius: Some("radius"),
             guard: Guard::SwingFootHeight,
-            // docs/hybrid.md: q1⁺ = q1 + q2, q2⁺ = −q2, q3 ↔ q4, q5 ↔ q6.
-            relabel: &[
-                1, 1, 0, 0, 0, 0, //
-                0, -1, 0, 0, 0, 0, //
-                0, 0, 0, 1, 0, 0, //
-                0, 0, 1, 0, 0, 0, //
-                0, 0, 0, 0, 0, 1, //
-                0, 0, 0, 0, 1, 0,
-            ],
+            relabel: human6_relabel(),
         },
     }
+}
+
+/// The six-link chain's relabelling (docs/hybrid.md): q1⁺ = q1 + q2, q2⁺ = −q2, q3 ↔ q4,
+/// q5 ↔ q6.
+pub(super) fn human6_relabel() -> &'static [i8] {
+    &[
+        1, 1, 0, 0, 0, 0, //
+        0, -1, 0, 0, 0, 0, //
+        0, 0, 0, 1, 0, 0, //
+        0, 0, 1, 0, 0, 0, //
+        0, 0, 0, 0, 0, 1, //
+        0, 0, 0, 0, 1, 0,
+    ]
 }

@@ -1,4 +1,4 @@
-//! The four model descriptions: bodies and points as symbolic functions of the coordinates.
+//! The model descriptions: bodies and points as symbolic functions of the coordinates.
 //!
 //! All positions are in the ground frame (x along the ground toward the walking direction, y up
 //! from it); a slope enters only through the rotated gravity vector (see [`crate::mechanics`]).
@@ -6,6 +6,7 @@
 mod compass;
 mod geom;
 mod human6;
+mod human6_arcs;
 mod roundfoot;
 mod threelink;
 
@@ -18,5 +19,6 @@ pub(crate) fn all() -> Vec<ModelSpec> {
         roundfoot::spec(),
         threelink::spec(),
         human6::spec(),
+        human6_arcs::spec(),
     ]
 }

@@ -14,3 +14,6 @@ pub mod threelink;
 #[rustfmt::skip]
 #[allow(unused_variables, unused_mut, clippy::all)]
 pub mod human6;
+#[rustfmt::skip]
+#[allow(unused_variables, unused_mut, clippy::all)]
+pub mod human6_arcs;
