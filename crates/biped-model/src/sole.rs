@@ -2,9 +2,10 @@
 //! near-flat mid arc, forefoot about the metatarsal heads), and what rolling on it means
 //! (docs/foot.md, "The sole").
 //!
-//! The foot frame has its origin at the model ankle, x forward along the sole and y up, and
-//! turns with the foot's absolute angle φ (counter-clockwise positive, so φ > 0 is toe up). At
-//! φ = 0 the mid arc touches flat ground directly below its centre: the foot is flat. A sole
+//! The foot frame has its origin at the model ankle and turns with the foot's absolute angle φ
+//! (counter-clockwise positive, so φ > 0 is toe up; φ = q1 + q3 + q5 for the stance foot). The
+//! sole is flat on the ground at φ = φ_flat ([`SoleDesign::flat_pitch`]: where the adults' foot
+//! is flat in the model's joint conventions), its mid arc touching directly below its centre. A sole
 //! point touches the ground where its outward normal points straight down, `n(φ) = (−sin φ,
 //! −cos φ)` in the foot frame, so the arc in contact follows from φ alone: the heel above the
 //! heel junction φ_hm, the forefoot below the toe junction φ_mt, the mid arc between. The arcs
@@ -50,11 +51,14 @@ pub struct SoleDesign {
     pub mid_radius: f64,
     /// Radius r_t of the forefoot rocker about the metatarsal heads \[m\].
     pub toe_radius: f64,
-    /// Foot pitch φ_hm at the heel–mid junction \[rad\] (≥ 0: the heel rolls onto the flat
-    /// part as the toe comes down to φ_hm).
+    /// Foot pitch φ_hm − φ_flat at the heel–mid junction, from flat \[rad\] (≥ 0: the heel
+    /// rolls onto the flat part as the toe comes down to φ_hm).
     pub heel_junction: f64,
-    /// Foot pitch φ_mt at the mid–forefoot junction: heel-off \[rad\] (≤ 0).
+    /// Foot pitch φ_mt − φ_flat at the mid–forefoot junction, heel-off, from flat \[rad\]
+    /// (≤ 0).
     pub toe_junction: f64,
+    /// Foot pitch φ_flat = q1 + q3 + q5 at which the sole is flat on the ground \[rad\].
+    pub flat_pitch: f64,
     /// Height of the model ankle above flat ground with the foot flat (φ = 0) \[m\].
     pub ankle_height: f64,
     /// How far ahead of the ankle the flat foot touches the ground (the mid arc's lowest point
@@ -77,6 +81,11 @@ pub mod design {
     pub const HEEL_JUNCTION: f64 = 1.0 * std::f64::consts::PI / 180.0;
     /// Mid–forefoot junction pitch, heel-off \[rad\] (−2.5°).
     pub const TOE_JUNCTION: f64 = -2.5 * std::f64::consts::PI / 180.0;
+    /// Pitch of the flat foot in the model's joint conventions \[rad\] (−4.5°): hip flexion −
+    /// knee flexion + dorsiflexion averaged over 15–35 % of the cycle, when the adult foot is
+    /// flat, is −4.3° in Dorschky P01 and −4.75° in Winter's data (the hip angle is measured
+    /// from the pelvis, which the model does not have).
+    pub const FLAT_PITCH: f64 = -4.5 * std::f64::consts::PI / 180.0;
     /// Ankle height above the flat sole / body height (Winter's 0.039).
     pub const ANKLE_HEIGHT_PER_HEIGHT: f64 = 0.039;
     /// Flat contact ahead of the ankle \[m\]: puts the forefoot's centre under the metatarsal
@@ -95,6 +104,7 @@ impl SoleDesign {
             toe_radius: design::TOE_RADIUS * s,
             heel_junction: design::HEEL_JUNCTION,
             toe_junction: design::TOE_JUNCTION,
+            flat_pitch: design::FLAT_PITCH,
             ankle_height: design::ANKLE_HEIGHT_PER_HEIGHT * height,
             flat_contact_forward: design::FLAT_CONTACT_FORWARD * s,
         }
@@ -142,6 +152,7 @@ impl Sole {
             ("toe_radius", d.toe_radius),
             ("heel_junction", d.heel_junction),
             ("toe_junction", d.toe_junction),
+            ("flat_pitch", d.flat_pitch),
             ("ankle_height", d.ankle_height),
             ("flat_contact_forward", d.flat_contact_forward),
         ];
@@ -187,25 +198,37 @@ impl Sole {
                 "−0.5 to 0 rad",
             ));
         }
+        if !(-0.5..=0.5).contains(&d.flat_pitch) {
+            return Err(out_of_range("flat_pitch", d.flat_pitch, "−0.5 to 0.5 rad"));
+        }
         if d.ankle_height <= 0.0 {
             return Err(out_of_range("ankle_height", d.ankle_height, "> 0"));
         }
+        // In the sole's own frame (flat at zero pitch), then turned so that it is flat at
+        // φ_flat.
         let mid = Vector2::new(d.flat_contact_forward, d.mid_radius - d.ankle_height);
-        let rocker = |radius: f64, junction: f64| SoleArc {
-            radius,
-            center: mid + (d.mid_radius - radius) * contact_direction(junction),
+        let rocker = |radius: f64, junction: f64| {
+            mid + (d.mid_radius - radius) * contact_direction(junction)
         };
+        let (s, c) = d.flat_pitch.sin_cos();
+        let to_foot = |v: Vector2<f64>| Vector2::new(c * v.x + s * v.y, -s * v.x + c * v.y);
         Ok(Sole {
             arcs: [
-                rocker(d.heel_radius, d.heel_junction),
+                SoleArc {
+                    radius: d.heel_radius,
+                    center: to_foot(rocker(d.heel_radius, d.heel_junction)),
+                },
                 SoleArc {
                     radius: d.mid_radius,
-                    center: mid,
+                    center: to_foot(mid),
                 },
-                rocker(d.toe_radius, d.toe_junction),
+                SoleArc {
+                    radius: d.toe_radius,
+                    center: to_foot(rocker(d.toe_radius, d.toe_junction)),
+                },
             ],
-            heel_junction: d.heel_junction,
-            toe_junction: d.toe_junction,
+            heel_junction: d.flat_pitch + d.heel_junction,
+            toe_junction: d.flat_pitch + d.toe_junction,
         })
     }
 
@@ -231,12 +254,12 @@ impl Sole {
         self.arcs[arc as usize]
     }
 
-    /// The heel–mid junction pitch φ_hm \[rad\].
+    /// The heel–mid junction pitch φ_hm (absolute) \[rad\].
     pub fn heel_junction(&self) -> f64 {
         self.heel_junction
     }
 
-    /// The mid–toe junction pitch φ_mt (heel-off) \[rad\].
+    /// The mid–toe junction pitch φ_mt (heel-off, absolute) \[rad\].
     pub fn toe_junction(&self) -> f64 {
         self.toe_junction
     }
@@ -309,12 +332,17 @@ mod tests {
             let jump = sole.rolled(pitch + 1e-12) - sole.rolled(pitch - 1e-12);
             assert!(jump.abs() < 1e-11, "{jump}");
         }
-        let flat = sole.contact_in_foot(0.0);
-        assert!((flat.y + SoleDesign::for_height(1.75).ankle_height).abs() < 1e-15);
-        assert_eq!(sole.rolled(0.0), 0.0);
+        // Flat at φ_flat: the contact straight below the ankle at the ankle's height.
+        let d = SoleDesign::for_height(1.75);
+        let flat = sole.contact_in_foot(d.flat_pitch);
+        let (s, c) = d.flat_pitch.sin_cos();
+        let height = -(s * flat.x + c * flat.y);
+        assert!((height - d.ankle_height).abs() < 1e-15, "{height}");
+        // s(φ) = R_m·φ on the mid arc (zero at φ = 0 on its continuation).
+        assert_eq!(sole.rolled(d.flat_pitch), d.mid_radius * d.flat_pitch);
         // Heel strike toe up contacts behind the ankle, toe-off pitch ahead of it.
-        assert!(sole.contact_in_foot(0.44).x < 0.0);
-        assert!(sole.contact_in_foot(-1.1).x > 0.12);
+        assert!(sole.contact_in_foot(d.flat_pitch + 0.44).x < 0.0);
+        assert!(sole.contact_in_foot(d.flat_pitch - 1.1).x > 0.12);
     }
 
     #[test]

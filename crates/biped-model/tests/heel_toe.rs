@@ -426,9 +426,10 @@ fn every_arcs_jacobians_agree_with_differences_of_its_positions() {
 fn the_reference_foot_stands_flat_at_ankle_height() {
     for subject in Subject::ALL {
         let model = HeelToe::for_subject(subject);
-        let q = Q::zeros();
-        let ankle = model.skeleton(&q)[1];
         let design = biped_model::SoleDesign::for_height(subject.height());
+        // Shank vertical, the foot at its flat pitch.
+        let q = Q::from([0.0, 0.0, 0.0, 0.0, design.flat_pitch, design.flat_pitch]);
+        let ankle = model.skeleton(&q)[1];
         assert!((ankle.y - design.ankle_height).abs() < 1e-14, "{ankle}");
         // The knee at Winter's knee height: shank plus ankle height.
         let knee = model.skeleton(&q)[2];

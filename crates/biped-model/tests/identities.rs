@@ -31,6 +31,18 @@ fn close(a: f64, b: f64, tol: f64, scale: f64) -> bool {
 
 /// Every identity of this file for one model, at random states.
 fn check_identities<M: Model<N, NE>, const N: usize, const NE: usize>(model: &M) {
+    check_identities_with(model, true);
+}
+
+/// [`check_identities`]; with `bitwise` false the combined and shared-trigonometry forms are
+/// held to 1e-13 relative instead of the bit. The generator's plain and table forms multiply
+/// parameters in different orders; for the shipped parameter sets (ankle-offset angle and foot
+/// centre-of-mass offsets zero) they round alike, for the heel-to-toe foot's arcs they do not
+/// (docs/foot.md, "Tests"). A walk uses one form throughout, so it is reproducible either way.
+fn check_identities_with<M: Model<N, NE>, const N: usize, const NE: usize>(
+    model: &M,
+    bitwise: bool,
+) {
     let mut run = runner();
     let strategy = (
         vec_strategy::<N>(1.2),
@@ -38,6 +50,10 @@ fn check_identities<M: Model<N, NE>, const N: usize, const NE: usize>(model: &M)
         vec_strategy::<N>(1.0),
     );
     run.run(&strategy, |(q, dq, x)| {
+        if !bitwise {
+            combined_forms_agree(model, &q, &dq, &x)?;
+            return mechanics(model, &q, &dq, &x);
+        }
         // The hot path's combined functions give the separate functions' values to the bit
         // (the step's fast path relies on it: docs/benchmarks.md).
         let (dyn_d, dyn_h) = model.dynamics(&q, &dq);
@@ -84,6 +100,57 @@ fn check_identities<M: Model<N, NE>, const N: usize, const NE: usize>(model: &M)
         );
         prop_assert_eq!(model.ground_reaction_with(&t, &q, &dq, &x), reaction);
 
+        mechanics(model, &q, &dq, &x)
+    })
+    .unwrap();
+    relabelling(model);
+}
+
+/// The combined and shared-trigonometry forms equal the plain ones to 1e-13 relative.
+fn combined_forms_agree<M: Model<N, NE>, const N: usize, const NE: usize>(
+    model: &M,
+    q: &SVector<f64, N>,
+    dq: &SVector<f64, N>,
+    x: &SVector<f64, N>,
+) -> Result<(), TestCaseError> {
+    fn near<const R: usize, const C: usize>(
+        a: &SMatrix<f64, R, C>,
+        b: &SMatrix<f64, R, C>,
+    ) -> bool {
+        (a - b).amax() <= 1e-13 * (1.0 + b.amax())
+    }
+    let (d, h) = model.dynamics(q, dq);
+    let t = model.joint_trig(q);
+    let (dw, hw) = model.dynamics_with(&t, q, dq);
+    prop_assert!(near(&d, &dw) && near(&h, &hw));
+    let row = model.unactuated_row_and_hip_with(&t, q, dq);
+    prop_assert!(near(&row.mass_row, &d.row(0).into_owned()));
+    prop_assert!((row.bias - h[0]).abs() <= 1e-13 * (1.0 + h[0].abs()));
+    let (hip, hj, hb) = model.hip_kinematics(q, dq);
+    prop_assert!(near(&row.hip, &hip) && near(&row.hip_jacobian, &hj));
+    prop_assert!(near(&row.hip_jdot_qdot, &hb));
+    prop_assert!(near(&model.hip(q), &hip) && near(&model.hip_jacobian(q), &hj));
+    let (g_hip, g_jac, guard) = model.hip_and_guard_with(&t, q);
+    prop_assert!(near(&g_hip, &hip) && near(&g_jac, &hj));
+    prop_assert!((guard - model.touchdown_guard(q)).abs() <= 1e-13);
+    let (r, j, b) = model.swing_rolling_kinematics(q, dq);
+    let (rw, jw, bw) = model.swing_rolling_kinematics_with(&t, q, dq);
+    prop_assert!(near(&r, &rw) && near(&j, &jw) && near(&b, &bw));
+    prop_assert!(near(&model.swing_rolling_jacobian(q), &j));
+    let reaction = model.ground_reaction(q, dq, x);
+    prop_assert!(near(&model.ground_reaction_with(&t, q, dq, x), &reaction));
+    Ok(())
+}
+
+/// D, C, G, T, V and the extended model: the mechanics' identities at one state.
+fn mechanics<M: Model<N, NE>, const N: usize, const NE: usize>(
+    model: &M,
+    q: &SVector<f64, N>,
+    dq: &SVector<f64, N>,
+    x: &SVector<f64, N>,
+) -> Result<(), TestCaseError> {
+    let (q, dq, x) = (*q, *dq, *x);
+    {
         let d = model.mass_matrix(&q);
         // D symmetric positive definite.
         prop_assert!(
@@ -165,11 +232,12 @@ fn check_identities<M: Model<N, NE>, const N: usize, const NE: usize>(model: &M)
             "D != T'D_eT: {}",
             (reduced - d).amax()
         );
-        Ok(())
-    })
-    .unwrap();
+    }
+    Ok(())
+}
 
-    // Relabelling twice is the identity.
+/// Relabelling twice is the identity.
+fn relabelling<M: Model<N, NE>, const N: usize, const NE: usize>(model: &M) {
     let s = model.relabel_matrix();
     assert_eq!(s * s, SMatrix::<f64, N, N>::identity());
 }
@@ -204,12 +272,12 @@ fn human6_identities() {
 fn heel_toe_identities() {
     // The model as a whole (its pieces chosen by the feet's pitches) and every piece alone.
     for s in Subject::ALL {
-        check_identities(&HeelToe::for_subject(s));
+        check_identities_with(&HeelToe::for_subject(s), false);
     }
     let model = HeelToe::default();
     for stance in Arc::ALL {
         for swing in Arc::ALL {
-            check_identities(model.piece(stance, swing));
+            check_identities_with(model.piece(stance, swing), false);
         }
     }
 }

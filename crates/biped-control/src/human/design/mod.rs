@@ -125,7 +125,11 @@ pub(crate) fn targets(reference: &ReferenceSet, class: SpeedClass, p: f64) -> [f
 
 /// Initial shape: outputs fitted to the reference by linear least squares assuming s = p, θ⁻
 /// from the fitted pre-impact configuration.
-pub fn initial_shape(model: &Human6, reference: &ReferenceSet, class: SpeedClass) -> HumanShape {
+pub fn initial_shape<M: Model<6, 8>>(
+    model: &M,
+    reference: &ReferenceSet,
+    class: SpeedClass,
+) -> HumanShape {
     let m = 41;
     let mut basis = DMatrix::<f64>::zeros(m, COEFFS);
     let mut data = DMatrix::<f64>::zeros(m, 5);
@@ -178,7 +182,7 @@ fn pack(shape: &HumanShape, z_plus: f64) -> DVector<f64> {
 }
 
 /// The shape of variables `x`, with θ⁻ at touchdown; `None` if no touchdown configuration.
-fn unpack(model: &Human6, base: &HumanShape, x: &DVector<f64>) -> Option<HumanShape> {
+fn unpack<M: Model<6, 8>>(model: &M, base: &HumanShape, x: &DVector<f64>) -> Option<HumanShape> {
     let mut shape = *base;
     let c = shape.motion.coefficients_mut();
     for k in 2..COEFFS {
@@ -203,8 +207,8 @@ fn unpack(model: &Human6, base: &HumanShape, x: &DVector<f64>) -> Option<HumanSh
 /// with the body further over the new stance foot, and the normal force there falls steeply
 /// with s⁺ (about −35 body weights per unit s⁺ on designs without this constraint), so the
 /// variability's late touchdowns unloaded the stance foot.
-pub fn late_touchdown_reaction(
-    model: &Human6,
+pub fn late_touchdown_reaction<M: Model<6, 8>>(
+    model: &M,
     shape: &HumanShape,
     q_minus: &SVector<f64, 6>,
     ds_minus: f64,
@@ -240,10 +244,11 @@ fn friction_excess(st: &DesignSettings, tangential: f64, normal: f64) -> f64 {
     (ratio - st.friction_margin * st.friction).max(0.0) / RATIO_SCALE
 }
 
-/// The design problem of one subject.
-pub struct Problem<'a> {
+/// The design problem of one subject, on the round foot ([`Human6`]) or another six-link
+/// model with the same coordinates (the heel-to-toe foot, [`biped_model::HeelToe`]).
+pub struct Problem<'a, M: Model<6, 8> = Human6> {
     /// The model.
-    pub model: &'a Human6,
+    pub model: &'a M,
     /// Targets.
     pub targets: SubjectTargets,
     /// Reference curves.
@@ -264,10 +269,10 @@ fn guess_for(shape: &HumanShape) -> SVector<f64, 6> {
 /// rejected.
 const INFEASIBLE: f64 = f64::INFINITY;
 
-impl<'a> Problem<'a> {
+impl<'a, M: Model<6, 8>> Problem<'a, M> {
     /// The problem for `model` with `targets`.
     pub fn new(
-        model: &'a Human6,
+        model: &'a M,
         targets: SubjectTargets,
         reference: &'a ReferenceSet,
         settings: DesignSettings,
