@@ -1,20 +1,28 @@
 //! Design one subject's periodic single-support gait on the heel-to-toe foot (docs/foot.md)
-//! with the round foot's written design objective, confirm it on the full model and print what
+//! with the round foot's written design objective under `heel_toe_design_settings`, confirm it on the full model and print what
 //! the foot does: the fits against Dorschky P01, where the stance foot is on each arc (heel-off),
 //! the stance ankle's extremes and push-off work, the fixed point's eigenvalues:
 //!
-//! `cargo run --release -p biped-control --example design_heel_toe -- [SUBJECT] [KEY=VALUE ...]`
+//! `cargo run --release -p biped-control --example design_heel_toe -- [SUBJECT] [double] [KEY=VALUE ...]`
+//!
+//! With `double`, the two-domain gait (a finite double support, docs/double-support.md) with
+//! the two-domain design's settings.
 //!
 //! Each `KEY=VALUE` overrides one design setting: `ankle_fit_weight`, `fit_scale_deg`,
-//! `torque_scale`, `max_eigenvalue`, `min_push_off_work` \[J/kg\], `max_iterations`.
+//! `torque_scale`, `max_eigenvalue`, `min_push_off_work` \[J/kg\], `max_iterations`, `foot_pitch_weight`, `speed_tolerance`, `period_tolerance`, and of the
+//! sole (docs/foot.md): `heel_radius`, `mid_radius`, `toe_radius`, `flat_contact_forward` \[m\],
+//! `heel_junction_deg`, `toe_junction_deg`, `flat_pitch_deg`.
 
-use biped_control::human::design::{Problem, confirm_options};
+use biped_control::human::design::two_domain::{
+    ConfirmedTwoDomain, DoubleSupportSettings, design_two_domain_on, two_domain_design_settings,
+};
+use biped_control::human::design::{Problem, confirm_options, heel_toe_design_settings};
 use biped_control::human::design_settings::DesignSettings;
 use biped_control::human::targets::SubjectTargets;
 use biped_control::hzd::controller::{Actuators, Controller, Feedback};
 use biped_control::hzd::motion::MeanMotion;
 use biped_hybrid::periodic::find_periodic_orbit;
-use biped_model::{Arc, HeelToe, Model, Subject};
+use biped_model::{Arc, HeelToe, Model, SoleDesign, Subject};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -23,8 +31,16 @@ fn main() {
         .unwrap_or_else(|| "average".into())
         .parse()
         .expect("slow, average or fast");
-    let mut settings = DesignSettings::default();
-    for arg in args {
+    let mut args = args.peekable();
+    let double = args.next_if(|a| a == "double").is_some();
+    let mut settings = if double {
+        two_domain_design_settings()
+    } else {
+        heel_toe_design_settings()
+    };
+    let rest: Vec<String> = args.collect();
+    let mut sole = SoleDesign::for_height(subject.height());
+    for arg in rest {
         let Some((key, value)) = arg.split_once('=') else {
             eprintln!("`{arg}`: expected KEY=VALUE");
             std::process::exit(2);
@@ -40,13 +56,30 @@ fn main() {
             "max_eigenvalue" => settings.max_eigenvalue = v,
             "min_push_off_work" => settings.min_push_off_work = Some(v),
             "max_iterations" => settings.max_iterations = v as usize,
+            "foot_pitch_weight" => settings.foot_pitch_weight = Some(v),
+            "speed_tolerance" => settings.speed_tolerance = v,
+            "period_tolerance" => settings.period_tolerance = v,
+            "heel_radius" => sole.heel_radius = v,
+            "mid_radius" => sole.mid_radius = v,
+            "toe_radius" => sole.toe_radius = v,
+            "heel_junction_deg" => sole.heel_junction = v.to_radians(),
+            "toe_junction_deg" => sole.toe_junction = v.to_radians(),
+            "flat_pitch_deg" => sole.flat_pitch = v.to_radians(),
+            "flat_contact_forward" => sole.flat_contact_forward = v,
             _ => {
                 eprintln!("`{key}`: unknown setting");
                 std::process::exit(2);
             }
         }
     }
-    let model = HeelToe::for_subject(subject);
+    let model = HeelToe::with_design(subject.height(), subject.mass(), &sole).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2);
+    });
+    if double {
+        two_domain(subject, model, &settings);
+        return;
+    }
     let targets = SubjectTargets::for_subject(subject);
     let reference = settings.reference.set();
     let problem = Problem::new(&model, targets, reference, settings);
@@ -141,6 +174,28 @@ fn main() {
             (max_ankle, max_at) = (a, pct);
         }
     }
+    // The stance foot's pitch from flat, model against the reference, every 5 % of the cycle.
+    let flat = model.sole().heel_junction() - sole.heel_junction;
+    let mut schedule = Vec::new();
+    for k in 0..=10 {
+        let p = k as f64 / 10.0;
+        let smp = &g.samples[((g.samples.len() - 1) as f64 * p).round() as usize];
+        let tg = reference
+            .step_targets(targets.speed_class, smp.t / g.step_period)
+            .to_q();
+        let pitch = HeelToe::stance_pitch(&smp.q) - flat;
+        let adult = tg[0] + tg[2] + tg[4] - flat;
+        schedule.push(format!(
+            "{:.0}%: {:+.1}/{:+.1}",
+            50.0 * smp.t / g.step_period,
+            pitch.to_degrees(),
+            adult.to_degrees()
+        ));
+    }
+    println!(
+        "stance foot pitch from flat, model/adult [deg]: {}",
+        schedule.join(", ")
+    );
     println!(
         "fit RMS: hip/knee {:.2} deg, ankles {:.2} deg (P01)",
         (hip_knee / (4.0 * count)).sqrt().to_degrees(),
@@ -178,5 +233,82 @@ fn main() {
             orbit.spectral_radius()
         ),
         Err(e) => println!("full-order confirmation failed: {e}"),
+    }
+}
+
+/// Design and confirm the two-domain gait on the heel-to-toe foot and print its cycle.
+fn two_domain(subject: Subject, model: HeelToe, settings: &DesignSettings) {
+    let started = std::time::Instant::now();
+    let confirmed = design_two_domain_on(
+        subject,
+        model.clone(),
+        settings,
+        &DoubleSupportSettings::default(),
+    );
+    let ConfirmedTwoDomain {
+        gait,
+        step,
+        eigenvalues,
+        stats,
+        cost,
+    } = match confirmed {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("two-domain design failed: {e}");
+            std::process::exit(1);
+        }
+    };
+    let targets = SubjectTargets::for_subject(subject);
+    println!(
+        "{} (two domains): designed and confirmed in {:.1} s, cost {cost:.3}",
+        subject.name(),
+        started.elapsed().as_secs_f64()
+    );
+    println!(
+        "speed {:.4} m/s (target {:.4}), stride period {:.4} s (target {:.4}), double support {:.1} % of the cycle",
+        step.speed(),
+        targets.speed,
+        2.0 * step.duration(),
+        targets.stride_period,
+        100.0 * stats.double_support_fraction
+    );
+    println!(
+        "fit RMS: hip/knee {:.2} deg, ankles {:.2} deg; toe-off {:.1} %; GRF per leg peak {:.2} BW, valley {:.2} BW",
+        stats.fit_rms_deg,
+        stats.ankle_fit_rms_deg,
+        stats.toe_off_percent,
+        stats.grf_peak_per_leg_bw,
+        stats.grf_valley_per_leg_bw
+    );
+    println!(
+        "largest |eigenvalue| {:.3}",
+        eigenvalues.first().map_or(f64::NAN, |e| e.modulus())
+    );
+    // One leg over a stride: stance in this step (0-50 %), trailing in the next double support.
+    let opts = confirm_options().step;
+    if let Ok((_, samples)) = gait.sample_cycle(200, &opts) {
+        let period = step.duration();
+        let mut heel_off = None;
+        let (mut min_a, mut min_at) = (f64::MAX, 0.0);
+        for s in &samples {
+            let pct = 50.0 * s.t / period;
+            let stance_arc = model.arcs(&s.q).0;
+            if stance_arc == Arc::Toe && heel_off.is_none() && pct > 10.0 {
+                heel_off = Some(pct);
+            }
+            // The trailing ankle in double support is the next step's q6 (50-62 %).
+            let (a, at) = if s.domain == biped_hybrid::WalkingDomain::DoubleSupport {
+                (s.q[5].to_degrees(), 50.0 + pct)
+            } else {
+                (s.q[4].to_degrees(), pct)
+            };
+            if a < min_a {
+                (min_a, min_at) = (a, at);
+            }
+        }
+        println!(
+            "stance foot heel-off {} %; ankle's deepest plantarflexion {min_a:.1} deg at {min_at:.0} %",
+            heel_off.map_or("never".into(), |p| format!("{p:.0}"))
+        );
     }
 }

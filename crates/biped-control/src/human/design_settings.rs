@@ -66,6 +66,12 @@ pub struct DesignSettings {
     /// ends too soon, the following step begins with much less kinetic energy than usual".
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_push_off_work: Option<f64>,
+    /// Weight of the stance foot's pitch φ_st = q1 + q3 + q5 against the reference's hip
+    /// flexion − knee flexion + dorsiflexion, relative to a joint angle's, or none (not
+    /// fitted). For the heel-to-toe foot (docs/foot.md), whose sole is flat where the adults'
+    /// pitch is: it asks for the foot flat in mid-stance and the heel-off when theirs comes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub foot_pitch_weight: Option<f64>,
     /// Levenberg–Marquardt iterations at most.
     pub max_iterations: usize,
     /// Number of fit samples along the step.
@@ -91,6 +97,7 @@ impl Default for DesignSettings {
             max_normal_fraction: None,
             max_energy_margin: None,
             min_push_off_work: None,
+            foot_pitch_weight: None,
             max_iterations: 150,
             samples: 21,
         }

@@ -23,8 +23,8 @@ pub const OUTPUTS: usize = 5;
 /// The shape of a human gait: mean motion, phase variable, θ⁺ and θ⁻.
 pub type HumanShape = GaitShape<COORDINATES, OUTPUTS, COEFFS>;
 /// The controller of a human gait under its mean motion.
-pub type HumanController<'m> =
-    Controller<'m, Human6, MeanMotion<OUTPUTS, COEFFS>, COORDINATES, 8, OUTPUTS, OUTPUTS>;
+pub type HumanController<'m, M = Human6> =
+    Controller<'m, M, MeanMotion<OUTPUTS, COEFFS>, COORDINATES, 8, OUTPUTS, OUTPUTS>;
 
 // The human model's actuators, beside its gait: the generic controller knows nothing of it.
 impl Actuators<COORDINATES, OUTPUTS, OUTPUTS> {

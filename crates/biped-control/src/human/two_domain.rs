@@ -26,19 +26,20 @@ pub const DS_JOINTS: [usize; 3] = [2, 3, 5];
 pub type DsMotion = DoubleSupportMotion<3, DS_COEFFS>;
 
 /// The double-support controller of a human gait.
-pub type HumanDoubleSupportController<'m> = DoubleSupportController<'m, Human6, 3, DS_COEFFS>;
+pub type HumanDoubleSupportController<'m, M = Human6> =
+    DoubleSupportController<'m, M, 3, DS_COEFFS>;
 
 /// The two-domain walking cycle of a human gait under its designed controllers.
-pub type HumanCycle<'m> =
-    TwoDomainCycle<'m, Human6, HumanDoubleSupportController<'m>, HumanController<'m>, 6, 8>;
+pub type HumanCycle<'m, M = Human6> =
+    TwoDomainCycle<'m, M, HumanDoubleSupportController<'m, M>, HumanController<'m, M>, 6, 8>;
 
 /// A periodic two-domain gait of the human model.
 #[derive(Clone, Debug)]
-pub struct TwoDomainGait {
+pub struct TwoDomainGait<M = Human6> {
     /// Which subject.
     pub subject: Subject,
     /// The model.
-    pub model: Human6,
+    pub model: M,
     /// Single support's shape (θ⁺ at lift-off).
     pub single: HumanShape,
     /// Double support's commanded motion.
@@ -102,14 +103,14 @@ pub struct CycleStats {
     pub ankle_fit_rms_deg: f64,
 }
 
-impl TwoDomainGait {
+impl<M: Model<6, 8>> TwoDomainGait<M> {
     /// The double-support controller.
-    pub fn double_controller(&self) -> HumanDoubleSupportController<'_> {
+    pub fn double_controller(&self) -> HumanDoubleSupportController<'_, M> {
         DoubleSupportController::new(&self.model, self.double, self.gains)
     }
 
     /// The single-support controller.
-    pub fn single_controller(&self) -> HumanController<'_> {
+    pub fn single_controller(&self) -> HumanController<'_, M> {
         Controller::new(
             &self.model,
             MeanMotion::new(self.single.motion),
@@ -120,7 +121,7 @@ impl TwoDomainGait {
     }
 
     /// The walking cycle, with the back-stop at [`biped_hybrid::DEFAULT_MAX_PROGRESS`].
-    pub fn cycle(&self, opts: StepOptions) -> HumanCycle<'_> {
+    pub fn cycle(&self, opts: StepOptions) -> HumanCycle<'_, M> {
         TwoDomainCycle::new(
             &self.model,
             self.double_controller(),
@@ -217,7 +218,7 @@ impl TwoDomainGait {
     /// One cycle from (q, q̇) in `start`, sampled at `samples` equal times.
     fn recorded_step(
         &self,
-        cycle: &mut HumanCycle<'_>,
+        cycle: &mut HumanCycle<'_, M>,
         start: WalkingDomain,
         q0: &SVector<f64, 6>,
         dq0: &SVector<f64, 6>,
@@ -243,7 +244,7 @@ impl TwoDomainGait {
     /// feet's forces under `cycle`'s closed loops.
     fn sample(
         &self,
-        cycle: &HumanCycle<'_>,
+        cycle: &HumanCycle<'_, M>,
         step: &WalkingStep<6, 8>,
         dense: &[(WalkingDomain, DenseStep<12>)],
         samples: usize,

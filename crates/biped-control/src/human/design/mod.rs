@@ -306,7 +306,12 @@ impl<'a, M: Model<6, 8>> Problem<'a, M> {
         };
         let margin = usize::from(self.settings.max_energy_margin.is_some());
         let push_off = usize::from(self.settings.min_push_off_work.is_some());
-        2 + n * 6 + 2 + n * 5 + n * 3 + 3 + 1 + 2 + bound + margin + push_off
+        let pitch = if self.settings.foot_pitch_weight.is_some() {
+            n
+        } else {
+            0
+        };
+        2 + n * 6 + 2 + n * 5 + n * 3 + 3 + 1 + 2 + bound + margin + push_off + pitch
     }
 
     /// The residual vector of design variables `x` (all zero-dynamics quantities evaluated from
@@ -442,6 +447,17 @@ impl<'a, M: Model<6, 8>> Problem<'a, M> {
             let work = push_off_work(&step.samples) / self.model.total_mass();
             push(&mut r, (min - work).max(0.0) / PUSH_OFF_SCALE);
         }
+        if let Some(weight) = st.foot_pitch_weight {
+            for i in 0..n {
+                let smp = pick(i);
+                let tg = targets(self.reference, self.targets.speed_class, smp.t / period);
+                let pitch = smp.q[0] + smp.q[2] + smp.q[4];
+                push(
+                    &mut r,
+                    weight * (pitch - (tg[0] + tg[2] + tg[4])) / st.fit_scale,
+                );
+            }
+        }
         r
     }
 
@@ -521,6 +537,24 @@ impl<'a, M: Model<6, 8>> Problem<'a, M> {
             step_length,
             gait,
         })
+    }
+}
+
+/// The settings of the exploratory single-support gaits on the heel-to-toe foot
+/// (docs/foot.md, "Gaits on the new foot"): the round foot's, with the ankle fitted at full
+/// weight, the stance foot's pitch at twice a joint's weight, the speed and stride-period
+/// tolerances loosened to 10 % (with an instantaneous double support and a physiological foot
+/// the adults' speed and period are out of reach together: the progression of the adults'
+/// double support, the trailing foot rolling over its toes, has no counterpart), and 400
+/// iterations.
+pub fn heel_toe_design_settings() -> DesignSettings {
+    DesignSettings {
+        ankle_fit_weight: 1.0,
+        foot_pitch_weight: Some(2.0),
+        speed_tolerance: 0.1,
+        period_tolerance: 0.1,
+        max_iterations: 400,
+        ..DesignSettings::default()
     }
 }
 

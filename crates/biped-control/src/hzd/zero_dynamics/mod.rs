@@ -15,6 +15,7 @@
 mod analysis;
 mod barrier;
 mod completion;
+mod forced;
 mod gait;
 mod map;
 mod surface;
@@ -22,6 +23,7 @@ mod surface;
 pub use analysis::analyse;
 pub use barrier::EnergyBarrier;
 pub use completion::complete;
+pub use forced::{ForcedTouchdown, forced_touchdown};
 pub use gait::{
     GaitError, GaitSample, GaitShape, SurfacePoint, ZERO_DYNAMICS_STEPS, ZeroDynamicsGait,
 };

@@ -153,23 +153,36 @@ pub enum TwoDomainDesignError {
     },
 }
 
-/// Design the two-domain gait of `subject` and confirm it on the full model: its fixed point
-/// (Newton on the two-domain Poincaré map), its eigenvalues, and its cycle's ground reaction
-/// and fit, written as a gait file.
-pub fn design_two_domain(
+/// A two-domain gait designed and confirmed on the full model ([`design_two_domain_on`]).
+#[derive(Clone, Debug)]
+pub struct ConfirmedTwoDomain<M> {
+    /// The gait at its full-order fixed point.
+    pub gait: crate::human::two_domain::TwoDomainGait<M>,
+    /// One step of it from the fixed point.
+    pub step: WalkingStep<6, 8>,
+    /// The fixed point's eigenvalues, largest first.
+    pub eigenvalues: Vec<biped_hybrid::periodic::Eigenvalue>,
+    /// Its cycle's statistics against the reference.
+    pub stats: CycleStats,
+    /// The design's final cost.
+    pub cost: f64,
+}
+
+/// Design the two-domain gait of `subject` on `model` (the round foot's [`Human6`] or another
+/// six-link model, such as the heel-to-toe foot) and confirm it on the full model: its fixed
+/// point (Newton on the two-domain Poincaré map), its eigenvalues, and its cycle's ground
+/// reaction and fit.
+pub fn design_two_domain_on<M: Model<6, 8>>(
     subject: biped_model::Subject,
+    model: M,
     settings: &DesignSettings,
     double: &DoubleSupportSettings,
-) -> Result<crate::human::fixture::two_domain::TwoDomainGaitFixture, TwoDomainDesignError> {
-    use crate::human::fixture::two_domain::{
-        DOMAINS, DoubleSupportFile, SingleSupportFile, TwoDomainGaitFixture,
-    };
+) -> Result<ConfirmedTwoDomain<M>, TwoDomainDesignError> {
     use crate::human::two_domain::TwoDomainGait;
     use biped_hybrid::WalkingDomain;
     use biped_hybrid::periodic::fixed_point;
     use biped_hybrid::walking_step;
     let name = subject.name();
-    let model = Human6::for_subject(subject);
     let targets = SubjectTargets::for_subject(subject);
     let reference = settings.reference.set();
     let problem = TwoDomainProblem::new(&model, targets, reference, *settings, *double);
@@ -246,6 +259,35 @@ pub fn design_two_domain(
         .sample_cycle(CYCLE_SAMPLES, &popts.step)
         .map_err(|e| confirm(e.to_string()))?;
     let stats = cycle_stats(&model, &sampled, &samples, reference, targets.speed_class);
+    Ok(ConfirmedTwoDomain {
+        gait,
+        step,
+        eigenvalues: orbit.eigenvalues,
+        stats,
+        cost,
+    })
+}
+
+/// Design the two-domain gait of `subject` and confirm it on the full model: its fixed point
+/// (Newton on the two-domain Poincaré map), its eigenvalues, and its cycle's ground reaction
+/// and fit, written as a gait file.
+pub fn design_two_domain(
+    subject: biped_model::Subject,
+    settings: &DesignSettings,
+    double: &DoubleSupportSettings,
+) -> Result<crate::human::fixture::two_domain::TwoDomainGaitFixture, TwoDomainDesignError> {
+    use crate::human::fixture::two_domain::{
+        DOMAINS, DoubleSupportFile, SingleSupportFile, TwoDomainGaitFixture,
+    };
+    let model = Human6::for_subject(subject);
+    let ConfirmedTwoDomain {
+        gait,
+        step,
+        eigenvalues,
+        stats,
+        cost,
+    } = design_two_domain_on(subject, model.clone(), settings, double)?;
+    let targets = SubjectTargets::for_subject(subject);
     let matrix = |get: &dyn Fn(usize, usize) -> f64, r: usize, c: usize| -> Vec<Vec<f64>> {
         (0..r)
             .map(|j| (0..c).map(|k| get(j, k)).collect())
@@ -283,8 +325,8 @@ pub fn design_two_domain(
         double_support_duration: step.double_support_duration,
         speed: step.speed(),
         stats,
-        restricted_eigenvalue: orbit.eigenvalues.first().map_or(f64::NAN, |e| e.modulus()),
-        eigenvalues: orbit.eigenvalues,
+        restricted_eigenvalue: eigenvalues.first().map_or(f64::NAN, |e| e.modulus()),
+        eigenvalues,
         cost,
         iterations: 0,
         settings: *settings,
@@ -309,8 +351,8 @@ pub fn two_domain_design_settings() -> DesignSettings {
 
 /// The statistics of a sampled cycle (equal times over one step, [`TwoDomainGait::sample_cycle`])
 /// against the reference curves `reference` of class `class`.
-pub fn cycle_stats(
-    model: &Human6,
+pub fn cycle_stats<M: Model<6, 8>>(
+    model: &M,
     step: &WalkingStep<6, 8>,
     samples: &[CycleSample],
     reference: &ReferenceSet,

@@ -3,7 +3,7 @@
 use crate::human::two_domain::{DS_JOINTS, DsMotion};
 use crate::hzd::bezier::{Bezier, bernstein_basis};
 use crate::hzd::linalg;
-use biped_model::{Human6, Model};
+use biped_model::Model;
 use nalgebra::{DMatrix, SMatrix, SVector, Vector2};
 
 /// One point of the double support's path: q(σ) and q′ (q̈ comes from the controller).
@@ -15,8 +15,8 @@ pub(super) struct PathPoint {
 
 /// The double support's path at σ: joint curves, hip progression and the trailing foot's
 /// rolling (ρ(q) = ρ₀) by Newton from `guess`, then q′ from the same Jacobian.
-pub(super) fn path_point(
-    model: &Human6,
+pub(super) fn path_point<M: Model<6, 8>>(
+    model: &M,
     motion: &DsMotion,
     rho0: &Vector2<f64>,
     sigma: f64,

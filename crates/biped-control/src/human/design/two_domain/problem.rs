@@ -36,10 +36,11 @@ struct Start {
     a1: SVector<f64, 3>,
 }
 
-/// The two-domain design problem of one subject.
-pub struct TwoDomainProblem<'a> {
+/// The two-domain design problem of one subject, on the round foot ([`Human6`]) or another
+/// six-link model with the same coordinates (the heel-to-toe foot).
+pub struct TwoDomainProblem<'a, M: Model<6, 8> = Human6> {
     /// The model.
-    pub model: &'a Human6,
+    pub model: &'a M,
     /// Targets.
     pub targets: SubjectTargets,
     /// Reference curves.
@@ -82,11 +83,11 @@ const SS_SAMPLES: usize = 17;
 /// Double-support samples used by the residuals (σ = i/(n − 1)).
 const DS_SAMPLES: usize = 21;
 
-impl<'a> TwoDomainProblem<'a> {
+impl<'a, M: Model<6, 8>> TwoDomainProblem<'a, M> {
     /// The problem. Single support's initial curves are fitted to the reference over the part
     /// of the step after a double support of the target fraction.
     pub fn new(
-        model: &'a Human6,
+        model: &'a M,
         targets: SubjectTargets,
         reference: &'a ReferenceSet,
         settings: DesignSettings,
