@@ -22,7 +22,8 @@ type Q = SVector<f64, 6>;
 /// The shipped gait's pre-impact state and its model.
 fn pre_impact(subject: Subject) -> (Human6, Q, Q) {
     let gait = GaitFixture::bundled(subject).unwrap().gait().unwrap();
-    (gait.model().clone(), gait.q_minus(), gait.dq_minus())
+    let model = gait.model().as_round().expect("a round-foot gait").clone();
+    (model, gait.q_minus(), gait.dq_minus())
 }
 
 /// The impact over q_e = (q, x_b, y_b) with the constraint rows `rows` (leading, then

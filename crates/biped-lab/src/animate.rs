@@ -10,7 +10,7 @@ use crate::LabError;
 use crate::device::DeviceOptions;
 use biped_control::human::gait::Gait;
 use biped_control::human::walk::StepTrajectory;
-use biped_model::{Human6, Model, Subject};
+use biped_model::{HumanModel, Model, Subject};
 use biped_plot::svg::{self, Document, Element};
 use biped_prosthesis::LegRole;
 use biped_variability::walk::{WalkSettings, WalkSpec, walk};
@@ -111,7 +111,7 @@ fn record(a: &AnimationSpec) -> Result<Recorded, LabError> {
 }
 
 /// The points of the stick figure at configuration q, shifted by `x0` along the ground.
-fn figure(model: &Human6, q: &SVector<f64, 6>, x0: f64) -> [Vector2<f64>; 7] {
+fn figure(model: &HumanModel, q: &SVector<f64, 6>, x0: f64) -> [Vector2<f64>; 7] {
     let o = Vector2::new(x0, 0.0);
     model.skeleton(q).map(|p| p + o)
 }
@@ -239,8 +239,12 @@ pub fn animate(spec: &AnimationSpec) -> Result<String, LabError> {
         world.push(svg::text(x, ground_y + 24.0, format!("{m} m")).attr("text-anchor", "middle"));
         m += 1;
     }
-    // The feet's arcs: circles of the foot radius around their centres.
-    let r = model.params().radius * SCALE;
+    // The feet's arcs: circles of the foot radius around their centres (the heel-to-toe foot:
+    // its heel rocker's, around the stance arc's centre; its sole's outline is not drawn yet).
+    let r = match model {
+        HumanModel::Round(m) => m.params().radius,
+        HumanModel::HeelToe(m) => m.sole().arc(biped_model::Arc::Heel).radius,
+    } * SCALE;
     // A leg's colour through the frames: discrete values of its stroke (the stance leg's or
     // the swing leg's colour at each frame).
     let stroke = |stance: bool| -> String {

@@ -257,8 +257,8 @@ pub const MEASURES: [(&str, &str); 18] = [
 ];
 
 /// Measure a walk's completed steps and trajectories (of `model`) against the adult reference.
-pub fn measure(
-    model: &biped_model::Human6,
+pub fn measure<M: Model<6, 8>>(
+    model: &M,
     spec: &HumanLikenessSpec,
     steps: &[StepRecord],
     outcome: &WalkOutcome,

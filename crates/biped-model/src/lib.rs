@@ -36,6 +36,7 @@
 #[allow(dead_code, unreachable_pub, unused_variables)]
 mod generated;
 mod heel_toe;
+mod human;
 mod models;
 mod params;
 mod picker;
@@ -50,6 +51,7 @@ pub use generated::human6_arcs::Params as Human6ArcsParams;
 pub use generated::roundfoot::Params as RoundfootParams;
 pub use generated::threelink::Params as ThreelinkParams;
 pub use heel_toe::{FOOT_COM_FRACTION, HeelToe};
+pub use human::{Foot, HumanModel, UnknownFoot};
 pub use models::{Compass, Human6, Human6Arcs, RoundFoot, ThreeLink};
 pub use params::{ParamError, ParamSpec, Range, Subject};
 pub use picker::{AnyModel, ModelName, ModelTask, UnknownModel};

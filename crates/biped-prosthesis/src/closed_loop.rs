@@ -24,7 +24,7 @@ use biped_control::hzd::linalg::solve_rows;
 use biped_control::hzd::motion::CommandedMotion;
 use biped_hybrid::ClosedLoop;
 use biped_hybrid::closed_loop::DynamicsAt;
-use biped_model::{Human6, JointTrig, Model};
+use biped_model::{HumanModel, JointTrig, Model};
 use nalgebra::{SVector, Vector2};
 use std::cell::RefCell;
 
@@ -48,7 +48,7 @@ pub trait HumanLoop: ClosedLoop<6, Error = SingularDecoupling> {
     ) -> Result<SVector<f64, 5>, SingularDecoupling>;
 }
 
-impl<C: CommandedMotion<5>> HumanLoop for Controller<'_, Human6, C, 6, 8, 5, 5> {
+impl<C: CommandedMotion<5>> HumanLoop for Controller<'_, HumanModel, C, 6, 8, 5, 5> {
     fn output_law(
         &self,
         t: f64,
@@ -93,7 +93,7 @@ impl HumanLoop for biped_variability::walk::DrawingStep<'_, '_> {
 /// A device controller on one leg of the human closed loop `H` in single support, on the
 /// walk's [`DeviceCore`].
 pub struct ProstheticLoop<'m, 'c, H, K: DeviceController> {
-    model: &'m Human6,
+    model: &'m HumanModel,
     /// The human's closed loop (its controller keeps the hip and the intact leg).
     pub human: H,
     core: &'c RefCell<DeviceCore<'m, K>>,
@@ -101,7 +101,7 @@ pub struct ProstheticLoop<'m, 'c, H, K: DeviceController> {
 
 impl<'m, 'c, H: HumanLoop, K: DeviceController> ProstheticLoop<'m, 'c, H, K> {
     /// The device of `core` on the human loop `human`.
-    pub fn new(model: &'m Human6, human: H, core: &'c RefCell<DeviceCore<'m, K>>) -> Self {
+    pub fn new(model: &'m HumanModel, human: H, core: &'c RefCell<DeviceCore<'m, K>>) -> Self {
         ProstheticLoop { model, human, core }
     }
 

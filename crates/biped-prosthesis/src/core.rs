@@ -11,13 +11,13 @@ use crate::observation::{
     LegRole, Observation, Oracle, Torque, device_joints, flipped, leg_joints, shank_load,
 };
 use crate::record::DeviceStep;
-use biped_model::{Human6, Model};
+use biped_model::{HumanModel, Model};
 use nalgebra::{SVector, Vector2};
 use std::collections::VecDeque;
 
 /// The device of a walk: its controller, state, role, clock, held torque and records.
 pub struct DeviceCore<'m, K: DeviceController> {
-    model: &'m Human6,
+    model: &'m HumanModel,
     device: K,
     state: Option<K::State>,
     limits: DeviceLimits,
@@ -47,7 +47,7 @@ impl<'m, K: DeviceController> DeviceCore<'m, K> {
     /// `device` on the leg whose role in the first step is `first_role`, run as `execution`
     /// (checked: [`Execution::check`]) within `limits`.
     pub fn new(
-        model: &'m Human6,
+        model: &'m HumanModel,
         device: K,
         first_role: LegRole,
         execution: Execution,

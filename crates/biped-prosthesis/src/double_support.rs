@@ -22,7 +22,7 @@ use crate::observation::{
 };
 use biped_control::hzd::double_support::{DoubleSupportController, DoubleSupportError};
 use biped_hybrid::{ClosedLoop, ConstrainedLoop};
-use biped_model::{Human6, Model};
+use biped_model::{HumanModel, Model};
 use nalgebra::{SMatrix, SVector, Vector2};
 use std::cell::RefCell;
 
@@ -34,7 +34,7 @@ pub trait HumanDoubleSupport: ConstrainedLoop<6, Error = DoubleSupportError> {
 }
 
 impl<const K: usize, T: biped_control::hzd::double_support::CurveTerms<3>> HumanDoubleSupport
-    for DoubleSupportController<'_, Human6, 3, K, T>
+    for DoubleSupportController<'_, HumanModel, 3, K, T>
 {
     fn output_joints(&self) -> &[usize] {
         &self.motion.joints
@@ -57,7 +57,7 @@ struct Solved {
 /// A device controller on one leg of the human's double support `H`, on the walk's
 /// [`DeviceCore`].
 pub struct ProstheticDoubleSupport<'m, 'c, H, K: DeviceController> {
-    model: &'m Human6,
+    model: &'m HumanModel,
     /// The human's double support.
     pub human: H,
     core: &'c RefCell<DeviceCore<'m, K>>,
@@ -65,7 +65,7 @@ pub struct ProstheticDoubleSupport<'m, 'c, H, K: DeviceController> {
 
 impl<'m, 'c, H: HumanDoubleSupport, K: DeviceController> ProstheticDoubleSupport<'m, 'c, H, K> {
     /// The device of `core` on the human double support `human`.
-    pub fn new(model: &'m Human6, human: H, core: &'c RefCell<DeviceCore<'m, K>>) -> Self {
+    pub fn new(model: &'m HumanModel, human: H, core: &'c RefCell<DeviceCore<'m, K>>) -> Self {
         ProstheticDoubleSupport { model, human, core }
     }
 

@@ -67,7 +67,7 @@ impl<K: DeviceController + Clone> Device<'_, K> {
     /// The device's side of a walk on `model`.
     fn core<'m>(
         &self,
-        model: &'m biped_model::Human6,
+        model: &'m biped_model::HumanModel,
     ) -> Result<DeviceCore<'m, K>, ExecutionError> {
         Ok(DeviceCore::new(
             model,

@@ -12,12 +12,12 @@ use biped_control::hzd::controller::{Actuators, Controller, SingularDecoupling};
 use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use biped_control::hzd::phase::Phase;
 use biped_hybrid::{ClosedLoop, OneDomain, SingleSupport, Walker, WalkingDomain, WalkingStep};
-use biped_model::Human6;
+use biped_model::{HumanModel, Model};
 use nalgebra::{SVector, Vector2};
 
 /// The start-of-step difference of state (q⁺, q̇⁺) against the mean motion.
-pub fn start_difference(
-    model: &Human6,
+pub fn start_difference<M: Model<6, 8>>(
+    model: &M,
     gait: &Gait,
     mean: &MeanMotion<5, 6>,
     q: &SVector<f64, 6>,
@@ -28,8 +28,8 @@ pub fn start_difference(
 
 /// [`start_difference`] on phase `phase` (a two-domain gait's single support, entered at
 /// lift-off).
-pub fn start_difference_on(
-    model: &Human6,
+pub fn start_difference_on<M: Model<6, 8>>(
+    model: &M,
     phase: &Phase<6>,
     mean: &MeanMotion<5, 6>,
     q: &SVector<f64, 6>,
@@ -139,7 +139,7 @@ impl StepMeasures for SingleSupportSteps<'_> {
 /// is entered (its post-impact state), from the walk's one random stream.
 pub struct DrawingStep<'g, 'v> {
     /// The controller (its motion's draw is the current step's).
-    pub controller: Controller<'g, Human6, StepMotion, 6, 8, 5, 5>,
+    pub controller: Controller<'g, HumanModel, StepMotion, 6, 8, 5, 5>,
     /// The walk's random stream.
     pub generator: Generator<'v>,
     /// Every draw, in order (one more than completed steps when the walk fell).
@@ -186,7 +186,7 @@ pub fn controller<'g, C: CommandedMotion<5>>(
     gait: &'g Gait,
     settings: &WalkSettings,
     motion: C,
-) -> Controller<'g, Human6, C, 6, 8, 5, 5> {
+) -> Controller<'g, HumanModel, C, 6, 8, 5, 5> {
     let c = Controller::new(
         gait.model(),
         motion,

@@ -12,7 +12,7 @@
 use biped_control::human::walk::{Fall, StepRecord, StepTrajectory, WalkOutcome, WalkRecord};
 use biped_hybrid::integrator::DenseStep;
 use biped_hybrid::{Walker, WalkingCycle, WalkingDomain, WalkingStep, split};
-use biped_model::{Human6, Model};
+use biped_model::Model;
 use nalgebra::SVector;
 
 /// How a gait's walks measure their steps.
@@ -33,8 +33,8 @@ pub trait StepMeasures {
 /// Take up to `steps` steps on `walker`, measured by `measures`: the walk's record and, when
 /// `record_trajectories`, each completed step's trajectory. A failure ends the walk and is
 /// recorded with the steps before it.
-pub fn walk_steps<C: WalkingCycle<6, 8, 12>, S: StepMeasures + ?Sized>(
-    walker: &mut Walker<'_, Human6, C, 6, 8, 12>,
+pub fn walk_steps<M: Model<6, 8>, C: WalkingCycle<6, 8, 12>, S: StepMeasures + ?Sized>(
+    walker: &mut Walker<'_, M, C, 6, 8, 12>,
     measures: &S,
     steps: usize,
     record_trajectories: bool,
@@ -88,9 +88,9 @@ pub fn walk_steps<C: WalkingCycle<6, 8, 12>, S: StepMeasures + ?Sized>(
 /// (and, with a finite double support, the other foot's) under the step's own closed loops
 /// (their terms are still this step's: the next draw comes when the next step enters its
 /// domains).
-fn trajectory<C: WalkingCycle<6, 8, 12>>(
+fn trajectory<M: Model<6, 8>, C: WalkingCycle<6, 8, 12>>(
     cycle: &C,
-    model: &Human6,
+    model: &M,
     dense: &[(WalkingDomain, DenseStep<12>)],
     step: &WalkingStep<6, 8>,
 ) -> StepTrajectory {

@@ -6,7 +6,7 @@ use biped_control::human::gait::Gait;
 use biped_control::hzd::controller::{AccelerationPath, Controller, Feedback};
 use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use biped_hybrid::ClosedLoop;
-use biped_model::{Human6, Subject};
+use biped_model::{HumanModel, Subject};
 use biped_testkit::gaits::gait;
 use biped_variability::generator::{Generator, StartDifference, StepMotion};
 use biped_variability::model::Clock;
@@ -49,7 +49,7 @@ fn step_controller<'g>(
     q: &SVector<f64, 6>,
     dq: &SVector<f64, 6>,
     draw_seed: u64,
-) -> Controller<'g, Human6, StepMotion, 6, 8, 5, 5> {
+) -> Controller<'g, HumanModel, StepMotion, 6, 8, 5, 5> {
     let mean = MeanMotion::new(f.motion());
     let diff = start_difference(f.model(), f, &mean, q, dq);
     let draw = Generator::new(m, f.step_period(), draw_seed, 0).draw(&diff);

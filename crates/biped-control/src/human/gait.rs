@@ -8,7 +8,7 @@ use crate::hzd::controller::{Actuators, Controller, Feedback};
 use crate::hzd::motion::MeanMotion;
 use crate::hzd::phase::{Phase, PhaseVariable};
 use crate::hzd::zero_dynamics::{EnergyBarrier, GaitShape, zero_dynamics};
-use biped_model::{Human6, Subject};
+use biped_model::{HumanModel, Subject};
 use nalgebra::{SMatrix, SVector};
 use std::sync::OnceLock;
 
@@ -23,7 +23,7 @@ pub const OUTPUTS: usize = 5;
 /// The shape of a human gait: mean motion, phase variable, θ⁺ and θ⁻.
 pub type HumanShape = GaitShape<COORDINATES, OUTPUTS, COEFFS>;
 /// The controller of a human gait under its mean motion.
-pub type HumanController<'m, M = Human6> =
+pub type HumanController<'m, M = HumanModel> =
     Controller<'m, M, MeanMotion<OUTPUTS, COEFFS>, COORDINATES, 8, OUTPUTS, OUTPUTS>;
 
 // The human model's actuators, beside its gait: the generic controller knows nothing of it.
@@ -47,7 +47,7 @@ pub const MARGIN_FLOOR: f64 = -10.0;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Gait {
     subject: Subject,
-    model: Human6,
+    model: HumanModel,
     motion: Bezier<OUTPUTS, COEFFS>,
     phase: Phase<COORDINATES>,
     q_plus: SVector<f64, COORDINATES>,
@@ -67,7 +67,7 @@ pub(crate) struct GaitParts {
     /// Which subject.
     pub(crate) subject: Subject,
     /// The model.
-    pub(crate) model: Human6,
+    pub(crate) model: HumanModel,
     /// The shape: mean motion h_cM, phase variable, θ⁺ < θ⁻.
     pub(crate) shape: HumanShape,
     /// Post-impact fixed point (q⁺, q̇⁺).
@@ -159,7 +159,7 @@ impl Gait {
     }
 
     /// The model of this gait.
-    pub fn model(&self) -> &Human6 {
+    pub fn model(&self) -> &HumanModel {
         &self.model
     }
 

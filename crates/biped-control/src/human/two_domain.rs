@@ -11,7 +11,7 @@ use crate::hzd::motion::MeanMotion;
 use biped_hybrid::integrator::DenseStep;
 use biped_hybrid::{ClosedLoop, TwoDomainCycle, Walker, WalkingStep, walking_step};
 use biped_hybrid::{StepFailure, StepOptions, WalkingDomain, split};
-use biped_model::{Human6, Model, Subject};
+use biped_model::{HumanModel, Model, Subject};
 use nalgebra::{SVector, Vector2};
 
 /// Coefficients of the double support's joint curves (quintic Bézier, as single support's:
@@ -26,16 +26,16 @@ pub const DS_JOINTS: [usize; 3] = [2, 3, 5];
 pub type DsMotion = DoubleSupportMotion<3, DS_COEFFS>;
 
 /// The double-support controller of a human gait.
-pub type HumanDoubleSupportController<'m, M = Human6> =
+pub type HumanDoubleSupportController<'m, M = HumanModel> =
     DoubleSupportController<'m, M, 3, DS_COEFFS>;
 
 /// The two-domain walking cycle of a human gait under its designed controllers.
-pub type HumanCycle<'m, M = Human6> =
+pub type HumanCycle<'m, M = HumanModel> =
     TwoDomainCycle<'m, M, HumanDoubleSupportController<'m, M>, HumanController<'m, M>, 6, 8>;
 
 /// A periodic two-domain gait of the human model.
 #[derive(Clone, Debug)]
-pub struct TwoDomainGait<M = Human6> {
+pub struct TwoDomainGait<M = HumanModel> {
     /// Which subject.
     pub subject: Subject,
     /// The model.

@@ -70,7 +70,13 @@ pub struct SingleSupportDraw {
 pub fn single_support_draw(gait: &Gait) -> impl Strategy<Value = SingleSupportDraw> {
     let s = COEFFICIENT_SPREAD;
     (
-        human_params(*gait.model().params()),
+        human_params(
+            *gait
+                .model()
+                .as_round()
+                .expect("the shipped gaits stand on the round foot")
+                .params(),
+        ),
         proptest::array::uniform4(proptest::array::uniform5(-s..s)),
         DS_MINUS_RANGE.0..DS_MINUS_RANGE.1,
     )

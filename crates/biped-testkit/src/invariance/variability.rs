@@ -55,13 +55,21 @@ impl VariabilityCase<'_> {
 
     fn reproduce(&self, step: usize) -> Vec<String> {
         let (q, dq) = &self.starts[step];
-        vec![eom_command(self.gait.model(), q, dq)]
+        vec![eom_command(self.round_model(), q, dq)]
+    }
+
+    /// The case's model: the shipped gaits stand on the round foot.
+    fn round_model(&self) -> &Human6 {
+        self.gait
+            .model()
+            .as_round()
+            .expect("the shipped gaits stand on the round foot")
     }
 
     /// Every step's draw from the stream of `model` and where its motion starts.
     fn starts(&self, model: &VariabilityModel) -> Vec<Start> {
         let g = self.gait;
-        let human: &Human6 = g.model();
+        let human: &Human6 = self.round_model();
         let mean = MeanMotion::new(g.motion());
         let mut generator = Generator::new(model, g.step_period(), self.seed, 0);
         let c = g.controller();

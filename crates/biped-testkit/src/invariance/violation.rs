@@ -1,7 +1,7 @@
 //! What a failed invariance property reports: the measured error against its tolerance, the
 //! case, and command lines of the `biped` program that reproduce the state it failed at.
 
-use biped_model::{Compass, Human6, Model, RoundFoot, ThreeLink};
+use biped_model::{Compass, Human6, HumanModel, Model, RoundFoot, ThreeLink};
 use nalgebra::SVector;
 use std::fmt;
 
@@ -32,6 +32,20 @@ cli_model!(
     (RoundFoot, 2, 4),
     (ThreeLink, 3, 5)
 );
+
+/// The human model is the program's `human6` on the round foot; the heel-to-toe foot has no
+/// parameter file yet, so its reproduction names the round foot's and says so in the JSON.
+impl CliModel for HumanModel {
+    fn cli_name(&self) -> &'static str {
+        <Human6 as Model<6, 8>>::NAME
+    }
+    fn params_json(&self) -> String {
+        match self {
+            HumanModel::Round(m) => m.params_json(),
+            HumanModel::HeelToe(_) => "\"the heel-to-toe foot has no --params file\"".into(),
+        }
+    }
+}
 
 /// The numbers of `v`, comma-separated, each in the shortest form that reads back to the same
 /// `f64` (so a pasted command is the case to the bit).

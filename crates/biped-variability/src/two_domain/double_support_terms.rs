@@ -6,7 +6,7 @@ use biped_control::human::two_domain::{DS_COEFFS, DS_JOINTS};
 use biped_control::hzd::controller::BREAKPOINT_MARGIN;
 use biped_control::hzd::double_support::{CurveTerms, DoubleSupportController, DoubleSupportError};
 use biped_hybrid::{ClosedLoop, ConstrainedLoop};
-use biped_model::{Human6, Model};
+use biped_model::{HumanModel, Model};
 use nalgebra::{SVector, Vector2};
 use std::cell::{Cell, RefCell};
 
@@ -81,7 +81,7 @@ impl CurveTerms<3> for DoubleSupportTerms {
 
 /// The double support's controller with variability terms.
 pub type VariableDoubleSupport<'m> =
-    DoubleSupportController<'m, Human6, 3, DS_COEFFS, DoubleSupportTerms>;
+    DoubleSupportController<'m, HumanModel, 3, DS_COEFFS, DoubleSupportTerms>;
 
 /// Double support's closed loop drawing its terms at every heel strike.
 pub struct DrawingDoubleSupport<'m, 'r, 'v> {

@@ -9,7 +9,7 @@ use biped_control::human::two_domain::TwoDomainGait;
 use biped_control::hzd::controller::{Controller, SingularDecoupling};
 use biped_control::hzd::motion::CommandedMotion;
 use biped_hybrid::{ClosedLoop, StepOptions, WalkingDomain, walking_step};
-use biped_model::{Human6, Model};
+use biped_model::{HumanModel, Model};
 use nalgebra::{SMatrix, SVector, Vector2};
 use std::cell::{Cell, RefCell};
 
@@ -101,7 +101,7 @@ impl CommandedMotion<5> for LiftOffMotion {
 }
 
 /// The single support's controller with a step's draw.
-pub type VariableSingleSupport<'m> = Controller<'m, Human6, LiftOffMotion, 6, 8, 5, 5>;
+pub type VariableSingleSupport<'m> = Controller<'m, HumanModel, LiftOffMotion, 6, 8, 5, 5>;
 
 /// Single support's closed loop drawing its terms where it is entered (lift-off, or a heel
 /// strike that lifted the trailing foot).

@@ -41,7 +41,7 @@ use biped_control::hzd::phase::Phase;
 use biped_hybrid::{
     DEFAULT_MAX_PROGRESS, StepOptions, TwoDomainCycle, Walker, WalkingDomain, WalkingStep,
 };
-use biped_model::{Human6, Model};
+use biped_model::{HumanModel, Model};
 use nalgebra::SVector;
 use std::cell::{Cell, RefCell};
 
@@ -158,7 +158,7 @@ impl Walkable for TwoDomainGait {
 /// How a two-domain gait's walks measure their steps: single support's phases at lift-off
 /// and at touchdown, the progression over the whole cycle, no energy margin.
 pub struct TwoDomainSteps<'g> {
-    model: &'g Human6,
+    model: &'g HumanModel,
     /// Single support's phase.
     phase: Phase<6>,
 }
