@@ -9,7 +9,7 @@
 //! the two-domain design's settings.
 //!
 //! Each `KEY=VALUE` overrides one design setting: `ankle_fit_weight`, `fit_scale_deg`,
-//! `torque_scale`, `max_eigenvalue`, `min_push_off_work` \[J/kg\], `max_iterations`, `foot_pitch_weight`, `speed_tolerance`, `period_tolerance`, and of the
+//! `torque_scale`, `max_eigenvalue`, `min_push_off_work` \[J/kg\], `max_iterations`, `foot_pitch_weight`, `speed_tolerance`, `period_tolerance`, `early_clearance_until`, and of the
 //! sole (docs/foot.md): `heel_radius`, `mid_radius`, `toe_radius`, `flat_contact_forward` \[m\],
 //! `heel_junction_deg`, `toe_junction_deg`, `flat_pitch_deg`.
 
@@ -58,6 +58,7 @@ fn main() {
             "max_iterations" => settings.max_iterations = v as usize,
             "foot_pitch_weight" => settings.foot_pitch_weight = Some(v),
             "speed_tolerance" => settings.speed_tolerance = v,
+            "early_clearance_until" => settings.early_clearance_until = Some(v),
             "period_tolerance" => settings.period_tolerance = v,
             "heel_radius" => sole.heel_radius = v,
             "mid_radius" => sole.mid_radius = v,

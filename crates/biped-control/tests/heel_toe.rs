@@ -156,7 +156,7 @@ fn early_touchdowns_start_the_round_foot_faster_and_the_heel_toe_foot_slower() {
     let round_ratio = early_start(model, designed);
     let (model, designed) = heel_toe();
     let heel_toe_ratio = early_start(model, designed);
-    // Measured (docs/foot.md): round 1.012, heel-to-toe 0.923 for the average subject.
+    // Measured (docs/foot.md): round 1.012, heel-to-toe 0.883 for the average subject.
     assert!(round_ratio > 1.0, "round foot {round_ratio}");
     assert!(heel_toe_ratio < 0.97, "heel-to-toe foot {heel_toe_ratio}");
 }

@@ -72,6 +72,12 @@ pub struct DesignSettings {
     /// pitch is: it asks for the foot flat in mid-stance and the heel-off when theirs comes.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub foot_pitch_weight: Option<f64>,
+    /// Phase by which the swing foot must have risen to the clearance, rising at least
+    /// linearly from lift-off (s = 0) to it, or none (the clearance counts from s = 0.15 only).
+    /// For the heel-to-toe foot, whose trailing toe leaves the ground at the step's start and
+    /// under variability came back down behind the stance foot (docs/foot.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub early_clearance_until: Option<f64>,
     /// Levenberg–Marquardt iterations at most.
     pub max_iterations: usize,
     /// Number of fit samples along the step.
@@ -98,6 +104,7 @@ impl Default for DesignSettings {
             max_energy_margin: None,
             min_push_off_work: None,
             foot_pitch_weight: None,
+            early_clearance_until: None,
             max_iterations: 150,
             samples: 21,
         }

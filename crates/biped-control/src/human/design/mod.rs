@@ -381,7 +381,14 @@ impl<'a, M: Model<6, 8>> Problem<'a, M> {
             let clearance = if (0.15..=0.85).contains(&smp.s) {
                 (st.clearance - smp.swing_height).max(0.0) / CLEARANCE_SCALE
             } else {
-                0.0
+                match st.early_clearance_until {
+                    // Rising at least linearly to the clearance from lift-off.
+                    Some(until) if smp.s > 0.0 && smp.s < 0.15 => {
+                        let needed = st.clearance * (smp.s / until).min(1.0);
+                        (needed - smp.swing_height).max(0.0) / CLEARANCE_SCALE
+                    }
+                    _ => 0.0,
+                }
             };
             push(&mut r, clearance);
             let f = smp.ground_reaction;
@@ -545,12 +552,13 @@ impl<'a, M: Model<6, 8>> Problem<'a, M> {
 /// weight, the stance foot's pitch at twice a joint's weight, the speed and stride-period
 /// tolerances loosened to 10 % (with an instantaneous double support and a physiological foot
 /// the adults' speed and period are out of reach together: the progression of the adults'
-/// double support, the trailing foot rolling over its toes, has no counterpart), and 400
-/// iterations.
+/// double support, the trailing foot rolling over its toes, has no counterpart), the swing
+/// toe's clearance required from lift-off on (reached by s = 0.1), and 400 iterations.
 pub fn heel_toe_design_settings() -> DesignSettings {
     DesignSettings {
         ankle_fit_weight: 1.0,
         foot_pitch_weight: Some(2.0),
+        early_clearance_until: Some(0.1),
         speed_tolerance: 0.1,
         period_tolerance: 0.1,
         max_iterations: 400,
@@ -653,6 +661,48 @@ pub fn design_with(
     fixture.q_minus = orbit.step.q_minus.iter().copied().collect();
     fixture.dq_minus = orbit.step.dq_minus.iter().copied().collect();
     Ok(fixture)
+}
+
+/// A gait designed on `model` (either foot) confirmed on the full-order model, as walks take
+/// it: its fixed point, pre-impact state, period and speed from the full-order Poincaré map
+/// (not a gait file: the heel-to-toe foot's gaits are designed where they are used,
+/// docs/foot.md).
+pub fn confirmed_gait(
+    subject: Subject,
+    model: biped_model::HumanModel,
+    designed: &DesignedGait,
+) -> Result<crate::human::gait::Gait, GaitDesignError> {
+    use crate::human::gait::{Gait, GaitParts};
+    let shape = designed.gait.shape;
+    let orbit = {
+        let mut controller = Controller::new(
+            &model,
+            MeanMotion::new(shape.motion),
+            shape.phase(),
+            Actuators::human6(),
+            Feedback::default(),
+        );
+        find_periodic_orbit::<_, _, 6, 8, 12>(
+            &model,
+            &mut controller,
+            &designed.gait.q_plus,
+            &designed.gait.dq_plus,
+            &confirm_options(),
+        )
+        .map_err(|e| GaitDesignError::Confirm {
+            subject: subject.name(),
+            reason: e.to_string(),
+        })?
+    };
+    Ok(Gait::new(GaitParts {
+        subject,
+        shape,
+        fixed_point: (orbit.q, orbit.dq),
+        pre_impact: (orbit.step.q_minus, orbit.step.dq_minus),
+        step_period: orbit.step_period(),
+        speed: orbit.speed(),
+        model,
+    }))
 }
 
 /// Options of the full-order fixed-point search for the human gaits.
