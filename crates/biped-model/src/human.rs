@@ -57,12 +57,15 @@ impl std::fmt::Display for Foot {
 }
 
 /// The six-link human model on either foot.
+// The round foot is the walks' hot path and stays inline; a model is held once per gait.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum HumanModel {
     /// The round foot.
     Round(Human6),
-    /// The heel-to-toe foot.
-    HeelToe(HeelToe),
+    /// The heel-to-toe foot (boxed: its nine pieces are large, and the round foot's walks keep
+    /// their model inline).
+    HeelToe(Box<HeelToe>),
 }
 
 impl HumanModel {
@@ -70,7 +73,7 @@ impl HumanModel {
     pub fn for_subject_on(subject: Subject, foot: Foot) -> Self {
         match foot {
             Foot::Round => HumanModel::Round(Human6::for_subject(subject)),
-            Foot::HeelToe => HumanModel::HeelToe(HeelToe::for_subject(subject)),
+            Foot::HeelToe => HumanModel::HeelToe(Box::new(HeelToe::for_subject(subject))),
         }
     }
 
@@ -93,7 +96,7 @@ impl HumanModel {
     /// The heel-to-toe model, if that is the foot.
     pub fn as_heel_toe(&self) -> Option<&HeelToe> {
         match self {
-            HumanModel::HeelToe(m) => Some(m),
+            HumanModel::HeelToe(m) => Some(m.as_ref()),
             HumanModel::Round(_) => None,
         }
     }
@@ -125,7 +128,7 @@ impl From<Human6> for HumanModel {
 
 impl From<HeelToe> for HumanModel {
     fn from(m: HeelToe) -> Self {
-        HumanModel::HeelToe(m)
+        HumanModel::HeelToe(Box::new(m))
     }
 }
 

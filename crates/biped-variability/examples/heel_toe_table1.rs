@@ -68,7 +68,7 @@ fn heel_toe_gait(subject: Subject) -> Gait {
     let designed = Problem::new(&model, targets, settings.reference.set(), settings)
         .solve()
         .expect("the heel-to-toe design converges");
-    confirmed_gait(subject, HumanModel::HeelToe(model), &designed).expect("a full-order orbit")
+    confirmed_gait(subject, HumanModel::from(model), &designed).expect("a full-order orbit")
 }
 
 fn main() {
