@@ -2,6 +2,7 @@
 //!
 //! * [`model`]: the variability model (distributions, relationships, blend, λ) from TOML;
 //! * [`generator`]: per-step draws with hybrid invariance and the correction polynomial;
+//! * [`persistence`]: the streaming long-memory noise source of the persistent offsets;
 //! * [`spec`]: what a walk is ([`WalkSpec`]) and yields ([`WalkResult`]);
 //! * [`walk_loop`]: the one walk loop every gait walks through;
 //! * [`walk`]: walks of the single-support gait, periodic or versions 1, 2, 3;
@@ -16,6 +17,7 @@
 pub mod calibrate;
 pub mod generator;
 pub mod model;
+pub mod persistence;
 pub mod preset;
 pub mod spec;
 pub mod tuning;
