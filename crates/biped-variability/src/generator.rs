@@ -4,6 +4,7 @@
 //! compose h_c = h_cM + h_cV + h_cC.
 
 use crate::model::{Clock, JointVariability, VariabilityModel};
+use crate::persistence::LongMemory;
 use biped_control::hzd::linalg;
 use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
 use nalgebra::{SMatrix, SVector};
@@ -156,6 +157,57 @@ impl Fourier {
     }
 }
 
+/// The persistent offsets of one step (docs/variability.md, "Persistence"): oⱼ·r(s), r the
+/// quintic smoothstep from 0 at s⁺ to 1 at `s_end` (value, slope and curvature zero at s⁺, so
+/// the step starts where it would without it, and C² at `s_end`), 1 after.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Offset {
+    /// oⱼ per joint, in output order \[rad\].
+    pub value: [f64; 5],
+    /// s⁺.
+    pub s_plus: f64,
+    /// Where the ramp reaches the full offset.
+    pub s_end: f64,
+}
+
+impl Offset {
+    /// No offset (a model without persistence).
+    pub const NONE: Offset = Offset {
+        value: [0.0; 5],
+        s_plus: 0.0,
+        s_end: 0.0,
+    };
+
+    /// Whether this is [`Offset::NONE`] (then it is left out of records).
+    pub fn is_none(&self) -> bool {
+        *self == Offset::NONE
+    }
+
+    /// Where the ramp ends (`None`: no offset): h″ is only C² there, a breakpoint.
+    pub fn end(&self) -> Option<f64> {
+        (!self.is_none()).then_some(self.s_end)
+    }
+
+    /// The ramp's (value, d/ds, d²/ds²) at s on the piece that holds `at`.
+    pub fn ramp_on(&self, s: f64, at: f64) -> (f64, f64, f64) {
+        let span = self.s_end - self.s_plus;
+        // A step that starts within MIN_CORRECTION_SPAN of s_end, or on a phase that is not
+        // finite, gets no offset (as it gets no correction), never a jump at its start.
+        if !(span >= MIN_CORRECTION_SPAN && span.is_finite()) {
+            return (0.0, 0.0, 0.0);
+        }
+        if at >= self.s_end {
+            return (1.0, 0.0, 0.0);
+        }
+        let u = (s - self.s_plus) / span;
+        // 10u³ − 15u⁴ + 6u⁵ and its derivatives.
+        let r = u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+        let dr = 30.0 * u * u * (1.0 + u * (-2.0 + u)) / span;
+        let ddr = 60.0 * u * (1.0 + u * (-3.0 + 2.0 * u)) / (span * span);
+        (r, dr, ddr)
+    }
+}
+
 /// What was drawn for one step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct StepDraw {
@@ -165,6 +217,9 @@ pub struct StepDraw {
     pub fourier: [Fourier; 5],
     /// The correction polynomials.
     pub correction: [Correction; 5],
+    /// The persistent offsets ([`Offset::NONE`] without persistence, and then not written).
+    #[serde(skip_serializing_if = "Offset::is_none")]
+    pub offset: Offset,
 }
 
 impl StepDraw {
@@ -173,6 +228,7 @@ impl StepDraw {
         s_plus: 0.0,
         fourier: [Fourier::ZERO; 5],
         correction: [Correction::ZERO; 5],
+        offset: Offset::NONE,
     };
 
     /// Largest |magnitude coefficient| over the joints.
@@ -229,7 +285,11 @@ impl CommandedMotion<5> for StepMotion {
     /// and s = 1 of the Bézier polynomial and the end of the mean motion's blend (h is C³
     /// there; docs/variability.md).
     fn breakpoints(&self) -> [f64; biped_control::hzd::motion::BREAKPOINTS] {
-        let s_c = Correction::end_of(&self.draw.correction).unwrap_or(f64::INFINITY);
+        let s_c = Correction::end_of(&self.draw.correction)
+            .into_iter()
+            .chain(self.draw.offset.end())
+            .reduce(f64::max)
+            .unwrap_or(f64::INFINITY);
         [s_c, 0.0, 1.0, 1.0 + self.mean.blend]
     }
 
@@ -237,6 +297,14 @@ impl CommandedMotion<5> for StepMotion {
         let at = self.segment.unwrap_or(s);
         let (mut h, mut dh, mut ddh) = self.mean.eval_on(s, at);
         let in_phase = self.clock == Clock::Phase;
+        if !self.draw.offset.is_none() {
+            let (r, dr, ddr) = self.draw.offset.ramp_on(s, at);
+            for (j, o) in self.draw.offset.value.iter().enumerate() {
+                h[j] += o * r;
+                dh[j] += o * dr;
+                ddh[j] += o * ddr;
+            }
+        }
         for j in 0..5 {
             let (cv, cd, cdd) = self.draw.correction[j].eval_on(s, at);
             h[j] += cv;
@@ -284,12 +352,20 @@ fn blend(w: &crate::model::Blend, random: f64, relationship: f64, invariance: f6
     w.random * random + w.relationship * relationship + w.invariance * invariance
 }
 
+/// Where in a walk's ChaCha stream the persistent source's numbers start \[32-bit words\]: 2⁶⁴
+/// words in, beyond any walk's draws (a few hundred words a step), so the draws of a model
+/// without persistence are the same numbers as before, and with it they are unchanged too.
+pub const PERSISTENCE_WORD_POS: u128 = 1 << 64;
+
 /// Draws of one walk: a ChaCha stream from (seed, walk index), so any walk replays alone and
 /// results do not depend on threads.
 pub struct Generator<'m> {
     model: &'m VariabilityModel,
     t_star: f64,
     rng: ChaCha20Rng,
+    /// The persistent offsets' source, on the same stream from [`PERSISTENCE_WORD_POS`]; `None`
+    /// without persistence.
+    persistent: Option<LongMemory>,
 }
 
 impl<'m> Generator<'m> {
@@ -298,7 +374,17 @@ impl<'m> Generator<'m> {
         use rand::SeedableRng;
         let mut rng = ChaCha20Rng::seed_from_u64(seed);
         rng.set_stream(walk_index);
-        Generator { model, t_star, rng }
+        let persistent = model.persistence.map(|p| {
+            let mut own = rng.clone();
+            own.set_word_pos(PERSISTENCE_WORD_POS);
+            LongMemory::new(p.hurst, own)
+        });
+        Generator {
+            model,
+            t_star,
+            rng,
+            persistent,
+        }
     }
 
     fn normal(&mut self, mean: f64, sd: f64) -> f64 {
@@ -441,10 +527,24 @@ impl<'m> Generator<'m> {
                 }
             }
         }
+        // 4. The persistent offsets: one value of the source per step, so a double support's
+        // continuous draw (the same step's first domain) takes none.
+        let offset = match (&mut self.persistent, model.persistence) {
+            (Some(source), Some(p)) if !continuous => {
+                let x = source.next_value();
+                Offset {
+                    value: p.offset_sd.map(|sd| sd * x),
+                    s_plus: diff.s_plus,
+                    s_end: s_c,
+                }
+            }
+            _ => Offset::NONE,
+        };
         StepDraw {
             s_plus: diff.s_plus,
             fourier,
             correction,
+            offset,
         }
     }
 }

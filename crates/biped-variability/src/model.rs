@@ -133,7 +133,31 @@ pub struct VariabilityModel {
     pub swing_ankle: JointVariability,
     /// Between-coefficient relationships.
     pub relationships: Relationships,
+    /// A slow, persistent offset of the commanded posture (docs/variability.md,
+    /// "Persistence"); `None`, the default: off, and not written, so models without it read
+    /// and write as before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub persistence: Option<Persistence>,
 }
+
+/// The persistent offsets (docs/variability.md, "Persistence"): one value xₖ per step of a
+/// long-memory source ([`crate::persistence::LongMemory`], unit variance, Hurst exponent
+/// `hurst`) moves every joint's commanded motion by `offset_sd[j]`·xₖ, ramped in from the
+/// step's start (value, slope and curvature zero there, so hybrid invariance is untouched) to
+/// the model's `s_c` and held to touchdown.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Persistence {
+    /// Hurst exponent H of the source (0.5: no memory; allowed 0.5 … 0.95).
+    pub hurst: f64,
+    /// SD of each joint's offset \[rad\], in output order hip, stance knee, swing knee,
+    /// stance ankle, swing ankle (allowed 0 … [`MAX_OFFSET_SD`]).
+    pub offset_sd: [f64; 5],
+}
+
+/// Largest SD of a persistent offset \[rad\] (about 3°; the adult settings use a fraction of a
+/// degree).
+pub const MAX_OFFSET_SD: f64 = 0.05;
 
 /// What a step's Fourier variability terms are a function of (docs/variability.md, "Clock").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -335,6 +359,23 @@ impl VariabilityModel {
         ] {
             check(format!("{name}.slope"), l.slope, true, "finite")?;
             check(format!("{name}.intercept"), l.intercept, true, "finite")?;
+        }
+        if let Some(p) = &self.persistence {
+            use crate::persistence::{MAX_HURST, MIN_HURST};
+            check(
+                "persistence.hurst".into(),
+                p.hurst,
+                (MIN_HURST..=MAX_HURST).contains(&p.hurst),
+                "0.5 <= hurst <= 0.95",
+            )?;
+            for (name, sd) in JOINTS.iter().zip(p.offset_sd) {
+                check(
+                    format!("persistence.offset_sd ({name})"),
+                    sd,
+                    (0.0..=MAX_OFFSET_SD).contains(&sd),
+                    "0 <= offset_sd <= 0.05 rad",
+                )?;
+            }
         }
         for (i, c) in r.swing_knee_magnitude_from_frequency.iter().enumerate() {
             check(

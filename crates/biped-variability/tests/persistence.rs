@@ -127,3 +127,160 @@ proptest! {
         prop_assert!(c1 <= c0);
     }
 }
+
+mod in_the_generator {
+    use biped_control::hzd::motion::{CommandedMotion, MeanMotion};
+    use biped_model::Subject;
+    use biped_testkit::gaits::gait;
+    use biped_variability::generator::{Generator, Offset, StepMotion};
+    use biped_variability::model::Persistence;
+    use biped_variability::walk::{WalkSpec, start_difference, walk};
+    use biped_variability::{VariabilityModel, Version};
+
+    fn persistent(version: Version, hurst: f64, hip: f64) -> VariabilityModel {
+        let mut m = VariabilityModel::bundled(version).unwrap();
+        m.persistence = Some(Persistence {
+            hurst,
+            offset_sd: [hip, 0.0, 0.0, 0.0, 0.0],
+        });
+        m
+    }
+
+    #[test]
+    fn the_ramp_starts_flat_ends_flat_and_its_derivatives_are_exact() {
+        let o = Offset {
+            value: [0.01, 0.0, 0.0, 0.0, 0.0],
+            s_plus: -0.02,
+            s_end: 0.5,
+        };
+        assert_eq!(o.ramp_on(-0.02, -0.02), (0.0, 0.0, 0.0));
+        let (r, dr, ddr) = o.ramp_on(0.5 - 1e-9, 0.5 - 1e-9);
+        assert!((r - 1.0).abs() < 1e-12 && dr.abs() < 1e-8 && ddr.abs() < 1e-5);
+        assert_eq!(o.ramp_on(0.7, 0.7), (1.0, 0.0, 0.0));
+        let h = 1e-6;
+        for s in [0.0, 0.1, 0.23, 0.4] {
+            let (r, dr, ddr) = o.ramp_on(s, s);
+            let (rp, drp, _) = o.ramp_on(s + h, s + h);
+            let (rm, drm, _) = o.ramp_on(s - h, s - h);
+            assert!((dr - (rp - rm) / (2.0 * h)).abs() < 1e-6, "slope at {s}");
+            assert!(
+                (ddr - (drp - drm) / (2.0 * h)).abs() < 1e-4,
+                "curvature at {s}"
+            );
+            assert!((0.0..=1.0).contains(&r));
+        }
+        // Too short a span, or no finite phase: no offset at all.
+        let late = Offset {
+            s_plus: 0.4999,
+            ..o
+        };
+        assert_eq!(late.ramp_on(0.6, 0.6), (0.0, 0.0, 0.0));
+        let nan = Offset {
+            s_plus: f64::NAN,
+            ..o
+        };
+        assert_eq!(nan.ramp_on(0.2, 0.2), (0.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn persistence_leaves_the_draws_and_the_start_of_every_step_unchanged() {
+        let f = gait(Subject::Average);
+        let (q, dq) = f.fixed_point();
+        let mean = MeanMotion::new(f.motion());
+        let diff = start_difference(f.model(), f, &mean, &q, &dq);
+        let plain = VariabilityModel::bundled(Version::V3).unwrap();
+        let with = persistent(Version::V3, 0.9, 0.01);
+        let (mut a, mut b) = (
+            Generator::new(&plain, f.step_period(), 3, 7),
+            Generator::new(&with, f.step_period(), 3, 7),
+        );
+        for _ in 0..50 {
+            let (da, db) = (a.draw(&diff), b.draw(&diff));
+            // The same Fourier terms and corrections: the source has numbers of its own.
+            assert_eq!((da.fourier, da.correction), (db.fourier, db.correction));
+            assert_eq!(da.offset, Offset::NONE);
+            assert!(db.offset.value[0] != 0.0 && db.offset.value[1..] == [0.0; 4]);
+            let (ma, mb) = (
+                StepMotion::new(mean, da, f.step_period()),
+                StepMotion::new(mean, db, f.step_period()),
+            );
+            // At s⁺ the commanded value, slope and curvature are the same; after s_c the hip
+            // is moved by its offset exactly.
+            let (ha, dha, ddha) = ma.eval(diff.s_plus);
+            let (hb, dhb, ddhb) = mb.eval(diff.s_plus);
+            assert_eq!((ha, dha, ddha), (hb, dhb, ddhb));
+            let (ha, _, _) = ma.eval(0.8);
+            let (hb, _, _) = mb.eval(0.8);
+            assert!((hb[0] - ha[0] - db.offset.value[0]).abs() < 1e-15);
+            assert_eq!(ha.rows(1, 4), hb.rows(1, 4));
+            assert!(mb.breakpoints().contains(&plain.s_c));
+        }
+    }
+
+    #[test]
+    fn a_persistent_walk_replays_bit_for_bit_and_its_offsets_are_the_source() {
+        let f = gait(Subject::Average);
+        let m = persistent(Version::V3, 0.9, 0.004);
+        let spec = WalkSpec::new(f, Some(&m), 60).stream(2, 5);
+        let (a, b) = (walk(&spec), walk(&spec));
+        assert_eq!(a.record.steps.len(), 60, "{:?}", a.record.outcome);
+        assert_eq!(format!("{:?}", a.record), format!("{:?}", b.record));
+        assert_eq!(a.draws, b.draws);
+        // The offsets are 0.004 × the source's values on the walk's stream, step by step.
+        use biped_variability::generator::PERSISTENCE_WORD_POS;
+        use biped_variability::persistence::LongMemory;
+        use rand::SeedableRng;
+        let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(2);
+        rng.set_stream(5);
+        rng.set_word_pos(PERSISTENCE_WORD_POS);
+        let mut source = LongMemory::new(0.9, rng);
+        for d in &a.draws {
+            assert_eq!(d.offset.value[0], 0.004 * source.next_value());
+        }
+        // And the walk differs from the walk without them.
+        let plain = VariabilityModel::bundled(Version::V3).unwrap();
+        let c = walk(&WalkSpec::new(f, Some(&plain), 60).stream(2, 5));
+        assert_ne!(c.record.steps[30].duration, a.record.steps[30].duration);
+    }
+
+    #[test]
+    fn bad_persistence_is_refused_naming_the_field_and_the_range() {
+        let text = include_str!("../../../fixtures/variability/version3.toml");
+        for (extra, field, range) in [
+            (
+                "hurst = 1.2\noffset_sd = [0.0, 0.0, 0.0, 0.0, 0.0]",
+                "persistence.hurst",
+                "0.5 <= hurst <= 0.95",
+            ),
+            (
+                "hurst = 0.8\noffset_sd = [0.0, -0.1, 0.0, 0.0, 0.0]",
+                "persistence.offset_sd (stance_knee)",
+                "0 <= offset_sd <= 0.05 rad",
+            ),
+            (
+                "hurst = 0.8\noffset_sd = [0.3, 0.0, 0.0, 0.0, 0.0]",
+                "persistence.offset_sd (hip)",
+                "0 <= offset_sd <= 0.05 rad",
+            ),
+        ] {
+            let t = format!("{text}\n[persistence]\n{extra}\n");
+            let e = VariabilityModel::from_toml(&t, "x")
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(field) && e.contains(range), "{e}");
+        }
+        let t = format!(
+            "{text}\n[persistence]\nhurst = 0.8\noffset_sd = [0.01, 0.0, 0.0, 0.0, 0.0]\nspeed = 1\n"
+        );
+        let e = VariabilityModel::from_toml(&t, "x")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("speed"), "{e}");
+        // Written only when on, and read back as written.
+        let on = persistent(Version::V3, 0.8, 0.01);
+        let back = VariabilityModel::from_toml(&toml::to_string(&on).unwrap(), "x").unwrap();
+        assert_eq!(back, on);
+        let off = VariabilityModel::bundled(Version::V3).unwrap();
+        assert!(!toml::to_string(&off).unwrap().contains("persistence"));
+    }
+}
