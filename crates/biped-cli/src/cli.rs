@@ -313,7 +313,8 @@ pub(crate) enum Command {
     /// Walk a subject's gait for a number of steps.
     Walk(Walk),
     /// Stride-interval statistics and DFA alpha of a recording (CSV, no header, the interval
-    /// in seconds in the last column), exactly as the model's strides are measured.
+    /// in seconds in the last column), or of a stride series of a walk's JSON, exactly as the
+    /// model's strides are measured.
     Dfa(Dfa),
     /// One long walk measured against adult human walking: stride-time CV and DFA alpha,
     /// joint-angle variability, ground reaction (docs/human-likeness.md).
@@ -493,6 +494,10 @@ pub(crate) struct Dfa {
     /// 1-based column of the interval (default: the last).
     #[arg(long)]
     pub(crate) column: Option<usize>,
+    /// For a walk's JSON (`biped walk --json`): which stride series, after the 10 warm-up
+    /// steps: stride-time (default), stride-length, stride-speed.
+    #[arg(long, value_parser = str::parse::<biped_lab::dfa::StrideSeries>)]
+    pub(crate) series: Option<biped_lab::dfa::StrideSeries>,
     #[command(flatten)]
     pub(crate) json: Json,
 }

@@ -514,7 +514,7 @@ fn walk(a: Walk) -> Result<(), LabError> {
 }
 
 fn dfa(a: Dfa) -> Result<(), LabError> {
-    let r = biped_lab::dfa::run(&a.file, a.column)?;
+    let r = biped_lab::dfa::run(&a.file, a.column, a.series)?;
     show(&a.json, &r, render::dfa)
 }
 

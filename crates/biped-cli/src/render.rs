@@ -223,8 +223,13 @@ pub(crate) fn eom(r: &EomReport) -> String {
 
 /// `biped dfa`: the recording's stride statistics and DFA alpha.
 pub(crate) fn dfa(r: &DfaReport) -> String {
+    // A recording's strides are intervals in s; a walk's series is named with its unit.
+    let (what, unit) = match r.series {
+        None => (String::new(), "s"),
+        Some(s) => (format!(" {}", s.name()), s.unit()),
+    };
     format!(
-        "{}: N {} strides, mean {:.4} s, SD {:.4} s, CV {:.2} %, lag-1 autocorrelation {:.3}\nDFA alpha {:.3} (boxes {}..{}, {} sizes)\n",
+        "{}{what}: N {} strides, mean {:.4} {unit}, SD {:.4} {unit}, CV {:.2} %, lag-1 autocorrelation {:.3}\nDFA alpha {:.3} (boxes {}..{}, {} sizes)\n",
         r.file,
         r.intervals.n,
         r.intervals.mean,

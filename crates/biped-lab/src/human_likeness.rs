@@ -202,7 +202,7 @@ fn mean_curve(curves: &[[f64; CYCLE_SAMPLES]]) -> [f64; CYCLE_SAMPLES] {
 }
 
 /// The names and descriptions of the measures, in the order they are reported.
-pub const MEASURES: [(&str, &str); 18] = [
+pub const MEASURES: [(&str, &str); 22] = [
     ("stride_time_mean_s", "stride time, mean [s]"),
     ("stride_time_cv_percent", "stride time, CV [%]"),
     (
@@ -210,6 +210,16 @@ pub const MEASURES: [(&str, &str); 18] = [
         "stride time, DFA alpha (boxes 16..N/9)",
     ),
     ("stride_time_lag1", "stride time, lag-1 autocorrelation"),
+    (
+        "stride_length_dfa_alpha",
+        "stride length, DFA alpha (boxes 16..N/9)",
+    ),
+    ("stride_length_lag1", "stride length, lag-1 autocorrelation"),
+    (
+        "stride_speed_dfa_alpha",
+        "stride speed, DFA alpha (boxes 16..N/9)",
+    ),
+    ("stride_speed_lag1", "stride speed, lag-1 autocorrelation"),
     ("step_time_cv_percent", "step time, CV [%]"),
     ("step_length_cv_percent", "step length, CV [%]"),
     ("speed_mean_m_s", "speed per step, mean [m/s]"),
@@ -323,13 +333,20 @@ pub fn measure(
         .as_ref()
         .and_then(|g| g.stride_time_lag1)
         .filter(|_| !noise_only);
-    let values: [Option<f64>; 18] = [
+    // The length and speed series of a walk whose strides vary by integration noise only are
+    // that noise too: no correlations either.
+    let correlation = |pick: fn(&GaitMeasures) -> Option<f64>| {
+        gait.as_ref().and_then(pick).filter(|_| !noise_only)
+    };
+    let values: [Option<f64>; 22] = [
         gait.as_ref().map(|g| g.stride_time.mean),
         gait.as_ref().map(|g| g.stride_time.cv_percent),
-        gait.as_ref()
-            .and_then(|g| g.stride_time_dfa.as_ref().map(|d| d.alpha))
-            .filter(|_| !noise_only),
+        correlation(|g| g.stride_time_dfa.as_ref().map(|d| d.alpha)),
         lag1,
+        correlation(|g| g.stride_length_dfa.as_ref().map(|d| d.alpha)),
+        correlation(|g| g.stride_length_lag1),
+        correlation(|g| g.stride_speed_dfa.as_ref().map(|d| d.alpha)),
+        correlation(|g| g.stride_speed_lag1),
         gait.as_ref().map(|g| g.step_time.cv_percent),
         gait.as_ref().map(|g| g.step_length.cv_percent),
         gait.as_ref().map(|g| g.speed.mean),

@@ -49,4 +49,4 @@ pub use gait_cycle::{
 pub use grf::{MIDSTANCE, StanceReaction, TOE_OFF_THRESHOLD_BW, stance_of_cycle, stance_reaction};
 pub use intervals::parse_stride_intervals;
 pub use series::{Summary, lag1_autocorrelation, summary};
-pub use strides::{GaitMeasures, WARM_UP_STEPS, gait_measures, strides};
+pub use strides::{GaitMeasures, WARM_UP_STEPS, gait_measures, stride_speeds, strides};

@@ -20,6 +20,17 @@ pub fn strides(step_durations: &[f64], warm_up: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Stride speeds from per-step durations and speeds, over the same strides as [`strides`]:
+/// each stride's progression (Σ speed·duration of its two steps) over its time.
+pub fn stride_speeds(step_durations: &[f64], step_speeds: &[f64], warm_up: usize) -> Vec<f64> {
+    let d = step_durations.get(warm_up..).unwrap_or(&[]);
+    let v = step_speeds.get(warm_up..).unwrap_or(&[]);
+    d.chunks_exact(2)
+        .zip(v.chunks_exact(2))
+        .map(|(d, v)| (v[0] * d[0] + v[1] * d[1]) / (d[0] + d[1]))
+        .collect()
+}
+
 /// The stride-time and step measures of one walk.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct GaitMeasures {
@@ -40,6 +51,40 @@ pub struct GaitMeasures {
     /// DFA of stride time; `None` when there are fewer strides than [`dfa_min_len`] or all are
     /// equal.
     pub stride_time_dfa: Option<Dfa>,
+    /// Stride length (the sum of its two steps' lengths), in the unit given.
+    pub stride_length: Summary,
+    /// Lag-1 autocorrelation of stride length (`None` as for stride time).
+    pub stride_length_lag1: Option<f64>,
+    /// DFA of stride length (`None` as for stride time).
+    pub stride_length_dfa: Option<Dfa>,
+    /// Stride speed ([`stride_speeds`]), in the unit given.
+    pub stride_speed: Summary,
+    /// Lag-1 autocorrelation of stride speed (`None` as for stride time).
+    pub stride_speed_lag1: Option<f64>,
+    /// DFA of stride speed (`None` as for stride time).
+    pub stride_speed_dfa: Option<Dfa>,
+}
+
+/// Lag-1 autocorrelation and DFA of a stride series: `None` for a series without variability
+/// (a periodic gait's), and no DFA for one shorter than [`dfa_min_len`].
+fn correlations(what: &'static str, x: &[f64]) -> Result<(Option<f64>, Option<Dfa>), MeasureError> {
+    // A walk without stride-to-stride variability (a periodic gait) has its means and a CV of
+    // zero, but no correlation and no fractal exponent: those are `None`, not an error.
+    let lag1 = match lag1_autocorrelation(what, x) {
+        Ok(r) => Some(r),
+        Err(MeasureError::ZeroVariance { .. }) => None,
+        Err(e) => return Err(e),
+    };
+    let fluctuations = if x.len() >= dfa_min_len() {
+        match dfa(x) {
+            Ok(d) => Some(d),
+            Err(MeasureError::ZeroVariance { .. }) => None,
+            Err(e) => return Err(e),
+        }
+    } else {
+        None
+    };
+    Ok((lag1, fluctuations))
 }
 
 /// Stride-time and step measures of a walk given per step: duration \[s\], length, speed.
@@ -97,22 +142,11 @@ pub fn gait_measures(
     check_finite("step speeds", v).map_err(offset)?;
 
     let stride = strides(durations, warm_up);
-    // A walk without stride-to-stride variability (a periodic gait) has its means and a CV of
-    // zero, but no correlation and no fractal exponent: those are `None`, not an error.
-    let stride_time_lag1 = match lag1_autocorrelation("stride times", &stride) {
-        Ok(r) => Some(r),
-        Err(MeasureError::ZeroVariance { .. }) => None,
-        Err(e) => return Err(e),
-    };
-    let stride_time_dfa = if stride.len() >= dfa_min_len() {
-        match dfa(&stride) {
-            Ok(d) => Some(d),
-            Err(MeasureError::ZeroVariance { .. }) => None,
-            Err(e) => return Err(e),
-        }
-    } else {
-        None
-    };
+    let (stride_time_lag1, stride_time_dfa) = correlations("stride times", &stride)?;
+    let length = strides(lengths, warm_up);
+    let (stride_length_lag1, stride_length_dfa) = correlations("stride lengths", &length)?;
+    let speed = stride_speeds(durations, speeds, warm_up);
+    let (stride_speed_lag1, stride_speed_dfa) = correlations("stride speeds", &speed)?;
     Ok(GaitMeasures {
         steps: d.len(),
         strides: stride.len(),
@@ -122,6 +156,12 @@ pub fn gait_measures(
         speed: summary("step speeds", v)?,
         stride_time_lag1,
         stride_time_dfa,
+        stride_length: summary("stride lengths", &length)?,
+        stride_length_lag1,
+        stride_length_dfa,
+        stride_speed: summary("stride speeds", &speed)?,
+        stride_speed_lag1,
+        stride_speed_dfa,
     })
 }
 
@@ -155,6 +195,21 @@ mod tests {
         // Deviations 0, 0.2, −0.2: r₁ = (0·0.2 + 0.2·(−0.2)) / 0.08 = −0.5.
         assert!((g.stride_time_lag1.unwrap() + 0.5).abs() < 1e-12);
         assert_eq!(g.stride_time_dfa, None);
+        // Stride lengths 1.4, 1.6, 1.2 (mean 1.4, r₁ −0.5); stride speeds (1.0·0.5 + 1.0·0.5)/1.0
+        // = 1.0, 1.2, 0.9.
+        assert!((g.stride_length.mean - 1.4).abs() < 1e-15);
+        assert!((g.stride_length_lag1.unwrap() + 0.5).abs() < 1e-12);
+        assert!((g.stride_speed.mean - 3.1 / 3.0).abs() < 1e-15);
+        assert_eq!(g.stride_speed.n, 3);
+        assert_eq!((g.stride_length_dfa, g.stride_speed_dfa), (None, None));
+    }
+
+    #[test]
+    fn stride_speed_is_progression_over_time() {
+        // Steps of 0.4 s at 1 m/s and 0.6 s at 2 m/s: 1.6 m in 1 s, not the mean speed 1.5.
+        let v = stride_speeds(&[9.0, 0.4, 0.6, 0.5], &[9.0, 1.0, 2.0, 1.0], 1);
+        assert_eq!(v, vec![1.6]);
+        assert!(stride_speeds(&[0.5], &[1.0], 3).is_empty());
     }
 
     #[test]
@@ -164,11 +219,14 @@ mod tests {
             .collect();
         let g = gait_measures(&d, &d, &d, 0).unwrap();
         assert_eq!(g.stride_time_dfa.map(|x| x.n), Some(160));
+        assert_eq!(g.stride_length_dfa.map(|x| x.n), Some(160));
+        assert_eq!(g.stride_speed_dfa.map(|x| x.n), Some(160));
         // Equal strides, long enough for DFA: zero CV, no correlation, no DFA.
         let e = [0.5; 2 * 160];
         let g = gait_measures(&e, &e, &e, 0).unwrap();
         assert_eq!(g.stride_time.cv_percent, 0.0);
         assert_eq!((g.stride_time_lag1, g.stride_time_dfa), (None, None));
+        assert_eq!((g.stride_speed_lag1, g.stride_speed_dfa), (None, None));
     }
 
     #[test]

@@ -533,7 +533,7 @@ impl<'m> Generator<'m> {
             (Some(source), Some(p)) if !continuous => {
                 let x = source.next_value();
                 Offset {
-                    value: p.offset_sd.map(|sd| sd * x),
+                    value: p.offset.map(|sd| sd * x),
                     s_plus: diff.s_plus,
                     s_end: s_c,
                 }

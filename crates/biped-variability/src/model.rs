@@ -142,7 +142,8 @@ pub struct VariabilityModel {
 
 /// The persistent offsets (docs/variability.md, "Persistence"): one value xₖ per step of a
 /// long-memory source ([`crate::persistence::LongMemory`], unit variance, Hurst exponent
-/// `hurst`) moves every joint's commanded motion by `offset_sd[j]`·xₖ, ramped in from the
+/// `hurst`) moves every joint's commanded motion by `offset[j]`·xₖ (one posture, moved
+/// together), ramped in from the
 /// step's start (value, slope and curvature zero there, so hybrid invariance is untouched) to
 /// the model's `s_c` and held to touchdown.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -150,14 +151,15 @@ pub struct VariabilityModel {
 pub struct Persistence {
     /// Hurst exponent H of the source (0.5: no memory; allowed 0.5 … 0.95).
     pub hurst: f64,
-    /// SD of each joint's offset \[rad\], in output order hip, stance knee, swing knee,
-    /// stance ankle, swing ankle (allowed 0 … [`MAX_OFFSET_SD`]).
-    pub offset_sd: [f64; 5],
+    /// Each joint's offset per unit of the source \[rad\] (its SD, with the sign that says which
+    /// way it moves with the others), in output order hip, stance knee, swing knee, stance
+    /// ankle, swing ankle (allowed −[`MAX_OFFSET`] … [`MAX_OFFSET`]).
+    pub offset: [f64; 5],
 }
 
-/// Largest SD of a persistent offset \[rad\] (about 3°; the adult settings use a fraction of a
-/// degree).
-pub const MAX_OFFSET_SD: f64 = 0.05;
+/// Largest |offset| per unit of the source \[rad\] (about 3°; the adult settings use a fraction
+/// of a degree).
+pub const MAX_OFFSET: f64 = 0.05;
 
 /// What a step's Fourier variability terms are a function of (docs/variability.md, "Clock").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -368,12 +370,12 @@ impl VariabilityModel {
                 (MIN_HURST..=MAX_HURST).contains(&p.hurst),
                 "0.5 <= hurst <= 0.95",
             )?;
-            for (name, sd) in JOINTS.iter().zip(p.offset_sd) {
+            for (name, o) in JOINTS.iter().zip(p.offset) {
                 check(
-                    format!("persistence.offset_sd ({name})"),
-                    sd,
-                    (0.0..=MAX_OFFSET_SD).contains(&sd),
-                    "0 <= offset_sd <= 0.05 rad",
+                    format!("persistence.offset ({name})"),
+                    o,
+                    o.abs() <= MAX_OFFSET,
+                    "-0.05 <= offset <= 0.05 rad",
                 )?;
             }
         }

@@ -141,7 +141,7 @@ mod in_the_generator {
         let mut m = VariabilityModel::bundled(version).unwrap();
         m.persistence = Some(Persistence {
             hurst,
-            offset_sd: [hip, 0.0, 0.0, 0.0, 0.0],
+            offset: [hip, 0.0, 0.0, 0.0, 0.0],
         });
         m
     }
@@ -248,19 +248,19 @@ mod in_the_generator {
         let text = include_str!("../../../fixtures/variability/version3.toml");
         for (extra, field, range) in [
             (
-                "hurst = 1.2\noffset_sd = [0.0, 0.0, 0.0, 0.0, 0.0]",
+                "hurst = 1.2\noffset = [0.0, 0.0, 0.0, 0.0, 0.0]",
                 "persistence.hurst",
                 "0.5 <= hurst <= 0.95",
             ),
             (
-                "hurst = 0.8\noffset_sd = [0.0, -0.1, 0.0, 0.0, 0.0]",
-                "persistence.offset_sd (stance_knee)",
-                "0 <= offset_sd <= 0.05 rad",
+                "hurst = 0.8\noffset = [0.0, -0.06, 0.0, 0.0, 0.0]",
+                "persistence.offset (stance_knee)",
+                "-0.05 <= offset <= 0.05 rad",
             ),
             (
-                "hurst = 0.8\noffset_sd = [0.3, 0.0, 0.0, 0.0, 0.0]",
-                "persistence.offset_sd (hip)",
-                "0 <= offset_sd <= 0.05 rad",
+                "hurst = 0.8\noffset = [0.3, 0.0, 0.0, 0.0, 0.0]",
+                "persistence.offset (hip)",
+                "-0.05 <= offset <= 0.05 rad",
             ),
         ] {
             let t = format!("{text}\n[persistence]\n{extra}\n");
@@ -270,7 +270,7 @@ mod in_the_generator {
             assert!(e.contains(field) && e.contains(range), "{e}");
         }
         let t = format!(
-            "{text}\n[persistence]\nhurst = 0.8\noffset_sd = [0.01, 0.0, 0.0, 0.0, 0.0]\nspeed = 1\n"
+            "{text}\n[persistence]\nhurst = 0.8\noffset = [0.01, 0.0, 0.0, 0.0, 0.0]\nspeed = 1\n"
         );
         let e = VariabilityModel::from_toml(&t, "x")
             .unwrap_err()

@@ -1,0 +1,112 @@
+//! The persistent offsets measured on long walks (docs/variability.md, "Persistence"): version 3
+//! of the adult preset, every subject, seeds 1–3 × simulations 0–2, 600 strides, as
+//! `biped human-likeness` measures them; medians per subject of stride time, length and speed
+//! α and lag-1, stride-time CV, hip and knee SDs, and the falls.
+//!
+//! ```text
+//! cargo run --release -p biped-lab --example persistence_sweep -- [--double-support] \
+//!     [--hurst H] [--offset HIP,STANCE_KNEE,SWING_KNEE,STANCE_ANKLE,SWING_ANKLE] [--strides N]
+//! ```
+//! Without `--hurst` the walks have no persistence (the shipped model).
+
+use biped_lab::human_likeness::{
+    HumanLikeness, HumanLikenessSpec, run_double_support_with, run_with,
+};
+use biped_model::Subject;
+use biped_variability::model::Persistence;
+use biped_variability::{Preset, Version};
+
+fn value(h: &HumanLikeness, name: &str) -> f64 {
+    h.measures
+        .iter()
+        .find(|m| m.name == name)
+        .and_then(|m| m.model)
+        .unwrap_or(f64::NAN)
+}
+
+fn median(mut x: Vec<f64>) -> f64 {
+    x.sort_by(f64::total_cmp);
+    let n = x.len();
+    if n % 2 == 1 {
+        x[n / 2]
+    } else {
+        0.5 * (x[n / 2 - 1] + x[n / 2])
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let flag = |name: &str| {
+        args.iter()
+            .position(|a| a == name)
+            .map(|i| args[i + 1].clone())
+    };
+    let double_support = args.iter().any(|a| a == "--double-support");
+    let strides: usize = flag("--strides").map_or(600, |s| s.parse().unwrap());
+    let persistence = flag("--hurst").map(|h| {
+        let sd: Vec<f64> = flag("--offset")
+            .unwrap_or_else(|| "0.004,0,0,0,0".into())
+            .split(',')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        Persistence {
+            hurst: h.parse().unwrap(),
+            offset: sd.try_into().expect("five offsets"),
+        }
+    });
+    let preset = Preset::Adult;
+    println!("persistence {persistence:?}, double support {double_support}, {strides} strides");
+    println!(
+        "| subject | time α | time lag-1 | length α | length lag-1 | speed α | speed lag-1 | time CV % | hip SD | knee SD | falls |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    for subject in Subject::ALL {
+        let mut model = if double_support {
+            preset.two_domain_model(Version::V3).unwrap()
+        } else {
+            preset.model(Version::V3).unwrap()
+        };
+        model.persistence = persistence;
+        model.validate().unwrap();
+        let mut rows: Vec<HumanLikeness> = Vec::new();
+        for seed in 1..=3 {
+            for sim in 0..3 {
+                let spec = HumanLikenessSpec {
+                    subject,
+                    version: Version::V3,
+                    strides,
+                    seed,
+                    sim,
+                    contact_checks: true,
+                    preset,
+                    double_support,
+                    clock: None,
+                };
+                let h = if double_support {
+                    let g = biped_lab::two_domain::bundled_gait(subject).unwrap();
+                    run_double_support_with(&g, Some(&model), &spec).unwrap()
+                } else {
+                    let g = preset.gait(subject).unwrap();
+                    run_with(&g, Some(&model), &spec).unwrap()
+                };
+                rows.push(h);
+            }
+        }
+        let m = |name: &str| median(rows.iter().map(|h| value(h, name)).collect());
+        let falls = rows.iter().filter(|h| h.falls.is_some()).count();
+        println!(
+            "| {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.2} | {:.2} | {:.2} | {falls}/{} |",
+            subject.name(),
+            m("stride_time_dfa_alpha"),
+            m("stride_time_lag1"),
+            m("stride_length_dfa_alpha"),
+            m("stride_length_lag1"),
+            m("stride_speed_dfa_alpha"),
+            m("stride_speed_lag1"),
+            m("stride_time_cv_percent"),
+            m("hip_sd_deg"),
+            m("knee_sd_deg"),
+            rows.len()
+        );
+    }
+}
