@@ -522,6 +522,11 @@ pub(crate) struct HumanLikeness {
     /// support runs on the phase only.
     #[arg(long, value_enum)]
     pub(crate) clock: Option<ClockArg>,
+    /// Persistent offsets for the variability model, from a TOML file with `hurst`, `offset`
+    /// and optionally `speed_correction` (off by default; e.g.
+    /// fixtures/variability/persistence_candidate.toml; docs/variability.md, "Persistence").
+    #[arg(long)]
+    pub(crate) persistence: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) draws: Draws,
     #[command(flatten)]

@@ -529,6 +529,11 @@ fn human_likeness(a: HumanLikeness) -> Result<(), LabError> {
         preset: a.walk.preset,
         double_support: a.double_support,
         clock: a.clock.map(Into::into),
+        persistence: a
+            .persistence
+            .as_deref()
+            .map(biped_lab::human_likeness::read_persistence)
+            .transpose()?,
     };
     let r = biped_lab::human_likeness::run(&spec)?;
     show(&a.json, &r, render::human_likeness)

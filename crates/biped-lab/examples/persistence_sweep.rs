@@ -5,7 +5,8 @@
 //!
 //! ```text
 //! cargo run --release -p biped-lab --example persistence_sweep -- [--double-support] \
-//!     [--hurst H] [--offset HIP,STANCE_KNEE,SWING_KNEE,STANCE_ANKLE,SWING_ANKLE] [--strides N]
+//!     [--hurst H] [--offset HIP,STANCE_KNEE,SWING_KNEE,STANCE_ANKLE,SWING_ANKLE]
+//!     [--speed HIP,STANCE_KNEE,...] [--strides N]
 //! ```
 //! Without `--hurst` the walks have no persistence (the shipped model).
 
@@ -49,9 +50,15 @@ fn main() {
             .split(',')
             .map(|x| x.parse().unwrap())
             .collect();
+        let speed: Vec<f64> = flag("--speed")
+            .unwrap_or_else(|| "0,0,0,0,0".into())
+            .split(',')
+            .map(|x| x.parse().unwrap())
+            .collect();
         Persistence {
             hurst: h.parse().unwrap(),
             offset: sd.try_into().expect("five offsets"),
+            speed_correction: speed.try_into().expect("five speed corrections"),
         }
     });
     let preset = Preset::Adult;
@@ -81,6 +88,8 @@ fn main() {
                     preset,
                     double_support,
                     clock: None,
+                    // Set on the model itself above.
+                    persistence: None,
                 };
                 let h = if double_support {
                     let g = biped_lab::two_domain::bundled_gait(subject).unwrap();
@@ -89,6 +98,13 @@ fn main() {
                     let g = preset.gait(subject).unwrap();
                     run_with(&g, Some(&model), &spec).unwrap()
                 };
+                if let Some(step) = h.falls {
+                    eprintln!(
+                        "{} seed {seed} sim {sim}: fell at step {step}: {}",
+                        subject.name(),
+                        h.fall_reason.clone().unwrap_or_default()
+                    );
+                }
                 rows.push(h);
             }
         }

@@ -58,6 +58,11 @@ pub struct HumanLikenessSpec {
     /// refused with a finite double support.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub clock: Option<biped_variability::model::Clock>,
+    /// Persistent offsets for the variability model (`--persistence FILE`, docs/variability.md
+    /// "Persistence"); `None`: the model's own (the shipped models have none). Left out of the
+    /// JSON when `None`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub persistence: Option<biped_variability::model::Persistence>,
 }
 
 impl HumanLikenessSpec {
@@ -147,10 +152,9 @@ pub fn simulate(
     let f = spec.preset.gait(spec.subject)?;
     let model = match spec.version {
         Version::Periodic => None,
-        v => Some(crate::variability::with_clock(
-            spec.preset.model(v)?,
-            spec.clock,
-            false,
+        v => Some(with_persistence(
+            crate::variability::with_clock(spec.preset.model(v)?, spec.clock, false)?,
+            spec.persistence,
         )?),
     };
     let (steps, outcome, traj) = simulate_with(&f, model.as_ref(), spec)?;
@@ -435,13 +439,46 @@ fn run_double_support(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabErro
     let gait = crate::two_domain::bundled_gait(spec.subject)?;
     let model = match spec.version {
         Version::Periodic => None,
-        v => Some(crate::variability::with_clock(
-            spec.preset.two_domain_model(v)?,
-            spec.clock,
-            true,
+        v => Some(with_persistence(
+            crate::variability::with_clock(spec.preset.two_domain_model(v)?, spec.clock, true)?,
+            spec.persistence,
         )?),
     };
     run_double_support_with(&gait, model.as_ref(), spec)
+}
+
+/// `model` with `persistence` if given, checked (an error names the `persistence.` field).
+fn with_persistence(
+    mut model: VariabilityModel,
+    persistence: Option<biped_variability::model::Persistence>,
+) -> Result<VariabilityModel, LabError> {
+    if persistence.is_some() {
+        model.persistence = persistence;
+        model.validate()?;
+    }
+    Ok(model)
+}
+
+/// Read persistent offsets from a TOML file with the fields of
+/// `biped_variability::model::Persistence` (`hurst`, `offset`, optionally `speed_correction`;
+/// e.g. `fixtures/variability/persistence_candidate.toml`), checked as a model's would be.
+pub fn read_persistence(
+    path: &std::path::Path,
+) -> Result<biped_variability::model::Persistence, LabError> {
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| LabError::Read {
+        path: shown.clone(),
+        reason: e.to_string(),
+    })?;
+    let p: biped_variability::model::Persistence =
+        toml::from_str(&text).map_err(|e| LabError::Read {
+            path: shown,
+            reason: e.to_string(),
+        })?;
+    let mut m = VariabilityModel::bundled(Version::V3)?;
+    m.persistence = Some(p);
+    m.validate()?;
+    Ok(p)
 }
 
 /// [`run_double_support`] on a given two-domain gait and variability model (a sweep's point).

@@ -778,6 +778,7 @@ pub(crate) fn human_likeness<'py>(
         preset,
         double_support,
         clock: None,
+        persistence: None,
     };
     let r = py
         .detach(|| biped_lab::human_likeness::run(&spec))

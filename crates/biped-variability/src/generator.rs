@@ -366,6 +366,9 @@ pub struct Generator<'m> {
     /// The persistent offsets' source, on the same stream from [`PERSISTENCE_WORD_POS`]; `None`
     /// without persistence.
     persistent: Option<LongMemory>,
+    /// The speed regulation's reference phase rate ṡ⁺₀: the first step's (a walk starts on its
+    /// periodic orbit); `None` before the first draw.
+    reference_rate: Option<f64>,
 }
 
 impl<'m> Generator<'m> {
@@ -384,6 +387,7 @@ impl<'m> Generator<'m> {
             t_star,
             rng,
             persistent,
+            reference_rate: None,
         }
     }
 
@@ -532,8 +536,14 @@ impl<'m> Generator<'m> {
         let offset = match (&mut self.persistent, model.persistence) {
             (Some(source), Some(p)) if !continuous => {
                 let x = source.next_value();
+                let reference = *self.reference_rate.get_or_insert(diff.phase_rate);
+                let excess = diff.phase_rate / reference - 1.0;
+                let mut value = [0.0; 5];
+                for (j, v) in value.iter_mut().enumerate() {
+                    *v = p.offset[j] * x + p.speed_correction[j] * excess;
+                }
                 Offset {
-                    value: p.offset.map(|sd| sd * x),
+                    value,
                     s_plus: diff.s_plus,
                     s_end: s_c,
                 }

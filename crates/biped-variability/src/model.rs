@@ -155,7 +155,20 @@ pub struct Persistence {
     /// way it moves with the others), in output order hip, stance knee, swing knee, stance
     /// ankle, swing ankle (allowed −[`MAX_OFFSET`] … [`MAX_OFFSET`]).
     pub offset: [f64; 5],
+    /// Speed regulation (docs/variability.md, "Speed regulated"): each joint's offset per unit
+    /// of the step's relative phase-rate excess e = ṡ⁺/ṡ⁺₀ − 1 \[rad\], added to the persistent
+    /// offset (ṡ⁺₀: the walk's first step's, on its periodic orbit). Zero (the default, not
+    /// written): no regulation. Allowed −[`MAX_SPEED_CORRECTION`] … [`MAX_SPEED_CORRECTION`].
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub speed_correction: [f64; 5],
 }
+
+fn is_zero(x: &[f64; 5]) -> bool {
+    x.iter().all(|v| *v == 0.0)
+}
+
+/// Largest |speed correction| \[rad per unit relative phase-rate excess\].
+pub const MAX_SPEED_CORRECTION: f64 = 1.0;
 
 /// Largest |offset| per unit of the source \[rad\] (about 3°; the adult settings use a fraction
 /// of a degree).
@@ -376,6 +389,14 @@ impl VariabilityModel {
                     o,
                     o.abs() <= MAX_OFFSET,
                     "-0.05 <= offset <= 0.05 rad",
+                )?;
+            }
+            for (name, k) in JOINTS.iter().zip(p.speed_correction) {
+                check(
+                    format!("persistence.speed_correction ({name})"),
+                    k,
+                    k.abs() <= MAX_SPEED_CORRECTION,
+                    "-1 <= speed_correction <= 1 rad",
                 )?;
             }
         }

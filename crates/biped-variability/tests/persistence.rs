@@ -142,6 +142,7 @@ mod in_the_generator {
         m.persistence = Some(Persistence {
             hurst,
             offset: [hip, 0.0, 0.0, 0.0, 0.0],
+            speed_correction: [0.0; 5],
         });
         m
     }
@@ -218,6 +219,31 @@ mod in_the_generator {
     }
 
     #[test]
+    fn the_speed_correction_is_relative_to_the_first_steps_phase_rate() {
+        let f = gait(Subject::Average);
+        let (q, dq) = f.fixed_point();
+        let mean = MeanMotion::new(f.motion());
+        let diff = start_difference(f.model(), f, &mean, &q, &dq);
+        let mut m = persistent(Version::V3, 0.7, 0.0);
+        m.persistence.as_mut().unwrap().speed_correction = [-0.3, 0.0, 0.0, 0.0, 0.2];
+        m.validate().unwrap();
+        let mut g = Generator::new(&m, f.step_period(), 1, 2);
+        // The first step sets the reference: no excess, no offset (the source's weight is 0).
+        assert_eq!(g.draw(&diff).offset.value, [0.0; 5]);
+        // A step 2 % faster: −0.3 × 0.02 at the hip, 0.2 × 0.02 at the swing ankle.
+        let fast = biped_variability::generator::StartDifference {
+            phase_rate: diff.phase_rate * 1.02,
+            ..diff
+        };
+        let o = g.draw(&fast).offset.value;
+        assert!((o[0] + 0.3 * 0.02).abs() < 1e-15 && (o[4] - 0.2 * 0.02).abs() < 1e-15);
+        assert_eq!(o[1..4], [0.0; 3]);
+        // A double support's continuous draw takes no offset and no source value.
+        let d = g.draw_on(&fast, 0.1, 0.5, true);
+        assert_eq!(d.offset, Offset::NONE);
+    }
+
+    #[test]
     fn a_persistent_walk_replays_bit_for_bit_and_its_offsets_are_the_source() {
         let f = gait(Subject::Average);
         let m = persistent(Version::V3, 0.9, 0.004);
@@ -256,6 +282,11 @@ mod in_the_generator {
                 "hurst = 0.8\noffset = [0.0, -0.06, 0.0, 0.0, 0.0]",
                 "persistence.offset (stance_knee)",
                 "-0.05 <= offset <= 0.05 rad",
+            ),
+            (
+                "hurst = 0.8\noffset = [0.0, 0.0, 0.0, 0.0, 0.0]\nspeed_correction = [0.0, 0.0, 0.0, 0.0, 1.5]",
+                "persistence.speed_correction (swing_ankle)",
+                "-1 <= speed_correction <= 1 rad",
             ),
             (
                 "hurst = 0.8\noffset = [0.3, 0.0, 0.0, 0.0, 0.0]",

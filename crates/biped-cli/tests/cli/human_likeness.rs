@@ -200,6 +200,87 @@ fn dfa_reproduces_the_published_summary_of_the_adult_series() {
 }
 
 #[test]
+fn dfa_reads_each_stride_series_of_a_walks_json() {
+    // A walk's JSON, and its three stride series recomputed here from its steps.
+    let dir = std::env::temp_dir().join(format!("biped-dfa-walk-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = biped(&[
+        "walk",
+        "--version",
+        "3",
+        "--steps",
+        "340",
+        "--seed",
+        "3",
+        "--json",
+    ]);
+    assert!(out.status.success());
+    let file = dir.join("walk.json");
+    std::fs::write(&file, &out.stdout).unwrap();
+    let walk = json(&out);
+    let steps = walk["steps"].as_array().unwrap();
+    let get = |k: &str| -> Vec<f64> { steps.iter().map(|s| s[k].as_f64().unwrap()).collect() };
+    let (d, l, v) = (get("duration"), get("length"), get("speed"));
+    let pairs = |x: &[f64]| -> Vec<[f64; 2]> {
+        x[WARM_UP_STEPS..]
+            .chunks_exact(2)
+            .map(|p| [p[0], p[1]])
+            .collect()
+    };
+    let (dp, lp, vp) = (pairs(&d), pairs(&l), pairs(&v));
+    let time: Vec<f64> = dp.iter().map(|p| p[0] + p[1]).collect();
+    let length: Vec<f64> = lp.iter().map(|p| p[0] + p[1]).collect();
+    let speed: Vec<f64> = dp
+        .iter()
+        .zip(&vp)
+        .map(|(d, v)| (d[0] * v[0] + d[1] * v[1]) / (d[0] + d[1]))
+        .collect();
+    let path = file.to_str().unwrap();
+    for (series, x) in [
+        (None, &time),
+        (Some("stride-time"), &time),
+        (Some("stride-length"), &length),
+        (Some("stride-speed"), &speed),
+    ] {
+        let mut args = vec!["dfa", path, "--json"];
+        args.extend(series.iter().flat_map(|s| ["--series", *s]));
+        let r = json(&biped(&args));
+        assert_eq!(r["series"], series.unwrap_or("stride-time"));
+        assert_eq!(r["intervals"]["n"], x.len());
+        let mean = x.iter().sum::<f64>() / x.len() as f64;
+        assert!((r["intervals"]["mean"].as_f64().unwrap() - mean).abs() < 1e-12);
+        let a = biped_measures::dfa(x).unwrap().alpha;
+        assert_eq!(r["dfa"]["alpha"].as_f64().unwrap(), a);
+    }
+    // Its text names the series and unit; the CSV recordings' report has no `series`.
+    let text = biped(&["dfa", path, "--series", "stride-length"]);
+    assert!(String::from_utf8_lossy(&text.stdout).contains("stride-length: N 165 strides"));
+    assert!(String::from_utf8_lossy(&text.stdout).contains(" m, SD"));
+    let csv = json(&biped(&["dfa", &fixture("s206_selfpaced.csv"), "--json"]));
+    assert!(csv.get("series").is_none());
+    // Refused: an unknown series, a series other than stride time of a recording, a column of
+    // a walk, a JSON without steps.
+    fails_with(
+        &biped(&["dfa", path, "--series", "step-time"]),
+        "stride-time, stride-length, stride-speed",
+    );
+    fails_with(
+        &biped(&[
+            "dfa",
+            &fixture("s206_selfpaced.csv"),
+            "--series",
+            "stride-speed",
+        ]),
+        "allowed stride-time only",
+    );
+    fails_with(&biped(&["dfa", path, "--column", "2"]), "column");
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, "{\"subject\": \"average\"}").unwrap();
+    fails_with(&biped(&["dfa", bad.to_str().unwrap()]), "steps");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn dfa_rejects_bad_files() {
     let dir = std::env::temp_dir().join(format!("biped-dfa-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -35,6 +35,7 @@ pub fn human_likeness_of_study(
                 preset: spec.preset,
                 double_support: spec.double_support,
                 clock: spec.clock,
+                persistence: None,
             })
         })
         .collect()

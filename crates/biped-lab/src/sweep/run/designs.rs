@@ -148,6 +148,7 @@ pub(super) fn design_outcome(subject: Subject, r: &DesignedGait) -> DesignOutcom
                 preset: biped_variability::Preset::DEFAULT,
                 double_support: false,
                 clock: None,
+                persistence: None,
             };
             let grf = f
                 .gait()

@@ -173,6 +173,7 @@ pub fn run_point(
                 preset: biped_variability::Preset::DEFAULT,
                 double_support: choice.finite,
                 clock: None,
+                persistence: None,
             };
             match two_domain.iter().find(|(s, _)| s == subject) {
                 Some((_, g)) => human_likeness::run_double_support_with(g, Some(v3), &spec),
