@@ -8,7 +8,9 @@
 //!     [--hurst H] [--offset HIP,STANCE_KNEE,SWING_KNEE,STANCE_ANKLE,SWING_ANKLE]
 //!     [--speed HIP,STANCE_KNEE,...] [--strides N]
 //! ```
-//! Without `--hurst` the walks have no persistence (the shipped model).
+//! Without `--hurst` the walks have no persistence (the shipped model). With `--table1`, instead:
+//! Table I's version-3 cell, walks of 100 steps at seeds 1–5 × simulations 0–29 per subject, on
+//! the streams a study gives them, counted as completed.
 
 use biped_lab::human_likeness::{
     HumanLikeness, HumanLikenessSpec, run_double_support_with, run_with,
@@ -62,6 +64,9 @@ fn main() {
         }
     });
     let preset = Preset::Adult;
+    if args.iter().any(|a| a == "--table1") {
+        return table1(preset, persistence);
+    }
     println!("persistence {persistence:?}, double support {double_support}, {strides} strides");
     println!(
         "| subject | time α | time lag-1 | length α | length lag-1 | speed α | speed lag-1 | time CV % | hip SD | knee SD | falls |"
@@ -125,4 +130,36 @@ fn main() {
             rows.len()
         );
     }
+}
+
+/// Table I's version-3 cell with `persistence`: walks that complete 100 steps, per subject.
+fn table1(preset: Preset, persistence: Option<Persistence>) {
+    use biped_variability::walk::{WalkSettings, WalkSpec, study_stream, walk};
+    let settings = preset.walk().unwrap().apply(WalkSettings::default());
+    println!("persistence {persistence:?}: Table I, version 3, seeds 1-5 x 30 walks x 100 steps");
+    let mut all = (0, 0);
+    for subject in Subject::ALL {
+        let gait = preset.gait(subject).unwrap();
+        let mut model = preset.model(Version::V3).unwrap();
+        model.persistence = persistence;
+        let mut done = 0;
+        for seed in 1..=5 {
+            for sim in 0..30 {
+                let spec = WalkSpec::new(&gait, Some(&model), 100)
+                    .stream(seed, study_stream(subject, sim))
+                    .settings(settings);
+                if walk(&spec).record.steps.len() == 100 {
+                    done += 1;
+                }
+            }
+        }
+        println!("{}: {done}/150", subject.name());
+        all = (all.0 + done, all.1 + 150);
+    }
+    println!(
+        "all: {}/{} ({:.1} %)",
+        all.0,
+        all.1,
+        100.0 * all.0 as f64 / all.1 as f64
+    );
 }

@@ -206,6 +206,8 @@ fn dfa_reads_each_stride_series_of_a_walks_json() {
     std::fs::create_dir_all(&dir).unwrap();
     let out = biped(&[
         "walk",
+        "--subject",
+        "average",
         "--version",
         "3",
         "--steps",
@@ -277,6 +279,39 @@ fn dfa_reads_each_stride_series_of_a_walks_json() {
     let bad = dir.join("bad.json");
     std::fs::write(&bad, "{\"subject\": \"average\"}").unwrap();
     fails_with(&biped(&["dfa", bad.to_str().unwrap()]), "steps");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn human_likeness_takes_persistent_offsets_from_a_file() {
+    let candidate = format!(
+        "{}/../../fixtures/variability/persistence_candidate.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let args = ["human-likeness", "--strides", "30", "--seed", "4", "--json"];
+    let off = json(&biped(&args));
+    assert!(off["spec"].get("persistence").is_none());
+    let mut with = args.to_vec();
+    with.extend(["--persistence", &candidate]);
+    let on = json(&biped(&with));
+    assert_eq!(on["spec"]["persistence"]["hurst"], 0.95);
+    assert_eq!(on["strides_measured"], 30);
+    assert_ne!(
+        on["gait"]["stride_time"]["mean"],
+        off["gait"]["stride_time"]["mean"]
+    );
+    // A bad file names the field and its range; a missing one, the file.
+    let dir = std::env::temp_dir().join(format!("biped-persist-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "hurst = 0.99\noffset = [0.0, 0.0, 0.0, 0.0, 0.0]\n").unwrap();
+    let mut refused = args.to_vec();
+    refused.extend(["--persistence", bad.to_str().unwrap()]);
+    fails_with(&biped(&refused), "persistence.hurst");
+    fails_with(&biped(&refused), "0.5 <= hurst <= 0.95");
+    let mut missing = args.to_vec();
+    missing.extend(["--persistence", "/nonexistent/p.toml"]);
+    fails_with(&biped(&missing), "/nonexistent/p.toml");
     std::fs::remove_dir_all(&dir).ok();
 }
 
