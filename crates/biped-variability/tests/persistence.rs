@@ -123,7 +123,7 @@ proptest! {
     fn the_autocovariance_is_positive_decreasing_and_below_one(h in 0.5f64..0.95, lag in 1u64..100_000) {
         let w = LongMemoryWeights::new(h);
         let (c0, c1) = (w.autocovariance(lag), w.autocovariance(lag + 1));
-        prop_assert!(c0 >= 0.0 && c0 < 1.0);
+        prop_assert!((0.0..1.0).contains(&c0));
         prop_assert!(c1 <= c0);
     }
 }
