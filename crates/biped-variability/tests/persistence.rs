@@ -271,7 +271,7 @@ mod in_the_generator {
 
     #[test]
     fn bad_persistence_is_refused_naming_the_field_and_the_range() {
-        let text = include_str!("../../../fixtures/variability/version3.toml");
+        let text = include_str!("../data/variability/version3.toml");
         for (extra, field, range) in [
             (
                 "hurst = 1.2\noffset = [0.0, 0.0, 0.0, 0.0, 0.0]",
