@@ -100,6 +100,7 @@ fn dfa_alpha_of_ten_thousand_values_matches_the_hurst_exponent() {
         let alphas: Vec<f64> = (0..5)
             .map(|seed| dfa(&series(h, 100 + seed, 10_000)).unwrap().alpha)
             .collect();
+        eprintln!("H = {h}: α {alphas:?}");
         for a in &alphas {
             assert!((a - h).abs() < 0.05, "H = {h}: α {alphas:?}");
         }
