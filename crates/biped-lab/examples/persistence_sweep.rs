@@ -6,10 +6,10 @@
 //! ```text
 //! cargo run --release -p biped-lab --example persistence_sweep -- [--double-support] \
 //!     [--hurst H] [--offset HIP,STANCE_KNEE,SWING_KNEE,STANCE_ANKLE,SWING_ANKLE]
-//!     [--speed HIP,STANCE_KNEE,...] [--strides N]
+//!     [--speed HIP,STANCE_KNEE,...] [--strides N] [--preset paper|adult] [--table1]
 //! ```
 //! Without `--hurst` the walks have no persistence (the shipped model). With `--table1`, instead:
-//! Table I's version-3 cell, walks of 100 steps at seeds 1–5 × simulations 0–29 per subject, on
+//! Table I's version-2 and version-3 cells of the preset (default adult), walks of 100 steps at seeds 1–5 × simulations 0–29 per subject, on
 //! the streams a study gives them, counted as completed.
 
 use biped_lab::human_likeness::{
@@ -63,9 +63,12 @@ fn main() {
             speed_correction: speed.try_into().expect("five speed corrections"),
         }
     });
-    let preset = Preset::Adult;
+    let preset: Preset = flag("--preset").map_or(Preset::Adult, |p| p.parse().unwrap());
     if args.iter().any(|a| a == "--table1") {
-        return table1(preset, persistence);
+        for version in [Version::V2, Version::V3] {
+            table1(preset, version, persistence);
+        }
+        return;
     }
     println!("persistence {persistence:?}, double support {double_support}, {strides} strides");
     println!(
@@ -132,15 +135,18 @@ fn main() {
     }
 }
 
-/// Table I's version-3 cell with `persistence`: walks that complete 100 steps, per subject.
-fn table1(preset: Preset, persistence: Option<Persistence>) {
+/// Table I's cell of `version` with `persistence`: walks that complete 100 steps, per subject.
+fn table1(preset: Preset, version: Version, persistence: Option<Persistence>) {
     use biped_variability::walk::{WalkSettings, WalkSpec, study_stream, walk};
     let settings = preset.walk().unwrap().apply(WalkSettings::default());
-    println!("persistence {persistence:?}: Table I, version 3, seeds 1-5 x 30 walks x 100 steps");
+    println!(
+        "persistence {persistence:?}: Table I of the {} preset, version {version}, seeds 1-5 x 30 walks x 100 steps",
+        preset.name()
+    );
     let mut all = (0, 0);
     for subject in Subject::ALL {
         let gait = preset.gait(subject).unwrap();
-        let mut model = preset.model(Version::V3).unwrap();
+        let mut model = preset.model(version).unwrap();
         model.persistence = persistence;
         let mut done = 0;
         for seed in 1..=5 {
