@@ -58,6 +58,11 @@ pub struct HumanLikenessSpec {
     /// refused with a finite double support.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub clock: Option<biped_variability::model::Clock>,
+    /// Persistent offsets for the variability model (`--persistence FILE`, docs/variability.md
+    /// "Persistence"); `None`: the model's own (the shipped models have none). Left out of the
+    /// JSON when `None`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub persistence: Option<biped_variability::model::Persistence>,
 }
 
 impl HumanLikenessSpec {
@@ -147,10 +152,9 @@ pub fn simulate(
     let f = spec.preset.gait(spec.subject)?;
     let model = match spec.version {
         Version::Periodic => None,
-        v => Some(crate::variability::with_clock(
-            spec.preset.model(v)?,
-            spec.clock,
-            false,
+        v => Some(with_persistence(
+            crate::variability::with_clock(spec.preset.model(v)?, spec.clock, false)?,
+            spec.persistence,
         )?),
     };
     let (steps, outcome, traj) = simulate_with(&f, model.as_ref(), spec)?;
@@ -202,7 +206,7 @@ fn mean_curve(curves: &[[f64; CYCLE_SAMPLES]]) -> [f64; CYCLE_SAMPLES] {
 }
 
 /// The names and descriptions of the measures, in the order they are reported.
-pub const MEASURES: [(&str, &str); 18] = [
+pub const MEASURES: [(&str, &str); 22] = [
     ("stride_time_mean_s", "stride time, mean [s]"),
     ("stride_time_cv_percent", "stride time, CV [%]"),
     (
@@ -210,6 +214,16 @@ pub const MEASURES: [(&str, &str); 18] = [
         "stride time, DFA alpha (boxes 16..N/9)",
     ),
     ("stride_time_lag1", "stride time, lag-1 autocorrelation"),
+    (
+        "stride_length_dfa_alpha",
+        "stride length, DFA alpha (boxes 16..N/9)",
+    ),
+    ("stride_length_lag1", "stride length, lag-1 autocorrelation"),
+    (
+        "stride_speed_dfa_alpha",
+        "stride speed, DFA alpha (boxes 16..N/9)",
+    ),
+    ("stride_speed_lag1", "stride speed, lag-1 autocorrelation"),
     ("step_time_cv_percent", "step time, CV [%]"),
     ("step_length_cv_percent", "step length, CV [%]"),
     ("speed_mean_m_s", "speed per step, mean [m/s]"),
@@ -323,13 +337,20 @@ pub fn measure<M: Model<6, 8>>(
         .as_ref()
         .and_then(|g| g.stride_time_lag1)
         .filter(|_| !noise_only);
-    let values: [Option<f64>; 18] = [
+    // The length and speed series of a walk whose strides vary by integration noise only are
+    // that noise too: no correlations either.
+    let correlation = |pick: fn(&GaitMeasures) -> Option<f64>| {
+        gait.as_ref().and_then(pick).filter(|_| !noise_only)
+    };
+    let values: [Option<f64>; 22] = [
         gait.as_ref().map(|g| g.stride_time.mean),
         gait.as_ref().map(|g| g.stride_time.cv_percent),
-        gait.as_ref()
-            .and_then(|g| g.stride_time_dfa.as_ref().map(|d| d.alpha))
-            .filter(|_| !noise_only),
+        correlation(|g| g.stride_time_dfa.as_ref().map(|d| d.alpha)),
         lag1,
+        correlation(|g| g.stride_length_dfa.as_ref().map(|d| d.alpha)),
+        correlation(|g| g.stride_length_lag1),
+        correlation(|g| g.stride_speed_dfa.as_ref().map(|d| d.alpha)),
+        correlation(|g| g.stride_speed_lag1),
         gait.as_ref().map(|g| g.step_time.cv_percent),
         gait.as_ref().map(|g| g.step_length.cv_percent),
         gait.as_ref().map(|g| g.speed.mean),
@@ -418,13 +439,46 @@ fn run_double_support(spec: &HumanLikenessSpec) -> Result<HumanLikeness, LabErro
     let gait = crate::two_domain::bundled_gait(spec.subject)?;
     let model = match spec.version {
         Version::Periodic => None,
-        v => Some(crate::variability::with_clock(
-            spec.preset.two_domain_model(v)?,
-            spec.clock,
-            true,
+        v => Some(with_persistence(
+            crate::variability::with_clock(spec.preset.two_domain_model(v)?, spec.clock, true)?,
+            spec.persistence,
         )?),
     };
     run_double_support_with(&gait, model.as_ref(), spec)
+}
+
+/// `model` with `persistence` if given, checked (an error names the `persistence.` field).
+fn with_persistence(
+    mut model: VariabilityModel,
+    persistence: Option<biped_variability::model::Persistence>,
+) -> Result<VariabilityModel, LabError> {
+    if persistence.is_some() {
+        model.persistence = persistence;
+        model.validate()?;
+    }
+    Ok(model)
+}
+
+/// Read persistent offsets from a TOML file with the fields of
+/// `biped_variability::model::Persistence` (`hurst`, `offset`, optionally `speed_correction`;
+/// e.g. `fixtures/variability/persistence_candidate.toml`), checked as a model's would be.
+pub fn read_persistence(
+    path: &std::path::Path,
+) -> Result<biped_variability::model::Persistence, LabError> {
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| LabError::Read {
+        path: shown.clone(),
+        reason: e.to_string(),
+    })?;
+    let p: biped_variability::model::Persistence =
+        toml::from_str(&text).map_err(|e| LabError::Read {
+            path: shown,
+            reason: e.to_string(),
+        })?;
+    let mut m = VariabilityModel::bundled(Version::V3)?;
+    m.persistence = Some(p);
+    m.validate()?;
+    Ok(p)
 }
 
 /// [`run_double_support`] on a given two-domain gait and variability model (a sweep's point).

@@ -133,7 +133,46 @@ pub struct VariabilityModel {
     pub swing_ankle: JointVariability,
     /// Between-coefficient relationships.
     pub relationships: Relationships,
+    /// A slow, persistent offset of the commanded posture (docs/variability.md,
+    /// "Persistence"); `None`, the default: off, and not written, so models without it read
+    /// and write as before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub persistence: Option<Persistence>,
 }
+
+/// The persistent offsets (docs/variability.md, "Persistence"): one value xₖ per step of a
+/// long-memory source ([`crate::persistence::LongMemory`], unit variance, Hurst exponent
+/// `hurst`) moves every joint's commanded motion by `offset[j]`·xₖ (one posture, moved
+/// together), ramped in from the
+/// step's start (value, slope and curvature zero there, so hybrid invariance is untouched) to
+/// the model's `s_c` and held to touchdown.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Persistence {
+    /// Hurst exponent H of the source (0.5: no memory; allowed 0.5 … 0.95).
+    pub hurst: f64,
+    /// Each joint's offset per unit of the source \[rad\] (its SD, with the sign that says which
+    /// way it moves with the others), in output order hip, stance knee, swing knee, stance
+    /// ankle, swing ankle (allowed −[`MAX_OFFSET`] … [`MAX_OFFSET`]).
+    pub offset: [f64; 5],
+    /// Speed regulation (docs/variability.md, "Speed regulated"): each joint's offset per unit
+    /// of the step's relative phase-rate excess e = ṡ⁺/ṡ⁺₀ − 1 \[rad\], added to the persistent
+    /// offset (ṡ⁺₀: the walk's first step's, on its periodic orbit). Zero (the default, not
+    /// written): no regulation. Allowed −[`MAX_SPEED_CORRECTION`] … [`MAX_SPEED_CORRECTION`].
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub speed_correction: [f64; 5],
+}
+
+fn is_zero(x: &[f64; 5]) -> bool {
+    x.iter().all(|v| *v == 0.0)
+}
+
+/// Largest |speed correction| \[rad per unit relative phase-rate excess\].
+pub const MAX_SPEED_CORRECTION: f64 = 1.0;
+
+/// Largest |offset| per unit of the source \[rad\] (about 3°; the adult settings use a fraction
+/// of a degree).
+pub const MAX_OFFSET: f64 = 0.05;
 
 /// What a step's Fourier variability terms are a function of (docs/variability.md, "Clock").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -335,6 +374,31 @@ impl VariabilityModel {
         ] {
             check(format!("{name}.slope"), l.slope, true, "finite")?;
             check(format!("{name}.intercept"), l.intercept, true, "finite")?;
+        }
+        if let Some(p) = &self.persistence {
+            use crate::persistence::{MAX_HURST, MIN_HURST};
+            check(
+                "persistence.hurst".into(),
+                p.hurst,
+                (MIN_HURST..=MAX_HURST).contains(&p.hurst),
+                "0.5 <= hurst <= 0.95",
+            )?;
+            for (name, o) in JOINTS.iter().zip(p.offset) {
+                check(
+                    format!("persistence.offset ({name})"),
+                    o,
+                    o.abs() <= MAX_OFFSET,
+                    "-0.05 <= offset <= 0.05 rad",
+                )?;
+            }
+            for (name, k) in JOINTS.iter().zip(p.speed_correction) {
+                check(
+                    format!("persistence.speed_correction ({name})"),
+                    k,
+                    k.abs() <= MAX_SPEED_CORRECTION,
+                    "-1 <= speed_correction <= 1 rad",
+                )?;
+            }
         }
         for (i, c) in r.swing_knee_magnitude_from_frequency.iter().enumerate() {
             check(
