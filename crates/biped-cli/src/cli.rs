@@ -616,6 +616,10 @@ pub(crate) enum GaitCommand {
         /// Show the two-domain gait with a finite double support (docs/double-support.md).
         #[arg(long)]
         double_support: bool,
+        /// The human model's foot: `round` (the paper's, default) or `heel-toe` (docs/foot.md;
+        /// its single-support gait is designed and confirmed on the spot, about 5 s).
+        #[arg(long, default_value = "round")]
+        foot: biped_model::Foot,
         /// With `--double-support`: write the figure of the vertical ground reaction over the
         /// stride against the adults as `DIR/grf_<subject>.svg` and `.png`.
         #[arg(long, requires = "double_support")]

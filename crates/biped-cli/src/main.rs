@@ -122,11 +122,33 @@ fn gait(command: GaitCommand) -> Result<(), LabError> {
             Ok(())
         }
         GaitCommand::Show {
+            foot: biped_model::Foot::HeelToe,
+            subject,
+            gaits,
+            double_support,
+            json,
+            ..
+        } => {
+            if double_support {
+                return Err(LabError::Usage(
+                    "--foot heel-toe takes no --double-support: the heel-to-toe foot's two-domain gait is not designed yet (docs/foot.md)".into(),
+                ));
+            }
+            if gaits.is_some() {
+                return Err(LabError::Usage(
+                    "--foot heel-toe takes no --gaits: the heel-to-toe foot has no gait files yet; its gait is designed on the spot (docs/foot.md)".into(),
+                ));
+            }
+            let r = biped_lab::gait::show_heel_toe(subject)?;
+            show(&json, &r, render::gait_show_heel_toe)
+        }
+        GaitCommand::Show {
             subject,
             gaits,
             double_support: true,
             figure,
             json,
+            ..
         } => {
             let r = biped_lab::two_domain::show(subject, gaits.as_deref())?;
             if let Some(dir) = figure {

@@ -70,6 +70,48 @@ pub(crate) fn passive(r: &PassiveReport) -> String {
 }
 
 /// `biped gait show`: the gait against its targets, its robustness and eigenvalues.
+/// `biped gait show --foot heel-toe`.
+pub(crate) fn gait_show_heel_toe(r: &biped_lab::gait::HeelToeGaitReport) -> String {
+    let t = &r.stats;
+    let pct = |p: Option<f64>| p.map_or("never".to_string(), |p| format!("{p:.0} %"));
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{} subject on the heel-to-toe foot (single support, designed now): speed {:.4} m/s (target {:.2}), stride {:.4} s (target {:.2}), step length {:.4} m",
+        r.subject.name(),
+        t.speed,
+        t.target_speed,
+        t.stride_period,
+        t.target_stride_period,
+        r.step_length
+    );
+    let _ = writeln!(
+        s,
+        "fit RMS: hip/knee {:.2} deg, ankles {:.2} deg; restricted eigenvalue {:.3}, largest |eigenvalue| {:.3}",
+        t.fit_rms_deg, t.ankle_fit_rms_deg, t.restricted_eigenvalue, t.spectral_radius
+    );
+    let _ = writeln!(
+        s,
+        "stance foot flat from {}, heel-off {}, toe-off {:.0} %; stance ankle {:.1} deg at {:.0} % to {:.1} deg at {:.0} %, positive work {:.3} J/kg",
+        pct(t.flat_from_percent),
+        pct(t.heel_off_percent),
+        t.toe_off_percent,
+        t.ankle_peak_plantarflexion_deg,
+        t.ankle_peak_plantarflexion_percent,
+        t.ankle_peak_dorsiflexion_deg,
+        t.ankle_peak_dorsiflexion_percent,
+        t.ankle_positive_work_j_per_kg
+    );
+    if let Some(ratio) = t.early_touchdown_energy_ratio {
+        let _ = writeln!(
+            s,
+            "a touchdown at s = 0.95 starts the next step with {:.1} % of the periodic kinetic energy",
+            100.0 * ratio
+        );
+    }
+    s
+}
+
 pub(crate) fn gait_show(r: &GaitReport) -> String {
     let mut s = String::new();
     let _ = writeln!(

@@ -397,3 +397,36 @@ fn variable_report(
         double_support_draws: w.double_support_draws,
     }
 }
+
+/// What `biped gait show --foot heel-toe` prints: the subject's single-support gait on the
+/// heel-to-toe foot, designed and confirmed on the spot (docs/foot.md, "Gaits on the new foot").
+#[derive(Debug, Serialize)]
+pub struct HeelToeGaitReport {
+    /// Subject.
+    pub subject: Subject,
+    /// The foot (`heel-to-toe`).
+    pub foot: biped_model::Foot,
+    /// Post-impact fixed point.
+    pub fixed_point: FixedPoint,
+    /// Step length \[m\] on the zero dynamics.
+    pub step_length: f64,
+    /// What the foot does.
+    #[serde(flatten)]
+    pub stats: biped_control::human::design::heel_toe::HeelToeStats,
+}
+
+/// Design and confirm `subject`'s gait on the heel-to-toe foot (about 5 s).
+pub fn show_heel_toe(subject: Subject) -> Result<HeelToeGaitReport, LabError> {
+    let h = biped_control::human::design::heel_toe::heel_toe_gait(subject)?;
+    let (q, dq) = h.gait.fixed_point();
+    Ok(HeelToeGaitReport {
+        subject,
+        foot: biped_model::Foot::HeelToe,
+        fixed_point: FixedPoint {
+            q: q.iter().copied().collect(),
+            dq: dq.iter().copied().collect(),
+        },
+        step_length: h.designed.step_length,
+        stats: h.stats,
+    })
+}

@@ -2,7 +2,7 @@
 //! (`paper`, `adult`), each subject and versions 1–3, the walks completing the preset's Table I
 //! steps out of seeds 1–5 × 30 walks, and how the others fell (backward, forward, other), on
 //! the round foot (the preset's gaits) and on the heel-to-toe foot (a single-support gait
-//! designed here with `heel_toe_design_settings` and confirmed on the full model; the
+//! designed here, `design::heel_toe::heel_toe_gait`, and confirmed on the full model; the
 //! variability models are the preset's, calibrated on the round foot).
 //!
 //! Run: `cargo run --release -p biped-variability --example heel_toe_table1 -- [SIMS]`
@@ -10,11 +10,10 @@
 //! Walks run in parallel with rayon; each walk's stream is fixed by (seed, subject, sim), as in
 //! a study (`study_stream`), so the counts do not depend on the thread count.
 
-use biped_control::human::design::{Problem, confirmed_gait, heel_toe_design_settings};
+use biped_control::human::design::heel_toe;
 use biped_control::human::gait::Gait;
-use biped_control::human::targets::SubjectTargets;
 use biped_control::human::walk::{FallDirection, WalkOutcome};
-use biped_model::{HeelToe, HumanModel, Subject};
+use biped_model::Subject;
 use biped_variability::preset::Preset;
 use biped_variability::spec::study_stream;
 use biped_variability::walk::{WalkSpec, walk};
@@ -62,13 +61,9 @@ fn cell(
 }
 
 fn heel_toe_gait(subject: Subject) -> Gait {
-    let model = HeelToe::for_subject(subject);
-    let settings = heel_toe_design_settings();
-    let targets = SubjectTargets::for_subject(subject);
-    let designed = Problem::new(&model, targets, settings.reference.set(), settings)
-        .solve()
-        .expect("the heel-to-toe design converges");
-    confirmed_gait(subject, HumanModel::from(model), &designed).expect("a full-order orbit")
+    heel_toe::heel_toe_gait(subject)
+        .expect("the heel-to-toe design converges")
+        .gait
 }
 
 fn main() {

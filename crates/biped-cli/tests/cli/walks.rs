@@ -239,3 +239,56 @@ fn tolerance_is_checked_and_used() {
         assert!(e > 0.0 && e < 1e-5, "step {i}: {e:e}");
     }
 }
+
+#[test]
+fn gait_show_on_the_heel_toe_foot_reports_what_the_foot_does() {
+    let v = json(&biped(&[
+        "gait",
+        "show",
+        "--subject",
+        "average",
+        "--foot",
+        "heel-toe",
+        "--json",
+    ]));
+    assert_eq!(v["foot"], "heel-toe");
+    for key in [
+        "fit_rms_deg",
+        "ankle_fit_rms_deg",
+        "heel_off_percent",
+        "toe_off_percent",
+        "ankle_peak_plantarflexion_deg",
+        "ankle_positive_work_j_per_kg",
+        "restricted_eigenvalue",
+        "spectral_radius",
+        "speed",
+        "stride_period",
+        "early_touchdown_energy_ratio",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    // The measured gait (docs/foot.md): heel-off in the adults' 42-46 % (to a sample), the
+    // ankle fitted within 5 deg, stable, an early touchdown costing the next step energy.
+    let heel_off = v["heel_off_percent"].as_f64().unwrap();
+    assert!((40.0..50.0).contains(&heel_off), "{heel_off}");
+    assert!(v["ankle_fit_rms_deg"].as_f64().unwrap() < 5.0);
+    assert!(v["spectral_radius"].as_f64().unwrap() < 1.0);
+    assert!(v["early_touchdown_energy_ratio"].as_f64().unwrap() < 0.97);
+    // What the foot cannot do yet is refused, naming the flag.
+    cli::refused(
+        &biped(&[
+            "gait",
+            "show",
+            "--subject",
+            "average",
+            "--foot",
+            "heel-toe",
+            "--double-support",
+        ]),
+        &["--foot heel-toe", "--double-support"],
+    );
+    cli::refused(
+        &biped(&["gait", "show", "--subject", "average", "--foot", "flat"]),
+        &["flat", "round", "heel-toe"],
+    );
+}

@@ -30,6 +30,7 @@ use biped_hybrid::periodic::{PeriodicOptions, find_periodic_orbit};
 use biped_model::{Human6, Model, Subject};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
+pub mod heel_toe;
 pub mod lm;
 pub mod two_domain;
 
@@ -666,12 +667,18 @@ pub fn design_with(
 /// A gait designed on `model` (either foot) confirmed on the full-order model, as walks take
 /// it: its fixed point, pre-impact state, period and speed from the full-order Poincaré map
 /// (not a gait file: the heel-to-toe foot's gaits are designed where they are used,
-/// docs/foot.md).
+/// docs/foot.md), and the fixed point's eigenvalues, largest first.
 pub fn confirmed_gait(
     subject: Subject,
     model: biped_model::HumanModel,
     designed: &DesignedGait,
-) -> Result<crate::human::gait::Gait, GaitDesignError> {
+) -> Result<
+    (
+        crate::human::gait::Gait,
+        Vec<biped_hybrid::periodic::Eigenvalue>,
+    ),
+    GaitDesignError,
+> {
     use crate::human::gait::{Gait, GaitParts};
     let shape = designed.gait.shape;
     let orbit = {
@@ -694,7 +701,7 @@ pub fn confirmed_gait(
             reason: e.to_string(),
         })?
     };
-    Ok(Gait::new(GaitParts {
+    let gait = Gait::new(GaitParts {
         subject,
         shape,
         fixed_point: (orbit.q, orbit.dq),
@@ -702,7 +709,8 @@ pub fn confirmed_gait(
         step_period: orbit.step_period(),
         speed: orbit.speed(),
         model,
-    }))
+    });
+    Ok((gait, orbit.eigenvalues))
 }
 
 /// Options of the full-order fixed-point search for the human gaits.
