@@ -470,6 +470,11 @@ pub(crate) struct Walk {
     /// the periodic gait, or a variability version; docs/double-support.md).
     #[arg(long)]
     pub(crate) double_support: bool,
+    /// The human model's foot: `round` (the paper's, default) or `heel-toe` (docs/foot.md; its
+    /// single-support gait is designed and confirmed on the spot, about 5 s, and walked with
+    /// the preset's variability models and walk settings).
+    #[arg(long, default_value = "round")]
+    pub(crate) foot: biped_model::Foot,
     /// What the variability's Fourier terms run on, for every version's model: phase or time
     /// (docs/variability.md, "Clock"; default: the preset's models' own, phase). A finite double
     /// support runs on the phase only.

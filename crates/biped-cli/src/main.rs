@@ -455,6 +455,9 @@ fn walk(a: Walk) -> Result<(), LabError> {
     let preset = a.walk.preset;
     let clock = a.clock.map(Into::into);
     biped_lab::variability::check_clock_flag(clock, a.double_support)?;
+    if a.foot == biped_model::Foot::HeelToe {
+        return walk_heel_toe(&a, steps, tolerance, clock);
+    }
     if let Some(device) = a.prosthesis.options()? {
         let settings = biped_variability::walk::WalkSettings {
             contact_checks: !a.walk.no_contact_checks,
@@ -526,6 +529,65 @@ fn walk(a: Walk) -> Result<(), LabError> {
                 a.draws.sim,
                 &settings,
                 a.gaits.as_deref(),
+                preset,
+                clock,
+                None,
+            )?)
+        }
+    };
+    show(&a.json, &walked, render::walk)
+}
+
+/// `biped walk --foot heel-toe`: the gait designed on the spot, walked periodic or with a
+/// variability version; what the new foot cannot do yet is refused, naming the flag.
+fn walk_heel_toe(
+    a: &Walk,
+    steps: usize,
+    tolerance: f64,
+    clock: Option<biped_variability::model::Clock>,
+) -> Result<(), LabError> {
+    let refuse = |flag: &str, why: &str| {
+        Err(LabError::Usage(format!(
+            "--foot heel-toe takes no {flag}: {why} (docs/foot.md)"
+        )))
+    };
+    if a.double_support {
+        return refuse(
+            "--double-support",
+            "the heel-to-toe foot's two-domain gait is not designed yet",
+        );
+    }
+    if a.gaits.is_some() {
+        return refuse(
+            "--gaits",
+            "the heel-to-toe foot has no gait files yet; its gait is designed on the spot",
+        );
+    }
+    if a.prosthesis.options()?.is_some() {
+        return refuse(
+            "--prosthesis",
+            "a device on the heel-to-toe foot is not built yet",
+        );
+    }
+    let gait = biped_lab::gait::heel_toe_gait(a.subject)?;
+    let preset = a.walk.preset;
+    let walked = match a.version {
+        Version::Periodic => Walked::Periodic(biped_lab::gait::walk_periodic_on(
+            &gait, steps, tolerance, preset, None,
+        )?),
+        v => {
+            let settings = biped_variability::walk::WalkSettings {
+                contact_checks: !a.walk.no_contact_checks,
+                tolerance,
+                ..Default::default()
+            };
+            Walked::Variable(biped_lab::gait::walk_variable_on(
+                &gait,
+                v,
+                steps,
+                a.draws.seed,
+                a.draws.sim,
+                &settings,
                 preset,
                 clock,
                 None,

@@ -218,12 +218,25 @@ pub fn walk_periodic(
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> Result<WalkReport, LabError> {
     let g = load_in(subject, dir, preset)?.gait()?;
+    walk_periodic_on(&g, steps, tolerance, preset, trajectories)
+}
+
+/// [`walk_periodic`] of the gait `g` (a gait file's, or one designed on the spot:
+/// [`heel_toe_gait`]).
+pub fn walk_periodic_on(
+    g: &biped_control::human::gait::Gait,
+    steps: usize,
+    tolerance: f64,
+    preset: Preset,
+    trajectories: Option<&mut Vec<StepTrajectory>>,
+) -> Result<WalkReport, LabError> {
+    let subject = g.subject();
     let settings = biped_variability::walk::WalkSettings {
         tolerance,
         ..preset.walk()?.apply(Default::default())
     }
     .for_periodic_gait();
-    let mut request = biped_variability::walk::WalkSpec::new(&g, None, steps).settings(settings);
+    let mut request = biped_variability::walk::WalkSpec::new(g, None, steps).settings(settings);
     request.record_trajectories = trajectories.is_some();
     let mut w = biped_variability::walk::walk(&request);
     if let Some(list) = trajectories {
@@ -313,9 +326,37 @@ pub fn walk_variable(
     trajectories: Option<&mut Vec<StepTrajectory>>,
 ) -> Result<VariableWalkReport, LabError> {
     let f = load_in(subject, dir, preset)?.gait()?;
+    walk_variable_on(
+        &f,
+        version,
+        steps,
+        seed,
+        sim,
+        settings,
+        preset,
+        clock,
+        trajectories,
+    )
+}
+
+/// [`walk_variable`] of the gait `f` (a gait file's, or one designed on the spot:
+/// [`heel_toe_gait`]), with `preset`'s variability model and walk settings.
+#[allow(clippy::too_many_arguments)]
+pub fn walk_variable_on(
+    f: &biped_control::human::gait::Gait,
+    version: Version,
+    steps: usize,
+    seed: u64,
+    sim: u64,
+    settings: &biped_variability::walk::WalkSettings,
+    preset: Preset,
+    clock: Option<biped_variability::model::Clock>,
+    trajectories: Option<&mut Vec<StepTrajectory>>,
+) -> Result<VariableWalkReport, LabError> {
+    let subject = f.subject();
     let model = crate::variability::with_clock(preset.model(version)?, clock, false)?;
     let settings = preset.walk()?.apply(*settings);
-    let mut request = biped_variability::walk::WalkSpec::new(&f, Some(&model), steps)
+    let mut request = biped_variability::walk::WalkSpec::new(f, Some(&model), steps)
         .stream(seed, biped_variability::walk::study_stream(subject, sim))
         .settings(settings);
     request.record_trajectories = trajectories.is_some();
@@ -429,4 +470,10 @@ pub fn show_heel_toe(subject: Subject) -> Result<HeelToeGaitReport, LabError> {
         step_length: h.designed.step_length,
         stats: h.stats,
     })
+}
+
+/// `subject`'s single-support gait on the heel-to-toe foot, designed and confirmed on the spot
+/// (about 5 s; docs/foot.md), as walks take it.
+pub fn heel_toe_gait(subject: Subject) -> Result<biped_control::human::gait::Gait, LabError> {
+    Ok(biped_control::human::design::heel_toe::heel_toe_gait(subject)?.gait)
 }

@@ -291,4 +291,52 @@ fn gait_show_on_the_heel_toe_foot_reports_what_the_foot_does() {
         &biped(&["gait", "show", "--subject", "average", "--foot", "flat"]),
         &["flat", "round", "heel-toe"],
     );
+    // Walks on the new foot: periodic at the designed period, with variability on the stream.
+    let w = json(&biped(&[
+        "walk",
+        "--subject",
+        "average",
+        "--foot",
+        "heel-toe",
+        "--steps",
+        "20",
+        "--json",
+    ]));
+    let steps = w["steps"].as_array().expect("steps");
+    assert_eq!(steps.len(), 20);
+    let period = 0.5 * v["stride_period"].as_f64().unwrap();
+    for s in steps {
+        let d = s["duration"].as_f64().unwrap();
+        // At the fixed point to the confirmation's tolerance (the orbit's eigenvalue 0.95 lets
+        // its last digits settle slowly).
+        assert!((d - period).abs() < 1e-4 * period, "{d} vs {period}");
+    }
+    let args = [
+        "walk",
+        "--subject",
+        "average",
+        "--foot",
+        "heel-toe",
+        "--version",
+        "3",
+        "--preset",
+        "paper",
+        "--steps",
+        "20",
+        "--json",
+    ];
+    let (a, b) = (json(&biped(&args)), json(&biped(&args)));
+    assert_eq!(a, b, "the same stream gives the same walk");
+    cli::refused(
+        &biped(&[
+            "walk",
+            "--subject",
+            "average",
+            "--foot",
+            "heel-toe",
+            "--prosthesis",
+            "passive",
+        ]),
+        &["--foot heel-toe", "--prosthesis"],
+    );
 }
