@@ -13,16 +13,14 @@
 //! sole (docs/foot.md): `heel_radius`, `mid_radius`, `toe_radius`, `flat_contact_forward` \[m\],
 //! `heel_junction_deg`, `toe_junction_deg`, `flat_pitch_deg`.
 
+use biped_control::human::design::heel_toe::{HeelToeGait, heel_toe_gait_on};
 use biped_control::human::design::two_domain::{
     ConfirmedTwoDomain, DoubleSupportSettings, design_two_domain_on, two_domain_design_settings,
 };
-use biped_control::human::design::{Problem, confirm_options, heel_toe_design_settings};
+use biped_control::human::design::{confirm_options, heel_toe_design_settings};
 use biped_control::human::design_settings::DesignSettings;
 use biped_control::human::targets::SubjectTargets;
-use biped_control::hzd::controller::{Actuators, Controller, Feedback};
-use biped_control::hzd::motion::MeanMotion;
-use biped_hybrid::periodic::find_periodic_orbit;
-use biped_model::{Arc, HeelToe, Model, SoleDesign, Subject};
+use biped_model::{Arc, HeelToe, SoleDesign, Subject};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -81,45 +79,18 @@ fn main() {
         two_domain(subject, model, &settings);
         return;
     }
-    let targets = SubjectTargets::for_subject(subject);
-    let reference = settings.reference.set();
-    let problem = Problem::new(&model, targets, reference, settings);
     let started = std::time::Instant::now();
-    let mut last = nalgebra::DVector::<f64>::zeros(0);
-    let designed = problem
-        .solve_observed(&mut |i, cost, r| {
-            eprintln!("iteration {i}: cost {cost:.4}");
-            last = r.clone();
-        })
-        .unwrap_or_else(|e| {
-            eprintln!("design failed: {e}");
-            std::process::exit(1);
-        });
-    let g = &designed.gait;
-    // Where the cost is, by residual group (the layout of Problem::residuals).
-    let n = settings.samples;
-    let groups = [
-        ("periodicity, stall", 2),
-        ("fit", 6 * n),
-        ("speed, period", 2),
-        ("torque", 5 * n),
-        ("clearance, normal, friction", 3 * n),
-        ("impact", 3),
-        ("eigenvalue", 1),
-        ("late touchdown", 2),
-    ];
-    let mut at = 0;
-    let mut parts = Vec::new();
-    for (name, len) in groups {
-        if at + len <= last.len() {
-            let sq: f64 = last.rows(at, len).iter().map(|v| v * v).sum();
-            parts.push(format!("{name} {:.1}", 0.5 * sq));
-        }
-        at += len;
-    }
-    println!("cost by group: {}", parts.join(", "));
+    let flat = model.sole().heel_junction() - sole.heel_junction;
+    let HeelToeGait {
+        gait,
+        designed,
+        stats: t,
+    } = heel_toe_gait_on(subject, model, &settings).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(1);
+    });
     println!(
-        "{}: designed in {:.1} s, {} iterations, cost {:.3}",
+        "{}: designed and confirmed in {:.1} s, {} iterations, cost {:.3}",
         subject.name(),
         started.elapsed().as_secs_f64(),
         designed.iterations,
@@ -127,56 +98,13 @@ fn main() {
     );
     println!(
         "speed {:.4} m/s (target {:.4}), stride period {:.4} s (target {:.4}), step length {:.4} m",
-        designed.speed,
-        targets.speed,
-        2.0 * g.step_period,
-        targets.stride_period,
-        designed.step_length
+        t.speed, t.target_speed, t.stride_period, t.target_stride_period, designed.step_length
     );
-    // Fits and the stance foot's arcs along the step (one step = the stance half of a stride
-    // in the instantaneous double support: gait-cycle % = 50 · t / T).
-    let (mut hip_knee, mut ankle, mut count) = (0.0, 0.0, 0.0);
-    let mut heel_off = None;
-    let mut flat_from = None;
-    let (mut min_ankle, mut min_at, mut max_ankle, mut max_at) = (f64::MAX, 0.0, f64::MIN, 0.0);
-    let mut work = 0.0;
-    for w in g.samples.windows(2) {
-        let (a, b) = (&w[0], &w[1]);
-        let power = |s: &biped_control::hzd::zero_dynamics::GaitSample<6, 5>| s.u[3] * s.dq[4];
-        work += (0.5 * (power(a) + power(b)) * (b.t - a.t)).max(0.0);
-    }
-    for smp in &g.samples {
-        let p = smp.t / g.step_period;
-        let tg = reference.step_targets(targets.speed_class, p).to_q();
-        let q = smp.q;
-        for (m, t) in [
-            (q[0], tg[0]),
-            (q[0] + q[1], tg[0] + tg[1]),
-            (q[2], tg[2]),
-            (q[3], tg[3]),
-        ] {
-            hip_knee += (m - t).powi(2);
-        }
-        ankle += (q[4] - tg[4]).powi(2) + (q[5] - tg[5]).powi(2);
-        count += 1.0;
-        let pct = 50.0 * p;
-        let arc = model.arcs(&q).0;
-        if arc == Arc::Mid && flat_from.is_none() {
-            flat_from = Some(pct);
-        }
-        if arc == Arc::Toe && heel_off.is_none() {
-            heel_off = Some(pct);
-        }
-        let a = q[4].to_degrees();
-        if a < min_ankle {
-            (min_ankle, min_at) = (a, pct);
-        }
-        if a > max_ankle {
-            (max_ankle, max_at) = (a, pct);
-        }
-    }
-    // The stance foot's pitch from flat, model against the reference, every 5 % of the cycle.
-    let flat = model.sole().heel_junction() - sole.heel_junction;
+    // The stance foot's pitch from flat, model against the reference, every 5 % of the cycle
+    // (one step = the stance half of a stride in the instantaneous double support).
+    let g = &designed.gait;
+    let targets = SubjectTargets::for_subject(subject);
+    let reference = settings.reference.set();
     let mut schedule = Vec::new();
     for k in 0..=10 {
         let p = k as f64 / 10.0;
@@ -197,44 +125,27 @@ fn main() {
         "stance foot pitch from flat, model/adult [deg]: {}",
         schedule.join(", ")
     );
+    let pct = |p: Option<f64>| p.map_or("never".to_string(), |p| format!("{p:.0}"));
     println!(
         "fit RMS: hip/knee {:.2} deg, ankles {:.2} deg (P01)",
-        (hip_knee / (4.0 * count)).sqrt().to_degrees(),
-        (ankle / (2.0 * count)).sqrt().to_degrees()
+        t.fit_rms_deg, t.ankle_fit_rms_deg
     );
     println!(
-        "stance foot: flat from {} %, heel-off {} % of the cycle; stance ankle {max_ankle:.1} deg at {max_at:.0} %, {min_ankle:.1} deg at {min_at:.0} %",
-        flat_from.map_or("never".into(), |p| format!("{p:.0}")),
-        heel_off.map_or("never".into(), |p| format!("{p:.0}")),
+        "stance foot: flat from {} %, heel-off {} % of the cycle; stance ankle {:.1} deg at {:.0} %, {:.1} deg at {:.0} %",
+        pct(t.flat_from_percent),
+        pct(t.heel_off_percent),
+        t.ankle_peak_dorsiflexion_deg,
+        t.ankle_peak_dorsiflexion_percent,
+        t.ankle_peak_plantarflexion_deg,
+        t.ankle_peak_plantarflexion_percent
     );
     println!(
-        "stance ankle positive work {:.3} J/kg per step; restricted eigenvalue {:.3}",
-        work / model.total_mass(),
-        g.eigenvalue
+        "stance ankle positive work {:.3} J/kg per step; restricted eigenvalue {:.3}; full-order step {:.4} s, largest |eigenvalue| {:.3}",
+        t.ankle_positive_work_j_per_kg,
+        t.restricted_eigenvalue,
+        gait.step_period(),
+        t.spectral_radius
     );
-    let shape = g.shape;
-    let mut controller = Controller::new(
-        &model,
-        MeanMotion::new(shape.motion),
-        shape.phase(),
-        Actuators::human6(),
-        Feedback::default(),
-    );
-    match find_periodic_orbit::<_, _, 6, 8, 12>(
-        &model,
-        &mut controller,
-        &g.q_plus,
-        &g.dq_plus,
-        &confirm_options(),
-    ) {
-        Ok(orbit) => println!(
-            "full-order fixed point: speed {:.4} m/s, step {:.4} s, largest |eigenvalue| {:.3}",
-            orbit.speed(),
-            orbit.step_period(),
-            orbit.spectral_radius()
-        ),
-        Err(e) => println!("full-order confirmation failed: {e}"),
-    }
 }
 
 /// Design and confirm the two-domain gait on the heel-to-toe foot and print its cycle.

@@ -13,10 +13,9 @@
 
 use biped_control::human::design::{Problem, heel_toe_design_settings};
 use biped_control::human::design_settings::DesignSettings;
-use biped_control::human::gait::COEFFS;
 use biped_control::human::targets::SubjectTargets;
 use biped_control::hzd::controller::Actuators;
-use biped_control::hzd::zero_dynamics::{ZeroDynamicsGait, forced_touchdown};
+use biped_control::hzd::zero_dynamics::ForcedTouchdowns;
 use biped_model::{HeelToe, Human6, Model, Subject};
 
 /// Phases of the forced touchdown.
@@ -60,9 +59,15 @@ fn report<M: Model<6, 8>>(name: &str, model: &M, subject: Subject, settings: &De
         "{name}: speed {:.3} m/s, step {:.3} s, restricted eigenvalue {:.3}",
         designed.speed, g.step_period, g.eigenvalue
     );
+    let actuators = Actuators::human6();
+    let Ok(forced) = ForcedTouchdowns::new(model, &actuators, &g.shape, &g.q_minus, g.z_star)
+    else {
+        println!("{name}: no zero dynamics");
+        return;
+    };
     let rows: Vec<_> = PHASES
         .iter()
-        .map(|&s| (s, next_start(model, g, s)))
+        .map(|&s| (s, forced.at(s).map(|f| (f.kinetic_energy, f.margin))))
         .collect();
     let Some((_, Some((t_ref, m_ref)))) = rows.last().copied() else {
         println!("{name}: no nominal start");
@@ -87,22 +92,4 @@ fn report<M: Model<6, 8>>(name: &str, model: &M, subject: Subject, settings: &De
             (m1 - m0) / ds
         );
     }
-}
-
-/// The next step's start kinetic energy and energy margin after a touchdown forced at phase
-/// `s_minus` of the periodic step of `g`.
-fn next_start<M: Model<6, 8>>(
-    model: &M,
-    g: &ZeroDynamicsGait<6, 5, COEFFS>,
-    s_minus: f64,
-) -> Option<(f64, f64)> {
-    let forced = forced_touchdown(
-        model,
-        &Actuators::human6(),
-        &g.shape,
-        &g.q_minus,
-        g.z_star,
-        s_minus,
-    )?;
-    Some((forced.kinetic_energy, forced.margin))
 }

@@ -8,15 +8,12 @@
 //!
 //! Each gait is designed once per test binary.
 
-use biped_control::human::design::{
-    DesignedGait, Problem, confirm_options, heel_toe_design_settings,
-};
+use biped_control::human::design::heel_toe::{HeelToeGait, heel_toe_gait};
+use biped_control::human::design::{DesignedGait, Problem};
 use biped_control::human::design_settings::DesignSettings;
 use biped_control::human::targets::SubjectTargets;
-use biped_control::hzd::controller::{Actuators, Controller, Feedback};
-use biped_control::hzd::motion::MeanMotion;
-use biped_control::hzd::zero_dynamics::forced_touchdown;
-use biped_hybrid::periodic::find_periodic_orbit;
+use biped_control::hzd::controller::Actuators;
+use biped_control::hzd::zero_dynamics::ForcedTouchdowns;
 use biped_model::{Arc, HeelToe, Human6, Model, Subject};
 use std::sync::OnceLock;
 
@@ -27,13 +24,18 @@ fn design<M: Model<6, 8>>(model: &M, settings: DesignSettings) -> DesignedGait {
         .expect("the design converges")
 }
 
-fn heel_toe() -> &'static (HeelToe, DesignedGait) {
-    static GAIT: OnceLock<(HeelToe, DesignedGait)> = OnceLock::new();
-    GAIT.get_or_init(|| {
-        let model = HeelToe::for_subject(Subject::Average);
-        let gait = design(&model, heel_toe_design_settings());
-        (model, gait)
-    })
+fn heel_toe() -> &'static HeelToeGait {
+    static GAIT: OnceLock<HeelToeGait> = OnceLock::new();
+    GAIT.get_or_init(|| heel_toe_gait(Subject::Average).expect("designed and confirmed"))
+}
+
+/// The heel-to-toe gait's model.
+fn heel_toe_model() -> &'static HeelToe {
+    heel_toe()
+        .gait
+        .model()
+        .as_heel_toe()
+        .expect("a heel-to-toe gait")
 }
 
 fn round() -> &'static (Human6, DesignedGait) {
@@ -47,30 +49,16 @@ fn round() -> &'static (Human6, DesignedGait) {
 
 #[test]
 fn the_heel_toe_gait_is_periodic_and_stable_on_the_full_model() {
-    let (model, designed) = heel_toe();
-    let g = &designed.gait;
-    let mut controller = Controller::new(
-        model,
-        MeanMotion::new(g.shape.motion),
-        g.shape.phase(),
-        Actuators::human6(),
-        Feedback::default(),
-    );
-    let orbit = find_periodic_orbit::<_, _, 6, 8, 12>(
-        model,
-        &mut controller,
-        &g.q_plus,
-        &g.dq_plus,
-        &confirm_options(),
-    )
-    .expect("a full-order fixed point");
-    assert!(orbit.spectral_radius() < 1.0, "{}", orbit.spectral_radius());
+    // `heel_toe_gait` confirms the design on the full model (a full-order fixed point).
+    let (h, model) = (heel_toe(), heel_toe_model());
+    let (designed, g) = (&h.designed, &h.designed.gait);
+    assert!(h.stats.spectral_radius < 1.0, "{}", h.stats.spectral_radius);
     // The full-order orbit is the zero-dynamics one to the grid error, which the fixed point
     // z* = δ²Ψ/(1 − δ²Φ) amplifies by 1/(1 − λ) ≈ 13 at λ = 0.92 (measured 2.5 %).
     assert!(
-        (orbit.step_period() - g.step_period).abs() < 0.05 * g.step_period,
+        (h.gait.step_period() - g.step_period).abs() < 0.05 * g.step_period,
         "{} vs {}",
-        orbit.step_period(),
+        h.gait.step_period(),
         g.step_period
     );
     // The speed falls short of the adults' (the settings' 10 % is a scale, not a bound;
@@ -96,59 +84,36 @@ fn the_heel_toe_gait_is_periodic_and_stable_on_the_full_model() {
 
 #[test]
 fn a_touchdown_forced_at_the_end_is_the_periodic_impact() {
-    let (model, designed) = heel_toe();
-    let g = &designed.gait;
-    let forced = forced_touchdown(
-        model,
-        &Actuators::human6(),
-        &g.shape,
-        &g.q_minus,
-        g.z_star,
-        1.0,
-    )
-    .expect("the periodic touchdown");
+    let model = heel_toe_model();
+    let g = &heel_toe().designed.gait;
+    let actuators = Actuators::human6();
+    let forced =
+        ForcedTouchdowns::new(model, &actuators, &g.shape, &g.q_minus, g.z_star).expect("a map");
+    let periodic = forced.at(1.0).expect("the periodic touchdown");
     let t_plus = model.kinetic_energy(&g.q_plus, &g.dq_plus);
     assert!(
-        (forced.kinetic_energy / t_plus - 1.0).abs() < 1e-3,
+        (periodic.kinetic_energy / t_plus - 1.0).abs() < 1e-3,
         "{} vs {t_plus}",
-        forced.kinetic_energy
+        periodic.kinetic_energy
     );
-    assert!(forced.s_plus.abs() < 1e-6, "{}", forced.s_plus);
+    assert!(periodic.s_plus.abs() < 1e-6, "{}", periodic.s_plus);
     assert!(
-        (forced.z_plus / g.z_star - 1.0).abs() < 1e-3,
+        (periodic.z_plus / g.z_star - 1.0).abs() < 1e-3,
         "{} vs {}",
-        forced.z_plus,
+        periodic.z_plus,
         g.z_star
     );
-    assert!(forced.margin > 0.0 && forced.margin < 1.0);
-    assert!(
-        forced_touchdown(
-            model,
-            &Actuators::human6(),
-            &g.shape,
-            &g.q_minus,
-            g.z_star,
-            1.2
-        )
-        .is_none()
-    );
+    assert!(periodic.margin > 0.0 && periodic.margin < 1.0);
+    assert!(forced.at(1.2).is_none());
 }
 
 /// T⁺ after a touchdown forced at 0.95, relative to the periodic one.
 fn early_start<M: Model<6, 8>>(model: &M, designed: &DesignedGait) -> f64 {
     let g = &designed.gait;
-    let at = |s: f64| {
-        forced_touchdown(
-            model,
-            &Actuators::human6(),
-            &g.shape,
-            &g.q_minus,
-            g.z_star,
-            s,
-        )
-        .expect("a state")
-        .kinetic_energy
-    };
+    let actuators = Actuators::human6();
+    let forced =
+        ForcedTouchdowns::new(model, &actuators, &g.shape, &g.q_minus, g.z_star).expect("a map");
+    let at = |s: f64| forced.at(s).expect("a state").kinetic_energy;
     at(0.95) / at(1.0)
 }
 
@@ -156,8 +121,12 @@ fn early_start<M: Model<6, 8>>(model: &M, designed: &DesignedGait) -> f64 {
 fn early_touchdowns_start_the_round_foot_faster_and_the_heel_toe_foot_slower() {
     let (model, designed) = round();
     let round_ratio = early_start(model, designed);
-    let (model, designed) = heel_toe();
-    let heel_toe_ratio = early_start(model, designed);
+    let heel_toe_ratio = early_start(heel_toe_model(), &heel_toe().designed);
+    // The gait's own report gives the same figure.
+    assert_eq!(
+        heel_toe().stats.early_touchdown_energy_ratio,
+        Some(heel_toe_ratio)
+    );
     // Measured (docs/foot.md): round 1.012, heel-to-toe 0.883 for the average subject.
     assert!(round_ratio > 1.0, "round foot {round_ratio}");
     assert!(heel_toe_ratio < 0.97, "heel-to-toe foot {heel_toe_ratio}");

@@ -51,7 +51,6 @@ impl HeelToe {
         template.swing_ankle_offset = offset;
         template.stance_ankle_offset_angle = angle;
         template.swing_ankle_offset_angle = angle;
-        Human6Arcs::new(template)?;
         let piece = |stance: Arc, swing: Arc| {
             let (s, w) = (sole.arc(stance), sole.arc(swing));
             let (so, sa) = ankle_from(s.center);
@@ -244,16 +243,17 @@ impl HeelToe {
         SMatrix::<f64, 6, 5>::from_fn(|i, j| if i == j + 1 { 1.0 } else { 0.0 })
     }
 
-    /// The swing constraint's shift: `ρ` of the piece plus this is continuous across the
-    /// swing foot's junctions (`x(P) + s(φ_sw)`, `y(C) + R_m − r_j`).
+    /// The piece at `q` and the swing constraint's shift there: `ρ` of the piece plus it is
+    /// continuous across the swing foot's junctions (`x(P) + s(φ_sw)`, `y(C) + R_m − r_j`).
     #[inline]
-    fn rolling_shift(&self, q: &Q) -> Vector2<f64> {
+    fn at_rolling(&self, q: &Q) -> (&Human6Arcs, Vector2<f64>) {
         let (stance, swing) = self.arcs(q);
         let mid = self.sole.arc(Arc::Mid).radius;
-        Vector2::new(
+        let shift = Vector2::new(
             self.offsets[stance as usize] - self.offsets[swing as usize],
             mid - self.sole.arc(swing).radius,
-        )
+        );
+        (&self.pieces[stance as usize][swing as usize], shift)
     }
 }
 
@@ -368,8 +368,9 @@ impl Model<6, 8> for HeelToe {
         q: &Q,
         dq: &Q,
     ) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
-        let (rho, j, jdq) = self.at(q).0.swing_rolling_kinematics_with(t, q, dq);
-        (rho + self.rolling_shift(q), j, jdq)
+        let (piece, shift) = self.at_rolling(q);
+        let (rho, j, jdq) = piece.swing_rolling_kinematics_with(t, q, dq);
+        (rho + shift, j, jdq)
     }
     #[inline]
     fn swing_rolling_jacobian_with(&self, t: &JointTrig<6>, q: &Q) -> SMatrix<f64, 2, 6> {
@@ -386,7 +387,8 @@ impl Model<6, 8> for HeelToe {
         self.at(q).0.swing_foot_bottom_jacobian(q)
     }
     fn swing_rolling_constraint(&self, q: &Q) -> Vector2<f64> {
-        self.at(q).0.swing_rolling_constraint(q) + self.rolling_shift(q)
+        let (piece, shift) = self.at_rolling(q);
+        piece.swing_rolling_constraint(q) + shift
     }
     fn swing_rolling_jacobian(&self, q: &Q) -> SMatrix<f64, 2, 6> {
         self.at(q).0.swing_rolling_jacobian(q)
@@ -399,8 +401,9 @@ impl Model<6, 8> for HeelToe {
         q: &Q,
         dq: &Q,
     ) -> (Vector2<f64>, SMatrix<f64, 2, 6>, Vector2<f64>) {
-        let (rho, j, jdq) = self.at(q).0.swing_rolling_kinematics(q, dq);
-        (rho + self.rolling_shift(q), j, jdq)
+        let (piece, shift) = self.at_rolling(q);
+        let (rho, j, jdq) = piece.swing_rolling_kinematics(q, dq);
+        (rho + shift, j, jdq)
     }
     fn mass_moment(&self, q: &Q) -> Vector2<f64> {
         let (piece, offset) = self.at(q);

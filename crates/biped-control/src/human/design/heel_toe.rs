@@ -3,10 +3,15 @@
 //! the new foot"): the fits against the reference, where the stance foot is on each arc, the
 //! stance ankle's extremes and positive work, the eigenvalues.
 
-use super::{DesignedGait, GaitDesignError, Problem, confirmed_gait, heel_toe_design_settings};
+use super::{
+    DesignedGait, GaitDesignError, Problem, ankle_positive_work, confirmed_gait,
+    heel_toe_design_settings, targets as targets_at,
+};
+use crate::human::design_settings::DesignSettings;
 use crate::human::gait::Gait;
 use crate::human::targets::SubjectTargets;
-use crate::hzd::zero_dynamics::{ForcedTouchdown, forced_touchdown};
+use crate::hzd::controller::Actuators;
+use crate::hzd::zero_dynamics::ForcedTouchdowns;
 use biped_model::{Arc, HeelToe, HumanModel, Model, Subject};
 use serde::Serialize;
 
@@ -68,11 +73,23 @@ pub struct HeelToeGait {
 /// Design and confirm `subject`'s single-support gait on the heel-to-toe foot with
 /// [`heel_toe_design_settings`] (5 s on one core).
 pub fn heel_toe_gait(subject: Subject) -> Result<HeelToeGait, GaitDesignError> {
-    let model = HeelToe::for_subject(subject);
-    let settings = heel_toe_design_settings();
+    heel_toe_gait_on(
+        subject,
+        HeelToe::for_subject(subject),
+        &heel_toe_design_settings(),
+    )
+}
+
+/// [`heel_toe_gait`] on the heel-to-toe model `model` (another sole, another body) with the
+/// design settings `settings`.
+pub fn heel_toe_gait_on(
+    subject: Subject,
+    model: HeelToe,
+    settings: &DesignSettings,
+) -> Result<HeelToeGait, GaitDesignError> {
     let targets = SubjectTargets::for_subject(subject);
     let reference = settings.reference.set();
-    let designed = Problem::new(&model, targets, reference, settings)
+    let designed = Problem::new(&model, targets, reference, *settings)
         .solve()
         .map_err(|source| GaitDesignError::Design {
             subject: subject.name(),
@@ -80,22 +97,14 @@ pub fn heel_toe_gait(subject: Subject) -> Result<HeelToeGait, GaitDesignError> {
         })?;
     let (gait, eigenvalues) = confirmed_gait(subject, HumanModel::from(model.clone()), &designed)?;
     let g = &designed.gait;
-    let (mut hip_knee, mut ankle, mut count) = (0.0, 0.0, 0.0);
+    let (mut ankle, mut count) = (0.0, 0.0);
     let (mut flat_from, mut heel_off) = (None, None);
     let (mut plantar, mut plantar_at) = (f64::INFINITY, 0.0);
     let (mut dorsi, mut dorsi_at) = (f64::NEG_INFINITY, 0.0);
     for smp in &g.samples {
         let p = smp.t / g.step_period;
-        let tg = reference.step_targets(targets.speed_class, p).to_q();
+        let tg = targets_at(reference, targets.speed_class, p);
         let q = smp.q;
-        for (m, t) in [
-            (q[0], tg[0]),
-            (q[0] + q[1], tg[0] + tg[1]),
-            (q[2], tg[2]),
-            (q[3], tg[3]),
-        ] {
-            hip_knee += (m - t).powi(2);
-        }
         ankle += (q[4] - tg[4]).powi(2) + (q[5] - tg[5]).powi(2);
         count += 1.0;
         let pct = 50.0 * p;
@@ -112,29 +121,16 @@ pub fn heel_toe_gait(subject: Subject) -> Result<HeelToeGait, GaitDesignError> {
             (dorsi, dorsi_at) = (a, pct);
         }
     }
-    let power = |s: &crate::hzd::zero_dynamics::GaitSample<6, 5>| (s.u[3] * s.dq[4]).max(0.0);
-    let work: f64 = g
-        .samples
-        .windows(2)
-        .map(|w| 0.5 * (power(&w[0]) + power(&w[1])) * (w[1].t - w[0].t))
-        .sum();
-    let forced = |s: f64| -> Option<ForcedTouchdown> {
-        forced_touchdown(
-            &model,
-            &crate::hzd::controller::Actuators::human6(),
-            &g.shape,
-            &g.q_minus,
-            g.z_star,
-            s,
-        )
-    };
-    let early = match (forced(0.95), forced(1.0)) {
-        (Some(a), Some(b)) => Some(a.kinetic_energy / b.kinetic_energy),
-        _ => None,
-    };
+    let actuators = Actuators::human6();
+    let early = ForcedTouchdowns::new(&model, &actuators, &g.shape, &g.q_minus, g.z_star)
+        .ok()
+        .and_then(|forced| {
+            let (early, periodic) = (forced.at(0.95)?, forced.at(1.0)?);
+            Some(early.kinetic_energy / periodic.kinetic_energy)
+        });
     let spectral_radius = eigenvalues.first().map_or(f64::NAN, |e| e.modulus());
     let stats = HeelToeStats {
-        fit_rms_deg: (hip_knee / (4.0 * count)).sqrt().to_degrees(),
+        fit_rms_deg: designed.fit_rms.to_degrees(),
         ankle_fit_rms_deg: (ankle / (2.0 * count)).sqrt().to_degrees(),
         flat_from_percent: flat_from,
         heel_off_percent: heel_off,
@@ -143,7 +139,7 @@ pub fn heel_toe_gait(subject: Subject) -> Result<HeelToeGait, GaitDesignError> {
         ankle_peak_plantarflexion_percent: plantar_at,
         ankle_peak_dorsiflexion_deg: dorsi,
         ankle_peak_dorsiflexion_percent: dorsi_at,
-        ankle_positive_work_j_per_kg: work / model.total_mass(),
+        ankle_positive_work_j_per_kg: ankle_positive_work(&g.samples, 0.0) / model.total_mass(),
         restricted_eigenvalue: g.eigenvalue,
         spectral_radius,
         speed: gait.speed(),

@@ -61,13 +61,19 @@ const PUSH_OFF_SCALE: f64 = 0.005;
 /// The push-off is the stance ankle's positive work from this phase to the step's end.
 pub const PUSH_OFF_FROM: f64 = 0.8;
 
-/// The stance ankle's positive work over s ≥ [`PUSH_OFF_FROM`] of a zero-dynamics step \[J\]
-/// (trapezoids over the step's grid samples; output 3 is the stance ankle, coordinate q5).
+/// The stance ankle's positive work over s ≥ [`PUSH_OFF_FROM`] of a zero-dynamics step \[J\].
 pub fn push_off_work(samples: &[GaitSample<6, 5>]) -> f64 {
+    ankle_positive_work(samples, PUSH_OFF_FROM)
+}
+
+/// The stance ankle's positive work over s ≥ `from` of a zero-dynamics step \[J\] (trapezoids
+/// of its positive power over the step's grid samples; output 3 is the stance ankle,
+/// coordinate q5).
+pub fn ankle_positive_work(samples: &[GaitSample<6, 5>], from: f64) -> f64 {
     let power = |g: &GaitSample<6, 5>| (g.u[3] * g.dq[4]).max(0.0);
     samples
         .windows(2)
-        .filter(|w| w[0].s >= PUSH_OFF_FROM)
+        .filter(|w| w[0].s >= from)
         .map(|w| 0.5 * (power(&w[0]) + power(&w[1])) * (w[1].t - w[0].t))
         .sum()
 }
@@ -554,7 +560,9 @@ impl<'a, M: Model<6, 8>> Problem<'a, M> {
 /// tolerances loosened to 10 % (with an instantaneous double support and a physiological foot
 /// the adults' speed and period are out of reach together: the progression of the adults'
 /// double support, the trailing foot rolling over its toes, has no counterpart), the swing
-/// toe's clearance required from lift-off on (reached by s = 0.1), and 400 iterations.
+/// toe's clearance required from lift-off on (reached by s = 0.1), and 400 iterations. Chosen by
+/// hand in exploratory runs, not by a written objective (docs/foot.md, "What fixed these
+/// settings"): the heel-to-toe gaits belong to no preset.
 pub fn heel_toe_design_settings() -> DesignSettings {
     DesignSettings {
         ankle_fit_weight: 1.0,

@@ -23,7 +23,7 @@ mod surface;
 pub use analysis::analyse;
 pub use barrier::EnergyBarrier;
 pub use completion::complete;
-pub use forced::{ForcedTouchdown, forced_touchdown};
+pub use forced::{ForcedTouchdown, ForcedTouchdowns};
 pub use gait::{
     GaitError, GaitSample, GaitShape, SurfacePoint, ZERO_DYNAMICS_STEPS, ZeroDynamicsGait,
 };
